@@ -1,0 +1,239 @@
+//! Findings as data: the `Diagnostic` every reader and checker returns, its `Code` and `Severity`.
+//!
+//! Checker findings are never `Err`: they are values the pipeline counts, shows and feeds back to the LLM.
+//! Each code maps to one row (and variant) of the paper's Table I, or to a check of our own.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// How bad a finding is. Errors stop compilation; warnings and notes never do.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Severity {
+    Error,
+    Warning,
+    Info,
+}
+
+impl fmt::Display for Severity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+            Severity::Info => "info",
+        })
+    }
+}
+
+macro_rules! codes {
+    ($( $(#[$doc:meta])* $variant:ident => $code:literal, $kind:literal, $sev:ident; )*) => {
+        /// Every diagnostic code pddl-forge emits. `as_str` is the stable code, `kind` the Table I
+        /// error type (or our own family name) used for per-type statistics.
+        #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+        pub enum Code { $( $(#[$doc])* $variant, )* }
+
+        impl Code {
+            /// All codes, in declaration order (Table I order first).
+            pub const ALL: &'static [Code] = &[ $( Code::$variant, )* ];
+
+            /// The stable kebab-case code, e.g. `wrong-type-use`.
+            pub fn as_str(self) -> &'static str {
+                match self { $( Code::$variant => $code, )* }
+            }
+
+            /// The paper's Error Type name (Table I), or our own family name for extra checks.
+            pub fn kind(self) -> &'static str {
+                match self { $( Code::$variant => $kind, )* }
+            }
+
+            /// The severity this code is reported with.
+            pub fn severity(self) -> Severity {
+                match self { $( Code::$variant => Severity::$sev, )* }
+            }
+
+            /// Looks a code up by its stable string.
+            pub fn parse(s: &str) -> Option<Code> {
+                match s { $( $code => Some(Code::$variant), )* _ => None }
+            }
+        }
+    };
+}
+
+codes! {
+    // ---- Table I ----
+    WrongTypeUse => "wrong-type-use", "Wrong type use", Error;
+    UndeclaredParameter => "undeclared-parameter", "Undeclared parameter use", Error;
+    TypeAsParameter => "type-as-parameter", "Wrong Parameter", Error;
+    UndefinedTypeInPredicate => "undefined-type-in-predicate", "Wrong Parameter", Error;
+    UndefinedObject => "undefined-object", "Wrong Parameter", Error;
+    TypeNotInSignature => "type-not-in-signature", "Missing Parameters", Error;
+    PredicateWithoutParameters => "predicate-without-parameters", "Missing Parameters", Warning;
+    ActionWithoutParameters => "action-without-parameters", "Missing Parameters", Warning;
+    PredicateMismatch => "predicate-mismatch", "Predicate Mismatch", Error;
+    WrongTypeForm => "wrong-type-form", "Wrong Type Form", Error;
+    MissingPredicate => "missing-predicate", "Missing Predicate", Error;
+    DuplicatedPredicate => "duplicated-predicate", "Duplicated Predicate", Error;
+    UnusableInitPredicate => "unusable-init-predicate", "Unusable Initial State Predicate", Warning;
+    UntypedParameter => "untyped-parameter", "Missing Type", Error;
+    UndefinedType => "undefined-type", "Missing Type", Error;
+    ObjectMultipleTypes => "object-multiple-types", "Object With Multiple Types", Error;
+    WrongObjectName => "wrong-object-name", "Wrong Object Name", Error;
+    UnreachableGoalPredicate => "unreachable-goal-predicate", "Unreachable Goal Predicate", Error;
+    DuplicatedAction => "duplicated-action", "Duplicated Action", Error;
+    DuplicatedParameter => "duplicated-parameter", "Duplicated Parameter", Error;
+    // ---- checks of our own (after L2P's validators) ----
+    TypeCycle => "type-cycle", "Type Hierarchy", Error;
+    DuplicatedType => "duplicated-type", "Type Hierarchy", Error;
+    ReservedName => "reserved-name", "Invalid Name", Error;
+    InvalidName => "invalid-name", "Invalid Name", Error;
+    NameClash => "name-clash", "Name Clash", Error;
+    DuplicatedObject => "duplicated-object", "Duplicated Object", Warning;
+    UnusedPredicate => "unused-predicate", "Unused Predicate", Warning;
+    GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;
+    EmptyGoal => "empty-goal", "Trivial Goal", Warning;
+    NegativeInit => "negative-init", "Initial State Form", Warning;
+    // ---- reading the model ----
+    InvalidJson => "invalid-json", "Unreadable Model", Error;
+    WrongShape => "wrong-shape", "Unreadable Model", Error;
+    SyntaxError => "syntax-error", "Unreadable Model", Error;
+    UnknownField => "unknown-field", "Unreadable Model", Warning;
+}
+
+impl fmt::Display for Code {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Serialize for Code {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.as_str())
+    }
+}
+
+impl<'de> Deserialize<'de> for Code {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        Code::parse(&s)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown diagnostic code `{s}`")))
+    }
+}
+
+/// One finding: what is wrong, where, and how to fix it — phrased for an LLM as in Table I.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Diagnostic {
+    pub code: Code,
+    /// Table I Error Type name (for per-type statistics).
+    pub kind: String,
+    pub severity: Severity,
+    /// JSON pointer into the model, e.g. `/actions/1/preconditions/0` (empty for the whole document).
+    pub path: String,
+    /// Line in the source text (1-based), for unreadable JSON.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub line: Option<usize>,
+    /// Column (1-based, in characters) inside the string at `path`, or in the source text for unreadable JSON.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub column: Option<usize>,
+    /// The "description for LLM".
+    pub message: String,
+    /// The "suggestion for LLM".
+    pub suggestion: String,
+}
+
+impl Diagnostic {
+    /// A diagnostic with the code's own kind and severity.
+    pub fn new(
+        code: Code,
+        path: impl Into<String>,
+        message: impl Into<String>,
+        suggestion: impl Into<String>,
+    ) -> Self {
+        Diagnostic {
+            code,
+            kind: code.kind().to_string(),
+            severity: code.severity(),
+            path: path.into(),
+            line: None,
+            column: None,
+            message: message.into(),
+            suggestion: suggestion.into(),
+        }
+    }
+
+    /// Sets the column (1-based) inside the string at `path`.
+    pub fn at_column(mut self, column: usize) -> Self {
+        self.column = Some(column);
+        self
+    }
+
+    /// Sets line and column in the source text.
+    pub fn at_line_column(mut self, line: usize, column: usize) -> Self {
+        self.line = Some(line);
+        self.column = Some(column);
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    /// `path:line:col` style location, for humans.
+    pub fn location(&self) -> String {
+        let mut s = if self.path.is_empty() {
+            "/".to_string()
+        } else {
+            self.path.clone()
+        };
+        match (self.line, self.column) {
+            (Some(l), Some(c)) => s.push_str(&format!(" (line {l}, column {c})")),
+            (None, Some(c)) => s.push_str(&format!(" (column {c})")),
+            _ => {}
+        }
+        s
+    }
+}
+
+impl fmt::Display for Diagnostic {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}[{}] at {}: {}\n  suggestion: {}",
+            self.severity,
+            self.code,
+            self.location(),
+            self.message,
+            self.suggestion
+        )
+    }
+}
+
+/// Counts of diagnostics by severity and by code, as printed in `check --format json`.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Counts {
+    pub errors: usize,
+    pub warnings: usize,
+    pub infos: usize,
+    pub by_code: std::collections::BTreeMap<String, usize>,
+    pub by_kind: std::collections::BTreeMap<String, usize>,
+}
+
+impl Counts {
+    pub fn of(diags: &[Diagnostic]) -> Counts {
+        let mut c = Counts::default();
+        for d in diags {
+            match d.severity {
+                Severity::Error => c.errors += 1,
+                Severity::Warning => c.warnings += 1,
+                Severity::Info => c.infos += 1,
+            }
+            *c.by_code.entry(d.code.as_str().to_string()).or_default() += 1;
+            *c.by_kind.entry(d.kind.clone()).or_default() += 1;
+        }
+        c
+    }
+}
+
+/// True when any diagnostic is an error.
+pub fn has_errors(diags: &[Diagnostic]) -> bool {
+    diags.iter().any(Diagnostic::is_error)
+}

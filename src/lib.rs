@@ -1,0 +1,13 @@
+//! pddl-forge: from a natural-language goal to a consistent PDDL domain and problem, with an LLM and a
+//! human in the loop (Smirnov et al., 2024, "Generating consistent PDDL domains with Large Language Models").
+//!
+//! Module map, in pipeline order:
+//! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
+//! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//!
+//! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
+//! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
+#![cfg_attr(test, allow(clippy::unwrap_used))]
+
+pub mod diagnostic;
+pub mod model;

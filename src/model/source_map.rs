@@ -1,0 +1,30 @@
+//! Maps model list positions back to positions in the source JSON when the reader skipped entries.
+
+use std::collections::HashMap;
+
+/// For each JSON list (by pointer) where the reader dropped unreadable entries, the source index of
+/// every kept entry. Lists not present map by identity.
+#[derive(Clone, Debug, Default)]
+pub struct SourceMap {
+    kept: HashMap<String, Vec<usize>>,
+}
+
+impl SourceMap {
+    /// Records that the list at `list` kept exactly these source indices, in order.
+    pub fn record(&mut self, list: &str, kept: Vec<usize>) {
+        let identity = kept.iter().enumerate().all(|(i, &k)| i == k);
+        if !identity {
+            self.kept.insert(list.to_string(), kept);
+        }
+    }
+    /// Source index of model entry `index` of the list `list`.
+    pub fn original(&self, list: &str, index: usize) -> usize {
+        self.kept
+            .get(list)
+            .and_then(|k| k.get(index).copied())
+            .unwrap_or(index)
+    }
+    pub fn is_identity(&self) -> bool {
+        self.kept.is_empty()
+    }
+}
