@@ -1,0 +1,51 @@
+//! Shared helpers for integration tests: where the benchmarks are, and the real Fast Downward.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::OnceLock;
+
+/// `../shared/benchmarks` next to the repository, or `$PDDL_FORGE_BENCHMARKS`.
+pub fn benchmarks_dir() -> PathBuf {
+    if let Ok(d) = std::env::var("PDDL_FORGE_BENCHMARKS") {
+        return PathBuf::from(d);
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks")
+}
+
+/// A file under the benchmarks directory, e.g. `bench("gripper/domain.pddl")`. Panics (test failure)
+/// with a clear message when it is missing: the benchmarks are a required test input.
+pub fn bench(rel: &str) -> PathBuf {
+    let p = benchmarks_dir().join(rel);
+    assert!(p.exists(), "benchmark file {} is missing (set PDDL_FORGE_BENCHMARKS)", p.display());
+    p
+}
+
+pub fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
+}
+
+/// The real Fast Downward driver: `$FAST_DOWNWARD`, else installed once (PyPI `up-fast-downward`)
+/// into `target/fd-venv` by `scripts/install-fast-downward.sh`. A test that needs it fails, loudly,
+/// if it cannot be installed: it is never skipped.
+pub fn fast_downward() -> PathBuf {
+    static DRIVER: OnceLock<PathBuf> = OnceLock::new();
+    DRIVER
+        .get_or_init(|| {
+            if let Ok(p) = std::env::var("FAST_DOWNWARD") {
+                return PathBuf::from(p);
+            }
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let out = Command::new("bash")
+                .arg(root.join("scripts/install-fast-downward.sh"))
+                .output()
+                .expect("cannot run scripts/install-fast-downward.sh");
+            assert!(
+                out.status.success(),
+                "installing Fast Downward failed:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string())
+        })
+        .clone()
+}
