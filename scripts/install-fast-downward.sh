@@ -9,6 +9,9 @@ py=${PYTHON:-python3}
 find_driver() {
   find "$venv" -path '*up_fast_downward/downward/fast-downward.py' -print -quit 2>/dev/null
 }
+mkdir -p "$(dirname "$venv")"
+exec 9>"$venv.lock"
+flock 9
 driver=$(find_driver || true)
 if [[ -z $driver ]]; then
   mkdir -p "$(dirname "$venv")"
