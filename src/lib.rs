@@ -3,11 +3,13 @@
 //!
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
+//! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod atomic;
 pub mod diagnostic;
 pub mod model;

@@ -1,0 +1,14 @@
+//! Fuzz target: the JSON model reader (and the writer on whatever it reads) never panics.
+#![no_main]
+
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    if let Ok(text) = std::str::from_utf8(data) {
+        let out = pddl_forge::model::read_model(text);
+        if let Some(m) = out.model {
+            let again = pddl_forge::model::read_model(&pddl_forge::model::to_json_string(&m));
+            assert_eq!(again.model.as_ref(), Some(&m), "write then read changed the model");
+        }
+    }
+});

@@ -1,0 +1,74 @@
+//! The shape rule from STYLE.md: the core never touches the terminal. Only `src/tui/` and `src/main.rs`
+//! may name ratatui, crossterm or tui_textarea; and every module file opens with a `//!` line.
+
+use std::path::{Path, PathBuf};
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    for entry in std::fs::read_dir(dir).expect("read src dir").flatten() {
+        let p = entry.path();
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+fn src_files() -> Vec<PathBuf> {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    rust_files(&src, &mut files);
+    assert!(
+        files.len() > 3,
+        "found too few source files under {}",
+        src.display()
+    );
+    files
+}
+
+#[test]
+fn only_the_tui_imports_terminal_crates() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut offenders = Vec::new();
+    for f in src_files() {
+        let rel = f
+            .strip_prefix(&src)
+            .expect("under src")
+            .to_string_lossy()
+            .replace('\\', "/");
+        if rel.starts_with("tui/") || rel == "main.rs" {
+            continue;
+        }
+        let text = std::fs::read_to_string(&f).expect("read source");
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            for krate in ["ratatui", "crossterm", "tui_textarea"] {
+                if code.contains(&format!("{krate}::")) || code.contains(&format!("use {krate}")) {
+                    offenders.push(format!("src/{rel}:{}: {}", n + 1, line.trim()));
+                }
+            }
+        }
+    }
+    assert!(
+        offenders.is_empty(),
+        "terminal crates used outside src/tui/:\n{}",
+        offenders.join("\n")
+    );
+}
+
+#[test]
+fn every_module_says_what_it_owns() {
+    let missing: Vec<String> = src_files()
+        .into_iter()
+        .filter(|f| {
+            let text = std::fs::read_to_string(f).unwrap_or_default();
+            !text.trim_start().starts_with("//!")
+        })
+        .map(|f| f.display().to_string())
+        .collect();
+    assert!(
+        missing.is_empty(),
+        "files without a leading //! line:\n{}",
+        missing.join("\n")
+    );
+}
