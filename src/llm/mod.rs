@@ -1,0 +1,6 @@
+//! LLM access: prompt templates, the streaming wire protocol, and (to come) providers.
+//!
+//! Pure pieces only so far: `prompt` (templates) and `sse` (incremental Server-Sent Events decoding).
+
+pub mod prompt;
+pub mod sse;
