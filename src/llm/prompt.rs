@@ -53,7 +53,12 @@ impl Step {
 #[derive(Debug, thiserror::Error, PartialEq, Eq)]
 pub enum PromptError {
     #[error("{file}:{line}: unknown placeholder {{{{{name}}}}} (this step knows: {known})")]
-    Unknown { file: String, line: usize, name: String, known: String },
+    Unknown {
+        file: String,
+        line: usize,
+        name: String,
+        known: String,
+    },
     #[error("{file}: placeholder {{{{{name}}}}} is never used; the LLM would not see it")]
     Unused { file: String, name: String },
     #[error("{file}:{line}: unclosed `{{{{`")]
@@ -80,7 +85,10 @@ fn placeholders(file: &str, text: &str) -> Result<Vec<(usize, usize, String, usi
         let start = i + rel;
         let line = text[..start].matches('\n').count() + 1;
         let Some(close) = text[start + 2..].find("}}") else {
-            return Err(PromptError::Unclosed { file: file.to_string(), line });
+            return Err(PromptError::Unclosed {
+                file: file.to_string(),
+                line,
+            });
         };
         let end = start + 2 + close + 2;
         let name = text[start + 2..end - 2].trim().to_string();
@@ -92,7 +100,11 @@ fn placeholders(file: &str, text: &str) -> Result<Vec<(usize, usize, String, usi
 
 impl Template {
     /// Parses and validates a template text for `step`.
-    pub fn new(step: Step, file: impl Into<String>, text: impl Into<String>) -> Result<Template, PromptError> {
+    pub fn new(
+        step: Step,
+        file: impl Into<String>,
+        text: impl Into<String>,
+    ) -> Result<Template, PromptError> {
         let file = file.into();
         let text = text.into();
         let found = placeholders(&file, &text)?;
@@ -110,7 +122,10 @@ impl Template {
             used.insert(name.as_str());
         }
         if let Some(missing) = known.iter().find(|k| !used.contains(**k)) {
-            return Err(PromptError::Unused { file, name: missing.to_string() });
+            return Err(PromptError::Unused {
+                file,
+                name: missing.to_string(),
+            });
         }
         Ok(Template { step, file, text })
     }
@@ -118,19 +133,26 @@ impl Template {
     /// The template shipped in the binary.
     pub fn embedded(step: Step) -> Template {
         // The embedded templates are tested below; fall back to the raw text if that test was ignored.
-        Template::new(step, step.file_name(), step.embedded())
-            .unwrap_or(Template { step, file: step.file_name().into(), text: step.embedded().into() })
+        Template::new(step, step.file_name(), step.embedded()).unwrap_or(Template {
+            step,
+            file: step.file_name().into(),
+            text: step.embedded().into(),
+        })
     }
 
     /// `dir/<file>` when present, else the embedded template.
     pub fn load(step: Step, dir: Option<&Path>) -> Result<Template, PromptError> {
-        let Some(dir) = dir else { return Ok(Template::embedded(step)) };
+        let Some(dir) = dir else {
+            return Ok(Template::embedded(step));
+        };
         let path = dir.join(step.file_name());
         if !path.exists() {
             return Ok(Template::embedded(step));
         }
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| PromptError::Io { file: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(&path).map_err(|e| PromptError::Io {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })?;
         Template::new(step, path.display().to_string(), text)
     }
 
@@ -142,11 +164,16 @@ impl Template {
     /// itself contains `{{x}}` is not expanded again).
     pub fn render(&self, values: &BTreeMap<&str, String>) -> Result<String, PromptError> {
         let found = placeholders(&self.file, &self.text)?;
-        let mut out = String::with_capacity(self.text.len() + values.values().map(String::len).sum::<usize>());
+        let mut out = String::with_capacity(
+            self.text.len() + values.values().map(String::len).sum::<usize>(),
+        );
         let mut last = 0;
         for (start, end, name, _) in found {
             let Some(v) = values.get(name.as_str()) else {
-                return Err(PromptError::Unfilled { file: self.file.clone(), name });
+                return Err(PromptError::Unfilled {
+                    file: self.file.clone(),
+                    name,
+                });
             };
             out.push_str(&self.text[last..start]);
             out.push_str(v);
@@ -176,9 +203,18 @@ mod tests {
         v.insert("goal", "carry {{goal}} balls".to_string());
         assert_eq!(t.render(&v).unwrap(), "Goal: carry {{goal}} balls!");
         let e = Template::new(Step::Plan, "t.md", "a\n{{goal}} {{gaol}}").unwrap_err();
-        assert_eq!(e.to_string(), "t.md:2: unknown placeholder {{gaol}} (this step knows: goal)");
-        assert!(matches!(Template::new(Step::Plan, "t.md", "no placeholder"), Err(PromptError::Unused { .. })));
-        assert!(matches!(Template::new(Step::Plan, "t.md", "{{goal"), Err(PromptError::Unclosed { .. })));
+        assert_eq!(
+            e.to_string(),
+            "t.md:2: unknown placeholder {{gaol}} (this step knows: goal)"
+        );
+        assert!(matches!(
+            Template::new(Step::Plan, "t.md", "no placeholder"),
+            Err(PromptError::Unused { .. })
+        ));
+        assert!(matches!(
+            Template::new(Step::Plan, "t.md", "{{goal"),
+            Err(PromptError::Unclosed { .. })
+        ));
     }
 
     #[test]
@@ -189,6 +225,12 @@ mod tests {
         let v = BTreeMap::from([("goal", "x".to_string())]);
         assert_eq!(t.render(&v).unwrap(), "custom x");
         let t = Template::load(Step::Model, Some(dir.path())).unwrap();
-        assert!(t.render(&BTreeMap::from([("format", "F".into()), ("plan", "P".into())])).unwrap().contains("F"));
+        assert!(t
+            .render(&BTreeMap::from([
+                ("format", "F".into()),
+                ("plan", "P".into())
+            ]))
+            .unwrap()
+            .contains("F"));
     }
 }

@@ -36,7 +36,13 @@ impl Default for SseDecoder {
 
 impl SseDecoder {
     pub fn new(max_line: usize) -> Self {
-        SseDecoder { buf: Vec::new(), event: None, data: Vec::new(), max_line, pending_cr: false }
+        SseDecoder {
+            buf: Vec::new(),
+            event: None,
+            data: Vec::new(),
+            max_line,
+            pending_cr: false,
+        }
     }
 
     pub fn feed(&mut self, chunk: &[u8]) -> Result<Vec<SseEvent>, SseError> {
@@ -94,7 +100,10 @@ impl SseDecoder {
             return None;
         }
         let data = std::mem::take(&mut self.data).join("\n");
-        Some(SseEvent { event: self.event.take(), data })
+        Some(SseEvent {
+            event: self.event.take(),
+            data,
+        })
     }
 
     fn line(&mut self, raw: &[u8], out: &mut Vec<SseEvent>) {
@@ -156,7 +165,13 @@ mod tests {
 
     #[test]
     fn last_event_without_blank_line_is_kept_and_long_lines_refused() {
-        assert_eq!(all(&[b"data: x"]), vec![SseEvent { event: None, data: "x".into() }]);
+        assert_eq!(
+            all(&[b"data: x"]),
+            vec![SseEvent {
+                event: None,
+                data: "x".into()
+            }]
+        );
         let mut d = SseDecoder::new(8);
         assert_eq!(d.feed(b"data: 0123456789"), Err(SseError::LineTooLong(8)));
     }

@@ -97,7 +97,7 @@ struct Reader {
     model: Model,
 }
 
-const TOP_KEYS: &[&str] = &[
+pub const TOP_KEYS: &[&str] = &[
     "domain",
     "types",
     "constants",
@@ -105,8 +105,8 @@ const TOP_KEYS: &[&str] = &[
     "actions",
     "problem",
 ];
-const ACTION_KEYS: &[&str] = &["signature", "description", "preconditions", "effects"];
-const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal"];
+pub const ACTION_KEYS: &[&str] = &["signature", "description", "preconditions", "effects"];
+pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal"];
 
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
