@@ -3,6 +3,7 @@
 //!
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
+//! - [`pipeline`]: the engine; so far its crash-safe session journal.
 //! - [`llm`]: prompt templates and the streaming protocol (providers to come).
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
@@ -15,3 +16,4 @@ pub mod atomic;
 pub mod diagnostic;
 pub mod llm;
 pub mod model;
+pub mod pipeline;
