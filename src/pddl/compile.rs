@@ -1,0 +1,326 @@
+//! Compiles a model to PDDL domain and problem text: deterministic, indented, with requirements
+//! computed from what the model uses. Never panics; names that are not valid PDDL are sanitized.
+
+use crate::model::{Action, Literal, Model, ObjectDecl, Param, OBJECT};
+use std::fmt::Write;
+
+/// The requirements the model uses, in a fixed order: `:strips` always, then `:typing`,
+/// `:negative-preconditions`, `:equality` when used.
+pub fn requirements(m: &Model) -> Vec<&'static str> {
+    let mut r = vec![":strips"];
+    if uses_typing(m) {
+        r.push(":typing");
+    }
+    let conditions = || {
+        m.actions
+            .iter()
+            .flat_map(|a| &a.preconditions)
+            .chain(&m.problem.goal)
+    };
+    if conditions().any(|l| l.negated && !l.is_equality()) {
+        r.push(":negative-preconditions");
+    }
+    let all = conditions().chain(m.actions.iter().flat_map(|a| &a.effects));
+    if all.chain(&m.problem.init).any(Literal::is_equality) {
+        r.push(":equality");
+    }
+    r
+}
+
+fn uses_typing(m: &Model) -> bool {
+    let real = |t: &str| t != OBJECT;
+    let params = m
+        .predicates
+        .iter()
+        .flat_map(|p| &p.params)
+        .chain(m.actions.iter().flat_map(|a| &a.params));
+    !m.types.is_empty()
+        || params.flat_map(|p| &p.types).any(|t| real(t))
+        || m.constants
+            .iter()
+            .chain(&m.problem.objects)
+            .any(|o| o.ty.as_deref().is_some_and(real))
+}
+
+/// A name as PDDL can read it back: characters PDDL gives meaning to become `_`.
+fn name(s: &str) -> String {
+    let out: String = s
+        .chars()
+        .map(|c| {
+            if c.is_whitespace() || c.is_control() || matches!(c, '(' | ')' | ';' | '?' | '"') {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect();
+    match out.chars().next() {
+        None => "_".to_string(),
+        Some(':' | '-') => format!("_{out}"),
+        Some(_) => out,
+    }
+}
+
+fn type_name(t: &str) -> String {
+    name(&t.to_lowercase())
+}
+
+fn or_unnamed(s: &str, fallback: &str) -> String {
+    if s.trim().is_empty() {
+        fallback.to_string()
+    } else {
+        name(s)
+    }
+}
+
+/// `- t`, `- (either a b)`, or nothing (untyped, or `object` when the domain is untyped).
+fn type_suffix(types: &[String], typing: bool) -> String {
+    match types {
+        [] => String::new(),
+        [t] if !typing && t == OBJECT => String::new(),
+        [t] => format!(" - {}", type_name(t)),
+        many => {
+            let ts: Vec<String> = many.iter().map(|t| type_name(t)).collect();
+            format!(" - (either {})", ts.join(" "))
+        }
+    }
+}
+
+fn params(ps: &[Param], typing: bool) -> String {
+    ps.iter()
+        .map(|p| format!("?{}{}", name(&p.name), type_suffix(&p.types, typing)))
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+/// `a b - t c - u`, grouping neighbours of the same type; with no typing just the names.
+fn object_list(objs: &[ObjectDecl], typing: bool, indent: &str) -> String {
+    let mut lines = Vec::new();
+    let mut i = 0;
+    while i < objs.len() {
+        let ty = &objs[i].ty;
+        let mut j = i;
+        while j < objs.len() && &objs[j].ty == ty {
+            j += 1;
+        }
+        let names: Vec<String> = objs[i..j].iter().map(|o| name(&o.name)).collect();
+        let types: Vec<String> = ty.iter().cloned().collect();
+        lines.push(format!(
+            "{indent}{}{}",
+            names.join(" "),
+            type_suffix(&types, typing)
+        ));
+        i = j;
+    }
+    lines.join("\n")
+}
+
+/// A literal inside an action: arguments naming a parameter become `?name`.
+fn literal(l: &Literal, vars: &[Param]) -> String {
+    let args: Vec<String> = l
+        .args
+        .iter()
+        .map(|a| {
+            if vars.iter().any(|p| &p.name == a) {
+                format!("?{}", name(a))
+            } else {
+                name(a)
+            }
+        })
+        .collect();
+    let pred = if l.is_equality() {
+        "=".to_string()
+    } else {
+        name(&l.predicate)
+    };
+    let atom = if args.is_empty() {
+        format!("({pred})")
+    } else {
+        format!("({pred} {})", args.join(" "))
+    };
+    if l.negated {
+        format!("(not {atom})")
+    } else {
+        atom
+    }
+}
+
+/// `(and\n  lit\n  lit)` at the given indentation, `(and)` when empty.
+fn conjunction(lits: &[Literal], vars: &[Param], indent: &str) -> String {
+    if lits.is_empty() {
+        return "(and)".to_string();
+    }
+    let mut s = "(and".to_string();
+    for l in lits {
+        let _ = write!(s, "\n{indent}{}", literal(l, vars));
+    }
+    s.push(')');
+    s
+}
+
+/// A description as one safe comment line.
+fn comment(text: &str) -> String {
+    let words: Vec<&str> = text.split_whitespace().collect();
+    let line: String = words
+        .join(" ")
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    format!("; {line}")
+}
+
+fn action(out: &mut String, a: &Action, typing: bool) {
+    if let Some(d) = a.description.as_deref().filter(|d| !d.trim().is_empty()) {
+        let _ = writeln!(out, "  {}", comment(d));
+    }
+    let _ = writeln!(out, "  (:action {}", name(&a.name));
+    let _ = writeln!(out, "    :parameters ({})", params(&a.params, typing));
+    let _ = writeln!(
+        out,
+        "    :precondition {}",
+        conjunction(&a.preconditions, &a.params, "      ")
+    );
+    let _ = writeln!(
+        out,
+        "    :effect {})",
+        conjunction(&a.effects, &a.params, "      ")
+    );
+}
+
+/// The PDDL domain file for the model.
+pub fn compile_domain(m: &Model) -> String {
+    let typing = uses_typing(m);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "(define (domain {})",
+        or_unnamed(&m.domain, "unnamed-domain")
+    );
+    let _ = writeln!(out, "  (:requirements {})", requirements(m).join(" "));
+    if typing && !m.types.is_empty() {
+        out.push_str("  (:types");
+        let mut i = 0;
+        while i < m.types.len() {
+            let parent = &m.types[i].parent;
+            let mut j = i;
+            while j < m.types.len() && &m.types[j].parent == parent {
+                j += 1;
+            }
+            let names: Vec<String> = m.types[i..j].iter().map(|t| type_name(&t.name)).collect();
+            let p = parent.as_deref().unwrap_or(OBJECT);
+            let _ = write!(out, "\n    {} - {}", names.join(" "), type_name(p));
+            i = j;
+        }
+        out.push_str(")\n");
+    }
+    if !m.constants.is_empty() {
+        let _ = writeln!(
+            out,
+            "  (:constants\n{})",
+            object_list(&m.constants, typing, "    ")
+        );
+    }
+    out.push_str("  (:predicates");
+    for p in &m.predicates {
+        let ps = params(&p.params, typing);
+        if ps.is_empty() {
+            let _ = write!(out, "\n    ({})", name(&p.name));
+        } else {
+            let _ = write!(out, "\n    ({} {ps})", name(&p.name));
+        }
+    }
+    out.push_str(")\n");
+    for a in &m.actions {
+        out.push('\n');
+        action(&mut out, a, typing);
+    }
+    out.push_str(")\n");
+    out
+}
+
+/// The PDDL problem file for the model's problem.
+pub fn compile_problem(m: &Model) -> String {
+    let typing = uses_typing(m);
+    let p = &m.problem;
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "(define (problem {})",
+        or_unnamed(&p.name, "unnamed-problem")
+    );
+    let _ = writeln!(
+        out,
+        "  (:domain {})",
+        or_unnamed(&m.domain, "unnamed-domain")
+    );
+    if !p.objects.is_empty() {
+        let _ = writeln!(
+            out,
+            "  (:objects\n{})",
+            object_list(&p.objects, typing, "    ")
+        );
+    }
+    out.push_str("  (:init");
+    for l in &p.init {
+        if l.negated {
+            // Closed world: a negative initial fact only restates that the atom is absent.
+            let _ = write!(out, "\n    ; {}", literal(l, &[]));
+        } else {
+            let _ = write!(out, "\n    {}", literal(l, &[]));
+        }
+    }
+    out.push_str(")\n");
+    let _ = writeln!(out, "  (:goal {})", conjunction(&p.goal, &[], "    "));
+    out.push_str(")\n");
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::read_model;
+
+    #[test]
+    fn compiles_either_equality_constants_and_comments() {
+        let m = read_model(
+            r#"{"domain": "d", "types": ["A", "B: A"], "constants": ["c: A"],
+              "predicates": ["p(x: A | B)", "q()"],
+              "actions": [{"signature": "act(x: A, y: B)", "description": "does\nit; (twice)",
+                           "preconditions": ["p(x)", "x != y", "not q", "x == c"], "effects": ["q()"]}],
+              "problem": {"name": "pr", "objects": ["o: B"], "init": ["p(o)"], "goal": ["q"]}}"#,
+        )
+        .model
+        .unwrap();
+        let d = compile_domain(&m);
+        assert!(
+            d.contains("(:requirements :strips :typing :negative-preconditions :equality)"),
+            "{d}"
+        );
+        assert!(d.contains("(p ?x - (either a b))"), "{d}");
+        assert!(d.contains("  ; does it; (twice)\n  (:action act"), "{d}");
+        assert!(d.contains("(not (= ?x ?y))"), "{d}");
+        assert!(d.contains("(= ?x c)"), "{d}");
+        assert!(d.contains("(:constants\n    c - a)"), "{d}");
+        assert!(d.contains("a - object\n    b - a"), "{d}");
+        let p = compile_problem(&m);
+        assert!(p.contains("(:objects\n    o - b)"), "{p}");
+        assert!(p.contains("(:goal (and\n    (q)))"), "{p}");
+        assert_eq!(compile_domain(&m), d);
+    }
+
+    #[test]
+    fn never_panics_on_odd_names() {
+        let mut m = Model::default();
+        m.actions.push(Action {
+            name: String::new(),
+            params: vec![Param::untyped("a b")],
+            description: Some("\u{0}\r\n".into()),
+            preconditions: vec![Literal::pos("(", &[")"])],
+            effects: vec![],
+        });
+        let d = compile_domain(&m);
+        assert!(d.contains("(:action _"), "{d}");
+        assert!(d.contains("(_ _)"), "{d}");
+        assert!(compile_problem(&m).contains("(define (problem unnamed-problem)"));
+    }
+}

@@ -1,0 +1,312 @@
+//! Reads a PDDL domain file into the model's domain half: types, constants, predicates, actions.
+
+use super::error::PddlError;
+use super::forms::{
+    condition, effect, is_name, model_type, model_types, typed_list, Costs, Ctx, Items, ListKind,
+    Scope,
+};
+use super::sexpr::{Pos, Sexp};
+use crate::model::{Action, Model, ObjectDecl, Param, PredicateDecl, TypeDecl, OBJECT};
+
+/// Reads the `(define (domain NAME) ...)` form.
+pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> {
+    let mut it = define_header(ctx, def, "domain")?;
+    let mut m = Model {
+        domain: it.0,
+        ..Model::default()
+    };
+    let mut costs = Costs::default();
+    while let Some(section) = it.1.next() {
+        let mut s = Items::of(ctx, section, "a domain section `(:...)`")?;
+        let (key, key_pos) = s.need_atom(ctx, "a section keyword such as `:predicates`")?;
+        match key {
+            ":requirements" => requirements(ctx, &mut s)?,
+            ":types" => types(ctx, &mut s, &mut m.types)?,
+            ":constants" => {
+                for t in typed_list(ctx, &mut s, ListKind::Names)? {
+                    let ty = model_types(&t.types).swap_remove(0);
+                    m.constants.push(ObjectDecl {
+                        name: t.name,
+                        ty: Some(ty),
+                    });
+                }
+            }
+            ":predicates" => {
+                while let Some(p) = s.next() {
+                    m.predicates.push(predicate(ctx, p)?);
+                }
+            }
+            ":functions" => functions(ctx, &mut s, key_pos, &mut costs)?,
+            ":action" => m.actions.push(action(ctx, &mut s, &mut costs)?),
+            ":derived" => {
+                return Err(ctx.unsupported(
+                    section,
+                    ":derived",
+                    "derived predicates are not supported",
+                ))
+            }
+            ":durative-action" => {
+                return Err(ctx.unsupported(
+                    section,
+                    ":durative-action",
+                    "durative actions (temporal planning) are not supported",
+                ))
+            }
+            ":constraints" => {
+                return Err(ctx.unsupported(
+                    section,
+                    ":constraints",
+                    "state-trajectory constraints are not supported",
+                ))
+            }
+            _ => {
+                return Err(PddlError::syntax(
+                    ctx.loc(key_pos),
+                    "a domain section (`:requirements`, `:types`, `:constants`, `:predicates`, `:functions` or `:action`)",
+                    format!("`{key}`"),
+                ))
+            }
+        }
+    }
+    if let Some(pos) = costs.first_dropped {
+        ctx.warn(
+            pos,
+            format!(
+                "action costs are not modelled: dropped {} `(increase (total-cost) ...)` effect(s)",
+                costs.dropped
+            ),
+        );
+    }
+    Ok(m)
+}
+
+/// Checks `(define (KIND NAME) ...)` and returns NAME and the remaining sections.
+pub fn define_header<'s>(
+    ctx: &Ctx,
+    def: &'s Sexp,
+    kind: &str,
+) -> Result<(String, Items<'s>), PddlError> {
+    let what = format!("`(define ({kind} NAME) ...)`");
+    let mut it = Items::of(ctx, def, &what)?;
+    let (d, pos) = it.need_atom(ctx, "`define`")?;
+    if d != "define" {
+        return Err(PddlError::syntax(
+            ctx.loc(pos),
+            "`define`",
+            format!("`{d}`"),
+        ));
+    }
+    let head = it.need(ctx, &format!("`({kind} NAME)`"))?;
+    let mut h = Items::of(ctx, head, &format!("`({kind} NAME)`"))?;
+    let (k, kpos) = h.need_atom(ctx, &format!("`{kind}`"))?;
+    if k != kind {
+        return Err(PddlError::syntax(
+            ctx.loc(kpos),
+            format!("`{kind}`"),
+            format!("`{k}`"),
+        ));
+    }
+    let (name, npos) = h.need_atom(ctx, &format!("the {kind} name"))?;
+    if !is_name(name) {
+        return Err(PddlError::syntax(
+            ctx.loc(npos),
+            format!("the {kind} name"),
+            format!("`{name}`"),
+        ));
+    }
+    h.finish(ctx, "`)` after the name")?;
+    Ok((name.to_string(), it))
+}
+
+/// `(:requirements :strips ...)`: read and checked for form; the compiler recomputes them.
+pub fn requirements(ctx: &Ctx, s: &mut Items) -> Result<(), PddlError> {
+    while let Some(r) = s.next() {
+        match r.atom() {
+            Some(a) if a.len() > 1 && a.starts_with(':') => {}
+            _ => return Err(ctx.expected(r, "a requirement such as `:strips`")),
+        }
+    }
+    Ok(())
+}
+
+fn types(ctx: &mut Ctx, s: &mut Items, out: &mut Vec<TypeDecl>) -> Result<(), PddlError> {
+    let list = typed_list(ctx, s, ListKind::Names)?;
+    for t in &list {
+        let parent = t.types.first().map(|p| model_type(p));
+        let parent = parent.filter(|p| p != OBJECT);
+        if t.name == "object" {
+            if parent.is_some() {
+                return Err(PddlError::syntax(
+                    ctx.loc(t.pos),
+                    "a type other than the root `object`",
+                    "`object` declared with a parent",
+                ));
+            }
+            ctx.warn(
+                t.pos,
+                "`object` is the built-in root type; its declaration is ignored",
+            );
+            continue;
+        }
+        let name = model_type(&t.name);
+        let same: Vec<usize> = (0..out.len()).filter(|&i| out[i].name == name).collect();
+        match same.as_slice() {
+            [] => out.push(TypeDecl { name, parent }),
+            [i, ..] => {
+                let prev = out[*i].parent.clone();
+                if prev == parent || parent.is_none() {
+                    ctx.warn(
+                        t.pos,
+                        format!("type `{}` is declared twice; merged", t.name),
+                    );
+                } else if prev.is_none() {
+                    ctx.warn(
+                        t.pos,
+                        format!(
+                            "type `{}` is declared twice (parents `object` and `{}`); merged with parent `{}`",
+                            t.name,
+                            t.types[0],
+                            t.types[0]
+                        ),
+                    );
+                    out[*i].parent = parent;
+                } else if !same.iter().any(|&j| out[j].parent == parent) {
+                    // Two different real parents: keep both, the checker reports the duplicate.
+                    ctx.warn(
+                        t.pos,
+                        format!("type `{}` is declared again with another parent", t.name),
+                    );
+                    out.push(TypeDecl { name, parent });
+                }
+            }
+        }
+    }
+    // Parents used but never declared: PDDL declares them implicitly under `object`.
+    let mut k = 0;
+    while k < out.len() {
+        if let Some(p) = out[k].parent.clone() {
+            if !out.iter().any(|t| t.name == p) {
+                let pos = list
+                    .iter()
+                    .find(|t| t.types.first().is_some_and(|x| model_type(x) == p))
+                    .map_or(Pos::default(), |t| t.pos);
+                ctx.warn(
+                    pos,
+                    format!(
+                        "type `{}` is used as a parent but never declared; declared under `object`",
+                        p.to_lowercase()
+                    ),
+                );
+                out.push(TypeDecl {
+                    name: p,
+                    parent: None,
+                });
+            }
+        }
+        k += 1;
+    }
+    Ok(())
+}
+
+fn predicate(ctx: &Ctx, node: &Sexp) -> Result<PredicateDecl, PddlError> {
+    let mut it = Items::of(ctx, node, "a predicate declaration `(name ?x - type ...)`")?;
+    let (name, pos) = it.need_atom(ctx, "a predicate name")?;
+    if !is_name(name) || name == "=" {
+        return Err(PddlError::syntax(
+            ctx.loc(pos),
+            "a predicate name",
+            format!("`{name}`"),
+        ));
+    }
+    Ok(PredicateDecl {
+        name: name.to_string(),
+        params: params(ctx, &mut it)?,
+    })
+}
+
+fn params(ctx: &Ctx, it: &mut Items) -> Result<Vec<Param>, PddlError> {
+    Ok(typed_list(ctx, it, ListKind::Variables)?
+        .into_iter()
+        .map(|t| Param {
+            types: model_types(&t.types),
+            name: t.name,
+        })
+        .collect())
+}
+
+/// `(:functions (total-cost) - number (f ?x - t) ...)`: only cost functions are kept (by name),
+/// for `increase` amounts; anything else numeric fails where it is used.
+fn functions(ctx: &mut Ctx, s: &mut Items, pos: Pos, costs: &mut Costs) -> Result<(), PddlError> {
+    while let Some(f) = s.next() {
+        if f.atom() == Some("-") {
+            let (ty, tpos) = s.need_atom(ctx, "`number` after `-`")?;
+            if ty != "number" {
+                return Err(PddlError::unsupported(
+                    ctx.loc(tpos),
+                    "object fluents",
+                    format!("functions of type `{ty}` are not supported (only `number`)"),
+                ));
+            }
+            continue;
+        }
+        let mut fi = Items::of(ctx, f, "a function declaration `(name ...)`")?;
+        let (name, _) = fi.need_atom(ctx, "a function name")?;
+        typed_list(ctx, &mut fi, ListKind::Variables)?;
+        costs.functions.push(name.to_string());
+    }
+    ctx.warn(
+        pos,
+        format!(
+            "action costs are not modelled: `:functions` ignored ({})",
+            costs.functions.join(", ")
+        ),
+    );
+    Ok(())
+}
+
+fn action(ctx: &Ctx, s: &mut Items, costs: &mut Costs) -> Result<Action, PddlError> {
+    let (name, pos) = s.need_atom(ctx, "an action name")?;
+    if !is_name(name) {
+        return Err(PddlError::syntax(
+            ctx.loc(pos),
+            "an action name",
+            format!("`{name}`"),
+        ));
+    }
+    let mut a = Action {
+        name: name.to_string(),
+        params: Vec::new(),
+        description: None,
+        preconditions: Vec::new(),
+        effects: Vec::new(),
+    };
+    let mut seen: Vec<&str> = Vec::new();
+    while let Some(k) = s.next() {
+        let key = k.atom().unwrap_or("");
+        let value = match key {
+            ":parameters" | ":precondition" | ":effect" => {
+                if seen.contains(&key) {
+                    return Err(
+                        ctx.expected(k, "each of `:parameters`, `:precondition`, `:effect` once")
+                    );
+                }
+                seen.push(key);
+                s.need(ctx, &format!("a value after `{key}`"))?
+            }
+            _ => return Err(ctx.expected(k, "`:parameters`, `:precondition` or `:effect`")),
+        };
+        let names: Vec<String> = a.params.iter().map(|p| p.name.clone()).collect();
+        let scope = Scope {
+            params: Some(&names),
+        };
+        match key {
+            ":parameters" => {
+                let mut p = Items::of(ctx, value, "a parameter list `(?x - type ...)`")?;
+                a.params = params(ctx, &mut p)?;
+            }
+            ":precondition" => condition(ctx, &scope, value, &mut a.preconditions)?,
+            _ => effect(ctx, &scope, value, &mut a.effects, costs)?,
+        }
+    }
+    Ok(a)
+}

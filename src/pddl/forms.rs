@@ -1,0 +1,486 @@
+//! The PDDL forms shared by domain and problem files: typed lists, terms, condition formulas
+//! (preconditions and goals) and effects, mapped onto model literals.
+
+use super::error::{Location, PddlError, Warning};
+use super::sexpr::{Pos, Sexp};
+use crate::model::{Literal, EQUALITY, OBJECT};
+
+/// Where we are: the file name for locations, and the warnings collected so far.
+pub struct Ctx<'a> {
+    pub file: &'a str,
+    pub warnings: &'a mut Vec<Warning>,
+}
+
+impl Ctx<'_> {
+    pub fn loc(&self, pos: Pos) -> Location {
+        Location::new(self.file, pos)
+    }
+    /// "expected X, found <node>".
+    pub fn expected(&self, node: &Sexp, expected: impl Into<String>) -> PddlError {
+        PddlError::syntax(self.loc(node.pos()), expected, node.describe())
+    }
+    pub fn unsupported(&self, node: &Sexp, feature: &str, detail: &str) -> PddlError {
+        PddlError::unsupported(self.loc(node.pos()), feature, detail)
+    }
+    pub fn warn(&mut self, pos: Pos, message: impl Into<String>) {
+        let location = self.loc(pos);
+        self.warnings.push(Warning {
+            location,
+            message: message.into(),
+        });
+    }
+}
+
+/// A list's items with the list's closing position, so "found end of list" errors point at the `)`.
+pub struct Items<'s> {
+    pub items: &'s [Sexp],
+    pub end: Pos,
+    pub i: usize,
+}
+
+impl<'s> Items<'s> {
+    /// The items of `node`, or "expected <what>" when it is an atom.
+    pub fn of(ctx: &Ctx, node: &'s Sexp, what: &str) -> Result<Items<'s>, PddlError> {
+        match node {
+            Sexp::List { items, end, .. } => Ok(Items {
+                items,
+                end: *end,
+                i: 0,
+            }),
+            Sexp::Atom { .. } => Err(ctx.expected(node, what)),
+        }
+    }
+    pub fn peek(&self) -> Option<&'s Sexp> {
+        self.items.get(self.i)
+    }
+    pub fn next(&mut self) -> Option<&'s Sexp> {
+        let n = self.items.get(self.i);
+        self.i += 1;
+        n
+    }
+    pub fn rest(&self) -> &'s [Sexp] {
+        self.items.get(self.i..).unwrap_or(&[])
+    }
+    /// The next item, or "expected <what>, found `)`".
+    pub fn need(&mut self, ctx: &Ctx, what: &str) -> Result<&'s Sexp, PddlError> {
+        match self.next() {
+            Some(n) => Ok(n),
+            None => Err(PddlError::syntax(ctx.loc(self.end), what, "`)`")),
+        }
+    }
+    /// The next item as an atom.
+    pub fn need_atom(&mut self, ctx: &Ctx, what: &str) -> Result<(&'s str, Pos), PddlError> {
+        let n = self.need(ctx, what)?;
+        match n.atom() {
+            Some(a) => Ok((a, n.pos())),
+            None => Err(ctx.expected(n, what)),
+        }
+    }
+    /// Fails unless the list is exhausted.
+    pub fn finish(&self, ctx: &Ctx, what: &str) -> Result<(), PddlError> {
+        match self.peek() {
+            None => Ok(()),
+            Some(n) => Err(ctx.expected(n, what)),
+        }
+    }
+}
+
+/// The model's name for a PDDL type: upper case, `object` is [`OBJECT`].
+pub fn model_type(pddl: &str) -> String {
+    if pddl == "object" {
+        OBJECT.to_string()
+    } else {
+        pddl.to_uppercase()
+    }
+}
+
+/// Whether an atom can be a plain name (object, predicate, type, action).
+pub fn is_name(a: &str) -> bool {
+    !a.is_empty() && !a.starts_with(['?', ':', '-']) && a != "-"
+}
+
+/// One entry of a typed list: `name` (without `?` for variables), its types as written (PDDL
+/// lower case; empty when untyped, several for `either`).
+#[derive(Debug)]
+pub struct Typed {
+    pub name: String,
+    pub pos: Pos,
+    pub types: Vec<String>,
+}
+
+/// What a typed list holds.
+#[derive(Clone, Copy, PartialEq, Eq)]
+pub enum ListKind {
+    /// `?x ?y - t` with `either` allowed.
+    Variables,
+    /// Object, constant or type names; `either` not allowed.
+    Names,
+}
+
+/// Reads `a b - t c - (either u v) d` from `items`.
+pub fn typed_list(ctx: &Ctx, items: &mut Items, kind: ListKind) -> Result<Vec<Typed>, PddlError> {
+    let mut out: Vec<Typed> = Vec::new();
+    let mut pending = 0usize; // trailing entries of `out` still without a type
+    let name_what = match kind {
+        ListKind::Variables => "a variable `?name`",
+        ListKind::Names => "a name",
+    };
+    while let Some(node) = items.next() {
+        if node.atom() == Some("-") {
+            if pending == 0 {
+                return Err(ctx.expected(node, format!("{name_what} before `-`")));
+            }
+            let ty = items.need(ctx, "a type after `-`")?;
+            let types = type_ref(ctx, ty, kind == ListKind::Variables)?;
+            let n = out.len();
+            for t in &mut out[n - pending..] {
+                t.types = types.clone();
+            }
+            pending = 0;
+            continue;
+        }
+        let name = match (node.atom(), kind) {
+            (Some(a), ListKind::Variables) if a.len() > 1 && a.starts_with('?') => {
+                a[1..].to_string()
+            }
+            (Some(a), ListKind::Names) if is_name(a) => a.to_string(),
+            _ => return Err(ctx.expected(node, name_what)),
+        };
+        out.push(Typed {
+            name,
+            pos: node.pos(),
+            types: Vec::new(),
+        });
+        pending += 1;
+    }
+    Ok(out)
+}
+
+/// A type after `-`: a name, or `(either a b ...)` when allowed.
+fn type_ref(ctx: &Ctx, node: &Sexp, either: bool) -> Result<Vec<String>, PddlError> {
+    if let Some(a) = node.atom() {
+        if is_name(a) {
+            return Ok(vec![a.to_string()]);
+        }
+        return Err(ctx.expected(node, "a type name"));
+    }
+    let mut it = Items::of(ctx, node, "a type name")?;
+    match it.next().and_then(Sexp::atom) {
+        Some("either") if either => {}
+        Some("either") => {
+            return Err(ctx.unsupported(
+                node,
+                "either",
+                "`(either ...)` is supported only for parameters and predicate arguments",
+            ))
+        }
+        _ => return Err(ctx.expected(node, "a type name or `(either ...)`")),
+    }
+    let mut out = Vec::new();
+    while let Some(t) = it.next() {
+        match t.atom() {
+            Some(a) if is_name(a) => out.push(a.to_string()),
+            _ => return Err(ctx.expected(t, "a type name inside `either`")),
+        }
+    }
+    if out.is_empty() {
+        return Err(PddlError::syntax(
+            ctx.loc(it.end),
+            "a type name inside `either`",
+            "`)`",
+        ));
+    }
+    Ok(out)
+}
+
+/// Model types for a typed-list entry: untyped is `[OBJECT]`.
+pub fn model_types(types: &[String]) -> Vec<String> {
+    if types.is_empty() {
+        vec![OBJECT.to_string()]
+    } else {
+        types.iter().map(|t| model_type(t)).collect()
+    }
+}
+
+/// How terms are read: inside an action (variables allowed, `params` are the parameter names) or in
+/// a problem (objects only).
+pub struct Scope<'p> {
+    pub params: Option<&'p [String]>,
+}
+
+impl Scope<'_> {
+    fn term(&self, ctx: &Ctx, node: &Sexp) -> Result<String, PddlError> {
+        let a = match node {
+            Sexp::Atom { text, .. } => text.as_str(),
+            Sexp::List { .. } => return Err(ctx.unsupported(
+                node,
+                "function terms",
+                "arguments must be variables or object names, not function terms (object fluents)",
+            )),
+        };
+        match self.params {
+            Some(params) => {
+                if let Some(v) = a.strip_prefix('?') {
+                    if v.is_empty() {
+                        return Err(ctx.expected(node, "a variable name after `?`"));
+                    }
+                    Ok(v.to_string())
+                } else if !is_name(a) {
+                    Err(ctx.expected(node, "a variable or an object name"))
+                } else if params.iter().any(|p| p == a) {
+                    // In the model an argument naming a parameter *is* that parameter.
+                    Err(ctx.unsupported(
+                        node,
+                        "constant named like a parameter",
+                        &format!("the constant `{a}` and the parameter `?{a}` cannot be told apart in the model; rename one"),
+                    ))
+                } else {
+                    Ok(a.to_string())
+                }
+            }
+            None if is_name(a) => Ok(a.to_string()),
+            None => Err(ctx.expected(node, "an object name")),
+        }
+    }
+}
+
+/// Reads `(p t1 ... tn)` (after checking the head is a plain name) into a literal.
+fn atom_formula(
+    ctx: &Ctx,
+    scope: &Scope,
+    node: &Sexp,
+    what: &str,
+) -> Result<(String, Vec<String>), PddlError> {
+    let mut it = Items::of(ctx, node, what)?;
+    let (head, _) = it.need_atom(ctx, "a predicate name")?;
+    if !is_name(head) {
+        return Err(ctx.expected(node, "a predicate name"));
+    }
+    let args = it
+        .rest()
+        .iter()
+        .map(|t| scope.term(ctx, t))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((head.to_string(), args))
+}
+
+/// A precondition or goal: `()`, `(and ...)`, atoms, `(not atom)`, `(= a b)`, `(not (= a b))`.
+pub fn condition(
+    ctx: &Ctx,
+    scope: &Scope,
+    node: &Sexp,
+    out: &mut Vec<Literal>,
+) -> Result<(), PddlError> {
+    let items = match node {
+        Sexp::List { items, .. } => items,
+        Sexp::Atom { .. } => return Err(ctx.expected(node, "a condition `(...)`")),
+    };
+    let Some(head) = items.first() else {
+        return Ok(()); // `()`: no condition
+    };
+    let Some(head) = head.atom() else {
+        return Err(ctx.expected(&items[0], "a predicate name or `and`/`not`"));
+    };
+    match head {
+        "and" => {
+            for c in &items[1..] {
+                condition(ctx, scope, c, out)?;
+            }
+            Ok(())
+        }
+        "not" => {
+            let [inner] = &items[1..] else {
+                return Err(ctx.expected(node, "`(not FORMULA)` with exactly one formula"));
+            };
+            let mut lits = Vec::new();
+            match inner.list().and_then(|l| l.first()).and_then(Sexp::atom) {
+                Some("and" | "or" | "not" | "imply" | "exists" | "forall") => {
+                    return Err(ctx.unsupported(
+                        inner,
+                        "negated compound formula",
+                        "`not` may only wrap an atom or an equality",
+                    ))
+                }
+                _ => condition(ctx, scope, inner, &mut lits)?,
+            }
+            if lits.len() != 1 {
+                return Err(ctx.expected(inner, "an atom or an equality inside `not`"));
+            }
+            out.extend(lits.into_iter().map(|mut l| {
+                l.negated = true;
+                l
+            }));
+            Ok(())
+        }
+        "or" => Err(ctx.unsupported(node, "or", "disjunctive preconditions are not supported")),
+        "imply" => Err(ctx.unsupported(node, "imply", "implications are not supported")),
+        "exists" => Err(ctx.unsupported(
+            node,
+            "exists",
+            "existential preconditions are not supported",
+        )),
+        "forall" => {
+            Err(ctx.unsupported(node, "forall", "universal preconditions are not supported"))
+        }
+        "<" | ">" | "<=" | ">=" => Err(ctx.unsupported(
+            node,
+            head,
+            "numeric comparisons (numeric fluents) are not supported",
+        )),
+        "=" => {
+            if items[1..].iter().any(|t| t.list().is_some()) {
+                return Err(ctx.unsupported(
+                    node,
+                    "=",
+                    "numeric comparisons (numeric fluents) are not supported",
+                ));
+            }
+            let [a, b] = &items[1..] else {
+                return Err(ctx.expected(node, "`(= TERM TERM)` with exactly two terms"));
+            };
+            out.push(Literal {
+                negated: false,
+                predicate: EQUALITY.to_string(),
+                args: vec![scope.term(ctx, a)?, scope.term(ctx, b)?],
+            });
+            Ok(())
+        }
+        "when" => Err(ctx.expected(node, "a condition (`when` is an effect)")),
+        _ => {
+            let (predicate, args) = atom_formula(ctx, scope, node, "an atom")?;
+            out.push(Literal {
+                negated: false,
+                predicate,
+                args,
+            });
+            Ok(())
+        }
+    }
+}
+
+/// What `effect` found about action costs.
+#[derive(Default)]
+pub struct Costs {
+    /// Declared `:functions` names (cost functions usable as `increase` amounts).
+    pub functions: Vec<String>,
+    pub dropped: usize,
+    pub first_dropped: Option<Pos>,
+}
+
+/// An effect: `()`, `(and ...)`, atoms, `(not atom)`; `(increase (total-cost) N)` is dropped.
+pub fn effect(
+    ctx: &Ctx,
+    scope: &Scope,
+    node: &Sexp,
+    out: &mut Vec<Literal>,
+    costs: &mut Costs,
+) -> Result<(), PddlError> {
+    let items = match node {
+        Sexp::List { items, .. } => items,
+        Sexp::Atom { .. } => return Err(ctx.expected(node, "an effect `(...)`")),
+    };
+    let Some(head) = items.first() else {
+        return Ok(());
+    };
+    let Some(head) = head.atom() else {
+        return Err(ctx.expected(&items[0], "a predicate name or `and`/`not`"));
+    };
+    match head {
+        "and" => {
+            for e in &items[1..] {
+                effect(ctx, scope, e, out, costs)?;
+            }
+            Ok(())
+        }
+        "not" => {
+            let [inner] = &items[1..] else {
+                return Err(ctx.expected(node, "`(not ATOM)` with exactly one atom"));
+            };
+            let is_atom = inner
+                .list()
+                .and_then(|l| l.first())
+                .and_then(Sexp::atom)
+                .is_some_and(|h| is_name(h) && !is_keyword(h));
+            if !is_atom {
+                return Err(ctx.expected(inner, "an atom `(predicate ...)` inside `not`"));
+            }
+            let (predicate, args) = atom_formula(ctx, scope, inner, "an atom")?;
+            out.push(Literal {
+                negated: true,
+                predicate,
+                args,
+            });
+            Ok(())
+        }
+        "increase" => cost_effect(ctx, scope, node, &items[1..], costs),
+        "decrease" | "assign" | "scale-up" | "scale-down" => Err(ctx.unsupported(
+            node,
+            head,
+            "numeric fluents are not supported (only `(increase (total-cost) ...)`)",
+        )),
+        "when" => Err(ctx.unsupported(node, "when", "conditional effects are not supported")),
+        "forall" => Err(ctx.unsupported(node, "forall", "universal effects are not supported")),
+        "=" | "or" | "exists" | "imply" => Err(ctx.expected(node, "an effect")),
+        _ => {
+            let (predicate, args) = atom_formula(ctx, scope, node, "an atom")?;
+            out.push(Literal {
+                negated: false,
+                predicate,
+                args,
+            });
+            Ok(())
+        }
+    }
+}
+
+fn is_keyword(h: &str) -> bool {
+    matches!(
+        h,
+        "and" | "or" | "not" | "imply" | "exists" | "forall" | "when" | "increase" | "decrease"
+    )
+}
+
+/// `(increase (total-cost) AMOUNT)` where AMOUNT is a number or a declared cost function term.
+fn cost_effect(
+    ctx: &Ctx,
+    scope: &Scope,
+    node: &Sexp,
+    args: &[Sexp],
+    costs: &mut Costs,
+) -> Result<(), PddlError> {
+    let numeric = |n: &Sexp| {
+        ctx.unsupported(
+            n,
+            "numeric fluents",
+            "only `(increase (total-cost) AMOUNT)` (action costs) is supported",
+        )
+    };
+    let [target, amount] = args else {
+        return Err(ctx.expected(node, "`(increase (total-cost) AMOUNT)`"));
+    };
+    let is_total_cost = target
+        .list()
+        .is_some_and(|l| l.len() == 1 && l[0].atom() == Some("total-cost"));
+    if !is_total_cost {
+        return Err(numeric(target));
+    }
+    match amount {
+        Sexp::Atom { text, .. } if text.parse::<f64>().is_ok() => {}
+        Sexp::List { items, .. } => {
+            let f = items.first().and_then(Sexp::atom);
+            match f {
+                Some(f) if f != "total-cost" && costs.functions.iter().any(|d| d == f) => {
+                    // A static cost function (IPC :action-costs); its arguments must still be terms.
+                    for t in &items[1..] {
+                        scope.term(ctx, t)?;
+                    }
+                }
+                _ => return Err(numeric(amount)),
+            }
+        }
+        Sexp::Atom { .. } => return Err(numeric(amount)),
+    }
+    costs.dropped += 1;
+    costs.first_dropped.get_or_insert(node.pos());
+    Ok(())
+}

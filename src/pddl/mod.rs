@@ -1,0 +1,154 @@
+//! PDDL in and out: imports PDDL domain/problem files into the JSON [`Model`] and compiles a model
+//! back to PDDL text that Fast Downward accepts.
+//!
+//! Supported subset: STRIPS, `:typing` (with `either` for parameters and predicate arguments),
+//! `:negative-preconditions`, `:equality`, `:constants`, `(and ...)`, empty preconditions, and
+//! `:action-costs` (accepted and dropped with warnings). Anything else is a
+//! [`PddlError::Unsupported`] naming the feature and where it is.
+//!
+//! Mapping: types become UPPER case (`object` is [`OBJECT`](crate::model::OBJECT)); untyped
+//! parameters, predicate arguments, objects and constants get `OBJECT` explicitly; variables lose
+//! their `?`; every other name is lower case.
+
+pub mod compile;
+mod domain;
+pub mod error;
+mod forms;
+mod problem;
+pub mod sexpr;
+
+pub use compile::{compile_domain, compile_problem, requirements};
+pub use error::{Location, PddlError, Warning};
+
+use crate::model::{Literal, Model};
+use forms::Ctx;
+use sexpr::Sexp;
+
+/// One PDDL text and the file name used in messages.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Source {
+    pub name: String,
+    pub text: String,
+}
+
+impl Source {
+    pub fn new(name: impl Into<String>, text: impl Into<String>) -> Source {
+        Source {
+            name: name.into(),
+            text: text.into(),
+        }
+    }
+    /// From raw bytes: invalid UTF-8 is replaced (and then fails to parse where it matters).
+    pub fn from_bytes(name: impl Into<String>, bytes: &[u8]) -> Source {
+        Source::new(name, String::from_utf8_lossy(bytes).into_owned())
+    }
+}
+
+/// The imported model and what the importer changed or dropped on the way.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Imported {
+    pub model: Model,
+    pub warnings: Vec<Warning>,
+}
+
+/// Imports a domain and, optionally, a problem for it. Without a problem, `model.problem` is empty.
+pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, PddlError> {
+    let mut warnings = Vec::new();
+    let mut model = {
+        let mut ctx = Ctx {
+            file: &domain.name,
+            warnings: &mut warnings,
+        };
+        let def = single_define(&ctx, &domain.text)?;
+        domain::parse_domain_form(&mut ctx, &def)?
+    };
+    if let Some(p) = problem {
+        let mut ctx = Ctx {
+            file: &p.name,
+            warnings: &mut warnings,
+        };
+        let def = single_define(&ctx, &p.text)?;
+        let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
+        model.problem = parsed.problem;
+        promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+    }
+    Ok(Imported { model, warnings })
+}
+
+/// Imports a domain file alone.
+pub fn parse_domain(domain: &Source) -> Result<Imported, PddlError> {
+    import(domain, None)
+}
+
+/// Imports a problem file for an already imported domain: returns the domain with its problem
+/// replaced (and constants promoted, see [`import`]).
+pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlError> {
+    let mut warnings = Vec::new();
+    let mut model = domain.clone();
+    let mut ctx = Ctx {
+        file: &problem.name,
+        warnings: &mut warnings,
+    };
+    let def = single_define(&ctx, &problem.text)?;
+    let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
+    model.problem = parsed.problem;
+    promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+    Ok(Imported { model, warnings })
+}
+
+/// The file's one top-level `(define ...)`.
+fn single_define(ctx: &Ctx, text: &str) -> Result<Sexp, PddlError> {
+    let mut top = sexpr::read_all(ctx.file, text)?.into_iter();
+    let Some(def) = top.next() else {
+        return Err(PddlError::syntax(
+            ctx.loc(sexpr::Pos { line: 1, col: 1 }),
+            "`(define ...)`",
+            "end of file",
+        ));
+    };
+    if let Some(extra) = top.next() {
+        return Err(ctx.expected(&extra, "end of file after the `(define ...)`"));
+    }
+    Ok(def)
+}
+
+/// Names the domain's actions use as constants without declaring them (tyreworld's `wrench`, `jack`,
+/// `pump`): when the problem declares them as objects, they move to the domain's constants.
+fn promote_constants(ctx: &mut Ctx, m: &mut Model, object_pos: &[sexpr::Pos]) {
+    let mut used: Vec<&str> = Vec::new();
+    for a in &m.actions {
+        let lits = a.preconditions.iter().chain(&a.effects);
+        for arg in lits.flat_map(|l: &Literal| &l.args) {
+            let is_param = a.params.iter().any(|p| &p.name == arg);
+            let is_const = m.constants.iter().any(|c| &c.name == arg);
+            if !is_param && !is_const && !used.contains(&arg.as_str()) {
+                used.push(arg);
+            }
+        }
+    }
+    if used.is_empty() {
+        return;
+    }
+    let used: Vec<String> = used.into_iter().map(str::to_string).collect();
+    let mut kept = Vec::new();
+    for (i, o) in std::mem::take(&mut m.problem.objects)
+        .into_iter()
+        .enumerate()
+    {
+        let already = m.constants.iter().any(|c| c.name == o.name);
+        if used.contains(&o.name) && !already {
+            let pos = object_pos.get(i).copied().unwrap_or_default();
+            ctx.warn(
+                pos,
+                format!(
+                    "object `{}` is used by the domain's actions as a constant; moved to the domain's constants",
+                    o.name
+                ),
+            );
+            m.constants.push(o);
+        } else {
+            kept.push(o);
+        }
+    }
+    m.problem.objects = kept;
+}

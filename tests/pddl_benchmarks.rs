@@ -1,0 +1,341 @@
+//! The PDDL importer and compiler on every benchmark under /work/shared/benchmarks: everything in the
+//! supported subset imports and round-trips (import → compile → import gives the same `Model`); the
+//! domains outside the subset fail with `Unsupported` naming the feature.
+#![allow(clippy::unwrap_used)]
+
+mod util;
+
+use pddl_forge::model::{Model, ObjectDecl, Param, TypeDecl, OBJECT};
+use pddl_forge::pddl::{
+    compile_domain, compile_problem, import, parse_problem, Imported, PddlError, Source,
+};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Benchmark folders outside the supported subset, with the feature their domain fails on first.
+/// (pizza-overcooked also uses `when` and `exists`; its goals are existential, checked below.)
+const UNSUPPORTED: &[(&str, &str)] = &[("household", "or"), ("pizza-overcooked", "forall")];
+
+fn source(p: &Path) -> Source {
+    let rel = p.strip_prefix(util::benchmarks_dir()).unwrap_or(p);
+    Source::new(rel.display().to_string(), util::read(p))
+}
+
+struct Set {
+    name: String,
+    domains: Vec<PathBuf>,
+    problems: Vec<PathBuf>,
+}
+
+/// Every benchmark folder with its domain files (`domain*.pddl`) and problem files, sorted.
+fn benchmark_sets() -> Vec<Set> {
+    let list = |d: &Path| {
+        let mut v: Vec<PathBuf> = std::fs::read_dir(d)
+            .unwrap_or_else(|e| panic!("cannot list {}: {e}", d.display()))
+            .map(|e| e.unwrap().path())
+            .collect();
+        v.sort();
+        v
+    };
+    let sets: Vec<Set> = list(&util::benchmarks_dir())
+        .into_iter()
+        .filter(|p| p.is_dir())
+        .map(|d| {
+            let (domains, problems) = list(&d)
+                .into_iter()
+                .filter(|p| p.extension().is_some_and(|x| x == "pddl"))
+                .partition(|p| {
+                    p.file_name()
+                        .unwrap()
+                        .to_string_lossy()
+                        .starts_with("domain")
+                });
+            Set {
+                name: d.file_name().unwrap().to_string_lossy().into_owned(),
+                domains,
+                problems,
+            }
+        })
+        .collect();
+    assert!(
+        sets.len() >= 30,
+        "expected the 30 benchmark folders, found {}",
+        sets.len()
+    );
+    sets
+}
+
+fn imported(d: &Source, p: Option<&Source>) -> Imported {
+    import(d, p).unwrap_or_else(|e| panic!("import failed: {e}"))
+}
+
+fn bench_import(domain: &str, problem: Option<&str>) -> Imported {
+    let d = source(&util::bench(domain));
+    let p = problem.map(|p| source(&util::bench(p)));
+    imported(&d, p.as_ref())
+}
+
+/// compile → import again gives the same model.
+fn assert_round_trip(m: &Model, with_problem: bool, what: &str) {
+    let d = Source::new(format!("compiled {what} domain"), compile_domain(m));
+    let p = Source::new(format!("compiled {what} problem"), compile_problem(m));
+    let again = import(&d, with_problem.then_some(&p))
+        .unwrap_or_else(|e| panic!("{what}: compiled PDDL does not import: {e}\n{}", d.text));
+    assert_eq!(&again.model, m, "{what}: round trip changed the model");
+    assert!(
+        again.warnings.is_empty(),
+        "{what}: compiled PDDL imports with warnings: {:?}",
+        again.warnings
+    );
+}
+
+#[test]
+fn every_supported_benchmark_imports_and_round_trips() {
+    let mut problems = 0;
+    for set in benchmark_sets() {
+        if UNSUPPORTED.iter().any(|(n, _)| *n == set.name) {
+            continue;
+        }
+        assert!(!set.domains.is_empty(), "{}: no domain file", set.name);
+        for d in &set.domains {
+            let ds = source(d);
+            let alone = imported(&ds, None);
+            assert!(!alone.model.actions.is_empty(), "{}: no actions", ds.name);
+            assert!(
+                !alone.model.predicates.is_empty(),
+                "{}: no predicates",
+                ds.name
+            );
+            assert_round_trip(&alone.model, false, &ds.name);
+            for p in &set.problems {
+                let ps = source(p);
+                let both = imported(&ds, Some(&ps));
+                let what = format!("{} + {}", ds.name, ps.name);
+                assert!(!both.model.problem.init.is_empty(), "{what}: empty init");
+                assert!(!both.model.problem.goal.is_empty(), "{what}: empty goal");
+                assert_round_trip(&both.model, true, &what);
+                problems += 1;
+            }
+        }
+    }
+    assert!(problems >= 150, "only {problems} problems checked");
+}
+
+#[test]
+fn domains_outside_the_subset_fail_with_the_feature() {
+    for (name, feature) in UNSUPPORTED {
+        let d = source(&util::bench(&format!("{name}/domain.pddl")));
+        match import(&d, None) {
+            Err(e @ PddlError::Unsupported { .. }) => {
+                assert_eq!(e.unsupported_feature(), Some(*feature), "{name}: {e}");
+                assert!(
+                    e.to_string().starts_with(&format!("{name}/domain.pddl:")),
+                    "{e}"
+                );
+            }
+            other => panic!("{name}: expected Unsupported `{feature}`, got {other:?}"),
+        }
+    }
+    // The pizza problems' goals are existentially quantified.
+    for set in benchmark_sets()
+        .into_iter()
+        .filter(|s| s.name == "pizza-overcooked")
+    {
+        assert!(!set.problems.is_empty());
+        for p in &set.problems {
+            let e = parse_problem(&Model::default(), &source(p)).unwrap_err();
+            assert_eq!(e.unsupported_feature(), Some("exists"), "{e}");
+        }
+    }
+}
+
+#[test]
+fn whole_benchmark_set_parses_fast() {
+    let texts: Vec<(Source, Vec<Source>)> = benchmark_sets()
+        .iter()
+        .flat_map(|s| {
+            let ps: Vec<Source> = s.problems.iter().map(|p| source(p)).collect();
+            s.domains.iter().map(move |d| (source(d), ps.clone()))
+        })
+        .collect();
+    let start = Instant::now();
+    let mut ok = 0;
+    for (d, ps) in &texts {
+        for p in ps {
+            ok += usize::from(import(d, Some(p)).is_ok());
+        }
+    }
+    let took = start.elapsed();
+    assert!(ok >= 150, "{ok}");
+    // Debug build, shared machine: the release build is far faster still.
+    assert!(took < Duration::from_secs(1), "parsing took {took:?}");
+}
+
+#[test]
+fn typed_domains_map_types_either_and_merged_declarations() {
+    let storage = bench_import("storage/domain.pddl", None);
+    let m = &storage.model;
+    assert_eq!(m.domain, "storage-propositional");
+    let areas: Vec<&TypeDecl> = m.types.iter().filter(|t| t.name == "AREA").collect();
+    assert_eq!(
+        areas,
+        [&TypeDecl {
+            name: "AREA".into(),
+            parent: Some("SURFACE".into())
+        }]
+    );
+    assert!(m.types.contains(&TypeDecl {
+        name: "HOIST".into(),
+        parent: None
+    }));
+    let in_ = m.predicate("in").unwrap();
+    assert_eq!(in_.params[0].types, ["STOREAREA", "CRATE"]);
+    assert_eq!(in_.params[1], Param::new("p", "PLACE"));
+    assert!(storage
+        .warnings
+        .iter()
+        .any(|w| w.message.contains("`area` is declared twice")
+            && w.location.to_string() == "storage/domain.pddl:9:2"));
+
+    let zeno = bench_import("zenotravel/domain.pddl", None).model;
+    assert_eq!(
+        zeno.predicate("at").unwrap().params[0].types,
+        ["PERSON", "AIRCRAFT"]
+    );
+    let fly = zeno.action("fly").unwrap();
+    assert_eq!(fly.params[1], Param::new("c1", "CITY"));
+    assert_eq!(fly.params[2], Param::new("c2", "CITY"));
+
+    // `(:types room object robot gripper)`: `object` is the root, not a declared type.
+    let grippers = bench_import("grippers/domain.pddl", None);
+    assert!(!grippers
+        .model
+        .types
+        .iter()
+        .any(|t| t.name == OBJECT || t.name == "object"));
+    assert_eq!(
+        grippers.model.predicate("at").unwrap().params[0],
+        Param::new("o", OBJECT)
+    );
+}
+
+#[test]
+fn untyped_domain_gets_object_everywhere() {
+    let g = bench_import("gripper/domain.pddl", Some("gripper/p01.pddl")).model;
+    assert!(g.types.is_empty());
+    assert_eq!(
+        g.predicate("at-robby").unwrap().params,
+        [Param::new("r", OBJECT)]
+    );
+    let mv = g.action("move").unwrap();
+    assert_eq!(
+        mv.params,
+        [Param::new("from", OBJECT), Param::new("to", OBJECT)]
+    );
+    assert!(g
+        .problem
+        .objects
+        .iter()
+        .all(|o| o.ty.as_deref() == Some(OBJECT)));
+    assert!(!g.problem.name.is_empty());
+    assert!(compile_domain(&g).contains("(:requirements :strips)"));
+}
+
+#[test]
+fn equality_constants_costs_and_crlf() {
+    let sat = bench_import("satellite/domain.pddl", None).model;
+    let turn = sat.action("turn_to").unwrap();
+    assert!(turn
+        .preconditions
+        .iter()
+        .any(|l| l.negated && l.is_equality() && l.args == ["d_new", "d_prev"]));
+
+    let snack = bench_import("childsnack/domain.pddl", None).model;
+    assert_eq!(snack.constants, [ObjectDecl::new("kitchen", "PLACE")]);
+
+    let barman = bench_import("barman/domain.pddl", Some("barman/p01.pddl"));
+    let msgs: Vec<&str> = barman.warnings.iter().map(|w| w.message.as_str()).collect();
+    assert!(
+        msgs.iter().any(|m| m.contains("`:functions` ignored")),
+        "{msgs:?}"
+    );
+    assert!(
+        msgs.iter()
+            .any(|m| m.contains("dropped 12 `(increase (total-cost)")),
+        "{msgs:?}"
+    );
+    assert!(
+        msgs.iter().any(|m| m.contains("`:metric` ignored")),
+        "{msgs:?}"
+    );
+    assert!(
+        msgs.iter().any(|m| m.contains("numeric initial value")),
+        "{msgs:?}"
+    );
+    assert!(!barman
+        .model
+        .problem
+        .init
+        .iter()
+        .any(|l| l.predicate == "=" || l.predicate == "total-cost"));
+
+    let miconic = bench_import("miconic/domain.pddl", Some("miconic/p01.pddl")).model;
+    assert_eq!(miconic.domain, "miconic");
+    assert!(miconic.types.iter().any(|t| t.name == "PASSENGER"));
+}
+
+#[test]
+fn tyreworld_objects_used_as_constants_are_promoted_with_a_problem_only() {
+    let alone = bench_import("tyreworld/domain.pddl", None);
+    assert!(alone.model.constants.is_empty());
+    let fetch_uses_wrench = alone.model.actions.iter().any(|a| {
+        a.preconditions
+            .iter()
+            .any(|l| l.predicate == "have" && l.args == ["wrench"])
+    });
+    assert!(fetch_uses_wrench);
+
+    let both = bench_import("tyreworld/domain.pddl", Some("tyreworld/p01.pddl"));
+    let names: Vec<&str> = both
+        .model
+        .constants
+        .iter()
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(names, ["wrench", "jack", "pump"]);
+    assert!(both
+        .model
+        .constants
+        .iter()
+        .all(|c| c.ty.as_deref() == Some("TOOL")));
+    assert!(!both
+        .model
+        .problem
+        .objects
+        .iter()
+        .any(|o| names.contains(&o.name.as_str())));
+    let promoted = both
+        .warnings
+        .iter()
+        .filter(|w| w.message.contains("moved to the domain's constants"));
+    assert_eq!(promoted.count(), 3);
+}
+
+#[test]
+fn problem_for_another_domain_warns() {
+    let d = source(&util::bench("gripper/domain.pddl"));
+    let p = Source::new(
+        "p.pddl",
+        "(define (problem x) (:domain other) (:objects a) (:init (room a)) (:goal (room a)))",
+    );
+    let i = imported(&d, Some(&p));
+    assert_eq!(i.model.problem.name, "x");
+    let w = &i.warnings[0];
+    assert_eq!(
+        w.to_string(),
+        format!(
+            "p.pddl:1:30: warning: the problem is for domain `other`, but the domain is `{}`",
+            i.model.domain
+        )
+    );
+}
