@@ -136,7 +136,7 @@ fn features_outside_the_subset_are_named_with_their_location() {
             "{text}"
         );
     }
-    let msg = parse_domain(&Source::new("u.pddl", &in_action("(or (p ?x) (q))", "(q)")))
+    let msg = parse_domain(&Source::new("u.pddl", in_action("(or (p ?x) (q))", "(q)")))
         .unwrap_err()
         .to_string();
     assert_eq!(
