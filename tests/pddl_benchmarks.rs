@@ -168,6 +168,7 @@ fn whole_benchmark_set_parses_fast() {
     let took = start.elapsed();
     assert!(ok >= 150, "{ok}");
     // Debug build, shared machine: the release build is far faster still.
+    println!("parsed {ok} domain+problem pairs in {took:?}");
     assert!(took < Duration::from_secs(1), "parsing took {took:?}");
 }
 
@@ -338,4 +339,48 @@ fn problem_for_another_domain_warns() {
             i.model.domain
         )
     );
+}
+
+/// Static cost functions (IPC-2008 `:action-costs`: elevators' `travel-slow`, manipulation's
+/// `distance`) are only ever the amount of `(increase (total-cost) ...)`: they are dropped with the
+/// costs, with a warning naming them. Any other numeric use fails (see `pddl_errors.rs`).
+#[test]
+fn static_cost_functions_are_dropped_with_the_costs() {
+    for (d, p, f) in [
+        ("elevators/domain.pddl", "elevators/p01.pddl", "travel-slow"),
+        (
+            "manipulation/domain.pddl",
+            "manipulation/p01.pddl",
+            "distance",
+        ),
+    ] {
+        let i = bench_import(d, Some(p));
+        let w: Vec<String> = i.warnings.iter().map(ToString::to_string).collect();
+        assert!(
+            w.iter()
+                .any(|w| w.contains("`:functions` ignored") && w.contains(f)),
+            "{w:?}"
+        );
+        assert!(!i
+            .model
+            .problem
+            .init
+            .iter()
+            .any(|l| l.predicate == f || l.predicate == "="));
+        assert!(!i
+            .model
+            .actions
+            .iter()
+            .flat_map(|a| &a.effects)
+            .any(|l| l.predicate == "increase"));
+    }
+}
+
+/// floortile's p_example uses objects it never declares: the importer keeps them for the checker.
+#[test]
+fn undeclared_problem_objects_are_kept_for_the_checker() {
+    let m = bench_import("floortile/domain.pddl", Some("floortile/p_example.pddl")).model;
+    let declared = |n: &str| m.problem.objects.iter().any(|o| o.name == n);
+    let used: Vec<&String> = m.problem.init.iter().flat_map(|l| &l.args).collect();
+    assert!(used.iter().any(|a| a.as_str() == "robot2") && !declared("robot2"));
 }
