@@ -7,6 +7,7 @@
 //! - [`llm`]: prompt templates and the streaming protocol (providers to come).
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//! - [`pddl`]: PDDL in and out: imports domain/problem files into the model, compiles a model to PDDL.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
@@ -16,4 +17,5 @@ pub mod atomic;
 pub mod diagnostic;
 pub mod llm;
 pub mod model;
+pub mod pddl;
 pub mod pipeline;
