@@ -4,10 +4,12 @@
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//! - [`check`]: the consistency checks of Table I (and our own), and deterministic repairs.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod check;
 pub mod diagnostic;
 pub mod model;

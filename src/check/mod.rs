@@ -1,0 +1,77 @@
+//! Consistency checks of a model (Table I of Smirnov et al. 2024, plus checks of our own), and the
+//! deterministic repairs of [`repair`].
+//!
+//! [`check`] never fails: every finding is a [`Diagnostic`] with the paper's "description for LLM" as
+//! `message`, its "suggestion for LLM" as `suggestion` (names filled in), and a JSON pointer into
+//! the source model as `path`. Findings come in model order: domain name, types, constants,
+//! predicates, actions (signature, then preconditions, then effects), problem name, objects, init,
+//! goal.
+//!
+//! Decisions the paper leaves open:
+//! - Inside an action an argument naming a parameter *is* that parameter, even when a type has the
+//!   same name in another case (`room: ROOM` with `at_robby(room)` is correct). Otherwise a constant;
+//!   otherwise, compared *ignoring case*, a type name (`at(Ball, r)` with type `BALL` means the type:
+//!   type-as-parameter or type-not-in-signature); otherwise undeclared-parameter.
+//! - Types: `OBJECT` is the implicit root; an untyped object, constant or predicate parameter is
+//!   `OBJECT`. A type declared twice with the same parent is harmless. One declared as a root
+//!   (`AREA` or `AREA: OBJECT`) and again with a real parent (`AREA: SURFACE`, as in IPC Storage) is
+//!   refined by the later parent; two different real parents are a duplicated-type error.
+//!   Declaring `OBJECT` itself is allowed, giving it a parent is a reserved-name error.
+//! - An argument fits a predicate slot when every one of its types (several = `either`) is a subtype
+//!   of one of the slot's types. Undeclared types are reported once, where they are written, and
+//!   count as fitting elsewhere; an untyped action parameter is reported as untyped-parameter and
+//!   not also as a type mismatch.
+//! - Cascades avoided: an undeclared predicate gives missing-predicate only (no arity or type
+//!   errors); a wrong arity gives predicate-mismatch only (no type errors); a repeated undeclared
+//!   name in one literal is reported once; a duplicated predicate's later copy is not checked again.
+//! - Per-place granularity: wrong-type-use and predicate-mismatch give one finding per literal
+//!   (listing every mismatched argument); unusable-init-predicate one per predicate (at its first
+//!   init fact); unreachable-goal-predicate one per goal literal, polarity-aware (a positive goal needs
+//!   an adding effect, a negated goal a deleting one).
+//! - Name clashes that really harm: an object redeclaring a constant with another type, and an
+//!   action parameter with the name of a constant (the constant can no longer be used there, since
+//!   arguments carry no `?`). A predicate and an action with one name are fine (PDDL keeps them
+//!   apart). An object or constant named like a type (ignoring case) is wrong-object-name.
+//! - Reserved names (ignoring case): `define domain problem and or not imply either exists forall when
+//!   object assign increase decrease scale-up scale-down`, for types (except `OBJECT`), predicates,
+//!   actions, objects and constants; parameters are written `?name` in PDDL and are only checked for
+//!   valid syntax. Temporal words such as `at` are allowed.
+
+mod actions;
+mod domain;
+mod index;
+mod messages;
+mod names;
+mod problem;
+pub mod repair;
+
+pub use names::{is_reserved, is_valid_name};
+pub use repair::{repair, Edit, Repair};
+
+use crate::diagnostic::Diagnostic;
+use crate::model::{read_model, Model};
+use index::Index;
+
+/// Runs every consistency check on the model, in model order.
+pub fn check(model: &Model) -> Vec<Diagnostic> {
+    let ix = Index::new(model);
+    let mut out = Vec::new();
+    domain::check_domain_name(model, &mut out);
+    domain::check_types(model, &ix, &mut out);
+    domain::check_constants(model, &ix, &mut out);
+    domain::check_predicates(model, &ix, &mut out);
+    actions::check_actions(model, &ix, &mut out);
+    problem::check_problem(model, &ix, &mut out);
+    out
+}
+
+/// Reads a model from text and checks it: the reader's diagnostics first, then the checks' (when
+/// a model could be read at all).
+pub fn check_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
+    let read = read_model(text);
+    let mut diags = read.diagnostics;
+    if let Some(m) = &read.model {
+        diags.extend(check(m));
+    }
+    (read.model, diags)
+}
