@@ -482,3 +482,72 @@ fn output_is_in_model_order_and_deterministic() {
     assert_eq!(paths.first(), Some(&"/types/0"));
     assert_eq!(paths.last(), Some(&"/problem/goal/0"));
 }
+
+/// A generated model: `actions` actions over `predicates` predicates and 10 types, all consistent.
+fn generated(actions: usize, predicates: usize) -> Model {
+    use pddl_forge::model::{Action, Literal, ObjectDecl, Param, PredicateDecl, Problem, TypeDecl};
+    let ty = |i: usize| format!("T{}", i % 10);
+    let mut m = Model {
+        domain: "generated".into(),
+        types: (0..10)
+            .map(|i| TypeDecl {
+                name: ty(i),
+                parent: None,
+            })
+            .collect(),
+        ..Model::default()
+    };
+    m.predicates = (0..predicates)
+        .map(|i| PredicateDecl {
+            name: format!("p{i}"),
+            params: vec![Param::new("a", ty(i)), Param::new("b", ty(i + 1))],
+        })
+        .collect();
+    m.actions = (0..actions)
+        .map(|i| {
+            let p = i % predicates;
+            let params = vec![Param::new("x", ty(p)), Param::new("y", ty(p + 1))];
+            let lit = |k: usize, neg: bool| Literal {
+                negated: neg,
+                predicate: format!("p{}", (p + 10 * k) % predicates),
+                args: vec!["x".into(), "y".into()],
+            };
+            Action {
+                name: format!("act{i}"),
+                params,
+                description: None,
+                preconditions: vec![lit(0, false), lit(1, false), lit(2, true)],
+                effects: vec![lit(0, true), lit(3, false)],
+            }
+        })
+        .collect();
+    m.problem = Problem {
+        name: "gen".into(),
+        objects: (0..10)
+            .map(|i| ObjectDecl::new(format!("o{i}"), ty(i)))
+            .collect(),
+        init: (0..predicates)
+            .map(|i| {
+                Literal::pos(
+                    format!("p{i}"),
+                    &[&format!("o{}", i % 10), &format!("o{}", (i + 1) % 10)],
+                )
+            })
+            .collect(),
+        goal: vec![Literal::neg("p0", &["o0", "o1"])],
+    };
+    m
+}
+
+#[test]
+fn large_model_checks_quickly_and_cleanly() {
+    let m = generated(10_000, 1_000);
+    let start = std::time::Instant::now();
+    let diags = check(&m);
+    let took = start.elapsed();
+    assert!(diags.is_empty(), "{:#?}", &diags[..diags.len().min(5)]);
+    // Release: well under 50 ms. Debug builds are ~10-30x slower; the bound still catches quadratic work.
+    let limit = if cfg!(debug_assertions) { 1500 } else { 50 };
+    assert!(took.as_millis() < limit, "check took {took:?}");
+    eprintln!("check of 10,000 actions / 1,000 predicates: {took:?}");
+}

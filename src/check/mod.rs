@@ -75,3 +75,151 @@ pub fn check_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
     }
     (read.model, diags)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::diagnostic::Code;
+
+    fn codes(text: &str) -> Vec<(Code, String)> {
+        let (m, diags) = check_text(text);
+        assert!(m.is_some());
+        diags.into_iter().map(|d| (d.code, d.path)).collect()
+    }
+
+    fn with(
+        types: &str,
+        preds: &str,
+        action: &str,
+        objects: &str,
+        init: &str,
+        goal: &str,
+    ) -> String {
+        format!(
+            r#"{{"domain": "d", "types": [{types}], "predicates": [{preds}],
+            "actions": [{action}],
+            "problem": {{"name": "p", "objects": [{objects}], "init": [{init}], "goal": [{goal}]}}}}"#
+        )
+    }
+
+    const ACT: &str =
+        r#"{"signature": "go(x: A)", "preconditions": ["p(x)"], "effects": ["not p(x)"]}"#;
+
+    #[test]
+    fn self_parent_is_a_cycle_and_checks_still_end() {
+        let c = codes(&with(
+            r#""A: A""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            r#""p(a1)""#,
+            r#""not p(a1)""#,
+        ));
+        assert_eq!(c, vec![(Code::TypeCycle, "/types/0".to_string())]);
+    }
+
+    #[test]
+    fn root_then_refined_type_is_harmless_and_refines() {
+        // AREA is first a root, then a SURFACE: an AREA object fits a SURFACE slot.
+        let c = codes(&with(
+            r#""SURFACE", "AREA", "AREA: SURFACE", "A""#,
+            r#""p(x: A)", "on(s: SURFACE)""#,
+            r#"{"signature": "go(x: A, s: AREA)", "preconditions": ["p(x)", "on(s)"], "effects": ["not p(x)"]}"#,
+            r#""a1: A", "r: AREA""#,
+            r#""p(a1)", "on(r)""#,
+            r#""not p(a1)""#,
+        ));
+        assert!(c.is_empty(), "{c:?}");
+    }
+
+    #[test]
+    fn object_type_may_be_declared_but_not_given_a_parent() {
+        let ok = codes(&with(
+            r#""OBJECT", "A: OBJECT""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            r#""p(a1)""#,
+            r#""not p(a1)""#,
+        ));
+        assert!(ok.is_empty(), "{ok:?}");
+        let bad = codes(&with(
+            r#""A", "OBJECT: A""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            r#""p(a1)""#,
+            r#""not p(a1)""#,
+        ));
+        assert_eq!(bad, vec![(Code::ReservedName, "/types/1".to_string())]);
+    }
+
+    #[test]
+    fn goal_reachability_follows_polarity() {
+        // p is only ever deleted: a positive goal p(a1) (false in init) cannot be reached.
+        let c = codes(&with(
+            r#""A""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            "",
+            r#""p(a1)""#,
+        ));
+        assert_eq!(
+            c,
+            vec![(
+                Code::UnreachableGoalPredicate,
+                "/problem/goal/0".to_string()
+            )]
+        );
+        // ... while its negation, true in init here, is trivially reached.
+        let c = codes(&with(
+            r#""A""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            "",
+            r#""not p(a1)""#,
+        ));
+        assert_eq!(
+            c,
+            vec![(Code::GoalTrueInInit, "/problem/goal/0".to_string())]
+        );
+    }
+
+    #[test]
+    fn question_mark_parameters_are_invalid_names() {
+        let act =
+            r#"{"signature": "go(?x: A)", "preconditions": ["p(?x)"], "effects": ["not p(?x)"]}"#;
+        let c = codes(&with(
+            r#""A""#,
+            r#""p(x: A)""#,
+            act,
+            r#""a1: A""#,
+            r#""p(a1)""#,
+            r#""not p(a1)""#,
+        ));
+        assert_eq!(
+            c,
+            vec![(Code::InvalidName, "/actions/0/signature".to_string())]
+        );
+    }
+
+    #[test]
+    fn parameter_named_like_a_constant_clashes() {
+        let text = with(
+            r#""A""#,
+            r#""p(x: A)""#,
+            ACT,
+            r#""a1: A""#,
+            r#""p(a1)""#,
+            r#""not p(a1)""#,
+        )
+        .replace(r#""types""#, r#""constants": ["x: A"], "types""#);
+        let c = codes(&text);
+        assert_eq!(
+            c,
+            vec![(Code::NameClash, "/actions/0/signature".to_string())]
+        );
+    }
+}
