@@ -328,18 +328,47 @@ fn negative_init() {
     assert!(d[0].message.contains("'not at(ball1, roomb)'"));
 }
 
+/// Every code `check` emits (Table I, then our own).
+const CHECK_CODES: &[&str] = &[
+    "wrong-type-use",
+    "undeclared-parameter",
+    "type-as-parameter",
+    "undefined-type-in-predicate",
+    "undefined-object",
+    "type-not-in-signature",
+    "predicate-without-parameters",
+    "action-without-parameters",
+    "predicate-mismatch",
+    "wrong-type-form",
+    "missing-predicate",
+    "duplicated-predicate",
+    "unusable-init-predicate",
+    "untyped-parameter",
+    "undefined-type",
+    "object-multiple-types",
+    "wrong-object-name",
+    "unreachable-goal-predicate",
+    "duplicated-action",
+    "duplicated-parameter",
+    "type-cycle",
+    "duplicated-type",
+    "reserved-name",
+    "invalid-name",
+    "name-clash",
+    "duplicated-object",
+    "unused-predicate",
+    "goal-true-in-init",
+    "empty-goal",
+    "negative-init",
+];
+
 #[test]
-fn every_check_code_has_a_fixture() {
-    let reader = [
-        Code::InvalidJson,
-        Code::WrongShape,
-        Code::SyntaxError,
-        Code::UnknownField,
-    ];
-    for code in Code::ALL.iter().filter(|c| !reader.contains(c)) {
+fn every_check_code_is_known_and_has_a_fixture() {
+    for code in CHECK_CODES {
+        assert!(Code::parse(code).is_some(), "{code} is not a Code");
         let p = Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/fixtures/check")
-            .join(format!("{}.json", code.as_str()));
+            .join(format!("{code}.json"));
         assert!(p.exists(), "no fixture for {code}");
     }
 }
