@@ -3,17 +3,19 @@
 //!
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
-//! - [`pipeline`]: the engine; so far its crash-safe session journal.
-//! - [`llm`]: prompt templates and the streaming protocol (providers to come).
-//! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//! - [`check`]: consistency checks (every Table I row, plus checks of our own) and deterministic repairs.
 //! - [`pddl`]: PDDL in and out: imports domain/problem files into the model, compiles a model to PDDL.
+//! - [`llm`]: prompt templates, the model's JSON Schema and the streaming protocol (providers to come).
+//! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
+//! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod atomic;
+pub mod check;
 pub mod diagnostic;
 pub mod llm;
 pub mod model;
