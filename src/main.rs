@@ -1,3 +1,17 @@
 //! The `pddl-forge` command line: parses arguments and hands off to the library.
 
-fn main() {}
+mod cli;
+
+use clap::Parser;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match cli::run(args) {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            eprintln!("pddl-forge: {e:#}");
+            ExitCode::from(cli::EXIT_UNUSABLE)
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! The shape rule from STYLE.md: the core never touches the terminal. Only `src/tui/` and `src/main.rs`
 //! may name ratatui, crossterm or tui_textarea; and every module file opens with a `//!` line.
+#![allow(clippy::unwrap_used)]
 
 use std::path::{Path, PathBuf};
 

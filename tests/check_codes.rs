@@ -569,14 +569,9 @@ fn generated(actions: usize, predicates: usize) -> Model {
 }
 
 #[test]
-fn large_model_checks_quickly_and_cleanly() {
+fn large_model_checks_cleanly() {
+    // Speed is measured by `cargo bench --bench core`, not here (the machine is shared and noisy).
     let m = generated(10_000, 1_000);
-    let start = std::time::Instant::now();
     let diags = check(&m);
-    let took = start.elapsed();
     assert!(diags.is_empty(), "{:#?}", &diags[..diags.len().min(5)]);
-    // Release: well under 50 ms. Debug builds are ~10-30x slower; the bound still catches quadratic work.
-    let limit = if cfg!(debug_assertions) { 1500 } else { 50 };
-    assert!(took.as_millis() < limit, "check took {took:?}");
-    eprintln!("check of 10,000 actions / 1,000 predicates: {took:?}");
 }

@@ -1,4 +1,5 @@
 //! Property tests: signature and literal strings, and the whole model, survive write-then-read.
+#![allow(clippy::unwrap_used)]
 
 use pddl_forge::model::syntax::{parse_literal, parse_signature};
 use pddl_forge::model::{

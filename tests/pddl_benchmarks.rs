@@ -10,7 +10,6 @@ use pddl_forge::pddl::{
     compile_domain, compile_problem, import, parse_problem, Imported, PddlError, Source,
 };
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
 
 /// Benchmark folders outside the supported subset, with the feature their domain fails on first.
 /// (pizza-overcooked also uses `when` and `exists`; its goals are existential, checked below.)
@@ -150,7 +149,8 @@ fn domains_outside_the_subset_fail_with_the_feature() {
 }
 
 #[test]
-fn whole_benchmark_set_parses_fast() {
+fn whole_benchmark_set_parses() {
+    // Speed is measured by `cargo bench --bench core`, not here (the machine is shared and noisy).
     let texts: Vec<(Source, Vec<Source>)> = benchmark_sets()
         .iter()
         .flat_map(|s| {
@@ -158,18 +158,13 @@ fn whole_benchmark_set_parses_fast() {
             s.domains.iter().map(move |d| (source(d), ps.clone()))
         })
         .collect();
-    let start = Instant::now();
     let mut ok = 0;
     for (d, ps) in &texts {
         for p in ps {
             ok += usize::from(import(d, Some(p)).is_ok());
         }
     }
-    let took = start.elapsed();
     assert!(ok >= 150, "{ok}");
-    // Debug build, shared machine: the release build is far faster still.
-    println!("parsed {ok} domain+problem pairs in {took:?}");
-    assert!(took < Duration::from_secs(1), "parsing took {took:?}");
 }
 
 #[test]

@@ -1,0 +1,85 @@
+//! `pddl-forge check`: diagnostics for a JSON model, optionally with deterministic repairs.
+
+use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::check::{check_text, repair};
+use pddl_forge::diagnostic::{has_errors, Code, Counts, Diagnostic};
+use pddl_forge::model::to_json_string;
+use std::path::Path;
+
+pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow::Result<u8> {
+    let text = input::read_text(path)?;
+    let (model, diags) = check_text(&text);
+    let unusable = model.is_none()
+        || diags
+            .iter()
+            .any(|d| matches!(d.code, Code::InvalidJson | Code::WrongShape));
+    let mut edits = Vec::new();
+    let mut final_diags = diags.clone();
+    if fix {
+        if let (Some(m), Some(out)) = (&model, out) {
+            if !unusable {
+                let r = repair::repair(m);
+                pddl_forge::atomic::write_atomic(out, to_json_string(&r.model).as_bytes())?;
+                final_diags = pddl_forge::check::check(&r.model);
+                edits = r.edits;
+            }
+        }
+    }
+    match format {
+        Format::Json => {
+            let mut v = serde_json::json!({
+                "diagnostics": final_diags,
+                "counts": Counts::of(&final_diags),
+            });
+            if fix {
+                v["edits"] = serde_json::to_value(&edits)?;
+            }
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        Format::Human => print_human(path, &diags, fix.then_some((&edits, &final_diags)), out),
+    }
+    Ok(if unusable {
+        EXIT_UNUSABLE
+    } else if has_errors(&final_diags) {
+        EXIT_PROBLEMS
+    } else {
+        EXIT_OK
+    })
+}
+
+fn print_human(
+    path: &Path,
+    diags: &[Diagnostic],
+    fixed: Option<(&Vec<repair::Edit>, &Vec<Diagnostic>)>,
+    out: Option<&Path>,
+) {
+    let file = path.display();
+    for d in diags {
+        println!(
+            "{file}:{}: {}[{}] {}",
+            d.location(),
+            d.severity,
+            d.code,
+            d.message
+        );
+        println!("    suggestion: {}", d.suggestion);
+    }
+    let c = Counts::of(diags);
+    println!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
+    if let Some((edits, after)) = fixed {
+        let out = out.map(|p| p.display().to_string()).unwrap_or_default();
+        if edits.is_empty() {
+            println!("no deterministic repair applies; wrote an unchanged copy to {out}");
+        } else {
+            println!("applied {} repair(s), wrote {out}:", edits.len());
+            for e in edits {
+                println!("  {} [{}] {}", e.path, e.code, e.description);
+            }
+        }
+        let c = Counts::of(after);
+        println!(
+            "{out}: {} error(s), {} warning(s) after repair",
+            c.errors, c.warnings
+        );
+    }
+}

@@ -1,0 +1,20 @@
+//! Reading the command line's input files: UTF-8 text or a clear error naming the file.
+
+use anyhow::{bail, Context};
+use std::path::Path;
+
+/// Reads a text file; a missing file or bytes that are not UTF-8 are errors naming the file and the
+/// byte offset of the first invalid sequence.
+pub fn read_text(path: &Path) -> anyhow::Result<String> {
+    let bytes = std::fs::read(path).with_context(|| format!("cannot read {}", path.display()))?;
+    match String::from_utf8(bytes) {
+        Ok(s) => Ok(s),
+        Err(e) => {
+            let at = e.utf8_error().valid_up_to();
+            bail!(
+                "{}: not UTF-8 text (invalid byte sequence at byte offset {at})",
+                path.display()
+            )
+        }
+    }
+}

@@ -1,0 +1,82 @@
+//! Command-line definitions (clap) and dispatch to one file per subcommand.
+//!
+//! Exit codes are shared by every subcommand: 0 success, 1 the input was used but has problems
+//! (errors found, no plan, invalid plan), 2 the input could not be used (unreadable, wrong shape).
+
+mod check;
+mod compile;
+mod import;
+mod input;
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+pub const EXIT_OK: u8 = 0;
+pub const EXIT_PROBLEMS: u8 = 1;
+pub const EXIT_UNUSABLE: u8 = 2;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "pddl-forge",
+    version,
+    about = "Consistent PDDL domains from natural language, with an LLM and a human in the loop"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    #[default]
+    Human,
+    Json,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Run the consistency checks (the paper's Table I and more) on a JSON model.
+    Check {
+        /// The JSON model (may be wrapped in a Markdown fence or prose, as LLMs write it).
+        model: PathBuf,
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+        /// Apply the deterministic repairs and write the repaired model to --out.
+        #[arg(long, requires = "out")]
+        fix: bool,
+        /// Where --fix writes the repaired model.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+    /// Compile a JSON model without errors to DIR/domain.pddl and DIR/problem.pddl.
+    Compile {
+        model: PathBuf,
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Import a PDDL domain (and optionally a problem) into a JSON model.
+    Import {
+        domain: PathBuf,
+        problem: Option<PathBuf>,
+        /// Write the model here instead of standard output.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<u8> {
+    match cli.command {
+        Command::Check {
+            model,
+            format,
+            fix,
+            out,
+        } => check::run(&model, format, fix, out.as_deref()),
+        Command::Compile { model, out } => compile::run(&model, &out),
+        Command::Import {
+            domain,
+            problem,
+            out,
+        } => import::run(&domain, problem.as_deref(), out.as_deref()),
+    }
+}
