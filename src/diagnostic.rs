@@ -92,6 +92,13 @@ codes! {
     GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;
     EmptyGoal => "empty-goal", "Trivial Goal", Warning;
     NegativeInit => "negative-init", "Initial State Form", Warning;
+    // ---- reachability analysis (step 4) ----
+    UnreachableAction => "unreachable-action", "Reachability", Warning;
+    UnreachableGoal => "unreachable-goal", "Reachability", Error;
+    UnusedAction => "unused-action", "Reachability", Warning;
+    NeverProducedPredicate => "never-produced-predicate", "Reachability", Warning;
+    NeverRequiredPredicate => "never-required-predicate", "Reachability", Info;
+    InvalidPlan => "invalid-plan", "Reachability", Error;
     // ---- reading the model ----
     InvalidJson => "invalid-json", "Unreadable Model", Error;
     WrongShape => "wrong-shape", "Unreadable Model", Error;

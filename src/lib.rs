@@ -4,6 +4,7 @@
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//! - [`plan`]: step 4 — built-in planner, plan validation, reachability analysis, Fast Downward backend.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
@@ -11,3 +12,4 @@
 
 pub mod diagnostic;
 pub mod model;
+pub mod plan;

@@ -1,0 +1,591 @@
+//! The paper's reachability analysis (step 4): which action schemas and goal literals are unreachable
+//! even when delete effects are ignored, and why (a precondition predicate nobody produces, present in
+//! the initial state only with objects of other types, ...); predicates never produced or never
+//! required; with a plan, the actions it does not involve. Every finding is also a `Diagnostic`
+//! phrased for an LLM, with a JSON pointer into the model.
+
+use super::ground::{self, Grounded};
+use super::task::{Atom, LAction, Task, Term};
+use super::{validate, Guard, Limits, Plan};
+use crate::diagnostic::{Code, Diagnostic};
+use crate::model::Model;
+use serde::Serialize;
+use std::collections::BTreeSet;
+use std::time::Instant;
+
+/// The overall judgement of the analysis.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Verdict {
+    /// A valid plan uses every action of the domain: the domain is valid for this problem.
+    Valid,
+    /// A valid plan exists but does not use every action.
+    UnusedActions,
+    /// The given plan does not solve the problem.
+    InvalidPlan,
+    /// Some goal literal is unreachable even in the relaxation.
+    GoalUnreachable,
+    /// No plan was given; every goal literal is reachable in the relaxation (not a proof of solvability).
+    RelaxedReachable,
+    /// The model has names that cannot be resolved; nothing could be analysed.
+    InvalidModel,
+}
+
+impl Verdict {
+    pub fn text(self) -> &'static str {
+        match self {
+            Verdict::Valid => "valid for this problem: the plan uses every action",
+            Verdict::UnusedActions => "the plan solves the problem but does not use every action",
+            Verdict::InvalidPlan => "the given plan does not solve the problem",
+            Verdict::GoalUnreachable => "the goal is unreachable",
+            Verdict::RelaxedReachable => {
+                "every goal literal is reachable when delete effects are ignored (no plan given)"
+            }
+            Verdict::InvalidModel => "the model cannot be analysed",
+        }
+    }
+}
+
+/// One reason why an action schema has no reachable instance.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Reason {
+    /// never-produced, wrong-types-in-init, produced-only-by-unreachable, no-matching-fact,
+    /// no-objects, contradiction or no-joint-binding.
+    pub kind: String,
+    /// JSON pointer of the precondition (or the signature, for no-objects).
+    pub path: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub precondition: Option<String>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub predicate: Option<String>,
+    pub message: String,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct UnreachableAction {
+    pub action: String,
+    pub index: usize,
+    pub path: String,
+    pub reasons: Vec<Reason>,
+}
+
+/// A goal literal that can never hold.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct GoalFinding {
+    pub goal: String,
+    pub index: usize,
+    pub path: String,
+    /// The predicate that blocks it.
+    pub predicate: String,
+    pub reason: String,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Analysis {
+    pub verdict: Verdict,
+    pub verdict_text: String,
+    pub unreachable_actions: Vec<UnreachableAction>,
+    pub unreachable_goals: Vec<GoalFinding>,
+    pub never_produced: Vec<String>,
+    pub never_required: Vec<String>,
+    /// Actions the plan does not use (only with a plan).
+    pub unused_actions: Vec<String>,
+    /// Involved action schemas / all action schemas (only with a plan).
+    pub involved_actions_rate: Option<f64>,
+    /// The plan's validation summary (only with a plan).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub plan: Option<String>,
+    /// Relaxed-reachable ground facts and actions.
+    pub reachable_facts: usize,
+    pub reachable_ground_actions: usize,
+    pub diagnostics: Vec<Diagnostic>,
+    pub seconds: f64,
+}
+
+struct Ctx<'a> {
+    model: &'a Model,
+    task: &'a Task,
+    g: &'a Grounded,
+    /// For each predicate, the actions adding it.
+    producers: Vec<Vec<usize>>,
+}
+
+impl Ctx<'_> {
+    fn pattern_text(&self, atom: &Atom, ai: usize) -> String {
+        let action = &self.model.actions[ai];
+        let parts: Vec<String> = atom
+            .args
+            .iter()
+            .map(|t| match *t {
+                Term::Param(p) => {
+                    let ty = &action.params[p].types;
+                    if ty.is_empty() {
+                        crate::model::OBJECT.to_string()
+                    } else {
+                        ty.join("|")
+                    }
+                }
+                Term::Obj(o) => self.task.objects[o as usize].clone(),
+            })
+            .collect();
+        format!(
+            "{}({})",
+            self.task.predicates[atom.pred as usize],
+            parts.join(", ")
+        )
+    }
+
+    /// Whether the ground fact `[pred, args..]` fits the atom's constants and parameter types.
+    fn fits(&self, a: &LAction, atom: &Atom, fact: &[u32]) -> bool {
+        fact[0] == atom.pred
+            && fact.len() == atom.args.len() + 1
+            && atom.args.iter().zip(&fact[1..]).all(|(t, &o)| match *t {
+                Term::Obj(c) => c == o,
+                Term::Param(p) => a.candidates[p].binary_search(&o).is_ok(),
+            })
+    }
+
+    fn init_facts(&self, pred: u32) -> impl Iterator<Item = &Vec<u32>> {
+        self.task
+            .init
+            .iter()
+            .filter(move |(p, _)| *p == pred)
+            .map(|(_, a)| a)
+    }
+
+    fn action_reasons(&self, ai: usize) -> Vec<Reason> {
+        let a = &self.task.actions[ai];
+        let action = &self.model.actions[ai];
+        let mut reasons = Vec::new();
+        for (p, c) in a.candidates.iter().enumerate() {
+            if c.is_empty() {
+                let ty = if action.params[p].types.is_empty() {
+                    crate::model::OBJECT.to_string()
+                } else {
+                    action.params[p].types.join(" or ")
+                };
+                reasons.push(Reason {
+                    kind: "no-objects".into(),
+                    path: self.model.action_pointer(ai, "signature"),
+                    precondition: None,
+                    predicate: None,
+                    message: format!(
+                        "no object or constant has type {ty}, which parameter '{}' requires",
+                        action.params[p].name
+                    ),
+                });
+            }
+        }
+        for atom in &a.pre {
+            let lit = action.preconditions[atom.src].to_string();
+            let pred = self.task.predicates[atom.pred as usize].clone();
+            let path = self.model.literal_pointer(ai, "preconditions", atom.src);
+            let reason = |kind: &str, message: String| Reason {
+                kind: kind.into(),
+                path: path.clone(),
+                precondition: Some(lit.clone()),
+                predicate: Some(pred.clone()),
+                message,
+            };
+            let producers = &self.producers[atom.pred as usize];
+            let init: Vec<&Vec<u32>> = self.init_facts(atom.pred).collect();
+            let init_fits = init.iter().any(|args| {
+                let mut f = vec![atom.pred];
+                f.extend_from_slice(args);
+                self.fits(a, atom, &f)
+            });
+            let expected = self.pattern_text(atom, ai);
+            if producers.is_empty() && init.is_empty() {
+                reasons.push(reason("never-produced", format!(
+                    "the precondition '{lit}' needs the predicate '{pred}', which no action produces (it is in no effect) and which is missing from the initial state"
+                )));
+            } else if producers.is_empty() && !init_fits {
+                let found: BTreeSet<String> = init
+                    .iter()
+                    .map(|args| {
+                        let t: Vec<&str> = args.iter().map(|&o| self.task.type_of(o)).collect();
+                        format!("{pred}({})", t.join(", "))
+                    })
+                    .collect();
+                let found: Vec<String> = found.into_iter().take(4).collect();
+                reasons.push(reason("wrong-types-in-init", format!(
+                    "the precondition '{lit}' needs '{pred}' with objects as in {expected}; no action produces '{pred}' and the initial state has it only with objects of other types: {}",
+                    found.join(", ")
+                )));
+            } else if !init_fits && producers.iter().all(|&p| self.g.instances[p] == 0) {
+                let names: Vec<&str> = producers
+                    .iter()
+                    .map(|&p| self.task.actions[p].name.as_str())
+                    .collect();
+                reasons.push(reason("produced-only-by-unreachable", format!(
+                    "the precondition '{lit}' needs '{pred}', which {} and only the unreachable action(s) {} produce",
+                    if init.is_empty() { "is not in the initial state" } else { "the initial state has only with other objects or types" },
+                    names.join(", ")
+                )));
+            } else if !self.g.facts.iter().any(|f| self.fits(a, atom, f)) {
+                reasons.push(reason("no-matching-fact", format!(
+                    "the precondition '{lit}' needs a fact {expected}, but no reachable fact of '{pred}' has objects of these types"
+                )));
+            }
+        }
+        for e in &a.eq {
+            let lit = action.preconditions[e.src].to_string();
+            let contradiction = match (e.a, e.b) {
+                (Term::Param(x), Term::Param(y)) if x == y => e.negated,
+                (Term::Param(x), Term::Param(y)) => {
+                    !e.negated
+                        && !a.candidates[x]
+                            .iter()
+                            .any(|o| a.candidates[y].binary_search(o).is_ok())
+                }
+                (Term::Obj(x), Term::Obj(y)) => (x == y) == e.negated,
+                (Term::Param(x), Term::Obj(o)) | (Term::Obj(o), Term::Param(x)) => {
+                    !e.negated && a.candidates[x].binary_search(&o).is_err()
+                }
+            };
+            if contradiction {
+                reasons.push(Reason {
+                    kind: "contradiction".into(),
+                    path: self.model.literal_pointer(ai, "preconditions", e.src),
+                    precondition: Some(lit.clone()),
+                    predicate: None,
+                    message: format!("the equality precondition '{lit}' can never be true"),
+                });
+            }
+        }
+        for n in &a.neg {
+            if a.pre.iter().any(|p| p.pred == n.pred && p.args == n.args) {
+                let lit = action.preconditions[n.src].to_string();
+                reasons.push(Reason {
+                    kind: "contradiction".into(),
+                    path: self.model.literal_pointer(ai, "preconditions", n.src),
+                    precondition: Some(lit.clone()),
+                    predicate: Some(self.task.predicates[n.pred as usize].clone()),
+                    message: format!(
+                        "the preconditions require both '{lit}' and its opposite, which is impossible"
+                    ),
+                });
+            }
+        }
+        if reasons.is_empty() {
+            reasons.push(Reason {
+                kind: "no-joint-binding".into(),
+                path: self.model.action_pointer(ai, "preconditions"),
+                precondition: None,
+                predicate: None,
+                message: "each precondition can hold on its own, but no reachable facts satisfy all of them together for the same arguments (check that the parameters are shared correctly and that negative or equality preconditions do not exclude every combination)".into(),
+            });
+        }
+        reasons
+    }
+
+    fn goal_reason(&self, gi: usize) -> Option<GoalFinding> {
+        let gl = &self.task.goal[gi];
+        let text = self.model.problem.goal[gl.src].to_string();
+        let pred = self.task.predicates[gl.pred as usize].clone();
+        let mut key = vec![gl.pred];
+        key.extend_from_slice(&gl.args);
+        let reached = self.g.fact_ids.contains_key(key.as_slice());
+        let producers = &self.producers[gl.pred as usize];
+        let reason = if gl.negated {
+            let deleters = self
+                .task
+                .actions
+                .iter()
+                .any(|a| a.del.iter().any(|d| d.pred == gl.pred));
+            if !reached || deleters {
+                return None;
+            }
+            format!(
+                "the goal '{text}' can never hold: the initial state contains {} and no action deletes '{pred}'",
+                self.task.atom_text(gl.pred, &gl.args)
+            )
+        } else if reached {
+            return None;
+        } else if producers.is_empty() {
+            format!("the goal predicate '{pred}' is not present in the effect of any action, and the initial state does not contain '{text}'")
+        } else if producers.iter().all(|&p| self.g.instances[p] == 0) {
+            let names: Vec<&str> = producers
+                .iter()
+                .map(|&p| self.task.actions[p].name.as_str())
+                .collect();
+            format!(
+                "the goal '{text}' needs '{pred}', which only the unreachable action(s) {} produce",
+                names.join(", ")
+            )
+        } else {
+            let types: Vec<&str> = gl.args.iter().map(|&o| self.task.type_of(o)).collect();
+            let fitting: Vec<&str> = producers
+                .iter()
+                .filter(|&&p| {
+                    let a = &self.task.actions[p];
+                    a.add.iter().any(|e| self.fits(a, e, &key))
+                })
+                .map(|&p| self.task.actions[p].name.as_str())
+                .collect();
+            if fitting.is_empty() {
+                format!(
+                    "no action has an effect '{pred}' that accepts objects of types ({}) as in '{text}'",
+                    types.join(", ")
+                )
+            } else {
+                format!(
+                    "the actions that could produce '{text}' ({}) never become applicable with these objects",
+                    fitting.join(", ")
+                )
+            }
+        };
+        Some(GoalFinding {
+            goal: text,
+            index: gl.src,
+            path: self.model.pointer("/problem/goal", gl.src),
+            predicate: pred,
+            reason,
+        })
+    }
+}
+
+/// Runs the reachability analysis; with a plan, also validates it and reports unused actions.
+pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
+    let started = Instant::now();
+    let mut out = Analysis {
+        verdict: Verdict::InvalidModel,
+        verdict_text: String::new(),
+        unreachable_actions: Vec::new(),
+        unreachable_goals: Vec::new(),
+        never_produced: Vec::new(),
+        never_required: Vec::new(),
+        unused_actions: Vec::new(),
+        involved_actions_rate: None,
+        plan: None,
+        reachable_facts: 0,
+        reachable_ground_actions: 0,
+        diagnostics: Vec::new(),
+        seconds: 0.0,
+    };
+    let task = match Task::compile(model) {
+        Ok(t) => t,
+        Err(e) => {
+            out.verdict_text = format!("{}: {e}", Verdict::InvalidModel.text());
+            out.seconds = started.elapsed().as_secs_f64();
+            return out;
+        }
+    };
+    let limits = Limits::default();
+    let mut guard = Guard::new(&limits, started);
+    let g = match ground::ground(&task, &mut guard) {
+        Ok(g) => g,
+        Err(ground::Stop::Limit(m)) => {
+            out.verdict_text = format!("{}: {m}", Verdict::InvalidModel.text());
+            return out;
+        }
+    };
+    out.reachable_facts = g.facts.len();
+    out.reachable_ground_actions = g.bindings.len();
+    let mut producers = vec![Vec::new(); task.predicates.len()];
+    for (ai, a) in task.actions.iter().enumerate() {
+        for e in &a.add {
+            let l = &mut producers[e.pred as usize];
+            if !l.contains(&ai) {
+                l.push(ai);
+            }
+        }
+    }
+    let ctx = Ctx {
+        model,
+        task: &task,
+        g: &g,
+        producers,
+    };
+    let diags = &mut out.diagnostics;
+    for (ai, action) in model.actions.iter().enumerate() {
+        if g.instances[ai] > 0 {
+            continue;
+        }
+        let reasons = ctx.action_reasons(ai);
+        let path = model.pointer("/actions", ai);
+        let text: Vec<&str> = reasons.iter().map(|r| r.message.as_str()).collect();
+        let suggestion = match reasons[0].kind.as_str() {
+            "never-produced" | "produced-only-by-unreachable" => format!(
+                "Either add '{0}' to the effects of an action that should make it true, or add the needed '{0}' facts to the initial state, or remove this precondition from '{1}' if it is not necessary.",
+                reasons[0].predicate.as_deref().unwrap_or(""), action.name
+            ),
+            "wrong-types-in-init" | "no-matching-fact" => format!(
+                "Make the initial state (or an action effect) use '{}' with objects of the types the action '{}' expects, or change the parameter types of '{}'.",
+                reasons[0].predicate.as_deref().unwrap_or(""), action.name, action.name
+            ),
+            "no-objects" => "Add an object of the required type to the problem, or change the parameter's type to one that has objects.".to_string(),
+            "contradiction" => format!("Remove the contradicting precondition from '{}'.", action.name),
+            _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
+        };
+        diags.push(Diagnostic::new(
+            Code::UnreachableAction,
+            path.clone(),
+            format!(
+                "The action '{}' can never be applied in this problem: {}.",
+                action.name,
+                text.join("; ")
+            ),
+            suggestion,
+        ));
+        out.unreachable_actions.push(UnreachableAction {
+            action: action.name.clone(),
+            index: ai,
+            path,
+            reasons,
+        });
+    }
+    for gi in 0..task.goal.len() {
+        if let Some(f) = ctx.goal_reason(gi) {
+            diags.push(Diagnostic::new(
+                Code::UnreachableGoal,
+                f.path.clone(),
+                format!("The goal '{}' is unreachable: {}.", f.goal, f.reason),
+                format!(
+                    "Either remove '{}' from the goal if it is not necessary, or add '{}' to the effect of an action that can be applied, or create a new action that has '{}' as an effect; check the initial state provides what that action needs.",
+                    f.goal, f.predicate, f.predicate
+                ),
+            ));
+            out.unreachable_goals.push(f);
+        }
+    }
+    for &i in &task.false_goals {
+        let goal = model.problem.goal[i].to_string();
+        let path = model.pointer("/problem/goal", i);
+        diags.push(Diagnostic::new(
+            Code::UnreachableGoal,
+            path.clone(),
+            format!("The goal '{goal}' compares two objects and is always false."),
+            "Remove this equality from the goal.",
+        ));
+        out.unreachable_goals.push(GoalFinding {
+            goal,
+            index: i,
+            path,
+            predicate: crate::model::EQUALITY.to_string(),
+            reason: "the equality is false".into(),
+        });
+    }
+    out.unreachable_goals.sort_by_key(|g| g.index);
+    predicate_findings(model, &ctx, &mut out);
+    match plan {
+        _ if !out.unreachable_goals.is_empty() => out.verdict = Verdict::GoalUnreachable,
+        None => out.verdict = Verdict::RelaxedReachable,
+        Some(plan) => plan_findings(model, plan, &mut out),
+    }
+    out.verdict_text = out.verdict.text().to_string();
+    out.seconds = started.elapsed().as_secs_f64();
+    out
+}
+
+fn predicate_findings(model: &Model, ctx: &Ctx, out: &mut Analysis) {
+    let task = ctx.task;
+    let n = task.predicates.len();
+    let mut required = vec![false; n];
+    let mut first_use: Vec<Option<String>> = vec![None; n];
+    for (ai, a) in task.actions.iter().enumerate() {
+        for at in a.pre.iter().chain(&a.neg) {
+            required[at.pred as usize] = true;
+            first_use[at.pred as usize]
+                .get_or_insert_with(|| model.literal_pointer(ai, "preconditions", at.src));
+        }
+    }
+    for g in &task.goal {
+        required[g.pred as usize] = true;
+        first_use[g.pred as usize].get_or_insert_with(|| model.pointer("/problem/goal", g.src));
+    }
+    let mut in_init = vec![false; n];
+    for (p, _) in &task.init {
+        in_init[*p as usize] = true;
+    }
+    let decl_path = |p: usize| -> Option<String> {
+        model
+            .predicates
+            .iter()
+            .position(|d| d.name == task.predicates[p])
+            .map(|i| model.pointer("/predicates", i))
+    };
+    for p in 0..n {
+        let name = &task.predicates[p];
+        let declared = decl_path(p);
+        if declared.is_none() && !required[p] {
+            continue;
+        }
+        let path = declared
+            .or_else(|| first_use[p].clone())
+            .unwrap_or_default();
+        if ctx.producers[p].is_empty() && !in_init[p] {
+            let used = if required[p] {
+                "it is required by a precondition or the goal, so those can never hold"
+            } else {
+                "nothing requires it either"
+            };
+            out.diagnostics.push(Diagnostic::new(
+                Code::NeverProducedPredicate,
+                path,
+                format!("The predicate '{name}' is never true: no action has it in its effects and the initial state does not contain it; {used}."),
+                format!("Add '{name}' to the effects of the action that should make it true, or add the needed '{name}' facts to the initial state, or remove '{name}' if it is not necessary."),
+            ));
+            out.never_produced.push(name.clone());
+        } else if !ctx.producers[p].is_empty() && !required[p] {
+            out.diagnostics.push(Diagnostic::new(
+                Code::NeverRequiredPredicate,
+                path,
+                format!("The predicate '{name}' is produced by an action effect but no precondition and no goal requires it."),
+                format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
+            ));
+            out.never_required.push(name.clone());
+        }
+    }
+}
+
+fn plan_findings(model: &Model, plan: &Plan, out: &mut Analysis) {
+    let v = validate(model, plan);
+    out.plan = Some(v.summary());
+    if let Some(f) = &v.failure {
+        out.diagnostics.push(Diagnostic::new(
+            Code::InvalidPlan,
+            f.path.clone().unwrap_or_default(),
+            format!(
+                "The plan fails at step {} {}: {}.",
+                f.step, f.text, f.message
+            ),
+            "Check the action's preconditions against the effects of the steps before it.",
+        ));
+    } else if !v.valid {
+        out.diagnostics.push(Diagnostic::new(
+            Code::InvalidPlan,
+            v.unsatisfied_goals
+                .first()
+                .map(|g| g.path.clone())
+                .unwrap_or_default(),
+            v.summary(),
+            "Check that the actions' effects produce the goal literals.",
+        ));
+    }
+    let used = plan.actions_used();
+    let mut involved = 0;
+    for (ai, a) in model.actions.iter().enumerate() {
+        if used.iter().any(|u| u.eq_ignore_ascii_case(&a.name)) {
+            involved += 1;
+        } else {
+            out.unused_actions.push(a.name.clone());
+            out.diagnostics.push(Diagnostic::new(
+                Code::UnusedAction,
+                model.pointer("/actions", ai),
+                format!("The action '{}' is not involved in the plan that solves this problem.", a.name),
+                format!("Check whether '{}' is needed: if the task requires it, adjust the problem or the preconditions/effects so that the plan must use it; otherwise remove it.", a.name),
+            ));
+        }
+    }
+    if !model.actions.is_empty() {
+        out.involved_actions_rate = Some(involved as f64 / model.actions.len() as f64);
+    }
+    out.verdict = if !v.valid {
+        Verdict::InvalidPlan
+    } else if out.unused_actions.is_empty() {
+        Verdict::Valid
+    } else {
+        Verdict::UnusedActions
+    };
+}

@@ -1,0 +1,423 @@
+//! Grounding by relaxed reachability from the initial state (as Fast Downward's translator does): a
+//! semi-naive fixpoint that joins each action's positive preconditions over the facts reached so far
+//! (with per-argument indices), so only relaxed-reachable ground actions are ever built. Static facts
+//! (predicates no action changes) are checked at grounding and folded away; equality is resolved here.
+
+use super::task::{bind, Atom, LAction, Task, Term};
+use super::Guard;
+use std::collections::{HashMap, HashSet};
+
+const UNBOUND: u32 = u32::MAX;
+
+pub(crate) enum Stop {
+    Limit(String),
+}
+
+/// One ground action of the search task, over state variables (indices of fluent facts).
+#[derive(Clone, Debug)]
+pub(crate) struct GroundOp {
+    /// Index into `Grounded::bindings`.
+    pub binding: u32,
+    pub pre: Vec<u32>,
+    pub neg: Vec<u32>,
+    pub add: Vec<u32>,
+    pub del: Vec<u32>,
+}
+
+#[derive(Debug, Default)]
+pub(crate) struct Grounded {
+    /// Every relaxed-reachable fact as `[pred, args...]`.
+    pub facts: Vec<Box<[u32]>>,
+    pub fact_ids: HashMap<Box<[u32]>, u32>,
+    /// Every relaxed-reachable ground action: (action index, arguments).
+    pub bindings: Vec<(u32, Box<[u32]>)>,
+    /// Reachable ground instances per action schema.
+    pub instances: Vec<usize>,
+    /// Search task: fluent facts become state variables.
+    pub var_fact: Vec<u32>,
+    pub ops: Vec<GroundOp>,
+    pub init: Vec<u32>,
+    pub goal_pos: Vec<u32>,
+    pub goal_neg: Vec<u32>,
+    /// Why the goal is unreachable already in the relaxation (or statically false).
+    pub unsolvable: Option<String>,
+}
+
+struct Joiner<'a> {
+    task: &'a Task,
+    by_pred: Vec<Vec<u32>>,
+    by_arg: HashMap<(u32, usize, u32), Vec<u32>>,
+    stamp: Vec<u32>,
+    facts: Vec<Box<[u32]>>,
+    fact_ids: HashMap<Box<[u32]>, u32>,
+    pending: HashSet<Box<[u32]>>,
+    bindings: Vec<(u32, Box<[u32]>)>,
+    allowed: Vec<Vec<Vec<bool>>>,
+    bytes: usize,
+    stop: Option<String>,
+}
+
+fn key(pred: u32, args: &[u32]) -> Box<[u32]> {
+    let mut k = Vec::with_capacity(args.len() + 1);
+    k.push(pred);
+    k.extend_from_slice(args);
+    k.into_boxed_slice()
+}
+
+impl<'a> Joiner<'a> {
+    fn insert_fact(&mut self, k: Box<[u32]>, stamp: u32) {
+        if self.fact_ids.contains_key(&k) {
+            return;
+        }
+        let id = self.facts.len() as u32;
+        let pred = k[0];
+        self.by_pred[pred as usize].push(id);
+        for (pos, &o) in k[1..].iter().enumerate() {
+            self.by_arg.entry((pred, pos, o)).or_default().push(id);
+        }
+        self.bytes += 64 + 12 * k.len();
+        self.fact_ids.insert(k.clone(), id);
+        self.facts.push(k);
+        self.stamp.push(stamp);
+    }
+
+    /// All bindings of action `ai` whose positive preconditions use facts of age: before `pivot` older
+    /// than round `t`, at `pivot` exactly round `t`, after it at most round `t`.
+    fn ground_action(&mut self, ai: usize, pivot: Option<usize>, t: u32, guard: &mut Guard) {
+        let a = &self.task.actions[ai];
+        let n = a.pre.len();
+        let mut order = Vec::with_capacity(n);
+        let mut bound = vec![false; a.candidates.len()];
+        if let Some(p) = pivot {
+            order.push(p);
+            mark(&a.pre[p], &mut bound);
+        }
+        while order.len() < n {
+            let next = (0..n)
+                .filter(|i| !order.contains(i))
+                .max_by_key(|&i| {
+                    let b = a.pre[i]
+                        .args
+                        .iter()
+                        .filter(|t| match t {
+                            Term::Param(p) => bound[*p],
+                            Term::Obj(_) => true,
+                        })
+                        .count();
+                    (b, usize::MAX - self.by_pred[a.pre[i].pred as usize].len())
+                })
+                .unwrap_or(0);
+            order.push(next);
+            mark(&a.pre[next], &mut bound);
+        }
+        let free: Vec<usize> = (0..a.candidates.len()).filter(|&p| !bound[p]).collect();
+        let mut binding = vec![UNBOUND; a.candidates.len()];
+        self.join(a, ai, &order, 0, pivot, t, &free, &mut binding, guard);
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn join(
+        &mut self,
+        a: &'a LAction,
+        ai: usize,
+        order: &[usize],
+        k: usize,
+        pivot: Option<usize>,
+        t: u32,
+        free: &[usize],
+        binding: &mut Vec<u32>,
+        guard: &mut Guard,
+    ) {
+        if self.stop.is_some() {
+            return;
+        }
+        if k == order.len() {
+            self.free_params(a, ai, free, 0, binding, guard);
+            return;
+        }
+        let idx = order[k];
+        let atom = &a.pre[idx];
+        // The smallest candidate list among the bound argument positions.
+        let mut list: &[u32] = &self.by_pred[atom.pred as usize];
+        for (pos, term) in atom.args.iter().enumerate() {
+            let o = match *term {
+                Term::Obj(o) => o,
+                Term::Param(p) if binding[p] != UNBOUND => binding[p],
+                _ => continue,
+            };
+            match self.by_arg.get(&(atom.pred, pos, o)) {
+                Some(l) if l.len() < list.len() => {
+                    list = l;
+                }
+                Some(_) => {}
+                None => return,
+            }
+        }
+        let list: Vec<u32> = list.to_vec();
+        let mut newly = Vec::with_capacity(atom.args.len());
+        for f in list {
+            let s = self.stamp[f as usize];
+            let age_ok = match pivot {
+                Some(p) if idx == p => s == t,
+                Some(p) if idx < p => s < t,
+                _ => s <= t,
+            };
+            if !age_ok {
+                continue;
+            }
+            newly.clear();
+            let mut ok = self.facts[f as usize].len() == atom.args.len() + 1;
+            if ok {
+                for (pos, term) in atom.args.iter().enumerate() {
+                    let o = self.facts[f as usize][pos + 1];
+                    match *term {
+                        Term::Obj(c) => ok = c == o,
+                        Term::Param(p) if binding[p] == UNBOUND => {
+                            if self.allowed[ai][p][o as usize] {
+                                binding[p] = o;
+                                newly.push(p);
+                            } else {
+                                ok = false;
+                            }
+                        }
+                        Term::Param(p) => ok = binding[p] == o,
+                    }
+                    if !ok {
+                        break;
+                    }
+                }
+            }
+            if ok {
+                self.join(a, ai, order, k + 1, pivot, t, free, binding, guard);
+            }
+            for &p in &newly {
+                binding[p] = UNBOUND;
+            }
+            if self.stop.is_some() {
+                return;
+            }
+        }
+    }
+
+    fn free_params(
+        &mut self,
+        a: &'a LAction,
+        ai: usize,
+        free: &[usize],
+        k: usize,
+        binding: &mut Vec<u32>,
+        guard: &mut Guard,
+    ) {
+        if k == free.len() {
+            self.emit(a, ai, binding, guard);
+            return;
+        }
+        let p = free[k];
+        for &o in &a.candidates[p] {
+            binding[p] = o;
+            self.free_params(a, ai, free, k + 1, binding, guard);
+            if self.stop.is_some() {
+                break;
+            }
+        }
+        binding[p] = UNBOUND;
+    }
+
+    fn emit(&mut self, a: &LAction, ai: usize, binding: &[u32], guard: &mut Guard) {
+        if let Some(m) = guard.check().or_else(|| guard.memory(self.bytes)) {
+            self.stop = Some(m);
+            return;
+        }
+        let term = |t: &Term| match *t {
+            Term::Param(i) => binding[i],
+            Term::Obj(o) => o,
+        };
+        for e in &a.eq {
+            if (term(&e.a) == term(&e.b)) == e.negated {
+                return;
+            }
+        }
+        for n in &a.neg {
+            if !self.task.fluent[n.pred as usize]
+                && self
+                    .fact_ids
+                    .contains_key(&key(n.pred, &bind(&n.args, binding)))
+            {
+                return;
+            }
+        }
+        for e in &a.add {
+            let k = key(e.pred, &bind(&e.args, binding));
+            if !self.fact_ids.contains_key(&k) {
+                self.pending.insert(k);
+            }
+        }
+        self.bytes += 48 + 4 * binding.len();
+        self.bindings.push((ai as u32, binding.into()));
+    }
+}
+
+fn mark(atom: &Atom, bound: &mut [bool]) {
+    for t in &atom.args {
+        if let Term::Param(p) = t {
+            bound[*p] = true;
+        }
+    }
+}
+
+/// Computes the relaxed-reachable facts and ground actions, then the search task over fluent facts.
+pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, Stop> {
+    let n_obj = task.objects.len();
+    let allowed = task
+        .actions
+        .iter()
+        .map(|a| {
+            a.candidates
+                .iter()
+                .map(|c| {
+                    let mut m = vec![false; n_obj];
+                    for &o in c {
+                        m[o as usize] = true;
+                    }
+                    m
+                })
+                .collect()
+        })
+        .collect();
+    let mut j = Joiner {
+        task,
+        by_pred: vec![Vec::new(); task.predicates.len()],
+        by_arg: HashMap::new(),
+        stamp: Vec::new(),
+        facts: Vec::new(),
+        fact_ids: HashMap::new(),
+        pending: HashSet::new(),
+        bindings: Vec::new(),
+        allowed,
+        bytes: 0,
+        stop: None,
+    };
+    for (p, args) in &task.init {
+        j.insert_fact(key(*p, args), 0);
+    }
+    let mut t = 0u32;
+    loop {
+        let delta: HashSet<u32> = j
+            .facts
+            .iter()
+            .zip(&j.stamp)
+            .filter(|(_, &s)| s == t)
+            .map(|(k, _)| k[0])
+            .collect();
+        for ai in 0..task.actions.len() {
+            let a = &task.actions[ai];
+            if a.pre.is_empty() {
+                if t == 0 {
+                    j.ground_action(ai, None, t, guard);
+                }
+            } else {
+                for p in 0..a.pre.len() {
+                    if delta.contains(&a.pre[p].pred) {
+                        j.ground_action(ai, Some(p), t, guard);
+                    }
+                }
+            }
+            if let Some(m) = j.stop.take() {
+                return Err(Stop::Limit(m));
+            }
+        }
+        if j.pending.is_empty() {
+            break;
+        }
+        let mut new: Vec<Box<[u32]>> = j.pending.drain().collect();
+        new.sort();
+        for k in new {
+            j.insert_fact(k, t + 1);
+        }
+        t += 1;
+    }
+    Ok(build_task(task, j))
+}
+
+fn build_task(task: &Task, j: Joiner) -> Grounded {
+    let mut g = Grounded {
+        instances: vec![0; task.actions.len()],
+        ..Grounded::default()
+    };
+    let mut var_of = vec![u32::MAX; j.facts.len()];
+    for (f, k) in j.facts.iter().enumerate() {
+        if task.fluent[k[0] as usize] {
+            var_of[f] = g.var_fact.len() as u32;
+            g.var_fact.push(f as u32);
+        }
+    }
+    let lookup = |pred: u32, args: &[u32]| -> Option<u32> {
+        j.fact_ids
+            .get(&key(pred, args))
+            .map(|&f| var_of[f as usize])
+            .filter(|&v| v != u32::MAX)
+    };
+    for (bi, (ai, args)) in j.bindings.iter().enumerate() {
+        let a = &task.actions[*ai as usize];
+        g.instances[*ai as usize] += 1;
+        let vars = |atoms: &[Atom]| -> Vec<u32> {
+            let mut v: Vec<u32> = atoms
+                .iter()
+                .filter(|x| task.fluent[x.pred as usize])
+                .filter_map(|x| lookup(x.pred, &bind(&x.args, args)))
+                .collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let pre = vars(&a.pre);
+        let neg = vars(&a.neg);
+        if neg.iter().any(|n| pre.binary_search(n).is_ok()) {
+            continue;
+        }
+        let add = vars(&a.add);
+        let mut del = vars(&a.del);
+        del.retain(|d| add.binary_search(d).is_err());
+        g.ops.push(GroundOp {
+            binding: bi as u32,
+            pre,
+            neg,
+            add,
+            del,
+        });
+    }
+    for (p, args) in &task.init {
+        if let Some(v) = lookup(*p, args) {
+            g.init.push(v);
+        }
+    }
+    g.init.sort_unstable();
+    g.init.dedup();
+    let mut unreachable = Vec::new();
+    for gl in &task.goal {
+        let text = task.atom_text(gl.pred, &gl.args);
+        let present = j.fact_ids.get(&key(gl.pred, &gl.args)).copied();
+        let fluent = task.fluent[gl.pred as usize];
+        match (gl.negated, present, fluent) {
+            (false, None, _) => unreachable.push(format!(
+                "goal {text} is not reachable even when delete effects are ignored"
+            )),
+            (false, Some(_), false) | (true, None, _) => {}
+            (true, Some(_), false) => unreachable.push(format!(
+                "goal not {text} can never hold: {text} is in the initial state and no action deletes it"
+            )),
+            (false, Some(f), true) => g.goal_pos.push(var_of[f as usize]),
+            (true, Some(f), true) => g.goal_neg.push(var_of[f as usize]),
+        }
+    }
+    for &i in &task.false_goals {
+        unreachable.push(format!("goal entry {i} is an equality that is false"));
+    }
+    if !unreachable.is_empty() {
+        g.unsolvable = Some(unreachable.join("; "));
+    }
+    g.facts = j.facts;
+    g.fact_ids = j.fact_ids;
+    g.bindings = j.bindings;
+    g
+}
