@@ -414,4 +414,37 @@ mod tests {
             7
         );
     }
+
+    /// Live (non-zombie) processes of a process group, from /proc.
+    fn live_in_group(pgid: u32) -> usize {
+        let mut n = 0;
+        for e in std::fs::read_dir("/proc").unwrap().flatten() {
+            let Ok(stat) = std::fs::read_to_string(e.path().join("stat")) else {
+                continue;
+            };
+            let Some(close) = stat.rfind(')') else {
+                continue;
+            };
+            let f: Vec<&str> = stat[close + 1..].split_whitespace().collect();
+            if f.len() > 2 && f[2] == pgid.to_string() && f[0] != "Z" {
+                n += 1;
+            }
+        }
+        n
+    }
+
+    #[test]
+    fn kill_group_kills_grandchildren() {
+        let mut child = Command::new("sh")
+            .args(["-c", "sleep 30 & sleep 30 & wait"])
+            .process_group(0)
+            .spawn()
+            .unwrap();
+        let pgid = child.id();
+        std::thread::sleep(Duration::from_millis(200));
+        assert!(live_in_group(pgid) >= 3, "shell and two sleeps");
+        kill_group(&mut child);
+        std::thread::sleep(Duration::from_millis(200));
+        assert_eq!(live_in_group(pgid), 0);
+    }
 }

@@ -238,11 +238,14 @@ impl<'a> Joiner<'a> {
             }
         }
         for n in &a.neg {
-            if !self.task.fluent[n.pred as usize]
-                && self
-                    .fact_ids
-                    .contains_key(&key(n.pred, &bind(&n.args, binding)))
+            let args = bind(&n.args, binding);
+            if !self.task.fluent[n.pred as usize] && self.fact_ids.contains_key(&key(n.pred, &args))
             {
+                return;
+            }
+            // `p(x)` and `not p(x)` together: never applicable.
+            let same = |p: &Atom| p.pred == n.pred && bind(&p.args, binding) == args;
+            if a.pre.iter().any(same) {
                 return;
             }
         }

@@ -17,7 +17,11 @@ pub fn benchmarks_dir() -> PathBuf {
 /// with a clear message when it is missing: the benchmarks are a required test input.
 pub fn bench(rel: &str) -> PathBuf {
     let p = benchmarks_dir().join(rel);
-    assert!(p.exists(), "benchmark file {} is missing (set PDDL_FORGE_BENCHMARKS)", p.display());
+    assert!(
+        p.exists(),
+        "benchmark file {} is missing (set PDDL_FORGE_BENCHMARKS)",
+        p.display()
+    );
     p
 }
 
