@@ -3,13 +3,21 @@
 //!
 //! Module map, in pipeline order:
 //! - [`model`]: the JSON domain model (actions as function signatures), its reader and canonical writer.
+//! - [`pipeline`]: the engine; so far its crash-safe session journal.
+//! - [`llm`]: prompt templates and the streaming protocol (providers to come).
+//! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
+//! - [`pddl`]: PDDL in and out: imports domain/problem files into the model, compiles a model to PDDL.
 //! - [`plan`]: step 4 — built-in planner, plan validation, reachability analysis, Fast Downward backend.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
+pub mod atomic;
 pub mod diagnostic;
+pub mod llm;
 pub mod model;
+pub mod pddl;
+pub mod pipeline;
 pub mod plan;
