@@ -364,7 +364,7 @@ fn read_plan(dir: &Path) -> Result<super::Plan, String> {
                 .strip_prefix("sas_plan.")
                 .and_then(|n| n.parse::<usize>().ok())
             {
-                if best.as_ref().map_or(true, |(b, _)| n > *b) {
+                if best.as_ref().is_none_or(|(b, _)| n > *b) {
                     best = Some((n, e.path()));
                 }
             }

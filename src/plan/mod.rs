@@ -159,7 +159,7 @@ impl<'a> Guard<'a> {
     /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
     pub(crate) fn check(&mut self) -> Option<String> {
         self.ticks = self.ticks.wrapping_add(1);
-        if self.ticks % 64 != 0 {
+        if !self.ticks.is_multiple_of(64) {
             return None;
         }
         self.check_now()
