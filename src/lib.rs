@@ -6,6 +6,8 @@
 //! - [`diagnostic`]: findings as data (code, Table I kind, severity, JSON pointer, message, suggestion).
 //! - [`check`]: consistency checks (every Table I row, plus checks of our own) and deterministic repairs.
 //! - [`pddl`]: PDDL in and out: imports domain/problem files into the model, compiles a model to PDDL.
+//! - [`plan`]: step 4: grounding, the built-in planner, plan validation, reachability analysis, and
+//!   Fast Downward as a subprocess backend.
 //! - [`llm`]: prompt templates, the model's JSON Schema and the streaming protocol (providers to come).
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
@@ -21,3 +23,4 @@ pub mod llm;
 pub mod model;
 pub mod pddl;
 pub mod pipeline;
+pub mod plan;
