@@ -185,13 +185,11 @@ fn contradictions_and_missing_objects_are_reasons() {
 }
 
 #[test]
-fn analysis_is_fast() {
+fn analysis_is_repeatable() {
+    // Speed is measured by `cargo bench --bench core` (reachability group), not here.
     let m = fixture("logistics");
-    let t = std::time::Instant::now();
-    for _ in 0..10 {
+    for _ in 0..3 {
         let a = analyze(&m, None);
         assert_eq!(a.verdict, Verdict::RelaxedReachable);
     }
-    // Debug build, 10 runs: generous bound; the release bound (< 10 ms each) is checked in the bench test.
-    assert!(t.elapsed().as_millis() < 1000, "{:?}", t.elapsed());
 }

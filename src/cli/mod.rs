@@ -3,10 +3,14 @@
 //! Exit codes are shared by every subcommand: 0 success, 1 the input was used but has problems
 //! (errors found, no plan, invalid plan), 2 the input could not be used (unreadable, wrong shape).
 
+mod analyze;
 mod check;
 mod compile;
 mod import;
 mod input;
+mod plan;
+mod task_input;
+mod validate;
 
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
@@ -31,6 +35,15 @@ pub enum Format {
     #[default]
     Human,
     Json,
+}
+
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum PlannerChoice {
+    /// The embedded planner (greedy best-first search, FF heuristic, preferred operators).
+    #[default]
+    Builtin,
+    /// The real Fast Downward (`--alias lama-first`), found through $FAST_DOWNWARD or PATH.
+    FastDownward,
 }
 
 #[derive(Subcommand, Debug)]
@@ -62,6 +75,36 @@ pub enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
     },
+    /// Find a plan: DOMAIN.pddl PROBLEM.pddl, or MODEL.json.
+    Plan {
+        #[arg(required = true, num_args = 1..=2, value_name = "DOMAIN.pddl PROBLEM.pddl | MODEL.json")]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t)]
+        planner: PlannerChoice,
+        /// Wall-clock limit in seconds.
+        #[arg(long, default_value_t = 30.0)]
+        timeout: f64,
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
+    /// Plan, then explain unreachable actions and goals and list the actions the plan never uses.
+    Analyze {
+        #[arg(required = true, num_args = 1..=2, value_name = "MODEL.json | DOMAIN.pddl PROBLEM.pddl")]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t)]
+        planner: PlannerChoice,
+        #[arg(long, default_value_t = 30.0)]
+        timeout: f64,
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
+    /// Check a plan step by step: DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN.
+    Validate {
+        #[arg(required = true, num_args = 2..=3, value_name = "DOMAIN.pddl PROBLEM.pddl PLAN | MODEL.json PLAN")]
+        files: Vec<PathBuf>,
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
@@ -78,5 +121,18 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             problem,
             out,
         } => import::run(&domain, problem.as_deref(), out.as_deref()),
+        Command::Plan {
+            files,
+            planner,
+            timeout,
+            format,
+        } => plan::run(&files, planner, timeout, format),
+        Command::Analyze {
+            files,
+            planner,
+            timeout,
+            format,
+        } => analyze::run(&files, planner, timeout, format),
+        Command::Validate { files, format } => validate::run(&files, format),
     }
 }

@@ -1,0 +1,103 @@
+//! `pddl-forge analyze`: plan, then the paper's step-4 reachability analysis with its verdict.
+
+use super::task_input;
+use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::plan::{analyze, Analysis, PlanReport};
+use std::path::PathBuf;
+
+pub fn run(
+    files: &[PathBuf],
+    planner: PlannerChoice,
+    timeout: f64,
+    format: Format,
+) -> anyhow::Result<u8> {
+    let task = match task_input::load(files)? {
+        Ok(t) => t,
+        Err(u) => {
+            eprintln!("{}", u.0);
+            return Ok(EXIT_UNUSABLE);
+        }
+    };
+    for w in &task.warnings {
+        eprintln!("{w}");
+    }
+    let report = super::plan::solve(&task, planner, &super::plan::limits(timeout))?;
+    let plan = report.outcome.plan();
+    let a = analyze(&task.model, plan);
+    match format {
+        Format::Json => {
+            let mut v = serde_json::to_value(&a)?;
+            let steps: Vec<String> = plan
+                .map(|p| p.steps.iter().map(ToString::to_string).collect())
+                .unwrap_or_default();
+            v["plan_validation"] = v["plan"].take();
+            v["plan"] = serde_json::json!(steps);
+            v["planner"] = serde_json::to_value(&report)?;
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        Format::Human => print_human(&a, &report),
+    }
+    Ok(if plan.is_some() {
+        EXIT_OK
+    } else if matches!(report.outcome.status(), "unsupported" | "error") {
+        EXIT_UNUSABLE
+    } else {
+        EXIT_PROBLEMS
+    })
+}
+
+fn print_human(a: &Analysis, report: &PlanReport) {
+    println!("verdict: {}", a.verdict_text);
+    match report.outcome.plan() {
+        Some(p) => {
+            println!(
+                "plan ({} steps, {}, {:.3} s):",
+                p.steps.len(),
+                report.planner,
+                report.seconds
+            );
+            for s in &p.steps {
+                println!("  {s}");
+            }
+        }
+        None => println!(
+            "no plan ({}: {} — {})",
+            report.planner,
+            report.outcome.status(),
+            report.outcome.message()
+        ),
+    }
+    if !a.unreachable_actions.is_empty() {
+        println!("unreachable actions:");
+        for u in &a.unreachable_actions {
+            println!("  {} ({})", u.action, u.path);
+            for r in &u.reasons {
+                println!("    - {}", r.message);
+            }
+        }
+    }
+    if !a.unreachable_goals.is_empty() {
+        println!("unreachable goals:");
+        for g in &a.unreachable_goals {
+            println!("  {} ({}): {}", g.goal, g.path, g.reason);
+        }
+    }
+    if let Some(rate) = a.involved_actions_rate {
+        println!("involved actions: {:.0}%", rate * 100.0);
+    }
+    if !a.unused_actions.is_empty() {
+        println!("unused actions: {}", a.unused_actions.join(", "));
+    }
+    if !a.never_produced.is_empty() {
+        println!(
+            "predicates never produced (only from init, or nowhere): {}",
+            a.never_produced.join(", ")
+        );
+    }
+    if !a.never_required.is_empty() {
+        println!(
+            "predicates produced but never required: {}",
+            a.never_required.join(", ")
+        );
+    }
+}

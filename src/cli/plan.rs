@@ -1,0 +1,109 @@
+//! `pddl-forge plan`: run the built-in planner or the real Fast Downward and print the plan.
+
+use super::task_input::{self, Task};
+use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::pddl::{compile_domain, compile_problem};
+use pddl_forge::plan::{self, fast_downward, Limits, Outcome, PlanReport};
+use std::path::PathBuf;
+use std::time::Duration;
+
+/// Runs the chosen planner on a loaded task. Fast Downward reads the original PDDL files when the task
+/// came from PDDL, else the compiled model.
+pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Result<PlanReport> {
+    match planner {
+        PlannerChoice::Builtin => Ok(plan::solve(&task.model, limits)),
+        PlannerChoice::FastDownward => {
+            let Some(driver) = fast_downward::find_driver() else {
+                anyhow::bail!(
+                    "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py or put fast-downward.py on PATH \
+                     (install: pip install up-fast-downward, or scripts/install-fast-downward.sh)"
+                );
+            };
+            match &task.pddl {
+                Some((d, p)) => Ok(fast_downward::run(&driver, d, p, limits)),
+                None => {
+                    let dir = tempfile::tempdir()?;
+                    let (d, p) = (
+                        dir.path().join("domain.pddl"),
+                        dir.path().join("problem.pddl"),
+                    );
+                    std::fs::write(&d, compile_domain(&task.model))?;
+                    std::fs::write(&p, compile_problem(&task.model))?;
+                    Ok(fast_downward::run(&driver, &d, &p, limits))
+                }
+            }
+        }
+    }
+}
+
+pub fn limits(timeout: f64) -> Limits {
+    Limits::with_timeout(Duration::from_secs_f64(timeout.max(0.001)))
+}
+
+pub fn exit_code(outcome: &Outcome) -> u8 {
+    match outcome {
+        Outcome::Solved(_) => EXIT_OK,
+        Outcome::Unsolvable(_) | Outcome::LimitReached(_) => EXIT_PROBLEMS,
+        Outcome::Unsupported(_) | Outcome::Error(_) => EXIT_UNUSABLE,
+    }
+}
+
+pub fn run(
+    files: &[PathBuf],
+    planner: PlannerChoice,
+    timeout: f64,
+    format: Format,
+) -> anyhow::Result<u8> {
+    let task = match task_input::load(files)? {
+        Ok(t) => t,
+        Err(u) => {
+            if format == Format::Json {
+                println!(
+                    "{}",
+                    serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0})
+                );
+            }
+            eprintln!("{}", u.0);
+            return Ok(EXIT_UNUSABLE);
+        }
+    };
+    for w in &task.warnings {
+        eprintln!("{w}");
+    }
+    let report = solve(&task, planner, &limits(timeout))?;
+    match format {
+        Format::Json => {
+            let mut v = serde_json::to_value(&report)?;
+            let steps: Vec<String> = report
+                .outcome
+                .plan()
+                .map(|p| p.steps.iter().map(ToString::to_string).collect())
+                .unwrap_or_default();
+            v["plan"] = serde_json::json!(steps);
+            println!("{}", serde_json::to_string_pretty(&v)?);
+        }
+        Format::Human => match &report.outcome {
+            Outcome::Solved(p) => {
+                for s in &p.steps {
+                    println!("{s}");
+                }
+                println!("; cost = {} (unit cost)", p.steps.len());
+                eprintln!(
+                    "{}: solved in {:.3} s ({} steps, {} states expanded)",
+                    report.planner,
+                    report.seconds,
+                    p.steps.len(),
+                    report.expanded
+                );
+            }
+            o => eprintln!(
+                "{}: {} after {:.3} s: {}",
+                report.planner,
+                o.status(),
+                report.seconds,
+                o.message()
+            ),
+        },
+    }
+    Ok(exit_code(&report.outcome))
+}

@@ -1,0 +1,83 @@
+//! Loading a planning task for `plan`, `analyze` and `validate`: either one JSON model or a PDDL domain
+//! and problem, always ending as a checked `Model` (or a reported reason why it cannot be used).
+
+use super::input;
+use pddl_forge::check::check_text;
+use pddl_forge::diagnostic::Diagnostic;
+use pddl_forge::model::Model;
+use pddl_forge::pddl::{import, Source};
+use std::path::{Path, PathBuf};
+
+/// Where the task came from: the PDDL files are kept so Fast Downward can read the originals.
+pub struct Task {
+    pub model: Model,
+    pub pddl: Option<(PathBuf, PathBuf)>,
+    pub warnings: Vec<String>,
+}
+
+/// Why a task could not be used; printed as is, exit code 2.
+pub struct Unusable(pub String);
+
+fn is_json(p: &Path) -> bool {
+    p.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"))
+}
+
+fn errors_text(path: &Path, diags: &[Diagnostic]) -> String {
+    let errors: Vec<String> = diags
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| {
+            format!(
+                "{}:{}: {}[{}] {}",
+                path.display(),
+                d.location(),
+                d.severity,
+                d.code,
+                d.message
+            )
+        })
+        .collect();
+    format!(
+        "{}\n{}: {} error(s); run `pddl-forge check` for suggestions",
+        errors.join("\n"),
+        path.display(),
+        errors.len()
+    )
+}
+
+/// Loads `[MODEL.json]` or `[DOMAIN.pddl, PROBLEM.pddl]`.
+pub fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
+    match files {
+        [model] if is_json(model) => {
+            let text = input::read_text(model)?;
+            let (m, diags) = check_text(&text);
+            match m {
+                Some(m) if !pddl_forge::diagnostic::has_errors(&diags) => Ok(Ok(Task {
+                    model: m,
+                    pddl: None,
+                    warnings: Vec::new(),
+                })),
+                _ => Ok(Err(Unusable(errors_text(model, &diags)))),
+            }
+        }
+        [domain, problem] => {
+            let d = Source::new(domain.display().to_string(), input::read_text(domain)?);
+            let p = Source::new(problem.display().to_string(), input::read_text(problem)?);
+            match import(&d, Some(&p)) {
+                Ok(i) => {
+                    let warnings = i.warnings.iter().map(ToString::to_string).collect();
+                    Ok(Ok(Task {
+                        model: i.model,
+                        pddl: Some((domain.clone(), problem.clone())),
+                        warnings,
+                    }))
+                }
+                Err(e) => Ok(Err(Unusable(e.to_string()))),
+            }
+        }
+        _ => Ok(Err(Unusable(
+            "expected MODEL.json, or DOMAIN.pddl PROBLEM.pddl".to_string(),
+        ))),
+    }
+}

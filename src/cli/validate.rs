@@ -1,0 +1,33 @@
+//! `pddl-forge validate`: simulate a plan on a task and report the first failing step or unmet goals.
+
+use super::task_input;
+use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::plan::{parse_plan, validate};
+use std::path::PathBuf;
+
+pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
+    let Some((plan_file, task_files)) = files.split_last() else {
+        anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
+    };
+    let task = match task_input::load(task_files)? {
+        Ok(t) => t,
+        Err(u) => {
+            eprintln!("{}", u.0);
+            return Ok(EXIT_UNUSABLE);
+        }
+    };
+    let text = input::read_text(plan_file)?;
+    let plan = match parse_plan(&text) {
+        Ok(p) => p,
+        Err(e) => {
+            eprintln!("{}:{}: {}", plan_file.display(), e.line, e.message);
+            return Ok(EXIT_UNUSABLE);
+        }
+    };
+    let v = validate(&task.model, &plan);
+    match format {
+        Format::Json => println!("{}", serde_json::to_string_pretty(&v)?),
+        Format::Human => println!("{}", v.summary()),
+    }
+    Ok(if v.valid { EXIT_OK } else { EXIT_PROBLEMS })
+}
