@@ -1,5 +1,6 @@
 //! Benchmark: check + compile of generated models (1,000 to 10,000 actions, 100 to 1,000 predicates).
 //! Issue 2 target: the 10,000-action / 1,000-predicate model in under 50 ms, growing linearly.
+//! Also: step-4 reachability analysis on paper-sized scenarios (target under 10 ms) and PDDL import.
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use pddl_forge::model::{
@@ -89,6 +90,61 @@ fn check_and_compile(c: &mut Criterion) {
         });
     }
     group.finish();
+    // The two halves separately, on the largest model.
+    let model = generate(10_000, 1_000);
+    let mut group = c.benchmark_group("10000-actions");
+    group.sample_size(20);
+    group.bench_function("check", |b| {
+        b.iter(|| pddl_forge::check::check(&model).len())
+    });
+    group.bench_function("compile", |b| {
+        b.iter(|| {
+            pddl_forge::pddl::compile_domain(&model).len()
+                + pddl_forge::pddl::compile_problem(&model).len()
+        })
+    });
+    group.finish();
+}
+
+fn benchmarks_root() -> std::path::PathBuf {
+    std::env::var("PDDL_FORGE_BENCHMARKS")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(|_| {
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks")
+        })
+}
+
+fn load(dom: &str, prob: &str) -> Option<pddl_forge::model::Model> {
+    let root = benchmarks_root();
+    let d = std::fs::read_to_string(root.join(dom).join("domain.pddl")).ok()?;
+    let p = std::fs::read_to_string(root.join(dom).join(format!("{prob}.pddl"))).ok()?;
+    let d = pddl_forge::pddl::Source::new("domain.pddl", d);
+    let p = pddl_forge::pddl::Source::new(format!("{prob}.pddl"), p);
+    pddl_forge::pddl::import(&d, Some(&p)).ok().map(|i| i.model)
+}
+
+/// The paper's step 4 on paper-sized scenarios (issue 3 target: under 10 ms each).
+fn reachability(c: &mut Criterion) {
+    let mut group = c.benchmark_group("reachability");
+    group.sample_size(30);
+    for (dom, prob) in [
+        ("gripper", "p01"),
+        ("logistics", "p01"),
+        ("tyreworld", "p01"),
+        ("tyreworld", "p05"),
+    ] {
+        let Some(m) = load(dom, prob) else {
+            eprintln!(
+                "benchmarks not found under {}; skipping",
+                benchmarks_root().display()
+            );
+            return;
+        };
+        group.bench_function(format!("{dom}/{prob}"), |b| {
+            b.iter(|| pddl_forge::plan::analyze(&m, None).reachable_facts)
+        });
+    }
+    group.finish();
 }
 
 /// Importing real PDDL: the largest benchmark problem (visitall p06, 452 KB) and a typical one.
@@ -117,5 +173,5 @@ fn import_pddl(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, check_and_compile, import_pddl);
+criterion_group!(benches, check_and_compile, reachability, import_pddl);
 criterion_main!(benches);

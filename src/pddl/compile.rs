@@ -42,27 +42,46 @@ fn uses_typing(m: &Model) -> bool {
             .any(|o| o.ty.as_deref().is_some_and(real))
 }
 
-/// A name as PDDL can read it back: characters PDDL gives meaning to become `_`.
+fn bad_char(c: char) -> bool {
+    c.is_whitespace() || c.is_control() || matches!(c, '(' | ')' | ';' | '?' | '"')
+}
+
+/// Appends a name as PDDL can read it back: characters PDDL gives meaning to become `_`, and a name
+/// that is empty or starts with `:` or `-` gets a leading `_`. No allocation on the common path.
+fn push_name(out: &mut String, s: &str) {
+    match s.chars().next() {
+        None => {
+            out.push('_');
+            return;
+        }
+        Some(':' | '-') => out.push('_'),
+        Some(_) => {}
+    }
+    if s.chars().any(bad_char) {
+        out.extend(s.chars().map(|c| if bad_char(c) { '_' } else { c }));
+    } else {
+        out.push_str(s);
+    }
+}
+
 fn name(s: &str) -> String {
-    let out: String = s
-        .chars()
-        .map(|c| {
-            if c.is_whitespace() || c.is_control() || matches!(c, '(' | ')' | ';' | '?' | '"') {
-                '_'
-            } else {
-                c
-            }
-        })
-        .collect();
-    match out.chars().next() {
-        None => "_".to_string(),
-        Some(':' | '-') => format!("_{out}"),
-        Some(_) => out,
+    let mut out = String::with_capacity(s.len());
+    push_name(&mut out, s);
+    out
+}
+
+fn push_type_name(out: &mut String, t: &str) {
+    if t.chars().any(|c| c.is_uppercase()) {
+        push_name(out, &t.to_lowercase());
+    } else {
+        push_name(out, t);
     }
 }
 
 fn type_name(t: &str) -> String {
-    name(&t.to_lowercase())
+    let mut out = String::with_capacity(t.len());
+    push_type_name(&mut out, t);
+    out
 }
 
 fn or_unnamed(s: &str, fallback: &str) -> String {
@@ -73,24 +92,41 @@ fn or_unnamed(s: &str, fallback: &str) -> String {
     }
 }
 
-/// `- t`, `- (either a b)`, or nothing (untyped, or `object` when the domain is untyped).
-fn type_suffix(types: &[String], typing: bool) -> String {
+/// Appends ` - t`, ` - (either a b)`, or nothing (untyped, or `object` when the domain is untyped).
+fn push_type_suffix(out: &mut String, types: &[String], typing: bool) {
     match types {
-        [] => String::new(),
-        [t] if !typing && t == OBJECT => String::new(),
-        [t] => format!(" - {}", type_name(t)),
+        [] => {}
+        [t] if !typing && t == OBJECT => {}
+        [t] => {
+            out.push_str(" - ");
+            push_type_name(out, t);
+        }
         many => {
-            let ts: Vec<String> = many.iter().map(|t| type_name(t)).collect();
-            format!(" - (either {})", ts.join(" "))
+            out.push_str(" - (either");
+            for t in many {
+                out.push(' ');
+                push_type_name(out, t);
+            }
+            out.push(')');
         }
     }
 }
 
-fn params(ps: &[Param], typing: bool) -> String {
-    ps.iter()
-        .map(|p| format!("?{}{}", name(&p.name), type_suffix(&p.types, typing)))
-        .collect::<Vec<_>>()
-        .join(" ")
+fn type_suffix(types: &[String], typing: bool) -> String {
+    let mut out = String::new();
+    push_type_suffix(&mut out, types, typing);
+    out
+}
+
+fn push_params(out: &mut String, ps: &[Param], typing: bool) {
+    for (i, p) in ps.iter().enumerate() {
+        if i > 0 {
+            out.push(' ');
+        }
+        out.push('?');
+        push_name(out, &p.name);
+        push_type_suffix(out, &p.types, typing);
+    }
 }
 
 /// `a b - t c - u`, grouping neighbours of the same type; with no typing just the names.
@@ -115,47 +151,39 @@ fn object_list(objs: &[ObjectDecl], typing: bool, indent: &str) -> String {
     lines.join("\n")
 }
 
-/// A literal inside an action: arguments naming a parameter become `?name`.
-fn literal(l: &Literal, vars: &[Param]) -> String {
-    let args: Vec<String> = l
-        .args
-        .iter()
-        .map(|a| {
-            if vars.iter().any(|p| &p.name == a) {
-                format!("?{}", name(a))
-            } else {
-                name(a)
-            }
-        })
-        .collect();
-    let pred = if l.is_equality() {
-        "=".to_string()
-    } else {
-        name(&l.predicate)
-    };
-    let atom = if args.is_empty() {
-        format!("({pred})")
-    } else {
-        format!("({pred} {})", args.join(" "))
-    };
+/// Appends a literal; inside an action, arguments naming a parameter become `?name`.
+fn push_literal(out: &mut String, l: &Literal, vars: &[Param]) {
     if l.negated {
-        format!("(not {atom})")
+        out.push_str("(not ");
+    }
+    out.push('(');
+    if l.is_equality() {
+        out.push('=');
     } else {
-        atom
+        push_name(out, &l.predicate);
+    }
+    for a in &l.args {
+        out.push(' ');
+        if vars.iter().any(|p| &p.name == a) {
+            out.push('?');
+        }
+        push_name(out, a);
+    }
+    out.push(')');
+    if l.negated {
+        out.push(')');
     }
 }
 
-/// `(and\n  lit\n  lit)` at the given indentation, `(and)` when empty.
-fn conjunction(lits: &[Literal], vars: &[Param], indent: &str) -> String {
-    if lits.is_empty() {
-        return "(and)".to_string();
-    }
-    let mut s = "(and".to_string();
+/// Appends `(and\n  lit\n  lit)` at the given indentation, `(and)` when empty.
+fn push_conjunction(out: &mut String, lits: &[Literal], vars: &[Param], indent: &str) {
+    out.push_str("(and");
     for l in lits {
-        let _ = write!(s, "\n{indent}{}", literal(l, vars));
+        out.push('\n');
+        out.push_str(indent);
+        push_literal(out, l, vars);
     }
-    s.push(')');
-    s
+    out.push(')');
 }
 
 /// A description as one safe comment line.
@@ -173,24 +201,21 @@ fn action(out: &mut String, a: &Action, typing: bool) {
     if let Some(d) = a.description.as_deref().filter(|d| !d.trim().is_empty()) {
         let _ = writeln!(out, "  {}", comment(d));
     }
-    let _ = writeln!(out, "  (:action {}", name(&a.name));
-    let _ = writeln!(out, "    :parameters ({})", params(&a.params, typing));
-    let _ = writeln!(
-        out,
-        "    :precondition {}",
-        conjunction(&a.preconditions, &a.params, "      ")
-    );
-    let _ = writeln!(
-        out,
-        "    :effect {})",
-        conjunction(&a.effects, &a.params, "      ")
-    );
+    out.push_str("  (:action ");
+    push_name(out, &a.name);
+    out.push_str("\n    :parameters (");
+    push_params(out, &a.params, typing);
+    out.push_str(")\n    :precondition ");
+    push_conjunction(out, &a.preconditions, &a.params, "      ");
+    out.push_str("\n    :effect ");
+    push_conjunction(out, &a.effects, &a.params, "      ");
+    out.push_str(")\n");
 }
 
 /// The PDDL domain file for the model.
 pub fn compile_domain(m: &Model) -> String {
     let typing = uses_typing(m);
-    let mut out = String::new();
+    let mut out = String::with_capacity(64 * (m.actions.len() * 4 + m.predicates.len() + 16));
     let _ = writeln!(
         out,
         "(define (domain {})",
@@ -222,12 +247,13 @@ pub fn compile_domain(m: &Model) -> String {
     }
     out.push_str("  (:predicates");
     for p in &m.predicates {
-        let ps = params(&p.params, typing);
-        if ps.is_empty() {
-            let _ = write!(out, "\n    ({})", name(&p.name));
-        } else {
-            let _ = write!(out, "\n    ({} {ps})", name(&p.name));
+        out.push_str("\n    (");
+        push_name(&mut out, &p.name);
+        if !p.params.is_empty() {
+            out.push(' ');
+            push_params(&mut out, &p.params, typing);
         }
+        out.push(')');
     }
     out.push_str(")\n");
     for a in &m.actions {
@@ -242,7 +268,7 @@ pub fn compile_domain(m: &Model) -> String {
 pub fn compile_problem(m: &Model) -> String {
     let typing = uses_typing(m);
     let p = &m.problem;
-    let mut out = String::new();
+    let mut out = String::with_capacity(48 * (p.init.len() + p.goal.len() + p.objects.len() + 8));
     let _ = writeln!(
         out,
         "(define (problem {})",
@@ -262,15 +288,13 @@ pub fn compile_problem(m: &Model) -> String {
     }
     out.push_str("  (:init");
     for l in &p.init {
-        if l.negated {
-            // Closed world: a negative initial fact only restates that the atom is absent.
-            let _ = write!(out, "\n    ; {}", literal(l, &[]));
-        } else {
-            let _ = write!(out, "\n    {}", literal(l, &[]));
-        }
+        // Closed world: a negative initial fact only restates that the atom is absent.
+        out.push_str(if l.negated { "\n    ; " } else { "\n    " });
+        push_literal(&mut out, l, &[]);
     }
+    out.push_str(")\n  (:goal ");
+    push_conjunction(&mut out, &p.goal, &[], "    ");
     out.push_str(")\n");
-    let _ = writeln!(out, "  (:goal {})", conjunction(&p.goal, &[], "    "));
     out.push_str(")\n");
     out
 }
