@@ -1,8 +1,26 @@
-//! LLM access: prompt templates, the streaming wire protocol, and (to come) providers.
+//! LLM access: prompt templates, the streaming wire protocol, and the HTTP providers.
 //!
-//! Pure pieces only so far: `prompt` (templates), `schema` (the model's JSON Schema for constrained
-//! output) and `sse` (incremental Server-Sent Events decoding).
+//! - `prompt` (templates) and `schema` (the model's JSON Schema for constrained output).
+//! - `provider`: [`provider::Provider`], [`provider::ChatRequest`], [`provider::ChatResponse`] — what the
+//!   pipeline calls; `openai` and `anthropic` speak the two wire protocols over `transport` (retries,
+//!   timeouts, size cap, cancellation) with `retry` (backoff, `Retry-After`) and `sse` (stream decoding).
+//! - `config`: settings resolved from flags, environment and the config file; `secret`: API keys that
+//!   never print; `error`: [`error::LlmError`].
 
+pub mod anthropic;
+pub mod config;
+pub mod error;
+pub mod openai;
 pub mod prompt;
+pub mod provider;
+pub mod retry;
 pub mod schema;
+pub mod secret;
 pub mod sse;
+mod transport;
+
+pub use config::{Overrides, ProviderKind, ProviderSettings};
+pub use error::LlmError;
+pub use provider::{ChatRequest, ChatResponse, FinishReason, Message, Provider, Role, Usage};
+pub use secret::Secret;
+pub use tokio_util::sync::CancellationToken;

@@ -1,0 +1,77 @@
+//! `LlmError`: every way a provider call can fail, with the provider's own message where it gave one.
+//! No variant ever holds an API key: messages taken from replies are redacted before they land here.
+
+use std::time::Duration;
+
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum LlmError {
+    /// The server answered with an error status. `message` is the provider's own explanation
+    /// (from its JSON error body when it sent one).
+    #[error("{provider} returned HTTP {status}: {message}")]
+    Http {
+        provider: &'static str,
+        status: u16,
+        message: String,
+    },
+    /// No connection could be made, or it broke before any reply byte arrived.
+    #[error("cannot reach {provider} at {url}: {message}")]
+    Connect {
+        provider: &'static str,
+        url: String,
+        message: String,
+    },
+    /// No byte arrived for the configured idle-read time (before the reply headers or within the body).
+    #[error("{provider} sent nothing for {:.1} s (read timeout; raise it for slow local models)", .after.as_secs_f64())]
+    Timeout {
+        provider: &'static str,
+        after: Duration,
+    },
+    /// The reply stream broke off or ended before the provider said it was complete.
+    /// `partial` holds the text received until then.
+    #[error("{provider} stream broke off after {} bytes of text: {message}", .partial.len())]
+    Stream {
+        provider: &'static str,
+        message: String,
+        partial: String,
+    },
+    /// The provider reported an error inside a successful (200) reply, e.g. an `error` stream event.
+    #[error("{provider} reported an error: {message}")]
+    Provider {
+        provider: &'static str,
+        message: String,
+    },
+    /// The reply was not in the provider's wire format (garbage JSON, missing fields).
+    #[error("{provider} sent a malformed reply: {message}")]
+    BadResponse {
+        provider: &'static str,
+        message: String,
+    },
+    /// The reply exceeded the configured size cap and was cut off; `partial` is the text kept.
+    #[error("{provider} reply exceeded the {limit}-byte cap and was cut off")]
+    TooLarge {
+        provider: &'static str,
+        limit: usize,
+        partial: String,
+    },
+    /// The caller cancelled the call.
+    #[error("cancelled")]
+    Cancelled,
+    /// The provider settings cannot be used (bad URL, missing key, unknown provider name, ...).
+    #[error("LLM configuration: {0}")]
+    Config(String),
+}
+
+impl LlmError {
+    /// Whether another attempt could succeed (the retry loop also refuses once text was delivered).
+    pub fn is_retryable(&self) -> bool {
+        match self {
+            LlmError::Http { status, .. } => super::retry::is_retryable_status(*status),
+            LlmError::Connect { .. } | LlmError::Timeout { .. } | LlmError::Stream { .. } => true,
+            LlmError::Provider { .. }
+            | LlmError::BadResponse { .. }
+            | LlmError::TooLarge { .. }
+            | LlmError::Cancelled
+            | LlmError::Config(_) => false,
+        }
+    }
+}

@@ -1,0 +1,496 @@
+//! The HTTP side shared by all providers: one POST with retries and backoff, idle-read timeouts,
+//! the reply size cap, cancellation, and reading either a whole JSON body or an SSE stream.
+//! Each wire protocol plugs in through [`Dialect`] (body parsing, stream events, error bodies).
+
+use std::time::{Duration, Instant, SystemTime};
+
+use reqwest::header::HeaderMap;
+use serde_json::Value;
+use tokio_util::sync::CancellationToken;
+
+use super::config::ProviderSettings;
+use super::error::LlmError;
+use super::provider::{ChatResponse, FinishReason, Usage};
+use super::retry;
+use super::secret::Secret;
+use super::sse::{SseDecoder, SseEvent};
+
+/// An error body is read only this far: enough for any provider's message.
+const ERROR_BODY_CAP: usize = 64 * 1024;
+/// Room for the JSON envelope around the text in a non-streamed body or an SSE line.
+const ENVELOPE: usize = 64 * 1024;
+
+/// A whole reply, parsed from a non-streamed body.
+#[derive(Debug, Default)]
+pub(crate) struct Reply {
+    pub text: String,
+    pub usage: Usage,
+    pub finish_reason: Option<FinishReason>,
+    pub model: Option<String>,
+}
+
+/// What a stream has said so far besides text.
+#[derive(Debug, Default)]
+pub(crate) struct StreamState {
+    pub usage: Usage,
+    pub finish_reason: Option<FinishReason>,
+    pub model: Option<String>,
+    /// The provider's end marker (`[DONE]`, `message_stop`) was seen.
+    pub done: bool,
+}
+
+/// One provider wire protocol.
+pub(crate) trait Dialect: Sync {
+    /// Name for error messages.
+    const NAME: &'static str;
+    fn parse_body(&self, body: &Value) -> Result<Reply, LlmError>;
+    /// Handles one stream event; returns the text it adds, if any.
+    fn on_event(&self, ev: &SseEvent, st: &mut StreamState) -> Result<Option<String>, LlmError>;
+}
+
+/// One prepared request.
+pub(crate) struct Call<'a> {
+    pub http: &'a reqwest::Client,
+    pub url: String,
+    pub headers: HeaderMap,
+    pub body: Value,
+    pub stream: bool,
+    pub settings: &'a ProviderSettings,
+}
+
+/// A failed attempt and the server's wait hint.
+struct Failure {
+    error: LlmError,
+    retry_after: Option<Duration>,
+}
+
+impl From<LlmError> for Failure {
+    fn from(error: LlmError) -> Self {
+        Failure {
+            error,
+            retry_after: None,
+        }
+    }
+}
+
+/// Builds the HTTP client for a provider (connection pool, connect timeout).
+pub(crate) fn client(settings: &ProviderSettings) -> Result<reqwest::Client, LlmError> {
+    reqwest::Client::builder()
+        .connect_timeout(settings.connect_timeout)
+        .user_agent(concat!("pddl-forge/", env!("CARGO_PKG_VERSION")))
+        .build()
+        .map_err(|e| LlmError::Config(format!("cannot build the HTTP client: {}", chain(&e))))
+}
+
+/// Runs the call with retries. See [`super::provider::Provider::complete`] for the contract.
+pub(crate) async fn execute<D: Dialect>(
+    dialect: &D,
+    call: &Call<'_>,
+    on_delta: &mut (dyn FnMut(&str) + Send),
+    cancel: &CancellationToken,
+) -> Result<ChatResponse, LlmError> {
+    let started = Instant::now();
+    let policy = &call.settings.retry;
+    let max_attempts = policy.max_attempts.max(1);
+    let mut attempt = 0;
+    loop {
+        attempt += 1;
+        let mut delivered = false;
+        let outcome = tokio::select! {
+            biased;
+            _ = cancel.cancelled() => return Err(LlmError::Cancelled),
+            r = attempt_once(dialect, call, on_delta, &mut delivered) => r,
+        };
+        let failure = match outcome {
+            Ok(reply) => {
+                return Ok(ChatResponse {
+                    text: reply.text,
+                    usage: reply.usage,
+                    duration: started.elapsed(),
+                    finish_reason: reply.finish_reason,
+                    model: reply.model.unwrap_or_else(|| call.settings.model.clone()),
+                    attempts: attempt,
+                })
+            }
+            Err(f) => f,
+        };
+        let error = redact(failure.error, call.settings.api_key.as_ref());
+        if delivered || !error.is_retryable() || attempt >= max_attempts {
+            return Err(error);
+        }
+        let Some(wait) = policy.delay(attempt, failure.retry_after) else {
+            return Err(error);
+        };
+        tokio::select! {
+            biased;
+            _ = cancel.cancelled() => return Err(LlmError::Cancelled),
+            _ = tokio::time::sleep(wait) => {}
+        }
+    }
+}
+
+async fn attempt_once<D: Dialect>(
+    dialect: &D,
+    call: &Call<'_>,
+    on_delta: &mut (dyn FnMut(&str) + Send),
+    delivered: &mut bool,
+) -> Result<Reply, Failure> {
+    let settings = call.settings;
+    let request = call
+        .http
+        .post(&call.url)
+        .headers(call.headers.clone())
+        .json(&call.body)
+        .send();
+    let mut resp = match tokio::time::timeout(settings.read_timeout, request).await {
+        Err(_) => return Err(timeout::<D>(settings).into()),
+        Ok(Err(e)) => {
+            return Err(LlmError::Connect {
+                provider: D::NAME,
+                url: call.url.clone(),
+                message: chain(&e),
+            }
+            .into())
+        }
+        Ok(Ok(r)) => r,
+    };
+    let status = resp.status();
+    if !status.is_success() {
+        let retry_after = retry::retry_after(resp.headers(), SystemTime::now());
+        let mut body = Vec::new();
+        // A broken error body still gives a status; keep what arrived.
+        let _ = read_body::<D>(&mut resp, settings, ERROR_BODY_CAP, &mut body).await;
+        return Err(Failure {
+            error: LlmError::Http {
+                provider: D::NAME,
+                status: status.as_u16(),
+                message: error_message(&body, status.canonical_reason()),
+            },
+            retry_after,
+        });
+    }
+    let is_sse = resp
+        .headers()
+        .get(reqwest::header::CONTENT_TYPE)
+        .and_then(|v| v.to_str().ok())
+        .is_some_and(|v| v.contains("text/event-stream"));
+    if call.stream && is_sse {
+        return read_stream(dialect, &mut resp, settings, on_delta, delivered).await;
+    }
+    let mut body = Vec::new();
+    if read_body::<D>(
+        &mut resp,
+        settings,
+        settings.max_reply_bytes + ENVELOPE,
+        &mut body,
+    )
+    .await?
+    {
+        return Err(LlmError::TooLarge {
+            provider: D::NAME,
+            limit: settings.max_reply_bytes,
+            partial: String::new(),
+        }
+        .into());
+    }
+    let json: Value = serde_json::from_slice(&body).map_err(|e| LlmError::BadResponse {
+        provider: D::NAME,
+        message: format!("reply body is not JSON ({e}): {}", snippet(&body)),
+    })?;
+    if let Some(message) = embedded_error(&json) {
+        return Err(LlmError::Provider {
+            provider: D::NAME,
+            message,
+        }
+        .into());
+    }
+    let reply = dialect.parse_body(&json)?;
+    if reply.text.len() > settings.max_reply_bytes {
+        return Err(LlmError::TooLarge {
+            provider: D::NAME,
+            limit: settings.max_reply_bytes,
+            partial: truncate(&reply.text, settings.max_reply_bytes).to_string(),
+        }
+        .into());
+    }
+    if !reply.text.is_empty() {
+        on_delta(&reply.text);
+        *delivered = true;
+    }
+    Ok(reply)
+}
+
+/// Reads the body into `out`, at most `cap` bytes; `Ok(true)` when there was more (cut off).
+async fn read_body<D: Dialect>(
+    resp: &mut reqwest::Response,
+    settings: &ProviderSettings,
+    cap: usize,
+    out: &mut Vec<u8>,
+) -> Result<bool, LlmError> {
+    while let Some(chunk) = next_chunk::<D>(resp, settings).await? {
+        let room = cap.saturating_sub(out.len());
+        if chunk.len() > room {
+            out.extend_from_slice(&chunk[..room]);
+            return Ok(true);
+        }
+        out.extend_from_slice(&chunk);
+    }
+    Ok(false)
+}
+
+async fn next_chunk<D: Dialect>(
+    resp: &mut reqwest::Response,
+    settings: &ProviderSettings,
+) -> Result<Option<Vec<u8>>, LlmError> {
+    match tokio::time::timeout(settings.read_timeout, resp.chunk()).await {
+        Err(_) => Err(timeout::<D>(settings)),
+        Ok(Err(e)) => Err(LlmError::Stream {
+            provider: D::NAME,
+            message: chain(&e),
+            partial: String::new(),
+        }),
+        Ok(Ok(c)) => Ok(c.map(|b| b.to_vec())),
+    }
+}
+
+async fn read_stream<D: Dialect>(
+    dialect: &D,
+    resp: &mut reqwest::Response,
+    settings: &ProviderSettings,
+    on_delta: &mut (dyn FnMut(&str) + Send),
+    delivered: &mut bool,
+) -> Result<Reply, Failure> {
+    let cap = settings.max_reply_bytes;
+    let mut decoder = SseDecoder::new(cap + ENVELOPE);
+    let mut st = StreamState::default();
+    let mut text = String::new();
+    let mut handle = |ev: SseEvent, st: &mut StreamState, text: &mut String| {
+        if let Some(delta) = dialect.on_event(&ev, st)? {
+            if text.len() + delta.len() > cap {
+                let keep = truncate(&delta, cap - text.len());
+                text.push_str(keep);
+                return Err(LlmError::TooLarge {
+                    provider: D::NAME,
+                    limit: cap,
+                    partial: std::mem::take(text),
+                });
+            }
+            if !delta.is_empty() {
+                text.push_str(&delta);
+                on_delta(&delta);
+                *delivered = true;
+            }
+        }
+        Ok::<(), LlmError>(())
+    };
+    let with_partial = |e: LlmError, text: &str| match e {
+        LlmError::Stream {
+            provider, message, ..
+        } => LlmError::Stream {
+            provider,
+            message,
+            partial: text.to_string(),
+        },
+        other => other,
+    };
+    'read: loop {
+        let chunk = match next_chunk::<D>(resp, settings).await {
+            Ok(Some(c)) => c,
+            Ok(None) => break,
+            Err(e) => return Err(with_partial(e, &text).into()),
+        };
+        let events = decoder.feed(&chunk).map_err(|e| LlmError::BadResponse {
+            provider: D::NAME,
+            message: e.to_string(),
+        })?;
+        for ev in events {
+            handle(ev, &mut st, &mut text)?;
+            if st.done {
+                break 'read;
+            }
+        }
+    }
+    if !st.done {
+        if let Some(ev) = decoder.finish() {
+            handle(ev, &mut st, &mut text)?;
+        }
+    }
+    // Some servers close without the end marker; a stated finish reason is as good.
+    if !st.done && st.finish_reason.is_none() {
+        return Err(LlmError::Stream {
+            provider: D::NAME,
+            message: "the stream ended before the reply was complete".into(),
+            partial: text,
+        }
+        .into());
+    }
+    Ok(Reply {
+        text,
+        usage: st.usage,
+        finish_reason: st.finish_reason,
+        model: st.model,
+    })
+}
+
+fn timeout<D: Dialect>(settings: &ProviderSettings) -> LlmError {
+    LlmError::Timeout {
+        provider: D::NAME,
+        after: settings.read_timeout,
+    }
+}
+
+/// The message of an `{"error": ...}` object inside a 200 reply or stream event, if there is one.
+pub(crate) fn embedded_error(v: &Value) -> Option<String> {
+    let e = v.get("error")?;
+    if e.is_null() {
+        return None;
+    }
+    Some(describe_error(e))
+}
+
+fn describe_error(e: &Value) -> String {
+    match e {
+        Value::String(s) => s.clone(),
+        Value::Object(o) => {
+            let message = o
+                .get("message")
+                .and_then(Value::as_str)
+                .map(str::to_string)
+                .unwrap_or_else(|| e.to_string());
+            match o.get("type").and_then(Value::as_str) {
+                Some(t) if !message.contains(t) => format!("{message} ({t})"),
+                _ => message,
+            }
+        }
+        other => other.to_string(),
+    }
+}
+
+/// The provider's explanation in an error body: `error.message` (OpenAI, Anthropic, llama.cpp),
+/// `error` as a string (Ollama), `message` or `detail` (proxies), else the start of the body.
+fn error_message(body: &[u8], reason: Option<&str>) -> String {
+    if let Ok(v) = serde_json::from_slice::<Value>(body) {
+        if let Some(m) = embedded_error(&v) {
+            return m;
+        }
+        for key in ["message", "detail"] {
+            if let Some(m) = v.get(key).and_then(Value::as_str) {
+                return m.to_string();
+            }
+        }
+    }
+    let text = snippet(body);
+    if text.is_empty() {
+        reason.unwrap_or("no error message").to_string()
+    } else {
+        text
+    }
+}
+
+/// The first 300 characters of a body, for messages.
+fn snippet(body: &[u8]) -> String {
+    let text = String::from_utf8_lossy(body);
+    let text = text.trim();
+    match text.char_indices().nth(300) {
+        Some((i, _)) => format!("{}...", &text[..i]),
+        None => text.to_string(),
+    }
+}
+
+/// The longest prefix of `s` of at most `max` bytes that ends on a character boundary.
+fn truncate(s: &str, max: usize) -> &str {
+    if s.len() <= max {
+        return s;
+    }
+    let mut end = max;
+    while !s.is_char_boundary(end) {
+        end -= 1;
+    }
+    &s[..end]
+}
+
+/// An error with its causes ("error sending request: connection refused").
+fn chain(e: &dyn std::error::Error) -> String {
+    let mut out = e.to_string();
+    let mut cur = e.source();
+    while let Some(s) = cur {
+        let s_text = s.to_string();
+        if !out.contains(&s_text) {
+            out.push_str(": ");
+            out.push_str(&s_text);
+        }
+        cur = s.source();
+    }
+    out
+}
+
+/// Removes the API key from every message an error carries (providers echo bad keys back).
+fn redact(e: LlmError, key: Option<&Secret>) -> LlmError {
+    let Some(key) = key else { return e };
+    match e {
+        LlmError::Http {
+            provider,
+            status,
+            message,
+        } => LlmError::Http {
+            provider,
+            status,
+            message: key.redact(&message),
+        },
+        LlmError::Connect {
+            provider,
+            url,
+            message,
+        } => LlmError::Connect {
+            provider,
+            url: key.redact(&url),
+            message: key.redact(&message),
+        },
+        LlmError::Stream {
+            provider,
+            message,
+            partial,
+        } => LlmError::Stream {
+            provider,
+            message: key.redact(&message),
+            partial,
+        },
+        LlmError::Provider { provider, message } => LlmError::Provider {
+            provider,
+            message: key.redact(&message),
+        },
+        LlmError::BadResponse { provider, message } => LlmError::BadResponse {
+            provider,
+            message: key.redact(&message),
+        },
+        LlmError::Config(m) => LlmError::Config(key.redact(&m)),
+        other => other,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn error_messages_from_bodies() {
+        let openai = br#"{"error":{"message":"Incorrect API key","type":"invalid_request_error"}}"#;
+        assert_eq!(
+            error_message(openai, None),
+            "Incorrect API key (invalid_request_error)"
+        );
+        let anthropic =
+            br#"{"type":"error","error":{"type":"not_found_error","message":"model: x"}}"#;
+        assert_eq!(error_message(anthropic, None), "model: x (not_found_error)");
+        assert_eq!(
+            error_message(br#"{"error":"model not found"}"#, None),
+            "model not found"
+        );
+        assert_eq!(
+            error_message(b"<html>Bad Gateway</html>", None),
+            "<html>Bad Gateway</html>"
+        );
+        assert_eq!(error_message(b"", Some("Not Found")), "Not Found");
+        assert_eq!(truncate("h\u{e9}llo", 2), "h");
+    }
+}
