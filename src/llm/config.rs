@@ -176,9 +176,31 @@ fn read_file(path: &Path) -> Result<FileLlm, LlmError> {
             )))
         }
     };
-    let parsed: FileConfig = toml::from_str(&text)
-        .map_err(|e| LlmError::Config(format!("{}: {}", path.display(), e.to_string().trim())))?;
+    // Only the position and the message: toml's own rendering quotes the line, which may hold the key.
+    let parsed: FileConfig = toml::from_str(&text).map_err(|e| {
+        let (line, col) = match e.span() {
+            Some(span) => line_col(&text, span.start),
+            None => (1, 1),
+        };
+        LlmError::Config(format!(
+            "{}:{line}:{col}: {}",
+            path.display(),
+            e.message().trim()
+        ))
+    })?;
     Ok(parsed.llm)
+}
+
+/// 1-based line and column (in characters) of byte offset `at`.
+fn line_col(text: &str, at: usize) -> (usize, usize) {
+    let mut end = at.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    let before = &text[..end];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
 }
 
 fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
@@ -223,14 +245,18 @@ pub fn resolve(
         None => key.to_string(),
     };
 
+    let named = |p: &str, source: &str| {
+        p.parse::<ProviderKind>().map_err(|e| match e {
+            LlmError::Config(m) => LlmError::Config(format!("{source}: {m}")),
+            other => other,
+        })
+    };
     let kind = if let Some(p) = &explicit.provider {
         p.parse()?
     } else if let Some(p) = var("PDDL_FORGE_PROVIDER") {
-        p.parse()
-            .map_err(|e| LlmError::Config(format!("PDDL_FORGE_PROVIDER: {e}")))?
+        named(&p, "PDDL_FORGE_PROVIDER")?
     } else if let Some(p) = &file.provider {
-        p.parse()
-            .map_err(|e| LlmError::Config(format!("{}: {e}", file_where("provider"))))?
+        named(p, &file_where("provider"))?
     } else if explicit.api_key.is_some()
         || explicit.base_url.is_some()
         || OPENAI_HINTS.iter().any(|k| var(k).is_some())
