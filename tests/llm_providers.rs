@@ -627,3 +627,53 @@ async fn connection_refused_is_retried_then_reported() {
     }
     assert!(t.elapsed() < Duration::from_secs(3));
 }
+
+#[tokio::test]
+async fn calls_run_on_spawned_tasks() {
+    // The pipeline runs calls on their own tasks and forwards deltas over a channel.
+    let stream = format!("{}{OPENAI_TAIL}", openai_chunk("spawned"));
+    let server = MockServer::start(vec![Reply::sse(vec![stream.into_bytes()])]).await;
+    let p =
+        Arc::new(Provider::from_settings(&settings(ProviderKind::OpenAi, &server.base)).unwrap());
+    let (tx, mut rx) = tokio::sync::mpsc::unbounded_channel::<String>();
+    let task = tokio::spawn(async move {
+        let token = CancellationToken::new();
+        p.complete(
+            &request(true),
+            move |d| {
+                let _ = tx.send(d.to_string());
+            },
+            &token,
+        )
+        .await
+    });
+    let r = task.await.unwrap().unwrap();
+    assert_eq!(r.text, "spawned");
+    assert_eq!(rx.recv().await.as_deref(), Some("spawned"));
+}
+
+#[tokio::test]
+async fn a_retry_after_beyond_the_limit_is_not_waited_for() {
+    let server = MockServer::start(vec![
+        Reply::full(429, &[("Retry-After", "3600")], "slow down"),
+        openai_success(),
+    ])
+    .await;
+    let p = Provider::from_settings(&settings(ProviderKind::OpenAi, &server.base)).unwrap();
+    let t = Instant::now();
+    let (r, _) = run(&p, &request(false)).await;
+    match r {
+        Err(LlmError::Http {
+            status, message, ..
+        }) => {
+            assert_eq!(status, 429);
+            assert!(
+                message.contains("slow down") && message.contains("3600 s"),
+                "{message}"
+            );
+        }
+        other => panic!("expected HTTP 429, got {other:?}"),
+    }
+    assert!(t.elapsed() < Duration::from_secs(2));
+    assert_eq!(server.requests().len(), 1);
+}

@@ -119,7 +119,7 @@ pub(crate) async fn execute<D: Dialect>(
             return Err(error);
         }
         let Some(wait) = policy.delay(attempt, failure.retry_after) else {
-            return Err(error);
+            return Err(too_long_a_wait(error, failure.retry_after));
         };
         tokio::select! {
             biased;
@@ -330,6 +330,28 @@ async fn read_stream<D: Dialect>(
         finish_reason: st.finish_reason,
         model: st.model,
     })
+}
+
+/// The error of a call the server asked to retry only after longer than the policy allows.
+fn too_long_a_wait(e: LlmError, wait: Option<Duration>) -> LlmError {
+    match (e, wait) {
+        (
+            LlmError::Http {
+                provider,
+                status,
+                message,
+            },
+            Some(w),
+        ) => LlmError::Http {
+            provider,
+            status,
+            message: format!(
+                "{message} (the server asks to retry in {} s; not waiting that long)",
+                w.as_secs()
+            ),
+        },
+        (e, _) => e,
+    }
 }
 
 fn timeout<D: Dialect>(settings: &ProviderSettings) -> LlmError {
