@@ -84,7 +84,8 @@ pub struct ProviderSettings {
     pub base_url: String,
     pub api_key: Option<Secret>,
     pub connect_timeout: Duration,
-    /// Longest wait without any byte: before the reply headers and between body chunks.
+    /// Longest wait without any byte: before the reply headers and between body chunks. A non-streamed
+    /// reply sends nothing until the whole text is generated, so this bounds its generation time too.
     pub read_timeout: Duration,
     pub retry: RetryPolicy,
     /// Cap on the reply text (and, with a little room for JSON, on a non-streamed body).
