@@ -8,7 +8,8 @@
 //! - [`pddl`]: PDDL in and out: imports domain/problem files into the model, compiles a model to PDDL.
 //! - [`plan`]: step 4: grounding, the built-in planner, plan validation, reachability analysis, and
 //!   Fast Downward as a subprocess backend.
-//! - [`llm`]: prompt templates, the model's JSON Schema and the streaming protocol (providers to come).
+//! - [`llm`]: providers (OpenAI-compatible, Anthropic) with streaming, retries and configuration; prompt
+//!   templates; the model's JSON Schema for constrained output.
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //!

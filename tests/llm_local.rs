@@ -1,6 +1,8 @@
 //! Smoke test against a real OpenAI-compatible server (llama.cpp's, from
-//! `/work/shared/tools/local-llm.sh start`). Runs only when `PDDL_FORGE_LOCAL_LLM` holds the base URL,
-//! e.g. `PDDL_FORGE_LOCAL_LLM=http://127.0.0.1:8089/v1`; without it the test returns at once.
+//! `../shared/tools/local-llm.sh start`). It is `#[ignore]`d, so `cargo test` lists it as ignored rather
+//! than pretending it ran; run it with
+//! `PDDL_FORGE_LOCAL_LLM=http://127.0.0.1:8089/v1 cargo test --test llm_local -- --ignored`
+//! (without the variable it fails and says so).
 #![allow(clippy::unwrap_used)]
 
 use std::time::Duration;
@@ -11,7 +13,12 @@ use pddl_forge::llm::{
 use serde_json::json;
 
 fn local() -> Option<Provider> {
-    let base = std::env::var("PDDL_FORGE_LOCAL_LLM").ok()?;
+    let base = std::env::var("PDDL_FORGE_LOCAL_LLM").ok();
+    assert!(
+        base.is_some(),
+        "set PDDL_FORGE_LOCAL_LLM to the local server's base URL (see the module doc)"
+    );
+    let base = base?;
     let mut s = ProviderSettings::new(ProviderKind::OpenAi, base, "local");
     s.read_timeout = Duration::from_secs(120);
     s.retry.max_attempts = 2;
@@ -19,6 +26,7 @@ fn local() -> Option<Provider> {
 }
 
 #[tokio::test]
+#[ignore = "needs a real llama.cpp server: PDDL_FORGE_LOCAL_LLM=URL cargo test --test llm_local -- --ignored"]
 async fn real_server_streams_and_honours_a_schema() {
     let Some(p) = local() else {
         eprintln!("PDDL_FORGE_LOCAL_LLM is not set: skipped");
