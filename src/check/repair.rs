@@ -27,7 +27,7 @@ use serde::Serialize;
 use std::collections::{HashMap, HashSet};
 
 /// One change made by [`repair`].
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 pub struct Edit {
     /// The diagnostic code this edit resolves.
     pub code: Code,

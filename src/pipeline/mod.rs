@@ -1,6 +1,24 @@
-//! The pipeline engine (issue 4): steps 1–4 as a state machine, iteration history, metrics, sessions.
+//! The pipeline engine (issue 4): steps 1–4 as a state machine over a crash-safe session journal.
 //!
-//! So far: `journal` (the crash-safe append-only session journal) and `scenario` (the five ready goals).
+//! - `event`: journal events; `state`: the run state as a pure fold over them, and the pure decision of
+//!   what to do next; `engine`: performs those decisions (LLM calls, reviews, repairs, planning).
+//! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
+//! - `metrics`: the paper's Table II per run (`report.json`); `journal`: the append-only session file.
+//! - `scenario`: the paper's five ready goals.
 
+pub mod backend;
+pub mod engine;
+pub mod event;
 pub mod journal;
+pub mod metrics;
+pub mod prompts;
 pub mod scenario;
+pub mod state;
+
+pub use backend::{Backend, Demo, Script};
+pub use engine::{
+    Decision, Engine, EngineError, EngineOptions, Planner, Progress, Review, ReviewRequest,
+};
+pub use event::{Event, Origin, PlanSummary, Step, Verdict};
+pub use metrics::RunReport;
+pub use state::{Next, Pending, RunConfig, RunState};

@@ -1,0 +1,104 @@
+//! The paper's Table II metrics for one run (`report.json`), computed from the run state.
+
+use super::event::Step;
+use super::state::RunState;
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// One run's row of Table II, plus the error counts per Table I kind.
+#[derive(Clone, Debug, Serialize, PartialEq)]
+pub struct RunReport {
+    pub goal: String,
+    pub scenario: Option<String>,
+    pub provider: String,
+    pub model: String,
+    /// True for the offline demo provider: the figures below are a scripted replay, not a live model.
+    pub scripted_replay: bool,
+    pub action_count: usize,
+    pub step1_seconds: f64,
+    pub step2_seconds: f64,
+    /// All correction calls of step 3 (and step-4 feedback calls).
+    pub step3_seconds: f64,
+    pub step3_mean_iteration_seconds: Option<f64>,
+    pub step4_seconds: f64,
+    pub initial_error_count: Option<usize>,
+    pub correction_iterations: usize,
+    /// Zero errors within the iteration limit.
+    pub completed: bool,
+    pub goal_reachable: bool,
+    pub plan_length: Option<usize>,
+    pub involved_actions_rate: Option<f64>,
+    pub unused_actions: Vec<String>,
+    pub verdict: Option<String>,
+    pub final_error_count: Option<usize>,
+    pub final_warning_count: Option<usize>,
+    /// Table I kinds of the initial model's errors.
+    pub initial_errors_by_kind: BTreeMap<String, usize>,
+    /// Table I kinds over every proposal of the run.
+    pub errors_by_kind: BTreeMap<String, usize>,
+    pub error_count_per_iteration: Vec<usize>,
+    pub input_tokens: u64,
+    pub output_tokens: u64,
+    pub llm_calls: usize,
+    pub reason: String,
+}
+
+fn by_kind<'a>(
+    diags: impl Iterator<Item = &'a crate::diagnostic::Diagnostic>,
+) -> BTreeMap<String, usize> {
+    let mut m = BTreeMap::new();
+    for d in diags.filter(|d| d.is_error()) {
+        *m.entry(d.kind.clone()).or_insert(0) += 1;
+    }
+    m
+}
+
+impl RunReport {
+    pub fn of(s: &RunState) -> RunReport {
+        let secs = s.step_seconds();
+        let get = |k: Step| secs.get(&k).copied().unwrap_or(0.0);
+        let corrections: Vec<f64> = s
+            .calls
+            .iter()
+            .filter(|c| matches!(c.step, Some(Step::Correct | Step::Feedback)))
+            .map(|c| c.seconds)
+            .collect();
+        let (input_tokens, output_tokens) = s.tokens();
+        let plan = s.plan.as_ref();
+        RunReport {
+            goal: s.goal.clone(),
+            scenario: s.scenario.clone(),
+            provider: s.provider.clone(),
+            model: s.model_name.clone(),
+            scripted_replay: s.provider == "demo",
+            action_count: s.current.as_ref().map_or(0, |c| c.model.actions.len()),
+            step1_seconds: get(Step::Plan),
+            step2_seconds: get(Step::Model),
+            step3_seconds: corrections.iter().sum(),
+            step3_mean_iteration_seconds: (!corrections.is_empty())
+                .then(|| corrections.iter().sum::<f64>() / corrections.len() as f64),
+            step4_seconds: plan.map_or(0.0, |p| p.seconds),
+            initial_error_count: s.initial_errors,
+            correction_iterations: s.iterations,
+            completed: s.finished.as_ref().is_some_and(|(c, _)| *c),
+            goal_reachable: plan.is_some_and(|p| p.goal_reachable),
+            plan_length: plan.filter(|p| p.status == "solved").map(|p| p.plan.len()),
+            involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
+            unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
+            verdict: plan.map(|p| p.verdict.clone()),
+            final_error_count: s.current.as_ref().map(|c| c.errors()),
+            final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),
+            initial_errors_by_kind: by_kind(s.initial_diagnostics.iter()),
+            errors_by_kind: by_kind(s.timeline.iter().flat_map(|i| i.diagnostics.iter())),
+            error_count_per_iteration: s.timeline.iter().map(|i| i.errors).collect(),
+            input_tokens,
+            output_tokens,
+            llm_calls: s.calls.len(),
+            reason: s
+                .finished
+                .as_ref()
+                .map(|(_, r)| r.clone())
+                .unwrap_or_default(),
+        }
+    }
+}

@@ -1,0 +1,160 @@
+//! Builds each step's prompt from the run state: the goal, the plan text, the current model, and every
+//! diagnostic with its location, message and suggestion (what the paper sends back in step 3.2).
+
+use super::event::{PlanSummary, Step};
+use super::state::RunState;
+use crate::diagnostic::Diagnostic;
+use crate::llm::prompt::{PromptError, Template};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// The model format as the LLM is told about it (step 2's `{{format}}`).
+pub const MODEL_FORMAT: &str = r#"{
+  "domain": "gripper",
+  "types": ["ROOM", "BALL", "GRIPPER", "SMALL_BALL: BALL"],
+  "constants": [],
+  "predicates": ["at_robby(room: ROOM)", "at(ball: BALL, room: ROOM)", "free(gripper: GRIPPER)",
+                 "carry(ball: BALL, gripper: GRIPPER)"],
+  "actions": [
+    {"signature": "pick(ball: BALL, room: ROOM, gripper: GRIPPER)",
+     "description": "the robot picks up a ball in its room with a free gripper",
+     "preconditions": ["at(ball, room)", "at_robby(room)", "free(gripper)"],
+     "effects": ["carry(ball, gripper)", "not at(ball, room)", "not free(gripper)"]}
+  ],
+  "problem": {
+    "name": "gripper-1",
+    "objects": ["rooma: ROOM", "roomb: ROOM", "ball1: BALL", "left: GRIPPER"],
+    "init": ["at_robby(rooma)", "at(ball1, rooma)", "free(left)"],
+    "goal": ["at(ball1, roomb)"]
+  }
+}
+- "types": upper-case names; "CHILD: PARENT" declares a subtype.
+- "constants": objects usable inside actions, as "name: TYPE".
+- "predicates": "name(param: TYPE, ...)".
+- "actions": "signature" is "name(param: TYPE, ...)"; "preconditions" and "effects" are literals
+  "name(arg, ...)" over the action's parameters, negated as "not name(arg, ...)"; equality as "a == b" or "a != b".
+- "problem": "objects" as "name: TYPE"; "init" and "goal" are literals over the objects."#;
+
+/// Longest reply text quoted back to the LLM when it could not be read.
+const MAX_QUOTED: usize = 20_000;
+
+/// Renders diagnostics as a numbered list: code, location, message, suggestion.
+pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    for (i, d) in diags.iter().enumerate() {
+        out.push_str(&format!(
+            "{}. {} [{}] at {}: {}\n   Suggestion: {}\n",
+            i + 1,
+            d.severity,
+            d.code,
+            d.location(),
+            d.message,
+            d.suggestion
+        ));
+    }
+    out
+}
+
+fn quoted(raw: &str) -> String {
+    if raw.len() <= MAX_QUOTED {
+        return raw.to_string();
+    }
+    let mut end = MAX_QUOTED;
+    while !raw.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!(
+        "{}\n[... {} more bytes cut ...]",
+        &raw[..end],
+        raw.len() - end
+    )
+}
+
+fn plan_result(p: &PlanSummary) -> String {
+    let mut s = format!(
+        "{} planner: {} — {}\nVerdict: {}\n",
+        p.planner, p.status, p.message, p.verdict_text
+    );
+    if !p.plan.is_empty() {
+        s.push_str("Plan:\n");
+        for step in &p.plan {
+            s.push_str(&format!("  {step}\n"));
+        }
+    }
+    if let Some(r) = p.involved_actions_rate {
+        s.push_str(&format!(
+            "Actions involved in the plan: {:.0}%\n",
+            r * 100.0
+        ));
+    }
+    s
+}
+
+/// The full prompt text for `step` in the current state.
+pub fn build(
+    step: Step,
+    state: &RunState,
+    prompts_dir: Option<&Path>,
+) -> Result<String, PromptError> {
+    let t = Template::load(step.prompt_step(), prompts_dir)?;
+    let mut v: BTreeMap<&str, String> = BTreeMap::new();
+    match step {
+        Step::Plan => {
+            v.insert("goal", state.goal.clone());
+        }
+        Step::Model => {
+            v.insert("format", MODEL_FORMAT.to_string());
+            let mut plan = state.plan_text.clone().unwrap_or_default();
+            if let Some((raw, diags)) = &state.unreadable {
+                plan.push_str(&format!(
+                    "\n\nYour previous answer could not be used:\n{}\nPrevious answer:\n{}\n",
+                    render_diagnostics(diags),
+                    quoted(raw)
+                ));
+            }
+            v.insert("plan", plan);
+        }
+        Step::Correct => {
+            let (model, mut diags) = match &state.current {
+                Some(c) => (c.json.clone(), c.diagnostics.clone()),
+                None => (String::new(), Vec::new()),
+            };
+            let mut model = model;
+            if let Some((raw, read_diags)) = &state.unreadable {
+                model.push_str(&format!(
+                    "\n(Your last answer could not be read, so the model above is the last one that could. \
+                     Your last answer was:)\n{}\n",
+                    quoted(raw)
+                ));
+                diags.splice(0..0, read_diags.iter().cloned());
+            }
+            let mut list = render_diagnostics(&diags);
+            if let Some(note) = &state.note {
+                list.push_str(&format!("\nA human reviewer adds: {note}\n"));
+            }
+            v.insert("model", model);
+            v.insert("count", diags.len().to_string());
+            v.insert("diagnostics", list);
+        }
+        Step::Feedback => {
+            let model = state
+                .current
+                .as_ref()
+                .map(|c| c.json.clone())
+                .unwrap_or_default();
+            let (result, findings) = match &state.plan {
+                Some(p) => (plan_result(p), p.findings.clone()),
+                None => ("not run".to_string(), Vec::new()),
+            };
+            let mut list = render_diagnostics(&findings);
+            if let Some(note) = &state.note {
+                list.push_str(&format!("\nA human reviewer adds: {note}\n"));
+            }
+            v.insert("model", model);
+            v.insert("plan_result", result);
+            v.insert("count", findings.len().to_string());
+            v.insert("findings", list);
+        }
+    }
+    t.render(&v)
+}

@@ -1,0 +1,403 @@
+//! The pipeline engine end to end on scripted replies (no network): convergence, a loop that never
+//! converges, unreadable replies, human decisions, repairs, reachability feedback, crash and resume.
+#![allow(clippy::unwrap_used)]
+
+use pddl_forge::pipeline::{
+    Backend, Decision, Demo, Engine, EngineOptions, Event, Origin, Pending, Progress, Review,
+    RunConfig, Script,
+};
+use std::path::Path;
+use std::time::Duration;
+use tokio::sync::mpsc;
+
+const CLEAN: &str = include_str!("fixtures/models/gripper.json");
+const BROKEN: &str = include_str!("fixtures/models/gripper-llm-mistakes.json");
+
+/// A model with one remaining error: `move` has an untyped parameter.
+fn one_error() -> String {
+    CLEAN.replace("move(from: ROOM, to: ROOM)", "move(from: ROOM, to)")
+}
+
+fn script(corrections: Vec<String>) -> Script {
+    Script {
+        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop\nConstraints: ...".into(),
+        model: BROKEN.into(),
+        corrections,
+        feedback: vec![],
+    }
+}
+
+fn demo(s: Script) -> Backend {
+    Backend::Demo(Demo {
+        script: s,
+        chunk_delay: Duration::ZERO,
+    })
+}
+
+fn opts(max_iterations: usize) -> EngineOptions {
+    EngineOptions {
+        config: RunConfig {
+            max_iterations,
+            ..RunConfig::default()
+        },
+        ..EngineOptions::default()
+    }
+}
+
+fn events(dir: &Path) -> Vec<Event> {
+    pddl_forge::pipeline::journal::replay(dir)
+        .unwrap()
+        .events
+        .into_iter()
+        .map(|v| serde_json::from_value(v).unwrap())
+        .collect()
+}
+
+#[tokio::test]
+async fn a_converging_run_writes_every_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(
+        dir.path(),
+        demo(script(vec![one_error(), CLEAN.into()])),
+        opts(15),
+        "carry balls",
+        None,
+    )
+    .unwrap();
+    let r = e.run().await.unwrap();
+    assert!(r.completed, "{r:?}");
+    assert_eq!(r.initial_error_count, Some(8));
+    assert_eq!(r.correction_iterations, 2);
+    assert_eq!(r.error_count_per_iteration, vec![8, 1, 0]);
+    assert!(r.goal_reachable);
+    assert_eq!(r.involved_actions_rate, Some(1.0));
+    assert_eq!(r.action_count, 3);
+    assert!(r.scripted_replay);
+    assert_eq!(r.initial_errors_by_kind.get("Missing Type"), Some(&1));
+    for f in [
+        "model.json",
+        "domain.pddl",
+        "problem.pddl",
+        "plan.txt",
+        "report.json",
+        "journal.jsonl",
+    ] {
+        assert!(dir.path().join(f).exists(), "{f} missing");
+    }
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["completed"], true);
+    // The correction prompt carried the model and each diagnostic with its suggestion.
+    let prompts: Vec<String> = events(dir.path())
+        .into_iter()
+        .filter_map(|e| match e {
+            Event::PromptSent {
+                step: pddl_forge::pipeline::Step::Correct,
+                prompt,
+                ..
+            } => Some(prompt),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(prompts.len(), 2);
+    assert!(
+        prompts[0].contains("[untyped-parameter] at /actions/0/signature"),
+        "{}",
+        prompts[0]
+    );
+    assert!(prompts[0].contains("Suggestion: Add the type of the parameter 'to'"));
+    assert!(prompts[0].contains("\"domain\": \"gripper\""));
+    // A second run in the same directory is refused (resume instead).
+    assert!(Engine::start(dir.path(), demo(script(vec![])), opts(15), "x", None).is_err());
+}
+
+#[tokio::test]
+async fn a_run_that_never_converges_stops_at_the_limit() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(
+        dir.path(),
+        demo(script(vec![one_error()])),
+        opts(3),
+        "carry balls",
+        None,
+    )
+    .unwrap();
+    let r = e.run().await.unwrap();
+    assert!(!r.completed);
+    assert_eq!(r.correction_iterations, 3);
+    assert_eq!(r.final_error_count, Some(1));
+    assert!(r.reason.contains("iteration limit of 3"), "{}", r.reason);
+    assert!(
+        !dir.path().join("domain.pddl").exists(),
+        "a model with errors is not compiled"
+    );
+    assert!(dir.path().join("model.json").exists());
+}
+
+#[tokio::test]
+async fn unreadable_replies_are_recorded_and_fed_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let truncated = CLEAN[..CLEAN.len() / 2].to_string();
+    let s = Script {
+        model: "I am sorry, I cannot produce JSON today.".into(),
+        corrections: vec![truncated, String::new(), CLEAN.into()],
+        ..script(vec![])
+    };
+    let mut e = Engine::start(dir.path(), demo(s), opts(15), "carry balls", None).unwrap();
+    let r = e.run().await.unwrap();
+    assert!(r.completed, "{r:?}");
+    let ev = events(dir.path());
+    let unreadable = ev
+        .iter()
+        .filter(|e| matches!(e, Event::ModelProposed { model: None, .. }))
+        .count();
+    assert_eq!(
+        unreadable, 3,
+        "the step-2 prose, the truncated JSON and the empty reply"
+    );
+    assert_eq!(r.correction_iterations, 3);
+    // The step-2 reply was re-asked with the reason it failed.
+    let second_model_prompt = ev
+        .iter()
+        .filter_map(|e| match e {
+            Event::PromptSent {
+                step: pddl_forge::pipeline::Step::Model,
+                prompt,
+                ..
+            } => Some(prompt.clone()),
+            _ => None,
+        })
+        .nth(1)
+        .unwrap();
+    assert!(
+        second_model_prompt.contains("could not be used")
+            && second_model_prompt.contains("cannot produce JSON")
+    );
+}
+
+#[tokio::test]
+async fn human_review_accepts_rejects_and_edits() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tx, mut rx) = mpsc::unbounded_channel();
+    let mut e = Engine::start(
+        dir.path(),
+        demo(script(vec![one_error()])),
+        opts(15),
+        "carry balls",
+        None,
+    )
+    .unwrap()
+    .with_review(Review::Ask(tx));
+    let reviewer = tokio::spawn(async move {
+        let mut seen = Vec::new();
+        while let Some(req) = rx.recv().await {
+            let d = match (&req.pending, seen.len()) {
+                (Pending::PlanText(t), _) => Decision::Replace(format!("{t}\n(edited by a human)")),
+                (Pending::Model { .. }, 1) => Decision::Accept,
+                (Pending::Model { .. }, 2) => Decision::Reject {
+                    note: Some("keep the move action".into()),
+                    ask_again: true,
+                },
+                (Pending::Model { .. }, _) => Decision::Replace(CLEAN.to_string()),
+            };
+            seen.push(format!("{:?}", std::mem::discriminant(&req.pending)));
+            req.reply.send(d).unwrap();
+        }
+        seen.len()
+    });
+    let r = e.run().await.unwrap();
+    drop(e);
+    assert!(r.completed, "{r:?}");
+    assert_eq!(reviewer.await.unwrap(), 4);
+    let ev = events(dir.path());
+    assert!(ev.iter().any(|e| matches!(e, Event::PlanTextAccepted { edited: true, text } if text.contains("edited by a human"))));
+    assert!(ev.iter().any(|e| matches!(
+        e,
+        Event::ModelProposed {
+            origin: Origin::Edit,
+            ..
+        }
+    )));
+    let note_prompt = ev
+        .iter()
+        .filter_map(|e| match e {
+            Event::PromptSent { prompt, .. } if prompt.contains("keep the move action") => Some(()),
+            _ => None,
+        })
+        .count();
+    assert_eq!(
+        note_prompt, 1,
+        "the rejection note went into the next prompt"
+    );
+}
+
+#[tokio::test]
+async fn deterministic_repairs_run_before_an_llm_call() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut o = opts(15);
+    o.config.repairs = true;
+    let mut e = Engine::start(
+        dir.path(),
+        demo(script(vec![CLEAN.into()])),
+        o,
+        "carry balls",
+        None,
+    )
+    .unwrap();
+    let r = e.run().await.unwrap();
+    assert!(r.completed);
+    let ev = events(dir.path());
+    let repair = ev.iter().find_map(|e| match e {
+        Event::ModelProposed {
+            origin: Origin::Repair,
+            edits,
+            diagnostics,
+            ..
+        } => Some((edits.len(), diagnostics.clone())),
+        _ => None,
+    });
+    let (edits, diags) = repair.expect("a repair proposal");
+    assert!(
+        edits >= 2,
+        "wrong-type-form and the duplicate predicate at least"
+    );
+    assert!(!diags.iter().any(|d| d.code.as_str() == "wrong-type-form"));
+}
+
+#[tokio::test]
+async fn reachability_feedback_goes_back_to_the_llm() {
+    let dir = tempfile::tempdir().unwrap();
+    // Clean, but with an action nobody needs (unused in the plan): feedback removes it.
+    let extra = CLEAN.replace(
+        "\"actions\": [",
+        "\"actions\": [{\"signature\": \"spin(room: ROOM)\", \"preconditions\": [\"at_robby(room)\"], \"effects\": [\"at_robby(room)\"]}, ",
+    );
+    let s = Script {
+        model: extra,
+        feedback: vec![CLEAN.into()],
+        ..script(vec![])
+    };
+    let mut o = opts(15);
+    o.config.reachability_feedback = true;
+    let mut e = Engine::start(dir.path(), demo(s), o, "carry balls", None).unwrap();
+    let r = e.run().await.unwrap();
+    assert!(r.completed);
+    assert_eq!(r.action_count, 3);
+    assert_eq!(r.involved_actions_rate, Some(1.0));
+    let ev = events(dir.path());
+    let fb = ev.iter().find_map(|e| match e {
+        Event::PromptSent {
+            step: pddl_forge::pipeline::Step::Feedback,
+            prompt,
+            ..
+        } => Some(prompt.clone()),
+        _ => None,
+    });
+    assert!(fb.expect("a feedback prompt").contains("spin"));
+}
+
+#[tokio::test]
+async fn a_run_killed_at_any_event_resumes_to_the_same_result() {
+    // Reference run.
+    let reference = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(
+        reference.path(),
+        demo(script(vec![one_error(), CLEAN.into()])),
+        opts(15),
+        "carry balls",
+        None,
+    )
+    .unwrap();
+    let expected = e.run().await.unwrap();
+    drop(e);
+    let full = std::fs::read(reference.path().join("journal.jsonl")).unwrap();
+    let lines: Vec<usize> = full
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| **b == b'\n')
+        .map(|(i, _)| i + 1)
+        .collect();
+    // Cut the journal after each complete event, and in the middle of the next one (a torn write).
+    for (k, &end) in lines.iter().enumerate().take(lines.len() - 1) {
+        let dir = tempfile::tempdir().unwrap();
+        let torn = (end + lines[k + 1]) / 2;
+        std::fs::write(dir.path().join("journal.jsonl"), &full[..torn]).unwrap();
+        let mut e = Engine::resume(
+            dir.path(),
+            demo(script(vec![one_error(), CLEAN.into()])),
+            opts(15),
+        )
+        .unwrap();
+        let got = e.run().await.unwrap();
+        assert_eq!(
+            got.error_count_per_iteration, expected.error_count_per_iteration,
+            "cut after event {k}"
+        );
+        assert_eq!(got.completed, expected.completed);
+        assert_eq!(
+            got.correction_iterations, expected.correction_iterations,
+            "cut after event {k}"
+        );
+        assert_eq!(
+            std::fs::read_to_string(dir.path().join("plan.txt")).unwrap(),
+            std::fs::read_to_string(reference.path().join("plan.txt")).unwrap()
+        );
+    }
+}
+
+#[tokio::test]
+async fn progress_streams_text_and_events() {
+    let dir = tempfile::tempdir().unwrap();
+    let (tx, mut rx) = mpsc::unbounded_channel();
+    let mut e = Engine::start(
+        dir.path(),
+        demo(script(vec![CLEAN.into()])),
+        opts(15),
+        "carry balls",
+        None,
+    )
+    .unwrap()
+    .with_progress(tx);
+    e.run().await.unwrap();
+    drop(e);
+    let mut deltas = String::new();
+    let mut n_events = 0;
+    while let Ok(p) = rx.try_recv() {
+        match p {
+            Progress::Delta {
+                step: pddl_forge::pipeline::Step::Plan,
+                text,
+            } => deltas.push_str(&text),
+            Progress::Event(_) => n_events += 1,
+            _ => {}
+        }
+    }
+    assert!(deltas.starts_with("Initial state"), "{deltas}");
+    assert!(n_events > 5);
+}
+
+#[tokio::test]
+async fn cancellation_leaves_a_resumable_session() {
+    let dir = tempfile::tempdir().unwrap();
+    let cancel = pddl_forge::llm::CancellationToken::new();
+    let slow = Backend::Demo(Demo {
+        script: script(vec![CLEAN.into()]),
+        chunk_delay: Duration::from_millis(20),
+    });
+    let mut e = Engine::start(dir.path(), slow, opts(15), "carry balls", None)
+        .unwrap()
+        .with_cancel(cancel.clone());
+    let c2 = cancel.clone();
+    tokio::spawn(async move {
+        tokio::time::sleep(Duration::from_millis(100)).await;
+        c2.cancel();
+    });
+    assert!(matches!(
+        e.run().await,
+        Err(pddl_forge::pipeline::EngineError::Cancelled)
+    ));
+    drop(e);
+    let mut e = Engine::resume(dir.path(), demo(script(vec![CLEAN.into()])), opts(15)).unwrap();
+    assert!(e.run().await.unwrap().completed);
+}
