@@ -52,7 +52,7 @@ pub enum Pending {
     Model {
         iteration: usize,
         origin: Origin,
-        current: Current,
+        current: Box<Current>,
     },
 }
 
@@ -271,7 +271,7 @@ impl RunState {
                         self.pending = Some(Pending::Model {
                             iteration: *iteration,
                             origin: *origin,
-                            current: cur,
+                            current: Box::new(cur),
                         });
                     }
                     None => {
@@ -297,7 +297,7 @@ impl RunState {
                 }
                 match verdict {
                     Verdict::Accept => {
-                        self.current = Some(current);
+                        self.current = Some(*current);
                         self.repaired_current = origin == Origin::Repair;
                         self.note = None;
                         self.ask_again = false;
