@@ -4,11 +4,14 @@
 //! (errors found, no plan, invalid plan), 2 the input could not be used (unreadable, wrong shape).
 
 mod analyze;
+mod bench;
 mod check;
 mod compile;
 mod import;
 mod input;
 mod plan;
+mod provider_args;
+mod run;
 mod task_input;
 mod validate;
 
@@ -98,6 +101,38 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t)]
         format: Format,
     },
+    /// Run steps 1–4 headless (every proposal accepted) and write the session to --out.
+    Run {
+        /// One of the paper's scenarios: gripper, pizza, logistics, household, tyreworld.
+        #[arg(long, conflicts_with = "goal")]
+        scenario: Option<String>,
+        /// A goal in your own words.
+        #[arg(long)]
+        goal: Option<String>,
+        /// Session directory: journal, model.json, domain.pddl, problem.pddl, plan.txt, report.json.
+        #[arg(long, required_unless_present = "resume")]
+        out: Option<PathBuf>,
+        /// Continue the run journaled in this directory from its last complete event.
+        #[arg(long, conflicts_with_all = ["scenario", "goal", "out"])]
+        resume: Option<PathBuf>,
+        #[command(flatten)]
+        provider: provider_args::ProviderArgs,
+        #[command(flatten)]
+        engine: provider_args::EngineArgs,
+    },
+    /// Repeat `run` per scenario and print the paper's Table II and Table I rates.
+    Bench {
+        #[arg(long, default_value = "gripper,pizza,logistics,household,tyreworld")]
+        scenarios: String,
+        #[arg(long, default_value_t = 5)]
+        runs: usize,
+        #[arg(long)]
+        out: PathBuf,
+        #[command(flatten)]
+        provider: provider_args::ProviderArgs,
+        #[command(flatten)]
+        engine: provider_args::EngineArgs,
+    },
     /// Check a plan step by step: DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN.
     Validate {
         #[arg(required = true, num_args = 2..=3, value_name = "DOMAIN.pddl PROBLEM.pddl PLAN | MODEL.json PLAN")]
@@ -134,5 +169,37 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             format,
         } => analyze::run(&files, planner, timeout, format),
         Command::Validate { files, format } => validate::run(&files, format),
+        Command::Run {
+            scenario,
+            goal,
+            out,
+            resume,
+            provider,
+            engine,
+        } => runtime()?.block_on(async {
+            let args = run::RunArgs {
+                scenario: scenario.as_deref(),
+                goal: goal.as_deref(),
+                out: out.as_deref(),
+                resume: resume.as_deref(),
+                provider: &provider,
+                engine: &engine,
+                quiet: false,
+            };
+            Ok(run::execute(args).await?.0)
+        }),
+        Command::Bench {
+            scenarios,
+            runs,
+            out,
+            provider,
+            engine,
+        } => runtime()?.block_on(bench::run(&scenarios, runs, &out, &provider, &engine)),
     }
+}
+
+fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {
+    Ok(tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()?)
 }

@@ -1,0 +1,123 @@
+//! Provider and engine flags shared by `run`, `bench` and the TUI, and how they become a backend.
+
+use clap::Args;
+use pddl_forge::llm::config::resolve_from_environment;
+use pddl_forge::llm::{Overrides, Provider, ProviderKind};
+use pddl_forge::pipeline::{Backend, Demo, EngineOptions, Planner, RunConfig, Script};
+use std::path::PathBuf;
+use std::time::Duration;
+
+#[derive(Args, Debug, Clone, Default)]
+pub struct ProviderArgs {
+    /// openai (any OpenAI-compatible server), anthropic, or demo (offline scripted replay). Default:
+    /// inferred from the configuration; demo when nothing is configured.
+    #[arg(long)]
+    pub provider: Option<String>,
+    /// Model name sent to the provider.
+    #[arg(long)]
+    pub model: Option<String>,
+    /// Base URL of the API (e.g. http://127.0.0.1:8080/v1 for a llama.cpp server).
+    #[arg(long)]
+    pub base_url: Option<String>,
+    /// Seconds to wait for a connection.
+    #[arg(long)]
+    pub connect_timeout: Option<f64>,
+    /// Seconds without any received byte before a call fails.
+    #[arg(long)]
+    pub read_timeout: Option<f64>,
+    /// Retries after a failed call (429, 5xx, connection errors).
+    #[arg(long)]
+    pub max_retries: Option<u32>,
+}
+
+#[derive(Args, Debug, Clone)]
+pub struct EngineArgs {
+    /// Correction iterations allowed (the paper uses 15).
+    #[arg(long, default_value_t = 15)]
+    pub max_iterations: usize,
+    /// Feed step-4 findings (unreachable goals, unused actions) back to the LLM.
+    #[arg(long)]
+    pub reachability_feedback: bool,
+    /// Apply deterministic repairs before spending an LLM call.
+    #[arg(long)]
+    pub repairs: bool,
+    /// Planner for step 4.
+    #[arg(long, value_enum, default_value_t)]
+    pub planner: super::PlannerChoice,
+    /// Planner time limit in seconds.
+    #[arg(long, default_value_t = 30.0)]
+    pub plan_timeout: f64,
+    /// Directory with prompt templates overriding the embedded ones (same file names as `prompts/`).
+    #[arg(long)]
+    pub prompts: Option<PathBuf>,
+    /// Do not ask for schema-constrained JSON output.
+    #[arg(long)]
+    pub no_structured_output: bool,
+}
+
+impl EngineArgs {
+    pub fn options(&self) -> anyhow::Result<EngineOptions> {
+        let planner = match self.planner {
+            super::PlannerChoice::Builtin => Planner::Builtin,
+            super::PlannerChoice::FastDownward => Planner::FastDownward(
+                pddl_forge::plan::fast_downward::find_driver().ok_or_else(|| {
+                    anyhow::anyhow!(
+                        "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py"
+                    )
+                })?,
+            ),
+        };
+        if let Some(dir) = &self.prompts {
+            for step in pddl_forge::llm::prompt::Step::ALL {
+                pddl_forge::llm::prompt::Template::load(step, Some(dir))?;
+            }
+        }
+        Ok(EngineOptions {
+            config: RunConfig {
+                max_iterations: self.max_iterations,
+                repairs: self.repairs,
+                reachability_feedback: self.reachability_feedback,
+            },
+            prompts_dir: self.prompts.clone(),
+            planner,
+            plan_timeout: Duration::from_secs_f64(self.plan_timeout.max(0.001)),
+            structured_output: !self.no_structured_output,
+            ..EngineOptions::default()
+        })
+    }
+}
+
+fn secs(s: Option<f64>) -> Option<Duration> {
+    s.filter(|v| v.is_finite() && *v > 0.0)
+        .map(Duration::from_secs_f64)
+}
+
+/// The backend the flags, environment and config file select. API keys come only from the
+/// environment or the config file (a flag would leak into shell history and process lists).
+pub fn backend(
+    args: &ProviderArgs,
+    scenario: Option<&str>,
+) -> anyhow::Result<(Backend, Option<String>)> {
+    let overrides = Overrides {
+        provider: args.provider.clone(),
+        model: args.model.clone(),
+        base_url: args.base_url.clone(),
+        connect_timeout: secs(args.connect_timeout),
+        read_timeout: secs(args.read_timeout),
+        max_retries: args.max_retries,
+        ..Overrides::default()
+    };
+    let settings = resolve_from_environment(&overrides)?;
+    if settings.kind == ProviderKind::Demo {
+        let (name, note) = match scenario.and_then(Script::shipped).map(|s| (scenario, s)) {
+            Some((Some(n), s)) => return Ok((Backend::Demo(Demo::new(s)), Some(format!(
+                "demo provider: replaying the scripted '{n}' run shipped with pddl-forge (not a live model)"
+            )))),
+            _ => ("gripper", "demo provider: no live model is configured; replaying the scripted 'gripper' run (it does not follow your goal). Set OPENAI_API_KEY, ANTHROPIC_API_KEY or --base-url for a live model."),
+        };
+        let script = Script::shipped(name)
+            .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
+        return Ok((Backend::Demo(Demo::new(script)), Some(note.to_string())));
+    }
+    Ok((Backend::Live(Provider::from_settings(&settings)?), None))
+}

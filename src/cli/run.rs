@@ -1,0 +1,168 @@
+//! `pddl-forge run`: steps 1–4 headless, every proposal accepted automatically, progress on stderr.
+
+use super::provider_args::{backend, EngineArgs, ProviderArgs};
+use super::{EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::pipeline::scenario::{names, scenario};
+use pddl_forge::pipeline::{Engine, Event, Progress, RunReport};
+use std::path::Path;
+use tokio::sync::mpsc;
+
+pub struct RunArgs<'a> {
+    pub scenario: Option<&'a str>,
+    pub goal: Option<&'a str>,
+    pub out: Option<&'a Path>,
+    pub resume: Option<&'a Path>,
+    pub provider: &'a ProviderArgs,
+    pub engine: &'a EngineArgs,
+    pub quiet: bool,
+}
+
+/// Describes a journaled event in one line for the progress log (None: not worth a line).
+pub fn describe(e: &Event) -> Option<String> {
+    Some(match e {
+        Event::RunStarted {
+            provider,
+            model,
+            goal,
+            ..
+        } => format!("run started with {provider} ({model}): {goal}"),
+        Event::ResponseReceived {
+            step,
+            seconds,
+            output_tokens,
+            attempts,
+            ..
+        } => {
+            let retries = if *attempts > 1 {
+                format!(", {} attempts", attempts)
+            } else {
+                String::new()
+            };
+            format!(
+                "{}: reply in {seconds:.1} s ({output_tokens} tokens{retries})",
+                step.label()
+            )
+        }
+        Event::LlmFailed { step, error, .. } => {
+            format!("{}: the LLM call failed: {error}", step.label())
+        }
+        Event::ModelProposed {
+            iteration,
+            origin,
+            model,
+            diagnostics,
+            edits,
+            ..
+        } => {
+            let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+            let warnings = diagnostics.len() - errors;
+            let what = if model.is_some() {
+                "model"
+            } else {
+                "unreadable reply"
+            };
+            let extra = if edits.is_empty() {
+                String::new()
+            } else {
+                format!(", {} repair(s)", edits.len())
+            };
+            format!("iteration {iteration}: {what} from {origin:?}: {errors} error(s), {warnings} warning(s){extra}")
+        }
+        Event::Planned { summary } => format!(
+            "step 4: {} — {}; {}",
+            summary.status, summary.message, summary.verdict_text
+        ),
+        Event::RunFinished { completed, reason } => {
+            format!(
+                "finished: {} — {reason}",
+                if *completed {
+                    "completed"
+                } else {
+                    "not completed"
+                }
+            )
+        }
+        _ => return None,
+    })
+}
+
+pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> {
+    let goal_text = match (a.scenario, a.goal) {
+        (Some(name), _) => match scenario(name) {
+            Some(s) => Some(s.goal.to_string()),
+            None => {
+                eprintln!("unknown scenario '{name}' (known: {})", names().join(", "));
+                return Ok((EXIT_UNUSABLE, None));
+            }
+        },
+        (None, Some(g)) => Some(g.to_string()),
+        (None, None) => None,
+    };
+    let scenario_name = a.scenario.map(|s| s.to_ascii_lowercase());
+    let opts = a.engine.options()?;
+    let (backend, note) = backend(a.provider, scenario_name.as_deref())?;
+    if let Some(n) = &note {
+        eprintln!("{n}");
+    }
+    let mut engine = match (a.resume, a.out, goal_text) {
+        (Some(dir), _, _) => Engine::resume(dir, backend, opts)?,
+        (None, Some(dir), Some(goal)) => {
+            Engine::start(dir, backend, opts, &goal, scenario_name.as_deref())?
+        }
+        _ => {
+            eprintln!("give --scenario NAME or --goal TEXT, and --out DIR (or --resume DIR)");
+            return Ok((EXIT_UNUSABLE, None));
+        }
+    };
+    let (tx, mut rx) = mpsc::unbounded_channel();
+    engine = engine.with_progress(tx);
+    let quiet = a.quiet;
+    let printer = tokio::spawn(async move {
+        while let Some(p) = rx.recv().await {
+            match p {
+                Progress::Event(e) if !quiet => {
+                    if let Some(line) = describe(&e) {
+                        eprintln!("{line}");
+                    }
+                }
+                Progress::Notice(n) => eprintln!("{n}"),
+                _ => {}
+            }
+        }
+    });
+    let cancel = pddl_forge::llm::CancellationToken::new();
+    engine = engine.with_cancel(cancel.clone());
+    let ctrl_c = tokio::spawn(async move {
+        if tokio::signal::ctrl_c().await.is_ok() {
+            cancel.cancel();
+        }
+    });
+    let dir = engine.dir().to_path_buf();
+    let result = engine.run().await;
+    drop(engine);
+    ctrl_c.abort();
+    let _ = printer.await;
+    let report = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!(
+                "{e} (resume with: pddl-forge run --resume {})",
+                dir.display()
+            );
+            return Ok((EXIT_UNUSABLE, None));
+        }
+    };
+    if !quiet {
+        eprintln!("wrote {}", dir.display());
+    }
+    let llm_failed_early =
+        report.reason.starts_with("the LLM call failed") && report.initial_error_count.is_none();
+    let code = if llm_failed_early {
+        EXIT_UNUSABLE
+    } else if report.completed && report.goal_reachable {
+        EXIT_OK
+    } else {
+        EXIT_PROBLEMS
+    };
+    Ok((code, Some(report)))
+}

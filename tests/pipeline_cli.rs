@@ -1,0 +1,162 @@
+//! `pddl-forge run` against a local mock server speaking the real OpenAI streaming wire format:
+//! a whole run converges, a 429 with Retry-After is waited out, and the API key reaches no file of the
+//! session. Also the exit code when no provider is reachable.
+#![allow(clippy::unwrap_used)]
+
+mod llm_mock;
+
+use llm_mock::{MockServer, Reply};
+use serde_json::json;
+use std::process::Command;
+
+const CLEAN: &str = include_str!("fixtures/models/gripper.json");
+const BROKEN: &str = include_str!("fixtures/models/gripper-llm-mistakes.json");
+const KEY: &str = "sk-test-DO-NOT-LEAK-4f9a";
+
+/// A streamed OpenAI reply carrying `text` in pieces of 40 bytes (cut anywhere, even inside a character).
+fn openai_stream(text: &str) -> Reply {
+    let mut events = String::new();
+    let mut rest = text;
+    while !rest.is_empty() {
+        let mut cut = rest.len().min(40);
+        while !rest.is_char_boundary(cut) {
+            cut += 1;
+        }
+        let v = json!({"id": "c1", "object": "chat.completion.chunk", "model": "gpt-mock",
+            "choices": [{"index": 0, "delta": {"content": &rest[..cut]}, "finish_reason": null}]});
+        events.push_str(&format!("data: {v}\n\n"));
+        rest = &rest[cut..];
+    }
+    events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[{\"index\":0,\"delta\":{},\"finish_reason\":\"stop\"}]}\n\n");
+    events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[],\"usage\":{\"prompt_tokens\":100,\"completion_tokens\":50,\"total_tokens\":150}}\n\n");
+    events.push_str("data: [DONE]\n\n");
+    // Deliver the byte stream in uneven pieces that split events and UTF-8 sequences.
+    let bytes = events.into_bytes();
+    let pieces: Vec<Vec<u8>> = bytes.chunks(97).map(<[u8]>::to_vec).collect();
+    Reply::sse(pieces)
+}
+
+fn one_error() -> String {
+    CLEAN.replace("move(from: ROOM, to: ROOM)", "move(from: ROOM, to)")
+}
+
+fn forge(args: &[&str], base: &str) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args(args)
+        .args([
+            "--provider",
+            "openai",
+            "--base-url",
+            base,
+            "--model",
+            "gpt-mock",
+        ])
+        .env("OPENAI_API_KEY", KEY)
+        .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
+        .output()
+        .unwrap()
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn a_headless_run_against_an_openai_compatible_server() {
+    let server = MockServer::start(vec![
+        Reply::full(429, &[("Retry-After", "1"), ("Content-Type", "application/json")], "{\"error\":{\"message\":\"slow down\"}}"),
+        openai_stream("Initial state: three balls in room A.\nGoal: all balls in room B. ✓\nActions: move, pick, drop."),
+        openai_stream(&format!("Here you go:\n```json\n{BROKEN}\n```")),
+        Reply::full(500, &[], "oops"),
+        openai_stream(&one_error()),
+        openai_stream(CLEAN),
+    ])
+    .await;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("session");
+    let base = format!("{}/v1", server.base);
+    let out_arg = out.display().to_string();
+    let o = tokio::task::spawn_blocking(move || {
+        forge(
+            &[
+                "run",
+                "--scenario",
+                "gripper",
+                "--out",
+                &out_arg,
+                "--max-retries",
+                "3",
+            ],
+            &base,
+        )
+    })
+    .await
+    .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["completed"], true);
+    assert_eq!(report["initial_error_count"], 8);
+    assert_eq!(report["correction_iterations"], 2);
+    assert_eq!(report["goal_reachable"], true);
+    assert_eq!(report["scripted_replay"], false);
+    assert_eq!(report["output_tokens"], 200);
+    for f in [
+        "model.json",
+        "domain.pddl",
+        "problem.pddl",
+        "plan.txt",
+        "journal.jsonl",
+    ] {
+        assert!(out.join(f).exists(), "{f}");
+    }
+    // Requests: structured output asked for in step 2+, the key only in the Authorization header.
+    let reqs = server.requests();
+    assert_eq!(reqs.len(), 6);
+    assert!(
+        reqs[1].json().get("response_format").is_none(),
+        "step 1 is prose"
+    );
+    assert_eq!(reqs[2].json()["response_format"]["type"], "json_schema");
+    assert_eq!(
+        reqs[1].header("authorization"),
+        Some(format!("Bearer {KEY}").as_str())
+    );
+    // The key appears in no file of the session, nor in what was printed.
+    for entry in std::fs::read_dir(&out).unwrap().flatten() {
+        let bytes = std::fs::read(entry.path()).unwrap_or_default();
+        assert!(
+            !String::from_utf8_lossy(&bytes).contains(KEY),
+            "{} leaks the key",
+            entry.path().display()
+        );
+    }
+    assert!(!stderr.contains(KEY) && !String::from_utf8_lossy(&o.stdout).contains(KEY));
+}
+
+#[test]
+fn no_reachable_provider_exits_2() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    // Nothing listens on port 9 of loopback.
+    let o = forge(
+        &[
+            "run",
+            "--goal",
+            "tidy up",
+            "--out",
+            out.to_str().unwrap(),
+            "--max-retries",
+            "0",
+            "--connect-timeout",
+            "2",
+        ],
+        "http://127.0.0.1:9/v1",
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(2),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let journal = std::fs::read_to_string(out.join("journal.jsonl")).unwrap();
+    assert!(journal.contains("llm_failed"), "{journal}");
+    assert!(!journal.contains(KEY));
+}
