@@ -1,20 +1,49 @@
 //! The FF heuristic (Hoffmann & Nebel 2001): a relaxed plan extracted from h_add best supporters,
 //! with preferred operators (relaxed-plan actions applicable in the evaluated state).
-//! Negative preconditions and delete effects are ignored in the relaxation.
+//! Negative preconditions and delete effects are ignored in the relaxation. All tables are flat
+//! (CSR) arrays built once; an evaluation allocates nothing.
 
 use super::ground::GroundOp;
 
 pub(crate) const INF: u32 = u32::MAX;
 
+/// Compressed rows: row `i` is `items[start[i]..start[i + 1]]`.
+pub(crate) struct Csr {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Csr {
+    pub(crate) fn from_rows(rows: impl Iterator<Item = impl IntoIterator<Item = u32>>) -> Csr {
+        let mut start = vec![0u32];
+        let mut items = Vec::new();
+        for r in rows {
+            items.extend(r);
+            start.push(items.len() as u32);
+        }
+        Csr { start, items }
+    }
+    #[inline]
+    pub(crate) fn row(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
 pub(crate) struct Ff {
     /// For each variable, the operators having it as a precondition.
-    pre_of: Vec<Vec<u32>>,
+    pre_of: Csr,
+    pre: Csr,
+    add: Csr,
     /// Operators without positive preconditions.
     no_pre: Vec<u32>,
+    goal: Vec<u32>,
+    is_goal: Vec<bool>,
     cost: Vec<u32>,
     supporter: Vec<u32>,
-    unsat: Vec<u32>,
-    op_cost: Vec<u32>,
+    /// Per operator: (preconditions not yet reached, h_add cost so far).
+    counters: Vec<(u32, u32)>,
+    /// The initial value of `counters`: (number of preconditions, 1).
+    fresh: Vec<(u32, u32)>,
     marked: Vec<bool>,
     buckets: Vec<Vec<u32>>,
     stack: Vec<u32>,
@@ -22,89 +51,100 @@ pub(crate) struct Ff {
 }
 
 impl Ff {
-    pub(crate) fn new(n_vars: usize, ops: &[GroundOp]) -> Ff {
-        let mut pre_of = vec![Vec::new(); n_vars];
+    pub(crate) fn new(n_vars: usize, ops: &[GroundOp], goal: &[u32]) -> Ff {
+        let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n_vars];
         let mut no_pre = Vec::new();
         for (i, op) in ops.iter().enumerate() {
             if op.pre.is_empty() {
                 no_pre.push(i as u32);
             }
             for &p in &op.pre {
-                pre_of[p as usize].push(i as u32);
+                rows[p as usize].push(i as u32);
             }
         }
+        let mut is_goal = vec![false; n_vars];
+        for &g in goal {
+            is_goal[g as usize] = true;
+        }
         Ff {
-            pre_of,
+            pre_of: Csr::from_rows(rows.into_iter()),
+            pre: Csr::from_rows(ops.iter().map(|o| o.pre.iter().copied())),
+            add: Csr::from_rows(ops.iter().map(|o| o.add.iter().copied())),
             no_pre,
+            goal: goal.to_vec(),
+            is_goal,
             cost: vec![INF; n_vars],
             supporter: vec![u32::MAX; n_vars],
-            unsat: vec![0; ops.len()],
-            op_cost: vec![INF; ops.len()],
+            counters: vec![(0, 1); ops.len()],
+            fresh: ops.iter().map(|o| (o.pre.len() as u32, 1)).collect(),
             marked: vec![false; ops.len()],
-            buckets: Vec::new(),
+            buckets: vec![Vec::new()],
             stack: Vec::new(),
             relaxed_plan: Vec::new(),
         }
     }
 
-    /// h_FF of the state (`holds(v)` = variable v true), `INF` for a relaxed dead end. Fills
-    /// `relaxed_plan` with the relaxed plan's operators.
-    pub(crate) fn evaluate(
-        &mut self,
-        ops: &[GroundOp],
-        holds: impl Fn(u32) -> bool,
-        goal: &[u32],
-    ) -> u32 {
+    /// h_FF of the bit-packed state, `INF` for a relaxed dead end. Fills `relaxed_plan` with the
+    /// relaxed plan's operators.
+    pub(crate) fn evaluate(&mut self, state: &[u64]) -> u32 {
         self.relaxed_plan.clear();
         self.cost.fill(INF);
-        self.supporter.fill(u32::MAX);
-        for (i, op) in ops.iter().enumerate() {
-            self.unsat[i] = op.pre.len() as u32;
-            self.op_cost[i] = 1;
-        }
+        self.counters.copy_from_slice(&self.fresh);
         for b in &mut self.buckets {
             b.clear();
         }
-        if self.buckets.is_empty() {
-            self.buckets.push(Vec::new());
-        }
-        for v in 0..self.cost.len() as u32 {
-            if holds(v) {
-                self.cost[v as usize] = 0;
-                self.buckets[0].push(v);
+        let mut goals_left = self.goal.len();
+        for (w, &bits) in state.iter().enumerate() {
+            let mut b = bits;
+            while b != 0 {
+                let v = w * 64 + b.trailing_zeros() as usize;
+                b &= b - 1;
+                if v < self.cost.len() {
+                    self.cost[v] = 0;
+                    self.buckets[0].push(v as u32);
+                }
             }
         }
-        let mut goals_left = goal.iter().filter(|&&g| self.cost[g as usize] != 0).count();
         for i in 0..self.no_pre.len() {
             let o = self.no_pre[i];
-            self.fire(ops, o);
+            self.fire(o, 1);
         }
         let mut c = 0usize;
         while c < self.buckets.len() && goals_left > 0 {
             while let Some(v) = self.buckets[c].pop() {
-                if self.cost[v as usize] as usize != c {
+                let v = v as usize;
+                if self.cost[v] as usize != c {
                     continue;
                 }
-                if c > 0 && goal.contains(&v) {
+                if self.is_goal[v] {
                     goals_left -= 1;
+                    if goals_left == 0 {
+                        break;
+                    }
                 }
-                for k in 0..self.pre_of[v as usize].len() {
-                    let o = self.pre_of[v as usize][k] as usize;
-                    self.op_cost[o] = self.op_cost[o].saturating_add(c as u32);
-                    self.unsat[o] -= 1;
-                    if self.unsat[o] == 0 {
-                        self.fire(ops, o as u32);
+                let (s, e) = (
+                    self.pre_of.start[v] as usize,
+                    self.pre_of.start[v + 1] as usize,
+                );
+                for k in s..e {
+                    let o = self.pre_of.items[k] as usize;
+                    let (left, oc) = &mut self.counters[o];
+                    *oc = oc.saturating_add(c as u32);
+                    *left -= 1;
+                    if *left == 0 {
+                        let oc = *oc;
+                        self.fire(o as u32, oc);
                     }
                 }
             }
             c += 1;
         }
-        if goal.iter().any(|&g| self.cost[g as usize] == INF) {
+        if self.goal.iter().any(|&g| self.cost[g as usize] == INF) {
             return INF;
         }
         // Relaxed plan extraction from best supporters.
         self.stack.clear();
-        self.stack.extend_from_slice(goal);
+        self.stack.extend_from_slice(&self.goal);
         while let Some(v) = self.stack.pop() {
             if self.cost[v as usize] == 0 {
                 continue;
@@ -115,7 +155,7 @@ impl Ff {
             }
             self.marked[o as usize] = true;
             self.relaxed_plan.push(o);
-            self.stack.extend_from_slice(&ops[o as usize].pre);
+            self.stack.extend_from_slice(self.pre.row(o as usize));
         }
         for &o in &self.relaxed_plan {
             self.marked[o as usize] = false;
@@ -123,17 +163,22 @@ impl Ff {
         self.relaxed_plan.len() as u32
     }
 
-    fn fire(&mut self, ops: &[GroundOp], o: u32) {
-        let c = self.op_cost[o as usize];
-        for &a in &ops[o as usize].add {
-            if c < self.cost[a as usize] {
-                self.cost[a as usize] = c;
-                self.supporter[a as usize] = o;
+    #[inline]
+    fn fire(&mut self, o: u32, c: u32) {
+        let (s, e) = (
+            self.add.start[o as usize] as usize,
+            self.add.start[o as usize + 1] as usize,
+        );
+        for k in s..e {
+            let a = self.add.items[k] as usize;
+            if c < self.cost[a] {
+                self.cost[a] = c;
+                self.supporter[a] = o;
                 let b = c as usize;
                 if self.buckets.len() <= b {
                     self.buckets.resize_with(b + 1, Vec::new);
                 }
-                self.buckets[b].push(a);
+                self.buckets[b].push(a as u32);
             }
         }
     }

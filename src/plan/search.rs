@@ -1,66 +1,205 @@
-//! Lazy greedy best-first search with the FF heuristic and preferred operators in a dual queue with
-//! LAMA-style boosting; duplicate detection over bit-packed states stored in one arena.
+//! Lazy greedy best-first search (as LAMA's lama-first, with the FF heuristic only): open-list
+//! entries are (parent state, operator) pairs queued with the parent's h; the successor is built,
+//! deduplicated and evaluated only when popped. Preferred operators go to a second queue with
+//! LAMA-style boosting. States are bit-packed in one arena with an open-addressing index.
 
 use super::ground::Grounded;
-use super::heuristic::{Ff, INF};
+use super::heuristic::{Csr, Ff, INF};
 use super::task::Task;
 use super::{Guard, Outcome, Plan, PlanReport, PlanStep};
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::VecDeque;
 use std::time::Instant;
 
-/// Bit-packed states in one arena, with a hash index for duplicate detection.
+const NONE: u32 = u32::MAX;
+
+/// Bit-packed states in one arena, with an open-addressing hash index for duplicate detection.
 struct StateStore {
     words: usize,
     arena: Vec<u64>,
-    heads: HashMap<u64, u32>,
-    next: Vec<u32>,
+    /// State ids, `NONE` for an empty slot; the length is a power of two.
+    table: Vec<u32>,
     parent: Vec<u32>,
     via: Vec<u32>,
 }
 
 fn hash(s: &[u64]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
     for &w in s {
-        h = (h ^ w).wrapping_mul(0x0100_0000_01b3).rotate_left(29);
+        h = (h.rotate_left(5) ^ w).wrapping_mul(0x517c_c1b7_2722_0a95);
     }
-    h
+    h ^ (h >> 29)
 }
 
 impl StateStore {
+    fn new(words: usize) -> StateStore {
+        StateStore {
+            words,
+            arena: Vec::new(),
+            table: vec![NONE; 1024],
+            parent: Vec::new(),
+            via: Vec::new(),
+        }
+    }
+    fn len(&self) -> usize {
+        self.parent.len()
+    }
     fn get(&self, id: u32) -> &[u64] {
         let o = id as usize * self.words;
         &self.arena[o..o + self.words]
     }
     /// Inserts the state; `None` when it was already stored.
     fn insert(&mut self, s: &[u64], parent: u32, via: u32) -> Option<u32> {
-        let h = hash(s);
-        let mut cur = self.heads.get(&h).copied().unwrap_or(u32::MAX);
-        let head = cur;
-        while cur != u32::MAX {
-            if self.get(cur) == s {
+        if (self.len() + 1) * 2 > self.table.len() {
+            self.grow();
+        }
+        let mask = self.table.len() - 1;
+        let mut i = hash(s) as usize & mask;
+        loop {
+            let id = self.table[i];
+            if id == NONE {
+                break;
+            }
+            if self.get(id) == s {
                 return None;
             }
-            cur = self.next[cur as usize];
+            i = (i + 1) & mask;
         }
-        let id = self.parent.len() as u32;
+        let id = self.len() as u32;
+        self.table[i] = id;
         self.arena.extend_from_slice(s);
-        self.next.push(head);
         self.parent.push(parent);
         self.via.push(via);
-        self.heads.insert(h, id);
         Some(id)
     }
+    fn grow(&mut self) {
+        let mut table = vec![NONE; self.table.len() * 2];
+        let mask = table.len() - 1;
+        for id in 0..self.len() as u32 {
+            let mut i = hash(self.get(id)) as usize & mask;
+            while table[i] != NONE {
+                i = (i + 1) & mask;
+            }
+            table[i] = id;
+        }
+        self.table = table;
+    }
     fn bytes(&self) -> usize {
-        self.arena.len() * 8 + self.parent.len() * 12 + self.heads.len() * 24
+        self.arena.len() * 8 + self.parent.len() * 8 + self.table.len() * 4
     }
 }
 
+#[inline]
 fn holds(s: &[u64], v: u32) -> bool {
     s[(v / 64) as usize] >> (v % 64) & 1 == 1
 }
 
-type Queue = BinaryHeap<Reverse<(u32, u64, u32)>>;
+/// A bucket queue of (parent state, operator) entries keyed by the parent's h, FIFO within a key.
+#[derive(Default)]
+struct Queue {
+    buckets: Vec<VecDeque<(u32, u32)>>,
+    /// No entries below this key.
+    min: usize,
+    len: usize,
+}
+
+impl Queue {
+    fn push(&mut self, h: u32, entry: (u32, u32)) {
+        let h = h as usize;
+        if self.buckets.len() <= h {
+            self.buckets.resize_with(h + 1, VecDeque::new);
+        }
+        self.buckets[h].push_back(entry);
+        self.min = self.min.min(h);
+        self.len += 1;
+    }
+    fn pop(&mut self) -> Option<(u32, u32)> {
+        while self.min < self.buckets.len() {
+            if let Some(e) = self.buckets[self.min].pop_front() {
+                self.len -= 1;
+                return Some(e);
+            }
+            self.min += 1;
+        }
+        None
+    }
+    fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+}
+const ENTRY_BYTES: usize = 8;
+
+/// The flat operator tables of the search.
+struct Ops {
+    pre: Csr,
+    neg: Csr,
+    add: Csr,
+    del: Csr,
+    /// Operators indexed by their first precondition.
+    by_first: Csr,
+    no_pre: Vec<u32>,
+}
+
+impl Ops {
+    fn new(g: &Grounded, n: usize) -> Ops {
+        let mut by_first: Vec<Vec<u32>> = vec![Vec::new(); n];
+        let mut no_pre = Vec::new();
+        for (i, op) in g.ops.iter().enumerate() {
+            match op.pre.first() {
+                Some(&p) => by_first[p as usize].push(i as u32),
+                None => no_pre.push(i as u32),
+            }
+        }
+        Ops {
+            pre: Csr::from_rows(g.ops.iter().map(|o| o.pre.iter().copied())),
+            neg: Csr::from_rows(g.ops.iter().map(|o| o.neg.iter().copied())),
+            add: Csr::from_rows(g.ops.iter().map(|o| o.add.iter().copied())),
+            del: Csr::from_rows(g.ops.iter().map(|o| o.del.iter().copied())),
+            by_first: Csr::from_rows(by_first.into_iter()),
+            no_pre,
+        }
+    }
+    #[inline]
+    fn applicable(&self, s: &[u64], o: u32) -> bool {
+        self.pre.row(o as usize).iter().all(|&v| holds(s, v))
+            && !self.neg.row(o as usize).iter().any(|&v| holds(s, v))
+    }
+    /// Writes the successor of `s` by `o` into `out`.
+    #[inline]
+    fn apply(&self, s: &[u64], o: u32, out: &mut [u64]) {
+        out.copy_from_slice(s);
+        for &d in self.del.row(o as usize) {
+            out[(d / 64) as usize] &= !(1 << (d % 64));
+        }
+        for &a in self.add.row(o as usize) {
+            out[(a / 64) as usize] |= 1 << (a % 64);
+        }
+    }
+    /// Appends the operators applicable in `s` to `out`.
+    fn applicable_ops(&self, s: &[u64], n: usize, out: &mut Vec<u32>) {
+        out.extend(
+            self.no_pre
+                .iter()
+                .copied()
+                .filter(|&o| self.applicable(s, o)),
+        );
+        for (w, &bits) in s.iter().enumerate() {
+            let mut b = bits;
+            while b != 0 {
+                let v = w * 64 + b.trailing_zeros() as usize;
+                b &= b - 1;
+                if v < n {
+                    out.extend(
+                        self.by_first
+                            .row(v)
+                            .iter()
+                            .copied()
+                            .filter(|&o| self.applicable(s, o)),
+                    );
+                }
+            }
+        }
+    }
+}
 
 pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport {
     let started = Instant::now();
@@ -73,14 +212,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     }
     let n = g.var_fact.len();
     let words = n.div_ceil(64).max(1);
-    let mut store = StateStore {
-        words,
-        arena: Vec::new(),
-        heads: HashMap::new(),
-        next: Vec::new(),
-        parent: Vec::new(),
-        via: Vec::new(),
-    };
+    let mut store = StateStore::new(words);
     let mut init = vec![0u64; words];
     for &v in &g.init {
         init[(v / 64) as usize] |= 1 << (v % 64);
@@ -91,40 +223,27 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let mut goal = g.goal_pos.clone();
     goal.sort_unstable();
     goal.dedup();
-    // Successor generator: operators indexed by their first precondition.
-    let mut by_first: Vec<Vec<u32>> = vec![Vec::new(); n];
-    let mut no_pre = Vec::new();
-    for (i, op) in g.ops.iter().enumerate() {
-        match op.pre.first() {
-            Some(&p) => by_first[p as usize].push(i as u32),
-            None => no_pre.push(i as u32),
-        }
-    }
-    let applicable = |s: &[u64], op: u32| {
-        let op = &g.ops[op as usize];
-        op.pre.iter().all(|&v| holds(s, v)) && !op.neg.iter().any(|&v| holds(s, v))
-    };
-    let Some(root) = store.insert(&init, u32::MAX, u32::MAX) else {
-        return report;
-    };
-    let mut ff = Ff::new(n, &g.ops);
+    let ops = Ops::new(g, n);
     if is_goal(&init) {
-        report.outcome = Outcome::Solved(extract(task, g, &store, root));
+        if let Some(root) = store.insert(&init, NONE, NONE) {
+            report.outcome = Outcome::Solved(extract(task, g, &store, root));
+        }
         return report;
     }
-    let mut closed = vec![false];
-    let mut open: [Queue; 2] = [BinaryHeap::new(), BinaryHeap::new()];
+    let mut ff = Ff::new(n, &g.ops, &goal);
+    let mut open: [Queue; 2] = [Queue::default(), Queue::default()];
     let mut priority = [0i64; 2];
-    let mut order = 0u64;
-    open[0].push(Reverse((0, order, root)));
+    open[0].push(0, (NONE, NONE));
     let mut best_h = INF;
+    let mut state = vec![0u64; words];
     let mut succ = vec![0u64; words];
     let mut preferred = vec![false; g.ops.len()];
     let mut pref_list: Vec<u32> = Vec::new();
+    let mut applicable: Vec<u32> = Vec::new();
     loop {
         if let Some(m) = guard
             .check()
-            .or_else(|| guard.memory(store.bytes() + (open[0].len() + open[1].len()) * 16))
+            .or_else(|| guard.memory(store.bytes() + (open[0].len + open[1].len) * ENTRY_BYTES))
         {
             report.outcome = Outcome::LimitReached(m);
             return report;
@@ -137,21 +256,24 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         } else {
             0
         };
-        let Some(Reverse((_, _, id))) = open[q].pop() else {
+        let Some((parent, op)) = open[q].pop() else {
             report.outcome = Outcome::Unsolvable(format!(
                 "search space exhausted: all {} reachable states were explored without reaching the goal",
-                store.parent.len()
+                store.len()
             ));
             return report;
         };
         priority[q] += 1;
-        if closed[id as usize] {
-            continue;
+        if parent == NONE {
+            state.copy_from_slice(&init);
+        } else {
+            ops.apply(store.get(parent), op, &mut state);
         }
-        closed[id as usize] = true;
+        let Some(id) = store.insert(&state, parent, op) else {
+            continue;
+        };
         report.expanded += 1;
-        let state = store.get(id).to_vec();
-        let h = ff.evaluate(&g.ops, |v| holds(&state, v), &goal);
+        let h = ff.evaluate(&state);
         if h == INF {
             continue;
         }
@@ -164,41 +286,28 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         pref_list.clear();
         for &o in &ff.relaxed_plan {
-            if applicable(&state, o) {
+            if ops.applicable(&state, o) {
                 preferred[o as usize] = true;
                 pref_list.push(o);
             }
         }
-        let candidates = no_pre.iter().copied().chain(
-            (0..n as u32)
-                .filter(|&v| holds(&state, v))
-                .flat_map(|v| by_first[v as usize].iter().copied()),
-        );
+        applicable.clear();
+        ops.applicable_ops(&state, n, &mut applicable);
         // Preferred successors first, so they get the earlier queue positions.
-        let mut ops: Vec<u32> = candidates.filter(|&o| applicable(&state, o)).collect();
-        ops.sort_by_key(|&o| !preferred[o as usize]);
-        for o in ops {
-            succ.copy_from_slice(&state);
-            let op = &g.ops[o as usize];
-            for &d in &op.del {
-                succ[(d / 64) as usize] &= !(1 << (d % 64));
-            }
-            for &a in &op.add {
-                succ[(a / 64) as usize] |= 1 << (a % 64);
-            }
-            let Some(sid) = store.insert(&succ, id, o) else {
-                continue;
-            };
-            closed.push(false);
+        applicable.sort_by_key(|&o| !preferred[o as usize]);
+        for &o in &applicable {
             report.generated += 1;
+            ops.apply(&state, o, &mut succ);
             if is_goal(&succ) {
-                report.outcome = Outcome::Solved(extract(task, g, &store, sid));
-                return report;
+                if let Some(sid) = store.insert(&succ, id, o) {
+                    report.outcome = Outcome::Solved(extract(task, g, &store, sid));
+                    return report;
+                }
+                continue;
             }
-            order += 1;
-            open[0].push(Reverse((h, order, sid)));
+            open[0].push(h, (id, o));
             if preferred[o as usize] {
-                open[1].push(Reverse((h, order, sid)));
+                open[1].push(h, (id, o));
             }
         }
     }
@@ -206,7 +315,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
 
 fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     let mut steps = Vec::new();
-    while store.via[id as usize] != u32::MAX {
+    while store.via[id as usize] != NONE {
         let op = &g.ops[store.via[id as usize] as usize];
         let (ai, args) = &g.bindings[op.binding as usize];
         steps.push(PlanStep {
