@@ -12,6 +12,7 @@ pub mod analysis;
 pub mod fast_downward;
 mod ground;
 mod heuristic;
+mod landmarks;
 mod plan_text;
 mod search;
 mod task;

@@ -1,10 +1,11 @@
 //! Lazy greedy best-first search (as LAMA's lama-first, with the FF heuristic only): open-list
 //! entries are (parent state, operator) pairs queued with the parent's h; the successor is built,
-//! deduplicated and evaluated only when popped. Preferred operators go to a second queue with
-//! LAMA-style boosting. States are bit-packed in one arena with an open-addressing index.
+//! deduplicated and evaluated only when popped. As in LAMA, four queues alternate: FF and
+//! landmark count, each with a preferred-operator queue boosted on progress. States are bit-packed in one arena with an open-addressing index.
 
 use super::ground::Grounded;
 use super::heuristic::{Csr, Ff, INF};
+use super::landmarks::Landmarks;
 use super::task::Task;
 use super::{Guard, Outcome, Plan, PlanReport, PlanStep};
 use std::collections::VecDeque;
@@ -231,10 +232,19 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         return report;
     }
     let mut ff = Ff::new(n, &g.ops, &goal);
-    let mut open: [Queue; 2] = [Queue::default(), Queue::default()];
-    let mut priority = [0i64; 2];
+    let lms = Landmarks::compute(n, &ops.pre, &ops.add, g.ops.len(), &g.init, &goal, || {
+        guard.check_now().is_some()
+    });
+    let lw = lms.as_ref().map_or(0, |l| l.words);
+    // Accepted landmarks per stored state.
+    let mut acc_arena: Vec<u64> = Vec::new();
+    let mut acc = vec![0u64; lw];
+    let mut open: [Queue; 4] = Default::default();
+    let mut priority = [0i64; 4];
+    let n_queues = if lms.is_some() { 4 } else { 2 };
     open[0].push(0, (NONE, NONE));
     let mut best_h = INF;
+    let mut best_lm = INF;
     let mut state = vec![0u64; words];
     let mut succ = vec![0u64; words];
     let mut preferred = vec![false; g.ops.len()];
@@ -249,13 +259,10 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             return report;
         }
         // Alternate between the queues, lowest priority value first.
-        let q = if open[1].is_empty() {
-            0
-        } else if open[0].is_empty() || priority[1] <= priority[0] {
-            1
-        } else {
-            0
-        };
+        let q = (0..n_queues)
+            .filter(|&q| !open[q].is_empty())
+            .min_by_key(|&q| priority[q])
+            .unwrap_or(0);
         let Some((parent, op)) = open[q].pop() else {
             report.outcome = Outcome::Unsolvable(format!(
                 "search space exhausted: all {} reachable states were explored without reaching the goal",
@@ -272,14 +279,23 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         let Some(id) = store.insert(&state, parent, op) else {
             continue;
         };
+        let mut hl = 0;
+        if let Some(l) = &lms {
+            let pa = (parent != NONE).then(|| &acc_arena[parent as usize * lw..][..lw]);
+            l.accept(pa, &state, &mut acc);
+            acc_arena.extend_from_slice(&acc);
+            hl = l.count(&acc, &state);
+        }
         report.expanded += 1;
         let h = ff.evaluate(&state);
         if h == INF {
             continue;
         }
-        if h < best_h {
-            best_h = h;
+        if h < best_h || (lms.is_some() && hl < best_lm) {
+            best_h = best_h.min(h);
+            best_lm = best_lm.min(hl);
             priority[1] -= 1000;
+            priority[3] -= 1000;
         }
         for &o in &pref_list {
             preferred[o as usize] = false;
@@ -293,6 +309,20 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         applicable.clear();
         ops.applicable_ops(&state, n, &mut applicable);
+        if let Some(l) = &lms {
+            for &o in &applicable {
+                if !preferred[o as usize]
+                    && ops
+                        .add
+                        .row(o as usize)
+                        .iter()
+                        .any(|&v| l.interesting(v, &acc))
+                {
+                    preferred[o as usize] = true;
+                    pref_list.push(o);
+                }
+            }
+        }
         // Preferred successors first, so they get the earlier queue positions.
         applicable.sort_by_key(|&o| !preferred[o as usize]);
         for &o in &applicable {
@@ -308,6 +338,12 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             open[0].push(h, (id, o));
             if preferred[o as usize] {
                 open[1].push(h, (id, o));
+            }
+            if lms.is_some() {
+                open[2].push(hl, (id, o));
+                if preferred[o as usize] {
+                    open[3].push(hl, (id, o));
+                }
             }
         }
     }
