@@ -168,3 +168,63 @@ impl Landmarks {
         l != NONE && !bit(acc, l as usize) && self.parents_accepted(l as usize, acc)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn csr(rows: &[&[u32]]) -> Csr {
+        Csr::from_rows(rows.iter().map(|r| r.iter().copied()))
+    }
+
+    #[test]
+    fn chain_and_alternatives() {
+        // Facts: 0 init; op0: 0 -> 1; op1: 1 -> 3; op2: 0 -> 2; op3: 2 -> 3; op4: 3 -> 4.
+        // Goal 4: landmarks are 0, 3, 4 (1 and 2 are alternatives), with 0 and 3 before 4.
+        let pre = csr(&[&[0], &[1], &[0], &[2], &[3]]);
+        let add = csr(&[&[1], &[3], &[2], &[3], &[4]]);
+        let l = Landmarks::compute(5, &pre, &add, 5, &[0], &[4], || false).expect("landmarks");
+        let mut facts = l.facts.clone();
+        facts.sort_unstable();
+        assert_eq!(facts, vec![0, 3, 4]);
+        let goal = l.index[4] as usize;
+        let mut parents: Vec<u32> = l
+            .parents
+            .row(goal)
+            .iter()
+            .map(|&p| l.facts[p as usize])
+            .collect();
+        parents.sort_unstable();
+        assert_eq!(parents, vec![0, 3]);
+
+        // Initial state {0}: only 0 accepted, two landmarks left.
+        let s0 = [1u64];
+        let mut acc0 = vec![0u64; l.words];
+        l.accept(None, &s0, &mut acc0);
+        assert_eq!(l.count(&acc0, &s0), 2);
+        assert!(l.interesting(3, &acc0));
+        assert!(!l.interesting(4, &acc0), "4 needs 3 first");
+        // Reaching 4 before 3 does not accept it; reaching 3 then 4 does.
+        let s4 = [1u64 | 1 << 4];
+        let mut acc = vec![0u64; l.words];
+        l.accept(Some(&acc0), &s4, &mut acc);
+        assert_eq!(l.count(&acc, &s4), 2);
+        let s3 = [1u64 | 1 << 3];
+        let mut acc3 = vec![0u64; l.words];
+        l.accept(Some(&acc0), &s3, &mut acc3);
+        assert_eq!(l.count(&acc3, &s3), 1);
+        let mut acc34 = vec![0u64; l.words];
+        l.accept(Some(&acc3), &s4, &mut acc34);
+        assert_eq!(l.count(&acc34, &s4), 0);
+        // An accepted goal that is false again counts.
+        l.accept(Some(&acc34), &s0, &mut acc);
+        assert_eq!(l.count(&acc, &s0), 1);
+    }
+
+    #[test]
+    fn unreachable_goal_has_no_landmarks() {
+        let pre = csr(&[&[1]]);
+        let add = csr(&[&[2]]);
+        assert!(Landmarks::compute(3, &pre, &add, 1, &[0], &[2], || false).is_none());
+    }
+}
