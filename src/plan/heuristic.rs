@@ -48,6 +48,9 @@ pub(crate) struct Ff {
     buckets: Vec<Vec<u32>>,
     stack: Vec<u32>,
     pub(crate) relaxed_plan: Vec<u32>,
+    /// The operators whose positive preconditions all hold in the evaluated state (found while
+    /// propagating cost 0, which is always done completely).
+    pub(crate) applicable: Vec<u32>,
 }
 
 impl Ff {
@@ -81,13 +84,17 @@ impl Ff {
             buckets: vec![Vec::new()],
             stack: Vec::new(),
             relaxed_plan: Vec::new(),
+            applicable: Vec::new(),
         }
     }
 
     /// h_FF of the bit-packed state, `INF` for a relaxed dead end. Fills `relaxed_plan` with the
-    /// relaxed plan's operators.
+    /// relaxed plan's operators and `applicable` with the operators whose positive preconditions
+    /// hold in the state.
     pub(crate) fn evaluate(&mut self, state: &[u64]) -> u32 {
         self.relaxed_plan.clear();
+        self.applicable.clear();
+        self.applicable.extend_from_slice(&self.no_pre);
         self.cost.fill(INF);
         self.counters.copy_from_slice(&self.fresh);
         for b in &mut self.buckets {
@@ -110,7 +117,7 @@ impl Ff {
             self.fire(o, 1);
         }
         let mut c = 0usize;
-        while c < self.buckets.len() && goals_left > 0 {
+        while c < self.buckets.len() && (goals_left > 0 || c == 0) {
             while let Some(v) = self.buckets[c].pop() {
                 let v = v as usize;
                 if self.cost[v] as usize != c {
@@ -118,7 +125,8 @@ impl Ff {
                 }
                 if self.is_goal[v] {
                     goals_left -= 1;
-                    if goals_left == 0 {
+                    // Cost 0 is propagated completely, for `applicable`.
+                    if goals_left == 0 && c > 0 {
                         break;
                     }
                 }
@@ -133,6 +141,9 @@ impl Ff {
                     *left -= 1;
                     if *left == 0 {
                         let oc = *oc;
+                        if c == 0 {
+                            self.applicable.push(o as u32);
+                        }
                         self.fire(o as u32, oc);
                     }
                 }
@@ -161,6 +172,12 @@ impl Ff {
             self.marked[o as usize] = false;
         }
         self.relaxed_plan.len() as u32
+    }
+
+    /// Whether operator `o`'s positive preconditions hold in the last evaluated state.
+    #[inline]
+    pub(crate) fn pre_holds(&self, o: u32) -> bool {
+        self.counters[o as usize] == (0, 1)
     }
 
     #[inline]

@@ -135,34 +135,30 @@ struct Ops {
     neg: Csr,
     add: Csr,
     del: Csr,
-    /// Operators indexed by their first precondition.
-    by_first: Csr,
-    no_pre: Vec<u32>,
+    /// Successor order: operators without preconditions, then by first precondition, then index.
+    rank: Vec<u32>,
 }
 
 impl Ops {
-    fn new(g: &Grounded, n: usize) -> Ops {
-        let mut by_first: Vec<Vec<u32>> = vec![Vec::new(); n];
-        let mut no_pre = Vec::new();
-        for (i, op) in g.ops.iter().enumerate() {
-            match op.pre.first() {
-                Some(&p) => by_first[p as usize].push(i as u32),
-                None => no_pre.push(i as u32),
-            }
+    fn new(g: &Grounded) -> Ops {
+        let mut order: Vec<u32> = (0..g.ops.len() as u32).collect();
+        order.sort_by_key(|&o| g.ops[o as usize].pre.first().map_or(-1, |&v| i64::from(v)));
+        let mut rank = vec![0; g.ops.len()];
+        for (r, &o) in order.iter().enumerate() {
+            rank[o as usize] = r as u32;
         }
         Ops {
+            rank,
             pre: Csr::from_rows(g.ops.iter().map(|o| o.pre.iter().copied())),
             neg: Csr::from_rows(g.ops.iter().map(|o| o.neg.iter().copied())),
             add: Csr::from_rows(g.ops.iter().map(|o| o.add.iter().copied())),
             del: Csr::from_rows(g.ops.iter().map(|o| o.del.iter().copied())),
-            by_first: Csr::from_rows(by_first.into_iter()),
-            no_pre,
         }
     }
+    /// Whether no negative precondition of `o` holds in `s`.
     #[inline]
-    fn applicable(&self, s: &[u64], o: u32) -> bool {
-        self.pre.row(o as usize).iter().all(|&v| holds(s, v))
-            && !self.neg.row(o as usize).iter().any(|&v| holds(s, v))
+    fn neg_ok(&self, s: &[u64], o: u32) -> bool {
+        !self.neg.row(o as usize).iter().any(|&v| holds(s, v))
     }
     /// Writes the successor of `s` by `o` into `out`.
     #[inline]
@@ -173,31 +169,6 @@ impl Ops {
         }
         for &a in self.add.row(o as usize) {
             out[(a / 64) as usize] |= 1 << (a % 64);
-        }
-    }
-    /// Appends the operators applicable in `s` to `out`.
-    fn applicable_ops(&self, s: &[u64], n: usize, out: &mut Vec<u32>) {
-        out.extend(
-            self.no_pre
-                .iter()
-                .copied()
-                .filter(|&o| self.applicable(s, o)),
-        );
-        for (w, &bits) in s.iter().enumerate() {
-            let mut b = bits;
-            while b != 0 {
-                let v = w * 64 + b.trailing_zeros() as usize;
-                b &= b - 1;
-                if v < n {
-                    out.extend(
-                        self.by_first
-                            .row(v)
-                            .iter()
-                            .copied()
-                            .filter(|&o| self.applicable(s, o)),
-                    );
-                }
-            }
         }
     }
 }
@@ -224,7 +195,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let mut goal = g.goal_pos.clone();
     goal.sort_unstable();
     goal.dedup();
-    let ops = Ops::new(g, n);
+    let ops = Ops::new(g);
     if is_goal(&init) {
         if let Some(root) = store.insert(&init, NONE, NONE) {
             report.outcome = Outcome::Solved(extract(task, g, &store, root));
@@ -302,13 +273,18 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         pref_list.clear();
         for &o in &ff.relaxed_plan {
-            if ops.applicable(&state, o) {
+            if ff.pre_holds(o) && ops.neg_ok(&state, o) {
                 preferred[o as usize] = true;
                 pref_list.push(o);
             }
         }
         applicable.clear();
-        ops.applicable_ops(&state, n, &mut applicable);
+        applicable.extend(
+            ff.applicable
+                .iter()
+                .copied()
+                .filter(|&o| ops.neg_ok(&state, o)),
+        );
         if let Some(l) = &lms {
             for &o in &applicable {
                 if !preferred[o as usize]
@@ -323,8 +299,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                 }
             }
         }
-        // Preferred successors first, so they get the earlier queue positions.
-        applicable.sort_by_key(|&o| !preferred[o as usize]);
+        // Preferred successors first, so they get the earlier queue positions; else by rank.
+        applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
         for &o in &applicable {
             report.generated += 1;
             ops.apply(&state, o, &mut succ);
