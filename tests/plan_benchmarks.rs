@@ -79,6 +79,33 @@ fn every_builtin_plan_on_the_benchmarks_validates() {
     assert!(solved.len() >= 20, "{solved:?}");
 }
 
+/// Problems plain GBFS with FF missed, which the LAMA-style search (lazy evaluation, landmark count)
+/// solves quickly; the limit is only a safety net for a loaded machine, not a speed check.
+#[test]
+fn lama_style_search_solves_former_misses() {
+    for (dir, problem) in [
+        ("barman", "p02.pddl"),
+        ("childsnack", "p02.pddl"),
+        ("childsnack", "p03.pddl"),
+        ("depots", "p02.pddl"),
+        ("driverlog", "p02.pddl"),
+        ("termes", "p01.pddl"),
+    ] {
+        let m = load(dir, problem).unwrap();
+        let r = solve(&m, &Limits::with_timeout(Duration::from_secs(300)));
+        let plan = r
+            .outcome
+            .plan()
+            .unwrap_or_else(|| panic!("{dir}/{problem} not solved: {:?}", r.outcome));
+        let v = validate(&m, plan);
+        assert!(v.valid, "{dir}/{problem}: {}\n{plan}", v.summary());
+        assert!(
+            r.expanded > 0 && r.generated >= r.expanded - 1,
+            "{dir}/{problem}"
+        );
+    }
+}
+
 #[test]
 fn fast_downward_plans_validate_and_agree_with_the_builtin_planner() {
     let fd = util::fast_downward();
