@@ -160,3 +160,43 @@ fn no_reachable_provider_exits_2() {
     assert!(journal.contains("llm_failed"), "{journal}");
     assert!(!journal.contains(KEY));
 }
+
+#[test]
+fn the_demo_runs_every_scenario_offline() {
+    for name in ["gripper", "pizza", "logistics", "household", "tyreworld"] {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join(name);
+        let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args([
+                "run",
+                "--scenario",
+                name,
+                "--out",
+                out.to_str().unwrap(),
+                "--reachability-feedback",
+            ])
+            .env_remove("OPENAI_API_KEY")
+            .env_remove("ANTHROPIC_API_KEY")
+            .env_remove("OPENAI_BASE_URL")
+            .env_remove("PDDL_FORGE_PROVIDER")
+            .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{name}: {stderr}");
+        assert!(
+            stderr.contains("not a live model"),
+            "{name}: the demo must say it is a replay: {stderr}"
+        );
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap())
+                .unwrap();
+        assert_eq!(report["scripted_replay"], true);
+        assert_eq!(report["completed"], true, "{name}");
+        assert_eq!(report["involved_actions_rate"], 1.0, "{name}");
+        assert!(
+            report["initial_error_count"].as_u64().unwrap() > 5,
+            "{name}"
+        );
+    }
+}

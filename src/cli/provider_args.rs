@@ -28,6 +28,9 @@ pub struct ProviderArgs {
     /// Retries after a failed call (429, 5xx, connection errors).
     #[arg(long)]
     pub max_retries: Option<u32>,
+    /// Upper bound on tokens per reply (small local models may otherwise ramble until their context ends).
+    #[arg(long)]
+    pub max_tokens: Option<u32>,
 }
 
 #[derive(Args, Debug, Clone)]
@@ -105,6 +108,7 @@ pub fn backend(
         connect_timeout: secs(args.connect_timeout),
         read_timeout: secs(args.read_timeout),
         max_retries: args.max_retries,
+        max_tokens: args.max_tokens,
         ..Overrides::default()
     };
     let settings = resolve_from_environment(&overrides)?;
