@@ -11,6 +11,7 @@
 //! - [`llm`]: providers (OpenAI-compatible, Anthropic) with streaming, retries and configuration; prompt
 //!   templates; the model's JSON Schema for constrained output.
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
+//! - [`tui`]: the interactive terminal UI (the only module that uses ratatui, crossterm, tui-textarea).
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
@@ -25,3 +26,4 @@ pub mod model;
 pub mod pddl;
 pub mod pipeline;
 pub mod plan;
+pub mod tui;

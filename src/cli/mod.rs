@@ -13,6 +13,7 @@ mod plan;
 mod provider_args;
 mod run;
 mod task_input;
+mod tui;
 mod validate;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -28,9 +29,13 @@ pub const EXIT_UNUSABLE: u8 = 2;
     version,
     about = "Consistent PDDL domains from natural language, with an LLM and a human in the loop"
 )]
+#[command(args_conflicts_with_subcommands = true)]
 pub struct Cli {
     #[command(subcommand)]
-    pub command: Command,
+    pub command: Option<Command>,
+    /// With no subcommand: the interactive TUI.
+    #[command(flatten)]
+    pub tui: tui::TuiArgs,
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
@@ -51,6 +56,8 @@ pub enum PlannerChoice {
 
 #[derive(Subcommand, Debug)]
 pub enum Command {
+    /// The interactive TUI (also what `pddl-forge` alone starts).
+    Tui(tui::TuiArgs),
     /// Run the consistency checks (the paper's Table I and more) on a JSON model.
     Check {
         /// The JSON model (may be wrapped in a Markdown fence or prose, as LLMs write it).
@@ -143,7 +150,11 @@ pub enum Command {
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<u8> {
-    match cli.command {
+    let Some(command) = cli.command else {
+        return tui::run(cli.tui);
+    };
+    match command {
+        Command::Tui(args) => tui::run(args),
         Command::Check {
             model,
             format,

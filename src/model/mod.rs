@@ -4,6 +4,7 @@
 //! checks, planners or terminals. `read` turns untrusted JSON text into a `Model` plus diagnostics;
 //! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings.
 
+pub mod diff;
 pub mod extract;
 pub mod read;
 pub mod source_map;

@@ -1,0 +1,120 @@
+//! `pddl-forge` / `pddl-forge tui`: flags for the interactive TUI and how they become its start state.
+
+use super::input;
+use super::provider_args::{backend, EngineArgs, ProviderArgs};
+use clap::Args;
+use pddl_forge::pipeline::scenario::{names, scenario};
+use pddl_forge::tui::app::AppOptions;
+use pddl_forge::tui::theme::Theme;
+use pddl_forge::tui::{BackendFactory, TuiStart};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+#[derive(Args, Debug, Clone)]
+pub struct TuiArgs {
+    /// Start one of the paper's scenarios at once.
+    #[arg(long, conflicts_with = "goal")]
+    pub scenario: Option<String>,
+    /// Start a run for this goal at once.
+    #[arg(long)]
+    pub goal: Option<String>,
+    /// Open MODEL.json, or DOMAIN.pddl PROBLEM.pddl, and check and analyse it without any LLM.
+    #[arg(long, num_args = 1..=2, value_name = "FILE")]
+    pub open: Vec<PathBuf>,
+    /// Resume the session in this directory.
+    #[arg(long)]
+    pub resume: Option<PathBuf>,
+    /// Theme: dark (default), light, high-contrast, or a TOML file (a partial theme overrides only what it names).
+    #[arg(long)]
+    pub theme: Option<String>,
+    /// Start with the mouse off (the terminal can select text); `m` toggles it.
+    #[arg(long)]
+    pub no_mouse: bool,
+    /// Where each run's session directory is created.
+    #[arg(long, default_value = "pddl-forge-sessions")]
+    pub sessions: PathBuf,
+    /// Default directory offered by the export dialog.
+    #[arg(long, default_value = "pddl-forge-export")]
+    pub export_dir: PathBuf,
+    #[command(flatten)]
+    pub provider: ProviderArgs,
+    #[command(flatten)]
+    pub engine: EngineArgs,
+}
+
+fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<String>> {
+    match files {
+        [] => Ok(None),
+        [model] => Ok(Some(input::read_text(model)?)),
+        [domain, problem] => {
+            let d = pddl_forge::pddl::Source::new(
+                domain.display().to_string(),
+                input::read_text(domain)?,
+            );
+            let p = pddl_forge::pddl::Source::new(
+                problem.display().to_string(),
+                input::read_text(problem)?,
+            );
+            let i = pddl_forge::pddl::import(&d, Some(&p)).map_err(|e| anyhow::anyhow!("{e}"))?;
+            Ok(Some(pddl_forge::model::to_json_string(&i.model)))
+        }
+        _ => anyhow::bail!("--open takes MODEL.json or DOMAIN.pddl PROBLEM.pddl"),
+    }
+}
+
+pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
+    let run = match (&args.scenario, &args.goal) {
+        (Some(n), _) => match scenario(n) {
+            Some(s) => Some((s.goal.to_string(), Some(s.name.to_string()))),
+            None => anyhow::bail!("unknown scenario '{n}' (known: {})", names().join(", ")),
+        },
+        (None, Some(g)) => Some((g.clone(), None)),
+        _ => None,
+    };
+    let open = open_text(&args.open)?;
+    // Resolve once up front, so a configuration error is reported before the screen takes over.
+    let (probe, note) = backend(&args.provider, args.scenario.as_deref())?;
+    let demo = probe.is_demo();
+    let (provider, model) = (probe.provider_name().to_string(), probe.model_name());
+    let demo_note = if demo {
+        Some(
+            note.unwrap_or_default()
+                .split(';')
+                .next()
+                .unwrap_or("demo provider")
+                .to_string()
+                + " — scripted replay, not a live model",
+        )
+    } else {
+        None
+    };
+    let pargs = args.provider.clone();
+    let factory: BackendFactory = Arc::new(move |scenario: Option<&str>| {
+        backend(&pargs, scenario)
+            .map(|(b, _)| b)
+            .map_err(|e| e.to_string())
+    });
+    let (theme, theme_err) = Theme::resolve(args.theme.as_deref());
+    let mut app = AppOptions {
+        provider,
+        model,
+        demo,
+        demo_note,
+        export_dir: args.export_dir.clone(),
+        mouse: !args.no_mouse,
+        fast_downward: pddl_forge::plan::fast_downward::find_driver().is_some(),
+    };
+    if let Some(e) = theme_err {
+        app.demo_note = Some(e);
+    }
+    pddl_forge::tui::run(TuiStart {
+        backend: factory,
+        engine: args.engine.options()?,
+        app,
+        theme,
+        run,
+        open,
+        resume: args.resume.clone(),
+        sessions: args.sessions.clone(),
+    })
+}

@@ -1,0 +1,465 @@
+//! One keymap table drives both key handling and the help overlay, so they cannot drift apart.
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+/// Where a binding applies. `Global` bindings apply in the main screen unless a more specific
+/// context (an overlay, the focused pane) binds the same key.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Context {
+    Global,
+    Start,
+    Diagnostics,
+    Step4,
+    Review,
+    Editor,
+}
+
+impl Context {
+    pub fn title(self) -> &'static str {
+        match self {
+            Context::Global => "Everywhere",
+            Context::Start => "Start screen",
+            Context::Diagnostics => "Diagnostics pane",
+            Context::Step4 => "Step 4 pane",
+            Context::Review => "Reviewing a proposal",
+            Context::Editor => "Editor",
+        }
+    }
+}
+
+/// What a key does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Action {
+    Quit,
+    Help,
+    FocusNext,
+    FocusPrev,
+    FocusPane(u8),
+    Zoom,
+    Up,
+    Down,
+    PageUp,
+    PageDown,
+    Top,
+    Bottom,
+    ToggleAuto,
+    IterPrev,
+    IterNext,
+    IterLatest,
+    RollBack,
+    RunBuiltin,
+    RunFastDownward,
+    StartCorrection,
+    StepPrev,
+    StepNext,
+    FilterSeverity,
+    JumpToLocation,
+    ApplyRepairs,
+    Export,
+    EditPlan,
+    EditModel,
+    ShowReview,
+    ToggleMouse,
+    Suspend,
+    Accept,
+    Reject,
+    AskAgain,
+    EditProposal,
+    Close,
+    Submit,
+    Recheck,
+    Select,
+    TypeGoal,
+}
+
+pub struct Binding {
+    pub context: Context,
+    pub key: KeyCode,
+    pub mods: KeyModifiers,
+    pub action: Action,
+    pub keys: &'static str,
+    pub desc: &'static str,
+}
+
+const fn b(
+    context: Context,
+    key: KeyCode,
+    mods: KeyModifiers,
+    action: Action,
+    keys: &'static str,
+    desc: &'static str,
+) -> Binding {
+    Binding {
+        context,
+        key,
+        mods,
+        action,
+        keys,
+        desc,
+    }
+}
+
+use Action as A;
+use Context as C;
+use KeyCode as K;
+const N: KeyModifiers = KeyModifiers::NONE;
+const S: KeyModifiers = KeyModifiers::SHIFT;
+const CTRL: KeyModifiers = KeyModifiers::CONTROL;
+
+/// The table. Order is the order of the help overlay.
+pub static BINDINGS: &[Binding] = &[
+    b(
+        C::Global,
+        K::Char('?'),
+        N,
+        A::Help,
+        "?",
+        "show or hide this help",
+    ),
+    b(
+        C::Global,
+        K::Char('q'),
+        N,
+        A::Quit,
+        "q",
+        "quit (asks first while work runs; the session stays resumable)",
+    ),
+    b(C::Global, K::Char('c'), CTRL, A::Quit, "Ctrl-C", "quit"),
+    b(
+        C::Global,
+        K::Char('z'),
+        CTRL,
+        A::Suspend,
+        "Ctrl-Z",
+        "suspend to the shell (fg resumes)",
+    ),
+    b(
+        C::Global,
+        K::Tab,
+        N,
+        A::FocusNext,
+        "Tab",
+        "focus the next pane",
+    ),
+    b(
+        C::Global,
+        K::BackTab,
+        S,
+        A::FocusPrev,
+        "Shift-Tab",
+        "focus the previous pane",
+    ),
+    b(
+        C::Global,
+        K::Char('1'),
+        N,
+        A::FocusPane(0),
+        "1-4",
+        "focus pane 1 plan, 2 model, 3 diagnostics, 4 step 4",
+    ),
+    b(C::Global, K::Char('2'), N, A::FocusPane(1), "", ""),
+    b(C::Global, K::Char('3'), N, A::FocusPane(2), "", ""),
+    b(C::Global, K::Char('4'), N, A::FocusPane(3), "", ""),
+    b(
+        C::Global,
+        K::Char('Z'),
+        S,
+        A::Zoom,
+        "Z",
+        "zoom the focused pane",
+    ),
+    b(C::Global, K::Up, N, A::Up, "↑ k", "scroll / select up"),
+    b(C::Global, K::Char('k'), N, A::Up, "", ""),
+    b(
+        C::Global,
+        K::Down,
+        N,
+        A::Down,
+        "↓ j",
+        "scroll / select down",
+    ),
+    b(C::Global, K::Char('j'), N, A::Down, "", ""),
+    b(
+        C::Global,
+        K::PageUp,
+        N,
+        A::PageUp,
+        "PgUp PgDn",
+        "scroll a page",
+    ),
+    b(C::Global, K::PageDown, N, A::PageDown, "", ""),
+    b(
+        C::Global,
+        K::Home,
+        N,
+        A::Top,
+        "Home End",
+        "first / last line",
+    ),
+    b(C::Global, K::End, N, A::Bottom, "", ""),
+    b(
+        C::Global,
+        K::Char('A'),
+        S,
+        A::ToggleAuto,
+        "A",
+        "automatic mode on/off: accept every proposal (pause / continue)",
+    ),
+    b(
+        C::Global,
+        K::Char('v'),
+        N,
+        A::ShowReview,
+        "v",
+        "show the pending proposal again",
+    ),
+    b(
+        C::Global,
+        K::Char('['),
+        N,
+        A::IterPrev,
+        "[ ]",
+        "step back / forth through the iterations",
+    ),
+    b(C::Global, K::Char(']'), N, A::IterNext, "", ""),
+    b(
+        C::Global,
+        K::Char('L'),
+        S,
+        A::IterLatest,
+        "L",
+        "back to the latest iteration",
+    ),
+    b(
+        C::Global,
+        K::Char('R'),
+        S,
+        A::RollBack,
+        "R",
+        "roll back to the iteration shown",
+    ),
+    b(
+        C::Global,
+        K::Char('c'),
+        N,
+        A::StartCorrection,
+        "c",
+        "start the correction loop (step 3) on the current model",
+    ),
+    b(
+        C::Global,
+        K::Char('p'),
+        N,
+        A::RunBuiltin,
+        "p",
+        "run step 4 with the built-in planner",
+    ),
+    b(
+        C::Global,
+        K::Char('P'),
+        S,
+        A::RunFastDownward,
+        "P",
+        "run step 4 with Fast Downward",
+    ),
+    b(
+        C::Global,
+        K::Char('e'),
+        N,
+        A::EditModel,
+        "e",
+        "edit the current model",
+    ),
+    b(
+        C::Global,
+        K::Char('E'),
+        S,
+        A::EditPlan,
+        "E",
+        "edit the textual plan (before step 2 runs)",
+    ),
+    b(
+        C::Global,
+        K::Char('x'),
+        N,
+        A::Export,
+        "x",
+        "final check and export",
+    ),
+    b(
+        C::Global,
+        K::Char('m'),
+        N,
+        A::ToggleMouse,
+        "m",
+        "mouse on / off (off lets the terminal select text)",
+    ),
+    b(C::Start, K::Up, N, A::Up, "↑ ↓", "choose a scenario"),
+    b(C::Start, K::Down, N, A::Down, "", ""),
+    b(
+        C::Start,
+        K::Enter,
+        N,
+        A::Select,
+        "Enter",
+        "start the chosen scenario or the typed goal",
+    ),
+    b(
+        C::Start,
+        K::Char('g'),
+        N,
+        A::TypeGoal,
+        "g",
+        "type a goal of your own",
+    ),
+    b(
+        C::Diagnostics,
+        K::Enter,
+        N,
+        A::JumpToLocation,
+        "Enter",
+        "show the diagnostic's place in the model",
+    ),
+    b(
+        C::Diagnostics,
+        K::Char('f'),
+        N,
+        A::FilterSeverity,
+        "f",
+        "filter: all / errors / warnings",
+    ),
+    b(
+        C::Diagnostics,
+        K::Char('F'),
+        S,
+        A::ApplyRepairs,
+        "F",
+        "apply the deterministic repairs",
+    ),
+    b(
+        C::Step4,
+        K::Left,
+        N,
+        A::StepPrev,
+        "← →",
+        "step through the plan: the state after each action",
+    ),
+    b(C::Step4, K::Right, N, A::StepNext, "", ""),
+    b(
+        C::Review,
+        K::Char('a'),
+        N,
+        A::Accept,
+        "a",
+        "accept the proposal",
+    ),
+    b(
+        C::Review,
+        K::Char('r'),
+        N,
+        A::Reject,
+        "r",
+        "reject it (keep the previous model)",
+    ),
+    b(
+        C::Review,
+        K::Char('n'),
+        N,
+        A::AskAgain,
+        "n",
+        "reject and ask again, with a note",
+    ),
+    b(
+        C::Review,
+        K::Char('e'),
+        N,
+        A::EditProposal,
+        "e",
+        "edit the proposal, then submit it",
+    ),
+    b(
+        C::Review,
+        K::Char('A'),
+        S,
+        A::ToggleAuto,
+        "A",
+        "switch to automatic mode (accepts this one too)",
+    ),
+    b(
+        C::Review,
+        K::Esc,
+        N,
+        A::Close,
+        "Esc",
+        "hide (decide later with v)",
+    ),
+    b(C::Review, K::Up, N, A::Up, "↑ ↓", "scroll the diff"),
+    b(C::Review, K::Down, N, A::Down, "", ""),
+    b(
+        C::Editor,
+        K::Char('s'),
+        CTRL,
+        A::Submit,
+        "Ctrl-S",
+        "check and submit (only a model that parses)",
+    ),
+    b(
+        C::Editor,
+        K::Char('r'),
+        CTRL,
+        A::Recheck,
+        "Ctrl-R",
+        "re-check now (also checked as you type)",
+    ),
+    b(
+        C::Editor,
+        K::Esc,
+        N,
+        A::Close,
+        "Esc",
+        "leave the editor without submitting",
+    ),
+];
+
+fn matches(bind: &Binding, key: &KeyEvent) -> bool {
+    let mods = key.modifiers - KeyModifiers::SHIFT;
+    let want = bind.mods - KeyModifiers::SHIFT;
+    bind.key == key.code && mods == want
+}
+
+/// The action for `key` in `context` (falls back to `Global` for the main screen's panes).
+pub fn lookup(contexts: &[Context], key: &KeyEvent) -> Option<Action> {
+    for c in contexts {
+        if let Some(b) = BINDINGS.iter().find(|b| b.context == *c && matches(b, key)) {
+            return Some(b.action);
+        }
+    }
+    None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_key_is_bound_twice_in_one_context() {
+        for (i, a) in BINDINGS.iter().enumerate() {
+            for b2 in &BINDINGS[i + 1..] {
+                assert!(
+                    !(a.context == b2.context && a.key == b2.key && a.mods == b2.mods),
+                    "{} bound twice",
+                    a.keys
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn context_specific_keys_win() {
+        let e = KeyEvent::new(K::Char('e'), N);
+        assert_eq!(lookup(&[C::Review, C::Global], &e), Some(A::EditProposal));
+        assert_eq!(lookup(&[C::Global], &e), Some(A::EditModel));
+        let z = KeyEvent::new(K::Char('Z'), S);
+        assert_eq!(lookup(&[C::Global], &z), Some(A::Zoom));
+    }
+}

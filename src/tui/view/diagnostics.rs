@@ -1,0 +1,113 @@
+//! Pane 3: diagnostics grouped by Table I kind with counts, each with its message and suggestion; the
+//! error count per iteration as a bar line; a severity filter.
+
+use super::block;
+use crate::diagnostic::Diagnostic;
+use crate::tui::app::{App, Filter};
+use ratatui::layout::Rect;
+use ratatui::text::{Line, Span};
+use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::Frame;
+use std::collections::BTreeMap;
+
+const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
+
+/// `8 ▇ 1 ▁ 0 ▁`-style error counts per iteration; the viewed one marked.
+pub fn sparkline(counts: &[usize], viewed: Option<usize>) -> String {
+    let max = counts.iter().copied().max().unwrap_or(0).max(1);
+    counts
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| {
+            let bar = BARS[(c * 7).div_ceil(max).min(7)];
+            let bar = if c == 0 { '·' } else { bar };
+            if viewed == Some(i) {
+                format!("[{bar}{c}]")
+            } else {
+                format!("{bar}{c}")
+            }
+        })
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
+    let t = &app.theme;
+    let all = app.shown_diagnostics();
+    let errors = all.iter().filter(|d| d.is_error()).count();
+    let shown = app.filtered_diagnostics();
+    let filter = match app.filter {
+        Filter::All => "",
+        Filter::Errors => ", errors only",
+        Filter::Warnings => ", warnings only",
+    };
+    let title = format!(
+        " 3 Diagnostics: {errors} error(s), {} warning(s){filter} ",
+        all.len() - errors
+    );
+    let mut lines: Vec<Line> = Vec::new();
+    let counts: Vec<usize> = app.run.timeline.iter().map(|i| i.errors).collect();
+    if !counts.is_empty() {
+        lines.push(Line::from(vec![
+            Span::styled("errors per iteration: ", t.muted()),
+            Span::styled(sparkline(&counts, app.view_iter), t.text()),
+        ]));
+    }
+    // Group by kind, keeping each diagnostic's index in the filtered list for selection.
+    let mut groups: BTreeMap<&str, Vec<(usize, &Diagnostic)>> = BTreeMap::new();
+    for (i, d) in shown.iter().enumerate() {
+        groups.entry(d.kind.as_str()).or_default().push((i, d));
+    }
+    let mut selected_line = 0;
+    for (kind, ds) in &groups {
+        lines.push(Line::styled(
+            format!("{kind} ({})", ds.len()),
+            t.title(false),
+        ));
+        for (i, d) in ds {
+            let sel = *i == app.diag_sel;
+            if sel {
+                selected_line = lines.len();
+            }
+            let marker = if sel && focused { "▶ " } else { "  " };
+            let mut head = Line::from(vec![
+                Span::raw(marker),
+                Span::styled(format!("{} ", d.severity), t.severity(d.severity)),
+                Span::styled(format!("{} ", d.location()), t.muted()),
+                Span::styled(d.message.clone(), t.text()),
+            ]);
+            if sel {
+                head = head.style(t.selection());
+            }
+            lines.push(head);
+            lines.push(Line::styled(format!("    → {}", d.suggestion), t.muted()));
+        }
+    }
+    if shown.is_empty() {
+        lines.push(Line::styled(
+            if app.shown_json().is_some() {
+                "no findings"
+            } else {
+                "(no model yet)"
+            },
+            t.muted(),
+        ));
+    }
+    let inner_h = area.height.saturating_sub(2) as usize;
+    let scroll = selected_line.saturating_sub(inner_h.saturating_sub(3));
+    f.render_widget(
+        Paragraph::new(lines)
+            .wrap(Wrap { trim: false })
+            .scroll((scroll as u16, 0))
+            .block(block(title, focused, t)),
+        area,
+    );
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn sparkline_marks_the_viewed_iteration() {
+        assert_eq!(super::sparkline(&[8, 1, 0], Some(1)), "█8 [▂1] ·0");
+    }
+}

@@ -1,0 +1,67 @@
+//! Side-effect-free drawing: `render(app, frame)` draws the whole screen from the app state.
+//! One file per pane or overlay; none of them names a colour (they ask the theme for a role).
+
+pub mod diagnostics;
+pub mod json;
+pub mod layout;
+pub mod model;
+pub mod overlays;
+pub mod plan_text;
+pub mod start;
+pub mod status;
+pub mod step4;
+
+use super::app::{App, Pane, Screen, MIN_HEIGHT, MIN_WIDTH};
+use super::theme::Theme;
+use ratatui::layout::Rect;
+use ratatui::text::Line;
+use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
+use ratatui::Frame;
+
+/// A bordered block whose border and title show focus.
+pub fn block<'a>(title: String, focused: bool, theme: &Theme) -> Block<'a> {
+    Block::default()
+        .borders(Borders::ALL)
+        .border_style(theme.border(focused))
+        .title(Line::styled(title, theme.title(focused)))
+}
+
+pub fn render(app: &App, f: &mut Frame) {
+    let area = f.area();
+    f.render_widget(Block::default().style(app.theme.base()), area);
+    if area.width < MIN_WIDTH || area.height < MIN_HEIGHT {
+        let msg = format!(
+            "pddl-forge needs at least {MIN_WIDTH}x{MIN_HEIGHT}; this terminal is {}x{}.",
+            area.width, area.height
+        );
+        f.render_widget(
+            Paragraph::new(msg)
+                .style(app.theme.text())
+                .wrap(Wrap { trim: true }),
+            area,
+        );
+        return;
+    }
+    let main = Rect::new(area.x, area.y, area.width, area.height - 1);
+    let status = Rect::new(area.x, area.y + area.height - 1, area.width, 1);
+    match app.screen {
+        Screen::Start => start::render(app, f, main),
+        Screen::Main => {
+            let rects = app.pane_rects(main);
+            for (pane, r) in Pane::ALL.into_iter().zip(rects) {
+                if r.width == 0 || r.height == 0 {
+                    continue;
+                }
+                let focused = app.focus == pane;
+                match pane {
+                    Pane::Plan => plan_text::render(app, f, r, focused),
+                    Pane::Model => model::render(app, f, r, focused),
+                    Pane::Diagnostics => diagnostics::render(app, f, r, focused),
+                    Pane::Step4 => step4::render(app, f, r, focused),
+                }
+            }
+        }
+    }
+    status::render(app, f, status);
+    overlays::render(app, f, main);
+}

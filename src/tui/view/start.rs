@@ -1,0 +1,57 @@
+//! The start screen: pick one of the paper's scenarios or type a goal.
+
+use super::block;
+use crate::pipeline::scenario::SCENARIOS;
+use crate::tui::app::App;
+use ratatui::layout::Rect;
+use ratatui::text::Line;
+use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::Frame;
+
+pub fn render(app: &App, f: &mut Frame, area: Rect) {
+    let t = &app.theme;
+    let mut lines = vec![
+        Line::styled(
+            "From a goal to a consistent PDDL domain: step 1 textual plan → step 2 JSON model →",
+            t.text(),
+        ),
+        Line::styled(
+            "step 3 checks and corrections (you review each) → step 4 planner and reachability.",
+            t.text(),
+        ),
+        Line::raw(""),
+    ];
+    if let Some(n) = &app.opts.demo_note {
+        lines.push(Line::styled(
+            n.clone(),
+            t.severity(crate::diagnostic::Severity::Warning),
+        ));
+        lines.push(Line::raw(""));
+    }
+    lines.push(Line::styled(
+        "Choose a scenario (↑ ↓, Enter) or press g to type a goal:",
+        t.title(false),
+    ));
+    for (i, s) in SCENARIOS.iter().enumerate() {
+        let style = if i == app.start_sel {
+            t.selection()
+        } else {
+            t.text()
+        };
+        lines.push(Line::styled(format!("  {:<10} {}", s.name, s.title), style));
+    }
+    let style = if app.start_sel >= SCENARIOS.len() {
+        t.selection()
+    } else {
+        t.text()
+    };
+    lines.push(Line::styled("  (your own goal…)", style));
+    if let Some(s) = SCENARIOS.get(app.start_sel) {
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(format!("Goal: {}", s.goal), t.muted()));
+    }
+    let p = Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(block(" pddl-forge ".into(), true, t));
+    f.render_widget(p, area);
+}
