@@ -94,7 +94,8 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
             .map(|(b, _)| b)
             .map_err(|e| e.to_string())
     });
-    let (theme, theme_err) = Theme::resolve(args.theme.as_deref());
+    let theme_spec = args.theme.clone().or_else(configured_theme);
+    let (theme, theme_err) = Theme::resolve(theme_spec.as_deref());
     let mut app = AppOptions {
         provider,
         model,
@@ -117,4 +118,13 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         resume: args.resume.clone(),
         sessions: args.sessions.clone(),
     })
+}
+
+/// `[tui] theme = "..."` from the config file, when `--theme` is not given.
+fn configured_theme() -> Option<String> {
+    let env = |k: &str| std::env::var(k).ok();
+    let path = pddl_forge::llm::config::default_config_path(&env)?;
+    let text = std::fs::read_to_string(path).ok()?;
+    let table: toml::Table = text.parse().ok()?;
+    table.get("tui")?.get("theme")?.as_str().map(str::to_string)
 }
