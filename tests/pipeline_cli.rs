@@ -98,6 +98,14 @@ async fn a_headless_run_against_an_openai_compatible_server() {
     assert_eq!(report["goal_reachable"], true);
     assert_eq!(report["scripted_replay"], false);
     assert_eq!(report["output_tokens"], 200);
+    assert_eq!(
+        report["tokens_by_step"]["plan"],
+        serde_json::json!([100, 50])
+    );
+    assert_eq!(
+        report["tokens_by_step"]["correct"],
+        serde_json::json!([200, 100])
+    );
     for f in [
         "model.json",
         "domain.pddl",

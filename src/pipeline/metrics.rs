@@ -39,6 +39,8 @@ pub struct RunReport {
     pub error_count_per_iteration: Vec<usize>,
     pub input_tokens: u64,
     pub output_tokens: u64,
+    /// (input, output) tokens summed per step: plan, model, correct, feedback.
+    pub tokens_by_step: BTreeMap<String, (u64, u64)>,
     pub llm_calls: usize,
     pub reason: String,
 }
@@ -93,6 +95,21 @@ impl RunReport {
             error_count_per_iteration: s.timeline.iter().map(|i| i.errors).collect(),
             input_tokens,
             output_tokens,
+            tokens_by_step: {
+                let mut m: BTreeMap<String, (u64, u64)> = BTreeMap::new();
+                for c in &s.calls {
+                    if let Some(step) = c.step {
+                        let name = serde_json::to_value(step)
+                            .ok()
+                            .and_then(|v| v.as_str().map(str::to_string))
+                            .unwrap_or_default();
+                        let e = m.entry(name).or_default();
+                        e.0 += c.input_tokens;
+                        e.1 += c.output_tokens;
+                    }
+                }
+                m
+            },
             llm_calls: s.calls.len(),
             reason: s
                 .finished
