@@ -5,7 +5,7 @@ use super::messages;
 use super::names::{check_name, check_param_name, is_reserved, is_upper_case};
 use crate::diagnostic::Diagnostic;
 use crate::model::{Model, OBJECT};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 
 /// `, such as 'BALL'` when a declared type matches `ty` ignoring case, else nothing.
 pub(crate) fn type_hint(ix: &Index, ty: &str) -> String {
@@ -24,7 +24,8 @@ pub(crate) fn check_domain_name(model: &Model, out: &mut Vec<Diagnostic>) {
 pub(crate) fn check_types(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
     let cycles = find_cycles(model, ix);
     // Name -> the parent seen so far (refined from root to a real parent, as `TypeIndex` does).
-    let mut seen: HashMap<&str, Option<&str>> = HashMap::with_capacity(model.types.len());
+    let mut seen: HashMap<&str, Option<&str>> =
+        HashMap::with_capacity_and_hasher(model.types.len(), Default::default());
     for (i, t) in model.types.iter().enumerate() {
         let path = || model.pointer("/types", i);
         let parent = root_normalised(t.parent.as_deref());
@@ -63,13 +64,15 @@ pub(crate) fn check_types(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) 
 /// Cycles of the merged parent relation, keyed by the position of the member declared first;
 /// each cycle is listed from that member back to itself (`A -> B -> A`).
 fn find_cycles<'m>(model: &'m Model, ix: &Index<'m>) -> HashMap<usize, Vec<&'m str>> {
-    let mut first: HashMap<&str, usize> = HashMap::with_capacity(model.types.len());
+    let mut first: HashMap<&str, usize> =
+        HashMap::with_capacity_and_hasher(model.types.len(), Default::default());
     for (i, t) in model.types.iter().enumerate() {
         first.entry(t.name.as_str()).or_insert(i);
     }
     // 1 = on the current walk, 2 = finished.
-    let mut state: HashMap<&str, u8> = HashMap::with_capacity(model.types.len());
-    let mut found = HashMap::new();
+    let mut state: HashMap<&str, u8> =
+        HashMap::with_capacity_and_hasher(model.types.len(), Default::default());
+    let mut found = HashMap::default();
     let mut walk: Vec<&str> = Vec::new();
     for t in &model.types {
         let mut cur = t.name.as_str();

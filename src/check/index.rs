@@ -2,7 +2,7 @@
 //! objects, and which predicates appear in preconditions, effects and the initial state.
 
 use crate::model::{Literal, Model, ObjectDecl, PredicateDecl, OBJECT};
-use std::collections::{HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
 /// The declared type hierarchy. A type declared twice keeps its first parent, except that a root
 /// declaration (`AREA` or `AREA: OBJECT`) is refined by a later one with a real parent
@@ -22,8 +22,9 @@ pub(crate) fn root_normalised(parent: Option<&str>) -> Option<&str> {
 impl<'m> TypeIndex<'m> {
     pub fn new(model: &'m Model) -> TypeIndex<'m> {
         let mut parent: HashMap<&'m str, Option<&'m str>> =
-            HashMap::with_capacity(model.types.len() + 1);
-        let mut upper = HashMap::with_capacity(model.types.len() + 1);
+            HashMap::with_capacity_and_hasher(model.types.len() + 1, Default::default());
+        let mut upper =
+            HashMap::with_capacity_and_hasher(model.types.len() + 1, Default::default());
         for t in &model.types {
             let p = root_normalised(t.parent.as_deref());
             match parent.get_mut(t.name.as_str()) {
@@ -121,7 +122,7 @@ fn first_by_name<'m, T>(
     items: &'m [T],
     name: impl Fn(&'m T) -> &'m str,
 ) -> HashMap<&'m str, (usize, &'m T)> {
-    let mut map = HashMap::with_capacity(items.len());
+    let mut map = HashMap::with_capacity_and_hasher(items.len(), Default::default());
     for (i, it) in items.iter().enumerate() {
         map.entry(name(it)).or_insert((i, it));
     }
@@ -130,8 +131,10 @@ fn first_by_name<'m, T>(
 
 impl<'m> Index<'m> {
     pub fn new(model: &'m Model) -> Index<'m> {
-        let mut usage: HashMap<&'m str, Usage> = HashMap::with_capacity(model.predicates.len());
-        let mut actions = HashMap::with_capacity(model.actions.len());
+        let mut usage: HashMap<&'m str, Usage> =
+            HashMap::with_capacity_and_hasher(model.predicates.len(), Default::default());
+        let mut actions =
+            HashMap::with_capacity_and_hasher(model.actions.len(), Default::default());
         for (ai, a) in model.actions.iter().enumerate() {
             actions.entry(a.name.as_str()).or_insert(ai);
             for l in &a.preconditions {
@@ -149,7 +152,8 @@ impl<'m> Index<'m> {
                 }
             }
         }
-        let mut init_true = HashSet::with_capacity(model.problem.init.len());
+        let mut init_true =
+            HashSet::with_capacity_and_hasher(model.problem.init.len(), Default::default());
         for l in model.problem.init.iter().chain(&model.problem.goal) {
             usage.entry(l.predicate.as_str()).or_default().in_problem = true;
         }

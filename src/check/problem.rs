@@ -7,7 +7,7 @@ use super::messages;
 use super::names::check_name;
 use crate::diagnostic::Diagnostic;
 use crate::model::{Literal, Model};
-use std::collections::HashSet;
+use rustc_hash::FxHashSet as HashSet;
 
 pub(crate) fn check_problem(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
     if !model.problem.name.is_empty() {
@@ -101,7 +101,7 @@ fn ground_literal(
 }
 
 fn init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
-    let mut unusable_reported: HashSet<&str> = HashSet::new();
+    let mut unusable_reported: HashSet<&str> = HashSet::default();
     for (j, l) in model.problem.init.iter().enumerate() {
         let path = || model.pointer("/problem/init", j);
         if l.negated {
