@@ -1,0 +1,928 @@
+//! The TUI driven through `App::update` alone — synthetic keys and canned engine messages, no
+//! terminal, no network: start screen, review, automatic mode, timeline, diagnostics, step 4,
+//! export, quit, help and mouse.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod tui_support;
+
+use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
+use pddl_forge::diagnostic::Severity;
+use pddl_forge::pipeline::scenario::SCENARIOS;
+use pddl_forge::pipeline::{Decision, Pending};
+use pddl_forge::tui::app::{Filter, InputPurpose, Overlay, Pane, Screen};
+use pddl_forge::tui::editor::EditTarget;
+use pddl_forge::tui::keymap::BINDINGS;
+use pddl_forge::tui::msg::{Effect, ExportError, ExportFiles, Msg};
+use ratatui::layout::Rect;
+use tui_support::*;
+
+// ---------- start screen ----------
+
+#[test]
+fn enter_on_a_scenario_starts_it() {
+    let mut a = app();
+    assert_eq!(a.screen, Screen::Start);
+    let fx = a.update(code(KeyCode::Enter));
+    assert_eq!(
+        fx,
+        vec![Effect::StartRun {
+            goal: SCENARIOS[0].goal.to_string(),
+            scenario: Some(SCENARIOS[0].name.to_string()),
+        }]
+    );
+    assert_eq!(a.screen, Screen::Main);
+    assert!(a.running);
+}
+
+#[test]
+fn down_then_enter_starts_the_second_scenario() {
+    let mut a = app();
+    assert!(a.update(code(KeyCode::Down)).is_empty());
+    assert_eq!(a.start_sel, 1);
+    let fx = a.update(code(KeyCode::Enter));
+    assert_eq!(
+        fx,
+        vec![Effect::StartRun {
+            goal: SCENARIOS[1].goal.to_string(),
+            scenario: Some(SCENARIOS[1].name.to_string()),
+        }]
+    );
+}
+
+#[test]
+fn up_stops_at_the_first_and_down_at_the_own_goal_entry() {
+    let mut a = app();
+    a.update(code(KeyCode::Up));
+    assert_eq!(a.start_sel, 0);
+    for _ in 0..SCENARIOS.len() + 5 {
+        a.update(code(KeyCode::Down));
+    }
+    assert_eq!(a.start_sel, SCENARIOS.len());
+    // Enter on "(your own goal…)" asks for the goal instead of starting anything.
+    assert!(a.update(code(KeyCode::Enter)).is_empty());
+    assert!(matches!(
+        a.overlay,
+        Some(Overlay::Input {
+            purpose: InputPurpose::Goal,
+            ..
+        })
+    ));
+}
+
+#[test]
+fn g_then_a_typed_goal_then_enter_starts_it() {
+    let mut a = app();
+    assert!(a.update(key('g')).is_empty());
+    // An empty goal is not started.
+    assert!(a.update(code(KeyCode::Enter)).is_empty());
+    assert!(type_text(&mut a, "Stack three blockz").is_empty());
+    a.update(code(KeyCode::Backspace));
+    type_text(&mut a, "s");
+    let fx = a.update(code(KeyCode::Enter));
+    assert_eq!(
+        fx,
+        vec![Effect::StartRun {
+            goal: "Stack three blocks".into(),
+            scenario: None,
+        }]
+    );
+    assert_eq!(a.screen, Screen::Main);
+    assert!(a.overlay.is_none());
+}
+
+#[test]
+fn esc_cancels_the_typed_goal() {
+    let mut a = app();
+    a.update(key('g'));
+    type_text(&mut a, "abc");
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert!(a.overlay.is_none());
+    assert_eq!(a.screen, Screen::Start);
+}
+
+// ---------- review ----------
+
+fn pending_json(a: &pddl_forge::tui::app::App) -> String {
+    match &a.run.pending {
+        Some(Pending::Model { current, .. }) => current.json.clone(),
+        other => panic!("no pending model: {other:?}"),
+    }
+}
+
+#[test]
+fn the_review_overlay_opens_on_a_proposal() {
+    let a = app_reviewing_step2();
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    assert!(a.review_waiting);
+    assert!(!pending_json(&a).is_empty());
+}
+
+#[test]
+fn a_accepts() {
+    let mut a = app_reviewing_step2();
+    assert_eq!(a.update(key('a')), vec![Effect::Decide(Decision::Accept)]);
+    assert!(a.overlay.is_none());
+    assert!(!a.review_waiting);
+}
+
+#[test]
+fn r_rejects() {
+    let mut a = app_reviewing_step2();
+    assert_eq!(
+        a.update(key('r')),
+        vec![Effect::Decide(Decision::Reject {
+            note: None,
+            ask_again: false
+        })]
+    );
+}
+
+#[test]
+fn n_with_a_note_rejects_and_asks_again() {
+    let mut a = app_reviewing_step2();
+    assert!(a.update(key('n')).is_empty());
+    assert!(matches!(
+        a.overlay,
+        Some(Overlay::Input {
+            purpose: InputPurpose::Note,
+            ..
+        })
+    ));
+    assert!(type_text(&mut a, "Use UPPER case types").is_empty());
+    assert_eq!(
+        a.update(code(KeyCode::Enter)),
+        vec![Effect::Decide(Decision::Reject {
+            note: Some("Use UPPER case types".into()),
+            ask_again: true
+        })]
+    );
+    assert!(!a.review_waiting);
+}
+
+#[test]
+fn esc_in_the_note_goes_back_to_the_review() {
+    let mut a = app_reviewing_step2();
+    a.update(key('n'));
+    type_text(&mut a, "x");
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    assert!(a.review_waiting);
+}
+
+#[test]
+fn esc_hides_the_review_and_v_brings_it_back() {
+    let mut a = app_reviewing_step2();
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert!(a.overlay.is_none());
+    assert!(a.review_waiting, "hiding the overlay is no decision");
+    a.update(key('v'));
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+}
+
+#[test]
+fn e_edits_the_proposal_and_only_a_parsing_edit_is_submitted() {
+    let mut a = app_reviewing_step2();
+    let original = pending_json(&a);
+    assert!(a.update(key('e')).is_empty());
+    match &a.overlay {
+        Some(Overlay::Editor(ed)) => {
+            assert_eq!(ed.target, EditTarget::Proposal);
+            assert_eq!(ed.text().trim_end(), original.trim_end());
+            assert!(ed.parses);
+        }
+        other => panic!("no editor: {other:?}"),
+    }
+    // A stray quote at the start of the second line: the JSON no longer parses.
+    a.update(code(KeyCode::Down));
+    type_text(&mut a, "\"");
+    match &a.overlay {
+        Some(Overlay::Editor(ed)) => assert!(!ed.parses, "{:?}", ed.text()),
+        other => panic!("no editor: {other:?}"),
+    }
+    assert!(
+        a.update(ctrl('s')).is_empty(),
+        "a broken edit was submitted"
+    );
+    match &a.overlay {
+        Some(Overlay::Editor(ed)) => assert!(ed.message.is_some()),
+        other => panic!("the editor closed: {other:?}"),
+    }
+    assert!(a.review_waiting);
+    // Undo the damage and make a harmless edit (indentation): it is submitted as typed.
+    a.update(code(KeyCode::Backspace));
+    type_text(&mut a, " ");
+    let fx = a.update(ctrl('s'));
+    let [Effect::Decide(Decision::Replace(text))] = fx.as_slice() else {
+        panic!("expected a Replace decision, got {fx:?}");
+    };
+    let mut expected: Vec<String> = original.lines().map(str::to_string).collect();
+    expected[1].insert(0, ' ');
+    assert_eq!(text.lines().collect::<Vec<_>>(), expected);
+    assert!(pddl_forge::model::read_model(text).model.is_some());
+    assert!(!a.review_waiting);
+    assert!(a.overlay.is_none());
+}
+
+#[test]
+fn esc_in_the_proposal_editor_returns_to_the_review() {
+    let mut a = app_reviewing_step2();
+    a.update(key('e'));
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+}
+
+// ---------- automatic mode ----------
+
+#[test]
+fn automatic_mode_accepts_at_once_and_asks_again_when_off() {
+    let ev = gripper_events();
+    let p0 = nth(ev, 0, is_model_proposed);
+    let p1 = nth(ev, 1, is_model_proposed);
+    let p2 = nth(ev, 2, is_model_proposed);
+    let mut a = app_reviewing_step2();
+    assert_eq!(a.update(key('a')), vec![Effect::Decide(Decision::Accept)]);
+    // Nothing waits: turning automatic mode on decides nothing.
+    assert!(a.update(key('A')).is_empty());
+    assert!(a.auto);
+    feed(&mut a, &ev[p0 + 1..=p1]);
+    assert_eq!(
+        a.update(Msg::ReviewRequested),
+        vec![Effect::Decide(Decision::Accept)]
+    );
+    assert!(a.overlay.is_none());
+    assert!(!a.review_waiting);
+    // Off again: the next proposal is reviewed by the human.
+    assert!(a.update(key('A')).is_empty());
+    assert!(!a.auto);
+    feed(&mut a, &ev[p1 + 1..=p2]);
+    assert!(a.update(Msg::ReviewRequested).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    assert!(a.review_waiting);
+}
+
+#[test]
+fn a_in_the_review_switches_to_automatic_and_accepts_the_waiting_one() {
+    let mut a = app_reviewing_step2();
+    assert_eq!(a.update(key('A')), vec![Effect::Decide(Decision::Accept)]);
+    assert!(a.auto);
+    assert!(a.overlay.is_none());
+    assert!(!a.review_waiting);
+}
+
+// ---------- iteration timeline ----------
+
+#[test]
+fn brackets_step_through_the_iterations_and_the_model_pane_follows() {
+    let mut a = app_after_run();
+    let n = a.run.timeline.len();
+    assert!(
+        n >= 3,
+        "the gripper run has step 2 and two corrections: {n}"
+    );
+    assert_eq!(a.view_iter, None);
+    let latest = a.shown_json().unwrap().to_string();
+    a.update(key('['));
+    assert_eq!(a.view_iter, Some(n - 2));
+    a.update(key('['));
+    a.update(key('['));
+    a.update(key('['));
+    assert_eq!(a.view_iter, Some(0), "[ stops at the first iteration");
+    let first = a.run.timeline[0].json.clone().unwrap();
+    assert_eq!(a.shown_json(), Some(first.as_str()));
+    assert_ne!(first, latest);
+    assert_eq!(
+        a.shown_diagnostics().len(),
+        a.run.timeline[0].diagnostics.len()
+    );
+    // The pane shows the iteration's JSON: a line only the first iteration has is on screen.
+    let screen = render(&a, 160, 60);
+    assert!(screen.contains("(iteration 0 of"), "{screen}");
+    let only_first = first
+        .lines()
+        .find(|l| !latest.lines().any(|m| m == *l) && l.trim().len() > 8)
+        .expect("the first iteration differs from the last")
+        .trim();
+    assert!(screen.contains(only_first), "{only_first}\n{screen}");
+    for _ in 0..n {
+        a.update(key(']'));
+    }
+    assert_eq!(a.view_iter, None, "] past the end is the latest again");
+    a.update(key('['));
+    a.update(key('L'));
+    assert_eq!(a.view_iter, None);
+}
+
+#[test]
+fn brackets_without_iterations_say_so() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    a.update(key('['));
+    assert_eq!(a.view_iter, None);
+    assert_eq!(a.notice.as_deref(), Some("no iterations yet"));
+}
+
+// ---------- diagnostics ----------
+
+#[test]
+fn the_filter_cycles_all_errors_warnings() {
+    let mut a = app();
+    a.open_model(&broken_with_warnings()).unwrap();
+    a.update(key('3'));
+    assert_eq!(a.focus, Pane::Diagnostics);
+    let all = a.filtered_diagnostics().len();
+    let errors = a
+        .shown_diagnostics()
+        .iter()
+        .filter(|d| d.severity == Severity::Error)
+        .count();
+    assert!(errors > 0 && all > errors, "{all} {errors}");
+    a.update(key('f'));
+    assert_eq!(a.filter, Filter::Errors);
+    assert_eq!(a.filtered_diagnostics().len(), errors);
+    a.update(key('f'));
+    assert_eq!(a.filter, Filter::Warnings);
+    assert_eq!(a.filtered_diagnostics().len(), all - errors);
+    assert!(a
+        .filtered_diagnostics()
+        .iter()
+        .all(|d| d.severity != Severity::Error));
+    a.update(key('f'));
+    assert_eq!(a.filter, Filter::All);
+    assert_eq!(a.filtered_diagnostics().len(), all);
+}
+
+#[test]
+fn enter_jumps_to_the_diagnostics_place_in_the_model() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    a.update(key('3'));
+    let target = a
+        .filtered_diagnostics()
+        .iter()
+        .position(|d| d.path.ends_with("/signature"))
+        .expect("a diagnostic on an action signature");
+    for _ in 0..target {
+        a.update(key('j'));
+    }
+    assert_eq!(a.diag_sel, target);
+    let d = a.filtered_diagnostics()[target].clone();
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.focus, Pane::Model);
+    let line = a.highlight_line.expect("a highlighted line");
+    let text = a
+        .shown_json()
+        .unwrap()
+        .lines()
+        .nth(line)
+        .unwrap()
+        .to_string();
+    assert!(
+        text.contains("\"signature\""),
+        "{d:?} -> line {line}: {text}"
+    );
+    // The highlighted line is scrolled into view.
+    assert!(a.scroll[Pane::Model.index()] as usize <= line);
+    // Moving the selection clears the highlight.
+    a.update(key('3'));
+    a.update(key('j'));
+    assert_eq!(a.highlight_line, None);
+}
+
+#[test]
+fn selection_stays_within_the_list() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    a.update(key('3'));
+    let n = a.filtered_diagnostics().len();
+    a.update(code(KeyCode::Up));
+    assert_eq!(a.diag_sel, 0);
+    a.update(code(KeyCode::End));
+    assert_eq!(a.diag_sel, n - 1);
+    a.update(key('j'));
+    assert_eq!(a.diag_sel, n - 1);
+}
+
+#[test]
+fn shift_f_applies_the_deterministic_repairs() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    let before = a.current().unwrap().errors();
+    let old_json = a.current().unwrap().json.clone();
+    a.update(key('3'));
+    a.update(key('F'));
+    let after = a.current().unwrap().errors();
+    assert!(after < before, "{before} -> {after}");
+    assert_ne!(a.current().unwrap().json, old_json);
+    let notice = a.notice.clone().unwrap_or_default();
+    assert!(notice.starts_with("applied "), "{notice}");
+    // The repaired model is re-checked: its diagnostics are those of its JSON.
+    let (_, diags) = pddl_forge::pipeline::engine::read_and_check(&a.current().unwrap().json);
+    assert_eq!(diags, a.current().unwrap().diagnostics);
+}
+
+#[test]
+fn shift_f_on_a_clean_model_says_nothing_applies() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('3'));
+    a.update(key('F'));
+    assert_eq!(a.notice.as_deref(), Some("no deterministic repair applies"));
+}
+
+// ---------- step 4 ----------
+
+#[test]
+fn p_runs_step_4_and_its_result_is_shown() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    let json = a.current().unwrap().json.clone();
+    let fx = a.update(key('p'));
+    assert_eq!(
+        fx,
+        vec![Effect::RunStep4 {
+            job: 1,
+            json: json.clone(),
+            fast_downward: false
+        }]
+    );
+    assert!(a.step4_running);
+    assert_eq!(a.focus, Pane::Step4);
+    let summary = step4_of(&json);
+    assert_eq!(summary.status, "solved");
+    a.update(Msg::Step4Finished {
+        job: 1,
+        summary: summary.clone(),
+    });
+    assert!(!a.step4_running);
+    assert_eq!(a.step4_summary(), Some(&summary));
+    let screen = render(&a, 160, 48);
+    assert!(screen.contains(&summary.plan[0]), "{screen}");
+}
+
+#[test]
+fn a_stale_step_4_result_is_dropped() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('p'));
+    let fx = a.update(key('p'));
+    assert!(matches!(fx.as_slice(), [Effect::RunStep4 { job: 2, .. }]));
+    let mut stale = step4_of(CLEAN);
+    stale.message = "stale".into();
+    a.update(Msg::Step4Finished {
+        job: 1,
+        summary: stale,
+    });
+    assert!(a.step4.is_none());
+    assert!(a.step4_running, "still waiting for job 2");
+    a.update(Msg::Step4Finished {
+        job: 2,
+        summary: step4_of(CLEAN),
+    });
+    assert!(a.step4.is_some());
+    assert!(!a.step4_running);
+}
+
+#[test]
+fn step_4_needs_a_consistent_model() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    assert!(a.update(key('p')).is_empty());
+    assert!(a.notice.clone().unwrap_or_default().contains("error(s)"));
+    assert!(!a.step4_running);
+}
+
+#[test]
+fn fast_downward_is_refused_when_not_found() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    assert!(a.update(key('P')).is_empty());
+    assert!(a
+        .notice
+        .clone()
+        .unwrap_or_default()
+        .contains("Fast Downward"));
+}
+
+#[test]
+fn right_steps_through_the_plan_with_the_state_after_each_action() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('p'));
+    let summary = step4_of(&a.current().unwrap().json);
+    let n = summary.plan.len();
+    assert!(n >= 3, "{summary:?}");
+    a.update(Msg::Step4Finished { job: 1, summary });
+    assert!(a.trace.is_none());
+    a.update(code(KeyCode::Right));
+    assert_eq!(a.plan_step, 1);
+    let trace = a.trace.clone().expect("a trace after one step");
+    assert_eq!(trace.len(), n + 1, "the initial state and one per step");
+    // The first step is a pick or a move: either way the state after it differs from the initial.
+    assert_ne!(trace[0], trace[1]);
+    let screen = render(&a, 160, 48);
+    assert!(screen.contains("state after step 1"), "{screen}");
+    for _ in 0..n + 3 {
+        a.update(code(KeyCode::Right));
+    }
+    assert_eq!(a.plan_step, n, "→ stops at the last step");
+    // The final state satisfies the goal.
+    for g in ["at(ball1, roomb)", "at(ball2, roomb)", "at(ball3, roomb)"] {
+        assert!(!trace[0].iter().any(|f| f == g), "{g} already initially");
+        assert!(trace[n].iter().any(|f| f == g), "{g} not in {:?}", trace[n]);
+    }
+    a.update(code(KeyCode::Left));
+    assert_eq!(a.plan_step, n - 1);
+}
+
+// ---------- export ----------
+
+fn app_ready_to_export() -> pddl_forge::tui::app::App {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('p'));
+    let s = step4_of(&a.current().unwrap().json);
+    a.update(Msg::Step4Finished { job: 1, summary: s });
+    a
+}
+
+fn names(files: &ExportFiles) -> Vec<&str> {
+    files.files.iter().map(|(n, _)| n.as_str()).collect()
+}
+
+#[test]
+fn x_then_enter_exports_every_file() {
+    let mut a = app_ready_to_export();
+    assert!(a.update(key('x')).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::Export { .. })));
+    let fx = a.update(code(KeyCode::Enter));
+    let [Effect::Export(files)] = fx.as_slice() else {
+        panic!("{fx:?}");
+    };
+    assert_eq!(
+        names(files),
+        vec![
+            "model.json",
+            "domain.pddl",
+            "problem.pddl",
+            "plan.txt",
+            "report.md"
+        ]
+    );
+    assert!(!files.overwrite);
+    assert_eq!(files.dir, opts().export_dir);
+    let get = |n: &str| &files.files.iter().find(|(f, _)| f == n).unwrap().1;
+    assert!(get("domain.pddl").contains("(define (domain gripper"));
+    assert!(get("problem.pddl").contains("gripper-3-balls"));
+    assert!(get("plan.txt").contains("; cost ="));
+    assert!(get("report.md").starts_with("# pddl-forge report: gripper"));
+    assert_eq!(get("model.json"), &a.current().unwrap().json);
+}
+
+#[test]
+fn an_existing_export_asks_and_y_overwrites() {
+    let mut a = app_ready_to_export();
+    a.update(key('x'));
+    a.update(code(KeyCode::Enter));
+    a.update(Msg::Exported(Err(ExportError::Exists(vec![
+        "model.json".into(),
+        "plan.txt".into(),
+    ]))));
+    match &a.overlay {
+        Some(Overlay::Export { exists, .. }) => assert_eq!(exists.len(), 2),
+        other => panic!("{other:?}"),
+    }
+    let screen = render(&a, 120, 40);
+    assert!(
+        screen.contains("These files exist: model.json, plan.txt. Overwrite?"),
+        "{screen}"
+    );
+    let fx = a.update(key('y'));
+    let [Effect::Export(files)] = fx.as_slice() else {
+        panic!("{fx:?}");
+    };
+    assert!(files.overwrite);
+    a.update(Msg::Exported(Ok("/somewhere".into())));
+    assert!(a.overlay.is_none());
+    assert_eq!(a.notice.as_deref(), Some("exported to /somewhere"));
+}
+
+#[test]
+fn any_other_key_on_the_overwrite_question_means_no() {
+    let mut a = app_ready_to_export();
+    a.update(key('x'));
+    a.update(code(KeyCode::Enter));
+    a.update(Msg::Exported(Err(ExportError::Exists(vec![
+        "model.json".into()
+    ]))));
+    assert!(a.update(key('n')).is_empty());
+    match &a.overlay {
+        Some(Overlay::Export { exists, .. }) => assert!(exists.is_empty()),
+        other => panic!("{other:?}"),
+    }
+}
+
+#[test]
+fn a_broken_model_exports_without_pddl() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    a.update(key('x'));
+    let fx = a.update(code(KeyCode::Enter));
+    let [Effect::Export(files)] = fx.as_slice() else {
+        panic!("{fx:?}");
+    };
+    assert_eq!(names(files), vec!["model.json", "report.md"]);
+}
+
+#[test]
+fn nothing_to_export_before_a_model() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    a.update(key('x'));
+    assert!(a.overlay.is_none());
+    assert_eq!(a.notice.as_deref(), Some("nothing to export yet"));
+}
+
+#[test]
+fn export_writes_and_refuses_to_overwrite() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut a = app_ready_to_export();
+    a.opts.export_dir = dir.path().join("out");
+    a.update(key('x'));
+    let fx = a.update(code(KeyCode::Enter));
+    let [Effect::Export(files)] = fx.as_slice() else {
+        panic!("{fx:?}");
+    };
+    let written = pddl_forge::tui::export(files).unwrap();
+    assert_eq!(written, dir.path().join("out").display().to_string());
+    for (n, text) in &files.files {
+        assert_eq!(
+            &std::fs::read_to_string(dir.path().join("out").join(n)).unwrap(),
+            text
+        );
+    }
+    // Again, without overwrite: refused, and nothing is touched.
+    std::fs::write(dir.path().join("out/plan.txt"), "mine").unwrap();
+    let again = pddl_forge::tui::export(files);
+    let Err(ExportError::Exists(existing)) = again else {
+        panic!("{again:?}");
+    };
+    assert_eq!(existing, names(files));
+    assert_eq!(
+        std::fs::read_to_string(dir.path().join("out/plan.txt")).unwrap(),
+        "mine"
+    );
+    // Only the files that exist are named.
+    std::fs::remove_file(dir.path().join("out/domain.pddl")).unwrap();
+    let Err(ExportError::Exists(existing)) = pddl_forge::tui::export(files) else {
+        panic!("expected Exists");
+    };
+    assert!(!existing.contains(&"domain.pddl".to_string()));
+    // With overwrite: written.
+    let mut over = files.clone();
+    over.overwrite = true;
+    pddl_forge::tui::export(&over).unwrap();
+    assert_ne!(
+        std::fs::read_to_string(dir.path().join("out/plan.txt")).unwrap(),
+        "mine"
+    );
+    assert!(dir.path().join("out/domain.pddl").exists());
+}
+
+// ---------- quit ----------
+
+#[test]
+fn quit_while_running_asks_first() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    assert!(a.running);
+    assert!(a.update(key('q')).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::ConfirmQuit)));
+    assert!(!a.quit);
+    // Any other key: stay.
+    assert!(a.update(key('n')).is_empty());
+    assert!(a.overlay.is_none());
+    assert!(!a.quit);
+    a.update(key('q'));
+    assert_eq!(a.update(key('y')), vec![Effect::CancelRun, Effect::Quit]);
+    assert!(a.quit);
+}
+
+#[test]
+fn ctrl_c_while_running_asks_too() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    assert!(a.update(ctrl('c')).is_empty());
+    assert!(matches!(a.overlay, Some(Overlay::ConfirmQuit)));
+}
+
+#[test]
+fn quit_when_idle_quits_at_once() {
+    let mut a = app();
+    assert_eq!(a.update(key('q')), vec![Effect::Quit]);
+    assert!(a.quit);
+    let mut b = app_after_run();
+    assert!(!b.running);
+    assert_eq!(b.update(key('q')), vec![Effect::Quit]);
+}
+
+// ---------- help ----------
+
+#[test]
+fn help_lists_every_binding_with_its_description() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('?'));
+    assert!(matches!(a.overlay, Some(Overlay::Help { .. })));
+    // Tall enough for the whole table.
+    let screen = render(&a, 120, 120);
+    let mut described = 0;
+    for b in BINDINGS.iter().filter(|b| !b.desc.is_empty()) {
+        described += 1;
+        let row = format!("{:<12}{}", b.keys, b.desc);
+        assert!(
+            screen.contains(&row),
+            "help lacks `{row}` ({:?})\n{screen}",
+            b.action
+        );
+    }
+    assert!(described > 30, "{described}");
+    for ctx in [
+        "Everywhere",
+        "Start screen",
+        "Diagnostics pane",
+        "Step 4 pane",
+    ] {
+        assert!(screen.contains(ctx), "{ctx}");
+    }
+    // A binding without a description is an alias listed under the binding before it.
+    for (i, b) in BINDINGS.iter().enumerate() {
+        if b.desc.is_empty() {
+            assert!(
+                BINDINGS[..i]
+                    .iter()
+                    .rev()
+                    .find(|p| p.context == b.context)
+                    .is_some_and(|p| !p.desc.is_empty() || p.keys.is_empty()),
+                "alias {:?} follows no described binding",
+                b.action
+            );
+        }
+    }
+}
+
+#[test]
+fn help_scrolls_and_closes() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('?'));
+    let top = render(&a, 100, 24);
+    a.update(code(KeyCode::Down));
+    a.update(code(KeyCode::Down));
+    assert!(matches!(a.overlay, Some(Overlay::Help { scroll: 2 })));
+    let scrolled = render(&a, 100, 24);
+    assert_ne!(top, scrolled);
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert!(a.overlay.is_none());
+    assert!(!a.quit, "Esc in help does not quit");
+}
+
+// ---------- mouse ----------
+
+fn click(col: u16, row: u16) -> Msg {
+    Msg::Mouse(MouseEvent {
+        kind: MouseEventKind::Down(MouseButton::Left),
+        column: col,
+        row,
+        modifiers: KeyModifiers::NONE,
+    })
+}
+
+#[test]
+fn a_click_focuses_the_pane_under_it() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(Msg::Resized(160, 48));
+    let rects = a.pane_rects(Rect::new(0, 0, 160, 47));
+    for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
+        assert!(a
+            .update(click(r.x + r.width / 2, r.y + r.height / 2))
+            .is_empty());
+        assert_eq!(a.focus, pane, "click in {r:?}");
+        // Corners belong to the pane too.
+        a.update(key('1'));
+        a.update(click(r.x + r.width - 1, r.y + r.height - 1));
+        assert_eq!(a.focus, pane, "corner of {r:?}");
+    }
+}
+
+#[test]
+fn with_the_mouse_off_a_click_does_nothing() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(Msg::Resized(160, 48));
+    assert_eq!(a.update(key('m')), vec![Effect::SetMouse(false)]);
+    let r = a.pane_rects(Rect::new(0, 0, 160, 47))[2];
+    let before = a.focus;
+    a.update(click(r.x + 2, r.y + 2));
+    assert_eq!(a.focus, before);
+    assert_eq!(a.update(key('m')), vec![Effect::SetMouse(true)]);
+    a.update(click(r.x + 2, r.y + 2));
+    assert_eq!(a.focus, Pane::Diagnostics);
+}
+
+#[test]
+fn the_mouse_wheel_scrolls_the_pane_under_it() {
+    let mut a = app();
+    a.open_model(BROKEN).unwrap();
+    a.update(Msg::Resized(160, 48));
+    let r = a.pane_rects(Rect::new(0, 0, 160, 47))[Pane::Diagnostics.index()];
+    a.update(Msg::Mouse(MouseEvent {
+        kind: MouseEventKind::ScrollDown,
+        column: r.x + 1,
+        row: r.y + 1,
+        modifiers: KeyModifiers::NONE,
+    }));
+    assert_eq!(a.focus, Pane::Diagnostics);
+    assert_eq!(a.diag_sel, 3.min(a.filtered_diagnostics().len() - 1));
+}
+
+#[test]
+fn the_status_line_time_stays_zero_without_a_clock() {
+    // Snapshots rely on this: `elapsed` only moves on Tick with a started clock.
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(Msg::Tick);
+    assert_eq!(a.elapsed, std::time::Duration::ZERO);
+    assert!(render(&a, 120, 30).contains("00:00"));
+}
+
+// ---------- found bugs (ignored until src/tui is fixed; see the report) ----------
+
+/// The diagnostics pane keeps the selection in view by counting logical lines, but the paragraph
+/// wraps, so long messages push the selected diagnostic below the pane.
+#[test]
+#[ignore = "bug: src/tui/view/diagnostics.rs scrolls by logical lines while the Paragraph wraps; the selected diagnostic can be off-screen"]
+fn the_selected_diagnostic_is_always_on_screen() {
+    let mut a = app_after_run();
+    for _ in 0..a.run.timeline.len() {
+        a.update(key('['));
+    }
+    a.update(key('3'));
+    let n = a.filtered_diagnostics().len();
+    assert!(n > 5);
+    for (w, h) in [(80u16, 24u16), (100, 30), (160, 48)] {
+        a.update(code(KeyCode::Home));
+        for i in 0..n {
+            let screen = render(&a, w, h);
+            assert!(
+                screen.contains("▶ "),
+                "diagnostic {i} of {n} is not visible at {w}x{h}:\n{screen}"
+            );
+            a.update(key('j'));
+        }
+    }
+}
+
+/// End on the model pane scrolls to line 100000 instead of the last line: the pane goes blank.
+#[test]
+#[ignore = "bug: src/tui/app.rs scroll_focus clamps text panes to u16::MAX, not to their content; End/PgDn scroll past the end"]
+fn end_on_the_model_pane_shows_the_last_line() {
+    let mut a = app();
+    a.open_model(CLEAN).unwrap();
+    a.update(key('2'));
+    a.update(code(KeyCode::End));
+    let screen = render(&a, 160, 48);
+    let last = a.shown_json().unwrap().lines().last().unwrap().to_string();
+    let model_pane = a.pane_rects(Rect::new(0, 0, 160, 47))[1];
+    let rows: Vec<&str> = screen
+        .lines()
+        .skip(model_pane.y as usize + 1)
+        .take(model_pane.height as usize - 2)
+        .collect();
+    assert!(
+        rows.iter().any(|r| r
+            .chars()
+            .skip(model_pane.x as usize + 1)
+            .collect::<String>()
+            .trim_start()
+            .starts_with(last.trim())),
+        "the model pane is blank after End:\n{screen}"
+    );
+}
+
+/// Ctrl-C in the export dialog types a `c` into the directory instead of quitting (the note and
+/// goal inputs ignore Ctrl-modified keys).
+#[test]
+#[ignore = "bug: src/tui/app.rs on_export_key appends Ctrl-modified chars to the directory"]
+fn ctrl_keys_do_not_type_into_the_export_directory() {
+    let mut a = app_ready_to_export();
+    a.update(key('x'));
+    a.update(ctrl('c'));
+    match &a.overlay {
+        Some(Overlay::Export { dir, .. }) => {
+            assert_eq!(dir, &opts().export_dir.display().to_string())
+        }
+        None => assert!(a.quit, "Ctrl-C closed the dialog without quitting"),
+        other => panic!("{other:?}"),
+    }
+}

@@ -1,0 +1,206 @@
+//! Text snapshots (insta) of every TUI screen and overlay at 80x24 and 160x48, rendered with
+//! ratatui's `TestBackend`; and tiny terminals, where nothing may panic and the size notice shows.
+//! Accept new snapshots with `INSTA_UPDATE=always cargo test --test tui_snapshots`, then review them.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod tui_support;
+
+use crossterm::event::KeyCode;
+use pddl_forge::pipeline::{Event, Progress, Script, Step};
+use pddl_forge::tui::app::{App, Overlay, MIN_HEIGHT, MIN_WIDTH};
+use pddl_forge::tui::msg::Msg;
+use tui_support::*;
+
+fn start() -> App {
+    app()
+}
+
+/// Step 1 streaming: the prompt went out and about half of the plan text arrived.
+fn mid_run() -> App {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    let ev = gripper_events();
+    let i = nth(ev, 0, |e| matches!(e, Event::PromptSent { .. }));
+    feed(&mut a, &ev[..=i]);
+    a.update(Msg::Engine(Progress::Working {
+        what: Step::Plan.label().into(),
+    }));
+    let plan = Script::shipped("gripper").unwrap().plan;
+    let mut half = plan.len() / 2;
+    while !plan.is_char_boundary(half) {
+        half -= 1;
+    }
+    // In small chunks, as a live model streams.
+    let chunk = 7;
+    let mut at = 0;
+    while at < half {
+        let mut end = (at + chunk).min(half);
+        while !plan.is_char_boundary(end) {
+            end += 1;
+        }
+        a.update(Msg::Engine(Progress::Delta {
+            step: Step::Plan,
+            text: plan[at..end].to_string(),
+        }));
+        at = end;
+    }
+    a
+}
+
+fn review() -> App {
+    app_reviewing_step2()
+}
+
+/// The finished run viewed at its first iteration, diagnostics focused, the second one selected.
+fn diagnostics() -> App {
+    let mut a = app_after_run();
+    for _ in 0..a.run.timeline.len() {
+        a.update(key('['));
+    }
+    a.update(key('3'));
+    a.update(key('j'));
+    a
+}
+
+/// The finished run's step 4 (from its journal), focused, the first plan step selected.
+fn step4() -> App {
+    let mut a = app_after_run();
+    a.update(key('4'));
+    a.update(code(KeyCode::Right));
+    assert!(a.trace.is_some());
+    a
+}
+
+fn help() -> App {
+    let mut a = app_after_run();
+    a.update(key('?'));
+    a
+}
+
+fn editor() -> App {
+    let mut a = app_reviewing_step2();
+    a.update(key('e'));
+    assert!(matches!(a.overlay, Some(Overlay::Editor(_))));
+    a
+}
+
+fn export() -> App {
+    let mut a = app_after_run();
+    a.update(key('x'));
+    assert!(matches!(a.overlay, Some(Overlay::Export { .. })));
+    a
+}
+
+fn note() -> App {
+    let mut a = app_reviewing_step2();
+    a.update(key('n'));
+    type_text(&mut a, "Use the ROOM type everywhere");
+    a
+}
+
+fn confirm_quit() -> App {
+    let mut a = mid_run();
+    a.update(key('q'));
+    a
+}
+
+fn zoomed() -> App {
+    let mut a = app_after_run();
+    a.update(key('2'));
+    a.update(key('Z'));
+    a
+}
+
+/// A named screen and how to get the app into it.
+type Screen = (&'static str, fn() -> App);
+
+const SCREENS: &[Screen] = &[
+    ("start", start),
+    ("mid_run", mid_run),
+    ("review", review),
+    ("diagnostics", diagnostics),
+    ("step4", step4),
+    ("help", help),
+    ("editor", editor),
+    ("export", export),
+    ("note", note),
+    ("confirm_quit", confirm_quit),
+    ("zoomed", zoomed),
+];
+
+#[test]
+fn snapshots_80x24_and_160x48() {
+    for (name, make) in SCREENS {
+        let a = make();
+        for (w, h) in [(80u16, 24u16), (160, 48)] {
+            let text = render(&a, w, h);
+            assert_eq!(text.lines().count(), h as usize);
+            insta::assert_snapshot!(format!("{name}_{w}x{h}"), text);
+        }
+    }
+}
+
+#[test]
+fn the_screens_show_what_they_claim() {
+    // Independent of the snapshots: a few facts about each screen's text at 160x48.
+    let r = |a: &App| render(a, 160, 48);
+    assert!(r(&start()).contains("gripper"));
+    let mid = r(&mid_run());
+    assert!(mid.contains("streaming"), "{mid}");
+    assert!(mid.contains("step 1: textual plan"), "{mid}");
+    assert!(r(&review()).contains("Proposal"));
+    assert!(r(&diagnostics()).contains("▶ "));
+    assert!(r(&step4()).contains("state after step 1"));
+    assert!(r(&help()).contains("Keys"));
+    assert!(r(&editor()).contains("Editing"));
+    assert!(r(&export()).contains("Final check"));
+    assert!(r(&note()).contains("Use the ROOM type everywhere"));
+    assert!(r(&confirm_quit()).contains("Quit anyway?"));
+}
+
+#[test]
+fn the_status_line_has_no_clock_time() {
+    for (name, make) in SCREENS {
+        let text = render(&make(), 160, 48);
+        assert!(text.contains("00:00"), "{name}: the elapsed time moved");
+    }
+}
+
+#[test]
+fn tiny_terminals_show_the_size_notice() {
+    for (name, make) in SCREENS {
+        let a = make();
+        let one = render(&a, 1, 1);
+        assert_eq!(one, "p\n", "{name} at 1x1");
+        let small = render(&a, 20, 5);
+        assert!(small.contains("pddl-forge needs"), "{name} 20x5:\n{small}");
+        let below = render(&a, MIN_WIDTH - 1, MIN_HEIGHT - 1);
+        assert!(
+            below.contains(&format!("at least {MIN_WIDTH}x{MIN_HEIGHT}"))
+                && below.contains(&format!("{}x{}", MIN_WIDTH - 1, MIN_HEIGHT - 1)),
+            "{name} 59x15:\n{below}"
+        );
+        // One short in either direction is still too small.
+        assert!(render(&a, MIN_WIDTH - 1, 40).contains("pddl-forge needs"));
+        assert!(render(&a, 120, MIN_HEIGHT - 1).contains("pddl-forge needs"));
+        let at_min = render(&a, MIN_WIDTH, MIN_HEIGHT);
+        assert!(!at_min.contains("pddl-forge needs"), "{name}:\n{at_min}");
+    }
+}
+
+#[test]
+fn no_size_panics() {
+    let widths = [
+        0u16, 1, 2, 3, 5, 8, 20, 40, 59, 60, 61, 62, 63, 66, 79, 80, 81, 200,
+    ];
+    let heights = [0u16, 1, 2, 3, 5, 10, 15, 16, 17, 18, 19, 20, 23, 25, 60];
+    for (name, make) in SCREENS {
+        let a = make();
+        for &w in &widths {
+            for &h in &heights {
+                let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| render(&a, w, h)));
+                assert!(r.is_ok(), "{name} panicked at {w}x{h}");
+            }
+        }
+    }
+}

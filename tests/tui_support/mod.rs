@@ -1,0 +1,238 @@
+//! Shared helpers for the TUI tests and benchmark: synthetic keys, a deterministic gripper run
+//! (the real engine on the demo backend, replayed from its journal), and rendering to text.
+#![allow(clippy::unwrap_used, clippy::expect_used, dead_code)]
+
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use pddl_forge::pipeline::{
+    Backend, Demo, Engine, EngineOptions, Event, PlanSummary, Progress, Script,
+};
+use pddl_forge::tui::app::{App, AppOptions};
+use pddl_forge::tui::msg::Msg;
+use pddl_forge::tui::theme::Theme;
+use ratatui::backend::TestBackend;
+use ratatui::Terminal;
+use std::sync::OnceLock;
+use std::time::Duration;
+
+pub const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
+pub const BROKEN: &str = include_str!("../fixtures/models/gripper-llm-mistakes.json");
+
+/// The broken gripper model plus an unused predicate and a duplicated object (warnings).
+pub fn broken_with_warnings() -> String {
+    let s = BROKEN
+        .replace(
+            "\"carry(ball: BALL, gripper: GRIPPER)\",",
+            "\"carry(ball: BALL, gripper: GRIPPER)\",\n    \"lonely(ball: BALL)\",",
+        )
+        .replace("\"ball3: BALL\",", "\"ball3: BALL\", \"ball3: BALL\",");
+    assert_ne!(s, BROKEN);
+    s
+}
+
+/// A key press as crossterm reports it (upper-case letters carry SHIFT).
+pub fn key(c: char) -> Msg {
+    let mods = if c.is_ascii_uppercase() {
+        KeyModifiers::SHIFT
+    } else {
+        KeyModifiers::NONE
+    };
+    Msg::Key(KeyEvent::new(KeyCode::Char(c), mods))
+}
+
+pub fn code(c: KeyCode) -> Msg {
+    Msg::Key(KeyEvent::new(c, KeyModifiers::NONE))
+}
+
+pub fn ctrl(c: char) -> Msg {
+    Msg::Key(KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL))
+}
+
+pub fn opts() -> AppOptions {
+    AppOptions {
+        provider: "openai".into(),
+        model: "test-model".into(),
+        demo: false,
+        demo_note: None,
+        export_dir: std::path::PathBuf::from("/tmp/pddl-forge-export"),
+        mouse: true,
+        fast_downward: false,
+    }
+}
+
+pub fn app() -> App {
+    App::new(opts(), Theme::default())
+}
+
+/// Types each character of `text` as a key press; returns every effect.
+pub fn type_text(app: &mut App, text: &str) -> Vec<pddl_forge::tui::msg::Effect> {
+    text.chars().flat_map(|c| app.update(key(c))).collect()
+}
+
+/// Every timing in an event set to zero, so what the TUI shows is deterministic.
+fn zero_times(e: &mut Event) {
+    match e {
+        Event::ResponseReceived { seconds, .. } | Event::LlmFailed { seconds, .. } => {
+            *seconds = 0.0
+        }
+        Event::Planned { summary } => summary.seconds = 0.0,
+        _ => {}
+    }
+}
+
+/// The journal of a real headless gripper run on the demo backend (every proposal accepted),
+/// with timings zeroed. Computed once per test binary.
+pub fn gripper_events() -> &'static [Event] {
+    static EVENTS: OnceLock<Vec<Event>> = OnceLock::new();
+    EVENTS.get_or_init(|| {
+        let dir = tempfile::tempdir().unwrap();
+        let backend = Backend::Demo(Demo {
+            script: Script::shipped("gripper").expect("gripper script"),
+            chunk_delay: Duration::ZERO,
+        });
+        let rt = tokio::runtime::Builder::new_current_thread()
+            .enable_all()
+            .build()
+            .unwrap();
+        rt.block_on(async {
+            let mut e = Engine::start(
+                dir.path(),
+                backend,
+                EngineOptions::default(),
+                pddl_forge::pipeline::scenario::SCENARIOS[0].goal,
+                Some("gripper"),
+            )
+            .unwrap();
+            e.run().await.unwrap();
+        });
+        pddl_forge::pipeline::journal::replay(dir.path())
+            .unwrap()
+            .events
+            .into_iter()
+            .map(|v| {
+                let mut e: Event = serde_json::from_value(v).unwrap();
+                zero_times(&mut e);
+                e
+            })
+            .collect()
+    })
+}
+
+pub fn engine(e: &Event) -> Msg {
+    Msg::Engine(Progress::Event(Box::new(e.clone())))
+}
+
+/// Feeds events into the app; panics if any of them asks for an effect (events never should).
+pub fn feed(app: &mut App, events: &[Event]) {
+    for e in events {
+        let fx = app.update(engine(e));
+        assert!(fx.is_empty(), "an engine event produced effects: {fx:?}");
+    }
+}
+
+/// Index of the `n`-th (0-based) event matching `pred`.
+pub fn nth(events: &[Event], n: usize, pred: impl Fn(&Event) -> bool) -> usize {
+    events
+        .iter()
+        .enumerate()
+        .filter(|(_, e)| pred(e))
+        .nth(n)
+        .map(|(i, _)| i)
+        .expect("no such event")
+}
+
+pub fn is_model_proposed(e: &Event) -> bool {
+    matches!(e, Event::ModelProposed { .. })
+}
+
+/// An app in the middle of the gripper run: the step-2 proposal waits for review, overlay open.
+/// The run was started from the start screen (Enter on gripper), as a user would.
+pub fn app_reviewing_step2() -> App {
+    let mut a = app();
+    let fx = a.update(code(KeyCode::Enter));
+    assert_eq!(fx.len(), 1);
+    let ev = gripper_events();
+    let i = nth(ev, 0, is_model_proposed);
+    feed(&mut a, &ev[..=i]);
+    assert!(a.update(Msg::ReviewRequested).is_empty());
+    a
+}
+
+/// The whole gripper run fed in, then `RunEnded`: the app owns the final model.
+pub fn app_after_run() -> App {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    feed(&mut a, gripper_events());
+    a.update(Msg::RunEnded(Err("test: the run ended".into())));
+    a
+}
+
+/// Step 4 on a model with the built-in planner (what the runtime does for `Effect::RunStep4`),
+/// timing zeroed.
+pub fn step4_of(json: &str) -> PlanSummary {
+    let model = pddl_forge::model::read_model(json).model.expect("model");
+    let dir = tempfile::tempdir().unwrap();
+    let mut s = pddl_forge::pipeline::engine::summarize(
+        &model,
+        &pddl_forge::pipeline::Planner::Builtin,
+        &pddl_forge::plan::Limits::with_timeout(Duration::from_secs(30)),
+        dir.path(),
+    );
+    s.seconds = 0.0;
+    s
+}
+
+/// A buffer as text: one line per row, each row the cells' symbols (wide symbols skip the cells
+/// they cover), trailing spaces trimmed.
+pub fn buffer_text(buf: &ratatui::buffer::Buffer) -> String {
+    let w = buf.area.width as usize;
+    let mut out = String::new();
+    if w == 0 {
+        return out;
+    }
+    for row in buf.content.chunks(w) {
+        let mut line = String::new();
+        let mut skip = 0usize;
+        for c in row {
+            if skip == 0 {
+                line.push_str(c.symbol());
+            }
+            let width = unicode_width(c.symbol());
+            skip = skip.max(width).saturating_sub(1);
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+/// Display width of a cell symbol: ratatui puts a wide symbol in one cell and blanks the next.
+fn unicode_width(s: &str) -> usize {
+    s.chars()
+        .map(|c| {
+            let c = c as u32;
+            // East Asian wide and emoji ranges (enough for what the TUI draws).
+            let wide = (0x1100..=0x115F).contains(&c)
+                || (0x2E80..=0xA4CF).contains(&c)
+                || (0xAC00..=0xD7A3).contains(&c)
+                || (0xF900..=0xFAFF).contains(&c)
+                || (0xFE30..=0xFE4F).contains(&c)
+                || (0xFF00..=0xFF60).contains(&c)
+                || (0xFFE0..=0xFFE6).contains(&c)
+                || (0x1F300..=0x1FAFF).contains(&c)
+                || (0x20000..=0x3FFFD).contains(&c);
+            if wide {
+                2
+            } else {
+                1
+            }
+        })
+        .sum::<usize>()
+        .max(1)
+}
+
+/// Renders the app into a `w` x `h` test terminal and returns the screen as text.
+pub fn render(app: &App, w: u16, h: u16) -> String {
+    let mut t = Terminal::new(TestBackend::new(w, h)).unwrap();
+    t.draw(|f| pddl_forge::tui::view::render(app, f)).unwrap();
+    buffer_text(t.backend().buffer())
+}
