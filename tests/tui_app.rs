@@ -231,6 +231,66 @@ fn esc_in_the_proposal_editor_returns_to_the_review() {
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
 }
 
+#[test]
+fn the_step_1_plan_is_reviewed_and_edited_as_text() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    let ev = gripper_events();
+    let i = nth(ev, 0, |e| {
+        matches!(e, pddl_forge::pipeline::Event::PlanTextProposed { .. })
+    });
+    feed(&mut a, &ev[..=i]);
+    a.update(Msg::ReviewRequested);
+    let Some(Pending::PlanText(plan)) = a.run.pending.clone() else {
+        panic!("{:?}", a.run.pending);
+    };
+    let screen = render(&a, 160, 48);
+    assert!(screen.contains("Step 1 textual plan"), "{screen}");
+    a.update(key('e'));
+    match &a.overlay {
+        Some(Overlay::Editor(ed)) => assert_eq!(ed.target, EditTarget::PlanText),
+        other => panic!("{other:?}"),
+    }
+    type_text(&mut a, "Note: ");
+    let fx = a.update(ctrl('s'));
+    let [Effect::Decide(Decision::Replace(text))] = fx.as_slice() else {
+        panic!("{fx:?}");
+    };
+    assert_eq!(text.trim_end(), format!("Note: {}", plan.trim_end()));
+}
+
+#[test]
+fn shift_r_rolls_back_to_the_viewed_iteration_while_a_review_waits() {
+    let ev = gripper_events();
+    let p1 = nth(ev, 1, is_model_proposed);
+    let mut a = app_reviewing_step2();
+    a.update(key('a'));
+    feed(&mut a, &ev[nth(ev, 0, is_model_proposed) + 1..=p1]);
+    a.update(Msg::ReviewRequested);
+    a.update(code(KeyCode::Esc));
+    a.update(key('['));
+    assert_eq!(a.view_iter, Some(0));
+    let first = a.run.timeline[0].json.clone().unwrap();
+    assert_eq!(
+        a.update(key('R')),
+        vec![Effect::Decide(Decision::Replace(first))]
+    );
+    assert_eq!(a.view_iter, None);
+    assert!(!a.review_waiting);
+}
+
+#[test]
+fn run_ended_hands_the_model_to_the_user() {
+    let a = app_after_run();
+    assert!(!a.running);
+    assert_eq!(a.current().map(|c| c.errors()), Some(0));
+    assert!(a
+        .notice
+        .clone()
+        .unwrap_or_default()
+        .starts_with("run stopped"));
+}
+
 // ---------- automatic mode ----------
 
 #[test]
