@@ -921,7 +921,6 @@ fn the_status_line_time_stays_zero_without_a_clock() {
 /// The diagnostics pane keeps the selection in view by counting logical lines, but the paragraph
 /// wraps, so long messages push the selected diagnostic below the pane.
 #[test]
-#[ignore = "bug: src/tui/view/diagnostics.rs scrolls by logical lines while the Paragraph wraps; the selected diagnostic can be off-screen"]
 fn the_selected_diagnostic_is_always_on_screen() {
     let mut a = app_after_run();
     for _ in 0..a.run.timeline.len() {
@@ -945,7 +944,6 @@ fn the_selected_diagnostic_is_always_on_screen() {
 
 /// End on the model pane scrolls to line 100000 instead of the last line: the pane goes blank.
 #[test]
-#[ignore = "bug: src/tui/app.rs scroll_focus clamps text panes to u16::MAX, not to their content; End/PgDn scroll past the end"]
 fn end_on_the_model_pane_shows_the_last_line() {
     let mut a = app();
     a.open_model(CLEAN).unwrap();
@@ -973,7 +971,6 @@ fn end_on_the_model_pane_shows_the_last_line() {
 /// Ctrl-C in the export dialog types a `c` into the directory instead of quitting (the note and
 /// goal inputs ignore Ctrl-modified keys).
 #[test]
-#[ignore = "bug: src/tui/app.rs on_export_key appends Ctrl-modified chars to the directory"]
 fn ctrl_keys_do_not_type_into_the_export_directory() {
     let mut a = app_ready_to_export();
     a.update(key('x'));

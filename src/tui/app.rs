@@ -398,6 +398,19 @@ impl App {
     }
 
     fn on_key(&mut self, k: KeyEvent) -> Vec<Effect> {
+        let ctrl_c = k.code == KeyCode::Char('c')
+            && k.modifiers
+                .contains(crossterm::event::KeyModifiers::CONTROL);
+        // Ctrl-C leaves any dialog (but the editor, whose text would be lost) for the quit question.
+        if ctrl_c
+            && matches!(
+                self.overlay,
+                Some(Overlay::Review { .. } | Overlay::Export { .. } | Overlay::Input { .. })
+            )
+        {
+            self.overlay = None;
+            return self.ask_quit();
+        }
         match self.overlay.take() {
             Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
             Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
@@ -461,8 +474,39 @@ impl App {
             self.highlight_line = None;
             return;
         }
+        let max = self.max_scroll(self.focus) as i32;
         let s = &mut self.scroll[self.focus.index()];
-        *s = (*s as i32 + delta).clamp(0, u16::MAX as i32) as u16;
+        *s = (*s as i32 + delta).clamp(0, max) as u16;
+    }
+
+    /// The furthest a text pane scrolls: its content (rows, after wrapping) minus the rows it shows.
+    fn max_scroll(&self, pane: Pane) -> usize {
+        let area = Rect::new(0, 0, self.size.0, self.size.1.saturating_sub(1));
+        let r = self.pane_rects(area)[pane.index()];
+        let (w, h) = (
+            r.width.saturating_sub(2).max(1) as usize,
+            r.height.saturating_sub(2) as usize,
+        );
+        let rows = |text: &str| {
+            text.lines()
+                .map(|l| l.chars().count().max(1).div_ceil(w))
+                .sum::<usize>()
+        };
+        let content = match pane {
+            Pane::Model => self.shown_json().map_or(0, |j| j.lines().count()),
+            Pane::Plan => rows(&self.plan_text()),
+            Pane::Step4 => self.step4_summary().map_or(0, |s| {
+                s.plan.len()
+                    + s.unreachable_actions.len()
+                    + s.unreachable_goals.len()
+                    + 12
+                    + self.trace.as_ref().map_or(0, |t| {
+                        t.first().map_or(0, |st| st.join("  ").len().div_ceil(w))
+                    })
+            }),
+            Pane::Diagnostics => 0,
+        };
+        content.saturating_sub(h)
     }
 
     pub fn on_action(&mut self, action: Action) -> Vec<Effect> {
@@ -938,7 +982,12 @@ impl App {
                 self.overlay = Some(Overlay::Export { dir, exists });
                 Vec::new()
             }
-            KeyCode::Char(c) if exists.is_empty() => {
+            KeyCode::Char(c)
+                if exists.is_empty()
+                    && !k
+                        .modifiers
+                        .contains(crossterm::event::KeyModifiers::CONTROL) =>
+            {
                 dir.push(c);
                 self.overlay = Some(Overlay::Export { dir, exists });
                 Vec::new()

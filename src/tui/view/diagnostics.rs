@@ -6,7 +6,7 @@ use crate::diagnostic::Diagnostic;
 use crate::tui::app::{App, Filter};
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Paragraph, Wrap};
+use ratatui::widgets::Paragraph;
 use ratatui::Frame;
 use std::collections::BTreeMap;
 
@@ -94,10 +94,20 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
         ));
     }
     let inner_h = area.height.saturating_sub(2) as usize;
-    let scroll = selected_line.saturating_sub(inner_h.saturating_sub(3));
+    let (rows, first_row) = super::wrap_rows(lines, area.width.saturating_sub(2));
+    // Keep the selected diagnostic (its head and suggestion) on screen.
+    let sel_top = first_row.get(selected_line).copied().unwrap_or(0);
+    let sel_end = first_row
+        .get(selected_line + 2)
+        .copied()
+        .unwrap_or(rows.len());
+    let scroll = if sel_end > inner_h {
+        (sel_end - inner_h).min(sel_top)
+    } else {
+        0
+    };
     f.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
+        Paragraph::new(rows)
             .scroll((scroll as u16, 0))
             .block(block(title, focused, t)),
         area,

@@ -87,7 +87,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
                 .wrap(Wrap { trim: false })
                 .scroll((scroll, 0))
                 .style(t.text())
-                .block(block(format!(" Step 1 textual plan —{keys}"), true, t));
+                .block(
+                    block(" Step 1 textual plan ".to_string(), true, t)
+                        .title_bottom(Line::styled(keys, t.title(true))),
+                );
             f.render_widget(p, r);
         }
         Some(Pending::Model {
@@ -109,10 +112,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
                 Origin::Opened => "a file",
             };
             let title = format!(
-                " Proposal {iteration} from {from}: +{added} −{removed} lines, {} error(s) —{keys}",
+                " Proposal {iteration} from {from}: +{added} −{removed} lines, {} error(s) ",
                 current.errors()
             );
-            let outer = block(title, true, t);
+            let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
             let inner = outer.inner(r);
             f.render_widget(outer, r);
             let cols = Layout::default()
