@@ -208,3 +208,49 @@ fn the_demo_runs_every_scenario_offline() {
         );
     }
 }
+
+#[test]
+fn bench_prints_table_two_offline() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bench");
+    let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args([
+            "bench",
+            "--scenarios",
+            "gripper,logistics",
+            "--runs",
+            "2",
+            "--out",
+            out.to_str().unwrap(),
+        ])
+        .env_remove("OPENAI_API_KEY")
+        .env_remove("ANTHROPIC_API_KEY")
+        .env_remove("OPENAI_BASE_URL")
+        .env_remove("PDDL_FORGE_PROVIDER")
+        .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert!(stdout.contains("Scripted replay"), "{stdout}");
+    assert!(
+        stdout.contains("| Scenario | gripper | logistics |"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("| Initial error count range (step 2) | 11 | 22 |"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("| Rate of non completed generations (step 3) | 0% (0/2) | 0% (0/2) |"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("| Error Type | Count | Rate |"), "{stdout}");
+    assert!(out.join("table2.md").exists() && out.join("bench.json").exists());
+    assert!(out.join("gripper/run-2/report.json").exists());
+}

@@ -42,9 +42,12 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let secs = app.elapsed.as_secs();
     spans.push(Span::styled(
         format!(
-            " │ {step} │ it {}/{} │ {:02}:{:02} │ {i}+{o} tok │ {}",
-            app.run.iterations,
-            app.run.max_iterations.max(1),
+            " │ {step} │ {} │ {:02}:{:02} │ {i}+{o} tok │ {}",
+            if app.run.started {
+                format!("it {}/{}", app.run.iterations, app.run.max_iterations)
+            } else {
+                "no run".into()
+            },
             secs / 60,
             secs % 60,
             if app.auto { "AUTO" } else { "review" }
