@@ -2,17 +2,14 @@
 
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::check::{check_text, repair};
-use pddl_forge::diagnostic::{has_errors, Code, Counts, Diagnostic};
+use pddl_forge::diagnostic::{has_errors, Counts, Diagnostic};
 use pddl_forge::model::to_json_string;
 use std::path::Path;
 
 pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow::Result<u8> {
     let text = input::read_text(path)?;
     let (model, diags) = check_text(&text);
-    let unusable = model.is_none()
-        || diags
-            .iter()
-            .any(|d| matches!(d.code, Code::InvalidJson | Code::WrongShape));
+    let unusable = input::unusable(model.is_some(), &diags);
     let mut edits = Vec::new();
     let mut final_diags = diags.clone();
     if fix {

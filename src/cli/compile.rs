@@ -2,49 +2,32 @@
 
 use super::{input, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::check::check_text;
-use pddl_forge::diagnostic::{has_errors, Code};
+use pddl_forge::diagnostic::has_errors;
 use pddl_forge::pddl::{compile_domain, compile_problem};
 use std::path::Path;
 
 pub fn run(path: &Path, out: &Path) -> anyhow::Result<u8> {
     let text = input::read_text(path)?;
     let (model, diags) = check_text(&text);
-    let errors: Vec<_> = diags.iter().filter(|d| d.is_error()).collect();
-    let Some(model) = model.filter(|_| {
-        !diags
-            .iter()
-            .any(|d| matches!(d.code, Code::InvalidJson | Code::WrongShape))
-    }) else {
-        for d in &errors {
+    let errors = input::error_lines(path, &diags);
+    let unusable = input::unusable(model.is_some(), &diags);
+    let model = match model {
+        Some(m) if !unusable && !has_errors(&diags) => m,
+        _ => {
+            for e in &errors {
+                eprintln!("{e}");
+            }
+            if unusable {
+                return Ok(EXIT_UNUSABLE);
+            }
             eprintln!(
-                "{}:{}: {}[{}] {}",
+                "{}: {} error(s); not compiled (run `pddl-forge check` for suggestions)",
                 path.display(),
-                d.location(),
-                d.severity,
-                d.code,
-                d.message
+                errors.len()
             );
+            return Ok(EXIT_PROBLEMS);
         }
-        return Ok(EXIT_UNUSABLE);
     };
-    if has_errors(&diags) {
-        for d in &errors {
-            eprintln!(
-                "{}:{}: {}[{}] {}",
-                path.display(),
-                d.location(),
-                d.severity,
-                d.code,
-                d.message
-            );
-        }
-        eprintln!(
-            "{}: {} error(s); not compiled (run `pddl-forge check` for suggestions)",
-            path.display(),
-            errors.len()
-        );
-        return Ok(EXIT_PROBLEMS);
-    }
     let domain = out.join("domain.pddl");
     let problem = out.join("problem.pddl");
     pddl_forge::atomic::write_atomic(&domain, compile_domain(&model).as_bytes())?;

@@ -18,3 +18,30 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
         }
     }
 }
+
+/// `file:location: severity[code] message` for each error, as `check` and `compile` print them.
+pub fn error_lines(path: &Path, diags: &[pddl_forge::diagnostic::Diagnostic]) -> Vec<String> {
+    diags
+        .iter()
+        .filter(|d| d.is_error())
+        .map(|d| {
+            format!(
+                "{}:{}: {}[{}] {}",
+                path.display(),
+                d.location(),
+                d.severity,
+                d.code,
+                d.message
+            )
+        })
+        .collect()
+}
+
+/// True when the text could not be used as a model at all (not JSON, or the wrong shape).
+pub fn unusable(model_read: bool, diags: &[pddl_forge::diagnostic::Diagnostic]) -> bool {
+    use pddl_forge::diagnostic::Code;
+    !model_read
+        || diags
+            .iter()
+            .any(|d| matches!(d.code, Code::InvalidJson | Code::WrongShape))
+}

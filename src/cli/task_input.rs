@@ -24,20 +24,7 @@ fn is_json(p: &Path) -> bool {
 }
 
 fn errors_text(path: &Path, diags: &[Diagnostic]) -> String {
-    let errors: Vec<String> = diags
-        .iter()
-        .filter(|d| d.is_error())
-        .map(|d| {
-            format!(
-                "{}:{}: {}[{}] {}",
-                path.display(),
-                d.location(),
-                d.severity,
-                d.code,
-                d.message
-            )
-        })
-        .collect();
+    let errors = input::error_lines(path, diags);
     format!(
         "{}\n{}: {} error(s); run `pddl-forge check` for suggestions",
         errors.join("\n"),
