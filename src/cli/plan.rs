@@ -36,14 +36,8 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
     }
 }
 
-/// Memory bound of the built-in planner's stored states (Fast Downward gets the same limit).
-pub const MEMORY_LIMIT: usize = 2 << 30;
-
 pub fn limits(timeout: f64) -> Limits {
-    Limits {
-        max_memory_bytes: Some(MEMORY_LIMIT),
-        ..Limits::with_timeout(Duration::from_secs_f64(timeout.max(0.001)))
-    }
+    Limits::standard(Duration::from_secs_f64(timeout.max(0.001)))
 }
 
 pub fn exit_code(outcome: &Outcome) -> u8 {

@@ -525,9 +525,8 @@ impl Engine {
         });
         let flag = Arc::new(AtomicBool::new(false));
         let limits = Limits {
-            timeout: Some(self.opts.plan_timeout),
-            max_memory_bytes: None,
             cancel: Some(flag.clone()),
+            ..Limits::standard(self.opts.plan_timeout)
         };
         let planner = self.opts.planner.clone();
         let dir = self.dir.clone();

@@ -41,11 +41,23 @@ pub struct Limits {
     pub cancel: Option<Arc<AtomicBool>>,
 }
 
+/// The memory bound every front end uses by default (stored states and ground actions of the
+/// built-in planner; Fast Downward's `--overall-memory-limit`).
+pub const DEFAULT_MEMORY_LIMIT: usize = 2 << 30;
+
 impl Limits {
     pub fn with_timeout(timeout: Duration) -> Limits {
         Limits {
             timeout: Some(timeout),
             ..Limits::default()
+        }
+    }
+
+    /// A time limit with the default memory bound: what the command line, the engine and the TUI use.
+    pub fn standard(timeout: Duration) -> Limits {
+        Limits {
+            max_memory_bytes: Some(DEFAULT_MEMORY_LIMIT),
+            ..Limits::with_timeout(timeout)
         }
     }
 }

@@ -248,6 +248,20 @@ impl Shell {
         });
     }
 
+    /// Runs a freshly started engine, or says on screen why it could not start.
+    fn launch(&mut self, app: &mut App, started: anyhow::Result<Engine>) {
+        match started {
+            Ok(engine) => {
+                app.run = engine.state().clone();
+                self.spawn_engine(app, engine);
+            }
+            Err(err) => {
+                app.running = false;
+                app.notice = Some(format!("cannot start: {err}"));
+            }
+        }
+    }
+
     fn resume(&mut self, app: &mut App, dir: &std::path::Path) -> anyhow::Result<()> {
         let backend = (self.backend)(None).map_err(anyhow::Error::msg)?;
         let engine = Engine::resume(dir, backend, self.engine.clone())?;
@@ -280,16 +294,7 @@ impl Shell {
                             scenario.as_deref(),
                         )?)
                     });
-                match started {
-                    Ok(engine) => {
-                        app.run = engine.state().clone();
-                        self.spawn_engine(app, engine);
-                    }
-                    Err(err) => {
-                        app.running = false;
-                        app.notice = Some(format!("cannot start: {err}"));
-                    }
-                }
+                self.launch(app, started);
             }
             Effect::StartFromModel { json } => {
                 let dir = self.session_dir("model");
@@ -301,16 +306,7 @@ impl Shell {
                         e.open_model(&json)?;
                         Ok(e)
                     });
-                match started {
-                    Ok(engine) => {
-                        app.run = engine.state().clone();
-                        self.spawn_engine(app, engine);
-                    }
-                    Err(err) => {
-                        app.running = false;
-                        app.notice = Some(format!("cannot start: {err}"));
-                    }
-                }
+                self.launch(app, started);
             }
             Effect::Decide(d) => {
                 let sender = self.reply.lock().ok().and_then(|mut s| s.take());
@@ -338,8 +334,7 @@ impl Shell {
                         .as_ref()
                         .map(|d| d.path().to_path_buf())
                         .unwrap_or_else(std::env::temp_dir);
-                    let summary =
-                        summarize(&model, &planner, &Limits::with_timeout(timeout), &work);
+                    let summary = summarize(&model, &planner, &Limits::standard(timeout), &work);
                     let _ = tx.send(Msg::Step4Finished { job, summary });
                 });
             }
