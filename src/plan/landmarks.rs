@@ -1,23 +1,31 @@
 //! Fact landmarks of the delete relaxation (the LM^1 / Zhu–Givan fixpoint: the landmarks of a fact
 //! are the fact plus the intersection, over its achievers, of the union of their preconditions'
-//! landmarks) with natural orderings, and the LAMA landmark-count heuristic over them: landmarks not
-//! yet accepted on the path, plus accepted goal landmarks that are false again.
+//! landmarks), their reasonable orderings, and the landmark-sum heuristic over them, progressed
+//! along the path as Fast Downward's `landmark_sum` does: a landmark is *future* until it holds, and
+//! again while it is a false goal or reasonably ordered after a landmark not yet reached.
+//! Unlike Fast Downward, a reached landmark is not needed again for its greedy-necessary
+//! successors: measured on the benchmarks, that made blocks-typed p05/p06, freecell p06 and
+//! barman p04/p05 many times slower or unsolved within 30 s.
 
 use super::heuristic::Csr;
+use super::mutex::Mutexes;
+use super::orderings;
 
 const NONE: u32 = u32::MAX;
+
 /// The fixpoint keeps one bitset per fact: give up above this many words (32 MiB).
 const MAX_WORDS: usize = 1 << 22;
 
 pub(crate) struct Landmarks {
     /// The landmark facts (state variables).
     facts: Vec<u32>,
-    /// State variable -> landmark index, `NONE` when not a landmark.
-    index: Vec<u32>,
-    /// Per landmark, the landmarks ordered before it.
-    parents: Csr,
-    is_goal: Vec<bool>,
-    /// Words of an accepted set.
+    /// The goal landmarks.
+    goals: Vec<u32>,
+    /// Per landmark, the landmarks reasonably ordered after it.
+    reasonable: Csr,
+    /// The landmarks no usable operator achieves: future means a dead end.
+    unachievable: Vec<u64>,
+    /// Words of one landmark set; a status is two sets (reached, future).
     pub(crate) words: usize,
 }
 
@@ -31,18 +39,22 @@ fn set(s: &mut [u64], i: usize) {
     s[i / 64] |= 1 << (i % 64);
 }
 
-impl Landmarks {
-    /// Computes the landmarks of the goal; `None` when the task is too large for the fixpoint or
-    /// `stop()` asks to give up. `ops` are (preconditions, add effects) per operator.
-    pub(crate) fn compute(
+/// The Zhu–Givan labels: per fact, a bitset over facts of its landmarks; `None` when too large.
+struct Labels {
+    w: usize,
+    lm: Vec<u64>,
+    reached: Vec<bool>,
+}
+
+impl Labels {
+    fn compute(
         n: usize,
         pre: &Csr,
         add: &Csr,
         n_ops: usize,
         init: &[u32],
-        goal: &[u32],
-        mut stop: impl FnMut() -> bool,
-    ) -> Option<Landmarks> {
+        stop: &mut impl FnMut() -> bool,
+    ) -> Option<Labels> {
         let w = n.div_ceil(64).max(1);
         if n.checked_mul(w)? > MAX_WORDS {
             return None;
@@ -93,13 +105,41 @@ impl Landmarks {
                 }
             }
         }
+        Some(Labels { w, lm, reached })
+    }
+
+    fn row(&self, f: u32) -> &[u64] {
+        &self.lm[f as usize * self.w..(f as usize + 1) * self.w]
+    }
+}
+
+/// The operator tables the landmark computation reads.
+pub(crate) struct OpTables<'a> {
+    pub(crate) pre: &'a Csr,
+    pub(crate) add: &'a Csr,
+    pub(crate) del: &'a Csr,
+    pub(crate) n_ops: usize,
+}
+
+impl Landmarks {
+    /// Computes the landmarks of the goal and their orderings (reasonable ones only with
+    /// `mutexes`); `None` when the task is too large for the fixpoint or `stop()` asks to give up.
+    pub(crate) fn compute(
+        n: usize,
+        ops: &OpTables,
+        mutexes: Option<&Mutexes>,
+        init: &[u32],
+        goal: &[u32],
+        mut stop: impl FnMut() -> bool,
+    ) -> Option<Landmarks> {
+        let labels = Labels::compute(n, ops.pre, ops.add, ops.n_ops, init, &mut stop)?;
         let mut index = vec![NONE; n];
         let mut facts = Vec::new();
         for &g in goal {
-            if !reached[g as usize] {
+            if !labels.reached[g as usize] {
                 return None;
             }
-            let row = &lm[g as usize * w..(g as usize + 1) * w];
+            let row = labels.row(g);
             for (v, slot) in index.iter_mut().enumerate() {
                 if bit(row, v) && *slot == NONE {
                     *slot = facts.len() as u32;
@@ -107,65 +147,164 @@ impl Landmarks {
                 }
             }
         }
-        let parents = Csr::from_rows(facts.iter().map(|&f| {
-            let row = &lm[f as usize * w..(f as usize + 1) * w];
-            let index = &index;
-            (0..n)
-                .filter(move |&v| v != f as usize && bit(row, v) && index[v] != NONE)
-                .map(move |v| index[v])
-                .collect::<Vec<u32>>()
-        }));
+        // Natural orderings: every other landmark in a landmark's label.
+        let natural: Vec<Vec<u32>> = facts
+            .iter()
+            .map(|&f| {
+                let row = labels.row(f);
+                facts
+                    .iter()
+                    .filter(|&&v| v != f && bit(row, v as usize))
+                    .map(|&v| index[v as usize])
+                    .collect()
+            })
+            .collect();
         let mut is_goal = vec![false; facts.len()];
         for &g in goal {
             is_goal[index[g as usize] as usize] = true;
         }
+        let mut in_init = vec![false; facts.len()];
+        for &f in init {
+            if index[f as usize] != NONE {
+                in_init[index[f as usize] as usize] = true;
+            }
+        }
+        // Usable achievers: relaxed reachable, no two preconditions mutex. First achievers of a
+        // landmark also do not need the landmark itself before.
+        let usable: Vec<bool> = (0..ops.n_ops)
+            .map(|o| {
+                let p = ops.pre.row(o);
+                p.iter().all(|&v| labels.reached[v as usize])
+                    && mutexes.is_none_or(|m| {
+                        p.iter()
+                            .enumerate()
+                            .all(|(i, &a)| p[i + 1..].iter().all(|&b| !m.mutex(a, b)))
+                    })
+            })
+            .collect();
+        let first = |o: u32, f: u32| {
+            ops.pre
+                .row(o as usize)
+                .iter()
+                .all(|&p| !bit(labels.row(p), f as usize))
+        };
+        let commons = orderings::commons(&facts, &index, ops, &usable, &first);
+        drop(labels);
+        let gn_parents = orderings::greedy_necessary(&index, &commons);
+        let reasonable = match mutexes {
+            Some(m) => orderings::reasonable(
+                &natural,
+                &gn_parents,
+                &facts,
+                &is_goal,
+                &in_init,
+                &commons,
+                m,
+                &mut stop,
+            ),
+            None => vec![Vec::new(); facts.len()],
+        };
         let words = facts.len().div_ceil(64).max(1);
+        let mut unachievable = vec![0u64; words];
+        let mut achieved = vec![false; facts.len()];
+        for o in (0..ops.n_ops).filter(|&o| usable[o]) {
+            for &a in ops.add.row(o) {
+                if index[a as usize] != NONE {
+                    achieved[index[a as usize] as usize] = true;
+                }
+            }
+        }
+        for (l, &a) in achieved.iter().enumerate() {
+            if !a {
+                set(&mut unachievable, l);
+            }
+        }
         Some(Landmarks {
+            unachievable,
+            goals: (0..facts.len() as u32)
+                .filter(|&l| is_goal[l as usize])
+                .collect(),
             facts,
-            index,
-            parents,
-            is_goal,
+            reasonable: Csr::from_rows(reasonable.into_iter()),
             words,
         })
     }
 
-    fn parents_accepted(&self, l: usize, acc: &[u64]) -> bool {
-        self.parents.row(l).iter().all(|&p| bit(acc, p as usize))
+    /// The reasonable orderings as (before, after) state variables.
+    #[cfg(test)]
+    fn reasonable_pairs(&self) -> Vec<(u32, u32)> {
+        let mut v = Vec::new();
+        for a in 0..self.facts.len() {
+            for &b in self.reasonable.row(a) {
+                v.push((self.facts[a], self.facts[b as usize]));
+            }
+        }
+        v
     }
 
-    /// The accepted set of `state` reached from a parent with accepted set `parent` (`None` for the
-    /// initial state): the parent's, plus the landmarks true in `state` whose parents it accepted.
-    pub(crate) fn accept(&self, parent: Option<&[u64]>, state: &[u64], out: &mut [u64]) {
-        match parent {
-            Some(p) => out.copy_from_slice(p),
-            None => out.fill(0),
-        }
+    /// The status (reached set, then future set) of the initial state.
+    pub(crate) fn initial(&self, state: &[u64], out: &mut [u64]) {
+        let (past, future) = out.split_at_mut(self.words);
+        past.fill(0);
+        future.fill(0);
         for (l, &f) in self.facts.iter().enumerate() {
-            if !bit(out, l)
-                && bit(state, f as usize)
-                && parent.is_none_or(|p| self.parents_accepted(l, p))
-            {
-                set(out, l);
+            if bit(state, f as usize) {
+                set(past, l);
+            } else {
+                set(future, l);
+            }
+        }
+        self.progress_orderings(state, past, future);
+    }
+
+    /// The status of `state` reached from a state with status `parent`.
+    pub(crate) fn progress(&self, parent: &[u64], state: &[u64], out: &mut [u64]) {
+        let (pp, pf) = parent.split_at(self.words);
+        let (past, future) = out.split_at_mut(self.words);
+        past.copy_from_slice(pp);
+        future.fill(0);
+        for (l, &f) in self.facts.iter().enumerate() {
+            if bit(state, f as usize) {
+                set(past, l);
+            } else if bit(pf, l) {
+                set(future, l);
+            }
+        }
+        self.progress_orderings(state, past, future);
+    }
+
+    fn progress_orderings(&self, state: &[u64], past: &[u64], future: &mut [u64]) {
+        for &g in &self.goals {
+            if !bit(state, self.facts[g as usize] as usize) {
+                set(future, g as usize);
+            }
+        }
+        for (w, &bits) in past.iter().enumerate() {
+            let mut open = !bits;
+            while open != 0 {
+                let l = w * 64 + open.trailing_zeros() as usize;
+                open &= open - 1;
+                if l >= self.facts.len() {
+                    break;
+                }
+                for &c in self.reasonable.row(l) {
+                    set(future, c as usize);
+                }
             }
         }
     }
 
-    /// The landmark count: not accepted, plus accepted goals that are false in `state`.
-    pub(crate) fn count(&self, acc: &[u64], state: &[u64]) -> u32 {
-        let mut h = 0;
-        for (l, &f) in self.facts.iter().enumerate() {
-            if !bit(acc, l) || (self.is_goal[l] && !bit(state, f as usize)) {
-                h += 1;
-            }
-        }
-        h
+    /// Whether a future landmark can never be achieved again: the state is a dead end.
+    pub(crate) fn dead_end(&self, status: &[u64]) -> bool {
+        status[self.words..]
+            .iter()
+            .zip(&self.unachievable)
+            .any(|(f, u)| f & u != 0)
     }
 
-    /// Whether adding variable `v` achieves an interesting landmark: not accepted, parents accepted.
-    #[inline]
-    pub(crate) fn interesting(&self, v: u32, acc: &[u64]) -> bool {
-        let l = self.index[v as usize];
-        l != NONE && !bit(acc, l as usize) && self.parents_accepted(l as usize, acc)
+    /// The landmark-sum value (unit costs): the number of future landmarks.
+    pub(crate) fn count(&self, status: &[u64]) -> u32 {
+        status[self.words..].iter().map(|w| w.count_ones()).sum()
     }
 }
 
@@ -177,54 +316,95 @@ mod tests {
         Csr::from_rows(rows.iter().map(|r| r.iter().copied()))
     }
 
+    fn bits(vars: &[u32]) -> Vec<u64> {
+        let mut s = vec![0u64];
+        for &v in vars {
+            set(&mut s, v as usize);
+        }
+        s
+    }
+
+    fn status(l: &Landmarks, parent: Option<&[u64]>, state: &[u32]) -> Vec<u64> {
+        let mut out = vec![0u64; 2 * l.words];
+        match parent {
+            None => l.initial(&bits(state), &mut out),
+            Some(p) => l.progress(p, &bits(state), &mut out),
+        }
+        out
+    }
+
     #[test]
-    fn chain_and_alternatives() {
+    fn chain_alternatives_and_goals_needed_again() {
         // Facts: 0 init; op0: 0 -> 1; op1: 1 -> 3; op2: 0 -> 2; op3: 2 -> 3; op4: 3 -> 4.
-        // Goal 4: landmarks are 0, 3, 4 (1 and 2 are alternatives), with 0 and 3 before 4.
+        // Goal 4: landmarks are 0, 3, 4 (1 and 2 are alternatives).
         let pre = csr(&[&[0], &[1], &[0], &[2], &[3]]);
         let add = csr(&[&[1], &[3], &[2], &[3], &[4]]);
-        let l = Landmarks::compute(5, &pre, &add, 5, &[0], &[4], || false).expect("landmarks");
+        let del = csr(&[&[], &[], &[], &[], &[]]);
+        let ops = OpTables {
+            pre: &pre,
+            add: &add,
+            del: &del,
+            n_ops: 5,
+        };
+        let l = Landmarks::compute(5, &ops, None, &[0], &[4], || false).expect("landmarks");
         let mut facts = l.facts.clone();
         facts.sort_unstable();
         assert_eq!(facts, vec![0, 3, 4]);
-        let goal = l.index[4] as usize;
-        let mut parents: Vec<u32> = l
-            .parents
-            .row(goal)
-            .iter()
-            .map(|&p| l.facts[p as usize])
-            .collect();
-        parents.sort_unstable();
-        assert_eq!(parents, vec![0, 3]);
 
-        // Initial state {0}: only 0 accepted, two landmarks left.
-        let s0 = [1u64];
-        let mut acc0 = vec![0u64; l.words];
-        l.accept(None, &s0, &mut acc0);
-        assert_eq!(l.count(&acc0, &s0), 2);
-        assert!(l.interesting(3, &acc0));
-        assert!(!l.interesting(4, &acc0), "4 needs 3 first");
-        // Reaching 4 before 3 does not accept it; reaching 3 then 4 does.
-        let s4 = [1u64 | 1 << 4];
-        let mut acc = vec![0u64; l.words];
-        l.accept(Some(&acc0), &s4, &mut acc);
-        assert_eq!(l.count(&acc, &s4), 2);
-        let s3 = [1u64 | 1 << 3];
-        let mut acc3 = vec![0u64; l.words];
-        l.accept(Some(&acc0), &s3, &mut acc3);
-        assert_eq!(l.count(&acc3, &s3), 1);
-        let mut acc34 = vec![0u64; l.words];
-        l.accept(Some(&acc3), &s4, &mut acc34);
-        assert_eq!(l.count(&acc34, &s4), 0);
-        // An accepted goal that is false again counts.
-        l.accept(Some(&acc34), &s0, &mut acc);
-        assert_eq!(l.count(&acc, &s0), 1);
+        let s0 = status(&l, None, &[0]);
+        assert_eq!(l.count(&s0), 2, "3 and 4 are future");
+        let s3 = status(&l, Some(&s0), &[0, 3]);
+        assert_eq!(l.count(&s3), 1);
+        // 3 reached, then lost before 4: counted as reached (greedy-necessary successors do not
+        // make it needed again).
+        let lost = status(&l, Some(&s3), &[0]);
+        assert_eq!(l.count(&lost), 1);
+        let s34 = status(&l, Some(&s3), &[0, 3, 4]);
+        assert_eq!(l.count(&s34), 0);
+        // The goal 4, when false again, is needed again.
+        assert_eq!(l.count(&status(&l, Some(&s34), &[0, 4])), 0);
+        assert_eq!(l.count(&status(&l, Some(&s34), &[0])), 1);
+    }
+
+    #[test]
+    fn a_goal_reached_too_early_stays_future() {
+        // Facts 0 (init), 1, 2 goals. op0: 0 -> 1. op1: 0 -> 2, deleting 1. So 2 must come first:
+        // 1 is reasonably ordered after 2, and reaching 1 before 2 does not count.
+        let pre = csr(&[&[0], &[0]]);
+        let add = csr(&[&[1], &[2]]);
+        let del = csr(&[&[], &[1]]);
+        let ops = OpTables {
+            pre: &pre,
+            add: &add,
+            del: &del,
+            n_ops: 2,
+        };
+        let m = Mutexes::compute(3, &pre, &add, &del, 2, &[0], || false).expect("mutexes");
+        let l = Landmarks::compute(3, &ops, Some(&m), &[0], &[1, 2], || false).expect("landmarks");
+        assert_eq!(l.reasonable_pairs(), vec![(2, 1)]);
+        let s0 = status(&l, None, &[0]);
+        assert_eq!(l.count(&s0), 2);
+        assert_eq!(
+            l.count(&status(&l, Some(&s0), &[0, 1])),
+            2,
+            "1 before 2 is no progress"
+        );
+        let s2 = status(&l, Some(&s0), &[0, 2]);
+        assert_eq!(l.count(&s2), 1);
+        assert_eq!(l.count(&status(&l, Some(&s2), &[0, 1, 2])), 0);
     }
 
     #[test]
     fn unreachable_goal_has_no_landmarks() {
         let pre = csr(&[&[1]]);
         let add = csr(&[&[2]]);
-        assert!(Landmarks::compute(3, &pre, &add, 1, &[0], &[2], || false).is_none());
+        let del = csr(&[&[]]);
+        let ops = OpTables {
+            pre: &pre,
+            add: &add,
+            del: &del,
+            n_ops: 1,
+        };
+        assert!(Landmarks::compute(3, &ops, None, &[0], &[2], || false).is_none());
     }
 }

@@ -13,6 +13,8 @@ pub mod fast_downward;
 mod ground;
 mod heuristic;
 mod landmarks;
+mod mutex;
+mod orderings;
 mod plan_text;
 mod search;
 mod task;

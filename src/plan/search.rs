@@ -1,11 +1,14 @@
-//! Lazy greedy best-first search (as LAMA's lama-first, with the FF heuristic only): open-list
-//! entries are (parent state, operator) pairs queued with the parent's h; the successor is built,
-//! deduplicated and evaluated only when popped. As in LAMA, four queues alternate: FF and
-//! landmark count, each with a preferred-operator queue boosted on progress. States are bit-packed in one arena with an open-addressing index.
+//! Lazy greedy best-first search as in LAMA's lama-first: open-list entries are (parent state,
+//! operator) pairs queued with the parent's h; the successor is built, deduplicated and evaluated
+//! only when popped. Four queues alternate: FF and landmark sum, each with a queue of preferred
+//! operators (FF's helpful actions) boosted on progress. A state where a landmark that no operator
+//! achieves is still needed is a dead end. States are bit-packed in one arena with an
+//! open-addressing index.
 
 use super::ground::Grounded;
 use super::heuristic::{Csr, Ff, INF};
-use super::landmarks::Landmarks;
+use super::landmarks::{Landmarks, OpTables};
+use super::mutex::Mutexes;
 use super::task::Task;
 use super::{Guard, Outcome, Plan, PlanReport, PlanStep};
 use std::collections::VecDeque;
@@ -203,13 +206,29 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         return report;
     }
     let mut ff = Ff::new(n, &g.ops, &goal);
-    let lms = Landmarks::compute(n, &ops.pre, &ops.add, g.ops.len(), &g.init, &goal, || {
+    let tables = OpTables {
+        pre: &ops.pre,
+        add: &ops.add,
+        del: &ops.del,
+        n_ops: g.ops.len(),
+    };
+    let mutexes = Mutexes::compute(
+        n,
+        &ops.pre,
+        &ops.add,
+        &ops.del,
+        g.ops.len(),
+        &g.init,
+        || guard.check_now().is_some(),
+    );
+    let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
         guard.check_now().is_some()
     });
-    let lw = lms.as_ref().map_or(0, |l| l.words);
-    // Accepted landmarks per stored state.
-    let mut acc_arena: Vec<u64> = Vec::new();
-    let mut acc = vec![0u64; lw];
+    drop(mutexes);
+    let lw = lms.as_ref().map_or(0, |l| 2 * l.words);
+    // Landmark status (reached, future) per stored state.
+    let mut status_arena: Vec<u64> = Vec::new();
+    let mut status = vec![0u64; lw];
     let mut open: [Queue; 4] = Default::default();
     let mut priority = [0i64; 4];
     let n_queues = if lms.is_some() { 4 } else { 2 };
@@ -222,10 +241,10 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let mut pref_list: Vec<u32> = Vec::new();
     let mut applicable: Vec<u32> = Vec::new();
     loop {
-        if let Some(m) = guard
-            .check()
-            .or_else(|| guard.memory(store.bytes() + (open[0].len + open[1].len) * ENTRY_BYTES))
-        {
+        if let Some(m) = guard.check().or_else(|| {
+            let entries: usize = open.iter().map(|q| q.len).sum();
+            guard.memory(store.bytes() + status_arena.len() * 8 + entries * ENTRY_BYTES)
+        }) {
             report.outcome = Outcome::LimitReached(m);
             return report;
         }
@@ -252,10 +271,21 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         };
         let mut hl = 0;
         if let Some(l) = &lms {
-            let pa = (parent != NONE).then(|| &acc_arena[parent as usize * lw..][..lw]);
-            l.accept(pa, &state, &mut acc);
-            acc_arena.extend_from_slice(&acc);
-            hl = l.count(&acc, &state);
+            if parent == NONE {
+                l.initial(&state, &mut status);
+            } else {
+                l.progress(
+                    &status_arena[parent as usize * lw..][..lw],
+                    &state,
+                    &mut status,
+                );
+            }
+            status_arena.extend_from_slice(&status);
+            hl = l.count(&status);
+            if l.dead_end(&status) {
+                report.expanded += 1;
+                continue;
+            }
         }
         report.expanded += 1;
         let h = ff.evaluate(&state);
@@ -285,20 +315,6 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                 .copied()
                 .filter(|&o| ops.neg_ok(&state, o)),
         );
-        if let Some(l) = &lms {
-            for &o in &applicable {
-                if !preferred[o as usize]
-                    && ops
-                        .add
-                        .row(o as usize)
-                        .iter()
-                        .any(|&v| l.interesting(v, &acc))
-                {
-                    preferred[o as usize] = true;
-                    pref_list.push(o);
-                }
-            }
-        }
         // Preferred successors first, so they get the earlier queue positions; else by rank.
         applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
         for &o in &applicable {
