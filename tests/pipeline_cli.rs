@@ -6,34 +6,14 @@
 mod llm_mock;
 
 use llm_mock::{MockServer, Reply};
-use serde_json::json;
 use std::process::Command;
 
 const CLEAN: &str = include_str!("fixtures/models/gripper.json");
 const BROKEN: &str = include_str!("fixtures/models/gripper-llm-mistakes.json");
 const KEY: &str = "sk-test-DO-NOT-LEAK-4f9a";
 
-/// A streamed OpenAI reply carrying `text` in pieces of 40 bytes (cut anywhere, even inside a character).
 fn openai_stream(text: &str) -> Reply {
-    let mut events = String::new();
-    let mut rest = text;
-    while !rest.is_empty() {
-        let mut cut = rest.len().min(40);
-        while !rest.is_char_boundary(cut) {
-            cut += 1;
-        }
-        let v = json!({"id": "c1", "object": "chat.completion.chunk", "model": "gpt-mock",
-            "choices": [{"index": 0, "delta": {"content": &rest[..cut]}, "finish_reason": null}]});
-        events.push_str(&format!("data: {v}\n\n"));
-        rest = &rest[cut..];
-    }
-    events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[{\"index\":0,\"delta\":{},\"finish_reason\":\"stop\"}]}\n\n");
-    events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[],\"usage\":{\"prompt_tokens\":100,\"completion_tokens\":50,\"total_tokens\":150}}\n\n");
-    events.push_str("data: [DONE]\n\n");
-    // Deliver the byte stream in uneven pieces that split events and UTF-8 sequences.
-    let bytes = events.into_bytes();
-    let pieces: Vec<Vec<u8>> = bytes.chunks(97).map(<[u8]>::to_vec).collect();
-    Reply::sse(pieces)
+    Reply::openai_stream(text)
 }
 
 fn one_error() -> String {

@@ -164,7 +164,9 @@ impl Engine {
         Ok(e)
     }
 
-    /// Resumes the run journaled in `dir` from its last complete event.
+    /// Resumes the run journaled in `dir` from its last complete event. A run that stopped on an LLM
+    /// failure retries the failed step (same prompt, a new attempt); a run that finished otherwise
+    /// stays finished (`run` only rewrites its outputs).
     pub fn resume(
         dir: &Path,
         backend: Backend,
@@ -188,6 +190,13 @@ impl Engine {
         e.opts.config.max_iterations = e.state.max_iterations;
         e.opts.config.repairs = e.state.repairs;
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
+        // Journal the resume when there is work left; this also reopens a run that stopped on an
+        // LLM failure, so its failed step is asked again. A finished run's journal is left as it is.
+        if e.state.resumable() {
+            e.record(Event::Resumed {
+                version: env!("CARGO_PKG_VERSION").to_string(),
+            })?;
+        }
         Ok(e)
     }
 

@@ -165,4 +165,10 @@ pub enum Event {
         completed: bool,
         reason: String,
     },
+    /// The session was resumed by a new process with work left to do. A run that had stopped on an
+    /// LLM failure is reopened: the failed call stays in the journal above, and the same step is asked
+    /// again as a new attempt. A run that finished for any other reason is never resumed.
+    Resumed {
+        version: String,
+    },
 }

@@ -316,6 +316,13 @@ impl RunState {
             Event::RunFinished { completed, reason } => {
                 self.finished = Some((*completed, reason.clone()))
             }
+            Event::Resumed { .. } => {
+                // An LLM failure is the only stop a resume undoes: the failed call decided nothing,
+                // so the next decision is the same step again, with the same prompt.
+                if self.llm_failure.take().is_some() {
+                    self.finished = None;
+                }
+            }
         }
     }
 
@@ -334,6 +341,12 @@ impl RunState {
                 self.feedback_rounds += 1;
             }
         }
+    }
+
+    /// Whether a resume has work to do: the run has not finished, or it stopped on an LLM failure
+    /// (which a resume retries). A run finished for any other reason stays finished.
+    pub fn resumable(&self) -> bool {
+        self.finished.is_none() || self.llm_failure.is_some()
     }
 
     /// Errors of the current model (`None` before any model was accepted).
@@ -430,31 +443,19 @@ impl RunState {
     /// How many replies of the same kind came before a call of `step` now: corrections (step 3 and
     /// repeated step-2 calls) are counted together; the demo provider picks its scripted reply by this.
     pub fn call_index(&self, step: Step) -> usize {
-        let model_calls = self
-            .calls
-            .iter()
-            .filter(|c| c.step == Some(Step::Model))
-            .count();
+        // Failed calls brought no reply: a retry gets the index the failed call had.
+        let answered = |s: Step| {
+            self.calls
+                .iter()
+                .filter(|c| c.step == Some(s) && !c.failed)
+                .count()
+        };
+        let model_calls = answered(Step::Model);
         match step {
-            Step::Plan => self
-                .calls
-                .iter()
-                .filter(|c| c.step == Some(Step::Plan))
-                .count(),
+            Step::Plan => answered(Step::Plan),
             Step::Model if model_calls == 0 => 0,
-            Step::Model | Step::Correct => {
-                model_calls.saturating_sub(1)
-                    + self
-                        .calls
-                        .iter()
-                        .filter(|c| c.step == Some(Step::Correct))
-                        .count()
-            }
-            Step::Feedback => self
-                .calls
-                .iter()
-                .filter(|c| c.step == Some(Step::Feedback))
-                .count(),
+            Step::Model | Step::Correct => model_calls.saturating_sub(1) + answered(Step::Correct),
+            Step::Feedback => answered(Step::Feedback),
         }
     }
 

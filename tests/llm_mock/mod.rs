@@ -104,6 +104,29 @@ impl Reply {
         self
     }
 
+    /// A streamed OpenAI chat-completions reply carrying `text` in content deltas of 40 bytes, then
+    /// the stop frame and usage (100 prompt, 50 completion tokens), delivered in uneven 97-byte
+    /// pieces that split events and UTF-8 sequences.
+    pub fn openai_stream(text: &str) -> Reply {
+        let mut events = String::new();
+        let mut rest = text;
+        while !rest.is_empty() {
+            let mut cut = rest.len().min(40);
+            while !rest.is_char_boundary(cut) {
+                cut += 1;
+            }
+            let v = serde_json::json!({"id": "c1", "object": "chat.completion.chunk", "model": "gpt-mock",
+                "choices": [{"index": 0, "delta": {"content": &rest[..cut]}, "finish_reason": null}]});
+            events.push_str(&format!("data: {v}\n\n"));
+            rest = &rest[cut..];
+        }
+        events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[{\"index\":0,\"delta\":{},\"finish_reason\":\"stop\"}]}\n\n");
+        events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[],\"usage\":{\"prompt_tokens\":100,\"completion_tokens\":50,\"total_tokens\":150}}\n\n");
+        events.push_str("data: [DONE]\n\n");
+        let bytes = events.into_bytes();
+        Reply::sse(bytes.chunks(97).map(<[u8]>::to_vec).collect())
+    }
+
     /// Reads the request and never answers.
     pub fn silent() -> Reply {
         Reply {
