@@ -594,6 +594,71 @@ fn right_steps_through_the_plan_with_the_state_after_each_action() {
     assert_eq!(a.plan_step, n - 1);
 }
 
+/// The step-4 pane's inner text at 80x24: the bottom-right quarter, between its borders.
+fn step4_pane_80x24(a: &pddl_forge::tui::app::App) -> String {
+    render(a, 80, 24)
+        .lines()
+        .skip(12)
+        .take(11)
+        .map(|l| l.chars().skip(44).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn the_selected_plan_step_stays_visible_at_80x24() {
+    let mut a = app_after_run();
+    a.update(Msg::Resized(80, 24));
+    a.update(key('4'));
+    let n = a.step4_summary().unwrap().plan.len();
+    assert!(n >= 8, "a plan longer than the pane: {n}");
+    let marker = |k: usize| format!("▶{k:>3} ");
+    for k in 1..=n {
+        a.update(code(KeyCode::Right));
+        assert_eq!(a.plan_step, k);
+        let pane = step4_pane_80x24(&a);
+        assert!(pane.contains(&marker(k)), "step {k} not shown:\n{pane}");
+        assert!(pane.contains(&format!("state after step {k}:")), "{pane}");
+    }
+    // Scrolling up cannot hide the selection; stepping back brings the earlier step into view.
+    for _ in 0..20 {
+        a.update(code(KeyCode::Up));
+    }
+    assert!(step4_pane_80x24(&a).contains(&marker(n)));
+    for k in (1..n).rev() {
+        a.update(code(KeyCode::Left));
+        let pane = step4_pane_80x24(&a);
+        assert!(
+            pane.contains(&marker(k)),
+            "step {k} not shown going back:\n{pane}"
+        );
+    }
+    // With no step selected the pane scrolls freely again, back to the verdict.
+    a.update(code(KeyCode::Left));
+    assert_eq!(a.plan_step, 0);
+    a.update(code(KeyCode::Home));
+    assert!(step4_pane_80x24(&a).contains("verdict:"));
+}
+
+#[test]
+fn a_step_selected_in_a_big_terminal_stays_visible_after_shrinking_it() {
+    let mut a = app_after_run();
+    a.update(Msg::Resized(160, 48));
+    a.update(key('4'));
+    let n = a.step4_summary().unwrap().plan.len();
+    for _ in 0..n - 1 {
+        a.update(code(KeyCode::Right));
+    }
+    a.update(Msg::Resized(80, 24));
+    let pane = step4_pane_80x24(&a);
+    assert!(pane.contains(&format!("▶{:>3} ", n - 1)), "{pane}");
+    // The scroll kept in the app is what is shown: one ↓ moves on from there (to the last row).
+    let before = a.scroll[3];
+    a.update(code(KeyCode::Down));
+    assert!(a.scroll[3] >= before);
+    assert!(step4_pane_80x24(&a).contains(&format!("▶{:>3} ", n - 1)));
+}
+
 // ---------- export ----------
 
 fn app_ready_to_export() -> pddl_forge::tui::app::App {

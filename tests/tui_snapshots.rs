@@ -71,6 +71,17 @@ fn step4() -> App {
     a
 }
 
+/// The same, stepped to the second-last plan step: the pane has scrolled to keep it in view.
+fn step4_late() -> App {
+    let mut a = step4();
+    let n = a.step4_summary().unwrap().plan.len();
+    for _ in 2..n {
+        a.update(code(KeyCode::Right));
+    }
+    assert_eq!(a.plan_step, n - 1);
+    a
+}
+
 fn help() -> App {
     let mut a = app_after_run();
     a.update(key('?'));
@@ -120,6 +131,7 @@ const SCREENS: &[Screen] = &[
     ("review", review),
     ("diagnostics", diagnostics),
     ("step4", step4),
+    ("step4_late", step4_late),
     ("help", help),
     ("editor", editor),
     ("export", export),
@@ -151,6 +163,12 @@ fn the_screens_show_what_they_claim() {
     assert!(r(&review()).contains("Proposal"));
     assert!(r(&diagnostics()).contains("▶ "));
     assert!(r(&step4()).contains("state after step 1"));
+    let a = step4_late();
+    let (k, late) = (a.plan_step, render(&a, 80, 24));
+    assert!(
+        late.contains(&format!("▶{k:>3} ")) && late.contains(&format!("state after step {k}:")),
+        "{late}"
+    );
     assert!(r(&help()).contains("Keys"));
     assert!(r(&editor()).contains("Editing"));
     assert!(r(&export()).contains("Final check"));

@@ -284,6 +284,7 @@ impl App {
             }
             Msg::Resized(w, h) => {
                 self.size = (w, h);
+                self.follow_plan_step();
                 Vec::new()
             }
             Msg::Key(k) if k.kind != KeyEventKind::Release => self.on_key(k),
@@ -322,6 +323,7 @@ impl App {
                     self.step4 = Some(summary);
                     self.trace = None;
                     self.plan_step = 0;
+                    self.scroll[Pane::Step4.index()] = 0;
                 }
                 Vec::new()
             }
@@ -368,6 +370,7 @@ impl App {
                     self.step4 = None;
                     self.trace = None;
                     self.plan_step = 0;
+                    self.scroll[Pane::Step4.index()] = 0;
                 }
                 if let Event::RunFinished { reason, .. } = &*e {
                     self.working = Some(format!("finished: {reason}"));
@@ -479,14 +482,27 @@ impl App {
         *s = (*s as i32 + delta).clamp(0, max) as u16;
     }
 
-    /// The furthest a text pane scrolls: its content (rows, after wrapping) minus the rows it shows.
-    fn max_scroll(&self, pane: Pane) -> usize {
+    /// A pane's inner size (inside its border) at the current terminal size.
+    fn pane_inner(&self, pane: Pane) -> (u16, u16) {
         let area = Rect::new(0, 0, self.size.0, self.size.1.saturating_sub(1));
         let r = self.pane_rects(area)[pane.index()];
-        let (w, h) = (
-            r.width.saturating_sub(2).max(1) as usize,
-            r.height.saturating_sub(2) as usize,
-        );
+        (r.width.saturating_sub(2).max(1), r.height.saturating_sub(2))
+    }
+
+    /// Keeps the selected plan step on screen: the step-4 scroll becomes what the pane shows (the
+    /// view derives the same offset at render time, so this only lets ↑ ↓ go on from there).
+    fn follow_plan_step(&mut self) {
+        let (w, h) = self.pane_inner(Pane::Step4);
+        if h == 0 {
+            return; // hidden (another pane is zoomed): nothing is shown to follow
+        }
+        self.scroll[Pane::Step4.index()] = super::view::step4::offset(self, w, h);
+    }
+
+    /// The furthest a text pane scrolls: its content (rows, after wrapping) minus the rows it shows.
+    fn max_scroll(&self, pane: Pane) -> usize {
+        let (w, h) = self.pane_inner(pane);
+        let (w, h) = (w as usize, h as usize);
         let rows = |text: &str| {
             text.lines()
                 .map(|l| l.chars().count().max(1).div_ceil(w))
@@ -495,15 +511,7 @@ impl App {
         let content = match pane {
             Pane::Model => self.shown_json().map_or(0, |j| j.lines().count()),
             Pane::Plan => rows(&self.plan_text()),
-            Pane::Step4 => self.step4_summary().map_or(0, |s| {
-                s.plan.len()
-                    + s.unreachable_actions.len()
-                    + s.unreachable_goals.len()
-                    + 12
-                    + self.trace.as_ref().map_or(0, |t| {
-                        t.first().map_or(0, |st| st.join("  ").len().div_ceil(w))
-                    })
-            }),
+            Pane::Step4 => super::view::step4::rows(self, w as u16).0.len(),
             Pane::Diagnostics => 0,
         };
         content.saturating_sub(h)
@@ -567,7 +575,10 @@ impl App {
             Action::FocusNext => self.focus = Pane::ALL[(self.focus.index() + 1) % 4],
             Action::FocusPrev => self.focus = Pane::ALL[(self.focus.index() + 3) % 4],
             Action::FocusPane(i) => self.focus = Pane::ALL[(i as usize).min(3)],
-            Action::Zoom => self.zoom = !self.zoom,
+            Action::Zoom => {
+                self.zoom = !self.zoom;
+                self.follow_plan_step();
+            }
             Action::Up => self.scroll_focus(-1),
             Action::Down => self.scroll_focus(1),
             Action::PageUp => self.scroll_focus(-page),
@@ -600,8 +611,14 @@ impl App {
             Action::RunBuiltin | Action::RunFastDownward => {
                 return self.run_step4(a == Action::RunFastDownward)
             }
-            Action::StepPrev => self.plan_step = self.plan_step.saturating_sub(1),
-            Action::StepNext => self.step_plan(),
+            Action::StepPrev => {
+                self.plan_step = self.plan_step.saturating_sub(1);
+                self.follow_plan_step();
+            }
+            Action::StepNext => {
+                self.step_plan();
+                self.follow_plan_step();
+            }
             Action::FilterSeverity => {
                 self.filter = match self.filter {
                     Filter::All => Filter::Errors,
