@@ -306,6 +306,10 @@ async fn run_resume_on_the_command_line_retries_a_failed_first_call() {
     let stderr = String::from_utf8_lossy(&first.stderr);
     assert_eq!(first.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains("the LLM call failed"), "{stderr}");
+    assert!(
+        stderr.contains(&format!("pddl-forge run --resume {out}")),
+        "{stderr}"
+    );
     let resumed = tokio::task::spawn_blocking(move || forge(&["run", "--resume", &out], &base))
         .await
         .unwrap();

@@ -155,6 +155,12 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     if !quiet {
         eprintln!("wrote {}", dir.display());
     }
+    if report.reason.starts_with("the LLM call failed") {
+        eprintln!(
+            "the failed step is asked again with: pddl-forge run --resume {}",
+            dir.display()
+        );
+    }
     let llm_failed_early =
         report.reason.starts_with("the LLM call failed") && report.initial_error_count.is_none();
     let code = if llm_failed_early {
