@@ -94,8 +94,12 @@ def main():
         print(f"median wall time on problems both solved: builtin {mb:.3f} s, FD {mf:.3f} s, ratio {mb / mf:.2f}")
         print(f"median peak memory: builtin {statistics.median(r['builtin_mib'] for r in both):.1f} MiB, "
               f"FD {statistics.median(r['fd_mib'] for r in both):.1f} MiB")
-    if fd_only:
-        print("solved by FD but not by builtin: " + ", ".join(fd_only))
+    print("solved by FD but not by builtin: " + (", ".join(fd_only) or "none"))
+    ours_only = [r["problem"] for r in rows if r["builtin"] == "solved" and r["fd"] != "solved"]
+    print("solved by builtin but not by FD: " + (", ".join(ours_only) or "none"))
+    heavier = [f"{r['problem']} ({r['builtin_mib']:.0f} vs {r['fd_mib']:.0f} MiB)"
+               for r in both if r["builtin_mib"] > r["fd_mib"]]
+    print("both solved, builtin peak memory higher: " + (", ".join(heavier) or "none"))
     if args.json:
         Path(args.json).write_text(json.dumps(rows, indent=2))
 
