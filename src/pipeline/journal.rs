@@ -152,6 +152,27 @@ mod tests {
     use serde_json::json;
 
     #[test]
+    fn journaled_seconds_read_back_bit_for_bit() {
+        // Call durations are `Duration::as_secs_f64()` values; 1.1923891420000001 came back as
+        // 1.192389142 before serde_json's float_roundtrip, and a resumed run's report differed from
+        // the run it resumed.
+        let mut xs = vec![1.192_389_142_000_000_1_f64];
+        xs.extend(
+            (0..20_000u64)
+                .map(|i| std::time::Duration::from_nanos(1_192_389_142 + i * 7_919).as_secs_f64()),
+        );
+        for x in xs {
+            let line = serde_json::to_string(&json!({ "seconds": x })).unwrap();
+            let back: serde_json::Value = serde_json::from_str(&line).unwrap();
+            assert_eq!(
+                back["seconds"].as_f64().unwrap().to_bits(),
+                x.to_bits(),
+                "{line}"
+            );
+        }
+    }
+
+    #[test]
     fn appends_replays_and_survives_a_torn_line() {
         let dir = tempfile::tempdir().unwrap();
         {
