@@ -79,6 +79,31 @@ fn every_builtin_plan_on_the_benchmarks_validates() {
     assert!(solved.len() >= 20, "{solved:?}");
 }
 
+/// The landmark machinery, pinned by search effort (expansions are deterministic; time is not):
+/// barman/p05 needs the rule that mutually interfering landmarks get no reasonable ordering (an
+/// arbitrary order there: no plan after 700,000 expansions), blocks-typed/p05 the reasonable
+/// orderings and no greedy-necessary "needed again" (21,549 expansions with it, 5,162 without).
+#[test]
+fn landmark_orderings_keep_search_effort_small() {
+    for (dir, problem, bound) in [
+        ("barman", "p05.pddl", 20_000),
+        ("blocks-typed", "p05.pddl", 12_000),
+    ] {
+        let m = load(dir, problem).unwrap();
+        let r = solve(&m, &Limits::with_timeout(Duration::from_secs(300)));
+        let plan = r
+            .outcome
+            .plan()
+            .unwrap_or_else(|| panic!("{dir}/{problem} not solved: {:?}", r.outcome));
+        assert!(validate(&m, plan).valid, "{dir}/{problem}");
+        assert!(
+            r.expanded < bound,
+            "{dir}/{problem}: {} expansions (bound {bound})",
+            r.expanded
+        );
+    }
+}
+
 /// Problems plain GBFS with FF missed, which the LAMA-style search (lazy evaluation, landmark count)
 /// solves quickly; the limit is only a safety net for a loaded machine, not a speed check.
 #[test]
