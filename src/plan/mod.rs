@@ -15,8 +15,10 @@ mod heuristic;
 mod landmarks;
 mod mutex;
 mod orderings;
+mod packing;
 mod plan_text;
 mod search;
+mod store;
 mod task;
 pub mod validate;
 

@@ -112,7 +112,13 @@ impl Mutexes {
         Some(m)
     }
 
-    fn row(&self, p: usize) -> &[u64] {
+    /// Words of a row.
+    pub(crate) fn words(&self) -> usize {
+        self.words
+    }
+
+    /// Row `p`: bit `q` set when `p` and `q` can hold together (bit `p`: `p` is reachable).
+    pub(crate) fn row(&self, p: usize) -> &[u64] {
         &self.reach[p * self.words..(p + 1) * self.words]
     }
 

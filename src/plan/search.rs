@@ -9,88 +9,14 @@ use super::ground::Grounded;
 use super::heuristic::{Csr, Ff, INF};
 use super::landmarks::{Landmarks, OpTables};
 use super::mutex::Mutexes;
+use super::packing::Packing;
+use super::store::StateStore;
 use super::task::Task;
 use super::{Guard, Outcome, Plan, PlanReport, PlanStep};
 use std::collections::VecDeque;
 use std::time::Instant;
 
 const NONE: u32 = u32::MAX;
-
-/// Bit-packed states in one arena, with an open-addressing hash index for duplicate detection.
-struct StateStore {
-    words: usize,
-    arena: Vec<u64>,
-    /// State ids, `NONE` for an empty slot; the length is a power of two.
-    table: Vec<u32>,
-    parent: Vec<u32>,
-    via: Vec<u32>,
-}
-
-fn hash(s: &[u64]) -> u64 {
-    let mut h: u64 = 0x9e37_79b9_7f4a_7c15;
-    for &w in s {
-        h = (h.rotate_left(5) ^ w).wrapping_mul(0x517c_c1b7_2722_0a95);
-    }
-    h ^ (h >> 29)
-}
-
-impl StateStore {
-    fn new(words: usize) -> StateStore {
-        StateStore {
-            words,
-            arena: Vec::new(),
-            table: vec![NONE; 1024],
-            parent: Vec::new(),
-            via: Vec::new(),
-        }
-    }
-    fn len(&self) -> usize {
-        self.parent.len()
-    }
-    fn get(&self, id: u32) -> &[u64] {
-        let o = id as usize * self.words;
-        &self.arena[o..o + self.words]
-    }
-    /// Inserts the state; `None` when it was already stored.
-    fn insert(&mut self, s: &[u64], parent: u32, via: u32) -> Option<u32> {
-        if (self.len() + 1) * 2 > self.table.len() {
-            self.grow();
-        }
-        let mask = self.table.len() - 1;
-        let mut i = hash(s) as usize & mask;
-        loop {
-            let id = self.table[i];
-            if id == NONE {
-                break;
-            }
-            if self.get(id) == s {
-                return None;
-            }
-            i = (i + 1) & mask;
-        }
-        let id = self.len() as u32;
-        self.table[i] = id;
-        self.arena.extend_from_slice(s);
-        self.parent.push(parent);
-        self.via.push(via);
-        Some(id)
-    }
-    fn grow(&mut self) {
-        let mut table = vec![NONE; self.table.len() * 2];
-        let mask = table.len() - 1;
-        for id in 0..self.len() as u32 {
-            let mut i = hash(self.get(id)) as usize & mask;
-            while table[i] != NONE {
-                i = (i + 1) & mask;
-            }
-            table[i] = id;
-        }
-        self.table = table;
-    }
-    fn bytes(&self) -> usize {
-        self.arena.len() * 8 + self.parent.len() * 8 + self.table.len() * 4
-    }
-}
 
 #[inline]
 fn holds(s: &[u64], v: u32) -> bool {
@@ -187,7 +113,6 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     }
     let n = g.var_fact.len();
     let words = n.div_ceil(64).max(1);
-    let mut store = StateStore::new(words);
     let mut init = vec![0u64; words];
     for &v in &g.init {
         init[(v / 64) as usize] |= 1 << (v % 64);
@@ -200,6 +125,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     goal.dedup();
     let ops = Ops::new(g);
     if is_goal(&init) {
+        let mut store = StateStore::new(words, None);
         if let Some(root) = store.insert(&init, NONE, NONE) {
             report.outcome = Outcome::Solved(extract(task, g, &store, root));
         }
@@ -224,7 +150,11 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
         guard.check_now().is_some()
     });
+    let packing = mutexes.as_ref().and_then(|m| Packing::new(n, m, words));
     drop(mutexes);
+    let mut store = StateStore::new(words, packing);
+    let mut parent_state = vec![0u64; words];
+    let mut unpacked = NONE;
     let lw = lms.as_ref().map_or(0, |l| 2 * l.words);
     // Landmark status (reached, future) per stored state.
     let mut status_arena: Vec<u64> = Vec::new();
@@ -264,7 +194,12 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         if parent == NONE {
             state.copy_from_slice(&init);
         } else {
-            ops.apply(store.get(parent), op, &mut state);
+            // Entries of one parent are queued together: unpack it once for them.
+            if unpacked != parent {
+                store.state(parent, &mut parent_state);
+                unpacked = parent;
+            }
+            ops.apply(&parent_state, op, &mut state);
         }
         let Some(id) = store.insert(&state, parent, op) else {
             continue;
