@@ -2,8 +2,8 @@
 //! operator) pairs queued with the parent's h; the successor is built, deduplicated and evaluated
 //! only when popped. Four queues alternate: FF and landmark sum, each with a queue of preferred
 //! operators (FF's helpful actions) boosted on progress. A state where a landmark that no operator
-//! achieves is still needed is a dead end. States are bit-packed in one arena with an
-//! open-addressing index.
+//! achieves is still needed is a dead end. The search works on bit vectors; the state store
+//! (`store.rs`) keeps every state reached, packed by mutex groups.
 
 use super::ground::Grounded;
 use super::heuristic::{Csr, Ff, INF};
