@@ -21,20 +21,7 @@ fn one_error() -> String {
 }
 
 fn forge(args: &[&str], base: &str) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
-        .args(args)
-        .args([
-            "--provider",
-            "openai",
-            "--base-url",
-            base,
-            "--model",
-            "gpt-mock",
-        ])
-        .env("OPENAI_API_KEY", KEY)
-        .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
-        .output()
-        .unwrap()
+    llm_mock::forge_openai(args, base, KEY, &[])
 }
 
 #[tokio::test(flavor = "multi_thread")]

@@ -2,13 +2,15 @@
 //! converges, unreadable replies, human decisions, repairs, reachability feedback, crash and resume.
 #![allow(clippy::unwrap_used)]
 
+mod util;
+
 use pddl_forge::pipeline::{
     Backend, Decision, Demo, Engine, EngineOptions, Event, Origin, Pending, Progress, Review,
     RunConfig, Script,
 };
-use std::path::Path;
 use std::time::Duration;
 use tokio::sync::mpsc;
+use util::journal_events as events;
 
 const CLEAN: &str = include_str!("fixtures/models/gripper.json");
 const BROKEN: &str = include_str!("fixtures/models/gripper-llm-mistakes.json");
@@ -42,15 +44,6 @@ fn opts(max_iterations: usize) -> EngineOptions {
         },
         ..EngineOptions::default()
     }
-}
-
-fn events(dir: &Path) -> Vec<Event> {
-    pddl_forge::pipeline::journal::replay(dir)
-        .unwrap()
-        .events
-        .into_iter()
-        .map(|v| serde_json::from_value(v).unwrap())
-        .collect()
 }
 
 #[tokio::test]

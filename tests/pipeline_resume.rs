@@ -5,6 +5,7 @@
 #![allow(clippy::unwrap_used)]
 
 mod llm_mock;
+mod util;
 
 use llm_mock::{MockServer, Reply};
 use pddl_forge::llm::{Provider, ProviderKind, ProviderSettings, Secret};
@@ -12,8 +13,8 @@ use pddl_forge::pipeline::{
     Backend, Demo, Engine, EngineOptions, Event, RunConfig, RunReport, Script, Step,
 };
 use std::path::Path;
-use std::process::Command;
 use std::time::Duration;
+use util::journal_events as events;
 
 const CLEAN: &str = include_str!("fixtures/models/gripper.json");
 const BROKEN: &str = include_str!("fixtures/models/gripper-llm-mistakes.json");
@@ -53,15 +54,6 @@ fn opts() -> EngineOptions {
         },
         ..EngineOptions::default()
     }
-}
-
-fn events(dir: &Path) -> Vec<Event> {
-    pddl_forge::pipeline::journal::replay(dir)
-        .unwrap()
-        .events
-        .into_iter()
-        .map(|v| serde_json::from_value(v).unwrap())
-        .collect()
 }
 
 fn prompts_of(events: &[Event], step: Step) -> Vec<(usize, String)> {
@@ -266,22 +258,7 @@ async fn a_run_stopped_at_the_iteration_limit_stays_finished() {
 }
 
 fn forge(args: &[&str], base: &str) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
-        .args(args)
-        .args([
-            "--provider",
-            "openai",
-            "--base-url",
-            base,
-            "--model",
-            "gpt-mock",
-            "--max-retries",
-            "1",
-        ])
-        .env("OPENAI_API_KEY", KEY)
-        .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
-        .output()
-        .unwrap()
+    llm_mock::forge_openai(args, base, KEY, &["--max-retries", "1"])
 }
 
 #[tokio::test(flavor = "multi_thread")]

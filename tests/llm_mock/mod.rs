@@ -248,3 +248,23 @@ async fn read_request(sock: &mut TcpStream, buf: &mut Vec<u8>) -> Option<Recorde
         body,
     })
 }
+
+/// Runs the `pddl-forge` binary with `args`, pointed at an OpenAI-compatible server at `base` with
+/// API key `key` (in the environment, as a user would) and `extra` flags; no user config file.
+pub fn forge_openai(args: &[&str], base: &str, key: &str, extra: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args(args)
+        .args([
+            "--provider",
+            "openai",
+            "--base-url",
+            base,
+            "--model",
+            "gpt-mock",
+        ])
+        .args(extra)
+        .env("OPENAI_API_KEY", key)
+        .env("XDG_CONFIG_HOME", "/nonexistent-pddl-forge-test")
+        .output()
+        .expect("the pddl-forge binary runs")
+}

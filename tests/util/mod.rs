@@ -53,3 +53,13 @@ pub fn fast_downward() -> PathBuf {
         })
         .clone()
 }
+
+/// The events of the session journal in `dir`, decoded.
+pub fn journal_events(dir: &Path) -> Vec<pddl_forge::pipeline::Event> {
+    pddl_forge::pipeline::journal::replay(dir)
+        .expect("the journal replays")
+        .events
+        .into_iter()
+        .map(|v| serde_json::from_value(v).expect("a journaled event"))
+        .collect()
+}
