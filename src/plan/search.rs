@@ -17,6 +17,8 @@ use std::collections::VecDeque;
 use std::time::Instant;
 
 const NONE: u32 = u32::MAX;
+/// Wall-clock budget of the h² mutex fixpoint (about 0.2 s on visitall p06's 5,000 variables).
+const MUTEX_BUDGET: std::time::Duration = std::time::Duration::from_secs(1);
 
 #[inline]
 fn holds(s: &[u64], v: u32) -> bool {
@@ -138,6 +140,9 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         del: &ops.del,
         n_ops: g.ops.len(),
     };
+    // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
+    // they take more than MUTEX_BUDGET, search without them.
+    let mutex_start = Instant::now();
     let mutexes = Mutexes::compute(
         n,
         &ops.pre,
@@ -145,7 +150,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         &ops.del,
         g.ops.len(),
         &g.init,
-        || guard.check_now().is_some(),
+        || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
     );
     let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
         guard.check_now().is_some()
