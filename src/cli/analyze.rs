@@ -11,16 +11,9 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
-    let task = match task_input::load(files)? {
-        Ok(t) => t,
-        Err(u) => {
-            eprintln!("{}", u.0);
-            return Ok(EXIT_UNUSABLE);
-        }
+    let Ok(task) = task_input::load_reported(files)? else {
+        return Ok(EXIT_UNUSABLE);
     };
-    for w in &task.warnings {
-        eprintln!("{w}");
-    }
     let report = super::plan::solve(&task, planner, &super::plan::limits(timeout))?;
     let plan = report.outcome.plan();
     let a = analyze(&task.model, plan);

@@ -16,7 +16,7 @@ mod task_input;
 mod tui;
 mod validate;
 
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 pub const EXIT_OK: u8 = 0;
@@ -54,6 +54,18 @@ pub enum PlannerChoice {
     FastDownward,
 }
 
+/// The flags `plan` and `analyze` share: which planner, its time limit, the output format.
+#[derive(Args, Debug)]
+pub struct PlanFlags {
+    #[arg(long, value_enum, default_value_t)]
+    planner: PlannerChoice,
+    /// Wall-clock limit in seconds.
+    #[arg(long, default_value_t = 30.0)]
+    timeout: f64,
+    #[arg(long, value_enum, default_value_t)]
+    format: Format,
+}
+
 #[derive(Subcommand, Debug)]
 pub enum Command {
     /// The interactive TUI (also what `pddl-forge` alone starts).
@@ -89,24 +101,15 @@ pub enum Command {
     Plan {
         #[arg(required = true, num_args = 1..=2, value_name = "DOMAIN.pddl PROBLEM.pddl | MODEL.json")]
         files: Vec<PathBuf>,
-        #[arg(long, value_enum, default_value_t)]
-        planner: PlannerChoice,
-        /// Wall-clock limit in seconds.
-        #[arg(long, default_value_t = 30.0)]
-        timeout: f64,
-        #[arg(long, value_enum, default_value_t)]
-        format: Format,
+        #[command(flatten)]
+        how: PlanFlags,
     },
     /// Plan, then explain unreachable actions and goals and list the actions the plan never uses.
     Analyze {
         #[arg(required = true, num_args = 1..=2, value_name = "MODEL.json | DOMAIN.pddl PROBLEM.pddl")]
         files: Vec<PathBuf>,
-        #[arg(long, value_enum, default_value_t)]
-        planner: PlannerChoice,
-        #[arg(long, default_value_t = 30.0)]
-        timeout: f64,
-        #[arg(long, value_enum, default_value_t)]
-        format: Format,
+        #[command(flatten)]
+        how: PlanFlags,
     },
     /// Run steps 1–4 headless (every proposal accepted) and write the session to --out.
     Run {
@@ -167,18 +170,10 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             problem,
             out,
         } => import::run(&domain, problem.as_deref(), out.as_deref()),
-        Command::Plan {
-            files,
-            planner,
-            timeout,
-            format,
-        } => plan::run(&files, planner, timeout, format),
-        Command::Analyze {
-            files,
-            planner,
-            timeout,
-            format,
-        } => analyze::run(&files, planner, timeout, format),
+        Command::Plan { files, how } => plan::run(&files, how.planner, how.timeout, how.format),
+        Command::Analyze { files, how } => {
+            analyze::run(&files, how.planner, how.timeout, how.format)
+        }
         Command::Validate { files, format } => validate::run(&files, format),
         Command::Run {
             scenario,

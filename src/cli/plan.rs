@@ -54,7 +54,7 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
-    let task = match task_input::load(files)? {
+    let task = match task_input::load_reported(files)? {
         Ok(t) => t,
         Err(u) => {
             if format == Format::Json {
@@ -63,13 +63,9 @@ pub fn run(
                     serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0})
                 );
             }
-            eprintln!("{}", u.0);
             return Ok(EXIT_UNUSABLE);
         }
     };
-    for w in &task.warnings {
-        eprintln!("{w}");
-    }
     let report = solve(&task, planner, &limits(timeout))?;
     match format {
         Format::Json => {

@@ -33,8 +33,18 @@ fn errors_text(path: &Path, diags: &[Diagnostic]) -> String {
     )
 }
 
+/// Loads the task as `load` does and reports on stderr: why it is unusable, or its import warnings.
+pub fn load_reported(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
+    let task = load(files)?;
+    match &task {
+        Ok(t) => t.warnings.iter().for_each(|w| eprintln!("{w}")),
+        Err(u) => eprintln!("{}", u.0),
+    }
+    Ok(task)
+}
+
 /// Loads `[MODEL.json]` or `[DOMAIN.pddl, PROBLEM.pddl]`.
-pub fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
+fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
     match files {
         [model] if is_json(model) => {
             let text = input::read_text(model)?;

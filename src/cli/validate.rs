@@ -9,12 +9,8 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
-    let task = match task_input::load(task_files)? {
-        Ok(t) => t,
-        Err(u) => {
-            eprintln!("{}", u.0);
-            return Ok(EXIT_UNUSABLE);
-        }
+    let Ok(task) = task_input::load_reported(task_files)? else {
+        return Ok(EXIT_UNUSABLE);
     };
     let text = input::read_text(plan_file)?;
     let plan = match parse_plan(&text) {
