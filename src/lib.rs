@@ -12,7 +12,8 @@
 //!   templates; the model's JSON Schema for constrained output.
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`tui`]: the interactive terminal UI (the only module that uses ratatui, crossterm, tui-textarea).
-//! - [`atomic`]: atomic file saves (temporary file, fsync, rename).
+//! - [`atomic`]: atomic file saves (temporary file, fsync, rename); [`digest`]: SHA-256 content
+//!   hashes and model fingerprints.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
 //! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
@@ -21,6 +22,7 @@
 pub mod atomic;
 pub mod check;
 pub mod diagnostic;
+pub mod digest;
 pub mod llm;
 pub mod model;
 pub mod pddl;

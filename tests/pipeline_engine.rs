@@ -5,7 +5,7 @@
 mod util;
 
 use pddl_forge::pipeline::{
-    Backend, Decision, Demo, Engine, EngineOptions, Event, Origin, Pending, Progress, Review,
+    Backend, Command, Decision, Demo, Engine, EngineOptions, Event, Origin, Pending, Progress,
     RunConfig, Script,
 };
 use std::time::Duration;
@@ -172,7 +172,8 @@ async fn unreadable_replies_are_recorded_and_fed_back() {
 #[tokio::test]
 async fn human_review_accepts_rejects_and_edits() {
     let dir = tempfile::tempdir().unwrap();
-    let (tx, mut rx) = mpsc::unbounded_channel();
+    let (ptx, mut prx) = mpsc::unbounded_channel();
+    let (ctx, crx) = mpsc::unbounded_channel();
     let mut e = Engine::start(
         dir.path(),
         demo(script(vec![one_error()])),
@@ -181,23 +182,36 @@ async fn human_review_accepts_rejects_and_edits() {
         None,
     )
     .unwrap()
-    .with_review(Review::Ask(tx));
+    .with_progress(ptx)
+    .with_commands(crx);
+    // The reviewer folds the journaled events as the TUI does, and answers each review request.
     let reviewer = tokio::spawn(async move {
-        let mut seen = Vec::new();
-        while let Some(req) = rx.recv().await {
-            let d = match (&req.pending, seen.len()) {
-                (Pending::PlanText(t), _) => Decision::Replace(format!("{t}\n(edited by a human)")),
-                (Pending::Model { .. }, 1) => Decision::Accept,
-                (Pending::Model { .. }, 2) => Decision::Reject {
-                    note: Some("keep the move action".into()),
-                    ask_again: true,
-                },
-                (Pending::Model { .. }, _) => Decision::Replace(CLEAN.to_string()),
-            };
-            seen.push(format!("{:?}", std::mem::discriminant(&req.pending)));
-            req.reply.send(d).unwrap();
+        let mut state = pddl_forge::pipeline::RunState::default();
+        let mut seen = 0;
+        while let Some(p) = prx.recv().await {
+            match p {
+                Progress::Event(ev) => state.apply(&ev),
+                Progress::ReviewRequested => {
+                    let d = match (&state.pending, seen) {
+                        (Some(Pending::PlanText(t)), _) => {
+                            Decision::Replace(format!("{t}\n(edited by a human)"))
+                        }
+                        (_, 1) => Decision::Accept,
+                        (_, 2) => Decision::Reject {
+                            note: Some("keep the move action".into()),
+                            ask_again: true,
+                        },
+                        _ => Decision::Replace(CLEAN.to_string()),
+                    };
+                    seen += 1;
+                    ctx.send(Command::Decide(d)).unwrap();
+                }
+                // Done: closing the command channel lets the engine return.
+                Progress::Idle => break,
+                _ => {}
+            }
         }
-        seen.len()
+        seen
     });
     let r = e.run().await.unwrap();
     drop(e);

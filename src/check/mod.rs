@@ -76,6 +76,23 @@ pub fn check_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
     (read.model, diags)
 }
 
+/// Reads a model reply and returns its canonical JSON (when readable) and every diagnostic: the
+/// reader's findings on the reply, then the checks on the canonical model (whose JSON pointers match
+/// that canonical text, which is what every screen and prompt shows).
+pub fn read_and_check(text: &str) -> (Option<String>, Vec<Diagnostic>) {
+    let out = read_model(text);
+    let Some(m) = out.model else {
+        return (None, out.diagnostics);
+    };
+    let json = crate::model::to_json_string(&m);
+    let mut diags = out.diagnostics;
+    match read_model(&json).model {
+        Some(canon) => diags.extend(check(&canon)),
+        None => diags.extend(check(&m)),
+    }
+    (Some(json), diags)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -125,3 +125,66 @@ pub fn backend(
     }
     Ok((Backend::Live(Provider::from_settings(&settings)?), None))
 }
+
+/// The backend a session was made with, for its resume: the recorded provider, model and base URL
+/// (the API key comes from the environment or the config file, as always — it is never recorded).
+/// Flags may repeat what was recorded but not change it; a provider that cannot be used now is
+/// refused with the reason, never replaced by another (a demo never stands in for a live model).
+pub fn resume_backend(
+    args: &ProviderArgs,
+    dir: &std::path::Path,
+    rec: &pddl_forge::pipeline::RunState,
+) -> anyhow::Result<(Backend, Option<String>)> {
+    let made_with = match &rec.base_url {
+        Some(url) => format!("{} ({} at {url})", rec.provider, rec.model_name),
+        None => format!("{} ({})", rec.provider, rec.model_name),
+    };
+    let differs = |flag: &Option<String>, recorded: Option<&str>| {
+        flag.as_deref().is_some_and(|f| {
+            Some(f.trim_end_matches('/')) != recorded.map(|r| r.trim_end_matches('/'))
+        })
+    };
+    let provider = (rec.provider != "demo").then_some(rec.provider.as_str());
+    if differs(&args.provider, Some(rec.provider.as_str()))
+        || (provider.is_some() && differs(&args.model, Some(rec.model_name.as_str())))
+        || (provider.is_some() && differs(&args.base_url, rec.base_url.as_deref()))
+    {
+        anyhow::bail!(
+            "{} was made with {made_with}; a resume continues with the same provider and model \
+             (drop --provider, --model and --base-url, or start a new run)",
+            dir.display()
+        );
+    }
+    if rec.provider == "demo" {
+        let name = rec
+            .scenario
+            .as_deref()
+            .filter(|s| Script::shipped(s).is_some())
+            .unwrap_or("gripper");
+        let script = Script::shipped(name)
+            .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
+        let note = format!(
+            "demo provider: resuming the scripted '{name}' run recorded in this session (not a live model)"
+        );
+        return Ok((Backend::Demo(Demo::new(script)), Some(note)));
+    }
+    let overrides = Overrides {
+        provider: Some(rec.provider.clone()),
+        model: Some(rec.model_name.clone()),
+        base_url: rec.base_url.clone(),
+        connect_timeout: secs(args.connect_timeout),
+        read_timeout: secs(args.read_timeout),
+        max_retries: args.max_retries,
+        max_tokens: args.max_tokens,
+        ..Overrides::default()
+    };
+    let live = resolve_from_environment(&overrides)
+        .and_then(|s| Provider::from_settings(&s))
+        .map_err(|e| {
+            anyhow::anyhow!(
+                "cannot resume {}: it was made with {made_with}, which cannot be used here: {e}",
+                dir.display()
+            )
+        })?;
+    Ok((Backend::Live(live), None))
+}

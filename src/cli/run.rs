@@ -1,6 +1,6 @@
 //! `pddl-forge run`: steps 1–4 headless, every proposal accepted automatically, progress on stderr.
 
-use super::provider_args::{backend, EngineArgs, ProviderArgs};
+use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use super::{EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pipeline::scenario::{names, scenario};
 use pddl_forge::pipeline::{Engine, Event, Progress, RunReport};
@@ -68,10 +68,15 @@ pub fn describe(e: &Event) -> Option<String> {
             };
             format!("iteration {iteration}: {what} from {origin:?}: {errors} error(s), {warnings} warning(s){extra}")
         }
-        Event::Planned { summary } => format!(
+        Event::Planned { summary, .. } => format!(
             "step 4: {} — {}; {}",
             summary.status, summary.message, summary.verdict_text
         ),
+        Event::RolledBack { to, by } => format!("rolled back to iteration {to} ({by})"),
+        Event::Continued { max_iterations, .. } => {
+            format!("reopened for correction (limit {max_iterations} iterations)")
+        }
+        Event::Exported { dir, files, .. } => format!("exported {} file(s) to {dir}", files.len()),
         Event::RunFinished { completed, reason } => {
             format!(
                 "finished: {} — {reason}",
@@ -100,7 +105,11 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     };
     let scenario_name = a.scenario.map(|s| s.to_ascii_lowercase());
     let opts = a.engine.options()?;
-    let (backend, note) = backend(a.provider, scenario_name.as_deref())?;
+    let (backend, note) = match a.resume {
+        // A resume continues with what the session was made with (refused when unavailable).
+        Some(dir) => resume_backend(a.provider, dir, &Engine::recorded(dir)?)?,
+        None => backend(a.provider, scenario_name.as_deref())?,
+    };
     if let Some(n) = &note {
         eprintln!("{n}");
     }

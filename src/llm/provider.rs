@@ -143,6 +143,14 @@ impl Provider {
         }
     }
 
+    /// The API root requests go to.
+    pub fn base_url(&self) -> &str {
+        match self {
+            Provider::OpenAi(p) => &p.settings().base_url,
+            Provider::Anthropic(p) => &p.settings().base_url,
+        }
+    }
+
     /// The model name requests are sent with.
     pub fn model(&self) -> &str {
         match self {

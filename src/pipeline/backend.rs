@@ -142,6 +142,13 @@ impl Backend {
             Backend::Demo(_) => DEMO_MODEL.to_string(),
         }
     }
+    /// The API root of a live provider (recorded in the session, so a resume uses the same).
+    pub fn base_url(&self) -> Option<String> {
+        match self {
+            Backend::Live(p) => Some(p.base_url().to_string()),
+            Backend::Demo(_) => None,
+        }
+    }
     pub fn is_demo(&self) -> bool {
         matches!(self, Backend::Demo(_))
     }

@@ -82,6 +82,18 @@ pub struct PlanSummary {
     pub unreachable_goals: Vec<String>,
     /// Findings phrased for an LLM (fed back with `--reachability-feedback`).
     pub findings: Vec<Diagnostic>,
+    /// The fingerprint of the model this was computed for ([`crate::model::fingerprint`]). Empty in
+    /// journals older than fingerprints: the fold then binds it to the model current at that point,
+    /// which is what those versions planned on.
+    #[serde(default)]
+    pub fingerprint: String,
+    /// The timeline index of that model (what the screens call its iteration), when known.
+    #[serde(default)]
+    pub model_at: Option<usize>,
+    /// The process stopped while this step 4 ran (journaled on resume): not a verdict, so the run
+    /// plans again.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub interrupted: bool,
 }
 
 impl PlanSummary {
@@ -91,6 +103,14 @@ impl PlanSummary {
             || !self.unused_actions.is_empty()
             || !self.unreachable_actions.is_empty()
     }
+}
+
+/// One file of an export, with the SHA-256 of what was written.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ExportedFile {
+    pub name: String,
+    pub sha256: String,
+    pub bytes: u64,
 }
 
 /// One journal line.
@@ -106,6 +126,11 @@ pub enum Event {
         max_iterations: usize,
         repairs: bool,
         reachability_feedback: bool,
+        /// The provider's API root (absent for the demo provider and in older journals). With
+        /// `provider`, `model` and `scenario` it is how the run was made: a resume uses the same
+        /// (never the API key, which is not recorded anywhere).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        base_url: Option<String>,
     },
     /// A prompt went to the LLM (the text, so a run can be audited).
     PromptSent {
@@ -157,9 +182,37 @@ pub enum Event {
     NothingToRepair {
         iteration: usize,
     },
-    /// Step 4 ran on the current model.
+    /// A human rolled the current model back to an earlier proposal of the timeline (its index).
+    /// A proposal waiting for review at that moment is rejected first (its own `decided` line).
+    RolledBack {
+        to: usize,
+        by: String,
+    },
+    /// A finished run was reopened for more correction iterations (the TUI's `c`), up to this limit.
+    Continued {
+        max_iterations: usize,
+        by: String,
+    },
+    /// Step 4 started on the model with this fingerprint.
+    Step4Started {
+        job: u64,
+        planner: String,
+        timeout_seconds: f64,
+        memory_bytes: Option<u64>,
+        fingerprint: String,
+    },
+    /// Step 4 finished (solved, no plan, a limit, cancelled); `summary.fingerprint` names its model.
     Planned {
+        #[serde(default)]
+        job: Option<u64>,
         summary: PlanSummary,
+    },
+    /// The run's files were written to a directory chosen by a human (TUI export).
+    Exported {
+        dir: String,
+        files: Vec<ExportedFile>,
+        /// The fingerprint of the exported model.
+        fingerprint: String,
     },
     RunFinished {
         completed: bool,

@@ -66,7 +66,7 @@ impl RunReport {
             .map(|c| c.seconds)
             .collect();
         let (input_tokens, output_tokens) = s.tokens();
-        let plan = s.plan.as_ref();
+        let plan = s.plan_for_current();
         RunReport {
             goal: s.goal.clone(),
             scenario: s.scenario.clone(),

@@ -3,7 +3,8 @@
 //! - `event`: journal events; `state`: the run state as a pure fold over them, and the pure decision of
 //!   what to do next; `engine`: performs those decisions (LLM calls, reviews, repairs, planning).
 //! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
-//! - `metrics`: the paper's Table II per run (`report.json`); `journal`: the append-only session file.
+//! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: the one writer of a run's
+//!   files (run and TUI export); `journal`: the append-only session file.
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
@@ -11,14 +12,14 @@ pub mod engine;
 pub mod event;
 pub mod journal;
 pub mod metrics;
+pub mod outputs;
 pub mod prompts;
 pub mod scenario;
 pub mod state;
 
 pub use backend::{Backend, Demo, Script};
-pub use engine::{
-    Decision, Engine, EngineError, EngineOptions, Planner, Progress, Review, ReviewRequest,
-};
-pub use event::{Event, Origin, PlanSummary, Step, Verdict};
+pub use engine::{Command, Decision, Engine, EngineError, EngineOptions, Planner, Progress};
+pub use event::{Event, ExportedFile, Origin, PlanSummary, Step, Verdict};
 pub use metrics::RunReport;
+pub use outputs::ExportError;
 pub use state::{Next, Pending, RunConfig, RunState};

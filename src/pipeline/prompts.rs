@@ -100,7 +100,13 @@ pub fn build(
     let mut v: BTreeMap<&str, String> = BTreeMap::new();
     match step {
         Step::Plan => {
-            v.insert("goal", state.goal.clone());
+            let mut goal = state.goal.clone();
+            if let Some(note) = &state.note {
+                goal.push_str(&format!(
+                    "\n\nA human reviewer rejected your previous answer and adds: {note}\n"
+                ));
+            }
+            v.insert("goal", goal);
         }
         Step::Model => {
             v.insert("format", MODEL_FORMAT.to_string());
@@ -110,6 +116,11 @@ pub fn build(
                     "\n\nYour previous answer could not be used:\n{}\nPrevious answer:\n{}\n",
                     render_diagnostics(diags),
                     quoted(raw)
+                ));
+            }
+            if let Some(note) = &state.note {
+                plan.push_str(&format!(
+                    "\n\nA human reviewer rejected your previous model and adds: {note}\n"
                 ));
             }
             v.insert("plan", plan);
@@ -142,7 +153,7 @@ pub fn build(
                 .as_ref()
                 .map(|c| c.json.clone())
                 .unwrap_or_default();
-            let (result, findings) = match &state.plan {
+            let (result, findings) = match state.plan_for_current() {
                 Some(p) => (plan_result(p), p.findings.clone()),
                 None => ("not run".to_string(), Vec::new()),
             };

@@ -32,11 +32,28 @@ impl Default for RunConfig {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Current {
     pub model: Model,
+    /// Canonical JSON (`model::to_json_string`).
     pub json: String,
     pub diagnostics: Vec<Diagnostic>,
+    /// [`crate::digest::fingerprint`] of `json`: what a step-4 verdict is bound to.
+    pub fingerprint: String,
+    /// The index in the timeline of the proposal this model is (what screens call its iteration).
+    pub at: usize,
 }
 
 impl Current {
+    /// A model from its canonical JSON (`None` when it cannot be read).
+    pub fn from_json(json: &str, diagnostics: &[Diagnostic], at: usize) -> Option<Current> {
+        let model = read_model(json).model?;
+        Some(Current {
+            model,
+            json: json.to_string(),
+            diagnostics: diagnostics.to_vec(),
+            fingerprint: crate::digest::fingerprint(json),
+            at,
+        })
+    }
+
     pub fn errors(&self) -> usize {
         self.diagnostics
             .iter()
@@ -79,6 +96,23 @@ pub struct CallStat {
     pub input_tokens: u64,
     pub output_tokens: u64,
     pub failed: bool,
+}
+
+/// A step-4 job journaled as started and not yet finished.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Step4Run {
+    pub job: u64,
+    pub planner: String,
+    pub timeout_seconds: f64,
+    pub fingerprint: String,
+}
+
+/// An export journaled by the TUI.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportRecord {
+    pub dir: String,
+    pub files: Vec<String>,
+    pub fingerprint: String,
 }
 
 /// What the engine should do next.
@@ -129,7 +163,14 @@ pub struct RunState {
     /// Whether repairs were already tried on the current model.
     pub repaired_current: bool,
     pub calls: Vec<CallStat>,
-    pub plan: Option<PlanSummary>,
+    /// The last step-4 result, whatever model it was computed for: compare its `fingerprint` with
+    /// the current model's ([`RunState::plan_for_current`], [`RunState::step4_stale`]).
+    pub step4: Option<PlanSummary>,
+    /// A step-4 job started and not finished (after a resume: one the stopped process left running).
+    pub step4_running: Option<Step4Run>,
+    pub exports: Vec<ExportRecord>,
+    /// The provider's API root the run was made with (none for the demo).
+    pub base_url: Option<String>,
     pub feedback_rounds: usize,
     pub llm_failure: Option<String>,
     pub finished: Option<(bool, String)>,
@@ -141,15 +182,6 @@ pub struct RunState {
 
 /// Feedback rounds allowed after a model is clean (each also counts as an iteration).
 pub const MAX_FEEDBACK_ROUNDS: usize = 3;
-
-fn current_from_json(json: &str, diagnostics: &[Diagnostic]) -> Option<Current> {
-    let model = read_model(json).model?;
-    Some(Current {
-        model,
-        json: json.to_string(),
-        diagnostics: diagnostics.to_vec(),
-    })
-}
 
 impl RunState {
     /// Replays events from the start.
@@ -173,8 +205,10 @@ impl RunState {
                 max_iterations,
                 repairs,
                 reachability_feedback,
+                base_url,
                 ..
             } => {
+                self.base_url = base_url.clone();
                 self.goal = goal.clone();
                 self.scenario = scenario.clone();
                 self.provider = provider.clone();
@@ -228,6 +262,7 @@ impl RunState {
             Event::PlanTextAccepted { text, .. } => {
                 self.plan_text = Some(text.clone());
                 self.pending = None;
+                self.note = None;
             }
             Event::ModelProposed {
                 iteration,
@@ -248,9 +283,10 @@ impl RunState {
                     .iter()
                     .filter(|d| d.severity == Severity::Warning)
                     .count();
+                let at = self.timeline.len();
                 let parsed = model
                     .as_deref()
-                    .and_then(|j| current_from_json(j, diagnostics));
+                    .and_then(|j| Current::from_json(j, diagnostics, at));
                 self.timeline.push(Iteration {
                     iteration: *iteration,
                     origin: *origin,
@@ -287,8 +323,15 @@ impl RunState {
                     Some(Pending::Model {
                         current, origin, ..
                     }) => (current, origin),
-                    // A rejected plan text is asked for again.
-                    Some(Pending::PlanText(_)) | None => return,
+                    // A rejected plan text is asked for again, with the reviewer's note.
+                    Some(Pending::PlanText(_)) => {
+                        // (`ask_again` means nothing here: a rejected plan text is always asked again.)
+                        if let Verdict::Reject { note, .. } = verdict {
+                            self.note = note.clone();
+                        }
+                        return;
+                    }
+                    None => return,
                 };
                 let (current, origin) = current_and_origin;
                 let accepted = matches!(verdict, Verdict::Accept);
@@ -301,7 +344,6 @@ impl RunState {
                         self.repaired_current = origin == Origin::Repair;
                         self.note = None;
                         self.ask_again = false;
-                        self.plan = None;
                     }
                     Verdict::Reject { note, ask_again } => {
                         if origin == Origin::Repair {
@@ -312,7 +354,70 @@ impl RunState {
                     }
                 }
             }
-            Event::Planned { summary } => self.plan = Some(summary.clone()),
+            Event::RolledBack { to, .. } => {
+                let Some(it) = self.timeline.get(*to) else {
+                    return;
+                };
+                let Some(cur) = it
+                    .json
+                    .as_deref()
+                    .and_then(|j| Current::from_json(j, &it.diagnostics, *to))
+                else {
+                    return;
+                };
+                if self.pending.take().is_some() {
+                    if let Some(last) = self.timeline.last_mut() {
+                        last.accepted.get_or_insert(false);
+                    }
+                }
+                self.current = Some(cur);
+                self.unreadable = None;
+                self.repaired_current = false;
+                self.note = None;
+                self.ask_again = false;
+            }
+            Event::Continued { max_iterations, .. } => {
+                self.max_iterations = *max_iterations;
+                self.finished = None;
+                self.llm_failure = None;
+            }
+            Event::Step4Started {
+                job,
+                planner,
+                timeout_seconds,
+                fingerprint,
+                ..
+            } => {
+                self.step4_running = Some(Step4Run {
+                    job: *job,
+                    planner: planner.clone(),
+                    timeout_seconds: *timeout_seconds,
+                    fingerprint: fingerprint.clone(),
+                })
+            }
+            Event::Planned { job, summary } => {
+                if job.is_none() || self.step4_running.as_ref().map(|r| r.job) == *job {
+                    self.step4_running = None;
+                }
+                let mut summary = summary.clone();
+                if summary.fingerprint.is_empty() {
+                    // Journals older than fingerprints planned on the model current at this point.
+                    if let Some(c) = &self.current {
+                        summary.fingerprint = c.fingerprint.clone();
+                        summary.model_at = Some(c.at);
+                    }
+                }
+                self.step4 = Some(summary);
+            }
+            Event::Exported {
+                dir,
+                files,
+                fingerprint,
+            } => self.exports.push(ExportRecord {
+                dir: dir.clone(),
+                files: files.iter().map(|f| f.name.clone()).collect(),
+                fingerprint: fingerprint.clone(),
+            }),
             Event::RunFinished { completed, reason } => {
                 self.finished = Some((*completed, reason.clone()))
             }
@@ -354,8 +459,42 @@ impl RunState {
         self.current.as_ref().map(Current::errors)
     }
 
+    /// The step-4 result computed for the current model, if any (never one for another model).
+    pub fn plan_for_current(&self) -> Option<&PlanSummary> {
+        let cur = self.current.as_ref()?;
+        self.step4
+            .as_ref()
+            .filter(|p| p.fingerprint == cur.fingerprint)
+    }
+
+    /// A step-4 result exists but was computed for another model than the current one.
+    pub fn step4_stale(&self) -> bool {
+        self.step4.is_some() && self.plan_for_current().is_none()
+    }
+
+    /// "step 4 ran on iteration 5; the current model is iteration 3": why a step-4 result is not
+    /// shown as the current model's (`None` when it is the current model's, or there is none).
+    pub fn step4_staleness(&self) -> Option<String> {
+        if !self.step4_stale() {
+            return None;
+        }
+        let ran = match self.step4.as_ref().and_then(|p| p.model_at) {
+            Some(i) => format!("step 4 ran on iteration {i}"),
+            None => "step 4 ran on another model".to_string(),
+        };
+        Some(match &self.current {
+            Some(c) => format!("{ran}; the current model is iteration {}", c.at),
+            None => ran,
+        })
+    }
+
     /// The pure decision: what the engine does next.
     pub fn next(&self) -> Next {
+        // A proposal made after the run finished (deterministic repairs a human asked for) is
+        // reviewed like any other.
+        if self.finished.is_some() && self.pending.is_some() {
+            return Next::Review;
+        }
         if self.finished.is_some() {
             return Next::Done;
         }
@@ -403,12 +542,13 @@ impl RunState {
                     ),
                 };
             }
-            if self.ask_again && !has_errors(&cur.diagnostics) && self.plan.is_some() {
+            if self.ask_again && !has_errors(&cur.diagnostics) && self.plan_for_current().is_some()
+            {
                 return Next::Call(Step::Feedback);
             }
             return Next::Call(Step::Correct);
         }
-        let Some(plan) = &self.plan else {
+        let Some(plan) = self.plan_for_current().filter(|p| !p.interrupted) else {
             return Next::Plan;
         };
         if self.reachability_feedback

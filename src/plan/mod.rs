@@ -223,3 +223,11 @@ pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
     report.seconds = started.elapsed().as_secs_f64();
     report
 }
+
+/// Which planner step 4 uses (shared by the engine, the TUI and the CLI).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Planner {
+    Builtin,
+    /// The real Fast Downward, through its driver script.
+    FastDownward(std::path::PathBuf),
+}

@@ -6,7 +6,6 @@ use super::keymap::{lookup, Action, Context};
 use super::msg::{Effect, ExportError, ExportFiles, Msg};
 use super::theme::Theme;
 use crate::diagnostic::{Diagnostic, Severity};
-use crate::model::read_model;
 use crate::pipeline::engine::read_and_check;
 use crate::pipeline::scenario::SCENARIOS;
 use crate::pipeline::state::Current;
@@ -172,12 +171,8 @@ impl App {
                 .map(|d| d.message.clone())
                 .unwrap_or_default()
         })?;
-        let model = read_model(&json).model.ok_or("the model cannot be read")?;
-        self.local = Some(Current {
-            model,
-            json,
-            diagnostics,
-        });
+        let cur = Current::from_json(&json, &diagnostics, 0).ok_or("the model cannot be read")?;
+        self.local = Some(cur);
         self.screen = Screen::Main;
         Ok(())
     }
@@ -250,7 +245,7 @@ impl App {
     }
 
     pub fn step4_summary(&self) -> Option<&PlanSummary> {
-        self.step4.as_ref().or(self.run.plan.as_ref())
+        self.step4.as_ref().or(self.run.step4.as_ref())
     }
 
     pub fn plan_text(&self) -> String {
@@ -361,6 +356,9 @@ impl App {
             }
             Progress::Working { what } => self.working = Some(what),
             Progress::Notice(n) => self.notice = Some(n),
+            Progress::ReviewRequested => return self.update(Msg::ReviewRequested),
+            Progress::Idle => {}
+            Progress::Exported(r) => return self.update(Msg::Exported(r)),
             Progress::Event(e) => {
                 if let Event::PromptSent { step, .. } = &*e {
                     self.stream.clear();

@@ -11,7 +11,7 @@ pub mod theme;
 pub mod view;
 
 use crate::pipeline::engine::summarize;
-use crate::pipeline::{Backend, Decision, Engine, EngineOptions, Planner, Review};
+use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner};
 use crate::plan::Limits;
 use app::{App, AppOptions};
 use crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event as TermEvent};
@@ -23,9 +23,9 @@ use ratatui::Terminal;
 use std::io::{stdout, IsTerminal};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::{Arc, Mutex};
+use std::sync::Arc;
 use std::time::Duration;
-use tokio::sync::{mpsc, oneshot};
+use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
 /// Makes a backend for a run (the demo picks its script by scenario).
@@ -89,7 +89,7 @@ struct Shell {
     backend: BackendFactory,
     engine: EngineOptions,
     sessions: PathBuf,
-    reply: Arc<Mutex<Option<oneshot::Sender<Decision>>>>,
+    commands: Option<mpsc::UnboundedSender<Command>>,
     cancel: Option<CancellationToken>,
     input_paused: Arc<AtomicBool>,
 }
@@ -114,7 +114,7 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         backend: start.backend,
         engine: start.engine,
         sessions: start.sessions,
-        reply: Arc::new(Mutex::new(None)),
+        commands: None,
         cancel: None,
         input_paused,
     };
@@ -213,29 +213,18 @@ impl Shell {
 
     fn spawn_engine(&mut self, app: &mut App, engine: Engine) {
         let (ptx, mut prx) = mpsc::unbounded_channel();
-        let (rtx, mut rrx) = mpsc::unbounded_channel::<crate::pipeline::ReviewRequest>();
+        let (ctx, crx) = mpsc::unbounded_channel::<Command>();
+        self.commands = Some(ctx);
         let cancel = CancellationToken::new();
         self.cancel = Some(cancel.clone());
         let mut engine = engine
             .with_progress(ptx)
-            .with_review(Review::Ask(rtx))
+            .with_commands(crx)
             .with_cancel(cancel);
         let tx = self.tx.clone();
         tokio::spawn(async move {
             while let Some(p) = prx.recv().await {
                 if tx.send(Msg::Engine(p)).is_err() {
-                    break;
-                }
-            }
-        });
-        let tx = self.tx.clone();
-        let slot = self.reply.clone();
-        tokio::spawn(async move {
-            while let Some(req) = rrx.recv().await {
-                if let Ok(mut s) = slot.lock() {
-                    *s = Some(req.reply);
-                }
-                if tx.send(Msg::ReviewRequested).is_err() {
                     break;
                 }
             }
@@ -273,6 +262,12 @@ impl Shell {
         Ok(())
     }
 
+    fn command(&self, c: Command) {
+        if let Some(tx) = &self.commands {
+            let _ = tx.send(c);
+        }
+    }
+
     fn perform(&mut self, app: &mut App, e: Effect, terminal: &mut Term) -> anyhow::Result<()> {
         match e {
             Effect::Quit => {}
@@ -303,17 +298,14 @@ impl Shell {
                     .and_then(|b| {
                         let mut e =
                             Engine::start(&dir, b, self.engine.clone(), "(opened model)", None)?;
-                        e.open_model(&json)?;
+                        e.open_model(&json, "the model")?;
+                        // The correction loop starts at once, as `c` asked.
+                        e.state();
                         Ok(e)
                     });
                 self.launch(app, started);
             }
-            Effect::Decide(d) => {
-                let sender = self.reply.lock().ok().and_then(|mut s| s.take());
-                if let Some(s) = sender {
-                    let _ = s.send(d);
-                }
-            }
+            Effect::Decide(d) => self.command(Command::Decide(d)),
             Effect::RunStep4 {
                 job,
                 json,

@@ -23,12 +23,7 @@ pub enum Msg {
     Exported(Result<String, ExportError>),
 }
 
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum ExportError {
-    /// These files exist; nothing was written.
-    Exists(Vec<String>),
-    Failed(String),
-}
+pub use crate::pipeline::ExportError;
 
 /// A file set to write on export.
 #[derive(Debug, Clone, PartialEq, Eq)]

@@ -74,7 +74,7 @@ fn zero_times(e: &mut Event) {
         Event::ResponseReceived { seconds, .. } | Event::LlmFailed { seconds, .. } => {
             *seconds = 0.0
         }
-        Event::Planned { summary } => summary.seconds = 0.0,
+        Event::Planned { summary, .. } => summary.seconds = 0.0,
         _ => {}
     }
 }

@@ -1,0 +1,137 @@
+//! The commands a human sends the engine (the TUI): each is journaled when it changes the session,
+//! or refused with a notice saying why — so the screen, a resume and the exported files all follow
+//! from the journal.
+
+use super::{Command, Decision, Engine, EngineError, Progress};
+use crate::pipeline::event::{Event, Origin, Verdict};
+use crate::pipeline::outputs;
+use crate::pipeline::state::Pending;
+
+const HUMAN: &str = "human";
+
+impl Engine {
+    pub(super) fn command(&mut self, c: Command) -> Result<(), EngineError> {
+        match c {
+            Command::Decide(d) => self.decide(d, HUMAN),
+            Command::RollBack { to } => self.roll_back(to),
+            Command::Edit(text) => self.edit(text),
+            Command::Repair => {
+                if self.state.pending.is_some() {
+                    self.notice("decide the pending proposal first");
+                    return Ok(());
+                }
+                if self.state.current.is_none() {
+                    self.notice("no model to repair");
+                    return Ok(());
+                }
+                let before = self.events;
+                self.repair()?;
+                if self.state.pending.is_none() && self.events > before {
+                    self.notice("no deterministic repair applies");
+                }
+                Ok(())
+            }
+            Command::Plan(planner) => self.start_step4(planner),
+            Command::CancelStep4 => {
+                if !self.cancel_step4("cancelled by the user")? {
+                    self.notice("no step 4 is running");
+                }
+                Ok(())
+            }
+            Command::Continue => {
+                if self.state.finished.is_none() {
+                    self.notice("the run is still going");
+                    return Ok(());
+                }
+                let max_iterations = self.state.iterations + self.opts.config.max_iterations;
+                self.record(Event::Continued {
+                    max_iterations,
+                    by: HUMAN.into(),
+                })
+            }
+            Command::Export { dir, overwrite } => {
+                let files = outputs::files(&self.state);
+                let result = outputs::write(&dir, &files, overwrite);
+                let shown = dir.display().to_string();
+                if let Ok(written) = &result {
+                    let fingerprint = self
+                        .state
+                        .current
+                        .as_ref()
+                        .map(|c| c.fingerprint.clone())
+                        .unwrap_or_default();
+                    self.record(Event::Exported {
+                        dir: shown.clone(),
+                        files: written.clone(),
+                        fingerprint,
+                    })?;
+                }
+                self.send(Progress::Exported(result.map(|_| shown)));
+                Ok(())
+            }
+        }
+    }
+
+    fn roll_back(&mut self, to: usize) -> Result<(), EngineError> {
+        let readable = self
+            .state
+            .timeline
+            .get(to)
+            .is_some_and(|it| it.json.is_some());
+        if !readable {
+            self.notice(format!("iteration {to} has no readable model"));
+            return Ok(());
+        }
+        if let Some(Pending::Model { iteration, .. }) = &self.state.pending {
+            let iteration = *iteration;
+            self.record(Event::Decided {
+                iteration,
+                verdict: Verdict::Reject {
+                    note: None,
+                    ask_again: false,
+                },
+                by: HUMAN.into(),
+            })?;
+        }
+        self.record(Event::RolledBack {
+            to,
+            by: HUMAN.into(),
+        })
+    }
+
+    /// A human's edit of the current model: while a proposal waits it replaces the proposal;
+    /// otherwise it is proposed and accepted at once (the human made it).
+    fn edit(&mut self, text: String) -> Result<(), EngineError> {
+        match &self.state.pending {
+            Some(Pending::Model { .. }) => return self.decide(Decision::Replace(text), HUMAN),
+            Some(Pending::PlanText(_)) => {
+                self.notice("decide the textual plan first");
+                return Ok(());
+            }
+            None => {}
+        }
+        let (json, diagnostics) = crate::check::read_and_check(&text);
+        let Some(json) = json else {
+            let why = diagnostics
+                .first()
+                .map(|d| d.message.clone())
+                .unwrap_or_default();
+            self.notice(format!("the edited model cannot be read: {why}"));
+            return Ok(());
+        };
+        let iteration = self.state.iterations;
+        self.record(Event::ModelProposed {
+            iteration,
+            origin: Origin::Edit,
+            model: Some(json),
+            raw: None,
+            diagnostics,
+            edits: Vec::new(),
+        })?;
+        self.record(Event::Decided {
+            iteration,
+            verdict: Verdict::Accept,
+            by: HUMAN.into(),
+        })
+    }
+}

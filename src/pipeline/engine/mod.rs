@@ -1,0 +1,597 @@
+//! The engine: performs what `RunState::next` decides — LLM calls, reviews, repairs, step 4 — and
+//! journals one event per step. It runs without any UI: progress goes out on a channel. Headless, it
+//! accepts every proposal and returns when the run is done. Given a command channel (the TUI), it is
+//! the session's one writer: reviews, roll backs, edits, repairs, step 4 and exports are commands it
+//! journals, and after the run finishes it stays and serves them until the channel closes.
+
+mod commands;
+mod llm_call;
+mod step4;
+
+use super::backend::Backend;
+use super::event::{Event, Origin, Step, Verdict};
+use super::journal::{replay, Journal, JournalError};
+use super::metrics::RunReport;
+use super::outputs::{self, ExportError};
+use super::state::{Next, Pending, RunConfig, RunState};
+use crate::check::{check, repair};
+use crate::llm::prompt::PromptError;
+use crate::llm::CancellationToken;
+use crate::model::to_json_string;
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+use tokio::sync::mpsc;
+
+pub use crate::check::read_and_check;
+pub use crate::plan::Planner;
+pub use step4::summarize;
+
+/// Longest raw reply kept in the journal when it could not be read.
+const MAX_RAW: usize = 256 * 1024;
+
+#[derive(Clone, Debug)]
+pub struct EngineOptions {
+    pub config: RunConfig,
+    pub prompts_dir: Option<PathBuf>,
+    pub planner: Planner,
+    pub plan_timeout: Duration,
+    /// Ask for schema-constrained JSON in steps 2–4.
+    pub structured_output: bool,
+    pub max_tokens: Option<u32>,
+    pub temperature: Option<f32>,
+}
+
+impl Default for EngineOptions {
+    fn default() -> Self {
+        EngineOptions {
+            config: RunConfig::default(),
+            prompts_dir: None,
+            planner: Planner::Builtin,
+            plan_timeout: Duration::from_secs(30),
+            structured_output: true,
+            max_tokens: None,
+            temperature: Some(0.2),
+        }
+    }
+}
+
+/// What the engine tells a UI as it works.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Progress {
+    /// An event was journaled (the UI folds it into its own `RunState`).
+    Event(Box<Event>),
+    /// Text streamed from the LLM for `step`.
+    Delta { step: Step, text: String },
+    /// A step started: the UI shows a spinner.
+    Working { what: String },
+    /// Something the user should read (e.g. an edit that does not parse, a refused command).
+    Notice(String),
+    /// The pending proposal waits for a decision (`Command::Decide`).
+    ReviewRequested,
+    /// The run is done; the engine waits for commands.
+    Idle,
+    /// The answer to `Command::Export`: the directory written, or why not.
+    Exported(Result<String, ExportError>),
+}
+
+/// A reviewer's answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Decision {
+    Accept,
+    Reject {
+        note: Option<String>,
+        ask_again: bool,
+    },
+    /// Replace the proposal: edited plan text (step 1) or edited model JSON.
+    Replace(String),
+}
+
+/// What a human asks the engine to do (the TUI sends these; each is journaled when it changes
+/// anything, and refused with a `Progress::Notice` when it cannot be done now).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Decide the pending proposal.
+    Decide(Decision),
+    /// Make the timeline's proposal at this index the current model again.
+    RollBack { to: usize },
+    /// Replace the current model by a human's edit (checked; kept only when it can be read).
+    Edit(String),
+    /// Propose the deterministic repairs of the current model, for review.
+    Repair,
+    /// Run step 4 on the current model (cancelling a step 4 that runs).
+    Plan(Planner),
+    /// Cancel the running step 4.
+    CancelStep4,
+    /// Reopen a finished run for more correction iterations.
+    Continue,
+    /// Write the run's files into a directory.
+    Export { dir: PathBuf, overwrite: bool },
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum EngineError {
+    #[error(transparent)]
+    Journal(#[from] JournalError),
+    #[error(transparent)]
+    Prompt(#[from] PromptError),
+    #[error("cancelled; the session can be resumed")]
+    Cancelled,
+    #[error("cannot write {path}: {source}")]
+    Output {
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    #[error("{0}")]
+    Resume(String),
+}
+
+/// One run of the pipeline over a session directory.
+pub struct Engine {
+    backend: Backend,
+    opts: EngineOptions,
+    dir: PathBuf,
+    journal: Journal,
+    state: RunState,
+    progress: Option<mpsc::UnboundedSender<Progress>>,
+    /// Commands from a human (the TUI). `None`: headless, every proposal is accepted.
+    commands: Option<mpsc::UnboundedReceiver<Command>>,
+    cancel: CancellationToken,
+    job: Option<step4::Job>,
+    next_job: u64,
+    /// Events journaled by this process, and the count when outputs, a review request or idleness
+    /// were last announced (so each is announced once per change).
+    events: usize,
+    written_at: Option<usize>,
+    announced_at: Option<usize>,
+}
+
+impl Engine {
+    /// Starts a new run in `dir` (created; it must not hold a journal already).
+    pub fn start(
+        dir: &Path,
+        backend: Backend,
+        opts: EngineOptions,
+        goal: &str,
+        scenario: Option<&str>,
+    ) -> Result<Engine, EngineError> {
+        if dir.join(super::journal::JOURNAL_FILE).exists() {
+            return Err(EngineError::Resume(format!(
+                "{} already holds a session; use --resume {0} or another directory",
+                dir.display()
+            )));
+        }
+        let journal = Journal::open(dir)?;
+        let mut e = Engine::with(dir, backend, opts, journal, RunState::default());
+        let c = &e.opts.config;
+        let started = Event::RunStarted {
+            version: env!("CARGO_PKG_VERSION").to_string(),
+            goal: goal.to_string(),
+            scenario: scenario.map(str::to_string),
+            provider: e.backend.provider_name().to_string(),
+            model: e.backend.model_name(),
+            max_iterations: c.max_iterations,
+            repairs: c.repairs,
+            reachability_feedback: c.reachability_feedback,
+            base_url: e.backend.base_url(),
+        };
+        e.record(started)?;
+        Ok(e)
+    }
+
+    /// The run journaled in `dir`, folded, without taking its lock or changing anything: how it was
+    /// made (provider, model, base URL, scenario) decides the backend a resume needs.
+    pub fn recorded(dir: &Path) -> Result<RunState, EngineError> {
+        let r = replay(dir)?;
+        let events: Vec<Event> = r
+            .events
+            .into_iter()
+            .filter_map(|v| serde_json::from_value(v).ok())
+            .collect();
+        let state = RunState::replay(&events);
+        if !state.started {
+            return Err(EngineError::Resume(format!(
+                "{} holds no run to resume",
+                dir.display()
+            )));
+        }
+        Ok(state)
+    }
+
+    /// Resumes the run journaled in `dir` from its last complete event. A run that stopped on an LLM
+    /// failure retries the failed step (same prompt, a new attempt); a run that finished otherwise
+    /// stays finished (`run` only rewrites its outputs). A step 4 the stopped process left running
+    /// is journaled as interrupted.
+    pub fn resume(
+        dir: &Path,
+        backend: Backend,
+        opts: EngineOptions,
+    ) -> Result<Engine, EngineError> {
+        let journal = Journal::open(dir)?;
+        let state = Engine::recorded(dir)?;
+        let mut e = Engine::with(dir, backend, opts, journal, state);
+        e.opts.config.max_iterations = e.state.max_iterations;
+        e.opts.config.repairs = e.state.repairs;
+        e.opts.config.reachability_feedback = e.state.reachability_feedback;
+        if let Some(run) = e.state.step4_running.clone() {
+            e.record(step4::interrupted(&run))?;
+        }
+        // Journal the resume when there is work left; this also reopens a run that stopped on an
+        // LLM failure, so its failed step is asked again. A finished run's journal is left as it is.
+        if e.state.resumable() {
+            e.record(Event::Resumed {
+                version: env!("CARGO_PKG_VERSION").to_string(),
+            })?;
+        }
+        Ok(e)
+    }
+
+    fn with(
+        dir: &Path,
+        backend: Backend,
+        opts: EngineOptions,
+        journal: Journal,
+        state: RunState,
+    ) -> Engine {
+        Engine {
+            backend,
+            opts,
+            dir: dir.to_path_buf(),
+            journal,
+            state,
+            progress: None,
+            commands: None,
+            cancel: CancellationToken::new(),
+            job: None,
+            next_job: 1,
+            events: 0,
+            written_at: None,
+            announced_at: None,
+        }
+    }
+
+    pub fn with_progress(mut self, tx: mpsc::UnboundedSender<Progress>) -> Engine {
+        self.progress = Some(tx);
+        self
+    }
+    /// Human mode: proposals wait for `Command::Decide`, and the engine serves commands after the
+    /// run is done, until the sender is dropped.
+    pub fn with_commands(mut self, rx: mpsc::UnboundedReceiver<Command>) -> Engine {
+        self.commands = Some(rx);
+        self
+    }
+    pub fn with_cancel(mut self, cancel: CancellationToken) -> Engine {
+        self.cancel = cancel;
+        self
+    }
+    pub fn state(&self) -> &RunState {
+        &self.state
+    }
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    /// Records a model opened from a file as the run's accepted model (no LLM step 1 or 2). The run
+    /// is then finished (nothing was asked of an LLM); `Command::Continue` starts the correction loop.
+    pub fn open_model(&mut self, text: &str, from: &str) -> Result<(), EngineError> {
+        self.record(Event::PlanTextAccepted {
+            text: String::new(),
+            edited: false,
+        })?;
+        self.propose(text, Origin::Opened)?;
+        if matches!(self.state.pending, Some(Pending::Model { .. })) {
+            self.record(Event::Decided {
+                iteration: 0,
+                verdict: Verdict::Accept,
+                by: "open".into(),
+            })?;
+        }
+        let errors = self.state.current_errors();
+        self.record(Event::RunFinished {
+            completed: errors == Some(0),
+            reason: match errors {
+                Some(n) => format!("opened {from} ({n} error(s)); no LLM step has run"),
+                None => format!("{from} could not be read as a model"),
+            },
+        })
+    }
+
+    fn send(&self, p: Progress) {
+        if let Some(tx) = &self.progress {
+            let _ = tx.send(p);
+        }
+    }
+
+    fn notice(&self, text: impl Into<String>) {
+        self.send(Progress::Notice(text.into()));
+    }
+
+    fn record(&mut self, e: Event) -> Result<(), EngineError> {
+        self.journal.append(&e)?;
+        self.state.apply(&e);
+        self.events += 1;
+        if matches!(
+            e,
+            Event::Decided {
+                verdict: Verdict::Accept,
+                ..
+            } | Event::RolledBack { .. }
+        ) {
+            self.save_current()?;
+        }
+        self.send(Progress::Event(Box::new(e)));
+        Ok(())
+    }
+
+    fn write(&self, name: &str, text: &str) -> Result<(), EngineError> {
+        let path = self.dir.join(name);
+        crate::atomic::write_atomic(&path, text.as_bytes())
+            .map_err(|source| EngineError::Output { path, source })
+    }
+
+    fn save_current(&self) -> Result<(), EngineError> {
+        match &self.state.current {
+            Some(c) => self.write("model.json", &c.json),
+            None => Ok(()),
+        }
+    }
+
+    /// Runs until the pipeline finishes (or is cancelled), writing the run's files into the session
+    /// directory. With a command channel it then serves commands until the channel closes.
+    pub async fn run(&mut self) -> Result<RunReport, EngineError> {
+        let result = self.drive().await;
+        if let Some(job) = self.job.take() {
+            job.cancel();
+        }
+        result?;
+        Ok(RunReport::of(&self.state))
+    }
+
+    async fn drive(&mut self) -> Result<(), EngineError> {
+        loop {
+            if self.cancel.is_cancelled() {
+                return Err(EngineError::Cancelled);
+            }
+            match self.state.next() {
+                Next::Done => {
+                    if self.written_at != Some(self.events) {
+                        self.write_outputs()?;
+                        self.written_at = Some(self.events);
+                    }
+                    if self.commands.is_none() {
+                        return Ok(());
+                    }
+                    self.announce(Progress::Idle);
+                    if !self.wait().await? {
+                        return Ok(());
+                    }
+                }
+                Next::Finish { completed, reason } => {
+                    self.record(Event::RunFinished { completed, reason })?
+                }
+                Next::Call(step) => self.call(step).await?,
+                Next::Review if self.commands.is_none() => self.decide(Decision::Accept, "auto")?,
+                Next::Review => {
+                    self.announce(Progress::ReviewRequested);
+                    if !self.wait().await? {
+                        return Ok(());
+                    }
+                }
+                Next::Repair => self.repair()?,
+                Next::Plan => {
+                    let planner = self.opts.planner.clone();
+                    if !self.job_runs_for_current() {
+                        self.start_step4(planner)?;
+                    }
+                    if !self.wait().await? {
+                        return Ok(());
+                    }
+                }
+                Next::Process(step) => self.process(step)?,
+            }
+        }
+    }
+
+    /// Sends a review request or idleness once per state change.
+    fn announce(&mut self, p: Progress) {
+        if self.announced_at != Some(self.events) {
+            self.announced_at = Some(self.events);
+            self.send(p);
+        }
+    }
+
+    /// Waits for a command, the running step 4, or the cancel token. `false`: the command channel
+    /// closed and there is nothing else to wait for.
+    async fn wait(&mut self) -> Result<bool, EngineError> {
+        enum Woke {
+            Command(Option<Command>),
+            Job(Box<step4::JobResult>),
+            Cancelled,
+        }
+        let woke = {
+            let commands = self.commands.as_mut();
+            let job = self.job.as_mut();
+            let has_job = job.is_some();
+            tokio::select! {
+                c = async {
+                    match commands {
+                        Some(rx) => rx.recv().await,
+                        None => std::future::pending().await,
+                    }
+                } => Woke::Command(c),
+                r = async {
+                    match job {
+                        Some(j) => j.finished().await,
+                        None => std::future::pending().await,
+                    }
+                }, if has_job => Woke::Job(Box::new(r)),
+                _ = self.cancel.cancelled() => Woke::Cancelled,
+            }
+        };
+        match woke {
+            Woke::Cancelled => Err(EngineError::Cancelled),
+            Woke::Job(r) => {
+                self.finish_step4(*r)?;
+                Ok(true)
+            }
+            Woke::Command(Some(c)) => {
+                self.command(c)?;
+                Ok(true)
+            }
+            Woke::Command(None) => {
+                self.commands = None;
+                // Headless from here: a job still running is awaited by the loop.
+                Ok(self.job.is_some())
+            }
+        }
+    }
+
+    /// Reads and checks a proposed model text; records the proposal (readable or not).
+    fn propose(&mut self, text: &str, origin: Origin) -> Result<(), EngineError> {
+        let iteration = match origin {
+            Origin::Opened => 0,
+            _ => self.state.iterations,
+        };
+        let (json, diagnostics) = read_and_check(text);
+        let raw = json.is_none().then(|| cap(text, MAX_RAW));
+        self.record(Event::ModelProposed {
+            iteration,
+            origin,
+            model: json,
+            raw,
+            diagnostics,
+            edits: Vec::new(),
+        })
+    }
+
+    /// Applies a decision to the pending proposal.
+    fn decide(&mut self, decision: Decision, by: &str) -> Result<(), EngineError> {
+        let Some(pending) = self.state.pending.clone() else {
+            self.notice("nothing is waiting for a decision");
+            return Ok(());
+        };
+        let by = by.to_string();
+        match (pending, decision) {
+            (Pending::PlanText(text), Decision::Accept) => self.record(Event::PlanTextAccepted {
+                text,
+                edited: false,
+            }),
+            (Pending::PlanText(_), Decision::Replace(text)) => {
+                self.record(Event::PlanTextAccepted { text, edited: true })
+            }
+            (Pending::PlanText(_), Decision::Reject { note, ask_again }) => {
+                self.record(Event::Decided {
+                    iteration: 0,
+                    verdict: Verdict::Reject { note, ask_again },
+                    by,
+                })
+            }
+            (Pending::Model { iteration, .. }, Decision::Accept) => self.record(Event::Decided {
+                iteration,
+                verdict: Verdict::Accept,
+                by,
+            }),
+            (Pending::Model { iteration, .. }, Decision::Reject { note, ask_again }) => self
+                .record(Event::Decided {
+                    iteration,
+                    verdict: Verdict::Reject { note, ask_again },
+                    by,
+                }),
+            (Pending::Model { iteration, .. }, Decision::Replace(text)) => {
+                let (json, diagnostics) = read_and_check(&text);
+                let Some(json) = json else {
+                    let why = diagnostics
+                        .first()
+                        .map(|d| d.message.clone())
+                        .unwrap_or_default();
+                    self.notice(format!("the edited model cannot be read: {why}"));
+                    return Ok(()); // still pending: asked again
+                };
+                self.record(Event::Decided {
+                    iteration,
+                    verdict: Verdict::Reject {
+                        note: None,
+                        ask_again: false,
+                    },
+                    by: by.clone(),
+                })?;
+                self.record(Event::ModelProposed {
+                    iteration,
+                    origin: Origin::Edit,
+                    model: Some(json),
+                    raw: None,
+                    diagnostics,
+                    edits: Vec::new(),
+                })?;
+                self.record(Event::Decided {
+                    iteration,
+                    verdict: Verdict::Accept,
+                    by,
+                })
+            }
+        }
+    }
+
+    /// Proposes the deterministic repairs of the current model (reviewed like any proposal), or
+    /// journals that none applies.
+    fn repair(&mut self) -> Result<(), EngineError> {
+        let iteration = self.state.iterations;
+        let Some(cur) = &self.state.current else {
+            return Ok(());
+        };
+        let r = repair(&cur.model);
+        if r.edits.is_empty() {
+            return self.record(Event::NothingToRepair { iteration });
+        }
+        let json = to_json_string(&r.model);
+        let diagnostics = check(&r.model);
+        self.send(Progress::Working {
+            what: format!("proposed {} deterministic repair(s)", r.edits.len()),
+        });
+        self.record(Event::ModelProposed {
+            iteration,
+            origin: Origin::Repair,
+            model: Some(json),
+            raw: None,
+            diagnostics,
+            edits: r.edits,
+        })
+    }
+
+    /// Writes the run's files into the session directory (the same writer as the TUI's export).
+    fn write_outputs(&mut self) -> Result<(), EngineError> {
+        let files = outputs::files(&self.state);
+        outputs::write(&self.dir, &files, true).map_err(|e| EngineError::Output {
+            path: self.dir.clone(),
+            source: std::io::Error::other(match e {
+                ExportError::Exists(f) => f.join(", "),
+                ExportError::Failed(m) => m,
+            }),
+        })?;
+        Ok(())
+    }
+}
+
+impl Drop for Engine {
+    /// A step 4 still running when the engine goes away is cancelled (its thread stops at the next
+    /// limit check; nothing waits for it).
+    fn drop(&mut self) {
+        if let Some(job) = self.job.take() {
+            job.cancel();
+        }
+    }
+}
+
+fn cap(text: &str, max: usize) -> String {
+    if text.len() <= max {
+        return text.to_string();
+    }
+    let mut end = max;
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    format!(
+        "{}\n[... {} more bytes not kept ...]",
+        &text[..end],
+        text.len() - end
+    )
+}

@@ -1,0 +1,228 @@
+//! Step 4 as an engine job: one at a time, journaled when it starts and when it ends, bound to the
+//! fingerprint of the model it runs on, bounded by `Limits` (time, memory) and cancellable (a new
+//! step 4, a human's cancel, the engine going away). The CPU-bound work runs on a blocking thread;
+//! nothing ever waits for a cancelled job — its thread stops at its next limit check.
+
+use super::{Engine, EngineError, Planner, Progress};
+use crate::pipeline::event::{Event, PlanSummary};
+use crate::pipeline::state::Step4Run;
+use crate::plan::{self, Limits};
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use tokio::task::{JoinError, JoinHandle};
+
+/// A running step 4.
+pub(super) struct Job {
+    id: u64,
+    flag: Arc<AtomicBool>,
+    handle: JoinHandle<PlanSummary>,
+    fingerprint: String,
+    at: usize,
+    planner: String,
+}
+
+pub(super) type JobResult = (u64, Result<PlanSummary, JoinError>);
+
+impl Job {
+    pub(super) async fn finished(&mut self) -> JobResult {
+        let r = (&mut self.handle).await;
+        (self.id, r)
+    }
+    /// Tells the job's thread to stop; the handle is dropped (the thread is not waited for).
+    pub(super) fn cancel(self) {
+        self.flag.store(true, Ordering::Relaxed);
+    }
+}
+
+fn planner_label(p: &Planner) -> &'static str {
+    match p {
+        Planner::Builtin => "built-in",
+        Planner::FastDownward(_) => "fast-downward",
+    }
+}
+
+fn stopped(planner: &str, fingerprint: &str, at: Option<usize>, message: &str) -> PlanSummary {
+    PlanSummary {
+        planner: planner.to_string(),
+        status: "cancelled".into(),
+        message: message.to_string(),
+        verdict_text: format!("step 4 did not finish: {message}"),
+        fingerprint: fingerprint.to_string(),
+        model_at: at,
+        ..PlanSummary::default()
+    }
+}
+
+/// The event that closes a step 4 the stopped process left running (found on resume).
+pub(super) fn interrupted(run: &Step4Run) -> Event {
+    let mut summary = stopped(
+        &run.planner,
+        &run.fingerprint,
+        None,
+        "interrupted: the session stopped while step 4 ran",
+    );
+    summary.interrupted = true;
+    Event::Planned {
+        job: Some(run.job),
+        summary,
+    }
+}
+
+impl Engine {
+    /// A step 4 runs for the current model right now.
+    pub(super) fn job_runs_for_current(&self) -> bool {
+        match (&self.job, &self.state.current) {
+            (Some(j), Some(c)) => j.fingerprint == c.fingerprint,
+            _ => false,
+        }
+    }
+
+    /// Starts step 4 on the current model, cancelling (and journaling as cancelled) one that runs.
+    pub(super) fn start_step4(&mut self, planner: Planner) -> Result<(), EngineError> {
+        let Some(cur) = self.state.current.clone() else {
+            self.notice("no model to plan with");
+            return Ok(());
+        };
+        if cur.errors() > 0 {
+            self.notice(format!(
+                "the model has {} error(s); step 4 needs a consistent model",
+                cur.errors()
+            ));
+            return Ok(());
+        }
+        self.cancel_step4("cancelled: step 4 was started again")?;
+        let id = self
+            .next_job
+            .max(self.state.step4_running.as_ref().map_or(0, |r| r.job) + 1);
+        self.next_job = id + 1;
+        let limits_base = Limits::standard(self.opts.plan_timeout);
+        self.record(Event::Step4Started {
+            job: id,
+            planner: planner_label(&planner).to_string(),
+            timeout_seconds: self.opts.plan_timeout.as_secs_f64(),
+            memory_bytes: limits_base.max_memory_bytes.map(|m| m as u64),
+            fingerprint: cur.fingerprint.clone(),
+        })?;
+        self.send(Progress::Working {
+            what: format!(
+                "step 4 ({}) on iteration {}",
+                planner_label(&planner),
+                cur.at
+            ),
+        });
+        let flag = Arc::new(AtomicBool::new(false));
+        let limits = Limits {
+            cancel: Some(flag.clone()),
+            ..limits_base
+        };
+        let dir = self.dir.clone();
+        let model = cur.model.clone();
+        let p = planner.clone();
+        let handle = tokio::task::spawn_blocking(move || summarize(&model, &p, &limits, &dir));
+        self.job = Some(Job {
+            id,
+            flag,
+            handle,
+            fingerprint: cur.fingerprint,
+            at: cur.at,
+            planner: planner_label(&planner).to_string(),
+        });
+        Ok(())
+    }
+
+    /// Cancels the running step 4 and journals it as cancelled. `false`: none was running.
+    pub(super) fn cancel_step4(&mut self, why: &str) -> Result<bool, EngineError> {
+        let Some(job) = self.job.take() else {
+            return Ok(false);
+        };
+        let summary = stopped(&job.planner, &job.fingerprint, Some(job.at), why);
+        let id = job.id;
+        job.cancel();
+        self.record(Event::Planned {
+            job: Some(id),
+            summary,
+        })?;
+        Ok(true)
+    }
+
+    pub(super) fn finish_step4(&mut self, (id, r): JobResult) -> Result<(), EngineError> {
+        let Some(job) = self.job.take() else {
+            return Ok(());
+        };
+        if job.id != id {
+            self.job = Some(job);
+            return Ok(());
+        }
+        let mut summary = r.unwrap_or_else(|e| PlanSummary {
+            planner: job.planner.clone(),
+            status: "error".into(),
+            message: format!("the planner crashed: {e}"),
+            ..PlanSummary::default()
+        });
+        summary.fingerprint = job.fingerprint;
+        summary.model_at = Some(job.at);
+        self.record(Event::Planned {
+            job: Some(id),
+            summary,
+        })
+    }
+}
+
+/// Step 4 on a model: plan with the chosen planner, then the reachability analysis.
+pub fn summarize(
+    model: &crate::model::Model,
+    planner: &Planner,
+    limits: &Limits,
+    dir: &Path,
+) -> PlanSummary {
+    let report = match planner {
+        Planner::Builtin => plan::solve(model, limits),
+        Planner::FastDownward(driver) => {
+            let work = dir.join("fd");
+            let d = work.join("domain.pddl");
+            let p = work.join("problem.pddl");
+            let written = std::fs::create_dir_all(&work)
+                .and_then(|_| std::fs::write(&d, crate::pddl::compile_domain(model)))
+                .and_then(|_| std::fs::write(&p, crate::pddl::compile_problem(model)));
+            match written {
+                Ok(()) => plan::fast_downward::run(driver, &d, &p, limits),
+                Err(e) => {
+                    return PlanSummary {
+                        planner: "fast-downward".into(),
+                        status: "error".into(),
+                        message: format!("cannot write the PDDL for Fast Downward: {e}"),
+                        ..PlanSummary::default()
+                    }
+                }
+            }
+        }
+    };
+    let plan = report.outcome.plan();
+    let a = plan::analyze(model, plan);
+    PlanSummary {
+        planner: report.planner.clone(),
+        status: report.outcome.status().to_string(),
+        message: report.outcome.message(),
+        plan: plan
+            .map(|p| p.steps.iter().map(ToString::to_string).collect())
+            .unwrap_or_default(),
+        seconds: report.seconds + a.seconds,
+        verdict: serde_json::to_value(a.verdict)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default(),
+        verdict_text: a.verdict_text.clone(),
+        goal_reachable: plan.is_some(),
+        involved_actions_rate: a.involved_actions_rate,
+        unused_actions: a.unused_actions.clone(),
+        unreachable_actions: a
+            .unreachable_actions
+            .iter()
+            .map(|u| u.action.clone())
+            .collect(),
+        unreachable_goals: a.unreachable_goals.iter().map(|g| g.goal.clone()).collect(),
+        findings: a.diagnostics.clone(),
+        ..PlanSummary::default()
+    }
+}

@@ -1,0 +1,237 @@
+//! The one writer of a run's files, shared by `run` (into the session directory) and the TUI's export:
+//! `model.json`, `domain.pddl` and `problem.pddl` (a model without errors), `plan.txt` (only a plan
+//! computed for exactly this model), `report.json` (Table II) and `report.md` (the final check).
+//! Everything is derived from the run state, so nothing written pairs a verdict with another model.
+
+use super::event::ExportedFile;
+use super::metrics::RunReport;
+use super::state::RunState;
+use crate::diagnostic::Severity;
+use std::path::Path;
+
+/// Why an export wrote nothing, or stopped.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ExportError {
+    /// These files exist in the directory; nothing was written (ask before overwriting).
+    Exists(Vec<String>),
+    /// Writing failed (the message names the file).
+    Failed(String),
+}
+
+/// Why the current model has no plan to write, in words for `report.md` and the final check
+/// (`None`: step 4 solved exactly this model).
+pub fn plan_missing(state: &RunState) -> Option<String> {
+    let cur = state.current.as_ref()?;
+    if cur.errors() > 0 {
+        return Some(format!(
+            "the model has {} error(s); step 4 needs a consistent model",
+            cur.errors()
+        ));
+    }
+    if let Some(why) = state.step4_staleness() {
+        return Some(format!("{why} — run step 4 again (p) on this model"));
+    }
+    match state.plan_for_current() {
+        None => Some("step 4 has not run on this model (press p)".into()),
+        Some(p) if p.status != "solved" => Some(format!("step 4 found no plan: {}", p.message)),
+        Some(_) => None,
+    }
+}
+
+/// Items a human should look at before the domain is deployed: remaining errors, warnings, and the
+/// step-4 findings of the current model (or why there are none).
+pub fn findings(state: &RunState) -> Vec<String> {
+    let mut out = Vec::new();
+    let Some(cur) = &state.current else {
+        return out;
+    };
+    let errors = cur.errors();
+    if errors > 0 {
+        out.push(format!(
+            "{errors} error(s) remain: the PDDL is not exported until they are fixed"
+        ));
+    }
+    for d in cur
+        .diagnostics
+        .iter()
+        .filter(|d| d.severity != Severity::Error)
+    {
+        out.push(format!(
+            "{} [{}] {}: {}",
+            d.severity, d.code, d.path, d.message
+        ));
+    }
+    match state.plan_for_current() {
+        None if errors == 0 => out.push(plan_missing(state).unwrap_or_default()),
+        None => {}
+        Some(s) => {
+            if !s.goal_reachable {
+                out.push(format!("no plan: {}", s.message));
+            }
+            for g in &s.unreachable_goals {
+                out.push(format!("unreachable goal: {g}"));
+            }
+            for a in &s.unreachable_actions {
+                out.push(format!("unreachable action: {a}"));
+            }
+            if !s.unused_actions.is_empty() {
+                out.push(format!(
+                    "actions the plan never uses: {}",
+                    s.unused_actions.join(", ")
+                ));
+            }
+        }
+    }
+    out
+}
+
+/// The plan file Fast Downward writes (`sas_plan` format), with its unit cost.
+pub fn plan_file(steps: &[String]) -> String {
+    let mut text = steps.join("\n");
+    text.push_str(&format!("\n; cost = {} (unit cost)\n", steps.len()));
+    text
+}
+
+fn report_md(state: &RunState) -> String {
+    let Some(cur) = &state.current else {
+        return String::new();
+    };
+    let mut md = format!("# pddl-forge report: {}\n\n", cur.model.domain);
+    if !state.goal.is_empty() {
+        md.push_str(&format!("Goal: {}\n\n", state.goal));
+    }
+    md.push_str(&format!(
+        "- provider: {} ({})\n- model: iteration {} (fingerprint {})\n- actions: {}\n- errors: {}, warnings: {}\n- correction iterations: {}\n",
+        state.provider,
+        state.model_name,
+        cur.at,
+        crate::digest::short(&cur.fingerprint),
+        cur.model.actions.len(),
+        cur.errors(),
+        cur.diagnostics.len() - cur.errors(),
+        state.iterations
+    ));
+    match state.plan_for_current() {
+        Some(s) => {
+            md.push_str(&format!(
+                "- step 4 ({}, on this model): {} — {}\n",
+                s.planner, s.status, s.verdict_text
+            ));
+            if let Some(r) = s.involved_actions_rate {
+                md.push_str(&format!(
+                    "- actions involved in the plan: {:.0}%\n",
+                    r * 100.0
+                ));
+            }
+        }
+        None => md.push_str(&format!(
+            "- step 4: not run on this model ({})\n",
+            state
+                .step4_staleness()
+                .unwrap_or_else(|| "it has not run".into())
+        )),
+    }
+    if let Some(why) = plan_missing(state) {
+        md.push_str(&format!("- plan.txt: not written: {why}\n"));
+    }
+    let todo = findings(state);
+    md.push_str("\n## Needs a human look\n\n");
+    if todo.is_empty() {
+        md.push_str("Nothing: no warnings, the plan uses every action.\n");
+    }
+    for f in todo {
+        md.push_str(&format!("- {f}\n"));
+    }
+    if state.provider == "demo" {
+        md.push_str("\n_Made with the demo provider: a scripted replay, not a live model._\n");
+    }
+    md
+}
+
+/// The files of the run as (name, contents), in the order they are written.
+pub fn files(state: &RunState) -> Vec<(String, String)> {
+    let mut files = Vec::new();
+    if let Some(cur) = &state.current {
+        files.push(("model.json".to_string(), cur.json.clone()));
+        if cur.errors() == 0 {
+            files.push((
+                "domain.pddl".into(),
+                crate::pddl::compile_domain(&cur.model),
+            ));
+            files.push((
+                "problem.pddl".into(),
+                crate::pddl::compile_problem(&cur.model),
+            ));
+        }
+        if let Some(p) = state
+            .plan_for_current()
+            .filter(|p| p.status == "solved" && cur.errors() == 0)
+        {
+            files.push(("plan.txt".into(), plan_file(&p.plan)));
+        }
+    }
+    let report = RunReport::of(state);
+    let json = serde_json::to_string_pretty(&report).unwrap_or_default();
+    files.push(("report.json".into(), format!("{json}\n")));
+    if state.current.is_some() {
+        files.push(("report.md".into(), report_md(state)));
+    }
+    files
+}
+
+/// Files an earlier write may have left that belong to one model only: when this write does not
+/// produce them, they are removed (after asking, like an overwrite).
+const MODEL_BOUND: [&str; 3] = ["plan.txt", "domain.pddl", "problem.pddl"];
+
+fn stale<'a>(files: &'a [(String, String)]) -> impl Iterator<Item = &'static str> + 'a {
+    MODEL_BOUND
+        .into_iter()
+        .filter(|s| files.iter().all(|(n, _)| n != s))
+}
+
+/// Names of the files in `dir` that writing `files` would replace or remove.
+pub fn existing(dir: &Path, files: &[(String, String)]) -> Vec<String> {
+    let exists = |n: &str| std::fs::symlink_metadata(dir.join(n)).is_ok();
+    let mut names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
+    names.extend(stale(files).map(str::to_string));
+    names.retain(|n| exists(n));
+    names
+}
+
+/// Writes `files` into `dir` (created), each atomically. Without `overwrite`, nothing is written when
+/// any of them exists, or any model-bound file this write would remove. Files of an earlier write that
+/// this state no longer produces (a `plan.txt` for another model) are removed, so a directory never
+/// holds a plan beside a model it does not solve.
+pub fn write(
+    dir: &Path,
+    files: &[(String, String)],
+    overwrite: bool,
+) -> Result<Vec<ExportedFile>, ExportError> {
+    if !overwrite {
+        let exists = existing(dir, files);
+        if !exists.is_empty() {
+            return Err(ExportError::Exists(exists));
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| ExportError::Failed(format!("{}: {e}", dir.display())))?;
+    let mut out = Vec::new();
+    for (name, text) in files {
+        let path = dir.join(name);
+        crate::atomic::write_atomic(&path, text.as_bytes())
+            .map_err(|e| ExportError::Failed(format!("{}: {e}", path.display())))?;
+        out.push(ExportedFile {
+            name: name.clone(),
+            sha256: crate::digest::sha256_hex(text.as_bytes()),
+            bytes: text.len() as u64,
+        });
+    }
+    for name in stale(files) {
+        let path = dir.join(name);
+        if std::fs::symlink_metadata(&path).is_ok() {
+            std::fs::remove_file(&path)
+                .map_err(|e| ExportError::Failed(format!("{}: {e}", path.display())))?;
+        }
+    }
+    Ok(out)
+}
