@@ -210,7 +210,7 @@ fn timeout_stops_the_run() {
     let t = Instant::now();
     let r = solve(&m, &Limits::with_timeout(Duration::from_millis(300)));
     assert!(
-        matches!(&r.outcome, Outcome::LimitReached(m) if m.contains("time")),
+        matches!(&r.outcome, Outcome::TimeLimit(m) if m.contains("time")),
         "{:?}",
         r.outcome
     );
@@ -234,11 +234,8 @@ fn cancel_flag_stops_the_run() {
     };
     let r = solve(&m, &limits);
     stopper.join().unwrap();
-    assert!(
-        matches!(&r.outcome, Outcome::LimitReached(m) if m == "cancelled"),
-        "{:?}",
-        r.outcome
-    );
+    assert_eq!(r.outcome, Outcome::Cancelled);
+    assert_eq!(serde_json::to_value(&r).unwrap()["status"], "cancelled");
     assert!(t.elapsed() < Duration::from_secs(5));
 }
 
@@ -252,8 +249,9 @@ fn memory_bound_stops_the_run() {
     };
     let r = solve(&m, &limits);
     assert!(
-        matches!(&r.outcome, Outcome::LimitReached(m) if m.contains("memory")),
+        matches!(&r.outcome, Outcome::MemoryLimit(m) if m.contains("memory")),
         "{:?}",
         r.outcome
     );
+    assert_eq!(serde_json::to_value(&r).unwrap()["status"], "memory-limit");
 }

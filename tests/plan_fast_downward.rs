@@ -115,7 +115,7 @@ fn timeout_and_cancel_kill_the_planner() {
         &Limits::with_timeout(Duration::from_millis(700)),
     );
     assert!(
-        matches!(&r.outcome, Outcome::LimitReached(m) if m.contains("time")),
+        matches!(&r.outcome, Outcome::TimeLimit(m) if m.contains("time")),
         "{:?}",
         r.outcome
     );
@@ -134,10 +134,6 @@ fn timeout_and_cancel_kill_the_planner() {
     };
     let r = fast_downward::run(&fd, &domain, &problem, &lim);
     stopper.join().unwrap();
-    assert!(
-        matches!(&r.outcome, Outcome::LimitReached(m) if m == "cancelled"),
-        "{:?}",
-        r.outcome
-    );
+    assert_eq!(r.outcome, Outcome::Cancelled);
     assert!(t.elapsed() < Duration::from_secs(5));
 }

@@ -1,8 +1,9 @@
-//! `pddl-forge analyze`: plan, then the paper's step-4 reachability analysis with its verdict.
+//! `pddl-forge analyze`: step 4 in one bounded run (plan, validate the plan, the reachability
+//! analysis over the same grounding) with its verdict.
 
 use super::task_input;
 use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::plan::{analyze, Analysis, PlanReport};
+use pddl_forge::plan::{step4, Analysis, Planner, Status, Step4Report};
 use std::path::PathBuf;
 
 pub fn run(
@@ -14,40 +15,65 @@ pub fn run(
     let Ok(task) = task_input::load_reported(files)? else {
         return Ok(EXIT_UNUSABLE);
     };
-    let report = super::plan::solve(&task, planner, &super::plan::limits(timeout))?;
+    let planner = match planner {
+        PlannerChoice::Builtin => Planner::Builtin,
+        PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
+    };
+    let work = tempfile::Builder::new()
+        .prefix("pddl-forge-analyze-")
+        .tempdir()?;
+    let report = step4(
+        &task.model,
+        &planner,
+        &super::plan::limits(timeout),
+        work.path(),
+    );
     let plan = report.outcome.plan();
-    let a = analyze(&task.model, plan);
     match format {
         Format::Json => {
-            let mut v = serde_json::to_value(&a)?;
+            let mut v = match &report.analysis {
+                Some(a) => serde_json::to_value(a)?,
+                None => serde_json::json!({
+                    "analysis_stopped": report.analysis_stopped,
+                    "analysis_stop_message": report.analysis_stop_message,
+                }),
+            };
             let steps: Vec<String> = plan
                 .map(|p| p.steps.iter().map(ToString::to_string).collect())
                 .unwrap_or_default();
             v["plan_validation"] = v["plan"].take();
             v["plan"] = serde_json::json!(steps);
-            v["planner"] = serde_json::to_value(&report)?;
+            v["planner"] = serde_json::to_value(report.plan_report())?;
+            v["seconds_total"] = serde_json::json!(report.seconds);
             println!("{}", serde_json::to_string_pretty(&v)?);
         }
-        Format::Human => print_human(&a, &report),
+        Format::Human => print_human(&report),
     }
     Ok(if plan.is_some() {
         EXIT_OK
-    } else if matches!(report.outcome.status(), "unsupported" | "error") {
+    } else if matches!(report.outcome.status(), Status::Unsupported | Status::Error) {
         EXIT_UNUSABLE
     } else {
         EXIT_PROBLEMS
     })
 }
 
-fn print_human(a: &Analysis, report: &PlanReport) {
-    println!("verdict: {}", a.verdict_text);
+fn print_human(report: &Step4Report) {
+    match &report.analysis {
+        Some(a) => println!("verdict: {}", a.verdict_text),
+        None => println!(
+            "no verdict: the analysis stopped ({}: {})",
+            report.analysis_stopped.unwrap_or(Status::Error),
+            report.analysis_stop_message
+        ),
+    }
     match report.outcome.plan() {
         Some(p) => {
             println!(
                 "plan ({} steps, {}, {:.3} s):",
                 p.steps.len(),
                 report.planner,
-                report.seconds
+                report.planner_seconds
             );
             for s in &p.steps {
                 println!("  {s}");
@@ -60,6 +86,12 @@ fn print_human(a: &Analysis, report: &PlanReport) {
             report.outcome.message()
         ),
     }
+    if let Some(a) = &report.analysis {
+        print_findings(a);
+    }
+}
+
+fn print_findings(a: &Analysis) {
     if !a.unreachable_actions.is_empty() {
         println!("unreachable actions:");
         for u in &a.unreachable_actions {

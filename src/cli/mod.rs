@@ -1,7 +1,8 @@
 //! Command-line definitions (clap) and dispatch to one file per subcommand.
 //!
 //! Exit codes are shared by every subcommand: 0 success, 1 the input was used but has problems
-//! (errors found, no plan, invalid plan), 2 the input could not be used (unreadable, wrong shape).
+//! (errors found, no plan, invalid plan, a time or memory limit or a cancel stopped the planner), 2 the
+//! input could not be used (unreadable, wrong shape, unsupported by the planner, a planner error).
 
 mod analyze;
 mod bench;

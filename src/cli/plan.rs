@@ -3,7 +3,7 @@
 use super::task_input::{self, Task};
 use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pddl::{compile_domain, compile_problem};
-use pddl_forge::plan::{self, fast_downward, Limits, Outcome, PlanReport};
+use pddl_forge::plan::{self, fast_downward, Limits, Outcome, PlanReport, Status};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -13,12 +13,7 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
     match planner {
         PlannerChoice::Builtin => Ok(plan::solve(&task.model, limits)),
         PlannerChoice::FastDownward => {
-            let Some(driver) = fast_downward::find_driver() else {
-                anyhow::bail!(
-                    "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py or put fast-downward.py on PATH \
-                     (install: pip install up-fast-downward, or scripts/install-fast-downward.sh)"
-                );
-            };
+            let driver = driver()?;
             match &task.pddl {
                 Some((d, p)) => Ok(fast_downward::run(&driver, d, p, limits)),
                 None => {
@@ -36,15 +31,28 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
     }
 }
 
+/// The Fast Downward driver, or why there is none.
+pub fn driver() -> anyhow::Result<PathBuf> {
+    fast_downward::find_driver().ok_or_else(|| {
+        anyhow::anyhow!(
+            "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py or put fast-downward.py on PATH \
+             (install: pip install up-fast-downward, or scripts/install-fast-downward.sh)"
+        )
+    })
+}
+
 pub fn limits(timeout: f64) -> Limits {
     Limits::standard(Duration::from_secs_f64(timeout.max(0.001)))
 }
 
-pub fn exit_code(outcome: &Outcome) -> u8 {
-    match outcome {
-        Outcome::Solved(_) => EXIT_OK,
-        Outcome::Unsolvable(_) | Outcome::LimitReached(_) => EXIT_PROBLEMS,
-        Outcome::Unsupported(_) | Outcome::Error(_) => EXIT_UNUSABLE,
+/// 0 solved; 1 unsolvable or a limit (time, memory, cancel); 2 unsupported or a planner error.
+pub fn exit_code(status: Status) -> u8 {
+    match status {
+        Status::Solved => EXIT_OK,
+        Status::Unsolvable | Status::TimeLimit | Status::MemoryLimit | Status::Cancelled => {
+            EXIT_PROBLEMS
+        }
+        Status::Unsupported | Status::Error => EXIT_UNUSABLE,
     }
 }
 
@@ -101,5 +109,5 @@ pub fn run(
             ),
         },
     }
-    Ok(exit_code(&report.outcome))
+    Ok(exit_code(report.outcome.status()))
 }

@@ -6,7 +6,8 @@
 
 use super::ground::{self, Grounded};
 use super::task::{Atom, LAction, Task, Term};
-use super::{validate, Guard, Limits, Plan};
+use super::validate::{validate_guarded, Validation};
+use super::{Guard, Limits, Plan, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::Model;
 use serde::Serialize;
@@ -153,7 +154,7 @@ impl Ctx<'_> {
             .map(|(_, a)| a)
     }
 
-    fn action_reasons(&self, ai: usize) -> Vec<Reason> {
+    fn action_reasons(&self, ai: usize, guard: &mut Guard) -> Result<Vec<Reason>, StopReason> {
         let a = &self.task.actions[ai];
         let action = &self.model.actions[ai];
         let mut reasons = Vec::new();
@@ -177,6 +178,9 @@ impl Ctx<'_> {
             }
         }
         for atom in &a.pre {
+            if let Some(stop) = guard.check_now() {
+                return Err(stop);
+            }
             let lit = action.preconditions[atom.src].to_string();
             let pred = self.task.predicates[atom.pred as usize].clone();
             let path = self.model.literal_pointer(ai, "preconditions", atom.src);
@@ -222,7 +226,7 @@ impl Ctx<'_> {
                     if init.is_empty() { "is not in the initial state" } else { "the initial state has only with other objects or types" },
                     names.join(", ")
                 )));
-            } else if !self.g.facts.iter().any(|f| self.fits(a, atom, f)) {
+            } else if !self.any_fact_fits(a, atom, guard)? {
                 reasons.push(reason("no-matching-fact", format!(
                     "the precondition '{lit}' needs a fact {expected}, but no reachable fact of '{pred}' has objects of these types"
                 )));
@@ -276,7 +280,25 @@ impl Ctx<'_> {
                 message: "each precondition can hold on its own, but no reachable facts satisfy all of them together for the same arguments (check that the parameters are shared correctly and that negative or equality preconditions do not exclude every combination)".into(),
             });
         }
-        reasons
+        Ok(reasons)
+    }
+
+    /// Whether some reachable fact fits the atom; the scan over every fact is guarded.
+    fn any_fact_fits(
+        &self,
+        a: &LAction,
+        atom: &Atom,
+        guard: &mut Guard,
+    ) -> Result<bool, StopReason> {
+        for f in &self.g.facts {
+            if let Some(stop) = guard.check() {
+                return Err(stop);
+            }
+            if self.fits(a, atom, f) {
+                return Ok(true);
+            }
+        }
+        Ok(false)
     }
 
     fn goal_reason(&self, gi: usize) -> Option<GoalFinding> {
@@ -346,11 +368,34 @@ impl Ctx<'_> {
 }
 
 /// Runs the reachability analysis; with a plan, also validates it and reports unused actions.
+///
+/// Unlimited (no time, memory or cancel limit): for tests and small models. The front ends use
+/// [`super::step4`], which plans and analyses over one bounded grounding.
 pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     let started = Instant::now();
-    let mut out = Analysis {
+    let task = match Task::compile(model) {
+        Ok(t) => t,
+        Err(e) => return invalid_model(&e, started),
+    };
+    let limits = Limits::default();
+    let mut guard = Guard::new(&limits, started);
+    let result = ground::ground(&task, &mut guard).and_then(|g| {
+        let validation = match plan {
+            Some(p) => Some((p, validate_guarded(model, p, &mut guard)?)),
+            None => None,
+        };
+        let plan = validation.as_ref().map(|(p, v)| (*p, v));
+        analyze_grounded(model, &task, &g, plan, &mut guard, started)
+    });
+    // Without limits nothing stops the analysis; should something, say so rather than panic.
+    result.unwrap_or_else(|stop| invalid_model(&stop.message(), started))
+}
+
+/// The analysis of a model that cannot be compiled (or could not be analysed at all).
+pub(crate) fn invalid_model(why: &str, started: Instant) -> Analysis {
+    Analysis {
         verdict: Verdict::InvalidModel,
-        verdict_text: String::new(),
+        verdict_text: format!("{}: {why}", Verdict::InvalidModel.text()),
         unreachable_actions: Vec::new(),
         unreachable_goals: Vec::new(),
         never_produced: Vec::new(),
@@ -361,25 +406,21 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         reachable_facts: 0,
         reachable_ground_actions: 0,
         diagnostics: Vec::new(),
-        seconds: 0.0,
-    };
-    let task = match Task::compile(model) {
-        Ok(t) => t,
-        Err(e) => {
-            out.verdict_text = format!("{}: {e}", Verdict::InvalidModel.text());
-            out.seconds = started.elapsed().as_secs_f64();
-            return out;
-        }
-    };
-    let limits = Limits::default();
-    let mut guard = Guard::new(&limits, started);
-    let g = match ground::ground(&task, &mut guard) {
-        Ok(g) => g,
-        Err(ground::Stop::Limit(m)) => {
-            out.verdict_text = format!("{}: {m}", Verdict::InvalidModel.text());
-            return out;
-        }
-    };
+        seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// The analysis over an existing grounding of `task`, with the plan and its validation when there is
+/// one; every loop that can be long (per-action reasons, goal findings) is under the guard.
+pub(crate) fn analyze_grounded(
+    model: &Model,
+    task: &Task,
+    g: &Grounded,
+    plan: Option<(&Plan, &Validation)>,
+    guard: &mut Guard,
+    started: Instant,
+) -> Result<Analysis, StopReason> {
+    let mut out = invalid_model("", started);
     out.reachable_facts = g.facts.len();
     out.reachable_ground_actions = g.bindings.len();
     let mut producers = vec![Vec::new(); task.predicates.len()];
@@ -393,8 +434,8 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     }
     let ctx = Ctx {
         model,
-        task: &task,
-        g: &g,
+        task,
+        g,
         producers,
     };
     let diags = &mut out.diagnostics;
@@ -402,7 +443,7 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         if g.instances[ai] > 0 {
             continue;
         }
-        let reasons = ctx.action_reasons(ai);
+        let reasons = ctx.action_reasons(ai, guard)?;
         let path = model.pointer("/actions", ai);
         let text: Vec<&str> = reasons.iter().map(|r| r.message.as_str()).collect();
         let suggestion = match reasons[0].kind.as_str() {
@@ -436,6 +477,9 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         });
     }
     for gi in 0..task.goal.len() {
+        if let Some(stop) = guard.check_now() {
+            return Err(stop);
+        }
         if let Some(f) = ctx.goal_reason(gi) {
             diags.push(Diagnostic::new(
                 Code::UnreachableGoal,
@@ -471,11 +515,11 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     match plan {
         _ if !out.unreachable_goals.is_empty() => out.verdict = Verdict::GoalUnreachable,
         None => out.verdict = Verdict::RelaxedReachable,
-        Some(plan) => plan_findings(model, plan, &mut out),
+        Some((plan, v)) => plan_findings(model, plan, v, &mut out),
     }
     out.verdict_text = out.verdict.text().to_string();
     out.seconds = started.elapsed().as_secs_f64();
-    out
+    Ok(out)
 }
 
 fn predicate_findings(model: &Model, ctx: &Ctx, out: &mut Analysis) {
@@ -539,8 +583,7 @@ fn predicate_findings(model: &Model, ctx: &Ctx, out: &mut Analysis) {
     }
 }
 
-fn plan_findings(model: &Model, plan: &Plan, out: &mut Analysis) {
-    let v = validate(model, plan);
+fn plan_findings(model: &Model, plan: &Plan, v: &Validation, out: &mut Analysis) {
     out.plan = Some(v.summary());
     if let Some(f) = &v.failure {
         out.diagnostics.push(Diagnostic::new(

@@ -3,7 +3,7 @@
 //! documented exit codes to outcomes, reads the plan from `sas_plan`, and finds the action schemas
 //! its translator drops as unreachable (absent from the operators of `output.sas`).
 
-use super::{parse_plan, Limits, Outcome, PlanReport};
+use super::{parse_plan, Limits, Outcome, PlanReport, StopReason};
 use serde::Serialize;
 use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
@@ -76,17 +76,17 @@ pub fn run_alias(
     report.expanded = last_count(&run.stdout, "Expanded ");
     report.generated = last_count(&run.stdout, "Generated ");
     report.outcome = match run.end {
-        End::Limit(m) => Outcome::LimitReached(m),
+        End::Limit(m) => m.into_outcome(),
         End::Exited(status) => match status.code() {
             Some(code @ 0..=3) => match read_plan(dir.path()) {
                 Ok(p) => Outcome::Solved(p),
                 Err(e) if code == 0 => {
                     Outcome::Error(format!("Fast Downward reported success but {e}"))
                 }
-                Err(_) => Outcome::LimitReached(exit_message(code)),
+                Err(_) => limit_outcome(code),
             },
             Some(code @ (10..=12)) => Outcome::Unsolvable(exit_message(code)),
-            Some(code @ (20..=24)) => Outcome::LimitReached(exit_message(code)),
+            Some(code @ (20..=24)) => limit_outcome(code),
             Some(code @ (34 | 37)) => {
                 Outcome::Unsupported(format!("{}: {}", exit_message(code), tail(&run.stderr, 5)))
             }
@@ -100,6 +100,15 @@ pub fn run_alias(
     };
     report.seconds = started.elapsed().as_secs_f64();
     report
+}
+
+/// The limit outcome of an exit code that reports one: 1, 20 and 22 are memory; 2, 3, 21, 23 and 24
+/// (time and memory: the time limit is named first) are time.
+fn limit_outcome(code: i32) -> Outcome {
+    match code {
+        1 | 20 | 22 => Outcome::MemoryLimit(exit_message(code)),
+        _ => Outcome::TimeLimit(exit_message(code)),
+    }
 }
 
 /// Fast Downward's documented exit codes, as sentences.
@@ -174,7 +183,7 @@ pub fn unreachable_actions(
     ];
     let run = execute(driver, &args, dir.path(), limits, started)?;
     let code = match run.end {
-        End::Limit(m) => return Err(m),
+        End::Limit(m) => return Err(m.message()),
         End::Exited(s) => s.code(),
     };
     let goal_unreachable = code == Some(10);
@@ -256,7 +265,7 @@ pub fn domain_action_names(domain: &str) -> Vec<String> {
 
 enum End {
     Exited(ExitStatus),
-    Limit(String),
+    Limit(StopReason),
 }
 
 struct Run {
@@ -313,12 +322,15 @@ fn execute(
             .is_some_and(|c| c.load(Ordering::Relaxed));
         if cancelled {
             kill_group(&mut child);
-            break End::Limit("cancelled".into());
+            break End::Limit(StopReason::Cancelled);
         }
         if let Some(t) = limits.timeout {
             if started.elapsed() >= t {
                 kill_group(&mut child);
-                break End::Limit(format!("time limit of {:.3} s reached", t.as_secs_f64()));
+                break End::Limit(StopReason::TimeLimit(format!(
+                    "time limit of {:.3} s reached",
+                    t.as_secs_f64()
+                )));
             }
         }
         std::thread::sleep(Duration::from_millis(10));

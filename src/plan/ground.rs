@@ -4,14 +4,10 @@
 //! (predicates no action changes) are checked at grounding and folded away; equality is resolved here.
 
 use super::task::{bind, Atom, LAction, Task, Term};
-use super::Guard;
+use super::{Guard, StopReason};
 use std::collections::{HashMap, HashSet};
 
 const UNBOUND: u32 = u32::MAX;
-
-pub(crate) enum Stop {
-    Limit(String),
-}
 
 /// One ground action of the search task, over state variables (indices of fluent facts).
 #[derive(Clone, Debug)]
@@ -54,7 +50,7 @@ struct Joiner<'a> {
     bindings: Vec<(u32, Box<[u32]>)>,
     allowed: Vec<Vec<Vec<bool>>>,
     bytes: usize,
-    stop: Option<String>,
+    stop: Option<StopReason>,
 }
 
 fn key(pred: u32, args: &[u32]) -> Box<[u32]> {
@@ -156,6 +152,10 @@ impl<'a> Joiner<'a> {
         let list: Vec<u32> = list.to_vec();
         let mut newly = Vec::with_capacity(atom.args.len());
         for f in list {
+            if let Some(m) = guard.check() {
+                self.stop = Some(m);
+                return;
+            }
             let s = self.stamp[f as usize];
             let age_ok = match pivot {
                 Some(p) if idx == p => s == t,
@@ -252,7 +252,10 @@ impl<'a> Joiner<'a> {
         for e in &a.add {
             let k = key(e.pred, &bind(&e.args, binding));
             if !self.fact_ids.contains_key(&k) {
-                self.pending.insert(k);
+                let len = k.len();
+                if self.pending.insert(k) {
+                    self.bytes += 48 + 4 * len;
+                }
             }
         }
         self.bytes += 48 + 4 * binding.len();
@@ -269,7 +272,7 @@ fn mark(atom: &Atom, bound: &mut [bool]) {
 }
 
 /// Computes the relaxed-reachable facts and ground actions, then the search task over fluent facts.
-pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, Stop> {
+pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopReason> {
     let n_obj = task.objects.len();
     let allowed = task
         .actions
@@ -326,7 +329,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, Stop> {
                 }
             }
             if let Some(m) = j.stop.take() {
-                return Err(Stop::Limit(m));
+                return Err(m);
             }
         }
         if j.pending.is_empty() {

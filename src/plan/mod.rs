@@ -7,6 +7,8 @@
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
 //!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
+//! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
+//!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
 pub mod fast_downward;
@@ -18,17 +20,19 @@ mod orderings;
 mod packing;
 mod plan_text;
 mod search;
+mod step4;
 mod store;
 mod task;
 pub mod validate;
 
 pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
 pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};
+pub use step4::{step4, Planner, Step4Report};
 pub use validate::{validate, StepFailure, Validation};
 
 use crate::model::Model;
 use serde::ser::SerializeStruct;
-use serde::{Serialize, Serializer};
+use serde::{Deserialize, Serialize, Serializer};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -73,31 +77,92 @@ pub enum Outcome {
     Solved(Plan),
     /// Proven that no plan exists (with the reason).
     Unsolvable(String),
-    /// A limit stopped the run (which one: time, memory or cancel).
-    LimitReached(String),
+    /// The wall-clock limit stopped the run (which part, and the limit).
+    TimeLimit(String),
+    /// The memory limit stopped the run (our estimate of stored states and actions, or Fast
+    /// Downward's own memory limit).
+    MemoryLimit(String),
+    /// The cancel flag stopped the run.
+    Cancelled,
     /// The model uses something this planner cannot handle, or is invalid (named in the message).
     Unsupported(String),
-    /// The planner failed (e.g. Fast Downward could not be run).
+    /// The planner failed (e.g. Fast Downward could not be run, or returned an invalid plan).
     Error(String),
 }
 
-impl Outcome {
-    /// The stable status word used in JSON: solved, unsolvable, timeout, unsupported, error.
-    pub fn status(&self) -> &'static str {
+/// The kind of an [`Outcome`] (or of whatever stopped the analysis), as a stable word.
+///
+/// JSON words: `solved`, `unsolvable`, `timeout` (the time limit; the word older versions used for
+/// every limit), `memory-limit`, `cancelled`, `unsupported`, `error`. Deserialisation accepts exactly
+/// these words; any other word becomes [`Status::Error`] (so a file written by a newer version with a
+/// word this one does not know still loads).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Status {
+    #[serde(rename = "solved")]
+    Solved,
+    #[serde(rename = "unsolvable")]
+    Unsolvable,
+    #[serde(rename = "timeout")]
+    TimeLimit,
+    #[serde(rename = "memory-limit")]
+    MemoryLimit,
+    #[serde(rename = "cancelled")]
+    Cancelled,
+    #[serde(rename = "unsupported")]
+    Unsupported,
+    #[serde(rename = "error", other)]
+    Error,
+}
+
+impl Status {
+    /// The JSON word.
+    pub fn as_str(self) -> &'static str {
         match self {
-            Outcome::Solved(_) => "solved",
-            Outcome::Unsolvable(_) => "unsolvable",
-            Outcome::LimitReached(_) => "timeout",
-            Outcome::Unsupported(_) => "unsupported",
-            Outcome::Error(_) => "error",
+            Status::Solved => "solved",
+            Status::Unsolvable => "unsolvable",
+            Status::TimeLimit => "timeout",
+            Status::MemoryLimit => "memory-limit",
+            Status::Cancelled => "cancelled",
+            Status::Unsupported => "unsupported",
+            Status::Error => "error",
+        }
+    }
+    /// A time limit, a memory limit or a cancel.
+    pub fn is_limit(self) -> bool {
+        matches!(
+            self,
+            Status::TimeLimit | Status::MemoryLimit | Status::Cancelled
+        )
+    }
+}
+
+impl std::fmt::Display for Status {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl Outcome {
+    /// The outcome's kind; its JSON word is `status().as_str()`.
+    pub fn status(&self) -> Status {
+        match self {
+            Outcome::Solved(_) => Status::Solved,
+            Outcome::Unsolvable(_) => Status::Unsolvable,
+            Outcome::TimeLimit(_) => Status::TimeLimit,
+            Outcome::MemoryLimit(_) => Status::MemoryLimit,
+            Outcome::Cancelled => Status::Cancelled,
+            Outcome::Unsupported(_) => Status::Unsupported,
+            Outcome::Error(_) => Status::Error,
         }
     }
     /// The explanation (for a solved outcome: the plan length).
     pub fn message(&self) -> String {
         match self {
             Outcome::Solved(p) => format!("plan found with {} steps", p.steps.len()),
+            Outcome::Cancelled => "cancelled".to_string(),
             Outcome::Unsolvable(m)
-            | Outcome::LimitReached(m)
+            | Outcome::TimeLimit(m)
+            | Outcome::MemoryLimit(m)
             | Outcome::Unsupported(m)
             | Outcome::Error(m) => m.clone(),
         }
@@ -113,12 +178,43 @@ impl Outcome {
 impl Serialize for Outcome {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let mut st = s.serialize_struct("Outcome", 3)?;
-        st.serialize_field("status", self.status())?;
+        st.serialize_field("status", &self.status())?;
         st.serialize_field("message", &self.message())?;
         if let Outcome::Solved(p) = self {
             st.serialize_field("plan", p)?;
         }
         st.end()
+    }
+}
+
+/// Which limit stopped a run: what [`Guard`] and the Fast Downward runner report.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum StopReason {
+    TimeLimit(String),
+    MemoryLimit(String),
+    Cancelled,
+}
+
+impl StopReason {
+    pub(crate) fn status(&self) -> Status {
+        match self {
+            StopReason::TimeLimit(_) => Status::TimeLimit,
+            StopReason::MemoryLimit(_) => Status::MemoryLimit,
+            StopReason::Cancelled => Status::Cancelled,
+        }
+    }
+    pub(crate) fn message(&self) -> String {
+        match self {
+            StopReason::TimeLimit(m) | StopReason::MemoryLimit(m) => m.clone(),
+            StopReason::Cancelled => "cancelled".to_string(),
+        }
+    }
+    pub(crate) fn into_outcome(self) -> Outcome {
+        match self {
+            StopReason::TimeLimit(m) => Outcome::TimeLimit(m),
+            StopReason::MemoryLimit(m) => Outcome::MemoryLimit(m),
+            StopReason::Cancelled => Outcome::Cancelled,
+        }
     }
 }
 
@@ -174,33 +270,43 @@ impl<'a> Guard<'a> {
         }
     }
     /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
-    pub(crate) fn check(&mut self) -> Option<String> {
+    pub(crate) fn check(&mut self) -> Option<StopReason> {
         self.ticks = self.ticks.wrapping_add(1);
         if !self.ticks.is_multiple_of(64) {
             return None;
         }
         self.check_now()
     }
-    pub(crate) fn check_now(&self) -> Option<String> {
+    pub(crate) fn check_now(&self) -> Option<StopReason> {
         if let Some(c) = &self.limits.cancel {
             if c.load(Ordering::Relaxed) {
-                return Some("cancelled".to_string());
+                return Some(StopReason::Cancelled);
             }
         }
         if let Some(t) = self.limits.timeout {
             if self.started.elapsed() >= t {
-                return Some(format!("time limit of {:.3} s reached", t.as_secs_f64()));
+                return Some(StopReason::TimeLimit(format!(
+                    "time limit of {:.3} s reached",
+                    t.as_secs_f64()
+                )));
             }
         }
         None
     }
-    pub(crate) fn memory(&self, bytes: usize) -> Option<String> {
+    /// `Some(memory limit)` when `bytes` (an estimate of what is stored) exceed the bound.
+    pub(crate) fn memory(&self, bytes: usize) -> Option<StopReason> {
         match self.limits.max_memory_bytes {
-            Some(m) if bytes > m => Some(format!(
+            Some(m) if bytes > m => Some(StopReason::MemoryLimit(format!(
                 "memory limit of {m} bytes reached (about {bytes} bytes of states and actions stored)"
-            )),
+            ))),
             _ => None,
         }
+    }
+    /// The time left of the wall-clock limit (`None`: no limit).
+    pub(crate) fn remaining(&self) -> Option<Duration> {
+        self.limits
+            .timeout
+            .map(|t| t.saturating_sub(self.started.elapsed()))
     }
 }
 
@@ -215,9 +321,7 @@ pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
     };
     let grounded = match ground::ground(&task, &mut guard) {
         Ok(g) => g,
-        Err(ground::Stop::Limit(m)) => {
-            return PlanReport::new("built-in", Outcome::LimitReached(m), started)
-        }
+        Err(stop) => return PlanReport::new("built-in", stop.into_outcome(), started),
     };
     let mut report = search::search(&task, &grounded, &mut guard);
     report.seconds = started.elapsed().as_secs_f64();

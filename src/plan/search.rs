@@ -180,7 +180,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             let entries: usize = open.iter().map(|q| q.len).sum();
             guard.memory(store.bytes() + status_arena.len() * 8 + entries * ENTRY_BYTES)
         }) {
-            report.outcome = Outcome::LimitReached(m);
+            report.outcome = m.into_outcome();
             return report;
         }
         // Alternate between the queues, lowest priority value first.

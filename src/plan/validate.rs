@@ -3,7 +3,7 @@
 //! with the trace of states for a UI to step through.
 
 use super::task::{bind, Task, Term};
-use super::Plan;
+use super::{Guard, Limits, Plan, StopReason};
 use crate::model::Model;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap, HashSet};
@@ -81,14 +81,32 @@ impl Validation {
 
 type Fact = (u32, Vec<u32>);
 
-/// Simulates `plan` from the model's initial state.
+/// Simulates `plan` from the model's initial state (unlimited; see [`super::step4`] for a bounded run).
 pub fn validate(model: &Model, plan: &Plan) -> Validation {
+    let limits = Limits::default();
+    let mut guard = Guard::new(&limits, std::time::Instant::now());
+    match validate_guarded(model, plan, &mut guard) {
+        Ok(v) => v,
+        // Unreachable without limits; an empty, invalid validation keeps it panic-free.
+        Err(stop) => Validation {
+            model_error: Some(stop.message()),
+            ..Validation::default()
+        },
+    }
+}
+
+/// [`validate`] under the guard's time, memory (of the state trace) and cancel limits.
+pub(crate) fn validate_guarded(
+    model: &Model,
+    plan: &Plan,
+    guard: &mut Guard,
+) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
     let task = match Task::compile(model) {
         Ok(t) => t,
         Err(e) => {
             v.model_error = Some(e);
-            return v;
+            return Ok(v);
         }
     };
     let lower_objects: HashMap<String, u32> = task
@@ -105,8 +123,13 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
             .into_iter()
             .collect()
     };
+    let trace_bytes = |t: &[String]| t.iter().map(|a| a.len() + 24).sum::<usize>() + 24;
     v.trace.push(snapshot(&state));
+    let mut bytes = trace_bytes(&v.trace[0]);
     for (i, step) in plan.steps.iter().enumerate() {
+        if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
+            return Err(stop);
+        }
         let fail = |kind: &str, literal: Option<String>, path: Option<String>, message: String| {
             StepFailure {
                 step: i + 1,
@@ -133,7 +156,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
                     names.join(", ")
                 ),
             ));
-            return v;
+            return Ok(v);
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];
@@ -150,7 +173,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
                     step.args.len()
                 ),
             ));
-            return v;
+            return Ok(v);
         }
         let mut binding = Vec::with_capacity(step.args.len());
         for (arg, p) in step.args.iter().zip(&action.params) {
@@ -161,7 +184,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
                     apath,
                     format!("'{arg}' is not an object of the problem nor a constant"),
                 ));
-                return v;
+                return Ok(v);
             };
             if !task.fits(task.type_of(o), &p.types) {
                 v.failure = Some(fail(
@@ -175,7 +198,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
                         p.types.join(" or ")
                     ),
                 ));
-                return v;
+                return Ok(v);
             }
             binding.push(o);
         }
@@ -215,7 +238,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
                 Some(model.literal_pointer(ai, "preconditions", src)),
                 format!("precondition {ground} (written {lit}) does not hold in the state before this step"),
             ));
-            return v;
+            return Ok(v);
         }
         for d in &la.del {
             state.remove(&(d.pred, bind(&d.args, &binding)));
@@ -224,7 +247,9 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
             state.insert((a.pred, bind(&a.args, &binding)));
         }
         v.steps_applied += 1;
-        v.trace.push(snapshot(&state));
+        let snap = snapshot(&state);
+        bytes += trace_bytes(&snap);
+        v.trace.push(snap);
     }
     for g in &task.goal {
         let holds = state.contains(&(g.pred, g.args.clone()));
@@ -245,7 +270,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
     }
     v.unsatisfied_goals.sort_by_key(|g| g.index);
     v.valid = v.unsatisfied_goals.is_empty();
-    v
+    Ok(v)
 }
 
 /// The literal with parameters replaced by the step's arguments, e.g. `at(ball1, rooma)`.
