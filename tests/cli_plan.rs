@@ -168,3 +168,60 @@ fn analyze_reports_unreachable_and_unused_actions() {
         "{out}"
     );
 }
+
+#[test]
+fn analyze_and_plan_print_the_typed_limit_word() {
+    // One action with six parameters over 40 objects: the grounding cannot finish in half a second.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().join("domain.pddl");
+    let p = dir.path().join("problem.pddl");
+    std::fs::write(
+        &d,
+        "(define (domain blowup) (:requirements :strips :typing) (:types thing)
+  (:predicates (ready) (done ?a - thing))
+  (:action six :parameters (?a ?b ?c ?d ?e ?f - thing) :precondition (ready) :effect (done ?a)))",
+    )
+    .unwrap();
+    let objects: Vec<String> = (1..=40).map(|i| format!("o{i}")).collect();
+    std::fs::write(
+        &p,
+        format!(
+            "(define (problem p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
+            objects.join(" ")
+        ),
+    )
+    .unwrap();
+    let o = forge(&[
+        "analyze",
+        &s(&d),
+        &s(&p),
+        "--timeout",
+        "0.5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let v = json(&o);
+    assert_eq!(v["planner"]["status"], "timeout");
+    assert_eq!(v["analysis_stopped"], "timeout");
+    assert_eq!(v["plan"], serde_json::json!([]));
+    let o = forge(&["analyze", &s(&d), &s(&p), "--timeout", "0.5"]);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("the analysis stopped (timeout"), "{out}");
+    let o = forge(&[
+        "plan",
+        &s(&d),
+        &s(&p),
+        "--timeout",
+        "0.5",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(json(&o)["status"], "timeout");
+}

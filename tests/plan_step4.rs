@@ -1,0 +1,208 @@
+//! `plan::step4`: planning, plan validation and the analysis over one grounding under one set of
+//! limits — solved with both planners on a real benchmark, a grounding blow-up stopped by the memory
+//! limit, the time limit and a cancel (typed, with their JSON words), a Fast Downward plan that does
+//! not validate is an error, and `Status` reads the words back.
+#![allow(clippy::unwrap_used)]
+
+mod util;
+
+use pddl_forge::model::Model;
+use pddl_forge::pddl::{import, Source};
+use pddl_forge::plan::{step4, Limits, Outcome, Planner, Status, Step4Report, Verdict};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+fn gripper() -> Model {
+    let d = util::bench("gripper/domain.pddl");
+    let p = util::bench("gripper/p01.pddl");
+    let ds = Source::new(d.display().to_string(), util::read(&d));
+    let ps = Source::new(p.display().to_string(), util::read(&p));
+    import(&ds, Some(&ps)).unwrap().model
+}
+
+/// One action with six parameters over 40 objects of one type: 40^6 ground actions.
+fn blowup() -> Model {
+    let domain = "(define (domain blowup) (:requirements :strips :typing) (:types thing)
+  (:predicates (ready) (done ?a - thing))
+  (:action six :parameters (?a ?b ?c ?d ?e ?f - thing)
+    :precondition (ready) :effect (done ?a)))";
+    let objects: Vec<String> = (1..=40).map(|i| format!("o{i}")).collect();
+    let problem = format!(
+        "(define (problem blowup-p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
+        objects.join(" ")
+    );
+    let ds = Source::new("blowup-domain.pddl".to_string(), domain.to_string());
+    let ps = Source::new("blowup-problem.pddl".to_string(), problem);
+    import(&ds, Some(&ps)).unwrap().model
+}
+
+fn generous() -> Duration {
+    Duration::from_secs(20)
+}
+
+fn run(model: &Model, planner: &Planner, limits: &Limits) -> (Step4Report, tempfile::TempDir) {
+    let dir = tempfile::tempdir().unwrap();
+    let r = step4(model, planner, limits, dir.path());
+    (r, dir)
+}
+
+fn status_word(r: &Step4Report) -> serde_json::Value {
+    serde_json::to_value(r).unwrap()["status"].clone()
+}
+
+#[test]
+fn builtin_solves_gripper_and_analyses_it() {
+    let (r, _dir) = run(&gripper(), &Planner::Builtin, &Limits::standard(generous()));
+    assert_eq!(r.outcome.status(), Status::Solved, "{:?}", r.outcome);
+    assert_eq!(r.planner, "built-in");
+    let a = r.analysis.as_ref().expect("an analysis");
+    assert_eq!(a.verdict, Verdict::Valid, "{}", a.verdict_text);
+    assert!(a.plan.as_deref().unwrap().contains("valid"));
+    assert!(r.analysis_stopped.is_none());
+    assert!(r.facts > 0 && r.ground_actions > 0 && r.expanded > 0);
+    assert_eq!(a.reachable_ground_actions, r.ground_actions);
+    assert!(r.seconds >= r.planner_seconds);
+    assert_eq!(status_word(&r), "solved");
+}
+
+#[test]
+fn a_grounding_blowup_stops_at_the_memory_limit() {
+    let limits = Limits {
+        max_memory_bytes: Some(64 << 20),
+        timeout: Some(generous()),
+        ..Limits::default()
+    };
+    let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
+    assert!(
+        matches!(&r.outcome, Outcome::MemoryLimit(m) if m.contains("memory")),
+        "{:?}",
+        r.outcome
+    );
+    assert!(r.analysis.is_none());
+    assert_eq!(r.analysis_stopped, Some(Status::MemoryLimit));
+    assert_eq!(status_word(&r), "memory-limit");
+    let v = serde_json::to_value(&r).unwrap();
+    assert_eq!(v["analysis_stopped"], "memory-limit");
+}
+
+#[test]
+fn a_grounding_blowup_stops_on_cancel() {
+    let cancel = Arc::new(AtomicBool::new(false));
+    let c2 = cancel.clone();
+    let stopper = std::thread::spawn(move || {
+        std::thread::sleep(Duration::from_millis(200));
+        c2.store(true, Ordering::Relaxed);
+    });
+    let limits = Limits {
+        cancel: Some(cancel),
+        // Only so that the test cannot hang or exhaust the machine.
+        timeout: Some(generous()),
+        max_memory_bytes: Some(8 << 30),
+    };
+    let t = Instant::now();
+    let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
+    stopper.join().unwrap();
+    assert_eq!(r.outcome, Outcome::Cancelled);
+    assert!(t.elapsed() < generous());
+    assert!(r.analysis.is_none());
+    assert_eq!(r.analysis_stopped, Some(Status::Cancelled));
+    assert_eq!(status_word(&r), "cancelled");
+}
+
+#[test]
+fn a_grounding_blowup_stops_at_the_time_limit() {
+    let limits = Limits {
+        timeout: Some(Duration::from_secs(1)),
+        max_memory_bytes: Some(8 << 30),
+        ..Limits::default()
+    };
+    let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
+    assert!(
+        matches!(&r.outcome, Outcome::TimeLimit(m) if m.contains("time limit")),
+        "{:?}",
+        r.outcome
+    );
+    assert_eq!(r.analysis_stopped, Some(Status::TimeLimit));
+    assert_eq!(status_word(&r), "timeout");
+}
+
+#[test]
+fn fast_downward_solves_gripper_and_its_plan_is_validated() {
+    let planner = Planner::FastDownward(util::fast_downward());
+    let (r, dir) = run(
+        &gripper(),
+        &planner,
+        &Limits::standard(Duration::from_secs(120)),
+    );
+    assert_eq!(
+        r.outcome.status(),
+        Status::Solved,
+        "{:?}\n{}",
+        r.outcome,
+        r.log
+    );
+    assert_eq!(r.planner, "fast-downward");
+    assert!(dir.path().join("fd/domain.pddl").is_file());
+    assert!(dir.path().join("fd/problem.pddl").is_file());
+    let a = r.analysis.as_ref().expect("an analysis");
+    assert_eq!(a.verdict, Verdict::Valid, "{}", a.verdict_text);
+    assert!(a.reachable_ground_actions > 0);
+    let plan = r.outcome.plan().unwrap();
+    assert!(pddl_forge::plan::validate(&gripper(), plan).valid);
+}
+
+#[test]
+fn a_fast_downward_plan_that_does_not_solve_the_task_is_an_error() {
+    let dir = tempfile::tempdir().unwrap();
+    // A fake driver (run by python3, as `.py` drivers are): writes a bogus plan and reports success.
+    let driver = dir.path().join("fake-downward.py");
+    std::fs::write(
+        &driver,
+        "open('sas_plan', 'w').write('(pick ball1 roomb left)\\n; cost = 1 (unit cost)\\n')\n",
+    )
+    .unwrap();
+    let (r, _work) = run(
+        &gripper(),
+        &Planner::FastDownward(driver),
+        &Limits::standard(generous()),
+    );
+    assert!(
+        matches!(&r.outcome, Outcome::Error(m) if m.contains("Fast Downward returned a plan that does not solve the task")),
+        "{:?}",
+        r.outcome
+    );
+    assert_eq!(r.outcome.status(), Status::Error);
+    assert_eq!(status_word(&r), "error");
+    // The analysis still runs on our own grounding, without the invalid plan.
+    let a = r.analysis.as_ref().expect("an analysis");
+    assert_eq!(a.verdict, Verdict::RelaxedReachable, "{}", a.verdict_text);
+}
+
+#[test]
+fn status_words_round_trip_and_unknown_words_are_errors() {
+    let all = [
+        (Status::Solved, "solved"),
+        (Status::Unsolvable, "unsolvable"),
+        (Status::TimeLimit, "timeout"),
+        (Status::MemoryLimit, "memory-limit"),
+        (Status::Cancelled, "cancelled"),
+        (Status::Unsupported, "unsupported"),
+        (Status::Error, "error"),
+    ];
+    for (s, w) in all {
+        assert_eq!(s.as_str(), w);
+        assert_eq!(s.to_string(), w);
+        assert_eq!(serde_json::to_value(s).unwrap(), w);
+        assert_eq!(serde_json::from_value::<Status>(w.into()).unwrap(), s);
+    }
+    #[derive(serde::Deserialize)]
+    struct Saved {
+        status: Status,
+        n: u32,
+    }
+    let old: Saved = serde_json::from_str(r#"{"status": "timeout", "n": 1}"#).unwrap();
+    assert_eq!((old.status, old.n), (Status::TimeLimit, 1));
+    let newer: Saved = serde_json::from_str(r#"{"status": "out-of-coffee", "n": 2}"#).unwrap();
+    assert_eq!((newer.status, newer.n), (Status::Error, 2));
+}
