@@ -40,10 +40,12 @@ use std::time::{Duration, Instant};
 /// Resource limits of one planner run. `None` everywhere = unlimited.
 #[derive(Clone, Debug, Default)]
 pub struct Limits {
-    /// Wall-clock limit for the whole run (grounding and search).
+    /// Wall-clock limit for the whole run (grounding and search; with [`step4`] also the plan's
+    /// validation and the analysis).
     pub timeout: Option<Duration>,
-    /// Approximate bound on the bytes of stored states and ground actions (built-in planner), or the
-    /// planner's memory limit (Fast Downward's `--overall-memory-limit`).
+    /// Approximate bound on the bytes of stored states and ground actions (built-in planner and the
+    /// analysis's grounding) and of the plan validation's state trace, or the planner's memory limit
+    /// (Fast Downward's `--overall-memory-limit`).
     pub max_memory_bytes: Option<usize>,
     /// Set to `true` from another thread to stop the run as soon as possible.
     pub cancel: Option<Arc<AtomicBool>>,
