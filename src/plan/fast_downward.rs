@@ -427,6 +427,24 @@ mod tests {
         );
     }
 
+    #[test]
+    fn limit_exit_codes_are_typed() {
+        use crate::plan::Status;
+        for (code, status) in [
+            (1, Status::MemoryLimit),
+            (2, Status::TimeLimit),
+            (20, Status::MemoryLimit),
+            (21, Status::TimeLimit),
+            (22, Status::MemoryLimit),
+            (23, Status::TimeLimit),
+            (24, Status::TimeLimit),
+        ] {
+            let o = limit_outcome(code);
+            assert_eq!(o.status(), status, "exit code {code}");
+            assert!(o.message().contains(&format!("exit code {code}")));
+        }
+    }
+
     /// Live (non-zombie) processes of a process group, from /proc.
     fn live_in_group(pgid: u32) -> usize {
         let mut n = 0;
