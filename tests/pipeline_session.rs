@@ -256,7 +256,7 @@ async fn step_4_again_after_a_roll_back_exports_a_plan_that_validates() {
     assert!(s.state.step4_stale());
     s.send(Command::Plan(Planner::Builtin));
     let summary = s.planned().await;
-    assert_eq!(summary.status, "solved");
+    assert_eq!(summary.status, pddl_forge::plan::Status::Solved);
     assert_eq!(
         summary.fingerprint,
         s.state.current.as_ref().unwrap().fingerprint
@@ -443,10 +443,10 @@ async fn step_4_is_one_cancellable_job() {
     // Starting step 4 again cancels the first job (journaled as cancelled), then a cancel stops it.
     s.send(Command::Plan(Planner::Builtin));
     let first = s.planned().await;
-    assert_eq!(first.status, "cancelled");
+    assert_eq!(first.status, pddl_forge::plan::Status::Cancelled);
     s.send(Command::CancelStep4);
     let second = s.planned().await;
-    assert_eq!(second.status, "cancelled");
+    assert_eq!(second.status, pddl_forge::plan::Status::Cancelled);
     assert!(s.state.step4_running.is_none());
     let (dir, live) = s.close().await;
     assert_eq!(Engine::recorded(&dir).unwrap(), live);

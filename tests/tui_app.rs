@@ -508,7 +508,7 @@ fn p_runs_step_4_and_its_result_is_shown() {
     assert!(a.step4_running);
     assert_eq!(a.focus, Pane::Step4);
     let summary = step4_of(&json);
-    assert_eq!(summary.status, "solved");
+    assert_eq!(summary.status, pddl_forge::plan::Status::Solved);
     a.update(Msg::Step4Finished {
         job: 1,
         summary: summary.clone(),

@@ -69,7 +69,9 @@ pub enum Verdict {
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlanSummary {
     pub planner: String,
-    pub status: String,
+    /// How step 4 ended (time limit, memory limit and cancel kept apart; older journals' `timeout`
+    /// reads as the time limit).
+    pub status: crate::plan::Status,
     pub message: String,
     pub plan: Vec<String>,
     pub seconds: f64,

@@ -84,7 +84,9 @@ impl RunReport {
             correction_iterations: s.iterations,
             completed: s.finished.as_ref().is_some_and(|(c, _)| *c),
             goal_reachable: plan.is_some_and(|p| p.goal_reachable),
-            plan_length: plan.filter(|p| p.status == "solved").map(|p| p.plan.len()),
+            plan_length: plan
+                .filter(|p| p.status == crate::plan::Status::Solved)
+                .map(|p| p.plan.len()),
             involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
             unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
             verdict: plan.map(|p| p.verdict.clone()),

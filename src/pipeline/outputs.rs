@@ -33,7 +33,9 @@ pub fn plan_missing(state: &RunState) -> Option<String> {
     }
     match state.plan_for_current() {
         None => Some("step 4 has not run on this model (press p)".into()),
-        Some(p) if p.status != "solved" => Some(format!("step 4 found no plan: {}", p.message)),
+        Some(p) if p.status != crate::plan::Status::Solved => {
+            Some(format!("step 4 found no plan: {}", p.message))
+        }
         Some(_) => None,
     }
 }
@@ -165,7 +167,7 @@ pub fn files(state: &RunState) -> Vec<(String, String)> {
         }
         if let Some(p) = state
             .plan_for_current()
-            .filter(|p| p.status == "solved" && cur.errors() == 0)
+            .filter(|p| p.status == crate::plan::Status::Solved && cur.errors() == 0)
         {
             files.push(("plan.txt".into(), plan_file(&p.plan)));
         }

@@ -558,7 +558,7 @@ impl RunState {
         {
             return Next::Call(Step::Feedback);
         }
-        let reason = if plan.status == "solved" {
+        let reason = if plan.status == crate::plan::Status::Solved {
             format!("consistent model; {} ({})", plan.verdict_text, plan.message)
         } else {
             format!("consistent model; no plan: {}", plan.message)

@@ -98,7 +98,7 @@ pub enum Outcome {
 /// every limit), `memory-limit`, `cancelled`, `unsupported`, `error`. Deserialisation accepts exactly
 /// these words; any other word becomes [`Status::Error`] (so a file written by a newer version with a
 /// word this one does not know still loads).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Status {
     #[serde(rename = "solved")]
     Solved,
@@ -113,6 +113,7 @@ pub enum Status {
     #[serde(rename = "unsupported")]
     Unsupported,
     #[serde(rename = "error", other)]
+    #[default]
     Error,
 }
 
@@ -328,12 +329,4 @@ pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
     let mut report = search::search(&task, &grounded, &mut guard);
     report.seconds = started.elapsed().as_secs_f64();
     report
-}
-
-/// Which planner step 4 uses (shared by the engine, the TUI and the CLI).
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub enum Planner {
-    Builtin,
-    /// The real Fast Downward, through its driver script.
-    FastDownward(std::path::PathBuf),
 }

@@ -65,7 +65,7 @@ pub fn files(app: &App) -> Vec<(String, String)> {
         ));
     }
     let summary = app.step4_summary();
-    if let Some(s) = summary.filter(|s| s.status == "solved") {
+    if let Some(s) = summary.filter(|s| s.status == crate::plan::Status::Solved) {
         files.push((
             "plan.txt".into(),
             format!(

@@ -6,7 +6,7 @@
 use super::{Engine, EngineError, Planner, Progress};
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::Step4Run;
-use crate::plan::{self, Limits};
+use crate::plan::{self, Limits, Status};
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
@@ -36,16 +36,13 @@ impl Job {
 }
 
 fn planner_label(p: &Planner) -> &'static str {
-    match p {
-        Planner::Builtin => "built-in",
-        Planner::FastDownward(_) => "fast-downward",
-    }
+    p.name()
 }
 
 fn stopped(planner: &str, fingerprint: &str, at: Option<usize>, message: &str) -> PlanSummary {
     PlanSummary {
         planner: planner.to_string(),
-        status: "cancelled".into(),
+        status: Status::Cancelled,
         message: message.to_string(),
         verdict_text: format!("step 4 did not finish: {message}"),
         fingerprint: fingerprint.to_string(),
@@ -156,7 +153,7 @@ impl Engine {
         }
         let mut summary = r.unwrap_or_else(|e| PlanSummary {
             planner: job.planner.clone(),
-            status: "error".into(),
+            status: Status::Error,
             message: format!("the planner crashed: {e}"),
             ..PlanSummary::default()
         });
@@ -169,60 +166,51 @@ impl Engine {
     }
 }
 
-/// Step 4 on a model: plan with the chosen planner, then the reachability analysis.
+/// Step 4 on a model — planning, validation and the reachability analysis over one grounding, all
+/// under `limits` ([`plan::step4`]) — as the journal's summary (not yet bound to a fingerprint).
 pub fn summarize(
     model: &crate::model::Model,
     planner: &Planner,
     limits: &Limits,
     dir: &Path,
 ) -> PlanSummary {
-    let report = match planner {
-        Planner::Builtin => plan::solve(model, limits),
-        Planner::FastDownward(driver) => {
-            let work = dir.join("fd");
-            let d = work.join("domain.pddl");
-            let p = work.join("problem.pddl");
-            let written = std::fs::create_dir_all(&work)
-                .and_then(|_| std::fs::write(&d, crate::pddl::compile_domain(model)))
-                .and_then(|_| std::fs::write(&p, crate::pddl::compile_problem(model)));
-            match written {
-                Ok(()) => plan::fast_downward::run(driver, &d, &p, limits),
-                Err(e) => {
-                    return PlanSummary {
-                        planner: "fast-downward".into(),
-                        status: "error".into(),
-                        message: format!("cannot write the PDDL for Fast Downward: {e}"),
-                        ..PlanSummary::default()
-                    }
-                }
-            }
-        }
-    };
-    let plan = report.outcome.plan();
-    let a = plan::analyze(model, plan);
-    PlanSummary {
-        planner: report.planner.clone(),
-        status: report.outcome.status().to_string(),
-        message: report.outcome.message(),
+    let r = plan::step4(model, planner, limits, dir);
+    let plan = r.outcome.plan();
+    let mut s = PlanSummary {
+        planner: r.planner.clone(),
+        status: r.outcome.status(),
+        message: r.outcome.message(),
         plan: plan
             .map(|p| p.steps.iter().map(ToString::to_string).collect())
             .unwrap_or_default(),
-        seconds: report.seconds + a.seconds,
-        verdict: serde_json::to_value(a.verdict)
-            .ok()
-            .and_then(|v| v.as_str().map(str::to_string))
-            .unwrap_or_default(),
-        verdict_text: a.verdict_text.clone(),
+        seconds: r.seconds,
         goal_reachable: plan.is_some(),
-        involved_actions_rate: a.involved_actions_rate,
-        unused_actions: a.unused_actions.clone(),
-        unreachable_actions: a
-            .unreachable_actions
-            .iter()
-            .map(|u| u.action.clone())
-            .collect(),
-        unreachable_goals: a.unreachable_goals.iter().map(|g| g.goal.clone()).collect(),
-        findings: a.diagnostics.clone(),
         ..PlanSummary::default()
+    };
+    match &r.analysis {
+        Some(a) => {
+            s.verdict = serde_json::to_value(a.verdict)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default();
+            s.verdict_text = a.verdict_text.clone();
+            s.involved_actions_rate = a.involved_actions_rate;
+            s.unused_actions = a.unused_actions.clone();
+            s.unreachable_actions = a
+                .unreachable_actions
+                .iter()
+                .map(|u| u.action.clone())
+                .collect();
+            s.unreachable_goals = a.unreachable_goals.iter().map(|g| g.goal.clone()).collect();
+            s.findings = a.diagnostics.clone();
+        }
+        None => {
+            let why = r.analysis_stopped.map_or("stopped", |st| st.as_str());
+            s.verdict_text = format!(
+                "no verdict: the analysis stopped ({why}: {})",
+                r.analysis_stop_message
+            );
+        }
     }
+    s
 }

@@ -16,8 +16,9 @@ fn content(app: &App) -> Option<(Vec<Line<'static>>, Option<Range<usize>>)> {
     let s = app.step4_summary()?;
     let mut lines: Vec<Line<'static>> = Vec::new();
     let mut selected = None;
-    let ok =
-        s.status == "solved" && s.unused_actions.is_empty() && s.unreachable_actions.is_empty();
+    let ok = s.status == crate::plan::Status::Solved
+        && s.unused_actions.is_empty()
+        && s.unreachable_actions.is_empty();
     lines.push(Line::from(vec![
         Span::styled("verdict: ", t.muted()),
         Span::styled(
