@@ -61,8 +61,7 @@ fn big_model(lines: usize) -> String {
 /// The big model opened, trimmed to exactly 1,000 diagnostics, the middle one selected.
 fn big_app() -> App {
     let mut a = app();
-    a.open_model(&big_model(5_000))
-        .expect("the big model reads");
+    open(&mut a, &big_model(5_000));
     let cur = a.local.as_mut().expect("opened");
     assert!(
         cur.diagnostics.len() >= 1_000,

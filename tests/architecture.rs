@@ -73,3 +73,32 @@ fn every_module_says_what_it_owns() {
         missing.join("\n")
     );
 }
+
+/// The app (state and update) never reaches into the view: geometry, the step-4 row model and the
+/// JSON line finder live beside it, and the view draws from what the app holds.
+#[test]
+fn the_app_does_not_import_the_view() {
+    let app_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/tui/app");
+    let mut files = Vec::new();
+    rust_files(&app_dir, &mut files);
+    assert!(
+        files.len() > 3,
+        "found too few files under {}",
+        app_dir.display()
+    );
+    let mut offenders = Vec::new();
+    for f in files {
+        let text = std::fs::read_to_string(&f).expect("read source");
+        for (n, line) in text.lines().enumerate() {
+            let code = line.split("//").next().unwrap_or("");
+            if code.contains("view::") || code.contains("use super::super::view") {
+                offenders.push(format!("{}:{}: {}", f.display(), n + 1, line.trim()));
+            }
+        }
+    }
+    assert!(
+        offenders.is_empty(),
+        "src/tui/app/ imports the view:\n{}",
+        offenders.join("\n")
+    );
+}

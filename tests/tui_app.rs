@@ -386,7 +386,7 @@ fn brackets_without_iterations_say_so() {
 #[test]
 fn the_filter_cycles_all_errors_warnings() {
     let mut a = app();
-    a.open_model(&broken_with_warnings()).unwrap();
+    open(&mut a, &broken_with_warnings());
     a.update(key('3'));
     assert_eq!(a.focus, Pane::Diagnostics);
     let all = a.filtered_diagnostics().len();
@@ -414,7 +414,7 @@ fn the_filter_cycles_all_errors_warnings() {
 #[test]
 fn enter_jumps_to_the_diagnostics_place_in_the_model() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(key('3'));
     let target = a
         .filtered_diagnostics()
@@ -451,7 +451,7 @@ fn enter_jumps_to_the_diagnostics_place_in_the_model() {
 #[test]
 fn selection_stays_within_the_list() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(key('3'));
     let n = a.filtered_diagnostics().len();
     a.update(code(KeyCode::Up));
@@ -465,7 +465,7 @@ fn selection_stays_within_the_list() {
 #[test]
 fn shift_f_applies_the_deterministic_repairs() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     let before = a.current().unwrap().errors();
     let old_json = a.current().unwrap().json.clone();
     a.update(key('3'));
@@ -483,7 +483,7 @@ fn shift_f_applies_the_deterministic_repairs() {
 #[test]
 fn shift_f_on_a_clean_model_says_nothing_applies() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('3'));
     a.update(key('F'));
     assert_eq!(a.notice.as_deref(), Some("no deterministic repair applies"));
@@ -494,7 +494,7 @@ fn shift_f_on_a_clean_model_says_nothing_applies() {
 #[test]
 fn p_runs_step_4_and_its_result_is_shown() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     let json = a.current().unwrap().json.clone();
     let fx = a.update(key('p'));
     assert_eq!(
@@ -522,10 +522,20 @@ fn p_runs_step_4_and_its_result_is_shown() {
 #[test]
 fn a_stale_step_4_result_is_dropped() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('p'));
     let fx = a.update(key('p'));
-    assert!(matches!(fx.as_slice(), [Effect::RunStep4 { job: 2, .. }]));
+    // One job at a time: the second cancels the first.
+    assert!(
+        matches!(
+            fx.as_slice(),
+            [
+                Effect::CancelStep4 { job: 1 },
+                Effect::RunStep4 { job: 2, .. }
+            ]
+        ),
+        "{fx:?}"
+    );
     let mut stale = step4_of(CLEAN);
     stale.message = "stale".into();
     a.update(Msg::Step4Finished {
@@ -543,9 +553,63 @@ fn a_stale_step_4_result_is_dropped() {
 }
 
 #[test]
+fn esc_in_the_step_4_pane_cancels_the_running_planner() {
+    let mut a = app();
+    open(&mut a, CLEAN);
+    a.update(key('p'));
+    assert_eq!(a.focus, Pane::Step4);
+    assert_eq!(
+        a.update(code(KeyCode::Esc)),
+        vec![Effect::CancelStep4 { job: 1 }]
+    );
+    assert!(!a.step4_running);
+    assert_eq!(a.notice.as_deref(), Some("step 4 cancelled"));
+    // The cancelled job's result (whatever it says) is dropped.
+    a.update(Msg::Step4Finished {
+        job: 1,
+        summary: step4_of(CLEAN),
+    });
+    assert!(a.step4.is_none());
+    // Nothing runs now: Esc has nothing to cancel.
+    assert!(a.update(code(KeyCode::Esc)).is_empty());
+    assert_eq!(a.notice.as_deref(), Some("step 4 is not running"));
+}
+
+#[test]
+fn quit_cancels_a_running_step_4() {
+    let mut a = app();
+    open(&mut a, CLEAN);
+    a.update(key('p'));
+    assert_eq!(
+        a.update(key('q')),
+        vec![Effect::CancelStep4 { job: 1 }, Effect::Quit]
+    );
+    assert!(a.quit);
+    // While a run goes on too (a correction of the opened model), the quit question cancels both.
+    let mut b = app();
+    open(&mut b, CLEAN);
+    b.update(key('p'));
+    assert!(matches!(
+        b.update(key('c')).as_slice(),
+        [Effect::StartFromModel { .. }]
+    ));
+    assert!(b.running && b.step4_running);
+    b.update(key('q'));
+    assert!(matches!(b.overlay, Some(Overlay::ConfirmQuit)));
+    assert_eq!(
+        b.update(key('y')),
+        vec![
+            Effect::CancelRun,
+            Effect::CancelStep4 { job: 1 },
+            Effect::Quit
+        ]
+    );
+}
+
+#[test]
 fn step_4_needs_a_consistent_model() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     assert!(a.update(key('p')).is_empty());
     assert!(a.notice.clone().unwrap_or_default().contains("error(s)"));
     assert!(!a.step4_running);
@@ -554,7 +618,7 @@ fn step_4_needs_a_consistent_model() {
 #[test]
 fn fast_downward_is_refused_when_not_found() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     assert!(a.update(key('P')).is_empty());
     assert!(a
         .notice
@@ -566,7 +630,7 @@ fn fast_downward_is_refused_when_not_found() {
 #[test]
 fn right_steps_through_the_plan_with_the_state_after_each_action() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('p'));
     let summary = step4_of(&a.current().unwrap().json);
     let n = summary.plan.len();
@@ -663,7 +727,7 @@ fn a_step_selected_in_a_big_terminal_stays_visible_after_shrinking_it() {
 
 fn app_ready_to_export() -> pddl_forge::tui::app::App {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('p'));
     let s = step4_of(&a.current().unwrap().json);
     a.update(Msg::Step4Finished { job: 1, summary: s });
@@ -749,7 +813,7 @@ fn any_other_key_on_the_overwrite_question_means_no() {
 #[test]
 fn a_broken_model_exports_without_pddl() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(key('x'));
     let fx = a.update(code(KeyCode::Enter));
     let [Effect::Export(files)] = fx.as_slice() else {
@@ -855,7 +919,7 @@ fn quit_when_idle_quits_at_once() {
 #[test]
 fn help_lists_every_binding_with_its_description() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('?'));
     assert!(matches!(a.overlay, Some(Overlay::Help { .. })));
     // Tall enough for the whole table.
@@ -898,7 +962,7 @@ fn help_lists_every_binding_with_its_description() {
 #[test]
 fn help_scrolls_and_closes() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('?'));
     let top = render(&a, 100, 24);
     a.update(code(KeyCode::Down));
@@ -925,7 +989,7 @@ fn click(col: u16, row: u16) -> Msg {
 #[test]
 fn a_click_focuses_the_pane_under_it() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
     let rects = a.pane_rects(Rect::new(0, 0, 160, 47));
     for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
@@ -943,7 +1007,7 @@ fn a_click_focuses_the_pane_under_it() {
 #[test]
 fn with_the_mouse_off_a_click_does_nothing() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
     assert_eq!(a.update(key('m')), vec![Effect::SetMouse(false)]);
     let r = a.pane_rects(Rect::new(0, 0, 160, 47))[2];
@@ -958,7 +1022,7 @@ fn with_the_mouse_off_a_click_does_nothing() {
 #[test]
 fn the_mouse_wheel_scrolls_the_pane_under_it() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(Msg::Resized(160, 48));
     let r = a.pane_rects(Rect::new(0, 0, 160, 47))[Pane::Diagnostics.index()];
     a.update(Msg::Mouse(MouseEvent {
@@ -975,10 +1039,102 @@ fn the_mouse_wheel_scrolls_the_pane_under_it() {
 fn the_status_line_time_stays_zero_without_a_clock() {
     // Snapshots rely on this: `elapsed` only moves on Tick with a started clock.
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    a.update(Msg::Tick);
+    open(&mut a, CLEAN);
+    a.update(Msg::Tick(std::time::Instant::now()));
     assert_eq!(a.elapsed, std::time::Duration::ZERO);
     assert!(render(&a, 120, 30).contains("00:00"));
+}
+
+// ---------- the clock and the shell's messages ----------
+
+#[test]
+fn elapsed_time_is_the_last_tick_minus_the_start() {
+    let t0 = std::time::Instant::now();
+    let at = |s: u64| Msg::Tick(t0 + std::time::Duration::from_secs(s));
+    let mut a = app();
+    a.update(at(0));
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.started, Some(t0));
+    a.update(at(65));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
+    assert!(render(&a, 120, 30).contains("01:05"));
+    // The run ends: the clock stops there.
+    a.update(Msg::RunEnded(Err("stopped".into())));
+    a.update(at(200));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
+}
+
+#[test]
+fn a_run_started_before_any_tick_is_timed_from_the_first() {
+    let t0 = std::time::Instant::now();
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.started, None);
+    a.update(Msg::Tick(t0));
+    assert_eq!(a.started, Some(t0));
+    a.update(Msg::Tick(t0 + std::time::Duration::from_secs(3)));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(3));
+}
+
+#[test]
+fn the_start_flags_arrive_as_messages() {
+    // --goal / --scenario: as Enter on the start screen.
+    let mut a = app();
+    let fx = a.update(Msg::StartRun {
+        goal: "Stack blocks".into(),
+        scenario: None,
+    });
+    assert_eq!(
+        fx,
+        vec![Effect::StartRun {
+            goal: "Stack blocks".into(),
+            scenario: None
+        }]
+    );
+    assert_eq!(a.screen, Screen::Main);
+    assert!(a.running);
+    // --resume: the shell is asked to resume the session.
+    let mut b = app();
+    let dir = std::path::PathBuf::from("/tmp/some-session");
+    assert_eq!(
+        b.update(Msg::Resume(dir.clone())),
+        vec![Effect::Resume(dir)]
+    );
+    assert_eq!(b.screen, Screen::Main);
+    assert!(b.running);
+    // --open with something that is no model: said on the start screen.
+    let mut c = app();
+    assert!(c.update(Msg::OpenModel("{ not json".into())).is_empty());
+    assert_eq!(c.screen, Screen::Start);
+    assert!(c
+        .notice
+        .clone()
+        .unwrap_or_default()
+        .starts_with("cannot open the model: "));
+}
+
+#[test]
+fn a_started_session_and_a_failed_start_are_messages() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    let ev = gripper_events();
+    let mut state = pddl_forge::pipeline::RunState::default();
+    state.apply(&ev[0]);
+    a.update(Msg::SessionStarted {
+        dir: "/tmp/sessions/1-gripper".into(),
+        state: Box::new(state.clone()),
+    });
+    assert_eq!(a.run, state);
+    assert_eq!(
+        a.notice.as_deref(),
+        Some("session: /tmp/sessions/1-gripper")
+    );
+    assert!(a.running);
+    let mut b = app();
+    b.update(code(KeyCode::Enter));
+    b.update(Msg::StartFailed("no API key".into()));
+    assert!(!b.running);
+    assert_eq!(b.notice.as_deref(), Some("cannot start: no API key"));
 }
 
 // ---------- found bugs (ignored until src/tui is fixed; see the report) ----------
@@ -1011,7 +1167,7 @@ fn the_selected_diagnostic_is_always_on_screen() {
 #[test]
 fn end_on_the_model_pane_shows_the_last_line() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('2'));
     a.update(code(KeyCode::End));
     let screen = render(&a, 160, 48);

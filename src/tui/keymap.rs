@@ -52,6 +52,7 @@ pub enum Action {
     StartCorrection,
     StepPrev,
     StepNext,
+    CancelStep4,
     FilterSeverity,
     JumpToLocation,
     ApplyRepairs,
@@ -345,6 +346,14 @@ pub static BINDINGS: &[Binding] = &[
         "step through the plan: the state after each action",
     ),
     b(C::Step4, K::Right, N, A::StepNext, "", ""),
+    b(
+        C::Step4,
+        K::Esc,
+        N,
+        A::CancelStep4,
+        "Esc",
+        "cancel the running planner",
+    ),
     b(
         C::Review,
         K::Char('a'),

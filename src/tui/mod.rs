@@ -1,14 +1,21 @@
 //! The interactive TUI (ratatui + crossterm + tui-textarea): a thin shell around `App::update`.
 //! This file owns the terminal (raw mode, alternate screen, mouse, panic restore, Ctrl-Z) and runs
-//! effects: engine runs as tokio tasks, step 4 in `spawn_blocking`, exports. The UI never blocks.
+//! effects: engine runs as tokio tasks, step 4 in `spawn_blocking` with a cancel flag, exports. It
+//! never writes into `App`: what it learns (a tick, a key, a started session, the start flags) goes in
+//! as a `Msg` through `App::update`, and it performs the effects that come back. The UI never blocks,
+//! and quitting never waits for a planner.
 
 pub mod app;
 pub mod editor;
 pub mod export;
+pub mod geometry;
+pub mod json_lines;
 pub mod keymap;
 pub mod msg;
+pub mod step4_rows;
 pub mod theme;
 pub mod view;
+pub mod wrap;
 
 use crate::pipeline::engine::summarize;
 use crate::pipeline::{Backend, Decision, Engine, EngineOptions, Planner, Review};
@@ -24,7 +31,7 @@ use std::io::{stdout, IsTerminal};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, oneshot};
 use tokio_util::sync::CancellationToken;
 
@@ -81,6 +88,9 @@ pub fn run(start: TuiStart) -> anyhow::Result<u8> {
     enter_terminal(start.app.mouse)?;
     let result = rt.block_on(main_loop(start));
     restore_terminal();
+    // Cancelled jobs get a moment to stop (Fast Downward's process group is killed on cancel), but
+    // the exit never waits for a planner: whatever still runs is left behind.
+    rt.shutdown_timeout(Duration::from_millis(500));
     result
 }
 
@@ -91,6 +101,8 @@ struct Shell {
     sessions: PathBuf,
     reply: Arc<Mutex<Option<oneshot::Sender<Decision>>>>,
     cancel: Option<CancellationToken>,
+    /// The cancel flag of each step-4 job still running, by job id.
+    step4: Vec<(u64, Arc<AtomicBool>)>,
     input_paused: Arc<AtomicBool>,
 }
 
@@ -104,7 +116,7 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         let mut iv = tokio::time::interval(Duration::from_millis(120));
         loop {
             iv.tick().await;
-            if ticker.send(Msg::Tick).is_err() {
+            if ticker.send(Msg::Tick(Instant::now())).is_err() {
                 break;
             }
         }
@@ -116,24 +128,27 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         sessions: start.sessions,
         reply: Arc::new(Mutex::new(None)),
         cancel: None,
+        step4: Vec::new(),
         input_paused,
     };
     let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
+    // What the flags ask for goes in as messages, like everything else.
+    let mut first = Vec::new();
     if let Ok((w, h)) = terminal::size() {
-        app.update(Msg::Resized(w, h));
+        first.push(Msg::Resized(w, h));
     }
-    if let Some(text) = &start.open {
-        if let Err(e) = app.open_model(text) {
-            app.notice = Some(format!("cannot open the model: {e}"));
-        }
+    if let Some(text) = start.open {
+        first.push(Msg::OpenModel(text));
     }
-    if let Some(dir) = &start.resume {
-        shell.resume(&mut app, dir)?;
+    if let Some(dir) = start.resume {
+        first.push(Msg::Resume(dir));
     } else if let Some((goal, scenario)) = start.run {
-        app.screen = app::Screen::Main;
-        app.running = true;
-        app.started = Some(std::time::Instant::now());
-        shell.perform(&mut app, Effect::StartRun { goal, scenario }, &mut terminal)?;
+        first.push(Msg::StartRun { goal, scenario });
+    }
+    for m in first {
+        for e in app.update(m) {
+            shell.perform(&app, e, &mut terminal)?;
+        }
     }
     loop {
         terminal.draw(|f| view::render(&app, f))?;
@@ -147,16 +162,14 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         }
         for m in batch {
             for e in app.update(m) {
-                shell.perform(&mut app, e, &mut terminal)?;
+                shell.perform(&app, e, &mut terminal)?;
             }
         }
         if app.quit {
             break;
         }
     }
-    if let Some(c) = &shell.cancel {
-        c.cancel();
-    }
+    shell.cancel_all();
     Ok(0)
 }
 
@@ -211,7 +224,12 @@ impl Shell {
         dir
     }
 
-    fn spawn_engine(&mut self, app: &mut App, engine: Engine) {
+    /// Tells the app the session started (before anything the engine reports), then runs the engine.
+    fn spawn_engine(&mut self, engine: Engine) {
+        let _ = self.tx.send(Msg::SessionStarted {
+            dir: engine.dir().to_path_buf(),
+            state: Box::new(engine.state().clone()),
+        });
         let (ptx, mut prx) = mpsc::unbounded_channel();
         let (rtx, mut rrx) = mpsc::unbounded_channel::<crate::pipeline::ReviewRequest>();
         let cancel = CancellationToken::new();
@@ -241,39 +259,34 @@ impl Shell {
             }
         });
         let tx = self.tx.clone();
-        app.notice = Some(format!("session: {}", engine.dir().display()));
         tokio::spawn(async move {
             let r = engine.run().await.map_err(|e| e.to_string());
             let _ = tx.send(Msg::RunEnded(r));
         });
     }
 
-    /// Runs a freshly started engine, or says on screen why it could not start.
-    fn launch(&mut self, app: &mut App, started: anyhow::Result<Engine>) {
+    /// Runs a freshly started engine, or tells the app why it could not start.
+    fn launch(&mut self, started: anyhow::Result<Engine>) {
         match started {
-            Ok(engine) => {
-                app.run = engine.state().clone();
-                self.spawn_engine(app, engine);
-            }
+            Ok(engine) => self.spawn_engine(engine),
             Err(err) => {
-                app.running = false;
-                app.notice = Some(format!("cannot start: {err}"));
+                let _ = self.tx.send(Msg::StartFailed(err.to_string()));
             }
         }
     }
 
-    fn resume(&mut self, app: &mut App, dir: &std::path::Path) -> anyhow::Result<()> {
-        let backend = (self.backend)(None).map_err(anyhow::Error::msg)?;
-        let engine = Engine::resume(dir, backend, self.engine.clone())?;
-        app.run = engine.state().clone();
-        app.screen = app::Screen::Main;
-        app.running = true;
-        app.started = Some(std::time::Instant::now());
-        self.spawn_engine(app, engine);
-        Ok(())
+    /// Stops whatever still runs: the engine and every step-4 job.
+    fn cancel_all(&mut self) {
+        if let Some(c) = &self.cancel {
+            c.cancel();
+        }
+        for (_, flag) in self.step4.drain(..) {
+            flag.store(true, Ordering::Relaxed);
+        }
     }
 
-    fn perform(&mut self, app: &mut App, e: Effect, terminal: &mut Term) -> anyhow::Result<()> {
+    /// Performs one effect. The app is only read (for the mouse setting on resume from Ctrl-Z).
+    fn perform(&mut self, app: &App, e: Effect, terminal: &mut Term) -> anyhow::Result<()> {
         match e {
             Effect::Quit => {}
             Effect::CancelRun => {
@@ -294,7 +307,7 @@ impl Shell {
                             scenario.as_deref(),
                         )?)
                     });
-                self.launch(app, started);
+                self.launch(started);
             }
             Effect::StartFromModel { json } => {
                 let dir = self.session_dir("model");
@@ -306,7 +319,12 @@ impl Shell {
                         e.open_model(&json)?;
                         Ok(e)
                     });
-                self.launch(app, started);
+                self.launch(started);
+            }
+            Effect::Resume(dir) => {
+                let backend = (self.backend)(None).map_err(anyhow::Error::msg)?;
+                let engine = Engine::resume(&dir, backend, self.engine.clone())?;
+                self.spawn_engine(engine);
             }
             Effect::Decide(d) => {
                 let sender = self.reply.lock().ok().and_then(|mut s| s.take());
@@ -323,7 +341,14 @@ impl Shell {
                     (true, Some(d)) => Planner::FastDownward(d),
                     _ => Planner::Builtin,
                 };
-                let timeout = self.engine.plan_timeout;
+                // A finished job has dropped its limits: only this list still holds its flag.
+                self.step4.retain(|(_, flag)| Arc::strong_count(flag) > 1);
+                let cancel = Arc::new(AtomicBool::new(false));
+                self.step4.push((job, cancel.clone()));
+                let limits = Limits {
+                    cancel: Some(cancel),
+                    ..Limits::standard(self.engine.plan_timeout)
+                };
                 let tx = self.tx.clone();
                 tokio::task::spawn_blocking(move || {
                     let Some(model) = crate::model::read_model(&json).model else {
@@ -334,8 +359,16 @@ impl Shell {
                         .as_ref()
                         .map(|d| d.path().to_path_buf())
                         .unwrap_or_else(std::env::temp_dir);
-                    let summary = summarize(&model, &planner, &Limits::standard(timeout), &work);
+                    let summary = summarize(&model, &planner, &limits, &work);
                     let _ = tx.send(Msg::Step4Finished { job, summary });
+                });
+            }
+            Effect::CancelStep4 { job } => {
+                self.step4.retain(|(j, flag)| {
+                    if *j == job {
+                        flag.store(true, Ordering::Relaxed);
+                    }
+                    *j != job
                 });
             }
             Effect::Export(files) => {

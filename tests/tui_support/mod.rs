@@ -63,6 +63,15 @@ pub fn app() -> App {
     App::new(opts(), Theme::default())
 }
 
+/// Opens a model as `--open` does, through `App::update`; panics when it cannot be opened.
+pub fn open(app: &mut App, json: &str) {
+    let fx = app.update(Msg::OpenModel(json.to_string()));
+    assert!(fx.is_empty(), "opening a model asked for effects: {fx:?}");
+    let notice = app.notice.clone().unwrap_or_default();
+    assert!(!notice.starts_with("cannot open"), "{notice}");
+    assert_eq!(app.screen, pddl_forge::tui::app::Screen::Main);
+}
+
 /// Types each character of `text` as a key press; returns every effect.
 pub fn type_text(app: &mut App, text: &str) -> Vec<pddl_forge::tui::msg::Effect> {
     text.chars().flat_map(|c| app.update(key(c))).collect()

@@ -1,30 +1,6 @@
-//! Where the panes go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
+//! Placing overlays: a centred rectangle. (The pane grid is `crate::tui::geometry`.)
 
-use crate::tui::app::Pane;
-use ratatui::layout::{Constraint, Direction, Layout, Rect};
-
-/// The four pane rectangles in `Pane::ALL` order; a zoomed pane takes the whole area, others get
-/// an empty rectangle.
-pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; 4] {
-    if let Some(z) = zoom {
-        let mut r = [Rect::default(); 4];
-        r[z.index()] = area;
-        return r;
-    }
-    let rows = Layout::default()
-        .direction(Direction::Vertical)
-        .constraints([Constraint::Percentage(50), Constraint::Percentage(50)])
-        .split(area);
-    let top = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Percentage(40), Constraint::Percentage(60)])
-        .split(rows[0]);
-    let bottom = Layout::default()
-        .direction(Direction::Horizontal)
-        .constraints([Constraint::Percentage(55), Constraint::Percentage(45)])
-        .split(rows[1]);
-    [top[0], top[1], bottom[0], bottom[1]]
-}
+use ratatui::layout::Rect;
 
 /// A centred rectangle of at most `w` x `h` inside `area`.
 pub fn centered(area: Rect, w: u16, h: u16) -> Rect {

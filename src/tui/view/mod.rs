@@ -13,6 +13,7 @@ pub mod step4;
 
 use super::app::{App, Pane, Screen, MIN_HEIGHT, MIN_WIDTH};
 use super::theme::Theme;
+use super::wrap::{wrap, StyledLine};
 use ratatui::layout::Rect;
 use ratatui::text::Line;
 use ratatui::widgets::{Block, Borders, Paragraph, Wrap};
@@ -20,62 +21,33 @@ use ratatui::Frame;
 
 /// Word-wraps lines into rows of at most `width` display columns (styles kept), so a caller knows
 /// exactly which row each line starts on (a wrapping Paragraph would hide that). Returns the rows and
-/// the first row of every input line.
+/// the first row of every input line. The wrapping itself is `crate::tui::wrap`.
 pub fn wrap_rows(lines: Vec<Line<'static>>, width: u16) -> (Vec<Line<'static>>, Vec<usize>) {
-    use ratatui::style::Style;
     use ratatui::text::Span;
-    use unicode_width::UnicodeWidthChar;
-    let width = width.max(1) as usize;
-    let to_line = |cells: &[(char, Style)], style: Style| -> Line<'static> {
-        let mut spans: Vec<Span<'static>> = Vec::new();
-        let mut buf = String::new();
-        let mut cur: Option<Style> = None;
-        for &(c, st) in cells {
-            if cur != Some(st) {
-                if let Some(prev) = cur {
-                    spans.push(Span::styled(std::mem::take(&mut buf), prev));
-                }
-                cur = Some(st);
-            }
-            buf.push(c);
-        }
-        if let Some(prev) = cur {
-            spans.push(Span::styled(buf, prev));
-        }
-        Line::from(spans).style(style)
-    };
-    let mut rows = Vec::new();
-    let mut first_row = Vec::with_capacity(lines.len());
-    for line in lines {
-        first_row.push(rows.len());
-        let style = line.style;
-        let cells: Vec<(char, Style)> = line
-            .spans
-            .iter()
-            .flat_map(|sp| sp.content.chars().map(move |c| (c, sp.style)))
-            .collect();
-        let mut row: Vec<(char, Style)> = Vec::new();
-        let mut used = 0;
-        for cell in cells {
-            let w = cell.0.width().unwrap_or(0);
-            if used + w > width && used > 0 {
-                // Break after the last space of the row when there is one, else mid-word.
-                let cut = row
-                    .iter()
-                    .rposition(|(c, _)| *c == ' ')
-                    .filter(|&i| i > 0)
-                    .map(|i| i + 1)
-                    .unwrap_or(row.len());
-                let rest: Vec<(char, Style)> = row.split_off(cut);
-                rows.push(to_line(&row, style));
-                row = rest;
-                used = row.iter().map(|(c, _)| c.width().unwrap_or(0)).sum();
-            }
-            row.push(cell);
-            used += w;
-        }
-        rows.push(to_line(&row, style));
-    }
+    let lines = lines
+        .into_iter()
+        .map(|l| StyledLine {
+            style: l.style,
+            spans: l
+                .spans
+                .into_iter()
+                .map(|s| (s.style, s.content.into_owned()))
+                .collect(),
+        })
+        .collect();
+    let (rows, first_row) = wrap(lines, width);
+    let rows = rows
+        .into_iter()
+        .map(|r| {
+            Line::from(
+                r.spans
+                    .into_iter()
+                    .map(|(st, text)| Span::styled(text, st))
+                    .collect::<Vec<_>>(),
+            )
+            .style(r.style)
+        })
+        .collect();
     (rows, first_row)
 }
 

@@ -1,0 +1,94 @@
+//! The editor overlay: opening it on the model, the textual plan or a proposal, and its keys
+//! (re-check, submit only what parses, leave).
+
+use super::{App, Overlay};
+use crate::pipeline::{Decision, Pending};
+use crate::tui::editor::{EditTarget, Editor};
+use crate::tui::keymap::{lookup, Action, Context};
+use crate::tui::msg::Effect;
+use crossterm::event::KeyEvent;
+
+impl App {
+    pub(super) fn open_editor(&mut self, target: EditTarget) {
+        let text = match target {
+            EditTarget::PlanText => {
+                match &self.run.pending {
+                    Some(Pending::PlanText(t)) if self.review_waiting => t.clone(),
+                    _ => {
+                        self.notice = Some("the textual plan can be edited while it waits for review, before step 2".into());
+                        return;
+                    }
+                }
+            }
+            EditTarget::Model => match self.current() {
+                Some(c) if !self.running || self.review_waiting => c.json.clone(),
+                Some(_) => {
+                    self.notice =
+                        Some("the engine is working; edit when it waits for a review".into());
+                    return;
+                }
+                None => return,
+            },
+            EditTarget::Proposal => match &self.run.pending {
+                Some(Pending::Model { current, .. }) => current.json.clone(),
+                _ => return,
+            },
+        };
+        self.overlay = Some(Overlay::Editor(Box::new(Editor::new(target, &text))));
+    }
+
+    pub(super) fn on_editor_key(&mut self, mut ed: Box<Editor>, k: KeyEvent) -> Vec<Effect> {
+        match lookup(&[Context::Editor], &k) {
+            Some(Action::Close) => {
+                if ed.target != EditTarget::Model && self.review_waiting {
+                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                }
+                Vec::new()
+            }
+            Some(Action::Recheck) => {
+                ed.recheck();
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
+            Some(Action::Submit) => {
+                ed.recheck();
+                let text = ed.text();
+                match ed.target {
+                    EditTarget::PlanText => {
+                        self.review_waiting = false;
+                        vec![Effect::Decide(Decision::Replace(text))]
+                    }
+                    _ if !ed.parses => {
+                        ed.message = Some(
+                            "the model does not parse yet; fix the errors marked below".into(),
+                        );
+                        self.overlay = Some(Overlay::Editor(ed));
+                        Vec::new()
+                    }
+                    EditTarget::Proposal => {
+                        self.review_waiting = false;
+                        vec![Effect::Decide(Decision::Replace(text))]
+                    }
+                    EditTarget::Model if self.review_waiting => {
+                        self.review_waiting = false;
+                        vec![Effect::Decide(Decision::Replace(text))]
+                    }
+                    EditTarget::Model => {
+                        if let Err(e) = self.open_model(&text) {
+                            self.notice = Some(e);
+                        } else {
+                            self.step4 = None;
+                            self.notice = Some("edited model checked and kept".into());
+                        }
+                        Vec::new()
+                    }
+                }
+            }
+            _ => {
+                ed.input(k);
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
+        }
+    }
+}

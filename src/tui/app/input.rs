@@ -1,0 +1,129 @@
+//! The one-line inputs (a note for "ask again", a goal of one's own) and the export dialog: its
+//! keys, the export effect and its result.
+
+use super::{App, InputPurpose, Overlay};
+use crate::pipeline::Decision;
+use crate::tui::msg::{Effect, ExportError, ExportFiles};
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use std::path::PathBuf;
+
+impl App {
+    pub(super) fn on_input_key(
+        &mut self,
+        purpose: InputPurpose,
+        mut text: String,
+        k: KeyEvent,
+    ) -> Vec<Effect> {
+        match k.code {
+            KeyCode::Esc => {
+                if purpose == InputPurpose::Note {
+                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                }
+                Vec::new()
+            }
+            KeyCode::Enter => match purpose {
+                InputPurpose::Note => {
+                    self.review_waiting = false;
+                    let note = (!text.trim().is_empty()).then(|| text.trim().to_string());
+                    vec![Effect::Decide(Decision::Reject {
+                        note,
+                        ask_again: true,
+                    })]
+                }
+                InputPurpose::Goal if text.trim().is_empty() => {
+                    self.overlay = Some(Overlay::Input { purpose, text });
+                    Vec::new()
+                }
+                InputPurpose::Goal => self.start_run(text.trim().to_string(), None),
+            },
+            KeyCode::Backspace => {
+                text.pop();
+                self.overlay = Some(Overlay::Input { purpose, text });
+                Vec::new()
+            }
+            KeyCode::Char(c) if !k.modifiers.contains(KeyModifiers::CONTROL) => {
+                if text.len() < 4000 {
+                    text.push(c);
+                }
+                self.overlay = Some(Overlay::Input { purpose, text });
+                Vec::new()
+            }
+            _ => {
+                self.overlay = Some(Overlay::Input { purpose, text });
+                Vec::new()
+            }
+        }
+    }
+
+    pub(super) fn open_export(&mut self) {
+        if self.current().is_none() {
+            self.notice = Some("nothing to export yet".into());
+            return;
+        }
+        self.overlay = Some(Overlay::Export {
+            dir: self.opts.export_dir.display().to_string(),
+            exists: Vec::new(),
+        });
+    }
+
+    pub(super) fn on_export_key(
+        &mut self,
+        mut dir: String,
+        exists: Vec<String>,
+        k: KeyEvent,
+    ) -> Vec<Effect> {
+        match k.code {
+            KeyCode::Esc => Vec::new(),
+            KeyCode::Char('y') if !exists.is_empty() => self.export(dir, true),
+            KeyCode::Enter if exists.is_empty() => self.export(dir, false),
+            KeyCode::Backspace if exists.is_empty() => {
+                dir.pop();
+                self.overlay = Some(Overlay::Export { dir, exists });
+                Vec::new()
+            }
+            KeyCode::Char(c)
+                if exists.is_empty() && !k.modifiers.contains(KeyModifiers::CONTROL) =>
+            {
+                dir.push(c);
+                self.overlay = Some(Overlay::Export { dir, exists });
+                Vec::new()
+            }
+            _ => {
+                // Any other key on the overwrite question means no.
+                self.overlay = Some(Overlay::Export {
+                    dir,
+                    exists: Vec::new(),
+                });
+                Vec::new()
+            }
+        }
+    }
+
+    fn export(&mut self, dir: String, overwrite: bool) -> Vec<Effect> {
+        let files = crate::tui::export::files(self);
+        self.overlay = Some(Overlay::Export {
+            dir: dir.clone(),
+            exists: Vec::new(),
+        });
+        vec![Effect::Export(ExportFiles {
+            dir: PathBuf::from(dir),
+            overwrite,
+            files,
+        })]
+    }
+
+    pub(super) fn on_exported(&mut self, r: Result<String, ExportError>) {
+        match r {
+            Ok(dir) => {
+                self.overlay = None;
+                self.notice = Some(format!("exported to {dir}"));
+            }
+            Err(ExportError::Exists(files)) => {
+                if let Some(Overlay::Export { exists, .. }) = &mut self.overlay {
+                    *exists = files;
+                }
+            }
+            Err(ExportError::Failed(e)) => self.notice = Some(format!("export failed: {e}")),
+        }
+    }
+}

@@ -1,0 +1,211 @@
+//! Key dispatch: which keymap contexts apply, which overlay a key goes to, the quit question, and
+//! what each action of the start and main screens does (handing off to the file that owns it).
+
+use super::{App, Filter, InputPurpose, Overlay, Pane, Screen};
+use crate::pipeline::scenario::SCENARIOS;
+use crate::pipeline::Decision;
+use crate::tui::editor::EditTarget;
+use crate::tui::keymap::{lookup, Action, Context};
+use crate::tui::msg::Effect;
+use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+
+impl App {
+    fn contexts(&self) -> Vec<Context> {
+        let mut c = Vec::new();
+        match self.screen {
+            Screen::Start => c.push(Context::Start),
+            Screen::Main => {
+                match self.focus {
+                    Pane::Diagnostics => c.push(Context::Diagnostics),
+                    Pane::Step4 => c.push(Context::Step4),
+                    _ => {}
+                }
+                c.push(Context::Global);
+            }
+        }
+        if self.screen == Screen::Start {
+            c.push(Context::Global);
+        }
+        c
+    }
+
+    pub(super) fn on_key(&mut self, k: KeyEvent) -> Vec<Effect> {
+        let ctrl_c = k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
+        // Ctrl-C leaves any dialog (but the editor, whose text would be lost) for the quit question.
+        if ctrl_c
+            && matches!(
+                self.overlay,
+                Some(Overlay::Review { .. } | Overlay::Export { .. } | Overlay::Input { .. })
+            )
+        {
+            self.overlay = None;
+            return self.ask_quit();
+        }
+        match self.overlay.take() {
+            Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
+            Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
+            Some(Overlay::Review { scroll }) => return self.on_review_key(scroll, k),
+            Some(Overlay::Export { dir, exists }) => return self.on_export_key(dir, exists, k),
+            Some(Overlay::ConfirmQuit) => {
+                return match k.code {
+                    KeyCode::Char('y') | KeyCode::Char('q') => {
+                        self.quit_now(vec![Effect::CancelRun])
+                    }
+                    _ => Vec::new(),
+                }
+            }
+            Some(Overlay::Help { scroll }) => {
+                match lookup(&[Context::Global], &k) {
+                    Some(Action::Down) => {
+                        self.overlay = Some(Overlay::Help {
+                            scroll: scroll.saturating_add(1),
+                        })
+                    }
+                    Some(Action::Up) => {
+                        self.overlay = Some(Overlay::Help {
+                            scroll: scroll.saturating_sub(1),
+                        })
+                    }
+                    Some(Action::Quit) if k.modifiers.contains(KeyModifiers::CONTROL) => {
+                        return self.ask_quit()
+                    }
+                    _ => {}
+                }
+                return Vec::new();
+            }
+            None => {}
+        }
+        let Some(action) = lookup(&self.contexts(), &k) else {
+            return Vec::new();
+        };
+        self.on_action(action)
+    }
+
+    fn ask_quit(&mut self) -> Vec<Effect> {
+        if self.running {
+            self.overlay = Some(Overlay::ConfirmQuit);
+            Vec::new()
+        } else {
+            self.quit_now(Vec::new())
+        }
+    }
+
+    /// Quits after `first`: a running step-4 job is cancelled too, so nothing waits for a planner.
+    fn quit_now(&mut self, mut first: Vec<Effect>) -> Vec<Effect> {
+        self.quit = true;
+        first.extend(self.cancel_step4_job());
+        first.push(Effect::Quit);
+        first
+    }
+
+    pub fn on_action(&mut self, action: Action) -> Vec<Effect> {
+        self.notice = None;
+        match (self.screen, action) {
+            (_, Action::Quit) => return self.ask_quit(),
+            (_, Action::Help) => self.overlay = Some(Overlay::Help { scroll: 0 }),
+            (_, Action::Suspend) => return vec![Effect::Suspend],
+            (_, Action::ToggleMouse) => {
+                self.opts.mouse = !self.opts.mouse;
+                self.notice = Some(if self.opts.mouse {
+                    "mouse on".into()
+                } else {
+                    "mouse off: the terminal can select text".into()
+                });
+                return vec![Effect::SetMouse(self.opts.mouse)];
+            }
+            (Screen::Start, Action::Up) => self.start_sel = self.start_sel.saturating_sub(1),
+            (Screen::Start, Action::Down) => {
+                self.start_sel = (self.start_sel + 1).min(SCENARIOS.len())
+            }
+            (Screen::Start, Action::TypeGoal) => {
+                self.overlay = Some(Overlay::Input {
+                    purpose: InputPurpose::Goal,
+                    text: String::new(),
+                })
+            }
+            (Screen::Start, Action::Select) => {
+                if self.start_sel >= SCENARIOS.len() {
+                    self.overlay = Some(Overlay::Input {
+                        purpose: InputPurpose::Goal,
+                        text: String::new(),
+                    });
+                    return Vec::new();
+                }
+                let s = &SCENARIOS[self.start_sel];
+                return self.start_run(s.goal.to_string(), Some(s.name.to_string()));
+            }
+            (Screen::Start, _) => {}
+            (Screen::Main, a) => return self.on_main_action(a),
+        }
+        Vec::new()
+    }
+
+    pub(super) fn on_main_action(&mut self, a: Action) -> Vec<Effect> {
+        let page = (self.size.1 / 3).max(3) as i32;
+        match a {
+            Action::FocusNext => self.focus = Pane::ALL[(self.focus.index() + 1) % 4],
+            Action::FocusPrev => self.focus = Pane::ALL[(self.focus.index() + 3) % 4],
+            Action::FocusPane(i) => self.focus = Pane::ALL[(i as usize).min(3)],
+            Action::Zoom => {
+                self.zoom = !self.zoom;
+                self.follow_plan_step();
+            }
+            Action::Up => self.scroll_focus(-1),
+            Action::Down => self.scroll_focus(1),
+            Action::PageUp => self.scroll_focus(-page),
+            Action::PageDown => self.scroll_focus(page),
+            Action::Top => self.scroll_focus(-100_000),
+            Action::Bottom => self.scroll_focus(100_000),
+            Action::ToggleAuto => {
+                self.auto = !self.auto;
+                self.notice = Some(if self.auto {
+                    "automatic mode: every proposal is accepted".into()
+                } else {
+                    "automatic mode paused: you review each proposal".into()
+                });
+                if self.auto && self.review_waiting {
+                    self.review_waiting = false;
+                    self.overlay = None;
+                    return vec![Effect::Decide(Decision::Accept)];
+                }
+            }
+            Action::ShowReview => {
+                if self.review_waiting {
+                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                } else {
+                    self.notice = Some("nothing is waiting for review".into());
+                }
+            }
+            Action::IterPrev | Action::IterNext | Action::IterLatest => self.step_iteration(a),
+            Action::RollBack => return self.roll_back(),
+            Action::StartCorrection => return self.start_correction(),
+            Action::RunBuiltin | Action::RunFastDownward => {
+                return self.run_step4(a == Action::RunFastDownward)
+            }
+            Action::CancelStep4 => return self.cancel_step4(),
+            Action::StepPrev => {
+                self.plan_step = self.plan_step.saturating_sub(1);
+                self.follow_plan_step();
+            }
+            Action::StepNext => {
+                self.step_plan();
+                self.follow_plan_step();
+            }
+            Action::FilterSeverity => {
+                self.filter = match self.filter {
+                    Filter::All => Filter::Errors,
+                    Filter::Errors => Filter::Warnings,
+                    Filter::Warnings => Filter::All,
+                };
+                self.diag_sel = 0;
+            }
+            Action::JumpToLocation => self.jump_to_location(),
+            Action::ApplyRepairs => self.apply_repairs(),
+            Action::Export => self.open_export(),
+            Action::EditModel => self.open_editor(EditTarget::Model),
+            Action::EditPlan => self.open_editor(EditTarget::PlanText),
+            _ => {}
+        }
+        Vec::new()
+    }
+}

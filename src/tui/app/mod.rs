@@ -1,0 +1,243 @@
+//! The TUI's state and its one `update`: messages in, effects out. No terminal, no I/O, no clock,
+//! no waiting — tests drive it with synthetic keys, canned engine events and explicit instants.
+//! This file holds the state and the types it is made of, and dispatches each message to the file
+//! that owns it. Nothing under `app/` imports the view.
+
+mod diagnostics;
+mod editor_keys;
+mod input;
+mod keys;
+mod mouse;
+mod review;
+mod run;
+mod scroll;
+mod shown;
+mod step4;
+mod timeline;
+
+use super::editor::Editor;
+use super::msg::{Effect, Msg};
+use super::theme::Theme;
+use crate::pipeline::state::Current;
+use crate::pipeline::{PlanSummary, RunState, Step};
+use crossterm::event::KeyEventKind;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Screen {
+    Start,
+    Main,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pane {
+    Plan,
+    Model,
+    Diagnostics,
+    Step4,
+}
+
+impl Pane {
+    pub const ALL: [Pane; 4] = [Pane::Plan, Pane::Model, Pane::Diagnostics, Pane::Step4];
+    pub fn index(self) -> usize {
+        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
+    }
+}
+
+/// Which diagnostics the pane lists.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    All,
+    Errors,
+    Warnings,
+}
+
+#[derive(Debug)]
+pub enum Overlay {
+    Help {
+        scroll: u16,
+    },
+    Review {
+        scroll: u16,
+    },
+    /// A one-line text input: a note for "ask again", a goal, or the export directory.
+    Input {
+        purpose: InputPurpose,
+        text: String,
+    },
+    Editor(Box<Editor>),
+    Export {
+        dir: String,
+        exists: Vec<String>,
+    },
+    ConfirmQuit,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InputPurpose {
+    Note,
+    Goal,
+}
+
+/// Startup options the runtime passes in.
+#[derive(Clone, Debug, Default)]
+pub struct AppOptions {
+    pub provider: String,
+    pub model: String,
+    pub demo: bool,
+    pub demo_note: Option<String>,
+    pub export_dir: PathBuf,
+    pub mouse: bool,
+    pub fast_downward: bool,
+}
+
+pub struct App {
+    pub screen: Screen,
+    pub focus: Pane,
+    pub zoom: bool,
+    pub overlay: Option<Overlay>,
+    pub opts: AppOptions,
+    pub theme: Theme,
+    /// The run as the engine journaled it (the same fold the engine uses).
+    pub run: RunState,
+    pub running: bool,
+    pub working: Option<String>,
+    /// The time of the last tick (`None` before the first): the app's only clock.
+    pub now: Option<Instant>,
+    /// When the current run started, by that clock (`None` until a tick has been seen).
+    pub started: Option<Instant>,
+    /// `now - started` while a run goes on, as of the last tick.
+    pub elapsed: Duration,
+    /// Text streaming in from the LLM, and for which step.
+    pub stream: String,
+    pub stream_step: Option<Step>,
+    pub review_waiting: bool,
+    pub auto: bool,
+    /// The model when no run owns it (opened, rolled back, finished and edited).
+    pub local: Option<Current>,
+    /// Index into the run's timeline being viewed (`None`: the latest).
+    pub view_iter: Option<usize>,
+    pub filter: Filter,
+    pub diag_sel: usize,
+    pub scroll: [u16; 4],
+    pub step4: Option<PlanSummary>,
+    /// The id of the latest step-4 job; only its result is shown.
+    pub step4_job: u64,
+    /// Whether job `step4_job` runs (a cancelled job's result is dropped).
+    pub step4_running: bool,
+    pub trace: Option<Vec<Vec<String>>>,
+    pub plan_step: usize,
+    pub start_sel: usize,
+    pub notice: Option<String>,
+    pub quit: bool,
+    pub tick: u64,
+    pub size: (u16, u16),
+    /// Line of the model text to highlight (the selected diagnostic's place).
+    pub highlight_line: Option<usize>,
+}
+
+pub const MIN_WIDTH: u16 = 60;
+pub const MIN_HEIGHT: u16 = 16;
+
+impl App {
+    pub fn new(opts: AppOptions, theme: Theme) -> App {
+        App {
+            screen: Screen::Start,
+            focus: Pane::Model,
+            zoom: false,
+            overlay: None,
+            auto: false,
+            theme,
+            run: RunState::default(),
+            running: false,
+            working: None,
+            now: None,
+            started: None,
+            elapsed: Duration::ZERO,
+            stream: String::new(),
+            stream_step: None,
+            review_waiting: false,
+            local: None,
+            view_iter: None,
+            filter: Filter::All,
+            diag_sel: 0,
+            scroll: [0; 4],
+            step4: None,
+            step4_job: 0,
+            step4_running: false,
+            trace: None,
+            plan_step: 0,
+            start_sel: 0,
+            notice: opts.demo_note.clone(),
+            quit: false,
+            tick: 0,
+            size: (80, 24),
+            highlight_line: None,
+            opts,
+        }
+    }
+
+    /// The one place state changes: a message in, the effects the shell is to perform out.
+    pub fn update(&mut self, msg: Msg) -> Vec<Effect> {
+        match msg {
+            Msg::Tick(now) => {
+                self.on_tick(now);
+                Vec::new()
+            }
+            Msg::Resized(w, h) => {
+                self.size = (w, h);
+                self.follow_plan_step();
+                Vec::new()
+            }
+            Msg::Key(k) if k.kind != KeyEventKind::Release => self.on_key(k),
+            Msg::Key(_) => Vec::new(),
+            Msg::Mouse(m) => self.on_mouse(m),
+            Msg::StartRun { goal, scenario } => self.start_run(goal, scenario),
+            Msg::Resume(dir) => self.resume(dir),
+            Msg::OpenModel(text) => {
+                if let Err(e) = self.open_model(&text) {
+                    self.notice = Some(format!("cannot open the model: {e}"));
+                }
+                Vec::new()
+            }
+            Msg::SessionStarted { dir, state } => {
+                self.on_session_started(dir, *state);
+                Vec::new()
+            }
+            Msg::StartFailed(err) => {
+                self.running = false;
+                self.notice = Some(format!("cannot start: {err}"));
+                Vec::new()
+            }
+            Msg::Engine(p) => {
+                self.on_progress(p);
+                Vec::new()
+            }
+            Msg::ReviewRequested => self.on_review_requested(),
+            Msg::RunEnded(r) => {
+                self.on_run_ended(r);
+                Vec::new()
+            }
+            Msg::Step4Finished { job, summary } => {
+                self.on_step4_finished(job, summary);
+                Vec::new()
+            }
+            Msg::Exported(r) => {
+                self.on_exported(r);
+                Vec::new()
+            }
+        }
+    }
+
+    /// The clock moved: the spinner turns and a running run's elapsed time is `now - started`. A run
+    /// started before any tick is timed from the first tick after it.
+    fn on_tick(&mut self, now: Instant) {
+        self.now = Some(now);
+        self.tick = self.tick.wrapping_add(1);
+        if self.running {
+            let started = *self.started.get_or_insert(now);
+            self.elapsed = now.saturating_duration_since(started);
+        }
+    }
+}

@@ -1,0 +1,93 @@
+//! What the views show: the model and diagnostics of the viewed iteration, the current model, the
+//! filtered diagnostics, the step-4 summary and the textual plan. Read-only.
+
+use super::{App, Filter};
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::pipeline::state::Current;
+use crate::pipeline::{Pending, PlanSummary, Step};
+
+impl App {
+    // ---------- what the views show ----------
+
+    /// The model shown: the viewed iteration, else the run's current model, else the local one.
+    pub fn shown_json(&self) -> Option<&str> {
+        if let Some(i) = self.view_iter {
+            return self
+                .run
+                .timeline
+                .get(i)
+                .and_then(|it| it.json.as_deref().or(it.raw.as_deref()));
+        }
+        if let Some(l) = &self.local {
+            if !self.running {
+                return Some(&l.json);
+            }
+        }
+        if let Some(c) = &self.run.current {
+            return Some(&c.json);
+        }
+        self.local.as_ref().map(|l| l.json.as_str())
+    }
+
+    pub fn shown_diagnostics(&self) -> &[Diagnostic] {
+        if let Some(i) = self.view_iter {
+            return self
+                .run
+                .timeline
+                .get(i)
+                .map(|it| it.diagnostics.as_slice())
+                .unwrap_or(&[]);
+        }
+        if let (Some(l), false) = (&self.local, self.running) {
+            return &l.diagnostics;
+        }
+        if let Some(c) = &self.run.current {
+            return &c.diagnostics;
+        }
+        self.local
+            .as_ref()
+            .map(|l| l.diagnostics.as_slice())
+            .unwrap_or(&[])
+    }
+
+    /// The current (latest accepted) model, for planning, editing and export.
+    pub fn current(&self) -> Option<&Current> {
+        match (&self.local, &self.run.current) {
+            (Some(l), _) if !self.running => Some(l),
+            (_, Some(c)) => Some(c),
+            (l, None) => l.as_ref(),
+        }
+    }
+
+    /// The diagnostics the pane lists, grouped by Table I kind (stable within a kind), as shown.
+    pub fn filtered_diagnostics(&self) -> Vec<&Diagnostic> {
+        let mut v: Vec<&Diagnostic> = self
+            .shown_diagnostics()
+            .iter()
+            .filter(|d| match self.filter {
+                Filter::All => true,
+                Filter::Errors => d.severity == Severity::Error,
+                Filter::Warnings => d.severity != Severity::Error,
+            })
+            .collect();
+        v.sort_by(|a, b| a.kind.cmp(&b.kind));
+        v
+    }
+
+    pub fn step4_summary(&self) -> Option<&PlanSummary> {
+        self.step4.as_ref().or(self.run.plan.as_ref())
+    }
+
+    pub fn plan_text(&self) -> String {
+        if let Some(t) = &self.run.plan_text {
+            return t.clone();
+        }
+        if let Some(Pending::PlanText(t)) = &self.run.pending {
+            return t.clone();
+        }
+        if self.stream_step == Some(Step::Plan) {
+            return self.stream.clone();
+        }
+        String::new()
+    }
+}

@@ -1,0 +1,33 @@
+//! Where the panes go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
+//! Shared by the view (to draw) and the app (mouse hits, scroll limits); no drawing here.
+
+use crate::tui::app::Pane;
+use ratatui::layout::{Constraint, Direction, Layout, Rect};
+
+/// The four pane rectangles in `Pane::ALL` order; a zoomed pane takes the whole area, others get
+/// an empty rectangle.
+pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; 4] {
+    if let Some(z) = zoom {
+        let mut r = [Rect::default(); 4];
+        r[z.index()] = area;
+        return r;
+    }
+    let rows = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Percentage(50), Constraint::Percentage(50)])
+        .split(area);
+    let top = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Percentage(40), Constraint::Percentage(60)])
+        .split(rows[0]);
+    let bottom = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Percentage(55), Constraint::Percentage(45)])
+        .split(rows[1]);
+    [top[0], top[1], bottom[0], bottom[1]]
+}
+
+/// The screen without its status line: where the panes are laid out for a terminal of `size`.
+pub fn main_area(size: (u16, u16)) -> Rect {
+    Rect::new(0, 0, size.0, size.1.saturating_sub(1))
+}

@@ -1,0 +1,166 @@
+//! The step-4 pane's row model: what rows it has at a width (each run of text with a role, not a
+//! colour), which rows are the selected plan step with the state after it, and the first row shown
+//! so that step stays in view. The view draws these rows; the app scrolls by them. No drawing here.
+
+use crate::tui::app::{App, Pane};
+use crate::tui::wrap::{wrap, StyledLine};
+use std::ops::Range;
+
+/// What a run of text is, for the view to pick its style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    /// No style of its own (the line's style applies).
+    Plain,
+    Muted,
+    VerdictOk,
+    VerdictBad,
+    Unreachable,
+    Unused,
+    Heading,
+    Step,
+    Selected,
+    Text,
+}
+
+pub type Row = StyledLine<Role>;
+
+/// The rows of the pane and the rows of the selected step with its state (`None` when no step is
+/// selected).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Rows {
+    pub rows: Vec<Row>,
+    pub selected: Option<Range<usize>>,
+}
+
+fn line(text: String, role: Role) -> Row {
+    StyledLine::styled(text, role, Role::Plain)
+}
+
+fn spans(spans: Vec<(Role, String)>) -> Row {
+    StyledLine {
+        style: Role::Plain,
+        spans,
+    }
+}
+
+/// The pane's text, one entry per logical line, and which lines are the selected plan step with the
+/// state after it. `None` as a whole before step 4 ran.
+fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
+    let s = app.step4_summary()?;
+    let mut lines: Vec<Row> = Vec::new();
+    let mut selected = None;
+    let ok =
+        s.status == "solved" && s.unused_actions.is_empty() && s.unreachable_actions.is_empty();
+    lines.push(spans(vec![
+        (Role::Muted, "verdict: ".into()),
+        (
+            if ok {
+                Role::VerdictOk
+            } else {
+                Role::VerdictBad
+            },
+            s.verdict_text.clone(),
+        ),
+    ]));
+    let rate = s
+        .involved_actions_rate
+        .map(|r| format!(", {:.0}% of the actions involved", r * 100.0))
+        .unwrap_or_default();
+    lines.push(line(
+        format!("{}: {} in {:.3} s{rate}", s.planner, s.message, s.seconds),
+        Role::Muted,
+    ));
+    for a in &s.unreachable_actions {
+        lines.push(line(format!("unreachable action: {a}"), Role::Unreachable));
+    }
+    for g in &s.unreachable_goals {
+        lines.push(line(format!("unreachable goal: {g}"), Role::Unreachable));
+    }
+    if !s.unused_actions.is_empty() {
+        lines.push(line(
+            format!("unused actions: {}", s.unused_actions.join(", ")),
+            Role::Unused,
+        ));
+    }
+    for d in s
+        .findings
+        .iter()
+        .filter(|d| {
+            d.code.as_str() == "unreachable-action" || d.code.as_str() == "unreachable-goal"
+        })
+        .take(4)
+    {
+        lines.push(line(format!("  → {}", d.message), Role::Muted));
+    }
+    if !s.plan.is_empty() {
+        lines.push(line(
+            format!("plan ({} steps; ← → step through):", s.plan.len()),
+            Role::Heading,
+        ));
+        for (i, step) in s.plan.iter().enumerate() {
+            let sel = app.plan_step == i + 1;
+            let role = if sel { Role::Selected } else { Role::Step };
+            let first = lines.len();
+            lines.push(line(
+                format!("{}{:>3} {step}", if sel { "▶" } else { " " }, i + 1),
+                role,
+            ));
+            if !sel {
+                continue;
+            }
+            // The state right under its step, so stepping shows both together.
+            let heading = (Role::Heading, format!("  state after step {}: ", i + 1));
+            lines.push(
+                match app.trace.as_ref().and_then(|tr| tr.get(app.plan_step)) {
+                    Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
+                    None => spans(vec![
+                        heading,
+                        (
+                            Role::Muted,
+                            "(the plan does not replay on this model)".into(),
+                        ),
+                    ]),
+                },
+            );
+            selected = Some(first..lines.len());
+        }
+    }
+    Some((lines, selected))
+}
+
+/// The pane's rows wrapped to `width` columns, and the rows of the selected step with its state.
+pub fn rows(app: &App, width: u16) -> Rows {
+    let Some((lines, selected)) = content(app) else {
+        return Rows::default();
+    };
+    let n = lines.len();
+    let (rows, first_row) = wrap(lines, width);
+    let row_of = |line: usize| first_row.get(line).copied().unwrap_or(rows.len());
+    let selected = selected.map(|r| {
+        row_of(r.start)..if r.end >= n {
+            rows.len()
+        } else {
+            row_of(r.end)
+        }
+    });
+    Rows { rows, selected }
+}
+
+/// The first row shown in a pane of `width` x `height` inner cells: the requested scroll
+/// (`app.scroll` of this pane) moved as little as needed to keep the selected plan step, and as much
+/// of the state after it as fits, on screen; never past the end.
+pub fn offset(app: &App, width: u16, height: u16) -> u16 {
+    let r = rows(app, width);
+    first_shown(app, &r, height)
+}
+
+/// The same for rows already computed.
+pub fn first_shown(app: &App, rows: &Rows, height: u16) -> u16 {
+    let h = height as usize;
+    let mut off = app.scroll[Pane::Step4.index()] as usize;
+    if let Some(sel) = &rows.selected {
+        let lo = sel.end.saturating_sub(h).min(sel.start);
+        off = off.clamp(lo, sel.start);
+    }
+    off.min(rows.rows.len().saturating_sub(h)) as u16
+}
