@@ -61,9 +61,8 @@ fn big_model(lines: usize) -> String {
 /// The big model opened, trimmed to exactly 1,000 diagnostics, the middle one selected.
 fn big_app() -> App {
     let mut a = app();
-    a.open_model(&big_model(5_000))
-        .expect("the big model reads");
-    let cur = a.local.as_mut().expect("opened");
+    open(&mut a, &big_model(5_000));
+    let cur = a.run.current.as_mut().expect("opened");
     assert!(
         cur.diagnostics.len() >= 1_000,
         "{} diagnostics",

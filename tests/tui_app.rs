@@ -8,11 +8,11 @@ mod tui_support;
 use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use pddl_forge::diagnostic::Severity;
 use pddl_forge::pipeline::scenario::SCENARIOS;
-use pddl_forge::pipeline::{Decision, Pending};
+use pddl_forge::pipeline::{Command, Decision, Pending, Progress};
 use pddl_forge::tui::app::{Filter, InputPurpose, Overlay, Pane, Screen};
 use pddl_forge::tui::editor::EditTarget;
 use pddl_forge::tui::keymap::BINDINGS;
-use pddl_forge::tui::msg::{Effect, ExportError, ExportFiles, Msg};
+use pddl_forge::tui::msg::{Effect, ExportError, Msg};
 use ratatui::layout::Rect;
 use tui_support::*;
 
@@ -120,7 +120,10 @@ fn the_review_overlay_opens_on_a_proposal() {
 #[test]
 fn a_accepts() {
     let mut a = app_reviewing_step2();
-    assert_eq!(a.update(key('a')), vec![Effect::Decide(Decision::Accept)]);
+    assert_eq!(
+        a.update(key('a')),
+        vec![Effect::Command(Command::Decide(Decision::Accept))]
+    );
     assert!(a.overlay.is_none());
     assert!(!a.review_waiting);
 }
@@ -130,10 +133,10 @@ fn r_rejects() {
     let mut a = app_reviewing_step2();
     assert_eq!(
         a.update(key('r')),
-        vec![Effect::Decide(Decision::Reject {
+        vec![Effect::Command(Command::Decide(Decision::Reject {
             note: None,
             ask_again: false
-        })]
+        }))]
     );
 }
 
@@ -151,10 +154,10 @@ fn n_with_a_note_rejects_and_asks_again() {
     assert!(type_text(&mut a, "Use UPPER case types").is_empty());
     assert_eq!(
         a.update(code(KeyCode::Enter)),
-        vec![Effect::Decide(Decision::Reject {
+        vec![Effect::Command(Command::Decide(Decision::Reject {
             note: Some("Use UPPER case types".into()),
             ask_again: true
-        })]
+        }))]
     );
     assert!(!a.review_waiting);
 }
@@ -212,7 +215,7 @@ fn e_edits_the_proposal_and_only_a_parsing_edit_is_submitted() {
     a.update(code(KeyCode::Backspace));
     type_text(&mut a, " ");
     let fx = a.update(ctrl('s'));
-    let [Effect::Decide(Decision::Replace(text))] = fx.as_slice() else {
+    let [Effect::Command(Command::Decide(Decision::Replace(text)))] = fx.as_slice() else {
         panic!("expected a Replace decision, got {fx:?}");
     };
     let mut expected: Vec<String> = original.lines().map(str::to_string).collect();
@@ -240,7 +243,7 @@ fn the_step_1_plan_is_reviewed_and_edited_as_text() {
         matches!(e, pddl_forge::pipeline::Event::PlanTextProposed { .. })
     });
     feed(&mut a, &ev[..=i]);
-    a.update(Msg::ReviewRequested);
+    a.update(Msg::Engine(Progress::ReviewRequested));
     let Some(Pending::PlanText(plan)) = a.run.pending.clone() else {
         panic!("{:?}", a.run.pending);
     };
@@ -253,7 +256,7 @@ fn the_step_1_plan_is_reviewed_and_edited_as_text() {
     }
     type_text(&mut a, "Note: ");
     let fx = a.update(ctrl('s'));
-    let [Effect::Decide(Decision::Replace(text))] = fx.as_slice() else {
+    let [Effect::Command(Command::Decide(Decision::Replace(text)))] = fx.as_slice() else {
         panic!("{fx:?}");
     };
     assert_eq!(text.trim_end(), format!("Note: {}", plan.trim_end()));
@@ -266,14 +269,13 @@ fn shift_r_rolls_back_to_the_viewed_iteration_while_a_review_waits() {
     let mut a = app_reviewing_step2();
     a.update(key('a'));
     feed(&mut a, &ev[nth(ev, 0, is_model_proposed) + 1..=p1]);
-    a.update(Msg::ReviewRequested);
+    a.update(Msg::Engine(Progress::ReviewRequested));
     a.update(code(KeyCode::Esc));
     a.update(key('['));
     assert_eq!(a.view_iter, Some(0));
-    let first = a.run.timeline[0].json.clone().unwrap();
     assert_eq!(
         a.update(key('R')),
-        vec![Effect::Decide(Decision::Replace(first))]
+        vec![Effect::Command(Command::RollBack { to: 0 })]
     );
     assert_eq!(a.view_iter, None);
     assert!(!a.review_waiting);
@@ -300,14 +302,17 @@ fn automatic_mode_accepts_at_once_and_asks_again_when_off() {
     let p1 = nth(ev, 1, is_model_proposed);
     let p2 = nth(ev, 2, is_model_proposed);
     let mut a = app_reviewing_step2();
-    assert_eq!(a.update(key('a')), vec![Effect::Decide(Decision::Accept)]);
+    assert_eq!(
+        a.update(key('a')),
+        vec![Effect::Command(Command::Decide(Decision::Accept))]
+    );
     // Nothing waits: turning automatic mode on decides nothing.
     assert!(a.update(key('A')).is_empty());
     assert!(a.auto);
     feed(&mut a, &ev[p0 + 1..=p1]);
     assert_eq!(
-        a.update(Msg::ReviewRequested),
-        vec![Effect::Decide(Decision::Accept)]
+        a.update(Msg::Engine(Progress::ReviewRequested)),
+        vec![Effect::Command(Command::Decide(Decision::Accept))]
     );
     assert!(a.overlay.is_none());
     assert!(!a.review_waiting);
@@ -315,7 +320,7 @@ fn automatic_mode_accepts_at_once_and_asks_again_when_off() {
     assert!(a.update(key('A')).is_empty());
     assert!(!a.auto);
     feed(&mut a, &ev[p1 + 1..=p2]);
-    assert!(a.update(Msg::ReviewRequested).is_empty());
+    assert!(a.update(Msg::Engine(Progress::ReviewRequested)).is_empty());
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
     assert!(a.review_waiting);
 }
@@ -323,7 +328,10 @@ fn automatic_mode_accepts_at_once_and_asks_again_when_off() {
 #[test]
 fn a_in_the_review_switches_to_automatic_and_accepts_the_waiting_one() {
     let mut a = app_reviewing_step2();
-    assert_eq!(a.update(key('A')), vec![Effect::Decide(Decision::Accept)]);
+    assert_eq!(
+        a.update(key('A')),
+        vec![Effect::Command(Command::Decide(Decision::Accept))]
+    );
     assert!(a.auto);
     assert!(a.overlay.is_none());
     assert!(!a.review_waiting);
@@ -386,7 +394,7 @@ fn brackets_without_iterations_say_so() {
 #[test]
 fn the_filter_cycles_all_errors_warnings() {
     let mut a = app();
-    a.open_model(&broken_with_warnings()).unwrap();
+    open(&mut a, &broken_with_warnings());
     a.update(key('3'));
     assert_eq!(a.focus, Pane::Diagnostics);
     let all = a.filtered_diagnostics().len();
@@ -414,7 +422,7 @@ fn the_filter_cycles_all_errors_warnings() {
 #[test]
 fn enter_jumps_to_the_diagnostics_place_in_the_model() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(key('3'));
     let target = a
         .filtered_diagnostics()
@@ -451,7 +459,7 @@ fn enter_jumps_to_the_diagnostics_place_in_the_model() {
 #[test]
 fn selection_stays_within_the_list() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(key('3'));
     let n = a.filtered_diagnostics().len();
     a.update(code(KeyCode::Up));
@@ -463,98 +471,153 @@ fn selection_stays_within_the_list() {
 }
 
 #[test]
-fn shift_f_applies_the_deterministic_repairs() {
-    let mut a = app();
-    a.open_model(BROKEN).unwrap();
-    let before = a.current().unwrap().errors();
-    let old_json = a.current().unwrap().json.clone();
-    a.update(key('3'));
-    a.update(key('F'));
-    let after = a.current().unwrap().errors();
+fn shift_f_asks_the_engine_for_repairs_and_reviews_them() {
+    let mut live = Live::open(BROKEN);
+    let before = live.app.current().unwrap().errors();
+    live.send(key('3'));
+    let fx = live.send(key('F'));
+    assert_eq!(fx, vec![Effect::Command(Command::Repair)]);
+    // The repairs come back as a proposal to review, like any other (the same path as --repairs).
+    live.settle();
+    assert!(live.app.review_waiting);
+    assert!(matches!(live.app.overlay, Some(Overlay::Review { .. })));
+    assert!(matches!(
+        live.app.run.pending,
+        Some(Pending::Model {
+            origin: pddl_forge::pipeline::Origin::Repair,
+            ..
+        })
+    ));
+    live.send(key('a'));
+    live.settle();
+    let after = live.app.current().unwrap().errors();
     assert!(after < before, "{before} -> {after}");
-    assert_ne!(a.current().unwrap().json, old_json);
-    let notice = a.notice.clone().unwrap_or_default();
-    assert!(notice.starts_with("applied "), "{notice}");
     // The repaired model is re-checked: its diagnostics are those of its JSON.
-    let (_, diags) = pddl_forge::pipeline::engine::read_and_check(&a.current().unwrap().json);
-    assert_eq!(diags, a.current().unwrap().diagnostics);
+    let cur = live.app.current().unwrap();
+    let (_, diags) = pddl_forge::check::read_and_check(&cur.json);
+    assert_eq!(diags, cur.diagnostics);
+    let (dir, app) = live.quit();
+    assert_eq!(
+        pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
+        app.run
+    );
 }
 
 #[test]
 fn shift_f_on_a_clean_model_says_nothing_applies() {
-    let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    a.update(key('3'));
-    a.update(key('F'));
-    assert_eq!(a.notice.as_deref(), Some("no deterministic repair applies"));
+    let mut live = Live::open(CLEAN);
+    live.send(key('3'));
+    live.send(key('F'));
+    live.until(|p| matches!(p, Progress::Notice(_)));
+    assert_eq!(
+        live.app.notice.as_deref(),
+        Some("no deterministic repair applies")
+    );
 }
 
 // ---------- step 4 ----------
 
 #[test]
-fn p_runs_step_4_and_its_result_is_shown() {
-    let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    let json = a.current().unwrap().json.clone();
-    let fx = a.update(key('p'));
+fn p_runs_step_4_and_its_result_is_shown_for_its_model() {
+    let mut live = Live::open(CLEAN);
+    let fx = live.send(key('p'));
     assert_eq!(
         fx,
         vec![Effect::RunStep4 {
-            job: 1,
-            json: json.clone(),
             fast_downward: false
         }]
     );
-    assert!(a.step4_running);
-    assert_eq!(a.focus, Pane::Step4);
-    let summary = step4_of(&json);
+    assert_eq!(live.app.focus, Pane::Step4);
+    live.planned();
+    let summary = live
+        .app
+        .step4_summary()
+        .cloned()
+        .expect("a result for the current model");
     assert_eq!(summary.status, pddl_forge::plan::Status::Solved);
-    a.update(Msg::Step4Finished {
-        job: 1,
-        summary: summary.clone(),
-    });
-    assert!(!a.step4_running);
-    assert_eq!(a.step4_summary(), Some(&summary));
-    let screen = render(&a, 160, 48);
+    assert_eq!(summary.fingerprint, live.app.current().unwrap().fingerprint);
+    let screen = render(&live.app, 160, 48);
     assert!(screen.contains(&summary.plan[0]), "{screen}");
+    assert!(screen.contains("Step 4 on iteration 0"), "{screen}");
 }
 
 #[test]
-fn a_stale_step_4_result_is_dropped() {
+fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
+    // A model whose grounding takes long, so step 4 is still running when the keys arrive.
+    let mut live = Live::open(&heavy_model());
+    live.send(key('p'));
+    live.until(|p| matches!(p, Progress::Event(e) if matches!(**e, pddl_forge::pipeline::Event::Step4Started { .. })));
+    assert!(live.app.run.step4_running.is_some());
+    let screen = render(&live.app, 100, 30);
+    assert!(screen.contains("Esc cancels"), "{screen}");
+    live.send(key('p'));
+    live.planned();
+    assert_eq!(
+        live.app.run.step4.as_ref().unwrap().status,
+        pddl_forge::plan::Status::Cancelled
+    );
+    live.until(|p| matches!(p, Progress::Event(e) if matches!(**e, pddl_forge::pipeline::Event::Step4Started { .. })));
+    assert_eq!(
+        live.send(code(KeyCode::Esc)),
+        vec![Effect::Command(Command::CancelStep4)]
+    );
+    live.planned();
+    assert!(live.app.run.step4_running.is_none());
+    // Nothing runs now: Esc has nothing to cancel.
+    assert!(live.send(code(KeyCode::Esc)).is_empty());
+    assert_eq!(live.app.notice.as_deref(), Some("step 4 is not running"));
+    let (dir, app) = live.quit();
+    assert_eq!(
+        pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
+        app.run
+    );
+}
+
+/// The clean gripper model with one more action over six balls and 40 more balls: a grounding
+/// that takes long.
+fn heavy_model() -> String {
+    let mut m: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
+    m["predicates"]
+        .as_array_mut()
+        .unwrap()
+        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
+    m["actions"]
+        .as_array_mut()
+        .unwrap()
+        .push(serde_json::json!({
+            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
+            "description": "six balls",
+            "preconditions": [],
+            "effects": ["linked(a, b, c, d, e, f)"]
+        }));
+    let objects = m["problem"]["objects"].as_array_mut().unwrap();
+    for i in 0..40 {
+        objects.push(format!("extra{i}: BALL").into());
+    }
+    m.to_string()
+}
+
+#[test]
+fn quit_stops_the_engine_whatever_runs() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('p'));
-    let fx = a.update(key('p'));
-    assert!(matches!(fx.as_slice(), [Effect::RunStep4 { job: 2, .. }]));
-    let mut stale = step4_of(CLEAN);
-    stale.message = "stale".into();
-    a.update(Msg::Step4Finished {
-        job: 1,
-        summary: stale,
-    });
-    assert!(a.step4.is_none());
-    assert!(a.step4_running, "still waiting for job 2");
-    a.update(Msg::Step4Finished {
-        job: 2,
-        summary: step4_of(CLEAN),
-    });
-    assert!(a.step4.is_some());
-    assert!(!a.step4_running);
+    assert_eq!(a.update(key('q')), vec![Effect::CancelRun, Effect::Quit]);
+    assert!(a.quit);
 }
 
 #[test]
 fn step_4_needs_a_consistent_model() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     assert!(a.update(key('p')).is_empty());
     assert!(a.notice.clone().unwrap_or_default().contains("error(s)"));
-    assert!(!a.step4_running);
 }
 
 #[test]
 fn fast_downward_is_refused_when_not_found() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     assert!(a.update(key('P')).is_empty());
     assert!(a
         .notice
@@ -563,15 +626,108 @@ fn fast_downward_is_refused_when_not_found() {
         .contains("Fast Downward"));
 }
 
+// ---------- verdicts are bound to their model ----------
+
+#[test]
+fn after_a_roll_back_no_screen_shows_the_older_verdict() {
+    let mut live = Live::finished("tyreworld");
+    live.send(Msg::Resized(100, 30));
+    assert!(live.app.step4_summary().is_some());
+    let final_at = live.app.current().unwrap().at;
+    // `[` to the previous iteration (2 errors), `R` rolls back to it.
+    live.send(key('['));
+    let fx = live.send(key('R'));
+    assert_eq!(
+        fx,
+        vec![Effect::Command(Command::RollBack { to: final_at - 1 })]
+    );
+    live.settle();
+    assert_eq!(live.app.current().unwrap().at, final_at - 1);
+    assert!(
+        live.app.step4_summary().is_none(),
+        "no verdict for this model"
+    );
+    assert_eq!(
+        live.app.run.step4_staleness().unwrap(),
+        format!(
+            "step 4 ran on iteration {final_at}; the current model is iteration {}",
+            final_at - 1
+        )
+    );
+    let screen = render(&live.app, 100, 30);
+    assert!(
+        screen.contains(&format!("step 4 ran on iteration {final_at};")),
+        "the step-4 pane says so:\n{screen}"
+    );
+    assert!(!screen.contains("verdict:"), "{screen}");
+    assert!(
+        screen.contains("step 4 stale"),
+        "the status line says so:\n{screen}"
+    );
+    // The final check says it too, and export writes no plan.
+    live.send(key('x'));
+    let screen = render(&live.app, 100, 30);
+    assert!(
+        screen.contains("plan.txt: the model has 2 error(s)"),
+        "{screen}"
+    );
+    let out = tempfile::tempdir().unwrap();
+    if let Some(Overlay::Export { dir, .. }) = &mut live.app.overlay {
+        *dir = out.path().display().to_string();
+    }
+    live.send(code(KeyCode::Enter));
+    live.until(|p| matches!(p, Progress::Exported(_)));
+    assert!(out.path().join("report.md").exists());
+    assert!(!out.path().join("plan.txt").exists());
+    let md = std::fs::read_to_string(out.path().join("report.md")).unwrap();
+    assert!(!md.contains("valid for this problem"), "{md}");
+    // Quit and resume: the same state, roll back and export included.
+    let (dir, app) = live.quit();
+    let recorded = pddl_forge::pipeline::Engine::recorded(&dir).unwrap();
+    assert_eq!(recorded, app.run);
+    assert_eq!(recorded.exports.len(), 1);
+    assert_eq!(recorded.current.as_ref().unwrap().at, final_at - 1);
+}
+
+#[test]
+fn an_edit_after_the_run_is_journaled_and_makes_step_4_stale() {
+    let mut live = Live::finished("gripper");
+    live.send(key('e'));
+    assert!(matches!(live.app.overlay, Some(Overlay::Editor(_))));
+    // Rename the domain in the editor and submit.
+    if let Some(Overlay::Editor(ed)) = &live.app.overlay {
+        assert!(ed.text().contains("\"domain\": \"gripper\""));
+    }
+    let edited = live
+        .app
+        .current()
+        .unwrap()
+        .json
+        .replacen("\"gripper\"", "\"gripper-edited\"", 1);
+    live.app.overlay = Some(Overlay::Editor(Box::new(
+        pddl_forge::tui::editor::Editor::new(EditTarget::Model, &edited),
+    )));
+    let fx = live.send(ctrl('s'));
+    assert_eq!(fx, vec![Effect::Command(Command::Edit(edited))]);
+    live.settle();
+    assert_eq!(live.app.current().unwrap().model.domain, "gripper-edited");
+    assert!(live.app.run.step4_stale());
+    let (dir, app) = live.quit();
+    assert_eq!(
+        pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
+        app.run
+    );
+}
+
 #[test]
 fn right_steps_through_the_plan_with_the_state_after_each_action() {
-    let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    a.update(key('p'));
-    let summary = step4_of(&a.current().unwrap().json);
+    let mut live = Live::open(CLEAN);
+    live.send(key('p'));
+    live.planned();
+    let (_, mut a) = live.quit();
+    let summary = a.step4_summary().cloned().unwrap();
     let n = summary.plan.len();
     assert!(n >= 3, "{summary:?}");
-    a.update(Msg::Step4Finished { job: 1, summary });
     assert!(a.trace.is_none());
     a.update(code(KeyCode::Right));
     assert_eq!(a.plan_step, 1);
@@ -661,84 +817,102 @@ fn a_step_selected_in_a_big_terminal_stays_visible_after_shrinking_it() {
 
 // ---------- export ----------
 
-fn app_ready_to_export() -> pddl_forge::tui::app::App {
-    let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    a.update(key('p'));
-    let s = step4_of(&a.current().unwrap().json);
-    a.update(Msg::Step4Finished { job: 1, summary: s });
-    a
+fn live_ready_to_export() -> Live {
+    let mut live = Live::open(CLEAN);
+    live.send(key('p'));
+    live.planned();
+    live
 }
 
-fn names(files: &ExportFiles) -> Vec<&str> {
-    files.files.iter().map(|(n, _)| n.as_str()).collect()
+fn export_to(live: &mut Live, dir: &std::path::Path) {
+    if let Some(Overlay::Export { dir: d, .. }) = &mut live.app.overlay {
+        *d = dir.display().to_string();
+    }
 }
 
 #[test]
 fn x_then_enter_exports_every_file() {
-    let mut a = app_ready_to_export();
-    assert!(a.update(key('x')).is_empty());
-    assert!(matches!(a.overlay, Some(Overlay::Export { .. })));
-    let fx = a.update(code(KeyCode::Enter));
-    let [Effect::Export(files)] = fx.as_slice() else {
-        panic!("{fx:?}");
-    };
+    let mut live = live_ready_to_export();
+    assert!(live.send(key('x')).is_empty());
+    assert!(matches!(live.app.overlay, Some(Overlay::Export { .. })));
+    let out = tempfile::tempdir().unwrap();
+    export_to(&mut live, &out.path().join("out"));
+    let fx = live.send(code(KeyCode::Enter));
     assert_eq!(
-        names(files),
-        vec![
-            "model.json",
-            "domain.pddl",
-            "problem.pddl",
-            "plan.txt",
-            "report.md"
-        ]
+        fx,
+        vec![Effect::Command(Command::Export {
+            dir: out.path().join("out"),
+            overwrite: false
+        })]
     );
-    assert!(!files.overwrite);
-    assert_eq!(files.dir, opts().export_dir);
-    let get = |n: &str| &files.files.iter().find(|(f, _)| f == n).unwrap().1;
-    assert!(get("domain.pddl").contains("(define (domain gripper"));
-    assert!(get("problem.pddl").contains("gripper-3-balls"));
-    assert!(get("plan.txt").contains("; cost ="));
-    assert!(get("report.md").starts_with("# pddl-forge report: gripper"));
-    assert_eq!(get("model.json"), &a.current().unwrap().json);
+    live.until(|p| matches!(p, Progress::Exported(_)));
+    assert!(live.app.overlay.is_none());
+    let read = |n: &str| std::fs::read_to_string(out.path().join("out").join(n)).unwrap();
+    assert!(read("domain.pddl").contains("(define (domain gripper"));
+    assert!(read("problem.pddl").contains("gripper-3-balls"));
+    assert!(read("plan.txt").contains("; cost ="));
+    assert!(read("report.md").starts_with("# pddl-forge report: gripper"));
+    assert!(read("report.json").contains("\"action_count\""));
+    assert_eq!(read("model.json"), live.app.current().unwrap().json);
+    assert!(live
+        .app
+        .notice
+        .clone()
+        .unwrap_or_default()
+        .starts_with("exported to"));
 }
 
 #[test]
 fn an_existing_export_asks_and_y_overwrites() {
-    let mut a = app_ready_to_export();
-    a.update(key('x'));
-    a.update(code(KeyCode::Enter));
-    a.update(Msg::Exported(Err(ExportError::Exists(vec![
-        "model.json".into(),
-        "plan.txt".into(),
-    ]))));
-    match &a.overlay {
-        Some(Overlay::Export { exists, .. }) => assert_eq!(exists.len(), 2),
+    let mut live = live_ready_to_export();
+    let out = tempfile::tempdir().unwrap();
+    std::fs::write(out.path().join("plan.txt"), "mine").unwrap();
+    live.send(key('x'));
+    export_to(&mut live, out.path());
+    live.send(code(KeyCode::Enter));
+    live.until(|p| matches!(p, Progress::Exported(_)));
+    match &live.app.overlay {
+        Some(Overlay::Export { exists, .. }) => assert_eq!(exists, &vec!["plan.txt".to_string()]),
         other => panic!("{other:?}"),
     }
-    let screen = render(&a, 120, 40);
+    assert_eq!(
+        std::fs::read_to_string(out.path().join("plan.txt")).unwrap(),
+        "mine",
+        "nothing is touched before the answer"
+    );
+    let screen = render(&live.app, 120, 40);
     assert!(
-        screen.contains("These files exist: model.json, plan.txt. Overwrite?"),
+        screen.contains("These files exist: plan.txt. Overwrite?"),
         "{screen}"
     );
-    let fx = a.update(key('y'));
-    let [Effect::Export(files)] = fx.as_slice() else {
-        panic!("{fx:?}");
-    };
-    assert!(files.overwrite);
-    a.update(Msg::Exported(Ok("/somewhere".into())));
-    assert!(a.overlay.is_none());
-    assert_eq!(a.notice.as_deref(), Some("exported to /somewhere"));
+    let fx = live.send(key('y'));
+    assert!(
+        matches!(
+            fx.as_slice(),
+            [Effect::Command(Command::Export {
+                overwrite: true,
+                ..
+            })]
+        ),
+        "{fx:?}"
+    );
+    live.until(|p| matches!(p, Progress::Exported(_)));
+    assert!(live.app.overlay.is_none());
+    assert_ne!(
+        std::fs::read_to_string(out.path().join("plan.txt")).unwrap(),
+        "mine"
+    );
 }
 
 #[test]
 fn any_other_key_on_the_overwrite_question_means_no() {
-    let mut a = app_ready_to_export();
+    let mut a = app();
+    open(&mut a, CLEAN);
     a.update(key('x'));
     a.update(code(KeyCode::Enter));
-    a.update(Msg::Exported(Err(ExportError::Exists(vec![
-        "model.json".into()
-    ]))));
+    a.update(Msg::Engine(Progress::Exported(Err(ExportError::Exists(
+        vec!["model.json".into()],
+    )))));
     assert!(a.update(key('n')).is_empty());
     match &a.overlay {
         Some(Overlay::Export { exists, .. }) => assert!(exists.is_empty()),
@@ -748,14 +922,18 @@ fn any_other_key_on_the_overwrite_question_means_no() {
 
 #[test]
 fn a_broken_model_exports_without_pddl() {
-    let mut a = app();
-    a.open_model(BROKEN).unwrap();
-    a.update(key('x'));
-    let fx = a.update(code(KeyCode::Enter));
-    let [Effect::Export(files)] = fx.as_slice() else {
-        panic!("{fx:?}");
-    };
-    assert_eq!(names(files), vec!["model.json", "report.md"]);
+    let mut live = Live::open(BROKEN);
+    live.send(key('x'));
+    let out = tempfile::tempdir().unwrap();
+    export_to(&mut live, out.path());
+    live.send(code(KeyCode::Enter));
+    live.until(|p| matches!(p, Progress::Exported(_)));
+    let mut names: Vec<String> = std::fs::read_dir(out.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    names.sort();
+    assert_eq!(names, vec!["model.json", "report.json", "report.md"]);
 }
 
 #[test]
@@ -765,52 +943,6 @@ fn nothing_to_export_before_a_model() {
     a.update(key('x'));
     assert!(a.overlay.is_none());
     assert_eq!(a.notice.as_deref(), Some("nothing to export yet"));
-}
-
-#[test]
-fn export_writes_and_refuses_to_overwrite() {
-    let dir = tempfile::tempdir().unwrap();
-    let mut a = app_ready_to_export();
-    a.opts.export_dir = dir.path().join("out");
-    a.update(key('x'));
-    let fx = a.update(code(KeyCode::Enter));
-    let [Effect::Export(files)] = fx.as_slice() else {
-        panic!("{fx:?}");
-    };
-    let written = pddl_forge::tui::export(files).unwrap();
-    assert_eq!(written, dir.path().join("out").display().to_string());
-    for (n, text) in &files.files {
-        assert_eq!(
-            &std::fs::read_to_string(dir.path().join("out").join(n)).unwrap(),
-            text
-        );
-    }
-    // Again, without overwrite: refused, and nothing is touched.
-    std::fs::write(dir.path().join("out/plan.txt"), "mine").unwrap();
-    let again = pddl_forge::tui::export(files);
-    let Err(ExportError::Exists(existing)) = again else {
-        panic!("{again:?}");
-    };
-    assert_eq!(existing, names(files));
-    assert_eq!(
-        std::fs::read_to_string(dir.path().join("out/plan.txt")).unwrap(),
-        "mine"
-    );
-    // Only the files that exist are named.
-    std::fs::remove_file(dir.path().join("out/domain.pddl")).unwrap();
-    let Err(ExportError::Exists(existing)) = pddl_forge::tui::export(files) else {
-        panic!("expected Exists");
-    };
-    assert!(!existing.contains(&"domain.pddl".to_string()));
-    // With overwrite: written.
-    let mut over = files.clone();
-    over.overwrite = true;
-    pddl_forge::tui::export(&over).unwrap();
-    assert_ne!(
-        std::fs::read_to_string(dir.path().join("out/plan.txt")).unwrap(),
-        "mine"
-    );
-    assert!(dir.path().join("out/domain.pddl").exists());
 }
 
 // ---------- quit ----------
@@ -843,11 +975,11 @@ fn ctrl_c_while_running_asks_too() {
 #[test]
 fn quit_when_idle_quits_at_once() {
     let mut a = app();
-    assert_eq!(a.update(key('q')), vec![Effect::Quit]);
+    assert_eq!(a.update(key('q')), vec![Effect::CancelRun, Effect::Quit]);
     assert!(a.quit);
     let mut b = app_after_run();
     assert!(!b.running);
-    assert_eq!(b.update(key('q')), vec![Effect::Quit]);
+    assert_eq!(b.update(key('q')), vec![Effect::CancelRun, Effect::Quit]);
 }
 
 // ---------- help ----------
@@ -855,7 +987,7 @@ fn quit_when_idle_quits_at_once() {
 #[test]
 fn help_lists_every_binding_with_its_description() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('?'));
     assert!(matches!(a.overlay, Some(Overlay::Help { .. })));
     // Tall enough for the whole table.
@@ -898,7 +1030,7 @@ fn help_lists_every_binding_with_its_description() {
 #[test]
 fn help_scrolls_and_closes() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('?'));
     let top = render(&a, 100, 24);
     a.update(code(KeyCode::Down));
@@ -925,7 +1057,7 @@ fn click(col: u16, row: u16) -> Msg {
 #[test]
 fn a_click_focuses_the_pane_under_it() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
     let rects = a.pane_rects(Rect::new(0, 0, 160, 47));
     for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
@@ -943,7 +1075,7 @@ fn a_click_focuses_the_pane_under_it() {
 #[test]
 fn with_the_mouse_off_a_click_does_nothing() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
     assert_eq!(a.update(key('m')), vec![Effect::SetMouse(false)]);
     let r = a.pane_rects(Rect::new(0, 0, 160, 47))[2];
@@ -958,7 +1090,7 @@ fn with_the_mouse_off_a_click_does_nothing() {
 #[test]
 fn the_mouse_wheel_scrolls_the_pane_under_it() {
     let mut a = app();
-    a.open_model(BROKEN).unwrap();
+    open(&mut a, BROKEN);
     a.update(Msg::Resized(160, 48));
     let r = a.pane_rects(Rect::new(0, 0, 160, 47))[Pane::Diagnostics.index()];
     a.update(Msg::Mouse(MouseEvent {
@@ -975,10 +1107,114 @@ fn the_mouse_wheel_scrolls_the_pane_under_it() {
 fn the_status_line_time_stays_zero_without_a_clock() {
     // Snapshots rely on this: `elapsed` only moves on Tick with a started clock.
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
-    a.update(Msg::Tick);
+    open(&mut a, CLEAN);
+    a.update(Msg::Tick(std::time::Instant::now()));
     assert_eq!(a.elapsed, std::time::Duration::ZERO);
     assert!(render(&a, 120, 30).contains("00:00"));
+}
+
+// ---------- the clock and the shell's messages ----------
+
+#[test]
+fn elapsed_time_is_the_last_tick_minus_the_start() {
+    let t0 = std::time::Instant::now();
+    let at = |s: u64| Msg::Tick(t0 + std::time::Duration::from_secs(s));
+    let mut a = app();
+    a.update(at(0));
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.started, Some(t0));
+    a.update(at(65));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
+    assert!(render(&a, 120, 30).contains("01:05"));
+    // The run ends: the clock stops there.
+    a.update(Msg::RunEnded(Box::new(Err("stopped".into()))));
+    a.update(at(200));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
+}
+
+#[test]
+fn a_run_started_before_any_tick_is_timed_from_the_first() {
+    let t0 = std::time::Instant::now();
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.started, None);
+    a.update(Msg::Tick(t0));
+    assert_eq!(a.started, Some(t0));
+    a.update(Msg::Tick(t0 + std::time::Duration::from_secs(3)));
+    assert_eq!(a.elapsed, std::time::Duration::from_secs(3));
+}
+
+#[test]
+fn the_start_flags_arrive_as_messages() {
+    // --goal / --scenario: as Enter on the start screen.
+    let mut a = app();
+    let fx = a.update(Msg::StartRun {
+        goal: "Stack blocks".into(),
+        scenario: None,
+    });
+    assert_eq!(
+        fx,
+        vec![Effect::StartRun {
+            goal: "Stack blocks".into(),
+            scenario: None
+        }]
+    );
+    assert_eq!(a.screen, Screen::Main);
+    assert!(a.running);
+    // --resume: the shell is asked to resume the session.
+    let mut b = app();
+    let dir = std::path::PathBuf::from("/tmp/some-session");
+    assert_eq!(
+        b.update(Msg::Resume(dir.clone())),
+        vec![Effect::Resume(dir)]
+    );
+    assert_eq!(b.screen, Screen::Main);
+    // --open: a session is opened on the text, whatever it holds (an unreadable model is shown
+    // with why it cannot be read, on the main screen).
+    let mut c = app();
+    assert_eq!(
+        c.update(Msg::OpenModel {
+            text: "{ not json".into(),
+            label: "bad.json".into()
+        }),
+        vec![Effect::OpenSession {
+            text: "{ not json".into(),
+            label: "bad.json".into()
+        }]
+    );
+    assert_eq!(c.screen, Screen::Main);
+    let (dir, state) = opened_session("{ not json");
+    c.update(Msg::SessionStarted {
+        dir,
+        state: Box::new(state),
+    });
+    assert!(c.current().is_none());
+    assert_eq!(c.shown_json(), Some("{ not json"));
+    assert!(!c.shown_diagnostics().is_empty());
+}
+
+#[test]
+fn a_started_session_and_a_failed_start_are_messages() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    let ev = gripper_events();
+    let mut state = pddl_forge::pipeline::RunState::default();
+    state.apply(&ev[0]);
+    a.update(Msg::SessionStarted {
+        dir: "/tmp/sessions/1-gripper".into(),
+        state: Box::new(state.clone()),
+    });
+    assert_eq!(a.run, state);
+    assert_eq!(
+        a.notice.as_deref(),
+        Some("session: /tmp/sessions/1-gripper")
+    );
+    assert!(a.running);
+    let mut b = app();
+    b.update(code(KeyCode::Enter));
+    b.update(Msg::StartFailed("no API key".into()));
+    assert!(!b.running);
+    assert_eq!(b.notice.as_deref(), Some("cannot start: no API key"));
 }
 
 // ---------- found bugs (ignored until src/tui is fixed; see the report) ----------
@@ -1011,7 +1247,7 @@ fn the_selected_diagnostic_is_always_on_screen() {
 #[test]
 fn end_on_the_model_pane_shows_the_last_line() {
     let mut a = app();
-    a.open_model(CLEAN).unwrap();
+    open(&mut a, CLEAN);
     a.update(key('2'));
     a.update(code(KeyCode::End));
     let screen = render(&a, 160, 48);
@@ -1037,7 +1273,8 @@ fn end_on_the_model_pane_shows_the_last_line() {
 /// goal inputs ignore Ctrl-modified keys).
 #[test]
 fn ctrl_keys_do_not_type_into_the_export_directory() {
-    let mut a = app_ready_to_export();
+    let mut a = app();
+    open(&mut a, CLEAN);
     a.update(key('x'));
     a.update(ctrl('c'));
     match &a.overlay {

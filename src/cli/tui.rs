@@ -1,12 +1,12 @@
 //! `pddl-forge` / `pddl-forge tui`: flags for the interactive TUI and how they become its start state.
 
 use super::input;
-use super::provider_args::{backend, EngineArgs, ProviderArgs};
+use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use clap::Args;
 use pddl_forge::pipeline::scenario::{names, scenario};
 use pddl_forge::tui::app::AppOptions;
 use pddl_forge::tui::theme::Theme;
-use pddl_forge::tui::{BackendFactory, TuiStart};
+use pddl_forge::tui::{BackendFactory, Backends, ResumeFactory, TuiStart};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -42,10 +42,16 @@ pub struct TuiArgs {
     pub engine: EngineArgs,
 }
 
-fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<String>> {
+/// The model to open, as JSON text, with what it was read from.
+fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<(String, String)>> {
+    let label = files
+        .iter()
+        .map(|f| f.display().to_string())
+        .collect::<Vec<_>>()
+        .join(" + ");
     match files {
         [] => Ok(None),
-        [model] => Ok(Some(input::read_text(model)?)),
+        [model] => Ok(Some((input::read_text(model)?, label))),
         [domain, problem] => {
             let d = pddl_forge::pddl::Source::new(
                 domain.display().to_string(),
@@ -56,7 +62,7 @@ fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<String>> {
                 input::read_text(problem)?,
             );
             let i = pddl_forge::pddl::import(&d, Some(&p)).map_err(|e| anyhow::anyhow!("{e}"))?;
-            Ok(Some(pddl_forge::model::to_json_string(&i.model)))
+            Ok(Some((pddl_forge::model::to_json_string(&i.model), label)))
         }
         _ => anyhow::bail!("--open takes MODEL.json or DOMAIN.pddl PROBLEM.pddl"),
     }
@@ -88,11 +94,23 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
     } else {
         None
     };
+    // A resume is checked before the screen takes over: a session whose provider cannot be used
+    // here is refused with the reason (exit 2), never continued with another.
+    if let Some(dir) = &args.resume {
+        let rec = pddl_forge::pipeline::Engine::recorded(dir)?;
+        resume_backend(&args.provider, dir, &rec)?;
+    }
     let pargs = args.provider.clone();
-    let factory: BackendFactory = Arc::new(move |scenario: Option<&str>| {
+    let start: BackendFactory = Arc::new(move |scenario: Option<&str>| {
         backend(&pargs, scenario)
             .map(|(b, _)| b)
             .map_err(|e| e.to_string())
+    });
+    let pargs = args.provider.clone();
+    let resume: ResumeFactory = Arc::new(move |dir, rec| {
+        resume_backend(&pargs, dir, rec)
+            .map(|(b, _)| b)
+            .map_err(|e| format!("{e:#}"))
     });
     let theme_spec = args.theme.clone().or_else(configured_theme);
     let (theme, theme_err) = Theme::resolve(theme_spec.as_deref());
@@ -109,7 +127,7 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         app.demo_note = Some(e);
     }
     pddl_forge::tui::run(TuiStart {
-        backend: factory,
+        backends: Backends { start, resume },
         engine: args.engine.options()?,
         app,
         theme,

@@ -1,8 +1,8 @@
 //! The in-TUI editor (tui-textarea) for a proposal, the current model or the textual plan; a model
 //! is re-checked as the user types, and only one that parses can be submitted.
 
+use crate::check::read_and_check;
 use crate::diagnostic::{Code, Diagnostic};
-use crate::pipeline::engine::read_and_check;
 use crossterm::event::KeyEvent;
 use tui_textarea::TextArea;
 

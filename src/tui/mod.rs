@@ -1,46 +1,59 @@
 //! The interactive TUI (ratatui + crossterm + tui-textarea): a thin shell around `App::update`.
 //! This file owns the terminal (raw mode, alternate screen, mouse, panic restore, Ctrl-Z) and runs
-//! effects: engine runs as tokio tasks, step 4 in `spawn_blocking`, exports. The UI never blocks.
+//! effects: engine runs as tokio tasks, step 4 in `spawn_blocking` with a cancel flag, exports. It
+//! never writes into `App`: what it learns (a tick, a key, a started session, the start flags) goes in
+//! as a `Msg` through `App::update`, and it performs the effects that come back. The UI never blocks,
+//! and quitting never waits for a planner.
 
 pub mod app;
 pub mod editor;
-pub mod export;
+pub mod geometry;
+pub mod json_lines;
 pub mod keymap;
 pub mod msg;
+pub mod step4_rows;
 pub mod theme;
 pub mod view;
+pub mod wrap;
 
-use crate::pipeline::engine::summarize;
-use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner};
-use crate::plan::Limits;
+use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner, RunState};
 use app::{App, AppOptions};
 use crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event as TermEvent};
 use crossterm::execute;
 use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};
-use msg::{Effect, ExportError, ExportFiles, Msg};
+use msg::{Effect, Msg};
 use ratatui::backend::CrosstermBackend;
 use ratatui::Terminal;
 use std::io::{stdout, IsTerminal};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
-/// Makes a backend for a run (the demo picks its script by scenario).
+/// Makes a backend for a new run (the demo picks its script by scenario).
 pub type BackendFactory = Arc<dyn Fn(Option<&str>) -> Result<Backend, String> + Send + Sync>;
+/// Makes the backend a session was made with, for its resume (refused when unavailable).
+pub type ResumeFactory =
+    Arc<dyn Fn(&std::path::Path, &RunState) -> Result<Backend, String> + Send + Sync>;
+
+/// How the shell gets backends: for a new run, and for a resumed session.
+pub struct Backends {
+    pub start: BackendFactory,
+    pub resume: ResumeFactory,
+}
 
 /// Everything the TUI starts with.
 pub struct TuiStart {
-    pub backend: BackendFactory,
+    pub backends: Backends,
     pub engine: EngineOptions,
     pub app: AppOptions,
     pub theme: theme::Theme,
     /// Start a run at once.
     pub run: Option<(String, Option<String>)>,
-    /// Open a model (JSON text) without any LLM.
-    pub open: Option<String>,
+    /// Open a model (JSON text, and what it was read from) without any LLM.
+    pub open: Option<(String, String)>,
     pub resume: Option<PathBuf>,
     /// Where each run's session directory is created.
     pub sessions: PathBuf,
@@ -81,20 +94,33 @@ pub fn run(start: TuiStart) -> anyhow::Result<u8> {
     enter_terminal(start.app.mouse)?;
     let result = rt.block_on(main_loop(start));
     restore_terminal();
-    result
+    // Cancelled jobs get a moment to stop (Fast Downward's process group is killed on cancel), but
+    // the exit never waits for a planner: whatever still runs is left behind.
+    rt.shutdown_timeout(Duration::from_millis(500));
+    // Back in the shell: where the session is and how to pick it up again.
+    if let Ok(Some(dir)) = &result {
+        eprintln!(
+            "session: {0}\nresume with: pddl-forge --resume {0}",
+            dir.display()
+        );
+    }
+    result.map(|_| 0)
 }
 
 struct Shell {
     tx: mpsc::UnboundedSender<Msg>,
-    backend: BackendFactory,
+    backends: Backends,
     engine: EngineOptions,
     sessions: PathBuf,
     commands: Option<mpsc::UnboundedSender<Command>>,
     cancel: Option<CancellationToken>,
+    /// The directory of the latest session (printed with its resume command on exit).
+    session: Option<PathBuf>,
     input_paused: Arc<AtomicBool>,
 }
 
-async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
+/// Runs until the user quits; returns the latest session's directory.
+async fn main_loop(start: TuiStart) -> anyhow::Result<Option<PathBuf>> {
     let (tx, mut rx) = mpsc::unbounded_channel::<Msg>();
     let mut app = App::new(start.app, start.theme);
     let input_paused = Arc::new(AtomicBool::new(false));
@@ -104,36 +130,39 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         let mut iv = tokio::time::interval(Duration::from_millis(120));
         loop {
             iv.tick().await;
-            if ticker.send(Msg::Tick).is_err() {
+            if ticker.send(Msg::Tick(Instant::now())).is_err() {
                 break;
             }
         }
     });
     let mut shell = Shell {
         tx: tx.clone(),
-        backend: start.backend,
+        backends: start.backends,
         engine: start.engine,
         sessions: start.sessions,
         commands: None,
         cancel: None,
+        session: None,
         input_paused,
     };
     let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
+    // What the flags ask for goes in as messages, like everything else.
+    let mut first = Vec::new();
     if let Ok((w, h)) = terminal::size() {
-        app.update(Msg::Resized(w, h));
+        first.push(Msg::Resized(w, h));
     }
-    if let Some(text) = &start.open {
-        if let Err(e) = app.open_model(text) {
-            app.notice = Some(format!("cannot open the model: {e}"));
-        }
+    if let Some((text, label)) = start.open {
+        first.push(Msg::OpenModel { text, label });
     }
-    if let Some(dir) = &start.resume {
-        shell.resume(&mut app, dir)?;
+    if let Some(dir) = start.resume {
+        first.push(Msg::Resume(dir));
     } else if let Some((goal, scenario)) = start.run {
-        app.screen = app::Screen::Main;
-        app.running = true;
-        app.started = Some(std::time::Instant::now());
-        shell.perform(&mut app, Effect::StartRun { goal, scenario }, &mut terminal)?;
+        first.push(Msg::StartRun { goal, scenario });
+    }
+    for m in first {
+        for e in app.update(m) {
+            shell.perform(&app, e, &mut terminal)?;
+        }
     }
     loop {
         terminal.draw(|f| view::render(&app, f))?;
@@ -147,17 +176,15 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<u8> {
         }
         for m in batch {
             for e in app.update(m) {
-                shell.perform(&mut app, e, &mut terminal)?;
+                shell.perform(&app, e, &mut terminal)?;
             }
         }
         if app.quit {
             break;
         }
     }
-    if let Some(c) = &shell.cancel {
-        c.cancel();
-    }
-    Ok(0)
+    shell.cancel_all();
+    Ok(shell.session.take())
 }
 
 /// Reads terminal events on a thread of its own (crossterm's reads block).
@@ -211,7 +238,14 @@ impl Shell {
         dir
     }
 
-    fn spawn_engine(&mut self, app: &mut App, engine: Engine) {
+    /// Tells the app the session started (before anything the engine reports), then runs the
+    /// engine in human mode: it takes the app's commands and reports back as messages.
+    fn spawn_engine(&mut self, engine: Engine) {
+        let _ = self.tx.send(Msg::SessionStarted {
+            dir: engine.dir().to_path_buf(),
+            state: Box::new(engine.state().clone()),
+        });
+        self.session = Some(engine.dir().to_path_buf());
         let (ptx, mut prx) = mpsc::unbounded_channel();
         let (ctx, crx) = mpsc::unbounded_channel::<Command>();
         self.commands = Some(ctx);
@@ -230,36 +264,28 @@ impl Shell {
             }
         });
         let tx = self.tx.clone();
-        app.notice = Some(format!("session: {}", engine.dir().display()));
         tokio::spawn(async move {
             let r = engine.run().await.map_err(|e| e.to_string());
-            let _ = tx.send(Msg::RunEnded(r));
+            let _ = tx.send(Msg::RunEnded(Box::new(r)));
         });
     }
 
-    /// Runs a freshly started engine, or says on screen why it could not start.
-    fn launch(&mut self, app: &mut App, started: anyhow::Result<Engine>) {
+    /// Runs a freshly started engine, or tells the app why it could not start.
+    fn launch(&mut self, started: anyhow::Result<Engine>) {
         match started {
-            Ok(engine) => {
-                app.run = engine.state().clone();
-                self.spawn_engine(app, engine);
-            }
+            Ok(engine) => self.spawn_engine(engine),
             Err(err) => {
-                app.running = false;
-                app.notice = Some(format!("cannot start: {err}"));
+                let _ = self.tx.send(Msg::StartFailed(format!("{err:#}")));
             }
         }
     }
 
-    fn resume(&mut self, app: &mut App, dir: &std::path::Path) -> anyhow::Result<()> {
-        let backend = (self.backend)(None).map_err(anyhow::Error::msg)?;
-        let engine = Engine::resume(dir, backend, self.engine.clone())?;
-        app.run = engine.state().clone();
-        app.screen = app::Screen::Main;
-        app.running = true;
-        app.started = Some(std::time::Instant::now());
-        self.spawn_engine(app, engine);
-        Ok(())
+    /// Stops the engine (a running step 4 is cancelled with it; nothing waits for it).
+    fn cancel_all(&mut self) {
+        if let Some(c) = &self.cancel {
+            c.cancel();
+        }
+        self.commands = None;
     }
 
     fn command(&self, c: Command) {
@@ -268,17 +294,15 @@ impl Shell {
         }
     }
 
-    fn perform(&mut self, app: &mut App, e: Effect, terminal: &mut Term) -> anyhow::Result<()> {
+    /// Performs one effect. The app is only read (for the mouse setting on resume from Ctrl-Z).
+    fn perform(&mut self, app: &App, e: Effect, terminal: &mut Term) -> anyhow::Result<()> {
         match e {
             Effect::Quit => {}
-            Effect::CancelRun => {
-                if let Some(c) = &self.cancel {
-                    c.cancel();
-                }
-            }
+            Effect::CancelRun => self.cancel_all(),
             Effect::StartRun { goal, scenario } => {
+                self.cancel_all();
                 let dir = self.session_dir(scenario.as_deref().unwrap_or(&goal));
-                let started = (self.backend)(scenario.as_deref())
+                let started = (self.backends.start)(scenario.as_deref())
                     .map_err(anyhow::Error::msg)
                     .and_then(|b| {
                         Ok(Engine::start(
@@ -289,50 +313,36 @@ impl Shell {
                             scenario.as_deref(),
                         )?)
                     });
-                self.launch(app, started);
+                self.launch(started);
             }
-            Effect::StartFromModel { json } => {
-                let dir = self.session_dir("model");
-                let started = (self.backend)(None)
+            Effect::OpenSession { text, label } => {
+                self.cancel_all();
+                let dir = self.session_dir("opened");
+                let started = (self.backends.start)(None)
                     .map_err(anyhow::Error::msg)
                     .and_then(|b| {
-                        let mut e =
-                            Engine::start(&dir, b, self.engine.clone(), "(opened model)", None)?;
-                        e.open_model(&json, "the model")?;
-                        // The correction loop starts at once, as `c` asked.
-                        e.state();
+                        let goal = format!("(opened {label})");
+                        let mut e = Engine::start(&dir, b, self.engine.clone(), &goal, None)?;
+                        e.open_model(&text, &label)?;
                         Ok(e)
                     });
-                self.launch(app, started);
+                self.launch(started);
             }
-            Effect::Decide(d) => self.command(Command::Decide(d)),
-            Effect::RunStep4 {
-                job,
-                json,
-                fast_downward,
-            } => {
+            Effect::Resume(dir) => {
+                self.cancel_all();
+                let started = Engine::recorded(&dir)
+                    .map_err(anyhow::Error::from)
+                    .and_then(|rec| (self.backends.resume)(&dir, &rec).map_err(anyhow::Error::msg))
+                    .and_then(|b| Ok(Engine::resume(&dir, b, self.engine.clone())?));
+                self.launch(started);
+            }
+            Effect::Command(c) => self.command(c),
+            Effect::RunStep4 { fast_downward } => {
                 let planner = match (fast_downward, crate::plan::fast_downward::find_driver()) {
                     (true, Some(d)) => Planner::FastDownward(d),
                     _ => Planner::Builtin,
                 };
-                let timeout = self.engine.plan_timeout;
-                let tx = self.tx.clone();
-                tokio::task::spawn_blocking(move || {
-                    let Some(model) = crate::model::read_model(&json).model else {
-                        return;
-                    };
-                    let dir = tempfile::tempdir().ok();
-                    let work = dir
-                        .as_ref()
-                        .map(|d| d.path().to_path_buf())
-                        .unwrap_or_else(std::env::temp_dir);
-                    let summary = summarize(&model, &planner, &Limits::standard(timeout), &work);
-                    let _ = tx.send(Msg::Step4Finished { job, summary });
-                });
-            }
-            Effect::Export(files) => {
-                let r = export(&files);
-                let _ = self.tx.send(Msg::Exported(r));
+                self.command(Command::Plan(planner));
             }
             Effect::SetMouse(on) => {
                 let _ = if on {
@@ -355,24 +365,4 @@ impl Shell {
         }
         Ok(())
     }
-}
-
-/// Writes the export files; never overwrites unless asked.
-pub fn export(files: &ExportFiles) -> Result<String, ExportError> {
-    if !files.overwrite {
-        let existing: Vec<String> = files
-            .files
-            .iter()
-            .filter(|(n, _)| files.dir.join(n).exists())
-            .map(|(n, _)| n.clone())
-            .collect();
-        if !existing.is_empty() {
-            return Err(ExportError::Exists(existing));
-        }
-    }
-    for (name, text) in &files.files {
-        crate::atomic::write_atomic(&files.dir.join(name), text.as_bytes())
-            .map_err(|e| ExportError::Failed(format!("{name}: {e}")))?;
-    }
-    Ok(files.dir.display().to_string())
 }

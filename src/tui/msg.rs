@@ -1,37 +1,47 @@
 //! The messages the TUI's `App::update` consumes and the effects it asks the runtime to perform.
-//! Results are past tense, intents imperative; background jobs carry an id so a stale result is dropped.
+//! Results are past tense, intents imperative. Everything that changes the session is a `Command` to
+//! the engine, which journals it; the app's run state is the fold of what the engine reports.
 
-use crate::pipeline::{Decision, PlanSummary, Progress, RunReport};
+use crate::pipeline::{Command, Progress, RunReport, RunState};
 use crossterm::event::{KeyEvent, MouseEvent};
 use std::path::PathBuf;
+use std::time::Instant;
 
 #[derive(Debug)]
 pub enum Msg {
     Key(KeyEvent),
     Mouse(MouseEvent),
     Resized(u16, u16),
-    Tick,
-    /// Something the engine reported.
-    Engine(Progress),
-    /// The engine waits for a decision on its pending proposal.
-    ReviewRequested,
-    RunEnded(Result<RunReport, String>),
-    Step4Finished {
-        job: u64,
-        summary: PlanSummary,
+    /// The clock: the shell's ticker sends the time now; the app keeps it and never reads a clock.
+    Tick(Instant),
+    /// Start a run for this goal (`--goal`, `--scenario`), as Enter on the start screen does.
+    StartRun {
+        goal: String,
+        scenario: Option<String>,
     },
-    Exported(Result<String, ExportError>),
+    /// Resume the session in this directory (`--resume`).
+    Resume(PathBuf),
+    /// Open a model (JSON text) without any LLM (`--open`): a session is started on it, and the
+    /// main screen shows it checked (or why it cannot be read).
+    OpenModel {
+        text: String,
+        label: String,
+    },
+    /// The engine of a session started: its directory and its state so far (the journal's fold).
+    SessionStarted {
+        dir: PathBuf,
+        state: Box<RunState>,
+    },
+    /// A session could not start (no backend, the directory could not be made, a refused resume).
+    StartFailed(String),
+    /// Something the engine reported: a journaled event, streamed text, a review request, idleness,
+    /// a notice, an export's result.
+    Engine(Progress),
+    /// The engine task ended (the run and its session are closed).
+    RunEnded(Box<Result<RunReport, String>>),
 }
 
 pub use crate::pipeline::ExportError;
-
-/// A file set to write on export.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct ExportFiles {
-    pub dir: PathBuf,
-    pub overwrite: bool,
-    pub files: Vec<(String, String)>,
-}
 
 #[derive(Debug, Clone, PartialEq)]
 pub enum Effect {
@@ -39,17 +49,20 @@ pub enum Effect {
         goal: String,
         scenario: Option<String>,
     },
-    /// Start the correction loop on a model (opened, edited or rolled back).
-    StartFromModel {
-        json: String,
+    /// Start a session on a model opened from a file (no LLM has run).
+    OpenSession {
+        text: String,
+        label: String,
     },
-    Decide(Decision),
+    /// Resume the engine of the session in this directory.
+    Resume(PathBuf),
+    /// Send the session's engine a command (it journals what it does).
+    Command(Command),
+    /// Step 4 on the current model: the shell picks the planner (Fast Downward's driver).
     RunStep4 {
-        job: u64,
-        json: String,
         fast_downward: bool,
     },
-    Export(ExportFiles),
+    /// Stop the engine (quit): a running step 4 is cancelled with it.
     CancelRun,
     Suspend,
     SetMouse(bool),

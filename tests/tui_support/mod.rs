@@ -4,15 +4,17 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use pddl_forge::pipeline::{
-    Backend, Demo, Engine, EngineOptions, Event, PlanSummary, Progress, Script,
+    Backend, Command, Demo, Engine, EngineOptions, Event, PlanSummary, Progress, RunState, Script,
 };
 use pddl_forge::tui::app::{App, AppOptions};
-use pddl_forge::tui::msg::Msg;
+use pddl_forge::tui::msg::{Effect, Msg};
 use pddl_forge::tui::theme::Theme;
 use ratatui::backend::TestBackend;
 use ratatui::Terminal;
+use std::path::PathBuf;
 use std::sync::OnceLock;
 use std::time::Duration;
+use tokio::sync::mpsc;
 
 pub const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
 pub const BROKEN: &str = include_str!("../fixtures/models/gripper-llm-mistakes.json");
@@ -61,6 +63,209 @@ pub fn opts() -> AppOptions {
 
 pub fn app() -> App {
     App::new(opts(), Theme::default())
+}
+
+/// The state of a session opened on `json` by the real engine (as the shell starts it for
+/// `--open`), in a session directory kept for the test binary's life.
+pub fn opened_session(json: &str) -> (PathBuf, RunState) {
+    let dir = tempfile::tempdir().unwrap().keep();
+    let mut e = Engine::start(
+        &dir,
+        demo_backend("gripper"),
+        EngineOptions::default(),
+        "(opened test.json)",
+        None,
+    )
+    .unwrap();
+    e.open_model(json, "test.json").unwrap();
+    (dir, e.state().clone())
+}
+
+/// Opens a model as `--open` does, through `App::update`: the app asks for a session, the real
+/// engine opens it, and the app is told the session started. Panics when it cannot be read.
+pub fn open(app: &mut App, json: &str) {
+    let fx = app.update(Msg::OpenModel {
+        text: json.to_string(),
+        label: "test.json".into(),
+    });
+    assert!(
+        matches!(fx[..], [Effect::OpenSession { .. }]),
+        "opening a model asks for a session: {fx:?}"
+    );
+    let (dir, state) = opened_session(json);
+    assert!(state.current.is_some(), "the model can be read");
+    assert!(app
+        .update(Msg::SessionStarted {
+            dir,
+            state: Box::new(state)
+        })
+        .is_empty());
+    assert_eq!(app.screen, pddl_forge::tui::app::Screen::Main);
+}
+
+pub fn demo_backend(scenario: &str) -> Backend {
+    Backend::Demo(Demo {
+        script: Script::shipped(scenario).expect("a shipped script"),
+        chunk_delay: Duration::ZERO,
+    })
+}
+
+/// The app driven together with a real engine in human mode, as the shell does: effects that
+/// are commands go to the engine, and what the engine reports is fed back into `App::update`.
+pub struct Live {
+    pub app: App,
+    pub dir: PathBuf,
+    rt: tokio::runtime::Runtime,
+    commands: Option<mpsc::UnboundedSender<Command>>,
+    progress: mpsc::UnboundedReceiver<Progress>,
+    engine: Option<tokio::task::JoinHandle<()>>,
+}
+
+impl Live {
+    fn spawn(app: App, engine: Engine) -> Live {
+        let rt = tokio::runtime::Builder::new_multi_thread()
+            .worker_threads(2)
+            .enable_all()
+            .build()
+            .unwrap();
+        let (ptx, prx) = mpsc::unbounded_channel();
+        let (ctx, crx) = mpsc::unbounded_channel();
+        let dir = engine.dir().to_path_buf();
+        let state = engine.state().clone();
+        let mut engine = engine.with_progress(ptx).with_commands(crx);
+        let handle = rt.spawn(async move {
+            let _ = engine.run().await;
+        });
+        let mut live = Live {
+            app,
+            dir: dir.clone(),
+            rt,
+            commands: Some(ctx),
+            progress: prx,
+            engine: Some(handle),
+        };
+        live.app.update(Msg::SessionStarted {
+            dir,
+            state: Box::new(state),
+        });
+        live
+    }
+
+    /// A session opened on `json` (`--open`), idle.
+    pub fn open(json: &str) -> Live {
+        let mut app = app();
+        app.update(Msg::OpenModel {
+            text: json.into(),
+            label: "test.json".into(),
+        });
+        let dir = tempfile::tempdir().unwrap().keep();
+        let mut e = Engine::start(
+            &dir,
+            demo_backend("gripper"),
+            EngineOptions::default(),
+            "(opened test.json)",
+            None,
+        )
+        .unwrap();
+        e.open_model(json, "test.json").unwrap();
+        let mut live = Live::spawn(app, e);
+        live.settle();
+        live
+    }
+
+    /// A demo scenario run from the start screen, every proposal accepted (automatic mode), idle.
+    pub fn finished(scenario: &str) -> Live {
+        let mut app = app();
+        app.auto = true;
+        let s = pddl_forge::pipeline::scenario::scenario(scenario).unwrap();
+        app.update(Msg::StartRun {
+            goal: s.goal.into(),
+            scenario: Some(s.name.into()),
+        });
+        let dir = tempfile::tempdir().unwrap().keep();
+        let e = Engine::start(
+            &dir,
+            demo_backend(scenario),
+            EngineOptions::default(),
+            s.goal,
+            Some(s.name),
+        )
+        .unwrap();
+        let mut live = Live::spawn(app, e);
+        live.until(|p| *p == Progress::Idle);
+        live.app.auto = false;
+        live
+    }
+
+    /// Sends a message to the app and performs its effects as the shell would.
+    pub fn send(&mut self, m: Msg) -> Vec<Effect> {
+        let fx = self.app.update(m);
+        for e in &fx {
+            match e {
+                Effect::Command(c) => {
+                    let _ = self.commands.as_ref().unwrap().send(c.clone());
+                }
+                Effect::RunStep4 { .. } => {
+                    let _ = self
+                        .commands
+                        .as_ref()
+                        .unwrap()
+                        .send(Command::Plan(pddl_forge::pipeline::Planner::Builtin));
+                }
+                Effect::CancelRun => self.commands = None,
+                _ => {}
+            }
+        }
+        fx
+    }
+
+    /// Feeds what the engine reports until `want` matches one report (30 s at most).
+    pub fn until(&mut self, want: impl Fn(&Progress) -> bool) {
+        let deadline = std::time::Instant::now() + Duration::from_secs(30);
+        loop {
+            let left = deadline.saturating_duration_since(std::time::Instant::now());
+            let p = self
+                .rt
+                .block_on(async { tokio::time::timeout(left, self.progress.recv()).await })
+                .expect("the engine answered in time")
+                .expect("the engine runs");
+            let hit = want(&p);
+            let fx = self.app.update(Msg::Engine(p));
+            for e in fx {
+                if let Effect::Command(c) = e {
+                    let _ = self.commands.as_ref().unwrap().send(c);
+                }
+            }
+            if hit {
+                return;
+            }
+        }
+    }
+
+    /// Until the engine is idle (or waits for a review).
+    pub fn settle(&mut self) {
+        self.until(|p| matches!(p, Progress::Idle | Progress::ReviewRequested));
+    }
+
+    /// Until step 4 finished.
+    pub fn planned(&mut self) {
+        self.until(|p| matches!(p, Progress::Event(e) if matches!(**e, Event::Planned { .. })));
+    }
+
+    /// Quits as the shell does (the engine's commands close) and waits for the engine to end.
+    pub fn quit(mut self) -> (PathBuf, App) {
+        self.commands = None;
+        if let Some(h) = self.engine.take() {
+            self.rt
+                .block_on(async { tokio::time::timeout(Duration::from_secs(30), h).await })
+                .expect("the engine ends once its commands are gone")
+                .unwrap();
+        }
+        while let Ok(p) = self.progress.try_recv() {
+            self.app.update(Msg::Engine(p));
+        }
+        (self.dir, self.app)
+    }
 }
 
 /// Types each character of `text` as a key press; returns every effect.
@@ -144,16 +349,26 @@ pub fn is_model_proposed(e: &Event) -> bool {
     matches!(e, Event::ModelProposed { .. })
 }
 
+/// What the shell tells the app once the engine of a new session runs (its state before any event).
+pub fn session_started(a: &mut App) {
+    let fx = a.update(Msg::SessionStarted {
+        dir: PathBuf::from("/tmp/pddl-forge-test-session"),
+        state: Box::default(),
+    });
+    assert!(fx.is_empty());
+}
+
 /// An app in the middle of the gripper run: the step-2 proposal waits for review, overlay open.
 /// The run was started from the start screen (Enter on gripper), as a user would.
 pub fn app_reviewing_step2() -> App {
     let mut a = app();
     let fx = a.update(code(KeyCode::Enter));
     assert_eq!(fx.len(), 1);
+    session_started(&mut a);
     let ev = gripper_events();
     let i = nth(ev, 0, is_model_proposed);
     feed(&mut a, &ev[..=i]);
-    assert!(a.update(Msg::ReviewRequested).is_empty());
+    assert!(a.update(Msg::Engine(Progress::ReviewRequested)).is_empty());
     a
 }
 
@@ -161,8 +376,9 @@ pub fn app_reviewing_step2() -> App {
 pub fn app_after_run() -> App {
     let mut a = app();
     a.update(code(KeyCode::Enter));
+    session_started(&mut a);
     feed(&mut a, gripper_events());
-    a.update(Msg::RunEnded(Err("test: the run ended".into())));
+    a.update(Msg::RunEnded(Box::new(Err("test: the run ended".into()))));
     a
 }
 

@@ -14,7 +14,7 @@ use super::journal::{replay, Journal, JournalError};
 use super::metrics::RunReport;
 use super::outputs::{self, ExportError};
 use super::state::{Next, Pending, RunConfig, RunState};
-use crate::check::{check, repair};
+use crate::check::{check, read_and_check, repair};
 use crate::llm::prompt::PromptError;
 use crate::llm::CancellationToken;
 use crate::model::to_json_string;
@@ -22,7 +22,6 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tokio::sync::mpsc;
 
-pub use crate::check::read_and_check;
 pub use crate::plan::Planner;
 pub use step4::summarize;
 

@@ -32,13 +32,16 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
                 .collect(),
         )
     } else {
-        let iter = match app.view_iter {
-            Some(i) => format!(
-                " (iteration {} of {})",
-                app.run.timeline.get(i).map_or(i, |t| t.iteration),
+        // Iterations are numbered by their place in the timeline, as everywhere (step 4 and
+        // roll back name the same numbers).
+        let iter = match (app.view_iter, app.current()) {
+            (Some(i), _) => format!(
+                " (iteration {i} of {})",
                 app.run.timeline.len().saturating_sub(1)
             ),
-            None => String::new(),
+            (None, Some(c)) => format!(" — iteration {}", c.at),
+            (None, None) if !app.run.timeline.is_empty() => " — proposal".to_string(),
+            (None, None) => String::new(),
         };
         match app.shown_json() {
             None => (

@@ -234,7 +234,7 @@ fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String]) {
         "Final check — what still needs a human look before deployment:",
         t.title(true),
     )];
-    let todo = crate::tui::export::findings(app);
+    let todo = crate::pipeline::outputs::findings(&app.run);
     if todo.is_empty() {
         lines.push(Line::styled(
             "  nothing: no warnings, a plan exists and uses every action",
@@ -246,7 +246,10 @@ fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String]) {
     }
     lines.push(Line::raw(""));
     lines.push(Line::styled(
-        "Writes model.json, domain.pddl, problem.pddl, plan.txt and report.md to:",
+        match crate::pipeline::outputs::plan_missing(&app.run) {
+            None => "Writes model.json, domain.pddl, problem.pddl, plan.txt, report.json and report.md to:".to_string(),
+            Some(why) => format!("Writes model.json, report.json, report.md (and the PDDL if the model has no errors) — no plan.txt: {why}. To:"),
+        },
         t.muted(),
     ));
     lines.push(Line::styled(format!("  {dir}▏"), t.json("string")));

@@ -16,12 +16,16 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     } else {
         ""
     };
-    let body = if text.is_empty() {
-        if app.local.is_some() && !app.running {
-            "(opened model: no step 1)".to_string()
-        } else {
-            "(waiting for step 1)".to_string()
-        }
+    let body = if text.is_empty()
+        && app
+            .run
+            .timeline
+            .first()
+            .is_some_and(|it| it.origin == crate::pipeline::Origin::Opened)
+    {
+        "(opened model: no step 1)".to_string()
+    } else if text.is_empty() {
+        "(waiting for step 1)".to_string()
     } else {
         text
     };

@@ -1,0 +1,44 @@
+//! The diagnostics pane's actions: jumping to a diagnostic's place in the model and asking for the
+//! deterministic repairs (proposed by the engine and reviewed).
+
+use super::{App, Pane};
+use crate::pipeline::Command;
+use crate::tui::json_lines::pointer_line;
+use crate::tui::msg::Effect;
+
+impl App {
+    pub(super) fn jump_to_location(&mut self) {
+        let path = self
+            .filtered_diagnostics()
+            .get(self.diag_sel)
+            .map(|d| d.path.clone());
+        let (Some(path), Some(json)) = (path, self.shown_json()) else {
+            return;
+        };
+        let line = pointer_line(json, &path);
+        self.highlight_line = line;
+        if let Some(l) = line {
+            self.scroll[Pane::Model.index()] = l.saturating_sub(3) as u16;
+            self.focus = Pane::Model;
+        }
+    }
+
+    /// `F`: the engine proposes the deterministic repairs, reviewed like any other proposal.
+    pub(super) fn apply_repairs(&mut self) -> Vec<Effect> {
+        if self.running {
+            self.notice = Some(
+                "the engine is working: ask for repairs when it waits (or enable --repairs)".into(),
+            );
+            return Vec::new();
+        }
+        if self.review_waiting {
+            self.notice = Some("decide the pending proposal first (v shows it)".into());
+            return Vec::new();
+        }
+        if !self.engine || self.current().is_none() {
+            self.notice = Some("no model to repair".into());
+            return Vec::new();
+        }
+        vec![Effect::Command(Command::Repair)]
+    }
+}
