@@ -597,3 +597,27 @@ async fn a_note_reaches_the_next_prompt_at_steps_1_2_and_3() {
         "step 3 asked again with the note"
     );
 }
+
+#[tokio::test]
+async fn continue_reopens_a_finished_run_for_more_iterations() {
+    let session = tempfile::tempdir().unwrap();
+    let mut s = finished_tyreworld(session.path()).await;
+    let used = s.state.iterations;
+    // Back to a model with errors, then `c`: the correction loop runs again on it.
+    s.send(Command::RollBack { to: 3 });
+    s.idle().await;
+    s.send(Command::Continue);
+    s.accept_until_idle().await;
+    assert!(s.state.finished.is_some());
+    assert_eq!(
+        s.state.max_iterations,
+        used + 15,
+        "the limit grows by the configured amount"
+    );
+    assert!(s.state.iterations > used, "a correction was asked for");
+    // A second `c` while idle is journaled again; one while nothing is finished is refused.
+    let (dir, live) = s.close().await;
+    let ev = util::journal_events(&dir);
+    assert!(ev.iter().any(|e| matches!(e, Event::Continued { .. })));
+    assert_eq!(Engine::recorded(&dir).unwrap(), live);
+}

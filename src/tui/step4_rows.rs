@@ -146,7 +146,11 @@ pub fn placeholder(app: &App) -> (String, Role) {
         );
     }
     if let Some(why) = app.run.step4_staleness() {
-        return (format!("{why} — press p"), Role::VerdictBad);
+        let next = match app.current().map(|c| c.errors()) {
+            Some(n) if n > 0 => format!("fix its {n} error(s), then press p"),
+            _ => "press p".into(),
+        };
+        return (format!("{why} — {next}"), Role::VerdictBad);
     }
     (
         "not run yet — p: built-in planner, P: Fast Downward".into(),
