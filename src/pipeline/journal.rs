@@ -1,11 +1,16 @@
 //! The session journal: an append-only file of JSON lines, one per event, flushed and synced per line,
-//! guarded by an exclusive lock so two processes cannot write one session. Reading stops at the last
-//! complete line, so a run killed mid-write resumes from its last complete event.
+//! guarded by an exclusive lock so two processes cannot write one session. Every decision about a
+//! session (is there one? does it decode?) is made holding that lock, and nothing is changed until it
+//! has been made. Session files are never opened through a symbolic link. Reading drops a torn last
+//! line (a run killed mid-write resumes from its last complete event); any other line that does not
+//! decode is an error naming its line, never skipped.
 
+use crate::atomic::{open_no_follow, remove_temporaries};
+use serde::de::DeserializeOwned;
 use serde::Serialize;
 use serde_json::Value;
 use std::fs::{File, OpenOptions};
-use std::io::{self, BufRead, BufReader, Write};
+use std::io::{self, Read, Write};
 use std::path::{Path, PathBuf};
 
 pub const JOURNAL_FILE: &str = "journal.jsonl";
@@ -17,6 +22,16 @@ const LOCK_POLL: std::time::Duration = std::time::Duration::from_millis(20);
 pub enum JournalError {
     #[error("session {0} is in use by another pddl-forge process")]
     Locked(PathBuf),
+    #[error("{} already holds a session; use --resume {} or another directory", .0.display(), .0.display())]
+    Exists(PathBuf),
+    #[error("{} holds no run to resume", .0.display())]
+    NoSession(PathBuf),
+    #[error("{} line {line}: {message}", path.display())]
+    Undecodable {
+        path: PathBuf,
+        line: usize,
+        message: String,
+    },
     #[error("{path}: {source}")]
     Io { path: PathBuf, source: io::Error },
     #[error("cannot encode a journal event: {0}")]
@@ -38,60 +53,76 @@ pub struct Journal {
     _lock: File,
 }
 
-/// What a journal held when read back.
-#[derive(Debug, Default)]
-pub struct Replay {
-    pub events: Vec<Value>,
+/// What a journal held when read back: every complete line, decoded.
+#[derive(Debug)]
+pub struct Replay<T = Value> {
+    pub events: Vec<T>,
     /// Bytes after the last complete line (an event cut off by a crash), dropped on resume.
     pub truncated_tail: usize,
-    /// Complete lines that were not valid JSON (should not happen; counted, not fatal).
-    pub corrupt_lines: usize,
+}
+
+/// An existing session whose lock is held and whose journal has been read, with nothing changed
+/// yet. Dropping it releases the lock and leaves every file as it was; [`Locked::into_journal`]
+/// commits to writing.
+#[derive(Debug)]
+pub struct Locked<T> {
+    pub replay: Replay<T>,
+    dir: PathBuf,
+    journal: Journal,
+    complete: u64,
 }
 
 impl Journal {
-    /// Opens (creating if needed) the journal of session `dir` for appending, taking its lock. A torn
-    /// last line left by a crash is cut off first, so new events start on a fresh line.
-    pub fn open(dir: &Path) -> Result<Journal, JournalError> {
+    /// Starts the journal of a new session in `dir` (created if needed): takes the lock, then refuses
+    /// when a journal is there already ([`JournalError::Exists`], nothing written); otherwise creates
+    /// it and removes the temporaries an interrupted save left.
+    pub fn create(dir: &Path) -> Result<Journal, JournalError> {
         std::fs::create_dir_all(dir).map_err(io_err(dir))?;
-        let lock_path = dir.join(LOCK_FILE);
-        let lock = OpenOptions::new()
-            .create(true)
-            .truncate(false)
-            .write(true)
-            .open(&lock_path)
-            .map_err(io_err(&lock_path))?;
-        // A busy lock is retried briefly: a child process forked by another thread holds a copy of our
-        // descriptors until it execs, which can outlive the `Journal` that released the lock.
-        let mut waited = std::time::Duration::ZERO;
-        loop {
-            match lock.try_lock() {
-                Ok(()) => break,
-                Err(std::fs::TryLockError::WouldBlock) if waited < LOCK_PATIENCE => {
-                    std::thread::sleep(LOCK_POLL);
-                    waited += LOCK_POLL;
-                }
-                Err(std::fs::TryLockError::WouldBlock) => {
-                    return Err(JournalError::Locked(dir.to_path_buf()))
-                }
-                Err(std::fs::TryLockError::Error(e)) => return Err(io_err(&lock_path)(e)),
-            }
-        }
+        let lock = take_lock(dir)?;
         let path = dir.join(JOURNAL_FILE);
-        let complete = complete_len(&path)?;
-        let file = OpenOptions::new()
-            .create(true)
-            .append(true)
-            .read(true)
-            .open(&path)
-            .map_err(io_err(&path))?;
-        let len = file.metadata().map_err(io_err(&path))?.len();
-        if complete < len {
-            file.set_len(complete).map_err(io_err(&path))?;
-        }
+        // `create_new` also refuses a symbolic link (even a dangling one) at the journal's name.
+        let file = match open_no_follow(
+            &path,
+            OpenOptions::new().create_new(true).append(true).read(true),
+        ) {
+            Ok(f) => f,
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
+                return Err(JournalError::Exists(dir.to_path_buf()))
+            }
+            Err(e) => return Err(io_err(&path)(e)),
+        };
+        remove_temporaries(dir).map_err(io_err(dir))?;
         Ok(Journal {
             file,
             path,
             _lock: lock,
+        })
+    }
+
+    /// Opens the journal of the existing session `dir`: takes the lock, then reads and decodes every
+    /// complete line as a `T`. Changes nothing: a session that is refused after this (no run, the
+    /// wrong provider) is left exactly as it was. A missing journal is [`JournalError::NoSession`]
+    /// and creates nothing.
+    pub fn lock<T: DeserializeOwned>(dir: &Path) -> Result<Locked<T>, JournalError> {
+        let path = dir.join(JOURNAL_FILE);
+        if std::fs::symlink_metadata(&path).is_err() {
+            return Err(JournalError::NoSession(dir.to_path_buf()));
+        }
+        let lock = take_lock(dir)?;
+        let mut file = open_no_follow(&path, OpenOptions::new().append(true).read(true))
+            .map_err(io_err(&path))?;
+        let mut bytes = Vec::new();
+        file.read_to_end(&mut bytes).map_err(io_err(&path))?;
+        let (replay, complete) = decode(&bytes, &path)?;
+        Ok(Locked {
+            replay,
+            dir: dir.to_path_buf(),
+            journal: Journal {
+                file,
+                path,
+                _lock: lock,
+            },
+            complete,
         })
     }
 
@@ -109,41 +140,101 @@ impl Journal {
     }
 }
 
-/// Length of the prefix of the file made of complete (newline-terminated) lines.
-fn complete_len(path: &Path) -> Result<u64, JournalError> {
-    match std::fs::read(path) {
-        Ok(bytes) => Ok(bytes
-            .iter()
-            .rposition(|&b| b == b'\n')
-            .map_or(0, |i| i as u64 + 1)),
-        Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(0),
-        Err(e) => Err(io_err(path)(e)),
+impl<T> Locked<T> {
+    /// Commits to writing the session: cuts off a torn last line (so new events start on a fresh
+    /// line) and removes the temporaries an interrupted save left. Returns the events read and the
+    /// journal, open for appending, still holding the lock.
+    pub fn into_journal(self) -> Result<(Vec<T>, Journal), JournalError> {
+        let Locked {
+            replay,
+            dir,
+            journal,
+            complete,
+        } = self;
+        if replay.truncated_tail > 0 {
+            journal
+                .file
+                .set_len(complete)
+                .map_err(io_err(&journal.path))?;
+        }
+        remove_temporaries(&dir).map_err(io_err(&dir))?;
+        Ok((replay.events, journal))
     }
 }
 
-/// Reads the events of session `dir` (no lock needed: lines are appended whole).
-pub fn replay(dir: &Path) -> Result<Replay, JournalError> {
-    let path = dir.join(JOURNAL_FILE);
-    let file = File::open(&path).map_err(io_err(&path))?;
-    let mut reader = BufReader::new(file);
-    let mut out = Replay::default();
-    let mut buf = Vec::new();
+/// Opens the lock file of `dir` (never through a symbolic link) and takes its exclusive lock.
+fn take_lock(dir: &Path) -> Result<File, JournalError> {
+    let lock_path = dir.join(LOCK_FILE);
+    let lock = open_no_follow(
+        &lock_path,
+        OpenOptions::new().create(true).truncate(false).write(true),
+    )
+    .map_err(io_err(&lock_path))?;
+    // A busy lock is retried briefly: a child process forked by another thread holds a copy of our
+    // descriptors until it execs, which can outlive the `Journal` that released the lock.
+    let mut waited = std::time::Duration::ZERO;
     loop {
-        buf.clear();
-        let n = reader.read_until(b'\n', &mut buf).map_err(io_err(&path))?;
-        if n == 0 {
-            break;
-        }
-        if buf.last() != Some(&b'\n') {
-            out.truncated_tail = n;
-            break;
-        }
-        match serde_json::from_slice::<Value>(&buf) {
-            Ok(v) => out.events.push(v),
-            Err(_) => out.corrupt_lines += 1,
+        match lock.try_lock() {
+            Ok(()) => return Ok(lock),
+            Err(std::fs::TryLockError::WouldBlock) if waited < LOCK_PATIENCE => {
+                std::thread::sleep(LOCK_POLL);
+                waited += LOCK_POLL;
+            }
+            Err(std::fs::TryLockError::WouldBlock) => {
+                return Err(JournalError::Locked(dir.to_path_buf()))
+            }
+            Err(std::fs::TryLockError::Error(e)) => return Err(io_err(&lock_path)(e)),
         }
     }
-    Ok(out)
+}
+
+/// Decodes the complete lines of a journal's bytes; returns them with the length of that prefix.
+/// The bytes after the last newline are a torn tail (dropped); a complete line that is not JSON, or
+/// not a `T`, is an error with its 1-based line number.
+fn decode<T: DeserializeOwned>(
+    bytes: &[u8],
+    path: &Path,
+) -> Result<(Replay<T>, u64), JournalError> {
+    let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let mut events = Vec::new();
+    for (i, line) in bytes[..complete]
+        .split_inclusive(|&b| b == b'\n')
+        .enumerate()
+    {
+        let event = serde_json::from_slice::<T>(line).map_err(|e| JournalError::Undecodable {
+            path: path.to_path_buf(),
+            line: i + 1,
+            message: e.to_string(),
+        })?;
+        events.push(event);
+    }
+    let replay = Replay {
+        events,
+        truncated_tail: bytes.len() - complete,
+    };
+    Ok((replay, complete as u64))
+}
+
+/// Reads the events of session `dir` as `T`s without its lock and without changing anything (lines
+/// are appended whole; one being written now reads as a torn tail). The journal is not read through
+/// a symbolic link.
+pub fn read<T: DeserializeOwned>(dir: &Path) -> Result<Replay<T>, JournalError> {
+    let path = dir.join(JOURNAL_FILE);
+    let mut file = match open_no_follow(&path, OpenOptions::new().read(true)) {
+        Ok(f) => f,
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {
+            return Err(JournalError::NoSession(dir.to_path_buf()))
+        }
+        Err(e) => return Err(io_err(&path)(e)),
+    };
+    let mut bytes = Vec::new();
+    file.read_to_end(&mut bytes).map_err(io_err(&path))?;
+    Ok(decode(&bytes, &path)?.0)
+}
+
+/// Reads the events of session `dir` as JSON values ([`read`]).
+pub fn replay(dir: &Path) -> Result<Replay, JournalError> {
+    read(dir)
 }
 
 #[cfg(test)]
@@ -176,7 +267,7 @@ mod tests {
     fn appends_replays_and_survives_a_torn_line() {
         let dir = tempfile::tempdir().unwrap();
         {
-            let mut j = Journal::open(dir.path()).unwrap();
+            let mut j = Journal::create(dir.path()).unwrap();
             j.append(&json!({"event": "a", "n": 1})).unwrap();
             j.append(&json!({"event": "b", "text": "line\nbreak"}))
                 .unwrap();
@@ -190,8 +281,13 @@ mod tests {
         assert_eq!(r.events.len(), 2);
         assert!(r.truncated_tail > 0);
         assert_eq!(r.events[1]["text"], "line\nbreak");
-        // Resuming cuts the torn tail and continues on a clean line.
-        let mut j = Journal::open(dir.path()).unwrap();
+        // Locking reads the same and changes nothing; committing cuts the torn tail.
+        let before = std::fs::read(&p).unwrap();
+        let locked = Journal::lock::<Value>(dir.path()).unwrap();
+        assert_eq!(locked.replay.events.len(), 2);
+        assert_eq!(std::fs::read(&p).unwrap(), before);
+        let (events, mut j) = locked.into_journal().unwrap();
+        assert_eq!(events.len(), 2);
         j.append(&json!({"event": "d"})).unwrap();
         let r = replay(dir.path()).unwrap();
         assert_eq!(r.events.len(), 3);
@@ -200,11 +296,75 @@ mod tests {
     }
 
     #[test]
+    fn a_complete_line_that_does_not_decode_is_an_error_with_its_line() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(JOURNAL_FILE);
+        std::fs::write(&p, "{\"n\": 1}\nnot json\n{\"n\": 3}\n{\"n\"").unwrap();
+        let before = std::fs::read(&p).unwrap();
+        for err in [
+            replay(dir.path()).unwrap_err(),
+            Journal::lock::<Value>(dir.path()).unwrap_err(),
+        ] {
+            assert!(
+                matches!(err, JournalError::Undecodable { line: 2, .. }),
+                "{err}"
+            );
+            let text = err.to_string();
+            assert!(text.contains("journal.jsonl line 2: expected"), "{text}");
+        }
+        assert_eq!(std::fs::read(&p).unwrap(), before, "nothing was cut");
+        // Valid JSON of the wrong shape is refused the same way.
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct N {
+            n: u32,
+        }
+        std::fs::write(&p, "{\"n\": 1}\n{\"m\": 2}\n").unwrap();
+        let err = read::<N>(dir.path()).unwrap_err();
+        assert!(
+            err.to_string().contains("line 2: missing field `n`"),
+            "{err}"
+        );
+    }
+
+    #[test]
+    fn an_existing_journal_is_refused_by_create_and_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        Journal::create(dir.path())
+            .unwrap()
+            .append(&json!({"event": "a"}))
+            .unwrap();
+        let err = Journal::create(dir.path()).unwrap_err();
+        assert!(matches!(err, JournalError::Exists(_)), "{err}");
+        assert!(err.to_string().contains("already holds a session"), "{err}");
+        assert_eq!(replay(dir.path()).unwrap().events.len(), 1);
+    }
+
+    #[test]
+    fn a_missing_journal_is_no_session_and_creates_nothing() {
+        let root = tempfile::tempdir().unwrap();
+        let dir = root.path().join("never");
+        assert!(matches!(
+            Journal::lock::<Value>(&dir),
+            Err(JournalError::NoSession(_))
+        ));
+        assert!(matches!(
+            read::<Value>(&dir),
+            Err(JournalError::NoSession(_))
+        ));
+        assert!(!dir.exists());
+    }
+
+    #[test]
     fn two_writers_cannot_share_a_session() {
         let dir = tempfile::tempdir().unwrap();
-        let _first = Journal::open(dir.path()).unwrap();
+        let _first = Journal::create(dir.path()).unwrap();
         assert!(matches!(
-            Journal::open(dir.path()),
+            Journal::create(dir.path()),
+            Err(JournalError::Locked(_))
+        ));
+        assert!(matches!(
+            Journal::lock::<Value>(dir.path()),
             Err(JournalError::Locked(_))
         ));
     }

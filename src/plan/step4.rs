@@ -229,8 +229,12 @@ fn with_fast_downward(
     let d = work.join("domain.pddl");
     let p = work.join("problem.pddl");
     let written = std::fs::create_dir_all(&work)
-        .and_then(|_| std::fs::write(&d, crate::pddl::compile_domain(model)))
-        .and_then(|_| std::fs::write(&p, crate::pddl::compile_problem(model)));
+        .and_then(|_| {
+            crate::atomic::write_no_follow(&d, crate::pddl::compile_domain(model).as_bytes())
+        })
+        .and_then(|_| {
+            crate::atomic::write_no_follow(&p, crate::pddl::compile_problem(model).as_bytes())
+        });
     let mut r = match written {
         Ok(()) => {
             let left = Limits {

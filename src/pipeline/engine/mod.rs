@@ -10,7 +10,7 @@ mod step4;
 
 use super::backend::Backend;
 use super::event::{Event, Origin, Step, Verdict};
-use super::journal::{replay, Journal, JournalError};
+use super::journal::{self, Journal, JournalError};
 use super::metrics::RunReport;
 use super::outputs::{self, ExportError};
 use super::state::{Next, Pending, RunConfig, RunState};
@@ -145,7 +145,9 @@ pub struct Engine {
 }
 
 impl Engine {
-    /// Starts a new run in `dir` (created; it must not hold a journal already).
+    /// Starts a new run in `dir` (created). Whether `dir` holds a session already is decided holding
+    /// its lock, so of two starts racing for one directory exactly one makes the session; the other
+    /// is refused and writes nothing.
     pub fn start(
         dir: &Path,
         backend: Backend,
@@ -153,13 +155,7 @@ impl Engine {
         goal: &str,
         scenario: Option<&str>,
     ) -> Result<Engine, EngineError> {
-        if dir.join(super::journal::JOURNAL_FILE).exists() {
-            return Err(EngineError::Resume(format!(
-                "{} already holds a session; use --resume {0} or another directory",
-                dir.display()
-            )));
-        }
-        let journal = Journal::open(dir)?;
+        let journal = Journal::create(dir)?;
         let mut e = Engine::with(dir, backend, opts, journal, RunState::default());
         let c = &e.opts.config;
         let started = Event::RunStarted {
@@ -178,35 +174,37 @@ impl Engine {
     }
 
     /// The run journaled in `dir`, folded, without taking its lock or changing anything: how it was
-    /// made (provider, model, base URL, scenario) decides the backend a resume needs.
+    /// made (provider, model, base URL, scenario) decides the backend a resume needs. A complete line
+    /// that does not decode as an event is an error naming its line (a torn last line is dropped).
     pub fn recorded(dir: &Path) -> Result<RunState, EngineError> {
-        let r = replay(dir)?;
-        let events: Vec<Event> = r
-            .events
-            .into_iter()
-            .filter_map(|v| serde_json::from_value(v).ok())
-            .collect();
-        let state = RunState::replay(&events);
-        if !state.started {
-            return Err(EngineError::Resume(format!(
-                "{} holds no run to resume",
-                dir.display()
-            )));
-        }
-        Ok(state)
+        let events = journal::read::<Event>(dir)?.events;
+        started(dir, RunState::replay(&events))
     }
 
     /// Resumes the run journaled in `dir` from its last complete event. A run that stopped on an LLM
     /// failure retries the failed step (same prompt, a new attempt); a run that finished otherwise
     /// stays finished (`run` only rewrites its outputs). A step 4 the stopped process left running
     /// is journaled as interrupted.
+    ///
+    /// Everything is decided holding the session's lock, before anything is changed: a session that
+    /// is in use, holds no run, has a line that does not decode, or was made with another provider
+    /// than `backend` is refused as it is — no torn tail cut, no temporary removed, nothing journaled.
     pub fn resume(
         dir: &Path,
         backend: Backend,
         opts: EngineOptions,
     ) -> Result<Engine, EngineError> {
-        let journal = Journal::open(dir)?;
-        let state = Engine::recorded(dir)?;
+        let locked = Journal::lock::<Event>(dir)?;
+        let state = started(dir, RunState::replay(&locked.replay.events))?;
+        if state.provider != backend.provider_name() {
+            return Err(EngineError::Resume(format!(
+                "{} was made with the {} provider; a resume continues with the same provider, not {}",
+                dir.display(),
+                state.provider,
+                backend.provider_name()
+            )));
+        }
+        let (_, journal) = locked.into_journal()?;
         let mut e = Engine::with(dir, backend, opts, journal, state);
         e.opts.config.max_iterations = e.state.max_iterations;
         e.opts.config.repairs = e.state.repairs;
@@ -578,6 +576,14 @@ impl Drop for Engine {
             job.cancel();
         }
     }
+}
+
+/// `state` when it holds a started run, else why `dir` cannot be resumed.
+fn started(dir: &Path, state: RunState) -> Result<RunState, EngineError> {
+    if !state.started {
+        return Err(JournalError::NoSession(dir.to_path_buf()).into());
+    }
+    Ok(state)
 }
 
 fn cap(text: &str, max: usize) -> String {
