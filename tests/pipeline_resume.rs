@@ -1,7 +1,8 @@
 //! Resuming a session: a run stopped by an LLM failure (the provider's errors outlasting its retries)
 //! retries the failed step on resume — same prompt, a new attempt, the failure kept in the journal —
 //! and completes; a run that finished for any other reason (success, the iteration limit) stays
-//! finished. Against the local mock server speaking the OpenAI streaming format, and through the CLI.
+//! finished; a run killed mid-write and mid-save keeps its history byte for byte. Against the local
+//! mock server speaking the OpenAI streaming format, and through the CLI.
 #![allow(clippy::unwrap_used)]
 
 mod llm_mock;
@@ -307,4 +308,34 @@ async fn run_resume_on_the_command_line_retries_a_failed_first_call() {
     let journal = std::fs::read_to_string(session.join("journal.jsonl")).unwrap();
     assert!(journal.contains("\"llm_failed\""));
     assert!(journal.contains("\"resumed\""));
+}
+
+#[tokio::test(flavor = "multi_thread")]
+async fn a_run_killed_mid_write_and_mid_save_resumes_with_its_history_intact() {
+    let server = failing_then_answering().await;
+    let dir = tempfile::tempdir().unwrap();
+    first_run(&server, dir.path()).await;
+    // Killed while journaling its next event and while saving model.json.
+    let complete = journal_bytes(dir.path());
+    let mut torn = complete.clone();
+    torn.extend_from_slice(b"{\"event\":\"resumed\",\"vers");
+    std::fs::write(dir.path().join("journal.jsonl"), &torn).unwrap();
+    let temp = dir.path().join(".pddl-forge-Zq81xW.tmp");
+    std::fs::write(&temp, "{ half a mod").unwrap();
+    let mut e = Engine::resume(dir.path(), live(&server), opts()).unwrap();
+    let report = e.run().await.unwrap();
+    drop(e);
+    assert!(report.completed, "{}", report.reason);
+    assert!(!temp.exists(), "the interrupted save's temporary is gone");
+    let after = journal_bytes(dir.path());
+    assert_eq!(
+        after[..complete.len()],
+        complete[..],
+        "history kept byte for byte"
+    );
+    assert!(after[complete.len()..].starts_with(b"{\"event\":\"resumed\",\"version\":"));
+    let model: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("model.json")).unwrap())
+            .unwrap();
+    assert!(model.is_object());
 }
