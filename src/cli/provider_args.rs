@@ -25,6 +25,9 @@ pub struct ProviderArgs {
     /// Seconds without any received byte before a call fails.
     #[arg(long)]
     pub read_timeout: Option<f64>,
+    /// Seconds a whole LLM call may take, retries included (default 600).
+    #[arg(long)]
+    pub call_timeout: Option<f64>,
     /// Retries after a failed call (429, 5xx, connection errors).
     #[arg(long)]
     pub max_retries: Option<u32>,
@@ -107,11 +110,15 @@ pub fn backend(
         base_url: args.base_url.clone(),
         connect_timeout: secs(args.connect_timeout),
         read_timeout: secs(args.read_timeout),
+        call_timeout: secs(args.call_timeout),
         max_retries: args.max_retries,
         max_tokens: args.max_tokens,
         ..Overrides::default()
     };
     let settings = resolve_from_environment(&overrides)?;
+    // Warnings (a key file others can read) go with the note, which callers show; the demo uses
+    // no key.
+    let warnings = (!settings.warnings.is_empty()).then(|| settings.warnings.join("\n"));
     if settings.kind == ProviderKind::Demo {
         let (name, note) = match scenario.and_then(Script::shipped).map(|s| (scenario, s)) {
             Some((Some(n), s)) => return Ok((Backend::Demo(Demo::new(s)), Some(format!(
@@ -123,7 +130,7 @@ pub fn backend(
             .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
         return Ok((Backend::Demo(Demo::new(script)), Some(note.to_string())));
     }
-    Ok((Backend::Live(Provider::from_settings(&settings)?), None))
+    Ok((Backend::Live(Provider::from_settings(&settings)?), warnings))
 }
 
 /// The backend a session was made with, for its resume: the recorded provider, model and base URL
@@ -174,17 +181,21 @@ pub fn resume_backend(
         base_url: rec.base_url.clone(),
         connect_timeout: secs(args.connect_timeout),
         read_timeout: secs(args.read_timeout),
+        call_timeout: secs(args.call_timeout),
         max_retries: args.max_retries,
         max_tokens: args.max_tokens,
         ..Overrides::default()
     };
-    let live = resolve_from_environment(&overrides)
-        .and_then(|s| Provider::from_settings(&s))
+    let (live, warnings) = resolve_from_environment(&overrides)
+        .and_then(|s| Ok((Provider::from_settings(&s)?, s.warnings)))
         .map_err(|e| {
             anyhow::anyhow!(
                 "cannot resume {}: it was made with {made_with}, which cannot be used here: {e}",
                 dir.display()
             )
         })?;
-    Ok((Backend::Live(live), None))
+    Ok((
+        Backend::Live(live),
+        (!warnings.is_empty()).then(|| warnings.join("\n")),
+    ))
 }

@@ -92,7 +92,8 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
                 + " — scripted replay, not a live model",
         )
     } else {
-        None
+        // A live provider's note holds the configuration warnings (a key file others can read).
+        note.map(|n| n.replace('\n', "; "))
     };
     // A resume is checked before the screen takes over: a session whose provider cannot be used
     // here is refused with the reason (exit 2), never continued with another.

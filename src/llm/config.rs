@@ -12,7 +12,8 @@
 //! | `base_url`        | `PDDL_FORGE_BASE_URL`, `OPENAI_BASE_URL`, `ANTHROPIC_BASE_URL` | API root, e.g. `http://127.0.0.1:8089/v1` |
 //! | `api_key`         | `PDDL_FORGE_API_KEY`, `OPENAI_API_KEY`, `ANTHROPIC_API_KEY` | the key (prefer the environment)     |
 //! | `connect_timeout` | `PDDL_FORGE_CONNECT_TIMEOUT`                   | seconds to connect (default 10)           |
-//! | `read_timeout`    | `PDDL_FORGE_READ_TIMEOUT`                      | seconds without any byte before giving up (default 300) |
+//! | `read_timeout`    | `PDDL_FORGE_READ_TIMEOUT`                      | seconds without any data (keep-alives do not count) before giving up (default 300) |
+//! | `call_timeout`    | `PDDL_FORGE_CALL_TIMEOUT`                      | seconds for a whole call, retries included (default 600) |
 //! | `max_retries`     | `PDDL_FORGE_MAX_RETRIES`                       | retries after the first attempt (default 3) |
 //! | `max_reply_bytes` | `PDDL_FORGE_MAX_REPLY_BYTES`                   | reply text cap (default 4 MiB)            |
 //! | `max_tokens`      | `PDDL_FORGE_MAX_TOKENS`                        | default reply token limit                 |
@@ -21,6 +22,8 @@
 //! With no provider named anywhere, it is inferred: an OpenAI key or any base URL means `openai`, an
 //! Anthropic key means `anthropic`, and nothing at all means `demo` (the scripted offline provider).
 //! The environment and the file path are parameters of [`resolve`], so tests never read the real ones.
+//! A config file holding `api_key` that its group or others can read is used, with a warning in
+//! [`ProviderSettings::warnings`] for the caller to show (stderr, or the TUI's screen).
 
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -38,6 +41,7 @@ pub const DEFAULT_OPENAI_MODEL: &str = "gpt-4o-mini";
 pub const DEFAULT_ANTHROPIC_MODEL: &str = "claude-sonnet-4-5";
 pub const DEFAULT_CONNECT_TIMEOUT: Duration = Duration::from_secs(10);
 pub const DEFAULT_READ_TIMEOUT: Duration = Duration::from_secs(300);
+pub const DEFAULT_CALL_TIMEOUT: Duration = Duration::from_secs(600);
 pub const DEFAULT_MAX_RETRIES: u32 = 3;
 pub const DEFAULT_MAX_REPLY_BYTES: usize = 4 * 1024 * 1024;
 
@@ -86,12 +90,17 @@ pub struct ProviderSettings {
     pub connect_timeout: Duration,
     /// Longest wait without any byte: before the reply headers and between body chunks. A non-streamed
     /// reply sends nothing until the whole text is generated, so this bounds its generation time too.
+    /// SSE keep-alive comments do not reset it.
     pub read_timeout: Duration,
+    /// Deadline of a whole call: every attempt, the waits between them, and the reply.
+    pub call_timeout: Duration,
     pub retry: RetryPolicy,
     /// Cap on the reply text (and, with a little room for JSON, on a non-streamed body).
     pub max_reply_bytes: usize,
     /// Default reply token limit for requests that give none.
     pub max_tokens: Option<u32>,
+    /// Problems worth telling the user that do not stop the run (a key file others can read).
+    pub warnings: Vec<String>,
 }
 
 impl ProviderSettings {
@@ -104,12 +113,14 @@ impl ProviderSettings {
             api_key: None,
             connect_timeout: DEFAULT_CONNECT_TIMEOUT,
             read_timeout: DEFAULT_READ_TIMEOUT,
+            call_timeout: DEFAULT_CALL_TIMEOUT,
             retry: RetryPolicy {
                 max_attempts: DEFAULT_MAX_RETRIES + 1,
                 ..RetryPolicy::default()
             },
             max_reply_bytes: DEFAULT_MAX_REPLY_BYTES,
             max_tokens: None,
+            warnings: Vec::new(),
         }
     }
 }
@@ -123,6 +134,7 @@ pub struct Overrides {
     pub api_key: Option<Secret>,
     pub connect_timeout: Option<Duration>,
     pub read_timeout: Option<Duration>,
+    pub call_timeout: Option<Duration>,
     pub max_retries: Option<u32>,
     pub max_reply_bytes: Option<usize>,
     pub max_tokens: Option<u32>,
@@ -138,6 +150,7 @@ struct FileLlm {
     api_key: Option<Secret>,
     connect_timeout: Option<f64>,
     read_timeout: Option<f64>,
+    call_timeout: Option<f64>,
     max_retries: Option<u32>,
     max_reply_bytes: Option<usize>,
     max_tokens: Option<u32>,
@@ -204,14 +217,35 @@ fn line_col(text: &str, at: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// A timeout from the environment or the config file: positive and below a billion seconds, else
+/// refused with where it came from (never a panic on an absurd number).
 fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
-    if v.is_finite() && v > 0.0 && v < 1e9 {
-        Ok(Duration::from_secs_f64(v))
-    } else {
-        Err(LlmError::Config(format!(
-            "{what}: expected a positive number of seconds, got {v}"
-        )))
+    match Duration::try_from_secs_f64(v) {
+        Ok(d) if v > 0.0 && v < 1e9 => Ok(d),
+        _ => Err(LlmError::Config(format!(
+            "{what}: expected a positive number of seconds below 1e9, got {v}"
+        ))),
     }
+}
+
+/// The warning for a config file holding `api_key` that its group or others can read (Unix).
+#[cfg(unix)]
+fn key_file_warning(path: &Path) -> Option<String> {
+    use std::os::unix::fs::PermissionsExt;
+    let mode = std::fs::metadata(path).ok()?.permissions().mode();
+    (mode & 0o044 != 0).then(|| {
+        format!(
+            "warning: {0} holds an API key and can be read by other users (mode {1:03o}); \
+             protect it with: chmod 600 {0}",
+            path.display(),
+            mode & 0o777
+        )
+    })
+}
+
+#[cfg(not(unix))]
+fn key_file_warning(_path: &Path) -> Option<String> {
+    None
 }
 
 fn parse_env<T: FromStr>(name: &str, value: &str, expected: &str) -> Result<T, LlmError> {
@@ -341,6 +375,14 @@ pub fn resolve(
     )? {
         s.read_timeout = d;
     }
+    if let Some(d) = duration(
+        explicit.call_timeout,
+        "PDDL_FORGE_CALL_TIMEOUT",
+        file.call_timeout,
+        "call_timeout",
+    )? {
+        s.call_timeout = d;
+    }
     let max_retries = match (explicit.max_retries, var("PDDL_FORGE_MAX_RETRIES")) {
         (Some(n), _) => Some(n),
         (None, Some(v)) => Some(parse_env("PDDL_FORGE_MAX_RETRIES", &v, "a whole number")?),
@@ -366,6 +408,9 @@ pub fn resolve(
         (None, None) => file.max_tokens,
     };
 
+    if let (Some(path), Some(_)) = (config_file, &file.api_key) {
+        s.warnings.extend(key_file_warning(path));
+    }
     validate(&s)?;
     Ok(s)
 }

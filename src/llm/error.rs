@@ -20,9 +20,17 @@ pub enum LlmError {
         url: String,
         message: String,
     },
-    /// No byte arrived for the configured idle-read time (before the reply headers or within the body).
-    #[error("{provider} sent nothing for {:.1} s (read timeout; raise it for slow local models)", .after.as_secs_f64())]
+    /// Nothing arrived for the configured idle-read time (before the reply headers, or within the
+    /// body; SSE keep-alive comments do not count as something).
+    #[error("{provider} sent no data for {:.1} s (read timeout; raise it for slow local models)", .after.as_secs_f64())]
     Timeout {
+        provider: &'static str,
+        after: Duration,
+    },
+    /// The whole call (every attempt, the waits between them and the reply) outlasted the overall
+    /// per-call deadline, however steadily bytes were arriving.
+    #[error("{provider} did not finish within {:.1} s (call timeout; raise it for slow models)", .after.as_secs_f64())]
+    CallTimeout {
         provider: &'static str,
         after: Duration,
     },
@@ -68,10 +76,23 @@ impl LlmError {
             LlmError::Http { status, .. } => super::retry::is_retryable_status(*status),
             LlmError::Connect { .. } | LlmError::Timeout { .. } | LlmError::Stream { .. } => true,
             LlmError::Provider { .. }
+            | LlmError::CallTimeout { .. }
             | LlmError::BadResponse { .. }
             | LlmError::TooLarge { .. }
             | LlmError::Cancelled
             | LlmError::Config(_) => false,
         }
+    }
+
+    /// The provider refused the credentials (HTTP 401 or 403): no retry or resume helps until the
+    /// API key is fixed.
+    pub fn is_auth(&self) -> bool {
+        matches!(
+            self,
+            LlmError::Http {
+                status: 401 | 403,
+                ..
+            }
+        )
     }
 }

@@ -3,6 +3,8 @@
 //! Bytes arrive in arbitrary chunks: a chunk may end in the middle of a line, of an event, or of a
 //! multi-byte UTF-8 character. Lines are split on bytes (`\n`, `\r\n`, `\r`), which never occur inside
 //! a UTF-8 sequence, and only complete lines are decoded. An over-long line is an error, not unbounded memory.
+//! The decoder also tells data from keep-alives ([`SseDecoder::take_data_seen`]): comment lines and
+//! blank lines are not data, so a server that only sends keep-alives stays idle.
 
 /// One dispatched event: its `event:` name (if any) and its `data:` lines joined by `\n`.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -26,6 +28,8 @@ pub struct SseDecoder {
     max_line: usize,
     /// A `\r` ended the previous chunk: a `\n` starting the next one belongs to it.
     pending_cr: bool,
+    /// Bytes of a field line (not a comment, not blank) arrived since the last `take_data_seen`.
+    data_seen: bool,
 }
 
 impl Default for SseDecoder {
@@ -42,7 +46,13 @@ impl SseDecoder {
             data: Vec::new(),
             max_line,
             pending_cr: false,
+            data_seen: false,
         }
+    }
+
+    /// Whether anything but keep-alives (comment lines, blank lines) arrived since the last call.
+    pub fn take_data_seen(&mut self) -> bool {
+        std::mem::take(&mut self.data_seen)
     }
 
     pub fn feed(&mut self, chunk: &[u8]) -> Result<Vec<SseEvent>, SseError> {
@@ -74,6 +84,10 @@ impl SseDecoder {
             i += 1;
         }
         self.buf.extend_from_slice(&bytes[start..]);
+        // A field line still arriving counts as data (a comment is known by its first byte).
+        if start < bytes.len() && self.buf.first() != Some(&b':') {
+            self.data_seen = true;
+        }
         if self.buf.len() > self.max_line {
             self.buf.clear();
             return Err(SseError::LineTooLong(self.max_line));
@@ -117,6 +131,7 @@ impl SseDecoder {
         if line.starts_with(':') {
             return; // comment / keep-alive
         }
+        self.data_seen = true;
         let (field, value) = match line.find(':') {
             Some(i) => {
                 let v = &line[i + 1..];
@@ -174,5 +189,30 @@ mod tests {
         );
         let mut d = SseDecoder::new(8);
         assert_eq!(d.feed(b"data: 0123456789"), Err(SseError::LineTooLong(8)));
+    }
+
+    #[test]
+    fn keep_alives_are_not_data() {
+        let mut d = SseDecoder::default();
+        assert!(!d.take_data_seen());
+        for keep_alive in [
+            &b": ping\n\n"[..],
+            b":",
+            b" still waiting\r\n",
+            b"\n",
+            b"\r\n",
+        ] {
+            d.feed(keep_alive).unwrap();
+            assert!(!d.take_data_seen(), "{keep_alive:?}");
+        }
+        // A field line counts as soon as its first bytes arrive, and once complete.
+        d.feed(b"da").unwrap();
+        assert!(d.take_data_seen());
+        d.feed(b"ta: x\n").unwrap();
+        assert!(d.take_data_seen());
+        assert_eq!(d.feed(b"\n").unwrap().len(), 1);
+        assert!(!d.take_data_seen());
+        d.feed(b"event: ping\n").unwrap();
+        assert!(d.take_data_seen());
     }
 }

@@ -1,5 +1,6 @@
-//! The HTTP side shared by all providers: one POST with retries and backoff, idle-read timeouts,
-//! the reply size cap, cancellation, and reading either a whole JSON body or an SSE stream.
+//! The HTTP side shared by all providers: one POST with retries and backoff, idle-read timeouts
+//! (SSE keep-alive comments do not reset them), an overall per-call deadline, the reply size cap,
+//! cancellation, and reading either a whole JSON body or an SSE stream.
 //! Each wire protocol plugs in through [`Dialect`] (body parsing, stream events, error bodies).
 
 use std::time::{Duration, Instant, SystemTime};
@@ -92,6 +93,19 @@ pub(crate) async fn execute<D: Dialect>(
     let started = Instant::now();
     let policy = &call.settings.retry;
     let max_attempts = policy.max_attempts.max(1);
+    // The overall deadline: a duration too large for the clock never fires.
+    let limit = call.settings.call_timeout;
+    let deadline = async move {
+        match tokio::time::Instant::now().checked_add(limit) {
+            Some(at) => tokio::time::sleep_until(at).await,
+            None => std::future::pending().await,
+        }
+    };
+    tokio::pin!(deadline);
+    let overdue = || LlmError::CallTimeout {
+        provider: D::NAME,
+        after: limit,
+    };
     let mut attempt = 0;
     loop {
         attempt += 1;
@@ -99,6 +113,7 @@ pub(crate) async fn execute<D: Dialect>(
         let outcome = tokio::select! {
             biased;
             _ = cancel.cancelled() => return Err(LlmError::Cancelled),
+            _ = &mut deadline => return Err(overdue()),
             r = attempt_once(dialect, call, on_delta, &mut delivered) => r,
         };
         let failure = match outcome {
@@ -119,11 +134,16 @@ pub(crate) async fn execute<D: Dialect>(
             return Err(error);
         }
         let Some(wait) = policy.delay(attempt, failure.retry_after) else {
-            return Err(too_long_a_wait(error, failure.retry_after));
+            return Err(too_long_a_wait(
+                error,
+                failure.retry_after,
+                policy.wait_limit(),
+            ));
         };
         tokio::select! {
             biased;
             _ = cancel.cancelled() => return Err(LlmError::Cancelled),
+            _ = &mut deadline => return Err(overdue()),
             _ = tokio::time::sleep(wait) => {}
         }
     }
@@ -227,7 +247,7 @@ async fn read_body<D: Dialect>(
     cap: usize,
     out: &mut Vec<u8>,
 ) -> Result<bool, LlmError> {
-    while let Some(chunk) = next_chunk::<D>(resp, settings).await? {
+    while let Some(chunk) = next_chunk::<D>(resp, settings, settings.read_timeout).await? {
         let room = cap.saturating_sub(out.len());
         if chunk.len() > room {
             out.extend_from_slice(&chunk[..room]);
@@ -238,11 +258,13 @@ async fn read_body<D: Dialect>(
     Ok(false)
 }
 
+/// The next body chunk, waiting at most `wait` for it.
 async fn next_chunk<D: Dialect>(
     resp: &mut reqwest::Response,
     settings: &ProviderSettings,
+    wait: Duration,
 ) -> Result<Option<Vec<u8>>, LlmError> {
-    match tokio::time::timeout(settings.read_timeout, resp.chunk()).await {
+    match tokio::time::timeout(wait, resp.chunk()).await {
         Err(_) => Err(timeout::<D>(settings)),
         Ok(Err(e)) => Err(LlmError::Stream {
             provider: D::NAME,
@@ -293,8 +315,11 @@ async fn read_stream<D: Dialect>(
         },
         other => other,
     };
+    // The idle timer runs from the last data: keep-alive comments arrive but do not reset it.
+    let mut last_data = Instant::now();
     'read: loop {
-        let chunk = match next_chunk::<D>(resp, settings).await {
+        let wait = settings.read_timeout.saturating_sub(last_data.elapsed());
+        let chunk = match next_chunk::<D>(resp, settings, wait).await {
             Ok(Some(c)) => c,
             Ok(None) => break,
             Err(e) => return Err(with_partial(e, &text).into()),
@@ -303,6 +328,9 @@ async fn read_stream<D: Dialect>(
             provider: D::NAME,
             message: e.to_string(),
         })?;
+        if decoder.take_data_seen() {
+            last_data = Instant::now();
+        }
         for ev in events {
             handle(ev, &mut st, &mut text)?;
             if st.done {
@@ -333,7 +361,7 @@ async fn read_stream<D: Dialect>(
 }
 
 /// The error of a call the server asked to retry only after longer than the policy allows.
-fn too_long_a_wait(e: LlmError, wait: Option<Duration>) -> LlmError {
+fn too_long_a_wait(e: LlmError, wait: Option<Duration>, policy_limit: Duration) -> LlmError {
     match (e, wait) {
         (
             LlmError::Http {
@@ -346,8 +374,9 @@ fn too_long_a_wait(e: LlmError, wait: Option<Duration>) -> LlmError {
             provider,
             status,
             message: format!(
-                "{message} (the server asks to retry in {} s; not waiting that long)",
-                w.as_secs()
+                "{message} (the server asks to retry in {}; waits are capped at {}, so not retrying)",
+                retry::describe_wait(w),
+                retry::describe_wait(policy_limit)
             ),
         },
         (e, _) => e,
