@@ -2,6 +2,7 @@
 
 use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use super::{EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::pipeline::event::FailureKind;
 use pddl_forge::pipeline::scenario::{names, scenario};
 use pddl_forge::pipeline::{Engine, Event, Progress, RunReport};
 use std::path::Path;
@@ -46,6 +47,10 @@ pub fn describe(e: &Event) -> Option<String> {
         Event::LlmFailed { step, error, .. } => {
             format!("{}: the LLM call failed: {error}", step.label())
         }
+        Event::PlanTextProposed {
+            unusable: Some(why),
+            ..
+        } => format!("step 1: the reply cannot be used ({why}); asking again"),
         Event::ModelProposed {
             iteration,
             origin,
@@ -148,6 +153,11 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     });
     let dir = engine.dir().to_path_buf();
     let result = engine.run().await;
+    let failure = engine
+        .state()
+        .llm_failure
+        .is_some()
+        .then_some(engine.state().llm_failure_kind);
     drop(engine);
     ctrl_c.abort();
     let _ = printer.await;
@@ -164,14 +174,19 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     if !quiet {
         eprintln!("wrote {}", dir.display());
     }
-    if report.reason.starts_with("the LLM call failed") {
-        eprintln!(
+    match failure {
+        // No resume hint: asking again fails the same way until the key is fixed.
+        Some(FailureKind::Auth) => eprintln!(
+            "the provider refused the API key: fix it (OPENAI_API_KEY, ANTHROPIC_API_KEY, \
+             PDDL_FORGE_API_KEY, or api_key in the config file)"
+        ),
+        Some(FailureKind::Other) => eprintln!(
             "the failed step is asked again with: pddl-forge run --resume {}",
             dir.display()
-        );
+        ),
+        None => {}
     }
-    let llm_failed_early =
-        report.reason.starts_with("the LLM call failed") && report.initial_error_count.is_none();
+    let llm_failed_early = failure.is_some() && report.initial_error_count.is_none();
     let code = if llm_failed_early {
         EXIT_UNUSABLE
     } else if report.completed && report.goal_reachable {

@@ -65,6 +65,23 @@ pub enum Verdict {
     },
 }
 
+/// Why an LLM call failed, as far as what to do next depends on it.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// Anything a retry or a resume may get past (network, provider, timeouts).
+    #[default]
+    Other,
+    /// The provider refused the credentials (HTTP 401/403): the API key must be fixed first.
+    Auth,
+}
+
+impl FailureKind {
+    pub fn is_other(&self) -> bool {
+        *self == FailureKind::Other
+    }
+}
+
 /// A compact, replayable summary of step 4 (planner + reachability analysis).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlanSummary {
@@ -148,17 +165,28 @@ pub enum Event {
         output_tokens: u64,
         seconds: f64,
         attempts: u32,
+        /// The reply went over the size cap of this many bytes: `text` is what arrived up to it.
+        /// Such a reply is never used as it is; it is fed back as an error.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        cut_off_at: Option<usize>,
     },
     LlmFailed {
         step: Step,
         iteration: usize,
         error: String,
         seconds: f64,
+        /// Absent in older journals and for every failure but a refused API key.
+        #[serde(default, skip_serializing_if = "FailureKind::is_other")]
+        kind: FailureKind,
     },
-    /// The step-1 text proposed by the LLM (or typed by a human: `edited`).
+    /// The step-1 text proposed by the LLM (or typed by a human: `edited`). With `unusable` (an
+    /// empty reply, or one cut off at the size cap) it is no proposal: the reason is fed back and
+    /// step 1 is asked again, at most the iteration limit's number of times.
     PlanTextProposed {
         text: String,
         edited: bool,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        unusable: Option<String>,
     },
     PlanTextAccepted {
         text: String,

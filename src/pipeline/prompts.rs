@@ -101,6 +101,11 @@ pub fn build(
     match step {
         Step::Plan => {
             let mut goal = state.goal.clone();
+            if let Some(why) = &state.plan_unusable {
+                goal.push_str(&format!(
+                    "\n\nYour previous answer could not be used: {why}. Write the textual plan again.\n"
+                ));
+            }
             if let Some(note) = &state.note {
                 goal.push_str(&format!(
                     "\n\nA human reviewer rejected your previous answer and adds: {note}\n"

@@ -2,7 +2,7 @@
 //! No I/O here: the engine performs the next action and journals its event; replaying the journal
 //! rebuilds this state exactly (that is how `--resume` works).
 
-use super::event::{Event, Origin, PlanSummary, Step, Verdict};
+use super::event::{Event, FailureKind, Origin, PlanSummary, Step, Verdict};
 use crate::diagnostic::{has_errors, Diagnostic, Severity};
 use crate::model::{read_model, Model};
 use std::collections::BTreeMap;
@@ -173,11 +173,19 @@ pub struct RunState {
     pub base_url: Option<String>,
     pub feedback_rounds: usize,
     pub llm_failure: Option<String>,
+    /// What kind of failure `llm_failure` is (a refused API key gets no resume hint).
+    pub llm_failure_kind: FailureKind,
+    /// Why the last step-1 reply could not be used (fed back in the next step-1 prompt), and how
+    /// many could not be used (bounded by the iteration limit).
+    pub plan_unusable: Option<String>,
+    pub unusable_plans: usize,
     pub finished: Option<(bool, String)>,
     /// The step whose prompt was sent last and whose reply has not arrived.
     pub in_flight: Option<(Step, usize)>,
     /// A reply received but not yet turned into a proposal.
     pub unprocessed: Option<(Step, String)>,
+    /// The size cap `unprocessed` went over, when it did (it was cut off there).
+    pub unprocessed_cut_off: Option<usize>,
 }
 
 /// Feedback rounds allowed after a model is clean (each also counts as an iteration).
@@ -227,10 +235,12 @@ impl RunState {
                 input_tokens,
                 output_tokens,
                 text,
+                cut_off_at,
                 ..
             } => {
                 self.in_flight = None;
                 self.unprocessed = Some((*step, text.clone()));
+                self.unprocessed_cut_off = *cut_off_at;
                 self.count_call(*step);
                 self.calls.push(CallStat {
                     step: Some(*step),
@@ -244,9 +254,11 @@ impl RunState {
                 step,
                 error,
                 seconds,
+                kind,
                 ..
             } => {
                 self.in_flight = None;
+                self.llm_failure_kind = *kind;
                 self.calls.push(CallStat {
                     step: Some(*step),
                     seconds: *seconds,
@@ -255,14 +267,27 @@ impl RunState {
                 });
                 self.llm_failure = Some(error.clone());
             }
-            Event::PlanTextProposed { text, .. } => {
+            Event::PlanTextProposed {
+                text,
+                unusable: None,
+                ..
+            } => {
                 self.unprocessed = None;
                 self.pending = Some(Pending::PlanText(text.clone()));
+            }
+            Event::PlanTextProposed {
+                unusable: Some(why),
+                ..
+            } => {
+                self.unprocessed = None;
+                self.plan_unusable = Some(why.clone());
+                self.unusable_plans += 1;
             }
             Event::PlanTextAccepted { text, .. } => {
                 self.plan_text = Some(text.clone());
                 self.pending = None;
                 self.note = None;
+                self.plan_unusable = None;
             }
             Event::ModelProposed {
                 iteration,
@@ -499,9 +524,13 @@ impl RunState {
             return Next::Done;
         }
         if let Some(f) = &self.llm_failure {
+            let fix = match self.llm_failure_kind {
+                FailureKind::Auth => " — the provider refused the API key; fix the key",
+                FailureKind::Other => "",
+            };
             return Next::Finish {
                 completed: false,
-                reason: format!("the LLM call failed: {f}"),
+                reason: format!("the LLM call failed: {f}{fix}"),
             };
         }
         if let Some((step, _)) = &self.unprocessed {
@@ -513,6 +542,16 @@ impl RunState {
             };
         }
         let Some(_) = &self.plan_text else {
+            if self.unusable_plans > 0 && self.unusable_plans >= self.max_iterations {
+                return Next::Finish {
+                    completed: false,
+                    reason: format!(
+                        "no usable textual plan after {} replies (the last: {})",
+                        self.unusable_plans,
+                        self.plan_unusable.as_deref().unwrap_or("unusable")
+                    ),
+                };
+            }
             return Next::Call(Step::Plan);
         };
         let limit_reached = self.iterations >= self.max_iterations;

@@ -1,9 +1,12 @@
 //! One LLM call of the engine: the step's prompt is journaled, the reply streams to the UI, and the
-//! reply (or the failure) is journaled and turned into a proposal.
+//! reply (or the failure) is journaled and turned into a proposal. Bad output is never a run failure:
+//! a reply over the size cap is journaled as far as it arrived and fed back like any unreadable reply,
+//! and an empty or cut-off step-1 reply is fed back and step 1 asked again (bounded by the state).
 
-use super::{Engine, EngineError, Progress};
+use super::{cap, Engine, EngineError, Progress, MAX_RAW};
+use crate::diagnostic::{Code, Diagnostic};
 use crate::llm::{schema::model_schema, ChatRequest, LlmError, Message};
-use crate::pipeline::event::{Event, Origin, Step};
+use crate::pipeline::event::{Event, FailureKind, Origin, Step};
 use crate::pipeline::prompts;
 
 const SYSTEM: &str =
@@ -58,11 +61,30 @@ impl Engine {
             .await;
         match result {
             Err(LlmError::Cancelled) => Err(EngineError::Cancelled),
+            // Output, not a failure: what arrived up to the cap is recorded and fed back.
+            Err(LlmError::TooLarge { limit, partial, .. }) => {
+                self.record(Event::ResponseReceived {
+                    step,
+                    iteration,
+                    text: partial,
+                    input_tokens: 0,
+                    output_tokens: 0,
+                    seconds: started.elapsed().as_secs_f64(),
+                    attempts: 1,
+                    cut_off_at: Some(limit),
+                })?;
+                self.process(step)
+            }
             Err(e) => self.record(Event::LlmFailed {
                 step,
                 iteration,
                 error: e.to_string(),
                 seconds: started.elapsed().as_secs_f64(),
+                kind: if e.is_auth() {
+                    FailureKind::Auth
+                } else {
+                    FailureKind::Other
+                },
             }),
             Ok(resp) => {
                 self.record(Event::ResponseReceived {
@@ -73,23 +95,61 @@ impl Engine {
                     output_tokens: resp.usage.output_tokens,
                     seconds: resp.duration.as_secs_f64(),
                     attempts: resp.attempts,
+                    cut_off_at: None,
                 })?;
                 self.process(step)
             }
         }
     }
 
-    /// Turns the last received reply into a proposal.
+    /// Turns the last received reply into a proposal (or, when it cannot be one, into the error
+    /// that is fed back).
     pub(super) fn process(&mut self, step: Step) -> Result<(), EngineError> {
         let Some((_, text)) = self.state.unprocessed.clone() else {
             return Ok(());
         };
-        match step {
-            Step::Plan => self.record(Event::PlanTextProposed {
-                text,
-                edited: false,
+        let cut_off = self.state.unprocessed_cut_off;
+        match (step, cut_off) {
+            (Step::Plan, _) => {
+                let unusable = match cut_off {
+                    Some(limit) => Some(format!(
+                        "it went over the {limit}-byte reply limit and was cut off; answer much more briefly"
+                    )),
+                    None if text.trim().is_empty() => Some("it was empty".to_string()),
+                    None => None,
+                };
+                let text = match unusable {
+                    Some(_) => cap(&text, MAX_RAW),
+                    None => text,
+                };
+                self.record(Event::PlanTextProposed {
+                    text,
+                    edited: false,
+                    unusable,
+                })
+            }
+            (_, Some(limit)) => self.record(Event::ModelProposed {
+                iteration: self.state.iterations,
+                origin: Origin::Llm,
+                model: None,
+                raw: Some(cap(&text, MAX_RAW)),
+                diagnostics: vec![cut_off_diagnostic(limit, text.len())],
+                edits: Vec::new(),
             }),
-            _ => self.propose(&text, Origin::Llm),
+            (_, None) => self.propose(&text, Origin::Llm),
         }
     }
+}
+
+/// Why a reply cut off at the size cap cannot be read as a model.
+fn cut_off_diagnostic(limit: usize, kept: usize) -> Diagnostic {
+    Diagnostic::new(
+        Code::InvalidJson,
+        "",
+        format!(
+            "The reply went over the {limit}-byte reply limit and was cut off after {kept} bytes, \
+             so it cannot be read as a model."
+        ),
+        "Answer with the JSON model only, once, without repetition or commentary.",
+    )
 }
