@@ -1,6 +1,7 @@
 //! The interactive TUI (ratatui + crossterm + tui-textarea): a thin shell around `App::update`.
 //! This file owns the terminal (raw mode, alternate screen, mouse, panic restore, Ctrl-Z) and runs
-//! effects: engine runs as tokio tasks, step 4 in `spawn_blocking` with a cancel flag, exports. It
+//! effects: engine runs as supervised tokio tasks (a panic in one ends its run with an error on the
+//! screen), step 4 in `spawn_blocking` with a cancel flag, exports. It
 //! never writes into `App`: what it learns (a tick, a key, a started session, the start flags) goes in
 //! as a `Msg` through `App::update`, and it performs the effects that come back. The UI never blocks,
 //! and quitting never waits for a planner.
@@ -16,7 +17,7 @@ pub mod theme;
 pub mod view;
 pub mod wrap;
 
-use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner, RunState};
+use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner, RunReport, RunState};
 use app::{App, AppOptions};
 use crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event as TermEvent};
 use crossterm::execute;
@@ -24,10 +25,11 @@ use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};
 use msg::{Effect, Msg};
 use ratatui::backend::CrosstermBackend;
 use ratatui::Terminal;
+use std::future::Future;
 use std::io::{stdout, IsTerminal};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
@@ -78,6 +80,36 @@ fn enter_terminal(mouse: bool) -> std::io::Result<()> {
     Ok(())
 }
 
+/// Panics on other threads while the screen is the TUI's: reported after it is restored.
+static DEFERRED_PANICS: Mutex<Vec<String>> = Mutex::new(Vec::new());
+
+/// Runs `work` as a task of its own and reports its end: its result, or — when it panicked or was
+/// aborted — an error naming why, so a dead engine task shows on the screen instead of wedging it.
+pub async fn supervise<F>(work: F) -> Result<RunReport, String>
+where
+    F: Future<Output = Result<RunReport, String>> + Send + 'static,
+{
+    match tokio::spawn(work).await {
+        Ok(r) => r,
+        Err(e) if e.is_panic() => Err(format!(
+            "the engine stopped: {}",
+            panic_message(e.into_panic().as_ref())
+        )),
+        Err(_) => Err("the engine stopped: its task was cancelled".to_string()),
+    }
+}
+
+/// The text of a panic payload (`panic!` gives a `&str` or a `String`).
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        s.to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "a panic without a message".to_string()
+    }
+}
+
 /// Runs the TUI until the user quits. Returns the process exit code.
 pub fn run(start: TuiStart) -> anyhow::Result<u8> {
     if !stdout().is_terminal() {
@@ -86,14 +118,35 @@ pub fn run(start: TuiStart) -> anyhow::Result<u8> {
     let rt = tokio::runtime::Builder::new_multi_thread()
         .enable_all()
         .build()?;
-    let hook = std::panic::take_hook();
+    // A panic on this thread ends the program: restore the terminal first. One on another thread
+    // (an engine task: caught by `supervise` and shown as an error) leaves the TUI running, so the
+    // terminal stays as it is and the report waits until the screen is the shell's again.
+    let main = std::thread::current().id();
+    let hook: Arc<dyn Fn(&std::panic::PanicHookInfo<'_>) + Send + Sync> =
+        Arc::from(std::panic::take_hook());
+    let inner = hook.clone();
     std::panic::set_hook(Box::new(move |info| {
-        restore_terminal();
-        hook(info);
+        if std::thread::current().id() == main {
+            restore_terminal();
+            inner(info);
+        } else if let Ok(mut deferred) = DEFERRED_PANICS.lock() {
+            let thread = std::thread::current()
+                .name()
+                .unwrap_or("unnamed")
+                .to_string();
+            deferred.push(format!("thread '{thread}' panicked: {info}"));
+        }
     }));
     enter_terminal(start.app.mouse)?;
     let result = rt.block_on(main_loop(start));
     restore_terminal();
+    let _ = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| hook(info)));
+    if let Ok(deferred) = DEFERRED_PANICS.lock() {
+        for p in deferred.iter() {
+            eprintln!("{p}");
+        }
+    }
     // Cancelled jobs get a moment to stop (Fast Downward's process group is killed on cancel), but
     // the exit never waits for a planner: whatever still runs is left behind.
     rt.shutdown_timeout(Duration::from_millis(500));
@@ -265,7 +318,7 @@ impl Shell {
         });
         let tx = self.tx.clone();
         tokio::spawn(async move {
-            let r = engine.run().await.map_err(|e| e.to_string());
+            let r = supervise(async move { engine.run().await.map_err(|e| e.to_string()) }).await;
             let _ = tx.send(Msg::RunEnded(Box::new(r)));
         });
     }
@@ -364,5 +417,41 @@ impl Shell {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[tokio::test]
+    async fn a_panicking_engine_task_is_reported_as_an_error() {
+        let r = supervise(async {
+            if std::hint::black_box(true) {
+                panic!("cannot convert float seconds to Duration");
+            }
+            Err("unreachable".to_string())
+        })
+        .await;
+        assert_eq!(
+            r,
+            Err("the engine stopped: cannot convert float seconds to Duration".to_string())
+        );
+        let owned = supervise(async {
+            let n = std::hint::black_box(7);
+            panic!("step {n} failed");
+        })
+        .await;
+        assert_eq!(owned, Err("the engine stopped: step 7 failed".to_string()));
+    }
+
+    #[tokio::test]
+    async fn a_finished_engine_task_passes_its_result_through() {
+        assert_eq!(
+            supervise(async { Err("cancelled".to_string()) }).await,
+            Err("cancelled".to_string())
+        );
+        let report = supervise(async { Ok(RunReport::of(&RunState::default())) }).await;
+        assert!(report.is_ok(), "{report:?}");
     }
 }
