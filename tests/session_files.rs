@@ -478,16 +478,19 @@ fn every_event() -> Vec<Event> {
             output_tokens: 0,
             seconds: 0.1 + 0.2,
             attempts: 3,
+            cut_off_at: Some(1 << 20),
         },
         Event::LlmFailed {
             step: Step::Plan,
             iteration: 0,
             error: "HTTP 503".into(),
             seconds: 1e-9,
+            kind: pddl_forge::pipeline::event::FailureKind::Auth,
         },
         Event::PlanTextProposed {
             text: "plan".into(),
             edited: true,
+            unusable: Some("the reply is empty".into()),
         },
         Event::PlanTextAccepted {
             text: String::new(),
