@@ -8,6 +8,7 @@ mod analyze;
 mod bench;
 mod check;
 mod compile;
+mod duration;
 mod import;
 mod input;
 mod plan;
@@ -60,8 +61,8 @@ pub enum PlannerChoice {
 pub struct PlanFlags {
     #[arg(long, value_enum, default_value_t)]
     planner: PlannerChoice,
-    /// Wall-clock limit in seconds.
-    #[arg(long, default_value_t = 30.0)]
+    /// Wall-clock limit in seconds (above 0, at most 86400).
+    #[arg(long, default_value_t = 30.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     timeout: f64,
     #[arg(long, value_enum, default_value_t)]
     format: Format,

@@ -41,8 +41,15 @@ pub fn driver() -> anyhow::Result<PathBuf> {
     })
 }
 
+/// The planner limits for `--timeout` (already checked by `duration::seconds`; out-of-rule values
+/// are clamped into it rather than trusted).
 pub fn limits(timeout: f64) -> Limits {
-    Limits::standard(Duration::from_secs_f64(timeout.max(0.001)))
+    let t = if timeout.is_finite() {
+        timeout.clamp(0.001, pddl_forge::llm::config::MAX_SECONDS)
+    } else {
+        pddl_forge::llm::config::MAX_SECONDS
+    };
+    Limits::standard(Duration::from_secs_f64(t))
 }
 
 /// 0 solved; 1 unsolvable or a limit (time, memory, cancel); 2 unsupported or a planner error.

@@ -20,10 +20,10 @@ pub struct ProviderArgs {
     #[arg(long)]
     pub base_url: Option<String>,
     /// Seconds to wait for a connection.
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub connect_timeout: Option<f64>,
     /// Seconds without any received byte before a call fails.
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub read_timeout: Option<f64>,
     /// Retries after a failed call (429, 5xx, connection errors).
     #[arg(long)]
@@ -48,7 +48,7 @@ pub struct EngineArgs {
     #[arg(long, value_enum, default_value_t)]
     pub planner: super::PlannerChoice,
     /// Planner time limit in seconds.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub plan_timeout: f64,
     /// Directory with prompt templates overriding the embedded ones (same file names as `prompts/`).
     #[arg(long)]
@@ -83,16 +83,18 @@ impl EngineArgs {
             },
             prompts_dir: self.prompts.clone(),
             planner,
-            plan_timeout: Duration::from_secs_f64(self.plan_timeout.max(0.001)),
+            plan_timeout: pddl_forge::llm::config::checked_seconds(self.plan_timeout)
+                .map_err(|e| anyhow::anyhow!("--plan-timeout: {e}"))?,
             structured_output: !self.no_structured_output,
             ..EngineOptions::default()
         })
     }
 }
 
+/// A seconds flag as a `Duration`. The flags are parsed by `duration::seconds`, so every value here
+/// already follows the rule; one that does not (a flag without that parser) is dropped, never a panic.
 fn secs(s: Option<f64>) -> Option<Duration> {
-    s.filter(|v| v.is_finite() && *v > 0.0)
-        .map(Duration::from_secs_f64)
+    s.and_then(|v| pddl_forge::llm::config::checked_seconds(v).ok())
 }
 
 /// The backend the flags, environment and config file select. API keys come only from the

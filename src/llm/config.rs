@@ -204,14 +204,23 @@ fn line_col(text: &str, at: usize) -> (usize, usize) {
     (line, col)
 }
 
-fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
-    if v.is_finite() && v > 0.0 && v < 1e9 {
+/// The longest duration any seconds setting accepts (24 h): flags and environment share this rule.
+pub const MAX_SECONDS: f64 = 86_400.0;
+
+/// The one rule for a number of seconds, from a flag, a variable or the config file: finite, above
+/// zero, at most [`MAX_SECONDS`]. The error says what was expected (the caller names the setting).
+pub fn checked_seconds(v: f64) -> Result<Duration, String> {
+    if v.is_finite() && v > 0.0 && v <= MAX_SECONDS {
         Ok(Duration::from_secs_f64(v))
     } else {
-        Err(LlmError::Config(format!(
-            "{what}: expected a positive number of seconds, got {v}"
-        )))
+        Err(format!(
+            "expected a number of seconds above 0 and at most {MAX_SECONDS} (24 h), got {v}"
+        ))
     }
+}
+
+fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
+    checked_seconds(v).map_err(|e| LlmError::Config(format!("{what}: {e}")))
 }
 
 fn parse_env<T: FromStr>(name: &str, value: &str, expected: &str) -> Result<T, LlmError> {
