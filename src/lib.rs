@@ -12,6 +12,7 @@
 //!   templates; the model's JSON Schema for constrained output.
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`tui`]: the interactive terminal UI (the only module that uses ratatui, crossterm, tui-textarea).
+//! - [`text`]: untrusted text made safe for a terminal (control characters replaced).
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename); [`digest`]: SHA-256 content
 //!   hashes and model fingerprints.
 //!
@@ -28,4 +29,5 @@ pub mod model;
 pub mod pddl;
 pub mod pipeline;
 pub mod plan;
+pub mod text;
 pub mod tui;

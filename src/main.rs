@@ -10,7 +10,7 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("pddl-forge: {e:#}");
+            cli::report_error(&e);
             ExitCode::from(cli::EXIT_UNUSABLE)
         }
     }

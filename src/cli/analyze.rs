@@ -45,7 +45,7 @@ pub fn run(
             v["plan"] = serde_json::json!(steps);
             v["planner"] = serde_json::to_value(report.plan_report())?;
             v["seconds_total"] = serde_json::json!(report.seconds);
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            super::print_json(&v)?;
         }
         Format::Human => print_human(&report),
     }
@@ -60,8 +60,8 @@ pub fn run(
 
 fn print_human(report: &Step4Report) {
     match &report.analysis {
-        Some(a) => println!("verdict: {}", a.verdict_text),
-        None => println!(
+        Some(a) => out!("verdict: {}", a.verdict_text),
+        None => out!(
             "no verdict: the analysis stopped ({}: {})",
             report.analysis_stopped.unwrap_or(Status::Error),
             report.analysis_stop_message
@@ -69,17 +69,17 @@ fn print_human(report: &Step4Report) {
     }
     match report.outcome.plan() {
         Some(p) => {
-            println!(
+            out!(
                 "plan ({} steps, {}, {:.3} s):",
                 p.steps.len(),
                 report.planner,
                 report.planner_seconds
             );
             for s in &p.steps {
-                println!("  {s}");
+                out!("  {s}");
             }
         }
-        None => println!(
+        None => out!(
             "no plan ({}: {} — {})",
             report.planner,
             report.outcome.status(),
@@ -93,34 +93,34 @@ fn print_human(report: &Step4Report) {
 
 fn print_findings(a: &Analysis) {
     if !a.unreachable_actions.is_empty() {
-        println!("unreachable actions:");
+        out!("unreachable actions:");
         for u in &a.unreachable_actions {
-            println!("  {} ({})", u.action, u.path);
+            out!("  {} ({})", u.action, u.path);
             for r in &u.reasons {
-                println!("    - {}", r.message);
+                out!("    - {}", r.message);
             }
         }
     }
     if !a.unreachable_goals.is_empty() {
-        println!("unreachable goals:");
+        out!("unreachable goals:");
         for g in &a.unreachable_goals {
-            println!("  {} ({}): {}", g.goal, g.path, g.reason);
+            out!("  {} ({}): {}", g.goal, g.path, g.reason);
         }
     }
     if let Some(rate) = a.involved_actions_rate {
-        println!("involved actions: {:.0}%", rate * 100.0);
+        out!("involved actions: {:.0}%", rate * 100.0);
     }
     if !a.unused_actions.is_empty() {
-        println!("unused actions: {}", a.unused_actions.join(", "));
+        out!("unused actions: {}", a.unused_actions.join(", "));
     }
     if !a.never_produced.is_empty() {
-        println!(
+        out!(
             "predicates never produced (only from init, or nowhere): {}",
             a.never_produced.join(", ")
         );
     }
     if !a.never_required.is_empty() {
-        println!(
+        out!(
             "predicates produced but never required: {}",
             a.never_required.join(", ")
         );

@@ -177,7 +177,7 @@ pub async fn run(
             if dir.exists() {
                 anyhow::bail!("{} exists; choose an empty --out directory", dir.display());
             }
-            eprintln!("{name} run {k}/{runs} ...");
+            err!("{name} run {k}/{runs} ...");
             let (code, report) = execute(RunArgs {
                 scenario: Some(name),
                 goal: None,
@@ -209,11 +209,11 @@ pub async fn run(
     md.push_str(&table2(&results));
     md.push_str("\n### Table I error-type rates (initial errors of all runs)\n\n");
     md.push_str(&table1(&results));
-    print!("{md}");
+    print!("{}", pddl_forge::text::sanitize(&md));
     pddl_forge::atomic::write_atomic(&out.join("table2.md"), md.as_bytes())?;
     let json = serde_json::to_string_pretty(&results)?;
     pddl_forge::atomic::write_atomic(&out.join("bench.json"), json.as_bytes())?;
-    eprintln!(
+    err!(
         "wrote {} and {}",
         out.join("table2.md").display(),
         out.join("bench.json").display()

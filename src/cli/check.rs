@@ -31,7 +31,7 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
             if fix {
                 v["edits"] = serde_json::to_value(&edits)?;
             }
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            super::print_json(&v)?;
         }
         Format::Human => print_human(path, &diags, fix.then_some((&edits, &final_diags)), out),
     }
@@ -52,31 +52,32 @@ fn print_human(
 ) {
     let file = path.display();
     for d in diags {
-        println!(
+        out!(
             "{file}:{}: {}[{}] {}",
             d.location(),
             d.severity,
             d.code,
             d.message
         );
-        println!("    suggestion: {}", d.suggestion);
+        out!("    suggestion: {}", d.suggestion);
     }
     let c = Counts::of(diags);
-    println!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
+    out!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
     if let Some((edits, after)) = fixed {
         let out = out.map(|p| p.display().to_string()).unwrap_or_default();
         if edits.is_empty() {
-            println!("no deterministic repair applies; wrote an unchanged copy to {out}");
+            out!("no deterministic repair applies; wrote an unchanged copy to {out}");
         } else {
-            println!("applied {} repair(s), wrote {out}:", edits.len());
+            out!("applied {} repair(s), wrote {out}:", edits.len());
             for e in edits {
-                println!("  {} [{}] {}", e.path, e.code, e.description);
+                out!("  {} [{}] {}", e.path, e.code, e.description);
             }
         }
         let c = Counts::of(after);
-        println!(
+        out!(
             "{out}: {} error(s), {} warning(s) after repair",
-            c.errors, c.warnings
+            c.errors,
+            c.warnings
         );
     }
 }

@@ -15,12 +15,12 @@ pub fn run(path: &Path, out: &Path) -> anyhow::Result<u8> {
         Some(m) if !unusable && !has_errors(&diags) => m,
         _ => {
             for e in &errors {
-                eprintln!("{e}");
+                err!("{e}");
             }
             if unusable {
                 return Ok(EXIT_UNUSABLE);
             }
-            eprintln!(
+            err!(
                 "{}: {} error(s); not compiled (run `pddl-forge check` for suggestions)",
                 path.display(),
                 errors.len()
@@ -33,7 +33,7 @@ pub fn run(path: &Path, out: &Path) -> anyhow::Result<u8> {
     pddl_forge::atomic::write_atomic(&domain, compile_domain(&model).as_bytes())?;
     pddl_forge::atomic::write_atomic(&problem, compile_problem(&model).as_bytes())?;
     let warnings = diags.len() - errors.len();
-    println!(
+    out!(
         "wrote {} and {} ({warnings} warning(s))",
         domain.display(),
         problem.display()

@@ -18,20 +18,20 @@ pub fn run(domain: &Path, problem: Option<&Path>, out: Option<&Path>) -> anyhow:
     let imported = match import(&d, p.as_ref()) {
         Ok(i) => i,
         Err(e) => {
-            eprintln!("{e}");
+            err!("{e}");
             return Ok(EXIT_UNUSABLE);
         }
     };
     for w in &imported.warnings {
-        eprintln!("warning: {w}");
+        err!("warning: {w}");
     }
     let json = to_json_string(&imported.model);
     match out {
         Some(path) => {
             pddl_forge::atomic::write_atomic(path, json.as_bytes())?;
-            eprintln!("wrote {}", path.display());
+            err!("wrote {}", path.display());
         }
-        None => print!("{json}"),
+        None => print!("{}", pddl_forge::text::escape_json(&json)),
     }
     Ok(EXIT_OK)
 }

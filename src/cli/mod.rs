@@ -4,6 +4,22 @@
 //! (errors found, no plan, invalid plan, a time or memory limit or a cancel stopped the planner), 2 the
 //! input could not be used (unreadable, wrong shape, unsupported by the planner, a planner error).
 
+/// `println!` for human-readable output: the line passes through `pddl_forge::text::sanitize`, so
+/// untrusted text (names, LLM replies, provider errors) never reaches the terminal raw. Every
+/// subcommand prints with `out!` and `err!`, never `println!` (checked by `tests/cli_hardening.rs`).
+macro_rules! out {
+    ($($t:tt)*) => {
+        println!("{}", pddl_forge::text::sanitize(&format!($($t)*)))
+    };
+}
+
+/// `eprintln!` for human-readable messages, sanitized as `out!` is.
+macro_rules! err {
+    ($($t:tt)*) => {
+        eprintln!("{}", pddl_forge::text::sanitize(&format!($($t)*)))
+    };
+}
+
 mod analyze;
 mod bench;
 mod check;
@@ -204,6 +220,18 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             engine,
         } => runtime()?.block_on(bench::run(&scenarios, runs, &out, &provider, &engine)),
     }
+}
+
+/// Prints a value as pretty JSON on stdout: serde escapes C0 controls, `text::escape_json` the rest.
+pub fn print_json(v: &impl serde::Serialize) -> anyhow::Result<()> {
+    let json = serde_json::to_string_pretty(v)?;
+    println!("{}", pddl_forge::text::escape_json(&json));
+    Ok(())
+}
+
+/// The last word on a failed command, on stderr and sanitized like every other line.
+pub fn report_error(e: &anyhow::Error) {
+    err!("pddl-forge: {e:#}");
 }
 
 fn runtime() -> anyhow::Result<tokio::runtime::Runtime> {

@@ -73,10 +73,9 @@ pub fn run(
         Ok(t) => t,
         Err(u) => {
             if format == Format::Json {
-                println!(
-                    "{}",
-                    serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0})
-                );
+                super::print_json(
+                    &serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0}),
+                )?;
             }
             return Ok(EXIT_UNUSABLE);
         }
@@ -91,15 +90,15 @@ pub fn run(
                 .map(|p| p.steps.iter().map(ToString::to_string).collect())
                 .unwrap_or_default();
             v["plan"] = serde_json::json!(steps);
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            super::print_json(&v)?;
         }
         Format::Human => match &report.outcome {
             Outcome::Solved(p) => {
                 for s in &p.steps {
-                    println!("{s}");
+                    out!("{s}");
                 }
-                println!("; cost = {} (unit cost)", p.steps.len());
-                eprintln!(
+                out!("; cost = {} (unit cost)", p.steps.len());
+                err!(
                     "{}: solved in {:.3} s ({} steps, {} states expanded)",
                     report.planner,
                     report.seconds,
@@ -107,7 +106,7 @@ pub fn run(
                     report.expanded
                 );
             }
-            o => eprintln!(
+            o => err!(
                 "{}: {} after {:.3} s: {}",
                 report.planner,
                 o.status(),

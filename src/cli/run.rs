@@ -96,7 +96,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         (Some(name), _) => match scenario(name) {
             Some(s) => Some(s.goal.to_string()),
             None => {
-                eprintln!("unknown scenario '{name}' (known: {})", names().join(", "));
+                err!("unknown scenario '{name}' (known: {})", names().join(", "));
                 return Ok((EXIT_UNUSABLE, None));
             }
         },
@@ -111,7 +111,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         None => backend(a.provider, scenario_name.as_deref())?,
     };
     if let Some(n) = &note {
-        eprintln!("{n}");
+        err!("{n}");
     }
     let mut engine = match (a.resume, a.out, goal_text) {
         (Some(dir), _, _) => Engine::resume(dir, backend, opts)?,
@@ -119,7 +119,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
             Engine::start(dir, backend, opts, &goal, scenario_name.as_deref())?
         }
         _ => {
-            eprintln!("give --scenario NAME or --goal TEXT, and --out DIR (or --resume DIR)");
+            err!("give --scenario NAME or --goal TEXT, and --out DIR (or --resume DIR)");
             return Ok((EXIT_UNUSABLE, None));
         }
     };
@@ -131,10 +131,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
             match p {
                 Progress::Event(e) if !quiet => {
                     if let Some(line) = describe(&e) {
-                        eprintln!("{line}");
+                        err!("{line}");
                     }
                 }
-                Progress::Notice(n) => eprintln!("{n}"),
+                Progress::Notice(n) => err!("{n}"),
                 _ => {}
             }
         }
@@ -154,7 +154,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     let report = match result {
         Ok(r) => r,
         Err(e) => {
-            eprintln!(
+            err!(
                 "{e} (resume with: pddl-forge run --resume {})",
                 dir.display()
             );
@@ -162,10 +162,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         }
     };
     if !quiet {
-        eprintln!("wrote {}", dir.display());
+        err!("wrote {}", dir.display());
     }
     if report.reason.starts_with("the LLM call failed") {
-        eprintln!(
+        err!(
             "the failed step is asked again with: pddl-forge run --resume {}",
             dir.display()
         );

@@ -37,8 +37,8 @@ fn errors_text(path: &Path, diags: &[Diagnostic]) -> String {
 pub fn load_reported(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
     let task = load(files)?;
     match &task {
-        Ok(t) => t.warnings.iter().for_each(|w| eprintln!("{w}")),
-        Err(u) => eprintln!("{}", u.0),
+        Ok(t) => t.warnings.iter().for_each(|w| err!("{w}")),
+        Err(u) => err!("{}", u.0),
     }
     Ok(task)
 }

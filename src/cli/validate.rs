@@ -16,14 +16,14 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
     let plan = match parse_plan(&text) {
         Ok(p) => p,
         Err(e) => {
-            eprintln!("{}:{}: {}", plan_file.display(), e.line, e.message);
+            err!("{}:{}: {}", plan_file.display(), e.line, e.message);
             return Ok(EXIT_UNUSABLE);
         }
     };
     let v = validate(&task.model, &plan);
     match format {
-        Format::Json => println!("{}", serde_json::to_string_pretty(&v)?),
-        Format::Human => println!("{}", v.summary()),
+        Format::Json => super::print_json(&v)?,
+        Format::Human => out!("{}", v.summary()),
     }
     Ok(if v.valid { EXIT_OK } else { EXIT_PROBLEMS })
 }

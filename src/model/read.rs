@@ -123,7 +123,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         model: Model::default(),
     };
     r.unknown_keys(obj, "", TOP_KEYS);
-    r.model.domain = r.string_field(obj, "", "domain", true);
+    r.model.domain = r.name_field(obj, "", "domain", true);
     r.model.types = r.list(
         obj,
         "",
@@ -212,6 +212,29 @@ impl Reader {
                 ));
             }
         }
+    }
+
+    /// A string field that is a name (domain, problem): like `string_field`, and a name with a
+    /// control character (which could drive the user's terminal) is a syntax error at its column.
+    fn name_field(
+        &mut self,
+        obj: &Map<String, Value>,
+        path: &str,
+        key: &str,
+        required: bool,
+    ) -> String {
+        let name = self.string_field(obj, path, key, required);
+        if let Some((k, c)) = crate::text::first_control(&name) {
+            let e = SyntaxError {
+                column: k + 1,
+                expected: "a name without control characters".to_string(),
+                found: crate::text::describe_control(c),
+            };
+            let what = format!("a plain name for the field '{key}'");
+            self.diags
+                .push(syntax_diag(&format!("{path}/{key}"), &name, &what, &e));
+        }
+        name
     }
 
     fn string_field(
@@ -419,7 +442,7 @@ impl Reader {
             }
         };
         self.unknown_keys(p, "/problem", PROBLEM_KEYS);
-        let name = self.string_field(p, "/problem", "name", false);
+        let name = self.name_field(p, "/problem", "name", false);
         let objects: Vec<ObjectDecl> = self.list(
             p,
             "/problem",
@@ -500,6 +523,40 @@ mod tests {
             "{}",
             out.diagnostics[0].message
         );
+    }
+
+    #[test]
+    fn names_with_control_characters_are_refused_with_their_place() {
+        for seq in [
+            "\\u001b",
+            "\\u0007",
+            "\\u001b]52;c;aGk=\\u0007",
+            "\\u001b]0;title\\u0007",
+            "\\u001b[2J",
+            "\\u009b",
+        ] {
+            let text = GRIPPER
+                .replacen("\"gripper\"", &format!("\"grip{seq}per\""), 1)
+                .replacen("\"pick(", &format!("\"pi{seq}ck("), 1);
+            let out = read_model(&text);
+            let at = |path: &str| {
+                out.diagnostics
+                    .iter()
+                    .find(|d| d.path == path && d.code == Code::SyntaxError)
+                    .unwrap_or_else(|| {
+                        panic!("{seq}: no syntax error at {path}: {:?}", out.diagnostics)
+                    })
+            };
+            assert_eq!(at("/domain").column, Some(5), "{seq}");
+            assert_eq!(at("/actions/0/signature").column, Some(3), "{seq}");
+            for d in &out.diagnostics {
+                assert!(
+                    !d.message.chars().any(crate::text::is_control),
+                    "{}",
+                    d.message
+                );
+            }
+        }
     }
 
     #[test]

@@ -109,6 +109,14 @@ impl<'a> Cursor<'a> {
         if self.pos == start {
             return Err(self.err(what));
         }
+        // A control character could drive the user's terminal wherever the name is shown: refused.
+        if let Some(k) = (start..self.pos).find(|&k| crate::text::is_control(self.chars[k])) {
+            return Err(SyntaxError {
+                column: k + 1,
+                expected: format!("{what} without control characters"),
+                found: crate::text::describe_control(self.chars[k]),
+            });
+        }
         Ok(self.chars[start..self.pos].iter().collect())
     }
     fn end(&mut self) -> Result<(), SyntaxError> {
@@ -416,6 +424,29 @@ mod tests {
             "handempty()",
         ] {
             assert_eq!(parse_literal(s).unwrap().to_string(), s);
+        }
+    }
+
+    #[test]
+    fn names_with_control_characters_are_refused_at_their_column() {
+        for seq in [
+            "\u{1b}",
+            "\u{7}",
+            "\u{1b}]52;c;aGk=\u{7}",
+            "\u{1b}]0;title\u{7}",
+            "\u{1b}[2J",
+            "\u{9b}",
+        ] {
+            let e = parse_signature(&format!("pick{seq}(b: BALL)")).expect_err(seq);
+            assert_eq!(e.column, 5, "{seq:?}: {e}");
+            assert!(e.expected.contains("without control characters"), "{e}");
+            assert!(!e.found.chars().any(crate::text::is_control), "{e}");
+            let e = parse_literal(&format!("at(b{seq}, r)")).expect_err(seq);
+            assert_eq!(e.column, 5, "{seq:?}: {e}");
+            let e = parse_object_decl(&format!("ball{seq}: BALL")).expect_err(seq);
+            assert_eq!(e.column, 5, "{seq:?}: {e}");
+            let e = parse_type_decl(&format!("BALL: T{seq}")).expect_err(seq);
+            assert_eq!(e.column, 8, "{seq:?}: {e}");
         }
     }
 

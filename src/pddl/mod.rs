@@ -106,6 +106,15 @@ fn single_define(ctx: &Ctx, text: &str) -> Result<Sexp, PddlError> {
             "end of file",
         ));
     };
+    // Old IPC files open with `(in-package "PDDL")`; any form before the `(define ...)` is named
+    // where it is, with what to do, rather than reported against the `(define ...)` after it.
+    if def.list().and_then(|l| l.first()).and_then(Sexp::atom) != Some("define") {
+        return Err(ctx.expected(
+            &def,
+            "`(define ...)` as the file's first form (remove what comes before it, \
+             such as an old IPC file's `(in-package ...)`)",
+        ));
+    }
     if let Some(extra) = top.next() {
         return Err(ctx.expected(&extra, "end of file after the `(define ...)`"));
     }

@@ -1,5 +1,6 @@
 //! The S-expression reader under the PDDL importer: tokens with `line:col`, `;` comments, CRLF,
-//! lower-cased atoms (PDDL is case-insensitive) and a bound on nesting depth.
+//! lower-cased atoms (PDDL is case-insensitive), a bound on nesting depth, and no control characters
+//! in atoms (they could drive the terminal that shows a name).
 
 use super::error::{Location, PddlError};
 
@@ -108,6 +109,18 @@ pub fn read_all(file: &str, text: &str) -> Result<Vec<Sexp>, PddlError> {
                 }
             },
             Tok::Atom(text) => {
+                // A control character in a name could drive the terminal wherever it is shown.
+                if let Some((k, c)) = crate::text::first_control(&text) {
+                    let at = Pos {
+                        line: pos.line,
+                        col: pos.col + k,
+                    };
+                    return Err(PddlError::syntax(
+                        loc(at),
+                        "a name without control characters",
+                        crate::text::describe_control(c),
+                    ));
+                }
                 let node = Sexp::Atom { text, pos };
                 match stack.last_mut() {
                     Some((_, parent)) => parent.push(node),
@@ -234,6 +247,35 @@ mod tests {
         );
         let e = read_all("f", "(a))").unwrap_err().to_string();
         assert!(e.starts_with("f:1:4: expected `(` or end of file"), "{e}");
+        let deep = "(".repeat(100_000);
+        let e = read_all("f", &deep).unwrap_err().to_string();
+        assert!(e.starts_with("f:1:65: expected at most 64 levels"), "{e}");
+    }
+
+    #[test]
+    fn atoms_with_control_characters_are_refused_at_their_place() {
+        for seq in [
+            "\u{1b}",
+            "\u{7}",
+            "\u{1b}]52;c;aGk=\u{7}",
+            "\u{1b}]0;title\u{7}",
+            "\u{1b}[2J",
+            "\u{9b}",
+        ] {
+            let text = format!("(define (domain x)\n  (:predicates (at{seq} ?b)))");
+            let e = read_all("f", &text).unwrap_err().to_string();
+            assert!(
+                e.starts_with("f:2:19: expected a name without control characters, found U+"),
+                "{seq:?}: {e}"
+            );
+            assert!(!e.chars().any(crate::text::is_control), "{e:?}");
+        }
+        // Control characters that are whitespace separate tokens, in comments they are dropped.
+        assert!(read_all("f", "(a\u{b}b) ; \u{1b}[2J").is_ok());
+    }
+
+    #[test]
+    fn depth_bound_holds() {
         let deep = "(".repeat(100_000);
         let e = read_all("f", &deep).unwrap_err().to_string();
         assert!(e.starts_with("f:1:65: expected at most 64 levels"), "{e}");
