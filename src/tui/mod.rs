@@ -11,6 +11,7 @@ pub mod geometry;
 pub mod json_lines;
 pub mod keymap;
 pub mod msg;
+pub mod safe_backend;
 pub mod step4_rows;
 pub mod theme;
 pub mod view;
@@ -24,6 +25,7 @@ use crossterm::terminal::{self, EnterAlternateScreen, LeaveAlternateScreen};
 use msg::{Effect, Msg};
 use ratatui::backend::CrosstermBackend;
 use ratatui::Terminal;
+use safe_backend::SafeBackend;
 use std::io::{stdout, IsTerminal};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -145,7 +147,7 @@ async fn main_loop(start: TuiStart) -> anyhow::Result<Option<PathBuf>> {
         session: None,
         input_paused,
     };
-    let mut terminal = Terminal::new(CrosstermBackend::new(stdout()))?;
+    let mut terminal = Terminal::new(SafeBackend::new(CrosstermBackend::new(stdout())))?;
     // What the flags ask for goes in as messages, like everything else.
     let mut first = Vec::new();
     if let Ok((w, h)) = terminal::size() {
@@ -212,7 +214,7 @@ fn spawn_input(tx: mpsc::UnboundedSender<Msg>, paused: Arc<AtomicBool>) {
     });
 }
 
-type Term = Terminal<CrosstermBackend<std::io::Stdout>>;
+type Term = Terminal<SafeBackend<CrosstermBackend<std::io::Stdout>>>;
 
 impl Shell {
     fn session_dir(&self, label: &str) -> PathBuf {
