@@ -103,3 +103,135 @@ fn a_valid_fractional_timeout_is_accepted() {
     let o = forge(&["plan", &d, &p, "--timeout", "2.5"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// The sequences issue 10 names: ESC, BEL, OSC 52 (writes the clipboard), OSC 0 (window title),
+/// a screen clear, and the C1 CSI.
+const HOSTILE: [(&str, &str); 6] = [
+    ("esc", "\u{1b}"),
+    ("bel", "\u{7}"),
+    ("osc52", "\u{1b}]52;c;aGVsbG8=\u{7}"),
+    ("osc0", "\u{1b}]0;title\u{7}"),
+    ("clear", "\u{1b}[2J"),
+    ("c1", "\u{9b}31m"),
+];
+
+/// No control character but newline and tab, raw, in what the process wrote.
+fn assert_clean(what: &str, bytes: &[u8]) {
+    let text = String::from_utf8_lossy(bytes);
+    if let Some(c) = text
+        .chars()
+        .find(|&c| c != '\n' && c != '\t' && pddl_forge::text::is_control(c))
+    {
+        panic!("{what}: raw {c:?} reached the terminal:\n{text:?}");
+    }
+}
+
+fn fixture_model() -> String {
+    std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/models/gripper.json"),
+    )
+    .unwrap()
+}
+
+#[test]
+fn check_plan_and_analyze_never_print_a_control_sequence_raw() {
+    let dir = tempfile::tempdir().unwrap();
+    for (label, seq) in HOSTILE {
+        let json_seq = serde_json::to_string(seq).unwrap();
+        let json_seq = json_seq.trim_matches('"');
+        // Hostile names inside the model (refused by the reader) and in the file's own name.
+        let bad = fixture_model()
+            .replacen("\"gripper\"", &format!("\"grip{json_seq}per\""), 1)
+            .replacen("\"move(", &format!("\"mo{json_seq}ve("), 1);
+        let bad_path = dir.path().join(format!("bad-{label}{seq}.json"));
+        std::fs::write(&bad_path, &bad).unwrap();
+        // A clean model under a hostile file name: plans, and the name is printed.
+        let good_path = dir.path().join(format!("good-{label}{seq}.json"));
+        std::fs::write(&good_path, fixture_model()).unwrap();
+        let missing = dir.path().join(format!("missing-{label}{seq}.json"));
+        let (bad, good, missing) = (s(&bad_path), s(&good_path), s(&missing));
+
+        let o = forge(&["check", &bad]);
+        assert_eq!(o.status.code(), Some(1), "{label}: {}", stderr(&o));
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(out.contains("without control characters"), "{label}: {out}");
+        assert!(out.contains("/domain"), "{label}: {out}");
+        assert!(out.contains("/actions/0/signature"), "{label}: {out}");
+        assert!(
+            out.contains('\u{241b}') || out.contains('\u{fffd}') || out.contains('\u{2407}'),
+            "{label}: the file name's control is not shown visibly: {out}"
+        );
+        for (what, args) in [
+            ("check", vec!["check", bad.as_str()]),
+            ("check json", vec!["check", &bad, "--format", "json"]),
+            ("check missing", vec!["check", &missing]),
+            ("plan", vec!["plan", &bad]),
+            ("plan json", vec!["plan", &bad, "--format", "json"]),
+            ("plan good", vec!["plan", &good]),
+            ("plan missing", vec!["plan", &missing]),
+            ("analyze", vec!["analyze", &bad]),
+            ("analyze json", vec!["analyze", &bad, "--format", "json"]),
+            ("analyze good", vec!["analyze", &good]),
+            ("compile", vec!["compile", &bad, "--out", &s(dir.path())]),
+            ("import", vec!["import", &bad]),
+        ] {
+            let o = forge(&args);
+            assert_clean(&format!("{label} {what} stdout"), &o.stdout);
+            assert_clean(&format!("{label} {what} stderr"), &o.stderr);
+            assert!(
+                !stderr(&o).contains("panicked"),
+                "{label} {what}: {}",
+                stderr(&o)
+            );
+        }
+        // JSON output stays valid and keeps the value (C1 escaped as \u009b, not dropped).
+        let o = forge(&["plan", &bad, "--format", "json"]);
+        assert_eq!(o.status.code(), Some(2));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        assert!(v["message"].as_str().unwrap().contains(seq), "{label}: {v}");
+    }
+}
+
+#[test]
+fn pddl_names_with_control_characters_are_refused_with_their_location() {
+    let dir = tempfile::tempdir().unwrap();
+    let domain = util::read(&util::bench("gripper/domain.pddl"));
+    for (label, seq) in HOSTILE {
+        let p = dir.path().join(format!("{label}.pddl"));
+        std::fs::write(&p, domain.replacen("(define", &format!("(define{seq}"), 1)).unwrap();
+        let o = forge(&["import", &s(&p)]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{label}: {err}");
+        assert!(
+            err.contains("expected a name without control characters, found U+"),
+            "{label}: {err}"
+        );
+        assert!(err.contains(&format!("{}:", p.display())), "{label}: {err}");
+        assert_clean(label, &o.stderr);
+    }
+}
+
+#[test]
+fn the_cli_prints_only_through_the_sanitizing_macros() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut files: Vec<_> = std::fs::read_dir(root.join("src/cli"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    files.push(root.join("src/main.rs"));
+    for f in files {
+        let text = std::fs::read_to_string(&f).unwrap();
+        for (n, line) in text.lines().enumerate() {
+            let prints = ["println!(", "print!(", "eprintln!(", "eprint!("]
+                .iter()
+                .any(|m| line.contains(m));
+            if prints && !line.contains("pddl_forge::text::") {
+                panic!(
+                    "{}:{}: prints without pddl_forge::text (use out!/err!/print_json): {line}",
+                    f.display(),
+                    n + 1
+                );
+            }
+        }
+    }
+}
