@@ -1,4 +1,5 @@
 //! The `pddl-forge` command line: parses arguments and hands off to the library.
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod cli;
 

@@ -4,6 +4,7 @@
 use super::provider_args::{EngineArgs, ProviderArgs};
 use super::run::{execute, RunArgs};
 use super::EXIT_OK;
+use pddl_forge::pipeline::scenario::{names as scenario_names, scenario};
 use pddl_forge::pipeline::RunReport;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -158,6 +159,31 @@ pub fn table1(results: &BTreeMap<String, Vec<RunReport>>) -> String {
     out
 }
 
+/// The scenario names of `--scenarios`, each known and named once, or why not: everything is checked
+/// before the first LLM call.
+pub fn scenario_list(list: &str) -> anyhow::Result<Vec<String>> {
+    let mut names: Vec<String> = Vec::new();
+    for part in list.split(',').map(str::trim) {
+        if part.is_empty() {
+            anyhow::bail!(
+                "--scenarios '{list}': an empty name; give comma-separated names from: {}",
+                scenario_names().join(", ")
+            );
+        }
+        let Some(s) = scenario(part) else {
+            anyhow::bail!(
+                "--scenarios: unknown scenario '{part}' (known: {})",
+                scenario_names().join(", ")
+            );
+        };
+        if names.iter().any(|n| n == s.name) {
+            anyhow::bail!("--scenarios: '{}' is named twice", s.name);
+        }
+        names.push(s.name.to_string());
+    }
+    Ok(names)
+}
+
 pub async fn run(
     scenarios: &str,
     runs: usize,
@@ -165,18 +191,24 @@ pub async fn run(
     provider: &ProviderArgs,
     engine: &EngineArgs,
 ) -> anyhow::Result<u8> {
-    let mut results: BTreeMap<String, Vec<RunReport>> = BTreeMap::new();
-    let mut demo = false;
-    for name in scenarios
-        .split(',')
-        .map(str::trim)
-        .filter(|s| !s.is_empty())
-    {
-        for k in 1..=runs.max(1) {
+    // Everything that can be refused is refused before the first run.
+    anyhow::ensure!(runs >= 1, "--runs {runs}: at least one run per scenario");
+    let names = scenario_list(scenarios)?;
+    engine.options()?;
+    for name in &names {
+        super::provider_args::backend(provider, Some(name))?;
+        for k in 1..=runs {
             let dir = out.join(name).join(format!("run-{k}"));
             if dir.exists() {
                 anyhow::bail!("{} exists; choose an empty --out directory", dir.display());
             }
+        }
+    }
+    let mut results: BTreeMap<String, Vec<RunReport>> = BTreeMap::new();
+    let mut demo = false;
+    for name in &names {
+        for k in 1..=runs {
+            let dir = out.join(name).join(format!("run-{k}"));
             err!("{name} run {k}/{runs} ...");
             let (code, report) = execute(RunArgs {
                 scenario: Some(name),
@@ -219,4 +251,30 @@ pub async fn run(
         out.join("bench.json").display()
     );
     Ok(EXIT_OK)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::scenario_list;
+
+    #[test]
+    fn the_scenario_list_is_checked_as_a_whole() {
+        assert_eq!(
+            scenario_list(" gripper, logistics ").unwrap(),
+            ["gripper", "logistics"]
+        );
+        for bad in [
+            "",
+            ",",
+            "gripper,",
+            "gripper,nope",
+            "nope",
+            "gripper,gripper",
+        ] {
+            let e = scenario_list(bad).expect_err(bad).to_string();
+            assert!(e.starts_with("--scenarios"), "{bad}: {e}");
+        }
+        let e = scenario_list("gripper,nope").unwrap_err().to_string();
+        assert!(e.contains("'nope'") && e.contains("tyreworld"), "{e}");
+    }
 }

@@ -8,6 +8,15 @@ use std::path::Path;
 
 pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow::Result<u8> {
     let text = input::read_text(path)?;
+    if looks_like_pddl(&text) {
+        err!(
+            "{}: this is PDDL, not a JSON model; `check` reads a JSON model: convert it with \
+             `pddl-forge import DOMAIN.pddl [PROBLEM.pddl] --out MODEL.json` (plan and analyze \
+             take the PDDL files as they are)",
+            path.display()
+        );
+        return Ok(EXIT_UNUSABLE);
+    }
     let (model, diags) = check_text(&text);
     let unusable = input::unusable(model.is_some(), &diags);
     let mut edits = Vec::new();
@@ -44,6 +53,32 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
     })
 }
 
+/// PDDL text: its first token (after `;` comments) is `(`; a JSON model never starts so (the model
+/// reader finds an object inside prose, but not one opening with a parenthesis).
+fn looks_like_pddl(text: &str) -> bool {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    loop {
+        rest = rest.trim_start();
+        if let Some(comment) = rest.strip_prefix(';') {
+            rest = comment.split_once('\n').map_or("", |(_, r)| r);
+        } else {
+            return rest.starts_with('(');
+        }
+    }
+}
+
+/// The suggestion as a person reads it: the reader's advice for invalid JSON is written for the
+/// LLM ("Answer with ..."); a person is told what the file must be.
+fn human_suggestion(d: &Diagnostic) -> std::borrow::Cow<'_, str> {
+    if d.code == pddl_forge::diagnostic::Code::InvalidJson {
+        "Make the file one complete JSON object (double-quoted keys and strings, commas between \
+         entries, no comments, every bracket closed), as in the model format."
+            .into()
+    } else {
+        d.suggestion.as_str().into()
+    }
+}
+
 fn print_human(
     path: &Path,
     diags: &[Diagnostic],
@@ -59,7 +94,7 @@ fn print_human(
             d.code,
             d.message
         );
-        out!("    suggestion: {}", d.suggestion);
+        out!("    suggestion: {}", human_suggestion(d));
     }
     let c = Counts::of(diags);
     out!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
@@ -79,5 +114,21 @@ fn print_human(
             c.errors,
             c.warnings
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::looks_like_pddl;
+
+    #[test]
+    fn pddl_is_told_from_a_json_model() {
+        assert!(looks_like_pddl("(define (domain x))"));
+        assert!(looks_like_pddl(
+            "; a comment\n  ; another\n(in-package \"PDDL\")"
+        ));
+        assert!(!looks_like_pddl("{\"domain\": \"x\"}"));
+        assert!(!looks_like_pddl("Here is the model:\n```json\n{}\n```"));
+        assert!(!looks_like_pddl(""));
     }
 }

@@ -15,6 +15,16 @@ fn source(path: &Path) -> anyhow::Result<Source> {
 pub fn run(domain: &Path, problem: Option<&Path>, out: Option<&Path>) -> anyhow::Result<u8> {
     let d = source(domain)?;
     let p = problem.map(source).transpose()?;
+    for s in std::iter::once(&d).chain(p.as_ref()) {
+        if s.text.trim_start().starts_with('{') {
+            err!(
+                "{}: this is a JSON model, not PDDL; `import` reads PDDL files (check, compile, plan \
+                 and analyze take MODEL.json as it is)",
+                s.name
+            );
+            return Ok(EXIT_UNUSABLE);
+        }
+    }
     let imported = match import(&d, p.as_ref()) {
         Ok(i) => i,
         Err(e) => {
@@ -23,7 +33,7 @@ pub fn run(domain: &Path, problem: Option<&Path>, out: Option<&Path>) -> anyhow:
         }
     };
     for w in &imported.warnings {
-        err!("warning: {w}");
+        err!("{w}");
     }
     let json = to_json_string(&imported.model);
     match out {

@@ -19,6 +19,23 @@ pub fn read_text(path: &Path) -> anyhow::Result<String> {
     }
 }
 
+/// A directory a session was journaled in, or a clear error naming it (before the journal is read).
+pub fn session_dir(dir: &Path) -> anyhow::Result<()> {
+    if !dir.is_dir() {
+        bail!(
+            "{}: no such directory; --resume takes the directory a run wrote (its --out)",
+            dir.display()
+        );
+    }
+    if !dir.join("journal.jsonl").is_file() {
+        bail!(
+            "{}: not a session directory (no journal.jsonl in it); --resume takes the directory a run wrote (its --out)",
+            dir.display()
+        );
+    }
+    Ok(())
+}
+
 /// `file:location: severity[code] message` for each error, as `check` and `compile` print them.
 pub fn error_lines(path: &Path, diags: &[pddl_forge::diagnostic::Diagnostic]) -> Vec<String> {
     diags

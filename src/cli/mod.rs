@@ -65,7 +65,8 @@ pub enum Format {
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
 pub enum PlannerChoice {
-    /// The embedded planner (greedy best-first search, FF heuristic, preferred operators).
+    /// The embedded planner: lazy greedy best-first search as Fast Downward's lama-first (FF and
+    /// landmark heuristics, helpful actions); satisficing, action costs ignored.
     #[default]
     Builtin,
     /// The real Fast Downward (`--alias lama-first`), found through $FAST_DOWNWARD or PATH.
@@ -75,13 +76,24 @@ pub enum PlannerChoice {
 /// The flags `plan` and `analyze` share: which planner, its time limit, the output format.
 #[derive(Args, Debug)]
 pub struct PlanFlags {
+    /// Which planner runs.
     #[arg(long, value_enum, default_value_t)]
     planner: PlannerChoice,
     /// Wall-clock limit in seconds (above 0, at most 86400).
     #[arg(long, default_value_t = 30.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     timeout: f64,
+    /// human (text) or json.
     #[arg(long, value_enum, default_value_t)]
     format: Format,
+}
+
+/// A goal as a value: text with something in it (`--goal ''` is refused, not an empty run).
+pub fn goal_text(s: &str) -> Result<String, String> {
+    if s.trim().is_empty() {
+        Err("the goal is empty; describe in words what should be achieved".to_string())
+    } else {
+        Ok(s.to_string())
+    }
 }
 
 #[derive(Subcommand, Debug)]
@@ -91,57 +103,82 @@ pub enum Command {
     /// Run the consistency checks (the paper's Table I and more) on a JSON model.
     Check {
         /// The JSON model (may be wrapped in a Markdown fence or prose, as LLMs write it).
+        #[arg(value_name = "MODEL.json")]
         model: PathBuf,
+        /// human (one line per finding, with its suggestion) or json.
         #[arg(long, value_enum, default_value_t)]
         format: Format,
         /// Apply the deterministic repairs and write the repaired model to --out.
         #[arg(long, requires = "out")]
         fix: bool,
-        /// Where --fix writes the repaired model.
-        #[arg(long)]
+        /// Where --fix writes the repaired model (only with --fix).
+        #[arg(long, requires = "fix", value_name = "FIXED.json")]
         out: Option<PathBuf>,
     },
     /// Compile a JSON model without errors to DIR/domain.pddl and DIR/problem.pddl.
     Compile {
+        /// The JSON model to compile.
+        #[arg(value_name = "MODEL.json")]
         model: PathBuf,
-        #[arg(long)]
+        /// Directory for domain.pddl and problem.pddl (created when missing).
+        #[arg(long, value_name = "DIR")]
         out: PathBuf,
     },
     /// Import a PDDL domain (and optionally a problem) into a JSON model.
     Import {
+        /// The PDDL domain file.
+        #[arg(value_name = "DOMAIN.pddl")]
         domain: PathBuf,
+        /// The PDDL problem file (without it the model has an empty problem).
+        #[arg(value_name = "PROBLEM.pddl")]
         problem: Option<PathBuf>,
         /// Write the model here instead of standard output.
-        #[arg(long)]
+        #[arg(long, value_name = "MODEL.json")]
         out: Option<PathBuf>,
     },
-    /// Find a plan: DOMAIN.pddl PROBLEM.pddl, or MODEL.json.
+    /// Find a plan: DOMAIN.pddl PROBLEM.pddl, or MODEL.json (a task with consistency errors is
+    /// refused as `check` reports them).
+    #[command(
+        override_usage = "pddl-forge plan (DOMAIN.pddl PROBLEM.pddl | MODEL.json) [OPTIONS]"
+    )]
     Plan {
-        #[arg(required = true, num_args = 1..=2, value_name = "DOMAIN.pddl PROBLEM.pddl | MODEL.json")]
+        /// DOMAIN.pddl PROBLEM.pddl, or MODEL.json.
+        #[arg(required = true, num_args = 1..=2, value_name = "FILE")]
         files: Vec<PathBuf>,
         #[command(flatten)]
         how: PlanFlags,
     },
-    /// Plan, then explain unreachable actions and goals and list the actions the plan never uses.
+    /// Plan, then explain unreachable actions and goals and list the actions the plan never uses
+    /// (a task with consistency errors is refused as `check` reports them).
+    #[command(
+        override_usage = "pddl-forge analyze (MODEL.json | DOMAIN.pddl PROBLEM.pddl) [OPTIONS]"
+    )]
     Analyze {
-        #[arg(required = true, num_args = 1..=2, value_name = "MODEL.json | DOMAIN.pddl PROBLEM.pddl")]
+        /// MODEL.json, or DOMAIN.pddl PROBLEM.pddl.
+        #[arg(required = true, num_args = 1..=2, value_name = "FILE")]
         files: Vec<PathBuf>,
         #[command(flatten)]
         how: PlanFlags,
     },
     /// Run steps 1–4 headless (every proposal accepted) and write the session to --out.
+    #[command(
+        override_usage = "pddl-forge run (--scenario NAME | --goal TEXT) --out DIR [OPTIONS]\n       \
+                          pddl-forge run --resume DIR [OPTIONS]",
+        group(clap::ArgGroup::new("start").args(["scenario", "goal", "resume"]).required(true))
+    )]
     Run {
         /// One of the paper's scenarios: gripper, pizza, logistics, household, tyreworld.
-        #[arg(long, conflicts_with = "goal")]
+        #[arg(long, conflicts_with = "goal", value_name = "NAME")]
         scenario: Option<String>,
         /// A goal in your own words.
-        #[arg(long)]
+        #[arg(long, value_name = "TEXT", value_parser = goal_text)]
         goal: Option<String>,
-        /// Session directory: journal, model.json, domain.pddl, problem.pddl, plan.txt, report.json.
-        #[arg(long, required_unless_present = "resume")]
+        /// Session directory: journal, model.json, domain.pddl, problem.pddl, plan.txt, report.json
+        /// (required with --scenario or --goal).
+        #[arg(long, required_unless_present = "resume", value_name = "DIR")]
         out: Option<PathBuf>,
         /// Continue the run journaled in this directory from its last complete event.
-        #[arg(long, conflicts_with_all = ["scenario", "goal", "out"])]
+        #[arg(long, conflicts_with_all = ["scenario", "goal", "out"], value_name = "DIR")]
         resume: Option<PathBuf>,
         #[command(flatten)]
         provider: provider_args::ProviderArgs,
@@ -150,11 +187,18 @@ pub enum Command {
     },
     /// Repeat `run` per scenario and print the paper's Table II and Table I rates.
     Bench {
-        #[arg(long, default_value = "gripper,pizza,logistics,household,tyreworld")]
+        /// Comma-separated scenario names (each checked before the first run).
+        #[arg(
+            long,
+            default_value = "gripper,pizza,logistics,household,tyreworld",
+            value_name = "LIST"
+        )]
         scenarios: String,
-        #[arg(long, default_value_t = 5)]
-        runs: usize,
-        #[arg(long)]
+        /// Runs per scenario (at least 1).
+        #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..))]
+        runs: u32,
+        /// Directory for the runs (SCENARIO/run-K), table2.md and bench.json; must not hold runs yet.
+        #[arg(long, value_name = "DIR")]
         out: PathBuf,
         #[command(flatten)]
         provider: provider_args::ProviderArgs,
@@ -162,9 +206,15 @@ pub enum Command {
         engine: provider_args::EngineArgs,
     },
     /// Check a plan step by step: DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN.
+    #[command(
+        override_usage = "pddl-forge validate (DOMAIN.pddl PROBLEM.pddl | MODEL.json) PLAN [OPTIONS]"
+    )]
     Validate {
-        #[arg(required = true, num_args = 2..=3, value_name = "DOMAIN.pddl PROBLEM.pddl PLAN | MODEL.json PLAN")]
+        /// DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN (the plan: one action per line, as in
+        /// Fast Downward's sas_plan).
+        #[arg(required = true, num_args = 2..=3, value_name = "FILE")]
         files: Vec<PathBuf>,
+        /// human (one line) or json.
         #[arg(long, value_enum, default_value_t)]
         format: Format,
     },
@@ -218,7 +268,13 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             out,
             provider,
             engine,
-        } => runtime()?.block_on(bench::run(&scenarios, runs, &out, &provider, &engine)),
+        } => runtime()?.block_on(bench::run(
+            &scenarios,
+            runs as usize,
+            &out,
+            &provider,
+            &engine,
+        )),
     }
 }
 

@@ -31,8 +31,26 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
     }
 }
 
-/// The Fast Downward driver, or why there is none.
+/// The Fast Downward driver, or why there is none: `FAST_DOWNWARD` must name the driver script
+/// (`fast-downward.py`, or an executable wrapper), not its directory; without it, PATH is searched.
 pub fn driver() -> anyhow::Result<PathBuf> {
+    if let Some(p) = std::env::var_os("FAST_DOWNWARD") {
+        let p = PathBuf::from(p);
+        if p.is_dir() {
+            anyhow::bail!(
+                "FAST_DOWNWARD={} is a directory; it must name the driver script itself, e.g. {}",
+                p.display(),
+                p.join("fast-downward.py").display()
+            );
+        }
+        if !p.is_file() {
+            anyhow::bail!(
+                "FAST_DOWNWARD={}: no such file; it must name Fast Downward's driver script \
+                 fast-downward.py (install: scripts/install-fast-downward.sh prints its path)",
+                p.display()
+            );
+        }
+    }
     fast_downward::find_driver().ok_or_else(|| {
         anyhow::anyhow!(
             "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py or put fast-downward.py on PATH \

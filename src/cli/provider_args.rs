@@ -62,15 +62,15 @@ impl EngineArgs {
     pub fn options(&self) -> anyhow::Result<EngineOptions> {
         let planner = match self.planner {
             super::PlannerChoice::Builtin => Planner::Builtin,
-            super::PlannerChoice::FastDownward => Planner::FastDownward(
-                pddl_forge::plan::fast_downward::find_driver().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py"
-                    )
-                })?,
-            ),
+            super::PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
         };
         if let Some(dir) = &self.prompts {
+            if !dir.is_dir() {
+                anyhow::bail!(
+                    "--prompts {}: no such directory (it holds templates named as in prompts/)",
+                    dir.display()
+                );
+            }
             for step in pddl_forge::llm::prompt::Step::ALL {
                 pddl_forge::llm::prompt::Template::load(step, Some(dir))?;
             }

@@ -3,7 +3,7 @@
 use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use super::{EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pipeline::scenario::{names, scenario};
-use pddl_forge::pipeline::{Engine, Event, Progress, RunReport};
+use pddl_forge::pipeline::{Engine, Event, Origin, Progress, RunReport};
 use std::path::Path;
 use tokio::sync::mpsc;
 
@@ -25,7 +25,17 @@ pub fn describe(e: &Event) -> Option<String> {
             model,
             goal,
             ..
-        } => format!("run started with {provider} ({model}): {goal}"),
+        } if model.as_str() == pddl_forge::pipeline::backend::DEMO_MODEL => {
+            format!(
+                "run started with the demo provider (a scripted replay, not a live model): {goal}"
+            )
+        }
+        Event::RunStarted {
+            provider,
+            model,
+            goal,
+            ..
+        } => format!("run started with {provider} (model {model}): {goal}"),
         Event::ResponseReceived {
             step,
             seconds,
@@ -66,7 +76,13 @@ pub fn describe(e: &Event) -> Option<String> {
             } else {
                 format!(", {} repair(s)", edits.len())
             };
-            format!("iteration {iteration}: {what} from {origin:?}: {errors} error(s), {warnings} warning(s){extra}")
+            let origin = match origin {
+                Origin::Llm => "from the LLM",
+                Origin::Repair => "from the deterministic repairs",
+                Origin::Edit => "edited by hand",
+                Origin::Opened => "opened from a file",
+            };
+            format!("iteration {iteration}: {what} {origin}: {errors} error(s), {warnings} warning(s){extra}")
         }
         Event::Planned { summary, .. } => format!(
             "step 4: {} — {}; {}",
@@ -104,6 +120,9 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         (None, None) => None,
     };
     let scenario_name = a.scenario.map(|s| s.to_ascii_lowercase());
+    if let Some(dir) = a.resume {
+        super::input::session_dir(dir)?;
+    }
     let opts = a.engine.options()?;
     let (backend, note) = match a.resume {
         // A resume continues with what the session was made with (refused when unavailable).

@@ -33,6 +33,21 @@ fn errors_text(path: &Path, diags: &[Diagnostic]) -> String {
     )
 }
 
+/// The errors of an imported domain and problem, located in the model made from them.
+fn pair_errors_text(domain: &Path, problem: &Path, diags: &[Diagnostic]) -> String {
+    let label = PathBuf::from(format!("{} + {}", domain.display(), problem.display()));
+    let errors = input::error_lines(&label, diags);
+    format!(
+        "{}\n{}: {} consistency error(s) in the task these files make; not planned (for \
+         suggestions: pddl-forge import {} {} --out MODEL.json, then pddl-forge check MODEL.json)",
+        errors.join("\n"),
+        label.display(),
+        errors.len(),
+        domain.display(),
+        problem.display()
+    )
+}
+
 /// Loads the task as `load` does and reports on stderr: why it is unusable, or its import warnings.
 pub fn load_reported(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
     let task = load(files)?;
@@ -63,6 +78,15 @@ fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
             let p = Source::new(problem.display().to_string(), input::read_text(problem)?);
             match import(&d, Some(&p)) {
                 Ok(i) => {
+                    // One verdict for one input: the pair is checked as `check` checks a model, and
+                    // a task with errors is refused here rather than reported "unreachable".
+                    let diags = pddl_forge::check::check(&i.model);
+                    if pddl_forge::diagnostic::has_errors(&diags) {
+                        let mut text: Vec<String> =
+                            i.warnings.iter().map(ToString::to_string).collect();
+                        text.push(pair_errors_text(domain, problem, &diags));
+                        return Ok(Err(Unusable(text.join("\n"))));
+                    }
                     let warnings = i.warnings.iter().map(ToString::to_string).collect();
                     Ok(Ok(Task {
                         model: i.model,

@@ -13,16 +13,16 @@ use std::sync::Arc;
 #[derive(Args, Debug, Clone)]
 pub struct TuiArgs {
     /// Start one of the paper's scenarios at once.
-    #[arg(long, conflicts_with = "goal")]
+    #[arg(long, conflicts_with_all = ["goal", "open", "resume"], value_name = "NAME")]
     pub scenario: Option<String>,
     /// Start a run for this goal at once.
-    #[arg(long)]
+    #[arg(long, conflicts_with_all = ["open", "resume"], value_name = "TEXT", value_parser = super::goal_text)]
     pub goal: Option<String>,
     /// Open MODEL.json, or DOMAIN.pddl PROBLEM.pddl, and check and analyse it without any LLM.
-    #[arg(long, num_args = 1..=2, value_name = "FILE")]
+    #[arg(long, num_args = 1..=2, value_name = "FILE", conflicts_with = "resume")]
     pub open: Vec<PathBuf>,
     /// Resume the session in this directory.
-    #[arg(long)]
+    #[arg(long, value_name = "DIR")]
     pub resume: Option<PathBuf>,
     /// Theme: dark (default), light, high-contrast, or a TOML file (a partial theme overrides only what it names).
     #[arg(long)]
@@ -97,6 +97,7 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
     // A resume is checked before the screen takes over: a session whose provider cannot be used
     // here is refused with the reason (exit 2), never continued with another.
     if let Some(dir) = &args.resume {
+        input::session_dir(dir)?;
         let rec = pddl_forge::pipeline::Engine::recorded(dir)?;
         resume_backend(&args.provider, dir, &rec)?;
     }
@@ -114,6 +115,15 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
     });
     let theme_spec = args.theme.clone().or_else(configured_theme);
     let (theme, theme_err) = Theme::resolve(theme_spec.as_deref());
+    // A theme asked for on the command line that cannot be used is refused, with the choices.
+    if let (Some(spec), Some(e)) = (&args.theme, &theme_err) {
+        if std::path::Path::new(spec).exists() {
+            anyhow::bail!("--{}", e.trim_end_matches("; using the default"));
+        }
+        anyhow::bail!(
+            "--theme {spec}: no such theme; give dark, light, high-contrast, or a theme file (TOML)"
+        );
+    }
     let mut app = AppOptions {
         provider,
         model,
