@@ -235,3 +235,255 @@ fn the_cli_prints_only_through_the_sanitizing_macros() {
         }
     }
 }
+
+#[test]
+fn bench_refuses_bad_arguments_before_the_first_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("bench");
+    for (args, says) in [
+        (vec!["--runs", "0"], "--runs"),
+        (vec!["--scenarios", ""], "--scenarios"),
+        (vec!["--scenarios", "gripper,"], "empty name"),
+        (
+            vec!["--scenarios", "gripper,nope"],
+            "unknown scenario 'nope'",
+        ),
+        (vec!["--scenarios", "gripper,gripper"], "named twice"),
+    ] {
+        let mut a = vec!["bench", "--out", out.to_str().unwrap()];
+        a.extend(&args);
+        let o = forge(&a);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!err.contains("run 1/"), "{args:?} started a run: {err}");
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
+    }
+}
+
+#[test]
+fn plan_and_analyze_refuse_an_inconsistent_pair_as_check_would() {
+    let (d, p) = (
+        s(&util::bench("gripper/domain.pddl")),
+        s(&util::bench("logistics/p01.pddl")),
+    );
+    for cmd in ["plan", "analyze", "validate"] {
+        let dir = tempfile::tempdir().unwrap();
+        let plan = dir.path().join("plan.txt");
+        std::fs::write(&plan, "(move rooma roomb)\n").unwrap();
+        let mut args = vec![cmd, d.as_str(), p.as_str()];
+        let plan = s(&plan);
+        if cmd == "validate" {
+            args.push(&plan);
+        }
+        let o = forge(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
+        assert!(err.contains("error[undefined-type]"), "{cmd}: {err}");
+        assert!(err.contains("19 consistency error(s)"), "{cmd}: {err}");
+        assert!(
+            err.contains("the problem is for domain `logistics`"),
+            "{cmd}: {err}"
+        );
+        assert!(
+            !err.contains("unsolvable") && !err.contains("unreachable"),
+            "{cmd}: {err}"
+        );
+    }
+    // The consistent pair still plans.
+    let p = s(&util::bench("gripper/p01.pddl"));
+    assert_eq!(forge(&["plan", &d, &p]).status.code(), Some(0));
+}
+
+#[test]
+fn conflicting_or_empty_flags_are_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/models/gripper.json");
+    let m = s(&m);
+    let out = s(&dir.path().join("x"));
+    for args in [
+        vec!["--open", &m, "--scenario", "gripper"],
+        vec!["--open", &m, "--goal", "carry balls"],
+        vec!["--scenario", "gripper", "--resume", &out],
+        vec!["--goal", "carry balls", "--resume", &out],
+        vec!["--open", &m, "--resume", &out],
+        vec!["tui", "--scenario", "gripper", "--resume", &out],
+        vec!["check", &m, "--out", &out],
+        vec!["run", "--goal", "", "--out", &out],
+        vec!["run", "--goal", "   ", "--out", &out],
+        vec!["--goal", ""],
+        vec!["run", "--out", &out],
+    ] {
+        let o = forge(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error:"),
+            "{args:?}: not refused by the parser: {err}"
+        );
+    }
+    assert!(!dir.path().join("x").exists());
+}
+
+#[test]
+fn help_describes_every_flag_and_shows_plain_usage() {
+    for cmd in [
+        "bench", "compile", "import", "check", "plan", "analyze", "validate", "run",
+    ] {
+        let o = forge(&[cmd, "--help"]);
+        assert_eq!(o.status.code(), Some(0), "{cmd}");
+        let help = String::from_utf8_lossy(&o.stdout).into_owned();
+        // Every flag and argument line is followed by a description (clap's long help puts it on
+        // the next line, indented).
+        let lines: Vec<&str> = help.lines().collect();
+        for (i, l) in lines.iter().enumerate() {
+            let t = l.trim_start();
+            let is_item = (t.starts_with("--") || t.starts_with('<') || t.starts_with("-h"))
+                && l.starts_with("  ");
+            if is_item && !t.contains("  ") {
+                let next = lines.get(i + 1).map_or("", |n| n.trim());
+                assert!(!next.is_empty(), "{cmd}: `{t}` has no description:\n{help}");
+            }
+        }
+        let usage = lines.iter().find(|l| l.starts_with("Usage:")).unwrap();
+        assert!(!usage.contains("| MODEL.json>"), "{cmd}: {usage}");
+    }
+    let run = String::from_utf8_lossy(&forge(&["run", "--help"]).stdout).into_owned();
+    assert!(
+        run.contains("(--scenario NAME | --goal TEXT) --out DIR"),
+        "{run}"
+    );
+    assert!(run.contains("run --resume DIR"), "{run}");
+    let plan = String::from_utf8_lossy(&forge(&["plan", "--help"]).stdout).into_owned();
+    assert!(
+        plan.contains("lama-first"),
+        "builtin's help is outdated: {plan}"
+    );
+}
+
+#[test]
+fn errors_name_the_path_once_and_say_what_to_do() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/models/gripper.json");
+    let domain = util::bench("gripper/domain.pddl");
+    let nope = dir.path().join("nope");
+    let once = |args: &[&str], path: &str, says: &str| {
+        let o = forge(args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert_eq!(
+            err.matches(path).count(),
+            1,
+            "{args:?}: path not named once: {err}"
+        );
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(
+            err.matches("os error").count() <= 1,
+            "{args:?}: said twice: {err}"
+        );
+        assert!(
+            !err.contains("Answer with"),
+            "{args:?}: LLM wording shown: {err}"
+        );
+    };
+    let nope_s = s(&nope);
+    once(&["check", &nope_s], &nope_s, "cannot read");
+    once(
+        &["run", "--resume", &nope_s],
+        &nope_s,
+        "--resume takes the directory",
+    );
+    once(
+        &["run", "--resume", &s(dir.path())],
+        &s(dir.path()),
+        "no journal.jsonl",
+    );
+    once(
+        &["import", &s(&model)],
+        &s(&model),
+        "this is a JSON model, not PDDL",
+    );
+    once(
+        &["check", &s(&domain)],
+        &s(&domain),
+        "this is PDDL, not a JSON model",
+    );
+    let out = s(&dir.path().join("r"));
+    once(
+        &[
+            "run",
+            "--scenario",
+            "gripper",
+            "--out",
+            &out,
+            "--prompts",
+            &nope_s,
+        ],
+        &nope_s,
+        "--prompts",
+    );
+    once(&["--theme", "neon"], "neon", "dark, light, high-contrast");
+    // FAST_DOWNWARD naming a directory: said so, not "Permission denied".
+    let p = s(&util::bench("gripper/p01.pddl"));
+    let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args(["plan", &s(&domain), &p, "--planner", "fast-downward"])
+        .env("FAST_DOWNWARD", dir.path())
+        .output()
+        .unwrap();
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("is a directory; it must name the driver script"),
+        "{err}"
+    );
+    assert!(!err.contains("Permission denied"), "{err}");
+}
+
+#[test]
+fn import_messages_have_one_prefix_and_a_form_before_define_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let o = forge(&[
+        "import",
+        &s(&util::bench("tyreworld/domain.pddl")),
+        &s(&util::bench("tyreworld/p01.pddl")),
+    ]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains(": warning: object `wrench`"), "{err}");
+    assert!(
+        !err.lines().any(|l| l.starts_with("warning: ")),
+        "double prefix: {err}"
+    );
+    let p = dir.path().join("old.pddl");
+    let domain = util::read(&util::bench("gripper/domain.pddl"));
+    std::fs::write(&p, format!("(in-package \"PDDL\")\n{domain}")).unwrap();
+    let o = forge(&["import", &s(&p)]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.starts_with(&format!("{}:1:1: expected `(define ...)`", p.display())),
+        "{err}"
+    );
+    assert!(err.contains("found `(in-package ...)`"), "{err}");
+    assert!(err.contains("remove what comes before it"), "{err}");
+}
+
+#[test]
+fn run_progress_speaks_plainly() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = s(&dir.path().join("run"));
+    let o = forge(&["run", "--scenario", "gripper", "--out", &out]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(0), "{err}");
+    assert!(err.contains("model from the LLM"), "{err}");
+    assert!(!err.contains("Llm"), "{err}");
+    // A resume that asks for another provider names the recorded one plainly.
+    let o = forge(&["run", "--resume", &out, "--provider", "openai"]);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("made with the demo provider (a scripted replay)"),
+        "{err}"
+    );
+    assert!(!err.contains("(scripted replay (not"), "{err}");
+}

@@ -138,6 +138,7 @@ pub fn resume_backend(
     rec: &pddl_forge::pipeline::RunState,
 ) -> anyhow::Result<(Backend, Option<String>)> {
     let made_with = match &rec.base_url {
+        _ if rec.provider == "demo" => "the demo provider (a scripted replay)".to_string(),
         Some(url) => format!("{} ({} at {url})", rec.provider, rec.model_name),
         None => format!("{} ({})", rec.provider, rec.model_name),
     };
