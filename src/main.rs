@@ -1,4 +1,5 @@
 //! The `pddl-forge` command line: parses arguments and hands off to the library.
+#![cfg_attr(test, allow(clippy::unwrap_used))]
 
 mod cli;
 
@@ -10,7 +11,7 @@ fn main() -> ExitCode {
     match cli::run(args) {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("pddl-forge: {e:#}");
+            cli::report_error(&e);
             ExitCode::from(cli::EXIT_UNUSABLE)
         }
     }

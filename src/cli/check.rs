@@ -8,6 +8,15 @@ use std::path::Path;
 
 pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow::Result<u8> {
     let text = input::read_text(path)?;
+    if looks_like_pddl(&text) {
+        err!(
+            "{}: this is PDDL, not a JSON model; `check` reads a JSON model: convert it with \
+             `pddl-forge import DOMAIN.pddl [PROBLEM.pddl] --out MODEL.json` (plan and analyze \
+             take the PDDL files as they are)",
+            path.display()
+        );
+        return Ok(EXIT_UNUSABLE);
+    }
     let (model, diags) = check_text(&text);
     let unusable = input::unusable(model.is_some(), &diags);
     let mut edits = Vec::new();
@@ -31,7 +40,7 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
             if fix {
                 v["edits"] = serde_json::to_value(&edits)?;
             }
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            super::print_json(&v)?;
         }
         Format::Human => print_human(path, &diags, fix.then_some((&edits, &final_diags)), out),
     }
@@ -44,6 +53,32 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
     })
 }
 
+/// PDDL text: its first token (after `;` comments) is `(`; a JSON model never starts so (the model
+/// reader finds an object inside prose, but not one opening with a parenthesis).
+fn looks_like_pddl(text: &str) -> bool {
+    let mut rest = text.trim_start_matches('\u{feff}');
+    loop {
+        rest = rest.trim_start();
+        if let Some(comment) = rest.strip_prefix(';') {
+            rest = comment.split_once('\n').map_or("", |(_, r)| r);
+        } else {
+            return rest.starts_with('(');
+        }
+    }
+}
+
+/// The suggestion as a person reads it: the reader's advice for invalid JSON is written for the
+/// LLM ("Answer with ..."); a person is told what the file must be.
+fn human_suggestion(d: &Diagnostic) -> std::borrow::Cow<'_, str> {
+    if d.code == pddl_forge::diagnostic::Code::InvalidJson {
+        "Make the file one complete JSON object (double-quoted keys and strings, commas between \
+         entries, no comments, every bracket closed), as in the model format."
+            .into()
+    } else {
+        d.suggestion.as_str().into()
+    }
+}
+
 fn print_human(
     path: &Path,
     diags: &[Diagnostic],
@@ -52,31 +87,48 @@ fn print_human(
 ) {
     let file = path.display();
     for d in diags {
-        println!(
+        out!(
             "{file}:{}: {}[{}] {}",
             d.location(),
             d.severity,
             d.code,
             d.message
         );
-        println!("    suggestion: {}", d.suggestion);
+        out!("    suggestion: {}", human_suggestion(d));
     }
     let c = Counts::of(diags);
-    println!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
+    out!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
     if let Some((edits, after)) = fixed {
         let out = out.map(|p| p.display().to_string()).unwrap_or_default();
         if edits.is_empty() {
-            println!("no deterministic repair applies; wrote an unchanged copy to {out}");
+            out!("no deterministic repair applies; wrote an unchanged copy to {out}");
         } else {
-            println!("applied {} repair(s), wrote {out}:", edits.len());
+            out!("applied {} repair(s), wrote {out}:", edits.len());
             for e in edits {
-                println!("  {} [{}] {}", e.path, e.code, e.description);
+                out!("  {} [{}] {}", e.path, e.code, e.description);
             }
         }
         let c = Counts::of(after);
-        println!(
+        out!(
             "{out}: {} error(s), {} warning(s) after repair",
-            c.errors, c.warnings
+            c.errors,
+            c.warnings
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::looks_like_pddl;
+
+    #[test]
+    fn pddl_is_told_from_a_json_model() {
+        assert!(looks_like_pddl("(define (domain x))"));
+        assert!(looks_like_pddl(
+            "; a comment\n  ; another\n(in-package \"PDDL\")"
+        ));
+        assert!(!looks_like_pddl("{\"domain\": \"x\"}"));
+        assert!(!looks_like_pddl("Here is the model:\n```json\n{}\n```"));
+        assert!(!looks_like_pddl(""));
     }
 }

@@ -31,8 +31,26 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
     }
 }
 
-/// The Fast Downward driver, or why there is none.
+/// The Fast Downward driver, or why there is none: `FAST_DOWNWARD` must name the driver script
+/// (`fast-downward.py`, or an executable wrapper), not its directory; without it, PATH is searched.
 pub fn driver() -> anyhow::Result<PathBuf> {
+    if let Some(p) = std::env::var_os("FAST_DOWNWARD") {
+        let p = PathBuf::from(p);
+        if p.is_dir() {
+            anyhow::bail!(
+                "FAST_DOWNWARD={} is a directory; it must name the driver script itself, e.g. {}",
+                p.display(),
+                p.join("fast-downward.py").display()
+            );
+        }
+        if !p.is_file() {
+            anyhow::bail!(
+                "FAST_DOWNWARD={}: no such file; it must name Fast Downward's driver script \
+                 fast-downward.py (install: scripts/install-fast-downward.sh prints its path)",
+                p.display()
+            );
+        }
+    }
     fast_downward::find_driver().ok_or_else(|| {
         anyhow::anyhow!(
             "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py or put fast-downward.py on PATH \
@@ -41,8 +59,15 @@ pub fn driver() -> anyhow::Result<PathBuf> {
     })
 }
 
+/// The planner limits for `--timeout` (already checked by `duration::seconds`; out-of-rule values
+/// are clamped into it rather than trusted).
 pub fn limits(timeout: f64) -> Limits {
-    Limits::standard(Duration::from_secs_f64(timeout.max(0.001)))
+    let t = if timeout.is_finite() {
+        timeout.clamp(0.001, pddl_forge::llm::config::MAX_SECONDS)
+    } else {
+        pddl_forge::llm::config::MAX_SECONDS
+    };
+    Limits::standard(Duration::from_secs_f64(t))
 }
 
 /// 0 solved; 1 unsolvable or a limit (time, memory, cancel); 2 unsupported or a planner error.
@@ -66,10 +91,9 @@ pub fn run(
         Ok(t) => t,
         Err(u) => {
             if format == Format::Json {
-                println!(
-                    "{}",
-                    serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0})
-                );
+                super::print_json(
+                    &serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0}),
+                )?;
             }
             return Ok(EXIT_UNUSABLE);
         }
@@ -84,15 +108,15 @@ pub fn run(
                 .map(|p| p.steps.iter().map(ToString::to_string).collect())
                 .unwrap_or_default();
             v["plan"] = serde_json::json!(steps);
-            println!("{}", serde_json::to_string_pretty(&v)?);
+            super::print_json(&v)?;
         }
         Format::Human => match &report.outcome {
             Outcome::Solved(p) => {
                 for s in &p.steps {
-                    println!("{s}");
+                    out!("{s}");
                 }
-                println!("; cost = {} (unit cost)", p.steps.len());
-                eprintln!(
+                out!("; cost = {} (unit cost)", p.steps.len());
+                err!(
                     "{}: solved in {:.3} s ({} steps, {} states expanded)",
                     report.planner,
                     report.seconds,
@@ -100,7 +124,7 @@ pub fn run(
                     report.expanded
                 );
             }
-            o => eprintln!(
+            o => err!(
                 "{}: {} after {:.3} s: {}",
                 report.planner,
                 o.status(),

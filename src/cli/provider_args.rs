@@ -20,13 +20,13 @@ pub struct ProviderArgs {
     #[arg(long)]
     pub base_url: Option<String>,
     /// Seconds to wait for a connection.
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub connect_timeout: Option<f64>,
     /// Seconds without any received byte before a call fails.
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub read_timeout: Option<f64>,
     /// Seconds a whole LLM call may take, retries included (default 600).
-    #[arg(long)]
+    #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub call_timeout: Option<f64>,
     /// Retries after a failed call (429, 5xx, connection errors).
     #[arg(long)]
@@ -51,7 +51,7 @@ pub struct EngineArgs {
     #[arg(long, value_enum, default_value_t)]
     pub planner: super::PlannerChoice,
     /// Planner time limit in seconds.
-    #[arg(long, default_value_t = 30.0)]
+    #[arg(long, default_value_t = 30.0, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub plan_timeout: f64,
     /// Directory with prompt templates overriding the embedded ones (same file names as `prompts/`).
     #[arg(long)]
@@ -65,15 +65,15 @@ impl EngineArgs {
     pub fn options(&self) -> anyhow::Result<EngineOptions> {
         let planner = match self.planner {
             super::PlannerChoice::Builtin => Planner::Builtin,
-            super::PlannerChoice::FastDownward => Planner::FastDownward(
-                pddl_forge::plan::fast_downward::find_driver().ok_or_else(|| {
-                    anyhow::anyhow!(
-                        "Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py"
-                    )
-                })?,
-            ),
+            super::PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
         };
         if let Some(dir) = &self.prompts {
+            if !dir.is_dir() {
+                anyhow::bail!(
+                    "--prompts {}: no such directory (it holds templates named as in prompts/)",
+                    dir.display()
+                );
+            }
             for step in pddl_forge::llm::prompt::Step::ALL {
                 pddl_forge::llm::prompt::Template::load(step, Some(dir))?;
             }
@@ -86,16 +86,18 @@ impl EngineArgs {
             },
             prompts_dir: self.prompts.clone(),
             planner,
-            plan_timeout: Duration::from_secs_f64(self.plan_timeout.max(0.001)),
+            plan_timeout: pddl_forge::llm::config::checked_seconds(self.plan_timeout)
+                .map_err(|e| anyhow::anyhow!("--plan-timeout: {e}"))?,
             structured_output: !self.no_structured_output,
             ..EngineOptions::default()
         })
     }
 }
 
+/// A seconds flag as a `Duration`. The flags are parsed by `duration::seconds`, so every value here
+/// already follows the rule; one that does not (a flag without that parser) is dropped, never a panic.
 fn secs(s: Option<f64>) -> Option<Duration> {
-    s.filter(|v| v.is_finite() && *v > 0.0)
-        .map(Duration::from_secs_f64)
+    s.and_then(|v| pddl_forge::llm::config::checked_seconds(v).ok())
 }
 
 /// The backend the flags, environment and config file select. API keys come only from the
@@ -143,6 +145,7 @@ pub fn resume_backend(
     rec: &pddl_forge::pipeline::RunState,
 ) -> anyhow::Result<(Backend, Option<String>)> {
     let made_with = match &rec.base_url {
+        _ if rec.provider == "demo" => "the demo provider (a scripted replay)".to_string(),
         Some(url) => format!("{} ({} at {url})", rec.provider, rec.model_name),
         None => format!("{} ({})", rec.provider, rec.model_name),
     };

@@ -4,7 +4,7 @@ use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use super::{EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pipeline::event::FailureKind;
 use pddl_forge::pipeline::scenario::{names, scenario};
-use pddl_forge::pipeline::{Engine, Event, Progress, RunReport};
+use pddl_forge::pipeline::{Engine, Event, Origin, Progress, RunReport};
 use std::path::Path;
 use tokio::sync::mpsc;
 
@@ -26,7 +26,17 @@ pub fn describe(e: &Event) -> Option<String> {
             model,
             goal,
             ..
-        } => format!("run started with {provider} ({model}): {goal}"),
+        } if model.as_str() == pddl_forge::pipeline::backend::DEMO_MODEL => {
+            format!(
+                "run started with the demo provider (a scripted replay, not a live model): {goal}"
+            )
+        }
+        Event::RunStarted {
+            provider,
+            model,
+            goal,
+            ..
+        } => format!("run started with {provider} (model {model}): {goal}"),
         Event::ResponseReceived {
             step,
             seconds,
@@ -71,7 +81,13 @@ pub fn describe(e: &Event) -> Option<String> {
             } else {
                 format!(", {} repair(s)", edits.len())
             };
-            format!("iteration {iteration}: {what} from {origin:?}: {errors} error(s), {warnings} warning(s){extra}")
+            let origin = match origin {
+                Origin::Llm => "from the LLM",
+                Origin::Repair => "from the deterministic repairs",
+                Origin::Edit => "edited by hand",
+                Origin::Opened => "opened from a file",
+            };
+            format!("iteration {iteration}: {what} {origin}: {errors} error(s), {warnings} warning(s){extra}")
         }
         Event::Planned { summary, .. } => format!(
             "step 4: {} — {}; {}",
@@ -101,7 +117,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         (Some(name), _) => match scenario(name) {
             Some(s) => Some(s.goal.to_string()),
             None => {
-                eprintln!("unknown scenario '{name}' (known: {})", names().join(", "));
+                err!("unknown scenario '{name}' (known: {})", names().join(", "));
                 return Ok((EXIT_UNUSABLE, None));
             }
         },
@@ -109,6 +125,9 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         (None, None) => None,
     };
     let scenario_name = a.scenario.map(|s| s.to_ascii_lowercase());
+    if let Some(dir) = a.resume {
+        super::input::session_dir(dir)?;
+    }
     let opts = a.engine.options()?;
     let (backend, note) = match a.resume {
         // A resume continues with what the session was made with (refused when unavailable).
@@ -116,7 +135,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         None => backend(a.provider, scenario_name.as_deref())?,
     };
     if let Some(n) = &note {
-        eprintln!("{n}");
+        err!("{n}");
     }
     let mut engine = match (a.resume, a.out, goal_text) {
         (Some(dir), _, _) => Engine::resume(dir, backend, opts)?,
@@ -124,7 +143,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
             Engine::start(dir, backend, opts, &goal, scenario_name.as_deref())?
         }
         _ => {
-            eprintln!("give --scenario NAME or --goal TEXT, and --out DIR (or --resume DIR)");
+            err!("give --scenario NAME or --goal TEXT, and --out DIR (or --resume DIR)");
             return Ok((EXIT_UNUSABLE, None));
         }
     };
@@ -136,10 +155,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
             match p {
                 Progress::Event(e) if !quiet => {
                     if let Some(line) = describe(&e) {
-                        eprintln!("{line}");
+                        err!("{line}");
                     }
                 }
-                Progress::Notice(n) => eprintln!("{n}"),
+                Progress::Notice(n) => err!("{n}"),
                 _ => {}
             }
         }
@@ -164,7 +183,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     let report = match result {
         Ok(r) => r,
         Err(e) => {
-            eprintln!(
+            err!(
                 "{e} (resume with: pddl-forge run --resume {})",
                 dir.display()
             );
@@ -172,15 +191,15 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         }
     };
     if !quiet {
-        eprintln!("wrote {}", dir.display());
+        err!("wrote {}", dir.display());
     }
     match failure {
         // No resume hint: asking again fails the same way until the key is fixed.
-        Some(FailureKind::Auth) => eprintln!(
+        Some(FailureKind::Auth) => err!(
             "the provider refused the API key: fix it (OPENAI_API_KEY, ANTHROPIC_API_KEY, \
              PDDL_FORGE_API_KEY, or api_key in the config file)"
         ),
-        Some(FailureKind::Other) => eprintln!(
+        Some(FailureKind::Other) => err!(
             "the failed step is asked again with: pddl-forge run --resume {}",
             dir.display()
         ),

@@ -217,15 +217,23 @@ fn line_col(text: &str, at: usize) -> (usize, usize) {
     (line, col)
 }
 
-/// A timeout from the environment or the config file: positive and below a billion seconds, else
-/// refused with where it came from (never a panic on an absurd number).
-fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
-    match Duration::try_from_secs_f64(v) {
-        Ok(d) if v > 0.0 && v < 1e9 => Ok(d),
-        _ => Err(LlmError::Config(format!(
-            "{what}: expected a positive number of seconds below 1e9, got {v}"
-        ))),
+/// The longest duration any seconds setting accepts (24 h): flags and environment share this rule.
+pub const MAX_SECONDS: f64 = 86_400.0;
+
+/// The one rule for a number of seconds, from a flag, a variable or the config file: finite, above
+/// zero, at most [`MAX_SECONDS`]. The error says what was expected (the caller names the setting).
+pub fn checked_seconds(v: f64) -> Result<Duration, String> {
+    if v.is_finite() && v > 0.0 && v <= MAX_SECONDS {
+        Ok(Duration::from_secs_f64(v))
+    } else {
+        Err(format!(
+            "expected a number of seconds above 0 and at most {MAX_SECONDS} (24 h), got {v}"
+        ))
     }
+}
+
+fn seconds(what: &str, v: f64) -> Result<Duration, LlmError> {
+    checked_seconds(v).map_err(|e| LlmError::Config(format!("{what}: {e}")))
 }
 
 /// The warning for a config file holding `api_key` that its group or others can read (Unix).
