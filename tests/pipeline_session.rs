@@ -416,26 +416,8 @@ async fn step_4_is_one_cancellable_job() {
     .unwrap();
     let mut s = Session::spawn(e);
     s.accept_until_idle().await;
-    // A model whose grounding takes long: one action over six objects of 40.
-    let mut heavy: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
-    heavy["predicates"]
-        .as_array_mut()
-        .unwrap()
-        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
-    heavy["actions"]
-        .as_array_mut()
-        .unwrap()
-        .push(serde_json::json!({
-            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
-            "description": "six balls",
-            "preconditions": [],
-            "effects": ["linked(a, b, c, d, e, f)"]
-        }));
-    let objects = heavy["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..40 {
-        objects.push(format!("extra{i}: BALL").into());
-    }
-    s.send(Command::Edit(heavy.to_string()));
+    let heavy = util::heavy_gripper();
+    s.send(Command::Edit(heavy));
     s.idle().await;
     s.send(Command::Plan(Planner::Builtin));
     s.until(|p| matches!(p, Progress::Event(e) if matches!(**e, Event::Step4Started { .. })))

@@ -4,6 +4,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod tui_support;
+mod util;
 
 use crossterm::event::{KeyCode, KeyModifiers, MouseButton, MouseEvent, MouseEventKind};
 use pddl_forge::diagnostic::Severity;
@@ -544,7 +545,7 @@ fn p_runs_step_4_and_its_result_is_shown_for_its_model() {
 #[test]
 fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     // A model whose grounding takes long, so step 4 is still running when the keys arrive.
-    let mut live = Live::open(&heavy_model());
+    let mut live = Live::open(&util::heavy_gripper());
     live.send(key('p'));
     live.until(|p| matches!(p, Progress::Event(e) if matches!(**e, pddl_forge::pipeline::Event::Step4Started { .. })));
     assert!(live.app.run.step4_running.is_some());
@@ -571,30 +572,6 @@ fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
         pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
         app.run
     );
-}
-
-/// The clean gripper model with one more action over six balls and 40 more balls: a grounding
-/// that takes long.
-fn heavy_model() -> String {
-    let mut m: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
-    m["predicates"]
-        .as_array_mut()
-        .unwrap()
-        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
-    m["actions"]
-        .as_array_mut()
-        .unwrap()
-        .push(serde_json::json!({
-            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
-            "description": "six balls",
-            "preconditions": [],
-            "effects": ["linked(a, b, c, d, e, f)"]
-        }));
-    let objects = m["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..40 {
-        objects.push(format!("extra{i}: BALL").into());
-    }
-    m.to_string()
 }
 
 #[test]

@@ -63,3 +63,27 @@ pub fn journal_events(dir: &Path) -> Vec<pddl_forge::pipeline::Event> {
         .map(|v| serde_json::from_value(v).expect("a journaled event"))
         .collect()
 }
+
+/// The clean gripper model with one more action over six balls and 40 more balls: a grounding that
+/// takes long (step 4 is still running when a test cancels it).
+pub fn heavy_gripper() -> String {
+    let clean = include_str!("../fixtures/models/gripper.json");
+    let mut m: serde_json::Value = serde_json::from_str(clean).expect("the fixture is JSON");
+    if let Some(p) = m["predicates"].as_array_mut() {
+        p.push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
+    }
+    if let Some(a) = m["actions"].as_array_mut() {
+        a.push(serde_json::json!({
+            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
+            "description": "six balls",
+            "preconditions": [],
+            "effects": ["linked(a, b, c, d, e, f)"]
+        }));
+    }
+    if let Some(o) = m["problem"]["objects"].as_array_mut() {
+        for i in 0..40 {
+            o.push(format!("extra{i}: BALL").into());
+        }
+    }
+    m.to_string()
+}

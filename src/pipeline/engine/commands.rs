@@ -3,7 +3,7 @@
 //! from the journal.
 
 use super::{Command, Decision, Engine, EngineError, Progress};
-use crate::pipeline::event::{Event, Origin, Verdict};
+use crate::pipeline::event::{Event, Verdict};
 use crate::pipeline::outputs;
 use crate::pipeline::state::Pending;
 
@@ -120,18 +120,6 @@ impl Engine {
             return Ok(());
         };
         let iteration = self.state.iterations;
-        self.record(Event::ModelProposed {
-            iteration,
-            origin: Origin::Edit,
-            model: Some(json),
-            raw: None,
-            diagnostics,
-            edits: Vec::new(),
-        })?;
-        self.record(Event::Decided {
-            iteration,
-            verdict: Verdict::Accept,
-            by: HUMAN.into(),
-        })
+        self.accept_edit(iteration, json, diagnostics, HUMAN.into())
     }
 }

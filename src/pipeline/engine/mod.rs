@@ -511,21 +511,32 @@ impl Engine {
                     },
                     by: by.clone(),
                 })?;
-                self.record(Event::ModelProposed {
-                    iteration,
-                    origin: Origin::Edit,
-                    model: Some(json),
-                    raw: None,
-                    diagnostics,
-                    edits: Vec::new(),
-                })?;
-                self.record(Event::Decided {
-                    iteration,
-                    verdict: Verdict::Accept,
-                    by,
-                })
+                self.accept_edit(iteration, json, diagnostics, by)
             }
         }
+    }
+
+    /// A human's edit, proposed and accepted at once (the human made it).
+    fn accept_edit(
+        &mut self,
+        iteration: usize,
+        json: String,
+        diagnostics: Vec<crate::diagnostic::Diagnostic>,
+        by: String,
+    ) -> Result<(), EngineError> {
+        self.record(Event::ModelProposed {
+            iteration,
+            origin: Origin::Edit,
+            model: Some(json),
+            raw: None,
+            diagnostics,
+            edits: Vec::new(),
+        })?;
+        self.record(Event::Decided {
+            iteration,
+            verdict: Verdict::Accept,
+            by,
+        })
     }
 
     /// Proposes the deterministic repairs of the current model (reviewed like any proposal), or
