@@ -485,6 +485,11 @@ fn a_live_session_is_not_resumed_with_another_provider() {
     );
     assert!(err.contains("OPENAI_API_KEY"), "{err}");
     assert!(!err.contains("demo provider"), "{err}");
+    // The TUI refuses the same resume before it takes the screen (exit 2, the same reason).
+    let o = forge(&["--resume", dir.path().to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("was made with openai"), "{err}");
     // Another provider on the command line is refused too; the journal is untouched.
     let o = forge(&[
         "run",
