@@ -1,5 +1,6 @@
-//! The README stays true: every key in the keymap table appears in its key table, and the commands it
-//! shows exist.
+//! The README stays true: every key in the keymap table appears in its key table, the commands it
+//! shows exist, and each screen it shows is a snapshot of `tests/tui_snapshots.rs` (a block after
+//! `<!-- screen: NAME -->`); `README_UPDATE=1 cargo test --test readme` writes them in again.
 #![allow(clippy::unwrap_used)]
 
 use pddl_forge::tui::keymap::BINDINGS;
@@ -39,4 +40,67 @@ fn documented_subcommands_exist() {
             "{cmd} missing from README"
         );
     }
+}
+
+/// A snapshot's text without insta's header, lines without trailing blanks.
+fn snapshot(name: &str) -> String {
+    let path = format!(
+        "{}/tests/snapshots/tui_snapshots__{name}.snap",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let body = text
+        .splitn(3, "---\n")
+        .nth(2)
+        .unwrap_or_else(|| panic!("{path}: no header"));
+    body.lines()
+        .map(str::trim_end)
+        .collect::<Vec<_>>()
+        .join("\n")
+        .trim_end()
+        .to_string()
+}
+
+/// The README with every marked screen block replaced by its snapshot, and the names found.
+fn with_screens(readme: &str) -> (String, Vec<String>) {
+    const MARK: &str = "<!-- screen: ";
+    let mut out = String::new();
+    let mut names = Vec::new();
+    let mut rest = readme;
+    while let Some(at) = rest.find(MARK) {
+        let (before, after) = rest.split_at(at);
+        out.push_str(before);
+        let end = after.find(" -->").expect("a screen marker ends with -->");
+        let name = after[MARK.len()..end].to_string();
+        let open = after
+            .find("```\n")
+            .expect("a screen marker is followed by a ``` block");
+        // From the opening line's newline, so an empty block closes at once.
+        let close = open
+            + 3
+            + after[open + 3..]
+                .find("\n```")
+                .expect("the screen block is closed");
+        out.push_str(&after[..open + 4]);
+        out.push_str(&snapshot(&name));
+        rest = &after[close..];
+        names.push(name);
+    }
+    out.push_str(rest);
+    (out, names)
+}
+
+#[test]
+fn the_readme_screens_are_the_snapshots() {
+    let r = readme();
+    let (want, names) = with_screens(&r);
+    assert!(names.len() >= 3, "the README shows its screens: {names:?}");
+    if std::env::var_os("README_UPDATE").is_some() {
+        std::fs::write(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md"), &want).unwrap();
+        return;
+    }
+    assert!(
+        r == want,
+        "a README screen differs from its snapshot; run README_UPDATE=1 cargo test --test readme"
+    );
 }

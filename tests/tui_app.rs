@@ -286,11 +286,9 @@ fn run_ended_hands_the_model_to_the_user() {
     let a = app_after_run();
     assert!(!a.running);
     assert_eq!(a.current().map(|c| c.errors()), Some(0));
-    assert!(a
-        .notice
-        .clone()
-        .unwrap_or_default()
-        .starts_with("run stopped"));
+    // The engine in human mode stays, idle: nothing failed.
+    assert!(a.engine);
+    assert_eq!(a.failure, None);
 }
 
 // ---------- automatic mode ----------
@@ -386,7 +384,7 @@ fn brackets_without_iterations_say_so() {
     a.update(code(KeyCode::Enter));
     a.update(key('['));
     assert_eq!(a.view_iter, None);
-    assert_eq!(a.notice.as_deref(), Some("no iterations yet"));
+    assert_eq!(a.notice_text(), Some("no iterations yet"));
 }
 
 // ---------- diagnostics ----------
@@ -510,7 +508,7 @@ fn shift_f_on_a_clean_model_says_nothing_applies() {
     live.send(key('F'));
     live.until(|p| matches!(p, Progress::Notice(_)));
     assert_eq!(
-        live.app.notice.as_deref(),
+        live.app.notice_text(),
         Some("no deterministic repair applies")
     );
 }
@@ -565,7 +563,7 @@ fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     assert!(live.app.run.step4_running.is_none());
     // Nothing runs now: Esc has nothing to cancel.
     assert!(live.send(code(KeyCode::Esc)).is_empty());
-    assert_eq!(live.app.notice.as_deref(), Some("step 4 is not running"));
+    assert_eq!(live.app.notice_text(), Some("step 4 is not running"));
     let (dir, app) = live.quit();
     assert_eq!(
         pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
@@ -611,7 +609,7 @@ fn step_4_needs_a_consistent_model() {
     let mut a = app();
     open(&mut a, BROKEN);
     assert!(a.update(key('p')).is_empty());
-    assert!(a.notice.clone().unwrap_or_default().contains("error(s)"));
+    assert!(a.notice_text().unwrap_or_default().contains("error(s)"));
 }
 
 #[test]
@@ -620,8 +618,7 @@ fn fast_downward_is_refused_when_not_found() {
     open(&mut a, CLEAN);
     assert!(a.update(key('P')).is_empty());
     assert!(a
-        .notice
-        .clone()
+        .notice_text()
         .unwrap_or_default()
         .contains("Fast Downward"));
 }
@@ -856,8 +853,7 @@ fn x_then_enter_exports_every_file() {
     assert_eq!(read("model.json"), live.app.current().unwrap().json);
     assert!(live
         .app
-        .notice
-        .clone()
+        .notice_text()
         .unwrap_or_default()
         .starts_with("exported to"));
 }
@@ -942,7 +938,7 @@ fn nothing_to_export_before_a_model() {
     a.update(code(KeyCode::Enter));
     a.update(key('x'));
     assert!(a.overlay.is_none());
-    assert_eq!(a.notice.as_deref(), Some("nothing to export yet"));
+    assert_eq!(a.notice_text(), Some("nothing to export yet"));
 }
 
 // ---------- quit ----------
@@ -1059,7 +1055,7 @@ fn a_click_focuses_the_pane_under_it() {
     let mut a = app();
     open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
-    let rects = a.pane_rects(Rect::new(0, 0, 160, 47));
+    let rects = a.pane_rects(pddl_forge::tui::geometry::main_area((160, 48)));
     for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
         assert!(a
             .update(click(r.x + r.width / 2, r.y + r.height / 2))
@@ -1205,16 +1201,20 @@ fn a_started_session_and_a_failed_start_are_messages() {
         state: Box::new(state.clone()),
     });
     assert_eq!(a.run, state);
-    assert_eq!(
-        a.notice.as_deref(),
-        Some("session: /tmp/sessions/1-gripper")
-    );
+    assert_eq!(a.notice_text(), Some("session: /tmp/sessions/1-gripper"));
     assert!(a.running);
     let mut b = app();
     b.update(code(KeyCode::Enter));
     b.update(Msg::StartFailed("no API key".into()));
     assert!(!b.running);
-    assert_eq!(b.notice.as_deref(), Some("cannot start: no API key"));
+    assert_eq!(
+        b.notice_text(),
+        Some("cannot start: no API key — r tries again")
+    );
+    assert_eq!(
+        b.notice.as_ref().map(|n| n.severity),
+        Some(pddl_forge::diagnostic::Severity::Error)
+    );
 }
 
 // ---------- found bugs (ignored until src/tui is fixed; see the report) ----------

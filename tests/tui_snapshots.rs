@@ -141,14 +141,31 @@ const SCREENS: &[Screen] = &[
 ];
 
 #[test]
-fn snapshots_80x24_and_160x48() {
+fn snapshots_80x24_100x30_and_160x48() {
     for (name, make) in SCREENS {
         let a = make();
-        for (w, h) in [(80u16, 24u16), (160, 48)] {
+        for (w, h) in [(80u16, 24u16), (100, 30), (160, 48)] {
             let text = render(&a, w, h);
             assert_eq!(text.lines().count(), h as usize);
             insta::assert_snapshot!(format!("{name}_{w}x{h}"), text);
         }
+    }
+}
+
+/// The screens the README shows (with the demo provider, as a new user sees them), at 100x30.
+/// `tests/readme.rs` checks that each README screen block is its snapshot, so they cannot drift.
+const README_SCREENS: &[Screen] = &[
+    ("readme_review", review),
+    ("readme_diagnostics", diagnostics),
+    ("readme_step4", step4_late),
+];
+
+#[test]
+fn readme_screens_100x30() {
+    for (name, make) in README_SCREENS {
+        let mut a = make();
+        a.opts.demo = true;
+        insta::assert_snapshot!(*name, render(&a, 100, 30));
     }
 }
 

@@ -3,11 +3,12 @@
 use super::input;
 use super::provider_args::{backend, resume_backend, EngineArgs, ProviderArgs};
 use clap::Args;
+use pddl_forge::diagnostic::Severity;
 use pddl_forge::pipeline::scenario::{names, scenario};
-use pddl_forge::tui::app::AppOptions;
+use pddl_forge::tui::app::{AppOptions, Notice};
 use pddl_forge::tui::theme::Theme;
 use pddl_forge::tui::{BackendFactory, Backends, ResumeFactory, TuiStart};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 #[derive(Args, Debug, Clone)]
@@ -42,8 +43,23 @@ pub struct TuiArgs {
     pub engine: EngineArgs,
 }
 
-/// The model to open, as JSON text, with what it was read from.
-fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<(String, String)>> {
+/// A model to open: its JSON text, what it was read from, and the import's warnings.
+struct Opened {
+    text: String,
+    label: String,
+    warnings: Vec<String>,
+}
+
+fn is_pddl(p: &Path) -> bool {
+    p.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("pddl"))
+}
+
+/// The model to open. Whatever cannot be opened (an unreadable file, a file that is not a model,
+/// a domain without its problem, PDDL that does not import) is refused here with the reason and
+/// its location, before the screen takes over (exit 2), as `--resume` is. A model with checker
+/// errors opens: correcting it is what the TUI is for.
+fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<Opened>> {
     let label = files
         .iter()
         .map(|f| f.display().to_string())
@@ -51,7 +67,26 @@ fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<(String, String)>> {
         .join(" + ");
     match files {
         [] => Ok(None),
-        [model] => Ok(Some((input::read_text(model)?, label))),
+        [domain] if is_pddl(domain) => anyhow::bail!(
+            "--open {0}: a PDDL domain needs its problem: --open {0} PROBLEM.pddl",
+            domain.display()
+        ),
+        [model] => {
+            let text = input::read_text(model)?;
+            let (read, diags) = pddl_forge::check::check_text(&text);
+            if read.is_none() {
+                anyhow::bail!(
+                    "--open {}: not a model (expected the JSON model, or DOMAIN.pddl PROBLEM.pddl):\n{}",
+                    model.display(),
+                    input::error_lines(model, &diags).join("\n")
+                );
+            }
+            Ok(Some(Opened {
+                text,
+                label,
+                warnings: Vec::new(),
+            }))
+        }
         [domain, problem] => {
             let d = pddl_forge::pddl::Source::new(
                 domain.display().to_string(),
@@ -61,8 +96,13 @@ fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<(String, String)>> {
                 problem.display().to_string(),
                 input::read_text(problem)?,
             );
-            let i = pddl_forge::pddl::import(&d, Some(&p)).map_err(|e| anyhow::anyhow!("{e}"))?;
-            Ok(Some((pddl_forge::model::to_json_string(&i.model), label)))
+            let i = pddl_forge::pddl::import(&d, Some(&p))
+                .map_err(|e| anyhow::anyhow!("--open: {e}"))?;
+            Ok(Some(Opened {
+                text: pddl_forge::model::to_json_string(&i.model),
+                label,
+                warnings: i.warnings.iter().map(ToString::to_string).collect(),
+            }))
         }
         _ => anyhow::bail!("--open takes MODEL.json or DOMAIN.pddl PROBLEM.pddl"),
     }
@@ -77,7 +117,20 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         (None, Some(g)) => Some((g.clone(), None)),
         _ => None,
     };
-    let open = open_text(&args.open)?;
+    let opened = open_text(&args.open)?;
+    // The import's warnings are printed, as the CLI's other commands print them, and said on
+    // the screen too.
+    let mut start_notes = Vec::new();
+    if let Some(o) = &opened {
+        for w in &o.warnings {
+            eprintln!("{w}");
+            start_notes.push(Notice {
+                severity: Severity::Warning,
+                text: format!("import: {w}"),
+            });
+        }
+    }
+    let open = opened.map(|o| (o.text, o.label));
     // Resolve once up front, so a configuration error is reported before the screen takes over.
     let (probe, note) = backend(&args.provider, args.scenario.as_deref())?;
     let demo = probe.is_demo();
@@ -119,12 +172,17 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         model,
         demo,
         demo_note,
+        start_notes,
         export_dir: args.export_dir.clone(),
+        home: std::env::var_os("HOME").map(PathBuf::from),
         mouse: !args.no_mouse,
         fast_downward: pddl_forge::plan::fast_downward::find_driver().is_some(),
     };
     if let Some(e) = theme_err {
-        app.demo_note = Some(e);
+        app.start_notes.push(Notice {
+            severity: Severity::Error,
+            text: e,
+        });
     }
     pddl_forge::tui::run(TuiStart {
         backends: Backends { start, resume },

@@ -204,6 +204,32 @@ pub fn existing(dir: &Path, files: &[(String, String)]) -> Vec<String> {
 /// any of them exists, or any model-bound file this write would remove. Files of an earlier write that
 /// this state no longer produces (a `plan.txt` for another model) are removed, so a directory never
 /// holds a plan beside a model it does not solve.
+/// Writes an exported file atomically (temporary file, fsync, rename) readable by others as the
+/// umask allows (0644 under the usual 022): exports are meant to be shared, unlike the session's
+/// own files.
+fn write_shared(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    use std::io::Write;
+    let dir = match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    let mut b = tempfile::Builder::new();
+    b.prefix(".pddl-forge-").suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(std::fs::Permissions::from_mode(0o644));
+    }
+    let mut tmp = b.tempfile_in(dir)?;
+    tmp.write_all(bytes)?;
+    tmp.as_file().sync_all()?;
+    tmp.persist(path).map_err(|e| e.error)?;
+    if let Ok(d) = std::fs::File::open(dir) {
+        let _ = d.sync_all();
+    }
+    Ok(())
+}
+
 pub fn write(
     dir: &Path,
     files: &[(String, String)],
@@ -215,13 +241,32 @@ pub fn write(
             return Err(ExportError::Exists(exists));
         }
     }
+    // Say what is in the way (a file where a directory must be), not the OS's "File exists".
+    if let Some(file) = dir
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+    {
+        return Err(ExportError::Failed(format!(
+            "{} is a file, not a directory: choose another directory",
+            file.display()
+        )));
+    }
     std::fs::create_dir_all(dir)
-        .map_err(|e| ExportError::Failed(format!("{}: {e}", dir.display())))?;
+        .map_err(|e| ExportError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+    for (name, _) in files {
+        let path = dir.join(name);
+        if path.is_dir() {
+            return Err(ExportError::Failed(format!(
+                "{} is a directory: cannot write {name} there",
+                path.display()
+            )));
+        }
+    }
     let mut out = Vec::new();
     for (name, text) in files {
         let path = dir.join(name);
-        crate::atomic::write_atomic(&path, text.as_bytes())
-            .map_err(|e| ExportError::Failed(format!("{}: {e}", path.display())))?;
+        write_shared(&path, text.as_bytes())
+            .map_err(|e| ExportError::Failed(format!("cannot write {}: {e}", path.display())))?;
         out.push(ExportedFile {
             name: name.clone(),
             sha256: crate::digest::sha256_hex(text.as_bytes()),

@@ -27,7 +27,11 @@ pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; 4] {
     [top[0], top[1], bottom[0], bottom[1]]
 }
 
-/// The screen without its status line: where the panes are laid out for a terminal of `size`.
+/// Rows under the panes: the message line, then the status line.
+pub const BOTTOM_ROWS: u16 = 2;
+
+/// The screen without its message and status lines: where the panes are laid out for a terminal
+/// of `size`.
 pub fn main_area(size: (u16, u16)) -> Rect {
-    Rect::new(0, 0, size.0, size.1.saturating_sub(1))
+    Rect::new(0, 0, size.0, size.1.saturating_sub(BOTTOM_ROWS))
 }

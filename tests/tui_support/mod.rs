@@ -56,6 +56,8 @@ pub fn opts() -> AppOptions {
         demo: false,
         demo_note: None,
         export_dir: std::path::PathBuf::from("/tmp/pddl-forge-export"),
+        home: Some(std::path::PathBuf::from("/home/tester")),
+        start_notes: Vec::new(),
         mouse: true,
         fast_downward: false,
     }
@@ -378,7 +380,8 @@ pub fn app_after_run() -> App {
     a.update(code(KeyCode::Enter));
     session_started(&mut a);
     feed(&mut a, gripper_events());
-    a.update(Msg::RunEnded(Box::new(Err("test: the run ended".into()))));
+    // As the engine in human mode reports the end of a run: it is idle and waits for commands.
+    a.update(Msg::Engine(Progress::Idle));
     a
 }
 

@@ -26,17 +26,15 @@ impl App {
     /// `F`: the engine proposes the deterministic repairs, reviewed like any other proposal.
     pub(super) fn apply_repairs(&mut self) -> Vec<Effect> {
         if self.running {
-            self.notice = Some(
-                "the engine is working: ask for repairs when it waits (or enable --repairs)".into(),
-            );
+            self.warn("the engine is working: ask for repairs when it waits (or enable --repairs)");
             return Vec::new();
         }
         if self.review_waiting {
-            self.notice = Some("decide the pending proposal first (v shows it)".into());
+            self.warn("decide the pending proposal first (v shows it)");
             return Vec::new();
         }
         if !self.engine || self.current().is_none() {
-            self.notice = Some("no model to repair".into());
+            self.warn("no model to repair");
             return Vec::new();
         }
         vec![Effect::Command(Command::Repair)]

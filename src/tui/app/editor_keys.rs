@@ -19,7 +19,7 @@ impl App {
                 match &self.run.pending {
                     Some(Pending::PlanText(t)) if self.review_waiting => t.clone(),
                     _ => {
-                        self.notice = Some("the textual plan can be edited while it waits for review, before step 2".into());
+                        self.warn("the textual plan can be edited while it waits for review, before step 2");
                         return;
                     }
                 }
@@ -27,8 +27,7 @@ impl App {
             EditTarget::Model => match self.current() {
                 Some(c) if !self.running || self.review_waiting => c.json.clone(),
                 Some(_) => {
-                    self.notice =
-                        Some("the engine is working; edit when it waits for a review".into());
+                    self.warn("the engine is working; edit when it waits for a review");
                     return;
                 }
                 None => return,
@@ -45,7 +44,10 @@ impl App {
         match lookup(&[Context::Editor], &k) {
             Some(Action::Close) => {
                 if ed.target != EditTarget::Model && self.review_waiting {
-                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                    self.overlay = Some(Overlay::Review {
+                        scroll: [0, 0],
+                        right: false,
+                    });
                 }
                 Vec::new()
             }
@@ -77,7 +79,7 @@ impl App {
                     // model, and journals it.
                     EditTarget::Model => {
                         self.review_waiting = false;
-                        self.notice = Some("edited model sent: it is checked and kept".into());
+                        self.info("edited model sent: it is checked and kept");
                         vec![Effect::Command(Command::Edit(text))]
                     }
                 }

@@ -17,7 +17,10 @@ impl App {
         match k.code {
             KeyCode::Esc => {
                 if purpose == InputPurpose::Note {
-                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                    self.overlay = Some(Overlay::Review {
+                        scroll: [0, 0],
+                        right: false,
+                    });
                 }
                 Vec::new()
             }
@@ -57,9 +60,10 @@ impl App {
 
     pub(super) fn open_export(&mut self) {
         if self.current().is_none() {
-            self.notice = Some("nothing to export yet".into());
+            self.warn("nothing to export yet");
             return;
         }
+        self.export_error = None;
         self.overlay = Some(Overlay::Export {
             dir: self.opts.export_dir.display().to_string(),
             exists: Vec::new(),
@@ -99,18 +103,27 @@ impl App {
         }
     }
 
-    /// The engine writes the files (the same writer as `run`) and journals the export.
+    /// The engine writes the files (the same writer as `run`) and journals the export. A leading
+    /// `~` is the home directory, as in a shell.
     fn export(&mut self, dir: String, overwrite: bool) -> Vec<Effect> {
         if !self.engine {
-            self.notice = Some("no session is open: nothing to export".into());
+            self.warn("no session is open: nothing to export");
             return Vec::new();
         }
         self.overlay = Some(Overlay::Export {
             dir: dir.clone(),
             exists: Vec::new(),
         });
+        if dir.trim().is_empty() {
+            self.warn("type the directory to export to");
+            return Vec::new();
+        }
+        let Some(path) = expand_home(dir.trim(), self.opts.home.as_deref()) else {
+            self.error("cannot expand ~: the home directory is not known (type the full path)");
+            return Vec::new();
+        };
         vec![Effect::Command(Command::Export {
-            dir: PathBuf::from(dir),
+            dir: path,
             overwrite,
         })]
     }
@@ -119,14 +132,34 @@ impl App {
         match r {
             Ok(dir) => {
                 self.overlay = None;
-                self.notice = Some(format!("exported to {dir}"));
+                self.export_error = None;
+                self.info(format!("exported to {dir}"));
             }
             Err(ExportError::Exists(files)) => {
                 if let Some(Overlay::Export { exists, .. }) = &mut self.overlay {
                     *exists = files;
                 }
             }
-            Err(ExportError::Failed(e)) => self.notice = Some(format!("export failed: {e}")),
+            Err(ExportError::Failed(e)) => {
+                // Shown in the dialog (and on the message line): fix the directory and try again.
+                if let Some(Overlay::Export { exists, .. }) = &mut self.overlay {
+                    exists.clear();
+                }
+                self.export_error = Some(format!("export failed: {e}"));
+                self.error(format!("export failed: {e}"));
+            }
         }
+    }
+}
+
+/// `~` and `~/...` as a shell reads them (`None` when they are used and the home is unknown);
+/// `~user` and a `~` later in the path are left as typed.
+pub fn expand_home(dir: &str, home: Option<&std::path::Path>) -> Option<PathBuf> {
+    match dir.strip_prefix('~') {
+        Some(rest) if rest.is_empty() || rest.starts_with('/') => {
+            let home = home?;
+            Some(home.join(rest.trim_start_matches('/')))
+        }
+        _ => Some(PathBuf::from(dir)),
     }
 }

@@ -6,6 +6,7 @@ use crate::pipeline::scenario::SCENARIOS;
 use crate::pipeline::{Command, Decision};
 use crate::tui::editor::EditTarget;
 use crate::tui::keymap::{lookup, Action, Context};
+use crate::tui::list_rows;
 use crate::tui::msg::Effect;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
@@ -44,34 +45,39 @@ impl App {
         match self.overlay.take() {
             Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
             Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
-            Some(Overlay::Review { scroll }) => return self.on_review_key(scroll, k),
+            Some(Overlay::Review { scroll, right }) => return self.on_review_key(scroll, right, k),
             Some(Overlay::Export { dir, exists }) => return self.on_export_key(dir, exists, k),
             Some(Overlay::ConfirmQuit) => {
+                // y, q or a second Ctrl-C quit; n or Esc stay; other keys keep the question.
                 return match k.code {
-                    KeyCode::Char('y') | KeyCode::Char('q') => {
-                        self.quit_now(vec![Effect::CancelRun])
+                    KeyCode::Char('y') | KeyCode::Char('q') => self.quit_now(),
+                    _ if ctrl_c => self.quit_now(),
+                    KeyCode::Char('n') | KeyCode::Esc => Vec::new(),
+                    _ => {
+                        self.overlay = Some(Overlay::ConfirmQuit);
+                        Vec::new()
                     }
-                    _ => Vec::new(),
-                }
+                };
             }
             Some(Overlay::Help { scroll }) => {
-                match lookup(&[Context::Global], &k) {
-                    Some(Action::Down) => {
-                        self.overlay = Some(Overlay::Help {
-                            scroll: scroll.saturating_add(1),
-                        })
+                let max = list_rows::help_max_scroll(self);
+                return match self.list_key(scroll, max, &k) {
+                    Ok(scroll) => {
+                        self.overlay = Some(Overlay::Help { scroll });
+                        Vec::new()
                     }
-                    Some(Action::Up) => {
-                        self.overlay = Some(Overlay::Help {
-                            scroll: scroll.saturating_sub(1),
-                        })
+                    Err(fx) => fx,
+                };
+            }
+            Some(Overlay::Messages { scroll }) => {
+                let max = list_rows::messages_max_scroll(self);
+                return match self.list_key(scroll, max, &k) {
+                    Ok(scroll) => {
+                        self.overlay = Some(Overlay::Messages { scroll });
+                        Vec::new()
                     }
-                    Some(Action::Quit) if k.modifiers.contains(KeyModifiers::CONTROL) => {
-                        return self.ask_quit()
-                    }
-                    _ => {}
-                }
-                return Vec::new();
+                    Err(fx) => fx,
+                };
             }
             None => {}
         }
@@ -81,33 +87,61 @@ impl App {
         self.on_action(action)
     }
 
+    /// A key in a scrolling list overlay (help, messages): the new scroll, clamped to `max`, or
+    /// the effects of a key that closes it (`Ctrl-C` asks to quit; `?`, `M`, `q`, `Esc` close).
+    fn list_key(&mut self, scroll: u16, max: u16, k: &KeyEvent) -> Result<u16, Vec<Effect>> {
+        let page = (self.size.1 / 3).max(3) as i32;
+        let delta = match lookup(&[Context::Global], k) {
+            Some(Action::Down) => 1,
+            Some(Action::Up) => -1,
+            Some(Action::PageDown) => page,
+            Some(Action::PageUp) => -page,
+            Some(Action::Top) => -100_000,
+            Some(Action::Bottom) => 100_000,
+            Some(Action::Quit) if k.modifiers.contains(KeyModifiers::CONTROL) => {
+                return Err(self.ask_quit())
+            }
+            Some(Action::Help | Action::Messages | Action::Quit) => return Err(Vec::new()),
+            _ if k.code == KeyCode::Esc => return Err(Vec::new()),
+            _ => 0,
+        };
+        Ok((scroll.min(max) as i32 + delta).clamp(0, max as i32) as u16)
+    }
+
     fn ask_quit(&mut self) -> Vec<Effect> {
         if self.running {
             self.overlay = Some(Overlay::ConfirmQuit);
             Vec::new()
         } else {
-            self.quit_now(Vec::new())
+            self.quit_now()
         }
     }
 
     /// Quits: the engine is stopped (a running step 4 with it), so nothing waits for a planner.
-    fn quit_now(&mut self, _first: Vec<Effect>) -> Vec<Effect> {
+    fn quit_now(&mut self) -> Vec<Effect> {
         self.quit = true;
         vec![Effect::CancelRun, Effect::Quit]
     }
 
     pub fn on_action(&mut self, action: Action) -> Vec<Effect> {
-        self.notice = None;
+        self.notice = None; // the history keeps it
         match (self.screen, action) {
             (_, Action::Quit) => return self.ask_quit(),
             (_, Action::Help) => self.overlay = Some(Overlay::Help { scroll: 0 }),
+            (_, Action::Messages) => {
+                // Opened at the newest message.
+                self.overlay = Some(Overlay::Messages {
+                    scroll: list_rows::messages_max_scroll(self),
+                })
+            }
+            (_, Action::Retry) => return self.retry(),
             (_, Action::Suspend) => return vec![Effect::Suspend],
             (_, Action::ToggleMouse) => {
                 self.opts.mouse = !self.opts.mouse;
-                self.notice = Some(if self.opts.mouse {
-                    "mouse on".into()
+                self.info(if self.opts.mouse {
+                    "mouse on".to_string()
                 } else {
-                    "mouse off: the terminal can select text".into()
+                    "mouse off: the terminal can select text".to_string()
                 });
                 return vec![Effect::SetMouse(self.opts.mouse)];
             }
@@ -156,10 +190,10 @@ impl App {
             Action::Bottom => self.scroll_focus(100_000),
             Action::ToggleAuto => {
                 self.auto = !self.auto;
-                self.notice = Some(if self.auto {
-                    "automatic mode: every proposal is accepted".into()
+                self.info(if self.auto {
+                    "automatic mode: every proposal is accepted".to_string()
                 } else {
-                    "automatic mode paused: you review each proposal".into()
+                    "automatic mode paused: you review each proposal".to_string()
                 });
                 if self.auto && self.review_waiting {
                     self.review_waiting = false;
@@ -169,9 +203,12 @@ impl App {
             }
             Action::ShowReview => {
                 if self.review_waiting {
-                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                    self.overlay = Some(Overlay::Review {
+                        scroll: [0, 0],
+                        right: false,
+                    });
                 } else {
-                    self.notice = Some("nothing is waiting for review".into());
+                    self.warn("nothing is waiting for review");
                 }
             }
             Action::IterPrev | Action::IterNext | Action::IterLatest => self.step_iteration(a),

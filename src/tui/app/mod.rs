@@ -8,12 +8,15 @@ mod editor_keys;
 mod input;
 mod keys;
 mod mouse;
+mod notices;
 mod review;
 mod run;
 mod scroll;
 mod shown;
 mod step4;
 mod timeline;
+
+pub use notices::{Notice, HISTORY};
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
@@ -57,7 +60,14 @@ pub enum Overlay {
     Help {
         scroll: u16,
     },
+    /// A proposal under review: the scroll of each column (diff, diagnostics) and whether the
+    /// diagnostics column has the focus.
     Review {
+        scroll: [u16; 2],
+        right: bool,
+    },
+    /// The messages said so far, newest last.
+    Messages {
         scroll: u16,
     },
     /// A one-line text input: a note for "ask again", a goal, or the export directory.
@@ -86,7 +96,12 @@ pub struct AppOptions {
     pub model: String,
     pub demo: bool,
     pub demo_note: Option<String>,
+    /// Said on the message line at start, after the demo note (a broken theme, PDDL import
+    /// warnings, ...).
+    pub start_notes: Vec<Notice>,
     pub export_dir: PathBuf,
+    /// The home directory, for `~` in the export dialog (`None`: `~` is refused, not created).
+    pub home: Option<PathBuf>,
     pub mouse: bool,
     pub fast_downward: bool,
 }
@@ -130,12 +145,23 @@ pub struct App {
     pub trace: Option<Vec<Vec<String>>>,
     pub plan_step: usize,
     pub start_sel: usize,
-    pub notice: Option<String>,
+    /// The message line (cleared by the next key; the history keeps it).
+    pub notice: Option<Notice>,
+    /// Every message said, oldest first (at most `HISTORY`).
+    pub messages: Vec<Notice>,
     pub quit: bool,
+    /// What failed (a start, an LLM call, the engine), shown until it is retried.
+    pub failure: Option<String>,
+    /// How the session was started: `r` does it again after a failure.
+    retry: Option<Effect>,
+    /// `r` stopped the engine to resume its session: the resume starts when the engine ended.
+    resume_after_end: bool,
     pub tick: u64,
     pub size: (u16, u16),
     /// Line of the model text to highlight (the selected diagnostic's place).
     pub highlight_line: Option<usize>,
+    /// Why the last export failed, shown in the export dialog until it is closed.
+    pub export_error: Option<String>,
 }
 
 pub const MIN_WIDTH: u16 = 60;
@@ -143,7 +169,7 @@ pub const MIN_HEIGHT: u16 = 16;
 
 impl App {
     pub fn new(opts: AppOptions, theme: Theme) -> App {
-        App {
+        let mut app = App {
             screen: Screen::Start,
             focus: Pane::Model,
             zoom: false,
@@ -169,13 +195,25 @@ impl App {
             trace: None,
             plan_step: 0,
             start_sel: 0,
-            notice: opts.demo_note.clone(),
+            notice: None,
+            messages: Vec::new(),
             quit: false,
+            failure: None,
+            retry: None,
+            resume_after_end: false,
             tick: 0,
             size: (80, 24),
             highlight_line: None,
+            export_error: None,
             opts,
+        };
+        if let Some(n) = app.opts.demo_note.clone() {
+            app.info(n);
         }
+        for n in app.opts.start_notes.clone() {
+            app.say(n.severity, n.text);
+        }
+        app
     }
 
     /// The one place state changes: a message in, the effects the shell is to perform out.
@@ -201,15 +239,11 @@ impl App {
                 Vec::new()
             }
             Msg::StartFailed(err) => {
-                self.running = false;
-                self.notice = Some(format!("cannot start: {err}"));
+                self.on_start_failed(err);
                 Vec::new()
             }
             Msg::Engine(p) => self.on_progress(p),
-            Msg::RunEnded(r) => {
-                self.on_run_ended(*r);
-                Vec::new()
-            }
+            Msg::RunEnded(r) => self.on_run_ended(*r),
         }
     }
 

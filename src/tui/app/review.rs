@@ -6,18 +6,32 @@ use crate::pipeline::{Command, Decision, Pending};
 use crate::tui::editor::EditTarget;
 use crate::tui::keymap::{lookup, Action, Context};
 use crate::tui::msg::Effect;
+use crate::tui::review_rows;
 use crossterm::event::KeyEvent;
 
 impl App {
-    pub(super) fn on_review_key(&mut self, scroll: u16, k: KeyEvent) -> Vec<Effect> {
+    pub(super) fn on_review_key(
+        &mut self,
+        scroll: [u16; 2],
+        right: bool,
+        k: KeyEvent,
+    ) -> Vec<Effect> {
+        self.overlay = Some(Overlay::Review { scroll, right });
         let Some(a) = lookup(&[Context::Review], &k) else {
-            self.overlay = Some(Overlay::Review { scroll });
-            return Vec::new();
+            // Keys of every screen (help, quit, messages, suspend) work here too.
+            return match lookup(&[Context::Global], &k) {
+                Some(a @ (Action::Quit | Action::Help | Action::Messages | Action::Suspend)) => {
+                    self.on_action(a)
+                }
+                _ => Vec::new(),
+            };
         };
         let decide = |app: &mut App, d: Decision| {
+            app.overlay = None;
             app.review_waiting = false;
             vec![Effect::Command(Command::Decide(d))]
         };
+        let page = (self.size.1 / 3).max(3) as i32;
         match a {
             Action::Accept => decide(self, Decision::Accept),
             Action::Reject => decide(
@@ -35,6 +49,7 @@ impl App {
                 Vec::new()
             }
             Action::EditProposal => {
+                self.overlay = None;
                 let target = if matches!(self.run.pending, Some(Pending::PlanText(_))) {
                     EditTarget::PlanText
                 } else {
@@ -43,20 +58,43 @@ impl App {
                 self.open_editor(target);
                 Vec::new()
             }
-            Action::Up => {
+            Action::FocusOther => {
+                let model = matches!(self.run.pending, Some(Pending::Model { .. }));
                 self.overlay = Some(Overlay::Review {
-                    scroll: scroll.saturating_sub(1),
+                    scroll,
+                    right: model && !right,
                 });
                 Vec::new()
             }
-            Action::Down => {
-                self.overlay = Some(Overlay::Review {
-                    scroll: scroll.saturating_add(1),
-                });
+            Action::Up => self.scroll_review(scroll, right, -1),
+            Action::Down => self.scroll_review(scroll, right, 1),
+            Action::PageUp => self.scroll_review(scroll, right, -page),
+            Action::PageDown => self.scroll_review(scroll, right, page),
+            Action::Top => self.scroll_review(scroll, right, -100_000),
+            Action::Bottom => self.scroll_review(scroll, right, 100_000),
+            Action::ToggleAuto => {
+                self.overlay = None;
+                self.on_main_action(Action::ToggleAuto)
+            }
+            _ => {
+                // Close: the overlay stays hidden; `v` brings it back
+                self.overlay = None;
                 Vec::new()
             }
-            Action::ToggleAuto => self.on_main_action(Action::ToggleAuto),
-            _ => Vec::new(), // Close: the overlay stays hidden; `v` brings it back
         }
+    }
+
+    /// Scrolls the focused review column, never past its last row.
+    pub(super) fn scroll_review(
+        &mut self,
+        mut scroll: [u16; 2],
+        right: bool,
+        delta: i32,
+    ) -> Vec<Effect> {
+        let max = review_rows::max_scroll(self);
+        let i = usize::from(right);
+        scroll[i] = (scroll[i] as i32 + delta).clamp(0, max[i] as i32) as u16;
+        self.overlay = Some(Overlay::Review { scroll, right });
+        Vec::new()
     }
 }

@@ -7,6 +7,9 @@ use crate::pipeline::{Command, Decision, Event, Progress, RunReport, RunState};
 use crate::tui::msg::Effect;
 use std::path::PathBuf;
 
+/// Said when the demo provider is asked for a goal of one's own (as the CLI says it).
+pub const DEMO_GOAL: &str = "the demo provider has no script for your goal: it replays the scripted 'gripper' run (set OPENAI_API_KEY, ANTHROPIC_API_KEY or --base-url for a live model)";
+
 impl App {
     /// Opens a model from a file without any LLM: a session is started on it (so edits, repairs,
     /// step 4 and exports are journaled like any other).
@@ -14,7 +17,7 @@ impl App {
         self.screen = Screen::Main;
         self.run = RunState::default();
         self.focus = Pane::Model;
-        vec![Effect::OpenSession { text, label }]
+        self.starting(Effect::OpenSession { text, label })
     }
 
     pub(super) fn start_run(&mut self, goal: String, scenario: Option<String>) -> Vec<Effect> {
@@ -23,31 +26,73 @@ impl App {
         self.started = self.now;
         self.run = RunState::default();
         self.focus = Pane::Plan;
-        vec![Effect::StartRun { goal, scenario }]
+        if self.opts.demo && scenario.is_none() {
+            self.warn(DEMO_GOAL);
+        }
+        self.starting(Effect::StartRun { goal, scenario })
     }
 
     pub(super) fn resume(&mut self, dir: PathBuf) -> Vec<Effect> {
         self.screen = Screen::Main;
         self.started = self.now;
-        vec![Effect::Resume(dir)]
+        self.starting(Effect::Resume(dir))
+    }
+
+    /// Remembers how the session is being started, so `r` can try again if it fails.
+    fn starting(&mut self, e: Effect) -> Vec<Effect> {
+        self.failure = None;
+        self.retry = Some(e.clone());
+        vec![e]
+    }
+
+    /// The session could not start: the reason is shown as an error (on the message line and in
+    /// the plan pane), and `r` tries again.
+    pub(super) fn on_start_failed(&mut self, err: String) {
+        self.running = false;
+        self.engine = false;
+        let text = format!("cannot start: {err} — r tries again");
+        self.failure = Some(text.clone());
+        self.error(text);
+    }
+
+    /// `r`: try the failed start again, or resume a run an LLM failure stopped (the engine is
+    /// stopped first; the resume starts when it has ended, as `--resume` would).
+    pub(super) fn retry(&mut self) -> Vec<Effect> {
+        if self.failure.is_none() {
+            self.warn("nothing failed: r retries a failed start or LLM call");
+            return Vec::new();
+        }
+        if self.engine {
+            self.resume_after_end = true;
+            self.info("stopping the session to resume it…");
+            return vec![Effect::CancelRun];
+        }
+        let Some(e) = self.retry.clone() else {
+            self.warn("nothing to retry");
+            return Vec::new();
+        };
+        self.failure = None;
+        self.running = !matches!(e, Effect::OpenSession { .. });
+        self.started = self.now;
+        vec![e]
     }
 
     /// `c`: reopen the finished run for more correction iterations on the current model.
     pub(super) fn start_correction(&mut self) -> Vec<Effect> {
         if self.running {
-            self.notice = Some("a run is already in progress".into());
+            self.warn("a run is already in progress");
             return Vec::new();
         }
         if self.opts.demo {
-            self.notice = Some("the demo provider only replays its scripted scenarios; configure a live model to correct your own".into());
+            self.warn("the demo provider only replays its scripted scenarios; configure a live model to correct your own");
             return Vec::new();
         }
         if self.current().is_none() {
-            self.notice = Some("no model to correct".into());
+            self.warn("no model to correct");
             return Vec::new();
         }
         if !self.engine {
-            self.notice = Some("no session is open".into());
+            self.warn("no session is open");
             return Vec::new();
         }
         self.running = true;
@@ -59,8 +104,10 @@ impl App {
     pub(super) fn on_session_started(&mut self, dir: PathBuf, state: RunState) {
         self.run = state;
         self.engine = true;
+        self.failure = None;
+        self.retry = Some(Effect::Resume(dir.clone()));
         self.running = self.run.resumable() && self.run.started;
-        self.notice = Some(format!("session: {}", dir.display()));
+        self.info(format!("session: {}", dir.display()));
         self.session = Some(dir);
     }
 
@@ -77,7 +124,7 @@ impl App {
                 }
             }
             Progress::Working { what } => self.working = Some(what),
-            Progress::Notice(n) => self.notice = Some(n),
+            Progress::Notice(n) => self.warn(n),
             Progress::ReviewRequested => return self.on_review_requested(),
             Progress::Idle => {
                 self.running = false;
@@ -109,12 +156,21 @@ impl App {
                 self.scroll[Pane::Step4.index()] = 0;
             }
             Event::RunFinished { reason, .. } => self.working = Some(format!("finished: {reason}")),
+            Event::LlmFailed { step, error, .. } => {
+                let text = format!(
+                    "{}: the LLM call failed: {error} — r retries (the session stays resumable: {})",
+                    step.label(),
+                    self.resume_command()
+                );
+                self.failure = Some(text.clone());
+                self.error(text);
+            }
             _ => {}
         }
         self.run.apply(e);
         if let Event::Planned { summary, .. } = e {
             if self.run.plan_for_current() == Some(summary) {
-                self.notice = Some(format!(
+                self.info(format!(
                     "step 4: {} — {}",
                     summary.status, summary.verdict_text
                 ));
@@ -130,19 +186,47 @@ impl App {
             return vec![Effect::Command(Command::Decide(Decision::Accept))];
         }
         if self.overlay.is_none() {
-            self.overlay = Some(Overlay::Review { scroll: 0 });
+            self.overlay = Some(Overlay::Review {
+                scroll: [0, 0],
+                right: false,
+            });
         }
         Vec::new()
     }
 
-    pub(super) fn on_run_ended(&mut self, r: Result<RunReport, String>) {
+    pub(super) fn on_run_ended(&mut self, r: Result<RunReport, String>) -> Vec<Effect> {
         self.running = false;
         self.engine = false;
         self.working = None;
         self.review_waiting = false;
-        self.notice = Some(match r {
-            Ok(rep) => format!("session closed: {}", rep.reason),
-            Err(e) => format!("run stopped: {e}"),
-        });
+        if std::mem::take(&mut self.resume_after_end) {
+            if let Some(dir) = self.session.clone() {
+                return self.retry_resume(dir);
+            }
+        }
+        match r {
+            Ok(rep) => self.info(format!("session closed: {}", rep.reason)),
+            Err(e) => {
+                let text = format!("run stopped: {e} — resume with {}", self.resume_command());
+                self.failure = Some(text.clone());
+                self.error(text);
+            }
+        }
+        Vec::new()
+    }
+
+    fn retry_resume(&mut self, dir: PathBuf) -> Vec<Effect> {
+        self.failure = None;
+        self.running = true;
+        self.retry = Some(Effect::Resume(dir.clone()));
+        vec![Effect::Resume(dir)]
+    }
+
+    /// How to pick this session up again from a shell.
+    pub fn resume_command(&self) -> String {
+        match &self.session {
+            Some(d) => format!("pddl-forge --resume {}", d.display()),
+            None => "pddl-forge --resume DIR".into(),
+        }
     }
 }

@@ -8,23 +8,22 @@ use crate::tui::msg::Effect;
 impl App {
     pub(super) fn run_step4(&mut self, fast_downward: bool) -> Vec<Effect> {
         let Some(cur) = self.current() else {
-            self.notice = Some("no model to plan with".into());
+            self.warn("no model to plan with");
             return Vec::new();
         };
         if cur.errors() > 0 {
-            self.notice = Some(format!(
+            self.warn(format!(
                 "the model has {} error(s); step 4 needs a consistent model",
                 cur.errors()
             ));
             return Vec::new();
         }
         if fast_downward && !self.opts.fast_downward {
-            self.notice =
-                Some("Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py".into());
+            self.warn("Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py");
             return Vec::new();
         }
         if !self.engine {
-            self.notice = Some("no session is open".into());
+            self.warn("no session is open");
             return Vec::new();
         }
         self.focus = Pane::Step4;
@@ -34,10 +33,10 @@ impl App {
     /// The cancel key: stops a running step 4 (the engine journals it as cancelled).
     pub(super) fn cancel_step4(&mut self) -> Vec<Effect> {
         if self.run.step4_running.is_none() || !self.engine {
-            self.notice = Some("step 4 is not running".into());
+            self.warn("step 4 is not running");
             return Vec::new();
         }
-        self.notice = Some("step 4 cancelled".into());
+        self.info("step 4 cancelled");
         vec![Effect::Command(Command::CancelStep4)]
     }
 

@@ -10,7 +10,7 @@ impl App {
     pub(super) fn step_iteration(&mut self, a: Action) {
         let n = self.run.timeline.len();
         if n == 0 {
-            self.notice = Some("no iterations yet".into());
+            self.warn("no iterations yet");
             return;
         }
         let cur = self.view_iter.unwrap_or(n - 1);
@@ -26,7 +26,7 @@ impl App {
 
     pub(super) fn roll_back(&mut self) -> Vec<Effect> {
         let Some(i) = self.view_iter else {
-            self.notice = Some("step back with [ to the iteration to roll back to".into());
+            self.warn("step back with [ to the iteration to roll back to");
             return Vec::new();
         };
         if self
@@ -36,16 +36,15 @@ impl App {
             .and_then(|it| it.json.as_ref())
             .is_none()
         {
-            self.notice = Some("that iteration has no readable model".into());
+            self.warn("that iteration has no readable model");
             return Vec::new();
         }
         if self.running {
-            self.notice =
-                Some("the engine is working; roll back when it waits for a review".into());
+            self.warn("the engine is working; roll back when it waits for a review");
             return Vec::new();
         }
         if !self.engine {
-            self.notice = Some("no session is open".into());
+            self.warn("no session is open");
             return Vec::new();
         }
         self.view_iter = None;
@@ -53,7 +52,7 @@ impl App {
             self.review_waiting = false;
             self.overlay = None;
         }
-        self.notice = Some(format!("rolled back to iteration {i}"));
+        self.info(format!("rolled back to iteration {i}"));
         vec![Effect::Command(Command::RollBack { to: i })]
     }
 }

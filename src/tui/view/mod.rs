@@ -75,7 +75,8 @@ pub fn render(app: &App, f: &mut Frame) {
         );
         return;
     }
-    let main = Rect::new(area.x, area.y, area.width, area.height - 1);
+    let main = super::geometry::main_area((area.width, area.height));
+    let message = Rect::new(area.x, area.y + area.height - 2, area.width, 1);
     let status = Rect::new(area.x, area.y + area.height - 1, area.width, 1);
     match app.screen {
         Screen::Start => start::render(app, f, main),
@@ -95,6 +96,7 @@ pub fn render(app: &App, f: &mut Frame) {
             }
         }
     }
+    status::render_message(app, f, message);
     status::render(app, f, status);
     overlays::render(app, f, main);
 }

@@ -3,11 +3,10 @@
 
 use super::block;
 use super::layout::centered;
-use crate::diagnostic::Diagnostic;
-use crate::model::diff::{diagnostic_changes, diff_lines, diff_stats, DiffLine};
+use crate::model::diff::{diff_lines, diff_stats};
 use crate::pipeline::{Origin, Pending};
 use crate::tui::app::{App, InputPurpose, Overlay};
-use crate::tui::keymap::{Context, BINDINGS};
+use crate::tui::{list_rows, review_rows};
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Paragraph, Wrap};
@@ -17,14 +16,22 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let Some(o) = &app.overlay else { return };
     match o {
         Overlay::Help { scroll } => help(app, f, area, *scroll),
-        Overlay::Review { scroll } => review(app, f, area, *scroll),
+        Overlay::Messages { scroll } => messages(app, f, area, *scroll),
+        Overlay::Review { scroll, right } => review(app, f, area, *scroll, *right),
         Overlay::Input { purpose, text } => input(app, f, area, *purpose, text),
         Overlay::Editor(ed) => editor(app, f, area, ed),
         Overlay::Export { dir, exists } => export(app, f, area, dir, exists),
         Overlay::ConfirmQuit => {
-            let r = centered(area, 60, 5);
+            let r = centered(area, 64, 7);
             f.render_widget(Clear, r);
-            let p = Paragraph::new("Work is running. Quit anyway? The session stays resumable (--resume DIR).\n\ny quit · any other key: stay")
+            let saved = match &app.session {
+                Some(_) => format!("The session stays resumable: {}", app.resume_command()),
+                None => "Its session has not been written yet.".to_string(),
+            };
+            let text = format!(
+                "Work is running. Quit anyway? {saved}\n\ny / q / Ctrl-C quit · n / Esc stay"
+            );
+            let p = Paragraph::new(text)
                 .wrap(Wrap { trim: true })
                 .style(app.theme.text())
                 .block(block(" Quit? ".into(), true, &app.theme));
@@ -33,59 +40,111 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     }
 }
 
-fn help(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
+fn list_rows_to_lines(app: &App, rows: Vec<list_rows::Row>) -> Vec<Line<'static>> {
+    use list_rows::Role;
     let t = &app.theme;
-    let r = centered(area, 86, area.height.saturating_sub(2));
+    let style = |r: Role| match r {
+        Role::Plain => ratatui::style::Style::default(),
+        Role::Heading => t.title(true),
+        Role::Key => t.json("key"),
+        Role::Text => t.text(),
+        Role::Muted => t.muted(),
+        Role::Severity(s) => t.severity(s),
+    };
+    rows.into_iter()
+        .map(|r| {
+            Line::from(
+                r.spans
+                    .into_iter()
+                    .map(|(role, text)| Span::styled(text, style(role)))
+                    .collect::<Vec<_>>(),
+            )
+            .style(style(r.style))
+        })
+        .collect()
+}
+
+/// A scrolling list overlay: rows already wrapped to its width, scrolled (never past the end).
+fn list(
+    app: &App,
+    f: &mut Frame,
+    area: Rect,
+    title: String,
+    rows: Vec<list_rows::Row>,
+    scroll: u16,
+) {
+    let r = list_rows::area(area);
     f.render_widget(Clear, r);
-    let mut lines = Vec::new();
-    for ctx in [
-        Context::Global,
-        Context::Start,
-        Context::Diagnostics,
-        Context::Step4,
-        Context::Review,
-        Context::Editor,
-    ] {
-        lines.push(Line::styled(ctx.title(), t.title(true)));
-        for b in BINDINGS
-            .iter()
-            .filter(|b| b.context == ctx && !b.desc.is_empty())
-        {
-            lines.push(Line::from(vec![
-                Span::styled(format!("  {:<12}", b.keys), t.json("key")),
-                Span::styled(b.desc, t.text()),
-            ]));
-        }
-    }
-    let p = Paragraph::new(lines).scroll((scroll, 0)).block(block(
-        " Keys (? or Esc closes, ↑ ↓ scroll) ".into(),
-        true,
-        t,
-    ));
+    let shown = r.height.saturating_sub(2) as usize;
+    let max = rows.len().saturating_sub(shown).min(u16::MAX as usize) as u16;
+    let lines = list_rows_to_lines(app, rows);
+    let p = Paragraph::new(lines)
+        .scroll((scroll.min(max), 0))
+        .block(block(title, true, &app.theme));
     f.render_widget(p, r);
 }
 
-fn diag_line<'a>(app: &App, sign: &'a str, d: &Diagnostic) -> Line<'a> {
-    Line::from(vec![
-        Span::styled(sign, app.theme.severity(d.severity)),
-        Span::styled(format!("[{}] {}", d.code, d.message), app.theme.text()),
-    ])
+fn help(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
+    let w = list_rows::area(area).width.saturating_sub(2).max(1);
+    let title = " Keys (? or Esc closes; ↑ ↓ PgUp PgDn Home End scroll) ".to_string();
+    list(app, f, area, title, list_rows::help(w), scroll);
 }
 
-fn review(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
-    let t = &app.theme;
-    let r = centered(
-        area,
-        area.width.saturating_sub(4),
-        area.height.saturating_sub(2),
+fn messages(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
+    let w = list_rows::area(area).width.saturating_sub(2).max(1);
+    let title = format!(
+        " Messages ({}, newest last; M or Esc closes, ↑ ↓ scroll) ",
+        app.messages.len()
     );
+    list(app, f, area, title, list_rows::messages(app, w), scroll);
+}
+
+fn review_lines(app: &App, rows: Vec<review_rows::Row>) -> Vec<Line<'static>> {
+    use review_rows::Role;
+    let t = &app.theme;
+    let style = |r: Role| match r {
+        Role::Plain => ratatui::style::Style::default(),
+        Role::Same | Role::Folded => t.muted(),
+        Role::Added => t.diff_added(),
+        Role::Removed => t.diff_removed(),
+        Role::Fixed => t.ok(),
+        Role::Severity(s) => t.severity(s),
+        Role::Text => t.text(),
+    };
+    rows.into_iter()
+        .map(|r| {
+            Line::from(
+                r.spans
+                    .into_iter()
+                    .map(|(role, text)| Span::styled(text, style(role)))
+                    .collect::<Vec<_>>(),
+            )
+            .style(style(r.style))
+        })
+        .collect()
+}
+
+/// A scroll position shown in a column's title: "12-30/140".
+fn position(scroll: u16, shown: u16, rows: usize) -> String {
+    if rows <= shown as usize {
+        return String::new();
+    }
+    let first = scroll as usize + 1;
+    let last = (scroll as usize + shown as usize).min(rows);
+    format!("{first}-{last}/{rows} ")
+}
+
+fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
+    let t = &app.theme;
+    let (r, cols) = review_rows::columns(area);
     f.render_widget(Clear, r);
-    let keys = " a accept · r reject · n ask again with a note · e edit · Esc later ";
+    let keys = " a accept · r reject · n ask again · e edit · Tab column · Esc later ";
     match &app.run.pending {
         Some(Pending::PlanText(text)) => {
+            let max = review_rows::max_scroll(app)[0];
             let p = Paragraph::new(text.clone())
                 .wrap(Wrap { trim: false })
-                .scroll((scroll, 0))
+                .scroll((scroll[0].min(max), 0))
                 .style(t.text())
                 .block(
                     block(" Step 1 textual plan ".to_string(), true, t)
@@ -98,13 +157,8 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
             origin,
             current,
         }) => {
-            let (old_json, old_diags): (&str, &[Diagnostic]) = match &app.run.current {
-                Some(c) => (&c.json, &c.diagnostics),
-                None => ("", &[]),
-            };
-            let d = diff_lines(old_json, &current.json);
-            let (added, removed) = diff_stats(&d);
-            let (fixed, introduced) = diagnostic_changes(old_diags, &current.diagnostics);
+            let old_json = app.run.current.as_ref().map_or("", |c| c.json.as_str());
+            let (added, removed) = diff_stats(&diff_lines(old_json, &current.json));
             let from = match origin {
                 Origin::Llm => "the LLM",
                 Origin::Repair => "deterministic repairs",
@@ -116,38 +170,28 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
                 current.errors()
             );
             let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
-            let inner = outer.inner(r);
             f.render_widget(outer, r);
-            let cols = Layout::default()
-                .direction(Direction::Horizontal)
-                .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
-                .split(inner);
-            let diff: Vec<Line> = d
-                .iter()
-                .filter(|l| !matches!(l, DiffLine::Same(_)) || d.len() < 400)
-                .map(|l| match l {
-                    DiffLine::Same(s) => Line::styled(format!("  {s}"), t.muted()),
-                    DiffLine::Added(s) => Line::styled(format!("+ {s}"), t.diff_added()),
-                    DiffLine::Removed(s) => Line::styled(format!("- {s}"), t.diff_removed()),
-                })
-                .collect();
+            let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
+            let Some([diff, diags]) = review_rows::rows(app, [a.0, b.0]) else {
+                return;
+            };
+            let max = review_rows::max_scroll(app);
+            let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
+            let (n0, n1) = (diff.len(), diags.len());
             f.render_widget(
-                Paragraph::new(diff)
-                    .scroll((scroll, 0))
-                    .block(block(" diff ".into(), false, t)),
+                Paragraph::new(review_lines(app, diff))
+                    .scroll((s0, 0))
+                    .block(block(format!(" diff {}", position(s0, a.1, n0)), !right, t)),
                 cols[0],
             );
-            let mut lines = vec![Line::styled(format!("fixed ({})", fixed.len()), t.ok())];
-            lines.extend(fixed.iter().map(|d| diag_line(app, "✓ ", d)));
-            lines.push(Line::styled(
-                format!("introduced ({})", introduced.len()),
-                t.severity(crate::diagnostic::Severity::Error),
-            ));
-            lines.extend(introduced.iter().map(|d| diag_line(app, "✗ ", d)));
             f.render_widget(
-                Paragraph::new(lines)
-                    .wrap(Wrap { trim: false })
-                    .block(block(" diagnostics ".into(), false, t)),
+                Paragraph::new(review_lines(app, diags))
+                    .scroll((s1, 0))
+                    .block(block(
+                        format!(" diagnostics {}", position(s1, b.1, n1)),
+                        right,
+                        t,
+                    )),
                 cols[1],
             );
         }
@@ -253,6 +297,12 @@ fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String]) {
         t.muted(),
     ));
     lines.push(Line::styled(format!("  {dir}▏"), t.json("string")));
+    if let Some(e) = &app.export_error {
+        lines.push(Line::styled(
+            e.clone(),
+            t.severity(crate::diagnostic::Severity::Error),
+        ));
+    }
     if exists.is_empty() {
         lines.push(Line::styled("Enter export · Esc cancel", t.muted()));
     } else {

@@ -24,6 +24,8 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             .is_some_and(|it| it.origin == crate::pipeline::Origin::Opened)
     {
         "(opened model: no step 1)".to_string()
+    } else if let (true, Some(failure)) = (text.is_empty(), &app.failure) {
+        format!("{failure}\n\nM shows every message.")
     } else if text.is_empty() {
         "(waiting for step 1)".to_string()
     } else {

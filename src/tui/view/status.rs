@@ -1,6 +1,8 @@
 //! The status line: provider and model, step and iteration, elapsed time, tokens, a spinner while
-//! anything runs, the automatic-mode flag, and the latest notice.
+//! anything runs and the automatic-mode flag, fitted to the width (fields dropped by priority);
+//! and the message line above it (the latest message, styled by its severity).
 
+use crate::diagnostic::Severity;
 use crate::tui::app::App;
 use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
@@ -9,44 +11,135 @@ use ratatui::Frame;
 
 const SPINNER: [&str; 8] = ["⠋", "⠙", "⠹", "⠸", "⠼", "⠴", "⠦", "⠧"];
 
+/// A field of the status line: its text, a shorter form, and when it goes as the line narrows.
+struct Field {
+    text: String,
+    short: Option<String>,
+    /// Lower goes first; the step (the highest) is never dropped, only cut.
+    keep: u8,
+}
+
+/// Fits the fields into `width` columns: shorten or drop them, lowest `keep` first; the last field
+/// left is cut with `…`.
+fn fit(mut fields: Vec<Field>, width: usize) -> String {
+    let join = |fs: &[Field]| {
+        fs.iter()
+            .map(|f| f.text.as_str())
+            .collect::<Vec<_>>()
+            .join(" │ ")
+    };
+    loop {
+        let line = join(&fields);
+        if line.chars().count() <= width || fields.len() <= 1 {
+            break;
+        }
+        let Some(i) = (0..fields.len())
+            .filter(|&i| fields[i].keep < u8::MAX)
+            .min_by_key(|&i| fields[i].keep)
+        else {
+            break;
+        };
+        match fields[i].short.take() {
+            Some(short) => {
+                fields[i].text = short;
+                fields[i].keep = fields[i].keep.saturating_add(40);
+            }
+            None => {
+                fields.remove(i);
+            }
+        }
+    }
+    let line = join(&fields);
+    if line.chars().count() <= width {
+        return line;
+    }
+    let mut cut: String = line.chars().take(width.saturating_sub(1)).collect();
+    cut.push('…');
+    cut
+}
+
 pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let t = &app.theme;
-    let mut spans = Vec::new();
     let busy = (app.running && !app.review_waiting) || app.run.step4_running.is_some();
-    spans.push(Span::styled(
-        if busy {
-            format!(" {} ", SPINNER[(app.tick as usize) % SPINNER.len()])
-        } else {
-            "   ".into()
-        },
-        t.spinner(),
-    ));
-    let provider = if app.opts.demo {
-        "DEMO (scripted replay)".to_string()
+    let spinner = if busy {
+        format!(" {} ", SPINNER[(app.tick as usize) % SPINNER.len()])
     } else {
-        format!("{} {}", app.opts.provider, app.opts.model)
+        "   ".into()
     };
-    spans.push(Span::styled(provider, t.status()));
+    let (provider, short) = if app.opts.demo {
+        ("DEMO (scripted replay)".to_string(), "DEMO".to_string())
+    } else {
+        (
+            format!("{} {}", app.opts.provider, app.opts.model),
+            app.opts.model.clone(),
+        )
+    };
     let (i, o) = app.run.tokens();
-    let step = step_text(app);
     let secs = app.elapsed.as_secs();
-    spans.push(Span::styled(
-        format!(
-            " │ {step} │ {} │ {:02}:{:02} │ {i}+{o} tok │ {}",
+    let field = |text: String, short: Option<String>, keep: u8| Field { text, short, keep };
+    let fields = vec![
+        field(provider, Some(short), 30),
+        field(step_text(app), None, u8::MAX),
+        field(
             if app.run.started {
                 format!("it {}/{}", app.run.iterations, app.run.max_iterations)
             } else {
                 "no run".into()
             },
-            secs / 60,
-            secs % 60,
-            if app.auto { "AUTO" } else { "review" }
+            None,
+            50,
         ),
-        t.status(),
-    ));
-    let notice = app.notice.clone().unwrap_or_else(|| " ? help".into());
-    spans.push(Span::styled(format!(" │ {notice}"), t.status()));
-    f.render_widget(Paragraph::new(Line::from(spans)).style(t.status()), area);
+        field(format!("{:02}:{:02}", secs / 60, secs % 60), None, 20),
+        field(format!("{i}+{o} tok"), None, 10),
+        field(if app.auto { "AUTO" } else { "review" }.into(), None, 60),
+    ];
+    let width = (area.width as usize).saturating_sub(3);
+    let line = Line::from(vec![
+        Span::styled(spinner, t.spinner()),
+        Span::styled(fit(fields, width), t.status()),
+    ]);
+    f.render_widget(Paragraph::new(line).style(t.status()), area);
+}
+
+/// The message line: the latest message (errors and warnings in their severity's style), else a
+/// failure that still stands, else where help and the messages are.
+pub fn render_message(app: &App, f: &mut Frame, area: Rect) {
+    let t = &app.theme;
+    let width = area.width as usize;
+    let shown = app
+        .notice
+        .as_ref()
+        .map(|n| (n.severity, n.text.clone()))
+        .or_else(|| app.failure.clone().map(|text| (Severity::Error, text)));
+    let line = match shown {
+        Some((sev, text)) => {
+            let sign = match sev {
+                Severity::Error => "✗ ",
+                Severity::Warning => "! ",
+                Severity::Info => "· ",
+            };
+            let more = " (M: all)";
+            let full = format!(" {sign}{text}");
+            let text = if full.chars().count() <= width {
+                full
+            } else {
+                let keep = width.saturating_sub(more.chars().count() + 1);
+                let mut cut: String = full.chars().take(keep).collect();
+                cut.push('…');
+                cut.push_str(more);
+                cut
+            };
+            Line::styled(
+                text,
+                match sev {
+                    Severity::Info => t.text(),
+                    s => t.severity(s),
+                },
+            )
+        }
+        None => Line::styled(" ? help · M messages", t.muted()),
+    };
+    f.render_widget(Paragraph::new(line).style(t.base()), area);
 }
 
 /// What the session is doing, or where it stands. A verdict is named only for the current model:
@@ -81,5 +174,46 @@ fn step_text(app: &App) -> String {
         Some((true, _)) => "finished".into(),
         Some((false, _)) => "stopped".into(),
         None => "idle".into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fld(text: &str, short: Option<&str>, keep: u8) -> Field {
+        Field {
+            text: text.into(),
+            short: short.map(str::to_string),
+            keep,
+        }
+    }
+
+    #[test]
+    fn fields_go_lowest_first_and_the_step_stays() {
+        let fields = || {
+            vec![
+                fld("DEMO (scripted replay)", Some("DEMO"), 30),
+                fld("waiting for your review (v)", None, u8::MAX),
+                fld("it 0/15", None, 50),
+                fld("0+0 tok", None, 10),
+            ]
+        };
+        let all = fit(fields(), 200);
+        assert_eq!(
+            all,
+            "DEMO (scripted replay) │ waiting for your review (v) │ it 0/15 │ 0+0 tok"
+        );
+        assert_eq!(
+            fit(fields(), all.chars().count() - 1),
+            "DEMO (scripted replay) │ waiting for your review (v) │ it 0/15"
+        );
+        assert_eq!(
+            fit(fields(), 45),
+            "DEMO │ waiting for your review (v) │ it 0/15"
+        );
+        assert_eq!(fit(fields(), 34), "DEMO │ waiting for your review (v)");
+        assert_eq!(fit(fields(), 27), "waiting for your review (v)");
+        assert_eq!(fit(fields(), 10), "waiting f…");
     }
 }

@@ -1,0 +1,109 @@
+//! The row models of the two list overlays, help (from the keymap table) and the message history:
+//! where they go, their rows wrapped at their width, and how far they scroll. The view draws these
+//! rows; the app scrolls by them, so neither scrolls into blank rows. No drawing here.
+
+use crate::diagnostic::Severity;
+use crate::tui::app::App;
+use crate::tui::keymap::{Context, BINDINGS};
+use crate::tui::wrap::{wrap, StyledLine};
+use ratatui::layout::Rect;
+
+/// What a run of text is, for the view to pick its style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Plain,
+    Heading,
+    Key,
+    Text,
+    Muted,
+    Severity(Severity),
+}
+
+pub type Row = StyledLine<Role>;
+
+/// The contexts in the order the help lists them.
+pub const HELP_CONTEXTS: [Context; 6] = [
+    Context::Global,
+    Context::Start,
+    Context::Diagnostics,
+    Context::Step4,
+    Context::Review,
+    Context::Editor,
+];
+
+/// A list overlay's rectangle in the main area (at most 86 columns wide).
+pub fn area(main: Rect) -> Rect {
+    let w = 86.min(main.width);
+    let h = main.height.saturating_sub(2);
+    Rect::new(
+        main.x + (main.width - w) / 2,
+        main.y + (main.height - h) / 2,
+        w,
+        h,
+    )
+}
+
+fn inner(main: Rect) -> (u16, u16) {
+    let r = area(main);
+    (r.width.saturating_sub(2).max(1), r.height.saturating_sub(2))
+}
+
+/// The help's rows at `width`: each context's title, then its keys and what they do.
+pub fn help(width: u16) -> Vec<Row> {
+    let mut lines = Vec::new();
+    for ctx in HELP_CONTEXTS {
+        lines.push(StyledLine::styled(ctx.title(), Role::Heading, Role::Plain));
+        for b in BINDINGS
+            .iter()
+            .filter(|b| b.context == ctx && !b.desc.is_empty())
+        {
+            lines.push(StyledLine {
+                style: Role::Plain,
+                spans: vec![
+                    (Role::Key, format!("  {:<12}", b.keys)),
+                    (Role::Text, b.desc.to_string()),
+                ],
+            });
+        }
+    }
+    wrap(lines, width).0
+}
+
+/// The message history's rows at `width`, oldest first.
+pub fn messages(app: &App, width: u16) -> Vec<Row> {
+    if app.messages.is_empty() {
+        return vec![StyledLine::styled(
+            "no messages yet",
+            Role::Muted,
+            Role::Plain,
+        )];
+    }
+    let lines = app
+        .messages
+        .iter()
+        .map(|n| StyledLine {
+            style: Role::Plain,
+            spans: vec![
+                (Role::Severity(n.severity), format!("{:<8}", n.severity)),
+                (Role::Text, n.text.clone()),
+            ],
+        })
+        .collect();
+    wrap(lines, width).0
+}
+
+/// How far the help scrolls at the app's terminal size.
+pub fn help_max_scroll(app: &App) -> u16 {
+    let (w, h) = inner(crate::tui::geometry::main_area(app.size));
+    fit(help(w).len(), h)
+}
+
+/// How far the message history scrolls at the app's terminal size.
+pub fn messages_max_scroll(app: &App) -> u16 {
+    let (w, h) = inner(crate::tui::geometry::main_area(app.size));
+    fit(messages(app, w).len(), h)
+}
+
+fn fit(rows: usize, shown: u16) -> u16 {
+    rows.saturating_sub(shown as usize).min(u16::MAX as usize) as u16
+}

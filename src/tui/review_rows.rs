@@ -1,0 +1,205 @@
+//! The review overlay's row model: where its two columns go, the diff's rows (changes with three
+//! lines of context, long unchanged runs folded, long lines wrapped) and the diagnostics' rows
+//! (fixed and introduced), each at a column width. The view draws these rows; the app scrolls by
+//! them, so both columns scroll exactly as far as they have rows. No drawing here.
+
+use crate::diagnostic::{Diagnostic, Severity};
+use crate::model::diff::{diagnostic_changes, diff_lines, DiffLine};
+use crate::pipeline::Pending;
+use crate::tui::app::App;
+use crate::tui::wrap::{wrap, StyledLine};
+use ratatui::layout::{Constraint, Direction, Layout, Rect};
+
+/// Unchanged lines kept on each side of a change.
+pub const CONTEXT: usize = 3;
+
+/// What a run of text is, for the view to pick its style.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    Plain,
+    Same,
+    Added,
+    Removed,
+    Folded,
+    Fixed,
+    Severity(Severity),
+    Text,
+}
+
+pub type Row = StyledLine<Role>;
+
+/// The review's outer rectangle in the main area, and its two columns (diff, diagnostics), each
+/// with its border.
+pub fn columns(main: Rect) -> (Rect, [Rect; 2]) {
+    let w = main.width.saturating_sub(4).min(main.width);
+    let h = main.height.saturating_sub(2).min(main.height);
+    let outer = Rect::new(
+        main.x + (main.width - w) / 2,
+        main.y + (main.height - h) / 2,
+        w,
+        h,
+    );
+    let inner = Rect::new(
+        outer.x.saturating_add(1),
+        outer.y.saturating_add(1),
+        outer.width.saturating_sub(2),
+        outer.height.saturating_sub(2),
+    );
+    let cols = Layout::default()
+        .direction(Direction::Horizontal)
+        .constraints([Constraint::Percentage(58), Constraint::Percentage(42)])
+        .split(inner);
+    (outer, [cols[0], cols[1]])
+}
+
+/// The inside of a column (its border removed): the width rows wrap at and the rows it shows.
+pub fn inner(col: Rect) -> (u16, u16) {
+    (
+        col.width.saturating_sub(2).max(1),
+        col.height.saturating_sub(2),
+    )
+}
+
+fn line(text: String, role: Role) -> Row {
+    StyledLine::styled(text, role, Role::Plain)
+}
+
+/// The diff as lines: every change, `CONTEXT` unchanged lines around each, and one folded line
+/// for each longer unchanged run. A diff without changes shows every line.
+pub fn diff_lines_shown(old: &str, new: &str) -> Vec<Row> {
+    let d = diff_lines(old, new);
+    let changed: Vec<usize> = d
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| !matches!(l, DiffLine::Same(_)))
+        .map(|(i, _)| i)
+        .collect();
+    let near = |i: usize| {
+        changed.is_empty()
+            || changed
+                .iter()
+                .any(|&c| i + CONTEXT >= c && i <= c + CONTEXT)
+    };
+    let mut out = Vec::new();
+    let mut folded = 0;
+    for (i, l) in d.iter().enumerate() {
+        if !near(i) {
+            folded += 1;
+            continue;
+        }
+        if folded > 0 {
+            out.push(line(
+                format!("  ⋯ {folded} unchanged line(s)"),
+                Role::Folded,
+            ));
+            folded = 0;
+        }
+        out.push(match l {
+            DiffLine::Same(s) => line(format!("  {s}"), Role::Same),
+            DiffLine::Added(s) => line(format!("+ {s}"), Role::Added),
+            DiffLine::Removed(s) => line(format!("- {s}"), Role::Removed),
+        });
+    }
+    if folded > 0 {
+        out.push(line(
+            format!("  ⋯ {folded} unchanged line(s)"),
+            Role::Folded,
+        ));
+    }
+    out
+}
+
+fn diag(sign: &str, d: &Diagnostic) -> Row {
+    StyledLine {
+        style: Role::Plain,
+        spans: vec![
+            (Role::Severity(d.severity), sign.to_string()),
+            (Role::Text, format!("[{}] {}", d.code, d.message)),
+        ],
+    }
+}
+
+/// The diagnostics column as lines: those the proposal fixed, then those it introduced.
+pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
+    let (fixed, introduced) = diagnostic_changes(old, new);
+    let mut out = vec![line(format!("fixed ({})", fixed.len()), Role::Fixed)];
+    out.extend(fixed.iter().map(|d| diag("✓ ", d)));
+    out.push(line(
+        format!("introduced ({})", introduced.len()),
+        Role::Severity(Severity::Error),
+    ));
+    out.extend(introduced.iter().map(|d| diag("✗ ", d)));
+    out
+}
+
+/// The rows of both columns of the pending model proposal at these column widths (`None` when no
+/// model proposal is pending).
+pub fn rows(app: &App, widths: [u16; 2]) -> Option<[Vec<Row>; 2]> {
+    let Some(Pending::Model { current, .. }) = &app.run.pending else {
+        return None;
+    };
+    let (old_json, old_diags): (&str, &[Diagnostic]) = match &app.run.current {
+        Some(c) => (&c.json, &c.diagnostics),
+        None => ("", &[]),
+    };
+    let diff = wrap(diff_lines_shown(old_json, &current.json), widths[0]).0;
+    let diags = wrap(diag_lines(old_diags, &current.diagnostics), widths[1]).0;
+    Some([diff, diags])
+}
+
+fn outer_only(app: &App) -> Rect {
+    columns(crate::tui::geometry::main_area(app.size)).0
+}
+
+/// The furthest each column scrolls at this terminal size: its rows minus the rows it shows.
+pub fn max_scroll(app: &App) -> [u16; 2] {
+    let (_, cols) = columns(crate::tui::geometry::main_area(app.size));
+    let (a, b) = (inner(cols[0]), inner(cols[1]));
+    match rows(app, [a.0, b.0]) {
+        Some([d, g]) => [
+            d.len().saturating_sub(a.1 as usize).min(u16::MAX as usize) as u16,
+            g.len().saturating_sub(b.1 as usize).min(u16::MAX as usize) as u16,
+        ],
+        None => {
+            let Some(Pending::PlanText(text)) = &app.run.pending else {
+                return [0, 0];
+            };
+            let (w, h) = inner(outer_only(app));
+            let lines = text
+                .lines()
+                .map(|l| line(l.to_string(), Role::Text))
+                .collect();
+            let n = wrap(lines, w).0.len();
+            [
+                n.saturating_sub(h as usize).min(u16::MAX as usize) as u16,
+                0,
+            ]
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn far_unchanged_lines_fold_and_context_stays() {
+        let old: String = (0..20).map(|i| format!("l{i}\n")).collect();
+        let new = old.replace("l10\n", "L10\n");
+        let rows = diff_lines_shown(&old, &new);
+        let text: Vec<String> = rows.iter().map(|r| r.text()).collect();
+        assert_eq!(text[0], "  ⋯ 7 unchanged line(s)");
+        assert_eq!(text[1], "  l7");
+        assert!(text.contains(&"- l10".to_string()) && text.contains(&"+ L10".to_string()));
+        assert_eq!(
+            text.last().map(String::as_str),
+            Some("  ⋯ 6 unchanged line(s)")
+        );
+        assert_eq!(rows.len(), 1 + 3 + 2 + 3 + 1);
+    }
+
+    #[test]
+    fn a_diff_without_changes_shows_every_line() {
+        assert_eq!(diff_lines_shown("a\nb\n", "a\nb\n").len(), 2);
+    }
+}
