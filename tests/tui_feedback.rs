@@ -405,3 +405,92 @@ fn exported_files_are_shared_and_a_file_in_the_way_is_named() {
     assert!(e.contains("is a file, not a directory"), "{e}");
     assert!(e.contains("plain"), "{e}");
 }
+
+#[test]
+fn esc_in_the_editor_asks_before_it_discards_edits() {
+    for size in SIZES {
+        let mut a = sized(app_reviewing_step2(), size);
+        a.update(key('e'));
+        // No edits: Esc leaves at once (back to the review).
+        a.update(code(KeyCode::Esc));
+        assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+        a.update(key('e'));
+        type_text(&mut a, "x");
+        a.update(code(KeyCode::Esc));
+        let Some(Overlay::Editor(ed)) = &a.overlay else {
+            panic!("{size:?}: the first Esc keeps the editor")
+        };
+        assert!(ed.confirm_leave);
+        let text = render(&a, size.0, size.1);
+        assert!(text.contains("Esc again discards them"), "{text}");
+        // Another key cancels the question; Esc asks again, and a second Esc leaves.
+        a.update(code(KeyCode::Left));
+        a.update(code(KeyCode::Esc));
+        assert!(matches!(a.overlay, Some(Overlay::Editor(_))));
+        a.update(code(KeyCode::Esc));
+        assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    }
+}
+
+#[test]
+fn the_plan_editor_shows_no_json_status() {
+    let mut a = app();
+    a.update(code(KeyCode::Enter));
+    session_started(&mut a);
+    let ev = gripper_events();
+    let i = nth(ev, 0, |e| matches!(e, Event::PlanTextProposed { .. }));
+    feed(&mut a, &ev[..=i]);
+    a.update(Msg::Engine(Progress::ReviewRequested));
+    a.update(key('e'));
+    let text = render(&a, 80, 24);
+    assert!(text.contains("textual plan,"), "{text}");
+    assert!(!text.contains("parses"), "{text}");
+    assert!(text.contains("free text"), "{text}");
+}
+
+#[test]
+fn the_live_check_list_scrolls_to_every_finding() {
+    let mut a = sized(app_reviewing_step2(), (80, 24));
+    a.update(key('e'));
+    let n = match &a.overlay {
+        Some(Overlay::Editor(ed)) => ed.diagnostics.len(),
+        _ => panic!("the editor"),
+    };
+    assert!(n > 5, "{n}");
+    let text = render(&a, 80, 24);
+    assert!(
+        text.contains(&format!(" of {n} (Ctrl-↑ Ctrl-↓ scroll)")),
+        "{text}"
+    );
+    for _ in 0..n + 3 {
+        a.update(Msg::Key(crossterm::event::KeyEvent::new(
+            KeyCode::Down,
+            crossterm::event::KeyModifiers::CONTROL,
+        )));
+    }
+    let Some(Overlay::Editor(ed)) = &a.overlay else {
+        panic!("the editor stays open")
+    };
+    assert_eq!(ed.diag_scroll, n - 1);
+    let last = ed.diagnostics[n - 1].location();
+    let text = render(&a, 80, 24);
+    assert!(text.contains(&format!("{n}-{n} of {n}")), "{text}");
+    let list: String = text.lines().rev().take(9).collect::<Vec<_>>().join("\n");
+    assert!(list.contains(&last), "{last}: {list}");
+    // The text itself was not touched by the list's keys.
+    assert!(!ed.edited());
+}
+
+#[test]
+fn start_notes_are_messages_at_once() {
+    let mut o = opts();
+    o.start_notes = vec![pddl_forge::tui::app::Notice {
+        severity: Severity::Warning,
+        text: "import: action costs dropped".into(),
+    }];
+    let a = App::new(o, pddl_forge::tui::theme::Theme::default());
+    assert_eq!(a.notice_text(), Some("import: action costs dropped"));
+    assert_eq!(a.messages.len(), 1);
+    let (msg, _) = bottom(&render(&a, 80, 24));
+    assert!(msg.contains("! import: action costs dropped"), "{msg}");
+}

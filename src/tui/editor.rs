@@ -26,6 +26,12 @@ pub struct Editor {
     pub diagnostics: Vec<Diagnostic>,
     pub parses: bool,
     pub message: Option<String>,
+    /// The text it was opened with (leaving with other text asks first).
+    pub original: String,
+    /// `Esc` was pressed once with unsubmitted edits: a second one leaves.
+    pub confirm_leave: bool,
+    /// The first diagnostic the live-check list shows.
+    pub diag_scroll: usize,
 }
 
 impl Editor {
@@ -43,7 +49,11 @@ impl Editor {
             diagnostics: Vec::new(),
             parses: true,
             message: None,
+            original: String::new(),
+            confirm_leave: false,
+            diag_scroll: 0,
         };
+        e.original = e.text();
         e.recheck();
         e
     }
@@ -61,6 +71,7 @@ impl Editor {
             return;
         }
         let (json, diags) = read_and_check(&self.text());
+        self.diag_scroll = self.diag_scroll.min(diags.len().saturating_sub(1));
         self.parses = json.is_some()
             && !diags
                 .iter()
@@ -75,6 +86,17 @@ impl Editor {
                 self.recheck();
             }
         }
+    }
+
+    /// Whether the text differs from what the editor was opened with.
+    pub fn edited(&self) -> bool {
+        self.text() != self.original
+    }
+
+    /// Scrolls the live-check list by `delta` diagnostics, keeping `shown` of them in view.
+    pub fn scroll_diagnostics(&mut self, delta: i64, shown: usize) {
+        let max = self.diagnostics.len().saturating_sub(shown.max(1)) as i64;
+        self.diag_scroll = (self.diag_scroll as i64 + delta).clamp(0, max) as usize;
     }
 
     pub fn errors(&self) -> usize {

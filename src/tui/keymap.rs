@@ -465,11 +465,20 @@ pub static BINDINGS: &[Binding] = &[
     ),
     b(
         C::Editor,
+        K::Down,
+        CTRL,
+        A::Down,
+        "Ctrl-↑ Ctrl-↓",
+        "scroll the live-check list",
+    ),
+    b(C::Editor, K::Up, CTRL, A::Up, "", ""),
+    b(
+        C::Editor,
         K::Esc,
         N,
         A::Close,
         "Esc",
-        "leave the editor without submitting",
+        "leave the editor (asks first when there are unsubmitted edits)",
     ),
 ];
 

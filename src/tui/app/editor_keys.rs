@@ -41,7 +41,23 @@ impl App {
     }
 
     pub(super) fn on_editor_key(&mut self, mut ed: Box<Editor>, k: KeyEvent) -> Vec<Effect> {
-        match lookup(&[Context::Editor], &k) {
+        let action = lookup(&[Context::Editor], &k);
+        if action != Some(Action::Close) {
+            ed.confirm_leave = false;
+        }
+        match action {
+            Some(Action::Close) if ed.edited() && !ed.confirm_leave => {
+                ed.confirm_leave = true;
+                ed.message =
+                    Some("unsubmitted edits: Esc again discards them · Ctrl-S submits".into());
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
+            Some(a @ (Action::Up | Action::Down)) => {
+                ed.scroll_diagnostics(if a == Action::Up { -1 } else { 1 }, 1);
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
             Some(Action::Close) => {
                 if ed.target != EditTarget::Model && self.review_waiting {
                     self.overlay = Some(Overlay::Review {

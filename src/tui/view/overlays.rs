@@ -225,7 +225,9 @@ fn editor(app: &App, f: &mut Frame, area: Rect, ed: &crate::tui::editor::Editor)
         .direction(Direction::Vertical)
         .constraints([Constraint::Min(3), Constraint::Length(7)])
         .split(area);
-    let state = if ed.parses {
+    let state = if ed.target == crate::tui::editor::EditTarget::PlanText {
+        format!("textual plan, {} line(s)", ed.area.lines().len())
+    } else if ed.parses {
         format!("parses, {} error(s)", ed.errors())
     } else {
         "does NOT parse".into()
@@ -238,32 +240,53 @@ fn editor(app: &App, f: &mut Frame, area: Rect, ed: &crate::tui::editor::Editor)
     ));
     area_widget.set_style(t.text());
     f.render_widget(&area_widget, rows[0]);
+    let width = rows[1].width.saturating_sub(2).max(1);
+    let mut room = rows[1].height.saturating_sub(2) as usize;
     let mut lines = Vec::new();
     if let Some(m) = &ed.message {
-        lines.push(Line::styled(
-            m.clone(),
-            t.severity(crate::diagnostic::Severity::Error),
-        ));
+        let (r, _) = super::wrap_rows(
+            vec![Line::styled(
+                m.clone(),
+                t.severity(crate::diagnostic::Severity::Error),
+            )],
+            width,
+        );
+        room = room.saturating_sub(r.len());
+        lines.extend(r);
     }
-    for d in ed.diagnostics.iter().take(5) {
-        lines.push(Line::from(vec![
-            Span::styled(format!("{} ", d.severity), t.severity(d.severity)),
-            Span::styled(format!("{} ", d.location()), t.muted()),
-            Span::styled(d.message.clone(), t.text()),
-        ]));
+    // The diagnostics from the scroll position on, as many as fit whole (at least one).
+    let n = ed.diagnostics.len();
+    let first = ed.diag_scroll.min(n.saturating_sub(1));
+    let mut last = first;
+    for d in ed.diagnostics.iter().skip(first) {
+        let (r, _) = super::wrap_rows(
+            vec![Line::from(vec![
+                Span::styled(format!("{} ", d.severity), t.severity(d.severity)),
+                Span::styled(format!("{} ", d.location()), t.muted()),
+                Span::styled(d.message.clone(), t.text()),
+            ])],
+            width,
+        );
+        if r.len() > room && last > first {
+            break;
+        }
+        room = room.saturating_sub(r.len());
+        lines.extend(r);
+        last += 1;
     }
-    if ed.diagnostics.len() > 5 {
-        lines.push(Line::styled(
-            format!("… and {} more", ed.diagnostics.len() - 5),
-            t.muted(),
-        ));
-    }
-    f.render_widget(
-        Paragraph::new(lines)
-            .wrap(Wrap { trim: false })
-            .block(block(" live check ".into(), false, t)),
-        rows[1],
-    );
+    let title = if ed.target == crate::tui::editor::EditTarget::PlanText {
+        " the textual plan is free text: nothing to check ".to_string()
+    } else if n == 0 {
+        " live check: no findings ".to_string()
+    } else if first == 0 && last >= n {
+        format!(" live check: {n} finding(s) ")
+    } else {
+        format!(
+            " live check: {}-{last} of {n} (Ctrl-↑ Ctrl-↓ scroll) ",
+            first + 1
+        )
+    };
+    f.render_widget(Paragraph::new(lines).block(block(title, false, t)), rows[1]);
 }
 
 fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String]) {
