@@ -773,11 +773,16 @@ fn the_selected_plan_step_stays_visible_at_80x24() {
         assert!(pane.contains(&marker(k)), "step {k} not shown:\n{pane}");
         assert!(pane.contains(&format!("state after step {k}:")), "{pane}");
     }
-    // Scrolling up cannot hide the selection; stepping back brings the earlier step into view.
+    // ↑ Home and End scroll freely with a step selected (the whole pane is reachable)...
+    a.update(code(KeyCode::Home));
+    assert!(step4_pane_80x24(&a).contains("verdict:"));
+    a.update(code(KeyCode::End));
+    assert!(step4_pane_80x24(&a).contains(&format!("state after step {n}:")));
     for _ in 0..20 {
         a.update(code(KeyCode::Up));
     }
-    assert!(step4_pane_80x24(&a).contains(&marker(n)));
+    assert!(step4_pane_80x24(&a).contains("verdict:"));
+    // ...and stepping brings the selected step into view again.
     for k in (1..n).rev() {
         a.update(code(KeyCode::Left));
         let pane = step4_pane_80x24(&a);
@@ -786,9 +791,12 @@ fn the_selected_plan_step_stays_visible_at_80x24() {
             "step {k} not shown going back:\n{pane}"
         );
     }
-    // With no step selected the pane scrolls freely again, back to the verdict.
+    // Before step 1: the initial state.
     a.update(code(KeyCode::Left));
     assert_eq!(a.plan_step, 0);
+    let pane = step4_pane_80x24(&a);
+    assert!(pane.contains("▶  0 (initial state)"), "{pane}");
+    assert!(pane.contains("initial state: "), "{pane}");
     a.update(code(KeyCode::Home));
     assert!(step4_pane_80x24(&a).contains("verdict:"));
 }

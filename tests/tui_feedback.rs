@@ -494,3 +494,34 @@ fn start_notes_are_messages_at_once() {
     let (msg, _) = bottom(&render(&a, 80, 24));
     assert!(msg.contains("! import: action costs dropped"), "{msg}");
 }
+
+#[test]
+fn the_step4_pane_keeps_every_explanation() {
+    let mut a = app_after_run();
+    let mut s = a.run.step4.clone().unwrap();
+    let kind = pddl_forge::diagnostic::Code::parse("unreachable-action").unwrap();
+    for i in 0..7 {
+        s.findings.push(pddl_forge::diagnostic::Diagnostic::new(
+            kind,
+            format!("/actions/{i}"),
+            format!("explanation number {i}"),
+            "",
+        ));
+    }
+    a.run.step4 = Some(s);
+    let rows = pddl_forge::tui::step4_rows::rows(&a, 200);
+    let text: Vec<String> = rows.rows.iter().map(|r| r.text()).collect();
+    for i in 0..7 {
+        assert!(
+            text.iter()
+                .any(|l| l.contains(&format!("explanation number {i}"))),
+            "{text:?}"
+        );
+    }
+    // And the pane scrolls to the last of its rows.
+    a.update(key('4'));
+    a.update(code(KeyCode::End));
+    let last = a.step4_summary().unwrap().plan.len();
+    let pane = render(&a, 80, 24);
+    assert!(pane.contains(&format!("{last:>3} (")), "{pane}");
+}

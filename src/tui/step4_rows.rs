@@ -83,14 +83,9 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             Role::Unused,
         ));
     }
-    for d in s
-        .findings
-        .iter()
-        .filter(|d| {
-            d.code.as_str() == "unreachable-action" || d.code.as_str() == "unreachable-goal"
-        })
-        .take(4)
-    {
+    for d in s.findings.iter().filter(|d| {
+        d.code.as_str() == "unreachable-action" || d.code.as_str() == "unreachable-goal"
+    }) {
         lines.push(line(format!("  → {}", d.message), Role::Muted));
     }
     if !s.plan.is_empty() {
@@ -98,6 +93,21 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             format!("plan ({} steps; ← → step through):", s.plan.len()),
             Role::Heading,
         ));
+        // The initial state, before step 1: selected by stepping back from step 1.
+        let sel = app.trace.is_some() && app.plan_step == 0;
+        let first = lines.len();
+        lines.push(line(
+            format!("{}  0 (initial state)", if sel { "▶" } else { " " }),
+            if sel { Role::Selected } else { Role::Muted },
+        ));
+        if sel {
+            let heading = (Role::Heading, "  initial state: ".to_string());
+            lines.push(match app.trace.as_ref().and_then(|tr| tr.first()) {
+                Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
+                None => spans(vec![heading, (Role::Muted, "(unknown)".into())]),
+            });
+            selected = Some(first..lines.len());
+        }
         for (i, step) in s.plan.iter().enumerate() {
             let sel = app.plan_step == i + 1;
             let role = if sel { Role::Selected } else { Role::Step };
@@ -183,16 +193,12 @@ pub fn rows(app: &App, width: u16) -> Rows {
     Rows { rows, selected }
 }
 
-/// The first row shown in a pane of `width` x `height` inner cells: the requested scroll
-/// (`app.scroll` of this pane) moved as little as needed to keep the selected plan step, and as much
-/// of the state after it as fits, on screen; never past the end.
+/// The scroll that follows the selection in a pane of `width` x `height` inner cells: the current
+/// scroll (`app.scroll` of this pane) moved as little as needed to keep the selected plan step, and
+/// as much of the state after it as fits, on screen; never past the end. The app sets it when the
+/// selection or the size changes; ↑ ↓ PgUp PgDn Home End then scroll freely from there.
 pub fn offset(app: &App, width: u16, height: u16) -> u16 {
-    let r = rows(app, width);
-    first_shown(app, &r, height)
-}
-
-/// The same for rows already computed.
-pub fn first_shown(app: &App, rows: &Rows, height: u16) -> u16 {
+    let rows = rows(app, width);
     let h = height as usize;
     let mut off = app.scroll[Pane::Step4.index()] as usize;
     if let Some(sel) = &rows.selected {
@@ -200,4 +206,10 @@ pub fn first_shown(app: &App, rows: &Rows, height: u16) -> u16 {
         off = off.clamp(lo, sel.start);
     }
     off.min(rows.rows.len().saturating_sub(h)) as u16
+}
+
+/// The first row shown: the pane's scroll, never past the end.
+pub fn first_shown(app: &App, rows: &Rows, height: u16) -> u16 {
+    let off = app.scroll[Pane::Step4.index()] as usize;
+    off.min(rows.rows.len().saturating_sub(height as usize)) as u16
 }
