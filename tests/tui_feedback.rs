@@ -525,3 +525,71 @@ fn the_step4_pane_keeps_every_explanation() {
     let pane = render(&a, 80, 24);
     assert!(pane.contains(&format!("{last:>3} (")), "{pane}");
 }
+
+#[test]
+fn an_unreadable_reply_names_one_line_and_enter_goes_there() {
+    // Prose before the JSON: serde counts lines inside the JSON, the diagnostic in the reply.
+    let reply = "Here is the model:\n\n```json\n{\n  \"domain\": \"gripper\",\n  \"types\": [\"ROOM\",]\n  oops\n}\n```\n";
+    let (dir, state) = opened_session(reply);
+    let mut a = app();
+    a.update(Msg::OpenModel {
+        text: reply.into(),
+        label: "reply.txt".into(),
+    });
+    a.update(Msg::SessionStarted {
+        dir,
+        state: Box::new(state),
+    });
+    let d = a.shown_diagnostics()[0].clone();
+    let line = d.line.expect("an unreadable reply has a line");
+    assert!(
+        !d.message.contains(" at line "),
+        "one line number, the location's: {}",
+        d.message
+    );
+    let shown = a.shown_json().unwrap().to_string();
+    assert!(shown.lines().nth(line - 1).is_some());
+    a.update(key('3'));
+    a.update(code(KeyCode::Enter));
+    assert_eq!(a.highlight_line, Some(line - 1));
+    assert_eq!(a.focus, pddl_forge::tui::app::Pane::Model);
+}
+
+#[test]
+fn long_model_lines_wrap_onto_marked_rows() {
+    let long = CLEAN.replacen(
+        "The robot moves from one room to another.",
+        "The robot moves from one room to another, and this description goes on and on well past the edge of the pane to END_OF_THE_LINE.",
+        1,
+    );
+    assert_ne!(long, CLEAN);
+    let mut a = app();
+    open(&mut a, &long);
+    let at = a
+        .shown_json()
+        .unwrap()
+        .lines()
+        .position(|l| l.contains("END_OF_THE_LINE"))
+        .unwrap();
+    for size in SIZES {
+        a.update(Msg::Resized(size.0, size.1));
+        a.update(key('2'));
+        for _ in 0..at {
+            a.update(key('j'));
+        }
+        let text = render(&a, size.0, size.1);
+        assert!(text.contains("↪ "), "{text}");
+        assert!(text.contains("END_OF_THE_LINE"), "{text}");
+        // End still reaches the last line of the model.
+        a.update(key('2'));
+        a.update(code(KeyCode::End));
+        let text = render(&a, size.0, size.1);
+        let last = long.trim_end().lines().last().unwrap().trim();
+        let pane: Vec<&str> = text.lines().take(size.1 as usize / 2).collect();
+        assert!(
+            pane.iter().any(|l| l.contains(&format!("│{last}"))),
+            "{text}"
+        );
+        a.update(code(KeyCode::Home));
+    }
+}

@@ -61,12 +61,23 @@ pub fn read_model(text: &str) -> ReadOutcome {
                 Diagnostic::new(
                     Code::InvalidJson,
                     "",
-                    format!("{what}: {e}."),
+                    // serde's own position is inside the extracted JSON; the diagnostic's line and
+                    // column are in the reply as written, so only those are given.
+                    format!("{what}: {}.", without_position(&e)),
                     "Answer with one complete JSON object: double-quoted keys and strings, commas between entries, no comments, every bracket closed.",
                 )
                 .at_line_column(line, col),
             )
         }
+    }
+}
+
+/// serde's message without its " at line L column C" (which counts from the extracted JSON).
+fn without_position(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(i) => text[..i].to_string(),
+        None => text,
     }
 }
 

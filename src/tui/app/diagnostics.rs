@@ -8,18 +8,27 @@ use crate::tui::msg::Effect;
 
 impl App {
     pub(super) fn jump_to_location(&mut self) {
-        let path = self
+        let at = self
             .filtered_diagnostics()
             .get(self.diag_sel)
-            .map(|d| d.path.clone());
-        let (Some(path), Some(json)) = (path, self.shown_json()) else {
+            .map(|d| (d.path.clone(), d.line));
+        let (Some((path, line)), Some(json)) = (at, self.shown_json()) else {
             return;
         };
-        let line = pointer_line(json, &path);
+        // A diagnostic with a line (an unreadable reply) is at that line of the text shown; else
+        // its JSON pointer says where.
+        let line = match line {
+            Some(l) if l >= 1 && l <= json.lines().count() => Some(l - 1),
+            Some(_) => None,
+            None => pointer_line(json, &path),
+        };
         self.highlight_line = line;
-        if let Some(l) = line {
-            self.scroll[Pane::Model.index()] = l.saturating_sub(3) as u16;
-            self.focus = Pane::Model;
+        match line {
+            Some(l) => {
+                self.scroll[Pane::Model.index()] = l.saturating_sub(3) as u16;
+                self.focus = Pane::Model;
+            }
+            None => self.warn("this diagnostic has no place in the text shown"),
         }
     }
 
