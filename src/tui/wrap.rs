@@ -77,9 +77,51 @@ pub fn wrap<S: Copy + PartialEq>(
     (rows, first_row)
 }
 
+/// The mark that starts a row continuing a wrapped line of the model pane.
+pub const CONTINUED: &str = "↪ ";
+
+/// A line of the model pane as rows of at most `width` columns: one row when it fits, else
+/// wrapped at `width - 2` with every continuation row starting with `CONTINUED`.
+pub fn continued<S: Copy + PartialEq>(
+    line: StyledLine<S>,
+    width: u16,
+    mark: S,
+) -> Vec<StyledLine<S>> {
+    let fits = line
+        .spans
+        .iter()
+        .flat_map(|(_, t)| t.chars())
+        .map(|c| c.width().unwrap_or(0))
+        .sum::<usize>()
+        <= width as usize;
+    if fits || width < 4 {
+        return wrap(vec![line], width).0;
+    }
+    let (mut rows, _) = wrap(vec![line], width - 2);
+    for r in rows.iter_mut().skip(1) {
+        r.spans.insert(0, (mark, CONTINUED.to_string()));
+    }
+    rows
+}
+
+/// How many rows `continued` makes of a line of plain text.
+pub fn continued_rows(text: &str, width: u16) -> usize {
+    continued(StyledLine::styled(text, (), ()), width, ()).len()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_long_line_continues_on_marked_rows() {
+        let rows = continued(StyledLine::styled("aaaa bbbb cccc", 0u8, 0), 8, 9);
+        let text: Vec<String> = rows.iter().map(StyledLine::text).collect();
+        assert_eq!(text, vec!["aaaa ", "↪ bbbb ", "↪ cccc"]);
+        assert!(text.iter().all(|t| t.chars().count() <= 8));
+        assert_eq!(continued_rows("aaaa bbbb cccc", 8), 3);
+        assert_eq!(continued_rows("short", 8), 1);
+    }
 
     #[test]
     fn wraps_after_spaces_and_keeps_styles() {

@@ -51,7 +51,22 @@ impl App {
                 .sum::<usize>()
         };
         let content = match pane {
-            Pane::Model => self.shown_json().map_or(0, |j| j.lines().count()),
+            Pane::Model => {
+                // Scrolled by lines: the furthest is the first line from which the rest fits.
+                let Some(j) = self.shown_json() else { return 0 };
+                let lines: Vec<&str> = j.lines().collect();
+                let mut rows = 0;
+                let mut first = lines.len();
+                while first > 0 {
+                    let r = crate::tui::wrap::continued_rows(lines[first - 1], w as u16);
+                    if rows + r > h {
+                        break;
+                    }
+                    rows += r;
+                    first -= 1;
+                }
+                return first;
+            }
             Pane::Plan => rows(&self.plan_text()),
             Pane::Step4 => step4_rows::rows(self, w as u16).rows.len(),
             Pane::Diagnostics => 0,

@@ -1,5 +1,6 @@
 //! Pane 2: the JSON model of the current (or viewed) iteration with syntax colouring; the location of
-//! the selected diagnostic is highlighted. While step 2/3 streams, the incoming reply is shown.
+//! the selected diagnostic is highlighted; long lines wrap onto rows marked `↪`. While step 2/3
+//! streams, the incoming reply is shown.
 
 use super::{block, json};
 use crate::pipeline::Step;
@@ -49,20 +50,22 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
                 vec![Line::styled("(no model yet)", app.theme.muted())],
             ),
             Some(text) => {
-                let lines: Vec<Line> = text
-                    .lines()
-                    .enumerate()
-                    .skip(scroll)
-                    .take(inner_h)
-                    .map(|(n, l)| {
-                        let line = json::highlight(l, &app.theme);
-                        if app.highlight_line == Some(n) {
-                            line.style(app.theme.highlight())
-                        } else {
-                            line
-                        }
-                    })
-                    .collect();
+                // Long lines wrap; their continuation rows start with `↪`.
+                let width = area.width.saturating_sub(2).max(1);
+                let mut lines: Vec<Line> = Vec::new();
+                for (n, l) in text.lines().enumerate().skip(scroll) {
+                    if lines.len() >= inner_h {
+                        break;
+                    }
+                    let line = json::highlight(l, &app.theme);
+                    let line = if app.highlight_line == Some(n) {
+                        line.style(app.theme.highlight())
+                    } else {
+                        line
+                    };
+                    lines.extend(continued(app, line, width));
+                }
+                lines.truncate(inner_h);
                 (format!(" 2 Model{iter} "), lines)
             }
         }
@@ -71,4 +74,31 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
         Paragraph::new(lines).block(block(title, focused, &app.theme)),
         area,
     );
+}
+
+/// One model line as its rows at `width` (see `crate::tui::wrap::continued`).
+fn continued(app: &App, line: Line<'_>, width: u16) -> Vec<Line<'static>> {
+    use crate::tui::wrap::StyledLine;
+    use ratatui::style::Style;
+    use ratatui::text::Span;
+    let styled = StyledLine {
+        style: line.style,
+        spans: line
+            .spans
+            .into_iter()
+            .map(|s| (s.style, s.content.into_owned()))
+            .collect(),
+    };
+    crate::tui::wrap::continued(styled, width, app.theme.muted())
+        .into_iter()
+        .map(|r| {
+            Line::from(
+                r.spans
+                    .into_iter()
+                    .map(|(st, t)| Span::styled(t, st))
+                    .collect::<Vec<_>>(),
+            )
+            .style(r.style)
+        })
+        .collect()
 }
