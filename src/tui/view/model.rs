@@ -79,7 +79,6 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
 /// One model line as its rows at `width` (see `crate::tui::wrap::continued`).
 fn continued(app: &App, line: Line<'_>, width: u16) -> Vec<Line<'static>> {
     use crate::tui::wrap::StyledLine;
-    use ratatui::style::Style;
     use ratatui::text::Span;
     let styled = StyledLine {
         style: line.style,
