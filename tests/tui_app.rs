@@ -997,9 +997,15 @@ fn help_lists_every_binding_with_its_description() {
     // Tall enough for the whole table.
     let screen = render(&a, 120, 120);
     let mut described = 0;
+    let w = BINDINGS
+        .iter()
+        .map(|b| b.keys.chars().count())
+        .max()
+        .unwrap()
+        + 1;
     for b in BINDINGS.iter().filter(|b| !b.desc.is_empty()) {
         described += 1;
-        let row = format!("{:<12}{}", b.keys, b.desc);
+        let row = format!("{:<w$}{}", b.keys, b.desc);
         assert!(
             screen.contains(&row),
             "help lacks `{row}` ({:?})\n{screen}",
@@ -1217,7 +1223,7 @@ fn a_started_session_and_a_failed_start_are_messages() {
     assert!(!b.running);
     assert_eq!(
         b.notice_text(),
-        Some("cannot start: no API key — r tries again")
+        Some("cannot start: no API key — r tries again (--sessions DIR sets where sessions are made)")
     );
     assert_eq!(
         b.notice.as_ref().map(|n| n.severity),

@@ -358,7 +358,9 @@ fn the_export_dialog_expands_the_home_and_keeps_its_errors_in_view() {
         assert!(text.contains("is a file, not a directory"), "{text}");
     }
     assert_eq!(a.notice.clone().unwrap().severity, Severity::Error);
-    // Success closes the dialog and says where the files went, visible at 80 columns.
+    // Enter tries again; success closes the dialog and says where the files went, visible at
+    // 80 columns.
+    assert_eq!(a.update(code(KeyCode::Enter)).len(), 1);
     a.update(Msg::Engine(Progress::Exported(Ok(
         "/home/tester/out2".into()
     ))));
@@ -592,4 +594,23 @@ fn long_model_lines_wrap_onto_marked_rows() {
         );
         a.update(code(KeyCode::Home));
     }
+}
+
+#[test]
+fn an_info_does_not_hide_a_warning_before_the_next_key() {
+    let mut a = app();
+    a.opts.demo = true;
+    a.update(key('g'));
+    type_text(&mut a, "my own goal");
+    a.update(code(KeyCode::Enter));
+    session_started(&mut a); // says "session: ..." (info)
+    assert!(a
+        .notice_text()
+        .unwrap()
+        .contains("replays the scripted 'gripper' run"));
+    assert!(a.messages.iter().any(|m| m.text.starts_with("session: ")));
+    // After a key, the next message shows whatever its severity.
+    a.update(key('1'));
+    a.info("later");
+    assert_eq!(a.notice_text(), Some("later"));
 }

@@ -31,9 +31,9 @@ pub const HELP_CONTEXTS: [Context; 6] = [
     Context::Editor,
 ];
 
-/// A list overlay's rectangle in the main area (at most 86 columns wide).
+/// A list overlay's rectangle in the main area (at most 100 columns wide).
 pub fn area(main: Rect) -> Rect {
-    let w = 86.min(main.width);
+    let w = 100.min(main.width);
     let h = main.height.saturating_sub(2);
     Rect::new(
         main.x + (main.width - w) / 2,
@@ -51,6 +51,12 @@ fn inner(main: Rect) -> (u16, u16) {
 /// The help's rows at `width`: each context's title, then its keys and what they do.
 pub fn help(width: u16) -> Vec<Row> {
     let mut lines = Vec::new();
+    let keys = BINDINGS
+        .iter()
+        .map(|b| b.keys.chars().count())
+        .max()
+        .unwrap_or(0)
+        + 1;
     for ctx in HELP_CONTEXTS {
         lines.push(StyledLine::styled(ctx.title(), Role::Heading, Role::Plain));
         for b in BINDINGS
@@ -60,7 +66,7 @@ pub fn help(width: u16) -> Vec<Row> {
             lines.push(StyledLine {
                 style: Role::Plain,
                 spans: vec![
-                    (Role::Key, format!("  {:<12}", b.keys)),
+                    (Role::Key, format!("  {:<keys$}", b.keys)),
                     (Role::Text, b.desc.to_string()),
                 ],
             });
@@ -84,7 +90,10 @@ pub fn messages(app: &App, width: u16) -> Vec<Row> {
         .map(|n| StyledLine {
             style: Role::Plain,
             spans: vec![
-                (Role::Severity(n.severity), format!("{:<8}", n.severity)),
+                (
+                    Role::Severity(n.severity),
+                    format!("{:<8}", n.severity.to_string()),
+                ),
                 (Role::Text, n.text.clone()),
             ],
         })

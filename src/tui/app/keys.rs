@@ -31,6 +31,8 @@ impl App {
     }
 
     pub(super) fn on_key(&mut self, k: KeyEvent) -> Vec<Effect> {
+        // A key clears the message line (the history keeps it).
+        self.notice = None;
         let ctrl_c = k.code == KeyCode::Char('c') && k.modifiers.contains(KeyModifiers::CONTROL);
         // Ctrl-C leaves any dialog (but the editor, whose text would be lost) for the quit question.
         if ctrl_c
@@ -124,7 +126,6 @@ impl App {
     }
 
     pub fn on_action(&mut self, action: Action) -> Vec<Effect> {
-        self.notice = None; // the history keeps it
         match (self.screen, action) {
             (_, Action::Quit) => return self.ask_quit(),
             (_, Action::Help) => self.overlay = Some(Overlay::Help { scroll: 0 }),

@@ -17,6 +17,7 @@ mod step4;
 mod timeline;
 
 pub use notices::{Notice, HISTORY};
+pub use run::DEMO_GOAL;
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};

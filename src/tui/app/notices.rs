@@ -15,8 +15,18 @@ pub struct Notice {
     pub text: String,
 }
 
+fn rank(s: Severity) -> u8 {
+    match s {
+        Severity::Info => 1,
+        Severity::Warning => 2,
+        Severity::Error => 3,
+    }
+}
+
 impl App {
-    /// Says something on the message line and keeps it in the history.
+    /// Says something on the message line and keeps it in the history. A message less serious
+    /// than the one on the line (an info after a warning, say) does not hide it before the next
+    /// key: it is in the history.
     pub fn say(&mut self, severity: Severity, text: impl Into<String>) {
         let n = Notice {
             severity,
@@ -26,7 +36,10 @@ impl App {
             self.messages.remove(0);
         }
         self.messages.push(n.clone());
-        self.notice = Some(n);
+        let shown = self.notice.as_ref().map_or(0, |c| rank(c.severity));
+        if rank(severity) >= shown {
+            self.notice = Some(n);
+        }
     }
 
     pub fn info(&mut self, text: impl Into<String>) {

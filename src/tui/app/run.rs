@@ -50,7 +50,11 @@ impl App {
     pub(super) fn on_start_failed(&mut self, err: String) {
         self.running = false;
         self.engine = false;
-        let text = format!("cannot start: {err} — r tries again");
+        let hint = match self.retry {
+            Some(Effect::Resume(_)) | None => "",
+            Some(_) => " (--sessions DIR sets where sessions are made)",
+        };
+        let text = format!("cannot start: {err} — r tries again{hint}");
         self.failure = Some(text.clone());
         self.error(text);
     }
@@ -84,7 +88,7 @@ impl App {
             return Vec::new();
         }
         if self.opts.demo {
-            self.warn("the demo provider only replays its scripted scenarios; configure a live model to correct your own");
+            self.warn("c needs a live model; the demo only replays its scripts");
             return Vec::new();
         }
         if self.current().is_none() {

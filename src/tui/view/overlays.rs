@@ -141,6 +141,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
     let keys = " a accept · r reject · n ask again · e edit · Tab column · Esc later ";
     match &app.run.pending {
         Some(Pending::PlanText(text)) => {
+            let keys = " a accept · r reject · n ask again · e edit · ↑ ↓ scroll · Esc later ";
             let max = review_rows::max_scroll(app)[0];
             let p = Paragraph::new(text.clone())
                 .wrap(Wrap { trim: false })

@@ -11,12 +11,9 @@ use ratatui::Frame;
 pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let t = &app.theme;
     let mut lines = vec![
+        // One line, so it wraps at the terminal's width.
         Line::styled(
-            "From a goal to a consistent PDDL domain: step 1 textual plan → step 2 JSON model →",
-            t.text(),
-        ),
-        Line::styled(
-            "step 3 checks and corrections (you review each) → step 4 planner and reachability.",
+            "From a goal to a consistent PDDL domain: step 1 textual plan → step 2 JSON model → step 3 checks and corrections (you review each) → step 4 planner and reachability.",
             t.text(),
         ),
         Line::raw(""),
@@ -49,6 +46,12 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     if let Some(s) = SCENARIOS.get(app.start_sel) {
         lines.push(Line::raw(""));
         lines.push(Line::styled(format!("Goal: {}", s.goal), t.muted()));
+    } else if app.opts.demo {
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(
+            crate::tui::app::DEMO_GOAL,
+            t.severity(crate::diagnostic::Severity::Warning),
+        ));
     }
     let p = Paragraph::new(lines)
         .wrap(Wrap { trim: false })
