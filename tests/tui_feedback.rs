@@ -614,3 +614,16 @@ fn an_info_does_not_hide_a_warning_before_the_next_key() {
     a.info("later");
     assert_eq!(a.notice_text(), Some("later"));
 }
+
+#[test]
+fn long_diff_lines_wrap_onto_marked_rows() {
+    let a = app_reviewing_step2();
+    let [diff, _] = review_rows::rows(&a, [30, 30]).unwrap();
+    let text: Vec<String> = diff.iter().map(|r| r.text()).collect();
+    assert!(text.iter().all(|t| t.chars().count() <= 30), "{text:?}");
+    let cont = text
+        .iter()
+        .position(|t| t.starts_with("↪ "))
+        .expect("a continued row");
+    assert!(text[cont - 1].starts_with("+ ") || text[cont - 1].starts_with("↪ "));
+}

@@ -1,5 +1,5 @@
 //! The review overlay's row model: where its two columns go, the diff's rows (changes with three
-//! lines of context, long unchanged runs folded, long lines wrapped) and the diagnostics' rows
+//! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the diagnostics' rows
 //! (fixed and introduced), each at a column width. The view draws these rows; the app scrolls by
 //! them, so both columns scroll exactly as far as they have rows. No drawing here.
 
@@ -142,7 +142,11 @@ pub fn rows(app: &App, widths: [u16; 2]) -> Option<[Vec<Row>; 2]> {
         Some(c) => (&c.json, &c.diagnostics),
         None => ("", &[]),
     };
-    let diff = wrap(diff_lines_shown(old_json, &current.json), widths[0]).0;
+    // Long diff lines wrap onto rows marked `↪`, as in the model pane.
+    let diff = diff_lines_shown(old_json, &current.json)
+        .into_iter()
+        .flat_map(|l| crate::tui::wrap::continued(l, widths[0], Role::Folded))
+        .collect();
     let diags = wrap(diag_lines(old_diags, &current.diagnostics), widths[1]).0;
     Some([diff, diags])
 }

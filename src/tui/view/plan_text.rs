@@ -23,7 +23,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             .first()
             .is_some_and(|it| it.origin == crate::pipeline::Origin::Opened)
     {
-        "(opened model: no step 1)".to_string()
+        "(opened model: no step 1)\n\np runs step 4, F the deterministic repairs, e edits; c starts the correction loop (with a live model).".to_string()
     } else if let (true, Some(failure)) = (text.is_empty(), &app.failure) {
         format!("{failure}\n\nM shows every message.")
     } else if text.is_empty() {
