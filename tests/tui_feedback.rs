@@ -130,9 +130,25 @@ fn an_llm_failure_shows_the_error_and_r_resumes_the_session() {
     assert_eq!(msg.severity, Severity::Error);
     assert!(
         msg.text
-            .contains("pddl-forge --resume /tmp/pddl-forge-test-session"),
+            .starts_with("step 1: textual plan failed — r retries"),
         "{}",
         msg.text
+    );
+    // The plan pane says what to do first, then the whole error.
+    let failure = a.failure.clone().unwrap();
+    assert!(
+        failure.contains("pddl-forge --resume /tmp/pddl-forge-test-session"),
+        "{failure}"
+    );
+    let pane: String = text.lines().take(6).collect::<Vec<_>>().join("\n");
+    assert!(pane.contains("r retries"), "{text}");
+    // After a key the message line still names the failure.
+    a.update(key('1'));
+    let screen = render(&a, 100, 30);
+    let rows: Vec<&str> = screen.lines().collect();
+    assert!(
+        rows[rows.len() - 2].contains("the LLM call failed — r retries"),
+        "{rows:?}"
     );
     // `r` stops the engine; when it has ended, its session is resumed (as --resume would).
     assert_eq!(a.update(key('r')), vec![Effect::CancelRun]);

@@ -1,6 +1,7 @@
 //! Quitting never waits for a planner: the real binary in a real pseudo-terminal opens a task the
 //! built-in planner cannot solve fast (sokoban p05), starts step 4 with `p`, and quits with `q` while
-//! it plans. The process must be gone within seconds, not at the 60 s plan timeout.
+//! it plans. The process must be gone within seconds, not at the 60 s plan timeout. And `r` after an
+//! LLM failure resumes the session in the same process.
 #![cfg(target_os = "linux")]
 #![allow(clippy::unwrap_used)]
 
@@ -175,4 +176,55 @@ fn q_while_step_4_plans_exits_at_once() {
         std::thread::sleep(Duration::from_millis(20));
     }
     eprintln!("exited {:?} after q", quit.elapsed());
+}
+
+/// An LLM failure is on screen with `r`; `r` stops the engine and resumes its session (the lock is
+/// free by then): the journal shows the failed call, `resumed`, and the same step asked again.
+#[test]
+fn r_after_an_llm_failure_resumes_the_session() {
+    let home = tempfile::tempdir().unwrap();
+    let sessions = home.path().join("s");
+    let mut t = Tui::spawn(
+        home.path(),
+        &[
+            "--sessions",
+            &sessions.display().to_string(),
+            "--base-url",
+            "http://127.0.0.1:9/v1",
+            "--model",
+            "m",
+            "--max-retries",
+            "0",
+            "--scenario",
+            "gripper",
+        ],
+    );
+    let at = t.wait_for(ENTER_ALT, 0);
+    let at = t.wait_for("r retries", at);
+    t.send("r");
+    let journal = || -> String {
+        std::fs::read_dir(&sessions)
+            .into_iter()
+            .flatten()
+            .flatten()
+            .filter_map(|d| std::fs::read_to_string(d.path().join("journal.jsonl")).ok())
+            .collect()
+    };
+    let deadline = Instant::now() + Duration::from_secs(60);
+    while journal().matches("\"llm_failed\"").count() < 2 {
+        assert!(
+            Instant::now() < deadline,
+            "no second attempt after r:\n{}",
+            journal()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+    }
+    let j = journal();
+    assert_eq!(j.matches("\"resumed\"").count(), 1, "{j}");
+    assert!(
+        !t.seen.contains("locked"),
+        "the resume found the session locked"
+    );
+    t.send("q");
+    t.wait_for(LEAVE_ALT, at);
 }

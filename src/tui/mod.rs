@@ -268,6 +268,9 @@ impl Shell {
         let tx = self.tx.clone();
         tokio::spawn(async move {
             let r = engine.run().await.map_err(|e| e.to_string());
+            // The session's lock goes with the engine: released before the app hears of the end
+            // (so `r` can resume the session at once).
+            drop(engine);
             let _ = tx.send(Msg::RunEnded(Box::new(r)));
         });
     }

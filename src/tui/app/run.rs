@@ -161,13 +161,14 @@ impl App {
             }
             Event::RunFinished { reason, .. } => self.working = Some(format!("finished: {reason}")),
             Event::LlmFailed { step, error, .. } => {
-                let text = format!(
-                    "{}: the LLM call failed: {error} — r retries (the session stays resumable: {})",
+                // What to do first (the error can be long): on the message line, and in full in
+                // the plan pane, with the command that resumes the session later.
+                self.failure = Some(format!(
+                    "{}: the LLM call failed — r retries; to resume later: {}\n\n{error}",
                     step.label(),
                     self.resume_command()
-                );
-                self.failure = Some(text.clone());
-                self.error(text);
+                ));
+                self.error(format!("{} failed — r retries: {error}", step.label()));
             }
             _ => {}
         }

@@ -110,7 +110,11 @@ pub fn render_message(app: &App, f: &mut Frame, area: Rect) {
         .notice
         .as_ref()
         .map(|n| (n.severity, n.text.clone()))
-        .or_else(|| app.failure.clone().map(|text| (Severity::Error, text)));
+        // Else a failure's first line (the rest is in the plan pane and the history).
+        .or_else(|| {
+            let first = app.failure.as_ref()?.lines().next()?.to_string();
+            Some((Severity::Error, first))
+        });
     let line = match shown {
         Some((sev, text)) => {
             let sign = match sev {
