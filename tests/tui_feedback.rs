@@ -643,3 +643,12 @@ fn long_diff_lines_wrap_onto_marked_rows() {
         .expect("a continued row");
     assert!(text[cont - 1].starts_with("+ ") || text[cont - 1].starts_with("↪ "));
 }
+
+#[test]
+fn the_focused_review_column_is_marked_without_colour() {
+    let mut a = sized(app_reviewing_step2(), (80, 24));
+    assert!(render(&a, 80, 24).contains("▶ diff"));
+    a.update(code(KeyCode::Tab));
+    let text = render(&a, 80, 24);
+    assert!(text.contains("▶ diagnostics") && !text.contains("▶ diff"), "{text}");
+}

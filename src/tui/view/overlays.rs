@@ -124,6 +124,15 @@ fn review_lines(app: &App, rows: Vec<review_rows::Row>) -> Vec<Line<'static>> {
         .collect()
 }
 
+/// The focused column's title starts with `▶` (its border is styled too; this shows without colour).
+fn mark(focused: bool) -> &'static str {
+    if focused {
+        "▶ "
+    } else {
+        ""
+    }
+}
+
 /// A scroll position shown in a column's title: "12-30/140".
 fn position(scroll: u16, shown: u16, rows: usize) -> String {
     if rows <= shown as usize {
@@ -182,14 +191,18 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             f.render_widget(
                 Paragraph::new(review_lines(app, diff))
                     .scroll((s0, 0))
-                    .block(block(format!(" diff {}", position(s0, a.1, n0)), !right, t)),
+                    .block(block(
+                        format!(" {}diff {}", mark(!right), position(s0, a.1, n0)),
+                        !right,
+                        t,
+                    )),
                 cols[0],
             );
             f.render_widget(
                 Paragraph::new(review_lines(app, diags))
                     .scroll((s1, 0))
                     .block(block(
-                        format!(" diagnostics {}", position(s1, b.1, n1)),
+                        format!(" {}diagnostics {}", mark(right), position(s1, b.1, n1)),
                         right,
                         t,
                     )),
