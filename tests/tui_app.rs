@@ -287,11 +287,9 @@ fn run_ended_hands_the_model_to_the_user() {
     let a = app_after_run();
     assert!(!a.running);
     assert_eq!(a.current().map(|c| c.errors()), Some(0));
-    assert!(a
-        .notice
-        .clone()
-        .unwrap_or_default()
-        .starts_with("run stopped"));
+    // The engine in human mode stays, idle: nothing failed.
+    assert!(a.engine);
+    assert_eq!(a.failure, None);
 }
 
 // ---------- automatic mode ----------
@@ -387,7 +385,7 @@ fn brackets_without_iterations_say_so() {
     a.update(code(KeyCode::Enter));
     a.update(key('['));
     assert_eq!(a.view_iter, None);
-    assert_eq!(a.notice.as_deref(), Some("no iterations yet"));
+    assert_eq!(a.notice_text(), Some("no iterations yet"));
 }
 
 // ---------- diagnostics ----------
@@ -511,7 +509,7 @@ fn shift_f_on_a_clean_model_says_nothing_applies() {
     live.send(key('F'));
     live.until(|p| matches!(p, Progress::Notice(_)));
     assert_eq!(
-        live.app.notice.as_deref(),
+        live.app.notice_text(),
         Some("no deterministic repair applies")
     );
 }
@@ -566,7 +564,7 @@ fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     assert!(live.app.run.step4_running.is_none());
     // Nothing runs now: Esc has nothing to cancel.
     assert!(live.send(code(KeyCode::Esc)).is_empty());
-    assert_eq!(live.app.notice.as_deref(), Some("step 4 is not running"));
+    assert_eq!(live.app.notice_text(), Some("step 4 is not running"));
     let (dir, app) = live.quit();
     assert_eq!(
         pddl_forge::pipeline::Engine::recorded(&dir).unwrap(),
@@ -588,7 +586,7 @@ fn step_4_needs_a_consistent_model() {
     let mut a = app();
     open(&mut a, BROKEN);
     assert!(a.update(key('p')).is_empty());
-    assert!(a.notice.clone().unwrap_or_default().contains("error(s)"));
+    assert!(a.notice_text().unwrap_or_default().contains("error(s)"));
 }
 
 #[test]
@@ -597,8 +595,7 @@ fn fast_downward_is_refused_when_not_found() {
     open(&mut a, CLEAN);
     assert!(a.update(key('P')).is_empty());
     assert!(a
-        .notice
-        .clone()
+        .notice_text()
         .unwrap_or_default()
         .contains("Fast Downward"));
 }
@@ -753,11 +750,16 @@ fn the_selected_plan_step_stays_visible_at_80x24() {
         assert!(pane.contains(&marker(k)), "step {k} not shown:\n{pane}");
         assert!(pane.contains(&format!("state after step {k}:")), "{pane}");
     }
-    // Scrolling up cannot hide the selection; stepping back brings the earlier step into view.
+    // ↑ Home and End scroll freely with a step selected (the whole pane is reachable)...
+    a.update(code(KeyCode::Home));
+    assert!(step4_pane_80x24(&a).contains("verdict:"));
+    a.update(code(KeyCode::End));
+    assert!(step4_pane_80x24(&a).contains(&format!("state after step {n}:")));
     for _ in 0..20 {
         a.update(code(KeyCode::Up));
     }
-    assert!(step4_pane_80x24(&a).contains(&marker(n)));
+    assert!(step4_pane_80x24(&a).contains("verdict:"));
+    // ...and stepping brings the selected step into view again.
     for k in (1..n).rev() {
         a.update(code(KeyCode::Left));
         let pane = step4_pane_80x24(&a);
@@ -766,9 +768,12 @@ fn the_selected_plan_step_stays_visible_at_80x24() {
             "step {k} not shown going back:\n{pane}"
         );
     }
-    // With no step selected the pane scrolls freely again, back to the verdict.
+    // Before step 1: the initial state.
     a.update(code(KeyCode::Left));
     assert_eq!(a.plan_step, 0);
+    let pane = step4_pane_80x24(&a);
+    assert!(pane.contains("▶  0 (initial state)"), "{pane}");
+    assert!(pane.contains("initial state: "), "{pane}");
     a.update(code(KeyCode::Home));
     assert!(step4_pane_80x24(&a).contains("verdict:"));
 }
@@ -833,8 +838,7 @@ fn x_then_enter_exports_every_file() {
     assert_eq!(read("model.json"), live.app.current().unwrap().json);
     assert!(live
         .app
-        .notice
-        .clone()
+        .notice_text()
         .unwrap_or_default()
         .starts_with("exported to"));
 }
@@ -919,7 +923,7 @@ fn nothing_to_export_before_a_model() {
     a.update(code(KeyCode::Enter));
     a.update(key('x'));
     assert!(a.overlay.is_none());
-    assert_eq!(a.notice.as_deref(), Some("nothing to export yet"));
+    assert_eq!(a.notice_text(), Some("nothing to export yet"));
 }
 
 // ---------- quit ----------
@@ -970,9 +974,15 @@ fn help_lists_every_binding_with_its_description() {
     // Tall enough for the whole table.
     let screen = render(&a, 120, 120);
     let mut described = 0;
+    let w = BINDINGS
+        .iter()
+        .map(|b| b.keys.chars().count())
+        .max()
+        .unwrap()
+        + 1;
     for b in BINDINGS.iter().filter(|b| !b.desc.is_empty()) {
         described += 1;
-        let row = format!("{:<12}{}", b.keys, b.desc);
+        let row = format!("{:<w$}{}", b.keys, b.desc);
         assert!(
             screen.contains(&row),
             "help lacks `{row}` ({:?})\n{screen}",
@@ -1036,7 +1046,7 @@ fn a_click_focuses_the_pane_under_it() {
     let mut a = app();
     open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
-    let rects = a.pane_rects(Rect::new(0, 0, 160, 47));
+    let rects = a.pane_rects(pddl_forge::tui::geometry::main_area((160, 48)));
     for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
         assert!(a
             .update(click(r.x + r.width / 2, r.y + r.height / 2))
@@ -1182,16 +1192,20 @@ fn a_started_session_and_a_failed_start_are_messages() {
         state: Box::new(state.clone()),
     });
     assert_eq!(a.run, state);
-    assert_eq!(
-        a.notice.as_deref(),
-        Some("session: /tmp/sessions/1-gripper")
-    );
+    assert_eq!(a.notice_text(), Some("session: /tmp/sessions/1-gripper"));
     assert!(a.running);
     let mut b = app();
     b.update(code(KeyCode::Enter));
     b.update(Msg::StartFailed("no API key".into()));
     assert!(!b.running);
-    assert_eq!(b.notice.as_deref(), Some("cannot start: no API key"));
+    assert_eq!(
+        b.notice_text(),
+        Some("cannot start: no API key — r tries again (--sessions DIR sets where sessions are made)")
+    );
+    assert_eq!(
+        b.notice.as_ref().map(|n| n.severity),
+        Some(pddl_forge::diagnostic::Severity::Error)
+    );
 }
 
 // ---------- found bugs (ignored until src/tui is fixed; see the report) ----------

@@ -71,6 +71,9 @@ pub enum Action {
     Recheck,
     Select,
     TypeGoal,
+    Retry,
+    Messages,
+    FocusOther,
 }
 
 pub struct Binding {
@@ -295,6 +298,22 @@ pub static BINDINGS: &[Binding] = &[
         "m",
         "mouse on / off (off lets the terminal select text)",
     ),
+    b(
+        C::Global,
+        K::Char('r'),
+        N,
+        A::Retry,
+        "r",
+        "after a failure: start again, or resume the run an LLM failure stopped",
+    ),
+    b(
+        C::Global,
+        K::Char('M'),
+        S,
+        A::Messages,
+        "M",
+        "show the messages said so far (errors, refusals, results)",
+    ),
     b(C::Start, K::Up, N, A::Up, "↑ ↓", "choose a scenario"),
     b(C::Start, K::Down, N, A::Down, "", ""),
     b(
@@ -402,8 +421,32 @@ pub static BINDINGS: &[Binding] = &[
         "Esc",
         "hide (decide later with v)",
     ),
-    b(C::Review, K::Up, N, A::Up, "↑ ↓", "scroll the diff"),
+    b(
+        C::Review,
+        K::Tab,
+        N,
+        A::FocusOther,
+        "Tab ← →",
+        "switch between the diff and the diagnostics",
+    ),
+    b(C::Review, K::BackTab, S, A::FocusOther, "", ""),
+    b(C::Review, K::Left, N, A::FocusOther, "", ""),
+    b(C::Review, K::Right, N, A::FocusOther, "", ""),
+    b(
+        C::Review,
+        K::Up,
+        N,
+        A::Up,
+        "↑ ↓ j k",
+        "scroll the focused column (also PgUp PgDn Home End, the wheel)",
+    ),
     b(C::Review, K::Down, N, A::Down, "", ""),
+    b(C::Review, K::Char('k'), N, A::Up, "", ""),
+    b(C::Review, K::Char('j'), N, A::Down, "", ""),
+    b(C::Review, K::PageUp, N, A::PageUp, "", ""),
+    b(C::Review, K::PageDown, N, A::PageDown, "", ""),
+    b(C::Review, K::Home, N, A::Top, "", ""),
+    b(C::Review, K::End, N, A::Bottom, "", ""),
     b(
         C::Editor,
         K::Char('s'),
@@ -422,11 +465,20 @@ pub static BINDINGS: &[Binding] = &[
     ),
     b(
         C::Editor,
+        K::Down,
+        CTRL,
+        A::Down,
+        "Ctrl-↑ Ctrl-↓",
+        "scroll the live-check list",
+    ),
+    b(C::Editor, K::Up, CTRL, A::Up, "", ""),
+    b(
+        C::Editor,
         K::Esc,
         N,
         A::Close,
         "Esc",
-        "leave the editor without submitting",
+        "leave the editor (asks first when there are unsubmitted edits)",
     ),
 ];
 

@@ -11,7 +11,9 @@ pub mod editor;
 pub mod geometry;
 pub mod json_lines;
 pub mod keymap;
+pub mod list_rows;
 pub mod msg;
+pub mod review_rows;
 pub mod safe_backend;
 pub mod step4_rows;
 pub mod theme;
@@ -154,10 +156,8 @@ pub fn run(start: TuiStart) -> anyhow::Result<u8> {
     rt.shutdown_timeout(Duration::from_millis(500));
     // Back in the shell: where the session is and how to pick it up again.
     if let Ok(Some(dir)) = &result {
-        eprintln!(
-            "session: {0}\nresume with: pddl-forge --resume {0}",
-            dir.display()
-        );
+        let dir = crate::text::sanitize(&dir.display().to_string()).into_owned();
+        eprintln!("session: {dir}\nresume with: pddl-forge --resume {dir}");
     }
     result.map(|_| 0)
 }
@@ -320,6 +320,8 @@ impl Shell {
         });
         let tx = self.tx.clone();
         tokio::spawn(async move {
+            // The engine (and the session's lock) is dropped inside the supervised task, before
+            // the app hears of the end, so `r` can resume the session at once.
             let r = supervise(async move { engine.run().await.map_err(|e| e.to_string()) }).await;
             let _ = tx.send(Msg::RunEnded(Box::new(r)));
         });

@@ -19,7 +19,7 @@ impl App {
                 match &self.run.pending {
                     Some(Pending::PlanText(t)) if self.review_waiting => t.clone(),
                     _ => {
-                        self.notice = Some("the textual plan can be edited while it waits for review, before step 2".into());
+                        self.warn("the textual plan can be edited while it waits for review, before step 2");
                         return;
                     }
                 }
@@ -27,8 +27,7 @@ impl App {
             EditTarget::Model => match self.current() {
                 Some(c) if !self.running || self.review_waiting => c.json.clone(),
                 Some(_) => {
-                    self.notice =
-                        Some("the engine is working; edit when it waits for a review".into());
+                    self.warn("the engine is working; edit when it waits for a review");
                     return;
                 }
                 None => return,
@@ -42,10 +41,29 @@ impl App {
     }
 
     pub(super) fn on_editor_key(&mut self, mut ed: Box<Editor>, k: KeyEvent) -> Vec<Effect> {
-        match lookup(&[Context::Editor], &k) {
+        let action = lookup(&[Context::Editor], &k);
+        if action != Some(Action::Close) {
+            ed.confirm_leave = false;
+        }
+        match action {
+            Some(Action::Close) if ed.edited() && !ed.confirm_leave => {
+                ed.confirm_leave = true;
+                ed.message =
+                    Some("unsubmitted edits: Esc again discards them · Ctrl-S submits".into());
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
+            Some(a @ (Action::Up | Action::Down)) => {
+                ed.scroll_diagnostics(if a == Action::Up { -1 } else { 1 }, 1);
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
             Some(Action::Close) => {
                 if ed.target != EditTarget::Model && self.review_waiting {
-                    self.overlay = Some(Overlay::Review { scroll: 0 });
+                    self.overlay = Some(Overlay::Review {
+                        scroll: [0, 0],
+                        right: false,
+                    });
                 }
                 Vec::new()
             }
@@ -77,7 +95,7 @@ impl App {
                     // model, and journals it.
                     EditTarget::Model => {
                         self.review_waiting = false;
-                        self.notice = Some("edited model sent: it is checked and kept".into());
+                        self.info("edited model sent: it is checked and kept");
                         vec![Effect::Command(Command::Edit(text))]
                     }
                 }
