@@ -171,7 +171,8 @@ fn analyze_reports_unreachable_and_unused_actions() {
 
 #[test]
 fn analyze_and_plan_print_the_typed_limit_word() {
-    // One action with six parameters over 40 objects: the grounding cannot finish in half a second.
+    // One action with five parameters over 24 objects (8e6 instances: under the memory bound, so
+    // not refused before grounding): the grounding cannot finish in half a second.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("domain.pddl");
     let p = dir.path().join("problem.pddl");
@@ -179,10 +180,10 @@ fn analyze_and_plan_print_the_typed_limit_word() {
         &d,
         "(define (domain blowup) (:requirements :strips :typing) (:types thing)
   (:predicates (ready) (done ?a - thing))
-  (:action six :parameters (?a ?b ?c ?d ?e ?f - thing) :precondition (ready) :effect (done ?a)))",
+  (:action six :parameters (?a ?b ?c ?d ?e - thing) :precondition (ready) :effect (done ?a)))",
     )
     .unwrap();
-    let objects: Vec<String> = (1..=40).map(|i| format!("o{i}")).collect();
+    let objects: Vec<String> = (1..=24).map(|i| format!("o{i}")).collect();
     std::fs::write(
         &p,
         format!(

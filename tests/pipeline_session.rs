@@ -416,23 +416,24 @@ async fn step_4_is_one_cancellable_job() {
     .unwrap();
     let mut s = Session::spawn(e);
     s.accept_until_idle().await;
-    // A model whose grounding takes long: one action over six objects of 40.
+    // A model whose grounding takes long (6e6 instances, under the memory bound): one action over
+    // five of 23 balls.
     let mut heavy: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
     heavy["predicates"]
         .as_array_mut()
         .unwrap()
-        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
+        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL)".into());
     heavy["actions"]
         .as_array_mut()
         .unwrap()
         .push(serde_json::json!({
-            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
-            "description": "six balls",
+            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL)",
+            "description": "five balls",
             "preconditions": [],
-            "effects": ["linked(a, b, c, d, e, f)"]
+            "effects": ["linked(a, b, c, d, e)"]
         }));
     let objects = heavy["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..40 {
+    for i in 0..20 {
         objects.push(format!("extra{i}: BALL").into());
     }
     s.send(Command::Edit(heavy.to_string()));

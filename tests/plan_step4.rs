@@ -22,17 +22,29 @@ fn gripper() -> Model {
 }
 
 /// One action with six parameters over 40 objects of one type: 40^6 ground actions.
+/// Six parameters over 40 objects: about 4.1e9 ground instances, refused before grounding.
 fn blowup() -> Model {
-    let domain = "(define (domain blowup) (:requirements :strips :typing) (:types thing)
+    blowup_sized(6, 40)
+}
+
+/// `params` parameters over `objects` objects and no precondition to narrow them: grounding builds
+/// every combination (5 over 24: 8e6 instances, under the 8 GiB the limit tests allow; seconds of
+/// grounding in a debug build).
+fn blowup_sized(params: usize, objects: usize) -> Model {
+    let vars: Vec<String> = (0..params).map(|i| format!("?p{i}")).collect();
+    let domain = format!(
+        "(define (domain blowup) (:requirements :strips :typing) (:types thing)
   (:predicates (ready) (done ?a - thing))
-  (:action six :parameters (?a ?b ?c ?d ?e ?f - thing)
-    :precondition (ready) :effect (done ?a)))";
-    let objects: Vec<String> = (1..=40).map(|i| format!("o{i}")).collect();
+  (:action six :parameters ({} - thing)
+    :precondition (ready) :effect (done ?p0)))",
+        vars.join(" ")
+    );
+    let objects: Vec<String> = (1..=objects).map(|i| format!("o{i}")).collect();
     let problem = format!(
         "(define (problem blowup-p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
         objects.join(" ")
     );
-    let ds = Source::new("blowup-domain.pddl".to_string(), domain.to_string());
+    let ds = Source::new("blowup-domain.pddl".to_string(), domain);
     let ps = Source::new("blowup-problem.pddl".to_string(), problem);
     import(&ds, Some(&ps)).unwrap().model
 }
@@ -75,7 +87,7 @@ fn a_grounding_blowup_stops_at_the_memory_limit() {
     };
     let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
     assert!(
-        matches!(&r.outcome, Outcome::MemoryLimit(m) if m.contains("memory")),
+        matches!(&r.outcome, Outcome::MemoryLimit(m) if m.contains("action 'six'")),
         "{:?}",
         r.outcome
     );
@@ -101,7 +113,7 @@ fn a_grounding_blowup_stops_on_cancel() {
         max_memory_bytes: Some(8 << 30),
     };
     let t = Instant::now();
-    let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
+    let (r, _dir) = run(&blowup_sized(5, 24), &Planner::Builtin, &limits);
     stopper.join().unwrap();
     assert_eq!(r.outcome, Outcome::Cancelled);
     assert!(t.elapsed() < generous());
@@ -117,7 +129,7 @@ fn a_grounding_blowup_stops_at_the_time_limit() {
         max_memory_bytes: Some(8 << 30),
         ..Limits::default()
     };
-    let (r, _dir) = run(&blowup(), &Planner::Builtin, &limits);
+    let (r, _dir) = run(&blowup_sized(5, 24), &Planner::Builtin, &limits);
     assert!(
         matches!(&r.outcome, Outcome::TimeLimit(m) if m.contains("time limit")),
         "{:?}",

@@ -573,25 +573,25 @@ fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     );
 }
 
-/// The clean gripper model with one more action over six balls and 40 more balls: a grounding
-/// that takes long.
+/// The clean gripper model with one more action over five balls and 20 more balls (23 in all; 6e6
+/// instances, under the memory bound): a grounding that takes long.
 fn heavy_model() -> String {
     let mut m: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
     m["predicates"]
         .as_array_mut()
         .unwrap()
-        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)".into());
+        .push("linked(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL)".into());
     m["actions"]
         .as_array_mut()
         .unwrap()
         .push(serde_json::json!({
-            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL, f: BALL)",
-            "description": "six balls",
+            "signature": "link(a: BALL, b: BALL, c: BALL, d: BALL, e: BALL)",
+            "description": "five balls",
             "preconditions": [],
-            "effects": ["linked(a, b, c, d, e, f)"]
+            "effects": ["linked(a, b, c, d, e)"]
         }));
     let objects = m["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..40 {
+    for i in 0..20 {
         objects.push(format!("extra{i}: BALL").into());
     }
     m.to_string()

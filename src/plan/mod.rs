@@ -13,6 +13,7 @@
 pub mod analysis;
 pub mod fast_downward;
 mod ground;
+mod guard;
 mod heuristic;
 mod landmarks;
 mod mutex;
@@ -30,10 +31,12 @@ pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};
 pub use step4::{step4, Planner, Step4Report};
 pub use validate::{validate, StepFailure, Validation};
 
+pub(crate) use guard::Guard;
+
 use crate::model::Model;
 use serde::ser::SerializeStruct;
 use serde::{Deserialize, Serialize, Serializer};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -43,16 +46,16 @@ pub struct Limits {
     /// Wall-clock limit for the whole run (grounding and search; with [`step4`] also the plan's
     /// validation and the analysis).
     pub timeout: Option<Duration>,
-    /// Approximate bound on the bytes of stored states and ground actions (built-in planner and the
-    /// analysis's grounding) and of the plan validation's state trace, or the planner's memory limit
-    /// (Fast Downward's `--overall-memory-limit`).
+    /// Bound on the memory a run may take: for the built-in planner, the analysis and the plan
+    /// validation, the growth of the process's resident memory during the run (plus estimates that
+    /// refuse early, e.g. an action schema with too many ground instances); for Fast Downward its
+    /// `--overall-memory-limit`.
     pub max_memory_bytes: Option<usize>,
     /// Set to `true` from another thread to stop the run as soon as possible.
     pub cancel: Option<Arc<AtomicBool>>,
 }
 
-/// The memory bound every front end uses by default (stored states and ground actions of the
-/// built-in planner; Fast Downward's `--overall-memory-limit`).
+/// The memory bound every front end uses by default (see [`Limits::max_memory_bytes`]).
 pub const DEFAULT_MEMORY_LIMIT: usize = 2 << 30;
 
 impl Limits {
@@ -81,8 +84,8 @@ pub enum Outcome {
     Unsolvable(String),
     /// The wall-clock limit stopped the run (which part, and the limit).
     TimeLimit(String),
-    /// The memory limit stopped the run (our estimate of stored states and actions, or Fast
-    /// Downward's own memory limit).
+    /// The memory limit stopped the run (the process's growth, an estimate made before an
+    /// allocation, or Fast Downward's own memory limit; the message says which).
     MemoryLimit(String),
     /// The cancel flag stopped the run.
     Cancelled,
@@ -254,62 +257,6 @@ impl PlanReport {
             ground_actions: 0,
             log: String::new(),
         }
-    }
-}
-
-/// Checks the wall-clock and cancel limits cheaply; shared by grounding and search.
-pub(crate) struct Guard<'a> {
-    limits: &'a Limits,
-    started: Instant,
-    ticks: u32,
-}
-
-impl<'a> Guard<'a> {
-    pub(crate) fn new(limits: &'a Limits, started: Instant) -> Guard<'a> {
-        Guard {
-            limits,
-            started,
-            ticks: 0,
-        }
-    }
-    /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
-    pub(crate) fn check(&mut self) -> Option<StopReason> {
-        self.ticks = self.ticks.wrapping_add(1);
-        if !self.ticks.is_multiple_of(64) {
-            return None;
-        }
-        self.check_now()
-    }
-    pub(crate) fn check_now(&self) -> Option<StopReason> {
-        if let Some(c) = &self.limits.cancel {
-            if c.load(Ordering::Relaxed) {
-                return Some(StopReason::Cancelled);
-            }
-        }
-        if let Some(t) = self.limits.timeout {
-            if self.started.elapsed() >= t {
-                return Some(StopReason::TimeLimit(format!(
-                    "time limit of {:.3} s reached",
-                    t.as_secs_f64()
-                )));
-            }
-        }
-        None
-    }
-    /// `Some(memory limit)` when `bytes` (an estimate of what is stored) exceed the bound.
-    pub(crate) fn memory(&self, bytes: usize) -> Option<StopReason> {
-        match self.limits.max_memory_bytes {
-            Some(m) if bytes > m => Some(StopReason::MemoryLimit(format!(
-                "memory limit of {m} bytes reached (about {bytes} bytes of states and actions stored)"
-            ))),
-            _ => None,
-        }
-    }
-    /// The time left of the wall-clock limit (`None`: no limit).
-    pub(crate) fn remaining(&self) -> Option<Duration> {
-        self.limits
-            .timeout
-            .map(|t| t.saturating_sub(self.started.elapsed()))
     }
 }
 

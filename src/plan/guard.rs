@@ -1,0 +1,201 @@
+//! The limits of one run as it goes: the wall clock, the cancel flag and the memory bound. Memory is
+//! checked two ways: the process's resident memory (`/proc/self/statm`, read at most once a
+//! millisecond) above what it held when the run started, which is the truth, and estimates of the
+//! bytes a phase stores, which stop a run before the allocation that would overshoot.
+
+use super::{Limits, StopReason};
+use std::cell::Cell;
+use std::sync::atomic::Ordering;
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+/// The resident memory is read at most this often (a read costs a few microseconds).
+const RSS_EVERY: Duration = Duration::from_millis(1);
+
+const MIB: usize = 1 << 20;
+
+/// The process's resident memory in bytes (`None` where `/proc/self/statm` cannot be read).
+pub fn resident_bytes() -> Option<usize> {
+    static PAGE: OnceLock<usize> = OnceLock::new();
+    let page = *PAGE.get_or_init(|| {
+        // SAFETY: sysconf has no preconditions; a negative answer means "unknown".
+        let p = unsafe { libc::sysconf(libc::_SC_PAGESIZE) };
+        usize::try_from(p).ok().filter(|&p| p > 0).unwrap_or(4096)
+    });
+    let text = std::fs::read_to_string("/proc/self/statm").ok()?;
+    let pages: usize = text.split_whitespace().nth(1)?.parse().ok()?;
+    Some(pages.saturating_mul(page))
+}
+
+/// Checks the limits cheaply; shared by grounding, search, validation and analysis.
+pub(crate) struct Guard<'a> {
+    limits: &'a Limits,
+    started: Instant,
+    ticks: u32,
+    /// Resident bytes when the run started: memory held by anything else in the process (another
+    /// job still unwinding, the TUI) is not charged to this run.
+    rss_base: Option<usize>,
+    /// When the resident memory was last read.
+    rss_read: Cell<Option<Instant>>,
+    /// Estimated bytes of structures an earlier phase built and a later one keeps (the grounding
+    /// during the search), added to every estimate given to [`Guard::memory`].
+    held: usize,
+}
+
+impl<'a> Guard<'a> {
+    pub(crate) fn new(limits: &'a Limits, started: Instant) -> Guard<'a> {
+        Guard {
+            limits,
+            started,
+            ticks: 0,
+            rss_base: limits.max_memory_bytes.and_then(|_| resident_bytes()),
+            rss_read: Cell::new(None),
+            held: 0,
+        }
+    }
+    /// The memory bound in bytes, if any.
+    pub(crate) fn memory_limit(&self) -> Option<usize> {
+        self.limits.max_memory_bytes
+    }
+    /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
+    pub(crate) fn check(&mut self) -> Option<StopReason> {
+        self.ticks = self.ticks.wrapping_add(1);
+        if !self.ticks.is_multiple_of(64) {
+            return None;
+        }
+        self.check_now()
+    }
+    /// Cancel, time and resident memory (the latter at most once a millisecond).
+    pub(crate) fn check_now(&self) -> Option<StopReason> {
+        if let Some(c) = &self.limits.cancel {
+            if c.load(Ordering::Relaxed) {
+                return Some(StopReason::Cancelled);
+            }
+        }
+        if let Some(t) = self.limits.timeout {
+            if self.started.elapsed() >= t {
+                return Some(StopReason::TimeLimit(format!(
+                    "time limit of {:.3} s reached",
+                    t.as_secs_f64()
+                )));
+            }
+        }
+        let due = self
+            .rss_read
+            .get()
+            .is_none_or(|at| at.elapsed() >= RSS_EVERY);
+        if due {
+            return self.check_resident();
+        }
+        None
+    }
+    /// Reads the resident memory now: `Some(memory limit)` when the process grew by more than the
+    /// bound since the run started. Called by [`Guard::check_now`] and after a large allocation.
+    pub(crate) fn check_resident(&self) -> Option<StopReason> {
+        let (Some(limit), Some(base)) = (self.limits.max_memory_bytes, self.rss_base) else {
+            return None;
+        };
+        self.rss_read.set(Some(Instant::now()));
+        let now = resident_bytes()?;
+        let grown = now.saturating_sub(base);
+        (grown > limit).then(|| {
+            StopReason::MemoryLimit(format!(
+                "memory limit of {} reached: the process's resident memory grew by {} during the run",
+                human(limit),
+                human(grown)
+            ))
+        })
+    }
+    /// `Some(memory limit)` when `bytes` (an estimate of what the current phase stores) plus what
+    /// earlier phases hold exceed the bound.
+    pub(crate) fn memory(&self, bytes: usize) -> Option<StopReason> {
+        let total = bytes.saturating_add(self.held);
+        match self.limits.max_memory_bytes {
+            Some(m) if total > m => Some(StopReason::MemoryLimit(format!(
+                "memory limit of {} reached (about {} of states and actions stored)",
+                human(m),
+                human(total)
+            ))),
+            _ => None,
+        }
+    }
+    /// Records that `bytes` (an estimate) stay allocated for the rest of the run.
+    pub(crate) fn hold(&mut self, bytes: usize) {
+        self.held = self.held.saturating_add(bytes);
+    }
+    /// The time left of the wall-clock limit (`None`: no limit).
+    pub(crate) fn remaining(&self) -> Option<Duration> {
+        self.limits
+            .timeout
+            .map(|t| t.saturating_sub(self.started.elapsed()))
+    }
+}
+
+/// Bytes for a message: `2048 MiB`, `312.5 KiB`, `17 bytes`.
+pub(crate) fn human(bytes: usize) -> String {
+    if bytes >= MIB {
+        format!("{} MiB", bytes / MIB)
+    } else if bytes >= 1024 {
+        format!("{:.1} KiB", bytes as f64 / 1024.0)
+    } else {
+        format!("{bytes} bytes")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn resident_memory_is_read() {
+        let r = resident_bytes().expect("/proc/self/statm on Linux");
+        assert!(r > 0);
+    }
+
+    #[test]
+    fn resident_growth_above_the_bound_stops_the_run() {
+        let limits = Limits {
+            max_memory_bytes: Some(32 * MIB),
+            ..Limits::default()
+        };
+        let guard = Guard::new(&limits, Instant::now());
+        assert_eq!(guard.check_resident(), None, "nothing allocated yet");
+        // 256 MiB, every page touched, so it is resident.
+        let big = vec![1u8; 256 * MIB];
+        let stop = guard.check_resident();
+        assert_eq!(big.iter().map(|&b| b as usize).sum::<usize>(), 256 * MIB);
+        match stop {
+            Some(StopReason::MemoryLimit(m)) => {
+                assert!(m.contains("32 MiB") && m.contains("resident"), "{m}")
+            }
+            other => panic!("expected a memory limit, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn memory_held_before_the_run_is_not_charged_to_it() {
+        let now = resident_bytes().expect("/proc/self/statm on Linux");
+        // A bound below what the process already holds: only growth counts.
+        let limits = Limits {
+            max_memory_bytes: Some(now / 2),
+            ..Limits::default()
+        };
+        let guard = Guard::new(&limits, Instant::now());
+        assert_eq!(guard.check_resident(), None);
+    }
+
+    #[test]
+    fn held_bytes_count_in_later_estimates() {
+        let limits = Limits {
+            max_memory_bytes: Some(1000),
+            ..Limits::default()
+        };
+        let mut guard = Guard::new(&limits, Instant::now());
+        assert_eq!(guard.memory(600), None);
+        guard.hold(600);
+        assert!(matches!(
+            guard.memory(600),
+            Some(StopReason::MemoryLimit(_))
+        ));
+    }
+}
