@@ -1,13 +1,13 @@
-//! The real Fast Downward planner as a subprocess: runs its driver on PDDL files in a temporary
-//! directory and its own process group (the whole group is killed on timeout or cancel), maps its
-//! documented exit codes to outcomes, reads the plan from `sas_plan`, and finds the action schemas
-//! its translator drops as unreachable (absent from the operators of `output.sas`).
+//! The real Fast Downward planner as a subprocess: runs its driver as the file says, on PDDL files in
+//! a temporary directory, with its own time and memory limits, under `subprocess`'s guard (nothing
+//! it starts outlives the run; only the tail of its output is kept); maps its documented exit codes
+//! to outcomes, reads the plan from `sas_plan`, and finds the action schemas its translator drops as
+//! unreachable (absent from the operators of `output.sas`).
 
-use super::{parse_plan, Limits, Outcome, PlanReport, StopReason};
+use super::{parse_plan, subprocess, Limits, Outcome, PlanReport, StopReason};
 use serde::Serialize;
-use std::os::unix::process::CommandExt;
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, ExitStatus, Stdio};
+use std::process::{Command, ExitStatus};
 use std::sync::atomic::Ordering;
 use std::time::{Duration, Instant};
 
@@ -59,11 +59,7 @@ pub fn run_alias(
             )))
         }
     };
-    let mut args: Vec<String> = Vec::new();
-    if let Some(m) = limits.max_memory_bytes {
-        args.push("--overall-memory-limit".into());
-        args.push(format!("{}M", (m / (1024 * 1024)).max(1)));
-    }
+    let mut args = limit_args(limits, started);
     args.extend(["--alias".into(), alias.to_string()]);
     args.push(domain.display().to_string());
     args.push(problem.display().to_string());
@@ -78,12 +74,19 @@ pub fn run_alias(
     report.outcome = match run.end {
         End::Limit(m) => m.into_outcome(),
         End::Exited(status) => match status.code() {
+            // 1 to 3 mean "a plan was found, then a limit" only with a plan file: without one, exit
+            // code 1 is what Python reports for an uncaught exception (a traceback on stderr).
             Some(code @ 0..=3) => match read_plan(dir.path()) {
                 Ok(p) => Outcome::Solved(p),
                 Err(e) if code == 0 => {
                     Outcome::Error(format!("Fast Downward reported success but {e}"))
                 }
-                Err(_) => limit_outcome(code),
+                Err(e) => Outcome::Error(format!(
+                    "Fast Downward exited with code {code} and {e}, so the driver failed (this is not \
+                     the documented \"{}\"); last error output: {}",
+                    exit_message(code),
+                    stderr_tail(&run)
+                )),
             },
             Some(code @ (10..=12)) => Outcome::Unsolvable(exit_message(code)),
             Some(code @ (20..=24)) => limit_outcome(code),
@@ -95,19 +98,37 @@ pub fn run_alias(
                 exit_message(code),
                 tail(&format!("{}\n{}", run.stdout, run.stderr), 8)
             )),
-            None => Outcome::Error(format!("Fast Downward was killed by a signal ({status})")),
+            None => Outcome::Error(format!(
+                "Fast Downward was killed by a signal ({status}); last error output: {}",
+                stderr_tail(&run)
+            )),
         },
     };
     report.seconds = started.elapsed().as_secs_f64();
     report
 }
 
-/// The limit outcome of an exit code that reports one: 1, 20 and 22 are memory; 2, 3, 21, 23 and 24
-/// (time and memory: the time limit is named first) are time.
+/// The limit outcome of an exit code that reports one (20 to 24): 20 and 22 are memory; 21, 23 and
+/// 24 (time and memory: the time limit is named first) are time.
 fn limit_outcome(code: i32) -> Outcome {
     match code {
-        1 | 20 | 22 => Outcome::MemoryLimit(exit_message(code)),
+        20 | 22 => Outcome::MemoryLimit(exit_message(code)),
         _ => Outcome::TimeLimit(exit_message(code)),
+    }
+}
+
+/// The last lines of the driver's error output (else of its output), or a note that there was none.
+fn stderr_tail(run: &Run) -> String {
+    let t = tail(&run.stderr, 12);
+    let t = if t.is_empty() {
+        tail(&run.stdout, 12)
+    } else {
+        t
+    };
+    if t.is_empty() {
+        "(none)".to_string()
+    } else {
+        t
     }
 }
 
@@ -174,13 +195,14 @@ pub fn unreachable_actions(
         .prefix("pddl-forge-fd-")
         .tempdir()
         .map_err(|e| format!("cannot create a temporary directory: {e}"))?;
-    let args = vec![
+    let mut args = limit_args(limits, started);
+    args.extend([
         "--translate".to_string(),
         domain.display().to_string(),
         problem.display().to_string(),
         "--translate-options".to_string(),
         "--keep-unimportant-variables".to_string(),
-    ];
+    ]);
     let run = execute(driver, &args, dir.path(), limits, started)?;
     let code = match run.end {
         End::Limit(m) => return Err(m.message()),
@@ -278,7 +300,52 @@ fn absolute(p: &Path) -> Result<PathBuf, String> {
     std::fs::canonicalize(p).map_err(|e| format!("cannot open {}: {e}", p.display()))
 }
 
-/// Runs the driver in `dir`, in its own process group; kills the group on timeout or cancel.
+/// How the driver is started: as the file says. An executable (with a shebang, or a binary) is
+/// executed; only a non-executable `.py` goes through `$PYTHON` (default `python3`).
+fn driver_command(driver: &Path) -> Result<Command, String> {
+    use std::os::unix::fs::PermissionsExt;
+    let meta = std::fs::metadata(driver)
+        .map_err(|e| format!("Fast Downward driver {}: {e}", driver.display()))?;
+    if !meta.is_file() {
+        return Err(format!(
+            "Fast Downward driver {} is not a file",
+            driver.display()
+        ));
+    }
+    if meta.permissions().mode() & 0o111 != 0 {
+        return Ok(Command::new(driver));
+    }
+    if driver.extension().is_some_and(|e| e == "py") {
+        let mut c = Command::new(std::env::var_os("PYTHON").unwrap_or_else(|| "python3".into()));
+        c.arg(driver);
+        return Ok(c);
+    }
+    Err(format!(
+        "Fast Downward driver {} is not executable and not a `.py` script (chmod +x it, or use the \
+         driver's `fast-downward.py`)",
+        driver.display()
+    ))
+}
+
+/// Why an executable could not be started, with its interpreter line when it has one.
+fn start_error(driver: &Path, e: &std::io::Error) -> String {
+    let shebang = std::fs::read(driver).ok().and_then(|b| {
+        let line = b.split(|&c| c == b'\n').next()?.to_vec();
+        let line = String::from_utf8_lossy(&line).trim().to_string();
+        line.starts_with("#!").then_some(line)
+    });
+    match shebang {
+        Some(line) if e.kind() == std::io::ErrorKind::NotFound => format!(
+            "cannot start Fast Downward ({}): its interpreter line `{line}` names a program that \
+             cannot be run ({e})",
+            driver.display()
+        ),
+        _ => format!("cannot start Fast Downward ({}): {e}", driver.display()),
+    }
+}
+
+/// Runs the driver in `dir`, in its own process group; the guard in `subprocess` kills the group
+/// and every process the driver started (also one that left the group) on every way out.
 fn execute(
     driver: &Path,
     args: &[String],
@@ -287,46 +354,24 @@ fn execute(
     started: Instant,
 ) -> Result<Run, String> {
     let driver = absolute(driver).map_err(|e| format!("Fast Downward driver: {e}"))?;
-    let out_path = dir.join("planner.stdout");
-    let err_path = dir.join("planner.stderr");
-    let stdout = std::fs::File::create(&out_path).map_err(|e| e.to_string())?;
-    let stderr = std::fs::File::create(&err_path).map_err(|e| e.to_string())?;
-    let mut cmd = if driver.extension().is_some_and(|e| e == "py") {
-        let mut c = Command::new(std::env::var_os("PYTHON").unwrap_or_else(|| "python3".into()));
-        c.arg(&driver);
-        c
-    } else {
-        Command::new(&driver)
-    };
-    cmd.args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .stdout(stdout)
-        .stderr(stderr)
-        .process_group(0);
-    let mut child = cmd
-        .spawn()
-        .map_err(|e| format!("cannot start Fast Downward ({}): {e}", driver.display()))?;
+    let mut cmd = driver_command(&driver)?;
+    cmd.args(args).current_dir(dir);
+    let mut child = subprocess::spawn(cmd).map_err(|e| start_error(&driver, &e))?;
     let end = loop {
         match child.try_wait() {
             Ok(Some(status)) => break End::Exited(status),
             Ok(None) => {}
-            Err(e) => {
-                kill_group(&mut child);
-                return Err(format!("cannot wait for Fast Downward: {e}"));
-            }
+            Err(e) => return Err(format!("cannot wait for Fast Downward: {e}")),
         }
         let cancelled = limits
             .cancel
             .as_ref()
             .is_some_and(|c| c.load(Ordering::Relaxed));
         if cancelled {
-            kill_group(&mut child);
             break End::Limit(StopReason::Cancelled);
         }
         if let Some(t) = limits.timeout {
             if started.elapsed() >= t {
-                kill_group(&mut child);
                 break End::Limit(StopReason::TimeLimit(format!(
                     "time limit of {:.3} s reached",
                     t.as_secs_f64()
@@ -335,31 +380,29 @@ fn execute(
         }
         std::thread::sleep(Duration::from_millis(10));
     };
-    let read = |p: &Path| {
-        std::fs::read(p)
-            .map(|b| String::from_utf8_lossy(&b).into_owned())
-            .unwrap_or_default()
-    };
+    let (stdout, stderr) = child.finish();
     Ok(Run {
         end,
-        stdout: read(&out_path),
-        stderr: read(&err_path),
+        stdout,
+        stderr,
     })
 }
 
-/// Kills the child's whole process group (the driver starts translator and search as children).
-fn kill_group(child: &mut Child) {
-    let pgid = child.id();
-    let killed = Command::new("kill")
-        .args(["-KILL", "--", &format!("-{pgid}")])
-        .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success());
-    if !killed {
-        let _ = child.kill();
+/// The driver's own limits: its `--overall-memory-limit`, and an `--overall-time-limit` of the time
+/// left (rounded up, plus a second) so that it stops by itself even if pddl-forge is killed.
+fn limit_args(limits: &Limits, started: Instant) -> Vec<String> {
+    let mut args = Vec::new();
+    if let Some(t) = limits.timeout {
+        let left = t.saturating_sub(started.elapsed());
+        let secs = left.as_secs() + 1 + u64::from(left.subsec_nanos() > 0);
+        args.push("--overall-time-limit".into());
+        args.push(format!("{secs}s"));
     }
-    let _ = child.wait();
+    if let Some(m) = limits.max_memory_bytes {
+        args.push("--overall-memory-limit".into());
+        args.push(format!("{}M", (m / (1024 * 1024)).max(1)));
+    }
+    args
 }
 
 /// The plan file: `sas_plan`, or the last of `sas_plan.1`, `sas_plan.2`, ... (anytime configurations).
@@ -431,8 +474,6 @@ mod tests {
     fn limit_exit_codes_are_typed() {
         use crate::plan::Status;
         for (code, status) in [
-            (1, Status::MemoryLimit),
-            (2, Status::TimeLimit),
             (20, Status::MemoryLimit),
             (21, Status::TimeLimit),
             (22, Status::MemoryLimit),
@@ -445,36 +486,19 @@ mod tests {
         }
     }
 
-    /// Live (non-zombie) processes of a process group, from /proc.
-    fn live_in_group(pgid: u32) -> usize {
-        let mut n = 0;
-        for e in std::fs::read_dir("/proc").unwrap().flatten() {
-            let Ok(stat) = std::fs::read_to_string(e.path().join("stat")) else {
-                continue;
-            };
-            let Some(close) = stat.rfind(')') else {
-                continue;
-            };
-            let f: Vec<&str> = stat[close + 1..].split_whitespace().collect();
-            if f.len() > 2 && f[2] == pgid.to_string() && f[0] != "Z" {
-                n += 1;
-            }
-        }
-        n
-    }
-
     #[test]
-    fn kill_group_kills_grandchildren() {
-        let mut child = Command::new("sh")
-            .args(["-c", "sleep 30 & sleep 30 & wait"])
-            .process_group(0)
-            .spawn()
-            .unwrap();
-        let pgid = child.id();
-        std::thread::sleep(Duration::from_millis(200));
-        assert!(live_in_group(pgid) >= 3, "shell and two sleeps");
-        kill_group(&mut child);
-        std::thread::sleep(Duration::from_millis(200));
-        assert_eq!(live_in_group(pgid), 0);
+    fn the_driver_gets_its_own_time_and_memory_limits() {
+        let limits = Limits::standard(Duration::from_millis(2500));
+        let args = limit_args(&limits, Instant::now());
+        assert_eq!(
+            args,
+            [
+                "--overall-time-limit",
+                "4s",
+                "--overall-memory-limit",
+                "2048M"
+            ]
+        );
+        assert!(limit_args(&Limits::default(), Instant::now()).is_empty());
     }
 }

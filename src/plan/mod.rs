@@ -23,6 +23,7 @@ mod plan_text;
 mod search;
 mod step4;
 mod store;
+mod subprocess;
 mod task;
 pub mod validate;
 
