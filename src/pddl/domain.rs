@@ -7,6 +7,7 @@ use super::forms::{
 };
 use super::sexpr::{Pos, Sexp};
 use crate::model::{Action, Model, ObjectDecl, Param, PredicateDecl, TypeDecl, OBJECT};
+use std::collections::HashMap;
 
 /// Reads the `(define (domain NAME) ...)` form.
 pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> {
@@ -131,6 +132,11 @@ pub fn requirements(ctx: &Ctx, s: &mut Items) -> Result<(), PddlError> {
 
 fn types(ctx: &mut Ctx, s: &mut Items, out: &mut Vec<TypeDecl>) -> Result<(), PddlError> {
     let list = typed_list(ctx, s, ListKind::Names)?;
+    // Indices into `out` by name: linear in the number of types (100,000 in well under a second).
+    let mut by_name: HashMap<String, Vec<usize>> = HashMap::new();
+    for (i, t) in out.iter().enumerate() {
+        by_name.entry(t.name.clone()).or_default().push(i);
+    }
     for t in &list {
         let parent = t.types.first().map(|p| model_type(p));
         let parent = parent.filter(|p| p != OBJECT);
@@ -149,9 +155,12 @@ fn types(ctx: &mut Ctx, s: &mut Items, out: &mut Vec<TypeDecl>) -> Result<(), Pd
             continue;
         }
         let name = model_type(&t.name);
-        let same: Vec<usize> = (0..out.len()).filter(|&i| out[i].name == name).collect();
+        let same = by_name.get(&name).cloned().unwrap_or_default();
         match same.as_slice() {
-            [] => out.push(TypeDecl { name, parent }),
+            [] => {
+                by_name.entry(name.clone()).or_default().push(out.len());
+                out.push(TypeDecl { name, parent });
+            }
             [i, ..] => {
                 let prev = out[*i].parent.clone();
                 if prev == parent || parent.is_none() {
@@ -176,20 +185,24 @@ fn types(ctx: &mut Ctx, s: &mut Items, out: &mut Vec<TypeDecl>) -> Result<(), Pd
                         t.pos,
                         format!("type `{}` is declared again with another parent", t.name),
                     );
+                    by_name.entry(name.clone()).or_default().push(out.len());
                     out.push(TypeDecl { name, parent });
                 }
             }
         }
     }
     // Parents used but never declared: PDDL declares them implicitly under `object`.
+    let mut first_use: HashMap<String, Pos> = HashMap::new();
+    for t in &list {
+        if let Some(x) = t.types.first() {
+            first_use.entry(model_type(x)).or_insert(t.pos);
+        }
+    }
     let mut k = 0;
     while k < out.len() {
         if let Some(p) = out[k].parent.clone() {
-            if !out.iter().any(|t| t.name == p) {
-                let pos = list
-                    .iter()
-                    .find(|t| t.types.first().is_some_and(|x| model_type(x) == p))
-                    .map_or(Pos::default(), |t| t.pos);
+            if !by_name.contains_key(&p) {
+                let pos = first_use.get(&p).copied().unwrap_or_default();
                 ctx.warn(
                     pos,
                     format!(
@@ -197,6 +210,7 @@ fn types(ctx: &mut Ctx, s: &mut Items, out: &mut Vec<TypeDecl>) -> Result<(), Pd
                         p.to_lowercase()
                     ),
                 );
+                by_name.entry(p.clone()).or_default().push(out.len());
                 out.push(TypeDecl {
                     name: p,
                     parent: None,

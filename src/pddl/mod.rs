@@ -23,6 +23,7 @@ pub use error::{Location, PddlError, Warning};
 use crate::model::{Literal, Model};
 use forms::Ctx;
 use sexpr::Sexp;
+use std::collections::HashSet;
 
 /// One PDDL text and the file name used in messages.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -115,28 +116,30 @@ fn single_define(ctx: &Ctx, text: &str) -> Result<Sexp, PddlError> {
 /// Names the domain's actions use as constants without declaring them (tyreworld's `wrench`, `jack`,
 /// `pump`): when the problem declares them as objects, they move to the domain's constants.
 fn promote_constants(ctx: &mut Ctx, m: &mut Model, object_pos: &[sexpr::Pos]) {
-    let mut used: Vec<&str> = Vec::new();
+    // Sets, not scans: linear in the objects, constants and arguments.
+    let constants: HashSet<&str> = m.constants.iter().map(|c| c.name.as_str()).collect();
+    let mut used: HashSet<&str> = HashSet::new();
     for a in &m.actions {
+        let params: HashSet<&str> = a.params.iter().map(|p| p.name.as_str()).collect();
         let lits = a.preconditions.iter().chain(&a.effects);
         for arg in lits.flat_map(|l: &Literal| &l.args) {
-            let is_param = a.params.iter().any(|p| &p.name == arg);
-            let is_const = m.constants.iter().any(|c| &c.name == arg);
-            if !is_param && !is_const && !used.contains(&arg.as_str()) {
-                used.push(arg);
+            if !params.contains(arg.as_str()) && !constants.contains(arg.as_str()) {
+                used.insert(arg);
             }
         }
     }
     if used.is_empty() {
         return;
     }
-    let used: Vec<String> = used.into_iter().map(str::to_string).collect();
+    let used: HashSet<String> = used.into_iter().map(str::to_string).collect();
+    let mut constants: HashSet<String> = m.constants.iter().map(|c| c.name.clone()).collect();
     let mut kept = Vec::new();
     for (i, o) in std::mem::take(&mut m.problem.objects)
         .into_iter()
         .enumerate()
     {
-        let already = m.constants.iter().any(|c| c.name == o.name);
-        if used.contains(&o.name) && !already {
+        if used.contains(&o.name) && !constants.contains(&o.name) {
+            constants.insert(o.name.clone());
             let pos = object_pos.get(i).copied().unwrap_or_default();
             ctx.warn(
                 pos,
