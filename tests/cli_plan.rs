@@ -171,7 +171,7 @@ fn analyze_reports_unreachable_and_unused_actions() {
 
 #[test]
 fn analyze_and_plan_print_the_typed_limit_word() {
-    // One action with five parameters over 24 objects (8e6 instances: under the memory bound, so
+    // One action with five parameters over 20 objects (3.2e6 instances: under the memory bound, so
     // not refused before grounding): the grounding cannot finish in half a second.
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().join("domain.pddl");
@@ -183,7 +183,7 @@ fn analyze_and_plan_print_the_typed_limit_word() {
   (:action six :parameters (?a ?b ?c ?d ?e - thing) :precondition (ready) :effect (done ?a)))",
     )
     .unwrap();
-    let objects: Vec<String> = (1..=24).map(|i| format!("o{i}")).collect();
+    let objects: Vec<String> = (1..=20).map(|i| format!("o{i}")).collect();
     std::fs::write(
         &p,
         format!(

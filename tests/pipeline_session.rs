@@ -416,8 +416,8 @@ async fn step_4_is_one_cancellable_job() {
     .unwrap();
     let mut s = Session::spawn(e);
     s.accept_until_idle().await;
-    // A model whose grounding takes long (6e6 instances, under the memory bound): one action over
-    // five of 23 balls.
+    // A model whose grounding takes long (3.2e6 instances, under the memory bound): one action over
+    // five of 20 balls.
     let mut heavy: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
     heavy["predicates"]
         .as_array_mut()
@@ -433,7 +433,7 @@ async fn step_4_is_one_cancellable_job() {
             "effects": ["linked(a, b, c, d, e)"]
         }));
     let objects = heavy["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..20 {
+    for i in 0..17 {
         objects.push(format!("extra{i}: BALL").into());
     }
     s.send(Command::Edit(heavy.to_string()));

@@ -573,7 +573,7 @@ fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     );
 }
 
-/// The clean gripper model with one more action over five balls and 20 more balls (23 in all; 6e6
+/// The clean gripper model with one more action over five balls and 17 more balls (20 in all; 3.2e6
 /// instances, under the memory bound): a grounding that takes long.
 fn heavy_model() -> String {
     let mut m: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
@@ -591,7 +591,7 @@ fn heavy_model() -> String {
             "effects": ["linked(a, b, c, d, e)"]
         }));
     let objects = m["problem"]["objects"].as_array_mut().unwrap();
-    for i in 0..20 {
+    for i in 0..17 {
         objects.push(format!("extra{i}: BALL").into());
     }
     m.to_string()

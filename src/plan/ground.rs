@@ -258,7 +258,7 @@ impl<'a> Joiner<'a> {
                 }
             }
         }
-        self.bytes += 48 + 4 * binding.len();
+        self.bytes += instance_bytes(a);
         self.bindings.push((ai as u32, binding.into()));
     }
 }
@@ -359,18 +359,20 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
     }
     let bytes = j.bytes;
     let g = build_task(task, j);
-    // The search task roughly doubles what the joiner stored; it is kept for the whole run.
-    guard.hold(2 * bytes);
+    // Each binding was charged for its ground action too; all of it is kept for the whole run.
+    guard.hold(bytes);
     if let Some(stop) = guard.check_resident().or_else(|| guard.memory(0)) {
         return Err(stop);
     }
     Ok(g)
 }
 
-/// Estimated bytes of one ground action: its binding and its four lists of state variables.
-fn instance_bytes(a: &LAction) -> f64 {
+/// Estimated bytes of one ground action over its lifetime, allocator overhead included: its binding
+/// (boxed, in the joiner and the grounding), its four lists of state variables (four small heap
+/// blocks) and their copies in the search's flat tables. Measured: `scripts/peak-rss.sh`.
+fn instance_bytes(a: &LAction) -> usize {
     let atoms = a.pre.len() + a.neg.len() + a.add.len() + a.del.len();
-    (48 + 4 * a.candidates.len() + 4 * 24 + 4 * atoms) as f64
+    64 + 4 * a.candidates.len() + 4 * (24 + 32) + 12 * atoms
 }
 
 /// An upper bound on the ground instances of each action schema, before grounding: the product of
@@ -465,16 +467,16 @@ fn refuse_oversized(task: &Task, limit: usize) -> Option<StopReason> {
         .actions
         .iter()
         .zip(bounds)
-        .find(|(a, n)| n * instance_bytes(a) > limit as f64)?;
+        .find(|(a, n)| n * instance_bytes(a) as f64 > limit as f64)?;
     let counts: Vec<String> = a.candidates.iter().map(|c| c.len().to_string()).collect();
     Some(StopReason::MemoryLimit(format!(
         "action '{}' would have about {n:.1e} ground instances ({} parameters over {} objects, after \
-         static preconditions), about {} at {:.0} bytes each: more than the memory limit of {}; \
+         static preconditions), about {} at {} bytes each: more than the memory limit of {}; \
          give its parameters narrower types or fewer objects",
         a.name,
         a.candidates.len(),
         counts.join(" x "),
-        super::guard::human((n * instance_bytes(a)).min(usize::MAX as f64) as usize),
+        super::guard::human((n * instance_bytes(a) as f64).min(usize::MAX as f64) as usize),
         instance_bytes(a),
         super::guard::human(limit),
     )))

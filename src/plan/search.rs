@@ -126,6 +126,10 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     goal.sort_unstable();
     goal.dedup();
     let ops = Ops::new(g);
+    if let Some(stop) = guard.check_resident() {
+        report.outcome = stop.into_outcome();
+        return report;
+    }
     if is_goal(&init) {
         let mut store = StateStore::new(words, None);
         if let Some(root) = store.insert(&init, NONE, NONE) {
