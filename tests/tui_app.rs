@@ -265,13 +265,15 @@ fn the_step_1_plan_is_reviewed_and_edited_as_text() {
 
 #[test]
 fn shift_r_rolls_back_to_the_viewed_iteration_while_a_review_waits() {
+    // Proposals 0 and 1 accepted, 2 waiting: `[` steps back from the current model (1) to 0.
     let ev = gripper_events();
-    let p1 = nth(ev, 1, is_model_proposed);
+    let p2 = nth(ev, 2, is_model_proposed);
     let mut a = app_reviewing_step2();
     a.update(key('a'));
-    feed(&mut a, &ev[nth(ev, 0, is_model_proposed) + 1..=p1]);
+    feed(&mut a, &ev[nth(ev, 0, is_model_proposed) + 1..=p2]);
     a.update(Msg::Engine(Progress::ReviewRequested));
     a.update(code(KeyCode::Esc));
+    assert_eq!(a.current().unwrap().at, 1);
     a.update(key('['));
     assert_eq!(a.view_iter, Some(0));
     assert_eq!(
@@ -1275,4 +1277,28 @@ fn ctrl_keys_do_not_type_into_the_export_directory() {
         None => assert!(a.quit, "Ctrl-C closed the dialog without quitting"),
         other => panic!("{other:?}"),
     }
+}
+
+#[test]
+fn brackets_step_from_the_current_model_after_a_roll_back() {
+    let mut a = app_after_run();
+    assert_eq!(a.run.timeline.len(), 3);
+    feed(
+        &mut a,
+        &[pddl_forge::pipeline::Event::RolledBack {
+            to: 1,
+            by: "human".into(),
+        }],
+    );
+    assert_eq!(a.current().unwrap().at, 1);
+    a.update(key('['));
+    assert_eq!(a.view_iter, Some(0), "one before the current model");
+    a.update(key(']'));
+    assert_eq!(a.view_iter, None, "back on the current model");
+    a.update(key(']'));
+    assert_eq!(a.view_iter, Some(2), "the later proposal, viewed");
+    a.update(key(']'));
+    assert_eq!(a.view_iter, Some(2), "stops at the last");
+    a.update(key('L'));
+    assert_eq!(a.view_iter, None);
 }

@@ -232,7 +232,7 @@ pub static BINDINGS: &[Binding] = &[
         S,
         A::IterLatest,
         "L",
-        "back to the latest iteration",
+        "back to the current model",
     ),
     b(
         C::Global,

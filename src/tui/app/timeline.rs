@@ -13,12 +13,19 @@ impl App {
             self.warn("no iterations yet");
             return;
         }
-        let cur = self.view_iter.unwrap_or(n - 1);
-        self.view_iter = match a {
-            Action::IterPrev => Some(cur.saturating_sub(1)),
-            Action::IterNext if cur + 1 >= n - 1 => None,
-            Action::IterNext => Some(cur + 1),
-            _ => None,
+        // Stepping starts from what is shown: the viewed iteration, else the current model (after
+        // a roll back that is not the latest proposal). `None` means "the current model".
+        let here = self.current().map(|c| c.at);
+        let cur = self.view_iter.or(here).unwrap_or(n - 1);
+        let next = match a {
+            Action::IterPrev => cur.saturating_sub(1),
+            Action::IterNext => (cur + 1).min(n - 1),
+            _ => here.unwrap_or(n - 1),
+        };
+        self.view_iter = if Some(next) == here || (here.is_none() && next == n - 1) {
+            None
+        } else {
+            Some(next)
         };
         self.diag_sel = 0;
         self.highlight_line = None;
