@@ -20,6 +20,7 @@ pub(super) struct Job {
     fingerprint: String,
     at: usize,
     planner: String,
+    started: std::time::Instant,
 }
 
 pub(super) type JobResult = (u64, Result<PlanSummary, JoinError>);
@@ -124,6 +125,7 @@ impl Engine {
             fingerprint: cur.fingerprint,
             at: cur.at,
             planner: planner_label(&planner).to_string(),
+            started: std::time::Instant::now(),
         });
         Ok(())
     }
@@ -133,7 +135,8 @@ impl Engine {
         let Some(job) = self.job.take() else {
             return Ok(false);
         };
-        let summary = stopped(&job.planner, &job.fingerprint, Some(job.at), why);
+        let mut summary = stopped(&job.planner, &job.fingerprint, Some(job.at), why);
+        summary.seconds = job.started.elapsed().as_secs_f64();
         let id = job.id;
         job.cancel();
         self.record(Event::Planned {
