@@ -54,6 +54,19 @@ pub fn open_no_follow(path: &Path, options: &mut OpenOptions) -> io::Result<File
     }
 }
 
+/// Creates the directory `dir` (and its parents) for session files, refusing when `dir` itself is a
+/// symbolic link: files written inside it would otherwise land wherever the link points.
+pub fn create_dir_no_follow(dir: &Path) -> io::Result<()> {
+    if is_symlink(dir) {
+        return Err(link_refused());
+    }
+    std::fs::create_dir_all(dir)?;
+    if is_symlink(dir) {
+        return Err(link_refused());
+    }
+    Ok(())
+}
+
 fn link_refused() -> io::Error {
     io::Error::new(
         io::ErrorKind::InvalidInput,

@@ -4,7 +4,8 @@
 //!
 //! Each replacement is one printable, one-column character, so a sanitized string keeps its width:
 //! C0 controls become the Unicode control pictures (ESC → `␛`, BEL → `␇`), DEL becomes `␡`, and the
-//! C1 controls (U+0080–U+009F, which some terminals act on like `ESC [`) become `�`. The CLI passes
+//! C1 controls (U+0080–U+009F, which some terminals act on like `ESC [`) and the bidirectional
+//! overrides and isolates (U+202A–U+202E, U+2066–U+2069) become `�`. The CLI passes
 //! every human-readable line through [`sanitize`]; the TUI passes every drawn cell through
 //! [`visible`]; JSON output goes through [`escape_json`].
 
@@ -17,6 +18,9 @@ pub fn visible(c: char) -> Option<char> {
         '\u{0}'..='\u{1f}' => char::from_u32(0x2400 + c as u32),
         '\u{7f}' => Some('\u{2421}'),
         '\u{80}'..='\u{9f}' => Some('\u{fffd}'),
+        // Bidirectional embeddings, overrides and isolates reorder what a terminal shows (text that
+        // reads differently from what it is, as in "Trojan source"): shown as `�` too.
+        '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => Some('\u{fffd}'),
         _ => None,
     }
 }
@@ -61,7 +65,9 @@ pub fn escape_json(json: &str) -> Cow<'_, str> {
     let mut out = String::with_capacity(json.len() + 16);
     for c in json.chars() {
         match c {
-            '\u{7f}'..='\u{9f}' => out.push_str(&format!("\\u{:04x}", c as u32)),
+            '\u{7f}'..='\u{9f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => {
+                out.push_str(&format!("\\u{:04x}", c as u32))
+            }
             _ => out.push(c),
         }
     }
@@ -145,5 +151,21 @@ mod tests {
         assert_eq!(first_control("ab\u{1b}c"), Some((2, '\u{1b}')));
         assert_eq!(first_control("abc"), None);
         assert_eq!(describe_control('\u{1b}'), "U+001B (ESC)");
+    }
+
+    #[test]
+    fn bidirectional_overrides_are_replaced_and_refused() {
+        let trojan = "access\u{202e}nimda\u{2066}x\u{2069}";
+        let clean = sanitize(trojan);
+        assert!(
+            !clean.contains('\u{202e}') && !clean.contains('\u{2066}'),
+            "{clean}"
+        );
+        assert_eq!(clean.chars().count(), trojan.chars().count());
+        assert_eq!(first_control(trojan), Some((6, '\u{202e}')));
+        let json = serde_json::to_string(trojan).unwrap();
+        let safe = escape_json(&json);
+        assert!(safe.contains("\\u202e"), "{safe}");
+        assert_eq!(serde_json::from_str::<String>(&safe).unwrap(), trojan);
     }
 }

@@ -392,6 +392,30 @@ fn step_4_does_not_write_the_fast_downward_files_through_a_link() {
 }
 
 #[test]
+fn step_4_does_not_write_into_a_linked_fast_downward_directory() {
+    let root = tempfile::tempdir().unwrap();
+    let elsewhere = root.path().join("elsewhere");
+    fs::create_dir(&elsewhere).unwrap();
+    let session = root.path().join("session");
+    fs::create_dir(&session).unwrap();
+    symlink(&elsewhere, session.join("fd")).unwrap();
+    let text = include_str!("fixtures/models/gripper.json");
+    let model = pddl_forge::model::read_model(text).model.unwrap();
+    let planner = pddl_forge::plan::Planner::FastDownward(root.path().join("no-driver.py"));
+    let limits = pddl_forge::plan::Limits::with_timeout(std::time::Duration::from_secs(30));
+    let r = pddl_forge::plan::step4(&model, &planner, &limits, &session);
+    match &r.outcome {
+        pddl_forge::plan::Outcome::Error(m) => assert!(m.contains("a symbolic link"), "{m}"),
+        o => panic!("expected a refusal, got {o:?}"),
+    }
+    assert_eq!(
+        fs::read_dir(&elsewhere).unwrap().count(),
+        0,
+        "nothing written there"
+    );
+}
+
+#[test]
 fn a_start_in_a_directory_removes_temporaries_an_interrupted_save_left() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("session");

@@ -228,7 +228,7 @@ fn with_fast_downward(
     let work = work_dir.join("fd");
     let d = work.join("domain.pddl");
     let p = work.join("problem.pddl");
-    let written = std::fs::create_dir_all(&work)
+    let written = crate::atomic::create_dir_no_follow(&work)
         .and_then(|_| {
             crate::atomic::write_no_follow(&d, crate::pddl::compile_domain(model).as_bytes())
         })
