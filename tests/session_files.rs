@@ -416,6 +416,22 @@ fn step_4_does_not_write_into_a_linked_fast_downward_directory() {
 }
 
 #[test]
+fn a_journal_without_one_complete_event_is_no_session() {
+    // A start killed before its first event was synced leaves an empty journal, or a torn first
+    // line: a new start may begin there; a journal with one complete event is a session.
+    for left in ["", "{\"event\":\"run_st"] {
+        let root = tempfile::tempdir().unwrap();
+        let dir = root.path().join("session");
+        fs::create_dir(&dir).unwrap();
+        fs::write(dir.join("journal.jsonl"), left).unwrap();
+        let e = start(&dir).expect("a start over a journal with no event");
+        drop(e);
+        assert_eq!(run_started_lines(&dir), 1, "{left:?}");
+        assert!(start(&dir).is_err(), "now it holds a session");
+    }
+}
+
+#[test]
 fn a_start_in_a_directory_removes_temporaries_an_interrupted_save_left() {
     let root = tempfile::tempdir().unwrap();
     let dir = root.path().join("session");

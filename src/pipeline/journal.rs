@@ -72,6 +72,21 @@ pub struct Locked<T> {
     complete: u64,
 }
 
+/// True when the journal at `path` is a regular file without one complete line (empty, or only a
+/// torn first line): what a start killed before its first synced event leaves.
+fn holds_no_event(path: &Path) -> bool {
+    let Ok(meta) = std::fs::symlink_metadata(path) else {
+        return false;
+    };
+    if !meta.file_type().is_file() {
+        return false;
+    }
+    match std::fs::read(path) {
+        Ok(bytes) => !bytes.contains(&b'\n'),
+        Err(_) => false,
+    }
+}
+
 impl Journal {
     /// Starts the journal of a new session in `dir` (created if needed): takes the lock, then refuses
     /// when a journal is there already ([`JournalError::Exists`], nothing written); otherwise creates
@@ -86,6 +101,14 @@ impl Journal {
             OpenOptions::new().create_new(true).append(true).read(true),
         ) {
             Ok(f) => f,
+            // A journal with no complete line is no session: a start killed before its first
+            // event was synced. Under the lock it is safe to start over in it.
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && holds_no_event(&path) => {
+                let f = open_no_follow(&path, OpenOptions::new().append(true).read(true))
+                    .map_err(io_err(&path))?;
+                f.set_len(0).map_err(io_err(&path))?;
+                f
+            }
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => {
                 return Err(JournalError::Exists(dir.to_path_buf()))
             }
