@@ -608,3 +608,24 @@ async fn continue_reopens_a_finished_run_for_more_iterations() {
     assert!(ev.iter().any(|e| matches!(e, Event::Continued { .. })));
     assert_eq!(Engine::recorded(&dir).unwrap(), live);
 }
+
+#[tokio::test]
+async fn step_4_job_ids_stay_unique_across_a_resume() {
+    let session = tempfile::tempdir().unwrap();
+    let s = finished_tyreworld(session.path()).await;
+    let (dir, _) = s.close().await;
+    let e = Engine::resume(&dir, demo_scenario("tyreworld"), opts()).unwrap();
+    let mut s = Session::spawn(e);
+    s.send(Command::Plan(Planner::Builtin));
+    s.planned().await;
+    s.close().await;
+    let ids: Vec<u64> = util::journal_events(&dir)
+        .iter()
+        .filter_map(|e| match e {
+            Event::Step4Started { job, .. } => Some(*job),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(ids.len(), 2, "{ids:?}");
+    assert!(ids[1] > ids[0], "{ids:?}");
+}

@@ -168,6 +168,8 @@ pub struct RunState {
     pub step4: Option<PlanSummary>,
     /// A step-4 job started and not finished (after a resume: one the stopped process left running).
     pub step4_running: Option<Step4Run>,
+    /// The highest step-4 job id journaled (a new job gets a higher one, also after a resume).
+    pub last_step4_job: u64,
     pub exports: Vec<ExportRecord>,
     /// The provider's API root the run was made with (none for the demo).
     pub base_url: Option<String>,
@@ -413,6 +415,7 @@ impl RunState {
                 fingerprint,
                 ..
             } => {
+                self.last_step4_job = self.last_step4_job.max(*job);
                 self.step4_running = Some(Step4Run {
                     job: *job,
                     planner: planner.clone(),

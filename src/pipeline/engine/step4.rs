@@ -90,9 +90,7 @@ impl Engine {
             return Ok(());
         }
         self.cancel_step4("cancelled: step 4 was started again")?;
-        let id = self
-            .next_job
-            .max(self.state.step4_running.as_ref().map_or(0, |r| r.job) + 1);
+        let id = self.next_job.max(self.state.last_step4_job + 1);
         self.next_job = id + 1;
         let limits_base = Limits::standard(self.opts.plan_timeout);
         self.record(Event::Step4Started {
