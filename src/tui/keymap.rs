@@ -354,7 +354,7 @@ pub static BINDINGS: &[Binding] = &[
         S,
         A::ApplyRepairs,
         "F",
-        "apply the deterministic repairs",
+        "propose the deterministic repairs (reviewed)",
     ),
     b(
         C::Step4,
