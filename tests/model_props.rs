@@ -9,7 +9,13 @@ use pddl_forge::model::{
 use proptest::prelude::*;
 
 fn ident() -> impl Strategy<Value = String> {
-    "[a-z][a-z0-9_-]{0,8}".prop_filter("not the keyword not", |s| s != "not")
+    // The formula keywords are reserved: `and(p, q)` is a conjunction, not a predicate named `and`.
+    "[a-z][a-z0-9_-]{0,8}".prop_filter("not a formula keyword", |s| {
+        !matches!(
+            s.as_str(),
+            "not" | "and" | "or" | "imply" | "exists" | "forall" | "when"
+        )
+    })
 }
 fn type_name() -> impl Strategy<Value = String> {
     "[A-Z][A-Z0-9_]{0,6}"

@@ -428,7 +428,10 @@ fn duplicates(m: &mut Model, edits: &mut Vec<Edit>) {
         let kept = first.entry(a.name.as_str()).or_default();
         let same = |k: &usize| {
             let b = &m.actions[*k];
-            b.params == a.params && b.preconditions == a.preconditions && b.effects == a.effects
+            b.params == a.params
+                && b.preconditions == a.preconditions
+                && b.effects == a.effects
+                && m.adl.action(*k) == m.adl.action(i)
         };
         if let Some(&orig) = kept.iter().find(|k| same(k)) {
             drop_action[i] = true;
@@ -452,6 +455,10 @@ fn duplicates(m: &mut Model, edits: &mut Vec<Edit>) {
     }
     let mut it = drop_pred.into_iter();
     m.predicates.retain(|_| !it.next().unwrap_or(false));
+    // Beyond-STRIPS parts are kept by action index: drop from the back so indices stay valid.
+    for (i, _) in drop_action.iter().enumerate().rev().filter(|(_, d)| **d) {
+        m.adl.remove_action(i);
+    }
     let mut it = drop_action.into_iter();
     m.actions.retain(|_| !it.next().unwrap_or(false));
 }

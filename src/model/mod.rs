@@ -6,11 +6,14 @@
 
 pub mod diff;
 pub mod extract;
+pub mod formula;
+mod formula_syntax;
 pub mod read;
 pub mod source_map;
 pub mod syntax;
 pub mod write;
 
+pub use formula::{Adl, Formula};
 pub use read::{read_model, read_model_value, ReadOutcome};
 pub use source_map::SourceMap;
 pub use write::{to_json_string, to_json_value};
@@ -32,6 +35,9 @@ pub struct Model {
     pub predicates: Vec<PredicateDecl>,
     pub actions: Vec<Action>,
     pub problem: Problem,
+    /// Everything beyond STRIPS (formulas, conditional effects, derived predicates, action costs);
+    /// empty for a STRIPS model.
+    pub adl: Adl,
     /// Where model list positions come from in the source JSON (only differs from identity when the
     /// reader skipped unreadable entries). Not part of the model's meaning: ignored by `PartialEq`.
     pub source_map: SourceMap,
@@ -171,6 +177,15 @@ impl Model {
     /// JSON pointer of action `i`'s field, e.g. `action_pointer(1, "signature")`.
     pub fn action_pointer(&self, action: usize, field: &str) -> String {
         format!("{}/{field}", self.pointer("/actions", action))
+    }
+    /// JSON pointer of formula entry `j` (in `Model::adl`) of the list at `list`, which holds
+    /// `literals` plain literals.
+    pub fn adl_pointer(&self, list: &str, literals: usize, j: usize) -> String {
+        format!("{list}/{}", self.source_map.original_adl(list, literals, j))
+    }
+    /// Whether the model uses anything beyond STRIPS.
+    pub fn is_strips(&self) -> bool {
+        self.adl.is_empty()
     }
     /// JSON pointer of literal `j` in action `i`'s `field` (`preconditions` or `effects`).
     pub fn literal_pointer(&self, action: usize, field: &str, j: usize) -> String {

@@ -2,6 +2,8 @@
 //! JSON pointer (and column inside the string, or line and column in the text) instead of failing.
 
 use super::extract::extract_json;
+use super::formula::{ActionAdl, Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
+use super::formula_syntax as fsyntax;
 use super::syntax::{self, SyntaxError};
 use super::{Action, Literal, Model, ObjectDecl, Problem};
 use crate::diagnostic::{Code, Diagnostic};
@@ -104,9 +106,57 @@ pub const TOP_KEYS: &[&str] = &[
     "predicates",
     "actions",
     "problem",
+    "functions",
+    "derived",
 ];
-pub const ACTION_KEYS: &[&str] = &["signature", "description", "preconditions", "effects"];
-pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal"];
+pub const ACTION_KEYS: &[&str] = &[
+    "signature",
+    "description",
+    "preconditions",
+    "effects",
+    "cost",
+];
+pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
+pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
+
+/// A list entry: a plain literal, or something beyond STRIPS.
+enum Entry<A, B> {
+    Plain(A),
+    Adl(B),
+}
+
+fn precondition_entry(s: &str) -> Result<Entry<Literal, Formula>, SyntaxError> {
+    Ok(match fsyntax::parse_formula(s)? {
+        Formula::Lit(l) => Entry::Plain(l),
+        f => Entry::Adl(f),
+    })
+}
+
+fn effect_entry(s: &str) -> Result<Entry<Literal, Effect>, SyntaxError> {
+    Ok(match fsyntax::parse_effect(s)? {
+        Effect::Lit(l) => Entry::Plain(l),
+        e => Entry::Adl(e),
+    })
+}
+
+/// An initial fact or a numeric value; the error reported is the one that read further.
+fn init_entry(s: &str) -> Result<Entry<Literal, NumericFact>, SyntaxError> {
+    match syntax::parse_literal(s) {
+        Ok(l) => Ok(Entry::Plain(l)),
+        Err(e) => match fsyntax::parse_numeric_fact(s) {
+            Ok(f) => Ok(Entry::Adl(f)),
+            Err(n) if n.column > e.column => Err(n),
+            Err(_) => Err(e),
+        },
+    }
+}
+
+fn function_decl(s: &str) -> Result<FunctionDecl, SyntaxError> {
+    syntax::parse_signature(s).map(|sig| FunctionDecl {
+        name: sig.name,
+        params: sig.params,
+    })
+}
 
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
@@ -148,6 +198,15 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         syntax::parse_predicate_decl,
         "a predicate such as \"at(ball: BALL, room: ROOM)\"",
     );
+    r.model.adl.functions = r.list(
+        obj,
+        "",
+        "functions",
+        false,
+        function_decl,
+        "a numeric function such as \"road_length(from: LOCATION, to: LOCATION)\"",
+    );
+    r.derived(obj);
     r.actions(obj);
     r.problem(obj);
     ReadOutcome {
@@ -278,10 +337,32 @@ impl Reader {
         parse: fn(&str) -> Result<T, SyntaxError>,
         what: &str,
     ) -> Vec<T> {
+        self.split_list(
+            obj,
+            path,
+            key,
+            required,
+            |s| parse(s).map(Entry::<T, ()>::Plain),
+            what,
+        )
+        .0
+    }
+
+    /// Reads a list whose entries are plain (kept in order, as `list` does) or beyond STRIPS (kept
+    /// in their own list, their source indices recorded with `SourceMap::record_adl`).
+    fn split_list<T, U>(
+        &mut self,
+        obj: &Map<String, Value>,
+        path: &str,
+        key: &str,
+        required: bool,
+        parse: impl Fn(&str) -> Result<Entry<T, U>, SyntaxError>,
+        what: &str,
+    ) -> (Vec<T>, Vec<U>) {
         let list_path = format!("{path}/{key}");
         let items = match obj.get(key) {
             Some(Value::Array(a)) => a,
-            None | Some(Value::Null) if !required => return Vec::new(),
+            None | Some(Value::Null) if !required => return (Vec::new(), Vec::new()),
             None => {
                 self.diags.push(Diagnostic::new(
                     Code::WrongShape,
@@ -289,7 +370,7 @@ impl Reader {
                     format!("The field '{key}' is missing."),
                     format!("Add the field '{key}' as a list of strings, each {what}."),
                 ));
-                return Vec::new();
+                return (Vec::new(), Vec::new());
             }
             Some(other) => {
                 self.diags.push(shape(
@@ -298,18 +379,24 @@ impl Reader {
                     &format!("a list of strings, each {what}"),
                     other,
                 ));
-                return Vec::new();
+                return (Vec::new(), Vec::new());
             }
         };
         let mut out = Vec::with_capacity(items.len());
         let mut kept = Vec::with_capacity(items.len());
+        let mut adl = Vec::new();
+        let mut adl_kept = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let item_path = format!("{list_path}/{i}");
             match item {
                 Value::String(s) => match parse(s) {
-                    Ok(t) => {
+                    Ok(Entry::Plain(t)) => {
                         out.push(t);
                         kept.push(i);
+                    }
+                    Ok(Entry::Adl(u)) => {
+                        adl.push(u);
+                        adl_kept.push(i);
                     }
                     Err(e) => self.diags.push(syntax_diag(&item_path, s, what, &e)),
                 },
@@ -322,7 +409,8 @@ impl Reader {
             }
         }
         self.model.source_map.record(&list_path, kept);
-        out
+        self.model.source_map.record_adl(&list_path, adl_kept);
+        (out, adl)
     }
 
     fn actions(&mut self, obj: &Map<String, Value>) {
@@ -397,16 +485,30 @@ impl Reader {
                 Some(Value::String(s)) => Some(s.clone()),
                 _ => None,
             };
-            let literal = "a literal such as \"at(ball, room)\" or \"not free(gripper)\"";
-            let preconditions = self.list(
+            let (preconditions, adl_preconditions) = self.split_list(
                 a,
                 &path,
                 "preconditions",
                 false,
-                syntax::parse_literal,
-                literal,
+                precondition_entry,
+                "a literal such as \"at(ball, room)\" or a formula such as \"forall(b: BALL): not at(b, room)\"",
             );
-            let effects = self.list(a, &path, "effects", true, syntax::parse_literal, literal);
+            let (effects, adl_effects) = self.split_list(
+                a,
+                &path,
+                "effects",
+                true,
+                effect_entry,
+                "a literal such as \"not free(gripper)\" or an effect such as \"forall(b: BALL): when(at(b, room)): not at(b, room)\"",
+            );
+            let cost = self.cost(a, &path);
+            let adl = ActionAdl {
+                preconditions: adl_preconditions,
+                effects: adl_effects,
+                cost,
+            };
+            let index = self.model.actions.len();
+            self.model.adl.set_action(index, adl);
             self.model.actions.push(Action {
                 name: sig.name,
                 params: sig.params,
@@ -451,17 +553,155 @@ impl Reader {
             syntax::parse_object_decl,
             "an object such as \"ball1: BALL\"",
         );
-        let literal = "a ground literal such as \"at(ball1, rooma)\"";
-        let init: Vec<Literal> =
-            self.list(p, "/problem", "init", true, syntax::parse_literal, literal);
-        let goal: Vec<Literal> =
-            self.list(p, "/problem", "goal", true, syntax::parse_literal, literal);
+        let (init, numeric_init) = self.split_list(
+            p,
+            "/problem",
+            "init",
+            true,
+            init_entry,
+            "a ground literal such as \"at(ball1, rooma)\" or a value such as \"road_length(a, b) = 7\"",
+        );
+        let (goal, adl_goal) = self.split_list(
+            p,
+            "/problem",
+            "goal",
+            true,
+            precondition_entry,
+            "a ground literal such as \"at(ball1, rooma)\" or a formula such as \"forall(b: BALL): at(b, roomb)\"",
+        );
+        self.model.adl.numeric_init = numeric_init;
+        self.model.adl.goal = adl_goal;
+        self.model.adl.minimize_total_cost = self.metric(p);
         self.model.problem = Problem {
             name,
             objects,
             init,
             goal,
         };
+    }
+}
+
+impl Reader {
+    /// An action's `"cost"`: a whole number, or a string holding a number or a function term.
+    fn cost(&mut self, a: &Map<String, Value>, path: &str) -> Option<Cost> {
+        let at = format!("{path}/cost");
+        let what = "a whole number such as 3 or a function term such as \"road_length(from, to)\"";
+        match a.get("cost")? {
+            Value::Number(n) => match n.as_u64() {
+                Some(k) => Some(Cost::Number(k)),
+                None => {
+                    self.diags.push(shape(
+                        &at,
+                        "The cost must be a whole number of at least 0",
+                        what,
+                        &Value::Number(n.clone()),
+                    ));
+                    None
+                }
+            },
+            Value::String(s) => match fsyntax::parse_cost(s) {
+                Ok(c) => Some(c),
+                Err(e) => {
+                    self.diags.push(syntax_diag(&at, s, what, &e));
+                    None
+                }
+            },
+            Value::Null => None,
+            other => {
+                self.diags.push(shape(
+                    &at,
+                    "The cost must be a number or a string",
+                    what,
+                    other,
+                ));
+                None
+            }
+        }
+    }
+
+    /// The problem's `"metric"`: only `minimize(total-cost())`.
+    fn metric(&mut self, p: &Map<String, Value>) -> bool {
+        let what = "the string \"minimize(total-cost())\"";
+        match p.get("metric") {
+            None | Some(Value::Null) => false,
+            Some(Value::String(s)) => match fsyntax::parse_metric(s) {
+                Ok(()) => true,
+                Err(e) => {
+                    self.diags.push(syntax_diag("/problem/metric", s, what, &e));
+                    false
+                }
+            },
+            Some(other) => {
+                self.diags.push(shape(
+                    "/problem/metric",
+                    "The metric must be a string",
+                    what,
+                    other,
+                ));
+                false
+            }
+        }
+    }
+
+    /// `"derived": [{"signature": "above(x: BLOCK, y: BLOCK)", "formula": "..."}]`.
+    fn derived(&mut self, obj: &Map<String, Value>) {
+        let items = match obj.get("derived") {
+            None | Some(Value::Null) => return,
+            Some(Value::Array(a)) => a,
+            Some(other) => {
+                self.diags.push(shape(
+                    "/derived",
+                    "The field 'derived' must be a list",
+                    "a list of objects with signature and formula",
+                    other,
+                ));
+                return;
+            }
+        };
+        let mut kept = Vec::new();
+        for (i, item) in items.iter().enumerate() {
+            let path = format!("/derived/{i}");
+            let Some(d) = item.as_object() else {
+                self.diags.push(shape(
+                    &path,
+                    "Each derived predicate must be an object",
+                    "an object with signature and formula",
+                    item,
+                ));
+                continue;
+            };
+            self.unknown_keys(d, &path, DERIVED_KEYS);
+            let sig = self.string_field(d, &path, "signature", true);
+            let body = self.string_field(d, &path, "formula", true);
+            if sig.is_empty() || body.is_empty() {
+                continue;
+            }
+            let sig = match syntax::parse_signature(&sig) {
+                Ok(s) => s,
+                Err(e) => {
+                    let what = "a predicate head such as \"above(x: BLOCK, y: BLOCK)\"";
+                    self.diags
+                        .push(syntax_diag(&format!("{path}/signature"), &sig, what, &e));
+                    continue;
+                }
+            };
+            let formula = match fsyntax::parse_formula(&body) {
+                Ok(f) => f,
+                Err(e) => {
+                    let what = "a formula such as \"or(on(x, y), exists(z: BLOCK): and(on(x, z), above(z, y)))\"";
+                    self.diags
+                        .push(syntax_diag(&format!("{path}/formula"), &body, what, &e));
+                    continue;
+                }
+            };
+            self.model.adl.derived.push(Derived {
+                name: sig.name,
+                params: sig.params,
+                formula,
+            });
+            kept.push(i);
+        }
+        self.model.source_map.record("/derived", kept);
     }
 }
 

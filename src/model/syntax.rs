@@ -35,9 +35,9 @@ pub struct Signature {
     pub params: Vec<Param>,
 }
 
-struct Cursor<'a> {
-    chars: Vec<char>,
-    pos: usize,
+pub(super) struct Cursor<'a> {
+    pub(super) chars: Vec<char>,
+    pub(super) pos: usize,
     _src: &'a str,
 }
 
@@ -50,25 +50,25 @@ fn is_name_char(c: char) -> bool {
 }
 
 impl<'a> Cursor<'a> {
-    fn new(src: &'a str) -> Self {
+    pub(super) fn new(src: &'a str) -> Self {
         Cursor {
             chars: src.chars().collect(),
             pos: 0,
             _src: src,
         }
     }
-    fn ws(&mut self) {
+    pub(super) fn ws(&mut self) {
         while self.pos < self.chars.len() && self.chars[self.pos].is_whitespace() {
             self.pos += 1;
         }
     }
-    fn peek(&self) -> Option<char> {
+    pub(super) fn peek(&self) -> Option<char> {
         self.chars.get(self.pos).copied()
     }
-    fn peek_at(&self, k: usize) -> Option<char> {
+    pub(super) fn peek_at(&self, k: usize) -> Option<char> {
         self.chars.get(self.pos + k).copied()
     }
-    fn eat(&mut self, c: char) -> bool {
+    pub(super) fn eat(&mut self, c: char) -> bool {
         self.ws();
         if self.peek() == Some(c) {
             self.pos += 1;
@@ -77,7 +77,7 @@ impl<'a> Cursor<'a> {
             false
         }
     }
-    fn found(&self) -> String {
+    pub(super) fn found(&self) -> String {
         match self.peek() {
             None => "end of text".to_string(),
             Some(_) => {
@@ -86,21 +86,21 @@ impl<'a> Cursor<'a> {
             }
         }
     }
-    fn err(&self, expected: &str) -> SyntaxError {
+    pub(super) fn err(&self, expected: &str) -> SyntaxError {
         SyntaxError {
             column: self.pos + 1,
             expected: expected.to_string(),
             found: self.found(),
         }
     }
-    fn expect(&mut self, c: char, what: &str) -> Result<(), SyntaxError> {
+    pub(super) fn expect(&mut self, c: char, what: &str) -> Result<(), SyntaxError> {
         if self.eat(c) {
             Ok(())
         } else {
             Err(self.err(what))
         }
     }
-    fn name(&mut self, what: &str) -> Result<String, SyntaxError> {
+    pub(super) fn name(&mut self, what: &str) -> Result<String, SyntaxError> {
         self.ws();
         let start = self.pos;
         while self.peek().is_some_and(is_name_char) {
@@ -119,7 +119,7 @@ impl<'a> Cursor<'a> {
         }
         Ok(self.chars[start..self.pos].iter().collect())
     }
-    fn end(&mut self) -> Result<(), SyntaxError> {
+    pub(super) fn end(&mut self) -> Result<(), SyntaxError> {
         self.ws();
         if self.pos < self.chars.len() {
             Err(self.err("end of text"))
@@ -128,7 +128,7 @@ impl<'a> Cursor<'a> {
         }
     }
     /// Consumes a keyword (case-insensitive) when followed by a non-name character.
-    fn keyword(&mut self, kw: &str) -> bool {
+    pub(super) fn keyword(&mut self, kw: &str) -> bool {
         self.ws();
         let n = kw.chars().count();
         let word: String = self.chars[self.pos..].iter().take(n).collect();
@@ -150,7 +150,7 @@ fn types(c: &mut Cursor) -> Result<Vec<String>, SyntaxError> {
     Ok(out)
 }
 
-fn param(c: &mut Cursor) -> Result<Param, SyntaxError> {
+pub(super) fn param(c: &mut Cursor) -> Result<Param, SyntaxError> {
     let name = c.name("a parameter name")?;
     let types = if c.eat(':') { types(c)? } else { Vec::new() };
     Ok(Param { name, types })
@@ -191,7 +191,7 @@ pub fn parse_predicate_decl(s: &str) -> Result<PredicateDecl, SyntaxError> {
     })
 }
 
-fn args(c: &mut Cursor) -> Result<Vec<String>, SyntaxError> {
+pub(super) fn args(c: &mut Cursor) -> Result<Vec<String>, SyntaxError> {
     let mut out = Vec::new();
     loop {
         if c.eat(')') {
@@ -207,7 +207,7 @@ fn args(c: &mut Cursor) -> Result<Vec<String>, SyntaxError> {
 }
 
 /// After a first name: `(args)`, an equality operator and a second term, or nothing.
-fn atom_after_name(c: &mut Cursor, first: String) -> Result<Literal, SyntaxError> {
+pub(super) fn atom_after_name(c: &mut Cursor, first: String) -> Result<Literal, SyntaxError> {
     c.ws();
     match (c.peek(), c.peek_at(1)) {
         (Some('='), Some('=')) => {
@@ -254,7 +254,7 @@ fn atom_after_name(c: &mut Cursor, first: String) -> Result<Literal, SyntaxError
     }
 }
 
-fn literal_in(c: &mut Cursor, depth: usize) -> Result<Literal, SyntaxError> {
+pub(super) fn literal_in(c: &mut Cursor, depth: usize) -> Result<Literal, SyntaxError> {
     if depth > 16 {
         return Err(c.err("a literal (nesting is too deep)"));
     }

@@ -1,6 +1,10 @@
 //! Writes a `Model` as canonical JSON: fixed key order, canonical signature and literal strings, so
 //! the same model always gives the same bytes (diffs between iterations stay readable).
+//! What goes beyond STRIPS (`Model::adl`) follows the plain literals of each list, and its fields
+//! (`functions`, `derived`, `cost`, `metric`) appear only when used: a STRIPS model is written
+//! exactly as before they existed.
 
+use super::formula::Cost;
 use super::Model;
 use serde_json::{json, Map, Value};
 
@@ -10,7 +14,9 @@ pub fn to_json_value(m: &Model) -> Value {
     let actions: Vec<Value> = m
         .actions
         .iter()
-        .map(|a| {
+        .enumerate()
+        .map(|(i, a)| {
+            let adl = m.adl.action(i);
             let mut o = Map::new();
             o.insert("signature".into(), Value::String(a.signature()));
             if let Some(d) = &a.description {
@@ -18,28 +24,84 @@ pub fn to_json_value(m: &Model) -> Value {
             }
             o.insert(
                 "preconditions".into(),
-                strings(a.preconditions.iter().map(ToString::to_string).collect()),
+                strings(
+                    a.preconditions
+                        .iter()
+                        .map(ToString::to_string)
+                        .chain(adl.preconditions.iter().map(ToString::to_string))
+                        .collect(),
+                ),
             );
             o.insert(
                 "effects".into(),
-                strings(a.effects.iter().map(ToString::to_string).collect()),
+                strings(
+                    a.effects
+                        .iter()
+                        .map(ToString::to_string)
+                        .chain(adl.effects.iter().map(ToString::to_string))
+                        .collect(),
+                ),
             );
+            match &adl.cost {
+                Some(Cost::Number(n)) => {
+                    o.insert("cost".into(), Value::from(*n));
+                }
+                Some(c @ Cost::Term { .. }) => {
+                    o.insert("cost".into(), Value::String(c.to_string()));
+                }
+                None => {}
+            }
             Value::Object(o)
         })
         .collect();
-    json!({
-        "domain": m.domain,
-        "types": strings(m.types.iter().map(ToString::to_string).collect()),
-        "constants": strings(m.constants.iter().map(ToString::to_string).collect()),
-        "predicates": strings(m.predicates.iter().map(ToString::to_string).collect()),
-        "actions": actions,
-        "problem": {
-            "name": m.problem.name,
-            "objects": strings(m.problem.objects.iter().map(ToString::to_string).collect()),
-            "init": strings(m.problem.init.iter().map(ToString::to_string).collect()),
-            "goal": strings(m.problem.goal.iter().map(ToString::to_string).collect()),
-        }
-    })
+    let mut top = Map::new();
+    top.insert("domain".into(), json!(m.domain));
+    top.insert(
+        "types".into(),
+        strings(m.types.iter().map(ToString::to_string).collect()),
+    );
+    top.insert(
+        "constants".into(),
+        strings(m.constants.iter().map(ToString::to_string).collect()),
+    );
+    top.insert(
+        "predicates".into(),
+        strings(m.predicates.iter().map(ToString::to_string).collect()),
+    );
+    if !m.adl.functions.is_empty() {
+        top.insert(
+            "functions".into(),
+            strings(m.adl.functions.iter().map(ToString::to_string).collect()),
+        );
+    }
+    if !m.adl.derived.is_empty() {
+        let rules = m
+            .adl
+            .derived
+            .iter()
+            .map(|d| json!({"signature": d.signature(), "formula": d.formula.to_string()}))
+            .collect();
+        top.insert("derived".into(), Value::Array(rules));
+    }
+    top.insert("actions".into(), Value::Array(actions));
+    let p = &m.problem;
+    let mut problem = Map::new();
+    problem.insert("name".into(), json!(p.name));
+    problem.insert(
+        "objects".into(),
+        strings(p.objects.iter().map(ToString::to_string).collect()),
+    );
+    let init = p.init.iter().map(ToString::to_string);
+    let numeric = m.adl.numeric_init.iter().map(ToString::to_string);
+    problem.insert("init".into(), strings(init.chain(numeric).collect()));
+    let goal = p.goal.iter().map(ToString::to_string);
+    let adl_goal = m.adl.goal.iter().map(ToString::to_string);
+    problem.insert("goal".into(), strings(goal.chain(adl_goal).collect()));
+    if m.adl.minimize_total_cost {
+        problem.insert("metric".into(), json!("minimize(total-cost())"));
+    }
+    top.insert("problem".into(), Value::Object(problem));
+    Value::Object(top)
 }
 
 /// The model as pretty-printed canonical JSON text, ending in a newline.
@@ -68,5 +130,51 @@ mod tests {
         assert!(again.diagnostics.is_empty(), "{:?}", again.diagnostics);
         assert_eq!(again.model.unwrap(), m);
         assert_eq!(to_json_string(&m), out);
+    }
+
+    #[test]
+    fn beyond_strips_round_trips_with_formulas_after_literals() {
+        let text = r#"{"domain": "d", "types": ["A", "R"], "constants": [],
+          "predicates": ["at(x: A, r: R)", "near(r: R, s: R)", "above(x: A, y: A)"],
+          "functions": ["len(r: R, s: R)"],
+          "derived": [{"signature": "above(x: A, y: A)", "formula": "exists(z: A): and(at(x, z), above(z, y))"}],
+          "actions": [{"signature": "go(r: R, s: R)",
+                       "preconditions": ["or(near(r, s), near(s, r))", "r != s"],
+                       "effects": ["forall(x: A): when(at(x, r)): and(not at(x, r), at(x, s))", "near(r, s)"],
+                       "cost": "len(r, s)"},
+                      {"signature": "stay(r: R)", "preconditions": [], "effects": ["near(r, r)"], "cost": 2}],
+          "problem": {"name": "p", "objects": ["a: A", "r: R", "s: R"],
+                      "init": ["len(r, s) = 4", "at(a, r)", "total-cost() = 0"],
+                      "goal": ["forall(x: A): at(x, s)"], "metric": "minimize(total-cost())"}}"#;
+        let out = read_model(text);
+        assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
+        let m = out.model.unwrap();
+        assert_eq!(m.actions[0].preconditions.len(), 1);
+        assert_eq!(m.adl.action(0).preconditions.len(), 1);
+        assert_eq!(m.adl.action(1).cost, Some(Cost::Number(2)));
+        assert_eq!(m.adl.numeric_init.len(), 2);
+        assert!(m.adl.minimize_total_cost);
+        // Formula entries keep their source place for diagnostics.
+        assert_eq!(
+            m.adl_pointer("/actions/0/preconditions", 1, 0),
+            "/actions/0/preconditions/0"
+        );
+        assert_eq!(m.adl_pointer("/problem/init", 1, 1), "/problem/init/2");
+        let canonical = to_json_string(&m);
+        assert!(
+            canonical.contains(
+                r#""r != s",
+        "or(near(r, s), near(s, r))""#
+            ),
+            "{canonical}"
+        );
+        assert!(canonical.contains(r#""cost": 2"#), "{canonical}");
+        let again = read_model(&canonical).model.unwrap();
+        assert_eq!(again, m);
+        assert_eq!(to_json_string(&again), canonical);
+        assert_eq!(
+            again.adl_pointer("/actions/0/preconditions", 1, 0),
+            "/actions/0/preconditions/1"
+        );
     }
 }

@@ -1,0 +1,376 @@
+//! What the model holds beyond STRIPS: formulas (`and`, `or`, `not`, `imply`, `exists`, `forall`),
+//! effects with `forall` and `when`, derived predicates, action costs and numeric initial facts.
+//!
+//! The STRIPS parts of a model stay where they always were (`Action::preconditions` and `effects`,
+//! `Problem::init` and `goal` hold plain literals); every entry that is not a plain literal lives in
+//! [`Adl`], kept beside the model (`Model::adl`), so STRIPS code reads and writes exactly as before
+//! and code that does not understand these forms can ask [`Adl::features`] what it would miss.
+//! This module knows nothing of JSON or PDDL text: `formula_syntax` reads the strings,
+//! `Display` writes them back in canonical form.
+
+use super::{Literal, Param};
+use std::collections::BTreeMap;
+use std::fmt;
+
+/// A condition: preconditions, goals, `when` conditions and derived-predicate bodies.
+/// Canonical form (what the parsers build): `Not` never wraps a literal (the literal is negated
+/// instead) nor another `Not`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Formula {
+    Lit(Literal),
+    And(Vec<Formula>),
+    Or(Vec<Formula>),
+    Not(Box<Formula>),
+    Imply(Box<Formula>, Box<Formula>),
+    Exists(Vec<Param>, Box<Formula>),
+    Forall(Vec<Param>, Box<Formula>),
+}
+
+/// An effect that is not a plain literal: `forall(x: T): e`, `when(c): e`, or `and(e, ...)` inside them.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Effect {
+    Lit(Literal),
+    And(Vec<Effect>),
+    Forall(Vec<Param>, Box<Effect>),
+    When(Formula, Box<Effect>),
+}
+
+/// An action's cost: `(increase (total-cost) N)` or `(increase (total-cost) (f args))`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Cost {
+    Number(u64),
+    /// A static numeric function applied to parameters or constants, e.g. `road_length(from, to)`.
+    Term {
+        function: String,
+        args: Vec<String>,
+    },
+}
+
+/// `road_length(from: LOCATION, to: LOCATION)`: a numeric function (`total-cost` is implicit).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct FunctionDecl {
+    pub name: String,
+    pub params: Vec<Param>,
+}
+
+/// `(:derived (above ?x ?y) FORMULA)`: the predicate (declared among the predicates as well) holds
+/// exactly when one of its rules' formulas does.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Derived {
+    pub name: String,
+    pub params: Vec<Param>,
+    pub formula: Formula,
+}
+
+/// `road_length(a, b) = 7` in the initial state (`(= (road-length a b) 7)` in PDDL).
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct NumericFact {
+    pub function: String,
+    pub args: Vec<String>,
+    pub value: u64,
+}
+
+/// The non-literal parts of one action.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
+pub struct ActionAdl {
+    /// Precondition entries that are not plain literals (conjoined with the literals).
+    pub preconditions: Vec<Formula>,
+    /// Effect entries that are not plain literals.
+    pub effects: Vec<Effect>,
+    pub cost: Option<Cost>,
+}
+
+impl ActionAdl {
+    pub fn is_empty(&self) -> bool {
+        self.preconditions.is_empty() && self.effects.is_empty() && self.cost.is_none()
+    }
+}
+
+/// Everything of a model beyond STRIPS. Empty for a STRIPS model.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Adl {
+    pub functions: Vec<FunctionDecl>,
+    pub derived: Vec<Derived>,
+    /// By action index (`Model::actions`); only actions with something beyond STRIPS have an entry.
+    pub actions: BTreeMap<usize, ActionAdl>,
+    /// Goal entries that are not plain literals (conjoined with `Problem::goal`).
+    pub goal: Vec<Formula>,
+    pub numeric_init: Vec<NumericFact>,
+    /// `(:metric minimize (total-cost))`.
+    pub minimize_total_cost: bool,
+}
+
+static NO_ACTION_ADL: ActionAdl = ActionAdl {
+    preconditions: Vec::new(),
+    effects: Vec::new(),
+    cost: None,
+};
+
+impl Adl {
+    pub fn is_empty(&self) -> bool {
+        self.functions.is_empty()
+            && self.derived.is_empty()
+            && self.actions.is_empty()
+            && self.goal.is_empty()
+            && self.numeric_init.is_empty()
+            && !self.minimize_total_cost
+    }
+    /// The non-literal parts of action `i` (empty when it has none).
+    pub fn action(&self, i: usize) -> &ActionAdl {
+        self.actions.get(&i).unwrap_or(&NO_ACTION_ADL)
+    }
+    /// Sets action `i`'s parts, keeping no empty entry (so equal models compare equal).
+    pub fn set_action(&mut self, i: usize, a: ActionAdl) {
+        if a.is_empty() {
+            self.actions.remove(&i);
+        } else {
+            self.actions.insert(i, a);
+        }
+    }
+    /// Keeps the action entries aligned after `Model::actions.remove(i)`.
+    pub fn remove_action(&mut self, i: usize) {
+        let moved: BTreeMap<usize, ActionAdl> = std::mem::take(&mut self.actions)
+            .into_iter()
+            .filter(|(k, _)| *k != i)
+            .map(|(k, a)| (if k > i { k - 1 } else { k }, a))
+            .collect();
+        self.actions = moved;
+    }
+    /// The features used, named as PDDL requirements, in a fixed order.
+    pub fn features(&self) -> Vec<&'static str> {
+        let mut f = Features::default();
+        for a in self.actions.values() {
+            a.preconditions.iter().for_each(|x| f.formula(x, true));
+            a.effects.iter().for_each(|e| f.effect(e));
+            f.costs |= a.cost.is_some();
+        }
+        self.goal.iter().for_each(|x| f.formula(x, true));
+        for d in &self.derived {
+            f.formula(&d.formula, true);
+        }
+        f.costs |= !self.functions.is_empty() || !self.numeric_init.is_empty();
+        f.costs |= self.minimize_total_cost;
+        let mut out = Vec::new();
+        let flags = [
+            (f.disjunctive, ":disjunctive-preconditions"),
+            (f.existential, ":existential-preconditions"),
+            (f.universal, ":universal-preconditions"),
+            (f.conditional, ":conditional-effects"),
+            (!self.derived.is_empty(), ":derived-predicates"),
+            (f.costs, ":action-costs"),
+        ];
+        for (on, name) in flags {
+            if on {
+                out.push(name);
+            }
+        }
+        out
+    }
+}
+
+#[derive(Default)]
+struct Features {
+    disjunctive: bool,
+    existential: bool,
+    universal: bool,
+    conditional: bool,
+    costs: bool,
+}
+
+impl Features {
+    /// `positive`: whether the formula occurs un-negated (a negated `forall` is an `exists`).
+    fn formula(&mut self, x: &Formula, positive: bool) {
+        match x {
+            Formula::Lit(_) => {}
+            Formula::And(v) => v.iter().for_each(|y| self.formula(y, positive)),
+            Formula::Or(v) => {
+                self.disjunctive = true;
+                v.iter().for_each(|y| self.formula(y, positive));
+            }
+            Formula::Not(y) => {
+                self.disjunctive = true;
+                self.formula(y, !positive);
+            }
+            Formula::Imply(a, b) => {
+                self.disjunctive = true;
+                self.formula(a, !positive);
+                self.formula(b, positive);
+            }
+            Formula::Exists(_, y) | Formula::Forall(_, y) => {
+                let exists = matches!(x, Formula::Exists(..)) == positive;
+                if exists {
+                    self.existential = true;
+                } else {
+                    self.universal = true;
+                }
+                self.formula(y, positive);
+            }
+        }
+    }
+    fn effect(&mut self, e: &Effect) {
+        match e {
+            Effect::Lit(_) => {}
+            Effect::And(v) => v.iter().for_each(|y| self.effect(y)),
+            Effect::Forall(_, y) => {
+                self.conditional = true;
+                self.effect(y);
+            }
+            Effect::When(c, y) => {
+                self.conditional = true;
+                self.formula(c, true);
+                self.effect(y);
+            }
+        }
+    }
+}
+
+impl Formula {
+    /// Negation in canonical form: a literal flips, `not(not(f))` is `f`.
+    pub fn negate(self) -> Formula {
+        match self {
+            Formula::Lit(l) => Formula::Lit(Literal {
+                negated: !l.negated,
+                ..l
+            }),
+            Formula::Not(f) => *f,
+            f => Formula::Not(Box::new(f)),
+        }
+    }
+    /// Calls `visit` with every literal and the variables quantified around it (innermost last).
+    pub fn walk<'f>(
+        &'f self,
+        bound: &mut Vec<&'f Param>,
+        visit: &mut dyn FnMut(&'f Literal, &[&'f Param]),
+    ) {
+        match self {
+            Formula::Lit(l) => visit(l, bound),
+            Formula::And(v) | Formula::Or(v) => v.iter().for_each(|f| f.walk(bound, visit)),
+            Formula::Not(f) => f.walk(bound, visit),
+            Formula::Imply(a, b) => {
+                a.walk(bound, visit);
+                b.walk(bound, visit);
+            }
+            Formula::Exists(ps, f) | Formula::Forall(ps, f) => {
+                let n = bound.len();
+                bound.extend(ps.iter());
+                f.walk(bound, visit);
+                bound.truncate(n);
+            }
+        }
+    }
+}
+
+impl Effect {
+    /// Calls `visit` with every effect literal (`true`) and every `when` condition literal
+    /// (`false`), with the variables quantified around it.
+    pub fn walk<'f>(
+        &'f self,
+        bound: &mut Vec<&'f Param>,
+        visit: &mut dyn FnMut(&'f Literal, bool, &[&'f Param]),
+    ) {
+        match self {
+            Effect::Lit(l) => visit(l, true, bound),
+            Effect::And(v) => v.iter().for_each(|e| e.walk(bound, visit)),
+            Effect::Forall(ps, e) => {
+                let n = bound.len();
+                bound.extend(ps.iter());
+                e.walk(bound, visit);
+                bound.truncate(n);
+            }
+            Effect::When(c, e) => {
+                c.walk(bound, &mut |l, b| visit(l, false, b));
+                e.walk(bound, visit);
+            }
+        }
+    }
+}
+
+// ---- canonical text forms ----
+
+fn list<T: fmt::Display>(f: &mut fmt::Formatter<'_>, head: &str, items: &[T]) -> fmt::Result {
+    write!(f, "{head}(")?;
+    for (i, x) in items.iter().enumerate() {
+        if i > 0 {
+            f.write_str(", ")?;
+        }
+        write!(f, "{x}")?;
+    }
+    f.write_str(")")
+}
+
+fn quantifier(f: &mut fmt::Formatter<'_>, head: &str, ps: &[Param]) -> fmt::Result {
+    list(f, head, ps)?;
+    f.write_str(": ")
+}
+
+impl fmt::Display for Formula {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Formula::Lit(l) => write!(f, "{l}"),
+            Formula::And(v) => list(f, "and", v),
+            Formula::Or(v) => list(f, "or", v),
+            Formula::Not(x) => write!(f, "not({x})"),
+            Formula::Imply(a, b) => write!(f, "imply({a}, {b})"),
+            Formula::Exists(ps, x) => {
+                quantifier(f, "exists", ps)?;
+                write!(f, "{x}")
+            }
+            Formula::Forall(ps, x) => {
+                quantifier(f, "forall", ps)?;
+                write!(f, "{x}")
+            }
+        }
+    }
+}
+
+impl fmt::Display for Effect {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Effect::Lit(l) => write!(f, "{l}"),
+            Effect::And(v) => list(f, "and", v),
+            Effect::Forall(ps, e) => {
+                quantifier(f, "forall", ps)?;
+                write!(f, "{e}")
+            }
+            Effect::When(c, e) => write!(f, "when({c}): {e}"),
+        }
+    }
+}
+
+impl fmt::Display for Cost {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Cost::Number(n) => write!(f, "{n}"),
+            Cost::Term { function, args } => write!(f, "{function}({})", args.join(", ")),
+        }
+    }
+}
+
+impl fmt::Display for FunctionDecl {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        list(f, &self.name, &self.params)
+    }
+}
+
+impl fmt::Display for NumericFact {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}({}) = {}",
+            self.function,
+            self.args.join(", "),
+            self.value
+        )
+    }
+}
+
+impl Derived {
+    /// The head, e.g. `above(x: BLOCK, y: BLOCK)`.
+    pub fn signature(&self) -> String {
+        FunctionDecl {
+            name: self.name.clone(),
+            params: self.params.clone(),
+        }
+        .to_string()
+    }
+}

@@ -1,0 +1,199 @@
+//! Property tests for the model's syntax beyond STRIPS: formulas, effects, derived predicates,
+//! costs and numeric facts survive write-then-read, and the readers never panic on any text.
+#![allow(clippy::unwrap_used)]
+
+use pddl_forge::model::formula::{
+    ActionAdl, Cost, Derived, Effect, Formula, FunctionDecl, NumericFact,
+};
+use pddl_forge::model::{read_model, to_json_string, Action, Literal, Model, Param, Problem};
+use proptest::prelude::*;
+
+const KEYWORDS: &[&str] = &[
+    "not", "and", "or", "imply", "exists", "forall", "when", "minimize",
+];
+
+fn ident() -> impl Strategy<Value = String> {
+    "[a-z][a-z0-9_-]{0,6}".prop_filter("not a keyword", |s| !KEYWORDS.contains(&s.as_str()))
+}
+fn type_name() -> impl Strategy<Value = String> {
+    "[A-Z][A-Z0-9_]{0,5}"
+}
+fn param() -> impl Strategy<Value = Param> {
+    (ident(), prop::collection::vec(type_name(), 0..3))
+        .prop_map(|(name, types)| Param { name, types })
+}
+fn params1() -> impl Strategy<Value = Vec<Param>> {
+    prop::collection::vec(param(), 1..3)
+}
+fn literal() -> impl Strategy<Value = Literal> {
+    prop_oneof![
+        (any::<bool>(), ident(), prop::collection::vec(ident(), 0..3)).prop_map(
+            |(negated, predicate, args)| Literal {
+                negated,
+                predicate,
+                args
+            }
+        ),
+        (any::<bool>(), ident(), ident()).prop_map(|(negated, a, b)| Literal {
+            negated,
+            predicate: "=".into(),
+            args: vec![a, b]
+        }),
+    ]
+}
+
+/// Formulas in canonical form: `Not` never wraps a literal or another `Not`.
+fn formula() -> impl Strategy<Value = Formula> {
+    let leaf = literal().prop_map(Formula::Lit);
+    leaf.prop_recursive(4, 24, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 0..3).prop_map(Formula::And),
+            prop::collection::vec(inner.clone(), 0..3).prop_map(Formula::Or),
+            // `negate` keeps the canonical form (a literal flips, `not(not(f))` is `f`).
+            inner.clone().prop_map(Formula::negate),
+            (inner.clone(), inner.clone())
+                .prop_map(|(a, b)| Formula::Imply(Box::new(a), Box::new(b))),
+            (params1(), inner.clone()).prop_map(|(p, f)| Formula::Exists(p, Box::new(f))),
+            (params1(), inner).prop_map(|(p, f)| Formula::Forall(p, Box::new(f))),
+        ]
+    })
+}
+
+fn effect() -> impl Strategy<Value = Effect> {
+    let leaf = literal().prop_map(Effect::Lit);
+    leaf.prop_recursive(3, 16, 3, |inner| {
+        prop_oneof![
+            prop::collection::vec(inner.clone(), 0..3).prop_map(Effect::And),
+            (params1(), inner.clone()).prop_map(|(p, e)| Effect::Forall(p, Box::new(e))),
+            (formula(), inner).prop_map(|(c, e)| Effect::When(c, Box::new(e))),
+        ]
+    })
+}
+
+/// A non-literal entry (what `Model::adl` holds: plain literals live in the STRIPS lists).
+fn compound_formula() -> impl Strategy<Value = Formula> {
+    formula().prop_filter("compound", |f| !matches!(f, Formula::Lit(_)))
+}
+fn compound_effect() -> impl Strategy<Value = Effect> {
+    effect().prop_filter("compound", |e| !matches!(e, Effect::Lit(_)))
+}
+fn cost() -> impl Strategy<Value = Cost> {
+    prop_oneof![
+        any::<u64>().prop_map(Cost::Number),
+        (ident(), prop::collection::vec(ident(), 0..3))
+            .prop_map(|(function, args)| Cost::Term { function, args }),
+    ]
+}
+
+fn model() -> impl Strategy<Value = Model> {
+    let action = (
+        ident(),
+        prop::collection::vec(param(), 0..3),
+        prop::collection::vec(literal(), 0..3),
+        prop::collection::vec(literal(), 0..3),
+        prop::collection::vec(compound_formula(), 0..2),
+        prop::collection::vec(compound_effect(), 0..2),
+        prop::option::of(cost()),
+    );
+    let derived = (ident(), prop::collection::vec(param(), 0..3), formula()).prop_map(
+        |(name, params, formula)| Derived {
+            name,
+            params,
+            formula,
+        },
+    );
+    let function = (ident(), prop::collection::vec(param(), 0..3))
+        .prop_map(|(name, params)| FunctionDecl { name, params });
+    let numeric = (ident(), prop::collection::vec(ident(), 0..3), any::<u64>()).prop_map(
+        |(function, args, value)| NumericFact {
+            function,
+            args,
+            value,
+        },
+    );
+    (
+        prop::collection::vec(action, 0..3),
+        prop::collection::vec(derived, 0..2),
+        prop::collection::vec(function, 0..2),
+        prop::collection::vec(numeric, 0..3),
+        prop::collection::vec(literal(), 0..3),
+        prop::collection::vec(compound_formula(), 0..2),
+        any::<bool>(),
+    )
+        .prop_map(
+            |(actions, derived, functions, numeric_init, goal, adl_goal, metric)| {
+                let mut m = Model {
+                    domain: "d".into(),
+                    ..Model::default()
+                };
+                for (i, (name, params, pre, eff, adl_pre, adl_eff, cost)) in
+                    actions.into_iter().enumerate()
+                {
+                    m.actions.push(Action {
+                        name,
+                        params,
+                        description: None,
+                        preconditions: pre,
+                        effects: eff,
+                    });
+                    m.adl.set_action(
+                        i,
+                        ActionAdl {
+                            preconditions: adl_pre,
+                            effects: adl_eff,
+                            cost,
+                        },
+                    );
+                }
+                m.adl.derived = derived;
+                m.adl.functions = functions;
+                m.adl.numeric_init = numeric_init;
+                m.adl.goal = adl_goal;
+                m.adl.minimize_total_cost = metric;
+                m.problem = Problem {
+                    name: "p".into(),
+                    objects: Vec::new(),
+                    init: Vec::new(),
+                    goal,
+                };
+                m
+            },
+        )
+}
+
+proptest! {
+    #[test]
+    fn formula_display_parses_back(f in formula()) {
+        let text = f.to_string();
+        let json = format!(r#"{{"domain": "d", "types": [], "predicates": [], "actions": [],
+            "problem": {{"name": "p", "objects": [], "init": [], "goal": [{}]}}}}"#,
+            serde_json::to_string(&text).unwrap());
+        let m = read_model(&json).model.unwrap();
+        let back = match (&m.problem.goal[..], &m.adl.goal[..]) {
+            ([l], []) => Formula::Lit(l.clone()),
+            ([], [g]) => g.clone(),
+            other => panic!("{other:?}"),
+        };
+        prop_assert_eq!(back, f);
+    }
+
+    #[test]
+    fn model_beyond_strips_write_read_round_trip(m in model()) {
+        let text = to_json_string(&m);
+        let out = read_model(&text);
+        prop_assert!(out.diagnostics.is_empty(), "{:?}\n{}", out.diagnostics, text);
+        let back = out.model.unwrap();
+        prop_assert_eq!(&back, &m);
+        prop_assert_eq!(to_json_string(&back), text);
+    }
+
+    #[test]
+    fn readers_never_panic(s in "[a-z()!=,: |0-9]{0,60}") {
+        let json = format!(r#"{{"domain": "d", "types": [], "predicates": [],
+            "actions": [{{"signature": "a", "preconditions": [{0}], "effects": [{0}], "cost": {0}}}],
+            "derived": [{{"signature": "q", "formula": {0}}}],
+            "problem": {{"name": "p", "objects": [], "init": [{0}], "goal": [{0}], "metric": {0}}}}}"#,
+            serde_json::to_string(&s).unwrap());
+        let _ = read_model(&json);
+    }
+}
