@@ -1,19 +1,14 @@
 //! The PDDL importer and compiler on every benchmark under /work/shared/benchmarks: everything in the
-//! supported subset imports and round-trips (import → compile → import gives the same `Model`); the
-//! domains outside the subset fail with `Unsupported` naming the feature.
+//! supported subset imports and round-trips (import → compile → import gives the same `Model`),
+//! including household and pizza-overcooked, which go beyond STRIPS (`or`, `forall`, `when`,
+//! `exists` goals).
 #![allow(clippy::unwrap_used)]
 
 mod util;
 
 use pddl_forge::model::{Model, ObjectDecl, Param, TypeDecl, OBJECT};
-use pddl_forge::pddl::{
-    compile_domain, compile_problem, import, parse_problem, Imported, PddlError, Source,
-};
+use pddl_forge::pddl::{compile_domain, compile_problem, import, parse_problem, Imported, Source};
 use std::path::{Path, PathBuf};
-
-/// Benchmark folders outside the supported subset, with the feature their domain fails on first.
-/// (pizza-overcooked also uses `when` and `exists`; its goals are existential, checked below.)
-const UNSUPPORTED: &[(&str, &str)] = &[("household", "or"), ("pizza-overcooked", "forall")];
 
 fn source(p: &Path) -> Source {
     let rel = p.strip_prefix(util::benchmarks_dir()).unwrap_or(p);
@@ -92,9 +87,6 @@ fn assert_round_trip(m: &Model, with_problem: bool, what: &str) {
 fn every_supported_benchmark_imports_and_round_trips() {
     let mut problems = 0;
     for set in benchmark_sets() {
-        if UNSUPPORTED.iter().any(|(n, _)| *n == set.name) {
-            continue;
-        }
         assert!(!set.domains.is_empty(), "{}: no domain file", set.name);
         for d in &set.domains {
             let ds = source(d);
@@ -111,7 +103,11 @@ fn every_supported_benchmark_imports_and_round_trips() {
                 let both = imported(&ds, Some(&ps));
                 let what = format!("{} + {}", ds.name, ps.name);
                 assert!(!both.model.problem.init.is_empty(), "{what}: empty init");
-                assert!(!both.model.problem.goal.is_empty(), "{what}: empty goal");
+                let goal = &both.model;
+                assert!(
+                    !goal.problem.goal.is_empty() || !goal.adl.goal.is_empty(),
+                    "{what}: empty goal"
+                );
                 assert_round_trip(&both.model, true, &what);
                 problems += 1;
             }
@@ -121,29 +117,32 @@ fn every_supported_benchmark_imports_and_round_trips() {
 }
 
 #[test]
-fn domains_outside_the_subset_fail_with_the_feature() {
-    for (name, feature) in UNSUPPORTED {
-        let d = source(&util::bench(&format!("{name}/domain.pddl")));
-        match import(&d, None) {
-            Err(e @ PddlError::Unsupported { .. }) => {
-                assert_eq!(e.unsupported_feature(), Some(*feature), "{name}: {e}");
-                assert!(
-                    e.to_string().starts_with(&format!("{name}/domain.pddl:")),
-                    "{e}"
-                );
-            }
-            other => panic!("{name}: expected Unsupported `{feature}`, got {other:?}"),
-        }
-    }
-    // The pizza problems' goals are existentially quantified.
+fn household_and_pizza_go_beyond_strips() {
+    let household = bench_import("household/domain.pddl", None).model;
+    assert!(!household.is_strips());
+    assert!(pddl_forge::pddl::requirements(&household).contains(&":disjunctive-preconditions"));
+    // The pizza problems' goals are existentially quantified: they land in the model's `adl` goal.
     for set in benchmark_sets()
         .into_iter()
         .filter(|s| s.name == "pizza-overcooked")
     {
         assert!(!set.problems.is_empty());
+        let d = imported(&source(&set.domains[0]), None).model;
+        let requirements = pddl_forge::pddl::requirements(&d);
+        assert!(
+            requirements.contains(&":conditional-effects"),
+            "{requirements:?}"
+        );
         for p in &set.problems {
-            let e = parse_problem(&Model::default(), &source(p)).unwrap_err();
-            assert_eq!(e.unsupported_feature(), Some("exists"), "{e}");
+            let m = parse_problem(&d, &source(p)).unwrap().model;
+            assert!(
+                m.adl
+                    .goal
+                    .iter()
+                    .any(|g| matches!(g, pddl_forge::model::Formula::Exists(..))),
+                "{}",
+                p.display()
+            );
         }
     }
 }
@@ -249,31 +248,28 @@ fn equality_constants_costs_and_crlf() {
     let snack = bench_import("childsnack/domain.pddl", None).model;
     assert_eq!(snack.constants, [ObjectDecl::new("kitchen", "PLACE")]);
 
+    // Action costs are modelled: each action's `(increase (total-cost) N)`, the `:metric` and the
+    // numeric initial values, with no warning.
     let barman = bench_import("barman/domain.pddl", Some("barman/p01.pddl"));
-    let msgs: Vec<&str> = barman.warnings.iter().map(|w| w.message.as_str()).collect();
-    assert!(
-        msgs.iter().any(|m| m.contains("`:functions` ignored")),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter()
-            .any(|m| m.contains("dropped 12 `(increase (total-cost)")),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter().any(|m| m.contains("`:metric` ignored")),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter().any(|m| m.contains("numeric initial value")),
-        "{msgs:?}"
-    );
-    assert!(!barman
-        .model
+    assert!(barman.warnings.is_empty(), "{:?}", barman.warnings);
+    let m = &barman.model;
+    let costed = (0..m.actions.len())
+        .filter(|&i| m.adl.action(i).cost.is_some())
+        .count();
+    assert_eq!(costed, 12);
+    assert!(m.adl.minimize_total_cost);
+    assert!(m
+        .adl
+        .numeric_init
+        .iter()
+        .any(|f| f.function == "total-cost"));
+    assert!(!m
         .problem
         .init
         .iter()
         .any(|l| l.predicate == "=" || l.predicate == "total-cost"));
+    assert!(compile_domain(m).contains(":action-costs"));
+    assert!(compile_problem(m).contains("(:metric minimize (total-cost))"));
 
     let miconic = bench_import("miconic/domain.pddl", Some("miconic/p01.pddl")).model;
     assert_eq!(miconic.domain, "miconic");
@@ -337,10 +333,12 @@ fn problem_for_another_domain_warns() {
 }
 
 /// Static cost functions (IPC-2008 `:action-costs`: elevators' `travel-slow`, manipulation's
-/// `distance`) are only ever the amount of `(increase (total-cost) ...)`: they are dropped with the
-/// costs, with a warning naming them. Any other numeric use fails (see `pddl_errors.rs`).
+/// `distance`) are the amount of `(increase (total-cost) ...)`: declared among the model's
+/// functions, used as the action's cost, their values among the numeric initial facts. Any other
+/// numeric use fails (see `pddl_errors.rs`).
 #[test]
-fn static_cost_functions_are_dropped_with_the_costs() {
+fn static_cost_functions_are_modelled_as_costs() {
+    use pddl_forge::model::formula::Cost;
     for (d, p, f) in [
         ("elevators/domain.pddl", "elevators/p01.pddl", "travel-slow"),
         (
@@ -350,20 +348,25 @@ fn static_cost_functions_are_dropped_with_the_costs() {
         ),
     ] {
         let i = bench_import(d, Some(p));
-        let w: Vec<String> = i.warnings.iter().map(ToString::to_string).collect();
         assert!(
-            w.iter()
-                .any(|w| w.contains("`:functions` ignored") && w.contains(f)),
-            "{w:?}"
+            !i.warnings.iter().any(|w| w.message.contains("cost")),
+            "{:?}",
+            i.warnings
         );
-        assert!(!i
-            .model
+        let m = &i.model;
+        assert!(m.adl.functions.iter().any(|x| x.name == f), "{d}");
+        assert!(m
+            .adl
+            .actions
+            .values()
+            .any(|a| matches!(&a.cost, Some(Cost::Term { function, .. }) if function == f)));
+        assert!(m.adl.numeric_init.iter().any(|x| x.function == f), "{p}");
+        assert!(!m
             .problem
             .init
             .iter()
             .any(|l| l.predicate == f || l.predicate == "="));
-        assert!(!i
-            .model
+        assert!(!m
             .actions
             .iter()
             .flat_map(|a| &a.effects)

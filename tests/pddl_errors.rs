@@ -44,7 +44,7 @@ fn syntax_errors_point_at_the_token() {
     );
     assert_eq!(
         domain_err("(define (domain d) (:predicate (p)))"),
-        "d.pddl:1:21: expected a domain section (`:requirements`, `:types`, `:constants`, `:predicates`, `:functions` or `:action`), found `:predicate`"
+        "d.pddl:1:21: expected a domain section (`:requirements`, `:types`, `:constants`, `:predicates`, `:functions`, `:action` or `:derived`), found `:predicate`"
     );
     // A parameter without `?`, on the third line, CRLF line endings.
     assert_eq!(
@@ -100,24 +100,15 @@ fn in_action(pre: &str, eff: &str) -> String {
 #[test]
 fn features_outside_the_subset_are_named_with_their_location() {
     let cases = [
-        (in_action("(or (p ?x) (q))", "(q)"), "or", "u.pddl:4:16"),
-        (in_action("(and (q) (imply (p ?x) (q)))", "(q)"), "imply", "u.pddl:4:25"),
-        (in_action("(exists (?y) (p ?y))", "(q)"), "exists", "u.pddl:4:16"),
-        (in_action("(forall (?y) (p ?y))", "(q)"), "forall", "u.pddl:4:16"),
-        (in_action("(not (and (p ?x) (q)))", "(q)"), "negated compound formula", "u.pddl:4:21"),
         (in_action("(> (f ?x) 1)", "(q)"), ">", "u.pddl:4:16"),
-        (in_action("(q)", "(when (p ?x) (q))"), "when", "u.pddl:5:10"),
-        (in_action("(q)", "(forall (?y) (p ?y))"), "forall", "u.pddl:5:10"),
+        (in_action("(q)", "(when (p ?x) (increase (total-cost) 1))"), "conditional action costs", "u.pddl:5:23"),
+        (in_action("(q)", "(increase (total-cost) 1.5)"), "non-integer action costs", "u.pddl:5:33"),
+        (in_action("(q)", "(and (increase (total-cost) 1) (increase (total-cost) 2))"), "several cost effects", "u.pddl:5:41"),
         (in_action("(q)", "(and (q) (assign (f) 3))"), "assign", "u.pddl:5:19"),
         (in_action("(q)", "(increase (fuel) 3)"), "numeric fluents", "u.pddl:5:20"),
         (in_action("(q)", "(increase (total-cost) (undeclared ?x))"), "numeric fluents", "u.pddl:5:33"),
         (in_action("(p (f ?x))", "(q)"), "function terms", "u.pddl:4:19"),
         (in_action("(p x)", "(q)"), "constant named like a parameter", "u.pddl:4:19"),
-        (
-            "(define (domain u) (:derived (q) (p)))".to_string(),
-            ":derived",
-            "u.pddl:1:20",
-        ),
         (
             "(define (domain u)\n  (:durative-action a :parameters () :duration (= ?duration 1) :condition () :effect ()))".to_string(),
             ":durative-action",
@@ -136,12 +127,42 @@ fn features_outside_the_subset_are_named_with_their_location() {
             "{text}"
         );
     }
-    let msg = parse_domain(&Source::new("u.pddl", in_action("(or (p ?x) (q))", "(q)")))
+    let msg = parse_domain(&Source::new("u.pddl", in_action("(> (f ?x) 1)", "(q)")))
         .unwrap_err()
         .to_string();
     assert_eq!(
         msg,
-        "u.pddl:4:16: unsupported PDDL feature `or`: disjunctive preconditions are not supported"
+        "u.pddl:4:16: unsupported PDDL feature `>`: numeric comparisons (numeric fluents) are not supported"
+    );
+}
+
+/// What used to be refused is read now: formulas, `forall`/`when` effects, derived predicates.
+#[test]
+fn formulas_effects_and_derived_predicates_import() {
+    for (pre, eff) in [
+        ("(or (p ?x) (q))", "(q)"),
+        ("(and (q) (imply (p ?x) (q)))", "(q)"),
+        ("(exists (?y) (p ?y))", "(q)"),
+        ("(forall (?y) (p ?y))", "(q)"),
+        ("(not (and (p ?x) (q)))", "(q)"),
+        ("(q)", "(when (p ?x) (q))"),
+        ("(q)", "(forall (?y) (when (p ?y) (not (p ?y))))"),
+    ] {
+        let m = parse_domain(&Source::new("u.pddl", in_action(pre, eff)))
+            .unwrap_or_else(|e| panic!("{pre} / {eff}: {e}"))
+            .model;
+        assert!(!m.is_strips(), "{pre} / {eff}");
+    }
+    let m = parse_domain(&Source::new(
+        "u.pddl",
+        "(define (domain u) (:predicates (p) (q)) (:derived (q) (not (p))))",
+    ))
+    .unwrap()
+    .model;
+    assert_eq!(m.adl.derived[0].formula.to_string(), "not p()");
+    assert_eq!(
+        problem_err("(define (problem p) (:domain d) (:init) (:goal (q)) (:metric maximize (total-cost)))"),
+        "p.pddl:1:53: unsupported PDDL feature `:metric`: only `(:metric minimize (total-cost))` is supported"
     );
 }
 
@@ -186,6 +207,8 @@ proptest! {
         Just("="), Just("?x"), Just("-"), Just("either"), Just(":types"), Just(":predicates"),
         Just(":objects"), Just(":init"), Just(":goal"), Just("increase"), Just("(total-cost)"),
         Just("p"), Just("1"), Just(";c\n"), Just("\r\n"), Just(":constants"), Just(":functions"),
+        Just("or"), Just("imply"), Just("exists"), Just("forall"), Just("when"), Just(":derived"),
+        Just("(?y)"), Just(":metric"), Just("minimize"), Just("(= (f) 2)"), Just("-t"),
     ], 0..80)) {
         let text = toks.join(" ");
         let d = Source::new("d", format!("(define (domain d) {text})"));

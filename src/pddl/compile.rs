@@ -1,11 +1,13 @@
 //! Compiles a model to PDDL domain and problem text: deterministic, indented, with requirements
 //! computed from what the model uses. Never panics; names that are not valid PDDL are sanitized.
 
+use crate::model::formula::ActionAdl;
 use crate::model::{Action, Literal, Model, ObjectDecl, Param, OBJECT};
 use std::fmt::Write;
 
 /// The requirements the model uses, in a fixed order: `:strips` always, then `:typing`,
-/// `:negative-preconditions`, `:equality` when used.
+/// `:negative-preconditions`, `:equality` when used, then those of what goes beyond STRIPS
+/// ([`crate::model::Adl::features`]).
 pub fn requirements(m: &Model) -> Vec<&'static str> {
     let mut r = vec![":strips"];
     if uses_typing(m) {
@@ -17,13 +19,18 @@ pub fn requirements(m: &Model) -> Vec<&'static str> {
             .flat_map(|a| &a.preconditions)
             .chain(&m.problem.goal)
     };
-    if conditions().any(|l| l.negated && !l.is_equality()) {
+    let adl = super::compile_formula::literals(m);
+    if conditions()
+        .chain(adl.conditions.iter().copied())
+        .any(|l| l.negated && !l.is_equality())
+    {
         r.push(":negative-preconditions");
     }
     let all = conditions().chain(m.actions.iter().flat_map(|a| &a.effects));
-    if all.chain(&m.problem.init).any(Literal::is_equality) {
+    if all.chain(&m.problem.init).any(Literal::is_equality) || adl.equality {
         r.push(":equality");
     }
+    r.extend(m.adl.features());
     r
 }
 
@@ -48,7 +55,7 @@ fn bad_char(c: char) -> bool {
 
 /// Appends a name as PDDL can read it back: characters PDDL gives meaning to become `_`, and a name
 /// that is empty or starts with `:` or `-` gets a leading `_`. No allocation on the common path.
-fn push_name(out: &mut String, s: &str) {
+pub(super) fn push_name(out: &mut String, s: &str) {
     match s.chars().next() {
         None => {
             out.push('_');
@@ -118,7 +125,7 @@ fn type_suffix(types: &[String], typing: bool) -> String {
     out
 }
 
-fn push_params(out: &mut String, ps: &[Param], typing: bool) {
+pub(super) fn push_params(out: &mut String, ps: &[Param], typing: bool) {
     for (i, p) in ps.iter().enumerate() {
         if i > 0 {
             out.push(' ');
@@ -152,7 +159,7 @@ fn object_list(objs: &[ObjectDecl], typing: bool, indent: &str) -> String {
 }
 
 /// Appends a literal; inside an action, arguments naming a parameter become `?name`.
-fn push_literal(out: &mut String, l: &Literal, vars: &[Param]) {
+pub(super) fn push_literal(out: &mut String, l: &Literal, vars: &[Param]) {
     if l.negated {
         out.push_str("(not ");
     }
@@ -197,7 +204,7 @@ fn comment(text: &str) -> String {
     format!("; {line}")
 }
 
-fn action(out: &mut String, a: &Action, typing: bool) {
+fn action(out: &mut String, a: &Action, adl: &ActionAdl, typing: bool) {
     if let Some(d) = a.description.as_deref().filter(|d| !d.trim().is_empty()) {
         let _ = writeln!(out, "  {}", comment(d));
     }
@@ -206,10 +213,41 @@ fn action(out: &mut String, a: &Action, typing: bool) {
     out.push_str("\n    :parameters (");
     push_params(out, &a.params, typing);
     out.push_str(")\n    :precondition ");
-    push_conjunction(out, &a.preconditions, &a.params, "      ");
-    out.push_str("\n    :effect ");
-    push_conjunction(out, &a.effects, &a.params, "      ");
+    if adl.is_empty() {
+        push_conjunction(out, &a.preconditions, &a.params, "      ");
+        out.push_str("\n    :effect ");
+        push_conjunction(out, &a.effects, &a.params, "      ");
+    } else {
+        let pre = &adl.preconditions;
+        let f = super::compile_formula::push_formula;
+        push_mixed(out, &a.preconditions, pre, &a.params, "      ", f);
+        out.push_str("\n    :effect ");
+        super::compile_formula::push_effects(out, a, adl, typing, "      ");
+    }
     out.push_str(")\n");
+}
+
+/// `(and lit ... formula ...)`: the literals, then what goes beyond them, one per line.
+pub(super) fn push_mixed<T>(
+    out: &mut String,
+    lits: &[Literal],
+    more: &[T],
+    vars: &[Param],
+    indent: &str,
+    push: fn(&mut String, &T, &[Param], bool),
+) {
+    out.push_str("(and");
+    for l in lits {
+        out.push('\n');
+        out.push_str(indent);
+        push_literal(out, l, vars);
+    }
+    for x in more {
+        out.push('\n');
+        out.push_str(indent);
+        push(out, x, vars, true);
+    }
+    out.push(')');
 }
 
 /// The PDDL domain file for the model.
@@ -256,9 +294,10 @@ pub fn compile_domain(m: &Model) -> String {
         out.push(')');
     }
     out.push_str(")\n");
-    for a in &m.actions {
+    super::compile_formula::push_domain_extras(&mut out, m, typing);
+    for (i, a) in m.actions.iter().enumerate() {
         out.push('\n');
-        action(&mut out, a, typing);
+        action(&mut out, a, m.adl.action(i), typing);
     }
     out.push_str(")\n");
     out
@@ -292,9 +331,18 @@ pub fn compile_problem(m: &Model) -> String {
         out.push_str(if l.negated { "\n    ; " } else { "\n    " });
         push_literal(&mut out, l, &[]);
     }
+    super::compile_formula::push_numeric_init(&mut out, m);
     out.push_str(")\n  (:goal ");
-    push_conjunction(&mut out, &p.goal, &[], "    ");
+    if m.adl.goal.is_empty() {
+        push_conjunction(&mut out, &p.goal, &[], "    ");
+    } else {
+        let f = super::compile_formula::push_formula;
+        push_mixed(&mut out, &p.goal, &m.adl.goal, &[], "    ", f);
+    }
     out.push_str(")\n");
+    if m.adl.minimize_total_cost {
+        out.push_str("  (:metric minimize (total-cost))\n");
+    }
     out.push_str(")\n");
     out
 }

@@ -1,11 +1,10 @@
 //! Reads a PDDL domain file into the model's domain half: types, constants, predicates, actions.
 
 use super::error::PddlError;
-use super::forms::{
-    condition, effect, is_name, model_type, model_types, typed_list, Costs, Ctx, Items, ListKind,
-    Scope,
-};
+use super::forms::{is_name, model_type, model_types, typed_list, Ctx, Items, ListKind, Scope};
+use super::formula::{self, EffectParts, Functions};
 use super::sexpr::{Pos, Sexp};
+use crate::model::formula::ActionAdl;
 use crate::model::{Action, Model, ObjectDecl, Param, PredicateDecl, TypeDecl, OBJECT};
 
 /// Reads the `(define (domain NAME) ...)` form.
@@ -15,7 +14,6 @@ pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> 
         domain: it.0,
         ..Model::default()
     };
-    let mut costs = Costs::default();
     while let Some(section) = it.1.next() {
         let mut s = Items::of(ctx, section, "a domain section `(:...)`")?;
         let (key, key_pos) = s.need_atom(ctx, "a section keyword such as `:predicates`")?;
@@ -36,14 +34,16 @@ pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> 
                     m.predicates.push(predicate(ctx, p)?);
                 }
             }
-            ":functions" => functions(ctx, &mut s, key_pos, &mut costs)?,
-            ":action" => m.actions.push(action(ctx, &mut s, &mut costs)?),
+            ":functions" => formula::functions(ctx, &mut s, &mut m.adl.functions)?,
+            ":action" => {
+                let funcs = Functions(&m.adl.functions);
+                let (a, adl) = action(ctx, &mut s, &funcs)?;
+                m.adl.set_action(m.actions.len(), adl);
+                m.actions.push(a);
+            }
             ":derived" => {
-                return Err(ctx.unsupported(
-                    section,
-                    ":derived",
-                    "derived predicates are not supported",
-                ))
+                let d = formula::derived(ctx, &mut s)?;
+                m.adl.derived.push(d);
             }
             ":durative-action" => {
                 return Err(ctx.unsupported(
@@ -62,20 +62,11 @@ pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> 
             _ => {
                 return Err(PddlError::syntax(
                     ctx.loc(key_pos),
-                    "a domain section (`:requirements`, `:types`, `:constants`, `:predicates`, `:functions` or `:action`)",
+                    "a domain section (`:requirements`, `:types`, `:constants`, `:predicates`, `:functions`, `:action` or `:derived`)",
                     format!("`{key}`"),
                 ))
             }
         }
-    }
-    if let Some(pos) = costs.first_dropped {
-        ctx.warn(
-            pos,
-            format!(
-                "action costs are not modelled: dropped {} `(increase (total-cost) ...)` effect(s)",
-                costs.dropped
-            ),
-        );
     }
     Ok(m)
 }
@@ -234,37 +225,11 @@ fn params(ctx: &Ctx, it: &mut Items) -> Result<Vec<Param>, PddlError> {
         .collect())
 }
 
-/// `(:functions (total-cost) - number (f ?x - t) ...)`: only cost functions are kept (by name),
-/// for `increase` amounts; anything else numeric fails where it is used.
-fn functions(ctx: &mut Ctx, s: &mut Items, pos: Pos, costs: &mut Costs) -> Result<(), PddlError> {
-    while let Some(f) = s.next() {
-        if f.atom() == Some("-") {
-            let (ty, tpos) = s.need_atom(ctx, "`number` after `-`")?;
-            if ty != "number" {
-                return Err(PddlError::unsupported(
-                    ctx.loc(tpos),
-                    "object fluents",
-                    format!("functions of type `{ty}` are not supported (only `number`)"),
-                ));
-            }
-            continue;
-        }
-        let mut fi = Items::of(ctx, f, "a function declaration `(name ...)`")?;
-        let (name, _) = fi.need_atom(ctx, "a function name")?;
-        typed_list(ctx, &mut fi, ListKind::Variables)?;
-        costs.functions.push(name.to_string());
-    }
-    ctx.warn(
-        pos,
-        format!(
-            "action costs are not modelled: `:functions` ignored ({})",
-            costs.functions.join(", ")
-        ),
-    );
-    Ok(())
-}
-
-fn action(ctx: &Ctx, s: &mut Items, costs: &mut Costs) -> Result<Action, PddlError> {
+fn action(
+    ctx: &mut Ctx,
+    s: &mut Items,
+    funcs: &Functions,
+) -> Result<(Action, ActionAdl), PddlError> {
     let (name, pos) = s.need_atom(ctx, "an action name")?;
     if !is_name(name) {
         return Err(PddlError::syntax(
@@ -280,6 +245,7 @@ fn action(ctx: &Ctx, s: &mut Items, costs: &mut Costs) -> Result<Action, PddlErr
         preconditions: Vec::new(),
         effects: Vec::new(),
     };
+    let mut adl = ActionAdl::default();
     let mut seen: Vec<&str> = Vec::new();
     while let Some(k) = s.next() {
         let key = k.atom().unwrap_or("");
@@ -304,9 +270,20 @@ fn action(ctx: &Ctx, s: &mut Items, costs: &mut Costs) -> Result<Action, PddlErr
                 let mut p = Items::of(ctx, value, "a parameter list `(?x - type ...)`")?;
                 a.params = params(ctx, &mut p)?;
             }
-            ":precondition" => condition(ctx, &scope, value, &mut a.preconditions)?,
-            _ => effect(ctx, &scope, value, &mut a.effects, costs)?,
+            ":precondition" => formula::condition(
+                ctx,
+                &scope,
+                value,
+                &mut a.preconditions,
+                &mut adl.preconditions,
+            )?,
+            _ => {
+                let mut parts = EffectParts::default();
+                formula::effect(ctx, &scope, funcs, value, &mut a.effects, &mut parts)?;
+                adl.effects = parts.effects;
+                adl.cost = parts.cost;
+            }
         }
     }
-    Ok(a)
+    Ok((a, adl))
 }

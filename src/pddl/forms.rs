@@ -1,9 +1,9 @@
 //! The PDDL forms shared by domain and problem files: typed lists, terms, condition formulas
-//! (preconditions and goals) and effects, mapped onto model literals.
+//! (preconditions and goals) and effects are read by [`super::formula`].
 
 use super::error::{Location, PddlError, Warning};
 use super::sexpr::{Pos, Sexp};
-use crate::model::{Literal, EQUALITY, OBJECT};
+use crate::model::OBJECT;
 
 /// Where we are: the file name for locations, and the warnings collected so far.
 pub struct Ctx<'a> {
@@ -139,6 +139,18 @@ pub fn typed_list(ctx: &Ctx, items: &mut Items, kind: ListKind) -> Result<Vec<Ty
             pending = 0;
             continue;
         }
+        // `?c -compressor` (fridge): the `-` glued to the type, read as `?c - compressor`, as
+        // VAL reads it (Fast Downward would take `-compressor` for a second, untyped parameter).
+        if let Some(ty) = node.atom().and_then(|a| a.strip_prefix('-')) {
+            if pending > 0 && is_name(ty) && kind == ListKind::Variables {
+                let n = out.len();
+                for t in &mut out[n - pending..] {
+                    t.types = vec![ty.to_string()];
+                }
+                pending = 0;
+                continue;
+            }
+        }
         let name = match (node.atom(), kind) {
             (Some(a), ListKind::Variables) if a.len() > 1 && a.starts_with('?') => {
                 a[1..].to_string()
@@ -209,7 +221,7 @@ pub struct Scope<'p> {
 }
 
 impl Scope<'_> {
-    fn term(&self, ctx: &Ctx, node: &Sexp) -> Result<String, PddlError> {
+    pub fn term(&self, ctx: &Ctx, node: &Sexp) -> Result<String, PddlError> {
         let a = match node {
             Sexp::Atom { text, .. } => text.as_str(),
             Sexp::List { .. } => return Err(ctx.unsupported(
@@ -245,7 +257,7 @@ impl Scope<'_> {
 }
 
 /// Reads `(p t1 ... tn)` (after checking the head is a plain name) into a literal.
-fn atom_formula(
+pub fn atom_formula(
     ctx: &Ctx,
     scope: &Scope,
     node: &Sexp,
@@ -262,225 +274,4 @@ fn atom_formula(
         .map(|t| scope.term(ctx, t))
         .collect::<Result<Vec<_>, _>>()?;
     Ok((head.to_string(), args))
-}
-
-/// A precondition or goal: `()`, `(and ...)`, atoms, `(not atom)`, `(= a b)`, `(not (= a b))`.
-pub fn condition(
-    ctx: &Ctx,
-    scope: &Scope,
-    node: &Sexp,
-    out: &mut Vec<Literal>,
-) -> Result<(), PddlError> {
-    let items = match node {
-        Sexp::List { items, .. } => items,
-        Sexp::Atom { .. } => return Err(ctx.expected(node, "a condition `(...)`")),
-    };
-    let Some(head) = items.first() else {
-        return Ok(()); // `()`: no condition
-    };
-    let Some(head) = head.atom() else {
-        return Err(ctx.expected(&items[0], "a predicate name or `and`/`not`"));
-    };
-    match head {
-        "and" => {
-            for c in &items[1..] {
-                condition(ctx, scope, c, out)?;
-            }
-            Ok(())
-        }
-        "not" => {
-            let [inner] = &items[1..] else {
-                return Err(ctx.expected(node, "`(not FORMULA)` with exactly one formula"));
-            };
-            let mut lits = Vec::new();
-            match inner.list().and_then(|l| l.first()).and_then(Sexp::atom) {
-                Some("and" | "or" | "not" | "imply" | "exists" | "forall") => {
-                    return Err(ctx.unsupported(
-                        inner,
-                        "negated compound formula",
-                        "`not` may only wrap an atom or an equality",
-                    ))
-                }
-                _ => condition(ctx, scope, inner, &mut lits)?,
-            }
-            if lits.len() != 1 {
-                return Err(ctx.expected(inner, "an atom or an equality inside `not`"));
-            }
-            out.extend(lits.into_iter().map(|mut l| {
-                l.negated = true;
-                l
-            }));
-            Ok(())
-        }
-        "or" => Err(ctx.unsupported(node, "or", "disjunctive preconditions are not supported")),
-        "imply" => Err(ctx.unsupported(node, "imply", "implications are not supported")),
-        "exists" => Err(ctx.unsupported(
-            node,
-            "exists",
-            "existential preconditions are not supported",
-        )),
-        "forall" => {
-            Err(ctx.unsupported(node, "forall", "universal preconditions are not supported"))
-        }
-        "<" | ">" | "<=" | ">=" => Err(ctx.unsupported(
-            node,
-            head,
-            "numeric comparisons (numeric fluents) are not supported",
-        )),
-        "=" => {
-            if items[1..].iter().any(|t| t.list().is_some()) {
-                return Err(ctx.unsupported(
-                    node,
-                    "=",
-                    "numeric comparisons (numeric fluents) are not supported",
-                ));
-            }
-            let [a, b] = &items[1..] else {
-                return Err(ctx.expected(node, "`(= TERM TERM)` with exactly two terms"));
-            };
-            out.push(Literal {
-                negated: false,
-                predicate: EQUALITY.to_string(),
-                args: vec![scope.term(ctx, a)?, scope.term(ctx, b)?],
-            });
-            Ok(())
-        }
-        "when" => Err(ctx.expected(node, "a condition (`when` is an effect)")),
-        _ => {
-            let (predicate, args) = atom_formula(ctx, scope, node, "an atom")?;
-            out.push(Literal {
-                negated: false,
-                predicate,
-                args,
-            });
-            Ok(())
-        }
-    }
-}
-
-/// What `effect` found about action costs.
-#[derive(Default)]
-pub struct Costs {
-    /// Declared `:functions` names (cost functions usable as `increase` amounts).
-    pub functions: Vec<String>,
-    pub dropped: usize,
-    pub first_dropped: Option<Pos>,
-}
-
-/// An effect: `()`, `(and ...)`, atoms, `(not atom)`; `(increase (total-cost) N)` is dropped.
-pub fn effect(
-    ctx: &Ctx,
-    scope: &Scope,
-    node: &Sexp,
-    out: &mut Vec<Literal>,
-    costs: &mut Costs,
-) -> Result<(), PddlError> {
-    let items = match node {
-        Sexp::List { items, .. } => items,
-        Sexp::Atom { .. } => return Err(ctx.expected(node, "an effect `(...)`")),
-    };
-    let Some(head) = items.first() else {
-        return Ok(());
-    };
-    let Some(head) = head.atom() else {
-        return Err(ctx.expected(&items[0], "a predicate name or `and`/`not`"));
-    };
-    match head {
-        "and" => {
-            for e in &items[1..] {
-                effect(ctx, scope, e, out, costs)?;
-            }
-            Ok(())
-        }
-        "not" => {
-            let [inner] = &items[1..] else {
-                return Err(ctx.expected(node, "`(not ATOM)` with exactly one atom"));
-            };
-            let is_atom = inner
-                .list()
-                .and_then(|l| l.first())
-                .and_then(Sexp::atom)
-                .is_some_and(|h| is_name(h) && !is_keyword(h));
-            if !is_atom {
-                return Err(ctx.expected(inner, "an atom `(predicate ...)` inside `not`"));
-            }
-            let (predicate, args) = atom_formula(ctx, scope, inner, "an atom")?;
-            out.push(Literal {
-                negated: true,
-                predicate,
-                args,
-            });
-            Ok(())
-        }
-        "increase" => cost_effect(ctx, scope, node, &items[1..], costs),
-        "decrease" | "assign" | "scale-up" | "scale-down" => Err(ctx.unsupported(
-            node,
-            head,
-            "numeric fluents are not supported (only `(increase (total-cost) ...)`)",
-        )),
-        "when" => Err(ctx.unsupported(node, "when", "conditional effects are not supported")),
-        "forall" => Err(ctx.unsupported(node, "forall", "universal effects are not supported")),
-        "=" | "or" | "exists" | "imply" => Err(ctx.expected(node, "an effect")),
-        _ => {
-            let (predicate, args) = atom_formula(ctx, scope, node, "an atom")?;
-            out.push(Literal {
-                negated: false,
-                predicate,
-                args,
-            });
-            Ok(())
-        }
-    }
-}
-
-fn is_keyword(h: &str) -> bool {
-    matches!(
-        h,
-        "and" | "or" | "not" | "imply" | "exists" | "forall" | "when" | "increase" | "decrease"
-    )
-}
-
-/// `(increase (total-cost) AMOUNT)` where AMOUNT is a number or a declared cost function term.
-fn cost_effect(
-    ctx: &Ctx,
-    scope: &Scope,
-    node: &Sexp,
-    args: &[Sexp],
-    costs: &mut Costs,
-) -> Result<(), PddlError> {
-    let numeric = |n: &Sexp| {
-        ctx.unsupported(
-            n,
-            "numeric fluents",
-            "only `(increase (total-cost) AMOUNT)` (action costs) is supported",
-        )
-    };
-    let [target, amount] = args else {
-        return Err(ctx.expected(node, "`(increase (total-cost) AMOUNT)`"));
-    };
-    let is_total_cost = target
-        .list()
-        .is_some_and(|l| l.len() == 1 && l[0].atom() == Some("total-cost"));
-    if !is_total_cost {
-        return Err(numeric(target));
-    }
-    match amount {
-        Sexp::Atom { text, .. } if text.parse::<f64>().is_ok() => {}
-        Sexp::List { items, .. } => {
-            let f = items.first().and_then(Sexp::atom);
-            match f {
-                Some(f) if f != "total-cost" && costs.functions.iter().any(|d| d == f) => {
-                    // A static cost function (IPC :action-costs); its arguments must still be terms.
-                    for t in &items[1..] {
-                        scope.term(ctx, t)?;
-                    }
-                }
-                _ => return Err(numeric(amount)),
-            }
-        }
-        Sexp::Atom { .. } => return Err(numeric(amount)),
-    }
-    costs.dropped += 1;
-    costs.first_dropped.get_or_insert(node.pos());
-    Ok(())
 }

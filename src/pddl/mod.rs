@@ -11,9 +11,11 @@
 //! their `?`; every other name is lower case.
 
 pub mod compile;
+mod compile_formula;
 mod domain;
 pub mod error;
 mod forms;
+mod formula;
 mod problem;
 pub mod sexpr;
 
@@ -69,8 +71,7 @@ pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, Pdd
         };
         let def = single_define(&ctx, &p.text)?;
         let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
-        model.problem = parsed.problem;
-        promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+        set_problem(&mut model, &mut ctx, parsed);
     }
     Ok(Imported { model, warnings })
 }
@@ -91,9 +92,16 @@ pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlE
     };
     let def = single_define(&ctx, &problem.text)?;
     let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
-    model.problem = parsed.problem;
-    promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+    set_problem(&mut model, &mut ctx, parsed);
     Ok(Imported { model, warnings })
+}
+
+fn set_problem(model: &mut Model, ctx: &mut Ctx, parsed: problem::ParsedProblem) {
+    model.problem = parsed.problem;
+    model.adl.goal = parsed.goal;
+    model.adl.numeric_init = parsed.numeric_init;
+    model.adl.minimize_total_cost = parsed.minimize_total_cost;
+    promote_constants(ctx, model, &parsed.object_pos);
 }
 
 /// The file's one top-level `(define ...)`.

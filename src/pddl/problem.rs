@@ -2,14 +2,20 @@
 
 use super::domain::{define_header, requirements};
 use super::error::PddlError;
-use super::forms::{condition, model_types, typed_list, Ctx, Items, ListKind, Scope};
+use super::forms::{model_types, typed_list, Ctx, Items, ListKind, Scope};
+use super::formula::{condition, whole_number};
 use super::sexpr::{Pos, Sexp};
-use crate::model::{Literal, ObjectDecl, Problem};
+use crate::model::formula::{Formula, NumericFact};
+use crate::model::{ObjectDecl, Problem};
 
-/// A problem plus the position of each object's declaration (for later warnings).
+/// A problem plus the position of each object's declaration (for later warnings), and its parts
+/// beyond STRIPS (they go into the model's `adl`).
 pub struct ParsedProblem {
     pub problem: Problem,
     pub object_pos: Vec<Pos>,
+    pub goal: Vec<Formula>,
+    pub numeric_init: Vec<NumericFact>,
+    pub minimize_total_cost: bool,
 }
 
 /// Reads `(define (problem NAME) ...)`; `domain` is the domain's name, for the `:domain` check.
@@ -25,9 +31,11 @@ pub fn parse_problem_form(
             ..Problem::default()
         },
         object_pos: Vec::new(),
+        goal: Vec::new(),
+        numeric_init: Vec::new(),
+        minimize_total_cost: false,
     };
     let scope = Scope { params: None };
-    let mut numeric_init: Option<(Pos, usize)> = None;
     while let Some(section) = it.next() {
         let mut s = Items::of(ctx, section, "a problem section `(:...)`")?;
         let (key, key_pos) = s.need_atom(ctx, "a section keyword such as `:init`")?;
@@ -55,15 +63,32 @@ pub fn parse_problem_form(
             }
             ":init" => {
                 while let Some(fact) = s.next() {
-                    init_fact(ctx, &scope, fact, &mut out.problem.init, &mut numeric_init)?;
+                    init_fact(ctx, &scope, fact, &mut out)?;
                 }
             }
             ":goal" => {
                 let g = s.need(ctx, "a goal formula")?;
                 s.finish(ctx, "`)` after the goal formula")?;
-                condition(ctx, &scope, g, &mut out.problem.goal)?;
+                condition(ctx, &scope, g, &mut out.problem.goal, &mut out.goal)?;
             }
-            ":metric" => ctx.warn(key_pos, "action costs are not modelled: `:metric` ignored"),
+            ":metric" => {
+                let total_cost = |n: &Sexp| {
+                    n.list()
+                        .is_some_and(|l| l.len() == 1 && l[0].atom() == Some("total-cost"))
+                };
+                match s.rest() {
+                    [dir, f] if dir.atom() == Some("minimize") && total_cost(f) => {
+                        out.minimize_total_cost = true;
+                    }
+                    _ => {
+                        return Err(ctx.unsupported(
+                            section,
+                            ":metric",
+                            "only `(:metric minimize (total-cost))` is supported",
+                        ))
+                    }
+                }
+            }
             ":constraints" => {
                 return Err(ctx.unsupported(
                     section,
@@ -80,23 +105,16 @@ pub fn parse_problem_form(
             }
         }
     }
-    if let Some((pos, n)) = numeric_init {
-        ctx.warn(
-            pos,
-            format!("action costs are not modelled: {n} numeric initial value(s) ignored"),
-        );
-    }
     Ok(out)
 }
 
-/// One `:init` entry: an atom; `(= (f ...) N)` is counted and ignored; `(not atom)` is dropped
+/// One `:init` entry: an atom; `(= (f ...) N)` a numeric value; `(not atom)` is dropped
 /// (the initial state is closed-world: an atom not listed is false).
 fn init_fact(
     ctx: &mut Ctx,
     scope: &Scope,
     fact: &Sexp,
-    init: &mut Vec<Literal>,
-    numeric: &mut Option<(Pos, usize)>,
+    out: &mut ParsedProblem,
 ) -> Result<(), PddlError> {
     let items = Items::of(ctx, fact, "an atom `(predicate ...)`")?;
     match items.peek().and_then(Sexp::atom) {
@@ -108,8 +126,19 @@ fn init_fact(
             if !numeric_fact {
                 return Err(ctx.expected(fact, "an atom or `(= (FUNCTION ...) NUMBER)`"));
             }
-            let e = numeric.get_or_insert((fact.pos(), 0));
-            e.1 += 1;
+            let mut f = Items::of(ctx, &rest[1], "a function term `(f ...)`")?;
+            let (function, _) = f.need_atom(ctx, "a function name")?;
+            let args = f
+                .rest()
+                .iter()
+                .map(|t| scope.term(ctx, t))
+                .collect::<Result<_, _>>()?;
+            let text = rest[2].atom().unwrap_or_default();
+            out.numeric_init.push(NumericFact {
+                function: function.to_string(),
+                args,
+                value: whole_number(ctx, &rest[2], text)?,
+            });
             Ok(())
         }
         Some("not") => {
@@ -124,11 +153,12 @@ fn init_fact(
         }
         _ => {
             let mut lits = Vec::new();
-            condition(ctx, scope, fact, &mut lits)?;
-            if lits.is_empty() {
+            let mut forms = Vec::new();
+            condition(ctx, scope, fact, &mut lits, &mut forms)?;
+            if lits.is_empty() || !forms.is_empty() {
                 return Err(ctx.expected(fact, "an atom `(predicate ...)` in `:init`"));
             }
-            init.extend(lits);
+            out.problem.init.extend(lits);
             Ok(())
         }
     }

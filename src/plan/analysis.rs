@@ -583,7 +583,7 @@ fn predicate_findings(model: &Model, ctx: &Ctx, out: &mut Analysis) {
     }
 }
 
-fn plan_findings(model: &Model, plan: &Plan, v: &Validation, out: &mut Analysis) {
+pub(crate) fn plan_findings(model: &Model, plan: &Plan, v: &Validation, out: &mut Analysis) {
     out.plan = Some(v.summary());
     if let Some(f) = &v.failure {
         out.diagnostics.push(Diagnostic::new(

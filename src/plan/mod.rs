@@ -11,6 +11,7 @@
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
+pub mod beyond;
 pub mod fast_downward;
 mod ground;
 mod heuristic;
@@ -24,6 +25,7 @@ mod step4;
 mod store;
 mod task;
 pub mod validate;
+mod validate_adl;
 
 pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
 pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};

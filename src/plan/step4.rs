@@ -263,7 +263,12 @@ fn with_fast_downward(
     let task = match Task::compile(model) {
         Ok(t) => t,
         Err(e) => {
-            r.analysis = Some(invalid_model(&e, Instant::now()));
+            r.analysis = Some(match (&validated, super::beyond::refusal(model)) {
+                (Some((plan, v)), Some(_)) => {
+                    super::beyond::plan_only_analysis(model, plan, v, Instant::now())
+                }
+                _ => invalid_model(&e, Instant::now()),
+            });
             return r;
         }
     };

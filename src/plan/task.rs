@@ -71,6 +71,9 @@ impl Task {
     /// Resolves every name of the model. Errors name the offending entry: an argument that is neither
     /// a parameter nor an object, an equality with other than two arguments, equality in an effect.
     pub fn compile(model: &Model) -> Result<Task, String> {
+        if let Some(why) = crate::plan::beyond::refusal(model) {
+            return Err(why);
+        }
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),

@@ -101,6 +101,9 @@ pub(crate) fn validate_guarded(
     plan: &Plan,
     guard: &mut Guard,
 ) -> Result<Validation, StopReason> {
+    if !super::beyond::unsupported_features(model).is_empty() {
+        return super::validate_adl::validate_adl(model, plan, guard);
+    }
     let mut v = Validation::default();
     let task = match Task::compile(model) {
         Ok(t) => t,

@@ -1,0 +1,47 @@
+//! The built-in planner's boundary with models beyond STRIPS: which features it refuses (until its
+//! grounding handles them) and the step-4 analysis it can still give when another planner (Fast
+//! Downward) found a plan for such a model.
+
+use super::analysis::{invalid_model, plan_findings, Analysis};
+use super::{Plan, Validation};
+use crate::model::Model;
+use std::time::Instant;
+
+/// The features of the model the built-in planner does not handle yet (formulas, conditional and
+/// universal effects, derived predicates). Action costs are not among them: the search ignores
+/// costs, as the first iteration of Fast Downward's lama-first does.
+pub fn unsupported_features(model: &Model) -> Vec<&'static str> {
+    let mut f = model.adl.features();
+    f.retain(|x| *x != ":action-costs");
+    f
+}
+
+/// Why the built-in planner refuses the model, or `None` when it handles it.
+pub fn refusal(model: &Model) -> Option<String> {
+    let f = unsupported_features(model);
+    (!f.is_empty()).then(|| {
+        format!(
+            "the built-in planner does not support {} yet; `--planner fast-downward` (`P` in the TUI) plans this model",
+            f.join(", ")
+        )
+    })
+}
+
+/// Step 4's analysis of a model beyond STRIPS with a validated plan: the plan's findings (unused
+/// actions, involved-actions rate, verdict), and no reachability analysis, which says so.
+pub(crate) fn plan_only_analysis(
+    model: &Model,
+    plan: &Plan,
+    v: &Validation,
+    started: Instant,
+) -> Analysis {
+    let mut out = invalid_model("", started);
+    plan_findings(model, plan, v, &mut out);
+    out.verdict_text = format!(
+        "{} (the reachability analysis does not cover {} yet)",
+        out.verdict.text(),
+        unsupported_features(model).join(", ")
+    );
+    out.seconds = started.elapsed().as_secs_f64();
+    out
+}

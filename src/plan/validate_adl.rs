@@ -1,0 +1,404 @@
+//! Plan validation for models beyond STRIPS (`Model::adl`): preconditions and goals with `or`,
+//! `not`, `imply`, `exists`, `forall`; effects with `forall` and `when` (conditions read in the
+//! state before the step, deletes before adds); derived predicates evaluated in every state by
+//! stratified fixpoint (PDDL 2.2). Action costs do not change validity. Same report as
+//! [`super::validate`].
+
+use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
+use super::{Guard, Plan, StopReason};
+use crate::model::formula::{Effect, Formula};
+use crate::model::{Literal, Model, Param, TypeTable};
+use std::collections::{BTreeSet, HashMap, HashSet};
+
+type Fact = (String, Vec<String>);
+
+struct World<'m> {
+    model: &'m Model,
+    types: TypeTable,
+    /// Every object and constant with its type, in declaration order.
+    objects: Vec<(&'m str, &'m str)>,
+    derived: HashSet<&'m str>,
+    /// Derived rules by stratum (lowest first).
+    strata: Vec<Vec<usize>>,
+}
+
+/// A variable binding: innermost last, looked up from the end (shadowing works).
+type Binding<'m> = Vec<(&'m str, &'m str)>;
+
+impl<'m> World<'m> {
+    fn new(model: &'m Model) -> Result<World<'m>, String> {
+        let mut objects: Vec<(&str, &str)> = Vec::new();
+        for o in model.constants.iter().chain(&model.problem.objects) {
+            if !objects.iter().any(|(n, _)| *n == o.name) {
+                objects.push((&o.name, o.ty_or_object()));
+            }
+        }
+        let derived: HashSet<&str> = model.adl.derived.iter().map(|d| d.name.as_str()).collect();
+        let mut w = World {
+            model,
+            types: TypeTable::new(&model.types),
+            objects,
+            derived,
+            strata: Vec::new(),
+        };
+        w.strata = w.stratify()?;
+        Ok(w)
+    }
+
+    /// Strata so that a rule depends positively only on its own or lower strata and negatively
+    /// only on lower ones; an error names a predicate defined through its own negation.
+    fn stratify(&self) -> Result<Vec<Vec<usize>>, String> {
+        let rules = &self.model.adl.derived;
+        let mut level: HashMap<&str, usize> = self.derived.iter().map(|d| (*d, 0)).collect();
+        let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
+        for r in rules {
+            let mut u = Vec::new();
+            polarities(&r.formula, true, &mut u);
+            u.retain(|(p, _)| self.derived.contains(p));
+            uses.push(u);
+        }
+        let limit = self.derived.len() + 1;
+        loop {
+            let mut changed = false;
+            for (r, u) in rules.iter().zip(&uses) {
+                for &(p, positive) in u {
+                    let need = level[p] + usize::from(!positive);
+                    if level[r.name.as_str()] < need {
+                        if need > limit {
+                            return Err(format!(
+                                "the derived predicate '{}' depends on its own negation (not stratified)",
+                                r.name
+                            ));
+                        }
+                        level.insert(&r.name, need);
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let top = level.values().copied().max().unwrap_or(0);
+        let mut strata = vec![Vec::new(); top + 1];
+        for (i, r) in rules.iter().enumerate() {
+            strata[level[r.name.as_str()]].push(i);
+        }
+        Ok(strata)
+    }
+
+    fn fits(&self, ty: &str, types: &[String]) -> bool {
+        types.is_empty() || types.iter().any(|t| self.types.is_subtype(ty, t))
+    }
+
+    /// Every assignment of objects to `ps` (respecting their types), each passed to `f` until it
+    /// returns `Some`.
+    fn each_binding<T>(
+        &self,
+        ps: &'m [Param],
+        b: &mut Binding<'m>,
+        f: &mut dyn FnMut(&mut Binding<'m>) -> Option<T>,
+    ) -> Option<T> {
+        let Some((p, rest)) = ps.split_first() else {
+            return f(b);
+        };
+        for &(name, ty) in &self.objects {
+            if self.fits(ty, &p.types) {
+                b.push((&p.name, name));
+                let r = self.each_binding(rest, b, f);
+                b.pop();
+                if r.is_some() {
+                    return r;
+                }
+            }
+        }
+        None
+    }
+
+    fn ground(&self, l: &Literal, b: &Binding<'m>) -> Fact {
+        let args = l
+            .args
+            .iter()
+            .map(|a| {
+                b.iter()
+                    .rev()
+                    .find(|(v, _)| *v == a)
+                    .map_or(a.clone(), |(_, o)| o.to_string())
+            })
+            .collect();
+        (l.predicate.clone(), args)
+    }
+
+    fn holds(&self, l: &Literal, b: &Binding<'m>, s: &HashSet<Fact>) -> bool {
+        let (p, args) = self.ground(l, b);
+        let truth = if l.is_equality() {
+            args.len() == 2 && args[0] == args[1]
+        } else {
+            s.contains(&(p, args))
+        };
+        truth != l.negated
+    }
+
+    fn eval(&self, f: &'m Formula, b: &mut Binding<'m>, s: &HashSet<Fact>) -> bool {
+        match f {
+            Formula::Lit(l) => self.holds(l, b, s),
+            Formula::And(v) => v.iter().all(|g| self.eval(g, b, s)),
+            Formula::Or(v) => v.iter().any(|g| self.eval(g, b, s)),
+            Formula::Not(g) => !self.eval(g, b, s),
+            Formula::Imply(x, y) => !self.eval(x, b, s) || self.eval(y, b, s),
+            Formula::Exists(ps, g) => self
+                .each_binding(ps, b, &mut |b| self.eval(g, b, s).then_some(()))
+                .is_some(),
+            Formula::Forall(ps, g) => self
+                .each_binding(ps, b, &mut |b| (!self.eval(g, b, s)).then_some(()))
+                .is_none(),
+        }
+    }
+
+    /// The state with its derived facts added (stratum by stratum, each to its fixpoint).
+    fn close(&self, basic: &HashSet<Fact>, guard: &Guard) -> Result<HashSet<Fact>, StopReason> {
+        let mut s = basic.clone();
+        for stratum in &self.strata {
+            loop {
+                if let Some(stop) = guard.check_now() {
+                    return Err(stop);
+                }
+                let mut new = Vec::new();
+                for &r in stratum {
+                    let rule = &self.model.adl.derived[r];
+                    let mut b = Vec::new();
+                    self.each_binding(&rule.params, &mut b, &mut |b| {
+                        let fact: Fact = (
+                            rule.name.clone(),
+                            b.iter().map(|(_, o)| o.to_string()).collect(),
+                        );
+                        if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
+                            new.push(fact);
+                        }
+                        None::<()>
+                    });
+                }
+                if new.is_empty() {
+                    break;
+                }
+                s.extend(new);
+            }
+        }
+        Ok(s)
+    }
+
+    /// Collects the effect's deletes and adds, conditions read in `s` (the state before the step).
+    fn effect(
+        &self,
+        e: &'m Effect,
+        b: &mut Binding<'m>,
+        s: &HashSet<Fact>,
+        out: &mut (Vec<Fact>, Vec<Fact>),
+    ) {
+        match e {
+            Effect::Lit(l) if l.is_equality() => {}
+            Effect::Lit(l) if l.negated => out.0.push(self.ground(l, b)),
+            Effect::Lit(l) => out.1.push(self.ground(l, b)),
+            Effect::And(v) => v.iter().for_each(|x| self.effect(x, b, s, out)),
+            Effect::Forall(ps, x) => {
+                self.each_binding(ps, b, &mut |b| {
+                    self.effect(x, b, s, out);
+                    None::<()>
+                });
+            }
+            Effect::When(c, x) => {
+                if self.eval(c, b, s) {
+                    self.effect(x, b, s, out);
+                }
+            }
+        }
+    }
+}
+
+/// What a formula mentions, with polarity (`true`: positive).
+fn polarities<'f>(f: &'f Formula, positive: bool, out: &mut Vec<(&'f str, bool)>) {
+    match f {
+        Formula::Lit(l) => out.push((&l.predicate, positive != l.negated)),
+        Formula::And(v) | Formula::Or(v) => v.iter().for_each(|g| polarities(g, positive, out)),
+        Formula::Not(g) => polarities(g, !positive, out),
+        Formula::Imply(a, b) => {
+            polarities(a, !positive, out);
+            polarities(b, positive, out);
+        }
+        Formula::Exists(_, g) | Formula::Forall(_, g) => polarities(g, positive, out),
+    }
+}
+
+fn snapshot(s: &HashSet<Fact>) -> Vec<String> {
+    s.iter()
+        .map(|(p, a)| format!("{p}({})", a.join(", ")))
+        .collect::<BTreeSet<_>>()
+        .into_iter()
+        .collect()
+}
+
+/// Simulates `plan` on a model beyond STRIPS, under the guard's limits.
+pub(crate) fn validate_adl(
+    model: &Model,
+    plan: &Plan,
+    guard: &mut Guard,
+) -> Result<Validation, StopReason> {
+    let mut v = Validation::default();
+    let w = match World::new(model) {
+        Ok(w) => w,
+        Err(e) => {
+            v.model_error = Some(e);
+            return Ok(v);
+        }
+    };
+    let lower: HashMap<String, &str> = w
+        .objects
+        .iter()
+        .map(|(n, _)| (n.to_ascii_lowercase(), *n))
+        .collect();
+    let mut state: HashSet<Fact> = model
+        .problem
+        .init
+        .iter()
+        .filter(|l| !l.negated && !l.is_equality())
+        .map(|l| (l.predicate.clone(), l.args.clone()))
+        .collect();
+    v.trace.push(snapshot(&state));
+    let mut bytes = 0usize;
+    for (i, step) in plan.steps.iter().enumerate() {
+        if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
+            return Err(stop);
+        }
+        let fail = |kind: &str, literal: Option<String>, path: Option<String>, message: String| {
+            Some(StepFailure {
+                step: i + 1,
+                text: step.to_string(),
+                kind: kind.to_string(),
+                literal,
+                path,
+                message,
+            })
+        };
+        let Some(ai) = model
+            .actions
+            .iter()
+            .position(|a| a.name.eq_ignore_ascii_case(&step.action))
+        else {
+            let msg = format!("the domain has no action '{}'", step.action);
+            v.failure = fail("unknown-action", None, None, msg);
+            return Ok(v);
+        };
+        let a = &model.actions[ai];
+        let apath = Some(model.action_pointer(ai, "signature"));
+        if step.args.len() != a.params.len() {
+            let msg = format!(
+                "action {} takes {} arguments, the step gives {}",
+                a.signature(),
+                a.params.len(),
+                step.args.len()
+            );
+            v.failure = fail("wrong-arity", None, apath, msg);
+            return Ok(v);
+        }
+        let mut b: Binding = Vec::new();
+        for (arg, p) in step.args.iter().zip(&a.params) {
+            let Some(&o) = lower.get(&arg.to_ascii_lowercase()) else {
+                let msg = format!("'{arg}' is not an object of the problem nor a constant");
+                v.failure = fail("unknown-object", None, apath, msg);
+                return Ok(v);
+            };
+            let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
+            if !w.fits(ty, &p.types) {
+                let msg = format!(
+                    "'{arg}' is of type {ty}, but parameter '{}' expects {}",
+                    p.name,
+                    p.types.join(" or ")
+                );
+                v.failure = fail("wrong-type", None, apath, msg);
+                return Ok(v);
+            }
+            b.push((&p.name, o));
+        }
+        let full = w.close(&state, guard)?;
+        let adl = model.adl.action(ai);
+        let list = model.action_pointer(ai, "preconditions");
+        let literal_fail = a
+            .preconditions
+            .iter()
+            .position(|l| !w.holds(l, &b, &full))
+            .map(|j| {
+                (
+                    a.preconditions[j].to_string(),
+                    model.literal_pointer(ai, "preconditions", j),
+                )
+            });
+        let formula_fail = || {
+            adl.preconditions
+                .iter()
+                .position(|f| !w.eval(f, &mut b.clone(), &full))
+                .map(|j| {
+                    let at = model.adl_pointer(&list, a.preconditions.len(), j);
+                    (adl.preconditions[j].to_string(), at)
+                })
+        };
+        if let Some((text, path)) = literal_fail.or_else(formula_fail) {
+            let msg = format!(
+                "precondition {text} does not hold in the state before this step (with {})",
+                step.args.join(", ")
+            );
+            v.failure = fail("precondition-false", Some(text), Some(path), msg);
+            return Ok(v);
+        }
+        let mut changes = (Vec::new(), Vec::new());
+        for l in &a.effects {
+            w.effect_literal(l, &b, &mut changes);
+        }
+        for e in &adl.effects {
+            w.effect(e, &mut b, &full, &mut changes);
+        }
+        for d in &changes.0 {
+            state.remove(d);
+        }
+        state.extend(changes.1);
+        v.steps_applied += 1;
+        let snap = snapshot(&state);
+        bytes += snap.iter().map(|x| x.len() + 24).sum::<usize>() + 24;
+        v.trace.push(snap);
+    }
+    let full = w.close(&state, guard)?;
+    let goal = &model.problem.goal;
+    for (j, l) in goal.iter().enumerate() {
+        if !w.holds(l, &Vec::new(), &full) {
+            v.unsatisfied_goals.push(UnsatisfiedGoal {
+                index: j,
+                path: model.pointer("/problem/goal", j),
+                literal: l.to_string(),
+            });
+        }
+    }
+    for (j, f) in model.adl.goal.iter().enumerate() {
+        if !w.eval(f, &mut Vec::new(), &full) {
+            v.unsatisfied_goals.push(UnsatisfiedGoal {
+                index: goal.len() + j,
+                path: model.adl_pointer("/problem/goal", goal.len(), j),
+                literal: f.to_string(),
+            });
+        }
+    }
+    v.valid = v.unsatisfied_goals.is_empty();
+    Ok(v)
+}
+
+impl<'m> World<'m> {
+    fn effect_literal(&self, l: &Literal, b: &Binding<'m>, out: &mut (Vec<Fact>, Vec<Fact>)) {
+        if l.is_equality() {
+            return;
+        }
+        let f = self.ground(l, b);
+        if l.negated {
+            out.0.push(f);
+        } else {
+            out.1.push(f);
+        }
+    }
+}

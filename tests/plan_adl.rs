@@ -1,0 +1,165 @@
+//! Step 4 on models beyond STRIPS: the built-in planner refuses them naming the feature (and
+//! pointing to Fast Downward); Fast Downward gets the compiled task, and its plan is validated with
+//! quantifiers, conditional effects and derived predicates; a plan that is not valid is caught.
+#![allow(clippy::unwrap_used)]
+
+mod util;
+
+use pddl_forge::model::{read_model, Model};
+use pddl_forge::pddl::{import, Source};
+use pddl_forge::plan::{parse_plan, step4, validate, Limits, Outcome, Planner, Verdict};
+use std::path::Path;
+use std::time::Duration;
+
+fn adl(set: &str, problem: &str) -> Model {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks-adl");
+    let src = |f: &str| Source::new(format!("{set}/{f}"), util::read(&dir.join(set).join(f)));
+    import(&src("domain.pddl"), Some(&src(problem)))
+        .unwrap()
+        .model
+}
+
+fn fd() -> Planner {
+    Planner::FastDownward(util::fast_downward())
+}
+
+#[test]
+fn builtin_planner_refuses_what_it_does_not_support_and_names_fast_downward() {
+    let m = adl("miconic-simpleadl", "p01.pddl");
+    let dir = tempfile::tempdir().unwrap();
+    let r = step4(
+        &m,
+        &Planner::Builtin,
+        &Limits::standard(Duration::from_secs(20)),
+        dir.path(),
+    );
+    match &r.outcome {
+        Outcome::Unsupported(why) => {
+            assert!(why.contains(":conditional-effects"), "{why}");
+            assert!(why.contains("--planner fast-downward"), "{why}");
+        }
+        o => panic!("expected unsupported, got {o:?}"),
+    }
+    // Action costs alone are not refused: the search ignores them (as lama-first's first iteration).
+    let costs = read_model(
+        r#"{"domain": "d", "types": [], "predicates": ["p()"],
+            "actions": [{"signature": "a", "preconditions": [], "effects": ["p"], "cost": 3}],
+            "problem": {"name": "q", "objects": [], "init": [], "goal": ["p"], "metric": "minimize(total-cost())"}}"#,
+    )
+    .model
+    .unwrap();
+    let r = step4(
+        &costs,
+        &Planner::Builtin,
+        &Limits::standard(Duration::from_secs(20)),
+        dir.path(),
+    );
+    assert!(matches!(r.outcome, Outcome::Solved(_)), "{:?}", r.outcome);
+}
+
+#[test]
+fn fast_downward_solves_adl_benchmarks_and_the_plans_validate() {
+    for set in [
+        "briefcaseworld",
+        "miconic-simpleadl",
+        "fridge",
+        "psr-middle",
+        "caldera-sat18",
+        "nurikabe-sat18",
+    ] {
+        let m = adl(set, "p01.pddl");
+        let dir = tempfile::tempdir().unwrap();
+        let r = step4(
+            &m,
+            &fd(),
+            &Limits::standard(Duration::from_secs(60)),
+            dir.path(),
+        );
+        // `Solved` only after the plan validated against the model itself.
+        let Outcome::Solved(plan) = &r.outcome else {
+            panic!("{set}: {:?}", r.outcome);
+        };
+        assert!(!plan.steps.is_empty(), "{set}");
+        let v = validate(&m, plan);
+        assert!(v.valid, "{set}: {}", v.summary());
+        let a = r.analysis.as_ref().unwrap();
+        assert!(
+            matches!(a.verdict, Verdict::Valid | Verdict::UnusedActions),
+            "{set}: {}",
+            a.verdict_text
+        );
+        assert!(
+            a.verdict_text.contains("does not cover"),
+            "{}",
+            a.verdict_text
+        );
+        // Dropping the last step leaves a goal false.
+        let mut short = plan.clone();
+        short.steps.pop();
+        let v = validate(&m, &short);
+        assert!(!v.valid, "{set}: a plan without its last step validated");
+    }
+}
+
+/// A hand model where only the conditional effect makes the plan valid, and a derived predicate
+/// with negation (stratified) in the goal.
+const CARRY: &str = r#"{"domain": "carry", "types": ["ROOM", "BALL"], "constants": ["roomb: ROOM"],
+  "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "in_box(b: BALL)", "done()", "stray(b: BALL)"],
+  "derived": [{"signature": "stray(b: BALL)", "formula": "not in_box(b)"},
+              {"signature": "done()", "formula": "forall(b: BALL): and(not stray(b), at(b, roomb))"}],
+  "actions": [
+    {"signature": "pack(b: BALL, r: ROOM)", "preconditions": ["at_robby(r)", "at(b, r)"], "effects": ["in_box(b)"]},
+    {"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)", "from != to"],
+     "effects": ["not at_robby(from)", "at_robby(to)",
+                 "forall(b: BALL): when(and(in_box(b), at(b, from))): and(not at(b, from), at(b, to))"]}],
+  "problem": {"name": "p", "objects": ["rooma: ROOM", "b1: BALL", "b2: BALL"],
+    "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"], "goal": ["done"]}}"#;
+
+#[test]
+fn validation_applies_conditional_effects_and_derived_predicates() {
+    let m = read_model(CARRY).model.unwrap();
+    let plan = |t: &str| parse_plan(t).unwrap();
+    let good = plan("(pack b1 rooma)\n(pack b2 rooma)\n(move rooma roomb)\n");
+    let v = validate(&m, &good);
+    assert!(v.valid, "{}", v.summary());
+    assert!(
+        v.trace[3].contains(&"at(b2, roomb)".to_string()),
+        "{:?}",
+        v.trace[3]
+    );
+    // b2 not packed: the conditional effect leaves it behind, and the derived goal is false.
+    let v = validate(&m, &plan("(pack b1 rooma)\n(move rooma roomb)\n"));
+    assert!(!v.valid);
+    assert_eq!(v.unsatisfied_goals[0].literal, "done()");
+    // A false precondition formula is reported with its place.
+    let v = validate(&m, &plan("(move rooma rooma)\n"));
+    let f = v.failure.unwrap();
+    assert_eq!(f.kind, "precondition-false");
+    assert_eq!(f.path.as_deref(), Some("/actions/1/preconditions/1"));
+    // The same model through Fast Downward: solved and validated.
+    let dir = tempfile::tempdir().unwrap();
+    let r = step4(
+        &m,
+        &fd(),
+        &Limits::standard(Duration::from_secs(60)),
+        dir.path(),
+    );
+    assert!(matches!(r.outcome, Outcome::Solved(_)), "{:?}", r.outcome);
+}
+
+#[test]
+fn a_derived_predicate_through_its_own_negation_is_reported() {
+    let text = CARRY.replace(
+        r#""formula": "not in_box(b)""#,
+        r#""formula": "not stray(b)""#,
+    );
+    let m = read_model(&text).model.unwrap();
+    let v = validate(&m, &parse_plan("(pack b1 rooma)\n").unwrap());
+    assert!(
+        v.model_error
+            .as_deref()
+            .unwrap_or("")
+            .contains("not stratified"),
+        "{v:?}"
+    );
+}
