@@ -1,5 +1,7 @@
-//! Every benchmark domain in the supported subset, imported with each of its problems, checks with
-//! zero errors (issue 2: "a clean model of a real domain must produce no errors").
+//! Every benchmark domain, imported with each of its problems, checks with zero errors (issue 2: "a
+//! clean model of a real domain must produce no errors"): ../shared/benchmarks (household and
+//! pizza-overcooked included) and ../shared/benchmarks-adl (quantifiers, conditional effects,
+//! disjunction, derived predicates, action costs).
 #![allow(clippy::unwrap_used)]
 
 mod util;
@@ -9,8 +11,6 @@ use pddl_forge::diagnostic::Severity;
 use pddl_forge::pddl::{import, Source};
 use std::path::{Path, PathBuf};
 
-/// Outside the subset (disjunctions, quantifiers, conditional effects).
-const UNSUPPORTED: &[&str] = &["household", "pizza-overcooked"];
 /// Files that are broken in the original collection (SOURCES.md): floortile's LLM+P example problem
 /// uses objects it never declares. The checker must find exactly that.
 const BROKEN: &[(&str, &str)] = &[("floortile/p_example.pddl", "undefined-object")];
@@ -32,8 +32,19 @@ fn files(dir: &Path, domains: bool) -> Vec<PathBuf> {
 
 #[test]
 fn imported_benchmarks_check_without_errors() {
-    let root = util::benchmarks_dir();
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&root)
+    assert!(check_folder(&util::benchmarks_dir()) > 150);
+}
+
+#[test]
+fn imported_adl_benchmarks_check_without_errors() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks-adl");
+    assert_eq!(check_folder(&root), 48);
+}
+
+/// Checks every domain/problem pair under `root`, failing with every error found; returns how
+/// many pairs were checked.
+fn check_folder(root: &Path) -> usize {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(root)
         .unwrap()
         .flatten()
         .map(|e| e.path())
@@ -44,9 +55,6 @@ fn imported_benchmarks_check_without_errors() {
     let mut failures = Vec::new();
     for dir in dirs {
         let name = dir.file_name().unwrap().to_string_lossy().to_string();
-        if UNSUPPORTED.contains(&name.as_str()) {
-            continue;
-        }
         for domain in files(&dir, true) {
             let d = Source::new(domain.display().to_string(), util::read(&domain));
             for problem in files(&dir, false) {
@@ -87,11 +95,11 @@ fn imported_benchmarks_check_without_errors() {
             }
         }
     }
-    assert!(checked > 150, "only {checked} domain/problem pairs checked");
     assert!(
         failures.is_empty(),
         "{} pairs with errors:\n{}",
         failures.len(),
         failures.join("\n\n")
     );
+    checked
 }

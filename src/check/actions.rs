@@ -20,6 +20,7 @@ pub(crate) fn check_actions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
                 literal(ix, a, l, &path, out);
             }
         }
+        super::formulas::check_action(model, ix, ai, a, out);
     }
 }
 
@@ -135,7 +136,7 @@ pub(crate) fn mismatch<S: AsRef<str>>(
     ));
 }
 
-fn literal(
+pub(crate) fn literal(
     ix: &Index,
     a: &Action,
     l: &Literal,

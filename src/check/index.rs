@@ -104,6 +104,49 @@ pub(crate) struct Usage {
     pub in_problem: bool,
 }
 
+/// What the parts beyond STRIPS use: formula literals are required (conditions), effect literals
+/// inside `forall`/`when` add or delete, a derived predicate is produced (made true or false) by
+/// its rules and requires what its body mentions, goal formulas belong to the problem.
+fn adl_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
+    let mut bound = Vec::new();
+    for (&ai, a) in &model.adl.actions {
+        for f in &a.preconditions {
+            f.walk(&mut bound, &mut |l, _| {
+                let u = usage.entry(l.predicate.as_str()).or_default();
+                u.first_action.get_or_insert(ai);
+                u.in_precondition = true;
+            });
+        }
+        for e in &a.effects {
+            e.walk(&mut bound, &mut |l, effect, _| {
+                let u = usage.entry(l.predicate.as_str()).or_default();
+                u.first_action.get_or_insert(ai);
+                match (effect, l.negated) {
+                    (false, _) => u.in_precondition = true,
+                    (true, true) => u.in_del_effect = true,
+                    (true, false) => u.in_add_effect = true,
+                }
+            });
+        }
+    }
+    for d in &model.adl.derived {
+        let u = usage.entry(d.name.as_str()).or_default();
+        u.in_add_effect = true;
+        u.in_del_effect = true;
+        d.formula.walk(&mut bound, &mut |l, _| {
+            usage
+                .entry(l.predicate.as_str())
+                .or_default()
+                .in_precondition = true;
+        });
+    }
+    for f in &model.adl.goal {
+        f.walk(&mut bound, &mut |l, _| {
+            usage.entry(l.predicate.as_str()).or_default().in_problem = true;
+        });
+    }
+}
+
 /// Every table the checks need, built in one pass over the model.
 pub(crate) struct Index<'m> {
     pub types: TypeIndex<'m>,
@@ -152,6 +195,7 @@ impl<'m> Index<'m> {
                 }
             }
         }
+        adl_usage(model, &mut usage);
         let mut init_true =
             HashSet::with_capacity_and_hasher(model.problem.init.len(), Default::default());
         for l in model.problem.init.iter().chain(&model.problem.goal) {

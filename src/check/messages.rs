@@ -236,6 +236,16 @@ pub fn duplicated_parameter(path: String, param: &str, action: &str) -> Diagnost
     )
 }
 
+/// A quantified variable (`forall(x: T): ...`) named like a parameter or an outer variable.
+pub fn variable_shadows(path: String, var: &str, place: &str) -> Diagnostic {
+    d(
+        Code::DuplicatedParameter,
+        path,
+        format!("The quantified variable '{var}' has the name of a parameter or variable already in scope in {place}."),
+        format!("Rename the quantified variable '{var}' so that every parameter and variable in {place} has its own name."),
+    )
+}
+
 // ---------------------------------------------------------------- our own checks
 
 pub fn type_cycle(path: String, ty: &str, cycle: &[&str]) -> Diagnostic {

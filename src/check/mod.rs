@@ -39,6 +39,7 @@
 
 mod actions;
 mod domain;
+mod formulas;
 mod index;
 mod messages;
 mod names;
@@ -60,9 +61,24 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
     domain::check_types(model, &ix, &mut out);
     domain::check_constants(model, &ix, &mut out);
     domain::check_predicates(model, &ix, &mut out);
+    formulas::check_derived(model, &ix, &mut out);
     actions::check_actions(model, &ix, &mut out);
     problem::check_problem(model, &ix, &mut out);
+    if model.origin.imported {
+        imported_findings(&mut out);
+    }
     out
+}
+
+/// Legal PDDL that the paper's rules reject is only a warning in an imported domain (Fast Downward
+/// and VAL accept it); in a model the LLM writes it stays the paper's error.
+fn imported_findings(out: &mut [Diagnostic]) {
+    use crate::diagnostic::{Code, Severity};
+    for d in out {
+        if d.code == Code::WrongObjectName {
+            d.severity = Severity::Warning;
+        }
+    }
 }
 
 /// Reads a model from text and checks it: the reader's diagnostics first, then the checks' (when

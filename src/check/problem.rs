@@ -22,6 +22,7 @@ pub(crate) fn check_problem(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
     objects(model, ix, out);
     init(model, ix, out);
     goal(model, ix, out);
+    super::formulas::check_goal(model, ix, out);
 }
 
 fn objects(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
@@ -123,7 +124,7 @@ fn init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
 }
 
 fn goal(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
-    if model.problem.goal.is_empty() {
+    if model.problem.goal.is_empty() && model.adl.goal.is_empty() {
         out.push(messages::empty_goal("/problem/goal".into()));
     }
     for (j, l) in model.problem.goal.iter().enumerate() {

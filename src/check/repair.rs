@@ -101,6 +101,21 @@ fn rename_type_uses(m: &mut Model, from: &str, to: &str) -> usize {
             .flat_map(|q| &mut q.types)
             .for_each(&mut set);
     }
+    m.adl
+        .params_mut(&mut |q| q.types.iter_mut().for_each(&mut set));
+    n
+}
+
+/// Renames an object or constant in what goes beyond STRIPS (`domain`: also inside actions and
+/// derived predicates, as for a constant).
+fn rename_adl_args(m: &mut Model, domain: bool, from: &str, to: &str) -> usize {
+    let mut n = 0;
+    m.adl.args_mut(domain, &mut |args| {
+        for x in args.iter_mut().filter(|x| *x == from) {
+            *x = to.to_string();
+            n += 1;
+        }
+    });
     n
 }
 
@@ -316,6 +331,9 @@ fn rename_args(lits: &mut [Literal], from: &str, to: &str) -> usize {
 }
 
 fn object_names(m: &mut Model, edits: &mut Vec<Edit>) {
+    if m.origin.imported {
+        return; // legal PDDL in an imported domain: a warning, not renamed (see `check`)
+    }
     let type_upper: HashSet<String> = m
         .types
         .iter()
@@ -363,6 +381,7 @@ fn object_names(m: &mut Model, edits: &mut Vec<Edit>) {
         }
         let mut uses = rename_args(&mut m.problem.init, &name, &to);
         uses += rename_args(&mut m.problem.goal, &name, &to);
+        uses += rename_adl_args(m, true, &name, &to);
         for a in &mut m.actions {
             if a.params.iter().all(|p| p.name != name) {
                 uses += rename_args(&mut a.preconditions, &name, &to);
@@ -391,7 +410,8 @@ fn object_names(m: &mut Model, edits: &mut Vec<Edit>) {
             }
         }
         let uses = rename_args(&mut m.problem.init, &name, &to)
-            + rename_args(&mut m.problem.goal, &name, &to);
+            + rename_args(&mut m.problem.goal, &name, &to)
+            + rename_adl_args(m, false, &name, &to);
         edits.push(Edit {
             code: Code::WrongObjectName,
             path,

@@ -136,6 +136,61 @@ impl Adl {
             .collect();
         self.actions = moved;
     }
+    /// Calls `f` with every parameter list inside: quantified variables, derived heads, functions.
+    pub fn params_mut(&mut self, f: &mut dyn FnMut(&mut Param)) {
+        for x in &mut self.functions {
+            x.params.iter_mut().for_each(&mut *f);
+        }
+        for d in &mut self.derived {
+            d.params.iter_mut().for_each(&mut *f);
+            d.formula.visit_mut(f, &mut |_| {});
+        }
+        for a in self.actions.values_mut() {
+            a.preconditions
+                .iter_mut()
+                .for_each(|x| x.visit_mut(f, &mut |_| {}));
+            a.effects
+                .iter_mut()
+                .for_each(|e| e.visit_mut(f, &mut |_| {}));
+        }
+        self.goal
+            .iter_mut()
+            .for_each(|x| x.visit_mut(f, &mut |_| {}));
+    }
+    /// Calls `f` with every argument list inside: literals of formulas, effects, derived bodies and
+    /// goals, cost terms and numeric facts. `actions` says whether those of actions and derived
+    /// bodies (domain side) are included; the goal's and the numeric facts' always are.
+    pub fn args_mut(&mut self, actions: bool, f: &mut dyn FnMut(&mut Vec<String>)) {
+        {
+            let mut lit = |l: &mut Literal| f(&mut l.args);
+            if actions {
+                for d in &mut self.derived {
+                    d.formula.visit_mut(&mut |_| {}, &mut lit);
+                }
+                for a in self.actions.values_mut() {
+                    a.preconditions
+                        .iter_mut()
+                        .for_each(|x| x.visit_mut(&mut |_| {}, &mut lit));
+                    a.effects
+                        .iter_mut()
+                        .for_each(|e| e.visit_mut(&mut |_| {}, &mut lit));
+                }
+            }
+            self.goal
+                .iter_mut()
+                .for_each(|x| x.visit_mut(&mut |_| {}, &mut lit));
+        }
+        if actions {
+            for a in self.actions.values_mut() {
+                if let Some(Cost::Term { args, .. }) = &mut a.cost {
+                    f(args);
+                }
+            }
+        }
+        for n in &mut self.numeric_init {
+            f(&mut n.args);
+        }
+    }
     /// The features used, named as PDDL requirements, in a fixed order.
     pub fn features(&self) -> Vec<&'static str> {
         let mut f = Features::default();
@@ -260,7 +315,51 @@ impl Formula {
     }
 }
 
+impl Formula {
+    /// Calls `param` with every quantified variable and `lit` with every literal, mutably.
+    pub fn visit_mut(
+        &mut self,
+        param: &mut dyn FnMut(&mut Param),
+        lit: &mut dyn FnMut(&mut Literal),
+    ) {
+        match self {
+            Formula::Lit(l) => lit(l),
+            Formula::And(v) | Formula::Or(v) => v.iter_mut().for_each(|f| f.visit_mut(param, lit)),
+            Formula::Not(f) => f.visit_mut(param, lit),
+            Formula::Imply(a, b) => {
+                a.visit_mut(param, lit);
+                b.visit_mut(param, lit);
+            }
+            Formula::Exists(ps, f) | Formula::Forall(ps, f) => {
+                ps.iter_mut().for_each(&mut *param);
+                f.visit_mut(param, lit);
+            }
+        }
+    }
+}
+
 impl Effect {
+    /// Calls `param` with every quantified variable and `lit` with every literal (effects and
+    /// `when` conditions), mutably.
+    pub fn visit_mut(
+        &mut self,
+        param: &mut dyn FnMut(&mut Param),
+        lit: &mut dyn FnMut(&mut Literal),
+    ) {
+        match self {
+            Effect::Lit(l) => lit(l),
+            Effect::And(v) => v.iter_mut().for_each(|e| e.visit_mut(param, lit)),
+            Effect::Forall(ps, e) => {
+                ps.iter_mut().for_each(&mut *param);
+                e.visit_mut(param, lit);
+            }
+            Effect::When(c, e) => {
+                c.visit_mut(param, lit);
+                e.visit_mut(param, lit);
+            }
+        }
+    }
+
     /// Calls `visit` with every effect literal (`true`) and every `when` condition literal
     /// (`false`), with the variables quantified around it.
     pub fn walk<'f>(

@@ -7,7 +7,7 @@
 pub mod diff;
 pub mod extract;
 pub mod formula;
-mod formula_syntax;
+pub mod formula_syntax;
 pub mod read;
 pub mod source_map;
 pub mod syntax;
@@ -38,6 +38,9 @@ pub struct Model {
     /// Everything beyond STRIPS (formulas, conditional effects, derived predicates, action costs);
     /// empty for a STRIPS model.
     pub adl: Adl,
+    /// Where the model came from (imported from PDDL or not). Not part of the model's meaning nor
+    /// of its JSON: ignored by `PartialEq`.
+    pub origin: Origin,
     /// Where model list positions come from in the source JSON (only differs from identity when the
     /// reader skipped unreadable entries). Not part of the model's meaning: ignored by `PartialEq`.
     pub source_map: SourceMap,
@@ -99,6 +102,20 @@ pub struct Problem {
     pub init: Vec<Literal>,
     pub goal: Vec<Literal>,
 }
+
+/// Where a model came from: `imported` when the PDDL importer built it (the checks then report
+/// legal PDDL that the paper's rules reject, such as an object named like its type, as warnings).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Origin {
+    pub imported: bool,
+}
+
+impl PartialEq for Origin {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+impl Eq for Origin {}
 
 impl PartialEq for SourceMap {
     fn eq(&self, _: &Self) -> bool {

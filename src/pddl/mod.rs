@@ -64,6 +64,7 @@ pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, Pdd
         let def = single_define(&ctx, &domain.text)?;
         domain::parse_domain_form(&mut ctx, &def)?
     };
+    model.origin.imported = true;
     if let Some(p) = problem {
         let mut ctx = Ctx {
             file: &p.name,
@@ -86,6 +87,7 @@ pub fn parse_domain(domain: &Source) -> Result<Imported, PddlError> {
 pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlError> {
     let mut warnings = Vec::new();
     let mut model = domain.clone();
+    model.origin.imported = true;
     let mut ctx = Ctx {
         file: &problem.name,
         warnings: &mut warnings,

@@ -1,0 +1,217 @@
+//! Checks inside what goes beyond STRIPS (`Model::adl`): every literal of a formula, a `forall`/
+//! `when` effect or a derived predicate's body gets the same checks as an action's literal, with
+//! the quantified variables in scope (a quantified variable is not an undeclared parameter); a
+//! quantified variable that shadows a parameter or an outer variable is reported, and so is an
+//! undeclared type of one. Goal formulas are checked as goal literals are, their variables in scope.
+
+use super::actions::{literal, mismatch, predicate_of};
+use super::domain::type_hint;
+use super::index::Index;
+use super::messages;
+use crate::diagnostic::Diagnostic;
+use crate::model::formula::{Effect, Formula};
+use crate::model::{Action, Literal, Model, Param};
+
+/// A walk over formulas and effects that reports each literal with the variables in scope.
+struct Walk<'a, 'm> {
+    ix: &'a Index<'m>,
+    out: &'a mut Vec<Diagnostic>,
+    path: String,
+    /// Where the variables live, for messages: "action 'move'", "the goal".
+    place: String,
+    /// The parameters (of the action or derived predicate), then the quantified variables.
+    scope: Vec<Param>,
+    /// `Some(action)`: lifted literals (parameters, constants); `None`: the goal (objects).
+    action: Option<&'a Action>,
+}
+
+impl Walk<'_, '_> {
+    fn bind(&mut self, ps: &[Param]) -> usize {
+        let n = self.scope.len();
+        for (k, p) in ps.iter().enumerate() {
+            let outer = self.scope.iter().any(|q| q.name == p.name);
+            let repeated = ps[..k].iter().any(|q| q.name == p.name);
+            if outer || repeated {
+                self.out.push(messages::variable_shadows(
+                    self.path.clone(),
+                    &p.name,
+                    &self.place,
+                ));
+            }
+            for ty in &p.types {
+                if !self.ix.types.contains(ty) {
+                    let hint = type_hint(self.ix, ty);
+                    self.out
+                        .push(messages::undefined_type(self.path.clone(), ty, &hint));
+                }
+            }
+        }
+        self.scope.extend(ps.iter().cloned());
+        n
+    }
+
+    fn literal(&mut self, l: &Literal) {
+        let path = self.path.clone();
+        let path = move || path.clone();
+        match self.action {
+            Some(a) => {
+                let syn = Action {
+                    params: self.scope.clone(),
+                    ..a.clone()
+                };
+                literal(self.ix, &syn, l, &path, self.out);
+            }
+            None => self.goal_literal(l, &path),
+        }
+    }
+
+    /// A goal literal: each argument a variable in scope, an object or a constant.
+    fn goal_literal(&mut self, l: &Literal, path: &dyn Fn() -> String) {
+        let ix = self.ix;
+        let decl = predicate_of(ix, l, path, self.out);
+        let mut detail = String::new();
+        for (k, arg) in l.args.iter().enumerate() {
+            let slot = decl.map(|d| d.params[k].types.as_slice());
+            let ty: Vec<String> = if let Some(p) = self.scope.iter().rev().find(|p| &p.name == arg)
+            {
+                p.types.clone()
+            } else if let Some(&(_, o)) = ix
+                .objects
+                .get(arg.as_str())
+                .or_else(|| ix.constants.get(arg.as_str()))
+            {
+                vec![o.ty_or_object().to_string()]
+            } else {
+                if !l.args[..k].contains(arg) {
+                    self.out.push(messages::undefined_object(path(), arg));
+                }
+                continue;
+            };
+            if let Some(slot) = slot.filter(|s| !ty.is_empty() && !ix.types.fits(&ty, s)) {
+                mismatch(&mut detail, arg, &ty, k, slot);
+            }
+        }
+        if !detail.is_empty() {
+            self.out
+                .push(messages::predicate_mismatch(path(), &l.predicate, &detail));
+        }
+    }
+
+    fn formula(&mut self, f: &Formula) {
+        match f {
+            Formula::Lit(l) => self.literal(l),
+            Formula::And(v) | Formula::Or(v) => v.iter().for_each(|g| self.formula(g)),
+            Formula::Not(g) => self.formula(g),
+            Formula::Imply(a, b) => {
+                self.formula(a);
+                self.formula(b);
+            }
+            Formula::Exists(ps, g) | Formula::Forall(ps, g) => {
+                let n = self.bind(ps);
+                self.formula(g);
+                self.scope.truncate(n);
+            }
+        }
+    }
+
+    fn effect(&mut self, e: &Effect) {
+        match e {
+            Effect::Lit(l) => self.literal(l),
+            Effect::And(v) => v.iter().for_each(|x| self.effect(x)),
+            Effect::Forall(ps, x) => {
+                let n = self.bind(ps);
+                self.effect(x);
+                self.scope.truncate(n);
+            }
+            Effect::When(c, x) => {
+                self.formula(c);
+                self.effect(x);
+            }
+        }
+    }
+}
+
+/// The formulas and effects of action `ai` beyond its literals.
+pub(crate) fn check_action(
+    model: &Model,
+    ix: &Index,
+    ai: usize,
+    a: &Action,
+    out: &mut Vec<Diagnostic>,
+) {
+    let adl = model.adl.action(ai);
+    for (field, literals, n) in [
+        (
+            "preconditions",
+            a.preconditions.len(),
+            adl.preconditions.len(),
+        ),
+        ("effects", a.effects.len(), adl.effects.len()),
+    ] {
+        let list = model.action_pointer(ai, field);
+        for j in 0..n {
+            let mut w = Walk {
+                ix,
+                out: &mut *out,
+                path: model.adl_pointer(&list, literals, j),
+                place: format!("action '{}'", a.name),
+                scope: a.params.clone(),
+                action: Some(a),
+            };
+            if field == "preconditions" {
+                w.formula(&adl.preconditions[j]);
+            } else {
+                w.effect(&adl.effects[j]);
+            }
+        }
+    }
+}
+
+/// The derived predicates: each head declared with the same arity, each body checked with the
+/// head's parameters in scope.
+pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
+    for (i, d) in model.adl.derived.iter().enumerate() {
+        let head_path = format!("{}/signature", model.pointer("/derived", i));
+        let head = Literal {
+            negated: false,
+            predicate: d.name.clone(),
+            args: d.params.iter().map(|p| p.name.clone()).collect(),
+        };
+        let hp = head_path.clone();
+        predicate_of(ix, &head, &move || hp.clone(), out);
+        let syn = Action {
+            name: d.name.clone(),
+            params: Vec::new(),
+            description: None,
+            preconditions: Vec::new(),
+            effects: Vec::new(),
+        };
+        let mut w = Walk {
+            ix,
+            out: &mut *out,
+            path: head_path,
+            place: format!("the derived predicate '{}'", d.name),
+            scope: Vec::new(),
+            action: Some(&syn),
+        };
+        w.bind(&d.params);
+        w.path = format!("{}/formula", model.pointer("/derived", i));
+        w.formula(&d.formula);
+    }
+}
+
+/// The goal's formulas, their variables in scope.
+pub(crate) fn check_goal(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
+    let literals = model.problem.goal.len();
+    for (j, f) in model.adl.goal.iter().enumerate() {
+        let mut w = Walk {
+            ix,
+            out: &mut *out,
+            path: model.adl_pointer("/problem/goal", literals, j),
+            place: "the goal".to_string(),
+            scope: Vec::new(),
+            action: None,
+        };
+        w.formula(f);
+    }
+}

@@ -1,0 +1,176 @@
+//! The checks inside formulas, effects beyond STRIPS and derived predicates: quantified variables
+//! are in scope (not undeclared parameters, not undefined objects), shadowing is reported, the
+//! reachability checks see conditional effects and derived predicates; and the imported-domain
+//! rule: legal PDDL such as an object named like its type is a warning when imported.
+#![allow(clippy::unwrap_used)]
+
+use pddl_forge::check::{check, repair};
+use pddl_forge::diagnostic::{Code, Severity};
+use pddl_forge::model::{read_model, Model};
+use pddl_forge::pddl::{import, Source};
+
+fn model(actions: &str, derived: &str, goal: &str) -> Model {
+    let text = format!(
+        r#"{{"domain": "d", "types": ["ROOM", "BALL"], "constants": [],
+          "predicates": ["at(b: BALL, r: ROOM)", "at_robby(r: ROOM)", "moved(b: BALL)", "clear(r: ROOM)"],
+          "derived": [{derived}], "actions": [{actions}],
+          "problem": {{"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL"],
+                      "init": ["at(b1, rooma)", "at_robby(rooma)"], "goal": [{goal}]}}}}"#
+    );
+    let out = read_model(&text);
+    assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
+    out.model.unwrap()
+}
+
+const MOVE: &str = r#"{"signature": "move(from: ROOM, to: ROOM)",
+  "preconditions": ["at_robby(from)", "forall(b: BALL): imply(at(b, from), not moved(b))"],
+  "effects": ["not at_robby(from)", "at_robby(to)",
+              "forall(b: BALL): when(at(b, from)): and(not at(b, from), at(b, to), moved(b))"]}"#;
+
+fn codes(m: &Model) -> Vec<(Code, String, Severity)> {
+    check(m)
+        .into_iter()
+        .map(|d| (d.code, d.path, d.severity))
+        .collect()
+}
+
+fn errors(m: &Model) -> Vec<(Code, String)> {
+    codes(m)
+        .into_iter()
+        .filter(|c| c.2 == Severity::Error)
+        .map(|c| (c.0, c.1))
+        .collect()
+}
+
+#[test]
+fn quantified_variables_are_in_scope_and_conditional_effects_reach_goals() {
+    // `moved` is only produced inside a `when`; the goal `moved(b1)` is still reachable.
+    let m = model(MOVE, "", r#""moved(b1)", "exists(r: ROOM): at(b1, r)""#);
+    assert_eq!(errors(&m), vec![]);
+}
+
+#[test]
+fn literals_inside_formulas_get_the_action_checks() {
+    let bad = MOVE.replace(
+        "imply(at(b, from), not moved(b))",
+        "imply(at(x, from), not moved(from))",
+    );
+    let m = model(&bad, "", r#""moved(b1)""#);
+    let e = errors(&m);
+    assert!(
+        e.contains(&(
+            Code::UndeclaredParameter,
+            "/actions/0/preconditions/1".into()
+        )),
+        "{e:?}"
+    );
+    assert!(
+        e.contains(&(Code::WrongTypeUse, "/actions/0/preconditions/1".into())),
+        "{e:?}"
+    );
+    let bad = MOVE.replace(
+        "and(not at(b, from), at(b, to), moved(b))",
+        "and(not at(b, from), at(b, to), gone(b))",
+    );
+    let e = errors(&model(&bad, "", r#""at(b1, roomb)""#));
+    assert!(
+        e.contains(&(Code::MissingPredicate, "/actions/0/effects/2".into())),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn a_quantified_variable_that_shadows_a_parameter_is_reported() {
+    let bad = MOVE.replace("forall(b: BALL): imply", "forall(from: ROOM): imply");
+    let e = errors(&model(&bad, "", r#""at(b1, roomb)""#));
+    assert!(
+        e.contains(&(
+            Code::DuplicatedParameter,
+            "/actions/0/preconditions/1".into()
+        )),
+        "{e:?}"
+    );
+    let bad = MOVE.replace("forall(b: BALL): imply", "forall(b: BALLS): imply");
+    let e = errors(&model(&bad, "", r#""at(b1, roomb)""#));
+    assert!(
+        e.contains(&(Code::UndefinedType, "/actions/0/preconditions/1".into())),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn goal_formulas_know_their_variables_and_the_objects() {
+    let m = model(MOVE, "", r#""forall(b: BALL): at(b, roomb)""#);
+    assert_eq!(errors(&m), vec![]);
+    // No empty-goal warning for a goal that is only a formula.
+    assert!(!codes(&m).iter().any(|c| c.0 == Code::EmptyGoal));
+    let m = model(MOVE, "", r#""forall(b: BALL): at(b, roomz)""#);
+    assert_eq!(
+        errors(&m),
+        vec![(Code::UndefinedObject, "/problem/goal/0".into())]
+    );
+}
+
+#[test]
+fn derived_predicates_are_checked_and_count_as_produced() {
+    let derived = r#"{"signature": "clear(r: ROOM)", "formula": "not exists(b: BALL): at(b, r)"}"#;
+    let m = model(MOVE, derived, r#""clear(rooma)""#);
+    assert_eq!(errors(&m), vec![]);
+    let derived = r#"{"signature": "empty(r: ROOM)", "formula": "not exists(b: BALL): at(b, q)"}"#;
+    let e = errors(&model(MOVE, derived, r#""at(b1, roomb)""#));
+    assert!(
+        e.contains(&(Code::MissingPredicate, "/derived/0/signature".into())),
+        "{e:?}"
+    );
+    assert!(
+        e.contains(&(Code::UndeclaredParameter, "/derived/0/formula".into())),
+        "{e:?}"
+    );
+}
+
+#[test]
+fn an_object_named_like_its_type_is_a_warning_in_an_imported_domain_only() {
+    let d = Source::new(
+        "d.pddl",
+        "(define (domain d) (:requirements :typing) (:types cart)
+           (:predicates (ready ?c - cart)) (:action go :parameters (?c - cart) :precondition () :effect (ready ?c)))",
+    );
+    let p = Source::new(
+        "p.pddl",
+        "(define (problem p) (:domain d) (:objects cart - cart) (:init) (:goal (ready cart)))",
+    );
+    let imported = import(&d, Some(&p)).unwrap().model;
+    let c = codes(&imported);
+    assert!(
+        c.contains(&(
+            Code::WrongObjectName,
+            "/problem/objects/0".into(),
+            Severity::Warning
+        )),
+        "{c:?}"
+    );
+    assert!(!c.iter().any(|c| c.2 == Severity::Error), "{c:?}");
+    // Not renamed by the repairs either: it is legal PDDL.
+    assert!(repair(&imported).edits.is_empty());
+    // The same model written as JSON (by the LLM) keeps the paper's error.
+    let json = pddl_forge::model::to_json_string(&imported);
+    let written = read_model(&json).model.unwrap();
+    assert!(codes(&written).contains(&(
+        Code::WrongObjectName,
+        "/problem/objects/0".into(),
+        Severity::Error
+    )));
+    // Its repair renames the object inside goal formulas too.
+    let mut with_formula = written.clone();
+    with_formula.adl.goal.push(
+        pddl_forge::model::formula_syntax::parse_formula("or(ready(cart), not ready(cart))")
+            .unwrap(),
+    );
+    let r = repair(&with_formula);
+    assert_eq!(r.edits.len(), 1, "{:?}", r.edits);
+    let goal = r.model.adl.goal[0].to_string();
+    assert!(!goal.contains("(cart)"), "{goal}");
+    assert!(check(&r.model)
+        .iter()
+        .all(|d| d.severity != Severity::Error));
+}
