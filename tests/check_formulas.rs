@@ -152,8 +152,14 @@ fn an_object_named_like_its_type_is_a_warning_in_an_imported_domain_only() {
     assert!(!c.iter().any(|c| c.2 == Severity::Error), "{c:?}");
     // Not renamed by the repairs either: it is legal PDDL.
     assert!(repair(&imported).edits.is_empty());
-    // The same model written as JSON (by the LLM) keeps the paper's error.
+    // Saved as JSON and read back (`import --out`, then `compile`), it is still the imported domain.
     let json = pddl_forge::model::to_json_string(&imported);
+    assert!(json.contains(r#""origin": "pddl""#), "{json}");
+    let saved = read_model(&json).model.unwrap();
+    assert!(!codes(&saved).iter().any(|c| c.2 == Severity::Error));
+    // The same model written as JSON by the LLM (no origin) keeps the paper's error.
+    let json = json.replace(",\n  \"origin\": \"pddl\"", "");
+    assert!(!json.contains("origin"), "{json}");
     let written = read_model(&json).model.unwrap();
     assert!(codes(&written).contains(&(
         Code::WrongObjectName,

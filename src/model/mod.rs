@@ -38,8 +38,8 @@ pub struct Model {
     /// Everything beyond STRIPS (formulas, conditional effects, derived predicates, action costs);
     /// empty for a STRIPS model.
     pub adl: Adl,
-    /// Where the model came from (imported from PDDL or not). Not part of the model's meaning nor
-    /// of its JSON: ignored by `PartialEq`.
+    /// Where the model came from (imported from PDDL or not; `"origin": "pddl"` in the JSON). Not
+    /// part of the model's meaning: ignored by `PartialEq`.
     pub origin: Origin,
     /// Where model list positions come from in the source JSON (only differs from identity when the
     /// reader skipped unreadable entries). Not part of the model's meaning: ignored by `PartialEq`.

@@ -118,6 +118,9 @@ pub const ACTION_KEYS: &[&str] = &[
 ];
 pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
 pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
+/// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
+/// LLM: it is not part of the schema).
+pub const ORIGIN_KEY: &str = "origin";
 
 /// A list entry: a plain literal, or something beyond STRIPS.
 enum Entry<A, B> {
@@ -172,7 +175,8 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         diags: Vec::new(),
         model: Model::default(),
     };
-    r.unknown_keys(obj, "", TOP_KEYS);
+    r.unknown_keys(obj, "", &[TOP_KEYS, &[ORIGIN_KEY]].concat());
+    r.origin(obj);
     r.model.domain = r.name_field(obj, "", "domain", true);
     r.model.types = r.list(
         obj,
@@ -616,6 +620,19 @@ impl Reader {
                 ));
                 None
             }
+        }
+    }
+
+    fn origin(&mut self, obj: &Map<String, Value>) {
+        match obj.get(ORIGIN_KEY) {
+            None => {}
+            Some(Value::String(s)) if s == "pddl" => self.model.origin.imported = true,
+            Some(other) => self.diags.push(shape(
+                "/origin",
+                "The field 'origin' can only be \"pddl\" (a model imported from PDDL)",
+                "\"pddl\" or leave the field out",
+                other,
+            )),
         }
     }
 

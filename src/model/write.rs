@@ -101,6 +101,9 @@ pub fn to_json_value(m: &Model) -> Value {
         problem.insert("metric".into(), json!("minimize(total-cost())"));
     }
     top.insert("problem".into(), Value::Object(problem));
+    if m.origin.imported {
+        top.insert("origin".into(), json!("pddl"));
+    }
     Value::Object(top)
 }
 

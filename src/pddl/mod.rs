@@ -1,10 +1,12 @@
 //! PDDL in and out: imports PDDL domain/problem files into the JSON [`Model`] and compiles a model
 //! back to PDDL text that Fast Downward accepts.
 //!
-//! Supported subset: STRIPS, `:typing` (with `either` for parameters and predicate arguments),
-//! `:negative-preconditions`, `:equality`, `:constants`, `(and ...)`, empty preconditions, and
-//! `:action-costs` (accepted and dropped with warnings). Anything else is a
-//! [`PddlError::Unsupported`] naming the feature and where it is.
+//! Supported: PDDL as Fast Downward's translator accepts it for classical planning — STRIPS,
+//! `:typing` (with `either` for parameters and predicate arguments), `:negative-preconditions`,
+//! `:equality`, `:constants`, formulas (`and or not imply exists forall`), `forall`/`when`
+//! effects, `:derived` predicates and `:action-costs` (into [`Model::adl`](crate::model::Adl)).
+//! Anything else (numeric conditions and effects, durative actions, preferences, constraints)
+//! is a [`PddlError::Unsupported`] naming the feature and where it is.
 //!
 //! Mapping: types become UPPER case (`object` is [`OBJECT`](crate::model::OBJECT)); untyped
 //! parameters, predicate arguments, objects and constants get `OBJECT` explicitly; variables lose

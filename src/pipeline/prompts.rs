@@ -33,7 +33,18 @@ pub const MODEL_FORMAT: &str = r#"{
 - "predicates": "name(param: TYPE, ...)".
 - "actions": "signature" is "name(param: TYPE, ...)"; "preconditions" and "effects" are literals
   "name(arg, ...)" over the action's parameters, negated as "not name(arg, ...)"; equality as "a == b" or "a != b".
-- "problem": "objects" as "name: TYPE"; "init" and "goal" are literals over the objects."#;
+- "problem": "objects" as "name: TYPE"; "init" and "goal" are literals over the objects.
+Only when the task needs more than literals (most tasks do not):
+- "preconditions" and "goal" entries may be formulas: "and(f, g)", "or(f, g)", "not f", "imply(f, g)",
+  "exists(x: TYPE): f", "forall(x: TYPE): f", e.g. "forall(b: BALL): not at(b, room)".
+- "effects" entries may be "forall(x: TYPE): effect" and "when(condition): effect", several effects as
+  "and(e1, e2)", e.g. "forall(b: BALL): when(in(b, box)): and(not at(b, from), at(b, to))".
+- "derived": [{"signature": "above(x: BLOCK, y: BLOCK)", "formula": "or(on(x, y), exists(z: BLOCK): and(on(x, z), above(z, y)))"}]
+  defines a predicate (listed in "predicates" too) that holds exactly when its formula does; no action changes it.
+- Action costs: an action's "cost" is a whole number or a term "road_length(from, to)" of a function declared in
+  "functions" as "road_length(from: CITY, to: CITY)"; its values go into "init" as "road_length(a, b) = 7";
+  the problem then has "metric": "minimize(total-cost())". Otherwise "functions" and "derived" are [] and
+  "cost" and "metric" are null."#;
 
 /// Longest reply text quoted back to the LLM when it could not be read.
 const MAX_QUOTED: usize = 20_000;
