@@ -9,6 +9,7 @@ pub mod extract;
 pub mod formula;
 pub mod formula_syntax;
 pub mod read;
+mod read_adl;
 pub mod source_map;
 pub mod syntax;
 pub mod write;

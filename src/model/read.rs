@@ -2,10 +2,10 @@
 //! JSON pointer (and column inside the string, or line and column in the text) instead of failing.
 
 use super::extract::extract_json;
-use super::formula::{ActionAdl, Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
-use super::formula_syntax as fsyntax;
+use super::formula::ActionAdl;
+use super::read_adl::{effect_entry, function_decl, init_entry, precondition_entry, Entry};
 use super::syntax::{self, SyntaxError};
-use super::{Action, Literal, Model, ObjectDecl, Problem};
+use super::{Action, Model, ObjectDecl, Problem};
 use crate::diagnostic::{Code, Diagnostic};
 use serde_json::{Map, Value};
 
@@ -94,9 +94,9 @@ fn failed(d: Diagnostic) -> ReadOutcome {
     }
 }
 
-struct Reader {
-    diags: Vec<Diagnostic>,
-    model: Model,
+pub(super) struct Reader {
+    pub(super) diags: Vec<Diagnostic>,
+    pub(super) model: Model,
 }
 
 pub const TOP_KEYS: &[&str] = &[
@@ -121,45 +121,6 @@ pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
 /// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
 /// LLM: it is not part of the schema).
 pub const ORIGIN_KEY: &str = "origin";
-
-/// A list entry: a plain literal, or something beyond STRIPS.
-enum Entry<A, B> {
-    Plain(A),
-    Adl(B),
-}
-
-fn precondition_entry(s: &str) -> Result<Entry<Literal, Formula>, SyntaxError> {
-    Ok(match fsyntax::parse_formula(s)? {
-        Formula::Lit(l) => Entry::Plain(l),
-        f => Entry::Adl(f),
-    })
-}
-
-fn effect_entry(s: &str) -> Result<Entry<Literal, Effect>, SyntaxError> {
-    Ok(match fsyntax::parse_effect(s)? {
-        Effect::Lit(l) => Entry::Plain(l),
-        e => Entry::Adl(e),
-    })
-}
-
-/// An initial fact or a numeric value; the error reported is the one that read further.
-fn init_entry(s: &str) -> Result<Entry<Literal, NumericFact>, SyntaxError> {
-    match syntax::parse_literal(s) {
-        Ok(l) => Ok(Entry::Plain(l)),
-        Err(e) => match fsyntax::parse_numeric_fact(s) {
-            Ok(f) => Ok(Entry::Adl(f)),
-            Err(n) if n.column > e.column => Err(n),
-            Err(_) => Err(e),
-        },
-    }
-}
-
-fn function_decl(s: &str) -> Result<FunctionDecl, SyntaxError> {
-    syntax::parse_signature(s).map(|sig| FunctionDecl {
-        name: sig.name,
-        params: sig.params,
-    })
-}
 
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
@@ -219,7 +180,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
     }
 }
 
-fn shape(path: &str, what: &str, expected: &str, found: &Value) -> Diagnostic {
+pub(super) fn shape(path: &str, what: &str, expected: &str, found: &Value) -> Diagnostic {
     Diagnostic::new(
         Code::WrongShape,
         path,
@@ -247,7 +208,7 @@ fn truncate(s: &str, n: usize) -> String {
     }
 }
 
-fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnostic {
+pub(super) fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnostic {
     Diagnostic::new(
         Code::SyntaxError,
         path,
@@ -264,7 +225,7 @@ fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnosti
 }
 
 impl Reader {
-    fn unknown_keys(&mut self, obj: &Map<String, Value>, path: &str, known: &[&str]) {
+    pub(super) fn unknown_keys(&mut self, obj: &Map<String, Value>, path: &str, known: &[&str]) {
         for k in obj.keys() {
             if !known.contains(&k.as_str()) {
                 self.diags.push(Diagnostic::new(
@@ -300,7 +261,7 @@ impl Reader {
         name
     }
 
-    fn string_field(
+    pub(super) fn string_field(
         &mut self,
         obj: &Map<String, Value>,
         path: &str,
@@ -582,143 +543,6 @@ impl Reader {
             init,
             goal,
         };
-    }
-}
-
-impl Reader {
-    /// An action's `"cost"`: a whole number, or a string holding a number or a function term.
-    fn cost(&mut self, a: &Map<String, Value>, path: &str) -> Option<Cost> {
-        let at = format!("{path}/cost");
-        let what = "a whole number such as 3 or a function term such as \"road_length(from, to)\"";
-        match a.get("cost")? {
-            Value::Number(n) => match n.as_u64() {
-                Some(k) => Some(Cost::Number(k)),
-                None => {
-                    self.diags.push(shape(
-                        &at,
-                        "The cost must be a whole number of at least 0",
-                        what,
-                        &Value::Number(n.clone()),
-                    ));
-                    None
-                }
-            },
-            Value::String(s) => match fsyntax::parse_cost(s) {
-                Ok(c) => Some(c),
-                Err(e) => {
-                    self.diags.push(syntax_diag(&at, s, what, &e));
-                    None
-                }
-            },
-            Value::Null => None,
-            other => {
-                self.diags.push(shape(
-                    &at,
-                    "The cost must be a number or a string",
-                    what,
-                    other,
-                ));
-                None
-            }
-        }
-    }
-
-    fn origin(&mut self, obj: &Map<String, Value>) {
-        match obj.get(ORIGIN_KEY) {
-            None => {}
-            Some(Value::String(s)) if s == "pddl" => self.model.origin.imported = true,
-            Some(other) => self.diags.push(shape(
-                "/origin",
-                "The field 'origin' can only be \"pddl\" (a model imported from PDDL)",
-                "\"pddl\" or leave the field out",
-                other,
-            )),
-        }
-    }
-
-    /// The problem's `"metric"`: only `minimize(total-cost())`.
-    fn metric(&mut self, p: &Map<String, Value>) -> bool {
-        let what = "the string \"minimize(total-cost())\"";
-        match p.get("metric") {
-            None | Some(Value::Null) => false,
-            Some(Value::String(s)) => match fsyntax::parse_metric(s) {
-                Ok(()) => true,
-                Err(e) => {
-                    self.diags.push(syntax_diag("/problem/metric", s, what, &e));
-                    false
-                }
-            },
-            Some(other) => {
-                self.diags.push(shape(
-                    "/problem/metric",
-                    "The metric must be a string",
-                    what,
-                    other,
-                ));
-                false
-            }
-        }
-    }
-
-    /// `"derived": [{"signature": "above(x: BLOCK, y: BLOCK)", "formula": "..."}]`.
-    fn derived(&mut self, obj: &Map<String, Value>) {
-        let items = match obj.get("derived") {
-            None | Some(Value::Null) => return,
-            Some(Value::Array(a)) => a,
-            Some(other) => {
-                self.diags.push(shape(
-                    "/derived",
-                    "The field 'derived' must be a list",
-                    "a list of objects with signature and formula",
-                    other,
-                ));
-                return;
-            }
-        };
-        let mut kept = Vec::new();
-        for (i, item) in items.iter().enumerate() {
-            let path = format!("/derived/{i}");
-            let Some(d) = item.as_object() else {
-                self.diags.push(shape(
-                    &path,
-                    "Each derived predicate must be an object",
-                    "an object with signature and formula",
-                    item,
-                ));
-                continue;
-            };
-            self.unknown_keys(d, &path, DERIVED_KEYS);
-            let sig = self.string_field(d, &path, "signature", true);
-            let body = self.string_field(d, &path, "formula", true);
-            if sig.is_empty() || body.is_empty() {
-                continue;
-            }
-            let sig = match syntax::parse_signature(&sig) {
-                Ok(s) => s,
-                Err(e) => {
-                    let what = "a predicate head such as \"above(x: BLOCK, y: BLOCK)\"";
-                    self.diags
-                        .push(syntax_diag(&format!("{path}/signature"), &sig, what, &e));
-                    continue;
-                }
-            };
-            let formula = match fsyntax::parse_formula(&body) {
-                Ok(f) => f,
-                Err(e) => {
-                    let what = "a formula such as \"or(on(x, y), exists(z: BLOCK): and(on(x, z), above(z, y)))\"";
-                    self.diags
-                        .push(syntax_diag(&format!("{path}/formula"), &body, what, &e));
-                    continue;
-                }
-            };
-            self.model.adl.derived.push(Derived {
-                name: sig.name,
-                params: sig.params,
-                formula,
-            });
-            kept.push(i);
-        }
-        self.model.source_map.record("/derived", kept);
     }
 }
 
