@@ -6,11 +6,15 @@
 
 pub mod diff;
 pub mod extract;
+pub mod formula;
+pub mod formula_syntax;
 pub mod read;
+mod read_adl;
 pub mod source_map;
 pub mod syntax;
 pub mod write;
 
+pub use formula::{Adl, Formula};
 pub use read::{read_model, read_model_value, ReadOutcome};
 pub use source_map::SourceMap;
 pub use write::{to_json_string, to_json_value};
@@ -32,6 +36,12 @@ pub struct Model {
     pub predicates: Vec<PredicateDecl>,
     pub actions: Vec<Action>,
     pub problem: Problem,
+    /// Everything beyond STRIPS (formulas, conditional effects, derived predicates, action costs);
+    /// empty for a STRIPS model.
+    pub adl: Adl,
+    /// Where the model came from (imported from PDDL or not; `"origin": "pddl"` in the JSON). Not
+    /// part of the model's meaning: ignored by `PartialEq`.
+    pub origin: Origin,
     /// Where model list positions come from in the source JSON (only differs from identity when the
     /// reader skipped unreadable entries). Not part of the model's meaning: ignored by `PartialEq`.
     pub source_map: SourceMap,
@@ -93,6 +103,20 @@ pub struct Problem {
     pub init: Vec<Literal>,
     pub goal: Vec<Literal>,
 }
+
+/// Where a model came from: `imported` when the PDDL importer built it (the checks then report
+/// legal PDDL that the paper's rules reject, such as an object named like its type, as warnings).
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Origin {
+    pub imported: bool,
+}
+
+impl PartialEq for Origin {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+impl Eq for Origin {}
 
 impl PartialEq for SourceMap {
     fn eq(&self, _: &Self) -> bool {
@@ -171,6 +195,15 @@ impl Model {
     /// JSON pointer of action `i`'s field, e.g. `action_pointer(1, "signature")`.
     pub fn action_pointer(&self, action: usize, field: &str) -> String {
         format!("{}/{field}", self.pointer("/actions", action))
+    }
+    /// JSON pointer of formula entry `j` (in `Model::adl`) of the list at `list`, which holds
+    /// `literals` plain literals.
+    pub fn adl_pointer(&self, list: &str, literals: usize, j: usize) -> String {
+        format!("{list}/{}", self.source_map.original_adl(list, literals, j))
+    }
+    /// Whether the model uses anything beyond STRIPS.
+    pub fn is_strips(&self) -> bool {
+        self.adl.is_empty()
     }
     /// JSON pointer of literal `j` in action `i`'s `field` (`preconditions` or `effects`).
     pub fn literal_pointer(&self, action: usize, field: &str, j: usize) -> String {

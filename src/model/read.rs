@@ -2,8 +2,10 @@
 //! JSON pointer (and column inside the string, or line and column in the text) instead of failing.
 
 use super::extract::extract_json;
+use super::formula::ActionAdl;
+use super::read_adl::{effect_entry, function_decl, init_entry, precondition_entry, Entry};
 use super::syntax::{self, SyntaxError};
-use super::{Action, Literal, Model, ObjectDecl, Problem};
+use super::{Action, Model, ObjectDecl, Problem};
 use crate::diagnostic::{Code, Diagnostic};
 use serde_json::{Map, Value};
 
@@ -103,9 +105,9 @@ fn failed(d: Diagnostic) -> ReadOutcome {
     }
 }
 
-struct Reader {
-    diags: Vec<Diagnostic>,
-    model: Model,
+pub(super) struct Reader {
+    pub(super) diags: Vec<Diagnostic>,
+    pub(super) model: Model,
 }
 
 pub const TOP_KEYS: &[&str] = &[
@@ -115,9 +117,21 @@ pub const TOP_KEYS: &[&str] = &[
     "predicates",
     "actions",
     "problem",
+    "functions",
+    "derived",
 ];
-pub const ACTION_KEYS: &[&str] = &["signature", "description", "preconditions", "effects"];
-pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal"];
+pub const ACTION_KEYS: &[&str] = &[
+    "signature",
+    "description",
+    "preconditions",
+    "effects",
+    "cost",
+];
+pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
+pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
+/// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
+/// LLM: it is not part of the schema).
+pub const ORIGIN_KEY: &str = "origin";
 
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
@@ -133,7 +147,8 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         diags: Vec::new(),
         model: Model::default(),
     };
-    r.unknown_keys(obj, "", TOP_KEYS);
+    r.unknown_keys(obj, "", &[TOP_KEYS, &[ORIGIN_KEY]].concat());
+    r.origin(obj);
     r.model.domain = r.name_field(obj, "", "domain", true);
     r.model.types = r.list(
         obj,
@@ -159,6 +174,15 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         syntax::parse_predicate_decl,
         "a predicate such as \"at(ball: BALL, room: ROOM)\"",
     );
+    r.model.adl.functions = r.list(
+        obj,
+        "",
+        "functions",
+        false,
+        function_decl,
+        "a numeric function such as \"road_length(from: LOCATION, to: LOCATION)\"",
+    );
+    r.derived(obj);
     r.actions(obj);
     r.problem(obj);
     ReadOutcome {
@@ -167,7 +191,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
     }
 }
 
-fn shape(path: &str, what: &str, expected: &str, found: &Value) -> Diagnostic {
+pub(super) fn shape(path: &str, what: &str, expected: &str, found: &Value) -> Diagnostic {
     Diagnostic::new(
         Code::WrongShape,
         path,
@@ -195,7 +219,7 @@ fn truncate(s: &str, n: usize) -> String {
     }
 }
 
-fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnostic {
+pub(super) fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnostic {
     Diagnostic::new(
         Code::SyntaxError,
         path,
@@ -212,7 +236,7 @@ fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnosti
 }
 
 impl Reader {
-    fn unknown_keys(&mut self, obj: &Map<String, Value>, path: &str, known: &[&str]) {
+    pub(super) fn unknown_keys(&mut self, obj: &Map<String, Value>, path: &str, known: &[&str]) {
         for k in obj.keys() {
             if !known.contains(&k.as_str()) {
                 self.diags.push(Diagnostic::new(
@@ -248,7 +272,7 @@ impl Reader {
         name
     }
 
-    fn string_field(
+    pub(super) fn string_field(
         &mut self,
         obj: &Map<String, Value>,
         path: &str,
@@ -289,10 +313,32 @@ impl Reader {
         parse: fn(&str) -> Result<T, SyntaxError>,
         what: &str,
     ) -> Vec<T> {
+        self.split_list(
+            obj,
+            path,
+            key,
+            required,
+            |s| parse(s).map(Entry::<T, ()>::Plain),
+            what,
+        )
+        .0
+    }
+
+    /// Reads a list whose entries are plain (kept in order, as `list` does) or beyond STRIPS (kept
+    /// in their own list, their source indices recorded with `SourceMap::record_adl`).
+    fn split_list<T, U>(
+        &mut self,
+        obj: &Map<String, Value>,
+        path: &str,
+        key: &str,
+        required: bool,
+        parse: impl Fn(&str) -> Result<Entry<T, U>, SyntaxError>,
+        what: &str,
+    ) -> (Vec<T>, Vec<U>) {
         let list_path = format!("{path}/{key}");
         let items = match obj.get(key) {
             Some(Value::Array(a)) => a,
-            None | Some(Value::Null) if !required => return Vec::new(),
+            None | Some(Value::Null) if !required => return (Vec::new(), Vec::new()),
             None => {
                 self.diags.push(Diagnostic::new(
                     Code::WrongShape,
@@ -300,7 +346,7 @@ impl Reader {
                     format!("The field '{key}' is missing."),
                     format!("Add the field '{key}' as a list of strings, each {what}."),
                 ));
-                return Vec::new();
+                return (Vec::new(), Vec::new());
             }
             Some(other) => {
                 self.diags.push(shape(
@@ -309,18 +355,24 @@ impl Reader {
                     &format!("a list of strings, each {what}"),
                     other,
                 ));
-                return Vec::new();
+                return (Vec::new(), Vec::new());
             }
         };
         let mut out = Vec::with_capacity(items.len());
         let mut kept = Vec::with_capacity(items.len());
+        let mut adl = Vec::new();
+        let mut adl_kept = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let item_path = format!("{list_path}/{i}");
             match item {
                 Value::String(s) => match parse(s) {
-                    Ok(t) => {
+                    Ok(Entry::Plain(t)) => {
                         out.push(t);
                         kept.push(i);
+                    }
+                    Ok(Entry::Adl(u)) => {
+                        adl.push(u);
+                        adl_kept.push(i);
                     }
                     Err(e) => self.diags.push(syntax_diag(&item_path, s, what, &e)),
                 },
@@ -333,7 +385,8 @@ impl Reader {
             }
         }
         self.model.source_map.record(&list_path, kept);
-        out
+        self.model.source_map.record_adl(&list_path, adl_kept);
+        (out, adl)
     }
 
     fn actions(&mut self, obj: &Map<String, Value>) {
@@ -408,16 +461,30 @@ impl Reader {
                 Some(Value::String(s)) => Some(s.clone()),
                 _ => None,
             };
-            let literal = "a literal such as \"at(ball, room)\" or \"not free(gripper)\"";
-            let preconditions = self.list(
+            let (preconditions, adl_preconditions) = self.split_list(
                 a,
                 &path,
                 "preconditions",
                 false,
-                syntax::parse_literal,
-                literal,
+                precondition_entry,
+                "a literal such as \"at(ball, room)\" or a formula such as \"forall(b: BALL): not at(b, room)\"",
             );
-            let effects = self.list(a, &path, "effects", true, syntax::parse_literal, literal);
+            let (effects, adl_effects) = self.split_list(
+                a,
+                &path,
+                "effects",
+                true,
+                effect_entry,
+                "a literal such as \"not free(gripper)\" or an effect such as \"forall(b: BALL): when(at(b, room)): not at(b, room)\"",
+            );
+            let cost = self.cost(a, &path);
+            let adl = ActionAdl {
+                preconditions: adl_preconditions,
+                effects: adl_effects,
+                cost,
+            };
+            let index = self.model.actions.len();
+            self.model.adl.set_action(index, adl);
             self.model.actions.push(Action {
                 name: sig.name,
                 params: sig.params,
@@ -462,11 +529,25 @@ impl Reader {
             syntax::parse_object_decl,
             "an object such as \"ball1: BALL\"",
         );
-        let literal = "a ground literal such as \"at(ball1, rooma)\"";
-        let init: Vec<Literal> =
-            self.list(p, "/problem", "init", true, syntax::parse_literal, literal);
-        let goal: Vec<Literal> =
-            self.list(p, "/problem", "goal", true, syntax::parse_literal, literal);
+        let (init, numeric_init) = self.split_list(
+            p,
+            "/problem",
+            "init",
+            true,
+            init_entry,
+            "a ground literal such as \"at(ball1, rooma)\" or a value such as \"road_length(a, b) = 7\"",
+        );
+        let (goal, adl_goal) = self.split_list(
+            p,
+            "/problem",
+            "goal",
+            true,
+            precondition_entry,
+            "a ground literal such as \"at(ball1, rooma)\" or a formula such as \"forall(b: BALL): at(b, roomb)\"",
+        );
+        self.model.adl.numeric_init = numeric_init;
+        self.model.adl.goal = adl_goal;
+        self.model.adl.minimize_total_cost = self.metric(p);
         self.model.problem = Problem {
             name,
             objects,

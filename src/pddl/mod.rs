@@ -1,19 +1,23 @@
 //! PDDL in and out: imports PDDL domain/problem files into the JSON [`Model`] and compiles a model
 //! back to PDDL text that Fast Downward accepts.
 //!
-//! Supported subset: STRIPS, `:typing` (with `either` for parameters and predicate arguments),
-//! `:negative-preconditions`, `:equality`, `:constants`, `(and ...)`, empty preconditions, and
-//! `:action-costs` (accepted and dropped with warnings). Anything else is a
-//! [`PddlError::Unsupported`] naming the feature and where it is.
+//! Supported: PDDL as Fast Downward's translator accepts it for classical planning — STRIPS,
+//! `:typing` (with `either` for parameters and predicate arguments), `:negative-preconditions`,
+//! `:equality`, `:constants`, formulas (`and or not imply exists forall`), `forall`/`when`
+//! effects, `:derived` predicates and `:action-costs` (into [`Model::adl`](crate::model::Adl)).
+//! Anything else (numeric conditions and effects, durative actions, preferences, constraints)
+//! is a [`PddlError::Unsupported`] naming the feature and where it is.
 //!
 //! Mapping: types become UPPER case (`object` is [`OBJECT`](crate::model::OBJECT)); untyped
 //! parameters, predicate arguments, objects and constants get `OBJECT` explicitly; variables lose
 //! their `?`; every other name is lower case.
 
 pub mod compile;
+mod compile_formula;
 mod domain;
 pub mod error;
 mod forms;
+mod formula;
 mod problem;
 pub mod sexpr;
 
@@ -63,6 +67,7 @@ pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, Pdd
         let def = single_define(&ctx, &domain.text)?;
         domain::parse_domain_form(&mut ctx, &def)?
     };
+    model.origin.imported = true;
     if let Some(p) = problem {
         let mut ctx = Ctx {
             file: &p.name,
@@ -70,8 +75,7 @@ pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, Pdd
         };
         let def = single_define(&ctx, &p.text)?;
         let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
-        model.problem = parsed.problem;
-        promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+        set_problem(&mut model, &mut ctx, parsed);
     }
     Ok(Imported { model, warnings })
 }
@@ -86,15 +90,23 @@ pub fn parse_domain(domain: &Source) -> Result<Imported, PddlError> {
 pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlError> {
     let mut warnings = Vec::new();
     let mut model = domain.clone();
+    model.origin.imported = true;
     let mut ctx = Ctx {
         file: &problem.name,
         warnings: &mut warnings,
     };
     let def = single_define(&ctx, &problem.text)?;
     let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
-    model.problem = parsed.problem;
-    promote_constants(&mut ctx, &mut model, &parsed.object_pos);
+    set_problem(&mut model, &mut ctx, parsed);
     Ok(Imported { model, warnings })
+}
+
+fn set_problem(model: &mut Model, ctx: &mut Ctx, parsed: problem::ParsedProblem) {
+    model.problem = parsed.problem;
+    model.adl.goal = parsed.goal;
+    model.adl.numeric_init = parsed.numeric_init;
+    model.adl.minimize_total_cost = parsed.minimize_total_cost;
+    promote_constants(ctx, model, &parsed.object_pos);
 }
 
 /// The file's one top-level `(define ...)`.

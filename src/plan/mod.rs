@@ -11,6 +11,7 @@
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
+pub mod beyond;
 pub mod fast_downward;
 mod ground;
 mod guard;
@@ -26,6 +27,7 @@ mod store;
 mod subprocess;
 mod task;
 pub mod validate;
+mod validate_adl;
 
 pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
 pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};
