@@ -66,11 +66,12 @@ fn a_missing_file_and_bad_pddl_are_refused_the_same_way() {
 #[test]
 fn import_warnings_are_printed_before_the_screen_takes_over() {
     // With no terminal the TUI stops after reading the files: the warnings are already out.
+    // (tyreworld's problem declares objects its domain uses as constants: moved, with a warning.)
     let (code, err) = open(&[
-        "/work/shared/benchmarks/elevators/domain.pddl",
-        "/work/shared/benchmarks/elevators/p01.pddl",
+        "/work/shared/benchmarks/tyreworld/domain.pddl",
+        "/work/shared/benchmarks/tyreworld/p01.pddl",
     ]);
     assert_eq!(code, Some(2), "{err}");
-    assert!(err.to_lowercase().contains("cost"), "{err}");
+    assert!(err.contains("moved to the domain's constants"), "{err}");
     assert!(err.contains("needs a terminal"), "{err}");
 }
