@@ -37,7 +37,7 @@ fn imported_benchmarks_check_without_errors() {
 
 #[test]
 fn imported_adl_benchmarks_check_without_errors() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks-adl");
+    let root = util::benchmarks_adl_dir();
     assert_eq!(check_folder(&root), 48);
 }
 

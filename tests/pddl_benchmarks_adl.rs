@@ -8,15 +8,12 @@ mod util;
 
 use pddl_forge::model::Model;
 use pddl_forge::pddl::{compile_domain, compile_problem, import, requirements, Source};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::process::Command;
 
 /// `../shared/benchmarks-adl`, or `$PDDL_FORGE_BENCHMARKS_ADL`.
 fn adl_dir() -> PathBuf {
-    if let Ok(d) = std::env::var("PDDL_FORGE_BENCHMARKS_ADL") {
-        return PathBuf::from(d);
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks-adl")
+    util::benchmarks_adl_dir()
 }
 
 /// The eight folders of SOURCES.md with the requirement each must be compiled with.

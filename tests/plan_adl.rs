@@ -8,11 +8,10 @@ mod util;
 use pddl_forge::model::{read_model, Model};
 use pddl_forge::pddl::{import, Source};
 use pddl_forge::plan::{parse_plan, step4, validate, Limits, Outcome, Planner, Verdict};
-use std::path::Path;
 use std::time::Duration;
 
 fn adl(set: &str, problem: &str) -> Model {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks-adl");
+    let dir = util::benchmarks_adl_dir();
     let src = |f: &str| Source::new(format!("{set}/{f}"), util::read(&dir.join(set).join(f)));
     import(&src("domain.pddl"), Some(&src(problem)))
         .unwrap()

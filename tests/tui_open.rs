@@ -3,6 +3,7 @@
 //! alone gets a hint to add its problem. The real binary, no terminal needed (it stops first).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod util;
 use std::process::Command;
 
 fn open(args: &[&str]) -> (Option<i32>, String) {
@@ -40,7 +41,8 @@ fn an_empty_or_invalid_model_is_refused_with_its_location() {
 
 #[test]
 fn a_domain_alone_gets_a_hint_to_add_its_problem() {
-    let d = "/work/shared/benchmarks/elevators/domain.pddl";
+    let d = util::bench("elevators/domain.pddl");
+    let d = d.to_str().unwrap();
     let (code, err) = open(&[d]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("needs its problem"), "{err}");
@@ -56,7 +58,7 @@ fn a_missing_file_and_bad_pddl_are_refused_the_same_way() {
     let p = tmp.path().join("p.pddl");
     std::fs::write(&p, "(define (problem p) (:domain d) (:init (at a)").unwrap();
     let (code, err) = open(&[
-        "/work/shared/benchmarks/elevators/domain.pddl",
+        util::bench("elevators/domain.pddl").to_str().unwrap(),
         p.to_str().unwrap(),
     ]);
     assert_eq!(code, Some(2), "{err}");
@@ -68,8 +70,8 @@ fn import_warnings_are_printed_before_the_screen_takes_over() {
     // With no terminal the TUI stops after reading the files: the warnings are already out.
     // (tyreworld's problem declares objects its domain uses as constants: moved, with a warning.)
     let (code, err) = open(&[
-        "/work/shared/benchmarks/tyreworld/domain.pddl",
-        "/work/shared/benchmarks/tyreworld/p01.pddl",
+        util::bench("tyreworld/domain.pddl").to_str().unwrap(),
+        util::bench("tyreworld/p01.pddl").to_str().unwrap(),
     ]);
     assert_eq!(code, Some(2), "{err}");
     assert!(err.contains("moved to the domain's constants"), "{err}");

@@ -5,6 +5,7 @@
 #![cfg(target_os = "linux")]
 #![allow(clippy::unwrap_used)]
 
+mod util;
 use std::fs::File;
 use std::io::{Read, Write};
 use std::os::fd::{FromRawFd, OwnedFd};
@@ -134,12 +135,11 @@ impl Drop for Tui {
 
 #[test]
 fn q_while_step_4_plans_exits_at_once() {
-    let bench = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks/sokoban");
-    let (domain, problem) = (bench.join("domain.pddl"), bench.join("p05.pddl"));
-    if !problem.exists() {
-        eprintln!("skipped: {} is missing", problem.display());
-        return;
-    }
+    // The benchmarks are a required input: a missing file fails the test, never skips it.
+    let (domain, problem) = (
+        util::bench("sokoban/domain.pddl"),
+        util::bench("sokoban/p05.pddl"),
+    );
     let home = tempfile::tempdir().unwrap();
     let mut t = Tui::spawn(
         home.path(),

@@ -13,6 +13,15 @@ pub fn benchmarks_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/benchmarks")
 }
 
+/// `../shared/benchmarks-adl` next to the repository (beside the STRIPS benchmarks), or
+/// `$PDDL_FORGE_BENCHMARKS_ADL`; like the STRIPS set, a required test input.
+pub fn benchmarks_adl_dir() -> PathBuf {
+    if let Ok(d) = std::env::var("PDDL_FORGE_BENCHMARKS_ADL") {
+        return PathBuf::from(d);
+    }
+    benchmarks_dir().with_file_name("benchmarks-adl")
+}
+
 /// A file under the benchmarks directory, e.g. `bench("gripper/domain.pddl")`. Panics (test failure)
 /// with a clear message when it is missing: the benchmarks are a required test input.
 pub fn bench(rel: &str) -> PathBuf {
