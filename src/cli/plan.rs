@@ -70,6 +70,18 @@ pub fn limits(timeout: f64) -> Limits {
     Limits::standard(Duration::from_secs_f64(t))
 }
 
+/// The plan's cost on the task; `None`, with the reason on stderr, when it cannot be computed (a
+/// step's cost term has no value in the initial state): no cost line is printed then.
+fn cost(task: &Task, p: &plan::Plan) -> Option<plan::PlanCost> {
+    match plan::plan_cost(&task.model, p) {
+        Ok(c) => Some(c),
+        Err(e) => {
+            err!("the plan's cost cannot be computed: {e}");
+            None
+        }
+    }
+}
+
 /// 0 solved; 1 unsolvable or a limit (time, memory, cancel); 2 unsupported or a planner error.
 pub fn exit_code(status: Status) -> u8 {
     match status {
@@ -108,6 +120,9 @@ pub fn run(
                 .map(|p| p.steps.iter().map(ToString::to_string).collect())
                 .unwrap_or_default();
             v["plan"] = serde_json::json!(steps);
+            if let Some(c) = report.outcome.plan().and_then(|p| cost(&task, p)) {
+                v["cost"] = serde_json::to_value(c)?;
+            }
             super::print_json(&v)?;
         }
         Format::Human => match &report.outcome {
@@ -115,7 +130,9 @@ pub fn run(
                 for s in &p.steps {
                     out!("{s}");
                 }
-                out!("; cost = {} (unit cost)", p.steps.len());
+                if let Some(c) = cost(&task, p) {
+                    out!("; cost = {c}");
+                }
                 err!(
                     "{}: solved in {:.3} s ({} steps, {} states expanded)",
                     report.planner,

@@ -1,8 +1,9 @@
-//! `pddl-forge validate`: simulate a plan on a task and report the first failing step or unmet goals.
+//! `pddl-forge validate`: simulate a plan on a task and report the first failing step or unmet goals,
+//! the plan's cost, and whether the cost the plan file states is that cost.
 
 use super::task_input;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::plan::{parse_plan, validate};
+use pddl_forge::plan::{parse_plan_file, validate};
 use std::path::PathBuf;
 
 pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
@@ -13,14 +14,15 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
         return Ok(EXIT_UNUSABLE);
     };
     let text = input::read_text(plan_file)?;
-    let plan = match parse_plan(&text) {
-        Ok(p) => p,
+    let file = match parse_plan_file(&text) {
+        Ok(f) => f,
         Err(e) => {
             err!("{}:{}: {}", plan_file.display(), e.line, e.message);
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let v = validate(&task.model, &plan);
+    let mut v = validate(&task.model, &file.plan);
+    v.check_stated_cost(file.stated_cost);
     match format {
         Format::Json => super::print_json(&v)?,
         Format::Human => out!("{}", v.summary()),

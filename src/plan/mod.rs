@@ -30,9 +30,12 @@ pub mod validate;
 mod validate_adl;
 
 pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
-pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};
+pub use plan_text::{
+    parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
+    PlanStep, StatedCost,
+};
 pub use step4::{step4, Planner, Step4Report};
-pub use validate::{validate, StepFailure, Validation};
+pub use validate::{plan_cost, validate, CostError, StepFailure, Validation};
 
 pub(crate) use guard::Guard;
 

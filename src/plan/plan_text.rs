@@ -1,7 +1,8 @@
 //! Plans and their text form: Fast Downward's `sas_plan` format, one `(action arg ...)` per line,
-//! `;` comment lines (e.g. `; cost = 3 (unit cost)`) ignored when parsing.
+//! then the cost line `; cost = N (unit cost)` or `; cost = N (general cost)`; other `;` comments are
+//! ignored when parsing, the cost line is read ([`parse_plan_file`]).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// One plan step: an action name and its object arguments.
@@ -27,7 +28,54 @@ impl fmt::Display for PlanStep {
     }
 }
 
-/// `sas_plan` text: one step per line, then `; cost = N (unit cost)`.
+/// Which cost a plan's cost counts, as Fast Downward labels it: `unit` (one per step: the task has no
+/// `(:metric minimize (total-cost))`, or every action costs 1) or `general` (the action costs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CostKind {
+    Unit,
+    General,
+}
+
+/// A plan's cost with its kind; `Display` gives `7 (general cost)`, as in `sas_plan`'s last line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct PlanCost {
+    pub value: u64,
+    pub kind: CostKind,
+}
+
+impl PlanCost {
+    /// One per step.
+    pub fn unit(steps: usize) -> PlanCost {
+        PlanCost {
+            value: steps as u64,
+            kind: CostKind::Unit,
+        }
+    }
+}
+
+impl fmt::Display for PlanCost {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let kind = match self.kind {
+            CostKind::Unit => "unit cost",
+            CostKind::General => "general cost",
+        };
+        write!(f, "{} ({kind})", self.value)
+    }
+}
+
+/// The `sas_plan` text of these steps: one per line, then `; cost = ...` (always the last line).
+pub fn plan_text<S: fmt::Display>(steps: &[S], cost: PlanCost) -> String {
+    let mut text = String::new();
+    for s in steps {
+        text.push_str(&format!("{s}\n"));
+    }
+    text.push_str(&format!("; cost = {cost}\n"));
+    text
+}
+
+/// `sas_plan` text with the unit cost: one step per line, then `; cost = N (unit cost)` (a plan of a
+/// model with action costs is written with [`plan_text`] and its real cost).
 impl fmt::Display for Plan {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         for s in &self.steps {
@@ -59,13 +107,84 @@ pub struct PlanParseError {
     pub message: String,
 }
 
-/// Parses `sas_plan` text: blank lines and `;` comments are skipped; each other line must be
+/// The cost a plan file states: `; cost = 7 (general cost)` (the kind may be missing).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub struct StatedCost {
+    pub value: u64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kind: Option<CostKind>,
+    /// 1-based line of the cost comment.
+    pub line: usize,
+}
+
+/// A parsed plan file: the steps and the cost it states, if any.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize)]
+pub struct PlanFile {
+    pub plan: Plan,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stated_cost: Option<StatedCost>,
+}
+
+/// Reads a `; cost = ...` comment (`comment` without the `;`): `None` when the comment is about
+/// something else, `Err` when it is a cost line that cannot be read.
+fn cost_comment(comment: &str) -> Option<Result<(u64, Option<CostKind>), String>> {
+    let rest = comment.trim().strip_prefix("cost")?.trim_start();
+    let rest = rest.strip_prefix('=')?.trim();
+    let (num, kind) = match rest.split_once('(') {
+        Some((n, k)) => (n.trim(), Some(k.trim())),
+        None => (rest, None),
+    };
+    let Ok(value) = num.parse::<u64>() else {
+        return Some(Err(format!(
+            "the cost must be a whole number at least 0, not {num:?}"
+        )));
+    };
+    let kind = match kind.map(|k| k.trim_end_matches(')').trim()) {
+        None => None,
+        Some("unit cost") => Some(CostKind::Unit),
+        Some("general cost") => Some(CostKind::General),
+        Some(k) => {
+            return Some(Err(format!(
+                "the cost kind must be (unit cost) or (general cost), not ({k})"
+            )))
+        }
+    };
+    Some(Ok((value, kind)))
+}
+
+/// Parses `sas_plan` text, steps only (see [`parse_plan_file`]).
+pub fn parse_plan(text: &str) -> Result<Plan, PlanParseError> {
+    parse_plan_file(text).map(|f| f.plan)
+}
+
+/// Parses `sas_plan` text: blank lines and `;` comments are skipped, except the cost line
+/// `; cost = N (unit cost|general cost)` (at most one), which is read; each other line must be
 /// `(name arg ...)`. Names are kept as written (matching against the model is case-insensitive).
 /// Also accepts an optional `N:` step-number prefix and a trailing `[cost]`, as other planners print.
-pub fn parse_plan(text: &str) -> Result<Plan, PlanParseError> {
+pub fn parse_plan_file(text: &str) -> Result<PlanFile, PlanParseError> {
     let mut steps = Vec::new();
+    let mut stated_cost: Option<StatedCost> = None;
     for (i, raw) in text.lines().enumerate() {
-        let line = raw.split(';').next().unwrap_or("").trim();
+        let (line, comment) = raw.split_once(';').unwrap_or((raw, ""));
+        let line = line.trim();
+        if let Some(read) = cost_comment(comment) {
+            let err = |message: String| PlanParseError {
+                line: i + 1,
+                message,
+            };
+            let (value, kind) = read.map_err(err)?;
+            if let Some(first) = stated_cost {
+                return Err(err(format!(
+                    "a second cost line (the first is line {})",
+                    first.line
+                )));
+            }
+            stated_cost = Some(StatedCost {
+                value,
+                kind,
+                line: i + 1,
+            });
+        }
         if line.is_empty() {
             continue;
         }
@@ -103,7 +222,10 @@ pub fn parse_plan(text: &str) -> Result<Plan, PlanParseError> {
             args: words.map(str::to_string).collect(),
         });
     }
-    Ok(Plan { steps })
+    Ok(PlanFile {
+        plan: Plan { steps },
+        stated_cost,
+    })
 }
 
 #[cfg(test)]
@@ -130,5 +252,47 @@ mod tests {
         let p = parse_plan("0: (MOVE A B) [1]\n1.0: (drop x)").unwrap();
         assert_eq!(p.steps[0].action, "MOVE");
         assert_eq!(p.steps[1].args, vec!["x"]);
+    }
+
+    #[test]
+    fn reads_the_cost_line() {
+        let f = parse_plan_file("(a b)\n; found it\n; cost = 12 (general cost)\n").unwrap();
+        assert_eq!(f.plan.steps.len(), 1);
+        let c = f.stated_cost.unwrap();
+        assert_eq!((c.value, c.kind, c.line), (12, Some(CostKind::General), 3));
+        let c = parse_plan_file("(a)\n;cost=3")
+            .unwrap()
+            .stated_cost
+            .unwrap();
+        assert_eq!((c.value, c.kind), (3, None));
+        assert_eq!(parse_plan_file("(a)\n; costly").unwrap().stated_cost, None);
+        assert_eq!(parse_plan_file("(a)").unwrap().stated_cost, None);
+        for bad in [
+            "(a)\n; cost = -1 (unit cost)",
+            "(a)\n; cost = x",
+            "(a)\n; cost = 1 (free)",
+            "(a)\n; cost = 1\n; cost = 1",
+        ] {
+            let line = bad.lines().count();
+            assert_eq!(parse_plan_file(bad).unwrap_err().line, line, "{bad}");
+        }
+    }
+
+    #[test]
+    fn writes_the_cost_line_as_fast_downward() {
+        let general = PlanCost {
+            value: 42,
+            kind: CostKind::General,
+        };
+        assert_eq!(
+            plan_text(&["(up e1 f0 f1)", "(down e1 f1 f0)"], general),
+            "(up e1 f0 f1)\n(down e1 f1 f0)\n; cost = 42 (general cost)\n"
+        );
+        assert_eq!(
+            plan_text::<&str>(&[], PlanCost::unit(0)),
+            "; cost = 0 (unit cost)\n"
+        );
+        let f = parse_plan_file(&plan_text(&["(a x)"], general)).unwrap();
+        assert_eq!(f.stated_cost.map(|c| c.value), Some(42));
     }
 }

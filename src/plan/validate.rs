@@ -1,9 +1,11 @@
 //! Plan validation: simulates a plan step by step on the lifted model (closed world, deletes before
 //! adds), reporting the first step that cannot be applied or the goal literals still false at the end,
-//! with the trace of states for a UI to step through.
+//! with the trace of states for a UI to step through; and the plan's cost ([`plan_cost`]), checked
+//! against the cost a plan file states.
 
 use super::task::{bind, Task, Term};
-use super::{Guard, Limits, Plan, StopReason};
+use super::{CostKind, Guard, Limits, Plan, PlanCost, StatedCost, StopReason};
+use crate::model::formula::Cost;
 use crate::model::Model;
 use serde::Serialize;
 use std::collections::{BTreeSet, HashMap, HashSet};
@@ -15,7 +17,8 @@ pub struct StepFailure {
     pub step: usize,
     /// The step as written, e.g. `(pick ball1 rooma left)`.
     pub text: String,
-    /// unknown-action, wrong-arity, unknown-object, wrong-type or precondition-false.
+    /// unknown-action, wrong-arity, unknown-object, wrong-type, precondition-false or
+    /// undefined-cost (the step's cost names a numeric value the initial state does not give).
     pub kind: String,
     /// The failing precondition, ground (for precondition-false).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -49,6 +52,15 @@ pub struct Validation {
     /// Set when the model itself cannot be simulated (an unknown name in it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model_error: Option<String>,
+    /// The plan's cost on the model, once every step applied ([`plan_cost`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub cost: Option<PlanCost>,
+    /// The cost the plan file states, when it states one ([`Validation::check_stated_cost`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stated_cost: Option<StatedCost>,
+    /// The stated cost is not the computed one (the plan is then invalid).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub cost_mismatch: bool,
 }
 
 impl Validation {
@@ -59,6 +71,13 @@ impl Validation {
         }
         if let Some(f) = &self.failure {
             return format!("Step {} {} fails: {}", f.step, f.text, f.message);
+        }
+        if let (true, Some(stated), Some(cost)) = (self.cost_mismatch, self.stated_cost, self.cost)
+        {
+            return format!(
+                "All {} steps apply, but the plan file states cost {} (line {}) and the plan costs {cost}.",
+                self.steps_applied, stated.value, stated.line
+            );
         }
         if !self.unsatisfied_goals.is_empty() {
             let g: Vec<&str> = self
@@ -72,10 +91,153 @@ impl Validation {
                 g.join(", ")
             );
         }
+        let cost = self.cost.map_or(String::new(), |c| format!(", cost {c}"));
         format!(
-            "The plan is valid: {} steps, every goal literal holds at the end.",
+            "The plan is valid: {} steps{cost}, every goal literal holds at the end.",
             self.steps_applied
         )
+    }
+
+    /// Compares the cost a plan file states with the computed one: a different value makes the
+    /// plan invalid (the kind, `unit` or `general`, is not compared: it only labels the number).
+    /// Without a computed cost (a step failed) there is nothing to compare.
+    pub fn check_stated_cost(&mut self, stated: Option<StatedCost>) {
+        self.stated_cost = stated;
+        if let (Some(s), Some(c)) = (stated, self.cost) {
+            if s.value != c.value {
+                self.cost_mismatch = true;
+                self.valid = false;
+            }
+        }
+    }
+}
+
+/// Why a plan's cost cannot be computed.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error, Serialize)]
+#[error("step {step} {text}: {message}")]
+pub struct CostError {
+    /// 1-based step number.
+    pub step: usize,
+    pub text: String,
+    /// undefined-cost, unknown-action, wrong-arity or overflow.
+    pub kind: String,
+    pub message: String,
+}
+
+/// The plan's cost on the model, as Fast Downward counts it: with `(:metric minimize (total-cost))`
+/// the sum of each step's action cost (a number, or the static numeric value the initial state gives
+/// for the cost term with the step's arguments; 0 for an action without a cost), labelled `general`
+/// unless every action costs 1; without the metric one per step (`unit`), action costs ignored.
+/// A cost term without a value in the initial state is an error naming the step.
+pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
+    let kind = cost_kind(model);
+    if !model.adl.minimize_total_cost {
+        return Ok(PlanCost::unit(plan.steps.len()));
+    }
+    let values: HashMap<(String, Vec<String>), u64> = model
+        .adl
+        .numeric_init
+        .iter()
+        .map(|n| {
+            let args = n.args.iter().map(|a| a.to_ascii_lowercase()).collect();
+            ((n.function.to_ascii_lowercase(), args), n.value)
+        })
+        .collect();
+    let mut total: u64 = 0;
+    for (i, step) in plan.steps.iter().enumerate() {
+        let err = |kind: &str, message: String| CostError {
+            step: i + 1,
+            text: step.to_string(),
+            kind: kind.to_string(),
+            message,
+        };
+        let Some(ai) = model
+            .actions
+            .iter()
+            .position(|a| a.name.eq_ignore_ascii_case(&step.action))
+        else {
+            return Err(err(
+                "unknown-action",
+                format!("the domain has no action '{}'", step.action),
+            ));
+        };
+        let action = &model.actions[ai];
+        if step.args.len() != action.params.len() {
+            return Err(err(
+                "wrong-arity",
+                format!(
+                    "action {} takes {} arguments, the step gives {}",
+                    action.signature(),
+                    action.params.len(),
+                    step.args.len()
+                ),
+            ));
+        }
+        let cost = match &model.adl.action(ai).cost {
+            None => 0,
+            Some(Cost::Number(n)) => *n,
+            Some(Cost::Term { function, args }) => {
+                let ground: Vec<String> = args
+                    .iter()
+                    .map(|a| {
+                        let bound = action
+                            .params
+                            .iter()
+                            .position(|p| p.name.eq_ignore_ascii_case(a))
+                            .map_or(a, |j| &step.args[j]);
+                        bound.to_ascii_lowercase()
+                    })
+                    .collect();
+                let Some(&v) = values.get(&(function.to_ascii_lowercase(), ground.clone())) else {
+                    return Err(err(
+                        "undefined-cost",
+                        format!(
+                            "its cost {function}({}) has no value in the initial state (written {})",
+                            ground.join(", "),
+                            Cost::Term {
+                                function: function.clone(),
+                                args: args.clone()
+                            }
+                        ),
+                    ));
+                };
+                v
+            }
+        };
+        total = total.checked_add(cost).ok_or_else(|| {
+            err(
+                "overflow",
+                "the plan's cost exceeds 18446744073709551615".into(),
+            )
+        })?;
+    }
+    Ok(PlanCost { value: total, kind })
+}
+
+/// Fast Downward's label: `general` when the metric counts action costs and some action may cost
+/// other than 1 (no cost counts 0; a cost term unless every value given for its function is 1).
+fn cost_kind(model: &Model) -> CostKind {
+    if !model.adl.minimize_total_cost {
+        return CostKind::Unit;
+    }
+    let all_one = |f: &str| {
+        let mut vals = model
+            .adl
+            .numeric_init
+            .iter()
+            .filter(|n| n.function.eq_ignore_ascii_case(f))
+            .peekable();
+        vals.peek().is_some() && vals.all(|n| n.value == 1)
+    };
+    let unit = (0..model.actions.len()).all(|i| match &model.adl.action(i).cost {
+        None => false,
+        Some(Cost::Number(n)) => *n == 1,
+        Some(Cost::Term { function, .. }) => all_one(function),
+    });
+    if unit {
+        CostKind::Unit
+    } else {
+        CostKind::General
     }
 }
 
@@ -95,15 +257,45 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
     }
 }
 
-/// [`validate`] under the guard's time, memory (of the state trace) and cancel limits.
+/// [`validate`] under the guard's time, memory (of the state trace) and cancel limits; once every
+/// step applies, the plan's cost is computed (a step whose cost is undefined fails the plan).
 pub(crate) fn validate_guarded(
     model: &Model,
     plan: &Plan,
     guard: &mut Guard,
 ) -> Result<Validation, StopReason> {
-    if !super::beyond::unsupported_features(model).is_empty() {
-        return super::validate_adl::validate_adl(model, plan, guard);
+    let mut v = if super::beyond::unsupported_features(model).is_empty() {
+        simulate(model, plan, guard)?
+    } else {
+        super::validate_adl::validate_adl(model, plan, guard)?
+    };
+    if v.failure.is_none() && v.model_error.is_none() {
+        match plan_cost(model, plan) {
+            Ok(c) => v.cost = Some(c),
+            Err(e) => {
+                let ai = plan.steps.get(e.step - 1).and_then(|s| {
+                    model
+                        .actions
+                        .iter()
+                        .position(|a| a.name.eq_ignore_ascii_case(&s.action))
+                });
+                v.failure = Some(StepFailure {
+                    step: e.step,
+                    text: e.text,
+                    kind: e.kind,
+                    literal: None,
+                    path: ai.map(|i| model.action_pointer(i, "cost")),
+                    message: e.message,
+                });
+                v.valid = false;
+            }
+        }
     }
+    Ok(v)
+}
+
+/// The STRIPS simulation of [`validate_guarded`].
+fn simulate(model: &Model, plan: &Plan, guard: &mut Guard) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
     let task = match Task::compile(model) {
         Ok(t) => t,
