@@ -480,6 +480,10 @@ fn every_event() -> Vec<Event> {
         status: pddl_forge::plan::Status::MemoryLimit,
         message: "over \"the\" limit\n".into(),
         plan: vec!["(move rooma roomb)".into()],
+        cost: Some(pddl_forge::plan::PlanCost {
+            value: 7,
+            kind: pddl_forge::plan::CostKind::General,
+        }),
         seconds: 1.192_389_142_000_000_1,
         verdict: "unsolvable".into(),
         verdict_text: "no plan".into(),

@@ -91,6 +91,10 @@ pub struct PlanSummary {
     pub status: crate::plan::Status,
     pub message: String,
     pub plan: Vec<String>,
+    /// The plan's cost on the model ([`crate::plan::plan_cost`]); `None` without a plan, when it
+    /// cannot be computed, and in journals older than costs (the writers then compute it again).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cost: Option<crate::plan::PlanCost>,
     pub seconds: f64,
     pub verdict: String,
     pub verdict_text: String,

@@ -27,6 +27,8 @@ pub struct RunReport {
     pub completed: bool,
     pub goal_reachable: bool,
     pub plan_length: Option<usize>,
+    /// The plan's cost on the model (`{"value", "kind"}`, kind `unit` or `general`), with the plan.
+    pub plan_cost: Option<crate::plan::PlanCost>,
     pub involved_actions_rate: Option<f64>,
     pub unused_actions: Vec<String>,
     pub verdict: Option<String>,
@@ -87,6 +89,7 @@ impl RunReport {
             plan_length: plan
                 .filter(|p| p.status == crate::plan::Status::Solved)
                 .map(|p| p.plan.len()),
+            plan_cost: super::outputs::plan_cost(s),
             involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
             unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
             verdict: plan.map(|p| p.verdict.clone()),

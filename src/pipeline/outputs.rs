@@ -7,6 +7,7 @@ use super::event::ExportedFile;
 use super::metrics::RunReport;
 use super::state::RunState;
 use crate::diagnostic::Severity;
+use crate::plan::PlanCost;
 use std::path::Path;
 
 /// Why an export wrote nothing, or stopped.
@@ -87,11 +88,29 @@ pub fn findings(state: &RunState) -> Vec<String> {
     out
 }
 
-/// The plan file Fast Downward writes (`sas_plan` format), with its unit cost.
-pub fn plan_file(steps: &[String]) -> String {
-    let mut text = steps.join("\n");
-    text.push_str(&format!("\n; cost = {} (unit cost)\n", steps.len()));
-    text
+/// The plan file Fast Downward writes (`sas_plan` format): the steps, then `; cost = N (general
+/// cost)` for a model with action costs, `; cost = N (unit cost)` otherwise (no cost line when the
+/// cost cannot be computed: a step's cost without a value, which step 4's validation refuses).
+pub fn plan_file(steps: &[String], cost: Option<PlanCost>) -> String {
+    match cost {
+        Some(c) => crate::plan::plan_text(steps, c),
+        None => steps.iter().map(|s| format!("{s}\n")).collect(),
+    }
+}
+
+/// The cost of step 4's plan for the current model, when step 4 solved exactly this model: the
+/// summary's, or (a journal older than costs) computed again on the model. `None` when it cannot
+/// be computed (a step's cost has no value in the initial state).
+pub fn plan_cost(state: &RunState) -> Option<PlanCost> {
+    let cur = state.current.as_ref()?;
+    let p = state
+        .plan_for_current()
+        .filter(|p| p.status == crate::plan::Status::Solved)?;
+    if p.cost.is_some() {
+        return p.cost;
+    }
+    let plan = crate::plan::parse_plan(&p.plan.join("\n")).ok()?;
+    crate::plan::plan_cost(&cur.model, &plan).ok()
 }
 
 fn report_md(state: &RunState) -> String {
@@ -119,6 +138,9 @@ fn report_md(state: &RunState) -> String {
                 "- step 4 ({}, on this model): {} — {}\n",
                 s.planner, s.status, s.verdict_text
             ));
+            if let Some(c) = plan_cost(state) {
+                md.push_str(&format!("- plan: {} steps, cost {c}\n", s.plan.len()));
+            }
             if let Some(r) = s.involved_actions_rate {
                 md.push_str(&format!(
                     "- actions involved in the plan: {:.0}%\n",
@@ -169,7 +191,7 @@ pub fn files(state: &RunState) -> Vec<(String, String)> {
             .plan_for_current()
             .filter(|p| p.status == crate::plan::Status::Solved && cur.errors() == 0)
         {
-            files.push(("plan.txt".into(), plan_file(&p.plan)));
+            files.push(("plan.txt".into(), plan_file(&p.plan, plan_cost(state))));
         }
     }
     let report = RunReport::of(state);

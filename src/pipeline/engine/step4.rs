@@ -184,6 +184,7 @@ pub fn summarize(
         plan: plan
             .map(|p| p.steps.iter().map(ToString::to_string).collect())
             .unwrap_or_default(),
+        cost: plan.and_then(|p| plan::plan_cost(model, p).ok()),
         seconds: r.seconds,
         goal_reachable: plan.is_some(),
         ..PlanSummary::default()
