@@ -105,3 +105,28 @@ fn unmet_goals_are_listed() {
     );
     assert_eq!(v.unsatisfied_goals[0].path, "/problem/goal/1");
 }
+
+#[test]
+fn the_stated_cost_is_checked_against_the_unit_cost() {
+    let m = gripper();
+    let file = pddl_forge::plan::parse_plan_file(GOOD).unwrap();
+    let mut v = validate(&m, &file.plan);
+    v.check_stated_cost(file.stated_cost);
+    assert!(v.valid, "{}", v.summary());
+    assert_eq!(v.cost, Some(pddl_forge::plan::PlanCost::unit(11)));
+    assert!(
+        v.summary().contains("cost 11 (unit cost)"),
+        "{}",
+        v.summary()
+    );
+    let wrong = GOOD.replace("cost = 11", "cost = 10");
+    let file = pddl_forge::plan::parse_plan_file(&wrong).unwrap();
+    let mut v = validate(&m, &file.plan);
+    v.check_stated_cost(file.stated_cost);
+    assert!(!v.valid && v.cost_mismatch);
+    assert!(v.summary().contains("states cost 10"), "{}", v.summary());
+    // A plan without a cost line is checked as before.
+    let mut v = validate(&m, &file.plan);
+    v.check_stated_cost(None);
+    assert!(v.valid);
+}

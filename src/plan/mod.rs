@@ -1,9 +1,10 @@
 //! Step 4 of the pipeline: planning, plan validation and reachability analysis over the core `Model`.
 //!
 //! - [`solve`]: the built-in satisficing planner (grounding by relaxed reachability, greedy best-first
-//!   search with the FF heuristic and preferred operators). Action costs do not exist in the model and
-//!   the search ignores plan length optimality: it returns *a* plan, not a shortest one.
-//! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace.
+//!   search with the FF heuristic and preferred operators). The search ignores action costs and plan
+//!   length optimality: it returns *a* plan, not a cheapest or shortest one.
+//! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace;
+//!   [`plan_cost`] is a plan's cost as Fast Downward counts it.
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
 //!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
