@@ -1,9 +1,10 @@
 //! Step 4 of the pipeline: planning, plan validation and reachability analysis over the core `Model`.
 //!
 //! - [`solve`]: the built-in satisficing planner (grounding by relaxed reachability, greedy best-first
-//!   search with the FF heuristic and preferred operators). Action costs do not exist in the model and
-//!   the search ignores plan length optimality: it returns *a* plan, not a shortest one.
-//! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace.
+//!   search with the FF heuristic and preferred operators). The search ignores action costs and plan
+//!   length optimality: it returns *a* plan, not a cheapest or shortest one.
+//! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace;
+//!   [`plan_cost`] is a plan's cost as Fast Downward counts it.
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
 //!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
@@ -30,9 +31,12 @@ pub mod validate;
 mod validate_adl;
 
 pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
-pub use plan_text::{parse_plan, Plan, PlanParseError, PlanStep};
+pub use plan_text::{
+    parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
+    PlanStep, StatedCost,
+};
 pub use step4::{step4, Planner, Step4Report};
-pub use validate::{validate, StepFailure, Validation};
+pub use validate::{plan_cost, validate, CostError, StepFailure, Validation};
 
 pub(crate) use guard::Guard;
 
