@@ -90,7 +90,10 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     }
     if !s.plan.is_empty() {
         lines.push(line(
-            format!("plan ({} steps; ← → step through):", s.plan.len()),
+            match &s.cost {
+                Some(c) => format!("plan ({} steps, cost {c}; ← → step through):", s.plan.len()),
+                None => format!("plan ({} steps; ← → step through):", s.plan.len()),
+            },
             Role::Heading,
         ));
         // The initial state, before step 1: selected by stepping back from step 1.
