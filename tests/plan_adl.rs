@@ -163,3 +163,44 @@ fn a_derived_predicate_through_its_own_negation_is_reported() {
         "{v:?}"
     );
 }
+
+/// The built-in planner on the benchmarks-adl problems it solves in well under a second (release):
+/// each plan validates against the model (quantifiers, conditional effects), with the search effort
+/// bounded; derived predicates are refused naming the feature.
+#[test]
+fn builtin_planner_plans_adl_benchmarks_and_the_plans_validate() {
+    use pddl_forge::plan::solve;
+    let cases: &[(&str, &[u32], usize)] = &[
+        ("briefcaseworld", &[1, 2, 3, 4, 5], 1_000),
+        ("miconic-simpleadl", &[1, 2, 3, 4, 5, 6], 1_000),
+        ("fridge", &[1, 2], 20_000),
+        ("caldera-sat18", &[1, 2], 1_000),
+        ("nurikabe-sat18", &[1, 2], 1_000),
+        ("spider-sat18", &[1], 10_000),
+        ("data-network-sat18", &[2, 5, 6], 20_000),
+    ];
+    for &(set, problems, max_expanded) in cases {
+        for p in problems {
+            let m = adl(set, &format!("p0{p}.pddl"));
+            let r = solve(&m, &Limits::standard(Duration::from_secs(600)));
+            let Outcome::Solved(plan) = &r.outcome else {
+                panic!("{set}/p0{p}: {:?}", r.outcome);
+            };
+            let v = validate(&m, plan);
+            assert!(v.valid, "{set}/p0{p}: {}", v.summary());
+            assert!(
+                r.expanded <= max_expanded,
+                "{set}/p0{p}: {} expanded",
+                r.expanded
+            );
+            let mut short = plan.clone();
+            short.steps.pop();
+            assert!(!validate(&m, &short).valid, "{set}/p0{p}: shortened plan");
+        }
+    }
+    let m = adl("psr-middle", "p01.pddl");
+    match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
+        Outcome::Unsupported(why) => assert!(why.contains(":derived-predicates"), "{why}"),
+        o => panic!("psr-middle: expected unsupported, got {o:?}"),
+    }
+}

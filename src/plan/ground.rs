@@ -18,6 +18,17 @@ pub(crate) struct GroundOp {
     pub neg: Vec<u32>,
     pub add: Vec<u32>,
     pub del: Vec<u32>,
+    /// Conditional effects (empty for STRIPS).
+    pub cond: Vec<GroundCond>,
+}
+
+/// A ground conditional effect: fires when `pre` hold and no `neg` holds in the state before the step.
+#[derive(Clone, Debug)]
+pub(crate) struct GroundCond {
+    pub pre: Vec<u32>,
+    pub neg: Vec<u32>,
+    pub add: Vec<u32>,
+    pub del: Vec<u32>,
 }
 
 #[derive(Debug, Default)]
@@ -35,6 +46,8 @@ pub(crate) struct Grounded {
     pub init: Vec<u32>,
     pub goal_pos: Vec<u32>,
     pub goal_neg: Vec<u32>,
+    /// Whether some ground action has a conditional effect.
+    pub has_cond: bool,
     /// Why the goal is unreachable already in the relaxation (or statically false).
     pub unsolvable: Option<String>,
 }
@@ -249,7 +262,8 @@ impl<'a> Joiner<'a> {
                 return;
             }
         }
-        for e in &a.add {
+        // Conditional adds count as reachable with the action (an over-approximation).
+        for e in a.add.iter().chain(a.cond.iter().flat_map(|c| &c.add)) {
             let k = key(e.pred, &bind(&e.args, binding));
             if !self.fact_ids.contains_key(&k) {
                 let len = k.len();
@@ -371,7 +385,12 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
 /// (boxed, in the joiner and the grounding), its four lists of state variables (four small heap
 /// blocks) and their copies in the search's flat tables. Measured: `scripts/peak-rss.sh`.
 fn instance_bytes(a: &LAction) -> usize {
-    let atoms = a.pre.len() + a.neg.len() + a.add.len() + a.del.len();
+    let conds: usize = a
+        .cond
+        .iter()
+        .map(|c| 24 + c.pre.len() + c.neg.len() + c.add.len() + c.del.len())
+        .sum();
+    let atoms = a.pre.len() + a.neg.len() + a.add.len() + a.del.len() + conds;
     64 + 4 * a.candidates.len() + 4 * (24 + 32) + 12 * atoms
 }
 
@@ -518,15 +537,35 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
         if neg.iter().any(|n| pre.binary_search(n).is_ok()) {
             continue;
         }
-        let add = vars(&a.add);
+        let mut add = vars(&a.add);
         let mut del = vars(&a.del);
+        let mut cond = Vec::new();
+        for c in &a.cond {
+            let Some(gc) = ground_cond(task, c, args, &j, &lookup, &vars) else {
+                continue;
+            };
+            if gc.pre.iter().all(|v| pre.binary_search(v).is_ok())
+                && gc.neg.iter().all(|v| neg.binary_search(v).is_ok())
+            {
+                add.extend(gc.add);
+                del.extend(gc.del);
+            } else {
+                cond.push(gc);
+            }
+        }
+        add.sort_unstable();
+        add.dedup();
+        del.sort_unstable();
+        del.dedup();
         del.retain(|d| add.binary_search(d).is_err());
+        g.has_cond |= !cond.is_empty();
         g.ops.push(GroundOp {
             binding: bi as u32,
             pre,
             neg,
             add,
             del,
+            cond,
         });
     }
     for (p, args) in &task.init {
@@ -563,4 +602,56 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
     g.fact_ids = j.fact_ids;
     g.bindings = j.bindings;
     g
+}
+
+/// Grounds a conditional effect for one binding: equalities and static atoms evaluated, fluent
+/// atoms as state variables; `None` when its condition can never hold.
+fn ground_cond(
+    task: &Task,
+    c: &super::task::LCond,
+    args: &[u32],
+    j: &Joiner,
+    lookup: &dyn Fn(u32, &[u32]) -> Option<u32>,
+    vars: &dyn Fn(&[Atom]) -> Vec<u32>,
+) -> Option<GroundCond> {
+    let term = |t: &Term| match *t {
+        Term::Param(i) => args[i],
+        Term::Obj(o) => o,
+    };
+    if c.eq.iter().any(|e| (term(&e.a) == term(&e.b)) == e.negated) {
+        return None;
+    }
+    let mut pre = Vec::new();
+    for x in &c.pre {
+        let a = bind(&x.args, args);
+        if !task.fluent[x.pred as usize] {
+            j.fact_ids.get(&key(x.pred, &a))?;
+        } else {
+            pre.push(lookup(x.pred, &a)?);
+        }
+    }
+    let mut neg = Vec::new();
+    for x in &c.neg {
+        let a = bind(&x.args, args);
+        if !task.fluent[x.pred as usize] {
+            if j.fact_ids.contains_key(&key(x.pred, &a)) {
+                return None;
+            }
+        } else if let Some(v) = lookup(x.pred, &a) {
+            neg.push(v);
+        }
+    }
+    pre.sort_unstable();
+    pre.dedup();
+    neg.sort_unstable();
+    neg.dedup();
+    if neg.iter().any(|n| pre.binary_search(n).is_ok()) {
+        return None;
+    }
+    Some(GroundCond {
+        pre,
+        neg,
+        add: vars(&c.add),
+        del: vars(&c.del),
+    })
 }

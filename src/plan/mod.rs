@@ -18,6 +18,7 @@ mod guard;
 mod heuristic;
 mod landmarks;
 mod mutex;
+mod normalize;
 mod orderings;
 mod packing;
 mod plan_text;
@@ -268,7 +269,7 @@ impl PlanReport {
 pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
-    let task = match task::Task::compile(model) {
+    let task = match task::Task::compile_for_search(model) {
         Ok(t) => t,
         Err(e) => return PlanReport::new("built-in", Outcome::Unsupported(e), started),
     };

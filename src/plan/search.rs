@@ -5,7 +5,7 @@
 //! achieves is still needed is a dead end. The search works on bit vectors; the state store
 //! (`store.rs`) keeps every state reached, packed by mutex groups.
 
-use super::ground::Grounded;
+use super::ground::{GroundCond, GroundOp, Grounded};
 use super::heuristic::{Csr, Ff, INF};
 use super::landmarks::{Landmarks, OpTables};
 use super::mutex::Mutexes;
@@ -68,6 +68,14 @@ struct Ops {
     del: Csr,
     /// Successor order: operators without preconditions, then by first precondition, then index.
     rank: Vec<u32>,
+    /// Conditional effects: per operator its effect ids, per effect its condition and changes.
+    /// Only read when `has_cond` (a STRIPS task pays one branch per successor).
+    has_cond: bool,
+    cond_of: Csr,
+    cpre: Csr,
+    cneg: Csr,
+    cadd: Csr,
+    cdel: Csr,
 }
 
 impl Ops {
@@ -78,8 +86,21 @@ impl Ops {
         for (r, &o) in order.iter().enumerate() {
             rank[o as usize] = r as u32;
         }
+        let conds: Vec<&GroundCond> = g.ops.iter().flat_map(|o| &o.cond).collect();
+        let mut next = 0u32;
+        let cond_of = Csr::from_rows(g.ops.iter().map(|o| {
+            let r = next..next + o.cond.len() as u32;
+            next = r.end;
+            r
+        }));
         Ops {
             rank,
+            has_cond: g.has_cond,
+            cond_of,
+            cpre: Csr::from_rows(conds.iter().map(|c| c.pre.iter().copied())),
+            cneg: Csr::from_rows(conds.iter().map(|c| c.neg.iter().copied())),
+            cadd: Csr::from_rows(conds.iter().map(|c| c.add.iter().copied())),
+            cdel: Csr::from_rows(conds.iter().map(|c| c.del.iter().copied())),
             pre: Csr::from_rows(g.ops.iter().map(|o| o.pre.iter().copied())),
             neg: Csr::from_rows(g.ops.iter().map(|o| o.neg.iter().copied())),
             add: Csr::from_rows(g.ops.iter().map(|o| o.add.iter().copied())),
@@ -91,16 +112,40 @@ impl Ops {
     fn neg_ok(&self, s: &[u64], o: u32) -> bool {
         !self.neg.row(o as usize).iter().any(|&v| holds(s, v))
     }
-    /// Writes the successor of `s` by `o` into `out`.
+    /// Writes the successor of `s` by `o` into `out`: every delete (of the operator and of its
+    /// conditional effects whose condition holds in `s`), then every add.
     #[inline]
     fn apply(&self, s: &[u64], o: u32, out: &mut [u64]) {
         out.copy_from_slice(s);
         for &d in self.del.row(o as usize) {
             out[(d / 64) as usize] &= !(1 << (d % 64));
         }
+        if self.has_cond {
+            for &c in self.cond_of.row(o as usize) {
+                if self.fires(s, c) {
+                    for &d in self.cdel.row(c as usize) {
+                        out[(d / 64) as usize] &= !(1 << (d % 64));
+                    }
+                }
+            }
+        }
         for &a in self.add.row(o as usize) {
             out[(a / 64) as usize] |= 1 << (a % 64);
         }
+        if self.has_cond {
+            for &c in self.cond_of.row(o as usize) {
+                if self.fires(s, c) {
+                    for &a in self.cadd.row(c as usize) {
+                        out[(a / 64) as usize] |= 1 << (a % 64);
+                    }
+                }
+            }
+        }
+    }
+    /// Whether conditional effect `c`'s condition holds in `s`.
+    fn fires(&self, s: &[u64], c: u32) -> bool {
+        self.cpre.row(c as usize).iter().all(|&v| holds(s, v))
+            && !self.cneg.row(c as usize).iter().any(|&v| holds(s, v))
     }
 }
 
@@ -137,7 +182,18 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         return report;
     }
-    let mut ff = Ff::new(n, &g.ops, &goal);
+    // The FF relaxation of a conditional effect is an operator of its own (the action's and the
+    // condition's preconditions, the effect's adds); `owner` maps it back to its action.
+    let n_ops = g.ops.len() as u32;
+    let (relaxed, owner) = relaxed_ops(g);
+    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), &goal);
+    let owner = |o: u32| {
+        if o < n_ops {
+            o
+        } else {
+            owner[(o - n_ops) as usize]
+        }
+    };
     let tables = OpTables {
         pre: &ops.pre,
         add: &ops.add,
@@ -146,19 +202,29 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     };
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
     // they take more than MUTEX_BUDGET, search without them.
+    // With conditional effects both are off: the h² fixpoint and the landmark graph read only
+    // unconditional effects, and would be unsound (search without them is not).
     let mutex_start = Instant::now();
-    let mutexes = Mutexes::compute(
-        n,
-        &ops.pre,
-        &ops.add,
-        &ops.del,
-        g.ops.len(),
-        &g.init,
-        || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
-    );
-    let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
-        guard.check_now().is_some()
-    });
+    let mutexes = (!g.has_cond)
+        .then(|| {
+            Mutexes::compute(
+                n,
+                &ops.pre,
+                &ops.add,
+                &ops.del,
+                g.ops.len(),
+                &g.init,
+                || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
+            )
+        })
+        .flatten();
+    let lms = (!g.has_cond)
+        .then(|| {
+            Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
+                guard.check_now().is_some()
+            })
+        })
+        .flatten();
     let packing = mutexes.as_ref().and_then(|m| Packing::new(n, m, words));
     drop(mutexes);
     let mut store = StateStore::new(words, packing);
@@ -247,7 +313,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         pref_list.clear();
         for &o in &ff.relaxed_plan {
-            if ff.pre_holds(o) && ops.neg_ok(&state, o) {
+            let o = owner(o);
+            if !preferred[o as usize] && ff.pre_holds(o) && ops.neg_ok(&state, o) {
                 preferred[o as usize] = true;
                 pref_list.push(o);
             }
@@ -257,7 +324,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             ff.applicable
                 .iter()
                 .copied()
-                .filter(|&o| ops.neg_ok(&state, o)),
+                .filter(|&o| o < n_ops && ops.neg_ok(&state, o)),
         );
         // Preferred successors first, so they get the earlier queue positions; else by rank.
         applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
@@ -290,6 +357,10 @@ fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     while store.via[id as usize] != NONE {
         let op = &g.ops[store.via[id as usize] as usize];
         let (ai, args) = &g.bindings[op.binding as usize];
+        id = store.parent[id as usize];
+        if task.actions[*ai as usize].aux {
+            continue;
+        }
         steps.push(PlanStep {
             action: task.actions[*ai as usize].name.clone(),
             args: args
@@ -297,8 +368,35 @@ fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
                 .map(|&o| task.objects[o as usize].clone())
                 .collect(),
         });
-        id = store.parent[id as usize];
     }
     steps.reverse();
     Plan { steps }
+}
+
+/// With conditional effects: the operators and one relaxed operator per conditional effect, and
+/// the owner of each of the latter. `None` for a task without conditional effects.
+fn relaxed_ops(g: &Grounded) -> (Option<Vec<GroundOp>>, Vec<u32>) {
+    if !g.has_cond {
+        return (None, Vec::new());
+    }
+    let mut ops = g.ops.clone();
+    let mut owner = Vec::new();
+    for (o, op) in g.ops.iter().enumerate() {
+        for c in &op.cond {
+            let mut pre = op.pre.clone();
+            pre.extend(&c.pre);
+            pre.sort_unstable();
+            pre.dedup();
+            ops.push(GroundOp {
+                binding: op.binding,
+                pre,
+                neg: Vec::new(),
+                add: c.add.clone(),
+                del: Vec::new(),
+                cond: Vec::new(),
+            });
+            owner.push(o as u32);
+        }
+    }
+    (Some(ops), owner)
 }

@@ -1,8 +1,10 @@
 //! The lifted task: the model with names resolved to indices (objects, predicates, parameters), the
 //! shared input of grounding, search, validation and analysis.
 
-use crate::model::{Literal, Model, TypeTable, OBJECT};
+use super::normalize::{split, Conj, Ctx, Scope, GOAL_ACTION};
+use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
 use std::collections::HashMap;
+use std::collections::HashSet;
 
 /// An argument of a lifted atom: a parameter of the action, or a fixed object (a constant).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -37,6 +39,38 @@ pub(crate) struct LAction {
     pub eq: Vec<Equality>,
     pub add: Vec<Atom>,
     pub del: Vec<Atom>,
+    /// Conditional effects (`when`), each read in the state before the step. Empty for STRIPS.
+    pub cond: Vec<LCond>,
+    /// The auxiliary goal action of a goal beyond literals: applied last, never shown in a plan.
+    pub aux: bool,
+}
+
+/// A lifted conditional effect: when the conjunction `when` holds, `add` and `del` apply.
+#[derive(Clone, Debug)]
+pub(crate) struct LCond {
+    /// The condition as normalised (to compare conditions); split into `pre`, `neg`, `eq`.
+    pub when: Conj,
+    pub pre: Vec<Atom>,
+    pub neg: Vec<Atom>,
+    pub eq: Vec<Equality>,
+    pub add: Vec<Atom>,
+    pub del: Vec<Atom>,
+}
+
+impl LCond {
+    pub fn new(when: Conj) -> LCond {
+        let mut c = LCond {
+            when: Vec::new(),
+            pre: Vec::new(),
+            neg: Vec::new(),
+            eq: Vec::new(),
+            add: Vec::new(),
+            del: Vec::new(),
+        };
+        split(&when, &mut c.pre, &mut c.neg, &mut c.eq);
+        c.when = when;
+        c
+    }
 }
 
 /// A ground goal literal; `src` is its index in `problem.goal`.
@@ -74,6 +108,20 @@ impl Task {
         if let Some(why) = crate::plan::beyond::refusal(model) {
             return Err(why);
         }
+        Task::build(model, false)
+    }
+
+    /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
+    /// normalised (`normalize.rs`). Refuses derived predicates and a formula whose normal form
+    /// explodes, naming the action.
+    pub fn compile_for_search(model: &Model) -> Result<Task, String> {
+        if let Some(why) = crate::plan::beyond::search_refusal(model) {
+            return Err(why);
+        }
+        Task::build(model, !model.adl.is_empty())
+    }
+
+    fn build(model: &Model, adl: bool) -> Result<Task, String> {
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),
@@ -99,13 +147,23 @@ impl Task {
         for p in &model.predicates {
             t.pred(&p.name);
         }
-        for a in &model.actions {
+        let (fluent, init) = if adl {
+            fluent_and_init(model, &t)?
+        } else {
+            Default::default()
+        };
+        for (i, a) in model.actions.iter().enumerate() {
             let la = t.action(a)?;
-            t.actions.push(la);
+            if adl {
+                t.normalise_action(model, i, la, &fluent, &init)?;
+            } else {
+                t.actions.push(la);
+            }
         }
         t.fluent = vec![false; t.predicates.len()];
         for a in &t.actions {
-            for at in a.add.iter().chain(&a.del) {
+            let conds = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
+            for at in a.add.iter().chain(&a.del).chain(conds) {
                 t.fluent[at.pred as usize] = true;
             }
         }
@@ -138,8 +196,124 @@ impl Task {
                 src: i,
             });
         }
+        if adl && !model.adl.goal.is_empty() {
+            t.normalise_goal(model, &fluent, &init)?;
+        }
         t.fluent.resize(t.predicates.len(), false);
         Ok(t)
+    }
+
+    /// Pushes the variants of action `i` (one per disjunct of its precondition's normal form),
+    /// with its effects beyond STRIPS flattened.
+    fn normalise_action(
+        &mut self,
+        model: &Model,
+        i: usize,
+        mut la: LAction,
+        fluent: &HashSet<String>,
+        init: &HashSet<(String, Vec<u32>)>,
+    ) -> Result<(), String> {
+        let x = model.adl.action(i);
+        let name = la.name.clone();
+        let why = |e: String| {
+            format!(
+                "the built-in planner cannot normalise action '{name}': {e}; `--planner fast-downward` plans this model"
+            )
+        };
+        let mut scope: Scope = model.actions[i]
+            .params
+            .iter()
+            .enumerate()
+            .map(|(k, p)| (p.name.clone(), Term::Param(k)))
+            .collect();
+        let mut ctx = Ctx {
+            task: self,
+            fluent,
+            init,
+        };
+        let pre = Formula::And(x.preconditions.clone());
+        // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
+        // per binding of the parameters, where static atoms evaluate (bounded as well).
+        let variants: Vec<(Option<Vec<u32>>, Conj)> = match ctx.dnf(&pre, true, &mut scope) {
+            Ok(v) => v.into_iter().map(|c| (None, c)).collect(),
+            Err(lifted) => per_binding(&mut ctx, &pre, &la.candidates, &mut scope)
+                .ok_or_else(|| why(lifted))?,
+        };
+        let unconditional: Vec<Conj> = vec![Vec::new()];
+        for e in &x.effects {
+            ctx.effect(e, &unconditional, &mut scope, &mut la)
+                .map_err(why)?;
+        }
+        for (fixed, v) in variants {
+            let mut a = la.clone();
+            if let Some(objs) = fixed {
+                a.candidates = objs.into_iter().map(|o| vec![o]).collect();
+            }
+            split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
+            self.actions.push(a);
+        }
+        Ok(())
+    }
+
+    /// A goal beyond literals: one auxiliary goal action per disjunct of its normal form, each
+    /// requiring the whole goal and adding `__goal()`, which becomes the only goal.
+    fn normalise_goal(
+        &mut self,
+        model: &Model,
+        fluent: &HashSet<String>,
+        init: &HashSet<(String, Vec<u32>)>,
+    ) -> Result<(), String> {
+        let mut ctx = Ctx {
+            task: self,
+            fluent,
+            init,
+        };
+        let f = Formula::And(model.adl.goal.clone());
+        let variants = ctx.dnf(&f, true, &mut Vec::new()).map_err(|e| {
+            format!("the built-in planner cannot normalise the goal: {e}; `--planner fast-downward` plans this model")
+        })?;
+        let reached = self.pred(GOAL_ACTION);
+        let mut base = LAction {
+            name: GOAL_ACTION.to_string(),
+            candidates: Vec::new(),
+            pre: Vec::new(),
+            neg: Vec::new(),
+            eq: Vec::new(),
+            add: vec![Atom {
+                pred: reached,
+                args: Vec::new(),
+                src: usize::MAX,
+            }],
+            del: Vec::new(),
+            cond: Vec::new(),
+            aux: true,
+        };
+        for g in std::mem::take(&mut self.goal) {
+            let atom = Atom {
+                pred: g.pred,
+                args: g.args.iter().map(|&o| Term::Obj(o)).collect(),
+                src: g.src,
+            };
+            if g.negated {
+                base.neg.push(atom);
+            } else {
+                base.pre.push(atom);
+            }
+        }
+        for v in variants {
+            let mut a = base.clone();
+            split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
+            self.actions.push(a);
+        }
+        self.fluent.resize(self.predicates.len(), false);
+        self.fluent[reached as usize] = true;
+        self.goal = vec![GoalLit {
+            negated: false,
+            pred: reached,
+            args: Vec::new(),
+            src: usize::MAX,
+        }];
+        Ok(())
     }
 
     pub fn pred(&mut self, name: &str) -> u32 {
@@ -186,6 +360,8 @@ impl Task {
             eq: Vec::new(),
             add: Vec::new(),
             del: Vec::new(),
+            cond: Vec::new(),
+            aux: false,
         };
         for (j, l) in a.preconditions.iter().enumerate() {
             let args = self.terms(a, l, "precondition", j)?;
@@ -286,4 +462,84 @@ pub(crate) fn bind(args: &[Term], binding: &[u32]) -> Vec<u32> {
             Term::Obj(o) => o,
         })
         .collect()
+}
+
+/// The predicates some effect changes (plain or beyond STRIPS), and the ground initial atoms by
+/// predicate name: what static atoms are evaluated against while normalising.
+#[allow(clippy::type_complexity)]
+fn fluent_and_init(
+    model: &Model,
+    t: &Task,
+) -> Result<(HashSet<String>, HashSet<(String, Vec<u32>)>), String> {
+    let mut fluent: HashSet<String> = HashSet::new();
+    for a in &model.actions {
+        fluent.extend(a.effects.iter().map(|l| l.predicate.clone()));
+    }
+    for x in model.adl.actions.values() {
+        for e in &x.effects {
+            e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
+                if is_effect {
+                    fluent.insert(l.predicate.clone());
+                }
+            });
+        }
+    }
+    let mut init = HashSet::new();
+    for (i, l) in model.problem.init.iter().enumerate() {
+        if l.negated || l.is_equality() {
+            continue;
+        }
+        let args = t.ground_args(l, &format!("initial state entry {i}"))?;
+        init.insert((l.predicate.clone(), args));
+    }
+    Ok((fluent, init))
+}
+
+/// The most parameter bindings, and disjuncts over all of them, of a per-binding normalisation.
+const MAX_BINDINGS: usize = 20_000;
+
+/// The precondition's normal form for each binding of the action's parameters (each disjunct
+/// with its binding), or `None` when there are too many bindings or disjuncts.
+#[allow(clippy::type_complexity)]
+fn per_binding(
+    ctx: &mut Ctx,
+    pre: &Formula,
+    candidates: &[Vec<u32>],
+    scope: &mut Scope,
+) -> Option<Vec<(Option<Vec<u32>>, Conj)>> {
+    let total = candidates
+        .iter()
+        .try_fold(1usize, |n, c| n.checked_mul(c.len()))?;
+    if total > MAX_BINDINGS {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut b = vec![0usize; candidates.len()];
+    for _ in 0..total {
+        let objs: Vec<u32> = b.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
+        let saved = std::mem::take(scope);
+        *scope = saved
+            .iter()
+            .map(|(n, t)| match *t {
+                Term::Param(k) => (n.clone(), Term::Obj(objs[k])),
+                t => (n.clone(), t),
+            })
+            .collect();
+        let r = ctx.dnf(pre, true, scope);
+        *scope = saved;
+        for c in r.ok()? {
+            out.push((Some(objs.clone()), c));
+        }
+        if out.len() > MAX_BINDINGS {
+            return None;
+        }
+        for (i, c) in b.iter_mut().zip(candidates) {
+            *i += 1;
+            if *i < c.len() {
+                break;
+            }
+            *i = 0;
+        }
+    }
+    Some(out)
 }
