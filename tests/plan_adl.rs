@@ -204,3 +204,70 @@ fn builtin_planner_plans_adl_benchmarks_and_the_plans_validate() {
         o => panic!("psr-middle: expected unsupported, got {o:?}"),
     }
 }
+
+/// CARRY without its derived predicates: only the conditional effect of `move` carries the balls.
+fn carry(goal: &str) -> Model {
+    let json = format!(
+        r#"{{"domain": "carry", "types": ["ROOM", "BALL"], "constants": ["roomb: ROOM"],
+  "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "in_box(b: BALL)"],
+  "actions": [
+    {{"signature": "pack(b: BALL, r: ROOM)", "preconditions": ["at_robby(r)", "at(b, r)"], "effects": ["in_box(b)"]}},
+    {{"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)", "from != to"],
+     "effects": ["not at_robby(from)", "at_robby(to)",
+                 "forall(b: BALL): when(and(in_box(b), at(b, from))): and(not at(b, from), at(b, to))"]}}],
+  "problem": {{"name": "p", "objects": ["rooma: ROOM", "b1: BALL", "b2: BALL"],
+    "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"], "goal": [{goal}]}}}}"#
+    );
+    read_model(&json).model.unwrap()
+}
+
+#[test]
+fn builtin_planner_applies_conditional_effects_read_before_the_step() {
+    use pddl_forge::plan::solve;
+    let m = carry(r#""at(b1, roomb)", "at(b2, roomb)""#);
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    assert!(validate(&m, plan).valid);
+    // Both balls packed, then one move carries both: the effect fires per ball.
+    let names: Vec<&str> = plan.steps.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(names, ["pack", "pack", "move"], "{plan:?}");
+    assert!(r.expanded <= 10, "{}", r.expanded);
+}
+
+#[test]
+fn a_disjunctive_goal_is_reached_through_a_goal_action_the_plan_does_not_show() {
+    use pddl_forge::plan::solve;
+    let m = carry(r#""or(at(b1, roomb), and(in_box(b2), not at(b2, rooma)))""#);
+    assert!(!m.adl.goal.is_empty());
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    assert!(validate(&m, plan).valid, "{plan:?}");
+    assert!(plan.steps.iter().all(|s| !s.action.starts_with("__")));
+    assert_eq!(plan.steps.len(), 2, "{plan:?}");
+}
+
+#[test]
+fn a_precondition_whose_normal_form_explodes_is_refused_naming_the_action() {
+    use pddl_forge::plan::solve;
+    let objects: Vec<String> = (0..10).map(|i| format!("\"o{i}: T\"")).collect();
+    let json = format!(
+        r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "q(x: T)", "done()"],
+  "actions": [
+    {{"signature": "flip(x: T)", "preconditions": [], "effects": ["p(x)", "not q(x)"]}},
+    {{"signature": "finish", "preconditions": ["forall(x: T): or(p(x), q(x))"], "effects": ["done"]}}],
+  "problem": {{"name": "q", "objects": [{}], "init": [], "goal": ["done"]}}}}"#,
+        objects.join(", ")
+    );
+    let m = read_model(&json).model.unwrap();
+    match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
+        Outcome::Unsupported(why) => {
+            assert!(why.contains("action 'finish'"), "{why}");
+            assert!(why.contains("--planner fast-downward"), "{why}");
+        }
+        o => panic!("expected unsupported, got {o:?}"),
+    }
+}
