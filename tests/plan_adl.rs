@@ -23,7 +23,9 @@ fn fd() -> Planner {
 }
 
 #[test]
-fn builtin_planner_refuses_what_it_does_not_support_and_names_fast_downward() {
+fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predicates() {
+    // Conditional effects: step 4 plans with the built-in planner, the plan validates, and the
+    // analysis says what it does not cover yet.
     let m = adl("miconic-simpleadl", "p01.pddl");
     let dir = tempfile::tempdir().unwrap();
     let r = step4(
@@ -32,9 +34,28 @@ fn builtin_planner_refuses_what_it_does_not_support_and_names_fast_downward() {
         &Limits::standard(Duration::from_secs(20)),
         dir.path(),
     );
+    let plan = match &r.outcome {
+        Outcome::Solved(p) => p.clone(),
+        o => panic!("expected solved, got {o:?}"),
+    };
+    assert!(validate(&m, &plan).valid);
+    let a = r.analysis.as_ref().expect("the plan's findings");
+    assert!(
+        a.verdict_text.contains("does not cover"),
+        "{}",
+        a.verdict_text
+    );
+    // Derived predicates: still refused, naming the feature and Fast Downward.
+    let m = adl("psr-middle", "p01.pddl");
+    let r = step4(
+        &m,
+        &Planner::Builtin,
+        &Limits::standard(Duration::from_secs(20)),
+        dir.path(),
+    );
     match &r.outcome {
         Outcome::Unsupported(why) => {
-            assert!(why.contains(":conditional-effects"), "{why}");
+            assert!(why.contains(":derived-predicates"), "{why}");
             assert!(why.contains("--planner fast-downward"), "{why}");
         }
         o => panic!("expected unsupported, got {o:?}"),
@@ -161,4 +182,112 @@ fn a_derived_predicate_through_its_own_negation_is_reported() {
             .contains("not stratified"),
         "{v:?}"
     );
+}
+
+/// The built-in planner on the benchmarks-adl problems it solves in well under a second (release):
+/// each plan validates against the model (quantifiers, conditional effects), with the search effort
+/// bounded; derived predicates are refused naming the feature.
+#[test]
+fn builtin_planner_plans_adl_benchmarks_and_the_plans_validate() {
+    use pddl_forge::plan::solve;
+    let cases: &[(&str, &[u32], usize)] = &[
+        ("briefcaseworld", &[1, 2, 3, 4, 5], 1_000),
+        ("miconic-simpleadl", &[1, 2, 3, 4, 5, 6], 1_000),
+        ("fridge", &[1, 2], 20_000),
+        ("caldera-sat18", &[1, 2], 1_000),
+        ("nurikabe-sat18", &[1, 2], 1_000),
+        ("spider-sat18", &[1], 10_000),
+        ("data-network-sat18", &[2, 5, 6], 20_000),
+    ];
+    for &(set, problems, max_expanded) in cases {
+        for p in problems {
+            let m = adl(set, &format!("p0{p}.pddl"));
+            let r = solve(&m, &Limits::standard(Duration::from_secs(600)));
+            let Outcome::Solved(plan) = &r.outcome else {
+                panic!("{set}/p0{p}: {:?}", r.outcome);
+            };
+            let v = validate(&m, plan);
+            assert!(v.valid, "{set}/p0{p}: {}", v.summary());
+            assert!(
+                r.expanded <= max_expanded,
+                "{set}/p0{p}: {} expanded",
+                r.expanded
+            );
+            let mut short = plan.clone();
+            short.steps.pop();
+            assert!(!validate(&m, &short).valid, "{set}/p0{p}: shortened plan");
+        }
+    }
+    let m = adl("psr-middle", "p01.pddl");
+    match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
+        Outcome::Unsupported(why) => assert!(why.contains(":derived-predicates"), "{why}"),
+        o => panic!("psr-middle: expected unsupported, got {o:?}"),
+    }
+}
+
+/// CARRY without its derived predicates: only the conditional effect of `move` carries the balls.
+fn carry(goal: &str) -> Model {
+    let json = format!(
+        r#"{{"domain": "carry", "types": ["ROOM", "BALL"], "constants": ["roomb: ROOM"],
+  "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "in_box(b: BALL)"],
+  "actions": [
+    {{"signature": "pack(b: BALL, r: ROOM)", "preconditions": ["at_robby(r)", "at(b, r)"], "effects": ["in_box(b)"]}},
+    {{"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)", "from != to"],
+     "effects": ["not at_robby(from)", "at_robby(to)",
+                 "forall(b: BALL): when(and(in_box(b), at(b, from))): and(not at(b, from), at(b, to))"]}}],
+  "problem": {{"name": "p", "objects": ["rooma: ROOM", "b1: BALL", "b2: BALL"],
+    "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"], "goal": [{goal}]}}}}"#
+    );
+    read_model(&json).model.unwrap()
+}
+
+#[test]
+fn builtin_planner_applies_conditional_effects_read_before_the_step() {
+    use pddl_forge::plan::solve;
+    let m = carry(r#""at(b1, roomb)", "at(b2, roomb)""#);
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    assert!(validate(&m, plan).valid);
+    // Both balls packed, then one move carries both: the effect fires per ball.
+    let names: Vec<&str> = plan.steps.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(names, ["pack", "pack", "move"], "{plan:?}");
+    assert!(r.expanded <= 10, "{}", r.expanded);
+}
+
+#[test]
+fn a_disjunctive_goal_is_reached_through_a_goal_action_the_plan_does_not_show() {
+    use pddl_forge::plan::solve;
+    let m = carry(r#""or(at(b1, roomb), and(in_box(b2), not at(b2, rooma)))""#);
+    assert!(!m.adl.goal.is_empty());
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    assert!(validate(&m, plan).valid, "{plan:?}");
+    assert!(plan.steps.iter().all(|s| !s.action.starts_with("__")));
+    assert_eq!(plan.steps.len(), 2, "{plan:?}");
+}
+
+#[test]
+fn a_precondition_whose_normal_form_explodes_is_refused_naming_the_action() {
+    use pddl_forge::plan::solve;
+    let objects: Vec<String> = (0..10).map(|i| format!("\"o{i}: T\"")).collect();
+    let json = format!(
+        r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "q(x: T)", "done()"],
+  "actions": [
+    {{"signature": "flip(x: T)", "preconditions": [], "effects": ["p(x)", "not q(x)"]}},
+    {{"signature": "finish", "preconditions": ["forall(x: T): or(p(x), q(x))"], "effects": ["done"]}}],
+  "problem": {{"name": "q", "objects": [{}], "init": [], "goal": ["done"]}}}}"#,
+        objects.join(", ")
+    );
+    let m = read_model(&json).model.unwrap();
+    match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
+        Outcome::Unsupported(why) => {
+            assert!(why.contains("action 'finish'"), "{why}");
+            assert!(why.contains("--planner fast-downward"), "{why}");
+        }
+        o => panic!("expected unsupported, got {o:?}"),
+    }
 }

@@ -179,7 +179,14 @@ pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path)
 }
 
 fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
-    let task = match Task::compile(model) {
+    // A model beyond STRIPS is normalised for the search; the reachability analysis does not cover
+    // it yet, so its plan gets the plan-only findings.
+    let beyond = super::beyond::refusal(model);
+    let compiled = match &beyond {
+        Some(_) => Task::compile_for_search(model),
+        None => Task::compile(model),
+    };
+    let task = match compiled {
         Ok(t) => t,
         Err(e) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
@@ -210,9 +217,23 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
         r.stop_analysis(stop);
         return r;
     }
-    match r.validated(model, guard) {
-        Ok(v) => r.analyse(model, &task, &g, v, guard),
-        Err(stop) => r.stop_analysis(stop),
+    match (r.validated(model, guard), &beyond) {
+        (Ok(Some((plan, v))), Some(_)) => {
+            r.analysis = Some(super::beyond::plan_only_analysis(
+                model,
+                &plan,
+                &v,
+                Instant::now(),
+            ))
+        }
+        (Ok(None), Some(_)) => {
+            let features = super::beyond::unsupported_features(model).join(", ");
+            let why =
+                format!("no plan, and the reachability analysis does not cover {features} yet");
+            r.analysis = Some(invalid_model(&why, Instant::now()))
+        }
+        (Ok(v), None) => r.analyse(model, &task, &g, v, guard),
+        (Err(stop), _) => r.stop_analysis(stop),
     }
     r
 }
