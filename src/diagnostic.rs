@@ -99,6 +99,7 @@ codes! {
     NeverProducedPredicate => "never-produced-predicate", "Reachability", Warning;
     NeverRequiredPredicate => "never-required-predicate", "Reachability", Info;
     InvalidPlan => "invalid-plan", "Reachability", Error;
+    DeadConditionalEffect => "dead-conditional-effect", "Reachability", Warning;
     // ---- reading the model ----
     InvalidJson => "invalid-json", "Unreadable Model", Error;
     WrongShape => "wrong-shape", "Unreadable Model", Error;

@@ -2,7 +2,8 @@
 //! even when delete effects are ignored, and why (a precondition predicate nobody produces, present in
 //! the initial state only with objects of other types, ...); predicates never produced or never
 //! required; with a plan, the actions it does not involve. Every finding is also a `Diagnostic`
-//! phrased for an LLM, with a JSON pointer into the model.
+//! phrased for an LLM, with a JSON pointer into the model. A model beyond STRIPS is analysed by
+//! [`super::analysis_adl`] into the same [`Analysis`].
 
 use super::ground::{self, Grounded};
 use super::task::{Atom, LAction, Task, Term};
@@ -51,9 +52,11 @@ impl Verdict {
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Reason {
     /// never-produced, wrong-types-in-init, produced-only-by-unreachable, no-matching-fact,
-    /// no-objects, contradiction or no-joint-binding.
+    /// no-objects, contradiction or no-joint-binding; beyond STRIPS also not-in-init (a static
+    /// fact the entry needs is not in the initial state) and never-deleted (a negated atom is in
+    /// the initial state and nothing deletes it).
     pub kind: String,
-    /// JSON pointer of the precondition (or the signature, for no-objects).
+    /// JSON pointer of the precondition entry (or the signature, for no-objects).
     pub path: String,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub precondition: Option<String>,
@@ -81,6 +84,20 @@ pub struct GoalFinding {
     pub reason: String,
 }
 
+/// A conditional effect (`when`) of an applicable action whose condition never holds when the
+/// action can be applied, even when delete effects are ignored.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct DeadEffect {
+    pub action: String,
+    pub index: usize,
+    /// JSON pointer of the effect entry that holds it.
+    pub path: String,
+    /// The `when` effect, and its condition (with those of the `when`s around it).
+    pub effect: String,
+    pub condition: String,
+    pub reason: String,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct Analysis {
     pub verdict: Verdict,
@@ -89,6 +106,8 @@ pub struct Analysis {
     pub unreachable_goals: Vec<GoalFinding>,
     pub never_produced: Vec<String>,
     pub never_required: Vec<String>,
+    /// Conditional effects that can never fire (models beyond STRIPS).
+    pub dead_conditional_effects: Vec<DeadEffect>,
     /// Actions the plan does not use (only with a plan).
     pub unused_actions: Vec<String>,
     /// Involved action schemas / all action schemas (only with a plan).
@@ -373,6 +392,19 @@ impl Ctx<'_> {
 /// [`super::step4`], which plans and analyses over one bounded grounding.
 pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     let started = Instant::now();
+    if super::beyond::refusal(model).is_some() {
+        let limits = Limits::default();
+        let mut guard = Guard::new(&limits, started);
+        let validation = match plan {
+            Some(p) => match validate_guarded(model, p, &mut guard) {
+                Ok(v) => Some((p, v)),
+                Err(stop) => return invalid_model(&stop.message(), started),
+            },
+            None => None,
+        };
+        let plan = validation.as_ref().map(|(p, v)| (*p, v));
+        return super::analysis_adl::analyze_unlimited(model, plan, started);
+    }
     let task = match Task::compile(model) {
         Ok(t) => t,
         Err(e) => return invalid_model(&e, started),
@@ -400,6 +432,7 @@ pub(crate) fn invalid_model(why: &str, started: Instant) -> Analysis {
         unreachable_goals: Vec::new(),
         never_produced: Vec::new(),
         never_required: Vec::new(),
+        dead_conditional_effects: Vec::new(),
         unused_actions: Vec::new(),
         involved_actions_rate: None,
         plan: None,

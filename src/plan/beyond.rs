@@ -1,6 +1,6 @@
 //! The built-in planner's boundary with models beyond STRIPS: which features it refuses (until its
-//! grounding handles them) and the step-4 analysis it can still give when another planner (Fast
-//! Downward) found a plan for such a model.
+//! grounding handles them), and the step-4 findings left when the analysis cannot compile such a
+//! model but a planner found a plan for it.
 
 use super::analysis::{invalid_model, plan_findings, Analysis};
 use super::{Plan, Validation};
@@ -35,21 +35,19 @@ pub fn search_refusal(model: &Model) -> Option<String> {
     })
 }
 
-/// Step 4's analysis of a model beyond STRIPS with a validated plan: the plan's findings (unused
+/// Step 4's analysis of a model beyond STRIPS with a validated plan when the analysis cannot
+/// compile its task (`why`: a formula whose normal form explodes): the plan's findings (unused
 /// actions, involved-actions rate, verdict), and no reachability analysis, which says so.
 pub(crate) fn plan_only_analysis(
     model: &Model,
     plan: &Plan,
     v: &Validation,
+    why: &str,
     started: Instant,
 ) -> Analysis {
     let mut out = invalid_model("", started);
     plan_findings(model, plan, v, &mut out);
-    out.verdict_text = format!(
-        "{} (the reachability analysis does not cover {} yet)",
-        out.verdict.text(),
-        unsupported_features(model).join(", ")
-    );
+    out.verdict_text = format!("{} (no reachability analysis: {why})", out.verdict.text());
     out.seconds = started.elapsed().as_secs_f64();
     out
 }

@@ -12,6 +12,8 @@
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
+mod analysis_adl;
+mod analysis_adl_reasons;
 pub mod beyond;
 pub mod fast_downward;
 mod ground;
@@ -23,6 +25,7 @@ mod normalize;
 mod orderings;
 mod packing;
 mod plan_text;
+mod relaxed;
 mod search;
 mod step4;
 mod store;
@@ -31,7 +34,9 @@ mod task;
 pub mod validate;
 mod validate_adl;
 
-pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
+pub use analysis::{
+    analyze, Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+};
 pub use plan_text::{
     parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
     PlanStep, StatedCost,

@@ -2,6 +2,7 @@
 //! the reachability analysis over the same grounding, all under one set of [`Limits`].
 
 use super::analysis::{analyze_grounded, invalid_model, Analysis};
+use super::analysis_adl;
 use super::ground::{self, Grounded};
 use super::task::Task;
 use super::validate::{validate_guarded, Validation};
@@ -137,6 +138,57 @@ impl Step4Report {
         }
     }
 
+    /// The analysis of a model beyond STRIPS over `g`, the grounding of `task` (the analysis's
+    /// task: see `analysis_adl::search_task_fits`).
+    fn analyse_adl(
+        &mut self,
+        model: &Model,
+        task: &Task,
+        g: &Grounded,
+        validated: Option<(Plan, Validation)>,
+        guard: &mut Guard,
+    ) {
+        let started = Instant::now();
+        let plan = validated.as_ref().map(|(p, v)| (p, v));
+        match analysis_adl::analyze_adl(model, task, g, plan, guard, started) {
+            Ok(a) => self.analysis = Some(a),
+            Err(stop) => self.stop_analysis_of(model, stop),
+        }
+    }
+
+    /// The analysis of a model beyond STRIPS on a task and grounding of its own (derived rules as
+    /// relaxed actions); when it cannot be compiled, the plan's findings alone, saying why.
+    fn analyse_adl_alone(
+        &mut self,
+        model: &Model,
+        validated: Option<(Plan, Validation)>,
+        guard: &mut Guard,
+    ) {
+        let task = match analysis_adl::compile(model) {
+            Ok(t) => t,
+            Err(e) => {
+                self.analysis = Some(match &validated {
+                    Some((plan, v)) => {
+                        super::beyond::plan_only_analysis(model, plan, v, &e, Instant::now())
+                    }
+                    None => invalid_model(&e, Instant::now()),
+                });
+                return;
+            }
+        };
+        match ground::ground(&task, guard) {
+            Ok(g) => self.analyse_adl(model, &task, &g, validated, guard),
+            Err(stop) => self.stop_analysis_of(model, stop),
+        }
+    }
+
+    /// As `stop_analysis`, the limit's message in the user's terms.
+    fn stop_analysis_of(&mut self, model: &Model, stop: StopReason) {
+        self.stop_analysis(stop);
+        self.analysis_stop_message =
+            analysis_adl::public_message(model, &self.analysis_stop_message);
+    }
+
     /// Validation, then the analysis over `g`, unless a limit stops them first.
     fn analyse(
         &mut self,
@@ -179,12 +231,13 @@ pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path)
 }
 
 fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
-    // A model beyond STRIPS is normalised for the search; the reachability analysis does not cover
-    // it yet, so its plan gets the plan-only findings.
-    let beyond = super::beyond::refusal(model);
-    let compiled = match &beyond {
-        Some(_) => Task::compile_for_search(model),
-        None => Task::compile(model),
+    // A model beyond STRIPS is normalised for the search, and analysed by `analysis_adl`: over the
+    // search's own grounding when that is the analysis's task, else over a grounding of its own.
+    let beyond = super::beyond::refusal(model).is_some();
+    let compiled = if beyond {
+        Task::compile_for_search(model)
+    } else {
+        Task::compile(model)
     };
     let task = match compiled {
         Ok(t) => t,
@@ -194,7 +247,13 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
                 Outcome::Unsupported(e.clone()),
                 started,
             ));
-            r.analysis = Some(invalid_model(&e, started));
+            if beyond {
+                // The search refuses the model (derived predicates, a formula whose normal form
+                // explodes); the analysis still runs on its own task when it can.
+                r.analyse_adl_alone(model, None, guard);
+            } else {
+                r.analysis = Some(invalid_model(&e, started));
+            }
             return r;
         }
     };
@@ -213,29 +272,34 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
     let mut search = search::search(&task, &g, guard);
     search.seconds = started.elapsed().as_secs_f64();
     let mut r = Step4Report::from_plan(search);
+    if beyond {
+        r.outcome = public_outcome(model, r.outcome);
+    }
     if let Some(stop) = early_stop(&r.outcome, guard) {
         r.stop_analysis(stop);
         return r;
     }
-    match (r.validated(model, guard), &beyond) {
-        (Ok(Some((plan, v))), Some(_)) => {
-            r.analysis = Some(super::beyond::plan_only_analysis(
-                model,
-                &plan,
-                &v,
-                Instant::now(),
-            ))
-        }
-        (Ok(None), Some(_)) => {
-            let features = super::beyond::unsupported_features(model).join(", ");
-            let why =
-                format!("no plan, and the reachability analysis does not cover {features} yet");
-            r.analysis = Some(invalid_model(&why, Instant::now()))
-        }
-        (Ok(v), None) => r.analyse(model, &task, &g, v, guard),
-        (Err(stop), _) => r.stop_analysis(stop),
+    match r.validated(model, guard) {
+        Ok(v) if !beyond => r.analyse(model, &task, &g, v, guard),
+        Ok(v) if analysis_adl::search_task_fits(model) => r.analyse_adl(model, &task, &g, v, guard),
+        Ok(v) => r.analyse_adl_alone(model, v, guard),
+        Err(stop) => r.stop_analysis(stop),
     }
     r
+}
+
+/// The outcome with the hidden names of the normalised task (the goal action, a derived rule's
+/// action) put in the user's terms.
+fn public_outcome(model: &Model, o: Outcome) -> Outcome {
+    let p = |m: String| analysis_adl::public_message(model, &m);
+    match o {
+        Outcome::Unsolvable(m) => Outcome::Unsolvable(p(m)),
+        Outcome::TimeLimit(m) => Outcome::TimeLimit(p(m)),
+        Outcome::MemoryLimit(m) => Outcome::MemoryLimit(p(m)),
+        Outcome::Unsupported(m) => Outcome::Unsupported(p(m)),
+        Outcome::Error(m) => Outcome::Error(p(m)),
+        o => o,
+    }
 }
 
 fn with_fast_downward(
@@ -281,15 +345,14 @@ fn with_fast_downward(
             return r;
         }
     };
+    if super::beyond::refusal(model).is_some() {
+        r.analyse_adl_alone(model, validated, guard);
+        return r;
+    }
     let task = match Task::compile(model) {
         Ok(t) => t,
         Err(e) => {
-            r.analysis = Some(match (&validated, super::beyond::refusal(model)) {
-                (Some((plan, v)), Some(_)) => {
-                    super::beyond::plan_only_analysis(model, plan, v, Instant::now())
-                }
-                _ => invalid_model(&e, Instant::now()),
-            });
+            r.analysis = Some(invalid_model(&e, Instant::now()));
             return r;
         }
     };
