@@ -25,7 +25,7 @@ fn fd() -> Planner {
 #[test]
 fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predicates() {
     // Conditional effects: step 4 plans with the built-in planner, the plan validates, and the
-    // analysis says what it does not cover yet.
+    // reachability analysis runs on the normalised task.
     let m = adl("miconic-simpleadl", "p01.pddl");
     let dir = tempfile::tempdir().unwrap();
     let r = step4(
@@ -39,12 +39,13 @@ fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predi
         o => panic!("expected solved, got {o:?}"),
     };
     assert!(validate(&m, &plan).valid);
-    let a = r.analysis.as_ref().expect("the plan's findings");
+    let a = r.analysis.as_ref().expect("the analysis");
     assert!(
-        a.verdict_text.contains("does not cover"),
+        matches!(a.verdict, Verdict::Valid | Verdict::UnusedActions),
         "{}",
         a.verdict_text
     );
+    assert!(a.reachable_ground_actions > 0 && a.unreachable_actions.is_empty());
     // Derived predicates: still refused, naming the feature and Fast Downward.
     let m = adl("psr-middle", "p01.pddl");
     let r = step4(
@@ -108,11 +109,8 @@ fn fast_downward_solves_adl_benchmarks_and_the_plans_validate() {
             "{set}: {}",
             a.verdict_text
         );
-        assert!(
-            a.verdict_text.contains("does not cover"),
-            "{}",
-            a.verdict_text
-        );
+        // The reachability analysis ran on the model (derived predicates included).
+        assert!(a.reachable_facts > 0, "{set}: {}", a.verdict_text);
         // Dropping the last step leaves a goal false.
         let mut short = plan.clone();
         short.steps.pop();

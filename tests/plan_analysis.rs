@@ -193,3 +193,413 @@ fn analysis_is_repeatable() {
         assert_eq!(a.verdict, Verdict::RelaxedReachable);
     }
 }
+
+// ---- beyond STRIPS: the analysis on the normalised task, reported in the model's terms ----
+
+mod util;
+
+use pddl_forge::pddl::{import, Source};
+use pddl_forge::plan::{step4, Analysis, Planner, Step4Report};
+use std::time::Duration;
+
+fn adl_benchmark(set: &str, problem: &str) -> Model {
+    let dir = util::benchmarks_adl_dir();
+    let src = |f: &str| Source::new(format!("{set}/{f}"), util::read(&dir.join(set).join(f)));
+    import(&src("domain.pddl"), Some(&src(problem)))
+        .unwrap()
+        .model
+}
+
+fn run_step4(m: &Model, planner: &Planner) -> Step4Report {
+    let dir = tempfile::tempdir().unwrap();
+    step4(
+        m,
+        planner,
+        &Limits::standard(Duration::from_secs(60)),
+        dir.path(),
+    )
+}
+
+/// No hidden name of the normalised task (the goal action, a derived rule's action) anywhere in
+/// what the analysis says.
+fn assert_no_hidden_names(a: &Analysis) {
+    let text = serde_json::to_string(a).unwrap();
+    assert!(
+        !text.contains("__goal") && !text.contains("__rule"),
+        "{text}"
+    );
+}
+
+fn model(text: &str) -> Model {
+    let out = read_model(text);
+    assert!(out.model.is_some(), "{:?}", out.diagnostics);
+    out.model.unwrap()
+}
+
+/// Rooms and balls; `{pick}` and `{extra}` are filled in by each test.
+fn rooms(pick_pre: &str, extra_actions: &str, goal: &str, init_extra: &str) -> Model {
+    model(&format!(
+        r#"{{"domain": "rooms", "types": ["ROOM", "BALL"], "constants": [],
+      "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "carry(b: BALL)", "heavy(b: BALL)",
+                     "glued(b: BALL)", "polished(b: BALL)", "shipped()"],
+      "actions": [
+        {{"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)"],
+          "effects": ["not at_robby(from)", "at_robby(to)"]}},
+        {{"signature": "pick(b: BALL, r: ROOM)", "preconditions": [{pick_pre}],
+          "effects": ["carry(b)", "not at(b, r)"]}},
+        {{"signature": "drop(b: BALL, r: ROOM)", "preconditions": ["carry(b)", "at_robby(r)"],
+          "effects": ["at(b, r)", "not carry(b)"]}}{extra_actions}
+      ],
+      "problem": {{"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL", "b2: BALL"],
+        "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"{init_extra}], "goal": [{goal}]}}}}"#
+    ))
+}
+
+const PICK: &str = r#""at(b, r)", "at_robby(r)""#;
+
+#[test]
+fn adl_benchmarks_get_the_reachability_analysis_from_both_planners() {
+    // briefcaseworld p01: one step moves the briefcase with its contents (a forall/when effect).
+    let m = adl_benchmark("briefcaseworld", "p01.pddl");
+    let r = run_step4(&m, &Planner::Builtin);
+    let a = r.analysis.as_ref().unwrap();
+    assert_eq!(a.verdict, Verdict::UnusedActions, "{}", a.verdict_text);
+    assert_eq!(a.unused_actions, vec!["take-out", "put-in"]);
+    assert!(a.unreachable_actions.is_empty() && a.unreachable_goals.is_empty());
+    assert!(
+        a.dead_conditional_effects.is_empty(),
+        "{:#?}",
+        a.dead_conditional_effects
+    );
+    assert!(a.reachable_facts > 0 && a.reachable_ground_actions > 0);
+    assert!(
+        !a.verdict_text.contains("does not cover"),
+        "{}",
+        a.verdict_text
+    );
+    assert_no_hidden_names(a);
+    // Without a plan: the goal formula is reachable in the relaxation.
+    let a = analyze(&m, None);
+    assert_eq!(a.verdict, Verdict::RelaxedReachable, "{:#?}", a.diagnostics);
+    for (set, verdict) in [
+        ("miconic-simpleadl", Verdict::Valid),
+        ("fridge", Verdict::Valid),
+    ] {
+        let m = adl_benchmark(set, "p01.pddl");
+        let a = run_step4(&m, &Planner::Builtin).analysis.unwrap();
+        assert_eq!(a.verdict, verdict, "{set}: {}", a.verdict_text);
+        assert!(
+            a.unreachable_actions.is_empty() && a.unreachable_goals.is_empty(),
+            "{set}"
+        );
+        assert!(
+            a.dead_conditional_effects.is_empty(),
+            "{set}: {:#?}",
+            a.dead_conditional_effects
+        );
+        assert_no_hidden_names(&a);
+        // Fast Downward's plan gets the same analysis.
+        let fd = run_step4(&m, &Planner::FastDownward(util::fast_downward()));
+        let b = fd.analysis.unwrap();
+        assert!(
+            matches!(b.verdict, Verdict::Valid | Verdict::UnusedActions),
+            "{set}: {}",
+            b.verdict_text
+        );
+        assert_eq!(b.reachable_facts, a.reachable_facts, "{set}");
+        assert_eq!(
+            b.reachable_ground_actions, a.reachable_ground_actions,
+            "{set}"
+        );
+    }
+}
+
+#[test]
+fn derived_predicates_count_as_produced_when_a_rule_body_is_reachable() {
+    // psr-middle: the built-in search refuses derived predicates; the analysis still runs (rules
+    // as relaxed actions), and with Fast Downward's plan it gives the plan's verdict too.
+    let m = adl_benchmark("psr-middle", "p01.pddl");
+    let r = run_step4(&m, &Planner::Builtin);
+    assert!(matches!(
+        r.outcome,
+        pddl_forge::plan::Outcome::Unsupported(_)
+    ));
+    let a = r.analysis.as_ref().unwrap();
+    assert_eq!(a.verdict, Verdict::RelaxedReachable, "{}", a.verdict_text);
+    assert!(a.unreachable_goals.is_empty() && a.never_produced.is_empty());
+    assert_no_hidden_names(a);
+    let r = run_step4(&m, &Planner::FastDownward(util::fast_downward()));
+    let a = r.analysis.as_ref().unwrap();
+    assert!(
+        matches!(a.verdict, Verdict::Valid | Verdict::UnusedActions),
+        "{}",
+        a.verdict_text
+    );
+    assert!(a.reachable_facts > 0);
+    // A rule whose body needs a never-produced predicate: the derived predicate is never true and
+    // the action needing it is unreachable, blamed on the rule.
+    let mut m = rooms(
+        PICK,
+        r#", {"signature": "ship(b: BALL)", "preconditions": ["ready(b)"], "effects": ["shipped()"]}"#,
+        r#""shipped()""#,
+        "",
+    );
+    let text = pddl_forge::model::to_json_string(&m)
+        .replace(
+            "\"predicates\": [",
+            "\"predicates\": [\"ready(b: BALL)\", ",
+        )
+        .replace(
+            "\"actions\": [",
+            "\"derived\": [{\"signature\": \"ready(b: BALL)\", \"formula\": \"and(carry(b), polished(b))\"}], \"actions\": [",
+        );
+    m = model(&text);
+    let a = analyze(&m, None);
+    let ship = a
+        .unreachable_actions
+        .iter()
+        .find(|u| u.action == "ship")
+        .unwrap();
+    assert_eq!(
+        ship.reasons[0].kind, "produced-only-by-unreachable",
+        "{ship:#?}"
+    );
+    assert!(
+        ship.reasons[0]
+            .message
+            .contains("the rule of derived predicate 'ready'"),
+        "{}",
+        ship.reasons[0].message
+    );
+    assert_eq!(a.verdict, Verdict::GoalUnreachable);
+    assert_no_hidden_names(&a);
+}
+
+#[test]
+fn a_quantified_precondition_on_a_never_produced_predicate() {
+    for (pre, path) in [
+        ("forall(x: BALL): polished(x)", "/actions/3/preconditions/1"),
+        (
+            "exists(x: BALL): and(carry(x), polished(x))",
+            "/actions/3/preconditions/1",
+        ),
+    ] {
+        let m = rooms(
+            PICK,
+            &format!(
+                r#", {{"signature": "ship(r: ROOM)", "preconditions": ["at_robby(r)", "{pre}"], "effects": ["shipped()"]}}"#
+            ),
+            r#""shipped()""#,
+            "",
+        );
+        let a = analyze(&m, None);
+        assert_eq!(
+            a.unreachable_actions.len(),
+            1,
+            "{pre}: {:#?}",
+            a.unreachable_actions
+        );
+        let ship = &a.unreachable_actions[0];
+        assert_eq!(
+            (ship.action.as_str(), ship.path.as_str()),
+            ("ship", "/actions/3")
+        );
+        let r = &ship.reasons[0];
+        assert_eq!(r.kind, "never-produced", "{pre}: {r:#?}");
+        assert_eq!(r.path, path, "{pre}");
+        assert_eq!(r.predicate.as_deref(), Some("polished"));
+        assert!(
+            r.message.contains(&format!("'{pre}' can never hold"))
+                && r.message.contains("'polished(x)'"),
+            "{}",
+            r.message
+        );
+        // The goal needs what only the unreachable action produces.
+        assert_eq!(a.verdict, Verdict::GoalUnreachable);
+        assert_eq!(a.unreachable_goals[0].path, "/problem/goal/0");
+        assert!(
+            a.unreachable_goals[0]
+                .reason
+                .contains("unreachable action 'ship'"),
+            "{}",
+            a.unreachable_goals[0].reason
+        );
+        // heavy and glued are declared and unused here: never produced either.
+        assert_eq!(a.never_produced, vec!["heavy", "glued", "polished"]);
+        assert!(codes(&a, Code::NeverProducedPredicate).contains(&"/predicates/5".to_string()));
+        assert_eq!(codes(&a, Code::UnreachableAction), vec!["/actions/3"]);
+        assert_no_hidden_names(&a);
+    }
+}
+
+#[test]
+fn a_conditional_effect_whose_condition_never_holds() {
+    // move carries glued balls along, but nothing glues a ball: the `when` never fires, so its add
+    // does not count as produced, and the goal (which only it produces) is unreachable.
+    let m = model(
+        r#"{"domain": "glue", "types": ["ROOM", "BALL"], "constants": [],
+      "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "glued(b: BALL)"],
+      "actions": [
+        {"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)"],
+         "effects": ["not at_robby(from)", "at_robby(to)",
+                     "forall(b: BALL): when(and(glued(b), at(b, from))): and(at(b, to), not at(b, from))"]}
+      ],
+      "problem": {"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL"],
+        "init": ["at_robby(rooma)", "at(b1, rooma)"], "goal": ["at(b1, roomb)"]}}"#,
+    );
+    let a = analyze(&m, None);
+    assert!(
+        a.unreachable_actions.is_empty(),
+        "{:#?}",
+        a.unreachable_actions
+    );
+    assert_eq!(
+        a.dead_conditional_effects.len(),
+        1,
+        "{:#?}",
+        a.dead_conditional_effects
+    );
+    let d = &a.dead_conditional_effects[0];
+    assert_eq!(
+        (d.action.as_str(), d.path.as_str()),
+        ("move", "/actions/0/effects/2")
+    );
+    assert_eq!(d.condition, "and(glued(b), at(b, from))");
+    assert!(
+        d.reason.contains("'glued(b)'") && d.reason.contains("no action produces"),
+        "{}",
+        d.reason
+    );
+    assert_eq!(
+        codes(&a, Code::DeadConditionalEffect),
+        vec!["/actions/0/effects/2"]
+    );
+    let diag = a
+        .diagnostics
+        .iter()
+        .find(|x| x.code == Code::DeadConditionalEffect)
+        .unwrap();
+    assert_eq!(diag.severity, pddl_forge::diagnostic::Severity::Warning);
+    assert_eq!(a.verdict, Verdict::GoalUnreachable);
+    let g = &a.unreachable_goals[0];
+    assert_eq!(
+        (g.goal.as_str(), g.path.as_str()),
+        ("at(b1, roomb)", "/problem/goal/0")
+    );
+    assert!(g.reason.contains("never fire"), "{}", g.reason);
+    // With the ball glued in the initial state the effect fires and the goal is reachable.
+    let mut glued = m.clone();
+    glued.problem.init.push(parse_literal("glued(b1)").unwrap());
+    let a = analyze(&glued, None);
+    assert!(
+        a.dead_conditional_effects.is_empty(),
+        "{:#?}",
+        a.dead_conditional_effects
+    );
+    assert_eq!(a.verdict, Verdict::RelaxedReachable, "{:#?}", a.diagnostics);
+}
+
+#[test]
+fn a_disjunctive_goal_with_one_reachable_disjunct_is_reachable() {
+    let m = rooms(PICK, "", r#""or(at(b1, roomb), glued(b1))""#, "");
+    let a = analyze(&m, None);
+    assert_eq!(a.verdict, Verdict::RelaxedReachable, "{:#?}", a.diagnostics);
+    assert!(a.unreachable_goals.is_empty());
+    // Neither disjunct reachable: the goal entry is reported with both parts.
+    let m = rooms(PICK, "", r#""or(polished(b1), glued(b1))""#, "");
+    let a = analyze(&m, None);
+    assert_eq!(a.verdict, Verdict::GoalUnreachable);
+    let g = &a.unreachable_goals[0];
+    assert_eq!(g.path, "/problem/goal/0");
+    assert_eq!(g.goal, "or(polished(b1), glued(b1))");
+    assert!(
+        g.reason.contains("'polished(b1)'") && g.reason.contains("'glued(b1)'"),
+        "{}",
+        g.reason
+    );
+    assert_no_hidden_names(&a);
+    // The built-in planner's step 4 solves the reachable one and names no hidden action.
+    let m = rooms(PICK, "", r#""or(at(b1, roomb), glued(b1))""#, "");
+    let r = run_step4(&m, &Planner::Builtin);
+    assert!(r.outcome.plan().is_some(), "{:?}", r.outcome);
+    let a = r.analysis.unwrap();
+    assert!(
+        matches!(a.verdict, Verdict::Valid | Verdict::UnusedActions),
+        "{}",
+        a.verdict_text
+    );
+    assert_no_hidden_names(&a);
+}
+
+#[test]
+fn an_unreachable_goal_inside_forall_names_the_instance() {
+    // A heavy ball cannot be picked (a static negated precondition), so `forall` fails for it.
+    let m = rooms(
+        r#""at(b, r)", "at_robby(r)", "not heavy(b)""#,
+        "",
+        r#""at(b1, rooma)", "forall(b: BALL): at(b, roomb)""#,
+        r#", "heavy(b2)""#,
+    );
+    let a = analyze(&m, None);
+    assert_eq!(a.verdict, Verdict::GoalUnreachable);
+    assert_eq!(a.unreachable_goals.len(), 1, "{:#?}", a.unreachable_goals);
+    let g = &a.unreachable_goals[0];
+    // The formula follows the one goal literal.
+    assert_eq!(g.path, "/problem/goal/1");
+    assert_eq!(g.goal, "forall(b: BALL): at(b, roomb)");
+    assert_eq!(g.predicate, "at");
+    assert!(g.reason.contains("at(b2, roomb)"), "{}", g.reason);
+    assert!(!g.reason.contains("at(b1, roomb)"), "{}", g.reason);
+    assert_eq!(codes(&a, Code::UnreachableGoal), vec!["/problem/goal/1"]);
+    assert_no_hidden_names(&a);
+    // Step 4 with the built-in planner: proven unsolvable, said without the hidden goal action.
+    let r = run_step4(&m, &Planner::Builtin);
+    assert!(
+        !r.outcome.message().contains("__goal"),
+        "{}",
+        r.outcome.message()
+    );
+    let a = r.analysis.unwrap();
+    assert_eq!(a.verdict, Verdict::GoalUnreachable);
+    assert_eq!(a.unreachable_goals[0].path, "/problem/goal/1");
+}
+
+#[test]
+fn a_disjunctive_precondition_is_unreachable_only_when_every_variant_is() {
+    // pick splits into two variants: one needs a glued ball (never), the other a carried one
+    // (reachable only through pick itself, so never either) — unreachable, both parts named;
+    // with at(b, r) as a disjunct, one variant is reachable.
+    let m = rooms(
+        r#""at_robby(r)", "or(glued(b), polished(b))""#,
+        "",
+        r#""at(b1, roomb)""#,
+        "",
+    );
+    let a = analyze(&m, None);
+    let pick = a
+        .unreachable_actions
+        .iter()
+        .find(|u| u.action == "pick")
+        .unwrap();
+    assert_eq!(pick.reasons.len(), 1, "{pick:#?}");
+    assert_eq!(pick.reasons[0].path, "/actions/1/preconditions/1");
+    assert!(
+        pick.reasons[0].message.contains("'glued(b)'")
+            && pick.reasons[0].message.contains("'polished(b)'"),
+        "{}",
+        pick.reasons[0].message
+    );
+    let m = rooms(
+        r#""at_robby(r)", "or(glued(b), at(b, r))""#,
+        "",
+        r#""at(b1, roomb)""#,
+        "",
+    );
+    let a = analyze(&m, None);
+    assert!(
+        a.unreachable_actions.is_empty(),
+        "{:#?}",
+        a.unreachable_actions
+    );
+    assert_eq!(a.verdict, Verdict::RelaxedReachable);
+}

@@ -122,6 +122,39 @@ fn zoomed() -> App {
     a
 }
 
+/// A model beyond STRIPS with an action no variant of which is reachable (a `forall` precondition
+/// on a predicate nothing produces), a conditional effect that never fires, and a goal formula.
+const ADL: &str = r#"{"domain": "rooms", "types": ["ROOM", "BALL"], "constants": [],
+  "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "carry(b: BALL)", "glued(b: BALL)",
+                 "polished(b: BALL)", "shipped()"],
+  "actions": [
+    {"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)"],
+     "effects": ["not at_robby(from)", "at_robby(to)",
+                 "forall(b: BALL): when(glued(b)): and(at(b, to), not at(b, from))"]},
+    {"signature": "pick(b: BALL, r: ROOM)", "preconditions": ["at(b, r)", "at_robby(r)"],
+     "effects": ["carry(b)", "not at(b, r)"]},
+    {"signature": "drop(b: BALL, r: ROOM)", "preconditions": ["carry(b)", "at_robby(r)"],
+     "effects": ["at(b, r)", "not carry(b)"]},
+    {"signature": "ship(r: ROOM)", "preconditions": ["at_robby(r)", "forall(b: BALL): polished(b)"],
+     "effects": ["shipped()"]}
+  ],
+  "problem": {"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL", "b2: BALL"],
+    "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"],
+    "goal": ["forall(b: BALL): at(b, roomb)"]}}"#;
+
+/// Step 4 on that model (the built-in planner, timing zeroed), focused.
+fn step4_adl() -> App {
+    let mut a = app();
+    open(&mut a, ADL);
+    a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+        job: None,
+        summary: step4_of(ADL),
+    }))));
+    a.update(key('4'));
+    assert!(a.step4_summary().is_some());
+    a
+}
+
 /// A named screen and how to get the app into it.
 type Screen = (&'static str, fn() -> App);
 
@@ -132,6 +165,7 @@ const SCREENS: &[Screen] = &[
     ("diagnostics", diagnostics),
     ("step4", step4),
     ("step4_late", step4_late),
+    ("step4_adl", step4_adl),
     ("help", help),
     ("editor", editor),
     ("export", export),
@@ -186,6 +220,12 @@ fn the_screens_show_what_they_claim() {
         late.contains(&format!("▶{k:>3} ")) && late.contains(&format!("state after step {k}:")),
         "{late}"
     );
+    let adl = r(&step4_adl());
+    assert!(
+        adl.contains("unreachable action: ship") && adl.contains("never fire"),
+        "{adl}"
+    );
+    assert!(!adl.contains("__goal") && !adl.contains("__rule"), "{adl}");
     assert!(r(&help()).contains("Keys"));
     assert!(r(&editor()).contains("Editing"));
     assert!(r(&export()).contains("Final check"));

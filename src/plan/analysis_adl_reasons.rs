@@ -105,35 +105,59 @@ impl Explain<'_, '_, '_, '_> {
         }
     }
 
-    fn producer_names(&self, ps: &[Producer]) -> String {
+    /// `the unreachable action 'a' produces`, `the unreachable actions 'a', 'b' produce`, ...
+    fn producers_produce(&self, ps: &[Producer]) -> String {
         let mut names: Vec<String> = Vec::new();
+        let mut rules: Vec<String> = Vec::new();
         for p in ps {
-            let n = match *p {
+            let (list, n) = match *p {
                 Producer::Action { index, .. } => {
-                    format!(
-                        "the unreachable action '{}'",
-                        self.model.actions[index].name
-                    )
+                    (&mut names, format!("'{}'", self.model.actions[index].name))
                 }
-                Producer::Rule(k) => format!(
-                    "the rule of derived predicate '{}' (whose body never holds)",
-                    self.model.adl.derived[k].name
-                ),
+                Producer::Rule(k) => (&mut rules, format!("'{}'", self.model.adl.derived[k].name)),
             };
-            if !names.contains(&n) {
-                names.push(n);
+            if !list.contains(&n) {
+                list.push(n);
             }
         }
-        names.join(", ")
+        let mut parts = Vec::new();
+        match names.len() {
+            0 => {}
+            1 => parts.push(format!("the unreachable action {}", names[0])),
+            _ => parts.push(format!("the unreachable actions {}", names.join(", "))),
+        }
+        match rules.len() {
+            0 => {}
+            1 => parts.push(format!(
+                "the rule of derived predicate {}, whose body never holds,",
+                rules[0]
+            )),
+            _ => parts.push(format!(
+                "the rules of derived predicate {}, whose bodies never hold,",
+                rules[0]
+            )),
+        }
+        let plural = names.len() + rules.len() > 1;
+        format!(
+            "{} {}",
+            parts.join(" and "),
+            if plural { "produce" } else { "produces" }
+        )
     }
 
     /// What kind of blocker `b` is, and why it cannot hold, as a phrase that starts with it.
     fn explain(&self, b: &Blocker) -> (&'static str, String) {
         let (lit, pred) = (&b.literal, &b.pred);
+        // `at(b, r)`, e.g. at(b2, rooma); a ground literal is its own instance.
+        let such = if b.ground == *lit {
+            String::new()
+        } else {
+            format!(" (e.g. {})", b.ground)
+        };
         if pred == EQUALITY {
             return (
                 "contradiction",
-                format!("'{lit}' is an equality that can never be true here"),
+                format!("'{lit}'{such} is an equality that can never be true here"),
             );
         }
         if !b.positive {
@@ -157,22 +181,24 @@ impl Explain<'_, '_, '_, '_> {
             ));
         }
         if prods.is_empty() {
-            return ("not-in-init", format!(
-                "'{lit}' needs a fact such as {}; no action produces '{pred}' and the initial state has no '{pred}' fact that fits",
-                b.ground
-            ));
+            return (
+                "not-in-init",
+                format!(
+                    "'{lit}'{such} is not in the initial state, and no action produces '{pred}'"
+                ),
+            );
         }
         if !prods.iter().any(|p| self.live(p)) {
             return (
                 "produced-only-by-unreachable",
                 format!(
-                    "'{lit}' needs '{pred}', which {} and only {} produce",
+                    "'{lit}' needs '{pred}', which {}, and only {} it",
                     if in_init {
-                        "the initial state has only with other objects"
+                        "is in the initial state only with other objects"
                     } else {
                         "is not in the initial state"
                     },
-                    self.producer_names(prods)
+                    self.producers_produce(prods)
                 ),
             );
         }
@@ -183,8 +209,7 @@ impl Explain<'_, '_, '_, '_> {
         (
             "no-matching-fact",
             format!(
-                "'{lit}' needs a fact such as {}, but no reachable '{pred}' fact fits{}",
-                b.ground,
+                "'{lit}'{such} is never reached: no reachable '{pred}' fact fits{}",
                 if conditional {
                     " (the conditional effects that produce it never fire for it)"
                 } else {
@@ -239,23 +264,33 @@ impl Explain<'_, '_, '_, '_> {
         Ok((!self.ev.exhausted).then_some(out))
     }
 
-    /// The reason of one precondition (or goal) entry from its blockers.
-    fn reason(&self, what: &str, entry: &Formula, blockers: &[Blocker]) -> (&'static str, String) {
+    /// The reason of one precondition entry (`what`: "the precondition ") or goal entry (`None`)
+    /// from its blockers.
+    fn reason(
+        &self,
+        what: Option<&str>,
+        entry: &Formula,
+        blockers: &[Blocker],
+    ) -> (&'static str, String) {
         let parts: Vec<(&str, String)> = blockers.iter().map(|b| self.explain(b)).collect();
+        let head = match what {
+            Some(w) if !matches!(entry, Formula::Lit(_)) => {
+                format!("{w}'{entry}' can never hold: ")
+            }
+            Some(w) => w.to_string(),
+            None => String::new(),
+        };
         let Some((kind, _)) = parts.first() else {
             return (
                 "contradiction",
-                format!("{what}'{entry}' can never hold: its parts contradict each other"),
+                format!("{head}its parts contradict each other"),
             );
         };
         let text: Vec<&str> = parts.iter().map(|(_, t)| t.as_str()).collect();
         let message = if matches!(entry, Formula::Lit(_)) {
-            format!("{what}{}", text.join("; "))
+            format!("{head}{}", text.join("; "))
         } else {
-            format!(
-                "{what}'{entry}' can never hold: its part {}",
-                text.join("; its part ")
-            )
+            format!("{head}its part {}", text.join("; its part "))
         };
         (kind, message)
     }
@@ -303,7 +338,7 @@ impl Explain<'_, '_, '_, '_> {
                     let Some(bs) = self.entry_blockers(f, &action.params)? else {
                         continue;
                     };
-                    let (kind, message) = self.reason("the precondition ", f, &bs);
+                    let (kind, message) = self.reason(Some("the precondition "), f, &bs);
                     reasons.push(Reason {
                         kind: kind.into(),
                         path: path.clone(),
@@ -405,7 +440,7 @@ impl Explain<'_, '_, '_, '_> {
             let Some(bs) = self.entry_blockers(f, &[])? else {
                 continue;
             };
-            let (_, reason) = self.reason("", f, &bs);
+            let (_, reason) = self.reason(None, f, &bs);
             let predicate = bs.first().map(|b| b.pred.clone()).unwrap_or_default();
             let goal = f.to_string();
             out.diagnostics.push(Diagnostic::new(

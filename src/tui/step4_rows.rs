@@ -83,8 +83,22 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             Role::Unused,
         ));
     }
+    let dead = s
+        .findings
+        .iter()
+        .filter(|d| d.code.as_str() == "dead-conditional-effect")
+        .count();
+    if dead > 0 {
+        lines.push(line(
+            format!("conditional effects that never fire: {dead}"),
+            Role::Unused,
+        ));
+    }
     for d in s.findings.iter().filter(|d| {
-        d.code.as_str() == "unreachable-action" || d.code.as_str() == "unreachable-goal"
+        matches!(
+            d.code.as_str(),
+            "unreachable-action" | "unreachable-goal" | "dead-conditional-effect"
+        )
     }) {
         lines.push(line(format!("  → {}", d.message), Role::Muted));
     }
