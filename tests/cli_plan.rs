@@ -226,3 +226,78 @@ fn analyze_and_plan_print_the_typed_limit_word() {
     assert_eq!(o.status.code(), Some(1));
     assert_eq!(json(&o)["status"], "timeout");
 }
+
+#[test]
+fn analyze_explains_models_beyond_strips_with_both_planners() {
+    let adl = |set: &str, f: &str| s(&util::benchmarks_adl_dir().join(set).join(f));
+    // briefcaseworld p01 (forall/when effects): the analysis runs, with the plan's findings.
+    let (d, p) = (
+        adl("briefcaseworld", "domain.pddl"),
+        adl("briefcaseworld", "p01.pddl"),
+    );
+    for planner in ["builtin", "fast-downward"] {
+        let o = forge(&[
+            "analyze",
+            &d,
+            &p,
+            "--planner",
+            planner,
+            "--format",
+            "json",
+            "--timeout",
+            "60",
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{planner}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        let v = json(&o);
+        assert_eq!(v["verdict"], "unused-actions", "{planner}: {v}");
+        assert!(v["reachable_facts"].as_u64().unwrap() > 0, "{planner}");
+        assert_eq!(v["unreachable_goals"], serde_json::json!([]));
+        assert_eq!(v["dead_conditional_effects"], serde_json::json!([]));
+        let text = v.to_string();
+        assert!(
+            !text.contains("does not cover") && !text.contains("__goal"),
+            "{text}"
+        );
+    }
+    // A broken model: a conditional effect that never fires, so its goal is unreachable.
+    let dir = tempfile::tempdir().unwrap();
+    let m = dir.path().join("glue.json");
+    std::fs::write(
+        &m,
+        r#"{"domain": "glue", "types": ["ROOM", "BALL"], "constants": [],
+      "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "glued(b: BALL)"],
+      "actions": [
+        {"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)"],
+         "effects": ["not at_robby(from)", "at_robby(to)",
+                     "forall(b: BALL): when(glued(b)): and(at(b, to), not at(b, from))"]}
+      ],
+      "problem": {"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL"],
+        "init": ["at_robby(rooma)", "at(b1, rooma)"], "goal": ["forall(b: BALL): at(b, roomb)"]}}"#,
+    )
+    .unwrap();
+    let o = forge(&["analyze", &s(&m)]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("verdict: the goal is unreachable"), "{out}");
+    assert!(
+        out.contains("conditional effects that never fire:")
+            && out.contains("/actions/0/effects/2"),
+        "{out}"
+    );
+    assert!(
+        out.contains("unreachable goals:")
+            && out.contains("forall(b: BALL): at(b, roomb) (/problem/goal/0)"),
+        "{out}"
+    );
+    assert!(!out.contains("__goal"), "{out}");
+}

@@ -107,6 +107,12 @@ fn print_findings(a: &Analysis) {
             out!("  {} ({}): {}", g.goal, g.path, g.reason);
         }
     }
+    if !a.dead_conditional_effects.is_empty() {
+        out!("conditional effects that never fire:");
+        for d in &a.dead_conditional_effects {
+            out!("  {} of {} ({}): {}", d.effect, d.action, d.path, d.reason);
+        }
+    }
     if let Some(rate) = a.involved_actions_rate {
         out!("involved actions: {:.0}%", rate * 100.0);
     }

@@ -6,7 +6,9 @@
 //! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace;
 //!   [`plan_cost`] is a plan's cost as Fast Downward counts it.
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
-//!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s.
+//!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s;
+//!   beyond STRIPS on the normalised task (`analysis_adl`, `relaxed`), with conditional effects
+//!   that never fire.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
 //! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
 //!   [`Limits`]: what the command line, the engine and the TUI run.

@@ -215,6 +215,9 @@ impl Step4Report {
 /// - Fast Downward: the compiled PDDL is written to `work_dir/fd/` and run with the time left; its
 ///   plan counts as solved only if it validates (else `Outcome::Error`); then the analysis grounds the
 ///   model itself with what is left of the same limits.
+/// - A model beyond STRIPS is analysed by `analysis_adl` on the normalised task: over the search's
+///   grounding when it is the analysis's task (no derived predicates), else over a grounding of its
+///   own (derived rules as relaxed actions), also when the built-in search refuses the model.
 /// - A cancel stops everything at once: `Outcome::Cancelled` (if the planner was still running) and
 ///   `analysis_stopped: Some(Status::Cancelled)`.
 pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path) -> Step4Report {
