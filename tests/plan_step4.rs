@@ -218,3 +218,80 @@ fn status_words_round_trip_and_unknown_words_are_errors() {
     let newer: Saved = serde_json::from_str(r#"{"status": "out-of-coffee", "n": 2}"#).unwrap();
     assert_eq!((newer.status, newer.n), (Status::Error, 2));
 }
+
+fn wide(finish_pre: &str) -> Model {
+    let vars: Vec<String> = (0..6).map(|i| format!("?p{i}")).collect();
+    let domain = format!(
+        "(define (domain wide) (:requirements :strips :typing :derived-predicates :existential-preconditions) (:types thing)
+  (:predicates (ready) (linked {} - thing) (done))
+  (:derived (linked {} - thing) (ready))
+  (:action finish :parameters () :precondition {finish_pre} :effect (done)))",
+        vars.join(" "),
+        vars.join(" ")
+    );
+    let objects: Vec<String> = (1..=40).map(|i| format!("o{i}")).collect();
+    let problem = format!(
+        "(define (problem wide-p) (:domain wide) (:objects {} - thing) (:init (ready)) (:goal (done)))",
+        objects.join(" ")
+    );
+    import(
+        &Source::new("wide-domain.pddl".to_string(), domain),
+        Some(&Source::new("wide-problem.pddl".to_string(), problem)),
+    )
+    .unwrap()
+    .model
+}
+
+/// A derived predicate over six parameters of 40 objects: the analysis's own grounding (its rule as
+/// a relaxed action) is refused by the memory estimate, which names the rule, never its hidden
+/// action; an `exists` over six such variables is refused before normalisation expands it; a
+/// cancel stops the analysis of a model beyond STRIPS.
+#[test]
+fn limits_stop_the_analysis_beyond_strips_in_the_users_terms() {
+    let m = wide("(linked o1 o1 o1 o1 o1 o1)");
+    let (r, _dir) = run(&m, &Planner::Builtin, &Limits::standard(generous()));
+    assert!(r.analysis.is_none());
+    assert_eq!(r.analysis_stopped, Some(Status::MemoryLimit));
+    assert!(
+        r.analysis_stop_message
+            .contains("the rule of derived predicate 'linked'"),
+        "{}",
+        r.analysis_stop_message
+    );
+    assert!(!r.analysis_stop_message.contains("__rule"));
+    // 40^6 bindings of an `exists`: refused at once, naming the action, by the search and the
+    // analysis alike (no derived predicate needed: the rule is unused here).
+    let started = Instant::now();
+    let mut m = wide("(exists (?p0 ?p1 ?p2 ?p3 ?p4 ?p5 - thing) (linked ?p0 ?p1 ?p2 ?p3 ?p4 ?p5))");
+    m.adl.derived.clear();
+    let (r, _dir) = run(&m, &Planner::Builtin, &Limits::standard(generous()));
+    assert!(started.elapsed() < Duration::from_secs(10));
+    match &r.outcome {
+        Outcome::Unsupported(why) => assert!(
+            why.contains("action 'finish'") && why.contains("fast-downward"),
+            "{why}"
+        ),
+        o => panic!("expected unsupported, got {o:?}"),
+    }
+    let a = r.analysis.unwrap();
+    assert_eq!(a.verdict, Verdict::InvalidModel);
+    assert!(
+        a.verdict_text.contains("action 'finish'"),
+        "{}",
+        a.verdict_text
+    );
+    // A cancel before the start: no analysis either, said as a cancel.
+    let dir = util::benchmarks_adl_dir().join("briefcaseworld");
+    let src = |f: &str| Source::new(f.to_string(), util::read(&dir.join(f)));
+    let m = import(&src("domain.pddl"), Some(&src("p01.pddl")))
+        .unwrap()
+        .model;
+    let cancel = Arc::new(AtomicBool::new(true));
+    let limits = Limits {
+        cancel: Some(cancel),
+        ..Limits::standard(generous())
+    };
+    let (r, _dir) = run(&m, &Planner::Builtin, &limits);
+    assert!(r.analysis.is_none());
+    assert_eq!(r.analysis_stopped, Some(Status::Cancelled));
+}

@@ -100,6 +100,11 @@ pub(crate) fn public_message(model: &Model, msg: &str) -> String {
 
 /// Compiles the analysis's task for `model` (see [`relaxed_model`]).
 pub(crate) fn compile(model: &Model) -> Result<Task, String> {
+    if let Some(why) = super::expansion::refusal(model) {
+        return Err(format!(
+            "the reachability analysis cannot normalise this model: {why}"
+        ));
+    }
     Task::compile_for_search(&relaxed_model(model)).map_err(|e| public_message(model, &e))
 }
 

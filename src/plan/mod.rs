@@ -17,6 +17,7 @@ pub mod analysis;
 mod analysis_adl;
 mod analysis_adl_reasons;
 pub mod beyond;
+mod expansion;
 pub mod fast_downward;
 mod ground;
 mod guard;

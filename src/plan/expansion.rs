@@ -1,0 +1,106 @@
+//! A bound on how far normalising a model beyond STRIPS expands its quantifiers, read from the
+//! model before anything is expanded: each `forall`/`exists` multiplies its body by the objects of
+//! its variables' types. Normalisation builds every binding (`normalize.rs`), so a quantifier over
+//! many variables of many objects would take unbounded time and memory before any limit applies;
+//! step 4 refuses such a model first, naming where the quantifier is.
+
+use crate::model::formula::{Effect, Formula};
+use crate::model::{Model, Param, TypeTable};
+
+/// The most literal instances one entry (a precondition, effect, goal or rule body) may expand to.
+pub(crate) const MAX_EXPANSION: f64 = 2_000_000.0;
+
+struct Count<'m> {
+    types: TypeTable,
+    /// Every object and constant's type.
+    objects: Vec<&'m str>,
+}
+
+impl Count<'_> {
+    fn domain(&self, ps: &[Param]) -> f64 {
+        ps.iter()
+            .map(|p| {
+                self.objects
+                    .iter()
+                    .filter(|t| {
+                        p.types.is_empty() || p.types.iter().any(|x| self.types.is_subtype(t, x))
+                    })
+                    .count() as f64
+            })
+            .product()
+    }
+
+    fn formula(&self, f: &Formula) -> f64 {
+        match f {
+            Formula::Lit(_) => 1.0,
+            Formula::And(v) | Formula::Or(v) => {
+                1.0 + v.iter().map(|x| self.formula(x)).sum::<f64>()
+            }
+            Formula::Not(x) => 1.0 + self.formula(x),
+            Formula::Imply(a, b) => 1.0 + self.formula(a) + self.formula(b),
+            Formula::Exists(ps, x) | Formula::Forall(ps, x) => {
+                1.0 + self.domain(ps) * self.formula(x)
+            }
+        }
+    }
+
+    fn effect(&self, e: &Effect) -> f64 {
+        match e {
+            Effect::Lit(_) => 1.0,
+            Effect::And(v) => 1.0 + v.iter().map(|x| self.effect(x)).sum::<f64>(),
+            Effect::Forall(ps, x) => 1.0 + self.domain(ps) * self.effect(x),
+            Effect::When(c, x) => 1.0 + self.formula(c) + self.effect(x),
+        }
+    }
+}
+
+/// Why normalising `model` would expand too far (the first entry past [`MAX_EXPANSION`]), or
+/// `None`.
+pub(crate) fn refusal(model: &Model) -> Option<String> {
+    let c = Count {
+        types: TypeTable::new(&model.types),
+        objects: model
+            .constants
+            .iter()
+            .chain(&model.problem.objects)
+            .map(|o| o.ty_or_object())
+            .collect(),
+    };
+    let too_big = |n: f64, what: String| {
+        (n > MAX_EXPANSION).then(|| {
+            format!(
+                "{what} quantifies over about {n:.1e} combinations of objects, more than the {MAX_EXPANSION:.0e} the normalisation expands; give its variables narrower types or fewer objects"
+            )
+        })
+    };
+    for (i, a) in model.actions.iter().enumerate() {
+        let x = model.adl.action(i);
+        for f in &x.preconditions {
+            if let Some(why) = too_big(
+                c.formula(f),
+                format!("a precondition of action '{}'", a.name),
+            ) {
+                return Some(why);
+            }
+        }
+        for e in &x.effects {
+            if let Some(why) = too_big(c.effect(e), format!("an effect of action '{}'", a.name)) {
+                return Some(why);
+            }
+        }
+    }
+    for d in &model.adl.derived {
+        if let Some(why) = too_big(
+            c.formula(&d.formula),
+            format!("the rule of derived predicate '{}'", d.name),
+        ) {
+            return Some(why);
+        }
+    }
+    for f in &model.adl.goal {
+        if let Some(why) = too_big(c.formula(f), "the goal".to_string()) {
+            return Some(why);
+        }
+    }
+    None
+}
