@@ -11,116 +11,12 @@ use super::validate::{validate_guarded, Validation};
 use super::{Guard, Limits, Plan, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::Model;
-use serde::Serialize;
 use std::collections::BTreeSet;
 use std::time::Instant;
 
-/// The overall judgement of the analysis.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Verdict {
-    /// A valid plan uses every action of the domain: the domain is valid for this problem.
-    Valid,
-    /// A valid plan exists but does not use every action.
-    UnusedActions,
-    /// The given plan does not solve the problem.
-    InvalidPlan,
-    /// Some goal literal is unreachable even in the relaxation.
-    GoalUnreachable,
-    /// No plan was given; every goal literal is reachable in the relaxation (not a proof of solvability).
-    RelaxedReachable,
-    /// The model has names that cannot be resolved; nothing could be analysed.
-    InvalidModel,
-}
-
-impl Verdict {
-    pub fn text(self) -> &'static str {
-        match self {
-            Verdict::Valid => "valid for this problem: the plan uses every action",
-            Verdict::UnusedActions => "the plan solves the problem but does not use every action",
-            Verdict::InvalidPlan => "the given plan does not solve the problem",
-            Verdict::GoalUnreachable => "the goal is unreachable",
-            Verdict::RelaxedReachable => {
-                "every goal literal is reachable when delete effects are ignored (no plan given)"
-            }
-            Verdict::InvalidModel => "the model cannot be analysed",
-        }
-    }
-}
-
-/// One reason why an action schema has no reachable instance.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct Reason {
-    /// never-produced, wrong-types-in-init, produced-only-by-unreachable, no-matching-fact,
-    /// no-objects, contradiction or no-joint-binding; beyond STRIPS also not-in-init (a static
-    /// fact the entry needs is not in the initial state) and never-deleted (a negated atom is in
-    /// the initial state and nothing deletes it).
-    pub kind: String,
-    /// JSON pointer of the precondition entry (or the signature, for no-objects).
-    pub path: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub precondition: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub predicate: Option<String>,
-    pub message: String,
-}
-
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct UnreachableAction {
-    pub action: String,
-    pub index: usize,
-    pub path: String,
-    pub reasons: Vec<Reason>,
-}
-
-/// A goal literal that can never hold.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct GoalFinding {
-    pub goal: String,
-    pub index: usize,
-    pub path: String,
-    /// The predicate that blocks it.
-    pub predicate: String,
-    pub reason: String,
-}
-
-/// A conditional effect (`when`) of an applicable action whose condition never holds when the
-/// action can be applied, even when delete effects are ignored.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
-pub struct DeadEffect {
-    pub action: String,
-    pub index: usize,
-    /// JSON pointer of the effect entry that holds it.
-    pub path: String,
-    /// The `when` effect, and its condition (with those of the `when`s around it).
-    pub effect: String,
-    pub condition: String,
-    pub reason: String,
-}
-
-#[derive(Clone, Debug, Serialize)]
-pub struct Analysis {
-    pub verdict: Verdict,
-    pub verdict_text: String,
-    pub unreachable_actions: Vec<UnreachableAction>,
-    pub unreachable_goals: Vec<GoalFinding>,
-    pub never_produced: Vec<String>,
-    pub never_required: Vec<String>,
-    /// Conditional effects that can never fire (models beyond STRIPS).
-    pub dead_conditional_effects: Vec<DeadEffect>,
-    /// Actions the plan does not use (only with a plan).
-    pub unused_actions: Vec<String>,
-    /// Involved action schemas / all action schemas (only with a plan).
-    pub involved_actions_rate: Option<f64>,
-    /// The plan's validation summary (only with a plan).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub plan: Option<String>,
-    /// Relaxed-reachable ground facts and actions.
-    pub reachable_facts: usize,
-    pub reachable_ground_actions: usize,
-    pub diagnostics: Vec<Diagnostic>,
-    pub seconds: f64,
-}
+pub use super::analysis_report::{
+    Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+};
 
 struct Ctx<'a> {
     model: &'a Model,

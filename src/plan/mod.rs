@@ -16,6 +16,7 @@
 pub mod analysis;
 mod analysis_adl;
 mod analysis_adl_reasons;
+mod analysis_report;
 pub mod beyond;
 mod expansion;
 pub mod fast_downward;
