@@ -1302,3 +1302,34 @@ fn brackets_step_from_the_current_model_after_a_roll_back() {
     a.update(key('L'));
     assert_eq!(a.view_iter, None);
 }
+
+#[test]
+fn an_older_iteration_is_never_shown_beside_the_current_models_step_4() {
+    let mut a = app_after_run();
+    let plan = a
+        .step4_summary()
+        .expect("the run planned its model")
+        .clone();
+    let step = plan.plan.first().expect("a plan step").clone();
+    let screen = render(&a, 100, 30);
+    assert!(screen.contains(&step), "the plan is shown: {screen}");
+    a.update(key('['));
+    assert!(a.viewing_other_iteration().is_some());
+    assert!(
+        a.step4_summary().is_none(),
+        "no verdict beside an older model"
+    );
+    let screen = render(&a, 100, 30);
+    assert!(!screen.contains(&step), "the plan is hidden: {screen}");
+    assert!(
+        screen.contains("viewing iteration 1: step 4 is shown only"),
+        "{screen}"
+    );
+    assert!(
+        screen.contains("viewing it"),
+        "the status line says so: {screen}"
+    );
+    a.update(key(']'));
+    assert!(a.step4_summary().is_some());
+    assert!(render(&a, 100, 30).contains(&step));
+}

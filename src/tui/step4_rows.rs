@@ -158,6 +158,16 @@ pub fn placeholder(app: &App) -> (String, Role) {
             Role::Text,
         );
     }
+    if let Some(i) = app.viewing_other_iteration() {
+        let of = match app.current() {
+            Some(c) => format!("the current model (iteration {})", c.at),
+            None => "the current model".into(),
+        };
+        return (
+            format!("viewing iteration {i}: step 4 is shown only for {of} — ] returns to it"),
+            Role::Muted,
+        );
+    }
     if let Some(why) = app.run.step4_staleness() {
         let next = match app.current().map(|c| c.errors()) {
             Some(n) if n > 0 => format!("fix its {n} error(s), then press p"),

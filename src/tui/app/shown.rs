@@ -68,9 +68,19 @@ impl App {
     }
 
     /// The step-4 result of the current model — never one computed for another model (then
-    /// [`RunState::step4_staleness`](crate::pipeline::RunState::step4_staleness) says why).
+    /// [`RunState::step4_staleness`](crate::pipeline::RunState::step4_staleness) says why), and
+    /// not while an older iteration is viewed: a verdict is never shown beside another model.
     pub fn step4_summary(&self) -> Option<&PlanSummary> {
+        if self.viewing_other_iteration().is_some() {
+            return None;
+        }
         self.run.plan_for_current()
+    }
+
+    /// The iteration viewed with `[`/`]` when it is not the current model (`None` otherwise).
+    pub fn viewing_other_iteration(&self) -> Option<usize> {
+        self.view_iter
+            .filter(|&i| self.run.current.as_ref().map(|c| c.at) != Some(i))
     }
 
     pub fn plan_text(&self) -> String {

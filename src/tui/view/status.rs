@@ -168,7 +168,10 @@ fn step_text(app: &App) -> String {
             .map_or("another model".into(), |i| format!("it {i}"));
         return format!("step 4 stale (ran on {ran}): p");
     }
-    if let Some(p) = app.run.plan_for_current() {
+    if let Some(i) = app.viewing_other_iteration() {
+        return format!("viewing it {i}: ] returns");
+    }
+    if let Some(p) = app.step4_summary() {
         return match p.status {
             crate::plan::Status::Solved => format!("step 4: plan of {} steps", p.plan.len()),
             s => format!("step 4: {s}"),
