@@ -183,7 +183,10 @@ fn a_refused_resume_changes_nothing() {
 
     // Another provider than the one the session was made with.
     let err = resume(&dir, live()).err().unwrap();
-    assert!(err.contains("was made with the demo provider"), "{err}");
+    assert!(
+        err.contains("was made with the demo provider, not openai (gpt-mock at"),
+        "{err}"
+    );
     assert_eq!(snapshot(&dir), before);
 
     // No run: only a torn first line.
@@ -617,4 +620,43 @@ fn every_event_this_version_writes_reads_back_from_the_journal() {
             "{line}"
         );
     }
+}
+
+fn live_with(base_url: &str, model: &str) -> Backend {
+    let mut s = ProviderSettings::new(ProviderKind::OpenAi, base_url, model);
+    s.api_key = Some(Secret::new("sk-never-sent"));
+    Backend::Live(Provider::from_settings(&s).unwrap())
+}
+
+#[test]
+fn the_engine_resumes_only_with_the_recorded_provider_model_and_base_url() {
+    let root = tempfile::tempdir().unwrap();
+    let dir = root.path().join("session");
+    let e = Engine::start(&dir, live(), EngineOptions::default(), "carry balls", None).unwrap();
+    drop(e);
+    let before = snapshot(&dir);
+    for (backend, what) in [
+        (
+            live_with("http://127.0.0.1:9/v1", "gpt-other"),
+            "another model",
+        ),
+        (
+            live_with("http://127.0.0.1:10/v1", "gpt-mock"),
+            "another API root",
+        ),
+        (demo(), "another provider"),
+    ] {
+        let err = resume(&dir, backend).err().expect(what);
+        assert!(
+            err.contains("was made with openai (gpt-mock at http://127.0.0.1:9/v1)"),
+            "{what}: {err}"
+        );
+        assert_eq!(
+            snapshot(&dir),
+            before,
+            "{what}: a refused resume changes nothing"
+        );
+    }
+    // The same provider, model and API root (a trailing slash is the same root).
+    assert!(resume(&dir, live_with("http://127.0.0.1:9/v1/", "gpt-mock")).is_ok());
 }

@@ -196,12 +196,10 @@ impl Engine {
     ) -> Result<Engine, EngineError> {
         let locked = Journal::lock::<Event>(dir)?;
         let state = started(dir, RunState::replay(&locked.replay.events))?;
-        if state.provider != backend.provider_name() {
+        if let Some(why) = other_backend(&state, &backend) {
             return Err(EngineError::Resume(format!(
-                "{} was made with the {} provider; a resume continues with the same provider, not {}",
+                "{} was made with {why}; a resume continues with the same provider and model",
                 dir.display(),
-                state.provider,
-                backend.provider_name()
             )));
         }
         let (_, journal) = locked.into_journal()?;
@@ -610,4 +608,37 @@ fn cap(text: &str, max: usize) -> String {
         &text[..end],
         text.len() - end
     )
+}
+
+/// What the session was made with when `backend` is another provider, model or API root (`None`:
+/// the same). A session recorded before base URLs were journaled is compared on the rest.
+fn other_backend(state: &RunState, backend: &Backend) -> Option<String> {
+    let trim = |u: &str| u.trim_end_matches('/').to_string();
+    let same_url = match (&state.base_url, backend.base_url()) {
+        (Some(a), Some(b)) => trim(a) == trim(&b),
+        _ => true,
+    };
+    let same = state.provider == backend.provider_name()
+        && (backend.is_demo() || state.model_name == backend.model_name())
+        && same_url;
+    let describe = |provider: &str, model: &str, url: Option<&str>| match url {
+        _ if provider == "demo" => "the demo provider".to_string(),
+        Some(url) => format!("{provider} ({model} at {url})"),
+        None => format!("{provider} ({model})"),
+    };
+    (!same).then(|| {
+        format!(
+            "{}, not {}",
+            describe(
+                &state.provider,
+                &state.model_name,
+                state.base_url.as_deref()
+            ),
+            describe(
+                backend.provider_name(),
+                &backend.model_name(),
+                backend.base_url().as_deref()
+            )
+        )
+    })
 }
