@@ -5,132 +5,15 @@
 #![cfg(target_os = "linux")]
 #![allow(clippy::unwrap_used)]
 
+mod pty;
 mod util;
-use std::fs::File;
-use std::io::{Read, Write};
-use std::os::fd::{FromRawFd, OwnedFd};
-use std::os::unix::process::CommandExt;
+use pty::{Pty, ENTER_ALT, LEAVE_ALT};
 use std::path::Path;
-use std::process::{Child, Command, Stdio};
-use std::sync::mpsc::{self, Receiver};
 use std::time::{Duration, Instant};
 
-const ENTER_ALT: &str = "\x1b[?1049h";
-const LEAVE_ALT: &str = "\x1b[?1049l";
-
-struct Tui {
-    master: File,
-    rx: Receiver<Vec<u8>>,
-    seen: String,
-    child: Child,
-}
-
-impl Tui {
-    /// The TUI in a pseudo-terminal of its own (its controlling terminal), with `args`.
-    fn spawn(home: &Path, args: &[&str]) -> Tui {
-        let (mut master, mut slave) = (0, 0);
-        let size = libc::winsize {
-            ws_row: 30,
-            ws_col: 100,
-            ws_xpixel: 0,
-            ws_ypixel: 0,
-        };
-        // SAFETY: valid out-pointers; a null name and termios are allowed.
-        let r = unsafe {
-            libc::openpty(
-                &mut master,
-                &mut slave,
-                std::ptr::null_mut(),
-                std::ptr::null(),
-                &size,
-            )
-        };
-        assert_eq!(r, 0, "openpty: {}", std::io::Error::last_os_error());
-        // SAFETY: openpty returned two fresh descriptors that nothing else owns.
-        let (master, slave) =
-            unsafe { (OwnedFd::from_raw_fd(master), OwnedFd::from_raw_fd(slave)) };
-        let mut cmd = Command::new(env!("CARGO_BIN_EXE_pddl-forge"));
-        cmd.args(args)
-            .stdin(Stdio::from(slave.try_clone().unwrap()))
-            .stdout(Stdio::from(slave.try_clone().unwrap()))
-            .stderr(Stdio::from(slave))
-            .env_clear()
-            .env("PATH", std::env::var("PATH").unwrap_or_default())
-            .env("HOME", home)
-            .env("XDG_CONFIG_HOME", home.join("config"))
-            .env("XDG_DATA_HOME", home.join("data"))
-            .env("XDG_STATE_HOME", home.join("state"))
-            .env("TERM", "xterm-256color")
-            .current_dir(home);
-        // SAFETY: only async-signal-safe calls between fork and exec.
-        unsafe {
-            cmd.pre_exec(|| {
-                if libc::setsid() < 0 || libc::ioctl(0, libc::TIOCSCTTY, 0) < 0 {
-                    return Err(std::io::Error::last_os_error());
-                }
-                Ok(())
-            });
-        }
-        let child = cmd.spawn().unwrap();
-        let master = File::from(master);
-        let mut reader = master.try_clone().unwrap();
-        let (tx, rx) = mpsc::channel();
-        std::thread::spawn(move || {
-            let mut buf = [0u8; 4096];
-            while let Ok(n) = reader.read(&mut buf) {
-                if n == 0 || tx.send(buf[..n].to_vec()).is_err() {
-                    break;
-                }
-            }
-        });
-        Tui {
-            master,
-            rx,
-            seen: String::new(),
-            child,
-        }
-    }
-
-    fn send(&mut self, bytes: &str) {
-        self.master.write_all(bytes.as_bytes()).unwrap();
-        self.master.flush().unwrap();
-    }
-
-    fn wait_for(&mut self, what: &str, from: usize) -> usize {
-        let deadline = Instant::now() + Duration::from_secs(60);
-        loop {
-            if let Some(i) = self.seen[from.min(self.seen.len())..].find(what) {
-                return from + i + what.len();
-            }
-            let left = deadline.saturating_duration_since(Instant::now());
-            assert!(
-                !left.is_zero(),
-                "{what:?} not seen after offset {from}; the terminal showed:\n{}",
-                self.seen[from.min(self.seen.len())..].escape_debug()
-            );
-            if let Ok(chunk) = self.rx.recv_timeout(left.min(Duration::from_millis(200))) {
-                self.seen.push_str(&String::from_utf8_lossy(&chunk));
-            }
-        }
-    }
-
-    /// The process's CPU time so far (user + system), from /proc.
-    fn cpu_time(&self) -> Duration {
-        let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.child.id())).unwrap();
-        let fields: Vec<&str> = stat.rsplit_once(") ").unwrap().1.split(' ').collect();
-        // After the name: state is field 3, utime 14 and stime 15 (1-based, of the whole line).
-        let ticks: u64 = fields[11].parse::<u64>().unwrap() + fields[12].parse::<u64>().unwrap();
-        // SAFETY: sysconf has no preconditions.
-        let hz = unsafe { libc::sysconf(libc::_SC_CLK_TCK) }.max(1) as u64;
-        Duration::from_millis(ticks * 1000 / hz)
-    }
-}
-
-impl Drop for Tui {
-    fn drop(&mut self) {
-        let _ = self.child.kill();
-        let _ = self.child.wait();
-    }
+/// The TUI in a pseudo-terminal of its own (its controlling terminal), with `args`.
+fn tui(home: &Path, args: &[&str]) -> Pty {
+    Pty::spawn(env!("CARGO_BIN_EXE_pddl-forge"), args, home, &[])
 }
 
 #[test]
@@ -141,7 +24,7 @@ fn q_while_step_4_plans_exits_at_once() {
         util::bench("sokoban/p05.pddl"),
     );
     let home = tempfile::tempdir().unwrap();
-    let mut t = Tui::spawn(
+    let mut t = tui(
         home.path(),
         &[
             "--open",
@@ -184,7 +67,7 @@ fn q_while_step_4_plans_exits_at_once() {
 fn r_after_an_llm_failure_resumes_the_session() {
     let home = tempfile::tempdir().unwrap();
     let sessions = home.path().join("s");
-    let mut t = Tui::spawn(
+    let mut t = tui(
         home.path(),
         &[
             "--sessions",
