@@ -52,6 +52,24 @@ pub fn wrap_rows(lines: Vec<Line<'static>>, width: u16) -> (Vec<Line<'static>>, 
 }
 
 /// A bordered block whose border and title show focus.
+/// Rows of semantic roles as ratatui lines, each role through `style`.
+pub fn styled_lines<R: Copy>(
+    rows: Vec<crate::tui::wrap::StyledLine<R>>,
+    style: impl Fn(R) -> ratatui::style::Style,
+) -> Vec<Line<'static>> {
+    rows.into_iter()
+        .map(|r| {
+            Line::from(
+                r.spans
+                    .into_iter()
+                    .map(|(role, text)| ratatui::text::Span::styled(text, style(role)))
+                    .collect::<Vec<_>>(),
+            )
+            .style(style(r.style))
+        })
+        .collect()
+}
+
 pub fn block<'a>(title: String, focused: bool, theme: &Theme) -> Block<'a> {
     Block::default()
         .borders(Borders::ALL)

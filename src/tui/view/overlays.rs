@@ -43,25 +43,14 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
 fn list_rows_to_lines(app: &App, rows: Vec<list_rows::Row>) -> Vec<Line<'static>> {
     use list_rows::Role;
     let t = &app.theme;
-    let style = |r: Role| match r {
+    super::styled_lines(rows, |r| match r {
         Role::Plain => ratatui::style::Style::default(),
         Role::Heading => t.title(true),
         Role::Key => t.json("key"),
         Role::Text => t.text(),
         Role::Muted => t.muted(),
         Role::Severity(s) => t.severity(s),
-    };
-    rows.into_iter()
-        .map(|r| {
-            Line::from(
-                r.spans
-                    .into_iter()
-                    .map(|(role, text)| Span::styled(text, style(role)))
-                    .collect::<Vec<_>>(),
-            )
-            .style(style(r.style))
-        })
-        .collect()
+    })
 }
 
 /// A scrolling list overlay: rows already wrapped to its width, scrolled (never past the end).
@@ -102,7 +91,7 @@ fn messages(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
 fn review_lines(app: &App, rows: Vec<review_rows::Row>) -> Vec<Line<'static>> {
     use review_rows::Role;
     let t = &app.theme;
-    let style = |r: Role| match r {
+    super::styled_lines(rows, |r| match r {
         Role::Plain => ratatui::style::Style::default(),
         Role::Same | Role::Folded => t.muted(),
         Role::Added => t.diff_added(),
@@ -110,18 +99,7 @@ fn review_lines(app: &App, rows: Vec<review_rows::Row>) -> Vec<Line<'static>> {
         Role::Fixed => t.ok(),
         Role::Severity(s) => t.severity(s),
         Role::Text => t.text(),
-    };
-    rows.into_iter()
-        .map(|r| {
-            Line::from(
-                r.spans
-                    .into_iter()
-                    .map(|(role, text)| Span::styled(text, style(role)))
-                    .collect::<Vec<_>>(),
-            )
-            .style(style(r.style))
-        })
-        .collect()
+    })
 }
 
 /// The focused column's title starts with `▶` (its border is styled too; this shows without colour).
