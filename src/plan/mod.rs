@@ -6,12 +6,16 @@
 //! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace;
 //!   [`plan_cost`] is a plan's cost as Fast Downward counts it.
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
-//!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s.
+//!   goals, never produced / never required predicates, unused actions of a plan) as `Diagnostic`s;
+//!   beyond STRIPS on the normalised task (`analysis_adl`, `relaxed`), with conditional effects
+//!   that never fire.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
 //! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
+mod analysis_adl;
+mod analysis_adl_reasons;
 pub mod beyond;
 pub mod fast_downward;
 mod ground;
@@ -23,6 +27,7 @@ mod normalize;
 mod orderings;
 mod packing;
 mod plan_text;
+mod relaxed;
 mod search;
 mod step4;
 mod store;
@@ -31,7 +36,9 @@ mod task;
 pub mod validate;
 mod validate_adl;
 
-pub use analysis::{analyze, Analysis, GoalFinding, Reason, UnreachableAction, Verdict};
+pub use analysis::{
+    analyze, Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+};
 pub use plan_text::{
     parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
     PlanStep, StatedCost,
