@@ -92,6 +92,9 @@ codes! {
     GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;
     EmptyGoal => "empty-goal", "Trivial Goal", Warning;
     NegativeInit => "negative-init", "Initial State Form", Warning;
+    UndefinedFunction => "undefined-function", "Action Cost", Error;
+    FunctionMismatch => "function-mismatch", "Action Cost", Error;
+    MissingFunctionValue => "missing-function-value", "Action Cost", Error;
     // ---- reachability analysis (step 4) ----
     UnreachableAction => "unreachable-action", "Reachability", Warning;
     UnreachableGoal => "unreachable-goal", "Reachability", Error;

@@ -328,6 +328,43 @@ fn negative_init() {
     assert!(d[0].message.contains("'not at(ball1, roomb)'"));
 }
 
+#[test]
+fn undefined_function() {
+    let d = exactly("undefined-function", "/actions/0/cost");
+    assert_eq!(
+        d[0].message,
+        "The function 'distance' used in the cost of action 'move' has not been defined."
+    );
+}
+
+#[test]
+fn function_mismatch() {
+    let d = exactly("function-mismatch", "/actions/0/cost");
+    assert!(
+        d[0].message
+            .contains("it is defined with 2 parameters but used with 1 argument"),
+        "{}",
+        d[0].message
+    );
+}
+
+#[test]
+fn missing_function_value() {
+    let d = exactly("missing-function-value", "/actions/0/cost");
+    assert_eq!(d.len(), 1);
+    assert!(
+        d[0].message
+            .contains("no value to 'distance(rooma, rooma)' (and 3 other terms)"),
+        "{}",
+        d[0].message
+    );
+    assert!(
+        d[0].message.contains("can never have its cost"),
+        "{}",
+        d[0].message
+    );
+}
+
 /// Every code `check` emits (Table I, then our own).
 const CHECK_CODES: &[&str] = &[
     "wrong-type-use",
@@ -360,6 +397,9 @@ const CHECK_CODES: &[&str] = &[
     "goal-true-in-init",
     "empty-goal",
     "negative-init",
+    "undefined-function",
+    "function-mismatch",
+    "missing-function-value",
 ];
 
 #[test]

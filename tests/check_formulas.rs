@@ -4,6 +4,8 @@
 //! rule: legal PDDL such as an object named like its type is a warning when imported.
 #![allow(clippy::unwrap_used)]
 
+mod util;
+
 use pddl_forge::check::{check, repair};
 use pddl_forge::diagnostic::{Code, Severity};
 use pddl_forge::model::{read_model, Model};
@@ -179,4 +181,157 @@ fn an_object_named_like_its_type_is_a_warning_in_an_imported_domain_only() {
     assert!(check(&r.model)
         .iter()
         .all(|d| d.severity != Severity::Error));
+}
+
+/// A road map with a `road-length` cost: `drive` needs a value only where a road is.
+fn roads(cost: &str, values: &str, extra_init: &str) -> Model {
+    let text = format!(
+        r#"{{"domain": "roads", "types": ["PLACE", "TRUCK"], "constants": ["depot: PLACE"],
+          "predicates": ["at(t: TRUCK, p: PLACE)", "road(a: PLACE, b: PLACE)"],
+          "functions": ["road-length(a: PLACE, b: PLACE)"],
+          "actions": [{{"signature": "drive(t: TRUCK, from: PLACE, to: PLACE)",
+             "preconditions": ["at(t, from)", "road(from, to)", "from != to"],
+             "effects": ["not at(t, from)", "at(t, to)"], "cost": "{cost}"}}],
+          "problem": {{"name": "p", "objects": ["a: PLACE", "b: PLACE", "c: PLACE", "t1: TRUCK"],
+             "init": ["at(t1, a)", "road(a, b)", "road(b, c)", "road(c, c)"{extra_init}{values}],
+             "goal": ["at(t1, c)"], "metric": "minimize(total-cost())"}}}}"#
+    );
+    let out = read_model(&text);
+    assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
+    out.model.unwrap()
+}
+
+const LENGTHS: &str = r#", "road-length(a, b) = 3", "road-length(b, c) = 4""#;
+
+#[test]
+fn a_cost_term_with_values_where_the_static_preconditions_allow_is_clean() {
+    // road(c, c) is ruled out by `from != to`; pairs without a road need no value.
+    let m = roads("road-length(from, to)", LENGTHS, "");
+    assert_eq!(codes(&m), vec![]);
+    // A constant is a valid argument too.
+    let m = roads("road-length(from, depot)", "", "");
+    let c = codes(&m);
+    assert_eq!(
+        c,
+        vec![(
+            Code::MissingFunctionValue,
+            "/actions/0/cost".into(),
+            Severity::Error
+        )],
+        "{c:?}"
+    );
+}
+
+#[test]
+fn cost_term_arguments_get_the_action_checks() {
+    let e = errors(&roads("road-length(from, there)", LENGTHS, ""));
+    assert_eq!(
+        e,
+        vec![(Code::UndeclaredParameter, "/actions/0/cost".into())]
+    );
+    let e = errors(&roads("road-length(from, a)", LENGTHS, ""));
+    assert_eq!(
+        e,
+        vec![(Code::UndeclaredParameter, "/actions/0/cost".into())]
+    );
+    let d = check(&roads("road-length(t, to)", LENGTHS, ""));
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(d[0].code, Code::WrongTypeUse);
+    assert!(
+        d[0].message
+            .contains("'t' of type 'TRUCK' is argument 1 where 'PLACE' is expected"),
+        "{}",
+        d[0].message
+    );
+    let e = errors(&roads("road-len(from, to)", LENGTHS, ""));
+    assert_eq!(e, vec![(Code::UndefinedFunction, "/actions/0/cost".into())]);
+    let e = errors(&roads("road-length(from, to, t)", LENGTHS, ""));
+    assert_eq!(e, vec![(Code::FunctionMismatch, "/actions/0/cost".into())]);
+}
+
+#[test]
+fn numeric_values_of_the_initial_state_are_checked() {
+    // init holds 4 literals and the 2 good lengths, so the bad values are entries 6 to 9.
+    let bad = format!(
+        r#"{LENGTHS}, "road-length(a, z) = 3", "road-len(b, c) = 4", "road-length(a, t1) = 1", "road-length(a) = 2""#
+    );
+    let e = errors(&roads("road-length(from, to)", &bad, ""));
+    assert_eq!(
+        e,
+        vec![
+            (Code::UndefinedObject, "/problem/init/6".into()),
+            (Code::UndefinedFunction, "/problem/init/7".into()),
+            (Code::FunctionMismatch, "/problem/init/8".into()),
+            (Code::FunctionMismatch, "/problem/init/9".into()),
+        ]
+    );
+    // `total-cost` is implicit.
+    let m = roads(
+        "road-length(from, to)",
+        &format!("{LENGTHS}, \"total-cost() = 0\""),
+        "",
+    );
+    assert_eq!(codes(&m), vec![]);
+}
+
+#[test]
+fn a_partly_missing_value_is_a_warning_naming_the_instance() {
+    // A new road b -> a without a length: the other roads have one, so a warning.
+    let m = roads("road-length(from, to)", LENGTHS, r#", "road(b, a)""#);
+    let d = check(&m);
+    assert_eq!(d.len(), 1, "{d:#?}");
+    assert_eq!(
+        (d[0].code, d[0].severity, d[0].path.as_str()),
+        (
+            Code::MissingFunctionValue,
+            Severity::Warning,
+            "/actions/0/cost"
+        )
+    );
+    assert!(
+        d[0].message.contains("'road-length(b, a)'") && d[0].message.contains("from = b, to = a"),
+        "{}",
+        d[0].message
+    );
+    // No value at all: an error for a model the LLM writes, a warning once imported.
+    let mut m = roads("road-length(from, to)", "", "");
+    assert_eq!(
+        errors(&m),
+        vec![(Code::MissingFunctionValue, "/actions/0/cost".into())]
+    );
+    m.origin.imported = true;
+    assert_eq!(errors(&m), vec![]);
+}
+
+#[test]
+fn cost_benchmarks_raise_no_cost_errors() {
+    // Real domains with cost terms: elevators has values only within each lift's block (warnings
+    // at most), barman, sokoban, data-network and spider numbers.
+    for (dir, set) in [
+        (util::benchmarks_dir(), "elevators"),
+        (util::benchmarks_dir(), "barman"),
+        (util::benchmarks_dir(), "sokoban"),
+        (util::benchmarks_adl_dir(), "data-network-sat18"),
+        (util::benchmarks_adl_dir(), "spider-sat18"),
+    ] {
+        let d = dir.join(set);
+        let src = |f: &std::path::Path| Source::new(f.display().to_string(), util::read(f));
+        let m = import(
+            &src(&d.join("domain.pddl")),
+            Some(&src(&d.join("p01.pddl"))),
+        )
+        .unwrap()
+        .model;
+        let mut json = pddl_forge::model::to_json_string(&m);
+        json = json.replace(",\n  \"origin\": \"pddl\"", "");
+        let written = read_model(&json).model.unwrap();
+        let e = errors(&written);
+        assert!(
+            !e.iter().any(|(c, _)| matches!(
+                c,
+                Code::UndefinedFunction | Code::FunctionMismatch | Code::MissingFunctionValue
+            )),
+            "{set}: {e:?}"
+        );
+    }
 }

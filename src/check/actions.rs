@@ -21,6 +21,7 @@ pub(crate) fn check_actions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
             }
         }
         super::formulas::check_action(model, ix, ai, a, out);
+        super::costs::check_action_cost(model, ix, ai, a, out);
     }
 }
 

@@ -363,3 +363,81 @@ pub fn negative_init(path: String, lit: &str) -> Diagnostic {
         "Remove the negated predicate from the Initial State.".into(),
     )
 }
+
+// ---------------------------------------------------------------- action costs (our own)
+
+/// A cost term or numeric value naming a function that is not declared.
+pub fn undefined_function(path: String, function: &str, place: &str) -> Diagnostic {
+    d(
+        Code::UndefinedFunction,
+        path,
+        format!("The function '{function}' used in {place} has not been defined."),
+        format!("Define the function '{function}' in the functions with the parameters it takes (such as \"{function}(from: LOCATION, to: LOCATION)\"), or use a whole number as the cost."),
+    )
+}
+
+/// A function used with the wrong number of arguments, or a numeric value of the initial state
+/// whose objects do not fit the function's parameter types.
+pub fn function_mismatch(path: String, function: &str, detail: &str) -> Diagnostic {
+    d(
+        Code::FunctionMismatch,
+        path,
+        format!("The arguments of the function '{function}' are not matching its definition: {detail}."),
+        format!("Correct the arguments of the function '{function}' so that they match its definition in number and types, or change the definition of '{function}'."),
+    )
+}
+
+/// Table I's wrong type use, in an action's cost term.
+pub fn cost_wrong_type_use(path: String, function: &str, action: &str, detail: &str) -> Diagnostic {
+    d(
+        Code::WrongTypeUse,
+        path,
+        format!("The type of the parameters used in the function '{function}' in the cost of action '{action}' do not match the definition: {detail}."),
+        format!("Make sure to use parameters of correct type in the cost of action '{action}' or define a new function."),
+    )
+}
+
+/// An action instance its static preconditions allow whose cost term has no value in the
+/// initial state.
+pub fn missing_function_value(
+    path: String,
+    action: &str,
+    term: &str,
+    m: &super::costs::Missing,
+) -> Diagnostic {
+    let super::costs::Missing {
+        example,
+        binding,
+        more,
+        stopped,
+        partial,
+    } = m;
+    let others = match more {
+        0 => String::new(),
+        1 => " (and 1 other term)".to_string(),
+        n => format!(" (and {n} other terms)"),
+    };
+    let stopped = if *stopped {
+        " The search for such instances stopped at its limit, so there may be more."
+    } else {
+        ""
+    };
+    let (needs, none) = if *partial {
+        ("would need if it can be applied", "")
+    } else {
+        (
+            "needs",
+            " No instance of the action its static preconditions allow has a value, so the action can never have its cost.",
+        )
+    };
+    let mut diag = d(
+        Code::MissingFunctionValue,
+        path,
+        format!("The cost of action '{action}' is '{term}', but the Initial State gives no value to '{example}'{others}, which the action {needs} when {binding}.{none}{stopped}"),
+        format!("Add the value to the Initial State (such as \"{example} = 1\") for every instance the action can take, or add to the action '{action}' a static precondition that rules such instances out."),
+    );
+    if *partial {
+        diag.severity = crate::diagnostic::Severity::Warning;
+    }
+    diag
+}

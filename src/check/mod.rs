@@ -36,8 +36,16 @@
 //!   object assign increase decrease scale-up scale-down`, for types (except `OBJECT`), predicates,
 //!   actions, objects and constants; parameters are written `?name` in PDDL and are only checked for
 //!   valid syntax. Temporal words such as `at` are allowed.
+//! - Action costs (`costs`): a cost term's arguments resolve as a literal's do (a type or a
+//!   problem object there is undeclared-parameter, saying so), wrong types are wrong-type-use;
+//!   an undeclared function is undefined-function and a wrong arity function-mismatch (our own:
+//!   Table I has no functions); a numeric value of the initial state gets undefined-object and
+//!   function-mismatch as a ground literal gets undefined-object and predicate-mismatch.
+//!   missing-function-value: no instance the static preconditions allow has a value is an error
+//!   (a warning in an imported domain); some lacking one while others have one, a warning.
 
 mod actions;
+mod costs;
 mod domain;
 mod formulas;
 mod index;
@@ -61,6 +69,7 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
     domain::check_types(model, &ix, &mut out);
     domain::check_constants(model, &ix, &mut out);
     domain::check_predicates(model, &ix, &mut out);
+    costs::check_functions(model, &ix, &mut out);
     formulas::check_derived(model, &ix, &mut out);
     actions::check_actions(model, &ix, &mut out);
     problem::check_problem(model, &ix, &mut out);
@@ -71,11 +80,13 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
 }
 
 /// Legal PDDL that the paper's rules reject is only a warning in an imported domain (Fast Downward
-/// and VAL accept it); in a model the LLM writes it stays the paper's error.
+/// and VAL accept it); in a model the LLM writes it stays the paper's error. The same holds for a
+/// cost value the initial state lacks for an instance only the static preconditions allow: a
+/// translator needs it only if the instance is reachable.
 fn imported_findings(out: &mut [Diagnostic]) {
     use crate::diagnostic::{Code, Severity};
     for d in out {
-        if d.code == Code::WrongObjectName {
+        if matches!(d.code, Code::WrongObjectName | Code::MissingFunctionValue) {
             d.severity = Severity::Warning;
         }
     }

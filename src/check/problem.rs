@@ -21,6 +21,7 @@ pub(crate) fn check_problem(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
     }
     objects(model, ix, out);
     init(model, ix, out);
+    super::costs::check_numeric_init(model, ix, out);
     goal(model, ix, out);
     super::formulas::check_goal(model, ix, out);
 }

@@ -1,0 +1,509 @@
+//! Checks of action costs and numeric values: the declared functions' types, each action's cost
+//! term (function declared, arity, arguments that are parameters or constants of fitting types),
+//! each numeric value of the initial state (function declared, arity, objects of fitting types),
+//! and that the initial state gives the cost term a value for the action instances its static
+//! preconditions allow.
+//!
+//! Which instances may need a value: those whose plain precondition literals over *static*
+//! predicates (no effect or derived rule changes them; equality included) hold in the initial
+//! state. An instance the static preconditions rule out needs none (e.g. `road-length` only for
+//! pairs with a `road`). Whether an allowed instance is reachable needs the planner's grounding
+//! (IPC Elevators gives `travel-slow` values only within each lift's block, and `lift-at` keeps the
+//! lift there), so: no allowed instance with a value is an error (the action can never have its
+//! cost; a warning in an imported domain, legal PDDL if the action is unreachable), and some
+//! allowed instances without one while others have one is a warning. The search over the
+//! parameters is bounded ([`MAX_NODES`]); past the bound the check stops with what it found.
+
+use super::actions::{mismatch, plural};
+use super::domain::type_hint;
+use super::index::Index;
+use super::messages;
+use crate::diagnostic::Diagnostic;
+use crate::model::formula::{Cost, FunctionDecl};
+use crate::model::{Action, Literal, Model, Param};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+
+/// Search nodes per action cost term when looking for instances without a value.
+pub(crate) const MAX_NODES: usize = 2_000_000;
+
+/// The implicit `total-cost` function (no parameters).
+const TOTAL_COST: &str = "total-cost";
+
+/// Declared functions by name (first declaration).
+fn functions(model: &Model) -> HashMap<&str, &FunctionDecl> {
+    let mut map = HashMap::default();
+    for f in &model.adl.functions {
+        map.entry(f.name.as_str()).or_insert(f);
+    }
+    map
+}
+
+/// The parameters of a function, `None` when it is not declared (`total-cost` has none).
+fn params_of<'m>(fs: &HashMap<&str, &'m FunctionDecl>, name: &str) -> Option<&'m [Param]> {
+    match fs.get(name) {
+        Some(f) => Some(f.params.as_slice()),
+        None if name == TOTAL_COST => Some(&[]),
+        None => None,
+    }
+}
+
+/// The function declarations: their parameter types are declared.
+pub(crate) fn check_functions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
+    for (i, f) in model.adl.functions.iter().enumerate() {
+        let path = model.pointer("/functions", i);
+        let mut seen: Vec<&str> = Vec::new();
+        for ty in f.params.iter().flat_map(|p| &p.types) {
+            if !ix.types.contains(ty) && !seen.contains(&ty.as_str()) {
+                seen.push(ty);
+                out.push(messages::undefined_type(
+                    path.clone(),
+                    ty,
+                    &type_hint(ix, ty),
+                ));
+            }
+        }
+    }
+}
+
+/// Looks the function up and checks the arity; the parameters when they match one to one.
+fn function_of<'m>(
+    fs: &HashMap<&str, &'m FunctionDecl>,
+    name: &str,
+    args: usize,
+    place: &str,
+    path: &str,
+    out: &mut Vec<Diagnostic>,
+) -> Option<&'m [Param]> {
+    let Some(params) = params_of(fs, name) else {
+        out.push(messages::undefined_function(path.into(), name, place));
+        return None;
+    };
+    if params.len() != args {
+        let detail = format!(
+            "it is defined with {} parameter{} but used with {} argument{}",
+            params.len(),
+            plural(params.len()),
+            args,
+            plural(args)
+        );
+        out.push(messages::function_mismatch(path.into(), name, &detail));
+        return None;
+    }
+    Some(params)
+}
+
+/// The cost term of action `ai`: function, arity, arguments, and values for the instances that
+/// need one.
+pub(crate) fn check_action_cost(
+    model: &Model,
+    ix: &Index,
+    ai: usize,
+    a: &Action,
+    out: &mut Vec<Diagnostic>,
+) {
+    let Some(Cost::Term { function, args }) = &model.adl.action(ai).cost else {
+        return;
+    };
+    let path = model.action_pointer(ai, "cost");
+    let fs = functions(model);
+    let place = format!("the cost of action '{}'", a.name);
+    let decl = function_of(&fs, function, args.len(), &place, &path, out);
+    let mut detail = String::new();
+    let mut resolved = true;
+    for (k, arg) in args.iter().enumerate() {
+        let slot = decl.map(|d| d[k].types.as_slice());
+        let ty: Vec<String> = if let Some(p) = a.params.iter().find(|p| &p.name == arg) {
+            p.types.clone()
+        } else if let Some(&(_, c)) = ix.constants.get(arg.as_str()) {
+            vec![c.ty_or_object().to_string()]
+        } else {
+            resolved = false;
+            if !args[..k].contains(arg) {
+                let hint = if ix.types.ignoring_case(arg).is_some() {
+                    format!(" '{arg}' is a type: a cost term takes parameters of the action or constants of the domain.")
+                } else if ix.objects.contains_key(arg.as_str()) {
+                    format!(" '{arg}' is an object of the problem: an action can only use its parameters and the constants of the domain.")
+                } else {
+                    String::new()
+                };
+                out.push(messages::undeclared_parameter(
+                    path.clone(),
+                    arg,
+                    &a.name,
+                    &hint,
+                ));
+            }
+            continue;
+        };
+        if let Some(slot) = slot.filter(|s| !ix.types.fits(&ty, s)) {
+            mismatch(&mut detail, arg, &ty, k, slot);
+        }
+    }
+    if !detail.is_empty() {
+        out.push(messages::cost_wrong_type_use(
+            path.clone(),
+            function,
+            &a.name,
+            &detail,
+        ));
+    } else if decl.is_some() && resolved {
+        let values = Values::new(model);
+        if let Some(m) = Instances::new(model, ix, a, args).missing(function, &values) {
+            out.push(messages::missing_function_value(
+                path,
+                &a.name,
+                &format!("{function}({})", args.join(", ")),
+                &m,
+            ));
+        }
+    }
+}
+
+/// The numeric values of the initial state: declared function, arity, objects of fitting types.
+pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
+    let fs = functions(model);
+    let literals = model.problem.init.len();
+    for (j, n) in model.adl.numeric_init.iter().enumerate() {
+        let path = model.adl_pointer("/problem/init", literals, j);
+        let Some(decl) = function_of(
+            &fs,
+            &n.function,
+            n.args.len(),
+            "the initial state",
+            &path,
+            out,
+        ) else {
+            continue;
+        };
+        let mut detail = String::new();
+        for (k, arg) in n.args.iter().enumerate() {
+            let found = ix
+                .objects
+                .get(arg.as_str())
+                .or_else(|| ix.constants.get(arg.as_str()));
+            match found {
+                Some(&(_, o)) => {
+                    let ty = [o.ty_or_object()];
+                    if !ix.types.fits(&ty, &decl[k].types) {
+                        mismatch(&mut detail, arg, &ty, k, &decl[k].types);
+                    }
+                }
+                None if !n.args[..k].contains(arg) => {
+                    out.push(messages::undefined_object(path.clone(), arg));
+                }
+                None => {}
+            }
+        }
+        if !detail.is_empty() {
+            out.push(messages::function_mismatch(path, &n.function, &detail));
+        }
+    }
+}
+
+/// The ground terms the initial state gives a value, as `function\0arg\0arg`.
+struct Values(HashSet<String>);
+
+impl Values {
+    fn new(model: &Model) -> Values {
+        Values(
+            model
+                .adl
+                .numeric_init
+                .iter()
+                .map(|n| key(&n.function, n.args.iter().map(String::as_str)))
+                .collect(),
+        )
+    }
+}
+
+fn key<'a>(function: &str, args: impl Iterator<Item = &'a str>) -> String {
+    let mut k = function.to_string();
+    for a in args {
+        k.push('\0');
+        k.push_str(a);
+    }
+    k
+}
+
+/// A static precondition literal over the variables of the search (by index) and constants.
+struct Constraint<'m> {
+    lit: &'m Literal,
+    /// Per argument: `Ok(variable index)` or `Err(constant)`.
+    args: Vec<Result<usize, &'m str>>,
+    /// The constraint is checked once this many variables are bound.
+    ready: usize,
+}
+
+/// The action's instances, over the parameters of its cost term and those linked to them by
+/// static preconditions.
+struct Instances<'m> {
+    ix: &'m Index<'m>,
+    /// The variables, cost-term parameters first, and the objects each may take.
+    vars: Vec<&'m str>,
+    domains: Vec<Vec<&'m str>>,
+    /// Variables of the cost term: the first `cost_vars` of `vars`.
+    cost_vars: usize,
+    /// Per cost argument: `Ok(variable index)` or `Err(constant)`.
+    cost_args: Vec<Result<usize, &'m str>>,
+    constraints: Vec<Constraint<'m>>,
+}
+
+/// An instance without a value: a ground term, the binding that needs it, how many more.
+pub(crate) struct Missing {
+    pub example: String,
+    pub binding: String,
+    pub more: usize,
+    pub stopped: bool,
+    /// Other allowed instances have a value.
+    pub partial: bool,
+}
+
+fn is_static(ix: &Index, l: &Literal) -> bool {
+    l.is_equality()
+        || (ix.predicates.contains_key(l.predicate.as_str())
+            && ix
+                .usage
+                .get(l.predicate.as_str())
+                .is_none_or(|u| !u.in_add_effect && !u.in_del_effect))
+}
+
+impl<'m> Instances<'m> {
+    fn new(model: &'m Model, ix: &'m Index<'m>, a: &'m Action, args: &'m [String]) -> Self {
+        let param = |name: &str| a.params.iter().position(|p| p.name == name);
+        let mut vars: Vec<usize> = Vec::new();
+        for arg in args {
+            if let Some(p) = param(arg) {
+                if !vars.contains(&p) {
+                    vars.push(p);
+                }
+            }
+        }
+        let cost_vars = vars.len();
+        let statics: Vec<&Literal> = a
+            .preconditions
+            .iter()
+            .filter(|l| is_static(ix, l))
+            .filter(|l| {
+                l.args
+                    .iter()
+                    .all(|x| param(x).is_some() || ix.constants.contains_key(x.as_str()))
+            })
+            .collect();
+        // Close the variables over the static literals that share one with them.
+        let mut used = vec![false; statics.len()];
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for (i, l) in statics.iter().enumerate() {
+                let ps: Vec<usize> = l.args.iter().filter_map(|x| param(x)).collect();
+                if !used[i] && ps.iter().any(|p| vars.contains(p)) {
+                    used[i] = true;
+                    changed = true;
+                    for p in ps {
+                        if !vars.contains(&p) {
+                            vars.push(p);
+                        }
+                    }
+                }
+            }
+        }
+        let var_of = |x: &'m str| -> Result<usize, &'m str> {
+            match param(x) {
+                Some(p) => Ok(vars.iter().position(|&v| v == p).unwrap_or(usize::MAX)),
+                None => Err(x),
+            }
+        };
+        let mut constraints = Vec::new();
+        for (i, l) in statics.iter().enumerate() {
+            let args: Vec<_> = l.args.iter().map(|x| var_of(x)).collect();
+            let all_vars = args.iter().all(|x| x.map_or(true, |v| v != usize::MAX));
+            if !all_vars {
+                continue; // a static literal over other parameters only
+            }
+            let ready = args
+                .iter()
+                .filter_map(|x| x.ok())
+                .max()
+                .map_or(0, |m| m + 1);
+            if used[i] || ready == 0 {
+                constraints.push(Constraint {
+                    lit: l,
+                    args,
+                    ready,
+                });
+            }
+        }
+        let objects: Vec<&'m crate::model::ObjectDecl> = model
+            .problem
+            .objects
+            .iter()
+            .chain(&model.constants)
+            .collect();
+        let domains = vars
+            .iter()
+            .map(|&p| {
+                let types = &a.params[p].types;
+                let mut seen = HashSet::default();
+                objects
+                    .iter()
+                    .filter(|o| types.is_empty() || ix.types.fits(&[o.ty_or_object()], types))
+                    .map(|o| o.name.as_str())
+                    .filter(|n| seen.insert(*n))
+                    .collect()
+            })
+            .collect();
+        Instances {
+            ix,
+            vars: vars.iter().map(|&p| a.params[p].name.as_str()).collect(),
+            domains,
+            cost_vars,
+            cost_args: args.iter().map(|x| var_of(x)).collect(),
+            constraints,
+        }
+    }
+
+    fn holds(&self, c: &Constraint, binding: &[&str], buf: &mut Vec<String>) -> bool {
+        buf.clear();
+        for x in &c.args {
+            buf.push(match x {
+                Ok(v) => binding[*v].to_string(),
+                Err(k) => (*k).to_string(),
+            });
+        }
+        let positive = if c.lit.is_equality() {
+            buf.len() == 2 && buf[0] == buf[1]
+        } else {
+            self.ix
+                .init_true
+                .contains(&(c.lit.predicate.as_str(), buf.as_slice()))
+        };
+        positive != c.lit.negated
+    }
+
+    /// Whether every constraint that becomes checkable with `depth` variables bound holds.
+    fn consistent(&self, binding: &[&str], depth: usize, buf: &mut Vec<String>) -> bool {
+        self.constraints
+            .iter()
+            .filter(|c| c.ready == depth)
+            .all(|c| self.holds(c, binding, buf))
+    }
+
+    /// The first instance (in object order) whose cost term has no value, with a count of the
+    /// others.
+    fn missing(&self, function: &str, values: &Values) -> Option<Missing> {
+        let mut buf = Vec::new();
+        if !self.consistent(&[], 0, &mut buf) {
+            return None;
+        }
+        let mut s = Search {
+            inst: self,
+            function,
+            values,
+            binding: Vec::with_capacity(self.vars.len()),
+            nodes: 0,
+            first: None,
+            count: 0,
+            any_valued: false,
+            buf,
+        };
+        s.cost_level();
+        let stopped = s.nodes >= MAX_NODES;
+        let (example, binding) = s.first?;
+        Some(Missing {
+            example,
+            binding,
+            more: s.count - 1,
+            stopped,
+            partial: s.any_valued,
+        })
+    }
+}
+
+struct Search<'s, 'm> {
+    inst: &'s Instances<'m>,
+    function: &'s str,
+    values: &'s Values,
+    binding: Vec<&'m str>,
+    nodes: usize,
+    /// The first ground term without a value, with the binding that needs it; how many in all.
+    first: Option<(String, String)>,
+    count: usize,
+    /// Whether some instance allowed by the static preconditions has a value.
+    any_valued: bool,
+    buf: Vec<String>,
+}
+
+impl Search<'_, '_> {
+    /// Binds the cost term's variables; at a full binding, looks the value up and, without one,
+    /// asks whether the other linked variables can be bound.
+    fn cost_level(&mut self) {
+        let depth = self.binding.len();
+        if self.nodes >= MAX_NODES {
+            return;
+        }
+        if depth == self.inst.cost_vars {
+            let ground: Vec<&str> = self
+                .inst
+                .cost_args
+                .iter()
+                .map(|x| match x {
+                    Ok(v) => self.binding[*v],
+                    Err(k) => k,
+                })
+                .collect();
+            let k = key(self.function, ground.iter().copied());
+            if self.values.0.contains(&k) {
+                if !self.any_valued && self.extends() {
+                    self.any_valued = true;
+                }
+            } else if self.extends() {
+                self.count += 1;
+                if self.first.is_none() {
+                    let binding: Vec<String> = (0..depth)
+                        .map(|v| format!("{} = {}", self.inst.vars[v], self.binding[v]))
+                        .collect();
+                    self.first = Some((
+                        format!("{}({})", self.function, ground.join(", ")),
+                        binding.join(", "),
+                    ));
+                }
+            }
+            return;
+        }
+        let inst = self.inst;
+        for &o in &inst.domains[depth] {
+            self.nodes += 1;
+            self.binding.push(o);
+            if inst.consistent(&self.binding, depth + 1, &mut self.buf) {
+                self.cost_level();
+            }
+            self.binding.pop();
+            if self.nodes >= MAX_NODES {
+                return;
+            }
+        }
+    }
+
+    /// Whether the remaining variables can be bound so that every static literal holds (the
+    /// binding is left as it was).
+    fn extends(&mut self) -> bool {
+        let depth = self.binding.len();
+        if depth == self.inst.vars.len() {
+            return true;
+        }
+        let inst = self.inst;
+        for &o in &inst.domains[depth] {
+            self.nodes += 1;
+            if self.nodes >= MAX_NODES {
+                return false;
+            }
+            self.binding.push(o);
+            let ok = inst.consistent(&self.binding, depth + 1, &mut self.buf) && self.extends();
+            self.binding.pop();
+            if ok {
+                return true;
+            }
+        }
+        false
+    }
+}
