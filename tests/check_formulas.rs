@@ -335,3 +335,78 @@ fn cost_benchmarks_raise_no_cost_errors() {
         );
     }
 }
+
+/// `lost` is never produced, `sealed(rooma)` holds in init and is never deleted, no object is a BOX.
+fn goal_model(goal: &str) -> Model {
+    let text = format!(
+        r#"{{"domain": "d", "types": ["ROOM", "BALL", "BOX"],
+          "predicates": ["at(b: BALL, r: ROOM)", "at_robby(r: ROOM)", "moved(b: BALL)", "clear(r: ROOM)",
+                         "lost(b: BALL)", "sealed(r: ROOM)", "packed(x: BOX)"],
+          "derived": [{{"signature": "clear(r: ROOM)", "formula": "not exists(b: BALL): at(b, r)"}}],
+          "actions": [{MOVE}, {{"signature": "check(r: ROOM, b: BALL)",
+             "preconditions": ["sealed(r)", "lost(b)", "packed_or_not(r)"], "effects": ["moved(b)"]}}],
+          "problem": {{"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL"],
+                      "init": ["at(b1, rooma)", "at_robby(rooma)", "sealed(rooma)"], "goal": [{goal}]}}}}"#
+    )
+    .replace(r#", "packed_or_not(r)""#, "");
+    let out = read_model(&text);
+    assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
+    out.model.unwrap()
+}
+
+fn unreachable(goal: &str) -> Vec<String> {
+    check(&goal_model(goal))
+        .into_iter()
+        .filter(|d| d.code == Code::UnreachableGoalPredicate)
+        .map(|d| format!("{} {}", d.path, d.message))
+        .collect()
+}
+
+#[test]
+fn an_unreachable_goal_predicate_inside_a_formula_is_found_when_the_formula_needs_it() {
+    for (goal, culprit) in [
+        (r#""forall(b: BALL): lost(b)""#, "'lost'"),
+        (r#""exists(b: BALL): and(at(b, roomb), lost(b))""#, "'lost'"),
+        (r#""or(lost(b1), exists(b: BALL): lost(b))""#, "'lost'"),
+        (r#""and(at(b1, roomb), not sealed(rooma))""#, "'not sealed'"),
+        (r#""not(or(at(b1, roomb), not lost(b1)))""#, "'lost'"),
+        // not(imply(a, b)) is and(a, not b).
+        (r#""not(imply(at(b1, roomb), not lost(b1)))""#, "'lost'"),
+        (r#""or(lost(b1), rooma == roomb)""#, "'lost'"),
+    ] {
+        let u = unreachable(goal);
+        assert_eq!(u.len(), 1, "{goal}: {u:?}");
+        assert!(u[0].starts_with("/problem/goal/0 "), "{goal}: {u:?}");
+        assert!(u[0].contains(culprit), "{goal}: {u:?}");
+    }
+    // Entries are reported where they are: after a plain literal the formula is entry 1.
+    let u = unreachable(r#""at(b1, roomb)", "forall(b: BALL): lost(b)""#);
+    assert_eq!(u.len(), 1, "{u:?}");
+    assert!(u[0].starts_with("/problem/goal/1 "), "{u:?}");
+}
+
+#[test]
+fn a_goal_formula_that_can_hold_another_way_is_not_reported() {
+    for goal in [
+        // Another disjunct can hold.
+        r#""or(lost(b1), at(b1, roomb))""#,
+        // imply(a, b) holds when a is false: `at` can be deleted.
+        r#""imply(at(b1, rooma), lost(b1))""#,
+        // Produced by a conditional effect inside forall; by a derived rule.
+        r#""forall(b: BALL): moved(b)""#,
+        r#""and(clear(rooma), not clear(roomb))""#,
+        // Never produced, but an initial fact matches.
+        r#""exists(r: ROOM): sealed(r)""#,
+        r#""forall(r: ROOM): or(sealed(r), at_robby(r))""#,
+        // Never deleted, but the variable can take a room where it is false.
+        r#""exists(r: ROOM): not sealed(r)""#,
+        // No BOX exists: forall holds vacuously; an empty exists is not a predicate's fault.
+        r#""forall(x: BOX): packed(x)""#,
+        r#""exists(x: BOX): packed(x)""#,
+        // A negated impossible literal is trivially true.
+        r#""not lost(b1)""#,
+        r#""not(and(lost(b1), at(b1, roomb)))""#,
+    ] {
+        assert_eq!(unreachable(goal), Vec::<String>::new(), "{goal}");
+    }
+}

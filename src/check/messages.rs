@@ -441,3 +441,32 @@ pub fn missing_function_value(
     }
     diag
 }
+
+/// Table I's unreachable goal predicate, for a goal formula that cannot hold without the literals
+/// named (predicate, negated).
+pub fn unreachable_goal_in_formula(path: String, culprits: &[(String, bool)]) -> Diagnostic {
+    let named: Vec<String> = culprits
+        .iter()
+        .map(|(p, neg)| if *neg { format!("not {p}") } else { p.clone() })
+        .collect();
+    let list = named.join("', '");
+    let why: Vec<String> = culprits
+        .iter()
+        .map(|(p, neg)| {
+            if *neg {
+                format!("no action makes '{p}' false and it holds in the Initial State")
+            } else {
+                format!("no action makes '{p}' true and the Initial State does not give it")
+            }
+        })
+        .collect();
+    d(
+        Code::UnreachableGoalPredicate,
+        path,
+        format!(
+            "The goal predicate '{list}' is not present in the effect of any action, and this goal formula cannot hold without it: {}.",
+            why.join("; ")
+        ),
+        format!("Either remove the predicate from the goal states if is not necessary, or add the predicate in the effect of an action that could produce that effect '{list}', or create a new action that can have this predicate '{list}' as an effect."),
+    )
+}

@@ -27,7 +27,9 @@
 //! - Per-place granularity: wrong-type-use and predicate-mismatch give one finding per literal
 //!   (listing every mismatched argument); unusable-init-predicate one per predicate (at its first
 //!   init fact); unreachable-goal-predicate one per goal literal, polarity-aware (a positive goal needs
-//!   an adding effect, a negated goal a deleting one).
+//!   an adding effect, a negated goal a deleting one), and one per goal formula that cannot hold
+//!   without such a literal (`goal_reach` states the conservative rule: an `or` with a part that
+//!   can hold is fine).
 //! - Name clashes that really harm: an object redeclaring a constant with another type, and an
 //!   action parameter with the name of a constant (the constant can no longer be used there, since
 //!   arguments carry no `?`). A predicate and an action with one name are fine (PDDL keeps them
@@ -48,6 +50,7 @@ mod actions;
 mod costs;
 mod domain;
 mod formulas;
+mod goal_reach;
 mod index;
 mod messages;
 mod names;

@@ -24,6 +24,7 @@ pub(crate) fn check_problem(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
     super::costs::check_numeric_init(model, ix, out);
     goal(model, ix, out);
     super::formulas::check_goal(model, ix, out);
+    super::goal_reach::check_goal_formulas(model, ix, out);
 }
 
 fn objects(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
