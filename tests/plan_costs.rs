@@ -351,3 +351,51 @@ fn run_files_state_the_plans_cost_also_from_an_older_journal() {
         assert!(get("report.md").contains(&format!("cost {cost}")));
     }
 }
+
+#[test]
+fn step_4_with_fast_downward_compares_its_cost_line_with_ours() {
+    use pddl_forge::plan::{fast_downward, step4, Limits, Outcome, Planner};
+    for (set, kind) in [
+        ("elevators", CostKind::General),
+        ("sokoban", CostKind::General),
+        ("barman", CostKind::General),
+    ] {
+        let (d, p) = files(set, "p01");
+        let m = model(&d, &p);
+        let dir = tempfile::tempdir().unwrap();
+        let r = step4(
+            &m,
+            &Planner::FastDownward(util::fast_downward()),
+            &Limits::standard(std::time::Duration::from_secs(120)),
+            dir.path(),
+        );
+        let plan = match &r.outcome {
+            Outcome::Solved(plan) => plan.clone(),
+            o => panic!("{set}: expected solved, got {o:?}\n{}", r.log),
+        };
+        // Fast Downward's cost line, read from the plan file, is our cost of its plan.
+        let stated = fast_downward::stated_cost(&r.log)
+            .unwrap_or_else(|| panic!("{set}: no cost line in the log:\n{}", r.log));
+        let ours = plan_cost(&m, &plan).unwrap();
+        assert_eq!(
+            (stated.value, stated.kind),
+            (ours.value, Some(kind)),
+            "{set}"
+        );
+        assert_ne!(
+            ours.value,
+            plan.steps.len() as u64,
+            "{set}: costs really count"
+        );
+        // ... and the step-4 report says they match.
+        let summary = r
+            .analysis
+            .as_ref()
+            .and_then(|a| a.plan.clone())
+            .unwrap_or_default();
+        assert!(
+            summary.contains(&format!("cost {ours} as the plan file states")),
+            "{set}: {summary}"
+        );
+    }
+}

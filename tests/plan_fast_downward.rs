@@ -137,3 +137,63 @@ fn timeout_and_cancel_kill_the_planner() {
     assert_eq!(r.outcome, Outcome::Cancelled);
     assert!(t.elapsed() < Duration::from_secs(5));
 }
+
+/// A driver that writes `plan` as its `sas_plan` and exits 0 (as Fast Downward does on success).
+fn forged_driver(dir: &std::path::Path, plan: &str) -> PathBuf {
+    use std::os::unix::fs::PermissionsExt;
+    let driver = dir.join("forged-fast-downward");
+    std::fs::write(
+        &driver,
+        format!("#!/bin/sh\ncat > sas_plan <<'PLAN'\n{plan}PLAN\necho 'Plan cost: 1'\n"),
+    )
+    .unwrap();
+    std::fs::set_permissions(&driver, std::fs::Permissions::from_mode(0o755)).unwrap();
+    driver
+}
+
+#[test]
+fn step_4_rejects_a_plan_file_whose_cost_line_lies() {
+    use pddl_forge::pddl::{import, Source};
+    use pddl_forge::plan::{plan_cost, plan_text, solve, step4, PlanCost, Planner};
+    let src = |f: &str| Source::new(f, util::read(&util::bench(f)));
+    let m = import(
+        &src("elevators/domain.pddl"),
+        Some(&src("elevators/p01.pddl")),
+    )
+    .unwrap()
+    .model;
+    // A valid plan (the built-in planner's), then its true and a false cost line.
+    let plan = match solve(&m, &limits()).outcome {
+        Outcome::Solved(p) => p,
+        o => panic!("{o:?}"),
+    };
+    let cost = plan_cost(&m, &plan).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let run = |text: String| {
+        let work = tempfile::tempdir().unwrap();
+        let driver = forged_driver(dir.path(), &text);
+        step4(&m, &Planner::FastDownward(driver), &limits(), work.path())
+    };
+    let honest = run(plan_text(&plan.steps, cost));
+    assert!(
+        matches!(honest.outcome, Outcome::Solved(_)),
+        "{:?}",
+        honest.outcome
+    );
+    let lie = PlanCost {
+        value: cost.value + 5,
+        ..cost
+    };
+    let lying = run(plan_text(&plan.steps, lie));
+    match &lying.outcome {
+        Outcome::Error(e) => {
+            assert!(
+                e.contains(&format!("states cost {}", lie.value))
+                    && e.contains(&format!("costs {cost} on the model")),
+                "{e}"
+            );
+            assert!(e.contains("does not count as solved"), "{e}");
+        }
+        o => panic!("a lying cost line must not count as solved: {o:?}"),
+    }
+}

@@ -3,8 +3,12 @@
 //! it starts outlives the run; only the tail of its output is kept); maps its documented exit codes
 //! to outcomes, reads the plan from `sas_plan`, and finds the action schemas its translator drops as
 //! unreachable (absent from the operators of `output.sas`).
+//!
+//! The cost line of the plan file (`; cost = 7 (general cost)`) is kept: a solved report's log ends
+//! with it as [`COST_LINE`] says, and [`stated_cost`] reads it back, so that step 4 compares it with
+//! the plan's cost on the model (a different number is an error there).
 
-use super::{parse_plan, subprocess, Limits, Outcome, PlanReport, StopReason};
+use super::{parse_plan_file, subprocess, Limits, Outcome, PlanReport, StatedCost, StopReason};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus};
@@ -69,6 +73,7 @@ pub fn run_alias(
     };
     let mut report = fail(Outcome::Error(String::new()));
     report.log = tail(&format!("{}\n{}", run.stdout, run.stderr), 40);
+    let mut cost_line = None;
     report.expanded = last_count(&run.stdout, "Expanded ");
     report.generated = last_count(&run.stdout, "Generated ");
     report.outcome = match run.end {
@@ -77,7 +82,10 @@ pub fn run_alias(
             // 1 to 3 mean "a plan was found, then a limit" only with a plan file: without one, exit
             // code 1 is what Python reports for an uncaught exception (a traceback on stderr).
             Some(code @ 0..=3) => match read_plan(dir.path()) {
-                Ok(p) => Outcome::Solved(p),
+                Ok((p, stated)) => {
+                    cost_line = Some(stated);
+                    Outcome::Solved(p)
+                }
                 Err(e) if code == 0 => {
                     Outcome::Error(format!("Fast Downward reported success but {e}"))
                 }
@@ -104,8 +112,41 @@ pub fn run_alias(
             )),
         },
     };
+    if let Some(stated) = cost_line {
+        report.log.push('\n');
+        report.log.push_str(&cost_line_text(stated));
+    }
     report.seconds = started.elapsed().as_secs_f64();
     report
+}
+
+/// How a solved report's log states the plan file's cost line: `COST_LINE` then the line number and
+/// the line (`sas_plan line 12: ; cost = 7 (general cost)`), or that it has none.
+pub const COST_LINE: &str = "Fast Downward's plan file, sas_plan ";
+
+fn cost_line_text(stated: Option<StatedCost>) -> String {
+    match stated {
+        None => format!("{COST_LINE}states no cost"),
+        Some(s) => {
+            let kind = match s.kind {
+                Some(super::CostKind::Unit) => " (unit cost)",
+                Some(super::CostKind::General) => " (general cost)",
+                None => "",
+            };
+            format!("{COST_LINE}line {}: ; cost = {}{kind}", s.line, s.value)
+        }
+    }
+}
+
+/// The cost Fast Downward's plan file states, read from the last [`COST_LINE`] of a report's log;
+/// `None` when the log has none or the file stated no cost.
+pub fn stated_cost(log: &str) -> Option<StatedCost> {
+    let line = log.lines().rev().find_map(|l| l.strip_prefix(COST_LINE))?;
+    let (number, comment) = line.strip_prefix("line ")?.split_once(": ")?;
+    let line: usize = number.parse().ok()?;
+    let mut s = parse_plan_file(comment).ok()?.stated_cost?;
+    s.line = line;
+    Some(s)
 }
 
 /// The limit outcome of an exit code that reports one (20 to 24): 20 and 22 are memory; 21, 23 and
@@ -405,8 +446,9 @@ fn limit_args(limits: &Limits, started: Instant) -> Vec<String> {
     args
 }
 
-/// The plan file: `sas_plan`, or the last of `sas_plan.1`, `sas_plan.2`, ... (anytime configurations).
-fn read_plan(dir: &Path) -> Result<super::Plan, String> {
+/// The plan file: `sas_plan`, or the last of `sas_plan.1`, `sas_plan.2`, ... (anytime configurations),
+/// with the cost its cost line states.
+fn read_plan(dir: &Path) -> Result<(super::Plan, Option<StatedCost>), String> {
     let mut best: Option<(usize, PathBuf)> = None;
     let single = dir.join("sas_plan");
     if single.exists() {
@@ -427,7 +469,8 @@ fn read_plan(dir: &Path) -> Result<super::Plan, String> {
     }
     let (_, path) = best.ok_or("no plan file (sas_plan) was written")?;
     let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the plan: {e}"))?;
-    parse_plan(&text).map_err(|e| format!("cannot parse the plan: {e}"))
+    let file = parse_plan_file(&text).map_err(|e| format!("cannot parse the plan: {e}"))?;
+    Ok((file.plan, file.stated_cost))
 }
 
 fn last_count(out: &str, prefix: &str) -> usize {
@@ -468,6 +511,29 @@ mod tests {
             last_count("Expanded 3 state(s).\nExpanded 7 state(s).", "Expanded "),
             7
         );
+    }
+
+    #[test]
+    fn the_cost_line_survives_the_log() {
+        use crate::plan::CostKind;
+        let stated = StatedCost {
+            value: 42,
+            kind: Some(CostKind::General),
+            line: 9,
+        };
+        let log = format!(
+            "Plan cost: 42\n{}\nsomething after",
+            cost_line_text(Some(stated))
+        );
+        assert_eq!(stated_cost(&log), Some(stated));
+        let unit = StatedCost {
+            value: 3,
+            kind: Some(CostKind::Unit),
+            line: 4,
+        };
+        assert_eq!(stated_cost(&cost_line_text(Some(unit))), Some(unit));
+        assert_eq!(stated_cost(&cost_line_text(None)), None);
+        assert_eq!(stated_cost("Plan cost: 42"), None);
     }
 
     #[test]

@@ -101,6 +101,9 @@ impl Step4Report {
 
     /// Validates the planner's plan under the guard: an invalid plan turns the outcome into an error,
     /// a limit during validation into that limit. Returns the plan and validation that count.
+    /// Fast Downward's plan file states a cost: a number other than the plan's cost on the model is
+    /// an error too (the PDDL it planned is not the model, or the line lies); the same number is
+    /// kept in the validation (its summary says so).
     fn validated(
         &mut self,
         model: &Model,
@@ -109,17 +112,33 @@ impl Step4Report {
         let Some(plan) = self.outcome.plan().cloned() else {
             return Ok(None);
         };
+        let fd = self.planner == "fast-downward";
         match validate_guarded(model, &plan, guard) {
-            Ok(v) if v.valid => Ok(Some((plan, v))),
-            Ok(v) => {
-                let who = match self.planner.as_str() {
-                    "fast-downward" => "Fast Downward",
-                    _ => "the built-in planner",
+            Ok(mut v) => {
+                if fd {
+                    v.check_stated_cost(fast_downward::stated_cost(&self.log));
+                }
+                if v.valid {
+                    return Ok(Some((plan, v)));
+                }
+                let who = if fd {
+                    "Fast Downward"
+                } else {
+                    "the built-in planner"
                 };
-                self.outcome = Outcome::Error(format!(
-                    "{who} returned a plan that does not solve the task: {}",
-                    v.summary()
-                ));
+                self.outcome = Outcome::Error(match (v.cost_mismatch, v.stated_cost, v.cost) {
+                    (true, Some(s), Some(c)) => format!(
+                        "Fast Downward's plan file states cost {} (sas_plan line {}) but the plan \
+                         costs {c} on the model, so it does not count as solved: {}",
+                        s.value,
+                        s.line,
+                        v.summary()
+                    ),
+                    _ => format!(
+                        "{who} returned a plan that does not solve the task: {}",
+                        v.summary()
+                    ),
+                });
                 Ok(None)
             }
             Err(stop) => {

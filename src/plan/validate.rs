@@ -91,7 +91,13 @@ impl Validation {
                 g.join(", ")
             );
         }
-        let cost = self.cost.map_or(String::new(), |c| format!(", cost {c}"));
+        let stated = match self.stated_cost {
+            Some(s) => format!(" as the plan file states (line {})", s.line),
+            None => String::new(),
+        };
+        let cost = self
+            .cost
+            .map_or(String::new(), |c| format!(", cost {c}{stated}"));
         format!(
             "The plan is valid: {} steps{cost}, every goal literal holds at the end.",
             self.steps_applied
