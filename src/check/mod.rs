@@ -27,7 +27,9 @@
 //! - Per-place granularity: wrong-type-use and predicate-mismatch give one finding per literal
 //!   (listing every mismatched argument); unusable-init-predicate one per predicate (at its first
 //!   init fact); unreachable-goal-predicate one per goal literal, polarity-aware (a positive goal needs
-//!   an adding effect, a negated goal a deleting one).
+//!   an adding effect, a negated goal a deleting one), and one per goal formula that cannot hold
+//!   without such a literal (`goal_reach` states the conservative rule: an `or` with a part that
+//!   can hold is fine).
 //! - Name clashes that really harm: an object redeclaring a constant with another type, and an
 //!   action parameter with the name of a constant (the constant can no longer be used there, since
 //!   arguments carry no `?`). A predicate and an action with one name are fine (PDDL keeps them
@@ -36,10 +38,19 @@
 //!   object assign increase decrease scale-up scale-down`, for types (except `OBJECT`), predicates,
 //!   actions, objects and constants; parameters are written `?name` in PDDL and are only checked for
 //!   valid syntax. Temporal words such as `at` are allowed.
+//! - Action costs (`costs`): a cost term's arguments resolve as a literal's do (a type or a
+//!   problem object there is undeclared-parameter, saying so), wrong types are wrong-type-use;
+//!   an undeclared function is undefined-function and a wrong arity function-mismatch (our own:
+//!   Table I has no functions); a numeric value of the initial state gets undefined-object and
+//!   function-mismatch as a ground literal gets undefined-object and predicate-mismatch.
+//!   missing-function-value: no instance the static preconditions allow has a value is an error
+//!   (a warning in an imported domain); some lacking one while others have one, a warning.
 
 mod actions;
+mod costs;
 mod domain;
 mod formulas;
+mod goal_reach;
 mod index;
 mod messages;
 mod names;
@@ -61,6 +72,7 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
     domain::check_types(model, &ix, &mut out);
     domain::check_constants(model, &ix, &mut out);
     domain::check_predicates(model, &ix, &mut out);
+    costs::check_functions(model, &ix, &mut out);
     formulas::check_derived(model, &ix, &mut out);
     actions::check_actions(model, &ix, &mut out);
     problem::check_problem(model, &ix, &mut out);
@@ -71,11 +83,13 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
 }
 
 /// Legal PDDL that the paper's rules reject is only a warning in an imported domain (Fast Downward
-/// and VAL accept it); in a model the LLM writes it stays the paper's error.
+/// and VAL accept it); in a model the LLM writes it stays the paper's error. The same holds for a
+/// cost value the initial state lacks for an instance only the static preconditions allow: a
+/// translator needs it only if the instance is reachable.
 fn imported_findings(out: &mut [Diagnostic]) {
     use crate::diagnostic::{Code, Severity};
     for d in out {
-        if d.code == Code::WrongObjectName {
+        if matches!(d.code, Code::WrongObjectName | Code::MissingFunctionValue) {
             d.severity = Severity::Warning;
         }
     }
