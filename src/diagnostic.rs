@@ -92,6 +92,7 @@ codes! {
     GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;
     EmptyGoal => "empty-goal", "Trivial Goal", Warning;
     NegativeInit => "negative-init", "Initial State Form", Warning;
+    EqualityEffect => "equality-effect", "Effect Form", Error;
     UndefinedFunction => "undefined-function", "Action Cost", Error;
     FunctionMismatch => "function-mismatch", "Action Cost", Error;
     MissingFunctionValue => "missing-function-value", "Action Cost", Error;

@@ -329,6 +329,15 @@ fn negative_init() {
 }
 
 #[test]
+fn equality_effect() {
+    let d = exactly("equality-effect", "/actions/0/effects/2");
+    assert_eq!(
+        d[0].message,
+        "The effect 'from != to' of action 'move' is an equality: an action cannot make two objects equal or different."
+    );
+}
+
+#[test]
 fn undefined_function() {
     let d = exactly("undefined-function", "/actions/0/cost");
     assert_eq!(
@@ -397,6 +406,7 @@ const CHECK_CODES: &[&str] = &[
     "goal-true-in-init",
     "empty-goal",
     "negative-init",
+    "equality-effect",
     "undefined-function",
     "function-mismatch",
     "missing-function-value",

@@ -17,6 +17,10 @@ pub(crate) fn check_actions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
         for (field, lits) in [("preconditions", &a.preconditions), ("effects", &a.effects)] {
             for (j, l) in lits.iter().enumerate() {
                 let path = || model.literal_pointer(ai, field, j);
+                if field == "effects" && l.is_equality() {
+                    let place = format!("action '{}'", a.name);
+                    out.push(messages::equality_effect(path(), &l.to_string(), &place));
+                }
                 literal(ix, a, l, &path, out);
             }
         }

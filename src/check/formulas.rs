@@ -116,7 +116,16 @@ impl Walk<'_, '_> {
 
     fn effect(&mut self, e: &Effect) {
         match e {
-            Effect::Lit(l) => self.literal(l),
+            Effect::Lit(l) => {
+                if l.is_equality() {
+                    self.out.push(messages::equality_effect(
+                        self.path.clone(),
+                        &l.to_string(),
+                        &self.place,
+                    ));
+                }
+                self.literal(l)
+            }
             Effect::And(v) => v.iter().for_each(|x| self.effect(x)),
             Effect::Forall(ps, x) => {
                 let n = self.bind(ps);

@@ -364,6 +364,17 @@ pub fn negative_init(path: String, lit: &str) -> Diagnostic {
     )
 }
 
+/// An equality (`a == b`, `a != b`) among the effects: PDDL cannot make two names equal or
+/// different, and no planner reads such an effect.
+pub fn equality_effect(path: String, lit: &str, action: &str) -> Diagnostic {
+    d(
+        Code::EqualityEffect,
+        path,
+        format!("The effect '{lit}' of {action} is an equality: an action cannot make two objects equal or different."),
+        format!("Remove '{lit}' from the effects, or move it to the preconditions (or a `when` condition) if it is a condition."),
+    )
+}
+
 // ---------------------------------------------------------------- action costs (our own)
 
 /// A cost term or numeric value naming a function that is not declared.
