@@ -197,3 +197,166 @@ proptest! {
         let _ = read_model(&json);
     }
 }
+
+/// Formula-like text: well-formed formulas and effects over the test model's names (quantified
+/// variables `b`, `r` in scope or not), or a soup of the syntax's own tokens (so that generated text
+/// reaches deep into the parsers, which random characters rarely do).
+fn formula_text() -> impl Strategy<Value = String> {
+    let leaf = prop::sample::select(vec![
+        "at(b, r)",
+        "at(b1, rooma)",
+        "in(b)",
+        "in(b1)",
+        "at_robby(from)",
+        "at_robby(r)",
+        "empty(r)",
+        "empty(to)",
+        "from == to",
+        "b != b1",
+        "r = hall",
+        "not in(b)",
+        "!empty(r)",
+    ])
+    .prop_map(str::to_string);
+    let structured = leaf.prop_recursive(4, 24, 2, |inner| {
+        prop_oneof![
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("and({a}, {b})")),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("or({a}, {b})")),
+            inner.clone().prop_map(|a| format!("not({a})")),
+            (inner.clone(), inner.clone()).prop_map(|(a, b)| format!("imply({a}, {b})")),
+            inner.clone().prop_map(|a| format!("exists(b: BALL): {a}")),
+            inner.clone().prop_map(|a| format!("forall(r: ROOM): {a}")),
+            inner
+                .clone()
+                .prop_map(|a| format!("forall(b: BALL, r: ROOM): {a}")),
+            (inner.clone(), inner).prop_map(|(c, e)| format!("when({c}): {e}")),
+        ]
+    });
+    let token = prop::sample::select(vec![
+        "and(",
+        "or(",
+        "not ",
+        "not(",
+        "!",
+        "imply(",
+        "exists(",
+        "forall(",
+        "when(",
+        ")",
+        ", ",
+        ": ",
+        "): ",
+        "b: BALL",
+        "r: ROOM",
+        "x: BALL | ROOM",
+        "at(b, r)",
+        "at(b1, rooma)",
+        "in(b)",
+        "at_robby(from)",
+        "empty(r)",
+        "distance(from, to)",
+        "from",
+        "to",
+        "b",
+        "==",
+        "!=",
+        " = ",
+        "7",
+        "total-cost()",
+        "minimize(total-cost())",
+        "?b",
+        "(",
+        "AND(",
+        " ",
+    ]);
+    let soup = prop::collection::vec(token, 0..24).prop_map(|t| t.concat());
+    prop_oneof![3 => structured, 1 => soup]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 1500, ..ProptestConfig::default() })]
+
+    /// Whatever such text is, in one place of a model (precondition, effect, cost, derived body,
+    /// init or goal; the other places hold valid entries): the reader, the checks, the compiler
+    /// and the importer of the compiled PDDL never panic; a model without errors compiles to PDDL
+    /// the importer reads; and each reader of the syntax prints back what it read as text it reads
+    /// the same.
+    #[test]
+    fn formula_text_anywhere_never_panics_and_prints_back(text in formula_text(), place in 0usize..6) {
+        use pddl_forge::model::formula_syntax::{parse_cost, parse_effect, parse_formula, parse_numeric_fact};
+        use pddl_forge::pddl::{compile_domain, compile_problem, import, Source};
+        if let Ok(f) = parse_formula(&text) {
+            prop_assert_eq!(parse_formula(&f.to_string()).ok(), Some(f));
+        }
+        if let Ok(e) = parse_effect(&text) {
+            prop_assert_eq!(parse_effect(&e.to_string()).ok(), Some(e));
+        }
+        if let Ok(c) = parse_cost(&text) {
+            prop_assert_eq!(parse_cost(&c.to_string()).ok(), Some(c));
+        }
+        if let Ok(n) = parse_numeric_fact(&text) {
+            prop_assert_eq!(parse_numeric_fact(&n.to_string()).ok(), Some(n));
+        }
+        let s = serde_json::to_string(&text).unwrap();
+        let mut v = [
+            r#""forall(b: BALL): imply(at(b, from), in(b))""#.to_string(),
+            r#""forall(b: BALL): when(in(b)): and(not at(b, from), at(b, to))""#.to_string(),
+            r#""distance(from, to)""#.to_string(),
+            r#""not exists(b: BALL): at(b, r)""#.to_string(),
+            r#""distance(rooma, hall) = 3""#.to_string(),
+            r#""exists(r: ROOM): and(empty(r), at_robby(r))""#.to_string(),
+        ];
+        v[place] = s;
+        let [pre, eff, cost, derived, init, goal] = v;
+        let json = format!(
+            r#"{{"domain": "d", "types": ["ROOM", "BALL"], "constants": ["hall: ROOM"],
+            "predicates": ["at(b: BALL, r: ROOM)", "in(b: BALL)", "at_robby(r: ROOM)", "empty(r: ROOM)"],
+            "functions": ["distance(from: ROOM, to: ROOM)"],
+            "derived": [{{"signature": "empty(r: ROOM)", "formula": {derived}}}],
+            "actions": [{{"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)", {pre}],
+                          "effects": ["at_robby(to)", "not at_robby(from)", {eff}], "cost": {cost}}}],
+            "problem": {{"name": "p", "objects": ["rooma: ROOM", "b1: BALL"],
+                         "init": ["at_robby(rooma)", "at(b1, rooma)", "in(b1)", {init}], "goal": [{goal}],
+                         "metric": "minimize(total-cost())"}}}}"#
+        );
+        let out = read_model(&json);
+        if let Some(m) = out.model {
+            let diags = pddl_forge::check::check(&m);
+            let d = compile_domain(&m);
+            let p = compile_problem(&m);
+            let back = import(&Source::new("d.pddl", d.clone()), Some(&Source::new("p.pddl", p.clone())));
+            // A model without errors compiles to PDDL the importer reads.
+            let clean = out.diagnostics.is_empty() && !pddl_forge::diagnostic::has_errors(&diags);
+            prop_assert!(!clean || back.is_ok(), "{:?}\n{}\n{}\n{}", back.err(), text, d, p);
+        }
+    }
+}
+
+/// Found by `formula_text_anywhere_never_panics_and_prints_back`: an equality among the effects
+/// (inside `forall` here) passed the checks, and compiled to an effect `(= ?from ?to)` that no PDDL
+/// reader takes. Now it is an error, plain or nested.
+#[test]
+fn an_equality_effect_is_an_error() {
+    use pddl_forge::diagnostic::Code;
+    for effect in [
+        "forall(b: BALL, r: ROOM): from == to",
+        "from != to",
+        "when(in(b1)): hall == to",
+    ] {
+        let json = format!(
+            r#"{{"domain": "d", "types": ["ROOM", "BALL"], "constants": ["hall: ROOM"],
+            "predicates": ["in(b: BALL)", "at_robby(r: ROOM)"],
+            "actions": [{{"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)"],
+                          "effects": ["at_robby(to)", "{effect}"]}}],
+            "problem": {{"name": "p", "objects": ["rooma: ROOM", "b1: BALL"],
+                         "init": ["at_robby(rooma)", "in(b1)"], "goal": ["at_robby(hall)"]}}}}"#
+        );
+        let m = read_model(&json).model.unwrap();
+        let d = pddl_forge::check::check(&m);
+        assert!(
+            d.iter()
+                .any(|d| d.code == Code::EqualityEffect && d.path == "/actions/0/effects/1"),
+            "{effect}: {d:#?}"
+        );
+    }
+}

@@ -1,7 +1,10 @@
 //! The fuzz targets' properties on stable Rust (the same checks as `fuzz/fuzz_targets/pddl_import.rs`
 //! and `plan_file.rs`, on generated inputs): the PDDL importer never panics on benchmark text cut,
 //! spliced or byte-edited anywhere; the plan parser never panics and prints back what it read. Also:
-//! the importer is linear in the number of types, constants, predicates and objects.
+//! the importer is linear in the number of types, constants, predicates and objects. Beyond STRIPS
+//! (`fuzz/fuzz_targets/adl_formula.rs` on stable): the eight ADL benchmarks edited anywhere never
+//! panic the importer, and whatever of them imports compiles to PDDL that imports again to a
+//! model that compiles to the same text (import → compile → import is a fixed point).
 #![allow(clippy::unwrap_used)]
 
 mod util;
@@ -30,6 +33,51 @@ fn benchmark_texts() -> Vec<(String, String)> {
     }
     assert!(out.len() >= 3, "benchmarks missing");
     out
+}
+
+fn adl_benchmark_texts() -> Vec<(String, String)> {
+    let dir = util::benchmarks_adl_dir();
+    let mut out = Vec::new();
+    for set in [
+        "briefcaseworld",
+        "caldera-sat18",
+        "data-network-sat18",
+        "fridge",
+        "miconic-simpleadl",
+        "nurikabe-sat18",
+        "psr-middle",
+        "spider-sat18",
+    ] {
+        let d = dir.join(set);
+        out.push((
+            util::read(&d.join("domain.pddl")),
+            util::read(&d.join("p01.pddl")),
+        ));
+    }
+    out
+}
+
+/// Imports, then (when that worked) compiles, imports the compiled text — which must work — and
+/// compiles again: the same PDDL both times.
+fn round_trip_is_a_fixed_point(domain: &[u8], problem: &[u8]) -> Result<(), String> {
+    let d = Source::from_bytes("domain.pddl", domain);
+    let p = Source::from_bytes("problem.pddl", problem);
+    let Ok(i) = import(&d, Some(&p)) else {
+        return Ok(());
+    };
+    let (cd, cp) = (compile_domain(&i.model), compile_problem(&i.model));
+    let again = import(
+        &Source::new("domain.pddl", cd.clone()),
+        Some(&Source::new("problem.pddl", cp.clone())),
+    )
+    .map_err(|e| format!("the compiled PDDL does not import: {e}\n{cd}\n{cp}"))?;
+    let (cd2, cp2) = (compile_domain(&again.model), compile_problem(&again.model));
+    if (cd2.as_str(), cp2.as_str()) != (cd.as_str(), cp.as_str()) {
+        return Err(format!(
+            "compile(import(compile)) differs:\n{cd}\n---\n{cd2}\n{cp}\n---\n{cp2}"
+        ));
+    }
+    Ok(())
 }
 
 fn import_never_panics(domain: &[u8], problem: &[u8]) {
@@ -79,6 +127,23 @@ proptest! {
             if in_problem { p = edit(&p, kind, at, byte) } else { d = edit(&d, kind, at, byte) }
         }
         import_never_panics(&d, &p);
+    }
+
+    #[test]
+    fn edited_adl_benchmarks_never_panic_and_round_trip(
+        which in 0usize..8,
+        edits in proptest::collection::vec((any::<u8>(), any::<usize>(), prop::sample::select(b"()?- :;\n\xff\x00=0when forall exists or not imply".to_vec())), 1..6),
+        in_problem in any::<bool>(),
+    ) {
+        let texts = adl_benchmark_texts();
+        let (d, p) = &texts[which % texts.len()];
+        let (mut d, mut p) = (d.as_bytes().to_vec(), p.as_bytes().to_vec());
+        for (kind, at, byte) in edits {
+            if in_problem { p = edit(&p, kind, at, byte) } else { d = edit(&d, kind, at, byte) }
+        }
+        import_never_panics(&d, &p);
+        let r = round_trip_is_a_fixed_point(&d, &p);
+        prop_assert!(r.is_ok(), "{}", r.err().unwrap_or_default());
     }
 
     #[test]
@@ -141,4 +206,11 @@ fn the_importer_is_linear_in_the_number_of_declarations() {
     assert_eq!(i.model.constants.len(), n + 2, "k1 and k2 promoted");
     assert_eq!(i.model.predicates.len(), n);
     assert_eq!(i.model.problem.objects.len(), n);
+}
+
+#[test]
+fn the_adl_benchmarks_themselves_round_trip() {
+    for (d, p) in adl_benchmark_texts() {
+        round_trip_is_a_fixed_point(d.as_bytes(), p.as_bytes()).unwrap();
+    }
 }

@@ -1,4 +1,6 @@
-//! Fuzz target: the JSON model reader (and the writer on whatever it reads) never panics.
+//! Fuzz target: the JSON model reader (and the writer on whatever it reads) never panics; neither
+//! do the checks, nor the compiler on what was read (models beyond STRIPS included: seed the corpus
+//! with `fuzz/seed-adl.sh`).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -9,6 +11,9 @@ fuzz_target!(|data: &[u8]| {
         if let Some(m) = out.model {
             let again = pddl_forge::model::read_model(&pddl_forge::model::to_json_string(&m));
             assert_eq!(again.model.as_ref(), Some(&m), "write then read changed the model");
+            let _ = pddl_forge::check::check(&m);
+            let _ = pddl_forge::pddl::compile_domain(&m);
+            let _ = pddl_forge::pddl::compile_problem(&m);
         }
     }
 });
