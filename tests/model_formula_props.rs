@@ -360,3 +360,26 @@ fn an_equality_effect_is_an_error() {
         );
     }
 }
+
+/// Found by the fuzz target `adl_formula`: the effect `or` read as a literal named `or`, which
+/// printed as `or()`, which no longer read (the keyword). A keyword cannot name a literal now, in
+/// effects and formulas alike; the error says where.
+#[test]
+fn a_keyword_is_not_a_literal() {
+    use pddl_forge::model::formula_syntax::{parse_effect, parse_formula};
+    for text in [
+        "or", "imply", "exists", "when", "and", "forall", "NOT", "not or",
+    ] {
+        let e = parse_effect(text);
+        assert!(e.is_err(), "{text}: {e:?}");
+        let f = parse_formula(text);
+        assert!(f.is_err(), "{text}: {f:?}");
+    }
+    // Names that only start like a keyword are predicates.
+    for text in ["order", "ordered(x)", "whenever", "notable(x)", "andy()"] {
+        let e = parse_effect(text).unwrap();
+        assert_eq!(parse_effect(&e.to_string()).unwrap(), e, "{text}");
+        let f = parse_formula(text).unwrap();
+        assert_eq!(parse_formula(&f.to_string()).unwrap(), f, "{text}");
+    }
+}

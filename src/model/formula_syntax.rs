@@ -99,7 +99,26 @@ pub(super) fn formula_in(c: &mut Cursor, depth: usize) -> Result<Formula, Syntax
         return Err(c.err("a condition (`when` is an effect)"));
     }
     c.pos = at;
-    syntax::literal_in(c, depth).map(Formula::Lit)
+    plain_literal(c, depth).map(Formula::Lit)
+}
+
+/// The keywords of formulas and effects: a literal cannot be named by one (it would print as
+/// `or()`, which reads as the keyword).
+const KEYWORDS: &[&str] = &["and", "or", "not", "imply", "exists", "forall", "when"];
+
+/// A literal whose predicate is not a keyword.
+fn plain_literal(c: &mut Cursor, depth: usize) -> Result<super::Literal, SyntaxError> {
+    let at = c.pos;
+    let l = syntax::literal_in(c, depth)?;
+    if KEYWORDS.iter().any(|k| l.predicate.eq_ignore_ascii_case(k)) {
+        c.pos = at;
+        c.ws();
+        return Err(c.err(&format!(
+            "a literal (`{}` is a keyword, not a predicate: write `{}(...)`)",
+            l.predicate, l.predicate
+        )));
+    }
+    Ok(l)
 }
 
 fn effect_in(c: &mut Cursor, depth: usize) -> Result<Effect, SyntaxError> {
@@ -148,7 +167,7 @@ fn effect_in(c: &mut Cursor, depth: usize) -> Result<Effect, SyntaxError> {
         c.expect(')', "`)`")?;
         return Ok(inner);
     }
-    syntax::literal_in(c, depth).map(Effect::Lit)
+    plain_literal(c, depth).map(Effect::Lit)
 }
 
 /// Parses a precondition, goal or derived-predicate formula.
