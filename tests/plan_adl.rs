@@ -1,6 +1,7 @@
-//! Step 4 on models beyond STRIPS: the built-in planner refuses them naming the feature (and
-//! pointing to Fast Downward); Fast Downward gets the compiled task, and its plan is validated with
-//! quantifiers, conditional effects and derived predicates; a plan that is not valid is caught.
+//! Step 4 on models beyond STRIPS: the built-in planner normalises and plans them (derived
+//! predicates as stratified axioms included); Fast Downward gets the compiled task, and every plan
+//! is validated with quantifiers, conditional effects and derived predicates; a plan that is not
+//! valid is caught.
 #![allow(clippy::unwrap_used)]
 
 mod util;
@@ -23,7 +24,7 @@ fn fd() -> Planner {
 }
 
 #[test]
-fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predicates() {
+fn step_4_plans_beyond_strips_with_the_builtin_planner() {
     // Conditional effects: step 4 plans with the built-in planner, the plan validates, and the
     // analysis says what it does not cover yet.
     let m = adl("miconic-simpleadl", "p01.pddl");
@@ -45,7 +46,7 @@ fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predi
         "{}",
         a.verdict_text
     );
-    // Derived predicates: still refused, naming the feature and Fast Downward.
+    // Derived predicates: planned with axioms, the plan validated, the analysis plan-only.
     let m = adl("psr-middle", "p01.pddl");
     let r = step4(
         &m,
@@ -53,13 +54,16 @@ fn step_4_plans_beyond_strips_with_the_builtin_planner_and_refuses_derived_predi
         &Limits::standard(Duration::from_secs(20)),
         dir.path(),
     );
-    match &r.outcome {
-        Outcome::Unsupported(why) => {
-            assert!(why.contains(":derived-predicates"), "{why}");
-            assert!(why.contains("--planner fast-downward"), "{why}");
-        }
-        o => panic!("expected unsupported, got {o:?}"),
-    }
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("psr-middle: expected solved, got {:?}", r.outcome);
+    };
+    assert!(validate(&m, plan).valid);
+    let a = r.analysis.as_ref().expect("the plan's findings");
+    assert!(
+        a.verdict_text.contains(":derived-predicates"),
+        "{}",
+        a.verdict_text
+    );
     // Action costs alone are not refused: the search ignores them (as lama-first's first iteration).
     let costs = read_model(
         r#"{"domain": "d", "types": [], "predicates": ["p()"],
@@ -186,7 +190,7 @@ fn a_derived_predicate_through_its_own_negation_is_reported() {
 
 /// The built-in planner on the benchmarks-adl problems it solves in well under a second (release):
 /// each plan validates against the model (quantifiers, conditional effects), with the search effort
-/// bounded; derived predicates are refused naming the feature.
+/// bounded.
 #[test]
 fn builtin_planner_plans_adl_benchmarks_and_the_plans_validate() {
     use pddl_forge::plan::solve;
@@ -217,11 +221,6 @@ fn builtin_planner_plans_adl_benchmarks_and_the_plans_validate() {
             short.steps.pop();
             assert!(!validate(&m, &short).valid, "{set}/p0{p}: shortened plan");
         }
-    }
-    let m = adl("psr-middle", "p01.pddl");
-    match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
-        Outcome::Unsupported(why) => assert!(why.contains(":derived-predicates"), "{why}"),
-        o => panic!("psr-middle: expected unsupported, got {o:?}"),
     }
 }
 
@@ -290,4 +289,136 @@ fn a_precondition_whose_normal_form_explodes_is_refused_naming_the_action() {
         }
         o => panic!("expected unsupported, got {o:?}"),
     }
+}
+
+/// Derived predicates (psr-middle): the built-in planner's plan and Fast Downward's plan for the same
+/// problem both validate with our validator (which evaluates the derived predicates on the lifted
+/// model); dropping the built-in plan's last step leaves the goal false.
+#[test]
+fn builtin_planner_plans_derived_predicates_and_agrees_with_fast_downward() {
+    use pddl_forge::plan::solve;
+    for p in ["p01.pddl", "p02.pddl", "p03.pddl"] {
+        let m = adl("psr-middle", p);
+        let r = solve(&m, &Limits::standard(Duration::from_secs(120)));
+        let Outcome::Solved(plan) = &r.outcome else {
+            panic!("psr-middle/{p}: {:?}", r.outcome);
+        };
+        let v = validate(&m, plan);
+        assert!(v.valid, "psr-middle/{p}: {}", v.summary());
+        assert!(
+            r.expanded <= 2_000,
+            "psr-middle/{p}: {} expanded",
+            r.expanded
+        );
+        let mut short = plan.clone();
+        short.steps.pop();
+        assert!(
+            !validate(&m, &short).valid,
+            "psr-middle/{p}: shortened plan"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let fd = step4(
+            &m,
+            &fd(),
+            &Limits::standard(Duration::from_secs(60)),
+            dir.path(),
+        );
+        let Outcome::Solved(fd_plan) = &fd.outcome else {
+            panic!("psr-middle/{p} with Fast Downward: {:?}", fd.outcome);
+        };
+        let v = validate(&m, fd_plan);
+        assert!(v.valid, "psr-middle/{p} Fast Downward: {}", v.summary());
+    }
+}
+
+fn solved(json: &str) -> (Model, pddl_forge::plan::Plan) {
+    let m = read_model(json).model.unwrap();
+    let r = pddl_forge::plan::solve(&m, &Limits::standard(Duration::from_secs(60)));
+    let Outcome::Solved(plan) = r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    let v = validate(&m, &plan);
+    assert!(v.valid, "{plan:?}: {}", v.summary());
+    (m, plan)
+}
+
+/// Negation over a lower stratum: `free(r)` is `not blocked(r)`, and `blocked` (from a box in the
+/// room) must be complete before `free` is evaluated. The short way runs through the blocked room;
+/// evaluated too early, `free(r2)` would hold and the plan take it (and fail validation).
+#[test]
+fn a_negated_derived_atom_is_read_after_its_lower_stratum_is_complete() {
+    let (_, plan) = solved(
+        r#"{"domain": "rooms", "types": ["ROOM", "BOX"],
+  "predicates": ["at(r: ROOM)", "box_in(b: BOX, r: ROOM)", "door(a: ROOM, b: ROOM)", "blocked(r: ROOM)", "free(r: ROOM)"],
+  "derived": [{"signature": "free(r: ROOM)", "formula": "not blocked(r)"},
+              {"signature": "blocked(r: ROOM)", "formula": "exists(b: BOX): box_in(b, r)"}],
+  "actions": [{"signature": "go(from: ROOM, to: ROOM)",
+     "preconditions": ["at(from)", "door(from, to)", "free(to)"], "effects": ["not at(from)", "at(to)"]}],
+  "problem": {"name": "p", "objects": ["r1: ROOM", "r2: ROOM", "r3: ROOM", "r4: ROOM", "r5: ROOM", "bx: BOX"],
+    "init": ["at(r1)", "box_in(bx, r2)", "door(r1, r2)", "door(r2, r3)", "door(r1, r4)", "door(r4, r5)", "door(r5, r3)"],
+    "goal": ["at(r3)"]}}"#,
+    );
+    let rooms: Vec<&str> = plan.steps.iter().map(|s| s.args[1].as_str()).collect();
+    assert_eq!(rooms, ["r4", "r5", "r3"], "{plan:?}");
+}
+
+/// A recursive derived predicate (`above`, the transitive closure of `on`) in the goal, and a
+/// derived one (`covered`, through `above`) negated in preconditions: the goal needs the recursion
+/// two levels deep.
+#[test]
+fn a_recursive_derived_predicate_in_the_goal_and_a_negated_one_in_preconditions() {
+    let (m, plan) = solved(
+        r#"{"domain": "tower", "types": ["BLOCK"],
+  "predicates": ["on(x: BLOCK, y: BLOCK)", "ontable(x: BLOCK)", "holding(x: BLOCK)", "handempty()",
+                 "above(x: BLOCK, y: BLOCK)", "covered(x: BLOCK)"],
+  "derived": [{"signature": "above(x: BLOCK, y: BLOCK)", "formula": "or(on(x, y), exists(z: BLOCK): and(on(x, z), above(z, y)))"},
+              {"signature": "covered(x: BLOCK)", "formula": "exists(y: BLOCK): above(y, x)"}],
+  "actions": [
+    {"signature": "pickup(x: BLOCK)", "preconditions": ["handempty", "ontable(x)", "not covered(x)"],
+     "effects": ["holding(x)", "not ontable(x)", "not handempty"]},
+    {"signature": "stack(x: BLOCK, y: BLOCK)", "preconditions": ["holding(x)", "not covered(y)", "not holding(y)", "x != y"],
+     "effects": ["on(x, y)", "not holding(x)", "handempty"]},
+    {"signature": "unstack(x: BLOCK, y: BLOCK)", "preconditions": ["handempty", "on(x, y)", "not covered(x)"],
+     "effects": ["holding(x)", "not on(x, y)", "not handempty"]},
+    {"signature": "putdown(x: BLOCK)", "preconditions": ["holding(x)"], "effects": ["ontable(x)", "not holding(x)", "handempty"]}],
+  "problem": {"name": "p", "objects": ["a: BLOCK", "b: BLOCK", "c: BLOCK", "d: BLOCK"],
+    "init": ["handempty", "ontable(a)", "ontable(b)", "ontable(d)", "on(c, a)"],
+    "goal": ["above(a, d)", "on(a, b)", "on(b, c)"]}}"#,
+    );
+    // c must come off a first; then c on d, b on c, a on b.
+    let v = validate(&m, &plan);
+    let last = v.trace.last().unwrap();
+    for f in ["on(c, d)", "on(b, c)", "on(a, b)"] {
+        assert!(last.contains(&f.to_string()), "{f}: {last:?}");
+    }
+    assert!(
+        plan.steps.first().is_some_and(|s| s.action == "unstack"),
+        "{plan:?}"
+    );
+}
+
+/// A derived predicate defined through its own negation is refused by the planner, naming it.
+#[test]
+fn the_planner_refuses_a_derived_predicate_through_its_own_negation() {
+    let text = CARRY.replace(
+        r#""formula": "not in_box(b)""#,
+        r#""formula": "not stray(b)""#,
+    );
+    let m = read_model(&text).model.unwrap();
+    match pddl_forge::plan::solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
+        Outcome::Unsupported(why) => {
+            assert!(why.contains("'stray'"), "{why}");
+            assert!(why.contains("not stratified"), "{why}");
+        }
+        o => panic!("expected unsupported, got {o:?}"),
+    }
+}
+
+/// The CARRY model (a derived goal `done` over a negated derived `stray`) through the built-in
+/// planner: both balls packed before the move.
+#[test]
+fn builtin_planner_reaches_a_derived_goal() {
+    let (_, plan) = solved(CARRY);
+    let names: Vec<&str> = plan.steps.iter().map(|s| s.action.as_str()).collect();
+    assert_eq!(names, ["pack", "pack", "move"], "{plan:?}");
 }

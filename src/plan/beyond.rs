@@ -27,14 +27,6 @@ pub fn refusal(model: &Model) -> Option<String> {
     })
 }
 
-/// Why the built-in planner's search refuses the model, or `None`: it normalises formulas,
-/// universal and conditional effects (`normalize.rs`) but not derived predicates yet.
-pub fn search_refusal(model: &Model) -> Option<String> {
-    (!model.adl.derived.is_empty()).then(|| {
-        "the built-in planner does not support :derived-predicates yet; `--planner fast-downward` (`P` in the TUI) plans this model".to_string()
-    })
-}
-
 /// Step 4's analysis of a model beyond STRIPS with a validated plan: the plan's findings (unused
 /// actions, involved-actions rate, verdict), and no reachability analysis, which says so.
 pub(crate) fn plan_only_analysis(

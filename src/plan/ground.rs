@@ -2,6 +2,8 @@
 //! semi-naive fixpoint that joins each action's positive preconditions over the facts reached so far
 //! (with per-argument indices), so only relaxed-reachable ground actions are ever built. Static facts
 //! (predicates no action changes) are checked at grounding and folded away; equality is resolved here.
+//! The rules of derived predicates (`axioms.rs`) are grounded in the same fixpoint, each like an
+//! action whose only effect is its head, and charged to the guard as actions are.
 
 use super::task::{bind, Atom, LAction, Task, Term};
 use super::{Guard, StopReason};
@@ -20,6 +22,16 @@ pub(crate) struct GroundOp {
     pub del: Vec<u32>,
     /// Conditional effects (empty for STRIPS).
     pub cond: Vec<GroundCond>,
+}
+
+/// A ground rule of a derived predicate: `head` holds when every `pre` holds and no `neg` does
+/// (state variables; static conditions folded away). `layer` is its stratum.
+#[derive(Clone, Debug)]
+pub(crate) struct GroundAxiom {
+    pub head: u32,
+    pub pre: Vec<u32>,
+    pub neg: Vec<u32>,
+    pub layer: u32,
 }
 
 /// A ground conditional effect: fires when `pre` hold and no `neg` holds in the state before the step.
@@ -48,12 +60,18 @@ pub(crate) struct Grounded {
     pub goal_neg: Vec<u32>,
     /// Whether some ground action has a conditional effect.
     pub has_cond: bool,
+    /// The ground rules of the derived predicates (empty without them).
+    pub axioms: Vec<GroundAxiom>,
+    /// Per state variable, whether it is a derived atom (empty without derived predicates).
+    pub derived_var: Vec<bool>,
     /// Why the goal is unreachable already in the relaxation (or statically false).
     pub unsolvable: Option<String>,
 }
 
 struct Joiner<'a> {
     task: &'a Task,
+    /// The actions, then the derived predicates' rules: what the fixpoint grounds.
+    rules: Vec<&'a LAction>,
     by_pred: Vec<Vec<u32>>,
     by_arg: HashMap<(u32, usize, u32), Vec<u32>>,
     stamp: Vec<u32>,
@@ -90,10 +108,10 @@ impl<'a> Joiner<'a> {
         self.stamp.push(stamp);
     }
 
-    /// All bindings of action `ai` whose positive preconditions use facts of age: before `pivot` older
+    /// All bindings of rule `ai` (an action or a derived predicate's rule) whose positive preconditions use facts of age: before `pivot` older
     /// than round `t`, at `pivot` exactly round `t`, after it at most round `t`.
     fn ground_action(&mut self, ai: usize, pivot: Option<usize>, t: u32, guard: &mut Guard) {
-        let a = &self.task.actions[ai];
+        let a = self.rules[ai];
         let n = a.pre.len();
         let mut order = Vec::with_capacity(n);
         let mut bound = vec![false; a.candidates.len()];
@@ -295,16 +313,15 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         }
     }
     let n_obj = task.objects.len();
-    let allowed_bytes = task
-        .actions
+    let rules: Vec<&LAction> = task.actions.iter().chain(&task.axioms).collect();
+    let allowed_bytes = rules
         .iter()
         .map(|a| a.candidates.len() * n_obj)
         .sum::<usize>();
     if let Some(stop) = guard.memory(allowed_bytes) {
         return Err(stop);
     }
-    let allowed = task
-        .actions
+    let allowed = rules
         .iter()
         .map(|a| {
             a.candidates
@@ -321,6 +338,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         .collect();
     let mut j = Joiner {
         task,
+        rules,
         by_pred: vec![Vec::new(); task.predicates.len()],
         by_arg: HashMap::new(),
         stamp: Vec::new(),
@@ -344,8 +362,8 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
             .filter(|(_, &s)| s == t)
             .map(|(k, _)| k[0])
             .collect();
-        for ai in 0..task.actions.len() {
-            let a = &task.actions[ai];
+        for ai in 0..j.rules.len() {
+            let a = j.rules[ai];
             if a.pre.is_empty() {
                 if t == 0 {
                     j.ground_action(ai, None, t, guard);
@@ -519,9 +537,9 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
             .map(|&f| var_of[f as usize])
             .filter(|&v| v != u32::MAX)
     };
+    let n_actions = task.actions.len();
     for (bi, (ai, args)) in j.bindings.iter().enumerate() {
-        let a = &task.actions[*ai as usize];
-        g.instances[*ai as usize] += 1;
+        let a = j.rules[*ai as usize];
         let vars = |atoms: &[Atom]| -> Vec<u32> {
             let mut v: Vec<u32> = atoms
                 .iter()
@@ -537,6 +555,23 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
         if neg.iter().any(|n| pre.binary_search(n).is_ok()) {
             continue;
         }
+        if *ai as usize >= n_actions {
+            let k = *ai as usize - n_actions;
+            let head = vars(&a.add);
+            if let Some(&h) = head.first() {
+                if pre.binary_search(&h).is_err() && neg.binary_search(&h).is_err() {
+                    let layer = task.axiom_layer[k];
+                    g.axioms.push(GroundAxiom {
+                        head: h,
+                        pre,
+                        neg,
+                        layer,
+                    });
+                }
+            }
+            continue;
+        }
+        g.instances[*ai as usize] += 1;
         let mut add = vars(&a.add);
         let mut del = vars(&a.del);
         let mut cond = Vec::new();
@@ -568,6 +603,13 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
             cond,
         });
     }
+    if !task.axioms.is_empty() {
+        g.derived_var = g
+            .var_fact
+            .iter()
+            .map(|&f| task.is_derived(j.facts[f as usize][0]))
+            .collect();
+    }
     for (p, args) in &task.init {
         if let Some(v) = lookup(*p, args) {
             g.init.push(v);
@@ -597,6 +639,9 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
     }
     if !unreachable.is_empty() {
         g.unsolvable = Some(unreachable.join("; "));
+    }
+    if !g.axioms.is_empty() {
+        super::axioms::prune(&mut g);
     }
     g.facts = j.facts;
     g.fact_ids = j.fact_ids;

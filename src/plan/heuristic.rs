@@ -1,7 +1,9 @@
 //! The FF heuristic (Hoffmann & Nebel 2001): a relaxed plan extracted from h_add best supporters,
 //! with preferred operators (relaxed-plan actions applicable in the evaluated state).
-//! Negative preconditions and delete effects are ignored in the relaxation. All tables are flat
-//! (CSR) arrays built once; an evaluation allocates nothing.
+//! Negative preconditions and delete effects are ignored in the relaxation. Operators from
+//! `zero_from` on are the rules of derived predicates (`axioms.rs`): they cost nothing and are not
+//! counted in the relaxed plan, though their conditions are traced back through it. All tables are
+//! flat (CSR) arrays built once; an evaluation allocates nothing.
 
 use super::ground::GroundOp;
 
@@ -42,19 +44,25 @@ pub(crate) struct Ff {
     supporter: Vec<u32>,
     /// Per operator: (preconditions not yet reached, h_add cost so far).
     counters: Vec<(u32, u32)>,
-    /// The initial value of `counters`: (number of preconditions, 1).
+    /// The initial value of `counters`: (number of preconditions, the operator's own cost).
     fresh: Vec<(u32, u32)>,
+    /// Operators from this index on are zero-cost rules.
+    zero_from: usize,
     marked: Vec<bool>,
+    /// The rules marked during extraction (to unmark them).
+    marked_rules: Vec<u32>,
     buckets: Vec<Vec<u32>>,
     stack: Vec<u32>,
     pub(crate) relaxed_plan: Vec<u32>,
-    /// The operators whose positive preconditions all hold in the evaluated state (found while
-    /// propagating cost 0, which is always done completely).
+    /// The operators whose positive preconditions all have cost 0 (found while propagating cost 0,
+    /// which is always done completely): those that hold in the evaluated state, and with
+    /// zero-cost rules also derived atoms the rules reach, which the search checks itself.
     pub(crate) applicable: Vec<u32>,
 }
 
 impl Ff {
-    pub(crate) fn new(n_vars: usize, ops: &[GroundOp], goal: &[u32]) -> Ff {
+    /// The heuristic over `ops`, of which those from `zero_from` on are zero-cost rules.
+    pub(crate) fn new(n_vars: usize, ops: &[GroundOp], zero_from: usize, goal: &[u32]) -> Ff {
         let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n_vars];
         let mut no_pre = Vec::new();
         for (i, op) in ops.iter().enumerate() {
@@ -79,8 +87,14 @@ impl Ff {
             cost: vec![INF; n_vars],
             supporter: vec![u32::MAX; n_vars],
             counters: vec![(0, 1); ops.len()],
-            fresh: ops.iter().map(|o| (o.pre.len() as u32, 1)).collect(),
+            fresh: ops
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (o.pre.len() as u32, u32::from(i < zero_from)))
+                .collect(),
+            zero_from,
             marked: vec![false; ops.len()],
+            marked_rules: Vec::new(),
             buckets: vec![Vec::new()],
             stack: Vec::new(),
             relaxed_plan: Vec::new(),
@@ -114,7 +128,7 @@ impl Ff {
         }
         for i in 0..self.no_pre.len() {
             let o = self.no_pre[i];
-            self.fire(o, 1);
+            self.fire(o, self.fresh[o as usize].1);
         }
         let mut c = 0usize;
         while c < self.buckets.len() && (goals_left > 0 || c == 0) {
@@ -165,12 +179,17 @@ impl Ff {
                 continue;
             }
             self.marked[o as usize] = true;
-            self.relaxed_plan.push(o);
+            if (o as usize) < self.zero_from {
+                self.relaxed_plan.push(o);
+            } else {
+                self.marked_rules.push(o);
+            }
             self.stack.extend_from_slice(self.pre.row(o as usize));
         }
-        for &o in &self.relaxed_plan {
+        for &o in self.relaxed_plan.iter().chain(&self.marked_rules) {
             self.marked[o as usize] = false;
         }
+        self.marked_rules.clear();
         self.relaxed_plan.len() as u32
     }
 

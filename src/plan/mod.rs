@@ -12,6 +12,7 @@
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 
 pub mod analysis;
+mod axioms;
 pub mod beyond;
 pub mod fast_downward;
 mod ground;

@@ -3,7 +3,10 @@
 //! ground static atoms evaluated against the initial state, and the result put in disjunctive
 //! normal form; each disjunct of a precondition becomes one variant of the action (bounded by
 //! [`MAX_VARIANTS`]). Effects: `forall` expanded per object, `when` kept as a conditional effect.
-//! A goal beyond literals becomes an auxiliary goal action. Knows nothing of search.
+//! A goal beyond literals becomes an auxiliary goal action. Derived-predicate bodies (`axioms.rs`)
+//! are normalised the same way, except that an existential (in the body's positive reading) becomes
+//! a free variable of the rule instead of a disjunction over the objects, as in Fast Downward's
+//! translator. Knows nothing of search.
 
 use super::task::{Atom, Equality, LAction, LCond, Task, Term};
 use crate::model::formula::Effect;
@@ -41,6 +44,10 @@ pub(crate) struct Ctx<'t> {
     /// Predicates some effect changes, by name.
     pub fluent: &'t HashSet<String>,
     pub init: &'t HashSet<(String, Vec<u32>)>,
+    /// For a derived-predicate body: the rule's free variables so far (the objects each admits);
+    /// the first is `Term::Param(fresh_base)`. `None` elsewhere (existentials are expanded).
+    pub fresh: Option<Vec<Vec<u32>>>,
+    pub fresh_base: usize,
 }
 
 impl Ctx<'_> {
@@ -146,6 +153,9 @@ impl Ctx<'_> {
             }
             Formula::Exists(ps, x) | Formula::Forall(ps, x) => {
                 let conj = matches!(f, Formula::Forall(..)) == positive;
+                if !conj && self.fresh.is_some() {
+                    return self.free_variables(ps, x, positive, scope);
+                }
                 let mut parts = Vec::new();
                 for b in self.bindings(ps) {
                     let n = scope.len();
@@ -161,6 +171,29 @@ impl Ctx<'_> {
                 combine(parts, conj)
             }
         }
+    }
+
+    /// An existential of a rule body: its variables become free variables of the rule.
+    fn free_variables(
+        &mut self,
+        ps: &[Param],
+        x: &Formula,
+        positive: bool,
+        scope: &mut Scope,
+    ) -> Result<Vec<Conj>, String> {
+        let n = scope.len();
+        for p in ps {
+            let objs: Vec<u32> = (0..self.task.objects.len() as u32)
+                .filter(|&o| self.task.fits(self.task.type_of(o), &p.types))
+                .collect();
+            let fresh = self.fresh.get_or_insert_with(Vec::new);
+            let k = self.fresh_base + fresh.len();
+            fresh.push(objs);
+            scope.push((p.name.clone(), Term::Param(k)));
+        }
+        let r = self.dnf(x, positive, scope);
+        scope.truncate(n);
+        r
     }
 
     /// Flattens an effect: unconditional literals into `add`/`del`, the rest into `cond`.

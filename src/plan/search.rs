@@ -3,8 +3,12 @@
 //! only when popped. Four queues alternate: FF and landmark sum, each with a queue of preferred
 //! operators (FF's helpful actions) boosted on progress. A state where a landmark that no operator
 //! achieves is still needed is a dead end. The search works on bit vectors; the state store
-//! (`store.rs`) keeps every state reached, packed by mutex groups.
+//! (`store.rs`) keeps every state reached, packed by mutex groups. With derived predicates, every
+//! state built (the initial one, each successor) has its derived atoms recomputed before it is
+//! stored, tested or evaluated (`axioms.rs`); the FF relaxation gets the rules as zero-cost
+//! operators, and landmarks and h² mutexes are off.
 
+use super::axioms::AxiomEval;
 use super::ground::{GroundCond, GroundOp, Grounded};
 use super::heuristic::{Csr, Ff, INF};
 use super::landmarks::{Landmarks, OpTables};
@@ -107,6 +111,12 @@ impl Ops {
             del: Csr::from_rows(g.ops.iter().map(|o| o.del.iter().copied())),
         }
     }
+    /// Whether every positive precondition of `o` holds in `s` (with derived predicates, FF's
+    /// cost-0 facts include derived atoms its zero-cost rules reach, not only the state's).
+    #[inline]
+    fn pre_ok(&self, s: &[u64], o: u32) -> bool {
+        self.pre.row(o as usize).iter().all(|&v| holds(s, v))
+    }
     /// Whether no negative precondition of `o` holds in `s`.
     #[inline]
     fn neg_ok(&self, s: &[u64], o: u32) -> bool {
@@ -164,6 +174,20 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     for &v in &g.init {
         init[(v / 64) as usize] |= 1 << (v % 64);
     }
+    let mut axioms = (!g.axioms.is_empty()).then(|| AxiomEval::new(n, &g.axioms, &g.derived_var));
+    // Whether the goal test must see a state's derived atoms: then it is made when a successor is
+    // popped, after they are computed, rather than when it is generated.
+    let goal_derived = axioms.is_some()
+        && g.goal_pos
+            .iter()
+            .chain(&g.goal_neg)
+            .any(|&v| g.derived_var[v as usize]);
+    if let Some(ax) = &mut axioms {
+        if let Some(stop) = ax.close(&mut init, guard) {
+            report.outcome = stop.into_outcome();
+            return report;
+        }
+    }
     let is_goal = |s: &[u64]| {
         g.goal_pos.iter().all(|&v| holds(s, v)) && !g.goal_neg.iter().any(|&v| holds(s, v))
     };
@@ -185,8 +209,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     // The FF relaxation of a conditional effect is an operator of its own (the action's and the
     // condition's preconditions, the effect's adds); `owner` maps it back to its action.
     let n_ops = g.ops.len() as u32;
-    let (relaxed, owner) = relaxed_ops(g);
-    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), &goal);
+    let (relaxed, owner, zero_from) = relaxed_ops(g);
+    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
     let owner = |o: u32| {
         if o < n_ops {
             o
@@ -202,10 +226,12 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     };
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
     // they take more than MUTEX_BUDGET, search without them.
-    // With conditional effects both are off: the h² fixpoint and the landmark graph read only
-    // unconditional effects, and would be unsound (search without them is not).
+    // With conditional effects or derived predicates both are off: the h² fixpoint and the
+    // landmark graph read only unconditional effects of actions, and would be unsound (search
+    // without them is not).
+    let plain = !g.has_cond && g.axioms.is_empty();
     let mutex_start = Instant::now();
-    let mutexes = (!g.has_cond)
+    let mutexes = plain
         .then(|| {
             Mutexes::compute(
                 n,
@@ -218,7 +244,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             )
         })
         .flatten();
-    let lms = (!g.has_cond)
+    let lms = plain
         .then(|| {
             Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
                 guard.check_now().is_some()
@@ -228,8 +254,9 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let packing = mutexes.as_ref().and_then(|m| Packing::new(n, m, words));
     drop(mutexes);
     let mut store = StateStore::new(words, packing);
-    let mut parent_state = vec![0u64; words];
-    let mut unpacked = NONE;
+    // The last parent unpacked per queue (its entries are contiguous in each queue).
+    let mut parent_state: [Vec<u64>; 4] = std::array::from_fn(|_| vec![0u64; words]);
+    let mut unpacked = [NONE; 4];
     let lw = lms.as_ref().map_or(0, |l| 2 * l.words);
     // Landmark status (reached, future) per stored state.
     let mut status_arena: Vec<u64> = Vec::new();
@@ -270,15 +297,37 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             state.copy_from_slice(&init);
         } else {
             // Entries of one parent are queued together: unpack it once for them.
-            if unpacked != parent {
-                store.state(parent, &mut parent_state);
-                unpacked = parent;
+            // The store holds basic atoms only: the parent's derived ones are recomputed (its
+            // conditional effects may read them).
+            if unpacked[q] != parent {
+                store.state(parent, &mut parent_state[q]);
+                unpacked[q] = parent;
+                if let Some(ax) = &mut axioms {
+                    if let Some(stop) = ax.close(&mut parent_state[q], guard) {
+                        report.outcome = stop.into_outcome();
+                        return report;
+                    }
+                }
             }
-            ops.apply(&parent_state, op, &mut state);
+            ops.apply(&parent_state[q], op, &mut state);
+        }
+        // Duplicates are found on the basic atoms, before the derived ones are computed.
+        if let Some(ax) = &axioms {
+            ax.clear(&mut state);
         }
         let Some(id) = store.insert(&state, parent, op) else {
             continue;
         };
+        if let Some(ax) = &mut axioms {
+            if let Some(stop) = ax.close(&mut state, guard) {
+                report.outcome = stop.into_outcome();
+                return report;
+            }
+        }
+        if goal_derived && is_goal(&state) {
+            report.outcome = Outcome::Solved(extract(task, g, &store, id));
+            return report;
+        }
         let mut hl = 0;
         if let Some(l) = &lms {
             if parent == NONE {
@@ -314,7 +363,11 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         pref_list.clear();
         for &o in &ff.relaxed_plan {
             let o = owner(o);
-            if !preferred[o as usize] && ff.pre_holds(o) && ops.neg_ok(&state, o) {
+            if !preferred[o as usize]
+                && ff.pre_holds(o)
+                && ops.neg_ok(&state, o)
+                && (axioms.is_none() || ops.pre_ok(&state, o))
+            {
                 preferred[o as usize] = true;
                 pref_list.push(o);
             }
@@ -324,14 +377,19 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             ff.applicable
                 .iter()
                 .copied()
-                .filter(|&o| o < n_ops && ops.neg_ok(&state, o)),
+                .filter(|&o| o < n_ops && ops.neg_ok(&state, o))
+                .filter(|&o| axioms.is_none() || ops.pre_ok(&state, o)),
         );
         // Preferred successors first, so they get the earlier queue positions; else by rank.
         applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
         for &o in &applicable {
             report.generated += 1;
             ops.apply(&state, o, &mut succ);
-            if is_goal(&succ) {
+            // A goal on derived atoms is tested when the successor is popped (and closed) instead.
+            if !goal_derived && is_goal(&succ) {
+                if let Some(ax) = &axioms {
+                    ax.clear(&mut succ);
+                }
                 if let Some(sid) = store.insert(&succ, id, o) {
                     report.outcome = Outcome::Solved(extract(task, g, &store, sid));
                     return report;
@@ -373,11 +431,12 @@ fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     Plan { steps }
 }
 
-/// With conditional effects: the operators and one relaxed operator per conditional effect, and
-/// the owner of each of the latter. `None` for a task without conditional effects.
-fn relaxed_ops(g: &Grounded) -> (Option<Vec<GroundOp>>, Vec<u32>) {
-    if !g.has_cond {
-        return (None, Vec::new());
+/// With conditional effects or derived predicates: the operators, one relaxed operator per
+/// conditional effect (with the owner of each), then one zero-cost operator per ground rule, from
+/// the index returned last. `None` for a task without either.
+fn relaxed_ops(g: &Grounded) -> (Option<Vec<GroundOp>>, Vec<u32>, usize) {
+    if !g.has_cond && g.axioms.is_empty() {
+        return (None, Vec::new(), g.ops.len());
     }
     let mut ops = g.ops.clone();
     let mut owner = Vec::new();
@@ -398,5 +457,14 @@ fn relaxed_ops(g: &Grounded) -> (Option<Vec<GroundOp>>, Vec<u32>) {
             owner.push(o as u32);
         }
     }
-    (Some(ops), owner)
+    let zero_from = ops.len();
+    ops.extend(g.axioms.iter().map(|a| GroundOp {
+        binding: u32::MAX,
+        pre: a.pre.clone(),
+        neg: Vec::new(),
+        add: vec![a.head],
+        del: Vec::new(),
+        cond: Vec::new(),
+    }));
+    (Some(ops), owner, zero_from)
 }

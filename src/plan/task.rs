@@ -97,8 +97,16 @@ pub(crate) struct Task {
     pub goal: Vec<GoalLit>,
     /// Ground equality goals that are false (`a == b` with distinct objects, or `a != a`): source indices.
     pub false_goals: Vec<usize>,
-    /// Predicates that appear in some action effect (added or deleted).
+    /// Predicates that appear in some action effect (added or deleted), and derived predicates.
     pub fluent: Vec<bool>,
+    /// The derived predicates' rules (`axioms.rs`): each a lifted rule whose only add is its head;
+    /// its candidates are the head's parameters, then the body's free variables. Empty without
+    /// `:derived`.
+    pub axioms: Vec<LAction>,
+    /// Per rule in `axioms`, its stratum (0 = lowest).
+    pub axiom_layer: Vec<u32>,
+    /// Per predicate, whether it is derived (shorter than `predicates` when the last are not).
+    pub derived: Vec<bool>,
 }
 
 impl Task {
@@ -112,12 +120,9 @@ impl Task {
     }
 
     /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
-    /// normalised (`normalize.rs`). Refuses derived predicates and a formula whose normal form
-    /// explodes, naming the action.
+    /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
+    /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
     pub fn compile_for_search(model: &Model) -> Result<Task, String> {
-        if let Some(why) = crate::plan::beyond::search_refusal(model) {
-            return Err(why);
-        }
         Task::build(model, !model.adl.is_empty())
     }
 
@@ -135,6 +140,9 @@ impl Task {
             goal: Vec::new(),
             false_goals: Vec::new(),
             fluent: Vec::new(),
+            axioms: Vec::new(),
+            axiom_layer: Vec::new(),
+            derived: Vec::new(),
         };
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !t.object_index.contains_key(&o.name) {
@@ -160,6 +168,9 @@ impl Task {
                 t.actions.push(la);
             }
         }
+        if adl && !model.adl.derived.is_empty() {
+            super::axioms::normalise(&mut t, model, &fluent, &init)?;
+        }
         t.fluent = vec![false; t.predicates.len()];
         for a in &t.actions {
             let conds = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
@@ -167,12 +178,21 @@ impl Task {
                 t.fluent[at.pred as usize] = true;
             }
         }
+        for (p, &d) in t.derived.iter().enumerate() {
+            t.fluent[p] |= d;
+        }
         for (i, l) in model.problem.init.iter().enumerate() {
             if l.negated || l.is_equality() {
                 continue;
             }
             let args = t.ground_args(l, &format!("initial state entry {i}"))?;
             let p = t.pred(&l.predicate);
+            if t.is_derived(p) {
+                return Err(format!(
+                    "invalid model: initial state entry {i} '{l}' sets the derived predicate '{}', which only its rules may make true",
+                    l.predicate
+                ));
+            }
             t.init.push((p, args));
         }
         for (i, l) in model.problem.goal.iter().enumerate() {
@@ -230,6 +250,8 @@ impl Task {
             task: self,
             fluent,
             init,
+            fresh: None,
+            fresh_base: 0,
         };
         let pre = Formula::And(x.preconditions.clone());
         // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
@@ -267,6 +289,8 @@ impl Task {
             task: self,
             fluent,
             init,
+            fresh: None,
+            fresh_base: 0,
         };
         let f = Formula::And(model.adl.goal.clone());
         let variants = ctx.dnf(&f, true, &mut Vec::new()).map_err(|e| {
@@ -324,6 +348,11 @@ impl Task {
         self.predicates.push(name.to_string());
         self.pred_index.insert(name.to_string(), i);
         i
+    }
+
+    /// Whether predicate `p` is derived (defined by rules, not changed by actions).
+    pub fn is_derived(&self, p: u32) -> bool {
+        self.derived.get(p as usize).copied().unwrap_or(false)
     }
 
     /// Whether an object of type `ty` fits a parameter typed `types` (empty = untyped = OBJECT).
@@ -484,6 +513,8 @@ fn fluent_and_init(
             });
         }
     }
+    // A derived atom is never static: its rules make it true in states other than the initial one.
+    fluent.extend(model.adl.derived.iter().map(|d| d.name.clone()));
     let mut init = HashSet::new();
     for (i, l) in model.problem.init.iter().enumerate() {
         if l.negated || l.is_equality() {
