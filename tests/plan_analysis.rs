@@ -316,16 +316,25 @@ fn adl_benchmarks_get_the_reachability_analysis_from_both_planners() {
 
 #[test]
 fn derived_predicates_count_as_produced_when_a_rule_body_is_reachable() {
-    // psr-middle: the built-in search refuses derived predicates; the analysis still runs (rules
-    // as relaxed actions), and with Fast Downward's plan it gives the plan's verdict too.
+    // psr-middle: without a plan the analysis finds every goal reachable (rules as relaxed
+    // actions); the built-in planner's plan and Fast Downward's each get the plan's verdict.
     let m = adl_benchmark("psr-middle", "p01.pddl");
-    let r = run_step4(&m, &Planner::Builtin);
-    assert!(matches!(
-        r.outcome,
-        pddl_forge::plan::Outcome::Unsupported(_)
-    ));
-    let a = r.analysis.as_ref().unwrap();
+    let a = pddl_forge::plan::analyze(&m, None);
     assert_eq!(a.verdict, Verdict::RelaxedReachable, "{}", a.verdict_text);
+    assert!(a.unreachable_goals.is_empty() && a.never_produced.is_empty());
+    assert_no_hidden_names(&a);
+    let r = run_step4(&m, &Planner::Builtin);
+    assert!(
+        matches!(r.outcome, pddl_forge::plan::Outcome::Solved(_)),
+        "{:?}",
+        r.outcome
+    );
+    let a = r.analysis.as_ref().unwrap();
+    assert!(
+        matches!(a.verdict, Verdict::Valid | Verdict::UnusedActions),
+        "{}",
+        a.verdict_text
+    );
     assert!(a.unreachable_goals.is_empty() && a.never_produced.is_empty());
     assert_no_hidden_names(a);
     let r = run_step4(&m, &Planner::FastDownward(util::fast_downward()));
