@@ -13,6 +13,7 @@
 
 pub mod analysis;
 pub mod beyond;
+mod estimate;
 pub mod fast_downward;
 mod ground;
 mod guard;
