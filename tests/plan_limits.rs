@@ -1,13 +1,13 @@
 //! The memory bound of the built-in planner and the analysis: an action schema whose ground
-//! instances cannot fit is refused before grounding, by name; static preconditions narrow the
-//! estimate; no benchmark is refused by it.
+//! instances provably cannot fit is refused by name as soon as the grounding reaches it; static
+//! preconditions and relaxed reachability keep what fits; no benchmark is refused by the bound.
 #![allow(clippy::unwrap_used)]
 
 mod util;
 
 use pddl_forge::model::Model;
 use pddl_forge::pddl::{import, Source};
-use pddl_forge::plan::{solve, step4, Limits, Outcome, Planner, Status};
+use pddl_forge::plan::{solve, step4, validate, Limits, Outcome, Planner, Status};
 use std::time::Duration;
 
 /// A `link` action of six parameters over `n` nodes; `(on ?a)` is static, and with `edges` also
@@ -51,9 +51,14 @@ fn an_action_too_large_to_ground_is_refused_by_name() {
         panic!("expected a memory limit, got {:?}", r.outcome)
     };
     assert!(msg.contains("action 'link'"), "{msg}");
-    assert!(msg.contains("4.1e9 ground instances"), "{msg}");
+    // Each of the 40 bindings of ?a (the static `on`) has the 40^5 combinations of the others.
+    assert!(msg.contains("at least 1.0e8 ground instances"), "{msg}");
+    assert!(msg.contains("about 4.1e9 in all"), "{msg}");
     assert!(msg.contains("2048 MiB"), "{msg}");
-    assert_eq!(r.ground_actions, 0, "refused before grounding");
+    assert_eq!(
+        r.ground_actions, 0,
+        "refused before its first instance is stored"
+    );
 
     // Step 4 (planning and analysis on one grounding) stops the same way, and so does the analysis.
     let dir = tempfile::tempdir().unwrap();
@@ -78,6 +83,45 @@ fn without_a_memory_bound_nothing_is_refused() {
     let m = blowup(40, false);
     let r = solve(&m, &Limits::with_timeout(Duration::from_millis(50)));
     assert_eq!(r.outcome.status(), Status::TimeLimit, "{:?}", r.outcome);
+}
+
+/// The model of a benchmark problem, `set` "adl" or "strips".
+fn benchmark(set: &str, domain: &str, problem: &str) -> Model {
+    let root = if set == "adl" {
+        util::benchmarks_adl_dir()
+    } else {
+        util::benchmarks_dir()
+    };
+    let d = root.join(domain).join("domain.pddl");
+    let p = root.join(domain).join(problem);
+    import(
+        &Source::new(d.display().to_string(), util::read(&d)),
+        Some(&Source::new(p.display().to_string(), util::read(&p))),
+    )
+    .unwrap()
+    .model
+}
+
+#[test]
+fn a_grounding_far_below_the_type_product_is_not_refused() {
+    // caldera p03-p05: `smb_copy` has about 9e6 instances by its parameters' types after static
+    // preconditions (several GiB), but its fluent preconditions (what the attacker knows) leave
+    // about 12 800 ground actions in all, which relaxed reachability finds. Once refused by the
+    // up-front estimate; now grounded, solved and valid.
+    for p in ["p03.pddl", "p04.pddl", "p05.pddl"] {
+        let m = benchmark("adl", "caldera-sat18", p);
+        let r = solve(&m, &Limits::standard(Duration::from_secs(120)));
+        let Outcome::Solved(plan) = &r.outcome else {
+            panic!("caldera {p}: {:?}", r.outcome)
+        };
+        assert!(
+            r.ground_actions > 10_000 && r.ground_actions < 20_000,
+            "{p}: {}",
+            r.ground_actions
+        );
+        let v = validate(&m, plan);
+        assert!(v.valid, "caldera {p}: {:?}", v.failure);
+    }
 }
 
 #[test]
@@ -109,33 +153,20 @@ fn no_benchmark_is_refused_by_the_estimate() {
                 let Ok(imp) = import(&ds, Some(&ps)) else {
                     continue;
                 };
-                // A zero time limit: the run stops at its first check, after the estimate.
-                let limits = Limits {
-                    timeout: Some(Duration::ZERO),
-                    ..Limits::standard(Duration::ZERO)
-                };
+                // A short time limit: the grounding reaches its first bindings of most action
+                // schemas (where a schema that cannot fit is refused) and then stops.
+                let limits = Limits::standard(Duration::from_millis(50));
                 let r = solve(&imp.model, &limits);
-                // Known refusals beyond STRIPS: caldera p03-p06 have about 9e6 ground instances of
-                // `smb_copy` even after static preconditions (over 2 GiB); nurikabe p06's estimate
-                // charges every lifted conditional effect to each instance (most drop at grounding
-                // — an estimate to sharpen). Every STRIPS benchmark fits.
-                let set = dir.file_name().to_string_lossy().into_owned();
-                let known = matches!(
-                    (set.as_str(), name.as_str()),
-                    (
-                        "caldera-sat18",
-                        "p03.pddl" | "p04.pddl" | "p05.pddl" | "p06.pddl"
-                    ) | ("nurikabe-sat18", "p06.pddl")
+                // No benchmark is refused (caldera p03-p06 and nurikabe p06 once were, by an
+                // up-front estimate that charged the whole type product and every lifted
+                // conditional effect).
+                assert_ne!(
+                    r.outcome.status(),
+                    Status::MemoryLimit,
+                    "{}/{name}: {}",
+                    dir.path().display(),
+                    r.outcome.message()
                 );
-                if !known {
-                    assert_ne!(
-                        r.outcome.status(),
-                        Status::MemoryLimit,
-                        "{}/{name}: {}",
-                        dir.path().display(),
-                        r.outcome.message()
-                    );
-                }
                 checked += 1;
             }
         }

@@ -1,21 +1,129 @@
 //! The memory estimate of grounding: the bytes one ground action takes, an upper bound on each
-//! action schema's ground instances before grounding, and the refusal of a schema that cannot fit.
+//! action schema's ground instances (for messages), and the refusal of a schema whose instances
+//! provably cannot fit. Nothing is refused before grounding: the grounding refuses a schema when one
+//! reached binding of its constrained parameters already implies more instances than the bound holds
+//! (its free parameters multiply out, see [`refuse_free`]); everything else is held by the estimate
+//! of what was actually grounded and by the process's resident memory (see `Guard`).
 
-use super::task::{Atom, LAction, Task, Term};
-use super::StopReason;
+use super::task::{Atom, LAction, LCond, Task, Term};
+use super::{Guard, StopReason};
 use std::collections::HashMap;
 
 /// Estimated bytes of one ground action over its lifetime, allocator overhead included: its binding
 /// (boxed, in the joiner and the grounding), its four lists of state variables (four small heap
 /// blocks) and their copies in the search's flat tables. Measured: `scripts/peak-rss.sh`.
+/// Conditional effects are not counted here (see [`PerInstance`]).
 pub(crate) fn instance_bytes(a: &LAction) -> usize {
-    let conds: usize = a
-        .cond
-        .iter()
-        .map(|c| 24 + c.pre.len() + c.neg.len() + c.add.len() + c.del.len())
-        .sum();
-    let atoms = a.pre.len() + a.neg.len() + a.add.len() + a.del.len() + conds;
+    let atoms = a.pre.len() + a.neg.len() + a.add.len() + a.del.len();
     64 + 4 * a.candidates.len() + 4 * (24 + 32) + 12 * atoms
+}
+
+/// Estimated bytes of one ground conditional effect: four lists (four small heap blocks) and their
+/// atoms, as for an action.
+fn cond_bytes(c: &LCond) -> f64 {
+    (4 * (24 + 32) + 12 * (c.pre.len() + c.neg.len() + c.add.len() + c.del.len())) as f64
+}
+
+/// The bytes charged for each ground instance of each action schema while grounding: the action
+/// itself, and its conditional effects weighted by the chance that their static conditions hold.
+/// A lifted conditional effect whose condition has a static atom (`(connected ?to c)` of a `forall`
+/// over cells) survives grounding only where that atom is in the initial state; most are dropped,
+/// so charging each of them in full would refuse tasks that fit. The chance is the atom's share of
+/// its possible instances (initial facts over the product of its arguments' object counts): an
+/// expectation, not a bound — the resident memory is the bound.
+pub(crate) struct PerInstance {
+    pub bytes: Vec<usize>,
+}
+
+impl PerInstance {
+    pub(crate) fn new(task: &Task) -> PerInstance {
+        let mut facts = vec![0f64; task.predicates.len()];
+        for (p, _) in &task.init {
+            if !task.fluent.get(*p as usize).is_none_or(|&f| f) {
+                facts[*p as usize] += 1.0;
+            }
+        }
+        let n_obj = task.objects.len().max(1) as f64;
+        let bytes = task
+            .actions
+            .iter()
+            .map(|a| {
+                let share = |x: &Atom| -> f64 {
+                    let mut space = 1f64;
+                    for t in &x.args {
+                        space *= match *t {
+                            Term::Obj(_) => 1.0,
+                            Term::Param(p) => a.candidates[p].len().max(1) as f64,
+                        };
+                    }
+                    // An atom over constants only is either there or not: the grounding decides.
+                    if x.args.iter().all(|t| matches!(t, Term::Obj(_))) {
+                        space = n_obj.min(space.max(1.0));
+                    }
+                    (facts[x.pred as usize] / space).min(1.0)
+                };
+                let conds: f64 = a
+                    .cond
+                    .iter()
+                    .map(|c| {
+                        let p: f64 = c
+                            .pre
+                            .iter()
+                            .filter(|x| !task.fluent[x.pred as usize])
+                            .map(share)
+                            .fold(1.0, f64::min);
+                        p * cond_bytes(c)
+                    })
+                    .sum();
+                instance_bytes(a) + conds.ceil() as usize
+            })
+            .collect();
+        PerInstance { bytes }
+    }
+}
+
+/// A memory limit when the binding the grounding just reached for action `a` implies more ground
+/// instances than the bound holds, given the `stored` bytes so far. Its `free` parameters (those no
+/// positive precondition binds) take every object of their types, except those an equality or a
+/// negative precondition may exclude, so each binding of the others has at least the product of
+/// their object counts as instances: a lower bound, so only what cannot fit is refused.
+pub(crate) fn refuse_free(
+    task: &Task,
+    a: &LAction,
+    free: &[usize],
+    stored: usize,
+    guard: &Guard,
+) -> Option<StopReason> {
+    let limit = guard.memory_limit()?;
+    let constrained = |p: usize| {
+        let mentions = |x: &Atom| x.args.contains(&Term::Param(p));
+        a.neg.iter().any(mentions)
+            || a.eq
+                .iter()
+                .any(|e| e.a == Term::Param(p) || e.b == Term::Param(p))
+    };
+    let at_least: f64 = free
+        .iter()
+        .filter(|&&p| !constrained(p))
+        .map(|&p| a.candidates[p].len() as f64)
+        .product();
+    let each = instance_bytes(a);
+    if at_least * each as f64 + stored as f64 <= limit as f64 {
+        return None;
+    }
+    let ai = task.actions.iter().position(|x| std::ptr::eq(x, a));
+    let upper = ai.map(|i| estimate(task)[i]).unwrap_or(at_least);
+    let counts: Vec<String> = a.candidates.iter().map(|c| c.len().to_string()).collect();
+    Some(StopReason::MemoryLimit(format!(
+        "action '{}' has at least {at_least:.1e} ground instances (about {upper:.1e} in all: {} \
+         parameters over {} objects, after static preconditions), at least {} at {each} bytes \
+         each: more than the memory limit of {}; give its parameters narrower types or fewer objects",
+        a.name,
+        a.candidates.len(),
+        counts.join(" x "),
+        super::guard::human((at_least * each as f64).min(usize::MAX as f64) as usize),
+        super::guard::human(limit),
+    )))
 }
 
 /// An upper bound on the ground instances of each action schema, before grounding: the product of
@@ -101,26 +209,4 @@ pub(crate) fn estimate(task: &Task) -> Vec<f64> {
             bound
         })
         .collect()
-}
-
-/// A memory limit naming the first action schema whose estimated instances alone exceed `limit`.
-pub(crate) fn refuse_oversized(task: &Task, limit: usize) -> Option<StopReason> {
-    let bounds = estimate(task);
-    let (a, n) = task
-        .actions
-        .iter()
-        .zip(bounds)
-        .find(|(a, n)| n * instance_bytes(a) as f64 > limit as f64)?;
-    let counts: Vec<String> = a.candidates.iter().map(|c| c.len().to_string()).collect();
-    Some(StopReason::MemoryLimit(format!(
-        "action '{}' would have about {n:.1e} ground instances ({} parameters over {} objects, after \
-         static preconditions), about {} at {} bytes each: more than the memory limit of {}; \
-         give its parameters narrower types or fewer objects",
-        a.name,
-        a.candidates.len(),
-        counts.join(" x "),
-        super::guard::human((n * instance_bytes(a) as f64).min(usize::MAX as f64) as usize),
-        instance_bytes(a),
-        super::guard::human(limit),
-    )))
 }

@@ -3,7 +3,7 @@
 //! (with per-argument indices), so only relaxed-reachable ground actions are ever built. Static facts
 //! (predicates no action changes) are checked at grounding and folded away; equality is resolved here.
 
-use super::estimate::{instance_bytes, refuse_oversized};
+use super::estimate::{refuse_free, PerInstance};
 use super::task::{bind, Atom, LAction, Task, Term};
 use super::{Guard, StopReason};
 use std::collections::{HashMap, HashSet};
@@ -63,6 +63,8 @@ struct Joiner<'a> {
     pending: HashSet<Box<[u32]>>,
     bindings: Vec<(u32, Box<[u32]>)>,
     allowed: Vec<Vec<Vec<bool>>>,
+    /// Estimated bytes of one ground instance per action schema.
+    per_instance: PerInstance,
     bytes: usize,
     stop: Option<StopReason>,
 }
@@ -226,6 +228,12 @@ impl<'a> Joiner<'a> {
             self.emit(a, ai, binding, guard);
             return;
         }
+        if k == 0 {
+            if let Some(m) = refuse_free(self.task, a, free, self.bytes, guard) {
+                self.stop = Some(m);
+                return;
+            }
+        }
         let p = free[k];
         for &o in &a.candidates[p] {
             binding[p] = o;
@@ -273,7 +281,7 @@ impl<'a> Joiner<'a> {
                 }
             }
         }
-        self.bytes += instance_bytes(a);
+        self.bytes += self.per_instance.bytes[ai];
         self.bindings.push((ai as u32, binding.into()));
     }
 }
@@ -287,14 +295,10 @@ fn mark(atom: &Atom, bound: &mut [bool]) {
 }
 
 /// Computes the relaxed-reachable facts and ground actions, then the search task over fluent facts.
-/// Refuses before grounding when an action schema's instances cannot fit the memory bound (see
-/// [`estimate`]); afterwards the grounding's size stays charged to the guard.
+/// Refuses an action schema as soon as a reached binding implies more instances than the memory bound
+/// holds (see [`refuse_free`]); the grounding's estimated size is charged to the guard as it grows,
+/// and stays charged afterwards.
 pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopReason> {
-    if let Some(limit) = guard.memory_limit() {
-        if let Some(stop) = refuse_oversized(task, limit) {
-            return Err(stop);
-        }
-    }
     let n_obj = task.objects.len();
     let allowed_bytes = task
         .actions
@@ -330,6 +334,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         pending: HashSet::new(),
         bindings: Vec::new(),
         allowed,
+        per_instance: PerInstance::new(task),
         bytes: 0,
         stop: None,
     };
