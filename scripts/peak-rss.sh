@@ -3,10 +3,10 @@
 # blow-up tasks, and fails when one exceeds the 2 GiB bound plus slack (not a timed test: it checks
 # memory, whatever the time).
 #   scripts/peak-rss.sh [BINARY]     (default target/release/pddl-forge; build it first)
-# Tasks: `six` (one action, 6 parameters over 40 objects: 4.1e9 instances, refused before grounding)
-# `five` (5 parameters over 25 objects: 9.8e6 instances, about 3.2 GB, refused too) and `four` (5 over
-# 20: 3.2e6 instances, under the estimate, so it is grounded and
-# the bound on the resident memory is what holds it).
+# Tasks: `six` (one action, 6 parameters over 40 objects, none bound by a precondition: 4.1e9
+# instances, refused at its first binding, before any is stored), `five` (5 parameters over 25
+# objects: 9.8e6 instances, about 3.2 GB, refused too) and `four` (5 over 20: 3.2e6 instances, about
+# 1 GB, so it is grounded and the bound on the resident memory is what holds it).
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 bin="${1:-$here/target/release/pddl-forge}"
