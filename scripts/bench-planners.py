@@ -34,7 +34,8 @@ DEFAULT_DOMAINS = ["gripper", "logistics", "blocks-typed", "blocksworld", "depot
 
 
 def run(cmd, timeout, cwd):
-    """Runs cmd, returns (exit code or None on timeout, wall seconds, peak RSS in MiB, stdout)."""
+    """Runs cmd, returns (exit code or None on timeout, wall seconds, peak RSS in MiB, stdout); the CPU
+    seconds (user + system) of the last run are in run.cpu (robust to a loaded machine)."""
     start = time.perf_counter()
     with tempfile.TemporaryFile() as out:
         p = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -52,6 +53,7 @@ def run(cmd, timeout, cwd):
             time.sleep(0.002)
         p.returncode = code if code is not None else -9
         wall = time.perf_counter() - start
+        run.cpu = usage.ru_utime + usage.ru_stime
         out.seek(0)
         return code, wall, usage.ru_maxrss / 1024.0, out.read().decode("utf-8", "replace")
 
@@ -79,6 +81,8 @@ def main():
     extra = "".join(f" {n[:10]:>10} {'time s':>8} {'MiB':>6}  " for n, _ in also)
     print(f"{'problem':<26} {'builtin':>10} {'time s':>8} {'MiB':>6}  {extra} {'FD':>10} {'time s':>8} {'MiB':>6}  {'ratio':>6}")
 
+    cpu = {}
+
     def builtin(binary, d, prob):
         with tempfile.TemporaryDirectory() as tmp:
             code, w, m, out = run([str(binary), "plan", str(d / "domain.pddl"), str(prob), "--timeout",
@@ -87,6 +91,7 @@ def main():
                 status = json.loads(out)["status"]
             except Exception:
                 status = "timeout" if code is None else f"exit{code}"
+        cpu[binary] = run.cpu
         return status, w, m
 
     for dom in domains.split(","):
@@ -98,15 +103,20 @@ def main():
                 continue
             name = f"{dom}/{prob.stem}"
             bstatus, bw, bm = builtin(exe, d, prob)
-            others = {n: builtin(b, d, prob) for n, b in also}
+            bcpu = cpu[exe]
+            others = {}
+            for n, b in also:
+                others[n] = builtin(b, d, prob)
+                others[n] += (cpu[b],)
             if fd is None:
                 row = dict(problem=name, builtin=bstatus, builtin_s=bw, builtin_mib=bm, fd="none",
                            fd_s=float("nan"), fd_mib=float("nan"), ratio=float("nan"))
-                for n, (st, w, m) in others.items():
-                    row.update({n: st, n + "_s": w, n + "_mib": m})
+                row["builtin_cpu"] = bcpu
+                for n, (st, w, m, c) in others.items():
+                    row.update({n: st, n + "_s": w, n + "_mib": m, n + "_cpu": c})
                 rows.append(row)
-                cols = "".join(f" {st:>10} {w:8.3f} {m:6.1f}  " for st, w, m in others.values())
-                print(f"{name:<26} {bstatus:>10} {bw:8.3f} {bm:6.1f}  {cols}", flush=True)
+                cols = "".join(f" {st:>10} {w:8.3f} {m:6.1f}  cpu {c:7.3f}" for st, w, m, c in others.values())
+                print(f"{name:<26} {bstatus:>10} {bw:8.3f} {bm:6.1f}  cpu {bcpu:7.3f}{cols}", flush=True)
                 continue
             with tempfile.TemporaryDirectory() as tmp:
                 code, fw, fm, _ = run([sys.executable, fd, "--overall-time-limit", f"{int(args.timeout)}s",
@@ -117,10 +127,11 @@ def main():
             ratio = bw / fw if fw > 0 else float("nan")
             row = dict(problem=name, builtin=bstatus, builtin_s=bw, builtin_mib=bm,
                        fd=fstatus, fd_s=fw, fd_mib=fm, ratio=ratio)
-            for n, (st, w, m) in others.items():
-                row.update({n: st, n + "_s": w, n + "_mib": m})
+            row["builtin_cpu"] = bcpu
+            for n, (st, w, m, c) in others.items():
+                row.update({n: st, n + "_s": w, n + "_mib": m, n + "_cpu": c})
             rows.append(row)
-            cols = "".join(f" {st:>10} {w:8.3f} {m:6.1f}  " for st, w, m in others.values())
+            cols = "".join(f" {st:>10} {w:8.3f} {m:6.1f}  " for st, w, m, c in others.values())
             print(f"{name:<26} {bstatus:>10} {bw:8.3f} {bm:6.1f}  {cols} {fstatus:>10} {fw:8.3f} {fm:6.1f}  {ratio:6.2f}",
                   flush=True)
     both = [r for r in rows if r["builtin"] == "solved" and r["fd"] == "solved"]
@@ -136,9 +147,11 @@ def main():
             print(f"  median wall time on problems both solved: current {statistics.median(r['builtin_s'] for r in pair):.3f} s, "
                   f"{n} {statistics.median(r[n + '_s'] for r in pair):.3f} s; median per-problem ratio current/{n} "
                   f"{statistics.median(r['builtin_s'] / r[n + '_s'] for r in pair):.2f}")
-            slower = [f"{r['problem']} ({r['builtin_s']:.2f} vs {r[n + '_s']:.2f} s)" for r in pair
-                      if r["builtin_s"] > 1.2 * r[n + "_s"] and r["builtin_s"] > 0.05]
-            print("  current more than 1.2x slower: " + (", ".join(slower) or "none"))
+            print(f"  median per-problem CPU-time ratio current/{n} "
+                  f"{statistics.median(r['builtin_cpu'] / max(r[n + '_cpu'], 1e-3) for r in pair):.2f}")
+            slower = [f"{r['problem']} ({r['builtin_cpu']:.2f} vs {r[n + '_cpu']:.2f} s CPU)" for r in pair
+                      if r["builtin_cpu"] > 1.2 * r[n + "_cpu"] and r["builtin_cpu"] > 0.05]
+            print("  current more than 1.2x slower in CPU time: " + (", ".join(slower) or "none"))
         print(f"  solved by {n} only: " + (", ".join(lost) or "none"))
         print(f"  solved by the current build only: " + (", ".join(won) or "none"))
     if fd is None:
