@@ -7,7 +7,7 @@
 
 use super::ground::{GroundCond, GroundOp, Grounded};
 use super::heuristic::{Csr, Ff, INF};
-use super::landmarks::{Landmarks, OpTables, RelaxedTables};
+use super::landmarks::{Landmarks, OpTables};
 use super::mutex::Mutexes;
 use super::packing::Packing;
 use super::store::StateStore;
@@ -202,8 +202,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     };
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
     // they take more than MUTEX_BUDGET, search without them.
-    // With conditional effects the mutexes are off: the h² fixpoint reads only unconditional
-    // effects, and would be unsound (search without them is not).
+    // With conditional effects both are off: the h² fixpoint and the landmark graph read only
+    // unconditional effects, and would be unsound (search without them is not).
     let mutex_start = Instant::now();
     let mutexes = (!g.has_cond)
         .then(|| {
@@ -218,16 +218,13 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             )
         })
         .flatten();
-    // With conditional effects the landmarks come from the relaxed operators (sound, see
-    // `RelaxedTables`); without mutexes they have no reasonable orderings.
-    let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
-    let lm_tables = relaxed_tables
-        .as_ref()
-        .map_or(tables, RelaxedTables::tables);
-    let lms = Landmarks::compute(n, &lm_tables, mutexes.as_ref(), &g.init, &goal, || {
-        guard.check_now().is_some()
-    });
-    drop(relaxed_tables);
+    let lms = (!g.has_cond)
+        .then(|| {
+            Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
+                guard.check_now().is_some()
+            })
+        })
+        .flatten();
     let packing = mutexes.as_ref().and_then(|m| Packing::new(n, m, words));
     drop(mutexes);
     let mut store = StateStore::new(words, packing);
