@@ -44,9 +44,11 @@ impl PerInstance {
             }
         }
         let n_obj = task.objects.len().max(1) as f64;
+        // Indexed as the grounding's rules: the actions, then the derived predicates' rules.
         let bytes = task
             .actions
             .iter()
+            .chain(&task.axioms)
             .map(|a| {
                 let share = |x: &Atom| -> f64 {
                     let mut space = 1f64;
