@@ -66,7 +66,10 @@ fn step_4_plans_beyond_strips_with_the_builtin_planner() {
         a.verdict,
         a.verdict_text
     );
-    assert!(a.reachable_ground_actions > 0, "the analysis grounded the task");
+    assert!(
+        a.reachable_ground_actions > 0,
+        "the analysis grounded the task"
+    );
     // Action costs alone are not refused: the search ignores them (as lama-first's first iteration).
     let costs = read_model(
         r#"{"domain": "d", "types": [], "predicates": ["p()"],

@@ -354,7 +354,7 @@ fn run_files_state_the_plans_cost_also_from_an_older_journal() {
 
 #[test]
 fn step_4_with_fast_downward_compares_its_cost_line_with_ours() {
-    use pddl_forge::plan::{fast_downward, step4, Limits, Outcome, Planner};
+    use pddl_forge::plan::{step4, Limits, Outcome, Planner};
     for (set, kind) in [
         ("elevators", CostKind::General),
         ("sokoban", CostKind::General),
@@ -374,8 +374,9 @@ fn step_4_with_fast_downward_compares_its_cost_line_with_ours() {
             o => panic!("{set}: expected solved, got {o:?}\n{}", r.log),
         };
         // Fast Downward's cost line, read from the plan file, is our cost of its plan.
-        let stated = fast_downward::stated_cost(&r.log)
-            .unwrap_or_else(|| panic!("{set}: no cost line in the log:\n{}", r.log));
+        let stated = r
+            .stated_cost
+            .unwrap_or_else(|| panic!("{set}: no cost line in the plan file:\n{}", r.log));
         let ours = plan_cost(&m, &plan).unwrap();
         assert_eq!(
             (stated.value, stated.kind),

@@ -197,3 +197,46 @@ fn step_4_rejects_a_plan_file_whose_cost_line_lies() {
         o => panic!("a lying cost line must not count as solved: {o:?}"),
     }
 }
+
+#[test]
+fn plan_on_the_command_line_rejects_a_lying_cost_line_too() {
+    use pddl_forge::pddl::{import, Source};
+    use pddl_forge::plan::{plan_cost, plan_text, solve, PlanCost};
+    let (d, p) = (
+        util::bench("elevators/domain.pddl"),
+        util::bench("elevators/p01.pddl"),
+    );
+    let src = |f: &std::path::Path| Source::new(f.display().to_string(), util::read(f));
+    let m = import(&src(&d), Some(&src(&p))).unwrap().model;
+    let plan = match solve(&m, &limits()).outcome {
+        Outcome::Solved(p) => p,
+        o => panic!("{o:?}"),
+    };
+    let cost = plan_cost(&m, &plan).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let run = |c: PlanCost| {
+        let driver = forged_driver(dir.path(), &plan_text(&plan.steps, c));
+        std::process::Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args(["plan", "--planner", "fast-downward"])
+            .arg(&d)
+            .arg(&p)
+            .env("FAST_DOWNWARD", &driver)
+            .output()
+            .unwrap()
+    };
+    let honest = run(cost);
+    assert_eq!(honest.status.code(), Some(0), "{honest:?}");
+    assert!(String::from_utf8_lossy(&honest.stdout).contains(&format!("; cost = {cost}")));
+    let lying = run(PlanCost {
+        value: cost.value + 5,
+        ..cost
+    });
+    let stderr = String::from_utf8_lossy(&lying.stderr);
+    assert_eq!(lying.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(&format!("states cost {}", cost.value + 5))
+            && stderr.contains("does not count as solved"),
+        "{stderr}"
+    );
+    assert!(lying.stdout.is_empty(), "no plan is printed as solved");
+}

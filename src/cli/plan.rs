@@ -110,7 +110,14 @@ pub fn run(
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let report = solve(&task, planner, &limits(timeout))?;
+    let mut report = solve(&task, planner, &limits(timeout))?;
+    // A plan counts as solved only when it solves the model and, when the planner's plan file
+    // states a cost (Fast Downward), has that cost: as step 4 asks.
+    if let Outcome::Solved(p) = &report.outcome {
+        if let Err(e) = plan::validate(&task.model, p).accept(&report.planner, report.stated_cost) {
+            report.outcome = Outcome::Error(e);
+        }
+    }
     match format {
         Format::Json => {
             let mut v = serde_json::to_value(&report)?;

@@ -4,8 +4,8 @@
 //! to outcomes, reads the plan from `sas_plan`, and finds the action schemas its translator drops as
 //! unreachable (absent from the operators of `output.sas`).
 //!
-//! The cost line of the plan file (`; cost = 7 (general cost)`) is kept: a solved report's log ends
-//! with it as [`COST_LINE`] says, and [`stated_cost`] reads it back, so that step 4 compares it with
+//! The cost line of the plan file (`; cost = 7 (general cost)`) is kept in the report's
+//! `stated_cost` (and, for a human, at the end of its log), so that step 4 and `plan` compare it with
 //! the plan's cost on the model (a different number is an error there).
 
 use super::{parse_plan_file, subprocess, Limits, Outcome, PlanReport, StatedCost, StopReason};
@@ -115,6 +115,7 @@ pub fn run_alias(
     if let Some(stated) = cost_line {
         report.log.push('\n');
         report.log.push_str(&cost_line_text(stated));
+        report.stated_cost = stated;
     }
     report.seconds = started.elapsed().as_secs_f64();
     report
@@ -136,17 +137,6 @@ fn cost_line_text(stated: Option<StatedCost>) -> String {
             format!("{COST_LINE}line {}: ; cost = {}{kind}", s.line, s.value)
         }
     }
-}
-
-/// The cost Fast Downward's plan file states, read from the last [`COST_LINE`] of a report's log;
-/// `None` when the log has none or the file stated no cost.
-pub fn stated_cost(log: &str) -> Option<StatedCost> {
-    let line = log.lines().rev().find_map(|l| l.strip_prefix(COST_LINE))?;
-    let (number, comment) = line.strip_prefix("line ")?.split_once(": ")?;
-    let line: usize = number.parse().ok()?;
-    let mut s = parse_plan_file(comment).ok()?.stated_cost?;
-    s.line = line;
-    Some(s)
 }
 
 /// The limit outcome of an exit code that reports one (20 to 24): 20 and 22 are memory; 21, 23 and
@@ -514,26 +504,18 @@ mod tests {
     }
 
     #[test]
-    fn the_cost_line_survives_the_log() {
+    fn the_cost_line_is_stated_in_the_log() {
         use crate::plan::CostKind;
         let stated = StatedCost {
             value: 42,
             kind: Some(CostKind::General),
             line: 9,
         };
-        let log = format!(
-            "Plan cost: 42\n{}\nsomething after",
-            cost_line_text(Some(stated))
+        assert_eq!(
+            cost_line_text(Some(stated)),
+            format!("{COST_LINE}line 9: ; cost = 42 (general cost)")
         );
-        assert_eq!(stated_cost(&log), Some(stated));
-        let unit = StatedCost {
-            value: 3,
-            kind: Some(CostKind::Unit),
-            line: 4,
-        };
-        assert_eq!(stated_cost(&cost_line_text(Some(unit))), Some(unit));
-        assert_eq!(stated_cost(&cost_line_text(None)), None);
-        assert_eq!(stated_cost("Plan cost: 42"), None);
+        assert_eq!(cost_line_text(None), format!("{COST_LINE}states no cost"));
     }
 
     #[test]

@@ -262,6 +262,9 @@ pub struct PlanReport {
     /// The planner's output (Fast Downward), last part only.
     #[serde(skip_serializing_if = "String::is_empty")]
     pub log: String,
+    /// The cost line of the planner's plan file (Fast Downward's `sas_plan`), when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stated_cost: Option<StatedCost>,
 }
 
 impl PlanReport {
@@ -275,6 +278,7 @@ impl PlanReport {
             facts: 0,
             ground_actions: 0,
             log: String::new(),
+            stated_cost: None,
         }
     }
 }

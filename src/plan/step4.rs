@@ -6,7 +6,9 @@ use super::analysis_adl;
 use super::ground::{self, Grounded};
 use super::task::Task;
 use super::validate::{validate_guarded, Validation};
-use super::{fast_downward, search, Guard, Limits, Outcome, Plan, PlanReport, Status, StopReason};
+use super::{
+    fast_downward, search, Guard, Limits, Outcome, Plan, PlanReport, StatedCost, Status, StopReason,
+};
 use crate::model::Model;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -52,6 +54,9 @@ pub struct Step4Report {
     /// The planner's output (Fast Downward), last part only.
     #[serde(skip_serializing_if = "String::is_empty")]
     pub log: String,
+    /// The cost line of the planner's plan file (Fast Downward's `sas_plan`), when it has one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stated_cost: Option<StatedCost>,
     /// The analysis; `None` when a limit or the cancel flag stopped it (then `analysis_stopped`).
     pub analysis: Option<Analysis>,
     /// Why there is no analysis: `TimeLimit`, `MemoryLimit` or `Cancelled`.
@@ -74,6 +79,7 @@ impl Step4Report {
             facts: r.facts,
             ground_actions: r.ground_actions,
             log: r.log,
+            stated_cost: r.stated_cost,
             analysis: None,
             analysis_stopped: None,
             analysis_stop_message: String::new(),
@@ -91,6 +97,7 @@ impl Step4Report {
             facts: self.facts,
             ground_actions: self.ground_actions,
             log: self.log.clone(),
+            stated_cost: self.stated_cost,
         }
     }
 
@@ -113,35 +120,14 @@ impl Step4Report {
         let Some(plan) = self.outcome.plan().cloned() else {
             return Ok(None);
         };
-        let fd = self.planner == "fast-downward";
         match validate_guarded(model, &plan, guard) {
-            Ok(mut v) => {
-                if fd {
-                    v.check_stated_cost(fast_downward::stated_cost(&self.log));
+            Ok(mut v) => match v.accept(&self.planner, self.stated_cost) {
+                Ok(()) => Ok(Some((plan, v))),
+                Err(e) => {
+                    self.outcome = Outcome::Error(e);
+                    Ok(None)
                 }
-                if v.valid {
-                    return Ok(Some((plan, v)));
-                }
-                let who = if fd {
-                    "Fast Downward"
-                } else {
-                    "the built-in planner"
-                };
-                self.outcome = Outcome::Error(match (v.cost_mismatch, v.stated_cost, v.cost) {
-                    (true, Some(s), Some(c)) => format!(
-                        "Fast Downward's plan file states cost {} (sas_plan line {}) but the plan \
-                         costs {c} on the model, so it does not count as solved: {}",
-                        s.value,
-                        s.line,
-                        v.summary()
-                    ),
-                    _ => format!(
-                        "{who} returned a plan that does not solve the task: {}",
-                        v.summary()
-                    ),
-                });
-                Ok(None)
-            }
+            },
             Err(stop) => {
                 self.outcome = match stop.clone().into_outcome() {
                     Outcome::TimeLimit(m) => {

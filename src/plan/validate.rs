@@ -116,6 +116,35 @@ impl Validation {
             }
         }
     }
+
+    /// Whether a planner's plan counts as solved: valid on the model and, when its plan file
+    /// states a cost, of that cost ([`Validation::check_stated_cost`]). Otherwise the error that
+    /// replaces "solved", naming `planner` (`built-in` or `fast-downward`). What step 4 and `plan`
+    /// both ask of a plan.
+    pub fn accept(&mut self, planner: &str, stated: Option<StatedCost>) -> Result<(), String> {
+        self.check_stated_cost(stated);
+        if self.valid {
+            return Ok(());
+        }
+        let who = if planner == "fast-downward" {
+            "Fast Downward"
+        } else {
+            "the built-in planner"
+        };
+        Err(match (self.cost_mismatch, self.stated_cost, self.cost) {
+            (true, Some(s), Some(c)) => format!(
+                "{who}'s plan file states cost {} (sas_plan line {}) but the plan costs {c} on \
+                 the model, so it does not count as solved: {}",
+                s.value,
+                s.line,
+                self.summary()
+            ),
+            _ => format!(
+                "{who} returned a plan that does not solve the task: {}",
+                self.summary()
+            ),
+        })
+    }
 }
 
 /// Why a plan's cost cannot be computed.
