@@ -612,3 +612,51 @@ fn a_disjunctive_precondition_is_unreachable_only_when_every_variant_is() {
     );
     assert_eq!(a.verdict, Verdict::RelaxedReachable);
 }
+
+#[test]
+fn unreachable_schemas_beyond_strips_agree_with_the_translator() {
+    // Fast Downward's translator drops the action schemas it finds unreachable (with quantifiers,
+    // conditional effects and axioms); the analysis of the normalised task must name the same ones.
+    let fd = util::fast_downward();
+    for set in [
+        "briefcaseworld",
+        "miconic-simpleadl",
+        "fridge",
+        "nurikabe-sat18",
+        "caldera-sat18",
+        "spider-sat18",
+        "data-network-sat18",
+        "psr-middle",
+    ] {
+        let m = adl_benchmark(set, "p01.pddl");
+        let a = analyze(&m, None);
+        let ours: Vec<String> = a
+            .unreachable_actions
+            .iter()
+            .map(|u| u.action.to_lowercase())
+            .collect();
+        // The compiled model, which the translator reads for every set (it rejects the original
+        // fridge domain's typed list).
+        let tmp = tempfile::tempdir().unwrap();
+        let (d, p) = (
+            tmp.path().join("domain.pddl"),
+            tmp.path().join("problem.pddl"),
+        );
+        std::fs::write(&d, pddl_forge::pddl::compile_domain(&m)).unwrap();
+        std::fs::write(&p, pddl_forge::pddl::compile_problem(&m)).unwrap();
+        let t = pddl_forge::plan::fast_downward::unreachable_actions(
+            &fd,
+            &d,
+            &p,
+            &Limits::with_timeout(Duration::from_secs(120)),
+        )
+        .unwrap_or_else(|e| panic!("{set}: {e}"));
+        assert_eq!(ours, t.unreachable, "{set}");
+        assert_ne!(
+            a.verdict,
+            Verdict::InvalidModel,
+            "{set}: {}",
+            a.verdict_text
+        );
+    }
+}
