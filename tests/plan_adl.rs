@@ -425,3 +425,45 @@ fn builtin_planner_reaches_a_derived_goal() {
     let names: Vec<&str> = plan.steps.iter().map(|s| s.action.as_str()).collect();
     assert_eq!(names, ["pack", "pack", "move"], "{plan:?}");
 }
+
+#[test]
+fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_first() {
+    use pddl_forge::plan::solve;
+    // A goal formula over a predicate no action adds: unreachable, said of the goal formula (the
+    // search's hidden goal action and its fact are never named).
+    let m = read_model(
+        r#"{"domain": "d", "types": [], "predicates": ["p()", "q()"],
+  "actions": [{"signature": "a", "preconditions": [], "effects": ["p()"]}],
+  "problem": {"name": "x", "objects": [], "init": [], "goal": ["or(q(), and(p(), q()))"]}}"#,
+    )
+    .model
+    .unwrap();
+    assert!(!m.adl.goal.is_empty());
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let msg = r.outcome.message();
+    assert!(
+        matches!(r.outcome, Outcome::Unsolvable(_))
+            && msg.contains("goal formula is not reachable"),
+        "{:?}",
+        r.outcome
+    );
+    assert!(!msg.contains("__"), "{msg}");
+
+    // A precondition quantifying over 5 variables of 40 objects: refused before it is expanded.
+    let objects: Vec<String> = (0..40).map(|i| format!("\"o{i}: T\"")).collect();
+    let json = format!(
+        r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "done()"],
+  "actions": [{{"signature": "finish", "preconditions":
+    ["exists(a: T, b: T, c: T, d: T, e: T): and(p(a), p(b), p(c), p(d), p(e))"], "effects": ["done()"]}}],
+  "problem": {{"name": "q", "objects": [{}], "init": ["p(o1)"], "goal": ["done()"]}}}}"#,
+        objects.join(", ")
+    );
+    let m = read_model(&json).model.unwrap();
+    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
+    assert!(
+        matches!(r.outcome, Outcome::Unsupported(_)),
+        "refused, not expanded and searched: {:?}",
+        r.outcome
+    );
+    assert!(r.outcome.message().contains("'finish'"), "{:?}", r.outcome);
+}

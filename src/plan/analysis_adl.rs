@@ -92,7 +92,7 @@ pub(crate) fn public_message(model: &Model, msg: &str) -> String {
         );
     }
     s.replace(
-        "goal __goal() is not reachable even when delete effects are ignored",
+        "goal formula is not reachable even when delete effects are ignored",
         "the goal is not reachable even when delete effects are ignored",
     )
     .replace("'__goal'", "the goal")

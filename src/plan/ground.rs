@@ -505,7 +505,12 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
     g.init.dedup();
     let mut unreachable = Vec::new();
     for gl in &task.goal {
-        let text = task.atom_text(gl.pred, &gl.args);
+        // The hidden goal action's fact stands for the goal formula: never shown by its name.
+        let text = if task.predicates[gl.pred as usize] == super::normalize::GOAL_ACTION {
+            "formula".to_string()
+        } else {
+            task.atom_text(gl.pred, &gl.args)
+        };
         let present = j.fact_ids.get(&key(gl.pred, &gl.args)).copied();
         let fluent = task.fluent[gl.pred as usize];
         match (gl.negated, present, fluent) {

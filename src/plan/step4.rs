@@ -243,12 +243,7 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
     // search's own grounding when that is the analysis's task, else over a grounding of its own.
     let beyond = super::beyond::refusal(model).is_some();
     let compiled = if beyond {
-        match super::expansion::refusal(model) {
-            Some(why) => Err(format!(
-                "the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model"
-            )),
-            None => Task::compile_for_search(model),
-        }
+        Task::compile_for_search(model)
     } else {
         Task::compile(model)
     };

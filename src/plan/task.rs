@@ -122,7 +122,14 @@ impl Task {
     /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
     /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
     /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
+    /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
+    /// is built, whichever front end asks.
     pub fn compile_for_search(model: &Model) -> Result<Task, String> {
+        if let Some(why) = super::expansion::refusal(model) {
+            return Err(format!(
+                "the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model"
+            ));
+        }
         Task::build(model, !model.adl.is_empty())
     }
 
