@@ -70,8 +70,8 @@ fn print_human(report: &Step4Report) {
     match report.outcome.plan() {
         Some(p) => {
             out!(
-                "plan ({} steps, {}, {:.3} s):",
-                p.steps.len(),
+                "plan ({}, {}, {:.3} s):",
+                pddl_forge::plan::steps(p.steps.len()),
                 report.planner,
                 report.planner_seconds
             );

@@ -141,10 +141,10 @@ pub fn run(
                     out!("; cost = {c}");
                 }
                 err!(
-                    "{}: solved in {:.3} s ({} steps, {} states expanded)",
+                    "{}: solved in {:.3} s ({}, {} states expanded)",
                     report.planner,
                     report.seconds,
-                    p.steps.len(),
+                    plan::steps(p.steps.len()),
                     report.expanded
                 );
             }

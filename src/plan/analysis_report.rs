@@ -17,7 +17,7 @@ pub enum Verdict {
     InvalidPlan,
     /// Some goal literal is unreachable even in the relaxation.
     GoalUnreachable,
-    /// No plan was given; every goal literal is reachable in the relaxation (not a proof of solvability).
+    /// No plan was given; every goal (literal or formula) is reachable in the relaxation (not a proof of solvability).
     RelaxedReachable,
     /// The model has names that cannot be resolved; nothing could be analysed.
     InvalidModel,
@@ -31,7 +31,7 @@ impl Verdict {
             Verdict::InvalidPlan => "the given plan does not solve the problem",
             Verdict::GoalUnreachable => "the goal is unreachable",
             Verdict::RelaxedReachable => {
-                "every goal literal is reachable when delete effects are ignored (no plan given)"
+                "every goal is reachable when delete effects are ignored (no plan given)"
             }
             Verdict::InvalidModel => "the model cannot be analysed",
         }

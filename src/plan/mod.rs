@@ -59,6 +59,15 @@ use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
+/// A plan's length in words: `1 step`, `9 steps`.
+pub fn steps(n: usize) -> String {
+    if n == 1 {
+        "1 step".into()
+    } else {
+        format!("{n} steps")
+    }
+}
+
 /// Resource limits of one planner run. `None` everywhere = unlimited.
 #[derive(Clone, Debug, Default)]
 pub struct Limits {
@@ -183,7 +192,7 @@ impl Outcome {
     /// The explanation (for a solved outcome: the plan length).
     pub fn message(&self) -> String {
         match self {
-            Outcome::Solved(p) => format!("plan found with {} steps", p.steps.len()),
+            Outcome::Solved(p) => format!("plan found with {}", steps(p.steps.len())),
             Outcome::Cancelled => "cancelled".to_string(),
             Outcome::Unsolvable(m)
             | Outcome::TimeLimit(m)

@@ -4,7 +4,7 @@
 //! against the cost a plan file states.
 
 use super::task::{bind, Task, Term};
-use super::{CostKind, Guard, Limits, Plan, PlanCost, StatedCost, StopReason};
+use super::{CostKind, Guard, Limits, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
 use crate::model::Model;
 use serde::Serialize;
@@ -27,6 +27,54 @@ pub struct StepFailure {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub path: Option<String>,
     pub message: String,
+}
+
+/// The action of plan step `i` (0-based) by name, its arguments counted: the action's index, or the
+/// step's failure (`unknown-action`, naming the domain's actions, or `wrong-arity`). What both
+/// simulations ask first of a step.
+pub(super) fn step_action(
+    model: &Model,
+    i: usize,
+    step: &PlanStep,
+) -> Result<usize, Box<StepFailure>> {
+    let fail = |kind: &str, path: Option<String>, message: String| StepFailure {
+        step: i + 1,
+        text: step.to_string(),
+        kind: kind.to_string(),
+        literal: None,
+        path,
+        message,
+    };
+    let Some(ai) = model
+        .actions
+        .iter()
+        .position(|a| a.name.eq_ignore_ascii_case(&step.action))
+    else {
+        let names: Vec<&str> = model.actions.iter().map(|a| a.name.as_str()).collect();
+        return Err(Box::new(fail(
+            "unknown-action",
+            None,
+            format!(
+                "the domain has no action '{}' (actions: {})",
+                step.action,
+                names.join(", ")
+            ),
+        )));
+    };
+    let a = &model.actions[ai];
+    if step.args.len() != a.params.len() {
+        return Err(Box::new(fail(
+            "wrong-arity",
+            Some(model.action_pointer(ai, "signature")),
+            format!(
+                "action {} takes {} arguments, the step gives {}",
+                a.signature(),
+                a.params.len(),
+                step.args.len()
+            ),
+        )));
+    }
+    Ok(ai)
 }
 
 /// A goal literal not satisfied at the end of the plan.
@@ -370,41 +418,16 @@ fn simulate(model: &Model, plan: &Plan, guard: &mut Guard) -> Result<Validation,
                 message,
             }
         };
-        let Some(ai) = model
-            .actions
-            .iter()
-            .position(|a| a.name.eq_ignore_ascii_case(&step.action))
-        else {
-            let names: Vec<&str> = model.actions.iter().map(|a| a.name.as_str()).collect();
-            v.failure = Some(fail(
-                "unknown-action",
-                None,
-                None,
-                format!(
-                    "the domain has no action '{}' (actions: {})",
-                    step.action,
-                    names.join(", ")
-                ),
-            ));
-            return Ok(v);
+        let ai = match step_action(model, i, step) {
+            Ok(ai) => ai,
+            Err(f) => {
+                v.failure = Some(*f);
+                return Ok(v);
+            }
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];
         let apath = Some(model.action_pointer(ai, "signature"));
-        if step.args.len() != action.params.len() {
-            v.failure = Some(fail(
-                "wrong-arity",
-                None,
-                apath,
-                format!(
-                    "action {} takes {} arguments, the step gives {}",
-                    action.signature(),
-                    action.params.len(),
-                    step.args.len()
-                ),
-            ));
-            return Ok(v);
-        }
         let mut binding = Vec::with_capacity(step.args.len());
         for (arg, p) in step.args.iter().zip(&action.params) {
             let Some(&o) = lower_objects.get(&arg.to_ascii_lowercase()) else {

@@ -279,27 +279,15 @@ pub(crate) fn validate_adl(
                 message,
             })
         };
-        let Some(ai) = model
-            .actions
-            .iter()
-            .position(|a| a.name.eq_ignore_ascii_case(&step.action))
-        else {
-            let msg = format!("the domain has no action '{}'", step.action);
-            v.failure = fail("unknown-action", None, None, msg);
-            return Ok(v);
+        let ai = match super::validate::step_action(model, i, step) {
+            Ok(ai) => ai,
+            Err(f) => {
+                v.failure = Some(*f);
+                return Ok(v);
+            }
         };
         let a = &model.actions[ai];
         let apath = Some(model.action_pointer(ai, "signature"));
-        if step.args.len() != a.params.len() {
-            let msg = format!(
-                "action {} takes {} arguments, the step gives {}",
-                a.signature(),
-                a.params.len(),
-                step.args.len()
-            );
-            v.failure = fail("wrong-arity", None, apath, msg);
-            return Ok(v);
-        }
         let mut b: Binding = Vec::new();
         for (arg, p) in step.args.iter().zip(&a.params) {
             let Some(&o) = lower.get(&arg.to_ascii_lowercase()) else {

@@ -105,8 +105,14 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     if !s.plan.is_empty() {
         lines.push(line(
             match &s.cost {
-                Some(c) => format!("plan ({} steps, cost {c}; ← → step through):", s.plan.len()),
-                None => format!("plan ({} steps; ← → step through):", s.plan.len()),
+                Some(c) => format!(
+                    "plan ({}, cost {c}; ← → step through):",
+                    crate::plan::steps(s.plan.len())
+                ),
+                None => format!(
+                    "plan ({}; ← → step through):",
+                    crate::plan::steps(s.plan.len())
+                ),
             },
             Role::Heading,
         ));

@@ -173,7 +173,9 @@ fn step_text(app: &App) -> String {
     }
     if let Some(p) = app.step4_summary() {
         return match p.status {
-            crate::plan::Status::Solved => format!("step 4: plan of {} steps", p.plan.len()),
+            crate::plan::Status::Solved => {
+                format!("step 4: plan of {}", crate::plan::steps(p.plan.len()))
+            }
             s => format!("step 4: {s}"),
         };
     }
