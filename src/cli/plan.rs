@@ -111,12 +111,18 @@ pub fn run(
         }
     };
     let mut report = solve(&task, planner, &limits(timeout))?;
-    // A plan counts as solved only when it solves the model and, when the planner's plan file
-    // states a cost (Fast Downward), has that cost: as step 4 asks.
-    if let Outcome::Solved(p) = &report.outcome {
-        if let Err(e) = plan::validate(&task.model, p).accept(&report.planner, report.stated_cost) {
-            report.outcome = Outcome::Error(e);
-        }
+    // Fast Downward's plan counts as solved only when it solves the model and has the cost its plan
+    // file states: as step 4 asks, within what is left of the time limit. (The built-in planner's
+    // plans come from simulating the model's own ground actions.)
+    if let (PlannerChoice::FastDownward, Outcome::Solved(p)) = (planner, &report.outcome) {
+        let left = (timeout - report.seconds).max(0.001);
+        report.outcome = match plan::validate_within(&task.model, p, &limits(left)) {
+            Ok(mut v) => match v.accept(&report.planner, report.stated_cost) {
+                Ok(()) => report.outcome.clone(),
+                Err(e) => Outcome::Error(e),
+            },
+            Err(o) => o,
+        };
     }
     match format {
         Format::Json => {

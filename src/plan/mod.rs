@@ -48,7 +48,7 @@ pub use plan_text::{
     PlanStep, StatedCost,
 };
 pub use step4::{step4, Planner, Step4Report};
-pub use validate::{plan_cost, validate, CostError, StepFailure, Validation};
+pub use validate::{plan_cost, validate, validate_within, CostError, StepFailure, Validation};
 
 pub(crate) use guard::Guard;
 

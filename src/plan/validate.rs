@@ -4,7 +4,7 @@
 //! against the cost a plan file states.
 
 use super::task::{bind, Task, Term};
-use super::{CostKind, Guard, Limits, Plan, PlanCost, PlanStep, StatedCost, StopReason};
+use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
 use crate::model::Model;
 use serde::Serialize;
@@ -338,6 +338,17 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
             ..Validation::default()
         },
     }
+}
+
+/// [`validate`] under `limits` (time, memory of the state trace, cancel); a limit that stops it is
+/// the outcome of the run, "… while validating the plan".
+pub fn validate_within(model: &Model, plan: &Plan, limits: &Limits) -> Result<Validation, Outcome> {
+    let mut guard = Guard::new(limits, std::time::Instant::now());
+    validate_guarded(model, plan, &mut guard).map_err(|stop| match stop.into_outcome() {
+        Outcome::TimeLimit(m) => Outcome::TimeLimit(format!("{m} while validating the plan")),
+        Outcome::MemoryLimit(m) => Outcome::MemoryLimit(format!("{m} while validating the plan")),
+        o => o,
+    })
 }
 
 /// [`validate`] under the guard's time, memory (of the state trace) and cancel limits; once every

@@ -155,33 +155,41 @@ impl<'m> World<'m> {
         }
     }
 
-    /// The state with its derived facts added (stratum by stratum, each to its fixpoint).
+    /// The state with its derived facts added (stratum by stratum, each to its fixpoint). Within a
+    /// stratum the rules are monotone (negation reads only lower strata), so a fact derived in a
+    /// pass is read by the rest of that pass at once: the same least fixpoint, in far fewer passes
+    /// on chains such as transitive closures.
     fn close(&self, basic: &HashSet<Fact>, guard: &Guard) -> Result<HashSet<Fact>, StopReason> {
         let mut s = basic.clone();
         for stratum in &self.strata {
+            // Every candidate fact of the stratum's rules, once: (rule, its binding).
+            let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
+            for &r in stratum {
+                let rule = &self.model.adl.derived[r];
+                self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
+                    candidates.push((r, b.clone()));
+                    None::<()>
+                });
+            }
             loop {
                 if let Some(stop) = guard.check_now() {
                     return Err(stop);
                 }
-                let mut new = Vec::new();
-                for &r in stratum {
-                    let rule = &self.model.adl.derived[r];
-                    let mut b = Vec::new();
-                    self.each_binding(&rule.params, &mut b, &mut |b| {
-                        let fact: Fact = (
-                            rule.name.clone(),
-                            b.iter().map(|(_, o)| o.to_string()).collect(),
-                        );
-                        if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
-                            new.push(fact);
-                        }
-                        None::<()>
-                    });
+                let mut changed = false;
+                for (r, b) in &mut candidates {
+                    let rule = &self.model.adl.derived[*r];
+                    let fact: Fact = (
+                        rule.name.clone(),
+                        b.iter().map(|(_, o)| o.to_string()).collect(),
+                    );
+                    if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
+                        s.insert(fact);
+                        changed = true;
+                    }
                 }
-                if new.is_empty() {
+                if !changed {
                     break;
                 }
-                s.extend(new);
             }
         }
         Ok(s)
