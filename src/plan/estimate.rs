@@ -116,11 +116,15 @@ pub(crate) fn refuse_free(
     let ai = task.actions.iter().position(|x| std::ptr::eq(x, a));
     let upper = ai.map(|i| estimate(task)[i]).unwrap_or(at_least);
     let counts: Vec<String> = a.candidates.iter().map(|c| c.len().to_string()).collect();
+    // Not an action: a derived predicate's rule (named by its predicate).
+    let what = match ai {
+        Some(_) => format!("action '{}'", a.name),
+        None => format!("the rule of derived predicate '{}'", a.name),
+    };
     Some(StopReason::MemoryLimit(format!(
-        "action '{}' has at least {at_least:.1e} ground instances (about {upper:.1e} in all: {} \
+        "{what} has at least {at_least:.1e} ground instances (about {upper:.1e} in all: {} \
          parameters over {} objects, after static preconditions), at least {} at {each} bytes \
          each: more than the memory limit of {}; give its parameters narrower types or fewer objects",
-        a.name,
         a.candidates.len(),
         counts.join(" x "),
         super::guard::human((at_least * each as f64).min(usize::MAX as f64) as usize),
