@@ -488,25 +488,11 @@ fn predicate_findings(model: &Model, ctx: &Ctx, out: &mut Analysis) {
             .or_else(|| first_use[p].clone())
             .unwrap_or_default();
         if ctx.producers[p].is_empty() && !in_init[p] {
-            let used = if required[p] {
-                "it is required by a precondition or the goal, so those can never hold"
-            } else {
-                "nothing requires it either"
-            };
-            out.diagnostics.push(Diagnostic::new(
-                Code::NeverProducedPredicate,
-                path,
-                format!("The predicate '{name}' is never true: no action has it in its effects and the initial state does not contain it; {used}."),
-                format!("Add '{name}' to the effects of the action that should make it true, or add the needed '{name}' facts to the initial state, or remove '{name}' if it is not necessary."),
-            ));
+            out.diagnostics
+                .push(never_produced(name, path, required[p], false));
             out.never_produced.push(name.clone());
         } else if !ctx.producers[p].is_empty() && !required[p] {
-            out.diagnostics.push(Diagnostic::new(
-                Code::NeverRequiredPredicate,
-                path,
-                format!("The predicate '{name}' is produced by an action effect but no precondition and no goal requires it."),
-                format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
-            ));
+            out.diagnostics.push(never_required(name, path, false));
             out.never_required.push(name.clone());
         }
     }
@@ -560,4 +546,53 @@ pub(crate) fn plan_findings(model: &Model, plan: &Plan, v: &Validation, out: &mu
     } else {
         Verdict::UnusedActions
     };
+}
+
+/// The finding of a predicate that is never true: nothing produces it (`adl`: neither an effect nor a
+/// derived rule, and the requirers may be conditions too) and the initial state does not hold it.
+pub(crate) fn never_produced(name: &str, path: String, required: bool, adl: bool) -> Diagnostic {
+    let (producers, requirers) = if adl {
+        (
+            "no action has it in its effects, no derived rule defines it",
+            "a precondition, a condition or the goal",
+        )
+    } else {
+        (
+            "no action has it in its effects",
+            "a precondition or the goal",
+        )
+    };
+    let used = if required {
+        format!("it is required by {requirers}, so those can never hold")
+    } else {
+        "nothing requires it either".to_string()
+    };
+    Diagnostic::new(
+        Code::NeverProducedPredicate,
+        path,
+        format!("The predicate '{name}' is never true: {producers} and the initial state does not contain it; {used}."),
+        format!("Add '{name}' to the effects of the action that should make it true, or add the needed '{name}' facts to the initial state, or remove '{name}' if it is not necessary."),
+    )
+}
+
+/// The finding of a predicate something produces (`adl`: an effect or a derived rule) that nothing
+/// requires.
+pub(crate) fn never_required(name: &str, path: String, adl: bool) -> Diagnostic {
+    let (producer, requirers) = if adl {
+        (
+            "an action effect or a derived rule",
+            "no precondition, condition or goal requires it",
+        )
+    } else {
+        (
+            "an action effect",
+            "no precondition and no goal requires it",
+        )
+    };
+    Diagnostic::new(
+        Code::NeverRequiredPredicate,
+        path,
+        format!("The predicate '{name}' is produced by {producer} but {requirers}."),
+        format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
+    )
 }

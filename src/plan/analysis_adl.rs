@@ -14,7 +14,6 @@ use super::relaxed::{self, Eval};
 use super::task::Task;
 use super::validate::Validation;
 use super::{Guard, Plan, StopReason};
-use crate::diagnostic::{Code, Diagnostic};
 use crate::model::formula::{ActionAdl, Effect};
 use crate::model::{Action, Literal, Model};
 use std::collections::HashMap;
@@ -331,25 +330,12 @@ fn predicate_findings(
             .unwrap_or_default();
         let produced = producers.get(name).is_some_and(|v| !v.is_empty());
         if !produced && !in_init(name) {
-            let used = if required.contains_key(name) {
-                "it is required by a precondition, a condition or the goal, so those can never hold"
-            } else {
-                "nothing requires it either"
-            };
-            out.diagnostics.push(Diagnostic::new(
-                Code::NeverProducedPredicate,
-                path,
-                format!("The predicate '{name}' is never true: no action has it in its effects, no derived rule defines it and the initial state does not contain it; {used}."),
-                format!("Add '{name}' to the effects of the action that should make it true, or add the needed '{name}' facts to the initial state, or remove '{name}' if it is not necessary."),
-            ));
+            let d = super::analysis::never_produced(name, path, required.contains_key(name), true);
+            out.diagnostics.push(d);
             out.never_produced.push(name.to_string());
         } else if produced && !required.contains_key(name) {
-            out.diagnostics.push(Diagnostic::new(
-                Code::NeverRequiredPredicate,
-                path,
-                format!("The predicate '{name}' is produced by an action effect or a derived rule but no precondition, condition or goal requires it."),
-                format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
-            ));
+            let d = super::analysis::never_required(name, path, true);
+            out.diagnostics.push(d);
             out.never_required.push(name.to_string());
         }
     }
