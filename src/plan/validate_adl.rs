@@ -10,7 +10,8 @@ use crate::model::formula::{Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
 use std::collections::{BTreeSet, HashMap, HashSet};
 
-type Fact = (String, Vec<String>);
+/// A ground atom, its names borrowed from the model (no allocation of strings per lookup).
+type Fact<'m> = (&'m str, Vec<&'m str>);
 
 struct World<'m> {
     model: &'m Model,
@@ -115,7 +116,7 @@ impl<'m> World<'m> {
         None
     }
 
-    fn ground(&self, l: &Literal, b: &Binding<'m>) -> Fact {
+    fn ground(&self, l: &'m Literal, b: &Binding<'m>) -> Fact<'m> {
         let args = l
             .args
             .iter()
@@ -123,23 +124,23 @@ impl<'m> World<'m> {
                 b.iter()
                     .rev()
                     .find(|(v, _)| *v == a)
-                    .map_or(a.clone(), |(_, o)| o.to_string())
+                    .map_or(a.as_str(), |(_, o)| *o)
             })
             .collect();
-        (l.predicate.clone(), args)
+        (l.predicate.as_str(), args)
     }
 
-    fn holds(&self, l: &Literal, b: &Binding<'m>, s: &HashSet<Fact>) -> bool {
-        let (p, args) = self.ground(l, b);
+    fn holds(&self, l: &'m Literal, b: &Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
+        let fact = self.ground(l, b);
         let truth = if l.is_equality() {
-            args.len() == 2 && args[0] == args[1]
+            fact.1.len() == 2 && fact.1[0] == fact.1[1]
         } else {
-            s.contains(&(p, args))
+            s.contains(&fact)
         };
         truth != l.negated
     }
 
-    fn eval(&self, f: &'m Formula, b: &mut Binding<'m>, s: &HashSet<Fact>) -> bool {
+    fn eval(&self, f: &'m Formula, b: &mut Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
         match f {
             Formula::Lit(l) => self.holds(l, b, s),
             Formula::And(v) => v.iter().all(|g| self.eval(g, b, s)),
@@ -159,13 +160,18 @@ impl<'m> World<'m> {
     /// stratum the rules are monotone (negation reads only lower strata), so a fact derived in a
     /// pass is read by the rest of that pass at once: the same least fixpoint, in far fewer passes
     /// on chains such as transitive closures.
-    fn close(&self, basic: &HashSet<Fact>, guard: &Guard) -> Result<HashSet<Fact>, StopReason> {
+    fn close(
+        &self,
+        basic: &HashSet<Fact<'m>>,
+        guard: &Guard,
+    ) -> Result<HashSet<Fact<'m>>, StopReason> {
+        let model: &'m Model = self.model;
         let mut s = basic.clone();
         for stratum in &self.strata {
             // Every candidate fact of the stratum's rules, once: (rule, its binding).
             let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
             for &r in stratum {
-                let rule = &self.model.adl.derived[r];
+                let rule = &model.adl.derived[r];
                 self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
                     candidates.push((r, b.clone()));
                     None::<()>
@@ -177,11 +183,8 @@ impl<'m> World<'m> {
                 }
                 let mut changed = false;
                 for (r, b) in &mut candidates {
-                    let rule = &self.model.adl.derived[*r];
-                    let fact: Fact = (
-                        rule.name.clone(),
-                        b.iter().map(|(_, o)| o.to_string()).collect(),
-                    );
+                    let rule = &model.adl.derived[*r];
+                    let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
                     if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
                         s.insert(fact);
                         changed = true;
@@ -200,8 +203,8 @@ impl<'m> World<'m> {
         &self,
         e: &'m Effect,
         b: &mut Binding<'m>,
-        s: &HashSet<Fact>,
-        out: &mut (Vec<Fact>, Vec<Fact>),
+        s: &HashSet<Fact<'m>>,
+        out: &mut (Vec<Fact<'m>>, Vec<Fact<'m>>),
     ) {
         match e {
             Effect::Lit(l) if l.is_equality() => {}
@@ -269,7 +272,12 @@ pub(crate) fn validate_adl(
         .init
         .iter()
         .filter(|l| !l.negated && !l.is_equality())
-        .map(|l| (l.predicate.clone(), l.args.clone()))
+        .map(|l| {
+            (
+                l.predicate.as_str(),
+                l.args.iter().map(String::as_str).collect(),
+            )
+        })
         .collect();
     v.trace.push(snapshot(&state));
     let mut bytes = 0usize;
@@ -386,7 +394,12 @@ pub(crate) fn validate_adl(
 }
 
 impl<'m> World<'m> {
-    fn effect_literal(&self, l: &Literal, b: &Binding<'m>, out: &mut (Vec<Fact>, Vec<Fact>)) {
+    fn effect_literal(
+        &self,
+        l: &'m Literal,
+        b: &Binding<'m>,
+        out: &mut (Vec<Fact<'m>>, Vec<Fact<'m>>),
+    ) {
         if l.is_equality() {
             return;
         }
