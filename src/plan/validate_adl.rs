@@ -8,7 +8,8 @@ use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::{Guard, Plan, StopReason};
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
-use std::collections::{BTreeSet, HashMap, HashSet};
+use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use std::collections::BTreeSet;
 
 /// A ground atom, its names borrowed from the model (no allocation of strings per lookup).
 type Fact<'m> = (&'m str, Vec<&'m str>);
