@@ -374,7 +374,6 @@ pub(crate) fn analyze_grounded(
         }
         let reasons = ctx.action_reasons(ai, guard)?;
         let path = model.pointer("/actions", ai);
-        let text: Vec<&str> = reasons.iter().map(|r| r.message.as_str()).collect();
         let suggestion = match reasons[0].kind.as_str() {
             "never-produced" | "produced-only-by-unreachable" => format!(
                 "Either add '{0}' to the effects of an action that should make it true, or add the needed '{0}' facts to the initial state, or remove this precondition from '{1}' if it is not necessary.",
@@ -388,22 +387,9 @@ pub(crate) fn analyze_grounded(
             "contradiction" => format!("Remove the contradicting precondition from '{}'.", action.name),
             _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
         };
-        diags.push(Diagnostic::new(
-            Code::UnreachableAction,
-            path.clone(),
-            format!(
-                "The action '{}' can never be applied in this problem: {}.",
-                action.name,
-                text.join("; ")
-            ),
-            suggestion,
-        ));
-        out.unreachable_actions.push(UnreachableAction {
-            action: action.name.clone(),
-            index: ai,
-            path,
-            reasons,
-        });
+        let (d, u) = unreachable_action(&action.name, ai, path, reasons, suggestion);
+        diags.push(d);
+        out.unreachable_actions.push(u);
     }
     for gi in 0..task.goal.len() {
         if let Some(stop) = guard.check_now() {
@@ -595,4 +581,31 @@ pub(crate) fn never_required(name: &str, path: String, adl: bool) -> Diagnostic 
         format!("The predicate '{name}' is produced by {producer} but {requirers}."),
         format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
     )
+}
+
+/// The finding of an action schema that can never be applied, for `reasons`.
+pub(crate) fn unreachable_action(
+    name: &str,
+    index: usize,
+    path: String,
+    reasons: Vec<Reason>,
+    suggestion: String,
+) -> (Diagnostic, UnreachableAction) {
+    let text: Vec<&str> = reasons.iter().map(|r| r.message.as_str()).collect();
+    let d = Diagnostic::new(
+        Code::UnreachableAction,
+        path.clone(),
+        format!(
+            "The action '{name}' can never be applied in this problem: {}.",
+            text.join("; ")
+        ),
+        suggestion,
+    );
+    let u = UnreachableAction {
+        action: name.to_string(),
+        index,
+        path,
+        reasons,
+    };
+    (d, u)
 }

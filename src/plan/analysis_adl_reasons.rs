@@ -4,7 +4,7 @@
 //! fire although their action can be applied. Each finding points at the model entry that holds
 //! the formula; the literals are shown as the model writes them, with one instance in objects.
 
-use super::analysis::{Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction};
+use super::analysis::{Analysis, DeadEffect, GoalFinding, Reason};
 use super::relaxed::{Blocker, Eval, Scope};
 use super::{Guard, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
@@ -358,7 +358,6 @@ impl Explain<'_, '_, '_, '_> {
                 });
             }
             let path = model.pointer("/actions", ai);
-            let text: Vec<&str> = reasons.iter().map(|r| r.message.as_str()).collect();
             let pred = reasons[0].predicate.as_deref().unwrap_or("");
             let suggestion = match reasons[0].kind.as_str() {
                 "never-produced" | "produced-only-by-unreachable" => format!(
@@ -374,22 +373,10 @@ impl Explain<'_, '_, '_, '_> {
                 "contradiction" => format!("Remove the contradicting precondition from '{}'.", action.name),
                 _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
             };
-            out.diagnostics.push(Diagnostic::new(
-                Code::UnreachableAction,
-                path.clone(),
-                format!(
-                    "The action '{}' can never be applied in this problem: {}.",
-                    action.name,
-                    text.join("; ")
-                ),
-                suggestion,
-            ));
-            out.unreachable_actions.push(UnreachableAction {
-                action: action.name.clone(),
-                index: ai,
-                path,
-                reasons,
-            });
+            let (d, u) =
+                super::analysis::unreachable_action(&action.name, ai, path, reasons, suggestion);
+            out.diagnostics.push(d);
+            out.unreachable_actions.push(u);
         }
         Ok(())
     }
