@@ -618,7 +618,10 @@ fn unreachable_schemas_beyond_strips_agree_with_the_translator() {
     // Fast Downward's translator drops the action schemas it finds unreachable (with quantifiers,
     // conditional effects and axioms); the analysis of the normalised task must name the same ones.
     let fd = util::fast_downward();
-    for set in [
+    // Each benchmark (none has an unreachable schema) and a model where `ship` needs an
+    // existential over a predicate nothing produces, so the comparison is not only of empty lists.
+    let broken = read_model(BROKEN_SHIP).model.unwrap();
+    let mut cases: Vec<(String, Model)> = [
         "briefcaseworld",
         "miconic-simpleadl",
         "fridge",
@@ -627,8 +630,12 @@ fn unreachable_schemas_beyond_strips_agree_with_the_translator() {
         "spider-sat18",
         "data-network-sat18",
         "psr-middle",
-    ] {
-        let m = adl_benchmark(set, "p01.pddl");
+    ]
+    .iter()
+    .map(|set| (set.to_string(), adl_benchmark(set, "p01.pddl")))
+    .collect();
+    cases.push(("broken-ship".into(), broken));
+    for (set, m) in cases {
         let a = analyze(&m, None);
         let ours: Vec<String> = a
             .unreachable_actions
@@ -652,6 +659,9 @@ fn unreachable_schemas_beyond_strips_agree_with_the_translator() {
         )
         .unwrap_or_else(|e| panic!("{set}: {e}"));
         assert_eq!(ours, t.unreachable, "{set}");
+        if set == "broken-ship" {
+            assert_eq!(ours, vec!["ship"], "the translator and we both drop it");
+        }
         assert_ne!(
             a.verdict,
             Verdict::InvalidModel,
@@ -660,3 +670,16 @@ fn unreachable_schemas_beyond_strips_agree_with_the_translator() {
         );
     }
 }
+
+/// Two rooms and balls: `ship` needs `exists(r): and(at(b, r), sealed(b))`, and nothing produces
+/// `sealed`.
+const BROKEN_SHIP: &str = r#"{"domain": "carry", "types": ["ROOM", "BALL"],
+  "predicates": ["at_robby(r: ROOM)", "at(b: BALL, r: ROOM)", "in_box(b: BALL)", "sealed(b: BALL)", "shipped(b: BALL)"],
+  "actions": [
+    {"signature": "pack(b: BALL, r: ROOM)", "preconditions": ["at_robby(r)", "at(b, r)"], "effects": ["in_box(b)"]},
+    {"signature": "ship(b: BALL)", "preconditions": ["exists(r: ROOM): and(at(b, r), sealed(b))"], "effects": ["shipped(b)"]},
+    {"signature": "move(from: ROOM, to: ROOM)", "preconditions": ["at_robby(from)", "from != to"],
+     "effects": ["not at_robby(from)", "at_robby(to)",
+                 "forall(b: BALL): when(and(in_box(b), at(b, from))): and(not at(b, from), at(b, to))"]}],
+  "problem": {"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "b1: BALL", "b2: BALL"],
+    "init": ["at_robby(rooma)", "at(b1, rooma)", "at(b2, rooma)"], "goal": ["at(b1, roomb)"]}}"#;
