@@ -273,11 +273,15 @@ fn a_key_file_others_can_read_gets_a_warning() {
     assert!(s.warnings.is_empty(), "{:?}", s.warnings);
 }
 
-/// A live engine run against `server` with a 2,000-byte reply cap.
-async fn live_run(server: &MockServer, max_iterations: usize) -> (tempfile::TempDir, Engine) {
+/// A live engine run against `server` with a 2,000-byte reply cap and `max_attempts` per call.
+async fn live_run(
+    server: &MockServer,
+    max_iterations: usize,
+    max_attempts: u32,
+) -> (tempfile::TempDir, Engine) {
     let mut s = settings(&server.base);
     s.max_reply_bytes = 2000;
-    s.retry.max_attempts = 1;
+    s.retry.max_attempts = max_attempts;
     let dir = tempfile::tempdir().unwrap();
     let opts = EngineOptions {
         config: RunConfig {
@@ -311,7 +315,7 @@ async fn oversized_and_empty_replies_are_fed_back_not_run_failures() {
         Reply::openai_stream(CLEAN),
     ])
     .await;
-    let (dir, mut e) = live_run(&server, 15).await;
+    let (dir, mut e) = live_run(&server, 15, 1).await;
     let r = e.run().await.unwrap();
     assert!(r.completed, "{}", r.reason);
     assert_eq!(e.state().plan_text.as_deref(), Some(PLAN));
@@ -351,6 +355,52 @@ async fn oversized_and_empty_replies_are_fed_back_not_run_failures() {
 }
 
 #[tokio::test]
+async fn an_oversized_reply_after_a_retry_records_its_attempts_and_known_tokens() {
+    // Step 1 twice: each time a retryable 503, then a reply over the cap. The first is one JSON body
+    // whose usage says 70 + 30 tokens; the second is a stream cut off before its usage chunk.
+    let busy = || Reply::full(503, &[], "{\"error\":{\"message\":\"busy\"}}");
+    let body = json!({"id": "c1", "model": "gpt-mock",
+        "choices": [{"index": 0, "message": {"role": "assistant", "content": "x".repeat(2500)},
+            "finish_reason": "stop"}],
+        "usage": {"prompt_tokens": 70, "completion_tokens": 30, "total_tokens": 100}});
+    let server = MockServer::start(vec![
+        busy(),
+        Reply::json(200, &body),
+        busy(),
+        Reply::openai_stream(&"z".repeat(2500)),
+        Reply::openai_stream(PLAN),
+        Reply::openai_stream(CLEAN),
+    ])
+    .await;
+    let (dir, mut e) = live_run(&server, 15, 3).await;
+    let r = e.run().await.unwrap();
+    assert!(r.completed, "{}", r.reason);
+    assert_eq!(server.requests().len(), 6);
+    let received: Vec<(u32, u64, u64, Option<usize>)> = util::journal_events(dir.path())
+        .iter()
+        .filter_map(|e| match e {
+            Event::ResponseReceived {
+                attempts,
+                input_tokens,
+                output_tokens,
+                cut_off_at,
+                ..
+            } => Some((*attempts, *input_tokens, *output_tokens, *cut_off_at)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(
+        received,
+        vec![
+            (2, 70, 30, Some(2000)),
+            (2, 0, 0, Some(2000)),
+            (1, 100, 50, None),
+            (1, 100, 50, None),
+        ]
+    );
+}
+
+#[tokio::test]
 async fn unusable_step_1_replies_are_bounded_by_the_iteration_limit() {
     let server = MockServer::start(vec![
         Reply::openai_stream(""),
@@ -358,7 +408,7 @@ async fn unusable_step_1_replies_are_bounded_by_the_iteration_limit() {
         Reply::openai_stream(PLAN),
     ])
     .await;
-    let (_dir, mut e) = live_run(&server, 2).await;
+    let (_dir, mut e) = live_run(&server, 2, 1).await;
     let r = e.run().await.unwrap();
     assert!(!r.completed);
     assert!(

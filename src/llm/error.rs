@@ -3,6 +3,8 @@
 
 use std::time::Duration;
 
+use super::provider::Usage;
+
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LlmError {
     /// The server answered with an error status. `message` is the provider's own explanation
@@ -60,6 +62,11 @@ pub enum LlmError {
         provider: &'static str,
         limit: usize,
         partial: String,
+        /// Token counts as far as the provider reported them before the cut (a count it had not
+        /// sent yet is 0, as in [`Usage`]).
+        usage: Usage,
+        /// Attempts made, the oversized one included (set by the retry loop).
+        attempts: u32,
     },
     /// The caller cancelled the call.
     #[error("cancelled")]
@@ -81,6 +88,27 @@ impl LlmError {
             | LlmError::TooLarge { .. }
             | LlmError::Cancelled
             | LlmError::Config(_) => false,
+        }
+    }
+
+    /// The error as the retry loop returns it after `n` attempts: an oversized reply is recorded as
+    /// output, so it carries the count (other failures do not).
+    pub(crate) fn after_attempts(self, n: u32) -> Self {
+        match self {
+            LlmError::TooLarge {
+                provider,
+                limit,
+                partial,
+                usage,
+                ..
+            } => LlmError::TooLarge {
+                provider,
+                limit,
+                partial,
+                usage,
+                attempts: n,
+            },
+            other => other,
         }
     }
 

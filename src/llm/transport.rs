@@ -129,7 +129,7 @@ pub(crate) async fn execute<D: Dialect>(
             }
             Err(f) => f,
         };
-        let error = redact(failure.error, call.settings.api_key.as_ref());
+        let error = redact(failure.error, call.settings.api_key.as_ref()).after_attempts(attempt);
         if delivered || !error.is_retryable() || attempt >= max_attempts {
             return Err(error);
         }
@@ -206,12 +206,10 @@ async fn attempt_once<D: Dialect>(
     )
     .await?
     {
-        return Err(LlmError::TooLarge {
-            provider: D::NAME,
-            limit: settings.max_reply_bytes,
-            partial: String::new(),
-        }
-        .into());
+        // Cut off before its usage could be read: no token counts are known.
+        return Err(
+            too_large::<D>(settings.max_reply_bytes, String::new(), Usage::default()).into(),
+        );
     }
     let json: Value = serde_json::from_slice(&body).map_err(|e| LlmError::BadResponse {
         provider: D::NAME,
@@ -226,12 +224,8 @@ async fn attempt_once<D: Dialect>(
     }
     let reply = dialect.parse_body(&json)?;
     if reply.text.len() > settings.max_reply_bytes {
-        return Err(LlmError::TooLarge {
-            provider: D::NAME,
-            limit: settings.max_reply_bytes,
-            partial: truncate(&reply.text, settings.max_reply_bytes).to_string(),
-        }
-        .into());
+        let partial = truncate(&reply.text, settings.max_reply_bytes).to_string();
+        return Err(too_large::<D>(settings.max_reply_bytes, partial, reply.usage).into());
     }
     if !reply.text.is_empty() {
         on_delta(&reply.text);
@@ -291,11 +285,8 @@ async fn read_stream<D: Dialect>(
             if text.len() + delta.len() > cap {
                 let keep = truncate(&delta, cap - text.len());
                 text.push_str(keep);
-                return Err(LlmError::TooLarge {
-                    provider: D::NAME,
-                    limit: cap,
-                    partial: std::mem::take(text),
-                });
+                // The usage the stream has reported so far (Anthropic: input tokens at its start).
+                return Err(too_large::<D>(cap, std::mem::take(text), st.usage));
             }
             if !delta.is_empty() {
                 text.push_str(&delta);
@@ -380,6 +371,17 @@ fn too_long_a_wait(e: LlmError, wait: Option<Duration>, policy_limit: Duration) 
             ),
         },
         (e, _) => e,
+    }
+}
+
+/// A reply over the `limit`-byte cap, of one attempt (the retry loop sets the real count).
+fn too_large<D: Dialect>(limit: usize, partial: String, usage: Usage) -> LlmError {
+    LlmError::TooLarge {
+        provider: D::NAME,
+        limit,
+        partial,
+        usage,
+        attempts: 1,
     }
 }
 

@@ -62,15 +62,22 @@ impl Engine {
         match result {
             Err(LlmError::Cancelled) => Err(EngineError::Cancelled),
             // Output, not a failure: what arrived up to the cap is recorded and fed back.
-            Err(LlmError::TooLarge { limit, partial, .. }) => {
+            // Its tokens are those the provider reported before the cut (0 where it had not).
+            Err(LlmError::TooLarge {
+                limit,
+                partial,
+                usage,
+                attempts,
+                ..
+            }) => {
                 self.record(Event::ResponseReceived {
                     step,
                     iteration,
                     text: partial,
-                    input_tokens: 0,
-                    output_tokens: 0,
+                    input_tokens: usage.input_tokens,
+                    output_tokens: usage.output_tokens,
                     seconds: started.elapsed().as_secs_f64(),
-                    attempts: 1,
+                    attempts,
                     cut_off_at: Some(limit),
                 })?;
                 self.process(step)
