@@ -48,6 +48,7 @@ fn plan_with_both_planners_and_validate_their_plans() {
         );
         let v = json(&o);
         assert_eq!(v["status"], "solved");
+        assert_eq!(v["validated"], true, "{planner}");
         assert!(v["seconds"].as_f64().unwrap() >= 0.0);
         let steps: Vec<String> = v["plan"]
             .as_array()
@@ -67,6 +68,14 @@ fn plan_with_both_planners_and_validate_their_plans() {
             Some(0),
             "{planner}: {}",
             String::from_utf8_lossy(&o.stdout)
+        );
+        // Each planner's plan is validated before it is printed, and the summary says so.
+        let o = forge(&["plan", &d, &p, "--planner", planner, "--timeout", "60"]);
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(0), "{planner}: {stderr}");
+        assert!(
+            stderr.contains("solved in") && stderr.contains("; the plan validates on the model"),
+            "{planner}: {stderr}"
         );
     }
 }
@@ -93,6 +102,7 @@ fn plan_exit_codes() {
         String::from_utf8_lossy(&o.stdout)
     );
     assert_eq!(json(&o)["status"], "unsolvable");
+    assert_eq!(json(&o)["validated"], false);
     let bad = dir.path().join("bad.pddl");
     std::fs::write(&bad, "(define (problem").unwrap();
     let o = forge(&["plan", &s(&util::bench("gripper/domain.pddl")), &s(&bad)]);

@@ -82,6 +82,24 @@ fn cost(task: &Task, p: &plan::Plan) -> Option<plan::PlanCost> {
     }
 }
 
+/// The outcome once a found plan is validated on the model, within what is left of the time limit
+/// (as step 4 asks). Fast Downward's plan must also have the cost its plan file states. The built-in
+/// planner's plans come from simulating the model's own ground actions, so for them this is a guard:
+/// a plan that does not validate is an error, never printed as solved.
+fn validated(task: &Task, report: &PlanReport, timeout: f64) -> Outcome {
+    let Outcome::Solved(p) = &report.outcome else {
+        return report.outcome.clone();
+    };
+    let left = (timeout - report.seconds).max(0.001);
+    match plan::validate_within(&task.model, p, &limits(left)) {
+        Ok(mut v) => match v.accept(&report.planner, report.stated_cost) {
+            Ok(()) => report.outcome.clone(),
+            Err(e) => Outcome::Error(e),
+        },
+        Err(o) => o,
+    }
+}
+
 /// 0 solved; 1 unsolvable or a limit (time, memory, cancel); 2 unsupported or a planner error.
 pub fn exit_code(status: Status) -> u8 {
     match status {
@@ -111,19 +129,8 @@ pub fn run(
         }
     };
     let mut report = solve(&task, planner, &limits(timeout))?;
-    // Fast Downward's plan counts as solved only when it solves the model and has the cost its plan
-    // file states: as step 4 asks, within what is left of the time limit. (The built-in planner's
-    // plans come from simulating the model's own ground actions.)
-    if let (PlannerChoice::FastDownward, Outcome::Solved(p)) = (planner, &report.outcome) {
-        let left = (timeout - report.seconds).max(0.001);
-        report.outcome = match plan::validate_within(&task.model, p, &limits(left)) {
-            Ok(mut v) => match v.accept(&report.planner, report.stated_cost) {
-                Ok(()) => report.outcome.clone(),
-                Err(e) => Outcome::Error(e),
-            },
-            Err(o) => o,
-        };
-    }
+    report.outcome = validated(&task, &report, timeout);
+    let validated = report.outcome.status() == Status::Solved;
     match format {
         Format::Json => {
             let mut v = serde_json::to_value(&report)?;
@@ -133,6 +140,7 @@ pub fn run(
                 .map(|p| p.steps.iter().map(ToString::to_string).collect())
                 .unwrap_or_default();
             v["plan"] = serde_json::json!(steps);
+            v["validated"] = serde_json::json!(validated);
             if let Some(c) = report.outcome.plan().and_then(|p| cost(&task, p)) {
                 v["cost"] = serde_json::to_value(c)?;
             }
@@ -147,7 +155,7 @@ pub fn run(
                     out!("; cost = {c}");
                 }
                 err!(
-                    "{}: solved in {:.3} s ({}, {} states expanded)",
+                    "{}: solved in {:.3} s ({}, {} states expanded); the plan validates on the model",
                     report.planner,
                     report.seconds,
                     plan::steps(p.steps.len()),
