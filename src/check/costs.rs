@@ -18,6 +18,7 @@ use super::actions::{mismatch, plural};
 use super::domain::type_hint;
 use super::index::Index;
 use super::messages;
+use super::problem::ground_args;
 use crate::diagnostic::Diagnostic;
 use crate::model::formula::{Cost, FunctionDecl};
 use crate::model::{Action, Literal, Model, Param};
@@ -175,25 +176,7 @@ pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagno
         ) else {
             continue;
         };
-        let mut detail = String::new();
-        for (k, arg) in n.args.iter().enumerate() {
-            let found = ix
-                .objects
-                .get(arg.as_str())
-                .or_else(|| ix.constants.get(arg.as_str()));
-            match found {
-                Some(&(_, o)) => {
-                    let ty = [o.ty_or_object()];
-                    if !ix.types.fits(&ty, &decl[k].types) {
-                        mismatch(&mut detail, arg, &ty, k, &decl[k].types);
-                    }
-                }
-                None if !n.args[..k].contains(arg) => {
-                    out.push(messages::undefined_object(path.clone(), arg));
-                }
-                None => {}
-            }
-        }
+        let detail = ground_args(ix, &n.args, Some(decl), &|| path.clone(), out);
         if !detail.is_empty() {
             out.push(messages::function_mismatch(path, &n.function, &detail));
         }

@@ -75,11 +75,7 @@ impl Walk<'_, '_> {
             let ty: Vec<String> = if let Some(p) = self.scope.iter().rev().find(|p| &p.name == arg)
             {
                 p.types.clone()
-            } else if let Some(&(_, o)) = ix
-                .objects
-                .get(arg.as_str())
-                .or_else(|| ix.constants.get(arg.as_str()))
-            {
+            } else if let Some(o) = ix.object(arg) {
                 vec![o.ty_or_object().to_string()]
             } else {
                 if !l.args[..k].contains(arg) {

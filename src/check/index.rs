@@ -217,6 +217,14 @@ impl<'m> Index<'m> {
         }
     }
 
+    /// The problem object, else the domain constant, named `name` (its first declaration).
+    pub fn object(&self, name: &str) -> Option<&'m ObjectDecl> {
+        self.objects
+            .get(name)
+            .or_else(|| self.constants.get(name))
+            .map(|&(_, o)| o)
+    }
+
     /// Whether the positive version of `l` is a fact of the initial state.
     pub fn in_init(&self, l: &Literal) -> bool {
         self.init_true
