@@ -16,9 +16,28 @@ fn forge(args: &[&str]) -> Output {
 fn s(p: &Path) -> String {
     p.display().to_string()
 }
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_slice(&o.stdout)
-        .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stdout)))
+/// Runs `pddl-forge ARGS`, asserts its exit code (showing both streams when it differs) and returns
+/// its stdout and stderr.
+fn run_text(args: &[&str], code: i32) -> (String, String) {
+    let o = forge(args);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    );
+    assert_eq!(
+        o.status.code(),
+        Some(code),
+        "pddl-forge {}\nstdout: {stdout}\nstderr: {stderr}",
+        args.join(" ")
+    );
+    (stdout, stderr)
+}
+
+/// Runs `pddl-forge ARGS --format json`, asserts its exit code and returns the JSON it printed.
+fn run_json(args: &[&str], code: i32) -> serde_json::Value {
+    let args = [args, &["--format", "json"]].concat();
+    let (stdout, _) = run_text(&args, code);
+    serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
 }
 
 #[test]
@@ -29,24 +48,10 @@ fn plan_with_both_planners_and_validate_their_plans() {
     );
     let dir = tempfile::tempdir().unwrap();
     for planner in ["builtin", "fast-downward"] {
-        let o = forge(&[
-            "plan",
-            &d,
-            &p,
-            "--planner",
-            planner,
-            "--format",
-            "json",
-            "--timeout",
-            "60",
-        ]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{planner}: {}",
-            String::from_utf8_lossy(&o.stderr)
+        let v = run_json(
+            &["plan", &d, &p, "--planner", planner, "--timeout", "60"],
+            0,
         );
-        let v = json(&o);
         assert_eq!(v["status"], "solved");
         assert_eq!(v["validated"], true, "{planner}");
         assert!(v["seconds"].as_f64().unwrap() >= 0.0);
@@ -62,17 +67,12 @@ fn plan_with_both_planners_and_validate_their_plans() {
         );
         let plan_file = dir.path().join(format!("{planner}.plan"));
         std::fs::write(&plan_file, steps.join("\n")).unwrap();
-        let o = forge(&["validate", &d, &p, &s(&plan_file)]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{planner}: {}",
-            String::from_utf8_lossy(&o.stdout)
-        );
+        run_text(&["validate", &d, &p, &s(&plan_file)], 0);
         // Each planner's plan is validated before it is printed, and the summary says so.
-        let o = forge(&["plan", &d, &p, "--planner", planner, "--timeout", "60"]);
-        let stderr = String::from_utf8_lossy(&o.stderr);
-        assert_eq!(o.status.code(), Some(0), "{planner}: {stderr}");
+        let (_, stderr) = run_text(
+            &["plan", &d, &p, "--planner", planner, "--timeout", "60"],
+            0,
+        );
         assert!(
             stderr.contains("solved in") && stderr.contains("; the plan validates on the model"),
             "{planner}: {stderr}"
@@ -94,37 +94,26 @@ fn plan_exit_codes() {
     );
     let m = dir.path().join("both.json");
     std::fs::write(&m, model).unwrap();
-    let o = forge(&["plan", &s(&m), "--format", "json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stdout)
-    );
-    assert_eq!(json(&o)["status"], "unsolvable");
-    assert_eq!(json(&o)["validated"], false);
+    let v = run_json(&["plan", &s(&m)], 1);
+    assert_eq!(v["status"], "unsolvable");
+    assert_eq!(v["validated"], false);
     let bad = dir.path().join("bad.pddl");
     std::fs::write(&bad, "(define (problem").unwrap();
-    let o = forge(&["plan", &s(&util::bench("gripper/domain.pddl")), &s(&bad)]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        String::from_utf8_lossy(&o.stderr).contains("bad.pddl:1:"),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
+    let (_, stderr) = run_text(
+        &["plan", &s(&util::bench("gripper/domain.pddl")), &s(&bad)],
+        2,
     );
+    assert!(stderr.contains("bad.pddl:1:"), "{stderr}");
     // The 50x50 visit-all problem cannot even be grounded in a millisecond.
-    let o = forge(&[
-        "plan",
-        &s(&util::bench("visitall/domain.pddl")),
-        &s(&util::bench("visitall/p06.pddl")),
-        "--timeout",
-        "0.001",
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
+    run_text(
+        &[
+            "plan",
+            &s(&util::bench("visitall/domain.pddl")),
+            &s(&util::bench("visitall/p06.pddl")),
+            "--timeout",
+            "0.001",
+        ],
+        1,
     );
 }
 
@@ -146,14 +135,7 @@ fn analyze_reports_unreachable_and_unused_actions() {
     );
     let m = dir.path().join("extra.json");
     std::fs::write(&m, text).unwrap();
-    let o = forge(&["analyze", &s(&m), "--format", "json"]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v = json(&o);
+    let v = run_json(&["analyze", &s(&m)], 0);
     for key in [
         "verdict",
         "plan",
@@ -171,8 +153,7 @@ fn analyze_reports_unreachable_and_unused_actions() {
         .contains("polished"));
     assert_eq!(v["unused_actions"], serde_json::json!(["shine"]));
     assert!((v["involved_actions_rate"].as_f64().unwrap() - 0.75).abs() < 1e-9);
-    let o = forge(&["analyze", &s(&m)]);
-    let out = String::from_utf8_lossy(&o.stdout);
+    let (out, _) = run_text(&["analyze", &s(&m)], 0);
     assert!(
         out.contains("unreachable actions:") && out.contains("shine"),
         "{out}"
@@ -202,39 +183,15 @@ fn analyze_and_plan_print_the_typed_limit_word() {
         ),
     )
     .unwrap();
-    let o = forge(&[
-        "analyze",
-        &s(&d),
-        &s(&p),
-        "--timeout",
-        "0.5",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let v = json(&o);
+    let (d, p) = (s(&d), s(&p));
+    let v = run_json(&["analyze", &d, &p, "--timeout", "0.5"], 1);
     assert_eq!(v["planner"]["status"], "timeout");
     assert_eq!(v["analysis_stopped"], "timeout");
     assert_eq!(v["plan"], serde_json::json!([]));
-    let o = forge(&["analyze", &s(&d), &s(&p), "--timeout", "0.5"]);
-    let out = String::from_utf8_lossy(&o.stdout);
+    let (out, _) = run_text(&["analyze", &d, &p, "--timeout", "0.5"], 1);
     assert!(out.contains("the analysis stopped (timeout"), "{out}");
-    let o = forge(&[
-        "plan",
-        &s(&d),
-        &s(&p),
-        "--timeout",
-        "0.5",
-        "--format",
-        "json",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert_eq!(json(&o)["status"], "timeout");
+    let v = run_json(&["plan", &d, &p, "--timeout", "0.5"], 1);
+    assert_eq!(v["status"], "timeout");
 }
 
 #[test]
@@ -246,24 +203,10 @@ fn analyze_explains_models_beyond_strips_with_both_planners() {
         adl("briefcaseworld", "p01.pddl"),
     );
     for planner in ["builtin", "fast-downward"] {
-        let o = forge(&[
-            "analyze",
-            &d,
-            &p,
-            "--planner",
-            planner,
-            "--format",
-            "json",
-            "--timeout",
-            "60",
-        ]);
-        assert_eq!(
-            o.status.code(),
-            Some(0),
-            "{planner}: {}",
-            String::from_utf8_lossy(&o.stderr)
+        let v = run_json(
+            &["analyze", &d, &p, "--planner", planner, "--timeout", "60"],
+            0,
         );
-        let v = json(&o);
         assert_eq!(v["verdict"], "unused-actions", "{planner}: {v}");
         assert!(v["reachable_facts"].as_u64().unwrap() > 0, "{planner}");
         assert_eq!(v["unreachable_goals"], serde_json::json!([]));
@@ -290,14 +233,7 @@ fn analyze_explains_models_beyond_strips_with_both_planners() {
         "init": ["at_robby(rooma)", "at(b1, rooma)"], "goal": ["forall(b: BALL): at(b, roomb)"]}}"#,
     )
     .unwrap();
-    let o = forge(&["analyze", &s(&m)]);
-    assert_eq!(
-        o.status.code(),
-        Some(1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let out = String::from_utf8_lossy(&o.stdout);
+    let (out, _) = run_text(&["analyze", &s(&m)], 1);
     assert!(out.contains("verdict: the goal is unreachable"), "{out}");
     assert!(
         out.contains("conditional effects that never fire:")
