@@ -388,15 +388,27 @@ fn a_recursive_derived_predicate_in_the_goal_and_a_negated_one_in_preconditions(
     "init": ["handempty", "ontable(a)", "ontable(b)", "ontable(d)", "on(c, a)"],
     "goal": ["above(a, d)", "on(a, b)", "on(b, c)"]}}"#,
     );
-    // c must come off a first; then c on d, b on c, a on b.
+    // The plan validates (above); its last state is the tower c on d, b on c, a on b.
     let v = validate(&m, &plan);
     let last = v.trace.last().unwrap();
     for f in ["on(c, d)", "on(b, c)", "on(a, b)"] {
         assert!(last.contains(&f.to_string()), "{f}: {last:?}");
     }
+    // `not covered(a)` is read through the recursive `above`: picking a up first (c is on it)
+    // is refused at step 1 by the validator the planner is checked against.
+    let mut wrong = plan.clone();
+    wrong.steps.insert(
+        0,
+        pddl_forge::plan::PlanStep {
+            action: "pickup".into(),
+            args: vec!["a".into()],
+        },
+    );
+    let v = validate(&m, &wrong);
     assert!(
-        plan.steps.first().is_some_and(|s| s.action == "unstack"),
-        "{plan:?}"
+        !v.valid && v.summary().contains("Step 1 (pickup a)"),
+        "{}",
+        v.summary()
     );
 }
 

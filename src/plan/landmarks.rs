@@ -114,11 +114,45 @@ impl Labels {
 }
 
 /// The operator tables the landmark computation reads.
+#[derive(Clone, Copy)]
 pub(crate) struct OpTables<'a> {
     pub(crate) pre: &'a Csr,
     pub(crate) add: &'a Csr,
     pub(crate) del: &'a Csr,
     pub(crate) n_ops: usize,
+}
+
+/// The tables over a task's relaxed operators (`complement::relaxed_ops`): each action, one
+/// operator per conditional effect whose preconditions are the action's and the condition's and
+/// whose adds are the effect's (as Fast Downward's `lm_rhw` reads them), one per derived rule, and
+/// negative literals as complement facts. An effect conditional on `c` so achieves its adds only
+/// where `c` holds, and a fact is a landmark only if every achiever, conditional ones with their
+/// conditions, needs it: the fixpoint stays sound. The deletes of a conditional operator are what
+/// firing the effect deletes, which only the orderings read.
+pub(crate) struct RelaxedTables {
+    pre: Csr,
+    add: Csr,
+    del: Csr,
+    n_ops: usize,
+}
+
+impl RelaxedTables {
+    pub(crate) fn new(ops: &[super::ground::GroundOp]) -> RelaxedTables {
+        RelaxedTables {
+            pre: Csr::from_rows(ops.iter().map(|o| o.pre.iter().copied())),
+            add: Csr::from_rows(ops.iter().map(|o| o.add.iter().copied())),
+            del: Csr::from_rows(ops.iter().map(|o| o.del.iter().copied())),
+            n_ops: ops.len(),
+        }
+    }
+    pub(crate) fn tables(&self) -> OpTables<'_> {
+        OpTables {
+            pre: &self.pre,
+            add: &self.add,
+            del: &self.del,
+            n_ops: self.n_ops,
+        }
+    }
 }
 
 impl Landmarks {
@@ -392,6 +426,44 @@ mod tests {
         let s2 = status(&l, Some(&s0), &[0, 2]);
         assert_eq!(l.count(&s2), 1);
         assert_eq!(l.count(&status(&l, Some(&s2), &[0, 1, 2])), 0);
+    }
+
+    #[test]
+    fn a_conditional_achiever_needs_its_condition() {
+        // op0 (pre 0) adds 3 when 1 holds, op1 (pre 0) adds 1, op2 (pre 0) adds 3 when 2 holds,
+        // op3 (pre 0) adds 2. Goal 3: its two achievers are conditional on 1 and on 2, so neither
+        // is a landmark; with op2 gone, 1 is one (the only achiever needs it).
+        let op = |pre: &[u32], add: &[u32]| super::super::ground::GroundOp {
+            binding: 0,
+            pre: pre.to_vec(),
+            neg: Vec::new(),
+            add: add.to_vec(),
+            del: Vec::new(),
+            cond: Vec::new(),
+        };
+        // The relaxed operators: the actions, then one per conditional effect.
+        let both = [
+            op(&[0], &[]),
+            op(&[0], &[1]),
+            op(&[0], &[]),
+            op(&[0], &[2]),
+            op(&[0, 1], &[3]),
+            op(&[0, 2], &[3]),
+        ];
+        let t = RelaxedTables::new(&both);
+        let l = Landmarks::compute(4, &t.tables(), None, &[0], &[3], || false).expect("landmarks");
+        let mut facts = l.facts.clone();
+        facts.sort_unstable();
+        assert_eq!(facts, vec![0, 3]);
+        let one = [op(&[0], &[]), op(&[0], &[1]), op(&[0, 1], &[3])];
+        let t = RelaxedTables::new(&one);
+        let l = Landmarks::compute(4, &t.tables(), None, &[0], &[3], || false).expect("landmarks");
+        let mut facts = l.facts.clone();
+        facts.sort_unstable();
+        assert_eq!(facts, vec![0, 1, 3]);
+        let s0 = status(&l, None, &[0]);
+        assert_eq!(l.count(&s0), 2, "1 and 3 are future");
+        assert_eq!(l.count(&status(&l, Some(&s0), &[0, 1])), 1);
     }
 
     #[test]

@@ -19,6 +19,7 @@ mod analysis_adl_reasons;
 mod analysis_report;
 mod axioms;
 pub mod beyond;
+mod complement;
 mod estimate;
 mod expansion;
 pub mod fast_downward;

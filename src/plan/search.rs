@@ -5,14 +5,16 @@
 //! achieves is still needed is a dead end. The search works on bit vectors; the state store
 //! (`store.rs`) keeps every state reached, packed by mutex groups. With derived predicates, every
 //! state built (the initial one, each successor) has its derived atoms recomputed before it is
-//! stored, tested or evaluated (`axioms.rs`); the FF relaxation gets the rules as zero-cost
-//! operators, and landmarks and h² mutexes are off.
+//! stored, tested or evaluated (`axioms.rs`). FF and the landmark graph read one relaxation
+//! (`complement.rs`): negative literals as facts (as a finite-domain encoding has them), each
+//! conditional effect an operator of its own, each rule a zero-cost operator.
 
 use super::axioms::AxiomEval;
-use super::ground::{GroundCond, GroundOp, Grounded};
+use super::complement::{relaxed_ops, Complements};
+use super::ground::{GroundCond, Grounded};
 use super::heuristic::{Csr, Ff, INF};
-use super::landmarks::{Landmarks, OpTables};
-use super::mutex::Mutexes;
+use super::landmarks::{Landmarks, OpTables, RelaxedTables};
+use super::mutex::{CondTables, Mutexes};
 use super::packing::Packing;
 use super::store::StateStore;
 use super::task::Task;
@@ -168,7 +170,10 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         report.outcome = Outcome::Unsolvable(format!("relaxed reachability: {why}"));
         return report;
     }
-    let n = g.var_fact.len();
+    // The state: the task's variables, then the complements the relaxation reads.
+    let comp = Complements::new(g);
+    let n_basic = g.var_fact.len();
+    let n = n_basic + comp.len();
     let words = n.div_ceil(64).max(1);
     let mut init = vec![0u64; words];
     for &v in &g.init {
@@ -188,12 +193,11 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             return report;
         }
     }
+    comp.fill(&mut init);
     let is_goal = |s: &[u64]| {
         g.goal_pos.iter().all(|&v| holds(s, v)) && !g.goal_neg.iter().any(|&v| holds(s, v))
     };
-    let mut goal = g.goal_pos.clone();
-    goal.sort_unstable();
-    goal.dedup();
+    let goal = comp.extend_goal(&g.goal_pos, &g.goal_neg);
     let ops = Ops::new(g);
     if let Some(stop) = guard.check_resident() {
         report.outcome = stop.into_outcome();
@@ -206,10 +210,11 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         return report;
     }
-    // The FF relaxation of a conditional effect is an operator of its own (the action's and the
-    // condition's preconditions, the effect's adds); `owner` maps it back to its action.
+    // FF and the landmark graph read the relaxed operators (`complement.rs`): negative literals
+    // as complement facts, each conditional effect an operator of its own (`owner` maps it back
+    // to its action), each derived rule a zero-cost operator.
     let n_ops = g.ops.len() as u32;
-    let (relaxed, owner, zero_from) = relaxed_ops(g);
+    let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
     let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
     let owner = |o: u32| {
         if o < n_ops {
@@ -218,40 +223,52 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             owner[(o - n_ops) as usize]
         }
     };
-    let tables = OpTables {
-        pre: &ops.pre,
-        add: &ops.add,
-        del: &ops.del,
-        n_ops: g.ops.len(),
-    };
+    // An effect conditional on `c` achieves its adds only where the action's and `c`'s
+    // preconditions hold (as Fast Downward's `lm_rhw` reads it), a rule achieves its head, a
+    // delete of `p` achieves `¬p`; a fact is a landmark only if every achiever needs it, so the
+    // graph stays sound.
+    let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
+    let tables = relaxed_tables.as_ref().map_or(
+        OpTables {
+            pre: &ops.pre,
+            add: &ops.add,
+            del: &ops.del,
+            n_ops: g.ops.len(),
+        },
+        RelaxedTables::tables,
+    );
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
-    // they take more than MUTEX_BUDGET, search without them.
-    // With conditional effects or derived predicates both are off: the h² fixpoint and the
-    // landmark graph read only unconditional effects of actions, and would be unsound (search
-    // without them is not).
-    let plain = !g.has_cond && g.axioms.is_empty();
+    // they take more than MUTEX_BUDGET, search without them. They read conditional effects and
+    // derived atoms soundly (`mutex.rs`).
     let mutex_start = Instant::now();
-    let mutexes = plain
-        .then(|| {
-            Mutexes::compute(
-                n,
-                &ops.pre,
-                &ops.add,
-                &ops.del,
-                g.ops.len(),
-                &g.init,
-                || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
-            )
-        })
-        .flatten();
-    let lms = plain
-        .then(|| {
-            Landmarks::compute(n, &tables, mutexes.as_ref(), &g.init, &goal, || {
-                guard.check_now().is_some()
-            })
-        })
-        .flatten();
-    let packing = mutexes.as_ref().and_then(|m| Packing::new(n, m, words));
+    let cond_tables = CondTables {
+        of: &ops.cond_of,
+        pre: &ops.cpre,
+        add: &ops.cadd,
+    };
+    // Derived atoms and complements are paired with everything (neither is stored).
+    let unpaired: Vec<bool> = (0..n)
+        .map(|v| comp.is_complement(v) || g.derived_var.get(v).copied().unwrap_or(false))
+        .collect();
+    let mutexes = Mutexes::compute_with(
+        n,
+        &ops.pre,
+        &ops.add,
+        &ops.del,
+        g.ops.len(),
+        g.has_cond.then_some(&cond_tables),
+        &unpaired,
+        &g.init,
+        || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
+    );
+    let lm_init = comp.extend_init(&g.init);
+    let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &lm_init, &goal, || {
+        guard.check_now().is_some()
+    });
+    drop(relaxed_tables);
+    let packing = mutexes
+        .as_ref()
+        .and_then(|m| Packing::new(n_basic, m, words));
     drop(mutexes);
     let mut store = StateStore::new(words, packing);
     // The last parent unpacked per queue (its entries are contiguous in each queue).
@@ -315,6 +332,9 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         if let Some(ax) = &axioms {
             ax.clear(&mut state);
         }
+        if comp.len() > 0 {
+            comp.clear(&mut state);
+        }
         let Some(id) = store.insert(&state, parent, op) else {
             continue;
         };
@@ -324,6 +344,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                 return report;
             }
         }
+        comp.fill(&mut state);
         if goal_derived && is_goal(&state) {
             report.outcome = Outcome::Solved(extract(task, g, &store, id));
             return report;
@@ -390,6 +411,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                 if let Some(ax) = &axioms {
                     ax.clear(&mut succ);
                 }
+                comp.clear(&mut succ);
                 if let Some(sid) = store.insert(&succ, id, o) {
                     report.outcome = Outcome::Solved(extract(task, g, &store, sid));
                     return report;
@@ -429,42 +451,4 @@ fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     }
     steps.reverse();
     Plan { steps }
-}
-
-/// With conditional effects or derived predicates: the operators, one relaxed operator per
-/// conditional effect (with the owner of each), then one zero-cost operator per ground rule, from
-/// the index returned last. `None` for a task without either.
-fn relaxed_ops(g: &Grounded) -> (Option<Vec<GroundOp>>, Vec<u32>, usize) {
-    if !g.has_cond && g.axioms.is_empty() {
-        return (None, Vec::new(), g.ops.len());
-    }
-    let mut ops = g.ops.clone();
-    let mut owner = Vec::new();
-    for (o, op) in g.ops.iter().enumerate() {
-        for c in &op.cond {
-            let mut pre = op.pre.clone();
-            pre.extend(&c.pre);
-            pre.sort_unstable();
-            pre.dedup();
-            ops.push(GroundOp {
-                binding: op.binding,
-                pre,
-                neg: Vec::new(),
-                add: c.add.clone(),
-                del: Vec::new(),
-                cond: Vec::new(),
-            });
-            owner.push(o as u32);
-        }
-    }
-    let zero_from = ops.len();
-    ops.extend(g.axioms.iter().map(|a| GroundOp {
-        binding: u32::MAX,
-        pre: a.pre.clone(),
-        neg: Vec::new(),
-        add: vec![a.head],
-        del: Vec::new(),
-        cond: Vec::new(),
-    }));
-    (Some(ops), owner, zero_from)
 }
