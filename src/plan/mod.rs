@@ -39,6 +39,8 @@ mod subprocess;
 mod task;
 pub mod validate;
 mod validate_adl;
+mod validate_derive;
+mod validate_store;
 
 pub use analysis::{
     analyze, Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,

@@ -1,18 +1,17 @@
 //! Plan validation for models beyond STRIPS (`Model::adl`): preconditions and goals with `or`,
 //! `not`, `imply`, `exists`, `forall`; effects with `forall` and `when` (conditions read in the
 //! state before the step, deletes before adds); derived predicates evaluated in every state by
-//! stratified fixpoint (PDDL 2.2). Action costs do not change validity. Same report as
+//! stratified fixpoint (PDDL 2.2; the rules are stratified here and evaluated by
+//! [`super::validate_derive`]). Action costs do not change validity. Same report as
 //! [`super::validate`].
 
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
+use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::collections::BTreeSet;
-
-/// A ground atom, its names borrowed from the model (no allocation of strings per lookup).
-type Fact<'m> = (&'m str, Vec<&'m str>);
 
 struct World<'m> {
     model: &'m Model,
@@ -22,6 +21,7 @@ struct World<'m> {
     derived: HashSet<&'m str>,
     /// Derived rules by stratum (lowest first).
     strata: Vec<Vec<usize>>,
+    derivation: Derivation<'m>,
 }
 
 /// A variable binding: innermost last, looked up from the end (shadowing works).
@@ -42,8 +42,10 @@ impl<'m> World<'m> {
             objects,
             derived,
             strata: Vec::new(),
+            derivation: Derivation::new(&[], &[], &[], &TypeTable::new(&[])),
         };
         w.strata = w.stratify()?;
+        w.derivation = Derivation::new(&model.adl.derived, &w.strata, &w.objects, &w.types);
         Ok(w)
     }
 
@@ -157,45 +159,17 @@ impl<'m> World<'m> {
         }
     }
 
-    /// The state with its derived facts added (stratum by stratum, each to its fixpoint). Within a
-    /// stratum the rules are monotone (negation reads only lower strata), so a fact derived in a
-    /// pass is read by the rest of that pass at once: the same least fixpoint, in far fewer passes
-    /// on chains such as transitive closures.
+    /// The state with its derived facts added.
     fn close(
         &self,
         basic: &HashSet<Fact<'m>>,
         guard: &Guard,
     ) -> Result<HashSet<Fact<'m>>, StopReason> {
-        let model: &'m Model = self.model;
+        let derived = self
+            .derivation
+            .close(basic.iter().map(|(p, a)| (*p, a.as_slice())), guard)?;
         let mut s = basic.clone();
-        for stratum in &self.strata {
-            // Every candidate fact of the stratum's rules, once: (rule, its binding).
-            let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
-            for &r in stratum {
-                let rule = &model.adl.derived[r];
-                self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
-                    candidates.push((r, b.clone()));
-                    None::<()>
-                });
-            }
-            loop {
-                if let Some(stop) = guard.check_now() {
-                    return Err(stop);
-                }
-                let mut changed = false;
-                for (r, b) in &mut candidates {
-                    let rule = &model.adl.derived[*r];
-                    let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
-                    if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
-                        s.insert(fact);
-                        changed = true;
-                    }
-                }
-                if !changed {
-                    break;
-                }
-            }
-        }
+        s.extend(derived);
         Ok(s)
     }
 
@@ -395,6 +369,48 @@ pub(crate) fn validate_adl(
 }
 
 impl<'m> World<'m> {
+    /// The straightforward evaluation `close` replaced, kept to cross-check it: every binding of
+    /// every rule's parameters tried in passes (stratum by stratum, each to its fixpoint); a fact
+    /// derived in a pass is read by the rest of that pass at once.
+    #[cfg(test)]
+    fn close_naive(
+        &self,
+        basic: &HashSet<Fact<'m>>,
+        guard: &Guard,
+    ) -> Result<HashSet<Fact<'m>>, StopReason> {
+        let model: &'m Model = self.model;
+        let mut s = basic.clone();
+        for stratum in &self.strata {
+            // Every candidate fact of the stratum's rules, once: (rule, its binding).
+            let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
+            for &r in stratum {
+                let rule = &model.adl.derived[r];
+                self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
+                    candidates.push((r, b.clone()));
+                    None::<()>
+                });
+            }
+            loop {
+                if let Some(stop) = guard.check_now() {
+                    return Err(stop);
+                }
+                let mut changed = false;
+                for (r, b) in &mut candidates {
+                    let rule = &model.adl.derived[*r];
+                    let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
+                    if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
+                        s.insert(fact);
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+        }
+        Ok(s)
+    }
+
     fn effect_literal(
         &self,
         l: &'m Literal,
@@ -412,3 +428,6 @@ impl<'m> World<'m> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;
