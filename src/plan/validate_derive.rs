@@ -10,11 +10,7 @@ use super::{Guard, StopReason};
 use crate::model::formula::Derived;
 use crate::model::TypeTable;
 use rustc_hash::FxHashMap as HashMap;
-use std::ops::{ControlFlow, Range};
-
-type Flow = ControlFlow<()>;
-const GO: Flow = ControlFlow::Continue(());
-const STOP: Flow = ControlFlow::Break(());
+use std::ops::Range;
 
 /// A slot's value while it has none.
 const FREE: u32 = u32::MAX;
@@ -87,43 +83,10 @@ pub(super) struct Derivation<'m> {
     strata: Vec<Vec<Rule>>,
 }
 
-/// The evaluation of one rule: the slots' values, and the seed (an atom place read only in the
-/// atoms numbered in `delta`).
-struct Env<'s> {
-    b: Vec<u32>,
-    slots: &'s [u32],
-    store: &'s Store,
-    seed: Option<u32>,
-    delta: Range<u32>,
-}
-
-impl Env<'_> {
-    fn value(&self, t: &Term) -> u32 {
-        match t {
-            Term::Name(n) => *n,
-            Term::Var(s) => self.b[*s as usize],
-        }
-    }
-    fn bound(&self, q: &Query) -> bool {
-        q.free.iter().all(|&s| self.b[s as usize] != FREE)
-    }
-    /// The atom range a place reads.
-    fn range(&self, occ: u32) -> Range<u32> {
-        if self.seed == Some(occ) {
-            self.delta.clone()
-        } else {
-            0..u32::MAX
-        }
-    }
-    /// A child of an `or` on the seed's path that does not hold the seed is not searched: a new
-    /// fact found from this seed uses the seed's atom.
-    fn skips(&self, parent: &Query, child: &Query) -> bool {
-        self.seed
-            .is_some_and(|o| parent.occs.contains(&o) && !child.occs.contains(&o))
-    }
-}
-
 mod compile;
+mod solve;
+
+use solve::{Env, GO};
 
 impl<'m> Derivation<'m> {
     /// Compiles the rules, grouped by stratum (`strata` holds rule indices, lowest first).
@@ -163,7 +126,7 @@ impl<'m> Derivation<'m> {
             let start = store.len();
             for rule in stratum {
                 stopped(guard)?;
-                self.eval(rule, None, 0..0, &store, &mut out);
+                self.eval(rule, None, 0..0, &store, guard, &mut out)?;
                 out.drain(..).for_each(|a| _ = store.insert(rule.head, &a));
             }
             let mut delta = start..store.len();
@@ -175,11 +138,12 @@ impl<'m> Derivation<'m> {
                     .for_each(|(p, _)| changed[p as usize] = true);
                 for rule in stratum {
                     if rule.full_on.iter().any(|&p| changed[p as usize]) {
-                        self.eval(rule, None, 0..0, &store, &mut out);
+                        self.eval(rule, None, 0..0, &store, guard, &mut out)?;
                     } else {
                         for &(occ, p) in &rule.seeds {
                             if changed[p as usize] {
-                                self.eval(rule, Some(occ), delta.clone(), &store, &mut out);
+                                let d = delta.clone();
+                                self.eval(rule, Some(occ), d, &store, guard, &mut out)?;
                             }
                         }
                     }
@@ -195,22 +159,18 @@ impl<'m> Derivation<'m> {
         Ok(facts.collect())
     }
 
-    /// Adds to `out` the rule's head facts that are not in the store yet.
+    /// Adds to `out` the rule's head facts that are not in the store yet (the seed: an atom place
+    /// read only in the atoms numbered in `delta`).
     fn eval(
         &self,
         rule: &Rule,
         seed: Option<u32>,
         delta: Range<u32>,
         store: &Store,
+        guard: &Guard,
         out: &mut Vec<Vec<u32>>,
-    ) {
-        let mut e = Env {
-            b: vec![FREE; rule.slots.len()],
-            slots: &rule.slots,
-            store,
-            seed,
-            delta,
-        };
+    ) -> Result<(), StopReason> {
+        let mut e = Env::new(&rule.slots, store, seed, delta, guard);
         let head: Vec<u32> = (0u32..).take(rule.arity).collect();
         _ = self.solve(&rule.body, &mut e, &mut |e| {
             self.each(&head, e, &mut |e| {
@@ -221,280 +181,69 @@ impl<'m> Derivation<'m> {
                 GO
             })
         });
-    }
-
-    /// Calls `k` with every extension of the slots that makes `q` true for every value of the
-    /// slots it still leaves free (an `or` whose true branch does not mention a slot leaves it
-    /// free), each in the slots' domains; `k` can stop the search. The slots are as before on return.
-    fn solve(&self, q: &Query, e: &mut Env, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
-        let bound = e.bound(q);
-        match &q.node {
-            Node::Atom {
-                pred,
-                args,
-                negated: false,
-                occ,
-            } => self.atom(*pred, args, *occ, e, k),
-            Node::Eq(a, b, false) if !bound => self.equal(a, b, e, k),
-            Node::Exists(vars, body) if !bound => self.solve(body, e, &mut |e| {
-                if self.witnessed(vars, e) {
-                    k(e)
-                } else {
-                    GO
-                }
-            }),
-            Node::And(v) if !bound => self.and(v, 0, e, k),
-            Node::Or(v) if !bound => {
-                for c in v {
-                    if !e.skips(q, c) {
-                        self.solve(c, e, k)?;
-                    }
-                }
-                GO
-            }
-            _ if bound => {
-                if self.check(q, e) {
-                    k(e)
-                } else {
-                    GO
-                }
-            }
-            // `not`, `imply`, `forall`, a negated atom or `=`: the free slots are tried in turn.
-            _ => self.each(&q.free, e, &mut |e| {
-                if self.check(q, e) {
-                    k(e)
-                } else {
-                    GO
-                }
-            }),
-        }
-    }
-
-    /// Whether `q` holds; every slot it reads is set.
-    fn check(&self, q: &Query, e: &mut Env) -> bool {
-        match &q.node {
-            Node::Const(t) => *t,
-            Node::Atom {
-                pred,
-                args,
-                negated: true,
-                ..
-            } => {
-                let args: Vec<u32> = args.iter().map(|t| e.value(t)).collect();
-                e.store.find(*pred, &args).is_none()
-            }
-            Node::Atom { .. } => self.solve(q, e, &mut |_| STOP).is_break(),
-            Node::Exists(vars, body) => self
-                .solve(body, e, &mut |e| {
-                    if self.witnessed(vars, e) {
-                        STOP
-                    } else {
-                        GO
-                    }
-                })
-                .is_break(),
-            Node::Eq(a, b, negated) => (e.value(a) == e.value(b)) != *negated,
-            Node::And(v) => v.iter().all(|c| self.check(c, e)),
-            Node::Or(v) => v.iter().any(|c| !e.skips(q, c) && self.check(c, e)),
-            Node::Not(g) => !self.check(g, e),
-            Node::Imply(a, b) => !self.check(a, e) || self.check(b, e),
-            Node::Forall(vars, body) => self
-                .each(vars, e, &mut |e| {
-                    if self.check(body, e) {
-                        GO
-                    } else {
-                        STOP
-                    }
-                })
-                .is_continue(),
-        }
-    }
-
-    /// The conjuncts not in `done`, the cheapest first (by the bindings so far).
-    fn and(
-        &self,
-        v: &[Query],
-        done: u64,
-        e: &mut Env,
-        k: &mut dyn FnMut(&mut Env) -> Flow,
-    ) -> Flow {
-        let next = (0..v.len())
-            .filter(|&i| done & (1 << i) == 0)
-            .min_by_key(|&i| self.cost(&v[i], e));
-        match next {
-            None => k(e),
-            Some(i) => self.solve(&v[i], e, &mut |e| self.and(v, done | (1 << i), e, k)),
-        }
-    }
-
-    /// About how many bindings solving `q` first would try: checks first, then the atom with the
-    /// fewest matching atoms, and slots tried in turn last.
-    fn cost(&self, q: &Query, e: &Env) -> u64 {
-        if e.bound(q) {
-            return u64::from(!matches!(
-                q.node,
-                Node::Atom { .. } | Node::Eq(..) | Node::Const(_)
-            ));
-        }
-        match &q.node {
-            Node::Atom {
-                pred,
-                args,
-                negated: false,
-                occ,
-            } => {
-                let range = e.range(*occ);
-                let mut n = e.store.candidates(*pred, None, &range).len();
-                for (pos, t) in (0u32..).zip(args) {
-                    let v = e.value(t);
-                    if v != FREE {
-                        n = n.min(e.store.candidates(*pred, Some((pos, v)), &range).len());
-                    }
-                }
-                2 + n as u64
-            }
-            Node::Eq(a, b, false) => match (e.value(a), e.value(b)) {
-                (FREE, FREE) => 2 + self.domain_size(a, e),
-                _ => 2,
-            },
-            Node::And(v) => v.iter().map(|c| self.cost(c, e)).min().unwrap_or(0),
-            Node::Or(v) => v
-                .iter()
-                .filter(|c| !e.skips(q, c))
-                .fold(0u64, |n, c| n.saturating_add(self.cost(c, e))),
-            Node::Exists(_, body) => self.cost(body, e),
-            _ => q
-                .free
-                .iter()
-                .filter(|&&s| e.b[s as usize] == FREE)
-                .fold(1u64 << 40, |n, &s| {
-                    let d = &self.domains[e.slots[s as usize] as usize];
-                    n.saturating_mul(d.objects.len().max(1) as u64)
-                }),
-        }
-    }
-
-    fn domain_size(&self, t: &Term, e: &Env) -> u64 {
-        match t {
-            Term::Var(s) => self.domains[e.slots[*s as usize] as usize].objects.len() as u64,
-            Term::Name(_) => 1,
-        }
-    }
-
-    /// Every unset slot of `vars` has a value to take (an `exists` needs a witness).
-    fn witnessed(&self, vars: &[u32], e: &Env) -> bool {
-        vars.iter().all(|&s| {
-            e.b[s as usize] != FREE
-                || !self.domains[e.slots[s as usize] as usize]
-                    .objects
-                    .is_empty()
-        })
-    }
-
-    /// Whether slot `s` may take name `v`.
-    fn fits(&self, s: u32, v: u32, e: &Env) -> bool {
-        v < self.objects
-            && self.domains[e.slots[s as usize] as usize]
-                .fits
-                .get(v as usize)
-                .copied()
-                .unwrap_or(false)
-    }
-
-    /// A positive atom: the atoms of its predicate that agree with the set slots, from the
-    /// shortest index list, each binding the unset ones.
-    fn atom(
-        &self,
-        pred: u32,
-        args: &[Term],
-        occ: u32,
-        e: &mut Env,
-        k: &mut dyn FnMut(&mut Env) -> Flow,
-    ) -> Flow {
-        let store = e.store;
-        let range = e.range(occ);
-        let vals: Vec<u32> = args.iter().map(|t| e.value(t)).collect();
-        if !vals.contains(&FREE) {
-            return match store.find(pred, &vals) {
-                Some(id) if range.contains(&id) => k(e),
-                _ => GO,
-            };
-        }
-        let mut list = store.candidates(pred, None, &range);
-        for (pos, &v) in (0u32..).zip(&vals) {
-            if v != FREE {
-                let l = store.candidates(pred, Some((pos, v)), &range);
-                if l.len() < list.len() {
-                    list = l;
-                }
-            }
-        }
-        for &id in list {
-            let (_, atom) = store.atom(id);
-            let mut ok = atom.len() == args.len();
-            for ((t, &v), &a) in args.iter().zip(&vals).zip(atom) {
-                if !ok {
-                    break;
-                }
-                ok = match t {
-                    _ if v != FREE => v == a,
-                    Term::Var(s) => match e.b[*s as usize] {
-                        FREE if self.fits(*s, a, e) => {
-                            e.b[*s as usize] = a;
-                            true
-                        }
-                        cur => cur == a,
-                    },
-                    Term::Name(_) => false,
-                };
-            }
-            let flow = if ok { k(e) } else { GO };
-            for (t, &v) in args.iter().zip(&vals) {
-                if let (Term::Var(s), FREE) = (t, v) {
-                    e.b[*s as usize] = FREE;
-                }
-            }
-            flow?;
-        }
-        GO
-    }
-
-    /// `a = b` with a side unset: the unset slot takes the other side's value.
-    fn equal(&self, a: &Term, b: &Term, e: &mut Env, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
-        match (a, e.value(a), b, e.value(b)) {
-            (Term::Var(s), FREE, _, FREE) => self.each(&[*s], e, &mut |e| self.equal(a, b, e, k)),
-            (Term::Var(s), FREE, _, v) | (_, v, Term::Var(s), FREE) => {
-                if !self.fits(*s, v, e) {
-                    return GO;
-                }
-                e.b[*s as usize] = v;
-                let flow = k(e);
-                e.b[*s as usize] = FREE;
-                flow
-            }
-            (_, x, _, y) if x == y => k(e),
-            _ => GO,
-        }
-    }
-
-    /// Tries every value of the unset slots of `vars`, in their domains.
-    fn each(&self, vars: &[u32], e: &mut Env, k: &mut dyn FnMut(&mut Env) -> Flow) -> Flow {
-        let Some((&s, rest)) = vars.split_first() else {
-            return k(e);
-        };
-        if e.b[s as usize] != FREE {
-            return self.each(rest, e, k);
-        }
-        for &o in &self.domains[e.slots[s as usize] as usize].objects {
-            e.b[s as usize] = o;
-            let flow = self.each(rest, e, k);
-            e.b[s as usize] = FREE;
-            flow?;
-        }
-        GO
+        e.stopped().map_or(Ok(()), Err)
     }
 }
 
 fn stopped(guard: &Guard) -> Result<(), StopReason> {
     guard.check_now().map_or(Ok(()), Err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pddl::{import, Source};
+    use crate::plan::Limits;
+    use std::sync::atomic::AtomicBool;
+    use std::sync::Arc;
+    use std::time::Instant;
+
+    /// `big(x, y, z)` holds for every triple of objects: `n`^3 facts from one rule.
+    fn big(n: usize) -> crate::model::Model {
+        let domain = "(define (domain d) (:requirements :adl :derived-predicates) (:types t)
+          (:predicates (p ?x - t) (big ?x ?y ?z - t))
+          (:derived (big ?x ?y ?z - t) (not (p ?x))))";
+        let objects: Vec<String> = (0..n).map(|i| format!("o{i}")).collect();
+        let problem = format!(
+            "(define (problem p) (:domain d) (:objects {} - t) (:init) (:goal (and)))",
+            objects.join(" ")
+        );
+        let d = Source::new("d.pddl", domain);
+        match import(&d, Some(&Source::new("p.pddl", problem))) {
+            Ok(i) => i.model,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    fn eval(m: &crate::model::Model, limits: &Limits) -> (Result<(), StopReason>, usize) {
+        let objects: Vec<(&str, &str)> = (m.problem.objects.iter())
+            .map(|o| (o.name.as_str(), o.ty_or_object()))
+            .collect();
+        let d = Derivation::new(
+            &m.adl.derived,
+            &[vec![0]],
+            &objects,
+            &TypeTable::new(&m.types),
+        );
+        let guard = Guard::new(limits, Instant::now());
+        let store = Store::new(d.pred_names.len());
+        let mut out = Vec::new();
+        let r = d.eval(&d.strata[0][0], None, 0..0, &store, &guard, &mut out);
+        (r, out.len())
+    }
+
+    #[test]
+    fn a_rule_is_evaluated_in_full_within_the_limits_and_stops_when_cancelled() {
+        assert_eq!(eval(&big(8), &Limits::default()), (Ok(()), 512));
+        let limits = Limits {
+            cancel: Some(Arc::new(AtomicBool::new(true))),
+            ..Limits::default()
+        };
+        let (r, n) = eval(&big(40), &limits);
+        assert_eq!(r, Err(StopReason::Cancelled));
+        assert!(
+            n < 40 * 40 * 40,
+            "the search went on after the cancel ({n} facts)"
+        );
+    }
 }
