@@ -8,20 +8,22 @@
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
-use crate::model::formula::{Effect, Formula};
+use crate::model::formula::{Derived, Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::collections::BTreeSet;
 
 struct World<'m> {
-    model: &'m Model,
     types: TypeTable,
     /// Every object and constant with its type, in declaration order.
     objects: Vec<(&'m str, &'m str)>,
-    derived: HashSet<&'m str>,
-    /// Derived rules by stratum (lowest first).
-    strata: Vec<Vec<usize>>,
     derivation: Derivation<'m>,
+    /// The model and its rules by stratum (lowest first), for the old evaluation the tests compare
+    /// with.
+    #[cfg(test)]
+    model: &'m Model,
+    #[cfg(test)]
+    strata: Vec<Vec<usize>>,
 }
 
 /// A variable binding: innermost last, looked up from the end (shadowing works).
@@ -35,60 +37,18 @@ impl<'m> World<'m> {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let derived: HashSet<&str> = model.adl.derived.iter().map(|d| d.name.as_str()).collect();
-        let mut w = World {
+        let strata = stratify(&model.adl.derived)?;
+        let types = TypeTable::new(&model.types);
+        let derivation = Derivation::new(&model.adl.derived, &strata, &objects, &types);
+        Ok(World {
+            #[cfg(test)]
             model,
-            types: TypeTable::new(&model.types),
+            types,
             objects,
-            derived,
-            strata: Vec::new(),
-            derivation: Derivation::new(&[], &[], &[], &TypeTable::new(&[])),
-        };
-        w.strata = w.stratify()?;
-        w.derivation = Derivation::new(&model.adl.derived, &w.strata, &w.objects, &w.types);
-        Ok(w)
-    }
-
-    /// Strata so that a rule depends positively only on its own or lower strata and negatively
-    /// only on lower ones; an error names a predicate defined through its own negation.
-    fn stratify(&self) -> Result<Vec<Vec<usize>>, String> {
-        let rules = &self.model.adl.derived;
-        let mut level: HashMap<&str, usize> = self.derived.iter().map(|d| (*d, 0)).collect();
-        let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
-        for r in rules {
-            let mut u = Vec::new();
-            polarities(&r.formula, true, &mut u);
-            u.retain(|(p, _)| self.derived.contains(p));
-            uses.push(u);
-        }
-        let limit = self.derived.len() + 1;
-        loop {
-            let mut changed = false;
-            for (r, u) in rules.iter().zip(&uses) {
-                for &(p, positive) in u {
-                    let need = level[p] + usize::from(!positive);
-                    if level[r.name.as_str()] < need {
-                        if need > limit {
-                            return Err(format!(
-                                "the derived predicate '{}' depends on its own negation (not stratified)",
-                                r.name
-                            ));
-                        }
-                        level.insert(&r.name, need);
-                        changed = true;
-                    }
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-        let top = level.values().copied().max().unwrap_or(0);
-        let mut strata = vec![Vec::new(); top + 1];
-        for (i, r) in rules.iter().enumerate() {
-            strata[level[r.name.as_str()]].push(i);
-        }
-        Ok(strata)
+            #[cfg(test)]
+            strata,
+            derivation,
+        })
     }
 
     fn fits(&self, ty: &str, types: &[String]) -> bool {
@@ -199,6 +159,48 @@ impl<'m> World<'m> {
             }
         }
     }
+}
+
+/// Strata so that a rule depends positively only on its own or lower strata and negatively
+/// only on lower ones; an error names a predicate defined through its own negation.
+fn stratify(rules: &[Derived]) -> Result<Vec<Vec<usize>>, String> {
+    let derived: HashSet<&str> = rules.iter().map(|d| d.name.as_str()).collect();
+    let mut level: HashMap<&str, usize> = derived.iter().map(|d| (*d, 0)).collect();
+    let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
+    for r in rules {
+        let mut u = Vec::new();
+        polarities(&r.formula, true, &mut u);
+        u.retain(|(p, _)| derived.contains(p));
+        uses.push(u);
+    }
+    let limit = derived.len() + 1;
+    loop {
+        let mut changed = false;
+        for (r, u) in rules.iter().zip(&uses) {
+            for &(p, positive) in u {
+                let need = level[p] + usize::from(!positive);
+                if level[r.name.as_str()] < need {
+                    if need > limit {
+                        return Err(format!(
+                            "the derived predicate '{}' depends on its own negation (not stratified)",
+                            r.name
+                        ));
+                    }
+                    level.insert(&r.name, need);
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let top = level.values().copied().max().unwrap_or(0);
+    let mut strata = vec![Vec::new(); top + 1];
+    for (i, r) in rules.iter().enumerate() {
+        strata[level[r.name.as_str()]].push(i);
+    }
+    Ok(strata)
 }
 
 /// What a formula mentions, with polarity (`true`: positive).
