@@ -179,15 +179,21 @@ impl Gen {
     fn pick<'a>(&mut self, v: &[&'a str]) -> &'a str {
         v[self.rng.usize(..v.len())]
     }
+    /// One type, now and then two (`either`).
     fn param(&mut self, name: &str) -> Param {
-        Param::new(name, self.pick(&TYPES))
+        let mut p = Param::new(name, self.pick(&TYPES));
+        if self.rng.u8(..8) == 0 {
+            p.types.push(self.pick(&TYPES).to_string());
+        }
+        p
     }
     fn literal(&mut self, scope: &[String], rule: usize, positive: bool) -> Formula {
         let mut names: Vec<&str> = scope.iter().map(String::as_str).collect();
-        names.extend(["k", "a"]);
+        // `zz` names no object but is in states; `v` is a variable no quantifier binds.
+        names.extend(["k", "a", "zz", "v"][..self.rng.usize(2..5)].iter());
         let negated = self.rng.u8(..4) == 0;
         let (pred, arity) = match self.rng.u8(..10) {
-            0 => ("=", 2),
+            0 => ("=", if self.rng.u8(..8) == 0 { 1 } else { 2 }),
             1..=4 => BASE[self.rng.usize(..BASE.len())],
             // A derived predicate of its own pair (mutual recursion) or lower when read
             // positively, of a lower pair when negated.
@@ -257,7 +263,12 @@ impl Gen {
         let mut rules = Vec::new();
         for (i, &(name, arity)) in DERIVED.iter().enumerate() {
             for _ in 0..self.rng.usize(1..3) {
-                let params: Vec<Param> = VARS[..arity].iter().map(|v| self.param(v)).collect();
+                // Now and then a head that names a variable twice (the later one is read).
+                let mut names = VARS[..arity].to_vec();
+                if arity == 2 && self.rng.u8(..8) == 0 {
+                    names[0] = names[1];
+                }
+                let params: Vec<Param> = names.iter().map(|v| self.param(v)).collect();
                 let mut scope: Vec<String> = params.iter().map(|p| p.name.clone()).collect();
                 let depth = self.rng.u32(1..5);
                 let mut formula = self.formula(&mut scope, i, true, depth);
@@ -338,7 +349,7 @@ fn the_new_evaluation_agrees_with_the_old_enumeration_on_random_rules_and_states
         rng: fastrand::Rng::with_seed(0x5eed),
     };
     let mut derived_any = 0;
-    for case in 0..400 {
+    for case in 0..1000 {
         let mut m = base.clone();
         m.adl.derived = g.rules();
         let state = g.state(&objects);
