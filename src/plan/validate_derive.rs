@@ -106,6 +106,9 @@ impl<'m> Derivation<'m> {
         basic: impl Iterator<Item = (&'a str, &'a [&'a str])>,
         guard: &Guard,
     ) -> Result<Vec<Fact<'m>>, StopReason> {
+        if self.strata.iter().all(Vec::is_empty) {
+            return Ok(Vec::new());
+        }
         let mut store = Store::new(self.pred_names.len());
         let mut ids = Vec::new();
         for (p, args) in basic {
