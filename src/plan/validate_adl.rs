@@ -1,26 +1,28 @@
 //! Plan validation for models beyond STRIPS (`Model::adl`): preconditions and goals with `or`,
 //! `not`, `imply`, `exists`, `forall`; effects with `forall` and `when` (conditions read in the
 //! state before the step, deletes before adds); derived predicates evaluated in every state by
-//! stratified fixpoint (PDDL 2.2). Action costs do not change validity. Same report as
+//! stratified fixpoint (PDDL 2.2; the rules are stratified here and evaluated by
+//! [`super::validate_derive`]). Action costs do not change validity. Same report as
 //! [`super::validate`].
 
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
+use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
-use crate::model::formula::{Effect, Formula};
+use crate::model::formula::{Derived, Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 use std::collections::BTreeSet;
 
-/// A ground atom, its names borrowed from the model (no allocation of strings per lookup).
-type Fact<'m> = (&'m str, Vec<&'m str>);
-
 struct World<'m> {
-    model: &'m Model,
     types: TypeTable,
     /// Every object and constant with its type, in declaration order.
     objects: Vec<(&'m str, &'m str)>,
-    derived: HashSet<&'m str>,
-    /// Derived rules by stratum (lowest first).
+    derivation: Derivation<'m>,
+    /// The model and its rules by stratum (lowest first), for the old evaluation the tests compare
+    /// with.
+    #[cfg(test)]
+    model: &'m Model,
+    #[cfg(test)]
     strata: Vec<Vec<usize>>,
 }
 
@@ -35,58 +37,18 @@ impl<'m> World<'m> {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let derived: HashSet<&str> = model.adl.derived.iter().map(|d| d.name.as_str()).collect();
-        let mut w = World {
+        let strata = stratify(&model.adl.derived)?;
+        let types = TypeTable::new(&model.types);
+        let derivation = Derivation::new(&model.adl.derived, &strata, &objects, &types);
+        Ok(World {
+            #[cfg(test)]
             model,
-            types: TypeTable::new(&model.types),
+            types,
             objects,
-            derived,
-            strata: Vec::new(),
-        };
-        w.strata = w.stratify()?;
-        Ok(w)
-    }
-
-    /// Strata so that a rule depends positively only on its own or lower strata and negatively
-    /// only on lower ones; an error names a predicate defined through its own negation.
-    fn stratify(&self) -> Result<Vec<Vec<usize>>, String> {
-        let rules = &self.model.adl.derived;
-        let mut level: HashMap<&str, usize> = self.derived.iter().map(|d| (*d, 0)).collect();
-        let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
-        for r in rules {
-            let mut u = Vec::new();
-            polarities(&r.formula, true, &mut u);
-            u.retain(|(p, _)| self.derived.contains(p));
-            uses.push(u);
-        }
-        let limit = self.derived.len() + 1;
-        loop {
-            let mut changed = false;
-            for (r, u) in rules.iter().zip(&uses) {
-                for &(p, positive) in u {
-                    let need = level[p] + usize::from(!positive);
-                    if level[r.name.as_str()] < need {
-                        if need > limit {
-                            return Err(format!(
-                                "the derived predicate '{}' depends on its own negation (not stratified)",
-                                r.name
-                            ));
-                        }
-                        level.insert(&r.name, need);
-                        changed = true;
-                    }
-                }
-            }
-            if !changed {
-                break;
-            }
-        }
-        let top = level.values().copied().max().unwrap_or(0);
-        let mut strata = vec![Vec::new(); top + 1];
-        for (i, r) in rules.iter().enumerate() {
-            strata[level[r.name.as_str()]].push(i);
-        }
-        Ok(strata)
+            #[cfg(test)]
+            strata,
+            derivation,
+        })
     }
 
     fn fits(&self, ty: &str, types: &[String]) -> bool {
@@ -157,45 +119,17 @@ impl<'m> World<'m> {
         }
     }
 
-    /// The state with its derived facts added (stratum by stratum, each to its fixpoint). Within a
-    /// stratum the rules are monotone (negation reads only lower strata), so a fact derived in a
-    /// pass is read by the rest of that pass at once: the same least fixpoint, in far fewer passes
-    /// on chains such as transitive closures.
+    /// The state with its derived facts added.
     fn close(
         &self,
         basic: &HashSet<Fact<'m>>,
         guard: &Guard,
     ) -> Result<HashSet<Fact<'m>>, StopReason> {
-        let model: &'m Model = self.model;
+        let derived = self
+            .derivation
+            .close(basic.iter().map(|(p, a)| (*p, a.as_slice())), guard)?;
         let mut s = basic.clone();
-        for stratum in &self.strata {
-            // Every candidate fact of the stratum's rules, once: (rule, its binding).
-            let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
-            for &r in stratum {
-                let rule = &model.adl.derived[r];
-                self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
-                    candidates.push((r, b.clone()));
-                    None::<()>
-                });
-            }
-            loop {
-                if let Some(stop) = guard.check_now() {
-                    return Err(stop);
-                }
-                let mut changed = false;
-                for (r, b) in &mut candidates {
-                    let rule = &model.adl.derived[*r];
-                    let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
-                    if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
-                        s.insert(fact);
-                        changed = true;
-                    }
-                }
-                if !changed {
-                    break;
-                }
-            }
-        }
+        s.extend(derived);
         Ok(s)
     }
 
@@ -225,6 +159,48 @@ impl<'m> World<'m> {
             }
         }
     }
+}
+
+/// Strata so that a rule depends positively only on its own or lower strata and negatively
+/// only on lower ones; an error names a predicate defined through its own negation.
+fn stratify(rules: &[Derived]) -> Result<Vec<Vec<usize>>, String> {
+    let derived: HashSet<&str> = rules.iter().map(|d| d.name.as_str()).collect();
+    let mut level: HashMap<&str, usize> = derived.iter().map(|d| (*d, 0)).collect();
+    let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
+    for r in rules {
+        let mut u = Vec::new();
+        polarities(&r.formula, true, &mut u);
+        u.retain(|(p, _)| derived.contains(p));
+        uses.push(u);
+    }
+    let limit = derived.len() + 1;
+    loop {
+        let mut changed = false;
+        for (r, u) in rules.iter().zip(&uses) {
+            for &(p, positive) in u {
+                let need = level[p] + usize::from(!positive);
+                if level[r.name.as_str()] < need {
+                    if need > limit {
+                        return Err(format!(
+                            "the derived predicate '{}' depends on its own negation (not stratified)",
+                            r.name
+                        ));
+                    }
+                    level.insert(&r.name, need);
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let top = level.values().copied().max().unwrap_or(0);
+    let mut strata = vec![Vec::new(); top + 1];
+    for (i, r) in rules.iter().enumerate() {
+        strata[level[r.name.as_str()]].push(i);
+    }
+    Ok(strata)
 }
 
 /// What a formula mentions, with polarity (`true`: positive).
@@ -395,6 +371,48 @@ pub(crate) fn validate_adl(
 }
 
 impl<'m> World<'m> {
+    /// The straightforward evaluation `close` replaced, kept to cross-check it: every binding of
+    /// every rule's parameters tried in passes (stratum by stratum, each to its fixpoint); a fact
+    /// derived in a pass is read by the rest of that pass at once.
+    #[cfg(test)]
+    fn close_naive(
+        &self,
+        basic: &HashSet<Fact<'m>>,
+        guard: &Guard,
+    ) -> Result<HashSet<Fact<'m>>, StopReason> {
+        let model: &'m Model = self.model;
+        let mut s = basic.clone();
+        for stratum in &self.strata {
+            // Every candidate fact of the stratum's rules, once: (rule, its binding).
+            let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
+            for &r in stratum {
+                let rule = &model.adl.derived[r];
+                self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
+                    candidates.push((r, b.clone()));
+                    None::<()>
+                });
+            }
+            loop {
+                if let Some(stop) = guard.check_now() {
+                    return Err(stop);
+                }
+                let mut changed = false;
+                for (r, b) in &mut candidates {
+                    let rule = &model.adl.derived[*r];
+                    let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
+                    if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
+                        s.insert(fact);
+                        changed = true;
+                    }
+                }
+                if !changed {
+                    break;
+                }
+            }
+        }
+        Ok(s)
+    }
+
     fn effect_literal(
         &self,
         l: &'m Literal,
@@ -412,3 +430,6 @@ impl<'m> World<'m> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests;
