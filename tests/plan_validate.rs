@@ -130,3 +130,26 @@ fn the_stated_cost_is_checked_against_the_unit_cost() {
     v.check_stated_cost(None);
     assert!(v.valid);
 }
+
+/// The checks under limits (the `plan` command's guard, step 4) keep no trace: on a long plan the
+/// trace is most of the work. The verdict is the same.
+#[test]
+fn validation_under_limits_gives_the_same_verdict_without_the_trace() {
+    use pddl_forge::plan::{validate_within, Limits};
+    let m = gripper();
+    let plan = parse_plan(GOOD).unwrap();
+    let limits = Limits::standard(std::time::Duration::from_secs(60));
+    let full = validate(&m, &plan);
+    let quick = validate_within(&m, &plan, &limits).unwrap();
+    assert_eq!(full.trace.len(), 12);
+    assert!(quick.trace.is_empty());
+    assert_eq!(
+        (quick.valid, quick.steps_applied, quick.cost.clone()),
+        (full.valid, full.steps_applied, full.cost.clone())
+    );
+    let mut short = plan.clone();
+    short.steps.pop();
+    let quick = validate_within(&m, &short, &limits).unwrap();
+    assert!(!quick.valid && quick.trace.is_empty());
+    assert_eq!(quick.summary(), validate(&m, &short).summary());
+}

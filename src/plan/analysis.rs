@@ -292,7 +292,7 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         let limits = Limits::default();
         let mut guard = Guard::new(&limits, started);
         let validation = match plan {
-            Some(p) => match validate_guarded(model, p, &mut guard) {
+            Some(p) => match validate_guarded(model, p, &mut guard, false) {
                 Ok(v) => Some((p, v)),
                 Err(stop) => return invalid_model(&stop.message(), started),
             },
@@ -309,7 +309,7 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     let mut guard = Guard::new(&limits, started);
     let result = ground::ground(&task, &mut guard).and_then(|g| {
         let validation = match plan {
-            Some(p) => Some((p, validate_guarded(model, p, &mut guard)?)),
+            Some(p) => Some((p, validate_guarded(model, p, &mut guard, false)?)),
             None => None,
         };
         let plan = validation.as_ref().map(|(p, v)| (*p, v));

@@ -120,7 +120,7 @@ impl Step4Report {
         let Some(plan) = self.outcome.plan().cloned() else {
             return Ok(None);
         };
-        match validate_guarded(model, &plan, guard) {
+        match validate_guarded(model, &plan, guard, false) {
             Ok(mut v) => match v.accept(&self.planner, self.stated_cost) {
                 Ok(()) => Ok(Some((plan, v))),
                 Err(e) => {

@@ -95,7 +95,10 @@ pub struct Validation {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<StepFailure>,
     pub unsatisfied_goals: Vec<UnsatisfiedGoal>,
-    /// The states (sorted ground atoms): `trace[0]` is the initial state, `trace[i]` the state after step i.
+    /// The states (sorted ground atoms): `trace[0]` is the initial state, `trace[i]` the state after
+    /// step i. Only [`validate`] keeps it (for a UI to step through); the checks under limits
+    /// ([`validate_within`], step 4) need the verdict only, and a long plan's trace is most of
+    /// the work (visitall p06: 2,582 steps of about 5,000 atoms each).
     pub trace: Vec<Vec<String>>,
     /// Set when the model itself cannot be simulated (an unknown name in it).
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -330,7 +333,7 @@ type Fact = (u32, Vec<u32>);
 pub fn validate(model: &Model, plan: &Plan) -> Validation {
     let limits = Limits::default();
     let mut guard = Guard::new(&limits, std::time::Instant::now());
-    match validate_guarded(model, plan, &mut guard) {
+    match validate_guarded(model, plan, &mut guard, true) {
         Ok(v) => v,
         // Unreachable without limits; an empty, invalid validation keeps it panic-free.
         Err(stop) => Validation {
@@ -340,28 +343,29 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
     }
 }
 
-/// [`validate`] under `limits` (time, memory of the state trace, cancel); a limit that stops it is
+/// [`validate`] without the trace, under `limits` (time, memory, cancel); a limit that stops it is
 /// the outcome of the run, "… while validating the plan".
 pub fn validate_within(model: &Model, plan: &Plan, limits: &Limits) -> Result<Validation, Outcome> {
     let mut guard = Guard::new(limits, std::time::Instant::now());
-    validate_guarded(model, plan, &mut guard).map_err(|stop| match stop.into_outcome() {
+    validate_guarded(model, plan, &mut guard, false).map_err(|stop| match stop.into_outcome() {
         Outcome::TimeLimit(m) => Outcome::TimeLimit(format!("{m} while validating the plan")),
         Outcome::MemoryLimit(m) => Outcome::MemoryLimit(format!("{m} while validating the plan")),
         o => o,
     })
 }
 
-/// [`validate`] under the guard's time, memory (of the state trace) and cancel limits; once every
+/// [`validate`] under the guard's time, memory (of the state trace, when kept) and cancel limits; once every
 /// step applies, the plan's cost is computed (a step whose cost is undefined fails the plan).
 pub(crate) fn validate_guarded(
     model: &Model,
     plan: &Plan,
     guard: &mut Guard,
+    keep_trace: bool,
 ) -> Result<Validation, StopReason> {
     let mut v = if super::beyond::unsupported_features(model).is_empty() {
-        simulate(model, plan, guard)?
+        simulate(model, plan, guard, keep_trace)?
     } else {
-        super::validate_adl::validate_adl(model, plan, guard)?
+        super::validate_adl::validate_adl(model, plan, guard, keep_trace)?
     };
     if v.failure.is_none() && v.model_error.is_none() {
         match plan_cost(model, plan) {
@@ -389,7 +393,12 @@ pub(crate) fn validate_guarded(
 }
 
 /// The STRIPS simulation of [`validate_guarded`].
-fn simulate(model: &Model, plan: &Plan, guard: &mut Guard) -> Result<Validation, StopReason> {
+fn simulate(
+    model: &Model,
+    plan: &Plan,
+    guard: &mut Guard,
+    keep_trace: bool,
+) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
     let task = match Task::compile(model) {
         Ok(t) => t,
@@ -413,8 +422,11 @@ fn simulate(model: &Model, plan: &Plan, guard: &mut Guard) -> Result<Validation,
             .collect()
     };
     let trace_bytes = |t: &[String]| t.iter().map(|a| a.len() + 24).sum::<usize>() + 24;
-    v.trace.push(snapshot(&state));
-    let mut bytes = trace_bytes(&v.trace[0]);
+    let mut bytes = 0;
+    if keep_trace {
+        v.trace.push(snapshot(&state));
+        bytes = trace_bytes(&v.trace[0]);
+    }
     for (i, step) in plan.steps.iter().enumerate() {
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
             return Err(stop);
@@ -511,9 +523,11 @@ fn simulate(model: &Model, plan: &Plan, guard: &mut Guard) -> Result<Validation,
             state.insert((a.pred, bind(&a.args, &binding)));
         }
         v.steps_applied += 1;
-        let snap = snapshot(&state);
-        bytes += trace_bytes(&snap);
-        v.trace.push(snap);
+        if keep_trace {
+            let snap = snapshot(&state);
+            bytes += trace_bytes(&snap);
+            v.trace.push(snap);
+        }
     }
     for g in &task.goal {
         let holds = state.contains(&(g.pred, g.args.clone()));

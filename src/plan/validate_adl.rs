@@ -230,6 +230,7 @@ pub(crate) fn validate_adl(
     model: &Model,
     plan: &Plan,
     guard: &mut Guard,
+    keep_trace: bool,
 ) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
     let w = match World::new(model) {
@@ -256,7 +257,9 @@ pub(crate) fn validate_adl(
             )
         })
         .collect();
-    v.trace.push(snapshot(&state));
+    if keep_trace {
+        v.trace.push(snapshot(&state));
+    }
     let mut bytes = 0usize;
     for (i, step) in plan.steps.iter().enumerate() {
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
@@ -342,9 +345,11 @@ pub(crate) fn validate_adl(
         }
         state.extend(changes.1);
         v.steps_applied += 1;
-        let snap = snapshot(&state);
-        bytes += snap.iter().map(|x| x.len() + 24).sum::<usize>() + 24;
-        v.trace.push(snap);
+        if keep_trace {
+            let snap = snapshot(&state);
+            bytes += snap.iter().map(|x| x.len() + 24).sum::<usize>() + 24;
+            v.trace.push(snap);
+        }
     }
     let full = w.close(&state, guard)?;
     let goal = &model.problem.goal;
