@@ -1,4 +1,5 @@
-//! Shared helpers for integration tests: where the benchmarks are, and the real Fast Downward.
+//! Shared helpers for integration tests: where the benchmarks are, the real Fast Downward, and the
+//! independent plan validator.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
@@ -96,4 +97,30 @@ pub fn heavy_gripper() -> String {
         }
     }
     m.to_string()
+}
+
+/// The Python of the independent plan validator (PyPI `unified-planning`, run by
+/// `scripts/cross_validate.py`): `$CROSS_VALIDATOR_PYTHON`, else installed once into
+/// `target/xval-venv` by `scripts/install-cross-validator.sh`. A test that needs it fails, loudly,
+/// if it cannot be installed: it is never skipped.
+pub fn cross_validator_python() -> PathBuf {
+    static PYTHON: OnceLock<PathBuf> = OnceLock::new();
+    PYTHON
+        .get_or_init(|| {
+            if let Ok(p) = std::env::var("CROSS_VALIDATOR_PYTHON") {
+                return PathBuf::from(p);
+            }
+            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+            let out = Command::new("bash")
+                .arg(root.join("scripts/install-cross-validator.sh"))
+                .output()
+                .expect("cannot run scripts/install-cross-validator.sh");
+            assert!(
+                out.status.success(),
+                "installing the cross validator (unified-planning) failed:\n{}",
+                String::from_utf8_lossy(&out.stderr)
+            );
+            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string())
+        })
+        .clone()
 }
