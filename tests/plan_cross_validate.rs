@@ -13,6 +13,7 @@ mod util;
 use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Where a domain lies.
@@ -34,8 +35,13 @@ impl Set {
 }
 
 /// The domains the independent validator reads, what they use beyond STRIPS, and the problems
-/// planned on each: p01–p03, fewer where the built-in planner takes seconds in a debug build.
+/// planned on each: p01–p03, fewer where the built-in planner takes seconds in a debug build. The
+/// slowest to plan come first (see `in_two`).
 const READ: &[(Set, &str, &[&str])] = &[
+    // Conditional effects and action costs; p01 alone: the planner needs over 30 s for p02, p03.
+    (Set::Adl, "spider-sat18", &["p01"]),
+    // Action costs given by functions; p02 alone: p01 and p03 take the planner 10–20 s (debug).
+    (Set::Adl, "data-network-sat18", &["p02"]),
     // Conditional effects under forall.
     (Set::Adl, "briefcaseworld", &["p01", "p02", "p03"]),
     (Set::Adl, "miconic-simpleadl", &["p01", "p02", "p03"]),
@@ -43,10 +49,6 @@ const READ: &[(Set, &str, &[&str])] = &[
     (Set::Adl, "caldera-sat18", &["p01", "p02", "p03"]),
     // exists, forall and imply in preconditions; an `either` type.
     (Set::Adl, "fridge", &["p01", "p02", "p03"]),
-    // Conditional effects and action costs; p01 alone: the planner needs over 30 s for p02, p03.
-    (Set::Adl, "spider-sat18", &["p01"]),
-    // Action costs given by functions; p02 alone: p01 and p03 take the planner 10–20 s (debug).
-    (Set::Adl, "data-network-sat18", &["p02"]),
     (Set::Strips, "gripper", &["p01", "p02", "p03"]),
     // The first three problems there are; p01's goal holds at the start (no step to drop).
     (Set::Strips, "blocksworld", &["p05", "p10", "p15"]),
@@ -298,18 +300,28 @@ fn disagreement(expect: Expect, ours: &Verdict, theirs: &Verdict) -> Option<Stri
     }
 }
 
-/// `f` on every item, in two threads (the machine has two cores), the results in order.
+/// `f` on every item, in two threads (the machine has two cores) that each take the next item
+/// left, the results in order: put the slow items first.
 fn in_two<T: Sync, R: Send>(items: &[T], f: impl Fn(&T) -> R + Sync) -> Vec<R> {
-    let f = &f;
-    let (even, odd) = std::thread::scope(|s| {
-        let odd = s.spawn(|| items.iter().skip(1).step_by(2).map(f).collect::<Vec<_>>());
-        let even: Vec<R> = items.iter().step_by(2).map(f).collect();
-        (even, odd.join().unwrap())
+    let next = AtomicUsize::new(0);
+    let work = || {
+        let mut done = Vec::new();
+        loop {
+            let i = next.fetch_add(1, Ordering::Relaxed);
+            let Some(item) = items.get(i) else {
+                return done;
+            };
+            done.push((i, f(item)));
+        }
+    };
+    let mut all = std::thread::scope(|s| {
+        let other = s.spawn(work);
+        let mut all = work();
+        all.extend(other.join().unwrap());
+        all
     });
-    let (mut even, mut odd) = (even.into_iter(), odd.into_iter());
-    (0..items.len())
-        .map(|i| if i % 2 == 0 { even.next() } else { odd.next() }.unwrap())
-        .collect()
+    all.sort_by_key(|(i, _)| *i);
+    all.into_iter().map(|(_, r)| r).collect()
 }
 
 /// Plans one problem with the built-in planner and writes the plan and its broken copies.
