@@ -47,10 +47,10 @@ const READ: &[(Set, &str, &[&str])] = &[
     (Set::Adl, "miconic-simpleadl", &["p01", "p02", "p03"]),
     (Set::Adl, "nurikabe-sat18", &["p01", "p02", "p03"]),
     (Set::Adl, "caldera-sat18", &["p01", "p02", "p03"]),
-    // exists, forall and imply in preconditions; an `either` type.
+    // exists, forall and imply in preconditions.
     (Set::Adl, "fridge", &["p01", "p02", "p03"]),
     (Set::Strips, "gripper", &["p01", "p02", "p03"]),
-    // The first three problems there are; p01's goal holds at the start (no step to drop).
+    // p01's goal holds at the start (no step to drop): the next three problems there are.
     (Set::Strips, "blocksworld", &["p05", "p10", "p15"]),
     (Set::Strips, "logistics", &["p01", "p02", "p03"]),
     // Action costs given by functions, some of them left undefined.
