@@ -222,10 +222,19 @@ fn the_cli_prints_only_through_the_sanitizing_macros() {
     for f in files {
         let text = std::fs::read_to_string(&f).unwrap();
         for (n, line) in text.lines().enumerate() {
-            let prints = ["println!(", "print!(", "eprintln!(", "eprint!("]
-                .iter()
-                .any(|m| line.contains(m));
-            if prints && !line.contains("pddl_forge::text::") {
+            let prints = [
+                "println!(",
+                "print!(",
+                "eprintln!(",
+                "eprint!(",
+                "write_stdout(&",
+            ]
+            .iter()
+            .any(|m| line.contains(m));
+            // The macros' own bodies sanitize on the line after.
+            let in_macro = line.trim_start().starts_with("$crate::cli::write_stdout(")
+                || line.contains("write_stdout(&format!(\"{}\\n\", pddl_forge::text::");
+            if prints && !in_macro && !line.contains("pddl_forge::text::") {
                 panic!(
                     "{}:{}: prints without pddl_forge::text (use out!/err!/print_json): {line}",
                     f.display(),
@@ -486,4 +495,35 @@ fn run_progress_speaks_plainly() {
         "{err}"
     );
     assert!(!err.contains("(scripted replay (not"), "{err}");
+}
+
+/// A reader that goes away (`pddl-forge validate … | head`) ends the command quietly: no panic,
+/// no backtrace, exit 0.
+#[test]
+fn a_closed_stdout_ends_the_command_quietly() {
+    use std::process::Stdio;
+    let dir = tempfile::tempdir().unwrap();
+    let model = dir.path().join("m.json");
+    std::fs::write(&model, fixture_model()).unwrap();
+    let plan = forge(&["plan", &s(&model)]);
+    assert!(plan.status.success(), "{}", stderr(&plan));
+    let plan_file = dir.path().join("plan.txt");
+    std::fs::write(&plan_file, &plan.stdout).unwrap();
+    for args in [
+        vec!["validate", &s(&model), &s(&plan_file), "--format", "json"][..].to_vec(),
+        vec!["check", &s(&model)],
+    ] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args(&args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // Close the read end before the command writes anything.
+        drop(child.stdout.take());
+        let o = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
+    }
 }

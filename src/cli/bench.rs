@@ -241,7 +241,7 @@ pub async fn run(
     md.push_str(&table2(&results));
     md.push_str("\n### Table I error-type rates (initial errors of all runs)\n\n");
     md.push_str(&table1(&results));
-    print!("{}", pddl_forge::text::sanitize(&md));
+    super::write_stdout(&pddl_forge::text::sanitize(&md));
     pddl_forge::atomic::write_atomic(&out.join("table2.md"), md.as_bytes())?;
     let json = serde_json::to_string_pretty(&results)?;
     pddl_forge::atomic::write_atomic(&out.join("bench.json"), json.as_bytes())?;

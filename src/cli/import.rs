@@ -41,7 +41,7 @@ pub fn run(domain: &Path, problem: Option<&Path>, out: Option<&Path>) -> anyhow:
             pddl_forge::atomic::write_atomic(path, json.as_bytes())?;
             err!("wrote {}", path.display());
         }
-        None => print!("{}", pddl_forge::text::escape_json(&json)),
+        None => super::write_stdout(&pddl_forge::text::escape_json(&json)),
     }
     Ok(EXIT_OK)
 }

@@ -9,7 +9,10 @@
 /// subcommand prints with `out!` and `err!`, never `println!` (checked by `tests/cli_hardening.rs`).
 macro_rules! out {
     ($($t:tt)*) => {
-        println!("{}", pddl_forge::text::sanitize(&format!($($t)*)))
+        $crate::cli::write_stdout(&format!(
+            "{}\n",
+            pddl_forge::text::sanitize(&format!($($t)*))
+        ))
     };
 }
 
@@ -281,8 +284,23 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
 /// Prints a value as pretty JSON on stdout: serde escapes C0 controls, `text::escape_json` the rest.
 pub fn print_json(v: &impl serde::Serialize) -> anyhow::Result<()> {
     let json = serde_json::to_string_pretty(v)?;
-    println!("{}", pddl_forge::text::escape_json(&json));
+    write_stdout(&format!("{}\n", pddl_forge::text::escape_json(&json)));
     Ok(())
+}
+
+/// Writes `text` to stdout. A reader that went away (`pddl-forge validate … | head`) ends the
+/// process quietly with exit 0, as a filter's reader expects, rather than a panic; any other write
+/// error (a full disk) is reported on stderr with exit 2.
+pub fn write_stdout(text: &str) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        err!("pddl-forge: cannot write to standard output: {e}");
+        std::process::exit(2);
+    }
 }
 
 /// The last word on a failed command, on stderr and sanitized like every other line.
