@@ -144,8 +144,8 @@ fn validation_under_limits_gives_the_same_verdict_without_the_trace() {
     assert_eq!(full.trace.len(), 12);
     assert!(quick.trace.is_empty());
     assert_eq!(
-        (quick.valid, quick.steps_applied, quick.cost.clone()),
-        (full.valid, full.steps_applied, full.cost.clone())
+        (quick.valid, quick.steps_applied, quick.cost),
+        (full.valid, full.steps_applied, full.cost)
     );
     let mut short = plan.clone();
     short.steps.pop();
