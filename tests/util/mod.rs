@@ -45,23 +45,27 @@ pub fn read(p: &Path) -> String {
 pub fn fast_downward() -> PathBuf {
     static DRIVER: OnceLock<PathBuf> = OnceLock::new();
     DRIVER
-        .get_or_init(|| {
-            if let Ok(p) = std::env::var("FAST_DOWNWARD") {
-                return PathBuf::from(p);
-            }
-            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-            let out = Command::new("bash")
-                .arg(root.join("scripts/install-fast-downward.sh"))
-                .output()
-                .expect("cannot run scripts/install-fast-downward.sh");
-            assert!(
-                out.status.success(),
-                "installing Fast Downward failed:\n{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string())
-        })
+        .get_or_init(|| installed("FAST_DOWNWARD", "install-fast-downward.sh", "Fast Downward"))
         .clone()
+}
+
+/// `$var` when set, else what `scripts/SCRIPT` prints on installing `what` (a failed install
+/// fails the test that needs it, with the script's error output).
+fn installed(var: &str, script: &str, what: &str) -> PathBuf {
+    if let Ok(p) = std::env::var(var) {
+        return PathBuf::from(p);
+    }
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let out = Command::new("bash")
+        .arg(root.join("scripts").join(script))
+        .output()
+        .unwrap_or_else(|e| panic!("cannot run scripts/{script}: {e}"));
+    assert!(
+        out.status.success(),
+        "installing {what} failed:\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 /// The events of the session journal in `dir`, decoded.
@@ -107,20 +111,11 @@ pub fn cross_validator_python() -> PathBuf {
     static PYTHON: OnceLock<PathBuf> = OnceLock::new();
     PYTHON
         .get_or_init(|| {
-            if let Ok(p) = std::env::var("CROSS_VALIDATOR_PYTHON") {
-                return PathBuf::from(p);
-            }
-            let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-            let out = Command::new("bash")
-                .arg(root.join("scripts/install-cross-validator.sh"))
-                .output()
-                .expect("cannot run scripts/install-cross-validator.sh");
-            assert!(
-                out.status.success(),
-                "installing the cross validator (unified-planning) failed:\n{}",
-                String::from_utf8_lossy(&out.stderr)
-            );
-            PathBuf::from(String::from_utf8_lossy(&out.stdout).trim().to_string())
+            installed(
+                "CROSS_VALIDATOR_PYTHON",
+                "install-cross-validator.sh",
+                "the cross validator (unified-planning)",
+            )
         })
         .clone()
 }
