@@ -150,9 +150,12 @@ fn validation_applies_conditional_effects_and_derived_predicates() {
     let v = validate(&m, &good);
     assert!(v.valid, "{}", v.summary());
     assert!(
-        v.trace[3].contains(&"at(b2, roomb)".to_string()),
+        v.trace
+            .state(3)
+            .unwrap()
+            .contains(&"at(b2, roomb)".to_string()),
         "{:?}",
-        v.trace[3]
+        v.trace.state(3).unwrap()
     );
     // b2 not packed: the conditional effect leaves it behind, and the derived goal is false.
     let v = validate(&m, &plan("(pack b1 rooma)\n(move rooma roomb)\n"));

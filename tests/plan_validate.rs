@@ -39,10 +39,26 @@ fn a_correct_plan_is_valid_with_a_trace() {
     assert!(v.valid, "{}", v.summary());
     assert_eq!(v.steps_applied, 11);
     assert_eq!(v.trace.len(), 12);
-    assert!(v.trace[0].contains(&"at(ball1, rooma)".to_string()));
-    assert!(v.trace[1].contains(&"carry(ball1, left)".to_string()));
-    assert!(!v.trace[1].contains(&"at(ball1, rooma)".to_string()));
-    assert!(v.trace[11].contains(&"at(ball4, roomb)".to_string()));
+    assert!(v
+        .trace
+        .state(0)
+        .unwrap()
+        .contains(&"at(ball1, rooma)".to_string()));
+    assert!(v
+        .trace
+        .state(1)
+        .unwrap()
+        .contains(&"carry(ball1, left)".to_string()));
+    assert!(!v
+        .trace
+        .state(1)
+        .unwrap()
+        .contains(&"at(ball1, rooma)".to_string()));
+    assert!(v
+        .trace
+        .state(11)
+        .unwrap()
+        .contains(&"at(ball4, roomb)".to_string()));
     let json = serde_json::to_value(&v).unwrap();
     assert_eq!(json["valid"], true);
 }

@@ -710,7 +710,7 @@ fn right_steps_through_the_plan_with_the_state_after_each_action() {
     let trace = a.trace.clone().expect("a trace after one step");
     assert_eq!(trace.len(), n + 1, "the initial state and one per step");
     // The first step is a pick or a move: either way the state after it differs from the initial.
-    assert_ne!(trace[0], trace[1]);
+    assert_ne!(trace.state(0).unwrap(), trace.state(1).unwrap());
     let screen = render(&a, 160, 48);
     assert!(screen.contains("state after step 1"), "{screen}");
     for _ in 0..n + 3 {
@@ -719,8 +719,15 @@ fn right_steps_through_the_plan_with_the_state_after_each_action() {
     assert_eq!(a.plan_step, n, "→ stops at the last step");
     // The final state satisfies the goal.
     for g in ["at(ball1, roomb)", "at(ball2, roomb)", "at(ball3, roomb)"] {
-        assert!(!trace[0].iter().any(|f| f == g), "{g} already initially");
-        assert!(trace[n].iter().any(|f| f == g), "{g} not in {:?}", trace[n]);
+        assert!(
+            !trace.state(0).unwrap().iter().any(|f| f == g),
+            "{g} already initially"
+        );
+        assert!(
+            trace.state(n).unwrap().iter().any(|f| f == g),
+            "{g} not in {:?}",
+            trace.state(n).unwrap()
+        );
     }
     a.update(code(KeyCode::Left));
     assert_eq!(a.plan_step, n - 1);

@@ -38,6 +38,7 @@ mod step4;
 mod store;
 mod subprocess;
 mod task;
+mod trace;
 pub mod validate;
 mod validate_adl;
 mod validate_derive;
@@ -51,6 +52,7 @@ pub use plan_text::{
     PlanStep, StatedCost,
 };
 pub use step4::{step4, Planner, Step4Report};
+pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_within, CostError, StepFailure, Validation};
 
 pub(crate) use guard::Guard;

@@ -4,11 +4,12 @@
 //! against the cost a plan file states.
 
 use super::task::{bind, Task, Term};
+use super::trace::Trace;
 use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
 use crate::model::Model;
 use serde::Serialize;
-use std::collections::{BTreeSet, HashMap, HashSet};
+use std::collections::{HashMap, HashSet};
 
 /// Why a step cannot be applied.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
@@ -95,11 +96,10 @@ pub struct Validation {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub failure: Option<StepFailure>,
     pub unsatisfied_goals: Vec<UnsatisfiedGoal>,
-    /// The states (sorted ground atoms): `trace[0]` is the initial state, `trace[i]` the state after
-    /// step i. Only [`validate`] keeps it (for a UI to step through); the checks under limits
-    /// ([`validate_within`], step 4) need the verdict only, and a long plan's trace is most of
-    /// the work (visitall p06: 2,582 steps of about 5,000 atoms each).
-    pub trace: Vec<Vec<String>>,
+    /// The states the plan passes through: `trace.state(0)` is the initial state, `state(i)` the
+    /// state after step i. Only [`validate`] keeps it (for a UI to step through); the checks under
+    /// limits ([`validate_within`], step 4) need the verdict only.
+    pub trace: Trace,
     /// Set when the model itself cannot be simulated (an unknown name in it).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub model_error: Option<String>,
@@ -414,18 +414,10 @@ fn simulate(
         .map(|(i, o)| (o.to_ascii_lowercase(), i as u32))
         .collect();
     let mut state: HashSet<Fact> = task.init.iter().cloned().collect();
-    let snapshot = |s: &HashSet<Fact>| -> Vec<String> {
-        s.iter()
-            .map(|(p, a)| task.atom_text(*p, a))
-            .collect::<BTreeSet<_>>()
-            .into_iter()
-            .collect()
-    };
-    let trace_bytes = |t: &[String]| t.iter().map(|a| a.len() + 24).sum::<usize>() + 24;
     let mut bytes = 0;
     if keep_trace {
-        v.trace.push(snapshot(&state));
-        bytes = trace_bytes(&v.trace[0]);
+        v.trace = Trace::start(state.iter().map(|(p, a)| task.atom_text(*p, a)));
+        bytes = v.trace.initial_bytes();
     }
     for (i, step) in plan.steps.iter().enumerate() {
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
@@ -516,17 +508,23 @@ fn simulate(
             ));
             return Ok(v);
         }
+        let (mut added, mut removed) = (Vec::new(), Vec::new());
         for d in &la.del {
-            state.remove(&(d.pred, bind(&d.args, &binding)));
+            let f = (d.pred, bind(&d.args, &binding));
+            if state.remove(&f) && keep_trace {
+                removed.push(task.atom_text(f.0, &f.1));
+            }
         }
         for a in &la.add {
-            state.insert((a.pred, bind(&a.args, &binding)));
+            let f = (a.pred, bind(&a.args, &binding));
+            if keep_trace && !state.contains(&f) {
+                added.push(task.atom_text(f.0, &f.1));
+            }
+            state.insert(f);
         }
         v.steps_applied += 1;
         if keep_trace {
-            let snap = snapshot(&state);
-            bytes += trace_bytes(&snap);
-            v.trace.push(snap);
+            bytes += v.trace.push(added, removed);
         }
     }
     for g in &task.goal {

@@ -5,13 +5,13 @@
 //! [`super::validate_derive`]). Action costs do not change validity. Same report as
 //! [`super::validate`].
 
+use super::trace::Trace;
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
 use crate::model::formula::{Derived, Effect, Formula};
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
-use std::collections::BTreeSet;
 
 struct World<'m> {
     types: TypeTable,
@@ -217,12 +217,8 @@ fn polarities<'f>(f: &'f Formula, positive: bool, out: &mut Vec<(&'f str, bool)>
     }
 }
 
-fn snapshot(s: &HashSet<Fact>) -> Vec<String> {
-    s.iter()
-        .map(|(p, a)| format!("{p}({})", a.join(", ")))
-        .collect::<BTreeSet<_>>()
-        .into_iter()
-        .collect()
+fn atom_text((p, a): &Fact) -> String {
+    format!("{p}({})", a.join(", "))
 }
 
 /// Simulates `plan` on a model beyond STRIPS, under the guard's limits.
@@ -258,7 +254,7 @@ pub(crate) fn validate_adl(
         })
         .collect();
     if keep_trace {
-        v.trace.push(snapshot(&state));
+        v.trace = Trace::start(state.iter().map(atom_text));
     }
     let mut bytes = 0usize;
     for (i, step) in plan.steps.iter().enumerate() {
@@ -340,15 +336,21 @@ pub(crate) fn validate_adl(
         for e in &adl.effects {
             w.effect(e, &mut b, &full, &mut changes);
         }
+        let (mut added, mut removed) = (Vec::new(), Vec::new());
         for d in &changes.0 {
-            state.remove(d);
+            if state.remove(d) && keep_trace {
+                removed.push(atom_text(d));
+            }
         }
-        state.extend(changes.1);
+        for a in changes.1 {
+            if keep_trace && !state.contains(&a) {
+                added.push(atom_text(&a));
+            }
+            state.insert(a);
+        }
         v.steps_applied += 1;
         if keep_trace {
-            let snap = snapshot(&state);
-            bytes += snap.iter().map(|x| x.len() + 24).sum::<usize>() + 24;
-            v.trace.push(snap);
+            bytes += v.trace.push(added, removed);
         }
     }
     let full = w.close(&state, guard)?;

@@ -125,7 +125,7 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         ));
         if sel {
             let heading = (Role::Heading, "  initial state: ".to_string());
-            lines.push(match app.trace.as_ref().and_then(|tr| tr.first()) {
+            lines.push(match app.trace.as_ref().and_then(|tr| tr.state(0)) {
                 Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
                 None => spans(vec![heading, (Role::Muted, "(unknown)".into())]),
             });
@@ -145,7 +145,7 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             // The state right under its step, so stepping shows both together.
             let heading = (Role::Heading, format!("  state after step {}: ", i + 1));
             lines.push(
-                match app.trace.as_ref().and_then(|tr| tr.get(app.plan_step)) {
+                match app.trace.as_ref().and_then(|tr| tr.state(app.plan_step)) {
                     Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
                     None => spans(vec![
                         heading,

@@ -143,7 +143,7 @@ pub struct App {
     pub diag_sel: usize,
     pub scroll: [u16; 4],
     /// The state after each plan step of the current model's plan (computed when first stepped).
-    pub trace: Option<Vec<Vec<String>>>,
+    pub trace: Option<crate::plan::Trace>,
     pub plan_step: usize,
     pub start_sel: usize,
     /// The message line (cleared by the next key; the history keeps it).
