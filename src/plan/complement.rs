@@ -1,4 +1,5 @@
-//! Negative literals as facts for the relaxation, as a finite-domain encoding has them: every basic
+//! Negative literals as facts for the relaxation of a task beyond STRIPS, as a finite-domain
+//! encoding has them (a STRIPS task keeps ignoring them; measured, see `search.rs`): every basic
 //! state variable `p` that something reads negatively (a precondition, an effect's condition, a
 //! rule's body, the goal) gets a complement variable `¬p`, true exactly when `p` is false, and the
 //! relaxed operators that FF and the landmark graph read need `¬p` where the action needs `not p`
@@ -56,6 +57,16 @@ impl Complements {
             mask[c as usize / 64] |= 1 << (c % 64);
         }
         Complements { of, pairs, mask }
+    }
+
+    /// No complements: the relaxation ignores negative literals (a STRIPS task, see `search.rs`).
+    pub(crate) fn none(g: &Grounded) -> Complements {
+        let n = g.var_fact.len();
+        Complements {
+            of: vec![NONE; n],
+            pairs: Vec::new(),
+            mask: vec![0; n.div_ceil(64).max(1)],
+        }
     }
 
     /// How many complement variables there are.
@@ -271,6 +282,17 @@ mod tests {
         let comp = Complements::new(&g);
         assert_eq!(comp.len(), 1, "only 3");
         assert_eq!(comp.extend_goal(&[], &g.goal_neg), Vec::<u32>::new());
+    }
+
+    #[test]
+    fn no_complements_leave_negative_literals_ignored() {
+        let g = task();
+        let comp = Complements::none(&g);
+        assert_eq!(comp.len(), 0);
+        let (ops, _, _) = relaxed_ops(&g, &comp);
+        let ops = ops.expect("conditional effects still need relaxed operators");
+        assert_eq!(ops[0].pre, vec![0]);
+        assert_eq!(comp.extend_goal(&[4], &g.goal_neg), vec![4]);
     }
 
     #[test]

@@ -170,8 +170,15 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         report.outcome = Outcome::Unsolvable(format!("relaxed reachability: {why}"));
         return report;
     }
-    // The state: the task's variables, then the complements the relaxation reads.
-    let comp = Complements::new(g);
+    // The state: the task's variables, then the complements the relaxation reads. A STRIPS model
+    // keeps negative preconditions invisible to the relaxation, as it was measured: of the STRIPS
+    // benchmarks only termes and pizzaiolo read one, and termes p15 took 6x longer with them
+    // (p20 half as long); beyond STRIPS they made nurikabe, psr, fridge 10-20x faster.
+    let comp = if task.beyond_strips {
+        Complements::new(g)
+    } else {
+        Complements::none(g)
+    };
     let n_basic = g.var_fact.len();
     let n = n_basic + comp.len();
     let words = n.div_ceil(64).max(1);

@@ -107,6 +107,9 @@ pub(crate) struct Task {
     pub axiom_layer: Vec<u32>,
     /// Per predicate, whether it is derived (shorter than `predicates` when the last are not).
     pub derived: Vec<bool>,
+    /// Whether the model goes beyond STRIPS (formulas, conditional effects, derived predicates):
+    /// then the search's relaxation sees negative literals as facts (`complement.rs`).
+    pub beyond_strips: bool,
 }
 
 impl Task {
@@ -150,6 +153,7 @@ impl Task {
             axioms: Vec::new(),
             axiom_layer: Vec::new(),
             derived: Vec::new(),
+            beyond_strips: adl,
         };
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !t.object_index.contains_key(&o.name) {
