@@ -39,26 +39,11 @@ fn a_correct_plan_is_valid_with_a_trace() {
     assert!(v.valid, "{}", v.summary());
     assert_eq!(v.steps_applied, 11);
     assert_eq!(v.trace.len(), 12);
-    assert!(v
-        .trace
-        .state(0)
-        .unwrap()
-        .contains(&"at(ball1, rooma)".to_string()));
-    assert!(v
-        .trace
-        .state(1)
-        .unwrap()
-        .contains(&"carry(ball1, left)".to_string()));
-    assert!(!v
-        .trace
-        .state(1)
-        .unwrap()
-        .contains(&"at(ball1, rooma)".to_string()));
-    assert!(v
-        .trace
-        .state(11)
-        .unwrap()
-        .contains(&"at(ball4, roomb)".to_string()));
+    let holds = |i: usize, atom: &str| v.trace.state(i).unwrap().iter().any(|a| a == atom);
+    assert!(holds(0, "at(ball1, rooma)"));
+    assert!(holds(1, "carry(ball1, left)"));
+    assert!(!holds(1, "at(ball1, rooma)"));
+    assert!(holds(11, "at(ball4, roomb)"));
     let json = serde_json::to_value(&v).unwrap();
     assert_eq!(json["valid"], true);
 }

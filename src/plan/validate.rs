@@ -30,6 +30,14 @@ pub struct StepFailure {
     pub message: String,
 }
 
+/// The index of the model's action named `name` (plan files are case-insensitive).
+fn action_named(model: &Model, name: &str) -> Option<usize> {
+    model
+        .actions
+        .iter()
+        .position(|a| a.name.eq_ignore_ascii_case(name))
+}
+
 /// The action of plan step `i` (0-based) by name, its arguments counted: the action's index, or the
 /// step's failure (`unknown-action`, naming the domain's actions, or `wrong-arity`). What both
 /// simulations ask first of a step.
@@ -46,11 +54,7 @@ pub(super) fn step_action(
         path,
         message,
     };
-    let Some(ai) = model
-        .actions
-        .iter()
-        .position(|a| a.name.eq_ignore_ascii_case(&step.action))
-    else {
+    let Some(ai) = action_named(model, &step.action) else {
         let names: Vec<&str> = model.actions.iter().map(|a| a.name.as_str()).collect();
         return Err(Box::new(fail(
             "unknown-action",
@@ -237,11 +241,7 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
             kind: kind.to_string(),
             message,
         };
-        let Some(ai) = model
-            .actions
-            .iter()
-            .position(|a| a.name.eq_ignore_ascii_case(&step.action))
-        else {
+        let Some(ai) = action_named(model, &step.action) else {
             return Err(err(
                 "unknown-action",
                 format!("the domain has no action '{}'", step.action),
@@ -371,12 +371,10 @@ pub(crate) fn validate_guarded(
         match plan_cost(model, plan) {
             Ok(c) => v.cost = Some(c),
             Err(e) => {
-                let ai = plan.steps.get(e.step - 1).and_then(|s| {
-                    model
-                        .actions
-                        .iter()
-                        .position(|a| a.name.eq_ignore_ascii_case(&s.action))
-                });
+                let ai = plan
+                    .steps
+                    .get(e.step - 1)
+                    .and_then(|s| action_named(model, &s.action));
                 v.failure = Some(StepFailure {
                     step: e.step,
                     text: e.text,
