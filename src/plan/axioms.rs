@@ -21,7 +21,7 @@
 
 use super::ground::GroundAxiom;
 use super::heuristic::Csr;
-use super::normalize::{split, Conj, Ctx, NLit, Scope};
+use super::normalize::{param_scope, split, Conj, Ctx, NLit, Scope};
 use super::task::{Atom, LAction, Task, Term};
 use super::{Guard, StopReason};
 use crate::model::formula::Derived;
@@ -90,12 +90,7 @@ fn rules(
         .map(|p| objects_of(task, &p.types))
         .collect();
     let n = candidates.len();
-    let mut scope: Scope = d
-        .params
-        .iter()
-        .enumerate()
-        .map(|(k, p)| (p.name.clone(), Term::Param(k)))
-        .collect();
+    let mut scope: Scope = param_scope(&d.params);
     let mut ctx = Ctx {
         task,
         fluent,

@@ -38,6 +38,15 @@ pub(crate) type Conj = Vec<NLit>;
 /// The names in scope: action parameters and quantified variables (innermost last).
 pub(crate) type Scope = Vec<(String, Term)>;
 
+/// The scope of an action's or a derived predicate's parameters, in order.
+pub(crate) fn param_scope(params: &[crate::model::Param]) -> Scope {
+    params
+        .iter()
+        .enumerate()
+        .map(|(k, p)| (p.name.clone(), Term::Param(k)))
+        .collect()
+}
+
 /// What the normaliser reads: the task's names and the static facts of the initial state.
 pub(crate) struct Ctx<'t> {
     pub task: &'t mut Task,

@@ -251,12 +251,7 @@ impl Task {
                 "the built-in planner cannot normalise action '{name}': {e}; `--planner fast-downward` plans this model"
             )
         };
-        let mut scope: Scope = model.actions[i]
-            .params
-            .iter()
-            .enumerate()
-            .map(|(k, p)| (p.name.clone(), Term::Param(k)))
-            .collect();
+        let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
         let mut ctx = Ctx {
             task: self,
             fluent,
