@@ -249,6 +249,20 @@ impl TypeTable {
         }
         false
     }
+    /// `ty` and the types it descends from, nearest first, as [`TypeTable::is_subtype`] walks them
+    /// (without `OBJECT` unless declared on the way). Safe on cycles.
+    pub fn ancestors<'a>(&'a self, ty: &'a str) -> impl Iterator<Item = &'a str> + 'a {
+        let mut cur = Some(ty);
+        let mut left = self.parent.len() + 1;
+        std::iter::from_fn(move || {
+            let t = cur.take()?;
+            if left > 0 {
+                left -= 1;
+                cur = self.parent.get(t).and_then(|p| p.as_deref());
+            }
+            Some(t)
+        })
+    }
     /// The declared names (including `OBJECT`), unordered.
     pub fn names(&self) -> impl Iterator<Item = &str> {
         self.parent.keys().map(String::as_str)

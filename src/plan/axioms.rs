@@ -67,9 +67,7 @@ pub(crate) fn normalise(
 
 /// The objects a parameter typed `types` admits.
 fn objects_of(task: &Task, types: &[String]) -> Vec<u32> {
-    (0..task.objects.len() as u32)
-        .filter(|&o| task.fits(task.type_of(o), types))
-        .collect()
+    task.objects_fitting(types)
 }
 
 /// Pushes the rules of one `:derived` entry.

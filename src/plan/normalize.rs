@@ -115,9 +115,7 @@ impl Ctx<'_> {
     fn bindings(&self, ps: &[Param]) -> Vec<Vec<u32>> {
         let mut out: Vec<Vec<u32>> = vec![Vec::new()];
         for p in ps {
-            let objs: Vec<u32> = (0..self.task.objects.len() as u32)
-                .filter(|&o| self.task.fits(self.task.type_of(o), &p.types))
-                .collect();
+            let objs: Vec<u32> = self.task.objects_fitting(&p.types);
             out = out
                 .into_iter()
                 .flat_map(|b| {
@@ -192,9 +190,7 @@ impl Ctx<'_> {
     ) -> Result<Vec<Conj>, String> {
         let n = scope.len();
         for p in ps {
-            let objs: Vec<u32> = (0..self.task.objects.len() as u32)
-                .filter(|&o| self.task.fits(self.task.type_of(o), &p.types))
-                .collect();
+            let objs: Vec<u32> = self.task.objects_fitting(&p.types);
             let fresh = self.fresh.get_or_insert_with(Vec::new);
             let k = self.fresh_base + fresh.len();
             fresh.push(objs);

@@ -211,9 +211,7 @@ impl<'r, 'a> Eval<'r, 'a> {
             return o.clone();
         }
         let t = self.r.task;
-        let o: Rc<[u32]> = (0..t.objects.len() as u32)
-            .filter(|&o| t.fits(t.type_of(o), &p.types))
-            .collect();
+        let o: Rc<[u32]> = t.objects_fitting(&p.types).into();
         self.objects.insert(p.types.clone(), o.clone());
         o
     }

@@ -3,7 +3,7 @@
 
 use super::normalize::{split, Conj, Ctx, Scope, GOAL_ACTION};
 use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
-use std::collections::HashMap;
+use rustc_hash::FxHashMap as HashMap;
 use std::collections::HashSet;
 
 /// An argument of a lifted atom: a parameter of the action, or a fixed object (a constant).
@@ -88,6 +88,9 @@ pub(crate) struct Task {
     pub object_types: Vec<String>,
     pub object_index: HashMap<String, u32>,
     pub types: TypeTable,
+    /// Per type name, the objects of that type or a subtype, ascending (`OBJECT` is not kept: it
+    /// admits every object).
+    by_type: HashMap<String, Vec<u32>>,
     pub predicates: Vec<String>,
     pub pred_index: HashMap<String, u32>,
     pub actions: Vec<LAction>,
@@ -133,7 +136,9 @@ impl Task {
                 "the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model"
             ));
         }
-        Task::build(model, !model.adl.is_empty())
+        // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
+        // as `Task::compile`, which the plan's validation then reuses.
+        Task::build(model, crate::plan::beyond::refusal(model).is_some())
     }
 
     fn build(model: &Model, adl: bool) -> Result<Task, String> {
@@ -141,10 +146,11 @@ impl Task {
         let mut t = Task {
             objects: Vec::new(),
             object_types: Vec::new(),
-            object_index: HashMap::new(),
+            object_index: HashMap::default(),
             types,
+            by_type: HashMap::default(),
             predicates: Vec::new(),
-            pred_index: HashMap::new(),
+            pred_index: HashMap::default(),
             actions: Vec::new(),
             init: Vec::new(),
             goal: Vec::new(),
@@ -161,6 +167,11 @@ impl Task {
                     .insert(o.name.clone(), t.objects.len() as u32);
                 t.objects.push(o.name.clone());
                 t.object_types.push(o.ty_or_object().to_string());
+            }
+        }
+        for (o, ty) in t.object_types.iter().enumerate() {
+            for a in t.types.ancestors(ty).filter(|&a| a != OBJECT) {
+                t.by_type.entry(a.to_string()).or_default().push(o as u32);
             }
         }
         for p in &model.predicates {
@@ -366,6 +377,23 @@ impl Task {
         types.is_empty() || types.iter().any(|t| self.types.is_subtype(ty, t))
     }
 
+    /// The objects a parameter typed `types` admits (empty = untyped = OBJECT), ascending: those
+    /// that [`Task::fits`] admits, read from the per-type lists.
+    pub fn objects_fitting(&self, types: &[String]) -> Vec<u32> {
+        if types.is_empty() || types.iter().any(|t| t == OBJECT) {
+            return (0..self.objects.len() as u32).collect();
+        }
+        let mut out: Vec<u32> = Vec::new();
+        for t in types {
+            out.extend(self.by_type.get(t).into_iter().flatten().copied());
+        }
+        if types.len() > 1 {
+            out.sort_unstable();
+            out.dedup();
+        }
+        out
+    }
+
     fn ground_args(&self, l: &Literal, what: &str) -> Result<Vec<u32>, String> {
         l.args
             .iter()
@@ -381,11 +409,7 @@ impl Task {
         let candidates = a
             .params
             .iter()
-            .map(|p| {
-                (0..self.objects.len() as u32)
-                    .filter(|&o| self.fits(&self.object_types[o as usize], &p.types))
-                    .collect()
-            })
+            .map(|p| self.objects_fitting(&p.types))
             .collect();
         let mut la = LAction {
             name: a.name.clone(),
