@@ -70,33 +70,39 @@ pub fn limits(timeout: f64) -> Limits {
     Limits::standard(Duration::from_secs_f64(t))
 }
 
-/// The plan's cost on the task; `None`, with the reason on stderr, when it cannot be computed (a
-/// step's cost term has no value in the initial state): no cost line is printed then.
-fn cost(task: &Task, p: &plan::Plan) -> Option<plan::PlanCost> {
-    match plan::plan_cost(&task.model, p) {
-        Ok(c) => Some(c),
-        Err(e) => {
-            err!("the plan's cost cannot be computed: {e}");
-            None
-        }
+/// The planner's run and, for a plan it found, the plan validated on the model within what is left
+/// of the time limit (as step 4 asks). The built-in planner's plans come from simulating the
+/// model's own ground actions, so for them this is a guard (over the task the planner compiled).
+fn solve_validated(
+    task: &Task,
+    planner: PlannerChoice,
+    timeout: f64,
+) -> anyhow::Result<(PlanReport, Option<Result<plan::Validation, Outcome>>)> {
+    if planner == PlannerChoice::Builtin {
+        return Ok(plan::solve_validated(&task.model, &limits(timeout)));
     }
+    let report = solve(task, planner, &limits(timeout))?;
+    let v = report.outcome.plan().map(|p| {
+        let left = (timeout - report.seconds).max(0.001);
+        plan::validate_within(&task.model, p, &limits(left))
+    });
+    Ok((report, v))
 }
 
-/// The outcome once a found plan is validated on the model, within what is left of the time limit
-/// (as step 4 asks). Fast Downward's plan must also have the cost its plan file states. The built-in
-/// planner's plans come from simulating the model's own ground actions, so for them this is a guard:
-/// a plan that does not validate is an error, never printed as solved.
-fn validated(task: &Task, report: &PlanReport, timeout: f64) -> Outcome {
-    let Outcome::Solved(p) = &report.outcome else {
-        return report.outcome.clone();
-    };
-    let left = (timeout - report.seconds).max(0.001);
-    match plan::validate_within(&task.model, p, &limits(left)) {
-        Ok(mut v) => match v.accept(&report.planner, report.stated_cost) {
-            Ok(()) => report.outcome.clone(),
-            Err(e) => Outcome::Error(e),
+/// The outcome once the plan's validation is read: a plan that does not validate, or (Fast
+/// Downward's) whose plan file states another cost, is an error, never printed as solved. With the
+/// plan's cost on the model when it counts as solved.
+fn accepted(
+    report: &PlanReport,
+    validation: Option<Result<plan::Validation, Outcome>>,
+) -> (Outcome, Option<plan::PlanCost>) {
+    match validation {
+        None => (report.outcome.clone(), None),
+        Some(Err(o)) => (o, None),
+        Some(Ok(mut v)) => match v.accept(&report.planner, report.stated_cost) {
+            Ok(()) => (report.outcome.clone(), v.cost),
+            Err(e) => (Outcome::Error(e), None),
         },
-        Err(o) => o,
     }
 }
 
@@ -128,8 +134,9 @@ pub fn run(
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let mut report = solve(&task, planner, &limits(timeout))?;
-    report.outcome = validated(&task, &report, timeout);
+    let (mut report, validation) = solve_validated(&task, planner, timeout)?;
+    let cost;
+    (report.outcome, cost) = accepted(&report, validation);
     let validated = report.outcome.status() == Status::Solved;
     match format {
         Format::Json => {
@@ -141,7 +148,7 @@ pub fn run(
                 .unwrap_or_default();
             v["plan"] = serde_json::json!(steps);
             v["validated"] = serde_json::json!(validated);
-            if let Some(c) = report.outcome.plan().and_then(|p| cost(&task, p)) {
+            if let Some(c) = cost {
                 v["cost"] = serde_json::to_value(c)?;
             }
             super::print_json(&v)?;
@@ -151,7 +158,7 @@ pub fn run(
                 for s in &p.steps {
                     out!("{s}");
                 }
-                if let Some(c) = cost(&task, p) {
+                if let Some(c) = cost {
                     out!("; cost = {c}");
                 }
                 err!(

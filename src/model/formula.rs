@@ -115,6 +115,16 @@ impl Adl {
             && self.numeric_init.is_empty()
             && !self.minimize_total_cost
     }
+    /// Whether anything here goes beyond literals and action costs: a precondition or effect
+    /// beyond literals (even a plain `and`), a goal formula or a derived predicate.
+    pub fn has_formulas(&self) -> bool {
+        !self.derived.is_empty()
+            || !self.goal.is_empty()
+            || self
+                .actions
+                .values()
+                .any(|a| !a.preconditions.is_empty() || !a.effects.is_empty())
+    }
     /// The non-literal parts of action `i` (empty when it has none).
     pub fn action(&self, i: usize) -> &ActionAdl {
         self.actions.get(&i).unwrap_or(&NO_ACTION_ADL)

@@ -13,6 +13,11 @@ use std::time::Instant;
 pub fn unsupported_features(model: &Model) -> Vec<&'static str> {
     let mut f = model.adl.features();
     f.retain(|x| *x != ":action-costs");
+    // A formula no requirement names (a plain `and` of literals, as the analysis builds for a
+    // derived predicate's rule) still needs the normalising path.
+    if f.is_empty() && model.adl.has_formulas() {
+        f.push("formulas beyond literals");
+    }
     f
 }
 

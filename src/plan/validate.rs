@@ -8,8 +8,9 @@ use super::trace::Trace;
 use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
 use crate::model::Model;
+use rustc_hash::FxHashSet;
 use serde::Serialize;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashMap;
 
 /// Why a step cannot be applied.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
@@ -347,11 +348,16 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
 /// the outcome of the run, "… while validating the plan".
 pub fn validate_within(model: &Model, plan: &Plan, limits: &Limits) -> Result<Validation, Outcome> {
     let mut guard = Guard::new(limits, std::time::Instant::now());
-    validate_guarded(model, plan, &mut guard, false).map_err(|stop| match stop.into_outcome() {
+    validate_guarded(model, plan, &mut guard, false).map_err(stopped_validating)
+}
+
+/// The outcome of a run whose plan validation a limit stopped: "… while validating the plan".
+pub(crate) fn stopped_validating(stop: StopReason) -> Outcome {
+    match stop.into_outcome() {
         Outcome::TimeLimit(m) => Outcome::TimeLimit(format!("{m} while validating the plan")),
         Outcome::MemoryLimit(m) => Outcome::MemoryLimit(format!("{m} while validating the plan")),
         o => o,
-    })
+    }
 }
 
 /// [`validate`] under the guard's time, memory (of the state trace, when kept) and cancel limits; once every
@@ -362,8 +368,26 @@ pub(crate) fn validate_guarded(
     guard: &mut Guard,
     keep_trace: bool,
 ) -> Result<Validation, StopReason> {
+    validate_guarded_on(model, None, plan, guard, keep_trace)
+}
+
+/// [`validate_guarded`] over `task` when it is the model's STRIPS task (`Task::compile`, which the
+/// built-in planner also searches: compiled once, not twice); otherwise the model is compiled here.
+pub(crate) fn validate_guarded_on(
+    model: &Model,
+    task: Option<&Task>,
+    plan: &Plan,
+    guard: &mut Guard,
+    keep_trace: bool,
+) -> Result<Validation, StopReason> {
     let mut v = if super::beyond::unsupported_features(model).is_empty() {
-        simulate(model, plan, guard, keep_trace)?
+        simulate(
+            model,
+            task.filter(|t| !t.beyond_strips),
+            plan,
+            guard,
+            keep_trace,
+        )?
     } else {
         super::validate_adl::validate_adl(model, plan, guard, keep_trace)?
     };
@@ -393,25 +417,34 @@ pub(crate) fn validate_guarded(
 /// The STRIPS simulation of [`validate_guarded`].
 fn simulate(
     model: &Model,
+    compiled: Option<&Task>,
     plan: &Plan,
     guard: &mut Guard,
     keep_trace: bool,
 ) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
-    let task = match Task::compile(model) {
-        Ok(t) => t,
-        Err(e) => {
-            v.model_error = Some(e);
-            return Ok(v);
-        }
+    let own;
+    let task = match compiled {
+        Some(t) => t,
+        None => match Task::compile(model) {
+            Ok(t) => {
+                own = t;
+                &own
+            }
+            Err(e) => {
+                v.model_error = Some(e);
+                return Ok(v);
+            }
+        },
     };
-    let lower_objects: HashMap<String, u32> = task
-        .objects
-        .iter()
-        .enumerate()
-        .map(|(i, o)| (o.to_ascii_lowercase(), i as u32))
-        .collect();
-    let mut state: HashSet<Fact> = task.init.iter().cloned().collect();
+    // Names are case-insensitive, as in PDDL: an exact match first, then any case.
+    let object = |arg: &str| {
+        task.object_index.get(arg).copied().or_else(|| {
+            (0..task.objects.len() as u32)
+                .find(|&o| task.objects[o as usize].eq_ignore_ascii_case(arg))
+        })
+    };
+    let mut state: FxHashSet<Fact> = task.init.iter().cloned().collect();
     let mut bytes = 0;
     if keep_trace {
         v.trace = Trace::start(state.iter().map(|(p, a)| task.atom_text(*p, a)));
@@ -440,14 +473,14 @@ fn simulate(
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];
-        let apath = Some(model.action_pointer(ai, "signature"));
+        let apath = || Some(model.action_pointer(ai, "signature"));
         let mut binding = Vec::with_capacity(step.args.len());
         for (arg, p) in step.args.iter().zip(&action.params) {
-            let Some(&o) = lower_objects.get(&arg.to_ascii_lowercase()) else {
+            let Some(o) = object(arg) else {
                 v.failure = Some(fail(
                     "unknown-object",
                     None,
-                    apath,
+                    apath(),
                     format!("'{arg}' is not an object of the problem nor a constant"),
                 ));
                 return Ok(v);
@@ -456,7 +489,7 @@ fn simulate(
                 v.failure = Some(fail(
                     "wrong-type",
                     None,
-                    apath,
+                    apath(),
                     format!(
                         "'{arg}' is of type {}, but parameter '{}' expects {}",
                         task.type_of(o),
