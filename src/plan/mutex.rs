@@ -33,11 +33,22 @@ fn bit(s: &[u64], i: usize) -> bool {
 
 /// Sets in `out` the adds of the operator (`own`) and of its conditional effects that may fire.
 fn add_all(out: &mut [u64], own: &[u32], cond: Option<&CondTables>, fired: &[u32]) {
-    let cond_adds = fired
-        .iter()
-        .flat_map(|&e| cond.map_or(&[][..], |c| c.add.row(e as usize)));
-    for &a in own.iter().chain(cond_adds) {
+    for &a in own {
         out[a as usize / 64] |= 1 << (a % 64);
+    }
+    if let Some(c) = cond {
+        for &e in fired {
+            for &a in c.add.row(e as usize) {
+                out[a as usize / 64] |= 1 << (a % 64);
+            }
+        }
+    }
+}
+
+/// `out &= row`, word by word.
+fn and_into(out: &mut [u64], row: &[u64]) {
+    for (t, s) in out.iter_mut().zip(row) {
+        *t &= s;
     }
 }
 
@@ -141,20 +152,28 @@ impl Mutexes {
     }
 
     /// Whether every pair of facts in `a` and `b` together (each fact with itself included) is
-    /// reachable.
+    /// reachable. Plain loops over the two slices: this runs for every operator in every round,
+    /// and `b` is empty for an action's own preconditions.
     fn together(&self, a: &[u32], b: &[u32]) -> bool {
-        let all = || a.iter().chain(b);
-        all().enumerate().all(|(i, &x)| {
+        for (i, &x) in a.iter().enumerate() {
             let row = self.row(x as usize);
-            all().skip(i).all(|&y| bit(row, y as usize))
-        })
+            if !a[i..].iter().chain(b).all(|&y| bit(row, y as usize)) {
+                return false;
+            }
+        }
+        for (i, &x) in b.iter().enumerate() {
+            let row = self.row(x as usize);
+            if !b[i..].iter().all(|&y| bit(row, y as usize)) {
+                return false;
+            }
+        }
+        true
     }
 
     /// Writes into `out` the facts that can hold together with every fact of `a` and `b` (every
     /// reachable fact when both are empty) and are not in `dels`.
     fn survivors(&self, a: &[u32], b: &[u32], dels: &[u64], out: &mut [u64]) {
-        let mut facts = a.iter().chain(b);
-        match facts.next() {
+        match a.first().or(b.first()) {
             Some(&f) => out.copy_from_slice(self.row(f as usize)),
             None => {
                 out.fill(0);
@@ -165,10 +184,11 @@ impl Mutexes {
                 }
             }
         }
-        for &f in facts {
-            for (t, s) in out.iter_mut().zip(self.row(f as usize)) {
-                *t &= s;
-            }
+        for &f in a.iter().skip(1) {
+            and_into(out, self.row(f as usize));
+        }
+        for &f in b.iter().skip(usize::from(a.is_empty())) {
+            and_into(out, self.row(f as usize));
         }
         for (t, d) in out.iter_mut().zip(dels) {
             *t &= !d;
