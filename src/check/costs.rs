@@ -148,7 +148,7 @@ pub(crate) fn check_action_cost(
             &detail,
         ));
     } else if decl.is_some() && resolved {
-        let values = Values::new(model);
+        let values = Values::new(model, ix);
         if let Some(m) = Instances::new(model, ix, a, args).missing(function, &values) {
             out.push(messages::missing_function_value(
                 path,
@@ -183,29 +183,37 @@ pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagno
     }
 }
 
-/// The ground terms the initial state gives a value, as `function\0arg\0arg`.
-struct Values(HashSet<String>);
+/// The ground terms the initial state gives a value, as `function\0arg\0arg` (built once per
+/// check run, in the index).
+struct Values<'i>(&'i HashSet<String>);
 
-impl Values {
-    fn new(model: &Model) -> Values {
-        Values(
+impl<'i> Values<'i> {
+    fn new(model: &Model, ix: &'i Index) -> Values<'i> {
+        Values(ix.numeric_values.get_or_init(|| {
             model
                 .adl
                 .numeric_init
                 .iter()
                 .map(|n| key(&n.function, n.args.iter().map(String::as_str)))
-                .collect(),
-        )
+                .collect()
+        }))
     }
 }
 
 fn key<'a>(function: &str, args: impl Iterator<Item = &'a str>) -> String {
-    let mut k = function.to_string();
+    let mut k = String::new();
+    key_into(&mut k, function, args);
+    k
+}
+
+/// [`key`], written into `k` (its allocation reused).
+fn key_into<'a>(k: &mut String, function: &str, args: impl Iterator<Item = &'a str>) {
+    k.clear();
+    k.push_str(function);
     for a in args {
         k.push('\0');
         k.push_str(a);
     }
-    k
 }
 
 /// A static precondition literal over the variables of the search (by index) and constants.
@@ -346,11 +354,13 @@ impl<'m> Instances<'m> {
     }
 
     fn holds(&self, c: &Constraint, binding: &[&str], buf: &mut Vec<String>) -> bool {
-        buf.clear();
-        for x in &c.args {
-            buf.push(match x {
-                Ok(v) => binding[*v].to_string(),
-                Err(k) => (*k).to_string(),
+        // The strings of `buf` are rewritten in place: no allocation once they have grown.
+        buf.resize_with(c.args.len(), String::new);
+        for (b, x) in buf.iter_mut().zip(&c.args) {
+            b.clear();
+            b.push_str(match x {
+                Ok(v) => binding[*v],
+                Err(k) => k,
             });
         }
         let positive = if c.lit.is_equality() {
@@ -373,7 +383,7 @@ impl<'m> Instances<'m> {
 
     /// The first instance (in object order) whose cost term has no value, with a count of the
     /// others.
-    fn missing(&self, function: &str, values: &Values) -> Option<Missing> {
+    fn missing(&self, function: &str, values: &Values<'_>) -> Option<Missing> {
         let mut buf = Vec::new();
         if !self.consistent(&[], 0, &mut buf) {
             return None;
@@ -388,6 +398,7 @@ impl<'m> Instances<'m> {
             count: 0,
             any_valued: false,
             buf,
+            key: String::new(),
         };
         s.cost_level();
         let stopped = s.nodes >= MAX_NODES;
@@ -405,7 +416,7 @@ impl<'m> Instances<'m> {
 struct Search<'s, 'm> {
     inst: &'s Instances<'m>,
     function: &'s str,
-    values: &'s Values,
+    values: &'s Values<'s>,
     binding: Vec<&'m str>,
     nodes: usize,
     /// The first ground term without a value, with the binding that needs it; how many in all.
@@ -414,9 +425,19 @@ struct Search<'s, 'm> {
     /// Whether some instance allowed by the static preconditions has a value.
     any_valued: bool,
     buf: Vec<String>,
+    /// The lookup key of the current ground term (reused).
+    key: String,
 }
 
-impl Search<'_, '_> {
+impl<'m> Search<'_, 'm> {
+    /// The cost term's arguments under the current binding.
+    fn ground(&self) -> impl Iterator<Item = &'m str> + '_ {
+        self.inst.cost_args.iter().map(|x| match x {
+            Ok(v) => self.binding[*v],
+            Err(k) => k,
+        })
+    }
+
     /// Binds the cost term's variables; at a full binding, looks the value up and, without one,
     /// asks whether the other linked variables can be bound.
     fn cost_level(&mut self) {
@@ -425,17 +446,11 @@ impl Search<'_, '_> {
             return;
         }
         if depth == self.inst.cost_vars {
-            let ground: Vec<&str> = self
-                .inst
-                .cost_args
-                .iter()
-                .map(|x| match x {
-                    Ok(v) => self.binding[*v],
-                    Err(k) => k,
-                })
-                .collect();
-            let k = key(self.function, ground.iter().copied());
-            if self.values.0.contains(&k) {
+            let mut k = std::mem::take(&mut self.key);
+            key_into(&mut k, self.function, self.ground());
+            let valued = self.values.0.contains(&k);
+            self.key = k;
+            if valued {
                 if !self.any_valued && self.extends() {
                     self.any_valued = true;
                 }
@@ -445,6 +460,7 @@ impl Search<'_, '_> {
                     let binding: Vec<String> = (0..depth)
                         .map(|v| format!("{} = {}", self.inst.vars[v], self.binding[v]))
                         .collect();
+                    let ground: Vec<&str> = self.ground().collect();
                     self.first = Some((
                         format!("{}({})", self.function, ground.join(", ")),
                         binding.join(", "),

@@ -159,6 +159,8 @@ pub(crate) struct Index<'m> {
     pub usage: HashMap<&'m str, Usage>,
     /// Positive facts of the initial state.
     pub init_true: HashSet<(&'m str, &'m [String])>,
+    /// The ground terms the initial state gives a numeric value (`costs.rs`), built on first use.
+    pub numeric_values: std::cell::OnceCell<HashSet<String>>,
 }
 
 fn first_by_name<'m, T>(
@@ -214,6 +216,7 @@ impl<'m> Index<'m> {
             objects: first_by_name(&model.problem.objects, |o| o.name.as_str()),
             usage,
             init_true,
+            numeric_values: std::cell::OnceCell::new(),
         }
     }
 
