@@ -133,23 +133,29 @@ impl Ops {
             out[(d / 64) as usize] &= !(1 << (d % 64));
         }
         if self.has_cond {
-            for &c in self.cond_of.row(o as usize) {
-                if self.fires(s, c) {
-                    for &d in self.cdel.row(c as usize) {
-                        out[(d / 64) as usize] &= !(1 << (d % 64));
-                    }
+            self.apply_cond(s, o, out);
+            return;
+        }
+        for &a in self.add.row(o as usize) {
+            out[(a / 64) as usize] |= 1 << (a % 64);
+        }
+    }
+    /// The rest of [`Ops::apply`] with conditional effects: their deletes, then every add.
+    fn apply_cond(&self, s: &[u64], o: u32, out: &mut [u64]) {
+        for &c in self.cond_of.row(o as usize) {
+            if self.fires(s, c) {
+                for &d in self.cdel.row(c as usize) {
+                    out[(d / 64) as usize] &= !(1 << (d % 64));
                 }
             }
         }
         for &a in self.add.row(o as usize) {
             out[(a / 64) as usize] |= 1 << (a % 64);
         }
-        if self.has_cond {
-            for &c in self.cond_of.row(o as usize) {
-                if self.fires(s, c) {
-                    for &a in self.cadd.row(c as usize) {
-                        out[(a / 64) as usize] |= 1 << (a % 64);
-                    }
+        for &c in self.cond_of.row(o as usize) {
+            if self.fires(s, c) {
+                for &a in self.cadd.row(c as usize) {
+                    out[(a / 64) as usize] |= 1 << (a % 64);
                 }
             }
         }
@@ -400,14 +406,14 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                 pref_list.push(o);
             }
         }
+        // A plain loop: as a chain of filtering adapters this took about 5% of a small
+        // problem's instructions (childsnack p02).
         applicable.clear();
-        applicable.extend(
-            ff.applicable
-                .iter()
-                .copied()
-                .filter(|&o| o < n_ops && ops.neg_ok(&state, o))
-                .filter(|&o| axioms.is_none() || ops.pre_ok(&state, o)),
-        );
+        for &o in &ff.applicable {
+            if o < n_ops && ops.neg_ok(&state, o) && (axioms.is_none() || ops.pre_ok(&state, o)) {
+                applicable.push(o);
+            }
+        }
         // Preferred successors first, so they get the earlier queue positions; else by rank.
         applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
         for &o in &applicable {

@@ -3,7 +3,7 @@
 //! with the trace of states for a UI to step through; and the plan's cost ([`plan_cost`]), checked
 //! against the cost a plan file states.
 
-use super::task::{bind, Task, Term};
+use super::task::{Task, Term};
 use super::trace::Trace;
 use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
@@ -328,8 +328,6 @@ fn cost_kind(model: &Model) -> CostKind {
     }
 }
 
-type Fact = (u32, Vec<u32>);
-
 /// Simulates `plan` from the model's initial state (unlimited; see [`super::step4`] for a bounded run).
 pub fn validate(model: &Model, plan: &Plan) -> Validation {
     let limits = Limits::default();
@@ -444,10 +442,14 @@ fn simulate(
                 .find(|&o| task.objects[o as usize].eq_ignore_ascii_case(arg))
         })
     };
-    let mut state: FxHashSet<Fact> = task.init.iter().cloned().collect();
+    // The state's atoms as keys `[pred, args...]`, looked up through one scratch buffer (no
+    // allocation per precondition).
+    let mut state: FxHashSet<Vec<u32>> = task.init.iter().map(|(p, a)| key(*p, a)).collect();
+    let mut buf: Vec<u32> = Vec::new();
+    let text = |k: &[u32]| task.atom_text(k[0], &k[1..]);
     let mut bytes = 0;
     if keep_trace {
-        v.trace = Trace::start(state.iter().map(|(p, a)| task.atom_text(*p, a)));
+        v.trace = Trace::start(state.iter().map(|k| text(k)));
         bytes = v.trace.initial_bytes();
     }
     for (i, step) in plan.steps.iter().enumerate() {
@@ -514,7 +516,7 @@ fn simulate(
         }
         if failed.is_none() {
             for a in &la.pre {
-                if !state.contains(&(a.pred, bind(&a.args, &binding))) {
+                if !state.contains(ground_key(&mut buf, a.pred, &a.args, &binding)) {
                     failed = Some((a.src, false));
                     break;
                 }
@@ -522,7 +524,7 @@ fn simulate(
         }
         if failed.is_none() {
             for a in &la.neg {
-                if state.contains(&(a.pred, bind(&a.args, &binding))) {
+                if state.contains(ground_key(&mut buf, a.pred, &a.args, &binding)) {
                     failed = Some((a.src, true));
                     break;
                 }
@@ -541,17 +543,19 @@ fn simulate(
         }
         let (mut added, mut removed) = (Vec::new(), Vec::new());
         for d in &la.del {
-            let f = (d.pred, bind(&d.args, &binding));
-            if state.remove(&f) && keep_trace {
-                removed.push(task.atom_text(f.0, &f.1));
+            let k = ground_key(&mut buf, d.pred, &d.args, &binding);
+            if state.remove(k) && keep_trace {
+                removed.push(text(k));
             }
         }
         for a in &la.add {
-            let f = (a.pred, bind(&a.args, &binding));
-            if keep_trace && !state.contains(&f) {
-                added.push(task.atom_text(f.0, &f.1));
+            let k = ground_key(&mut buf, a.pred, &a.args, &binding);
+            if !state.contains(k) {
+                if keep_trace {
+                    added.push(text(k));
+                }
+                state.insert(k.to_vec());
             }
-            state.insert(f);
         }
         v.steps_applied += 1;
         if keep_trace {
@@ -559,7 +563,7 @@ fn simulate(
         }
     }
     for g in &task.goal {
-        let holds = state.contains(&(g.pred, g.args.clone()));
+        let holds = state.contains(key(g.pred, &g.args).as_slice());
         if holds == g.negated {
             v.unsatisfied_goals.push(UnsatisfiedGoal {
                 index: g.src,
@@ -578,6 +582,25 @@ fn simulate(
     v.unsatisfied_goals.sort_by_key(|g| g.index);
     v.valid = v.unsatisfied_goals.is_empty();
     Ok(v)
+}
+
+/// The state key `[pred, args...]` of a ground atom.
+fn key(pred: u32, args: &[u32]) -> Vec<u32> {
+    let mut k = Vec::with_capacity(args.len() + 1);
+    k.push(pred);
+    k.extend_from_slice(args);
+    k
+}
+
+/// The state key of `pred(args)` under `binding`, written into `buf`.
+fn ground_key<'b>(buf: &'b mut Vec<u32>, pred: u32, args: &[Term], binding: &[u32]) -> &'b [u32] {
+    buf.clear();
+    buf.push(pred);
+    buf.extend(args.iter().map(|t| match *t {
+        Term::Param(i) => binding[i],
+        Term::Obj(o) => o,
+    }));
+    buf
 }
 
 /// The literal with parameters replaced by the step's arguments, e.g. `at(ball1, rooma)`.
