@@ -5,7 +5,8 @@
 //! same cost where the task has a metric; without its last step it is invalid to both; with two
 //! steps swapped, an argument replaced by another object of the plan, or an object that does not
 //! exist, both give the same verdict. The domains the independent validator cannot read are in
-//! `UNREAD`, with why, and a test checks that it still cannot.
+//! `UNREAD`, with why, and a test checks that it still cannot; psr-middle among them is judged by
+//! Fast Downward itself instead (`scripts/fd_validate.py`).
 #![allow(clippy::unwrap_used)]
 
 mod util;
@@ -441,4 +442,75 @@ fn the_domains_it_cannot_read_are_listed_with_why() {
             "{domain} ({why}): unified-planning now says `{line}`; if it reads the domain, move it to READ"
         );
     }
+}
+
+/// Fast Downward as the validator (`scripts/fd_validate.py`): the plan becomes a task whose only
+/// solution it is, and Fast Downward's own translator and search decide, derived predicates and
+/// all. `None` when it gave no verdict.
+fn fast_downward_verdict(domain: &Path, problem: &Path, plan: &Path) -> Option<Verdict> {
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/fd_validate.py");
+    let o = Command::new(std::env::var_os("PYTHON").unwrap_or_else(|| "python3".into()))
+        .arg(script)
+        .arg(util::fast_downward())
+        .args([domain, problem, plan])
+        .output()
+        .unwrap();
+    assert!(
+        matches!(o.status.code(), Some(0 | 2)),
+        "fd_validate.py: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    if o.status.code() != Some(0) {
+        return None;
+    }
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    Some(Verdict {
+        valid: v["valid"].as_bool().unwrap(),
+        cost: v["cost"].as_f64(),
+        general_cost: false,
+        text: v.to_string(),
+    })
+}
+
+/// psr-middle, which unified-planning cannot read (`UNREAD`), is judged by Fast Downward itself:
+/// every plan of p01–p06 is valid to it and to us at the same cost, without its last step invalid
+/// to both, and each other broken copy gets the same verdict from both. miconic-simpleadl and
+/// briefcaseworld (quantifiers, conditional effects) check the method on domains both read
+/// (fridge's original domain Fast Downward's parser rejects).
+#[test]
+fn derived_predicate_plans_agree_with_fast_downward_as_validator() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut problems: Vec<(&str, &str)> = ["p01", "p02", "p03", "p04", "p05", "p06"]
+        .iter()
+        .map(|&p| ("psr-middle", p))
+        .collect();
+    problems.extend([("miconic-simpleadl", "p01"), ("briefcaseworld", "p01")]);
+    let mut judged = 0;
+    for (domain, problem) in problems {
+        let d = util::benchmarks_adl_dir().join(domain);
+        let (dom, prob) = (d.join("domain.pddl"), d.join(format!("{problem}.pddl")));
+        let planned = plan(&dom, &prob);
+        for (i, (what, text, expect)) in variants(&planned).into_iter().enumerate() {
+            let file = dir.path().join(format!("{domain}-{problem}-{i}.plan"));
+            std::fs::write(&file, &text).unwrap();
+            let us = ours(&dom, &prob, &file);
+            let Some(fd) = fast_downward_verdict(&dom, &prob, &file) else {
+                // Fast Downward refuses a step naming an object the problem lacks: ours too.
+                assert!(!us.valid, "{domain} {problem} {what}: {}", us.text);
+                continue;
+            };
+            let case = format!(
+                "{domain} {problem}, {what}:\n ours {}\n fd   {}",
+                us.text, fd.text
+            );
+            assert_eq!(us.valid, fd.valid, "{case}");
+            match expect {
+                Expect::Valid => assert!(us.valid && us.cost == fd.cost, "{case}"),
+                Expect::Invalid => assert!(!us.valid, "{case}"),
+                Expect::Agree => {}
+            }
+            judged += 1;
+        }
+    }
+    assert!(judged >= 8 * 4, "only {judged} plans judged");
 }
