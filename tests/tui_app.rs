@@ -421,6 +421,34 @@ fn the_filter_cycles_all_errors_warnings() {
 }
 
 #[test]
+fn errors_come_before_warnings_and_j_walks_down_the_screen() {
+    // 'Duplicated Object' (a warning) sorts before every error kind by name; the errors still
+    // come first, and the selection moves through the diagnostics in the order drawn.
+    let mut a = app();
+    open(&mut a, &broken_with_warnings());
+    a.update(key('3'));
+    let shown: Vec<_> = a.filtered_diagnostics().into_iter().cloned().collect();
+    let first_warning = shown.iter().position(|d| !d.is_error()).unwrap();
+    assert!(shown[..first_warning].iter().all(|d| d.is_error()));
+    assert!(shown[first_warning..].iter().all(|d| !d.is_error()));
+    assert!(shown[first_warning..]
+        .iter()
+        .any(|d| shown[..first_warning].iter().all(|e| e.kind > d.kind)));
+    let mut last_row = 0;
+    for d in &shown {
+        let screen = render(&a, 200, 200);
+        let head = format!("▶ {} {}", d.severity, d.location());
+        let row = screen
+            .lines()
+            .position(|l| l.contains(&head))
+            .unwrap_or_else(|| panic!("{head} is not the selected row:\n{screen}"));
+        assert!(row >= last_row, "the selection moved up to {}", d.message);
+        last_row = row;
+        a.update(key('j'));
+    }
+}
+
+#[test]
 fn enter_jumps_to_the_diagnostics_place_in_the_model() {
     let mut a = app();
     open(&mut a, BROKEN);

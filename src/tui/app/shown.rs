@@ -52,7 +52,8 @@ impl App {
         self.run.current.as_ref()
     }
 
-    /// The diagnostics the pane lists, grouped by Table I kind (stable within a kind), as shown.
+    /// The diagnostics the pane lists, grouped by Table I kind (stable within a kind), as shown:
+    /// the kinds with an error first, so an error is on screen before any warning.
     pub fn filtered_diagnostics(&self) -> Vec<&Diagnostic> {
         let mut v: Vec<&Diagnostic> = self
             .shown_diagnostics()
@@ -63,7 +64,12 @@ impl App {
                 Filter::Warnings => d.severity != Severity::Error,
             })
             .collect();
-        v.sort_by(|a, b| a.kind.cmp(&b.kind));
+        let with_error: std::collections::HashSet<&str> = v
+            .iter()
+            .filter(|d| d.is_error())
+            .map(|d| d.kind.as_str())
+            .collect();
+        v.sort_by_key(|d| (!with_error.contains(d.kind.as_str()), d.kind.as_str()));
         v
     }
 

@@ -8,7 +8,6 @@ use ratatui::layout::Rect;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::Paragraph;
 use ratatui::Frame;
-use std::collections::BTreeMap;
 
 const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
 
@@ -53,10 +52,14 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             Span::styled(sparkline(&counts, app.view_iter), t.text()),
         ]));
     }
-    // Group by kind, keeping each diagnostic's index in the filtered list for selection.
-    let mut groups: BTreeMap<&str, Vec<(usize, &Diagnostic)>> = BTreeMap::new();
+    // The filtered list is already grouped by kind (in the order the app selects through it):
+    // one heading per run of a kind, keeping each diagnostic's index for selection.
+    let mut groups: Vec<(&str, Vec<(usize, &Diagnostic)>)> = Vec::new();
     for (i, d) in shown.iter().enumerate() {
-        groups.entry(d.kind.as_str()).or_default().push((i, d));
+        match groups.last_mut() {
+            Some((kind, ds)) if *kind == d.kind.as_str() => ds.push((i, d)),
+            _ => groups.push((d.kind.as_str(), vec![(i, d)])),
+        }
     }
     let mut selected_line = 0;
     for (kind, ds) in &groups {
