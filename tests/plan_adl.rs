@@ -157,8 +157,20 @@ fn validation_applies_conditional_effects_and_derived_predicates() {
         "{:?}",
         v.trace.state(3).unwrap()
     );
+    // The derived atoms of every state are in the trace (not among the basic atoms): both balls
+    // stray at first, b1 no longer after it is packed, and the goal `done` holds at the end only.
+    let derived = |v: &pddl_forge::plan::Validation, i: usize| v.trace.derived(i).unwrap().to_vec();
+    assert_eq!(derived(&v, 0), ["stray(b1)", "stray(b2)"]);
+    assert_eq!(derived(&v, 1), ["stray(b2)"]);
+    assert!(derived(&v, 2).is_empty());
+    assert_eq!(derived(&v, 3), ["done()"]);
+    assert!(v.trace.derived(4).is_none());
+    assert!(!v.trace.state(3).unwrap().contains(&"done()".to_string()));
+    assert_eq!(v.trace.change(1).unwrap().added, ["in_box(b1)"]);
+    assert!(v.trace.change(0).is_none());
     // b2 not packed: the conditional effect leaves it behind, and the derived goal is false.
     let v = validate(&m, &plan("(pack b1 rooma)\n(move rooma roomb)\n"));
+    assert_eq!(derived(&v, 2), ["stray(b2)"]);
     assert!(!v.valid);
     assert_eq!(v.unsatisfied_goals[0].literal, "done()");
     // A false precondition formula is reported with its place.

@@ -570,6 +570,41 @@ fn p_runs_step_4_and_its_result_is_shown_for_its_model() {
     assert!(screen.contains("Step 4 on iteration 0"), "{screen}");
 }
 
+/// Two balls to pack; `done` is derived (every ball packed), `loose` too (not packed).
+const PACKING: &str = r#"{"domain": "packing", "types": ["BALL"], "constants": [],
+  "predicates": ["packed(b: BALL)", "loose(b: BALL)", "done()"],
+  "derived": [{"signature": "loose(b: BALL)", "formula": "not packed(b)"},
+              {"signature": "done()", "formula": "forall(b: BALL): not loose(b)"}],
+  "actions": [{"signature": "pack(b: BALL)", "preconditions": ["loose(b)"], "effects": ["packed(b)"]}],
+  "problem": {"name": "p", "objects": ["b1: BALL", "b2: BALL"], "init": [], "goal": ["done"]}}"#;
+
+#[test]
+fn stepping_through_a_plan_shows_each_steps_changes_and_the_derived_atoms() {
+    let mut live = Live::open(PACKING);
+    live.send(key('p'));
+    live.planned();
+    assert_eq!(live.app.step4_summary().unwrap().plan.len(), 2);
+    live.send(code(KeyCode::Right));
+    live.send(code(KeyCode::Left));
+    let at = |live: &Live| render(&live.app, 160, 48);
+    let initial = at(&live);
+    assert!(
+        initial.contains("derived: loose(b1)  loose(b2)") && !initial.contains("changes:"),
+        "{initial}"
+    );
+    live.send(code(KeyCode::Right));
+    live.send(code(KeyCode::Right));
+    let last = at(&live);
+    let step = &live.app.step4_summary().unwrap().plan[1];
+    let ball = if step.contains("b1") { "b1" } else { "b2" };
+    assert!(
+        last.contains(&format!("changes: +packed({ball})"))
+            && last.contains("derived: done()")
+            && last.contains("state after step 2: packed(b1)  packed(b2)"),
+        "{last}"
+    );
+}
+
 #[test]
 fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     // A model whose grounding takes long, so step 4 is still running when the keys arrive.
@@ -827,11 +862,20 @@ fn a_step_selected_in_a_big_terminal_stays_visible_after_shrinking_it() {
     a.update(Msg::Resized(80, 24));
     let pane = step4_pane_80x24(&a);
     assert!(pane.contains(&format!("▶{:>3} ", n - 1)), "{pane}");
-    // The scroll kept in the app is what is shown: one ↓ moves on from there (to the last row).
-    let before = a.scroll[3];
+    // The scroll kept in the app is what is shown: one ↓ moves on from there by one row (the
+    // step and what it changed are taller than the pane here), not from another place.
+    let rows = |a: &pddl_forge::tui::app::App| -> Vec<String> {
+        let pane = step4_pane_80x24(a);
+        let lines: Vec<&str> = pane.lines().collect();
+        lines[1..lines.len() - 1]
+            .iter()
+            .map(|l| l.to_string())
+            .collect()
+    };
+    let (before, shown) = (a.scroll[3], rows(&a));
     a.update(code(KeyCode::Down));
-    assert!(a.scroll[3] >= before);
-    assert!(step4_pane_80x24(&a).contains(&format!("▶{:>3} ", n - 1)));
+    assert_eq!(a.scroll[3], before + 1);
+    assert_eq!(rows(&a)[..shown.len() - 1], shown[1..]);
 }
 
 // ---------- export ----------

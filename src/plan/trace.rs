@@ -20,6 +20,10 @@ pub struct Change {
 pub struct Trace {
     pub initial: Vec<String>,
     pub steps: Vec<Change>,
+    /// The derived atoms (axioms' consequences, sorted) holding in each state, for a model with
+    /// derived predicates: `derived[i]` in state `i`. Empty otherwise.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub derived: Vec<Vec<String>>,
     /// Whether a trace was kept (an empty initial state is a state too).
     #[serde(skip)]
     kept: bool,
@@ -32,6 +36,7 @@ impl Trace {
         Trace {
             initial: initial.into_iter().collect(),
             steps: Vec::new(),
+            derived: Vec::new(),
             kept: true,
         }
     }
@@ -54,6 +59,25 @@ impl Trace {
             + 48;
         self.steps.push(change);
         bytes
+    }
+
+    /// Records the derived atoms of the next state (the initial one first, then one per step);
+    /// returns the bytes they take, for the memory guard.
+    pub(crate) fn push_derived(&mut self, atoms: impl IntoIterator<Item = String>) -> usize {
+        let atoms: BTreeSet<String> = atoms.into_iter().collect();
+        let bytes = atoms.iter().map(|a| a.len() + 24).sum::<usize>() + 24;
+        self.derived.push(atoms.into_iter().collect());
+        bytes
+    }
+
+    /// The derived atoms holding in state `i`, when the model has derived predicates.
+    pub fn derived(&self, i: usize) -> Option<&[String]> {
+        self.derived.get(i).map(Vec::as_slice)
+    }
+
+    /// What step `i` (from 1) changed.
+    pub fn change(&self, i: usize) -> Option<&Change> {
+        i.checked_sub(1).and_then(|k| self.steps.get(k))
     }
 
     /// Bytes the initial state takes (a bound for the memory guard).

@@ -221,6 +221,20 @@ fn atom_text((p, a): &Fact) -> String {
     format!("{p}({})", a.join(", "))
 }
 
+/// Records in the trace the derived atoms of the state `basic` (closed: `full`), for a model with
+/// derived predicates; returns the bytes they take.
+fn trace_derived(
+    model: &Model,
+    trace: &mut Trace,
+    basic: &HashSet<Fact>,
+    full: &HashSet<Fact>,
+) -> usize {
+    if model.adl.derived.is_empty() {
+        return 0;
+    }
+    trace.push_derived(full.difference(basic).map(atom_text))
+}
+
 /// Simulates `plan` on a model beyond STRIPS, under the guard's limits.
 pub(crate) fn validate_adl(
     model: &Model,
@@ -300,6 +314,9 @@ pub(crate) fn validate_adl(
             b.push((&p.name, o));
         }
         let full = w.close(&state, guard)?;
+        if keep_trace {
+            bytes += trace_derived(model, &mut v.trace, &state, &full);
+        }
         let adl = model.adl.action(ai);
         let list = model.action_pointer(ai, "preconditions");
         let literal_fail = a
@@ -354,6 +371,9 @@ pub(crate) fn validate_adl(
         }
     }
     let full = w.close(&state, guard)?;
+    if keep_trace {
+        trace_derived(model, &mut v.trace, &state, &full);
+    }
     let goal = &model.problem.goal;
     for (j, l) in goal.iter().enumerate() {
         if !w.holds(l, &Vec::new(), &full) {

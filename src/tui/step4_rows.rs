@@ -20,6 +20,10 @@ pub enum Role {
     Step,
     Selected,
     Text,
+    /// An atom a step made true.
+    Added,
+    /// An atom a step made false.
+    Removed,
 }
 
 pub type Row = StyledLine<Role>;
@@ -124,11 +128,7 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             if sel { Role::Selected } else { Role::Muted },
         ));
         if sel {
-            let heading = (Role::Heading, "  initial state: ".to_string());
-            lines.push(match app.trace.as_ref().and_then(|tr| tr.state(0)) {
-                Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
-                None => spans(vec![heading, (Role::Muted, "(unknown)".into())]),
-            });
+            state_rows(app, 0, &mut lines);
             selected = Some(first..lines.len());
         }
         for (i, step) in s.plan.iter().enumerate() {
@@ -142,24 +142,68 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             if !sel {
                 continue;
             }
-            // The state right under its step, so stepping shows both together.
-            let heading = (Role::Heading, format!("  state after step {}: ", i + 1));
-            lines.push(
-                match app.trace.as_ref().and_then(|tr| tr.state(app.plan_step)) {
-                    Some(state) => spans(vec![heading, (Role::Text, state.join("  "))]),
-                    None => spans(vec![
-                        heading,
-                        (
-                            Role::Muted,
-                            "(the plan does not replay on this model)".into(),
-                        ),
-                    ]),
-                },
-            );
+            // What it changed and the state right under its step, so stepping shows them together.
+            state_rows(app, i + 1, &mut lines);
             selected = Some(first..lines.len());
         }
     }
     Some((lines, selected))
+}
+
+/// The rows under the selected state `i` (0: the initial state): what step `i` changed, the
+/// derived atoms holding (for a model with derived predicates), and the state's atoms.
+fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
+    let trace = app.trace.as_ref().filter(|tr| i < tr.len());
+    let Some(tr) = trace else {
+        let (heading, why) = if i == 0 {
+            ("  initial state: ".to_string(), "(unknown)")
+        } else {
+            (
+                format!("  state after step {i}: "),
+                "(the plan does not replay on this model)",
+            )
+        };
+        lines.push(spans(vec![
+            (Role::Heading, heading),
+            (Role::Muted, why.into()),
+        ]));
+        return;
+    };
+    if let Some(c) = tr.change(i) {
+        let mut row = vec![(Role::Heading, "  changes: ".to_string())];
+        let atoms = c.added.iter().map(|a| (Role::Added, format!("+{a}")));
+        let atoms = atoms.chain(c.removed.iter().map(|a| (Role::Removed, format!("−{a}"))));
+        for (k, atom) in atoms.enumerate() {
+            if k > 0 {
+                row.push((Role::Plain, "  ".into()));
+            }
+            row.push(atom);
+        }
+        if row.len() == 1 {
+            row.push((Role::Muted, "none".into()));
+        }
+        lines.push(spans(row));
+    }
+    if let Some(derived) = tr.derived(i) {
+        lines.push(spans(vec![
+            (Role::Heading, "  derived: ".to_string()),
+            if derived.is_empty() {
+                (Role::Muted, "none".into())
+            } else {
+                (Role::Text, derived.join("  "))
+            },
+        ]));
+    }
+    let heading = if i == 0 {
+        "  initial state: ".to_string()
+    } else {
+        format!("  state after step {i}: ")
+    };
+    let state = tr.state(i).unwrap_or_default();
+    lines.push(spans(vec![
+        (Role::Heading, heading),
+        (Role::Text, state.join("  ")),
+    ]));
 }
 
 /// What the pane says when the current model has no step-4 result: it runs, the last result is for

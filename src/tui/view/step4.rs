@@ -24,6 +24,8 @@ fn style(t: &Theme, role: Role) -> Style {
         Role::Step => t.plan("step"),
         Role::Selected => t.selection(),
         Role::Text => t.text(),
+        Role::Added => t.diff_added(),
+        Role::Removed => t.diff_removed(),
     }
 }
 
