@@ -376,7 +376,9 @@ async fn an_oversized_reply_after_a_retry_records_its_attempts_and_known_tokens(
     let r = e.run().await.unwrap();
     assert!(r.completed, "{}", r.reason);
     assert_eq!(server.requests().len(), 6);
-    let received: Vec<(u32, u64, u64, Option<usize>)> = util::journal_events(dir.path())
+    // (attempts, input tokens, output tokens, cut off at)
+    type Received = (u32, Option<u64>, Option<u64>, Option<usize>);
+    let received: Vec<Received> = util::journal_events(dir.path())
         .iter()
         .filter_map(|e| match e {
             Event::ResponseReceived {
@@ -392,10 +394,11 @@ async fn an_oversized_reply_after_a_retry_records_its_attempts_and_known_tokens(
     assert_eq!(
         received,
         vec![
-            (2, 70, 30, Some(2000)),
-            (2, 0, 0, Some(2000)),
-            (1, 100, 50, None),
-            (1, 100, 50, None),
+            (2, Some(70), Some(30), Some(2000)),
+            // Cut off before the stream reported any usage: unknown, not 0.
+            (2, None, None, Some(2000)),
+            (1, Some(100), Some(50), None),
+            (1, Some(100), Some(50), None),
         ]
     );
 }

@@ -50,7 +50,7 @@ async fn real_server_streams_and_honours_a_schema() {
     assert!(!r.text.is_empty());
     assert_eq!(streamed, r.text);
     assert!(
-        r.usage.input_tokens > 0 && r.usage.output_tokens > 0,
+        r.usage.input_tokens > Some(0) && r.usage.output_tokens > Some(0),
         "{:?}",
         r.usage
     );

@@ -12,7 +12,7 @@ use llm_mock::{MockServer, Reply};
 use pddl_forge::llm::schema::model_schema;
 use pddl_forge::llm::{
     CancellationToken, ChatRequest, FinishReason, LlmError, Message, Provider, ProviderKind,
-    ProviderSettings, Secret,
+    ProviderSettings, Secret, Usage,
 };
 use serde_json::json;
 
@@ -114,7 +114,7 @@ async fn openai_stream_split_mid_utf8_and_mid_event() {
     let r = r.unwrap();
     assert_eq!(r.text, "Grüße 🤖 PDDL");
     assert_eq!(deltas, vec!["Grüße ", "🤖 PDDL"]);
-    assert_eq!((r.usage.input_tokens, r.usage.output_tokens), (12, 5));
+    assert_eq!(r.usage, Usage::reported(12, 5));
     assert_eq!(r.finish_reason, Some(FinishReason::Stop));
     assert_eq!(r.model, "gpt-test");
     assert_eq!(r.attempts, 1);
@@ -167,7 +167,7 @@ async fn anthropic_stream_with_ping_and_usage() {
     let r = r.unwrap();
     assert_eq!(r.text, "{\"domain\": \"grüne Ä\"}");
     assert_eq!(deltas.len(), 2);
-    assert_eq!((r.usage.input_tokens, r.usage.output_tokens), (25, 15));
+    assert_eq!(r.usage, Usage::reported(25, 15));
     assert_eq!(r.finish_reason, Some(FinishReason::Stop));
     assert_eq!(r.model, "claude-test");
 
@@ -201,7 +201,7 @@ async fn anthropic_non_streaming() {
     assert_eq!(r.text, "hello there");
     assert_eq!(deltas, vec!["hello there"]);
     assert_eq!(r.finish_reason, Some(FinishReason::Length));
-    assert_eq!((r.usage.input_tokens, r.usage.output_tokens), (4, 2));
+    assert_eq!(r.usage, Usage::reported(4, 2));
 }
 
 #[tokio::test]
@@ -225,7 +225,7 @@ async fn rate_limit_retry_after_is_honoured() {
     assert_eq!(r.attempts, 2);
     assert!(r.duration >= Duration::from_millis(990));
     assert_eq!(r.text, "{\"domain\": \"x\"}");
-    assert_eq!((r.usage.input_tokens, r.usage.output_tokens), (7, 3));
+    assert_eq!(r.usage, Usage::reported(7, 3));
     assert_eq!(server.requests().len(), 2);
 }
 

@@ -106,6 +106,48 @@ async fn a_headless_run_against_an_openai_compatible_server() {
     assert!(!stderr.contains(KEY) && !String::from_utf8_lossy(&o.stdout).contains(KEY));
 }
 
+#[tokio::test(flavor = "multi_thread")]
+async fn a_reply_without_usage_is_counted_as_unknown_not_as_zero_tokens() {
+    // Step 1's server sends no usage frame; step 2's does.
+    let server = MockServer::start(vec![
+        Reply::openai_stream_usage("Initial state: balls in A.\nGoal: balls in B.", false),
+        openai_stream(CLEAN),
+    ])
+    .await;
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("session");
+    let (base, out_arg) = (format!("{}/v1", server.base), out.display().to_string());
+    let o = tokio::task::spawn_blocking(move || {
+        forge(&["run", "--scenario", "gripper", "--out", &out_arg], &base)
+    })
+    .await
+    .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("tokens not reported"), "{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["llm_calls"], 2);
+    assert_eq!(report["llm_calls_without_usage"], 1);
+    assert_eq!(
+        (
+            report["input_tokens"].as_u64(),
+            report["output_tokens"].as_u64()
+        ),
+        (Some(100), Some(50))
+    );
+    let journal = std::fs::read_to_string(out.join("journal.jsonl")).unwrap();
+    let first = journal
+        .lines()
+        .find(|l| l.contains("\"response_received\""))
+        .unwrap();
+    let first: serde_json::Value = serde_json::from_str(first).unwrap();
+    assert!(
+        first["input_tokens"].is_null() && first["output_tokens"].is_null(),
+        "{first}"
+    );
+}
+
 #[test]
 fn no_reachable_provider_exits_2() {
     let dir = tempfile::tempdir().unwrap();

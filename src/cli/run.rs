@@ -49,8 +49,12 @@ pub fn describe(e: &Event) -> Option<String> {
             } else {
                 String::new()
             };
+            let tokens = match output_tokens {
+                Some(n) => format!("{n} tokens"),
+                None => "tokens not reported".to_string(),
+            };
             format!(
-                "{}: reply in {seconds:.1} s ({output_tokens} tokens{retries})",
+                "{}: reply in {seconds:.1} s ({tokens}{retries})",
                 step.label()
             )
         }

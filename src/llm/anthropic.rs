@@ -148,8 +148,8 @@ impl Dialect for AnthropicWire {
             text,
             ..Reply::default()
         };
-        reply.usage.input_tokens = count(body, "input_tokens").unwrap_or(0);
-        reply.usage.output_tokens = count(body, "output_tokens").unwrap_or(0);
+        reply.usage.input_tokens = count(body, "input_tokens");
+        reply.usage.output_tokens = count(body, "output_tokens");
         reply.finish_reason = body
             .get("stop_reason")
             .and_then(Value::as_str)
@@ -179,9 +179,9 @@ impl Dialect for AnthropicWire {
             "message_start" => {
                 let m = &v["message"];
                 st.model = m.get("model").and_then(Value::as_str).map(str::to_string);
-                st.usage.input_tokens = count(m, "input_tokens").unwrap_or(0);
+                st.usage.input_tokens = count(m, "input_tokens");
                 if let Some(n) = count(m, "output_tokens") {
-                    st.usage.output_tokens = n;
+                    st.usage.output_tokens = Some(n);
                 }
                 Ok(None)
             }
@@ -199,10 +199,10 @@ impl Dialect for AnthropicWire {
                     st.finish_reason = Some(FinishReason::from_wire(r));
                 }
                 if let Some(n) = count(&v, "output_tokens") {
-                    st.usage.output_tokens = n;
+                    st.usage.output_tokens = Some(n);
                 }
                 if let Some(n) = count(&v, "input_tokens") {
-                    st.usage.input_tokens = n;
+                    st.usage.input_tokens = Some(n);
                 }
                 Ok(None)
             }

@@ -116,7 +116,7 @@ pub(crate) struct OpenAiWire;
 
 fn usage(v: &Value) -> Option<Usage> {
     let u = v.get("usage").filter(|u| u.is_object())?;
-    let n = |k: &str| u.get(k).and_then(Value::as_u64).unwrap_or(0);
+    let n = |k: &str| u.get(k).and_then(Value::as_u64);
     Some(Usage {
         input_tokens: n("prompt_tokens"),
         output_tokens: n("completion_tokens"),

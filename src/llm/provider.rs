@@ -61,11 +61,21 @@ pub struct ChatRequest {
     pub stream: bool,
 }
 
-/// Token counts as the provider reported them (0 when it did not).
+/// Token counts as the provider reported them (`None` when it did not: never a guessed 0).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 pub struct Usage {
-    pub input_tokens: u64,
-    pub output_tokens: u64,
+    pub input_tokens: Option<u64>,
+    pub output_tokens: Option<u64>,
+}
+
+impl Usage {
+    /// Counts a provider reported.
+    pub fn reported(input_tokens: u64, output_tokens: u64) -> Usage {
+        Usage {
+            input_tokens: Some(input_tokens),
+            output_tokens: Some(output_tokens),
+        }
+    }
 }
 
 /// Why the model stopped, normalised across providers.

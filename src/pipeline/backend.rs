@@ -113,7 +113,8 @@ impl Demo {
         }
         Ok(ChatResponse {
             text,
-            usage: Usage::default(),
+            // A scripted replay spends no tokens: that is known, not missing.
+            usage: Usage::reported(0, 0),
             duration: started.elapsed(),
             finish_reason: Some(FinishReason::Stop),
             model: DEMO_MODEL.to_string(),

@@ -165,8 +165,9 @@ pub enum Event {
         step: Step,
         iteration: usize,
         text: String,
-        input_tokens: u64,
-        output_tokens: u64,
+        /// As the provider reported them; `null` when it did not (older journals wrote 0 then).
+        input_tokens: Option<u64>,
+        output_tokens: Option<u64>,
         seconds: f64,
         attempts: u32,
         /// The reply went over the size cap of this many bytes: `text` is what arrived up to it.

@@ -39,8 +39,11 @@ pub struct RunReport {
     /// Table I kinds over every proposal of the run.
     pub errors_by_kind: BTreeMap<String, usize>,
     pub error_count_per_iteration: Vec<usize>,
+    /// The tokens the providers reported (a lower bound when `llm_calls_without_usage` > 0).
     pub input_tokens: u64,
     pub output_tokens: u64,
+    /// Answered LLM calls whose provider reported no token counts.
+    pub llm_calls_without_usage: usize,
     /// (input, output) tokens summed per step: plan, model, correct, feedback.
     pub tokens_by_step: BTreeMap<String, (u64, u64)>,
     pub llm_calls: usize,
@@ -100,6 +103,7 @@ impl RunReport {
             error_count_per_iteration: s.timeline.iter().map(|i| i.errors).collect(),
             input_tokens,
             output_tokens,
+            llm_calls_without_usage: s.calls_without_usage(),
             tokens_by_step: {
                 let mut m: BTreeMap<String, (u64, u64)> = BTreeMap::new();
                 for c in &s.calls {
@@ -109,8 +113,8 @@ impl RunReport {
                             .and_then(|v| v.as_str().map(str::to_string))
                             .unwrap_or_default();
                         let e = m.entry(name).or_default();
-                        e.0 += c.input_tokens;
-                        e.1 += c.output_tokens;
+                        e.0 = e.0.saturating_add(c.input_tokens.unwrap_or(0));
+                        e.1 = e.1.saturating_add(c.output_tokens.unwrap_or(0));
                     }
                 }
                 m

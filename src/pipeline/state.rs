@@ -93,9 +93,17 @@ pub struct Iteration {
 pub struct CallStat {
     pub step: Option<Step>,
     pub seconds: f64,
-    pub input_tokens: u64,
-    pub output_tokens: u64,
+    /// As the provider reported them (`None`: it did not; a failed call has none).
+    pub input_tokens: Option<u64>,
+    pub output_tokens: Option<u64>,
     pub failed: bool,
+}
+
+impl CallStat {
+    /// An answered call whose provider did not report both token counts.
+    pub fn usage_unknown(&self) -> bool {
+        !self.failed && (self.input_tokens.is_none() || self.output_tokens.is_none())
+    }
 }
 
 /// A step-4 job journaled as started and not yet finished.
@@ -641,9 +649,20 @@ impl RunState {
         }
     }
 
+    /// The input and output tokens the providers reported, summed (saturating: the counts come
+    /// from the network); [`RunState::calls_without_usage`] says how many calls are missing.
     pub fn tokens(&self) -> (u64, u64) {
         self.calls.iter().fold((0, 0), |(i, o), c| {
-            (i + c.input_tokens, o + c.output_tokens)
+            (
+                i.saturating_add(c.input_tokens.unwrap_or(0)),
+                o.saturating_add(c.output_tokens.unwrap_or(0)),
+            )
         })
+    }
+
+    /// Answered calls whose provider reported no token counts: [`RunState::tokens`] is then a
+    /// lower bound.
+    pub fn calls_without_usage(&self) -> usize {
+        self.calls.iter().filter(|c| c.usage_unknown()).count()
     }
 }

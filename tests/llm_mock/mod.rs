@@ -108,6 +108,12 @@ impl Reply {
     /// the stop frame and usage (100 prompt, 50 completion tokens), delivered in uneven 97-byte
     /// pieces that split events and UTF-8 sequences.
     pub fn openai_stream(text: &str) -> Reply {
+        Reply::openai_stream_usage(text, true)
+    }
+
+    /// [`Reply::openai_stream`] with or without its usage frame (a server that ignores
+    /// `stream_options.include_usage` sends none).
+    pub fn openai_stream_usage(text: &str, usage: bool) -> Reply {
         let mut events = String::new();
         let mut rest = text;
         while !rest.is_empty() {
@@ -121,7 +127,9 @@ impl Reply {
             rest = &rest[cut..];
         }
         events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[{\"index\":0,\"delta\":{},\"finish_reason\":\"stop\"}]}\n\n");
-        events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[],\"usage\":{\"prompt_tokens\":100,\"completion_tokens\":50,\"total_tokens\":150}}\n\n");
+        if usage {
+            events.push_str("data: {\"id\":\"c1\",\"model\":\"gpt-mock\",\"choices\":[],\"usage\":{\"prompt_tokens\":100,\"completion_tokens\":50,\"total_tokens\":150}}\n\n");
+        }
         events.push_str("data: [DONE]\n\n");
         let bytes = events.into_bytes();
         Reply::sse(bytes.chunks(97).map(<[u8]>::to_vec).collect())

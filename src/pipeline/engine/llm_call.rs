@@ -62,7 +62,7 @@ impl Engine {
         match result {
             Err(LlmError::Cancelled) => Err(EngineError::Cancelled),
             // Output, not a failure: what arrived up to the cap is recorded and fed back.
-            // Its tokens are those the provider reported before the cut (0 where it had not).
+            // Its tokens are those the provider reported before the cut (unknown where it had not).
             Err(LlmError::TooLarge {
                 limit,
                 partial,

@@ -74,7 +74,6 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
             app.opts.model.clone(),
         )
     };
-    let (i, o) = app.run.tokens();
     let secs = app.elapsed.as_secs();
     let field = |text: String, short: Option<String>, keep: u8| Field { text, short, keep };
     let fields = vec![
@@ -90,7 +89,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
             50,
         ),
         field(format!("{:02}:{:02}", secs / 60, secs % 60), None, 20),
-        field(format!("{i}+{o} tok"), None, 10),
+        field(tokens(&app.run), None, 10),
         field(if app.auto { "AUTO" } else { "review" }.into(), None, 60),
     ];
     let width = (area.width as usize).saturating_sub(3);
@@ -186,9 +185,42 @@ fn step_text(app: &App) -> String {
     }
 }
 
+/// `input+output tok`, marked `≥` when a provider did not report some call's usage (the sum is then
+/// a lower bound).
+fn tokens(run: &crate::pipeline::RunState) -> String {
+    let (i, o) = run.tokens();
+    let at_least = if run.calls_without_usage() > 0 {
+        "≥"
+    } else {
+        ""
+    };
+    format!("{at_least}{i}+{o} tok")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tokens_are_a_lower_bound_when_a_call_reported_none() {
+        use crate::pipeline::state::CallStat;
+        let mut run = crate::pipeline::RunState::default();
+        let call = |i, o| CallStat {
+            input_tokens: i,
+            output_tokens: o,
+            ..CallStat::default()
+        };
+        run.calls.push(call(Some(100), Some(50)));
+        assert_eq!(tokens(&run), "100+50 tok");
+        // A failed call has no usage and is no unknown.
+        run.calls.push(CallStat {
+            failed: true,
+            ..CallStat::default()
+        });
+        assert_eq!(tokens(&run), "100+50 tok");
+        run.calls.push(call(None, Some(7)));
+        assert_eq!(tokens(&run), "≥100+57 tok");
+    }
 
     fn fld(text: &str, short: Option<&str>, keep: u8) -> Field {
         Field {
