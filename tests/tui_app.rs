@@ -606,6 +606,41 @@ fn stepping_through_a_plan_shows_each_steps_changes_and_the_derived_atoms() {
 }
 
 #[test]
+fn a_step_4_that_did_not_finish_says_why_once_and_no_made_up_time() {
+    use pddl_forge::pipeline::{Event, PlanSummary};
+    let shown = |message: &str, seconds: f64, interrupted: bool| {
+        let mut a = app();
+        open(&mut a, CLEAN);
+        let summary = PlanSummary {
+            planner: "built-in".into(),
+            status: pddl_forge::plan::Status::Cancelled,
+            message: message.into(),
+            verdict_text: format!("step 4 did not finish: {message}"),
+            fingerprint: a.current().unwrap().fingerprint.clone(),
+            seconds,
+            interrupted,
+            ..PlanSummary::default()
+        };
+        a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+            job: None,
+            summary,
+        }))));
+        a.update(key('4'));
+        render(&a, 160, 48)
+    };
+    let cancelled = shown("cancelled", 2.5, false);
+    assert!(!cancelled.contains("built-in: cancelled"), "{cancelled}");
+    assert!(cancelled.contains("built-in ran 2.500 s"), "{cancelled}");
+    let why = "interrupted: the session stopped while step 4 ran";
+    let interrupted = shown(why, 0.0, true);
+    assert!(!interrupted.contains(&format!("built-in: {why}")), "{interrupted}");
+    assert!(
+        interrupted.contains("how long it ran is not known") && !interrupted.contains("0.000 s"),
+        "{interrupted}"
+    );
+}
+
+#[test]
 fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     // A model whose grounding takes long, so step 4 is still running when the keys arrive.
     let mut live = Live::open(&util::heavy_gripper());

@@ -71,8 +71,16 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         .involved_actions_rate
         .map(|r| format!(", {:.0}% of the actions involved", r * 100.0))
         .unwrap_or_default();
+    // A step 4 that did not finish says why in its verdict already: here only how long it ran
+    // (unknown for one the stopped process left running).
     lines.push(line(
-        format!("{}: {} in {:.3} s{rate}", s.planner, s.message, s.seconds),
+        if s.interrupted {
+            format!("{}: how long it ran is not known", s.planner)
+        } else if s.verdict_text.ends_with(s.message.as_str()) {
+            format!("{} ran {:.3} s", s.planner, s.seconds)
+        } else {
+            format!("{}: {} in {:.3} s{rate}", s.planner, s.message, s.seconds)
+        },
         Role::Muted,
     ));
     for a in &s.unreachable_actions {
