@@ -633,7 +633,10 @@ fn a_step_4_that_did_not_finish_says_why_once_and_no_made_up_time() {
     assert!(cancelled.contains("built-in ran 2.500 s"), "{cancelled}");
     let why = "interrupted: the session stopped while step 4 ran";
     let interrupted = shown(why, 0.0, true);
-    assert!(!interrupted.contains(&format!("built-in: {why}")), "{interrupted}");
+    assert!(
+        !interrupted.contains(&format!("built-in: {why}")),
+        "{interrupted}"
+    );
     assert!(
         interrupted.contains("how long it ran is not known") && !interrupted.contains("0.000 s"),
         "{interrupted}"

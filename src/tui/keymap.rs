@@ -126,7 +126,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::Quit,
         "q",
-        "quit (asks first while work runs; the session stays resumable)",
+        "quit (asks while an LLM step runs; cancels step 4; resumable)",
     ),
     b(C::Global, K::Char('c'), CTRL, A::Quit, "Ctrl-C", "quit"),
     b(
