@@ -494,3 +494,58 @@ fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_f
     );
     assert!(r.outcome.message().contains("'finish'"), "{:?}", r.outcome);
 }
+
+/// An existential goal is bound by grounding, as Fast Downward's translator binds it (its variables
+/// become the hidden goal action's parameters), not expanded into a disjunction over every
+/// combination of objects: 3 variables over 200 objects (8e6 combinations, past the expansion
+/// bound) are planned; the same quantifier read universally (`not exists`) is still expanded, and
+/// refused for its size before anything is built.
+#[test]
+fn an_existential_goal_over_many_objects_is_bound_by_grounding() {
+    use pddl_forge::plan::solve;
+    let objects: Vec<String> = (0..200).map(|i| format!("\"o{i}: T\"")).collect();
+    let model = |goal: &str| {
+        let json = format!(
+            r#"{{"domain": "d", "types": ["T"], "predicates": ["link(x: T, y: T)", "lit(x: T)"],
+  "actions": [{{"signature": "light(x: T)", "preconditions": [], "effects": ["lit(x)"]}}],
+  "problem": {{"name": "q", "objects": [{}], "init": ["link(o1, o2)", "link(o2, o3)"],
+    "goal": ["{goal}"]}}}}"#,
+            objects.join(", ")
+        );
+        read_model(&json).model.unwrap()
+    };
+    let m = model("exists(a: T, b: T, c: T): and(link(a, b), link(b, c), lit(c))");
+    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("expected solved, got {:?}", r.outcome);
+    };
+    assert_eq!(
+        plan.to_string().trim_end().lines().next(),
+        Some("(light o3)")
+    );
+    assert!(validate(&m, plan).valid);
+    let m = model("not exists(a: T, b: T, c: T): and(link(a, b), link(b, c), not lit(a))");
+    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
+    assert!(
+        matches!(&r.outcome, Outcome::Unsupported(why) if why.contains("the goal quantifies")),
+        "{:?}",
+        r.outcome
+    );
+}
+
+/// pizza-overcooked (Fast Downward's translator fails on its domain) plans with the built-in
+/// planner: p03's goal quantifies 8 variables over about 9e7 combinations of objects.
+#[test]
+fn pizza_overcooked_p03_plans_and_validates() {
+    let dir = util::benchmarks_dir().join("pizza-overcooked");
+    let src = |f: &str| Source::new(f.to_string(), util::read(&dir.join(f)));
+    let m = import(&src("domain.pddl"), Some(&src("p03.pddl")))
+        .unwrap()
+        .model;
+    let r = pddl_forge::plan::solve(&m, &Limits::standard(Duration::from_secs(60)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("expected solved, got {:?}", r.outcome);
+    };
+    let v = validate(&m, plan);
+    assert!(v.valid, "{}", v.summary());
+}

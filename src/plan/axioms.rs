@@ -21,7 +21,7 @@
 
 use super::ground::GroundAxiom;
 use super::heuristic::Csr;
-use super::normalize::{param_scope, split, Conj, Ctx, NLit, Scope};
+use super::normalize::{keep_free_variables, param_scope, split, Ctx, Scope};
 use super::task::{Atom, LAction, Task, Term};
 use super::{Guard, StopReason};
 use crate::model::formula::Derived;
@@ -103,32 +103,9 @@ fn rules(
         )
     })?;
     let fresh = ctx.fresh.take().unwrap_or_default();
-    for conj in variants {
-        // Only the free variables this disjunct uses, renumbered after the head's parameters.
-        let mut renum: Vec<Option<usize>> = vec![None; fresh.len()];
+    for mut conj in variants {
         let mut cands = candidates.clone();
-        let mut map = |t: &mut Term| {
-            if let Term::Param(k) = t {
-                if *k >= n {
-                    let i = *k - n;
-                    let to = *renum[i].get_or_insert_with(|| {
-                        cands.push(fresh[i].clone());
-                        cands.len() - 1
-                    });
-                    *k = to;
-                }
-            }
-        };
-        let mut conj: Conj = conj;
-        for l in &mut conj {
-            match l {
-                NLit::Atom { args, .. } => args.iter_mut().for_each(&mut map),
-                NLit::Eq { a, b, .. } => {
-                    map(a);
-                    map(b);
-                }
-            }
-        }
+        keep_free_variables(&mut conj, &fresh, n, &mut cands);
         let mut rule = LAction {
             name: d.name.clone(),
             candidates: cands,

@@ -2,7 +2,9 @@
 //! model before anything is expanded: each `forall`/`exists` multiplies its body by the objects of
 //! its variables' types. Normalisation builds every binding (`normalize.rs`), so a quantifier over
 //! many variables of many objects would take unbounded time and memory before any limit applies;
-//! step 4 refuses such a model first, naming where the quantifier is.
+//! step 4 refuses such a model first, naming where the quantifier is. An existential of a goal or
+//! a rule body (in its positive reading) is not expanded (its variables become free variables of
+//! the goal action or rule, bound by grounding) and does not multiply.
 
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Model, Param, TypeTable};
@@ -31,15 +33,32 @@ impl Count<'_> {
     }
 
     fn formula(&self, f: &Formula) -> f64 {
+        self.lifting(f, true, false)
+    }
+
+    /// The expansion of `f` read `positive`ly; with `lift`, an existential (in that reading) costs
+    /// its body only: it becomes free variables (a goal, a rule body), not a disjunction.
+    fn lifting(&self, f: &Formula, positive: bool, lift: bool) -> f64 {
         match f {
             Formula::Lit(_) => 1.0,
             Formula::And(v) | Formula::Or(v) => {
-                1.0 + v.iter().map(|x| self.formula(x)).sum::<f64>()
+                1.0 + v
+                    .iter()
+                    .map(|x| self.lifting(x, positive, lift))
+                    .sum::<f64>()
             }
-            Formula::Not(x) => 1.0 + self.formula(x),
-            Formula::Imply(a, b) => 1.0 + self.formula(a) + self.formula(b),
+            Formula::Not(x) => 1.0 + self.lifting(x, !positive, lift),
+            Formula::Imply(a, b) => {
+                1.0 + self.lifting(a, !positive, lift) + self.lifting(b, positive, lift)
+            }
             Formula::Exists(ps, x) | Formula::Forall(ps, x) => {
-                1.0 + self.domain(ps) * self.formula(x)
+                let existential = matches!(f, Formula::Exists(..)) == positive;
+                let body = self.lifting(x, positive, lift);
+                if existential && lift {
+                    1.0 + body
+                } else {
+                    1.0 + self.domain(ps) * body
+                }
             }
         }
     }
@@ -91,14 +110,14 @@ pub(crate) fn refusal(model: &Model) -> Option<String> {
     }
     for d in &model.adl.derived {
         if let Some(why) = too_big(
-            c.formula(&d.formula),
+            c.lifting(&d.formula, true, true),
             format!("the rule of derived predicate '{}'", d.name),
         ) {
             return Some(why);
         }
     }
     for f in &model.adl.goal {
-        if let Some(why) = too_big(c.formula(f), "the goal".to_string()) {
+        if let Some(why) = too_big(c.lifting(f, true, true), "the goal".to_string()) {
             return Some(why);
         }
     }

@@ -4,9 +4,9 @@
 //! normal form; each disjunct of a precondition becomes one variant of the action (bounded by
 //! [`MAX_VARIANTS`]). Effects: `forall` expanded per object, `when` kept as a conditional effect.
 //! A goal beyond literals becomes an auxiliary goal action. Derived-predicate bodies (`axioms.rs`)
-//! are normalised the same way, except that an existential (in the body's positive reading) becomes
-//! a free variable of the rule instead of a disjunction over the objects, as in Fast Downward's
-//! translator. Knows nothing of search.
+//! are normalised the same way. In a goal and a rule body an existential (in its positive reading)
+//! becomes a free variable of the goal action or rule instead of a disjunction over the objects,
+//! as in Fast Downward's translator. Knows nothing of search.
 
 use super::task::{Atom, Equality, LAction, LCond, Task, Term};
 use crate::model::formula::Effect;
@@ -341,6 +341,38 @@ fn contradictory(c: &Conj) -> bool {
         }
         c.contains(&flipped)
     })
+}
+
+/// Keeps in `cands` (the parameters' objects so far) only the free variables (see
+/// [`Ctx::fresh`]) that disjunct `conj` uses, renumbering them after the first `base` parameters.
+pub(crate) fn keep_free_variables(
+    conj: &mut Conj,
+    fresh: &[Vec<u32>],
+    base: usize,
+    cands: &mut Vec<Vec<u32>>,
+) {
+    let mut renum: Vec<Option<usize>> = vec![None; fresh.len()];
+    let mut map = |t: &mut Term| {
+        if let Term::Param(k) = t {
+            if *k >= base {
+                let i = *k - base;
+                let to = *renum[i].get_or_insert_with(|| {
+                    cands.push(fresh[i].clone());
+                    cands.len() - 1
+                });
+                *k = to;
+            }
+        }
+    };
+    for l in conj {
+        match l {
+            NLit::Atom { args, .. } => args.iter_mut().for_each(&mut map),
+            NLit::Eq { a, b, .. } => {
+                map(a);
+                map(b);
+            }
+        }
+    }
 }
 
 /// Splits a conjunction into the lifted action's (or condition's) lists.

@@ -295,7 +295,10 @@ impl Task {
     }
 
     /// A goal beyond literals: one auxiliary goal action per disjunct of its normal form, each
-    /// requiring the whole goal and adding `__goal()`, which becomes the only goal.
+    /// requiring the whole goal and adding `__goal()`, which becomes the only goal. An existential
+    /// (in the goal's positive reading) becomes a parameter of the goal action, as in Fast
+    /// Downward's translator, so grounding binds it by reachability instead of the normal form
+    /// listing every combination of objects.
     fn normalise_goal(
         &mut self,
         model: &Model,
@@ -306,13 +309,14 @@ impl Task {
             task: self,
             fluent,
             init,
-            fresh: None,
+            fresh: Some(Vec::new()),
             fresh_base: 0,
         };
         let f = Formula::And(model.adl.goal.clone());
         let variants = ctx.dnf(&f, true, &mut Vec::new()).map_err(|e| {
             format!("the built-in planner cannot normalise the goal: {e}; `--planner fast-downward` plans this model")
         })?;
+        let fresh = ctx.fresh.take().unwrap_or_default();
         let reached = self.pred(GOAL_ACTION);
         let mut base = LAction {
             name: GOAL_ACTION.to_string(),
@@ -341,8 +345,9 @@ impl Task {
                 base.pre.push(atom);
             }
         }
-        for v in variants {
+        for mut v in variants {
             let mut a = base.clone();
+            super::normalize::keep_free_variables(&mut v, &fresh, 0, &mut a.candidates);
             split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
             self.actions.push(a);
         }
