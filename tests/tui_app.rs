@@ -570,16 +570,18 @@ fn p_runs_step_4_and_its_result_is_shown_for_its_model() {
     assert!(screen.contains("Step 4 on iteration 0"), "{screen}");
 }
 
-/// Two balls to pack; `done` is derived (every ball packed), `loose` too (not packed).
+/// Two round balls to pack; `done` is derived (every ball packed), `loose` too (not packed);
+/// `round` is static.
 const PACKING: &str = r#"{"domain": "packing", "types": ["BALL"], "constants": [],
-  "predicates": ["packed(b: BALL)", "loose(b: BALL)", "done()"],
+  "predicates": ["packed(b: BALL)", "loose(b: BALL)", "done()", "round(b: BALL)"],
   "derived": [{"signature": "loose(b: BALL)", "formula": "not packed(b)"},
               {"signature": "done()", "formula": "forall(b: BALL): not loose(b)"}],
-  "actions": [{"signature": "pack(b: BALL)", "preconditions": ["loose(b)"], "effects": ["packed(b)"]}],
-  "problem": {"name": "p", "objects": ["b1: BALL", "b2: BALL"], "init": [], "goal": ["done"]}}"#;
+  "actions": [{"signature": "pack(b: BALL)", "preconditions": ["loose(b)", "round(b)"], "effects": ["packed(b)"]}],
+  "problem": {"name": "p", "objects": ["b1: BALL", "b2: BALL"], "init": ["round(b1)", "round(b2)"],
+    "goal": ["done"]}}"#;
 
 #[test]
-fn stepping_through_a_plan_shows_each_steps_changes_and_the_derived_atoms() {
+fn stepping_through_a_plan_shows_each_steps_changes_the_derived_and_the_static_atoms() {
     let mut live = Live::open(PACKING);
     live.send(key('p'));
     live.planned();
@@ -600,7 +602,8 @@ fn stepping_through_a_plan_shows_each_steps_changes_and_the_derived_atoms() {
     assert!(
         last.contains(&format!("changes: +packed({ball})"))
             && last.contains("derived: done()")
-            && last.contains("state after step 2: packed(b1)  packed(b2)"),
+            && last.contains("state after step 2: packed(b1)  packed(b2) ")
+            && last.contains("static (no action changes them): round(b1)  round(b2)"),
         "{last}"
     );
 }

@@ -180,6 +180,26 @@ impl Literal {
 }
 
 impl Model {
+    /// The predicates some action's effect adds or deletes (conditional and quantified effects
+    /// included): every other predicate keeps its initial state.
+    pub fn changed_predicates(&self) -> std::collections::HashSet<&str> {
+        let mut out: std::collections::HashSet<&str> = self
+            .actions
+            .iter()
+            .flat_map(|a| a.effects.iter().map(|l| l.predicate.as_str()))
+            .collect();
+        for x in self.adl.actions.values() {
+            for e in &x.effects {
+                e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
+                    if is_effect {
+                        out.insert(l.predicate.as_str());
+                    }
+                });
+            }
+        }
+        out
+    }
+
     /// The action with this name (first one, if duplicated).
     pub fn action(&self, name: &str) -> Option<&Action> {
         self.actions.iter().find(|a| a.name == name)

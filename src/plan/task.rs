@@ -535,19 +535,11 @@ fn fluent_and_init(
     model: &Model,
     t: &Task,
 ) -> Result<(HashSet<String>, HashSet<(String, Vec<u32>)>), String> {
-    let mut fluent: HashSet<String> = HashSet::new();
-    for a in &model.actions {
-        fluent.extend(a.effects.iter().map(|l| l.predicate.clone()));
-    }
-    for x in model.adl.actions.values() {
-        for e in &x.effects {
-            e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
-                if is_effect {
-                    fluent.insert(l.predicate.clone());
-                }
-            });
-        }
-    }
+    let mut fluent: HashSet<String> = model
+        .changed_predicates()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
     // A derived atom is never static: its rules make it true in states other than the initial one.
     fluent.extend(model.adl.derived.iter().map(|d| d.name.clone()));
     let mut init = HashSet::new();

@@ -159,7 +159,8 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
 }
 
 /// The rows under the selected state `i` (0: the initial state): what step `i` changed, the
-/// derived atoms holding (for a model with derived predicates), and the state's atoms.
+/// state's atoms that actions change, the derived atoms holding (for a model with derived
+/// predicates), and last the atoms of predicates no action changes.
 fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
     let trace = app.trace.as_ref().filter(|tr| i < tr.len());
     let Some(tr) = trace else {
@@ -192,6 +193,25 @@ fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
         }
         lines.push(spans(row));
     }
+    let heading = if i == 0 {
+        "  initial state: ".to_string()
+    } else {
+        format!("  state after step {i}: ")
+    };
+    // The atoms of predicates no action changes go last, apart: they are the same in every state.
+    let changed = app
+        .current()
+        .map(|c| c.model.changed_predicates())
+        .unwrap_or_default();
+    let (fluent, fixed): (Vec<String>, Vec<String>) =
+        tr.state(i).unwrap_or_default().into_iter().partition(|a| {
+            let pred = a.split('(').next().unwrap_or(a);
+            changed.is_empty() || changed.contains(pred)
+        });
+    lines.push(spans(vec![
+        (Role::Heading, heading),
+        (Role::Text, fluent.join("  ")),
+    ]));
     if let Some(derived) = tr.derived(i) {
         lines.push(spans(vec![
             (Role::Heading, "  derived: ".to_string()),
@@ -202,16 +222,15 @@ fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
             },
         ]));
     }
-    let heading = if i == 0 {
-        "  initial state: ".to_string()
-    } else {
-        format!("  state after step {i}: ")
-    };
-    let state = tr.state(i).unwrap_or_default();
-    lines.push(spans(vec![
-        (Role::Heading, heading),
-        (Role::Text, state.join("  ")),
-    ]));
+    if !fixed.is_empty() {
+        lines.push(spans(vec![
+            (
+                Role::Heading,
+                "  static (no action changes them): ".to_string(),
+            ),
+            (Role::Muted, fixed.join("  ")),
+        ]));
+    }
 }
 
 /// What the pane says when the current model has no step-4 result: it runs, the last result is for
