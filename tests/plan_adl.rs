@@ -549,3 +549,31 @@ fn pizza_overcooked_p03_plans_and_validates() {
     let v = validate(&m, plan);
     assert!(v.valid, "{}", v.summary());
 }
+
+/// A rule body's existential is bound by grounding too (its variables are the rule's free
+/// variables), so the expansion bound does not count it: 3 variables over 200 objects plan.
+#[test]
+fn a_rule_bodys_existential_over_many_objects_is_not_refused() {
+    use pddl_forge::plan::solve;
+    let objects: Vec<String> = (0..200).map(|i| format!("\"o{i}: T\"")).collect();
+    let json = format!(
+        r#"{{"domain": "d", "types": ["T"],
+  "predicates": ["link(x: T, y: T)", "lit(x: T)", "far(x: T)"],
+  "derived": [{{"signature": "far(x: T)",
+    "formula": "exists(a: T, b: T, c: T): and(link(x, a), link(a, b), link(b, c), lit(c))"}}],
+  "actions": [{{"signature": "light(x: T)", "preconditions": [], "effects": ["lit(x)"]}}],
+  "problem": {{"name": "q", "objects": [{}], "init": ["link(o0, o1)", "link(o1, o2)", "link(o2, o3)"],
+    "goal": ["far(o0)"]}}}}"#,
+        objects.join(", ")
+    );
+    let m = read_model(&json).model.unwrap();
+    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("expected solved, got {:?}", r.outcome);
+    };
+    assert_eq!(
+        plan.to_string().trim_end().lines().next(),
+        Some("(light o3)")
+    );
+    assert!(validate(&m, plan).valid);
+}
