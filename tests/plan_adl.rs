@@ -288,18 +288,32 @@ fn a_disjunctive_goal_is_reached_through_a_goal_action_the_plan_does_not_show() 
 }
 
 #[test]
-fn a_precondition_whose_normal_form_explodes_is_refused_naming_the_action() {
+fn a_quantified_precondition_whose_normal_form_explodes_becomes_a_hidden_rule() {
     use pddl_forge::plan::solve;
     let objects: Vec<String> = (0..10).map(|i| format!("\"o{i}: T\"")).collect();
-    let json = format!(
-        r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "q(x: T)", "done()"],
+    let model = |pre: &str| {
+        let json = format!(
+            r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "q(x: T)", "done()"],
   "actions": [
     {{"signature": "flip(x: T)", "preconditions": [], "effects": ["p(x)", "not q(x)"]}},
-    {{"signature": "finish", "preconditions": ["forall(x: T): or(p(x), q(x))"], "effects": ["done"]}}],
+    {{"signature": "finish", "preconditions": ["{pre}"], "effects": ["done"]}}],
   "problem": {{"name": "q", "objects": [{}], "init": [], "goal": ["done"]}}}}"#,
-        objects.join(", ")
-    );
-    let m = read_model(&json).model.unwrap();
+            objects.join(", ")
+        );
+        read_model(&json).model.unwrap()
+    };
+    // 2^10 disjuncts: compiled into a rule (as Fast Downward compiles a universal condition into
+    // an axiom), planned, and the plan valid on the model as written.
+    let m = model("forall(x: T): or(p(x), q(x))");
+    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("expected solved, got {:?}", r.outcome);
+    };
+    assert_eq!(plan.steps.len(), 11, "{plan:?}");
+    assert!(validate(&m, plan).valid);
+    // Without a quantifier there is nothing to compile: the refusal names the action.
+    let ors: Vec<String> = (0..10).map(|i| format!("or(p(o{i}), q(o{i}))")).collect();
+    let m = model(&format!("and({})", ors.join(", ")));
     match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
         Outcome::Unsupported(why) => {
             assert!(why.contains("action 'finish'"), "{why}");
@@ -534,20 +548,44 @@ fn an_existential_goal_over_many_objects_is_bound_by_grounding() {
 }
 
 /// pizza-overcooked (Fast Downward's translator fails on its domain) plans with the built-in
-/// planner: p03's goal quantifies 8 variables over about 9e7 combinations of objects.
+/// planner: p03's goal quantifies 8 variables over about 9e7 combinations of objects; p05's
+/// `combine` has a `forall`/`imply` over 13 foods (more than 512 disjuncts), compiled into a hidden
+/// rule. Step 4 validates the plan and says it has no reachability analysis for p05 (never a
+/// finding from a task missing that rule).
 #[test]
-fn pizza_overcooked_p03_plans_and_validates() {
+fn pizza_overcooked_p03_and_p05_plan_and_validate() {
     let dir = util::benchmarks_dir().join("pizza-overcooked");
     let src = |f: &str| Source::new(f.to_string(), util::read(&dir.join(f)));
-    let m = import(&src("domain.pddl"), Some(&src("p03.pddl")))
-        .unwrap()
-        .model;
-    let r = pddl_forge::plan::solve(&m, &Limits::standard(Duration::from_secs(60)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("expected solved, got {:?}", r.outcome);
-    };
-    let v = validate(&m, plan);
-    assert!(v.valid, "{}", v.summary());
+    for p in ["p03.pddl", "p05.pddl"] {
+        let m = import(&src("domain.pddl"), Some(&src(p))).unwrap().model;
+        let out = tempfile::tempdir().unwrap();
+        let r = step4(
+            &m,
+            &Planner::Builtin,
+            &Limits::standard(Duration::from_secs(60)),
+            out.path(),
+        );
+        let Outcome::Solved(plan) = &r.outcome else {
+            panic!("{p}: expected solved, got {:?}", r.outcome);
+        };
+        let v = validate(&m, plan);
+        assert!(v.valid, "{p}: {}", v.summary());
+        let a = r.analysis.as_ref().expect("the analysis");
+        if p == "p05.pddl" {
+            assert!(
+                a.verdict_text.contains("no reachability analysis")
+                    && a.verdict_text.contains("'combine'")
+                    && !a.verdict_text.contains("precondition-"),
+                "{}",
+                a.verdict_text
+            );
+        }
+        assert!(
+            a.unreachable_actions.is_empty(),
+            "{p}: {:?}",
+            a.unreachable_actions
+        );
+    }
 }
 
 /// A rule body's existential is bound by grounding too (its variables are the rule's free

@@ -39,6 +39,7 @@ mod store;
 mod subprocess;
 mod task;
 mod trace;
+mod universal;
 pub mod validate;
 mod validate_adl;
 mod validate_derive;

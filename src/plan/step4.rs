@@ -289,7 +289,11 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
     }
     match r.validated(model, guard) {
         Ok(v) if !beyond => r.analyse(model, &task, &g, v, guard),
-        Ok(v) if analysis_adl::search_task_fits(model) => r.analyse_adl(model, &task, &g, v, guard),
+        // The search's task has rules its model does not show when `Task::compile_for_search`
+        // fell back to them: the analysis then compiles its own.
+        Ok(v) if analysis_adl::search_task_fits(model) && task.axioms.is_empty() => {
+            r.analyse_adl(model, &task, &g, v, guard)
+        }
         Ok(v) => r.analyse_adl_alone(model, v, guard),
         Err(stop) => r.stop_analysis(stop),
     }

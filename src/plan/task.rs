@@ -122,7 +122,7 @@ impl Task {
         if let Some(why) = crate::plan::beyond::refusal(model) {
             return Err(why);
         }
-        Task::build(model, false)
+        Task::build(model, false, &mut None)
     }
 
     /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
@@ -130,7 +130,35 @@ impl Task {
     /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
     /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
     /// is built, whichever front end asks.
+    ///
+    /// An action whose precondition's normal form explodes has its quantified entries compiled
+    /// into hidden derived predicates (`universal.rs`) and the task is built again; when that
+    /// fails too, the first refusal stands. Such a task has rules its model does not show.
     pub fn compile_for_search(model: &Model) -> Result<Task, String> {
+        let mut failed = None;
+        let first = match Task::compile_exact(model, &mut failed) {
+            Ok(t) => return Ok(t),
+            Err(e) => e,
+        };
+        let mut m = std::borrow::Cow::Borrowed(model);
+        while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
+            m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
+            if let Ok(t) = Task::compile_exact(&m, &mut failed) {
+                return Ok(t);
+            }
+        }
+        Err(first)
+    }
+
+    /// The task of the reachability analysis: as [`Task::compile_for_search`], without its
+    /// fallback (the analysis compiles the model's rules as relaxed actions of its own).
+    pub fn compile_for_analysis(model: &Model) -> Result<Task, String> {
+        Task::compile_exact(model, &mut None)
+    }
+
+    /// Normalises and builds; `failed` is set to the action whose precondition could not be
+    /// normalised.
+    fn compile_exact(model: &Model, failed: &mut Option<usize>) -> Result<Task, String> {
         if let Some(why) = super::expansion::refusal(model) {
             return Err(format!(
                 "the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model"
@@ -138,10 +166,10 @@ impl Task {
         }
         // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
         // as `Task::compile`, which the plan's validation then reuses.
-        Task::build(model, crate::plan::beyond::refusal(model).is_some())
+        Task::build(model, crate::plan::beyond::refusal(model).is_some(), failed)
     }
 
-    fn build(model: &Model, adl: bool) -> Result<Task, String> {
+    fn build(model: &Model, adl: bool, failed: &mut Option<usize>) -> Result<Task, String> {
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),
@@ -185,7 +213,10 @@ impl Task {
         for (i, a) in model.actions.iter().enumerate() {
             let la = t.action(a)?;
             if adl {
-                t.normalise_action(model, i, la, &fluent, &init)?;
+                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init) {
+                    *failed = Some(i);
+                    return Err(e);
+                }
             } else {
                 t.actions.push(la);
             }

@@ -79,6 +79,77 @@ impl<'m> World<'m> {
         None
     }
 
+    /// Whether some binding of `ps` makes `g` hold. The literals of a conjunctive body are checked
+    /// as soon as the variables of `ps` they use are bound, and a false one prunes every extension
+    /// of the binding (pizza-overcooked p05's goal: 8 variables, about 4e8 bindings).
+    fn exists(
+        &self,
+        ps: &'m [Param],
+        g: &'m Formula,
+        b: &mut Binding<'m>,
+        s: &HashSet<Fact<'m>>,
+    ) -> bool {
+        let body: &[Formula] = match g {
+            Formula::And(v) => v,
+            other => std::slice::from_ref(other),
+        };
+        // Each literal with the number of variables of `ps` that must be bound to read it.
+        let lits: Vec<(usize, &'m Literal)> = body
+            .iter()
+            .filter_map(|x| match x {
+                Formula::Lit(l) => Some(l),
+                _ => None,
+            })
+            .map(|l| {
+                let need = ps
+                    .iter()
+                    .rposition(|p| l.args.contains(&p.name))
+                    .map_or(0, |k| k + 1);
+                (need, l)
+            })
+            .collect();
+        if lits.iter().any(|&(n, l)| n == 0 && !self.holds(l, b, s)) {
+            return false;
+        }
+        let candidates: Vec<Vec<&'m str>> = ps
+            .iter()
+            .map(|p| {
+                self.objects
+                    .iter()
+                    .filter(|(_, ty)| self.fits(ty, &p.types))
+                    .map(|&(name, _)| name)
+                    .collect()
+            })
+            .collect();
+        self.exists_from(ps, 0, &candidates, &lits, g, b, s)
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn exists_from(
+        &self,
+        ps: &'m [Param],
+        k: usize,
+        candidates: &[Vec<&'m str>],
+        lits: &[(usize, &'m Literal)],
+        g: &'m Formula,
+        b: &mut Binding<'m>,
+        s: &HashSet<Fact<'m>>,
+    ) -> bool {
+        if k == ps.len() {
+            return self.eval(g, b, s);
+        }
+        for &o in &candidates[k] {
+            b.push((&ps[k].name, o));
+            let ok = lits.iter().all(|&(n, l)| n != k + 1 || self.holds(l, b, s))
+                && self.exists_from(ps, k + 1, candidates, lits, g, b, s);
+            b.pop();
+            if ok {
+                return true;
+            }
+        }
+        false
+    }
+
     fn ground(&self, l: &'m Literal, b: &Binding<'m>) -> Fact<'m> {
         let args = l
             .args
@@ -110,9 +181,7 @@ impl<'m> World<'m> {
             Formula::Or(v) => v.iter().any(|g| self.eval(g, b, s)),
             Formula::Not(g) => !self.eval(g, b, s),
             Formula::Imply(x, y) => !self.eval(x, b, s) || self.eval(y, b, s),
-            Formula::Exists(ps, g) => self
-                .each_binding(ps, b, &mut |b| self.eval(g, b, s).then_some(()))
-                .is_some(),
+            Formula::Exists(ps, g) => self.exists(ps, g, b, s),
             Formula::Forall(ps, g) => self
                 .each_binding(ps, b, &mut |b| (!self.eval(g, b, s)).then_some(()))
                 .is_none(),
