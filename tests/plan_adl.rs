@@ -290,30 +290,25 @@ fn a_disjunctive_goal_is_reached_through_a_goal_action_the_plan_does_not_show() 
 #[test]
 fn a_quantified_precondition_whose_normal_form_explodes_becomes_a_hidden_rule() {
     use pddl_forge::plan::solve;
-    let objects: Vec<String> = (0..10).map(|i| format!("\"o{i}: T\"")).collect();
-    let model = |pre: &str| {
-        let json = format!(
+    let objects = objects_of_t(10);
+    let json = |pre: &str| {
+        format!(
             r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "q(x: T)", "done()"],
   "actions": [
     {{"signature": "flip(x: T)", "preconditions": [], "effects": ["p(x)", "not q(x)"]}},
     {{"signature": "finish", "preconditions": ["{pre}"], "effects": ["done"]}}],
-  "problem": {{"name": "q", "objects": [{}], "init": [], "goal": ["done"]}}}}"#,
-            objects.join(", ")
-        );
-        read_model(&json).model.unwrap()
+  "problem": {{"name": "q", "objects": [{objects}], "init": [], "goal": ["done"]}}}}"#
+        )
     };
     // 2^10 disjuncts: compiled into a rule (as Fast Downward compiles a universal condition into
     // an axiom), planned, and the plan valid on the model as written.
-    let m = model("forall(x: T): or(p(x), q(x))");
-    let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("expected solved, got {:?}", r.outcome);
-    };
+    let (_, plan) = solved(&json("forall(x: T): or(p(x), q(x))"));
     assert_eq!(plan.steps.len(), 11, "{plan:?}");
-    assert!(validate(&m, plan).valid);
     // Without a quantifier there is nothing to compile: the refusal names the action.
     let ors: Vec<String> = (0..10).map(|i| format!("or(p(o{i}), q(o{i}))")).collect();
-    let m = model(&format!("and({})", ors.join(", ")));
+    let m = read_model(&json(&format!("and({})", ors.join(", "))))
+        .model
+        .unwrap();
     match solve(&m, &Limits::standard(Duration::from_secs(20))).outcome {
         Outcome::Unsupported(why) => {
             assert!(why.contains("action 'finish'"), "{why}");
@@ -361,6 +356,12 @@ fn builtin_planner_plans_derived_predicates_and_agrees_with_fast_downward() {
         let v = validate(&m, fd_plan);
         assert!(v.valid, "psr-middle/{p} Fast Downward: {}", v.summary());
     }
+}
+
+/// `"o0: T", "o1: T", ...`: `n` objects of type `T`, for a JSON model's object list.
+fn objects_of_t(n: usize) -> String {
+    let objects: Vec<String> = (0..n).map(|i| format!("\"o{i}: T\"")).collect();
+    objects.join(", ")
 }
 
 fn solved(json: &str) -> (Model, pddl_forge::plan::Plan) {
@@ -491,13 +492,13 @@ fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_f
     assert!(!msg.contains("__"), "{msg}");
 
     // A precondition quantifying over 5 variables of 40 objects: refused before it is expanded.
-    let objects: Vec<String> = (0..40).map(|i| format!("\"o{i}: T\"")).collect();
+    let objects = objects_of_t(40);
     let json = format!(
         r#"{{"domain": "d", "types": ["T"], "predicates": ["p(x: T)", "done()"],
   "actions": [{{"signature": "finish", "preconditions":
     ["exists(a: T, b: T, c: T, d: T, e: T): and(p(a), p(b), p(c), p(d), p(e))"], "effects": ["done()"]}}],
   "problem": {{"name": "q", "objects": [{}], "init": ["p(o1)"], "goal": ["done()"]}}}}"#,
-        objects.join(", ")
+        objects
     );
     let m = read_model(&json).model.unwrap();
     let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
@@ -517,28 +518,24 @@ fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_f
 #[test]
 fn an_existential_goal_over_many_objects_is_bound_by_grounding() {
     use pddl_forge::plan::solve;
-    let objects: Vec<String> = (0..200).map(|i| format!("\"o{i}: T\"")).collect();
-    let model = |goal: &str| {
-        let json = format!(
+    let objects = objects_of_t(200);
+    let json = |goal: &str| {
+        format!(
             r#"{{"domain": "d", "types": ["T"], "predicates": ["link(x: T, y: T)", "lit(x: T)"],
   "actions": [{{"signature": "light(x: T)", "preconditions": [], "effects": ["lit(x)"]}}],
-  "problem": {{"name": "q", "objects": [{}], "init": ["link(o1, o2)", "link(o2, o3)"],
-    "goal": ["{goal}"]}}}}"#,
-            objects.join(", ")
-        );
-        read_model(&json).model.unwrap()
+  "problem": {{"name": "q", "objects": [{objects}], "init": ["link(o1, o2)", "link(o2, o3)"],
+    "goal": ["{goal}"]}}}}"#
+        )
     };
-    let m = model("exists(a: T, b: T, c: T): and(link(a, b), link(b, c), lit(c))");
-    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("expected solved, got {:?}", r.outcome);
-    };
-    assert_eq!(
-        plan.to_string().trim_end().lines().next(),
-        Some("(light o3)")
-    );
-    assert!(validate(&m, plan).valid);
-    let m = model("not exists(a: T, b: T, c: T): and(link(a, b), link(b, c), not lit(a))");
+    let (_, plan) = solved(&json(
+        "exists(a: T, b: T, c: T): and(link(a, b), link(b, c), lit(c))",
+    ));
+    assert_eq!(plan.to_string().lines().next(), Some("(light o3)"));
+    let m = read_model(&json(
+        "not exists(a: T, b: T, c: T): and(link(a, b), link(b, c), not lit(a))",
+    ))
+    .model
+    .unwrap();
     let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
     assert!(
         matches!(&r.outcome, Outcome::Unsupported(why) if why.contains("the goal quantifies")),
@@ -592,26 +589,15 @@ fn pizza_overcooked_p03_and_p05_plan_and_validate() {
 /// variables), so the expansion bound does not count it: 3 variables over 200 objects plan.
 #[test]
 fn a_rule_bodys_existential_over_many_objects_is_not_refused() {
-    use pddl_forge::plan::solve;
-    let objects: Vec<String> = (0..200).map(|i| format!("\"o{i}: T\"")).collect();
-    let json = format!(
+    let objects = objects_of_t(200);
+    let (_, plan) = solved(&format!(
         r#"{{"domain": "d", "types": ["T"],
   "predicates": ["link(x: T, y: T)", "lit(x: T)", "far(x: T)"],
   "derived": [{{"signature": "far(x: T)",
     "formula": "exists(a: T, b: T, c: T): and(link(x, a), link(a, b), link(b, c), lit(c))"}}],
   "actions": [{{"signature": "light(x: T)", "preconditions": [], "effects": ["lit(x)"]}}],
-  "problem": {{"name": "q", "objects": [{}], "init": ["link(o0, o1)", "link(o1, o2)", "link(o2, o3)"],
-    "goal": ["far(o0)"]}}}}"#,
-        objects.join(", ")
-    );
-    let m = read_model(&json).model.unwrap();
-    let r = solve(&m, &Limits::standard(Duration::from_secs(60)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("expected solved, got {:?}", r.outcome);
-    };
-    assert_eq!(
-        plan.to_string().trim_end().lines().next(),
-        Some("(light o3)")
-    );
-    assert!(validate(&m, plan).valid);
+  "problem": {{"name": "q", "objects": [{objects}], "init": ["link(o0, o1)", "link(o1, o2)", "link(o2, o3)"],
+    "goal": ["far(o0)"]}}}}"#
+    ));
+    assert_eq!(plan.to_string().lines().next(), Some("(light o3)"));
 }

@@ -104,15 +104,8 @@ pub(crate) fn compile(model: &Model) -> Result<Task, String> {
             "the reachability analysis cannot normalise this model: {why}"
         ));
     }
-    Task::compile_for_analysis(&relaxed_model(model)).map_err(|e| {
-        // Said of the analysis, which has no other planner to point to.
-        public_message(model, &e)
-            .replace(
-                "the built-in planner cannot normalise",
-                "the reachability analysis cannot normalise",
-            )
-            .replace("; `--planner fast-downward` plans this model", "")
-    })
+    Task::compile_for_analysis(&relaxed_model(model))
+        .map_err(|e| super::task::said_of_the_analysis(&public_message(model, &e)))
 }
 
 /// The origin of each action of `task`, compiled from `model` by [`compile`] (or by

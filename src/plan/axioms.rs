@@ -97,10 +97,7 @@ fn rules(
         fresh_base: n,
     };
     let variants = ctx.dnf(&d.formula, true, &mut scope).map_err(|e| {
-        format!(
-            "the built-in planner cannot normalise the derived predicate '{}': {e}; `--planner fast-downward` plans this model",
-            d.name
-        )
+        super::task::cannot_normalise(&format!("the derived predicate '{}'", d.name), &e)
     })?;
     let fresh = ctx.fresh.take().unwrap_or_default();
     for mut conj in variants {

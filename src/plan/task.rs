@@ -160,9 +160,7 @@ impl Task {
     /// normalised.
     fn compile_exact(model: &Model, failed: &mut Option<usize>) -> Result<Task, String> {
         if let Some(why) = super::expansion::refusal(model) {
-            return Err(format!(
-                "the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model"
-            ));
+            return Err(cannot_normalise("this model", &why));
         }
         // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
         // as `Task::compile`, which the plan's validation then reuses.
@@ -288,11 +286,7 @@ impl Task {
     ) -> Result<(), String> {
         let x = model.adl.action(i);
         let name = la.name.clone();
-        let why = |e: String| {
-            format!(
-                "the built-in planner cannot normalise action '{name}': {e}; `--planner fast-downward` plans this model"
-            )
-        };
+        let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
         let mut ctx = Ctx {
             task: self,
@@ -344,9 +338,9 @@ impl Task {
             fresh_base: 0,
         };
         let f = Formula::And(model.adl.goal.clone());
-        let variants = ctx.dnf(&f, true, &mut Vec::new()).map_err(|e| {
-            format!("the built-in planner cannot normalise the goal: {e}; `--planner fast-downward` plans this model")
-        })?;
+        let variants = ctx
+            .dnf(&f, true, &mut Vec::new())
+            .map_err(|e| cannot_normalise("the goal", &e))?;
         let fresh = ctx.fresh.take().unwrap_or_default();
         let reached = self.pred(GOAL_ACTION);
         let mut base = LAction {
@@ -557,6 +551,24 @@ pub(crate) fn bind(args: &[Term], binding: &[u32]) -> Vec<u32> {
             Term::Obj(o) => o,
         })
         .collect()
+}
+
+const CANNOT_NORMALISE: &str = "the built-in planner cannot normalise";
+const FAST_DOWNWARD_PLANS_IT: &str = "; `--planner fast-downward` plans this model";
+
+/// Why the built-in planner refuses `what` (an action, the goal, a derived predicate, the model).
+pub(crate) fn cannot_normalise(what: &str, why: &str) -> String {
+    format!("{CANNOT_NORMALISE} {what}: {why}{FAST_DOWNWARD_PLANS_IT}")
+}
+
+/// A [`cannot_normalise`] message said of the reachability analysis, which compiles the same
+/// task and has no other planner to point to.
+pub(crate) fn said_of_the_analysis(msg: &str) -> String {
+    msg.replace(
+        CANNOT_NORMALISE,
+        "the reachability analysis cannot normalise",
+    )
+    .replace(FAST_DOWNWARD_PLANS_IT, "")
 }
 
 /// The predicates some effect changes (plain or beyond STRIPS), and the ground initial atoms by
