@@ -4,10 +4,12 @@
 //!
 //! Each replacement is one printable, one-column character, so a sanitized string keeps its width:
 //! C0 controls become the Unicode control pictures (ESC → `␛`, BEL → `␇`), DEL becomes `␡`, and the
-//! C1 controls (U+0080–U+009F, which some terminals act on like `ESC [`) and the bidirectional
-//! overrides and isolates (U+202A–U+202E, U+2066–U+2069) become `�`. The CLI passes
+//! C1 controls (U+0080–U+009F, which some terminals act on like `ESC [`), the bidirectional
+//! embeddings, overrides, isolates and marks (U+202A–U+202E, U+2066–U+2069, U+200E, U+200F, U+061C)
+//! and the invisible zero-width characters (U+200B, U+2060, U+FEFF) become `�`. The CLI passes
 //! every human-readable line through [`sanitize`]; the TUI passes every drawn cell through
-//! [`visible`]; JSON output goes through [`escape_json`].
+//! [`visible`]; JSON output goes through [`escape_json`]; files meant to be read (PDDL comments,
+//! `report.md`) go through [`escape_in_file`], which writes each as `\u{XXXX}`.
 
 use std::borrow::Cow;
 
@@ -20,9 +22,27 @@ pub fn visible(c: char) -> Option<char> {
         '\u{80}'..='\u{9f}' => Some('\u{fffd}'),
         // Bidirectional embeddings, overrides and isolates reorder what a terminal shows (text that
         // reads differently from what it is, as in "Trojan source"): shown as `�` too.
-        '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => Some('\u{fffd}'),
+        c if is_invisible_format(c) => Some('\u{fffd}'),
         _ => None,
     }
+}
+
+/// The bidirectional controls (embeddings, overrides, isolates, marks) and the zero-width characters
+/// that make text read differently from what it is ("Trojan source"), or hide a difference between
+/// two names that look the same. The zero-width joiners U+200C/U+200D, which scripts and emoji need,
+/// are not among them.
+fn is_invisible_format(c: char) -> bool {
+    matches!(
+        c,
+        '\u{202a}'..='\u{202e}'
+            | '\u{2066}'..='\u{2069}'
+            | '\u{200e}'
+            | '\u{200f}'
+            | '\u{061c}'
+            | '\u{200b}'
+            | '\u{2060}'
+            | '\u{feff}'
+    )
 }
 
 /// True when `c` is a control character a terminal may act on (what [`visible`] replaces).
@@ -65,10 +85,28 @@ pub fn escape_json(json: &str) -> Cow<'_, str> {
     let mut out = String::with_capacity(json.len() + 16);
     for c in json.chars() {
         match c {
-            '\u{7f}'..='\u{9f}' | '\u{202a}'..='\u{202e}' | '\u{2066}'..='\u{2069}' => {
-                out.push_str(&format!("\\u{:04x}", c as u32))
-            }
+            '\u{7f}'..='\u{9f}' => out.push_str(&format!("\\u{:04x}", c as u32)),
+            c if is_invisible_format(c) => out.push_str(&format!("\\u{:04x}", c as u32)),
             _ => out.push(c),
+        }
+    }
+    Cow::Owned(out)
+}
+
+/// `s` for a text file a person reads (a PDDL comment, `report.md`): every control character but
+/// newline and tab is written as the escape `\u{XXXX}`, so what the file shows is what it holds;
+/// borrowed when there is none.
+pub fn escape_in_file(s: &str) -> Cow<'_, str> {
+    let escaped = |c: char| c != '\n' && c != '\t' && is_control(c);
+    if !s.chars().any(escaped) {
+        return Cow::Borrowed(s);
+    }
+    let mut out = String::with_capacity(s.len() + 16);
+    for c in s.chars() {
+        if escaped(c) {
+            out.push_str(&format!("\\u{{{:04x}}}", c as u32));
+        } else {
+            out.push(c);
         }
     }
     Cow::Owned(out)
@@ -167,5 +205,30 @@ mod tests {
         let safe = escape_json(&json);
         assert!(safe.contains("\\u202e"), "{safe}");
         assert_eq!(serde_json::from_str::<String>(&safe).unwrap(), trojan);
+    }
+
+    #[test]
+    fn marks_and_zero_width_characters_are_controls_too() {
+        for c in [
+            '\u{200e}', '\u{200f}', '\u{061c}', '\u{200b}', '\u{2060}', '\u{feff}',
+        ] {
+            assert!(is_control(c), "U+{:04X}", c as u32);
+            let s = format!("ball{c}1");
+            assert_eq!(sanitize(&s), "ball\u{fffd}1");
+            let json = serde_json::to_string(&s).unwrap();
+            assert!(!escape_json(&json).contains(c));
+        }
+        // The joiners scripts and emoji need stay as they are.
+        assert!(!is_control('\u{200d}') && !is_control('\u{200c}'));
+    }
+
+    #[test]
+    fn a_file_shows_each_control_as_its_escape() {
+        let s = "move\u{202e}evil\u{200b} x\u{1b}[2J\n\tok";
+        assert_eq!(
+            escape_in_file(s),
+            "move\\u{202e}evil\\u{200b} x\\u{001b}[2J\n\tok"
+        );
+        assert!(matches!(escape_in_file("plain ✓\n"), Cow::Borrowed(_)));
     }
 }

@@ -527,3 +527,88 @@ fn a_closed_stdout_ends_the_command_quietly() {
         assert_eq!(o.status.code(), Some(0), "{args:?}: {err}");
     }
 }
+
+/// A planner child process sees none of the provider's secrets: the API keys (and anything named
+/// like a credential) in our environment are removed before Fast Downward starts, while what a
+/// planner needs (PATH) is kept.
+#[test]
+fn the_planner_process_gets_no_provider_secrets() {
+    use std::os::unix::fs::PermissionsExt;
+    let dir = tempfile::tempdir().unwrap();
+    let env_file = dir.path().join("env.txt");
+    let driver = dir.path().join("fast-downward");
+    std::fs::write(
+        &driver,
+        format!(
+            "#!/bin/sh\nenv > '{}'\nprintf '(pick ball1 rooma left)\\n; cost = 1 (unit cost)\\n' > sas_plan\n",
+            env_file.display()
+        ),
+    )
+    .unwrap();
+    std::fs::set_permissions(&driver, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let (d, p) = (
+        s(&util::bench("gripper/domain.pddl")),
+        s(&util::bench("gripper/p01.pddl")),
+    );
+    let secrets = [
+        ("OPENAI_API_KEY", "sk-openai-secret-1"),
+        ("ANTHROPIC_API_KEY", "sk-ant-secret-2"),
+        ("PDDL_FORGE_API_KEY", "sk-forge-secret-3"),
+        ("MY_SERVICE_TOKEN", "tok-secret-4"),
+    ];
+    let out = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args([
+            "plan",
+            &d,
+            &p,
+            "--planner",
+            "fast-downward",
+            "--timeout",
+            "30",
+        ])
+        .env("FAST_DOWNWARD", &driver)
+        .envs(secrets)
+        .output()
+        .unwrap();
+    let seen = std::fs::read_to_string(&env_file)
+        .unwrap_or_else(|e| panic!("the fake driver did not run ({e}): {}", stderr(&out)));
+    for (name, value) in secrets {
+        assert!(
+            !seen.contains(value),
+            "{name} reached the planner process:\n{seen}"
+        );
+    }
+    assert!(seen.lines().any(|l| l.starts_with("PATH=")), "{seen}");
+}
+
+/// Bidirectional and zero-width controls in LLM text (an action's description, the goal) reach
+/// neither `domain.pddl`'s comments nor `report.md` raw: each is written as `\u{XXXX}`.
+#[test]
+fn files_a_person_reads_show_bidi_and_zero_width_controls_as_escapes() {
+    const TRICKS: [char; 8] = [
+        '\u{202e}', '\u{2066}', '\u{2069}', '\u{200e}', '\u{200f}', '\u{200b}', '\u{1b}', '\u{9b}',
+    ];
+    let tricky: String = TRICKS.iter().map(|c| format!("x{c}")).collect();
+    let mut model: serde_json::Value = serde_json::from_str(&fixture_model()).unwrap();
+    model["actions"][0]["description"] = serde_json::json!(format!("moves {tricky} safely"));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("m.json");
+    std::fs::write(&path, model.to_string()).unwrap();
+    let out = dir.path().join("pddl");
+    let o = forge(&["compile", &s(&path), "--out", &s(&out)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let domain = std::fs::read_to_string(out.join("domain.pddl")).unwrap();
+    assert_clean("domain.pddl", domain.as_bytes());
+    assert!(
+        domain.contains("; moves x\\u{202e}x\\u{2066}x\\u{2069}x\\u{200e}x\\u{200f}x\\u{200b}"),
+        "{domain}"
+    );
+
+    let run = dir.path().join("run");
+    let goal = format!("a robot carries {tricky} balls");
+    let o = forge(&["run", "--goal", &goal, "--out", &s(&run)]);
+    let report = std::fs::read_to_string(run.join("report.md"))
+        .unwrap_or_else(|e| panic!("no report.md ({e}): {}", stderr(&o)));
+    assert_clean("report.md", report.as_bytes());
+    assert!(report.contains("x\\u{202e}x\\u{2066}"), "{report}");
+}

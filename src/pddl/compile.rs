@@ -50,7 +50,10 @@ fn uses_typing(m: &Model) -> bool {
 }
 
 fn bad_char(c: char) -> bool {
-    c.is_whitespace() || c.is_control() || matches!(c, '(' | ')' | ';' | '?' | '"')
+    c.is_whitespace()
+        || c.is_control()
+        || crate::text::is_control(c)
+        || matches!(c, '(' | ')' | ';' | '?' | '"')
 }
 
 /// Appends a name as PDDL can read it back: characters PDDL gives meaning to become `_`, and a name
@@ -193,15 +196,12 @@ fn push_conjunction(out: &mut String, lits: &[Literal], vars: &[Param], indent: 
     out.push(')');
 }
 
-/// A description as one safe comment line.
+/// A description as one safe comment line: whitespace runs become one space, and every other
+/// control character (C0, C1, bidirectional and zero-width ones) is written as `\u{XXXX}`, so the
+/// comment cannot reorder or hide what a reader of the file sees.
 fn comment(text: &str) -> String {
     let words: Vec<&str> = text.split_whitespace().collect();
-    let line: String = words
-        .join(" ")
-        .chars()
-        .map(|c| if c.is_control() { ' ' } else { c })
-        .collect();
-    format!("; {line}")
+    format!("; {}", crate::text::escape_in_file(&words.join(" ")))
 }
 
 fn action(out: &mut String, a: &Action, adl: &ActionAdl, typing: bool) {

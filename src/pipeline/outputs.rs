@@ -113,7 +113,13 @@ pub fn plan_cost(state: &RunState) -> Option<PlanCost> {
     crate::plan::plan_cost(&cur.model, &plan).ok()
 }
 
+/// `report.md`, with every control character in it (from the goal, the model's names, LLM text in
+/// the findings) written as `\u{XXXX}` ([`crate::text::escape_in_file`]).
 fn report_md(state: &RunState) -> String {
+    crate::text::escape_in_file(&report_md_text(state)).into_owned()
+}
+
+fn report_md_text(state: &RunState) -> String {
     let Some(cur) = &state.current else {
         return String::new();
     };

@@ -3,6 +3,8 @@
 //! the group with `setsid` is still found through `/proc`), and `PR_SET_PDEATHSIG` (it dies with
 //! us). A guard kills the group and every marked process on every exit path (normal exit, limit,
 //! cancel, error, panic). Its stdout and stderr are drained by threads that keep only the tail.
+//! The child's environment holds no secret: the provider's API keys and anything named like a
+//! credential are removed before it starts ([`is_secret_var`]).
 
 use std::io::Read;
 use std::os::unix::process::CommandExt;
@@ -66,8 +68,44 @@ pub(crate) struct Running {
     reaped: bool,
 }
 
-/// Starts `cmd` in its own process group, marked, with null stdin and piped, drained output.
+/// True for an environment variable a planner must not see: our own settings (`PDDL_FORGE_*`, which
+/// include `PDDL_FORGE_API_KEY`), the providers' (`OPENAI_*`, `ANTHROPIC_*`) and any name that says
+/// it holds a credential (`KEY`, `TOKEN`, `SECRET`, `PASSWORD`, `CREDENTIAL`, `AUTH`, in any case).
+/// A planner needs none of them; dropping a harmless one costs nothing, leaking a key costs a key.
+pub(crate) fn is_secret_var(name: &str) -> bool {
+    let upper = name.to_ascii_uppercase();
+    if upper == MARKER {
+        return false;
+    }
+    ["PDDL_FORGE_", "OPENAI_", "ANTHROPIC_"]
+        .iter()
+        .any(|p| upper.starts_with(p))
+        || [
+            "KEY",
+            "TOKEN",
+            "SECRET",
+            "PASSWORD",
+            "PASSWD",
+            "CREDENTIAL",
+            "AUTH",
+        ]
+        .iter()
+        .any(|w| upper.contains(w))
+}
+
+/// Removes from `cmd`'s environment every variable of ours that [`is_secret_var`] names.
+fn drop_secrets(cmd: &mut Command) {
+    for (name, _) in std::env::vars_os() {
+        if is_secret_var(&name.to_string_lossy()) {
+            cmd.env_remove(&name);
+        }
+    }
+}
+
+/// Starts `cmd` in its own process group, marked, with null stdin and piped, drained output, and
+/// without the secrets of our environment.
 pub(crate) fn spawn(mut cmd: Command) -> std::io::Result<Running> {
+    drop_secrets(&mut cmd);
     static RUNS: AtomicU64 = AtomicU64::new(0);
     let token = format!(
         "{}-{}",
