@@ -140,11 +140,12 @@ pub struct Diagnostic {
     pub severity: Severity,
     /// JSON pointer into the model, e.g. `/actions/1/preconditions/0` (empty for the whole document).
     pub path: String,
-    /// Line in the source text (1-based), for unreadable JSON.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Line in the source text (1-based), for unreadable JSON; `null` otherwise.
+    #[serde(default)]
     pub line: Option<usize>,
-    /// Column (1-based, in characters) inside the string at `path`, or in the source text for unreadable JSON.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// Column (1-based, in characters) inside the string at `path`, or in the source text for
+    /// unreadable JSON; `null` when there is none.
+    #[serde(default)]
     pub column: Option<usize>,
     /// The "description for LLM".
     pub message: String,

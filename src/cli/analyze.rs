@@ -1,6 +1,7 @@
 //! `pddl-forge analyze`: step 4 in one bounded run (plan, validate the plan, the reachability
 //! analysis over the same grounding) with its verdict.
 
+use super::schema::AnalyzeJson;
 use super::task_input;
 use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::plan::{step4, Analysis, Planner, Status, Step4Report};
@@ -12,12 +13,27 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
-    let Ok(task) = task_input::load_reported(files)? else {
-        return Ok(EXIT_UNUSABLE);
+    let task = match task_input::load_reported(files)? {
+        Ok(t) => t,
+        Err(u) => {
+            if format == Format::Json {
+                super::print_json(&AnalyzeJson::unusable(planner.name(), &u.0))?;
+            }
+            return Ok(EXIT_UNUSABLE);
+        }
     };
+    let choice = planner;
     let planner = match planner {
         PlannerChoice::Builtin => Planner::Builtin,
-        PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
+        PlannerChoice::FastDownward => match super::plan::driver() {
+            Ok(d) => Planner::FastDownward(d),
+            Err(e) if format == Format::Json => {
+                err!("{e:#}");
+                super::print_json(&AnalyzeJson::unusable(choice.name(), &format!("{e:#}")))?;
+                return Ok(EXIT_UNUSABLE);
+            }
+            Err(e) => return Err(e),
+        },
     };
     let work = tempfile::Builder::new()
         .prefix("pddl-forge-analyze-")
@@ -30,23 +46,7 @@ pub fn run(
     );
     let plan = report.outcome.plan();
     match format {
-        Format::Json => {
-            let mut v = match &report.analysis {
-                Some(a) => serde_json::to_value(a)?,
-                None => serde_json::json!({
-                    "analysis_stopped": report.analysis_stopped,
-                    "analysis_stop_message": report.analysis_stop_message,
-                }),
-            };
-            let steps: Vec<String> = plan
-                .map(|p| p.steps.iter().map(ToString::to_string).collect())
-                .unwrap_or_default();
-            v["plan_validation"] = v["plan"].take();
-            v["plan"] = serde_json::json!(steps);
-            v["planner"] = serde_json::to_value(report.plan_report())?;
-            v["seconds_total"] = serde_json::json!(report.seconds);
-            super::print_json(&v)?;
-        }
+        Format::Json => super::print_json(&AnalyzeJson::new(&report))?,
         Format::Human => print_human(&report),
     }
     Ok(if plan.is_some() {

@@ -33,14 +33,8 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
     }
     match format {
         Format::Json => {
-            let mut v = serde_json::json!({
-                "diagnostics": final_diags,
-                "counts": Counts::of(&final_diags),
-            });
-            if fix {
-                v["edits"] = serde_json::to_value(&edits)?;
-            }
-            super::print_json(&v)?;
+            let applied = (fix && !unusable).then_some(edits.as_slice());
+            super::print_json(&super::schema::CheckJson::new(&final_diags, applied))?;
         }
         Format::Human => print_human(path, &diags, fix.then_some((&edits, &final_diags)), out),
     }

@@ -33,6 +33,7 @@ mod input;
 mod plan;
 mod provider_args;
 mod run;
+mod schema;
 mod task_input;
 mod tui;
 mod validate;
@@ -64,6 +65,16 @@ pub enum Format {
     #[default]
     Human,
     Json,
+}
+
+impl PlannerChoice {
+    /// The planner's name as reports give it.
+    pub fn name(self) -> &'static str {
+        match self {
+            PlannerChoice::Builtin => "built-in",
+            PlannerChoice::FastDownward => "fast-downward",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]

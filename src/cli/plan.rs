@@ -1,5 +1,6 @@
 //! `pddl-forge plan`: run the built-in planner or the real Fast Downward and print the plan.
 
+use super::schema::PlanJson;
 use super::task_input::{self, Task};
 use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pddl::{compile_domain, compile_problem};
@@ -127,32 +128,24 @@ pub fn run(
         Ok(t) => t,
         Err(u) => {
             if format == Format::Json {
-                super::print_json(
-                    &serde_json::json!({"status": "error", "message": u.0, "plan": [], "seconds": 0.0}),
-                )?;
+                super::print_json(&PlanJson::unusable(planner.name(), &u.0))?;
             }
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let (mut report, validation) = solve_validated(&task, planner, timeout)?;
+    let (mut report, validation) = match solve_validated(&task, planner, timeout) {
+        Ok(r) => r,
+        Err(e) if format == Format::Json => {
+            err!("{e:#}");
+            super::print_json(&PlanJson::unusable(planner.name(), &format!("{e:#}")))?;
+            return Ok(EXIT_UNUSABLE);
+        }
+        Err(e) => return Err(e),
+    };
     let cost;
     (report.outcome, cost) = accepted(&report, validation);
-    let validated = report.outcome.status() == Status::Solved;
     match format {
-        Format::Json => {
-            let mut v = serde_json::to_value(&report)?;
-            let steps: Vec<String> = report
-                .outcome
-                .plan()
-                .map(|p| p.steps.iter().map(ToString::to_string).collect())
-                .unwrap_or_default();
-            v["plan"] = serde_json::json!(steps);
-            v["validated"] = serde_json::json!(validated);
-            if let Some(c) = cost {
-                v["cost"] = serde_json::to_value(c)?;
-            }
-            super::print_json(&v)?;
-        }
+        Format::Json => super::print_json(&PlanJson::new(&report, cost))?,
         Format::Human => match &report.outcome {
             Outcome::Solved(p) => {
                 for s in &p.steps {

@@ -1,6 +1,7 @@
 //! `pddl-forge validate`: simulate a plan on a task and report the first failing step or unmet goals,
 //! the plan's cost, and whether the cost the plan file states is that cost.
 
+use super::schema::ValidateJson;
 use super::task_input;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::plan::{parse_plan_file, validate};
@@ -10,22 +11,36 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
-    let Ok(task) = task_input::load_reported(task_files)? else {
-        return Ok(EXIT_UNUSABLE);
+    let unusable = |why: &str| -> anyhow::Result<u8> {
+        if format == Format::Json {
+            super::print_json(&ValidateJson::error(why))?;
+        }
+        Ok(EXIT_UNUSABLE)
+    };
+    let task = match task_input::load_reported(task_files)? {
+        Ok(t) => t,
+        Err(u) => return unusable(&u.0),
     };
     let text = input::read_text(plan_file)?;
     let file = match parse_plan_file(&text) {
         Ok(f) => f,
         Err(e) => {
-            err!("{}:{}: {}", plan_file.display(), e.line, e.message);
-            return Ok(EXIT_UNUSABLE);
+            let why = format!("{}:{}: {}", plan_file.display(), e.line, e.message);
+            err!("{why}");
+            return unusable(&why);
         }
     };
     let mut v = validate(&task.model, &file.plan);
     v.check_stated_cost(file.stated_cost);
     match format {
-        Format::Json => super::print_json(&v)?,
+        Format::Json => super::print_json(&ValidateJson::new(&v))?,
         Format::Human => out!("{}", v.summary()),
     }
-    Ok(if v.valid { EXIT_OK } else { EXIT_PROBLEMS })
+    Ok(if v.model_error.is_some() {
+        EXIT_UNUSABLE
+    } else if v.valid {
+        EXIT_OK
+    } else {
+        EXIT_PROBLEMS
+    })
 }

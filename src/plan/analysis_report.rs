@@ -48,9 +48,8 @@ pub struct Reason {
     pub kind: String,
     /// JSON pointer of the precondition entry (or the signature, for no-objects).
     pub path: String,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    /// The precondition entry and the predicate it blocks on; `null` when the reason has none.
     pub precondition: Option<String>,
-    #[serde(skip_serializing_if = "Option::is_none")]
     pub predicate: Option<String>,
     pub message: String,
 }
