@@ -88,27 +88,17 @@ fn fixture(rel: &str) -> PathBuf {
         .join(rel)
 }
 
-/// A task whose grounding cannot end in a short time (3.2e6 instances of one action).
+/// The grounding of this task cannot end in a short time.
 fn blowup(dir: &Path) -> (String, String) {
-    let d = dir.join("blowup-domain.pddl");
-    let p = dir.join("blowup-problem.pddl");
-    std::fs::write(
-        &d,
-        "(define (domain blowup) (:requirements :strips :typing) (:types thing)
-  (:predicates (ready) (done ?a - thing))
-  (:action six :parameters (?a ?b ?c ?d ?e - thing) :precondition (ready) :effect (done ?a)))",
-    )
-    .unwrap();
-    let objects: Vec<String> = (1..=20).map(|i| format!("o{i}")).collect();
-    std::fs::write(
-        &p,
-        format!(
-            "(define (problem p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
-            objects.join(" ")
-        ),
-    )
-    .unwrap();
+    let (d, p) = util::blowup_task(dir);
     (s(&d), s(&p))
+}
+
+fn gripper() -> (String, String) {
+    (
+        s(&util::bench("gripper/domain.pddl")),
+        s(&util::bench("gripper/p01.pddl")),
+    )
 }
 
 #[test]
@@ -146,10 +136,7 @@ fn check_has_one_schema() {
 fn plan_has_one_schema_in_every_outcome() {
     let fields = documented("plan");
     let dir = tempfile::tempdir().unwrap();
-    let (gd, gp) = (
-        s(&util::bench("gripper/domain.pddl")),
-        s(&util::bench("gripper/p01.pddl")),
-    );
+    let (gd, gp) = gripper();
     let broken = s(&fixture("plan/broken-domain.pddl"));
     let unsolvable = s(&fixture("plan/broken-unsolvable.pddl"));
     let (bd, bp) = blowup(dir.path());
@@ -224,10 +211,7 @@ fn analyze_has_one_schema_and_a_limit_leaves_its_findings_unknown() {
         .filter(|f| !["schema_version", "plan", "validated", "cost"].contains(&f.as_str()))
         .collect();
     let dir = tempfile::tempdir().unwrap();
-    let (gd, gp) = (
-        s(&util::bench("gripper/domain.pddl")),
-        s(&util::bench("gripper/p01.pddl")),
-    );
+    let (gd, gp) = gripper();
     let broken = s(&fixture("plan/broken-domain.pddl"));
     let unsolvable = s(&fixture("plan/broken-unsolvable.pddl"));
     let solvable = s(&fixture("plan/broken-problem.pddl"));
@@ -291,10 +275,7 @@ fn analyze_has_one_schema_and_a_limit_leaves_its_findings_unknown() {
 fn validate_has_one_schema_in_every_outcome() {
     let fields = documented("validate");
     let dir = tempfile::tempdir().unwrap();
-    let (gd, gp) = (
-        s(&util::bench("gripper/domain.pddl")),
-        s(&util::bench("gripper/p01.pddl")),
-    );
+    let (gd, gp) = gripper();
     let write = |name: &str, text: &str| {
         let p = dir.path().join(name);
         std::fs::write(&p, text).unwrap();

@@ -162,27 +162,9 @@ fn analyze_reports_unreachable_and_unused_actions() {
 
 #[test]
 fn analyze_and_plan_print_the_typed_limit_word() {
-    // One action with five parameters over 20 objects (3.2e6 instances: under the memory bound, so
-    // not refused before grounding): the grounding cannot finish in half a second.
+    // The grounding cannot finish in half a second.
     let dir = tempfile::tempdir().unwrap();
-    let d = dir.path().join("domain.pddl");
-    let p = dir.path().join("problem.pddl");
-    std::fs::write(
-        &d,
-        "(define (domain blowup) (:requirements :strips :typing) (:types thing)
-  (:predicates (ready) (done ?a - thing))
-  (:action six :parameters (?a ?b ?c ?d ?e - thing) :precondition (ready) :effect (done ?a)))",
-    )
-    .unwrap();
-    let objects: Vec<String> = (1..=20).map(|i| format!("o{i}")).collect();
-    std::fs::write(
-        &p,
-        format!(
-            "(define (problem p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
-            objects.join(" ")
-        ),
-    )
-    .unwrap();
+    let (d, p) = util::blowup_task(dir.path());
     let (d, p) = (s(&d), s(&p));
     let v = run_json(&["analyze", &d, &p, "--timeout", "0.5"], 1);
     assert_eq!(v["planner"]["status"], "timeout");

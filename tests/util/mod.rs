@@ -35,6 +35,31 @@ pub fn bench(rel: &str) -> PathBuf {
     p
 }
 
+/// Writes, in `dir`, a STRIPS task whose grounding cannot end in a short time (one action with five
+/// parameters over 20 objects: 3.2e6 instances, under the memory bound so not refused before
+/// grounding); returns the domain and problem paths.
+pub fn blowup_task(dir: &Path) -> (PathBuf, PathBuf) {
+    let d = dir.join("blowup-domain.pddl");
+    let p = dir.join("blowup-problem.pddl");
+    std::fs::write(
+        &d,
+        "(define (domain blowup) (:requirements :strips :typing) (:types thing)
+  (:predicates (ready) (done ?a - thing))
+  (:action six :parameters (?a ?b ?c ?d ?e - thing) :precondition (ready) :effect (done ?a)))",
+    )
+    .unwrap();
+    let objects: Vec<String> = (1..=20).map(|i| format!("o{i}")).collect();
+    std::fs::write(
+        &p,
+        format!(
+            "(define (problem p) (:domain blowup) (:objects {} - thing) (:init (ready)) (:goal (done o1)))",
+            objects.join(" ")
+        ),
+    )
+    .unwrap();
+    (d, p)
+}
+
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
 }
