@@ -279,3 +279,47 @@ fn no_size_panics() {
         }
     }
 }
+
+/// The export dialog at 80x24 with a final check longer than the screen: the destination being
+/// typed and the keys stay visible (typed keys were going into a field pushed off the dialog), and
+/// the findings scroll above them.
+#[test]
+fn the_export_dialog_keeps_its_field_and_keys_in_view_at_80x24() {
+    let mut model: serde_json::Value = serde_json::from_str(CLEAN).unwrap();
+    let preds = model["predicates"].as_array_mut().unwrap();
+    for i in 0..25 {
+        preds.push(serde_json::json!(format!("spare{i}(ball: BALL)")));
+    }
+    let mut a = app();
+    open(&mut a, &model.to_string());
+    a.update(key('x'));
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("pddl-forge-export▏"), "{screen}");
+    assert!(screen.contains("Enter export"), "{screen}");
+    assert!(screen.contains("rows 1-"), "{screen}");
+    assert!(screen.contains("'spare0'"), "{screen}");
+    a.update(key('q'));
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("pddl-forge-exportq▏"), "{screen}");
+    for _ in 0..4 {
+        a.update(code(KeyCode::Down));
+    }
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("rows 5-"), "{screen}");
+    assert!(!screen.contains("'spare0'"), "{screen}");
+    a.update(code(KeyCode::End));
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("'spare24'"), "{screen}");
+    assert!(screen.contains("pddl-forge-exportq▏") && screen.contains("Enter export"));
+}
+
+/// A note longer than its box shows its end, where the next typed character goes.
+#[test]
+fn a_long_note_shows_where_typing_goes() {
+    let mut a = app_reviewing_step2();
+    a.update(key('n'));
+    let long = "use the ROOM type everywhere and ".repeat(8) + "THE-END";
+    type_text(&mut a, &long);
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("THE-END▏"), "{screen}");
+}

@@ -288,7 +288,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::Export,
         "x",
-        "final check and export",
+        "final check and export (type the directory; ↑ ↓ PgUp PgDn scroll the check)",
     ),
     b(
         C::Global,

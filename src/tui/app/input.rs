@@ -67,29 +67,59 @@ impl App {
         self.overlay = Some(Overlay::Export {
             dir: self.opts.export_dir.display().to_string(),
             exists: Vec::new(),
+            scroll: 0,
         });
     }
 
+    /// Keys of the export dialog: typing edits the destination, the scroll keys move through the
+    /// final check's findings (the view clamps the position), Enter exports, Esc leaves.
     pub(super) fn on_export_key(
         &mut self,
         mut dir: String,
         exists: Vec<String>,
+        scroll: u16,
         k: KeyEvent,
     ) -> Vec<Effect> {
+        let page = 5;
+        let scrolled = match k.code {
+            KeyCode::Up => Some(scroll.saturating_sub(1)),
+            KeyCode::Down => Some(scroll.saturating_add(1)),
+            KeyCode::PageUp => Some(scroll.saturating_sub(page)),
+            KeyCode::PageDown => Some(scroll.saturating_add(page)),
+            KeyCode::Home => Some(0),
+            KeyCode::End => Some(u16::MAX),
+            _ => None,
+        };
+        if let Some(scroll) = scrolled.filter(|_| exists.is_empty()) {
+            self.overlay = Some(Overlay::Export {
+                dir,
+                exists,
+                scroll,
+            });
+            return Vec::new();
+        }
         match k.code {
             KeyCode::Esc => Vec::new(),
-            KeyCode::Char('y') if !exists.is_empty() => self.export(dir, true),
-            KeyCode::Enter if exists.is_empty() => self.export(dir, false),
+            KeyCode::Char('y') if !exists.is_empty() => self.export(dir, true, scroll),
+            KeyCode::Enter if exists.is_empty() => self.export(dir, false, scroll),
             KeyCode::Backspace if exists.is_empty() => {
                 dir.pop();
-                self.overlay = Some(Overlay::Export { dir, exists });
+                self.overlay = Some(Overlay::Export {
+                    dir,
+                    exists,
+                    scroll,
+                });
                 Vec::new()
             }
             KeyCode::Char(c)
                 if exists.is_empty() && !k.modifiers.contains(KeyModifiers::CONTROL) =>
             {
                 dir.push(c);
-                self.overlay = Some(Overlay::Export { dir, exists });
+                self.overlay = Some(Overlay::Export {
+                    dir,
+                    exists,
+                    scroll,
+                });
                 Vec::new()
             }
             _ => {
@@ -97,6 +127,7 @@ impl App {
                 self.overlay = Some(Overlay::Export {
                     dir,
                     exists: Vec::new(),
+                    scroll,
                 });
                 Vec::new()
             }
@@ -105,7 +136,7 @@ impl App {
 
     /// The engine writes the files (the same writer as `run`) and journals the export. A leading
     /// `~` is the home directory, as in a shell.
-    fn export(&mut self, dir: String, overwrite: bool) -> Vec<Effect> {
+    fn export(&mut self, dir: String, overwrite: bool, scroll: u16) -> Vec<Effect> {
         if !self.engine {
             self.warn("no session is open: nothing to export");
             return Vec::new();
@@ -113,6 +144,7 @@ impl App {
         self.overlay = Some(Overlay::Export {
             dir: dir.clone(),
             exists: Vec::new(),
+            scroll,
         });
         if dir.trim().is_empty() {
             self.warn("type the directory to export to");

@@ -48,7 +48,11 @@ impl App {
             Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
             Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
             Some(Overlay::Review { scroll, right }) => return self.on_review_key(scroll, right, k),
-            Some(Overlay::Export { dir, exists }) => return self.on_export_key(dir, exists, k),
+            Some(Overlay::Export {
+                dir,
+                exists,
+                scroll,
+            }) => return self.on_export_key(dir, exists, scroll, k),
             Some(Overlay::ConfirmQuit) => {
                 // y, q or a second Ctrl-C quit; n or Esc stay; other keys keep the question.
                 return match k.code {

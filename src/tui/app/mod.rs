@@ -77,9 +77,12 @@ pub enum Overlay {
         text: String,
     },
     Editor(Box<Editor>),
+    /// The final check and export: the destination typed so far, the files an export would
+    /// overwrite (asked about), and how far the final check's findings are scrolled.
     Export {
         dir: String,
         exists: Vec<String>,
+        scroll: u16,
     },
     ConfirmQuit,
 }

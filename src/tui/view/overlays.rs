@@ -20,7 +20,11 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         Overlay::Review { scroll, right } => review(app, f, area, *scroll, *right),
         Overlay::Input { purpose, text } => input(app, f, area, *purpose, text),
         Overlay::Editor(ed) => editor(app, f, area, ed),
-        Overlay::Export { dir, exists } => export(app, f, area, dir, exists),
+        Overlay::Export {
+            dir,
+            exists,
+            scroll,
+        } => export(app, f, area, dir, exists, *scroll),
         Overlay::ConfirmQuit => {
             let r = centered(area, 64, 7);
             f.render_widget(Clear, r);
@@ -203,8 +207,14 @@ fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str
         InputPurpose::Note => " Note for the LLM (Enter sends and asks again, Esc back) ",
         InputPurpose::Goal => " Your goal (Enter starts, Esc cancels) ",
     };
-    let p = Paragraph::new(format!("{text}▏"))
-        .wrap(Wrap { trim: false })
+    // A text longer than the box shows its end, where the cursor is.
+    let (rows, _) = super::wrap_rows(
+        vec![Line::raw(format!("{text}▏"))],
+        r.width.saturating_sub(2).max(1),
+    );
+    let shown = r.height.saturating_sub(2) as usize;
+    let skip = rows.len().saturating_sub(shown);
+    let p = Paragraph::new(rows.into_iter().skip(skip).collect::<Vec<_>>())
         .style(app.theme.text())
         .block(block(title.into(), true, &app.theme));
     f.render_widget(p, r);
@@ -281,56 +291,93 @@ fn editor(app: &App, f: &mut Frame, area: Rect, ed: &crate::tui::editor::Editor)
     f.render_widget(Paragraph::new(lines).block(block(title, false, t)), rows[1]);
 }
 
-fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String]) {
+/// The final check and export. Its bottom part (what is written, the destination being typed, an
+/// error, the keys) is always shown whole; the findings above it take what room is left and scroll
+/// (`↑ ↓ PgUp PgDn Home End`), so at 80x24 no key goes into a field the user cannot see. The dialog
+/// is as tall as its content, up to the screen.
+fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String], scroll: u16) {
     let t = &app.theme;
-    let r = centered(
-        area,
-        area.width.saturating_sub(6),
-        area.height.saturating_sub(2),
-    );
-    f.render_widget(Clear, r);
-    let mut lines = vec![Line::styled(
-        "Final check — what still needs a human look before deployment:",
-        t.title(true),
-    )];
-    let todo = crate::pipeline::outputs::findings(&app.run);
-    if todo.is_empty() {
-        lines.push(Line::styled(
-            "  nothing: no warnings, a plan exists and uses every action",
-            t.ok(),
-        ));
-    }
-    for item in todo {
-        lines.push(Line::styled(format!("  • {item}"), t.text()));
-    }
-    lines.push(Line::raw(""));
-    lines.push(Line::styled(
-        match crate::pipeline::outputs::plan_missing(&app.run) {
-            None => "Writes model.json, domain.pddl, problem.pddl, plan.txt, report.json and report.md to:".to_string(),
-            Some(why) => format!("Writes model.json, report.json, report.md (and the PDDL if the model has no errors) — no plan.txt: {why}. To:"),
-        },
-        t.muted(),
-    ));
-    lines.push(Line::styled(format!("  {dir}▏"), t.json("string")));
+    let width = area.width.saturating_sub(8).max(1);
+    let mut bottom = vec![
+        Line::raw(""),
+        Line::styled(
+            match crate::pipeline::outputs::plan_missing(&app.run) {
+                None => "Writes model.json, domain.pddl, problem.pddl, plan.txt, report.json and report.md to:".to_string(),
+                Some(why) => format!("Writes model.json, report.json, report.md (and the PDDL if the model has no errors) — no plan.txt: {why}. To:"),
+            },
+            t.muted(),
+        ),
+        Line::styled(format!("  {dir}▏"), t.json("string")),
+    ];
     if let Some(e) = &app.export_error {
-        lines.push(Line::styled(
+        bottom.push(Line::styled(
             e.clone(),
             t.severity(crate::diagnostic::Severity::Error),
         ));
     }
-    if exists.is_empty() {
-        lines.push(Line::styled("Enter export · Esc cancel", t.muted()));
+    bottom.push(if exists.is_empty() {
+        Line::styled(
+            "Enter export · ↑ ↓ scroll the check · Esc cancel",
+            t.muted(),
+        )
     } else {
-        lines.push(Line::styled(
+        Line::styled(
             format!(
                 "These files exist: {}. Overwrite? y yes · any other key no",
                 exists.join(", ")
             ),
             t.severity(crate::diagnostic::Severity::Warning),
+        )
+    });
+    let (bottom, _) = super::wrap_rows(bottom, width);
+    let todo = crate::pipeline::outputs::findings(&app.run);
+    let mut items = Vec::new();
+    if todo.is_empty() {
+        items.push(Line::styled(
+            "  nothing: no warnings, a plan exists and uses every action",
+            t.ok(),
         ));
     }
-    let p = Paragraph::new(lines)
-        .wrap(Wrap { trim: false })
-        .block(block(" Export ".into(), true, t));
-    f.render_widget(p, r);
+    for item in todo {
+        items.push(Line::styled(format!("  • {item}"), t.text()));
+    }
+    let (items, _) = super::wrap_rows(items, width);
+    let wanted = (1 + items.len() + bottom.len() + 2).min(u16::MAX as usize) as u16;
+    let r = centered(area, width + 2, wanted.min(area.height.saturating_sub(2)));
+    f.render_widget(Clear, r);
+    let outer = block(" Export ".into(), true, t);
+    let inner = outer.inner(r);
+    f.render_widget(outer, r);
+    // The findings keep at least their heading and one row; the bottom part gets the rest, and on
+    // a tiny screen keeps its last rows (the field and the keys) rather than its first.
+    let bottom_h = (bottom.len() as u16).min(inner.height.saturating_sub(2));
+    let skip = bottom.len() - bottom_h as usize;
+    let parts = Layout::default()
+        .direction(Direction::Vertical)
+        .constraints([Constraint::Min(0), Constraint::Length(bottom_h)])
+        .split(inner);
+    f.render_widget(
+        Paragraph::new(bottom.into_iter().skip(skip).collect::<Vec<_>>()),
+        parts[1],
+    );
+    let shown = parts[0].height.saturating_sub(1);
+    let max = items
+        .len()
+        .saturating_sub(shown as usize)
+        .min(u16::MAX as usize) as u16;
+    let at = scroll.min(max);
+    let heading = if items.len() > shown as usize {
+        let last = (at as usize + shown as usize).min(items.len());
+        format!(
+            "Final check, rows {}-{last} of {} (↑ ↓) — what needs a human look:",
+            at + 1,
+            items.len()
+        )
+    } else {
+        "Final check — what still needs a human look before deployment:".to_string()
+    };
+    let (mut lines, _) = super::wrap_rows(vec![Line::styled(heading, t.title(true))], width);
+    lines.truncate(1);
+    lines.extend(items.into_iter().skip(at as usize).take(shown as usize));
+    f.render_widget(Paragraph::new(lines), parts[0]);
 }
