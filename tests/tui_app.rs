@@ -1417,6 +1417,13 @@ fn brackets_step_from_the_current_model_after_a_roll_back() {
     assert_eq!(a.view_iter, None, "back on the current model");
     a.update(key(']'));
     assert_eq!(a.view_iter, Some(2), "the later proposal, viewed");
+    // The hints name keys that lead back from a later iteration: `[` and `L`, not `]`.
+    let screen = render(&a, 160, 48);
+    assert!(
+        screen.contains("L returns to it ([ steps toward it)"),
+        "{screen}"
+    );
+    assert!(!screen.contains("] returns"), "{screen}");
     a.update(key(']'));
     assert_eq!(a.view_iter, Some(2), "stops at the last");
     a.update(key('L'));

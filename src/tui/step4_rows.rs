@@ -250,12 +250,18 @@ pub fn placeholder(app: &App) -> (String, Role) {
         );
     }
     if let Some(i) = app.viewing_other_iteration() {
-        let of = match app.current() {
-            Some(c) => format!("the current model (iteration {})", c.at),
-            None => "the current model".into(),
+        // After a roll back the current model can be before the viewed iteration: the key that
+        // steps toward it depends on the side it is on; `L` goes back from anywhere.
+        let (of, toward) = match app.current() {
+            Some(c) if c.at > i => (format!("the current model (iteration {})", c.at), "]"),
+            Some(c) => (format!("the current model (iteration {})", c.at), "["),
+            None => ("the current model".into(), "]"),
         };
         return (
-            format!("viewing iteration {i}: step 4 is shown only for {of} — ] returns to it"),
+            format!(
+                "viewing iteration {i}: step 4 is shown only for {of} — L returns to it \
+                 ({toward} steps toward it)"
+            ),
             Role::Muted,
         );
     }

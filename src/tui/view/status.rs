@@ -168,7 +168,7 @@ fn step_text(app: &App) -> String {
         return format!("step 4 stale (ran on {ran}): p");
     }
     if let Some(i) = app.viewing_other_iteration() {
-        return format!("viewing it {i}: ] returns");
+        return format!("viewing it {i}: L returns");
     }
     if let Some(p) = app.step4_summary() {
         return match p.status {
