@@ -629,3 +629,45 @@ async fn step_4_job_ids_stay_unique_across_a_resume() {
     assert_eq!(ids.len(), 2, "{ids:?}");
     assert!(ids[1] > ids[0], "{ids:?}");
 }
+
+/// A roll back while a proposal waits is refused with a notice: the engine does not decide the
+/// proposal for the human (it used to journal a rejection "by human" and ask the LLM again).
+#[tokio::test]
+async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
+    let session = tempfile::tempdir().unwrap();
+    let e = Engine::start(
+        session.path(),
+        demo_scenario("gripper"),
+        opts(),
+        "carry the balls",
+        Some("gripper"),
+    )
+    .unwrap();
+    let mut s = Session::spawn(e);
+    // Step 1's plan and the first model accepted; the second model waits.
+    s.review().await;
+    s.send(Command::Decide(Decision::Accept));
+    s.review().await;
+    s.send(Command::Decide(Decision::Accept));
+    s.review().await;
+    let waiting = s.state.pending.clone();
+    let Some(Pending::Model { iteration, .. }) = waiting else {
+        panic!("a model waits: {waiting:?}");
+    };
+    s.send(Command::RollBack { to: 0 });
+    let said = s.notice().await;
+    assert!(said.contains("waits for your review"), "{said}");
+    assert_eq!(s.state.pending, waiting, "the proposal still waits");
+    let (dir, _) = s.close().await;
+    let events = util::journal_events(&dir);
+    assert!(
+        !events.iter().any(|e| matches!(e, Event::RolledBack { .. })),
+        "nothing was rolled back: {events:?}"
+    );
+    assert!(
+        !events
+            .iter()
+            .any(|e| matches!(e, Event::Decided { iteration: i, .. } if *i == iteration)),
+        "the waiting proposal was not decided: {events:?}"
+    );
+}

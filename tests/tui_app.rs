@@ -264,8 +264,10 @@ fn the_step_1_plan_is_reviewed_and_edited_as_text() {
 }
 
 #[test]
-fn shift_r_rolls_back_to_the_viewed_iteration_while_a_review_waits() {
+fn shift_r_refuses_to_roll_back_while_a_review_waits() {
     // Proposals 0 and 1 accepted, 2 waiting: `[` steps back from the current model (1) to 0.
+    // `R` used to reject proposal 2 for the human and send a new LLM request; it now says what to
+    // do and sends nothing.
     let ev = gripper_events();
     let p2 = nth(ev, 2, is_model_proposed);
     let mut a = app_reviewing_step2();
@@ -276,12 +278,11 @@ fn shift_r_rolls_back_to_the_viewed_iteration_while_a_review_waits() {
     assert_eq!(a.current().unwrap().at, 1);
     a.update(key('['));
     assert_eq!(a.view_iter, Some(0));
-    assert_eq!(
-        a.update(key('R')),
-        vec![Effect::Command(Command::RollBack { to: 0 })]
-    );
-    assert_eq!(a.view_iter, None);
-    assert!(!a.review_waiting);
+    assert!(a.update(key('R')).is_empty(), "nothing is sent");
+    assert!(a.review_waiting, "the proposal still waits");
+    assert_eq!(a.view_iter, Some(0));
+    let said = &a.messages.last().unwrap().text;
+    assert!(said.contains("waits for your review"), "{said}");
 }
 
 #[test]

@@ -82,16 +82,17 @@ impl Engine {
             self.notice(format!("iteration {to} has no readable model"));
             return Ok(());
         }
-        if let Some(Pending::Model { iteration, .. }) = &self.state.pending {
-            let iteration = *iteration;
-            self.record(Event::Decided {
-                iteration,
-                verdict: Verdict::Reject {
-                    note: None,
-                    ask_again: false,
-                },
-                by: HUMAN.into(),
-            })?;
+        // A roll back never decides a waiting proposal for the human (it used to reject it and
+        // go on asking the LLM): the human decides it first.
+        if let Some(p) = &self.state.pending {
+            let what = match p {
+                Pending::Model { iteration, .. } => format!("proposal {iteration}"),
+                Pending::PlanText(_) => "the textual plan".to_string(),
+            };
+            self.notice(format!(
+                "{what} waits for your review: accept or reject it first (v shows it), then roll back"
+            ));
+            return Ok(());
         }
         self.record(Event::RolledBack {
             to,

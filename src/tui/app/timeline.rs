@@ -54,11 +54,14 @@ impl App {
             self.warn("no session is open");
             return Vec::new();
         }
-        self.view_iter = None;
-        if self.review_waiting {
-            self.review_waiting = false;
-            self.overlay = None;
+        if self.run.pending.is_some() {
+            // The engine refuses too; said here at once, before anything is sent.
+            self.warn(
+                "a proposal waits for your review: accept or reject it first (v shows it), then roll back",
+            );
+            return Vec::new();
         }
+        self.view_iter = None;
         self.info(format!("rolled back to iteration {i}"));
         vec![Effect::Command(Command::RollBack { to: i })]
     }
