@@ -3,7 +3,7 @@
 //! from the journal.
 
 use super::{Command, Decision, Engine, EngineError, Progress};
-use crate::pipeline::event::{Event, Verdict};
+use crate::pipeline::event::Event;
 use crate::pipeline::outputs;
 use crate::pipeline::state::Pending;
 
