@@ -1461,3 +1461,41 @@ fn an_older_iteration_is_never_shown_beside_the_current_models_step_4() {
     assert!(a.step4_summary().is_some());
     assert!(render(&a, 100, 30).contains(&step));
 }
+
+/// The help or the messages opened during a review and closed give the review back (they hid it,
+/// and `a` then did nothing and said nothing); the help opens at the review's keys; a review key
+/// while the proposal waits behind the screen says how to see it.
+#[test]
+fn closing_an_overlay_returns_to_the_review_under_it() {
+    let mut a = app_reviewing_step2();
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    a.update(key('?'));
+    let Some(Overlay::Help { scroll }) = a.overlay else {
+        panic!("help opens: {:?}", a.overlay.is_some());
+    };
+    assert!(scroll > 0, "the help starts at the review's keys");
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("Reviewing a proposal"), "{screen}");
+    a.update(code(KeyCode::Esc));
+    assert!(
+        matches!(a.overlay, Some(Overlay::Review { .. })),
+        "the review is back"
+    );
+    a.update(key('M'));
+    assert!(matches!(a.overlay, Some(Overlay::Messages { .. })));
+    a.update(key('M'));
+    assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
+    // `a` decides, as it does in the review.
+    assert!(matches!(
+        a.update(key('a'))[..],
+        [Effect::Command(Command::Decide(Decision::Accept))]
+    ));
+
+    // Esc is "decide later": a review key then says how to see the proposal.
+    let mut b = app_reviewing_step2();
+    b.update(code(KeyCode::Esc));
+    assert!(b.overlay.is_none());
+    assert!(b.update(key('a')).is_empty());
+    let said = &b.messages.last().unwrap().text;
+    assert!(said.contains("v shows it"), "{said}");
+}

@@ -107,6 +107,17 @@ pub fn help_max_scroll(app: &App) -> u16 {
     fit(help(w).len(), h)
 }
 
+/// The help's scroll position that shows `ctx`'s heading first (clamped to the end).
+pub fn help_scroll_to(app: &App, ctx: crate::tui::keymap::Context) -> u16 {
+    let (w, _) = inner(crate::tui::geometry::main_area(app.size));
+    let heading = ctx.title();
+    let at = help(w)
+        .iter()
+        .position(|r| r.spans.iter().map(|(_, t)| t.as_str()).collect::<String>() == heading)
+        .unwrap_or(0);
+    (at.min(u16::MAX as usize) as u16).min(help_max_scroll(app))
+}
+
 /// How far the message history scrolls at the app's terminal size.
 pub fn messages_max_scroll(app: &App) -> u16 {
     let (w, h) = inner(crate::tui::geometry::main_area(app.size));

@@ -72,7 +72,7 @@ impl App {
                         self.overlay = Some(Overlay::Help { scroll });
                         Vec::new()
                     }
-                    Err(fx) => fx,
+                    Err(fx) => self.closed_list(fx),
                 };
             }
             Some(Overlay::Messages { scroll }) => {
@@ -82,12 +82,16 @@ impl App {
                         self.overlay = Some(Overlay::Messages { scroll });
                         Vec::new()
                     }
-                    Err(fx) => fx,
+                    Err(fx) => self.closed_list(fx),
                 };
             }
             None => {}
         }
         let Some(action) = lookup(&self.contexts(), &k) else {
+            // A review's key while its proposal waits behind the screen (Esc: decide later).
+            if self.run.pending.is_some() && lookup(&[Context::Review], &k).is_some() {
+                self.warn("a proposal waits for your review: v shows it, then decide");
+            }
             return Vec::new();
         };
         self.on_action(action)
@@ -114,6 +118,26 @@ impl App {
         Ok((scroll.min(max) as i32 + delta).clamp(0, max as i32) as u16)
     }
 
+    /// The help or the messages closed: what they were opened over comes back (unless closing
+    /// them opened something else, the quit question).
+    fn closed_list(&mut self, fx: Vec<Effect>) -> Vec<Effect> {
+        let under = self.overlay_under.take();
+        if self.overlay.is_none() {
+            self.overlay = under.map(|o| *o);
+        }
+        fx
+    }
+
+    /// Opens the help or the messages over what is shown, keeping it to come back to.
+    fn open_list(&mut self, list: Overlay) {
+        if let Some(o) = self.overlay.take() {
+            if !matches!(o, Overlay::Help { .. } | Overlay::Messages { .. }) {
+                self.overlay_under = Some(Box::new(o));
+            }
+        }
+        self.overlay = Some(list);
+    }
+
     fn ask_quit(&mut self) -> Vec<Effect> {
         if self.running {
             self.overlay = Some(Overlay::ConfirmQuit);
@@ -132,12 +156,20 @@ impl App {
     pub fn on_action(&mut self, action: Action) -> Vec<Effect> {
         match (self.screen, action) {
             (_, Action::Quit) => return self.ask_quit(),
-            (_, Action::Help) => self.overlay = Some(Overlay::Help { scroll: 0 }),
+            (_, Action::Help) => {
+                // Opened at the keys of what it is opened over (a review's, say).
+                let scroll = match &self.overlay {
+                    Some(Overlay::Review { .. }) => {
+                        list_rows::help_scroll_to(self, crate::tui::keymap::Context::Review)
+                    }
+                    _ => 0,
+                };
+                self.open_list(Overlay::Help { scroll })
+            }
             (_, Action::Messages) => {
                 // Opened at the newest message.
-                self.overlay = Some(Overlay::Messages {
-                    scroll: list_rows::messages_max_scroll(self),
-                })
+                let scroll = list_rows::messages_max_scroll(self);
+                self.open_list(Overlay::Messages { scroll })
             }
             (_, Action::Retry) => return self.retry(),
             (_, Action::Suspend) => return vec![Effect::Suspend],

@@ -115,6 +115,9 @@ pub struct App {
     pub focus: Pane,
     pub zoom: bool,
     pub overlay: Option<Overlay>,
+    /// The overlay the help or the messages were opened over (a review, say): shown again when
+    /// they close, so closing them never hides what was under them.
+    pub overlay_under: Option<Box<Overlay>>,
     pub opts: AppOptions,
     pub theme: Theme,
     /// The session as the engine journaled it (the same fold the engine uses): the only source of
@@ -178,6 +181,7 @@ impl App {
             focus: Pane::Model,
             zoom: false,
             overlay: None,
+            overlay_under: None,
             auto: false,
             theme,
             run: RunState::default(),
