@@ -1,6 +1,6 @@
 //! The review overlay's row model: where its two columns go, the diff's rows (changes with three
 //! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the diagnostics' rows
-//! (fixed and introduced), each at a column width. The view draws these rows; the app scrolls by
+//! (fixed, introduced and remaining), each at a column width. The view draws these rows; the app scrolls by
 //! them, so both columns scroll exactly as far as they have rows. No drawing here.
 
 use crate::diagnostic::{Diagnostic, Severity};
@@ -119,16 +119,39 @@ fn diag(sign: &str, d: &Diagnostic) -> Row {
     }
 }
 
-/// The diagnostics column as lines: those the proposal fixed, then those it introduced.
+/// How many errors and warnings (infos count with warnings) a group holds, in words.
+fn tally(ds: &[&Diagnostic]) -> String {
+    let errors = ds.iter().filter(|d| d.severity == Severity::Error).count();
+    let others = ds.len() - errors;
+    let plural = |n: usize, one: &str| format!("{n} {one}{}", if n == 1 { "" } else { "s" });
+    match (errors, others) {
+        (0, 0) => "none".to_string(),
+        (e, 0) => plural(e, "error"),
+        (0, w) => plural(w, "warning"),
+        (e, w) => format!("{}, {}", plural(e, "error"), plural(w, "warning")),
+    }
+}
+
+/// The diagnostics column as lines: those the proposal fixed, those it introduced, then those that
+/// remain (in the model before and after it), each group counted by severity.
 pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
     let (fixed, introduced) = diagnostic_changes(old, new);
-    let mut out = vec![line(format!("fixed ({})", fixed.len()), Role::Fixed)];
+    let remaining: Vec<&Diagnostic> = new
+        .iter()
+        .filter(|d| !introduced.iter().any(|i| std::ptr::eq(*i, *d)))
+        .collect();
+    let mut out = vec![line(format!("fixed: {}", tally(&fixed)), Role::Fixed)];
     out.extend(fixed.iter().map(|d| diag("✓ ", d)));
     out.push(line(
-        format!("introduced ({})", introduced.len()),
+        format!("introduced: {}", tally(&introduced)),
         Role::Severity(Severity::Error),
     ));
     out.extend(introduced.iter().map(|d| diag("✗ ", d)));
+    out.push(line(
+        format!("remaining: {}", tally(&remaining)),
+        Role::Text,
+    ));
+    out.extend(remaining.iter().map(|d| diag("· ", d)));
     out
 }
 
@@ -205,5 +228,33 @@ mod tests {
     #[test]
     fn a_diff_without_changes_shows_every_line() {
         assert_eq!(diff_lines_shown("a\nb\n", "a\nb\n").len(), 2);
+    }
+
+    #[test]
+    fn a_review_counts_errors_and_warnings_apart_and_lists_what_remains() {
+        use crate::diagnostic::Code;
+        let d = |code, path: &str| Diagnostic::new(code, path, format!("at {path}"), "fix it");
+        let old = [
+            d(Code::DuplicatedPredicate, "/predicates/1"),
+            d(Code::UnusedPredicate, "/predicates/2"),
+        ];
+        let new = [
+            d(Code::UnusedPredicate, "/predicates/2"),
+            d(Code::DuplicatedPredicate, "/predicates/3"),
+            d(Code::UnusedPredicate, "/predicates/4"),
+        ];
+        let text: Vec<String> = diag_lines(&old, &new).iter().map(|r| r.text()).collect();
+        assert_eq!(
+            text,
+            [
+                "fixed: 1 error",
+                "✓ [duplicated-predicate] at /predicates/1",
+                "introduced: 1 error, 1 warning",
+                "✗ [duplicated-predicate] at /predicates/3",
+                "✗ [unused-predicate] at /predicates/4",
+                "remaining: 1 warning",
+                "· [unused-predicate] at /predicates/2",
+            ]
+        );
     }
 }
