@@ -323,3 +323,64 @@ fn a_long_note_shows_where_typing_goes() {
     let screen = render(&a, 80, 24);
     assert!(screen.contains("THE-END▏"), "{screen}");
 }
+
+/// Every overlay is drawn in the theme's colours: its cells have the theme's background (not the
+/// terminal's default, which put the light theme's dark text on a dark terminal's black), and the
+/// help's key column the theme's key colour.
+#[test]
+fn overlays_are_drawn_in_the_theme_colours() {
+    use ratatui::backend::TestBackend;
+    use ratatui::style::Color;
+    use ratatui::Terminal;
+    let theme = pddl_forge::tui::theme::Theme::builtin("light").unwrap();
+    let bg = theme.base().bg.unwrap();
+    let key_fg = theme.json("key").fg.unwrap();
+    assert_ne!(bg, Color::Reset);
+    for (name, make) in [
+        ("help", help as fn() -> App),
+        ("review", review),
+        ("export", export),
+        ("note", note),
+        ("confirm_quit", confirm_quit),
+        ("editor", editor),
+    ] {
+        let mut a = make();
+        a.theme = theme.clone();
+        let mut t = Terminal::new(TestBackend::new(100, 30)).unwrap();
+        t.draw(|f| pddl_forge::tui::view::render(&a, f)).unwrap();
+        let buf = t.backend().buffer();
+        let reset: Vec<(u16, u16)> = (0..30)
+            .flat_map(|y| (0..100).map(move |x| (x, y)))
+            .filter(|&(x, y)| buf[(x, y)].bg == Color::Reset)
+            .collect();
+        assert!(
+            reset.is_empty(),
+            "{name}: {} cell(s) with the terminal's background, first at {:?}",
+            reset.len(),
+            reset.first()
+        );
+        if name == "help" {
+            // The key column: the cells of a binding's keys.
+            let text = tui_support::buffer_text(buf);
+            let (y, line) = text
+                .lines()
+                .enumerate()
+                .find(|(_, l)| l.contains("  ?  ") || l.contains("│  ?"))
+                .expect("the help lists ?");
+            let x = line.chars().position(|c| c == '?').unwrap() as u16;
+            assert_eq!(buf[(x, y as u16)].fg, key_fg, "{line}");
+        }
+    }
+}
+
+/// Without colour (NO_COLOR) the start screen's selection still shows: it is marked with `▶`.
+#[test]
+fn the_start_screens_selection_shows_without_colour() {
+    let mut a = start();
+    let screen = render(&a, 80, 24);
+    assert!(screen.contains("▶ gripper"), "{screen}");
+    a.update(code(KeyCode::Down));
+    let screen = render(&a, 80, 24);
+    assert!(!screen.contains("▶ gripper"), "{screen}");
+    assert!(screen.contains("▶ pizza"), "{screen}");
+}

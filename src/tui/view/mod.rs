@@ -70,6 +70,13 @@ pub fn styled_lines<R: Copy>(
         .collect()
 }
 
+/// Clears `area` for an overlay in the theme's own colours (ratatui's `Clear` alone leaves the
+/// terminal's default background: a light theme's dark text on a dark terminal's black).
+pub fn clear(f: &mut Frame, area: Rect, theme: &Theme) {
+    f.render_widget(ratatui::widgets::Clear, area);
+    f.render_widget(Block::default().style(theme.base()), area);
+}
+
 pub fn block<'a>(title: String, focused: bool, theme: &Theme) -> Block<'a> {
     Block::default()
         .borders(Borders::ALL)

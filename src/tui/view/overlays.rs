@@ -9,7 +9,7 @@ use crate::tui::app::{App, InputPurpose, Overlay};
 use crate::tui::{list_rows, review_rows};
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Clear, Paragraph, Wrap};
+use ratatui::widgets::{Paragraph, Wrap};
 use ratatui::Frame;
 
 pub fn render(app: &App, f: &mut Frame, area: Rect) {
@@ -27,7 +27,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         } => export(app, f, area, dir, exists, *scroll),
         Overlay::ConfirmQuit => {
             let r = centered(area, 64, 7);
-            f.render_widget(Clear, r);
+            super::clear(f, r, &app.theme);
             let saved = match &app.session {
                 Some(_) => format!("The session stays resumable: {}", app.resume_command()),
                 None => "Its session has not been written yet.".to_string(),
@@ -67,7 +67,7 @@ fn list(
     scroll: u16,
 ) {
     let r = list_rows::area(area);
-    f.render_widget(Clear, r);
+    super::clear(f, r, &app.theme);
     let shown = r.height.saturating_sub(2) as usize;
     let max = rows.len().saturating_sub(shown).min(u16::MAX as usize) as u16;
     let lines = list_rows_to_lines(app, rows);
@@ -128,7 +128,7 @@ fn position(scroll: u16, shown: u16, rows: usize) -> String {
 fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
     let t = &app.theme;
     let (r, cols) = review_rows::columns(area);
-    f.render_widget(Clear, r);
+    super::clear(f, r, &app.theme);
     let keys = " a accept · r reject · n ask again · e edit · Tab column · Esc later ";
     match &app.run.pending {
         Some(Pending::PlanText(text)) => {
@@ -202,7 +202,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
 
 fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str) {
     let r = centered(area, 76, 5);
-    f.render_widget(Clear, r);
+    super::clear(f, r, &app.theme);
     let title = match purpose {
         InputPurpose::Note => " Note for the LLM (Enter sends and asks again, Esc back) ",
         InputPurpose::Goal => " Your goal (Enter starts, Esc cancels) ",
@@ -222,7 +222,7 @@ fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str
 
 fn editor(app: &App, f: &mut Frame, area: Rect, ed: &crate::tui::editor::Editor) {
     let t = &app.theme;
-    f.render_widget(Clear, area);
+    super::clear(f, area, &app.theme);
     let rows = Layout::default()
         .direction(Direction::Vertical)
         .constraints([Constraint::Min(3), Constraint::Length(7)])
@@ -344,7 +344,7 @@ fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String], sc
     let (items, _) = super::wrap_rows(items, width);
     let wanted = (1 + items.len() + bottom.len() + 2).min(u16::MAX as usize) as u16;
     let r = centered(area, width + 2, wanted.min(area.height.saturating_sub(2)));
-    f.render_widget(Clear, r);
+    super::clear(f, r, &app.theme);
     let outer = block(" Export ".into(), true, t);
     let inner = outer.inner(r);
     f.render_widget(outer, r);

@@ -29,20 +29,26 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         "Choose a scenario (↑ ↓, Enter) or press g to type a goal:",
         t.title(false),
     ));
-    for (i, s) in SCENARIOS.iter().enumerate() {
-        let style = if i == app.start_sel {
-            t.selection()
+    // The selected row is marked with `▶` as well as coloured, so it shows without colour
+    // (NO_COLOR, a monochrome terminal).
+    let row = |selected: bool, text: String| {
+        let (mark, style) = if selected {
+            ("▶ ", t.selection())
         } else {
-            t.text()
+            ("  ", t.text())
         };
-        lines.push(Line::styled(format!("  {:<10} {}", s.name, s.title), style));
-    }
-    let style = if app.start_sel >= SCENARIOS.len() {
-        t.selection()
-    } else {
-        t.text()
+        Line::styled(format!("{mark}{text}"), style)
     };
-    lines.push(Line::styled("  (your own goal…)", style));
+    for (i, s) in SCENARIOS.iter().enumerate() {
+        lines.push(row(
+            i == app.start_sel,
+            format!("{:<10} {}", s.name, s.title),
+        ));
+    }
+    lines.push(row(
+        app.start_sel >= SCENARIOS.len(),
+        "(your own goal…)".to_string(),
+    ));
     if let Some(s) = SCENARIOS.get(app.start_sel) {
         lines.push(Line::raw(""));
         lines.push(Line::styled(format!("Goal: {}", s.goal), t.muted()));
