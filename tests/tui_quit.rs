@@ -111,3 +111,45 @@ fn r_after_an_llm_failure_resumes_the_session() {
     t.send("q");
     t.wait_for(LEAVE_ALT, at);
 }
+
+/// A resumed live session is named by the provider it was made with, not by what this environment
+/// would start: with no API key set now, the status line said `DEMO (scripted replay)` and the
+/// messages "demo provider" while the resume used the recorded OpenAI-compatible server.
+#[test]
+fn a_resumed_live_session_is_not_labelled_demo() {
+    let home = tempfile::tempdir().unwrap();
+    let sessions = home.path().join("s");
+    let mut t = tui(
+        home.path(),
+        &[
+            "--sessions",
+            &sessions.display().to_string(),
+            "--base-url",
+            "http://127.0.0.1:9/v1",
+            "--model",
+            "recorded-model",
+            "--max-retries",
+            "0",
+            "--scenario",
+            "gripper",
+        ],
+    );
+    let at = t.wait_for(ENTER_ALT, 0);
+    let at = t.wait_for("r retries", at);
+    t.send("q");
+    t.wait_for(LEAVE_ALT, at);
+    drop(t);
+    let dir = std::fs::read_dir(&sessions)
+        .unwrap()
+        .flatten()
+        .map(|d| d.path())
+        .find(|p| p.join("journal.jsonl").exists())
+        .expect("a session directory");
+    let mut t = tui(home.path(), &["--resume", &dir.display().to_string()]);
+    let at = t.wait_for(ENTER_ALT, 0);
+    t.wait_for("recorded-model", at);
+    let since = &t.seen[at..];
+    assert!(!since.contains("DEMO"), "labelled as the demo: {since}");
+    assert!(!since.contains("scripted replay"), "{since}");
+    t.send("q");
+}

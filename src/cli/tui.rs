@@ -131,8 +131,23 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         }
     }
     let open = opened.map(|o| (o.text, o.label));
+    // A resume is checked before the screen takes over: a session whose provider cannot be used
+    // here is refused with the reason (exit 2), never continued with another. Its backend is the
+    // one the session was made with, and the screen names that one (not what this environment
+    // would start: a resumed live session is not the demo because no key is set now).
+    let resumed = match &args.resume {
+        Some(dir) => {
+            input::session_dir(dir)?;
+            let rec = pddl_forge::pipeline::Engine::recorded(dir)?;
+            Some(resume_backend(&args.provider, dir, &rec)?)
+        }
+        None => None,
+    };
     // Resolve once up front, so a configuration error is reported before the screen takes over.
-    let (probe, note) = backend(&args.provider, args.scenario.as_deref())?;
+    let (probe, note) = match resumed {
+        Some(r) => r,
+        None => backend(&args.provider, args.scenario.as_deref())?,
+    };
     let demo = probe.is_demo();
     let (provider, model) = (probe.provider_name().to_string(), probe.model_name());
     let demo_note = if demo {
@@ -148,13 +163,6 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         // A live provider's note holds the configuration warnings (a key file others can read).
         note.map(|n| n.replace('\n', "; "))
     };
-    // A resume is checked before the screen takes over: a session whose provider cannot be used
-    // here is refused with the reason (exit 2), never continued with another.
-    if let Some(dir) = &args.resume {
-        input::session_dir(dir)?;
-        let rec = pddl_forge::pipeline::Engine::recorded(dir)?;
-        resume_backend(&args.provider, dir, &rec)?;
-    }
     let pargs = args.provider.clone();
     let start: BackendFactory = Arc::new(move |scenario: Option<&str>| {
         backend(&pargs, scenario)
