@@ -612,3 +612,74 @@ fn files_a_person_reads_show_bidi_and_zero_width_controls_as_escapes() {
     assert_clean("report.md", report.as_bytes());
     assert!(report.contains("x\\u{202e}x\\u{2066}"), "{report}");
 }
+
+/// The count flags and variables have bounds that mean something: `--max-iterations 0` (a run
+/// that cannot correct anything), `--max-tokens 0` (no reply at all) and a retry count in the
+/// billions are refused naming the flag or variable (exit 2), before anything runs.
+#[test]
+fn count_flags_and_variables_refuse_values_without_meaning() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = s(&dir.path().join("run"));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["run", "--goal", "x", "--out", &out, "--max-iterations", "0"],
+            "--max-iterations",
+        ),
+        (
+            vec![
+                "run",
+                "--goal",
+                "x",
+                "--out",
+                &out,
+                "--max-iterations",
+                "1001",
+            ],
+            "--max-iterations",
+        ),
+        (
+            vec!["run", "--goal", "x", "--out", &out, "--max-tokens", "0"],
+            "--max-tokens",
+        ),
+        (
+            vec![
+                "run",
+                "--goal",
+                "x",
+                "--out",
+                &out,
+                "--max-retries",
+                "4000000000",
+            ],
+            "--max-retries",
+        ),
+        (vec!["tui", "--max-iterations", "0"], "--max-iterations"),
+    ];
+    for (args, flag) in cases {
+        let o = forge(&args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(flag), "{args:?}: {}", stderr(&o));
+        assert!(!Path::new(&out).exists(), "{args:?} started a run");
+    }
+    for (var, value) in [
+        ("PDDL_FORGE_MAX_TOKENS", "0"),
+        ("PDDL_FORGE_MAX_RETRIES", "101"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args([
+                "run",
+                "--goal",
+                "x",
+                "--out",
+                &out,
+                "--base-url",
+                "http://127.0.0.1:9/v1",
+            ])
+            .env(var, value)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(2), "{var}={value}: {}", stderr(&o));
+        let name = var.trim_start_matches("PDDL_FORGE_").to_ascii_lowercase();
+        assert!(stderr(&o).contains(&name), "{var}: {}", stderr(&o));
+    }
+}

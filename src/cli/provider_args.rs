@@ -28,18 +28,33 @@ pub struct ProviderArgs {
     /// Seconds a whole LLM call may take, retries included (default 600).
     #[arg(long, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub call_timeout: Option<f64>,
-    /// Retries after a failed call (429, 5xx, connection errors).
-    #[arg(long)]
+    /// Retries after a failed call (429, 5xx, connection errors), 0 to 100.
+    #[arg(long, value_parser = clap::value_parser!(u32).range(0..=pddl_forge::llm::config::MAX_RETRIES_LIMIT as i64))]
     pub max_retries: Option<u32>,
-    /// Upper bound on tokens per reply (small local models may otherwise ramble until their context ends).
-    #[arg(long)]
+    /// Upper bound on tokens per reply, 1 to 1000000 (small local models may otherwise ramble until
+    /// their context ends).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=pddl_forge::llm::config::MAX_TOKENS_LIMIT as i64))]
     pub max_tokens: Option<u32>,
+}
+
+/// The most correction iterations a run may be given.
+pub const MAX_ITERATIONS: usize = 1000;
+
+/// `--max-iterations`: a whole number from 1 to [`MAX_ITERATIONS`] (0 would be a run that cannot
+/// correct anything; a huge one, a loop with no bound a person meant).
+fn iterations(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (1..=MAX_ITERATIONS).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "expected a whole number from 1 to {MAX_ITERATIONS}, got '{s}'"
+        )),
+    }
 }
 
 #[derive(Args, Debug, Clone)]
 pub struct EngineArgs {
-    /// Correction iterations allowed (the paper uses 15).
-    #[arg(long, default_value_t = 15)]
+    /// Correction iterations allowed, 1 to 1000 (the paper uses 15).
+    #[arg(long, default_value_t = 15, value_parser = iterations)]
     pub max_iterations: usize,
     /// Feed step-4 findings (unreachable goals, unused actions) back to the LLM.
     #[arg(long)]

@@ -263,6 +263,12 @@ fn parse_env<T: FromStr>(name: &str, value: &str, expected: &str) -> Result<T, L
         .map_err(|_| LlmError::Config(format!("{name}: expected {expected}, got '{value}'")))
 }
 
+/// The most retries after a failed call accepted (`max_retries`).
+pub const MAX_RETRIES_LIMIT: u32 = 100;
+
+/// The largest reply token limit accepted (`max_tokens`; at least 1).
+pub const MAX_TOKENS_LIMIT: u32 = 1_000_000;
+
 /// Variables that, set without a provider name, select the OpenAI-compatible provider.
 const OPENAI_HINTS: [&str; 4] = [
     "OPENAI_API_KEY",
@@ -397,6 +403,11 @@ pub fn resolve(
         (None, None) => file.max_retries,
     };
     if let Some(n) = max_retries {
+        if n > MAX_RETRIES_LIMIT {
+            return Err(LlmError::Config(format!(
+                "max_retries: expected a whole number from 0 to {MAX_RETRIES_LIMIT}, got {n}"
+            )));
+        }
         s.retry.max_attempts = n.saturating_add(1);
     }
     let cap = match (explicit.max_reply_bytes, var("PDDL_FORGE_MAX_REPLY_BYTES")) {
@@ -415,6 +426,11 @@ pub fn resolve(
         (None, Some(v)) => Some(parse_env("PDDL_FORGE_MAX_TOKENS", &v, "a whole number")?),
         (None, None) => file.max_tokens,
     };
+    if let Some(n) = s.max_tokens.filter(|n| !(1..=MAX_TOKENS_LIMIT).contains(n)) {
+        return Err(LlmError::Config(format!(
+            "max_tokens: expected a whole number from 1 to {MAX_TOKENS_LIMIT}, got {n}"
+        )));
+    }
 
     if let (Some(path), Some(_)) = (config_file, &file.api_key) {
         s.warnings.extend(key_file_warning(path));
