@@ -54,9 +54,18 @@ fn parse_roles(
     text: &str,
     known: Option<&BTreeMap<String, Color>>,
 ) -> Result<(Option<String>, BTreeMap<String, Color>), String> {
-    let v: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| e.message().to_string())?;
+    let v: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+        // With its place: line:column of where the TOML stops making sense.
+        match e.span() {
+            Some(span) => {
+                let before = text.get(..span.start).unwrap_or(text);
+                let line = before.matches('\n').count() + 1;
+                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                format!("{line}:{column}: {}", e.message())
+            }
+            None => e.message().to_string(),
+        }
+    })?;
     let mut name = None;
     let mut roles = BTreeMap::new();
     for (section, val) in &v {
@@ -259,6 +268,11 @@ mod tests {
             .overlay("[ui]\ntext = \"purple-ish\"")
             .is_err());
         assert!(Theme::default().overlay("not toml [").is_err());
+        // A TOML error says where: line and column.
+        let e = Theme::default()
+            .overlay("[ui]\ntext = \"#fff\"\nbroken line ü\n")
+            .unwrap_err();
+        assert!(e.starts_with("3:"), "{e}");
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("bad.toml");
         std::fs::write(&p, "[ui]\ntext = 3").unwrap();
