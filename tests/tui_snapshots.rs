@@ -211,7 +211,7 @@ fn the_screens_show_what_they_claim() {
     let mid = r(&mid_run());
     assert!(mid.contains("streaming"), "{mid}");
     assert!(mid.contains("step 1: textual plan"), "{mid}");
-    assert!(r(&review()).contains("Proposal"));
+    assert!(r(&review()).contains("Iteration 0, proposed by the LLM"));
     assert!(r(&diagnostics()).contains("▶ "));
     assert!(r(&step4()).contains("state after step 1"));
     let a = step4_late();

@@ -11,23 +11,83 @@ use ratatui::Frame;
 
 const BARS: [char; 8] = ['▁', '▂', '▃', '▄', '▅', '▆', '▇', '█'];
 
-/// `8 ▇ 1 ▁ 0 ▁`-style error counts per iteration; the viewed one marked.
-pub fn sparkline(counts: &[usize], viewed: Option<usize>) -> String {
-    let max = counts.iter().copied().max().unwrap_or(0).max(1);
+/// How an iteration of the timeline stands, as the bar line marks it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mark {
+    /// Accepted (or the opened model): no mark.
+    Accepted,
+    /// Rejected: `✗`.
+    Rejected,
+    /// Waiting for a review: `?`.
+    Pending,
+    /// The reply could not be read as a model: `!`.
+    Unreadable,
+}
+
+impl Mark {
+    fn sign(self) -> &'static str {
+        match self {
+            Mark::Accepted => "",
+            Mark::Rejected => "✗",
+            Mark::Pending => "?",
+            Mark::Unreadable => "!",
+        }
+    }
+}
+
+/// The marks of the timeline's iterations.
+pub fn marks(app: &App) -> Vec<Mark> {
+    let last = app.run.timeline.len().saturating_sub(1);
+    app.run
+        .timeline
+        .iter()
+        .enumerate()
+        .map(|(i, it)| match (it.json.is_some(), it.accepted) {
+            (false, _) => Mark::Unreadable,
+            (true, Some(false)) => Mark::Rejected,
+            (true, None) if i == last && app.run.pending.is_some() => Mark::Pending,
+            _ => Mark::Accepted,
+        })
+        .collect()
+}
+
+/// `8 ▇ 1 ▁ 0 ▁`-style error counts per iteration, each with its mark (`✗` rejected, `?` waiting
+/// for review, `!` unreadable); the viewed one in brackets.
+pub fn sparkline(counts: &[(usize, Mark)], viewed: Option<usize>) -> String {
+    let max = counts.iter().map(|c| c.0).max().unwrap_or(0).max(1);
     counts
         .iter()
         .enumerate()
-        .map(|(i, &c)| {
+        .map(|(i, &(c, mark))| {
             let bar = BARS[(c * 7).div_ceil(max).min(7)];
             let bar = if c == 0 { '·' } else { bar };
+            let sign = mark.sign();
             if viewed == Some(i) {
-                format!("[{bar}{c}]")
+                format!("[{sign}{bar}{c}]")
             } else {
-                format!("{bar}{c}")
+                format!("{sign}{bar}{c}")
             }
         })
         .collect::<Vec<_>>()
         .join(" ")
+}
+
+/// The legend of the marks the bar line shows (none when it shows none).
+fn legend(counts: &[(usize, Mark)]) -> String {
+    let said: Vec<&str> = [
+        (Mark::Rejected, "✗ rejected"),
+        (Mark::Pending, "? waiting"),
+        (Mark::Unreadable, "! unreadable"),
+    ]
+    .into_iter()
+    .filter(|(m, _)| counts.iter().any(|c| c.1 == *m))
+    .map(|(_, s)| s)
+    .collect();
+    if said.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", said.join(", "))
+    }
 }
 
 pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
@@ -45,11 +105,18 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
         all.len() - errors
     );
     let mut lines: Vec<Line> = Vec::new();
-    let counts: Vec<usize> = app.run.timeline.iter().map(|i| i.errors).collect();
+    let counts: Vec<(usize, Mark)> = app
+        .run
+        .timeline
+        .iter()
+        .map(|i| i.errors)
+        .zip(marks(app))
+        .collect();
     if !counts.is_empty() {
         lines.push(Line::from(vec![
             Span::styled("errors per iteration: ", t.muted()),
             Span::styled(sparkline(&counts, app.view_iter), t.text()),
+            Span::styled(legend(&counts), t.muted()),
         ]));
     }
     // The filtered list is already grouped by kind (in the order the app selects through it):
@@ -119,8 +186,24 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
 
 #[cfg(test)]
 mod tests {
+    use super::{legend, sparkline, Mark};
+
     #[test]
     fn sparkline_marks_the_viewed_iteration() {
-        assert_eq!(super::sparkline(&[8, 1, 0], Some(1)), "█8 [▂1] ·0");
+        let a = Mark::Accepted;
+        assert_eq!(sparkline(&[(8, a), (1, a), (0, a)], Some(1)), "█8 [▂1] ·0");
+    }
+
+    #[test]
+    fn sparkline_marks_rejected_waiting_and_unreadable_iterations() {
+        let counts = [
+            (8, Mark::Accepted),
+            (3, Mark::Rejected),
+            (0, Mark::Unreadable),
+            (1, Mark::Pending),
+        ];
+        assert_eq!(sparkline(&counts, Some(1)), "█8 [✗▄3] !·0 ?▂1");
+        assert_eq!(legend(&counts), " (✗ rejected, ? waiting, ! unreadable)");
+        assert_eq!(legend(&counts[..1]), "");
     }
 }

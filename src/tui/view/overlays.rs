@@ -145,9 +145,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             f.render_widget(p, r);
         }
         Some(Pending::Model {
-            iteration,
-            origin,
-            current,
+            origin, current, ..
         }) => {
             let old_json = app.run.current.as_ref().map_or("", |c| c.json.as_str());
             let (added, removed) = diff_stats(&diff_lines(old_json, &current.json));
@@ -157,8 +155,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
                 Origin::Edit => "an edit",
                 Origin::Opened => "a file",
             };
+            // Numbered as the timeline numbers it (the panes, step 4 and the export do too).
             let title = format!(
-                " Proposal {iteration} from {from}: +{added} −{removed} lines, {} error(s) ",
+                " Iteration {}, proposed by {from}: +{added} −{removed} lines, {} error(s) ",
+                current.at,
                 current.errors()
             );
             let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));

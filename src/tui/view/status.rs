@@ -58,6 +58,29 @@ fn fit(mut fields: Vec<Field>, width: usize) -> String {
     cut
 }
 
+/// Which iteration the current model is (the timeline's numbering, which every pane, the review
+/// and step 4 use) and how many of the run's LLM corrections are spent.
+fn iteration_field(app: &App) -> Field {
+    if !app.run.started {
+        return Field {
+            text: "no run".into(),
+            short: None,
+            keep: 50,
+        };
+    }
+    let (used, max) = (app.run.iterations, app.run.max_iterations);
+    let at = app
+        .run
+        .current
+        .as_ref()
+        .map_or("–".to_string(), |c| c.at.to_string());
+    Field {
+        text: format!("iteration {at} · corrections {used}/{max}"),
+        short: Some(format!("it {at} · {used}/{max}")),
+        keep: 50,
+    }
+}
+
 pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let t = &app.theme;
     let busy = (app.running && !app.review_waiting) || app.run.step4_running.is_some();
@@ -79,15 +102,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let fields = vec![
         field(provider, Some(short), 30),
         field(step_text(app), None, u8::MAX),
-        field(
-            if app.run.started {
-                format!("it {}/{}", app.run.iterations, app.run.max_iterations)
-            } else {
-                "no run".into()
-            },
-            None,
-            50,
-        ),
+        iteration_field(app),
         field(format!("{:02}:{:02}", secs / 60, secs % 60), None, 20),
         field(tokens(&app.run), None, 10),
         field(if app.auto { "AUTO" } else { "review" }.into(), None, 60),
