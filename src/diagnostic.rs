@@ -96,6 +96,10 @@ codes! {
     UndefinedFunction => "undefined-function", "Action Cost", Error;
     FunctionMismatch => "function-mismatch", "Action Cost", Error;
     MissingFunctionValue => "missing-function-value", "Action Cost", Error;
+    TotalCostInCost => "total-cost-in-cost", "Action Cost", Error;
+    ConflictingFunctionValue => "conflicting-function-value", "Action Cost", Error;
+    CostOutOfRange => "cost-out-of-range", "Action Cost", Error;
+    UnstratifiedDerived => "unstratified-derived", "Derived Predicate", Error;
     // ---- reachability analysis (step 4) ----
     UnreachableAction => "unreachable-action", "Reachability", Warning;
     UnreachableGoal => "unreachable-goal", "Reachability", Error;

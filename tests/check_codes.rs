@@ -374,6 +374,73 @@ fn missing_function_value() {
     );
 }
 
+#[test]
+fn total_cost_in_cost() {
+    let d = exactly("total-cost-in-cost", "/actions/0/cost");
+    assert!(d[0].message.contains("'move'"), "{}", d[0].message);
+}
+
+#[test]
+fn conflicting_function_value() {
+    let d = exactly("conflicting-function-value", "/problem/init/7");
+    assert_eq!(d.len(), 1);
+    assert!(
+        d[0].message
+            .contains("'distance(rooma, roomb)' the value 5, but it already gives it the value 1 (at /problem/init/4)"),
+        "{}",
+        d[0].message
+    );
+}
+
+#[test]
+fn cost_out_of_range() {
+    let d = exactly("cost-out-of-range", "/problem/init/4");
+    assert!(
+        d[0].message.contains("2147483648") && d[0].message.contains("2147483646"),
+        "{}",
+        d[0].message
+    );
+    // A whole-number cost: 2^31 - 2 is the largest Fast Downward plans with, 2^31 - 1 its infinity.
+    let cost = |n: u64| {
+        let diags = check(&base_with(|v| {
+            v["actions"][0]["cost"] = Value::from(n);
+        }));
+        diags
+            .into_iter()
+            .map(|d| (d.code, d.path))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(cost(2_147_483_646), vec![]);
+    for n in [2_147_483_647, 2_147_483_648, u64::MAX] {
+        assert_eq!(
+            cost(n),
+            vec![(Code::CostOutOfRange, "/actions/0/cost".to_string())],
+            "{n}"
+        );
+    }
+}
+
+#[test]
+fn unstratified_derived() {
+    let d = exactly("unstratified-derived", "/derived/0/formula");
+    assert_eq!(d.len(), 1);
+    assert!(
+        d[0].message.contains("'open'") && d[0].message.contains("'not blocked'"),
+        "{}",
+        d[0].message
+    );
+}
+
+#[test]
+fn a_type_named_number_is_reserved() {
+    let diags = check(&base_with(|v| {
+        let text = v.to_string().replace("GRIPPER", "NUMBER");
+        *v = serde_json::from_str(&text).expect("still JSON");
+    }));
+    let got: Vec<_> = diags.iter().map(|d| (d.code, d.path.as_str())).collect();
+    assert_eq!(got, vec![(Code::ReservedName, "/types/2")], "{diags:#?}");
+}
+
 /// Every code `check` emits (Table I, then our own).
 const CHECK_CODES: &[&str] = &[
     "wrong-type-use",
@@ -410,6 +477,10 @@ const CHECK_CODES: &[&str] = &[
     "undefined-function",
     "function-mismatch",
     "missing-function-value",
+    "total-cost-in-cost",
+    "conflicting-function-value",
+    "cost-out-of-range",
+    "unstratified-derived",
 ];
 
 #[test]

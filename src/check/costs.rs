@@ -13,6 +13,15 @@
 //! cost; a warning in an imported domain, legal PDDL if the action is unreachable), and some
 //! allowed instances without one while others have one is a warning. The search over the
 //! parameters is bounded ([`MAX_NODES`]); past the bound the check stops with what it found.
+//!
+//! What Fast Downward reads (measured with its translator and search): a cost is a 32-bit signed
+//! number, and `2^31 - 1` is its "infinite" cost, so a cost of [`MAX_COST`] (`2^31 - 2`) plans,
+//! `2^31 - 1` makes the action unusable (the task is reported unsolvable) and anything above stops
+//! the search reading its input (exit 33). An action's whole-number cost, and every initial value
+//! of a function some cost term uses, must therefore be at most [`MAX_COST`] (cost-out-of-range;
+//! values of functions no cost uses are never read). The translator also refuses `total-cost`
+//! itself as a cost term (total-cost-in-cost) and two different initial values of one ground
+//! term (conflicting-function-value; the same value twice is accepted).
 
 use super::actions::{mismatch, plural};
 use super::domain::type_hint;
@@ -29,6 +38,9 @@ pub(crate) const MAX_NODES: usize = 2_000_000;
 
 /// The implicit `total-cost` function (no parameters).
 const TOTAL_COST: &str = "total-cost";
+
+/// The largest action cost Fast Downward plans with: `2^31 - 2` (`2^31 - 1` is its infinity).
+pub const MAX_COST: u64 = i32::MAX as u64 - 1;
 
 /// Declared functions by name (first declaration).
 fn functions(model: &Model) -> HashMap<&str, &FunctionDecl> {
@@ -102,10 +114,25 @@ pub(crate) fn check_action_cost(
     a: &Action,
     out: &mut Vec<Diagnostic>,
 ) {
-    let Some(Cost::Term { function, args }) = &model.adl.action(ai).cost else {
-        return;
-    };
     let path = model.action_pointer(ai, "cost");
+    let (function, args) = match &model.adl.action(ai).cost {
+        None => return,
+        Some(Cost::Number(n)) => {
+            if *n > MAX_COST {
+                out.push(messages::cost_out_of_range(
+                    path,
+                    &format!("The cost {n} of action '{}'", a.name),
+                    *n,
+                ));
+            }
+            return;
+        }
+        Some(Cost::Term { function, .. }) if function == TOTAL_COST => {
+            out.push(messages::total_cost_in_cost(path, &a.name));
+            return;
+        }
+        Some(Cost::Term { function, args }) => (function, args),
+    };
     let fs = functions(model);
     let place = format!("the cost of action '{}'", a.name);
     let decl = function_of(&fs, function, args.len(), &place, &path, out);
@@ -160,12 +187,48 @@ pub(crate) fn check_action_cost(
     }
 }
 
-/// The numeric values of the initial state: declared function, arity, objects of fitting types.
+/// The numeric values of the initial state: declared function, arity, objects of fitting types;
+/// one value per ground term; a value a cost term reads at most [`MAX_COST`].
 pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
     let fs = functions(model);
     let literals = model.problem.init.len();
+    let costs: HashSet<&str> = model
+        .adl
+        .actions
+        .values()
+        .filter_map(|a| match &a.cost {
+            Some(Cost::Term { function, .. }) => Some(function.as_str()),
+            _ => None,
+        })
+        .collect();
+    let mut first: HashMap<String, (u64, String)> = HashMap::default();
     for (j, n) in model.adl.numeric_init.iter().enumerate() {
         let path = model.adl_pointer("/problem/init", literals, j);
+        let term = || format!("{}({})", n.function, n.args.join(", "));
+        match first.entry(key(&n.function, n.args.iter().map(String::as_str))) {
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert((n.value, path.clone()));
+            }
+            std::collections::hash_map::Entry::Occupied(o) => {
+                let (value, at) = o.get();
+                if *value != n.value {
+                    out.push(messages::conflicting_function_value(
+                        path.clone(),
+                        &term(),
+                        *value,
+                        at,
+                        n.value,
+                    ));
+                }
+            }
+        }
+        if n.value > MAX_COST && costs.contains(n.function.as_str()) {
+            out.push(messages::cost_out_of_range(
+                path.clone(),
+                &format!("The value {} of '{}', a cost term,", n.value, term()),
+                n.value,
+            ));
+        }
         let Some(decl) = function_of(
             &fs,
             &n.function,

@@ -453,6 +453,65 @@ pub fn missing_function_value(
     diag
 }
 
+/// A cost or cost value Fast Downward cannot read (above [`super::costs::MAX_COST`]). `what` starts
+/// the sentence: "The cost 4294967296 of action 'move'".
+pub fn cost_out_of_range(path: String, what: &str, value: u64) -> Diagnostic {
+    let max = super::costs::MAX_COST;
+    let why = if value == max + 1 {
+        "Fast Downward reads 2147483647 as an infinite cost, so the action can never be used"
+    } else {
+        "Fast Downward reads costs as 32-bit numbers and refuses the task"
+    };
+    d(
+        Code::CostOutOfRange,
+        path,
+        format!("{what} is above the largest action cost {max}: {why}."),
+        format!("Use costs of at most {max} (scale every cost down by the same factor if they are that large)."),
+    )
+}
+
+/// An action whose cost is the accumulated `total-cost` itself.
+pub fn total_cost_in_cost(path: String, action: &str) -> Diagnostic {
+    d(
+        Code::TotalCostInCost,
+        path,
+        format!("The cost of action '{action}' is 'total-cost()', the plan's accumulated cost itself, which no planner can read as the cost of one step."),
+        format!("Give the action '{action}' a whole number as its cost, or a term of a function declared in the functions (such as \"distance(from, to)\")."),
+    )
+}
+
+/// A ground function term given two different values in the initial state.
+pub fn conflicting_function_value(
+    path: String,
+    term: &str,
+    first: u64,
+    first_at: &str,
+    second: u64,
+) -> Diagnostic {
+    d(
+        Code::ConflictingFunctionValue,
+        path,
+        format!("The Initial State gives '{term}' the value {second}, but it already gives it the value {first} (at {first_at}): a function has one value per instance."),
+        format!("Keep a single value for '{term}' in the Initial State: remove either '{term} = {first}' or '{term} = {second}'."),
+    )
+}
+
+/// Derived predicates that cannot be stratified: `pred`'s rule negates `negated`, which depends on
+/// `pred` (or is it).
+pub fn unstratified_derived(path: String, pred: &str, negated: &str) -> Diagnostic {
+    let through = if pred == negated {
+        format!("its rule uses 'not {pred}'")
+    } else {
+        format!("its rule uses 'not {negated}', and '{negated}' is derived from '{pred}'")
+    };
+    d(
+        Code::UnstratifiedDerived,
+        path,
+        format!("The derived predicate '{pred}' depends on its own negation ({through}), so its rules cannot be stratified and no planner can evaluate them."),
+        format!("Rewrite the rules so that no derived predicate depends on its own negation: define '{negated}' from predicates that do not depend on '{pred}', or make one of them a predicate the actions change."),
+    )
+}
+
 /// Table I's unreachable goal predicate, for a goal formula that cannot hold without the literals
 /// named (predicate, negated).
 pub fn unreachable_goal_in_formula(path: String, culprits: &[(String, bool)]) -> Diagnostic {

@@ -36,8 +36,9 @@
 //!   apart). An object or constant named like a type (ignoring case) is wrong-object-name.
 //! - Reserved names (ignoring case): `define domain problem and or not imply either exists forall when
 //!   object assign increase decrease scale-up scale-down`, for types (except `OBJECT`), predicates,
-//!   actions, objects and constants; parameters are written `?name` in PDDL and are only checked for
-//!   valid syntax. Temporal words such as `at` are allowed.
+//!   actions, objects and constants, and `number` for types (Fast Downward's type of numeric
+//!   values); parameters are written `?name` in PDDL and are only checked for valid syntax.
+//!   Temporal words such as `at` are allowed.
 //! - Action costs (`costs`): a cost term's arguments resolve as a literal's do (a type or a
 //!   problem object there is undeclared-parameter, saying so), wrong types are wrong-type-use;
 //!   an undeclared function is undefined-function and a wrong arity function-mismatch (our own:
@@ -45,6 +46,11 @@
 //!   function-mismatch as a ground literal gets undefined-object and predicate-mismatch.
 //!   missing-function-value: no instance the static preconditions allow has a value is an error
 //!   (a warning in an imported domain); some lacking one while others have one, a warning.
+//!   Fast Downward's limits are errors (`costs` states them): `total-cost` as a cost term, two
+//!   different values of one ground term, a cost or cost value above 2^31 - 2.
+//! - Derived predicates must be stratified: `model::strata` computes the strata once for the
+//!   checks and the plan validator; unstratified-derived names the rule that negates a predicate
+//!   derived from its own head.
 
 mod actions;
 mod costs;

@@ -34,11 +34,17 @@ pub fn is_valid_name(name: &str) -> bool {
         && chars.all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }
 
-/// Whether `name` is a PDDL keyword (ignoring case); for a type, `OBJECT` is allowed.
+/// Type names the readers reserve besides [`RESERVED`]: Fast Downward's translator takes a type
+/// `number` for the type of numeric fluents and refuses the domain.
+const RESERVED_TYPES: &[&str] = &["number"];
+
+/// Whether `name` is a PDDL keyword (ignoring case); for a type, `OBJECT` is allowed and `NUMBER`
+/// is not.
 pub fn is_reserved(name: &str, is_type: bool) -> bool {
     RESERVED
         .iter()
         .any(|k| name.eq_ignore_ascii_case(k) && !(is_type && *k == "object"))
+        || (is_type && RESERVED_TYPES.iter().any(|k| name.eq_ignore_ascii_case(k)))
 }
 
 /// Pushes invalid-name and reserved-name findings for a declared name.
@@ -85,6 +91,8 @@ mod tests {
         assert!(is_reserved("object", false));
         assert!(!is_reserved("OBJECT", true));
         assert!(is_reserved("EITHER", true));
+        assert!(is_reserved("NUMBER", true));
+        assert!(!is_reserved("number", false));
         assert!(!is_reserved("at", false));
         assert!(is_upper_case("CAR-1_X"));
         assert!(!is_upper_case("Ball"));

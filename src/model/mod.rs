@@ -11,6 +11,7 @@ pub mod formula_syntax;
 pub mod read;
 mod read_adl;
 pub mod source_map;
+pub mod strata;
 pub mod syntax;
 pub mod write;
 

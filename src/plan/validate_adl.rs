@@ -9,7 +9,8 @@ use super::trace::Trace;
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
-use crate::model::formula::{Derived, Effect, Formula};
+use crate::model::formula::{Effect, Formula};
+use crate::model::strata::stratify;
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
@@ -37,7 +38,12 @@ impl<'m> World<'m> {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let strata = stratify(&model.adl.derived)?;
+        let strata = stratify(&model.adl.derived).map_err(|e| {
+            format!(
+                "the derived predicate '{}' depends on its own negation (not stratified)",
+                model.adl.derived[e.rule].name
+            )
+        })?;
         let types = TypeTable::new(&model.types);
         let derivation = Derivation::new(&model.adl.derived, &strata, &objects, &types);
         Ok(World {
@@ -227,62 +233,6 @@ impl<'m> World<'m> {
                 }
             }
         }
-    }
-}
-
-/// Strata so that a rule depends positively only on its own or lower strata and negatively
-/// only on lower ones; an error names a predicate defined through its own negation.
-fn stratify(rules: &[Derived]) -> Result<Vec<Vec<usize>>, String> {
-    let derived: HashSet<&str> = rules.iter().map(|d| d.name.as_str()).collect();
-    let mut level: HashMap<&str, usize> = derived.iter().map(|d| (*d, 0)).collect();
-    let mut uses: Vec<Vec<(&str, bool)>> = Vec::with_capacity(rules.len());
-    for r in rules {
-        let mut u = Vec::new();
-        polarities(&r.formula, true, &mut u);
-        u.retain(|(p, _)| derived.contains(p));
-        uses.push(u);
-    }
-    let limit = derived.len() + 1;
-    loop {
-        let mut changed = false;
-        for (r, u) in rules.iter().zip(&uses) {
-            for &(p, positive) in u {
-                let need = level[p] + usize::from(!positive);
-                if level[r.name.as_str()] < need {
-                    if need > limit {
-                        return Err(format!(
-                            "the derived predicate '{}' depends on its own negation (not stratified)",
-                            r.name
-                        ));
-                    }
-                    level.insert(&r.name, need);
-                    changed = true;
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    let top = level.values().copied().max().unwrap_or(0);
-    let mut strata = vec![Vec::new(); top + 1];
-    for (i, r) in rules.iter().enumerate() {
-        strata[level[r.name.as_str()]].push(i);
-    }
-    Ok(strata)
-}
-
-/// What a formula mentions, with polarity (`true`: positive).
-fn polarities<'f>(f: &'f Formula, positive: bool, out: &mut Vec<(&'f str, bool)>) {
-    match f {
-        Formula::Lit(l) => out.push((&l.predicate, positive != l.negated)),
-        Formula::And(v) | Formula::Or(v) => v.iter().for_each(|g| polarities(g, positive, out)),
-        Formula::Not(g) => polarities(g, !positive, out),
-        Formula::Imply(a, b) => {
-            polarities(a, !positive, out);
-            polarities(b, positive, out);
-        }
-        Formula::Exists(_, g) | Formula::Forall(_, g) => polarities(g, positive, out),
     }
 }
 

@@ -1,0 +1,130 @@
+//! The check's refusals are the real Fast Downward's: each model below checks with an error, and
+//! its compiled PDDL is refused by Fast Downward (or, for the infinite cost, called unsolvable),
+//! while the same model with the fault removed checks clean and plans.
+#![allow(clippy::unwrap_used)]
+
+mod util;
+
+use pddl_forge::check::check;
+use pddl_forge::diagnostic::{has_errors, Code};
+use pddl_forge::model::{read_model, Model};
+use pddl_forge::pddl::{compile_domain, compile_problem};
+use serde_json::Value;
+use std::process::Command;
+
+fn fixture(name: &str) -> Value {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/fixtures/check")
+        .join(format!("{name}.json"));
+    serde_json::from_str(&util::read(&p)).unwrap()
+}
+
+fn model(v: &Value) -> Model {
+    let out = read_model(&v.to_string());
+    assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
+    out.model.unwrap()
+}
+
+/// Fast Downward's exit code on the compiled model, with its output for messages.
+fn fast_downward(m: &Model) -> (Option<i32>, String) {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("domain.pddl"), compile_domain(m)).unwrap();
+    std::fs::write(dir.path().join("problem.pddl"), compile_problem(m)).unwrap();
+    let out = Command::new("python3")
+        .arg(util::fast_downward())
+        .args(["--alias", "lama-first", "domain.pddl", "problem.pddl"])
+        .current_dir(dir.path())
+        .output()
+        .expect("cannot run python3");
+    let text = format!(
+        "{}\n{}\n--- domain\n{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+        compile_domain(m)
+    );
+    (out.status.code(), text)
+}
+
+/// `bad` checks with `code` and Fast Downward does not plan it (exit `fd_exit`, or any failure when
+/// `None`); `good` checks clean and Fast Downward plans it.
+fn refused_by_both(bad: &Value, code: Code, fd_exit: Option<i32>, good: &Value) {
+    let m = model(bad);
+    let diags = check(&m);
+    assert!(
+        diags.iter().any(|d| d.code == code && d.is_error()),
+        "{code}: {diags:#?}"
+    );
+    let (exit, out) = fast_downward(&m);
+    match fd_exit {
+        Some(e) => assert_eq!(exit, Some(e), "{code}: {out}"),
+        None => assert!(
+            !matches!(exit, Some(0)),
+            "{code}: Fast Downward planned: {out}"
+        ),
+    }
+    let m = model(good);
+    let diags = check(&m);
+    assert!(!has_errors(&diags), "{code}, repaired: {diags:#?}");
+    let (exit, out) = fast_downward(&m);
+    assert_eq!(exit, Some(0), "{code}, repaired: {out}");
+}
+
+#[test]
+fn a_type_named_number() {
+    let base = fixture("base");
+    let bad: Value = serde_json::from_str(&base.to_string().replace("GRIPPER", "NUMBER")).unwrap();
+    refused_by_both(&bad, Code::ReservedName, None, &base);
+}
+
+#[test]
+fn total_cost_as_a_cost() {
+    let bad = fixture("total-cost-in-cost");
+    let mut good = bad.clone();
+    good["actions"][0]["cost"] = Value::from(1);
+    refused_by_both(&bad, Code::TotalCostInCost, None, &good);
+}
+
+#[test]
+fn two_values_of_one_function() {
+    let bad = fixture("conflicting-function-value");
+    let mut good = bad.clone();
+    good["problem"]["init"].as_array_mut().unwrap().pop();
+    refused_by_both(&bad, Code::ConflictingFunctionValue, None, &good);
+}
+
+#[test]
+fn costs_fast_downward_cannot_read() {
+    // Exit 11: 2^31 - 1 is Fast Downward's infinity, the only action to roomb is unusable.
+    let with_cost = |n: u64| {
+        let mut v = fixture("base");
+        v["actions"][0]["cost"] = Value::from(n);
+        v["problem"]["metric"] = Value::from("minimize(total-cost())");
+        v
+    };
+    let good = with_cost(2_147_483_646);
+    refused_by_both(
+        &with_cost(2_147_483_647),
+        Code::CostOutOfRange,
+        Some(11),
+        &good,
+    );
+    refused_by_both(
+        &with_cost(2_147_483_648),
+        Code::CostOutOfRange,
+        Some(33),
+        &good,
+    );
+    // The same bound on a cost function's value.
+    let bad = fixture("cost-out-of-range");
+    let mut good = bad.clone();
+    *good.pointer_mut("/problem/init/4").unwrap() = Value::from("distance(rooma, roomb) = 1");
+    refused_by_both(&bad, Code::CostOutOfRange, Some(33), &good);
+}
+
+#[test]
+fn derived_predicates_that_cannot_be_stratified() {
+    let bad = fixture("unstratified-derived");
+    let mut good = bad.clone();
+    good["derived"][1]["formula"] = Value::from("at_robby(room)");
+    refused_by_both(&bad, Code::UnstratifiedDerived, None, &good);
+}
