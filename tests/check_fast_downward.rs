@@ -127,4 +127,8 @@ fn derived_predicates_that_cannot_be_stratified() {
     let mut good = bad.clone();
     good["derived"][1]["formula"] = Value::from("at_robby(room)");
     refused_by_both(&bad, Code::UnstratifiedDerived, None, &good);
+    // Recursion through a forall: stratified for PDDL 2.2, not for Fast Downward's translator.
+    let mut bad = good.clone();
+    bad["derived"][0]["formula"] = Value::from("or(not blocked(room), forall(r: ROOM): open(r))");
+    refused_by_both(&bad, Code::UnstratifiedDerived, None, &good);
 }

@@ -2,7 +2,8 @@
 //! `when` effect or a derived predicate's body gets the same checks as an action's literal, with
 //! the quantified variables in scope (a quantified variable is not an undeclared parameter); a
 //! quantified variable that shadows a parameter or an outer variable is reported, and so is an
-//! undeclared type of one; rules that cannot be stratified (`model::strata`) are reported at the
+//! undeclared type of one; rules that cannot be stratified as Fast Downward
+//! stratifies (`model::strata`) are reported at the
 //! rule that negates its own predicate. Goal formulas are checked as goal literals are, their variables in scope.
 
 use super::actions::{literal, mismatch, predicate_of};
@@ -204,11 +205,12 @@ pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
         w.path = format!("{}/formula", model.pointer("/derived", i));
         w.formula(&d.formula);
     }
-    if let Err(e) = crate::model::strata::stratify(&model.adl.derived) {
+    let fd = crate::model::strata::Rule::FastDownward;
+    if let Err(e) = crate::model::strata::stratify(&model.adl.derived, fd) {
         out.push(messages::unstratified_derived(
             format!("{}/formula", model.pointer("/derived", e.rule)),
             &model.adl.derived[e.rule].name,
-            &e.negated,
+            &e,
         ));
     }
 }

@@ -496,19 +496,29 @@ pub fn conflicting_function_value(
     )
 }
 
-/// Derived predicates that cannot be stratified: `pred`'s rule negates `negated`, which depends on
-/// `pred` (or is it).
-pub fn unstratified_derived(path: String, pred: &str, negated: &str) -> Diagnostic {
-    let through = if pred == negated {
-        format!("its rule uses 'not {pred}'")
+/// Derived predicates that cannot be stratified: `pred`'s rule reads `e.through` negated (or inside
+/// a universal condition), and `e.through` depends on `pred` (or is it).
+pub fn unstratified_derived(
+    path: String,
+    pred: &str,
+    e: &crate::model::strata::Unstratified,
+) -> Diagnostic {
+    let through = &e.through;
+    let reads = if e.universal {
+        format!("reads '{through}' inside a forall, which Fast Downward compiles into a negation")
     } else {
-        format!("its rule uses 'not {negated}', and '{negated}' is derived from '{pred}'")
+        format!("uses 'not {through}'")
+    };
+    let from = if pred == through {
+        String::new()
+    } else {
+        format!(", and '{through}' is derived from '{pred}'")
     };
     d(
         Code::UnstratifiedDerived,
         path,
-        format!("The derived predicate '{pred}' depends on its own negation ({through}), so its rules cannot be stratified and no planner can evaluate them."),
-        format!("Rewrite the rules so that no derived predicate depends on its own negation: define '{negated}' from predicates that do not depend on '{pred}', or make one of them a predicate the actions change."),
+        format!("The derived predicate '{pred}' depends on its own negation (its rule {reads}{from}), so its rules cannot be stratified and Fast Downward refuses them."),
+        format!("Rewrite the rules so that no derived predicate depends on its own negation: define '{through}' from predicates that do not depend on '{pred}', or make one of them a predicate the actions change."),
     )
 }
 

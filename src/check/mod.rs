@@ -48,9 +48,10 @@
 //!   (a warning in an imported domain); some lacking one while others have one, a warning.
 //!   Fast Downward's limits are errors (`costs` states them): `total-cost` as a cost term, two
 //!   different values of one ground term, a cost or cost value above 2^31 - 2.
-//! - Derived predicates must be stratified: `model::strata` computes the strata once for the
-//!   checks and the plan validator; unstratified-derived names the rule that negates a predicate
-//!   derived from its own head.
+//! - Derived predicates must be stratified as Fast Downward stratifies them (`model::strata`, the
+//!   computation the plan validator evaluates by, with Fast Downward's reading: a predicate read
+//!   inside a `forall` counts as read negated); unstratified-derived names the rule that reads
+//!   a predicate derived from its own head that way.
 
 mod actions;
 mod costs;

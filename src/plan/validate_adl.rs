@@ -10,7 +10,7 @@ use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
 use super::{Guard, Plan, StopReason};
 use crate::model::formula::{Effect, Formula};
-use crate::model::strata::stratify;
+use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
 
@@ -38,7 +38,7 @@ impl<'m> World<'m> {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let strata = stratify(&model.adl.derived).map_err(|e| {
+        let strata = stratify(&model.adl.derived, Rule::Pddl).map_err(|e| {
             format!(
                 "the derived predicate '{}' depends on its own negation (not stratified)",
                 model.adl.derived[e.rule].name
