@@ -87,6 +87,7 @@ codes! {
     ReservedName => "reserved-name", "Invalid Name", Error;
     InvalidName => "invalid-name", "Invalid Name", Error;
     NameClash => "name-clash", "Name Clash", Error;
+    CaseClash => "case-clash", "Name Clash", Error;
     DuplicatedObject => "duplicated-object", "Duplicated Object", Warning;
     UnusedPredicate => "unused-predicate", "Unused Predicate", Warning;
     GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;

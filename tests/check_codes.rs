@@ -441,6 +441,136 @@ fn a_type_named_number_is_reserved() {
     assert_eq!(got, vec![(Code::ReservedName, "/types/2")], "{diags:#?}");
 }
 
+#[test]
+fn case_clash() {
+    let d = exactly("case-clash", "/actions/3/signature");
+    assert_eq!(
+        d[0].message,
+        "The action 'Move' differs from the action 'move' (at /actions/0/signature) only in case: PDDL reads names ignoring case, so both are one name there."
+    );
+}
+
+/// The errors of the base changed by `f`, with their messages.
+fn errors_of(f: impl FnOnce(&mut Value)) -> Vec<(Code, String, String)> {
+    check(&base_with(f))
+        .into_iter()
+        .filter(|d| d.is_error())
+        .map(|d| (d.code, d.path, d.message))
+        .collect()
+}
+
+#[test]
+fn every_pair_that_differs_only_in_case_is_an_error_naming_both() {
+    let cases: Vec<(&str, Box<dyn FnOnce(&mut Value)>, &str, [&str; 2])> = vec![
+        (
+            "parameters",
+            Box::new(|v| {
+                set(v, "/actions/0/signature", "move(from: ROOM, From: ROOM)");
+                set(v, "/actions/0/effects/0", "at_robby(From)");
+            }),
+            "/actions/0/signature",
+            ["'From'", "'from'"],
+        ),
+        (
+            "objects",
+            Box::new(|v| insert(v, "/problem/objects", 4, "Ball1: BALL")),
+            "/problem/objects/4",
+            ["object 'Ball1'", "object 'ball1' (at /problem/objects/2)"],
+        ),
+        (
+            "predicates",
+            Box::new(|v| {
+                insert(v, "/predicates", 4, "At(ball: BALL, room: ROOM)");
+                insert(v, "/problem/init", 3, "At(ball1, roomb)");
+            }),
+            "/predicates/4",
+            ["predicate 'At'", "predicate 'at' (at /predicates/1)"],
+        ),
+        (
+            "actions",
+            Box::new(|v| {
+                let mut m = v["actions"][0].clone();
+                m["signature"] = Value::from("Move(from: ROOM, to: ROOM)");
+                v["actions"].as_array_mut().expect("actions").push(m);
+            }),
+            "/actions/3/signature",
+            ["action 'Move'", "action 'move' (at /actions/0/signature)"],
+        ),
+        (
+            "an object and a constant",
+            Box::new(|v| v["constants"] = serde_json::json!(["Left: GRIPPER"])),
+            "/problem/objects/3",
+            ["object 'left'", "constant 'Left' (at /constants/0)"],
+        ),
+        (
+            "a quantified variable and a parameter",
+            Box::new(|v| {
+                insert(
+                    v,
+                    "/actions/0/preconditions",
+                    1,
+                    "not exists(FROM: ROOM): and(at_robby(FROM), FROM != from)",
+                )
+            }),
+            "/actions/0/preconditions/1",
+            ["variable 'FROM'", "'from'"],
+        ),
+        (
+            "functions",
+            Box::new(|v| {
+                v["functions"] = serde_json::json!(["dist(a: ROOM)", "Dist(a: ROOM)"]);
+                v["actions"][0]["cost"] = Value::from("dist(to)");
+                v["actions"][1]["cost"] = Value::from("Dist(room)");
+                v["problem"]["init"].as_array_mut().expect("init").extend(
+                    ["dist(rooma) = 1", "dist(roomb) = 1", "Dist(rooma) = 1"].map(Value::from),
+                );
+            }),
+            "/functions/1",
+            ["function 'Dist'", "function 'dist' (at /functions/0)"],
+        ),
+    ];
+    for (what, f, path, named) in cases {
+        let e = errors_of(f);
+        assert_eq!(e.len(), 1, "{what}: {e:#?}");
+        assert_eq!((e[0].0, e[0].1.as_str()), (Code::CaseClash, path), "{what}");
+        for n in named {
+            assert!(e[0].2.contains(n), "{what}: {n} not in {}", e[0].2);
+        }
+    }
+    // Types: the later one is also not upper case (wrong-type-form).
+    let e = errors_of(|v| insert(v, "/types", 3, "Ball"));
+    assert!(
+        e.iter().any(|(c, p, m)| *c == Code::CaseClash
+            && p == "/types/3"
+            && m.contains("type 'Ball'")
+            && m.contains("type 'BALL' (at /types/1)")),
+        "{e:#?}"
+    );
+}
+
+#[test]
+fn a_reference_in_another_case_is_the_declared_name() {
+    // PDDL reads `AT_ROBBY(From)` as `at_robby(from)`: the reader gives each reference the
+    // spelling of its one declaration, so every consumer sees the declared name.
+    let m = base_with(|v| {
+        set(v, "/actions/0/preconditions/0", "AT_ROBBY(From)");
+        set(v, "/actions/0/effects/0", "At_Robby(TO)");
+        set(v, "/actions/1/preconditions/2", "Free(gripper)");
+        set(v, "/problem/init/1", "AT(Ball1, RoomA)");
+        set(v, "/problem/goal/0", "at(BALL1, ROOMB)");
+    });
+    let diags = check(&m);
+    assert!(diags.is_empty(), "{diags:#?}");
+    assert_eq!(m.actions[0].preconditions[0].to_string(), "at_robby(from)");
+    assert_eq!(m.actions[0].effects[0].to_string(), "at_robby(to)");
+    assert_eq!(m.problem.init[1].to_string(), "at(ball1, rooma)");
+    assert_eq!(m.problem.goal[0].to_string(), "at(ball1, roomb)");
+    // An argument naming a type in another case stays Table I's type used as a parameter.
+    let e = errors_of(|v| set(v, "/actions/1/preconditions/1", "at_robby(Room)"));
+    assert_eq!(e.len(), 1, "{e:#?}");
+    assert_eq!(e[0].0, Code::TypeAsParameter);
+}
+
 /// Every code `check` emits (Table I, then our own).
 const CHECK_CODES: &[&str] = &[
     "wrong-type-use",
@@ -481,6 +611,7 @@ const CHECK_CODES: &[&str] = &[
     "conflicting-function-value",
     "cost-out-of-range",
     "unstratified-derived",
+    "case-clash",
 ];
 
 #[test]

@@ -1,6 +1,8 @@
-//! The check's refusals are the real Fast Downward's: each model below checks with an error, and
-//! its compiled PDDL is refused by Fast Downward (or, for the infinite cost, called unsolvable),
-//! while the same model with the fault removed checks clean and plans.
+//! The check's verdicts are the real Fast Downward's: each faulty model below checks with an error,
+//! and its compiled PDDL is refused by Fast Downward (or, for the infinite cost, called
+//! unsolvable), while the same model with the fault removed checks clean and plans; and a model
+//! that writes names in another case than declared checks clean, plans with the built-in planner
+//! and with Fast Downward, and both plans validate on the model.
 #![allow(clippy::unwrap_used)]
 
 mod util;
@@ -9,6 +11,7 @@ use pddl_forge::check::check;
 use pddl_forge::diagnostic::{has_errors, Code};
 use pddl_forge::model::{read_model, Model};
 use pddl_forge::pddl::{compile_domain, compile_problem};
+use pddl_forge::plan::{parse_plan, solve, validate, Limits};
 use serde_json::Value;
 use std::process::Command;
 
@@ -27,6 +30,12 @@ fn model(v: &Value) -> Model {
 
 /// Fast Downward's exit code on the compiled model, with its output for messages.
 fn fast_downward(m: &Model) -> (Option<i32>, String) {
+    let (exit, text, _) = fast_downward_plan(m);
+    (exit, text)
+}
+
+/// [`fast_downward`], with the plan it wrote.
+fn fast_downward_plan(m: &Model) -> (Option<i32>, String, Option<String>) {
     let dir = tempfile::tempdir().unwrap();
     std::fs::write(dir.path().join("domain.pddl"), compile_domain(m)).unwrap();
     std::fs::write(dir.path().join("problem.pddl"), compile_problem(m)).unwrap();
@@ -42,7 +51,8 @@ fn fast_downward(m: &Model) -> (Option<i32>, String) {
         String::from_utf8_lossy(&out.stderr),
         compile_domain(m)
     );
-    (out.status.code(), text)
+    let plan = std::fs::read_to_string(dir.path().join("sas_plan")).ok();
+    (out.status.code(), text, plan)
 }
 
 /// `bad` checks with `code` and Fast Downward does not plan it (exit `fd_exit`, or any failure when
@@ -131,4 +141,32 @@ fn derived_predicates_that_cannot_be_stratified() {
     let mut bad = good.clone();
     bad["derived"][0]["formula"] = Value::from("or(not blocked(room), forall(r: ROOM): open(r))");
     refused_by_both(&bad, Code::UnstratifiedDerived, None, &good);
+}
+
+#[test]
+fn names_in_another_case_than_declared_mean_the_declared_names() {
+    let mut v = fixture("base");
+    for (at, to) in [
+        ("/actions/0/preconditions/0", "AT_ROBBY(From)"),
+        ("/actions/0/effects/0", "At_Robby(TO)"),
+        ("/actions/0/effects/1", "not at_robby(FROM)"),
+        ("/actions/1/preconditions/2", "Free(gripper)"),
+        ("/actions/2/effects/0", "AT(ball, room)"),
+        ("/problem/init/1", "AT(Ball1, RoomA)"),
+        ("/problem/goal/0", "at(BALL1, ROOMB)"),
+    ] {
+        *v.pointer_mut(at).unwrap() = Value::from(to);
+    }
+    let m = model(&v);
+    let diags = check(&m);
+    assert!(diags.is_empty(), "{diags:#?}");
+    let r = solve(&m, &Limits::default());
+    let plan = r.outcome.plan().expect("the built-in planner solves it");
+    let val = validate(&m, plan);
+    assert!(val.valid, "{plan}: {}", val.summary());
+    let (exit, out, fd_plan) = fast_downward_plan(&m);
+    assert_eq!(exit, Some(0), "{out}");
+    let fd_plan = parse_plan(&fd_plan.expect("a sas_plan")).unwrap();
+    let val = validate(&m, &fd_plan);
+    assert!(val.valid, "{fd_plan}: {}", val.summary());
 }

@@ -2,8 +2,10 @@
 //!
 //! Inside an action an argument is resolved in this order: a parameter of the action (exact name),
 //! a constant of the domain (exact name), a type name (ignoring case, so `at(Ball, r)` with the type
-//! `BALL` is read as the type), else it is undeclared.
+//! `BALL` is read as the type), else it is undeclared. (The reader has already given a parameter or
+//! constant written in another case its declared spelling, `model::resolve`.)
 
+use super::case::{clashes, variable_clash, Decl};
 use super::domain::type_hint;
 use super::index::Index;
 use super::messages;
@@ -12,6 +14,12 @@ use crate::diagnostic::Diagnostic;
 use crate::model::{Action, Literal, Model, PredicateDecl, EQUALITY};
 
 pub(crate) fn check_actions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
+    let decls = model.actions.iter().enumerate().map(|(ai, a)| Decl {
+        name: &a.name,
+        kind: "action",
+        path: model.action_pointer(ai, "signature"),
+    });
+    clashes(decls, 0, out);
     for (ai, a) in model.actions.iter().enumerate() {
         signature(model, ix, ai, a, out);
         for (field, lits) in [("preconditions", &a.preconditions), ("effects", &a.effects)] {
@@ -52,6 +60,11 @@ fn signature(model: &Model, ix: &Index, ai: usize, a: &Action, out: &mut Vec<Dia
         check_param_name(out, sig, &p.name);
         if a.params[..k].iter().filter(|q| q.name == p.name).count() == 1 {
             out.push(messages::duplicated_parameter(sig(), &p.name, &a.name));
+        }
+        let earlier = a.params[..k].iter().map(|q| q.name.as_str());
+        if let Some(first) = variable_clash(earlier, &p.name) {
+            let place = format!("action '{}'", a.name);
+            out.push(messages::variable_case_clash(sig(), &p.name, first, &place));
         }
         if p.types.is_empty() {
             out.push(messages::untyped_parameter(sig(), &p.name, &a.name));

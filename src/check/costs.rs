@@ -24,6 +24,7 @@
 //! term (conflicting-function-value; the same value twice is accepted).
 
 use super::actions::{mismatch, plural};
+use super::case::{clashes, Decl};
 use super::domain::type_hint;
 use super::index::Index;
 use super::messages;
@@ -76,6 +77,12 @@ pub(crate) fn check_functions(model: &Model, ix: &Index, out: &mut Vec<Diagnosti
             }
         }
     }
+    let decls = model.adl.functions.iter().enumerate().map(|(i, f)| Decl {
+        name: &f.name,
+        kind: "function",
+        path: model.pointer("/functions", i),
+    });
+    clashes(decls, 0, out);
 }
 
 /// Looks the function up and checks the arity; the parameters when they match one to one.

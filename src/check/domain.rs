@@ -1,5 +1,6 @@
 //! Checks of the domain's declarations: the type hierarchy, constants and predicates.
 
+use super::case::{clashes, Decl};
 use super::index::{root_normalised, Index};
 use super::messages;
 use super::names::{check_name, check_param_name, is_reserved, is_upper_case};
@@ -59,6 +60,12 @@ pub(crate) fn check_types(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) 
             out.push(messages::type_cycle(path(), &t.name, cycle));
         }
     }
+    let decls = model.types.iter().enumerate().map(|(i, t)| Decl {
+        name: &t.name,
+        kind: "type",
+        path: model.pointer("/types", i),
+    });
+    clashes(decls, 0, out);
 }
 
 /// Cycles of the merged parent relation, keyed by the position of the member declared first;
@@ -142,6 +149,28 @@ pub(crate) fn check_constants(model: &Model, ix: &Index, out: &mut Vec<Diagnosti
             }
         }
     }
+    clashes(object_decls(model, false), 0, out);
+}
+
+/// The constants, then (with `objects`) the problem's objects: one PDDL namespace.
+pub(crate) fn object_decls(model: &Model, objects: bool) -> impl Iterator<Item = Decl<'_>> {
+    let constants = model.constants.iter().enumerate().map(|(i, c)| Decl {
+        name: &c.name,
+        kind: "constant",
+        path: model.pointer("/constants", i),
+    });
+    let objects = model
+        .problem
+        .objects
+        .iter()
+        .enumerate()
+        .take(if objects { usize::MAX } else { 0 })
+        .map(|(i, o)| Decl {
+            name: &o.name,
+            kind: "object",
+            path: model.pointer("/problem/objects", i),
+        });
+    constants.chain(objects)
 }
 
 /// Name checks of an object or constant: valid, not a keyword, not the name of a type.
@@ -201,4 +230,10 @@ pub(crate) fn check_predicates(model: &Model, ix: &Index, out: &mut Vec<Diagnost
             out.push(messages::unused_predicate(path(), &p.name));
         }
     }
+    let decls = model.predicates.iter().enumerate().map(|(i, p)| Decl {
+        name: &p.name,
+        kind: "predicate",
+        path: model.pointer("/predicates", i),
+    });
+    clashes(decls, 0, out);
 }

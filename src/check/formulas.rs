@@ -7,6 +7,7 @@
 //! rule that negates its own predicate. Goal formulas are checked as goal literals are, their variables in scope.
 
 use super::actions::{literal, mismatch, predicate_of};
+use super::case::variable_clash;
 use super::domain::type_hint;
 use super::index::Index;
 use super::messages;
@@ -39,6 +40,16 @@ impl Walk<'_, '_> {
                     &p.name,
                     &self.place,
                 ));
+            } else {
+                let in_scope = self.scope.iter().chain(&ps[..k]).map(|q| q.name.as_str());
+                if let Some(first) = variable_clash(in_scope, &p.name) {
+                    self.out.push(messages::variable_case_clash(
+                        self.path.clone(),
+                        &p.name,
+                        first,
+                        &self.place,
+                    ));
+                }
             }
             for ty in &p.types {
                 if !self.ix.types.contains(ty) {

@@ -248,6 +248,34 @@ pub fn variable_shadows(path: String, var: &str, place: &str) -> Diagnostic {
 
 // ---------------------------------------------------------------- our own checks
 
+/// Two declarations of one PDDL namespace whose names differ only in case. `first_at` is the
+/// first one's JSON pointer.
+pub fn case_clash(
+    path: String,
+    kind: &str,
+    name: &str,
+    first_kind: &str,
+    first: &str,
+    first_at: &str,
+) -> Diagnostic {
+    d(
+        Code::CaseClash,
+        path,
+        format!("The {kind} '{name}' differs from the {first_kind} '{first}' (at {first_at}) only in case: PDDL reads names ignoring case, so both are one name there."),
+        format!("Rename the {kind} '{name}' so that it differs from '{first}' in more than case; if both mean the same {first_kind}, keep only '{first}'."),
+    )
+}
+
+/// A variable named like a parameter or an outer variable in another case.
+pub fn variable_case_clash(path: String, var: &str, first: &str, place: &str) -> Diagnostic {
+    d(
+        Code::CaseClash,
+        path,
+        format!("The variable '{var}' differs from the parameter or variable '{first}' in scope in {place} only in case: PDDL reads names ignoring case, so both are one variable there."),
+        format!("Rename the variable '{var}' so that it differs from '{first}' in more than case; write '{first}' wherever that one is meant."),
+    )
+}
+
 pub fn type_cycle(path: String, ty: &str, cycle: &[&str]) -> Diagnostic {
     d(
         Code::TypeCycle,

@@ -8,6 +8,14 @@
 //! goal.
 //!
 //! Decisions the paper leaves open:
+//! - Names are compared as PDDL compares them, ignoring case. The reader gives every reference the
+//!   spelling of the one declaration it matches (`model::resolve`: the one place, so the checks,
+//!   the planner, the validator and the export all read `At(x)` as the declared `at(x)`), and two
+//!   declarations of one PDDL namespace that differ only in case are case-clash, at the later one,
+//!   naming both. The namespaces: types; objects and constants (one); predicates (derived ones
+//!   included); functions; actions; the variables of one action, derived rule or goal formula
+//!   (parameters and quantified variables). Type references are not resolved (types are written
+//!   upper case): `x: Ball` with `BALL` declared is undefined-type, naming `BALL`.
 //! - Inside an action an argument naming a parameter *is* that parameter, even when a type has the
 //!   same name in another case (`room: ROOM` with `at_robby(room)` is correct). Otherwise a constant;
 //!   otherwise, compared *ignoring case*, a type name (`at(Ball, r)` with type `BALL` means the type:
@@ -54,6 +62,7 @@
 //!   a predicate derived from its own head that way.
 
 mod actions;
+mod case;
 mod costs;
 mod domain;
 mod formulas;

@@ -63,6 +63,8 @@ fn objects(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
             }
         }
     }
+    let seeds = model.constants.len();
+    super::case::clashes(super::domain::object_decls(model, true), seeds, out);
 }
 
 /// Checks a literal of the initial state or goal: declared predicate, arity, declared objects of

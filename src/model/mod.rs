@@ -2,7 +2,8 @@
 //!
 //! This module owns the in-memory model and its canonical text forms. It knows nothing of PDDL syntax,
 //! checks, planners or terminals. `read` turns untrusted JSON text into a `Model` plus diagnostics;
-//! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings.
+//! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings;
+//! `resolve` gives every reference the spelling of its declaration, as PDDL ignores case in names.
 
 pub mod diff;
 pub mod extract;
@@ -10,6 +11,7 @@ pub mod formula;
 pub mod formula_syntax;
 pub mod read;
 mod read_adl;
+pub mod resolve;
 pub mod source_map;
 pub mod strata;
 pub mod syntax;

@@ -185,6 +185,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
     r.derived(obj);
     r.actions(obj);
     r.problem(obj);
+    super::resolve::resolve_names(&mut r.model);
     ReadOutcome {
         model: Some(r.model),
         diagnostics: r.diags,
