@@ -101,6 +101,9 @@ codes! {
     ConflictingFunctionValue => "conflicting-function-value", "Action Cost", Error;
     CostOutOfRange => "cost-out-of-range", "Action Cost", Error;
     UnstratifiedDerived => "unstratified-derived", "Derived Predicate", Error;
+    // ---- faults of the PDDL files a model was imported from ----
+    DomainMismatch => "domain-mismatch", "Imported PDDL", Error;
+    UndeclaredConstant => "undeclared-constant", "Imported PDDL", Warning;
     // ---- reachability analysis (step 4) ----
     UnreachableAction => "unreachable-action", "Reachability", Warning;
     UnreachableGoal => "unreachable-goal", "Reachability", Error;

@@ -170,3 +170,41 @@ fn names_in_another_case_than_declared_mean_the_declared_names() {
     let val = validate(&m, &fd_plan);
     assert!(val.valid, "{fd_plan}: {}", val.summary());
 }
+
+/// Fast Downward's exit code on PDDL files as they are.
+fn fast_downward_files(domain: &std::path::Path, problem: &std::path::Path) -> Option<i32> {
+    let dir = tempfile::tempdir().unwrap();
+    Command::new("python3")
+        .arg(util::fast_downward())
+        .args(["--alias", "lama-first"])
+        .arg(domain)
+        .arg(problem)
+        .current_dir(dir.path())
+        .output()
+        .expect("cannot run python3")
+        .status
+        .code()
+}
+
+/// Published LLM-written pairs Fast Downward refuses: the import refuses the undeclared variable,
+/// and the model of the mismatched pair checks with an error.
+#[test]
+fn llm_written_pairs_fast_downward_refuses_do_not_check_clean() {
+    use pddl_forge::pddl::{import, Source};
+    let src = |p: &std::path::Path| Source::new(p.display().to_string(), util::read(p));
+    let d = util::llm_output("tyrel2024/gpt-3.5/freecell/with_context/domain.pddl");
+    let p = util::llm_output("tyrel2024/gpt-3.5/freecell/with_context/problem.pddl");
+    assert_eq!(fast_downward_files(&d, &p), Some(31));
+    assert!(import(&src(&d), Some(&src(&p))).is_err());
+    let d = util::llm_output("tyrel2024/golden/blocks.pddl");
+    let p = util::llm_output("tyrel2024/gpt-3.5/blocks/with_context/problem.pddl");
+    assert_eq!(fast_downward_files(&d, &p), Some(31));
+    let m = import(&src(&d), Some(&src(&p))).unwrap().model;
+    let diags = check(&m);
+    assert!(
+        diags
+            .iter()
+            .any(|x| x.code == Code::DomainMismatch && x.is_error()),
+        "{diags:#?}"
+    );
+}

@@ -1,7 +1,13 @@
 //! Malformed and out-of-subset PDDL: each gives a `PddlError` with the right `file:line:col`, and no
-//! input, however broken, makes the importer panic.
+//! input, however broken, makes the importer panic. Faults the importer repairs stay diagnostics of
+//! the model (`Origin::findings`), through its JSON and `check`.
 #![allow(clippy::unwrap_used)]
 
+mod util;
+
+use pddl_forge::check::{check, check_text};
+use pddl_forge::diagnostic::{Code, Severity};
+use pddl_forge::model::to_json_string;
 use pddl_forge::pddl::{import, parse_domain, PddlError, Source};
 use proptest::prelude::*;
 
@@ -215,4 +221,122 @@ proptest! {
         let _ = import(&d, Some(&Source::new("p", format!("(define (problem p) {text})"))));
         let _ = import(&Source::new("d", text.clone()), None);
     }
+}
+
+fn source(rel: &str) -> Source {
+    let p = util::llm_output(rel);
+    Source::new(rel, util::read(&p))
+}
+
+/// GPT-3.5's freecell action reads `?card2`, which it never declares; the problem has an object
+/// `card2`. Fast Downward refuses the domain ("Undefined variable"): so does the import.
+#[test]
+fn an_undeclared_variable_is_an_error_never_a_constant() {
+    let d = source("tyrel2024/gpt-3.5/freecell/with_context/domain.pddl");
+    let p = source("tyrel2024/gpt-3.5/freecell/with_context/problem.pddl");
+    let e = import(&d, Some(&p)).unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "tyrel2024/gpt-3.5/freecell/with_context/domain.pddl:35:64: expected a variable declared in \
+         the action's `:parameters` or by a quantifier, found the undeclared variable `?card2`"
+    );
+    assert_eq!(parse_domain(&d).unwrap_err().to_string(), e);
+    // A quantified variable is declared inside its quantifier only.
+    let text = DOMAIN.replace("(q)))", "(and (q) (forall (?y) (p ?y)) (p ?y))))");
+    assert!(domain_err(&text).contains("the undeclared variable `?y`"));
+}
+
+/// The IPC blocks domain (`blocks`) with GPT-3.5's problem for `blocks-world`: Fast Downward
+/// refuses the pair; the model keeps the fault as an error, through its JSON.
+#[test]
+fn a_problem_for_another_domain_stays_an_error_of_the_model() {
+    let d = source("tyrel2024/golden/blocks.pddl");
+    let p = source("tyrel2024/gpt-3.5/blocks/with_context/problem.pddl");
+    let i = import(&d, Some(&p)).unwrap();
+    let mismatch = |diags: &[pddl_forge::diagnostic::Diagnostic]| {
+        diags
+            .iter()
+            .filter(|x| x.code == Code::DomainMismatch)
+            .map(|x| (x.severity, x.path.clone(), x.message.clone()))
+            .collect::<Vec<_>>()
+    };
+    let want = vec![(
+        Severity::Error,
+        "/problem".to_string(),
+        "The problem file names the domain 'blocks-world' (tyrel2024/gpt-3.5/blocks/with_context/problem.pddl:2:14), but the domain file defines 'blocks': Fast Downward refuses such a pair.".to_string(),
+    )];
+    assert_eq!(mismatch(&check(&i.model)), want);
+    let json = to_json_string(&i.model);
+    let (m, diags) = check_text(&json);
+    assert_eq!(mismatch(&diags), want);
+    assert_eq!(to_json_string(&m.unwrap()), json);
+}
+
+/// IPC tyreworld's actions use `wrench`, `jack` and `pump`, which only its problems declare: the
+/// import moves them to the constants (Fast Downward refuses the files as they are) and says so
+/// in the model, as warnings that survive its JSON.
+#[test]
+fn objects_moved_to_the_constants_stay_warnings_of_the_model() {
+    let read = |rel: &str| Source::new(rel, util::read(&util::bench(rel)));
+    let i = import(
+        &read("tyreworld/domain.pddl"),
+        Some(&read("tyreworld/p01.pddl")),
+    )
+    .unwrap();
+    let moved = |diags: &[pddl_forge::diagnostic::Diagnostic]| {
+        diags
+            .iter()
+            .filter(|x| x.code == Code::UndeclaredConstant)
+            .map(|x| (x.severity, x.path.clone()))
+            .collect::<Vec<_>>()
+    };
+    let (_, diags) = check_text(&to_json_string(&i.model));
+    let got = moved(&diags);
+    assert_eq!(got, moved(&check(&i.model)));
+    assert_eq!(got.len(), i.model.constants.len(), "{diags:#?}");
+    assert!(got.iter().all(|(s, _)| *s == Severity::Warning));
+    assert_eq!(got[0].1, "/constants/0");
+    assert!(!diags.iter().any(|x| x.is_error()), "{diags:#?}");
+    let w = diags
+        .iter()
+        .find(|x| x.code == Code::UndeclaredConstant)
+        .unwrap();
+    assert!(w.message.contains("'wrench'"), "{}", w.message);
+}
+
+/// `import` then `check`: the fault is listed by the `check` command, from the JSON alone.
+#[test]
+fn check_lists_the_faults_of_the_imported_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("m.json");
+    let run = |args: &[&std::ffi::OsStr]| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args(args)
+            .output()
+            .unwrap()
+    };
+    let d = util::llm_output("tyrel2024/golden/blocks.pddl");
+    let p = util::llm_output("tyrel2024/gpt-3.5/blocks/with_context/problem.pddl");
+    let r = run(&[
+        "import".as_ref(),
+        d.as_os_str(),
+        p.as_os_str(),
+        "--out".as_ref(),
+        out.as_os_str(),
+    ]);
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let r = run(&[
+        "check".as_ref(),
+        out.as_os_str(),
+        "--format".as_ref(),
+        "json".as_ref(),
+    ]);
+    assert_eq!(
+        r.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&r.stdout).unwrap();
+    assert_eq!(v["counts"]["by_code"]["domain-mismatch"], 1, "{v}");
 }

@@ -408,3 +408,33 @@ async fn cancellation_leaves_a_resumable_session() {
     let mut e = Engine::resume(dir.path(), demo(script(vec![CLEAN.into()])), opts(15)).unwrap();
     assert!(e.run().await.unwrap().completed);
 }
+
+/// A model opened from PDDL files with a fault the import repaired (tyreworld's actions use
+/// objects only its problem declares): the fault is a diagnostic of the opened model, so the
+/// diagnostics pane (the current model's diagnostics) and report.md list it.
+#[tokio::test]
+async fn faults_of_opened_pddl_files_stay_diagnostics_of_the_model() {
+    use pddl_forge::pddl::{import, Source};
+    let read = |rel: &str| Source::new(rel, util::read(&util::bench(rel)));
+    let m = import(
+        &read("tyreworld/domain.pddl"),
+        Some(&read("tyreworld/p01.pddl")),
+    )
+    .unwrap()
+    .model;
+    let dir = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(dir.path(), demo(script(vec![])), opts(3), "tyres", None).unwrap();
+    e.open_model(&pddl_forge::model::to_json_string(&m), "tyreworld")
+        .unwrap();
+    let cur = e.state().current.as_ref().expect("the opened model");
+    assert!(
+        cur.diagnostics
+            .iter()
+            .any(|d| d.code.as_str() == "undeclared-constant"),
+        "{:#?}",
+        cur.diagnostics
+    );
+    let files = pddl_forge::pipeline::outputs::files(e.state());
+    let md = &files.iter().find(|(n, _)| n == "report.md").unwrap().1;
+    assert!(md.contains("[undeclared-constant] /constants/0"), "{md}");
+}

@@ -3,7 +3,8 @@
 //!
 //! [`check`] never fails: every finding is a [`Diagnostic`] with the paper's "description for LLM" as
 //! `message`, its "suggestion for LLM" as `suggestion` (names filled in), and a JSON pointer into
-//! the source model as `path`. Findings come in model order: domain name, types, constants,
+//! the source model as `path`. Findings come in model order, after the faults the PDDL importer
+//! found in the files the model came from (`Origin::findings`): domain name, types, constants,
 //! predicates, actions (signature, then preconditions, then effects), problem name, objects, init,
 //! goal.
 //!
@@ -83,7 +84,7 @@ use index::Index;
 /// Runs every consistency check on the model, in model order.
 pub fn check(model: &Model) -> Vec<Diagnostic> {
     let ix = Index::new(model);
-    let mut out = Vec::new();
+    let mut out = model.origin.findings.clone();
     domain::check_domain_name(model, &mut out);
     domain::check_types(model, &ix, &mut out);
     domain::check_constants(model, &ix, &mut out);

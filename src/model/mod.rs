@@ -109,9 +109,14 @@ pub struct Problem {
 
 /// Where a model came from: `imported` when the PDDL importer built it (the checks then report
 /// legal PDDL that the paper's rules reject, such as an object named like its type, as warnings).
-#[derive(Clone, Copy, Debug, Default)]
+/// `findings` are the faults the importer found in the PDDL files that the model, as built, no
+/// longer shows (a problem naming another domain, a constant the domain uses but only the problem
+/// declares): they travel with the model (`"origin": {"from": "pddl", "findings": [...]}` in the
+/// JSON) and `check` reports them first, so every screen and report that checks the model lists them.
+#[derive(Clone, Debug, Default)]
 pub struct Origin {
     pub imported: bool,
+    pub findings: Vec<crate::diagnostic::Diagnostic>,
 }
 
 impl PartialEq for Origin {

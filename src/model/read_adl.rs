@@ -86,17 +86,43 @@ impl Reader {
         }
     }
 
+    /// `"origin": "pddl"`, or `{"from": "pddl", "findings": [diagnostic, ...]}` for a model
+    /// imported from files with faults (see [`super::Origin`]).
     pub(super) fn origin(&mut self, obj: &Map<String, Value>) {
-        match obj.get(ORIGIN_KEY) {
-            None => {}
-            Some(Value::String(s)) if s == "pddl" => self.model.origin.imported = true,
-            Some(other) => self.diags.push(shape(
-                "/origin",
-                "The field 'origin' can only be \"pddl\" (a model imported from PDDL)",
-                "\"pddl\" or leave the field out",
-                other,
-            )),
-        }
+        let expected = "\"pddl\", or {\"from\": \"pddl\", \"findings\": [...]} with the import's diagnostics, or leave the field out";
+        let found = match obj.get(ORIGIN_KEY) {
+            None => return,
+            Some(Value::String(s)) if s == "pddl" => {
+                self.model.origin.imported = true;
+                return;
+            }
+            Some(Value::Object(o))
+                if o.get("from").and_then(Value::as_str) == Some("pddl")
+                    && o.keys().all(|k| k == "from" || k == "findings") =>
+            {
+                match o.get("findings").map(|f| {
+                    serde_json::from_value::<Vec<crate::diagnostic::Diagnostic>>(f.clone())
+                }) {
+                    None => {
+                        self.model.origin.imported = true;
+                        return;
+                    }
+                    Some(Ok(findings)) => {
+                        self.model.origin.imported = true;
+                        self.model.origin.findings = findings;
+                        return;
+                    }
+                    Some(Err(_)) => &obj[ORIGIN_KEY],
+                }
+            }
+            Some(other) => other,
+        };
+        self.diags.push(shape(
+            "/origin",
+            "The field 'origin' marks a model imported from PDDL",
+            expected,
+            found,
+        ));
     }
 
     /// The problem's `"metric"`: only `minimize(total-cost())`.

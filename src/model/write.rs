@@ -101,7 +101,13 @@ pub fn to_json_value(m: &Model) -> Value {
         problem.insert("metric".into(), json!("minimize(total-cost())"));
     }
     top.insert("problem".into(), Value::Object(problem));
-    if m.origin.imported {
+    if !m.origin.findings.is_empty() {
+        let findings = serde_json::to_value(&m.origin.findings).unwrap_or_default();
+        top.insert(
+            "origin".into(),
+            json!({"from": "pddl", "findings": findings}),
+        );
+    } else if m.origin.imported {
         top.insert("origin".into(), json!("pddl"));
     }
     Value::Object(top)

@@ -5,10 +5,12 @@ use super::error::{Location, PddlError, Warning};
 use super::sexpr::{Pos, Sexp};
 use crate::model::OBJECT;
 
-/// Where we are: the file name for locations, and the warnings collected so far.
+/// Where we are: the file name for locations, the warnings collected so far, and the faults of
+/// the files that the model must keep as diagnostics (`Origin::findings`).
 pub struct Ctx<'a> {
     pub file: &'a str,
     pub warnings: &'a mut Vec<Warning>,
+    pub findings: &'a mut Vec<crate::diagnostic::Diagnostic>,
 }
 
 impl Ctx<'_> {
@@ -28,6 +30,17 @@ impl Ctx<'_> {
             location,
             message: message.into(),
         });
+    }
+    /// A fault of the files the import repaired or could not see in the model: a warning now, and
+    /// a diagnostic the model keeps.
+    pub fn fault(
+        &mut self,
+        pos: Pos,
+        message: impl Into<String>,
+        finding: crate::diagnostic::Diagnostic,
+    ) {
+        self.warn(pos, message);
+        self.findings.push(finding);
     }
 }
 
@@ -235,6 +248,14 @@ impl Scope<'_> {
                 if let Some(v) = a.strip_prefix('?') {
                     if v.is_empty() {
                         return Err(ctx.expected(node, "a variable name after `?`"));
+                    }
+                    if !params.iter().any(|p| p == v) {
+                        // Never a constant: Fast Downward refuses the file ("Undefined variable").
+                        return Err(PddlError::syntax(
+                            ctx.loc(node.pos()),
+                            "a variable declared in the action's `:parameters` or by a quantifier",
+                            format!("the undeclared variable `{a}`"),
+                        ));
                     }
                     Ok(v.to_string())
                 } else if !is_name(a) {

@@ -10,7 +10,11 @@
 //!
 //! Mapping: types become UPPER case (`object` is [`OBJECT`](crate::model::OBJECT)); untyped
 //! parameters, predicate arguments, objects and constants get `OBJECT` explicitly; variables lose
-//! their `?`; every other name is lower case.
+//! their `?` (a `?x` nothing declares is an error, never a constant); every other name is lower case.
+//!
+//! Faults of the files the import works around (a problem for another domain, an object of the
+//! problem the domain uses as a constant) are warnings and also diagnostics the model keeps
+//! (`Origin::findings`), so checking the model reports them wherever it is shown.
 
 pub mod compile;
 mod compile_formula;
@@ -59,10 +63,12 @@ pub struct Imported {
 /// Imports a domain and, optionally, a problem for it. Without a problem, `model.problem` is empty.
 pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, PddlError> {
     let mut warnings = Vec::new();
+    let mut findings = Vec::new();
     let mut model = {
         let mut ctx = Ctx {
             file: &domain.name,
             warnings: &mut warnings,
+            findings: &mut findings,
         };
         let def = single_define(&ctx, &domain.text)?;
         domain::parse_domain_form(&mut ctx, &def)?
@@ -72,11 +78,13 @@ pub fn import(domain: &Source, problem: Option<&Source>) -> Result<Imported, Pdd
         let mut ctx = Ctx {
             file: &p.name,
             warnings: &mut warnings,
+            findings: &mut findings,
         };
         let def = single_define(&ctx, &p.text)?;
         let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
         set_problem(&mut model, &mut ctx, parsed);
     }
+    model.origin.findings = findings;
     Ok(Imported { model, warnings })
 }
 
@@ -89,15 +97,18 @@ pub fn parse_domain(domain: &Source) -> Result<Imported, PddlError> {
 /// replaced (and constants promoted, see [`import`]).
 pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlError> {
     let mut warnings = Vec::new();
+    let mut findings = Vec::new();
     let mut model = domain.clone();
     model.origin.imported = true;
     let mut ctx = Ctx {
         file: &problem.name,
         warnings: &mut warnings,
+        findings: &mut findings,
     };
     let def = single_define(&ctx, &problem.text)?;
     let parsed = problem::parse_problem_form(&mut ctx, &def, &model.domain)?;
     set_problem(&mut model, &mut ctx, parsed);
+    model.origin.findings = findings;
     Ok(Imported { model, warnings })
 }
 
@@ -162,12 +173,28 @@ fn promote_constants(ctx: &mut Ctx, m: &mut Model, object_pos: &[sexpr::Pos]) {
         if used.contains(&o.name) && !constants.contains(&o.name) {
             constants.insert(o.name.clone());
             let pos = object_pos.get(i).copied().unwrap_or_default();
-            ctx.warn(
+            let finding = crate::diagnostic::Diagnostic::new(
+                crate::diagnostic::Code::UndeclaredConstant,
+                format!("/constants/{}", m.constants.len()),
+                format!(
+                    "The domain's actions use '{}', which only the problem declares (an object at {}), as a constant; the import moved it to the domain's constants, but Fast Downward refuses the files as they are.",
+                    o.name,
+                    ctx.loc(pos)
+                ),
+                format!(
+                    "Declare '{}' among the domain's constants, `(:constants {} - {})`, and remove it from the problem's objects.",
+                    o.name,
+                    o.name,
+                    o.ty_or_object().to_lowercase()
+                ),
+            );
+            ctx.fault(
                 pos,
                 format!(
                     "object `{}` is used by the domain's actions as a constant; moved to the domain's constants",
                     o.name
                 ),
+                finding,
             );
             m.constants.push(o);
         } else {

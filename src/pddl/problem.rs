@@ -44,9 +44,21 @@ pub fn parse_problem_form(
                 let (d, dpos) = s.need_atom(ctx, "the domain name")?;
                 s.finish(ctx, "`)` after the domain name")?;
                 if d != domain {
-                    ctx.warn(
+                    let finding = crate::diagnostic::Diagnostic::new(
+                        crate::diagnostic::Code::DomainMismatch,
+                        "/problem",
+                        format!(
+                            "The problem file names the domain '{d}' ({}), but the domain file defines '{domain}': Fast Downward refuses such a pair.",
+                            ctx.loc(dpos)
+                        ),
+                        format!(
+                            "Write `(:domain {domain})` in the problem file (or give the domain the name '{d}') and import the files again."
+                        ),
+                    );
+                    ctx.fault(
                         dpos,
                         format!("the problem is for domain `{d}`, but the domain is `{domain}`"),
+                        finding,
                     );
                 }
             }

@@ -119,3 +119,11 @@ pub fn cross_validator_python() -> PathBuf {
         })
         .clone()
 }
+
+/// A file of the published LLM-written PDDL (`../shared/llm-outputs`, beside the benchmarks), e.g.
+/// `llm_output("tyrel2024/golden/blocks.pddl")`; a required test input like the benchmarks.
+pub fn llm_output(rel: &str) -> PathBuf {
+    let p = benchmarks_dir().with_file_name("llm-outputs").join(rel);
+    assert!(p.exists(), "LLM output file {} is missing", p.display());
+    p
+}
