@@ -289,7 +289,9 @@ fn plan_and_analyze_refuse_an_inconsistent_pair_as_check_would() {
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "{cmd}: {err}");
         assert!(err.contains("error[undefined-type]"), "{cmd}: {err}");
-        assert!(err.contains("19 consistency error(s)"), "{cmd}: {err}");
+        // 19 in the model, and the problem naming another domain (a fault of the files).
+        assert!(err.contains("error[domain-mismatch]"), "{cmd}: {err}");
+        assert!(err.contains("20 consistency error(s)"), "{cmd}: {err}");
         assert!(
             err.contains("the problem is for domain `logistics`"),
             "{cmd}: {err}"
