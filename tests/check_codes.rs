@@ -460,7 +460,12 @@ fn errors_of(f: impl FnOnce(&mut Value)) -> Vec<(Code, String, String)> {
 }
 
 /// What is changed, the change, where the error is, and what its message names.
-type Case = (&'static str, Box<dyn FnOnce(&mut Value)>, &'static str, [&'static str; 2]);
+type Case = (
+    &'static str,
+    Box<dyn FnOnce(&mut Value)>,
+    &'static str,
+    [&'static str; 2],
+);
 
 #[test]
 fn every_pair_that_differs_only_in_case_is_an_error_naming_both() {

@@ -208,3 +208,48 @@ fn llm_written_pairs_fast_downward_refuses_do_not_check_clean() {
         "{diags:#?}"
     );
 }
+
+/// Recursion through quantifiers: the check refuses exactly the rules Fast Downward's translator
+/// calls "not stratifiable" (a `forall`, or an `exists` read negated, counts as a negation).
+#[test]
+fn the_check_stratifies_derived_predicates_as_fast_downward_does() {
+    use pddl_forge::pddl::{import, Source};
+    let problem = "(define (problem p) (:domain d) (:objects a b - room) (:init (at-robby a)) (:goal (done)))";
+    for (body, stratified) in [
+        ("(not (exists (?s - room) (not (good ?s))))", false),
+        ("(exists (?s - room) (good ?s))", true),
+        (
+            "(forall (?s - room) (imply (at-robby ?s) (good ?s)))",
+            false,
+        ),
+        ("(not (forall (?s - room) (not (good ?s))))", true),
+        ("(not (good ?r))", false),
+    ] {
+        let domain = format!(
+            "(define (domain d) (:requirements :adl :derived-predicates) (:types room)
+              (:predicates (at-robby ?r - room) (good ?r - room) (done))
+              (:derived (good ?r - room) (or (at-robby ?r) {body}))
+              (:action fin :parameters (?r - room) :precondition (good ?r) :effect (done)))"
+        );
+        let dir = tempfile::tempdir().unwrap();
+        let (d, p) = (dir.path().join("d.pddl"), dir.path().join("p.pddl"));
+        std::fs::write(&d, &domain).unwrap();
+        std::fs::write(&p, problem).unwrap();
+        let m = import(
+            &Source::new("d.pddl", domain),
+            Some(&Source::new("p.pddl", problem)),
+        )
+        .unwrap()
+        .model;
+        let refused = check(&m)
+            .iter()
+            .any(|x| x.code == Code::UnstratifiedDerived);
+        assert_eq!(refused, !stratified, "check: {body}");
+        let fd = fast_downward_files(&d, &p);
+        assert_eq!(
+            fd == Some(0),
+            stratified,
+            "Fast Downward: {body} (exit {fd:?})"
+        );
+    }
+}
