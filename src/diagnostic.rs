@@ -87,6 +87,7 @@ codes! {
     ReservedName => "reserved-name", "Invalid Name", Error;
     InvalidName => "invalid-name", "Invalid Name", Error;
     NameClash => "name-clash", "Name Clash", Error;
+    CaseClash => "case-clash", "Name Clash", Error;
     DuplicatedObject => "duplicated-object", "Duplicated Object", Warning;
     UnusedPredicate => "unused-predicate", "Unused Predicate", Warning;
     GoalTrueInInit => "goal-true-in-init", "Trivial Goal", Warning;
@@ -96,6 +97,13 @@ codes! {
     UndefinedFunction => "undefined-function", "Action Cost", Error;
     FunctionMismatch => "function-mismatch", "Action Cost", Error;
     MissingFunctionValue => "missing-function-value", "Action Cost", Error;
+    TotalCostInCost => "total-cost-in-cost", "Action Cost", Error;
+    ConflictingFunctionValue => "conflicting-function-value", "Action Cost", Error;
+    CostOutOfRange => "cost-out-of-range", "Action Cost", Error;
+    UnstratifiedDerived => "unstratified-derived", "Derived Predicate", Error;
+    // ---- faults of the PDDL files a model was imported from ----
+    DomainMismatch => "domain-mismatch", "Imported PDDL", Error;
+    UndeclaredConstant => "undeclared-constant", "Imported PDDL", Warning;
     // ---- reachability analysis (step 4) ----
     UnreachableAction => "unreachable-action", "Reachability", Warning;
     UnreachableGoal => "unreachable-goal", "Reachability", Error;

@@ -2,9 +2,12 @@
 //! `when` effect or a derived predicate's body gets the same checks as an action's literal, with
 //! the quantified variables in scope (a quantified variable is not an undeclared parameter); a
 //! quantified variable that shadows a parameter or an outer variable is reported, and so is an
-//! undeclared type of one. Goal formulas are checked as goal literals are, their variables in scope.
+//! undeclared type of one; rules that cannot be stratified as Fast Downward
+//! stratifies (`model::strata`) are reported at the
+//! rule that negates its own predicate. Goal formulas are checked as goal literals are, their variables in scope.
 
 use super::actions::{literal, mismatch, predicate_of};
+use super::case::variable_clash;
 use super::domain::type_hint;
 use super::index::Index;
 use super::messages;
@@ -37,6 +40,16 @@ impl Walk<'_, '_> {
                     &p.name,
                     &self.place,
                 ));
+            } else {
+                let in_scope = self.scope.iter().chain(&ps[..k]).map(|q| q.name.as_str());
+                if let Some(first) = variable_clash(in_scope, &p.name) {
+                    self.out.push(messages::variable_case_clash(
+                        self.path.clone(),
+                        &p.name,
+                        first,
+                        &self.place,
+                    ));
+                }
             }
             for ty in &p.types {
                 if !self.ix.types.contains(ty) {
@@ -202,6 +215,14 @@ pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
         w.bind(&d.params);
         w.path = format!("{}/formula", model.pointer("/derived", i));
         w.formula(&d.formula);
+    }
+    let fd = crate::model::strata::Rule::FastDownward;
+    if let Err(e) = crate::model::strata::stratify(&model.adl.derived, fd) {
+        out.push(messages::unstratified_derived(
+            format!("{}/formula", model.pointer("/derived", e.rule)),
+            &model.adl.derived[e.rule].name,
+            &e,
+        ));
     }
 }
 

@@ -248,6 +248,34 @@ pub fn variable_shadows(path: String, var: &str, place: &str) -> Diagnostic {
 
 // ---------------------------------------------------------------- our own checks
 
+/// Two declarations of one PDDL namespace whose names differ only in case. `first_at` is the
+/// first one's JSON pointer.
+pub fn case_clash(
+    path: String,
+    kind: &str,
+    name: &str,
+    first_kind: &str,
+    first: &str,
+    first_at: &str,
+) -> Diagnostic {
+    d(
+        Code::CaseClash,
+        path,
+        format!("The {kind} '{name}' differs from the {first_kind} '{first}' (at {first_at}) only in case: PDDL reads names ignoring case, so both are one name there."),
+        format!("Rename the {kind} '{name}' so that it differs from '{first}' in more than case; if both mean the same {first_kind}, keep only '{first}'."),
+    )
+}
+
+/// A variable named like a parameter or an outer variable in another case.
+pub fn variable_case_clash(path: String, var: &str, first: &str, place: &str) -> Diagnostic {
+    d(
+        Code::CaseClash,
+        path,
+        format!("The variable '{var}' differs from the parameter or variable '{first}' in scope in {place} only in case: PDDL reads names ignoring case, so both are one variable there."),
+        format!("Rename the variable '{var}' so that it differs from '{first}' in more than case; write '{first}' wherever that one is meant."),
+    )
+}
+
 pub fn type_cycle(path: String, ty: &str, cycle: &[&str]) -> Diagnostic {
     d(
         Code::TypeCycle,
@@ -451,6 +479,75 @@ pub fn missing_function_value(
         diag.severity = crate::diagnostic::Severity::Warning;
     }
     diag
+}
+
+/// A cost or cost value Fast Downward cannot read (above [`super::costs::MAX_COST`]). `what` starts
+/// the sentence: "The cost 4294967296 of action 'move'".
+pub fn cost_out_of_range(path: String, what: &str, value: u64) -> Diagnostic {
+    let max = super::costs::MAX_COST;
+    let why = if value == max + 1 {
+        "Fast Downward reads 2147483647 as an infinite cost, so the action can never be used"
+    } else {
+        "Fast Downward reads costs as 32-bit numbers and refuses the task"
+    };
+    d(
+        Code::CostOutOfRange,
+        path,
+        format!("{what} is above the largest action cost {max}: {why}."),
+        format!("Use costs of at most {max} (scale every cost down by the same factor if they are that large)."),
+    )
+}
+
+/// An action whose cost is the accumulated `total-cost` itself.
+pub fn total_cost_in_cost(path: String, action: &str) -> Diagnostic {
+    d(
+        Code::TotalCostInCost,
+        path,
+        format!("The cost of action '{action}' is 'total-cost()', the plan's accumulated cost itself, which no planner can read as the cost of one step."),
+        format!("Give the action '{action}' a whole number as its cost, or a term of a function declared in the functions (such as \"distance(from, to)\")."),
+    )
+}
+
+/// A ground function term given two different values in the initial state.
+pub fn conflicting_function_value(
+    path: String,
+    term: &str,
+    first: u64,
+    first_at: &str,
+    second: u64,
+) -> Diagnostic {
+    d(
+        Code::ConflictingFunctionValue,
+        path,
+        format!("The Initial State gives '{term}' the value {second}, but it already gives it the value {first} (at {first_at}): a function has one value per instance."),
+        format!("Keep a single value for '{term}' in the Initial State: remove either '{term} = {first}' or '{term} = {second}'."),
+    )
+}
+
+/// Derived predicates that cannot be stratified: `pred`'s rule reads `e.through` negated (or inside
+/// a universal condition), and `e.through` depends on `pred` (or is it).
+pub fn unstratified_derived(
+    path: String,
+    pred: &str,
+    e: &crate::model::strata::Unstratified,
+) -> Diagnostic {
+    let through = &e.through;
+    let reads = if e.universal {
+        format!("reads '{through}' inside a forall, which Fast Downward compiles into a negation")
+    } else {
+        format!("uses 'not {through}'")
+    };
+    let from = if pred == through {
+        String::new()
+    } else {
+        format!(", and '{through}' is derived from '{pred}'")
+    };
+    d(
+        Code::UnstratifiedDerived,
+        path,
+        format!("The derived predicate '{pred}' depends on its own negation (its rule {reads}{from}), so its rules cannot be stratified and Fast Downward refuses them."),
+        format!("Rewrite the rules so that no derived predicate depends on its own negation: define '{through}' from predicates that do not depend on '{pred}', or make one of them a predicate the actions change."),
+    )
 }
 
 /// Table I's unreachable goal predicate, for a goal formula that cannot hold without the literals

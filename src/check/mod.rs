@@ -3,11 +3,20 @@
 //!
 //! [`check`] never fails: every finding is a [`Diagnostic`] with the paper's "description for LLM" as
 //! `message`, its "suggestion for LLM" as `suggestion` (names filled in), and a JSON pointer into
-//! the source model as `path`. Findings come in model order: domain name, types, constants,
+//! the source model as `path`. Findings come in model order, after the faults the PDDL importer
+//! found in the files the model came from (`Origin::findings`): domain name, types, constants,
 //! predicates, actions (signature, then preconditions, then effects), problem name, objects, init,
 //! goal.
 //!
 //! Decisions the paper leaves open:
+//! - Names are compared as PDDL compares them, ignoring case. The reader gives every reference the
+//!   spelling of the one declaration it matches (`model::resolve`: the one place, so the checks,
+//!   the planner, the validator and the export all read `At(x)` as the declared `at(x)`), and two
+//!   declarations of one PDDL namespace that differ only in case are case-clash, at the later one,
+//!   naming both. The namespaces: types; objects and constants (one); predicates (derived ones
+//!   included); functions; actions; the variables of one action, derived rule or goal formula
+//!   (parameters and quantified variables). Type references are not resolved (types are written
+//!   upper case): `x: Ball` with `BALL` declared is undefined-type, naming `BALL`.
 //! - Inside an action an argument naming a parameter *is* that parameter, even when a type has the
 //!   same name in another case (`room: ROOM` with `at_robby(room)` is correct). Otherwise a constant;
 //!   otherwise, compared *ignoring case*, a type name (`at(Ball, r)` with type `BALL` means the type:
@@ -36,8 +45,9 @@
 //!   apart). An object or constant named like a type (ignoring case) is wrong-object-name.
 //! - Reserved names (ignoring case): `define domain problem and or not imply either exists forall when
 //!   object assign increase decrease scale-up scale-down`, for types (except `OBJECT`), predicates,
-//!   actions, objects and constants; parameters are written `?name` in PDDL and are only checked for
-//!   valid syntax. Temporal words such as `at` are allowed.
+//!   actions, objects and constants, and `number` for types (Fast Downward's type of numeric
+//!   values); parameters are written `?name` in PDDL and are only checked for valid syntax.
+//!   Temporal words such as `at` are allowed.
 //! - Action costs (`costs`): a cost term's arguments resolve as a literal's do (a type or a
 //!   problem object there is undeclared-parameter, saying so), wrong types are wrong-type-use;
 //!   an undeclared function is undefined-function and a wrong arity function-mismatch (our own:
@@ -45,8 +55,15 @@
 //!   function-mismatch as a ground literal gets undefined-object and predicate-mismatch.
 //!   missing-function-value: no instance the static preconditions allow has a value is an error
 //!   (a warning in an imported domain); some lacking one while others have one, a warning.
+//!   Fast Downward's limits are errors (`costs` states them): `total-cost` as a cost term, two
+//!   different values of one ground term, a cost or cost value above 2^31 - 2.
+//! - Derived predicates must be stratified as Fast Downward stratifies them (`model::strata`, the
+//!   computation the plan validator evaluates by, with Fast Downward's reading: a predicate read
+//!   inside a `forall` counts as read negated); unstratified-derived names the rule that reads
+//!   a predicate derived from its own head that way.
 
 mod actions;
+mod case;
 mod costs;
 mod domain;
 mod formulas;
@@ -67,7 +84,7 @@ use index::Index;
 /// Runs every consistency check on the model, in model order.
 pub fn check(model: &Model) -> Vec<Diagnostic> {
     let ix = Index::new(model);
-    let mut out = Vec::new();
+    let mut out = model.origin.findings.clone();
     domain::check_domain_name(model, &mut out);
     domain::check_types(model, &ix, &mut out);
     domain::check_constants(model, &ix, &mut out);

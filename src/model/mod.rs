@@ -2,7 +2,8 @@
 //!
 //! This module owns the in-memory model and its canonical text forms. It knows nothing of PDDL syntax,
 //! checks, planners or terminals. `read` turns untrusted JSON text into a `Model` plus diagnostics;
-//! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings.
+//! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings;
+//! `resolve` gives every reference the spelling of its declaration, as PDDL ignores case in names.
 
 pub mod diff;
 pub mod extract;
@@ -10,7 +11,9 @@ pub mod formula;
 pub mod formula_syntax;
 pub mod read;
 mod read_adl;
+pub mod resolve;
 pub mod source_map;
+pub mod strata;
 pub mod syntax;
 pub mod write;
 
@@ -106,9 +109,14 @@ pub struct Problem {
 
 /// Where a model came from: `imported` when the PDDL importer built it (the checks then report
 /// legal PDDL that the paper's rules reject, such as an object named like its type, as warnings).
-#[derive(Clone, Copy, Debug, Default)]
+/// `findings` are the faults the importer found in the PDDL files that the model, as built, no
+/// longer shows (a problem naming another domain, a constant the domain uses but only the problem
+/// declares): they travel with the model (`"origin": {"from": "pddl", "findings": [...]}` in the
+/// JSON) and `check` reports them first, so every screen and report that checks the model lists them.
+#[derive(Clone, Debug, Default)]
 pub struct Origin {
     pub imported: bool,
+    pub findings: Vec<crate::diagnostic::Diagnostic>,
 }
 
 impl PartialEq for Origin {
