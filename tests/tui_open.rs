@@ -77,3 +77,29 @@ fn import_warnings_are_printed_before_the_screen_takes_over() {
     assert!(err.contains("moved to the domain's constants"), "{err}");
     assert!(err.contains("needs a terminal"), "{err}");
 }
+
+/// JSON that is not a model — a report.json, `{}` — is refused as `check` refuses it (exit 2),
+/// naming what is missing, not opened as an empty model.
+#[test]
+fn json_that_is_not_a_model_is_refused_as_check_refuses_it() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (name, text) in [
+        (
+            "report.json",
+            "{\"schema_version\": 1, \"completed\": true, \"iterations\": 3}",
+        ),
+        ("empty-object.json", "{}"),
+    ] {
+        let p = tmp.path().join(name);
+        std::fs::write(&p, text).unwrap();
+        let (code, err) = open(&[p.to_str().unwrap()]);
+        assert_eq!(code, Some(2), "{name}: {err}");
+        assert!(err.contains("not a model"), "{name}: {err}");
+        assert!(err.contains("'domain' is missing"), "{name}: {err}");
+        let check = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+            .args(["check", p.to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert_eq!(check.status.code(), Some(2), "check agrees: {name}");
+    }
+}

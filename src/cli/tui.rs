@@ -74,7 +74,9 @@ fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<Opened>> {
         [model] => {
             let text = input::read_text(model)?;
             let (read, diags) = pddl_forge::check::check_text(&text);
-            if read.is_none() {
+            // The rule `check` uses (exit 2 there): JSON that is not a model (a report.json, `{}`)
+            // is refused, not opened as an empty model.
+            if input::unusable(read.is_some(), &diags) {
                 anyhow::bail!(
                     "--open {}: not a model (expected the JSON model, or DOMAIN.pddl PROBLEM.pddl):\n{}",
                     model.display(),
