@@ -1499,3 +1499,27 @@ fn closing_an_overlay_returns_to_the_review_under_it() {
     let said = &b.messages.last().unwrap().text;
     assert!(said.contains("v shows it"), "{said}");
 }
+
+/// On the start screen the keys the help lists everywhere (`p`, `x`, `F`, `R`, `[`, `c`, `E`)
+/// say why they wait, rather than nothing.
+#[test]
+fn session_keys_on_the_start_screen_say_why_they_wait() {
+    for k in ['p', 'x', 'F', 'R', '[', 'c', 'E', 'v'] {
+        let mut a = app();
+        let before = a.messages.len();
+        assert!(a.update(key(k)).is_empty(), "{k}");
+        assert_eq!(a.messages.len(), before + 1, "{k} said nothing");
+        let said = &a.messages.last().unwrap().text;
+        assert!(said.contains("no session yet"), "{k}: {said}");
+    }
+}
+
+/// A pane's key pressed with another pane focused says where it works.
+#[test]
+fn a_panes_key_elsewhere_says_where_it_works() {
+    let mut a = app_after_run();
+    a.update(key('1'));
+    assert!(a.update(key('F')).is_empty());
+    let said = &a.messages.last().unwrap().text;
+    assert!(said.contains("diagnostics pane"), "{said}");
+}

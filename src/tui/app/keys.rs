@@ -10,6 +10,10 @@ use crate::tui::list_rows;
 use crate::tui::msg::Effect;
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
+/// What a session's key says on the start screen.
+const NO_SESSION_YET: &str = "no session yet: choose a scenario (↑ ↓, Enter) or type a goal (g); \
+     this key works once a session is open";
+
 impl App {
     fn contexts(&self) -> Vec<Context> {
         let mut c = Vec::new();
@@ -88,13 +92,29 @@ impl App {
             None => {}
         }
         let Some(action) = lookup(&self.contexts(), &k) else {
-            // A review's key while its proposal waits behind the screen (Esc: decide later).
-            if self.run.pending.is_some() && lookup(&[Context::Review], &k).is_some() {
-                self.warn("a proposal waits for your review: v shows it, then decide");
-            }
+            self.say_where_a_key_works(&k);
             return Vec::new();
         };
         self.on_action(action)
+    }
+
+    /// A key with no action here says where it has one, rather than nothing: a pane's key in
+    /// another pane or on the start screen, a review's key while the proposal waits behind the
+    /// screen (Esc: decide later).
+    fn say_where_a_key_works(&mut self, k: &KeyEvent) {
+        let pane = [
+            (Context::Diagnostics, "the diagnostics pane (3 focuses it)"),
+            (Context::Step4, "the step-4 pane (4 focuses it)"),
+        ]
+        .into_iter()
+        .find(|(c, _)| lookup(&[*c], k).is_some());
+        if self.screen == Screen::Start && pane.is_some() {
+            self.warn(NO_SESSION_YET);
+        } else if let Some((_, name)) = pane {
+            self.warn(format!("that key works in {name}"));
+        } else if self.run.pending.is_some() && lookup(&[Context::Review], k).is_some() {
+            self.warn("a proposal waits for your review: v shows it, then decide");
+        }
     }
 
     /// A key in a scrolling list overlay (help, messages): the new scroll, clamped to `max`, or
@@ -203,7 +223,24 @@ impl App {
                 let s = &SCENARIOS[self.start_sel];
                 return self.start_run(s.goal.to_string(), Some(s.name.to_string()));
             }
-            (Screen::Start, _) => {}
+            (Screen::Start, a) => {
+                // The help lists these keys everywhere: on the start screen they say why they wait.
+                let moves = matches!(
+                    a,
+                    Action::PageUp
+                        | Action::PageDown
+                        | Action::Top
+                        | Action::Bottom
+                        | Action::FocusNext
+                        | Action::FocusPrev
+                        | Action::FocusPane(_)
+                        | Action::Zoom
+                        | Action::Close
+                );
+                if !moves {
+                    self.warn(NO_SESSION_YET);
+                }
+            }
             (Screen::Main, a) => return self.on_main_action(a),
         }
         Vec::new()
