@@ -62,7 +62,7 @@ async fn a_converging_run_writes_every_output() {
     assert_eq!(r.initial_error_count, Some(8));
     assert_eq!(r.correction_iterations, 2);
     assert_eq!(r.error_count_per_iteration, vec![8, 1, 0]);
-    assert!(r.goal_reachable);
+    assert_eq!(r.goal_reachable, Some(true));
     assert_eq!(r.involved_actions_rate, Some(1.0));
     assert_eq!(r.action_count, 3);
     assert!(r.scripted_replay);
@@ -302,6 +302,102 @@ async fn reachability_feedback_goes_back_to_the_llm() {
         _ => None,
     });
     assert!(fb.expect("a feedback prompt").contains("spin"));
+}
+
+/// Gripper with `n` balls, all to be carried to room b: clean, and big enough that grounding it
+/// reads the clock (every 64 steps).
+fn gripper_with(n: usize) -> String {
+    let balls: Vec<String> = (1..=n).map(|i| format!("ball{i}")).collect();
+    let list = |f: &dyn Fn(&String) -> String| balls.iter().map(f).collect::<Vec<_>>().join(", ");
+    CLEAN
+        .replace(
+            "\"ball1: BALL\", \"ball2: BALL\", \"ball3: BALL\"",
+            &list(&|b| format!("\"{b}: BALL\"")),
+        )
+        .replace(
+            "\"at(ball1, rooma)\", \"at(ball2, rooma)\", \"at(ball3, rooma)\"",
+            &list(&|b| format!("\"at({b}, rooma)\"")),
+        )
+        .replace(
+            "\"at(ball1, roomb)\", \"at(ball2, roomb)\", \"at(ball3, roomb)\"",
+            &list(&|b| format!("\"at({b}, roomb)\"")),
+        )
+}
+
+#[tokio::test]
+async fn a_step_4_stopped_by_its_time_limit_is_no_finding_and_no_feedback() {
+    let dir = tempfile::tempdir().unwrap();
+    let model = gripper_with(40);
+    assert!(pddl_forge::check::read_and_check(&model).1.is_empty());
+    let s = Script {
+        model,
+        feedback: vec![CLEAN.into()],
+        ..script(vec![])
+    };
+    let mut o = opts(15);
+    o.config.reachability_feedback = true;
+    o.plan_timeout = Duration::ZERO;
+    let mut e = Engine::start(dir.path(), demo(s), o, "carry balls", None).unwrap();
+    let r = e.run().await.unwrap();
+    assert_eq!(
+        r.step4_status,
+        Some(pddl_forge::plan::Status::TimeLimit),
+        "{r:?}"
+    );
+    // Neither a plan nor a proof: the goal's verdict is unknown, not "unreachable".
+    assert_eq!(r.goal_reachable, None);
+    assert!(r.completed, "{r:?}");
+    assert!(r.reason.contains("no verdict on the goal"), "{}", r.reason);
+    // No feedback round was spent on a goal that may well be reachable.
+    assert!(
+        !events(dir.path()).iter().any(|e| matches!(
+            e,
+            Event::PromptSent {
+                step: pddl_forge::pipeline::Step::Feedback,
+                ..
+            }
+        )),
+        "a limit was fed back as a finding"
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["goal_reachable"], serde_json::Value::Null);
+    assert_eq!(report["step4_status"], "timeout");
+    let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
+    assert!(md.contains("- goal: unknown (timeout"), "{md}");
+    assert!(!md.contains("unreachable"), "{md}");
+}
+
+#[test]
+fn an_older_journals_goal_reachable_false_after_a_limit_reads_as_unknown() {
+    // Older versions wrote `goal_reachable: plan found`; only a proof may read as unreachable.
+    let line = |status: &str, verdict: &str, reachable: bool| {
+        format!(
+            r#"{{"event":"planned","job":1,"summary":{{"planner":"built-in","status":"{status}","message":"m","plan":[],"seconds":1.0,"verdict":"{verdict}","verdict_text":"t","goal_reachable":{reachable},"involved_actions_rate":null,"unused_actions":[],"unreachable_actions":[],"unreachable_goals":[],"findings":[],"fingerprint":"f"}}}}"#
+        )
+    };
+    for (status, verdict, reachable, want) in [
+        ("timeout", "relaxed-reachable", false, None),
+        ("memory-limit", "", false, None),
+        ("cancelled", "", false, None),
+        ("error", "", false, None),
+        ("unsolvable", "relaxed-reachable", false, Some(false)),
+        ("memory-limit", "goal-unreachable", false, Some(false)),
+        ("solved", "valid", true, Some(true)),
+        // An edited line cannot claim what its status does not prove.
+        ("timeout", "", true, None),
+    ] {
+        let e: Event = serde_json::from_str(&line(status, verdict, reachable)).unwrap();
+        let s = pddl_forge::pipeline::RunState::replay([&e]);
+        let got = s.step4.as_ref().unwrap().goal_reachable;
+        assert_eq!(got, want, "{status} {verdict} {reachable}");
+        assert_eq!(
+            s.step4.as_ref().unwrap().has_findings(),
+            want == Some(false),
+            "{status}"
+        );
+    }
 }
 
 #[tokio::test]

@@ -118,7 +118,7 @@ async fn a_run_stopped_by_an_llm_failure_retries_the_same_step_on_resume() {
     let report = e.run().await.unwrap();
     drop(e);
     assert!(report.completed, "{}", report.reason);
-    assert!(report.goal_reachable);
+    assert_eq!(report.goal_reachable, Some(true));
     assert_eq!(report.correction_iterations, 1, "the failed call used none");
     assert_eq!(report.error_count_per_iteration.last(), Some(&0));
     assert!(dir.path().join("plan.txt").exists());
@@ -215,7 +215,11 @@ async fn a_successful_run_is_not_rerun() {
     .await;
     let dir = tempfile::tempdir().unwrap();
     let done = first_run(&server, dir.path()).await;
-    assert!(done.completed && done.goal_reachable, "{}", done.reason);
+    assert!(
+        done.completed && done.goal_reachable == Some(true),
+        "{}",
+        done.reason
+    );
     let journal = journal_bytes(dir.path());
     let mut e = Engine::resume(dir.path(), live(&server), opts()).unwrap();
     let again = e.run().await.unwrap();

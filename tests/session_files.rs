@@ -490,7 +490,7 @@ fn every_event() -> Vec<Event> {
         seconds: 1.192_389_142_000_000_1,
         verdict: "unsolvable".into(),
         verdict_text: "no plan".into(),
-        goal_reachable: false,
+        goal_reachable: None,
         involved_actions_rate: Some(2.0 / 3.0),
         unused_actions: vec!["drop".into()],
         unreachable_actions: vec![],

@@ -647,6 +647,38 @@ fn a_step_4_that_did_not_finish_says_why_once_and_no_made_up_time() {
 }
 
 #[test]
+fn the_step_4_pane_says_whether_the_goal_is_proved_reachable_unreachable_or_unknown() {
+    use pddl_forge::pipeline::{Event, PlanSummary};
+    use pddl_forge::plan::Status;
+    let shown = |status: Status, verdict: &str| {
+        let mut a = app();
+        open(&mut a, CLEAN);
+        let summary = PlanSummary {
+            planner: "built-in".into(),
+            status,
+            message: "time limit of 1.000 s reached".into(),
+            verdict: verdict.into(),
+            verdict_text: "every goal is reachable when delete effects are ignored".into(),
+            // What an older journal wrote after any run without a plan.
+            goal_reachable: Some(false),
+            fingerprint: a.current().unwrap().fingerprint.clone(),
+            ..PlanSummary::default()
+        };
+        a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+            job: None,
+            summary,
+        }))));
+        a.update(key('4'));
+        render(&a, 160, 48)
+    };
+    let limit = shown(Status::TimeLimit, "relaxed-reachable");
+    assert!(limit.contains("goal: unknown (timeout"), "{limit}");
+    assert!(!limit.contains("unreachable"), "{limit}");
+    let proved = shown(Status::Unsolvable, "relaxed-reachable");
+    assert!(proved.contains("goal: unreachable (proved"), "{proved}");
+}
+
+#[test]
 fn p_again_cancels_the_running_step_4_and_esc_cancels_too() {
     // A model whose grounding takes long, so step 4 is still running when the keys arrive.
     let mut live = Live::open(&util::heavy_gripper());

@@ -117,8 +117,20 @@ pub fn table2(results: &BTreeMap<String, Vec<RunReport>>) -> String {
             rate(r.iter().filter(|x| !x.completed).count(), r.len())
         }),
         ("Rate of non-reachable goals (step 4)", |r| {
-            rate(r.iter().filter(|x| !x.goal_reachable).count(), r.len())
+            rate(
+                r.iter().filter(|x| x.goal_reachable == Some(false)).count(),
+                r.len(),
+            )
         }),
+        (
+            "Rate of goals without a verdict (step 4 stopped or not run)",
+            |r| {
+                rate(
+                    r.iter().filter(|x| x.goal_reachable.is_none()).count(),
+                    r.len(),
+                )
+            },
+        ),
         ("Rate of actions involved in a plan (step 4)", |r| {
             let v: Vec<f64> = r.iter().filter_map(|x| x.involved_actions_rate).collect();
             let (m, _) = mean_sd(&v);

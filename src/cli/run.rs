@@ -212,7 +212,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     let llm_failed_early = failure.is_some() && report.initial_error_count.is_none();
     let code = if llm_failed_early {
         EXIT_UNUSABLE
-    } else if report.completed && report.goal_reachable {
+    } else if report.completed && report.goal_reachable == Some(true) {
         EXIT_OK
     } else {
         EXIT_PROBLEMS

@@ -98,7 +98,14 @@ pub struct PlanSummary {
     pub seconds: f64,
     pub verdict: String,
     pub verdict_text: String,
-    pub goal_reachable: bool,
+    /// Whether the goal can be reached, only as far as step 4 proved it: `Some(true)` a plan that
+    /// validates on the model, `Some(false)` a proof that none exists (the planner's exhaustive
+    /// search, or a goal the analysis finds unreachable even with deletes ignored), `None` unknown
+    /// (a limit, a cancel, an unsupported model or a planner error came first). Older journals
+    /// wrote a boolean meaning "a plan was found"; the fold derives the value again
+    /// ([`PlanSummary::proved_goal`]), so their `false` after a limit reads as unknown.
+    #[serde(default)]
+    pub goal_reachable: Option<bool>,
     pub involved_actions_rate: Option<f64>,
     pub unused_actions: Vec<String>,
     pub unreachable_actions: Vec<String>,
@@ -119,12 +126,42 @@ pub struct PlanSummary {
     pub interrupted: bool,
 }
 
+/// The analysis's verdict word for a goal it proved unreachable.
+pub const GOAL_UNREACHABLE: &str = "goal-unreachable";
+
 impl PlanSummary {
-    /// True when step 4 found something worth feeding back to the LLM.
+    /// What step 4 proved about the goal, from how it ended: a solved outcome (its plan validated)
+    /// proves it reachable; an unsolvable one, or the analysis's `goal-unreachable`, proves it
+    /// unreachable; anything else (a limit, a cancel, unsupported, an error) proves nothing.
+    pub fn proved_goal(&self) -> Option<bool> {
+        match self.status {
+            crate::plan::Status::Solved => Some(true),
+            crate::plan::Status::Unsolvable => Some(false),
+            _ if self.verdict == GOAL_UNREACHABLE => Some(false),
+            _ => None,
+        }
+    }
+
+    /// The goal's verdict in words: `reachable`, `unreachable` or `unknown`.
+    pub fn goal_word(&self) -> &'static str {
+        goal_word(self.goal_reachable)
+    }
+
+    /// True when step 4 proved something worth feeding back to the LLM: an unreachable goal,
+    /// unreachable or unused actions. A limit that stopped step 4 is no finding.
     pub fn has_findings(&self) -> bool {
-        !self.goal_reachable
+        self.goal_reachable == Some(false)
             || !self.unused_actions.is_empty()
             || !self.unreachable_actions.is_empty()
+    }
+}
+
+/// `reachable`, `unreachable` or `unknown` for a goal verdict ([`PlanSummary::goal_reachable`]).
+pub fn goal_word(v: Option<bool>) -> &'static str {
+    match v {
+        Some(true) => "reachable",
+        Some(false) => "unreachable",
+        None => "unknown",
     }
 }
 

@@ -25,7 +25,13 @@ pub struct RunReport {
     pub correction_iterations: usize,
     /// Zero errors within the iteration limit.
     pub completed: bool,
-    pub goal_reachable: bool,
+    /// What step 4 proved about the current model's goal: `true` a plan that validates, `false` a
+    /// proof that none exists, `null` unknown (a limit or an error stopped step 4 first, or it has
+    /// not run on this model; `step4_status` says which).
+    pub goal_reachable: Option<bool>,
+    /// How step 4 on the current model ended (`solved`, `unsolvable`, `timeout`, `memory-limit`,
+    /// `cancelled`, `unsupported`, `error`); `null` when it has not run on this model.
+    pub step4_status: Option<crate::plan::Status>,
     pub plan_length: Option<usize>,
     /// The plan's cost on the model (`{"value", "kind"}`, kind `unit` or `general`), with the plan.
     pub plan_cost: Option<crate::plan::PlanCost>,
@@ -88,7 +94,8 @@ impl RunReport {
             initial_error_count: s.initial_errors,
             correction_iterations: s.iterations,
             completed: s.finished.as_ref().is_some_and(|(c, _)| *c),
-            goal_reachable: plan.is_some_and(|p| p.goal_reachable),
+            goal_reachable: plan.and_then(|p| p.goal_reachable),
+            step4_status: plan.map(|p| p.status),
             plan_length: plan
                 .filter(|p| p.status == crate::plan::Status::Solved)
                 .map(|p| p.plan.len()),

@@ -68,8 +68,13 @@ pub fn findings(state: &RunState) -> Vec<String> {
         None if errors == 0 => out.push(plan_missing(state).unwrap_or_default()),
         None => {}
         Some(s) => {
-            if !s.goal_reachable {
-                out.push(format!("no plan: {}", s.message));
+            match s.goal_reachable {
+                Some(true) => {}
+                Some(false) => out.push(format!("the goal is unreachable: {}", s.message)),
+                None => out.push(format!(
+                    "no verdict on the goal ({}: {}): neither a plan nor a proof that none exists",
+                    s.status, s.message
+                )),
             }
             for g in &s.unreachable_goals {
                 out.push(format!("unreachable goal: {g}"));
@@ -113,6 +118,21 @@ pub fn plan_cost(state: &RunState) -> Option<PlanCost> {
     crate::plan::plan_cost(&cur.model, &plan).ok()
 }
 
+/// The goal's verdict in a phrase: what proved it, or why nothing did.
+pub fn goal_phrase(s: &crate::pipeline::PlanSummary) -> String {
+    match s.goal_reachable {
+        Some(true) => "reachable (a plan that validates on the model)".into(),
+        Some(false) if s.status == crate::plan::Status::Unsolvable => {
+            "unreachable (proved: the planner showed that no plan exists)".into()
+        }
+        Some(false) => "unreachable (proved: unreachable even with delete effects ignored)".into(),
+        None => format!(
+            "unknown ({}: neither a plan nor a proof that none exists)",
+            s.status
+        ),
+    }
+}
+
 fn report_md(state: &RunState) -> String {
     let Some(cur) = &state.current else {
         return String::new();
@@ -135,8 +155,11 @@ fn report_md(state: &RunState) -> String {
     match state.plan_for_current() {
         Some(s) => {
             md.push_str(&format!(
-                "- step 4 ({}, on this model): {} — {}\n",
-                s.planner, s.status, s.verdict_text
+                "- step 4 ({}, on this model): {} — {}\n- goal: {}\n",
+                s.planner,
+                s.status,
+                s.verdict_text,
+                goal_phrase(s)
             ));
             if let Some(c) = plan_cost(state) {
                 md.push_str(&format!("- plan: {} steps, cost {c}\n", s.plan.len()));

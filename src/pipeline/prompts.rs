@@ -83,8 +83,12 @@ fn quoted(raw: &str) -> String {
 
 fn plan_result(p: &PlanSummary) -> String {
     let mut s = format!(
-        "{} planner: {} — {}\nVerdict: {}\n",
-        p.planner, p.status, p.message, p.verdict_text
+        "{} planner: {} — {}\nVerdict: {}\nGoal: {}\n",
+        p.planner,
+        p.status,
+        p.message,
+        p.verdict_text,
+        super::outputs::goal_phrase(p)
     );
     if !p.plan.is_empty() {
         s.push_str("Plan:\n");

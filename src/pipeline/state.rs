@@ -443,6 +443,9 @@ impl RunState {
                         summary.model_at = Some(c.at);
                     }
                 }
+                // Derived from how step 4 ended, whatever the line says: older journals wrote
+                // "a plan was found" here, which a limit made `false`.
+                summary.goal_reachable = summary.proved_goal();
                 self.step4 = Some(summary);
             }
             Event::Exported {
@@ -608,10 +611,16 @@ impl RunState {
         {
             return Next::Call(Step::Feedback);
         }
-        let reason = if plan.status == crate::plan::Status::Solved {
-            format!("consistent model; {} ({})", plan.verdict_text, plan.message)
-        } else {
-            format!("consistent model; no plan: {}", plan.message)
+        let reason = match plan.goal_reachable {
+            Some(true) => format!("consistent model; {} ({})", plan.verdict_text, plan.message),
+            Some(false) => format!(
+                "consistent model; the goal is unreachable: {}",
+                plan.message
+            ),
+            None => format!(
+                "consistent model; no verdict on the goal ({}): {}",
+                plan.status, plan.message
+            ),
         };
         Next::Finish {
             completed: true,

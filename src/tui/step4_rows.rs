@@ -83,6 +83,17 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         },
         Role::Muted,
     ));
+    // A plan proves the goal reachable and says so above; anything else says what is proved.
+    if s.goal_reachable != Some(true) {
+        lines.push(line(
+            format!("goal: {}", crate::pipeline::outputs::goal_phrase(s)),
+            if s.goal_reachable == Some(false) {
+                Role::Unreachable
+            } else {
+                Role::Muted
+            },
+        ));
+    }
     for a in &s.unreachable_actions {
         lines.push(line(format!("unreachable action: {a}"), Role::Unreachable));
     }

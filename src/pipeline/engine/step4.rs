@@ -186,7 +186,6 @@ pub fn summarize(
             .unwrap_or_default(),
         cost: plan.and_then(|p| plan::plan_cost(model, p).ok()),
         seconds: r.seconds,
-        goal_reachable: plan.is_some(),
         ..PlanSummary::default()
     };
     match &r.analysis {
@@ -214,5 +213,6 @@ pub fn summarize(
             );
         }
     }
+    s.goal_reachable = s.proved_goal();
     s
 }
