@@ -5,6 +5,7 @@
 //! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
 //! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: the one writer of a run's
 //!   files (run and TUI export); `journal`: the append-only session file.
+//! - `verify`: what a resume checks before it trusts a journal.
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
@@ -16,6 +17,7 @@ pub mod outputs;
 pub mod prompts;
 pub mod scenario;
 pub mod state;
+pub mod verify;
 
 pub use backend::{Backend, Demo, Script};
 pub use engine::{Command, Decision, Engine, EngineError, EngineOptions, Planner, Progress};

@@ -187,8 +187,10 @@ impl Engine {
     /// is journaled as interrupted.
     ///
     /// Everything is decided holding the session's lock, before anything is changed: a session that
-    /// is in use, holds no run, has a line that does not decode, or was made with another provider
-    /// than `backend` is refused as it is — no torn tail cut, no temporary removed, nothing journaled.
+    /// is in use, holds no run, has a line that does not decode, a line a run could not have written
+    /// there, or a verdict its model does not bear out ([`super::verify::journal`]), or was made with
+    /// another provider than `backend` is refused as it is — no torn tail cut, no temporary removed,
+    /// nothing journaled, no output rewritten.
     pub fn resume(
         dir: &Path,
         backend: Backend,
@@ -196,6 +198,15 @@ impl Engine {
     ) -> Result<Engine, EngineError> {
         let locked = Journal::lock::<Event>(dir)?;
         let state = started(dir, RunState::replay(&locked.replay.events))?;
+        let limits = crate::plan::Limits::standard(opts.plan_timeout);
+        if let Err(r) = super::verify::journal(&locked.replay.events, &limits) {
+            return Err(EngineError::Resume(format!(
+                "{} line {}: {}; the session is not resumed and nothing was written",
+                dir.join(journal::JOURNAL_FILE).display(),
+                r.line,
+                r.why
+            )));
+        }
         if let Some(why) = other_backend(&state, &backend) {
             return Err(EngineError::Resume(format!(
                 "{} was made with {why}; a resume continues with the same provider and model",

@@ -1,0 +1,305 @@
+//! What a resume checks before it trusts a journal: every event comes where a run could have
+//! written it (nothing duplicated, nothing out of order), each journaled model's diagnostics are
+//! what the checker finds for it, and each step-4 result is one its model bears out (a plan that
+//! validates on it, with its cost and its unused actions). A journal that fails is refused with the
+//! line, so nothing is written from a verdict that is not true.
+
+use super::event::{Event, Origin, PlanSummary, Step};
+use super::state::RunState;
+use crate::check::{check, read_and_check};
+use crate::diagnostic::Diagnostic;
+use crate::model::{read_model, Model};
+use crate::plan::{Limits, Status};
+
+/// Why a journal is not trusted: its 1-based line and what is wrong there.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Refusal {
+    pub line: usize,
+    pub why: String,
+}
+
+/// Checks `events` (the journal's lines in order) as described above; the plans are validated
+/// under `limits` (a limit reached is a refusal: the plan could not be shown to be valid).
+pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
+    let mut s = RunState::default();
+    // A prompt may be sent again while one is in flight only after a resume (the stopped process
+    // never got its reply).
+    let mut resumed_since_prompt = false;
+    for (i, e) in events.iter().enumerate() {
+        let refuse = |why: String| Refusal { line: i + 1, why };
+        if let Some(why) = out_of_order(&s, e, resumed_since_prompt) {
+            return Err(refuse(why));
+        }
+        match e {
+            Event::ModelProposed {
+                origin,
+                model,
+                diagnostics,
+                ..
+            } => proposal(&s, *origin, model.as_deref(), diagnostics).map_err(refuse)?,
+            Event::Planned { summary, .. } => planned(&s, summary, limits).map_err(refuse)?,
+            _ => {}
+        }
+        match e {
+            Event::PromptSent { .. } => resumed_since_prompt = false,
+            Event::Resumed { .. } => resumed_since_prompt = true,
+            _ => {}
+        }
+        s.apply(e);
+    }
+    Ok(())
+}
+
+/// Why `e` cannot come next in a run whose state is `s` (`None`: it can).
+fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<String> {
+    let name = event_name(e);
+    let no = |what: &str| {
+        Some(format!(
+            "a `{name}` event {what} (a duplicated or misplaced line)"
+        ))
+    };
+    if !s.started && !matches!(e, Event::RunStarted { .. }) {
+        return Some(format!(
+            "a `{name}` event before `run_started`: the journal must begin with the run"
+        ));
+    }
+    match e {
+        Event::RunStarted { .. } if s.started => no("after the run started"),
+        Event::PromptSent { .. } if s.finished.is_some() => no("after the run finished"),
+        Event::PromptSent { .. } if s.unprocessed.is_some() => {
+            no("while a received reply waits to be turned into a proposal")
+        }
+        Event::PromptSent { .. } if s.in_flight.is_some() && !resumed => {
+            no("while another prompt waits for its reply")
+        }
+        Event::ResponseReceived {
+            step, iteration, ..
+        }
+        | Event::LlmFailed {
+            step, iteration, ..
+        } if s.in_flight != Some((*step, *iteration)) => {
+            no("without the prompt it answers just before it")
+        }
+        Event::PlanTextProposed { .. } if !matches!(s.unprocessed, Some((Step::Plan, _))) => {
+            no("without a step-1 reply to come from")
+        }
+        Event::PlanTextAccepted { .. }
+            if !matches!(s.pending, Some(super::state::Pending::PlanText(_)))
+                && (s.plan_text.is_some() || s.pending.is_some()) =>
+        {
+            no("without a textual plan waiting for a decision")
+        }
+        Event::ModelProposed { .. } if s.pending.is_some() => {
+            no("while another proposal waits for a decision")
+        }
+        Event::ModelProposed {
+            origin: Origin::Llm,
+            ..
+        } if !matches!(s.unprocessed, Some((st, _)) if st != Step::Plan) => {
+            no("without an LLM reply to come from")
+        }
+        Event::Decided { .. } if s.pending.is_none() => no("with nothing waiting for a decision"),
+        Event::NothingToRepair { .. } if s.current.is_none() => no("without a model"),
+        Event::RolledBack { to, .. } if s.timeline.get(*to).is_none_or(|it| it.json.is_none()) => {
+            no("to an iteration without a readable model")
+        }
+        Event::Continued { .. } if s.finished.is_none() => no("while the run had not finished"),
+        Event::Step4Started { .. } if s.step4_running.is_some() => {
+            no("while another step 4 runs (it is journaled as finished first)")
+        }
+        Event::Step4Started { job, .. } if *job <= s.last_step4_job => {
+            no("with a job number already used")
+        }
+        Event::Step4Started { fingerprint, .. }
+            if s.current.as_ref().map(|c| &c.fingerprint) != Some(fingerprint) =>
+        {
+            no("for another model than the current one")
+        }
+        Event::Planned { job: Some(j), .. }
+            if s.step4_running.as_ref().map(|r| r.job) != Some(*j) =>
+        {
+            no("for a step 4 that is not running")
+        }
+        Event::RunFinished { .. } if s.finished.is_some() => no("after the run finished"),
+        Event::Resumed { .. } if !s.resumable() => no("for a run that had nothing left to do"),
+        _ => None,
+    }
+}
+
+fn event_name(e: &Event) -> String {
+    serde_json::to_value(e)
+        .ok()
+        .and_then(|v| v.get("event").and_then(|n| n.as_str()).map(str::to_string))
+        .unwrap_or_default()
+}
+
+/// A proposal's model and diagnostics against what the checker finds: an LLM's reply is read and
+/// checked again from the reply journaled above it; a repair's model is checked again; a human's
+/// edit or an opened file (whose text is not journaled) must end with the checker's diagnostics of
+/// its model, after those of reading the text.
+fn proposal(
+    s: &RunState,
+    origin: Origin,
+    model: Option<&str>,
+    diagnostics: &[Diagnostic],
+) -> Result<(), String> {
+    let differ = |want: &[Diagnostic]| {
+        format!(
+            "the journaled diagnostics ({} error(s), {} in all) are not what the checker finds \
+             for the model ({} error(s), {} in all)",
+            errors(diagnostics),
+            diagnostics.len(),
+            errors(want),
+            want.len()
+        )
+    };
+    if origin == Origin::Llm {
+        let Some((_, text)) = &s.unprocessed else {
+            return Ok(()); // refused as out of order already
+        };
+        if s.unprocessed_cut_off.is_some() {
+            return match model {
+                Some(_) => Err("a model read from a reply that was cut off at the size cap".into()),
+                None => Ok(()),
+            };
+        }
+        let (json, want) = read_and_check(text);
+        if json.as_deref() != model {
+            return Err("the model is not what the reply journaled above reads as".into());
+        }
+        return if want == diagnostics {
+            Ok(())
+        } else {
+            Err(differ(&want))
+        };
+    }
+    let Some(json) = model else {
+        return Ok(());
+    };
+    let Some(m) = read_model(json).model else {
+        return Err("the journaled model cannot be read".into());
+    };
+    let want = check(&m);
+    let ok = match origin {
+        Origin::Repair => want == diagnostics,
+        _ => diagnostics.ends_with(&want),
+    };
+    if ok {
+        Ok(())
+    } else {
+        Err(differ(&want))
+    }
+}
+
+fn errors(d: &[Diagnostic]) -> usize {
+    d.iter().filter(|d| d.is_error()).count()
+}
+
+/// The model a step-4 result names by its fingerprint (the current one for a journal older than
+/// fingerprints).
+fn model_of(s: &RunState, summary: &PlanSummary) -> Result<Option<Model>, String> {
+    if summary.fingerprint.is_empty() {
+        return Ok(s.current.as_ref().map(|c| c.model.clone()));
+    }
+    s.timeline
+        .iter()
+        .filter_map(|it| it.json.as_deref())
+        .find(|j| crate::digest::fingerprint(j) == summary.fingerprint)
+        .and_then(|j| read_model(j).model)
+        .map(Some)
+        .ok_or_else(|| "a step-4 result for a model the journal does not hold".to_string())
+}
+
+/// A step-4 result against its model: a solved one's plan must validate on it, with the journaled
+/// cost, unused actions and involved-actions rate; any other carries no plan and no plan verdict.
+fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), String> {
+    let Some(model) = model_of(s, summary)? else {
+        return Ok(());
+    };
+    let plan_verdict = matches!(summary.verdict.as_str(), "valid" | "unused-actions");
+    if summary.status != Status::Solved {
+        if !summary.plan.is_empty() || summary.cost.is_some() {
+            return Err(format!("a plan journaled with status {}", summary.status));
+        }
+        if plan_verdict || summary.involved_actions_rate.is_some() {
+            return Err(format!(
+                "a plan's verdict ({}) journaled with status {}",
+                summary.verdict, summary.status
+            ));
+        }
+        return Ok(());
+    }
+    let plan = crate::plan::parse_plan(&summary.plan.join("\n"))
+        .map_err(|e| format!("the journaled plan cannot be read: {e}"))?;
+    match crate::plan::validate_within(&model, &plan, limits) {
+        Ok(v) if v.valid => {}
+        Ok(v) => {
+            return Err(format!(
+                "the journaled plan does not solve its model: {}",
+                v.summary()
+            ))
+        }
+        Err(o) => {
+            return Err(format!(
+                "the journaled plan could not be validated on its model: {}",
+                o.message()
+            ))
+        }
+    }
+    if let Some(c) = summary.cost {
+        match crate::plan::plan_cost(&model, &plan) {
+            Ok(real) if real == c => {}
+            Ok(real) => {
+                return Err(format!(
+                    "the journaled plan cost {c} is not its cost {real}"
+                ))
+            }
+            Err(e) => return Err(format!("the journaled plan has a cost, but: {e}")),
+        }
+    }
+    if !summary.unreachable_goals.is_empty() {
+        return Err("unreachable goals journaled beside a plan that reaches them".into());
+    }
+    if summary.verdict.is_empty() {
+        // The analysis stopped: it gave no plan verdict.
+        return if summary.unused_actions.is_empty() && summary.involved_actions_rate.is_none() {
+            Ok(())
+        } else {
+            Err("a plan's findings journaled without the analysis's verdict".into())
+        };
+    }
+    let used = plan.actions_used();
+    let unused: Vec<String> = model
+        .actions
+        .iter()
+        .filter(|a| !used.iter().any(|u| u.eq_ignore_ascii_case(&a.name)))
+        .map(|a| a.name.clone())
+        .collect();
+    let rate = (!model.actions.is_empty())
+        .then(|| (model.actions.len() - unused.len()) as f64 / model.actions.len() as f64);
+    let verdict = if unused.is_empty() {
+        "valid"
+    } else {
+        "unused-actions"
+    };
+    if summary.unused_actions != unused
+        || summary.involved_actions_rate != rate
+        || summary.verdict != verdict
+    {
+        return Err(format!(
+            "the journaled verdict ({}, unused: {}) is not what the plan shows ({verdict}, unused: {})",
+            summary.verdict,
+            list(&summary.unused_actions),
+            list(&unused)
+        ));
+    }
+    Ok(())
+}
+
+fn list(names: &[String]) -> String {
+    if names.is_empty() {
+        "none".into()
+    } else {
+        names.join(", ")
+    }
+}
