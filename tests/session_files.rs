@@ -463,12 +463,13 @@ fn variant(e: &Event) -> &'static str {
         Event::Continued { .. } => "continued",
         Event::Step4Started { .. } => "step4_started",
         Event::Planned { .. } => "planned",
+        Event::ExportStarted { .. } => "export_started",
         Event::Exported { .. } => "exported",
         Event::RunFinished { .. } => "run_finished",
         Event::Resumed { .. } => "resumed",
     }
 }
-const VARIANTS: usize = 16;
+const VARIANTS: usize = 17;
 
 /// One of every event, with the awkward values a run writes (line breaks, floats, absent options,
 /// real diagnostics and repair edits).
@@ -578,6 +579,11 @@ fn every_event() -> Vec<Event> {
         Event::Planned {
             job: Some(7),
             summary,
+        },
+        Event::ExportStarted {
+            dir: "/tmp/out ✓".into(),
+            files: vec![],
+            fingerprint: String::new(),
         },
         Event::Exported {
             dir: "/tmp/out".into(),

@@ -1068,7 +1068,16 @@ fn a_broken_model_exports_without_pddl() {
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
         .collect();
     names.sort();
-    assert_eq!(names, vec!["model.json", "report.json", "report.md"]);
+    // And the set's manifest, which tells a whole export from one a kill left torn.
+    assert_eq!(
+        names,
+        vec![
+            "model.json",
+            "pddl-forge-export.json",
+            "report.json",
+            "report.md"
+        ]
+    );
 }
 
 #[test]

@@ -279,6 +279,14 @@ pub enum Event {
         job: Option<u64>,
         summary: PlanSummary,
     },
+    /// An export to a directory chosen by a human (TUI) is about to be written: these files, with
+    /// the SHA-256 of each. An `exported` line follows when all of them were; without one, the write
+    /// stopped, and a resume checks what it left in the directory.
+    ExportStarted {
+        dir: String,
+        files: Vec<ExportedFile>,
+        fingerprint: String,
+    },
     /// The run's files were written to a directory chosen by a human (TUI export).
     Exported {
         dir: String,

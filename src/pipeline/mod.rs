@@ -3,14 +3,15 @@
 //! - `event`: journal events; `state`: the run state as a pure fold over them, and the pure decision of
 //!   what to do next; `engine`: performs those decisions (LLM calls, reviews, repairs, planning).
 //! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
-//! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: the one writer of a run's
-//!   files (run and TUI export); `journal`: the append-only session file.
+//! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: a run's files (run and TUI
+//!   export), written as one set by `export_set`; `journal`: the append-only session file.
 //! - `verify`: what a resume checks before it trusts a journal.
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
 pub mod engine;
 pub mod event;
+pub mod export_set;
 pub mod journal;
 pub mod metrics;
 pub mod outputs;

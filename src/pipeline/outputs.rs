@@ -3,12 +3,10 @@
 //! computed for exactly this model), `report.json` (Table II) and `report.md` (the final check).
 //! Everything is derived from the run state, so nothing written pairs a verdict with another model.
 
-use super::event::ExportedFile;
 use super::metrics::RunReport;
 use super::state::RunState;
 use crate::diagnostic::Severity;
 use crate::plan::PlanCost;
-use std::path::Path;
 
 /// Why an export wrote nothing, or stopped.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -226,104 +224,16 @@ pub fn files(state: &RunState) -> Vec<(String, String)> {
     files
 }
 
-/// Files an earlier write may have left that belong to one model only: when this write does not
-/// produce them, they are removed (after asking, like an overwrite).
-const MODEL_BOUND: [&str; 3] = ["plan.txt", "domain.pddl", "problem.pddl"];
+pub use super::export_set::{existing, torn, write, Torn, MANIFEST};
 
-fn stale<'a>(files: &'a [(String, String)]) -> impl Iterator<Item = &'static str> + 'a {
-    MODEL_BOUND
-        .into_iter()
-        .filter(|s| files.iter().all(|(n, _)| n != s))
-}
-
-/// Names of the files in `dir` that writing `files` would replace or remove.
-pub fn existing(dir: &Path, files: &[(String, String)]) -> Vec<String> {
-    let exists = |n: &str| std::fs::symlink_metadata(dir.join(n)).is_ok();
-    let mut names: Vec<String> = files.iter().map(|(n, _)| n.clone()).collect();
-    names.extend(stale(files).map(str::to_string));
-    names.retain(|n| exists(n));
-    names
-}
-
-/// Writes `files` into `dir` (created), each atomically. Without `overwrite`, nothing is written when
-/// any of them exists, or any model-bound file this write would remove. Files of an earlier write that
-/// this state no longer produces (a `plan.txt` for another model) are removed, so a directory never
-/// holds a plan beside a model it does not solve.
-/// Writes an exported file atomically (temporary file, fsync, rename) readable by others as the
-/// umask allows (0644 under the usual 022): exports are meant to be shared, unlike the session's
-/// own files.
-fn write_shared(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    use std::io::Write;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
-    let mut b = tempfile::Builder::new();
-    b.prefix(".pddl-forge-").suffix(".tmp");
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        b.permissions(std::fs::Permissions::from_mode(0o644));
-    }
-    let mut tmp = b.tempfile_in(dir)?;
-    tmp.write_all(bytes)?;
-    tmp.as_file().sync_all()?;
-    tmp.persist(path).map_err(|e| e.error)?;
-    if let Ok(d) = std::fs::File::open(dir) {
-        let _ = d.sync_all();
-    }
-    Ok(())
-}
-
-pub fn write(
-    dir: &Path,
-    files: &[(String, String)],
-    overwrite: bool,
-) -> Result<Vec<ExportedFile>, ExportError> {
-    if !overwrite {
-        let exists = existing(dir, files);
-        if !exists.is_empty() {
-            return Err(ExportError::Exists(exists));
-        }
-    }
-    // Say what is in the way (a file where a directory must be), not the OS's "File exists".
-    if let Some(file) = dir
-        .ancestors()
-        .find(|a| !a.as_os_str().is_empty() && std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
-    {
-        return Err(ExportError::Failed(format!(
-            "{} is a file, not a directory: choose another directory",
-            file.display()
-        )));
-    }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| ExportError::Failed(format!("cannot create {}: {e}", dir.display())))?;
-    for (name, _) in files {
-        let path = dir.join(name);
-        if path.is_dir() {
-            return Err(ExportError::Failed(format!(
-                "{} is a directory: cannot write {name} there",
-                path.display()
-            )));
-        }
-    }
-    let mut out = Vec::new();
-    for (name, text) in files {
-        let path = dir.join(name);
-        write_shared(&path, text.as_bytes())
-            .map_err(|e| ExportError::Failed(format!("cannot write {}: {e}", path.display())))?;
-        out.push(ExportedFile {
+/// Each file's name, SHA-256 and size, as an export journals them.
+pub fn fingerprints(files: &[(String, String)]) -> Vec<super::event::ExportedFile> {
+    files
+        .iter()
+        .map(|(name, text)| super::event::ExportedFile {
             name: name.clone(),
             sha256: crate::digest::sha256_hex(text.as_bytes()),
             bytes: text.len() as u64,
-        });
-    }
-    for name in stale(files) {
-        let path = dir.join(name);
-        if std::fs::symlink_metadata(&path).is_ok() {
-            std::fs::remove_file(&path)
-                .map_err(|e| ExportError::Failed(format!("{}: {e}", path.display())))?;
-        }
-    }
-    Ok(out)
+        })
+        .collect()
 }

@@ -457,6 +457,8 @@ impl RunState {
                 files: files.iter().map(|f| f.name.clone()).collect(),
                 fingerprint: fingerprint.clone(),
             }),
+            // Only a resume reads it (to check a directory an export may have left torn).
+            Event::ExportStarted { .. } => {}
             Event::RunFinished { completed, reason } => {
                 self.finished = Some((*completed, reason.clone()))
             }

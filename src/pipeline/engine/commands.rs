@@ -51,15 +51,26 @@ impl Engine {
             }
             Command::Export { dir, overwrite } => {
                 let files = outputs::files(&self.state);
-                let result = outputs::write(&dir, &files, overwrite);
                 let shown = dir.display().to_string();
+                let in_the_way = outputs::existing(&dir, &files);
+                if !overwrite && !in_the_way.is_empty() {
+                    let refused = Err(outputs::ExportError::Exists(in_the_way));
+                    self.send(Progress::Exported(refused));
+                    return Ok(());
+                }
+                let fingerprint = self
+                    .state
+                    .current
+                    .as_ref()
+                    .map(|c| c.fingerprint.clone())
+                    .unwrap_or_default();
+                self.record(Event::ExportStarted {
+                    dir: shown.clone(),
+                    files: outputs::fingerprints(&files),
+                    fingerprint: fingerprint.clone(),
+                })?;
+                let result = outputs::write(&dir, &files, overwrite);
                 if let Ok(written) = &result {
-                    let fingerprint = self
-                        .state
-                        .current
-                        .as_ref()
-                        .map(|c| c.fingerprint.clone())
-                        .unwrap_or_default();
                     self.record(Event::Exported {
                         dir: shown.clone(),
                         files: written.clone(),

@@ -142,6 +142,8 @@ pub struct Engine {
     events: usize,
     written_at: Option<usize>,
     announced_at: Option<usize>,
+    /// [`Engine::resume_notes`].
+    notes: Vec<String>,
 }
 
 impl Engine {
@@ -213,8 +215,10 @@ impl Engine {
                 dir.display(),
             )));
         }
+        let notes = torn_writes(dir, &locked.replay.events);
         let (_, journal) = locked.into_journal()?;
         let mut e = Engine::with(dir, backend, opts, journal, state);
+        e.notes = notes;
         e.opts.config.max_iterations = e.state.max_iterations;
         e.opts.config.repairs = e.state.repairs;
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
@@ -252,7 +256,14 @@ impl Engine {
             events: 0,
             written_at: None,
             announced_at: None,
+            notes: Vec::new(),
         }
+    }
+
+    /// What a resume found that a human should know (a set of files a stopped write left torn);
+    /// also sent as notices when the engine runs.
+    pub fn resume_notes(&self) -> &[String] {
+        &self.notes
     }
 
     pub fn with_progress(mut self, tx: mpsc::UnboundedSender<Progress>) -> Engine {
@@ -353,6 +364,9 @@ impl Engine {
     }
 
     async fn drive(&mut self) -> Result<(), EngineError> {
+        for n in std::mem::take(&mut self.notes) {
+            self.notice(n);
+        }
         loop {
             if self.cancel.is_cancelled() {
                 return Err(EngineError::Cancelled);
@@ -596,6 +610,31 @@ impl Drop for Engine {
             job.cancel();
         }
     }
+}
+
+/// The sets of files a stopped write left torn ([`outputs::torn`]): the session directory's own
+/// (written again when the run is done) and each directory an export was journaled as started in.
+fn torn_writes(dir: &Path, events: &[Event]) -> Vec<String> {
+    let mut notes = Vec::new();
+    if let Some(t) = outputs::torn(dir) {
+        notes.push(format!(
+            "{t}; they are written again as one set when the run is done"
+        ));
+    }
+    let mut dirs: Vec<&str> = Vec::new();
+    for e in events {
+        if let Event::ExportStarted { dir: d, .. } = e {
+            if !dirs.contains(&d.as_str()) && Path::new(d) != dir {
+                dirs.push(d);
+            }
+        }
+    }
+    for d in dirs {
+        if let Some(t) = outputs::torn(Path::new(d)) {
+            notes.push(format!("an export did not finish: {t}; export again (x)"));
+        }
+    }
+    notes
 }
 
 /// `state` when it holds a started run, else why `dir` cannot be resumed.
