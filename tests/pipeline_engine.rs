@@ -81,6 +81,8 @@ async fn a_converging_run_writes_every_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("report.json")).unwrap())
             .unwrap();
     assert_eq!(report["completed"], true);
+    assert_eq!(report["step4_status"], "solved");
+    report_has_one_schema(&std::fs::read_to_string(dir.path().join("report.json")).unwrap());
     // The correction prompt carried the model and each diagnostic with its suggestion.
     let prompts: Vec<String> = events(dir.path())
         .into_iter()
@@ -105,6 +107,57 @@ async fn a_converging_run_writes_every_output() {
     assert!(Engine::start(dir.path(), demo(script(vec![])), opts(15), "x", None).is_err());
 }
 
+/// `report.json` starts with `"schema_version": 1` and has every documented field, whatever the
+/// run's outcome (`null` for what is not known).
+fn report_has_one_schema(text: &str) {
+    assert!(
+        text.starts_with("{\n  \"schema_version\": 1,\n"),
+        "{}",
+        &text[..text.len().min(80)]
+    );
+    let v: serde_json::Value = serde_json::from_str(text).unwrap();
+    let keys: Vec<&str> = v.as_object().unwrap().keys().map(String::as_str).collect();
+    let mut want = vec![
+        "schema_version",
+        "goal",
+        "scenario",
+        "provider",
+        "model",
+        "scripted_replay",
+        "action_count",
+        "step1_seconds",
+        "step2_seconds",
+        "step3_seconds",
+        "step3_mean_iteration_seconds",
+        "step4_seconds",
+        "initial_error_count",
+        "correction_iterations",
+        "completed",
+        "goal_reachable",
+        "step4_status",
+        "plan_length",
+        "plan_cost",
+        "involved_actions_rate",
+        "unused_actions",
+        "verdict",
+        "final_error_count",
+        "final_warning_count",
+        "initial_errors_by_kind",
+        "errors_by_kind",
+        "error_count_per_iteration",
+        "input_tokens",
+        "output_tokens",
+        "llm_calls_without_usage",
+        "tokens_by_step",
+        "llm_calls",
+        "reason",
+    ];
+    let mut got = keys.clone();
+    got.sort_unstable();
+    want.sort_unstable();
+    assert_eq!(got, want);
+}
+
 #[tokio::test]
 async fn a_run_that_never_converges_stops_at_the_limit() {
     let dir = tempfile::tempdir().unwrap();
@@ -126,6 +179,13 @@ async fn a_run_that_never_converges_stops_at_the_limit() {
         "a model with errors is not compiled"
     );
     assert!(dir.path().join("model.json").exists());
+    // Step 4 never ran: its fields are there, null.
+    let text = std::fs::read_to_string(dir.path().join("report.json")).unwrap();
+    report_has_one_schema(&text);
+    let report: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for k in ["goal_reachable", "step4_status", "verdict", "plan_cost"] {
+        assert_eq!(report[k], serde_json::Value::Null, "{k}");
+    }
 }
 
 #[tokio::test]
@@ -364,6 +424,8 @@ async fn a_step_4_stopped_by_its_time_limit_is_no_finding_and_no_feedback() {
             .unwrap();
     assert_eq!(report["goal_reachable"], serde_json::Value::Null);
     assert_eq!(report["step4_status"], "timeout");
+    assert_eq!(report["plan_length"], serde_json::Value::Null);
+    report_has_one_schema(&std::fs::read_to_string(dir.path().join("report.json")).unwrap());
     let md = std::fs::read_to_string(dir.path().join("report.md")).unwrap();
     assert!(md.contains("- goal: unknown (timeout"), "{md}");
     assert!(!md.contains("unreachable"), "{md}");

@@ -5,9 +5,15 @@ use super::state::RunState;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// The `schema_version` of `report.json` (raised when a field changes meaning or goes away).
+pub const REPORT_SCHEMA_VERSION: u32 = 1;
+
 /// One run's row of Table II, plus the error counts per Table I kind.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct RunReport {
+    /// The version of this layout ([`REPORT_SCHEMA_VERSION`]), the first key of `report.json`.
+    /// Every field is present in every outcome, `null` when it is not known.
+    pub schema_version: u32,
     pub goal: String,
     pub scenario: Option<String>,
     pub provider: String,
@@ -79,6 +85,7 @@ impl RunReport {
         let (input_tokens, output_tokens) = s.tokens();
         let plan = s.plan_for_current();
         RunReport {
+            schema_version: REPORT_SCHEMA_VERSION,
             goal: s.goal.clone(),
             scenario: s.scenario.clone(),
             provider: s.provider.clone(),
