@@ -167,6 +167,77 @@ async fn a_planned_event_whose_verdict_the_plan_does_not_show_is_refused() {
     .await;
 }
 
+/// A "no plan exists" claim in place of the plan: what the line would say after a limit edited
+/// into a proof.
+fn claim_unreachable(l: &mut [Value], status: &str, verdict: &str) -> usize {
+    let i = find(l, "planned", true);
+    let s = &mut l[i]["summary"];
+    s["status"] = status.into();
+    s["verdict"] = verdict.into();
+    s["plan"] = serde_json::json!([]);
+    s["involved_actions_rate"] = Value::Null;
+    s["unused_actions"] = serde_json::json!([]);
+    s.as_object_mut().unwrap().remove("cost");
+    i + 1
+}
+
+#[tokio::test]
+async fn a_claim_that_no_plan_exists_is_refuted_by_planning_again() {
+    refused(
+        |l| claim_unreachable(l, "unsolvable", "relaxed-reachable"),
+        "says no plan exists (unsolvable), but the built-in planner finds one",
+    )
+    .await;
+}
+
+#[tokio::test]
+async fn a_claim_that_the_goal_is_unreachable_is_refuted_by_the_analysis() {
+    refused(
+        |l| claim_unreachable(l, "timeout", "goal-unreachable"),
+        "the built-in planner finds one",
+    )
+    .await;
+}
+
+#[tokio::test]
+async fn a_run_whose_goal_is_proved_unreachable_resumes() {
+    // `paint` needs `wet`, which nothing produces: the goal painted(ball1) is unreachable.
+    let model = CLEAN
+        .replace(
+            "\"carry(ball: BALL, gripper: GRIPPER)\"",
+            "\"carry(ball: BALL, gripper: GRIPPER)\", \"painted(ball: BALL)\", \"wet(ball: BALL)\"",
+        )
+        .replace(
+            "\"actions\": [",
+            "\"actions\": [{\"signature\": \"paint(ball: BALL)\", \"preconditions\": [\"wet(ball)\"], \"effects\": [\"painted(ball)\"]}, ",
+        )
+        .replace("\"goal\": [\"at(ball1, roomb)\",", "\"goal\": [\"painted(ball1)\", \"at(ball1, roomb)\",");
+    let backend = || {
+        Backend::Demo(Demo {
+            script: Script {
+                plan: "Initial state: ...".into(),
+                model: model.clone(),
+                corrections: vec![],
+                feedback: vec![],
+            },
+            chunk_delay: Duration::ZERO,
+        })
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(dir.path(), backend(), opts(), "paint", None).unwrap();
+    let r = e.run().await.unwrap();
+    drop(e);
+    assert_eq!(r.goal_reachable, Some(false), "{r:?}");
+    let report = std::fs::read(dir.path().join("report.json")).unwrap();
+    let mut e = Engine::resume(dir.path(), backend(), opts()).unwrap();
+    e.run().await.unwrap();
+    drop(e);
+    assert_eq!(
+        std::fs::read(dir.path().join("report.json")).unwrap(),
+        report
+    );
+}
+
 #[tokio::test]
 async fn a_proposal_whose_diagnostics_were_removed_is_refused() {
     refused(

@@ -1,8 +1,9 @@
 //! What a resume checks before it trusts a journal: every event comes where a run could have
 //! written it (nothing duplicated, nothing out of order), each journaled model's diagnostics are
 //! what the checker finds for it, and each step-4 result is one its model bears out (a plan that
-//! validates on it, with its cost and its unused actions). A journal that fails is refused with the
-//! line, so nothing is written from a verdict that is not true.
+//! validates on it, with its cost and its unused actions; a claim that the goal is unreachable
+//! survives step 4 run again). A journal that fails is refused with the line, so nothing is
+//! written from a verdict that is not true.
 
 use super::event::{Event, Origin, PlanSummary, Step};
 use super::state::RunState;
@@ -25,6 +26,7 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
     // A prompt may be sent again while one is in flight only after a resume (the stopped process
     // never got its reply).
     let mut resumed_since_prompt = false;
+    let mut last_planned = None;
     for (i, e) in events.iter().enumerate() {
         let refuse = |why: String| Refusal { line: i + 1, why };
         if let Some(why) = out_of_order(&s, e, resumed_since_prompt) {
@@ -37,7 +39,10 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
                 diagnostics,
                 ..
             } => proposal(&s, *origin, model.as_deref(), diagnostics).map_err(refuse)?,
-            Event::Planned { summary, .. } => planned(&s, summary, limits).map_err(refuse)?,
+            Event::Planned { summary, .. } => {
+                planned(&s, summary, limits).map_err(refuse)?;
+                last_planned = Some((i, s.clone(), summary));
+            }
             _ => {}
         }
         match e {
@@ -46,6 +51,41 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
             _ => {}
         }
         s.apply(e);
+    }
+    // The step-4 result the outputs are written from: a proof that the goal is unreachable is
+    // made again (a plan, or a relaxation that reaches the goal, refutes it).
+    if let Some((i, before, summary)) = last_planned {
+        if summary.proved_goal() == Some(false) {
+            if let Some(model) = model_of(&before, summary).ok().flatten() {
+                proof(&model, summary, limits).map_err(|why| Refusal { line: i + 1, why })?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Step 4 again (built-in planner, the run's limits) on the model of a result that claims the
+/// goal unreachable: a plan found, or an analysis that finds the goal reachable when delete
+/// effects are ignored, refutes the claim. A limit proves nothing either way and is no refusal.
+fn proof(model: &Model, summary: &PlanSummary, limits: &Limits) -> Result<(), String> {
+    let dir = std::env::temp_dir();
+    let r = crate::plan::step4(model, &crate::plan::Planner::Builtin, limits, &dir);
+    if r.outcome.status() == Status::Solved {
+        return Err(format!(
+            "the journaled step 4 says no plan exists ({}), but the built-in planner finds one: {}",
+            summary.status,
+            r.outcome.message()
+        ));
+    }
+    let claimed_by_analysis = summary.verdict == super::event::GOAL_UNREACHABLE;
+    if let Some(a) = &r.analysis {
+        let refuted = a.verdict != crate::plan::Verdict::GoalUnreachable;
+        if claimed_by_analysis && refuted {
+            return Err(format!(
+                "the journaled verdict `goal-unreachable` is not what the analysis finds ({})",
+                a.verdict_text
+            ));
+        }
     }
     Ok(())
 }
