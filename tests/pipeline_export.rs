@@ -297,3 +297,18 @@ fn run_resume_on_the_command_line_says_the_outputs_were_torn() {
     assert_eq!(export_set::torn(&out), None, "written again as one set");
     assert!(!out.join(".pddl-forge-a1b2c3.tmp").exists());
 }
+
+#[test]
+fn a_manifest_this_writer_did_not_write_counts_as_torn_and_reads_nothing_else() {
+    let dir = tempfile::tempdir().unwrap();
+    outputs::write(dir.path(), &set("A"), true).unwrap();
+    for forged in [
+        r#"{"schema_version":1,"files":[{"name":"../../etc/passwd","sha256":"00","bytes":1}],"removed":[]}"#.to_string(),
+        "not json".to_string(),
+        format!("{{\"schema_version\":1,\"files\":[],\"removed\":[],\"pad\":\"{}\"}}", "x".repeat(1 << 20)),
+    ] {
+        std::fs::write(dir.path().join(MANIFEST), &forged).unwrap();
+        let torn = export_set::torn(dir.path()).expect("torn");
+        assert_eq!(torn.files, [MANIFEST]);
+    }
+}

@@ -15,6 +15,12 @@ use std::path::{Path, PathBuf};
 /// The manifest's file name (in the directory written).
 pub const MANIFEST: &str = "pddl-forge-export.json";
 
+/// The longest directory name a report shows (in characters).
+const MAX_SHOWN_DIR: usize = 200;
+
+/// A manifest longer than this was not written here (it is read as torn).
+const MAX_MANIFEST: usize = 64 * 1024;
+
 /// Files an earlier write may have left that belong to one model only: when this write does not
 /// produce them, they are removed (after asking, like an overwrite).
 const MODEL_BOUND: [&str; 3] = ["plan.txt", "domain.pddl", "problem.pddl"];
@@ -208,11 +214,17 @@ pub struct Torn {
 
 impl std::fmt::Display for Torn {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // The directory comes from the journal: shown on one line, bounded.
+        let dir = self.dir.display().to_string();
+        let dir = crate::text::sanitize_line(&dir);
+        let dir: String = match dir.char_indices().nth(MAX_SHOWN_DIR) {
+            Some((i, _)) => format!("{}…", &dir[..i]),
+            None => dir.into_owned(),
+        };
         write!(
             f,
-            "the files in {} are not one set: {} {} not what its last write ({MANIFEST}) wrote — \
+            "the files in {dir} are not one set: {} {} not what its last write ({MANIFEST}) wrote — \
              that write stopped midway, or they were changed since",
-            self.dir.display(),
             self.files.join(", "),
             if self.files.len() == 1 { "is" } else { "are" }
         )?;
@@ -223,10 +235,11 @@ impl std::fmt::Display for Torn {
     }
 }
 
-fn read_no_follow(path: &Path) -> io::Result<Vec<u8>> {
-    let mut f = open_no_follow(path, OpenOptions::new().read(true))?;
+/// At most `max` bytes of `path` (one more tells a longer file), never through a link.
+fn read_no_follow(path: &Path, max: u64) -> io::Result<Vec<u8>> {
+    let f = open_no_follow(path, OpenOptions::new().read(true))?;
     let mut bytes = Vec::new();
-    f.read_to_end(&mut bytes)?;
+    f.take(max.saturating_add(1)).read_to_end(&mut bytes)?;
     Ok(bytes)
 }
 
@@ -234,16 +247,27 @@ fn read_no_follow(path: &Path) -> io::Result<Vec<u8>> {
 /// manifest — nothing was written there as a set, or the first write stopped before any file was
 /// replaced). A manifest that cannot be read counts as torn.
 pub fn torn(dir: &Path) -> Option<Torn> {
-    let bytes = match read_no_follow(&dir.join(MANIFEST)) {
+    let bytes = match read_no_follow(&dir.join(MANIFEST), MAX_MANIFEST as u64) {
         Ok(b) => b,
         Err(e) if e.kind() == io::ErrorKind::NotFound => return None,
         Err(_) => Vec::new(),
     };
     let mut files = Vec::new();
-    match serde_json::from_slice::<Manifest>(&bytes) {
-        Ok(m) => {
+    // Only this writer's manifest is trusted: small, and naming plain files of this directory.
+    let plain = |n: &str| {
+        !n.is_empty() && n.len() <= 64 && n != ".." && !n.contains(['/', '\\']) && n.is_ascii()
+    };
+    let manifest = (bytes.len() <= MAX_MANIFEST)
+        .then(|| serde_json::from_slice::<Manifest>(&bytes).ok())
+        .flatten()
+        .filter(|m| {
+            m.files.iter().map(|f| f.name.as_str()).all(plain)
+                && m.removed.iter().map(String::as_str).all(plain)
+        });
+    match manifest {
+        Some(m) => {
             for f in &m.files {
-                let same = read_no_follow(&dir.join(&f.name))
+                let same = read_no_follow(&dir.join(&f.name), f.bytes)
                     .is_ok_and(|b| crate::digest::sha256_hex(&b) == f.sha256);
                 if !same {
                     files.push(f.name.clone());
@@ -255,7 +279,7 @@ pub fn torn(dir: &Path) -> Option<Torn> {
                 }
             }
         }
-        Err(_) => files.push(MANIFEST.to_string()),
+        None => files.push(MANIFEST.to_string()),
     }
     if files.is_empty() {
         return None;
