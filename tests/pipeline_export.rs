@@ -106,6 +106,18 @@ fn a_write_killed_midway_is_told_apart_and_the_next_write_mends_it() {
     });
     assert_eq!(export_set::torn(dir2.path()), None);
     assert_eq!(temporaries(dir2.path()), 2);
+    // Its temporaries are all there: the write can be finished, whole.
+    let again = tempfile::tempdir().unwrap();
+    for (n, t) in contents(dir.path()) {
+        std::fs::write(again.path().join(n), t).unwrap();
+    }
+    assert_eq!(export_set::recover(again.path()), 3);
+    assert_eq!(export_set::torn(again.path()), None);
+    assert_eq!(temporaries(again.path()), 0);
+    assert!(contents(again.path())
+        .iter()
+        .filter(|(n, _)| n != MANIFEST)
+        .all(|(_, t)| t.starts_with("B: ")));
     // The next write replaces the whole set and removes the temporaries.
     outputs::write(dir.path(), &set("C"), true).unwrap();
     assert_eq!(export_set::torn(dir.path()), None);
@@ -192,17 +204,15 @@ async fn an_export_is_journaled_as_started_then_done() {
     );
 }
 
-#[tokio::test]
-async fn a_resume_reports_a_torn_export_and_a_torn_session_set() {
-    let root = tempfile::tempdir().unwrap();
-    let (dir, to) = (root.path().join("s"), root.path().join("x"));
-    run_and_export(&dir, &to).await;
-    let state = Engine::recorded(&dir).unwrap();
+/// A finished run exported to `to`, then a second export to `to` journaled as started and killed
+/// after its first rename, and the session's own outputs killed after their second rename.
+async fn torn_twice(dir: &Path, to: &Path) -> Vec<(String, String)> {
+    run_and_export(dir, to).await;
+    let state = Engine::recorded(dir).unwrap();
     let mut files = outputs::files(&state);
     for (_, text) in files.iter_mut() {
         text.push_str("\n(another model's)\n");
     }
-    // A second export to `to`, journaled as started, killed after its first rename.
     let line = serde_json::to_string(&Event::ExportStarted {
         dir: to.display().to_string(),
         files: outputs::fingerprints(&files),
@@ -213,17 +223,67 @@ async fn a_resume_reports_a_torn_export_and_a_torn_session_set() {
     journal.push_str(&line);
     journal.push('\n');
     std::fs::write(dir.join("journal.jsonl"), journal).unwrap();
-    let kill_at_second = &mut |s| match s {
+    let _ = export_set::write_with(to, &files, true, &mut |s| match s {
         Stage::Rename(1) => Err(Stop::Kill),
         _ => Ok(()),
-    };
-    let _ = export_set::write_with(&to, &files, true, kill_at_second);
-    // And the session's own outputs, torn the same way.
-    let _ = export_set::write_with(&dir, &files, true, &mut |s| match s {
+    });
+    let _ = export_set::write_with(dir, &files, true, &mut |s| match s {
         Stage::Rename(2) => Err(Stop::Kill),
         _ => Ok(()),
     });
-    assert!(export_set::torn(&dir).is_some());
+    assert!(export_set::torn(dir).is_some() && export_set::torn(to).is_some());
+    files
+}
+
+#[tokio::test]
+async fn a_resume_finishes_a_write_a_kill_stopped_after_its_manifest() {
+    let root = tempfile::tempdir().unwrap();
+    let (dir, to) = (root.path().join("s"), root.path().join("x"));
+    let files = torn_twice(&dir, &to).await;
+    let e = Engine::resume(&dir, demo(), opts()).unwrap();
+    let notes = e.resume_notes().to_vec();
+    drop(e);
+    assert_eq!(notes.len(), 2, "{notes:?}");
+    assert!(
+        notes[0].contains(&format!(
+            "a write to {} stopped midway; it was finished",
+            dir.display()
+        )),
+        "{notes:?}"
+    );
+    assert!(
+        notes[1].contains(&format!(
+            "a write to {} stopped midway; it was finished: {} file(s)",
+            to.display(),
+            files.len() - 1
+        )),
+        "{notes:?}"
+    );
+    // The export is the whole second set now: all of it, none of the first.
+    assert_eq!(export_set::torn(&to), None);
+    assert_eq!(temporaries(&to), 0);
+    for (name, text) in &files {
+        assert_eq!(
+            &std::fs::read_to_string(to.join(name)).unwrap(),
+            text,
+            "{name}"
+        );
+    }
+}
+
+#[tokio::test]
+async fn a_resume_reports_a_torn_export_and_a_torn_session_set() {
+    let root = tempfile::tempdir().unwrap();
+    let (dir, to) = (root.path().join("s"), root.path().join("x"));
+    torn_twice(&dir, &to).await;
+    // Without their temporaries, the writes cannot be finished.
+    for d in [&dir, &to] {
+        for e in std::fs::read_dir(d).unwrap().flatten() {
+            if pddl_forge::atomic::is_temporary(&e.file_name().to_string_lossy()) {
+                std::fs::remove_file(e.path()).unwrap();
+            }
+        }
+    }
     let mut e = Engine::resume(&dir, demo(), opts()).unwrap();
     let notes = e.resume_notes().to_vec();
     assert_eq!(notes.len(), 2, "{notes:?}");

@@ -1,8 +1,9 @@
 //! Writing a run's files as one set, and telling a torn set apart. A write puts every file beside
 //! its target as a temporary (synced) first — a failure there removes them and changes nothing —
-//! then writes the set's manifest (`pddl-forge-export.json`: each file's name, SHA-256 and size,
-//! and the files the set removes), then renames the temporaries into place. A directory whose files
-//! are not those of its manifest was left by a write that stopped midway ([`torn`]).
+//! then writes the set's manifest (`pddl-forge-export.json`: each file's name, SHA-256, size and
+//! temporary, and the files the set removes), then renames the temporaries into place. A write
+//! stopped after its manifest is finished from the temporaries it left ([`recover`]); a directory
+//! whose files still are not those of its manifest is reported ([`torn`]).
 
 use super::event::ExportedFile;
 use super::outputs::ExportError;
@@ -31,6 +32,10 @@ pub struct Manifest {
     pub schema_version: u32,
     pub files: Vec<ExportedFile>,
     pub removed: Vec<String>,
+    /// The temporary each file of `files` is renamed from (same order): what [`recover`] renames
+    /// into place when a write stopped before it did.
+    #[serde(default)]
+    pub temporaries: Vec<String>,
 }
 
 fn stale<'a>(files: &'a [(String, String)]) -> impl Iterator<Item = &'static str> + 'a {
@@ -139,6 +144,14 @@ pub fn write_with(
         schema_version: 1,
         files: out.clone(),
         removed: stale(files).map(str::to_string).collect(),
+        temporaries: temps
+            .iter()
+            .map(|t| {
+                t.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default()
+            })
+            .collect(),
     };
     let bytes = serde_json::to_vec_pretty(&manifest).unwrap_or_default();
     let manifest_path = dir.join(MANIFEST);
@@ -243,33 +256,73 @@ fn read_no_follow(path: &Path, max: u64) -> io::Result<Vec<u8>> {
     Ok(bytes)
 }
 
-/// The ways `dir` differs from its manifest (`None`: it holds exactly its last set, or no
-/// manifest — nothing was written there as a set, or the first write stopped before any file was
-/// replaced). A manifest that cannot be read counts as torn.
-pub fn torn(dir: &Path) -> Option<Torn> {
+/// The manifest of `dir`: `Ok(None)` when there is none, `Err(())` when it is not one this writer
+/// wrote (over 64 KiB, not its JSON, or naming anything but plain files of this directory).
+fn manifest_of(dir: &Path) -> Result<Option<Manifest>, ()> {
     let bytes = match read_no_follow(&dir.join(MANIFEST), MAX_MANIFEST as u64) {
         Ok(b) => b,
-        Err(e) if e.kind() == io::ErrorKind::NotFound => return None,
-        Err(_) => Vec::new(),
+        Err(e) if e.kind() == io::ErrorKind::NotFound => return Ok(None),
+        Err(_) => return Err(()),
     };
-    let mut files = Vec::new();
-    // Only this writer's manifest is trusted: small, and naming plain files of this directory.
     let plain = |n: &str| {
         !n.is_empty() && n.len() <= 64 && n != ".." && !n.contains(['/', '\\']) && n.is_ascii()
     };
-    let manifest = (bytes.len() <= MAX_MANIFEST)
+    let m = (bytes.len() <= MAX_MANIFEST)
         .then(|| serde_json::from_slice::<Manifest>(&bytes).ok())
         .flatten()
         .filter(|m| {
             m.files.iter().map(|f| f.name.as_str()).all(plain)
                 && m.removed.iter().map(String::as_str).all(plain)
-        });
-    match manifest {
-        Some(m) => {
+                && m.temporaries.iter().all(|t| plain(t) && is_temporary(t))
+        })
+        .ok_or(())?;
+    Ok(Some(m))
+}
+
+/// Whether `path` holds exactly the bytes `f` names.
+fn holds(path: &Path, f: &ExportedFile) -> bool {
+    read_no_follow(path, f.bytes).is_ok_and(|b| crate::digest::sha256_hex(&b) == f.sha256)
+}
+
+/// Finishes a write that stopped after its manifest: each file not yet in place whose temporary
+/// is still there, whole, is renamed into place, and once every file is, the files the set
+/// removes are removed. Returns how many files it put in place (0: nothing to finish, or nothing
+/// it could — [`torn`] then says what is left).
+pub fn recover(dir: &Path) -> usize {
+    let Ok(Some(m)) = manifest_of(dir) else {
+        return 0;
+    };
+    let mut renamed = 0;
+    for (f, t) in m.files.iter().zip(&m.temporaries) {
+        let path = dir.join(&f.name);
+        let tmp = dir.join(t);
+        if !holds(&path, f) && holds(&tmp, f) && std::fs::rename(&tmp, &path).is_ok() {
+            renamed += 1;
+        }
+    }
+    if m.files.iter().all(|f| holds(&dir.join(&f.name), f)) {
+        for r in &m.removed {
+            let _ = std::fs::remove_file(dir.join(r));
+        }
+    }
+    if renamed > 0 {
+        if let Ok(d) = std::fs::File::open(dir) {
+            let _ = d.sync_all();
+        }
+    }
+    renamed
+}
+
+/// The ways `dir` differs from its manifest (`None`: it holds exactly its last set, or no
+/// manifest — nothing was written there as a set, or the first write stopped before any file was
+/// replaced). A manifest this writer did not write counts as torn.
+pub fn torn(dir: &Path) -> Option<Torn> {
+    let mut files = Vec::new();
+    match manifest_of(dir) {
+        Ok(None) => return None,
+        Ok(Some(m)) => {
             for f in &m.files {
-                let same = read_no_follow(&dir.join(&f.name), f.bytes)
-                    .is_ok_and(|b| crate::digest::sha256_hex(&b) == f.sha256);
-                if !same {
+                if !holds(&dir.join(&f.name), f) {
                     files.push(f.name.clone());
                 }
             }
@@ -279,7 +332,7 @@ pub fn torn(dir: &Path) -> Option<Torn> {
                 }
             }
         }
-        None => files.push(MANIFEST.to_string()),
+        Err(()) => files.push(MANIFEST.to_string()),
     }
     if files.is_empty() {
         return None;

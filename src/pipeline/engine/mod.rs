@@ -612,26 +612,34 @@ impl Drop for Engine {
     }
 }
 
-/// The sets of files a stopped write left torn ([`outputs::torn`]): the session directory's own
-/// (written again when the run is done) and each directory an export was journaled as started in.
+/// The sets of files a write stopped midway: the session directory's own and each directory an
+/// export was journaled as started in. A write that got as far as its manifest is finished
+/// ([`export_set::recover`]); what cannot be is reported torn ([`outputs::torn`]) — the session's
+/// own set is written again when the run is done, an export is the human's to do again.
 fn torn_writes(dir: &Path, events: &[Event]) -> Vec<String> {
-    let mut notes = Vec::new();
-    if let Some(t) = outputs::torn(dir) {
-        notes.push(format!(
-            "{t}; they are written again as one set when the run is done"
-        ));
-    }
-    let mut dirs: Vec<&str> = Vec::new();
+    let mut dirs: Vec<&Path> = vec![dir];
     for e in events {
         if let Event::ExportStarted { dir: d, .. } = e {
-            if !dirs.contains(&d.as_str()) && Path::new(d) != dir {
-                dirs.push(d);
+            if !dirs.contains(&Path::new(d)) {
+                dirs.push(Path::new(d));
             }
         }
     }
-    for d in dirs {
-        if let Some(t) = outputs::torn(Path::new(d)) {
-            notes.push(format!("an export did not finish: {t}; export again (x)"));
+    let mut notes = Vec::new();
+    for (i, d) in dirs.into_iter().enumerate() {
+        let finished = super::export_set::recover(d);
+        if finished > 0 {
+            notes.push(format!(
+                "a write to {} stopped midway; it was finished: {finished} file(s) put in place",
+                crate::text::sanitize_line(&d.display().to_string())
+            ));
+        }
+        match outputs::torn(d) {
+            Some(t) if i == 0 => notes.push(format!(
+                "{t}; they are written again as one set when the run is done"
+            )),
+            Some(t) => notes.push(format!("an export did not finish: {t}; export again (x)")),
+            None => {}
         }
     }
     notes
