@@ -463,12 +463,13 @@ fn variant(e: &Event) -> &'static str {
         Event::Continued { .. } => "continued",
         Event::Step4Started { .. } => "step4_started",
         Event::Planned { .. } => "planned",
+        Event::ExportStarted { .. } => "export_started",
         Event::Exported { .. } => "exported",
         Event::RunFinished { .. } => "run_finished",
         Event::Resumed { .. } => "resumed",
     }
 }
-const VARIANTS: usize = 16;
+const VARIANTS: usize = 17;
 
 /// One of every event, with the awkward values a run writes (line breaks, floats, absent options,
 /// real diagnostics and repair edits).
@@ -490,7 +491,7 @@ fn every_event() -> Vec<Event> {
         seconds: 1.192_389_142_000_000_1,
         verdict: "unsolvable".into(),
         verdict_text: "no plan".into(),
-        goal_reachable: false,
+        goal_reachable: None,
         involved_actions_rate: Some(2.0 / 3.0),
         unused_actions: vec!["drop".into()],
         unreachable_actions: vec![],
@@ -578,6 +579,11 @@ fn every_event() -> Vec<Event> {
         Event::Planned {
             job: Some(7),
             summary,
+        },
+        Event::ExportStarted {
+            dir: "/tmp/out ✓".into(),
+            files: vec![],
+            fingerprint: String::new(),
         },
         Event::Exported {
             dir: "/tmp/out".into(),

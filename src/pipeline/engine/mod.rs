@@ -142,6 +142,8 @@ pub struct Engine {
     events: usize,
     written_at: Option<usize>,
     announced_at: Option<usize>,
+    /// [`Engine::resume_notes`].
+    notes: Vec<String>,
 }
 
 impl Engine {
@@ -187,8 +189,10 @@ impl Engine {
     /// is journaled as interrupted.
     ///
     /// Everything is decided holding the session's lock, before anything is changed: a session that
-    /// is in use, holds no run, has a line that does not decode, or was made with another provider
-    /// than `backend` is refused as it is — no torn tail cut, no temporary removed, nothing journaled.
+    /// is in use, holds no run, has a line that does not decode, a line a run could not have written
+    /// there, or a verdict its model does not bear out ([`super::verify::journal`]), or was made with
+    /// another provider than `backend` is refused as it is — no torn tail cut, no temporary removed,
+    /// nothing journaled, no output rewritten.
     pub fn resume(
         dir: &Path,
         backend: Backend,
@@ -196,14 +200,25 @@ impl Engine {
     ) -> Result<Engine, EngineError> {
         let locked = Journal::lock::<Event>(dir)?;
         let state = started(dir, RunState::replay(&locked.replay.events))?;
+        let limits = crate::plan::Limits::standard(opts.plan_timeout);
+        if let Err(r) = super::verify::journal(&locked.replay.events, &limits) {
+            return Err(EngineError::Resume(format!(
+                "{} line {}: {}; the session is not resumed and nothing was written",
+                dir.join(journal::JOURNAL_FILE).display(),
+                r.line,
+                r.why
+            )));
+        }
         if let Some(why) = other_backend(&state, &backend) {
             return Err(EngineError::Resume(format!(
                 "{} was made with {why}; a resume continues with the same provider and model",
                 dir.display(),
             )));
         }
+        let notes = torn_writes(dir, &locked.replay.events);
         let (_, journal) = locked.into_journal()?;
         let mut e = Engine::with(dir, backend, opts, journal, state);
+        e.notes = notes;
         e.opts.config.max_iterations = e.state.max_iterations;
         e.opts.config.repairs = e.state.repairs;
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
@@ -241,7 +256,14 @@ impl Engine {
             events: 0,
             written_at: None,
             announced_at: None,
+            notes: Vec::new(),
         }
+    }
+
+    /// What a resume found that a human should know (a set of files a stopped write left torn);
+    /// also sent as notices when the engine runs.
+    pub fn resume_notes(&self) -> &[String] {
+        &self.notes
     }
 
     pub fn with_progress(mut self, tx: mpsc::UnboundedSender<Progress>) -> Engine {
@@ -342,6 +364,9 @@ impl Engine {
     }
 
     async fn drive(&mut self) -> Result<(), EngineError> {
+        for n in std::mem::take(&mut self.notes) {
+            self.notice(n);
+        }
         loop {
             if self.cancel.is_cancelled() {
                 return Err(EngineError::Cancelled);
@@ -585,6 +610,39 @@ impl Drop for Engine {
             job.cancel();
         }
     }
+}
+
+/// The sets of files a write stopped midway: the session directory's own and each directory an
+/// export was journaled as started in. A write that got as far as its manifest is finished
+/// ([`export_set::recover`]); what cannot be is reported torn ([`outputs::torn`]) — the session's
+/// own set is written again when the run is done, an export is the human's to do again.
+fn torn_writes(dir: &Path, events: &[Event]) -> Vec<String> {
+    let mut dirs: Vec<&Path> = vec![dir];
+    for e in events {
+        if let Event::ExportStarted { dir: d, .. } = e {
+            if !dirs.contains(&Path::new(d)) {
+                dirs.push(Path::new(d));
+            }
+        }
+    }
+    let mut notes = Vec::new();
+    for (i, d) in dirs.into_iter().enumerate() {
+        let finished = super::export_set::recover(d);
+        if finished > 0 {
+            notes.push(format!(
+                "a write to {} stopped midway; it was finished: {finished} file(s) put in place",
+                crate::text::sanitize_line(&d.display().to_string())
+            ));
+        }
+        match outputs::torn(d) {
+            Some(t) if i == 0 => notes.push(format!(
+                "{t}; they are written again as one set when the run is done"
+            )),
+            Some(t) => notes.push(format!("an export did not finish: {t}; export again (x)")),
+            None => {}
+        }
+    }
+    notes
 }
 
 /// `state` when it holds a started run, else why `dir` cannot be resumed.
