@@ -747,9 +747,15 @@ fn after_a_roll_back_no_screen_shows_the_older_verdict() {
     live.send(Msg::Resized(100, 30));
     assert!(live.app.step4_summary().is_some());
     let final_at = live.app.current().unwrap().at;
-    // `[` to the previous iteration (2 errors), `R` rolls back to it.
+    // `[` to the previous iteration (2 errors), `R` rolls back to it — after asking, since the
+    // session directory's plan and PDDL of the final model would go.
     live.send(key('['));
-    let fx = live.send(key('R'));
+    assert!(live.send(key('R')).is_empty());
+    assert!(matches!(
+        live.app.overlay,
+        Some(Overlay::ConfirmRollBack { .. })
+    ));
+    let fx = live.send(key('y'));
     assert_eq!(
         fx,
         vec![Effect::Command(Command::RollBack { to: final_at - 1 })]
@@ -1563,4 +1569,42 @@ fn a_panes_key_elsewhere_says_where_it_works() {
     assert!(a.update(key('F')).is_empty());
     let said = &a.messages.last().unwrap().text;
     assert!(said.contains("diagnostics pane"), "{said}");
+}
+
+/// A roll back that would remove the session directory's files of the current model (a resumed
+/// `run --out` directory's domain.pddl, problem.pddl, plan.txt) asks first, naming them; `n`
+/// keeps everything, `y` rolls back.
+#[test]
+fn a_roll_back_that_removes_files_asks_first_naming_them() {
+    let mut a = app_after_run();
+    let dir = tempfile::tempdir().unwrap();
+    for f in ["domain.pddl", "problem.pddl", "plan.txt", "model.json"] {
+        std::fs::write(dir.path().join(f), "x").unwrap();
+    }
+    a.session = Some(dir.path().to_path_buf());
+    // Iteration 0 has errors: its files are model.json and the reports only.
+    a.update(key('['));
+    a.update(key('['));
+    assert_eq!(a.view_iter, Some(0));
+    assert!(
+        a.update(key('R')).is_empty(),
+        "nothing is sent before the answer"
+    );
+    let Some(Overlay::ConfirmRollBack { to, removes }) = &a.overlay else {
+        panic!("no question");
+    };
+    assert_eq!(*to, 0);
+    assert_eq!(removes, &["plan.txt", "domain.pddl", "problem.pddl"]);
+    let screen = render(&a, 80, 24);
+    for f in ["plan.txt", "domain.pddl", "problem.pddl", "y roll back"] {
+        assert!(screen.contains(f), "{f}: {screen}");
+    }
+    assert!(a.update(key('n')).is_empty());
+    assert!(a.overlay.is_none());
+    assert_eq!(a.view_iter, Some(0), "nothing changed");
+    a.update(key('R'));
+    assert_eq!(
+        a.update(key('y')),
+        vec![Effect::Command(Command::RollBack { to: 0 })]
+    );
 }

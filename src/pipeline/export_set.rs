@@ -53,6 +53,15 @@ pub fn existing(dir: &Path, files: &[(String, String)]) -> Vec<String> {
     names
 }
 
+/// The model-bound files in `dir` that writing `files` would remove (those `files` no longer has):
+/// what a change of model must name before it rewrites a directory.
+pub fn removed_by(dir: &Path, files: &[(String, String)]) -> Vec<String> {
+    stale(files)
+        .filter(|n| std::fs::symlink_metadata(dir.join(n)).is_ok())
+        .map(str::to_string)
+        .collect()
+}
+
 /// A point of a write where [`write_with`] asks its hook whether to go on (tests stop it there).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Stage {

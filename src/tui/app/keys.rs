@@ -57,6 +57,21 @@ impl App {
                 exists,
                 scroll,
             }) => return self.on_export_key(dir, exists, scroll, k),
+            Some(Overlay::ConfirmRollBack { to, removes }) => {
+                // y rolls back (the files named go); anything else keeps everything.
+                return match k.code {
+                    KeyCode::Char('y') => self.confirmed_roll_back(to),
+                    _ if ctrl_c => self.ask_quit(),
+                    KeyCode::Char('n') | KeyCode::Esc => {
+                        self.info("not rolled back: nothing changed");
+                        Vec::new()
+                    }
+                    _ => {
+                        self.overlay = Some(Overlay::ConfirmRollBack { to, removes });
+                        Vec::new()
+                    }
+                };
+            }
             Some(Overlay::ConfirmQuit) => {
                 // y, q or a second Ctrl-C quit; n or Esc stay; other keys keep the question.
                 return match k.code {

@@ -85,6 +85,12 @@ pub enum Overlay {
         scroll: u16,
     },
     ConfirmQuit,
+    /// A roll back that would remove files of the session directory (a `run --out` directory's
+    /// `domain.pddl`, `plan.txt`): asked before, naming them.
+    ConfirmRollBack {
+        to: usize,
+        removes: Vec<String>,
+    },
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

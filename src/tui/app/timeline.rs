@@ -1,7 +1,7 @@
 //! The iteration timeline: stepping back and forth through the run's iterations and rolling back
 //! to the one shown (a command the engine journals).
 
-use super::App;
+use super::{App, Overlay};
 use crate::pipeline::Command;
 use crate::tui::keymap::Action;
 use crate::tui::msg::Effect;
@@ -61,8 +61,34 @@ impl App {
             );
             return Vec::new();
         }
+        // The session directory is rewritten for the model rolled back to: files that belong only
+        // to the current model (its PDDL, its plan) would go. Asked first, naming them.
+        let removes = self.removed_by_roll_back(i);
+        if !removes.is_empty() {
+            self.overlay = Some(Overlay::ConfirmRollBack { to: i, removes });
+            return Vec::new();
+        }
+        self.confirmed_roll_back(i)
+    }
+
+    pub(super) fn confirmed_roll_back(&mut self, i: usize) -> Vec<Effect> {
         self.view_iter = None;
         self.info(format!("rolled back to iteration {i}"));
         vec![Effect::Command(Command::RollBack { to: i })]
+    }
+
+    /// The session directory's files a roll back to `to` would remove: the state after it is the
+    /// fold of the journal with that event, and its files are what the engine writes.
+    fn removed_by_roll_back(&self, to: usize) -> Vec<String> {
+        let Some(dir) = &self.session else {
+            return Vec::new();
+        };
+        let mut after = self.run.clone();
+        after.apply(&crate::pipeline::Event::RolledBack {
+            to,
+            by: "human".into(),
+        });
+        let files = crate::pipeline::outputs::files(&after);
+        crate::pipeline::export_set::removed_by(dir, &files)
     }
 }

@@ -25,6 +25,32 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
             exists,
             scroll,
         } => export(app, f, area, dir, exists, *scroll),
+        Overlay::ConfirmRollBack { to, removes } => {
+            let dir = app
+                .session
+                .as_ref()
+                .map_or(String::new(), |d| d.display().to_string());
+            let text = format!(
+                "Rolling back to iteration {to} rewrites the session directory {dir} for that model and \
+                 removes {}, which belong only to the current model.",
+                removes.join(", ")
+            );
+            let width = 70.min(area.width);
+            let lines = vec![
+                Line::raw(text),
+                Line::raw(""),
+                Line::styled("y roll back · n / Esc keep everything", app.theme.muted()),
+            ];
+            let (rows, _) = super::wrap_rows(lines, width.saturating_sub(2).max(1));
+            let r = centered(area, width, rows.len() as u16 + 2);
+            super::clear(f, r, &app.theme);
+            let p = Paragraph::new(rows).style(app.theme.text()).block(block(
+                " Roll back? ".into(),
+                true,
+                &app.theme,
+            ));
+            f.render_widget(p, r);
+        }
         Overlay::ConfirmQuit => {
             let r = centered(area, 64, 7);
             super::clear(f, r, &app.theme);
