@@ -596,3 +596,21 @@ async fn faults_of_opened_pddl_files_stay_diagnostics_of_the_model() {
     let md = &files.iter().find(|(n, _)| n == "report.md").unwrap().1;
     assert!(md.contains("[undeclared-constant] /constants/0"), "{md}");
 }
+
+/// A model opened from a file, with no LLM call, is not reported as made by the demo provider:
+/// report.md says no LLM was called and report.json has no provider (null) and no scripted replay.
+#[tokio::test]
+async fn an_opened_model_is_not_reported_as_made_by_a_provider() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut e = Engine::start(dir.path(), demo(script(vec![])), opts(3), "(opened)", None).unwrap();
+    e.open_model(CLEAN, "gripper.json").unwrap();
+    let files = pddl_forge::pipeline::outputs::files(e.state());
+    let get = |name: &str| &files.iter().find(|(n, _)| n == name).unwrap().1;
+    let md = get("report.md");
+    assert!(md.contains("LLM: none was called"), "{md}");
+    assert!(!md.contains("demo"), "{md}");
+    let report: serde_json::Value = serde_json::from_str(get("report.json")).unwrap();
+    assert!(report["provider"].is_null(), "{report:#}");
+    assert!(report["model"].is_null(), "{report:#}");
+    assert_eq!(report["scripted_replay"], false);
+}

@@ -1608,3 +1608,15 @@ fn a_roll_back_that_removes_files_asks_first_naming_them() {
         vec![Effect::Command(Command::RollBack { to: 0 })]
     );
 }
+
+/// A model opened from a file is not labelled as the demo's: no LLM has written anything.
+#[test]
+fn an_opened_model_is_not_labelled_as_made_by_the_demo() {
+    let mut o = opts();
+    o.demo = true;
+    let mut a = pddl_forge::tui::app::App::new(o, pddl_forge::tui::theme::Theme::default());
+    open(&mut a, CLEAN);
+    let screen = render(&a, 100, 30);
+    assert!(screen.contains("opened file · no LLM"), "{screen}");
+    assert!(!screen.contains("DEMO"), "{screen}");
+}

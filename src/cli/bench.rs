@@ -247,7 +247,13 @@ pub async fn run(
     }
     let first = results.values().flatten().next();
     if let Some(r) = first {
-        let _ = writeln!(md, "Provider: {} — model: {}\n", r.provider, r.model);
+        let none = "none called";
+        let _ = writeln!(
+            md,
+            "Provider: {} — model: {}\n",
+            r.provider.as_deref().unwrap_or(none),
+            r.model.as_deref().unwrap_or(none)
+        );
     }
     md.push_str("### Table II\n\n");
     md.push_str(&table2(&results));

@@ -16,9 +16,11 @@ pub struct RunReport {
     pub schema_version: u32,
     pub goal: String,
     pub scenario: Option<String>,
-    pub provider: String,
-    pub model: String,
-    /// True for the offline demo provider: the figures below are a scripted replay, not a live model.
+    /// The provider and model the session's LLM calls went to; `null` when no LLM was called (a
+    /// model opened from a file, a run stopped before its first call).
+    pub provider: Option<String>,
+    pub model: Option<String>,
+    /// True when the LLM calls were the offline demo provider's scripted replay, not a live model.
     pub scripted_replay: bool,
     pub action_count: usize,
     pub step1_seconds: f64,
@@ -88,9 +90,9 @@ impl RunReport {
             schema_version: REPORT_SCHEMA_VERSION,
             goal: s.goal.clone(),
             scenario: s.scenario.clone(),
-            provider: s.provider.clone(),
-            model: s.model_name.clone(),
-            scripted_replay: s.provider == "demo",
+            provider: (!s.calls.is_empty()).then(|| s.provider.clone()),
+            model: (!s.calls.is_empty()).then(|| s.model_name.clone()),
+            scripted_replay: s.provider == "demo" && !s.calls.is_empty(),
             action_count: s.current.as_ref().map_or(0, |c| c.model.actions.len()),
             step1_seconds: get(Step::Plan),
             step2_seconds: get(Step::Model),

@@ -145,10 +145,14 @@ fn report_md_text(state: &RunState) -> String {
     if !state.goal.is_empty() {
         md.push_str(&format!("Goal: {}\n\n", state.goal));
     }
+    let llm = if state.calls.is_empty() {
+        // An opened model, or a run stopped before its first call: no LLM wrote anything here.
+        "LLM: none was called (the model was not written by an LLM in this session)".to_string()
+    } else {
+        format!("provider: {} ({})", state.provider, state.model_name)
+    };
     md.push_str(&format!(
-        "- provider: {} ({})\n- model: iteration {} (fingerprint {})\n- actions: {}\n- errors: {}, warnings: {}\n- correction iterations: {}\n",
-        state.provider,
-        state.model_name,
+        "- {llm}\n- model: iteration {} (fingerprint {})\n- actions: {}\n- errors: {}, warnings: {}\n- correction iterations: {}\n",
         cur.at,
         crate::digest::short(&cur.fingerprint),
         cur.model.actions.len(),
@@ -193,7 +197,7 @@ fn report_md_text(state: &RunState) -> String {
     for f in todo {
         md.push_str(&format!("- {f}\n"));
     }
-    if state.provider == "demo" {
+    if state.provider == "demo" && !state.calls.is_empty() {
         md.push_str("\n_Made with the demo provider: a scripted replay, not a live model._\n");
     }
     md

@@ -58,6 +58,33 @@ fn fit(mut fields: Vec<Field>, width: usize) -> String {
     cut
 }
 
+/// Who writes the models: the configured provider (the one `c` and a new run use), or for an opened
+/// model no LLM at all until one is called (it was not made with the demo, nor with anyone).
+fn provider_label(app: &App) -> (String, String) {
+    let opened = app.run.started
+        && app.run.calls.is_empty()
+        && app
+            .run
+            .timeline
+            .first()
+            .is_some_and(|i| i.origin == crate::pipeline::Origin::Opened);
+    match (opened, app.opts.demo) {
+        (true, true) => ("opened file · no LLM".into(), "no LLM".into()),
+        (true, false) => (
+            format!(
+                "opened file · c asks {} {}",
+                app.opts.provider, app.opts.model
+            ),
+            "no LLM yet".into(),
+        ),
+        (false, true) => ("DEMO (scripted replay)".into(), "DEMO".into()),
+        (false, false) => (
+            format!("{} {}", app.opts.provider, app.opts.model),
+            app.opts.model.clone(),
+        ),
+    }
+}
+
 /// Which iteration the current model is (the timeline's numbering, which every pane, the review
 /// and step 4 use) and how many of the run's LLM corrections are spent.
 fn iteration_field(app: &App) -> Field {
@@ -89,14 +116,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
     } else {
         "   ".into()
     };
-    let (provider, short) = if app.opts.demo {
-        ("DEMO (scripted replay)".to_string(), "DEMO".to_string())
-    } else {
-        (
-            format!("{} {}", app.opts.provider, app.opts.model),
-            app.opts.model.clone(),
-        )
-    };
+    let (provider, short) = provider_label(app);
     let secs = app.elapsed.as_secs();
     let field = |text: String, short: Option<String>, keep: u8| Field { text, short, keep };
     let fields = vec![
