@@ -671,3 +671,50 @@ async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
         "the waiting proposal was not decided: {events:?}"
     );
 }
+
+/// `r` in a review rejects and stops: the previous model stays, no LLM is asked again, the run
+/// finishes saying so, and `c` continues it. (It used to reject and ask the LLM again, leaving no
+/// way to stop.)
+#[tokio::test]
+async fn reject_and_stop_asks_no_llm_and_c_continues() {
+    let session = tempfile::tempdir().unwrap();
+    let e = Engine::start(
+        session.path(),
+        demo_scenario("gripper"),
+        opts(),
+        "carry the balls",
+        Some("gripper"),
+    )
+    .unwrap();
+    let mut s = Session::spawn(e);
+    s.review().await;
+    s.send(Command::Decide(Decision::Accept));
+    s.review().await;
+    s.send(Command::Decide(Decision::Accept));
+    // The second model waits: reject it and stop.
+    s.review().await;
+    let before = s.state.current.as_ref().map(|c| c.at);
+    s.send(Command::Decide(Decision::RejectAndStop));
+    s.idle().await;
+    let (finished, reason) = s.state.finished.clone().expect("the run finished");
+    assert!(!finished, "the kept model has errors");
+    assert!(reason.contains("stopped by you"), "{reason}");
+    assert_eq!(
+        s.state.current.as_ref().map(|c| c.at),
+        before,
+        "the previous model stays"
+    );
+    let (dir, _) = s.close().await;
+    let events = util::journal_events(&dir);
+    let decided = events
+        .iter()
+        .rposition(|e| matches!(e, Event::Decided { .. }))
+        .unwrap();
+    assert!(
+        !events[decided..]
+            .iter()
+            .any(|e| matches!(e, Event::PromptSent { .. })),
+        "an LLM was asked after the rejection: {:?}",
+        &events[decided..]
+    );
+}

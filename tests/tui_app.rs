@@ -130,14 +130,12 @@ fn a_accepts() {
 }
 
 #[test]
-fn r_rejects() {
+fn r_rejects_and_stops() {
+    // `r` rejects and stops; asking again is `n` (with a note, or none).
     let mut a = app_reviewing_step2();
     assert_eq!(
         a.update(key('r')),
-        vec![Effect::Command(Command::Decide(Decision::Reject {
-            note: None,
-            ask_again: false
-        }))]
+        vec![Effect::Command(Command::Decide(Decision::RejectAndStop))]
     );
 }
 

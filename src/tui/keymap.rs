@@ -387,7 +387,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::Reject,
         "r",
-        "reject it (keep the previous model)",
+        "reject it and stop (keep the previous model; c continues)",
     ),
     b(
         C::Review,

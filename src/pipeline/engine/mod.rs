@@ -83,6 +83,9 @@ pub enum Decision {
     },
     /// Replace the proposal: edited plan text (step 1) or edited model JSON.
     Replace(String),
+    /// Reject the proposal and stop: the previous model stays, no LLM is asked again, and the run
+    /// finishes (`c` continues it).
+    RejectAndStop,
 }
 
 /// What a human asks the engine to do (the TUI sends these; each is journaled when it changes
@@ -503,6 +506,29 @@ impl Engine {
                     iteration: 0,
                     verdict: Verdict::Reject { note, ask_again },
                     by,
+                })
+            }
+            (pending, Decision::RejectAndStop) => {
+                let (iteration, what) = match &pending {
+                    Pending::PlanText(_) => (0, "the textual plan".to_string()),
+                    Pending::Model {
+                        iteration, current, ..
+                    } => (*iteration, format!("iteration {}", current.at)),
+                };
+                self.record(Event::Decided {
+                    iteration,
+                    verdict: Verdict::Reject {
+                        note: None,
+                        ask_again: false,
+                    },
+                    by,
+                })?;
+                let errors = self.state.current_errors();
+                self.record(Event::RunFinished {
+                    completed: errors == Some(0),
+                    reason: format!(
+                        "stopped by you after rejecting {what}; c continues the correction loop"
+                    ),
                 })
             }
             (Pending::Model { iteration, .. }, Decision::Accept) => self.record(Event::Decided {

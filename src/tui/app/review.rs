@@ -34,13 +34,7 @@ impl App {
         let page = (self.size.1 / 3).max(3) as i32;
         match a {
             Action::Accept => decide(self, Decision::Accept),
-            Action::Reject => decide(
-                self,
-                Decision::Reject {
-                    note: None,
-                    ask_again: false,
-                },
-            ),
+            Action::Reject => decide(self, Decision::RejectAndStop),
             Action::AskAgain => {
                 self.overlay = Some(Overlay::Input {
                     purpose: InputPurpose::Note,
