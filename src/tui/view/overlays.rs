@@ -155,10 +155,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
     let t = &app.theme;
     let (r, cols) = review_rows::columns(area);
     super::clear(f, r, &app.theme);
-    let keys = " a accept · r reject · n ask again · e edit · Tab column · Esc later ";
+    let keys = " a accept · r reject+stop · n ask again · e edit · Tab column · Esc later ";
     match &app.run.pending {
         Some(Pending::PlanText(text)) => {
-            let keys = " a accept · r reject · n ask again · e edit · ↑ ↓ scroll · Esc later ";
+            let keys = " a accept · r reject+stop · n ask again · e edit · ↑ ↓ scroll · Esc later ";
             let max = review_rows::max_scroll(app)[0];
             let p = Paragraph::new(text.clone())
                 .wrap(Wrap { trim: false })
