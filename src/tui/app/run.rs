@@ -159,7 +159,11 @@ impl App {
                 self.plan_step = 0;
                 self.scroll[Pane::Step4.index()] = 0;
             }
-            Event::RunFinished { reason, .. } => self.working = Some(format!("finished: {reason}")),
+            Event::RunFinished { reason, .. } => {
+                // Why it ended, on the message line too (a stop the human chose says so).
+                self.working = Some(format!("finished: {reason}"));
+                self.info(format!("the run finished: {reason}"));
+            }
             Event::LlmFailed { step, error, .. } => {
                 // What to do first (the error can be long): on the message line, and in full in
                 // the plan pane, with the command that resumes the session later.
