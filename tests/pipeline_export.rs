@@ -4,6 +4,8 @@
 //! writes the set again) and for a directory an export was journaled as started in.
 #![allow(clippy::unwrap_used)]
 
+mod util;
+
 use pddl_forge::pipeline::export_set::{self, Stage, Stop, MANIFEST};
 use pddl_forge::pipeline::{
     outputs, Backend, Command, Demo, Engine, EngineOptions, Event, Progress,
@@ -321,28 +323,8 @@ async fn a_resume_reports_a_torn_export_and_a_torn_session_set() {
 fn run_resume_on_the_command_line_says_the_outputs_were_torn() {
     let root = tempfile::tempdir().unwrap();
     let out = root.path().join("s");
-    let forge = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
-            .args(args)
-            .env("PDDL_FORGE_PROVIDER", "demo")
-            .env_remove("OPENAI_API_KEY")
-            .env_remove("ANTHROPIC_API_KEY")
-            .output()
-            .unwrap()
-    };
-    let o = forge(&[
-        "run",
-        "--scenario",
-        "gripper",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let forge = util::forge_demo;
+    util::demo_gripper_run(&out);
     // What a kill after the first rename of a later write leaves: another model.json beside the
     // rest, and the temporaries of the files not yet renamed.
     std::fs::write(out.join("model.json"), CLEAN.replace("gripper", "gripper2")).unwrap();

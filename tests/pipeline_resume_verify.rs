@@ -3,6 +3,8 @@
 //! refuses the resume with its line, and report.json, plan.txt and the journal stay as they were.
 #![allow(clippy::unwrap_used)]
 
+mod util;
+
 use pddl_forge::pipeline::{Backend, Demo, Engine, EngineOptions, RunConfig, Script};
 use serde_json::Value;
 use std::path::Path;
@@ -316,28 +318,8 @@ async fn an_event_out_of_order_is_refused() {
 fn run_resume_on_the_command_line_refuses_an_edited_plan_with_exit_2() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("s");
-    let forge = |args: &[&str]| {
-        std::process::Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
-            .args(args)
-            .env("PDDL_FORGE_PROVIDER", "demo")
-            .env_remove("OPENAI_API_KEY")
-            .env_remove("ANTHROPIC_API_KEY")
-            .output()
-            .unwrap()
-    };
-    let o = forge(&[
-        "run",
-        "--scenario",
-        "gripper",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let forge = util::forge_demo;
+    util::demo_gripper_run(&out);
     let mut l = lines(&out);
     let i = find(&l, "planned", true);
     l[i]["summary"]["plan"] = serde_json::json!(["(fly-away everything)"]);

@@ -630,13 +630,11 @@ async fn step_4_job_ids_stay_unique_across_a_resume() {
     assert!(ids[1] > ids[0], "{ids:?}");
 }
 
-/// A roll back while a proposal waits is refused with a notice: the engine does not decide the
-/// proposal for the human (it used to journal a rejection "by human" and ask the LLM again).
-#[tokio::test]
-async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
-    let session = tempfile::tempdir().unwrap();
+/// The gripper demo in human mode with step 1's plan and the first model accepted: the second
+/// model waits for a review.
+async fn gripper_second_model_waiting(dir: &Path) -> Session {
     let e = Engine::start(
-        session.path(),
+        dir,
         demo_scenario("gripper"),
         opts(),
         "carry the balls",
@@ -644,12 +642,20 @@ async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
     )
     .unwrap();
     let mut s = Session::spawn(e);
-    // Step 1's plan and the first model accepted; the second model waits.
     s.review().await;
     s.send(Command::Decide(Decision::Accept));
     s.review().await;
     s.send(Command::Decide(Decision::Accept));
     s.review().await;
+    s
+}
+
+/// A roll back while a proposal waits is refused with a notice: the engine does not decide the
+/// proposal for the human (it used to journal a rejection "by human" and ask the LLM again).
+#[tokio::test]
+async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
+    let session = tempfile::tempdir().unwrap();
+    let mut s = gripper_second_model_waiting(session.path()).await;
     let waiting = s.state.pending.clone();
     let Some(Pending::Model { iteration, .. }) = waiting else {
         panic!("a model waits: {waiting:?}");
@@ -678,21 +684,7 @@ async fn a_roll_back_while_a_proposal_waits_is_refused_and_decides_nothing() {
 #[tokio::test]
 async fn reject_and_stop_asks_no_llm_and_c_continues() {
     let session = tempfile::tempdir().unwrap();
-    let e = Engine::start(
-        session.path(),
-        demo_scenario("gripper"),
-        opts(),
-        "carry the balls",
-        Some("gripper"),
-    )
-    .unwrap();
-    let mut s = Session::spawn(e);
-    s.review().await;
-    s.send(Command::Decide(Decision::Accept));
-    s.review().await;
-    s.send(Command::Decide(Decision::Accept));
-    // The second model waits: reject it and stop.
-    s.review().await;
+    let mut s = gripper_second_model_waiting(session.path()).await;
     let before = s.state.current.as_ref().map(|c| c.at);
     s.send(Command::Decide(Decision::RejectAndStop));
     s.idle().await;

@@ -16,6 +16,29 @@ fn tui(home: &Path, args: &[&str]) -> Pty {
     Pty::spawn(env!("CARGO_BIN_EXE_pddl-forge"), args, home, &[])
 }
 
+/// The gripper scenario against an OpenAI-compatible server that is not there (port 9) with no
+/// retries: the TUI shows the LLM failure and `r`. Returns it with where its output was read to.
+fn failing_live_session(home: &Path, sessions: &Path, model: &str) -> (Pty, usize) {
+    let mut t = tui(
+        home,
+        &[
+            "--sessions",
+            &sessions.display().to_string(),
+            "--base-url",
+            "http://127.0.0.1:9/v1",
+            "--model",
+            model,
+            "--max-retries",
+            "0",
+            "--scenario",
+            "gripper",
+        ],
+    );
+    let at = t.wait_for(ENTER_ALT, 0);
+    let at = t.wait_for("r retries", at);
+    (t, at)
+}
+
 #[test]
 fn q_while_step_4_plans_exits_at_once() {
     // The benchmarks are a required input: a missing file fails the test, never skips it.
@@ -67,23 +90,7 @@ fn q_while_step_4_plans_exits_at_once() {
 fn r_after_an_llm_failure_resumes_the_session() {
     let home = tempfile::tempdir().unwrap();
     let sessions = home.path().join("s");
-    let mut t = tui(
-        home.path(),
-        &[
-            "--sessions",
-            &sessions.display().to_string(),
-            "--base-url",
-            "http://127.0.0.1:9/v1",
-            "--model",
-            "m",
-            "--max-retries",
-            "0",
-            "--scenario",
-            "gripper",
-        ],
-    );
-    let at = t.wait_for(ENTER_ALT, 0);
-    let at = t.wait_for("r retries", at);
+    let (mut t, at) = failing_live_session(home.path(), &sessions, "m");
     t.send("r");
     let journal = || -> String {
         std::fs::read_dir(&sessions)
@@ -119,23 +126,7 @@ fn r_after_an_llm_failure_resumes_the_session() {
 fn a_resumed_live_session_is_not_labelled_demo() {
     let home = tempfile::tempdir().unwrap();
     let sessions = home.path().join("s");
-    let mut t = tui(
-        home.path(),
-        &[
-            "--sessions",
-            &sessions.display().to_string(),
-            "--base-url",
-            "http://127.0.0.1:9/v1",
-            "--model",
-            "recorded-model",
-            "--max-retries",
-            "0",
-            "--scenario",
-            "gripper",
-        ],
-    );
-    let at = t.wait_for(ENTER_ALT, 0);
-    let at = t.wait_for("r retries", at);
+    let (mut t, at) = failing_live_session(home.path(), &sessions, "recorded-model");
     t.send("q");
     t.wait_for(LEAVE_ALT, at);
     drop(t);

@@ -60,6 +60,34 @@ pub fn blowup_task(dir: &Path) -> (PathBuf, PathBuf) {
     (d, p)
 }
 
+/// Runs `pddl-forge ARGS` with the demo provider and no provider keys.
+pub fn forge_demo(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args(args)
+        .env("PDDL_FORGE_PROVIDER", "demo")
+        .env_remove("OPENAI_API_KEY")
+        .env_remove("ANTHROPIC_API_KEY")
+        .output()
+        .unwrap()
+}
+
+/// `pddl-forge run --scenario gripper --out OUT` with the demo provider, which must complete.
+pub fn demo_gripper_run(out: &Path) {
+    let o = forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
 pub fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("cannot read {}: {e}", p.display()))
 }
