@@ -400,3 +400,88 @@ fn step_4_with_fast_downward_compares_its_cost_line_with_ours() {
         );
     }
 }
+
+/// Roads a→b, b→c and a→c, but only a→b and b→c have a length: Fast Downward's translator has no
+/// instance `drive a c` (its cost has no value), so the only plans drive through b, at cost 2.
+const PARTIAL_COSTS_DOMAIN: &str = "(define (domain roads)
+  (:requirements :strips :typing :action-costs)
+  (:types place)
+  (:predicates (at ?p - place) (road ?a ?b - place))
+  (:functions (road-length ?a ?b - place) (total-cost))
+  (:action drive
+    :parameters (?from ?to - place)
+    :precondition (and (at ?from) (road ?from ?to))
+    :effect (and (not (at ?from)) (at ?to) (increase (total-cost) (road-length ?from ?to)))))";
+
+const PARTIAL_COSTS_PROBLEM: &str = "(define (problem trip) (:domain roads)
+  (:objects a b c - place)
+  (:init (at a) (road a b) (road b c) (road a c)
+         (= (road-length a b) 1) (= (road-length b c) 1) (= (total-cost) 0))
+  (:goal (at c))
+  (:metric minimize (total-cost)))";
+
+#[test]
+fn an_instance_whose_cost_has_no_value_does_not_exist_for_any_front_end() {
+    let dir = tempfile::tempdir().unwrap();
+    let (d, p) = (
+        dir.path().join("domain.pddl"),
+        dir.path().join("problem.pddl"),
+    );
+    std::fs::write(&d, PARTIAL_COSTS_DOMAIN).unwrap();
+    std::fs::write(&p, PARTIAL_COSTS_PROBLEM).unwrap();
+    let (ds, ps) = (d.display().to_string(), p.display().to_string());
+
+    // The real Fast Downward: the cost it finds.
+    let fd = parse_plan_file(&fd_plan(&d, &p, dir.path())).unwrap();
+    let fd_cost = fd.stated_cost.expect("Fast Downward states the cost").value;
+    assert_eq!(fd_cost, 2, "{:?}", fd.plan);
+
+    // `plan` (built-in): solved, validated, at that cost.
+    let o = forge(&["plan", &ds, &ps, "--format", "json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(o.status.code(), Some(0), "{j}");
+    assert_eq!(j["status"], "solved", "{j}");
+    assert_eq!(j["cost"]["value"], fd_cost, "{j}");
+    assert_eq!(j["plan"], serde_json::json!(["(drive a b)", "(drive b c)"]));
+
+    // `analyze` (step 4 in one run): the same plan, no error.
+    let o = forge(&["analyze", &ds, &ps, "--format", "json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(o.status.code(), Some(0), "{j}");
+    assert_eq!(j["planner"]["status"], "solved", "{j}");
+    assert_eq!(j["plan"].as_array().map(Vec::len), Some(2), "{j}");
+
+    // The instance the search must not use fails its step, also without the metric.
+    let m = model(&d, &p);
+    let short = pddl_forge::plan::parse_plan("(drive a c)").unwrap();
+    for metric in [true, false] {
+        let mut m = m.clone();
+        m.adl.minimize_total_cost = metric;
+        let v = validate(&m, &short);
+        let f = v.failure.expect("drive a c does not exist");
+        assert_eq!(
+            (f.step, f.kind.as_str()),
+            (1, "undefined-cost"),
+            "{}",
+            f.message
+        );
+        assert!(f.message.contains("road-length(a, c)"), "{}", f.message);
+    }
+}
+
+#[test]
+fn an_action_whose_every_cost_is_undefined_is_unreachable_for_that_reason() {
+    // Only a→c is a road, and it has no length: `drive` has no instance at all.
+    let problem = PARTIAL_COSTS_PROBLEM.replace("(road a b) (road b c) ", "");
+    let dir = tempfile::tempdir().unwrap();
+    let (d, p) = (
+        dir.path().join("domain.pddl"),
+        dir.path().join("problem.pddl"),
+    );
+    std::fs::write(&d, PARTIAL_COSTS_DOMAIN).unwrap();
+    std::fs::write(&p, problem).unwrap();
+    let a = pddl_forge::plan::analyze(&model(&d, &p), None);
+    let u = &a.unreachable_actions;
+    assert_eq!(u.len(), 1, "{a:?}");
+    assert_eq!(u[0].reasons[0].kind, "undefined-cost", "{:?}", u[0].reasons);
+}

@@ -186,6 +186,9 @@ impl Ctx<'_> {
                 });
             }
         }
+        if reasons.is_empty() && self.g.undefined_cost.get(ai).is_some_and(|&n| n > 0) {
+            reasons.push(undefined_cost_reason(self.model, ai));
+        }
         if reasons.is_empty() {
             reasons.push(Reason {
                 kind: "no-joint-binding".into(),
@@ -336,6 +339,28 @@ pub(crate) fn invalid_model(why: &str, started: Instant) -> Analysis {
         reachable_ground_actions: 0,
         diagnostics: Vec::new(),
         seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// Why an action whose preconditions can hold has no instance: its cost term has no value for
+/// any of those bindings (such an instance does not exist: `cost_terms.rs`).
+pub(crate) fn undefined_cost_reason(model: &Model, ai: usize) -> Reason {
+    let cost = model
+        .adl
+        .action(ai)
+        .cost
+        .as_ref()
+        .map_or(String::new(), ToString::to_string);
+    Reason {
+        kind: "undefined-cost".into(),
+        path: model.action_pointer(ai, "cost"),
+        precondition: None,
+        predicate: None,
+        message: format!(
+            "its preconditions can hold, but for none of those arguments does the initial state \
+             give its cost {cost} a value, and an instance without a cost value does not exist \
+             (as in Fast Downward)"
+        ),
     }
 }
 

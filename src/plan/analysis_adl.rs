@@ -189,6 +189,12 @@ pub(crate) fn analyze_adl(
         b.sort_unstable();
         b.dedup();
     }
+    let mut cost_undefined = vec![false; n];
+    for (ai, &dropped) in g.undefined_cost.iter().enumerate() {
+        if let (true, Some(Origin::Action(i))) = (dropped > 0, origin.get(ai)) {
+            cost_undefined[*i] = true;
+        }
+    }
     let mut out = invalid_model("", started);
     out.reachable_facts = reach.fact.iter().filter(|&&f| f).count();
     out.reachable_ground_actions = ground_actions;
@@ -197,6 +203,7 @@ pub(crate) fn analyze_adl(
         ev: Eval::new(&reach),
         producers: producers(model),
         action_on,
+        cost_undefined,
         rule_on,
         guard,
     };

@@ -33,6 +33,8 @@ pub(crate) struct Explain<'x, 'r, 'a, 'g> {
     pub producers: HashMap<String, Vec<Producer>>,
     /// Per model action: some variant is reachable.
     pub action_on: Vec<bool>,
+    /// Per model action: the grounding dropped a binding of it whose cost term has no value.
+    pub cost_undefined: Vec<bool>,
     /// Per derived rule: its body is reachable.
     pub rule_on: Vec<bool>,
     pub guard: &'x mut Guard<'g>,
@@ -347,6 +349,9 @@ impl Explain<'_, '_, '_, '_> {
                         message,
                     });
                 }
+            }
+            if reasons.is_empty() && self.cost_undefined[ai] {
+                reasons.push(super::analysis::undefined_cost_reason(model, ai));
             }
             if reasons.is_empty() {
                 reasons.push(Reason {

@@ -113,6 +113,7 @@ fn rules(
             del: Vec::new(),
             cond: Vec::new(),
             aux: false,
+            source: usize::MAX,
         };
         split(&conj, &mut rule.pre, &mut rule.neg, &mut rule.eq);
         task.axioms.push(rule);

@@ -53,6 +53,9 @@ pub(crate) struct Grounded {
     pub bindings: Vec<(u32, Box<[u32]>)>,
     /// Reachable ground instances per action schema.
     pub instances: Vec<usize>,
+    /// Per action schema, the bindings whose preconditions were reached but whose cost term has
+    /// no value (so the instance does not exist: `cost_terms.rs`).
+    pub undefined_cost: Vec<usize>,
     /// Search task: fluent facts become state variables.
     pub var_fact: Vec<u32>,
     pub ops: Vec<GroundOp>,
@@ -80,6 +83,8 @@ struct Joiner<'a> {
     fact_ids: HashMap<Box<[u32]>, u32>,
     pending: HashSet<Box<[u32]>>,
     bindings: Vec<(u32, Box<[u32]>)>,
+    /// Per rule, bindings dropped for a cost term without a value.
+    undefined_cost: Vec<usize>,
     allowed: Vec<Vec<Vec<bool>>>,
     /// Estimated bytes of one ground instance per action schema.
     per_instance: PerInstance,
@@ -289,6 +294,11 @@ impl<'a> Joiner<'a> {
                 return;
             }
         }
+        // An instance whose cost term has no value does not exist (as in Fast Downward).
+        if self.task.costs.cost(a.source, binding).is_err() {
+            self.undefined_cost[ai] += 1;
+            return;
+        }
         // Conditional adds count as reachable with the action (an over-approximation).
         for e in a.add.iter().chain(a.cond.iter().flat_map(|c| &c.add)) {
             let k = key(e.pred, &bind(&e.args, binding));
@@ -319,6 +329,7 @@ fn mark(atom: &Atom, bound: &mut [bool]) {
 pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopReason> {
     let n_obj = task.objects.len();
     let rules: Vec<&LAction> = task.actions.iter().chain(&task.axioms).collect();
+    let n_rules = rules.len();
     let allowed_bytes = rules
         .iter()
         .map(|a| a.candidates.len() * n_obj)
@@ -351,6 +362,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         fact_ids: HashMap::new(),
         pending: HashSet::new(),
         bindings: Vec::new(),
+        undefined_cost: vec![0; n_rules],
         allowed,
         per_instance: PerInstance::new(task),
         bytes: 0,
@@ -408,6 +420,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
 fn build_task(task: &Task, j: Joiner) -> Grounded {
     let mut g = Grounded {
         instances: vec![0; task.actions.len()],
+        undefined_cost: j.undefined_cost[..task.actions.len()].to_vec(),
         ..Grounded::default()
     };
     let mut var_of = vec![u32::MAX; j.facts.len()];

@@ -20,6 +20,7 @@ mod analysis_report;
 mod axioms;
 pub mod beyond;
 mod complement;
+mod cost_terms;
 mod estimate;
 mod expansion;
 pub mod fast_downward;

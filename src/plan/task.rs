@@ -1,6 +1,7 @@
 //! The lifted task: the model with names resolved to indices (objects, predicates, parameters), the
 //! shared input of grounding, search, validation and analysis.
 
+use super::cost_terms::CostTerms;
 use super::normalize::{split, Conj, Ctx, Scope, GOAL_ACTION};
 use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
 use rustc_hash::FxHashMap as HashMap;
@@ -43,6 +44,9 @@ pub(crate) struct LAction {
     pub cond: Vec<LCond>,
     /// The auxiliary goal action of a goal beyond literals: applied last, never shown in a plan.
     pub aux: bool,
+    /// The model action it was compiled from (its index; `usize::MAX` for the hidden goal action
+    /// and a derived predicate's rule): what [`Task::costs`] knows it by.
+    pub source: usize,
 }
 
 /// A lifted conditional effect: when the conjunction `when` holds, `add` and `del` apply.
@@ -113,6 +117,8 @@ pub(crate) struct Task {
     /// Whether the model goes beyond STRIPS (formulas, conditional effects, derived predicates):
     /// then the search's relaxation sees negative literals as facts (`complement.rs`).
     pub beyond_strips: bool,
+    /// The actions' costs: an instance whose cost term has no value does not exist (`cost_terms.rs`).
+    pub costs: CostTerms,
 }
 
 impl Task {
@@ -186,6 +192,7 @@ impl Task {
             axiom_layer: Vec::new(),
             derived: Vec::new(),
             beyond_strips: adl,
+            costs: CostTerms::new(model, &[]),
         };
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !t.object_index.contains_key(&o.name) {
@@ -195,6 +202,7 @@ impl Task {
                 t.object_types.push(o.ty_or_object().to_string());
             }
         }
+        t.costs = CostTerms::new(model, &t.objects);
         for (o, ty) in t.object_types.iter().enumerate() {
             for a in t.types.ancestors(ty).filter(|&a| a != OBJECT) {
                 t.by_type.entry(a.to_string()).or_default().push(o as u32);
@@ -209,7 +217,7 @@ impl Task {
             Default::default()
         };
         for (i, a) in model.actions.iter().enumerate() {
-            let la = t.action(a)?;
+            let la = t.action(i, a)?;
             if adl {
                 if let Err(e) = t.normalise_action(model, i, la, &fluent, &init) {
                     *failed = Some(i);
@@ -357,6 +365,7 @@ impl Task {
             del: Vec::new(),
             cond: Vec::new(),
             aux: true,
+            source: usize::MAX,
         };
         for g in std::mem::take(&mut self.goal) {
             let atom = Atom {
@@ -435,7 +444,7 @@ impl Task {
             .collect()
     }
 
-    fn action(&mut self, a: &crate::model::Action) -> Result<LAction, String> {
+    fn action(&mut self, i: usize, a: &crate::model::Action) -> Result<LAction, String> {
         let candidates = a
             .params
             .iter()
@@ -451,6 +460,7 @@ impl Task {
             del: Vec::new(),
             cond: Vec::new(),
             aux: false,
+            source: i,
         };
         for (j, l) in a.preconditions.iter().enumerate() {
             let args = self.terms(a, l, "precondition", j)?;

@@ -3,6 +3,7 @@
 //! with the trace of states for a UI to step through; and the plan's cost ([`plan_cost`]), checked
 //! against the cost a plan file states.
 
+use super::cost_terms::{object_names, CostTerms, Undefined};
 use super::task::{Task, Term};
 use super::trace::Trace;
 use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
@@ -10,7 +11,6 @@ use crate::model::formula::Cost;
 use crate::model::Model;
 use rustc_hash::FxHashSet;
 use serde::Serialize;
-use std::collections::HashMap;
 
 /// Why a step cannot be applied.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
@@ -39,11 +39,14 @@ fn action_named(model: &Model, name: &str) -> Option<usize> {
         .position(|a| a.name.eq_ignore_ascii_case(name))
 }
 
-/// The action of plan step `i` (0-based) by name, its arguments counted: the action's index, or the
-/// step's failure (`unknown-action`, naming the domain's actions, or `wrong-arity`). What both
-/// simulations ask first of a step.
+/// The action of plan step `i` (0-based) by name, its arguments counted, and the instance's cost
+/// term given a value: the action's index, or the step's failure (`unknown-action`, naming the
+/// domain's actions, `wrong-arity`, or `undefined-cost`: an instance whose cost has no value does
+/// not exist, as grounding never builds it; `cost_terms.rs`). What both simulations ask first of a
+/// step. Arguments that name no object are left to the simulation (`unknown-object`).
 pub(super) fn step_action(
     model: &Model,
+    costs: &CostTerms,
     i: usize,
     step: &PlanStep,
 ) -> Result<usize, Box<StepFailure>> {
@@ -80,7 +83,32 @@ pub(super) fn step_action(
             ),
         )));
     }
+    let binding: Option<Vec<u32>> = step.args.iter().map(|x| costs.object(x)).collect();
+    if let Some(b) = binding {
+        if let Err(u) = costs.cost(ai, &b) {
+            return Err(Box::new(fail(
+                "undefined-cost",
+                Some(model.action_pointer(ai, "cost")),
+                undefined_cost_message(model, ai, &u),
+            )));
+        }
+    }
     Ok(ai)
+}
+
+/// "its cost road_length(a, c) has no value in the initial state (written road_length(from, to))".
+fn undefined_cost_message(model: &Model, ai: usize, u: &Undefined) -> String {
+    let written = model
+        .adl
+        .action(ai)
+        .cost
+        .as_ref()
+        .map_or(String::new(), |c| format!(" (written {c})"));
+    format!(
+        "its cost {} has no value in the initial state{written}, so this instance of the action \
+         does not exist (as in Fast Downward)",
+        u.ground
+    )
 }
 
 /// A goal literal not satisfied at the end of the plan.
@@ -225,15 +253,7 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
     if !model.adl.minimize_total_cost {
         return Ok(PlanCost::unit(plan.steps.len()));
     }
-    let values: HashMap<(String, Vec<String>), u64> = model
-        .adl
-        .numeric_init
-        .iter()
-        .map(|n| {
-            let args = n.args.iter().map(|a| a.to_ascii_lowercase()).collect();
-            ((n.function.to_ascii_lowercase(), args), n.value)
-        })
-        .collect();
+    let costs = CostTerms::new(model, &object_names(model));
     let mut total: u64 = 0;
     for (i, step) in plan.steps.iter().enumerate() {
         let err = |kind: &str, message: String| CostError {
@@ -260,37 +280,15 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
                 ),
             ));
         }
-        let cost = match &model.adl.action(ai).cost {
-            None => 0,
-            Some(Cost::Number(n)) => *n,
-            Some(Cost::Term { function, args }) => {
-                let ground: Vec<String> = args
-                    .iter()
-                    .map(|a| {
-                        let bound = action
-                            .params
-                            .iter()
-                            .position(|p| p.name.eq_ignore_ascii_case(a))
-                            .map_or(a, |j| &step.args[j]);
-                        bound.to_ascii_lowercase()
-                    })
-                    .collect();
-                let Some(&v) = values.get(&(function.to_ascii_lowercase(), ground.clone())) else {
-                    return Err(err(
-                        "undefined-cost",
-                        format!(
-                            "its cost {function}({}) has no value in the initial state (written {})",
-                            ground.join(", "),
-                            Cost::Term {
-                                function: function.clone(),
-                                args: args.clone()
-                            }
-                        ),
-                    ));
-                };
-                v
-            }
-        };
+        // A name that is no object gives no value (`u32::MAX` is never a key).
+        let binding: Vec<u32> = step
+            .args
+            .iter()
+            .map(|x| costs.object(x).unwrap_or(u32::MAX))
+            .collect();
+        let cost = costs
+            .cost(ai, &binding)
+            .map_err(|u| err("undefined-cost", undefined_cost_message(model, ai, &u)))?;
         total = total.checked_add(cost).ok_or_else(|| {
             err(
                 "overflow",
@@ -466,7 +464,7 @@ fn simulate(
                 message,
             }
         };
-        let ai = match step_action(model, i, step) {
+        let ai = match step_action(model, &task.costs, i, step) {
             Ok(ai) => ai,
             Err(f) => {
                 v.failure = Some(*f);

@@ -5,6 +5,7 @@
 //! [`super::validate_derive`]). Action costs do not change validity. Same report as
 //! [`super::validate`].
 
+use super::cost_terms::{object_names, CostTerms};
 use super::trace::Trace;
 use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
@@ -339,6 +340,7 @@ pub(crate) fn validate_adl(
     if keep_trace {
         v.trace = Trace::start(state.iter().map(atom_text));
     }
+    let costs = CostTerms::new(model, &object_names(model));
     let mut bytes = 0usize;
     for (i, step) in plan.steps.iter().enumerate() {
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
@@ -354,7 +356,7 @@ pub(crate) fn validate_adl(
                 message,
             })
         };
-        let ai = match super::validate::step_action(model, i, step) {
+        let ai = match super::validate::step_action(model, &costs, i, step) {
             Ok(ai) => ai,
             Err(f) => {
                 v.failure = Some(*f);
