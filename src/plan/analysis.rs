@@ -6,7 +6,7 @@
 //! [`super::analysis_adl`] into the same [`Analysis`].
 
 use super::ground::{self, Grounded};
-use super::task::{Atom, LAction, Task, Term};
+use super::task::{Atom, LAction, NotCompiled, Task, Term};
 use super::validate::{validate_guarded, Validation};
 use super::{Guard, Limits, Plan, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
@@ -304,12 +304,13 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         let plan = validation.as_ref().map(|(p, v)| (*p, v));
         return super::analysis_adl::analyze_unlimited(model, plan, started);
     }
-    let task = match Task::compile(model) {
-        Ok(t) => t,
-        Err(e) => return invalid_model(&e, started),
-    };
     let limits = Limits::default();
     let mut guard = Guard::new(&limits, started);
+    let task = match Task::compile(model, &guard) {
+        Ok(t) => t,
+        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
+        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
+    };
     let result = ground::ground(&task, &mut guard).and_then(|g| {
         let validation = match plan {
             Some(p) => Some((p, validate_guarded(model, p, &mut guard, false)?)),

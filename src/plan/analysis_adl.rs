@@ -7,6 +7,7 @@
 //! rule is compiled as a relaxed action of its own (body as precondition, head as effect), so the
 //! analysis needs no grounded axioms.
 
+use super::task::NotCompiled;
 use super::analysis::{invalid_model, plan_findings, Analysis, Verdict};
 use super::analysis_adl_reasons::{Explain, Producer};
 use super::ground::Grounded;
@@ -98,14 +99,18 @@ pub(crate) fn public_message(model: &Model, msg: &str) -> String {
 }
 
 /// Compiles the analysis's task for `model` (see [`relaxed_model`]).
-pub(crate) fn compile(model: &Model) -> Result<Task, String> {
+pub(crate) fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
     if let Some(why) = super::expansion::refusal(model) {
-        return Err(format!(
+        return Err(NotCompiled::Refused(format!(
             "the reachability analysis cannot normalise this model: {why}"
-        ));
+        )));
     }
-    Task::compile_for_analysis(&relaxed_model(model))
-        .map_err(|e| super::task::said_of_the_analysis(&public_message(model, &e)))
+    Task::compile_for_analysis(&relaxed_model(model), guard).map_err(|e| match e {
+        NotCompiled::Refused(e) => NotCompiled::Refused(super::task::said_of_the_analysis(
+            &public_message(model, &e),
+        )),
+        stopped => stopped,
+    })
 }
 
 /// The origin of each action of `task`, compiled from `model` by [`compile`] (or by
@@ -136,12 +141,13 @@ pub(crate) fn analyze_unlimited(
     plan: Option<(&Plan, &Validation)>,
     started: Instant,
 ) -> Analysis {
-    let task = match compile(model) {
-        Ok(t) => t,
-        Err(e) => return invalid_model(&e, started),
-    };
     let limits = super::Limits::default();
     let mut guard = Guard::new(&limits, started);
+    let task = match compile(model, &guard) {
+        Ok(t) => t,
+        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
+        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
+    };
     super::ground::ground(&task, &mut guard)
         .and_then(|g| analyze_adl(model, &task, &g, plan, &mut guard, started))
         .unwrap_or_else(|stop| invalid_model(&public_message(model, &stop.message()), started))

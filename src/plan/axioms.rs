@@ -35,6 +35,7 @@ pub(crate) fn normalise(
     model: &Model,
     fluent: &HashSet<String>,
     init: &HashSet<(String, Vec<u32>)>,
+    guard: &Guard,
 ) -> Result<(), String> {
     for d in &model.adl.derived {
         let p = task.pred(&d.name) as usize;
@@ -59,7 +60,7 @@ pub(crate) fn normalise(
         }
     }
     for d in &model.adl.derived {
-        rules(task, d, fluent, init)?;
+        rules(task, d, fluent, init, guard)?;
     }
     task.axiom_layer = stratify(task)?;
     Ok(())
@@ -76,6 +77,7 @@ fn rules(
     d: &Derived,
     fluent: &HashSet<String>,
     init: &HashSet<(String, Vec<u32>)>,
+    guard: &Guard,
 ) -> Result<(), String> {
     let head = Atom {
         pred: task.pred(&d.name),
@@ -89,13 +91,9 @@ fn rules(
         .collect();
     let n = candidates.len();
     let mut scope: Scope = param_scope(&d.params);
-    let mut ctx = Ctx {
-        task,
-        fluent,
-        init,
-        fresh: Some(Vec::new()),
-        fresh_base: n,
-    };
+    let mut ctx = Ctx::new(task, fluent, init, guard);
+    ctx.fresh = Some(Vec::new());
+    ctx.fresh_base = n;
     let variants = ctx.dnf(&d.formula, true, &mut scope).map_err(|e| {
         super::task::cannot_normalise(&format!("the derived predicate '{}'", d.name), &e)
     })?;

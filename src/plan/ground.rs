@@ -120,59 +120,27 @@ impl<'a> Joiner<'a> {
     /// than round `t`, at `pivot` exactly round `t`, after it at most round `t`.
     fn ground_action(&mut self, ai: usize, pivot: Option<usize>, t: u32, guard: &mut Guard) {
         let a = self.rules[ai];
-        let n = a.pre.len();
-        let mut order = Vec::with_capacity(n);
+        let by_pred = &self.by_pred;
+        let order = match join_order(a, pivot, |p| by_pred[p as usize].len(), guard) {
+            Ok(o) => o,
+            Err(stop) => {
+                self.stop = Some(stop);
+                return;
+            }
+        };
         let mut bound = vec![false; a.candidates.len()];
-        if let Some(p) = pivot {
-            order.push(p);
-            mark(&a.pre[p], &mut bound);
-        }
-        while order.len() < n {
-            let next = (0..n)
-                .filter(|i| !order.contains(i))
-                .max_by_key(|&i| {
-                    let b = a.pre[i]
-                        .args
-                        .iter()
-                        .filter(|t| match t {
-                            Term::Param(p) => bound[*p],
-                            Term::Obj(_) => true,
-                        })
-                        .count();
-                    (b, usize::MAX - self.by_pred[a.pre[i].pred as usize].len())
-                })
-                .unwrap_or(0);
-            order.push(next);
-            mark(&a.pre[next], &mut bound);
+        for &i in &order {
+            mark(&a.pre[i], &mut bound);
         }
         let free: Vec<usize> = (0..a.candidates.len()).filter(|&p| !bound[p]).collect();
         let mut binding = vec![UNBOUND; a.candidates.len()];
-        self.join(a, ai, &order, 0, pivot, t, &free, &mut binding, guard);
+        self.join(a, ai, &order, pivot, t, &free, &mut binding, guard);
     }
 
-    #[allow(clippy::too_many_arguments)]
-    fn join(
-        &mut self,
-        a: &'a LAction,
-        ai: usize,
-        order: &[usize],
-        k: usize,
-        pivot: Option<usize>,
-        t: u32,
-        free: &[usize],
-        binding: &mut Vec<u32>,
-        guard: &mut Guard,
-    ) {
-        if self.stop.is_some() {
-            return;
-        }
-        if k == order.len() {
-            self.free_params(a, ai, free, 0, binding, guard);
-            return;
-        }
-        let idx = order[k];
-        let atom = &a.pre[idx];
-        // The smallest candidate list among the bound argument positions.
+    /// The facts that may match precondition `idx` under `binding`: the shortest index list of a
+    /// bound argument position (or all facts of its predicate); `None` when a bound position has
+    /// no fact at all.
+    fn candidates(&self, atom: &Atom, binding: &[u32]) -> Option<Vec<u32>> {
         let mut list: &[u32] = &self.by_pred[atom.pred as usize];
         for (pos, term) in atom.args.iter().enumerate() {
             let o = match *term {
@@ -181,59 +149,108 @@ impl<'a> Joiner<'a> {
                 _ => continue,
             };
             match self.by_arg.get(&(atom.pred, pos, o)) {
-                Some(l) if l.len() < list.len() => {
-                    list = l;
-                }
+                Some(l) if l.len() < list.len() => list = l,
                 Some(_) => {}
-                None => return,
+                None => return None,
             }
         }
-        let list: Vec<u32> = list.to_vec();
-        let mut newly = Vec::with_capacity(atom.args.len());
-        for f in list {
+        Some(list.to_vec())
+    }
+
+    /// Joins the preconditions in `order`, each against the facts of its age (see
+    /// [`Joiner::ground_action`]), then binds the `free` parameters. Depth-first with an explicit
+    /// stack of levels, one per precondition: an action may have thousands (a `forall` over many
+    /// objects), more than a thread's stack holds as recursion.
+    #[allow(clippy::too_many_arguments)]
+    fn join(
+        &mut self,
+        a: &'a LAction,
+        ai: usize,
+        order: &[usize],
+        pivot: Option<usize>,
+        t: u32,
+        free: &[usize],
+        binding: &mut Vec<u32>,
+        guard: &mut Guard,
+    ) {
+        struct Level {
+            list: Vec<u32>,
+            pos: usize,
+            /// The parameters this level's current fact bound.
+            newly: Vec<usize>,
+        }
+        if order.is_empty() {
+            self.free_params(a, ai, free, 0, binding, guard);
+            return;
+        }
+        let level = |j: &Self, k: usize, binding: &[u32]| {
+            j.candidates(&a.pre[order[k]], binding).map(|list| Level {
+                list,
+                pos: 0,
+                newly: Vec::new(),
+            })
+        };
+        let Some(first) = level(self, 0, binding) else {
+            return;
+        };
+        let mut levels = vec![first];
+        while !levels.is_empty() {
+            if self.stop.is_some() {
+                return;
+            }
+            let k = levels.len() - 1;
+            let lv = &mut levels[k];
+            for &p in &lv.newly {
+                binding[p] = UNBOUND;
+            }
+            lv.newly.clear();
+            let Some(&f) = lv.list.get(lv.pos) else {
+                levels.pop();
+                continue;
+            };
+            lv.pos += 1;
             if let Some(m) = guard.check() {
                 self.stop = Some(m);
                 return;
             }
+            let idx = order[k];
+            let atom = &a.pre[idx];
             let s = self.stamp[f as usize];
             let age_ok = match pivot {
                 Some(p) if idx == p => s == t,
                 Some(p) if idx < p => s < t,
                 _ => s <= t,
             };
-            if !age_ok {
+            let fact = &self.facts[f as usize];
+            if !age_ok || fact.len() != atom.args.len() + 1 {
                 continue;
             }
-            newly.clear();
-            let mut ok = self.facts[f as usize].len() == atom.args.len() + 1;
-            if ok {
-                for (pos, term) in atom.args.iter().enumerate() {
-                    let o = self.facts[f as usize][pos + 1];
-                    match *term {
-                        Term::Obj(c) => ok = c == o,
-                        Term::Param(p) if binding[p] == UNBOUND => {
-                            if self.allowed[ai][p][o as usize] {
-                                binding[p] = o;
-                                newly.push(p);
-                            } else {
-                                ok = false;
-                            }
+            let mut ok = true;
+            for (pos, term) in atom.args.iter().enumerate() {
+                let o = fact[pos + 1];
+                ok = match *term {
+                    Term::Obj(c) => c == o,
+                    Term::Param(p) if binding[p] == UNBOUND => {
+                        let fits = self.allowed[ai][p][o as usize];
+                        if fits {
+                            binding[p] = o;
+                            lv.newly.push(p);
                         }
-                        Term::Param(p) => ok = binding[p] == o,
+                        fits
                     }
-                    if !ok {
-                        break;
-                    }
+                    Term::Param(p) => binding[p] == o,
+                };
+                if !ok {
+                    break;
                 }
             }
-            if ok {
-                self.join(a, ai, order, k + 1, pivot, t, free, binding, guard);
+            if !ok {
+                continue;
             }
-            for &p in &newly {
-                binding[p] = UNBOUND;
-            }
-            if self.stop.is_some() {
-                return;
+            if k + 1 == order.len() {
+                self.free_params(a, ai, free, 0, binding, guard);
+            } else if let Some(next) = level(self, k + 1, binding) {
+                levels.push(next);
             }
         }
     }
@@ -301,6 +318,11 @@ impl<'a> Joiner<'a> {
         }
         // Conditional adds count as reachable with the action (an over-approximation).
         for e in a.add.iter().chain(a.cond.iter().flat_map(|c| &c.add)) {
+            // One action may add millions of atoms (a `forall` effect over many objects).
+            if let Some(m) = guard.check().or_else(|| guard.memory(self.bytes)) {
+                self.stop = Some(m);
+                return;
+            }
             let k = key(e.pred, &bind(&e.args, binding));
             if !self.fact_ids.contains_key(&k) {
                 let len = k.len();
@@ -312,6 +334,75 @@ impl<'a> Joiner<'a> {
         self.bytes += self.per_instance.bytes[ai];
         self.bindings.push((ai as u32, binding.into()));
     }
+}
+
+/// The order in which the join reads the positive preconditions of `a`: the pivot first, then
+/// repeatedly the precondition with the most arguments bound by those before it (a constant counts
+/// as bound), of those the one whose predicate has the fewest facts (`facts`), of those the last.
+/// A priority queue whose entries are refreshed as parameters become bound: O((n + arguments)
+/// log n) for n preconditions, not quadratic, and under the guard.
+fn join_order(
+    a: &LAction,
+    pivot: Option<usize>,
+    facts: impl Fn(u32) -> usize,
+    guard: &mut Guard,
+) -> Result<Vec<usize>, StopReason> {
+    use std::cmp::Reverse;
+    if let Some(stop) = guard.check() {
+        return Err(stop);
+    }
+    let n = a.pre.len();
+    // Per parameter, the preconditions it occurs in (once per occurrence).
+    let mut uses: Vec<Vec<u32>> = vec![Vec::new(); a.candidates.len()];
+    let mut count = vec![0usize; n];
+    for (i, atom) in a.pre.iter().enumerate() {
+        for t in &atom.args {
+            match *t {
+                Term::Param(p) => uses[p].push(i as u32),
+                Term::Obj(_) => count[i] += 1,
+            }
+        }
+    }
+    let size: Vec<usize> = a.pre.iter().map(|x| facts(x.pred)).collect();
+    let mut done = vec![false; n];
+    let mut bound = vec![false; a.candidates.len()];
+    let mut heap: std::collections::BinaryHeap<(usize, Reverse<usize>, usize)> =
+        (0..n).map(|i| (count[i], Reverse(size[i]), i)).collect();
+    let mut order = Vec::with_capacity(n);
+    let mut take = |i: usize,
+                    order: &mut Vec<usize>,
+                    heap: &mut std::collections::BinaryHeap<_>,
+                    count: &mut [usize],
+                    done: &mut [bool]| {
+        done[i] = true;
+        order.push(i);
+        for t in &a.pre[i].args {
+            let Term::Param(p) = *t else { continue };
+            if std::mem::replace(&mut bound[p], true) {
+                continue;
+            }
+            for &j in &uses[p] {
+                let j = j as usize;
+                if !done[j] {
+                    count[j] += 1;
+                    heap.push((count[j], Reverse(size[j]), j));
+                }
+            }
+        }
+    };
+    if let Some(p) = pivot {
+        take(p, &mut order, &mut heap, &mut count, &mut done);
+    }
+    while let Some((c, _, i)) = heap.pop() {
+        if done[i] || c != count[i] {
+            continue;
+        }
+        if let Some(stop) = guard.check() {
+            return Err(stop);
+        }
+        take(i, &mut order, &mut heap, &mut count, &mut done);
+    }
+    Ok(order)
 }
 
 fn mark(atom: &Atom, bound: &mut [bool]) {
@@ -388,6 +479,9 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
                 }
             } else {
                 for p in 0..a.pre.len() {
+                    if j.stop.is_some() {
+                        break;
+                    }
                     if delta.contains(&a.pre[p].pred) {
                         j.ground_action(ai, Some(p), t, guard);
                     }
@@ -403,12 +497,15 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         let mut new: Vec<Box<[u32]>> = j.pending.drain().collect();
         new.sort();
         for k in new {
+            if let Some(stop) = guard.check().or_else(|| guard.memory(j.bytes)) {
+                return Err(stop);
+            }
             j.insert_fact(k, t + 1);
         }
         t += 1;
     }
     let bytes = j.bytes;
-    let g = build_task(task, j);
+    let g = build_task(task, j, guard)?;
     // Each binding was charged for its ground action too; all of it is kept for the whole run.
     guard.hold(bytes);
     if let Some(stop) = guard.check_resident().or_else(|| guard.memory(0)) {
@@ -417,7 +514,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
     Ok(g)
 }
 
-fn build_task(task: &Task, j: Joiner) -> Grounded {
+fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, StopReason> {
     let mut g = Grounded {
         instances: vec![0; task.actions.len()],
         undefined_cost: j.undefined_cost[..task.actions.len()].to_vec(),
@@ -438,6 +535,9 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
     };
     let n_actions = task.actions.len();
     for (bi, (ai, args)) in j.bindings.iter().enumerate() {
+        if let Some(stop) = guard.check() {
+            return Err(stop);
+        }
         let a = j.rules[*ai as usize];
         let vars = |atoms: &[Atom]| -> Vec<u32> {
             let mut v: Vec<u32> = atoms
@@ -550,7 +650,7 @@ fn build_task(task: &Task, j: Joiner) -> Grounded {
     g.facts = j.facts;
     g.fact_ids = j.fact_ids;
     g.bindings = j.bindings;
-    g
+    Ok(g)
 }
 
 /// Grounds a conditional effect for one binding: equalities and static atoms evaluated, fluent

@@ -14,6 +14,11 @@ const RSS_EVERY: Duration = Duration::from_millis(1);
 
 const MIB: usize = 1 << 20;
 
+/// How often [`Guard::check`] aims to read the clock.
+const CHECK_EVERY: Duration = Duration::from_micros(500);
+/// The most calls between two clock reads of [`Guard::check`].
+const MAX_STRIDE: u32 = 16;
+
 /// The process's resident memory in bytes (`None` where `/proc/self/statm` cannot be read).
 pub fn resident_bytes() -> Option<usize> {
     static PAGE: OnceLock<usize> = OnceLock::new();
@@ -32,6 +37,14 @@ pub(crate) struct Guard<'a> {
     limits: &'a Limits,
     started: Instant,
     ticks: u32,
+    /// [`Guard::check`] reads the clock every `stride` calls: 1 at first, doubled (up to
+    /// [`MAX_STRIDE`]) while calls come faster than [`CHECK_EVERY`], halved when they come slower,
+    /// so a phase whose steps are slow is checked at every step.
+    stride: u32,
+    /// When [`Guard::check`] last read the clock.
+    checked: Instant,
+    /// The first limit a check found reached ([`Guard::stopped`]).
+    stop: Cell<Option<StopReason>>,
     /// Resident bytes when the run started: memory held by anything else in the process (another
     /// job still unwinding, the TUI) is not charged to this run.
     rss_base: Option<usize>,
@@ -48,6 +61,9 @@ impl<'a> Guard<'a> {
             limits,
             started,
             ticks: 0,
+            stride: 1,
+            checked: Instant::now(),
+            stop: Cell::new(None),
             rss_base: limits.max_memory_bytes.and_then(|_| resident_bytes()),
             rss_read: Cell::new(None),
             held: 0,
@@ -57,16 +73,40 @@ impl<'a> Guard<'a> {
     pub(crate) fn memory_limit(&self) -> Option<usize> {
         self.limits.max_memory_bytes
     }
-    /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
+    /// `Some(reason)` when a limit is reached. Reads the clock only every `stride` calls (at most
+    /// [`MAX_STRIDE`]), the stride adapted so that reads come about every [`CHECK_EVERY`].
     pub(crate) fn check(&mut self) -> Option<StopReason> {
-        self.ticks = self.ticks.wrapping_add(1);
-        if !self.ticks.is_multiple_of(64) {
+        self.ticks += 1;
+        if self.ticks < self.stride {
             return None;
+        }
+        self.ticks = 0;
+        let now = Instant::now();
+        let since = now.duration_since(self.checked);
+        self.checked = now;
+        if since < CHECK_EVERY / 4 {
+            self.stride = (self.stride * 2).min(MAX_STRIDE);
+        } else if since > CHECK_EVERY {
+            self.stride = (self.stride / 2).max(1);
         }
         self.check_now()
     }
+    /// The first limit a check of this guard found reached, if any: what a phase that reports
+    /// its stop as a message of its own (the compilation) returns instead.
+    pub(crate) fn stopped(&self) -> Option<StopReason> {
+        let s = self.stop.take();
+        self.stop.set(s.clone());
+        s
+    }
     /// Cancel, time and resident memory (the latter at most once a millisecond).
     pub(crate) fn check_now(&self) -> Option<StopReason> {
+        let s = self.check_limits();
+        if let (Some(stop), None) = (&s, self.stopped()) {
+            self.stop.set(Some(stop.clone()));
+        }
+        s
+    }
+    fn check_limits(&self) -> Option<StopReason> {
         if let Some(c) = &self.limits.cancel {
             if c.load(Ordering::Relaxed) {
                 return Some(StopReason::Cancelled);

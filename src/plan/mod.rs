@@ -328,13 +328,14 @@ fn solve_then<T>(
 ) -> (PlanReport, Option<T>) {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
-    let task = match task::Task::compile_for_search(model) {
+    let task = match task::Task::compile_for_search(model, &guard) {
         Ok(t) => t,
         Err(e) => {
-            return (
-                PlanReport::new("built-in", Outcome::Unsupported(e), started),
-                None,
-            )
+            let outcome = match e {
+                task::NotCompiled::Refused(e) => Outcome::Unsupported(e),
+                task::NotCompiled::Stopped(stop) => stop.into_outcome(),
+            };
+            return (PlanReport::new("built-in", outcome, started), None);
         }
     };
     let grounded = match ground::ground(&task, &mut guard) {

@@ -9,9 +9,12 @@
 //! as in Fast Downward's translator. Knows nothing of search.
 
 use super::task::{Atom, Equality, LAction, LCond, Task, Term};
+use super::Guard;
 use crate::model::formula::Effect;
 use crate::model::{Formula, Literal, Param};
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::HashSet;
+use std::hash::{Hash, Hasher};
 
 /// The most disjuncts one formula may expand to (and so variants one action may split into).
 pub(crate) const MAX_VARIANTS: usize = 512;
@@ -19,7 +22,7 @@ pub(crate) const MAX_VARIANTS: usize = 512;
 pub(crate) const GOAL_ACTION: &str = "__goal";
 
 /// A normalised literal over terms.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum NLit {
     Atom {
         pred: u32,
@@ -57,9 +60,42 @@ pub(crate) struct Ctx<'t> {
     /// the first is `Term::Param(fresh_base)`. `None` elsewhere (existentials are expanded).
     pub fresh: Option<Vec<Vec<u32>>>,
     pub fresh_base: usize,
+    /// The run's limits: checked every [`TICKS`] literals, bindings and effects built.
+    guard: &'t Guard<'t>,
+    ticks: u32,
 }
 
-impl Ctx<'_> {
+/// How many steps of the normalisation pass between two checks of the limits.
+const TICKS: u32 = 256;
+
+impl<'t> Ctx<'t> {
+    pub fn new(
+        task: &'t mut Task,
+        fluent: &'t HashSet<String>,
+        init: &'t HashSet<(String, Vec<u32>)>,
+        guard: &'t Guard<'t>,
+    ) -> Ctx<'t> {
+        Ctx {
+            task,
+            fluent,
+            init,
+            fresh: None,
+            fresh_base: 0,
+            guard,
+            ticks: 0,
+        }
+    }
+
+    /// One step built: `Err` with the limit's message when a limit is reached.
+    fn tick(&mut self) -> Result<(), String> {
+        self.ticks += 1;
+        if self.ticks < TICKS {
+            return Ok(());
+        }
+        self.ticks = 0;
+        super::task::stopped(self.guard)
+    }
+
     fn term(&self, scope: &Scope, name: &str) -> Result<Term, String> {
         if let Some((_, t)) = scope.iter().rev().find(|(n, _)| n == name) {
             return Ok(*t);
@@ -74,6 +110,7 @@ impl Ctx<'_> {
     /// The literal as an `NLit`, or its truth value when it is a ground equality or a ground atom
     /// of a static predicate (true exactly when in the initial state).
     fn lit(&mut self, scope: &Scope, l: &Literal, negated: bool) -> Result<Truth, String> {
+        self.tick()?;
         let args = l
             .args
             .iter()
@@ -111,23 +148,42 @@ impl Ctx<'_> {
         }))
     }
 
-    /// Every binding of the quantified variables `ps` to objects of their types.
-    fn bindings(&self, ps: &[Param]) -> Vec<Vec<u32>> {
-        let mut out: Vec<Vec<u32>> = vec![Vec::new()];
-        for p in ps {
-            let objs: Vec<u32> = self.task.objects_fitting(&p.types);
-            out = out
-                .into_iter()
-                .flat_map(|b| {
-                    objs.iter().map(move |&o| {
-                        let mut b = b.clone();
-                        b.push(o);
-                        b
-                    })
-                })
-                .collect();
+    /// Calls `each` with every binding of the quantified variables `ps` to objects of their
+    /// types, one at a time (none is stored: a `forall` over two variables of 1,300 objects has
+    /// 1.7 million), stopping at the first error.
+    fn each_binding(
+        &mut self,
+        ps: &[Param],
+        mut each: impl FnMut(&mut Self, &[u32]) -> Result<(), String>,
+    ) -> Result<(), String> {
+        let objs: Vec<Vec<u32>> = ps
+            .iter()
+            .map(|p| self.task.objects_fitting(&p.types))
+            .collect();
+        if objs.iter().any(Vec::is_empty) {
+            return Ok(());
         }
-        out
+        let mut at = vec![0usize; ps.len()];
+        let mut b: Vec<u32> = objs.iter().map(|o| o[0]).collect();
+        loop {
+            self.tick()?;
+            each(self, &b)?;
+            // The next binding, the last variable fastest (the order the expansion always had).
+            let mut k = ps.len();
+            loop {
+                if k == 0 {
+                    return Ok(());
+                }
+                k -= 1;
+                at[k] += 1;
+                if at[k] < objs[k].len() {
+                    b[k] = objs[k][at[k]];
+                    break;
+                }
+                at[k] = 0;
+                b[k] = objs[k][0];
+            }
+        }
     }
 
     /// The formula (negated when `!positive`) in DNF; an empty list is false, `[[]]` is true.
@@ -164,17 +220,18 @@ impl Ctx<'_> {
                     return self.free_variables(ps, x, positive, scope);
                 }
                 let mut parts = Vec::new();
-                for b in self.bindings(ps) {
+                self.each_binding(ps, |ctx, b| {
                     let n = scope.len();
                     scope.extend(
                         ps.iter()
-                            .zip(&b)
+                            .zip(b)
                             .map(|(p, &o)| (p.name.clone(), Term::Obj(o))),
                     );
-                    let part = self.dnf(x, positive, scope);
+                    let part = ctx.dnf(x, positive, scope);
                     scope.truncate(n);
                     parts.push(part?);
-                }
+                    Ok(())
+                })?;
                 combine(parts, conj)
             }
         }
@@ -211,6 +268,7 @@ impl Ctx<'_> {
     ) -> Result<(), String> {
         match e {
             Effect::Lit(l) => {
+                self.tick()?;
                 if l.is_equality() {
                     return Err(format!("'{l}': equality in an effect"));
                 }
@@ -249,20 +307,17 @@ impl Ctx<'_> {
                 Ok(())
             }
             Effect::And(v) => v.iter().try_for_each(|x| self.effect(x, cond, scope, out)),
-            Effect::Forall(ps, x) => {
-                for b in self.bindings(ps) {
-                    let n = scope.len();
-                    scope.extend(
-                        ps.iter()
-                            .zip(&b)
-                            .map(|(p, &o)| (p.name.clone(), Term::Obj(o))),
-                    );
-                    let r = self.effect(x, cond, scope, out);
-                    scope.truncate(n);
-                    r?;
-                }
-                Ok(())
-            }
+            Effect::Forall(ps, x) => self.each_binding(ps, |ctx, b| {
+                let n = scope.len();
+                scope.extend(
+                    ps.iter()
+                        .zip(b)
+                        .map(|(p, &o)| (p.name.clone(), Term::Obj(o))),
+                );
+                let r = ctx.effect(x, cond, scope, out);
+                scope.truncate(n);
+                r
+            }),
             Effect::When(c, x) => {
                 let here = self.dnf(c, true, scope)?;
                 let both = combine(vec![cond.to_vec(), here], true)?;
@@ -288,59 +343,125 @@ impl Truth {
     }
 }
 
-/// The conjunction (`conj`) or disjunction of DNFs, in DNF, bounded by [`MAX_VARIANTS`].
+/// The conjunction (`conj`) or disjunction of DNFs, in DNF, bounded by [`MAX_VARIANTS`]. Linear
+/// in the literals it builds (hash sets, not scans): a conjunction of a `forall` over many objects
+/// is one long disjunct.
 fn combine(parts: Vec<Vec<Conj>>, conj: bool) -> Result<Vec<Conj>, String> {
     let too_many = || format!("its normal form has more than {MAX_VARIANTS} disjuncts");
     if !conj {
-        let mut out: Vec<Conj> = Vec::new();
+        let mut out = Distinct::default();
         for p in parts {
             for c in p {
                 if c.is_empty() {
                     return Ok(vec![Vec::new()]);
                 }
-                if !out.contains(&c) {
-                    out.push(c);
-                }
+                out.push(c);
             }
-            if out.len() > MAX_VARIANTS {
+            if out.list.len() > MAX_VARIANTS {
                 return Err(too_many());
             }
         }
-        return Ok(out);
+        return Ok(out.list);
     }
-    let mut out: Vec<Conj> = vec![Vec::new()];
+    // Each disjunct with the set of its literals, so that extending it is linear.
+    let mut out: Vec<(Conj, FxHashSet<NLit>)> = vec![(Vec::new(), FxHashSet::default())];
     for p in parts {
-        let mut next = Vec::with_capacity(out.len() * p.len());
-        for a in &out {
-            for b in &p {
-                let mut c = a.clone();
-                for l in b {
-                    if !c.contains(l) {
-                        c.push(l.clone());
-                    }
+        if let [b] = p.as_slice() {
+            // One disjunct (a literal, a `forall`'s instance): every disjunct grows in place.
+            out.retain_mut(|(c, seen)| extend(c, seen, b));
+            if out.len() > 1 {
+                let mut next = Distinct::default();
+                for x in out {
+                    next.push(x);
                 }
-                if !contradictory(&c) && !next.contains(&c) {
-                    next.push(c);
+                out = next.list;
+            }
+            continue;
+        }
+        let mut next = Distinct::default();
+        for (a, seen) in &out {
+            for b in &p {
+                let (mut c, mut s) = (a.clone(), seen.clone());
+                if extend(&mut c, &mut s, b) {
+                    next.push((c, s));
                 }
             }
-            if next.len() > MAX_VARIANTS {
+            if next.list.len() > MAX_VARIANTS {
                 return Err(too_many());
             }
         }
-        out = next;
+        out = next.list;
     }
-    Ok(out)
+    Ok(out.into_iter().map(|(c, _)| c).collect())
 }
 
-/// Whether the conjunction holds a literal and its negation.
-fn contradictory(c: &Conj) -> bool {
-    c.iter().any(|l| {
-        let mut flipped = l.clone();
-        match &mut flipped {
-            NLit::Atom { negated, .. } | NLit::Eq { negated, .. } => *negated = !*negated,
+/// Appends the literals of `b` that `c` lacks (`seen`: the literals of `c`); `false` when `c`
+/// then holds a literal and its negation.
+fn extend(c: &mut Conj, seen: &mut FxHashSet<NLit>, b: &[NLit]) -> bool {
+    for l in b {
+        if seen.insert(l.clone()) {
+            if seen.contains(&flipped(l)) {
+                return false;
+            }
+            c.push(l.clone());
         }
-        c.contains(&flipped)
-    })
+    }
+    true
+}
+
+fn flipped(l: &NLit) -> NLit {
+    let mut f = l.clone();
+    match &mut f {
+        NLit::Atom { negated, .. } | NLit::Eq { negated, .. } => *negated = !*negated,
+    }
+    f
+}
+
+/// Disjuncts in the order first pushed, each once (compared by their conjunction).
+struct Distinct<T> {
+    list: Vec<T>,
+    by_hash: FxHashMap<u64, Vec<usize>>,
+}
+
+impl<T> Default for Distinct<T> {
+    fn default() -> Self {
+        Distinct {
+            list: Vec::new(),
+            by_hash: FxHashMap::default(),
+        }
+    }
+}
+
+impl<T: AsConj> Distinct<T> {
+    fn push(&mut self, x: T) {
+        let h = {
+            let mut s = rustc_hash::FxHasher::default();
+            x.conj().hash(&mut s);
+            s.finish()
+        };
+        let same = self.by_hash.entry(h).or_default();
+        if same.iter().any(|&i| self.list[i].conj() == x.conj()) {
+            return;
+        }
+        same.push(self.list.len());
+        self.list.push(x);
+    }
+}
+
+trait AsConj {
+    fn conj(&self) -> &Conj;
+}
+
+impl AsConj for Conj {
+    fn conj(&self) -> &Conj {
+        self
+    }
+}
+
+impl AsConj for (Conj, FxHashSet<NLit>) {
+    fn conj(&self) -> &Conj {
+        &self.0
+    }
 }
 
 /// Keeps in `cands` (the parameters' objects so far) only the free variables (see

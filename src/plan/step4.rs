@@ -4,7 +4,7 @@
 use super::analysis::{analyze_grounded, invalid_model, Analysis};
 use super::analysis_adl;
 use super::ground::{self, Grounded};
-use super::task::Task;
+use super::task::{NotCompiled, Task};
 use super::validate::{validate_guarded, Validation};
 use super::{
     fast_downward, search, Guard, Limits, Outcome, Plan, PlanReport, StatedCost, Status, StopReason,
@@ -169,9 +169,10 @@ impl Step4Report {
         validated: Option<(Plan, Validation)>,
         guard: &mut Guard,
     ) {
-        let task = match analysis_adl::compile(model) {
+        let task = match analysis_adl::compile(model, guard) {
             Ok(t) => t,
-            Err(e) => {
+            Err(NotCompiled::Stopped(stop)) => return self.stop_analysis_of(model, stop),
+            Err(NotCompiled::Refused(e)) => {
                 self.analysis = Some(match &validated {
                     Some((plan, v)) => {
                         super::beyond::plan_only_analysis(model, plan, v, &e, Instant::now())
@@ -243,13 +244,22 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
     // search's own grounding when that is the analysis's task, else over a grounding of its own.
     let beyond = super::beyond::refusal(model).is_some();
     let compiled = if beyond {
-        Task::compile_for_search(model)
+        Task::compile_for_search(model, guard)
     } else {
-        Task::compile(model)
+        Task::compile(model, guard)
     };
     let task = match compiled {
         Ok(t) => t,
-        Err(e) => {
+        Err(NotCompiled::Stopped(stop)) => {
+            let mut r = Step4Report::from_plan(PlanReport::new(
+                "built-in",
+                public_outcome(model, stop.clone().into_outcome()),
+                started,
+            ));
+            r.stop_analysis(stop);
+            return r;
+        }
+        Err(NotCompiled::Refused(e)) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
                 "built-in",
                 Outcome::Unsupported(e.clone()),
@@ -361,10 +371,14 @@ fn with_fast_downward(
         r.analyse_adl_alone(model, validated, guard);
         return r;
     }
-    let task = match Task::compile(model) {
+    let task = match Task::compile(model, guard) {
         Ok(t) => t,
-        Err(e) => {
+        Err(NotCompiled::Refused(e)) => {
             r.analysis = Some(invalid_model(&e, Instant::now()));
+            return r;
+        }
+        Err(NotCompiled::Stopped(stop)) => {
+            r.stop_analysis(stop);
             return r;
         }
     };

@@ -3,12 +3,13 @@
 
 use super::cost_terms::CostTerms;
 use super::normalize::{split, Conj, Ctx, Scope, GOAL_ACTION};
+use super::{Guard, StopReason};
 use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
 use rustc_hash::FxHashMap as HashMap;
 use std::collections::HashSet;
 
 /// An argument of a lifted atom: a parameter of the action, or a fixed object (a constant).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum Term {
     Param(usize),
     Obj(u32),
@@ -121,36 +122,63 @@ pub(crate) struct Task {
     pub costs: CostTerms,
 }
 
+/// Why a task was not compiled: the model is refused (the message names where), or a limit (time,
+/// memory, cancel) stopped the compilation.
+#[derive(Debug)]
+pub(crate) enum NotCompiled {
+    Refused(String),
+    Stopped(StopReason),
+}
+
+impl NotCompiled {
+    /// A refusal, unless a limit is reached: a compilation the guard interrupted fails with some
+    /// message, and the limit is what stopped it.
+    fn of(e: String, guard: &Guard) -> NotCompiled {
+        match guard.stopped() {
+            Some(stop) => NotCompiled::Stopped(stop),
+            None => NotCompiled::Refused(e),
+        }
+    }
+}
+
 impl Task {
     /// Resolves every name of the model. Errors name the offending entry: an argument that is neither
     /// a parameter nor an object, an equality with other than two arguments, equality in an effect.
-    pub fn compile(model: &Model) -> Result<Task, String> {
+    pub fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
         if let Some(why) = crate::plan::beyond::refusal(model) {
-            return Err(why);
+            return Err(NotCompiled::Refused(why));
         }
-        Task::build(model, false, &mut None)
+        Task::build(model, false, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
     }
 
     /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
     /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
     /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
     /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
-    /// is built, whichever front end asks.
+    /// is built, whichever front end asks. The normalisation is under the guard's limits.
     ///
     /// An action whose precondition's normal form explodes has its quantified entries compiled
     /// into hidden derived predicates (`universal.rs`) and the task is built again; when that
     /// fails too, the first refusal stands. Such a task has rules its model does not show.
-    pub fn compile_for_search(model: &Model) -> Result<Task, String> {
+    pub fn compile_for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
         let mut failed = None;
-        let first = match Task::compile_exact(model, &mut failed) {
+        let first = match Task::compile_exact(model, &mut failed, guard) {
             Ok(t) => return Ok(t),
-            Err(e) => e,
+            Err(e) => NotCompiled::of(e, guard),
         };
+        if matches!(first, NotCompiled::Stopped(_)) {
+            return Err(first);
+        }
         let mut m = std::borrow::Cow::Borrowed(model);
         while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
             m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
-            if let Ok(t) = Task::compile_exact(&m, &mut failed) {
-                return Ok(t);
+            match Task::compile_exact(&m, &mut failed, guard) {
+                Ok(t) => return Ok(t),
+                Err(e) => {
+                    if let NotCompiled::Stopped(stop) = NotCompiled::of(e, guard) {
+                        return Err(NotCompiled::Stopped(stop));
+                    }
+                }
             }
         }
         Err(first)
@@ -158,22 +186,36 @@ impl Task {
 
     /// The task of the reachability analysis: as [`Task::compile_for_search`], without its
     /// fallback (the analysis compiles the model's rules as relaxed actions of its own).
-    pub fn compile_for_analysis(model: &Model) -> Result<Task, String> {
-        Task::compile_exact(model, &mut None)
+    pub fn compile_for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+        Task::compile_exact(model, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
     }
 
     /// Normalises and builds; `failed` is set to the action whose precondition could not be
     /// normalised.
-    fn compile_exact(model: &Model, failed: &mut Option<usize>) -> Result<Task, String> {
+    fn compile_exact(
+        model: &Model,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
         if let Some(why) = super::expansion::refusal(model) {
             return Err(cannot_normalise("this model", &why));
         }
         // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
         // as `Task::compile`, which the plan's validation then reuses.
-        Task::build(model, crate::plan::beyond::refusal(model).is_some(), failed)
+        Task::build(
+            model,
+            crate::plan::beyond::refusal(model).is_some(),
+            failed,
+            guard,
+        )
     }
 
-    fn build(model: &Model, adl: bool, failed: &mut Option<usize>) -> Result<Task, String> {
+    fn build(
+        model: &Model,
+        adl: bool,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),
@@ -217,9 +259,10 @@ impl Task {
             Default::default()
         };
         for (i, a) in model.actions.iter().enumerate() {
+            stopped(guard)?;
             let la = t.action(i, a)?;
             if adl {
-                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init) {
+                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init, guard) {
                     *failed = Some(i);
                     return Err(e);
                 }
@@ -228,7 +271,7 @@ impl Task {
             }
         }
         if adl && !model.adl.derived.is_empty() {
-            super::axioms::normalise(&mut t, model, &fluent, &init)?;
+            super::axioms::normalise(&mut t, model, &fluent, &init, guard)?;
         }
         t.fluent = vec![false; t.predicates.len()];
         for a in &t.actions {
@@ -243,6 +286,9 @@ impl Task {
         for (i, l) in model.problem.init.iter().enumerate() {
             if l.negated || l.is_equality() {
                 continue;
+            }
+            if i % 1024 == 0 {
+                stopped(guard)?;
             }
             let args = t.ground_args(l, &format!("initial state entry {i}"))?;
             let p = t.pred(&l.predicate);
@@ -276,7 +322,7 @@ impl Task {
             });
         }
         if adl && !model.adl.goal.is_empty() {
-            t.normalise_goal(model, &fluent, &init)?;
+            t.normalise_goal(model, &fluent, &init, guard)?;
         }
         t.fluent.resize(t.predicates.len(), false);
         Ok(t)
@@ -291,18 +337,13 @@ impl Task {
         mut la: LAction,
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
     ) -> Result<(), String> {
         let x = model.adl.action(i);
         let name = la.name.clone();
         let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
-        let mut ctx = Ctx {
-            task: self,
-            fluent,
-            init,
-            fresh: None,
-            fresh_base: 0,
-        };
+        let mut ctx = Ctx::new(self, fluent, init, guard);
         let pre = Formula::And(x.preconditions.clone());
         // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
         // per binding of the parameters, where static atoms evaluate (bounded as well).
@@ -337,14 +378,10 @@ impl Task {
         model: &Model,
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
     ) -> Result<(), String> {
-        let mut ctx = Ctx {
-            task: self,
-            fluent,
-            init,
-            fresh: Some(Vec::new()),
-            fresh_base: 0,
-        };
+        let mut ctx = Ctx::new(self, fluent, init, guard);
+        ctx.fresh = Some(Vec::new());
         let f = Formula::And(model.adl.goal.clone());
         let variants = ctx
             .dnf(&f, true, &mut Vec::new())
@@ -550,6 +587,15 @@ impl Task {
             .map(|&o| self.objects[o as usize].as_str())
             .collect();
         format!("{}({})", self.predicates[pred as usize], names.join(", "))
+    }
+}
+
+/// `Err` (with the limit's message) when a limit of the guard is reached: what stops a long
+/// compilation (`NotCompiled::of` then reports the limit).
+pub(crate) fn stopped(guard: &Guard) -> Result<(), String> {
+    match guard.check_now() {
+        Some(stop) => Err(stop.message()),
+        None => Ok(()),
     }
 }
 

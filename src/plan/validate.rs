@@ -4,7 +4,7 @@
 //! against the cost a plan file states.
 
 use super::cost_terms::{object_names, CostTerms, Undefined};
-use super::task::{Task, Term};
+use super::task::{NotCompiled, Task, Term};
 use super::trace::Trace;
 use super::{CostKind, Guard, Limits, Outcome, Plan, PlanCost, PlanStep, StatedCost, StopReason};
 use crate::model::formula::Cost;
@@ -422,15 +422,16 @@ fn simulate(
     let own;
     let task = match compiled {
         Some(t) => t,
-        None => match Task::compile(model) {
+        None => match Task::compile(model, guard) {
             Ok(t) => {
                 own = t;
                 &own
             }
-            Err(e) => {
+            Err(NotCompiled::Refused(e)) => {
                 v.model_error = Some(e);
                 return Ok(v);
             }
+            Err(NotCompiled::Stopped(stop)) => return Err(stop),
         },
     };
     // Names are case-insensitive, as in PDDL: an exact match first, then any case.
