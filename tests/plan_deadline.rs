@@ -13,11 +13,17 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 fn objects(n: usize) -> String {
-    (1..=n).map(|i| format!("o{i}")).collect::<Vec<_>>().join(" ")
+    (1..=n)
+        .map(|i| format!("o{i}"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 fn init_p(n: usize) -> String {
-    (2..=n).map(|i| format!("(p o{i})")).collect::<Vec<_>>().join(" ")
+    (2..=n)
+        .map(|i| format!("(p o{i})"))
+        .collect::<Vec<_>>()
+        .join(" ")
 }
 
 /// `finish` needs `(p o1) ... (p on)`, written out (`forall` false) or as one `forall`.
@@ -59,7 +65,9 @@ fn wide_goal(n: usize) -> (String, String) {
 
 /// `blow` adds `(rK ?x ?y)` for every pair of `n` objects, K = 1..=eight.
 fn wide_effects(n: usize, eight: usize) -> (String, String) {
-    let preds: Vec<String> = (1..=eight).map(|k| format!("(r{k} ?x ?y - thing)")).collect();
+    let preds: Vec<String> = (1..=eight)
+        .map(|k| format!("(r{k} ?x ?y - thing)"))
+        .collect();
     let effs: Vec<String> = (1..=eight)
         .map(|k| format!("(forall (?x ?y - thing) (r{k} ?x ?y))"))
         .collect();
@@ -78,7 +86,11 @@ fn wide_effects(n: usize, eight: usize) -> (String, String) {
 }
 
 /// Runs `pddl-forge CMD domain problem --timeout T --format json`: (seconds, exit code, JSON).
-fn timed(cmd: &str, task: &(String, String), timeout: f64) -> (f64, Option<i32>, serde_json::Value) {
+fn timed(
+    cmd: &str,
+    task: &(String, String),
+    timeout: f64,
+) -> (f64, Option<i32>, serde_json::Value) {
     let dir = tempfile::tempdir().unwrap();
     let (d, p) = (dir.path().join("d.pddl"), dir.path().join("p.pddl"));
     std::fs::write(&d, &task.0).unwrap();

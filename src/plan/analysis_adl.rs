@@ -7,11 +7,11 @@
 //! rule is compiled as a relaxed action of its own (body as precondition, head as effect), so the
 //! analysis needs no grounded axioms.
 
-use super::task::NotCompiled;
 use super::analysis::{invalid_model, plan_findings, Analysis, Verdict};
 use super::analysis_adl_reasons::{Explain, Producer};
 use super::ground::Grounded;
 use super::relaxed::{self, Eval};
+use super::task::NotCompiled;
 use super::task::Task;
 use super::validate::Validation;
 use super::{Guard, Plan, StopReason};

@@ -23,7 +23,7 @@ use std::time::Duration;
 use tokio::sync::mpsc;
 
 pub use crate::plan::Planner;
-pub use step4::summarize;
+pub use step4::{step4_threads_running, summarize};
 
 /// Longest raw reply kept in the journal when it could not be read.
 const MAX_RAW: usize = 256 * 1024;

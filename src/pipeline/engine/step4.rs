@@ -8,7 +8,7 @@ use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::Step4Run;
 use crate::plan::{self, Limits, Status};
 use std::path::Path;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use tokio::task::{JoinError, JoinHandle};
 
@@ -33,6 +33,38 @@ impl Job {
     /// Tells the job's thread to stop; the handle is dropped (the thread is not waited for).
     pub(super) fn cancel(self) {
         self.flag.store(true, Ordering::Relaxed);
+    }
+}
+
+/// Step-4 threads whose work has not ended, in this process (a cancelled job's thread counts
+/// until it stops: at its next limit check, within a second).
+static RUNNING: AtomicUsize = AtomicUsize::new(0);
+
+/// How many step-4 threads of this process are still working (cancelled ones included).
+pub fn step4_threads_running() -> usize {
+    RUNNING.load(Ordering::SeqCst)
+}
+
+/// Counts a step-4 thread in [`RUNNING`] while it works; when it ends, the memory its work freed
+/// is handed back to the system (glibc keeps freed pages of a thread's arena otherwise, and a
+/// cancelled job's gigabytes stayed resident).
+struct Running;
+
+impl Running {
+    fn start() -> Running {
+        RUNNING.fetch_add(1, Ordering::SeqCst);
+        Running
+    }
+}
+
+impl Drop for Running {
+    fn drop(&mut self) {
+        #[cfg(all(target_os = "linux", target_env = "gnu"))]
+        // SAFETY: malloc_trim only returns free memory to the system; it has no preconditions.
+        unsafe {
+            libc::malloc_trim(0);
+        }
+        RUNNING.fetch_sub(1, Ordering::SeqCst);
     }
 }
 
@@ -115,7 +147,10 @@ impl Engine {
         let dir = self.dir.clone();
         let model = cur.model.clone();
         let p = planner.clone();
-        let handle = tokio::task::spawn_blocking(move || summarize(&model, &p, &limits, &dir));
+        let handle = tokio::task::spawn_blocking(move || {
+            let _running = Running::start();
+            summarize(&model, &p, &limits, &dir)
+        });
         self.job = Some(Job {
             id,
             flag,
