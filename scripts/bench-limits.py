@@ -7,8 +7,7 @@ tasks: what the time limit and the memory bound hold (README, "Limits").
 
 Build the release binary first (`cargo build --release`). Each command runs `--runs` times under
 /usr/bin/time -v; the table gives the medians of the wall time and of the peak RSS, the exit code
-and the status the JSON output reports (`validate` has no `--timeout`: it is held by the memory
-bound alone). Tasks:
+and the status the JSON output reports (`validate` gets the same `--timeout`). Tasks:
 
   pre-N          one STRIPS action with N ground preconditions (p o1) ... (p oN)
   forall-pre-N   one action whose precondition is (forall (?x - thing) (p ?x)) over N objects
@@ -113,6 +112,7 @@ def run_once(cmd):
         status = (
             j.get("status")
             or (j.get("planner") or {}).get("status")
+            or (f"stopped: {j['stopped']}" if j.get("stopped") else None)
             or ("valid" if j.get("valid") else (j.get("failure") or {}).get("kind", "invalid"))
         )
         if "analysis_stopped" in j and j["analysis_stopped"]:
@@ -145,10 +145,8 @@ def main():
         for n in names:
             d, p, plan = write(n, root)
             for c in a.commands.split(","):
-                if c == "validate":
-                    cmd = [a.bin, "validate", d, p, plan, "--format", "json"]
-                else:
-                    cmd = [a.bin, c, d, p, "--timeout", str(a.timeout), "--format", "json"]
+                files = [d, p, plan] if c == "validate" else [d, p]
+                cmd = [a.bin, c, *files, "--timeout", str(a.timeout), "--format", "json"]
                 runs = [run_once(cmd) for _ in range(a.runs)]
                 wall = statistics.median(r[0] for r in runs)
                 rss = statistics.median(r[1] for r in runs)

@@ -217,6 +217,9 @@ pub enum Command {
         /// Fast Downward's sas_plan).
         #[arg(required = true, num_args = 2..=3, value_name = "FILE")]
         files: Vec<PathBuf>,
+        /// Wall-clock limit in seconds (above 0, at most 86400); the 2 GiB memory bound holds too.
+        #[arg(long, default_value_t = 30.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
+        timeout: f64,
         /// human (one line) or json.
         #[arg(long, value_enum, default_value_t)]
         format: Format,
@@ -245,7 +248,11 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
         Command::Analyze { files, how } => {
             analyze::run(&files, how.planner, how.timeout, how.format)
         }
-        Command::Validate { files, format } => validate::run(&files, format),
+        Command::Validate {
+            files,
+            timeout,
+            format,
+        } => validate::run(&files, timeout, format),
         Command::Run {
             scenario,
             goal,

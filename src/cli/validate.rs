@@ -3,10 +3,12 @@
 
 use super::task_input;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::plan::{parse_plan_file, validate};
+use pddl_forge::plan::{parse_plan_file, validate_limited};
 use std::path::PathBuf;
 
-pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
+/// Validates under `--timeout` and the default memory bound (`plan::limits`); a limit that stops it
+/// is said (exit 1), never a verdict.
+pub fn run(files: &[PathBuf], timeout: f64, format: Format) -> anyhow::Result<u8> {
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
@@ -21,7 +23,7 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let mut v = validate(&task.model, &file.plan);
+    let mut v = validate_limited(&task.model, &file.plan, &super::plan::limits(timeout));
     v.check_stated_cost(file.stated_cost);
     match format {
         Format::Json => super::print_json(&v)?,

@@ -55,7 +55,9 @@ pub use plan_text::{
 };
 pub use step4::{step4, Planner, Step4Report};
 pub use trace::{Change, Trace};
-pub use validate::{plan_cost, validate, validate_within, CostError, StepFailure, Validation};
+pub use validate::{
+    plan_cost, validate, validate_limited, validate_within, CostError, StepFailure, Validation,
+};
 
 pub(crate) use guard::Guard;
 

@@ -357,8 +357,16 @@ impl Task {
             ctx.effect(e, &unconditional, &mut scope, &mut la)
                 .map_err(why)?;
         }
-        for (fixed, v) in variants {
-            let mut a = la.clone();
+        // The last variant takes the action itself: an action with a `forall` effect over many
+        // objects holds millions of atoms, and a copy would double them unchecked.
+        let n = variants.len();
+        let mut la = Some(la);
+        for (k, (fixed, v)) in variants.into_iter().enumerate() {
+            stopped(guard)?;
+            let mut a = match (k + 1 == n, &la) {
+                (false, Some(x)) => x.clone(),
+                _ => la.take().ok_or("no action left to take")?,
+            };
             if let Some(objs) = fixed {
                 a.candidates = objs.into_iter().map(|o| vec![o]).collect();
             }

@@ -145,11 +145,24 @@ pub struct Validation {
     /// The stated cost is not the computed one (the plan is then invalid).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub cost_mismatch: bool,
+    /// A limit stopped the simulation before its verdict (`timeout`, `memory-limit`, `cancelled`):
+    /// `valid` is false and nothing is said of the plan ([`validate_limited`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub stopped: Option<super::Status>,
+    /// The limit's message when `stopped`, else empty.
+    #[serde(skip_serializing_if = "String::is_empty")]
+    pub stop_message: String,
 }
 
 impl Validation {
     /// One-paragraph summary for humans and LLMs.
     pub fn summary(&self) -> String {
+        if let Some(st) = self.stopped {
+            return format!(
+                "The plan was not checked to the end ({st}): {} while validating the plan.",
+                self.stop_message
+            );
+        }
         if let Some(e) = &self.model_error {
             return format!("The plan cannot be checked: {e}");
         }
@@ -335,6 +348,21 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
         // Unreachable without limits; an empty, invalid validation keeps it panic-free.
         Err(stop) => Validation {
             model_error: Some(stop.message()),
+            ..Validation::default()
+        },
+    }
+}
+
+/// [`validate`] with its trace, under `limits` (what `pddl-forge validate` runs, with the default
+/// memory bound): a limit that stops the simulation is said in `stopped` and `stop_message`, never
+/// as a verdict on the plan.
+pub fn validate_limited(model: &Model, plan: &Plan, limits: &Limits) -> Validation {
+    let mut guard = Guard::new(limits, std::time::Instant::now());
+    match validate_guarded(model, plan, &mut guard, true) {
+        Ok(v) => v,
+        Err(stop) => Validation {
+            stopped: Some(stop.status()),
+            stop_message: stop.message(),
             ..Validation::default()
         },
     }

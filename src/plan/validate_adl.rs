@@ -203,33 +203,58 @@ impl<'m> World<'m> {
         Ok(s)
     }
 
-    /// Collects the effect's deletes and adds, conditions read in `s` (the state before the step).
+    /// Collects the effect's deletes and adds, conditions read in `s` (the state before the step),
+    /// under the guard: each change collected is charged [`FACT_BYTES`] (twice for an add) on top
+    /// of `held` (a
+    /// `forall` effect over pairs of 1,300 objects collects 1.7 million).
     fn effect(
         &self,
         e: &'m Effect,
         b: &mut Binding<'m>,
         s: &HashSet<Fact<'m>>,
         out: &mut (Vec<Fact<'m>>, Vec<Fact<'m>>),
-    ) {
+        held: usize,
+        guard: &mut Guard,
+    ) -> Result<(), StopReason> {
         match e {
             Effect::Lit(l) if l.is_equality() => {}
-            Effect::Lit(l) if l.negated => out.0.push(self.ground(l, b)),
-            Effect::Lit(l) => out.1.push(self.ground(l, b)),
-            Effect::And(v) => v.iter().for_each(|x| self.effect(x, b, s, out)),
+            Effect::Lit(l) => {
+                // An add is kept twice at the end of the step: collected, and in the state.
+                let bytes = held + (out.0.len() + 2 * out.1.len()) * FACT_BYTES;
+                if let Some(stop) = guard.check().or_else(|| guard.memory(bytes)) {
+                    return Err(stop);
+                }
+                if l.negated {
+                    out.0.push(self.ground(l, b));
+                } else {
+                    out.1.push(self.ground(l, b));
+                }
+            }
+            Effect::And(v) => {
+                for x in v {
+                    self.effect(x, b, s, out, held, guard)?;
+                }
+            }
             Effect::Forall(ps, x) => {
-                self.each_binding(ps, b, &mut |b| {
-                    self.effect(x, b, s, out);
-                    None::<()>
-                });
+                let stop =
+                    self.each_binding(ps, b, &mut |b| self.effect(x, b, s, out, held, guard).err());
+                if let Some(stop) = stop {
+                    return Err(stop);
+                }
             }
             Effect::When(c, x) => {
                 if self.eval(c, b, s) {
-                    self.effect(x, b, s, out);
+                    self.effect(x, b, s, out, held, guard)?;
                 }
             }
         }
+        Ok(())
     }
 }
+
+/// Estimated bytes of one ground atom collected or kept in the state (a name, a vector of argument
+/// names, the hash set's share).
+const FACT_BYTES: usize = 112;
 
 /// Strata so that a rule depends positively only on its own or lower strata and negatively
 /// only on lower ones; an error names a predicate defined through its own negation.
@@ -421,8 +446,9 @@ pub(crate) fn validate_adl(
         for l in &a.effects {
             w.effect_literal(l, &b, &mut changes);
         }
+        let held = bytes + state.len() * FACT_BYTES;
         for e in &adl.effects {
-            w.effect(e, &mut b, &full, &mut changes);
+            w.effect(e, &mut b, &full, &mut changes, held, guard)?;
         }
         let (mut added, mut removed) = (Vec::new(), Vec::new());
         for d in &changes.0 {
