@@ -12,6 +12,7 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
+    let started = std::time::Instant::now();
     let Ok(task) = task_input::load_reported(files)? else {
         return Ok(EXIT_UNUSABLE);
     };
@@ -25,7 +26,7 @@ pub fn run(
     let report = step4(
         &task.model,
         &planner,
-        &super::plan::limits(timeout),
+        &super::plan::limits(super::plan::left(timeout, started)),
         work.path(),
     );
     let plan = report.outcome.plan();

@@ -59,6 +59,12 @@ pub fn driver() -> anyhow::Result<PathBuf> {
     })
 }
 
+/// What is left of `timeout` seconds since `started` (the command's start: loading and checking
+/// the task count against its limit too), at least a millisecond.
+pub fn left(timeout: f64, started: std::time::Instant) -> f64 {
+    (timeout - started.elapsed().as_secs_f64()).max(0.001)
+}
+
 /// The planner limits for `--timeout` (already checked by `duration::seconds`; out-of-rule values
 /// are clamped into it rather than trusted).
 pub fn limits(timeout: f64) -> Limits {
@@ -123,6 +129,7 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
+    let started = std::time::Instant::now();
     let task = match task_input::load_reported(files)? {
         Ok(t) => t,
         Err(u) => {
@@ -134,7 +141,7 @@ pub fn run(
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let (mut report, validation) = solve_validated(&task, planner, timeout)?;
+    let (mut report, validation) = solve_validated(&task, planner, left(timeout, started))?;
     let cost;
     (report.outcome, cost) = accepted(&report, validation);
     let validated = report.outcome.status() == Status::Solved;

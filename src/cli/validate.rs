@@ -9,6 +9,7 @@ use std::path::PathBuf;
 /// Validates under `--timeout` and the default memory bound (`plan::limits`); a limit that stops it
 /// is said (exit 1), never a verdict.
 pub fn run(files: &[PathBuf], timeout: f64, format: Format) -> anyhow::Result<u8> {
+    let started = std::time::Instant::now();
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
@@ -23,7 +24,8 @@ pub fn run(files: &[PathBuf], timeout: f64, format: Format) -> anyhow::Result<u8
             return Ok(EXIT_UNUSABLE);
         }
     };
-    let mut v = validate_limited(&task.model, &file.plan, &super::plan::limits(timeout));
+    let limits = super::plan::limits(super::plan::left(timeout, started));
+    let mut v = validate_limited(&task.model, &file.plan, &limits);
     v.check_stated_cost(file.stated_cost);
     match format {
         Format::Json => super::print_json(&v)?,

@@ -53,7 +53,12 @@ impl App {
             let trace = self
                 .current()
                 .zip(crate::plan::parse_plan(&text).ok())
-                .map(|(c, p)| crate::plan::validate(&c.model, &p).trace);
+                .map(|(c, p)| {
+                    // Under the limits of a step 4 run (a plan's one step may add millions of
+                    // atoms); a stopped simulation leaves the trace empty.
+                    let limits = crate::plan::Limits::standard(std::time::Duration::from_secs(30));
+                    crate::plan::validate_limited(&c.model, &p, &limits).trace
+                });
             self.trace = trace;
         }
         self.plan_step = (self.plan_step + 1).min(n);
