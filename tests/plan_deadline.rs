@@ -1,5 +1,5 @@
 //! The time limit and the cancel flag hold on inputs generated to be slow: one action with a
-//! thousand ground preconditions, a `forall` precondition or goal over a thousand objects, a
+//! thousand ground preconditions, a `forall` precondition or goal over thousands of objects, a
 //! `forall` effect over a million pairs. `plan` and `analyze` end within their `--timeout` plus a
 //! margin (the code before took minutes on these, also in a release build), and a cancelled step 4
 //! ends soon after the flag is set. Not timed tests of speed: the margins are generous.
@@ -150,8 +150,8 @@ fn a_forall_precondition_over_a_thousand_objects_ends_within_the_timeout() {
 }
 
 #[test]
-fn a_forall_goal_over_a_thousand_objects_ends_within_the_timeout() {
-    ends_in_time("forall-goal-1000", &wide_goal(1000));
+fn a_forall_goal_over_two_thousand_objects_ends_within_the_timeout() {
+    ends_in_time("forall-goal-2000", &wide_goal(2000));
 }
 
 #[test]
