@@ -6,6 +6,7 @@
 //! action whose only effect is its head, and charged to the guard as actions are.
 
 use super::estimate::{refuse_free, PerInstance};
+use super::guard::{table_growth, vec_growth};
 use super::task::{bind, Atom, LAction, Task, Term};
 use super::{Guard, StopReason};
 use std::collections::{HashMap, HashSet};
@@ -100,9 +101,32 @@ fn key(pred: u32, args: &[u32]) -> Box<[u32]> {
 }
 
 impl<'a> Joiner<'a> {
-    fn insert_fact(&mut self, k: Box<[u32]>, stamp: u32) {
+    /// Hands the tables built so far to [`super::guard::drop_later`] (a stopped run's caller does
+    /// not wait for millions of frees).
+    fn discard(&mut self) {
+        super::guard::drop_later((
+            std::mem::take(&mut self.facts),
+            std::mem::take(&mut self.fact_ids),
+            std::mem::take(&mut self.pending),
+            std::mem::take(&mut self.by_arg),
+            std::mem::take(&mut self.bindings),
+        ));
+    }
+
+    /// Adds a fact reached in round `stamp`; `Some(memory limit)` instead when growing the fact
+    /// tables would take the process past the bound.
+    fn insert_fact(&mut self, k: Box<[u32]>, stamp: u32, guard: &Guard) -> Option<StopReason> {
         if self.fact_ids.contains_key(&k) {
-            return;
+            return None;
+        }
+        let n = self.facts.len();
+        let at_once = table_growth(n, self.fact_ids.capacity(), 24)
+            + vec_growth(n, self.facts.capacity(), 16)
+            + vec_growth(n, self.stamp.capacity(), 4);
+        if at_once > 0 {
+            if let Some(stop) = guard.room(at_once) {
+                return Some(stop);
+            }
         }
         let id = self.facts.len() as u32;
         let pred = k[0];
@@ -114,6 +138,7 @@ impl<'a> Joiner<'a> {
         self.fact_ids.insert(k.clone(), id);
         self.facts.push(k);
         self.stamp.push(stamp);
+        None
     }
 
     /// All bindings of rule `ai` (an action or a derived predicate's rule) whose positive preconditions use facts of age: before `pivot` older
@@ -326,6 +351,13 @@ impl<'a> Joiner<'a> {
             let k = key(e.pred, &bind(&e.args, binding));
             if !self.fact_ids.contains_key(&k) {
                 let len = k.len();
+                let at_once = table_growth(self.pending.len(), self.pending.capacity(), 16);
+                if at_once > 0 {
+                    if let Some(m) = guard.room(at_once) {
+                        self.stop = Some(m);
+                        return;
+                    }
+                }
                 if self.pending.insert(k) {
                     self.bytes += 48 + 4 * len;
                 }
@@ -459,8 +491,27 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         bytes: 0,
         stop: None,
     };
+    if let Err(stop) = fixpoint(task, &mut j, guard) {
+        j.discard();
+        return Err(stop);
+    }
+    let bytes = j.bytes;
+    let g = build_task(task, j, guard)?;
+    // Each binding was charged for its ground action too; all of it is kept for the whole run.
+    guard.hold(bytes);
+    if let Some(stop) = guard.check_resident().or_else(|| guard.memory(0)) {
+        return Err(stop);
+    }
+    Ok(g)
+}
+
+/// The semi-naive fixpoint of [`ground`]: every round grounds the rules against the facts new in
+/// the round before, until no fact is new.
+fn fixpoint(task: &Task, j: &mut Joiner, guard: &mut Guard) -> Result<(), StopReason> {
     for (p, args) in &task.init {
-        j.insert_fact(key(*p, args), 0);
+        if let Some(stop) = j.insert_fact(key(*p, args), 0, guard) {
+            return Err(stop);
+        }
     }
     let mut t = 0u32;
     loop {
@@ -494,24 +545,25 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         if j.pending.is_empty() {
             break;
         }
+        if let Some(stop) = guard.room(j.pending.len() * 16) {
+            return Err(stop);
+        }
         let mut new: Vec<Box<[u32]>> = j.pending.drain().collect();
         new.sort();
-        for k in new {
-            if let Some(stop) = guard.check().or_else(|| guard.memory(j.bytes)) {
+        let mut new = new.into_iter();
+        for k in new.by_ref() {
+            let stop = guard
+                .check()
+                .or_else(|| guard.memory(j.bytes))
+                .or_else(|| j.insert_fact(k, t + 1, guard));
+            if let Some(stop) = stop {
+                super::guard::drop_later(new.collect::<Vec<_>>());
                 return Err(stop);
             }
-            j.insert_fact(k, t + 1);
         }
         t += 1;
     }
-    let bytes = j.bytes;
-    let g = build_task(task, j, guard)?;
-    // Each binding was charged for its ground action too; all of it is kept for the whole run.
-    guard.hold(bytes);
-    if let Some(stop) = guard.check_resident().or_else(|| guard.memory(0)) {
-        return Err(stop);
-    }
-    Ok(g)
+    Ok(())
 }
 
 fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, StopReason> {

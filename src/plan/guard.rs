@@ -146,6 +146,28 @@ impl<'a> Guard<'a> {
             ))
         })
     }
+    /// `Some(memory limit)` when the resident memory (read now), grown by `extra` bytes a step is
+    /// about to allocate at once (a hash table or vector doubling), would exceed the bound: what
+    /// keeps the peak under the bound, where reading after the allocation would be too late.
+    pub(crate) fn room(&self, extra: usize) -> Option<StopReason> {
+        let (Some(limit), Some(base)) = (self.limits.max_memory_bytes, self.rss_base) else {
+            return None;
+        };
+        self.rss_read.set(Some(Instant::now()));
+        let grown = resident_bytes()?.saturating_sub(base);
+        let stop = (grown.saturating_add(extra) > limit).then(|| {
+            StopReason::MemoryLimit(format!(
+                "memory limit of {} reached: the process's resident memory grew by {} during the run, and the next step would allocate {} more at once",
+                human(limit),
+                human(grown),
+                human(extra)
+            ))
+        });
+        if let (Some(s), None) = (&stop, self.stopped()) {
+            self.stop.set(Some(s.clone()));
+        }
+        stop
+    }
     /// `Some(memory limit)` when `bytes` (an estimate of what the current phase stores) plus what
     /// earlier phases hold exceed the bound.
     pub(crate) fn memory(&self, bytes: usize) -> Option<StopReason> {
@@ -168,6 +190,72 @@ impl<'a> Guard<'a> {
         self.limits
             .timeout
             .map(|t| t.saturating_sub(self.started.elapsed()))
+    }
+}
+
+/// The bytes a vector of `len` entries of `size` bytes with room for `cap` allocates at once when
+/// one more is pushed (0 while it has room): its doubled buffer.
+pub(crate) fn vec_growth(len: usize, cap: usize, size: usize) -> usize {
+    if len < cap {
+        0
+    } else {
+        cap.max(4).saturating_mul(2).saturating_mul(size)
+    }
+}
+
+/// As [`vec_growth`] for a hash table (its buckets: entry and control byte, at most 7/8 full).
+pub(crate) fn table_growth(len: usize, cap: usize, size: usize) -> usize {
+    if len < cap {
+        0
+    } else {
+        (cap.max(4).saturating_mul(2).saturating_mul(size + 1) / 7).saturating_mul(8)
+    }
+}
+
+/// Drops `x` on a thread of its own, then hands the freed memory back to the system: freeing the
+/// tables of a run a limit stopped (millions of small allocations) takes the better part of a
+/// second, which the run's caller should not wait for. Dropped here when no thread can start.
+pub(crate) fn drop_later<T: Send + 'static>(x: T) {
+    let _ = std::thread::Builder::new()
+        .name("pddl-forge-free".into())
+        .spawn(move || {
+            drop(x);
+            trim();
+        });
+}
+
+/// Hands the memory the allocator holds free back to the system (glibc keeps a thread's freed
+/// pages otherwise).
+pub(crate) fn trim() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only returns free memory to the system; it has no preconditions.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+}
+
+/// A value that [`drop_later`] drops when it goes out of scope.
+pub(crate) struct Later<T: Send + 'static>(Option<T>);
+
+impl<T: Send + 'static> Later<T> {
+    pub(crate) fn new(x: T) -> Later<T> {
+        Later(Some(x))
+    }
+}
+
+impl<T: Send + 'static> std::ops::Deref for Later<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        // Always `Some` until dropped.
+        self.0.as_ref().unwrap_or_else(|| unreachable!())
+    }
+}
+
+impl<T: Send + 'static> Drop for Later<T> {
+    fn drop(&mut self) {
+        if let Some(x) = self.0.take() {
+            drop_later(x);
+        }
     }
 }
 

@@ -330,8 +330,9 @@ fn solve_then<T>(
 ) -> (PlanReport, Option<T>) {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
+    // Freed on a thread of its own: millions of atoms take a while to free.
     let task = match task::Task::compile_for_search(model, &guard) {
-        Ok(t) => t,
+        Ok(t) => guard::Later::new(t),
         Err(e) => {
             let outcome = match e {
                 task::NotCompiled::Refused(e) => Outcome::Unsupported(e),
@@ -350,7 +351,7 @@ fn solve_then<T>(
         }
     };
     let mut report = search::search(&task, &grounded, &mut guard);
-    drop(grounded);
+    guard::drop_later(grounded);
     report.seconds = started.elapsed().as_secs_f64();
     let after = match &report.outcome {
         Outcome::Solved(p) => Some(then(&task, p, &mut guard)),

@@ -284,11 +284,20 @@ impl<'t> Ctx<'t> {
                     src: usize::MAX,
                 };
                 if cond.len() == 1 && cond[0].is_empty() {
-                    if l.negated {
-                        out.del.push(atom);
+                    let list = if l.negated {
+                        &mut out.del
                     } else {
-                        out.add.push(atom);
+                        &mut out.add
+                    };
+                    // A `forall` effect over many objects grows this list to millions of atoms.
+                    let size = std::mem::size_of::<Atom>() + 4 * l.args.len();
+                    let at_once = super::guard::vec_growth(list.len(), list.capacity(), size);
+                    if at_once > 0 {
+                        if let Some(stop) = self.guard.room(at_once) {
+                            return Err(stop.message());
+                        }
                     }
+                    list.push(atom);
                     return Ok(());
                 }
                 for c in cond {

@@ -4,6 +4,7 @@
 use super::analysis::{analyze_grounded, invalid_model, Analysis};
 use super::analysis_adl;
 use super::ground::{self, Grounded};
+use super::guard::Later;
 use super::task::{NotCompiled, Task};
 use super::validate::{validate_guarded, Validation};
 use super::{
@@ -248,8 +249,9 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
     } else {
         Task::compile(model, guard)
     };
+    // Both freed on a thread of their own (millions of atoms take a while to free).
     let task = match compiled {
-        Ok(t) => t,
+        Ok(t) => Later::new(t),
         Err(NotCompiled::Stopped(stop)) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
                 "built-in",
@@ -276,7 +278,7 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
         }
     };
     let g = match ground::ground(&task, guard) {
-        Ok(g) => g,
+        Ok(g) => Later::new(g),
         Err(stop) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
                 "built-in",
