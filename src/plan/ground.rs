@@ -756,3 +756,94 @@ fn ground_cond(
         del: vars(&c.del),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::Limits;
+
+    /// The order as it was first written (quadratic): the rule [`join_order`] must keep.
+    fn reference(a: &LAction, pivot: Option<usize>, facts: &dyn Fn(u32) -> usize) -> Vec<usize> {
+        let n = a.pre.len();
+        let mut order = Vec::with_capacity(n);
+        let mut bound = vec![false; a.candidates.len()];
+        if let Some(p) = pivot {
+            order.push(p);
+            mark(&a.pre[p], &mut bound);
+        }
+        while order.len() < n {
+            let next = (0..n)
+                .filter(|i| !order.contains(i))
+                .max_by_key(|&i| {
+                    let b = a.pre[i]
+                        .args
+                        .iter()
+                        .filter(|t| match t {
+                            Term::Param(p) => bound[*p],
+                            Term::Obj(_) => true,
+                        })
+                        .count();
+                    (b, usize::MAX - facts(a.pre[i].pred))
+                })
+                .unwrap_or(0);
+            order.push(next);
+            mark(&a.pre[next], &mut bound);
+        }
+        order
+    }
+
+    #[test]
+    fn the_join_order_is_the_greedy_rule_on_random_actions() {
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut rand = |m: usize| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed % m as u64) as usize
+        };
+        let limits = Limits::default();
+        let mut guard = Guard::new(&limits, std::time::Instant::now());
+        for _ in 0..500 {
+            let params = 1 + rand(6);
+            let pre: Vec<Atom> = (0..rand(12))
+                .map(|i| Atom {
+                    pred: rand(4) as u32,
+                    args: (0..rand(4))
+                        .map(|_| {
+                            if rand(4) == 0 {
+                                Term::Obj(rand(3) as u32)
+                            } else {
+                                Term::Param(rand(params))
+                            }
+                        })
+                        .collect(),
+                    src: i,
+                })
+                .collect();
+            let a = LAction {
+                name: "a".into(),
+                candidates: vec![vec![0, 1, 2]; params],
+                pre,
+                neg: Vec::new(),
+                eq: Vec::new(),
+                add: Vec::new(),
+                del: Vec::new(),
+                cond: Vec::new(),
+                aux: false,
+                source: 0,
+            };
+            let sizes = [rand(3), rand(3), rand(3), rand(3)];
+            let facts = |p: u32| sizes[p as usize];
+            let pivots = std::iter::once(None).chain((0..a.pre.len()).map(Some));
+            for pivot in pivots {
+                let got = join_order(&a, pivot, facts, &mut guard).unwrap();
+                assert_eq!(
+                    got,
+                    reference(&a, pivot, &facts),
+                    "{:?} pivot {pivot:?}",
+                    a.pre
+                );
+            }
+        }
+    }
+}
