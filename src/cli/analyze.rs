@@ -13,6 +13,7 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
+    let started = std::time::Instant::now();
     let task = match task_input::load_reported(files)? {
         Ok(t) => t,
         Err(u) => {
@@ -41,7 +42,7 @@ pub fn run(
     let report = step4(
         &task.model,
         &planner,
-        &super::plan::limits(timeout),
+        &super::plan::limits(super::plan::left(timeout, started)),
         work.path(),
     );
     let plan = report.outcome.plan();

@@ -218,6 +218,10 @@ pub struct ValidateJson {
     /// The states the plan passes through (initial atoms, each step's change, derived atoms);
     /// `null` when the plan could not be checked.
     pub trace: Option<TraceJson>,
+    /// What stopped the simulation before its verdict (`timeout`, `memory-limit`, `cancelled`)
+    /// and its message; `null` when it ran to its verdict.
+    pub stopped: Option<Status>,
+    pub stop_message: Option<String>,
     /// Why the plan could not be checked (unusable task or plan file, a model that cannot be
     /// simulated); `null` when it was.
     pub error: Option<String>,
@@ -272,6 +276,15 @@ impl ValidateJson {
         if let Some(e) = &v.model_error {
             return ValidateJson::error(&format!("the plan cannot be checked: {e}"));
         }
+        if let Some(st) = v.stopped {
+            // A limit is never a verdict: nothing is said of the plan.
+            return ValidateJson {
+                stopped: Some(st),
+                stop_message: Some(v.stop_message.clone()),
+                error: None,
+                ..ValidateJson::error("")
+            };
+        }
         let completed = v.failure.is_none();
         ValidateJson {
             schema_version: SCHEMA_VERSION,
@@ -283,6 +296,8 @@ impl ValidateJson {
             stated_cost: v.stated_cost.map(Into::into),
             cost_mismatch: (completed || v.stated_cost.is_none()).then_some(v.cost_mismatch),
             trace: Some((&v.trace).into()),
+            stopped: None,
+            stop_message: None,
             error: None,
         }
     }
@@ -298,6 +313,8 @@ impl ValidateJson {
             stated_cost: None,
             cost_mismatch: None,
             trace: None,
+            stopped: None,
+            stop_message: None,
             error: Some(message.to_string()),
         }
     }
@@ -400,5 +417,38 @@ impl AnalyzeJson {
             seconds_total: None,
             error: Some(message.to_string()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn keys(v: &impl Serialize) -> Vec<String> {
+        match serde_json::to_value(v).unwrap() {
+            serde_json::Value::Object(m) => m.keys().cloned().collect(),
+            other => panic!("not an object: {other}"),
+        }
+    }
+
+    /// A validation a limit stopped has the fields of any other, its verdict and findings null.
+    #[test]
+    fn a_stopped_validation_has_the_one_schema_and_no_verdict() {
+        let checked = Validation {
+            valid: true,
+            ..Validation::default()
+        };
+        let stopped = Validation {
+            stopped: Some(Status::TimeLimit),
+            stop_message: "time limit of 1.000 s reached".into(),
+            ..Validation::default()
+        };
+        let (a, b) = (ValidateJson::new(&checked), ValidateJson::new(&stopped));
+        assert_eq!(keys(&a), keys(&b));
+        assert_eq!(keys(&a), keys(&ValidateJson::error("unusable")));
+        assert_eq!(b.valid, None);
+        assert!(b.trace.is_none() && b.failure.is_none() && b.unsatisfied_goals.is_none());
+        assert_eq!(b.stopped, Some(Status::TimeLimit));
+        assert!(b.error.is_none());
     }
 }

@@ -4,10 +4,13 @@
 use super::schema::ValidateJson;
 use super::task_input;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::plan::{parse_plan_file, validate};
+use pddl_forge::plan::{parse_plan_file, validate_limited};
 use std::path::PathBuf;
 
-pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
+/// Validates under `--timeout` and the default memory bound (`plan::limits`); a limit that stops it
+/// is said (exit 1), never a verdict.
+pub fn run(files: &[PathBuf], timeout: f64, format: Format) -> anyhow::Result<u8> {
+    let started = std::time::Instant::now();
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
@@ -30,7 +33,8 @@ pub fn run(files: &[PathBuf], format: Format) -> anyhow::Result<u8> {
             return unusable(&why);
         }
     };
-    let mut v = validate(&task.model, &file.plan);
+    let limits = super::plan::limits(super::plan::left(timeout, started));
+    let mut v = validate_limited(&task.model, &file.plan, &limits);
     v.check_stated_cost(file.stated_cost);
     match format {
         Format::Json => super::print_json(&ValidateJson::new(&v))?,

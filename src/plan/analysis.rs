@@ -6,7 +6,7 @@
 //! [`super::analysis_adl`] into the same [`Analysis`].
 
 use super::ground::{self, Grounded};
-use super::task::{Atom, LAction, Task, Term};
+use super::task::{Atom, LAction, NotCompiled, Task, Term};
 use super::validate::{validate_guarded, Validation};
 use super::{Guard, Limits, Plan, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
@@ -186,6 +186,9 @@ impl Ctx<'_> {
                 });
             }
         }
+        if reasons.is_empty() && self.g.undefined_cost.get(ai).is_some_and(|&n| n > 0) {
+            reasons.push(undefined_cost_reason(self.model, ai));
+        }
         if reasons.is_empty() {
             reasons.push(Reason {
                 kind: "no-joint-binding".into(),
@@ -301,12 +304,13 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         let plan = validation.as_ref().map(|(p, v)| (*p, v));
         return super::analysis_adl::analyze_unlimited(model, plan, started);
     }
-    let task = match Task::compile(model) {
-        Ok(t) => t,
-        Err(e) => return invalid_model(&e, started),
-    };
     let limits = Limits::default();
     let mut guard = Guard::new(&limits, started);
+    let task = match Task::compile(model, &guard) {
+        Ok(t) => t,
+        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
+        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
+    };
     let result = ground::ground(&task, &mut guard).and_then(|g| {
         let validation = match plan {
             Some(p) => Some((p, validate_guarded(model, p, &mut guard, false)?)),
@@ -336,6 +340,28 @@ pub(crate) fn invalid_model(why: &str, started: Instant) -> Analysis {
         reachable_ground_actions: 0,
         diagnostics: Vec::new(),
         seconds: started.elapsed().as_secs_f64(),
+    }
+}
+
+/// Why an action whose preconditions can hold has no instance: its cost term has no value for
+/// any of those bindings (such an instance does not exist: `cost_terms.rs`).
+pub(crate) fn undefined_cost_reason(model: &Model, ai: usize) -> Reason {
+    let cost = model
+        .adl
+        .action(ai)
+        .cost
+        .as_ref()
+        .map_or(String::new(), ToString::to_string);
+    Reason {
+        kind: "undefined-cost".into(),
+        path: model.action_pointer(ai, "cost"),
+        precondition: None,
+        predicate: None,
+        message: format!(
+            "its preconditions can hold, but for none of those arguments does the initial state \
+             give its cost {cost} a value, and an instance without a cost value does not exist \
+             (as in Fast Downward)"
+        ),
     }
 }
 

@@ -11,6 +11,7 @@ use super::analysis::{invalid_model, plan_findings, Analysis, Verdict};
 use super::analysis_adl_reasons::{Explain, Producer};
 use super::ground::Grounded;
 use super::relaxed::{self, Eval};
+use super::task::NotCompiled;
 use super::task::Task;
 use super::validate::Validation;
 use super::{Guard, Plan, StopReason};
@@ -98,14 +99,18 @@ pub(crate) fn public_message(model: &Model, msg: &str) -> String {
 }
 
 /// Compiles the analysis's task for `model` (see [`relaxed_model`]).
-pub(crate) fn compile(model: &Model) -> Result<Task, String> {
+pub(crate) fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
     if let Some(why) = super::expansion::refusal(model) {
-        return Err(format!(
+        return Err(NotCompiled::Refused(format!(
             "the reachability analysis cannot normalise this model: {why}"
-        ));
+        )));
     }
-    Task::compile_for_analysis(&relaxed_model(model))
-        .map_err(|e| super::task::said_of_the_analysis(&public_message(model, &e)))
+    Task::compile_for_analysis(&relaxed_model(model), guard).map_err(|e| match e {
+        NotCompiled::Refused(e) => NotCompiled::Refused(super::task::said_of_the_analysis(
+            &public_message(model, &e),
+        )),
+        stopped => stopped,
+    })
 }
 
 /// The origin of each action of `task`, compiled from `model` by [`compile`] (or by
@@ -136,12 +141,13 @@ pub(crate) fn analyze_unlimited(
     plan: Option<(&Plan, &Validation)>,
     started: Instant,
 ) -> Analysis {
-    let task = match compile(model) {
-        Ok(t) => t,
-        Err(e) => return invalid_model(&e, started),
-    };
     let limits = super::Limits::default();
     let mut guard = Guard::new(&limits, started);
+    let task = match compile(model, &guard) {
+        Ok(t) => t,
+        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
+        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
+    };
     super::ground::ground(&task, &mut guard)
         .and_then(|g| analyze_adl(model, &task, &g, plan, &mut guard, started))
         .unwrap_or_else(|stop| invalid_model(&public_message(model, &stop.message()), started))
@@ -189,6 +195,12 @@ pub(crate) fn analyze_adl(
         b.sort_unstable();
         b.dedup();
     }
+    let mut cost_undefined = vec![false; n];
+    for (ai, &dropped) in g.undefined_cost.iter().enumerate() {
+        if let (true, Some(Origin::Action(i))) = (dropped > 0, origin.get(ai)) {
+            cost_undefined[*i] = true;
+        }
+    }
     let mut out = invalid_model("", started);
     out.reachable_facts = reach.fact.iter().filter(|&&f| f).count();
     out.reachable_ground_actions = ground_actions;
@@ -197,6 +209,7 @@ pub(crate) fn analyze_adl(
         ev: Eval::new(&reach),
         producers: producers(model),
         action_on,
+        cost_undefined,
         rule_on,
         guard,
     };

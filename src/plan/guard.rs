@@ -14,6 +14,11 @@ const RSS_EVERY: Duration = Duration::from_millis(1);
 
 const MIB: usize = 1 << 20;
 
+/// How often [`Guard::check`] aims to read the clock.
+const CHECK_EVERY: Duration = Duration::from_micros(500);
+/// The most calls between two clock reads of [`Guard::check`].
+const MAX_STRIDE: u32 = 16;
+
 /// The process's resident memory in bytes (`None` where `/proc/self/statm` cannot be read).
 pub fn resident_bytes() -> Option<usize> {
     static PAGE: OnceLock<usize> = OnceLock::new();
@@ -32,6 +37,14 @@ pub(crate) struct Guard<'a> {
     limits: &'a Limits,
     started: Instant,
     ticks: u32,
+    /// [`Guard::check`] reads the clock every `stride` calls: 1 at first, doubled (up to
+    /// [`MAX_STRIDE`]) while calls come faster than [`CHECK_EVERY`], halved when they come slower,
+    /// so a phase whose steps are slow is checked at every step.
+    stride: u32,
+    /// When [`Guard::check`] last read the clock.
+    checked: Instant,
+    /// The first limit a check found reached ([`Guard::stopped`]).
+    stop: Cell<Option<StopReason>>,
     /// Resident bytes when the run started: memory held by anything else in the process (another
     /// job still unwinding, the TUI) is not charged to this run.
     rss_base: Option<usize>,
@@ -48,6 +61,9 @@ impl<'a> Guard<'a> {
             limits,
             started,
             ticks: 0,
+            stride: 1,
+            checked: Instant::now(),
+            stop: Cell::new(None),
             rss_base: limits.max_memory_bytes.and_then(|_| resident_bytes()),
             rss_read: Cell::new(None),
             held: 0,
@@ -57,16 +73,40 @@ impl<'a> Guard<'a> {
     pub(crate) fn memory_limit(&self) -> Option<usize> {
         self.limits.max_memory_bytes
     }
-    /// `Some(reason)` when a limit is reached. Reads the clock only every 64 calls.
+    /// `Some(reason)` when a limit is reached. Reads the clock only every `stride` calls (at most
+    /// [`MAX_STRIDE`]), the stride adapted so that reads come about every [`CHECK_EVERY`].
     pub(crate) fn check(&mut self) -> Option<StopReason> {
-        self.ticks = self.ticks.wrapping_add(1);
-        if !self.ticks.is_multiple_of(64) {
+        self.ticks += 1;
+        if self.ticks < self.stride {
             return None;
+        }
+        self.ticks = 0;
+        let now = Instant::now();
+        let since = now.duration_since(self.checked);
+        self.checked = now;
+        if since < CHECK_EVERY / 4 {
+            self.stride = (self.stride * 2).min(MAX_STRIDE);
+        } else if since > CHECK_EVERY {
+            self.stride = (self.stride / 2).max(1);
         }
         self.check_now()
     }
+    /// The first limit a check of this guard found reached, if any: what a phase that reports
+    /// its stop as a message of its own (the compilation) returns instead.
+    pub(crate) fn stopped(&self) -> Option<StopReason> {
+        let s = self.stop.take();
+        self.stop.set(s.clone());
+        s
+    }
     /// Cancel, time and resident memory (the latter at most once a millisecond).
     pub(crate) fn check_now(&self) -> Option<StopReason> {
+        let s = self.check_limits();
+        if let (Some(stop), None) = (&s, self.stopped()) {
+            self.stop.set(Some(stop.clone()));
+        }
+        s
+    }
+    fn check_limits(&self) -> Option<StopReason> {
         if let Some(c) = &self.limits.cancel {
             if c.load(Ordering::Relaxed) {
                 return Some(StopReason::Cancelled);
@@ -106,6 +146,28 @@ impl<'a> Guard<'a> {
             ))
         })
     }
+    /// `Some(memory limit)` when the resident memory (read now), grown by `extra` bytes a step is
+    /// about to allocate at once (a hash table or vector doubling), would exceed the bound: what
+    /// keeps the peak under the bound, where reading after the allocation would be too late.
+    pub(crate) fn room(&self, extra: usize) -> Option<StopReason> {
+        let (Some(limit), Some(base)) = (self.limits.max_memory_bytes, self.rss_base) else {
+            return None;
+        };
+        self.rss_read.set(Some(Instant::now()));
+        let grown = resident_bytes()?.saturating_sub(base);
+        let stop = (grown.saturating_add(extra) > limit).then(|| {
+            StopReason::MemoryLimit(format!(
+                "memory limit of {} reached: the process's resident memory grew by {} during the run, and the next step would allocate {} more at once",
+                human(limit),
+                human(grown),
+                human(extra)
+            ))
+        });
+        if let (Some(s), None) = (&stop, self.stopped()) {
+            self.stop.set(Some(s.clone()));
+        }
+        stop
+    }
     /// `Some(memory limit)` when `bytes` (an estimate of what the current phase stores) plus what
     /// earlier phases hold exceed the bound.
     pub(crate) fn memory(&self, bytes: usize) -> Option<StopReason> {
@@ -128,6 +190,72 @@ impl<'a> Guard<'a> {
         self.limits
             .timeout
             .map(|t| t.saturating_sub(self.started.elapsed()))
+    }
+}
+
+/// The bytes a vector of `len` entries of `size` bytes with room for `cap` allocates at once when
+/// one more is pushed (0 while it has room): its doubled buffer.
+pub(crate) fn vec_growth(len: usize, cap: usize, size: usize) -> usize {
+    if len < cap {
+        0
+    } else {
+        cap.max(4).saturating_mul(2).saturating_mul(size)
+    }
+}
+
+/// As [`vec_growth`] for a hash table (its buckets: entry and control byte, at most 7/8 full).
+pub(crate) fn table_growth(len: usize, cap: usize, size: usize) -> usize {
+    if len < cap {
+        0
+    } else {
+        (cap.max(4).saturating_mul(2).saturating_mul(size + 1) / 7).saturating_mul(8)
+    }
+}
+
+/// Drops `x` on a thread of its own, then hands the freed memory back to the system: freeing the
+/// tables of a run a limit stopped (millions of small allocations) takes the better part of a
+/// second, which the run's caller should not wait for. Dropped here when no thread can start.
+pub(crate) fn drop_later<T: Send + 'static>(x: T) {
+    let _ = std::thread::Builder::new()
+        .name("pddl-forge-free".into())
+        .spawn(move || {
+            drop(x);
+            trim();
+        });
+}
+
+/// Hands the memory the allocator holds free back to the system (glibc keeps a thread's freed
+/// pages otherwise).
+pub(crate) fn trim() {
+    #[cfg(all(target_os = "linux", target_env = "gnu"))]
+    // SAFETY: malloc_trim only returns free memory to the system; it has no preconditions.
+    unsafe {
+        libc::malloc_trim(0);
+    }
+}
+
+/// A value that [`drop_later`] drops when it goes out of scope.
+pub(crate) struct Later<T: Send + 'static>(Option<T>);
+
+impl<T: Send + 'static> Later<T> {
+    pub(crate) fn new(x: T) -> Later<T> {
+        Later(Some(x))
+    }
+}
+
+impl<T: Send + 'static> std::ops::Deref for Later<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        // Always `Some` until dropped.
+        self.0.as_ref().unwrap_or_else(|| unreachable!())
+    }
+}
+
+impl<T: Send + 'static> Drop for Later<T> {
+    fn drop(&mut self) {
+        if let Some(x) = self.0.take() {
+            drop_later(x);
+        }
     }
 }
 

@@ -20,6 +20,7 @@ mod analysis_report;
 mod axioms;
 pub mod beyond;
 mod complement;
+mod cost_terms;
 mod estimate;
 mod expansion;
 pub mod fast_downward;
@@ -55,7 +56,8 @@ pub use plan_text::{
 pub use step4::{step4, Planner, Step4Report};
 pub use trace::{Change, Trace};
 pub use validate::{
-    plan_cost, validate, validate_within, CostError, StepFailure, UnsatisfiedGoal, Validation,
+    plan_cost, validate, validate_limited, validate_within, CostError, StepFailure,
+    UnsatisfiedGoal, Validation,
 };
 
 pub(crate) use guard::Guard;
@@ -329,13 +331,15 @@ fn solve_then<T>(
 ) -> (PlanReport, Option<T>) {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
-    let task = match task::Task::compile_for_search(model) {
-        Ok(t) => t,
+    // Freed on a thread of its own: millions of atoms take a while to free.
+    let task = match task::Task::compile_for_search(model, &guard) {
+        Ok(t) => guard::Later::new(t),
         Err(e) => {
-            return (
-                PlanReport::new("built-in", Outcome::Unsupported(e), started),
-                None,
-            )
+            let outcome = match e {
+                task::NotCompiled::Refused(e) => Outcome::Unsupported(e),
+                task::NotCompiled::Stopped(stop) => stop.into_outcome(),
+            };
+            return (PlanReport::new("built-in", outcome, started), None);
         }
     };
     let grounded = match ground::ground(&task, &mut guard) {
@@ -348,7 +352,7 @@ fn solve_then<T>(
         }
     };
     let mut report = search::search(&task, &grounded, &mut guard);
-    drop(grounded);
+    guard::drop_later(grounded);
     report.seconds = started.elapsed().as_secs_f64();
     let after = match &report.outcome {
         Outcome::Solved(p) => Some(then(&task, p, &mut guard)),

@@ -1,13 +1,15 @@
 //! The lifted task: the model with names resolved to indices (objects, predicates, parameters), the
 //! shared input of grounding, search, validation and analysis.
 
+use super::cost_terms::CostTerms;
 use super::normalize::{split, Conj, Ctx, Scope, GOAL_ACTION};
+use super::{Guard, StopReason};
 use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
 use rustc_hash::FxHashMap as HashMap;
 use std::collections::HashSet;
 
 /// An argument of a lifted atom: a parameter of the action, or a fixed object (a constant).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub(crate) enum Term {
     Param(usize),
     Obj(u32),
@@ -43,6 +45,9 @@ pub(crate) struct LAction {
     pub cond: Vec<LCond>,
     /// The auxiliary goal action of a goal beyond literals: applied last, never shown in a plan.
     pub aux: bool,
+    /// The model action it was compiled from (its index; `usize::MAX` for the hidden goal action
+    /// and a derived predicate's rule): what [`Task::costs`] knows it by.
+    pub source: usize,
 }
 
 /// A lifted conditional effect: when the conjunction `when` holds, `add` and `del` apply.
@@ -113,38 +118,67 @@ pub(crate) struct Task {
     /// Whether the model goes beyond STRIPS (formulas, conditional effects, derived predicates):
     /// then the search's relaxation sees negative literals as facts (`complement.rs`).
     pub beyond_strips: bool,
+    /// The actions' costs: an instance whose cost term has no value does not exist (`cost_terms.rs`).
+    pub costs: CostTerms,
+}
+
+/// Why a task was not compiled: the model is refused (the message names where), or a limit (time,
+/// memory, cancel) stopped the compilation.
+#[derive(Debug)]
+pub(crate) enum NotCompiled {
+    Refused(String),
+    Stopped(StopReason),
+}
+
+impl NotCompiled {
+    /// A refusal, unless a limit is reached: a compilation the guard interrupted fails with some
+    /// message, and the limit is what stopped it.
+    fn of(e: String, guard: &Guard) -> NotCompiled {
+        match guard.stopped() {
+            Some(stop) => NotCompiled::Stopped(stop),
+            None => NotCompiled::Refused(e),
+        }
+    }
 }
 
 impl Task {
     /// Resolves every name of the model. Errors name the offending entry: an argument that is neither
     /// a parameter nor an object, an equality with other than two arguments, equality in an effect.
-    pub fn compile(model: &Model) -> Result<Task, String> {
+    pub fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
         if let Some(why) = crate::plan::beyond::refusal(model) {
-            return Err(why);
+            return Err(NotCompiled::Refused(why));
         }
-        Task::build(model, false, &mut None)
+        Task::build(model, false, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
     }
 
     /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
     /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
     /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
     /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
-    /// is built, whichever front end asks.
+    /// is built, whichever front end asks. The normalisation is under the guard's limits.
     ///
     /// An action whose precondition's normal form explodes has its quantified entries compiled
     /// into hidden derived predicates (`universal.rs`) and the task is built again; when that
     /// fails too, the first refusal stands. Such a task has rules its model does not show.
-    pub fn compile_for_search(model: &Model) -> Result<Task, String> {
+    pub fn compile_for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
         let mut failed = None;
-        let first = match Task::compile_exact(model, &mut failed) {
+        let first = match Task::compile_exact(model, &mut failed, guard) {
             Ok(t) => return Ok(t),
-            Err(e) => e,
+            Err(e) => NotCompiled::of(e, guard),
         };
+        if matches!(first, NotCompiled::Stopped(_)) {
+            return Err(first);
+        }
         let mut m = std::borrow::Cow::Borrowed(model);
         while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
             m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
-            if let Ok(t) = Task::compile_exact(&m, &mut failed) {
-                return Ok(t);
+            match Task::compile_exact(&m, &mut failed, guard) {
+                Ok(t) => return Ok(t),
+                Err(e) => {
+                    if let NotCompiled::Stopped(stop) = NotCompiled::of(e, guard) {
+                        return Err(NotCompiled::Stopped(stop));
+                    }
+                }
             }
         }
         Err(first)
@@ -152,22 +186,36 @@ impl Task {
 
     /// The task of the reachability analysis: as [`Task::compile_for_search`], without its
     /// fallback (the analysis compiles the model's rules as relaxed actions of its own).
-    pub fn compile_for_analysis(model: &Model) -> Result<Task, String> {
-        Task::compile_exact(model, &mut None)
+    pub fn compile_for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+        Task::compile_exact(model, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
     }
 
     /// Normalises and builds; `failed` is set to the action whose precondition could not be
     /// normalised.
-    fn compile_exact(model: &Model, failed: &mut Option<usize>) -> Result<Task, String> {
+    fn compile_exact(
+        model: &Model,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
         if let Some(why) = super::expansion::refusal(model) {
             return Err(cannot_normalise("this model", &why));
         }
         // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
         // as `Task::compile`, which the plan's validation then reuses.
-        Task::build(model, crate::plan::beyond::refusal(model).is_some(), failed)
+        Task::build(
+            model,
+            crate::plan::beyond::refusal(model).is_some(),
+            failed,
+            guard,
+        )
     }
 
-    fn build(model: &Model, adl: bool, failed: &mut Option<usize>) -> Result<Task, String> {
+    fn build(
+        model: &Model,
+        adl: bool,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),
@@ -186,6 +234,7 @@ impl Task {
             axiom_layer: Vec::new(),
             derived: Vec::new(),
             beyond_strips: adl,
+            costs: CostTerms::new(model, &[]),
         };
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !t.object_index.contains_key(&o.name) {
@@ -195,6 +244,7 @@ impl Task {
                 t.object_types.push(o.ty_or_object().to_string());
             }
         }
+        t.costs = CostTerms::new(model, &t.objects);
         for (o, ty) in t.object_types.iter().enumerate() {
             for a in t.types.ancestors(ty).filter(|&a| a != OBJECT) {
                 t.by_type.entry(a.to_string()).or_default().push(o as u32);
@@ -209,9 +259,10 @@ impl Task {
             Default::default()
         };
         for (i, a) in model.actions.iter().enumerate() {
-            let la = t.action(a)?;
+            stopped(guard)?;
+            let la = t.action(i, a)?;
             if adl {
-                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init) {
+                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init, guard) {
                     *failed = Some(i);
                     return Err(e);
                 }
@@ -220,7 +271,7 @@ impl Task {
             }
         }
         if adl && !model.adl.derived.is_empty() {
-            super::axioms::normalise(&mut t, model, &fluent, &init)?;
+            super::axioms::normalise(&mut t, model, &fluent, &init, guard)?;
         }
         t.fluent = vec![false; t.predicates.len()];
         for a in &t.actions {
@@ -235,6 +286,9 @@ impl Task {
         for (i, l) in model.problem.init.iter().enumerate() {
             if l.negated || l.is_equality() {
                 continue;
+            }
+            if i % 1024 == 0 {
+                stopped(guard)?;
             }
             let args = t.ground_args(l, &format!("initial state entry {i}"))?;
             let p = t.pred(&l.predicate);
@@ -268,7 +322,7 @@ impl Task {
             });
         }
         if adl && !model.adl.goal.is_empty() {
-            t.normalise_goal(model, &fluent, &init)?;
+            t.normalise_goal(model, &fluent, &init, guard)?;
         }
         t.fluent.resize(t.predicates.len(), false);
         Ok(t)
@@ -283,18 +337,13 @@ impl Task {
         mut la: LAction,
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
     ) -> Result<(), String> {
         let x = model.adl.action(i);
         let name = la.name.clone();
         let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
-        let mut ctx = Ctx {
-            task: self,
-            fluent,
-            init,
-            fresh: None,
-            fresh_base: 0,
-        };
+        let mut ctx = Ctx::new(self, fluent, init, guard);
         let pre = Formula::And(x.preconditions.clone());
         // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
         // per binding of the parameters, where static atoms evaluate (bounded as well).
@@ -308,8 +357,16 @@ impl Task {
             ctx.effect(e, &unconditional, &mut scope, &mut la)
                 .map_err(why)?;
         }
-        for (fixed, v) in variants {
-            let mut a = la.clone();
+        // The last variant takes the action itself: an action with a `forall` effect over many
+        // objects holds millions of atoms, and a copy would double them unchecked.
+        let n = variants.len();
+        let mut la = Some(la);
+        for (k, (fixed, v)) in variants.into_iter().enumerate() {
+            stopped(guard)?;
+            let mut a = match (k + 1 == n, &la) {
+                (false, Some(x)) => x.clone(),
+                _ => la.take().ok_or("no action left to take")?,
+            };
             if let Some(objs) = fixed {
                 a.candidates = objs.into_iter().map(|o| vec![o]).collect();
             }
@@ -329,14 +386,10 @@ impl Task {
         model: &Model,
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
     ) -> Result<(), String> {
-        let mut ctx = Ctx {
-            task: self,
-            fluent,
-            init,
-            fresh: Some(Vec::new()),
-            fresh_base: 0,
-        };
+        let mut ctx = Ctx::new(self, fluent, init, guard);
+        ctx.fresh = Some(Vec::new());
         let f = Formula::And(model.adl.goal.clone());
         let variants = ctx
             .dnf(&f, true, &mut Vec::new())
@@ -357,6 +410,7 @@ impl Task {
             del: Vec::new(),
             cond: Vec::new(),
             aux: true,
+            source: usize::MAX,
         };
         for g in std::mem::take(&mut self.goal) {
             let atom = Atom {
@@ -435,7 +489,7 @@ impl Task {
             .collect()
     }
 
-    fn action(&mut self, a: &crate::model::Action) -> Result<LAction, String> {
+    fn action(&mut self, i: usize, a: &crate::model::Action) -> Result<LAction, String> {
         let candidates = a
             .params
             .iter()
@@ -451,6 +505,7 @@ impl Task {
             del: Vec::new(),
             cond: Vec::new(),
             aux: false,
+            source: i,
         };
         for (j, l) in a.preconditions.iter().enumerate() {
             let args = self.terms(a, l, "precondition", j)?;
@@ -540,6 +595,15 @@ impl Task {
             .map(|&o| self.objects[o as usize].as_str())
             .collect();
         format!("{}({})", self.predicates[pred as usize], names.join(", "))
+    }
+}
+
+/// `Err` (with the limit's message) when a limit of the guard is reached: what stops a long
+/// compilation (`NotCompiled::of` then reports the limit).
+pub(crate) fn stopped(guard: &Guard) -> Result<(), String> {
+    match guard.check_now() {
+        Some(stop) => Err(stop.message()),
+        None => Ok(()),
     }
 }
 
