@@ -154,6 +154,15 @@ pub struct Validation {
     pub stop_message: String,
 }
 
+/// "All 3 steps apply", "The 1 step applies", "The empty plan applies".
+fn all_apply(n: usize) -> String {
+    match n {
+        0 => "The empty plan applies".to_string(),
+        1 => "The 1 step applies".to_string(),
+        n => format!("All {n} steps apply"),
+    }
+}
+
 impl Validation {
     /// One-paragraph summary for humans and LLMs.
     pub fn summary(&self) -> String {
@@ -172,8 +181,10 @@ impl Validation {
         if let (true, Some(stated), Some(cost)) = (self.cost_mismatch, self.stated_cost, self.cost)
         {
             return format!(
-                "All {} steps apply, but the plan file states cost {} (line {}) and the plan costs {cost}.",
-                self.steps_applied, stated.value, stated.line
+                "{}, but the plan file states cost {} (line {}) and the plan costs {cost}.",
+                all_apply(self.steps_applied),
+                stated.value,
+                stated.line
             );
         }
         if !self.unsatisfied_goals.is_empty() {
@@ -183,8 +194,8 @@ impl Validation {
                 .map(|g| g.literal.as_str())
                 .collect();
             return format!(
-                "All {} steps apply, but these goal literals are false at the end: {}",
-                self.steps_applied,
+                "{}, but these goal literals are false at the end: {}",
+                all_apply(self.steps_applied),
                 g.join(", ")
             );
         }
@@ -196,8 +207,8 @@ impl Validation {
             .cost
             .map_or(String::new(), |c| format!(", cost {c}{stated}"));
         format!(
-            "The plan is valid: {} steps{cost}, every goal literal holds at the end.",
-            self.steps_applied
+            "The plan is valid: {}{cost}, every goal literal holds at the end.",
+            super::steps(self.steps_applied)
         )
     }
 
@@ -643,4 +654,26 @@ fn ground_text(
         }
     }
     l.to_string()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_summary_counts_steps_in_words_that_agree() {
+        assert_eq!(all_apply(0), "The empty plan applies");
+        assert_eq!(all_apply(1), "The 1 step applies");
+        assert_eq!(all_apply(3), "All 3 steps apply");
+        let one = Validation {
+            valid: true,
+            steps_applied: 1,
+            ..Validation::default()
+        };
+        assert!(
+            one.summary().starts_with("The plan is valid: 1 step,"),
+            "{}",
+            one.summary()
+        );
+    }
 }
