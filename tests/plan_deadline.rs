@@ -216,3 +216,30 @@ fn a_cancelled_step_4_ends_within_a_second() {
         assert_eq!(analysis, Some(Status::Cancelled), "{name}");
     }
 }
+
+#[test]
+fn validating_a_goal_that_quantifies_over_1e8_bindings_ends_within_the_timeout() {
+    // `p` of five arguments is never true: the goal's existential tries all 40^5 bindings.
+    let domain = "(define (domain q) (:requirements :adl :typing) (:types thing)
+          (:predicates (p ?a ?b ?c ?d ?e - thing) (ready))
+          (:action go :parameters () :precondition (and) :effect (ready)))"
+        .to_string();
+    let problem = format!(
+        "(define (problem q) (:domain q) (:objects {} - thing) (:init)
+           (:goal (and (ready) (exists (?a ?b ?c ?d ?e - thing) (p ?a ?b ?c ?d ?e)))))",
+        objects(40)
+    );
+    let m = model(&(domain, problem));
+    let plan = pddl_forge::plan::parse_plan("(go)").unwrap();
+    let started = Instant::now();
+    let v =
+        pddl_forge::plan::validate_limited(&m, &plan, &Limits::standard(Duration::from_secs(1)));
+    let secs = started.elapsed().as_secs_f64();
+    assert!(secs < 1.0 + MARGIN, "took {secs:.1} s: {}", v.summary());
+    assert_eq!(v.stopped, Some(Status::TimeLimit), "{}", v.summary());
+    assert!(
+        !v.valid && v.unsatisfied_goals.is_empty(),
+        "no verdict: {}",
+        v.summary()
+    );
+}

@@ -69,6 +69,14 @@ impl<'a> Guard<'a> {
             held: 0,
         }
     }
+    /// When the time limit is reached (`None`: no limit).
+    pub(crate) fn deadline(&self) -> Option<Instant> {
+        self.limits.timeout.map(|t| self.started + t)
+    }
+    /// The cancel flag, if any.
+    pub(crate) fn cancel_flag(&self) -> Option<std::sync::Arc<std::sync::atomic::AtomicBool>> {
+        self.limits.cancel.clone()
+    }
     /// The memory bound in bytes, if any.
     pub(crate) fn memory_limit(&self) -> Option<usize> {
         self.limits.max_memory_bytes

@@ -19,6 +19,13 @@ struct World<'m> {
     /// Every object and constant with its type, in declaration order.
     objects: Vec<(&'m str, &'m str)>,
     derivation: Derivation<'m>,
+    /// The run's deadline and cancel flag ([`World::bound_by`]), read every [`HALT_EVERY`]
+    /// bindings a quantifier tries; once either is reached `halted` is set, every quantifier
+    /// returns at once, and the simulation reports the limit instead of what it evaluated.
+    stop_at: Option<std::time::Instant>,
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    ticks: std::cell::Cell<u32>,
+    halted: std::cell::Cell<bool>,
     /// The model and its rules by stratum (lowest first), for the old evaluation the tests compare
     /// with.
     #[cfg(test)]
@@ -26,6 +33,9 @@ struct World<'m> {
     #[cfg(test)]
     strata: Vec<Vec<usize>>,
 }
+
+/// How many bindings a quantifier tries between two reads of the clock.
+const HALT_EVERY: u32 = 4096;
 
 /// A variable binding: innermost last, looked up from the end (shadowing works).
 type Binding<'m> = Vec<(&'m str, &'m str)>;
@@ -49,7 +59,37 @@ impl<'m> World<'m> {
             #[cfg(test)]
             strata,
             derivation,
+            stop_at: None,
+            cancel: None,
+            ticks: std::cell::Cell::new(0),
+            halted: std::cell::Cell::new(false),
         })
+    }
+
+    /// Reads the guard's deadline and cancel flag while evaluating quantifiers.
+    fn bound_by(mut self, guard: &Guard) -> World<'m> {
+        self.stop_at = guard.deadline();
+        self.cancel = guard.cancel_flag();
+        self
+    }
+
+    /// One binding tried: whether a limit is reached (checked every [`HALT_EVERY`] calls).
+    fn halting(&self) -> bool {
+        if self.halted.get() {
+            return true;
+        }
+        let t = self.ticks.get() + 1;
+        self.ticks.set(t % HALT_EVERY);
+        if t < HALT_EVERY {
+            return false;
+        }
+        let late = self.stop_at.is_some_and(|d| std::time::Instant::now() >= d);
+        let cancelled = self
+            .cancel
+            .as_ref()
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed));
+        self.halted.set(late || cancelled);
+        late || cancelled
     }
 
     fn fits(&self, ty: &str, types: &[String]) -> bool {
@@ -68,6 +108,9 @@ impl<'m> World<'m> {
             return f(b);
         };
         for &(name, ty) in &self.objects {
+            if self.halting() {
+                return None;
+            }
             if self.fits(ty, &p.types) {
                 b.push((&p.name, name));
                 let r = self.each_binding(rest, b, f);
@@ -140,6 +183,9 @@ impl<'m> World<'m> {
             return self.eval(g, b, s);
         }
         for &o in &candidates[k] {
+            if self.halting() {
+                return false;
+            }
             b.push((&ps[k].name, o));
             let ok = lits.iter().all(|&(n, l)| n != k + 1 || self.holds(l, b, s))
                 && self.exists_from(ps, k + 1, candidates, lits, g, b, s);
@@ -339,7 +385,7 @@ pub(crate) fn validate_adl(
 ) -> Result<Validation, StopReason> {
     let mut v = Validation::default();
     let w = match World::new(model) {
-        Ok(w) => w,
+        Ok(w) => w.bound_by(guard),
         Err(e) => {
             v.model_error = Some(e);
             return Ok(v);
@@ -434,7 +480,11 @@ pub(crate) fn validate_adl(
                     (adl.preconditions[j].to_string(), at)
                 })
         };
-        if let Some((text, path)) = literal_fail.or_else(formula_fail) {
+        let failed = literal_fail.or_else(formula_fail);
+        if w.halted.get() {
+            return Err(halted(guard));
+        }
+        if let Some((text, path)) = failed {
             let msg = format!(
                 "precondition {text} does not hold in the state before this step (with {})",
                 step.args.join(", ")
@@ -449,6 +499,9 @@ pub(crate) fn validate_adl(
         let held = bytes + state.len() * FACT_BYTES;
         for e in &adl.effects {
             w.effect(e, &mut b, &full, &mut changes, held, guard)?;
+        }
+        if w.halted.get() {
+            return Err(halted(guard));
         }
         let (mut added, mut removed) = (Vec::new(), Vec::new());
         for d in &changes.0 {
@@ -490,8 +543,18 @@ pub(crate) fn validate_adl(
             });
         }
     }
+    if w.halted.get() {
+        return Err(halted(guard));
+    }
     v.valid = v.unsatisfied_goals.is_empty();
     Ok(v)
+}
+
+/// The limit that halted a quantifier's evaluation, as the guard reads it.
+fn halted(guard: &Guard) -> StopReason {
+    guard
+        .check_now()
+        .unwrap_or_else(|| StopReason::TimeLimit("the time limit was reached".to_string()))
 }
 
 impl<'m> World<'m> {
