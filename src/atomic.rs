@@ -14,13 +14,28 @@ use std::path::Path;
 pub const TEMP_PREFIX: &str = ".pddl-forge-";
 pub const TEMP_SUFFIX: &str = ".tmp";
 
+/// Creates `dir` and its parents; a file where a directory must be is named (the OS says only
+/// "File exists", naming nothing).
+pub fn create_dirs(dir: &Path) -> io::Result<()> {
+    if let Some(file) = dir
+        .ancestors()
+        .find(|a| !a.as_os_str().is_empty() && fs::metadata(a).is_ok_and(|m| !m.is_dir()))
+    {
+        return Err(io::Error::new(
+            io::ErrorKind::AlreadyExists,
+            format!("{} is a file, not a directory", file.display()),
+        ));
+    }
+    fs::create_dir_all(dir)
+}
+
 /// Writes `bytes` to `path` atomically, creating parent directories as needed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d,
         _ => Path::new("."),
     };
-    fs::create_dir_all(dir)?;
+    create_dirs(dir)?;
     let mut tmp = tempfile::Builder::new()
         .prefix(TEMP_PREFIX)
         .suffix(TEMP_SUFFIX)
@@ -60,7 +75,7 @@ pub fn create_dir_no_follow(dir: &Path) -> io::Result<()> {
     if is_symlink(dir) {
         return Err(link_refused());
     }
-    std::fs::create_dir_all(dir)?;
+    create_dirs(dir)?;
     if is_symlink(dir) {
         return Err(link_refused());
     }

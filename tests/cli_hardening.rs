@@ -685,3 +685,30 @@ fn count_flags_and_variables_refuse_values_without_meaning() {
         assert!(stderr(&o).contains(&name), "{var}: {}", stderr(&o));
     }
 }
+
+/// A file where an output directory must be is named, once: `File exists (os error 17)` named no
+/// file (`compile --out FILE`) or said it twice (`run --out FILE`).
+#[test]
+fn a_file_in_the_way_of_an_output_directory_is_named() {
+    let dir = tempfile::tempdir().unwrap();
+    let file = dir.path().join("taken");
+    std::fs::write(&file, "x").unwrap();
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/models/gripper.json");
+    let f = s(&file);
+    let under = s(&file.join("sub"));
+    for args in [
+        vec!["compile", model.to_str().unwrap(), "--out", &f],
+        vec!["compile", model.to_str().unwrap(), "--out", &under],
+        vec!["run", "--goal", "x", "--out", &f],
+        vec!["run", "--goal", "x", "--out", &under],
+    ] {
+        let o = forge(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(&format!("{f} is a file, not a directory")),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("os error 17"), "{args:?}: {err}");
+    }
+}

@@ -107,18 +107,14 @@ pub fn write_with(
             return Err(ExportError::Exists(exists));
         }
     }
-    // Say what is in the way (a file where a directory must be), not the OS's "File exists".
-    if let Some(file) = dir
-        .ancestors()
-        .find(|a| !a.as_os_str().is_empty() && std::fs::metadata(a).is_ok_and(|m| !m.is_dir()))
-    {
-        return Err(ExportError::Failed(format!(
-            "{} is a file, not a directory: choose another directory",
-            file.display()
-        )));
-    }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| ExportError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+    // A file where a directory must be is named (`atomic::create_dirs`), not the OS's "File exists".
+    crate::atomic::create_dirs(dir).map_err(|e| {
+        ExportError::Failed(if e.kind() == std::io::ErrorKind::AlreadyExists {
+            format!("{e}: choose another directory")
+        } else {
+            format!("cannot create {}: {e}", dir.display())
+        })
+    })?;
     for name in files.iter().map(|(n, _)| n.as_str()).chain([MANIFEST]) {
         let path = dir.join(name);
         if path.is_dir() {

@@ -32,16 +32,30 @@ pub enum JournalError {
         line: usize,
         message: String,
     },
-    #[error("{path}: {source}")]
-    Io { path: PathBuf, source: io::Error },
+    /// (`error`, not `source`: the message already says it, so a report of the error's chain
+    /// does not say it twice.)
+    #[error("{}", io_message(path, error))]
+    Io { path: PathBuf, error: io::Error },
     #[error("cannot encode a journal event: {0}")]
     Encode(#[from] serde_json::Error),
 }
 
+/// `PATH: error`, or the error alone when it already starts with the path (a file in the way of a
+/// directory names itself).
+fn io_message(path: &Path, error: &io::Error) -> String {
+    let e = error.to_string();
+    let p = path.display().to_string();
+    if e.starts_with(&p) {
+        e
+    } else {
+        format!("{p}: {e}")
+    }
+}
+
 fn io_err(path: &Path) -> impl FnOnce(io::Error) -> JournalError + '_ {
-    move |source| JournalError::Io {
+    move |error| JournalError::Io {
         path: path.to_path_buf(),
-        source,
+        error,
     }
 }
 
@@ -92,7 +106,7 @@ impl Journal {
     /// when a journal is there already ([`JournalError::Exists`], nothing written); otherwise creates
     /// it and removes the temporaries an interrupted save left.
     pub fn create(dir: &Path) -> Result<Journal, JournalError> {
-        std::fs::create_dir_all(dir).map_err(io_err(dir))?;
+        crate::atomic::create_dirs(dir).map_err(io_err(dir))?;
         let lock = take_lock(dir)?;
         let path = dir.join(JOURNAL_FILE);
         // `create_new` also refuses a symbolic link (even a dangling one) at the journal's name.
