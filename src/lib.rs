@@ -17,7 +17,7 @@
 //!   hashes and model fingerprints.
 //!
 //! The core modules never touch the terminal: nothing outside `src/tui/` and `src/main.rs` imports
-//! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/architecture.rs`).
+//! `ratatui`, `crossterm` or `tui_textarea` (checked by `tests/project/architecture.rs`).
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod atomic;

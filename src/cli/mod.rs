@@ -6,7 +6,7 @@
 
 /// `println!` for human-readable output: the line passes through `pddl_forge::text::sanitize`, so
 /// untrusted text (names, LLM replies, provider errors) never reaches the terminal raw. Every
-/// subcommand prints with `out!` and `err!`, never `println!` (checked by `tests/cli_hardening.rs`).
+/// subcommand prints with `out!` and `err!`, never `println!` (checked by `tests/cli/hardening.rs`).
 macro_rules! out {
     ($($t:tt)*) => {
         $crate::cli::write_stdout(&format!(

@@ -102,6 +102,50 @@ pub fn fast_downward() -> PathBuf {
         .clone()
 }
 
+/// What one run of the real Fast Downward (`--alias lama-first`) on a domain and problem gave.
+pub struct FdRun {
+    pub exit: Option<i32>,
+    /// Its standard output and error, one after the other.
+    pub output: String,
+    /// The `sas_plan` it wrote, if any.
+    pub plan: Option<String>,
+}
+
+/// Runs the real Fast Downward (`--alias lama-first`) on the domain and problem, in a directory of
+/// its own.
+pub fn run_fast_downward(domain: &Path, problem: &Path) -> FdRun {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let out = Command::new("python3")
+        .arg(fast_downward())
+        .args(["--alias", "lama-first"])
+        .arg(domain)
+        .arg(problem)
+        .current_dir(dir.path())
+        .output()
+        .expect("cannot run python3");
+    FdRun {
+        exit: out.status.code(),
+        output: format!(
+            "{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        ),
+        plan: std::fs::read_to_string(dir.path().join("sas_plan")).ok(),
+    }
+}
+
+/// [`run_fast_downward`] on PDDL text.
+pub fn run_fast_downward_on(domain: &str, problem: &str) -> FdRun {
+    let dir = tempfile::tempdir().expect("temporary directory");
+    let (d, p) = (
+        dir.path().join("domain.pddl"),
+        dir.path().join("problem.pddl"),
+    );
+    std::fs::write(&d, domain).expect("write domain.pddl");
+    std::fs::write(&p, problem).expect("write problem.pddl");
+    run_fast_downward(&d, &p)
+}
+
 /// `$var` when set, else what `scripts/SCRIPT` prints on installing `what` (a failed install
 /// fails the test that needs it, with the script's error output).
 fn installed(var: &str, script: &str, what: &str) -> PathBuf {

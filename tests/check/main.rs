@@ -1,0 +1,11 @@
+//! The consistency checks (Table I codes, formulas, repairs) on fixtures, benchmarks and against Fast Downward.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../util/mod.rs"]
+mod util;
+
+mod benchmarks;
+mod codes;
+mod fast_downward;
+mod formulas;
+mod repair;

@@ -1,0 +1,10 @@
+//! The command line: every subcommand, its exit codes, hardening and JSON schemas.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../util/mod.rs"]
+mod util;
+
+mod core;
+mod hardening;
+mod json_schema;
+mod plan;

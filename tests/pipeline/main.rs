@@ -1,0 +1,17 @@
+//! The pipeline engine: runs, sessions and their journal, resume, export, cancel, the demo scripts.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../llm_mock/mod.rs"]
+mod llm_mock;
+#[path = "../util/mod.rs"]
+mod util;
+
+mod cancel;
+mod cli;
+mod demo_scripts;
+mod engine;
+mod export;
+mod resume;
+mod resume_verify;
+mod session;
+mod session_files;

@@ -1,0 +1,17 @@
+//! Step 4: the built-in planner, Fast Downward, validation, analysis, costs and limits.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../util/mod.rs"]
+mod util;
+
+mod adl;
+mod analysis;
+mod benchmarks;
+mod builtin;
+mod costs;
+mod cross_validate;
+mod deadline;
+mod fast_downward;
+mod limits;
+mod step4;
+mod validate;

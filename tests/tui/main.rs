@@ -1,0 +1,16 @@
+//! The terminal UI: the app state, snapshots of every screen, feedback, open, quit and suspend.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+#[path = "../pty/mod.rs"]
+mod pty;
+#[path = "../tui_support/mod.rs"]
+mod tui_support;
+#[path = "../util/mod.rs"]
+mod util;
+
+mod app;
+mod feedback;
+mod open;
+mod quit;
+mod snapshots;
+mod suspend;
