@@ -32,7 +32,7 @@ fn enter_on_a_scenario_starts_it() {
         }]
     );
     assert_eq!(a.screen, Screen::Main);
-    assert!(a.running);
+    assert!(a.session.running());
 }
 
 #[test]
@@ -114,7 +114,7 @@ fn pending_json(a: &pddl_forge::tui::app::App) -> String {
 fn the_review_overlay_opens_on_a_proposal() {
     let a = app_reviewing_step2();
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
-    assert!(a.review_waiting);
+    assert!(a.session.review_waiting());
     assert!(!pending_json(&a).is_empty());
 }
 
@@ -126,7 +126,7 @@ fn a_accepts() {
         vec![Effect::Command(Command::Decide(Decision::Accept))]
     );
     assert!(a.overlay.is_none());
-    assert!(!a.review_waiting);
+    assert!(!a.session.review_waiting());
 }
 
 #[test]
@@ -158,7 +158,7 @@ fn n_with_a_note_rejects_and_asks_again() {
             ask_again: true
         }))]
     );
-    assert!(!a.review_waiting);
+    assert!(!a.session.review_waiting());
 }
 
 #[test]
@@ -168,7 +168,7 @@ fn esc_in_the_note_goes_back_to_the_review() {
     type_text(&mut a, "x");
     assert!(a.update(code(KeyCode::Esc)).is_empty());
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
-    assert!(a.review_waiting);
+    assert!(a.session.review_waiting());
 }
 
 #[test]
@@ -176,7 +176,10 @@ fn esc_hides_the_review_and_v_brings_it_back() {
     let mut a = app_reviewing_step2();
     assert!(a.update(code(KeyCode::Esc)).is_empty());
     assert!(a.overlay.is_none());
-    assert!(a.review_waiting, "hiding the overlay is no decision");
+    assert!(
+        a.session.review_waiting(),
+        "hiding the overlay is no decision"
+    );
     a.update(key('v'));
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
 }
@@ -209,7 +212,7 @@ fn e_edits_the_proposal_and_only_a_parsing_edit_is_submitted() {
         Some(Overlay::Editor(ed)) => assert!(ed.message.is_some()),
         other => panic!("the editor closed: {other:?}"),
     }
-    assert!(a.review_waiting);
+    assert!(a.session.review_waiting());
     // Undo the damage and make a harmless edit (indentation): it is submitted as typed.
     a.update(code(KeyCode::Backspace));
     type_text(&mut a, " ");
@@ -221,7 +224,7 @@ fn e_edits_the_proposal_and_only_a_parsing_edit_is_submitted() {
     expected[1].insert(0, ' ');
     assert_eq!(text.lines().collect::<Vec<_>>(), expected);
     assert!(pddl_forge::model::read_model(text).model.is_some());
-    assert!(!a.review_waiting);
+    assert!(!a.session.review_waiting());
     assert!(a.overlay.is_none());
 }
 
@@ -237,6 +240,7 @@ fn esc_in_the_proposal_editor_returns_to_the_review() {
 fn the_step_1_plan_is_reviewed_and_edited_as_text() {
     let mut a = app();
     a.update(code(KeyCode::Enter));
+    session_started(&mut a);
     let ev = gripper_events();
     let i = nth(ev, 0, |e| {
         matches!(e, pddl_forge::pipeline::Event::PlanTextProposed { .. })
@@ -277,7 +281,7 @@ fn shift_r_refuses_to_roll_back_while_a_review_waits() {
     a.update(key('['));
     assert_eq!(a.view_iter, Some(0));
     assert!(a.update(key('R')).is_empty(), "nothing is sent");
-    assert!(a.review_waiting, "the proposal still waits");
+    assert!(a.session.review_waiting(), "the proposal still waits");
     assert_eq!(a.view_iter, Some(0));
     let said = &a.messages.last().unwrap().text;
     assert!(said.contains("waits for your review"), "{said}");
@@ -286,10 +290,10 @@ fn shift_r_refuses_to_roll_back_while_a_review_waits() {
 #[test]
 fn run_ended_hands_the_model_to_the_user() {
     let a = app_after_run();
-    assert!(!a.running);
+    assert!(!a.session.running());
     assert_eq!(a.current().map(|c| c.errors()), Some(0));
     // The engine in human mode stays, idle: nothing failed.
-    assert!(a.engine);
+    assert!(a.session.engine_open());
     assert_eq!(a.failure, None);
 }
 
@@ -315,14 +319,14 @@ fn automatic_mode_accepts_at_once_and_asks_again_when_off() {
         vec![Effect::Command(Command::Decide(Decision::Accept))]
     );
     assert!(a.overlay.is_none());
-    assert!(!a.review_waiting);
+    assert!(!a.session.review_waiting());
     // Off again: the next proposal is reviewed by the human.
     assert!(a.update(key('A')).is_empty());
     assert!(!a.auto);
     feed(&mut a, &ev[p1 + 1..=p2]);
     assert!(a.update(Msg::Engine(Progress::ReviewRequested)).is_empty());
     assert!(matches!(a.overlay, Some(Overlay::Review { .. })));
-    assert!(a.review_waiting);
+    assert!(a.session.review_waiting());
 }
 
 #[test]
@@ -334,7 +338,7 @@ fn a_in_the_review_switches_to_automatic_and_accepts_the_waiting_one() {
     );
     assert!(a.auto);
     assert!(a.overlay.is_none());
-    assert!(!a.review_waiting);
+    assert!(!a.session.review_waiting());
 }
 
 // ---------- iteration timeline ----------
@@ -507,7 +511,7 @@ fn shift_f_asks_the_engine_for_repairs_and_reviews_them() {
     assert_eq!(fx, vec![Effect::Command(Command::Repair)]);
     // The repairs come back as a proposal to review, like any other (the same path as --repairs).
     live.settle();
-    assert!(live.app.review_waiting);
+    assert!(live.app.session.review_waiting());
     assert!(matches!(live.app.overlay, Some(Overlay::Review { .. })));
     assert!(matches!(
         live.app.run.pending,
@@ -1100,7 +1104,7 @@ fn nothing_to_export_before_a_model() {
 fn quit_while_running_asks_first() {
     let mut a = app();
     a.update(code(KeyCode::Enter));
-    assert!(a.running);
+    assert!(a.session.running());
     assert!(a.update(key('q')).is_empty());
     assert!(matches!(a.overlay, Some(Overlay::ConfirmQuit)));
     assert!(!a.quit);
@@ -1127,7 +1131,7 @@ fn quit_when_idle_quits_at_once() {
     assert_eq!(a.update(key('q')), vec![Effect::CancelRun, Effect::Quit]);
     assert!(a.quit);
     let mut b = app_after_run();
-    assert!(!b.running);
+    assert!(!b.session.running());
     assert_eq!(b.update(key('q')), vec![Effect::CancelRun, Effect::Quit]);
 }
 
@@ -1315,7 +1319,7 @@ fn the_start_flags_arrive_as_messages() {
         }]
     );
     assert_eq!(a.screen, Screen::Main);
-    assert!(a.running);
+    assert!(a.session.running());
     // --resume: the shell is asked to resume the session.
     let mut b = app();
     let dir = std::path::PathBuf::from("/tmp/some-session");
@@ -1361,11 +1365,11 @@ fn a_started_session_and_a_failed_start_are_messages() {
     });
     assert_eq!(a.run, state);
     assert_eq!(a.notice_text(), Some("session: /tmp/sessions/1-gripper"));
-    assert!(a.running);
+    assert!(a.session.running());
     let mut b = app();
     b.update(code(KeyCode::Enter));
     b.update(Msg::StartFailed("no API key".into()));
-    assert!(!b.running);
+    assert!(!b.session.running());
     assert_eq!(
         b.notice_text(),
         Some("cannot start: no API key — r tries again (--sessions DIR sets where sessions are made)")
@@ -1579,7 +1583,7 @@ fn a_roll_back_that_removes_files_asks_first_naming_them() {
     for f in ["domain.pddl", "problem.pddl", "plan.txt", "model.json"] {
         std::fs::write(dir.path().join(f), "x").unwrap();
     }
-    a.session = Some(dir.path().to_path_buf());
+    a.session_dir = Some(dir.path().to_path_buf());
     // Iteration 0 has errors: its files are model.json and the reports only.
     a.update(key('['));
     a.update(key('['));

@@ -107,7 +107,7 @@ fn a_failed_start_is_an_error_where_the_user_looks_and_r_tries_again() {
         assert!(render(&a, size.0, size.1).contains("Permission denied"));
         assert_eq!(a.update(key('r')), first);
         assert_eq!(a.failure, None);
-        assert!(a.running);
+        assert!(a.session.running());
     }
 }
 
@@ -331,7 +331,7 @@ fn q_quits_from_a_review_and_a_second_ctrl_c_quits_from_the_question() {
     let ev = gripper_events();
     let i = nth(ev, 0, |e| matches!(e, Event::PromptSent { .. }));
     feed(&mut b, &ev[..=i]);
-    assert!(b.running);
+    assert!(b.session.running());
     assert!(b.update(ctrl('c')).is_empty());
     assert!(matches!(b.overlay, Some(Overlay::ConfirmQuit)));
     let text = render(&b, 100, 30);

@@ -34,15 +34,15 @@ impl App {
 
     /// `F`: the engine proposes the deterministic repairs, reviewed like any other proposal.
     pub(super) fn apply_repairs(&mut self) -> Vec<Effect> {
-        if self.running {
+        if self.session.running() {
             self.warn("the engine is working: ask for repairs when it waits (or enable --repairs)");
             return Vec::new();
         }
-        if self.review_waiting {
+        if self.session.review_waiting() {
             self.warn("decide the pending proposal first (v shows it)");
             return Vec::new();
         }
-        if !self.engine || self.current().is_none() {
+        if !self.session.engine_open() || self.current().is_none() {
             self.warn("no model to repair");
             return Vec::new();
         }

@@ -17,7 +17,7 @@ impl App {
         let text = match target {
             EditTarget::PlanText => {
                 match &self.run.pending {
-                    Some(Pending::PlanText(t)) if self.review_waiting => t.clone(),
+                    Some(Pending::PlanText(t)) if self.session.review_waiting() => t.clone(),
                     _ => {
                         self.warn("the textual plan can be edited while it waits for review, before step 2");
                         return;
@@ -25,7 +25,9 @@ impl App {
                 }
             }
             EditTarget::Model => match self.current() {
-                Some(c) if !self.running || self.review_waiting => c.json.clone(),
+                Some(c) if !self.session.running() || self.session.review_waiting() => {
+                    c.json.clone()
+                }
                 Some(_) => {
                     self.warn("the engine is working; edit when it waits for a review");
                     return;
@@ -59,7 +61,7 @@ impl App {
                 Vec::new()
             }
             Some(Action::Close) => {
-                if ed.target != EditTarget::Model && self.review_waiting {
+                if ed.target != EditTarget::Model && self.session.review_waiting() {
                     self.overlay = Some(Overlay::Review {
                         scroll: [0, 0],
                         right: false,
@@ -77,7 +79,7 @@ impl App {
                 let text = ed.text();
                 match ed.target {
                     EditTarget::PlanText => {
-                        self.review_waiting = false;
+                        self.session.decided();
                         vec![decide(Decision::Replace(text))]
                     }
                     _ if !ed.parses => {
@@ -88,13 +90,13 @@ impl App {
                         Vec::new()
                     }
                     EditTarget::Proposal => {
-                        self.review_waiting = false;
+                        self.session.decided();
                         vec![decide(Decision::Replace(text))]
                     }
                     // The engine replaces a waiting proposal, or keeps the edit as the current
                     // model, and journals it.
                     EditTarget::Model => {
-                        self.review_waiting = false;
+                        self.session.decided();
                         self.info("edited model sent: it is checked and kept");
                         vec![Effect::Command(Command::Edit(text))]
                     }

@@ -26,7 +26,7 @@ impl App {
             }
             KeyCode::Enter => match purpose {
                 InputPurpose::Note => {
-                    self.review_waiting = false;
+                    self.session.decided();
                     let note = (!text.trim().is_empty()).then(|| text.trim().to_string());
                     vec![Effect::Command(Command::Decide(Decision::Reject {
                         note,
@@ -137,7 +137,7 @@ impl App {
     /// The engine writes the files (the same writer as `run`) and journals the export. A leading
     /// `~` is the home directory, as in a shell.
     fn export(&mut self, dir: String, overwrite: bool, scroll: u16) -> Vec<Effect> {
-        if !self.engine {
+        if !self.session.engine_open() {
             self.warn("no session is open: nothing to export");
             return Vec::new();
         }

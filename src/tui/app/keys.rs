@@ -174,7 +174,7 @@ impl App {
     }
 
     fn ask_quit(&mut self) -> Vec<Effect> {
-        if self.running {
+        if self.session.running() {
             self.overlay = Some(Overlay::ConfirmQuit);
             Vec::new()
         } else {
@@ -284,14 +284,14 @@ impl App {
                 } else {
                     "automatic mode paused: you review each proposal".to_string()
                 });
-                if self.auto && self.review_waiting {
-                    self.review_waiting = false;
+                if self.auto && self.session.review_waiting() {
+                    self.session.decided();
                     self.overlay = None;
                     return vec![Effect::Command(Command::Decide(Decision::Accept))];
                 }
             }
             Action::ShowReview => {
-                if self.review_waiting {
+                if self.session.review_waiting() {
                     self.overlay = Some(Overlay::Review {
                         scroll: [0, 0],
                         right: false,

@@ -12,12 +12,14 @@ mod notices;
 mod review;
 mod run;
 mod scroll;
+mod session;
 mod shown;
 mod step4;
 mod timeline;
 
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
+pub use session::{Activity, Session};
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
@@ -129,12 +131,12 @@ pub struct App {
     /// The session as the engine journaled it (the same fold the engine uses): the only source of
     /// the model, the timeline, step 4 and exports the screens show.
     pub run: RunState,
-    /// The session's directory, once its engine started.
-    pub session: Option<PathBuf>,
-    /// An engine serves the session (it takes commands).
-    pub engine: bool,
-    /// The engine is busy (an LLM call, a repair, ...): not idle and not waiting for a review.
-    pub running: bool,
+    /// Where the session stands: no engine, one being started, or one working, waiting for a
+    /// review or idle.
+    pub session: Session,
+    /// The latest session's directory, once its engine started (kept after it closed, for its
+    /// resume command).
+    pub session_dir: Option<PathBuf>,
     pub working: Option<String>,
     /// The time of the last tick (`None` before the first): the app's only clock.
     pub now: Option<Instant>,
@@ -147,7 +149,6 @@ pub struct App {
     /// Text streaming in from the LLM, and for which step.
     pub stream: String,
     pub stream_step: Option<Step>,
-    pub review_waiting: bool,
     pub auto: bool,
     /// Index into the run's timeline being viewed (`None`: the latest).
     pub view_iter: Option<usize>,
@@ -167,8 +168,6 @@ pub struct App {
     pub failure: Option<String>,
     /// How the session was started: `r` does it again after a failure.
     retry: Option<Effect>,
-    /// `r` stopped the engine to resume its session: the resume starts when the engine ended.
-    resume_after_end: bool,
     pub tick: u64,
     pub size: (u16, u16),
     /// Line of the model text to highlight (the selected diagnostic's place).
@@ -191,9 +190,8 @@ impl App {
             auto: false,
             theme,
             run: RunState::default(),
-            session: None,
-            engine: false,
-            running: false,
+            session: Session::Closed,
+            session_dir: None,
             working: None,
             now: None,
             started: None,
@@ -201,7 +199,6 @@ impl App {
             step4_since: None,
             stream: String::new(),
             stream_step: None,
-            review_waiting: false,
             view_iter: None,
             filter: Filter::All,
             diag_sel: 0,
@@ -214,7 +211,6 @@ impl App {
             quit: false,
             failure: None,
             retry: None,
-            resume_after_end: false,
             tick: 0,
             size: (80, 24),
             highlight_line: None,
@@ -274,7 +270,7 @@ impl App {
     fn on_tick(&mut self, now: Instant) {
         self.now = Some(now);
         self.tick = self.tick.wrapping_add(1);
-        if self.running {
+        if self.session.running() {
             let started = *self.started.get_or_insert(now);
             self.elapsed = now.saturating_duration_since(started);
         }

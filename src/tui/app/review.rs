@@ -28,7 +28,7 @@ impl App {
         };
         let decide = |app: &mut App, d: Decision| {
             app.overlay = None;
-            app.review_waiting = false;
+            app.session.decided();
             vec![Effect::Command(Command::Decide(d))]
         };
         let page = (self.size.1 / 3).max(3) as i32;

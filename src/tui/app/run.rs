@@ -2,7 +2,7 @@
 //! the engine's reports folded into the run state, review requests, idleness and the engine's end.
 //! The app never holds a model of its own: what the screens show is the fold of the journal.
 
-use super::{App, Overlay, Pane, Screen};
+use super::{Activity, App, Overlay, Pane, Screen, Session};
 use crate::pipeline::{Command, Decision, Event, Progress, RunReport, RunState};
 use crate::tui::msg::Effect;
 use std::path::PathBuf;
@@ -17,12 +17,13 @@ impl App {
         self.screen = Screen::Main;
         self.run = RunState::default();
         self.focus = Pane::Model;
+        self.session = Session::Starting { busy: false };
         self.starting(Effect::OpenSession { text, label })
     }
 
     pub(super) fn start_run(&mut self, goal: String, scenario: Option<String>) -> Vec<Effect> {
         self.screen = Screen::Main;
-        self.running = true;
+        self.session = Session::Starting { busy: true };
         self.started = self.now;
         self.run = RunState::default();
         self.focus = Pane::Plan;
@@ -34,6 +35,7 @@ impl App {
 
     pub(super) fn resume(&mut self, dir: PathBuf) -> Vec<Effect> {
         self.screen = Screen::Main;
+        self.session = Session::Starting { busy: false };
         self.started = self.now;
         self.starting(Effect::Resume(dir))
     }
@@ -48,8 +50,7 @@ impl App {
     /// The session could not start: the reason is shown as an error (on the message line and in
     /// the plan pane), and `r` tries again.
     pub(super) fn on_start_failed(&mut self, err: String) {
-        self.running = false;
-        self.engine = false;
+        self.session = Session::Closed;
         let hint = match self.retry {
             Some(Effect::Resume(_)) | None => "",
             Some(_) => " (--sessions DIR sets where sessions are made)",
@@ -66,8 +67,11 @@ impl App {
             self.warn("nothing failed: r retries a failed start or LLM call");
             return Vec::new();
         }
-        if self.engine {
-            self.resume_after_end = true;
+        if let Session::Open {
+            resume_when_ended, ..
+        } = &mut self.session
+        {
+            *resume_when_ended = true;
             self.info("stopping the session to resume it…");
             return vec![Effect::CancelRun];
         }
@@ -76,14 +80,16 @@ impl App {
             return Vec::new();
         };
         self.failure = None;
-        self.running = !matches!(e, Effect::OpenSession { .. });
+        self.session = Session::Starting {
+            busy: !matches!(e, Effect::OpenSession { .. }),
+        };
         self.started = self.now;
         vec![e]
     }
 
     /// `c`: reopen the finished run for more correction iterations on the current model.
     pub(super) fn start_correction(&mut self) -> Vec<Effect> {
-        if self.running {
+        if self.session.running() {
             self.warn("a run is already in progress");
             return Vec::new();
         }
@@ -95,11 +101,11 @@ impl App {
             self.warn("no model to correct");
             return Vec::new();
         }
-        if !self.engine {
+        if !self.session.engine_open() {
             self.warn("no session is open");
             return Vec::new();
         }
-        self.running = true;
+        self.session.work_started();
         self.started = self.now;
         vec![Effect::Command(Command::Continue)]
     }
@@ -107,12 +113,19 @@ impl App {
     /// The shell started the engine of a session: its state so far is the journal's fold.
     pub(super) fn on_session_started(&mut self, dir: PathBuf, state: RunState) {
         self.run = state;
-        self.engine = true;
         self.failure = None;
         self.retry = Some(Effect::Resume(dir.clone()));
-        self.running = self.run.resumable() && self.run.started;
+        let activity = if self.run.resumable() && self.run.started {
+            Activity::Working
+        } else {
+            Activity::Idle
+        };
+        self.session = Session::Open {
+            activity,
+            resume_when_ended: false,
+        };
         self.info(format!("session: {}", dir.display()));
-        self.session = Some(dir);
+        self.session_dir = Some(dir);
     }
 
     pub(super) fn on_progress(&mut self, p: Progress) -> Vec<Effect> {
@@ -131,7 +144,7 @@ impl App {
             Progress::Notice(n) => self.warn(n),
             Progress::ReviewRequested => return self.on_review_requested(),
             Progress::Idle => {
-                self.running = false;
+                self.session.work_done();
                 self.working = None;
             }
             Progress::Exported(r) => self.on_exported(r),
@@ -145,11 +158,11 @@ impl App {
             Event::PromptSent { step, .. } => {
                 self.stream.clear();
                 self.stream_step = Some(*step);
-                self.running = true;
+                self.session.work_started();
             }
-            Event::Continued { .. } | Event::Resumed { .. } => self.running = true,
+            Event::Continued { .. } | Event::Resumed { .. } => self.session.work_started(),
             Event::Decided { .. } | Event::PlanTextAccepted { .. } | Event::RolledBack { .. } => {
-                self.review_waiting = false;
+                self.session.decided();
                 self.trace = None;
                 self.plan_step = 0;
             }
@@ -188,10 +201,10 @@ impl App {
     }
 
     pub(super) fn on_review_requested(&mut self) -> Vec<Effect> {
-        self.review_waiting = true;
-        self.running = false;
+        self.session.set_activity(Activity::Review);
+        self.session.work_done();
         if self.auto {
-            self.review_waiting = false;
+            self.session.decided();
             return vec![Effect::Command(Command::Decide(Decision::Accept))];
         }
         if self.overlay.is_none() {
@@ -204,12 +217,17 @@ impl App {
     }
 
     pub(super) fn on_run_ended(&mut self, r: Result<RunReport, String>) -> Vec<Effect> {
-        self.running = false;
-        self.engine = false;
+        let resume = matches!(
+            self.session,
+            Session::Open {
+                resume_when_ended: true,
+                ..
+            }
+        );
+        self.session = Session::Closed;
         self.working = None;
-        self.review_waiting = false;
-        if std::mem::take(&mut self.resume_after_end) {
-            if let Some(dir) = self.session.clone() {
+        if resume {
+            if let Some(dir) = self.session_dir.clone() {
                 return self.retry_resume(dir);
             }
         }
@@ -226,14 +244,14 @@ impl App {
 
     fn retry_resume(&mut self, dir: PathBuf) -> Vec<Effect> {
         self.failure = None;
-        self.running = true;
+        self.session = Session::Starting { busy: true };
         self.retry = Some(Effect::Resume(dir.clone()));
         vec![Effect::Resume(dir)]
     }
 
     /// How to pick this session up again from a shell.
     pub fn resume_command(&self) -> String {
-        match &self.session {
+        match &self.session_dir {
             Some(d) => format!("pddl-forge --resume {}", d.display()),
             None => "pddl-forge --resume DIR".into(),
         }

@@ -22,7 +22,7 @@ impl App {
             self.warn("Fast Downward not found: set FAST_DOWNWARD=/path/to/fast-downward.py");
             return Vec::new();
         }
-        if !self.engine {
+        if !self.session.engine_open() {
             self.warn("no session is open");
             return Vec::new();
         }
@@ -32,7 +32,7 @@ impl App {
 
     /// The cancel key: stops a running step 4 (the engine journals it as cancelled).
     pub(super) fn cancel_step4(&mut self) -> Vec<Effect> {
-        if self.run.step4_running.is_none() || !self.engine {
+        if self.run.step4_running.is_none() || !self.session.engine_open() {
             self.warn("step 4 is not running");
             return Vec::new();
         }

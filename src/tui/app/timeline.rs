@@ -46,11 +46,11 @@ impl App {
             self.warn("that iteration has no readable model");
             return Vec::new();
         }
-        if self.running {
+        if self.session.running() {
             self.warn("the engine is working; roll back when it waits for a review");
             return Vec::new();
         }
-        if !self.engine {
+        if !self.session.engine_open() {
             self.warn("no session is open");
             return Vec::new();
         }
@@ -80,7 +80,7 @@ impl App {
     /// The session directory's files a roll back to `to` would remove: the state after it is the
     /// fold of the journal with that event, and its files are what the engine writes.
     fn removed_by_roll_back(&self, to: usize) -> Vec<String> {
-        let Some(dir) = &self.session else {
+        let Some(dir) = &self.session_dir else {
             return Vec::new();
         };
         let mut after = self.run.clone();

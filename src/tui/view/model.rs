@@ -11,13 +11,13 @@ use ratatui::widgets::Paragraph;
 use ratatui::Frame;
 
 pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
-    let streaming = app.running
+    let streaming = app.session.running()
         && matches!(
             app.stream_step,
             Some(Step::Model | Step::Correct | Step::Feedback)
         )
         && app.run.unprocessed.is_none()
-        && !app.review_waiting
+        && !app.session.review_waiting()
         && app.run.in_flight.is_some();
     let inner_h = area.height.saturating_sub(2) as usize;
     let scroll = app.scroll[1] as usize;

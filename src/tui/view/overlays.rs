@@ -27,7 +27,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         } => export(app, f, area, dir, exists, *scroll),
         Overlay::ConfirmRollBack { to, removes } => {
             let dir = app
-                .session
+                .session_dir
                 .as_ref()
                 .map_or(String::new(), |d| d.display().to_string());
             let text = format!(
@@ -54,7 +54,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         Overlay::ConfirmQuit => {
             let r = centered(area, 64, 7);
             super::clear(f, r, &app.theme);
-            let saved = match &app.session {
+            let saved = match &app.session_dir {
                 Some(_) => format!("The session stays resumable: {}", app.resume_command()),
                 None => "Its session has not been written yet.".to_string(),
             };

@@ -11,7 +11,10 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let text = app.plan_text();
     let state = if matches!(app.run.pending, Some(Pending::PlanText(_))) {
         " — review: a accept, e edit"
-    } else if app.stream_step == Some(Step::Plan) && app.run.plan_text.is_none() && app.running {
+    } else if app.stream_step == Some(Step::Plan)
+        && app.run.plan_text.is_none()
+        && app.session.running()
+    {
         " — streaming"
     } else {
         ""

@@ -110,7 +110,8 @@ fn iteration_field(app: &App) -> Field {
 
 pub fn render(app: &App, f: &mut Frame, area: Rect) {
     let t = &app.theme;
-    let busy = (app.running && !app.review_waiting) || app.run.step4_running.is_some();
+    let busy =
+        (app.session.running() && !app.session.review_waiting()) || app.run.step4_running.is_some();
     let spinner = if busy {
         format!(" {} ", SPINNER[(app.tick as usize) % SPINNER.len()])
     } else {
@@ -183,14 +184,14 @@ pub fn render_message(app: &App, f: &mut Frame, area: Rect) {
 /// What the session is doing, or where it stands. A verdict is named only for the current model:
 /// after a roll back or an edit the line says step 4 is stale instead.
 fn step_text(app: &App) -> String {
-    if app.review_waiting {
+    if app.session.review_waiting() {
         return "waiting for your review (v)".into();
     }
     if app.run.step4_running.is_some() {
         let s = app.step4_elapsed().as_secs();
         return format!("step 4 running {:02}:{:02} (Esc)", s / 60, s % 60);
     }
-    if app.running {
+    if app.session.running() {
         return app.working.clone().unwrap_or_else(|| "working".into());
     }
     if app.run.step4_stale() {
