@@ -204,7 +204,7 @@ fn both_review_columns_scroll_to_their_last_row() {
         };
         let last = current.diagnostics.last().unwrap().message.clone();
         let tail: String = last.split_whitespace().last().unwrap().to_string();
-        let max = review_rows::max_scroll(&a);
+        let max = a.review_max_scroll();
         if size != (160, 48) {
             assert!(
                 max[1] > 0,
@@ -635,7 +635,7 @@ fn an_info_does_not_hide_a_warning_before_the_next_key() {
 #[test]
 fn long_diff_lines_wrap_onto_marked_rows() {
     let a = app_reviewing_step2();
-    let [diff, _] = review_rows::rows(&a, [30, 30]).unwrap();
+    let [diff, _] = a.review_diff.as_ref().unwrap().rows([30, 30]);
     let text: Vec<String> = diff.iter().map(|r| r.text()).collect();
     assert!(text.iter().all(|t| t.chars().count() <= 30), "{text:?}");
     let cont = text

@@ -1,12 +1,12 @@
 //! The review overlay's row model: where its two columns go, the diff's rows (changes with three
-//! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the diagnostics' rows
-//! (fixed, introduced and remaining), each at a column width. The view draws these rows; the app scrolls by
-//! them, so both columns scroll exactly as far as they have rows. No drawing here.
+//! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the
+//! diagnostics' rows (fixed, introduced and remaining), each at a column width. The diff is computed
+//! once per proposal ([`ReviewDiff`], kept in the app's state); the view draws its rows and the app
+//! scrolls by them, so both columns scroll exactly as far as they have rows. No drawing here.
 
 use crate::diagnostic::{Diagnostic, Severity};
-use crate::model::diff::{diagnostic_changes, diff_lines, DiffLine};
-use crate::pipeline::Pending;
-use crate::tui::app::App;
+use crate::model::diff::{diagnostic_changes, diff_lines, diff_stats, DiffLine};
+use crate::pipeline::{Pending, RunState};
 use crate::tui::wrap::{wrap, StyledLine};
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 
@@ -67,7 +67,11 @@ fn line(text: String, role: Role) -> Row {
 /// The diff as lines: every change, `CONTEXT` unchanged lines around each, and one folded line
 /// for each longer unchanged run. A diff without changes shows every line.
 pub fn diff_lines_shown(old: &str, new: &str) -> Vec<Row> {
-    let d = diff_lines(old, new);
+    shown(&diff_lines(old, new))
+}
+
+/// The lines of a diff as shown (see [`diff_lines_shown`]).
+fn shown(d: &[DiffLine]) -> Vec<Row> {
     let changed: Vec<usize> = d
         .iter()
         .enumerate()
@@ -155,53 +159,97 @@ pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
     out
 }
 
-/// The rows of both columns of the pending model proposal at these column widths (`None` when no
-/// model proposal is pending).
-pub fn rows(app: &App, widths: [u16; 2]) -> Option<[Vec<Row>; 2]> {
-    let Some(Pending::Model { current, .. }) = &app.run.pending else {
+/// Which proposal a [`ReviewDiff`] is of: the proposal's place and fingerprint, and the
+/// fingerprint of the current model it is compared with.
+type ReviewKey = (usize, String, Option<String>);
+
+/// The review of a pending model proposal against the current model, computed once when the
+/// proposal arrives (a diff is quadratic in the worst case; a frame only wraps its lines).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReviewDiff {
+    key: ReviewKey,
+    /// The diff's lines, unwrapped.
+    diff: Vec<Row>,
+    /// The diagnostics column's lines, unwrapped.
+    diags: Vec<Row>,
+    /// Lines the proposal adds and removes.
+    pub added: usize,
+    pub removed: usize,
+}
+
+fn key(run: &RunState) -> Option<ReviewKey> {
+    let Some(Pending::Model { current, .. }) = &run.pending else {
         return None;
     };
-    let (old_json, old_diags): (&str, &[Diagnostic]) = match &app.run.current {
-        Some(c) => (&c.json, &c.diagnostics),
-        None => ("", &[]),
-    };
-    // Long diff lines wrap onto rows marked `↪`, as in the model pane.
-    let diff = diff_lines_shown(old_json, &current.json)
-        .into_iter()
-        .flat_map(|l| crate::tui::wrap::continued(l, widths[0], Role::Folded))
-        .collect();
-    let diags = wrap(diag_lines(old_diags, &current.diagnostics), widths[1]).0;
-    Some([diff, diags])
+    let old = run.current.as_ref().map(|c| c.fingerprint.clone());
+    Some((current.at, current.fingerprint.clone(), old))
 }
 
-fn outer_only(app: &App) -> Rect {
-    columns(crate::tui::geometry::main_area(app.size)).0
+impl ReviewDiff {
+    /// The review of `run`'s pending model proposal (`None` when none is pending), reusing `kept`
+    /// when it is of the same proposal and current model.
+    pub fn of(run: &RunState, kept: Option<ReviewDiff>) -> Option<ReviewDiff> {
+        let key = key(run)?;
+        if let Some(k) = kept.filter(|k| k.key == key) {
+            return Some(k);
+        }
+        let Some(Pending::Model { current, .. }) = &run.pending else {
+            return None;
+        };
+        let (old_json, old_diags): (&str, &[Diagnostic]) = match &run.current {
+            Some(c) => (&c.json, &c.diagnostics),
+            None => ("", &[]),
+        };
+        let d = diff_lines(old_json, &current.json);
+        let (added, removed) = diff_stats(&d);
+        Some(ReviewDiff {
+            key,
+            diff: shown(&d),
+            diags: diag_lines(old_diags, &current.diagnostics),
+            added,
+            removed,
+        })
+    }
+
+    /// The rows of both columns at these column widths. Long diff lines wrap onto rows marked `↪`,
+    /// as in the model pane.
+    pub fn rows(&self, widths: [u16; 2]) -> [Vec<Row>; 2] {
+        let diff = self
+            .diff
+            .iter()
+            .cloned()
+            .flat_map(|l| crate::tui::wrap::continued(l, widths[0], Role::Folded))
+            .collect();
+        let diags = wrap(self.diags.clone(), widths[1]).0;
+        [diff, diags]
+    }
 }
 
-/// The furthest each column scrolls at this terminal size: its rows minus the rows it shows.
-pub fn max_scroll(app: &App) -> [u16; 2] {
-    let (_, cols) = columns(crate::tui::geometry::main_area(app.size));
+/// The furthest each column scrolls in a terminal of `size`: its rows minus the rows it shows. A
+/// model proposal scrolls by its review's rows, the textual plan by its wrapped lines.
+pub fn max_scroll(
+    review: Option<&ReviewDiff>,
+    pending: Option<&Pending>,
+    size: (u16, u16),
+) -> [u16; 2] {
+    let (outer, cols) = columns(crate::tui::geometry::main_area(size));
     let (a, b) = (inner(cols[0]), inner(cols[1]));
-    match rows(app, [a.0, b.0]) {
-        Some([d, g]) => [
-            d.len().saturating_sub(a.1 as usize).min(u16::MAX as usize) as u16,
-            g.len().saturating_sub(b.1 as usize).min(u16::MAX as usize) as u16,
-        ],
-        None => {
-            let Some(Pending::PlanText(text)) = &app.run.pending else {
-                return [0, 0];
-            };
-            let (w, h) = inner(outer_only(app));
+    let fit =
+        |rows: usize, shown: u16| rows.saturating_sub(shown as usize).min(u16::MAX as usize) as u16;
+    match (review, pending) {
+        (Some(r), Some(Pending::Model { .. })) => {
+            let [d, g] = r.rows([a.0, b.0]);
+            [fit(d.len(), a.1), fit(g.len(), b.1)]
+        }
+        (_, Some(Pending::PlanText(text))) => {
+            let (w, h) = inner(outer);
             let lines = text
                 .lines()
                 .map(|l| line(l.to_string(), Role::Text))
                 .collect();
-            let n = wrap(lines, w).0.len();
-            [
-                n.saturating_sub(h as usize).min(u16::MAX as usize) as u16,
-                0,
-            ]
+            [fit(wrap(lines, w).0.len(), h), 0]
         }
+        _ => [0, 0],
     }
 }
 
@@ -223,6 +271,35 @@ mod tests {
             Some("  ⋯ 6 unchanged line(s)")
         );
         assert_eq!(rows.len(), 1 + 3 + 2 + 3 + 1);
+    }
+
+    #[test]
+    fn a_review_is_computed_once_per_proposal_and_current_model() {
+        use crate::pipeline::state::Current;
+        use crate::pipeline::Origin;
+        let json = include_str!("../../tests/fixtures/models/gripper.json");
+        let edited = json.replacen("gripper", "gripper-two", 1);
+        let mut run = RunState {
+            current: Current::from_json(json, &[], 0),
+            ..RunState::default()
+        };
+        run.pending = Some(Pending::Model {
+            iteration: 1,
+            origin: Origin::Llm,
+            current: Box::new(Current::from_json(&edited, &[], 1).unwrap()),
+        });
+        let r = ReviewDiff::of(&run, None).unwrap();
+        assert_eq!((r.added, r.removed), (1, 1));
+        let mut kept = r.clone();
+        kept.added = 99;
+        assert_eq!(ReviewDiff::of(&run, Some(kept.clone())).unwrap().added, 99);
+        // Another current model (a roll back, an edit): computed again.
+        run.current = None;
+        let again = ReviewDiff::of(&run, Some(kept)).unwrap();
+        assert_eq!(again.removed, 0);
+        assert!(again.added > 1);
+        run.pending = None;
+        assert_eq!(ReviewDiff::of(&run, Some(again)), None);
     }
 
     #[test]

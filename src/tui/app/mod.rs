@@ -23,6 +23,7 @@ pub use session::{Activity, Session};
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
+use super::review_rows::ReviewDiff;
 use super::theme::Theme;
 use crate::pipeline::{RunState, Step};
 use crossterm::event::KeyEventKind;
@@ -131,6 +132,8 @@ pub struct App {
     /// The session as the engine journaled it (the same fold the engine uses): the only source of
     /// the model, the timeline, step 4 and exports the screens show.
     pub run: RunState,
+    /// The review of the run's pending model proposal, computed when it arrived.
+    pub review_diff: Option<ReviewDiff>,
     /// Where the session stands: no engine, one being started, or one working, waiting for a
     /// review or idle.
     pub session: Session,
@@ -190,6 +193,7 @@ impl App {
             auto: false,
             theme,
             run: RunState::default(),
+            review_diff: None,
             session: Session::Closed,
             session_dir: None,
             working: None,

@@ -6,7 +6,7 @@ use crate::pipeline::{Command, Decision, Pending};
 use crate::tui::editor::EditTarget;
 use crate::tui::keymap::{lookup, Action, Context};
 use crate::tui::msg::Effect;
-use crate::tui::review_rows;
+use crate::tui::review_rows::{self, ReviewDiff};
 use crossterm::event::KeyEvent;
 
 impl App {
@@ -85,10 +85,25 @@ impl App {
         right: bool,
         delta: i32,
     ) -> Vec<Effect> {
-        let max = review_rows::max_scroll(self);
+        let max = self.review_max_scroll();
         let i = usize::from(right);
         scroll[i] = (scroll[i] as i32 + delta).clamp(0, max[i] as i32) as u16;
         self.overlay = Some(Overlay::Review { scroll, right });
         Vec::new()
+    }
+
+    /// The run changed: a pending proposal's review is computed when it arrives, and kept while
+    /// the same proposal waits.
+    pub(super) fn refresh_review(&mut self) {
+        self.review_diff = ReviewDiff::of(&self.run, self.review_diff.take());
+    }
+
+    /// The furthest each review column scrolls at the terminal size.
+    pub fn review_max_scroll(&self) -> [u16; 2] {
+        review_rows::max_scroll(
+            self.review_diff.as_ref(),
+            self.run.pending.as_ref(),
+            self.size,
+        )
     }
 }

@@ -16,6 +16,7 @@ impl App {
     pub(super) fn open_model(&mut self, text: String, label: String) -> Vec<Effect> {
         self.screen = Screen::Main;
         self.run = RunState::default();
+        self.review_diff = None;
         self.focus = Pane::Model;
         self.session = Session::Starting { busy: false };
         self.starting(Effect::OpenSession { text, label })
@@ -26,6 +27,7 @@ impl App {
         self.session = Session::Starting { busy: true };
         self.started = self.now;
         self.run = RunState::default();
+        self.review_diff = None;
         self.focus = Pane::Plan;
         if self.opts.demo && scenario.is_none() {
             self.warn(DEMO_GOAL);
@@ -113,6 +115,7 @@ impl App {
     /// The shell started the engine of a session: its state so far is the journal's fold.
     pub(super) fn on_session_started(&mut self, dir: PathBuf, state: RunState) {
         self.run = state;
+        self.refresh_review();
         self.failure = None;
         self.retry = Some(Effect::Resume(dir.clone()));
         let activity = if self.run.resumable() && self.run.started {
@@ -190,6 +193,7 @@ impl App {
             _ => {}
         }
         self.run.apply(e);
+        self.refresh_review();
         if let Event::Planned { summary, .. } = e {
             if self.run.plan_for_current() == Some(summary) {
                 self.info(format!(

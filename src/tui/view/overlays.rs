@@ -3,7 +3,6 @@
 
 use super::block;
 use super::layout::centered;
-use crate::model::diff::{diff_lines, diff_stats};
 use crate::pipeline::{Origin, Pending};
 use crate::tui::app::{App, InputPurpose, Overlay};
 use crate::tui::{list_rows, review_rows};
@@ -159,7 +158,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
     match &app.run.pending {
         Some(Pending::PlanText(text)) => {
             let keys = " a accept · r reject+stop · n ask again · e edit · ↑ ↓ scroll · Esc later ";
-            let max = review_rows::max_scroll(app)[0];
+            let max = app.review_max_scroll()[0];
             let p = Paragraph::new(text.clone())
                 .wrap(Wrap { trim: false })
                 .scroll((scroll[0].min(max), 0))
@@ -173,8 +172,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
         Some(Pending::Model {
             origin, current, ..
         }) => {
-            let old_json = app.run.current.as_ref().map_or("", |c| c.json.as_str());
-            let (added, removed) = diff_stats(&diff_lines(old_json, &current.json));
+            let Some(review) = &app.review_diff else {
+                return;
+            };
+            let (added, removed) = (review.added, review.removed);
             let from = match origin {
                 Origin::Llm => "the LLM",
                 Origin::Repair => "deterministic repairs",
@@ -190,10 +191,8 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
             f.render_widget(outer, r);
             let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
-            let Some([diff, diags]) = review_rows::rows(app, [a.0, b.0]) else {
-                return;
-            };
-            let max = review_rows::max_scroll(app);
+            let [diff, diags] = review.rows([a.0, b.0]);
+            let max = app.review_max_scroll();
             let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
             let (n0, n1) = (diff.len(), diags.len());
             f.render_widget(
