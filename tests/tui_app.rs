@@ -849,10 +849,10 @@ fn right_steps_through_the_plan_with_the_state_after_each_action() {
     let summary = a.step4_summary().cloned().unwrap();
     let n = summary.plan.len();
     assert!(n >= 3, "{summary:?}");
-    assert!(a.trace.is_none());
-    a.update(code(KeyCode::Right));
+    assert!(a.trace().is_none());
+    step(&mut a, code(KeyCode::Right));
     assert_eq!(a.plan_step, 1);
-    let trace = a.trace.clone().expect("a trace after one step");
+    let trace = a.trace().cloned().expect("a trace after one step");
     assert_eq!(trace.len(), n + 1, "the initial state and one per step");
     // The first step is a pick or a move: either way the state after it differs from the initial.
     assert_ne!(trace.state(0).unwrap(), trace.state(1).unwrap());
@@ -898,7 +898,7 @@ fn the_selected_plan_step_stays_visible_at_80x24() {
     assert!(n >= 8, "a plan longer than the pane: {n}");
     let marker = |k: usize| format!("▶{k:>3} ");
     for k in 1..=n {
-        a.update(code(KeyCode::Right));
+        step(&mut a, code(KeyCode::Right));
         assert_eq!(a.plan_step, k);
         let pane = step4_pane_80x24(&a);
         assert!(pane.contains(&marker(k)), "step {k} not shown:\n{pane}");
@@ -939,7 +939,7 @@ fn a_step_selected_in_a_big_terminal_stays_visible_after_shrinking_it() {
     a.update(key('4'));
     let n = a.step4_summary().unwrap().plan.len();
     for _ in 0..n - 1 {
-        a.update(code(KeyCode::Right));
+        step(&mut a, code(KeyCode::Right));
     }
     a.update(Msg::Resized(80, 24));
     let pane = step4_pane_80x24(&a);

@@ -66,8 +66,8 @@ fn diagnostics() -> App {
 fn step4() -> App {
     let mut a = app_after_run();
     a.update(key('4'));
-    a.update(code(KeyCode::Right));
-    assert!(a.trace.is_some());
+    step(&mut a, code(KeyCode::Right));
+    assert!(a.trace().is_some());
     a
 }
 

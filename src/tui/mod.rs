@@ -13,6 +13,7 @@ pub mod json_lines;
 pub mod keymap;
 pub mod list_rows;
 pub mod msg;
+pub mod plan_trace;
 pub mod review_rows;
 pub mod safe_backend;
 pub mod step4_rows;
@@ -394,6 +395,14 @@ impl Shell {
                 self.launch(started);
             }
             Effect::Command(c) => self.command(c),
+            Effect::TracePlan { id, model, plan } => {
+                // Off the UI thread; the reply comes back as a message (a quit does not wait).
+                let tx = self.tx.clone();
+                tokio::task::spawn_blocking(move || {
+                    let trace = plan_trace::plan_trace(&model, &plan).map(Box::new);
+                    let _ = tx.send(Msg::PlanTraced { id, trace });
+                });
+            }
             Effect::RunStep4 { fast_downward } => {
                 let planner = match (fast_downward, crate::plan::fast_downward::find_driver()) {
                     (true, Some(d)) => Planner::FastDownward(d),

@@ -2,7 +2,9 @@
 //! Results are past tense, intents imperative. Everything that changes the session is a `Command` to
 //! the engine, which journals it; the app's run state is the fold of what the engine reports.
 
+use crate::model::Model;
 use crate::pipeline::{Command, Progress, RunReport, RunState};
+use crate::plan::Trace;
 use crossterm::event::{KeyEvent, MouseEvent};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -39,6 +41,12 @@ pub enum Msg {
     Engine(Progress),
     /// The engine task ended (the run and its session are closed).
     RunEnded(Box<Result<RunReport, String>>),
+    /// The answer to `Effect::TracePlan` request `id`: the states the plan passes through (`None`:
+    /// the plan does not parse).
+    PlanTraced {
+        id: u64,
+        trace: Option<Box<Trace>>,
+    },
 }
 
 pub use crate::pipeline::ExportError;
@@ -58,6 +66,13 @@ pub enum Effect {
     Resume(PathBuf),
     /// Send the session's engine a command (it journals what it does).
     Command(Command),
+    /// Replay the current model's plan for its states, off the UI thread; answered with
+    /// `Msg::PlanTraced` carrying the same `id`.
+    TracePlan {
+        id: u64,
+        model: Box<Model>,
+        plan: Vec<String>,
+    },
     /// Step 4 on the current model: the shell picks the planner (Fast Downward's driver).
     RunStep4 {
         fast_downward: bool,

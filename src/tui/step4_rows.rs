@@ -2,7 +2,7 @@
 //! colour), which rows are the selected plan step with the state after it, and the first row shown
 //! so that step stays in view. The view draws these rows; the app scrolls by them. No drawing here.
 
-use crate::tui::app::{App, Pane};
+use crate::tui::app::{App, Pane, PlanTrace};
 use crate::tui::wrap::{wrap, StyledLine};
 use std::ops::Range;
 
@@ -140,7 +140,7 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             Role::Heading,
         ));
         // The initial state, before step 1: selected by stepping back from step 1.
-        let sel = app.trace.is_some() && app.plan_step == 0;
+        let sel = app.trace().is_some() && app.plan_step == 0;
         let first = lines.len();
         lines.push(line(
             format!("{}  0 (initial state)", if sel { "▶" } else { " " }),
@@ -173,10 +173,13 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
 /// state's atoms that actions change, the derived atoms holding (for a model with derived
 /// predicates), and last the atoms of predicates no action changes.
 fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
-    let trace = app.trace.as_ref().filter(|tr| i < tr.len());
+    let trace = app.trace().filter(|tr| i < tr.len());
     let Some(tr) = trace else {
+        let asked = matches!(app.trace, PlanTrace::Asked(_));
         let (heading, why) = if i == 0 {
             ("  initial state: ".to_string(), "(unknown)")
+        } else if asked {
+            (format!("  state after step {i}: "), "(replaying the plan…)")
         } else {
             (
                 format!("  state after step {i}: "),

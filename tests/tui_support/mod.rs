@@ -215,6 +215,7 @@ impl Live {
                         .send(Command::Plan(pddl_forge::pipeline::Planner::Builtin));
                 }
                 Effect::CancelRun => self.commands = None,
+                Effect::TracePlan { .. } => traced(&mut self.app, e),
                 _ => {}
             }
         }
@@ -268,6 +269,23 @@ impl Live {
         }
         (self.dir, self.app)
     }
+}
+
+/// Answers an `Effect::TracePlan` as the shell does (here on this thread, at once).
+pub fn traced(app: &mut App, e: &Effect) {
+    if let Effect::TracePlan { id, model, plan } = e {
+        let trace = pddl_forge::tui::plan_trace::plan_trace(model, plan).map(Box::new);
+        assert!(app.update(Msg::PlanTraced { id: *id, trace }).is_empty());
+    }
+}
+
+/// Sends `m` and answers the plan traces it asks for; returns its effects.
+pub fn step(app: &mut App, m: Msg) -> Vec<Effect> {
+    let fx = app.update(m);
+    for e in &fx {
+        traced(app, e);
+    }
+    fx
 }
 
 /// Types each character of `text` as a key press; returns every effect.

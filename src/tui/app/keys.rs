@@ -311,10 +311,7 @@ impl App {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();
             }
-            Action::StepNext => {
-                self.step_plan();
-                self.follow_plan_step();
-            }
+            Action::StepNext => return self.step_plan(),
             Action::FilterSeverity => {
                 self.filter = match self.filter {
                     Filter::All => Filter::Errors,

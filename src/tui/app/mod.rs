@@ -20,6 +20,7 @@ mod timeline;
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
+pub use step4::PlanTrace;
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
@@ -158,8 +159,10 @@ pub struct App {
     pub filter: Filter,
     pub diag_sel: usize,
     pub scroll: [u16; 4],
-    /// The state after each plan step of the current model's plan (computed when first stepped).
-    pub trace: Option<crate::plan::Trace>,
+    /// The states of the current model's plan (asked for when first stepped).
+    pub trace: PlanTrace,
+    /// Plan traces asked for so far (the id of the latest request).
+    trace_requests: u64,
     pub plan_step: usize,
     pub start_sel: usize,
     /// The message line (cleared by the next key; the history keeps it).
@@ -207,7 +210,8 @@ impl App {
             filter: Filter::All,
             diag_sel: 0,
             scroll: [0; 4],
-            trace: None,
+            trace: PlanTrace::NotAsked,
+            trace_requests: 0,
             plan_step: 0,
             start_sel: 0,
             notice: None,
@@ -258,6 +262,10 @@ impl App {
             }
             Msg::Engine(p) => self.on_progress(p),
             Msg::RunEnded(r) => self.on_run_ended(*r),
+            Msg::PlanTraced { id, trace } => {
+                self.on_plan_traced(id, trace);
+                Vec::new()
+            }
         }
     }
 

@@ -2,7 +2,7 @@
 //! the engine's reports folded into the run state, review requests, idleness and the engine's end.
 //! The app never holds a model of its own: what the screens show is the fold of the journal.
 
-use super::{Activity, App, Overlay, Pane, Screen, Session};
+use super::{Activity, App, Overlay, Pane, PlanTrace, Screen, Session};
 use crate::pipeline::{Command, Decision, Event, Progress, RunReport, RunState};
 use crate::tui::msg::Effect;
 use std::path::PathBuf;
@@ -166,12 +166,12 @@ impl App {
             Event::Continued { .. } | Event::Resumed { .. } => self.session.work_started(),
             Event::Decided { .. } | Event::PlanTextAccepted { .. } | Event::RolledBack { .. } => {
                 self.session.decided();
-                self.trace = None;
+                self.trace = PlanTrace::NotAsked;
                 self.plan_step = 0;
             }
             Event::Step4Started { .. } => self.step4_since = self.now,
             Event::Planned { .. } => {
-                self.trace = None;
+                self.trace = PlanTrace::NotAsked;
                 self.plan_step = 0;
                 self.scroll[Pane::Step4.index()] = 0;
             }

@@ -1,9 +1,22 @@
 //! Step 4 from the TUI: asking the engine for it (one job at a time: the engine cancels a running
-//! one), cancelling it, and stepping through the current model's plan.
+//! one), cancelling it, and stepping through the current model's plan (its states are asked of a
+//! worker off the UI thread and arrive as a message).
 
 use super::{App, Pane};
 use crate::pipeline::Command;
+use crate::plan::Trace;
 use crate::tui::msg::Effect;
+
+/// The states of the current model's plan, for stepping through it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum PlanTrace {
+    /// Not asked for (no step selected since the plan came, or the plan did not parse).
+    #[default]
+    NotAsked,
+    /// Asked for with this request id: the answer is `Msg::PlanTraced`.
+    Asked(u64),
+    Ready(Box<Trace>),
+}
 
 impl App {
     pub(super) fn run_step4(&mut self, fast_downward: bool) -> Vec<Effect> {
@@ -40,27 +53,81 @@ impl App {
         vec![Effect::Command(Command::CancelStep4)]
     }
 
-    pub(super) fn step_plan(&mut self) {
-        let Some(summary) = self.step4_summary() else {
-            return;
+    /// `→`: the next plan step. The first step asks for the plan's states (the answer selects
+    /// the step again, so it and its state are followed into view when they are known).
+    pub(super) fn step_plan(&mut self) -> Vec<Effect> {
+        let Some(summary) = self.step4_summary().filter(|s| !s.plan.is_empty()) else {
+            self.follow_plan_step();
+            return Vec::new();
         };
-        if summary.plan.is_empty() {
-            return;
-        }
         let n = summary.plan.len();
-        if self.trace.is_none() {
-            let text = summary.plan.join("\n");
-            let trace = self
-                .current()
-                .zip(crate::plan::parse_plan(&text).ok())
-                .map(|(c, p)| {
-                    // Under the limits of a step 4 run (a plan's one step may add millions of
-                    // atoms); a stopped simulation leaves the trace empty.
-                    let limits = crate::plan::Limits::standard(std::time::Duration::from_secs(30));
-                    crate::plan::validate_limited(&c.model, &p, &limits).trace
-                });
-            self.trace = trace;
+        let mut fx = Vec::new();
+        if self.trace == PlanTrace::NotAsked {
+            if let Some(c) = self.current() {
+                let (model, plan) = (Box::new(c.model.clone()), summary.plan.clone());
+                self.trace_requests += 1;
+                let id = self.trace_requests;
+                self.trace = PlanTrace::Asked(id);
+                fx.push(Effect::TracePlan { id, model, plan });
+            }
         }
         self.plan_step = (self.plan_step + 1).min(n);
+        if !matches!(self.trace, PlanTrace::Asked(_)) {
+            self.follow_plan_step();
+        }
+        fx
+    }
+
+    /// The states of the plan asked for: kept when they answer the latest request (a new plan or
+    /// model since then makes them stale), and the selected step followed into view.
+    pub(super) fn on_plan_traced(&mut self, id: u64, trace: Option<Box<Trace>>) {
+        if self.trace != PlanTrace::Asked(id) {
+            return;
+        }
+        self.trace = trace.map_or(PlanTrace::NotAsked, PlanTrace::Ready);
+        self.follow_plan_step();
+    }
+
+    /// The plan's states, once they are known.
+    pub fn trace(&self) -> Option<&Trace> {
+        match &self.trace {
+            PlanTrace::Ready(t) => Some(t),
+            _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::tui::msg::Msg;
+
+    #[test]
+    fn only_the_answer_to_the_latest_trace_request_is_kept() {
+        let mut a = App::new(Default::default(), Default::default());
+        let trace = || Some(Box::new(Trace::default()));
+        a.trace = PlanTrace::Asked(2);
+        assert!(a
+            .update(Msg::PlanTraced {
+                id: 1,
+                trace: trace()
+            })
+            .is_empty());
+        assert_eq!(a.trace, PlanTrace::Asked(2), "a stale answer is dropped");
+        a.update(Msg::PlanTraced {
+            id: 2,
+            trace: trace(),
+        });
+        assert_eq!(a.trace(), Some(&Trace::default()));
+        // A plan that does not parse has no states: the next step asks again.
+        a.trace = PlanTrace::Asked(3);
+        a.update(Msg::PlanTraced { id: 3, trace: None });
+        assert_eq!(a.trace, PlanTrace::NotAsked);
+        // An answer nobody waits for any more (a new plan came) changes nothing.
+        a.update(Msg::PlanTraced {
+            id: 3,
+            trace: trace(),
+        });
+        assert_eq!(a.trace, PlanTrace::NotAsked);
     }
 }
