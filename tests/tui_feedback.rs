@@ -291,7 +291,7 @@ fn the_help_scrolls_with_every_scroll_key_and_stops_at_its_end() {
     for size in SIZES {
         let mut a = sized(app_after_run(), size);
         a.update(key('?'));
-        let max = list_rows::help_max_scroll(&a);
+        let max = list_rows::help_max_scroll(a.size);
         assert!(max > 0, "{size:?}");
         for (k, want) in [
             (code(KeyCode::PageDown), None),
@@ -528,7 +528,7 @@ fn the_step4_pane_keeps_every_explanation() {
         ));
     }
     a.run.step4 = Some(s);
-    let rows = pddl_forge::tui::step4_rows::rows(&a, 200);
+    let rows = pddl_forge::tui::step4_rows::rows(&a.step4_pane(), 200);
     let text: Vec<String> = rows.rows.iter().map(|r| r.text()).collect();
     for i in 0..7 {
         assert!(

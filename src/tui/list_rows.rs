@@ -3,7 +3,7 @@
 //! rows; the app scrolls by them, so neither scrolls into blank rows. No drawing here.
 
 use crate::diagnostic::Severity;
-use crate::tui::app::App;
+use crate::tui::app::Notice;
 use crate::tui::keymap::{Context, BINDINGS};
 use crate::tui::wrap::{wrap, StyledLine};
 use ratatui::layout::Rect;
@@ -76,16 +76,15 @@ pub fn help(width: u16) -> Vec<Row> {
 }
 
 /// The message history's rows at `width`, oldest first.
-pub fn messages(app: &App, width: u16) -> Vec<Row> {
-    if app.messages.is_empty() {
+pub fn messages(messages: &[Notice], width: u16) -> Vec<Row> {
+    if messages.is_empty() {
         return vec![StyledLine::styled(
             "no messages yet",
             Role::Muted,
             Role::Plain,
         )];
     }
-    let lines = app
-        .messages
+    let lines = messages
         .iter()
         .map(|n| StyledLine {
             style: Role::Plain,
@@ -101,27 +100,27 @@ pub fn messages(app: &App, width: u16) -> Vec<Row> {
     wrap(lines, width).0
 }
 
-/// How far the help scrolls at the app's terminal size.
-pub fn help_max_scroll(app: &App) -> u16 {
-    let (w, h) = inner(crate::tui::geometry::main_area(app.size));
+/// How far the help scrolls in a terminal of `size`.
+pub fn help_max_scroll(size: (u16, u16)) -> u16 {
+    let (w, h) = inner(crate::tui::geometry::main_area(size));
     fit(help(w).len(), h)
 }
 
 /// The help's scroll position that shows `ctx`'s heading first (clamped to the end).
-pub fn help_scroll_to(app: &App, ctx: crate::tui::keymap::Context) -> u16 {
-    let (w, _) = inner(crate::tui::geometry::main_area(app.size));
+pub fn help_scroll_to(size: (u16, u16), ctx: crate::tui::keymap::Context) -> u16 {
+    let (w, _) = inner(crate::tui::geometry::main_area(size));
     let heading = ctx.title();
     let at = help(w)
         .iter()
         .position(|r| r.spans.iter().map(|(_, t)| t.as_str()).collect::<String>() == heading)
         .unwrap_or(0);
-    (at.min(u16::MAX as usize) as u16).min(help_max_scroll(app))
+    (at.min(u16::MAX as usize) as u16).min(help_max_scroll(size))
 }
 
-/// How far the message history scrolls at the app's terminal size.
-pub fn messages_max_scroll(app: &App) -> u16 {
-    let (w, h) = inner(crate::tui::geometry::main_area(app.size));
-    fit(messages(app, w).len(), h)
+/// How far the message history scrolls in a terminal of `size`.
+pub fn messages_max_scroll(history: &[Notice], size: (u16, u16)) -> u16 {
+    let (w, h) = inner(crate::tui::geometry::main_area(size));
+    fit(messages(history, w).len(), h)
 }
 
 fn fit(rows: usize, shown: u16) -> u16 {

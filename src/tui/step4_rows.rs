@@ -1,10 +1,33 @@
 //! The step-4 pane's row model: what rows it has at a width (each run of text with a role, not a
 //! colour), which rows are the selected plan step with the state after it, and the first row shown
-//! so that step stays in view. The view draws these rows; the app scrolls by them. No drawing here.
+//! so that step stays in view. It reads the data it is given ([`Step4`], the run state), not the
+//! app. The view draws these rows; the app scrolls by them. No drawing here.
 
-use crate::tui::app::{App, Pane, PlanTrace};
+use crate::model::Model;
+use crate::pipeline::{PlanSummary, RunState};
+use crate::tui::app::PlanTrace;
 use crate::tui::wrap::{wrap, StyledLine};
 use std::ops::Range;
+use std::time::Duration;
+
+/// What the pane's rows are made of: the current model's step-4 result (`None`: none is shown), the
+/// model it is for, the plan's states and the selected step (0: the initial state).
+#[derive(Clone, Copy, Debug)]
+pub struct Step4<'a> {
+    pub summary: Option<&'a PlanSummary>,
+    pub model: Option<&'a Model>,
+    pub trace: &'a PlanTrace,
+    pub plan_step: usize,
+}
+
+impl Step4<'_> {
+    fn trace(&self) -> Option<&crate::plan::Trace> {
+        match self.trace {
+            PlanTrace::Ready(t) => Some(t),
+            _ => None,
+        }
+    }
+}
 
 /// What a run of text is, for the view to pick its style.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -49,8 +72,8 @@ fn spans(spans: Vec<(Role, String)>) -> Row {
 
 /// The pane's text, one entry per logical line, and which lines are the selected plan step with the
 /// state after it. `None` as a whole before step 4 ran.
-fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
-    let s = app.step4_summary()?;
+fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
+    let s = pane.summary?;
     let mut lines: Vec<Row> = Vec::new();
     let mut selected = None;
     let ok = s.status == crate::plan::Status::Solved
@@ -140,18 +163,18 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             Role::Heading,
         ));
         // The initial state, before step 1: selected by stepping back from step 1.
-        let sel = app.trace().is_some() && app.plan_step == 0;
+        let sel = pane.trace().is_some() && pane.plan_step == 0;
         let first = lines.len();
         lines.push(line(
             format!("{}  0 (initial state)", if sel { "▶" } else { " " }),
             if sel { Role::Selected } else { Role::Muted },
         ));
         if sel {
-            state_rows(app, 0, &mut lines);
+            state_rows(pane, 0, &mut lines);
             selected = Some(first..lines.len());
         }
         for (i, step) in s.plan.iter().enumerate() {
-            let sel = app.plan_step == i + 1;
+            let sel = pane.plan_step == i + 1;
             let role = if sel { Role::Selected } else { Role::Step };
             let first = lines.len();
             lines.push(line(
@@ -162,7 +185,7 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
                 continue;
             }
             // What it changed and the state right under its step, so stepping shows them together.
-            state_rows(app, i + 1, &mut lines);
+            state_rows(pane, i + 1, &mut lines);
             selected = Some(first..lines.len());
         }
     }
@@ -172,10 +195,10 @@ fn content(app: &App) -> Option<(Vec<Row>, Option<Range<usize>>)> {
 /// The rows under the selected state `i` (0: the initial state): what step `i` changed, the
 /// state's atoms that actions change, the derived atoms holding (for a model with derived
 /// predicates), and last the atoms of predicates no action changes.
-fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
-    let trace = app.trace().filter(|tr| i < tr.len());
+fn state_rows(pane: &Step4, i: usize, lines: &mut Vec<Row>) {
+    let trace = pane.trace().filter(|tr| i < tr.len());
     let Some(tr) = trace else {
-        let asked = matches!(app.trace, PlanTrace::Asked(_));
+        let asked = matches!(pane.trace, PlanTrace::Asked(_));
         let (heading, why) = if i == 0 {
             ("  initial state: ".to_string(), "(unknown)")
         } else if asked {
@@ -213,9 +236,9 @@ fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
         format!("  state after step {i}: ")
     };
     // The atoms of predicates no action changes go last, apart: they are the same in every state.
-    let changed = app
-        .current()
-        .map(|c| c.model.changed_predicates())
+    let changed = pane
+        .model
+        .map(|m| m.changed_predicates())
         .unwrap_or_default();
     let (fluent, fixed): (Vec<String>, Vec<String>) =
         tr.state(i).unwrap_or_default().into_iter().partition(|a| {
@@ -247,11 +270,12 @@ fn state_rows(app: &App, i: usize, lines: &mut Vec<Row>) {
     }
 }
 
-/// What the pane says when the current model has no step-4 result: it runs, the last result is for
-/// another model (never shown beside this one), or step 4 has not run.
-pub fn placeholder(app: &App) -> (String, Role) {
-    if let Some(r) = &app.run.step4_running {
-        let secs = app.step4_elapsed().as_secs();
+/// What the pane says when the current model has no step-4 result: it runs (for `elapsed`), the
+/// last result is for another model (never shown beside this one), the iteration `viewing` is not
+/// the current model, or step 4 has not run.
+pub fn placeholder(run: &RunState, viewing: Option<usize>, elapsed: Duration) -> (String, Role) {
+    if let Some(r) = &run.step4_running {
+        let secs = elapsed.as_secs();
         return (
             format!(
                 "planning with {} for {:02}:{:02} (limit {:.0} s) — Esc cancels",
@@ -263,10 +287,10 @@ pub fn placeholder(app: &App) -> (String, Role) {
             Role::Text,
         );
     }
-    if let Some(i) = app.viewing_other_iteration() {
+    if let Some(i) = viewing {
         // After a roll back the current model can be before the viewed iteration: the key that
         // steps toward it depends on the side it is on; `L` goes back from anywhere.
-        let (of, toward) = match app.current() {
+        let (of, toward) = match &run.current {
             Some(c) if c.at > i => (format!("the current model (iteration {})", c.at), "]"),
             Some(c) => (format!("the current model (iteration {})", c.at), "["),
             None => ("the current model".into(), "]"),
@@ -279,8 +303,8 @@ pub fn placeholder(app: &App) -> (String, Role) {
             Role::Muted,
         );
     }
-    if let Some(why) = app.run.step4_staleness() {
-        let next = match app.current().map(|c| c.errors()) {
+    if let Some(why) = run.step4_staleness() {
+        let next = match run.current.as_ref().map(|c| c.errors()) {
             Some(n) if n > 0 => format!("fix its {n} error(s), then press p"),
             _ => "press p".into(),
         };
@@ -293,19 +317,19 @@ pub fn placeholder(app: &App) -> (String, Role) {
 }
 
 /// The pane's title: which model the result is for, or that a planner runs.
-pub fn title(app: &App) -> String {
-    if app.run.step4_running.is_some() {
+pub fn title(run: &RunState, summary: Option<&PlanSummary>) -> String {
+    if run.step4_running.is_some() {
         return " 4 Step 4 — planning… ".into();
     }
-    match app.step4_summary().and_then(|s| s.model_at) {
+    match summary.and_then(|s| s.model_at) {
         Some(i) => format!(" 4 Step 4 on iteration {i} "),
         None => " 4 Step 4: plan and reachability ".into(),
     }
 }
 
 /// The pane's rows wrapped to `width` columns, and the rows of the selected step with its state.
-pub fn rows(app: &App, width: u16) -> Rows {
-    let Some((lines, selected)) = content(app) else {
+pub fn rows(pane: &Step4, width: u16) -> Rows {
+    let Some((lines, selected)) = content(pane) else {
         return Rows::default();
     };
     let n = lines.len();
@@ -322,13 +346,13 @@ pub fn rows(app: &App, width: u16) -> Rows {
 }
 
 /// The scroll that follows the selection in a pane of `width` x `height` inner cells: the current
-/// scroll (`app.scroll` of this pane) moved as little as needed to keep the selected plan step, and
-/// as much of the state after it as fits, on screen; never past the end. The app sets it when the
-/// selection or the size changes; ↑ ↓ PgUp PgDn Home End then scroll freely from there.
-pub fn offset(app: &App, width: u16, height: u16) -> u16 {
-    let rows = rows(app, width);
+/// `scroll` of this pane moved as little as needed to keep the selected plan step, and as much of
+/// the state after it as fits, on screen; never past the end. The app sets it when the selection or
+/// the size changes; ↑ ↓ PgUp PgDn Home End then scroll freely from there.
+pub fn offset(pane: &Step4, scroll: u16, width: u16, height: u16) -> u16 {
+    let rows = rows(pane, width);
     let h = height as usize;
-    let mut off = app.scroll[Pane::Step4.index()] as usize;
+    let mut off = scroll as usize;
     if let Some(sel) = &rows.selected {
         let lo = sel.end.saturating_sub(h).min(sel.start);
         off = off.clamp(lo, sel.start);
@@ -336,8 +360,44 @@ pub fn offset(app: &App, width: u16, height: u16) -> u16 {
     off.min(rows.rows.len().saturating_sub(h)) as u16
 }
 
-/// The first row shown: the pane's scroll, never past the end.
-pub fn first_shown(app: &App, rows: &Rows, height: u16) -> u16 {
-    let off = app.scroll[Pane::Step4.index()] as usize;
+/// The first row shown: the pane's `scroll`, never past the end.
+pub fn first_shown(scroll: u16, rows: &Rows, height: u16) -> u16 {
+    let off = scroll as usize;
     off.min(rows.rows.len().saturating_sub(height as usize)) as u16
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_selected_step_says_while_its_state_is_being_replayed() {
+        let summary = PlanSummary {
+            plan: vec!["(pick b1 ra g1)".into(), "(move ra rb)".into()],
+            verdict_text: "solved".into(),
+            ..PlanSummary::default()
+        };
+        let text = |trace: &PlanTrace| -> Vec<String> {
+            let pane = Step4 {
+                summary: Some(&summary),
+                model: None,
+                trace,
+                plan_step: 1,
+            };
+            let r = rows(&pane, 200);
+            let sel = r.selected.clone().expect("step 1 is selected");
+            r.rows[sel].iter().map(|row| row.text()).collect()
+        };
+        assert_eq!(
+            text(&PlanTrace::Asked(1)),
+            [
+                "▶  1 (pick b1 ra g1)",
+                "  state after step 1: (replaying the plan…)"
+            ]
+        );
+        assert_eq!(
+            text(&PlanTrace::NotAsked)[1],
+            "  state after step 1: (the plan does not replay on this model)"
+        );
+    }
 }

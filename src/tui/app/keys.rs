@@ -85,7 +85,7 @@ impl App {
                 };
             }
             Some(Overlay::Help { scroll }) => {
-                let max = list_rows::help_max_scroll(self);
+                let max = list_rows::help_max_scroll(self.size);
                 return match self.list_key(scroll, max, &k) {
                     Ok(scroll) => {
                         self.overlay = Some(Overlay::Help { scroll });
@@ -95,7 +95,7 @@ impl App {
                 };
             }
             Some(Overlay::Messages { scroll }) => {
-                let max = list_rows::messages_max_scroll(self);
+                let max = list_rows::messages_max_scroll(&self.messages, self.size);
                 return match self.list_key(scroll, max, &k) {
                     Ok(scroll) => {
                         self.overlay = Some(Overlay::Messages { scroll });
@@ -195,7 +195,7 @@ impl App {
                 // Opened at the keys of what it is opened over (a review's, say).
                 let scroll = match &self.overlay {
                     Some(Overlay::Review { .. }) => {
-                        list_rows::help_scroll_to(self, crate::tui::keymap::Context::Review)
+                        list_rows::help_scroll_to(self.size, crate::tui::keymap::Context::Review)
                     }
                     _ => 0,
                 };
@@ -203,7 +203,7 @@ impl App {
             }
             (_, Action::Messages) => {
                 // Opened at the newest message.
-                let scroll = list_rows::messages_max_scroll(self);
+                let scroll = list_rows::messages_max_scroll(&self.messages, self.size);
                 self.open_list(Overlay::Messages { scroll })
             }
             (_, Action::Retry) => return self.retry(),

@@ -40,13 +40,13 @@ impl App {
                 return self.scroll_review(scroll, right, wheel);
             }
             Some(Overlay::Help { scroll }) => {
-                let max = list_rows::help_max_scroll(self) as i32;
+                let max = list_rows::help_max_scroll(self.size) as i32;
                 let scroll = (scroll as i32 + wheel).clamp(0, max) as u16;
                 self.overlay = Some(Overlay::Help { scroll });
                 return Vec::new();
             }
             Some(Overlay::Messages { scroll }) => {
-                let max = list_rows::messages_max_scroll(self) as i32;
+                let max = list_rows::messages_max_scroll(&self.messages, self.size) as i32;
                 let scroll = (scroll as i32 + wheel).clamp(0, max) as u16;
                 self.overlay = Some(Overlay::Messages { scroll });
                 return Vec::new();

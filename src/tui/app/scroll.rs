@@ -38,7 +38,8 @@ impl App {
         if h == 0 {
             return; // hidden (another pane is zoomed): nothing is shown to follow
         }
-        self.scroll[Pane::Step4.index()] = step4_rows::offset(self, w, h);
+        let scroll = self.scroll[Pane::Step4.index()];
+        self.scroll[Pane::Step4.index()] = step4_rows::offset(&self.step4_pane(), scroll, w, h);
     }
 
     /// The furthest a text pane scrolls: its content (rows, after wrapping) minus the rows it shows.
@@ -68,7 +69,7 @@ impl App {
                 return first;
             }
             Pane::Plan => rows(&self.plan_text()),
-            Pane::Step4 => step4_rows::rows(self, w as u16).rows.len(),
+            Pane::Step4 => step4_rows::rows(&self.step4_pane(), w as u16).rows.len(),
             Pane::Diagnostics => 0,
         };
         content.saturating_sub(h)

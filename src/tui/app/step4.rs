@@ -6,6 +6,7 @@ use super::{App, Pane};
 use crate::pipeline::Command;
 use crate::plan::Trace;
 use crate::tui::msg::Effect;
+use crate::tui::step4_rows::Step4;
 
 /// The states of the current model's plan, for stepping through it.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -86,6 +87,17 @@ impl App {
         }
         self.trace = trace.map_or(PlanTrace::NotAsked, PlanTrace::Ready);
         self.follow_plan_step();
+    }
+
+    /// What the step-4 pane's rows are made of.
+    pub fn step4_pane(&self) -> Step4<'_> {
+        let summary = self.step4_summary();
+        Step4 {
+            summary,
+            model: self.current().map(|c| &c.model),
+            trace: &self.trace,
+            plan_step: self.plan_step,
+        }
     }
 
     /// The plan's states, once they are known.

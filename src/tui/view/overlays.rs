@@ -114,7 +114,14 @@ fn messages(app: &App, f: &mut Frame, area: Rect, scroll: u16) {
         " Messages ({}, newest last; M or Esc closes, ↑ ↓ scroll) ",
         app.messages.len()
     );
-    list(app, f, area, title, list_rows::messages(app, w), scroll);
+    list(
+        app,
+        f,
+        area,
+        title,
+        list_rows::messages(&app.messages, w),
+        scroll,
+    );
 }
 
 fn review_lines(app: &App, rows: Vec<review_rows::Row>) -> Vec<Line<'static>> {

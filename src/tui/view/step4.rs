@@ -3,7 +3,7 @@
 //! `crate::tui::step4_rows` with the theme's styles.
 
 use super::block;
-use crate::tui::app::App;
+use crate::tui::app::{App, Pane};
 use crate::tui::step4_rows::{first_shown, rows, Role, Row};
 use crate::tui::theme::Theme;
 use ratatui::layout::Rect;
@@ -41,9 +41,14 @@ fn to_line(t: &Theme, row: Row) -> Line<'static> {
 
 pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let t = &app.theme;
-    let title = crate::tui::step4_rows::title(app);
-    if app.step4_summary().is_none() {
-        let (text, role) = crate::tui::step4_rows::placeholder(app);
+    let pane = app.step4_pane();
+    let title = crate::tui::step4_rows::title(&app.run, pane.summary);
+    if pane.summary.is_none() {
+        let (text, role) = crate::tui::step4_rows::placeholder(
+            &app.run,
+            app.viewing_other_iteration(),
+            app.step4_elapsed(),
+        );
         let line = Line::styled(text, style(t, role));
         let p = Paragraph::new(line)
             .wrap(ratatui::widgets::Wrap { trim: false })
@@ -52,8 +57,8 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
         return;
     }
     let (w, h) = (area.width.saturating_sub(2), area.height.saturating_sub(2));
-    let r = rows(app, w);
-    let scroll = first_shown(app, &r, h);
+    let r = rows(&pane, w);
+    let scroll = first_shown(app.scroll[Pane::Step4.index()], &r, h);
     let lines: Vec<Line<'static>> = r.rows.into_iter().map(|row| to_line(t, row)).collect();
     let p = Paragraph::new(lines)
         .scroll((scroll, 0))
