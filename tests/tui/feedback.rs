@@ -106,7 +106,7 @@ fn a_failed_start_is_an_error_where_the_user_looks_and_r_tries_again() {
         assert!(render(&a, size.0, size.1).contains("Permission denied"));
         assert_eq!(a.update(key('r')), first);
         assert_eq!(a.failure, None);
-        assert!(a.running);
+        assert!(a.session.running());
     }
 }
 
@@ -203,7 +203,7 @@ fn both_review_columns_scroll_to_their_last_row() {
         };
         let last = current.diagnostics.last().unwrap().message.clone();
         let tail: String = last.split_whitespace().last().unwrap().to_string();
-        let max = review_rows::max_scroll(&a);
+        let max = a.review_max_scroll();
         if size != (160, 48) {
             assert!(
                 max[1] > 0,
@@ -290,7 +290,7 @@ fn the_help_scrolls_with_every_scroll_key_and_stops_at_its_end() {
     for size in SIZES {
         let mut a = sized(app_after_run(), size);
         a.update(key('?'));
-        let max = list_rows::help_max_scroll(&a);
+        let max = list_rows::help_max_scroll(a.size);
         assert!(max > 0, "{size:?}");
         for (k, want) in [
             (code(KeyCode::PageDown), None),
@@ -330,7 +330,7 @@ fn q_quits_from_a_review_and_a_second_ctrl_c_quits_from_the_question() {
     let ev = gripper_events();
     let i = nth(ev, 0, |e| matches!(e, Event::PromptSent { .. }));
     feed(&mut b, &ev[..=i]);
-    assert!(b.running);
+    assert!(b.session.running());
     assert!(b.update(ctrl('c')).is_empty());
     assert!(matches!(b.overlay, Some(Overlay::ConfirmQuit)));
     let text = render(&b, 100, 30);
@@ -527,7 +527,7 @@ fn the_step4_pane_keeps_every_explanation() {
         ));
     }
     a.run.step4 = Some(s);
-    let rows = pddl_forge::tui::step4_rows::rows(&a, 200);
+    let rows = pddl_forge::tui::step4_rows::rows(&a.step4_pane(), 200);
     let text: Vec<String> = rows.rows.iter().map(|r| r.text()).collect();
     for i in 0..7 {
         assert!(
@@ -634,7 +634,7 @@ fn an_info_does_not_hide_a_warning_before_the_next_key() {
 #[test]
 fn long_diff_lines_wrap_onto_marked_rows() {
     let a = app_reviewing_step2();
-    let [diff, _] = review_rows::rows(&a, [30, 30]).unwrap();
+    let [diff, _] = a.review_diff.as_ref().unwrap().rows([30, 30]);
     let text: Vec<String> = diff.iter().map(|r| r.text()).collect();
     assert!(text.iter().all(|t| t.chars().count() <= 30), "{text:?}");
     let cont = text

@@ -85,7 +85,7 @@ impl App {
                 };
             }
             Some(Overlay::Help { scroll }) => {
-                let max = list_rows::help_max_scroll(self);
+                let max = list_rows::help_max_scroll(self.size);
                 return match self.list_key(scroll, max, &k) {
                     Ok(scroll) => {
                         self.overlay = Some(Overlay::Help { scroll });
@@ -95,7 +95,7 @@ impl App {
                 };
             }
             Some(Overlay::Messages { scroll }) => {
-                let max = list_rows::messages_max_scroll(self);
+                let max = list_rows::messages_max_scroll(&self.messages, self.size);
                 return match self.list_key(scroll, max, &k) {
                     Ok(scroll) => {
                         self.overlay = Some(Overlay::Messages { scroll });
@@ -174,7 +174,7 @@ impl App {
     }
 
     fn ask_quit(&mut self) -> Vec<Effect> {
-        if self.running {
+        if self.session.running() {
             self.overlay = Some(Overlay::ConfirmQuit);
             Vec::new()
         } else {
@@ -195,7 +195,7 @@ impl App {
                 // Opened at the keys of what it is opened over (a review's, say).
                 let scroll = match &self.overlay {
                     Some(Overlay::Review { .. }) => {
-                        list_rows::help_scroll_to(self, crate::tui::keymap::Context::Review)
+                        list_rows::help_scroll_to(self.size, crate::tui::keymap::Context::Review)
                     }
                     _ => 0,
                 };
@@ -203,7 +203,7 @@ impl App {
             }
             (_, Action::Messages) => {
                 // Opened at the newest message.
-                let scroll = list_rows::messages_max_scroll(self);
+                let scroll = list_rows::messages_max_scroll(&self.messages, self.size);
                 self.open_list(Overlay::Messages { scroll })
             }
             (_, Action::Retry) => return self.retry(),
@@ -284,14 +284,14 @@ impl App {
                 } else {
                     "automatic mode paused: you review each proposal".to_string()
                 });
-                if self.auto && self.review_waiting {
-                    self.review_waiting = false;
+                if self.auto && self.session.review_waiting() {
+                    self.session.decided();
                     self.overlay = None;
                     return vec![Effect::Command(Command::Decide(Decision::Accept))];
                 }
             }
             Action::ShowReview => {
-                if self.review_waiting {
+                if self.session.review_waiting() {
                     self.overlay = Some(Overlay::Review {
                         scroll: [0, 0],
                         right: false,
@@ -311,10 +311,7 @@ impl App {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();
             }
-            Action::StepNext => {
-                self.step_plan();
-                self.follow_plan_step();
-            }
+            Action::StepNext => return self.step_plan(),
             Action::FilterSeverity => {
                 self.filter = match self.filter {
                     Filter::All => Filter::Errors,

@@ -12,15 +12,19 @@ mod notices;
 mod review;
 mod run;
 mod scroll;
+mod session;
 mod shown;
 mod step4;
 mod timeline;
 
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
+pub use session::{Activity, Session};
+pub use step4::PlanTrace;
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
+use super::review_rows::ReviewDiff;
 use super::theme::Theme;
 use crate::pipeline::{RunState, Step};
 use crossterm::event::KeyEventKind;
@@ -129,12 +133,14 @@ pub struct App {
     /// The session as the engine journaled it (the same fold the engine uses): the only source of
     /// the model, the timeline, step 4 and exports the screens show.
     pub run: RunState,
-    /// The session's directory, once its engine started.
-    pub session: Option<PathBuf>,
-    /// An engine serves the session (it takes commands).
-    pub engine: bool,
-    /// The engine is busy (an LLM call, a repair, ...): not idle and not waiting for a review.
-    pub running: bool,
+    /// The review of the run's pending model proposal, computed when it arrived.
+    pub review_diff: Option<ReviewDiff>,
+    /// Where the session stands: no engine, one being started, or one working, waiting for a
+    /// review or idle.
+    pub session: Session,
+    /// The latest session's directory, once its engine started (kept after it closed, for its
+    /// resume command).
+    pub session_dir: Option<PathBuf>,
     pub working: Option<String>,
     /// The time of the last tick (`None` before the first): the app's only clock.
     pub now: Option<Instant>,
@@ -147,15 +153,16 @@ pub struct App {
     /// Text streaming in from the LLM, and for which step.
     pub stream: String,
     pub stream_step: Option<Step>,
-    pub review_waiting: bool,
     pub auto: bool,
     /// Index into the run's timeline being viewed (`None`: the latest).
     pub view_iter: Option<usize>,
     pub filter: Filter,
     pub diag_sel: usize,
     pub scroll: [u16; 4],
-    /// The state after each plan step of the current model's plan (computed when first stepped).
-    pub trace: Option<crate::plan::Trace>,
+    /// The states of the current model's plan (asked for when first stepped).
+    pub trace: PlanTrace,
+    /// Plan traces asked for so far (the id of the latest request).
+    trace_requests: u64,
     pub plan_step: usize,
     pub start_sel: usize,
     /// The message line (cleared by the next key; the history keeps it).
@@ -167,8 +174,6 @@ pub struct App {
     pub failure: Option<String>,
     /// How the session was started: `r` does it again after a failure.
     retry: Option<Effect>,
-    /// `r` stopped the engine to resume its session: the resume starts when the engine ended.
-    resume_after_end: bool,
     pub tick: u64,
     pub size: (u16, u16),
     /// Line of the model text to highlight (the selected diagnostic's place).
@@ -191,9 +196,9 @@ impl App {
             auto: false,
             theme,
             run: RunState::default(),
-            session: None,
-            engine: false,
-            running: false,
+            review_diff: None,
+            session: Session::Closed,
+            session_dir: None,
             working: None,
             now: None,
             started: None,
@@ -201,12 +206,12 @@ impl App {
             step4_since: None,
             stream: String::new(),
             stream_step: None,
-            review_waiting: false,
             view_iter: None,
             filter: Filter::All,
             diag_sel: 0,
             scroll: [0; 4],
-            trace: None,
+            trace: PlanTrace::NotAsked,
+            trace_requests: 0,
             plan_step: 0,
             start_sel: 0,
             notice: None,
@@ -214,7 +219,6 @@ impl App {
             quit: false,
             failure: None,
             retry: None,
-            resume_after_end: false,
             tick: 0,
             size: (80, 24),
             highlight_line: None,
@@ -258,6 +262,10 @@ impl App {
             }
             Msg::Engine(p) => self.on_progress(p),
             Msg::RunEnded(r) => self.on_run_ended(*r),
+            Msg::PlanTraced { id, trace } => {
+                self.on_plan_traced(id, trace);
+                Vec::new()
+            }
         }
     }
 
@@ -274,7 +282,7 @@ impl App {
     fn on_tick(&mut self, now: Instant) {
         self.now = Some(now);
         self.tick = self.tick.wrapping_add(1);
-        if self.running {
+        if self.session.running() {
             let started = *self.started.get_or_insert(now);
             self.elapsed = now.saturating_duration_since(started);
         }
