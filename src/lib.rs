@@ -13,6 +13,8 @@
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`tui`]: the interactive terminal UI (the only module that uses ratatui, crossterm, tui-textarea).
 //! - [`text`]: untrusted text made safe for a terminal (control characters replaced).
+//! - [`planner_kind`]: which planner runs (built-in or Fast Downward), as flags, reports and
+//!   journals name it.
 //! - [`atomic`]: atomic file saves (temporary file, fsync, rename); [`digest`]: SHA-256 content
 //!   hashes and model fingerprints.
 //!
@@ -29,5 +31,6 @@ pub mod model;
 pub mod pddl;
 pub mod pipeline;
 pub mod plan;
+pub mod planner_kind;
 pub mod text;
 pub mod tui;

@@ -218,7 +218,7 @@ async fn torn_twice(dir: &Path, to: &Path) -> Vec<(String, String)> {
     let line = serde_json::to_string(&Event::ExportStarted {
         dir: to.display().to_string(),
         files: outputs::fingerprints(&files),
-        fingerprint: String::new(),
+        fingerprint: None,
     })
     .unwrap();
     let mut journal = std::fs::read_to_string(dir.join("journal.jsonl")).unwrap();

@@ -258,8 +258,8 @@ async fn step_4_again_after_a_roll_back_exports_a_plan_that_validates() {
     let summary = s.planned().await;
     assert_eq!(summary.status, pddl_forge::plan::Status::Solved);
     assert_eq!(
-        summary.fingerprint,
-        s.state.current.as_ref().unwrap().fingerprint
+        summary.fingerprint.as_ref(),
+        Some(&s.state.current.as_ref().unwrap().fingerprint)
     );
     let out = tempfile::tempdir().unwrap();
     s.export(out.path(), false).await.unwrap();

@@ -300,7 +300,7 @@ fn state_with_plan(
         Event::Decided {
             iteration: 0,
             verdict: Verdict::Accept,
-            by: "test".into(),
+            by: pddl_forge::pipeline::Actor::Auto,
         },
         Event::Planned { job: None, summary },
     ];

@@ -480,7 +480,7 @@ fn every_event() -> Vec<Event> {
     let edits = pddl_forge::check::repair(&model).edits;
     assert!(!diagnostics.is_empty() && !edits.is_empty());
     let summary = PlanSummary {
-        planner: "builtin".into(),
+        planner: pddl_forge::planner_kind::PlannerKind::Builtin,
         status: pddl_forge::plan::Status::MemoryLimit,
         message: "over \"the\" limit\n".into(),
         plan: vec!["(move rooma roomb)".into()],
@@ -497,7 +497,7 @@ fn every_event() -> Vec<Event> {
         unreachable_actions: vec![],
         unreachable_goals: vec!["at(ball1, roomb)".into()],
         findings: diagnostics.clone(),
-        fingerprint: "ab12".into(),
+        fingerprint: Some("ab12".into()),
         model_at: Some(3),
         interrupted: true,
     };
@@ -558,20 +558,20 @@ fn every_event() -> Vec<Event> {
                 note: Some("use upper case".into()),
                 ask_again: true,
             },
-            by: "human".into(),
+            by: pddl_forge::pipeline::Actor::Human,
         },
         Event::NothingToRepair { iteration: 4 },
         Event::RolledBack {
             to: 2,
-            by: "human".into(),
+            by: pddl_forge::pipeline::Actor::Human,
         },
         Event::Continued {
             max_iterations: 30,
-            by: "human".into(),
+            by: pddl_forge::pipeline::Actor::Human,
         },
         Event::Step4Started {
             job: 7,
-            planner: "fast-downward".into(),
+            planner: pddl_forge::planner_kind::PlannerKind::FastDownward,
             timeout_seconds: 30.0,
             memory_bytes: None,
             fingerprint: "ab12".into(),
@@ -583,7 +583,7 @@ fn every_event() -> Vec<Event> {
         Event::ExportStarted {
             dir: "/tmp/out ✓".into(),
             files: vec![],
-            fingerprint: String::new(),
+            fingerprint: None,
         },
         Event::Exported {
             dir: "/tmp/out".into(),
@@ -592,7 +592,7 @@ fn every_event() -> Vec<Event> {
                 sha256: "00ff".into(),
                 bytes: 12,
             }],
-            fingerprint: "ab12".into(),
+            fingerprint: Some("ab12".into()),
         },
         Event::RunFinished {
             completed: false,

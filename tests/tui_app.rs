@@ -563,7 +563,10 @@ fn p_runs_step_4_and_its_result_is_shown_for_its_model() {
         .cloned()
         .expect("a result for the current model");
     assert_eq!(summary.status, pddl_forge::plan::Status::Solved);
-    assert_eq!(summary.fingerprint, live.app.current().unwrap().fingerprint);
+    assert_eq!(
+        summary.fingerprint.as_ref(),
+        Some(&live.app.current().unwrap().fingerprint)
+    );
     let screen = render(&live.app, 160, 48);
     assert!(screen.contains(&summary.plan[0]), "{screen}");
     assert!(screen.contains("Step 4 on iteration 0"), "{screen}");
@@ -614,11 +617,11 @@ fn a_step_4_that_did_not_finish_says_why_once_and_no_made_up_time() {
         let mut a = app();
         open(&mut a, CLEAN);
         let summary = PlanSummary {
-            planner: "built-in".into(),
+            planner: pddl_forge::planner_kind::PlannerKind::Builtin,
             status: pddl_forge::plan::Status::Cancelled,
             message: message.into(),
             verdict_text: format!("step 4 did not finish: {message}"),
-            fingerprint: a.current().unwrap().fingerprint.clone(),
+            fingerprint: Some(a.current().unwrap().fingerprint.clone()),
             seconds,
             interrupted,
             ..PlanSummary::default()
@@ -653,14 +656,14 @@ fn the_step_4_pane_says_whether_the_goal_is_proved_reachable_unreachable_or_unkn
         let mut a = app();
         open(&mut a, CLEAN);
         let summary = PlanSummary {
-            planner: "built-in".into(),
+            planner: pddl_forge::planner_kind::PlannerKind::Builtin,
             status,
             message: "time limit of 1.000 s reached".into(),
             verdict: verdict.into(),
             verdict_text: "every goal is reachable when delete effects are ignored".into(),
             // What an older journal wrote after any run without a plan.
             goal_reachable: Some(false),
-            fingerprint: a.current().unwrap().fingerprint.clone(),
+            fingerprint: Some(a.current().unwrap().fingerprint.clone()),
             ..PlanSummary::default()
         };
         a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
@@ -1453,7 +1456,7 @@ fn brackets_step_from_the_current_model_after_a_roll_back() {
         &mut a,
         &[pddl_forge::pipeline::Event::RolledBack {
             to: 1,
-            by: "human".into(),
+            by: pddl_forge::pipeline::Actor::Human,
         }],
     );
     assert_eq!(a.current().unwrap().at, 1);

@@ -1,40 +1,28 @@
 //! `pddl-forge analyze`: step 4 in one bounded run (plan, validate the plan, the reachability
 //! analysis over the same grounding) with its verdict.
 
+use super::plan::{planner_or_exit, task_or_exit};
 use super::schema::AnalyzeJson;
-use super::task_input;
-use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::plan::{step4, Analysis, Planner, Status, Step4Report};
+use super::{Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::plan::{step4, Analysis, Status, Step4Report};
+use pddl_forge::planner_kind::PlannerKind;
 use std::path::PathBuf;
 
 pub fn run(
     files: &[PathBuf],
-    planner: PlannerChoice,
+    kind: PlannerKind,
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
     let started = std::time::Instant::now();
-    let task = match task_input::load_reported(files)? {
+    let doc = |why: &str| AnalyzeJson::unusable(kind.name(), why);
+    let task = match task_or_exit(files, format, doc)? {
         Ok(t) => t,
-        Err(u) => {
-            if format == Format::Json {
-                super::print_json(&AnalyzeJson::unusable(planner.name(), &u.0))?;
-            }
-            return Ok(EXIT_UNUSABLE);
-        }
+        Err(code) => return Ok(code),
     };
-    let choice = planner;
-    let planner = match planner {
-        PlannerChoice::Builtin => Planner::Builtin,
-        PlannerChoice::FastDownward => match super::plan::driver() {
-            Ok(d) => Planner::FastDownward(d),
-            Err(e) if format == Format::Json => {
-                err!("{e:#}");
-                super::print_json(&AnalyzeJson::unusable(choice.name(), &format!("{e:#}")))?;
-                return Ok(EXIT_UNUSABLE);
-            }
-            Err(e) => return Err(e),
-        },
+    let planner = match planner_or_exit(kind, format, doc)? {
+        Ok(p) => p,
+        Err(code) => return Ok(code),
     };
     let work = tempfile::Builder::new()
         .prefix("pddl-forge-analyze-")

@@ -39,6 +39,7 @@ mod tui;
 mod validate;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use pddl_forge::planner_kind::PlannerKind;
 use std::path::PathBuf;
 
 pub const EXIT_OK: u8 = 0;
@@ -67,32 +68,12 @@ pub enum Format {
     Json,
 }
 
-impl PlannerChoice {
-    /// The planner's name as reports give it.
-    pub fn name(self) -> &'static str {
-        match self {
-            PlannerChoice::Builtin => "built-in",
-            PlannerChoice::FastDownward => "fast-downward",
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
-pub enum PlannerChoice {
-    /// The embedded planner: lazy greedy best-first search as Fast Downward's lama-first (FF and
-    /// landmark heuristics, helpful actions); satisficing, action costs ignored.
-    #[default]
-    Builtin,
-    /// The real Fast Downward (`--alias lama-first`), found through $FAST_DOWNWARD or PATH.
-    FastDownward,
-}
-
 /// The flags `plan` and `analyze` share: which planner, its time limit, the output format.
 #[derive(Args, Debug)]
 pub struct PlanFlags {
     /// Which planner runs.
     #[arg(long, value_enum, default_value_t)]
-    planner: PlannerChoice,
+    planner: PlannerKind,
     /// Wall-clock limit in seconds (above 0, at most 86400).
     #[arg(long, default_value_t = 30.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     timeout: f64,

@@ -2,18 +2,19 @@
 
 use super::schema::PlanJson;
 use super::task_input::{self, Task};
-use super::{Format, PlannerChoice, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use super::{Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::pddl::{compile_domain, compile_problem};
-use pddl_forge::plan::{self, fast_downward, Limits, Outcome, PlanReport, Status};
+use pddl_forge::plan::{self, fast_downward, Limits, Outcome, PlanReport, Planner, Status};
+use pddl_forge::planner_kind::PlannerKind;
 use std::path::PathBuf;
 use std::time::Duration;
 
 /// Runs the chosen planner on a loaded task. Fast Downward reads the original PDDL files when the task
 /// came from PDDL, else the compiled model.
-pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Result<PlanReport> {
+pub fn solve(task: &Task, planner: PlannerKind, limits: &Limits) -> anyhow::Result<PlanReport> {
     match planner {
-        PlannerChoice::Builtin => Ok(plan::solve(&task.model, limits)),
-        PlannerChoice::FastDownward => {
+        PlannerKind::Builtin => Ok(plan::solve(&task.model, limits)),
+        PlannerKind::FastDownward => {
             let driver = driver()?;
             match &task.pddl {
                 Some((d, p)) => Ok(fast_downward::run(&driver, d, p, limits)),
@@ -30,6 +31,65 @@ pub fn solve(task: &Task, planner: PlannerChoice, limits: &Limits) -> anyhow::Re
             }
         }
     }
+}
+
+/// The planner `kind` names, with Fast Downward's driver found ([`driver`]).
+pub fn planner(kind: PlannerKind) -> anyhow::Result<Planner> {
+    Ok(match kind {
+        PlannerKind::Builtin => Planner::Builtin,
+        PlannerKind::FastDownward => Planner::FastDownward(driver()?),
+    })
+}
+
+/// An input or a planner a command cannot use (already reported on stderr): with `--format json`
+/// the command's document for it, `doc(why)`, on stdout; exit 2.
+pub fn unusable<J: serde::Serialize>(
+    format: Format,
+    why: &str,
+    doc: impl FnOnce(&str) -> J,
+) -> anyhow::Result<u8> {
+    if format == Format::Json {
+        super::print_json(&doc(why))?;
+    }
+    Ok(EXIT_UNUSABLE)
+}
+
+/// An error that stops `plan` or `analyze` before the planner runs: with `--format json` it is
+/// reported on stderr and as the command's document (exit 2); otherwise it ends the command.
+fn refused<J: serde::Serialize>(
+    format: Format,
+    e: anyhow::Error,
+    doc: impl FnOnce(&str) -> J,
+) -> anyhow::Result<u8> {
+    if format != Format::Json {
+        return Err(e);
+    }
+    err!("{e:#}");
+    unusable(format, &format!("{e:#}"), doc)
+}
+
+/// The task `files` name, or the exit code when it cannot be used ([`unusable`]).
+pub fn task_or_exit<J: serde::Serialize>(
+    files: &[PathBuf],
+    format: Format,
+    doc: impl FnOnce(&str) -> J,
+) -> anyhow::Result<Result<Task, u8>> {
+    Ok(match task_input::load_reported(files)? {
+        Ok(t) => Ok(t),
+        Err(u) => Err(unusable(format, &u.0, doc)?),
+    })
+}
+
+/// The planner `kind` names, or the exit code when it cannot run ([`refused`]).
+pub fn planner_or_exit<J: serde::Serialize>(
+    kind: PlannerKind,
+    format: Format,
+    doc: impl FnOnce(&str) -> J,
+) -> anyhow::Result<Result<Planner, u8>> {
+    Ok(match planner(kind) {
+        Ok(p) => Ok(p),
+        Err(e) => Err(refused(format, e, doc)?),
+    })
 }
 
 /// The Fast Downward driver, or why there is none: `FAST_DOWNWARD` must name the driver script
@@ -82,10 +142,10 @@ pub fn limits(timeout: f64) -> Limits {
 /// model's own ground actions, so for them this is a guard (over the task the planner compiled).
 fn solve_validated(
     task: &Task,
-    planner: PlannerChoice,
+    planner: PlannerKind,
     timeout: f64,
 ) -> anyhow::Result<(PlanReport, Option<Result<plan::Validation, Outcome>>)> {
-    if planner == PlannerChoice::Builtin {
+    if planner == PlannerKind::Builtin {
         return Ok(plan::solve_validated(&task.model, &limits(timeout)));
     }
     let report = solve(task, planner, &limits(timeout))?;
@@ -126,28 +186,19 @@ pub fn exit_code(status: Status) -> u8 {
 
 pub fn run(
     files: &[PathBuf],
-    planner: PlannerChoice,
+    planner: PlannerKind,
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
     let started = std::time::Instant::now();
-    let task = match task_input::load_reported(files)? {
+    let doc = |why: &str| PlanJson::unusable(planner.name(), why);
+    let task = match task_or_exit(files, format, doc)? {
         Ok(t) => t,
-        Err(u) => {
-            if format == Format::Json {
-                super::print_json(&PlanJson::unusable(planner.name(), &u.0))?;
-            }
-            return Ok(EXIT_UNUSABLE);
-        }
+        Err(code) => return Ok(code),
     };
     let (mut report, validation) = match solve_validated(&task, planner, left(timeout, started)) {
         Ok(r) => r,
-        Err(e) if format == Format::Json => {
-            err!("{e:#}");
-            super::print_json(&PlanJson::unusable(planner.name(), &format!("{e:#}")))?;
-            return Ok(EXIT_UNUSABLE);
-        }
-        Err(e) => return Err(e),
+        Err(e) => return refused(format, e, doc),
     };
     let cost;
     (report.outcome, cost) = accepted(&report, validation);

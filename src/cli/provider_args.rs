@@ -3,7 +3,7 @@
 use clap::Args;
 use pddl_forge::llm::config::resolve_from_environment;
 use pddl_forge::llm::{Overrides, Provider, ProviderKind};
-use pddl_forge::pipeline::{Backend, Demo, EngineOptions, Planner, RunConfig, Script};
+use pddl_forge::pipeline::{Backend, Demo, EngineOptions, RunConfig, Script};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -64,7 +64,7 @@ pub struct EngineArgs {
     pub repairs: bool,
     /// Planner for step 4.
     #[arg(long, value_enum, default_value_t)]
-    pub planner: super::PlannerChoice,
+    pub planner: pddl_forge::planner_kind::PlannerKind,
     /// Planner time limit in seconds.
     #[arg(long, default_value_t = 30.0, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub plan_timeout: f64,
@@ -78,10 +78,7 @@ pub struct EngineArgs {
 
 impl EngineArgs {
     pub fn options(&self) -> anyhow::Result<EngineOptions> {
-        let planner = match self.planner {
-            super::PlannerChoice::Builtin => Planner::Builtin,
-            super::PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
-        };
+        let planner = super::plan::planner(self.planner)?;
         if let Some(dir) = &self.prompts {
             if !dir.is_dir() {
                 anyhow::bail!(

@@ -2,7 +2,6 @@
 //! the plan's cost, and whether the cost the plan file states is that cost.
 
 use super::schema::ValidateJson;
-use super::task_input;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
 use pddl_forge::plan::{parse_plan_file, validate_limited};
 use std::path::PathBuf;
@@ -14,15 +13,10 @@ pub fn run(files: &[PathBuf], timeout: f64, format: Format) -> anyhow::Result<u8
     let Some((plan_file, task_files)) = files.split_last() else {
         anyhow::bail!("expected DOMAIN.pddl PROBLEM.pddl PLAN (or MODEL.json PLAN)");
     };
-    let unusable = |why: &str| -> anyhow::Result<u8> {
-        if format == Format::Json {
-            super::print_json(&ValidateJson::error(why))?;
-        }
-        Ok(EXIT_UNUSABLE)
-    };
-    let task = match task_input::load_reported(task_files)? {
+    let unusable = |why: &str| super::plan::unusable(format, why, ValidateJson::error);
+    let task = match super::plan::task_or_exit(task_files, format, ValidateJson::error)? {
         Ok(t) => t,
-        Err(u) => return unusable(&u.0),
+        Err(code) => return Ok(code),
     };
     let text = input::read_text(plan_file)?;
     let file = match parse_plan_file(&text) {

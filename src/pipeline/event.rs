@@ -3,6 +3,8 @@
 
 use crate::check::Edit;
 use crate::diagnostic::Diagnostic;
+use crate::digest::Fingerprint;
+use crate::planner_kind::PlannerKind;
 use serde::{Deserialize, Serialize};
 
 /// The LLM steps of the pipeline (each its own conversation with its own prompt).
@@ -53,6 +55,35 @@ pub enum Origin {
     Opened,
 }
 
+/// Who made a journaled decision (a review, a roll back, a continue).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Actor {
+    /// A human, through the TUI's commands.
+    Human,
+    /// The headless engine, which accepts every proposal.
+    Auto,
+    /// Opening a model from a file (it becomes the accepted model).
+    Open,
+}
+
+impl Actor {
+    /// `human`, `auto` or `open`, as journaled.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Actor::Human => "human",
+            Actor::Auto => "auto",
+            Actor::Open => "open",
+        }
+    }
+}
+
+impl std::fmt::Display for Actor {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
 /// What a reviewer decided about a proposal.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(tag = "decision", rename_all = "snake_case")]
@@ -85,7 +116,7 @@ impl FailureKind {
 /// A compact, replayable summary of step 4 (planner + reachability analysis).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct PlanSummary {
-    pub planner: String,
+    pub planner: PlannerKind,
     /// How step 4 ended (time limit, memory limit and cancel kept apart; older journals' `timeout`
     /// reads as the time limit).
     pub status: crate::plan::Status,
@@ -112,11 +143,11 @@ pub struct PlanSummary {
     pub unreachable_goals: Vec<String>,
     /// Findings phrased for an LLM (fed back with `--reachability-feedback`).
     pub findings: Vec<Diagnostic>,
-    /// The fingerprint of the model this was computed for ([`crate::model::fingerprint`]). Empty in
-    /// journals older than fingerprints: the fold then binds it to the model current at that point,
-    /// which is what those versions planned on.
-    #[serde(default)]
-    pub fingerprint: String,
+    /// The fingerprint of the model this was computed for. `None` (journaled as `""`) in journals
+    /// older than fingerprints: the fold then binds it to the model current at that point, which is
+    /// what those versions planned on.
+    #[serde(default, with = "crate::digest::or_empty")]
+    pub fingerprint: Option<Fingerprint>,
     /// The timeline index of that model (what the screens call its iteration), when known.
     #[serde(default)]
     pub model_at: Option<usize>,
@@ -248,7 +279,7 @@ pub enum Event {
     Decided {
         iteration: usize,
         verdict: Verdict,
-        by: String,
+        by: Actor,
     },
     /// Deterministic repairs were tried on the current model and found nothing to change.
     NothingToRepair {
@@ -258,20 +289,20 @@ pub enum Event {
     /// A proposal waiting for review at that moment is rejected first (its own `decided` line).
     RolledBack {
         to: usize,
-        by: String,
+        by: Actor,
     },
     /// A finished run was reopened for more correction iterations (the TUI's `c`), up to this limit.
     Continued {
         max_iterations: usize,
-        by: String,
+        by: Actor,
     },
     /// Step 4 started on the model with this fingerprint.
     Step4Started {
         job: u64,
-        planner: String,
+        planner: PlannerKind,
         timeout_seconds: f64,
         memory_bytes: Option<u64>,
-        fingerprint: String,
+        fingerprint: Fingerprint,
     },
     /// Step 4 finished (solved, no plan, a limit, cancelled); `summary.fingerprint` names its model.
     Planned {
@@ -285,14 +316,17 @@ pub enum Event {
     ExportStarted {
         dir: String,
         files: Vec<ExportedFile>,
-        fingerprint: String,
+        /// `None` (journaled as `""`): no model was current.
+        #[serde(with = "crate::digest::or_empty")]
+        fingerprint: Option<Fingerprint>,
     },
     /// The run's files were written to a directory chosen by a human (TUI export).
     Exported {
         dir: String,
         files: Vec<ExportedFile>,
-        /// The fingerprint of the exported model.
-        fingerprint: String,
+        /// The fingerprint of the exported model (`None`, journaled as `""`: no model was current).
+        #[serde(with = "crate::digest::or_empty")]
+        fingerprint: Option<Fingerprint>,
     },
     RunFinished {
         completed: bool,
@@ -304,4 +338,61 @@ pub enum Event {
     Resumed {
         version: String,
     },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{Actor, Event};
+    use crate::planner_kind::PlannerKind;
+
+    /// Lines as earlier versions journaled them (fingerprints, planners and who decided as plain
+    /// strings; an empty fingerprint for "none"): each reads and writes back byte for byte.
+    const OLD_LINES: &[&str] = &[
+        r#"{"event":"decided","iteration":1,"verdict":{"decision":"reject","note":"use upper case","ask_again":true},"by":"human"}"#,
+        r#"{"event":"decided","iteration":0,"verdict":{"decision":"accept"},"by":"open"}"#,
+        r#"{"event":"decided","iteration":3,"verdict":{"decision":"accept"},"by":"auto"}"#,
+        r#"{"event":"rolled_back","to":2,"by":"human"}"#,
+        r#"{"event":"continued","max_iterations":30,"by":"human"}"#,
+        r#"{"event":"step4_started","job":7,"planner":"fast-downward","timeout_seconds":30.0,"memory_bytes":null,"fingerprint":"ab12"}"#,
+        r#"{"event":"planned","job":1,"summary":{"planner":"built-in","status":"solved","message":"m","plan":["(pick ball1 rooma left)"],"seconds":1.0,"verdict":"valid","verdict_text":"t","goal_reachable":true,"involved_actions_rate":0.5,"unused_actions":[],"unreachable_actions":[],"unreachable_goals":[],"findings":[],"fingerprint":"ab12","model_at":3}}"#,
+        r#"{"event":"planned","job":null,"summary":{"planner":"fast-downward","status":"timeout","message":"m","plan":[],"seconds":30.0,"verdict":"","verdict_text":"t","goal_reachable":null,"involved_actions_rate":null,"unused_actions":[],"unreachable_actions":[],"unreachable_goals":[],"findings":[],"fingerprint":"","model_at":null}}"#,
+        r#"{"event":"export_started","dir":"/tmp/out","files":[],"fingerprint":""}"#,
+        r#"{"event":"exported","dir":"/tmp/out","files":[{"name":"model.json","sha256":"00ff","bytes":12}],"fingerprint":"ab12"}"#,
+    ];
+
+    #[test]
+    fn old_journal_lines_round_trip_byte_for_byte() {
+        for line in OLD_LINES {
+            let e: Event = serde_json::from_str(line).unwrap();
+            assert_eq!(&serde_json::to_string(&e).unwrap(), line);
+        }
+    }
+
+    #[test]
+    fn typed_values_read_as_what_they_mean() {
+        let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i]).unwrap();
+        assert!(matches!(
+            read(1),
+            Event::Decided {
+                by: Actor::Open,
+                ..
+            }
+        ));
+        assert!(matches!(
+            read(5),
+            Event::Step4Started { planner: PlannerKind::FastDownward, fingerprint, .. }
+                if fingerprint.as_str() == "ab12"
+        ));
+        let Event::Planned { summary, .. } = read(7) else {
+            panic!("a planned line")
+        };
+        assert_eq!(summary.fingerprint, None, "an empty fingerprint is none");
+        assert!(matches!(
+            read(8),
+            Event::ExportStarted {
+                fingerprint: None,
+                ..
+            }
+        ));
+    }
 }

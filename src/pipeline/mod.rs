@@ -22,7 +22,7 @@ pub mod verify;
 
 pub use backend::{Backend, Demo, Script};
 pub use engine::{Command, Decision, Engine, EngineError, EngineOptions, Planner, Progress};
-pub use event::{Event, ExportedFile, Origin, PlanSummary, Step, Verdict};
+pub use event::{Actor, Event, ExportedFile, Origin, PlanSummary, Step, Verdict};
 pub use metrics::RunReport;
 pub use outputs::ExportError;
 pub use state::{Next, Pending, RunConfig, RunState};

@@ -154,7 +154,7 @@ fn report_md_text(state: &RunState) -> String {
     md.push_str(&format!(
         "- {llm}\n- model: iteration {} (fingerprint {})\n- actions: {}\n- errors: {}, warnings: {}\n- correction iterations: {}\n",
         cur.at,
-        crate::digest::short(&cur.fingerprint),
+        cur.fingerprint.short(),
         cur.model.actions.len(),
         cur.errors(),
         cur.diagnostics.len() - cur.errors(),

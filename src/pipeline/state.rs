@@ -4,7 +4,9 @@
 
 use super::event::{Event, FailureKind, Origin, PlanSummary, Step, Verdict};
 use crate::diagnostic::{has_errors, Diagnostic, Severity};
+use crate::digest::Fingerprint;
 use crate::model::{read_model, Model};
+use crate::planner_kind::PlannerKind;
 use std::collections::BTreeMap;
 
 /// Settings that shape the run's decisions.
@@ -35,8 +37,8 @@ pub struct Current {
     /// Canonical JSON (`model::to_json_string`).
     pub json: String,
     pub diagnostics: Vec<Diagnostic>,
-    /// [`crate::digest::fingerprint`] of `json`: what a step-4 verdict is bound to.
-    pub fingerprint: String,
+    /// The fingerprint of `json`: what a step-4 verdict is bound to.
+    pub fingerprint: Fingerprint,
     /// The index in the timeline of the proposal this model is (what screens call its iteration).
     pub at: usize,
 }
@@ -49,7 +51,7 @@ impl Current {
             model,
             json: json.to_string(),
             diagnostics: diagnostics.to_vec(),
-            fingerprint: crate::digest::fingerprint(json),
+            fingerprint: Fingerprint::of(json),
             at,
         })
     }
@@ -110,9 +112,9 @@ impl CallStat {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Step4Run {
     pub job: u64,
-    pub planner: String,
+    pub planner: PlannerKind,
     pub timeout_seconds: f64,
-    pub fingerprint: String,
+    pub fingerprint: Fingerprint,
 }
 
 /// An export journaled by the TUI.
@@ -120,7 +122,8 @@ pub struct Step4Run {
 pub struct ExportRecord {
     pub dir: String,
     pub files: Vec<String>,
-    pub fingerprint: String,
+    /// `None`: no model was current.
+    pub fingerprint: Option<Fingerprint>,
 }
 
 /// What the engine should do next.
@@ -426,7 +429,7 @@ impl RunState {
                 self.last_step4_job = self.last_step4_job.max(*job);
                 self.step4_running = Some(Step4Run {
                     job: *job,
-                    planner: planner.clone(),
+                    planner: *planner,
                     timeout_seconds: *timeout_seconds,
                     fingerprint: fingerprint.clone(),
                 })
@@ -436,10 +439,10 @@ impl RunState {
                     self.step4_running = None;
                 }
                 let mut summary = summary.clone();
-                if summary.fingerprint.is_empty() {
+                if summary.fingerprint.is_none() {
                     // Journals older than fingerprints planned on the model current at this point.
                     if let Some(c) = &self.current {
-                        summary.fingerprint = c.fingerprint.clone();
+                        summary.fingerprint = Some(c.fingerprint.clone());
                         summary.model_at = Some(c.at);
                     }
                 }
@@ -505,7 +508,7 @@ impl RunState {
         let cur = self.current.as_ref()?;
         self.step4
             .as_ref()
-            .filter(|p| p.fingerprint == cur.fingerprint)
+            .filter(|p| p.fingerprint.as_ref() == Some(&cur.fingerprint))
     }
 
     /// A step-4 result exists but was computed for another model than the current one.

@@ -9,6 +9,7 @@ use super::event::{Event, Origin, PlanSummary, Step};
 use super::state::RunState;
 use crate::check::{check, read_and_check};
 use crate::diagnostic::Diagnostic;
+use crate::digest::Fingerprint;
 use crate::model::{read_model, Model};
 use crate::plan::{Limits, Status};
 
@@ -238,13 +239,13 @@ fn errors(d: &[Diagnostic]) -> usize {
 /// The model a step-4 result names by its fingerprint (the current one for a journal older than
 /// fingerprints).
 fn model_of(s: &RunState, summary: &PlanSummary) -> Result<Option<Model>, String> {
-    if summary.fingerprint.is_empty() {
+    let Some(fingerprint) = &summary.fingerprint else {
         return Ok(s.current.as_ref().map(|c| c.model.clone()));
-    }
+    };
     s.timeline
         .iter()
         .filter_map(|it| it.json.as_deref())
-        .find(|j| crate::digest::fingerprint(j) == summary.fingerprint)
+        .find(|j| Fingerprint::of(j) == *fingerprint)
         .and_then(|j| read_model(j).model)
         .map(Some)
         .ok_or_else(|| "a step-4 result for a model the journal does not hold".to_string())

@@ -3,16 +3,14 @@
 //! from the journal.
 
 use super::{Command, Decision, Engine, EngineError, Progress};
-use crate::pipeline::event::Event;
+use crate::pipeline::event::{Actor, Event};
 use crate::pipeline::outputs;
 use crate::pipeline::state::Pending;
-
-const HUMAN: &str = "human";
 
 impl Engine {
     pub(super) fn command(&mut self, c: Command) -> Result<(), EngineError> {
         match c {
-            Command::Decide(d) => self.decide(d, HUMAN),
+            Command::Decide(d) => self.decide(d, Actor::Human),
             Command::RollBack { to } => self.roll_back(to),
             Command::Edit(text) => self.edit(text),
             Command::Repair => {
@@ -46,7 +44,7 @@ impl Engine {
                 let max_iterations = self.state.iterations + self.opts.config.max_iterations;
                 self.record(Event::Continued {
                     max_iterations,
-                    by: HUMAN.into(),
+                    by: Actor::Human,
                 })
             }
             Command::Export { dir, overwrite } => {
@@ -58,12 +56,7 @@ impl Engine {
                     self.send(Progress::Exported(refused));
                     return Ok(());
                 }
-                let fingerprint = self
-                    .state
-                    .current
-                    .as_ref()
-                    .map(|c| c.fingerprint.clone())
-                    .unwrap_or_default();
+                let fingerprint = self.state.current.as_ref().map(|c| c.fingerprint.clone());
                 self.record(Event::ExportStarted {
                     dir: shown.clone(),
                     files: outputs::fingerprints(&files),
@@ -107,7 +100,7 @@ impl Engine {
         }
         self.record(Event::RolledBack {
             to,
-            by: HUMAN.into(),
+            by: Actor::Human,
         })
     }
 
@@ -115,7 +108,9 @@ impl Engine {
     /// otherwise it is proposed and accepted at once (the human made it).
     fn edit(&mut self, text: String) -> Result<(), EngineError> {
         match &self.state.pending {
-            Some(Pending::Model { .. }) => return self.decide(Decision::Replace(text), HUMAN),
+            Some(Pending::Model { .. }) => {
+                return self.decide(Decision::Replace(text), Actor::Human)
+            }
             Some(Pending::PlanText(_)) => {
                 self.notice("decide the textual plan first");
                 return Ok(());
@@ -132,6 +127,6 @@ impl Engine {
             return Ok(());
         };
         let iteration = self.state.iterations;
-        self.accept_edit(iteration, json, diagnostics, HUMAN.into())
+        self.accept_edit(iteration, json, diagnostics, Actor::Human)
     }
 }

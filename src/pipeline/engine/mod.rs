@@ -9,7 +9,7 @@ mod llm_call;
 mod step4;
 
 use super::backend::Backend;
-use super::event::{Event, Origin, Step, Verdict};
+use super::event::{Actor, Event, Origin, Step, Verdict};
 use super::journal::{self, Journal, JournalError};
 use super::metrics::RunReport;
 use super::outputs::{self, ExportError};
@@ -302,7 +302,7 @@ impl Engine {
             self.record(Event::Decided {
                 iteration: 0,
                 verdict: Verdict::Accept,
-                by: "open".into(),
+                by: Actor::Open,
             })?;
         }
         let errors = self.state.current_errors();
@@ -392,7 +392,9 @@ impl Engine {
                     self.record(Event::RunFinished { completed, reason })?
                 }
                 Next::Call(step) => self.call(step).await?,
-                Next::Review if self.commands.is_none() => self.decide(Decision::Accept, "auto")?,
+                Next::Review if self.commands.is_none() => {
+                    self.decide(Decision::Accept, Actor::Auto)?
+                }
                 Next::Review => {
                     self.announce(Progress::ReviewRequested);
                     if !self.wait().await? {
@@ -487,12 +489,11 @@ impl Engine {
     }
 
     /// Applies a decision to the pending proposal.
-    fn decide(&mut self, decision: Decision, by: &str) -> Result<(), EngineError> {
+    fn decide(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
         let Some(pending) = self.state.pending.clone() else {
             self.notice("nothing is waiting for a decision");
             return Ok(());
         };
-        let by = by.to_string();
         match (pending, decision) {
             (Pending::PlanText(text), Decision::Accept) => self.record(Event::PlanTextAccepted {
                 text,
@@ -558,7 +559,7 @@ impl Engine {
                         note: None,
                         ask_again: false,
                     },
-                    by: by.clone(),
+                    by,
                 })?;
                 self.accept_edit(iteration, json, diagnostics, by)
             }
@@ -571,7 +572,7 @@ impl Engine {
         iteration: usize,
         json: String,
         diagnostics: Vec<crate::diagnostic::Diagnostic>,
-        by: String,
+        by: Actor,
     ) -> Result<(), EngineError> {
         self.record(Event::ModelProposed {
             iteration,

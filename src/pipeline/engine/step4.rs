@@ -4,9 +4,11 @@
 //! nothing ever waits for a cancelled job — its thread stops at its next limit check.
 
 use super::{Engine, EngineError, Planner, Progress};
+use crate::digest::Fingerprint;
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::Step4Run;
 use crate::plan::{self, Limits, Status};
+use crate::planner_kind::PlannerKind;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
@@ -17,9 +19,9 @@ pub(super) struct Job {
     id: u64,
     flag: Arc<AtomicBool>,
     handle: JoinHandle<PlanSummary>,
-    fingerprint: String,
+    fingerprint: Fingerprint,
     at: usize,
-    planner: String,
+    planner: PlannerKind,
     started: std::time::Instant,
 }
 
@@ -68,17 +70,27 @@ impl Drop for Running {
     }
 }
 
-fn planner_label(p: &Planner) -> &'static str {
-    p.name()
+impl From<&Planner> for PlannerKind {
+    fn from(p: &Planner) -> PlannerKind {
+        match p {
+            Planner::Builtin => PlannerKind::Builtin,
+            Planner::FastDownward(_) => PlannerKind::FastDownward,
+        }
+    }
 }
 
-fn stopped(planner: &str, fingerprint: &str, at: Option<usize>, message: &str) -> PlanSummary {
+fn stopped(
+    planner: PlannerKind,
+    fingerprint: &Fingerprint,
+    at: Option<usize>,
+    message: &str,
+) -> PlanSummary {
     PlanSummary {
-        planner: planner.to_string(),
+        planner,
         status: Status::Cancelled,
         message: message.to_string(),
         verdict_text: format!("step 4 did not finish: {message}"),
-        fingerprint: fingerprint.to_string(),
+        fingerprint: Some(fingerprint.clone()),
         model_at: at,
         ..PlanSummary::default()
     }
@@ -87,7 +99,7 @@ fn stopped(planner: &str, fingerprint: &str, at: Option<usize>, message: &str) -
 /// The event that closes a step 4 the stopped process left running (found on resume).
 pub(super) fn interrupted(run: &Step4Run) -> Event {
     let mut summary = stopped(
-        &run.planner,
+        run.planner,
         &run.fingerprint,
         None,
         "interrupted: the session stopped while step 4 ran",
@@ -127,7 +139,7 @@ impl Engine {
         let limits_base = Limits::standard(self.opts.plan_timeout);
         self.record(Event::Step4Started {
             job: id,
-            planner: planner_label(&planner).to_string(),
+            planner: PlannerKind::from(&planner),
             timeout_seconds: self.opts.plan_timeout.as_secs_f64(),
             memory_bytes: limits_base.max_memory_bytes.map(|m| m as u64),
             fingerprint: cur.fingerprint.clone(),
@@ -135,7 +147,7 @@ impl Engine {
         self.send(Progress::Working {
             what: format!(
                 "step 4 ({}) on iteration {}",
-                planner_label(&planner),
+                PlannerKind::from(&planner),
                 cur.at
             ),
         });
@@ -157,7 +169,7 @@ impl Engine {
             handle,
             fingerprint: cur.fingerprint,
             at: cur.at,
-            planner: planner_label(&planner).to_string(),
+            planner: PlannerKind::from(&planner),
             started: std::time::Instant::now(),
         });
         Ok(())
@@ -168,7 +180,7 @@ impl Engine {
         let Some(job) = self.job.take() else {
             return Ok(false);
         };
-        let mut summary = stopped(&job.planner, &job.fingerprint, Some(job.at), why);
+        let mut summary = stopped(job.planner, &job.fingerprint, Some(job.at), why);
         summary.seconds = job.started.elapsed().as_secs_f64();
         let id = job.id;
         job.cancel();
@@ -188,12 +200,12 @@ impl Engine {
             return Ok(());
         }
         let mut summary = r.unwrap_or_else(|e| PlanSummary {
-            planner: job.planner.clone(),
+            planner: job.planner,
             status: Status::Error,
             message: format!("the planner crashed: {e}"),
             ..PlanSummary::default()
         });
-        summary.fingerprint = job.fingerprint;
+        summary.fingerprint = Some(job.fingerprint);
         summary.model_at = Some(job.at);
         self.record(Event::Planned {
             job: Some(id),
@@ -213,7 +225,7 @@ pub fn summarize(
     let r = plan::step4(model, planner, limits, dir);
     let plan = r.outcome.plan();
     let mut s = PlanSummary {
-        planner: r.planner.clone(),
+        planner: PlannerKind::from(planner),
         status: r.outcome.status(),
         message: r.outcome.message(),
         plan: plan

@@ -86,7 +86,7 @@ impl App {
         let mut after = self.run.clone();
         after.apply(&crate::pipeline::Event::RolledBack {
             to,
-            by: "human".into(),
+            by: crate::pipeline::event::Actor::Human,
         });
         let files = crate::pipeline::outputs::files(&after);
         crate::pipeline::export_set::removed_by(dir, &files)
