@@ -3,15 +3,15 @@
 //!
 //! Used as a clap `value_parser`, so a bad value is reported by clap with the flag's name, exit 2.
 
-use pddl_forge::llm::config::checked_seconds;
+use pddl_forge::llm::config::{checked_seconds, SecondsError};
 
 /// Parses a number of seconds: finite, above zero, at most 24 h. Returns the number (the caller
 /// turns it into a `Duration`, which cannot panic for a value this parser accepted).
-pub fn seconds(s: &str) -> Result<f64, String> {
+pub fn seconds(s: &str) -> Result<f64, SecondsError> {
     let v: f64 = s
         .trim()
         .parse()
-        .map_err(|_| format!("expected a number of seconds, got '{s}'"))?;
+        .map_err(|_| SecondsError::NotANumber(s.to_string()))?;
     checked_seconds(v).map(|_| v)
 }
 
@@ -32,7 +32,7 @@ mod tests {
             "0", "-1", "nan", "NaN", "inf", "-inf", "1e20", "86401", "", "ten", "1s",
         ] {
             let e = seconds(bad).expect_err(bad);
-            assert!(e.contains("seconds"), "{bad}: {e}");
+            assert!(e.to_string().contains("seconds"), "{bad}: {e}");
         }
     }
 }

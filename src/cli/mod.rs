@@ -83,13 +83,18 @@ pub struct PlanFlags {
 }
 
 /// A goal as a value: text with something in it (`--goal ''` is refused, not an empty run).
-pub fn goal_text(s: &str) -> Result<String, String> {
+pub fn goal_text(s: &str) -> Result<String, EmptyGoal> {
     if s.trim().is_empty() {
-        Err("the goal is empty; describe in words what should be achieved".to_string())
+        Err(EmptyGoal)
     } else {
         Ok(s.to_string())
     }
 }
+
+/// `--goal` given with nothing in it.
+#[derive(Debug, thiserror::Error)]
+#[error("the goal is empty; describe in words what should be achieved")]
+pub struct EmptyGoal;
 
 #[derive(Subcommand, Debug)]
 pub enum Command {

@@ -42,14 +42,17 @@ pub const MAX_ITERATIONS: usize = 1000;
 
 /// `--max-iterations`: a whole number from 1 to [`MAX_ITERATIONS`] (0 would be a run that cannot
 /// correct anything; a huge one, a loop with no bound a person meant).
-fn iterations(s: &str) -> Result<usize, String> {
+fn iterations(s: &str) -> Result<usize, NotAnIterationLimit> {
     match s.trim().parse::<usize>() {
         Ok(n) if (1..=MAX_ITERATIONS).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a whole number from 1 to {MAX_ITERATIONS}, got '{s}'"
-        )),
+        _ => Err(NotAnIterationLimit(s.to_string())),
     }
 }
+
+/// A `--max-iterations` value that is not a whole number from 1 to [`MAX_ITERATIONS`].
+#[derive(Debug, thiserror::Error)]
+#[error("expected a whole number from 1 to {max}, got '{0}'", max = MAX_ITERATIONS)]
+pub struct NotAnIterationLimit(String);
 
 #[derive(Args, Debug, Clone)]
 pub struct EngineArgs {

@@ -220,15 +220,23 @@ fn line_col(text: &str, at: usize) -> (usize, usize) {
 /// The longest duration any seconds setting accepts (24 h): flags and environment share this rule.
 pub const MAX_SECONDS: f64 = 86_400.0;
 
+/// A number of seconds that breaks the rule of [`checked_seconds`]; the message says what was
+/// expected (the caller names the setting).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SecondsError {
+    #[error("expected a number of seconds, got '{0}'")]
+    NotANumber(String),
+    #[error("expected a number of seconds above 0 and at most {max} (24 h), got {0}", max = MAX_SECONDS)]
+    OutOfRange(f64),
+}
+
 /// The one rule for a number of seconds, from a flag, a variable or the config file: finite, above
-/// zero, at most [`MAX_SECONDS`]. The error says what was expected (the caller names the setting).
-pub fn checked_seconds(v: f64) -> Result<Duration, String> {
+/// zero, at most [`MAX_SECONDS`].
+pub fn checked_seconds(v: f64) -> Result<Duration, SecondsError> {
     if v.is_finite() && v > 0.0 && v <= MAX_SECONDS {
         Ok(Duration::from_secs_f64(v))
     } else {
-        Err(format!(
-            "expected a number of seconds above 0 and at most {MAX_SECONDS} (24 h), got {v}"
-        ))
+        Err(SecondsError::OutOfRange(v))
     }
 }
 

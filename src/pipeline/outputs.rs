@@ -9,11 +9,13 @@ use crate::diagnostic::Severity;
 use crate::plan::PlanCost;
 
 /// Why an export wrote nothing, or stopped.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
 pub enum ExportError {
     /// These files exist in the directory; nothing was written (ask before overwriting).
+    #[error("{}", .0.join(", "))]
     Exists(Vec<String>),
     /// Writing failed (the message names the file).
+    #[error("{0}")]
     Failed(String),
 }
 

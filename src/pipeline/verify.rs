@@ -14,10 +14,75 @@ use crate::model::{read_model, Model};
 use crate::plan::{Limits, Status};
 
 /// Why a journal is not trusted: its 1-based line and what is wrong there.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Refusal {
     pub line: usize,
-    pub why: String,
+    pub why: Distrust,
+}
+
+/// What is wrong with a journal line, in the words a refused resume prints.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum Distrust {
+    #[error("a `{event}` event before `run_started`: the journal must begin with the run")]
+    BeforeStart { event: String },
+    #[error("a `{event}` event {what} (a duplicated or misplaced line)")]
+    Misplaced { event: String, what: &'static str },
+    #[error("a model read from a reply that was cut off at the size cap")]
+    ModelFromCutOffReply,
+    #[error("the model is not what the reply journaled above reads as")]
+    NotTheReplysModel,
+    #[error("the journaled model cannot be read")]
+    UnreadableModel,
+    #[error(
+        "the journaled diagnostics ({errors} error(s), {all} in all) are not what the checker \
+         finds for the model ({want_errors} error(s), {want_all} in all)"
+    )]
+    Diagnostics {
+        errors: usize,
+        all: usize,
+        want_errors: usize,
+        want_all: usize,
+    },
+    #[error("a step-4 result for a model the journal does not hold")]
+    UnknownModel,
+    #[error("a plan journaled with status {0}")]
+    PlanWithoutSolved(Status),
+    #[error("a plan's verdict ({verdict}) journaled with status {status}")]
+    PlanVerdictWithoutSolved { verdict: String, status: Status },
+    #[error("the journaled plan cannot be read: {0}")]
+    UnreadablePlan(String),
+    #[error("the journaled plan does not solve its model: {0}")]
+    InvalidPlan(String),
+    #[error("the journaled plan could not be validated on its model: {0}")]
+    PlanNotValidated(String),
+    #[error("the journaled plan cost {journaled} is not its cost {real}")]
+    WrongCost {
+        journaled: crate::plan::PlanCost,
+        real: crate::plan::PlanCost,
+    },
+    #[error("the journaled plan has a cost, but: {0}")]
+    NoCost(String),
+    #[error("unreachable goals journaled beside a plan that reaches them")]
+    UnreachableGoalsBesidePlan,
+    #[error("a plan's findings journaled without the analysis's verdict")]
+    FindingsWithoutVerdict,
+    #[error(
+        "the journaled verdict ({verdict}, unused: {unused}) is not what the plan shows \
+         ({want}, unused: {want_unused})"
+    )]
+    WrongVerdict {
+        verdict: String,
+        unused: String,
+        want: &'static str,
+        want_unused: String,
+    },
+    #[error(
+        "the journaled step 4 says no plan exists ({status}), but the built-in planner finds \
+         one: {message}"
+    )]
+    PlanExists { status: Status, message: String },
+    #[error("the journaled verdict `goal-unreachable` is not what the analysis finds ({0})")]
+    GoalReachable(String),
 }
 
 /// Checks `events` (the journal's lines in order) as described above; the plans are validated
@@ -29,7 +94,7 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
     let mut resumed_since_prompt = false;
     let mut last_planned = None;
     for (i, e) in events.iter().enumerate() {
-        let refuse = |why: String| Refusal { line: i + 1, why };
+        let refuse = |why: Distrust| Refusal { line: i + 1, why };
         if let Some(why) = out_of_order(&s, e, resumed_since_prompt) {
             return Err(refuse(why));
         }
@@ -68,41 +133,37 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
 /// Step 4 again (built-in planner, the run's limits) on the model of a result that claims the
 /// goal unreachable: a plan found, or an analysis that finds the goal reachable when delete
 /// effects are ignored, refutes the claim. A limit proves nothing either way and is no refusal.
-fn proof(model: &Model, summary: &PlanSummary, limits: &Limits) -> Result<(), String> {
+fn proof(model: &Model, summary: &PlanSummary, limits: &Limits) -> Result<(), Distrust> {
     let dir = std::env::temp_dir();
     let r = crate::plan::step4(model, &crate::plan::Planner::Builtin, limits, &dir);
     if r.outcome.status() == Status::Solved {
-        return Err(format!(
-            "the journaled step 4 says no plan exists ({}), but the built-in planner finds one: {}",
-            summary.status,
-            r.outcome.message()
-        ));
+        return Err(Distrust::PlanExists {
+            status: summary.status,
+            message: r.outcome.message(),
+        });
     }
     let claimed_by_analysis = summary.verdict == super::event::GOAL_UNREACHABLE;
     if let Some(a) = &r.analysis {
         let refuted = a.verdict != crate::plan::Verdict::GoalUnreachable;
         if claimed_by_analysis && refuted {
-            return Err(format!(
-                "the journaled verdict `goal-unreachable` is not what the analysis finds ({})",
-                a.verdict_text
-            ));
+            return Err(Distrust::GoalReachable(a.verdict_text.clone()));
         }
     }
     Ok(())
 }
 
 /// Why `e` cannot come next in a run whose state is `s` (`None`: it can).
-fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<String> {
-    let name = event_name(e);
-    let no = |what: &str| {
-        Some(format!(
-            "a `{name}` event {what} (a duplicated or misplaced line)"
-        ))
+fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<Distrust> {
+    let no = |what: &'static str| {
+        Some(Distrust::Misplaced {
+            event: event_name(e),
+            what,
+        })
     };
     if !s.started && !matches!(e, Event::RunStarted { .. }) {
-        return Some(format!(
-            "a `{name}` event before `run_started`: the journal must begin with the run"
-        ));
+        return Some(Distrust::BeforeStart {
+            event: event_name(e),
+        });
     }
     match e {
         Event::RunStarted { .. } if s.started => no("after the run started"),
@@ -183,16 +244,12 @@ fn proposal(
     origin: Origin,
     model: Option<&str>,
     diagnostics: &[Diagnostic],
-) -> Result<(), String> {
-    let differ = |want: &[Diagnostic]| {
-        format!(
-            "the journaled diagnostics ({} error(s), {} in all) are not what the checker finds \
-             for the model ({} error(s), {} in all)",
-            errors(diagnostics),
-            diagnostics.len(),
-            errors(want),
-            want.len()
-        )
+) -> Result<(), Distrust> {
+    let differ = |want: &[Diagnostic]| Distrust::Diagnostics {
+        errors: errors(diagnostics),
+        all: diagnostics.len(),
+        want_errors: errors(want),
+        want_all: want.len(),
     };
     if origin == Origin::Llm {
         let Some((_, text)) = &s.unprocessed else {
@@ -200,13 +257,13 @@ fn proposal(
         };
         if s.unprocessed_cut_off.is_some() {
             return match model {
-                Some(_) => Err("a model read from a reply that was cut off at the size cap".into()),
+                Some(_) => Err(Distrust::ModelFromCutOffReply),
                 None => Ok(()),
             };
         }
         let (json, want) = read_and_check(text);
         if json.as_deref() != model {
-            return Err("the model is not what the reply journaled above reads as".into());
+            return Err(Distrust::NotTheReplysModel);
         }
         return if want == diagnostics {
             Ok(())
@@ -218,7 +275,7 @@ fn proposal(
         return Ok(());
     };
     let Some(m) = read_model(json).model else {
-        return Err("the journaled model cannot be read".into());
+        return Err(Distrust::UnreadableModel);
     };
     let want = check(&m);
     let ok = match origin {
@@ -238,7 +295,7 @@ fn errors(d: &[Diagnostic]) -> usize {
 
 /// The model a step-4 result names by its fingerprint (the current one for a journal older than
 /// fingerprints).
-fn model_of(s: &RunState, summary: &PlanSummary) -> Result<Option<Model>, String> {
+fn model_of(s: &RunState, summary: &PlanSummary) -> Result<Option<Model>, Distrust> {
     let Some(fingerprint) = &summary.fingerprint else {
         return Ok(s.current.as_ref().map(|c| c.model.clone()));
     };
@@ -248,65 +305,51 @@ fn model_of(s: &RunState, summary: &PlanSummary) -> Result<Option<Model>, String
         .find(|j| Fingerprint::of(j) == *fingerprint)
         .and_then(|j| read_model(j).model)
         .map(Some)
-        .ok_or_else(|| "a step-4 result for a model the journal does not hold".to_string())
+        .ok_or(Distrust::UnknownModel)
 }
 
 /// A step-4 result against its model: a solved one's plan must validate on it, with the journaled
 /// cost, unused actions and involved-actions rate; any other carries no plan and no plan verdict.
-fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), String> {
+fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), Distrust> {
     let Some(model) = model_of(s, summary)? else {
         return Ok(());
     };
     let plan_verdict = matches!(summary.verdict.as_str(), "valid" | "unused-actions");
     if summary.status != Status::Solved {
         if !summary.plan.is_empty() || summary.cost.is_some() {
-            return Err(format!("a plan journaled with status {}", summary.status));
+            return Err(Distrust::PlanWithoutSolved(summary.status));
         }
         if plan_verdict || summary.involved_actions_rate.is_some() {
-            return Err(format!(
-                "a plan's verdict ({}) journaled with status {}",
-                summary.verdict, summary.status
-            ));
+            return Err(Distrust::PlanVerdictWithoutSolved {
+                verdict: summary.verdict.clone(),
+                status: summary.status,
+            });
         }
         return Ok(());
     }
     let plan = crate::plan::parse_plan(&summary.plan.join("\n"))
-        .map_err(|e| format!("the journaled plan cannot be read: {e}"))?;
+        .map_err(|e| Distrust::UnreadablePlan(e.to_string()))?;
     match crate::plan::validate_within(&model, &plan, limits) {
         Ok(v) if v.valid => {}
-        Ok(v) => {
-            return Err(format!(
-                "the journaled plan does not solve its model: {}",
-                v.summary()
-            ))
-        }
-        Err(o) => {
-            return Err(format!(
-                "the journaled plan could not be validated on its model: {}",
-                o.message()
-            ))
-        }
+        Ok(v) => return Err(Distrust::InvalidPlan(v.summary())),
+        Err(o) => return Err(Distrust::PlanNotValidated(o.message())),
     }
     if let Some(c) = summary.cost {
         match crate::plan::plan_cost(&model, &plan) {
             Ok(real) if real == c => {}
-            Ok(real) => {
-                return Err(format!(
-                    "the journaled plan cost {c} is not its cost {real}"
-                ))
-            }
-            Err(e) => return Err(format!("the journaled plan has a cost, but: {e}")),
+            Ok(real) => return Err(Distrust::WrongCost { journaled: c, real }),
+            Err(e) => return Err(Distrust::NoCost(e.to_string())),
         }
     }
     if !summary.unreachable_goals.is_empty() {
-        return Err("unreachable goals journaled beside a plan that reaches them".into());
+        return Err(Distrust::UnreachableGoalsBesidePlan);
     }
     if summary.verdict.is_empty() {
         // The analysis stopped: it gave no plan verdict.
         return if summary.unused_actions.is_empty() && summary.involved_actions_rate.is_none() {
             Ok(())
         } else {
-            Err("a plan's findings journaled without the analysis's verdict".into())
+            Err(Distrust::FindingsWithoutVerdict)
         };
     }
     let used = plan.actions_used();
@@ -327,12 +370,12 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), S
         || summary.involved_actions_rate != rate
         || summary.verdict != verdict
     {
-        return Err(format!(
-            "the journaled verdict ({}, unused: {}) is not what the plan shows ({verdict}, unused: {})",
-            summary.verdict,
-            list(&summary.unused_actions),
-            list(&unused)
-        ));
+        return Err(Distrust::WrongVerdict {
+            verdict: summary.verdict.clone(),
+            unused: list(&summary.unused_actions),
+            want: verdict,
+            want_unused: list(&unused),
+        });
     }
     Ok(())
 }

@@ -123,8 +123,20 @@ pub enum EngineError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{0}")]
-    Resume(String),
+    /// The run's files could not be written into the session directory.
+    #[error("cannot write {path}: {source}")]
+    Outputs { path: PathBuf, source: ExportError },
+    #[error("{} line {line}: {why}; the session is not resumed and nothing was written", journal.display())]
+    Distrusted {
+        journal: PathBuf,
+        line: usize,
+        why: super::verify::Distrust,
+    },
+    #[error(
+        "{} was made with {made_with}; a resume continues with the same provider and model",
+        dir.display()
+    )]
+    OtherBackend { dir: PathBuf, made_with: String },
 }
 
 /// One run of the pipeline over a session directory.
@@ -205,18 +217,17 @@ impl Engine {
         let state = started(dir, RunState::replay(&locked.replay.events))?;
         let limits = crate::plan::Limits::standard(opts.plan_timeout);
         if let Err(r) = super::verify::journal(&locked.replay.events, &limits) {
-            return Err(EngineError::Resume(format!(
-                "{} line {}: {}; the session is not resumed and nothing was written",
-                dir.join(journal::JOURNAL_FILE).display(),
-                r.line,
-                r.why
-            )));
+            return Err(EngineError::Distrusted {
+                journal: dir.join(journal::JOURNAL_FILE),
+                line: r.line,
+                why: r.why,
+            });
         }
-        if let Some(why) = other_backend(&state, &backend) {
-            return Err(EngineError::Resume(format!(
-                "{} was made with {why}; a resume continues with the same provider and model",
-                dir.display(),
-            )));
+        if let Some(made_with) = other_backend(&state, &backend) {
+            return Err(EngineError::OtherBackend {
+                dir: dir.to_path_buf(),
+                made_with,
+            });
         }
         let notes = torn_writes(dir, &locked.replay.events);
         let (_, journal) = locked.into_journal()?;
@@ -618,12 +629,9 @@ impl Engine {
     /// Writes the run's files into the session directory (the same writer as the TUI's export).
     fn write_outputs(&mut self) -> Result<(), EngineError> {
         let files = outputs::files(&self.state);
-        outputs::write(&self.dir, &files, true).map_err(|e| EngineError::Output {
+        outputs::write(&self.dir, &files, true).map_err(|source| EngineError::Outputs {
             path: self.dir.clone(),
-            source: std::io::Error::other(match e {
-                ExportError::Exists(f) => f.join(", "),
-                ExportError::Failed(m) => m,
-            }),
+            source,
         })?;
         Ok(())
     }
