@@ -12,9 +12,9 @@ use reqwest::header::{HeaderMap, HeaderName, HeaderValue};
 use serde_json::{json, Value};
 use tokio_util::sync::CancellationToken;
 
+use super::chat::{ChatRequest, ChatResponse, FinishReason, Role};
 use super::config::ProviderSettings;
 use super::error::LlmError;
-use super::provider::{ChatRequest, ChatResponse, FinishReason, Role};
 use super::sse::SseEvent;
 use super::transport::{self, Call, Dialect, Reply, StreamState};
 

@@ -3,7 +3,7 @@
 
 use std::time::Duration;
 
-use super::provider::Usage;
+use super::chat::Usage;
 
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum LlmError {

@@ -1,13 +1,14 @@
 //! LLM access: prompt templates, the streaming wire protocol, and the HTTP providers.
 //!
 //! - `prompt` (templates) and `schema` (the model's JSON Schema for constrained output).
-//! - `provider`: [`provider::Provider`], [`provider::ChatRequest`], [`provider::ChatResponse`] — what the
-//!   pipeline calls; `openai` and `anthropic` speak the two wire protocols over `transport` (retries,
+//! - `provider`: [`provider::Provider`] — what the pipeline calls, with `chat`'s
+//!   [`chat::ChatRequest`] and [`chat::ChatResponse`]; `openai` and `anthropic` speak the two wire protocols over `transport` (retries,
 //!   timeouts, size cap, cancellation) with `retry` (backoff, `Retry-After`) and `sse` (stream decoding).
 //! - `config`: settings resolved from flags, environment and the config file; `secret`: API keys that
 //!   never print; `error`: [`error::LlmError`].
 
 pub mod anthropic;
+pub mod chat;
 pub mod config;
 pub mod error;
 pub mod openai;
@@ -19,8 +20,9 @@ pub mod secret;
 pub mod sse;
 mod transport;
 
+pub use chat::{ChatRequest, ChatResponse, FinishReason, Message, Role, Usage};
 pub use config::{Overrides, ProviderKind, ProviderSettings};
 pub use error::LlmError;
-pub use provider::{ChatRequest, ChatResponse, FinishReason, Message, Provider, Role, Usage};
+pub use provider::Provider;
 pub use secret::Secret;
 pub use tokio_util::sync::CancellationToken;

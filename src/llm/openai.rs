@@ -13,9 +13,9 @@ use reqwest::header::{HeaderMap, HeaderValue, AUTHORIZATION};
 use serde_json::{json, Value};
 use tokio_util::sync::CancellationToken;
 
+use super::chat::{ChatRequest, ChatResponse, FinishReason, Usage};
 use super::config::ProviderSettings;
 use super::error::LlmError;
-use super::provider::{ChatRequest, ChatResponse, FinishReason, Usage};
 use super::sse::SseEvent;
 use super::transport::{self, Call, Dialect, Reply, StreamState};
 

@@ -9,9 +9,9 @@ use reqwest::header::HeaderMap;
 use serde_json::Value;
 use tokio_util::sync::CancellationToken;
 
+use super::chat::{ChatResponse, FinishReason, Usage};
 use super::config::ProviderSettings;
 use super::error::LlmError;
-use super::provider::{ChatResponse, FinishReason, Usage};
 use super::retry;
 use super::secret::Secret;
 use super::sse::{SseDecoder, SseEvent};

@@ -6,7 +6,6 @@
 //! whose files still are not those of its manifest is reported ([`torn`]).
 
 use super::event::ExportedFile;
-use super::outputs::ExportError;
 use crate::atomic::{is_temporary, open_no_follow, TEMP_PREFIX, TEMP_SUFFIX};
 use serde::{Deserialize, Serialize};
 use std::fs::OpenOptions;
@@ -25,6 +24,29 @@ const MAX_MANIFEST: usize = 64 * 1024;
 /// Files an earlier write may have left that belong to one model only: when this write does not
 /// produce them, they are removed (after asking, like an overwrite).
 const MODEL_BOUND: [&str; 3] = ["plan.txt", "domain.pddl", "problem.pddl"];
+
+/// Why an export wrote nothing, or stopped.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ExportError {
+    /// These files exist in the directory; nothing was written (ask before overwriting).
+    #[error("{}", .0.join(", "))]
+    Exists(Vec<String>),
+    /// Writing failed (the message names the file).
+    #[error("{0}")]
+    Failed(String),
+}
+
+/// Each file's name, SHA-256 and size, as an export journals them.
+pub fn fingerprints(files: &[(String, String)]) -> Vec<ExportedFile> {
+    files
+        .iter()
+        .map(|(name, text)| ExportedFile {
+            name: name.clone(),
+            sha256: crate::digest::sha256_hex(text.as_bytes()),
+            bytes: text.len() as u64,
+        })
+        .collect()
+}
 
 /// What a set's manifest says: the files written and the model-bound files it removed.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -144,7 +166,7 @@ pub fn write_with(
         // On a failure the temporaries written so far are removed as `temps` drops.
         temps.push(t.map_err(|e| failed(&path, e))?);
     }
-    let out: Vec<ExportedFile> = super::outputs::fingerprints(files);
+    let out: Vec<ExportedFile> = fingerprints(files);
     let manifest = Manifest {
         schema_version: 1,
         files: out.clone(),

@@ -108,7 +108,7 @@ impl RunReport {
             plan_length: plan
                 .filter(|p| p.status == crate::plan::Status::Solved)
                 .map(|p| p.plan.len()),
-            plan_cost: super::outputs::plan_cost(s),
+            plan_cost: s.plan_cost(),
             involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
             unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
             verdict: plan.map(|p| p.verdict.clone()),

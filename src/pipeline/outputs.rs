@@ -8,17 +8,6 @@ use super::state::RunState;
 use crate::diagnostic::Severity;
 use crate::plan::PlanCost;
 
-/// Why an export wrote nothing, or stopped.
-#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
-pub enum ExportError {
-    /// These files exist in the directory; nothing was written (ask before overwriting).
-    #[error("{}", .0.join(", "))]
-    Exists(Vec<String>),
-    /// Writing failed (the message names the file).
-    #[error("{0}")]
-    Failed(String),
-}
-
 /// Why the current model has no plan to write, in words for `report.md` and the final check
 /// (`None`: step 4 solved exactly this model).
 pub fn plan_missing(state: &RunState) -> Option<String> {
@@ -103,23 +92,8 @@ pub fn plan_file(steps: &[String], cost: Option<PlanCost>) -> String {
     }
 }
 
-/// The cost of step 4's plan for the current model, when step 4 solved exactly this model: the
-/// summary's, or (a journal older than costs) computed again on the model. `None` when it cannot
-/// be computed (a step's cost has no value in the initial state).
-pub fn plan_cost(state: &RunState) -> Option<PlanCost> {
-    let cur = state.current.as_ref()?;
-    let p = state
-        .plan_for_current()
-        .filter(|p| p.status == crate::plan::Status::Solved)?;
-    if p.cost.is_some() {
-        return p.cost;
-    }
-    let plan = crate::plan::parse_plan(&p.plan.join("\n")).ok()?;
-    crate::plan::plan_cost(&cur.model, &plan).ok()
-}
-
 /// The goal's verdict in a phrase: what proved it, or why nothing did.
-pub fn goal_phrase(s: &crate::pipeline::PlanSummary) -> String {
+pub fn goal_phrase(s: &super::event::PlanSummary) -> String {
     match s.goal_reachable {
         Some(true) => "reachable (a plan that validates on the model)".into(),
         Some(false) if s.status == crate::plan::Status::Unsolvable => {
@@ -171,7 +145,7 @@ fn report_md_text(state: &RunState) -> String {
                 s.verdict_text,
                 goal_phrase(s)
             ));
-            if let Some(c) = plan_cost(state) {
+            if let Some(c) = state.plan_cost() {
                 md.push_str(&format!("- plan: {} steps, cost {c}\n", s.plan.len()));
             }
             if let Some(r) = s.involved_actions_rate {
@@ -224,7 +198,7 @@ pub fn files(state: &RunState) -> Vec<(String, String)> {
             .plan_for_current()
             .filter(|p| p.status == crate::plan::Status::Solved && cur.errors() == 0)
         {
-            files.push(("plan.txt".into(), plan_file(&p.plan, plan_cost(state))));
+            files.push(("plan.txt".into(), plan_file(&p.plan, state.plan_cost())));
         }
     }
     let report = RunReport::of(state);
@@ -236,16 +210,4 @@ pub fn files(state: &RunState) -> Vec<(String, String)> {
     files
 }
 
-pub use super::export_set::{existing, torn, write, Torn, MANIFEST};
-
-/// Each file's name, SHA-256 and size, as an export journals them.
-pub fn fingerprints(files: &[(String, String)]) -> Vec<super::event::ExportedFile> {
-    files
-        .iter()
-        .map(|(name, text)| super::event::ExportedFile {
-            name: name.clone(),
-            sha256: crate::digest::sha256_hex(text.as_bytes()),
-            bytes: text.len() as u64,
-        })
-        .collect()
-}
+pub use super::export_set::{existing, fingerprints, torn, write, ExportError, Torn, MANIFEST};

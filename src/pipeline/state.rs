@@ -633,6 +633,21 @@ impl RunState {
         }
     }
 
+    /// The cost of step 4's plan for the current model, when step 4 solved exactly this model: the
+    /// summary's, or (a journal older than costs) computed again on the model. `None` when it cannot
+    /// be computed (a step's cost has no value in the initial state).
+    pub fn plan_cost(&self) -> Option<crate::plan::PlanCost> {
+        let cur = self.current.as_ref()?;
+        let p = self
+            .plan_for_current()
+            .filter(|p| p.status == crate::plan::Status::Solved)?;
+        if p.cost.is_some() {
+            return p.cost;
+        }
+        let plan = crate::plan::parse_plan(&p.plan.join("\n")).ok()?;
+        crate::plan::plan_cost(&cur.model, &plan).ok()
+    }
+
     /// Seconds spent per step (LLM calls) — the paper's per-step durations.
     pub fn step_seconds(&self) -> BTreeMap<Step, f64> {
         let mut m = BTreeMap::new();
