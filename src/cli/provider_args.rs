@@ -3,7 +3,7 @@
 use clap::Args;
 use pddl_forge::llm::config::resolve_from_environment;
 use pddl_forge::llm::{Overrides, Provider, ProviderKind};
-use pddl_forge::pipeline::{Backend, Demo, EngineOptions, Planner, RunConfig, Script};
+use pddl_forge::pipeline::{Backend, Demo, EngineOptions, RunConfig, Script};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -42,14 +42,17 @@ pub const MAX_ITERATIONS: usize = 1000;
 
 /// `--max-iterations`: a whole number from 1 to [`MAX_ITERATIONS`] (0 would be a run that cannot
 /// correct anything; a huge one, a loop with no bound a person meant).
-fn iterations(s: &str) -> Result<usize, String> {
+fn iterations(s: &str) -> Result<usize, NotAnIterationLimit> {
     match s.trim().parse::<usize>() {
         Ok(n) if (1..=MAX_ITERATIONS).contains(&n) => Ok(n),
-        _ => Err(format!(
-            "expected a whole number from 1 to {MAX_ITERATIONS}, got '{s}'"
-        )),
+        _ => Err(NotAnIterationLimit(s.to_string())),
     }
 }
+
+/// A `--max-iterations` value that is not a whole number from 1 to [`MAX_ITERATIONS`].
+#[derive(Debug, thiserror::Error)]
+#[error("expected a whole number from 1 to {max}, got '{0}'", max = MAX_ITERATIONS)]
+pub struct NotAnIterationLimit(String);
 
 #[derive(Args, Debug, Clone)]
 pub struct EngineArgs {
@@ -64,7 +67,7 @@ pub struct EngineArgs {
     pub repairs: bool,
     /// Planner for step 4.
     #[arg(long, value_enum, default_value_t)]
-    pub planner: super::PlannerChoice,
+    pub planner: pddl_forge::planner_kind::PlannerKind,
     /// Planner time limit in seconds.
     #[arg(long, default_value_t = 30.0, value_parser = super::duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
     pub plan_timeout: f64,
@@ -78,10 +81,7 @@ pub struct EngineArgs {
 
 impl EngineArgs {
     pub fn options(&self) -> anyhow::Result<EngineOptions> {
-        let planner = match self.planner {
-            super::PlannerChoice::Builtin => Planner::Builtin,
-            super::PlannerChoice::FastDownward => Planner::FastDownward(super::plan::driver()?),
-        };
+        let planner = super::plan::planner(self.planner)?;
         if let Some(dir) = &self.prompts {
             if !dir.is_dir() {
                 anyhow::bail!(

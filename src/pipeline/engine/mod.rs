@@ -9,7 +9,7 @@ mod llm_call;
 mod step4;
 
 use super::backend::Backend;
-use super::event::{Event, Origin, Step, Verdict};
+use super::event::{Actor, Event, Origin, Step, Verdict};
 use super::journal::{self, Journal, JournalError};
 use super::metrics::RunReport;
 use super::outputs::{self, ExportError};
@@ -123,8 +123,20 @@ pub enum EngineError {
         path: PathBuf,
         source: std::io::Error,
     },
-    #[error("{0}")]
-    Resume(String),
+    /// The run's files could not be written into the session directory.
+    #[error("cannot write {path}: {source}")]
+    Outputs { path: PathBuf, source: ExportError },
+    #[error("{} line {line}: {why}; the session is not resumed and nothing was written", journal.display())]
+    Distrusted {
+        journal: PathBuf,
+        line: usize,
+        why: super::verify::Distrust,
+    },
+    #[error(
+        "{} was made with {made_with}; a resume continues with the same provider and model",
+        dir.display()
+    )]
+    OtherBackend { dir: PathBuf, made_with: String },
 }
 
 /// One run of the pipeline over a session directory.
@@ -205,18 +217,17 @@ impl Engine {
         let state = started(dir, RunState::replay(&locked.replay.events))?;
         let limits = crate::plan::Limits::standard(opts.plan_timeout);
         if let Err(r) = super::verify::journal(&locked.replay.events, &limits) {
-            return Err(EngineError::Resume(format!(
-                "{} line {}: {}; the session is not resumed and nothing was written",
-                dir.join(journal::JOURNAL_FILE).display(),
-                r.line,
-                r.why
-            )));
+            return Err(EngineError::Distrusted {
+                journal: dir.join(journal::JOURNAL_FILE),
+                line: r.line,
+                why: r.why,
+            });
         }
-        if let Some(why) = other_backend(&state, &backend) {
-            return Err(EngineError::Resume(format!(
-                "{} was made with {why}; a resume continues with the same provider and model",
-                dir.display(),
-            )));
+        if let Some(made_with) = other_backend(&state, &backend) {
+            return Err(EngineError::OtherBackend {
+                dir: dir.to_path_buf(),
+                made_with,
+            });
         }
         let notes = torn_writes(dir, &locked.replay.events);
         let (_, journal) = locked.into_journal()?;
@@ -302,7 +313,7 @@ impl Engine {
             self.record(Event::Decided {
                 iteration: 0,
                 verdict: Verdict::Accept,
-                by: "open".into(),
+                by: Actor::Open,
             })?;
         }
         let errors = self.state.current_errors();
@@ -392,7 +403,9 @@ impl Engine {
                     self.record(Event::RunFinished { completed, reason })?
                 }
                 Next::Call(step) => self.call(step).await?,
-                Next::Review if self.commands.is_none() => self.decide(Decision::Accept, "auto")?,
+                Next::Review if self.commands.is_none() => {
+                    self.decide(Decision::Accept, Actor::Auto)?
+                }
                 Next::Review => {
                     self.announce(Progress::ReviewRequested);
                     if !self.wait().await? {
@@ -487,12 +500,11 @@ impl Engine {
     }
 
     /// Applies a decision to the pending proposal.
-    fn decide(&mut self, decision: Decision, by: &str) -> Result<(), EngineError> {
+    fn decide(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
         let Some(pending) = self.state.pending.clone() else {
             self.notice("nothing is waiting for a decision");
             return Ok(());
         };
-        let by = by.to_string();
         match (pending, decision) {
             (Pending::PlanText(text), Decision::Accept) => self.record(Event::PlanTextAccepted {
                 text,
@@ -558,7 +570,7 @@ impl Engine {
                         note: None,
                         ask_again: false,
                     },
-                    by: by.clone(),
+                    by,
                 })?;
                 self.accept_edit(iteration, json, diagnostics, by)
             }
@@ -571,7 +583,7 @@ impl Engine {
         iteration: usize,
         json: String,
         diagnostics: Vec<crate::diagnostic::Diagnostic>,
-        by: String,
+        by: Actor,
     ) -> Result<(), EngineError> {
         self.record(Event::ModelProposed {
             iteration,
@@ -617,12 +629,9 @@ impl Engine {
     /// Writes the run's files into the session directory (the same writer as the TUI's export).
     fn write_outputs(&mut self) -> Result<(), EngineError> {
         let files = outputs::files(&self.state);
-        outputs::write(&self.dir, &files, true).map_err(|e| EngineError::Output {
+        outputs::write(&self.dir, &files, true).map_err(|source| EngineError::Outputs {
             path: self.dir.clone(),
-            source: std::io::Error::other(match e {
-                ExportError::Exists(f) => f.join(", "),
-                ExportError::Failed(m) => m,
-            }),
+            source,
         })?;
         Ok(())
     }
