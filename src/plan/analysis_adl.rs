@@ -7,14 +7,16 @@
 //! rule is compiled as a relaxed action of its own (body as precondition, head as effect), so the
 //! analysis needs no grounded axioms.
 
-use super::analysis::{invalid_model, plan_findings, Analysis, Verdict};
 use super::analysis_adl_reasons::{Explain, Producer};
-use super::ground::Grounded;
+use super::analysis_report::{Analysis, Verdict};
+use super::findings::{invalid_model, plan_findings};
+use super::grounded::Grounded;
+use super::guard::Guard;
+use super::outcome::StopReason;
+use super::plan_text::Plan;
 use super::relaxed::{self, Eval};
-use super::task::NotCompiled;
-use super::task::Task;
-use super::validate::Validation;
-use super::{Guard, Plan, StopReason};
+use super::task::{NotCompiled, Task};
+use super::validation::Validation;
 use crate::model::formula::{ActionAdl, Effect};
 use crate::model::{Action, Literal, Model};
 use std::collections::HashMap;
@@ -141,7 +143,7 @@ pub(crate) fn analyze_unlimited(
     plan: Option<(&Plan, &Validation)>,
     started: Instant,
 ) -> Analysis {
-    let limits = super::Limits::default();
+    let limits = super::limits::Limits::default();
     let mut guard = Guard::new(&limits, started);
     let task = match compile(model, &guard) {
         Ok(t) => t,
@@ -344,11 +346,11 @@ fn predicate_findings(
             .unwrap_or_default();
         let produced = producers.get(name).is_some_and(|v| !v.is_empty());
         if !produced && !in_init(name) {
-            let d = super::analysis::never_produced(name, path, required.contains_key(name), true);
+            let d = super::findings::never_produced(name, path, required.contains_key(name), true);
             out.diagnostics.push(d);
             out.never_produced.push(name.to_string());
         } else if produced && !required.contains_key(name) {
-            let d = super::analysis::never_required(name, path, true);
+            let d = super::findings::never_required(name, path, true);
             out.diagnostics.push(d);
             out.never_required.push(name.to_string());
         }

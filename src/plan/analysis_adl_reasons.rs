@@ -4,9 +4,10 @@
 //! fire although their action can be applied. Each finding points at the model entry that holds
 //! the formula; the literals are shown as the model writes them, with one instance in objects.
 
-use super::analysis::{Analysis, DeadEffect, GoalFinding, Reason};
+use super::analysis_report::{Analysis, DeadEffect, GoalFinding, Reason};
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::relaxed::{Blocker, Eval, Scope};
-use super::{Guard, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Model, Param, EQUALITY};
@@ -351,7 +352,7 @@ impl Explain<'_, '_, '_, '_> {
                 }
             }
             if reasons.is_empty() && self.cost_undefined[ai] {
-                reasons.push(super::analysis::undefined_cost_reason(model, ai));
+                reasons.push(super::findings::undefined_cost_reason(model, ai));
             }
             if reasons.is_empty() {
                 reasons.push(Reason {
@@ -379,7 +380,7 @@ impl Explain<'_, '_, '_, '_> {
                 _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
             };
             let (d, u) =
-                super::analysis::unreachable_action(&action.name, ai, path, reasons, suggestion);
+                super::findings::unreachable_action(&action.name, ai, path, reasons, suggestion);
             out.diagnostics.push(d);
             out.unreachable_actions.push(u);
         }

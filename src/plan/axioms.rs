@@ -19,11 +19,12 @@
 //! precondition is (treated as reachable): an over-approximation, so a relaxed dead end is a real
 //! one. Landmarks and h² mutexes are off for a task with rules (`search.rs`).
 
-use super::ground::GroundAxiom;
-use super::heuristic::Csr;
-use super::normalize::{keep_free_variables, param_scope, split, Ctx, Scope};
-use super::task::{Atom, LAction, Task, Term};
-use super::{Guard, StopReason};
+use super::grounded::GroundAxiom;
+use super::guard::Guard;
+use super::normalize::{keep_free_variables, param_scope, Ctx, Scope};
+use super::op_tables::Csr;
+use super::outcome::StopReason;
+use super::task::{split, Atom, LAction, Task, Term};
 use crate::model::formula::Derived;
 use crate::model::Model;
 use std::collections::HashSet;
@@ -334,7 +335,7 @@ impl AxiomEval {
 /// Keeps only the ground rules whose head some action, conditional effect, goal or kept rule reads
 /// (as Fast Downward's translator keeps only the necessary derived atoms): the others cannot
 /// change what the search sees.
-pub(crate) fn prune(g: &mut super::ground::Grounded) {
+pub(crate) fn prune(g: &mut super::grounded::Grounded) {
     let n = g.derived_var.len();
     let mut needed = vec![false; n];
     let mut stack: Vec<u32> = Vec::new();
@@ -371,7 +372,7 @@ pub(crate) fn prune(g: &mut super::ground::Grounded) {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::Limits;
+    use crate::plan::limits::Limits;
     use std::time::Instant;
 
     fn rule(head: u32, pre: &[u32], neg: &[u32], layer: u32) -> GroundAxiom {

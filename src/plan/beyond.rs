@@ -1,11 +1,7 @@
 //! The built-in planner's boundary with models beyond STRIPS: which features it refuses (until its
-//! grounding handles them), and the step-4 findings left when the analysis cannot compile such a
-//! model but a planner found a plan for it.
+//! grounding handles them).
 
-use super::analysis::{invalid_model, plan_findings, Analysis};
-use super::{Plan, Validation};
 use crate::model::Model;
-use std::time::Instant;
 
 /// The features of the model the built-in planner does not handle yet (formulas, conditional and
 /// universal effects, derived predicates). Action costs are not among them: the search ignores
@@ -30,21 +26,4 @@ pub fn refusal(model: &Model) -> Option<String> {
             f.join(", ")
         )
     })
-}
-
-/// Step 4's analysis of a model beyond STRIPS with a validated plan when the analysis cannot
-/// compile its task (`why`: a formula whose normal form explodes): the plan's findings (unused
-/// actions, involved-actions rate, verdict), and no reachability analysis, which says so.
-pub(crate) fn plan_only_analysis(
-    model: &Model,
-    plan: &Plan,
-    v: &Validation,
-    why: &str,
-    started: Instant,
-) -> Analysis {
-    let mut out = invalid_model("", started);
-    plan_findings(model, plan, v, &mut out);
-    out.verdict_text = format!("{} (no reachability analysis: {why})", out.verdict.text());
-    out.seconds = started.elapsed().as_secs_f64();
-    out
 }

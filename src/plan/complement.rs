@@ -9,7 +9,7 @@
 //! Also here: the relaxed operators themselves (one per action, one per conditional effect, one
 //! zero-cost operator per derived rule).
 
-use super::ground::{GroundOp, Grounded};
+use super::grounded::{GroundOp, Grounded};
 
 const NONE: u32 = u32::MAX;
 
@@ -198,7 +198,7 @@ pub(crate) fn relaxed_ops(
 
 #[cfg(test)]
 mod tests {
-    use super::super::ground::GroundCond;
+    use super::super::grounded::GroundCond;
     use super::*;
 
     fn op(pre: &[u32], neg: &[u32], add: &[u32], del: &[u32]) -> GroundOp {

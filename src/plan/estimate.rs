@@ -5,8 +5,9 @@
 //! (its free parameters multiply out, see [`refuse_free`]); everything else is held by the estimate
 //! of what was actually grounded and by the process's resident memory (see `Guard`).
 
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::task::{Atom, LAction, LCond, Task, Term};
-use super::{Guard, StopReason};
 use std::collections::HashMap;
 
 /// Estimated bytes of one ground action over its lifetime, allocator overhead included: its binding

@@ -8,7 +8,10 @@
 //! `stated_cost` (and, for a human, at the end of its log), so that step 4 and `plan` compare it with
 //! the plan's cost on the model (a different number is an error there).
 
-use super::{parse_plan_file, subprocess, Limits, Outcome, PlanReport, StatedCost, StopReason};
+use super::limits::Limits;
+use super::outcome::{Outcome, PlanReport, StopReason};
+use super::plan_text::{parse_plan_file, StatedCost};
+use super::subprocess;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus};
@@ -130,8 +133,8 @@ fn cost_line_text(stated: Option<StatedCost>) -> String {
         None => format!("{COST_LINE}states no cost"),
         Some(s) => {
             let kind = match s.kind {
-                Some(super::CostKind::Unit) => " (unit cost)",
-                Some(super::CostKind::General) => " (general cost)",
+                Some(super::plan_text::CostKind::Unit) => " (unit cost)",
+                Some(super::plan_text::CostKind::General) => " (general cost)",
                 None => "",
             };
             format!("{COST_LINE}line {}: ; cost = {}{kind}", s.line, s.value)
@@ -438,7 +441,7 @@ fn limit_args(limits: &Limits, started: Instant) -> Vec<String> {
 
 /// The plan file: `sas_plan`, or the last of `sas_plan.1`, `sas_plan.2`, ... (anytime configurations),
 /// with the cost its cost line states.
-fn read_plan(dir: &Path) -> Result<(super::Plan, Option<StatedCost>), String> {
+fn read_plan(dir: &Path) -> Result<(super::plan_text::Plan, Option<StatedCost>), String> {
     let mut best: Option<(usize, PathBuf)> = None;
     let single = dir.join("sas_plan");
     if single.exists() {
@@ -505,7 +508,7 @@ mod tests {
 
     #[test]
     fn the_cost_line_is_stated_in_the_log() {
-        use crate::plan::CostKind;
+        use crate::plan::plan_text::CostKind;
         let stated = StatedCost {
             value: 42,
             kind: Some(CostKind::General),
@@ -520,7 +523,7 @@ mod tests {
 
     #[test]
     fn limit_exit_codes_are_typed() {
-        use crate::plan::Status;
+        use crate::plan::outcome::Status;
         for (code, status) in [
             (20, Status::MemoryLimit),
             (21, Status::TimeLimit),

@@ -6,72 +6,13 @@
 //! action whose only effect is its head, and charged to the guard as actions are.
 
 use super::estimate::{refuse_free, PerInstance};
-use super::guard::{table_growth, vec_growth};
+use super::grounded::{GroundAxiom, GroundCond, GroundOp, Grounded};
+use super::guard::{table_growth, vec_growth, Guard};
+use super::outcome::StopReason;
 use super::task::{bind, Atom, LAction, Task, Term};
-use super::{Guard, StopReason};
 use std::collections::{HashMap, HashSet};
 
 const UNBOUND: u32 = u32::MAX;
-
-/// One ground action of the search task, over state variables (indices of fluent facts).
-#[derive(Clone, Debug)]
-pub(crate) struct GroundOp {
-    /// Index into `Grounded::bindings`.
-    pub binding: u32,
-    pub pre: Vec<u32>,
-    pub neg: Vec<u32>,
-    pub add: Vec<u32>,
-    pub del: Vec<u32>,
-    /// Conditional effects (empty for STRIPS).
-    pub cond: Vec<GroundCond>,
-}
-
-/// A ground rule of a derived predicate: `head` holds when every `pre` holds and no `neg` does
-/// (state variables; static conditions folded away). `layer` is its stratum.
-#[derive(Clone, Debug)]
-pub(crate) struct GroundAxiom {
-    pub head: u32,
-    pub pre: Vec<u32>,
-    pub neg: Vec<u32>,
-    pub layer: u32,
-}
-
-/// A ground conditional effect: fires when `pre` hold and no `neg` holds in the state before the step.
-#[derive(Clone, Debug)]
-pub(crate) struct GroundCond {
-    pub pre: Vec<u32>,
-    pub neg: Vec<u32>,
-    pub add: Vec<u32>,
-    pub del: Vec<u32>,
-}
-
-#[derive(Debug, Default)]
-pub(crate) struct Grounded {
-    /// Every relaxed-reachable fact as `[pred, args...]`.
-    pub facts: Vec<Box<[u32]>>,
-    pub fact_ids: HashMap<Box<[u32]>, u32>,
-    /// Every relaxed-reachable ground action: (action index, arguments).
-    pub bindings: Vec<(u32, Box<[u32]>)>,
-    /// Reachable ground instances per action schema.
-    pub instances: Vec<usize>,
-    /// Per action schema, the bindings whose preconditions were reached but whose cost term has
-    /// no value (so the instance does not exist: `cost_terms.rs`).
-    pub undefined_cost: Vec<usize>,
-    /// Search task: fluent facts become state variables.
-    pub var_fact: Vec<u32>,
-    pub ops: Vec<GroundOp>,
-    pub init: Vec<u32>,
-    pub goal_pos: Vec<u32>,
-    pub goal_neg: Vec<u32>,
-    /// Whether some ground action has a conditional effect.
-    pub has_cond: bool,
-    /// The ground rules of the derived predicates (empty without them).
-    pub axioms: Vec<GroundAxiom>,
-    /// Per state variable, whether it is a derived atom (empty without derived predicates).
-    pub derived_var: Vec<bool>,
-    /// Why the goal is unreachable already in the relaxation (or statically false).
-    pub unsolvable: Option<String>,
-}
 
 struct Joiner<'a> {
     task: &'a Task,
@@ -671,7 +612,7 @@ fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, Sto
     let mut unreachable = Vec::new();
     for gl in &task.goal {
         // The hidden goal action's fact stands for the goal formula: never shown by its name.
-        let text = if task.predicates[gl.pred as usize] == super::normalize::GOAL_ACTION {
+        let text = if task.predicates[gl.pred as usize] == super::task::GOAL_ACTION {
             "formula".to_string()
         } else {
             task.atom_text(gl.pred, &gl.args)
@@ -760,7 +701,7 @@ fn ground_cond(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::Limits;
+    use crate::plan::limits::Limits;
 
     /// The order as it was first written (quadratic): the rule [`join_order`] must keep.
     fn reference(a: &LAction, pivot: Option<usize>, facts: &dyn Fn(u32) -> usize) -> Vec<usize> {

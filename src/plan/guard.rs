@@ -3,7 +3,8 @@
 //! millisecond) above what it held when the run started, which is the truth, and estimates of the
 //! bytes a phase stores, which stop a run before the allocation that would overshoot.
 
-use super::{Limits, StopReason};
+use super::limits::Limits;
+use super::outcome::StopReason;
 use std::cell::Cell;
 use std::sync::atomic::Ordering;
 use std::sync::OnceLock;

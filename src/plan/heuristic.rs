@@ -5,31 +5,10 @@
 //! counted in the relaxed plan, though their conditions are traced back through it. All tables are
 //! flat (CSR) arrays built once; an evaluation allocates nothing.
 
-use super::ground::GroundOp;
+use super::grounded::GroundOp;
+use super::op_tables::Csr;
 
 pub(crate) const INF: u32 = u32::MAX;
-
-/// Compressed rows: row `i` is `items[start[i]..start[i + 1]]`.
-pub(crate) struct Csr {
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Csr {
-    pub(crate) fn from_rows(rows: impl Iterator<Item = impl IntoIterator<Item = u32>>) -> Csr {
-        let mut start = vec![0u32];
-        let mut items = Vec::new();
-        for r in rows {
-            items.extend(r);
-            start.push(items.len() as u32);
-        }
-        Csr { start, items }
-    }
-    #[inline]
-    pub(crate) fn row(&self, i: usize) -> &[u32] {
-        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
-    }
-}
 
 pub(crate) struct Ff {
     /// For each variable, the operators having it as a precondition.

@@ -7,8 +7,9 @@
 //! successors: measured on the benchmarks, that made blocks-typed p05/p06, freecell p06 and
 //! barman p04/p05 many times slower or unsolved within 30 s.
 
-use super::heuristic::Csr;
 use super::mutex::Mutexes;
+use super::op_tables::Csr;
+use super::op_tables::OpTables;
 use super::orderings;
 
 const NONE: u32 = u32::MAX;
@@ -110,48 +111,6 @@ impl Labels {
 
     fn row(&self, f: u32) -> &[u64] {
         &self.lm[f as usize * self.w..(f as usize + 1) * self.w]
-    }
-}
-
-/// The operator tables the landmark computation reads.
-#[derive(Clone, Copy)]
-pub(crate) struct OpTables<'a> {
-    pub(crate) pre: &'a Csr,
-    pub(crate) add: &'a Csr,
-    pub(crate) del: &'a Csr,
-    pub(crate) n_ops: usize,
-}
-
-/// The tables over a task's relaxed operators (`complement::relaxed_ops`): each action, one
-/// operator per conditional effect whose preconditions are the action's and the condition's and
-/// whose adds are the effect's (as Fast Downward's `lm_rhw` reads them), one per derived rule, and
-/// negative literals as complement facts. An effect conditional on `c` so achieves its adds only
-/// where `c` holds, and a fact is a landmark only if every achiever, conditional ones with their
-/// conditions, needs it: the fixpoint stays sound. The deletes of a conditional operator are what
-/// firing the effect deletes, which only the orderings read.
-pub(crate) struct RelaxedTables {
-    pre: Csr,
-    add: Csr,
-    del: Csr,
-    n_ops: usize,
-}
-
-impl RelaxedTables {
-    pub(crate) fn new(ops: &[super::ground::GroundOp]) -> RelaxedTables {
-        RelaxedTables {
-            pre: Csr::from_rows(ops.iter().map(|o| o.pre.iter().copied())),
-            add: Csr::from_rows(ops.iter().map(|o| o.add.iter().copied())),
-            del: Csr::from_rows(ops.iter().map(|o| o.del.iter().copied())),
-            n_ops: ops.len(),
-        }
-    }
-    pub(crate) fn tables(&self) -> OpTables<'_> {
-        OpTables {
-            pre: &self.pre,
-            add: &self.add,
-            del: &self.del,
-            n_ops: self.n_ops,
-        }
     }
 }
 
@@ -345,6 +304,7 @@ impl Landmarks {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::plan::op_tables::RelaxedTables;
 
     fn csr(rows: &[&[u32]]) -> Csr {
         Csr::from_rows(rows.iter().map(|r| r.iter().copied()))
@@ -433,7 +393,7 @@ mod tests {
         // op0 (pre 0) adds 3 when 1 holds, op1 (pre 0) adds 1, op2 (pre 0) adds 3 when 2 holds,
         // op3 (pre 0) adds 2. Goal 3: its two achievers are conditional on 1 and on 2, so neither
         // is a landmark; with op2 gone, 1 is one (the only achiever needs it).
-        let op = |pre: &[u32], add: &[u32]| super::super::ground::GroundOp {
+        let op = |pre: &[u32], add: &[u32]| super::super::grounded::GroundOp {
             binding: 0,
             pre: pre.to_vec(),
             neg: Vec::new(),

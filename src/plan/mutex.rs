@@ -6,7 +6,7 @@
 //! together, beside whatever else the action may add. Used to derive reasonable landmark
 //! orderings and to pack stored states.
 
-use super::heuristic::Csr;
+use super::op_tables::Csr;
 
 /// The pair table is n x n bits: give up above this many words (32 MiB).
 const MAX_WORDS: usize = 1 << 22;

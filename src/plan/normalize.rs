@@ -8,8 +8,8 @@
 //! becomes a free variable of the goal action or rule instead of a disjunction over the objects,
 //! as in Fast Downward's translator. Knows nothing of search.
 
-use super::task::{Atom, Equality, LAction, LCond, Task, Term};
-use super::Guard;
+use super::guard::Guard;
+use super::task::{Atom, Conj, LAction, LCond, NLit, Task, Term};
 use crate::model::formula::Effect;
 use crate::model::{Formula, Literal, Param};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -18,26 +18,6 @@ use std::hash::{Hash, Hasher};
 
 /// The most disjuncts one formula may expand to (and so variants one action may split into).
 pub(crate) const MAX_VARIANTS: usize = 512;
-/// The name of the auxiliary goal action (never shown in a plan).
-pub(crate) const GOAL_ACTION: &str = "__goal";
-
-/// A normalised literal over terms.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub(crate) enum NLit {
-    Atom {
-        pred: u32,
-        args: Vec<Term>,
-        negated: bool,
-    },
-    Eq {
-        a: Term,
-        b: Term,
-        negated: bool,
-    },
-}
-
-pub(crate) type Conj = Vec<NLit>;
-
 /// The names in scope: action parameters and quantified variables (innermost last).
 pub(crate) type Scope = Vec<(String, Term)>;
 
@@ -501,36 +481,6 @@ pub(crate) fn keep_free_variables(
                 map(a);
                 map(b);
             }
-        }
-    }
-}
-
-/// Splits a conjunction into the lifted action's (or condition's) lists.
-pub(crate) fn split(c: &Conj, pre: &mut Vec<Atom>, neg: &mut Vec<Atom>, eq: &mut Vec<Equality>) {
-    for l in c {
-        match l {
-            NLit::Atom {
-                pred,
-                args,
-                negated,
-            } => {
-                let atom = Atom {
-                    pred: *pred,
-                    args: args.clone(),
-                    src: usize::MAX,
-                };
-                if *negated {
-                    neg.push(atom);
-                } else {
-                    pre.push(atom);
-                }
-            }
-            NLit::Eq { a, b, negated } => eq.push(Equality {
-                a: *a,
-                b: *b,
-                negated: *negated,
-                src: usize::MAX,
-            }),
         }
     }
 }

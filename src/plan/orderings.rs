@@ -5,8 +5,8 @@
 //! get no ordering (neither order helps: in barman, the shaker's contents and its shaken state are
 //! achieved again for every cocktail), nor does an ordering that would close a cycle.
 
-use super::landmarks::OpTables;
 use super::mutex::Mutexes;
+use super::op_tables::OpTables;
 
 /// What the achievers of a landmark have in common: the preconditions shared by its first
 /// achievers, and the add and delete effects shared by all its usable achievers.
@@ -171,7 +171,7 @@ pub(crate) fn reasonable(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::plan::heuristic::Csr;
+    use crate::plan::op_tables::Csr;
 
     fn csr(rows: &[&[u32]]) -> Csr {
         Csr::from_rows(rows.iter().map(|r| r.iter().copied()))

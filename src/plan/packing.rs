@@ -4,8 +4,8 @@
 //! become one 6-bit field per block, as in Fast Downward's finite-domain encoding. The search
 //! still works on plain bit vectors; only the state store keeps the packed form.
 
-use super::heuristic::Csr;
 use super::mutex::Mutexes;
+use super::op_tables::Csr;
 
 pub(crate) struct Packing {
     /// Per variable: its group and its value in the group (1-based; 0 means "none holds").

@@ -228,6 +228,15 @@ pub fn parse_plan_file(text: &str) -> Result<PlanFile, PlanParseError> {
     })
 }
 
+/// A plan's length in words: `1 step`, `9 steps`.
+pub fn steps(n: usize) -> String {
+    if n == 1 {
+        "1 step".into()
+    } else {
+        format!("{n} steps")
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -5,9 +5,10 @@
 //! relaxation ignores negative conditions; static atoms are read from the initial state) that also
 //! says which literals make a formula false. Knows nothing of diagnostics.
 
-use super::ground::Grounded;
+use super::grounded::Grounded;
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::task::Task;
-use super::{Guard, StopReason};
 use crate::model::formula::Formula;
 use crate::model::{Literal, Param};
 use std::collections::HashMap;

@@ -11,14 +11,17 @@
 
 use super::axioms::AxiomEval;
 use super::complement::{relaxed_ops, Complements};
-use super::ground::{GroundCond, Grounded};
-use super::heuristic::{Csr, Ff, INF};
-use super::landmarks::{Landmarks, OpTables, RelaxedTables};
+use super::grounded::{GroundCond, Grounded};
+use super::guard::Guard;
+use super::heuristic::{Ff, INF};
+use super::landmarks::Landmarks;
 use super::mutex::{CondTables, Mutexes};
+use super::op_tables::{Csr, OpTables, RelaxedTables};
+use super::outcome::{Outcome, PlanReport};
 use super::packing::Packing;
+use super::plan_text::{Plan, PlanStep};
 use super::store::StateStore;
 use super::task::Task;
-use super::{Guard, Outcome, Plan, PlanReport, PlanStep};
 use std::collections::VecDeque;
 use std::time::Instant;
 

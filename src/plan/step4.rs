@@ -1,15 +1,21 @@
 //! Step 4 as one bounded, cancellable run: plan (built-in or Fast Downward), validate the plan, then
 //! the reachability analysis over the same grounding, all under one set of [`Limits`].
 
-use super::analysis::{analyze_grounded, invalid_model, Analysis};
+use super::analysis::analyze_grounded;
 use super::analysis_adl;
-use super::ground::{self, Grounded};
-use super::guard::Later;
+use super::analysis_report::Analysis;
+use super::fast_downward;
+use super::findings::invalid_model;
+use super::ground;
+use super::grounded::Grounded;
+use super::guard::{Guard, Later};
+use super::limits::Limits;
+use super::outcome::{Outcome, PlanReport, Status, StopReason};
+use super::plan_text::{Plan, StatedCost};
+use super::search;
 use super::task::{NotCompiled, Task};
-use super::validate::{validate_guarded, Validation};
-use super::{
-    fast_downward, search, Guard, Limits, Outcome, Plan, PlanReport, StatedCost, Status, StopReason,
-};
+use super::validate::validate_guarded;
+use super::validation::Validation;
 use crate::model::Model;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -176,7 +182,7 @@ impl Step4Report {
             Err(NotCompiled::Refused(e)) => {
                 self.analysis = Some(match &validated {
                     Some((plan, v)) => {
-                        super::beyond::plan_only_analysis(model, plan, v, &e, Instant::now())
+                        super::findings::plan_only_analysis(model, plan, v, &e, Instant::now())
                     }
                     None => invalid_model(&e, Instant::now()),
                 });

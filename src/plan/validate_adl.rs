@@ -6,10 +6,12 @@
 //! [`super::validate`].
 
 use super::cost_terms::{object_names, CostTerms};
+use super::guard::Guard;
+use super::outcome::StopReason;
+use super::plan_text::Plan;
 use super::trace::Trace;
-use super::validate::{StepFailure, UnsatisfiedGoal, Validation};
 use super::validate_derive::{Derivation, Fact};
-use super::{Guard, Plan, StopReason};
+use super::validation::{StepFailure, UnsatisfiedGoal, Validation};
 use crate::model::formula::{Effect, Formula};
 use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
@@ -377,7 +379,7 @@ pub(crate) fn validate_adl(
                 message,
             })
         };
-        let ai = match super::validate::step_action(model, &costs, i, step) {
+        let ai = match super::validation::step_action(model, &costs, i, step) {
             Ok(ai) => ai,
             Err(f) => {
                 v.failure = Some(*f);

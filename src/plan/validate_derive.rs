@@ -5,8 +5,9 @@
 //! from the atoms the last round added (semi-naive). Independent of the planner's grounding
 //! (`axioms`, `ground`): the validator is the check on the planner.
 
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::validate_store::Store;
-use super::{Guard, StopReason};
 use crate::model::formula::Derived;
 use crate::model::TypeTable;
 use rustc_hash::FxHashMap as HashMap;
@@ -196,7 +197,7 @@ fn stopped(guard: &Guard) -> Result<(), StopReason> {
 mod tests {
     use super::*;
     use crate::pddl::{import, Source};
-    use crate::plan::Limits;
+    use crate::plan::limits::Limits;
     use std::sync::atomic::AtomicBool;
     use std::sync::Arc;
     use std::time::Instant;

@@ -1,0 +1,490 @@
+//! Compiling a model into the lifted [`Task`]: names resolved to indices, and a model beyond STRIPS
+//! normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
+
+use super::cost_terms::CostTerms;
+use super::guard::Guard;
+use super::normalize::{Ctx, Scope};
+use super::task::{
+    cannot_normalise, split, stopped, Atom, Conj, Equality, GoalLit, LAction, NotCompiled, Task,
+    Term, GOAL_ACTION,
+};
+use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
+use rustc_hash::FxHashMap as HashMap;
+use std::collections::HashSet;
+
+impl Task {
+    /// Resolves every name of the model. Errors name the offending entry: an argument that is neither
+    /// a parameter nor an object, an equality with other than two arguments, equality in an effect.
+    pub fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+        if let Some(why) = super::beyond::refusal(model) {
+            return Err(NotCompiled::Refused(why));
+        }
+        Task::build(model, false, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
+    }
+
+    /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
+    /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
+    /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
+    /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
+    /// is built, whichever front end asks. The normalisation is under the guard's limits.
+    ///
+    /// An action whose precondition's normal form explodes has its quantified entries compiled
+    /// into hidden derived predicates (`universal.rs`) and the task is built again; when that
+    /// fails too, the first refusal stands. Such a task has rules its model does not show.
+    pub fn compile_for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+        let mut failed = None;
+        let first = match Task::compile_exact(model, &mut failed, guard) {
+            Ok(t) => return Ok(t),
+            Err(e) => NotCompiled::of(e, guard),
+        };
+        if matches!(first, NotCompiled::Stopped(_)) {
+            return Err(first);
+        }
+        let mut m = std::borrow::Cow::Borrowed(model);
+        while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
+            m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
+            match Task::compile_exact(&m, &mut failed, guard) {
+                Ok(t) => return Ok(t),
+                Err(e) => {
+                    if let NotCompiled::Stopped(stop) = NotCompiled::of(e, guard) {
+                        return Err(NotCompiled::Stopped(stop));
+                    }
+                }
+            }
+        }
+        Err(first)
+    }
+
+    /// The task of the reachability analysis: as [`Task::compile_for_search`], without its
+    /// fallback (the analysis compiles the model's rules as relaxed actions of its own).
+    pub fn compile_for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+        Task::compile_exact(model, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
+    }
+
+    /// Normalises and builds; `failed` is set to the action whose precondition could not be
+    /// normalised.
+    fn compile_exact(
+        model: &Model,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
+        if let Some(why) = super::expansion::refusal(model) {
+            return Err(cannot_normalise("this model", &why));
+        }
+        // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
+        // as `Task::compile`, which the plan's validation then reuses.
+        Task::build(
+            model,
+            super::beyond::refusal(model).is_some(),
+            failed,
+            guard,
+        )
+    }
+
+    fn build(
+        model: &Model,
+        adl: bool,
+        failed: &mut Option<usize>,
+        guard: &Guard,
+    ) -> Result<Task, String> {
+        let types = TypeTable::new(&model.types);
+        let mut t = Task {
+            objects: Vec::new(),
+            object_types: Vec::new(),
+            object_index: HashMap::default(),
+            types,
+            by_type: HashMap::default(),
+            predicates: Vec::new(),
+            pred_index: HashMap::default(),
+            actions: Vec::new(),
+            init: Vec::new(),
+            goal: Vec::new(),
+            false_goals: Vec::new(),
+            fluent: Vec::new(),
+            axioms: Vec::new(),
+            axiom_layer: Vec::new(),
+            derived: Vec::new(),
+            beyond_strips: adl,
+            costs: CostTerms::new(model, &[]),
+        };
+        for o in model.constants.iter().chain(&model.problem.objects) {
+            if !t.object_index.contains_key(&o.name) {
+                t.object_index
+                    .insert(o.name.clone(), t.objects.len() as u32);
+                t.objects.push(o.name.clone());
+                t.object_types.push(o.ty_or_object().to_string());
+            }
+        }
+        t.costs = CostTerms::new(model, &t.objects);
+        for (o, ty) in t.object_types.iter().enumerate() {
+            for a in t.types.ancestors(ty).filter(|&a| a != OBJECT) {
+                t.by_type.entry(a.to_string()).or_default().push(o as u32);
+            }
+        }
+        for p in &model.predicates {
+            t.pred(&p.name);
+        }
+        let (fluent, init) = if adl {
+            fluent_and_init(model, &t)?
+        } else {
+            Default::default()
+        };
+        for (i, a) in model.actions.iter().enumerate() {
+            stopped(guard)?;
+            let la = t.action(i, a)?;
+            if adl {
+                if let Err(e) = t.normalise_action(model, i, la, &fluent, &init, guard) {
+                    *failed = Some(i);
+                    return Err(e);
+                }
+            } else {
+                t.actions.push(la);
+            }
+        }
+        if adl && !model.adl.derived.is_empty() {
+            super::axioms::normalise(&mut t, model, &fluent, &init, guard)?;
+        }
+        t.fluent = vec![false; t.predicates.len()];
+        for a in &t.actions {
+            let conds = a.cond.iter().flat_map(|c| c.add.iter().chain(&c.del));
+            for at in a.add.iter().chain(&a.del).chain(conds) {
+                t.fluent[at.pred as usize] = true;
+            }
+        }
+        for (p, &d) in t.derived.iter().enumerate() {
+            t.fluent[p] |= d;
+        }
+        for (i, l) in model.problem.init.iter().enumerate() {
+            if l.negated || l.is_equality() {
+                continue;
+            }
+            if i % 1024 == 0 {
+                stopped(guard)?;
+            }
+            let args = t.ground_args(l, &format!("initial state entry {i}"))?;
+            let p = t.pred(&l.predicate);
+            if t.is_derived(p) {
+                return Err(format!(
+                    "invalid model: initial state entry {i} '{l}' sets the derived predicate '{}', which only its rules may make true",
+                    l.predicate
+                ));
+            }
+            t.init.push((p, args));
+        }
+        for (i, l) in model.problem.goal.iter().enumerate() {
+            let args = t.ground_args(l, &format!("goal entry {i}"))?;
+            if l.is_equality() {
+                if args.len() != 2 {
+                    return Err(format!(
+                        "goal entry {i} '{l}': equality needs two arguments"
+                    ));
+                }
+                if (args[0] == args[1]) == l.negated {
+                    t.false_goals.push(i);
+                }
+                continue;
+            }
+            let p = t.pred(&l.predicate);
+            t.goal.push(GoalLit {
+                negated: l.negated,
+                pred: p,
+                args,
+                src: i,
+            });
+        }
+        if adl && !model.adl.goal.is_empty() {
+            t.normalise_goal(model, &fluent, &init, guard)?;
+        }
+        t.fluent.resize(t.predicates.len(), false);
+        Ok(t)
+    }
+
+    /// Pushes the variants of action `i` (one per disjunct of its precondition's normal form),
+    /// with its effects beyond STRIPS flattened.
+    fn normalise_action(
+        &mut self,
+        model: &Model,
+        i: usize,
+        mut la: LAction,
+        fluent: &HashSet<String>,
+        init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
+    ) -> Result<(), String> {
+        let x = model.adl.action(i);
+        let name = la.name.clone();
+        let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
+        let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
+        let mut ctx = Ctx::new(self, fluent, init, guard);
+        let pre = Formula::And(x.preconditions.clone());
+        // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
+        // per binding of the parameters, where static atoms evaluate (bounded as well).
+        let variants: Vec<(Option<Vec<u32>>, Conj)> = match ctx.dnf(&pre, true, &mut scope) {
+            Ok(v) => v.into_iter().map(|c| (None, c)).collect(),
+            Err(lifted) => per_binding(&mut ctx, &pre, &la.candidates, &mut scope)
+                .ok_or_else(|| why(lifted))?,
+        };
+        let unconditional: Vec<Conj> = vec![Vec::new()];
+        for e in &x.effects {
+            ctx.effect(e, &unconditional, &mut scope, &mut la)
+                .map_err(why)?;
+        }
+        // The last variant takes the action itself: an action with a `forall` effect over many
+        // objects holds millions of atoms, and a copy would double them unchecked.
+        let n = variants.len();
+        let mut la = Some(la);
+        for (k, (fixed, v)) in variants.into_iter().enumerate() {
+            stopped(guard)?;
+            let mut a = match (k + 1 == n, &la) {
+                (false, Some(x)) => x.clone(),
+                _ => la.take().ok_or("no action left to take")?,
+            };
+            if let Some(objs) = fixed {
+                a.candidates = objs.into_iter().map(|o| vec![o]).collect();
+            }
+            split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
+            self.actions.push(a);
+        }
+        Ok(())
+    }
+
+    /// A goal beyond literals: one auxiliary goal action per disjunct of its normal form, each
+    /// requiring the whole goal and adding `__goal()`, which becomes the only goal. An existential
+    /// (in the goal's positive reading) becomes a parameter of the goal action, as in Fast
+    /// Downward's translator, so grounding binds it by reachability instead of the normal form
+    /// listing every combination of objects.
+    fn normalise_goal(
+        &mut self,
+        model: &Model,
+        fluent: &HashSet<String>,
+        init: &HashSet<(String, Vec<u32>)>,
+        guard: &Guard,
+    ) -> Result<(), String> {
+        let mut ctx = Ctx::new(self, fluent, init, guard);
+        ctx.fresh = Some(Vec::new());
+        let f = Formula::And(model.adl.goal.clone());
+        let variants = ctx
+            .dnf(&f, true, &mut Vec::new())
+            .map_err(|e| cannot_normalise("the goal", &e))?;
+        let fresh = ctx.fresh.take().unwrap_or_default();
+        let reached = self.pred(GOAL_ACTION);
+        let mut base = LAction {
+            name: GOAL_ACTION.to_string(),
+            candidates: Vec::new(),
+            pre: Vec::new(),
+            neg: Vec::new(),
+            eq: Vec::new(),
+            add: vec![Atom {
+                pred: reached,
+                args: Vec::new(),
+                src: usize::MAX,
+            }],
+            del: Vec::new(),
+            cond: Vec::new(),
+            aux: true,
+            source: usize::MAX,
+        };
+        for g in std::mem::take(&mut self.goal) {
+            let atom = Atom {
+                pred: g.pred,
+                args: g.args.iter().map(|&o| Term::Obj(o)).collect(),
+                src: g.src,
+            };
+            if g.negated {
+                base.neg.push(atom);
+            } else {
+                base.pre.push(atom);
+            }
+        }
+        for mut v in variants {
+            let mut a = base.clone();
+            super::normalize::keep_free_variables(&mut v, &fresh, 0, &mut a.candidates);
+            split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
+            self.actions.push(a);
+        }
+        self.fluent.resize(self.predicates.len(), false);
+        self.fluent[reached as usize] = true;
+        self.goal = vec![GoalLit {
+            negated: false,
+            pred: reached,
+            args: Vec::new(),
+            src: usize::MAX,
+        }];
+        Ok(())
+    }
+
+    fn ground_args(&self, l: &Literal, what: &str) -> Result<Vec<u32>, String> {
+        l.args
+            .iter()
+            .map(|a| {
+                self.object_index.get(a).copied().ok_or_else(|| {
+                    format!("invalid model: {what} '{l}' uses '{a}', which is not a declared object or constant")
+                })
+            })
+            .collect()
+    }
+
+    fn action(&mut self, i: usize, a: &crate::model::Action) -> Result<LAction, String> {
+        let candidates = a
+            .params
+            .iter()
+            .map(|p| self.objects_fitting(&p.types))
+            .collect();
+        let mut la = LAction {
+            name: a.name.clone(),
+            candidates,
+            pre: Vec::new(),
+            neg: Vec::new(),
+            eq: Vec::new(),
+            add: Vec::new(),
+            del: Vec::new(),
+            cond: Vec::new(),
+            aux: false,
+            source: i,
+        };
+        for (j, l) in a.preconditions.iter().enumerate() {
+            let args = self.terms(a, l, "precondition", j)?;
+            if l.is_equality() {
+                if args.len() != 2 {
+                    return Err(format!(
+                        "invalid model: action '{}' precondition {j} '{l}': equality needs two arguments",
+                        a.name
+                    ));
+                }
+                la.eq.push(Equality {
+                    a: args[0],
+                    b: args[1],
+                    negated: l.negated,
+                    src: j,
+                });
+                continue;
+            }
+            let atom = Atom {
+                pred: self.pred(&l.predicate),
+                args,
+                src: j,
+            };
+            if l.negated {
+                la.neg.push(atom);
+            } else {
+                la.pre.push(atom);
+            }
+        }
+        for (j, l) in a.effects.iter().enumerate() {
+            if l.is_equality() {
+                return Err(format!(
+                    "equality in an effect is not supported: action '{}' effect {j} '{l}' (an effect cannot make two objects equal)",
+                    a.name
+                ));
+            }
+            let atom = Atom {
+                args: self.terms(a, l, "effect", j)?,
+                pred: self.pred(&l.predicate),
+                src: j,
+            };
+            if l.negated {
+                la.del.push(atom);
+            } else {
+                la.add.push(atom);
+            }
+        }
+        Ok(la)
+    }
+
+    fn terms(
+        &self,
+        a: &crate::model::Action,
+        l: &Literal,
+        what: &str,
+        j: usize,
+    ) -> Result<Vec<Term>, String> {
+        l.args
+            .iter()
+            .map(|arg| {
+                if let Some(i) = a.params.iter().position(|p| &p.name == arg) {
+                    Ok(Term::Param(i))
+                } else if let Some(&o) = self.object_index.get(arg) {
+                    Ok(Term::Obj(o))
+                } else {
+                    Err(format!(
+                        "invalid model: action '{}' {what} {j} '{l}' uses '{arg}', which is neither a parameter of the action nor a declared constant or object",
+                        a.name
+                    ))
+                }
+            })
+            .collect()
+    }
+}
+
+/// The predicates some effect changes (plain or beyond STRIPS), and the ground initial atoms by
+/// predicate name: what static atoms are evaluated against while normalising.
+#[allow(clippy::type_complexity)]
+fn fluent_and_init(
+    model: &Model,
+    t: &Task,
+) -> Result<(HashSet<String>, HashSet<(String, Vec<u32>)>), String> {
+    let mut fluent: HashSet<String> = model
+        .changed_predicates()
+        .into_iter()
+        .map(str::to_string)
+        .collect();
+    // A derived atom is never static: its rules make it true in states other than the initial one.
+    fluent.extend(model.adl.derived.iter().map(|d| d.name.clone()));
+    let mut init = HashSet::new();
+    for (i, l) in model.problem.init.iter().enumerate() {
+        if l.negated || l.is_equality() {
+            continue;
+        }
+        let args = t.ground_args(l, &format!("initial state entry {i}"))?;
+        init.insert((l.predicate.clone(), args));
+    }
+    Ok((fluent, init))
+}
+
+/// The most parameter bindings, and disjuncts over all of them, of a per-binding normalisation.
+const MAX_BINDINGS: usize = 20_000;
+
+/// The precondition's normal form for each binding of the action's parameters (each disjunct
+/// with its binding), or `None` when there are too many bindings or disjuncts.
+#[allow(clippy::type_complexity)]
+fn per_binding(
+    ctx: &mut Ctx,
+    pre: &Formula,
+    candidates: &[Vec<u32>],
+    scope: &mut Scope,
+) -> Option<Vec<(Option<Vec<u32>>, Conj)>> {
+    let total = candidates
+        .iter()
+        .try_fold(1usize, |n, c| n.checked_mul(c.len()))?;
+    if total > MAX_BINDINGS {
+        return None;
+    }
+    let mut out = Vec::new();
+    let mut b = vec![0usize; candidates.len()];
+    for _ in 0..total {
+        let objs: Vec<u32> = b.iter().zip(candidates).map(|(&i, c)| c[i]).collect();
+        let saved = std::mem::take(scope);
+        *scope = saved
+            .iter()
+            .map(|(n, t)| match *t {
+                Term::Param(k) => (n.clone(), Term::Obj(objs[k])),
+                t => (n.clone(), t),
+            })
+            .collect();
+        let r = ctx.dnf(pre, true, scope);
+        *scope = saved;
+        for c in r.ok()? {
+            out.push((Some(objs.clone()), c));
+        }
+        if out.len() > MAX_BINDINGS {
+            return None;
+        }
+        for (i, c) in b.iter_mut().zip(candidates) {
+            *i += 1;
+            if *i < c.len() {
+                break;
+            }
+            *i = 0;
+        }
+    }
+    Some(out)
+}
