@@ -115,16 +115,6 @@ impl Adl {
             && self.numeric_init.is_empty()
             && !self.minimize_total_cost
     }
-    /// Whether anything here goes beyond literals and action costs: a precondition or effect
-    /// beyond literals (even a plain `and`), a goal formula or a derived predicate.
-    pub fn has_formulas(&self) -> bool {
-        !self.derived.is_empty()
-            || !self.goal.is_empty()
-            || self
-                .actions
-                .values()
-                .any(|a| !a.preconditions.is_empty() || !a.effects.is_empty())
-    }
     /// The non-literal parts of action `i` (empty when it has none).
     pub fn action(&self, i: usize) -> &ActionAdl {
         self.actions.get(&i).unwrap_or(&NO_ACTION_ADL)
@@ -199,92 +189,6 @@ impl Adl {
         }
         for n in &mut self.numeric_init {
             f(&mut n.args);
-        }
-    }
-    /// The features used, named as PDDL requirements, in a fixed order.
-    pub fn features(&self) -> Vec<&'static str> {
-        let mut f = Features::default();
-        for a in self.actions.values() {
-            a.preconditions.iter().for_each(|x| f.formula(x, true));
-            a.effects.iter().for_each(|e| f.effect(e));
-            f.costs |= a.cost.is_some();
-        }
-        self.goal.iter().for_each(|x| f.formula(x, true));
-        for d in &self.derived {
-            f.formula(&d.formula, true);
-        }
-        f.costs |= !self.functions.is_empty() || !self.numeric_init.is_empty();
-        f.costs |= self.minimize_total_cost;
-        let mut out = Vec::new();
-        let flags = [
-            (f.disjunctive, ":disjunctive-preconditions"),
-            (f.existential, ":existential-preconditions"),
-            (f.universal, ":universal-preconditions"),
-            (f.conditional, ":conditional-effects"),
-            (!self.derived.is_empty(), ":derived-predicates"),
-            (f.costs, ":action-costs"),
-        ];
-        for (on, name) in flags {
-            if on {
-                out.push(name);
-            }
-        }
-        out
-    }
-}
-
-#[derive(Default)]
-struct Features {
-    disjunctive: bool,
-    existential: bool,
-    universal: bool,
-    conditional: bool,
-    costs: bool,
-}
-
-impl Features {
-    /// `positive`: whether the formula occurs un-negated (a negated `forall` is an `exists`).
-    fn formula(&mut self, x: &Formula, positive: bool) {
-        match x {
-            Formula::Lit(_) => {}
-            Formula::And(v) => v.iter().for_each(|y| self.formula(y, positive)),
-            Formula::Or(v) => {
-                self.disjunctive = true;
-                v.iter().for_each(|y| self.formula(y, positive));
-            }
-            Formula::Not(y) => {
-                self.disjunctive = true;
-                self.formula(y, !positive);
-            }
-            Formula::Imply(a, b) => {
-                self.disjunctive = true;
-                self.formula(a, !positive);
-                self.formula(b, positive);
-            }
-            Formula::Exists(_, y) | Formula::Forall(_, y) => {
-                let exists = matches!(x, Formula::Exists(..)) == positive;
-                if exists {
-                    self.existential = true;
-                } else {
-                    self.universal = true;
-                }
-                self.formula(y, positive);
-            }
-        }
-    }
-    fn effect(&mut self, e: &Effect) {
-        match e {
-            Effect::Lit(_) => {}
-            Effect::And(v) => v.iter().for_each(|y| self.effect(y)),
-            Effect::Forall(_, y) => {
-                self.conditional = true;
-                self.effect(y);
-            }
-            Effect::When(c, y) => {
-                self.conditional = true;
-                self.formula(c, true);
-                self.effect(y);
-            }
         }
     }
 }

@@ -7,6 +7,7 @@
 
 pub mod diff;
 pub mod extract;
+pub mod features;
 pub mod formula;
 pub mod formula_syntax;
 pub mod read;
@@ -17,6 +18,7 @@ pub mod strata;
 pub mod syntax;
 pub mod write;
 
+pub use features::Features;
 pub use formula::{Adl, Formula};
 pub use read::{read_model, read_model_value, ReadOutcome};
 pub use source_map::SourceMap;
@@ -231,7 +233,7 @@ impl Model {
     }
     /// Whether the model uses anything beyond STRIPS.
     pub fn is_strips(&self) -> bool {
-        self.adl.is_empty()
+        Features::of(self).is_strips()
     }
     /// JSON pointer of literal `j` in action `i`'s `field` (`preconditions` or `effects`).
     pub fn literal_pointer(&self, action: usize, field: &str, j: usize) -> String {

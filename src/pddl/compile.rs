@@ -30,7 +30,7 @@ pub fn requirements(m: &Model) -> Vec<&'static str> {
     if all.chain(&m.problem.init).any(Literal::is_equality) || adl.equality {
         r.push(":equality");
     }
-    r.extend(m.adl.features());
+    r.extend(crate::model::Features::of(m).requirements());
     r
 }
 

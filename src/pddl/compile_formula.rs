@@ -176,7 +176,7 @@ pub(super) fn push_effects(
 
 /// `:functions` (with `total-cost` when costs are used) and the `:derived` rules.
 pub(super) fn push_domain_extras(out: &mut String, m: &Model, typing: bool) {
-    let costs = m.adl.features().contains(&":action-costs");
+    let costs = crate::model::Features::of(m).costs;
     if costs || !m.adl.functions.is_empty() {
         out.push_str("  (:functions\n    (total-cost) - number");
         for f in &m.adl.functions {

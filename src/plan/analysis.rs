@@ -5,6 +5,8 @@
 //! phrased for an LLM, with a JSON pointer into the model. A model beyond STRIPS is analysed by
 //! [`super::analysis_adl`] into the same [`Analysis`].
 
+use super::analysis_adl::analyze_adl;
+use super::compile::{compile, Purpose};
 use super::findings::{
     invalid_model, never_produced, never_required, plan_findings, undefined_cost_reason,
     unreachable_action,
@@ -15,11 +17,12 @@ use super::guard::Guard;
 use super::limits::Limits;
 use super::outcome::StopReason;
 use super::plan_text::Plan;
-use super::task::{Atom, LAction, NotCompiled, Task, Term};
-use super::validate::validate_guarded;
+use super::relaxed_model::public_message;
+use super::task::{Atom, LAction, Task, Term};
+use super::validate::validate_on;
 use super::validation::Validation;
 use crate::diagnostic::{Code, Diagnostic};
-use crate::model::Model;
+use crate::model::{Features, Model};
 use std::collections::BTreeSet;
 use std::time::Instant;
 
@@ -300,41 +303,60 @@ impl Ctx<'_> {
 /// [`super::step4`], which plans and analyses over one bounded grounding.
 pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     let started = Instant::now();
-    if super::beyond::refusal(model).is_some() {
-        let limits = Limits::default();
-        let mut guard = Guard::new(&limits, started);
-        let validation = match plan {
-            Some(p) => match validate_guarded(model, p, &mut guard, false) {
-                Ok(v) => Some((p, v)),
-                Err(stop) => return invalid_model(&stop.message(), started),
-            },
-            None => None,
-        };
-        let plan = validation.as_ref().map(|(p, v)| (*p, v));
-        return super::analysis_adl::analyze_unlimited(model, plan, started);
-    }
     let limits = Limits::default();
     let mut guard = Guard::new(&limits, started);
-    let task = match Task::compile(model, &guard) {
+    let features = Features::of(model);
+    let task = match compile(model, &features, Purpose::Analysis, &guard) {
         Ok(t) => t,
-        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
-        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
+        Err(e) => return invalid_model(&e.message(), started),
     };
     let result = ground::ground(&task, &mut guard).and_then(|g| {
         let validation = match plan {
-            Some(p) => Some((p, validate_guarded(model, p, &mut guard, false)?)),
+            Some(p) => Some((
+                p,
+                validate_on(model, &features, Some(&task), p, &mut guard, false)?,
+            )),
             None => None,
         };
         let plan = validation.as_ref().map(|(p, v)| (*p, v));
-        analyze_grounded(model, &task, &g, plan, &mut guard, started)
+        analyze_task(model, &features, &task, &g, plan, &mut guard, started)
     });
     // Without limits nothing stops the analysis; should something, say so rather than panic.
-    result.unwrap_or_else(|stop| invalid_model(&stop.message(), started))
+    result.unwrap_or_else(|stop| invalid_model(&stop_message(model, &features, &stop), started))
+}
+
+/// The analysis over the grounding `g` of `task` (compiled for the analysis, or the search's task
+/// when it is the same): a STRIPS model's over its task, a model beyond STRIPS's in the model's own
+/// terms (`analysis_adl`). With the plan and its validation when there is one.
+pub(crate) fn analyze_task(
+    model: &Model,
+    features: &Features,
+    task: &Task,
+    g: &Grounded,
+    plan: Option<(&Plan, &Validation)>,
+    guard: &mut Guard,
+    started: Instant,
+) -> Result<Analysis, StopReason> {
+    if features.formulas {
+        analyze_adl(model, task, g, plan, guard, started)
+    } else {
+        analyze_grounded(model, task, g, plan, guard, started)
+    }
+}
+
+/// The message of a limit that stopped the analysis, in the model's terms (a model beyond STRIPS's
+/// task has hidden names).
+pub(crate) fn stop_message(model: &Model, features: &Features, stop: &StopReason) -> String {
+    if features.formulas {
+        public_message(model, &stop.message())
+    } else {
+        stop.message()
+    }
 }
 
 /// The analysis over an existing grounding of `task`, with the plan and its validation when there is
 /// one; every loop that can be long (per-action reasons, goal findings) is under the guard.
-pub(crate) fn analyze_grounded(
+fn analyze_grounded(
     model: &Model,
     task: &Task,
     g: &Grounded,

@@ -1,5 +1,5 @@
 //! The paper's reachability analysis (step 4) on a model beyond STRIPS: run on the normalised task
-//! (`Task::compile_for_search`: one variant per disjunct of a precondition, conditional effects kept,
+//! (`compile` for the analysis: one variant per disjunct of a precondition, conditional effects kept,
 //! a goal formula as a hidden goal action), with the delete relaxation of [`super::relaxed`], and
 //! reported in the model's own terms — an action schema is unreachable when none of its variants
 //! is, a goal formula is the goal (never the hidden action), each finding points at the entry of the
@@ -15,10 +15,11 @@ use super::guard::Guard;
 use super::outcome::StopReason;
 use super::plan_text::Plan;
 use super::relaxed::{self, Eval};
-use super::task::{NotCompiled, Task};
+use super::relaxed_model::relaxed_model;
+use super::task::Task;
 use super::validation::Validation;
-use crate::model::formula::{ActionAdl, Effect};
-use crate::model::{Action, Literal, Model};
+use crate::model::formula::Effect;
+use crate::model::Model;
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -33,90 +34,8 @@ pub(crate) enum Origin {
     Goal,
 }
 
-/// The name of derived rule `k`'s relaxed action (never shown: messages go through
-/// [`public_message`]).
-fn rule_name(k: usize) -> String {
-    format!("__rule {k}")
-}
-
-/// Whether the task the built-in planner's search compiled for `model` is the one the analysis
-/// would compile: no derived predicates (their rules become actions here) and distinct action
-/// names (variants are mapped back to their action by name).
-pub(crate) fn search_task_fits(model: &Model) -> bool {
-    model.adl.derived.is_empty() && distinct_names(model)
-}
-
-fn distinct_names(model: &Model) -> bool {
-    let mut seen = std::collections::HashSet::new();
-    model.actions.iter().all(|a| seen.insert(a.name.as_str()))
-}
-
-/// The model the analysis compiles: action names made distinct, and each derived rule an action
-/// whose precondition is its body and whose effect is its head (negation in a body then holds, as
-/// negated conditions do in the relaxation).
-fn relaxed_model(model: &Model) -> Model {
-    let mut m = model.clone();
-    if !distinct_names(model) {
-        for i in 0..m.actions.len() {
-            if m.actions[..i].iter().any(|a| a.name == m.actions[i].name) {
-                m.actions[i].name = format!("{} (action {})", m.actions[i].name, i + 1);
-            }
-        }
-    }
-    for (k, d) in std::mem::take(&mut m.adl.derived).into_iter().enumerate() {
-        let names: Vec<&str> = d.params.iter().map(|p| p.name.as_str()).collect();
-        let i = m.actions.len();
-        m.actions.push(Action {
-            name: rule_name(k),
-            params: d.params.clone(),
-            description: None,
-            preconditions: Vec::new(),
-            effects: vec![Literal::pos(d.name.clone(), &names)],
-        });
-        m.adl.set_action(
-            i,
-            ActionAdl {
-                preconditions: vec![d.formula],
-                ..ActionAdl::default()
-            },
-        );
-    }
-    m
-}
-
-/// A message of the compiler or the grounding with the hidden names put in the user's terms.
-pub(crate) fn public_message(model: &Model, msg: &str) -> String {
-    let mut s = msg.to_string();
-    for (k, d) in model.adl.derived.iter().enumerate().rev() {
-        s = s.replace(
-            &format!("action '{}'", rule_name(k)),
-            &format!("the rule of derived predicate '{}'", d.name),
-        );
-    }
-    s.replace(
-        "goal formula is not reachable even when delete effects are ignored",
-        "the goal is not reachable even when delete effects are ignored",
-    )
-    .replace("'__goal'", "the goal")
-}
-
-/// Compiles the analysis's task for `model` (see [`relaxed_model`]).
-pub(crate) fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
-    if let Some(why) = super::expansion::refusal(model) {
-        return Err(NotCompiled::Refused(format!(
-            "the reachability analysis cannot normalise this model: {why}"
-        )));
-    }
-    Task::compile_for_analysis(&relaxed_model(model), guard).map_err(|e| match e {
-        NotCompiled::Refused(e) => NotCompiled::Refused(super::task::said_of_the_analysis(
-            &public_message(model, &e),
-        )),
-        stopped => stopped,
-    })
-}
-
-/// The origin of each action of `task`, compiled from `model` by [`compile`] (or by
-/// `Task::compile_for_search` when [`search_task_fits`]); `None` when they do not line up.
+/// The origin of each action of `task`, compiled from `model` for the analysis (or for the search
+/// when [`super::relaxed_model::search_task_fits`]); `None` when they do not line up.
 pub(crate) fn origins(model: &Model, task: &Task) -> Option<Vec<Origin>> {
     let m = relaxed_model(model);
     let n = model.actions.len();
@@ -137,26 +56,8 @@ pub(crate) fn origins(model: &Model, task: &Task) -> Option<Vec<Origin>> {
     Some(out)
 }
 
-/// The whole analysis of a model beyond STRIPS without limits (for [`super::analyze`]).
-pub(crate) fn analyze_unlimited(
-    model: &Model,
-    plan: Option<(&Plan, &Validation)>,
-    started: Instant,
-) -> Analysis {
-    let limits = super::limits::Limits::default();
-    let mut guard = Guard::new(&limits, started);
-    let task = match compile(model, &guard) {
-        Ok(t) => t,
-        Err(NotCompiled::Refused(e)) => return invalid_model(&e, started),
-        Err(NotCompiled::Stopped(stop)) => return invalid_model(&stop.message(), started),
-    };
-    super::ground::ground(&task, &mut guard)
-        .and_then(|g| analyze_adl(model, &task, &g, plan, &mut guard, started))
-        .unwrap_or_else(|stop| invalid_model(&public_message(model, &stop.message()), started))
-}
-
-/// The analysis over the grounding `g` of `task` (compiled by [`compile`], or the search's task when
-/// [`search_task_fits`]), with the plan and its validation when there is one.
+/// The analysis over the grounding `g` of `task` (compiled for the analysis, or the search's task
+/// when [`super::relaxed_model::search_task_fits`]), with the plan and its validation when there is one.
 pub(crate) fn analyze_adl(
     model: &Model,
     task: &Task,

@@ -1,69 +1,108 @@
-//! Compiling a model into the lifted [`Task`]: names resolved to indices, and a model beyond STRIPS
-//! normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
+//! Compiling a model into the lifted [`Task`] for a [`Purpose`] (search, analysis, validation):
+//! names resolved to indices, and a model beyond STRIPS normalised (`normalize.rs`), its derived
+//! predicates as stratified rules (`axioms.rs`).
 
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::normalize::{Ctx, Scope};
+use super::relaxed_model::{public_message, relaxed_model};
 use super::task::{
-    cannot_normalise, split, stopped, Atom, Conj, Equality, GoalLit, LAction, NotCompiled, Task,
-    Term, GOAL_ACTION,
+    cannot_normalise, said_of_the_analysis, split, stopped, Atom, Conj, Equality, GoalLit, LAction,
+    NotCompiled, Task, Term, GOAL_ACTION,
 };
-use crate::model::{Formula, Literal, Model, TypeTable, OBJECT};
+use crate::model::{Features, Formula, Literal, Model, TypeTable, OBJECT};
 use rustc_hash::FxHashMap as HashMap;
 use std::collections::HashSet;
 
-impl Task {
-    /// Resolves every name of the model. Errors name the offending entry: an argument that is neither
-    /// a parameter nor an object, an equality with other than two arguments, equality in an effect.
-    pub fn compile(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
-        if let Some(why) = super::beyond::refusal(model) {
-            return Err(NotCompiled::Refused(why));
-        }
-        Task::build(model, false, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
-    }
+/// What a task is compiled for. A STRIPS model compiles to the same task for every purpose (names
+/// resolved to indices); a model beyond STRIPS is normalised, and the purposes differ in what they
+/// do with what the normal form cannot hold.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Purpose {
+    /// The built-in planner's search. An action whose precondition's normal form explodes has its
+    /// quantified entries compiled into hidden derived predicates (`universal.rs`) and the task is
+    /// built again; when that fails too, the first refusal stands. Such a task has rules its model
+    /// does not show.
+    Search,
+    /// The reachability analysis: the model's derived rules as relaxed actions of its own
+    /// (`relaxed_model.rs`), no fallback, refusals said of the analysis in the model's terms.
+    Analysis,
+    /// The plan's simulation: the model's own task, exactly as written.
+    Validation,
+}
 
-    /// The task the built-in planner searches: as [`Task::compile`], and a model beyond STRIPS
-    /// normalised (`normalize.rs`), its derived predicates as stratified rules (`axioms.rs`).
-    /// Refuses a formula whose normal form explodes, naming the action or derived predicate.
-    /// A quantifier that would expand past the bound of `expansion.rs` is refused before anything
-    /// is built, whichever front end asks. The normalisation is under the guard's limits.
-    ///
-    /// An action whose precondition's normal form explodes has its quantified entries compiled
-    /// into hidden derived predicates (`universal.rs`) and the task is built again; when that
-    /// fails too, the first refusal stands. Such a task has rules its model does not show.
-    pub fn compile_for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
-        let mut failed = None;
-        let first = match Task::compile_exact(model, &mut failed, guard) {
-            Ok(t) => return Ok(t),
-            Err(e) => NotCompiled::of(e, guard),
-        };
-        if matches!(first, NotCompiled::Stopped(_)) {
-            return Err(first);
+/// Compiles `model` (classified as `features`) for `purpose`: the one way every front end gets a
+/// task. Errors name the offending entry: an argument that is neither a parameter nor an object,
+/// an equality with other than two arguments, equality in an effect. Beyond STRIPS: normalised
+/// (`normalize.rs`), derived predicates as stratified rules (`axioms.rs`); a formula whose normal
+/// form explodes is refused, naming the action or derived predicate, and a quantifier that would
+/// expand past the bound of `expansion.rs` before anything is built. Under the guard's limits.
+pub(crate) fn compile(
+    model: &Model,
+    features: &Features,
+    purpose: Purpose,
+    guard: &Guard,
+) -> Result<Task, NotCompiled> {
+    if !features.formulas {
+        // Action costs alone keep a model STRIPS (the search ignores costs): one task, which the
+        // plan's validation then reuses.
+        return Task::build(model, false, &mut None, guard).map_err(|e| NotCompiled::of(e, guard));
+    }
+    match purpose {
+        Purpose::Search => for_search(model, guard),
+        Purpose::Analysis => for_analysis(model, guard),
+        Purpose::Validation => {
+            Task::normalised(model, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
         }
-        let mut m = std::borrow::Cow::Borrowed(model);
-        while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
-            m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
-            match Task::compile_exact(&m, &mut failed, guard) {
-                Ok(t) => return Ok(t),
-                Err(e) => {
-                    if let NotCompiled::Stopped(stop) = NotCompiled::of(e, guard) {
-                        return Err(NotCompiled::Stopped(stop));
-                    }
+    }
+}
+
+/// [`Purpose::Search`] beyond STRIPS.
+fn for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+    let mut failed = None;
+    let first = match Task::normalised(model, &mut failed, guard) {
+        Ok(t) => return Ok(t),
+        Err(e) => NotCompiled::of(e, guard),
+    };
+    if matches!(first, NotCompiled::Stopped(_)) {
+        return Err(first);
+    }
+    let mut m = std::borrow::Cow::Borrowed(model);
+    while let Some(i) = failed.take().filter(|&i| super::universal::applies(&m, i)) {
+        m = std::borrow::Cow::Owned(super::universal::as_rules(&m, i));
+        match Task::normalised(&m, &mut failed, guard) {
+            Ok(t) => return Ok(t),
+            Err(e) => {
+                if let NotCompiled::Stopped(stop) = NotCompiled::of(e, guard) {
+                    return Err(NotCompiled::Stopped(stop));
                 }
             }
         }
-        Err(first)
     }
+    Err(first)
+}
 
-    /// The task of the reachability analysis: as [`Task::compile_for_search`], without its
-    /// fallback (the analysis compiles the model's rules as relaxed actions of its own).
-    pub fn compile_for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
-        Task::compile_exact(model, &mut None, guard).map_err(|e| NotCompiled::of(e, guard))
+/// [`Purpose::Analysis`] beyond STRIPS.
+fn for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
+    if let Some(why) = super::expansion::refusal(model) {
+        return Err(NotCompiled::Refused(format!(
+            "the reachability analysis cannot normalise this model: {why}"
+        )));
     }
+    Task::normalised(&relaxed_model(model), &mut None, guard).map_err(|e| {
+        match NotCompiled::of(e, guard) {
+            NotCompiled::Refused(e) => {
+                NotCompiled::Refused(said_of_the_analysis(&public_message(model, &e)))
+            }
+            stopped => stopped,
+        }
+    })
+}
 
-    /// Normalises and builds; `failed` is set to the action whose precondition could not be
-    /// normalised.
-    fn compile_exact(
+impl Task {
+    /// Normalises a model beyond STRIPS and builds its task; `failed` is set to the action whose
+    /// precondition could not be normalised.
+    fn normalised(
         model: &Model,
         failed: &mut Option<usize>,
         guard: &Guard,
@@ -71,14 +110,7 @@ impl Task {
         if let Some(why) = super::expansion::refusal(model) {
             return Err(cannot_normalise("this model", &why));
         }
-        // Action costs alone keep a model STRIPS for the search (it ignores costs): the same task
-        // as `Task::compile`, which the plan's validation then reuses.
-        Task::build(
-            model,
-            super::beyond::refusal(model).is_some(),
-            failed,
-            guard,
-        )
+        Task::build(model, true, failed, guard)
     }
 
     fn build(

@@ -1,21 +1,22 @@
 //! The built-in planner's run: compile, ground, search, and optionally validate the plan found.
 
+use super::compile::{compile, Purpose};
 use super::ground;
 use super::guard::{self, Guard};
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport};
 use super::plan_text::Plan;
 use super::search;
-use super::task;
+use super::task::{NotCompiled, Task};
 use super::validate;
 use super::validation::Validation;
-use crate::model::Model;
+use crate::model::{Features, Model};
 use std::time::Instant;
 
 /// Solves the model's problem with the built-in planner. Satisficing: action costs are ignored and the
 /// plan is not guaranteed to be shortest.
 pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
-    solve_then(model, limits, |_, _, _| ()).0
+    solve_then(model, limits, |_, _, _, _| ()).0
 }
 
 /// [`solve`], then a found plan validated on the model within what is left of the same limits (the
@@ -26,28 +27,30 @@ pub fn solve_validated(
     model: &Model,
     limits: &Limits,
 ) -> (PlanReport, Option<Result<Validation, Outcome>>) {
-    let (report, v) = solve_then(model, limits, |task, plan, guard| {
-        validate::validate_guarded_on(model, Some(task), plan, guard, false)
+    let (report, v) = solve_then(model, limits, |features, task, plan, guard| {
+        validate::validate_on(model, features, Some(task), plan, guard, false)
             .map_err(validate::stopped_validating)
     });
     (report, v)
 }
 
-/// The built-in planner's run, then `then` on its plan (with the task and the run's guard).
+/// The built-in planner's run, then `then` on its plan (with the model's features, the task and
+/// the run's guard).
 fn solve_then<T>(
     model: &Model,
     limits: &Limits,
-    then: impl FnOnce(&task::Task, &Plan, &mut Guard) -> T,
+    then: impl FnOnce(&Features, &Task, &Plan, &mut Guard) -> T,
 ) -> (PlanReport, Option<T>) {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
+    let features = Features::of(model);
     // Freed on a thread of its own: millions of atoms take a while to free.
-    let task = match task::Task::compile_for_search(model, &guard) {
+    let task = match compile(model, &features, Purpose::Search, &guard) {
         Ok(t) => guard::Later::new(t),
         Err(e) => {
             let outcome = match e {
-                task::NotCompiled::Refused(e) => Outcome::Unsupported(e),
-                task::NotCompiled::Stopped(stop) => stop.into_outcome(),
+                NotCompiled::Refused(e) => Outcome::Unsupported(e),
+                NotCompiled::Stopped(stop) => stop.into_outcome(),
             };
             return (PlanReport::new("built-in", outcome, started), None);
         }
@@ -65,7 +68,7 @@ fn solve_then<T>(
     guard::drop_later(grounded);
     report.seconds = started.elapsed().as_secs_f64();
     let after = match &report.outcome {
-        Outcome::Solved(p) => Some(then(&task, p, &mut guard)),
+        Outcome::Solved(p) => Some(then(&features, &task, p, &mut guard)),
         _ => None,
     };
     (report, after)

@@ -1,22 +1,23 @@
 //! Step 4 as one bounded, cancellable run: plan (built-in or Fast Downward), validate the plan, then
 //! the reachability analysis over the same grounding, all under one set of [`Limits`].
 
-use super::analysis::analyze_grounded;
-use super::analysis_adl;
+use super::analysis::{analyze_task, stop_message};
 use super::analysis_report::Analysis;
+use super::compile::{compile, Purpose};
 use super::fast_downward;
-use super::findings::invalid_model;
+use super::findings::{invalid_model, plan_only_analysis};
 use super::ground;
 use super::grounded::Grounded;
 use super::guard::{Guard, Later};
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport, Status, StopReason};
 use super::plan_text::{Plan, StatedCost};
+use super::relaxed_model::{public_message, search_task_fits};
 use super::search;
 use super::task::{NotCompiled, Task};
-use super::validate::validate_guarded;
+use super::validate::{stopped_validating, validate_on};
 use super::validation::Validation;
-use crate::model::Model;
+use crate::model::{Features, Model};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -114,20 +115,23 @@ impl Step4Report {
         self.analysis_stop_message = stop.message();
     }
 
-    /// Validates the planner's plan under the guard: an invalid plan turns the outcome into an error,
-    /// a limit during validation into that limit. Returns the plan and validation that count.
-    /// Fast Downward's plan file states a cost: a number other than the plan's cost on the model is
-    /// an error too (the PDDL it planned is not the model, or the line lies); the same number is
-    /// kept in the validation (its summary says so).
+    /// Validates the planner's plan under the guard (over `task` when it is the one the planner
+    /// searched): an invalid plan turns the outcome into an error, a limit during validation into
+    /// that limit. Returns the plan and validation that count. Fast Downward's plan file states a
+    /// cost: a number other than the plan's cost on the model is an error too (the PDDL it planned
+    /// is not the model, or the line lies); the same number is kept in the validation (its summary
+    /// says so).
     fn validated(
         &mut self,
         model: &Model,
+        features: &Features,
+        task: Option<&Task>,
         guard: &mut Guard,
     ) -> Result<Option<(Plan, Validation)>, StopReason> {
         let Some(plan) = self.outcome.plan().cloned() else {
             return Ok(None);
         };
-        match validate_guarded(model, &plan, guard, false) {
+        match validate_on(model, features, task, &plan, guard, false) {
             Ok(mut v) => match v.accept(&self.planner, self.stated_cost) {
                 Ok(()) => Ok(Some((plan, v))),
                 Err(e) => {
@@ -136,25 +140,18 @@ impl Step4Report {
                 }
             },
             Err(stop) => {
-                self.outcome = match stop.clone().into_outcome() {
-                    Outcome::TimeLimit(m) => {
-                        Outcome::TimeLimit(format!("{m} while validating the plan"))
-                    }
-                    Outcome::MemoryLimit(m) => {
-                        Outcome::MemoryLimit(format!("{m} while validating the plan"))
-                    }
-                    o => o,
-                };
+                self.outcome = stopped_validating(stop.clone());
                 Err(stop)
             }
         }
     }
 
-    /// The analysis of a model beyond STRIPS over `g`, the grounding of `task` (the analysis's
-    /// task: see `analysis_adl::search_task_fits`).
-    fn analyse_adl(
+    /// The analysis over `g`, the grounding of `task` (the analysis's task, or the search's when
+    /// it is the same: see `relaxed_model::search_task_fits`).
+    fn analyse(
         &mut self,
         model: &Model,
+        features: &Features,
         task: &Task,
         g: &Grounded,
         validated: Option<(Plan, Validation)>,
@@ -162,61 +159,46 @@ impl Step4Report {
     ) {
         let started = Instant::now();
         let plan = validated.as_ref().map(|(p, v)| (p, v));
-        match analysis_adl::analyze_adl(model, task, g, plan, guard, started) {
+        match analyze_task(model, features, task, g, plan, guard, started) {
             Ok(a) => self.analysis = Some(a),
-            Err(stop) => self.stop_analysis_of(model, stop),
+            Err(stop) => self.stop_analysis_of(model, features, stop),
         }
     }
 
-    /// The analysis of a model beyond STRIPS on a task and grounding of its own (derived rules as
-    /// relaxed actions); when it cannot be compiled, the plan's findings alone, saying why.
-    fn analyse_adl_alone(
+    /// The analysis on a task and grounding of its own (beyond STRIPS: derived rules as relaxed
+    /// actions); when the model beyond STRIPS cannot be compiled, the plan's findings alone,
+    /// saying why.
+    fn analyse_alone(
         &mut self,
         model: &Model,
+        features: &Features,
         validated: Option<(Plan, Validation)>,
         guard: &mut Guard,
     ) {
-        let task = match analysis_adl::compile(model, guard) {
+        let task = match compile(model, features, Purpose::Analysis, guard) {
             Ok(t) => t,
-            Err(NotCompiled::Stopped(stop)) => return self.stop_analysis_of(model, stop),
+            Err(NotCompiled::Stopped(stop)) => return self.stop_analysis_of(model, features, stop),
             Err(NotCompiled::Refused(e)) => {
                 self.analysis = Some(match &validated {
-                    Some((plan, v)) => {
-                        super::findings::plan_only_analysis(model, plan, v, &e, Instant::now())
+                    Some((plan, v)) if features.formulas => {
+                        plan_only_analysis(model, plan, v, &e, Instant::now())
                     }
-                    None => invalid_model(&e, Instant::now()),
+                    _ => invalid_model(&e, Instant::now()),
                 });
                 return;
             }
         };
         match ground::ground(&task, guard) {
-            Ok(g) => self.analyse_adl(model, &task, &g, validated, guard),
-            Err(stop) => self.stop_analysis_of(model, stop),
+            Ok(g) => self.analyse(model, features, &task, &g, validated, guard),
+            Err(stop) => self.stop_analysis_of(model, features, stop),
         }
     }
 
     /// As `stop_analysis`, the limit's message in the user's terms.
-    fn stop_analysis_of(&mut self, model: &Model, stop: StopReason) {
-        self.stop_analysis(stop);
-        self.analysis_stop_message =
-            analysis_adl::public_message(model, &self.analysis_stop_message);
-    }
-
-    /// Validation, then the analysis over `g`, unless a limit stops them first.
-    fn analyse(
-        &mut self,
-        model: &Model,
-        task: &Task,
-        g: &Grounded,
-        validated: Option<(Plan, Validation)>,
-        guard: &mut Guard,
-    ) {
-        let started = Instant::now();
-        let plan = validated.as_ref().map(|(p, v)| (p, v));
-        match analyze_grounded(model, task, g, plan, guard, started) {
-            Ok(a) => self.analysis = Some(a),
-            Err(stop) => self.stop_analysis(stop),
-        }
+    fn stop_analysis_of(&mut self, model: &Model, features: &Features, stop: StopReason) {
+        self.analysis_stop_message = stop_message(model, features, &stop);
+        self.analysis = None;
+        self.analysis_stopped = Some(stop.status());
     }
 }
 
@@ -236,27 +218,23 @@ impl Step4Report {
 pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path) -> Step4Report {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
+    let features = Features::of(model);
     let mut report = match planner {
-        Planner::Builtin => builtin(model, &mut guard, started),
-        Planner::FastDownward(driver) => {
-            with_fast_downward(model, driver, limits, &mut guard, work_dir, started)
-        }
+        Planner::Builtin => builtin(model, &features, &mut guard, started),
+        Planner::FastDownward(driver) => with_fast_downward(
+            model, &features, driver, limits, &mut guard, work_dir, started,
+        ),
     };
     report.seconds = started.elapsed().as_secs_f64();
     report
 }
 
-fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
+fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Instant) -> Step4Report {
     // A model beyond STRIPS is normalised for the search, and analysed by `analysis_adl`: over the
     // search's own grounding when that is the analysis's task, else over a grounding of its own.
-    let beyond = super::beyond::refusal(model).is_some();
-    let compiled = if beyond {
-        Task::compile_for_search(model, guard)
-    } else {
-        Task::compile(model, guard)
-    };
+    let beyond = features.formulas;
     // Both freed on a thread of their own (millions of atoms take a while to free).
-    let task = match compiled {
+    let task = match compile(model, features, Purpose::Search, guard) {
         Ok(t) => Later::new(t),
         Err(NotCompiled::Stopped(stop)) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
@@ -276,7 +254,7 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
             if beyond {
                 // The search refuses the model (derived predicates, a formula whose normal form
                 // explodes); the analysis still runs on its own task when it can.
-                r.analyse_adl_alone(model, None, guard);
+                r.analyse_alone(model, features, None, guard);
             } else {
                 r.analysis = Some(invalid_model(&e, started));
             }
@@ -305,14 +283,12 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
         r.stop_analysis(stop);
         return r;
     }
-    match r.validated(model, guard) {
-        Ok(v) if !beyond => r.analyse(model, &task, &g, v, guard),
-        // The search's task has rules its model does not show when `Task::compile_for_search`
-        // fell back to them: the analysis then compiles its own.
-        Ok(v) if analysis_adl::search_task_fits(model) && task.axioms.is_empty() => {
-            r.analyse_adl(model, &task, &g, v, guard)
-        }
-        Ok(v) => r.analyse_adl_alone(model, v, guard),
+    // The search's task has rules its model does not show when its compilation fell back to them
+    // (`Purpose::Search`): the analysis then compiles its own.
+    let shared = !beyond || (search_task_fits(model) && task.axioms.is_empty());
+    match r.validated(model, features, Some(&task), guard) {
+        Ok(v) if shared => r.analyse(model, features, &task, &g, v, guard),
+        Ok(v) => r.analyse_alone(model, features, v, guard),
         Err(stop) => r.stop_analysis(stop),
     }
     r
@@ -321,7 +297,7 @@ fn builtin(model: &Model, guard: &mut Guard, started: Instant) -> Step4Report {
 /// The outcome with the hidden names of the normalised task (the goal action, a derived rule's
 /// action) put in the user's terms.
 fn public_outcome(model: &Model, o: Outcome) -> Outcome {
-    let p = |m: String| analysis_adl::public_message(model, &m);
+    let p = |m: String| public_message(model, &m);
     match o {
         Outcome::Unsolvable(m) => Outcome::Unsolvable(p(m)),
         Outcome::TimeLimit(m) => Outcome::TimeLimit(p(m)),
@@ -334,6 +310,7 @@ fn public_outcome(model: &Model, o: Outcome) -> Outcome {
 
 fn with_fast_downward(
     model: &Model,
+    features: &Features,
     driver: &Path,
     limits: &Limits,
     guard: &mut Guard,
@@ -368,30 +345,8 @@ fn with_fast_downward(
         r.stop_analysis(stop);
         return r;
     }
-    let validated = match r.validated(model, guard) {
-        Ok(v) => v,
-        Err(stop) => {
-            r.stop_analysis(stop);
-            return r;
-        }
-    };
-    if super::beyond::refusal(model).is_some() {
-        r.analyse_adl_alone(model, validated, guard);
-        return r;
-    }
-    let task = match Task::compile(model, guard) {
-        Ok(t) => t,
-        Err(NotCompiled::Refused(e)) => {
-            r.analysis = Some(invalid_model(&e, Instant::now()));
-            return r;
-        }
-        Err(NotCompiled::Stopped(stop)) => {
-            r.stop_analysis(stop);
-            return r;
-        }
-    };
-    match ground::ground(&task, guard) {
-        Ok(g) => r.analyse(model, &task, &g, validated, guard),
+    match r.validated(model, features, None, guard) {
+        Ok(validated) => r.analyse_alone(model, features, validated, guard),
         Err(stop) => r.stop_analysis(stop),
     }
     r

@@ -158,6 +158,13 @@ impl NotCompiled {
             None => NotCompiled::Refused(e),
         }
     }
+    /// The refusal, or the limit's message.
+    pub(crate) fn message(&self) -> String {
+        match self {
+            NotCompiled::Refused(e) => e.clone(),
+            NotCompiled::Stopped(stop) => stop.message(),
+        }
+    }
 }
 
 impl Task {

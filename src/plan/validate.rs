@@ -3,6 +3,7 @@
 //! with the trace of states for a UI to step through; and the plan's cost ([`plan_cost`]), checked
 //! against the cost a plan file states.
 
+use super::compile::{compile, Purpose};
 use super::cost_terms::{object_names, CostTerms};
 use super::guard::Guard;
 use super::limits::Limits;
@@ -14,7 +15,7 @@ use super::validation::{
     action_named, step_action, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
 };
 use crate::model::formula::Cost;
-use crate::model::Model;
+use crate::model::{Features, Model};
 use rustc_hash::FxHashSet;
 use serde::Serialize;
 
@@ -117,7 +118,7 @@ fn cost_kind(model: &Model) -> CostKind {
 pub fn validate(model: &Model, plan: &Plan) -> Validation {
     let limits = Limits::default();
     let mut guard = Guard::new(&limits, std::time::Instant::now());
-    match validate_guarded(model, plan, &mut guard, true) {
+    match validate_on(model, &Features::of(model), None, plan, &mut guard, true) {
         Ok(v) => v,
         // Unreachable without limits; an empty, invalid validation keeps it panic-free.
         Err(stop) => Validation {
@@ -132,7 +133,7 @@ pub fn validate(model: &Model, plan: &Plan) -> Validation {
 /// as a verdict on the plan.
 pub fn validate_limited(model: &Model, plan: &Plan, limits: &Limits) -> Validation {
     let mut guard = Guard::new(limits, std::time::Instant::now());
-    match validate_guarded(model, plan, &mut guard, true) {
+    match validate_on(model, &Features::of(model), None, plan, &mut guard, true) {
         Ok(v) => v,
         Err(stop) => Validation {
             stopped: Some(stop.status()),
@@ -146,7 +147,8 @@ pub fn validate_limited(model: &Model, plan: &Plan, limits: &Limits) -> Validati
 /// the outcome of the run, "… while validating the plan".
 pub fn validate_within(model: &Model, plan: &Plan, limits: &Limits) -> Result<Validation, Outcome> {
     let mut guard = Guard::new(limits, std::time::Instant::now());
-    validate_guarded(model, plan, &mut guard, false).map_err(stopped_validating)
+    validate_on(model, &Features::of(model), None, plan, &mut guard, false)
+        .map_err(stopped_validating)
 }
 
 /// The outcome of a run whose plan validation a limit stopped: "… while validating the plan".
@@ -158,29 +160,24 @@ pub(crate) fn stopped_validating(stop: StopReason) -> Outcome {
     }
 }
 
-/// [`validate`] under the guard's time, memory (of the state trace, when kept) and cancel limits; once every
-/// step applies, the plan's cost is computed (a step whose cost is undefined fails the plan).
-pub(crate) fn validate_guarded(
+/// The one validator: simulates `plan` on the model (classified as `features`) under the guard's
+/// time, memory (of the state trace, when kept) and cancel limits; once every step applies, the
+/// plan's cost is computed (a step whose cost is undefined fails the plan). A STRIPS model takes
+/// the fast path over its task (`task` when the caller compiled it already, as the built-in
+/// planner does: compiled once, not twice); a model beyond STRIPS is simulated on its formulas
+/// (`validate_adl.rs`).
+pub(crate) fn validate_on(
     model: &Model,
-    plan: &Plan,
-    guard: &mut Guard,
-    keep_trace: bool,
-) -> Result<Validation, StopReason> {
-    validate_guarded_on(model, None, plan, guard, keep_trace)
-}
-
-/// [`validate_guarded`] over `task` when it is the model's STRIPS task (`Task::compile`, which the
-/// built-in planner also searches: compiled once, not twice); otherwise the model is compiled here.
-pub(crate) fn validate_guarded_on(
-    model: &Model,
+    features: &Features,
     task: Option<&Task>,
     plan: &Plan,
     guard: &mut Guard,
     keep_trace: bool,
 ) -> Result<Validation, StopReason> {
-    let mut v = if super::beyond::unsupported_features(model).is_empty() {
+    let mut v = if !features.formulas {
         simulate(
             model,
+            features,
             task.filter(|t| !t.beyond_strips),
             plan,
             guard,
@@ -212,9 +209,10 @@ pub(crate) fn validate_guarded_on(
     Ok(v)
 }
 
-/// The STRIPS simulation of [`validate_guarded`].
+/// The STRIPS fast path of [`validate_on`].
 fn simulate(
     model: &Model,
+    features: &Features,
     compiled: Option<&Task>,
     plan: &Plan,
     guard: &mut Guard,
@@ -224,7 +222,7 @@ fn simulate(
     let own;
     let task = match compiled {
         Some(t) => t,
-        None => match Task::compile(model, guard) {
+        None => match compile(model, features, Purpose::Validation, guard) {
             Ok(t) => {
                 own = t;
                 &own

@@ -1,0 +1,72 @@
+//! The model the analysis of a model beyond STRIPS compiles (action names made distinct, each
+//! derived rule a relaxed action of its own), and its hidden names put back in the user's terms.
+
+use crate::model::formula::ActionAdl;
+use crate::model::{Action, Literal, Model};
+
+/// The name of derived rule `k`'s relaxed action (never shown: messages go through
+/// [`public_message`]).
+pub(crate) fn rule_name(k: usize) -> String {
+    format!("__rule {k}")
+}
+
+/// Whether the task the built-in planner's search compiled for `model` is the one the analysis
+/// would compile: no derived predicates (their rules become actions here) and distinct action
+/// names (variants are mapped back to their action by name).
+pub(crate) fn search_task_fits(model: &Model) -> bool {
+    model.adl.derived.is_empty() && distinct_names(model)
+}
+
+pub(crate) fn distinct_names(model: &Model) -> bool {
+    let mut seen = std::collections::HashSet::new();
+    model.actions.iter().all(|a| seen.insert(a.name.as_str()))
+}
+
+/// The model the analysis compiles: action names made distinct, and each derived rule an action
+/// whose precondition is its body and whose effect is its head (negation in a body then holds, as
+/// negated conditions do in the relaxation).
+pub(crate) fn relaxed_model(model: &Model) -> Model {
+    let mut m = model.clone();
+    if !distinct_names(model) {
+        for i in 0..m.actions.len() {
+            if m.actions[..i].iter().any(|a| a.name == m.actions[i].name) {
+                m.actions[i].name = format!("{} (action {})", m.actions[i].name, i + 1);
+            }
+        }
+    }
+    for (k, d) in std::mem::take(&mut m.adl.derived).into_iter().enumerate() {
+        let names: Vec<&str> = d.params.iter().map(|p| p.name.as_str()).collect();
+        let i = m.actions.len();
+        m.actions.push(Action {
+            name: rule_name(k),
+            params: d.params.clone(),
+            description: None,
+            preconditions: Vec::new(),
+            effects: vec![Literal::pos(d.name.clone(), &names)],
+        });
+        m.adl.set_action(
+            i,
+            ActionAdl {
+                preconditions: vec![d.formula],
+                ..ActionAdl::default()
+            },
+        );
+    }
+    m
+}
+
+/// A message of the compiler or the grounding with the hidden names put in the user's terms.
+pub(crate) fn public_message(model: &Model, msg: &str) -> String {
+    let mut s = msg.to_string();
+    for (k, d) in model.adl.derived.iter().enumerate().rev() {
+        s = s.replace(
+            &format!("action '{}'", rule_name(k)),
+            &format!("the rule of derived predicate '{}'", d.name),
+        );
+    }
+    s.replace(
+        "goal formula is not reachable even when delete effects are ignored",
+        "the goal is not reachable even when delete effects are ignored",
+    )
+    .replace("'__goal'", "the goal")
+}
