@@ -39,6 +39,7 @@ fn generate(actions: usize, predicates: usize) -> Model {
                 description: None,
                 preconditions: vec![lit(false, j), lit(true, j + step), lit(false, j + 2 * step)],
                 effects: vec![lit(false, j + 3 * step), lit(true, j)],
+                ..Action::default()
             }
         })
         .collect();
@@ -64,6 +65,7 @@ fn generate(actions: usize, predicates: usize) -> Model {
             objects,
             init,
             goal,
+            ..Problem::default()
         },
         ..Model::default()
     }

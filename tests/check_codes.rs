@@ -807,6 +807,7 @@ fn generated(actions: usize, predicates: usize) -> Model {
                 description: None,
                 preconditions: vec![lit(0, false), lit(1, false), lit(2, true)],
                 effects: vec![lit(0, true), lit(3, false)],
+                ..Action::default()
             }
         })
         .collect();
@@ -824,6 +825,7 @@ fn generated(actions: usize, predicates: usize) -> Model {
             })
             .collect(),
         goal: vec![Literal::neg("p0", &["o0", "o1"])],
+        ..Problem::default()
     };
     m
 }

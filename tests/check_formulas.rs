@@ -170,13 +170,13 @@ fn an_object_named_like_its_type_is_a_warning_in_an_imported_domain_only() {
     )));
     // Its repair renames the object inside goal formulas too.
     let mut with_formula = written.clone();
-    with_formula.adl.goal.push(
+    with_formula.problem.goal_formulas.push(
         pddl_forge::model::formula_syntax::parse_formula("or(ready(cart), not ready(cart))")
             .unwrap(),
     );
     let r = repair(&with_formula);
     assert_eq!(r.edits.len(), 1, "{:?}", r.edits);
-    let goal = r.model.adl.goal[0].to_string();
+    let goal = r.model.problem.goal_formulas[0].to_string();
     assert!(!goal.contains("(cart)"), "{goal}");
     assert!(check(&r.model)
         .iter()

@@ -2,9 +2,7 @@
 //! costs and numeric facts survive write-then-read, and the readers never panic on any text.
 #![allow(clippy::unwrap_used)]
 
-use pddl_forge::model::formula::{
-    ActionAdl, Cost, Derived, Effect, Formula, FunctionDecl, NumericFact,
-};
+use pddl_forge::model::formula::{Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
 use pddl_forge::model::{read_model, to_json_string, Action, Literal, Model, Param, Problem};
 use proptest::prelude::*;
 
@@ -126,35 +124,28 @@ fn model() -> impl Strategy<Value = Model> {
                     domain: "d".into(),
                     ..Model::default()
                 };
-                for (i, (name, params, pre, eff, adl_pre, adl_eff, cost)) in
-                    actions.into_iter().enumerate()
-                {
+                for (name, params, pre, eff, adl_pre, adl_eff, cost) in actions {
                     m.actions.push(Action {
                         name,
                         params,
                         description: None,
                         preconditions: pre,
                         effects: eff,
+                        precondition_formulas: adl_pre,
+                        compound_effects: adl_eff,
+                        cost,
                     });
-                    m.adl.set_action(
-                        i,
-                        ActionAdl {
-                            preconditions: adl_pre,
-                            effects: adl_eff,
-                            cost,
-                        },
-                    );
                 }
-                m.adl.derived = derived;
-                m.adl.functions = functions;
-                m.adl.numeric_init = numeric_init;
-                m.adl.goal = adl_goal;
-                m.adl.minimize_total_cost = metric;
+                m.derived = derived;
+                m.functions = functions;
                 m.problem = Problem {
                     name: "p".into(),
                     objects: Vec::new(),
                     init: Vec::new(),
                     goal,
+                    goal_formulas: adl_goal,
+                    numeric_init,
+                    minimize_total_cost: metric,
                 };
                 m
             },
@@ -169,7 +160,7 @@ proptest! {
             "problem": {{"name": "p", "objects": [], "init": [], "goal": [{}]}}}}"#,
             serde_json::to_string(&text).unwrap());
         let m = read_model(&json).model.unwrap();
-        let back = match (&m.problem.goal[..], &m.adl.goal[..]) {
+        let back = match (&m.problem.goal[..], &m.problem.goal_formulas[..]) {
             ([l], []) => Formula::Lit(l.clone()),
             ([], [g]) => g.clone(),
             other => panic!("{other:?}"),

@@ -70,6 +70,7 @@ fn model() -> impl Strategy<Value = Model> {
                     description,
                     preconditions,
                     effects,
+                    ..Action::default()
                 },
             ),
         0..3,
@@ -85,6 +86,7 @@ fn model() -> impl Strategy<Value = Model> {
             objects,
             init,
             goal,
+            ..Problem::default()
         });
     (
         ident(),

@@ -105,7 +105,7 @@ fn every_supported_benchmark_imports_and_round_trips() {
                 assert!(!both.model.problem.init.is_empty(), "{what}: empty init");
                 let goal = &both.model;
                 assert!(
-                    !goal.problem.goal.is_empty() || !goal.adl.goal.is_empty(),
+                    !goal.problem.goal.is_empty() || !goal.problem.goal_formulas.is_empty(),
                     "{what}: empty goal"
                 );
                 assert_round_trip(&both.model, true, &what);
@@ -136,8 +136,8 @@ fn household_and_pizza_go_beyond_strips() {
         for p in &set.problems {
             let m = parse_problem(&d, &source(p)).unwrap().model;
             assert!(
-                m.adl
-                    .goal
+                m.problem
+                    .goal_formulas
                     .iter()
                     .any(|g| matches!(g, pddl_forge::model::Formula::Exists(..))),
                 "{}",
@@ -254,12 +254,12 @@ fn equality_constants_costs_and_crlf() {
     assert!(barman.warnings.is_empty(), "{:?}", barman.warnings);
     let m = &barman.model;
     let costed = (0..m.actions.len())
-        .filter(|&i| m.adl.action(i).cost.is_some())
+        .filter(|&i| m.actions[i].cost.is_some())
         .count();
     assert_eq!(costed, 12);
-    assert!(m.adl.minimize_total_cost);
+    assert!(m.problem.minimize_total_cost);
     assert!(m
-        .adl
+        .problem
         .numeric_init
         .iter()
         .any(|f| f.function == "total-cost"));
@@ -354,13 +354,15 @@ fn static_cost_functions_are_modelled_as_costs() {
             i.warnings
         );
         let m = &i.model;
-        assert!(m.adl.functions.iter().any(|x| x.name == f), "{d}");
+        assert!(m.functions.iter().any(|x| x.name == f), "{d}");
         assert!(m
-            .adl
             .actions
-            .values()
+            .iter()
             .any(|a| matches!(&a.cost, Some(Cost::Term { function, .. }) if function == f)));
-        assert!(m.adl.numeric_init.iter().any(|x| x.function == f), "{p}");
+        assert!(
+            m.problem.numeric_init.iter().any(|x| x.function == f),
+            "{p}"
+        );
         assert!(!m
             .problem
             .init

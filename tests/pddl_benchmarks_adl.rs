@@ -122,7 +122,11 @@ fn fast_downward_translates_the_compiled_adl_benchmarks() {
         );
         let sas = std::fs::read_to_string(sas).unwrap();
         // With a cost metric the task keeps its action costs (`begin_metric 1`).
-        let metric = if m.adl.minimize_total_cost { "1" } else { "0" };
+        let metric = if m.problem.minimize_total_cost {
+            "1"
+        } else {
+            "0"
+        };
         assert!(
             sas.contains(&format!("begin_metric\n{metric}\nend_metric")),
             "{set}: metric"

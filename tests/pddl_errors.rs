@@ -165,7 +165,7 @@ fn formulas_effects_and_derived_predicates_import() {
     ))
     .unwrap()
     .model;
-    assert_eq!(m.adl.derived[0].formula.to_string(), "not p()");
+    assert_eq!(m.derived[0].formula.to_string(), "not p()");
     assert_eq!(
         problem_err("(define (problem p) (:domain d) (:init) (:goal (q)) (:metric maximize (total-cost)))"),
         "p.pddl:1:53: unsupported PDDL feature `:metric`: only `(:metric minimize (total-cost))` is supported"

@@ -277,7 +277,7 @@ fn builtin_planner_applies_conditional_effects_read_before_the_step() {
 fn a_disjunctive_goal_is_reached_through_a_goal_action_the_plan_does_not_show() {
     use pddl_forge::plan::solve;
     let m = carry(r#""or(at(b1, roomb), and(in_box(b2), not at(b2, rooma)))""#);
-    assert!(!m.adl.goal.is_empty());
+    assert!(!m.problem.goal_formulas.is_empty());
     let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
     let Outcome::Solved(plan) = &r.outcome else {
         panic!("{:?}", r.outcome);
@@ -480,7 +480,7 @@ fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_f
     )
     .model
     .unwrap();
-    assert!(!m.adl.goal.is_empty());
+    assert!(!m.problem.goal_formulas.is_empty());
     let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
     let msg = r.outcome.message();
     assert!(

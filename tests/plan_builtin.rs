@@ -163,6 +163,7 @@ fn negative_preconditions_and_equality_are_respected() {
         description: None,
         preconditions: vec![lit("not locked(door)"), lit("at(r3)")],
         effects: vec![lit("locked(door)")],
+        ..Default::default()
     });
     match solve(&fluent, &Limits::default()).outcome {
         Outcome::Unsolvable(why) => assert!(why.contains("exhausted"), "{why}"),

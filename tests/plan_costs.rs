@@ -209,7 +209,7 @@ fn an_undefined_cost_value_fails_its_step() {
         .position(|a| a.name.eq_ignore_ascii_case(&third.action))
         .unwrap();
     let Some(pddl_forge::model::formula::Cost::Term { function, args }) =
-        full.adl.action(ai).cost.clone()
+        full.actions[ai].cost.clone()
     else {
         panic!("{third} has no cost term");
     };
@@ -222,14 +222,17 @@ fn an_undefined_cost_value_fails_its_step() {
         })
         .collect();
     let mut m = full.clone();
-    m.adl.numeric_init.retain(|n| {
+    m.problem.numeric_init.retain(|n| {
         !(n.function.eq_ignore_ascii_case(&function)
             && n.args
                 .iter()
                 .map(|a| a.to_ascii_lowercase())
                 .eq(ground.iter().cloned()))
     });
-    assert_eq!(m.adl.numeric_init.len() + 1, full.adl.numeric_init.len());
+    assert_eq!(
+        m.problem.numeric_init.len() + 1,
+        full.problem.numeric_init.len()
+    );
     // The first step using that value is the failing one.
     let first = file
         .plan
@@ -254,7 +257,7 @@ fn without_the_metric_a_plan_costs_one_per_step() {
     let dir = tempfile::tempdir().unwrap();
     let file = parse_plan_file(&fd_plan(&d, &p, dir.path())).unwrap();
     let mut m = model(&d, &p);
-    m.adl.minimize_total_cost = false;
+    m.problem.minimize_total_cost = false;
     let c = plan_cost(&m, &file.plan).unwrap();
     assert_eq!(
         (c.value, c.kind),
@@ -456,7 +459,7 @@ fn an_instance_whose_cost_has_no_value_does_not_exist_for_any_front_end() {
     let short = pddl_forge::plan::parse_plan("(drive a c)").unwrap();
     for metric in [true, false] {
         let mut m = m.clone();
-        m.adl.minimize_total_cost = metric;
+        m.problem.minimize_total_cost = metric;
         let v = validate(&m, &short);
         let f = v.failure.expect("drive a c does not exist");
         assert_eq!(

@@ -263,7 +263,7 @@ fn limits_stop_the_analysis_beyond_strips_in_the_users_terms() {
     // analysis alike (no derived predicate needed: the rule is unused here).
     let started = Instant::now();
     let mut m = wide("(exists (?p0 ?p1 ?p2 ?p3 ?p4 ?p5 - thing) (linked ?p0 ?p1 ?p2 ?p3 ?p4 ?p5))");
-    m.adl.derived.clear();
+    m.derived.clear();
     let (r, _dir) = run(&m, &Planner::Builtin, &Limits::standard(generous()));
     assert!(started.elapsed() < Duration::from_secs(10));
     match &r.outcome {

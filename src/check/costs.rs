@@ -46,7 +46,7 @@ pub const MAX_COST: u64 = i32::MAX as u64 - 1;
 /// Declared functions by name (first declaration).
 fn functions(model: &Model) -> HashMap<&str, &FunctionDecl> {
     let mut map = HashMap::default();
-    for f in &model.adl.functions {
+    for f in &model.functions {
         map.entry(f.name.as_str()).or_insert(f);
     }
     map
@@ -63,7 +63,7 @@ fn params_of<'m>(fs: &HashMap<&str, &'m FunctionDecl>, name: &str) -> Option<&'m
 
 /// The function declarations: their parameter types are declared.
 pub(crate) fn check_functions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
-    for (i, f) in model.adl.functions.iter().enumerate() {
+    for (i, f) in model.functions.iter().enumerate() {
         let path = model.pointer("/functions", i);
         let mut seen: Vec<&str> = Vec::new();
         for ty in f.params.iter().flat_map(|p| &p.types) {
@@ -77,7 +77,7 @@ pub(crate) fn check_functions(model: &Model, ix: &Index, out: &mut Vec<Diagnosti
             }
         }
     }
-    let decls = model.adl.functions.iter().enumerate().map(|(i, f)| Decl {
+    let decls = model.functions.iter().enumerate().map(|(i, f)| Decl {
         name: &f.name,
         kind: "function",
         path: model.pointer("/functions", i),
@@ -122,7 +122,7 @@ pub(crate) fn check_action_cost(
     out: &mut Vec<Diagnostic>,
 ) {
     let path = model.action_pointer(ai, "cost");
-    let (function, args) = match &model.adl.action(ai).cost {
+    let (function, args) = match &model.actions[ai].cost {
         None => return,
         Some(Cost::Number(n)) => {
             if *n > MAX_COST {
@@ -200,16 +200,15 @@ pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagno
     let fs = functions(model);
     let literals = model.problem.init.len();
     let costs: HashSet<&str> = model
-        .adl
         .actions
-        .values()
+        .iter()
         .filter_map(|a| match &a.cost {
             Some(Cost::Term { function, .. }) => Some(function.as_str()),
             _ => None,
         })
         .collect();
     let mut first: HashMap<String, (u64, String)> = HashMap::default();
-    for (j, n) in model.adl.numeric_init.iter().enumerate() {
+    for (j, n) in model.problem.numeric_init.iter().enumerate() {
         let path = model.adl_pointer("/problem/init", literals, j);
         let term = || format!("{}({})", n.function, n.args.join(", "));
         match first.entry(key(&n.function, n.args.iter().map(String::as_str))) {
@@ -261,7 +260,7 @@ impl<'i> Values<'i> {
     fn new(model: &Model, ix: &'i Index) -> Values<'i> {
         Values(ix.numeric_values.get_or_init(|| {
             model
-                .adl
+                .problem
                 .numeric_init
                 .iter()
                 .map(|n| key(&n.function, n.args.iter().map(String::as_str)))

@@ -1,4 +1,4 @@
-//! Checks inside what goes beyond STRIPS (`Model::adl`): every literal of a formula, a `forall`/
+//! Checks inside what goes beyond STRIPS: every literal of a formula, a `forall`/
 //! `when` effect or a derived predicate's body gets the same checks as an action's literal, with
 //! the quantified variables in scope (a quantified variable is not an undeclared parameter); a
 //! quantified variable that shadows a parameter or an outer variable is reported, and so is an
@@ -68,9 +68,11 @@ impl Walk<'_, '_> {
         let path = move || path.clone();
         match self.action {
             Some(a) => {
+                // `literal` reads the action's name and parameters only.
                 let syn = Action {
+                    name: a.name.clone(),
                     params: self.scope.clone(),
-                    ..a.clone()
+                    ..Action::default()
                 };
                 literal(self.ix, &syn, l, &path, self.out);
             }
@@ -157,14 +159,13 @@ pub(crate) fn check_action(
     a: &Action,
     out: &mut Vec<Diagnostic>,
 ) {
-    let adl = model.adl.action(ai);
     for (field, literals, n) in [
         (
             "preconditions",
             a.preconditions.len(),
-            adl.preconditions.len(),
+            a.precondition_formulas.len(),
         ),
-        ("effects", a.effects.len(), adl.effects.len()),
+        ("effects", a.effects.len(), a.compound_effects.len()),
     ] {
         let list = model.action_pointer(ai, field);
         for j in 0..n {
@@ -177,9 +178,9 @@ pub(crate) fn check_action(
                 action: Some(a),
             };
             if field == "preconditions" {
-                w.formula(&adl.preconditions[j]);
+                w.formula(&a.precondition_formulas[j]);
             } else {
-                w.effect(&adl.effects[j]);
+                w.effect(&a.compound_effects[j]);
             }
         }
     }
@@ -188,7 +189,7 @@ pub(crate) fn check_action(
 /// The derived predicates: each head declared with the same arity, each body checked with the
 /// head's parameters in scope.
 pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
-    for (i, d) in model.adl.derived.iter().enumerate() {
+    for (i, d) in model.derived.iter().enumerate() {
         let head_path = format!("{}/signature", model.pointer("/derived", i));
         let head = Literal {
             negated: false,
@@ -199,10 +200,7 @@ pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
         predicate_of(ix, &head, &move || hp.clone(), out);
         let syn = Action {
             name: d.name.clone(),
-            params: Vec::new(),
-            description: None,
-            preconditions: Vec::new(),
-            effects: Vec::new(),
+            ..Action::default()
         };
         let mut w = Walk {
             ix,
@@ -217,10 +215,10 @@ pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
         w.formula(&d.formula);
     }
     let fd = crate::model::strata::Rule::FastDownward;
-    if let Err(e) = crate::model::strata::stratify(&model.adl.derived, fd) {
+    if let Err(e) = crate::model::strata::stratify(&model.derived, fd) {
         out.push(messages::unstratified_derived(
             format!("{}/formula", model.pointer("/derived", e.rule)),
-            &model.adl.derived[e.rule].name,
+            &model.derived[e.rule].name,
             &e,
         ));
     }
@@ -229,7 +227,7 @@ pub(crate) fn check_derived(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
 /// The goal's formulas, their variables in scope.
 pub(crate) fn check_goal(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
     let literals = model.problem.goal.len();
-    for (j, f) in model.adl.goal.iter().enumerate() {
+    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
         let mut w = Walk {
             ix,
             out: &mut *out,

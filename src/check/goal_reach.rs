@@ -146,7 +146,7 @@ impl<'m> Reach<'_, 'm> {
 /// The goal's formula entries that cannot hold, each reported once at its entry.
 pub(crate) fn check_goal_formulas(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
     let literals = model.problem.goal.len();
-    for (j, f) in model.adl.goal.iter().enumerate() {
+    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
         let mut r = Reach {
             model,
             ix,

@@ -109,15 +109,15 @@ pub(crate) struct Usage {
 /// its rules and requires what its body mentions, goal formulas belong to the problem.
 fn adl_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
     let mut bound = Vec::new();
-    for (&ai, a) in &model.adl.actions {
-        for f in &a.preconditions {
+    for (ai, a) in model.actions.iter().enumerate() {
+        for f in &a.precondition_formulas {
             f.walk(&mut bound, &mut |l, _| {
                 let u = usage.entry(l.predicate.as_str()).or_default();
                 u.first_action.get_or_insert(ai);
                 u.in_precondition = true;
             });
         }
-        for e in &a.effects {
+        for e in &a.compound_effects {
             e.walk(&mut bound, &mut |l, effect, _| {
                 let u = usage.entry(l.predicate.as_str()).or_default();
                 u.first_action.get_or_insert(ai);
@@ -129,7 +129,7 @@ fn adl_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
             });
         }
     }
-    for d in &model.adl.derived {
+    for d in &model.derived {
         let u = usage.entry(d.name.as_str()).or_default();
         u.in_add_effect = true;
         u.in_del_effect = true;
@@ -140,7 +140,7 @@ fn adl_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
                 .in_precondition = true;
         });
     }
-    for f in &model.adl.goal {
+    for f in &model.problem.goal_formulas {
         f.walk(&mut bound, &mut |l, _| {
             usage.entry(l.predicate.as_str()).or_default().in_problem = true;
         });

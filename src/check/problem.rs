@@ -140,7 +140,7 @@ fn init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
 }
 
 fn goal(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
-    if model.problem.goal.is_empty() && model.adl.goal.is_empty() {
+    if model.problem.goal.is_empty() && model.problem.goal_formulas.is_empty() {
         out.push(messages::empty_goal("/problem/goal".into()));
     }
     for (j, l) in model.problem.goal.iter().enumerate() {

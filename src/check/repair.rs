@@ -101,8 +101,7 @@ fn rename_type_uses(m: &mut Model, from: &str, to: &str) -> usize {
             .flat_map(|q| &mut q.types)
             .for_each(&mut set);
     }
-    m.adl
-        .params_mut(&mut |q| q.types.iter_mut().for_each(&mut set));
+    m.formula_params_mut(&mut |q| q.types.iter_mut().for_each(&mut set));
     n
 }
 
@@ -110,7 +109,7 @@ fn rename_type_uses(m: &mut Model, from: &str, to: &str) -> usize {
 /// derived predicates, as for a constant).
 fn rename_adl_args(m: &mut Model, domain: bool, from: &str, to: &str) -> usize {
     let mut n = 0;
-    m.adl.args_mut(domain, &mut |args| {
+    m.formula_args_mut(domain, &mut |args| {
         for x in args.iter_mut().filter(|x| *x == from) {
             *x = to.to_string();
             n += 1;
@@ -451,7 +450,9 @@ fn duplicates(m: &mut Model, edits: &mut Vec<Edit>) {
             b.params == a.params
                 && b.preconditions == a.preconditions
                 && b.effects == a.effects
-                && m.adl.action(*k) == m.adl.action(i)
+                && b.precondition_formulas == a.precondition_formulas
+                && b.compound_effects == a.compound_effects
+                && b.cost == a.cost
         };
         if let Some(&orig) = kept.iter().find(|k| same(k)) {
             drop_action[i] = true;
@@ -475,10 +476,6 @@ fn duplicates(m: &mut Model, edits: &mut Vec<Edit>) {
     }
     let mut it = drop_pred.into_iter();
     m.predicates.retain(|_| !it.next().unwrap_or(false));
-    // Beyond-STRIPS parts are kept by action index: drop from the back so indices stay valid.
-    for (i, _) in drop_action.iter().enumerate().rev().filter(|(_, d)| **d) {
-        m.adl.remove_action(i);
-    }
     let mut it = drop_action.into_iter();
     m.actions.retain(|_| !it.next().unwrap_or(false));
 }

@@ -1,15 +1,15 @@
 //! What the model holds beyond STRIPS: formulas (`and`, `or`, `not`, `imply`, `exists`, `forall`),
 //! effects with `forall` and `when`, derived predicates, action costs and numeric initial facts.
 //!
-//! The STRIPS parts of a model stay where they always were (`Action::preconditions` and `effects`,
-//! `Problem::init` and `goal` hold plain literals); every entry that is not a plain literal lives in
-//! [`Adl`], kept beside the model (`Model::adl`), so STRIPS code reads and writes exactly as before
-//! and code that does not understand these forms can ask [`Adl::features`] what it would miss.
+//! Each part lives where it belongs: an action holds its formula preconditions, compound effects
+//! and cost beside its plain literals (`Action::preconditions` and `effects` stay the cheap STRIPS
+//! views), the problem its goal formulas, numeric facts and metric, the model its functions and
+//! derived predicates. Code that does not understand these forms can ask
+//! [`Model::features`](super::Model::features) what it would miss.
 //! This module knows nothing of JSON or PDDL text: `formula_syntax` reads the strings,
 //! `Display` writes them back in canonical form.
 
 use super::{Literal, Param};
-use std::collections::BTreeMap;
 use std::fmt;
 
 /// A condition: preconditions, goals, `when` conditions and derived-predicate bodies.
@@ -70,84 +70,52 @@ pub struct NumericFact {
     pub value: u64,
 }
 
-/// The non-literal parts of one action.
-#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
-pub struct ActionAdl {
-    /// Precondition entries that are not plain literals (conjoined with the literals).
-    pub preconditions: Vec<Formula>,
-    /// Effect entries that are not plain literals.
-    pub effects: Vec<Effect>,
-    pub cost: Option<Cost>,
-}
-
-impl ActionAdl {
-    pub fn is_empty(&self) -> bool {
-        self.preconditions.is_empty() && self.effects.is_empty() && self.cost.is_none()
+impl super::Action {
+    /// Whether the action has nothing beyond STRIPS: no formula, no compound effect, no cost.
+    pub fn is_strips(&self) -> bool {
+        self.precondition_formulas.is_empty()
+            && self.compound_effects.is_empty()
+            && self.cost.is_none()
     }
-}
-
-/// Everything of a model beyond STRIPS. Empty for a STRIPS model.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Adl {
-    pub functions: Vec<FunctionDecl>,
-    pub derived: Vec<Derived>,
-    /// By action index (`Model::actions`); only actions with something beyond STRIPS have an entry.
-    pub actions: BTreeMap<usize, ActionAdl>,
-    /// Goal entries that are not plain literals (conjoined with `Problem::goal`).
-    pub goal: Vec<Formula>,
-    pub numeric_init: Vec<NumericFact>,
-    /// `(:metric minimize (total-cost))`.
-    pub minimize_total_cost: bool,
-}
-
-static NO_ACTION_ADL: ActionAdl = ActionAdl {
-    preconditions: Vec::new(),
-    effects: Vec::new(),
-    cost: None,
-};
-
-impl Adl {
-    pub fn is_empty(&self) -> bool {
-        self.functions.is_empty()
-            && self.derived.is_empty()
-            && self.actions.is_empty()
-            && self.goal.is_empty()
-            && self.numeric_init.is_empty()
-            && !self.minimize_total_cost
-    }
-    /// Whether anything here goes beyond literals and action costs: a precondition or effect
-    /// beyond literals (even a plain `and`), a goal formula or a derived predicate.
-    pub fn has_formulas(&self) -> bool {
-        !self.derived.is_empty()
-            || !self.goal.is_empty()
-            || self
-                .actions
-                .values()
-                .any(|a| !a.preconditions.is_empty() || !a.effects.is_empty())
-    }
-    /// The non-literal parts of action `i` (empty when it has none).
-    pub fn action(&self, i: usize) -> &ActionAdl {
-        self.actions.get(&i).unwrap_or(&NO_ACTION_ADL)
-    }
-    /// Sets action `i`'s parts, keeping no empty entry (so equal models compare equal).
-    pub fn set_action(&mut self, i: usize, a: ActionAdl) {
-        if a.is_empty() {
-            self.actions.remove(&i);
-        } else {
-            self.actions.insert(i, a);
+    /// Calls `param` with every quantified variable and `lit` with every literal of the formulas
+    /// and compound effects (not the plain literals), mutably.
+    fn visit_formulas_mut(
+        &mut self,
+        param: &mut dyn FnMut(&mut Param),
+        lit: &mut dyn FnMut(&mut Literal),
+    ) {
+        for x in &mut self.precondition_formulas {
+            x.visit_mut(param, lit);
+        }
+        for e in &mut self.compound_effects {
+            e.visit_mut(param, lit);
         }
     }
-    /// Keeps the action entries aligned after `Model::actions.remove(i)`.
-    pub fn remove_action(&mut self, i: usize) {
-        let moved: BTreeMap<usize, ActionAdl> = std::mem::take(&mut self.actions)
-            .into_iter()
-            .filter(|(k, _)| *k != i)
-            .map(|(k, a)| (if k > i { k - 1 } else { k }, a))
-            .collect();
-        self.actions = moved;
+}
+
+impl super::Model {
+    /// Whether the model uses anything beyond STRIPS.
+    pub fn is_strips(&self) -> bool {
+        self.functions.is_empty()
+            && self.derived.is_empty()
+            && self.actions.iter().all(super::Action::is_strips)
+            && self.problem.goal_formulas.is_empty()
+            && self.problem.numeric_init.is_empty()
+            && !self.problem.minimize_total_cost
     }
-    /// Calls `f` with every parameter list inside: quantified variables, derived heads, functions.
-    pub fn params_mut(&mut self, f: &mut dyn FnMut(&mut Param)) {
+    /// Whether anything goes beyond literals and action costs: a precondition or effect beyond
+    /// literals (even a plain `and`), a goal formula or a derived predicate.
+    pub fn has_formulas(&self) -> bool {
+        !self.derived.is_empty()
+            || !self.problem.goal_formulas.is_empty()
+            || self
+                .actions
+                .iter()
+                .any(|a| !a.precondition_formulas.is_empty() || !a.compound_effects.is_empty())
+    }
+    /// Calls `f` with every parameter list beyond STRIPS: quantified variables, derived heads,
+    /// functions.
+    pub fn formula_params_mut(&mut self, f: &mut dyn FnMut(&mut Param)) {
         for x in &mut self.functions {
             x.params.iter_mut().for_each(&mut *f);
         }
@@ -155,66 +123,64 @@ impl Adl {
             d.params.iter_mut().for_each(&mut *f);
             d.formula.visit_mut(f, &mut |_| {});
         }
-        for a in self.actions.values_mut() {
-            a.preconditions
-                .iter_mut()
-                .for_each(|x| x.visit_mut(f, &mut |_| {}));
-            a.effects
-                .iter_mut()
-                .for_each(|e| e.visit_mut(f, &mut |_| {}));
+        for a in &mut self.actions {
+            a.visit_formulas_mut(f, &mut |_| {});
         }
-        self.goal
+        self.problem
+            .goal_formulas
             .iter_mut()
             .for_each(|x| x.visit_mut(f, &mut |_| {}));
     }
-    /// Calls `f` with every argument list inside: literals of formulas, effects, derived bodies and
-    /// goals, cost terms and numeric facts. `actions` says whether those of actions and derived
-    /// bodies (domain side) are included; the goal's and the numeric facts' always are.
-    pub fn args_mut(&mut self, actions: bool, f: &mut dyn FnMut(&mut Vec<String>)) {
+    /// Calls `f` with every argument list beyond STRIPS: literals of formulas, effects, derived
+    /// bodies and goals, cost terms and numeric facts. `actions` says whether those of actions and
+    /// derived bodies (domain side) are included; the goal's and the numeric facts' always are.
+    pub fn formula_args_mut(&mut self, actions: bool, f: &mut dyn FnMut(&mut Vec<String>)) {
         {
             let mut lit = |l: &mut Literal| f(&mut l.args);
             if actions {
                 for d in &mut self.derived {
                     d.formula.visit_mut(&mut |_| {}, &mut lit);
                 }
-                for a in self.actions.values_mut() {
-                    a.preconditions
-                        .iter_mut()
-                        .for_each(|x| x.visit_mut(&mut |_| {}, &mut lit));
-                    a.effects
-                        .iter_mut()
-                        .for_each(|e| e.visit_mut(&mut |_| {}, &mut lit));
+                for a in &mut self.actions {
+                    a.visit_formulas_mut(&mut |_| {}, &mut lit);
                 }
             }
-            self.goal
+            self.problem
+                .goal_formulas
                 .iter_mut()
                 .for_each(|x| x.visit_mut(&mut |_| {}, &mut lit));
         }
         if actions {
-            for a in self.actions.values_mut() {
+            for a in &mut self.actions {
                 if let Some(Cost::Term { args, .. }) = &mut a.cost {
                     f(args);
                 }
             }
         }
-        for n in &mut self.numeric_init {
+        for n in &mut self.problem.numeric_init {
             f(&mut n.args);
         }
     }
-    /// The features used, named as PDDL requirements, in a fixed order.
+    /// The features used beyond STRIPS, named as PDDL requirements, in a fixed order.
     pub fn features(&self) -> Vec<&'static str> {
         let mut f = Features::default();
-        for a in self.actions.values() {
-            a.preconditions.iter().for_each(|x| f.formula(x, true));
-            a.effects.iter().for_each(|e| f.effect(e));
+        for a in &self.actions {
+            a.precondition_formulas
+                .iter()
+                .for_each(|x| f.formula(x, true));
+            a.compound_effects.iter().for_each(|e| f.effect(e));
             f.costs |= a.cost.is_some();
         }
-        self.goal.iter().for_each(|x| f.formula(x, true));
+        self.problem
+            .goal_formulas
+            .iter()
+            .for_each(|x| f.formula(x, true));
         for d in &self.derived {
             f.formula(&d.formula, true);
         }
-        f.costs |= !self.functions.is_empty() || !self.numeric_init.is_empty();
-        f.costs |= self.minimize_total_cost;
+        let p = &self.problem;
+        f.costs |= !self.functions.is_empty() || !p.numeric_init.is_empty();
+        f.costs |= p.minimize_total_cost;
         let mut out = Vec::new();
         let flags = [
             (f.disjunctive, ":disjunctive-preconditions"),

@@ -17,7 +17,7 @@ pub mod strata;
 pub mod syntax;
 pub mod write;
 
-pub use formula::{Adl, Formula};
+pub use formula::{Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
 pub use read::{read_model, read_model_value, ReadOutcome};
 pub use source_map::SourceMap;
 pub use write::{to_json_string, to_json_value};
@@ -37,11 +37,12 @@ pub struct Model {
     pub types: Vec<TypeDecl>,
     pub constants: Vec<ObjectDecl>,
     pub predicates: Vec<PredicateDecl>,
+    /// Numeric functions (for action costs); empty for a STRIPS model.
+    pub functions: Vec<FunctionDecl>,
+    /// Derived predicates' rules; empty for a STRIPS model.
+    pub derived: Vec<Derived>,
     pub actions: Vec<Action>,
     pub problem: Problem,
-    /// Everything beyond STRIPS (formulas, conditional effects, derived predicates, action costs);
-    /// empty for a STRIPS model.
-    pub adl: Adl,
     /// Where the model came from (imported from PDDL or not; `"origin": "pddl"` in the JSON). Not
     /// part of the model's meaning: ignored by `PartialEq`.
     pub origin: Origin,
@@ -80,14 +81,22 @@ pub struct PredicateDecl {
     pub params: Vec<Param>,
 }
 
-/// One action schema.
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+/// One action schema. Its precondition is the conjunction of `preconditions` (plain literals, the
+/// cheap view the STRIPS paths read) and `precondition_formulas`; its effect is `effects` (plain
+/// literals) together with `compound_effects`. The JSON lists hold both, literals first.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Hash)]
 pub struct Action {
     pub name: String,
     pub params: Vec<Param>,
     pub description: Option<String>,
     pub preconditions: Vec<Literal>,
     pub effects: Vec<Literal>,
+    /// Precondition entries that are not plain literals (conjoined with `preconditions`).
+    pub precondition_formulas: Vec<Formula>,
+    /// Effect entries that are not plain literals (`forall`, `when`, `and` inside them).
+    pub compound_effects: Vec<Effect>,
+    /// `(increase (total-cost) ...)`; `None` when the action has no cost.
+    pub cost: Option<Cost>,
 }
 
 /// `name(arg, ...)`, possibly negated; equality is the predicate [`EQUALITY`] with two arguments.
@@ -98,13 +107,20 @@ pub struct Literal {
     pub args: Vec<String>,
 }
 
-/// The problem: objects, initial state and goal.
+/// The problem: objects, initial state and goal. The goal is the conjunction of `goal` (plain
+/// literals) and `goal_formulas`; the initial state is `init` with the values of `numeric_init`.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Problem {
     pub name: String,
     pub objects: Vec<ObjectDecl>,
     pub init: Vec<Literal>,
     pub goal: Vec<Literal>,
+    /// Goal entries that are not plain literals.
+    pub goal_formulas: Vec<Formula>,
+    /// `road_length(a, b) = 7`: initial values of numeric functions.
+    pub numeric_init: Vec<NumericFact>,
+    /// `(:metric minimize (total-cost))`.
+    pub minimize_total_cost: bool,
 }
 
 /// Where a model came from: `imported` when the PDDL importer built it (the checks then report
@@ -196,8 +212,8 @@ impl Model {
             .iter()
             .flat_map(|a| a.effects.iter().map(|l| l.predicate.as_str()))
             .collect();
-        for x in self.adl.actions.values() {
-            for e in &x.effects {
+        for x in &self.actions {
+            for e in &x.compound_effects {
                 e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
                     if is_effect {
                         out.insert(l.predicate.as_str());
@@ -224,14 +240,11 @@ impl Model {
     pub fn action_pointer(&self, action: usize, field: &str) -> String {
         format!("{}/{field}", self.pointer("/actions", action))
     }
-    /// JSON pointer of formula entry `j` (in `Model::adl`) of the list at `list`, which holds
+    /// JSON pointer of formula entry `j` (an action's `precondition_formulas` or `compound_effects`,
+    /// the problem's `goal_formulas` or `numeric_init`) of the list at `list`, which holds
     /// `literals` plain literals.
     pub fn adl_pointer(&self, list: &str, literals: usize, j: usize) -> String {
         format!("{list}/{}", self.source_map.original_adl(list, literals, j))
-    }
-    /// Whether the model uses anything beyond STRIPS.
-    pub fn is_strips(&self) -> bool {
-        self.adl.is_empty()
     }
     /// JSON pointer of literal `j` in action `i`'s `field` (`preconditions` or `effects`).
     pub fn literal_pointer(&self, action: usize, field: &str, j: usize) -> String {

@@ -2,7 +2,6 @@
 //! JSON pointer (and column inside the string, or line and column in the text) instead of failing.
 
 use super::extract::extract_json;
-use super::formula::ActionAdl;
 use super::read_adl::{effect_entry, function_decl, init_entry, precondition_entry, Entry};
 use super::syntax::{self, SyntaxError};
 use super::{Action, Model, ObjectDecl, Problem};
@@ -174,7 +173,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         syntax::parse_predicate_decl,
         "a predicate such as \"at(ball: BALL, room: ROOM)\"",
     );
-    r.model.adl.functions = r.list(
+    r.model.functions = r.list(
         obj,
         "",
         "functions",
@@ -479,19 +478,15 @@ impl Reader {
                 "a literal such as \"not free(gripper)\" or an effect such as \"forall(b: BALL): when(at(b, room)): not at(b, room)\"",
             );
             let cost = self.cost(a, &path);
-            let adl = ActionAdl {
-                preconditions: adl_preconditions,
-                effects: adl_effects,
-                cost,
-            };
-            let index = self.model.actions.len();
-            self.model.adl.set_action(index, adl);
             self.model.actions.push(Action {
                 name: sig.name,
                 params: sig.params,
                 description,
                 preconditions,
                 effects,
+                precondition_formulas: adl_preconditions,
+                compound_effects: adl_effects,
+                cost,
             });
             kept.push(i);
         }
@@ -546,14 +541,15 @@ impl Reader {
             precondition_entry,
             "a ground literal such as \"at(ball1, rooma)\" or a formula such as \"forall(b: BALL): at(b, roomb)\"",
         );
-        self.model.adl.numeric_init = numeric_init;
-        self.model.adl.goal = adl_goal;
-        self.model.adl.minimize_total_cost = self.metric(p);
+        let minimize_total_cost = self.metric(p);
         self.model.problem = Problem {
             name,
             objects,
             init,
             goal,
+            goal_formulas: adl_goal,
+            numeric_init,
+            minimize_total_cost,
         };
     }
 }

@@ -1,6 +1,6 @@
-//! Reading the model's fields beyond STRIPS: which list entries are plain literals and which go to
-//! `Model::adl`, an action's `"cost"`, the problem's `"metric"`, the `"derived"` rules and the
-//! `"origin"` mark of an imported model. Every unreadable part becomes a diagnostic, as in `read`.
+//! Reading the model's fields beyond STRIPS: which list entries are plain literals and which are
+//! formulas, compound effects or numeric values, an action's `"cost"`, the problem's `"metric"`,
+//! the `"derived"` rules and the `"origin"` mark of an imported model. Every unreadable part becomes a diagnostic, as in `read`.
 
 use super::formula::{Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
 use super::formula_syntax as fsyntax;
@@ -200,7 +200,7 @@ impl Reader {
                     continue;
                 }
             };
-            self.model.adl.derived.push(Derived {
+            self.model.derived.push(Derived {
                 name: sig.name,
                 params: sig.params,
                 formula,

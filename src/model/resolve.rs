@@ -75,8 +75,7 @@ pub fn resolve_names(m: &mut Model) {
     let r = Resolver {
         predicates: Names::new(m.predicates.iter().map(|p| p.name.as_str())),
         functions: Names::new(
-            m.adl
-                .functions
+            m.functions
                 .iter()
                 .map(|f| f.name.as_str())
                 .chain(["total-cost"]),
@@ -94,28 +93,26 @@ pub fn resolve_names(m: &mut Model) {
             .collect(),
     };
     let mut scope: Vec<String> = Vec::new();
-    for (ai, a) in m.actions.iter_mut().enumerate() {
+    for a in &mut m.actions {
         scope.clear();
         scope.extend(a.params.iter().map(|p| p.name.clone()));
         for l in a.preconditions.iter_mut().chain(&mut a.effects) {
             r.lifted(l, &scope);
         }
-        if let Some(x) = m.adl.actions.get_mut(&ai) {
-            for f in &mut x.preconditions {
-                r.formula(f, &mut scope, true);
-            }
-            for e in &mut x.effects {
-                r.effect(e, &mut scope);
-            }
-            if let Some(Cost::Term { function, args }) = &mut x.cost {
-                r.functions.resolve(function);
-                for arg in args {
-                    r.lifted_arg(arg, &scope);
-                }
+        for f in &mut a.precondition_formulas {
+            r.formula(f, &mut scope, true);
+        }
+        for e in &mut a.compound_effects {
+            r.effect(e, &mut scope);
+        }
+        if let Some(Cost::Term { function, args }) = &mut a.cost {
+            r.functions.resolve(function);
+            for arg in args {
+                r.lifted_arg(arg, &scope);
             }
         }
     }
-    for d in &mut m.adl.derived {
+    for d in &mut m.derived {
         r.predicates.resolve(&mut d.name);
         scope.clear();
         scope.extend(d.params.iter().map(|p| p.name.clone()));
@@ -124,11 +121,11 @@ pub fn resolve_names(m: &mut Model) {
     for l in m.problem.init.iter_mut().chain(&mut m.problem.goal) {
         r.ground(l);
     }
-    for f in &mut m.adl.goal {
+    for f in &mut m.problem.goal_formulas {
         scope.clear();
         r.formula(f, &mut scope, false);
     }
-    for n in &mut m.adl.numeric_init {
+    for n in &mut m.problem.numeric_init {
         r.functions.resolve(&mut n.function);
         for arg in &mut n.args {
             r.objects.resolve(arg);

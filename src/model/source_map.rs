@@ -8,8 +8,8 @@ use std::collections::HashMap;
 pub struct SourceMap {
     kept: HashMap<String, Vec<usize>>,
     /// For lists that mix plain literals with formulas: the source index of each formula entry
-    /// (`Model::adl`), by the list's pointer. Lists not present put formulas after the literals.
-    adl: HashMap<String, Vec<usize>>,
+    /// (formulas, compound effects, numeric values), by the list's pointer. Lists not present put formulas after the literals.
+    formulas: HashMap<String, Vec<usize>>,
 }
 
 impl SourceMap {
@@ -33,13 +33,13 @@ impl SourceMap {
     /// Records the source indices of the formula entries of the list at `list`.
     pub fn record_adl(&mut self, list: &str, kept: Vec<usize>) {
         if !kept.is_empty() {
-            self.adl.insert(list.to_string(), kept);
+            self.formulas.insert(list.to_string(), kept);
         }
     }
     /// Source index of formula entry `index` of the list `list`, which holds `literals` plain
     /// literals (in canonical order the formulas follow them).
     pub fn original_adl(&self, list: &str, literals: usize, index: usize) -> usize {
-        self.adl
+        self.formulas
             .get(list)
             .and_then(|k| k.get(index).copied())
             .unwrap_or(literals + index)

@@ -1,6 +1,6 @@
 //! Writes a `Model` as canonical JSON: fixed key order, canonical signature and literal strings, so
 //! the same model always gives the same bytes (diffs between iterations stay readable).
-//! What goes beyond STRIPS (`Model::adl`) follows the plain literals of each list, and its fields
+//! What goes beyond STRIPS follows the plain literals of each list, and its fields
 //! (`functions`, `derived`, `cost`, `metric`) appear only when used: a STRIPS model is written
 //! exactly as before they existed.
 
@@ -14,9 +14,7 @@ pub fn to_json_value(m: &Model) -> Value {
     let actions: Vec<Value> = m
         .actions
         .iter()
-        .enumerate()
-        .map(|(i, a)| {
-            let adl = m.adl.action(i);
+        .map(|a| {
             let mut o = Map::new();
             o.insert("signature".into(), Value::String(a.signature()));
             if let Some(d) = &a.description {
@@ -28,7 +26,7 @@ pub fn to_json_value(m: &Model) -> Value {
                     a.preconditions
                         .iter()
                         .map(ToString::to_string)
-                        .chain(adl.preconditions.iter().map(ToString::to_string))
+                        .chain(a.precondition_formulas.iter().map(ToString::to_string))
                         .collect(),
                 ),
             );
@@ -38,11 +36,11 @@ pub fn to_json_value(m: &Model) -> Value {
                     a.effects
                         .iter()
                         .map(ToString::to_string)
-                        .chain(adl.effects.iter().map(ToString::to_string))
+                        .chain(a.compound_effects.iter().map(ToString::to_string))
                         .collect(),
                 ),
             );
-            match &adl.cost {
+            match &a.cost {
                 Some(Cost::Number(n)) => {
                     o.insert("cost".into(), Value::from(*n));
                 }
@@ -68,15 +66,14 @@ pub fn to_json_value(m: &Model) -> Value {
         "predicates".into(),
         strings(m.predicates.iter().map(ToString::to_string).collect()),
     );
-    if !m.adl.functions.is_empty() {
+    if !m.functions.is_empty() {
         top.insert(
             "functions".into(),
-            strings(m.adl.functions.iter().map(ToString::to_string).collect()),
+            strings(m.functions.iter().map(ToString::to_string).collect()),
         );
     }
-    if !m.adl.derived.is_empty() {
+    if !m.derived.is_empty() {
         let rules = m
-            .adl
             .derived
             .iter()
             .map(|d| json!({"signature": d.signature(), "formula": d.formula.to_string()}))
@@ -92,12 +89,12 @@ pub fn to_json_value(m: &Model) -> Value {
         strings(p.objects.iter().map(ToString::to_string).collect()),
     );
     let init = p.init.iter().map(ToString::to_string);
-    let numeric = m.adl.numeric_init.iter().map(ToString::to_string);
+    let numeric = p.numeric_init.iter().map(ToString::to_string);
     problem.insert("init".into(), strings(init.chain(numeric).collect()));
     let goal = p.goal.iter().map(ToString::to_string);
-    let adl_goal = m.adl.goal.iter().map(ToString::to_string);
+    let adl_goal = p.goal_formulas.iter().map(ToString::to_string);
     problem.insert("goal".into(), strings(goal.chain(adl_goal).collect()));
-    if m.adl.minimize_total_cost {
+    if p.minimize_total_cost {
         problem.insert("metric".into(), json!("minimize(total-cost())"));
     }
     top.insert("problem".into(), Value::Object(problem));
@@ -159,10 +156,10 @@ mod tests {
         assert!(out.diagnostics.is_empty(), "{:?}", out.diagnostics);
         let m = out.model.unwrap();
         assert_eq!(m.actions[0].preconditions.len(), 1);
-        assert_eq!(m.adl.action(0).preconditions.len(), 1);
-        assert_eq!(m.adl.action(1).cost, Some(Cost::Number(2)));
-        assert_eq!(m.adl.numeric_init.len(), 2);
-        assert!(m.adl.minimize_total_cost);
+        assert_eq!(m.actions[0].precondition_formulas.len(), 1);
+        assert_eq!(m.actions[1].cost, Some(Cost::Number(2)));
+        assert_eq!(m.problem.numeric_init.len(), 2);
+        assert!(m.problem.minimize_total_cost);
         // Formula entries keep their source place for diagnostics.
         assert_eq!(
             m.adl_pointer("/actions/0/preconditions", 1, 0),

@@ -1,13 +1,12 @@
 //! Compiles a model to PDDL domain and problem text: deterministic, indented, with requirements
 //! computed from what the model uses. Never panics; names that are not valid PDDL are sanitized.
 
-use crate::model::formula::ActionAdl;
 use crate::model::{Action, Literal, Model, ObjectDecl, Param, OBJECT};
 use std::fmt::Write;
 
 /// The requirements the model uses, in a fixed order: `:strips` always, then `:typing`,
 /// `:negative-preconditions`, `:equality` when used, then those of what goes beyond STRIPS
-/// ([`crate::model::Adl::features`]).
+/// ([`Model::features`]).
 pub fn requirements(m: &Model) -> Vec<&'static str> {
     let mut r = vec![":strips"];
     if uses_typing(m) {
@@ -30,7 +29,7 @@ pub fn requirements(m: &Model) -> Vec<&'static str> {
     if all.chain(&m.problem.init).any(Literal::is_equality) || adl.equality {
         r.push(":equality");
     }
-    r.extend(m.adl.features());
+    r.extend(m.features());
     r
 }
 
@@ -204,7 +203,7 @@ fn comment(text: &str) -> String {
     format!("; {}", crate::text::escape_in_file(&words.join(" ")))
 }
 
-fn action(out: &mut String, a: &Action, adl: &ActionAdl, typing: bool) {
+fn action(out: &mut String, a: &Action, typing: bool) {
     if let Some(d) = a.description.as_deref().filter(|d| !d.trim().is_empty()) {
         let _ = writeln!(out, "  {}", comment(d));
     }
@@ -213,16 +212,16 @@ fn action(out: &mut String, a: &Action, adl: &ActionAdl, typing: bool) {
     out.push_str("\n    :parameters (");
     push_params(out, &a.params, typing);
     out.push_str(")\n    :precondition ");
-    if adl.is_empty() {
+    if a.is_strips() {
         push_conjunction(out, &a.preconditions, &a.params, "      ");
         out.push_str("\n    :effect ");
         push_conjunction(out, &a.effects, &a.params, "      ");
     } else {
-        let pre = &adl.preconditions;
+        let pre = &a.precondition_formulas;
         let f = super::compile_formula::push_formula;
         push_mixed(out, &a.preconditions, pre, &a.params, "      ", f);
         out.push_str("\n    :effect ");
-        super::compile_formula::push_effects(out, a, adl, typing, "      ");
+        super::compile_formula::push_effects(out, a, typing, "      ");
     }
     out.push_str(")\n");
 }
@@ -295,9 +294,9 @@ pub fn compile_domain(m: &Model) -> String {
     }
     out.push_str(")\n");
     super::compile_formula::push_domain_extras(&mut out, m, typing);
-    for (i, a) in m.actions.iter().enumerate() {
+    for a in &m.actions {
         out.push('\n');
-        action(&mut out, a, m.adl.action(i), typing);
+        action(&mut out, a, typing);
     }
     out.push_str(")\n");
     out
@@ -333,14 +332,14 @@ pub fn compile_problem(m: &Model) -> String {
     }
     super::compile_formula::push_numeric_init(&mut out, m);
     out.push_str(")\n  (:goal ");
-    if m.adl.goal.is_empty() {
+    if m.problem.goal_formulas.is_empty() {
         push_conjunction(&mut out, &p.goal, &[], "    ");
     } else {
         let f = super::compile_formula::push_formula;
-        push_mixed(&mut out, &p.goal, &m.adl.goal, &[], "    ", f);
+        push_mixed(&mut out, &p.goal, &m.problem.goal_formulas, &[], "    ", f);
     }
     out.push_str(")\n");
-    if m.adl.minimize_total_cost {
+    if m.problem.minimize_total_cost {
         out.push_str("  (:metric minimize (total-cost))\n");
     }
     out.push_str(")\n");
@@ -388,7 +387,7 @@ mod tests {
             params: vec![Param::untyped("a b")],
             description: Some("\u{0}\r\n".into()),
             preconditions: vec![Literal::pos("(", &[")"])],
-            effects: vec![],
+            ..Action::default()
         });
         let d = compile_domain(&m);
         assert!(d.contains("(:action _"), "{d}");

@@ -1,9 +1,9 @@
-//! Compiles what a model holds beyond STRIPS (`Model::adl`) to PDDL: formulas, `forall`/`when`
+//! Compiles what a model holds beyond STRIPS to PDDL: formulas, `forall`/`when`
 //! effects, action costs, `:functions`, `:derived` rules and numeric initial values. A variable
 //! bound by a quantifier is written `?name` inside its scope, as action parameters are.
 
 use super::compile::{push_literal, push_name, push_params};
-use crate::model::formula::{ActionAdl, Cost, Effect, Formula};
+use crate::model::formula::{Cost, Effect, Formula};
 use crate::model::{Action, Literal, Model, Param};
 use std::fmt::Write;
 
@@ -20,16 +20,15 @@ pub(super) fn literals(m: &Model) -> AdlLiterals<'_> {
     let mut equality = false;
     let mut bound = Vec::new();
     let forms = m
-        .adl
         .actions
-        .values()
-        .flat_map(|a| &a.preconditions)
-        .chain(&m.adl.goal)
-        .chain(m.adl.derived.iter().map(|d| &d.formula));
+        .iter()
+        .flat_map(|a| &a.precondition_formulas)
+        .chain(&m.problem.goal_formulas)
+        .chain(m.derived.iter().map(|d| &d.formula));
     for f in forms {
         f.walk(&mut bound, &mut |l, _| conditions.push(l));
     }
-    for e in m.adl.actions.values().flat_map(|a| &a.effects) {
+    for e in m.actions.iter().flat_map(|a| &a.compound_effects) {
         e.walk(&mut bound, &mut |l, effect, _| {
             if effect {
                 equality |= l.is_equality();
@@ -141,25 +140,19 @@ fn push_term(out: &mut String, function: &str, args: &[String], vars: &[Param]) 
 }
 
 /// An action's whole effect: its literals, its other effects, then its cost.
-pub(super) fn push_effects(
-    out: &mut String,
-    a: &Action,
-    adl: &ActionAdl,
-    _typing: bool,
-    indent: &str,
-) {
+pub(super) fn push_effects(out: &mut String, a: &Action, _typing: bool, indent: &str) {
     out.push_str("(and");
     for l in &a.effects {
         out.push('\n');
         out.push_str(indent);
         push_literal(out, l, &a.params);
     }
-    for e in &adl.effects {
+    for e in &a.compound_effects {
         out.push('\n');
         out.push_str(indent);
         push_effect(out, e, &a.params, true);
     }
-    if let Some(c) = &adl.cost {
+    if let Some(c) = &a.cost {
         out.push('\n');
         out.push_str(indent);
         out.push_str("(increase (total-cost) ");
@@ -176,10 +169,10 @@ pub(super) fn push_effects(
 
 /// `:functions` (with `total-cost` when costs are used) and the `:derived` rules.
 pub(super) fn push_domain_extras(out: &mut String, m: &Model, typing: bool) {
-    let costs = m.adl.features().contains(&":action-costs");
-    if costs || !m.adl.functions.is_empty() {
+    let costs = m.features().contains(&":action-costs");
+    if costs || !m.functions.is_empty() {
         out.push_str("  (:functions\n    (total-cost) - number");
-        for f in &m.adl.functions {
+        for f in &m.functions {
             out.push_str("\n    (");
             push_name(out, &f.name);
             if !f.params.is_empty() {
@@ -190,7 +183,7 @@ pub(super) fn push_domain_extras(out: &mut String, m: &Model, typing: bool) {
         }
         out.push_str(")\n");
     }
-    for d in &m.adl.derived {
+    for d in &m.derived {
         out.push_str("\n  (:derived (");
         push_name(out, &d.name);
         if !d.params.is_empty() {
@@ -205,7 +198,7 @@ pub(super) fn push_domain_extras(out: &mut String, m: &Model, typing: bool) {
 
 /// The numeric initial values, `(= (f a b) 7)`.
 pub(super) fn push_numeric_init(out: &mut String, m: &Model) {
-    for f in &m.adl.numeric_init {
+    for f in &m.problem.numeric_init {
         out.push_str("\n    (= ");
         push_term(out, &f.function, &f.args, &[]);
         let _ = write!(out, " {})", f.value);

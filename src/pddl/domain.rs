@@ -4,7 +4,6 @@ use super::error::PddlError;
 use super::forms::{is_name, model_type, model_types, typed_list, Ctx, Items, ListKind, Scope};
 use super::formula::{self, EffectParts, Functions};
 use super::sexpr::{Pos, Sexp};
-use crate::model::formula::ActionAdl;
 use crate::model::{Action, Model, ObjectDecl, Param, PredicateDecl, TypeDecl, OBJECT};
 use std::collections::HashMap;
 
@@ -35,16 +34,15 @@ pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> 
                     m.predicates.push(predicate(ctx, p)?);
                 }
             }
-            ":functions" => formula::functions(ctx, &mut s, &mut m.adl.functions)?,
+            ":functions" => formula::functions(ctx, &mut s, &mut m.functions)?,
             ":action" => {
-                let funcs = Functions(&m.adl.functions);
-                let (a, adl) = action(ctx, &mut s, &funcs)?;
-                m.adl.set_action(m.actions.len(), adl);
+                let funcs = Functions(&m.functions);
+                let a = action(ctx, &mut s, &funcs)?;
                 m.actions.push(a);
             }
             ":derived" => {
                 let d = formula::derived(ctx, &mut s)?;
-                m.adl.derived.push(d);
+                m.derived.push(d);
             }
             ":durative-action" => {
                 return Err(ctx.unsupported(
@@ -239,11 +237,7 @@ fn params(ctx: &Ctx, it: &mut Items) -> Result<Vec<Param>, PddlError> {
         .collect())
 }
 
-fn action(
-    ctx: &mut Ctx,
-    s: &mut Items,
-    funcs: &Functions,
-) -> Result<(Action, ActionAdl), PddlError> {
+fn action(ctx: &mut Ctx, s: &mut Items, funcs: &Functions) -> Result<Action, PddlError> {
     let (name, pos) = s.need_atom(ctx, "an action name")?;
     if !is_name(name) {
         return Err(PddlError::syntax(
@@ -254,12 +248,8 @@ fn action(
     }
     let mut a = Action {
         name: name.to_string(),
-        params: Vec::new(),
-        description: None,
-        preconditions: Vec::new(),
-        effects: Vec::new(),
+        ..Action::default()
     };
-    let mut adl = ActionAdl::default();
     let mut seen: Vec<&str> = Vec::new();
     while let Some(k) = s.next() {
         let key = k.atom().unwrap_or("");
@@ -289,15 +279,15 @@ fn action(
                 &scope,
                 value,
                 &mut a.preconditions,
-                &mut adl.preconditions,
+                &mut a.precondition_formulas,
             )?,
             _ => {
                 let mut parts = EffectParts::default();
                 formula::effect(ctx, &scope, funcs, value, &mut a.effects, &mut parts)?;
-                adl.effects = parts.effects;
-                adl.cost = parts.cost;
+                a.compound_effects = parts.effects;
+                a.cost = parts.cost;
             }
         }
     }
-    Ok((a, adl))
+    Ok(a)
 }

@@ -1,6 +1,7 @@
 //! Reads PDDL conditions and effects into the model: plain literals into the STRIPS lists, every
 //! other conjunct (`or`, `not` of a compound, `imply`, `exists`, `forall`, `forall`/`when` effects)
-//! into the model's [`Adl`](crate::model::Adl) parts, action costs into the action's cost; and the
+//! into the action's formula preconditions and compound effects (the goal's formulas into the
+//! problem's), action costs into the action's cost; and the
 //! `:derived` and `:functions` sections. Numeric conditions and numeric effects other than
 //! `(increase (total-cost) ...)` stay refused with the feature named.
 

@@ -4,7 +4,8 @@
 //! Supported: PDDL as Fast Downward's translator accepts it for classical planning — STRIPS,
 //! `:typing` (with `either` for parameters and predicate arguments), `:negative-preconditions`,
 //! `:equality`, `:constants`, formulas (`and or not imply exists forall`), `forall`/`when`
-//! effects, `:derived` predicates and `:action-costs` (into [`Model::adl`](crate::model::Adl)).
+//! effects, `:derived` predicates and `:action-costs` (into the
+//! actions' formulas, compound effects and costs, the problem's goal formulas and numeric values).
 //! Anything else (numeric conditions and effects, durative actions, preferences, constraints)
 //! is a [`PddlError::Unsupported`] naming the feature and where it is.
 //!
@@ -114,9 +115,9 @@ pub fn parse_problem(domain: &Model, problem: &Source) -> Result<Imported, PddlE
 
 fn set_problem(model: &mut Model, ctx: &mut Ctx, parsed: problem::ParsedProblem) {
     model.problem = parsed.problem;
-    model.adl.goal = parsed.goal;
-    model.adl.numeric_init = parsed.numeric_init;
-    model.adl.minimize_total_cost = parsed.minimize_total_cost;
+    model.problem.goal_formulas = parsed.goal;
+    model.problem.numeric_init = parsed.numeric_init;
+    model.problem.minimize_total_cost = parsed.minimize_total_cost;
     promote_constants(ctx, model, &parsed.object_pos);
 }
 

@@ -346,9 +346,7 @@ pub(crate) fn invalid_model(why: &str, started: Instant) -> Analysis {
 /// Why an action whose preconditions can hold has no instance: its cost term has no value for
 /// any of those bindings (such an instance does not exist: `cost_terms.rs`).
 pub(crate) fn undefined_cost_reason(model: &Model, ai: usize) -> Reason {
-    let cost = model
-        .adl
-        .action(ai)
+    let cost = model.actions[ai]
         .cost
         .as_ref()
         .map_or(String::new(), ToString::to_string);

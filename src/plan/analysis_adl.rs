@@ -15,7 +15,7 @@ use super::task::NotCompiled;
 use super::task::Task;
 use super::validate::Validation;
 use super::{Guard, Plan, StopReason};
-use crate::model::formula::{ActionAdl, Effect};
+use crate::model::formula::Effect;
 use crate::model::{Action, Literal, Model};
 use std::collections::HashMap;
 use std::time::Instant;
@@ -25,7 +25,7 @@ use std::time::Instant;
 pub(crate) enum Origin {
     /// A variant of the model's action `i`.
     Action(usize),
-    /// The relaxed action of derived rule `k` (`Adl::derived[k]`).
+    /// The relaxed action of derived rule `k` (`Model::derived[k]`).
     Rule(usize),
     /// The hidden goal action.
     Goal,
@@ -41,7 +41,7 @@ fn rule_name(k: usize) -> String {
 /// would compile: no derived predicates (their rules become actions here) and distinct action
 /// names (variants are mapped back to their action by name).
 pub(crate) fn search_task_fits(model: &Model) -> bool {
-    model.adl.derived.is_empty() && distinct_names(model)
+    model.derived.is_empty() && distinct_names(model)
 }
 
 fn distinct_names(model: &Model) -> bool {
@@ -61,23 +61,15 @@ fn relaxed_model(model: &Model) -> Model {
             }
         }
     }
-    for (k, d) in std::mem::take(&mut m.adl.derived).into_iter().enumerate() {
+    for (k, d) in std::mem::take(&mut m.derived).into_iter().enumerate() {
         let names: Vec<&str> = d.params.iter().map(|p| p.name.as_str()).collect();
-        let i = m.actions.len();
         m.actions.push(Action {
             name: rule_name(k),
             params: d.params.clone(),
-            description: None,
-            preconditions: Vec::new(),
             effects: vec![Literal::pos(d.name.clone(), &names)],
+            precondition_formulas: vec![d.formula],
+            ..Action::default()
         });
-        m.adl.set_action(
-            i,
-            ActionAdl {
-                preconditions: vec![d.formula],
-                ..ActionAdl::default()
-            },
-        );
     }
     m
 }
@@ -85,7 +77,7 @@ fn relaxed_model(model: &Model) -> Model {
 /// A message of the compiler or the grounding with the hidden names put in the user's terms.
 pub(crate) fn public_message(model: &Model, msg: &str) -> String {
     let mut s = msg.to_string();
-    for (k, d) in model.adl.derived.iter().enumerate().rev() {
+    for (k, d) in model.derived.iter().enumerate().rev() {
         s = s.replace(
             &format!("action '{}'", rule_name(k)),
             &format!("the rule of derived predicate '{}'", d.name),
@@ -172,7 +164,7 @@ pub(crate) fn analyze_adl(
     let reach = relaxed::reach(task, g, guard)?;
     let n = model.actions.len();
     let mut action_on = vec![false; n];
-    let mut rule_on = vec![false; model.adl.derived.len()];
+    let mut rule_on = vec![false; model.derived.len()];
     let mut goal_on = false;
     let mut bindings: Vec<Vec<&[u32]>> = vec![Vec::new(); n];
     let mut ground_actions = 0;
@@ -215,7 +207,7 @@ pub(crate) fn analyze_adl(
     };
     x.dead_effects(&bindings, &mut out)?;
     x.unreachable_actions(&mut out)?;
-    let goal_reached = if model.adl.goal.is_empty() {
+    let goal_reached = if model.problem.goal_formulas.is_empty() {
         x.literal_goals_hold()?
     } else {
         goal_on
@@ -261,11 +253,11 @@ fn producers(model: &Model) -> HashMap<String, Vec<Producer>> {
         for l in a.effects.iter().filter(|l| !l.negated) {
             effect(&Effect::Lit(l.clone()), i, false, &mut out);
         }
-        for e in &model.adl.action(i).effects {
+        for e in &model.actions[i].compound_effects {
             effect(e, i, false, &mut out);
         }
     }
-    for (k, d) in model.adl.derived.iter().enumerate() {
+    for (k, d) in model.derived.iter().enumerate() {
         out.entry(d.name.clone())
             .or_default()
             .push(Producer::Rule(k));
@@ -288,16 +280,15 @@ fn predicate_findings(
         for (j, l) in a.preconditions.iter().enumerate() {
             need(&l.predicate, model.literal_pointer(i, "preconditions", j));
         }
-        let x = model.adl.action(i);
         let list = model.action_pointer(i, "preconditions");
-        for (j, f) in x.preconditions.iter().enumerate() {
+        for (j, f) in a.precondition_formulas.iter().enumerate() {
             let path = model.adl_pointer(&list, a.preconditions.len(), j);
             f.walk(&mut Vec::new(), &mut |l, _| {
                 need(&l.predicate, path.clone())
             });
         }
         let list = model.action_pointer(i, "effects");
-        for (j, e) in x.effects.iter().enumerate() {
+        for (j, e) in a.compound_effects.iter().enumerate() {
             let path = model.adl_pointer(&list, a.effects.len(), j);
             e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
                 if !is_effect {
@@ -306,7 +297,7 @@ fn predicate_findings(
             });
         }
     }
-    for (k, d) in model.adl.derived.iter().enumerate() {
+    for (k, d) in model.derived.iter().enumerate() {
         let path = format!("{}/formula", model.pointer("/derived", k));
         d.formula.walk(&mut Vec::new(), &mut |l, _| {
             need(&l.predicate, path.clone())
@@ -315,7 +306,7 @@ fn predicate_findings(
     for (j, l) in model.problem.goal.iter().enumerate() {
         need(&l.predicate, model.pointer("/problem/goal", j));
     }
-    for (j, f) in model.adl.goal.iter().enumerate() {
+    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
         let path = model.adl_pointer("/problem/goal", model.problem.goal.len(), j);
         f.walk(&mut Vec::new(), &mut |l, _| {
             need(&l.predicate, path.clone())

@@ -116,7 +116,7 @@ impl Explain<'_, '_, '_, '_> {
                 Producer::Action { index, .. } => {
                     (&mut names, format!("'{}'", self.model.actions[index].name))
                 }
-                Producer::Rule(k) => (&mut rules, format!("'{}'", self.model.adl.derived[k].name)),
+                Producer::Rule(k) => (&mut rules, format!("'{}'", self.model.derived[k].name)),
             };
             if !list.contains(&n) {
                 list.push(n);
@@ -332,7 +332,7 @@ impl Explain<'_, '_, '_, '_> {
                 .map(|(j, l)| (model.pointer(&list, j), Formula::Lit(l.clone())))
                 .collect();
             let literals = action.preconditions.len();
-            for (j, f) in model.adl.action(ai).preconditions.iter().enumerate() {
+            for (j, f) in model.actions[ai].precondition_formulas.iter().enumerate() {
                 entries.push((model.adl_pointer(&list, literals, j), f.clone()));
             }
             if reasons.is_empty() {
@@ -419,7 +419,7 @@ impl Explain<'_, '_, '_, '_> {
                 )
             })
             .collect();
-        for (j, f) in model.adl.goal.iter().enumerate() {
+        for (j, f) in model.problem.goal_formulas.iter().enumerate() {
             entries.push((
                 literals + j,
                 model.adl_pointer("/problem/goal", literals, j),
@@ -484,7 +484,7 @@ impl Explain<'_, '_, '_, '_> {
                 continue;
             }
             let list = model.action_pointer(ai, "effects");
-            for (j, e) in model.adl.action(ai).effects.iter().enumerate() {
+            for (j, e) in model.actions[ai].compound_effects.iter().enumerate() {
                 let mut whens = Vec::new();
                 collect_whens(
                     e,

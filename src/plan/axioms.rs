@@ -37,7 +37,7 @@ pub(crate) fn normalise(
     init: &HashSet<(String, Vec<u32>)>,
     guard: &Guard,
 ) -> Result<(), String> {
-    for d in &model.adl.derived {
+    for d in &model.derived {
         let p = task.pred(&d.name) as usize;
         if task.derived.len() <= p {
             task.derived.resize(p + 1, false);
@@ -59,7 +59,7 @@ pub(crate) fn normalise(
             ));
         }
     }
-    for d in &model.adl.derived {
+    for d in &model.derived {
         rules(task, d, fluent, init, guard)?;
     }
     task.axiom_layer = stratify(task)?;

@@ -11,11 +11,11 @@ use std::time::Instant;
 /// universal effects, derived predicates). Action costs are not among them: the search ignores
 /// costs, as the first iteration of Fast Downward's lama-first does.
 pub fn unsupported_features(model: &Model) -> Vec<&'static str> {
-    let mut f = model.adl.features();
+    let mut f = model.features();
     f.retain(|x| *x != ":action-costs");
     // A formula no requirement names (a plain `and` of literals, as the analysis builds for a
     // derived predicate's rule) still needs the normalising path.
-    if f.is_empty() && model.adl.has_formulas() {
+    if f.is_empty() && model.has_formulas() {
         f.push("formulas beyond literals");
     }
     f

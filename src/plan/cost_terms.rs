@@ -76,7 +76,7 @@ impl CostTerms {
             c.objects.entry(o.to_ascii_lowercase()).or_insert(i as u32);
         }
         for (i, a) in model.actions.iter().enumerate() {
-            let cost = match &model.adl.action(i).cost {
+            let cost = match &model.actions[i].cost {
                 None => ActionCost::None,
                 Some(Cost::Number(n)) => ActionCost::Number(*n),
                 Some(Cost::Term { function, args }) => {
@@ -95,7 +95,7 @@ impl CostTerms {
             };
             c.actions.push(cost);
         }
-        for n in &model.adl.numeric_init {
+        for n in &model.problem.numeric_init {
             let Some(f) = c.function_index(&n.function) else {
                 continue;
             };

@@ -92,9 +92,8 @@ pub(crate) fn refusal(model: &Model) -> Option<String> {
             )
         })
     };
-    for (i, a) in model.actions.iter().enumerate() {
-        let x = model.adl.action(i);
-        for f in &x.preconditions {
+    for a in &model.actions {
+        for f in &a.precondition_formulas {
             if let Some(why) = too_big(
                 c.formula(f),
                 format!("a precondition of action '{}'", a.name),
@@ -102,13 +101,13 @@ pub(crate) fn refusal(model: &Model) -> Option<String> {
                 return Some(why);
             }
         }
-        for e in &x.effects {
+        for e in &a.compound_effects {
             if let Some(why) = too_big(c.effect(e), format!("an effect of action '{}'", a.name)) {
                 return Some(why);
             }
         }
     }
-    for d in &model.adl.derived {
+    for d in &model.derived {
         if let Some(why) = too_big(
             c.lifting(&d.formula, true, true),
             format!("the rule of derived predicate '{}'", d.name),
@@ -116,7 +115,7 @@ pub(crate) fn refusal(model: &Model) -> Option<String> {
             return Some(why);
         }
     }
-    for f in &model.adl.goal {
+    for f in &model.problem.goal_formulas {
         if let Some(why) = too_big(c.lifting(f, true, true), "the goal".to_string()) {
             return Some(why);
         }

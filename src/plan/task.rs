@@ -270,7 +270,7 @@ impl Task {
                 t.actions.push(la);
             }
         }
-        if adl && !model.adl.derived.is_empty() {
+        if adl && !model.derived.is_empty() {
             super::axioms::normalise(&mut t, model, &fluent, &init, guard)?;
         }
         t.fluent = vec![false; t.predicates.len()];
@@ -321,7 +321,7 @@ impl Task {
                 src: i,
             });
         }
-        if adl && !model.adl.goal.is_empty() {
+        if adl && !model.problem.goal_formulas.is_empty() {
             t.normalise_goal(model, &fluent, &init, guard)?;
         }
         t.fluent.resize(t.predicates.len(), false);
@@ -339,12 +339,12 @@ impl Task {
         init: &HashSet<(String, Vec<u32>)>,
         guard: &Guard,
     ) -> Result<(), String> {
-        let x = model.adl.action(i);
+        let x = &model.actions[i];
         let name = la.name.clone();
         let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
         let mut ctx = Ctx::new(self, fluent, init, guard);
-        let pre = Formula::And(x.preconditions.clone());
+        let pre = Formula::And(x.precondition_formulas.clone());
         // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
         // per binding of the parameters, where static atoms evaluate (bounded as well).
         let variants: Vec<(Option<Vec<u32>>, Conj)> = match ctx.dnf(&pre, true, &mut scope) {
@@ -353,7 +353,7 @@ impl Task {
                 .ok_or_else(|| why(lifted))?,
         };
         let unconditional: Vec<Conj> = vec![Vec::new()];
-        for e in &x.effects {
+        for e in &x.compound_effects {
             ctx.effect(e, &unconditional, &mut scope, &mut la)
                 .map_err(why)?;
         }
@@ -390,7 +390,7 @@ impl Task {
     ) -> Result<(), String> {
         let mut ctx = Ctx::new(self, fluent, init, guard);
         ctx.fresh = Some(Vec::new());
-        let f = Formula::And(model.adl.goal.clone());
+        let f = Formula::And(model.problem.goal_formulas.clone());
         let variants = ctx
             .dnf(&f, true, &mut Vec::new())
             .map_err(|e| cannot_normalise("the goal", &e))?;
@@ -648,7 +648,7 @@ fn fluent_and_init(
         .map(str::to_string)
         .collect();
     // A derived atom is never static: its rules make it true in states other than the initial one.
-    fluent.extend(model.adl.derived.iter().map(|d| d.name.clone()));
+    fluent.extend(model.derived.iter().map(|d| d.name.clone()));
     let mut init = HashSet::new();
     for (i, l) in model.problem.init.iter().enumerate() {
         if l.negated || l.is_equality() {

@@ -17,7 +17,10 @@ fn rule_name(action: &str, j: usize) -> String {
 
 /// Whether action `i` has a precondition entry with a quantifier (what [`as_rules`] compiles).
 pub(crate) fn applies(model: &Model, i: usize) -> bool {
-    model.adl.action(i).preconditions.iter().any(has_quantifier)
+    model.actions[i]
+        .precondition_formulas
+        .iter()
+        .any(has_quantifier)
 }
 
 fn has_quantifier(f: &Formula) -> bool {
@@ -80,8 +83,8 @@ fn free_params(f: &Formula, params: &[Param]) -> Vec<usize> {
 pub(crate) fn as_rules(model: &Model, i: usize) -> Model {
     let mut m = model.clone();
     let action = &model.actions[i];
-    let mut x = model.adl.action(i).clone();
-    for (j, f) in x.preconditions.iter_mut().enumerate() {
+    let mut formulas = action.precondition_formulas.clone();
+    for (j, f) in formulas.iter_mut().enumerate() {
         if !has_quantifier(f) {
             continue;
         }
@@ -96,7 +99,7 @@ pub(crate) fn as_rules(model: &Model, i: usize) -> Model {
         } else {
             f.clone()
         };
-        m.adl.derived.push(Derived {
+        m.derived.push(Derived {
             name: name.clone(),
             params,
             formula: body,
@@ -107,7 +110,7 @@ pub(crate) fn as_rules(model: &Model, i: usize) -> Model {
             Literal::pos(name, &args)
         });
     }
-    m.adl.set_action(i, x);
+    m.actions[i].precondition_formulas = formulas;
     m
 }
 
@@ -130,8 +133,8 @@ mod tests {
         assert!(applies(&m, 0));
         let r = as_rules(&m, 0);
         assert!(!applies(&r, 0));
-        assert_eq!(r.adl.derived.len(), 1);
-        let d = &r.adl.derived[0];
+        assert_eq!(r.derived.len(), 1);
+        let d = &r.derived[0];
         assert_eq!(d.name, "cook/precondition-0");
         assert_eq!(d.params.len(), 1);
         assert_eq!(
@@ -139,7 +142,7 @@ mod tests {
             "not(forall(f: F): imply(in(f, r), not cooked(f)))"
         );
         assert_eq!(
-            r.adl.action(0).preconditions[0].to_string(),
+            r.actions[0].precondition_formulas[0].to_string(),
             "not cook/precondition-0(r)"
         );
     }
@@ -148,10 +151,10 @@ mod tests {
     fn an_existential_entry_becomes_a_rule_and_a_shadowed_name_is_not_free() {
         let m = model("exists(r: R): in(f1, r)");
         let r = as_rules(&m, 0);
-        let d = &r.adl.derived[0];
+        let d = &r.derived[0];
         assert!(d.params.is_empty(), "{d:?}");
         assert_eq!(
-            r.adl.action(0).preconditions[0].to_string(),
+            r.actions[0].precondition_formulas[0].to_string(),
             "cook/precondition-0()"
         );
     }

@@ -98,9 +98,7 @@ pub(super) fn step_action(
 
 /// "its cost road_length(a, c) has no value in the initial state (written road_length(from, to))".
 fn undefined_cost_message(model: &Model, ai: usize, u: &Undefined) -> String {
-    let written = model
-        .adl
-        .action(ai)
+    let written = model.actions[ai]
         .cost
         .as_ref()
         .map_or(String::new(), |c| format!(" (written {c})"));
@@ -274,7 +272,7 @@ pub struct CostError {
 /// A cost term without a value in the initial state is an error naming the step.
 pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
     let kind = cost_kind(model);
-    if !model.adl.minimize_total_cost {
+    if !model.problem.minimize_total_cost {
         return Ok(PlanCost::unit(plan.steps.len()));
     }
     let costs = CostTerms::new(model, &object_names(model));
@@ -326,19 +324,19 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
 /// Fast Downward's label: `general` when the metric counts action costs and some action may cost
 /// other than 1 (no cost counts 0; a cost term unless every value given for its function is 1).
 fn cost_kind(model: &Model) -> CostKind {
-    if !model.adl.minimize_total_cost {
+    if !model.problem.minimize_total_cost {
         return CostKind::Unit;
     }
     let all_one = |f: &str| {
         let mut vals = model
-            .adl
+            .problem
             .numeric_init
             .iter()
             .filter(|n| n.function.eq_ignore_ascii_case(f))
             .peekable();
         vals.peek().is_some() && vals.all(|n| n.value == 1)
     };
-    let unit = (0..model.actions.len()).all(|i| match &model.adl.action(i).cost {
+    let unit = (0..model.actions.len()).all(|i| match &model.actions[i].cost {
         None => false,
         Some(Cost::Number(n)) => *n == 1,
         Some(Cost::Term { function, .. }) => all_one(function),

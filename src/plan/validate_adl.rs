@@ -1,4 +1,4 @@
-//! Plan validation for models beyond STRIPS (`Model::adl`): preconditions and goals with `or`,
+//! Plan validation for models beyond STRIPS: preconditions and goals with `or`,
 //! `not`, `imply`, `exists`, `forall`; effects with `forall` and `when` (conditions read in the
 //! state before the step, deletes before adds); derived predicates evaluated in every state by
 //! stratified fixpoint (PDDL 2.2; the rules are stratified here and evaluated by
@@ -49,14 +49,14 @@ impl<'m> World<'m> {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let strata = stratify(&model.adl.derived, Rule::Pddl).map_err(|e| {
+        let strata = stratify(&model.derived, Rule::Pddl).map_err(|e| {
             format!(
                 "the derived predicate '{}' depends on its own negation (not stratified)",
-                model.adl.derived[e.rule].name
+                model.derived[e.rule].name
             )
         })?;
         let types = TypeTable::new(&model.types);
-        let derivation = Derivation::new(&model.adl.derived, &strata, &objects, &types);
+        let derivation = Derivation::new(&model.derived, &strata, &objects, &types);
         Ok(World {
             #[cfg(test)]
             model,
@@ -320,7 +320,7 @@ fn trace_derived(
     basic: &HashSet<Fact>,
     full: &HashSet<Fact>,
 ) -> usize {
-    if model.adl.derived.is_empty() {
+    if model.derived.is_empty() {
         return 0;
     }
     trace.push_derived(full.difference(basic).map(atom_text))
@@ -409,7 +409,6 @@ pub(crate) fn validate_adl(
         if keep_trace {
             bytes += trace_derived(model, &mut v.trace, &state, &full);
         }
-        let adl = model.adl.action(ai);
         let list = model.action_pointer(ai, "preconditions");
         let literal_fail = a
             .preconditions
@@ -422,12 +421,12 @@ pub(crate) fn validate_adl(
                 )
             });
         let formula_fail = || {
-            adl.preconditions
+            a.precondition_formulas
                 .iter()
                 .position(|f| !w.eval(f, &mut b.clone(), &full))
                 .map(|j| {
                     let at = model.adl_pointer(&list, a.preconditions.len(), j);
-                    (adl.preconditions[j].to_string(), at)
+                    (a.precondition_formulas[j].to_string(), at)
                 })
         };
         let failed = literal_fail.or_else(formula_fail);
@@ -447,7 +446,7 @@ pub(crate) fn validate_adl(
             w.effect_literal(l, &b, &mut changes);
         }
         let held = bytes + state.len() * FACT_BYTES;
-        for e in &adl.effects {
+        for e in &a.compound_effects {
             w.effect(e, &mut b, &full, &mut changes, held, guard)?;
         }
         if w.halted.get() {
@@ -484,7 +483,7 @@ pub(crate) fn validate_adl(
             });
         }
     }
-    for (j, f) in model.adl.goal.iter().enumerate() {
+    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
         if !w.eval(f, &mut Vec::new(), &full) {
             v.unsatisfied_goals.push(UnsatisfiedGoal {
                 index: goal.len() + j,
@@ -523,7 +522,7 @@ impl<'m> World<'m> {
             // Every candidate fact of the stratum's rules, once: (rule, its binding).
             let mut candidates: Vec<(usize, Binding<'m>)> = Vec::new();
             for &r in stratum {
-                let rule = &model.adl.derived[r];
+                let rule = &model.derived[r];
                 self.each_binding(&rule.params, &mut Vec::new(), &mut |b| {
                     candidates.push((r, b.clone()));
                     None::<()>
@@ -535,7 +534,7 @@ impl<'m> World<'m> {
                 }
                 let mut changed = false;
                 for (r, b) in &mut candidates {
-                    let rule = &model.adl.derived[*r];
+                    let rule = &model.derived[*r];
                     let fact: Fact<'m> = (&rule.name, b.iter().map(|(_, o)| *o).collect());
                     if !s.contains(&fact) && self.eval(&rule.formula, b, &s) {
                         s.insert(fact);

@@ -222,12 +222,7 @@ mod tests {
         let objects: Vec<(&str, &str)> = (m.problem.objects.iter())
             .map(|o| (o.name.as_str(), o.ty_or_object()))
             .collect();
-        let d = Derivation::new(
-            &m.adl.derived,
-            &[vec![0]],
-            &objects,
-            &TypeTable::new(&m.types),
-        );
+        let d = Derivation::new(&m.derived, &[vec![0]], &objects, &TypeTable::new(&m.types));
         let guard = Guard::new(limits, Instant::now());
         let store = Store::new(d.pred_names.len());
         let mut out = Vec::new();

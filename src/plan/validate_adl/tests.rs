@@ -351,11 +351,10 @@ fn the_new_evaluation_agrees_with_the_old_enumeration_on_random_rules_and_states
     let mut derived_any = 0;
     for case in 0..1000 {
         let mut m = base.clone();
-        m.adl.derived = g.rules();
+        m.derived = g.rules();
         let state = g.state(&objects);
         let (new, old) = both(&m, &state);
         let rules: Vec<String> = m
-            .adl
             .derived
             .iter()
             .map(|d| format!("{}{:?} := {}", d.name, d.params, d.formula))
