@@ -28,23 +28,25 @@ pub struct Features {
 impl Features {
     /// Classifies the model (one walk over its formulas).
     pub fn of(model: &Model) -> Features {
-        let adl = &model.adl;
+        let p = &model.problem;
         let mut f = Features {
-            derived: !adl.derived.is_empty(),
-            costs: !adl.functions.is_empty()
-                || !adl.numeric_init.is_empty()
-                || adl.minimize_total_cost,
-            formulas: !adl.derived.is_empty() || !adl.goal.is_empty(),
+            derived: !model.derived.is_empty(),
+            costs: !model.functions.is_empty()
+                || !p.numeric_init.is_empty()
+                || p.minimize_total_cost,
+            formulas: !model.derived.is_empty() || !p.goal_formulas.is_empty(),
             ..Features::default()
         };
-        for a in adl.actions.values() {
-            a.preconditions.iter().for_each(|x| f.formula(x, true));
-            a.effects.iter().for_each(|e| f.effect(e));
+        for a in &model.actions {
+            a.precondition_formulas
+                .iter()
+                .for_each(|x| f.formula(x, true));
+            a.compound_effects.iter().for_each(|e| f.effect(e));
             f.costs |= a.cost.is_some();
-            f.formulas |= !a.preconditions.is_empty() || !a.effects.is_empty();
+            f.formulas |= !a.precondition_formulas.is_empty() || !a.compound_effects.is_empty();
         }
-        adl.goal.iter().for_each(|x| f.formula(x, true));
-        for d in &adl.derived {
+        p.goal_formulas.iter().for_each(|x| f.formula(x, true));
+        for d in &model.derived {
             f.formula(&d.formula, true);
         }
         f
@@ -121,7 +123,6 @@ impl Features {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::formula::ActionAdl;
     use crate::model::Literal;
 
     fn lit(p: &str) -> Formula {
@@ -137,17 +138,17 @@ mod tests {
         let mut m = Model::default();
         assert!(Features::of(&m).is_strips());
         assert!(Features::of(&m).requirements().is_empty());
-        m.adl.minimize_total_cost = true;
+        m.problem.minimize_total_cost = true;
         let f = Features::of(&m);
         assert!(!f.is_strips() && !f.formulas);
         assert_eq!(f.requirements(), [":action-costs"]);
-        m.adl.minimize_total_cost = false;
+        m.problem.minimize_total_cost = false;
         // A plain `and` is a formula that no requirement names.
-        m.adl.goal.push(Formula::And(vec![lit("p")]));
+        m.problem.goal_formulas.push(Formula::And(vec![lit("p")]));
         let f = Features::of(&m);
         assert!(f.formulas && !f.is_strips() && f.requirements().is_empty());
         // A negated `forall` is an existential; `not` counts as disjunctive.
-        m.adl.goal = vec![Formula::Not(Box::new(Formula::Forall(
+        m.problem.goal_formulas = vec![Formula::Not(Box::new(Formula::Forall(
             Vec::new(),
             Box::new(lit("p")),
         )))];
@@ -158,10 +159,10 @@ mod tests {
     }
 
     #[test]
-    fn the_classification_agrees_with_an_empty_adl() {
+    fn a_compound_effect_is_a_conditional_effect() {
         let mut m = Model::default();
-        let mut a = ActionAdl::default();
-        a.effects.push(Effect::When(
+        let mut a = crate::model::Action::default();
+        a.compound_effects.push(Effect::When(
             lit("p"),
             Box::new(Effect::Lit(Literal {
                 negated: false,
@@ -169,9 +170,9 @@ mod tests {
                 args: Vec::new(),
             })),
         ));
-        m.adl.actions.insert(0, a);
+        m.actions.push(a);
         let f = Features::of(&m);
-        assert_eq!(f.is_strips(), m.adl.is_empty());
+        assert!(!f.is_strips() && !m.actions[0].is_strips());
         assert!(f.formulas && f.conditional_effects);
         assert_eq!(f.requirements(), [":conditional-effects"]);
     }

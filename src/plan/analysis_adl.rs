@@ -28,7 +28,7 @@ use std::time::Instant;
 pub(crate) enum Origin {
     /// A variant of the model's action `i`.
     Action(usize),
-    /// The relaxed action of derived rule `k` (`Adl::derived[k]`).
+    /// The relaxed action of derived rule `k` (`Model::derived[k]`).
     Rule(usize),
     /// The hidden goal action.
     Goal,
@@ -75,7 +75,7 @@ pub(crate) fn analyze_adl(
     let reach = relaxed::reach(task, g, guard)?;
     let n = model.actions.len();
     let mut action_on = vec![false; n];
-    let mut rule_on = vec![false; model.adl.derived.len()];
+    let mut rule_on = vec![false; model.derived.len()];
     let mut goal_on = false;
     let mut bindings: Vec<Vec<&[u32]>> = vec![Vec::new(); n];
     let mut ground_actions = 0;
@@ -118,7 +118,7 @@ pub(crate) fn analyze_adl(
     };
     x.dead_effects(&bindings, &mut out)?;
     x.unreachable_actions(&mut out)?;
-    let goal_reached = if model.adl.goal.is_empty() {
+    let goal_reached = if model.problem.goal_formulas.is_empty() {
         x.literal_goals_hold()?
     } else {
         goal_on
@@ -164,11 +164,11 @@ fn producers(model: &Model) -> HashMap<String, Vec<Producer>> {
         for l in a.effects.iter().filter(|l| !l.negated) {
             effect(&Effect::Lit(l.clone()), i, false, &mut out);
         }
-        for e in &model.adl.action(i).effects {
+        for e in &model.actions[i].compound_effects {
             effect(e, i, false, &mut out);
         }
     }
-    for (k, d) in model.adl.derived.iter().enumerate() {
+    for (k, d) in model.derived.iter().enumerate() {
         out.entry(d.name.clone())
             .or_default()
             .push(Producer::Rule(k));
@@ -191,16 +191,15 @@ fn predicate_findings(
         for (j, l) in a.preconditions.iter().enumerate() {
             need(&l.predicate, model.literal_pointer(i, "preconditions", j));
         }
-        let x = model.adl.action(i);
         let list = model.action_pointer(i, "preconditions");
-        for (j, f) in x.preconditions.iter().enumerate() {
+        for (j, f) in a.precondition_formulas.iter().enumerate() {
             let path = model.adl_pointer(&list, a.preconditions.len(), j);
             f.walk(&mut Vec::new(), &mut |l, _| {
                 need(&l.predicate, path.clone())
             });
         }
         let list = model.action_pointer(i, "effects");
-        for (j, e) in x.effects.iter().enumerate() {
+        for (j, e) in a.compound_effects.iter().enumerate() {
             let path = model.adl_pointer(&list, a.effects.len(), j);
             e.walk(&mut Vec::new(), &mut |l, is_effect, _| {
                 if !is_effect {
@@ -209,7 +208,7 @@ fn predicate_findings(
             });
         }
     }
-    for (k, d) in model.adl.derived.iter().enumerate() {
+    for (k, d) in model.derived.iter().enumerate() {
         let path = format!("{}/formula", model.pointer("/derived", k));
         d.formula.walk(&mut Vec::new(), &mut |l, _| {
             need(&l.predicate, path.clone())
@@ -218,7 +217,7 @@ fn predicate_findings(
     for (j, l) in model.problem.goal.iter().enumerate() {
         need(&l.predicate, model.pointer("/problem/goal", j));
     }
-    for (j, f) in model.adl.goal.iter().enumerate() {
+    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
         let path = model.adl_pointer("/problem/goal", model.problem.goal.len(), j);
         f.walk(&mut Vec::new(), &mut |l, _| {
             need(&l.predicate, path.clone())

@@ -1,7 +1,6 @@
 //! The model the analysis of a model beyond STRIPS compiles (action names made distinct, each
 //! derived rule a relaxed action of its own), and its hidden names put back in the user's terms.
 
-use crate::model::formula::ActionAdl;
 use crate::model::{Action, Literal, Model};
 
 /// The name of derived rule `k`'s relaxed action (never shown: messages go through
@@ -14,7 +13,7 @@ pub(crate) fn rule_name(k: usize) -> String {
 /// would compile: no derived predicates (their rules become actions here) and distinct action
 /// names (variants are mapped back to their action by name).
 pub(crate) fn search_task_fits(model: &Model) -> bool {
-    model.adl.derived.is_empty() && distinct_names(model)
+    model.derived.is_empty() && distinct_names(model)
 }
 
 pub(crate) fn distinct_names(model: &Model) -> bool {
@@ -34,23 +33,15 @@ pub(crate) fn relaxed_model(model: &Model) -> Model {
             }
         }
     }
-    for (k, d) in std::mem::take(&mut m.adl.derived).into_iter().enumerate() {
+    for (k, d) in std::mem::take(&mut m.derived).into_iter().enumerate() {
         let names: Vec<&str> = d.params.iter().map(|p| p.name.as_str()).collect();
-        let i = m.actions.len();
         m.actions.push(Action {
             name: rule_name(k),
             params: d.params.clone(),
-            description: None,
-            preconditions: Vec::new(),
             effects: vec![Literal::pos(d.name.clone(), &names)],
+            precondition_formulas: vec![d.formula],
+            ..Action::default()
         });
-        m.adl.set_action(
-            i,
-            ActionAdl {
-                preconditions: vec![d.formula],
-                ..ActionAdl::default()
-            },
-        );
     }
     m
 }
@@ -58,7 +49,7 @@ pub(crate) fn relaxed_model(model: &Model) -> Model {
 /// A message of the compiler or the grounding with the hidden names put in the user's terms.
 pub(crate) fn public_message(model: &Model, msg: &str) -> String {
     let mut s = msg.to_string();
-    for (k, d) in model.adl.derived.iter().enumerate().rev() {
+    for (k, d) in model.derived.iter().enumerate().rev() {
         s = s.replace(
             &format!("action '{}'", rule_name(k)),
             &format!("the rule of derived predicate '{}'", d.name),

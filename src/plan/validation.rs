@@ -95,9 +95,7 @@ pub(super) fn step_action(
 
 /// "its cost road_length(a, c) has no value in the initial state (written road_length(from, to))".
 pub(super) fn undefined_cost_message(model: &Model, ai: usize, u: &Undefined) -> String {
-    let written = model
-        .adl
-        .action(ai)
+    let written = model.actions[ai]
         .cost
         .as_ref()
         .map_or(String::new(), |c| format!(" (written {c})"));
