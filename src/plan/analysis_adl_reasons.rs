@@ -4,9 +4,10 @@
 //! fire although their action can be applied. Each finding points at the model entry that holds
 //! the formula; the literals are shown as the model writes them, with one instance in objects.
 
-use super::analysis::{Analysis, DeadEffect, GoalFinding, Reason};
+use super::analysis_report::{Analysis, DeadEffect, GoalFinding, Reason};
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::relaxed::{Blocker, Eval, Scope};
-use super::{Guard, StopReason};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Model, Param, EQUALITY};
@@ -116,7 +117,7 @@ impl Explain<'_, '_, '_, '_> {
                 Producer::Action { index, .. } => {
                     (&mut names, format!("'{}'", self.model.actions[index].name))
                 }
-                Producer::Rule(k) => (&mut rules, format!("'{}'", self.model.adl.derived[k].name)),
+                Producer::Rule(k) => (&mut rules, format!("'{}'", self.model.derived[k].name)),
             };
             if !list.contains(&n) {
                 list.push(n);
@@ -332,7 +333,7 @@ impl Explain<'_, '_, '_, '_> {
                 .map(|(j, l)| (model.pointer(&list, j), Formula::Lit(l.clone())))
                 .collect();
             let literals = action.preconditions.len();
-            for (j, f) in model.adl.action(ai).preconditions.iter().enumerate() {
+            for (j, f) in model.actions[ai].precondition_formulas.iter().enumerate() {
                 entries.push((model.adl_pointer(&list, literals, j), f.clone()));
             }
             if reasons.is_empty() {
@@ -351,7 +352,7 @@ impl Explain<'_, '_, '_, '_> {
                 }
             }
             if reasons.is_empty() && self.cost_undefined[ai] {
-                reasons.push(super::analysis::undefined_cost_reason(model, ai));
+                reasons.push(super::findings::undefined_cost_reason(model, ai));
             }
             if reasons.is_empty() {
                 reasons.push(Reason {
@@ -379,7 +380,7 @@ impl Explain<'_, '_, '_, '_> {
                 _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
             };
             let (d, u) =
-                super::analysis::unreachable_action(&action.name, ai, path, reasons, suggestion);
+                super::findings::unreachable_action(&action.name, ai, path, reasons, suggestion);
             out.diagnostics.push(d);
             out.unreachable_actions.push(u);
         }
@@ -419,7 +420,7 @@ impl Explain<'_, '_, '_, '_> {
                 )
             })
             .collect();
-        for (j, f) in model.adl.goal.iter().enumerate() {
+        for (j, f) in model.problem.goal_formulas.iter().enumerate() {
             entries.push((
                 literals + j,
                 model.adl_pointer("/problem/goal", literals, j),
@@ -484,7 +485,7 @@ impl Explain<'_, '_, '_, '_> {
                 continue;
             }
             let list = model.action_pointer(ai, "effects");
-            for (j, e) in model.adl.action(ai).effects.iter().enumerate() {
+            for (j, e) in model.actions[ai].compound_effects.iter().enumerate() {
                 let mut whens = Vec::new();
                 collect_whens(
                     e,

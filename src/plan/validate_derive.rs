@@ -5,8 +5,9 @@
 //! from the atoms the last round added (semi-naive). Independent of the planner's grounding
 //! (`axioms`, `ground`): the validator is the check on the planner.
 
+use super::guard::Guard;
+use super::outcome::StopReason;
 use super::validate_store::Store;
-use super::{Guard, StopReason};
 use crate::model::formula::Derived;
 use crate::model::TypeTable;
 use rustc_hash::FxHashMap as HashMap;
@@ -196,7 +197,7 @@ fn stopped(guard: &Guard) -> Result<(), StopReason> {
 mod tests {
     use super::*;
     use crate::pddl::{import, Source};
-    use crate::plan::Limits;
+    use crate::plan::limits::Limits;
     use std::sync::atomic::AtomicBool;
     use std::sync::Arc;
     use std::time::Instant;
@@ -222,12 +223,7 @@ mod tests {
         let objects: Vec<(&str, &str)> = (m.problem.objects.iter())
             .map(|o| (o.name.as_str(), o.ty_or_object()))
             .collect();
-        let d = Derivation::new(
-            &m.adl.derived,
-            &[vec![0]],
-            &objects,
-            &TypeTable::new(&m.types),
-        );
+        let d = Derivation::new(&m.derived, &[vec![0]], &objects, &TypeTable::new(&m.types));
         let guard = Guard::new(limits, Instant::now());
         let store = Store::new(d.pred_names.len());
         let mut out = Vec::new();

@@ -6,7 +6,8 @@ use super::{Fact, World};
 use crate::model::formula::{Derived, Formula};
 use crate::model::{Literal, Model, Param};
 use crate::pddl::{import, Source};
-use crate::plan::{Guard, Limits};
+use crate::plan::guard::Guard;
+use crate::plan::limits::Limits;
 use rustc_hash::FxHashSet as HashSet;
 use std::collections::BTreeSet;
 use std::time::Instant;
@@ -351,11 +352,10 @@ fn the_new_evaluation_agrees_with_the_old_enumeration_on_random_rules_and_states
     let mut derived_any = 0;
     for case in 0..1000 {
         let mut m = base.clone();
-        m.adl.derived = g.rules();
+        m.derived = g.rules();
         let state = g.state(&objects);
         let (new, old) = both(&m, &state);
         let rules: Vec<String> = m
-            .adl
             .derived
             .iter()
             .map(|d| format!("{}{:?} := {}", d.name, d.params, d.formula))
