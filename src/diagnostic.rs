@@ -140,11 +140,11 @@ impl<'de> Deserialize<'de> for Code {
 }
 
 /// One finding: what is wrong, where, and how to fix it — phrased for an LLM as in Table I.
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// Its kind (the Table I Error Type) follows from its code: [`Diagnostic::kind`]. The JSON form
+/// writes it after the code (`"kind": "Wrong type use"`) and reading ignores it.
+#[derive(Clone, Debug, PartialEq, Eq, Deserialize)]
 pub struct Diagnostic {
     pub code: Code,
-    /// Table I Error Type name (for per-type statistics).
-    pub kind: String,
     pub severity: Severity,
     /// JSON pointer into the model, e.g. `/actions/1/preconditions/0` (empty for the whole document).
     pub path: String,
@@ -171,7 +171,6 @@ impl Diagnostic {
     ) -> Self {
         Diagnostic {
             code,
-            kind: code.kind().to_string(),
             severity: code.severity(),
             path: path.into(),
             line: None,
@@ -198,6 +197,11 @@ impl Diagnostic {
         self.severity == Severity::Error
     }
 
+    /// Table I Error Type name (for per-type statistics), the code's [`Code::kind`].
+    pub fn kind(&self) -> &'static str {
+        self.code.kind()
+    }
+
     /// `path:line:col` style location, for humans.
     pub fn location(&self) -> String {
         let mut s = if self.path.is_empty() {
@@ -211,6 +215,22 @@ impl Diagnostic {
             _ => {}
         }
         s
+    }
+}
+
+impl Serialize for Diagnostic {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeStruct;
+        let mut o = s.serialize_struct("Diagnostic", 8)?;
+        o.serialize_field("code", &self.code)?;
+        o.serialize_field("kind", self.kind())?;
+        o.serialize_field("severity", &self.severity)?;
+        o.serialize_field("path", &self.path)?;
+        o.serialize_field("line", &self.line)?;
+        o.serialize_field("column", &self.column)?;
+        o.serialize_field("message", &self.message)?;
+        o.serialize_field("suggestion", &self.suggestion)?;
+        o.end()
     }
 }
 
@@ -248,7 +268,7 @@ impl Counts {
                 Severity::Info => c.infos += 1,
             }
             *c.by_code.entry(d.code.as_str().to_string()).or_default() += 1;
-            *c.by_kind.entry(d.kind.clone()).or_default() += 1;
+            *c.by_kind.entry(d.kind().to_string()).or_default() += 1;
         }
         c
     }
@@ -257,4 +277,28 @@ impl Counts {
 /// True when any diagnostic is an error.
 pub fn has_errors(diags: &[Diagnostic]) -> bool {
     diags.iter().any(Diagnostic::is_error)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn json_writes_the_kind_of_the_code_and_reading_takes_it_from_the_code() {
+        let d = Diagnostic::new(Code::UndefinedType, "/types/0", "m", "s").at_column(3);
+        let text = serde_json::to_string(&d).unwrap();
+        assert_eq!(
+            text,
+            r#"{"code":"undefined-type","kind":"Missing Type","severity":"error","path":"/types/0","line":null,"column":3,"message":"m","suggestion":"s"}"#
+        );
+        let back: Diagnostic = serde_json::from_str(&text).unwrap();
+        assert_eq!(back, d);
+        // A stored kind that disagrees with the code does not survive: the code decides.
+        let stale = text.replace("Missing Type", "Something Else");
+        let back: Diagnostic = serde_json::from_str(&stale).unwrap();
+        assert_eq!(back.kind(), "Missing Type");
+        let without: Diagnostic =
+            serde_json::from_str(&text.replace(r#""kind":"Missing Type","#, "")).unwrap();
+        assert_eq!(without, d);
+    }
 }

@@ -56,7 +56,7 @@ fn exactly(code: &str, path: &str) -> Vec<Diagnostic> {
     assert_eq!(diags[0].path, path, "{:#?}", diags[0]);
     for d in &diags {
         assert_eq!(d.severity, want.severity());
-        assert_eq!(d.kind, want.kind());
+        assert_eq!(d.kind(), want.kind());
         assert!(!d.message.is_empty() && !d.suggestion.is_empty());
     }
     diags

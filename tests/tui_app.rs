@@ -432,7 +432,7 @@ fn errors_come_before_warnings_and_j_walks_down_the_screen() {
     assert!(shown[first_warning..].iter().all(|d| !d.is_error()));
     assert!(shown[first_warning..]
         .iter()
-        .any(|d| shown[..first_warning].iter().all(|e| e.kind > d.kind)));
+        .any(|d| shown[..first_warning].iter().all(|e| e.kind() > d.kind())));
     let mut last_row = 0;
     for d in &shown {
         let screen = render(&a, 200, 200);

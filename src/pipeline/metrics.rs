@@ -69,7 +69,7 @@ fn by_kind<'a>(
 ) -> BTreeMap<String, usize> {
     let mut m = BTreeMap::new();
     for d in diags.filter(|d| d.is_error()) {
-        *m.entry(d.kind.clone()).or_insert(0) += 1;
+        *m.entry(d.kind().to_string()).or_insert(0) += 1;
     }
     m
 }

@@ -67,9 +67,9 @@ impl App {
         let with_error: std::collections::HashSet<&str> = v
             .iter()
             .filter(|d| d.is_error())
-            .map(|d| d.kind.as_str())
+            .map(|d| d.kind())
             .collect();
-        v.sort_by_key(|d| (!with_error.contains(d.kind.as_str()), d.kind.as_str()));
+        v.sort_by_key(|d| (!with_error.contains(d.kind()), d.kind()));
         v
     }
 

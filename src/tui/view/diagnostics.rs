@@ -124,8 +124,8 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let mut groups: Vec<(&str, Vec<(usize, &Diagnostic)>)> = Vec::new();
     for (i, d) in shown.iter().enumerate() {
         match groups.last_mut() {
-            Some((kind, ds)) if *kind == d.kind.as_str() => ds.push((i, d)),
-            _ => groups.push((d.kind.as_str(), vec![(i, d)])),
+            Some((kind, ds)) if *kind == d.kind() => ds.push((i, d)),
+            _ => groups.push((d.kind(), vec![(i, d)])),
         }
     }
     let mut selected_line = 0;
