@@ -23,12 +23,11 @@
 //! itself as a cost term (total-cost-in-cost) and two different initial values of one ground
 //! term (conflicting-function-value; the same value twice is accepted).
 
-use super::actions::{mismatch, plural};
 use super::case::{clashes, Decl};
 use super::domain::type_hint;
 use super::index::Index;
-use super::messages;
-use super::problem::ground_args;
+use super::literals::{ground_args, mismatch, plural};
+use super::messages::{self, Missing};
 use crate::diagnostic::Diagnostic;
 use crate::model::formula::{Cost, FunctionDecl};
 use crate::model::{Action, Literal, Model, Param};
@@ -130,6 +129,7 @@ pub(crate) fn check_action_cost(
                     path,
                     &format!("The cost {n} of action '{}'", a.name),
                     *n,
+                    MAX_COST,
                 ));
             }
             return;
@@ -233,6 +233,7 @@ pub(crate) fn check_numeric_init(model: &Model, ix: &Index, out: &mut Vec<Diagno
                 path.clone(),
                 &format!("The value {} of '{}', a cost term,", n.value, term()),
                 n.value,
+                MAX_COST,
             ));
         }
         let Some(decl) = function_of(
@@ -306,16 +307,6 @@ struct Instances<'m> {
     /// Per cost argument: `Ok(variable index)` or `Err(constant)`.
     cost_args: Vec<Result<usize, &'m str>>,
     constraints: Vec<Constraint<'m>>,
-}
-
-/// An instance without a value: a ground term, the binding that needs it, how many more.
-pub(crate) struct Missing {
-    pub example: String,
-    pub binding: String,
-    pub more: usize,
-    pub stopped: bool,
-    /// Other allowed instances have a value.
-    pub partial: bool,
 }
 
 fn is_static(ix: &Index, l: &Literal) -> bool {

@@ -6,10 +6,10 @@
 //! stratifies (`model::strata`) are reported at the
 //! rule that negates its own predicate. Goal formulas are checked as goal literals are, their variables in scope.
 
-use super::actions::{literal, mismatch, predicate_of};
 use super::case::variable_clash;
 use super::domain::type_hint;
 use super::index::Index;
+use super::literals::{literal, mismatch, predicate_of};
 use super::messages;
 use crate::diagnostic::Diagnostic;
 use crate::model::formula::{Effect, Formula};

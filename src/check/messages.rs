@@ -436,15 +436,20 @@ pub fn cost_wrong_type_use(path: String, function: &str, action: &str, detail: &
     )
 }
 
+/// An instance without a value: a ground term, the binding that needs it, how many more.
+pub(crate) struct Missing {
+    pub example: String,
+    pub binding: String,
+    pub more: usize,
+    pub stopped: bool,
+    /// Other allowed instances have a value.
+    pub partial: bool,
+}
+
 /// An action instance its static preconditions allow whose cost term has no value in the
 /// initial state.
-pub fn missing_function_value(
-    path: String,
-    action: &str,
-    term: &str,
-    m: &super::costs::Missing,
-) -> Diagnostic {
-    let super::costs::Missing {
+pub fn missing_function_value(path: String, action: &str, term: &str, m: &Missing) -> Diagnostic {
+    let Missing {
         example,
         binding,
         more,
@@ -481,10 +486,9 @@ pub fn missing_function_value(
     diag
 }
 
-/// A cost or cost value Fast Downward cannot read (above [`super::costs::MAX_COST`]). `what` starts
-/// the sentence: "The cost 4294967296 of action 'move'".
-pub fn cost_out_of_range(path: String, what: &str, value: u64) -> Diagnostic {
-    let max = super::costs::MAX_COST;
+/// A cost or cost value Fast Downward cannot read (above `max`, the largest cost it reads). `what`
+/// starts the sentence: "The cost 4294967296 of action 'move'".
+pub fn cost_out_of_range(path: String, what: &str, value: u64, max: u64) -> Diagnostic {
     let why = if value == max + 1 {
         "Fast Downward reads 2147483647 as an infinite cost, so the action can never be used"
     } else {

@@ -69,6 +69,7 @@ mod domain;
 mod formulas;
 mod goal_reach;
 mod index;
+mod literals;
 mod messages;
 mod names;
 mod problem;
@@ -166,19 +167,17 @@ mod tests {
         )
     }
 
+    /// A model with the predicate `p(x: A)`, the action [`ACT`] and the object `a1: A`.
+    fn one_predicate(types: &str, init: &str, goal: &str) -> String {
+        with(types, r#""p(x: A)""#, ACT, r#""a1: A""#, init, goal)
+    }
+
     const ACT: &str =
         r#"{"signature": "go(x: A)", "preconditions": ["p(x)"], "effects": ["not p(x)"]}"#;
 
     #[test]
     fn self_parent_is_a_cycle_and_checks_still_end() {
-        let c = codes(&with(
-            r#""A: A""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
-            r#""p(a1)""#,
-            r#""not p(a1)""#,
-        ));
+        let c = codes(&one_predicate(r#""A: A""#, r#""p(a1)""#, r#""not p(a1)""#));
         assert_eq!(c, vec![(Code::TypeCycle, "/types/0".to_string())]);
     }
 
@@ -198,20 +197,14 @@ mod tests {
 
     #[test]
     fn object_type_may_be_declared_but_not_given_a_parent() {
-        let ok = codes(&with(
+        let ok = codes(&one_predicate(
             r#""OBJECT", "A: OBJECT""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
             r#""p(a1)""#,
             r#""not p(a1)""#,
         ));
         assert!(ok.is_empty(), "{ok:?}");
-        let bad = codes(&with(
+        let bad = codes(&one_predicate(
             r#""A", "OBJECT: A""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
             r#""p(a1)""#,
             r#""not p(a1)""#,
         ));
@@ -221,14 +214,7 @@ mod tests {
     #[test]
     fn goal_reachability_follows_polarity() {
         // p is only ever deleted: a positive goal p(a1) (false in init) cannot be reached.
-        let c = codes(&with(
-            r#""A""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
-            "",
-            r#""p(a1)""#,
-        ));
+        let c = codes(&one_predicate(r#""A""#, "", r#""p(a1)""#));
         assert_eq!(
             c,
             vec![(
@@ -237,14 +223,7 @@ mod tests {
             )]
         );
         // ... while its negation, true in init here, is trivially reached.
-        let c = codes(&with(
-            r#""A""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
-            "",
-            r#""not p(a1)""#,
-        ));
+        let c = codes(&one_predicate(r#""A""#, "", r#""not p(a1)""#));
         assert_eq!(
             c,
             vec![(Code::GoalTrueInInit, "/problem/goal/0".to_string())]
@@ -271,15 +250,8 @@ mod tests {
 
     #[test]
     fn parameter_named_like_a_constant_clashes() {
-        let text = with(
-            r#""A""#,
-            r#""p(x: A)""#,
-            ACT,
-            r#""a1: A""#,
-            r#""p(a1)""#,
-            r#""not p(a1)""#,
-        )
-        .replace(r#""types""#, r#""constants": ["x: A"], "types""#);
+        let text = one_predicate(r#""A""#, r#""p(a1)""#, r#""not p(a1)""#)
+            .replace(r#""types""#, r#""constants": ["x: A"], "types""#);
         let c = codes(&text);
         assert_eq!(
             c,

@@ -1,12 +1,12 @@
 //! Checks of the problem: its objects, the initial state and the goal.
 
-use super::actions::{mismatch, predicate_of};
 use super::domain::{object_name, type_hint};
 use super::index::Index;
+use super::literals::{ground_args, predicate_of};
 use super::messages;
 use super::names::check_name;
 use crate::diagnostic::Diagnostic;
-use crate::model::{Literal, Model, Param};
+use crate::model::{Literal, Model};
 use rustc_hash::FxHashSet as HashSet;
 
 pub(crate) fn check_problem(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
@@ -82,39 +82,6 @@ fn ground_literal(
         out.push(messages::predicate_mismatch(path(), &l.predicate, &detail));
     }
     decl.is_some() || (l.is_equality() && l.args.len() == 2)
-}
-
-/// Checks the arguments of a ground atom (a literal or a numeric value of the problem): each names
-/// a declared object or constant (an undeclared one is reported where it first stands) whose type
-/// fits its slot in `slots` (the atom's declared parameters, when known). Returns the type
-/// mismatches as one detail sentence, empty when there are none.
-pub(crate) fn ground_args(
-    ix: &Index,
-    args: &[String],
-    slots: Option<&[Param]>,
-    path: &dyn Fn() -> String,
-    out: &mut Vec<Diagnostic>,
-) -> String {
-    let mut detail = String::new();
-    for (k, arg) in args.iter().enumerate() {
-        match ix.object(arg) {
-            Some(o) => {
-                let ty = [o.ty_or_object()];
-                if let Some(slot) = slots
-                    .and_then(|s| s.get(k))
-                    .map(|p| p.types.as_slice())
-                    .filter(|s| !ix.types.fits(&ty, s))
-                {
-                    mismatch(&mut detail, arg, &ty, k, slot);
-                }
-            }
-            None if !args[..k].contains(arg) => {
-                out.push(messages::undefined_object(path(), arg));
-            }
-            None => {}
-        }
-    }
-    detail
 }
 
 fn init(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) {
