@@ -11,6 +11,7 @@ pub mod formula;
 pub mod formula_syntax;
 pub mod read;
 mod read_adl;
+mod read_fields;
 pub mod resolve;
 pub mod source_map;
 pub mod strata;

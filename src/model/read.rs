@@ -2,8 +2,10 @@
 //! JSON pointer (and column inside the string, or line and column in the text) instead of failing.
 
 use super::extract::extract_json;
-use super::read_adl::{effect_entry, function_decl, init_entry, precondition_entry, Entry};
-use super::syntax::{self, SyntaxError};
+use super::read_adl::{effect_entry, function_decl, init_entry, precondition_entry};
+use super::read_fields::{shape, syntax_diag, Reader, ORIGIN_KEY};
+pub use super::read_fields::{ACTION_KEYS, DERIVED_KEYS, PROBLEM_KEYS, TOP_KEYS};
+use super::syntax;
 use super::{Action, Model, ObjectDecl, Problem};
 use crate::diagnostic::{Code, Diagnostic};
 use serde_json::{Map, Value};
@@ -104,34 +106,6 @@ fn failed(d: Diagnostic) -> ReadOutcome {
     }
 }
 
-pub(super) struct Reader {
-    pub(super) diags: Vec<Diagnostic>,
-    pub(super) model: Model,
-}
-
-pub const TOP_KEYS: &[&str] = &[
-    "domain",
-    "types",
-    "constants",
-    "predicates",
-    "actions",
-    "problem",
-    "functions",
-    "derived",
-];
-pub const ACTION_KEYS: &[&str] = &[
-    "signature",
-    "description",
-    "preconditions",
-    "effects",
-    "cost",
-];
-pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
-pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
-/// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
-/// LLM: it is not part of the schema).
-pub const ORIGIN_KEY: &str = "origin";
-
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
     let Some(obj) = v.as_object() else {
@@ -148,7 +122,8 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
     };
     r.unknown_keys(obj, "", &[TOP_KEYS, &[ORIGIN_KEY]].concat());
     r.origin(obj);
-    r.model.domain = r.name_field(obj, "", "domain", true);
+    let domain = r.string_field(obj, "", "domain", true);
+    r.model.domain = r.plain_name(domain, "", "domain");
     r.model.types = r.list(
         obj,
         "",
@@ -191,214 +166,13 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
     }
 }
 
-pub(super) fn shape(path: &str, what: &str, expected: &str, found: &Value) -> Diagnostic {
-    Diagnostic::new(
-        Code::WrongShape,
-        path,
-        format!("{what}, but found {}.", describe(found)),
-        format!("Write {expected} at this place, as in the model format."),
-    )
-}
-
-fn describe(v: &Value) -> String {
-    match v {
-        Value::Null => "null".into(),
-        Value::Bool(b) => format!("the boolean {b}"),
-        Value::Number(n) => format!("the number {n}"),
-        Value::String(s) => format!("the string {:?}", truncate(s, 40)),
-        Value::Array(a) => format!("a list of {} entries", a.len()),
-        Value::Object(_) => "an object".into(),
-    }
-}
-
-fn truncate(s: &str, n: usize) -> String {
-    if s.chars().count() <= n {
-        s.to_string()
-    } else {
-        format!("{}...", s.chars().take(n).collect::<String>())
-    }
-}
-
-pub(super) fn syntax_diag(path: &str, text: &str, what: &str, e: &SyntaxError) -> Diagnostic {
-    Diagnostic::new(
-        Code::SyntaxError,
-        path,
-        format!(
-            "The entry {:?} cannot be read at column {}: expected {}, found {}.",
-            truncate(text, 80),
-            e.column,
-            e.expected,
-            e.found
-        ),
-        format!("Rewrite it as {what}."),
-    )
-    .at_column(e.column)
-}
-
 impl Reader {
-    pub(super) fn unknown_keys(&mut self, obj: &Map<String, Value>, path: &str, known: &[&str]) {
-        for k in obj.keys() {
-            if !known.contains(&k.as_str()) {
-                self.diags.push(Diagnostic::new(
-                    Code::UnknownField,
-                    format!("{path}/{}", escape(k)),
-                    format!("The field '{k}' is not part of the model format and is ignored."),
-                    format!("Use only the fields {}.", known.join(", ")),
-                ));
-            }
-        }
-    }
-
-    /// A string field that is a name (domain, problem): like `string_field`, and a name with a
-    /// control character (which could drive the user's terminal) is a syntax error at its column.
-    fn name_field(
-        &mut self,
-        obj: &Map<String, Value>,
-        path: &str,
-        key: &str,
-        required: bool,
-    ) -> String {
-        let name = self.string_field(obj, path, key, required);
-        if let Some((k, c)) = crate::text::first_control(&name) {
-            let e = SyntaxError {
-                column: k + 1,
-                expected: "a name without control characters".to_string(),
-                found: crate::text::describe_control(c),
-            };
-            let what = format!("a plain name for the field '{key}'");
-            self.diags
-                .push(syntax_diag(&format!("{path}/{key}"), &name, &what, &e));
-        }
-        name
-    }
-
-    pub(super) fn string_field(
-        &mut self,
-        obj: &Map<String, Value>,
-        path: &str,
-        key: &str,
-        required: bool,
-    ) -> String {
-        match obj.get(key) {
-            Some(Value::String(s)) => s.trim().to_string(),
-            None if !required => String::new(),
-            None => {
-                self.diags.push(Diagnostic::new(
-                    Code::WrongShape,
-                    format!("{path}/{key}"),
-                    format!("The field '{key}' is missing."),
-                    format!("Add the field '{key}' with a string value."),
-                ));
-                String::new()
-            }
-            Some(other) => {
-                self.diags.push(shape(
-                    &format!("{path}/{key}"),
-                    &format!("The field '{key}' must be a string"),
-                    "a string",
-                    other,
-                ));
-                String::new()
-            }
-        }
-    }
-
-    /// Reads a list of strings with `parse`, recording a diagnostic for each unreadable entry.
-    fn list<T>(
-        &mut self,
-        obj: &Map<String, Value>,
-        path: &str,
-        key: &str,
-        required: bool,
-        parse: fn(&str) -> Result<T, SyntaxError>,
-        what: &str,
-    ) -> Vec<T> {
-        self.split_list(
-            obj,
-            path,
-            key,
-            required,
-            |s| parse(s).map(Entry::<T, ()>::Plain),
-            what,
-        )
-        .0
-    }
-
-    /// Reads a list whose entries are plain (kept in order, as `list` does) or beyond STRIPS (kept
-    /// in their own list, their source indices recorded with `SourceMap::record_adl`).
-    fn split_list<T, U>(
-        &mut self,
-        obj: &Map<String, Value>,
-        path: &str,
-        key: &str,
-        required: bool,
-        parse: impl Fn(&str) -> Result<Entry<T, U>, SyntaxError>,
-        what: &str,
-    ) -> (Vec<T>, Vec<U>) {
-        let list_path = format!("{path}/{key}");
-        let items = match obj.get(key) {
-            Some(Value::Array(a)) => a,
-            None | Some(Value::Null) if !required => return (Vec::new(), Vec::new()),
-            None => {
-                self.diags.push(Diagnostic::new(
-                    Code::WrongShape,
-                    list_path,
-                    format!("The field '{key}' is missing."),
-                    format!("Add the field '{key}' as a list of strings, each {what}."),
-                ));
-                return (Vec::new(), Vec::new());
-            }
-            Some(other) => {
-                self.diags.push(shape(
-                    &list_path,
-                    &format!("The field '{key}' must be a list of strings"),
-                    &format!("a list of strings, each {what}"),
-                    other,
-                ));
-                return (Vec::new(), Vec::new());
-            }
-        };
-        let mut out = Vec::with_capacity(items.len());
-        let mut kept = Vec::with_capacity(items.len());
-        let mut adl = Vec::new();
-        let mut adl_kept = Vec::new();
-        for (i, item) in items.iter().enumerate() {
-            let item_path = format!("{list_path}/{i}");
-            match item {
-                Value::String(s) => match parse(s) {
-                    Ok(Entry::Plain(t)) => {
-                        out.push(t);
-                        kept.push(i);
-                    }
-                    Ok(Entry::Adl(u)) => {
-                        adl.push(u);
-                        adl_kept.push(i);
-                    }
-                    Err(e) => self.diags.push(syntax_diag(&item_path, s, what, &e)),
-                },
-                other => self.diags.push(shape(
-                    &item_path,
-                    "Each entry must be a string",
-                    what,
-                    other,
-                )),
-            }
-        }
-        self.model.source_map.record(&list_path, kept);
-        self.model.source_map.record_adl(&list_path, adl_kept);
-        (out, adl)
-    }
-
     fn actions(&mut self, obj: &Map<String, Value>) {
         let items = match obj.get("actions") {
             Some(Value::Array(a)) => a,
             None => {
-                self.diags.push(Diagnostic::new(
-                    Code::WrongShape,
-                    "/actions",
-                    "The field 'actions' is missing.",
-                    "Add the field 'actions' as a list of objects with signature, preconditions and effects.",
-                ));
+                let add = "Add the field 'actions' as a list of objects with signature, preconditions and effects.";
+                self.missing("/actions".into(), "actions", add);
                 return;
             }
             Some(other) => {
@@ -412,15 +186,11 @@ impl Reader {
             }
         };
         let mut kept = Vec::new();
+        let each = "Each action must be an object";
+        let expected = "an object with signature, description, preconditions and effects";
         for (i, item) in items.iter().enumerate() {
             let path = format!("/actions/{i}");
-            let Some(a) = item.as_object() else {
-                self.diags.push(shape(
-                    &path,
-                    "Each action must be an object",
-                    "an object with signature, description, preconditions and effects",
-                    item,
-                ));
+            let Some(a) = self.object(&path, item, each, expected) else {
                 continue;
             };
             self.unknown_keys(a, &path, ACTION_KEYS);
@@ -497,12 +267,8 @@ impl Reader {
         let p = match obj.get("problem") {
             Some(Value::Object(p)) => p,
             None => {
-                self.diags.push(Diagnostic::new(
-                    Code::WrongShape,
-                    "/problem",
-                    "The field 'problem' is missing.",
-                    "Add the field 'problem' with name, objects, init and goal.",
-                ));
+                let add = "Add the field 'problem' with name, objects, init and goal.";
+                self.missing("/problem".into(), "problem", add);
                 return;
             }
             Some(other) => {
@@ -516,7 +282,8 @@ impl Reader {
             }
         };
         self.unknown_keys(p, "/problem", PROBLEM_KEYS);
-        let name = self.name_field(p, "/problem", "name", false);
+        let name = self.string_field(p, "/problem", "name", false);
+        let name = self.plain_name(name, "/problem", "name");
         let objects: Vec<ObjectDecl> = self.list(
             p,
             "/problem",
@@ -552,11 +319,6 @@ impl Reader {
             minimize_total_cost,
         };
     }
-}
-
-/// Escapes a key for a JSON pointer (RFC 6901).
-fn escape(k: &str) -> String {
-    k.replace('~', "~0").replace('/', "~1")
 }
 
 #[cfg(test)]

@@ -4,16 +4,10 @@
 
 use super::formula::{Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
 use super::formula_syntax as fsyntax;
-use super::read::{shape, syntax_diag, Reader, DERIVED_KEYS, ORIGIN_KEY};
+use super::read_fields::{shape, syntax_diag, Entry, Reader, DERIVED_KEYS, ORIGIN_KEY};
 use super::syntax::{self, SyntaxError};
 use super::Literal;
 use serde_json::{Map, Value};
-
-/// A list entry: a plain literal, or something beyond STRIPS.
-pub(super) enum Entry<A, B> {
-    Plain(A),
-    Adl(B),
-}
 
 pub(super) fn precondition_entry(s: &str) -> Result<Entry<Literal, Formula>, SyntaxError> {
     Ok(match fsyntax::parse_formula(s)? {
@@ -165,15 +159,11 @@ impl Reader {
             }
         };
         let mut kept = Vec::new();
+        let each = "Each derived predicate must be an object";
+        let expected = "an object with signature and formula";
         for (i, item) in items.iter().enumerate() {
             let path = format!("/derived/{i}");
-            let Some(d) = item.as_object() else {
-                self.diags.push(shape(
-                    &path,
-                    "Each derived predicate must be an object",
-                    "an object with signature and formula",
-                    item,
-                ));
+            let Some(d) = self.object(&path, item, each, expected) else {
                 continue;
             };
             self.unknown_keys(d, &path, DERIVED_KEYS);
