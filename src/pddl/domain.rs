@@ -1,9 +1,10 @@
 //! Reads a PDDL domain file into the model's domain half: types, constants, predicates, actions.
 
 use super::error::PddlError;
+use super::error::Pos;
 use super::forms::{is_name, model_type, model_types, typed_list, Ctx, Items, ListKind, Scope};
 use super::formula::{self, EffectParts, Functions};
-use super::sexpr::{Pos, Sexp};
+use super::sexpr::Sexp;
 use crate::model::{Action, Model, ObjectDecl, Param, PredicateDecl, TypeDecl, OBJECT};
 use std::collections::HashMap;
 

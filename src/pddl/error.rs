@@ -1,8 +1,15 @@
 //! What the PDDL importer reports: `PddlError` (syntax or unsupported feature, each with
-//! `file:line:col`) and the `Warning`s for things it accepted but changed or dropped.
+//! `file:line:col`, from a token's `Pos`) and the `Warning`s for things it accepted but changed or
+//! dropped.
 
-use super::sexpr::Pos;
 use std::fmt;
+
+/// A 1-based line and column (in characters).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct Pos {
+    pub line: usize,
+    pub col: usize,
+}
 
 /// `file:line:col` of a token.
 #[derive(Clone, Debug, PartialEq, Eq)]

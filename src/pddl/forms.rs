@@ -1,8 +1,9 @@
 //! The PDDL forms shared by domain and problem files: typed lists, terms, condition formulas
 //! (preconditions and goals) and effects are read by [`super::formula`].
 
+use super::error::Pos;
 use super::error::{Location, PddlError, Warning};
-use super::sexpr::{Pos, Sexp};
+use super::sexpr::Sexp;
 use crate::model::OBJECT;
 
 /// Where we are: the file name for locations, the warnings collected so far, and the faults of

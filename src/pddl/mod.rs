@@ -126,7 +126,7 @@ fn single_define(ctx: &Ctx, text: &str) -> Result<Sexp, PddlError> {
     let mut top = sexpr::read_all(ctx.file, text)?.into_iter();
     let Some(def) = top.next() else {
         return Err(PddlError::syntax(
-            ctx.loc(sexpr::Pos { line: 1, col: 1 }),
+            ctx.loc(error::Pos { line: 1, col: 1 }),
             "`(define ...)`",
             "end of file",
         ));
@@ -148,7 +148,7 @@ fn single_define(ctx: &Ctx, text: &str) -> Result<Sexp, PddlError> {
 
 /// Names the domain's actions use as constants without declaring them (tyreworld's `wrench`, `jack`,
 /// `pump`): when the problem declares them as objects, they move to the domain's constants.
-fn promote_constants(ctx: &mut Ctx, m: &mut Model, object_pos: &[sexpr::Pos]) {
+fn promote_constants(ctx: &mut Ctx, m: &mut Model, object_pos: &[error::Pos]) {
     // Sets, not scans: linear in the objects, constants and arguments.
     let constants: HashSet<&str> = m.constants.iter().map(|c| c.name.as_str()).collect();
     let mut used: HashSet<&str> = HashSet::new();

@@ -2,9 +2,10 @@
 
 use super::domain::{define_header, requirements};
 use super::error::PddlError;
+use super::error::Pos;
 use super::forms::{model_types, typed_list, Ctx, Items, ListKind, Scope};
 use super::formula::{condition, whole_number};
-use super::sexpr::{Pos, Sexp};
+use super::sexpr::Sexp;
 use crate::model::formula::{Formula, NumericFact};
 use crate::model::{ObjectDecl, Problem};
 

@@ -2,18 +2,11 @@
 //! lower-cased atoms (PDDL is case-insensitive), a bound on nesting depth, and no control characters
 //! in atoms (they could drive the terminal that shows a name).
 
-use super::error::{Location, PddlError};
+use super::error::{Location, PddlError, Pos};
 
 /// Deepest nesting accepted. Supported PDDL never goes beyond a dozen levels; the bound keeps the
 /// recursive passes over the tree (and its drop) far from the stack limit on hostile input.
 pub const MAX_DEPTH: usize = 64;
-
-/// A 1-based line and column (in characters).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub struct Pos {
-    pub line: usize,
-    pub col: usize,
-}
 
 /// One node: an atom (lower-cased) or a parenthesised list.
 #[derive(Clone, Debug, PartialEq, Eq)]
