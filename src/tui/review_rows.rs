@@ -5,6 +5,7 @@
 //! scrolls by them, so both columns scroll exactly as far as they have rows. No drawing here.
 
 use crate::diagnostic::{Diagnostic, Severity};
+use crate::digest::Fingerprint;
 use crate::model::diff::{diagnostic_changes, diff_lines, diff_stats, DiffLine};
 use crate::pipeline::{Pending, RunState};
 use crate::tui::wrap::{wrap, StyledLine};
@@ -161,7 +162,7 @@ pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
 
 /// Which proposal a [`ReviewDiff`] is of: the proposal's place and fingerprint, and the
 /// fingerprint of the current model it is compared with.
-type ReviewKey = (usize, String, Option<String>);
+type ReviewKey = (usize, Fingerprint, Option<Fingerprint>);
 
 /// The review of a pending model proposal against the current model, computed once when the
 /// proposal arrives (a diff is quadratic in the worst case; a frame only wraps its lines).

@@ -111,6 +111,7 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("text", &[]),
     ("digest", &[]),
     ("atomic", &[]),
+    ("planner_kind", &[]),
     ("diagnostic", &["text"]),
     ("model", &["diagnostic", "text"]),
     ("check", &["model", "diagnostic", "text"]),

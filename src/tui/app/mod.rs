@@ -37,20 +37,7 @@ pub enum Screen {
     Main,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Pane {
-    Plan,
-    Model,
-    Diagnostics,
-    Step4,
-}
-
-impl Pane {
-    pub const ALL: [Pane; 4] = [Pane::Plan, Pane::Model, Pane::Diagnostics, Pane::Step4];
-    pub fn index(self) -> usize {
-        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
-    }
-}
+pub use crate::tui::geometry::Pane;
 
 /// Which diagnostics the pane lists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
