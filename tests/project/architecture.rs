@@ -118,7 +118,15 @@ const LAYERS: &[(&str, &[&str])] = &[
     ("pddl", &["model", "diagnostic", "text"]),
     (
         "plan",
-        &["pddl", "model", "diagnostic", "atomic", "digest", "text"],
+        &[
+            "pddl",
+            "model",
+            "diagnostic",
+            "atomic",
+            "digest",
+            "planner_kind",
+            "text",
+        ],
     ),
     ("llm", &["model", "diagnostic", "text"]),
     (
@@ -132,6 +140,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "diagnostic",
             "atomic",
             "digest",
+            "planner_kind",
             "text",
         ],
     ),
@@ -147,6 +156,7 @@ const LAYERS: &[(&str, &[&str])] = &[
             "diagnostic",
             "atomic",
             "digest",
+            "planner_kind",
             "text",
         ],
     ),
