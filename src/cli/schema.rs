@@ -2,7 +2,7 @@
 //! struct per command, `schema_version` first, every field present in every outcome. A value that is
 //! not known (a limit stopped the work, the input could not be used, the planner does not say) is
 //! `null`, never a default that reads as a finding: a list is `[]` only when it is known to be empty.
-//! README "JSON output" documents each field; `tests/cli/json_schema.rs` holds the two together.
+//! docs/cli.md "JSON output" documents each field; `tests/cli/json_schema.rs` holds the two together.
 
 use pddl_forge::check::repair::Edit;
 use pddl_forge::diagnostic::{Counts, Diagnostic};

@@ -1,6 +1,6 @@
 //! Every JSON document `check`, `plan`, `validate` and `analyze` print has one schema: in every
 //! outcome (clean, errors, solved, unsolvable, a limit, an unusable input, either planner) it has
-//! exactly the fields the README's tables list, `schema_version` first, and what is not known is
+//! exactly the fields the tables of docs/cli.md list, `schema_version` first, and what is not known is
 //! `null` rather than an empty list that reads as "none found".
 #![allow(clippy::unwrap_used)]
 
@@ -10,15 +10,15 @@ use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// The field names of the README table under `<!-- json: NAME -->` (the first column's
+/// The field names of the docs/cli.md table under `<!-- json: NAME -->` (the first column's
 /// backticked names; one row may name several).
 fn documented(name: &str) -> BTreeSet<String> {
     let readme =
-        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("docs/cli.md")).unwrap();
     let marker = format!("<!-- json: {name} -->");
     let at = readme
         .find(&marker)
-        .unwrap_or_else(|| panic!("README has no {marker}"));
+        .unwrap_or_else(|| panic!("docs/cli.md has no {marker}"));
     let mut fields = BTreeSet::new();
     for line in readme[at + marker.len()..].lines().skip(1) {
         let Some(row) = line.strip_prefix('|') else {
@@ -34,7 +34,7 @@ fn documented(name: &str) -> BTreeSet<String> {
             fields.insert(f.to_string());
         }
     }
-    assert!(fields.len() > 3, "README table {name}: {fields:?}");
+    assert!(fields.len() > 3, "docs/cli.md table {name}: {fields:?}");
     fields
 }
 
@@ -74,7 +74,10 @@ fn json(args: &[&str], env: &[(&str, &str)], code: i32) -> Value {
 
 fn assert_schema(what: &str, v: &Value, fields: &BTreeSet<String>) {
     let got = keys(v);
-    assert_eq!(&got, fields, "{what}: fields differ from the README\n{v:#}");
+    assert_eq!(
+        &got, fields,
+        "{what}: fields differ from docs/cli.md\n{v:#}"
+    );
 }
 
 fn s(p: &Path) -> String {

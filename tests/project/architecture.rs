@@ -104,7 +104,7 @@ fn the_app_does_not_import_the_view() {
     );
 }
 
-/// The layer map (README, Development): which top-level module may import which; a module missing
+/// The layer map (docs/development.md): which top-level module may import which; a module missing
 /// from it fails the test. The binary's `src/cli/` sits on top (it names the library as
 /// `pddl_forge::`, which this graph does not follow).
 const LAYERS: &[(&str, &[&str])] = &[
