@@ -23,6 +23,7 @@
 #![cfg_attr(test, allow(clippy::unwrap_used))]
 
 pub mod atomic;
+pub mod behaviour;
 pub mod check;
 pub mod diagnostic;
 pub mod digest;

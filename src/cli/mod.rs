@@ -35,6 +35,7 @@ mod provider_args;
 mod run;
 mod schema;
 mod task_input;
+mod test_suite;
 mod tui;
 mod validate;
 
@@ -205,6 +206,27 @@ pub enum Command {
         #[command(flatten)]
         engine: provider_args::EngineArgs,
     },
+    /// Run a behaviour test suite (a *.ptest.json manifest) on a model: each case passes, fails
+    /// or is unknown (a limit), with its evidence.
+    #[command(
+        override_usage = "pddl-forge test SUITE.ptest.json [MODEL.json | DOMAIN.pddl PROBLEM.pddl] [OPTIONS]"
+    )]
+    Test {
+        /// The suite manifest (paths in it are relative to it).
+        #[arg(value_name = "SUITE.ptest.json")]
+        suite: PathBuf,
+        /// The model under test, for cases that name no domain or problem: MODEL.json, or
+        /// DOMAIN.pddl PROBLEM.pddl.
+        #[arg(num_args = 0..=2, value_name = "FILE")]
+        model: Vec<PathBuf>,
+        /// Wall-clock limit per case in seconds (above 0, at most 86400); the 2 GiB memory bound
+        /// holds too.
+        #[arg(long, default_value_t = 30.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
+        timeout: f64,
+        /// human (one line per case, with its evidence) or json.
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
     /// Check a plan step by step: DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN.
     #[command(
         override_usage = "pddl-forge validate (DOMAIN.pddl PROBLEM.pddl | MODEL.json) PLAN [OPTIONS]"
@@ -250,6 +272,12 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             timeout,
             format,
         } => validate::run(&files, timeout, format),
+        Command::Test {
+            suite,
+            model,
+            timeout,
+            format,
+        } => test_suite::run(&suite, &model, timeout, format),
         Command::Run {
             scenario,
             goal,

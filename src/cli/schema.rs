@@ -452,3 +452,41 @@ mod tests {
         assert!(b.error.is_none());
     }
 }
+
+/// `test --format json`: the cases in the manifest's order, and the tallies.
+#[derive(Serialize)]
+pub struct TestJson {
+    pub schema_version: u32,
+    /// The suite manifest as given.
+    pub suite: String,
+    /// Every case: `label`, `status` (`pass`, `fail`, `unknown`), `expect`, `evidence`; `[]` when
+    /// the suite could not be run.
+    pub cases: Vec<pddl_forge::behaviour::CaseResult>,
+    pub passed: usize,
+    pub failed: usize,
+    pub unknown: usize,
+    /// Why the suite could not be run (exit 2); `null` when it ran.
+    pub error: Option<String>,
+}
+
+impl TestJson {
+    pub fn new(suite: &std::path::Path, cases: Vec<pddl_forge::behaviour::CaseResult>) -> TestJson {
+        use pddl_forge::behaviour::CaseStatus;
+        let count = |s: CaseStatus| cases.iter().filter(|c| c.status == s).count();
+        TestJson {
+            schema_version: SCHEMA_VERSION,
+            suite: suite.display().to_string(),
+            passed: count(CaseStatus::Pass),
+            failed: count(CaseStatus::Fail),
+            unknown: count(CaseStatus::Unknown),
+            cases,
+            error: None,
+        }
+    }
+    pub fn error(suite: &std::path::Path, why: &str) -> TestJson {
+        TestJson {
+            error: Some(why.to_string()),
+            ..TestJson::new(suite, Vec::new())
+        }
+    }
+}

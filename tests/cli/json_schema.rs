@@ -323,3 +323,47 @@ fn validate_has_one_schema_in_every_outcome() {
         }
     }
 }
+
+#[test]
+fn test_has_one_schema_and_its_evidence_one_shape() {
+    let fields = documented("test");
+    let dir = tempfile::tempdir().unwrap();
+    let (d, p) = gripper();
+    let good = dir.path().join("good.json");
+    std::fs::write(
+        &good,
+        serde_json::json!({"defaultDomain": d, "defaultProblem": p, "cases": [
+            {"label": "plans", "expect": "solvable"},
+            {"label": "does not", "expect": "unsolvable"},
+        ]})
+        .to_string(),
+    )
+    .unwrap();
+    let bad = dir.path().join("bad.json");
+    std::fs::write(&bad, r#"{"cases": [{"lable": "typo"}]}"#).unwrap();
+    let evidence = [
+        "summary",
+        "plan",
+        "plan_file",
+        "failing_step",
+        "failing_action",
+        "failing_literal",
+        "goals_left_false",
+        "stopped",
+    ];
+    for (what, file, code) in [("ran", &good, 1), ("unusable", &bad, 2)] {
+        let v = json(&["test", &s(file)], &[], code);
+        assert_schema(what, &v, &fields);
+        for c in v["cases"].as_array().unwrap() {
+            let got: BTreeSet<String> = keys(c);
+            let want: BTreeSet<String> = ["label", "status", "expect", "evidence"]
+                .iter()
+                .map(|k| k.to_string())
+                .collect();
+            assert_eq!(got, want, "{what}: {c:#}");
+            let got = keys(&c["evidence"]);
+            let want: BTreeSet<String> = evidence.iter().map(|k| k.to_string()).collect();
+            assert_eq!(got, want, "{what}: {c:#}");
+        }
+    }
+}

@@ -8,3 +8,4 @@ mod core;
 mod hardening;
 mod json_schema;
 mod plan;
+mod test_suite;

@@ -130,9 +130,22 @@ const LAYERS: &[(&str, &[&str])] = &[
     ),
     ("llm", &["model", "diagnostic", "text"]),
     (
+        "behaviour",
+        &[
+            "plan",
+            "check",
+            "pddl",
+            "model",
+            "diagnostic",
+            "planner_kind",
+            "text",
+        ],
+    ),
+    (
         "pipeline",
         &[
             "llm",
+            "behaviour",
             "plan",
             "check",
             "pddl",
@@ -149,6 +162,7 @@ const LAYERS: &[(&str, &[&str])] = &[
         &[
             "pipeline",
             "llm",
+            "behaviour",
             "plan",
             "check",
             "pddl",

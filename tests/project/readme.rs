@@ -53,7 +53,7 @@ fn documented_subcommands_exist() {
         .unwrap();
     let help = String::from_utf8_lossy(&help.stdout).to_string();
     for cmd in [
-        "tui", "check", "compile", "import", "plan", "analyze", "validate", "run", "bench",
+        "tui", "check", "compile", "import", "plan", "analyze", "validate", "test", "run", "bench",
     ] {
         assert!(
             help.contains(&format!("  {cmd} ")),
