@@ -133,19 +133,21 @@ pub fn describe_control(c: char) -> String {
     format!("U+{:04X}{name}", c as u32)
 }
 
+/// Hostile terminal sequences every sanitizer's tests feed it: ESC, BEL, OSC 52 (clipboard), OSC 0
+/// (title), ESC[2J, C1 CSI.
+#[cfg(test)]
+pub(crate) const HOSTILE: [&str; 6] = [
+    "\u{1b}",
+    "\u{7}",
+    "\u{1b}]52;c;aGVsbG8=\u{7}",
+    "\u{1b}]0;title\u{7}",
+    "\u{1b}[2J",
+    "\u{9b}31m",
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The sequences the issue names: ESC, BEL, OSC 52 (clipboard), OSC 0 (title), ESC[2J, C1 CSI.
-    pub const HOSTILE: [&str; 6] = [
-        "\u{1b}",
-        "\u{7}",
-        "\u{1b}]52;c;aGVsbG8=\u{7}",
-        "\u{1b}]0;title\u{7}",
-        "\u{1b}[2J",
-        "\u{9b}31m",
-    ];
 
     #[test]
     fn no_control_character_survives_and_width_is_kept() {

@@ -115,23 +115,38 @@ fn secs(s: Option<f64>) -> Option<Duration> {
     s.and_then(|v| pddl_forge::llm::config::checked_seconds(v).ok())
 }
 
-/// The backend the flags, environment and config file select. API keys come only from the
-/// environment or the config file (a flag would leak into shell history and process lists).
-pub fn backend(
+/// What the flags say for the settings: this provider, model and API root, and the flags' limits.
+fn overrides(
     args: &ProviderArgs,
-    scenario: Option<&str>,
-) -> anyhow::Result<(Backend, Option<String>)> {
-    let overrides = Overrides {
-        provider: args.provider.clone(),
-        model: args.model.clone(),
-        base_url: args.base_url.clone(),
+    provider: Option<String>,
+    model: Option<String>,
+    base_url: Option<String>,
+) -> Overrides {
+    Overrides {
+        provider,
+        model,
+        base_url,
         connect_timeout: secs(args.connect_timeout),
         read_timeout: secs(args.read_timeout),
         call_timeout: secs(args.call_timeout),
         max_retries: args.max_retries,
         max_tokens: args.max_tokens,
         ..Overrides::default()
-    };
+    }
+}
+
+/// The backend the flags, environment and config file select. API keys come only from the
+/// environment or the config file (a flag would leak into shell history and process lists).
+pub fn backend(
+    args: &ProviderArgs,
+    scenario: Option<&str>,
+) -> anyhow::Result<(Backend, Option<String>)> {
+    let overrides = overrides(
+        args,
+        args.provider.clone(),
+        args.model.clone(),
+        args.base_url.clone(),
+    );
     let settings = resolve_from_environment(&overrides)?;
     // Warnings (a key file others can read) go with the note, which callers show; the demo uses
     // no key.
@@ -193,17 +208,12 @@ pub fn resume_backend(
         );
         return Ok((Backend::Demo(Demo::new(script)), Some(note)));
     }
-    let overrides = Overrides {
-        provider: Some(rec.provider.clone()),
-        model: Some(rec.model_name.clone()),
-        base_url: rec.base_url.clone(),
-        connect_timeout: secs(args.connect_timeout),
-        read_timeout: secs(args.read_timeout),
-        call_timeout: secs(args.call_timeout),
-        max_retries: args.max_retries,
-        max_tokens: args.max_tokens,
-        ..Overrides::default()
-    };
+    let overrides = overrides(
+        args,
+        Some(rec.provider.clone()),
+        Some(rec.model_name.clone()),
+        rec.base_url.clone(),
+    );
     let (live, warnings) = resolve_from_environment(&overrides)
         .and_then(|s| Ok((Provider::from_settings(&s)?, s.warnings)))
         .map_err(|e| {

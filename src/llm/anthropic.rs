@@ -10,13 +10,12 @@
 
 use reqwest::header::{HeaderMap, HeaderName, HeaderValue};
 use serde_json::{json, Value};
-use tokio_util::sync::CancellationToken;
 
-use super::chat::{ChatRequest, ChatResponse, FinishReason, Role};
+use super::chat::{ChatRequest, FinishReason, Role};
 use super::config::ProviderSettings;
 use super::error::LlmError;
 use super::sse::SseEvent;
-use super::transport::{self, Call, Dialect, Reply, StreamState};
+use super::transport::{self, Dialect, Endpoint, Reply, StreamState};
 
 pub const API_VERSION: &str = "2023-06-01";
 /// Used when neither the request nor the settings give `max_tokens` (the API requires it).
@@ -44,15 +43,23 @@ impl Anthropic {
     pub fn settings(&self) -> &ProviderSettings {
         &self.settings
     }
+}
 
-    pub fn url(&self) -> String {
+impl Endpoint for Anthropic {
+    type Wire = AnthropicWire;
+    const WIRE: AnthropicWire = AnthropicWire;
+
+    fn parts(&self) -> (&reqwest::Client, &ProviderSettings) {
+        (&self.http, &self.settings)
+    }
+
+    fn url(&self) -> String {
         let base = self.settings.base_url.trim_end_matches('/');
         let base = base.strip_suffix("/v1").unwrap_or(base);
         format!("{base}/v1/messages")
     }
 
-    /// The JSON body for `req`.
-    pub fn body(&self, req: &ChatRequest) -> Value {
+    fn body(&self, req: &ChatRequest) -> Value {
         let mut system: Vec<String> = req.system.iter().cloned().collect();
         let mut messages = Vec::new();
         for m in &req.messages {
@@ -91,31 +98,10 @@ impl Anthropic {
             HeaderName::from_static("anthropic-version"),
             HeaderValue::from_static(API_VERSION),
         );
-        if let Some(key) = self.settings.api_key.as_ref().filter(|k| !k.is_empty()) {
-            let mut v = HeaderValue::from_str(key.expose()).map_err(|_| {
-                LlmError::Config("the API key contains characters not allowed in a header".into())
-            })?;
-            v.set_sensitive(true);
+        if let Some(v) = transport::key_header(&self.settings, str::to_string)? {
             h.insert(HeaderName::from_static("x-api-key"), v);
         }
         Ok(h)
-    }
-
-    pub(crate) async fn complete(
-        &self,
-        req: &ChatRequest,
-        on_delta: &mut (dyn FnMut(&str) + Send),
-        cancel: &CancellationToken,
-    ) -> Result<ChatResponse, LlmError> {
-        let call = Call {
-            http: &self.http,
-            url: self.url(),
-            headers: self.headers()?,
-            body: self.body(req),
-            stream: req.stream,
-            settings: &self.settings,
-        };
-        transport::execute(&AnthropicWire, &call, on_delta, cancel).await
     }
 }
 

@@ -9,15 +9,14 @@
 //! from `choices[0].delta.content`, take usage from the final chunk (whose `choices` is empty), end
 //! at `data: [DONE]`, and turn an `error` object inside the stream into an error.
 
-use reqwest::header::{HeaderMap, HeaderValue, AUTHORIZATION};
+use reqwest::header::{HeaderMap, AUTHORIZATION};
 use serde_json::{json, Value};
-use tokio_util::sync::CancellationToken;
 
-use super::chat::{ChatRequest, ChatResponse, FinishReason, Usage};
+use super::chat::{ChatRequest, FinishReason, Usage};
 use super::config::ProviderSettings;
 use super::error::LlmError;
 use super::sse::SseEvent;
-use super::transport::{self, Call, Dialect, Reply, StreamState};
+use super::transport::{self, Dialect, Endpoint, Reply, StreamState};
 
 /// The schema's name in `response_format` (OpenAI requires one).
 const SCHEMA_NAME: &str = "reply";
@@ -37,17 +36,24 @@ impl OpenAi {
     pub fn settings(&self) -> &ProviderSettings {
         &self.settings
     }
+}
 
-    /// The endpoint requests go to.
-    pub fn url(&self) -> String {
+impl Endpoint for OpenAi {
+    type Wire = OpenAiWire;
+    const WIRE: OpenAiWire = OpenAiWire;
+
+    fn parts(&self) -> (&reqwest::Client, &ProviderSettings) {
+        (&self.http, &self.settings)
+    }
+
+    fn url(&self) -> String {
         format!(
             "{}/chat/completions",
             self.settings.base_url.trim_end_matches('/')
         )
     }
 
-    /// The JSON body for `req` (public so callers can log or inspect what is sent).
-    pub fn body(&self, req: &ChatRequest) -> Value {
+    fn body(&self, req: &ChatRequest) -> Value {
         let mut messages = Vec::new();
         if let Some(system) = &req.system {
             messages.push(json!({"role": "system", "content": system}));
@@ -80,34 +86,10 @@ impl OpenAi {
 
     fn headers(&self) -> Result<HeaderMap, LlmError> {
         let mut h = HeaderMap::new();
-        if let Some(key) = self.settings.api_key.as_ref().filter(|k| !k.is_empty()) {
-            let mut v =
-                HeaderValue::from_str(&format!("Bearer {}", key.expose())).map_err(|_| {
-                    LlmError::Config(
-                        "the API key contains characters not allowed in a header".into(),
-                    )
-                })?;
-            v.set_sensitive(true);
+        if let Some(v) = transport::key_header(&self.settings, |key| format!("Bearer {key}"))? {
             h.insert(AUTHORIZATION, v);
         }
         Ok(h)
-    }
-
-    pub(crate) async fn complete(
-        &self,
-        req: &ChatRequest,
-        on_delta: &mut (dyn FnMut(&str) + Send),
-        cancel: &CancellationToken,
-    ) -> Result<ChatResponse, LlmError> {
-        let call = Call {
-            http: &self.http,
-            url: self.url(),
-            headers: self.headers()?,
-            body: self.body(req),
-            stream: req.stream,
-            settings: &self.settings,
-        };
-        transport::execute(&OpenAiWire, &call, on_delta, cancel).await
     }
 }
 

@@ -5,8 +5,12 @@
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// The LLM steps that have a prompt, with their file name and the placeholders each must use.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+/// The LLM steps of the pipeline, each with its prompt: its file name and the placeholders it must
+/// use. Journals name them in snake case.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
 pub enum Step {
     /// Step 1: goal → textual plan.
     Plan,
@@ -14,12 +18,21 @@ pub enum Step {
     Model,
     /// Step 3.2: model + diagnostics → corrected model.
     Correct,
-    /// Step 4 feedback: model + reachability findings → corrected model.
+    /// Step 4 feedback (our extension): model + reachability findings → corrected model.
     Feedback,
 }
 
 impl Step {
     pub const ALL: [Step; 4] = [Step::Plan, Step::Model, Step::Correct, Step::Feedback];
+
+    pub fn label(self) -> &'static str {
+        match self {
+            Step::Plan => "step 1: textual plan",
+            Step::Model => "step 2: JSON model",
+            Step::Correct => "step 3: correction",
+            Step::Feedback => "step 4: reachability feedback",
+        }
+    }
 
     pub fn file_name(self) -> &'static str {
         match self {

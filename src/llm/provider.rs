@@ -12,6 +12,7 @@ pub use super::chat::{ChatRequest, ChatResponse, FinishReason, Message, Role, Us
 use super::config::{ProviderKind, ProviderSettings};
 use super::error::LlmError;
 use super::openai::OpenAi;
+use super::transport;
 
 /// A configured LLM backend.
 #[derive(Debug)]
@@ -47,8 +48,8 @@ impl Provider {
         cancel: &CancellationToken,
     ) -> Result<ChatResponse, LlmError> {
         match self {
-            Provider::OpenAi(p) => p.complete(req, &mut on_delta, cancel).await,
-            Provider::Anthropic(p) => p.complete(req, &mut on_delta, cancel).await,
+            Provider::OpenAi(p) => transport::complete(p, req, &mut on_delta, cancel).await,
+            Provider::Anthropic(p) => transport::complete(p, req, &mut on_delta, cancel).await,
         }
     }
 

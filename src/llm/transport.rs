@@ -5,11 +5,11 @@
 
 use std::time::{Duration, Instant, SystemTime};
 
-use reqwest::header::HeaderMap;
+use reqwest::header::{HeaderMap, HeaderValue};
 use serde_json::Value;
 use tokio_util::sync::CancellationToken;
 
-use super::chat::{ChatResponse, FinishReason, Usage};
+use super::chat::{ChatRequest, ChatResponse, FinishReason, Usage};
 use super::config::ProviderSettings;
 use super::error::LlmError;
 use super::retry;
@@ -47,6 +47,53 @@ pub(crate) trait Dialect: Sync {
     fn parse_body(&self, body: &Value) -> Result<Reply, LlmError>;
     /// Handles one stream event; returns the text it adds, if any.
     fn on_event(&self, ev: &SseEvent, st: &mut StreamState) -> Result<Option<String>, LlmError>;
+}
+
+/// A provider's side of a call: its client and settings, where a request goes with which headers
+/// and body, and the wire format the reply is read in. [`complete`] is the rest, for every provider.
+pub(crate) trait Endpoint: Sync {
+    type Wire: Dialect;
+    const WIRE: Self::Wire;
+    fn parts(&self) -> (&reqwest::Client, &ProviderSettings);
+    /// The endpoint requests go to.
+    fn url(&self) -> String;
+    fn headers(&self) -> Result<HeaderMap, LlmError>;
+    /// The JSON body for `req`.
+    fn body(&self, req: &ChatRequest) -> Value;
+}
+
+/// One completion through `endpoint`, with retries ([`execute`]).
+pub(crate) async fn complete<E: Endpoint>(
+    endpoint: &E,
+    req: &ChatRequest,
+    on_delta: &mut (dyn FnMut(&str) + Send),
+    cancel: &CancellationToken,
+) -> Result<ChatResponse, LlmError> {
+    let (http, settings) = endpoint.parts();
+    let call = Call {
+        http,
+        url: endpoint.url(),
+        headers: endpoint.headers()?,
+        body: endpoint.body(req),
+        stream: req.stream,
+        settings,
+    };
+    execute(&E::WIRE, &call, on_delta, cancel).await
+}
+
+/// The settings' API key as a sensitive header value, written as `value(key)` (`None`: no key).
+pub(crate) fn key_header(
+    settings: &ProviderSettings,
+    value: impl FnOnce(&str) -> String,
+) -> Result<Option<HeaderValue>, LlmError> {
+    let Some(key) = settings.api_key.as_ref().filter(|k| !k.is_empty()) else {
+        return Ok(None);
+    };
+    let mut v = HeaderValue::from_str(&value(key.expose())).map_err(|_| {
+        LlmError::Config("the API key contains characters not allowed in a header".into())
+    })?;
+    v.set_sensitive(true);
+    Ok(Some(v))
 }
 
 /// One prepared request.

@@ -7,39 +7,9 @@ use crate::digest::Fingerprint;
 use crate::planner_kind::PlannerKind;
 use serde::{Deserialize, Serialize};
 
-/// The LLM steps of the pipeline (each its own conversation with its own prompt).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Step {
-    /// Step 1: goal → textual plan.
-    Plan,
-    /// Step 2: textual plan → JSON model.
-    Model,
-    /// Step 3.2: correction of the consistency errors.
-    Correct,
-    /// Step 4 feedback (our extension): correction of reachability findings.
-    Feedback,
-}
-
-impl Step {
-    pub fn label(self) -> &'static str {
-        match self {
-            Step::Plan => "step 1: textual plan",
-            Step::Model => "step 2: JSON model",
-            Step::Correct => "step 3: correction",
-            Step::Feedback => "step 4: reachability feedback",
-        }
-    }
-    pub fn prompt_step(self) -> crate::llm::prompt::Step {
-        use crate::llm::prompt::Step as P;
-        match self {
-            Step::Plan => P::Plan,
-            Step::Model => P::Model,
-            Step::Correct => P::Correct,
-            Step::Feedback => P::Feedback,
-        }
-    }
-}
+/// The LLM steps of the pipeline (each its own conversation with its own prompt), journaled as
+/// `plan`, `model`, `correct` and `feedback`.
+pub use crate::llm::prompt::Step;
 
 /// Where a proposed model came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -94,6 +64,14 @@ pub enum Verdict {
         note: Option<String>,
         ask_again: bool,
     },
+}
+
+impl Verdict {
+    /// A rejection that keeps the previous model and asks nothing again, with no note.
+    pub const KEEP_PREVIOUS: Verdict = Verdict::Reject {
+        note: None,
+        ask_again: false,
+    };
 }
 
 /// Why an LLM call failed, as far as what to do next depends on it.

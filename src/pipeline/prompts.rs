@@ -111,7 +111,7 @@ pub fn build(
     state: &RunState,
     prompts_dir: Option<&Path>,
 ) -> Result<String, PromptError> {
-    let t = Template::load(step.prompt_step(), prompts_dir)?;
+    let t = Template::load(step, prompts_dir)?;
     let mut v: BTreeMap<&str, String> = BTreeMap::new();
     match step {
         Step::Plan => {

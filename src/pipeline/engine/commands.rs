@@ -117,13 +117,7 @@ impl Engine {
             }
             None => {}
         }
-        let (json, diagnostics) = crate::check::read_and_check(&text);
-        let Some(json) = json else {
-            let why = diagnostics
-                .first()
-                .map(|d| d.message.clone())
-                .unwrap_or_default();
-            self.notice(format!("the edited model cannot be read: {why}"));
+        let Some((json, diagnostics)) = self.read_edit(&text) else {
             return Ok(());
         };
         let iteration = self.state.iterations;

@@ -310,11 +310,7 @@ impl Engine {
         })?;
         self.propose(text, Origin::Opened)?;
         if matches!(self.state.pending, Some(Pending::Model { .. })) {
-            self.record(Event::Decided {
-                iteration: 0,
-                verdict: Verdict::Accept,
-                by: Actor::Open,
-            })?;
+            self.decided(0, Verdict::Accept, Actor::Open)?;
         }
         let errors = self.state.current_errors();
         self.record(Event::RunFinished {
@@ -514,11 +510,7 @@ impl Engine {
                 self.record(Event::PlanTextAccepted { text, edited: true })
             }
             (Pending::PlanText(_), Decision::Reject { note, ask_again }) => {
-                self.record(Event::Decided {
-                    iteration: 0,
-                    verdict: Verdict::Reject { note, ask_again },
-                    by,
-                })
+                self.decided(0, Verdict::Reject { note, ask_again }, by)
             }
             (pending, Decision::RejectAndStop) => {
                 let (iteration, what) = match &pending {
@@ -527,14 +519,7 @@ impl Engine {
                         iteration, current, ..
                     } => (*iteration, format!("iteration {}", current.at)),
                 };
-                self.record(Event::Decided {
-                    iteration,
-                    verdict: Verdict::Reject {
-                        note: None,
-                        ask_again: false,
-                    },
-                    by,
-                })?;
+                self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
                 let errors = self.state.current_errors();
                 self.record(Event::RunFinished {
                     completed: errors == Some(0),
@@ -543,38 +528,48 @@ impl Engine {
                     ),
                 })
             }
-            (Pending::Model { iteration, .. }, Decision::Accept) => self.record(Event::Decided {
-                iteration,
-                verdict: Verdict::Accept,
-                by,
-            }),
-            (Pending::Model { iteration, .. }, Decision::Reject { note, ask_again }) => self
-                .record(Event::Decided {
-                    iteration,
-                    verdict: Verdict::Reject { note, ask_again },
-                    by,
-                }),
+            (Pending::Model { iteration, .. }, Decision::Accept) => {
+                self.decided(iteration, Verdict::Accept, by)
+            }
+            (Pending::Model { iteration, .. }, Decision::Reject { note, ask_again }) => {
+                self.decided(iteration, Verdict::Reject { note, ask_again }, by)
+            }
             (Pending::Model { iteration, .. }, Decision::Replace(text)) => {
-                let (json, diagnostics) = read_and_check(&text);
-                let Some(json) = json else {
-                    let why = diagnostics
-                        .first()
-                        .map(|d| d.message.clone())
-                        .unwrap_or_default();
-                    self.notice(format!("the edited model cannot be read: {why}"));
+                let Some((json, diagnostics)) = self.read_edit(&text) else {
                     return Ok(()); // still pending: asked again
                 };
-                self.record(Event::Decided {
-                    iteration,
-                    verdict: Verdict::Reject {
-                        note: None,
-                        ask_again: false,
-                    },
-                    by,
-                })?;
+                self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
                 self.accept_edit(iteration, json, diagnostics, by)
             }
         }
+    }
+
+    /// Journals a decision about the proposal of `iteration`.
+    fn decided(
+        &mut self,
+        iteration: usize,
+        verdict: Verdict,
+        by: Actor,
+    ) -> Result<(), EngineError> {
+        self.record(Event::Decided {
+            iteration,
+            verdict,
+            by,
+        })
+    }
+
+    /// A human's edit read and checked: its canonical JSON and diagnostics, or `None` (with a
+    /// notice saying why) when it cannot be read.
+    fn read_edit(&self, text: &str) -> Option<(String, Vec<crate::diagnostic::Diagnostic>)> {
+        let (json, diagnostics) = read_and_check(text);
+        if json.is_none() {
+            let why = diagnostics
+                .first()
+                .map(|d| d.message.clone())
+                .unwrap_or_default();
+            self.notice(format!("the edited model cannot be read: {why}"));
+        }
+        Some((json?, diagnostics))
     }
 
     /// A human's edit, proposed and accepted at once (the human made it).
@@ -593,11 +588,7 @@ impl Engine {
             diagnostics,
             edits: Vec::new(),
         })?;
-        self.record(Event::Decided {
-            iteration,
-            verdict: Verdict::Accept,
-            by,
-        })
+        self.decided(iteration, Verdict::Accept, by)
     }
 
     /// Proposes the deterministic repairs of the current model (reviewed like any proposal), or
