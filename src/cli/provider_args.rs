@@ -135,12 +135,49 @@ fn overrides(
     }
 }
 
+/// What a human is told about the backend chosen.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum BackendNote {
+    /// The demo provider: what it replays, and (when nothing is configured) how to get a live model.
+    Demo {
+        replays: String,
+        instead: Option<&'static str>,
+    },
+    /// A live provider, with the configuration's warnings (a key file others can read).
+    Live { warnings: Vec<String> },
+}
+
+impl BackendNote {
+    /// The note as `run` prints it on stderr (`None`: nothing to say).
+    pub fn text(&self) -> Option<String> {
+        match self {
+            BackendNote::Demo {
+                replays,
+                instead: Some(how),
+            } => Some(format!("{replays}; {how}")),
+            BackendNote::Demo { replays, .. } => Some(replays.clone()),
+            BackendNote::Live { warnings } if warnings.is_empty() => None,
+            BackendNote::Live { warnings } => Some(warnings.join("\n")),
+        }
+    }
+
+    /// The note as the TUI's status shows it: the demo's one line, or the warnings on one line.
+    pub fn banner(&self) -> Option<String> {
+        match self {
+            BackendNote::Demo { replays, .. } => {
+                Some(format!("{replays} — scripted replay, not a live model"))
+            }
+            BackendNote::Live { warnings } => (!warnings.is_empty()).then(|| warnings.join("; ")),
+        }
+    }
+}
+
 /// The backend the flags, environment and config file select. API keys come only from the
 /// environment or the config file (a flag would leak into shell history and process lists).
 pub fn backend(
     args: &ProviderArgs,
     scenario: Option<&str>,
-) -> anyhow::Result<(Backend, Option<String>)> {
+) -> anyhow::Result<(Backend, BackendNote)> {
     let overrides = overrides(
         args,
         args.provider.clone(),
@@ -150,19 +187,35 @@ pub fn backend(
     let settings = resolve_from_environment(&overrides)?;
     // Warnings (a key file others can read) go with the note, which callers show; the demo uses
     // no key.
-    let warnings = (!settings.warnings.is_empty()).then(|| settings.warnings.join("\n"));
     if settings.kind == ProviderKind::Demo {
-        let (name, note) = match scenario.and_then(Script::shipped).map(|s| (scenario, s)) {
-            Some((Some(n), s)) => return Ok((Backend::Demo(Demo::new(s)), Some(format!(
-                "demo provider: replaying the scripted '{n}' run shipped with pddl-forge (not a live model)"
-            )))),
-            _ => ("gripper", "demo provider: no live model is configured; replaying the scripted 'gripper' run (it does not follow your goal). Set OPENAI_API_KEY, ANTHROPIC_API_KEY or --base-url for a live model."),
-        };
-        let script = Script::shipped(name)
-            .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
-        return Ok((Backend::Demo(Demo::new(script)), Some(note.to_string())));
+        return demo(scenario);
     }
-    Ok((Backend::Live(Provider::from_settings(&settings)?), warnings))
+    let note = BackendNote::Live {
+        warnings: settings.warnings.clone(),
+    };
+    Ok((Backend::Live(Provider::from_settings(&settings)?), note))
+}
+
+/// The demo provider for a new run: the scenario's shipped script, else gripper's (which does not
+/// follow the goal).
+fn demo(scenario: Option<&str>) -> anyhow::Result<(Backend, BackendNote)> {
+    if let Some((n, s)) = scenario.and_then(|n| Some((n, Script::shipped(n)?))) {
+        let replays = format!(
+            "demo provider: replaying the scripted '{n}' run shipped with pddl-forge (not a live model)"
+        );
+        let note = BackendNote::Demo {
+            replays,
+            instead: None,
+        };
+        return Ok((Backend::Demo(Demo::new(s)), note));
+    }
+    let script = Script::shipped("gripper")
+        .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
+    let note = BackendNote::Demo {
+        replays: "demo provider: no live model is configured".into(),
+        instead: Some("replaying the scripted 'gripper' run (it does not follow your goal). Set OPENAI_API_KEY, ANTHROPIC_API_KEY or --base-url for a live model."),
+    };
+    Ok((Backend::Demo(Demo::new(script)), note))
 }
 
 /// The backend a session was made with, for its resume: the recorded provider, model and base URL
@@ -173,7 +226,7 @@ pub fn resume_backend(
     args: &ProviderArgs,
     dir: &std::path::Path,
     rec: &pddl_forge::pipeline::RunState,
-) -> anyhow::Result<(Backend, Option<String>)> {
+) -> anyhow::Result<(Backend, BackendNote)> {
     let made_with = match &rec.base_url {
         _ if rec.provider == "demo" => "the demo provider (a scripted replay)".to_string(),
         Some(url) => format!("{} ({} at {url})", rec.provider, rec.model_name),
@@ -203,10 +256,14 @@ pub fn resume_backend(
             .unwrap_or("gripper");
         let script = Script::shipped(name)
             .ok_or_else(|| anyhow::anyhow!("the demo scripts are missing from this build"))?;
-        let note = format!(
+        let replays = format!(
             "demo provider: resuming the scripted '{name}' run recorded in this session (not a live model)"
         );
-        return Ok((Backend::Demo(Demo::new(script)), Some(note)));
+        let note = BackendNote::Demo {
+            replays,
+            instead: None,
+        };
+        return Ok((Backend::Demo(Demo::new(script)), note));
     }
     let overrides = overrides(
         args,
@@ -222,8 +279,44 @@ pub fn resume_backend(
                 dir.display()
             )
         })?;
-    Ok((
-        Backend::Live(live),
-        (!warnings.is_empty()).then(|| warnings.join("\n")),
-    ))
+    Ok((Backend::Live(live), BackendNote::Live { warnings }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_demo_note_reads_whole_on_stderr_and_its_first_part_in_the_tui() {
+        let note = demo(None).unwrap().1;
+        assert_eq!(
+            note.text().unwrap(),
+            "demo provider: no live model is configured; replaying the scripted 'gripper' run (it \
+             does not follow your goal). Set OPENAI_API_KEY, ANTHROPIC_API_KEY or --base-url for a \
+             live model."
+        );
+        assert_eq!(
+            note.banner().unwrap(),
+            "demo provider: no live model is configured — scripted replay, not a live model"
+        );
+        let shipped = demo(Some("pizza")).unwrap().1;
+        let replays = "demo provider: replaying the scripted 'pizza' run shipped with pddl-forge \
+                       (not a live model)";
+        assert_eq!(shipped.text().unwrap(), replays);
+        assert_eq!(
+            shipped.banner().unwrap(),
+            format!("{replays} — scripted replay, not a live model")
+        );
+    }
+
+    #[test]
+    fn a_live_note_is_its_warnings() {
+        let none = BackendNote::Live { warnings: vec![] };
+        assert_eq!((none.text(), none.banner()), (None, None));
+        let two = BackendNote::Live {
+            warnings: vec!["a".into(), "b".into()],
+        };
+        assert_eq!(two.text().unwrap(), "a\nb");
+        assert_eq!(two.banner().unwrap(), "a; b");
+    }
 }

@@ -138,7 +138,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
         Some(dir) => resume_backend(a.provider, dir, &Engine::recorded(dir)?)?,
         None => backend(a.provider, scenario_name.as_deref())?,
     };
-    if let Some(n) = &note {
+    if let Some(n) = note.text() {
         err!("{n}");
     }
     let mut engine = match (a.resume, a.out, goal_text) {

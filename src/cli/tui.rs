@@ -152,19 +152,7 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
     };
     let demo = probe.is_demo();
     let (provider, model) = (probe.provider_name().to_string(), probe.model_name());
-    let demo_note = if demo {
-        Some(
-            note.unwrap_or_default()
-                .split(';')
-                .next()
-                .unwrap_or("demo provider")
-                .to_string()
-                + " — scripted replay, not a live model",
-        )
-    } else {
-        // A live provider's note holds the configuration warnings (a key file others can read).
-        note.map(|n| n.replace('\n', "; "))
-    };
+    let demo_note = note.banner();
     let pargs = args.provider.clone();
     let start: BackendFactory = Arc::new(move |scenario: Option<&str>| {
         backend(&pargs, scenario)
