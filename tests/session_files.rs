@@ -506,7 +506,7 @@ fn every_event() -> Vec<Event> {
             version: "0.1.0".into(),
             goal: "carry\nballs ✓".into(),
             scenario: None,
-            provider: "openai".into(),
+            provider: pddl_forge::llm::ProviderKind::OpenAi,
             model: "gpt".into(),
             max_iterations: 15,
             repairs: true,

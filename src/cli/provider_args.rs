@@ -228,17 +228,17 @@ pub fn resume_backend(
     rec: &pddl_forge::pipeline::RunState,
 ) -> anyhow::Result<(Backend, BackendNote)> {
     let made_with = match &rec.base_url {
-        _ if rec.provider == "demo" => "the demo provider (a scripted replay)".to_string(),
-        Some(url) => format!("{} ({} at {url})", rec.provider, rec.model_name),
-        None => format!("{} ({})", rec.provider, rec.model_name),
+        _ if rec.is_demo() => "the demo provider (a scripted replay)".to_string(),
+        Some(url) => format!("{} ({} at {url})", rec.provider_name(), rec.model_name),
+        None => format!("{} ({})", rec.provider_name(), rec.model_name),
     };
     let differs = |flag: &Option<String>, recorded: Option<&str>| {
         flag.as_deref().is_some_and(|f| {
             Some(f.trim_end_matches('/')) != recorded.map(|r| r.trim_end_matches('/'))
         })
     };
-    let provider = (rec.provider != "demo").then_some(rec.provider.as_str());
-    if differs(&args.provider, Some(rec.provider.as_str()))
+    let provider = (!rec.is_demo()).then_some(rec.provider_name());
+    if differs(&args.provider, Some(rec.provider_name()))
         || (provider.is_some() && differs(&args.model, Some(rec.model_name.as_str())))
         || (provider.is_some() && differs(&args.base_url, rec.base_url.as_deref()))
     {
@@ -248,7 +248,7 @@ pub fn resume_backend(
             dir.display()
         );
     }
-    if rec.provider == "demo" {
+    if rec.is_demo() {
         let name = rec
             .scenario
             .as_deref()
@@ -267,7 +267,7 @@ pub fn resume_backend(
     }
     let overrides = overrides(
         args,
-        Some(rec.provider.clone()),
+        Some(rec.provider_name().to_string()),
         Some(rec.model_name.clone()),
         rec.base_url.clone(),
     );

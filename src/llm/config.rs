@@ -45,8 +45,9 @@ pub const DEFAULT_CALL_TIMEOUT: Duration = Duration::from_secs(600);
 pub const DEFAULT_MAX_RETRIES: u32 = 3;
 pub const DEFAULT_MAX_REPLY_BYTES: usize = 4 * 1024 * 1024;
 
-/// Which backend.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Which backend (journals name it `openai`, `anthropic` or `demo`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum ProviderKind {
     /// Any OpenAI-compatible chat-completions server.
     OpenAi,
@@ -62,6 +63,12 @@ impl ProviderKind {
             ProviderKind::Anthropic => "anthropic",
             ProviderKind::Demo => "demo",
         }
+    }
+}
+
+impl std::fmt::Display for ProviderKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -69,6 +69,14 @@ impl Provider {
         }
     }
 
+    /// Which provider this is.
+    pub fn kind(&self) -> ProviderKind {
+        match self {
+            Provider::OpenAi(_) => ProviderKind::OpenAi,
+            Provider::Anthropic(_) => ProviderKind::Anthropic,
+        }
+    }
+
     /// A short name for logs and the status line (`openai`, `anthropic`).
     pub fn name(&self) -> &'static str {
         match self {

@@ -3,7 +3,8 @@
 
 use super::event::Step;
 use crate::llm::{
-    CancellationToken, ChatRequest, ChatResponse, FinishReason, LlmError, Provider, Usage,
+    CancellationToken, ChatRequest, ChatResponse, FinishReason, LlmError, Provider, ProviderKind,
+    Usage,
 };
 use std::time::{Duration, Instant};
 
@@ -131,6 +132,13 @@ pub enum Backend {
 }
 
 impl Backend {
+    /// Which provider this is.
+    pub fn provider_kind(&self) -> ProviderKind {
+        match self {
+            Backend::Live(p) => p.kind(),
+            Backend::Demo(_) => ProviderKind::Demo,
+        }
+    }
     pub fn provider_name(&self) -> &'static str {
         match self {
             Backend::Live(p) => p.name(),

@@ -4,6 +4,7 @@
 use crate::check::Edit;
 use crate::diagnostic::Diagnostic;
 use crate::digest::Fingerprint;
+use crate::llm::ProviderKind;
 use crate::planner_kind::PlannerKind;
 use serde::{Deserialize, Serialize};
 
@@ -190,7 +191,7 @@ pub enum Event {
         version: String,
         goal: String,
         scenario: Option<String>,
-        provider: String,
+        provider: ProviderKind,
         model: String,
         max_iterations: usize,
         repairs: bool,
@@ -321,11 +322,15 @@ pub enum Event {
 #[cfg(test)]
 mod tests {
     use super::{Actor, Event};
+    use crate::llm::ProviderKind;
     use crate::planner_kind::PlannerKind;
 
     /// Lines as earlier versions journaled them (fingerprints, planners and who decided as plain
     /// strings; an empty fingerprint for "none"): each reads and writes back byte for byte.
     const OLD_LINES: &[&str] = &[
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":"pizza","provider":"demo","model":"demo","max_iterations":15,"repairs":false,"reachability_feedback":false}"#,
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":null,"provider":"anthropic","model":"claude","max_iterations":3,"repairs":true,"reachability_feedback":true,"base_url":"https://api.anthropic.com"}"#,
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":null,"provider":"openai","model":"gpt","max_iterations":15,"repairs":false,"reachability_feedback":false}"#,
         r#"{"event":"decided","iteration":1,"verdict":{"decision":"reject","note":"use upper case","ask_again":true},"by":"human"}"#,
         r#"{"event":"decided","iteration":0,"verdict":{"decision":"accept"},"by":"open"}"#,
         r#"{"event":"decided","iteration":3,"verdict":{"decision":"accept"},"by":"auto"}"#,
@@ -348,7 +353,7 @@ mod tests {
 
     #[test]
     fn typed_values_read_as_what_they_mean() {
-        let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i]).unwrap();
+        let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i + 3]).unwrap();
         assert!(matches!(
             read(1),
             Event::Decided {
@@ -365,6 +370,14 @@ mod tests {
             panic!("a planned line")
         };
         assert_eq!(summary.fingerprint, None, "an empty fingerprint is none");
+        let first = serde_json::from_str::<Event>(OLD_LINES[0]).unwrap();
+        assert!(matches!(
+            first,
+            Event::RunStarted {
+                provider: ProviderKind::Demo,
+                ..
+            }
+        ));
         assert!(matches!(
             read(8),
             Event::ExportStarted {

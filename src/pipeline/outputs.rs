@@ -125,7 +125,7 @@ fn report_md_text(state: &RunState) -> String {
         // An opened model, or a run stopped before its first call: no LLM wrote anything here.
         "LLM: none was called (the model was not written by an LLM in this session)".to_string()
     } else {
-        format!("provider: {} ({})", state.provider, state.model_name)
+        format!("provider: {} ({})", state.provider_name(), state.model_name)
     };
     md.push_str(&format!(
         "- {llm}\n- model: iteration {} (fingerprint {})\n- actions: {}\n- errors: {}, warnings: {}\n- correction iterations: {}\n",
@@ -173,7 +173,7 @@ fn report_md_text(state: &RunState) -> String {
     for f in todo {
         md.push_str(&format!("- {f}\n"));
     }
-    if state.provider == "demo" && !state.calls.is_empty() {
+    if state.is_demo() && !state.calls.is_empty() {
         md.push_str("\n_Made with the demo provider: a scripted replay, not a live model._\n");
     }
     md

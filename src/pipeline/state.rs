@@ -5,6 +5,7 @@
 use super::event::{Event, FailureKind, Origin, PlanSummary, Step, Verdict};
 use crate::diagnostic::{has_errors, Diagnostic, Severity};
 use crate::digest::Fingerprint;
+use crate::llm::ProviderKind;
 use crate::model::{read_model, Model};
 use crate::planner_kind::PlannerKind;
 use std::collections::BTreeMap;
@@ -149,7 +150,8 @@ pub enum Next {
 pub struct RunState {
     pub goal: String,
     pub scenario: Option<String>,
-    pub provider: String,
+    /// `None` before the run started.
+    pub provider: Option<ProviderKind>,
     pub model_name: String,
     pub max_iterations: usize,
     pub repairs: bool,
@@ -232,7 +234,7 @@ impl RunState {
                 self.base_url = base_url.clone();
                 self.goal = goal.clone();
                 self.scenario = scenario.clone();
-                self.provider = provider.clone();
+                self.provider = Some(*provider);
                 self.model_name = model.clone();
                 self.max_iterations = *max_iterations;
                 self.repairs = *repairs;
@@ -490,6 +492,16 @@ impl RunState {
                 self.feedback_rounds += 1;
             }
         }
+    }
+
+    /// The provider's name as journaled (`openai`, `anthropic`, `demo`; empty before the run started).
+    pub fn provider_name(&self) -> &'static str {
+        self.provider.map_or("", ProviderKind::name)
+    }
+
+    /// The run's LLM calls were the offline demo provider's.
+    pub fn is_demo(&self) -> bool {
+        self.provider == Some(ProviderKind::Demo)
     }
 
     /// Whether a resume has work to do: the run has not finished, or it stopped on an LLM failure

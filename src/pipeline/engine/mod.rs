@@ -16,7 +16,7 @@ use super::outputs::{self, ExportError};
 use super::state::{Next, Pending, RunConfig, RunState};
 use crate::check::{check, read_and_check, repair};
 use crate::llm::prompt::PromptError;
-use crate::llm::CancellationToken;
+use crate::llm::{CancellationToken, ProviderKind};
 use crate::model::to_json_string;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
@@ -179,7 +179,7 @@ impl Engine {
             version: env!("CARGO_PKG_VERSION").to_string(),
             goal: goal.to_string(),
             scenario: scenario.map(str::to_string),
-            provider: e.backend.provider_name().to_string(),
+            provider: e.backend.provider_kind(),
             model: e.backend.model_name(),
             max_iterations: c.max_iterations,
             repairs: c.repairs,
@@ -702,24 +702,23 @@ fn other_backend(state: &RunState, backend: &Backend) -> Option<String> {
         (Some(a), Some(b)) => trim(a) == trim(&b),
         _ => true,
     };
-    let same = state.provider == backend.provider_name()
+    let same = state.provider == Some(backend.provider_kind())
         && (backend.is_demo() || state.model_name == backend.model_name())
         && same_url;
-    let describe = |provider: &str, model: &str, url: Option<&str>| match url {
-        _ if provider == "demo" => "the demo provider".to_string(),
-        Some(url) => format!("{provider} ({model} at {url})"),
-        None => format!("{provider} ({model})"),
+    let describe = |provider: Option<ProviderKind>, model: &str, url: Option<&str>| {
+        let name = provider.map_or("", ProviderKind::name);
+        match url {
+            _ if provider == Some(ProviderKind::Demo) => "the demo provider".to_string(),
+            Some(url) => format!("{name} ({model} at {url})"),
+            None => format!("{name} ({model})"),
+        }
     };
     (!same).then(|| {
         format!(
             "{}, not {}",
+            describe(state.provider, &state.model_name, state.base_url.as_deref()),
             describe(
-                &state.provider,
-                &state.model_name,
-                state.base_url.as_deref()
-            ),
-            describe(
-                backend.provider_name(),
+                Some(backend.provider_kind()),
                 &backend.model_name(),
                 backend.base_url().as_deref()
             )
