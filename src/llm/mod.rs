@@ -1,9 +1,10 @@
 //! LLM access: prompt templates, the streaming wire protocol, and the HTTP providers.
 //!
 //! - `prompt` (templates) and `schema` (the model's JSON Schema for constrained output).
-//! - `provider`: [`provider::Provider`] — what the pipeline calls, with `chat`'s
-//!   [`chat::ChatRequest`] and [`chat::ChatResponse`]; `openai` and `anthropic` speak the two wire protocols over `transport` (retries,
-//!   timeouts, size cap, cancellation) with `retry` (backoff, `Retry-After`) and `sse` (stream decoding).
+//! - `provider`: [`provider::Provider`] — what the pipeline calls, with `chat`'s values
+//!   ([`chat::ChatRequest`], [`chat::ChatResponse`]); `openai` and `anthropic` speak the two wire
+//!   protocols over `transport` (one completion for both, with retries, timeouts, size cap,
+//!   cancellation) with `retry` (backoff, `Retry-After`) and `sse` (stream decoding).
 //! - `config`: settings resolved from flags, environment and the config file; `secret`: API keys that
 //!   never print; `error`: [`error::LlmError`].
 
