@@ -12,6 +12,7 @@ pub use super::chat::{ChatRequest, ChatResponse, FinishReason, Message, Role, Us
 use super::config::{ProviderKind, ProviderSettings};
 use super::error::LlmError;
 use super::openai::OpenAi;
+use super::transport;
 
 /// A configured LLM backend.
 #[derive(Debug)]
@@ -47,8 +48,8 @@ impl Provider {
         cancel: &CancellationToken,
     ) -> Result<ChatResponse, LlmError> {
         match self {
-            Provider::OpenAi(p) => p.complete(req, &mut on_delta, cancel).await,
-            Provider::Anthropic(p) => p.complete(req, &mut on_delta, cancel).await,
+            Provider::OpenAi(p) => transport::complete(p, req, &mut on_delta, cancel).await,
+            Provider::Anthropic(p) => transport::complete(p, req, &mut on_delta, cancel).await,
         }
     }
 
@@ -65,6 +66,14 @@ impl Provider {
         match self {
             Provider::OpenAi(p) => &p.settings().model,
             Provider::Anthropic(p) => &p.settings().model,
+        }
+    }
+
+    /// Which provider this is.
+    pub fn kind(&self) -> ProviderKind {
+        match self {
+            Provider::OpenAi(_) => ProviderKind::OpenAi,
+            Provider::Anthropic(_) => ProviderKind::Anthropic,
         }
     }
 

@@ -4,42 +4,13 @@
 use crate::check::Edit;
 use crate::diagnostic::Diagnostic;
 use crate::digest::Fingerprint;
+use crate::llm::ProviderKind;
 use crate::planner_kind::PlannerKind;
 use serde::{Deserialize, Serialize};
 
-/// The LLM steps of the pipeline (each its own conversation with its own prompt).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Step {
-    /// Step 1: goal → textual plan.
-    Plan,
-    /// Step 2: textual plan → JSON model.
-    Model,
-    /// Step 3.2: correction of the consistency errors.
-    Correct,
-    /// Step 4 feedback (our extension): correction of reachability findings.
-    Feedback,
-}
-
-impl Step {
-    pub fn label(self) -> &'static str {
-        match self {
-            Step::Plan => "step 1: textual plan",
-            Step::Model => "step 2: JSON model",
-            Step::Correct => "step 3: correction",
-            Step::Feedback => "step 4: reachability feedback",
-        }
-    }
-    pub fn prompt_step(self) -> crate::llm::prompt::Step {
-        use crate::llm::prompt::Step as P;
-        match self {
-            Step::Plan => P::Plan,
-            Step::Model => P::Model,
-            Step::Correct => P::Correct,
-            Step::Feedback => P::Feedback,
-        }
-    }
-}
+/// The LLM steps of the pipeline (each its own conversation with its own prompt), journaled as
+/// `plan`, `model`, `correct` and `feedback`.
+pub use crate::llm::prompt::Step;
 
 /// Where a proposed model came from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -94,6 +65,14 @@ pub enum Verdict {
         note: Option<String>,
         ask_again: bool,
     },
+}
+
+impl Verdict {
+    /// A rejection that keeps the previous model and asks nothing again, with no note.
+    pub const KEEP_PREVIOUS: Verdict = Verdict::Reject {
+        note: None,
+        ask_again: false,
+    };
 }
 
 /// Why an LLM call failed, as far as what to do next depends on it.
@@ -212,7 +191,7 @@ pub enum Event {
         version: String,
         goal: String,
         scenario: Option<String>,
-        provider: String,
+        provider: ProviderKind,
         model: String,
         max_iterations: usize,
         repairs: bool,
@@ -343,11 +322,15 @@ pub enum Event {
 #[cfg(test)]
 mod tests {
     use super::{Actor, Event};
+    use crate::llm::ProviderKind;
     use crate::planner_kind::PlannerKind;
 
     /// Lines as earlier versions journaled them (fingerprints, planners and who decided as plain
     /// strings; an empty fingerprint for "none"): each reads and writes back byte for byte.
     const OLD_LINES: &[&str] = &[
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":"pizza","provider":"demo","model":"demo","max_iterations":15,"repairs":false,"reachability_feedback":false}"#,
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":null,"provider":"anthropic","model":"claude","max_iterations":3,"repairs":true,"reachability_feedback":true,"base_url":"https://api.anthropic.com"}"#,
+        r#"{"event":"run_started","version":"0.1.0","goal":"g","scenario":null,"provider":"openai","model":"gpt","max_iterations":15,"repairs":false,"reachability_feedback":false}"#,
         r#"{"event":"decided","iteration":1,"verdict":{"decision":"reject","note":"use upper case","ask_again":true},"by":"human"}"#,
         r#"{"event":"decided","iteration":0,"verdict":{"decision":"accept"},"by":"open"}"#,
         r#"{"event":"decided","iteration":3,"verdict":{"decision":"accept"},"by":"auto"}"#,
@@ -370,7 +353,7 @@ mod tests {
 
     #[test]
     fn typed_values_read_as_what_they_mean() {
-        let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i]).unwrap();
+        let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i + 3]).unwrap();
         assert!(matches!(
             read(1),
             Event::Decided {
@@ -387,6 +370,14 @@ mod tests {
             panic!("a planned line")
         };
         assert_eq!(summary.fingerprint, None, "an empty fingerprint is none");
+        let first = serde_json::from_str::<Event>(OLD_LINES[0]).unwrap();
+        assert!(matches!(
+            first,
+            Event::RunStarted {
+                provider: ProviderKind::Demo,
+                ..
+            }
+        ));
         assert!(matches!(
             read(8),
             Event::ExportStarted {
