@@ -1,7 +1,12 @@
 //! Compiles a model to PDDL domain and problem text: deterministic, indented, with requirements
-//! computed from what the model uses. Never panics; names that are not valid PDDL are sanitized.
+//! computed from what the model uses. Never panics; names that are not valid PDDL are sanitized
+//! (`write` writes each construct).
 
-use crate::model::{Action, Literal, Model, ObjectDecl, Param, OBJECT};
+use super::write::{
+    comment, object_list, or_unnamed, push_and, push_effect_of, push_formula, push_head,
+    push_literal, push_name, push_params, push_precondition, push_term, type_name,
+};
+use crate::model::{Action, Literal, Model, OBJECT};
 use std::fmt::Write;
 
 /// The requirements the model uses, in a fixed order: `:strips` always, then `:typing`,
@@ -18,7 +23,7 @@ pub fn requirements(m: &Model) -> Vec<&'static str> {
             .flat_map(|a| &a.preconditions)
             .chain(&m.problem.goal)
     };
-    let adl = super::compile_formula::literals(m);
+    let adl = formula_literals(m);
     if conditions()
         .chain(adl.conditions.iter().copied())
         .any(|l| l.negated && !l.is_equality())
@@ -31,6 +36,43 @@ pub fn requirements(m: &Model) -> Vec<&'static str> {
     }
     r.extend(m.features());
     r
+}
+
+/// The literals inside the model's formulas that matter for `:requirements`.
+struct FormulaLiterals<'m> {
+    /// Literals in conditions (preconditions, goals, `when` conditions, derived bodies).
+    conditions: Vec<&'m Literal>,
+    /// Whether any formula or effect uses equality.
+    equality: bool,
+}
+
+fn formula_literals(m: &Model) -> FormulaLiterals<'_> {
+    let mut conditions = Vec::new();
+    let mut equality = false;
+    let mut bound = Vec::new();
+    let forms = m
+        .actions
+        .iter()
+        .flat_map(|a| &a.precondition_formulas)
+        .chain(&m.problem.goal_formulas)
+        .chain(m.derived.iter().map(|d| &d.formula));
+    for f in forms {
+        f.walk(&mut bound, &mut |l, _| conditions.push(l));
+    }
+    for e in m.actions.iter().flat_map(|a| &a.compound_effects) {
+        e.walk(&mut bound, &mut |l, effect, _| {
+            if effect {
+                equality |= l.is_equality();
+            } else {
+                conditions.push(l);
+            }
+        });
+    }
+    equality |= conditions.iter().any(|l| l.is_equality());
+    FormulaLiterals {
+        conditions,
+        equality,
+    }
 }
 
 fn uses_typing(m: &Model) -> bool {
@@ -48,161 +90,6 @@ fn uses_typing(m: &Model) -> bool {
             .any(|o| o.ty.as_deref().is_some_and(real))
 }
 
-fn bad_char(c: char) -> bool {
-    c.is_whitespace()
-        || c.is_control()
-        || crate::text::is_control(c)
-        || matches!(c, '(' | ')' | ';' | '?' | '"')
-}
-
-/// Appends a name as PDDL can read it back: characters PDDL gives meaning to become `_`, and a name
-/// that is empty or starts with `:` or `-` gets a leading `_`. No allocation on the common path.
-pub(super) fn push_name(out: &mut String, s: &str) {
-    match s.chars().next() {
-        None => {
-            out.push('_');
-            return;
-        }
-        Some(':' | '-') => out.push('_'),
-        Some(_) => {}
-    }
-    if s.chars().any(bad_char) {
-        out.extend(s.chars().map(|c| if bad_char(c) { '_' } else { c }));
-    } else {
-        out.push_str(s);
-    }
-}
-
-fn name(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    push_name(&mut out, s);
-    out
-}
-
-fn push_type_name(out: &mut String, t: &str) {
-    if t.chars().any(|c| c.is_uppercase()) {
-        push_name(out, &t.to_lowercase());
-    } else {
-        push_name(out, t);
-    }
-}
-
-fn type_name(t: &str) -> String {
-    let mut out = String::with_capacity(t.len());
-    push_type_name(&mut out, t);
-    out
-}
-
-fn or_unnamed(s: &str, fallback: &str) -> String {
-    if s.trim().is_empty() {
-        fallback.to_string()
-    } else {
-        name(s)
-    }
-}
-
-/// Appends ` - t`, ` - (either a b)`, or nothing (untyped, or `object` when the domain is untyped).
-fn push_type_suffix(out: &mut String, types: &[String], typing: bool) {
-    match types {
-        [] => {}
-        [t] if !typing && t == OBJECT => {}
-        [t] => {
-            out.push_str(" - ");
-            push_type_name(out, t);
-        }
-        many => {
-            out.push_str(" - (either");
-            for t in many {
-                out.push(' ');
-                push_type_name(out, t);
-            }
-            out.push(')');
-        }
-    }
-}
-
-fn type_suffix(types: &[String], typing: bool) -> String {
-    let mut out = String::new();
-    push_type_suffix(&mut out, types, typing);
-    out
-}
-
-pub(super) fn push_params(out: &mut String, ps: &[Param], typing: bool) {
-    for (i, p) in ps.iter().enumerate() {
-        if i > 0 {
-            out.push(' ');
-        }
-        out.push('?');
-        push_name(out, &p.name);
-        push_type_suffix(out, &p.types, typing);
-    }
-}
-
-/// `a b - t c - u`, grouping neighbours of the same type; with no typing just the names.
-fn object_list(objs: &[ObjectDecl], typing: bool, indent: &str) -> String {
-    let mut lines = Vec::new();
-    let mut i = 0;
-    while i < objs.len() {
-        let ty = &objs[i].ty;
-        let mut j = i;
-        while j < objs.len() && &objs[j].ty == ty {
-            j += 1;
-        }
-        let names: Vec<String> = objs[i..j].iter().map(|o| name(&o.name)).collect();
-        let types: Vec<String> = ty.iter().cloned().collect();
-        lines.push(format!(
-            "{indent}{}{}",
-            names.join(" "),
-            type_suffix(&types, typing)
-        ));
-        i = j;
-    }
-    lines.join("\n")
-}
-
-/// Appends a literal; inside an action, arguments naming a parameter become `?name`.
-pub(super) fn push_literal(out: &mut String, l: &Literal, vars: &[Param]) {
-    if l.negated {
-        out.push_str("(not ");
-    }
-    out.push('(');
-    if l.is_equality() {
-        out.push('=');
-    } else {
-        push_name(out, &l.predicate);
-    }
-    for a in &l.args {
-        out.push(' ');
-        if vars.iter().any(|p| &p.name == a) {
-            out.push('?');
-        }
-        push_name(out, a);
-    }
-    out.push(')');
-    if l.negated {
-        out.push(')');
-    }
-}
-
-/// Appends `(and\n  lit\n  lit)` at the given indentation, `(and)` when empty.
-fn push_conjunction(out: &mut String, lits: &[Literal], vars: &[Param], indent: &str) {
-    out.push_str("(and");
-    for l in lits {
-        out.push('\n');
-        out.push_str(indent);
-        push_literal(out, l, vars);
-    }
-    out.push(')');
-}
-
-/// A description as one safe comment line: whitespace runs become one space, and every other
-/// control character (C0, C1, bidirectional and zero-width ones) is written as `\u{XXXX}`, so the
-/// comment cannot reorder or hide what a reader of the file sees.
-fn comment(text: &str) -> String {
-    let words: Vec<&str> = text.split_whitespace().collect();
-    format!("; {}", crate::text::escape_in_file(&words.join(" ")))
-}
-
 fn action(out: &mut String, a: &Action, typing: bool) {
     if let Some(d) = a.description.as_deref().filter(|d| !d.trim().is_empty()) {
         let _ = writeln!(out, "  {}", comment(d));
@@ -212,41 +99,10 @@ fn action(out: &mut String, a: &Action, typing: bool) {
     out.push_str("\n    :parameters (");
     push_params(out, &a.params, typing);
     out.push_str(")\n    :precondition ");
-    if a.is_strips() {
-        push_conjunction(out, &a.preconditions, &a.params, "      ");
-        out.push_str("\n    :effect ");
-        push_conjunction(out, &a.effects, &a.params, "      ");
-    } else {
-        let pre = &a.precondition_formulas;
-        let f = super::compile_formula::push_formula;
-        push_mixed(out, &a.preconditions, pre, &a.params, "      ", f);
-        out.push_str("\n    :effect ");
-        super::compile_formula::push_effects(out, a, typing, "      ");
-    }
+    push_precondition(out, a, "      ");
+    out.push_str("\n    :effect ");
+    push_effect_of(out, a, "      ");
     out.push_str(")\n");
-}
-
-/// `(and lit ... formula ...)`: the literals, then what goes beyond them, one per line.
-pub(super) fn push_mixed<T>(
-    out: &mut String,
-    lits: &[Literal],
-    more: &[T],
-    vars: &[Param],
-    indent: &str,
-    push: fn(&mut String, &T, &[Param], bool),
-) {
-    out.push_str("(and");
-    for l in lits {
-        out.push('\n');
-        out.push_str(indent);
-        push_literal(out, l, vars);
-    }
-    for x in more {
-        out.push('\n');
-        out.push_str(indent);
-        push(out, x, vars, true);
-    }
-    out.push(')');
 }
 
 /// The PDDL domain file for the model.
@@ -284,16 +140,26 @@ pub fn compile_domain(m: &Model) -> String {
     }
     out.push_str("  (:predicates");
     for p in &m.predicates {
-        out.push_str("\n    (");
-        push_name(&mut out, &p.name);
-        if !p.params.is_empty() {
-            out.push(' ');
-            push_params(&mut out, &p.params, typing);
-        }
-        out.push(')');
+        out.push_str("\n    ");
+        push_head(&mut out, &p.name, &p.params, typing);
     }
     out.push_str(")\n");
-    super::compile_formula::push_domain_extras(&mut out, m, typing);
+    if m.features().contains(&":action-costs") || !m.functions.is_empty() {
+        out.push_str("  (:functions\n    (total-cost) - number");
+        for f in &m.functions {
+            out.push_str("\n    ");
+            push_head(&mut out, &f.name, &f.params, typing);
+            out.push_str(" - number");
+        }
+        out.push_str(")\n");
+    }
+    for d in &m.derived {
+        out.push_str("\n  (:derived ");
+        push_head(&mut out, &d.name, &d.params, typing);
+        out.push_str("\n    ");
+        push_formula(&mut out, &d.formula, &d.params);
+        out.push_str(")\n");
+    }
     for a in &m.actions {
         out.push('\n');
         action(&mut out, a, typing);
@@ -330,14 +196,14 @@ pub fn compile_problem(m: &Model) -> String {
         out.push_str(if l.negated { "\n    ; " } else { "\n    " });
         push_literal(&mut out, l, &[]);
     }
-    super::compile_formula::push_numeric_init(&mut out, m);
-    out.push_str(")\n  (:goal ");
-    if m.problem.goal_formulas.is_empty() {
-        push_conjunction(&mut out, &p.goal, &[], "    ");
-    } else {
-        let f = super::compile_formula::push_formula;
-        push_mixed(&mut out, &p.goal, &m.problem.goal_formulas, &[], "    ", f);
+    for f in &p.numeric_init {
+        out.push_str("\n    (= ");
+        push_term(&mut out, &f.function, &f.args, &[]);
+        let _ = write!(out, " {})", f.value);
     }
+    out.push_str(")\n  (:goal ");
+    let goal = (&p.goal[..], &p.goal_formulas[..], None);
+    push_and(&mut out, goal, &[], "    ", push_formula);
     out.push_str(")\n");
     if m.problem.minimize_total_cost {
         out.push_str("  (:metric minimize (total-cost))\n");
@@ -349,7 +215,7 @@ pub fn compile_problem(m: &Model) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::read_model;
+    use crate::model::{read_model, Param};
 
     #[test]
     fn compiles_either_equality_constants_and_comments() {

@@ -18,13 +18,13 @@
 //! (`Origin::findings`), so checking the model reports them wherever it is shown.
 
 pub mod compile;
-mod compile_formula;
 mod domain;
 pub mod error;
 mod forms;
 mod formula;
 mod problem;
 pub mod sexpr;
+mod write;
 
 pub use compile::{compile_domain, compile_problem, requirements};
 pub use error::{Location, PddlError, Warning};
