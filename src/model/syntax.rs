@@ -332,6 +332,18 @@ pub fn parse_type_decl(s: &str) -> Result<TypeDecl, SyntaxError> {
     Ok(TypeDecl { name, parent })
 }
 
+/// Control characters and terminal escape sequences (a bell, a clipboard write, a title change, a
+/// screen clear, a C1 introducer) that a name must not carry: what the tests of every reader try.
+#[cfg(test)]
+pub(crate) const CONTROL_SEQUENCES: &[&str] = &[
+    "\u{1b}",
+    "\u{7}",
+    "\u{1b}]52;c;aGk=\u{7}",
+    "\u{1b}]0;title\u{7}",
+    "\u{1b}[2J",
+    "\u{9b}",
+];
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -429,14 +441,7 @@ mod tests {
 
     #[test]
     fn names_with_control_characters_are_refused_at_their_column() {
-        for seq in [
-            "\u{1b}",
-            "\u{7}",
-            "\u{1b}]52;c;aGk=\u{7}",
-            "\u{1b}]0;title\u{7}",
-            "\u{1b}[2J",
-            "\u{9b}",
-        ] {
+        for &seq in CONTROL_SEQUENCES {
             let e = parse_signature(&format!("pick{seq}(b: BALL)")).expect_err(seq);
             assert_eq!(e.column, 5, "{seq:?}: {e}");
             assert!(e.expected.contains("without control characters"), "{e}");

@@ -1,7 +1,6 @@
 //! Reads a PDDL domain file into the model's domain half: types, constants, predicates, actions.
 
-use super::error::PddlError;
-use super::error::Pos;
+use super::error::{PddlError, Pos};
 use super::forms::{is_name, model_type, model_types, typed_list, Ctx, Items, ListKind, Scope};
 use super::formula::{self, EffectParts, Functions};
 use super::sexpr::Sexp;
@@ -52,13 +51,7 @@ pub fn parse_domain_form(ctx: &mut Ctx, def: &Sexp) -> Result<Model, PddlError> 
                     "durative actions (temporal planning) are not supported",
                 ))
             }
-            ":constraints" => {
-                return Err(ctx.unsupported(
-                    section,
-                    ":constraints",
-                    "state-trajectory constraints are not supported",
-                ))
-            }
+            ":constraints" => return Err(ctx.constraints_unsupported(section)),
             _ => {
                 return Err(PddlError::syntax(
                     ctx.loc(key_pos),

@@ -1,8 +1,7 @@
 //! The PDDL forms shared by domain and problem files: typed lists, terms, condition formulas
 //! (preconditions and goals) and effects are read by [`super::formula`].
 
-use super::error::Pos;
-use super::error::{Location, PddlError, Warning};
+use super::error::{Location, PddlError, Pos, Warning};
 use super::sexpr::Sexp;
 use crate::model::OBJECT;
 
@@ -24,6 +23,11 @@ impl Ctx<'_> {
     }
     pub fn unsupported(&self, node: &Sexp, feature: &str, detail: &str) -> PddlError {
         PddlError::unsupported(self.loc(node.pos()), feature, detail)
+    }
+    /// A `(:constraints ...)` section, of a domain or a problem.
+    pub fn constraints_unsupported(&self, section: &Sexp) -> PddlError {
+        let detail = "state-trajectory constraints are not supported";
+        self.unsupported(section, ":constraints", detail)
     }
     pub fn warn(&mut self, pos: Pos, message: impl Into<String>) {
         let location = self.loc(pos);

@@ -1,8 +1,7 @@
 //! Reads a PDDL problem file into the model's problem: objects, initial state and goal.
 
 use super::domain::{define_header, requirements};
-use super::error::PddlError;
-use super::error::Pos;
+use super::error::{PddlError, Pos};
 use super::forms::{model_types, typed_list, Ctx, Items, ListKind, Scope};
 use super::formula::{condition, whole_number};
 use super::sexpr::Sexp;
@@ -102,15 +101,9 @@ pub fn parse_problem_form(
                     }
                 }
             }
-            ":constraints" => {
-                return Err(ctx.unsupported(
-                    section,
-                    ":constraints",
-                    "state-trajectory constraints are not supported",
-                ))
-            }
+            ":constraints" => return Err(ctx.constraints_unsupported(section)),
             _ => {
-                return Err(super::error::PddlError::syntax(
+                return Err(PddlError::syntax(
                     ctx.loc(key_pos),
                     "a problem section (`:domain`, `:requirements`, `:objects`, `:init`, `:goal` or `:metric`)",
                     format!("`{key}`"),

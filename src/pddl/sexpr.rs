@@ -247,14 +247,7 @@ mod tests {
 
     #[test]
     fn atoms_with_control_characters_are_refused_at_their_place() {
-        for seq in [
-            "\u{1b}",
-            "\u{7}",
-            "\u{1b}]52;c;aGk=\u{7}",
-            "\u{1b}]0;title\u{7}",
-            "\u{1b}[2J",
-            "\u{9b}",
-        ] {
+        for &seq in crate::model::syntax::CONTROL_SEQUENCES {
             let text = format!("(define (domain x)\n  (:predicates (at{seq} ?b)))");
             let e = read_all("f", &text).unwrap_err().to_string();
             assert!(
