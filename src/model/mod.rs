@@ -1,7 +1,8 @@
 //! The JSON domain model: the LLM-facing contract (domain + problem, actions as function signatures).
 //!
 //! This module owns the in-memory model and its canonical text forms. It knows nothing of PDDL syntax,
-//! checks, planners or terminals. `read` turns untrusted JSON text into a `Model` plus diagnostics;
+//! checks, planners or terminals. `read` turns untrusted JSON text into a `Model` plus diagnostics (with
+//! `read_fields`, the readers of one field or list, and `read_adl`, the parts beyond STRIPS);
 //! `write` turns a `Model` back into canonical JSON; `syntax` parses the signature and literal strings;
 //! `resolve` gives every reference the spelling of its declaration, as PDDL ignores case in names.
 

@@ -1,4 +1,4 @@
-//! The reader's tools for one JSON field: the `Reader` that collects the model and its
+//! The reader's tools for the JSON fields: the `Reader` that collects the model and its
 //! diagnostics, the field and list readers every part of the model is read with, and the
 //! diagnostics for a wrong shape or an unreadable string. The model's keys are listed here.
 
@@ -19,6 +19,7 @@ pub(super) struct Reader {
     pub(super) model: Model,
 }
 
+/// The keys of the model object.
 pub const TOP_KEYS: &[&str] = &[
     "domain",
     "types",
@@ -29,6 +30,7 @@ pub const TOP_KEYS: &[&str] = &[
     "functions",
     "derived",
 ];
+/// The keys of an action object.
 pub const ACTION_KEYS: &[&str] = &[
     "signature",
     "description",
@@ -36,7 +38,9 @@ pub const ACTION_KEYS: &[&str] = &[
     "effects",
     "cost",
 ];
+/// The keys of the problem object.
 pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
+/// The keys of a derived rule's object.
 pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
 /// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
 /// LLM: it is not part of the schema).
