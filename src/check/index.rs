@@ -107,7 +107,7 @@ pub(crate) struct Usage {
 /// What the parts beyond STRIPS use: formula literals are required (conditions), effect literals
 /// inside `forall`/`when` add or delete, a derived predicate is produced (made true or false) by
 /// its rules and requires what its body mentions, goal formulas belong to the problem.
-fn adl_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
+fn beyond_strips_usage<'m>(model: &'m Model, usage: &mut HashMap<&'m str, Usage>) {
     let mut bound = Vec::new();
     for (ai, a) in model.actions.iter().enumerate() {
         for f in &a.precondition_formulas {
@@ -197,7 +197,7 @@ impl<'m> Index<'m> {
                 }
             }
         }
-        adl_usage(model, &mut usage);
+        beyond_strips_usage(model, &mut usage);
         let mut init_true =
             HashSet::with_capacity_and_hasher(model.problem.init.len(), Default::default());
         for l in model.problem.init.iter().chain(&model.problem.goal) {

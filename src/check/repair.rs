@@ -107,7 +107,7 @@ fn rename_type_uses(m: &mut Model, from: &str, to: &str) -> usize {
 
 /// Renames an object or constant in what goes beyond STRIPS (`domain`: also inside actions and
 /// derived predicates, as for a constant).
-fn rename_adl_args(m: &mut Model, domain: bool, from: &str, to: &str) -> usize {
+fn rename_beyond_strips_args(m: &mut Model, domain: bool, from: &str, to: &str) -> usize {
     let mut n = 0;
     m.formula_args_mut(domain, &mut |args| {
         for x in args.iter_mut().filter(|x| *x == from) {
@@ -380,7 +380,7 @@ fn object_names(m: &mut Model, edits: &mut Vec<Edit>) {
         }
         let mut uses = rename_args(&mut m.problem.init, &name, &to);
         uses += rename_args(&mut m.problem.goal, &name, &to);
-        uses += rename_adl_args(m, true, &name, &to);
+        uses += rename_beyond_strips_args(m, true, &name, &to);
         for a in &mut m.actions {
             if a.params.iter().all(|p| p.name != name) {
                 uses += rename_args(&mut a.preconditions, &name, &to);
@@ -410,7 +410,7 @@ fn object_names(m: &mut Model, edits: &mut Vec<Edit>) {
         }
         let uses = rename_args(&mut m.problem.init, &name, &to)
             + rename_args(&mut m.problem.goal, &name, &to)
-            + rename_adl_args(m, false, &name, &to);
+            + rename_beyond_strips_args(m, false, &name, &to);
         edits.push(Edit {
             code: Code::WrongObjectName,
             path,

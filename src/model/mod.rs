@@ -246,7 +246,10 @@ impl Model {
     /// the problem's `goal_formulas` or `numeric_init`) of the list at `list`, which holds
     /// `literals` plain literals.
     pub fn adl_pointer(&self, list: &str, literals: usize, j: usize) -> String {
-        format!("{list}/{}", self.source_map.original_adl(list, literals, j))
+        format!(
+            "{list}/{}",
+            self.source_map.original_formula(list, literals, j)
+        )
     }
     /// JSON pointer of literal `j` in action `i`'s `field` (`preconditions` or `effects`).
     pub fn literal_pointer(&self, action: usize, field: &str, j: usize) -> String {

@@ -231,7 +231,7 @@ impl Reader {
                 Some(Value::String(s)) => Some(s.clone()),
                 _ => None,
             };
-            let (preconditions, adl_preconditions) = self.split_list(
+            let (preconditions, precondition_formulas) = self.split_list(
                 a,
                 &path,
                 "preconditions",
@@ -239,7 +239,7 @@ impl Reader {
                 precondition_entry,
                 "a literal such as \"at(ball, room)\" or a formula such as \"forall(b: BALL): not at(b, room)\"",
             );
-            let (effects, adl_effects) = self.split_list(
+            let (effects, compound_effects) = self.split_list(
                 a,
                 &path,
                 "effects",
@@ -254,8 +254,8 @@ impl Reader {
                 description,
                 preconditions,
                 effects,
-                precondition_formulas: adl_preconditions,
-                compound_effects: adl_effects,
+                precondition_formulas,
+                compound_effects,
                 cost,
             });
             kept.push(i);
@@ -300,7 +300,7 @@ impl Reader {
             init_entry,
             "a ground literal such as \"at(ball1, rooma)\" or a value such as \"road_length(a, b) = 7\"",
         );
-        let (goal, adl_goal) = self.split_list(
+        let (goal, goal_formulas) = self.split_list(
             p,
             "/problem",
             "goal",
@@ -314,7 +314,7 @@ impl Reader {
             objects,
             init,
             goal,
-            goal_formulas: adl_goal,
+            goal_formulas,
             numeric_init,
             minimize_total_cost,
         };

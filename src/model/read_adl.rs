@@ -12,14 +12,14 @@ use serde_json::{Map, Value};
 pub(super) fn precondition_entry(s: &str) -> Result<Entry<Literal, Formula>, SyntaxError> {
     Ok(match fsyntax::parse_formula(s)? {
         Formula::Lit(l) => Entry::Plain(l),
-        f => Entry::Adl(f),
+        f => Entry::Beyond(f),
     })
 }
 
 pub(super) fn effect_entry(s: &str) -> Result<Entry<Literal, Effect>, SyntaxError> {
     Ok(match fsyntax::parse_effect(s)? {
         Effect::Lit(l) => Entry::Plain(l),
-        e => Entry::Adl(e),
+        e => Entry::Beyond(e),
     })
 }
 
@@ -28,7 +28,7 @@ pub(super) fn init_entry(s: &str) -> Result<Entry<Literal, NumericFact>, SyntaxE
     match syntax::parse_literal(s) {
         Ok(l) => Ok(Entry::Plain(l)),
         Err(e) => match fsyntax::parse_numeric_fact(s) {
-            Ok(f) => Ok(Entry::Adl(f)),
+            Ok(f) => Ok(Entry::Beyond(f)),
             Err(n) if n.column > e.column => Err(n),
             Err(_) => Err(e),
         },

@@ -10,7 +10,7 @@ use serde_json::{Map, Value};
 /// A list entry: a plain literal, or something beyond STRIPS.
 pub(super) enum Entry<A, B> {
     Plain(A),
-    Adl(B),
+    Beyond(B),
 }
 
 /// Reads a model part by part, collecting a diagnostic for every part it cannot read.
@@ -196,7 +196,7 @@ impl Reader {
     }
 
     /// Reads a list whose entries are plain (kept in order, as `list` does) or beyond STRIPS (kept
-    /// in their own list, their source indices recorded with `SourceMap::record_adl`).
+    /// in their own list, their source indices recorded with `SourceMap::record_formulas`).
     pub(super) fn split_list<T, U>(
         &mut self,
         obj: &Map<String, Value>,
@@ -227,8 +227,8 @@ impl Reader {
         };
         let mut out = Vec::with_capacity(items.len());
         let mut kept = Vec::with_capacity(items.len());
-        let mut adl = Vec::new();
-        let mut adl_kept = Vec::new();
+        let mut beyond = Vec::new();
+        let mut beyond_kept = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let item_path = format!("{list_path}/{i}");
             match item {
@@ -237,9 +237,9 @@ impl Reader {
                         out.push(t);
                         kept.push(i);
                     }
-                    Ok(Entry::Adl(u)) => {
-                        adl.push(u);
-                        adl_kept.push(i);
+                    Ok(Entry::Beyond(u)) => {
+                        beyond.push(u);
+                        beyond_kept.push(i);
                     }
                     Err(e) => self.diags.push(syntax_diag(&item_path, s, what, &e)),
                 },
@@ -252,8 +252,10 @@ impl Reader {
             }
         }
         self.model.source_map.record(&list_path, kept);
-        self.model.source_map.record_adl(&list_path, adl_kept);
-        (out, adl)
+        self.model
+            .source_map
+            .record_formulas(&list_path, beyond_kept);
+        (out, beyond)
     }
 }
 

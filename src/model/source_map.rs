@@ -31,14 +31,14 @@ impl SourceMap {
         self.kept.is_empty()
     }
     /// Records the source indices of the formula entries of the list at `list`.
-    pub fn record_adl(&mut self, list: &str, kept: Vec<usize>) {
+    pub fn record_formulas(&mut self, list: &str, kept: Vec<usize>) {
         if !kept.is_empty() {
             self.formulas.insert(list.to_string(), kept);
         }
     }
     /// Source index of formula entry `index` of the list `list`, which holds `literals` plain
     /// literals (in canonical order the formulas follow them).
-    pub fn original_adl(&self, list: &str, literals: usize, index: usize) -> usize {
+    pub fn original_formula(&self, list: &str, literals: usize, index: usize) -> usize {
         self.formulas
             .get(list)
             .and_then(|k| k.get(index).copied())

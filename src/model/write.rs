@@ -92,8 +92,8 @@ pub fn to_json_value(m: &Model) -> Value {
     let numeric = p.numeric_init.iter().map(ToString::to_string);
     problem.insert("init".into(), strings(init.chain(numeric).collect()));
     let goal = p.goal.iter().map(ToString::to_string);
-    let adl_goal = p.goal_formulas.iter().map(ToString::to_string);
-    problem.insert("goal".into(), strings(goal.chain(adl_goal).collect()));
+    let goal_formulas = p.goal_formulas.iter().map(ToString::to_string);
+    problem.insert("goal".into(), strings(goal.chain(goal_formulas).collect()));
     if p.minimize_total_cost {
         problem.insert("metric".into(), json!("minimize(total-cost())"));
     }
