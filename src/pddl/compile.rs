@@ -6,7 +6,7 @@ use super::write::{
     comment, object_list, or_unnamed, push_and, push_effect_of, push_formula, push_head,
     push_literal, push_name, push_params, push_precondition, push_term, type_name,
 };
-use crate::model::{Action, Literal, Model, OBJECT};
+use crate::model::{Action, Literal, Model, ObjectDecl, OBJECT};
 use std::fmt::Write;
 
 /// The requirements the model uses, in a fixed order: `:strips` always, then `:typing`,
@@ -105,6 +105,13 @@ fn action(out: &mut String, a: &Action, typing: bool) {
     out.push_str(")\n");
 }
 
+/// `  (:constants\n    a b - t ...)` or `(:objects ...)`; nothing when there are none.
+fn push_objects(out: &mut String, section: &str, objs: &[ObjectDecl], typing: bool) {
+    if !objs.is_empty() {
+        let _ = writeln!(out, "  ({section}\n{})", object_list(objs, typing, "    "));
+    }
+}
+
 /// The PDDL domain file for the model.
 pub fn compile_domain(m: &Model) -> String {
     let typing = uses_typing(m);
@@ -131,13 +138,7 @@ pub fn compile_domain(m: &Model) -> String {
         }
         out.push_str(")\n");
     }
-    if !m.constants.is_empty() {
-        let _ = writeln!(
-            out,
-            "  (:constants\n{})",
-            object_list(&m.constants, typing, "    ")
-        );
-    }
+    push_objects(&mut out, ":constants", &m.constants, typing);
     out.push_str("  (:predicates");
     for p in &m.predicates {
         out.push_str("\n    ");
@@ -183,13 +184,7 @@ pub fn compile_problem(m: &Model) -> String {
         "  (:domain {})",
         or_unnamed(&m.domain, "unnamed-domain")
     );
-    if !p.objects.is_empty() {
-        let _ = writeln!(
-            out,
-            "  (:objects\n{})",
-            object_list(&p.objects, typing, "    ")
-        );
-    }
+    push_objects(&mut out, ":objects", &p.objects, typing);
     out.push_str("  (:init");
     for l in &p.init {
         // Closed world: a negative initial fact only restates that the atom is absent.

@@ -213,14 +213,22 @@ pub(super) fn push_effect_of(out: &mut String, a: &Action, indent: &str) {
     push_and(out, parts, &a.params, indent, push_effect);
 }
 
-fn with_bound(vars: &[Param], ps: &[Param]) -> Vec<Param> {
-    vars.iter().chain(ps).cloned().collect()
-}
-
-/// `(?x - t ?y)` after a quantifier; `typing` is always on inside formulas when types are given.
-fn push_vars(out: &mut String, ps: &[Param]) {
+/// `(forall (?x - t ?y) body)` (`head` is `"(forall "` or `"(exists "`): the quantified variables
+/// join `vars` inside the body. `typing` is always on there when types are given.
+fn push_quantified<T: ?Sized>(
+    out: &mut String,
+    head: &str,
+    ps: &[Param],
+    vars: &[Param],
+    body: &T,
+    push: fn(&mut String, &T, &[Param]),
+) {
+    out.push_str(head);
     out.push('(');
     push_params(out, ps, true);
+    out.push_str(") ");
+    let bound: Vec<Param> = vars.iter().chain(ps).cloned().collect();
+    push(out, body, &bound);
     out.push(')');
 }
 
@@ -258,11 +266,7 @@ pub(super) fn push_formula(out: &mut String, f: &Formula, vars: &[Param]) {
             } else {
                 "(forall "
             };
-            out.push_str(head);
-            push_vars(out, ps);
-            out.push(' ');
-            push_formula(out, x, &with_bound(vars, ps));
-            out.push(')');
+            push_quantified(out, head, ps, vars, &**x, push_formula);
         }
     }
 }
@@ -279,13 +283,7 @@ fn push_effect(out: &mut String, e: &Effect, vars: &[Param]) {
             }
             out.push(')');
         }
-        Effect::Forall(ps, x) => {
-            out.push_str("(forall ");
-            push_vars(out, ps);
-            out.push(' ');
-            push_effect(out, x, &with_bound(vars, ps));
-            out.push(')');
-        }
+        Effect::Forall(ps, x) => push_quantified(out, "(forall ", ps, vars, &**x, push_effect),
         Effect::When(c, x) => {
             out.push_str("(when ");
             push_formula(out, c, vars);
