@@ -1,4 +1,4 @@
-//! The reader's tools for one JSON field: the `Reader` that collects the model and its
+//! The reader's tools for the JSON fields: the `Reader` that collects the model and its
 //! diagnostics, the field and list readers every part of the model is read with, and the
 //! diagnostics for a wrong shape or an unreadable string. The model's keys are listed here.
 
@@ -10,7 +10,7 @@ use serde_json::{Map, Value};
 /// A list entry: a plain literal, or something beyond STRIPS.
 pub(super) enum Entry<A, B> {
     Plain(A),
-    Adl(B),
+    Beyond(B),
 }
 
 /// Reads a model part by part, collecting a diagnostic for every part it cannot read.
@@ -19,6 +19,7 @@ pub(super) struct Reader {
     pub(super) model: Model,
 }
 
+/// The keys of the model object.
 pub const TOP_KEYS: &[&str] = &[
     "domain",
     "types",
@@ -29,6 +30,7 @@ pub const TOP_KEYS: &[&str] = &[
     "functions",
     "derived",
 ];
+/// The keys of an action object.
 pub const ACTION_KEYS: &[&str] = &[
     "signature",
     "description",
@@ -36,7 +38,9 @@ pub const ACTION_KEYS: &[&str] = &[
     "effects",
     "cost",
 ];
+/// The keys of the problem object.
 pub const PROBLEM_KEYS: &[&str] = &["name", "objects", "init", "goal", "metric"];
+/// The keys of a derived rule's object.
 pub const DERIVED_KEYS: &[&str] = &["signature", "formula"];
 /// `"origin": "pddl"` marks a model imported from PDDL (written by the importer's JSON, not by the
 /// LLM: it is not part of the schema).
@@ -192,7 +196,7 @@ impl Reader {
     }
 
     /// Reads a list whose entries are plain (kept in order, as `list` does) or beyond STRIPS (kept
-    /// in their own list, their source indices recorded with `SourceMap::record_adl`).
+    /// in their own list, their source indices recorded with `SourceMap::record_formulas`).
     pub(super) fn split_list<T, U>(
         &mut self,
         obj: &Map<String, Value>,
@@ -223,8 +227,8 @@ impl Reader {
         };
         let mut out = Vec::with_capacity(items.len());
         let mut kept = Vec::with_capacity(items.len());
-        let mut adl = Vec::new();
-        let mut adl_kept = Vec::new();
+        let mut beyond = Vec::new();
+        let mut beyond_kept = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let item_path = format!("{list_path}/{i}");
             match item {
@@ -233,9 +237,9 @@ impl Reader {
                         out.push(t);
                         kept.push(i);
                     }
-                    Ok(Entry::Adl(u)) => {
-                        adl.push(u);
-                        adl_kept.push(i);
+                    Ok(Entry::Beyond(u)) => {
+                        beyond.push(u);
+                        beyond_kept.push(i);
                     }
                     Err(e) => self.diags.push(syntax_diag(&item_path, s, what, &e)),
                 },
@@ -248,8 +252,10 @@ impl Reader {
             }
         }
         self.model.source_map.record(&list_path, kept);
-        self.model.source_map.record_adl(&list_path, adl_kept);
-        (out, adl)
+        self.model
+            .source_map
+            .record_formulas(&list_path, beyond_kept);
+        (out, beyond)
     }
 }
 
