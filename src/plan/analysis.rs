@@ -8,8 +8,8 @@
 use super::analysis_adl::analyze_adl;
 use super::compile::{compile, Purpose};
 use super::findings::{
-    invalid_model, never_produced, never_required, plan_findings, undefined_cost_reason,
-    unreachable_action,
+    invalid_model, never_produced, never_required, no_objects_reason, plan_findings, suggestion,
+    undefined_cost_reason, unreachable_action,
 };
 use super::ground;
 use super::grounded::Grounded;
@@ -27,7 +27,7 @@ use std::collections::BTreeSet;
 use std::time::Instant;
 
 pub use super::analysis_report::{
-    Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+    Analysis, DeadEffect, GoalFinding, Reason, ReasonKind, UnreachableAction, Verdict,
 };
 
 struct Ctx<'a> {
@@ -87,21 +87,7 @@ impl Ctx<'_> {
         let mut reasons = Vec::new();
         for (p, c) in a.candidates.iter().enumerate() {
             if c.is_empty() {
-                let ty = if action.params[p].types.is_empty() {
-                    crate::model::OBJECT.to_string()
-                } else {
-                    action.params[p].types.join(" or ")
-                };
-                reasons.push(Reason {
-                    kind: "no-objects".into(),
-                    path: self.model.action_pointer(ai, "signature"),
-                    precondition: None,
-                    predicate: None,
-                    message: format!(
-                        "no object or constant has type {ty}, which parameter '{}' requires",
-                        action.params[p].name
-                    ),
-                });
+                reasons.push(no_objects_reason(self.model, ai, &action.params[p]));
             }
         }
         for atom in &a.pre {
@@ -111,8 +97,8 @@ impl Ctx<'_> {
             let lit = action.preconditions[atom.src].to_string();
             let pred = self.task.predicates[atom.pred as usize].clone();
             let path = self.model.literal_pointer(ai, "preconditions", atom.src);
-            let reason = |kind: &str, message: String| Reason {
-                kind: kind.into(),
+            let reason = |kind: ReasonKind, message: String| Reason {
+                kind,
                 path: path.clone(),
                 precondition: Some(lit.clone()),
                 predicate: Some(pred.clone()),
@@ -127,7 +113,7 @@ impl Ctx<'_> {
             });
             let expected = self.pattern_text(atom, ai);
             if producers.is_empty() && init.is_empty() {
-                reasons.push(reason("never-produced", format!(
+                reasons.push(reason(ReasonKind::NeverProduced, format!(
                     "the precondition '{lit}' needs the predicate '{pred}', which no action produces (it is in no effect) and which is missing from the initial state"
                 )));
             } else if producers.is_empty() && !init_fits {
@@ -139,7 +125,7 @@ impl Ctx<'_> {
                     })
                     .collect();
                 let found: Vec<String> = found.into_iter().take(4).collect();
-                reasons.push(reason("wrong-types-in-init", format!(
+                reasons.push(reason(ReasonKind::WrongTypesInInit, format!(
                     "the precondition '{lit}' needs '{pred}' with objects as in {expected}; no action produces '{pred}' and the initial state has it only with objects of other types: {}",
                     found.join(", ")
                 )));
@@ -148,13 +134,13 @@ impl Ctx<'_> {
                     .iter()
                     .map(|&p| self.task.actions[p].name.as_str())
                     .collect();
-                reasons.push(reason("produced-only-by-unreachable", format!(
+                reasons.push(reason(ReasonKind::ProducedOnlyByUnreachable, format!(
                     "the precondition '{lit}' needs '{pred}', which {} and only the unreachable action(s) {} produce",
                     if init.is_empty() { "is not in the initial state" } else { "the initial state has only with other objects or types" },
                     names.join(", ")
                 )));
             } else if !self.any_fact_fits(a, atom, guard)? {
-                reasons.push(reason("no-matching-fact", format!(
+                reasons.push(reason(ReasonKind::NoMatchingFact, format!(
                     "the precondition '{lit}' needs a fact {expected}, but no reachable fact of '{pred}' has objects of these types"
                 )));
             }
@@ -176,7 +162,7 @@ impl Ctx<'_> {
             };
             if contradiction {
                 reasons.push(Reason {
-                    kind: "contradiction".into(),
+                    kind: ReasonKind::Contradiction,
                     path: self.model.literal_pointer(ai, "preconditions", e.src),
                     precondition: Some(lit.clone()),
                     predicate: None,
@@ -188,7 +174,7 @@ impl Ctx<'_> {
             if a.pre.iter().any(|p| p.pred == n.pred && p.args == n.args) {
                 let lit = action.preconditions[n.src].to_string();
                 reasons.push(Reason {
-                    kind: "contradiction".into(),
+                    kind: ReasonKind::Contradiction,
                     path: self.model.literal_pointer(ai, "preconditions", n.src),
                     precondition: Some(lit.clone()),
                     predicate: Some(self.task.predicates[n.pred as usize].clone()),
@@ -203,7 +189,7 @@ impl Ctx<'_> {
         }
         if reasons.is_empty() {
             reasons.push(Reason {
-                kind: "no-joint-binding".into(),
+                kind: ReasonKind::NoJointBinding,
                 path: self.model.action_pointer(ai, "preconditions"),
                 precondition: None,
                 predicate: None,
@@ -389,19 +375,7 @@ fn analyze_grounded(
         }
         let reasons = ctx.action_reasons(ai, guard)?;
         let path = model.pointer("/actions", ai);
-        let suggestion = match reasons[0].kind.as_str() {
-            "never-produced" | "produced-only-by-unreachable" => format!(
-                "Either add '{0}' to the effects of an action that should make it true, or add the needed '{0}' facts to the initial state, or remove this precondition from '{1}' if it is not necessary.",
-                reasons[0].predicate.as_deref().unwrap_or(""), action.name
-            ),
-            "wrong-types-in-init" | "no-matching-fact" => format!(
-                "Make the initial state (or an action effect) use '{}' with objects of the types the action '{}' expects, or change the parameter types of '{}'.",
-                reasons[0].predicate.as_deref().unwrap_or(""), action.name, action.name
-            ),
-            "no-objects" => "Add an object of the required type to the problem, or change the parameter's type to one that has objects.".to_string(),
-            "contradiction" => format!("Remove the contradicting precondition from '{}'.", action.name),
-            _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
-        };
+        let suggestion = suggestion(&reasons[0], &action.name, false);
         let (d, u) = unreachable_action(&action.name, ai, path, reasons, suggestion);
         diags.push(d);
         out.unreachable_actions.push(u);

@@ -4,7 +4,8 @@
 //! fire although their action can be applied. Each finding points at the model entry that holds
 //! the formula; the literals are shown as the model writes them, with one instance in objects.
 
-use super::analysis_report::{Analysis, DeadEffect, GoalFinding, Reason};
+use super::analysis_report::{Analysis, DeadEffect, GoalFinding, Reason, ReasonKind};
+use super::findings::{no_objects_reason, suggestion};
 use super::guard::Guard;
 use super::outcome::StopReason;
 use super::relaxed::{Blocker, Eval, Scope};
@@ -149,7 +150,7 @@ impl Explain<'_, '_, '_, '_> {
     }
 
     /// What kind of blocker `b` is, and why it cannot hold, as a phrase that starts with it.
-    fn explain(&self, b: &Blocker) -> (&'static str, String) {
+    fn explain(&self, b: &Blocker) -> (ReasonKind, String) {
         let (lit, pred) = (&b.literal, &b.pred);
         // `at(b, r)`, e.g. at(b2, rooma); a ground literal is its own instance.
         let such = if b.ground == *lit {
@@ -159,14 +160,14 @@ impl Explain<'_, '_, '_, '_> {
         };
         if pred == EQUALITY {
             return (
-                "contradiction",
+                ReasonKind::Contradiction,
                 format!("'{lit}'{such} is an equality that can never be true here"),
             );
         }
         if !b.positive {
             let atom = b.ground.strip_prefix("not ").unwrap_or(&b.ground);
             return (
-                "never-deleted",
+                ReasonKind::NeverDeleted,
                 format!("'{lit}' needs {atom} to be false, but it is in the initial state and no action deletes '{pred}'"),
             );
         }
@@ -179,13 +180,13 @@ impl Explain<'_, '_, '_, '_> {
             .iter()
             .any(|l| !l.negated && &l.predicate == pred);
         if prods.is_empty() && !in_init {
-            return ("never-produced", format!(
+            return (ReasonKind::NeverProduced, format!(
                 "'{lit}' needs the predicate '{pred}', which no action produces (it is in no effect) and which is missing from the initial state"
             ));
         }
         if prods.is_empty() {
             return (
-                "not-in-init",
+                ReasonKind::NotInInit,
                 format!(
                     "'{lit}'{such} is not in the initial state, and no action produces '{pred}'"
                 ),
@@ -193,7 +194,7 @@ impl Explain<'_, '_, '_, '_> {
         }
         if !prods.iter().any(|p| self.live(p)) {
             return (
-                "produced-only-by-unreachable",
+                ReasonKind::ProducedOnlyByUnreachable,
                 format!(
                     "'{lit}' needs '{pred}', which {}, and only {} it",
                     if in_init {
@@ -210,7 +211,7 @@ impl Explain<'_, '_, '_, '_> {
             Producer::Rule(k) => !self.rule_on[k],
         });
         (
-            "no-matching-fact",
+            ReasonKind::NoMatchingFact,
             format!(
                 "'{lit}'{such} is never reached: no reachable '{pred}' fact fits{}",
                 if conditional {
@@ -274,8 +275,8 @@ impl Explain<'_, '_, '_, '_> {
         what: Option<&str>,
         entry: &Formula,
         blockers: &[Blocker],
-    ) -> (&'static str, String) {
-        let parts: Vec<(&str, String)> = blockers.iter().map(|b| self.explain(b)).collect();
+    ) -> (ReasonKind, String) {
+        let parts: Vec<(ReasonKind, String)> = blockers.iter().map(|b| self.explain(b)).collect();
         let head = match what {
             Some(w) if !matches!(entry, Formula::Lit(_)) => {
                 format!("{w}'{entry}' can never hold: ")
@@ -285,7 +286,7 @@ impl Explain<'_, '_, '_, '_> {
         };
         let Some((kind, _)) = parts.first() else {
             return (
-                "contradiction",
+                ReasonKind::Contradiction,
                 format!("{head}its parts contradict each other"),
             );
         };
@@ -295,7 +296,7 @@ impl Explain<'_, '_, '_, '_> {
         } else {
             format!("{head}its part {}", text.join("; its part "))
         };
-        (kind, message)
+        (*kind, message)
     }
 
     /// The action schemas with no reachable variant, with their reasons.
@@ -308,21 +309,7 @@ impl Explain<'_, '_, '_, '_> {
             let mut reasons = Vec::new();
             for p in &action.params {
                 if self.ev.objects(p).is_empty() {
-                    let ty = if p.types.is_empty() {
-                        crate::model::OBJECT.to_string()
-                    } else {
-                        p.types.join(" or ")
-                    };
-                    reasons.push(Reason {
-                        kind: "no-objects".into(),
-                        path: model.action_pointer(ai, "signature"),
-                        precondition: None,
-                        predicate: None,
-                        message: format!(
-                            "no object or constant has type {ty}, which parameter '{}' requires",
-                            p.name
-                        ),
-                    });
+                    reasons.push(no_objects_reason(model, ai, p));
                 }
             }
             let list = model.action_pointer(ai, "preconditions");
@@ -343,7 +330,7 @@ impl Explain<'_, '_, '_, '_> {
                     };
                     let (kind, message) = self.reason(Some("the precondition "), f, &bs);
                     reasons.push(Reason {
-                        kind: kind.into(),
+                        kind,
                         path: path.clone(),
                         precondition: Some(f.to_string()),
                         predicate: bs.first().map(|b| b.pred.clone()),
@@ -356,7 +343,7 @@ impl Explain<'_, '_, '_, '_> {
             }
             if reasons.is_empty() {
                 reasons.push(Reason {
-                    kind: "no-joint-binding".into(),
+                    kind: ReasonKind::NoJointBinding,
                     path: list.clone(),
                     precondition: None,
                     predicate: None,
@@ -364,21 +351,7 @@ impl Explain<'_, '_, '_, '_> {
                 });
             }
             let path = model.pointer("/actions", ai);
-            let pred = reasons[0].predicate.as_deref().unwrap_or("");
-            let suggestion = match reasons[0].kind.as_str() {
-                "never-produced" | "produced-only-by-unreachable" => format!(
-                    "Either add '{pred}' to the effects of an action that should make it true, or add the needed '{pred}' facts to the initial state, or change the precondition of '{}' if it is not necessary.",
-                    action.name
-                ),
-                "not-in-init" | "no-matching-fact" => format!(
-                    "Make the initial state (or an action effect) provide '{pred}' with the objects the action '{}' needs, or change its precondition or parameter types.",
-                    action.name
-                ),
-                "never-deleted" => format!("Add an action that deletes '{pred}', or remove the negated precondition from '{}'.", action.name),
-                "no-objects" => "Add an object of the required type to the problem, or change the parameter's type to one that has objects.".to_string(),
-                "contradiction" => format!("Remove the contradicting precondition from '{}'.", action.name),
-                _ => format!("Check that the preconditions of '{}' can hold at the same time, and that some action produces the facts they need.", action.name),
-            };
+            let suggestion = suggestion(&reasons[0], &action.name, true);
             let (d, u) =
                 super::findings::unreachable_action(&action.name, ai, path, reasons, suggestion);
             out.diagnostics.push(d);

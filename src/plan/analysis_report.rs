@@ -38,14 +38,74 @@ impl Verdict {
     }
 }
 
+/// What blocks an action schema: the kind of a [`Reason`], serialised as its word
+/// (`never-produced`, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReasonKind {
+    /// Nothing produces the predicate and the initial state does not hold it.
+    NeverProduced,
+    /// Nothing produces the predicate and the initial state holds it only with objects of other
+    /// types.
+    WrongTypesInInit,
+    /// Only unreachable actions produce the predicate.
+    ProducedOnlyByUnreachable,
+    /// No reachable fact of the predicate fits.
+    NoMatchingFact,
+    /// A parameter's type has no object.
+    NoObjects,
+    /// The preconditions contradict each other (or an equality can never be true).
+    Contradiction,
+    /// Each precondition can hold, but not all together for the same arguments.
+    NoJointBinding,
+    /// Beyond STRIPS: a static fact the entry needs is not in the initial state.
+    NotInInit,
+    /// Beyond STRIPS: a negated atom is in the initial state and nothing deletes it.
+    NeverDeleted,
+    /// The cost term has no value for any binding whose preconditions can hold.
+    UndefinedCost,
+}
+
+impl ReasonKind {
+    /// The JSON word.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ReasonKind::NeverProduced => "never-produced",
+            ReasonKind::WrongTypesInInit => "wrong-types-in-init",
+            ReasonKind::ProducedOnlyByUnreachable => "produced-only-by-unreachable",
+            ReasonKind::NoMatchingFact => "no-matching-fact",
+            ReasonKind::NoObjects => "no-objects",
+            ReasonKind::Contradiction => "contradiction",
+            ReasonKind::NoJointBinding => "no-joint-binding",
+            ReasonKind::NotInInit => "not-in-init",
+            ReasonKind::NeverDeleted => "never-deleted",
+            ReasonKind::UndefinedCost => "undefined-cost",
+        }
+    }
+}
+
+impl std::fmt::Display for ReasonKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<&str> for ReasonKind {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+impl PartialEq<str> for ReasonKind {
+    fn eq(&self, other: &str) -> bool {
+        self.as_str() == other
+    }
+}
+
 /// One reason why an action schema has no reachable instance.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct Reason {
-    /// never-produced, wrong-types-in-init, produced-only-by-unreachable, no-matching-fact,
-    /// no-objects, contradiction or no-joint-binding; beyond STRIPS also not-in-init (a static
-    /// fact the entry needs is not in the initial state) and never-deleted (a negated atom is in
-    /// the initial state and nothing deletes it).
-    pub kind: String,
+    pub kind: ReasonKind,
     /// JSON pointer of the precondition entry (or the signature, for no-objects).
     pub path: String,
     /// The precondition entry and the predicate it blocks on; `null` when the reason has none.
@@ -109,4 +169,31 @@ pub struct Analysis {
     pub reachable_ground_actions: usize,
     pub diagnostics: Vec<Diagnostic>,
     pub seconds: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ReasonKind;
+
+    #[test]
+    fn a_reason_kind_serialises_as_its_word() {
+        use ReasonKind::*;
+        for k in [
+            NeverProduced,
+            WrongTypesInInit,
+            ProducedOnlyByUnreachable,
+            NoMatchingFact,
+            NoObjects,
+            Contradiction,
+            NoJointBinding,
+            NotInInit,
+            NeverDeleted,
+            UndefinedCost,
+        ] {
+            let json = serde_json::to_string(&k).unwrap();
+            assert_eq!(json, format!("\"{}\"", k.as_str()));
+            assert_eq!(k, k.as_str());
+        }
+        assert_eq!(ReasonKind::WrongTypesInInit, "wrong-types-in-init");
+    }
 }

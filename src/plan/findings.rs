@@ -2,11 +2,12 @@
 //! unreachable action with its reasons, a predicate never true or never required, a plan's unused
 //! actions and verdict, and the analysis of a model that cannot be analysed.
 
-use super::analysis_report::{Analysis, Reason, UnreachableAction, Verdict};
+use super::analysis_report::{Analysis, Reason, ReasonKind, UnreachableAction, Verdict};
 use super::plan_text::Plan;
 use super::validation::Validation;
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::Model;
+use crate::model::Param;
 use std::time::Instant;
 
 /// The analysis of a model that cannot be compiled (or could not be analysed at all).
@@ -37,7 +38,7 @@ pub(crate) fn undefined_cost_reason(model: &Model, ai: usize) -> Reason {
         .as_ref()
         .map_or(String::new(), ToString::to_string);
     Reason {
-        kind: "undefined-cost".into(),
+        kind: ReasonKind::UndefinedCost,
         path: model.action_pointer(ai, "cost"),
         precondition: None,
         predicate: None,
@@ -146,6 +147,53 @@ pub(crate) fn never_required(name: &str, path: String, adl: bool) -> Diagnostic 
         format!("The predicate '{name}' is produced by {producer} but {requirers}."),
         format!("Either use '{name}' in the precondition of an action that depends on it or in the goal, or remove it from the effects if it is not necessary."),
     )
+}
+
+/// The reason of an action schema whose parameter `p` has a type without objects.
+pub(crate) fn no_objects_reason(model: &Model, ai: usize, p: &Param) -> Reason {
+    let ty = if p.types.is_empty() {
+        crate::model::OBJECT.to_string()
+    } else {
+        p.types.join(" or ")
+    };
+    Reason {
+        kind: ReasonKind::NoObjects,
+        path: model.action_pointer(ai, "signature"),
+        precondition: None,
+        predicate: None,
+        message: format!(
+            "no object or constant has type {ty}, which parameter '{}' requires",
+            p.name
+        ),
+    }
+}
+
+/// What to do about action schema `action` blocked first by `r`: the one table of suggestions.
+/// Beyond STRIPS (`beyond`) a precondition may be a formula, so the wording speaks of changing it
+/// where a STRIPS model's speaks of removing one literal.
+pub(crate) fn suggestion(r: &Reason, action: &str, beyond: bool) -> String {
+    use ReasonKind::*;
+    let pred = r.predicate.as_deref().unwrap_or("");
+    match (r.kind, beyond) {
+        (NeverProduced | ProducedOnlyByUnreachable, false) => format!(
+            "Either add '{pred}' to the effects of an action that should make it true, or add the needed '{pred}' facts to the initial state, or remove this precondition from '{action}' if it is not necessary."
+        ),
+        (NeverProduced | ProducedOnlyByUnreachable, true) => format!(
+            "Either add '{pred}' to the effects of an action that should make it true, or add the needed '{pred}' facts to the initial state, or change the precondition of '{action}' if it is not necessary."
+        ),
+        (WrongTypesInInit | NoMatchingFact, false) => format!(
+            "Make the initial state (or an action effect) use '{pred}' with objects of the types the action '{action}' expects, or change the parameter types of '{action}'."
+        ),
+        (NotInInit | NoMatchingFact, true) => format!(
+            "Make the initial state (or an action effect) provide '{pred}' with the objects the action '{action}' needs, or change its precondition or parameter types."
+        ),
+        (NeverDeleted, true) => format!(
+            "Add an action that deletes '{pred}', or remove the negated precondition from '{action}'."
+        ),
+        (NoObjects, _) => "Add an object of the required type to the problem, or change the parameter's type to one that has objects.".to_string(),
+        (Contradiction, _) => format!("Remove the contradicting precondition from '{action}'."),
+        _ => format!("Check that the preconditions of '{action}' can hold at the same time, and that some action produces the facts they need."),
+    }
 }
 
 /// The finding of an action schema that can never be applied, for `reasons`.

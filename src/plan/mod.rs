@@ -55,7 +55,7 @@ mod validate_store;
 mod validation;
 
 pub use analysis::{
-    analyze, Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+    analyze, Analysis, DeadEffect, GoalFinding, Reason, ReasonKind, UnreachableAction, Verdict,
 };
 pub use plan_text::{
     parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
