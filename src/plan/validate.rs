@@ -12,7 +12,8 @@ use super::plan_text::{CostKind, Plan, PlanCost};
 use super::task::{NotCompiled, Task, Term};
 use super::trace::Trace;
 use super::validation::{
-    action_named, step_action, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
+    action_named, bind_step, step_action, undefined_cost_message, StepFailure, UnsatisfiedGoal,
+    Validation,
 };
 use crate::model::formula::Cost;
 use crate::model::{Features, Model};
@@ -255,17 +256,25 @@ fn simulate(
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
             return Err(stop);
         }
-        let fail = |kind: &str, literal: Option<String>, path: Option<String>, message: String| {
-            StepFailure {
-                step: i + 1,
-                text: step.to_string(),
-                kind: kind.to_string(),
-                literal,
-                path,
-                message,
-            }
-        };
-        let ai = match step_action(model, &task.costs, i, step) {
+        let mut binding = Vec::with_capacity(step.args.len());
+        let bound = step_action(model, &task.costs, i, step).and_then(|ai| {
+            let type_error = |o: u32, types: &[String]| {
+                let ty = task.type_of(o);
+                (!task.fits(ty, types)).then(|| ty.to_string())
+            };
+            bind_step(
+                model,
+                ai,
+                i,
+                step,
+                object,
+                type_error,
+                |_, o| o,
+                &mut binding,
+            )?;
+            Ok(ai)
+        });
+        let ai = match bound {
             Ok(ai) => ai,
             Err(f) => {
                 v.failure = Some(*f);
@@ -274,34 +283,6 @@ fn simulate(
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];
-        let apath = || Some(model.action_pointer(ai, "signature"));
-        let mut binding = Vec::with_capacity(step.args.len());
-        for (arg, p) in step.args.iter().zip(&action.params) {
-            let Some(o) = object(arg) else {
-                v.failure = Some(fail(
-                    "unknown-object",
-                    None,
-                    apath(),
-                    format!("'{arg}' is not an object of the problem nor a constant"),
-                ));
-                return Ok(v);
-            };
-            if !task.fits(task.type_of(o), &p.types) {
-                v.failure = Some(fail(
-                    "wrong-type",
-                    None,
-                    apath(),
-                    format!(
-                        "'{arg}' is of type {}, but parameter '{}' expects {}",
-                        task.type_of(o),
-                        p.name,
-                        p.types.join(" or ")
-                    ),
-                ));
-                return Ok(v);
-            }
-            binding.push(o);
-        }
         let term = |t: &Term| match *t {
             Term::Param(i) => binding[i],
             Term::Obj(o) => o,
@@ -332,7 +313,9 @@ fn simulate(
         if let Some((src, _)) = failed {
             let lit = &action.preconditions[src];
             let ground = ground_text(lit, action, &step.args);
-            v.failure = Some(fail(
+            v.failure = Some(StepFailure::at(
+                i,
+                step,
                 "precondition-false",
                 Some(ground.clone()),
                 Some(model.literal_pointer(ai, "preconditions", src)),

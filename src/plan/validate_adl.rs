@@ -11,7 +11,7 @@ use super::outcome::StopReason;
 use super::plan_text::Plan;
 use super::trace::Trace;
 use super::validate_derive::{Derivation, Fact};
-use super::validation::{StepFailure, UnsatisfiedGoal, Validation};
+use super::validation::{bind_step, step_action, StepFailure, UnsatisfiedGoal, Validation};
 use crate::model::formula::{Effect, Formula};
 use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
@@ -369,17 +369,26 @@ pub(crate) fn validate_adl(
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
             return Err(stop);
         }
-        let fail = |kind: &str, literal: Option<String>, path: Option<String>, message: String| {
-            Some(StepFailure {
-                step: i + 1,
-                text: step.to_string(),
-                kind: kind.to_string(),
-                literal,
-                path,
-                message,
-            })
-        };
-        let ai = match super::validation::step_action(model, &costs, i, step) {
+        let mut b: Binding = Vec::new();
+        let bound = step_action(model, &costs, i, step).and_then(|ai| {
+            let object = |arg: &str| lower.get(&arg.to_ascii_lowercase()).copied();
+            let type_error = |o: &str, types: &[String]| {
+                let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
+                (!w.fits(ty, types)).then(|| ty.to_string())
+            };
+            bind_step(
+                model,
+                ai,
+                i,
+                step,
+                object,
+                type_error,
+                |p, o| (p.name.as_str(), o),
+                &mut b,
+            )?;
+            Ok(ai)
+        });
+        let ai = match bound {
             Ok(ai) => ai,
             Err(f) => {
                 v.failure = Some(*f);
@@ -387,26 +396,6 @@ pub(crate) fn validate_adl(
             }
         };
         let a = &model.actions[ai];
-        let apath = Some(model.action_pointer(ai, "signature"));
-        let mut b: Binding = Vec::new();
-        for (arg, p) in step.args.iter().zip(&a.params) {
-            let Some(&o) = lower.get(&arg.to_ascii_lowercase()) else {
-                let msg = format!("'{arg}' is not an object of the problem nor a constant");
-                v.failure = fail("unknown-object", None, apath, msg);
-                return Ok(v);
-            };
-            let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
-            if !w.fits(ty, &p.types) {
-                let msg = format!(
-                    "'{arg}' is of type {ty}, but parameter '{}' expects {}",
-                    p.name,
-                    p.types.join(" or ")
-                );
-                v.failure = fail("wrong-type", None, apath, msg);
-                return Ok(v);
-            }
-            b.push((&p.name, o));
-        }
         let full = w.close(&state, guard)?;
         if keep_trace {
             bytes += trace_derived(model, &mut v.trace, &state, &full);
@@ -440,7 +429,14 @@ pub(crate) fn validate_adl(
                 "precondition {text} does not hold in the state before this step (with {})",
                 step.args.join(", ")
             );
-            v.failure = fail("precondition-false", Some(text), Some(path), msg);
+            v.failure = Some(StepFailure::at(
+                i,
+                step,
+                "precondition-false",
+                Some(text),
+                Some(path),
+                msg,
+            ));
             return Ok(v);
         }
         let mut changes = (Vec::new(), Vec::new());

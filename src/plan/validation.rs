@@ -6,7 +6,7 @@ use super::cost_terms::{CostTerms, Undefined};
 use super::outcome::Status;
 use super::plan_text::{steps, PlanCost, PlanStep, StatedCost};
 use super::trace::Trace;
-use crate::model::Model;
+use crate::model::{Model, Param};
 use serde::Serialize;
 
 /// Why a step cannot be applied.
@@ -28,6 +28,27 @@ pub struct StepFailure {
     pub message: String,
 }
 
+impl StepFailure {
+    /// The failure of plan step `i` (0-based).
+    pub(super) fn at(
+        i: usize,
+        step: &PlanStep,
+        kind: &str,
+        literal: Option<String>,
+        path: Option<String>,
+        message: String,
+    ) -> StepFailure {
+        StepFailure {
+            step: i + 1,
+            text: step.to_string(),
+            kind: kind.to_string(),
+            literal,
+            path,
+            message,
+        }
+    }
+}
+
 /// The index of the model's action named `name` (plan files are case-insensitive).
 pub(super) fn action_named(model: &Model, name: &str) -> Option<usize> {
     model
@@ -47,13 +68,8 @@ pub(super) fn step_action(
     i: usize,
     step: &PlanStep,
 ) -> Result<usize, Box<StepFailure>> {
-    let fail = |kind: &str, path: Option<String>, message: String| StepFailure {
-        step: i + 1,
-        text: step.to_string(),
-        kind: kind.to_string(),
-        literal: None,
-        path,
-        message,
+    let fail = |kind: &str, path: Option<String>, message: String| {
+        StepFailure::at(i, step, kind, None, path, message)
     };
     let Some(ai) = action_named(model, &step.action) else {
         let names: Vec<&str> = model.actions.iter().map(|a| a.name.as_str()).collect();
@@ -91,6 +107,47 @@ pub(super) fn step_action(
         }
     }
     Ok(ai)
+}
+
+/// Binds plan step `i`'s arguments for action `ai` (what both simulations ask after
+/// [`step_action`]): `object` looks a name up, `type_error` gives the object's type when it does
+/// not fit the parameter's types, and `make` turns each parameter and object into an entry of
+/// `binding`. The step's failure otherwise: `unknown-object` or `wrong-type`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn bind_step<'m, O: Copy, B>(
+    model: &'m Model,
+    ai: usize,
+    i: usize,
+    step: &PlanStep,
+    object: impl Fn(&str) -> Option<O>,
+    type_error: impl Fn(O, &[String]) -> Option<String>,
+    make: impl Fn(&'m Param, O) -> B,
+    binding: &mut Vec<B>,
+) -> Result<(), Box<StepFailure>> {
+    let fail = |kind: &str, message: String| {
+        let path = Some(model.action_pointer(ai, "signature"));
+        Box::new(StepFailure::at(i, step, kind, None, path, message))
+    };
+    for (arg, p) in step.args.iter().zip(&model.actions[ai].params) {
+        let Some(o) = object(arg) else {
+            return Err(fail(
+                "unknown-object",
+                format!("'{arg}' is not an object of the problem nor a constant"),
+            ));
+        };
+        if let Some(ty) = type_error(o, &p.types) {
+            return Err(fail(
+                "wrong-type",
+                format!(
+                    "'{arg}' is of type {ty}, but parameter '{}' expects {}",
+                    p.name,
+                    p.types.join(" or ")
+                ),
+            ));
+        }
+        binding.push(make(p, o));
+    }
+    Ok(())
 }
 
 /// "its cost road_length(a, c) has no value in the initial state (written road_length(from, to))".
