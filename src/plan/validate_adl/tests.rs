@@ -373,3 +373,42 @@ fn the_new_evaluation_agrees_with_the_old_enumeration_on_random_rules_and_states
         "too few cases derive anything ({derived_any})"
     );
 }
+
+/// A step naming no object or an object of the wrong type fails the same way on both paths: the
+/// STRIPS fast path and the simulation beyond STRIPS share the step's prologue.
+#[test]
+fn both_simulations_fail_a_step_with_a_bad_argument_alike() {
+    let domain = |pre: &str| {
+        format!(
+            "(define (domain d) (:requirements :typing :disjunctive-preconditions) (:types a b)
+               (:predicates (p ?x - a) (q ?x - a))
+               (:action go :parameters (?x - a) :precondition {pre} :effect (q ?x)))"
+        )
+    };
+    let problem =
+        "(define (problem t) (:domain d) (:objects x - a y - b) (:init (p x)) (:goal (q x)))";
+    let strips = model(&domain("(p ?x)"), problem);
+    let beyond = model(&domain("(or (p ?x) (q ?x))"), problem);
+    assert!(strips.is_strips() && !beyond.is_strips());
+    for (step, kind, message) in [
+        (
+            "(go z)",
+            "unknown-object",
+            "'z' is not an object of the problem nor a constant",
+        ),
+        (
+            "(go y)",
+            "wrong-type",
+            "'y' is of type B, but parameter 'x' expects A",
+        ),
+    ] {
+        let plan = crate::plan::parse_plan(step).unwrap();
+        for m in [&strips, &beyond] {
+            let v = crate::plan::validate(m, &plan);
+            let f = v.failure.expect("the step fails");
+            assert_eq!((f.step, f.kind.as_str()), (1, kind), "{step}");
+            assert_eq!(f.message, message, "{step}");
+            assert_eq!(f.path.as_deref(), Some("/actions/0/signature"));
+        }
+    }
+}
