@@ -8,8 +8,8 @@
 use super::analysis_adl::analyze_adl;
 use super::compile::{compile, Purpose};
 use super::findings::{
-    invalid_model, never_produced, never_required, no_objects_reason, plan_findings, suggestion,
-    undefined_cost_reason, unreachable_action,
+    conclude, invalid_model, never_produced, never_required, no_objects_reason, suggestion,
+    undefined_cost_reason, unreachable_action, Validated,
 };
 use super::ground;
 use super::grounded::Grounded;
@@ -20,7 +20,6 @@ use super::plan_text::Plan;
 use super::relaxed_model::public_message;
 use super::task::{Atom, LAction, Task, Term};
 use super::validate::validate_on;
-use super::validation::Validation;
 use crate::diagnostic::{Code, Diagnostic};
 use crate::model::{Features, Model};
 use std::collections::BTreeSet;
@@ -311,25 +310,6 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
     result.unwrap_or_else(|stop| invalid_model(&stop_message(model, &features, &stop), started))
 }
 
-/// The analysis over the grounding `g` of `task` (compiled for the analysis, or the search's task
-/// when it is the same): a STRIPS model's over its task, a model beyond STRIPS's in the model's own
-/// terms (`analysis_adl`). With the plan and its validation when there is one.
-pub(crate) fn analyze_task(
-    model: &Model,
-    features: &Features,
-    task: &Task,
-    g: &Grounded,
-    plan: Option<(&Plan, &Validation)>,
-    guard: &mut Guard,
-    started: Instant,
-) -> Result<Analysis, StopReason> {
-    if features.formulas {
-        analyze_adl(model, task, g, plan, guard, started)
-    } else {
-        analyze_grounded(model, task, g, plan, guard, started)
-    }
-}
-
 /// The message of a limit that stopped the analysis, in the model's terms (a model beyond STRIPS's
 /// task has hidden names).
 pub(crate) fn stop_message(model: &Model, features: &Features, stop: &StopReason) -> String {
@@ -340,16 +320,22 @@ pub(crate) fn stop_message(model: &Model, features: &Features, stop: &StopReason
     }
 }
 
-/// The analysis over an existing grounding of `task`, with the plan and its validation when there is
-/// one; every loop that can be long (per-action reasons, goal findings) is under the guard.
-fn analyze_grounded(
+/// The analysis over the grounding `g` of `task` (compiled for the analysis, or the search's task
+/// when it is the same): a STRIPS model's over its task, a model beyond STRIPS's in the model's own
+/// terms (`analysis_adl`). With the plan and its validation when there is one; every loop that
+/// can be long (per-action reasons, goal findings) is under the guard.
+pub(crate) fn analyze_task(
     model: &Model,
+    features: &Features,
     task: &Task,
     g: &Grounded,
-    plan: Option<(&Plan, &Validation)>,
+    plan: Validated,
     guard: &mut Guard,
     started: Instant,
 ) -> Result<Analysis, StopReason> {
+    if features.formulas {
+        return analyze_adl(model, task, g, plan, guard, started);
+    }
     let mut out = invalid_model("", started);
     out.reachable_facts = g.facts.len();
     out.reachable_ground_actions = g.bindings.len();
@@ -416,13 +402,7 @@ fn analyze_grounded(
     }
     out.unreachable_goals.sort_by_key(|g| g.index);
     predicate_findings(model, &ctx, &mut out);
-    match plan {
-        _ if !out.unreachable_goals.is_empty() => out.verdict = Verdict::GoalUnreachable,
-        None => out.verdict = Verdict::RelaxedReachable,
-        Some((plan, v)) => plan_findings(model, plan, v, &mut out),
-    }
-    out.verdict_text = out.verdict.text().to_string();
-    out.seconds = started.elapsed().as_secs_f64();
+    conclude(model, plan, &mut out, started);
     Ok(out)
 }
 

@@ -8,16 +8,14 @@
 //! analysis needs no grounded axioms.
 
 use super::analysis_adl_reasons::{Explain, Producer};
-use super::analysis_report::{Analysis, Verdict};
-use super::findings::{invalid_model, plan_findings};
+use super::analysis_report::Analysis;
+use super::findings::{conclude, invalid_model, Validated};
 use super::grounded::Grounded;
 use super::guard::Guard;
 use super::outcome::StopReason;
-use super::plan_text::Plan;
 use super::relaxed::{self, Eval};
 use super::relaxed_model::relaxed_model;
 use super::task::Task;
-use super::validation::Validation;
 use crate::model::formula::Effect;
 use crate::model::Model;
 use std::collections::HashMap;
@@ -62,7 +60,7 @@ pub(crate) fn analyze_adl(
     model: &Model,
     task: &Task,
     g: &Grounded,
-    plan: Option<(&Plan, &Validation)>,
+    plan: Validated,
     guard: &mut Guard,
     started: Instant,
 ) -> Result<Analysis, StopReason> {
@@ -127,13 +125,7 @@ pub(crate) fn analyze_adl(
         x.goal_findings(&mut out)?;
     }
     predicate_findings(model, &x.producers, &mut out);
-    match plan {
-        _ if !out.unreachable_goals.is_empty() => out.verdict = Verdict::GoalUnreachable,
-        None => out.verdict = Verdict::RelaxedReachable,
-        Some((plan, v)) => plan_findings(model, plan, v, &mut out),
-    }
-    out.verdict_text = out.verdict.text().to_string();
-    out.seconds = started.elapsed().as_secs_f64();
+    conclude(model, plan, &mut out, started);
     Ok(out)
 }
 

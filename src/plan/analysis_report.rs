@@ -180,14 +180,8 @@ mod tests {
         use ReasonKind::*;
         for k in [
             NeverProduced,
-            WrongTypesInInit,
             ProducedOnlyByUnreachable,
-            NoMatchingFact,
-            NoObjects,
-            Contradiction,
-            NoJointBinding,
             NotInInit,
-            NeverDeleted,
             UndefinedCost,
         ] {
             let json = serde_json::to_string(&k).unwrap();

@@ -102,18 +102,8 @@ fn rules(
     for mut conj in variants {
         let mut cands = candidates.clone();
         keep_free_variables(&mut conj, &fresh, n, &mut cands);
-        let mut rule = LAction {
-            name: d.name.clone(),
-            candidates: cands,
-            pre: Vec::new(),
-            neg: Vec::new(),
-            eq: Vec::new(),
-            add: vec![head.clone()],
-            del: Vec::new(),
-            cond: Vec::new(),
-            aux: false,
-            source: usize::MAX,
-        };
+        let mut rule = LAction::new(d.name.clone(), cands, false, usize::MAX);
+        rule.add.push(head.clone());
         split(&conj, &mut rule.pre, &mut rule.neg, &mut rule.eq);
         task.axioms.push(rule);
     }

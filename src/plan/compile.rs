@@ -299,22 +299,12 @@ impl Task {
             .map_err(|e| cannot_normalise("the goal", &e))?;
         let fresh = ctx.fresh.take().unwrap_or_default();
         let reached = self.pred(GOAL_ACTION);
-        let mut base = LAction {
-            name: GOAL_ACTION.to_string(),
-            candidates: Vec::new(),
-            pre: Vec::new(),
-            neg: Vec::new(),
-            eq: Vec::new(),
-            add: vec![Atom {
-                pred: reached,
-                args: Vec::new(),
-                src: usize::MAX,
-            }],
-            del: Vec::new(),
-            cond: Vec::new(),
-            aux: true,
-            source: usize::MAX,
-        };
+        let mut base = LAction::new(GOAL_ACTION.to_string(), Vec::new(), true, usize::MAX);
+        base.add.push(Atom {
+            pred: reached,
+            args: Vec::new(),
+            src: usize::MAX,
+        });
         for g in std::mem::take(&mut self.goal) {
             let atom = Atom {
                 pred: g.pred,
@@ -361,18 +351,7 @@ impl Task {
             .iter()
             .map(|p| self.objects_fitting(&p.types))
             .collect();
-        let mut la = LAction {
-            name: a.name.clone(),
-            candidates,
-            pre: Vec::new(),
-            neg: Vec::new(),
-            eq: Vec::new(),
-            add: Vec::new(),
-            del: Vec::new(),
-            cond: Vec::new(),
-            aux: false,
-            source: i,
-        };
+        let mut la = LAction::new(a.name.clone(), candidates, false, i);
         for (j, l) in a.preconditions.iter().enumerate() {
             let args = self.terms(a, l, "precondition", j)?;
             if l.is_equality() {

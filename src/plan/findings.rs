@@ -50,6 +50,21 @@ pub(crate) fn undefined_cost_reason(model: &Model, ai: usize) -> Reason {
     }
 }
 
+/// The plan of an analysis with its validation, when there is one.
+pub(crate) type Validated<'a> = Option<(&'a Plan, &'a Validation)>;
+
+/// The verdict once the findings are in: an unreachable goal, else relaxed reachability without a
+/// plan, else the plan's findings; with its text and the analysis's time.
+pub(crate) fn conclude(model: &Model, plan: Validated, out: &mut Analysis, started: Instant) {
+    match plan {
+        _ if !out.unreachable_goals.is_empty() => out.verdict = Verdict::GoalUnreachable,
+        None => out.verdict = Verdict::RelaxedReachable,
+        Some((plan, v)) => plan_findings(model, plan, v, out),
+    }
+    out.verdict_text = out.verdict.text().to_string();
+    out.seconds = started.elapsed().as_secs_f64();
+}
+
 pub(crate) fn plan_findings(model: &Model, plan: &Plan, v: &Validation, out: &mut Analysis) {
     out.plan = Some(v.summary());
     if let Some(f) = &v.failure {

@@ -762,16 +762,8 @@ mod tests {
                 })
                 .collect();
             let a = LAction {
-                name: "a".into(),
-                candidates: vec![vec![0, 1, 2]; params],
                 pre,
-                neg: Vec::new(),
-                eq: Vec::new(),
-                add: Vec::new(),
-                del: Vec::new(),
-                cond: Vec::new(),
-                aux: false,
-                source: 0,
+                ..LAction::new("a".into(), vec![vec![0, 1, 2]; params], false, 0)
             };
             let sizes = [rand(3), rand(3), rand(3), rand(3)];
             let facts = |p: u32| sizes[p as usize];

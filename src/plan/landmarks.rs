@@ -9,7 +9,7 @@
 
 use super::mutex::Mutexes;
 use super::op_tables::Csr;
-use super::op_tables::OpTables;
+use super::op_tables::{fixpoint, OpTables};
 use super::orderings;
 
 const NONE: u32 = u32::MAX;
@@ -67,45 +67,39 @@ impl Labels {
             set(&mut lm[f as usize * w..(f as usize + 1) * w], f as usize);
         }
         let mut tmp = vec![0u64; w];
-        let mut changed = true;
-        while changed {
-            if stop() {
-                return None;
+        fixpoint(n_ops, pre, &mut *stop, |o, p| {
+            if !p.iter().all(|&v| reached[v as usize]) {
+                return false;
             }
-            changed = false;
-            for o in 0..n_ops {
-                let p = pre.row(o);
-                if !p.iter().all(|&v| reached[v as usize]) {
+            let mut changed = false;
+            tmp.fill(0);
+            for &v in p {
+                let src = &lm[v as usize * w..(v as usize + 1) * w];
+                for (t, s) in tmp.iter_mut().zip(src) {
+                    *t |= s;
+                }
+            }
+            for &a in add.row(o) {
+                let a = a as usize;
+                let row = &mut lm[a * w..(a + 1) * w];
+                if !reached[a] {
+                    reached[a] = true;
+                    row.copy_from_slice(&tmp);
+                    set(row, a);
+                    changed = true;
                     continue;
                 }
-                tmp.fill(0);
-                for &v in p {
-                    let src = &lm[v as usize * w..(v as usize + 1) * w];
-                    for (t, s) in tmp.iter_mut().zip(src) {
-                        *t |= s;
-                    }
-                }
-                for &a in add.row(o) {
-                    let a = a as usize;
-                    let row = &mut lm[a * w..(a + 1) * w];
-                    if !reached[a] {
-                        reached[a] = true;
-                        row.copy_from_slice(&tmp);
-                        set(row, a);
+                for (i, (r, t)) in row.iter_mut().zip(&tmp).enumerate() {
+                    let keep = if i == a / 64 { t | 1 << (a % 64) } else { *t };
+                    let new = *r & keep;
+                    if new != *r {
+                        *r = new;
                         changed = true;
-                        continue;
-                    }
-                    for (i, (r, t)) in row.iter_mut().zip(&tmp).enumerate() {
-                        let keep = if i == a / 64 { t | 1 << (a % 64) } else { *t };
-                        let new = *r & keep;
-                        if new != *r {
-                            *r = new;
-                            changed = true;
-                        }
                     }
                 }
             }
-        }
+            changed
+        })?;
         Some(Labels { w, lm, reached })
     }
 
@@ -334,12 +328,7 @@ mod tests {
         let pre = csr(&[&[0], &[1], &[0], &[2], &[3]]);
         let add = csr(&[&[1], &[3], &[2], &[3], &[4]]);
         let del = csr(&[&[], &[], &[], &[], &[]]);
-        let ops = OpTables {
-            pre: &pre,
-            add: &add,
-            del: &del,
-            n_ops: 5,
-        };
+        let ops = OpTables::of(&pre, &add, &del);
         let l = Landmarks::compute(5, &ops, None, &[0], &[4], || false).expect("landmarks");
         let mut facts = l.facts.clone();
         facts.sort_unstable();
@@ -367,12 +356,7 @@ mod tests {
         let pre = csr(&[&[0], &[0]]);
         let add = csr(&[&[1], &[2]]);
         let del = csr(&[&[], &[1]]);
-        let ops = OpTables {
-            pre: &pre,
-            add: &add,
-            del: &del,
-            n_ops: 2,
-        };
+        let ops = OpTables::of(&pre, &add, &del);
         let m = Mutexes::compute(3, &pre, &add, &del, 2, &[0], || false).expect("mutexes");
         let l = Landmarks::compute(3, &ops, Some(&m), &[0], &[1, 2], || false).expect("landmarks");
         assert_eq!(l.reasonable_pairs(), vec![(2, 1)]);
@@ -431,12 +415,7 @@ mod tests {
         let pre = csr(&[&[1]]);
         let add = csr(&[&[2]]);
         let del = csr(&[&[]]);
-        let ops = OpTables {
-            pre: &pre,
-            add: &add,
-            del: &del,
-            n_ops: 1,
-        };
+        let ops = OpTables::of(&pre, &add, &del);
         assert!(Landmarks::compute(3, &ops, None, &[0], &[2], || false).is_none());
     }
 }

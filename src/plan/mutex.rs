@@ -6,7 +6,7 @@
 //! together, beside whatever else the action may add. Used to derive reasonable landmark
 //! orderings and to pack stored states.
 
-use super::op_tables::Csr;
+use super::op_tables::{fixpoint, Csr};
 
 /// The pair table is n x n bits: give up above this many words (32 MiB).
 const MAX_WORDS: usize = 1 << 22;
@@ -107,47 +107,41 @@ impl Mutexes {
         let mut dels = vec![0u64; words];
         // The conditional effects of the operator at hand that may fire.
         let mut fired: Vec<u32> = Vec::new();
-        let mut changed = true;
-        while changed {
-            if stop() {
-                return None;
+        fixpoint(n_ops, pre, &mut stop, |o, p| {
+            let mut changed = false;
+            // Applicable in the pair relaxation: every precondition pair reachable.
+            if !m.together(p, &[]) {
+                return false;
             }
-            changed = false;
-            for o in 0..n_ops {
-                let p = pre.row(o);
-                // Applicable in the pair relaxation: every precondition pair reachable.
-                if !m.together(p, &[]) {
-                    continue;
-                }
-                fired.clear();
-                if let Some(c) = cond {
-                    fired.extend(c.of.row(o).iter().copied().filter(|&e| {
-                        !c.add.row(e as usize).is_empty() && m.together(p, c.pre.row(e as usize))
-                    }));
-                }
-                for &d in del.row(o) {
-                    dels[d as usize / 64] |= 1 << (d % 64);
-                }
-                // The action's own adds hold with the facts that can hold with its
-                // preconditions and survive it, and with whatever else it may add.
-                if !add.row(o).is_empty() {
-                    m.survivors(p, &[], &dels, &mut q_set);
+            fired.clear();
+            if let Some(c) = cond {
+                fired.extend(c.of.row(o).iter().copied().filter(|&e| {
+                    !c.add.row(e as usize).is_empty() && m.together(p, c.pre.row(e as usize))
+                }));
+            }
+            for &d in del.row(o) {
+                dels[d as usize / 64] |= 1 << (d % 64);
+            }
+            // The action's own adds hold with the facts that can hold with its
+            // preconditions and survive it, and with whatever else it may add.
+            if !add.row(o).is_empty() {
+                m.survivors(p, &[], &dels, &mut q_set);
+                add_all(&mut q_set, add.row(o), cond, &fired);
+                changed |= m.add_pairs(add.row(o), &q_set);
+            }
+            // A conditional effect's adds, likewise where its condition holds too.
+            if let Some(c) = cond {
+                for &e in &fired {
+                    m.survivors(p, c.pre.row(e as usize), &dels, &mut q_set);
                     add_all(&mut q_set, add.row(o), cond, &fired);
-                    changed |= m.add_pairs(add.row(o), &q_set);
-                }
-                // A conditional effect's adds, likewise where its condition holds too.
-                if let Some(c) = cond {
-                    for &e in &fired {
-                        m.survivors(p, c.pre.row(e as usize), &dels, &mut q_set);
-                        add_all(&mut q_set, add.row(o), cond, &fired);
-                        changed |= m.add_pairs(c.add.row(e as usize), &q_set);
-                    }
-                }
-                for &d in del.row(o) {
-                    dels[d as usize / 64] = 0;
+                    changed |= m.add_pairs(c.add.row(e as usize), &q_set);
                 }
             }
-        }
+            for &d in del.row(o) {
+                dels[d as usize / 64] = 0;
+            }
+            changed
+        })?;
         Some(m)
     }
 

@@ -87,16 +87,20 @@ impl<'t> Ctx<'t> {
             .ok_or_else(|| format!("'{name}' is neither a variable in scope nor an object"))
     }
 
+    /// The literal's arguments as terms; an error names the literal.
+    fn terms(&self, scope: &Scope, l: &Literal) -> Result<Vec<Term>, String> {
+        l.args
+            .iter()
+            .map(|a| self.term(scope, a))
+            .collect::<Result<Vec<Term>, String>>()
+            .map_err(|e| format!("'{l}': {e}"))
+    }
+
     /// The literal as an `NLit`, or its truth value when it is a ground equality or a ground atom
     /// of a static predicate (true exactly when in the initial state).
     fn lit(&mut self, scope: &Scope, l: &Literal, negated: bool) -> Result<Truth, String> {
         self.tick()?;
-        let args = l
-            .args
-            .iter()
-            .map(|a| self.term(scope, a))
-            .collect::<Result<Vec<Term>, String>>()
-            .map_err(|e| format!("'{l}': {e}"))?;
+        let args = self.terms(scope, l)?;
         if l.is_equality() {
             if args.len() != 2 {
                 return Err(format!("'{l}': equality needs two arguments"));
@@ -252,12 +256,7 @@ impl<'t> Ctx<'t> {
                 if l.is_equality() {
                     return Err(format!("'{l}': equality in an effect"));
                 }
-                let args = l
-                    .args
-                    .iter()
-                    .map(|a| self.term(scope, a))
-                    .collect::<Result<Vec<Term>, String>>()
-                    .map_err(|e| format!("'{l}': {e}"))?;
+                let args = self.terms(scope, l)?;
                 let atom = Atom {
                     pred: self.task.pred(&l.predicate),
                     args,

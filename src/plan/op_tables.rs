@@ -19,10 +19,37 @@ impl Csr {
         }
         Csr { start, items }
     }
+    /// The number of rows.
+    pub(crate) fn rows(&self) -> usize {
+        self.start.len() - 1
+    }
     #[inline]
     pub(crate) fn row(&self, i: usize) -> &[u32] {
         &self.items[self.start[i] as usize..self.start[i + 1] as usize]
     }
+}
+
+/// Passes over operators `0..n_ops` until a whole pass changes nothing: `visit(o, pre.row(o))`
+/// says whether operator `o` changed anything. `None` when `stop()` asks to give up (checked
+/// before each pass). The loop of the landmark and h² mutex fixpoints.
+#[inline]
+pub(crate) fn fixpoint(
+    n_ops: usize,
+    pre: &Csr,
+    mut stop: impl FnMut() -> bool,
+    mut visit: impl FnMut(usize, &[u32]) -> bool,
+) -> Option<()> {
+    let mut changed = true;
+    while changed {
+        if stop() {
+            return None;
+        }
+        changed = false;
+        for o in 0..n_ops {
+            changed |= visit(o, pre.row(o));
+        }
+    }
+    Some(())
 }
 
 /// The operator tables the landmark computation reads.
@@ -32,6 +59,18 @@ pub(crate) struct OpTables<'a> {
     pub(crate) add: &'a Csr,
     pub(crate) del: &'a Csr,
     pub(crate) n_ops: usize,
+}
+
+impl<'a> OpTables<'a> {
+    /// The tables of these rows, one per operator.
+    pub(crate) fn of(pre: &'a Csr, add: &'a Csr, del: &'a Csr) -> OpTables<'a> {
+        OpTables {
+            pre,
+            add,
+            del,
+            n_ops: pre.rows(),
+        }
+    }
 }
 
 /// The tables over a task's relaxed operators (`complement::relaxed_ops`): each action, one
@@ -45,7 +84,6 @@ pub(crate) struct RelaxedTables {
     pre: Csr,
     add: Csr,
     del: Csr,
-    n_ops: usize,
 }
 
 impl RelaxedTables {
@@ -54,15 +92,9 @@ impl RelaxedTables {
             pre: Csr::from_rows(ops.iter().map(|o| o.pre.iter().copied())),
             add: Csr::from_rows(ops.iter().map(|o| o.add.iter().copied())),
             del: Csr::from_rows(ops.iter().map(|o| o.del.iter().copied())),
-            n_ops: ops.len(),
         }
     }
     pub(crate) fn tables(&self) -> OpTables<'_> {
-        OpTables {
-            pre: &self.pre,
-            add: &self.add,
-            del: &self.del,
-            n_ops: self.n_ops,
-        }
+        OpTables::of(&self.pre, &self.add, &self.del)
     }
 }

@@ -184,42 +184,25 @@ mod tests {
         let pre = csr(&[&[0], &[1]]);
         let add = csr(&[&[1], &[2]]);
         let del = csr(&[&[0], &[1]]);
-        let ops = OpTables {
-            pre: &pre,
-            add: &add,
-            del: &del,
-            n_ops: 2,
-        };
+        let ops = OpTables::of(&pre, &add, &del);
         let m = Mutexes::compute(3, &pre, &add, &del, 2, &[0], || false).expect("mutexes");
         let facts = [1, 2];
         let index = [u32::MAX, 0, 1];
         let cm = commons(&facts, &index, &ops, &[true, true], &|_, _| true);
         let gn = greedy_necessary(&index, &cm);
         assert_eq!(gn[1], vec![0], "every achiever of 2 needs 1");
-        let r = reasonable(
-            &[vec![], vec![0]],
-            &gn,
-            &facts,
-            &[true, true],
-            &[false, false],
-            &cm,
-            &m,
-            || false,
-        );
+        let orders = |children: &[Vec<u32>], gn: &[Vec<u32>]| {
+            let all = [true, true];
+            reasonable(children, gn, &facts, &all, &[false, false], &cm, &m, || {
+                false
+            })
+        };
+        let r = orders(&[vec![], vec![0]], &gn);
         assert!(
             r.iter().all(Vec::is_empty),
             "1 -> 2 is natural, 2 -> 1 a cycle"
         );
-        let r = reasonable(
-            &[vec![], vec![]],
-            &[vec![], vec![]],
-            &facts,
-            &[true, true],
-            &[false, false],
-            &cm,
-            &m,
-            || false,
-        );
+        let r = orders(&[vec![], vec![]], &[vec![], vec![]]);
         assert!(r.iter().all(Vec::is_empty), "mutual interference: no order");
     }
 }

@@ -245,12 +245,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     // graph stays sound.
     let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
     let tables = relaxed_tables.as_ref().map_or(
-        OpTables {
-            pre: &ops.pre,
-            add: &ops.add,
-            del: &ops.del,
-            n_ops: g.ops.len(),
-        },
+        OpTables::of(&ops.pre, &ops.add, &ops.del),
         RelaxedTables::tables,
     );
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that

@@ -69,6 +69,24 @@ pub(crate) struct LAction {
     pub source: usize,
 }
 
+impl LAction {
+    /// An action named `name` over these parameter candidates, with no condition or effect yet.
+    pub fn new(name: String, candidates: Vec<Vec<u32>>, aux: bool, source: usize) -> LAction {
+        LAction {
+            name,
+            candidates,
+            pre: Vec::new(),
+            neg: Vec::new(),
+            eq: Vec::new(),
+            add: Vec::new(),
+            del: Vec::new(),
+            cond: Vec::new(),
+            aux,
+            source,
+        }
+    }
+}
+
 /// A lifted conditional effect: when the conjunction `when` holds, `add` and `del` apply.
 #[derive(Clone, Debug)]
 pub(crate) struct LCond {

@@ -12,8 +12,7 @@ use super::plan_text::{CostKind, Plan, PlanCost};
 use super::task::{NotCompiled, Task, Term};
 use super::trace::Trace;
 use super::validation::{
-    action_named, bind_step, step_action, undefined_cost_message, StepFailure, UnsatisfiedGoal,
-    Validation,
+    action_named, step_prologue, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
 };
 use crate::model::formula::Cost;
 use crate::model::{Features, Model};
@@ -257,29 +256,23 @@ fn simulate(
             return Err(stop);
         }
         let mut binding = Vec::with_capacity(step.args.len());
-        let bound = step_action(model, &task.costs, i, step).and_then(|ai| {
-            let type_error = |o: u32, types: &[String]| {
-                let ty = task.type_of(o);
-                (!task.fits(ty, types)).then(|| ty.to_string())
-            };
-            bind_step(
-                model,
-                ai,
-                i,
-                step,
-                object,
-                type_error,
-                |_, o| o,
-                &mut binding,
-            )?;
-            Ok(ai)
-        });
-        let ai = match bound {
+        let type_error = |o: u32, types: &[String]| {
+            let ty = task.type_of(o);
+            (!task.fits(ty, types)).then(|| ty.to_string())
+        };
+        let costs = &task.costs;
+        let ai = match step_prologue(
+            model,
+            costs,
+            i,
+            step,
+            object,
+            type_error,
+            |_, o| o,
+            &mut binding,
+        ) {
             Ok(ai) => ai,
-            Err(f) => {
-                v.failure = Some(*f);
-                return Ok(v);
-            }
+            Err(f) => return Ok(v.failed(*f)),
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];

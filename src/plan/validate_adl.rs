@@ -11,7 +11,7 @@ use super::outcome::StopReason;
 use super::plan_text::Plan;
 use super::trace::Trace;
 use super::validate_derive::{Derivation, Fact};
-use super::validation::{bind_step, step_action, StepFailure, UnsatisfiedGoal, Validation};
+use super::validation::{step_prologue, StepFailure, UnsatisfiedGoal, Validation};
 use crate::model::formula::{Effect, Formula};
 use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
@@ -329,8 +329,8 @@ fn trace_derived(
 }
 
 /// Simulates `plan` on a model beyond STRIPS, under the guard's limits.
-pub(crate) fn validate_adl(
-    model: &Model,
+pub(crate) fn validate_adl<'m>(
+    model: &'m Model,
     plan: &Plan,
     guard: &mut Guard,
     keep_trace: bool,
@@ -370,30 +370,15 @@ pub(crate) fn validate_adl(
             return Err(stop);
         }
         let mut b: Binding = Vec::new();
-        let bound = step_action(model, &costs, i, step).and_then(|ai| {
-            let object = |arg: &str| lower.get(&arg.to_ascii_lowercase()).copied();
-            let type_error = |o: &str, types: &[String]| {
-                let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
-                (!w.fits(ty, types)).then(|| ty.to_string())
-            };
-            bind_step(
-                model,
-                ai,
-                i,
-                step,
-                object,
-                type_error,
-                |p, o| (p.name.as_str(), o),
-                &mut b,
-            )?;
-            Ok(ai)
-        });
-        let ai = match bound {
+        let object = |arg: &str| lower.get(&arg.to_ascii_lowercase()).copied();
+        let type_error = |o: &str, types: &[String]| {
+            let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
+            (!w.fits(ty, types)).then(|| ty.to_string())
+        };
+        let make = |p: &'m Param, o: &'m str| (p.name.as_str(), o);
+        let ai = match step_prologue(model, &costs, i, step, object, type_error, make, &mut b) {
             Ok(ai) => ai,
-            Err(f) => {
-                v.failure = Some(*f);
-                return Ok(v);
-            }
+            Err(f) => return Ok(v.failed(*f)),
         };
         let a = &model.actions[ai];
         let full = w.close(&state, guard)?;

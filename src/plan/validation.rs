@@ -62,7 +62,7 @@ pub(super) fn action_named(model: &Model, name: &str) -> Option<usize> {
 /// domain's actions, `wrong-arity`, or `undefined-cost`: an instance whose cost has no value does
 /// not exist, as grounding never builds it; `cost_terms.rs`). What both simulations ask first of a
 /// step. Arguments that name no object are left to the simulation (`unknown-object`).
-pub(super) fn step_action(
+fn step_action(
     model: &Model,
     costs: &CostTerms,
     i: usize,
@@ -109,21 +109,22 @@ pub(super) fn step_action(
     Ok(ai)
 }
 
-/// Binds plan step `i`'s arguments for action `ai` (what both simulations ask after
-/// [`step_action`]): `object` looks a name up, `type_error` gives the object's type when it does
+/// What both simulations ask first of plan step `i`: its action ([`step_action`]), then its
+/// arguments bound: `object` looks a name up, `type_error` gives the object's type when it does
 /// not fit the parameter's types, and `make` turns each parameter and object into an entry of
-/// `binding`. The step's failure otherwise: `unknown-object` or `wrong-type`.
+/// `binding`. The action's index, or the step's failure (also `unknown-object`, `wrong-type`).
 #[allow(clippy::too_many_arguments)]
-pub(super) fn bind_step<'m, O: Copy, B>(
+pub(super) fn step_prologue<'m, O: Copy, B>(
     model: &'m Model,
-    ai: usize,
+    costs: &CostTerms,
     i: usize,
     step: &PlanStep,
     object: impl Fn(&str) -> Option<O>,
     type_error: impl Fn(O, &[String]) -> Option<String>,
     make: impl Fn(&'m Param, O) -> B,
     binding: &mut Vec<B>,
-) -> Result<(), Box<StepFailure>> {
+) -> Result<usize, Box<StepFailure>> {
+    let ai = step_action(model, costs, i, step)?;
     let fail = |kind: &str, message: String| {
         let path = Some(model.action_pointer(ai, "signature"));
         Box::new(StepFailure::at(i, step, kind, None, path, message))
@@ -147,7 +148,7 @@ pub(super) fn bind_step<'m, O: Copy, B>(
         }
         binding.push(make(p, o));
     }
-    Ok(())
+    Ok(ai)
 }
 
 /// "its cost road_length(a, c) has no value in the initial state (written road_length(from, to))".
@@ -216,6 +217,11 @@ fn all_apply(n: usize) -> String {
 }
 
 impl Validation {
+    /// The validation failed at `f`.
+    pub(super) fn failed(mut self, f: StepFailure) -> Validation {
+        self.failure = Some(f);
+        self
+    }
     /// One-paragraph summary for humans and LLMs.
     pub fn summary(&self) -> String {
         if let Some(st) = self.stopped {
