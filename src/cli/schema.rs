@@ -244,7 +244,7 @@ impl From<&StepFailure> for FailureJson {
         FailureJson {
             step: f.step,
             text: f.text.clone(),
-            kind: f.kind.clone(),
+            kind: f.kind.to_string(),
             literal: f.literal.clone(),
             path: f.path.clone(),
             message: f.message.clone(),

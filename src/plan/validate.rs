@@ -11,6 +11,7 @@ use super::outcome::{Outcome, StopReason};
 use super::plan_text::{CostKind, Plan, PlanCost};
 use super::task::{NotCompiled, Task, Term};
 use super::trace::Trace;
+use super::validation::StepFailureKind;
 use super::validation::{
     action_named, step_prologue, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
 };
@@ -27,7 +28,7 @@ pub struct CostError {
     pub step: usize,
     pub text: String,
     /// undefined-cost, unknown-action, wrong-arity or overflow.
-    pub kind: String,
+    pub kind: StepFailureKind,
     pub message: String,
 }
 
@@ -44,22 +45,22 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
     let costs = CostTerms::new(model, &object_names(model));
     let mut total: u64 = 0;
     for (i, step) in plan.steps.iter().enumerate() {
-        let err = |kind: &str, message: String| CostError {
+        let err = |kind: StepFailureKind, message: String| CostError {
             step: i + 1,
             text: step.to_string(),
-            kind: kind.to_string(),
+            kind,
             message,
         };
         let Some(ai) = action_named(model, &step.action) else {
             return Err(err(
-                "unknown-action",
+                StepFailureKind::UnknownAction,
                 format!("the domain has no action '{}'", step.action),
             ));
         };
         let action = &model.actions[ai];
         if step.args.len() != action.params.len() {
             return Err(err(
-                "wrong-arity",
+                StepFailureKind::WrongArity,
                 format!(
                     "action {} takes {} arguments, the step gives {}",
                     action.signature(),
@@ -74,12 +75,15 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
             .iter()
             .map(|x| costs.object(x).unwrap_or(u32::MAX))
             .collect();
-        let cost = costs
-            .cost(ai, &binding)
-            .map_err(|u| err("undefined-cost", undefined_cost_message(model, ai, &u)))?;
+        let cost = costs.cost(ai, &binding).map_err(|u| {
+            err(
+                StepFailureKind::UndefinedCost,
+                undefined_cost_message(model, ai, &u),
+            )
+        })?;
         total = total.checked_add(cost).ok_or_else(|| {
             err(
-                "overflow",
+                StepFailureKind::Overflow,
                 "the plan's cost exceeds 18446744073709551615".into(),
             )
         })?;
@@ -309,7 +313,7 @@ fn simulate(
             v.failure = Some(StepFailure::at(
                 i,
                 step,
-                "precondition-false",
+                StepFailureKind::PreconditionFalse,
                 Some(ground.clone()),
                 Some(model.literal_pointer(ai, "preconditions", src)),
                 format!("precondition {ground} (written {lit}) does not hold in the state before this step"),

@@ -11,7 +11,7 @@ use super::outcome::StopReason;
 use super::plan_text::Plan;
 use super::trace::Trace;
 use super::validate_derive::{Derivation, Fact};
-use super::validation::{step_prologue, StepFailure, UnsatisfiedGoal, Validation};
+use super::validation::{step_prologue, StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
 use crate::model::formula::{Effect, Formula};
 use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
@@ -417,7 +417,7 @@ pub(crate) fn validate_adl<'m>(
             v.failure = Some(StepFailure::at(
                 i,
                 step,
-                "precondition-false",
+                StepFailureKind::PreconditionFalse,
                 Some(text),
                 Some(path),
                 msg,

@@ -9,6 +9,59 @@ use super::trace::Trace;
 use crate::model::{Model, Param};
 use serde::Serialize;
 
+/// What kind of failure a plan step has, serialised as its word (`unknown-action`, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum StepFailureKind {
+    /// The domain has no action of the step's name.
+    UnknownAction,
+    /// The step gives another number of arguments than the action has parameters.
+    WrongArity,
+    /// An argument names no object or constant.
+    UnknownObject,
+    /// An argument's type does not fit its parameter.
+    WrongType,
+    /// A precondition does not hold in the state before the step.
+    PreconditionFalse,
+    /// The step's cost names a numeric value the initial state does not give.
+    UndefinedCost,
+    /// The plan's cost exceeds what a 64-bit count holds.
+    Overflow,
+}
+
+impl StepFailureKind {
+    /// The JSON word.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            StepFailureKind::UnknownAction => "unknown-action",
+            StepFailureKind::WrongArity => "wrong-arity",
+            StepFailureKind::UnknownObject => "unknown-object",
+            StepFailureKind::WrongType => "wrong-type",
+            StepFailureKind::PreconditionFalse => "precondition-false",
+            StepFailureKind::UndefinedCost => "undefined-cost",
+            StepFailureKind::Overflow => "overflow",
+        }
+    }
+}
+
+impl std::fmt::Display for StepFailureKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl PartialEq<&str> for StepFailureKind {
+    fn eq(&self, other: &&str) -> bool {
+        self.as_str() == *other
+    }
+}
+
+impl PartialEq<str> for StepFailureKind {
+    fn eq(&self, other: &str) -> bool {
+        self.as_str() == other
+    }
+}
+
 /// Why a step cannot be applied.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize)]
 pub struct StepFailure {
@@ -18,7 +71,7 @@ pub struct StepFailure {
     pub text: String,
     /// unknown-action, wrong-arity, unknown-object, wrong-type, precondition-false or
     /// undefined-cost (the step's cost names a numeric value the initial state does not give).
-    pub kind: String,
+    pub kind: StepFailureKind,
     /// The failing precondition, ground (for precondition-false).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub literal: Option<String>,
@@ -33,7 +86,7 @@ impl StepFailure {
     pub(super) fn at(
         i: usize,
         step: &PlanStep,
-        kind: &str,
+        kind: StepFailureKind,
         literal: Option<String>,
         path: Option<String>,
         message: String,
@@ -41,7 +94,7 @@ impl StepFailure {
         StepFailure {
             step: i + 1,
             text: step.to_string(),
-            kind: kind.to_string(),
+            kind,
             literal,
             path,
             message,
@@ -68,13 +121,13 @@ fn step_action(
     i: usize,
     step: &PlanStep,
 ) -> Result<usize, Box<StepFailure>> {
-    let fail = |kind: &str, path: Option<String>, message: String| {
+    let fail = |kind: StepFailureKind, path: Option<String>, message: String| {
         StepFailure::at(i, step, kind, None, path, message)
     };
     let Some(ai) = action_named(model, &step.action) else {
         let names: Vec<&str> = model.actions.iter().map(|a| a.name.as_str()).collect();
         return Err(Box::new(fail(
-            "unknown-action",
+            StepFailureKind::UnknownAction,
             None,
             format!(
                 "the domain has no action '{}' (actions: {})",
@@ -86,7 +139,7 @@ fn step_action(
     let a = &model.actions[ai];
     if step.args.len() != a.params.len() {
         return Err(Box::new(fail(
-            "wrong-arity",
+            StepFailureKind::WrongArity,
             Some(model.action_pointer(ai, "signature")),
             format!(
                 "action {} takes {} arguments, the step gives {}",
@@ -100,7 +153,7 @@ fn step_action(
     if let Some(b) = binding {
         if let Err(u) = costs.cost(ai, &b) {
             return Err(Box::new(fail(
-                "undefined-cost",
+                StepFailureKind::UndefinedCost,
                 Some(model.action_pointer(ai, "cost")),
                 undefined_cost_message(model, ai, &u),
             )));
@@ -125,20 +178,20 @@ pub(super) fn step_prologue<'m, O: Copy, B>(
     binding: &mut Vec<B>,
 ) -> Result<usize, Box<StepFailure>> {
     let ai = step_action(model, costs, i, step)?;
-    let fail = |kind: &str, message: String| {
+    let fail = |kind: StepFailureKind, message: String| {
         let path = Some(model.action_pointer(ai, "signature"));
         Box::new(StepFailure::at(i, step, kind, None, path, message))
     };
     for (arg, p) in step.args.iter().zip(&model.actions[ai].params) {
         let Some(o) = object(arg) else {
             return Err(fail(
-                "unknown-object",
+                StepFailureKind::UnknownObject,
                 format!("'{arg}' is not an object of the problem nor a constant"),
             ));
         };
         if let Some(ty) = type_error(o, &p.types) {
             return Err(fail(
-                "wrong-type",
+                StepFailureKind::WrongType,
                 format!(
                     "'{arg}' is of type {ty}, but parameter '{}' expects {}",
                     p.name,
@@ -316,6 +369,17 @@ impl Validation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_step_failure_kind_serialises_as_its_word() {
+        use StepFailureKind::*;
+        for k in [UnknownAction, WrongType, PreconditionFalse, UndefinedCost] {
+            let json = serde_json::to_string(&k).unwrap();
+            assert_eq!(json, format!("\"{k}\""));
+        }
+        assert_eq!(WrongArity, "wrong-arity");
+        assert_eq!(Overflow.as_str(), "overflow");
+    }
 
     #[test]
     fn the_summary_counts_steps_in_words_that_agree() {
