@@ -12,6 +12,11 @@
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
 //! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
 //!   [`Limits`]: what the command line, the engine and the TUI run.
+//!
+//! Every front end classifies the model once (`model::Features`) and gets its task from the one
+//! `compile::compile` (for search, analysis or validation); the plan is checked by the one
+//! `validate::validate_on` (the STRIPS fast path over the task, or the simulation of the formulas)
+//! and analysed by the one `analysis::analyze_task`. This module only declares and re-exports.
 
 pub mod analysis;
 mod analysis_adl;
