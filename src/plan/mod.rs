@@ -12,6 +12,11 @@
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
 //! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
 //!   [`Limits`]: what the command line, the engine and the TUI run.
+//!
+//! Every front end classifies the model once (`model::Features`) and gets its task from the one
+//! `compile::compile` (for search, analysis or validation); the plan is checked by the one
+//! `validate::validate_on` (the STRIPS fast path over the task, or the simulation of the formulas)
+//! and analysed by the one `analysis::analyze_task`. This module only declares and re-exports.
 
 pub mod analysis;
 mod analysis_adl;
@@ -55,7 +60,7 @@ mod validate_store;
 mod validation;
 
 pub use analysis::{
-    analyze, Analysis, DeadEffect, GoalFinding, Reason, UnreachableAction, Verdict,
+    analyze, Analysis, DeadEffect, GoalFinding, Reason, ReasonKind, UnreachableAction, Verdict,
 };
 pub use plan_text::{
     parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
@@ -64,7 +69,7 @@ pub use plan_text::{
 pub use step4::{step4, Planner, Step4Report};
 pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_limited, validate_within, CostError};
-pub use validation::{StepFailure, UnsatisfiedGoal, Validation};
+pub use validation::{StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
 
 pub use limits::{Limits, DEFAULT_MEMORY_LIMIT};
 pub use outcome::{Outcome, PlanReport, Status};

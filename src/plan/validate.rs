@@ -11,8 +11,9 @@ use super::outcome::{Outcome, StopReason};
 use super::plan_text::{CostKind, Plan, PlanCost};
 use super::task::{NotCompiled, Task, Term};
 use super::trace::Trace;
+use super::validation::StepFailureKind;
 use super::validation::{
-    action_named, step_action, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
+    action_named, step_prologue, undefined_cost_message, StepFailure, UnsatisfiedGoal, Validation,
 };
 use crate::model::formula::Cost;
 use crate::model::{Features, Model};
@@ -27,7 +28,7 @@ pub struct CostError {
     pub step: usize,
     pub text: String,
     /// undefined-cost, unknown-action, wrong-arity or overflow.
-    pub kind: String,
+    pub kind: StepFailureKind,
     pub message: String,
 }
 
@@ -44,22 +45,22 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
     let costs = CostTerms::new(model, &object_names(model));
     let mut total: u64 = 0;
     for (i, step) in plan.steps.iter().enumerate() {
-        let err = |kind: &str, message: String| CostError {
+        let err = |kind: StepFailureKind, message: String| CostError {
             step: i + 1,
             text: step.to_string(),
-            kind: kind.to_string(),
+            kind,
             message,
         };
         let Some(ai) = action_named(model, &step.action) else {
             return Err(err(
-                "unknown-action",
+                StepFailureKind::UnknownAction,
                 format!("the domain has no action '{}'", step.action),
             ));
         };
         let action = &model.actions[ai];
         if step.args.len() != action.params.len() {
             return Err(err(
-                "wrong-arity",
+                StepFailureKind::WrongArity,
                 format!(
                     "action {} takes {} arguments, the step gives {}",
                     action.signature(),
@@ -74,12 +75,15 @@ pub fn plan_cost(model: &Model, plan: &Plan) -> Result<PlanCost, CostError> {
             .iter()
             .map(|x| costs.object(x).unwrap_or(u32::MAX))
             .collect();
-        let cost = costs
-            .cost(ai, &binding)
-            .map_err(|u| err("undefined-cost", undefined_cost_message(model, ai, &u)))?;
+        let cost = costs.cost(ai, &binding).map_err(|u| {
+            err(
+                StepFailureKind::UndefinedCost,
+                undefined_cost_message(model, ai, &u),
+            )
+        })?;
         total = total.checked_add(cost).ok_or_else(|| {
             err(
-                "overflow",
+                StepFailureKind::Overflow,
                 "the plan's cost exceeds 18446744073709551615".into(),
             )
         })?;
@@ -255,53 +259,27 @@ fn simulate(
         if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
             return Err(stop);
         }
-        let fail = |kind: &str, literal: Option<String>, path: Option<String>, message: String| {
-            StepFailure {
-                step: i + 1,
-                text: step.to_string(),
-                kind: kind.to_string(),
-                literal,
-                path,
-                message,
-            }
+        let mut binding = Vec::with_capacity(step.args.len());
+        let type_error = |o: u32, types: &[String]| {
+            let ty = task.type_of(o);
+            (!task.fits(ty, types)).then(|| ty.to_string())
         };
-        let ai = match step_action(model, &task.costs, i, step) {
+        let costs = &task.costs;
+        let ai = match step_prologue(
+            model,
+            costs,
+            i,
+            step,
+            object,
+            type_error,
+            |_, o| o,
+            &mut binding,
+        ) {
             Ok(ai) => ai,
-            Err(f) => {
-                v.failure = Some(*f);
-                return Ok(v);
-            }
+            Err(f) => return Ok(v.failed(*f)),
         };
         let action = &model.actions[ai];
         let la = &task.actions[ai];
-        let apath = || Some(model.action_pointer(ai, "signature"));
-        let mut binding = Vec::with_capacity(step.args.len());
-        for (arg, p) in step.args.iter().zip(&action.params) {
-            let Some(o) = object(arg) else {
-                v.failure = Some(fail(
-                    "unknown-object",
-                    None,
-                    apath(),
-                    format!("'{arg}' is not an object of the problem nor a constant"),
-                ));
-                return Ok(v);
-            };
-            if !task.fits(task.type_of(o), &p.types) {
-                v.failure = Some(fail(
-                    "wrong-type",
-                    None,
-                    apath(),
-                    format!(
-                        "'{arg}' is of type {}, but parameter '{}' expects {}",
-                        task.type_of(o),
-                        p.name,
-                        p.types.join(" or ")
-                    ),
-                ));
-                return Ok(v);
-            }
-            binding.push(o);
-        }
         let term = |t: &Term| match *t {
             Term::Param(i) => binding[i],
             Term::Obj(o) => o,
@@ -332,8 +310,10 @@ fn simulate(
         if let Some((src, _)) = failed {
             let lit = &action.preconditions[src];
             let ground = ground_text(lit, action, &step.args);
-            v.failure = Some(fail(
-                "precondition-false",
+            v.failure = Some(StepFailure::at(
+                i,
+                step,
+                StepFailureKind::PreconditionFalse,
                 Some(ground.clone()),
                 Some(model.literal_pointer(ai, "preconditions", src)),
                 format!("precondition {ground} (written {lit}) does not hold in the state before this step"),
