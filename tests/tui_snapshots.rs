@@ -334,7 +334,10 @@ fn overlays_are_drawn_in_the_theme_colours() {
     use ratatui::Terminal;
     let theme = pddl_forge::tui::theme::Theme::builtin("light").unwrap();
     let bg = theme.base().bg.unwrap();
-    let key_fg = theme.json("key").fg.unwrap();
+    let key_fg = theme
+        .json(pddl_forge::tui::theme::JsonRole::Key)
+        .fg
+        .unwrap();
     assert_ne!(bg, Color::Reset);
     for (name, make) in [
         ("help", help as fn() -> App),

@@ -1,21 +1,136 @@
 //! Semantic colour themes from `themes/*.toml`: views ask for a role (`severity(Error)`, `border(focused)`),
-//! never for a colour. The dark theme is embedded; a user theme overrides only the roles it names, and a
+//! never for a colour. Roles are a closed set ([`Role`]): a theme is one colour per role, looked up by
+//! index when drawing. The dark theme is embedded; a user theme overrides only the roles it names, and a
 //! broken theme file is reported while the default stays in use.
 
 use crate::diagnostic::Severity;
 use ratatui::style::{Color, Modifier, Style};
-use std::collections::BTreeMap;
 use std::path::Path;
 
 pub const DARK: &str = include_str!("../../themes/dark.toml");
 pub const LIGHT: &str = include_str!("../../themes/light.toml");
 pub const HIGH_CONTRAST: &str = include_str!("../../themes/high-contrast.toml");
 
-/// Every role, as `section.key`, with the colour it resolves to.
+/// Every role a theme colours; its name in a theme file is `section.key` ([`Role::name`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Role {
+    UiBackground,
+    UiText,
+    UiMuted,
+    UiBorder,
+    UiBorderFocused,
+    UiTitle,
+    UiTitleFocused,
+    UiSelectionBg,
+    UiHighlightBg,
+    UiStatusBg,
+    UiStatusFg,
+    UiSpinner,
+    SeverityError,
+    SeverityWarning,
+    SeverityInfo,
+    SeverityOk,
+    Json(JsonRole),
+    DiffAdded,
+    DiffRemoved,
+    Plan(PlanRole),
+}
+
+/// The parts of a line of JSON that are coloured apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JsonRole {
+    Key,
+    String,
+    Number,
+    Literal,
+    Punctuation,
+}
+
+/// The parts of the step-4 pane that are coloured apart.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanRole {
+    Step,
+    Unreachable,
+    Unused,
+    VerdictOk,
+    VerdictBad,
+}
+
+/// The roles with their names in a theme file, in the order a theme stores their colours.
+const ROLES: [(Role, &str); 28] = [
+    (Role::UiBackground, "ui.background"),
+    (Role::UiText, "ui.text"),
+    (Role::UiMuted, "ui.muted"),
+    (Role::UiBorder, "ui.border"),
+    (Role::UiBorderFocused, "ui.border_focused"),
+    (Role::UiTitle, "ui.title"),
+    (Role::UiTitleFocused, "ui.title_focused"),
+    (Role::UiSelectionBg, "ui.selection_bg"),
+    (Role::UiHighlightBg, "ui.highlight_bg"),
+    (Role::UiStatusBg, "ui.status_bg"),
+    (Role::UiStatusFg, "ui.status_fg"),
+    (Role::UiSpinner, "ui.spinner"),
+    (Role::SeverityError, "severity.error"),
+    (Role::SeverityWarning, "severity.warning"),
+    (Role::SeverityInfo, "severity.info"),
+    (Role::SeverityOk, "severity.ok"),
+    (Role::Json(JsonRole::Key), "json.key"),
+    (Role::Json(JsonRole::String), "json.string"),
+    (Role::Json(JsonRole::Number), "json.number"),
+    (Role::Json(JsonRole::Literal), "json.literal"),
+    (Role::Json(JsonRole::Punctuation), "json.punctuation"),
+    (Role::DiffAdded, "diff.added"),
+    (Role::DiffRemoved, "diff.removed"),
+    (Role::Plan(PlanRole::Step), "plan.step"),
+    (Role::Plan(PlanRole::Unreachable), "plan.unreachable"),
+    (Role::Plan(PlanRole::Unused), "plan.unused"),
+    (Role::Plan(PlanRole::VerdictOk), "plan.verdict_ok"),
+    (Role::Plan(PlanRole::VerdictBad), "plan.verdict_bad"),
+];
+
+impl Role {
+    /// Where the role's colour is kept in a theme.
+    fn index(self) -> usize {
+        ROLES.iter().position(|(r, _)| *r == self).unwrap_or(0)
+    }
+
+    /// The role named `section.key` in a theme file.
+    pub fn named(name: &str) -> Option<Role> {
+        ROLES.iter().find(|(_, n)| *n == name).map(|(r, _)| *r)
+    }
+
+    /// Its name in a theme file: `section.key`.
+    pub fn name(self) -> &'static str {
+        ROLES[self.index()].1
+    }
+}
+
+/// What is wrong with a theme file, in its own terms (a TOML error says where).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum ThemeError {
+    #[error("{line}:{column}: {message}")]
+    Toml {
+        line: usize,
+        column: usize,
+        message: String,
+    },
+    #[error("{0}")]
+    TomlUnplaced(String),
+    #[error("unknown role `{0}`")]
+    UnknownRole(String),
+    #[error("`{0}` must be a string")]
+    NotAString(String),
+    #[error("`{role}`: unknown colour `{colour}`")]
+    UnknownColour { role: String, colour: String },
+    #[error("unexpected entry `{0}`")]
+    UnexpectedEntry(String),
+}
+
+/// A colour for every role (the terminal's default for one no theme file named).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Theme {
     pub name: String,
-    roles: BTreeMap<String, Color>,
+    colors: [Color; ROLES.len()],
 }
 
 fn parse_color(s: &str) -> Option<Color> {
@@ -50,44 +165,45 @@ fn parse_color(s: &str) -> Option<Color> {
 }
 
 /// Reads `section.key = "colour"` pairs; unknown roles and bad colours are errors naming them.
-fn parse_roles(
-    text: &str,
-    known: Option<&BTreeMap<String, Color>>,
-) -> Result<(Option<String>, BTreeMap<String, Color>), String> {
+fn parse_roles(text: &str) -> Result<(Option<String>, Vec<(Role, Color)>), ThemeError> {
     let v: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         // With its place: line:column of where the TOML stops making sense.
         match e.span() {
             Some(span) => {
                 let before = text.get(..span.start).unwrap_or(text);
-                let line = before.matches('\n').count() + 1;
-                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-                format!("{line}:{column}: {}", e.message())
+                ThemeError::Toml {
+                    line: before.matches('\n').count() + 1,
+                    column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+                    message: e.message().to_string(),
+                }
             }
-            None => e.message().to_string(),
+            None => ThemeError::TomlUnplaced(e.message().to_string()),
         }
     })?;
     let mut name = None;
-    let mut roles = BTreeMap::new();
+    let mut roles = Vec::new();
     for (section, val) in &v {
         match val {
             toml::Value::String(s) if section == "name" => name = Some(s.clone()),
             toml::Value::Table(t) => {
                 for (key, c) in t {
-                    let role = format!("{section}.{key}");
-                    if let Some(k) = known {
-                        if !k.contains_key(&role) {
-                            return Err(format!("unknown role `{role}`"));
-                        }
-                    }
-                    let s = c
-                        .as_str()
-                        .ok_or_else(|| format!("`{role}` must be a string"))?;
-                    let color =
-                        parse_color(s).ok_or_else(|| format!("`{role}`: unknown colour `{s}`"))?;
-                    roles.insert(role, color);
+                    let named = format!("{section}.{key}");
+                    let Some(role) = Role::named(&named) else {
+                        return Err(ThemeError::UnknownRole(named));
+                    };
+                    let Some(s) = c.as_str() else {
+                        return Err(ThemeError::NotAString(named));
+                    };
+                    let Some(color) = parse_color(s) else {
+                        return Err(ThemeError::UnknownColour {
+                            role: named,
+                            colour: s.to_string(),
+                        });
+                    };
+                    roles.push((role, color));
                 }
             }
-            _ => return Err(format!("unexpected entry `{section}`")),
+            _ => return Err(ThemeError::UnexpectedEntry(section.clone())),
         }
     }
     Ok((name, roles))
@@ -96,11 +212,11 @@ fn parse_roles(
 impl Default for Theme {
     fn default() -> Self {
         // The embedded file is tested; an impossible failure degrades to terminal defaults.
-        let (name, roles) = parse_roles(DARK, None).unwrap_or_default();
-        Theme {
-            name: name.unwrap_or_else(|| "dark".into()),
-            roles,
-        }
+        let blank = Theme {
+            name: "dark".into(),
+            colors: [Color::Reset; ROLES.len()],
+        };
+        blank.overlay(DARK).unwrap_or(blank)
     }
 }
 
@@ -117,13 +233,15 @@ impl Theme {
     }
 
     /// This theme with the roles named in `text` replaced.
-    pub fn overlay(&self, text: &str) -> Result<Theme, String> {
-        let (name, roles) = parse_roles(text, Some(&self.roles))?;
+    pub fn overlay(&self, text: &str) -> Result<Theme, ThemeError> {
+        let (name, roles) = parse_roles(text)?;
         let mut t = self.clone();
         if let Some(n) = name {
             t.name = n;
         }
-        t.roles.extend(roles);
+        for (role, color) in roles {
+            t.colors[role.index()] = color;
+        }
         Ok(t)
     }
 
@@ -136,93 +254,88 @@ impl Theme {
         if let Some(t) = Theme::builtin(spec) {
             return (t, None);
         }
+        let broken = |e: &dyn std::fmt::Display| {
+            (
+                Theme::default(),
+                Some(format!("theme {spec}: {e}; using the default")),
+            )
+        };
         match std::fs::read_to_string(Path::new(spec)) {
             Ok(text) => match Theme::default().overlay(&text) {
                 Ok(t) => (t, None),
-                Err(e) => (
-                    Theme::default(),
-                    Some(format!("theme {spec}: {e}; using the default")),
-                ),
+                Err(e) => broken(&e),
             },
-            Err(e) => (
-                Theme::default(),
-                Some(format!("theme {spec}: {e}; using the default")),
-            ),
+            Err(e) => broken(&e),
         }
     }
 
-    fn color(&self, role: &str) -> Color {
-        self.roles.get(role).copied().unwrap_or(Color::Reset)
+    fn color(&self, role: Role) -> Color {
+        self.colors[role.index()]
     }
-    fn fg(&self, role: &str) -> Style {
+    fn fg(&self, role: Role) -> Style {
         Style::default().fg(self.color(role))
     }
 
     pub fn base(&self) -> Style {
         Style::default()
-            .fg(self.color("ui.text"))
-            .bg(self.color("ui.background"))
+            .fg(self.color(Role::UiText))
+            .bg(self.color(Role::UiBackground))
     }
     pub fn text(&self) -> Style {
-        self.fg("ui.text")
+        self.fg(Role::UiText)
     }
     pub fn muted(&self) -> Style {
-        self.fg("ui.muted")
+        self.fg(Role::UiMuted)
     }
     pub fn border(&self, focused: bool) -> Style {
         self.fg(if focused {
-            "ui.border_focused"
+            Role::UiBorderFocused
         } else {
-            "ui.border"
+            Role::UiBorder
         })
     }
     pub fn title(&self, focused: bool) -> Style {
-        let s = self.fg(if focused {
-            "ui.title_focused"
-        } else {
-            "ui.title"
-        });
         if focused {
-            s.add_modifier(Modifier::BOLD)
+            self.fg(Role::UiTitleFocused).add_modifier(Modifier::BOLD)
         } else {
-            s
+            self.fg(Role::UiTitle)
         }
     }
     pub fn selection(&self) -> Style {
-        Style::default().bg(self.color("ui.selection_bg"))
+        Style::default().bg(self.color(Role::UiSelectionBg))
     }
     pub fn highlight(&self) -> Style {
-        Style::default().bg(self.color("ui.highlight_bg"))
+        Style::default().bg(self.color(Role::UiHighlightBg))
     }
     pub fn status(&self) -> Style {
         Style::default()
-            .fg(self.color("ui.status_fg"))
-            .bg(self.color("ui.status_bg"))
+            .fg(self.color(Role::UiStatusFg))
+            .bg(self.color(Role::UiStatusBg))
     }
     pub fn spinner(&self) -> Style {
-        self.fg("ui.spinner")
+        self.fg(Role::UiSpinner)
     }
     pub fn severity(&self, s: Severity) -> Style {
         self.fg(match s {
-            Severity::Error => "severity.error",
-            Severity::Warning => "severity.warning",
-            Severity::Info => "severity.info",
+            Severity::Error => Role::SeverityError,
+            Severity::Warning => Role::SeverityWarning,
+            Severity::Info => Role::SeverityInfo,
         })
     }
     pub fn ok(&self) -> Style {
-        self.fg("severity.ok")
+        self.fg(Role::SeverityOk)
     }
-    pub fn json(&self, role: &str) -> Style {
-        self.fg(&format!("json.{role}"))
+    pub fn json(&self, role: JsonRole) -> Style {
+        self.fg(Role::Json(role))
     }
     pub fn diff_added(&self) -> Style {
-        self.fg("diff.added")
+        self.fg(Role::DiffAdded)
     }
     pub fn diff_removed(&self) -> Style {
-        self.fg("diff.removed")
+        self.fg(Role::DiffRemoved)
     }
-    pub fn plan(&self, role: &str) -> Style {
-        self.fg(&format!("plan.{role}"))
+    pub fn plan(&self, role: PlanRole) -> Style {
+        self.fg(Role::Plan(role))
     }
 }
 
@@ -231,20 +344,24 @@ mod tests {
     use super::*;
 
     #[test]
-    fn builtin_themes_define_every_role_of_the_default() {
-        let d = Theme::default();
-        assert!(d.roles.len() > 25);
+    fn builtin_themes_define_every_role() {
+        assert!(ROLES.len() > 25);
+        for (i, (role, name)) in ROLES.iter().enumerate() {
+            assert_eq!(role.index(), i, "{name} is listed once");
+            assert_eq!(Role::named(name), Some(*role));
+        }
         for name in ["dark", "light", "high-contrast"] {
-            let (_, roles) = parse_roles(
-                match name {
-                    "dark" => DARK,
-                    "light" => LIGHT,
-                    _ => HIGH_CONTRAST,
-                },
-                None,
-            )
+            let (_, roles) = parse_roles(match name {
+                "dark" => DARK,
+                "light" => LIGHT,
+                _ => HIGH_CONTRAST,
+            })
             .unwrap();
-            let missing: Vec<_> = d.roles.keys().filter(|k| !roles.contains_key(*k)).collect();
+            let missing: Vec<_> = ROLES
+                .iter()
+                .filter(|(r, _)| !roles.iter().any(|(x, _)| x == r))
+                .map(|(_, n)| n)
+                .collect();
             assert!(missing.is_empty(), "{name} lacks {missing:?}");
             assert!(Theme::builtin(name).is_some());
         }
@@ -255,29 +372,43 @@ mod tests {
         let t = Theme::default()
             .overlay("[severity]\nerror = \"#ff0000\"\n")
             .unwrap();
-        assert_eq!(t.color("severity.error"), Color::Rgb(255, 0, 0));
+        assert_eq!(t.color(Role::SeverityError), Color::Rgb(255, 0, 0));
         assert_eq!(
-            t.color("severity.warning"),
-            Theme::default().color("severity.warning")
+            t.color(Role::SeverityWarning),
+            Theme::default().color(Role::SeverityWarning)
         );
-        assert!(Theme::default()
+        let e = Theme::default()
             .overlay("[severity]\nerorr = \"red\"")
-            .unwrap_err()
-            .contains("erorr"));
-        assert!(Theme::default()
-            .overlay("[ui]\ntext = \"purple-ish\"")
-            .is_err());
+            .unwrap_err();
+        assert_eq!(e.to_string(), "unknown role `severity.erorr`");
+        assert_eq!(
+            Theme::default()
+                .overlay("[ui]\ntext = \"purple-ish\"")
+                .unwrap_err()
+                .to_string(),
+            "`ui.text`: unknown colour `purple-ish`"
+        );
         assert!(Theme::default().overlay("not toml [").is_err());
+        assert_eq!(
+            Theme::default()
+                .overlay("title = 3")
+                .unwrap_err()
+                .to_string(),
+            "unexpected entry `title`"
+        );
         // A TOML error says where: line and column.
         let e = Theme::default()
             .overlay("[ui]\ntext = \"#fff\"\nbroken line ü\n")
             .unwrap_err();
-        assert!(e.starts_with("3:"), "{e}");
+        assert!(
+            matches!(e, ThemeError::Toml { line: 3, .. }) && e.to_string().starts_with("3:"),
+            "{e}"
+        );
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("bad.toml");
         std::fs::write(&p, "[ui]\ntext = 3").unwrap();
         let (t, err) = Theme::resolve(Some(p.to_str().unwrap()));
         assert_eq!(t, Theme::default());
-        assert!(err.unwrap().contains("must be a string"));
+        assert!(err.unwrap().contains("`ui.text` must be a string"));
     }
 }

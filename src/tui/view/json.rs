@@ -1,6 +1,6 @@
 //! JSON syntax colouring by line. (Finding the line of a JSON pointer is `crate::tui::json_lines`.)
 
-use crate::tui::theme::Theme;
+use crate::tui::theme::{JsonRole, Theme};
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
 
@@ -18,7 +18,7 @@ pub fn highlight<'a>(line: &'a str, theme: &Theme) -> Line<'a> {
     while i < b.len() {
         match b[i] {
             b'"' => {
-                push(&mut spans, start, i, theme.json("punctuation"));
+                push(&mut spans, start, i, theme.json(JsonRole::Punctuation));
                 let s = i;
                 i += 1;
                 while i < b.len() && b[i] != b'"' {
@@ -27,21 +27,21 @@ pub fn highlight<'a>(line: &'a str, theme: &Theme) -> Line<'a> {
                 i = (i + 1).min(b.len());
                 let rest = line[i..].trim_start();
                 let role = if rest.starts_with(':') {
-                    "key"
+                    JsonRole::Key
                 } else {
-                    "string"
+                    JsonRole::String
                 };
                 push(&mut spans, s, i, theme.json(role));
                 start = i;
             }
             b'0'..=b'9' | b'-' => {
-                push(&mut spans, start, i, theme.json("punctuation"));
+                push(&mut spans, start, i, theme.json(JsonRole::Punctuation));
                 let s = i;
                 while i < b.len() && matches!(b[i], b'0'..=b'9' | b'-' | b'+' | b'.' | b'e' | b'E')
                 {
                     i += 1;
                 }
-                push(&mut spans, s, i, theme.json("number"));
+                push(&mut spans, s, i, theme.json(JsonRole::Number));
                 start = i;
             }
             b't' | b'f' | b'n'
@@ -49,19 +49,24 @@ pub fn highlight<'a>(line: &'a str, theme: &Theme) -> Line<'a> {
                     .iter()
                     .any(|w| line[i..].starts_with(w)) =>
             {
-                push(&mut spans, start, i, theme.json("punctuation"));
+                push(&mut spans, start, i, theme.json(JsonRole::Punctuation));
                 let w = ["true", "false", "null"]
                     .into_iter()
                     .find(|w| line[i..].starts_with(w))
                     .unwrap_or("");
-                push(&mut spans, i, i + w.len(), theme.json("literal"));
+                push(&mut spans, i, i + w.len(), theme.json(JsonRole::Literal));
                 i += w.len();
                 start = i;
             }
             _ => i += 1,
         }
     }
-    push(&mut spans, start, b.len(), theme.json("punctuation"));
+    push(
+        &mut spans,
+        start,
+        b.len(),
+        theme.json(JsonRole::Punctuation),
+    );
     Line::from(spans)
 }
 

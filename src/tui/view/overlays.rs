@@ -5,6 +5,7 @@ use super::block;
 use super::layout::centered;
 use crate::pipeline::{Origin, Pending};
 use crate::tui::app::{App, InputPurpose, Overlay};
+use crate::tui::theme::JsonRole;
 use crate::tui::{list_rows, review_rows};
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 use ratatui::text::{Line, Span};
@@ -75,7 +76,7 @@ fn list_rows_to_lines(app: &App, rows: Vec<list_rows::Row>) -> Vec<Line<'static>
     super::styled_lines(rows, |r| match r {
         Role::Plain => ratatui::style::Style::default(),
         Role::Heading => t.title(true),
-        Role::Key => t.json("key"),
+        Role::Key => t.json(JsonRole::Key),
         Role::Text => t.text(),
         Role::Muted => t.muted(),
         Role::Severity(s) => t.severity(s),
@@ -339,7 +340,7 @@ fn export(app: &App, f: &mut Frame, area: Rect, dir: &str, exists: &[String], sc
             },
             t.muted(),
         ),
-        Line::styled(format!("  {dir}▏"), t.json("string")),
+        Line::styled(format!("  {dir}▏"), t.json(JsonRole::String)),
     ];
     if let Some(e) = &app.export_error {
         bottom.push(Line::styled(

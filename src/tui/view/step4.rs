@@ -5,7 +5,7 @@
 use super::block;
 use crate::tui::app::{App, Pane};
 use crate::tui::step4_rows::{first_shown, rows, Role, Row};
-use crate::tui::theme::Theme;
+use crate::tui::theme::{PlanRole, Theme};
 use ratatui::layout::Rect;
 use ratatui::style::Style;
 use ratatui::text::{Line, Span};
@@ -16,12 +16,12 @@ fn style(t: &Theme, role: Role) -> Style {
     match role {
         Role::Plain => Style::default(),
         Role::Muted => t.muted(),
-        Role::VerdictOk => t.plan("verdict_ok"),
-        Role::VerdictBad => t.plan("verdict_bad"),
-        Role::Unreachable => t.plan("unreachable"),
-        Role::Unused => t.plan("unused"),
+        Role::VerdictOk => t.plan(PlanRole::VerdictOk),
+        Role::VerdictBad => t.plan(PlanRole::VerdictBad),
+        Role::Unreachable => t.plan(PlanRole::Unreachable),
+        Role::Unused => t.plan(PlanRole::Unused),
         Role::Heading => t.title(false),
-        Role::Step => t.plan("step"),
+        Role::Step => t.plan(PlanRole::Step),
         Role::Selected => t.selection(),
         Role::Text => t.text(),
         Role::Added => t.diff_added(),
