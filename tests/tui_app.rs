@@ -1286,7 +1286,9 @@ fn elapsed_time_is_the_last_tick_minus_the_start() {
     assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
     assert!(render(&a, 120, 30).contains("01:05"));
     // The run ends: the clock stops there.
-    a.update(Msg::RunEnded(Box::new(Err("stopped".into()))));
+    a.update(Msg::RunEnded(Box::new(Err(
+        pddl_forge::pipeline::EngineError::Cancelled.into(),
+    ))));
     a.update(at(200));
     assert_eq!(a.elapsed, std::time::Duration::from_secs(65));
 }

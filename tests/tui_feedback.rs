@@ -153,7 +153,9 @@ fn an_llm_failure_shows_the_error_and_r_resumes_the_session() {
     );
     // `r` stops the engine; when it has ended, its session is resumed (as --resume would).
     assert_eq!(a.update(key('r')), vec![Effect::CancelRun]);
-    let fx = a.update(Msg::RunEnded(Box::new(Err("cancelled".into()))));
+    let fx = a.update(Msg::RunEnded(Box::new(Err(
+        pddl_forge::pipeline::EngineError::Cancelled.into(),
+    ))));
     assert_eq!(
         fx,
         vec![Effect::Resume("/tmp/pddl-forge-test-session".into())]

@@ -166,17 +166,15 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         note.map(|n| n.replace('\n', "; "))
     };
     let pargs = args.provider.clone();
+    // A start that fails says the error's own message (not its causes), as it always has.
     let start: BackendFactory = Arc::new(move |scenario: Option<&str>| {
         backend(&pargs, scenario)
             .map(|(b, _)| b)
-            .map_err(|e| e.to_string())
+            .map_err(|e| anyhow::anyhow!("{e}"))
     });
     let pargs = args.provider.clone();
-    let resume: ResumeFactory = Arc::new(move |dir, rec| {
-        resume_backend(&pargs, dir, rec)
-            .map(|(b, _)| b)
-            .map_err(|e| format!("{e:#}"))
-    });
+    let resume: ResumeFactory =
+        Arc::new(move |dir, rec| resume_backend(&pargs, dir, rec).map(|(b, _)| b));
     let theme_spec = args.theme.clone().or_else(configured_theme);
     let (theme, theme_err) = Theme::resolve(theme_spec.as_deref());
     // A theme asked for on the command line that cannot be used is refused, with the choices.

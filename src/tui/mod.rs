@@ -21,7 +21,9 @@ pub mod theme;
 pub mod view;
 pub mod wrap;
 
-use crate::pipeline::{Backend, Command, Engine, EngineOptions, Planner, RunReport, RunState};
+use crate::pipeline::{
+    Backend, Command, Engine, EngineError, EngineOptions, Planner, RunReport, RunState,
+};
 use app::{App, AppOptions};
 use crossterm::event::{self, DisableMouseCapture, EnableMouseCapture, Event as TermEvent};
 use crossterm::execute;
@@ -40,10 +42,24 @@ use tokio::sync::mpsc;
 use tokio_util::sync::CancellationToken;
 
 /// Makes a backend for a new run (the demo picks its script by scenario).
-pub type BackendFactory = Arc<dyn Fn(Option<&str>) -> Result<Backend, String> + Send + Sync>;
+pub type BackendFactory = Arc<dyn Fn(Option<&str>) -> anyhow::Result<Backend> + Send + Sync>;
 /// Makes the backend a session was made with, for its resume (refused when unavailable).
 pub type ResumeFactory =
-    Arc<dyn Fn(&std::path::Path, &RunState) -> Result<Backend, String> + Send + Sync>;
+    Arc<dyn Fn(&std::path::Path, &RunState) -> anyhow::Result<Backend> + Send + Sync>;
+
+/// Why an engine task ended without its report, as the screen says it.
+#[derive(Debug, thiserror::Error)]
+pub enum EngineEnded {
+    /// The engine stopped on an error of its own (a cancel, a journal it cannot write, ...).
+    #[error(transparent)]
+    Failed(#[from] EngineError),
+    /// The engine's task panicked, with the panic's message.
+    #[error("the engine stopped: {0}")]
+    Panicked(String),
+    /// The engine's task was cancelled before it ended.
+    #[error("the engine stopped: its task was cancelled")]
+    Aborted,
+}
 
 /// How the shell gets backends: for a new run, and for a resumed session.
 pub struct Backends {
@@ -90,17 +106,16 @@ static DEFERRED_PANICS: Mutex<Vec<String>> = Mutex::new(Vec::new());
 
 /// Runs `work` as a task of its own and reports its end: its result, or — when it panicked or was
 /// aborted — an error naming why, so a dead engine task shows on the screen instead of wedging it.
-pub async fn supervise<F>(work: F) -> Result<RunReport, String>
+pub async fn supervise<F>(work: F) -> Result<RunReport, EngineEnded>
 where
-    F: Future<Output = Result<RunReport, String>> + Send + 'static,
+    F: Future<Output = Result<RunReport, EngineError>> + Send + 'static,
 {
     match tokio::spawn(work).await {
-        Ok(r) => r,
-        Err(e) if e.is_panic() => Err(format!(
-            "the engine stopped: {}",
-            panic_message(e.into_panic().as_ref())
-        )),
-        Err(_) => Err("the engine stopped: its task was cancelled".to_string()),
+        Ok(r) => r.map_err(EngineEnded::Failed),
+        Err(e) if e.is_panic() => Err(EngineEnded::Panicked(panic_message(
+            e.into_panic().as_ref(),
+        ))),
+        Err(_) => Err(EngineEnded::Aborted),
     }
 }
 
@@ -323,7 +338,7 @@ impl Shell {
         tokio::spawn(async move {
             // The engine (and the session's lock) is dropped inside the supervised task, before
             // the app hears of the end, so `r` can resume the session at once.
-            let r = supervise(async move { engine.run().await.map_err(|e| e.to_string()) }).await;
+            let r = supervise(async move { engine.run().await }).await;
             let _ = tx.send(Msg::RunEnded(Box::new(r)));
         });
     }
@@ -360,37 +375,33 @@ impl Shell {
             Effect::StartRun { goal, scenario } => {
                 self.cancel_all();
                 let dir = self.session_dir(scenario.as_deref().unwrap_or(&goal));
-                let started = (self.backends.start)(scenario.as_deref())
-                    .map_err(anyhow::Error::msg)
-                    .and_then(|b| {
-                        Ok(Engine::start(
-                            &dir,
-                            b,
-                            self.engine.clone(),
-                            &goal,
-                            scenario.as_deref(),
-                        )?)
-                    });
+                let started = (self.backends.start)(scenario.as_deref()).and_then(|b| {
+                    Ok(Engine::start(
+                        &dir,
+                        b,
+                        self.engine.clone(),
+                        &goal,
+                        scenario.as_deref(),
+                    )?)
+                });
                 self.launch(started);
             }
             Effect::OpenSession { text, label } => {
                 self.cancel_all();
                 let dir = self.session_dir("opened");
-                let started = (self.backends.start)(None)
-                    .map_err(anyhow::Error::msg)
-                    .and_then(|b| {
-                        let goal = format!("(opened {label})");
-                        let mut e = Engine::start(&dir, b, self.engine.clone(), &goal, None)?;
-                        e.open_model(&text, &label)?;
-                        Ok(e)
-                    });
+                let started = (self.backends.start)(None).and_then(|b| {
+                    let goal = format!("(opened {label})");
+                    let mut e = Engine::start(&dir, b, self.engine.clone(), &goal, None)?;
+                    e.open_model(&text, &label)?;
+                    Ok(e)
+                });
                 self.launch(started);
             }
             Effect::Resume(dir) => {
                 self.cancel_all();
                 let started = Engine::recorded(&dir)
                     .map_err(anyhow::Error::from)
-                    .and_then(|rec| (self.backends.resume)(&dir, &rec).map_err(anyhow::Error::msg))
+                    .and_then(|rec| (self.backends.resume)(&dir, &rec))
                     .and_then(|b| Ok(Engine::resume(&dir, b, self.engine.clone())?));
                 self.launch(started);
             }
@@ -443,26 +454,34 @@ mod tests {
             if std::hint::black_box(true) {
                 panic!("cannot convert float seconds to Duration");
             }
-            Err("unreachable".to_string())
+            Err(EngineError::Cancelled)
         })
         .await;
         assert_eq!(
-            r,
-            Err("the engine stopped: cannot convert float seconds to Duration".to_string())
+            r.unwrap_err().to_string(),
+            "the engine stopped: cannot convert float seconds to Duration"
         );
         let owned = supervise(async {
             let n = std::hint::black_box(7);
             panic!("step {n} failed");
         })
         .await;
-        assert_eq!(owned, Err("the engine stopped: step 7 failed".to_string()));
+        assert_eq!(
+            owned.unwrap_err().to_string(),
+            "the engine stopped: step 7 failed"
+        );
     }
 
     #[tokio::test]
     async fn a_finished_engine_task_passes_its_result_through() {
+        let cancelled = supervise(async { Err(EngineError::Cancelled) }).await;
+        assert!(
+            matches!(cancelled, Err(EngineEnded::Failed(EngineError::Cancelled))),
+            "{cancelled:?}"
+        );
         assert_eq!(
-            supervise(async { Err("cancelled".to_string()) }).await,
-            Err("cancelled".to_string())
+            cancelled.unwrap_err().to_string(),
+            "cancelled; the session can be resumed"
         );
         let report = supervise(async { Ok(RunReport::of(&RunState::default())) }).await;
         assert!(report.is_ok(), "{report:?}");

@@ -5,6 +5,7 @@
 use crate::model::Model;
 use crate::pipeline::{Command, Progress, RunReport, RunState};
 use crate::plan::Trace;
+use crate::tui::EngineEnded;
 use crossterm::event::{KeyEvent, MouseEvent};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -40,7 +41,7 @@ pub enum Msg {
     /// a notice, an export's result.
     Engine(Progress),
     /// The engine task ended (the run and its session are closed).
-    RunEnded(Box<Result<RunReport, String>>),
+    RunEnded(Box<Result<RunReport, EngineEnded>>),
     /// The answer to `Effect::TracePlan` request `id`: the states the plan passes through (`None`:
     /// the plan does not parse).
     PlanTraced {

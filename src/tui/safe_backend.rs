@@ -111,13 +111,12 @@ mod tests {
         "\u{9b}31m",
     ];
 
-    fn cells_are_safe(b: &Buffer) -> Result<(), String> {
-        for c in &b.content {
-            if c.symbol().chars().any(text::is_control) {
-                return Err(format!("raw control in cell {:?}", c.symbol()));
-            }
-        }
-        Ok(())
+    /// The first drawn cell that holds a raw control character.
+    fn raw_control(b: &Buffer) -> Option<&str> {
+        b.content
+            .iter()
+            .map(|c| c.symbol())
+            .find(|s| s.chars().any(text::is_control))
     }
 
     #[test]
@@ -132,7 +131,7 @@ mod tests {
             })
             .unwrap();
             let buf = term.backend().inner().buffer().clone();
-            cells_are_safe(&buf).unwrap_or_else(|e| panic!("{h:?}: {e}"));
+            assert_eq!(raw_control(&buf), None, "{h:?}: a raw control in a cell");
             let row: String = (0..40).map(|x| buf[(x, 1)].symbol().to_string()).collect();
             assert!(row.contains("model"), "{h:?}: {row}");
             assert!(row.contains("name"), "{h:?}: {row}");
@@ -152,7 +151,7 @@ mod tests {
         })
         .unwrap();
         let buf = term.backend().inner().buffer().clone();
-        cells_are_safe(&buf).unwrap();
+        assert_eq!(raw_control(&buf), None, "a raw control in a cell");
         let row: Vec<&str> = (0..5).map(|x| buf[(x, 0)].symbol()).collect();
         assert_eq!(row, ["\u{241b}", "\u{2407}", "\u{fffd}", "\u{240d}", "x"]);
     }

@@ -5,6 +5,7 @@
 use super::{Activity, App, Overlay, Pane, PlanTrace, Screen, Session};
 use crate::pipeline::{Command, Decision, Event, Progress, RunReport, RunState};
 use crate::tui::msg::Effect;
+use crate::tui::EngineEnded;
 use std::path::PathBuf;
 
 /// Said when the demo provider is asked for a goal of one's own (as the CLI says it).
@@ -220,7 +221,7 @@ impl App {
         Vec::new()
     }
 
-    pub(super) fn on_run_ended(&mut self, r: Result<RunReport, String>) -> Vec<Effect> {
+    pub(super) fn on_run_ended(&mut self, r: Result<RunReport, EngineEnded>) -> Vec<Effect> {
         let resume = matches!(
             self.session,
             Session::Open {
