@@ -164,8 +164,14 @@ fn parse_color(s: &str) -> Option<Color> {
     })
 }
 
+/// What a theme file says: its name (if it gives one) and the colours of the roles it names.
+struct ThemeFile {
+    name: Option<String>,
+    roles: Vec<(Role, Color)>,
+}
+
 /// Reads `section.key = "colour"` pairs; unknown roles and bad colours are errors naming them.
-fn parse_roles(text: &str) -> Result<(Option<String>, Vec<(Role, Color)>), ThemeError> {
+fn parse_roles(text: &str) -> Result<ThemeFile, ThemeError> {
     let v: toml::Table = text.parse().map_err(|e: toml::de::Error| {
         // With its place: line:column of where the TOML stops making sense.
         match e.span() {
@@ -206,7 +212,7 @@ fn parse_roles(text: &str) -> Result<(Option<String>, Vec<(Role, Color)>), Theme
             _ => return Err(ThemeError::UnexpectedEntry(section.clone())),
         }
     }
-    Ok((name, roles))
+    Ok(ThemeFile { name, roles })
 }
 
 impl Default for Theme {
@@ -234,7 +240,7 @@ impl Theme {
 
     /// This theme with the roles named in `text` replaced.
     pub fn overlay(&self, text: &str) -> Result<Theme, ThemeError> {
-        let (name, roles) = parse_roles(text)?;
+        let ThemeFile { name, roles } = parse_roles(text)?;
         let mut t = self.clone();
         if let Some(n) = name {
             t.name = n;
@@ -351,12 +357,13 @@ mod tests {
             assert_eq!(Role::named(name), Some(*role));
         }
         for name in ["dark", "light", "high-contrast"] {
-            let (_, roles) = parse_roles(match name {
+            let roles = parse_roles(match name {
                 "dark" => DARK,
                 "light" => LIGHT,
                 _ => HIGH_CONTRAST,
             })
-            .unwrap();
+            .unwrap()
+            .roles;
             let missing: Vec<_> = ROLES
                 .iter()
                 .filter(|(r, _)| !roles.iter().any(|(x, _)| x == r))
