@@ -1,8 +1,23 @@
-//! Where the panes go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
+//! The panes and where they go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
 //! Shared by the view (to draw) and the app (mouse hits, scroll limits); no drawing here.
 
-use crate::tui::app::Pane;
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
+
+/// The four panes of the main screen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Pane {
+    Plan,
+    Model,
+    Diagnostics,
+    Step4,
+}
+
+impl Pane {
+    pub const ALL: [Pane; 4] = [Pane::Plan, Pane::Model, Pane::Diagnostics, Pane::Step4];
+    pub fn index(self) -> usize {
+        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
+    }
+}
 
 /// The four pane rectangles in `Pane::ALL` order; a zoomed pane takes the whole area, others get
 /// an empty rectangle.

@@ -17,6 +17,7 @@ mod shown;
 mod step4;
 mod timeline;
 
+pub use super::geometry::Pane;
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
@@ -35,21 +36,6 @@ use std::time::{Duration, Instant};
 pub enum Screen {
     Start,
     Main,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Pane {
-    Plan,
-    Model,
-    Diagnostics,
-    Step4,
-}
-
-impl Pane {
-    pub const ALL: [Pane; 4] = [Pane::Plan, Pane::Model, Pane::Diagnostics, Pane::Step4];
-    pub fn index(self) -> usize {
-        Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
-    }
 }
 
 /// Which diagnostics the pane lists.
