@@ -134,7 +134,7 @@ pub fn describe_control(c: char) -> String {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The sequences the issue names: ESC, BEL, OSC 52 (clipboard), OSC 0 (title), ESC[2J, C1 CSI.

@@ -102,14 +102,7 @@ mod tests {
     use ratatui::widgets::{Block, Borders, Paragraph};
     use ratatui::Terminal;
 
-    const HOSTILE: [&str; 6] = [
-        "\u{1b}",
-        "\u{7}",
-        "\u{1b}]52;c;aGVsbG8=\u{7}",
-        "\u{1b}]0;title\u{7}",
-        "\u{1b}[2J",
-        "\u{9b}31m",
-    ];
+    use crate::text::tests::HOSTILE;
 
     /// The first drawn cell that holds a raw control character.
     fn raw_control(b: &Buffer) -> Option<&str> {
