@@ -146,7 +146,7 @@ pub(crate) const HOSTILE: [&str; 6] = [
 ];
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     #[test]

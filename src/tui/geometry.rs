@@ -1,9 +1,9 @@
-//! Where the panes go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
+//! The panes and where they go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
 //! Shared by the view (to draw) and the app (mouse hits, scroll limits); no drawing here.
 
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 
-/// The four panes, in their order on screen and in `Tab`.
+/// The four panes of the main screen.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pane {
     Plan,

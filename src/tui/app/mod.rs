@@ -17,6 +17,7 @@ mod shown;
 mod step4;
 mod timeline;
 
+pub use super::geometry::Pane;
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
@@ -36,8 +37,6 @@ pub enum Screen {
     Start,
     Main,
 }
-
-pub use crate::tui::geometry::Pane;
 
 /// Which diagnostics the pane lists.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
