@@ -120,6 +120,13 @@ impl Features {
     }
 }
 
+impl Model {
+    /// Whether the model uses anything beyond STRIPS.
+    pub fn is_strips(&self) -> bool {
+        Features::of(self).is_strips()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

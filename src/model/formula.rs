@@ -5,7 +5,7 @@
 //! and cost beside its plain literals (`Action::preconditions` and `effects` stay the cheap STRIPS
 //! views), the problem its goal formulas, numeric facts and metric, the model its functions and
 //! derived predicates. Code that does not understand these forms can ask
-//! [`Features`](super::Features) what it would miss.
+//! `model::Features` what it would miss.
 //! This module knows nothing of JSON or PDDL text: `formula_syntax` reads the strings,
 //! `Display` writes them back in canonical form.
 
@@ -94,10 +94,6 @@ impl super::Action {
 }
 
 impl super::Model {
-    /// Whether the model uses anything beyond STRIPS.
-    pub fn is_strips(&self) -> bool {
-        super::Features::of(self).is_strips()
-    }
     /// Calls `f` with every parameter list beyond STRIPS: quantified variables, derived heads,
     /// functions.
     pub fn formula_params_mut(&mut self, f: &mut dyn FnMut(&mut Param)) {

@@ -6,6 +6,17 @@ use crate::model::Model;
 use crate::plan::{Limits, Trace};
 use std::time::Duration;
 
+/// The states of the current model's plan, for stepping through it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub enum PlanTrace {
+    /// Not asked for (no step selected since the plan came, or the plan did not parse).
+    #[default]
+    NotAsked,
+    /// Asked for with this request id: the answer is `Msg::PlanTraced`.
+    Asked(u64),
+    Ready(Box<Trace>),
+}
+
 /// How long replaying a plan may take: the limits of a step 4 run (one step of a plan may add
 /// millions of atoms).
 const REPLAY_LIMIT: Duration = Duration::from_secs(30);

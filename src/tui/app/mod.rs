@@ -18,10 +18,10 @@ mod step4;
 mod timeline;
 
 pub use super::geometry::Pane;
+pub use crate::tui::plan_trace::PlanTrace;
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
-pub use step4::PlanTrace;
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};

@@ -6,18 +6,8 @@ use super::{App, Pane};
 use crate::pipeline::Command;
 use crate::plan::Trace;
 use crate::tui::msg::Effect;
+use crate::tui::plan_trace::PlanTrace;
 use crate::tui::step4_rows::Step4;
-
-/// The states of the current model's plan, for stepping through it.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub enum PlanTrace {
-    /// Not asked for (no step selected since the plan came, or the plan did not parse).
-    #[default]
-    NotAsked,
-    /// Asked for with this request id: the answer is `Msg::PlanTraced`.
-    Asked(u64),
-    Ready(Box<Trace>),
-}
 
 impl App {
     pub(super) fn run_step4(&mut self, fast_downward: bool) -> Vec<Effect> {
