@@ -91,7 +91,7 @@ struct CaseSpec {
 
 /// The model a suite tests: what a case without its own domain or problem runs on.
 pub enum UnderTest {
-    Model(Model),
+    Model(Box<Model>),
     Pddl { domain: Source, problem: Source },
 }
 
@@ -367,7 +367,7 @@ fn case_task(
 ) -> Result<CaseTask, String> {
     if let (None, None, Some(UnderTest::Model(m))) = (domain, problem, under_test) {
         return Ok(CaseTask {
-            model: m.clone(),
+            model: (**m).clone(),
             domain_from: "the model under test".into(),
             problem_from: "the model under test".into(),
             warnings: Vec::new(),

@@ -23,7 +23,7 @@ fn under_test(files: &[PathBuf]) -> anyhow::Result<Result<Option<UnderTest>, Str
             }))
         }
         _ => match super::task_input::load_reported(files)? {
-            Ok(task) => Ok(Some(UnderTest::Model(task.model))),
+            Ok(task) => Ok(Some(UnderTest::Model(Box::new(task.model)))),
             Err(u) => Err(u.0),
         },
     })
