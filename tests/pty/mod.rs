@@ -116,6 +116,32 @@ impl Pty {
         }
     }
 
+    /// Waits until one of `whats` appears after byte offset `from`: which one (its index) and the
+    /// offset just past it.
+    pub fn wait_for_any(&mut self, whats: &[&str], from: usize) -> (usize, usize) {
+        let deadline = Instant::now() + Duration::from_secs(60);
+        loop {
+            let seen = &self.seen[from.min(self.seen.len())..];
+            if let Some((k, i)) = whats
+                .iter()
+                .enumerate()
+                .filter_map(|(k, w)| seen.find(w).map(|i| (k, i + w.len())))
+                .min_by_key(|&(_, i)| i)
+            {
+                return (k, from + i);
+            }
+            let left = deadline.saturating_duration_since(Instant::now());
+            assert!(
+                !left.is_zero(),
+                "none of {whats:?} seen after offset {from}; the terminal showed:\n{}",
+                seen.escape_debug()
+            );
+            if let Ok(chunk) = self.rx.recv_timeout(left.min(Duration::from_millis(200))) {
+                self.seen.push_str(&String::from_utf8_lossy(&chunk));
+            }
+        }
+    }
+
     /// The child's CPU time so far (user + system), from /proc.
     pub fn cpu_time(&self) -> Duration {
         let stat = std::fs::read_to_string(format!("/proc/{}/stat", self.child.id())).unwrap();

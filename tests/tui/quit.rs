@@ -115,8 +115,15 @@ fn r_after_an_llm_failure_resumes_the_session() {
         !t.seen.contains("locked"),
         "the resume found the session locked"
     );
+    // The second failure is in the journal; the app may not have heard yet that the engine is
+    // idle, and then asks before quitting, as it does while work runs: q answers it.
+    let before = t.seen.len();
     t.send("q");
-    t.wait_for(LEAVE_ALT, at);
+    let (which, at) = t.wait_for_any(&[LEAVE_ALT, "Quit?"], before.max(at));
+    if which == 1 {
+        t.send("q");
+        t.wait_for(LEAVE_ALT, at);
+    }
 }
 
 /// A resumed live session is named by the provider it was made with, not by what this environment
