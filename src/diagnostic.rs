@@ -61,8 +61,8 @@ macro_rules! codes {
 
 codes! {
     // ---- Table I ----
-    WrongTypeUse => "wrong-type-use", "Wrong type use", Error;
-    UndeclaredParameter => "undeclared-parameter", "Undeclared parameter use", Error;
+    WrongTypeUse => "wrong-type-use", "Wrong Type Use", Error;
+    UndeclaredParameter => "undeclared-parameter", "Undeclared Parameter Use", Error;
     TypeAsParameter => "type-as-parameter", "Wrong Parameter", Error;
     UndefinedTypeInPredicate => "undefined-type-in-predicate", "Wrong Parameter", Error;
     UndefinedObject => "undefined-object", "Wrong Parameter", Error;
@@ -141,7 +141,7 @@ impl<'de> Deserialize<'de> for Code {
 
 /// One finding: what is wrong, where, and how to fix it — phrased for an LLM as in Table I.
 /// Its kind (the Table I Error Type) follows from its code: [`Diagnostic::kind`]. The JSON form
-/// writes it after the code (`"kind": "Wrong type use"`) and reading ignores it.
+/// writes it after the code (`"kind": "Wrong Type Use"`) and reading ignores it.
 #[derive(Clone, Debug, PartialEq, Eq, Deserialize)]
 pub struct Diagnostic {
     pub code: Code,
@@ -281,6 +281,23 @@ pub fn has_errors(diags: &[Diagnostic]) -> bool {
 
 #[cfg(test)]
 mod tests {
+
+    /// Every Table I kind is written in title case, as most of the paper's rows are (it writes
+    /// "Wrong type use" and "Undeclared parameter use" in lower case; one style reads better in a
+    /// grouped list).
+    #[test]
+    fn every_kind_is_in_title_case() {
+        for c in Code::ALL {
+            let kind = c.kind();
+            assert!(
+                kind.split(' ')
+                    .all(|w| w.starts_with(|ch: char| ch.is_uppercase())),
+                "{}: {kind}",
+                c.as_str()
+            );
+        }
+    }
+
     use super::*;
 
     #[test]
