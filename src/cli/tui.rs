@@ -174,6 +174,8 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
             "--theme {spec}: no such theme; give dark, light, high-contrast, or a theme file (TOML)"
         );
     }
+    /// How many recent sessions the start screen offers (they fit 80x24 with the demo note).
+    const RECENT_SESSIONS: usize = 3;
     let mut app = AppOptions {
         provider,
         model,
@@ -184,6 +186,7 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
         home: std::env::var_os("HOME").map(PathBuf::from),
         mouse: !args.no_mouse,
         fast_downward: pddl_forge::plan::fast_downward::find_driver().is_some(),
+        recent: pddl_forge::pipeline::recent::recent_sessions(&args.sessions, RECENT_SESSIONS),
     };
     if let Some(e) = theme_err {
         app.start_notes.push(Notice {

@@ -16,6 +16,7 @@ pub mod journal;
 pub mod metrics;
 pub mod outputs;
 pub mod prompts;
+pub mod recent;
 pub mod scenario;
 pub mod state;
 pub mod verify;

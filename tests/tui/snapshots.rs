@@ -386,3 +386,45 @@ fn the_start_screens_selection_shows_without_colour() {
     assert!(!screen.contains("▶ gripper"), "{screen}");
     assert!(screen.contains("▶ pizza"), "{screen}");
 }
+
+/// The start screen offers the sessions directory's recent sessions; with the demo note and three of
+/// them it still fits 80x24 (the last line is the selected row's own line), and Enter on one asks
+/// for its resume.
+#[test]
+fn the_start_screen_offers_recent_sessions() {
+    use pddl_forge::pipeline::recent::RecentSession;
+    use pddl_forge::tui::msg::Effect;
+    let mut o = opts();
+    o.demo = true;
+    o.demo_note = Some(
+        "demo provider: no live model is configured — scripted replay, not a live model".into(),
+    );
+    o.recent = (1..=3)
+        .map(|i| RecentSession {
+            dir: std::path::PathBuf::from(format!("/tmp/sessions/179816892{i}-gripper")),
+            name: format!("179816892{i}-gripper"),
+            label: if i == 2 {
+                "A robot must carry three balls to the other room, one in each gripper, quickly"
+                    .into()
+            } else {
+                "gripper".into()
+            },
+        })
+        .collect();
+    let mut a = App::new(o, pddl_forge::tui::theme::Theme::default());
+    for _ in 0..7 {
+        a.update(code(KeyCode::Down));
+    }
+    let screen = render(&a, 80, 24);
+    insta::assert_snapshot!("start_recent_80x24", screen);
+    assert!(screen.contains("▶ resume 1798168922-gripper"), "{screen}");
+    assert!(
+        screen.contains("Enter resumes the session in /tmp/sessions/1798168922-gripper"),
+        "{screen}"
+    );
+    let effects = a.update(code(KeyCode::Enter));
+    assert!(
+        effects.contains(&Effect::Resume("/tmp/sessions/1798168922-gripper".into())),
+        "{effects:?}"
+    );
+}

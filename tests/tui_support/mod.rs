@@ -60,6 +60,7 @@ pub fn opts() -> AppOptions {
         start_notes: Vec::new(),
         mouse: true,
         fast_downward: false,
+        recent: Vec::new(),
     }
 }
 

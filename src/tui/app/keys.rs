@@ -219,7 +219,7 @@ impl App {
             }
             (Screen::Start, Action::Up) => self.start_sel = self.start_sel.saturating_sub(1),
             (Screen::Start, Action::Down) => {
-                self.start_sel = (self.start_sel + 1).min(SCENARIOS.len())
+                self.start_sel = (self.start_sel + 1).min(SCENARIOS.len() + self.opts.recent.len())
             }
             (Screen::Start, Action::TypeGoal) => {
                 self.overlay = Some(Overlay::Input {
@@ -228,6 +228,12 @@ impl App {
                 })
             }
             (Screen::Start, Action::Select) => {
+                if let Some(r) = self.start_sel.checked_sub(SCENARIOS.len() + 1) {
+                    if let Some(s) = self.opts.recent.get(r) {
+                        let dir = s.dir.clone();
+                        return self.resume(dir);
+                    }
+                }
                 if self.start_sel >= SCENARIOS.len() {
                     self.overlay = Some(Overlay::Input {
                         purpose: InputPurpose::Goal,

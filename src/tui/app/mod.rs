@@ -104,6 +104,8 @@ pub struct AppOptions {
     pub home: Option<PathBuf>,
     pub mouse: bool,
     pub fast_downward: bool,
+    /// Sessions of the sessions directory the start screen offers to resume, newest first.
+    pub recent: Vec<crate::pipeline::recent::RecentSession>,
 }
 
 pub struct App {

@@ -1,4 +1,4 @@
-//! The start screen: pick one of the paper's scenarios or type a goal.
+//! The start screen: pick one of the paper's scenarios, type a goal, or resume a recent session.
 
 use super::block;
 use crate::pipeline::scenario::SCENARIOS;
@@ -26,7 +26,11 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         lines.push(Line::raw(""));
     }
     lines.push(Line::styled(
-        "Choose a scenario (↑ ↓, Enter) or press g to type a goal:",
+        if app.opts.recent.is_empty() {
+            "Choose a scenario (↑ ↓, Enter) or press g to type a goal:"
+        } else {
+            "Choose a scenario or a session (↑ ↓, Enter), or press g to type a goal:"
+        },
         t.title(false),
     ));
     // The selected row is marked with `▶` as well as coloured, so it shows without colour
@@ -46,13 +50,36 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         ));
     }
     lines.push(row(
-        app.start_sel >= SCENARIOS.len(),
+        app.start_sel == SCENARIOS.len(),
         "(your own goal…)".to_string(),
     ));
-    if let Some(s) = SCENARIOS.get(app.start_sel) {
+    // Recent sessions, one row each (the label cut to the row), resumed with Enter.
+    for (i, s) in app.opts.recent.iter().enumerate() {
+        let room = usize::from(area.width).saturating_sub(s.name.chars().count() + 14);
+        let mut label: String = s.label.chars().take(room).collect();
+        if label.chars().count() < s.label.chars().count() {
+            label.pop();
+            label.push('…');
+        }
+        lines.push(row(
+            app.start_sel == SCENARIOS.len() + 1 + i,
+            format!("resume {}  {label}", s.name),
+        ));
+    }
+    if let Some(s) = app
+        .start_sel
+        .checked_sub(SCENARIOS.len() + 1)
+        .and_then(|r| app.opts.recent.get(r))
+    {
+        lines.push(Line::raw(""));
+        lines.push(Line::styled(
+            format!("Enter resumes the session in {}", s.dir.display()),
+            t.muted(),
+        ));
+    } else if let Some(s) = SCENARIOS.get(app.start_sel) {
         lines.push(Line::raw(""));
         lines.push(Line::styled(format!("Goal: {}", s.goal), t.muted()));
-    } else if app.opts.demo {
+    } else if app.opts.demo && app.start_sel == SCENARIOS.len() {
         lines.push(Line::raw(""));
         lines.push(Line::styled(
             crate::tui::app::DEMO_GOAL,
