@@ -9,7 +9,7 @@ use super::chat::Usage;
 pub enum LlmError {
     /// The server answered with an error status. `message` is the provider's own explanation
     /// (from its JSON error body when it sent one).
-    #[error("{provider} returned HTTP {status}: {message}")]
+    #[error("{provider} returned HTTP {status}: {message}{}", structured_output_hint(.status, .message))]
     Http {
         provider: &'static str,
         status: u16,
@@ -76,6 +76,20 @@ pub enum LlmError {
     Config(String),
 }
 
+/// What to do when a server refuses the JSON schema pddl-forge asks its reply to follow (servers
+/// that do not know `response_format` answer 400 or 422 naming it): the flag that stops asking.
+fn structured_output_hint(status: &u16, message: &str) -> &'static str {
+    let m = message.to_ascii_lowercase();
+    let about_schema = ["response_format", "json_schema", "structured output"]
+        .iter()
+        .any(|k| m.contains(k));
+    if matches!(status, 400 | 422) && about_schema {
+        " (the server does not take a JSON schema for its reply: run again with --no-structured-output)"
+    } else {
+        ""
+    }
+}
+
 impl LlmError {
     /// Whether another attempt could succeed (the retry loop also refuses once text was delivered).
     pub fn is_retryable(&self) -> bool {
@@ -122,5 +136,33 @@ impl LlmError {
                 ..
             }
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_refused_response_format_names_the_flag_that_stops_asking() {
+        let e = |status, message: &str| {
+            LlmError::Http {
+                provider: "openai",
+                status,
+                message: message.into(),
+            }
+            .to_string()
+        };
+        let refused = e(
+            400,
+            "Unrecognized request argument supplied: response_format",
+        );
+        assert!(
+            refused.ends_with("run again with --no-structured-output)"),
+            "{refused}"
+        );
+        assert!(e(422, "json_schema is not supported").contains("--no-structured-output"));
+        assert!(!e(400, "max_tokens is too large").contains("--no-structured-output"));
+        assert!(!e(500, "response_format crashed us").contains("--no-structured-output"));
     }
 }
