@@ -16,6 +16,7 @@ pub mod openai;
 pub mod prompt;
 pub mod provider;
 pub mod retry;
+pub mod retrying;
 pub mod schema;
 pub mod secret;
 pub mod sse;

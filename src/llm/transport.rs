@@ -187,6 +187,13 @@ pub(crate) async fn execute<D: Dialect>(
                 policy.wait_limit(),
             ));
         };
+        super::retrying::report(&super::retrying::Retrying::after(
+            &error,
+            D::NAME,
+            attempt + 1,
+            max_attempts,
+            wait,
+        ));
         tokio::select! {
             biased;
             _ = cancel.cancelled() => return Err(LlmError::Cancelled),

@@ -56,6 +56,12 @@ async fn a_headless_run_against_an_openai_compatible_server() {
     .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(0), "{stderr}");
+    // Each wait is said as it starts: why, how long, which attempt.
+    assert!(
+        stderr.contains("openai: rate limited, retrying in 1 s (attempt 2/4)"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("openai: HTTP 500, retrying in"), "{stderr}");
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["completed"], true);

@@ -55,10 +55,19 @@ impl Engine {
         };
         let started = std::time::Instant::now();
         let first_model = step == Step::Model && self.state.model_calls == 0;
-        let result = self
-            .backend
-            .complete(step, call, first_model, &req, on_delta, &self.cancel)
-            .await;
+        // A wait before another attempt is said as it starts (the message line, stderr headless).
+        let notices = self.progress.clone();
+        let observer: crate::llm::retrying::RetryObserver = std::sync::Arc::new(move |r| {
+            if let Some(tx) = &notices {
+                let _ = tx.send(Progress::Notice(r.to_string()));
+            }
+        });
+        let result = crate::llm::retrying::observe_retries(
+            observer,
+            self.backend
+                .complete(step, call, first_model, &req, on_delta, &self.cancel),
+        )
+        .await;
         match result {
             Err(LlmError::Cancelled) => Err(EngineError::Cancelled),
             // Output, not a failure: what arrived up to the cap is recorded and fed back.
