@@ -2,6 +2,7 @@
 
 use super::event::Step;
 use super::state::RunState;
+use super::step4_findings::{DeadEffectFinding, Step4Findings, UnreachableFinding, SCOPE};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -45,6 +46,18 @@ pub struct RunReport {
     pub plan_cost: Option<crate::plan::PlanCost>,
     pub involved_actions_rate: Option<f64>,
     pub unused_actions: Vec<String>,
+    /// Of `unused_actions`, those that can be applied (the plan just does not need them); `null`
+    /// when step 4 has not run on the final model.
+    pub reachable_unused_actions: Option<Vec<String>>,
+    /// Actions that can never be applied in this problem, each with the analysis's reason and
+    /// suggestion; `null` when step 4 has not run on the final model.
+    pub unreachable_actions: Option<Vec<UnreachableFinding>>,
+    /// Conditional effects that never fire, each with its finding and suggestion; `null` when
+    /// step 4 has not run on the final model.
+    pub dead_conditional_effects: Option<Vec<DeadEffectFinding>>,
+    /// That the step-4 findings hold for this problem file only; `null` when step 4 has not run on
+    /// the final model.
+    pub findings_scope: Option<String>,
     pub verdict: Option<String>,
     pub final_error_count: Option<usize>,
     pub final_warning_count: Option<usize>,
@@ -86,6 +99,7 @@ impl RunReport {
             .collect();
         let (input_tokens, output_tokens) = s.tokens();
         let plan = s.plan_for_current();
+        let grouped = plan.map(Step4Findings::of);
         RunReport {
             schema_version: REPORT_SCHEMA_VERSION,
             goal: s.goal.clone(),
@@ -111,6 +125,10 @@ impl RunReport {
             plan_cost: s.plan_cost(),
             involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
             unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
+            reachable_unused_actions: grouped.as_ref().map(|g| g.reachable_unused.clone()),
+            unreachable_actions: grouped.as_ref().map(|g| g.unreachable.clone()),
+            dead_conditional_effects: grouped.map(|g| g.dead_effects),
+            findings_scope: plan.map(|_| SCOPE.to_string()),
             verdict: plan.map(|p| p.verdict.clone()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),
             final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),

@@ -5,6 +5,7 @@
 //! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
 //! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: a run's files (run and TUI
 //!   export), written as one set by `export_set`; `journal`: the append-only session file.
+//! - `step4_findings`: step 4's findings grouped for the final check.
 //! - `verify`: what a resume checks before it trusts a journal.
 //! - `scenario`: the paper's five ready goals.
 
@@ -18,6 +19,7 @@ pub mod outputs;
 pub mod prompts;
 pub mod scenario;
 pub mod state;
+pub mod step4_findings;
 pub mod verify;
 
 pub use backend::{Backend, Demo, Script};

@@ -5,6 +5,7 @@
 
 use super::metrics::RunReport;
 use super::state::RunState;
+use super::step4_findings::{Step4Findings, SCOPE};
 use crate::diagnostic::Severity;
 use crate::plan::PlanCost;
 
@@ -57,6 +58,7 @@ pub fn findings(state: &RunState) -> Vec<String> {
         None if errors == 0 => out.push(plan_missing(state).unwrap_or_default()),
         None => {}
         Some(s) => {
+            let before = out.len();
             match s.goal_reachable {
                 Some(true) => {}
                 Some(false) => out.push(format!("the goal is unreachable: {}", s.message)),
@@ -68,14 +70,9 @@ pub fn findings(state: &RunState) -> Vec<String> {
             for g in &s.unreachable_goals {
                 out.push(format!("unreachable goal: {g}"));
             }
-            for a in &s.unreachable_actions {
-                out.push(format!("unreachable action: {a}"));
-            }
-            if !s.unused_actions.is_empty() {
-                out.push(format!(
-                    "actions the plan never uses: {}",
-                    s.unused_actions.join(", ")
-                ));
+            out.extend(Step4Findings::of(s).lines());
+            if out.len() > before {
+                out.push(SCOPE.to_string());
             }
         }
     }

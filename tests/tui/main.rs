@@ -10,6 +10,7 @@ mod util;
 
 mod app;
 mod feedback;
+mod final_check;
 mod open;
 mod quit;
 mod snapshots;
