@@ -129,6 +129,14 @@ fn unused_actions_are_split_into_reachable_and_unreachable() {
         serde_json::json!(["kick", "ship"]),
         "{v:#}"
     );
+    // At 80x24 the longer check scrolls: the destination field and the keys stay visible.
+    a.update(key('x'));
+    let small = render(&a, 80, 24);
+    assert!(
+        small.contains("Enter export") && small.contains("/tmp/pddl-forge-export"),
+        "{small}"
+    );
+    a.update(code(KeyCode::Esc));
     let d = dialog(&mut a);
     assert!(
         d.contains("reachable but not needed by this plan: kick"),
