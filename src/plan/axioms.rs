@@ -19,6 +19,7 @@
 //! precondition is (treated as reachable): an over-approximation, so a relaxed dead end is a real
 //! one. Landmarks and h² mutexes are off for a task with rules (`search.rs`).
 
+use super::compile_error::{CompileError, Construct};
 use super::grounded::GroundAxiom;
 use super::guard::Guard;
 use super::normalize::{keep_free_variables, param_scope, Ctx, Scope};
@@ -37,7 +38,7 @@ pub(crate) fn normalise(
     fluent: &HashSet<String>,
     init: &HashSet<(String, Vec<u32>)>,
     guard: &Guard,
-) -> Result<(), String> {
+) -> Result<(), CompileError> {
     for d in &model.derived {
         let p = task.pred(&d.name) as usize;
         if task.derived.len() <= p {
@@ -54,10 +55,10 @@ pub(crate) fn normalise(
             .chain(conds)
             .find(|x| task.is_derived(x.pred))
         {
-            return Err(format!(
+            return Err(CompileError::Invalid(format!(
                 "invalid model: action '{}' changes the derived predicate '{}', which only its rules may make true",
                 a.name, task.predicates[x.pred as usize]
-            ));
+            )));
         }
     }
     for d in &model.derived {
@@ -79,7 +80,7 @@ fn rules(
     fluent: &HashSet<String>,
     init: &HashSet<(String, Vec<u32>)>,
     guard: &Guard,
-) -> Result<(), String> {
+) -> Result<(), CompileError> {
     let head = Atom {
         pred: task.pred(&d.name),
         args: (0..d.params.len()).map(Term::Param).collect(),
@@ -95,9 +96,12 @@ fn rules(
     let mut ctx = Ctx::new(task, fluent, init, guard);
     ctx.fresh = Some(Vec::new());
     ctx.fresh_base = n;
-    let variants = ctx.dnf(&d.formula, true, &mut scope).map_err(|e| {
-        super::task::cannot_normalise(&format!("the derived predicate '{}'", d.name), &e)
-    })?;
+    let variants =
+        ctx.dnf(&d.formula, true, &mut scope)
+            .map_err(|why| CompileError::CannotNormalise {
+                what: Construct::Derived(d.name.clone()),
+                why,
+            })?;
     let fresh = ctx.fresh.take().unwrap_or_default();
     for mut conj in variants {
         let mut cands = candidates.clone();
@@ -112,7 +116,7 @@ fn rules(
 
 /// The stratum of each rule: at least that of every derived atom of its body, and above that of
 /// every negated one. An error names a predicate defined through its own negation.
-fn stratify(task: &Task) -> Result<Vec<u32>, String> {
+fn stratify(task: &Task) -> Result<Vec<u32>, CompileError> {
     let top = task.derived.iter().filter(|&&d| d).count() as u32;
     let mut level = vec![0u32; task.predicates.len()];
     loop {
@@ -128,10 +132,10 @@ fn stratify(task: &Task) -> Result<Vec<u32>, String> {
                 .unwrap_or(0);
             if need > level[h] {
                 if need > top {
-                    return Err(format!(
+                    return Err(CompileError::Invalid(format!(
                         "invalid model: the derived predicate '{}' depends on its own negation (not stratified)",
                         unstratified(task).unwrap_or(&a.name)
-                    ));
+                    )));
                 }
                 level[h] = need;
                 changed = true;

@@ -2,13 +2,13 @@
 //! names resolved to indices, and a model beyond STRIPS normalised (`normalize.rs`), its derived
 //! predicates as stratified rules (`axioms.rs`).
 
+use super::compile_error::{CompileError, Construct};
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::normalize::{Ctx, Scope};
-use super::relaxed_model::{public_message, relaxed_model};
+use super::relaxed_model::relaxed_model;
 use super::task::{
-    cannot_normalise, said_of_the_analysis, split, stopped, Atom, Conj, Equality, GoalLit, LAction,
-    NotCompiled, Task, Term, GOAL_ACTION,
+    split, stopped, Atom, Conj, Equality, GoalLit, LAction, NotCompiled, Task, Term, GOAL_ACTION,
 };
 use crate::model::{Features, Formula, Literal, Model, TypeTable, OBJECT};
 use rustc_hash::FxHashMap as HashMap;
@@ -85,18 +85,14 @@ fn for_search(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
 /// [`Purpose::Analysis`] beyond STRIPS.
 fn for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
     if let Some(why) = super::expansion::refusal(model) {
-        return Err(NotCompiled::Refused(format!(
-            "the reachability analysis cannot normalise this model: {why}"
-        )));
+        let e = CompileError::CannotNormalise {
+            what: Construct::Model,
+            why,
+        };
+        return Err(NotCompiled::Refused(e.said_of_the_analysis(model)));
     }
-    Task::normalised(&relaxed_model(model), &mut None, guard).map_err(|e| {
-        match NotCompiled::of(e, guard) {
-            NotCompiled::Refused(e) => {
-                NotCompiled::Refused(said_of_the_analysis(&public_message(model, &e)))
-            }
-            stopped => stopped,
-        }
-    })
+    Task::normalised(&relaxed_model(model), &mut None, guard)
+        .map_err(|e| NotCompiled::said(guard, || e.said_of_the_analysis(model)))
 }
 
 impl Task {
@@ -106,9 +102,12 @@ impl Task {
         model: &Model,
         failed: &mut Option<usize>,
         guard: &Guard,
-    ) -> Result<Task, String> {
+    ) -> Result<Task, CompileError> {
         if let Some(why) = super::expansion::refusal(model) {
-            return Err(cannot_normalise("this model", &why));
+            return Err(CompileError::CannotNormalise {
+                what: Construct::Model,
+                why,
+            });
         }
         Task::build(model, true, failed, guard)
     }
@@ -118,7 +117,7 @@ impl Task {
         adl: bool,
         failed: &mut Option<usize>,
         guard: &Guard,
-    ) -> Result<Task, String> {
+    ) -> Result<Task, CompileError> {
         let types = TypeTable::new(&model.types);
         let mut t = Task {
             objects: Vec::new(),
@@ -196,10 +195,10 @@ impl Task {
             let args = t.ground_args(l, &format!("initial state entry {i}"))?;
             let p = t.pred(&l.predicate);
             if t.is_derived(p) {
-                return Err(format!(
+                return Err(CompileError::Invalid(format!(
                     "invalid model: initial state entry {i} '{l}' sets the derived predicate '{}', which only its rules may make true",
                     l.predicate
-                ));
+                )));
             }
             t.init.push((p, args));
         }
@@ -207,9 +206,9 @@ impl Task {
             let args = t.ground_args(l, &format!("goal entry {i}"))?;
             if l.is_equality() {
                 if args.len() != 2 {
-                    return Err(format!(
+                    return Err(CompileError::Invalid(format!(
                         "goal entry {i} '{l}': equality needs two arguments"
-                    ));
+                    )));
                 }
                 if (args[0] == args[1]) == l.negated {
                     t.false_goals.push(i);
@@ -241,10 +240,16 @@ impl Task {
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
         guard: &Guard,
-    ) -> Result<(), String> {
+    ) -> Result<(), CompileError> {
         let x = &model.actions[i];
         let name = la.name.clone();
-        let why = |e: String| cannot_normalise(&format!("action '{name}'"), &e);
+        let why = |why: String| CompileError::CannotNormalise {
+            what: Construct::Action {
+                index: i,
+                name: name.clone(),
+            },
+            why,
+        };
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
         let mut ctx = Ctx::new(self, fluent, init, guard);
         let pre = Formula::And(x.precondition_formulas.clone());
@@ -268,7 +273,9 @@ impl Task {
             stopped(guard)?;
             let mut a = match (k + 1 == n, &la) {
                 (false, Some(x)) => x.clone(),
-                _ => la.take().ok_or("no action left to take")?,
+                _ => la
+                    .take()
+                    .ok_or_else(|| CompileError::Invalid("no action left to take".into()))?,
             };
             if let Some(objs) = fixed {
                 a.candidates = objs.into_iter().map(|o| vec![o]).collect();
@@ -290,13 +297,16 @@ impl Task {
         fluent: &HashSet<String>,
         init: &HashSet<(String, Vec<u32>)>,
         guard: &Guard,
-    ) -> Result<(), String> {
+    ) -> Result<(), CompileError> {
         let mut ctx = Ctx::new(self, fluent, init, guard);
         ctx.fresh = Some(Vec::new());
         let f = Formula::And(model.problem.goal_formulas.clone());
-        let variants = ctx
-            .dnf(&f, true, &mut Vec::new())
-            .map_err(|e| cannot_normalise("the goal", &e))?;
+        let variants =
+            ctx.dnf(&f, true, &mut Vec::new())
+                .map_err(|why| CompileError::CannotNormalise {
+                    what: Construct::Goal,
+                    why,
+                })?;
         let fresh = ctx.fresh.take().unwrap_or_default();
         let reached = self.pred(GOAL_ACTION);
         let mut base = LAction::new(GOAL_ACTION.to_string(), Vec::new(), true, usize::MAX);
@@ -334,18 +344,18 @@ impl Task {
         Ok(())
     }
 
-    fn ground_args(&self, l: &Literal, what: &str) -> Result<Vec<u32>, String> {
+    fn ground_args(&self, l: &Literal, what: &str) -> Result<Vec<u32>, CompileError> {
         l.args
             .iter()
             .map(|a| {
                 self.object_index.get(a).copied().ok_or_else(|| {
-                    format!("invalid model: {what} '{l}' uses '{a}', which is not a declared object or constant")
+                    CompileError::Invalid(format!("invalid model: {what} '{l}' uses '{a}', which is not a declared object or constant"))
                 })
             })
             .collect()
     }
 
-    fn action(&mut self, i: usize, a: &crate::model::Action) -> Result<LAction, String> {
+    fn action(&mut self, i: usize, a: &crate::model::Action) -> Result<LAction, CompileError> {
         let candidates = a
             .params
             .iter()
@@ -356,10 +366,10 @@ impl Task {
             let args = self.terms(a, l, "precondition", j)?;
             if l.is_equality() {
                 if args.len() != 2 {
-                    return Err(format!(
+                    return Err(CompileError::Invalid(format!(
                         "invalid model: action '{}' precondition {j} '{l}': equality needs two arguments",
                         a.name
-                    ));
+                    )));
                 }
                 la.eq.push(Equality {
                     a: args[0],
@@ -382,10 +392,10 @@ impl Task {
         }
         for (j, l) in a.effects.iter().enumerate() {
             if l.is_equality() {
-                return Err(format!(
+                return Err(CompileError::Invalid(format!(
                     "equality in an effect is not supported: action '{}' effect {j} '{l}' (an effect cannot make two objects equal)",
                     a.name
-                ));
+                )));
             }
             let atom = Atom {
                 args: self.terms(a, l, "effect", j)?,
@@ -407,7 +417,7 @@ impl Task {
         l: &Literal,
         what: &str,
         j: usize,
-    ) -> Result<Vec<Term>, String> {
+    ) -> Result<Vec<Term>, CompileError> {
         l.args
             .iter()
             .map(|arg| {
@@ -416,10 +426,10 @@ impl Task {
                 } else if let Some(&o) = self.object_index.get(arg) {
                     Ok(Term::Obj(o))
                 } else {
-                    Err(format!(
+                    Err(CompileError::Invalid(format!(
                         "invalid model: action '{}' {what} {j} '{l}' uses '{arg}', which is neither a parameter of the action nor a declared constant or object",
                         a.name
-                    ))
+                    )))
                 }
             })
             .collect()
@@ -432,7 +442,7 @@ impl Task {
 fn fluent_and_init(
     model: &Model,
     t: &Task,
-) -> Result<(HashSet<String>, HashSet<(String, Vec<u32>)>), String> {
+) -> Result<(HashSet<String>, HashSet<(String, Vec<u32>)>), CompileError> {
     let mut fluent: HashSet<String> = model
         .changed_predicates()
         .into_iter()

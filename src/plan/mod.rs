@@ -24,6 +24,7 @@ mod analysis_adl_reasons;
 mod analysis_report;
 mod axioms;
 mod compile;
+mod compile_error;
 mod complement;
 mod cost_terms;
 mod estimate;

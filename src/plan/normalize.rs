@@ -73,7 +73,7 @@ impl<'t> Ctx<'t> {
             return Ok(());
         }
         self.ticks = 0;
-        super::task::stopped(self.guard)
+        super::task::stopped(self.guard).map_err(|stop| stop.message())
     }
 
     fn term(&self, scope: &Scope, name: &str) -> Result<Term, String> {

@@ -1,6 +1,7 @@
 //! The lifted task: the model with names resolved to indices (objects, predicates, parameters), the
 //! shared input of grounding, search, validation and analysis.
 
+use super::compile_error::CompileError;
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::outcome::StopReason;
@@ -168,12 +169,16 @@ pub(crate) enum NotCompiled {
 }
 
 impl NotCompiled {
-    /// A refusal, unless a limit is reached: a compilation the guard interrupted fails with some
-    /// message, and the limit is what stopped it.
-    pub(super) fn of(e: String, guard: &Guard) -> NotCompiled {
+    /// A refusal said as the built-in planner says it, unless a limit is reached: a compilation
+    /// the guard interrupted fails with some error, and the limit is what stopped it.
+    pub(super) fn of(e: CompileError, guard: &Guard) -> NotCompiled {
+        NotCompiled::said(guard, || e.to_string())
+    }
+    /// A refusal said by `say` (for the reader that shows it), unless a limit is reached.
+    pub(super) fn said(guard: &Guard, say: impl FnOnce() -> String) -> NotCompiled {
         match guard.stopped() {
             Some(stop) => NotCompiled::Stopped(stop),
-            None => NotCompiled::Refused(e),
+            None => NotCompiled::Refused(say()),
         }
     }
     /// The refusal, or the limit's message.
@@ -241,11 +246,11 @@ impl Task {
     }
 }
 
-/// `Err` (with the limit's message) when a limit of the guard is reached: what stops a long
-/// compilation (`NotCompiled::of` then reports the limit).
-pub(crate) fn stopped(guard: &Guard) -> Result<(), String> {
+/// `Err` (with the limit) when a limit of the guard is reached: what stops a long compilation
+/// (`NotCompiled::of` then reports the limit).
+pub(crate) fn stopped(guard: &Guard) -> Result<(), StopReason> {
     match guard.check_now() {
-        Some(stop) => Err(stop.message()),
+        Some(stop) => Err(stop),
         None => Ok(()),
     }
 }
@@ -258,24 +263,6 @@ pub(crate) fn bind(args: &[Term], binding: &[u32]) -> Vec<u32> {
             Term::Obj(o) => o,
         })
         .collect()
-}
-
-const CANNOT_NORMALISE: &str = "the built-in planner cannot normalise";
-const FAST_DOWNWARD_PLANS_IT: &str = "; `--planner fast-downward` plans this model";
-
-/// Why the built-in planner refuses `what` (an action, the goal, a derived predicate, the model).
-pub(crate) fn cannot_normalise(what: &str, why: &str) -> String {
-    format!("{CANNOT_NORMALISE} {what}: {why}{FAST_DOWNWARD_PLANS_IT}")
-}
-
-/// A [`cannot_normalise`] message said of the reachability analysis, which compiles the same
-/// task and has no other planner to point to.
-pub(crate) fn said_of_the_analysis(msg: &str) -> String {
-    msg.replace(
-        CANNOT_NORMALISE,
-        "the reachability analysis cannot normalise",
-    )
-    .replace(FAST_DOWNWARD_PLANS_IT, "")
 }
 
 /// Splits a conjunction into the lifted action's (or condition's) lists.

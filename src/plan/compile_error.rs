@@ -1,0 +1,79 @@
+//! Why a model's task cannot be compiled: the construct whose formula cannot be normalised and
+//! why, an invalid entry, or a limit; rendered once, in the terms of the reader that shows it (the
+//! built-in planner, or the reachability analysis over its relaxed model).
+
+use super::outcome::StopReason;
+use crate::model::Model;
+use std::fmt;
+
+/// The construct a normalisation refusal names.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Construct {
+    /// The model as a whole (a quantifier that would expand past the bound).
+    Model,
+    /// Action `index` of the compiled model, by its name there.
+    Action { index: usize, name: String },
+    /// The goal.
+    Goal,
+    /// The `:derived` entry of this predicate.
+    Derived(String),
+}
+
+impl fmt::Display for Construct {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Construct::Model => f.write_str("this model"),
+            Construct::Action { name, .. } => write!(f, "action '{name}'"),
+            Construct::Goal => f.write_str("the goal"),
+            Construct::Derived(name) => write!(f, "the derived predicate '{name}'"),
+        }
+    }
+}
+
+/// Why a task was not compiled. `Display` says it as the built-in planner does.
+#[derive(Clone, Debug, thiserror::Error)]
+pub(crate) enum CompileError {
+    /// The normal form of `what` cannot be built (or is too large).
+    #[error(
+        "the built-in planner cannot normalise {what}: {why}; `--planner fast-downward` plans this model"
+    )]
+    CannotNormalise { what: Construct, why: String },
+    /// An invalid or unsupported entry of the model, named in the model's terms.
+    #[error("{0}")]
+    Invalid(String),
+    /// A limit of the guard was reached while compiling.
+    #[error("{}", .0.message())]
+    Stopped(StopReason),
+}
+
+impl From<StopReason> for CompileError {
+    fn from(stop: StopReason) -> CompileError {
+        CompileError::Stopped(stop)
+    }
+}
+
+impl CompileError {
+    /// The error said of the reachability analysis of `model`, which compiled its relaxed model
+    /// (`relaxed_model.rs`: the derived rules as actions after the model's own) and has no other
+    /// planner to point to.
+    pub(crate) fn said_of_the_analysis(&self, model: &Model) -> String {
+        match self {
+            CompileError::CannotNormalise { what, why } => {
+                let rule = match what {
+                    Construct::Action { index, .. } => index
+                        .checked_sub(model.actions.len())
+                        .and_then(|k| model.derived.get(k)),
+                    _ => None,
+                };
+                match rule {
+                    Some(d) => format!(
+                        "the reachability analysis cannot normalise the rule of derived predicate '{}': {why}",
+                        d.name
+                    ),
+                    None => format!("the reachability analysis cannot normalise {what}: {why}"),
+                }
+            }
+            e => e.to_string(),
+        }
+    }
+}
