@@ -77,3 +77,68 @@ impl CompileError {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::formula::Derived;
+    use crate::model::{Action, Formula};
+
+    fn refused(what: Construct) -> CompileError {
+        CompileError::CannotNormalise {
+            what,
+            why: "its normal form has more than 512 disjuncts".into(),
+        }
+    }
+
+    /// The planner's and the analysis's words for each construct; a derived rule's relaxed action
+    /// (after the model's own actions) is named by its predicate, never by its hidden name.
+    #[test]
+    fn a_refusal_is_said_for_its_reader() {
+        let mut model = Model::default();
+        model.actions.push(Action {
+            name: "move".into(),
+            ..Action::default()
+        });
+        model.derived.push(Derived {
+            name: "above".into(),
+            params: Vec::new(),
+            formula: Formula::And(Vec::new()),
+        });
+        let why = "its normal form has more than 512 disjuncts";
+        let move_ = refused(Construct::Action {
+            index: 0,
+            name: "move".into(),
+        });
+        assert_eq!(
+            move_.to_string(),
+            format!("the built-in planner cannot normalise action 'move': {why}; `--planner fast-downward` plans this model")
+        );
+        assert_eq!(
+            move_.said_of_the_analysis(&model),
+            format!("the reachability analysis cannot normalise action 'move': {why}")
+        );
+        let rule = refused(Construct::Action {
+            index: 1,
+            name: "__rule 0".into(),
+        });
+        assert_eq!(
+            rule.said_of_the_analysis(&model),
+            format!("the reachability analysis cannot normalise the rule of derived predicate 'above': {why}")
+        );
+        assert_eq!(
+            refused(Construct::Goal).said_of_the_analysis(&model),
+            format!("the reachability analysis cannot normalise the goal: {why}")
+        );
+        assert_eq!(
+            refused(Construct::Model).to_string(),
+            format!("the built-in planner cannot normalise this model: {why}; `--planner fast-downward` plans this model")
+        );
+        assert_eq!(
+            refused(Construct::Derived("above".into())).to_string(),
+            format!("the built-in planner cannot normalise the derived predicate 'above': {why}; `--planner fast-downward` plans this model")
+        );
+        let invalid = CompileError::Invalid("invalid model: goal entry 0 'x'".into());
+        assert_eq!(invalid.said_of_the_analysis(&model), invalid.to_string());
+    }
+}
