@@ -104,78 +104,72 @@ fn the_app_does_not_import_the_view() {
     );
 }
 
-/// The layer map (docs/development.md): which top-level module may import which; a module missing
-/// from it fails the test. The binary's `src/cli/` sits on top (it names the library as
-/// `pddl_forge::`, which this graph does not follow).
+/// The layer map (docs/development.md): the modules each top-level module builds on directly; it
+/// may import those and, through them, everything they may import. A module missing from the map
+/// fails the test. The binary's `src/cli/` sits on top (it names the library as `pddl_forge::`,
+/// which this graph does not follow).
 const LAYERS: &[(&str, &[&str])] = &[
     ("text", &[]),
     ("digest", &[]),
     ("atomic", &[]),
     ("planner_kind", &[]),
     ("diagnostic", &["text"]),
-    ("model", &["diagnostic", "text"]),
-    ("check", &["model", "diagnostic", "text"]),
-    ("pddl", &["model", "diagnostic", "text"]),
-    (
-        "plan",
-        &[
-            "pddl",
-            "model",
-            "diagnostic",
-            "atomic",
-            "digest",
-            "planner_kind",
-            "text",
-        ],
-    ),
-    ("llm", &["model", "diagnostic", "text"]),
-    (
-        "behaviour",
-        &[
-            "plan",
-            "check",
-            "pddl",
-            "model",
-            "diagnostic",
-            "planner_kind",
-            "text",
-        ],
-    ),
-    (
-        "pipeline",
-        &[
-            "llm",
-            "behaviour",
-            "plan",
-            "check",
-            "pddl",
-            "model",
-            "diagnostic",
-            "atomic",
-            "digest",
-            "planner_kind",
-            "text",
-        ],
-    ),
-    (
-        "tui",
-        &[
-            "pipeline",
-            "llm",
-            "behaviour",
-            "plan",
-            "check",
-            "pddl",
-            "model",
-            "diagnostic",
-            "atomic",
-            "digest",
-            "planner_kind",
-            "text",
-        ],
-    ),
+    ("model", &["diagnostic"]),
+    ("check", &["model"]),
+    ("pddl", &["model"]),
+    ("plan", &["pddl", "atomic", "digest", "planner_kind"]),
+    ("llm", &["model"]),
+    ("behaviour", &["plan", "check"]),
+    ("pipeline", &["llm", "behaviour"]),
+    ("tui", &["pipeline"]),
     ("cli", &[]),
 ];
+
+/// What `module` may import: the layers below it, transitively.
+fn allowed_below(module: &str) -> std::collections::BTreeSet<&'static str> {
+    let direct = |m: &str| -> &'static [&'static str] {
+        LAYERS
+            .iter()
+            .find(|(n, _)| *n == m)
+            .map(|(_, a)| *a)
+            .unwrap_or_else(|| {
+                panic!("src/{m} is not in the layer map of tests/project/architecture.rs")
+            })
+    };
+    let mut out = std::collections::BTreeSet::new();
+    let mut todo: Vec<&'static str> = direct(module).to_vec();
+    while let Some(m) = todo.pop() {
+        if out.insert(m) {
+            todo.extend_from_slice(direct(m));
+        }
+    }
+    out
+}
+
+#[test]
+fn the_layer_map_reads_as_documented() {
+    let pipeline = allowed_below("pipeline");
+    for m in [
+        "llm",
+        "behaviour",
+        "plan",
+        "check",
+        "pddl",
+        "model",
+        "diagnostic",
+        "text",
+    ] {
+        assert!(
+            pipeline.contains(m),
+            "pipeline may import {m}: {pipeline:?}"
+        );
+    }
+    assert!(
+        !allowed_below("plan").contains("check"),
+        "plan builds on pddl, not on check"
+    );
+    assert!(!allowed_below("model").contains("pddl"));
+}
 
 #[test]
 fn no_module_imports_a_layer_above_it() {
@@ -186,13 +180,7 @@ fn no_module_imports_a_layer_above_it() {
         if top.is_empty() {
             continue; // lib.rs declares the modules
         }
-        let allowed = LAYERS
-            .iter()
-            .find(|(m, _)| *m == top)
-            .map(|(_, a)| *a)
-            .unwrap_or_else(|| {
-                panic!("src/{top} is not in the layer map of tests/project/architecture.rs")
-            });
+        let allowed = allowed_below(top);
         for to in targets {
             let to_top = to.split("::").next().unwrap_or("");
             if to_top != top && !allowed.contains(&to_top) {
