@@ -4,10 +4,10 @@
 
 use super::suite::{Expect, SuiteCase};
 use crate::plan::{solve_validated, validate_limited, Limits, Outcome, PlanFile, Validation};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum CaseStatus {
     Pass,
@@ -27,7 +27,8 @@ impl CaseStatus {
 
 /// What a case's verdict rests on. Every field is present in JSON; `null` (or `[]`) where the
 /// case has nothing to say.
-#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
 pub struct Evidence {
     /// One sentence: what was found.
     pub summary: String,

@@ -9,4 +9,6 @@ pub mod cases;
 pub mod suite;
 
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
-pub use suite::{read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};
+pub use suite::{
+    check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
+};

@@ -146,28 +146,7 @@ fn is_json(p: &Path) -> bool {
 /// Reads and resolves a suite; `under_test` serves the cases that name no domain or problem.
 pub fn read_suite(file: &Path, under_test: Option<&UnderTest>) -> Result<Suite, SuiteError> {
     let name = file.display().to_string();
-    let manifest_error = |message: String| SuiteError::Manifest {
-        file: name.clone(),
-        message,
-    };
-    let text = read_bounded(file, MAX_MANIFEST_BYTES).map_err(&manifest_error)?;
-    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| {
-        manifest_error(format!(
-            "line {} column {}: {}",
-            e.line(),
-            e.column(),
-            crate::text::sanitize(&e.to_string()).into_owned()
-        ))
-    })?;
-    if manifest.cases.is_empty() {
-        return Err(manifest_error("the manifest has no cases".into()));
-    }
-    if manifest.cases.len() > MAX_CASES {
-        return Err(manifest_error(format!(
-            "{} cases, more than the {MAX_CASES} a suite may hold",
-            manifest.cases.len()
-        )));
-    }
+    let manifest = read_manifest(file)?;
     let base = file.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut cases = Vec::with_capacity(manifest.cases.len());
     for (i, spec) in manifest.cases.into_iter().enumerate() {
@@ -200,6 +179,38 @@ pub fn read_suite(file: &Path, under_test: Option<&UnderTest>) -> Result<Suite, 
         file: file.to_path_buf(),
         cases,
     })
+}
+
+/// Reads a manifest strictly without resolving its cases: how many cases it has, or why it cannot
+/// be used (what a run checks before it starts; the files the cases name are read when it runs).
+pub fn check_manifest(file: &Path) -> Result<usize, SuiteError> {
+    read_manifest(file).map(|m| m.cases.len())
+}
+
+fn read_manifest(file: &Path) -> Result<Manifest, SuiteError> {
+    let manifest_error = |message: String| SuiteError::Manifest {
+        file: file.display().to_string(),
+        message,
+    };
+    let text = read_bounded(file, MAX_MANIFEST_BYTES).map_err(&manifest_error)?;
+    let manifest: Manifest = serde_json::from_str(&text).map_err(|e| {
+        manifest_error(format!(
+            "line {} column {}: {}",
+            e.line(),
+            e.column(),
+            crate::text::sanitize(&e.to_string()).into_owned()
+        ))
+    })?;
+    if manifest.cases.is_empty() {
+        return Err(manifest_error("the manifest has no cases".into()));
+    }
+    if manifest.cases.len() > MAX_CASES {
+        return Err(manifest_error(format!(
+            "{} cases, more than the {MAX_CASES} a suite may hold",
+            manifest.cases.len()
+        )));
+    }
+    Ok(manifest)
 }
 
 fn resolve_case(

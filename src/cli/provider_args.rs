@@ -77,6 +77,10 @@ pub struct EngineArgs {
     /// Do not ask for schema-constrained JSON output.
     #[arg(long)]
     pub no_structured_output: bool,
+    /// A behaviour test suite (`*.ptest.json`, as `pddl-forge test` reads) run on every consistent
+    /// model after step 4; its failing cases are fed back to the LLM within --max-iterations.
+    #[arg(long, value_name = "SUITE")]
+    pub tests: Option<PathBuf>,
 }
 
 impl EngineArgs {
@@ -98,6 +102,7 @@ impl EngineArgs {
                 max_iterations: self.max_iterations,
                 repairs: self.repairs,
                 reachability_feedback: self.reachability_feedback,
+                tests: self.tests.as_deref().map(suite).transpose()?,
             },
             prompts_dir: self.prompts.clone(),
             planner,
@@ -107,6 +112,15 @@ impl EngineArgs {
             ..EngineOptions::default()
         })
     }
+}
+
+/// The `--tests` manifest as an absolute path (a resume may run elsewhere), once it reads as a
+/// suite: a manifest that cannot be used is refused before anything runs.
+fn suite(path: &std::path::Path) -> anyhow::Result<PathBuf> {
+    let abs = std::path::absolute(path)
+        .map_err(|e| anyhow::anyhow!("--tests {}: {e}", path.display()))?;
+    pddl_forge::behaviour::check_manifest(&abs).map_err(|e| anyhow::anyhow!("--tests: {e}"))?;
+    Ok(abs)
 }
 
 /// A seconds flag as a `Duration`. The flags are parsed by `duration::seconds`, so every value here

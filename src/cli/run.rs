@@ -93,10 +93,16 @@ pub fn describe(e: &Event) -> Option<String> {
             };
             format!("iteration {iteration}: {what} {origin}: {errors} error(s), {warnings} warning(s){extra}")
         }
-        Event::Planned { summary, .. } => format!(
-            "step 4: {} — {}; {}",
-            summary.status, summary.message, summary.verdict_text
-        ),
+        Event::Planned { summary, .. } => {
+            let mut line = format!(
+                "step 4: {} — {}; {}",
+                summary.status, summary.message, summary.verdict_text
+            );
+            if let Some(b) = &summary.behaviour {
+                line.push_str(&format!("; {}", b.verdict_line()));
+            }
+            line
+        }
         Event::RolledBack { to, by } => format!("rolled back to iteration {to} ({by})"),
         Event::Continued { max_iterations, .. } => {
             format!("reopened for correction (limit {max_iterations} iterations)")
@@ -212,7 +218,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     let llm_failed_early = failure.is_some() && report.initial_error_count.is_none();
     let code = if llm_failed_early {
         EXIT_UNUSABLE
-    } else if report.completed && report.goal_reachable == Some(true) {
+    } else if report.completed
+        && report.goal_reachable == Some(true)
+        && report.behaviour.as_ref().is_none_or(|b| b.all_pass())
+    {
         EXIT_OK
     } else {
         EXIT_PROBLEMS

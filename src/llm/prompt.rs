@@ -20,10 +20,19 @@ pub enum Step {
     Correct,
     /// Step 4 feedback (our extension): model + reachability findings → corrected model.
     Feedback,
+    /// Behaviour feedback (our extension): model + the failing cases of a test suite → corrected
+    /// model.
+    Behaviour,
 }
 
 impl Step {
-    pub const ALL: [Step; 4] = [Step::Plan, Step::Model, Step::Correct, Step::Feedback];
+    pub const ALL: [Step; 5] = [
+        Step::Plan,
+        Step::Model,
+        Step::Correct,
+        Step::Feedback,
+        Step::Behaviour,
+    ];
 
     pub fn label(self) -> &'static str {
         match self {
@@ -31,6 +40,7 @@ impl Step {
             Step::Model => "step 2: JSON model",
             Step::Correct => "step 3: correction",
             Step::Feedback => "step 4: reachability feedback",
+            Step::Behaviour => "step 4: behaviour feedback",
         }
     }
 
@@ -40,6 +50,7 @@ impl Step {
             Step::Model => "step2-model.md",
             Step::Correct => "step3-correct.md",
             Step::Feedback => "step4-feedback.md",
+            Step::Behaviour => "step4-behaviour.md",
         }
     }
 
@@ -50,6 +61,7 @@ impl Step {
             Step::Model => &["format", "plan"],
             Step::Correct => &["model", "count", "diagnostics"],
             Step::Feedback => &["model", "plan_result", "count", "findings"],
+            Step::Behaviour => &["model", "suite", "count", "cases"],
         }
     }
 
@@ -59,6 +71,7 @@ impl Step {
             Step::Model => include_str!("../../prompts/step2-model.md"),
             Step::Correct => include_str!("../../prompts/step3-correct.md"),
             Step::Feedback => include_str!("../../prompts/step4-feedback.md"),
+            Step::Behaviour => include_str!("../../prompts/step4-behaviour.md"),
         }
     }
 }

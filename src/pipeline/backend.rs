@@ -60,7 +60,7 @@ impl Script {
             Step::Model | Step::Correct => {
                 pick(&self.corrections).map_or(&self.model, |i| &self.corrections[i])
             }
-            Step::Feedback => match pick(&self.feedback) {
+            Step::Feedback | Step::Behaviour => match pick(&self.feedback) {
                 Some(i) => &self.feedback[i],
                 None => self.corrections.last().unwrap_or(&self.model),
             },

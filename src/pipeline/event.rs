@@ -134,6 +134,10 @@ pub struct PlanSummary {
     /// plans again.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub interrupted: bool,
+    /// The run's behaviour test suite (`--tests`) on the same model, run after step 4 by the same
+    /// job under the same limits; `None` without a suite, and for a step 4 that did not finish.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub behaviour: Option<super::behaviour_check::BehaviourSummary>,
 }
 
 /// The analysis's verdict word for a goal it proved unreachable.
@@ -201,6 +205,10 @@ pub enum Event {
         /// (never the API key, which is not recorded anywhere).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         base_url: Option<String>,
+        /// The behaviour test suite run on every consistent model (`--tests`, absolute), absent
+        /// without one and in older journals; a resume keeps it.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tests: Option<String>,
     },
     /// A prompt went to the LLM (the text, so a run can be audited).
     PromptSent {

@@ -26,7 +26,7 @@ pub struct RunReport {
     pub action_count: usize,
     pub step1_seconds: f64,
     pub step2_seconds: f64,
-    /// All correction calls of step 3 (and step-4 feedback calls).
+    /// All correction calls of step 3 (and step-4 reachability and behaviour feedback calls).
     pub step3_seconds: f64,
     pub step3_mean_iteration_seconds: Option<f64>,
     pub step4_seconds: f64,
@@ -59,6 +59,10 @@ pub struct RunReport {
     /// the final model.
     pub findings_scope: Option<String>,
     pub verdict: Option<String>,
+    /// The behaviour test suite (`--tests`) on the final model: `{"suite", "cases", "passed",
+    /// "failed", "unknown"}` (and `"error"` when the suite could not be run); `null` without a
+    /// suite or when step 4 has not run on the final model.
+    pub behaviour: Option<super::behaviour_check::BehaviourSummary>,
     pub final_error_count: Option<usize>,
     pub final_warning_count: Option<usize>,
     /// Table I kinds of the initial model's errors.
@@ -94,7 +98,12 @@ impl RunReport {
         let corrections: Vec<f64> = s
             .calls
             .iter()
-            .filter(|c| matches!(c.step, Some(Step::Correct | Step::Feedback)))
+            .filter(|c| {
+                matches!(
+                    c.step,
+                    Some(Step::Correct | Step::Feedback | Step::Behaviour)
+                )
+            })
             .map(|c| c.seconds)
             .collect();
         let (input_tokens, output_tokens) = s.tokens();
@@ -130,6 +139,7 @@ impl RunReport {
             dead_conditional_effects: grouped.map(|g| g.dead_effects),
             findings_scope: plan.map(|_| SCOPE.to_string()),
             verdict: plan.map(|p| p.verdict.clone()),
+            behaviour: plan.and_then(|p| p.behaviour.clone()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),
             final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),
             initial_errors_by_kind: by_kind(s.initial_diagnostics.iter()),

@@ -1,15 +1,17 @@
-//! The pipeline engine (issue 4): steps 1–4 as a state machine over a crash-safe session journal.
+//! The pipeline engine: steps 1–4 as a state machine over a crash-safe session journal.
 //!
 //! - `event`: journal events; `state`: the run state as a pure fold over them, and the pure decision of
 //!   what to do next; `engine`: performs those decisions (LLM calls, reviews, repairs, planning).
 //! - `backend`: live providers or the offline scripted `demo`; `prompts`: each step's prompt text.
 //! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: a run's files (run and TUI
 //!   export), written as one set by `export_set`; `journal`: the append-only session file.
-//! - `step4_findings`: step 4's findings grouped for the final check.
+//! - `step4_findings`: step 4's findings grouped for the final check; `behaviour_check`: a test
+//!   suite's verdicts on an iteration's model, as journaled.
 //! - `verify`: what a resume checks before it trusts a journal.
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
+pub mod behaviour_check;
 pub mod engine;
 pub mod event;
 pub mod export_set;

@@ -151,6 +151,18 @@ fn report_md_text(state: &RunState) -> String {
                     r * 100.0
                 ));
             }
+            if let Some(b) = &s.behaviour {
+                md.push_str(&format!("- {} ({})\n", b.verdict_line(), b.suite));
+                for c in &b.cases {
+                    md.push_str(&format!(
+                        "  - {} {} (expect {}): {}\n",
+                        c.status.word(),
+                        c.label,
+                        c.expect,
+                        c.evidence.summary
+                    ));
+                }
+            }
         }
         None => md.push_str(&format!(
             "- step 4: not run on this model ({})\n",

@@ -186,6 +186,29 @@ pub fn build(
             v.insert("count", findings.len().to_string());
             v.insert("findings", list);
         }
+        Step::Behaviour => {
+            let model = state
+                .current
+                .as_ref()
+                .map(|c| c.json.clone())
+                .unwrap_or_default();
+            let behaviour = state.plan_for_current().and_then(|p| p.behaviour.as_ref());
+            let (suite, count, mut list) = match behaviour {
+                Some(b) => (
+                    b.suite.clone(),
+                    b.failing().count(),
+                    super::behaviour_check::render_failing(b),
+                ),
+                None => (String::new(), 0, String::new()),
+            };
+            if let Some(note) = &state.note {
+                list.push_str(&format!("\nA human reviewer adds: {note}\n"));
+            }
+            v.insert("model", model);
+            v.insert("suite", suite);
+            v.insert("count", count.to_string());
+            v.insert("cases", list);
+        }
     }
     t.render(&v)
 }

@@ -19,6 +19,9 @@ pub struct RunConfig {
     pub repairs: bool,
     /// Feed step-4 findings back to the LLM (the paper's future work).
     pub reachability_feedback: bool,
+    /// A behaviour test suite run on every consistent model after step 4; its failing cases are
+    /// fed back to the LLM within the iteration limit.
+    pub tests: Option<std::path::PathBuf>,
 }
 
 impl Default for RunConfig {
@@ -27,6 +30,7 @@ impl Default for RunConfig {
             max_iterations: 15,
             repairs: false,
             reachability_feedback: false,
+            tests: None,
         }
     }
 }
@@ -156,6 +160,8 @@ pub struct RunState {
     pub max_iterations: usize,
     pub repairs: bool,
     pub reachability_feedback: bool,
+    /// The behaviour test suite of the run (`--tests`), as journaled.
+    pub tests: Option<String>,
     pub started: bool,
     pub plan_text: Option<String>,
     pub current: Option<Current>,
@@ -187,6 +193,8 @@ pub struct RunState {
     /// The provider's API root the run was made with (none for the demo).
     pub base_url: Option<String>,
     pub feedback_rounds: usize,
+    /// Behaviour-feedback calls made (each also counts as an iteration).
+    pub behaviour_rounds: usize,
     pub llm_failure: Option<String>,
     /// What kind of failure `llm_failure` is (a refused API key gets no resume hint).
     pub llm_failure_kind: FailureKind,
@@ -229,9 +237,11 @@ impl RunState {
                 repairs,
                 reachability_feedback,
                 base_url,
+                tests,
                 ..
             } => {
                 self.base_url = base_url.clone();
+                self.tests = tests.clone();
                 self.goal = goal.clone();
                 self.scenario = scenario.clone();
                 self.provider = Some(*provider);
@@ -491,6 +501,10 @@ impl RunState {
                 self.iterations += 1;
                 self.feedback_rounds += 1;
             }
+            Step::Behaviour => {
+                self.iterations += 1;
+                self.behaviour_rounds += 1;
+            }
         }
     }
 
@@ -628,7 +642,11 @@ impl RunState {
         {
             return Next::Call(Step::Feedback);
         }
-        let reason = match plan.goal_reachable {
+        let behaviour = plan.behaviour.as_ref();
+        if behaviour.is_some_and(|b| b.failed > 0) && !limit_reached {
+            return Next::Call(Step::Behaviour);
+        }
+        let mut reason = match plan.goal_reachable {
             Some(true) => format!("consistent model; {} ({})", plan.verdict_text, plan.message),
             Some(false) => format!(
                 "consistent model; the goal is unreachable: {}",
@@ -639,6 +657,15 @@ impl RunState {
                 plan.status, plan.message
             ),
         };
+        if let Some(b) = behaviour {
+            reason.push_str(&format!("; {}", b.verdict_line()));
+            if b.failed > 0 {
+                reason.push_str(&format!(
+                    " (iteration limit of {} reached)",
+                    self.max_iterations
+                ));
+            }
+        }
         Next::Finish {
             completed: true,
             reason,
@@ -687,6 +714,7 @@ impl RunState {
             Step::Model if model_calls == 0 => 0,
             Step::Model | Step::Correct => model_calls.saturating_sub(1) + answered(Step::Correct),
             Step::Feedback => answered(Step::Feedback),
+            Step::Behaviour => answered(Step::Behaviour),
         }
     }
 

@@ -37,4 +37,11 @@ impl Limits {
             ..Limits::with_timeout(timeout)
         }
     }
+
+    /// The cancel flag is set.
+    pub fn cancelled(&self) -> bool {
+        self.cancel
+            .as_ref()
+            .is_some_and(|c| c.load(std::sync::atomic::Ordering::Relaxed))
+    }
 }

@@ -143,6 +143,7 @@ fn report_has_one_schema(text: &str) {
         "dead_conditional_effects",
         "findings_scope",
         "verdict",
+        "behaviour",
         "final_error_count",
         "final_warning_count",
         "initial_errors_by_kind",

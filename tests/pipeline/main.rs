@@ -6,6 +6,7 @@ mod llm_mock;
 #[path = "../util/mod.rs"]
 mod util;
 
+mod behaviour_run;
 mod cancel;
 mod cli;
 mod demo_scripts;

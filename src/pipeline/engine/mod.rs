@@ -185,6 +185,7 @@ impl Engine {
             repairs: c.repairs,
             reachability_feedback: c.reachability_feedback,
             base_url: e.backend.base_url(),
+            tests: c.tests.as_ref().map(|p| p.display().to_string()),
         };
         e.record(started)?;
         Ok(e)
@@ -236,6 +237,7 @@ impl Engine {
         e.opts.config.max_iterations = e.state.max_iterations;
         e.opts.config.repairs = e.state.repairs;
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
+        e.opts.config.tests = e.state.tests.as_ref().map(PathBuf::from);
         if let Some(run) = e.state.step4_running.clone() {
             e.record(step4::interrupted(&run))?;
         }

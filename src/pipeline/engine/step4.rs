@@ -5,6 +5,7 @@
 
 use super::{Engine, EngineError, Planner, Progress};
 use crate::digest::Fingerprint;
+use crate::pipeline::behaviour_check::run_suite;
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::Step4Run;
 use crate::plan::{self, Limits, Status};
@@ -159,9 +160,14 @@ impl Engine {
         let dir = self.dir.clone();
         let model = cur.model.clone();
         let p = planner.clone();
+        let tests = self.opts.config.tests.clone();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
-            summarize(&model, &p, &limits, &dir)
+            let mut s = summarize(&model, &p, &limits, &dir);
+            if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
+                s.behaviour = Some(run_suite(&model, &suite, &limits));
+            }
+            s
         });
         self.job = Some(Job {
             id,

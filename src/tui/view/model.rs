@@ -14,7 +14,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let streaming = app.session.running()
         && matches!(
             app.stream_step,
-            Some(Step::Model | Step::Correct | Step::Feedback)
+            Some(Step::Model | Step::Correct | Step::Feedback | Step::Behaviour)
         )
         && app.run.unprocessed.is_none()
         && !app.session.review_waiting()

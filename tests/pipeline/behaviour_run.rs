@@ -1,0 +1,288 @@
+//! A run with a behaviour test suite (`--tests`): the suite runs on every consistent model after
+//! step 4, bound to that model's step-4 result; failing cases are fed back to the LLM (step
+//! `behaviour`) within the iteration limit; the report, report.md and the exit code say whether
+//! behaviour passed; a resume keeps the suite.
+#![allow(clippy::unwrap_used)]
+
+use crate::util;
+use pddl_forge::behaviour::CaseStatus;
+use pddl_forge::pipeline::{Backend, Demo, Engine, EngineOptions, Event, RunConfig, Script, Step};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+use util::journal_events as events;
+
+const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
+
+/// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
+fn drops_anything() -> String {
+    let faulty = CLEAN.replace(
+        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
+        "\"preconditions\": [\"at_robby(room)\"]",
+    );
+    assert_ne!(faulty, CLEAN);
+    faulty
+}
+
+/// A suite on the model under test: the balls can be delivered, and a ball nobody carries
+/// cannot be dropped.
+fn suite(dir: &Path) -> PathBuf {
+    std::fs::write(dir.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
+    let path = dir.join("gripper.ptest.json");
+    std::fs::write(
+        &path,
+        r#"{"cases": [
+            {"label": "the balls can be delivered", "expect": "solvable"},
+            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
+             "plan": "drop-first.plan", "failsAt": 1}
+        ]}"#,
+    )
+    .unwrap();
+    path
+}
+
+fn engine(dir: &Path, model: String, feedback: Vec<String>, tests: PathBuf, max: usize) -> Engine {
+    let script = Script {
+        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
+        model,
+        corrections: vec![],
+        feedback,
+    };
+    let opts = EngineOptions {
+        config: RunConfig {
+            max_iterations: max,
+            tests: Some(tests),
+            ..RunConfig::default()
+        },
+        ..EngineOptions::default()
+    };
+    let backend = Backend::Demo(Demo {
+        script,
+        chunk_delay: Duration::ZERO,
+    });
+    Engine::start(dir, backend, opts, "carry balls", None).unwrap()
+}
+
+fn planned(dir: &Path) -> Vec<pddl_forge::pipeline::PlanSummary> {
+    events(dir)
+        .into_iter()
+        .filter_map(|e| match e {
+            Event::Planned { summary, .. } => Some(summary),
+            _ => None,
+        })
+        .collect()
+}
+
+#[tokio::test]
+async fn a_failing_case_is_fed_back_and_the_corrected_model_passes() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let dir = t.path().join("session");
+    let mut e = engine(
+        &dir,
+        drops_anything(),
+        vec![CLEAN.into()],
+        tests.clone(),
+        15,
+    );
+    let r = e.run().await.unwrap();
+
+    // The first model fails the `invalid` case, with the step that should have failed.
+    let plans = planned(&dir);
+    assert_eq!(plans.len(), 2, "{plans:?}");
+    let first = plans[0]
+        .behaviour
+        .as_ref()
+        .expect("the suite ran on the first model");
+    assert_eq!((first.passed, first.failed, first.unknown), (1, 1, 0));
+    let failing = &first.cases[1];
+    assert_eq!(failing.status, CaseStatus::Fail);
+    assert_eq!(failing.expect, "invalid");
+    assert_eq!(first.suite, tests.display().to_string());
+
+    // Fed back as its own step, with the failing case and its evidence in the prompt.
+    let prompt = events(&dir)
+        .into_iter()
+        .find_map(|e| match e {
+            Event::PromptSent {
+                step: Step::Behaviour,
+                prompt,
+                ..
+            } => Some(prompt),
+            _ => None,
+        })
+        .expect("a behaviour-feedback prompt");
+    assert!(
+        prompt.contains("a ball nobody carries is not dropped (expects invalid)"),
+        "{prompt}"
+    );
+    assert!(!prompt.contains("the balls can be delivered"), "{prompt}");
+    assert!(prompt.contains(&tests.display().to_string()), "{prompt}");
+
+    // The corrected model passes; the report binds the verdict to the final model.
+    let last = plans[1].behaviour.as_ref().unwrap();
+    assert!(last.all_pass(), "{last:?}");
+    assert_eq!(
+        plans[1].fingerprint,
+        e.state().current.as_ref().map(|c| c.fingerprint.clone())
+    );
+    assert_eq!(r.correction_iterations, 1);
+    let b = r.behaviour.as_ref().unwrap();
+    assert_eq!((b.passed, b.failed, b.unknown), (2, 0, 0));
+    assert!(
+        r.reason.contains("behaviour: 2 of 2 cases pass"),
+        "{}",
+        r.reason
+    );
+
+    let report: serde_json::Value =
+        serde_json::from_str(&util::read(&dir.join("report.json"))).unwrap();
+    assert_eq!(report["behaviour"]["passed"], 2);
+    assert_eq!(report["behaviour"]["cases"][1]["status"], "pass");
+    let md = util::read(&dir.join("report.md"));
+    assert!(md.contains("- behaviour: 2 of 2 cases pass"), "{md}");
+    assert!(
+        md.contains("pass a ball nobody carries is not dropped (expect invalid)"),
+        "{md}"
+    );
+}
+
+#[tokio::test]
+async fn failing_behaviour_at_the_iteration_limit_is_said_and_kept() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let dir = t.path().join("session");
+    // The LLM answers the feedback with the same faulty model.
+    let mut e = engine(&dir, drops_anything(), vec![drops_anything()], tests, 1);
+    let r = e.run().await.unwrap();
+    assert_eq!(r.correction_iterations, 1);
+    let b = r.behaviour.as_ref().unwrap();
+    assert_eq!((b.passed, b.failed), (1, 1));
+    assert!(!b.all_pass());
+    assert!(
+        r.reason
+            .contains("behaviour: 1 of 2 cases pass, 1 fails (iteration limit of 1 reached)"),
+        "{}",
+        r.reason
+    );
+}
+
+#[tokio::test]
+async fn a_suite_that_cannot_be_run_is_no_finding_about_the_model() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    std::fs::remove_file(t.path().join("drop-first.plan")).unwrap();
+    let dir = t.path().join("session");
+    let mut e = engine(&dir, CLEAN.into(), vec![], tests, 15);
+    let r = e.run().await.unwrap();
+    let b = r.behaviour.as_ref().unwrap();
+    assert!(
+        b.error.as_deref().unwrap().contains("drop-first.plan"),
+        "{b:?}"
+    );
+    assert!(b.cases.is_empty() && !b.all_pass());
+    // Nothing is fed back: the LLM cannot fix a missing file.
+    assert!(!events(&dir).iter().any(|e| matches!(
+        e,
+        Event::PromptSent {
+            step: Step::Behaviour,
+            ..
+        }
+    )));
+}
+
+#[test]
+fn run_tests_journals_the_suite_and_exits_on_behaviour() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let out = t.path().join("run");
+    let o = util::forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        out.to_str().unwrap(),
+        "--tests",
+        tests.to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(stderr.contains("behaviour: 2 of 2 cases pass"), "{stderr}");
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    assert!(matches!(
+        &events(&out)[0],
+        Event::RunStarted { tests: Some(s), .. } if *s == tests.display().to_string()
+    ));
+
+    // A case the gripper model cannot pass: the run says so and exits 1.
+    let bad = t.path().join("bad.ptest.json");
+    std::fs::write(
+        &bad,
+        r#"{"cases": [{"label": "no plan exists", "expect": "unsolvable"}]}"#,
+    )
+    .unwrap();
+    let out2 = t.path().join("run2");
+    let o = util::forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        out2.to_str().unwrap(),
+        "--tests",
+        bad.to_str().unwrap(),
+        "--max-iterations",
+        "3",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{stderr}");
+    assert!(
+        stderr.contains("behaviour: 0 of 1 case pass, 1 fails"),
+        "{stderr}"
+    );
+
+    // An unusable manifest is refused before anything runs.
+    let o = util::forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        t.path().join("run3").to_str().unwrap(),
+        "--tests",
+        t.path().join("missing.ptest.json").to_str().unwrap(),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--tests") && stderr.contains("missing.ptest.json"),
+        "{stderr}"
+    );
+    assert!(!t.path().join("run3").exists());
+}
+
+#[tokio::test]
+async fn a_resume_runs_the_journaled_suite() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let dir = t.path().join("session");
+    // The process stops right after the run started.
+    drop(engine(
+        &dir,
+        drops_anything(),
+        vec![CLEAN.into()],
+        tests,
+        15,
+    ));
+    let script = Script {
+        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
+        model: drops_anything(),
+        corrections: vec![],
+        feedback: vec![CLEAN.into()],
+    };
+    let backend = Backend::Demo(Demo {
+        script,
+        chunk_delay: Duration::ZERO,
+    });
+    // Resumed without --tests: the journal's suite is the run's.
+    let mut e = Engine::resume(&dir, backend, EngineOptions::default()).unwrap();
+    let r = e.run().await.unwrap();
+    assert!(r.behaviour.as_ref().unwrap().all_pass(), "{r:?}");
+    assert_eq!(r.correction_iterations, 1);
+}
