@@ -83,6 +83,17 @@ pub enum Distrust {
     PlanExists { status: Status, message: String },
     #[error("the journaled verdict `goal-unreachable` is not what the analysis finds ({0})")]
     GoalReachable(String),
+    #[error("behaviour verdicts journaled for a step 4 that did not finish")]
+    BehaviourWithoutStep4,
+    #[error(
+        "the journaled behaviour counts ({passed} passed, {failed} failed, {unknown} unknown) are \
+         not those of its cases"
+    )]
+    BehaviourCounts {
+        passed: usize,
+        failed: usize,
+        unknown: usize,
+    },
 }
 
 /// Checks `events` (the journal's lines in order) as described above; the plans are validated
@@ -107,6 +118,7 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
             } => proposal(&s, *origin, model.as_deref(), diagnostics).map_err(refuse)?,
             Event::Planned { summary, .. } => {
                 planned(&s, summary, limits).map_err(refuse)?;
+                behaviour(summary).map_err(refuse)?;
                 last_planned = Some((i, s.clone(), summary));
             }
             _ => {}
@@ -128,6 +140,33 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
         }
     }
     Ok(())
+}
+
+/// A step-4 result's behaviour verdicts: only beside a step 4 that finished, and counted as its
+/// cases say (the cases themselves are the suite's to run again: its files are outside the journal).
+fn behaviour(summary: &PlanSummary) -> Result<(), Distrust> {
+    let Some(b) = &summary.behaviour else {
+        return Ok(());
+    };
+    if summary.interrupted || summary.status == Status::Cancelled {
+        return Err(Distrust::BehaviourWithoutStep4);
+    }
+    let count =
+        |st: crate::behaviour::CaseStatus| b.cases.iter().filter(|c| c.status == st).count();
+    use crate::behaviour::CaseStatus::{Fail, Pass, Unknown};
+    let consistent = count(Pass) == b.passed
+        && count(Fail) == b.failed
+        && count(Unknown) == b.unknown
+        && (b.error.is_none() || b.cases.is_empty());
+    if consistent {
+        Ok(())
+    } else {
+        Err(Distrust::BehaviourCounts {
+            passed: b.passed,
+            failed: b.failed,
+            unknown: b.unknown,
+        })
+    }
 }
 
 /// Step 4 again (built-in planner, the run's limits) on the model of a result that claims the

@@ -333,3 +333,22 @@ fn run_resume_on_the_command_line_refuses_an_edited_plan_with_exit_2() {
     );
     assert_eq!(std::fs::read(out.join("report.json")).unwrap(), report);
 }
+
+#[tokio::test]
+async fn behaviour_counts_that_are_not_their_cases_are_refused() {
+    refused(
+        |l| {
+            let i = find(l, "planned", true);
+            // An edit that turns a failing case into a pass in the counts only.
+            l[i]["summary"]["behaviour"] = serde_json::json!({
+                "suite": "/tmp/s.ptest.json",
+                "cases": [{"label": "x", "status": "fail", "expect": "solvable",
+                           "evidence": {"summary": "no plan"}}],
+                "passed": 1, "failed": 0, "unknown": 0
+            });
+            i + 1
+        },
+        "the journaled behaviour counts (1 passed, 0 failed, 0 unknown) are not those of its cases",
+    )
+    .await;
+}
