@@ -137,7 +137,7 @@ pub struct PlanSummary {
     /// The run's behaviour test suite (`--tests`) on the same model, run after step 4 by the same
     /// job under the same limits; `None` without a suite, and for a step 4 that did not finish.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub behaviour: Option<super::behaviour_check::BehaviourSummary>,
+    pub behaviour: Option<Box<super::behaviour_check::BehaviourSummary>>,
 }
 
 /// The analysis's verdict word for a goal it proved unreachable.

@@ -139,7 +139,7 @@ impl RunReport {
             dead_conditional_effects: grouped.map(|g| g.dead_effects),
             findings_scope: plan.map(|_| SCOPE.to_string()),
             verdict: plan.map(|p| p.verdict.clone()),
-            behaviour: plan.and_then(|p| p.behaviour.clone()),
+            behaviour: plan.and_then(|p| p.behaviour.as_deref().cloned()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),
             final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),
             initial_errors_by_kind: by_kind(s.initial_diagnostics.iter()),

@@ -500,24 +500,26 @@ fn every_event() -> Vec<Event> {
         fingerprint: Some("ab12".into()),
         model_at: Some(3),
         interrupted: true,
-        behaviour: Some(pddl_forge::pipeline::behaviour_check::BehaviourSummary {
-            suite: "/tmp/s.ptest.json".into(),
-            error: None,
-            cases: vec![pddl_forge::pipeline::behaviour_check::CaseLine {
-                label: "no \"drop\"\tfirst".into(),
-                status: pddl_forge::behaviour::CaseStatus::Fail,
-                expect: "invalid".into(),
-                evidence: pddl_forge::behaviour::Evidence {
-                    summary: "All 1 step applies.".into(),
-                    failing_step: Some(1),
-                    goals_left_false: vec!["at(ball1, roomb)".into()],
-                    ..Default::default()
-                },
-            }],
-            passed: 0,
-            failed: 1,
-            unknown: 0,
-        }),
+        behaviour: Some(Box::new(
+            pddl_forge::pipeline::behaviour_check::BehaviourSummary {
+                suite: "/tmp/s.ptest.json".into(),
+                error: None,
+                cases: vec![pddl_forge::pipeline::behaviour_check::CaseLine {
+                    label: "no \"drop\"\tfirst".into(),
+                    status: pddl_forge::behaviour::CaseStatus::Fail,
+                    expect: "invalid".into(),
+                    evidence: pddl_forge::behaviour::Evidence {
+                        summary: "All 1 step applies.".into(),
+                        failing_step: Some(1),
+                        goals_left_false: vec!["at(ball1, roomb)".into()],
+                        ..Default::default()
+                    },
+                }],
+                passed: 0,
+                failed: 1,
+                unknown: 0,
+            },
+        )),
     };
     vec![
         Event::RunStarted {

@@ -165,7 +165,7 @@ impl Engine {
             let _running = Running::start();
             let mut s = summarize(&model, &p, &limits, &dir);
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
-                s.behaviour = Some(run_suite(&model, &suite, &limits));
+                s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
             }
             s
         });
