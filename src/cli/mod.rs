@@ -148,6 +148,10 @@ pub enum Command {
         files: Vec<PathBuf>,
         #[command(flatten)]
         how: PlanFlags,
+        /// After the first plan, look for cheaper ones until --timeout (built-in planner): weighted
+        /// A* at weights 5, 3, 2, 1 bounded by the best cost, each plan validated before it counts.
+        #[arg(long)]
+        improve: bool,
     },
     /// Plan, then explain unreachable actions and goals and list the actions the plan never uses
     /// (a task with consistency errors is refused as `check` reports them).
@@ -263,7 +267,11 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             problem,
             out,
         } => import::run(&domain, problem.as_deref(), out.as_deref()),
-        Command::Plan { files, how } => plan::run(&files, how.planner, how.timeout, how.format),
+        Command::Plan {
+            files,
+            how,
+            improve,
+        } => plan::run(&files, how.planner, how.timeout, how.format, improve),
         Command::Analyze { files, how } => {
             analyze::run(&files, how.planner, how.timeout, how.format)
         }

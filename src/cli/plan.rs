@@ -189,21 +189,61 @@ pub fn run(
     planner: PlannerKind,
     timeout: f64,
     format: Format,
+    improve: bool,
 ) -> anyhow::Result<u8> {
     let started = std::time::Instant::now();
     let doc = |why: &str| PlanJson::unusable(planner.name(), why);
+    if improve && planner != PlannerKind::Builtin {
+        let why = "--improve is the built-in planner's (Fast Downward's anytime search is its \
+                   `--alias lama`, which this command does not run)";
+        return refused(format, anyhow::anyhow!(why), doc);
+    }
     let task = match task_or_exit(files, format, doc)? {
         Ok(t) => t,
         Err(code) => return Ok(code),
     };
-    let (mut report, validation) = match solve_validated(&task, planner, left(timeout, started)) {
+    let mut improvement = None;
+    let solved = if improve {
+        let quiet = format == Format::Json;
+        let (r, v, i) =
+            plan::solve_improving(&task.model, &limits(left(timeout, started)), |_, p| {
+                if !quiet {
+                    err!(
+                        "plan {}: {} steps, cost {} at {:.3} s{}",
+                        p.iteration,
+                        p.length,
+                        p.cost,
+                        p.seconds,
+                        p.weight
+                            .map(|w| format!(" (weight {w})"))
+                            .unwrap_or_default()
+                    );
+                }
+            });
+        improvement = i;
+        Ok((r, v))
+    } else {
+        solve_validated(&task, planner, left(timeout, started))
+    };
+    let (mut report, validation) = match solved {
         Ok(r) => r,
         Err(e) => return refused(format, e, doc),
     };
     let cost;
     (report.outcome, cost) = accepted(&report, validation);
+    if report.outcome.status() != Status::Solved {
+        improvement = None;
+    }
+    if let (Some(i), Format::Human) = (&improvement, format) {
+        err!(
+            "improvement: {} plan(s), reporting plan {}; {}",
+            i.plans.len(),
+            i.chosen,
+            i.ended_message
+        );
+    }
     match format {
-        Format::Json => super::print_json(&PlanJson::new(&report, cost))?,
+        Format::Json => super::print_json(&PlanJson::new(&report, cost).with(improvement))?,
         Format::Human => match &report.outcome {
             Outcome::Solved(p) => {
                 for s in &p.steps {

@@ -171,9 +171,16 @@ pub struct PlanJson {
     pub validated: bool,
     /// The plan's cost on the model; `null` without a validated plan.
     pub cost: Option<PlanCost>,
+    /// With `--improve` and a validated plan: every plan found and how the improvement ended.
+    pub improvement: Option<pddl_forge::plan::Improvement>,
 }
 
 impl PlanJson {
+    pub fn with(mut self, improvement: Option<pddl_forge::plan::Improvement>) -> PlanJson {
+        self.improvement = improvement;
+        self
+    }
+
     pub fn new(report: &PlanReport, cost: Option<PlanCost>) -> PlanJson {
         let validated = report.outcome.status() == Status::Solved;
         PlanJson {
@@ -182,6 +189,7 @@ impl PlanJson {
             plan: step_texts(&report.outcome),
             validated,
             cost: cost.filter(|_| validated),
+            improvement: None,
         }
     }
 
@@ -192,6 +200,7 @@ impl PlanJson {
             plan: Vec::new(),
             validated: false,
             cost: None,
+            improvement: None,
         }
     }
 }

@@ -2,7 +2,8 @@
 //!
 //! - [`solve`]: the built-in satisficing planner (grounding by relaxed reachability, greedy best-first
 //!   search with the FF heuristic and preferred operators). The search ignores action costs and plan
-//!   length optimality: it returns *a* plan, not a cheapest or shortest one.
+//!   length optimality: it returns *a* plan, not a cheapest or shortest one. [`solve_improving`]
+//!   goes on after it with weighted A* searches bounded by the best cost (`improve`, `anytime`).
 //! - [`validate`]: simulates a plan step by step on the lifted model, with a state trace;
 //!   [`plan_cost`] is a plan's cost as Fast Downward counts it.
 //! - [`analyze`]: the paper's reachability analysis (unreachable actions with reasons, unreachable
@@ -22,6 +23,7 @@ pub mod analysis;
 mod analysis_adl;
 mod analysis_adl_reasons;
 mod analysis_report;
+mod anytime;
 mod axioms;
 mod compile;
 mod compile_error;
@@ -35,6 +37,7 @@ mod ground;
 mod grounded;
 mod guard;
 mod heuristic;
+mod improve;
 mod landmarks;
 mod limits;
 mod mutex;
@@ -72,6 +75,7 @@ pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_limited, validate_within, CostError};
 pub use validation::{StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
 
+pub use anytime::{solve_improving, ImprovedPlan, Improvement, ImprovementEnd};
 pub use limits::{Limits, DEFAULT_MEMORY_LIMIT};
 pub use outcome::{Outcome, PlanReport, Status};
 pub use plan_text::steps;

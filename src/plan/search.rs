@@ -25,12 +25,12 @@ use super::task::Task;
 use std::collections::VecDeque;
 use std::time::Instant;
 
-const NONE: u32 = u32::MAX;
+pub(super) const NONE: u32 = u32::MAX;
 /// Wall-clock budget of the h² mutex fixpoint (about 0.2 s on visitall p06's 5,000 variables).
 const MUTEX_BUDGET: std::time::Duration = std::time::Duration::from_secs(1);
 
 #[inline]
-fn holds(s: &[u64], v: u32) -> bool {
+pub(super) fn holds(s: &[u64], v: u32) -> bool {
     s[(v / 64) as usize] >> (v % 64) & 1 == 1
 }
 
@@ -70,7 +70,7 @@ impl Queue {
 const ENTRY_BYTES: usize = 8;
 
 /// The flat operator tables of the search.
-struct Ops {
+pub(super) struct Ops {
     pre: Csr,
     neg: Csr,
     add: Csr,
@@ -88,7 +88,7 @@ struct Ops {
 }
 
 impl Ops {
-    fn new(g: &Grounded) -> Ops {
+    pub(super) fn new(g: &Grounded) -> Ops {
         let mut order: Vec<u32> = (0..g.ops.len() as u32).collect();
         order.sort_by_key(|&o| g.ops[o as usize].pre.first().map_or(-1, |&v| i64::from(v)));
         let mut rank = vec![0; g.ops.len()];
@@ -124,13 +124,13 @@ impl Ops {
     }
     /// Whether no negative precondition of `o` holds in `s`.
     #[inline]
-    fn neg_ok(&self, s: &[u64], o: u32) -> bool {
+    pub(super) fn neg_ok(&self, s: &[u64], o: u32) -> bool {
         !self.neg.row(o as usize).iter().any(|&v| holds(s, v))
     }
     /// Writes the successor of `s` by `o` into `out`: every delete (of the operator and of its
     /// conditional effects whose condition holds in `s`), then every add.
     #[inline]
-    fn apply(&self, s: &[u64], o: u32, out: &mut [u64]) {
+    pub(super) fn apply(&self, s: &[u64], o: u32, out: &mut [u64]) {
         out.copy_from_slice(s);
         for &d in self.del.row(o as usize) {
             out[(d / 64) as usize] &= !(1 << (d % 64));
@@ -443,7 +443,7 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     }
 }
 
-fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
+pub(super) fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     let mut steps = Vec::new();
     while store.via[id as usize] != NONE {
         let op = &g.ops[store.via[id as usize] as usize];

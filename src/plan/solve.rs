@@ -2,10 +2,10 @@
 
 use super::compile::{compile, Purpose};
 use super::ground;
+use super::grounded::Grounded;
 use super::guard::{self, Guard};
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport};
-use super::plan_text::Plan;
 use super::search;
 use super::task::{NotCompiled, Task};
 use super::validate;
@@ -16,7 +16,7 @@ use std::time::Instant;
 /// Solves the model's problem with the built-in planner. Satisficing: action costs are ignored and the
 /// plan is not guaranteed to be shortest.
 pub fn solve(model: &Model, limits: &Limits) -> PlanReport {
-    solve_then(model, limits, |_, _, _, _| ()).0
+    solve_then(model, limits, |_, _, _, _, _| ()).0
 }
 
 /// [`solve`], then a found plan validated on the model within what is left of the same limits (the
@@ -27,19 +27,21 @@ pub fn solve_validated(
     model: &Model,
     limits: &Limits,
 ) -> (PlanReport, Option<Result<Validation, Outcome>>) {
-    let (report, v) = solve_then(model, limits, |features, task, plan, guard| {
+    solve_then(model, limits, |features, task, _, report, guard| {
+        let Outcome::Solved(plan) = &report.outcome else {
+            unreachable!("called with a plan")
+        };
         validate::validate_on(model, features, Some(task), plan, guard, false)
             .map_err(validate::stopped_validating)
-    });
-    (report, v)
+    })
 }
 
-/// The built-in planner's run, then `then` on its plan (with the model's features, the task and
-/// the run's guard).
-fn solve_then<T>(
+/// The built-in planner's run, then `then` when it found a plan (with the model's features, the
+/// task, its grounding, the report holding the plan, and the run's guard).
+pub(super) fn solve_then<T>(
     model: &Model,
     limits: &Limits,
-    then: impl FnOnce(&Features, &Task, &Plan, &mut Guard) -> T,
+    then: impl FnOnce(&Features, &Task, &Grounded, &mut PlanReport, &mut Guard) -> T,
 ) -> (PlanReport, Option<T>) {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
@@ -65,11 +67,9 @@ fn solve_then<T>(
         }
     };
     let mut report = search::search(&task, &grounded, &mut guard);
-    guard::drop_later(grounded);
     report.seconds = started.elapsed().as_secs_f64();
-    let after = match &report.outcome {
-        Outcome::Solved(p) => Some(then(&features, &task, p, &mut guard)),
-        _ => None,
-    };
+    let after = matches!(report.outcome, Outcome::Solved(_))
+        .then(|| then(&features, &task, &grounded, &mut report, &mut guard));
+    guard::drop_later(grounded);
     (report, after)
 }

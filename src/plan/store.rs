@@ -59,7 +59,18 @@ impl StateStore {
         }
     }
     /// Inserts the state; `None` when it was already stored.
+    #[inline]
     pub(crate) fn insert(&mut self, state: &[u64], parent: u32, via: u32) -> Option<u32> {
+        self.insert_or_find(state, parent, via).ok()
+    }
+    /// Inserts the state: `Ok` its new id, or `Err` the id it was already stored under (its
+    /// parent link unchanged).
+    pub(crate) fn insert_or_find(
+        &mut self,
+        state: &[u64],
+        parent: u32,
+        via: u32,
+    ) -> Result<u32, u32> {
         debug_assert_eq!(state.len(), self.words);
         let mut key = std::mem::take(&mut self.scratch);
         match &self.packing {
@@ -70,7 +81,7 @@ impl StateStore {
         self.scratch = key;
         id
     }
-    fn insert_key(&mut self, s: &[u64], parent: u32, via: u32) -> Option<u32> {
+    fn insert_key(&mut self, s: &[u64], parent: u32, via: u32) -> Result<u32, u32> {
         if (self.len() + 1) * 2 > self.table.len() {
             self.grow();
         }
@@ -82,7 +93,7 @@ impl StateStore {
                 break;
             }
             if self.get(id) == s {
-                return None;
+                return Err(id);
             }
             i = (i + 1) & mask;
         }
@@ -91,7 +102,7 @@ impl StateStore {
         self.arena.extend_from_slice(s);
         self.parent.push(parent);
         self.via.push(via);
-        Some(id)
+        Ok(id)
     }
     fn grow(&mut self) {
         let mut table = vec![NONE; self.table.len() * 2];

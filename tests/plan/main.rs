@@ -12,6 +12,7 @@ mod costs;
 mod cross_validate;
 mod deadline;
 mod fast_downward;
+mod improve;
 mod limits;
 mod step4;
 mod validate;

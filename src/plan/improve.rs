@@ -1,0 +1,230 @@
+//! Anytime plan improvement after the first plan, as LAMA does after its greedy search: lazy
+//! weighted A* with the FF heuristic (in cost units) at weights 5, 3, 2 and 1, each search pruned by
+//! the cost of the best plan so far (a step that reaches that cost or more is never queued). Each
+//! plan found goes to the caller, which validates it before it becomes the bound; the next search
+//! starts at the next weight (weight 1 repeats). A search that empties its open list has expanded
+//! every state cheaper than the bound (states reached more cheaply again are expanded again), so
+//! the best plan is then proved optimal for the model's costs. A model with derived predicates is
+//! not improved: its states need the axiom closure the greedy search does.
+
+use super::complement::{relaxed_ops, Complements};
+use super::grounded::Grounded;
+use super::guard::Guard;
+use super::heuristic::{Ff, INF};
+use super::outcome::StopReason;
+use super::plan_text::Plan;
+use super::search::{extract, holds, Ops, NONE};
+use super::store::StateStore;
+use super::task::Task;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// The weights of the searches, in order (the last repeats while it finds plans).
+pub(crate) const WEIGHTS: [u64; 4] = [5, 3, 2, 1];
+
+/// Bytes an open-list entry takes (key, tie-breaks, parent, operator).
+const ENTRY_BYTES: usize = 40;
+
+/// An open-list entry: (cost plus weighted heuristic, heuristic, not preferred, insertion order,
+/// parent state, operator), least first.
+type Entry = Reverse<(u64, u64, bool, u64, u32, u32)>;
+
+/// How the improvement ended.
+#[derive(Debug)]
+pub(crate) enum Ended {
+    /// A search emptied its open list: no plan cheaper than the best one exists.
+    Exhausted,
+    /// A limit (time, memory, cancel) stopped it: the best plan so far stands, unproved.
+    Stopped(StopReason),
+    /// Not tried, and why.
+    NotTried(&'static str),
+    /// A plan the search found is not a cheaper plan of the model (the caller's validation said
+    /// why): the searches would find it again, so the improvement stops.
+    Rejected(String),
+}
+
+/// A plan the improvement found, before the caller validated it.
+pub(crate) struct Found {
+    pub plan: Plan,
+    pub weight: u64,
+}
+
+/// Each ground operator's cost: 1 without action costs, else its cost term's value (an instance
+/// whose term has no value is never grounded); the hidden goal action costs nothing.
+fn op_costs(task: &Task, g: &Grounded, unit: bool) -> Vec<u64> {
+    g.ops
+        .iter()
+        .map(|op| {
+            let (ai, args) = &g.bindings[op.binding as usize];
+            let a = &task.actions[*ai as usize];
+            match () {
+                _ if a.aux => 0,
+                _ if unit => 1,
+                _ => task.costs.cost(a.source, args).unwrap_or(0),
+            }
+        })
+        .collect()
+}
+
+/// Improves on a plan of cost `bound`: calls `found` with each cheaper plan (it answers whether the
+/// plan holds — validated on the model — and so becomes the new bound) until a search is exhausted
+/// or a limit stops it.
+pub(crate) fn improve(
+    task: &Task,
+    g: &Grounded,
+    guard: &mut Guard,
+    unit: bool,
+    mut bound: u64,
+    mut found: impl FnMut(Found, &mut Guard) -> Result<u64, String>,
+) -> Ended {
+    if !g.axioms.is_empty() {
+        return Ended::NotTried("the model has derived predicates");
+    }
+    let costs = op_costs(task, g, unit);
+    let mut w = 0;
+    loop {
+        let weight = WEIGHTS[w.min(WEIGHTS.len() - 1)];
+        match wastar(task, g, guard, &costs, weight, bound) {
+            Search::Exhausted => return Ended::Exhausted,
+            Search::Stopped(s) => return Ended::Stopped(s),
+            Search::Plan(plan, cost) => {
+                match found(Found { plan, weight }, guard) {
+                    Ok(c) if c < bound => bound = c,
+                    Ok(c) => {
+                        return Ended::Rejected(format!(
+                            "the search counted cost {cost}, the model {c}, not below {bound}"
+                        ))
+                    }
+                    Err(why) => return Ended::Rejected(why),
+                }
+                w += 1;
+            }
+        }
+    }
+}
+
+enum Search {
+    Plan(Plan, u64),
+    Exhausted,
+    Stopped(StopReason),
+}
+
+/// One lazy weighted A* under `bound`: entries (parent, operator) keyed by the successor's cost
+/// plus `weight` times the parent's heuristic value.
+fn wastar(
+    task: &Task,
+    g: &Grounded,
+    guard: &mut Guard,
+    costs: &[u64],
+    weight: u64,
+    bound: u64,
+) -> Search {
+    let comp = if task.beyond_strips {
+        Complements::new(g)
+    } else {
+        Complements::none(g)
+    };
+    let n = g.var_fact.len() + comp.len();
+    let words = n.div_ceil(64).max(1);
+    let mut init = vec![0u64; words];
+    for &v in &g.init {
+        init[(v / 64) as usize] |= 1 << (v % 64);
+    }
+    comp.fill(&mut init);
+    let is_goal = |s: &[u64]| {
+        g.goal_pos.iter().all(|&v| holds(s, v)) && !g.goal_neg.iter().any(|&v| holds(s, v))
+    };
+    let goal = comp.extend_goal(&g.goal_pos, &g.goal_neg);
+    let ops = Ops::new(g);
+    let n_ops = g.ops.len() as u32;
+    let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
+    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
+    let owner = |o: u32| {
+        if o < n_ops {
+            o
+        } else {
+            owner[(o - n_ops) as usize]
+        }
+    };
+    let mut store = StateStore::new(words, None);
+    let mut cost_to: Vec<u64> = Vec::new();
+    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
+    let mut seq = 0u64;
+    let mut state = vec![0u64; words];
+    let mut parent_state = vec![0u64; words];
+    let mut preferred = vec![false; g.ops.len()];
+    open.push(Reverse((0, 0, false, 0, NONE, NONE)));
+    while let Some(Reverse((_, _, _, _, parent, op))) = open.pop() {
+        if let Some(stop) = guard
+            .check()
+            .or_else(|| guard.memory(store.bytes() + cost_to.len() * 8 + open.len() * ENTRY_BYTES))
+        {
+            return Search::Stopped(stop);
+        }
+        let reached = if parent == NONE {
+            state.copy_from_slice(&init);
+            0
+        } else {
+            store.state(parent, &mut parent_state);
+            comp.fill(&mut parent_state);
+            ops.apply(&parent_state, op, &mut state);
+            cost_to[parent as usize] + costs[op as usize]
+        };
+        if reached >= bound {
+            continue;
+        }
+        comp.clear(&mut state);
+        let id = match store.insert_or_find(&state, parent, op) {
+            Ok(id) => {
+                cost_to.push(reached);
+                id
+            }
+            Err(id) if reached < cost_to[id as usize] => {
+                // Reached more cheaply: re-link and expand it again.
+                cost_to[id as usize] = reached;
+                store.parent[id as usize] = parent;
+                store.via[id as usize] = op;
+                id
+            }
+            Err(_) => continue,
+        };
+        comp.fill(&mut state);
+        if is_goal(&state) {
+            return Search::Plan(extract(task, g, &store, id), reached);
+        }
+        if ff.evaluate(&state) == INF {
+            continue;
+        }
+        let h: u64 = ff
+            .relaxed_plan
+            .iter()
+            .map(|&o| costs[owner(o) as usize])
+            .sum();
+        for &o in &ff.relaxed_plan {
+            preferred[owner(o) as usize] = true;
+        }
+        for &o in &ff.applicable {
+            if o >= n_ops || !ops.neg_ok(&state, o) {
+                continue;
+            }
+            let to = reached + costs[o as usize];
+            if to >= bound {
+                continue;
+            }
+            seq += 1;
+            let not_preferred = !(preferred[o as usize] && ff.pre_holds(o));
+            open.push(Reverse((
+                to.saturating_add(weight.saturating_mul(h)),
+                h,
+                not_preferred,
+                seq,
+                id,
+                o,
+            )));
+        }
+        for &o in &ff.relaxed_plan {
+            preferred[owner(o) as usize] = false;
+        }
+    }
+    Search::Exhausted
+}
