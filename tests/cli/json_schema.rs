@@ -210,7 +210,9 @@ fn analyze_has_one_schema_and_a_limit_leaves_its_findings_unknown() {
     let fields = documented("analyze");
     let planner_fields: BTreeSet<String> = documented("plan")
         .into_iter()
-        .filter(|f| !["schema_version", "plan", "validated", "cost"].contains(&f.as_str()))
+        .filter(|f| {
+            !["schema_version", "plan", "validated", "cost", "improvement"].contains(&f.as_str())
+        })
         .collect();
     let dir = tempfile::tempdir().unwrap();
     let (gd, gp) = gripper();
