@@ -148,17 +148,31 @@ fn wastar(
     };
     let mut store = StateStore::new(words, None);
     let mut cost_to: Vec<u64> = Vec::new();
-    let mut open: BinaryHeap<Entry> = BinaryHeap::new();
+    // Two queues as in LAMA: every successor, and those by a preferred operator (FF's helpful
+    // actions); taken in turn, the preferred one boosted whenever the heuristic improves.
+    let mut open: [BinaryHeap<Entry>; 2] = Default::default();
+    let mut priority = [0i64; 2];
+    let mut best_h = u64::MAX;
     let mut seq = 0u64;
     let mut state = vec![0u64; words];
     let mut parent_state = vec![0u64; words];
     let mut preferred = vec![false; g.ops.len()];
-    open.push(Reverse((0, 0, false, 0, NONE, NONE)));
-    while let Some(Reverse((_, _, _, _, parent, op))) = open.pop() {
-        if let Some(stop) = guard
-            .check()
-            .or_else(|| guard.memory(store.bytes() + cost_to.len() * 8 + open.len() * ENTRY_BYTES))
-        {
+    open[0].push(Reverse((0, 0, false, 0, NONE, NONE)));
+    loop {
+        let q = (0..2)
+            .filter(|&q| !open[q].is_empty())
+            .min_by_key(|&q| priority[q]);
+        let Some(q) = q else {
+            break;
+        };
+        priority[q] += 1;
+        let Some(Reverse((_, _, _, _, parent, op))) = open[q].pop() else {
+            break;
+        };
+        if let Some(stop) = guard.check().or_else(|| {
+            let entries = open[0].len() + open[1].len();
+            guard.memory(store.bytes() + cost_to.len() * 8 + entries * ENTRY_BYTES)
+        }) {
             return Search::Stopped(stop);
         }
         let reached = if parent == NONE {
@@ -200,6 +214,10 @@ fn wastar(
             .iter()
             .map(|&o| costs[owner(o) as usize])
             .sum();
+        if h < best_h {
+            best_h = h;
+            priority[1] -= 1000;
+        }
         for &o in &ff.relaxed_plan {
             preferred[owner(o) as usize] = true;
         }
@@ -212,15 +230,19 @@ fn wastar(
                 continue;
             }
             seq += 1;
-            let not_preferred = !(preferred[o as usize] && ff.pre_holds(o));
-            open.push(Reverse((
+            let is_preferred = preferred[o as usize] && ff.pre_holds(o);
+            let entry = Reverse((
                 to.saturating_add(weight.saturating_mul(h)),
                 h,
-                not_preferred,
+                !is_preferred,
                 seq,
                 id,
                 o,
-            )));
+            ));
+            if is_preferred {
+                open[1].push(entry);
+            }
+            open[0].push(entry);
         }
         for &o in &ff.relaxed_plan {
             preferred[owner(o) as usize] = false;
