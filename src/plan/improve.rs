@@ -13,7 +13,7 @@ use super::guard::Guard;
 use super::heuristic::{Ff, INF};
 use super::outcome::StopReason;
 use super::plan_text::Plan;
-use super::search::{extract, holds, Ops, NONE};
+use super::search::{holds, plan_step, Ops, NONE};
 use super::store::StateStore;
 use super::task::Task;
 use std::cmp::Reverse;
@@ -204,7 +204,16 @@ fn wastar(
         };
         comp.fill(&mut state);
         if is_goal(&state) {
-            return Search::Plan(extract(task, g, &store, id), reached);
+            let mut path = Vec::new();
+            let mut at = id;
+            while store.via[at as usize] != NONE {
+                path.push(store.via[at as usize]);
+                at = store.parent[at as usize];
+            }
+            path.reverse();
+            let cost = eliminate(guard, &ops, &comp, &init, &mut path, costs, &is_goal);
+            let steps = path.iter().filter_map(|&o| plan_step(task, g, o)).collect();
+            return Search::Plan(Plan { steps }, cost);
         }
         if ff.evaluate(&state) == INF {
             continue;
@@ -249,4 +258,50 @@ fn wastar(
         }
     }
     Search::Exhausted
+}
+
+/// Greedy action elimination (Nakhost and Müller, 2010) on a plan as ground operators: for each
+/// step in turn, drop it and every later one that no longer applies, and keep the shorter plan when
+/// the goal still holds at its end and it costs less. One pass, quadratic in the plan's length,
+/// stopped by the run's limits. Returns the plan's cost. (The caller validates the plan on the
+/// model either way.)
+fn eliminate(
+    guard: &Guard,
+    ops: &Ops,
+    comp: &Complements,
+    init: &[u64],
+    plan: &mut Vec<u32>,
+    costs: &[u64],
+    is_goal: &impl Fn(&[u64]) -> bool,
+) -> u64 {
+    let mut state = init.to_vec();
+    let mut next = init.to_vec();
+    let mut kept = Vec::with_capacity(plan.len());
+    let mut i = 0;
+    while i < plan.len() && guard.check_now().is_none() {
+        state.copy_from_slice(init);
+        kept.clear();
+        let mut dropped = costs[plan[i] as usize];
+        for (j, &o) in plan.iter().enumerate() {
+            if j == i {
+                continue;
+            }
+            if j > i && !(ops.pre_ok(&state, o) && ops.neg_ok(&state, o)) {
+                dropped += costs[o as usize];
+                continue;
+            }
+            ops.apply(&state, o, &mut next);
+            comp.clear(&mut next);
+            comp.fill(&mut next);
+            std::mem::swap(&mut state, &mut next);
+            kept.push(o);
+        }
+        if dropped > 0 && is_goal(&state) {
+            // The step now at `i` is the next one to try.
+            std::mem::swap(plan, &mut kept);
+        } else {
+            i += 1;
+        }
+    }
+    plan.iter().map(|&o| costs[o as usize]).sum()
 }

@@ -119,7 +119,7 @@ impl Ops {
     /// Whether every positive precondition of `o` holds in `s` (with derived predicates, FF's
     /// cost-0 facts include derived atoms its zero-cost rules reach, not only the state's).
     #[inline]
-    fn pre_ok(&self, s: &[u64], o: u32) -> bool {
+    pub(super) fn pre_ok(&self, s: &[u64], o: u32) -> bool {
         self.pre.row(o as usize).iter().all(|&v| holds(s, v))
     }
     /// Whether no negative precondition of `o` holds in `s`.
@@ -446,20 +446,22 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
 pub(super) fn extract(task: &Task, g: &Grounded, store: &StateStore, mut id: u32) -> Plan {
     let mut steps = Vec::new();
     while store.via[id as usize] != NONE {
-        let op = &g.ops[store.via[id as usize] as usize];
-        let (ai, args) = &g.bindings[op.binding as usize];
+        steps.extend(plan_step(task, g, store.via[id as usize]));
         id = store.parent[id as usize];
-        if task.actions[*ai as usize].aux {
-            continue;
-        }
-        steps.push(PlanStep {
-            action: task.actions[*ai as usize].name.clone(),
-            args: args
-                .iter()
-                .map(|&o| task.objects[o as usize].clone())
-                .collect(),
-        });
     }
     steps.reverse();
     Plan { steps }
+}
+
+/// Ground operator `op` as a plan step; `None` for the hidden goal action (never shown).
+pub(super) fn plan_step(task: &Task, g: &Grounded, op: u32) -> Option<PlanStep> {
+    let (ai, args) = &g.bindings[g.ops[op as usize].binding as usize];
+    let action = &task.actions[*ai as usize];
+    (!action.aux).then(|| PlanStep {
+        action: action.name.clone(),
+        args: args
+            .iter()
+            .map(|&o| task.objects[o as usize].clone())
+            .collect(),
+    })
 }
