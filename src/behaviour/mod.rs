@@ -1,12 +1,29 @@
 //! Behaviour checks before deployment: what a domain must and must not allow, as test suites a
-//! human writes (the VS Code PDDL extension's `*.ptest.json` manifests, extended with expectations).
+//! human writes (the VS Code PDDL extension's `*.ptest.json` manifests, extended with expectations),
+//! and a behavioural diff of a model against a reference domain.
 //!
 //! - [`suite`]: reads a manifest strictly (an unknown field is an error naming it) and resolves
 //!   each case to the task it runs on.
 //! - [`cases`]: runs a case under a time limit: pass, fail or unknown (a limit), with its evidence.
+//! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed.
+//! - [`translate`]: both sides on one problem, each in its own vocabulary.
+//! - [`explore`]: both state spaces side by side, breadth-first over the states reached by the
+//!   same steps.
+//! - [`agreement`]: random walks on each side checked on the other (the Exploration Walk metric).
+//! - [`witness`]: a difference as steps in both vocabularies, confirmed by the plan validator.
+//! - [`compare`]: the whole comparison and its verdict.
 
+pub mod agreement;
+pub mod align;
 pub mod cases;
+pub mod compare;
+pub mod explore;
 pub mod suite;
+pub mod translate;
+pub mod witness;
 
+pub use align::{read_alignment, Alignment, Side, Unaligned};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
+pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
 pub use suite::{read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};
+pub use witness::{Kind, Witness};

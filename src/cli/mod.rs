@@ -26,6 +26,7 @@ macro_rules! err {
 mod analyze;
 mod bench;
 mod check;
+mod compare;
 mod compile;
 mod duration;
 mod import;
@@ -227,6 +228,32 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t)]
         format: Format,
     },
+    /// Compare a model's behaviour with a reference domain: the alignment of their names, witnesses
+    /// of each difference (steps one side takes and the other rejects), and the agreement of
+    /// random walks.
+    #[command(
+        override_usage = "pddl-forge compare (MODEL.json | DOMAIN.pddl PROBLEM.pddl) --reference REF_DOMAIN.pddl [REF_PROBLEM.pddl] [OPTIONS]"
+    )]
+    Compare {
+        /// The model: MODEL.json, or DOMAIN.pddl PROBLEM.pddl.
+        #[arg(required = true, num_args = 1..=2, value_name = "FILE")]
+        model: Vec<PathBuf>,
+        /// The reference domain, and its problem (both sides then run on it; without it, on the
+        /// model's own problem).
+        #[arg(long, required = true, num_args = 1..=2, value_name = "REF.pddl")]
+        reference: Vec<PathBuf>,
+        /// A JSON alignment ({"types", "predicates", "actions", "objects"}: candidate name to
+        /// reference name, or null for none) that fixes or completes the proposed one.
+        #[arg(long, value_name = "ALIGN.json")]
+        align: Option<PathBuf>,
+        /// Wall-clock limit for the whole comparison in seconds (above 0, at most 86400); the
+        /// 2 GiB memory bound holds too.
+        #[arg(long, default_value_t = 10.0, value_parser = duration::seconds, value_name = "SECONDS", allow_negative_numbers = true)]
+        timeout: f64,
+        /// human (alignment, verdict, witnesses side by side) or json.
+        #[arg(long, value_enum, default_value_t)]
+        format: Format,
+    },
     /// Check a plan step by step: DOMAIN.pddl PROBLEM.pddl PLAN, or MODEL.json PLAN.
     #[command(
         override_usage = "pddl-forge validate (DOMAIN.pddl PROBLEM.pddl | MODEL.json) PLAN [OPTIONS]"
@@ -278,6 +305,13 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             timeout,
             format,
         } => test_suite::run(&suite, &model, timeout, format),
+        Command::Compare {
+            model,
+            reference,
+            align,
+            timeout,
+            format,
+        } => compare::run(&model, &reference, align.as_deref(), timeout, format),
         Command::Run {
             scenario,
             goal,

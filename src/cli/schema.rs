@@ -490,3 +490,26 @@ impl TestJson {
         }
     }
 }
+
+/// `compare --format json`: the comparison's fields, and why the input could not be used.
+#[derive(Serialize)]
+pub struct CompareJson {
+    pub schema_version: u32,
+    #[serde(flatten)]
+    pub comparison: pddl_forge::behaviour::Comparison,
+    /// Why the inputs could not be used (exit 2, verdict `cannot-compare`); `null` otherwise.
+    pub error: Option<String>,
+}
+
+impl CompareJson {
+    pub fn new(
+        comparison: pddl_forge::behaviour::Comparison,
+        error: Option<String>,
+    ) -> CompareJson {
+        CompareJson {
+            schema_version: SCHEMA_VERSION,
+            comparison,
+            error,
+        }
+    }
+}

@@ -10,6 +10,7 @@
 //!   beyond STRIPS on the normalised task (`analysis_adl`, `relaxed`), with conditional effects
 //!   that never fire.
 //! - [`fast_downward`]: the real Fast Downward planner as a subprocess on PDDL files.
+//! - [`space`]: a model's ground state space to explore step by step (the behavioural comparison).
 //! - [`step4`]: planning (either planner) and the analysis over one grounding, under one set of
 //!   [`Limits`]: what the command line, the engine and the TUI run.
 //!
@@ -48,6 +49,7 @@ mod relaxed;
 mod relaxed_model;
 mod search;
 mod solve;
+pub mod space;
 mod step4;
 mod store;
 mod subprocess;
@@ -76,3 +78,4 @@ pub use limits::{Limits, DEFAULT_MEMORY_LIMIT};
 pub use outcome::{Outcome, PlanReport, Status};
 pub use plan_text::steps;
 pub use solve::{solve, solve_validated};
+pub use space::{Space, SpaceError, State};

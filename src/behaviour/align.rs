@@ -1,0 +1,586 @@
+//! Aligning a candidate model's vocabulary with a reference's: types, predicates, actions and
+//! objects, proposed from names (case, `-`/`_`, `b1` vs `block1`), arities, types and behaviour
+//! (which actions require, add and delete a predicate, and at which parameters), completed or
+//! overridden by a mapping the user gives. What stays unaligned is named.
+
+use crate::model::{Action, Model, Param, OBJECT};
+use serde::{Deserialize, Serialize};
+use std::collections::{BTreeMap, BTreeSet};
+
+/// Candidate name to reference name, per kind; `null` (`None`): no counterpart on purpose.
+#[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Alignment {
+    pub types: BTreeMap<String, Option<String>>,
+    pub predicates: BTreeMap<String, Option<String>>,
+    pub actions: BTreeMap<String, Option<String>>,
+    pub objects: BTreeMap<String, Option<String>>,
+}
+
+/// Which model a name belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    Candidate,
+    Reference,
+}
+
+impl Side {
+    pub fn word(self) -> &'static str {
+        match self {
+            Side::Candidate => "candidate",
+            Side::Reference => "reference",
+        }
+    }
+}
+
+/// A name the comparison needs and could not align.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Unaligned {
+    /// `type`, `predicate`, `action` or `object`.
+    pub kind: &'static str,
+    pub side: Side,
+    pub name: String,
+    pub why: String,
+}
+
+/// The name as compared: lower case, `-` read as `_`.
+pub fn norm(s: &str) -> String {
+    s.to_lowercase().replace('-', "_")
+}
+
+/// `block1` → (`block`, `1`); `None` without a trailing number or a leading name.
+fn stem_number(s: &str) -> Option<(&str, &str)> {
+    let cut = s.trim_end_matches(|c: char| c.is_ascii_digit());
+    (cut.len() < s.len() && !cut.is_empty()).then(|| (cut, &s[cut.len()..]))
+}
+
+/// Whether two object names differ only as `b1` and `block1` do.
+fn abbreviates(a: &str, b: &str) -> bool {
+    match (stem_number(&norm(a)), stem_number(&norm(b))) {
+        (Some((sa, na)), Some((sb, nb))) => {
+            na.trim_start_matches('0') == nb.trim_start_matches('0')
+                && (sa.starts_with(sb) || sb.starts_with(sa))
+        }
+        _ => false,
+    }
+}
+
+fn param_type(p: &Param) -> &str {
+    p.types.first().map(String::as_str).unwrap_or(OBJECT)
+}
+
+/// The objects a model names: its constants and its problem's objects, with their types.
+fn objects_of(m: &Model) -> Vec<(String, String)> {
+    m.constants
+        .iter()
+        .chain(&m.problem.objects)
+        .map(|o| (o.name.clone(), o.ty_or_object().to_string()))
+        .collect()
+}
+
+/// One use of a predicate by an action: the role (precondition, negated, added, deleted) and the
+/// action's parameter at each argument (`usize::MAX` for a constant).
+type Use = (u8, Vec<usize>);
+
+fn uses(a: &Action, pred: &str) -> BTreeSet<Use> {
+    let pos = |args: &[String]| -> Vec<usize> {
+        args.iter()
+            .map(|x| {
+                a.params
+                    .iter()
+                    .position(|p| &p.name == x)
+                    .unwrap_or(usize::MAX)
+            })
+            .collect()
+    };
+    let pre = a
+        .preconditions
+        .iter()
+        .filter(|l| l.predicate == pred)
+        .map(|l| (u8::from(l.negated), pos(&l.args)));
+    let eff = a
+        .effects
+        .iter()
+        .filter(|l| l.predicate == pred)
+        .map(|l| (2 + u8::from(l.negated), pos(&l.args)));
+    pre.chain(eff).collect()
+}
+
+/// The aligning state: both models and the pairs found so far.
+struct Aligner<'a> {
+    c: &'a Model,
+    r: &'a Model,
+    out: Alignment,
+}
+
+/// A one-to-one pairing of `left` with `right` by score: a pair is taken when each is the other's
+/// unique best with a score above 0, repeated until nothing more pairs.
+fn pair_by_score(
+    left: &[String],
+    right: &[String],
+    score: impl Fn(&str, &str) -> i64,
+) -> Vec<(String, String)> {
+    let mut left: Vec<&String> = left.iter().collect();
+    let mut right: Vec<&String> = right.iter().collect();
+    let mut pairs = Vec::new();
+    loop {
+        let scores: Vec<Vec<i64>> = left
+            .iter()
+            .map(|l| right.iter().map(|r| score(l, r)).collect())
+            .collect();
+        let unique_best = |row: &[i64]| -> Option<usize> {
+            let best = *row.iter().max()?;
+            (best > 0 && row.iter().filter(|&&s| s == best).count() == 1)
+                .then(|| row.iter().position(|&s| s == best))
+                .flatten()
+        };
+        let mut found = None;
+        for (i, row) in scores.iter().enumerate() {
+            if let Some(j) = unique_best(row) {
+                let col: Vec<i64> = scores.iter().map(|r| r[j]).collect();
+                if unique_best(&col) == Some(i) {
+                    found = Some((i, j));
+                    break;
+                }
+            }
+        }
+        let Some((i, j)) = found else { break };
+        pairs.push((left.remove(i).clone(), right.remove(j).clone()));
+    }
+    pairs
+}
+
+impl Aligner<'_> {
+    fn ty(&self, t: &str) -> Option<&str> {
+        if t == OBJECT {
+            return Some(OBJECT);
+        }
+        self.out.types.get(t).and_then(|x| x.as_deref())
+    }
+
+    /// Whether a candidate and a reference signature can be the same: same arity, and each
+    /// candidate type aligned to the reference's type, or not aligned yet.
+    fn fits(&self, c: &[Param], r: &[Param]) -> bool {
+        c.len() == r.len()
+            && c.iter().zip(r).all(|(a, b)| match self.ty(param_type(a)) {
+                Some(t) => t == param_type(b),
+                None => !self.out.types.contains_key(param_type(a)),
+            })
+    }
+
+    fn taken(map: &BTreeMap<String, Option<String>>) -> BTreeSet<&str> {
+        map.values().flatten().map(String::as_str).collect()
+    }
+
+    /// By name: equal once lower-cased with `-` as `_`, and of the same arity.
+    fn by_name(&mut self) {
+        for t in &self.c.types {
+            if self.out.types.contains_key(&t.name) {
+                continue;
+            }
+            let taken = Self::taken(&self.out.types);
+            if let Some(r) = self
+                .r
+                .types
+                .iter()
+                .find(|r| norm(&r.name) == norm(&t.name) && !taken.contains(r.name.as_str()))
+            {
+                self.out.types.insert(t.name.clone(), Some(r.name.clone()));
+            }
+        }
+        for p in &self.c.predicates {
+            if self.out.predicates.contains_key(&p.name) {
+                continue;
+            }
+            let taken = Self::taken(&self.out.predicates);
+            if let Some(r) = self.r.predicates.iter().find(|r| {
+                norm(&r.name) == norm(&p.name)
+                    && r.params.len() == p.params.len()
+                    && !taken.contains(r.name.as_str())
+            }) {
+                self.out
+                    .predicates
+                    .insert(p.name.clone(), Some(r.name.clone()));
+            }
+        }
+        for a in &self.c.actions {
+            if self.out.actions.contains_key(&a.name) {
+                continue;
+            }
+            let taken = Self::taken(&self.out.actions);
+            if let Some(r) = self.r.actions.iter().find(|r| {
+                norm(&r.name) == norm(&a.name)
+                    && r.params.len() == a.params.len()
+                    && !taken.contains(r.name.as_str())
+            }) {
+                self.out
+                    .actions
+                    .insert(a.name.clone(), Some(r.name.clone()));
+            }
+        }
+    }
+
+    /// Types from the parameters of aligned predicates and actions: each candidate type not yet
+    /// aligned takes the reference type it stands for most often (`OBJECT` may take several).
+    fn types_by_use(&mut self) {
+        let mut votes: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
+        let mut vote = |c: &[Param], r: &[Param]| {
+            for (a, b) in c.iter().zip(r) {
+                *votes
+                    .entry(param_type(a).to_string())
+                    .or_default()
+                    .entry(param_type(b).to_string())
+                    .or_default() += 1;
+            }
+        };
+        for p in &self.c.predicates {
+            if let Some(Some(rn)) = self.out.predicates.get(&p.name) {
+                if let Some(r) = self.r.predicates.iter().find(|r| &r.name == rn) {
+                    vote(&p.params, &r.params);
+                }
+            }
+        }
+        for a in &self.c.actions {
+            if let Some(Some(rn)) = self.out.actions.get(&a.name) {
+                if let Some(r) = self.r.actions.iter().find(|r| &r.name == rn) {
+                    vote(&a.params, &r.params);
+                }
+            }
+        }
+        for (ct, rs) in votes {
+            if ct == OBJECT || self.out.types.contains_key(&ct) {
+                continue;
+            }
+            let taken = Self::taken(&self.out.types);
+            let best = rs.values().max().copied().unwrap_or(0);
+            let top: Vec<&String> = rs
+                .iter()
+                .filter(|(_, &n)| n == best)
+                .map(|(t, _)| t)
+                .collect();
+            if let [t] = top[..] {
+                if t == OBJECT || !taken.contains(t.as_str()) {
+                    self.out.types.insert(ct, Some(t.clone()));
+                }
+            }
+        }
+    }
+
+    /// Predicates left over, by how aligned actions use them (same role, same parameters), then
+    /// by name likeness; actions left over, by how they use aligned predicates.
+    fn by_behaviour(&mut self) {
+        let left: Vec<String> = self
+            .c
+            .predicates
+            .iter()
+            .filter(|p| !self.out.predicates.contains_key(&p.name))
+            .map(|p| p.name.clone())
+            .collect();
+        let taken = Self::taken(&self.out.predicates);
+        let right: Vec<String> = self
+            .r
+            .predicates
+            .iter()
+            .filter(|p| !taken.contains(p.name.as_str()))
+            .map(|p| p.name.clone())
+            .collect();
+        let pairs = pair_by_score(&left, &right, |cp, rp| self.predicate_score(cp, rp));
+        for (c, r) in pairs {
+            self.out.predicates.insert(c, Some(r));
+        }
+        let left: Vec<String> = self
+            .c
+            .actions
+            .iter()
+            .filter(|a| !self.out.actions.contains_key(&a.name))
+            .map(|a| a.name.clone())
+            .collect();
+        let taken = Self::taken(&self.out.actions);
+        let right: Vec<String> = self
+            .r
+            .actions
+            .iter()
+            .filter(|a| !taken.contains(a.name.as_str()))
+            .map(|a| a.name.clone())
+            .collect();
+        let pairs = pair_by_score(&left, &right, |ca, ra| self.action_score(ca, ra));
+        for (c, r) in pairs {
+            self.out.actions.insert(c, Some(r));
+        }
+    }
+
+    fn predicate_score(&self, cp: &str, rp: &str) -> i64 {
+        let (Some(c), Some(r)) = (
+            self.c.predicates.iter().find(|p| p.name == cp),
+            self.r.predicates.iter().find(|p| p.name == rp),
+        ) else {
+            return 0;
+        };
+        if !self.fits(&c.params, &r.params) {
+            return 0;
+        }
+        let mut score = 1;
+        for a in &self.c.actions {
+            let Some(Some(ra)) = self.out.actions.get(&a.name) else {
+                continue;
+            };
+            let Some(b) = self.r.actions.iter().find(|x| &x.name == ra) else {
+                continue;
+            };
+            let (u, v) = (uses(a, cp), uses(b, rp));
+            score += 2 * u.intersection(&v).count() as i64;
+            score -= u.symmetric_difference(&v).count() as i64;
+        }
+        let (nc, nr) = (norm(cp), norm(rp));
+        if nc.contains(&nr) || nr.contains(&nc) {
+            score += 1;
+        }
+        score.max(0)
+    }
+
+    fn action_score(&self, ca: &str, ra: &str) -> i64 {
+        let (Some(a), Some(b)) = (
+            self.c.actions.iter().find(|x| x.name == ca),
+            self.r.actions.iter().find(|x| x.name == ra),
+        ) else {
+            return 0;
+        };
+        if !self.fits(&a.params, &b.params) {
+            return 0;
+        }
+        let mut score = 1;
+        for p in &self.c.predicates {
+            let Some(Some(rp)) = self.out.predicates.get(&p.name) else {
+                continue;
+            };
+            let (u, v) = (uses(a, &p.name), uses(b, rp));
+            score += 2 * u.intersection(&v).count() as i64;
+            score -= u.symmetric_difference(&v).count() as i64;
+        }
+        let (nc, nr) = (norm(ca), norm(ra));
+        if nc.contains(&nr) || nr.contains(&nc) {
+            score += 1;
+        }
+        score.max(0)
+    }
+
+    /// Objects by name, then as `b1` and `block1`, each of an aligned type.
+    fn objects(&mut self) {
+        let right = objects_of(self.r);
+        for (c, ct) in objects_of(self.c) {
+            if self.out.objects.contains_key(&c) {
+                continue;
+            }
+            let taken = Self::taken(&self.out.objects);
+            let free: Vec<&(String, String)> = right
+                .iter()
+                .filter(|(r, _)| !taken.contains(r.as_str()))
+                .collect();
+            let type_fits = |rt: &str| self.ty(&ct).is_none_or(|t| t == rt || t == OBJECT);
+            let exact = free.iter().find(|(r, _)| norm(r) == norm(&c));
+            let short: Vec<_> = free
+                .iter()
+                .filter(|(r, rt)| abbreviates(&c, r) && type_fits(rt))
+                .collect();
+            if let Some((r, _)) = exact {
+                self.out.objects.insert(c, Some(r.clone()));
+            } else if let [(r, _)] = short[..] {
+                self.out.objects.insert(c, Some(r.clone()));
+            }
+        }
+    }
+}
+
+/// Proposes the alignment of `c` (candidate) with `r` (reference), keeping every entry of
+/// `fixed` as given.
+pub fn propose(c: &Model, r: &Model, fixed: &Alignment) -> Alignment {
+    let mut a = Aligner {
+        c,
+        r,
+        out: fixed.clone(),
+    };
+    a.out
+        .types
+        .entry(OBJECT.into())
+        .or_insert(Some(OBJECT.into()));
+    a.by_name();
+    a.types_by_use();
+    for _ in 0..3 {
+        a.by_behaviour();
+        a.types_by_use();
+    }
+    a.objects();
+    a.out
+}
+
+/// Reads `--align` JSON: the fields of [`Alignment`], each candidate name to a reference name or
+/// `null`; names are matched as [`norm`] reads them and must exist on their side.
+pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, String> {
+    let raw: Alignment = serde_json::from_str(text).map_err(|e| e.to_string())?;
+    let types = |m: &Model| -> Vec<String> {
+        let mut v: Vec<String> = m.types.iter().map(|t| t.name.clone()).collect();
+        v.push(OBJECT.into());
+        v
+    };
+    let preds =
+        |m: &Model| -> Vec<String> { m.predicates.iter().map(|p| p.name.clone()).collect() };
+    let acts = |m: &Model| -> Vec<String> { m.actions.iter().map(|a| a.name.clone()).collect() };
+    let objs = |m: &Model| -> Vec<String> { objects_of(m).into_iter().map(|o| o.0).collect() };
+    let resolve = |kind: &str,
+                   map: &BTreeMap<String, Option<String>>,
+                   cn: Vec<String>,
+                   rn: Vec<String>|
+     -> Result<BTreeMap<String, Option<String>>, String> {
+        let find = |names: &[String], x: &str, side: &str| -> Result<String, String> {
+            names
+                .iter()
+                .find(|n| norm(n) == norm(x))
+                .cloned()
+                .ok_or_else(|| format!("{kind}s: the {side} has no {kind} named {x}"))
+        };
+        map.iter()
+            .map(|(k, v)| {
+                let key = find(&cn, k, "candidate")?;
+                let val = v
+                    .as_deref()
+                    .map(|x| find(&rn, x, "reference"))
+                    .transpose()?;
+                Ok((key, val))
+            })
+            .collect()
+    };
+    Ok(Alignment {
+        types: resolve("type", &raw.types, types(c), types(r))?,
+        predicates: resolve("predicate", &raw.predicates, preds(c), preds(r))?,
+        actions: resolve("action", &raw.actions, acts(c), acts(r))?,
+        objects: resolve("object", &raw.objects, objs(c), objs(r))?,
+    })
+}
+
+/// The names the comparison needs that `a` leaves unaligned: every action and predicate of
+/// either side (one aligned to `null` on purpose is not), and any two candidate names aligned to
+/// one reference name.
+pub fn unaligned(c: &Model, r: &Model, a: &Alignment) -> Vec<Unaligned> {
+    let mut out = Vec::new();
+    let mut need = |kind: &'static str,
+                    map: &BTreeMap<String, Option<String>>,
+                    cn: Vec<&str>,
+                    rn: Vec<&str>| {
+        for n in &cn {
+            if !map.contains_key(*n) {
+                out.push(Unaligned {
+                    kind,
+                    side: Side::Candidate,
+                    name: n.to_string(),
+                    why: format!("no reference {kind} matches it by name, arity, types or use"),
+                });
+            }
+        }
+        let images: Vec<&str> = map.values().flatten().map(String::as_str).collect();
+        for n in &rn {
+            if !images.contains(n) {
+                out.push(Unaligned {
+                    kind,
+                    side: Side::Reference,
+                    name: n.to_string(),
+                    why: format!("no candidate {kind} is aligned to it"),
+                });
+            }
+            if images.iter().filter(|x| *x == n).count() > 1 {
+                out.push(Unaligned {
+                    kind,
+                    side: Side::Reference,
+                    name: n.to_string(),
+                    why: format!("more than one candidate {kind} is aligned to it"),
+                });
+            }
+        }
+    };
+    need(
+        "predicate",
+        &a.predicates,
+        c.predicates.iter().map(|p| p.name.as_str()).collect(),
+        r.predicates.iter().map(|p| p.name.as_str()).collect(),
+    );
+    need(
+        "action",
+        &a.actions,
+        c.actions.iter().map(|p| p.name.as_str()).collect(),
+        r.actions.iter().map(|p| p.name.as_str()).collect(),
+    );
+    for (cn, rn) in a.actions.iter().filter_map(|(k, v)| Some((k, v.as_ref()?))) {
+        let (Some(x), Some(y)) = (
+            c.actions.iter().find(|x| &x.name == cn),
+            r.actions.iter().find(|y| &y.name == rn),
+        ) else {
+            continue;
+        };
+        if x.params.len() != y.params.len() {
+            out.push(Unaligned {
+                kind: "action",
+                side: Side::Candidate,
+                name: cn.clone(),
+                why: format!(
+                    "aligned to {rn}, which takes {} parameter(s), not {}",
+                    y.params.len(),
+                    x.params.len()
+                ),
+            });
+        }
+    }
+    for (cn, rn) in a
+        .predicates
+        .iter()
+        .filter_map(|(k, v)| Some((k, v.as_ref()?)))
+    {
+        let (Some(x), Some(y)) = (
+            c.predicates.iter().find(|x| &x.name == cn),
+            r.predicates.iter().find(|y| &y.name == rn),
+        ) else {
+            continue;
+        };
+        if x.params.len() != y.params.len() {
+            out.push(Unaligned {
+                kind: "predicate",
+                side: Side::Candidate,
+                name: cn.clone(),
+                why: format!(
+                    "aligned to {rn}, which takes {} argument(s), not {}",
+                    y.params.len(),
+                    x.params.len()
+                ),
+            });
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn object_names_align_as_abbreviations() {
+        assert!(abbreviates("b1", "block1"));
+        assert!(abbreviates("BLOCK-01", "b1"));
+        assert!(!abbreviates("b1", "block2"));
+        assert!(!abbreviates("b1", "ball1x"));
+        assert_eq!(norm("Pick-Up"), "pick_up");
+    }
+
+    #[test]
+    fn pairing_takes_only_mutual_unique_bests() {
+        let l = vec!["a".to_string(), "b".to_string()];
+        let r = vec!["x".to_string(), "y".to_string()];
+        let p = pair_by_score(&l, &r, |a, b| match (a, b) {
+            ("a", "x") => 3,
+            ("b", "x") => 2,
+            ("b", "y") => 1,
+            _ => 0,
+        });
+        assert_eq!(p, vec![("a".into(), "x".into()), ("b".into(), "y".into())]);
+        let tie = pair_by_score(&l, &r, |_, _| 1);
+        assert!(tie.is_empty());
+    }
+}

@@ -1,0 +1,276 @@
+//! The two tasks a comparison runs: one problem (the reference's when given, else the candidate's
+//! own) put into the other side's vocabulary through the alignment, and the maps between the two
+//! vocabularies' steps and atoms.
+
+use super::align::{Alignment, Side, Unaligned};
+use crate::model::{Literal, Model, ObjectDecl, EQUALITY, OBJECT};
+use std::collections::{BTreeMap, HashMap};
+
+/// Both sides of a comparison, on one problem.
+#[derive(Debug)]
+pub struct Sides {
+    pub candidate: Model,
+    pub reference: Model,
+    /// Whose problem both run on.
+    pub problem_of: Side,
+    /// Every object of the problem: candidate name to reference name.
+    pub objects: BTreeMap<String, String>,
+    /// Aligned actions and predicates, candidate name to reference name, and back.
+    pub actions: HashMap<String, String>,
+    pub actions_back: HashMap<String, String>,
+    pub predicates: HashMap<String, String>,
+    pub predicates_back: HashMap<String, String>,
+}
+
+fn unaligned(kind: &'static str, side: Side, name: &str, why: String) -> Unaligned {
+    Unaligned {
+        kind,
+        side,
+        name: name.to_string(),
+        why,
+    }
+}
+
+/// One problem's literals in the other vocabulary; a predicate aligned to nothing is left out.
+fn literals(
+    lits: &[Literal],
+    preds: &HashMap<String, String>,
+    objs: &BTreeMap<String, String>,
+) -> Vec<Literal> {
+    lits.iter()
+        .filter_map(|l| {
+            let predicate = if l.predicate == EQUALITY {
+                l.predicate.clone()
+            } else {
+                preds.get(&l.predicate)?.clone()
+            };
+            Some(Literal {
+                negated: l.negated,
+                predicate,
+                args: l
+                    .args
+                    .iter()
+                    .map(|a| objs.get(a).cloned().unwrap_or_else(|| a.clone()))
+                    .collect(),
+            })
+        })
+        .collect()
+}
+
+/// Puts `from`'s problem into `into`'s vocabulary: `objs` maps every object of `from`'s problem
+/// (and its constants) to its name in `into`, `ty` gives each its type there.
+fn translate(
+    from: &Model,
+    into: &Model,
+    objs: &BTreeMap<String, String>,
+    ty: impl Fn(&str, &str) -> Result<String, Unaligned>,
+    preds: &HashMap<String, String>,
+    into_side: Side,
+    bad: &mut Vec<Unaligned>,
+) -> Model {
+    let mut m = into.clone();
+    let constants: Vec<&str> = into.constants.iter().map(|c| c.name.as_str()).collect();
+    let mut objects = Vec::new();
+    for o in from.constants.iter().chain(&from.problem.objects) {
+        let name = objs[&o.name].clone();
+        if constants.contains(&name.as_str()) || objects.iter().any(|x: &ObjectDecl| x.name == name)
+        {
+            continue;
+        }
+        match ty(&o.name, o.ty_or_object()) {
+            Ok(t) => objects.push(ObjectDecl {
+                name,
+                ty: (t != OBJECT).then_some(t),
+            }),
+            Err(u) => bad.push(u),
+        }
+    }
+    let images: Vec<&String> = objs.values().collect();
+    for c in &into.constants {
+        if !images.contains(&&c.name) {
+            bad.push(unaligned(
+                "object",
+                into_side,
+                &c.name,
+                "a constant of its domain that no object of the problem is aligned to".into(),
+            ));
+        }
+    }
+    if !from.problem.goal_formulas.is_empty() {
+        bad.push(unaligned(
+            "goal",
+            into_side.other(),
+            &from.problem.name,
+            "a goal beyond literals is not put into the other vocabulary".into(),
+        ));
+    }
+    m.problem = crate::model::Problem {
+        name: from.problem.name.clone(),
+        objects,
+        init: literals(&from.problem.init, preds, objs),
+        goal: literals(&from.problem.goal, preds, objs),
+        goal_formulas: Vec::new(),
+        numeric_init: from
+            .problem
+            .numeric_init
+            .iter()
+            .map(|f| crate::model::NumericFact {
+                function: f.function.clone(),
+                args: f
+                    .args
+                    .iter()
+                    .map(|a| objs.get(a).cloned().unwrap_or_else(|| a.clone()))
+                    .collect(),
+                value: f.value,
+            })
+            .collect(),
+        minimize_total_cost: from.problem.minimize_total_cost,
+    };
+    m
+}
+
+impl Side {
+    pub fn other(self) -> Side {
+        match self {
+            Side::Candidate => Side::Reference,
+            Side::Reference => Side::Candidate,
+        }
+    }
+}
+
+fn pairs(map: &BTreeMap<String, Option<String>>) -> HashMap<String, String> {
+    map.iter()
+        .filter_map(|(k, v)| Some((k.clone(), v.clone()?)))
+        .collect()
+}
+
+fn back(map: &HashMap<String, String>) -> HashMap<String, String> {
+    map.iter().map(|(k, v)| (v.clone(), k.clone())).collect()
+}
+
+/// Builds both sides: on `r`'s problem when `r_has_problem`, else on `c`'s. `Err` names what the
+/// problem needs and the alignment does not give.
+pub fn sides(
+    c: &Model,
+    r: &Model,
+    r_has_problem: bool,
+    a: &Alignment,
+) -> Result<Sides, Vec<Unaligned>> {
+    let predicates = pairs(&a.predicates);
+    let predicates_back = back(&predicates);
+    let actions = pairs(&a.actions);
+    let actions_back = back(&actions);
+    let mut bad = Vec::new();
+    let object_pairs = pairs(&a.objects);
+    let (candidate, reference, objects, problem_of) =
+        if r_has_problem {
+            // The reference's objects named as their candidate counterparts, else as they are.
+            let to_c = back(&object_pairs);
+            let from_r: BTreeMap<String, String> = r
+                .constants
+                .iter()
+                .chain(&r.problem.objects)
+                .map(|o| {
+                    let n = to_c.get(&o.name).cloned().unwrap_or_else(|| o.name.clone());
+                    (o.name.clone(), n)
+                })
+                .collect();
+            let c_types: HashMap<&str, &str> = c
+                .constants
+                .iter()
+                .chain(&c.problem.objects)
+                .map(|o| (o.name.as_str(), o.ty_or_object()))
+                .collect();
+            let ty =
+                |name: &str, rt: &str| -> Result<String, Unaligned> {
+                    if let Some(t) = to_c.get(name).and_then(|n| c_types.get(n.as_str())) {
+                        return Ok(t.to_string());
+                    }
+                    let mut from: Vec<&String> = a
+                        .types
+                        .iter()
+                        .filter(|(_, v)| v.as_deref() == Some(rt))
+                        .map(|(k, _)| k)
+                        .collect();
+                    if from.len() > 1 {
+                        from.retain(|t| *t != OBJECT);
+                    }
+                    match from[..] {
+                        [t] => Ok(t.clone()),
+                        _ => Err(unaligned(
+                            "type",
+                            Side::Reference,
+                            rt,
+                            format!(
+                        "object {name} is of this type, and {} candidate type is aligned to it",
+                        if from.is_empty() { "no" } else { "more than one" }
+                    ),
+                        )),
+                    }
+                };
+            let cand = translate(
+                r,
+                c,
+                &from_r,
+                ty,
+                &predicates_back,
+                Side::Candidate,
+                &mut bad,
+            );
+            let objects = from_r.into_iter().map(|(rn, cn)| (cn, rn)).collect();
+            (cand, r.clone(), objects, Side::Reference)
+        } else {
+            let from_c: BTreeMap<String, String> = c
+                .constants
+                .iter()
+                .chain(&c.problem.objects)
+                .map(|o| {
+                    let n = object_pairs
+                        .get(&o.name)
+                        .cloned()
+                        .unwrap_or_else(|| o.name.clone());
+                    (o.name.clone(), n)
+                })
+                .collect();
+            let ty = |name: &str, ct: &str| -> Result<String, Unaligned> {
+                match a.types.get(ct) {
+                    Some(Some(t)) => Ok(t.clone()),
+                    _ if ct == OBJECT => Ok(OBJECT.into()),
+                    _ => Err(unaligned(
+                        "type",
+                        Side::Candidate,
+                        ct,
+                        format!(
+                            "object {name} is of this type, and it is aligned to no reference type"
+                        ),
+                    )),
+                }
+            };
+            let refm = translate(c, r, &from_c, ty, &predicates, Side::Reference, &mut bad);
+            (c.clone(), refm, from_c, Side::Candidate)
+        };
+    let mut seen: HashMap<&String, &String> = HashMap::new();
+    for (cn, rn) in &objects {
+        if let Some(other) = seen.insert(rn, cn) {
+            bad.push(unaligned(
+                "object",
+                Side::Reference,
+                rn,
+                format!("both {other} and {cn} of the candidate are aligned to it"),
+            ));
+        }
+    }
+    if !bad.is_empty() {
+        return Err(bad);
+    }
+    Ok(Sides {
+        candidate,
+        reference,
+        problem_of,
+        objects,
+        actions,
+        actions_back,
+        predicates,
+        predicates_back,
+    })
+}

@@ -1,0 +1,198 @@
+//! `pddl-forge compare`: the behavioural diff of a model against a reference domain, with the
+//! alignment of their names, the witnesses of each difference, and the agreement of random walks.
+
+use super::schema::CompareJson;
+use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
+use pddl_forge::behaviour::{
+    compare, read_alignment, Alignment, Comparison, Options, Verdict, Witness,
+};
+use pddl_forge::model::Model;
+use pddl_forge::pddl::{import, Source};
+use std::path::{Path, PathBuf};
+use std::time::Duration;
+
+/// The reference: its domain, and its problem when given.
+fn reference(files: &[PathBuf]) -> anyhow::Result<Result<Model, String>> {
+    let d = Source::new(files[0].display().to_string(), input::read_text(&files[0])?);
+    let p = match files.get(1) {
+        Some(p) => Some(Source::new(p.display().to_string(), input::read_text(p)?)),
+        None => None,
+    };
+    Ok(match import(&d, p.as_ref()) {
+        Ok(i) => {
+            for w in &i.warnings {
+                err!("{w}");
+            }
+            Ok(i.model)
+        }
+        Err(e) => Err(format!("the reference: {e}")),
+    })
+}
+
+fn print(doc: &CompareJson, format: Format) -> anyhow::Result<()> {
+    match format {
+        Format::Json => super::print_json(doc),
+        Format::Human => {
+            human(&doc.comparison);
+            Ok(())
+        }
+    }
+}
+
+pub fn run(
+    model: &[PathBuf],
+    reference_files: &[PathBuf],
+    align: Option<&Path>,
+    timeout: f64,
+    format: Format,
+) -> anyhow::Result<u8> {
+    let unusable = |why: String| -> anyhow::Result<u8> {
+        err!("{why}");
+        if format == Format::Json {
+            super::print_json(&CompareJson::new(
+                Comparison::unusable(why.clone()),
+                Some(why),
+            ))?;
+        }
+        Ok(EXIT_UNUSABLE)
+    };
+    let candidate = match super::task_input::load_reported(model)? {
+        Ok(t) => t.model,
+        Err(u) => {
+            if format == Format::Json {
+                super::print_json(&CompareJson::new(
+                    Comparison::unusable(u.0.clone()),
+                    Some(u.0),
+                ))?;
+            }
+            return Ok(EXIT_UNUSABLE);
+        }
+    };
+    let reference_model = match reference(reference_files)? {
+        Ok(m) => m,
+        Err(why) => return unusable(why),
+    };
+    let fixed = match align {
+        None => Alignment::default(),
+        Some(p) => match read_alignment(&input::read_text(p)?, &candidate, &reference_model) {
+            Ok(a) => a,
+            Err(e) => return unusable(format!("{}: {e}", p.display())),
+        },
+    };
+    let seconds = super::plan::limits(timeout)
+        .timeout
+        .unwrap_or(Duration::from_secs(10));
+    let c = compare(
+        &candidate,
+        &reference_model,
+        reference_files.len() == 2,
+        &fixed,
+        &Options::standard(seconds),
+    );
+    let code = match c.verdict {
+        Verdict::NoDifferenceFound => EXIT_OK,
+        Verdict::Differs | Verdict::Unknown => EXIT_PROBLEMS,
+        Verdict::CannotCompare => EXIT_UNUSABLE,
+    };
+    print(&CompareJson::new(c, None), format)?;
+    Ok(code)
+}
+
+fn pairs(kind: &str, map: &std::collections::BTreeMap<String, Option<String>>) {
+    let shown: Vec<String> = map
+        .iter()
+        .map(|(c, r)| match r {
+            Some(r) if r == c => c.clone(),
+            Some(r) => format!("{c} -> {r}"),
+            None => format!("{c} -> (none)"),
+        })
+        .collect();
+    if !shown.is_empty() {
+        out!("  {kind}: {}", shown.join(", "));
+    }
+}
+
+fn witness(i: usize, w: &Witness) {
+    out!(
+        "witness {i} ({}, accepted by {}, parts at step {}): {}",
+        serde_json::to_value(w.kind)
+            .ok()
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_default(),
+        w.accepted_by,
+        w.diverges_at,
+        w.detail
+    );
+    let width = w
+        .candidate_plan
+        .iter()
+        .map(|s| s.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max("candidate".len());
+    out!("  {:>3}  {:<width$}  reference", "", "candidate");
+    for (k, (c, r)) in w.candidate_plan.iter().zip(&w.reference_plan).enumerate() {
+        let mark = if k + 1 == w.diverges_at { "<-" } else { "" };
+        out!("  {:>3}  {c:<width$}  {r} {mark}", k + 1);
+    }
+}
+
+fn human(c: &Comparison) {
+    out!("alignment (candidate -> reference):");
+    pairs("types", &c.alignment.types);
+    pairs("predicates", &c.alignment.predicates);
+    pairs("actions", &c.alignment.actions);
+    pairs("objects", &c.alignment.objects);
+    for u in &c.unaligned {
+        out!(
+            "unaligned {} {} ({}): {}",
+            u.kind,
+            u.name,
+            u.side.word(),
+            u.why
+        );
+    }
+    if let Some(r) = &c.reason {
+        out!("cannot compare: {r}");
+    }
+    out!("verdict: {}", c.verdict.word());
+    for (i, w) in c.witnesses.iter().enumerate() {
+        witness(i + 1, w);
+    }
+    if let Some(a) = &c.agreement {
+        let walks = c.explored.walks.map_or(0, |w| w.walks);
+        out!(
+            "agreement: {:.2} of the candidate's random walks run on the reference, {:.2} of the reference's on the candidate ({walks} walks each)",
+            a.candidate_in_reference,
+            a.reference_in_candidate
+        );
+    }
+    if c.verdict != Verdict::CannotCompare {
+        let e = &c.explored;
+        let plans: Vec<String> = e
+            .plans
+            .iter()
+            .map(|p| match p.steps {
+                Some(n) => format!("the {}'s planner found a plan of {n} step(s)", p.side),
+                None => format!("the {}'s planner: {} ({})", p.side, p.outcome, p.message),
+            })
+            .collect();
+        let b = &e.breadth_first;
+        out!(
+            "explored on the {}'s problem: {}; breadth-first {} pair(s) of states, every step sequence up to {} step(s){}; {:.2} s",
+            e.problem,
+            plans.join(", "),
+            b.states,
+            b.depth,
+            if b.exhausted {
+                " (every state both reach)"
+            } else {
+                ""
+            },
+            e.seconds
+        );
+        if let Some(s) = &e.stopped {
+            out!("cut short: {s}");
+        }
+    }
+}

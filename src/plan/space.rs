@@ -1,0 +1,235 @@
+//! A model's ground state space to explore step by step: the initial state, the ground actions that
+//! apply in a state, their successor states, the goal test, and every state's true atoms by name.
+//! What the behavioural comparison walks; built from the same compilation and grounding as the
+//! planner, so a state reachable by the model's actions is a state of this space.
+
+use super::compile::{compile, Purpose};
+use super::ground;
+use super::grounded::Grounded;
+use super::guard::Guard;
+use super::limits::Limits;
+use super::task::{NotCompiled, Task, GOAL_ACTION};
+use crate::model::{Features, Model};
+use rustc_hash::FxHashMap as HashMap;
+use std::time::Instant;
+
+/// A state: one bit per state variable (fluent fact) of the space.
+pub type State = Box<[u64]>;
+
+/// Why a space was not built: the model is refused (what it uses and where), or a limit stopped it.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum SpaceError {
+    Refused(String),
+    Stopped(String),
+}
+
+impl std::fmt::Display for SpaceError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            SpaceError::Refused(m) | SpaceError::Stopped(m) => f.write_str(m),
+        }
+    }
+}
+
+/// The ground state space of one model's problem.
+pub struct Space {
+    task: Task,
+    g: Grounded,
+    words: usize,
+    /// Ground actions shown to a user (the hidden goal action left out).
+    visible: Vec<u32>,
+    /// The hidden goal action's instances (a goal beyond literals), and its fact's state variable.
+    goal_ops: Vec<u32>,
+    goal_var: Option<u32>,
+    by_name: HashMap<(u32, Box<[u32]>), u32>,
+    /// Facts true in every state: the static facts of the initial state.
+    static_facts: Vec<u32>,
+}
+
+#[inline]
+fn holds(s: &[u64], v: u32) -> bool {
+    s[(v / 64) as usize] >> (v % 64) & 1 == 1
+}
+
+#[inline]
+fn set(s: &mut [u64], v: u32, on: bool) {
+    let (w, b) = ((v / 64) as usize, v % 64);
+    if on {
+        s[w] |= 1 << b;
+    } else {
+        s[w] &= !(1 << b);
+    }
+}
+
+impl Space {
+    /// Compiles and grounds `model` exactly as written, under `limits`. Derived predicates are
+    /// refused (a state would need its derived atoms recomputed).
+    pub fn new(model: &Model, limits: &Limits) -> Result<Space, SpaceError> {
+        let mut guard = Guard::new(limits, Instant::now());
+        let features = Features::of(model);
+        let task = compile(model, &features, Purpose::Validation, &guard).map_err(|e| match e {
+            NotCompiled::Refused(m) => SpaceError::Refused(m),
+            NotCompiled::Stopped(s) => SpaceError::Stopped(s.into_outcome().message()),
+        })?;
+        if !task.axioms.is_empty() {
+            return Err(SpaceError::Refused(
+                "derived predicates are not explored step by step".into(),
+            ));
+        }
+        let g = ground::ground(&task, &mut guard)
+            .map_err(|s| SpaceError::Stopped(s.into_outcome().message()))?;
+        let words = g.var_fact.len().div_ceil(64).max(1);
+        let mut visible = Vec::new();
+        let mut goal_ops = Vec::new();
+        let mut by_name = HashMap::default();
+        for (i, op) in g.ops.iter().enumerate() {
+            let (a, args) = &g.bindings[op.binding as usize];
+            if task.actions[*a as usize].aux {
+                goal_ops.push(i as u32);
+            } else {
+                visible.push(i as u32);
+                by_name.insert((*a, args.clone()), i as u32);
+            }
+        }
+        let goal_var = task
+            .pred_index
+            .get(GOAL_ACTION)
+            .and_then(|&p| g.fact_ids.get(&[p][..]))
+            .and_then(|&f| g.var_fact.iter().position(|&x| x == f))
+            .map(|v| v as u32);
+        let static_facts = (0..g.facts.len() as u32)
+            .filter(|&f| !task.fluent[g.facts[f as usize][0] as usize])
+            .collect();
+        Ok(Space {
+            task,
+            g,
+            words,
+            visible,
+            goal_ops,
+            goal_var,
+            by_name,
+            static_facts,
+        })
+    }
+
+    pub fn initial(&self) -> State {
+        let mut s = vec![0u64; self.words].into_boxed_slice();
+        for &v in &self.g.init {
+            set(&mut s, v, true);
+        }
+        s
+    }
+
+    /// Whether ground action `op` applies in `s`.
+    pub fn applies(&self, s: &[u64], op: u32) -> bool {
+        let o = &self.g.ops[op as usize];
+        o.pre.iter().all(|&v| holds(s, v)) && !o.neg.iter().any(|&v| holds(s, v))
+    }
+
+    /// The ground actions that apply in `s`, in a fixed order.
+    pub fn applicable(&self, s: &[u64], out: &mut Vec<u32>) {
+        out.clear();
+        out.extend(
+            self.visible
+                .iter()
+                .copied()
+                .filter(|&op| self.applies(s, op)),
+        );
+    }
+
+    /// The state after `op` in `s` (conditional effects read in `s`; an atom both added and
+    /// deleted is added).
+    pub fn apply(&self, s: &[u64], op: u32) -> State {
+        let o = &self.g.ops[op as usize];
+        let mut n: State = s.into();
+        let fires: Vec<_> = o
+            .cond
+            .iter()
+            .filter(|c| c.pre.iter().all(|&v| holds(s, v)) && !c.neg.iter().any(|&v| holds(s, v)))
+            .collect();
+        for &v in o.del.iter().chain(fires.iter().flat_map(|c| c.del.iter())) {
+            set(&mut n, v, false);
+        }
+        for &v in o.add.iter().chain(fires.iter().flat_map(|c| c.add.iter())) {
+            set(&mut n, v, true);
+        }
+        n
+    }
+
+    /// Whether the goal holds in `s`.
+    pub fn goal_holds(&self, s: &[u64]) -> bool {
+        if self.g.unsolvable.is_some() {
+            return false;
+        }
+        let lits = self
+            .g
+            .goal_pos
+            .iter()
+            .filter(|&&v| Some(v) != self.goal_var)
+            .all(|&v| holds(s, v))
+            && !self.g.goal_neg.iter().any(|&v| holds(s, v));
+        lits && (self.goal_var.is_none() || self.goal_ops.iter().any(|&op| self.applies(s, op)))
+    }
+
+    /// The ground action `action(args)` by name, if it is an action of this space (an instance
+    /// the grounding never reaches applies in no reachable state and is not one).
+    pub fn find_op(&self, action: &str, args: &[&str]) -> Option<u32> {
+        let a = self.task.actions.iter().position(|a| a.name == action)? as u32;
+        let args: Option<Box<[u32]>> = args
+            .iter()
+            .map(|x| self.task.object_index.get(*x).copied())
+            .collect();
+        self.by_name.get(&(a, args?)).copied()
+    }
+
+    /// A ground action's schema name and arguments.
+    pub fn op_name(&self, op: u32) -> (&str, Vec<&str>) {
+        let (a, args) = &self.g.bindings[self.g.ops[op as usize].binding as usize];
+        (
+            &self.task.actions[*a as usize].name,
+            args.iter()
+                .map(|&o| self.task.objects[o as usize].as_str())
+                .collect(),
+        )
+    }
+
+    /// How many ground actions the space has (hidden ones counted): the range of its actions' ids.
+    pub fn op_count(&self) -> usize {
+        self.g.ops.len()
+    }
+
+    /// How many facts the space knows (static and fluent): the range of [`Space::true_facts`].
+    pub fn facts(&self) -> usize {
+        self.g.facts.len()
+    }
+
+    /// A fact's predicate and arguments.
+    pub fn fact_name(&self, f: u32) -> (&str, Vec<&str>) {
+        let k = &self.g.facts[f as usize];
+        (
+            &self.task.predicates[k[0] as usize],
+            k[1..]
+                .iter()
+                .map(|&o| self.task.objects[o as usize].as_str())
+                .collect(),
+        )
+    }
+
+    /// Every fact true in `s`: the static ones and the fluent ones set (the hidden goal fact left
+    /// out), ascending.
+    pub fn true_facts(&self, s: &[u64], out: &mut Vec<u32>) {
+        out.clear();
+        out.extend_from_slice(&self.static_facts);
+        for (v, &f) in self.g.var_fact.iter().enumerate() {
+            if holds(s, v as u32) && Some(v as u32) != self.goal_var {
+                out.push(f);
+            }
+        }
+        out.sort_unstable();
+    }
+
+    /// Why the goal can never hold, when grounding already shows it.
+    pub fn goal_unreachable(&self) -> Option<&str> {
+        self.g.unsolvable.as_deref()
+    }
+}
