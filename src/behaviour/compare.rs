@@ -160,6 +160,12 @@ pub fn compare(
         Ok(s) => s,
         Err(bad) => return Comparison::cannot(alignment, bad, None),
     };
+    let mut alignment = alignment;
+    alignment.objects = sides
+        .objects
+        .iter()
+        .map(|(c, r)| (c.clone(), Some(r.clone())))
+        .collect();
     let left = || {
         Limits::standard(
             deadline

@@ -26,14 +26,9 @@ pub struct Pair<'a> {
     atom_text: Vec<(String, String)>,
 }
 
+/// An atom as the model writes it: `on(a, b)`.
 fn text(pred: &str, args: &[&str]) -> String {
-    let mut s = format!("({pred}");
-    for a in args {
-        s.push(' ');
-        s.push_str(a);
-    }
-    s.push(')');
-    s
+    format!("{pred}({})", args.join(", "))
 }
 
 impl<'a> Pair<'a> {

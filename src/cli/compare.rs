@@ -11,10 +11,38 @@ use pddl_forge::pddl::{import, Source};
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// The reference: its domain, and its problem when given.
-fn reference(files: &[PathBuf]) -> anyhow::Result<Result<Model, String>> {
-    let d = Source::new(files[0].display().to_string(), input::read_text(&files[0])?);
-    let p = match files.get(1) {
+/// The candidate: MODEL.json or DOMAIN.pddl PROBLEM.pddl as every command loads them, or a
+/// domain alone (only with a reference problem, which both sides then run on).
+/// `Err` is why it is unusable, and whether that was printed already.
+fn candidate(
+    files: &[PathBuf],
+    reference_problem: bool,
+) -> anyhow::Result<Result<Model, (String, bool)>> {
+    match files {
+        [d] if !super::task_input::is_json(d) => {
+            if !reference_problem {
+                return Ok(Err((format!(
+                    "{}: a domain alone needs the reference's problem (--reference DOMAIN PROBLEM) to run on",
+                    d.display()
+                ), false)));
+            }
+            Ok(pddl_file(d, None, "the model")?.map_err(|e| (e, false)))
+        }
+        _ => Ok(match super::task_input::load_reported(files)? {
+            Ok(t) => Ok(t.model),
+            Err(u) => Err((u.0, true)),
+        }),
+    }
+}
+
+/// A PDDL domain, and its problem when given, imported (its warnings on stderr).
+fn pddl_file(
+    domain: &Path,
+    problem: Option<&Path>,
+    what: &str,
+) -> anyhow::Result<Result<Model, String>> {
+    let d = Source::new(domain.display().to_string(), input::read_text(domain)?);
+    let p = match problem {
         Some(p) => Some(Source::new(p.display().to_string(), input::read_text(p)?)),
         None => None,
     };
@@ -25,8 +53,17 @@ fn reference(files: &[PathBuf]) -> anyhow::Result<Result<Model, String>> {
             }
             Ok(i.model)
         }
-        Err(e) => Err(format!("the reference: {e}")),
+        Err(e) => Err(format!("{what}: {e}")),
     })
+}
+
+/// The reference: its domain, and its problem when given.
+fn reference(files: &[PathBuf]) -> anyhow::Result<Result<Model, String>> {
+    pddl_file(
+        &files[0],
+        files.get(1).map(PathBuf::as_path),
+        "the reference",
+    )
 }
 
 fn print(doc: &CompareJson, format: Format) -> anyhow::Result<()> {
@@ -46,8 +83,10 @@ pub fn run(
     timeout: f64,
     format: Format,
 ) -> anyhow::Result<u8> {
-    let unusable = |why: String| -> anyhow::Result<u8> {
-        err!("{why}");
+    let unusable = |why: String, printed: bool| -> anyhow::Result<u8> {
+        if !printed {
+            err!("{why}");
+        }
         if format == Format::Json {
             super::print_json(&CompareJson::new(
                 Comparison::unusable(why.clone()),
@@ -56,27 +95,19 @@ pub fn run(
         }
         Ok(EXIT_UNUSABLE)
     };
-    let candidate = match super::task_input::load_reported(model)? {
-        Ok(t) => t.model,
-        Err(u) => {
-            if format == Format::Json {
-                super::print_json(&CompareJson::new(
-                    Comparison::unusable(u.0.clone()),
-                    Some(u.0),
-                ))?;
-            }
-            return Ok(EXIT_UNUSABLE);
-        }
+    let candidate = match candidate(model, reference_files.len() == 2)? {
+        Ok(m) => m,
+        Err((why, printed)) => return unusable(why, printed),
     };
     let reference_model = match reference(reference_files)? {
         Ok(m) => m,
-        Err(why) => return unusable(why),
+        Err(why) => return unusable(why, false),
     };
     let fixed = match align {
         None => Alignment::default(),
         Some(p) => match read_alignment(&input::read_text(p)?, &candidate, &reference_model) {
             Ok(a) => a,
-            Err(e) => return unusable(format!("{}: {e}", p.display())),
+            Err(e) => return unusable(format!("{}: {e}", p.display()), false),
         },
     };
     let seconds = super::plan::limits(timeout)

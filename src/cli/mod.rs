@@ -235,7 +235,8 @@ pub enum Command {
         override_usage = "pddl-forge compare (MODEL.json | DOMAIN.pddl PROBLEM.pddl) --reference REF_DOMAIN.pddl [REF_PROBLEM.pddl] [OPTIONS]"
     )]
     Compare {
-        /// The model: MODEL.json, or DOMAIN.pddl PROBLEM.pddl.
+        /// The model: MODEL.json, or DOMAIN.pddl PROBLEM.pddl (or DOMAIN.pddl alone with a
+        /// reference problem).
         #[arg(required = true, num_args = 1..=2, value_name = "FILE")]
         model: Vec<PathBuf>,
         /// The reference domain, and its problem (both sides then run on it; without it, on the

@@ -18,7 +18,7 @@ pub struct Task {
 /// Why a task could not be used; printed as is, exit code 2.
 pub struct Unusable(pub String);
 
-fn is_json(p: &Path) -> bool {
+pub fn is_json(p: &Path) -> bool {
     p.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("json"))
 }

@@ -4,6 +4,7 @@
 #[path = "../util/mod.rs"]
 mod util;
 
+mod compare;
 mod core;
 mod hardening;
 mod json_schema;

@@ -1,0 +1,637 @@
+//! `pddl-forge compare`: real blocksworld and gripper PDDL with behaviour faults injected (a
+//! missing precondition, a missing delete, an extra effect, a goal made unreachable), renamed
+//! copies, and an LLM-written blocksworld against its golden IPC domain. Every witness is checked by
+//! the independent validator (unified-planning, `scripts/cross_validate.py`) on the two tasks the
+//! comparison ran: on the accepting side every step applies (and a plan reaches the goal), on the
+//! other the step `diverges_at` fails, or every step applies and the goal (or the witness's literal)
+//! holds on one side only. Both directions: faults that let the candidate do more and less.
+
+use crate::util;
+use pddl_forge::behaviour::{compare, Alignment, Comparison, Options, Verdict, Witness};
+use pddl_forge::model::{Literal, Model};
+use pddl_forge::pddl::{compile_domain, compile_problem, import, Source};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+fn forge(args: &[&str]) -> (i32, Value, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
+        .args(args)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout).into_owned();
+    let v = if args.contains(&"json") {
+        serde_json::from_str(&stdout).unwrap_or_else(|e| panic!("{e}: {stdout}"))
+    } else {
+        Value::String(stdout)
+    };
+    (
+        o.status.code().unwrap_or(-1),
+        v,
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn text(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap()
+}
+
+/// `domain` with `from` replaced by `to` (which must occur).
+fn edited(domain: &str, from: &str, to: &str) -> String {
+    assert!(domain.contains(from), "{from} is not in the domain");
+    domain.replacen(from, to, 1)
+}
+
+fn model(domain: &str, problem: Option<&str>) -> Model {
+    import(
+        &Source::new("domain.pddl", domain),
+        problem.map(|p| Source::new("problem.pddl", p)).as_ref(),
+    )
+    .unwrap()
+    .model
+}
+
+fn opts() -> Options {
+    Options::standard(Duration::from_secs(60))
+}
+
+/// Every name of blocksworld renamed: predicates, actions, the domain, and the objects `bN` as
+/// `blockN`.
+fn renamed(domain: &str, problem: &str) -> (String, String) {
+    let words = [
+        ("(clear", "(free"),
+        ("on-table", "ontable"),
+        ("arm-empty", "handempty"),
+        ("holding", "held"),
+        ("pickup", "pick-up"),
+        ("putdown", "put-down"),
+        ("unstack", "take-off"),
+        ("(on ", "(on-top "),
+        ("blocksworld-4ops", "bw-renamed"),
+    ];
+    let mut d = domain.to_string();
+    let mut p = problem.to_string();
+    for (a, b) in words {
+        d = d.replace(a, b);
+        p = p.replace(a, b);
+    }
+    for i in 1..=9 {
+        p = p.replace(&format!("b{i} "), &format!("block{i} "));
+        p = p.replace(&format!("b{i})"), &format!("block{i})"));
+    }
+    (d, p)
+}
+
+/// One check for the independent validator: a task and a plan, and whether it must be valid.
+struct Check {
+    domain: PathBuf,
+    problem: PathBuf,
+    plan: Vec<String>,
+    valid: bool,
+    what: String,
+}
+
+/// Writes `m`'s domain and its problem with `goal` as the goal (empty: every plan whose steps
+/// apply is valid) into `dir`, named by `tag`.
+fn task(dir: &Path, tag: &str, m: &Model, goal: Option<Vec<Literal>>) -> (PathBuf, PathBuf) {
+    let mut m = m.clone();
+    if let Some(g) = goal {
+        m.problem.goal = g;
+        m.problem.goal_formulas.clear();
+    }
+    let d = dir.join(format!("{tag}-domain.pddl"));
+    let p = dir.join(format!("{tag}-problem.pddl"));
+    std::fs::write(&d, compile_domain(&m)).unwrap();
+    std::fs::write(&p, compile_problem(&m)).unwrap();
+    (d, p)
+}
+
+/// `on(a, b)` as a literal.
+fn literal(t: &str) -> Literal {
+    let (name, rest) = t.split_once('(').unwrap();
+    let args: Vec<&str> = rest
+        .trim_end_matches(')')
+        .split(',')
+        .map(str::trim)
+        .filter(|a| !a.is_empty())
+        .collect();
+    Literal::pos(name, &args)
+}
+
+/// The literal put into the other vocabulary by the comparison's alignment.
+fn across(l: &Literal, c: &Comparison, to_reference: bool) -> Literal {
+    let find = |map: &std::collections::BTreeMap<String, Option<String>>, x: &str| -> String {
+        if to_reference {
+            map.get(x)
+                .cloned()
+                .flatten()
+                .unwrap_or_else(|| x.to_string())
+        } else {
+            map.iter()
+                .find(|(_, v)| v.as_deref() == Some(x))
+                .map_or_else(|| x.to_string(), |(k, _)| k.clone())
+        }
+    };
+    let args: Vec<String> = l
+        .args
+        .iter()
+        .map(|a| find(&c.alignment.objects, a))
+        .collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    Literal::pos(find(&c.alignment.predicates, &l.predicate), &args)
+}
+
+/// The checks that make `w` true, on the two tasks `c` ran.
+fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
+    let sides = c.sides.as_ref().unwrap();
+    let mut out = Vec::new();
+    let tag = |side: &str, what: &str| format!("w{n}-{side}-{what}");
+    let mut add =
+        |side: &str, goal: Option<Vec<Literal>>, steps: usize, valid: bool, what: &str| {
+            let (m, plan) = if side == "candidate" {
+                (&sides.candidate, &w.candidate_plan)
+            } else {
+                (&sides.reference, &w.reference_plan)
+            };
+            let (domain, problem) = task(dir, &tag(side, what), m, goal);
+            out.push(Check {
+                domain,
+                problem,
+                plan: plan[..steps].to_vec(),
+                valid,
+                what: format!(
+                    "witness {n} ({:?}) on the {side}: {what}, {steps} step(s)",
+                    w.kind
+                ),
+            });
+        };
+    let len = w.candidate_plan.len();
+    assert_eq!(len, w.reference_plan.len());
+    let k = w.diverges_at;
+    let free = || Some(Vec::new());
+    match w.accepted_by {
+        "both" => {
+            assert_eq!(k, len);
+            let lit = literal(w.literal.as_deref().unwrap());
+            add("candidate", free(), len, true, "every step applies");
+            add("reference", free(), len, true, "every step applies");
+            // The literal is said of the side it holds on; the other side gets its counterpart.
+            let holds_on_candidate = w.detail.contains("holds on the candidate");
+            let (lc, lr) = if holds_on_candidate {
+                (lit.clone(), across(&lit, c, true))
+            } else {
+                (across(&lit, c, false), lit.clone())
+            };
+            add(
+                "candidate",
+                Some(vec![lc]),
+                len,
+                holds_on_candidate,
+                "the literal",
+            );
+            add(
+                "reference",
+                Some(vec![lr]),
+                len,
+                !holds_on_candidate,
+                "the literal",
+            );
+        }
+        side => {
+            let other = if side == "candidate" {
+                "reference"
+            } else {
+                "candidate"
+            };
+            let whole_plan = matches!(
+                w.kind,
+                pddl_forge::behaviour::Kind::Plan | pddl_forge::behaviour::Kind::Goal
+            );
+            if whole_plan {
+                add(side, None, len, true, "the plan reaches the goal");
+            } else {
+                assert_eq!(k, len, "a step witness parts at its last step");
+                add(side, free(), len, true, "every step applies");
+            }
+            if k <= len {
+                add(
+                    other,
+                    free(),
+                    k - 1,
+                    true,
+                    "the steps before diverges_at apply",
+                );
+                add(other, free(), k, false, "step diverges_at fails");
+            } else {
+                assert_eq!(k, len + 1);
+                add(other, free(), len, true, "every step applies");
+                add(other, None, len, false, "the goal is false at the end");
+            }
+        }
+    }
+    out
+}
+
+/// Runs every check through the independent validator in one call, and asserts each verdict.
+fn independently_true(c: &Comparison) {
+    assert!(!c.witnesses.is_empty());
+    let dir = tempfile::tempdir().unwrap();
+    let mut all = Vec::new();
+    for (i, w) in c.witnesses.iter().enumerate() {
+        all.extend(checks(dir.path(), i + 1, c, w));
+    }
+    let mut list = String::new();
+    for (i, ch) in all.iter().enumerate() {
+        let plan = dir.path().join(format!("plan-{i}.txt"));
+        std::fs::write(&plan, ch.plan.join("\n") + "\n").unwrap();
+        list.push_str(&format!(
+            "{}\t{}\t{}\n",
+            s(&ch.domain),
+            s(&ch.problem),
+            s(&plan)
+        ));
+    }
+    let tasks = dir.path().join("tasks.tsv");
+    std::fs::write(&tasks, list).unwrap();
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/cross_validate.py");
+    let o = Command::new(util::cross_validator_python())
+        .arg(script)
+        .arg("--tasks")
+        .arg(&tasks)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let lines: Vec<&str> = stdout.lines().collect();
+    assert_eq!(
+        lines.len(),
+        all.len(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    for (ch, line) in all.iter().zip(&lines) {
+        assert!(!line.starts_with("error"), "{}: {line}", ch.what);
+        assert_eq!(
+            line.starts_with("valid"),
+            ch.valid,
+            "{}: the independent validator says {line}\nplan: {:?}\nwitnesses: {:#?}",
+            ch.what,
+            ch.plan,
+            c.witnesses
+        );
+    }
+}
+
+fn blocksworld() -> (String, String) {
+    (
+        text(&util::bench("blocksworld/domain.pddl")),
+        text(&util::bench("blocksworld/p05.pddl")),
+    )
+}
+
+fn accepted_by(c: &Comparison, side: &str) -> bool {
+    c.witnesses.iter().any(|w| w.accepted_by == side)
+}
+
+#[test]
+fn injected_faults_are_found_in_both_directions_and_every_witness_is_true() {
+    let (d, p) = blocksworld();
+    let faults = [
+        // A missing precondition: stack onto a block that is not clear.
+        edited(&d, "(and (clear ?underob) (holding ?ob))", "(holding ?ob)"),
+        // A missing delete: pickup leaves the block on the table.
+        edited(&d, "(not (on-table ?ob)) \n", "\n"),
+        // An extra effect: putdown keeps holding the block.
+        edited(&d, "(on-table ?ob) \n", "(on-table ?ob) (holding ?ob)\n"),
+    ];
+    for (i, f) in faults.iter().enumerate() {
+        let faulty = model(f, Some(&p));
+        let good = model(&d, Some(&p));
+        // The fault's side accepts more: candidate first, then as the reference.
+        let c = compare(
+            &faulty,
+            &model(&d, None),
+            false,
+            &Alignment::default(),
+            &opts(),
+        );
+        assert_eq!(c.verdict, Verdict::Differs, "fault {i}: {:#?}", c.witnesses);
+        assert!(
+            accepted_by(&c, "candidate"),
+            "fault {i}: {:#?}",
+            c.witnesses
+        );
+        let a = c.agreement.unwrap();
+        assert!(a.candidate_in_reference < 1.0, "fault {i}: {a:?}");
+        assert_eq!(a.reference_in_candidate, 1.0, "fault {i}: {a:?}");
+        independently_true(&c);
+        let r = compare(
+            &good,
+            &model(f, None),
+            false,
+            &Alignment::default(),
+            &opts(),
+        );
+        assert_eq!(r.verdict, Verdict::Differs, "fault {i} reversed");
+        assert!(
+            accepted_by(&r, "reference"),
+            "fault {i} reversed: {:#?}",
+            r.witnesses
+        );
+        independently_true(&r);
+    }
+}
+
+#[test]
+fn a_stricter_candidate_is_rejected_by_its_own_steps_on_gripper() {
+    let d = text(&util::bench("gripper/domain.pddl"));
+    let p = text(&util::bench("gripper/p01.pddl"));
+    // An extra precondition: drop demands a free gripper besides, never true while the gripper
+    // carries the ball, so the candidate can never drop a ball.
+    let strict = edited(
+        &d,
+        "(carry ?obj ?gripper) (at-robby ?room))",
+        "(carry ?obj ?gripper) (at-robby ?room) (free ?gripper))",
+    );
+    let c = compare(
+        &model(&strict, Some(&p)),
+        &model(&d, None),
+        false,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    assert!(accepted_by(&c, "reference"), "{:#?}", c.witnesses);
+    let a = c.agreement.unwrap();
+    assert!(a.reference_in_candidate < 1.0, "{a:?}");
+    assert_eq!(a.candidate_in_reference, 1.0, "{a:?}");
+    independently_true(&c);
+}
+
+#[test]
+fn a_goal_one_side_proves_unreachable_has_the_other_sides_plan_as_witness() {
+    let (d, p) = blocksworld();
+    // stack never puts a block on another: the goal's on(b1, b3) is unreachable.
+    let broken = edited(&d, "(on ?ob ?underob)\n", "\n");
+    let c = compare(
+        &model(&broken, Some(&p)),
+        &model(&d, None),
+        false,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let plans = &c.explored.plans;
+    assert_eq!(plans[0].outcome, "unsolvable", "{plans:?}");
+    assert_eq!(plans[1].outcome, "solved", "{plans:?}");
+    let w = c
+        .witnesses
+        .iter()
+        .find(|w| w.kind == pddl_forge::behaviour::Kind::Plan)
+        .expect("the reference's plan is a witness");
+    assert_eq!(w.accepted_by, "reference");
+    assert!(
+        w.detail.contains("proves the goal unreachable"),
+        "{}",
+        w.detail
+    );
+    independently_true(&c);
+}
+
+#[test]
+fn a_model_and_a_renamed_copy_of_it_show_no_difference() {
+    let (d, p) = blocksworld();
+    let same = compare(
+        &model(&d, Some(&p)),
+        &model(&d, None),
+        false,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(
+        same.verdict,
+        Verdict::NoDifferenceFound,
+        "{:#?}",
+        same.witnesses
+    );
+    let (rd, rp) = renamed(&d, &p);
+    let c = compare(
+        &model(&d, Some(&p)),
+        &model(&rd, Some(&rp)),
+        true,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(
+        c.verdict,
+        Verdict::NoDifferenceFound,
+        "{:#?} {:#?}",
+        c.unaligned,
+        c.witnesses
+    );
+    for x in [&same, &c] {
+        let a = x.agreement.unwrap();
+        assert_eq!(
+            (a.candidate_in_reference, a.reference_in_candidate),
+            (1.0, 1.0)
+        );
+        assert!(x.explored.complete);
+        assert!(x.explored.breadth_first.states > 1);
+    }
+    let al = &c.alignment;
+    assert_eq!(al.predicates["on-table"].as_deref(), Some("ontable"));
+    assert_eq!(al.predicates["clear"].as_deref(), Some("free"));
+    assert_eq!(al.predicates["on"].as_deref(), Some("on-top"));
+    assert_eq!(al.actions["unstack"].as_deref(), Some("take-off"));
+    assert_eq!(al.objects["b1"].as_deref(), Some("block1"));
+}
+
+#[test]
+fn an_llm_written_blocksworld_differs_from_its_golden_domain() {
+    // GPT-4's blocksworld (typed, names as in the golden one) forgets that a held block is not
+    // clear: it can stack a block on itself.
+    let dir = tempfile::tempdir().unwrap();
+    let golden_problem = text(&util::bench("blocks-typed/p01.pddl")).replace(" - block", "");
+    let gp = dir.path().join("golden-p01.pddl");
+    std::fs::write(&gp, &golden_problem).unwrap();
+    let llm = util::llm_output("tyrel2024/gpt-4/blocks/default/domain.pddl");
+    let golden = util::llm_output("tyrel2024/golden/blocks.pddl");
+    let c = compare(
+        &model(&text(&llm), None),
+        &model(&text(&golden), Some(&golden_problem)),
+        true,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(c.verdict, Verdict::Differs);
+    let onto_itself = |step: &str| {
+        let words: Vec<&str> = step.trim_matches(['(', ')']).split(' ').collect();
+        words.len() == 3 && words[0] == "stack" && words[1] == words[2]
+    };
+    assert!(
+        c.witnesses.iter().any(|w| w.accepted_by == "candidate"
+            && w.candidate_plan.last().is_some_and(|s| onto_itself(s))),
+        "{:#?}",
+        c.witnesses
+    );
+    independently_true(&c);
+    // The same through the command line, a domain alone as the candidate.
+    let (code, v, err) = forge(&[
+        "compare",
+        s(&llm),
+        "--reference",
+        s(&golden),
+        s(&gp),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(v["verdict"], "differs");
+    assert_eq!(v["alignment"]["types"]["BLOCK"], "OBJECT");
+    assert_eq!(v["explored"]["problem"], "reference");
+}
+
+/// A workspace: blocksworld, p05, and `extra.pddl` (blocksworld with a teleport action).
+fn workspace() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    let (d, p) = blocksworld();
+    std::fs::write(dir.path().join("domain.pddl"), &d).unwrap();
+    std::fs::write(dir.path().join("p05.pddl"), &p).unwrap();
+    let (rd, rp) = renamed(&d, &p);
+    std::fs::write(dir.path().join("renamed.pddl"), rd).unwrap();
+    std::fs::write(dir.path().join("renamed-p05.pddl"), rp).unwrap();
+    let teleport = d.trim_end().strip_suffix(')').unwrap().to_string()
+        + "\n(:action teleport :parameters (?ob) :precondition (clear ?ob) :effect (on-table ?ob)))\n";
+    std::fs::write(dir.path().join("extra.pddl"), teleport).unwrap();
+    dir
+}
+
+#[test]
+fn exit_codes_say_no_difference_differs_and_cannot_compare() {
+    let dir = workspace();
+    let f = |n: &str| dir.path().join(n).to_str().unwrap().to_string();
+    let (code, out, _) = forge(&[
+        "compare",
+        &f("domain.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("renamed.pddl"),
+        &f("renamed-p05.pddl"),
+    ]);
+    assert_eq!(code, 0, "{out}");
+    let out = out.as_str().unwrap().to_string();
+    assert!(out.contains("verdict: no-difference-found"), "{out}");
+    assert!(out.contains("clear -> free"), "{out}");
+    assert!(out.contains("agreement: 1.00"), "{out}");
+    // An action with no counterpart: named, and nothing is compared.
+    let (code, v, _) = forge(&[
+        "compare",
+        &f("extra.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("domain.pddl"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 2);
+    assert_eq!(v["verdict"], "cannot-compare");
+    assert_eq!(v["unaligned"][0]["name"], "teleport", "{v:#}");
+    assert_eq!(v["unaligned"][0]["side"], "candidate");
+    assert!(v["witnesses"].as_array().unwrap().is_empty());
+    // --align says it has none: its steps are then differences the reference rejects.
+    std::fs::write(
+        dir.path().join("align.json"),
+        r#"{"actions": {"TELEPORT": null}}"#,
+    )
+    .unwrap();
+    let (code, v, err) = forge(&[
+        "compare",
+        &f("extra.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("domain.pddl"),
+        "--align",
+        &f("align.json"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(v["verdict"], "differs");
+    assert_eq!(v["alignment"]["actions"]["teleport"], Value::Null);
+    assert!(v["witnesses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|w| w["candidate_plan"]
+            .as_array()
+            .unwrap()
+            .last()
+            .unwrap()
+            .as_str()
+            .unwrap()
+            .starts_with("(teleport")));
+    // An --align naming what does not exist is refused, naming it.
+    std::fs::write(
+        dir.path().join("bad.json"),
+        r#"{"predicates": {"clear": "nope"}}"#,
+    )
+    .unwrap();
+    let (code, _, err) = forge(&[
+        "compare",
+        &f("domain.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("domain.pddl"),
+        "--align",
+        &f("bad.json"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no predicate named nope"), "{err}");
+    std::fs::write(dir.path().join("unknown.json"), r#"{"fluents": {}}"#).unwrap();
+    let (code, _, err) = forge(&[
+        "compare",
+        &f("domain.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("domain.pddl"),
+        "--align",
+        &f("unknown.json"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("fluents"), "{err}");
+    // A domain alone needs the reference's problem.
+    let (code, _, err) = forge(&[
+        "compare",
+        &f("domain.pddl"),
+        "--reference",
+        &f("domain.pddl"),
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("needs the reference's problem"), "{err}");
+}
+
+#[test]
+fn a_limit_is_never_a_finding() {
+    let d = util::bench("blocksworld/domain.pddl");
+    let p = util::bench("blocksworld/p15.pddl");
+    let (code, v, _) = forge(&[
+        "compare",
+        s(&d),
+        s(&p),
+        "--reference",
+        s(&d),
+        "--timeout",
+        "0.001",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1, "{v:#}");
+    assert_eq!(v["verdict"], "unknown", "{v:#}");
+    assert!(v["witnesses"].as_array().unwrap().is_empty());
+    assert_eq!(v["explored"]["complete"], false);
+    assert!(v["explored"]["stopped"].is_string(), "{v:#}");
+}
