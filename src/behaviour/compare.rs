@@ -85,8 +85,8 @@ pub struct PlanTried {
 /// What the comparison explored.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Explored {
-    /// Whose problem both sides ran on: `reference` or `candidate`.
-    pub problem: &'static str,
+    /// Whose problem both sides ran on: `reference` or `candidate` (`null` when nothing ran).
+    pub problem: Option<&'static str>,
     pub plans: Vec<PlanTried>,
     /// The bounds of the breadth-first exploration, and what it covered.
     pub max_depth: usize,
@@ -174,7 +174,7 @@ pub fn compare(
         )
     };
     let mut explored = Explored {
-        problem: sides.problem_of.word(),
+        problem: Some(sides.problem_of.word()),
         max_depth: opts.bounds.depth,
         max_states: opts.bounds.states,
         ..Explored::default()

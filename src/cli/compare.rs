@@ -95,17 +95,21 @@ pub fn run(
         }
         Ok(EXIT_UNUSABLE)
     };
-    let candidate = match candidate(model, reference_files.len() == 2)? {
-        Ok(m) => m,
-        Err((why, printed)) => return unusable(why, printed),
+    // An unreadable file is unusable input too: said in the JSON as every other refusal.
+    let candidate = match candidate(model, reference_files.len() == 2) {
+        Ok(Ok(m)) => m,
+        Ok(Err((why, printed))) => return unusable(why, printed),
+        Err(e) => return unusable(format!("{e:#}"), false),
     };
-    let reference_model = match reference(reference_files)? {
-        Ok(m) => m,
-        Err(why) => return unusable(why, false),
+    let reference_model = match reference(reference_files) {
+        Ok(Ok(m)) => m,
+        Ok(Err(why)) => return unusable(why, false),
+        Err(e) => return unusable(format!("{e:#}"), false),
     };
-    let fixed = match align {
+    let fixed = match align.map(|p| (p, input::read_text(p))) {
         None => Alignment::default(),
-        Some(p) => match read_alignment(&input::read_text(p)?, &candidate, &reference_model) {
+        Some((_, Err(e))) => return unusable(format!("{e:#}"), false),
+        Some((p, Ok(text))) => match read_alignment(&text, &candidate, &reference_model) {
             Ok(a) => a,
             Err(e) => return unusable(format!("{}: {e}", p.display()), false),
         },
@@ -163,8 +167,8 @@ fn witness(i: usize, w: &Witness) {
         .max("candidate".len());
     out!("  {:>3}  {:<width$}  reference", "", "candidate");
     for (k, (c, r)) in w.candidate_plan.iter().zip(&w.reference_plan).enumerate() {
-        let mark = if k + 1 == w.diverges_at { "<-" } else { "" };
-        out!("  {:>3}  {c:<width$}  {r} {mark}", k + 1);
+        let mark = if k + 1 == w.diverges_at { " <-" } else { "" };
+        out!("  {:>3}  {c:<width$}  {r}{mark}", k + 1);
     }
 }
 
@@ -209,17 +213,21 @@ fn human(c: &Comparison) {
             })
             .collect();
         let b = &e.breadth_first;
+        let breadth = if b.exhausted {
+            format!(
+                "breadth-first every pair of states both reach by the same steps ({}, none deeper than {} step(s))",
+                b.states, b.depth
+            )
+        } else {
+            format!(
+                "breadth-first {} pair(s) of states, every step sequence up to {} step(s)",
+                b.states, b.depth
+            )
+        };
         out!(
-            "explored on the {}'s problem: {}; breadth-first {} pair(s) of states, every step sequence up to {} step(s){}; {:.2} s",
-            e.problem,
+            "explored on the {}'s problem: {}; {breadth}; {:.2} s",
+            e.problem.unwrap_or("?"),
             plans.join(", "),
-            b.states,
-            b.depth,
-            if b.exhausted {
-                " (every state both reach)"
-            } else {
-                ""
-            },
             e.seconds
         );
         if let Some(s) = &e.stopped {

@@ -367,3 +367,117 @@ fn test_has_one_schema_and_its_evidence_one_shape() {
         }
     }
 }
+
+#[test]
+fn compare_has_one_schema_in_every_verdict() {
+    let fields = documented("compare");
+    let dir = tempfile::tempdir().unwrap();
+    let d = s(&util::bench("blocksworld/domain.pddl"));
+    let p05 = s(&util::bench("blocksworld/p05.pddl"));
+    let p15 = s(&util::bench("blocksworld/p15.pddl"));
+    let domain = std::fs::read_to_string(&d).unwrap();
+    let loose = dir.path().join("no-clear-check.pddl");
+    std::fs::write(
+        &loose,
+        domain.replacen("(and (clear ?underob) (holding ?ob))", "(holding ?ob)", 1),
+    )
+    .unwrap();
+    let extra = dir.path().join("teleport.pddl");
+    std::fs::write(
+        &extra,
+        domain.trim_end().strip_suffix(')').unwrap().to_string()
+            + "(:action teleport :parameters (?ob) :precondition (clear ?ob) :effect (on-table ?ob)))",
+    )
+    .unwrap();
+    let missing = s(&dir.path().join("missing.pddl"));
+    let (loose, extra) = (s(&loose), s(&extra));
+    let cases: Vec<(&str, Vec<&str>, i32)> = vec![
+        (
+            "no difference",
+            vec!["compare", &d, &p05, "--reference", &d],
+            0,
+        ),
+        (
+            "differs",
+            vec!["compare", &loose, &p05, "--reference", &d],
+            1,
+        ),
+        (
+            "unaligned",
+            vec!["compare", &extra, &p05, "--reference", &d],
+            2,
+        ),
+        (
+            "unusable",
+            vec!["compare", &d, &p05, "--reference", &missing],
+            2,
+        ),
+        (
+            "cut short",
+            vec!["compare", &d, &p15, "--reference", &d, "--timeout", "0.001"],
+            1,
+        ),
+    ];
+    let witness: BTreeSet<String> = [
+        "kind",
+        "candidate_plan",
+        "reference_plan",
+        "accepted_by",
+        "diverges_at",
+        "literal",
+        "detail",
+    ]
+    .iter()
+    .map(|k| k.to_string())
+    .collect();
+    let explored: BTreeSet<String> = [
+        "problem",
+        "plans",
+        "max_depth",
+        "max_states",
+        "breadth_first",
+        "walks",
+        "candidate_walk_steps",
+        "reference_walk_steps",
+        "complete",
+        "stopped",
+        "seconds",
+    ]
+    .iter()
+    .map(|k| k.to_string())
+    .collect();
+    for (what, args, code) in cases {
+        let v = json(&args, &[], code);
+        assert_schema(what, &v, &fields);
+        let verdict = match what {
+            "no difference" => "no-difference-found",
+            "differs" => "differs",
+            "cut short" => "unknown",
+            _ => "cannot-compare",
+        };
+        assert_eq!(v["verdict"], verdict, "{what}: {v:#}");
+        assert_eq!(v["error"].is_null(), what != "unusable", "{what}: {v:#}");
+        assert_eq!(
+            keys(&v["alignment"]),
+            ["actions", "objects", "predicates", "types"]
+                .iter()
+                .map(|k| k.to_string())
+                .collect(),
+            "{what}"
+        );
+        assert_eq!(keys(&v["explored"]), explored, "{what}");
+        for w in v["witnesses"].as_array().unwrap() {
+            assert_eq!(keys(w), witness, "{what}: {w:#}");
+        }
+        assert_eq!(
+            v["witnesses"].as_array().unwrap().is_empty(),
+            what != "differs",
+            "{what}: {v:#}"
+        );
+        assert_eq!(
+            v["agreement"].is_null(),
+            matches!(what, "unaligned" | "unusable") || v["explored"]["walks"].is_null(),
+            "{what}: {v:#}"
+        );
+    }
+}
