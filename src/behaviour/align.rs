@@ -44,9 +44,10 @@ pub struct Unaligned {
     pub why: String,
 }
 
-/// The name as compared: lower case, `-` read as `_`.
+/// The name as compared: lower case, without `-` and `_` (`on-table`, `on_table` and `ontable`
+/// are one name).
 pub fn norm(s: &str) -> String {
-    s.to_lowercase().replace('-', "_")
+    s.to_lowercase().replace(['-', '_'], "")
 }
 
 /// `block1` → (`block`, `1`); `None` without a trailing number or a leading name.
@@ -458,36 +459,89 @@ pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, Str
     })
 }
 
-/// The names the comparison needs that `a` leaves unaligned: every action and predicate of
-/// either side (one aligned to `null` on purpose is not), and any two candidate names aligned to
-/// one reference name.
-pub fn unaligned(c: &Model, r: &Model, a: &Alignment) -> Vec<Unaligned> {
+/// A name of one side that has no counterpart on the other: the other side has nothing left of
+/// its kind and arity to pair it with. Its literals are not compared, its steps are steps the
+/// other side rejects.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct Unmatched {
+    /// `predicate` or `action`.
+    pub kind: &'static str,
+    pub side: Side,
+    pub name: String,
+}
+
+/// Settles what the proposal leaves: a leftover action or predicate that the other side has no
+/// leftover of the same arity for has no counterpart (a candidate name is then aligned to `null`
+/// in `a`, and both sides' are listed as [`Unmatched`]); one that could pair with a leftover of the
+/// other side is [`Unaligned`]: the user says which with `--align`. Also unaligned: two candidate
+/// names aligned to one reference name, and names aligned across different arities.
+pub fn settle(c: &Model, r: &Model, a: &mut Alignment) -> (Vec<Unaligned>, Vec<Unmatched>) {
     let mut out = Vec::new();
+    let mut unmatched = Vec::new();
     let mut need = |kind: &'static str,
-                    map: &BTreeMap<String, Option<String>>,
-                    cn: Vec<&str>,
-                    rn: Vec<&str>| {
-        for n in &cn {
-            if !map.contains_key(*n) {
+                    map: &mut BTreeMap<String, Option<String>>,
+                    cn: Vec<(&str, usize)>,
+                    rn: Vec<(&str, usize)>| {
+        let images: Vec<String> = map.values().flatten().cloned().collect();
+        let left_c: Vec<(&str, usize)> = cn
+            .iter()
+            .copied()
+            .filter(|(n, _)| !map.contains_key(*n))
+            .collect();
+        let left_r: Vec<(&str, usize)> = rn
+            .iter()
+            .copied()
+            .filter(|(n, _)| !images.iter().any(|x| x == n))
+            .collect();
+        let names = |left: &[(&str, usize)], arity: usize| -> Vec<String> {
+            left.iter()
+                .filter(|(_, k)| *k == arity)
+                .map(|(n, _)| n.to_string())
+                .collect()
+        };
+        for &(n, arity) in &left_c {
+            let could = names(&left_r, arity);
+            if could.is_empty() {
+                map.insert(n.to_string(), None);
+                unmatched.push(Unmatched {
+                    kind,
+                    side: Side::Candidate,
+                    name: n.to_string(),
+                });
+            } else {
                 out.push(Unaligned {
                     kind,
                     side: Side::Candidate,
                     name: n.to_string(),
-                    why: format!("no reference {kind} matches it by name, arity, types or use"),
+                    why: format!(
+                        "it could be the reference's {}: say which (or null) with --align",
+                        could.join(" or ")
+                    ),
                 });
             }
         }
-        let images: Vec<&str> = map.values().flatten().map(String::as_str).collect();
-        for n in &rn {
-            if !images.contains(n) {
+        for &(n, arity) in &left_r {
+            let could = names(&left_c, arity);
+            if could.is_empty() {
+                unmatched.push(Unmatched {
+                    kind,
+                    side: Side::Reference,
+                    name: n.to_string(),
+                });
+            } else {
                 out.push(Unaligned {
                     kind,
                     side: Side::Reference,
                     name: n.to_string(),
-                    why: format!("no candidate {kind} is aligned to it"),
+                    why: format!(
+                        "it could be the candidate's {}: say which with --align",
+                        could.join(" or ")
+                    ),
                 });
             }
-            if images.iter().filter(|x| *x == n).count() > 1 {
+        }
+        for (n, _) in &rn {
+            if images.iter().filter(|x| x == n).count() > 1 {
                 out.push(Unaligned {
                     kind,
                     side: Side::Reference,
@@ -499,15 +553,27 @@ pub fn unaligned(c: &Model, r: &Model, a: &Alignment) -> Vec<Unaligned> {
     };
     need(
         "predicate",
-        &a.predicates,
-        c.predicates.iter().map(|p| p.name.as_str()).collect(),
-        r.predicates.iter().map(|p| p.name.as_str()).collect(),
+        &mut a.predicates,
+        c.predicates
+            .iter()
+            .map(|p| (p.name.as_str(), p.params.len()))
+            .collect(),
+        r.predicates
+            .iter()
+            .map(|p| (p.name.as_str(), p.params.len()))
+            .collect(),
     );
     need(
         "action",
-        &a.actions,
-        c.actions.iter().map(|p| p.name.as_str()).collect(),
-        r.actions.iter().map(|p| p.name.as_str()).collect(),
+        &mut a.actions,
+        c.actions
+            .iter()
+            .map(|p| (p.name.as_str(), p.params.len()))
+            .collect(),
+        r.actions
+            .iter()
+            .map(|p| (p.name.as_str(), p.params.len()))
+            .collect(),
     );
     for (cn, rn) in a.actions.iter().filter_map(|(k, v)| Some((k, v.as_ref()?))) {
         let (Some(x), Some(y)) = (
@@ -553,7 +619,7 @@ pub fn unaligned(c: &Model, r: &Model, a: &Alignment) -> Vec<Unaligned> {
             });
         }
     }
-    out
+    (out, unmatched)
 }
 
 #[cfg(test)]
@@ -566,7 +632,8 @@ mod tests {
         assert!(abbreviates("BLOCK-01", "b1"));
         assert!(!abbreviates("b1", "block2"));
         assert!(!abbreviates("b1", "ball1x"));
-        assert_eq!(norm("Pick-Up"), "pick_up");
+        assert_eq!(norm("Pick-Up"), norm("pick_up"));
+        assert_eq!(norm("hand-empty"), norm("HANDEMPTY"));
     }
 
     #[test]

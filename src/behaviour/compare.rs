@@ -6,7 +6,7 @@
 //! or `unknown` (a limit cut the exploration short: never a finding).
 
 use super::agreement::{walk, Walks};
-use super::align::{propose, unaligned, Alignment, Side, Unaligned};
+use super::align::{propose, settle, Alignment, Side, Unaligned, Unmatched};
 use super::explore::{breadth_first, Bounds, Breadth, Found, Pair};
 use super::translate::{sides, Sides};
 use super::witness::{parted, rejected, Kind, Witness};
@@ -108,6 +108,8 @@ pub struct Comparison {
     pub verdict: Verdict,
     pub alignment: Alignment,
     pub unaligned: Vec<Unaligned>,
+    /// Names of either side with no counterpart on the other (compared through behaviour).
+    pub without_counterpart: Vec<Unmatched>,
     /// Why the comparison cannot be made, beyond the names left unaligned.
     pub reason: Option<String>,
     pub witnesses: Vec<Witness>,
@@ -119,11 +121,17 @@ pub struct Comparison {
 }
 
 impl Comparison {
-    fn cannot(alignment: Alignment, unaligned: Vec<Unaligned>, reason: Option<String>) -> Self {
+    fn cannot(
+        alignment: Alignment,
+        unaligned: Vec<Unaligned>,
+        without_counterpart: Vec<Unmatched>,
+        reason: Option<String>,
+    ) -> Self {
         Comparison {
             verdict: Verdict::CannotCompare,
             alignment,
             unaligned,
+            without_counterpart,
             reason,
             witnesses: Vec::new(),
             agreement: None,
@@ -151,16 +159,15 @@ pub fn compare(
 ) -> Comparison {
     let started = Instant::now();
     let deadline = started + opts.timeout;
-    let alignment = propose(candidate, reference, fixed);
-    let bad = unaligned(candidate, reference, &alignment);
+    let mut alignment = propose(candidate, reference, fixed);
+    let (bad, unmatched) = settle(candidate, reference, &mut alignment);
     if !bad.is_empty() {
-        return Comparison::cannot(alignment, bad, None);
+        return Comparison::cannot(alignment, bad, unmatched, None);
     }
     let sides = match sides(candidate, reference, reference_problem, &alignment) {
         Ok(s) => s,
-        Err(bad) => return Comparison::cannot(alignment, bad, None),
+        Err(bad) => return Comparison::cannot(alignment, bad, unmatched, None),
     };
-    let mut alignment = alignment;
     alignment.objects = sides
         .objects
         .iter()
@@ -184,7 +191,7 @@ pub fn compare(
     let (cs, rs) = match built {
         Ok(x) => x,
         Err((true, why)) => {
-            let mut c = Comparison::cannot(alignment, Vec::new(), Some(why));
+            let mut c = Comparison::cannot(alignment, Vec::new(), unmatched, Some(why));
             c.sides = Some(sides);
             return c;
         }
@@ -195,6 +202,7 @@ pub fn compare(
                 verdict: Verdict::Unknown,
                 alignment,
                 unaligned: Vec::new(),
+                without_counterpart: unmatched,
                 reason: None,
                 witnesses: Vec::new(),
                 agreement: None,
@@ -336,6 +344,7 @@ pub fn compare(
         verdict,
         alignment,
         unaligned: Vec::new(),
+        without_counterpart: unmatched,
         reason: None,
         witnesses,
         agreement: Some(Agreement {
@@ -362,6 +371,6 @@ fn action_of(w: &Witness, side: Side) -> Option<&str> {
 impl Comparison {
     /// The comparison of inputs that could not be used (`reason` says why): `cannot-compare`.
     pub fn unusable(reason: String) -> Comparison {
-        Comparison::cannot(Alignment::default(), Vec::new(), Some(reason))
+        Comparison::cannot(Alignment::default(), Vec::new(), Vec::new(), Some(reason))
     }
 }

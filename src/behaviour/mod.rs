@@ -22,7 +22,7 @@ pub mod suite;
 pub mod translate;
 pub mod witness;
 
-pub use align::{read_alignment, Alignment, Side, Unaligned};
+pub use align::{read_alignment, Alignment, Side, Unaligned, Unmatched};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
 pub use suite::{read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};

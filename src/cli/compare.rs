@@ -187,6 +187,14 @@ fn human(c: &Comparison) {
             u.why
         );
     }
+    for u in &c.without_counterpart {
+        out!(
+            "no counterpart: {} {} of the {} (compared through behaviour)",
+            u.kind,
+            u.name,
+            u.side.word()
+        );
+    }
     if let Some(r) = &c.reason {
         out!("cannot compare: {r}");
     }

@@ -479,6 +479,22 @@ fn an_llm_written_blocksworld_differs_from_its_golden_domain() {
         c.witnesses
     );
     independently_true(&c);
+    // GPT-3.5's has no hand (no handempty: compared through behaviour, it lifts two blocks at
+    // once) and Mixtral's other faults: every witness true there too.
+    for other in [
+        "tyrel2024/gpt-3.5/blocks/no_context_temperature_0/domain.pddl",
+        "tyrel2024/mistralai_Mixtral-8x7B-Instruct-v0.1/blocks/no_context_temperature_0.1/domain.pddl",
+    ] {
+        let c = compare(
+            &model(&text(&util::llm_output(other)), None),
+            &model(&text(&golden), Some(&golden_problem)),
+            true,
+            &Alignment::default(),
+            &opts(),
+        );
+        assert_eq!(c.verdict, Verdict::Differs, "{other}: {:#?}", c.unaligned);
+        independently_true(&c);
+    }
     // The same through the command line, a domain alone as the candidate.
     let (code, v, err) = forge(&[
         "compare",
@@ -495,7 +511,18 @@ fn an_llm_written_blocksworld_differs_from_its_golden_domain() {
     assert_eq!(v["explored"]["problem"], "reference");
 }
 
-/// A workspace: blocksworld, p05, and `extra.pddl` (blocksworld with a teleport action).
+/// blocksworld with one more action (`teleport`, or `beam` with other uses).
+fn with_action(d: &str, name: &str) -> String {
+    let body = if name == "teleport" {
+        ":parameters (?ob) :precondition (clear ?ob) :effect (on-table ?ob)"
+    } else {
+        ":parameters (?ob) :precondition (holding ?ob) :effect (clear ?ob)"
+    };
+    d.trim_end().strip_suffix(')').unwrap().to_string() + &format!("\n(:action {name} {body}))\n")
+}
+
+/// A workspace: blocksworld, p05, their renamed copies, and blocksworld with `teleport` and with
+/// `beam`.
 fn workspace() -> tempfile::TempDir {
     let dir = tempfile::tempdir().unwrap();
     let (d, p) = blocksworld();
@@ -504,9 +531,12 @@ fn workspace() -> tempfile::TempDir {
     let (rd, rp) = renamed(&d, &p);
     std::fs::write(dir.path().join("renamed.pddl"), rd).unwrap();
     std::fs::write(dir.path().join("renamed-p05.pddl"), rp).unwrap();
-    let teleport = d.trim_end().strip_suffix(')').unwrap().to_string()
-        + "\n(:action teleport :parameters (?ob) :precondition (clear ?ob) :effect (on-table ?ob)))\n";
-    std::fs::write(dir.path().join("extra.pddl"), teleport).unwrap();
+    std::fs::write(
+        dir.path().join("teleport.pddl"),
+        with_action(&d, "teleport"),
+    )
+    .unwrap();
+    std::fs::write(dir.path().join("beam.pddl"), with_action(&d, "beam")).unwrap();
     dir
 }
 
@@ -527,22 +557,65 @@ fn exit_codes_say_no_difference_differs_and_cannot_compare() {
     assert!(out.contains("verdict: no-difference-found"), "{out}");
     assert!(out.contains("clear -> free"), "{out}");
     assert!(out.contains("agreement: 1.00"), "{out}");
-    // An action with no counterpart: named, and nothing is compared.
-    let (code, v, _) = forge(&[
+    // An action with no counterpart is compared through behaviour: the reference rejects its
+    // steps.
+    let (code, v, err) = forge(&[
         "compare",
-        &f("extra.pddl"),
+        &f("teleport.pddl"),
         &f("p05.pddl"),
         "--reference",
         &f("domain.pddl"),
         "--format",
         "json",
     ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(v["verdict"], "differs");
+    assert_eq!(v["alignment"]["actions"]["teleport"], Value::Null);
+    assert_eq!(v["without_counterpart"][0]["name"], "teleport", "{v:#}");
+    let last_steps: Vec<String> = v["witnesses"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| {
+            w["candidate_plan"]
+                .as_array()
+                .unwrap()
+                .last()
+                .unwrap()
+                .as_str()
+                .unwrap()
+                .to_string()
+        })
+        .collect();
+    assert!(
+        last_steps.iter().any(|s| s.starts_with("(teleport")),
+        "{last_steps:?}"
+    );
+    // Two leftovers that could pair: named, and nothing is compared.
+    let (code, v, _) = forge(&[
+        "compare",
+        &f("teleport.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("beam.pddl"),
+        "--format",
+        "json",
+    ]);
     assert_eq!(code, 2);
     assert_eq!(v["verdict"], "cannot-compare");
-    assert_eq!(v["unaligned"][0]["name"], "teleport", "{v:#}");
-    assert_eq!(v["unaligned"][0]["side"], "candidate");
+    let named: Vec<(&str, &str)> = v["unaligned"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|u| (u["name"].as_str().unwrap(), u["side"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        named,
+        [("teleport", "candidate"), ("beam", "reference")],
+        "{v:#}"
+    );
     assert!(v["witnesses"].as_array().unwrap().is_empty());
-    // --align says it has none: its steps are then differences the reference rejects.
+    // --align says which: teleport has no counterpart, so neither has beam.
     std::fs::write(
         dir.path().join("align.json"),
         r#"{"actions": {"TELEPORT": null}}"#,
@@ -550,10 +623,10 @@ fn exit_codes_say_no_difference_differs_and_cannot_compare() {
     .unwrap();
     let (code, v, err) = forge(&[
         "compare",
-        &f("extra.pddl"),
+        &f("teleport.pddl"),
         &f("p05.pddl"),
         "--reference",
-        &f("domain.pddl"),
+        &f("beam.pddl"),
         "--align",
         &f("align.json"),
         "--format",
@@ -561,19 +634,32 @@ fn exit_codes_say_no_difference_differs_and_cannot_compare() {
     ]);
     assert_eq!(code, 1, "{err}");
     assert_eq!(v["verdict"], "differs");
-    assert_eq!(v["alignment"]["actions"]["teleport"], Value::Null);
-    assert!(v["witnesses"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .any(|w| w["candidate_plan"]
-            .as_array()
-            .unwrap()
-            .last()
-            .unwrap()
-            .as_str()
-            .unwrap()
-            .starts_with("(teleport")));
+    assert_eq!(
+        v["without_counterpart"].as_array().unwrap().len(),
+        1,
+        "{v:#}"
+    );
+    assert_eq!(v["without_counterpart"][0]["name"], "beam", "{v:#}");
+    // And when it says teleport is beam, that is what is compared.
+    std::fs::write(
+        dir.path().join("same.json"),
+        r#"{"actions": {"teleport": "beam"}}"#,
+    )
+    .unwrap();
+    let (code, v, err) = forge(&[
+        "compare",
+        &f("teleport.pddl"),
+        &f("p05.pddl"),
+        "--reference",
+        &f("beam.pddl"),
+        "--align",
+        &f("same.json"),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(v["alignment"]["actions"]["teleport"], "beam");
+    assert!(v["without_counterpart"].as_array().unwrap().is_empty());
     // An --align naming what does not exist is refused, naming it.
     std::fs::write(
         dir.path().join("bad.json"),

@@ -382,15 +382,21 @@ fn compare_has_one_schema_in_every_verdict() {
         domain.replacen("(and (clear ?underob) (holding ?ob))", "(holding ?ob)", 1),
     )
     .unwrap();
-    let extra = dir.path().join("teleport.pddl");
-    std::fs::write(
-        &extra,
-        domain.trim_end().strip_suffix(')').unwrap().to_string()
-            + "(:action teleport :parameters (?ob) :precondition (clear ?ob) :effect (on-table ?ob)))",
-    )
-    .unwrap();
+    let with = |name: &str, body: &str| {
+        let file = dir.path().join(format!("{name}.pddl"));
+        let text = domain.trim_end().strip_suffix(')').unwrap().to_string()
+            + &format!("(:action {name} :parameters (?ob) {body}))");
+        std::fs::write(&file, text).unwrap();
+        s(&file)
+    };
+    // Two actions that could be each other's counterpart, by arity: left unaligned.
+    let extra = with(
+        "teleport",
+        ":precondition (clear ?ob) :effect (on-table ?ob)",
+    );
+    let beam = with("beam", ":precondition (holding ?ob) :effect (clear ?ob)");
     let missing = s(&dir.path().join("missing.pddl"));
-    let (loose, extra) = (s(&loose), s(&extra));
+    let loose = s(&loose);
     let cases: Vec<(&str, Vec<&str>, i32)> = vec![
         (
             "no difference",
@@ -404,7 +410,7 @@ fn compare_has_one_schema_in_every_verdict() {
         ),
         (
             "unaligned",
-            vec!["compare", &extra, &p05, "--reference", &d],
+            vec!["compare", &extra, &p05, "--reference", &beam],
             2,
         ),
         (
