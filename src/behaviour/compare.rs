@@ -141,10 +141,26 @@ impl Comparison {
     }
 }
 
-fn space(m: &Model, side: Side, limits: &Limits) -> Result<Space, (bool, String)> {
-    Space::new(m, limits).map_err(|e| {
-        let refused = matches!(e, SpaceError::Refused(_));
-        (refused, format!("the {}: {e}", side.word()))
+/// One side's state space within what is left before `deadline` (of `timeout`): `Err` says
+/// whether the model is refused (else a limit stopped it) and why.
+fn space(
+    m: &Model,
+    side: Side,
+    deadline: Instant,
+    timeout: Duration,
+) -> Result<Space, (bool, String)> {
+    let left = deadline.saturating_duration_since(Instant::now());
+    Space::new(m, &Limits::standard(left.max(Duration::from_millis(1)))).map_err(|e| match e {
+        SpaceError::Refused(why) => (true, format!("the {}: {why}", side.word())),
+        SpaceError::Stopped(_) if Instant::now() >= deadline => (
+            false,
+            format!(
+                "the time limit of {} s was reached while grounding the {}",
+                timeout.as_secs_f64(),
+                side.word()
+            ),
+        ),
+        SpaceError::Stopped(why) => (false, format!("grounding the {}: {why}", side.word())),
     })
 }
 
@@ -186,8 +202,12 @@ pub fn compare(
         max_states: opts.bounds.states,
         ..Explored::default()
     };
-    let built = space(&sides.candidate, Side::Candidate, &left())
-        .and_then(|c| Ok((c, space(&sides.reference, Side::Reference, &left())?)));
+    let built = space(&sides.candidate, Side::Candidate, deadline, opts.timeout).and_then(|c| {
+        Ok((
+            c,
+            space(&sides.reference, Side::Reference, deadline, opts.timeout)?,
+        ))
+    });
     let (cs, rs) = match built {
         Ok(x) => x,
         Err((true, why)) => {

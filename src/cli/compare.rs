@@ -210,8 +210,15 @@ fn human(c: &Comparison) {
             a.reference_in_candidate
         );
     }
+    let e = &c.explored;
+    if e.stopped.is_some() && e.plans.is_empty() {
+        out!(
+            "nothing explored: {}",
+            e.stopped.as_deref().unwrap_or_default()
+        );
+        return;
+    }
     if c.verdict != Verdict::CannotCompare {
-        let e = &c.explored;
         let plans: Vec<String> = e
             .plans
             .iter()
