@@ -25,5 +25,7 @@ pub mod witness;
 pub use align::{read_alignment, Alignment, Side, Unaligned, Unmatched};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
-pub use suite::{check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};
+pub use suite::{
+    check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
+};
 pub use witness::{Kind, Witness};

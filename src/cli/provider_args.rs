@@ -81,6 +81,11 @@ pub struct EngineArgs {
     /// model after step 4; its failing cases are fed back to the LLM within --max-iterations.
     #[arg(long, value_name = "SUITE")]
     pub tests: Option<PathBuf>,
+    /// A reference domain (and its problem, which both sides then run on) every consistent model
+    /// is compared with after step 4 (as `pddl-forge compare`); witnesses of a difference are fed
+    /// back to the LLM within --max-iterations.
+    #[arg(long, num_args = 1..=2, value_names = ["DOMAIN", "PROBLEM"])]
+    pub reference: Vec<PathBuf>,
 }
 
 impl EngineArgs {
@@ -103,6 +108,11 @@ impl EngineArgs {
                 repairs: self.repairs,
                 reachability_feedback: self.reachability_feedback,
                 tests: self.tests.as_deref().map(suite).transpose()?,
+                reference: self
+                    .reference
+                    .iter()
+                    .map(|p| readable("--reference", p))
+                    .collect::<anyhow::Result<_>>()?,
             },
             prompts_dir: self.prompts.clone(),
             planner,
@@ -120,6 +130,14 @@ fn suite(path: &std::path::Path) -> anyhow::Result<PathBuf> {
     let abs = std::path::absolute(path)
         .map_err(|e| anyhow::anyhow!("--tests {}: {e}", path.display()))?;
     pddl_forge::behaviour::check_manifest(&abs).map_err(|e| anyhow::anyhow!("--tests: {e}"))?;
+    Ok(abs)
+}
+
+/// A file a flag names, as an absolute path once it can be read (a resume may run elsewhere).
+fn readable(flag: &str, path: &std::path::Path) -> anyhow::Result<PathBuf> {
+    let abs =
+        std::path::absolute(path).map_err(|e| anyhow::anyhow!("{flag} {}: {e}", path.display()))?;
+    std::fs::File::open(&abs).map_err(|e| anyhow::anyhow!("{flag} {}: {e}", path.display()))?;
     Ok(abs)
 }
 

@@ -101,6 +101,9 @@ pub fn describe(e: &Event) -> Option<String> {
             if let Some(b) = &summary.behaviour {
                 line.push_str(&format!("; {}", b.verdict_line()));
             }
+            if let Some(r) = &summary.reference {
+                line.push_str(&format!("; {}", r.verdict_line()));
+            }
             line
         }
         Event::RolledBack { to, by } => format!("rolled back to iteration {to} ({by})"),
@@ -221,6 +224,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     } else if report.completed
         && report.goal_reachable == Some(true)
         && report.behaviour.as_ref().is_none_or(|b| b.all_pass())
+        && report
+            .reference
+            .as_ref()
+            .is_none_or(|r| r.verdict == "no-difference-found")
     {
         EXIT_OK
     } else {

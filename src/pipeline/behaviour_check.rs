@@ -139,3 +139,169 @@ pub fn render_failing(b: &BehaviourSummary) -> String {
     }
     out
 }
+
+/// One witness of a difference, as journaled: the steps in the model's vocabulary, which side
+/// accepts them, the 1-based step where the sides part, and what differs there.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WitnessLine {
+    pub kind: String,
+    pub candidate_plan: Vec<String>,
+    pub accepted_by: String,
+    pub diverges_at: usize,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub literal: Option<String>,
+    pub detail: String,
+}
+
+/// The largest reference file read (a PDDL domain or problem).
+const MAX_REFERENCE_BYTES: u64 = 64 << 20;
+
+/// The behavioural diff of an iteration's model against the run's reference domain (`--reference`).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReferenceCheck {
+    /// The reference's domain and problem files, as the run was given them (absolute).
+    pub domain: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub problem: Option<String>,
+    /// `differs`, `no-difference-found`, `cannot-compare` or `unknown` (a limit: never a finding).
+    pub verdict: String,
+    /// The shares of random walks the other side accepts step for step: (model in reference,
+    /// reference in model); `None` when no walk ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub agreement: Option<(f64, f64)>,
+    pub witnesses: Vec<WitnessLine>,
+    /// Why it cannot compare or stopped, or what was explored.
+    pub message: String,
+}
+
+impl ReferenceCheck {
+    /// The model behaves differently from the reference, with witnesses: what is fed back.
+    pub fn differs(&self) -> bool {
+        self.verdict == "differs"
+    }
+
+    /// One line: `reference: differs (2 witnesses; agreement 0.85 / 0.92)`.
+    pub fn verdict_line(&self) -> String {
+        let mut s = format!("reference: {}", self.verdict);
+        let mut parts = Vec::new();
+        if !self.witnesses.is_empty() {
+            parts.push(format!(
+                "{} witness{}",
+                self.witnesses.len(),
+                if self.witnesses.len() == 1 { "" } else { "es" }
+            ));
+        }
+        if let Some((a, b)) = self.agreement {
+            parts.push(format!("agreement {a:.2} / {b:.2}"));
+        }
+        if !parts.is_empty() {
+            s.push_str(&format!(" ({})", parts.join("; ")));
+        }
+        s
+    }
+}
+
+/// Compares `model` with the reference at `domain` (and `problem`, which both sides then run on)
+/// within the time limit of `limits`. Files that cannot be read make a `cannot-compare` with the
+/// reason, not a finding about the model.
+pub fn compare_reference(
+    model: &Model,
+    domain: &Path,
+    problem: Option<&Path>,
+    limits: &Limits,
+) -> ReferenceCheck {
+    let mut r = ReferenceCheck {
+        domain: domain.display().to_string(),
+        problem: problem.map(|p| p.display().to_string()),
+        ..ReferenceCheck::default()
+    };
+    let read = |p: &Path| -> Result<crate::pddl::Source, String> {
+        let fail = |e: String| format!("{}: {e}", p.display());
+        let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
+        if len > MAX_REFERENCE_BYTES {
+            return Err(fail(format!(
+                "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
+            )));
+        }
+        std::fs::read_to_string(p)
+            .map(|t| crate::pddl::Source::new(p.display().to_string(), t))
+            .map_err(|e| fail(e.to_string()))
+    };
+    let imported = read(domain).and_then(|d| {
+        let p = problem.map(read).transpose()?;
+        crate::pddl::import(&d, p.as_ref()).map_err(|e| e.to_string())
+    });
+    let reference = match imported {
+        Ok(i) => i.model,
+        Err(e) => {
+            r.verdict = "cannot-compare".into();
+            r.message = crate::text::sanitize_line(&e).into_owned();
+            return r;
+        }
+    };
+    let timeout = limits.timeout.unwrap_or(std::time::Duration::from_secs(30));
+    let c = crate::behaviour::compare(
+        model,
+        &reference,
+        problem.is_some(),
+        &crate::behaviour::Alignment::default(),
+        &crate::behaviour::Options::standard(timeout),
+    );
+    r.verdict = c.verdict.word().to_string();
+    r.agreement = c
+        .agreement
+        .as_ref()
+        .map(|a| (a.candidate_in_reference, a.reference_in_candidate));
+    r.witnesses = c
+        .witnesses
+        .iter()
+        .map(|w| WitnessLine {
+            kind: serde_json::to_value(w.kind)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_default(),
+            candidate_plan: w.candidate_plan.clone(),
+            accepted_by: w.accepted_by.to_string(),
+            diverges_at: w.diverges_at,
+            literal: w.literal.clone(),
+            detail: w.detail.clone(),
+        })
+        .collect();
+    r.message = c.reason.clone().unwrap_or_else(|| {
+        c.explored
+            .stopped
+            .clone()
+            .unwrap_or_else(|| format!("explored for {:.1} s", c.explored.seconds))
+    });
+    r
+}
+
+/// The witnesses for the behaviour-feedback prompt: the steps, which side accepts them, and
+/// where the model parts from the reference.
+pub fn render_witnesses(r: &ReferenceCheck) -> String {
+    let mut out = format!(
+        "The model behaves differently from the reference domain {}:\n",
+        r.domain
+    );
+    for (i, w) in r.witnesses.iter().enumerate() {
+        let who = match w.accepted_by.as_str() {
+            "candidate" => "your model accepts these steps and the reference does not",
+            "reference" => "the reference accepts these steps and your model does not",
+            _ => "both accept these steps, with other effects",
+        };
+        out.push_str(&format!(
+            "{}. ({}) {who}; they part at step {}: {}\n",
+            i + 1,
+            w.kind,
+            w.diverges_at,
+            w.detail
+        ));
+        if let Some(l) = &w.literal {
+            out.push_str(&format!("   literal: {l}\n"));
+        }
+        for step in &w.candidate_plan {
+            out.push_str(&format!("     {step}\n"));
+        }
+    }
+    out
+}

@@ -138,6 +138,10 @@ pub struct PlanSummary {
     /// job under the same limits; `None` without a suite, and for a step 4 that did not finish.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub behaviour: Option<Box<super::behaviour_check::BehaviourSummary>>,
+    /// The behavioural diff of the same model against the run's reference domain (`--reference`),
+    /// run after the suite by the same job; `None` without a reference.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reference: Option<Box<super::behaviour_check::ReferenceCheck>>,
 }
 
 /// The analysis's verdict word for a goal it proved unreachable.
@@ -209,6 +213,10 @@ pub enum Event {
         /// without one and in older journals; a resume keeps it.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         tests: Option<String>,
+        /// The reference domain (and problem) every consistent model is compared with
+        /// (`--reference`, absolute), absent without one and in older journals; a resume keeps it.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        reference: Vec<String>,
     },
     /// A prompt went to the LLM (the text, so a run can be audited).
     PromptSent {

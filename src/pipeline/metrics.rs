@@ -63,6 +63,10 @@ pub struct RunReport {
     /// "failed", "unknown"}` (and `"error"` when the suite could not be run); `null` without a
     /// suite or when step 4 has not run on the final model.
     pub behaviour: Option<super::behaviour_check::BehaviourSummary>,
+    /// The behavioural diff of the final model against the reference domain (`--reference`):
+    /// `{"domain", "problem", "verdict", "agreement", "witnesses", "message"}`; `null` without a
+    /// reference or when step 4 has not run on the final model.
+    pub reference: Option<super::behaviour_check::ReferenceCheck>,
     pub final_error_count: Option<usize>,
     pub final_warning_count: Option<usize>,
     /// Table I kinds of the initial model's errors.
@@ -140,6 +144,7 @@ impl RunReport {
             findings_scope: plan.map(|_| SCOPE.to_string()),
             verdict: plan.map(|p| p.verdict.clone()),
             behaviour: plan.and_then(|p| p.behaviour.as_deref().cloned()),
+            reference: plan.and_then(|p| p.reference.as_deref().cloned()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),
             final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),
             initial_errors_by_kind: by_kind(s.initial_diagnostics.iter()),

@@ -163,6 +163,20 @@ fn report_md_text(state: &RunState) -> String {
                     ));
                 }
             }
+            if let Some(r) = &s.reference {
+                md.push_str(&format!(
+                    "- {} ({}): {}\n",
+                    r.verdict_line(),
+                    r.domain,
+                    r.message
+                ));
+                for w in &r.witnesses {
+                    md.push_str(&format!(
+                        "  - {} witness, accepted by {}, parts at step {}: {}\n",
+                        w.kind, w.accepted_by, w.diverges_at, w.detail
+                    ));
+                }
+            }
         }
         None => md.push_str(&format!(
             "- step 4: not run on this model ({})\n",

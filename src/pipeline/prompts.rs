@@ -192,15 +192,24 @@ pub fn build(
                 .as_ref()
                 .map(|c| c.json.clone())
                 .unwrap_or_default();
-            let behaviour = state.plan_for_current().and_then(|p| p.behaviour.as_ref());
-            let (suite, count, mut list) = match behaviour {
-                Some(b) => (
-                    b.suite.clone(),
-                    b.failing().count(),
-                    super::behaviour_check::render_failing(b),
-                ),
-                None => (String::new(), 0, String::new()),
-            };
+            let plan = state.plan_for_current();
+            let mut against = Vec::new();
+            let mut count = 0;
+            let mut list = String::new();
+            if let Some(b) = plan.and_then(|p| p.behaviour.as_ref()) {
+                against.push(format!("the test suite {}", b.suite));
+                count += b.failing().count();
+                list.push_str(&super::behaviour_check::render_failing(b));
+            }
+            if let Some(r) = plan
+                .and_then(|p| p.reference.as_ref())
+                .filter(|r| r.differs())
+            {
+                against.push(format!("the reference domain {}", r.domain));
+                count += r.witnesses.len();
+                list.push_str(&super::behaviour_check::render_witnesses(r));
+            }
+            let suite = against.join("; ");
             if let Some(note) = &state.note {
                 list.push_str(&format!("\nA human reviewer adds: {note}\n"));
             }

@@ -22,6 +22,9 @@ pub struct RunConfig {
     /// A behaviour test suite run on every consistent model after step 4; its failing cases are
     /// fed back to the LLM within the iteration limit.
     pub tests: Option<std::path::PathBuf>,
+    /// A reference domain (and problem) every consistent model is compared with after step 4;
+    /// the witnesses of a difference are fed back to the LLM within the iteration limit.
+    pub reference: Vec<std::path::PathBuf>,
 }
 
 impl Default for RunConfig {
@@ -31,6 +34,7 @@ impl Default for RunConfig {
             repairs: false,
             reachability_feedback: false,
             tests: None,
+            reference: Vec::new(),
         }
     }
 }
@@ -162,6 +166,8 @@ pub struct RunState {
     pub reachability_feedback: bool,
     /// The behaviour test suite of the run (`--tests`), as journaled.
     pub tests: Option<String>,
+    /// The reference domain (and problem) of the run (`--reference`), as journaled.
+    pub reference: Vec<String>,
     pub started: bool,
     pub plan_text: Option<String>,
     pub current: Option<Current>,
@@ -238,10 +244,12 @@ impl RunState {
                 reachability_feedback,
                 base_url,
                 tests,
+                reference,
                 ..
             } => {
                 self.base_url = base_url.clone();
                 self.tests = tests.clone();
+                self.reference = reference.clone();
                 self.goal = goal.clone();
                 self.scenario = scenario.clone();
                 self.provider = Some(*provider);
@@ -643,7 +651,9 @@ impl RunState {
             return Next::Call(Step::Feedback);
         }
         let behaviour = plan.behaviour.as_ref();
-        if behaviour.is_some_and(|b| b.failed > 0) && !limit_reached {
+        let reference = plan.reference.as_ref();
+        let differs = reference.is_some_and(|r| r.differs());
+        if (behaviour.is_some_and(|b| b.failed > 0) || differs) && !limit_reached {
             return Next::Call(Step::Behaviour);
         }
         let mut reason = match plan.goal_reachable {
@@ -659,12 +669,15 @@ impl RunState {
         };
         if let Some(b) = behaviour {
             reason.push_str(&format!("; {}", b.verdict_line()));
-            if b.failed > 0 {
-                reason.push_str(&format!(
-                    " (iteration limit of {} reached)",
-                    self.max_iterations
-                ));
-            }
+        }
+        if let Some(r) = reference {
+            reason.push_str(&format!("; {}", r.verdict_line()));
+        }
+        if behaviour.is_some_and(|b| b.failed > 0) || differs {
+            reason.push_str(&format!(
+                " (iteration limit of {} reached)",
+                self.max_iterations
+            ));
         }
         Next::Finish {
             completed: true,

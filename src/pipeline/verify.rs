@@ -145,12 +145,13 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
 /// A step-4 result's behaviour verdicts: only beside a step 4 that finished, and counted as its
 /// cases say (the cases themselves are the suite's to run again: its files are outside the journal).
 fn behaviour(summary: &PlanSummary) -> Result<(), Distrust> {
+    let unfinished = summary.interrupted || summary.status == Status::Cancelled;
+    if unfinished && (summary.behaviour.is_some() || summary.reference.is_some()) {
+        return Err(Distrust::BehaviourWithoutStep4);
+    }
     let Some(b) = &summary.behaviour else {
         return Ok(());
     };
-    if summary.interrupted || summary.status == Status::Cancelled {
-        return Err(Distrust::BehaviourWithoutStep4);
-    }
     let count =
         |st: crate::behaviour::CaseStatus| b.cases.iter().filter(|c| c.status == st).count();
     use crate::behaviour::CaseStatus::{Fail, Pass, Unknown};

@@ -286,3 +286,132 @@ async fn a_resume_runs_the_journaled_suite() {
     assert!(r.behaviour.as_ref().unwrap().all_pass(), "{r:?}");
     assert_eq!(r.correction_iterations, 1);
 }
+
+/// The clean gripper model written as PDDL: the reference the faulty model is compared with.
+fn reference(dir: &Path) -> (PathBuf, PathBuf) {
+    let m = pddl_forge::model::read_model(CLEAN).model.unwrap();
+    let (d, p) = (dir.join("ref-domain.pddl"), dir.join("ref-problem.pddl"));
+    std::fs::write(&d, pddl_forge::pddl::compile_domain(&m)).unwrap();
+    std::fs::write(&p, pddl_forge::pddl::compile_problem(&m)).unwrap();
+    (d, p)
+}
+
+#[tokio::test]
+async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
+    let t = tempfile::tempdir().unwrap();
+    let (d, p) = reference(t.path());
+    let dir = t.path().join("session");
+    let script = Script {
+        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
+        model: drops_anything(),
+        corrections: vec![],
+        feedback: vec![CLEAN.into()],
+    };
+    let opts = EngineOptions {
+        config: RunConfig {
+            reference: vec![d.clone(), p.clone()],
+            ..RunConfig::default()
+        },
+        ..EngineOptions::default()
+    };
+    let backend = Backend::Demo(Demo {
+        script,
+        chunk_delay: Duration::ZERO,
+    });
+    let mut e = Engine::start(&dir, backend, opts, "carry balls", None).unwrap();
+    let r = e.run().await.unwrap();
+
+    let plans = planned(&dir);
+    assert_eq!(plans.len(), 2, "{plans:?}");
+    let first = plans[0]
+        .reference
+        .as_ref()
+        .expect("compared with the reference");
+    assert_eq!(first.verdict, "differs", "{first:?}");
+    assert!(!first.witnesses.is_empty());
+    // A witness the model accepts and the reference refuses: a drop of a ball nobody carries.
+    assert!(
+        first.witnesses.iter().any(|w| w.accepted_by == "candidate"
+            && w.candidate_plan.iter().any(|s| s.starts_with("(drop"))),
+        "{first:?}"
+    );
+    let prompt = events(&dir)
+        .into_iter()
+        .find_map(|e| match e {
+            Event::PromptSent {
+                step: Step::Behaviour,
+                prompt,
+                ..
+            } => Some(prompt),
+            _ => None,
+        })
+        .expect("a behaviour-feedback prompt");
+    assert!(
+        prompt.contains("The model behaves differently from the reference domain"),
+        "{prompt}"
+    );
+    assert!(prompt.contains("your model accepts these steps and the reference does not"));
+
+    let last = r.reference.as_ref().unwrap();
+    assert_eq!(last.verdict, "no-difference-found", "{last:?}");
+    assert_eq!(last.agreement, Some((1.0, 1.0)));
+    assert!(
+        r.reason.contains("reference: no-difference-found"),
+        "{}",
+        r.reason
+    );
+    let report: serde_json::Value =
+        serde_json::from_str(&util::read(&dir.join("report.json"))).unwrap();
+    assert_eq!(report["reference"]["verdict"], "no-difference-found");
+    assert_eq!(report["reference"]["domain"], d.display().to_string());
+}
+
+#[test]
+fn run_reference_exits_on_the_verdict() {
+    let t = tempfile::tempdir().unwrap();
+    let (d, p) = reference(t.path());
+    // The demo's gripper model is not the fixture's: whatever the verdict, the exit code follows it.
+    let out = t.path().join("run");
+    let o = util::forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        out.to_str().unwrap(),
+        "--reference",
+        d.to_str().unwrap(),
+        p.to_str().unwrap(),
+        "--max-iterations",
+        "4",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    let report: serde_json::Value =
+        serde_json::from_str(&util::read(&out.join("report.json"))).unwrap();
+    let verdict = report["reference"]["verdict"].as_str().unwrap().to_string();
+    assert!(
+        stderr.contains(&format!("reference: {verdict}")),
+        "{stderr}"
+    );
+    let want = if verdict == "no-difference-found" && report["goal_reachable"] == true {
+        0
+    } else {
+        1
+    };
+    assert_eq!(o.status.code(), Some(want), "{verdict}: {stderr}");
+    assert!(matches!(
+        &events(&out)[0],
+        Event::RunStarted { reference, .. } if reference.len() == 2
+    ));
+    // A reference that cannot be read is refused before anything runs.
+    let o = util::forge_demo(&[
+        "run",
+        "--scenario",
+        "gripper",
+        "--out",
+        t.path().join("run2").to_str().unwrap(),
+        "--reference",
+        t.path().join("missing.pddl").to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--reference"));
+}

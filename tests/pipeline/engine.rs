@@ -144,6 +144,7 @@ fn report_has_one_schema(text: &str) {
         "findings_scope",
         "verdict",
         "behaviour",
+        "reference",
         "final_error_count",
         "final_warning_count",
         "initial_errors_by_kind",

@@ -520,6 +520,23 @@ fn every_event() -> Vec<Event> {
                 unknown: 0,
             },
         )),
+        reference: Some(Box::new(
+            pddl_forge::pipeline::behaviour_check::ReferenceCheck {
+                domain: "/tmp/ref.pddl".into(),
+                problem: None,
+                verdict: "differs".into(),
+                agreement: Some((0.5, 1.0)),
+                witnesses: vec![pddl_forge::pipeline::behaviour_check::WitnessLine {
+                    kind: "step".into(),
+                    candidate_plan: vec!["(drop ball1 rooma left)".into()],
+                    accepted_by: "candidate".into(),
+                    diverges_at: 1,
+                    literal: Some("carry(ball1, left)".into()),
+                    detail: "the reference refuses step 1".into(),
+                }],
+                message: "explored".into(),
+            },
+        )),
     };
     vec![
         Event::RunStarted {
@@ -533,6 +550,7 @@ fn every_event() -> Vec<Event> {
             reachability_feedback: false,
             base_url: Some("http://localhost:8080/v1".into()),
             tests: Some("/tmp/s.ptest.json".into()),
+            reference: vec!["/tmp/ref.pddl".into()],
         },
         Event::PromptSent {
             step: Step::Feedback,

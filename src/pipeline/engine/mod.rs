@@ -186,6 +186,11 @@ impl Engine {
             reachability_feedback: c.reachability_feedback,
             base_url: e.backend.base_url(),
             tests: c.tests.as_ref().map(|p| p.display().to_string()),
+            reference: c
+                .reference
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect(),
         };
         e.record(started)?;
         Ok(e)
@@ -238,6 +243,7 @@ impl Engine {
         e.opts.config.repairs = e.state.repairs;
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
         e.opts.config.tests = e.state.tests.as_ref().map(PathBuf::from);
+        e.opts.config.reference = e.state.reference.iter().map(PathBuf::from).collect();
         if let Some(run) = e.state.step4_running.clone() {
             e.record(step4::interrupted(&run))?;
         }

@@ -5,7 +5,7 @@
 
 use super::{Engine, EngineError, Planner, Progress};
 use crate::digest::Fingerprint;
-use crate::pipeline::behaviour_check::run_suite;
+use crate::pipeline::behaviour_check::{compare_reference, run_suite};
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::Step4Run;
 use crate::plan::{self, Limits, Status};
@@ -161,11 +161,18 @@ impl Engine {
         let model = cur.model.clone();
         let p = planner.clone();
         let tests = self.opts.config.tests.clone();
+        let reference = self.opts.config.reference.clone();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
             let mut s = summarize(&model, &p, &limits, &dir);
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
                 s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
+            }
+            if let Some(domain) = reference.first().filter(|_| !limits.cancelled()) {
+                let problem = reference.get(1).map(std::path::PathBuf::as_path);
+                s.reference = Some(Box::new(compare_reference(
+                    &model, domain, problem, &limits,
+                )));
             }
             s
         });
