@@ -7,6 +7,8 @@
 
 pub mod cases;
 pub mod suite;
+mod suite_error;
 
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use suite::{read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};
+pub use suite_error::{CaseError, ManifestError, ReadError};

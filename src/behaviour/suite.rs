@@ -3,6 +3,8 @@
 //! the domain and problem it runs on (paths relative to the manifest; an omitted one is the model
 //! under test).
 
+pub use super::suite_error::SuiteError;
+use super::suite_error::{CaseError, ManifestError, ReadError};
 use crate::check::check_text;
 use crate::diagnostic::{has_errors, Diagnostic, Severity};
 use crate::model::Model;
@@ -16,20 +18,6 @@ const MAX_MANIFEST_BYTES: u64 = 4 << 20;
 const MAX_CASES: usize = 10_000;
 /// The largest domain, problem or plan file a case reads.
 const MAX_FILE_BYTES: u64 = 64 << 20;
-
-/// Why a suite cannot be run (exit 2): the file and, where known, the case.
-#[derive(Debug, thiserror::Error)]
-pub enum SuiteError {
-    #[error("{file}: {message}")]
-    Manifest { file: String, message: String },
-    #[error("{file}: case {number} ({label}): {message}")]
-    Case {
-        file: String,
-        number: usize,
-        label: String,
-        message: String,
-    },
-}
 
 /// What a case expects.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -125,17 +113,20 @@ pub struct Suite {
     pub cases: Vec<SuiteCase>,
 }
 
-fn read_bounded(path: &Path, max: u64) -> Result<String, String> {
-    let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+fn read_bounded(path: &Path, max: u64) -> Result<String, ReadError> {
+    let io = |source| ReadError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let meta = std::fs::metadata(path).map_err(io)?;
     if meta.len() > max {
-        return Err(format!(
-            "{}: {} bytes, more than the {} this reads",
-            path.display(),
-            meta.len(),
-            max
-        ));
+        return Err(ReadError::TooLarge {
+            path: path.to_path_buf(),
+            size: meta.len(),
+            max,
+        });
     }
-    std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))
+    std::fs::read_to_string(path).map_err(io)
 }
 
 fn is_json(p: &Path) -> bool {
@@ -146,27 +137,27 @@ fn is_json(p: &Path) -> bool {
 /// Reads and resolves a suite; `under_test` serves the cases that name no domain or problem.
 pub fn read_suite(file: &Path, under_test: Option<&UnderTest>) -> Result<Suite, SuiteError> {
     let name = file.display().to_string();
-    let manifest_error = |message: String| SuiteError::Manifest {
+    let manifest_error = |error: ManifestError| SuiteError::Manifest {
         file: name.clone(),
-        message,
+        error,
     };
-    let text = read_bounded(file, MAX_MANIFEST_BYTES).map_err(&manifest_error)?;
+    let text = read_bounded(file, MAX_MANIFEST_BYTES)
+        .map_err(|e| manifest_error(ManifestError::from(e)))?;
     let manifest: Manifest = serde_json::from_str(&text).map_err(|e| {
-        manifest_error(format!(
-            "line {} column {}: {}",
-            e.line(),
-            e.column(),
-            crate::text::sanitize(&e.to_string()).into_owned()
-        ))
+        manifest_error(ManifestError::Json {
+            line: e.line(),
+            column: e.column(),
+            message: crate::text::sanitize(&e.to_string()).into_owned(),
+        })
     })?;
     if manifest.cases.is_empty() {
-        return Err(manifest_error("the manifest has no cases".into()));
+        return Err(manifest_error(ManifestError::NoCases));
     }
     if manifest.cases.len() > MAX_CASES {
-        return Err(manifest_error(format!(
-            "{} cases, more than the {MAX_CASES} a suite may hold",
-            manifest.cases.len()
-        )));
+        return Err(manifest_error(ManifestError::TooManyCases {
+            count: manifest.cases.len(),
+            max: MAX_CASES,
+        }));
     }
     let base = file.parent().unwrap_or(Path::new(".")).to_path_buf();
     let mut cases = Vec::with_capacity(manifest.cases.len());
@@ -177,11 +168,11 @@ pub fn read_suite(file: &Path, under_test: Option<&UnderTest>) -> Result<Suite, 
             .clone()
             .map(|l| crate::text::sanitize(&l).into_owned())
             .unwrap_or_else(|| format!("case {number}"));
-        let case_error = |message: String| SuiteError::Case {
+        let case_error = |error: CaseError| SuiteError::Case {
             file: name.clone(),
             number,
             label: label.clone(),
-            message,
+            error,
         };
         cases.push(
             resolve_case(
@@ -210,13 +201,9 @@ fn resolve_case(
     default_domain: &Option<String>,
     default_problem: &Option<String>,
     under_test: Option<&UnderTest>,
-) -> Result<SuiteCase, String> {
+) -> Result<SuiteCase, CaseError> {
     if spec.pre_process.is_some() {
-        return Err(
-            "`preProcess` (problem templates) is not supported: name the generated problem \
-                    file in `problem`"
-                .into(),
-        );
+        return Err(CaseError::PreProcess);
     }
     let expect = match spec.expect.as_deref() {
         None if spec.expected_plans.is_empty() => Expect::Solvable,
@@ -225,47 +212,35 @@ fn resolve_case(
         Some("unsolvable") => Expect::Unsolvable,
         Some("valid") => Expect::Valid,
         Some("invalid") => Expect::Invalid,
-        Some("reference") => {
-            return Err(
-                "`expect: reference` needs the behavioural comparison with a reference \
-                        domain, which this version does not have yet"
-                    .into(),
-            )
-        }
+        Some("reference") => return Err(CaseError::ExpectReference),
         Some(other) => {
-            return Err(format!(
-                "`expect` is `{}`; it is one of solvable, unsolvable, valid, invalid",
-                crate::text::sanitize(other).into_owned()
+            return Err(CaseError::UnknownExpect(
+                crate::text::sanitize(other).into_owned(),
             ))
         }
     };
     let needs_plan = matches!(expect, Expect::Valid | Expect::Invalid);
     if needs_plan && spec.plan.is_none() {
-        return Err(format!("`expect: {}` needs a `plan` file", expect.word()));
+        return Err(CaseError::PlanMissing(expect.word()));
     }
     if !needs_plan && spec.plan.is_some() {
-        return Err("`plan` is read only with `expect: valid` or `expect: invalid`".into());
+        return Err(CaseError::PlanNotRead);
     }
     match spec.fails_at {
-        Some(_) if expect != Expect::Invalid => {
-            return Err("`failsAt` is read only with `expect: invalid`".into())
-        }
-        Some(0) => return Err("`failsAt` counts steps from 1".into()),
+        Some(_) if expect != Expect::Invalid => return Err(CaseError::FailsAtNotRead),
+        Some(0) => return Err(CaseError::FailsAtZero),
         _ => {}
     }
     let domain = spec.domain.as_ref().or(default_domain.as_ref());
     let problem = spec.problem.as_ref().or(default_problem.as_ref());
     let task = case_task(base, domain, problem, under_test)?;
-    let read_plan = |rel: &String| -> Result<(PathBuf, PlanFile), String> {
+    let read_plan = |rel: &String| -> Result<(PathBuf, PlanFile), CaseError> {
         let p = base.join(rel);
         let text = read_bounded(&p, MAX_FILE_BYTES)?;
-        let plan = parse_plan_file(&text).map_err(|e| {
-            format!(
-                "{}:{}: {}",
-                p.display(),
-                e.line,
-                crate::text::sanitize(&e.message)
-            )
+        let plan = parse_plan_file(&text).map_err(|e| CaseError::Plan {
+            path: p.clone(),
+            line: e.line,
+            message: crate::text::sanitize(&e.message).into_owned(),
         })?;
         Ok((p, plan))
     };
@@ -290,7 +265,7 @@ fn resolve_case(
 }
 
 /// A JSON model read and checked: `None` and the error lines when it has errors.
-fn checked_model(path: &Path) -> Result<Model, String> {
+fn checked_model(path: &Path) -> Result<Model, CaseError> {
     let text = read_bounded(path, MAX_FILE_BYTES)?;
     let (model, diags) = check_text(&text);
     match model {
@@ -299,14 +274,16 @@ fn checked_model(path: &Path) -> Result<Model, String> {
     }
 }
 
-fn errors_of(what: &str, diags: &[Diagnostic]) -> String {
-    let errors: Vec<String> = diags
-        .iter()
-        .filter(|d| d.severity == Severity::Error)
-        .take(5)
-        .map(|d| format!("{} {}", d.path, d.message))
-        .collect();
-    format!("{what} has consistency errors: {}", errors.join("; "))
+fn errors_of(what: &str, diags: &[Diagnostic]) -> CaseError {
+    CaseError::Inconsistent {
+        what: what.to_string(),
+        errors: diags
+            .iter()
+            .filter(|d| d.severity == Severity::Error)
+            .take(5)
+            .map(|d| format!("{} {}", d.path, d.message))
+            .collect(),
+    }
 }
 
 /// The domain part as PDDL text and where it came from.
@@ -315,7 +292,7 @@ fn part(
     rel: Option<&String>,
     under_test: Option<&UnderTest>,
     domain: bool,
-) -> Result<(Source, String), String> {
+) -> Result<(Source, String), CaseError> {
     let what = if domain { "domain" } else { "problem" };
     match rel {
         Some(rel) => {
@@ -334,9 +311,7 @@ fn part(
             Ok((Source::new(name.clone(), text), name))
         }
         None => match under_test {
-            None => Err(format!(
-                "no {what}: the case and the manifest name none, and no model under test was given"
-            )),
+            None => Err(CaseError::NoPart(what)),
             Some(UnderTest::Model(m)) => {
                 let text = if domain {
                     compile_domain(m)
@@ -364,7 +339,7 @@ fn case_task(
     domain: Option<&String>,
     problem: Option<&String>,
     under_test: Option<&UnderTest>,
-) -> Result<CaseTask, String> {
+) -> Result<CaseTask, CaseError> {
     if let (None, None, Some(UnderTest::Model(m))) = (domain, problem, under_test) {
         return Ok(CaseTask {
             model: (**m).clone(),
@@ -375,8 +350,8 @@ fn case_task(
     }
     let (d, domain_from) = part(base, domain, under_test, true)?;
     let (p, problem_from) = part(base, problem, under_test, false)?;
-    let imported =
-        import(&d, Some(&p)).map_err(|e| crate::text::sanitize(&e.to_string()).into_owned())?;
+    let imported = import(&d, Some(&p))
+        .map_err(|e| CaseError::Import(crate::text::sanitize(&e.to_string()).into_owned()))?;
     let model = imported.model;
     let diags = crate::check::check(&model);
     if has_errors(&diags) {

@@ -168,7 +168,7 @@ fn accepted(
         Some(Err(o)) => (o, None),
         Some(Ok(mut v)) => match v.accept(&report.planner, report.stated_cost) {
             Ok(()) => (report.outcome.clone(), v.cost),
-            Err(e) => (Outcome::Error(e), None),
+            Err(e) => (Outcome::Error(e.to_string()), None),
         },
     }
 }

@@ -2,7 +2,7 @@
 //! names resolved to indices, and a model beyond STRIPS normalised (`normalize.rs`), its derived
 //! predicates as stratified rules (`axioms.rs`).
 
-use super::compile_error::{CompileError, Construct};
+use super::compile_error::{CompileError, Construct, NormalizeError};
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::normalize::{Ctx, Scope};
@@ -243,7 +243,7 @@ impl Task {
     ) -> Result<(), CompileError> {
         let x = &model.actions[i];
         let name = la.name.clone();
-        let why = |why: String| CompileError::CannotNormalise {
+        let why = |why: NormalizeError| CompileError::CannotNormalise {
             what: Construct::Action {
                 index: i,
                 name: name.clone(),

@@ -30,6 +30,35 @@ impl fmt::Display for Construct {
     }
 }
 
+/// Why a formula (or the whole model) cannot be put in normal form.
+#[derive(Clone, Debug, thiserror::Error)]
+pub(crate) enum NormalizeError {
+    /// A quantifier of `what` would expand to about `combinations` bindings, more than `max`.
+    #[error(
+        "{what} quantifies over about {combinations:.1e} combinations of objects, more than the {max:.0e} the normalisation expands; give its variables narrower types or fewer objects"
+    )]
+    TooLarge {
+        what: String,
+        combinations: f64,
+        max: f64,
+    },
+    /// An argument of `literal` names neither a variable in scope nor an object.
+    #[error("'{literal}': '{name}' is neither a variable in scope nor an object")]
+    UnknownTerm { literal: String, name: String },
+    /// An equality literal without exactly two arguments.
+    #[error("'{0}': equality needs two arguments")]
+    EqualityArity(String),
+    /// An equality literal as an effect.
+    #[error("'{0}': equality in an effect")]
+    EqualityInEffect(String),
+    /// The normal form would have more than `max` disjuncts.
+    #[error("its normal form has more than {max} disjuncts")]
+    TooManyDisjuncts { max: usize },
+    /// A limit of the guard was reached while normalising.
+    #[error("{}", .0.message())]
+    Stopped(StopReason),
+}
+
 /// Why a task was not compiled. `Display` says it as the built-in planner does.
 #[derive(Clone, Debug, thiserror::Error)]
 pub(crate) enum CompileError {
@@ -37,7 +66,10 @@ pub(crate) enum CompileError {
     #[error(
         "the built-in planner cannot normalise {what}: {why}; `--planner fast-downward` plans this model"
     )]
-    CannotNormalise { what: Construct, why: String },
+    CannotNormalise {
+        what: Construct,
+        why: NormalizeError,
+    },
     /// An invalid or unsupported entry of the model, named in the model's terms.
     #[error("{0}")]
     Invalid(String),
@@ -87,7 +119,7 @@ mod tests {
     fn refused(what: Construct) -> CompileError {
         CompileError::CannotNormalise {
             what,
-            why: "its normal form has more than 512 disjuncts".into(),
+            why: NormalizeError::TooManyDisjuncts { max: 512 },
         }
     }
 

@@ -6,6 +6,7 @@
 //! a rule body (in its positive reading) is not expanded (its variables become free variables of
 //! the goal action or rule, bound by grounding) and does not multiply.
 
+use super::compile_error::NormalizeError;
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Model, Param, TypeTable};
 
@@ -75,7 +76,7 @@ impl Count<'_> {
 
 /// Why normalising `model` would expand too far (the first entry past [`MAX_EXPANSION`]), or
 /// `None`.
-pub(crate) fn refusal(model: &Model) -> Option<String> {
+pub(crate) fn refusal(model: &Model) -> Option<NormalizeError> {
     let c = Count {
         types: TypeTable::new(&model.types),
         objects: model
@@ -86,10 +87,10 @@ pub(crate) fn refusal(model: &Model) -> Option<String> {
             .collect(),
     };
     let too_big = |n: f64, what: String| {
-        (n > MAX_EXPANSION).then(|| {
-            format!(
-                "{what} quantifies over about {n:.1e} combinations of objects, more than the {MAX_EXPANSION:.0e} the normalisation expands; give its variables narrower types or fewer objects"
-            )
+        (n > MAX_EXPANSION).then_some(NormalizeError::TooLarge {
+            what,
+            combinations: n,
+            max: MAX_EXPANSION,
         })
     };
     for a in &model.actions {

@@ -8,6 +8,8 @@
 //! `stated_cost` (and, for a human, at the end of its log), so that step 4 and `plan` compare it with
 //! the plan's cost on the model (a different number is an error there).
 
+pub use super::fast_downward_error::FastDownwardError;
+use super::fast_downward_error::PlanFileError;
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport, StopReason};
 use super::plan_text::{parse_plan_file, StatedCost};
@@ -56,15 +58,11 @@ pub fn run_alias(
     let fail = |o: Outcome| PlanReport::new("fast-downward", o, started);
     let (domain, problem) = match (absolute(domain), absolute(problem)) {
         (Ok(d), Ok(p)) => (d, p),
-        (Err(e), _) | (_, Err(e)) => return fail(Outcome::Error(e)),
+        (Err(e), _) | (_, Err(e)) => return fail(Outcome::Error(e.to_string())),
     };
     let dir = match tempfile::Builder::new().prefix("pddl-forge-fd-").tempdir() {
         Ok(d) => d,
-        Err(e) => {
-            return fail(Outcome::Error(format!(
-                "cannot create a temporary directory: {e}"
-            )))
-        }
+        Err(e) => return fail(Outcome::Error(FastDownwardError::TempDir(e).to_string())),
     };
     let mut args = limit_args(limits, started);
     args.extend(["--alias".into(), alias.to_string()]);
@@ -72,7 +70,7 @@ pub fn run_alias(
     args.push(problem.display().to_string());
     let run = match execute(driver, &args, dir.path(), limits, started) {
         Ok(r) => r,
-        Err(e) => return fail(Outcome::Error(e)),
+        Err(e) => return fail(Outcome::Error(e.to_string())),
     };
     let mut report = fail(Outcome::Error(String::new()));
     report.log = tail(&format!("{}\n{}", run.stdout, run.stderr), 40);
@@ -218,17 +216,19 @@ pub fn unreachable_actions(
     domain: &Path,
     problem: &Path,
     limits: &Limits,
-) -> Result<TranslatorReachability, String> {
+) -> Result<TranslatorReachability, FastDownwardError> {
     let started = Instant::now();
     let domain = absolute(domain)?;
     let problem = absolute(problem)?;
-    let text = std::fs::read_to_string(&domain)
-        .map_err(|e| format!("cannot read {}: {e}", domain.display()))?;
+    let text = std::fs::read_to_string(&domain).map_err(|source| FastDownwardError::Read {
+        path: domain.clone(),
+        source,
+    })?;
     let actions = domain_action_names(&text);
     let dir = tempfile::Builder::new()
         .prefix("pddl-forge-fd-")
         .tempdir()
-        .map_err(|e| format!("cannot create a temporary directory: {e}"))?;
+        .map_err(FastDownwardError::TempDir)?;
     let mut args = limit_args(limits, started);
     args.extend([
         "--translate".to_string(),
@@ -239,7 +239,7 @@ pub fn unreachable_actions(
     ]);
     let run = execute(driver, &args, dir.path(), limits, started)?;
     let code = match run.end {
-        End::Limit(m) => return Err(m.message()),
+        End::Limit(m) => return Err(m.into()),
         End::Exited(s) => s.code(),
     };
     let goal_unreachable = code == Some(10);
@@ -247,13 +247,13 @@ pub fn unreachable_actions(
         let msg = code
             .map(exit_message)
             .unwrap_or_else(|| "killed by a signal".into());
-        return Err(format!(
-            "the translator failed: {msg}; last output: {}",
-            tail(&format!("{}\n{}", run.stdout, run.stderr), 8)
-        ));
+        return Err(FastDownwardError::TranslatorFailed {
+            why: msg,
+            output: tail(&format!("{}\n{}", run.stdout, run.stderr), 8),
+        });
     }
     let sas = std::fs::read_to_string(dir.path().join("output.sas"))
-        .map_err(|e| format!("the translator wrote no output.sas: {e}"))?;
+        .map_err(FastDownwardError::NoTranslatorOutput)?;
     let ops = sas_operator_names(&sas);
     let mut reachable = Vec::new();
     let mut unreachable = Vec::new();
@@ -330,21 +330,23 @@ struct Run {
     stderr: String,
 }
 
-fn absolute(p: &Path) -> Result<PathBuf, String> {
-    std::fs::canonicalize(p).map_err(|e| format!("cannot open {}: {e}", p.display()))
+fn absolute(p: &Path) -> Result<PathBuf, FastDownwardError> {
+    std::fs::canonicalize(p).map_err(|source| FastDownwardError::Open {
+        path: p.to_path_buf(),
+        source,
+    })
 }
 
 /// How the driver is started: as the file says. An executable (with a shebang, or a binary) is
 /// executed; only a non-executable `.py` goes through `$PYTHON` (default `python3`).
-fn driver_command(driver: &Path) -> Result<Command, String> {
+fn driver_command(driver: &Path) -> Result<Command, FastDownwardError> {
     use std::os::unix::fs::PermissionsExt;
-    let meta = std::fs::metadata(driver)
-        .map_err(|e| format!("Fast Downward driver {}: {e}", driver.display()))?;
+    let meta = std::fs::metadata(driver).map_err(|source| FastDownwardError::DriverUnreadable {
+        path: driver.to_path_buf(),
+        source,
+    })?;
     if !meta.is_file() {
-        return Err(format!(
-            "Fast Downward driver {} is not a file",
-            driver.display()
-        ));
+        return Err(FastDownwardError::DriverNotAFile(driver.to_path_buf()));
     }
     if meta.permissions().mode() & 0o111 != 0 {
         return Ok(Command::new(driver));
@@ -354,27 +356,20 @@ fn driver_command(driver: &Path) -> Result<Command, String> {
         c.arg(driver);
         return Ok(c);
     }
-    Err(format!(
-        "Fast Downward driver {} is not executable and not a `.py` script (chmod +x it, or use the \
-         driver's `fast-downward.py`)",
-        driver.display()
-    ))
+    Err(FastDownwardError::DriverNotRunnable(driver.to_path_buf()))
 }
 
 /// Why an executable could not be started, with its interpreter line when it has one.
-fn start_error(driver: &Path, e: &std::io::Error) -> String {
+fn start_error(driver: &Path, source: std::io::Error) -> FastDownwardError {
     let shebang = std::fs::read(driver).ok().and_then(|b| {
         let line = b.split(|&c| c == b'\n').next()?.to_vec();
         let line = String::from_utf8_lossy(&line).trim().to_string();
         line.starts_with("#!").then_some(line)
     });
-    match shebang {
-        Some(line) if e.kind() == std::io::ErrorKind::NotFound => format!(
-            "cannot start Fast Downward ({}): its interpreter line `{line}` names a program that \
-             cannot be run ({e})",
-            driver.display()
-        ),
-        _ => format!("cannot start Fast Downward ({}): {e}", driver.display()),
+    FastDownwardError::Start {
+        driver: driver.to_path_buf(),
+        interpreter: shebang.filter(|_| source.kind() == std::io::ErrorKind::NotFound),
+        source,
     }
 }
 
@@ -386,16 +381,20 @@ fn execute(
     dir: &Path,
     limits: &Limits,
     started: Instant,
-) -> Result<Run, String> {
-    let driver = absolute(driver).map_err(|e| format!("Fast Downward driver: {e}"))?;
+) -> Result<Run, FastDownwardError> {
+    let driver =
+        std::fs::canonicalize(driver).map_err(|source| FastDownwardError::DriverMissing {
+            path: driver.to_path_buf(),
+            source,
+        })?;
     let mut cmd = driver_command(&driver)?;
     cmd.args(args).current_dir(dir);
-    let mut child = subprocess::spawn(cmd).map_err(|e| start_error(&driver, &e))?;
+    let mut child = subprocess::spawn(cmd).map_err(|e| start_error(&driver, e))?;
     let end = loop {
         match child.try_wait() {
             Ok(Some(status)) => break End::Exited(status),
             Ok(None) => {}
-            Err(e) => return Err(format!("cannot wait for Fast Downward: {e}")),
+            Err(e) => return Err(FastDownwardError::Wait(e)),
         }
         let cancelled = limits
             .cancel
@@ -441,7 +440,7 @@ fn limit_args(limits: &Limits, started: Instant) -> Vec<String> {
 
 /// The plan file: `sas_plan`, or the last of `sas_plan.1`, `sas_plan.2`, ... (anytime configurations),
 /// with the cost its cost line states.
-fn read_plan(dir: &Path) -> Result<(super::plan_text::Plan, Option<StatedCost>), String> {
+fn read_plan(dir: &Path) -> Result<(super::plan_text::Plan, Option<StatedCost>), PlanFileError> {
     let mut best: Option<(usize, PathBuf)> = None;
     let single = dir.join("sas_plan");
     if single.exists() {
@@ -460,9 +459,9 @@ fn read_plan(dir: &Path) -> Result<(super::plan_text::Plan, Option<StatedCost>),
             }
         }
     }
-    let (_, path) = best.ok_or("no plan file (sas_plan) was written")?;
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("cannot read the plan: {e}"))?;
-    let file = parse_plan_file(&text).map_err(|e| format!("cannot parse the plan: {e}"))?;
+    let (_, path) = best.ok_or(PlanFileError::Missing)?;
+    let text = std::fs::read_to_string(&path).map_err(PlanFileError::Read)?;
+    let file = parse_plan_file(&text).map_err(PlanFileError::Parse)?;
     Ok((file.plan, file.stated_cost))
 }
 

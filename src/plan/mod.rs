@@ -30,6 +30,7 @@ mod cost_terms;
 mod estimate;
 mod expansion;
 pub mod fast_downward;
+mod fast_downward_error;
 mod findings;
 mod ground;
 mod grounded;
@@ -70,7 +71,7 @@ pub use plan_text::{
 pub use step4::{step4, Planner, Step4Report};
 pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_limited, validate_within, CostError};
-pub use validation::{StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
+pub use validation::{Rejected, StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
 
 pub use limits::{Limits, DEFAULT_MEMORY_LIMIT};
 pub use outcome::{Outcome, PlanReport, Status};

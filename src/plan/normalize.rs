@@ -8,6 +8,7 @@
 //! becomes a free variable of the goal action or rule instead of a disjunction over the objects,
 //! as in Fast Downward's translator. Knows nothing of search.
 
+use super::compile_error::NormalizeError;
 use super::guard::Guard;
 use super::task::{Atom, Conj, LAction, LCond, NLit, Task, Term};
 use crate::model::formula::Effect;
@@ -67,43 +68,44 @@ impl<'t> Ctx<'t> {
     }
 
     /// One step built: `Err` with the limit's message when a limit is reached.
-    fn tick(&mut self) -> Result<(), String> {
+    fn tick(&mut self) -> Result<(), NormalizeError> {
         self.ticks += 1;
         if self.ticks < TICKS {
             return Ok(());
         }
         self.ticks = 0;
-        super::task::stopped(self.guard).map_err(|stop| stop.message())
+        super::task::stopped(self.guard).map_err(NormalizeError::Stopped)
     }
 
-    fn term(&self, scope: &Scope, name: &str) -> Result<Term, String> {
+    fn term(&self, scope: &Scope, name: &str) -> Option<Term> {
         if let Some((_, t)) = scope.iter().rev().find(|(n, _)| n == name) {
-            return Ok(*t);
+            return Some(*t);
         }
-        self.task
-            .object_index
-            .get(name)
-            .map(|&o| Term::Obj(o))
-            .ok_or_else(|| format!("'{name}' is neither a variable in scope nor an object"))
+        self.task.object_index.get(name).map(|&o| Term::Obj(o))
     }
 
-    /// The literal's arguments as terms; an error names the literal.
-    fn terms(&self, scope: &Scope, l: &Literal) -> Result<Vec<Term>, String> {
+    /// The literal's arguments as terms; an error names the literal and the unknown name.
+    fn terms(&self, scope: &Scope, l: &Literal) -> Result<Vec<Term>, NormalizeError> {
         l.args
             .iter()
-            .map(|a| self.term(scope, a))
-            .collect::<Result<Vec<Term>, String>>()
-            .map_err(|e| format!("'{l}': {e}"))
+            .map(|a| {
+                self.term(scope, a)
+                    .ok_or_else(|| NormalizeError::UnknownTerm {
+                        literal: l.to_string(),
+                        name: a.clone(),
+                    })
+            })
+            .collect()
     }
 
     /// The literal as an `NLit`, or its truth value when it is a ground equality or a ground atom
     /// of a static predicate (true exactly when in the initial state).
-    fn lit(&mut self, scope: &Scope, l: &Literal, negated: bool) -> Result<Truth, String> {
+    fn lit(&mut self, scope: &Scope, l: &Literal, negated: bool) -> Result<Truth, NormalizeError> {
         self.tick()?;
         let args = self.terms(scope, l)?;
         if l.is_equality() {
             if args.len() != 2 {
-                return Err(format!("'{l}': equality needs two arguments"));
+                return Err(NormalizeError::EqualityArity(l.to_string()));
             }
             return Ok(match (args[0], args[1]) {
                 (Term::Obj(a), Term::Obj(b)) => Truth::of((a == b) != negated),
@@ -138,8 +140,8 @@ impl<'t> Ctx<'t> {
     fn each_binding(
         &mut self,
         ps: &[Param],
-        mut each: impl FnMut(&mut Self, &[u32]) -> Result<(), String>,
-    ) -> Result<(), String> {
+        mut each: impl FnMut(&mut Self, &[u32]) -> Result<(), NormalizeError>,
+    ) -> Result<(), NormalizeError> {
         let objs: Vec<Vec<u32>> = ps
             .iter()
             .map(|p| self.task.objects_fitting(&p.types))
@@ -176,7 +178,7 @@ impl<'t> Ctx<'t> {
         f: &Formula,
         positive: bool,
         scope: &mut Scope,
-    ) -> Result<Vec<Conj>, String> {
+    ) -> Result<Vec<Conj>, NormalizeError> {
         match f {
             Formula::Lit(l) => Ok(match self.lit(scope, l, l.negated == positive)? {
                 Truth::True => vec![Vec::new()],
@@ -228,7 +230,7 @@ impl<'t> Ctx<'t> {
         x: &Formula,
         positive: bool,
         scope: &mut Scope,
-    ) -> Result<Vec<Conj>, String> {
+    ) -> Result<Vec<Conj>, NormalizeError> {
         let n = scope.len();
         for p in ps {
             let objs: Vec<u32> = self.task.objects_fitting(&p.types);
@@ -249,12 +251,12 @@ impl<'t> Ctx<'t> {
         cond: &[Conj],
         scope: &mut Scope,
         out: &mut LAction,
-    ) -> Result<(), String> {
+    ) -> Result<(), NormalizeError> {
         match e {
             Effect::Lit(l) => {
                 self.tick()?;
                 if l.is_equality() {
-                    return Err(format!("'{l}': equality in an effect"));
+                    return Err(NormalizeError::EqualityInEffect(l.to_string()));
                 }
                 let args = self.terms(scope, l)?;
                 let atom = Atom {
@@ -273,7 +275,7 @@ impl<'t> Ctx<'t> {
                     let at_once = super::guard::vec_growth(list.len(), list.capacity(), size);
                     if at_once > 0 {
                         if let Some(stop) = self.guard.room(at_once) {
-                            return Err(stop.message());
+                            return Err(NormalizeError::Stopped(stop));
                         }
                     }
                     list.push(atom);
@@ -334,8 +336,8 @@ impl Truth {
 /// The conjunction (`conj`) or disjunction of DNFs, in DNF, bounded by [`MAX_VARIANTS`]. Linear
 /// in the literals it builds (hash sets, not scans): a conjunction of a `forall` over many objects
 /// is one long disjunct.
-fn combine(parts: Vec<Vec<Conj>>, conj: bool) -> Result<Vec<Conj>, String> {
-    let too_many = || format!("its normal form has more than {MAX_VARIANTS} disjuncts");
+fn combine(parts: Vec<Vec<Conj>>, conj: bool) -> Result<Vec<Conj>, NormalizeError> {
+    let too_many = || NormalizeError::TooManyDisjuncts { max: MAX_VARIANTS };
     if !conj {
         let mut out = Distinct::default();
         for p in parts {

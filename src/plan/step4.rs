@@ -135,7 +135,7 @@ impl Step4Report {
             Ok(mut v) => match v.accept(&self.planner, self.stated_cost) {
                 Ok(()) => Ok(Some((plan, v))),
                 Err(e) => {
-                    self.outcome = Outcome::Error(e);
+                    self.outcome = Outcome::Error(e.to_string());
                     Ok(None)
                 }
             },

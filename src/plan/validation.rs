@@ -340,29 +340,62 @@ impl Validation {
     /// states a cost, of that cost ([`Validation::check_stated_cost`]). Otherwise the error that
     /// replaces "solved", naming `planner` (`built-in` or `fast-downward`). What step 4 and `plan`
     /// both ask of a plan.
-    pub fn accept(&mut self, planner: &str, stated: Option<StatedCost>) -> Result<(), String> {
+    pub fn accept(&mut self, planner: &str, stated: Option<StatedCost>) -> Result<(), Rejected> {
         self.check_stated_cost(stated);
         if self.valid {
             return Ok(());
         }
-        let who = if planner == "fast-downward" {
-            "Fast Downward"
-        } else {
-            "the built-in planner"
-        };
+        let by_fast_downward = planner == "fast-downward";
+        let summary = self.summary();
         Err(match (self.cost_mismatch, self.stated_cost, self.cost) {
-            (true, Some(s), Some(c)) => format!(
-                "{who}'s plan file states cost {} (sas_plan line {}) but the plan costs {c} on \
-                 the model, so it does not count as solved: {}",
-                s.value,
-                s.line,
-                self.summary()
-            ),
-            _ => format!(
-                "{who} returned a plan that does not solve the task: {}",
-                self.summary()
-            ),
+            (true, Some(s), Some(cost)) => Rejected::CostMismatch {
+                by_fast_downward,
+                stated: s,
+                cost,
+                summary,
+            },
+            _ => Rejected::Invalid {
+                by_fast_downward,
+                summary,
+            },
         })
+    }
+}
+
+/// Why a planner's plan does not count as solved ([`Validation::accept`]).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum Rejected {
+    /// The plan file states a cost other than the plan's cost on the model.
+    #[error(
+        "{}'s plan file states cost {} (sas_plan line {}) but the plan costs {cost} on the model, \
+         so it does not count as solved: {summary}",
+        who(*.by_fast_downward),
+        .stated.value,
+        .stated.line
+    )]
+    CostMismatch {
+        by_fast_downward: bool,
+        stated: StatedCost,
+        cost: PlanCost,
+        summary: String,
+    },
+    /// The plan does not solve the task on the model.
+    #[error(
+        "{} returned a plan that does not solve the task: {summary}",
+        who(*.by_fast_downward)
+    )]
+    Invalid {
+        by_fast_downward: bool,
+        summary: String,
+    },
+}
+
+/// The planner as the rejection names it.
+fn who(by_fast_downward: bool) -> &'static str {
+    if by_fast_downward {
+        "Fast Downward"
+    } else {
+        "the built-in planner"
     }
 }
 
