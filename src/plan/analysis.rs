@@ -17,7 +17,6 @@ use super::guard::Guard;
 use super::limits::Limits;
 use super::outcome::StopReason;
 use super::plan_text::Plan;
-use super::relaxed_model::public_message;
 use super::task::{Atom, LAction, Task, Term};
 use super::validate::validate_on;
 use crate::diagnostic::{Code, Diagnostic};
@@ -307,17 +306,7 @@ pub fn analyze(model: &Model, plan: Option<&Plan>) -> Analysis {
         analyze_task(model, &features, &task, &g, plan, &mut guard, started)
     });
     // Without limits nothing stops the analysis; should something, say so rather than panic.
-    result.unwrap_or_else(|stop| invalid_model(&stop_message(model, &features, &stop), started))
-}
-
-/// The message of a limit that stopped the analysis, in the model's terms (a model beyond STRIPS's
-/// task has hidden names).
-pub(crate) fn stop_message(model: &Model, features: &Features, stop: &StopReason) -> String {
-    if features.formulas {
-        public_message(model, &stop.message())
-    } else {
-        stop.message()
-    }
+    result.unwrap_or_else(|stop| invalid_model(&stop.message(), started))
 }
 
 /// The analysis over the grounding `g` of `task` (compiled for the analysis, or the search's task

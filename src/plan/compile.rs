@@ -3,6 +3,7 @@
 //! predicates as stratified rules (`axioms.rs`).
 
 use super::compile_error::{CompileError, Construct, NormalizeError};
+use super::construct::{Hidden, RuleActions};
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::normalize::{Ctx, Scope};
@@ -91,8 +92,10 @@ fn for_analysis(model: &Model, guard: &Guard) -> Result<Task, NotCompiled> {
         };
         return Err(NotCompiled::Refused(e.said_of_the_analysis(model)));
     }
-    Task::normalised(&relaxed_model(model), &mut None, guard)
-        .map_err(|e| NotCompiled::said(guard, || e.said_of_the_analysis(model)))
+    let mut task = Task::normalised(&relaxed_model(model), &mut None, guard)
+        .map_err(|e| NotCompiled::said(guard, || e.said_of_the_analysis(model)))?;
+    task.rule_actions = RuleActions::of(model);
+    Ok(task)
 }
 
 impl Task {
@@ -137,6 +140,7 @@ impl Task {
             derived: Vec::new(),
             beyond_strips: adl,
             costs: CostTerms::new(model, &[]),
+            rule_actions: RuleActions::default(),
         };
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !t.object_index.contains_key(&o.name) {
@@ -304,7 +308,7 @@ impl Task {
         let variants =
             ctx.dnf(&f, true, &mut Vec::new())
                 .map_err(|why| CompileError::CannotNormalise {
-                    what: Construct::Goal,
+                    what: Construct::Hidden(Hidden::Goal),
                     why,
                 })?;
         let fresh = ctx.fresh.take().unwrap_or_default();

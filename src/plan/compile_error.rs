@@ -2,33 +2,10 @@
 //! why, an invalid entry, or a limit; rendered once, in the terms of the reader that shows it (the
 //! built-in planner, or the reachability analysis over its relaxed model).
 
+pub(crate) use super::construct::Construct;
 use super::outcome::StopReason;
 use crate::model::Model;
 use std::fmt;
-
-/// The construct a normalisation refusal names.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) enum Construct {
-    /// The model as a whole (a quantifier that would expand past the bound).
-    Model,
-    /// Action `index` of the compiled model, by its name there.
-    Action { index: usize, name: String },
-    /// The goal.
-    Goal,
-    /// The `:derived` entry of this predicate.
-    Derived(String),
-}
-
-impl fmt::Display for Construct {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            Construct::Model => f.write_str("this model"),
-            Construct::Action { name, .. } => write!(f, "action '{name}'"),
-            Construct::Goal => f.write_str("the goal"),
-            Construct::Derived(name) => write!(f, "the derived predicate '{name}'"),
-        }
-    }
-}
 
 /// Why a formula (or the whole model) cannot be put in normal form.
 #[derive(Clone, Debug, thiserror::Error)]
@@ -38,7 +15,7 @@ pub(crate) enum NormalizeError {
         "{what} quantifies over about {combinations:.1e} combinations of objects, more than the {max:.0e} the normalisation expands; give its variables narrower types or fewer objects"
     )]
     TooLarge {
-        what: String,
+        what: Part,
         combinations: f64,
         max: f64,
     },
@@ -57,6 +34,47 @@ pub(crate) enum NormalizeError {
     /// A limit of the guard was reached while normalising.
     #[error("{}", .0.message())]
     Stopped(StopReason),
+}
+
+/// Where in a construct a quantifier is.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum Part {
+    Precondition(Construct),
+    Effect(Construct),
+    Whole(Construct),
+}
+
+impl fmt::Display for Part {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Part::Precondition(c) => write!(f, "a precondition of {c}"),
+            Part::Effect(c) => write!(f, "an effect of {c}"),
+            Part::Whole(c) => c.fmt(f),
+        }
+    }
+}
+
+impl NormalizeError {
+    /// The error of the relaxed model of `model` in `model`'s terms ([`Construct::of_relaxed`]).
+    fn of_relaxed(self, model: &Model) -> NormalizeError {
+        let named = |c: Construct| c.of_relaxed(model);
+        match self {
+            NormalizeError::TooLarge {
+                what,
+                combinations,
+                max,
+            } => NormalizeError::TooLarge {
+                what: match what {
+                    Part::Precondition(c) => Part::Precondition(named(c)),
+                    Part::Effect(c) => Part::Effect(named(c)),
+                    Part::Whole(c) => Part::Whole(named(c)),
+                },
+                combinations,
+                max,
+            },
+            e => e,
+        }
+    }
 }
 
 /// Why a task was not compiled. `Display` says it as the built-in planner does.
@@ -90,21 +108,11 @@ impl CompileError {
     /// planner to point to.
     pub(crate) fn said_of_the_analysis(&self, model: &Model) -> String {
         match self {
-            CompileError::CannotNormalise { what, why } => {
-                let rule = match what {
-                    Construct::Action { index, .. } => index
-                        .checked_sub(model.actions.len())
-                        .and_then(|k| model.derived.get(k)),
-                    _ => None,
-                };
-                match rule {
-                    Some(d) => format!(
-                        "the reachability analysis cannot normalise the rule of derived predicate '{}': {why}",
-                        d.name
-                    ),
-                    None => format!("the reachability analysis cannot normalise {what}: {why}"),
-                }
-            }
+            CompileError::CannotNormalise { what, why } => format!(
+                "the reachability analysis cannot normalise {}: {}",
+                what.clone().of_relaxed(model),
+                why.clone().of_relaxed(model)
+            ),
             e => e.to_string(),
         }
     }
@@ -159,7 +167,8 @@ mod tests {
             format!("the reachability analysis cannot normalise the rule of derived predicate 'above': {why}")
         );
         assert_eq!(
-            refused(Construct::Goal).said_of_the_analysis(&model),
+            refused(Construct::Hidden(crate::plan::construct::Hidden::Goal))
+                .said_of_the_analysis(&model),
             format!("the reachability analysis cannot normalise the goal: {why}")
         );
         assert_eq!(

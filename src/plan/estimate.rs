@@ -5,8 +5,9 @@
 //! (its free parameters multiply out, see [`refuse_free`]); everything else is held by the estimate
 //! of what was actually grounded and by the process's resident memory (see `Guard`).
 
+use super::construct::{Construct, Hidden};
 use super::guard::Guard;
-use super::outcome::StopReason;
+use super::outcome::{StopReason, TooManyInstances};
 use super::task::{Atom, LAction, LCond, Task, Term};
 use std::collections::HashMap;
 
@@ -119,18 +120,21 @@ pub(crate) fn refuse_free(
     let counts: Vec<String> = a.candidates.iter().map(|c| c.len().to_string()).collect();
     // Not an action: a derived predicate's rule (named by its predicate).
     let what = match ai {
-        Some(_) => format!("action '{}'", a.name),
-        None => format!("the rule of derived predicate '{}'", a.name),
+        Some(_) => task.construct(a),
+        None => Construct::Hidden(Hidden::Rule {
+            predicate: a.name.clone(),
+        }),
     };
-    Some(StopReason::MemoryLimit(format!(
-        "{what} has at least {at_least:.1e} ground instances (about {upper:.1e} in all: {} \
-         parameters over {} objects, after static preconditions), at least {} at {each} bytes \
-         each: more than the memory limit of {}; give its parameters narrower types or fewer objects",
-        a.candidates.len(),
-        counts.join(" x "),
-        super::guard::human((at_least * each as f64).min(usize::MAX as f64) as usize),
-        super::guard::human(limit),
-    )))
+    Some(StopReason::TooManyInstances(Box::new(TooManyInstances {
+        what,
+        at_least,
+        upper,
+        params: a.candidates.len(),
+        objects: counts.join(" x "),
+        each,
+        bytes: super::guard::human((at_least * each as f64).min(usize::MAX as f64) as usize),
+        limit: super::guard::human(limit),
+    })))
 }
 
 /// An upper bound on the ground instances of each action schema, before grounding: the product of

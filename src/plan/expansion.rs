@@ -6,7 +6,8 @@
 //! a rule body (in its positive reading) is not expanded (its variables become free variables of
 //! the goal action or rule, bound by grounding) and does not multiply.
 
-use super::compile_error::NormalizeError;
+use super::compile_error::{Construct, NormalizeError, Part};
+use super::construct::Hidden;
 use crate::model::formula::{Effect, Formula};
 use crate::model::{Model, Param, TypeTable};
 
@@ -86,38 +87,40 @@ pub(crate) fn refusal(model: &Model) -> Option<NormalizeError> {
             .map(|o| o.ty_or_object())
             .collect(),
     };
-    let too_big = |n: f64, what: String| {
+    let too_big = |n: f64, what: Part| {
         (n > MAX_EXPANSION).then_some(NormalizeError::TooLarge {
             what,
             combinations: n,
             max: MAX_EXPANSION,
         })
     };
-    for a in &model.actions {
+    for (index, a) in model.actions.iter().enumerate() {
+        let action = || Construct::Action {
+            index,
+            name: a.name.clone(),
+        };
         for f in &a.precondition_formulas {
-            if let Some(why) = too_big(
-                c.formula(f),
-                format!("a precondition of action '{}'", a.name),
-            ) {
+            if let Some(why) = too_big(c.formula(f), Part::Precondition(action())) {
                 return Some(why);
             }
         }
         for e in &a.compound_effects {
-            if let Some(why) = too_big(c.effect(e), format!("an effect of action '{}'", a.name)) {
+            if let Some(why) = too_big(c.effect(e), Part::Effect(action())) {
                 return Some(why);
             }
         }
     }
     for d in &model.derived {
-        if let Some(why) = too_big(
-            c.lifting(&d.formula, true, true),
-            format!("the rule of derived predicate '{}'", d.name),
-        ) {
+        let rule = Construct::Hidden(Hidden::Rule {
+            predicate: d.name.clone(),
+        });
+        if let Some(why) = too_big(c.lifting(&d.formula, true, true), Part::Whole(rule)) {
             return Some(why);
         }
     }
     for f in &model.problem.goal_formulas {
-        if let Some(why) = too_big(c.lifting(f, true, true), "the goal".to_string()) {
+        let goal = Part::Whole(Construct::Hidden(Hidden::Goal));
+        if let Some(why) = too_big(c.lifting(f, true, true), goal) {
             return Some(why);
         }
     }

@@ -6,7 +6,7 @@
 //! action whose only effect is its head, and charged to the guard as actions are.
 
 use super::estimate::{refuse_free, PerInstance};
-use super::grounded::{GroundAxiom, GroundCond, GroundOp, Grounded};
+use super::grounded::{GroundAxiom, GroundCond, GroundOp, Grounded, UnreachableGoal};
 use super::guard::{table_growth, vec_growth, Guard};
 use super::outcome::StopReason;
 use super::task::{bind, Atom, LAction, Task, Term};
@@ -609,33 +609,23 @@ fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, Sto
     }
     g.init.sort_unstable();
     g.init.dedup();
-    let mut unreachable = Vec::new();
     for gl in &task.goal {
         // The hidden goal action's fact stands for the goal formula: never shown by its name.
-        let text = if task.predicates[gl.pred as usize] == super::task::GOAL_ACTION {
-            "formula".to_string()
-        } else {
-            task.atom_text(gl.pred, &gl.args)
-        };
+        let text = || task.atom_text(gl.pred, &gl.args);
+        let hidden = task.predicates[gl.pred as usize] == super::task::GOAL_ACTION;
         let present = j.fact_ids.get(&key(gl.pred, &gl.args)).copied();
         let fluent = task.fluent[gl.pred as usize];
         match (gl.negated, present, fluent) {
-            (false, None, _) => unreachable.push(format!(
-                "goal {text} is not reachable even when delete effects are ignored"
-            )),
+            (false, None, _) if hidden => g.unsolvable.push(UnreachableGoal::Formula),
+            (false, None, _) => g.unsolvable.push(UnreachableGoal::Atom(text())),
             (false, Some(_), false) | (true, None, _) => {}
-            (true, Some(_), false) => unreachable.push(format!(
-                "goal not {text} can never hold: {text} is in the initial state and no action deletes it"
-            )),
+            (true, Some(_), false) => g.unsolvable.push(UnreachableGoal::NeverFalse(text())),
             (false, Some(f), true) => g.goal_pos.push(var_of[f as usize]),
             (true, Some(f), true) => g.goal_neg.push(var_of[f as usize]),
         }
     }
     for &i in &task.false_goals {
-        unreachable.push(format!("goal entry {i} is an equality that is false"));
-    }
-    if !unreachable.is_empty() {
-        g.unsolvable = Some(unreachable.join("; "));
+        g.unsolvable.push(UnreachableGoal::FalseEquality(i));
     }
     if !g.axioms.is_empty() {
         super::axioms::prune(&mut g);

@@ -2,6 +2,7 @@
 //! actions over state variables ([`GroundOp`], [`GroundCond`]) and the ground rules of derived
 //! predicates ([`GroundAxiom`]).
 
+use super::construct::Hidden;
 use std::collections::HashMap;
 
 /// One ground action of the search task, over state variables (indices of fluent facts).
@@ -60,6 +61,43 @@ pub(crate) struct Grounded {
     pub axioms: Vec<GroundAxiom>,
     /// Per state variable, whether it is a derived atom (empty without derived predicates).
     pub derived_var: Vec<bool>,
-    /// Why the goal is unreachable already in the relaxation (or statically false).
-    pub unsolvable: Option<String>,
+    /// Why the goal is unreachable already in the relaxation (or statically false); empty when
+    /// it is not.
+    pub unsolvable: Vec<UnreachableGoal>,
+}
+
+/// A goal the grounding proves cannot hold.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) enum UnreachableGoal {
+    /// A goal atom (as text) that no action reaches even when delete effects are ignored.
+    Atom(String),
+    /// The goal as a whole: the fact of its hidden goal action (a goal beyond literals).
+    Formula,
+    /// A negated goal atom (as text) of the initial state that no action deletes.
+    NeverFalse(String),
+    /// Goal entry `i`, an equality that is false.
+    FalseEquality(usize),
+}
+
+impl std::fmt::Display for UnreachableGoal {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            UnreachableGoal::Atom(text) => write!(
+                f,
+                "goal {text} is not reachable even when delete effects are ignored"
+            ),
+            UnreachableGoal::Formula => write!(
+                f,
+                "{} is not reachable even when delete effects are ignored",
+                Hidden::Goal
+            ),
+            UnreachableGoal::NeverFalse(text) => write!(
+                f,
+                "goal not {text} can never hold: {text} is in the initial state and no action deletes it"
+            ),
+            UnreachableGoal::FalseEquality(i) => {
+                write!(f, "goal entry {i} is an equality that is false")
+            }
+        }
+    }
 }

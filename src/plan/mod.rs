@@ -26,6 +26,7 @@ mod axioms;
 mod compile;
 mod compile_error;
 mod complement;
+mod construct;
 mod cost_terms;
 mod estimate;
 mod expansion;

@@ -1,6 +1,7 @@
 //! How a planner run ended ([`Outcome`], its [`Status`] word, the [`StopReason`] of a limit) and
 //! the [`PlanReport`] of one run with its statistics.
 
+use super::construct::Construct;
 use super::plan_text::{steps, Plan, StatedCost};
 use serde::ser::SerializeStruct;
 use serde::{Deserialize, Serialize, Serializer};
@@ -125,24 +126,63 @@ impl Serialize for Outcome {
 }
 
 /// Which limit stopped a run: what [`super::guard::Guard`] and the Fast Downward runner report.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub(crate) enum StopReason {
     TimeLimit(String),
     MemoryLimit(String),
+    /// A memory limit foreseen: an action schema's ground instances cannot fit.
+    TooManyInstances(Box<TooManyInstances>),
     Cancelled,
+}
+
+/// An action schema (or rule) whose ground instances provably exceed the memory limit
+/// (`estimate.rs`), named in the user's terms.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct TooManyInstances {
+    pub what: Construct,
+    /// The lower bound on its instances, and the upper bound after static preconditions.
+    pub at_least: f64,
+    pub upper: f64,
+    /// Its parameters, and their object counts (`40 x 40`).
+    pub params: usize,
+    pub objects: String,
+    /// Bytes per instance; the lower bound's bytes and the limit, in words (`2048 MiB`).
+    pub each: usize,
+    pub bytes: String,
+    pub limit: String,
+}
+
+impl std::fmt::Display for TooManyInstances {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} has at least {:.1e} ground instances (about {:.1e} in all: {} \
+             parameters over {} objects, after static preconditions), at least {} at {} bytes \
+             each: more than the memory limit of {}; give its parameters narrower types or fewer objects",
+            self.what,
+            self.at_least,
+            self.upper,
+            self.params,
+            self.objects,
+            self.bytes,
+            self.each,
+            self.limit
+        )
+    }
 }
 
 impl StopReason {
     pub(crate) fn status(&self) -> Status {
         match self {
             StopReason::TimeLimit(_) => Status::TimeLimit,
-            StopReason::MemoryLimit(_) => Status::MemoryLimit,
+            StopReason::MemoryLimit(_) | StopReason::TooManyInstances(_) => Status::MemoryLimit,
             StopReason::Cancelled => Status::Cancelled,
         }
     }
     pub(crate) fn message(&self) -> String {
         match self {
             StopReason::TimeLimit(m) | StopReason::MemoryLimit(m) => m.clone(),
+            StopReason::TooManyInstances(t) => t.to_string(),
             StopReason::Cancelled => "cancelled".to_string(),
         }
     }
@@ -150,6 +190,7 @@ impl StopReason {
         match self {
             StopReason::TimeLimit(m) => Outcome::TimeLimit(m),
             StopReason::MemoryLimit(m) => Outcome::MemoryLimit(m),
+            StopReason::TooManyInstances(t) => Outcome::MemoryLimit(t.to_string()),
             StopReason::Cancelled => Outcome::Cancelled,
         }
     }

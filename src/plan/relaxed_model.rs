@@ -1,10 +1,10 @@
 //! The model the analysis of a model beyond STRIPS compiles (action names made distinct, each
-//! derived rule a relaxed action of its own), and its hidden names put back in the user's terms.
+//! derived rule a relaxed action of its own; messages name those by their rule, `construct.rs`).
 
 use crate::model::{Action, Literal, Model};
 
-/// The name of derived rule `k`'s relaxed action (never shown: messages go through
-/// [`public_message`]).
+/// The name of derived rule `k`'s relaxed action (never shown: messages name it by its rule,
+/// `construct.rs`).
 pub(crate) fn rule_name(k: usize) -> String {
     format!("__rule {k}")
 }
@@ -44,20 +44,4 @@ pub(crate) fn relaxed_model(model: &Model) -> Model {
         });
     }
     m
-}
-
-/// A message of the compiler or the grounding with the hidden names put in the user's terms.
-pub(crate) fn public_message(model: &Model, msg: &str) -> String {
-    let mut s = msg.to_string();
-    for (k, d) in model.derived.iter().enumerate().rev() {
-        s = s.replace(
-            &format!("action '{}'", rule_name(k)),
-            &format!("the rule of derived predicate '{}'", d.name),
-        );
-    }
-    s.replace(
-        "goal formula is not reachable even when delete effects are ignored",
-        "the goal is not reachable even when delete effects are ignored",
-    )
-    .replace("'__goal'", "the goal")
 }

@@ -175,8 +175,9 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     let mut report = PlanReport::new("built-in", Outcome::Error(String::new()), started);
     report.facts = g.facts.len();
     report.ground_actions = g.ops.len();
-    if let Some(why) = &g.unsolvable {
-        report.outcome = Outcome::Unsolvable(format!("relaxed reachability: {why}"));
+    if !g.unsolvable.is_empty() {
+        let why: Vec<String> = g.unsolvable.iter().map(ToString::to_string).collect();
+        report.outcome = Outcome::Unsolvable(format!("relaxed reachability: {}", why.join("; ")));
         return report;
     }
     // The state: the task's variables, then the complements the relaxation reads. A STRIPS model

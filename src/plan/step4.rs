@@ -1,7 +1,7 @@
 //! Step 4 as one bounded, cancellable run: plan (built-in or Fast Downward), validate the plan, then
 //! the reachability analysis over the same grounding, all under one set of [`Limits`].
 
-use super::analysis::{analyze_task, stop_message};
+use super::analysis::analyze_task;
 use super::analysis_report::Analysis;
 use super::compile::{compile, Purpose};
 use super::fast_downward;
@@ -12,7 +12,7 @@ use super::guard::{Guard, Later};
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport, Status, StopReason};
 use super::plan_text::{Plan, StatedCost};
-use super::relaxed_model::{public_message, search_task_fits};
+use super::relaxed_model::search_task_fits;
 use super::search;
 use super::task::{NotCompiled, Task};
 use super::validate::{stopped_validating, validate_on};
@@ -161,7 +161,7 @@ impl Step4Report {
         let plan = validated.as_ref().map(|(p, v)| (p, v));
         match analyze_task(model, features, task, g, plan, guard, started) {
             Ok(a) => self.analysis = Some(a),
-            Err(stop) => self.stop_analysis_of(model, features, stop),
+            Err(stop) => self.stop_analysis(stop),
         }
     }
 
@@ -177,7 +177,7 @@ impl Step4Report {
     ) {
         let task = match compile(model, features, Purpose::Analysis, guard) {
             Ok(t) => t,
-            Err(NotCompiled::Stopped(stop)) => return self.stop_analysis_of(model, features, stop),
+            Err(NotCompiled::Stopped(stop)) => return self.stop_analysis(stop),
             Err(NotCompiled::Refused(e)) => {
                 self.analysis = Some(match &validated {
                     Some((plan, v)) if features.formulas => {
@@ -190,15 +190,8 @@ impl Step4Report {
         };
         match ground::ground(&task, guard) {
             Ok(g) => self.analyse(model, features, &task, &g, validated, guard),
-            Err(stop) => self.stop_analysis_of(model, features, stop),
+            Err(stop) => self.stop_analysis(stop),
         }
-    }
-
-    /// As `stop_analysis`, the limit's message in the user's terms.
-    fn stop_analysis_of(&mut self, model: &Model, features: &Features, stop: StopReason) {
-        self.analysis_stop_message = stop_message(model, features, &stop);
-        self.analysis = None;
-        self.analysis_stopped = Some(stop.status());
     }
 }
 
@@ -239,7 +232,7 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
         Err(NotCompiled::Stopped(stop)) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
                 "built-in",
-                public_outcome(model, stop.clone().into_outcome()),
+                stop.clone().into_outcome(),
                 started,
             ));
             r.stop_analysis(stop);
@@ -276,9 +269,6 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
     let mut search = search::search(&task, &g, guard);
     search.seconds = started.elapsed().as_secs_f64();
     let mut r = Step4Report::from_plan(search);
-    if beyond {
-        r.outcome = public_outcome(model, r.outcome);
-    }
     if let Some(stop) = early_stop(&r.outcome, guard) {
         r.stop_analysis(stop);
         return r;
@@ -292,20 +282,6 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
         Err(stop) => r.stop_analysis(stop),
     }
     r
-}
-
-/// The outcome with the hidden names of the normalised task (the goal action, a derived rule's
-/// action) put in the user's terms.
-fn public_outcome(model: &Model, o: Outcome) -> Outcome {
-    let p = |m: String| public_message(model, &m);
-    match o {
-        Outcome::Unsolvable(m) => Outcome::Unsolvable(p(m)),
-        Outcome::TimeLimit(m) => Outcome::TimeLimit(p(m)),
-        Outcome::MemoryLimit(m) => Outcome::MemoryLimit(p(m)),
-        Outcome::Unsupported(m) => Outcome::Unsupported(p(m)),
-        Outcome::Error(m) => Outcome::Error(p(m)),
-        o => o,
-    }
 }
 
 fn with_fast_downward(

@@ -2,6 +2,7 @@
 //! shared input of grounding, search, validation and analysis.
 
 use super::compile_error::CompileError;
+use super::construct::{Construct, Hidden, RuleActions};
 use super::cost_terms::CostTerms;
 use super::guard::Guard;
 use super::outcome::StopReason;
@@ -158,6 +159,8 @@ pub(crate) struct Task {
     pub beyond_strips: bool,
     /// The actions' costs: an instance whose cost term has no value does not exist (`cost_terms.rs`).
     pub costs: CostTerms,
+    /// The actions that are derived rules (the analysis's relaxed model), named by their rule.
+    pub rule_actions: RuleActions,
 }
 
 /// Why a task was not compiled: the model is refused (the message names where), or a limit (time,
@@ -191,6 +194,21 @@ impl NotCompiled {
 }
 
 impl Task {
+    /// How messages name action `a` of this task: the goal, a derived predicate's rule, or the
+    /// model's action.
+    pub(crate) fn construct(&self, a: &LAction) -> Construct {
+        if a.aux {
+            return Construct::Hidden(Hidden::Goal);
+        }
+        match self.rule_actions.hidden(a.source) {
+            Some(h) => Construct::Hidden(h),
+            None => Construct::Action {
+                index: a.source,
+                name: a.name.clone(),
+            },
+        }
+    }
+
     pub fn pred(&mut self, name: &str) -> u32 {
         if let Some(&i) = self.pred_index.get(name) {
             return i;

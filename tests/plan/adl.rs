@@ -483,12 +483,20 @@ fn the_planner_never_names_its_hidden_goal_and_refuses_an_exploding_quantifier_f
     let r = solve(&m, &Limits::standard(Duration::from_secs(20)));
     let msg = r.outcome.message();
     assert!(
-        matches!(r.outcome, Outcome::Unsolvable(_))
-            && msg.contains("goal formula is not reachable"),
+        matches!(r.outcome, Outcome::Unsolvable(_)) && msg.contains("the goal is not reachable"),
         "{:?}",
         r.outcome
     );
     assert!(!msg.contains("__"), "{msg}");
+    // Step 4 says it in the same words as `plan`: one rendering of the hidden goal.
+    let dir = tempfile::tempdir().unwrap();
+    let s = step4(
+        &m,
+        &Planner::Builtin,
+        &Limits::standard(Duration::from_secs(20)),
+        dir.path(),
+    );
+    assert_eq!(s.outcome.message(), msg);
 
     // A precondition quantifying over 5 variables of 40 objects: refused before it is expanded.
     let objects = objects_of_t(40);
