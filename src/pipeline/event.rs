@@ -106,7 +106,9 @@ pub struct PlanSummary {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost: Option<crate::plan::PlanCost>,
     pub seconds: f64,
-    pub verdict: String,
+    /// The analysis's verdict; `None` (journaled as `""`) when the analysis gave none.
+    #[serde(with = "verdict_or_empty")]
+    pub verdict: Option<crate::plan::Verdict>,
     pub verdict_text: String,
     /// Whether the goal can be reached, only as far as step 4 proved it: `Some(true)` a plan that
     /// validates on the model, `Some(false)` a proof that none exists (the planner's exhaustive
@@ -136,8 +138,26 @@ pub struct PlanSummary {
     pub interrupted: bool,
 }
 
-/// The analysis's verdict word for a goal it proved unreachable.
-pub const GOAL_UNREACHABLE: &str = "goal-unreachable";
+/// A verdict journaled as its word, none as `""` (what journals have always held).
+mod verdict_or_empty {
+    use crate::plan::Verdict;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<Verdict>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(v) => v.serialize(s),
+            None => s.serialize_str(""),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<Verdict>, D::Error> {
+        let word = String::deserialize(d)?;
+        if word.is_empty() {
+            return Ok(None);
+        }
+        Verdict::deserialize(serde::de::value::StrDeserializer::<D::Error>::new(&word)).map(Some)
+    }
+}
 
 impl PlanSummary {
     /// What step 4 proved about the goal, from how it ended: a solved outcome (its plan validated)
@@ -147,7 +167,7 @@ impl PlanSummary {
         match self.status {
             crate::plan::Status::Solved => Some(true),
             crate::plan::Status::Unsolvable => Some(false),
-            _ if self.verdict == GOAL_UNREACHABLE => Some(false),
+            _ if self.verdict == Some(crate::plan::Verdict::GoalUnreachable) => Some(false),
             _ => None,
         }
     }
@@ -351,6 +371,37 @@ mod tests {
         }
     }
 
+    /// Every verdict word journaled (and none, `""`) reads as its verdict and writes back the same.
+    #[test]
+    fn every_verdict_word_reads_and_writes_back() {
+        use crate::plan::Verdict::*;
+        for v in [
+            Some(Valid),
+            Some(UnusedActions),
+            Some(InvalidPlan),
+            Some(GoalUnreachable),
+        ]
+        .into_iter()
+        .chain([Some(RelaxedReachable), Some(InvalidModel), None])
+        {
+            let word = v.map_or("", crate::plan::Verdict::word);
+            if let Some(v) = v {
+                assert_eq!(serde_json::to_string(&v).unwrap(), format!("\"{word}\""));
+            }
+            let line = format!(
+                r#"{{"event":"planned","job":1,"summary":{{"planner":"built-in","status":"solved","message":"m","plan":[],"seconds":1.0,"verdict":"{word}","verdict_text":"t","goal_reachable":true,"involved_actions_rate":null,"unused_actions":[],"unreachable_actions":[],"unreachable_goals":[],"findings":[],"fingerprint":"ab12","model_at":null}}}}"#
+            );
+            let e: Event = serde_json::from_str(&line).unwrap();
+            let Event::Planned { summary, .. } = &e else {
+                panic!("a planned line")
+            };
+            assert_eq!(summary.verdict, v, "{word}");
+            assert_eq!(serde_json::to_string(&e).unwrap(), line);
+        }
+        let unknown = OLD_LINES[9].replacen(r#""verdict":"valid""#, r#""verdict":"maybe""#, 1);
+        assert!(serde_json::from_str::<Event>(&unknown).is_err());
+    }
+
     #[test]
     fn typed_values_read_as_what_they_mean() {
         let read = |i: usize| serde_json::from_str::<Event>(OLD_LINES[i + 3]).unwrap();
@@ -370,6 +421,11 @@ mod tests {
             panic!("a planned line")
         };
         assert_eq!(summary.fingerprint, None, "an empty fingerprint is none");
+        assert_eq!(summary.verdict, None, "an empty verdict is none");
+        let Event::Planned { summary, .. } = read(6) else {
+            panic!("a planned line")
+        };
+        assert_eq!(summary.verdict, Some(crate::plan::Verdict::Valid));
         let first = serde_json::from_str::<Event>(OLD_LINES[0]).unwrap();
         assert!(matches!(
             first,

@@ -3,6 +3,7 @@
 use super::event::Step;
 use super::state::RunState;
 use super::step4_findings::{DeadEffectFinding, Step4Findings, UnreachableFinding, SCOPE};
+use crate::plan::Verdict;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -129,7 +130,7 @@ impl RunReport {
             unreachable_actions: grouped.as_ref().map(|g| g.unreachable.clone()),
             dead_conditional_effects: grouped.map(|g| g.dead_effects),
             findings_scope: plan.map(|_| SCOPE.to_string()),
-            verdict: plan.map(|p| p.verdict.clone()),
+            verdict: plan.map(|p| p.verdict.map_or("", Verdict::word).to_string()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),
             final_warning_count: s.current.as_ref().map(|c| c.diagnostics.len() - c.errors()),
             initial_errors_by_kind: by_kind(s.initial_diagnostics.iter()),

@@ -11,7 +11,7 @@ use crate::check::{check, read_and_check};
 use crate::diagnostic::Diagnostic;
 use crate::digest::Fingerprint;
 use crate::model::{read_model, Model};
-use crate::plan::{Limits, Status};
+use crate::plan::{Limits, Status, Verdict};
 
 /// Why a journal is not trusted: its 1-based line and what is wrong there.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,8 +47,14 @@ pub enum Distrust {
     UnknownModel,
     #[error("a plan journaled with status {0}")]
     PlanWithoutSolved(Status),
-    #[error("a plan's verdict ({verdict}) journaled with status {status}")]
-    PlanVerdictWithoutSolved { verdict: String, status: Status },
+    #[error(
+        "a plan's verdict ({}) journaled with status {status}",
+        verdict_word(*.verdict)
+    )]
+    PlanVerdictWithoutSolved {
+        verdict: Option<Verdict>,
+        status: Status,
+    },
     #[error("the journaled plan cannot be read: {0}")]
     UnreadablePlan(String),
     #[error("the journaled plan does not solve its model: {0}")]
@@ -67,13 +73,15 @@ pub enum Distrust {
     #[error("a plan's findings journaled without the analysis's verdict")]
     FindingsWithoutVerdict,
     #[error(
-        "the journaled verdict ({verdict}, unused: {unused}) is not what the plan shows \
-         ({want}, unused: {want_unused})"
+        "the journaled verdict ({}, unused: {unused}) is not what the plan shows \
+         ({}, unused: {want_unused})",
+        verdict_word(*.verdict),
+        .want.word()
     )]
     WrongVerdict {
-        verdict: String,
+        verdict: Option<Verdict>,
         unused: String,
-        want: &'static str,
+        want: Verdict,
         want_unused: String,
     },
     #[error(
@@ -142,9 +150,9 @@ fn proof(model: &Model, summary: &PlanSummary, limits: &Limits) -> Result<(), Di
             message: r.outcome.message(),
         });
     }
-    let claimed_by_analysis = summary.verdict == super::event::GOAL_UNREACHABLE;
+    let claimed_by_analysis = summary.verdict == Some(Verdict::GoalUnreachable);
     if let Some(a) = &r.analysis {
-        let refuted = a.verdict != crate::plan::Verdict::GoalUnreachable;
+        let refuted = a.verdict != Verdict::GoalUnreachable;
         if claimed_by_analysis && refuted {
             return Err(Distrust::GoalReachable(a.verdict_text.clone()));
         }
@@ -314,14 +322,17 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), D
     let Some(model) = model_of(s, summary)? else {
         return Ok(());
     };
-    let plan_verdict = matches!(summary.verdict.as_str(), "valid" | "unused-actions");
+    let plan_verdict = matches!(
+        summary.verdict,
+        Some(Verdict::Valid | Verdict::UnusedActions)
+    );
     if summary.status != Status::Solved {
         if !summary.plan.is_empty() || summary.cost.is_some() {
             return Err(Distrust::PlanWithoutSolved(summary.status));
         }
         if plan_verdict || summary.involved_actions_rate.is_some() {
             return Err(Distrust::PlanVerdictWithoutSolved {
-                verdict: summary.verdict.clone(),
+                verdict: summary.verdict,
                 status: summary.status,
             });
         }
@@ -344,7 +355,7 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), D
     if !summary.unreachable_goals.is_empty() {
         return Err(Distrust::UnreachableGoalsBesidePlan);
     }
-    if summary.verdict.is_empty() {
+    if summary.verdict.is_none() {
         // The analysis stopped: it gave no plan verdict.
         return if summary.unused_actions.is_empty() && summary.involved_actions_rate.is_none() {
             Ok(())
@@ -362,22 +373,27 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), D
     let rate = (!model.actions.is_empty())
         .then(|| (model.actions.len() - unused.len()) as f64 / model.actions.len() as f64);
     let verdict = if unused.is_empty() {
-        "valid"
+        Verdict::Valid
     } else {
-        "unused-actions"
+        Verdict::UnusedActions
     };
     if summary.unused_actions != unused
         || summary.involved_actions_rate != rate
-        || summary.verdict != verdict
+        || summary.verdict != Some(verdict)
     {
         return Err(Distrust::WrongVerdict {
-            verdict: summary.verdict.clone(),
+            verdict: summary.verdict,
             unused: list(&summary.unused_actions),
             want: verdict,
             want_unused: list(&unused),
         });
     }
     Ok(())
+}
+
+/// A journaled verdict's word (`""` for none).
+fn verdict_word(v: Option<Verdict>) -> &'static str {
+    v.map_or("", Verdict::word)
 }
 
 fn list(names: &[String]) -> String {

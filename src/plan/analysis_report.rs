@@ -3,10 +3,10 @@
 //! its `Diagnostic`s. Data only: `analysis` (STRIPS) and `analysis_adl` (beyond) fill it in.
 
 use crate::diagnostic::Diagnostic;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-/// The overall judgement of the analysis.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// The overall judgement of the analysis; serialised as its [`Verdict::word`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
     /// A valid plan uses every action of the domain: the domain is valid for this problem.
@@ -24,6 +24,19 @@ pub enum Verdict {
 }
 
 impl Verdict {
+    /// The verdict's word in JSON and journals: `valid`, `unused-actions`, `invalid-plan`,
+    /// `goal-unreachable`, `relaxed-reachable`, `invalid-model`.
+    pub fn word(self) -> &'static str {
+        match self {
+            Verdict::Valid => "valid",
+            Verdict::UnusedActions => "unused-actions",
+            Verdict::InvalidPlan => "invalid-plan",
+            Verdict::GoalUnreachable => "goal-unreachable",
+            Verdict::RelaxedReachable => "relaxed-reachable",
+            Verdict::InvalidModel => "invalid-model",
+        }
+    }
+
     pub fn text(self) -> &'static str {
         match self {
             Verdict::Valid => "valid for this problem: the plan uses every action",

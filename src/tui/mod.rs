@@ -61,6 +61,38 @@ pub enum EngineEnded {
     Aborted,
 }
 
+/// Why a session could not start, as the screen says it (after "cannot start: ").
+#[derive(Debug, thiserror::Error)]
+pub enum StartError {
+    /// No backend for the run (no API key, an unknown provider, ...): the factory's error with its
+    /// causes.
+    #[error("{0}")]
+    Backend(String),
+    /// The engine refused to start or resume the session (a directory it cannot make, a session in
+    /// use, a journal it distrusts, ...), with the causes of its error.
+    #[error("{}", with_causes(.0))]
+    Engine(EngineError),
+}
+
+impl StartError {
+    /// A backend factory's error, with its causes as `{:#}` gives them.
+    pub fn backend(e: &anyhow::Error) -> StartError {
+        StartError::Backend(format!("{e:#}"))
+    }
+}
+
+/// An error and each of its causes, joined by ": ".
+fn with_causes(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut cause = e.source();
+    while let Some(c) = cause {
+        text.push_str(": ");
+        text.push_str(&c.to_string());
+        cause = c.source();
+    }
+    text
+}
+
 /// How the shell gets backends: for a new run, and for a resumed session.
 pub struct Backends {
     pub start: BackendFactory,
@@ -344,11 +376,11 @@ impl Shell {
     }
 
     /// Runs a freshly started engine, or tells the app why it could not start.
-    fn launch(&mut self, started: anyhow::Result<Engine>) {
+    fn launch(&mut self, started: Result<Engine, StartError>) {
         match started {
             Ok(engine) => self.spawn_engine(engine),
             Err(err) => {
-                let _ = self.tx.send(Msg::StartFailed(format!("{err:#}")));
+                let _ = self.tx.send(Msg::StartFailed(err));
             }
         }
     }
@@ -375,34 +407,38 @@ impl Shell {
             Effect::StartRun { goal, scenario } => {
                 self.cancel_all();
                 let dir = self.session_dir(scenario.as_deref().unwrap_or(&goal));
-                let started = (self.backends.start)(scenario.as_deref()).and_then(|b| {
-                    Ok(Engine::start(
-                        &dir,
-                        b,
-                        self.engine.clone(),
-                        &goal,
-                        scenario.as_deref(),
-                    )?)
-                });
+                let started = (self.backends.start)(scenario.as_deref())
+                    .map_err(|e| StartError::backend(&e))
+                    .and_then(|b| {
+                        Engine::start(&dir, b, self.engine.clone(), &goal, scenario.as_deref())
+                            .map_err(StartError::Engine)
+                    });
                 self.launch(started);
             }
             Effect::OpenSession { text, label } => {
                 self.cancel_all();
                 let dir = self.session_dir("opened");
-                let started = (self.backends.start)(None).and_then(|b| {
-                    let goal = format!("(opened {label})");
-                    let mut e = Engine::start(&dir, b, self.engine.clone(), &goal, None)?;
-                    e.open_model(&text, &label)?;
-                    Ok(e)
-                });
+                let started = (self.backends.start)(None)
+                    .map_err(|e| StartError::backend(&e))
+                    .and_then(|b| {
+                        let goal = format!("(opened {label})");
+                        let mut e = Engine::start(&dir, b, self.engine.clone(), &goal, None)
+                            .map_err(StartError::Engine)?;
+                        e.open_model(&text, &label).map_err(StartError::Engine)?;
+                        Ok(e)
+                    });
                 self.launch(started);
             }
             Effect::Resume(dir) => {
                 self.cancel_all();
                 let started = Engine::recorded(&dir)
-                    .map_err(anyhow::Error::from)
-                    .and_then(|rec| (self.backends.resume)(&dir, &rec))
-                    .and_then(|b| Ok(Engine::resume(&dir, b, self.engine.clone())?));
+                    .map_err(StartError::Engine)
+                    .and_then(|rec| {
+                        (self.backends.resume)(&dir, &rec).map_err(|e| StartError::backend(&e))
+                    })
+                    .and_then(|b| {
+                        Engine::resume(&dir, b, self.engine.clone()).map_err(StartError::Engine)
+                    });
                 self.launch(started);
             }
             Effect::Command(c) => self.command(c),
@@ -485,5 +521,21 @@ mod tests {
         );
         let report = supervise(async { Ok(RunReport::of(&RunState::default())) }).await;
         assert!(report.is_ok(), "{report:?}");
+    }
+
+    /// An engine's refusal to start is said as `{:#}` of its error said it: with its causes.
+    #[test]
+    fn a_start_error_says_the_causes() {
+        let refusal = || EngineError::Output {
+            path: "/root/s/report.md".into(),
+            source: std::io::Error::from(std::io::ErrorKind::PermissionDenied),
+        };
+        let want = format!("{:#}", anyhow::Error::from(refusal()));
+        assert_eq!(StartError::Engine(refusal()).to_string(), want);
+        let backend = anyhow::anyhow!("no API key").context("openai");
+        assert_eq!(
+            StartError::backend(&backend).to_string(),
+            "openai: no API key"
+        );
     }
 }

@@ -5,7 +5,7 @@
 use crate::model::Model;
 use crate::pipeline::{Command, Progress, RunReport, RunState};
 use crate::plan::Trace;
-use crate::tui::EngineEnded;
+use crate::tui::{EngineEnded, StartError};
 use crossterm::event::{KeyEvent, MouseEvent};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -36,7 +36,7 @@ pub enum Msg {
         state: Box<RunState>,
     },
     /// A session could not start (no backend, the directory could not be made, a refused resume).
-    StartFailed(String),
+    StartFailed(StartError),
     /// Something the engine reported: a journaled event, streamed text, a review request, idleness,
     /// a notice, an export's result.
     Engine(Progress),

@@ -489,7 +489,7 @@ fn every_event() -> Vec<Event> {
             kind: pddl_forge::plan::CostKind::General,
         }),
         seconds: 1.192_389_142_000_000_1,
-        verdict: "unsolvable".into(),
+        verdict: Some(pddl_forge::plan::Verdict::GoalUnreachable),
         verdict_text: "no plan".into(),
         goal_reachable: None,
         involved_actions_rate: Some(2.0 / 3.0),

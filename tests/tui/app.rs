@@ -655,14 +655,14 @@ fn a_step_4_that_did_not_finish_says_why_once_and_no_made_up_time() {
 fn the_step_4_pane_says_whether_the_goal_is_proved_reachable_unreachable_or_unknown() {
     use pddl_forge::pipeline::{Event, PlanSummary};
     use pddl_forge::plan::Status;
-    let shown = |status: Status, verdict: &str| {
+    let shown = |status: Status, verdict: pddl_forge::plan::Verdict| {
         let mut a = app();
         open(&mut a, CLEAN);
         let summary = PlanSummary {
             planner: pddl_forge::planner_kind::PlannerKind::Builtin,
             status,
             message: "time limit of 1.000 s reached".into(),
-            verdict: verdict.into(),
+            verdict: Some(verdict),
             verdict_text: "every goal is reachable when delete effects are ignored".into(),
             // What an older journal wrote after any run without a plan.
             goal_reachable: Some(false),
@@ -676,10 +676,16 @@ fn the_step_4_pane_says_whether_the_goal_is_proved_reachable_unreachable_or_unkn
         a.update(key('4'));
         render(&a, 160, 48)
     };
-    let limit = shown(Status::TimeLimit, "relaxed-reachable");
+    let limit = shown(
+        Status::TimeLimit,
+        pddl_forge::plan::Verdict::RelaxedReachable,
+    );
     assert!(limit.contains("goal: unknown (timeout"), "{limit}");
     assert!(!limit.contains("unreachable"), "{limit}");
-    let proved = shown(Status::Unsolvable, "relaxed-reachable");
+    let proved = shown(
+        Status::Unsolvable,
+        pddl_forge::plan::Verdict::RelaxedReachable,
+    );
     assert!(proved.contains("goal: unreachable (proved"), "{proved}");
 }
 
@@ -1372,7 +1378,9 @@ fn a_started_session_and_a_failed_start_are_messages() {
     assert!(a.session.running());
     let mut b = app();
     b.update(code(KeyCode::Enter));
-    b.update(Msg::StartFailed("no API key".into()));
+    b.update(Msg::StartFailed(pddl_forge::tui::StartError::Backend(
+        "no API key".into(),
+    )));
     assert!(!b.session.running());
     assert_eq!(
         b.notice_text(),

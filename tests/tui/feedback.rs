@@ -94,9 +94,9 @@ fn a_failed_start_is_an_error_where_the_user_looks_and_r_tries_again() {
         let mut a = sized(app(), size);
         let first = a.update(code(KeyCode::Enter));
         assert!(matches!(first[..], [Effect::StartRun { .. }]));
-        a.update(Msg::StartFailed(
+        a.update(Msg::StartFailed(pddl_forge::tui::StartError::Backend(
             "cannot create /root/s/1-gripper: Permission denied".into(),
-        ));
+        )));
         let text = render(&a, size.0, size.1);
         assert!(!text.contains("(waiting for step 1)"), "{text}");
         assert!(text.contains("Permission denied"), "{text}");

@@ -237,10 +237,7 @@ pub fn summarize(
     };
     match &r.analysis {
         Some(a) => {
-            s.verdict = serde_json::to_value(a.verdict)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default();
+            s.verdict = Some(a.verdict);
             s.verdict_text = a.verdict_text.clone();
             s.involved_actions_rate = a.involved_actions_rate;
             s.unused_actions = a.unused_actions.clone();

@@ -52,7 +52,7 @@ impl App {
 
     /// The session could not start: the reason is shown as an error (on the message line and in
     /// the plan pane), and `r` tries again.
-    pub(super) fn on_start_failed(&mut self, err: String) {
+    pub(super) fn on_start_failed(&mut self, err: crate::tui::StartError) {
         self.session = Session::Closed;
         let hint = match self.retry {
             Some(Effect::Resume(_)) | None => "",
