@@ -27,6 +27,7 @@ use super::op_tables::Csr;
 use super::outcome::StopReason;
 use super::task::{split, Atom, LAction, Task, Term};
 use crate::model::formula::Derived;
+use crate::model::strata::{levels, Dep};
 use crate::model::Model;
 use std::collections::HashSet;
 
@@ -114,76 +115,33 @@ fn rules(
     Ok(())
 }
 
-/// The stratum of each rule: at least that of every derived atom of its body, and above that of
-/// every negated one. An error names a predicate defined through its own negation.
+/// The stratum of each rule (the model's stratifier, [`crate::model::strata::levels`]): at least
+/// that of every derived atom of its body, and above that of every negated one. An error names a
+/// predicate defined through its own negation.
 fn stratify(task: &Task) -> Result<Vec<u32>, CompileError> {
-    let top = task.derived.iter().filter(|&&d| d).count() as u32;
-    let mut level = vec![0u32; task.predicates.len()];
-    loop {
-        let mut changed = false;
-        for a in &task.axioms {
-            let h = a.add[0].pred as usize;
-            let pos = a.pre.iter().filter(|x| task.is_derived(x.pred));
-            let neg = a.neg.iter().filter(|x| task.is_derived(x.pred));
-            let need = pos
-                .map(|x| level[x.pred as usize])
-                .chain(neg.map(|x| level[x.pred as usize] + 1))
-                .max()
-                .unwrap_or(0);
-            if need > level[h] {
-                if need > top {
-                    return Err(CompileError::Invalid(format!(
-                        "invalid model: the derived predicate '{}' depends on its own negation (not stratified)",
-                        unstratified(task).unwrap_or(&a.name)
-                    )));
-                }
-                level[h] = need;
-                changed = true;
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
-    Ok(task
+    let heads: Vec<usize> = task.axioms.iter().map(|a| a.add[0].pred as usize).collect();
+    let bodies: Vec<Vec<Dep>> = task
         .axioms
         .iter()
-        .map(|a| level[a.add[0].pred as usize])
-        .collect())
-}
-
-/// A derived predicate with a rule that negates a predicate depending (through any rules) on it.
-fn unstratified(task: &Task) -> Option<&str> {
-    let n = task.predicates.len();
-    let mut deps: Vec<Vec<usize>> = vec![Vec::new(); n];
-    for a in &task.axioms {
-        let body = a
-            .pre
-            .iter()
-            .chain(&a.neg)
-            .filter(|x| task.is_derived(x.pred));
-        deps[a.add[0].pred as usize].extend(body.map(|x| x.pred as usize));
+        .map(|a| {
+            let pos = a.pre.iter().map(|x| (x, false));
+            let neg = a.neg.iter().map(|x| (x, true));
+            pos.chain(neg)
+                .filter(|(x, _)| task.is_derived(x.pred))
+                .map(|(x, strict)| Dep {
+                    node: x.pred as usize,
+                    strict,
+                })
+                .collect()
+        })
+        .collect();
+    match levels(&heads, &bodies, task.predicates.len()) {
+        Ok(level) => Ok(level.into_iter().map(|l| l as u32).collect()),
+        Err(c) => Err(CompileError::Invalid(format!(
+            "invalid model: the derived predicate '{}' depends on its own negation (not stratified)",
+            task.axioms[c.rule].name
+        ))),
     }
-    let reaches = |from: usize, to: usize| {
-        let mut seen = vec![false; n];
-        let mut stack = vec![from];
-        while let Some(p) = stack.pop() {
-            if p == to {
-                return true;
-            }
-            if !std::mem::replace(&mut seen[p], true) {
-                stack.extend(&deps[p]);
-            }
-        }
-        false
-    };
-    task.axioms.iter().find_map(|a| {
-        let h = a.add[0].pred as usize;
-        a.neg
-            .iter()
-            .any(|x| task.is_derived(x.pred) && reaches(x.pred as usize, h))
-            .then_some(a.name.as_str())
-    })
 }
 
 #[inline]
