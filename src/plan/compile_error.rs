@@ -121,8 +121,6 @@ impl CompileError {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::formula::Derived;
-    use crate::model::{Action, Formula};
 
     fn refused(what: Construct) -> CompileError {
         CompileError::CannotNormalise {
@@ -135,16 +133,7 @@ mod tests {
     /// (after the model's own actions) is named by its predicate, never by its hidden name.
     #[test]
     fn a_refusal_is_said_for_its_reader() {
-        let mut model = Model::default();
-        model.actions.push(Action {
-            name: "move".into(),
-            ..Action::default()
-        });
-        model.derived.push(Derived {
-            name: "above".into(),
-            params: Vec::new(),
-            formula: Formula::And(Vec::new()),
-        });
+        let model = crate::plan::construct::one_action_one_rule();
         let why = "its normal form has more than 512 disjuncts";
         let move_ = refused(Construct::Action {
             index: 0,

@@ -91,26 +91,32 @@ impl RuleActions {
     }
 }
 
+/// A model with one action, `move`, and one derived predicate, `above`: its relaxed model's
+/// action 1 is the rule of `above`.
+#[cfg(test)]
+pub(crate) fn one_action_one_rule() -> Model {
+    let mut model = Model::default();
+    model.actions.push(crate::model::Action {
+        name: "move".into(),
+        ..Default::default()
+    });
+    model.derived.push(crate::model::formula::Derived {
+        name: "above".into(),
+        params: Vec::new(),
+        formula: crate::model::Formula::And(Vec::new()),
+    });
+    model
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::formula::Derived;
-    use crate::model::{Action, Formula};
 
     /// The relaxed model's actions after the model's own are its rules, named by their predicate;
     /// the model's actions keep their names.
     #[test]
     fn a_hidden_action_is_named_in_the_users_terms() {
-        let mut model = Model::default();
-        model.actions.push(Action {
-            name: "move".into(),
-            ..Action::default()
-        });
-        model.derived.push(Derived {
-            name: "above".into(),
-            params: Vec::new(),
-            formula: Formula::And(Vec::new()),
-        });
+        let model = one_action_one_rule();
         let action = |index: usize, name: &str| Construct::Action {
             index,
             name: name.into(),

@@ -222,6 +222,18 @@ pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path)
     report
 }
 
+/// The report of a built-in run that a limit stopped before its search: the limit for the
+/// planner and the analysis alike.
+fn stopped_before_search(stop: StopReason, started: Instant) -> Step4Report {
+    let mut r = Step4Report::from_plan(PlanReport::new(
+        "built-in",
+        stop.clone().into_outcome(),
+        started,
+    ));
+    r.stop_analysis(stop);
+    r
+}
+
 fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Instant) -> Step4Report {
     // A model beyond STRIPS is normalised for the search, and analysed by `analysis_adl`: over the
     // search's own grounding when that is the analysis's task, else over a grounding of its own.
@@ -229,15 +241,7 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
     // Both freed on a thread of their own (millions of atoms take a while to free).
     let task = match compile(model, features, Purpose::Search, guard) {
         Ok(t) => Later::new(t),
-        Err(NotCompiled::Stopped(stop)) => {
-            let mut r = Step4Report::from_plan(PlanReport::new(
-                "built-in",
-                stop.clone().into_outcome(),
-                started,
-            ));
-            r.stop_analysis(stop);
-            return r;
-        }
+        Err(NotCompiled::Stopped(stop)) => return stopped_before_search(stop, started),
         Err(NotCompiled::Refused(e)) => {
             let mut r = Step4Report::from_plan(PlanReport::new(
                 "built-in",
@@ -256,15 +260,7 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
     };
     let g = match ground::ground(&task, guard) {
         Ok(g) => Later::new(g),
-        Err(stop) => {
-            let mut r = Step4Report::from_plan(PlanReport::new(
-                "built-in",
-                stop.clone().into_outcome(),
-                started,
-            ));
-            r.stop_analysis(stop);
-            return r;
-        }
+        Err(stop) => return stopped_before_search(stop, started),
     };
     let mut search = search::search(&task, &g, guard);
     search.seconds = started.elapsed().as_secs_f64();
