@@ -21,6 +21,7 @@ pub mod explore;
 pub mod suite;
 pub mod translate;
 pub mod witness;
+mod suite_error;
 
 pub use align::{read_alignment, Alignment, Side, Unaligned, Unmatched};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
@@ -29,3 +30,4 @@ pub use suite::{
     check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
 };
 pub use witness::{Kind, Witness};
+pub use suite_error::{CaseError, ManifestError, ReadError};

@@ -3,6 +3,7 @@
 use super::event::Step;
 use super::state::RunState;
 use super::step4_findings::{DeadEffectFinding, Step4Findings, UnreachableFinding, SCOPE};
+use crate::plan::Verdict;
 use serde::Serialize;
 use std::collections::BTreeMap;
 
@@ -142,7 +143,7 @@ impl RunReport {
             unreachable_actions: grouped.as_ref().map(|g| g.unreachable.clone()),
             dead_conditional_effects: grouped.map(|g| g.dead_effects),
             findings_scope: plan.map(|_| SCOPE.to_string()),
-            verdict: plan.map(|p| p.verdict.clone()),
+            verdict: plan.map(|p| p.verdict.map_or("", Verdict::word).to_string()),
             behaviour: plan.and_then(|p| p.behaviour.as_deref().cloned()),
             reference: plan.and_then(|p| p.reference.as_deref().cloned()),
             final_error_count: s.current.as_ref().map(|c| c.errors()),

@@ -29,10 +29,12 @@ mod axioms;
 mod compile;
 mod compile_error;
 mod complement;
+mod construct;
 mod cost_terms;
 mod estimate;
 mod expansion;
 pub mod fast_downward;
+mod fast_downward_error;
 mod findings;
 mod ground;
 mod grounded;
@@ -75,7 +77,7 @@ pub use plan_text::{
 pub use step4::{step4, Planner, Step4Report};
 pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_limited, validate_within, CostError};
-pub use validation::{StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
+pub use validation::{Rejected, StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
 
 pub use anytime::{solve_improving, ImprovedPlan, Improvement, ImprovementEnd};
 pub use limits::{Limits, DEFAULT_MEMORY_LIMIT};

@@ -158,7 +158,7 @@ impl Space {
 
     /// Whether the goal holds in `s`.
     pub fn goal_holds(&self, s: &[u64]) -> bool {
-        if self.g.unsolvable.is_some() {
+        if !self.g.unsolvable.is_empty() {
             return false;
         }
         let lits = self
@@ -229,7 +229,8 @@ impl Space {
     }
 
     /// Why the goal can never hold, when grounding already shows it.
-    pub fn goal_unreachable(&self) -> Option<&str> {
-        self.g.unsolvable.as_deref()
+    pub fn goal_unreachable(&self) -> Option<String> {
+        let why: Vec<String> = self.g.unsolvable.iter().map(ToString::to_string).collect();
+        (!why.is_empty()).then(|| why.join("; "))
     }
 }
