@@ -24,6 +24,9 @@ pub struct Pair<'a> {
     rfact: Vec<u32>,
     /// Per shared atom, its text on each side.
     atom_text: Vec<(String, String)>,
+    /// The shared atoms true in every state of each side (its static facts), one bit each.
+    cbase: Vec<u64>,
+    rbase: Vec<u64>,
 }
 
 /// An atom as the model writes it: `on(a, b)`.
@@ -102,6 +105,18 @@ impl<'a> Pair<'a> {
             });
             cfact.push(id);
         }
+        let words = atom_text.len().div_ceil(64).max(1);
+        let base = |sp: &Space, map: &[u32]| -> Vec<u64> {
+            let mut bits = vec![0u64; words];
+            for &f in sp.static_facts() {
+                let id = map[f as usize];
+                if id != NONE {
+                    bits[(id / 64) as usize] |= 1 << (id % 64);
+                }
+            }
+            bits
+        };
+        let (cbase, rbase) = (base(c, &cfact), base(r, &rfact));
         Pair {
             c,
             r,
@@ -110,6 +125,8 @@ impl<'a> Pair<'a> {
             cfact,
             rfact,
             atom_text,
+            cbase,
+            rbase,
         }
     }
 
@@ -129,49 +146,36 @@ impl<'a> Pair<'a> {
         Some(m[op as usize]).filter(|&x| x != NONE)
     }
 
-    /// The shared atoms true in `s` on `side`, ascending.
-    fn atoms(&self, side: Side, s: &[u64], buf: &mut Vec<u32>) -> Vec<u32> {
-        let (sp, map) = match side {
-            Side::Candidate => (self.c, &self.cfact),
-            Side::Reference => (self.r, &self.rfact),
+    /// The shared atoms true in `s` on `side`, one bit each.
+    fn atoms(&self, side: Side, s: &[u64]) -> Vec<u64> {
+        let (sp, map, base) = match side {
+            Side::Candidate => (self.c, &self.cfact, &self.cbase),
+            Side::Reference => (self.r, &self.rfact, &self.rbase),
         };
-        sp.true_facts(s, buf);
-        let mut v: Vec<u32> = buf
-            .iter()
-            .map(|&f| map[f as usize])
-            .filter(|&x| x != NONE)
-            .collect();
-        v.sort_unstable();
-        v.dedup();
-        v
+        let mut bits = base.clone();
+        sp.for_true_fluents(s, |f| {
+            let id = map[f as usize];
+            if id != NONE {
+                bits[(id / 64) as usize] |= 1 << (id % 64);
+            }
+        });
+        bits
     }
 
     /// The first shared atom true on one side only: its text on that side and the side.
     pub fn parting_atom(&self, cs: &[u64], rs: &[u64]) -> Option<(String, Side)> {
-        let mut buf = Vec::new();
         let (a, b) = (
-            self.atoms(Side::Candidate, cs, &mut buf),
-            self.atoms(Side::Reference, rs, &mut buf),
+            self.atoms(Side::Candidate, cs),
+            self.atoms(Side::Reference, rs),
         );
-        let (mut i, mut j) = (0, 0);
-        loop {
-            match (a.get(i), b.get(j)) {
-                (Some(x), Some(y)) if x == y => {
-                    i += 1;
-                    j += 1;
-                }
-                (Some(x), Some(y)) if x < y => {
-                    return Some((self.atom_text[*x as usize].0.clone(), Side::Candidate))
-                }
-                (Some(_), Some(y)) | (None, Some(y)) => {
-                    return Some((self.atom_text[*y as usize].1.clone(), Side::Reference))
-                }
-                (Some(x), None) => {
-                    return Some((self.atom_text[*x as usize].0.clone(), Side::Candidate))
-                }
-                (None, None) => return None,
-            }
-        }
+        let (w, (x, y)) = a.iter().zip(&b).enumerate().find(|(_, (x, y))| x != y)?;
+        let bit = (x ^ y).trailing_zeros();
+        let id = w * 64 + bit as usize;
+        Some(if x >> bit & 1 == 1 {
+            (self.atom_text[id].0.clone(), Side::Candidate)
+        } else {
+            (self.atom_text[id].1.clone(), Side::Reference)
+        })
     }
 
     /// A ground action of `side` as a plan step in its vocabulary.

@@ -198,7 +198,8 @@ impl Space {
         self.g.ops.len()
     }
 
-    /// How many facts the space knows (static and fluent): the range of [`Space::true_facts`].
+    /// How many facts the space knows (static and fluent): the range of the fact ids [`Space::for_true_fluents`] and
+    /// [`Space::static_facts`] give.
     pub fn facts(&self) -> usize {
         self.g.facts.len()
     }
@@ -215,17 +216,23 @@ impl Space {
         )
     }
 
-    /// Every fact true in `s`: the static ones and the fluent ones set (the hidden goal fact left
-    /// out), ascending.
-    pub fn true_facts(&self, s: &[u64], out: &mut Vec<u32>) {
-        out.clear();
-        out.extend_from_slice(&self.static_facts);
-        for (v, &f) in self.g.var_fact.iter().enumerate() {
-            if holds(s, v as u32) && Some(v as u32) != self.goal_var {
-                out.push(f);
+    /// Calls `f` with every fluent fact true in `s` (the hidden goal fact left out), ascending.
+    pub fn for_true_fluents(&self, s: &[u64], mut f: impl FnMut(u32)) {
+        for (w, &word) in s.iter().enumerate() {
+            let mut x = word;
+            while x != 0 {
+                let v = (w * 64) as u32 + x.trailing_zeros();
+                x &= x - 1;
+                if Some(v) != self.goal_var {
+                    f(self.g.var_fact[v as usize]);
+                }
             }
         }
-        out.sort_unstable();
+    }
+
+    /// The facts true in every state: the static facts of the initial state.
+    pub fn static_facts(&self) -> &[u32] {
+        &self.static_facts
     }
 
     /// Why the goal can never hold, when grounding already shows it.
