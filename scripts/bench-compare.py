@@ -5,7 +5,8 @@
   scripts/bench-compare.py [--runs 11] [--binary target/release/pddl-forge]
 
 Comparisons: blocksworld p05, p10 and p15 against the same domain (no difference found) and against
-a copy with a missing precondition injected (stack onto a block that is not clear: differs), a
+a copy with a missing precondition injected (stack onto a block that is not clear: differs), 12
+blocks all on the table (generated; the breadth-first search reaches its 20,000 state pairs), a
 renamed copy of p05 (every name changed: no difference found), and GPT-4's blocksworld against the
 golden IPC domain (../shared/llm-outputs). Prints per comparison the verdict, the median, fastest
 and slowest wall time over the runs, the time the comparison itself reports (`explored.seconds`),
@@ -45,6 +46,12 @@ def cases(tmp):
     for p in ["p05", "p10", "p15"]:
         out.append((f"blocksworld {p} itself", [bw / "domain.pddl", bw / f"{p}.pddl", "--reference", bw / "domain.pddl"]))
         out.append((f"blocksworld {p} missing precondition", [loose, bw / f"{p}.pddl", "--reference", bw / "domain.pddl"]))
+    flat = tmp / "flat12.pddl"
+    blocks = [f"b{i}" for i in range(1, 13)]
+    flat.write_text("(define (problem flat12) (:domain blocksworld-4ops) (:objects " + " ".join(blocks)
+                    + ") (:init (arm-empty) " + " ".join(f"(on-table {b}) (clear {b})" for b in blocks)
+                    + ") (:goal (and " + " ".join(f"(on {a} {b})" for a, b in zip(blocks, blocks[1:])) + ")))")
+    out.append(("12 blocks on the table itself", [bw / "domain.pddl", flat, "--reference", bw / "domain.pddl"]))
     out.append(("blocksworld p05 renamed copy", [bw / "domain.pddl", bw / "p05.pddl", "--reference", tmp / "renamed.pddl", tmp / "renamed-p05.pddl"]))
     out.append(("GPT-4 blocks vs golden", [LLM / "gpt-4" / "blocks" / "default" / "domain.pddl", "--reference", LLM / "golden" / "blocks.pddl", golden_p01]))
     return out
