@@ -6,8 +6,9 @@
 //! or `unknown` (a limit cut the exploration short: never a finding).
 
 use super::agreement::{walk, Walks};
-use super::align::{propose, settle, Alignment, Side, Unaligned, Unmatched};
+use super::align::{propose, Alignment, Side, Unaligned};
 use super::explore::{breadth_first, Bounds, Breadth, Found, Pair};
+use super::settle::{settle, Unmatched};
 use super::translate::{sides, Sides};
 use super::witness::{parted, rejected, Kind, Witness};
 use crate::model::Model;

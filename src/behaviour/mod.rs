@@ -6,6 +6,7 @@
 //!   each case to the task it runs on.
 //! - [`cases`]: runs a case under a time limit: pass, fail or unknown (a limit), with its evidence.
 //! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed.
+//! - [`settle`]: what the proposal leaves: the `--align` file, names without a counterpart.
 //! - [`translate`]: both sides on one problem, each in its own vocabulary.
 //! - [`explore`]: both state spaces side by side, breadth-first over the states reached by the
 //!   same steps.
@@ -18,12 +19,14 @@ pub mod align;
 pub mod cases;
 pub mod compare;
 pub mod explore;
+pub mod settle;
 pub mod suite;
 pub mod translate;
 pub mod witness;
 
-pub use align::{read_alignment, Alignment, Side, Unaligned, Unmatched};
+pub use align::{Alignment, Side, Unaligned};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
+pub use settle::{read_alignment, Unmatched};
 pub use suite::{read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest};
 pub use witness::{Kind, Witness};
