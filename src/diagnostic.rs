@@ -1,4 +1,5 @@
-//! Findings as data: the `Diagnostic` every reader and checker returns, its `Code` and `Severity`.
+//! Findings as data: the `Diagnostic` every reader and checker returns, its `Code` and `Severity`,
+//! and the `Fix`es it proposes (JSON Patches on the model as written, with how sure each is).
 //!
 //! Checker findings are never `Err`: they are values the pipeline counts, shows and feeds back to the LLM.
 //! Each code maps to one row (and variant) of the paper's Table I, or to a check of our own.
@@ -159,6 +160,61 @@ pub struct Diagnostic {
     pub message: String,
     /// The "suggestion for LLM".
     pub suggestion: String,
+    /// Concrete edits that would resolve the finding, best first (empty when none can be proposed).
+    #[serde(default)]
+    pub fixes: Vec<Fix>,
+}
+
+/// How sure a fix is, as rustc and clippy say it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Applicability {
+    /// Safe to apply unattended: applied and checked again, the finding's error is gone and no
+    /// error was added.
+    Machine,
+    /// A real candidate a human should confirm.
+    Maybe,
+    /// Needs a value only the human knows; the patch marks it (`"placeholder"` on the operation).
+    Placeholder,
+}
+
+impl fmt::Display for Applicability {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Applicability::Machine => "machine",
+            Applicability::Maybe => "maybe",
+            Applicability::Placeholder => "placeholder",
+        })
+    }
+}
+
+/// One concrete edit: a JSON Patch (RFC 6902) on the model file as written, its title in words and
+/// how sure it is.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Fix {
+    pub title: String,
+    pub applicability: Applicability,
+    pub patch: Vec<crate::patch::Op>,
+}
+
+impl Fix {
+    /// A fix; one whose patch holds a placeholder is a placeholder fix whatever `applicability` says.
+    pub fn new(
+        title: impl Into<String>,
+        applicability: Applicability,
+        patch: Vec<crate::patch::Op>,
+    ) -> Fix {
+        let applicability = if patch.iter().any(crate::patch::Op::is_placeholder) {
+            Applicability::Placeholder
+        } else {
+            applicability
+        };
+        Fix {
+            title: title.into(),
+            applicability,
+            patch,
+        }
+    }
 }
 
 impl Diagnostic {
@@ -177,6 +233,7 @@ impl Diagnostic {
             column: None,
             message: message.into(),
             suggestion: suggestion.into(),
+            fixes: Vec::new(),
         }
     }
 
@@ -221,7 +278,7 @@ impl Diagnostic {
 impl Serialize for Diagnostic {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         use serde::ser::SerializeStruct;
-        let mut o = s.serialize_struct("Diagnostic", 8)?;
+        let mut o = s.serialize_struct("Diagnostic", 9)?;
         o.serialize_field("code", &self.code)?;
         o.serialize_field("kind", self.kind())?;
         o.serialize_field("severity", &self.severity)?;
@@ -230,6 +287,7 @@ impl Serialize for Diagnostic {
         o.serialize_field("column", &self.column)?;
         o.serialize_field("message", &self.message)?;
         o.serialize_field("suggestion", &self.suggestion)?;
+        o.serialize_field("fixes", &self.fixes)?;
         o.end()
     }
 }
@@ -306,7 +364,7 @@ mod tests {
         let text = serde_json::to_string(&d).unwrap();
         assert_eq!(
             text,
-            r#"{"code":"undefined-type","kind":"Missing Type","severity":"error","path":"/types/0","line":null,"column":3,"message":"m","suggestion":"s"}"#
+            r#"{"code":"undefined-type","kind":"Missing Type","severity":"error","path":"/types/0","line":null,"column":3,"message":"m","suggestion":"s","fixes":[]}"#
         );
         let back: Diagnostic = serde_json::from_str(&text).unwrap();
         assert_eq!(back, d);

@@ -12,6 +12,7 @@
 //!   templates; the model's JSON Schema for constrained output.
 //! - [`pipeline`]: the engine; so far its crash-safe session journal and the five scenarios.
 //! - [`tui`]: the interactive terminal UI (the only module that uses ratatui, crossterm, tui-textarea).
+//! - [`patch`]: JSON Patch (RFC 6902) as data and its application, the form of every fix.
 //! - [`text`]: untrusted text made safe for a terminal (control characters replaced).
 //! - [`planner_kind`]: which planner runs (built-in or Fast Downward), as flags, reports and
 //!   journals name it.
@@ -29,6 +30,7 @@ pub mod diagnostic;
 pub mod digest;
 pub mod llm;
 pub mod model;
+pub mod patch;
 pub mod pddl;
 pub mod pipeline;
 pub mod plan;

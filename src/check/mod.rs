@@ -66,6 +66,7 @@ mod actions;
 mod case;
 mod costs;
 mod domain;
+pub mod fixes;
 mod formulas;
 mod goal_reach;
 mod index;
@@ -82,18 +83,56 @@ use crate::diagnostic::Diagnostic;
 use crate::model::{read_model, Model};
 use index::Index;
 
-/// Runs every consistency check on the model, in model order.
+/// Runs every consistency check on the model, in model order, each finding with its fixes. The
+/// fixes are tried on the model's canonical JSON when the findings' pointers are its pointers (the
+/// model was read from canonical text, or built); otherwise none is `machine` ([`check_text`]
+/// tries them on the text as written).
 pub fn check(model: &Model) -> Vec<Diagnostic> {
+    let mut out = check_with_fixes(model);
+    if out.iter().all(|d| d.fixes.is_empty()) {
+        return out;
+    }
+    let mut canon = model.clone();
+    canon.source_map = Default::default();
+    if fixes::pointers_match(model, &canon) {
+        fixes::verify::verify(&crate::model::to_json_value(model), &mut out, &recheck);
+    } else {
+        fixes::verify::unverified(&mut out);
+    }
+    out
+}
+
+/// The findings with their fixes as proposed, not yet tried.
+fn check_with_fixes(model: &Model) -> Vec<Diagnostic> {
     let ix = Index::new(model);
+    let mut out = check_only(model, &ix);
+    let from = model.origin.findings.len().min(out.len());
+    fixes::propose(model, &ix, &mut out[from..]);
+    out
+}
+
+/// Reads and checks a patched document, without fixes (what a fix is tried by).
+fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
+    let read = crate::model::read_model_value(doc);
+    let mut diags = read.diagnostics;
+    if let Some(m) = &read.model {
+        diags.extend(check_only(m, &Index::new(m)));
+    }
+    diags
+}
+
+/// The checks alone.
+fn check_only(model: &Model, ix: &Index) -> Vec<Diagnostic> {
+    let ix = ix;
     let mut out = model.origin.findings.clone();
     domain::check_domain_name(model, &mut out);
-    domain::check_types(model, &ix, &mut out);
-    domain::check_constants(model, &ix, &mut out);
-    domain::check_predicates(model, &ix, &mut out);
-    costs::check_functions(model, &ix, &mut out);
-    formulas::check_derived(model, &ix, &mut out);
-    actions::check_actions(model, &ix, &mut out);
-    problem::check_problem(model, &ix, &mut out);
+    domain::check_types(model, ix, &mut out);
+    domain::check_constants(model, ix, &mut out);
+    domain::check_predicates(model, ix, &mut out);
+    costs::check_functions(model, ix, &mut out);
+    formulas::check_derived(model, ix, &mut out);
+    actions::check_actions(model, ix, &mut out);
+    problem::check_problem(model, ix, &mut out);
     if model.origin.imported {
         imported_findings(&mut out);
     }
@@ -114,13 +153,27 @@ fn imported_findings(out: &mut [Diagnostic]) {
 }
 
 /// Reads a model from text and checks it: the reader's diagnostics first, then the checks' (when
-/// a model could be read at all).
+/// a model could be read at all). The fixes are tried on the JSON as written.
 pub fn check_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
+    if text.len() <= crate::model::read::MAX_MODEL_BYTES {
+        let json = crate::model::extract::extract_json(text).1;
+        if let Ok(v) = serde_json::from_str::<serde_json::Value>(json) {
+            return check_value(&v);
+        }
+    }
     let read = read_model(text);
+    (read.model, read.diagnostics)
+}
+
+/// Reads and checks the JSON of a model file as written, with its fixes tried on it.
+pub fn check_value(v: &serde_json::Value) -> (Option<Model>, Vec<Diagnostic>) {
+    let read = crate::model::read_model_value(v);
     let mut diags = read.diagnostics;
     if let Some(m) = &read.model {
-        diags.extend(check(m));
+        diags.extend(check_with_fixes(m));
     }
+    fixes::propose_for_reader(v, &mut diags);
+    fixes::verify::verify(v, &mut diags, &recheck);
     (read.model, diags)
 }
 

@@ -1,9 +1,10 @@
-//! `pddl-forge check`: diagnostics for a JSON model, optionally with deterministic repairs.
+//! `pddl-forge check`: diagnostics for a JSON model with their fixes, optionally applying the
+//! `machine` ones (`--fix`).
 
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::check::{check_text, repair};
+use pddl_forge::check::check_text;
+use pddl_forge::check::fixes::{apply_machine_fixes, Applied};
 use pddl_forge::diagnostic::{has_errors, Counts, Diagnostic};
-use pddl_forge::model::to_json_string;
 use std::path::Path;
 
 pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow::Result<u8> {
@@ -22,12 +23,22 @@ pub fn run(path: &Path, format: Format, fix: bool, out: Option<&Path>) -> anyhow
     let mut edits = Vec::new();
     let mut final_diags = diags.clone();
     if fix {
-        if let (Some(m), Some(out)) = (&model, out) {
+        if let (Some(_), Some(out)) = (&model, out) {
             if !unusable {
-                let r = repair::repair(m);
-                pddl_forge::atomic::write_atomic(out, to_json_string(&r.model).as_bytes())?;
-                final_diags = pddl_forge::check::check(&r.model);
-                edits = r.edits;
+                let json = pddl_forge::model::extract::extract_json(&text).1;
+                let source: serde_json::Value = serde_json::from_str(json)?;
+                let run = apply_machine_fixes(&source);
+                // Nothing applied: the copy is the file as it was, byte for byte.
+                let bytes = if run.applied.is_empty() {
+                    text.clone().into_bytes()
+                } else {
+                    let mut t = serde_json::to_string_pretty(&run.document)?;
+                    t.push('\n');
+                    t.into_bytes()
+                };
+                pddl_forge::atomic::write_atomic(out, &bytes)?;
+                final_diags = run.diagnostics;
+                edits = run.applied;
             }
         }
     }
@@ -76,7 +87,7 @@ fn human_suggestion(d: &Diagnostic) -> std::borrow::Cow<'_, str> {
 fn print_human(
     path: &Path,
     diags: &[Diagnostic],
-    fixed: Option<(&Vec<repair::Edit>, &Vec<Diagnostic>)>,
+    fixed: Option<(&Vec<Applied>, &Vec<Diagnostic>)>,
     out: Option<&Path>,
 ) {
     let file = path.display();
@@ -89,22 +100,27 @@ fn print_human(
             d.message
         );
         out!("    suggestion: {}", human_suggestion(d));
+        for f in &d.fixes {
+            out!("    fix ({}): {}", f.applicability, f.title);
+        }
     }
     let c = Counts::of(diags);
     out!("{file}: {} error(s), {} warning(s)", c.errors, c.warnings);
     if let Some((edits, after)) = fixed {
         let out = out.map(|p| p.display().to_string()).unwrap_or_default();
         if edits.is_empty() {
-            out!("no deterministic repair applies; wrote an unchanged copy to {out}");
+            out!("no machine-applicable fix; wrote an unchanged copy to {out}");
         } else {
-            out!("applied {} repair(s), wrote {out}:", edits.len());
+            out!("applied {} fix(es), wrote {out}:", edits.len());
             for e in edits {
-                out!("  {} [{}] {}", e.path, e.code, e.description);
+                out!("  {} [{}] {}", e.path, e.code, e.title);
+                let patch = serde_json::to_string(&e.patch).unwrap_or_default();
+                out!("    patch: {}", pddl_forge::text::sanitize(&patch));
             }
         }
         let c = Counts::of(after);
         out!(
-            "{out}: {} error(s), {} warning(s) after repair",
+            "{out}: {} error(s), {} warning(s) after the fixes",
             c.errors,
             c.warnings
         );

@@ -4,7 +4,7 @@
 //! `null`, never a default that reads as a finding: a list is `[]` only when it is known to be empty.
 //! docs/cli.md "JSON output" documents each field; `tests/cli/json_schema.rs` holds the two together.
 
-use pddl_forge::check::repair::Edit;
+use pddl_forge::check::fixes::Applied;
 use pddl_forge::diagnostic::{Counts, Diagnostic};
 use pddl_forge::plan::{
     Analysis, DeadEffect, GoalFinding, Outcome, PlanCost, PlanReport, StatedCost, Status,
@@ -22,13 +22,13 @@ pub struct CheckJson<'a> {
     /// The diagnostics of the model (after the repairs, with `--fix`).
     pub diagnostics: &'a [Diagnostic],
     pub counts: Counts,
-    /// The repairs `--fix` applied (`[]`: none applied); `null` without `--fix`, or when the model
-    /// could not be read.
-    pub edits: Option<&'a [Edit]>,
+    /// The fixes `--fix` applied, in order (`[]`: none applied); `null` without `--fix`, or when
+    /// the model could not be read.
+    pub edits: Option<&'a [Applied]>,
 }
 
 impl<'a> CheckJson<'a> {
-    pub fn new(diagnostics: &'a [Diagnostic], edits: Option<&'a [Edit]>) -> CheckJson<'a> {
+    pub fn new(diagnostics: &'a [Diagnostic], edits: Option<&'a [Applied]>) -> CheckJson<'a> {
         CheckJson {
             schema_version: SCHEMA_VERSION,
             diagnostics,

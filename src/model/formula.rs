@@ -142,6 +142,21 @@ impl super::Model {
             f(&mut n.args);
         }
     }
+    /// Calls `f` with every literal beyond STRIPS (formulas, compound effects, derived bodies and
+    /// goal formulas) of the domain side (`actions`: actions and derived bodies) and the goal.
+    pub fn formula_literals_mut(&mut self, actions: bool, f: &mut dyn FnMut(&mut Literal)) {
+        if actions {
+            for d in &mut self.derived {
+                d.formula.visit_mut(&mut |_| {}, f);
+            }
+            for a in &mut self.actions {
+                a.visit_formulas_mut(&mut |_| {}, f);
+            }
+        }
+        for x in &mut self.problem.goal_formulas {
+            x.visit_mut(&mut |_| {}, f);
+        }
+    }
 }
 
 impl Formula {
