@@ -111,8 +111,8 @@ fn check_with_fixes(model: &Model) -> Vec<Diagnostic> {
     out
 }
 
-/// Reads and checks a patched document, without fixes (what a fix is tried by).
-fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
+/// Reads and checks the JSON of a model file, without fixes (what a fix is tried by).
+pub fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
     let read = crate::model::read_model_value(doc);
     let mut diags = read.diagnostics;
     if let Some(m) = &read.model {
@@ -123,7 +123,6 @@ fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
 
 /// The checks alone.
 fn check_only(model: &Model, ix: &Index) -> Vec<Diagnostic> {
-    let ix = ix;
     let mut out = model.origin.findings.clone();
     domain::check_domain_name(model, &mut out);
     domain::check_types(model, ix, &mut out);

@@ -4,8 +4,12 @@
 #[path = "../util/mod.rs"]
 mod util;
 
+#[path = "../util/faults.rs"]
+mod faults;
+
 mod benchmarks;
 mod codes;
 mod fast_downward;
+mod fixes;
 mod formulas;
 mod repair;

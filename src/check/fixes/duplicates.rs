@@ -162,24 +162,30 @@ pub(super) fn name_clash(ctx: &Ctx, e: &Entry, name: Option<&str>) -> Vec<Fix> {
             Maybe,
             vec![Op::remove(e.pointer.clone())],
         )],
-        (Place::Signature(ai), Some(param)) => {
+        (Place::Signature(_), Some(param)) => {
+            // Every action with a parameter of that name has the clash: one rename for all.
             let to = ctx.fresh(param);
             ctx.edit(
-                format!("Rename the parameter '{param}' to '{to}' in the action"),
+                format!("Rename the parameter '{param}' to '{to}' in every action that has it"),
                 Machine,
                 |m| {
-                    let a = &mut m.actions[ai];
-                    for p in a.params.iter_mut().filter(|p| p.name == param) {
-                        p.name = to.clone();
-                    }
-                    for x in a
-                        .preconditions
+                    for a in m
+                        .actions
                         .iter_mut()
-                        .chain(&mut a.effects)
-                        .flat_map(|l| &mut l.args)
+                        .filter(|a| a.params.iter().any(|p| p.name == param))
                     {
-                        if x == param {
-                            *x = to.clone();
+                        for p in a.params.iter_mut().filter(|p| p.name == param) {
+                            p.name = to.clone();
+                        }
+                        for x in a
+                            .preconditions
+                            .iter_mut()
+                            .chain(&mut a.effects)
+                            .flat_map(|l| &mut l.args)
+                        {
+                            if x == param {
+                                *x = to.clone();
+                            }
                         }
                     }
                 },

@@ -7,10 +7,11 @@
 //! One file per family: [`names`] (undeclared and misspelled references, arity and type of
 //! arguments), [`types`] (the type hierarchy and typed parameters), [`duplicates`] (copies and
 //! clashes), [`problem`] (the initial state, the goal and unused declarations), [`rename`] (a name
-//! changed everywhere it is used), [`fields`] (unknown fields of the JSON); [`apply`] applies the
+//! changed everywhere it is used), [`costs`] (action costs), [`fields`] (unknown fields of the JSON); [`apply`] applies the
 //! `machine` ones for `check --fix`.
 
 pub mod apply;
+mod costs;
 mod ctx;
 mod duplicates;
 mod entries;
@@ -90,6 +91,10 @@ fn for_finding(ctx: &Ctx, d: &Diagnostic) -> Vec<Fix> {
         UnreachableGoalPredicate => problem::unreachable_goal(ctx, e),
         UndefinedFunction => names::undefined_function(ctx, e, q.first().copied()),
         MissingFunctionValue => problem::missing_function_value(ctx, e, &q),
+        FunctionMismatch => costs::function_mismatch(ctx, e),
+        TotalCostInCost => costs::total_cost_in_cost(ctx, e),
+        ConflictingFunctionValue => costs::conflicting_value(ctx, e),
+        CostOutOfRange => costs::out_of_range(ctx, e),
         _ => Vec::new(),
     }
 }

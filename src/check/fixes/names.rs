@@ -252,9 +252,11 @@ pub(super) fn undefined_object(ctx: &Ctx, e: &Entry, obj: Option<&str>) -> Vec<F
     out
 }
 
-/// type-as-parameter and type-not-in-signature: the argument names a type.
+/// type-as-parameter and type-not-in-signature: the argument names a type. The type written as an
+/// argument means one parameter in the whole action: every literal of the action that writes it
+/// gets the parameter.
 pub(super) fn type_as_argument(ctx: &Ctx, e: &Entry, arg: Option<&str>) -> Vec<Fix> {
-    let (Some((Some(ai), lit)), Some(arg)) = (ctx.literal(e.place), arg) else {
+    let (Some((Some(ai), _)), Some(arg)) = (ctx.literal(e.place), arg) else {
         return Vec::new();
     };
     let a = &ctx.m.actions[ai];
@@ -267,25 +269,44 @@ pub(super) fn type_as_argument(ctx: &Ctx, e: &Entry, arg: Option<&str>) -> Vec<F
         .filter(|p| p.types.iter().any(|t| ctx.ix.types.is_subtype(t, ty)))
         .map(|p| p.name.as_str())
         .collect();
-    let mut out = replace_arg(ctx, e, lit, (arg, None), &params, "parameter");
-    let Some(k) = lit.args.iter().position(|x| x == arg) else {
-        return out;
+    let use_param = |m: &mut crate::model::Model, name: &str| {
+        let b = &mut m.actions[ai];
+        for x in b
+            .preconditions
+            .iter_mut()
+            .chain(&mut b.effects)
+            .flat_map(|l| &mut l.args)
+        {
+            if x == arg {
+                *x = name.to_string();
+            }
+        }
     };
+    let sure = if params.len() == 1 { Machine } else { Maybe };
+    let mut out: Vec<Fix> = params
+        .iter()
+        .filter_map(|p| {
+            ctx.edit(
+                format!(
+                    "Use the parameter '{p}' instead of '{arg}' in action '{}'",
+                    a.name
+                ),
+                sure,
+                |m| use_param(m, p),
+            )
+        })
+        .collect();
     let name = fresh_param(ctx, ai, &ty.to_lowercase());
-    let mut sig = a.clone();
-    sig.params.push(Param::new(name.clone(), ty));
-    let mut l = lit.clone();
-    l.args[k] = name.clone();
-    out.push(Fix::new(
+    out.extend(ctx.edit(
         format!(
-            "Add the parameter '{name}: {ty}' to action '{}' and use it here",
+            "Add the parameter '{name}: {ty}' to action '{}' and use it for '{arg}'",
             a.name
         ),
         Maybe,
-        vec![
-            Op::replace(ctx.m.action_pointer(ai, "signature"), sig.signature()),
-            Op::replace(e.pointer.clone(), l.to_string()),
-        ],
+        |m| {
+            m.actions[ai].params.push(Param::new(name.clone(), ty));
+            use_param(m, &name);
+        },
     ));
     out
 }

@@ -42,19 +42,40 @@ pub(super) fn unusable_init(ctx: &Ctx, e: &Entry) -> Vec<Fix> {
         return Vec::new();
     };
     let m = ctx.m;
-    let pointers: Vec<String> = (0..m.problem.init.len())
+    let facts: Vec<String> = (0..m.problem.init.len())
         .filter(|&i| m.problem.init[i].predicate == lit.predicate)
         .map(|i| m.pointer("/problem/init", i))
         .collect();
-    vec![Fix::new(
-        format!(
-            "Remove the {} initial fact(s) of '{}'",
-            pointers.len(),
-            lit.predicate
-        ),
+    let n = facts.len();
+    // Used nowhere else, the declaration goes with its facts (else it would be unused).
+    let elsewhere = m.problem.goal.iter().any(|l| l.predicate == lit.predicate)
+        || ctx
+            .ix
+            .usage
+            .get(lit.predicate.as_str())
+            .is_some_and(|u| u.first_action.is_some())
+        || !m.derived.is_empty()
+        || !m.problem.goal_formulas.is_empty();
+    let decl = m.predicates.iter().position(|p| p.name == lit.predicate);
+    let mut pointers = facts.clone();
+    let mut out = Vec::new();
+    if let (false, Some(d)) = (elsewhere, decl) {
+        pointers.push(m.pointer("/predicates", d));
+        out.push(Fix::new(
+            format!(
+                "Remove the predicate '{}' and its {n} initial fact(s)",
+                lit.predicate
+            ),
+            Maybe,
+            removals(pointers),
+        ));
+    }
+    out.push(Fix::new(
+        format!("Remove the {n} initial fact(s) of '{}'", lit.predicate),
         Maybe,
-        removals(pointers),
-    )]
+        removals(facts),
+    ));
+    out
 }
 
 pub(super) fn unused_predicate(_ctx: &Ctx, e: &Entry) -> Vec<Fix> {
