@@ -122,7 +122,7 @@ pub fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
 }
 
 /// The checks alone.
-fn check_only(model: &Model, ix: &Index) -> Vec<Diagnostic> {
+pub(crate) fn check_only(model: &Model, ix: &Index) -> Vec<Diagnostic> {
     let mut out = model.origin.findings.clone();
     domain::check_domain_name(model, &mut out);
     domain::check_types(model, ix, &mut out);

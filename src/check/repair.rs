@@ -44,21 +44,53 @@ pub struct Repair {
     pub edits: Vec<Edit>,
 }
 
-/// Applies every deterministic repair to a copy of the model.
+/// Applies every deterministic repair to a copy of the model. Each step is checked: one after
+/// which some code has more errors than before is taken back (declaring a misspelled type as a
+/// new root type, for one, makes the arguments of that type stop fitting their slots).
 pub fn repair(model: &Model) -> Repair {
     let mut m = model.clone();
     let mut edits = Vec::new();
-    type_case(&mut m, &mut edits);
-    let before = m.types.len();
-    undeclared_types(&mut m, &mut edits);
-    if m.types.len() > before {
-        type_case(&mut m, &mut edits);
-    }
-    untyped_params(&mut m, &mut edits);
-    object_names(&mut m, &mut edits);
-    duplicates(&mut m, &mut edits);
+    guarded(&mut m, &mut edits, &|m, e| {
+        type_case(m, e);
+        let before = m.types.len();
+        undeclared_types(m, e);
+        if m.types.len() > before {
+            type_case(m, e);
+        }
+    });
+    guarded(&mut m, &mut edits, &|m, e| type_case(m, e));
+    guarded(&mut m, &mut edits, &|m, e| untyped_params(m, e));
+    guarded(&mut m, &mut edits, &|m, e| object_names(m, e));
+    guarded(&mut m, &mut edits, &|m, e| duplicates(m, e));
     m.source_map = SourceMap::default();
     Repair { model: m, edits }
+}
+
+/// Runs one repair step on a copy and keeps it only when no code has more errors after it.
+fn guarded(m: &mut Model, edits: &mut Vec<Edit>, step: &dyn Fn(&mut Model, &mut Vec<Edit>)) {
+    let mut copy = m.clone();
+    let mut new = Vec::new();
+    step(&mut copy, &mut new);
+    if new.is_empty() {
+        return;
+    }
+    let errors = |m: &Model| {
+        let mut n: HashMap<Code, usize> = HashMap::new();
+        for d in super::check_only(m, &super::Index::new(m)) {
+            if d.is_error() {
+                *n.entry(d.code).or_default() += 1;
+            }
+        }
+        n
+    };
+    let before = errors(m);
+    if errors(&copy)
+        .iter()
+        .all(|(c, k)| *k <= before.get(c).copied().unwrap_or(0))
+    {
+        *m = copy;
+        edits.extend(new);
+    }
 }
 
 fn plural(n: usize, one: &str, many: &str) -> String {

@@ -146,6 +146,20 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
                 row.good += usize::from(good);
                 row.clean += usize::from(doc == clean);
             }
+            // The engine's deterministic repairs: no new kind of error either.
+            if let Some(m) = pddl_forge::model::read_model_value(&f.doc).model {
+                let r = pddl_forge::check::repair(&m);
+                let new: Vec<Code> = codes(&pddl_forge::check::check(&r.model), true)
+                    .difference(&codes(&diags, true))
+                    .copied()
+                    .collect();
+                if !new.is_empty() {
+                    problems.push(format!(
+                        "{name} {} ({}): repair added {new:?}",
+                        f.code, f.what
+                    ));
+                }
+            }
             // check --fix: no new kind of error, no entry lost, nothing touched when nothing applies.
             let run = apply_machine_fixes(&f.doc);
             let new_errors: Vec<Code> = codes(&run.diagnostics, true)
