@@ -5,6 +5,7 @@
 mod util;
 
 mod core;
+mod fix;
 mod hardening;
 mod json_schema;
 mod plan;
