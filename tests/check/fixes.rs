@@ -103,6 +103,8 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
     let mut rows: BTreeMap<&str, Row> = BTreeMap::new();
     let mut problems = Vec::new();
     let mut models = 0;
+    // check --fix: copies run, copies it changed, copies it left without an error.
+    let (mut runs, mut changed, mut no_error) = (0, 0, 0);
     for (name, model) in domains() {
         let clean = faults::file(&model);
         let clean_diags = recheck(&clean);
@@ -162,6 +164,9 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
             }
             // check --fix: no new kind of error, no entry lost, nothing touched when nothing applies.
             let run = apply_machine_fixes(&f.doc);
+            runs += 1;
+            changed += usize::from(!run.applied.is_empty());
+            no_error += usize::from(!run.diagnostics.iter().any(Diagnostic::is_error));
             let new_errors: Vec<Code> = codes(&run.diagnostics, true)
                 .difference(&codes(&diags, true))
                 .copied()
@@ -229,6 +234,9 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
             r.faults, r.raised, r.findings, r.with_fix, r.good, r.clean
         );
     }
+    println!(
+        "check --fix on {runs} faulty copies: changed {changed}, left {no_error} without an error; no entry lost, no kind of error added"
+    );
     let exact: usize = rows.values().map(|r| r.clean).sum();
     println!("first fix gives back the clean model exactly: {exact}/{total}");
     println!(
