@@ -146,6 +146,17 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
                     || (!after.iter().any(Diagnostic::is_error)
                         && codes(&after, false).is_subset(&known));
                 row.good += usize::from(good);
+                if !good && std::env::var("FIXES_DEBUG").is_ok() {
+                    let left: Vec<String> = after
+                        .iter()
+                        .filter(|d| d.is_error())
+                        .map(|d| d.to_string())
+                        .collect();
+                    eprintln!(
+                        "{name} {} ({}): {} -> {left:?}",
+                        f.code, f.what, first.title
+                    );
+                }
                 row.clean += usize::from(doc == clean);
             }
             // The engine's deterministic repairs: no new kind of error either.

@@ -270,17 +270,7 @@ pub(super) fn type_as_argument(ctx: &Ctx, e: &Entry, arg: Option<&str>) -> Vec<F
         .map(|p| p.name.as_str())
         .collect();
     let use_param = |m: &mut crate::model::Model, name: &str| {
-        let b = &mut m.actions[ai];
-        for x in b
-            .preconditions
-            .iter_mut()
-            .chain(&mut b.effects)
-            .flat_map(|l| &mut l.args)
-        {
-            if x == arg {
-                *x = name.to_string();
-            }
-        }
+        super::rename::rename_args_in_action(&mut m.actions[ai], arg, name);
     };
     let sure = if params.len() == 1 { Machine } else { Maybe };
     let mut out: Vec<Fix> = params

@@ -92,15 +92,30 @@ pub(crate) fn rename_object(m: &mut Model, from: &str, to: &str) {
 
 /// Renames parameter `from` of action `ai` in its signature and its plain literals.
 fn rename_param(m: &mut Model, ai: usize, from: &str, to: &str) {
-    let a = &mut m.actions[ai];
+    rename_in_action(&mut m.actions[ai], from, to);
+}
+
+/// Renames the parameter `from` of an action in its signature, its plain literals and its cost
+/// term (formulas that name it are left to the re-check, which then keeps the fix `maybe`).
+pub(crate) fn rename_in_action(a: &mut crate::model::Action, from: &str, to: &str) {
     for p in a.params.iter_mut().filter(|p| p.name == from) {
         p.name = to.to_string();
     }
+    rename_args_in_action(a, from, to);
+}
+
+/// Replaces the argument `from` by `to` in an action's plain literals and cost term.
+pub(crate) fn rename_args_in_action(a: &mut crate::model::Action, from: &str, to: &str) {
+    let cost = match &mut a.cost {
+        Some(crate::model::Cost::Term { args, .. }) => Some(args),
+        _ => None,
+    };
     for x in a
         .preconditions
         .iter_mut()
         .chain(&mut a.effects)
         .flat_map(|l| &mut l.args)
+        .chain(cost.into_iter().flatten())
     {
         if x == from {
             *x = to.to_string();
