@@ -27,12 +27,15 @@ pub fn run(
     let work = tempfile::Builder::new()
         .prefix("pddl-forge-analyze-")
         .tempdir()?;
-    let report = step4(
+    let mut report = step4(
         &task.model,
         &planner,
         &super::plan::limits(super::plan::left(timeout, started)),
         work.path(),
     );
+    if let Some(a) = &mut report.analysis {
+        pddl_forge::check::fixes::propose_for_step4(&task.model, &mut a.diagnostics);
+    }
     let plan = report.outcome.plan();
     match format {
         Format::Json => super::print_json(&AnalyzeJson::new(&report))?,

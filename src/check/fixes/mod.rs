@@ -7,8 +7,8 @@
 //! One file per family: [`names`] (undeclared and misspelled references, arity and type of
 //! arguments), [`types`] (the type hierarchy and typed parameters), [`duplicates`] (copies and
 //! clashes), [`problem`] (the initial state, the goal and unused declarations), [`rename`] (a name
-//! changed everywhere it is used), [`costs`] (action costs), [`fields`] (unknown fields of the JSON); [`apply`] applies the
-//! `machine` ones for `check --fix`.
+//! changed everywhere it is used), [`costs`] (action costs), [`fields`] (unknown fields of the JSON); [`reach`] (step 4's findings); [`apply`]
+//! applies the `machine` ones for `check --fix`.
 
 pub mod apply;
 mod costs;
@@ -19,6 +19,7 @@ mod fields;
 mod names;
 mod nearest;
 mod problem;
+mod reach;
 mod rename;
 mod types;
 pub mod verify;
@@ -29,6 +30,7 @@ use crate::model::Model;
 pub use apply::{apply_machine_fixes, Applied, FixRun};
 pub(crate) use ctx::Ctx;
 pub use fields::propose_for_reader;
+pub use reach::propose_for_step4;
 
 /// At most this many fixes per finding.
 pub const MAX_FIXES: usize = 4;
