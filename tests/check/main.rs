@@ -4,7 +4,7 @@
 #[path = "../util/mod.rs"]
 mod util;
 
-#[path = "../util/faults.rs"]
+#[path = "../util/faults/mod.rs"]
 mod faults;
 
 mod benchmarks;

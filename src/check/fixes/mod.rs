@@ -4,13 +4,15 @@
 //! ([`verify`]): a fix is `machine` only when the re-checked result lost the finding's error and
 //! gained none.
 //!
-//! One file per family: [`names`] (undeclared and misspelled references, arity and type of
-//! arguments), [`types`] (the type hierarchy and typed parameters), [`duplicates`] (copies and
+//! One file per family: [`names`] (undeclared and misspelled references), [`args`] (the number and
+//! types of arguments), [`types`] (the type hierarchy and typed parameters), [`duplicates`] (copies and
 //! clashes), [`problem`] (the initial state, the goal and unused declarations), [`rename`] (a name
-//! changed everywhere it is used), [`costs`] (action costs), [`fields`] (unknown fields of the JSON); [`reach`] (step 4's findings); [`apply`]
-//! applies the `machine` ones for `check --fix`.
+//! changed everywhere it is used), [`costs`] (action costs), [`fields`] (unknown fields and shapes
+//! of the JSON), [`reach`] (step 4's findings); [`apply`] applies the `machine` ones for
+//! `check --fix`.
 
 pub mod apply;
+mod args;
 mod costs;
 mod ctx;
 mod duplicates;
@@ -70,8 +72,8 @@ fn for_finding(ctx: &Ctx, d: &Diagnostic) -> Vec<Fix> {
         UndeclaredParameter => names::undeclared_parameter(ctx, e, q.first().copied()),
         UndefinedObject => names::undefined_object(ctx, e, q.first().copied()),
         TypeAsParameter | TypeNotInSignature => names::type_as_argument(ctx, e, q.get(1).copied()),
-        PredicateMismatch => names::predicate_mismatch(ctx, e),
-        WrongTypeUse => names::wrong_type_use(ctx, e),
+        PredicateMismatch => args::predicate_mismatch(ctx, e),
+        WrongTypeUse => args::wrong_type_use(ctx, e),
         UndefinedType => types::undefined_type(ctx, e, q.first().copied()),
         UndefinedTypeInPredicate => types::undefined_type(ctx, e, q.get(1).copied()),
         WrongTypeForm => types::wrong_type_form(ctx, e),
