@@ -19,10 +19,11 @@
 //! its place in the repaired model. The repaired model's `source_map` is the identity: it is a new
 //! document, to be written out canonically.
 
+use super::fixes::implied_type;
 use super::index::TypeIndex;
 use super::names::{is_reserved, is_upper_case, is_valid_name};
 use crate::diagnostic::Code;
-use crate::model::{Literal, Model, SourceMap, TypeDecl, EQUALITY, OBJECT};
+use crate::model::{Literal, Model, SourceMap, TypeDecl, OBJECT};
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
 
@@ -268,55 +269,6 @@ fn undeclared_types(m: &mut Model, edits: &mut Vec<Edit>) {
             None => {}
         }
     }
-}
-
-/// The type implied for parameter `name` of action `ai` by its uses, if exactly one is implied.
-fn implied_type(m: &Model, types: &TypeIndex, ai: usize, name: &str) -> Option<String> {
-    let a = &m.actions[ai];
-    let mut slots: Vec<&[String]> = Vec::new();
-    for l in a.preconditions.iter().chain(&a.effects) {
-        if l.predicate == EQUALITY || !l.args.iter().any(|x| x == name) {
-            continue;
-        }
-        let decl = m.predicate(&l.predicate)?;
-        if decl.params.len() != l.args.len() {
-            return None;
-        }
-        for (k, x) in l.args.iter().enumerate() {
-            if x == name {
-                let slot = decl.params[k].types.as_slice();
-                if slot.iter().any(|s| !types.contains(s)) {
-                    return None;
-                }
-                slots.push(slot);
-            }
-        }
-    }
-    if slots.is_empty() {
-        return None;
-    }
-    let singles: Vec<&str> = slots
-        .iter()
-        .filter_map(|s| match s {
-            [t] if t != OBJECT => Some(t.as_str()),
-            _ => None,
-        })
-        .collect();
-    let candidate = if singles.is_empty() {
-        if slots.iter().all(|s| s.is_empty() || s == &[OBJECT]) {
-            OBJECT
-        } else {
-            return None; // only `either` slots: no single type is implied
-        }
-    } else {
-        *singles
-            .iter()
-            .find(|c| singles.iter().all(|o| types.is_subtype(c, o)))?
-    };
-    slots
-        .iter()
-        .all(|s| types.fits(&[candidate], s))
-        .then(|| candidate.to_string())
 }
 
 fn untyped_params(m: &mut Model, edits: &mut Vec<Edit>) {

@@ -33,6 +33,7 @@ pub use apply::{apply_machine_fixes, Applied, FixRun};
 pub(crate) use ctx::Ctx;
 pub use fields::propose_for_reader;
 pub use reach::propose_for_step4;
+pub(crate) use types::implied_type;
 
 /// At most this many fixes per finding.
 pub const MAX_FIXES: usize = 4;
