@@ -19,10 +19,11 @@
 //! its place in the repaired model. The repaired model's `source_map` is the identity: it is a new
 //! document, to be written out canonically.
 
+use super::fixes::implied_type;
 use super::index::TypeIndex;
 use super::names::{is_reserved, is_upper_case, is_valid_name};
 use crate::diagnostic::Code;
-use crate::model::{Literal, Model, SourceMap, TypeDecl, EQUALITY, OBJECT};
+use crate::model::{Literal, Model, SourceMap, TypeDecl, OBJECT};
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
 
@@ -44,21 +45,53 @@ pub struct Repair {
     pub edits: Vec<Edit>,
 }
 
-/// Applies every deterministic repair to a copy of the model.
+/// Applies every deterministic repair to a copy of the model. Each step is checked: one after
+/// which some code has more errors than before is taken back (declaring a misspelled type as a
+/// new root type, for one, makes the arguments of that type stop fitting their slots).
 pub fn repair(model: &Model) -> Repair {
     let mut m = model.clone();
     let mut edits = Vec::new();
-    type_case(&mut m, &mut edits);
-    let before = m.types.len();
-    undeclared_types(&mut m, &mut edits);
-    if m.types.len() > before {
-        type_case(&mut m, &mut edits);
-    }
-    untyped_params(&mut m, &mut edits);
-    object_names(&mut m, &mut edits);
-    duplicates(&mut m, &mut edits);
+    guarded(&mut m, &mut edits, &|m, e| {
+        type_case(m, e);
+        let before = m.types.len();
+        undeclared_types(m, e);
+        if m.types.len() > before {
+            type_case(m, e);
+        }
+    });
+    guarded(&mut m, &mut edits, &|m, e| type_case(m, e));
+    guarded(&mut m, &mut edits, &|m, e| untyped_params(m, e));
+    guarded(&mut m, &mut edits, &|m, e| object_names(m, e));
+    guarded(&mut m, &mut edits, &|m, e| duplicates(m, e));
     m.source_map = SourceMap::default();
     Repair { model: m, edits }
+}
+
+/// Runs one repair step on a copy and keeps it only when no code has more errors after it.
+fn guarded(m: &mut Model, edits: &mut Vec<Edit>, step: &dyn Fn(&mut Model, &mut Vec<Edit>)) {
+    let mut copy = m.clone();
+    let mut new = Vec::new();
+    step(&mut copy, &mut new);
+    if new.is_empty() {
+        return;
+    }
+    let errors = |m: &Model| {
+        let mut n: HashMap<Code, usize> = HashMap::new();
+        for d in super::check_only(m, &super::Index::new(m)) {
+            if d.is_error() {
+                *n.entry(d.code).or_default() += 1;
+            }
+        }
+        n
+    };
+    let before = errors(m);
+    if errors(&copy)
+        .iter()
+        .all(|(c, k)| *k <= before.get(c).copied().unwrap_or(0))
+    {
+        *m = copy;
+        edits.extend(new);
+    }
 }
 
 fn plural(n: usize, one: &str, many: &str) -> String {
@@ -236,55 +269,6 @@ fn undeclared_types(m: &mut Model, edits: &mut Vec<Edit>) {
             None => {}
         }
     }
-}
-
-/// The type implied for parameter `name` of action `ai` by its uses, if exactly one is implied.
-fn implied_type(m: &Model, types: &TypeIndex, ai: usize, name: &str) -> Option<String> {
-    let a = &m.actions[ai];
-    let mut slots: Vec<&[String]> = Vec::new();
-    for l in a.preconditions.iter().chain(&a.effects) {
-        if l.predicate == EQUALITY || !l.args.iter().any(|x| x == name) {
-            continue;
-        }
-        let decl = m.predicate(&l.predicate)?;
-        if decl.params.len() != l.args.len() {
-            return None;
-        }
-        for (k, x) in l.args.iter().enumerate() {
-            if x == name {
-                let slot = decl.params[k].types.as_slice();
-                if slot.iter().any(|s| !types.contains(s)) {
-                    return None;
-                }
-                slots.push(slot);
-            }
-        }
-    }
-    if slots.is_empty() {
-        return None;
-    }
-    let singles: Vec<&str> = slots
-        .iter()
-        .filter_map(|s| match s {
-            [t] if t != OBJECT => Some(t.as_str()),
-            _ => None,
-        })
-        .collect();
-    let candidate = if singles.is_empty() {
-        if slots.iter().all(|s| s.is_empty() || s == &[OBJECT]) {
-            OBJECT
-        } else {
-            return None; // only `either` slots: no single type is implied
-        }
-    } else {
-        *singles
-            .iter()
-            .find(|c| singles.iter().all(|o| types.is_subtype(c, o)))?
-    };
-    slots
-        .iter()
-        .all(|s| types.fits(&[candidate], s))
-        .then(|| candidate.to_string())
 }
 
 fn untyped_params(m: &mut Model, edits: &mut Vec<Edit>) {

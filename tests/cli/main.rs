@@ -6,6 +6,7 @@ mod util;
 
 mod compare;
 mod core;
+mod fix;
 mod hardening;
 mod json_schema;
 mod plan;
