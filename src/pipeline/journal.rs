@@ -3,7 +3,9 @@
 //! session (is there one? does it decode?) is made holding that lock, and nothing is changed until it
 //! has been made. Session files are never opened through a symbolic link. Reading drops a torn last
 //! line (a run killed mid-write resumes from its last complete event); any other line that does not
-//! decode is an error naming its line, never skipped.
+//! decode is an error naming its line, never skipped. The engine stamps each line with when it was
+//! written (`"at_unix_ms"`); a line without a stamp (an older journal) reads as before, and the
+//! session's working time ([`working_seconds`]) counts only what its stamps show.
 
 use crate::atomic::{open_no_follow, remove_temporaries};
 use serde::de::DeserializeOwned;
@@ -172,9 +174,57 @@ impl Journal {
         Ok(())
     }
 
+    /// Appends one event with the time it is written (`"at_unix_ms"`, milliseconds since the Unix
+    /// epoch) as one more field of its JSON object; an event that is not an object is written as
+    /// [`Journal::append`] writes it.
+    pub fn append_stamped<T: Serialize>(&mut self, event: &T) -> Result<(), JournalError> {
+        let mut v = serde_json::to_value(event)?;
+        if let Value::Object(m) = &mut v {
+            m.insert(STAMP.into(), Value::from(now_unix_ms()));
+        }
+        self.append(&v)
+    }
+
     pub fn path(&self) -> &Path {
         &self.path
     }
+}
+
+/// The field of a journal line that says when it was written.
+pub const STAMP: &str = "at_unix_ms";
+
+fn now_unix_ms() -> u64 {
+    std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_millis().min(u64::MAX as u128) as u64)
+}
+
+/// How long the session's processes worked, from its lines' stamps: each process's part runs from
+/// the line that began it (`run_started`, `resumed`) to the last stamped line it wrote; the parts are
+/// summed, so the hours between a stop and its resume are not counted. Lines without a stamp (older
+/// journals) add nothing; a stamp earlier than its part's start (a clock set back) adds nothing.
+pub fn working_seconds(events: &[Value]) -> f64 {
+    let mut total_ms: u64 = 0;
+    let mut part: Option<(u64, u64)> = None;
+    for e in events {
+        let begins = matches!(
+            e.get("event").and_then(Value::as_str),
+            Some("run_started" | "resumed")
+        );
+        let at = e.get(STAMP).and_then(Value::as_u64);
+        if begins {
+            if let Some((from, to)) = part.take() {
+                total_ms = total_ms.saturating_add(to.saturating_sub(from));
+            }
+            part = at.map(|t| (t, t));
+        } else if let (Some(t), Some((_, to))) = (at, part.as_mut()) {
+            *to = (*to).max(t);
+        }
+    }
+    if let Some((from, to)) = part {
+        total_ms = total_ms.saturating_add(to.saturating_sub(from));
+    }
+    total_ms as f64 / 1000.0
 }
 
 impl<T> Locked<T> {
@@ -298,6 +348,55 @@ mod tests {
                 "{line}"
             );
         }
+    }
+
+    #[test]
+    fn stamped_lines_say_when_and_old_lines_without_a_stamp_still_read() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(JOURNAL_FILE);
+        // Lines as older versions wrote them: no stamp.
+        std::fs::write(
+            &p,
+            "{\"event\":\"run_started\",\"goal\":\"g\"}\n{\"event\":\"prompt_sent\"}\n",
+        )
+        .unwrap();
+        let (events, mut j) = Journal::lock::<Value>(dir.path())
+            .unwrap()
+            .into_journal()
+            .unwrap();
+        assert_eq!(working_seconds(&events), 0.0, "no stamps: nothing known");
+        j.append_stamped(&json!({"event": "resumed"})).unwrap();
+        drop(j);
+        let r = replay(dir.path()).unwrap();
+        assert_eq!(r.events.len(), 3);
+        assert!(r.events[0].get(STAMP).is_none());
+        let at = r.events[2][STAMP].as_u64().expect("a stamp");
+        assert!(at > 1_700_000_000_000, "{at}");
+        assert_eq!(r.events[2]["event"], "resumed");
+    }
+
+    #[test]
+    fn working_time_sums_each_process_part_and_skips_the_gap_between() {
+        let line = |event: &str, at: Option<u64>| match at {
+            Some(t) => json!({"event": event, STAMP: t}),
+            None => json!({"event": event}),
+        };
+        let events = vec![
+            // An older process: no stamps at all.
+            line("run_started", None),
+            line("prompt_sent", None),
+            // A resume stamped from here on: 5 s of work ...
+            line("resumed", Some(1_000_000)),
+            line("response_received", Some(1_003_000)),
+            line("decided", Some(1_005_000)),
+            // ... a day off ...
+            line("resumed", Some(87_400_000)),
+            // ... and 2.5 s more (a clock set back adds nothing).
+            line("planned", Some(87_402_500)),
+            line("decided", Some(80_000_000)),
+        ];
+        assert_eq!(working_seconds(&events), 7.5);
+        assert_eq!(working_seconds(&events[..2]), 0.0);
     }
 
     #[test]

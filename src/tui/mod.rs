@@ -312,9 +312,14 @@ impl Shell {
     /// Tells the app the session started (before anything the engine reports), then runs the
     /// engine in human mode: it takes the app's commands and reports back as messages.
     fn spawn_engine(&mut self, engine: Engine) {
+        // How long the session worked before (a resume's earlier processes), from its journal.
+        let worked = crate::pipeline::journal::replay(engine.dir()).map_or(0.0, |r| {
+            crate::pipeline::journal::working_seconds(&r.events)
+        });
         let _ = self.tx.send(Msg::SessionStarted {
             dir: engine.dir().to_path_buf(),
             state: Box::new(engine.state().clone()),
+            worked: Duration::try_from_secs_f64(worked).unwrap_or_default(),
         });
         self.session = Some(engine.dir().to_path_buf());
         let (ptx, mut prx) = mpsc::unbounded_channel();

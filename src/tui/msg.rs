@@ -30,10 +30,12 @@ pub enum Msg {
         text: String,
         label: String,
     },
-    /// The engine of a session started: its directory and its state so far (the journal's fold).
+    /// The engine of a session started: its directory, its state so far (the journal's fold) and
+    /// how long its earlier processes worked (from the journal's stamps; zero for a new session).
     SessionStarted {
         dir: PathBuf,
         state: Box<RunState>,
+        worked: std::time::Duration,
     },
     /// A session could not start (no backend, the directory could not be made, a refused resume).
     StartFailed(String),

@@ -1350,6 +1350,7 @@ fn the_start_flags_arrive_as_messages() {
     c.update(Msg::SessionStarted {
         dir,
         state: Box::new(state),
+        worked: std::time::Duration::ZERO,
     });
     assert!(c.current().is_none());
     assert_eq!(c.shown_json(), Some("{ not json"));
@@ -1366,6 +1367,7 @@ fn a_started_session_and_a_failed_start_are_messages() {
     a.update(Msg::SessionStarted {
         dir: "/tmp/sessions/1-gripper".into(),
         state: Box::new(state.clone()),
+        worked: std::time::Duration::ZERO,
     });
     assert_eq!(a.run, state);
     assert_eq!(a.notice_text(), Some("session: /tmp/sessions/1-gripper"));

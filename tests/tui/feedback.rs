@@ -559,6 +559,7 @@ fn an_unreadable_reply_names_one_line_and_enter_goes_there() {
     a.update(Msg::SessionStarted {
         dir,
         state: Box::new(state),
+        worked: std::time::Duration::ZERO,
     });
     let d = a.shown_diagnostics()[0].clone();
     let line = d.line.expect("an unreadable reply has a line");

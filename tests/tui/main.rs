@@ -13,5 +13,6 @@ mod feedback;
 mod final_check;
 mod open;
 mod quit;
+mod resume_clock;
 mod snapshots;
 mod suspend;

@@ -100,7 +100,8 @@ pub fn open(app: &mut App, json: &str) {
     assert!(app
         .update(Msg::SessionStarted {
             dir,
-            state: Box::new(state)
+            state: Box::new(state),
+            worked: std::time::Duration::ZERO,
         })
         .is_empty());
     assert_eq!(app.screen, pddl_forge::tui::app::Screen::Main);
@@ -150,6 +151,7 @@ impl Live {
         live.app.update(Msg::SessionStarted {
             dir,
             state: Box::new(state),
+            worked: std::time::Duration::ZERO,
         });
         live
     }
@@ -375,6 +377,7 @@ pub fn session_started(a: &mut App) {
     let fx = a.update(Msg::SessionStarted {
         dir: PathBuf::from("/tmp/pddl-forge-test-session"),
         state: Box::default(),
+        worked: std::time::Duration::ZERO,
     });
     assert!(fx.is_empty());
 }

@@ -333,7 +333,7 @@ impl Engine {
     }
 
     fn record(&mut self, e: Event) -> Result<(), EngineError> {
-        self.journal.append(&e)?;
+        self.journal.append_stamped(&e)?;
         self.state.apply(&e);
         self.events += 1;
         if matches!(

@@ -134,7 +134,11 @@ pub struct App {
     pub now: Option<Instant>,
     /// When the current run started, by that clock (`None` until a tick has been seen).
     pub started: Option<Instant>,
-    /// `now - started` while a run goes on, as of the last tick.
+    /// How long the session worked before `started`: what a resumed session's journal stamps show
+    /// (its earlier processes), or the run's time before a `c` continued it.
+    pub worked_before: Duration,
+    /// `worked_before + (now - started)` while a run goes on, as of the last tick: the session's
+    /// working time, not only this process's.
     pub elapsed: Duration,
     /// When the running step 4 was reported started, by the app's clock.
     pub step4_since: Option<Instant>,
@@ -190,6 +194,7 @@ impl App {
             working: None,
             now: None,
             started: None,
+            worked_before: Duration::ZERO,
             elapsed: Duration::ZERO,
             step4_since: None,
             stream: String::new(),
@@ -240,8 +245,8 @@ impl App {
             Msg::StartRun { goal, scenario } => self.start_run(goal, scenario),
             Msg::Resume(dir) => self.resume(dir),
             Msg::OpenModel { text, label } => self.open_model(text, label),
-            Msg::SessionStarted { dir, state } => {
-                self.on_session_started(dir, *state);
+            Msg::SessionStarted { dir, state, worked } => {
+                self.on_session_started(dir, *state, worked);
                 Vec::new()
             }
             Msg::StartFailed(err) => {
@@ -272,7 +277,7 @@ impl App {
         self.tick = self.tick.wrapping_add(1);
         if self.session.running() {
             let started = *self.started.get_or_insert(now);
-            self.elapsed = now.saturating_duration_since(started);
+            self.elapsed = self.worked_before + now.saturating_duration_since(started);
         }
     }
 }

@@ -27,6 +27,8 @@ impl App {
         self.screen = Screen::Main;
         self.session = Session::Starting { busy: true };
         self.started = self.now;
+        self.worked_before = std::time::Duration::ZERO;
+        self.elapsed = std::time::Duration::ZERO;
         self.run = RunState::default();
         self.review_diff = None;
         self.focus = Pane::Plan;
@@ -109,13 +111,25 @@ impl App {
             return Vec::new();
         }
         self.session.work_started();
+        // The clock goes on from the session's time so far.
+        self.worked_before = self.elapsed;
         self.started = self.now;
         vec![Effect::Command(Command::Continue)]
     }
 
     /// The shell started the engine of a session: its state so far is the journal's fold.
-    pub(super) fn on_session_started(&mut self, dir: PathBuf, state: RunState) {
+    pub(super) fn on_session_started(
+        &mut self,
+        dir: PathBuf,
+        state: RunState,
+        worked: std::time::Duration,
+    ) {
         self.run = state;
+        // The clock reads the session's working time: what its journal shows before this process,
+        // then this process's time from here on.
+        self.worked_before = worked;
+        self.elapsed = worked;
+        self.started = self.now;
         self.refresh_review();
         self.failure = None;
         self.retry = Some(Effect::Resume(dir.clone()));

@@ -124,7 +124,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         field(provider, Some(short), 30),
         field(step_text(app), None, u8::MAX),
         iteration_field(app),
-        field(format!("{:02}:{:02}", secs / 60, secs % 60), None, 20),
+        field(clock(secs), None, 20),
         field(tokens(&app.run), None, 10),
         field(if app.auto { "AUTO" } else { "review" }.into(), None, 60),
     ];
@@ -292,5 +292,13 @@ mod tests {
         assert_eq!(fit(fields(), 34), "DEMO │ waiting for your review (v)");
         assert_eq!(fit(fields(), 27), "waiting for your review (v)");
         assert_eq!(fit(fields(), 10), "waiting f…");
+    }
+}
+
+/// `mm:ss`, or `h:mm:ss` from an hour on.
+fn clock(secs: u64) -> String {
+    match secs / 3600 {
+        0 => format!("{:02}:{:02}", secs / 60, secs % 60),
+        h => format!("{h}:{:02}:{:02}", secs / 60 % 60, secs % 60),
     }
 }
