@@ -367,6 +367,14 @@ pub static BINDINGS: &[Binding] = &[
     b(C::Step4, K::Right, N, A::StepNext, "", ""),
     b(
         C::Step4,
+        K::Enter,
+        N,
+        A::JumpToLocation,
+        "Enter",
+        "show the first finding's root in the model (3 lists each finding)",
+    ),
+    b(
+        C::Step4,
         K::Esc,
         N,
         A::CancelStep4,

@@ -99,6 +99,9 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     lines.push(line(
         if s.interrupted {
             format!("{}: how long it ran is not known", s.planner)
+        } else if !s.unreachable_goals.is_empty() {
+            // Its message names the goal, which is said once below with why.
+            format!("{}: no plan, in {:.3} s", s.planner, s.seconds)
         } else if s.verdict_text.ends_with(s.message.as_str()) {
             format!("{} ran {:.3} s", s.planner, s.seconds)
         } else {
@@ -106,48 +109,7 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         },
         Role::Muted,
     ));
-    // A plan proves the goal reachable and says so above; anything else says what is proved.
-    if s.goal_reachable != Some(true) {
-        lines.push(line(
-            format!("goal: {}", crate::pipeline::outputs::goal_phrase(s)),
-            if s.goal_reachable == Some(false) {
-                Role::Unreachable
-            } else {
-                Role::Muted
-            },
-        ));
-    }
-    for a in &s.unreachable_actions {
-        lines.push(line(format!("unreachable action: {a}"), Role::Unreachable));
-    }
-    for g in &s.unreachable_goals {
-        lines.push(line(format!("unreachable goal: {g}"), Role::Unreachable));
-    }
-    if !s.unused_actions.is_empty() {
-        lines.push(line(
-            format!("unused actions: {}", s.unused_actions.join(", ")),
-            Role::Unused,
-        ));
-    }
-    let dead = s
-        .findings
-        .iter()
-        .filter(|d| d.code.as_str() == "dead-conditional-effect")
-        .count();
-    if dead > 0 {
-        lines.push(line(
-            format!("conditional effects that never fire: {dead}"),
-            Role::Unused,
-        ));
-    }
-    for d in s.findings.iter().filter(|d| {
-        matches!(
-            d.code.as_str(),
-            "unreachable-action" | "unreachable-goal" | "dead-conditional-effect"
-        )
-    }) {
-        lines.push(line(format!("  → {}", d.message), Role::Muted));
-    }
+    findings(pane, s, &mut lines);
     if !s.plan.is_empty() {
         lines.push(line(
             match &s.cost {
@@ -190,6 +152,108 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         }
     }
     Some((lines, selected))
+}
+
+/// What step 4 found, each said once with what to do: the goal's verdict (a plan proves it reachable
+/// and says so above), each unreachable goal with its chain to the root, the root's reason and
+/// suggestion; the actions that can never be applied (those on a goal's chain by name, the others
+/// with their own chain); the actions this plan leaves unused though they are reachable; the
+/// conditional effects that never fire; and where `Enter` goes.
+fn findings(pane: &Step4, s: &PlanSummary, lines: &mut Vec<Row>) {
+    use crate::pipeline::step4_findings::{action_chain, goal_chain, Chain, Step4Findings};
+    if s.goal_reachable != Some(true) && s.unreachable_goals.is_empty() {
+        lines.push(line(
+            format!("goal: {}", crate::pipeline::outputs::goal_phrase(s)),
+            if s.goal_reachable == Some(false) {
+                Role::Unreachable
+            } else {
+                Role::Muted
+            },
+        ));
+    }
+    let root = |c: &Chain, lines: &mut Vec<Row>| {
+        if c.links.len() > 1 {
+            lines.push(line(format!("  ← {}", c.text()), Role::Muted));
+        }
+        if !c.why.is_empty() {
+            let label = if c.links.len() > 1 { "root" } else { "why" };
+            lines.push(line(format!("  {label}: {}", c.why), Role::Muted));
+        }
+        if !c.suggestion.is_empty() {
+            lines.push(spans(vec![
+                (Role::Heading, "  to do: ".into()),
+                (Role::Text, c.suggestion.clone()),
+            ]));
+        }
+    };
+    let mut on_chains: Vec<String> = Vec::new();
+    for g in &s.unreachable_goals {
+        lines.push(line(format!("unreachable goal: {g}"), Role::Unreachable));
+        if let Some(c) = pane.model.and_then(|m| goal_chain(m, s, g)) {
+            root(&c, lines);
+            on_chains.extend(c.links.iter().cloned());
+        }
+    }
+    let f = Step4Findings::of(s);
+    let (chained, own): (Vec<_>, Vec<_>) = f
+        .unreachable
+        .iter()
+        .partition(|u| on_chains.contains(&u.action));
+    if !chained.is_empty() {
+        let names: Vec<&str> = chained.iter().map(|u| u.action.as_str()).collect();
+        lines.push(line(
+            format!(
+                "never applicable (on the chain above): {}",
+                names.join(", ")
+            ),
+            Role::Unreachable,
+        ));
+    }
+    for u in own {
+        lines.push(line(
+            format!("never applicable: {}", u.action),
+            Role::Unreachable,
+        ));
+        match pane.model.and_then(|m| action_chain(m, s, &u.action)) {
+            Some(c) => root(&c, lines),
+            None => root(
+                &Chain {
+                    why: u.reason.clone(),
+                    suggestion: u.suggestion.clone(),
+                    ..Chain::default()
+                },
+                lines,
+            ),
+        }
+    }
+    if !f.reachable_unused.is_empty() {
+        lines.push(line(
+            format!(
+                "reachable, not needed by this plan: {}",
+                f.reachable_unused.join(", ")
+            ),
+            Role::Unused,
+        ));
+    }
+    for d in &f.dead_effects {
+        lines.push(line(
+            "conditional effect that never fires:".into(),
+            Role::Unused,
+        ));
+        lines.push(line(format!("  {}", d.finding), Role::Muted));
+        lines.push(spans(vec![
+            (Role::Heading, "  to do: ".into()),
+            (Role::Text, d.suggestion.clone()),
+        ]));
+    }
+    let jumps =
+        !s.unreachable_goals.is_empty() || !f.unreachable.is_empty() || !f.dead_effects.is_empty();
+    if jumps {
+        lines.push(line(
+            "Enter shows the first root in the model · 3 lists each finding".into(),
+            Role::Muted,
+        ));
+    }
 }
 
 /// The rows under the selected state `i` (0: the initial state): what step `i` changed, the

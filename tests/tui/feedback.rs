@@ -520,11 +520,15 @@ fn the_step4_pane_keeps_every_explanation() {
     let mut a = app_after_run();
     let mut s = a.run.step4.clone().unwrap();
     let kind = pddl_forge::diagnostic::Code::parse("unreachable-action").unwrap();
+    // Each unreachable action is said with its reason (as the analysis words its finding).
     for i in 0..7 {
+        s.unreachable_actions.push(format!("a{i}"));
         s.findings.push(pddl_forge::diagnostic::Diagnostic::new(
             kind,
             format!("/actions/{i}"),
-            format!("explanation number {i}"),
+            format!(
+                "The action 'a{i}' can never be applied in this problem: explanation number {i}."
+            ),
             "",
         ));
     }

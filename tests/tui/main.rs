@@ -15,4 +15,5 @@ mod open;
 mod quit;
 mod resume_clock;
 mod snapshots;
+mod step4_findings;
 mod suspend;

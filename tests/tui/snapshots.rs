@@ -154,6 +154,40 @@ fn step4_adl() -> App {
     a
 }
 
+/// The robot reaches a room only through a door that needs a shiny key nothing makes: the goal
+/// waits on drop ← at_robby ← move ← unlocked ← unlock ← shiny.
+pub const LOCKED: &str = r#"{"domain": "locked", "types": ["ROOM", "BALL", "GRIPPER"], "constants": [],
+ "predicates": ["at_robby(room: ROOM)", "at(ball: BALL, room: ROOM)",
+                "carry(ball: BALL, gripper: GRIPPER)", "unlocked(room: ROOM)", "shiny(room: ROOM)"],
+ "actions": [
+  {"signature": "move(to: ROOM)", "preconditions": ["unlocked(to)"], "effects": ["at_robby(to)"]},
+  {"signature": "unlock(room: ROOM)", "preconditions": ["shiny(room)"], "effects": ["unlocked(room)"]},
+  {"signature": "drop(ball: BALL, room: ROOM, gripper: GRIPPER)",
+   "preconditions": ["carry(ball, gripper)", "at_robby(room)"],
+   "effects": ["at(ball, room)", "not carry(ball, gripper)"]}],
+ "problem": {"name": "p", "objects": ["rooma: ROOM", "roomb: ROOM", "ball1: BALL", "left: GRIPPER"],
+   "init": ["carry(ball1, left)"], "goal": ["at(ball1, roomb)"]}}"#;
+
+/// Step 4 on that model, its pane focused: the goal said once, with its chain and what to do.
+pub fn step4_goal() -> App {
+    let mut a = app();
+    open(&mut a, LOCKED);
+    a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+        job: None,
+        summary: step4_of(LOCKED),
+    }))));
+    a.update(key('4'));
+    assert!(a.step4_summary().is_some());
+    a
+}
+
+/// The same with the diagnostics pane focused: step 4's findings listed beside the checker's.
+fn diagnostics_step4() -> App {
+    let mut a = step4_goal();
+    a.update(key('3'));
+    a
+}
+
 /// A named screen and how to get the app into it.
 type Screen = (&'static str, fn() -> App);
 
@@ -165,6 +199,8 @@ const SCREENS: &[Screen] = &[
     ("step4", step4),
     ("step4_late", step4_late),
     ("step4_adl", step4_adl),
+    ("step4_goal", step4_goal),
+    ("diagnostics_step4", diagnostics_step4),
     ("help", help),
     ("editor", editor),
     ("export", export),
@@ -221,10 +257,27 @@ fn the_screens_show_what_they_claim() {
     );
     let adl = r(&step4_adl());
     assert!(
-        adl.contains("unreachable action: ship") && adl.contains("never fire"),
+        adl.contains("never applicable: ship") && adl.contains("never fires"),
         "{adl}"
     );
     assert!(!adl.contains("__goal") && !adl.contains("__rule"), "{adl}");
+    // The unreachable goal said once, with its chain to the root and what to do.
+    let mut zoomed = step4_goal();
+    zoomed.update(key('Z'));
+    let goal = r(&zoomed);
+    assert_eq!(goal.matches("at(ball1, roomb)").count(), 1, "{goal}");
+    assert!(
+        goal.contains("← drop ← at_robby ← move ← unlocked ← unlock ← shiny")
+            && goal.contains("to do: Either add 'shiny'"),
+        "{goal}"
+    );
+    assert!(!goal.contains("unreachable action:"), "{goal}");
+    let diags = r(&diagnostics_step4());
+    assert!(!diags.contains("no findings"), "{diags}");
+    assert!(
+        diags.contains("Reachability: step 4, this problem (5)"),
+        "{diags}"
+    );
     assert!(r(&help()).contains("Keys"));
     assert!(r(&editor()).contains("Editing"));
     assert!(r(&export()).contains("Final check"));

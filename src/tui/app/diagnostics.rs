@@ -32,6 +32,38 @@ impl App {
         }
     }
 
+    /// `Enter` in the step-4 pane: the first step-4 finding (an unreachable goal before an
+    /// unreachable action before the rest) is selected in the diagnostics pane and its root's
+    /// entry shown in the model, as `Enter` there does.
+    pub(super) fn jump_to_step4_finding(&mut self) {
+        use crate::diagnostic::Code;
+        let rank = |d: &crate::diagnostic::Diagnostic| match d.code {
+            Code::UnreachableGoal => 0,
+            Code::UnreachableAction => 1,
+            _ => 2,
+        };
+        let Some(first) = self
+            .shown_step4_findings()
+            .iter()
+            .enumerate()
+            .min_by_key(|(i, d)| (rank(d), *i))
+            .map(|(_, d)| d.clone())
+        else {
+            self.warn("step 4 found nothing to show in the model");
+            return;
+        };
+        let at = |a: &App| a.filtered_diagnostics().iter().position(|d| **d == first);
+        if at(self).is_none() {
+            self.filter = super::Filter::All;
+        }
+        self.diag_sel = at(self).unwrap_or(0);
+        self.jump_to_location();
+        let n = self.shown_step4_findings().len();
+        self.info(format!(
+            "step 4's first of {n} finding(s) — 3 lists them all; Enter there shows each in the model"
+        ));
+    }
+
     /// `F`: the engine proposes the deterministic repairs, reviewed like any other proposal.
     pub(super) fn apply_repairs(&mut self) -> Vec<Effect> {
         if self.session.running() {

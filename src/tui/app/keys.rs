@@ -326,6 +326,7 @@ impl App {
                 };
                 self.diag_sel = 0;
             }
+            Action::JumpToLocation if self.focus == Pane::Step4 => self.jump_to_step4_finding(),
             Action::JumpToLocation => self.jump_to_location(),
             Action::ApplyRepairs => return self.apply_repairs(),
             Action::Export => self.open_export(),

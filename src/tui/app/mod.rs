@@ -172,6 +172,9 @@ pub struct App {
     pub highlight_line: Option<usize>,
     /// Why the last export failed, shown in the export dialog until it is closed.
     pub export_error: Option<String>,
+    /// The current model's step-4 findings as diagnostics that say what to do (each with its
+    /// chain to the root, placed at the root's entry), kept in step with the run.
+    pub step4_findings: Vec<crate::diagnostic::Diagnostic>,
 }
 
 pub const MIN_WIDTH: u16 = 60;
@@ -216,6 +219,7 @@ impl App {
             size: (80, 24),
             highlight_line: None,
             export_error: None,
+            step4_findings: Vec::new(),
             opts,
         };
         if let Some(n) = app.opts.demo_note.clone() {

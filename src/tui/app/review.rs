@@ -96,6 +96,10 @@ impl App {
     /// the same proposal waits.
     pub(super) fn refresh_review(&mut self) {
         self.review_diff = ReviewDiff::of(&self.run, self.review_diff.take());
+        self.step4_findings = match (self.run.current.as_ref(), self.run.plan_for_current()) {
+            (Some(c), Some(s)) => crate::pipeline::step4_findings::explained(&c.model, s),
+            _ => Vec::new(),
+        };
     }
 
     /// The furthest each review column scrolls at the terminal size.

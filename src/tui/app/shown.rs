@@ -54,10 +54,20 @@ impl App {
 
     /// The diagnostics the pane lists, grouped by Table I kind (stable within a kind), as shown:
     /// the kinds with an error first, so an error is on screen before any warning.
+    /// Step 4's findings on the current model, listed after the checker's: empty while another
+    /// iteration is viewed (a verdict is never shown beside another model).
+    pub fn shown_step4_findings(&self) -> &[Diagnostic] {
+        match self.step4_summary() {
+            Some(_) => &self.step4_findings,
+            None => &[],
+        }
+    }
+
     pub fn filtered_diagnostics(&self) -> Vec<&Diagnostic> {
         let mut v: Vec<&Diagnostic> = self
             .shown_diagnostics()
             .iter()
+            .chain(self.shown_step4_findings())
             .filter(|d| match self.filter {
                 Filter::All => true,
                 Filter::Errors => d.severity == Severity::Error,

@@ -128,10 +128,17 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             _ => groups.push((d.kind(), vec![(i, d)])),
         }
     }
+    let step4 = app.shown_step4_findings();
     let mut selected_line = 0;
     for (kind, ds) in &groups {
+        // Step 4's findings (the only ones of their kind) hold for this problem file only.
+        let of = if ds.iter().any(|(_, d)| step4.contains(d)) {
+            ": step 4, this problem"
+        } else {
+            ""
+        };
         lines.push(Line::styled(
-            format!("{kind} ({})", ds.len()),
+            format!("{kind}{of} ({})", ds.len()),
             t.title(false),
         ));
         for (i, d) in ds {
