@@ -74,6 +74,10 @@ pub enum Action {
     Retry,
     Messages,
     FocusOther,
+    GoToLine,
+    Find,
+    FindNext,
+    CancelCall,
 }
 
 pub struct Binding {
@@ -470,6 +474,30 @@ pub static BINDINGS: &[Binding] = &[
         A::Recheck,
         "Ctrl-R",
         "re-check now (also checked as you type)",
+    ),
+    b(
+        C::Editor,
+        K::Char('g'),
+        CTRL,
+        A::GoToLine,
+        "Ctrl-G",
+        "go to a line (type its number, Enter)",
+    ),
+    b(
+        C::Editor,
+        K::Char('f'),
+        CTRL,
+        A::Find,
+        "Ctrl-F",
+        "find text (case-insensitive, from the cursor on)",
+    ),
+    b(
+        C::Editor,
+        K::Char('n'),
+        CTRL,
+        A::FindNext,
+        "Ctrl-N",
+        "find the same text again",
     ),
     b(
         C::Editor,

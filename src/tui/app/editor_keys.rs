@@ -3,7 +3,7 @@
 
 use super::{App, Overlay};
 use crate::pipeline::{Command, Decision, Pending};
-use crate::tui::editor::{EditTarget, Editor};
+use crate::tui::editor::{EditTarget, Editor, Prompt};
 use crate::tui::keymap::{lookup, Action, Context};
 use crate::tui::msg::Effect;
 use crossterm::event::KeyEvent;
@@ -39,10 +39,25 @@ impl App {
                 _ => return,
             },
         };
-        self.overlay = Some(Overlay::Editor(Box::new(Editor::new(target, &text))));
+        // Reached by Enter from a diagnostic, it opens at that entry (the line highlighted in the
+        // model pane, when the pane shows this text).
+        let at = self
+            .highlight_line
+            .filter(|_| self.shown_json() == Some(text.as_str()));
+        let mut ed = Editor::new(target, &text);
+        if let Some(line) = at {
+            ed = ed.at_line(line);
+        }
+        self.overlay = Some(Overlay::Editor(Box::new(ed)));
     }
 
     pub(super) fn on_editor_key(&mut self, mut ed: Box<Editor>, k: KeyEvent) -> Vec<Effect> {
+        // The go-to-line or find prompt takes every key until Enter or Esc closes it.
+        if ed.prompt.is_some() {
+            ed.prompt_key(k);
+            self.overlay = Some(Overlay::Editor(ed));
+            return Vec::new();
+        }
         let action = lookup(&[Context::Editor], &k);
         if action != Some(Action::Close) {
             ed.confirm_leave = false;
@@ -67,6 +82,20 @@ impl App {
                         right: false,
                     });
                 }
+                Vec::new()
+            }
+            Some(a @ (Action::GoToLine | Action::Find)) => {
+                ed.open_prompt(if a == Action::GoToLine {
+                    Prompt::GoToLine
+                } else {
+                    Prompt::Find
+                });
+                self.overlay = Some(Overlay::Editor(ed));
+                Vec::new()
+            }
+            Some(Action::FindNext) => {
+                ed.find_next();
+                self.overlay = Some(Overlay::Editor(ed));
                 Vec::new()
             }
             Some(Action::Recheck) => {

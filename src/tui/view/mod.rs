@@ -2,6 +2,7 @@
 //! One file per pane or overlay; none of them names a colour (they ask the theme for a role).
 
 pub mod diagnostics;
+pub mod editor;
 pub mod json;
 pub mod layout;
 pub mod model;

@@ -8,7 +8,7 @@ use crate::tui::app::{App, InputPurpose, Overlay};
 use crate::tui::theme::JsonRole;
 use crate::tui::{list_rows, review_rows};
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
-use ratatui::text::{Line, Span};
+use ratatui::text::Line;
 use ratatui::widgets::{Paragraph, Wrap};
 use ratatui::Frame;
 
@@ -19,7 +19,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         Overlay::Messages { scroll } => messages(app, f, area, *scroll),
         Overlay::Review { scroll, right } => review(app, f, area, *scroll, *right),
         Overlay::Input { purpose, text } => input(app, f, area, *purpose, text),
-        Overlay::Editor(ed) => editor(app, f, area, ed),
+        Overlay::Editor(ed) => super::editor::render(app, f, area, ed),
         Overlay::Export {
             dir,
             exists,
@@ -251,77 +251,6 @@ fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str
         .style(app.theme.text())
         .block(block(title.into(), true, &app.theme));
     f.render_widget(p, r);
-}
-
-fn editor(app: &App, f: &mut Frame, area: Rect, ed: &crate::tui::editor::Editor) {
-    let t = &app.theme;
-    super::clear(f, area, &app.theme);
-    let rows = Layout::default()
-        .direction(Direction::Vertical)
-        .constraints([Constraint::Min(3), Constraint::Length(7)])
-        .split(area);
-    let state = if ed.target == crate::tui::editor::EditTarget::PlanText {
-        format!("textual plan, {} line(s)", ed.area.lines().len())
-    } else if ed.parses {
-        format!("parses, {} error(s)", ed.errors())
-    } else {
-        "does NOT parse".into()
-    };
-    let mut area_widget = ed.area.clone();
-    area_widget.set_block(block(
-        format!(" Editing — {state} — Ctrl-S submit · Ctrl-R re-check · Esc leave "),
-        true,
-        t,
-    ));
-    area_widget.set_style(t.text());
-    f.render_widget(&area_widget, rows[0]);
-    let width = rows[1].width.saturating_sub(2).max(1);
-    let mut room = rows[1].height.saturating_sub(2) as usize;
-    let mut lines = Vec::new();
-    if let Some(m) = &ed.message {
-        let (r, _) = super::wrap_rows(
-            vec![Line::styled(
-                m.clone(),
-                t.severity(crate::diagnostic::Severity::Error),
-            )],
-            width,
-        );
-        room = room.saturating_sub(r.len());
-        lines.extend(r);
-    }
-    // The diagnostics from the scroll position on, as many as fit whole (at least one).
-    let n = ed.diagnostics.len();
-    let first = ed.diag_scroll.min(n.saturating_sub(1));
-    let mut last = first;
-    for d in ed.diagnostics.iter().skip(first) {
-        let (r, _) = super::wrap_rows(
-            vec![Line::from(vec![
-                Span::styled(format!("{} ", d.severity), t.severity(d.severity)),
-                Span::styled(format!("{} ", d.location()), t.muted()),
-                Span::styled(d.message.clone(), t.text()),
-            ])],
-            width,
-        );
-        if r.len() > room && last > first {
-            break;
-        }
-        room = room.saturating_sub(r.len());
-        lines.extend(r);
-        last += 1;
-    }
-    let title = if ed.target == crate::tui::editor::EditTarget::PlanText {
-        " the textual plan is free text: nothing to check ".to_string()
-    } else if n == 0 {
-        " live check: no findings ".to_string()
-    } else if first == 0 && last >= n {
-        format!(" live check: {n} finding(s) ")
-    } else {
-        format!(
-            " live check: {}-{last} of {n} (Ctrl-↑ Ctrl-↓ scroll) ",
-            first + 1
-        )
-    };
-    f.render_widget(Paragraph::new(lines).block(block(title, false, t)), rows[1]);
 }
 
 /// The final check and export. Its bottom part (what is written, the destination being typed, an
