@@ -231,6 +231,15 @@ pub enum Event {
         #[serde(default, skip_serializing_if = "FailureKind::is_other")]
         kind: FailureKind,
     },
+    /// A human cancelled the LLM call of this step while it ran (the TUI's `Esc`): its request was
+    /// aborted and nothing it sent is kept. The run stops there; a resume (the TUI's `r`) asks the
+    /// same step again.
+    LlmCancelled {
+        step: Step,
+        iteration: usize,
+        seconds: f64,
+        by: Actor,
+    },
     /// The step-1 text proposed by the LLM (or typed by a human: `edited`). With `unusable` (an
     /// empty reply, or one cut off at the size cap) it is no proposal: the reason is fed back and
     /// step 1 is asked again, at most the iteration limit's number of times.

@@ -188,6 +188,8 @@ pub struct RunState {
     pub base_url: Option<String>,
     pub feedback_rounds: usize,
     pub llm_failure: Option<String>,
+    /// The step whose LLM call a human cancelled (the run stops; a resume asks it again).
+    pub cancelled_call: Option<Step>,
     /// What kind of failure `llm_failure` is (a refused API key gets no resume hint).
     pub llm_failure_kind: FailureKind,
     /// Why the last step-1 reply could not be used (fed back in the next step-1 prompt), and how
@@ -281,6 +283,10 @@ impl RunState {
                     ..CallStat::default()
                 });
                 self.llm_failure = Some(error.clone());
+            }
+            Event::LlmCancelled { step, .. } => {
+                self.in_flight = None;
+                self.cancelled_call = Some(*step);
             }
             Event::PlanTextProposed {
                 text,
@@ -420,6 +426,7 @@ impl RunState {
                 self.max_iterations = *max_iterations;
                 self.finished = None;
                 self.llm_failure = None;
+                self.cancelled_call = None;
             }
             Event::Step4Started {
                 job,
@@ -470,7 +477,9 @@ impl RunState {
             Event::Resumed { .. } => {
                 // An LLM failure is the only stop a resume undoes: the failed call decided nothing,
                 // so the next decision is the same step again, with the same prompt.
-                if self.llm_failure.take().is_some() {
+                let failed = self.llm_failure.take().is_some();
+                let cancelled = self.cancelled_call.take().is_some();
+                if failed || cancelled {
                     self.finished = None;
                 }
             }
@@ -507,7 +516,7 @@ impl RunState {
     /// Whether a resume has work to do: the run has not finished, or it stopped on an LLM failure
     /// (which a resume retries). A run finished for any other reason stays finished.
     pub fn resumable(&self) -> bool {
-        self.finished.is_none() || self.llm_failure.is_some()
+        self.finished.is_none() || self.llm_failure.is_some() || self.cancelled_call.is_some()
     }
 
     /// Errors of the current model (`None` before any model was accepted).
@@ -562,6 +571,15 @@ impl RunState {
             return Next::Finish {
                 completed: false,
                 reason: format!("the LLM call failed: {f}{fix}"),
+            };
+        }
+        if let Some(step) = self.cancelled_call {
+            return Next::Finish {
+                completed: false,
+                reason: format!(
+                    "you cancelled the LLM call of {}; r asks again",
+                    step.label()
+                ),
             };
         }
         if let Some((step, _)) = &self.unprocessed {

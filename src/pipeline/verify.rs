@@ -179,6 +179,9 @@ fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<Distrust> {
         }
         | Event::LlmFailed {
             step, iteration, ..
+        }
+        | Event::LlmCancelled {
+            step, iteration, ..
         } if s.in_flight != Some((*step, *iteration)) => {
             no("without the prompt it answers just before it")
         }

@@ -135,6 +135,14 @@ pub static BINDINGS: &[Binding] = &[
     b(C::Global, K::Char('c'), CTRL, A::Quit, "Ctrl-C", "quit"),
     b(
         C::Global,
+        K::Esc,
+        N,
+        A::CancelCall,
+        "Esc",
+        "cancel the running LLM call (journaled; r asks again)",
+    ),
+    b(
+        C::Global,
         K::Char('z'),
         CTRL,
         A::Suspend,
@@ -308,7 +316,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::Retry,
         "r",
-        "after a failure: start again, or resume the run an LLM failure stopped",
+        "after a failure or a cancelled LLM call: start again, or resume the run it stopped",
     ),
     b(
         C::Global,

@@ -7,6 +7,7 @@ mod llm_mock;
 mod util;
 
 mod cancel;
+mod cancel_call;
 mod cli;
 mod demo_scripts;
 mod engine;

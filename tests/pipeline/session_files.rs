@@ -454,6 +454,7 @@ fn variant(e: &Event) -> &'static str {
         Event::PromptSent { .. } => "prompt_sent",
         Event::ResponseReceived { .. } => "response_received",
         Event::LlmFailed { .. } => "llm_failed",
+        Event::LlmCancelled { .. } => "llm_cancelled",
         Event::PlanTextProposed { .. } => "plan_text_proposed",
         Event::PlanTextAccepted { .. } => "plan_text_accepted",
         Event::ModelProposed { .. } => "model_proposed",
@@ -469,7 +470,7 @@ fn variant(e: &Event) -> &'static str {
         Event::Resumed { .. } => "resumed",
     }
 }
-const VARIANTS: usize = 17;
+const VARIANTS: usize = 18;
 
 /// One of every event, with the awkward values a run writes (line breaks, floats, absent options,
 /// real diagnostics and repair edits).
@@ -534,6 +535,12 @@ fn every_event() -> Vec<Event> {
             error: "HTTP 503".into(),
             seconds: 1e-9,
             kind: pddl_forge::pipeline::event::FailureKind::Auth,
+        },
+        Event::LlmCancelled {
+            step: Step::Correct,
+            iteration: 3,
+            seconds: 0.25,
+            by: pddl_forge::pipeline::Actor::Human,
         },
         Event::PlanTextProposed {
             text: "plan".into(),

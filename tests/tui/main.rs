@@ -9,6 +9,7 @@ mod tui_support;
 mod util;
 
 mod app;
+mod cancel_call;
 mod editor;
 mod feedback;
 mod final_check;

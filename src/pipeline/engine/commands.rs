@@ -47,6 +47,10 @@ impl Engine {
                     by: Actor::Human,
                 })
             }
+            Command::CancelCall => {
+                self.notice("no LLM call is running");
+                Ok(())
+            }
             Command::Export { dir, overwrite } => {
                 let files = outputs::files(&self.state);
                 let shown = dir.display().to_string();

@@ -3,10 +3,10 @@
 //! a reply over the size cap is journaled as far as it arrived and fed back like any unreadable reply,
 //! and an empty or cut-off step-1 reply is fed back and step 1 asked again (bounded by the state).
 
-use super::{cap, Engine, EngineError, Progress, MAX_RAW};
+use super::{cap, Command, Engine, EngineError, Progress, MAX_RAW};
 use crate::diagnostic::{Code, Diagnostic};
 use crate::llm::{schema::model_schema, ChatRequest, LlmError, Message};
-use crate::pipeline::event::{Event, FailureKind, Origin, Step};
+use crate::pipeline::event::{Actor, Event, FailureKind, Origin, Step};
 use crate::pipeline::prompts;
 
 const SYSTEM: &str =
@@ -62,12 +62,40 @@ impl Engine {
                 let _ = tx.send(Progress::Notice(r.to_string()));
             }
         });
-        let result = crate::llm::retrying::observe_retries(
-            observer,
-            self.backend
-                .complete(step, call, first_model, &req, on_delta, &self.cancel),
-        )
-        .await;
+        let result = {
+            let call = crate::llm::retrying::observe_retries(
+                observer,
+                self.backend
+                    .complete(step, call, first_model, &req, on_delta, &self.cancel),
+            );
+            // A human's commands are heard while the call runs: a cancel drops the call (its request
+            // is aborted); any other command waits until the call is over.
+            tokio::pin!(call);
+            loop {
+                let commands = self.commands.as_mut();
+                tokio::select! {
+                    r = &mut call => break Some(r),
+                    c = async {
+                        match commands {
+                            Some(rx) => rx.recv().await,
+                            None => std::future::pending().await,
+                        }
+                    } => match c {
+                        Some(Command::CancelCall) => break None,
+                        Some(other) => self.queued.push_back(other),
+                        None => self.commands = None,
+                    },
+                }
+            }
+        };
+        let Some(result) = result else {
+            return self.record(Event::LlmCancelled {
+                step,
+                iteration,
+                seconds: started.elapsed().as_secs_f64(),
+                by: Actor::Human,
+            });
+        };
         match result {
             Err(LlmError::Cancelled) => Err(EngineError::Cancelled),
             // Output, not a failure: what arrived up to the cap is recorded and fed back.

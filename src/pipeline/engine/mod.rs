@@ -108,6 +108,8 @@ pub enum Command {
     Continue,
     /// Write the run's files into a directory.
     Export { dir: PathBuf, overwrite: bool },
+    /// Cancel the running LLM call (its request is aborted; journaled; the run stops, resumable).
+    CancelCall,
 }
 
 #[derive(Debug, thiserror::Error)]
@@ -159,6 +161,8 @@ pub struct Engine {
     announced_at: Option<usize>,
     /// [`Engine::resume_notes`].
     notes: Vec<String>,
+    /// Commands that came while an LLM call ran, served (in order) once it is over.
+    queued: std::collections::VecDeque<Command>,
 }
 
 impl Engine {
@@ -271,6 +275,7 @@ impl Engine {
             written_at: None,
             announced_at: None,
             notes: Vec::new(),
+            queued: std::collections::VecDeque::new(),
         }
     }
 
@@ -434,6 +439,10 @@ impl Engine {
     /// Waits for a command, the running step 4, or the cancel token. `false`: the command channel
     /// closed and there is nothing else to wait for.
     async fn wait(&mut self) -> Result<bool, EngineError> {
+        if let Some(c) = self.queued.pop_front() {
+            self.command(c)?;
+            return Ok(true);
+        }
         enum Woke {
             Command(Option<Command>),
             Job(Box<step4::JobResult>),

@@ -257,6 +257,7 @@ impl App {
                         | Action::FocusPane(_)
                         | Action::Zoom
                         | Action::Close
+                        | Action::CancelCall
                 );
                 if !moves {
                     self.warn(NO_SESSION_YET);
@@ -313,6 +314,7 @@ impl App {
                 return self.run_step4(a == Action::RunFastDownward)
             }
             Action::CancelStep4 => return self.cancel_step4(),
+            Action::CancelCall => return self.cancel_call(),
             Action::StepPrev => {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();

@@ -92,6 +92,17 @@ impl App {
         vec![e]
     }
 
+    /// `Esc` while an LLM call runs: the engine aborts its request and journals the cancel; the run
+    /// stops there and `r` asks the same step again (the session stays open; `q` still quits).
+    pub(super) fn cancel_call(&mut self) -> Vec<Effect> {
+        if self.run.in_flight.is_none() || !self.session.engine_open() {
+            self.warn("no LLM call is running: Esc cancels one while it runs; q quits");
+            return Vec::new();
+        }
+        self.info("cancelling the LLM call…");
+        vec![Effect::Command(Command::CancelCall)]
+    }
+
     /// `c`: reopen the finished run for more correction iterations on the current model.
     pub(super) fn start_correction(&mut self) -> Vec<Effect> {
         if self.session.running() {
@@ -194,6 +205,18 @@ impl App {
                 // Why it ended, on the message line too (a stop the human chose says so).
                 self.working = Some(format!("finished: {reason}"));
                 self.info(format!("the run finished: {reason}"));
+            }
+            Event::LlmCancelled { step, .. } => {
+                self.stream.clear();
+                self.failure = Some(format!(
+                    "{}: you cancelled the LLM call — r asks again; to resume later: {}",
+                    step.label(),
+                    self.resume_command()
+                ));
+                self.info(format!(
+                    "{}: LLM call cancelled — r asks again, q quits",
+                    step.label()
+                ));
             }
             Event::LlmFailed { step, error, .. } => {
                 // What to do first (the error can be long): on the message line, and in full in

@@ -36,6 +36,10 @@ impl App {
 
     /// The cancel key: stops a running step 4 (the engine journals it as cancelled).
     pub(super) fn cancel_step4(&mut self) -> Vec<Effect> {
+        if self.run.step4_running.is_none() && self.run.in_flight.is_some() {
+            // Esc in this pane while the LLM, not a planner, works: the call is what runs.
+            return self.cancel_call();
+        }
         if self.run.step4_running.is_none() || !self.session.engine_open() {
             self.warn("step 4 is not running");
             return Vec::new();
