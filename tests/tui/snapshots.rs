@@ -285,6 +285,29 @@ fn the_screens_show_what_they_claim() {
     assert!(r(&confirm_quit()).contains("Quit anyway?"));
 }
 
+/// Step 1 streaming longer than the plan pane is tall: the pane follows the newest text (as the
+/// model pane does) instead of staying at its first lines.
+#[test]
+fn the_plan_pane_follows_a_streaming_step_1() {
+    let a = mid_run();
+    let last = a
+        .stream
+        .split_whitespace()
+        .last()
+        .expect("text streamed")
+        .to_string();
+    let first = a.stream.lines().next().unwrap().to_string();
+    let text = render(&a, 80, 24);
+    let pane: String = text
+        .lines()
+        .take(14)
+        .map(|l| l.chars().take(32).collect::<String>())
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(pane.contains(&last), "{last:?} not in view:\n{pane}");
+    assert!(!pane.contains(&first[..20]), "still at the top:\n{pane}");
+}
+
 #[test]
 fn the_status_line_has_no_clock_time() {
     for (name, make) in SCREENS {

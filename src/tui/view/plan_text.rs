@@ -1,20 +1,23 @@
-//! Pane 1: the textual plan of step 1, streaming in as the LLM writes it.
+//! Pane 1: the textual plan of step 1, streaming in as the LLM writes it (the pane follows the
+//! text's end while it streams, as the model pane does).
 
 use super::block;
 use crate::pipeline::{Pending, Step};
 use crate::tui::app::App;
 use ratatui::layout::Rect;
+use ratatui::text::Line;
 use ratatui::widgets::{Paragraph, Wrap};
 use ratatui::Frame;
 
 pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let text = app.plan_text();
+    let streaming = !matches!(app.run.pending, Some(Pending::PlanText(_)))
+        && app.stream_step == Some(Step::Plan)
+        && app.run.plan_text.is_none()
+        && app.session.running();
     let state = if matches!(app.run.pending, Some(Pending::PlanText(_))) {
         " — review: a accept, e edit"
-    } else if app.stream_step == Some(Step::Plan)
-        && app.run.plan_text.is_none()
-        && app.session.running()
-    {
+    } else if streaming {
         " — streaming"
     } else {
         ""
@@ -34,6 +37,24 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     } else {
         text
     };
+    let title = format!(" 1 Plan (step 1){state} ");
+    if streaming {
+        // The newest text in view: the rows wrapped as drawn, the last ones shown.
+        let (w, h) = (
+            area.width.saturating_sub(2).max(1),
+            area.height.saturating_sub(2),
+        );
+        let lines: Vec<Line<'static>> = body
+            .lines()
+            .map(|l| Line::styled(l.to_string(), app.theme.muted()))
+            .collect();
+        let (rows, _) = super::wrap_rows(lines, w);
+        let start = rows.len().saturating_sub(h as usize);
+        let p = Paragraph::new(rows.into_iter().skip(start).collect::<Vec<_>>())
+            .block(block(title, focused, &app.theme));
+        f.render_widget(p, area);
+        return;
+    }
     let p = Paragraph::new(body)
         .style(if app.run.plan_text.is_none() {
             app.theme.muted()
@@ -42,10 +63,6 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
         })
         .wrap(Wrap { trim: false })
         .scroll((app.scroll[0], 0))
-        .block(block(
-            format!(" 1 Plan (step 1){state} "),
-            focused,
-            &app.theme,
-        ));
+        .block(block(title, focused, &app.theme));
     f.render_widget(p, area);
 }
