@@ -243,9 +243,7 @@ fn walk_from(
             !l.negated
                 && !l.is_equality()
                 && !seen.contains(&l.predicate)
-                && producers(model, &l.predicate)
-                    .into_iter()
-                    .all(|p| unreachable(p))
+                && producers(model, &l.predicate).into_iter().all(unreachable)
         };
         let named = |l: &crate::model::Literal| {
             finding.is_some_and(|d| d.message.contains(&format!("'{}'", l.predicate)))

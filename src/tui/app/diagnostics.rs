@@ -60,7 +60,7 @@ impl App {
         self.jump_to_location();
         let n = self.shown_step4_findings().len();
         self.info(format!(
-            "step 4's first of {n} finding(s) — 3 lists them all; Enter there shows each in the model"
+            "step 4: finding 1 of {n} shown in the model — 3 lists each"
         ));
     }
 

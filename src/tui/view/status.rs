@@ -233,6 +233,14 @@ fn tokens(run: &crate::pipeline::RunState) -> String {
     format!("{at_least}{i}+{o} tok")
 }
 
+/// `mm:ss`, or `h:mm:ss` from an hour on.
+fn clock(secs: u64) -> String {
+    match secs / 3600 {
+        0 => format!("{:02}:{:02}", secs / 60, secs % 60),
+        h => format!("{h}:{:02}:{:02}", secs / 60 % 60, secs % 60),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -292,13 +300,5 @@ mod tests {
         assert_eq!(fit(fields(), 34), "DEMO │ waiting for your review (v)");
         assert_eq!(fit(fields(), 27), "waiting for your review (v)");
         assert_eq!(fit(fields(), 10), "waiting f…");
-    }
-}
-
-/// `mm:ss`, or `h:mm:ss` from an hour on.
-fn clock(secs: u64) -> String {
-    match secs / 3600 {
-        0 => format!("{:02}:{:02}", secs / 60, secs % 60),
-        h => format!("{h}:{:02}:{:02}", secs / 60 % 60, secs % 60),
     }
 }
