@@ -74,6 +74,10 @@ pub enum Action {
     Retry,
     Messages,
     FocusOther,
+    GoToLine,
+    Find,
+    FindNext,
+    CancelCall,
 }
 
 pub struct Binding {
@@ -129,6 +133,14 @@ pub static BINDINGS: &[Binding] = &[
         "quit (asks while an LLM step runs; cancels step 4; resumable)",
     ),
     b(C::Global, K::Char('c'), CTRL, A::Quit, "Ctrl-C", "quit"),
+    b(
+        C::Global,
+        K::Esc,
+        N,
+        A::CancelCall,
+        "Esc",
+        "cancel the running LLM call (journaled; r asks again)",
+    ),
     b(
         C::Global,
         K::Char('z'),
@@ -304,7 +316,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::Retry,
         "r",
-        "after a failure: start again, or resume the run an LLM failure stopped",
+        "after a failure or a cancelled LLM call: start again, or resume the run it stopped",
     ),
     b(
         C::Global,
@@ -365,6 +377,14 @@ pub static BINDINGS: &[Binding] = &[
         "step through the plan: the state after each action",
     ),
     b(C::Step4, K::Right, N, A::StepNext, "", ""),
+    b(
+        C::Step4,
+        K::Enter,
+        N,
+        A::JumpToLocation,
+        "Enter",
+        "show the first finding's root in the model (3 lists each finding)",
+    ),
     b(
         C::Step4,
         K::Esc,
@@ -462,6 +482,30 @@ pub static BINDINGS: &[Binding] = &[
         A::Recheck,
         "Ctrl-R",
         "re-check now (also checked as you type)",
+    ),
+    b(
+        C::Editor,
+        K::Char('g'),
+        CTRL,
+        A::GoToLine,
+        "Ctrl-G",
+        "go to a line (type its number, Enter)",
+    ),
+    b(
+        C::Editor,
+        K::Char('f'),
+        CTRL,
+        A::Find,
+        "Ctrl-F",
+        "find text (case-insensitive, from the cursor on)",
+    ),
+    b(
+        C::Editor,
+        K::Char('n'),
+        CTRL,
+        A::FindNext,
+        "Ctrl-N",
+        "find the same text again",
     ),
     b(
         C::Editor,

@@ -8,6 +8,7 @@ mod util;
 
 mod behaviour_run;
 mod cancel;
+mod cancel_call;
 mod cli;
 mod demo_scripts;
 mod engine;

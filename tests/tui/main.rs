@@ -9,9 +9,13 @@ mod tui_support;
 mod util;
 
 mod app;
+mod cancel_call;
+mod editor;
 mod feedback;
 mod final_check;
 mod open;
 mod quit;
+mod resume_clock;
 mod snapshots;
+mod step4_findings;
 mod suspend;
