@@ -21,16 +21,16 @@ pub mod compare;
 pub mod explore;
 pub mod settle;
 pub mod suite;
+mod suite_error;
 pub mod translate;
 pub mod witness;
-mod suite_error;
 
 pub use align::{Alignment, Side, Unaligned};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
+pub use settle::{read_alignment, Unmatched};
 pub use suite::{
     check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
 };
-pub use settle::{read_alignment, Unmatched};
-pub use witness::{Kind, Witness};
 pub use suite_error::{CaseError, ManifestError, ReadError};
+pub use witness::{Kind, Witness};

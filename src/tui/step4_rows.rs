@@ -110,6 +110,7 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         Role::Muted,
     ));
     findings(pane, s, &mut lines);
+    behaviour(s, &mut lines);
     if !s.plan.is_empty() {
         lines.push(line(
             match &s.cost {
@@ -253,6 +254,46 @@ fn findings(pane: &Step4, s: &PlanSummary, lines: &mut Vec<Row>) {
             "Enter shows the first root in the model · 3 lists each finding".into(),
             Role::Muted,
         ));
+    }
+}
+
+/// The behaviour suite's verdicts (`--tests`) and the comparison with the reference
+/// (`--reference`) on this model: a line each, then what failed or differs.
+fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
+    use crate::behaviour::CaseStatus;
+    if let Some(b) = &s.behaviour {
+        let role = if b.all_pass() {
+            Role::VerdictOk
+        } else {
+            Role::VerdictBad
+        };
+        lines.push(line(b.verdict_line(), role));
+        for c in b.cases.iter().filter(|c| c.status != CaseStatus::Pass) {
+            lines.push(line(
+                format!("  {} {}: {}", c.status.word(), c.label, c.evidence.summary),
+                Role::Muted,
+            ));
+        }
+    }
+    if let Some(r) = &s.reference {
+        let role = if r.verdict == "no-difference-found" {
+            Role::VerdictOk
+        } else {
+            Role::VerdictBad
+        };
+        lines.push(line(r.verdict_line(), role));
+        for w in &r.witnesses {
+            lines.push(line(
+                format!(
+                    "  {} (accepted by {}, parts at step {}): {}",
+                    w.kind, w.accepted_by, w.diverges_at, w.detail
+                ),
+                Role::Muted,
+            ));
+        }
+        if r.witnesses.is_empty() && r.verdict != "no-difference-found" {
+            lines.push(line(format!("  {}", r.message), Role::Muted));
+        }
     }
 }
 
@@ -462,6 +503,74 @@ mod tests {
         assert_eq!(
             text(&PlanTrace::NotAsked)[1],
             "  state after step 1: (the plan does not replay on this model)"
+        );
+    }
+
+    #[test]
+    fn behaviour_and_the_reference_are_said_with_what_fails() {
+        use crate::pipeline::behaviour_check::{
+            BehaviourSummary, CaseLine, ReferenceCheck, WitnessLine,
+        };
+        let case = |label: &str, status| CaseLine {
+            label: label.into(),
+            status,
+            expect: "invalid".into(),
+            evidence: crate::behaviour::Evidence {
+                summary: "All 1 step applies.".into(),
+                ..Default::default()
+            },
+        };
+        let summary = PlanSummary {
+            verdict_text: "solved".into(),
+            behaviour: Some(Box::new(BehaviourSummary {
+                suite: "/s.ptest.json".into(),
+                error: None,
+                cases: vec![
+                    case("delivered", crate::behaviour::CaseStatus::Pass),
+                    case("no drop first", crate::behaviour::CaseStatus::Fail),
+                ],
+                passed: 1,
+                failed: 1,
+                unknown: 0,
+            })),
+            reference: Some(Box::new(ReferenceCheck {
+                domain: "/ref.pddl".into(),
+                verdict: "differs".into(),
+                agreement: Some((0.5, 1.0)),
+                witnesses: vec![WitnessLine {
+                    kind: "step".into(),
+                    candidate_plan: vec!["(drop b1 ra g1)".into()],
+                    accepted_by: "candidate".into(),
+                    diverges_at: 1,
+                    literal: None,
+                    detail: "the reference refuses step 1".into(),
+                }],
+                ..ReferenceCheck::default()
+            })),
+            ..PlanSummary::default()
+        };
+        let pane = Step4 {
+            summary: Some(&summary),
+            model: None,
+            trace: &PlanTrace::NotAsked,
+            plan_step: 0,
+        };
+        let text: Vec<String> = rows(&pane, 200).rows.iter().map(|r| r.text()).collect();
+        let at = |want: &str| {
+            text.iter()
+                .position(|t| t == want)
+                .unwrap_or_else(|| panic!("{want}: {text:?}"))
+        };
+        let b = at("behaviour: 1 of 2 cases pass, 1 fails");
+        assert_eq!(text[b + 1], "  fail no drop first: All 1 step applies.");
+        let r = at("reference: differs (1 witness; agreement 0.50 / 1.00)");
+        assert_eq!(
+            text[r + 1],
+            "  step (accepted by candidate, parts at step 1): the reference refuses step 1"
+        );
+        assert!(
+            !text.iter().any(|t| t.contains("delivered")),
+            "passing cases are not listed"
         );
     }
 }
