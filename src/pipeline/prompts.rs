@@ -49,7 +49,11 @@ Only when the task needs more than literals (most tasks do not):
 /// Longest reply text quoted back to the LLM when it could not be read.
 const MAX_QUOTED: usize = 20_000;
 
-/// Renders diagnostics as a numbered list: code, location, message, suggestion.
+/// The most fixes listed as hints under one finding.
+const MAX_FIX_HINTS: usize = 3;
+
+/// Renders diagnostics as a numbered list: code, location, message, suggestion, and the concrete
+/// edits the checks propose for it (best first, with how sure each is) as hints.
 pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
     let mut out = String::new();
     for (i, d) in diags.iter().enumerate() {
@@ -62,6 +66,12 @@ pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
             d.message,
             d.suggestion
         ));
+        for f in d.fixes.iter().take(MAX_FIX_HINTS) {
+            out.push_str(&format!(
+                "   Possible fix ({}): {}\n",
+                f.applicability, f.title
+            ));
+        }
     }
     out
 }

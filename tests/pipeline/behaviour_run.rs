@@ -415,3 +415,43 @@ fn run_reference_exits_on_the_verdict() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--reference"));
 }
+
+#[test]
+fn step4_findings_carry_fixes_and_prompts_list_fixes_as_hints() {
+    let src = |rel: &str| {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures")
+            .join(rel);
+        pddl_forge::pddl::Source::new(p.display().to_string(), util::read(&p))
+    };
+    let m = pddl_forge::pddl::import(
+        &src("plan/broken-domain.pddl"),
+        Some(&src("plan/broken-unsolvable.pddl")),
+    )
+    .unwrap()
+    .model;
+    let dir = tempfile::tempdir().unwrap();
+    let s = pddl_forge::pipeline::engine::summarize(
+        &m,
+        &pddl_forge::pipeline::Planner::Builtin,
+        &pddl_forge::plan::Limits::standard(Duration::from_secs(30)),
+        dir.path(),
+    );
+    let reach: Vec<_> = s
+        .findings
+        .iter()
+        .filter(|d| d.code.as_str().starts_with("unreachable"))
+        .collect();
+    assert!(!reach.is_empty(), "{:?}", s.findings);
+    assert!(reach.iter().any(|d| !d.fixes.is_empty()), "{reach:?}");
+    // The prompt that feeds them back lists each fix's title as a hint.
+    let text = pddl_forge::pipeline::prompts::render_diagnostics(&s.findings);
+    let with = reach.iter().find(|d| !d.fixes.is_empty()).unwrap();
+    assert!(
+        text.contains(&format!(
+            "Possible fix ({}): {}",
+            with.fixes[0].applicability, with.fixes[0].title
+        )),
+        "{text}"
+    );
+}

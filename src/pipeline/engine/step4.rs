@@ -261,6 +261,7 @@ pub fn summarize(
                 .collect();
             s.unreachable_goals = a.unreachable_goals.iter().map(|g| g.goal.clone()).collect();
             s.findings = a.diagnostics.clone();
+            crate::check::fixes::propose_for_step4(model, &mut s.findings);
         }
         None => {
             let why = r.analysis_stopped.map_or("stopped", |st| st.as_str());
