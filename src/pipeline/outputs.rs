@@ -74,9 +74,49 @@ pub fn findings(state: &RunState) -> Vec<String> {
             if out.len() > before {
                 out.push(SCOPE.to_string());
             }
+            behaviour_findings(s, &mut out);
         }
     }
     out
+}
+
+/// What the behaviour suite and the reference comparison leave for a human: each case that failed
+/// or is unknown, a suite that could not be run, a reference verdict other than no difference.
+fn behaviour_findings(s: &super::event::PlanSummary, out: &mut Vec<String>) {
+    use crate::behaviour::CaseStatus;
+    if let Some(b) = &s.behaviour {
+        if let Some(e) = &b.error {
+            out.push(format!("behaviour: the suite could not be run: {e}"));
+        }
+        for c in b.cases.iter().filter(|c| c.status != CaseStatus::Pass) {
+            let what = match c.status {
+                CaseStatus::Unknown => "is unknown (a limit stopped it)",
+                _ => "fails",
+            };
+            out.push(format!(
+                "behaviour: case '{}' {what} (expects {}): {}",
+                c.label, c.expect, c.evidence.summary
+            ));
+        }
+    }
+    if let Some(r) = s
+        .reference
+        .as_ref()
+        .filter(|r| r.verdict != "no-difference-found")
+    {
+        out.push(format!(
+            "{} against {}: {}",
+            r.verdict_line(),
+            r.domain,
+            r.message
+        ));
+        for w in &r.witnesses {
+            out.push(format!(
+                "  witness ({}, accepted by {}, parts at step {}): {}",
+                w.kind, w.accepted_by, w.diverges_at, w.detail
+            ));
+        }
+    }
 }
 
 /// The plan file Fast Downward writes (`sas_plan` format): the steps, then `; cost = N (general

@@ -164,6 +164,22 @@ async fn failing_behaviour_at_the_iteration_limit_is_said_and_kept() {
         "{}",
         r.reason
     );
+    // The final check lists the failing case for a human.
+    let todo = pddl_forge::pipeline::outputs::findings(e.state());
+    assert!(
+        todo.iter().any(|t| t.starts_with(
+            "behaviour: case 'a ball nobody carries is not dropped' fails (expects invalid)"
+        )),
+        "{todo:?}"
+    );
+    assert!(!todo
+        .iter()
+        .any(|t| t.contains("the balls can be delivered")));
+    let md = util::read(&dir.join("report.md"));
+    assert!(
+        md.contains("- behaviour: case 'a ball nobody carries is not dropped' fails"),
+        "{md}"
+    );
 }
 
 #[tokio::test]
