@@ -41,12 +41,6 @@ fn suite(dir: &Path) -> PathBuf {
 }
 
 fn engine(dir: &Path, model: String, feedback: Vec<String>, tests: PathBuf, max: usize) -> Engine {
-    let script = Script {
-        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
-        model,
-        corrections: vec![],
-        feedback,
-    };
     let opts = EngineOptions {
         config: RunConfig {
             max_iterations: max,
@@ -55,11 +49,36 @@ fn engine(dir: &Path, model: String, feedback: Vec<String>, tests: PathBuf, max:
         },
         ..EngineOptions::default()
     };
-    let backend = Backend::Demo(Demo {
+    Engine::start(dir, demo(model, feedback), opts, "carry balls", None).unwrap()
+}
+
+/// The demo provider answering step 2 with `model` and each feedback round with `feedback`.
+fn demo(model: String, feedback: Vec<String>) -> Backend {
+    let script = Script {
+        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
+        model,
+        corrections: vec![],
+        feedback,
+    };
+    Backend::Demo(Demo {
         script,
         chunk_delay: Duration::ZERO,
-    });
-    Engine::start(dir, backend, opts, "carry balls", None).unwrap()
+    })
+}
+
+/// The first behaviour-feedback prompt journaled in `dir`.
+fn behaviour_prompt(dir: &Path) -> String {
+    events(dir)
+        .into_iter()
+        .find_map(|e| match e {
+            Event::PromptSent {
+                step: Step::Behaviour,
+                prompt,
+                ..
+            } => Some(prompt),
+            _ => None,
+        })
+        .expect("a behaviour-feedback prompt")
 }
 
 fn planned(dir: &Path) -> Vec<pddl_forge::pipeline::PlanSummary> {
@@ -100,17 +119,7 @@ async fn a_failing_case_is_fed_back_and_the_corrected_model_passes() {
     assert_eq!(first.suite, tests.display().to_string());
 
     // Fed back as its own step, with the failing case and its evidence in the prompt.
-    let prompt = events(&dir)
-        .into_iter()
-        .find_map(|e| match e {
-            Event::PromptSent {
-                step: Step::Behaviour,
-                prompt,
-                ..
-            } => Some(prompt),
-            _ => None,
-        })
-        .expect("a behaviour-feedback prompt");
+    let prompt = behaviour_prompt(&dir);
     assert!(
         prompt.contains("a ball nobody carries is not dropped (expects invalid)"),
         "{prompt}"
@@ -286,16 +295,7 @@ async fn a_resume_runs_the_journaled_suite() {
         tests,
         15,
     ));
-    let script = Script {
-        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
-        model: drops_anything(),
-        corrections: vec![],
-        feedback: vec![CLEAN.into()],
-    };
-    let backend = Backend::Demo(Demo {
-        script,
-        chunk_delay: Duration::ZERO,
-    });
+    let backend = demo(drops_anything(), vec![CLEAN.into()]);
     // Resumed without --tests: the journal's suite is the run's.
     let mut e = Engine::resume(&dir, backend, EngineOptions::default()).unwrap();
     let r = e.run().await.unwrap();
@@ -317,12 +317,6 @@ async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
     let t = tempfile::tempdir().unwrap();
     let (d, p) = reference(t.path());
     let dir = t.path().join("session");
-    let script = Script {
-        plan: "Initial state: ...\nGoal: ...\nActions: move, pick, drop".into(),
-        model: drops_anything(),
-        corrections: vec![],
-        feedback: vec![CLEAN.into()],
-    };
     let opts = EngineOptions {
         config: RunConfig {
             reference: vec![d.clone(), p.clone()],
@@ -330,10 +324,7 @@ async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
         },
         ..EngineOptions::default()
     };
-    let backend = Backend::Demo(Demo {
-        script,
-        chunk_delay: Duration::ZERO,
-    });
+    let backend = demo(drops_anything(), vec![CLEAN.into()]);
     let mut e = Engine::start(&dir, backend, opts, "carry balls", None).unwrap();
     let r = e.run().await.unwrap();
 
@@ -351,17 +342,7 @@ async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
             && w.candidate_plan.iter().any(|s| s.starts_with("(drop"))),
         "{first:?}"
     );
-    let prompt = events(&dir)
-        .into_iter()
-        .find_map(|e| match e {
-            Event::PromptSent {
-                step: Step::Behaviour,
-                prompt,
-                ..
-            } => Some(prompt),
-            _ => None,
-        })
-        .expect("a behaviour-feedback prompt");
+    let prompt = behaviour_prompt(&dir);
     assert!(
         prompt.contains("The model behaves differently from the reference domain"),
         "{prompt}"
