@@ -158,6 +158,9 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             }
             lines.push(head);
             lines.push(Line::styled(format!("    → {}", d.suggestion), t.muted()));
+            if sel {
+                fix_lines(d, &mut lines, t);
+            }
         }
     }
     if shown.is_empty() {
@@ -172,10 +175,11 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     }
     let inner_h = area.height.saturating_sub(2) as usize;
     let (rows, first_row) = super::wrap_rows(lines, area.width.saturating_sub(2));
-    // Keep the selected diagnostic (its head and suggestion) on screen.
+    // Keep the selected diagnostic (its head, suggestion and fixes) on screen.
+    let sel_lines = 2 + shown_fixes(app.filtered_diagnostics().get(app.diag_sel).copied());
     let sel_top = first_row.get(selected_line).copied().unwrap_or(0);
     let sel_end = first_row
-        .get(selected_line + 2)
+        .get(selected_line + sel_lines)
         .copied()
         .unwrap_or(rows.len());
     let scroll = if sel_end > inner_h {
@@ -212,5 +216,45 @@ mod tests {
         assert_eq!(sparkline(&counts, Some(1)), "█8 [✗▄3] !·0 ?▂1");
         assert_eq!(legend(&counts), " (✗ rejected, ? waiting, ! unreadable)");
         assert_eq!(legend(&counts[..1]), "");
+    }
+}
+
+/// The most fixes shown under the selected finding.
+const MAX_FIXES_SHOWN: usize = 3;
+
+/// Lines the selected finding's fixes take: a line per fix, and the first fix's edits.
+fn shown_fixes(d: Option<&crate::diagnostic::Diagnostic>) -> usize {
+    d.map_or(0, |d| {
+        let n = d.fixes.len().min(MAX_FIXES_SHOWN);
+        n + d
+            .fixes
+            .first()
+            .map_or(0, |f| f.patch.len().min(MAX_FIXES_SHOWN))
+    })
+}
+
+/// The selected finding's fixes, best first, with how sure each is; under the first, its edits as
+/// a small diff (`+` add, `-` remove, `~` replace, `→` move) on the model as written.
+fn fix_lines(d: &crate::diagnostic::Diagnostic, lines: &mut Vec<Line<'static>>, t: &super::Theme) {
+    use crate::patch::Op;
+    for (i, f) in d.fixes.iter().take(MAX_FIXES_SHOWN).enumerate() {
+        lines.push(Line::styled(
+            format!("    fix ({}): {}", f.applicability, f.title),
+            t.text(),
+        ));
+        if i > 0 {
+            continue;
+        }
+        for op in f.patch.iter().take(MAX_FIXES_SHOWN) {
+            let value =
+                |v: &serde_json::Value| crate::text::sanitize_line(&v.to_string()).into_owned();
+            let edit = match op {
+                Op::Add { path, value: v, .. } => format!("      + {path}: {}", value(v)),
+                Op::Remove { path } => format!("      - {path}"),
+                Op::Replace { path, value: v, .. } => format!("      ~ {path}: {}", value(v)),
+                Op::Move { from, path } => format!("      → {from} to {path}"),
+            };
+            lines.push(Line::styled(edit, t.muted()));
+        }
     }
 }
