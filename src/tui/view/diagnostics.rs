@@ -195,30 +195,6 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     );
 }
 
-#[cfg(test)]
-mod tests {
-    use super::{legend, sparkline, Mark};
-
-    #[test]
-    fn sparkline_marks_the_viewed_iteration() {
-        let a = Mark::Accepted;
-        assert_eq!(sparkline(&[(8, a), (1, a), (0, a)], Some(1)), "█8 [▂1] ·0");
-    }
-
-    #[test]
-    fn sparkline_marks_rejected_waiting_and_unreadable_iterations() {
-        let counts = [
-            (8, Mark::Accepted),
-            (3, Mark::Rejected),
-            (0, Mark::Unreadable),
-            (1, Mark::Pending),
-        ];
-        assert_eq!(sparkline(&counts, Some(1)), "█8 [✗▄3] !·0 ?▂1");
-        assert_eq!(legend(&counts), " (✗ rejected, ? waiting, ! unreadable)");
-        assert_eq!(legend(&counts[..1]), "");
-    }
-}
-
 /// The most fixes shown under the selected finding.
 const MAX_FIXES_SHOWN: usize = 3;
 
@@ -256,5 +232,29 @@ fn fix_lines(d: &crate::diagnostic::Diagnostic, lines: &mut Vec<Line<'static>>, 
             };
             lines.push(Line::styled(edit, t.muted()));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{legend, sparkline, Mark};
+
+    #[test]
+    fn sparkline_marks_the_viewed_iteration() {
+        let a = Mark::Accepted;
+        assert_eq!(sparkline(&[(8, a), (1, a), (0, a)], Some(1)), "█8 [▂1] ·0");
+    }
+
+    #[test]
+    fn sparkline_marks_rejected_waiting_and_unreadable_iterations() {
+        let counts = [
+            (8, Mark::Accepted),
+            (3, Mark::Rejected),
+            (0, Mark::Unreadable),
+            (1, Mark::Pending),
+        ];
+        assert_eq!(sparkline(&counts, Some(1)), "█8 [✗▄3] !·0 ?▂1");
+        assert_eq!(legend(&counts), " (✗ rejected, ? waiting, ! unreadable)");
+        assert_eq!(legend(&counts[..1]), "");
     }
 }
