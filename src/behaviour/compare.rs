@@ -45,12 +45,14 @@ impl Options {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
     Differs,
     NoDifferenceFound,
     CannotCompare,
+    /// A limit cut the exploration short (also the value before anything ran).
+    #[default]
     Unknown,
 }
 

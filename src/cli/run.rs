@@ -224,10 +224,7 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     } else if report.completed
         && report.goal_reachable == Some(true)
         && report.behaviour.as_ref().is_none_or(|b| b.all_pass())
-        && report
-            .reference
-            .as_ref()
-            .is_none_or(|r| r.verdict == "no-difference-found")
+        && report.reference.as_ref().is_none_or(|r| r.agrees())
     {
         EXIT_OK
     } else {

@@ -164,7 +164,7 @@ pub struct ReferenceCheck {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub problem: Option<String>,
     /// `differs`, `no-difference-found`, `cannot-compare` or `unknown` (a limit: never a finding).
-    pub verdict: String,
+    pub verdict: crate::behaviour::Verdict,
     /// The shares of random walks the other side accepts step for step: (model in reference,
     /// reference in model); `None` when no walk ran.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -177,12 +177,17 @@ pub struct ReferenceCheck {
 impl ReferenceCheck {
     /// The model behaves differently from the reference, with witnesses: what is fed back.
     pub fn differs(&self) -> bool {
-        self.verdict == "differs"
+        self.verdict == crate::behaviour::Verdict::Differs
+    }
+
+    /// The comparison ran to its bounds and found no difference.
+    pub fn agrees(&self) -> bool {
+        self.verdict == crate::behaviour::Verdict::NoDifferenceFound
     }
 
     /// One line: `reference: differs (2 witnesses; agreement 0.85 / 0.92)`.
     pub fn verdict_line(&self) -> String {
-        let mut s = format!("reference: {}", self.verdict);
+        let mut s = format!("reference: {}", self.verdict.word());
         let mut parts = Vec::new();
         if !self.witnesses.is_empty() {
             parts.push(format!(
@@ -234,7 +239,7 @@ pub fn compare_reference(
     let reference = match imported {
         Ok(i) => i.model,
         Err(e) => {
-            r.verdict = "cannot-compare".into();
+            r.verdict = crate::behaviour::Verdict::CannotCompare;
             r.message = crate::text::sanitize_line(&e).into_owned();
             return r;
         }
@@ -247,7 +252,7 @@ pub fn compare_reference(
         &crate::behaviour::Alignment::default(),
         &crate::behaviour::Options::standard(timeout),
     );
-    r.verdict = c.verdict.word().to_string();
+    r.verdict = c.verdict;
     r.agreement = c
         .agreement
         .as_ref()

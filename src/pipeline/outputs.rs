@@ -99,11 +99,7 @@ fn behaviour_findings(s: &super::event::PlanSummary, out: &mut Vec<String>) {
             ));
         }
     }
-    if let Some(r) = s
-        .reference
-        .as_ref()
-        .filter(|r| r.verdict != "no-difference-found")
-    {
+    if let Some(r) = s.reference.as_ref().filter(|r| !r.agrees()) {
         out.push(format!(
             "{} against {}: {}",
             r.verdict_line(),

@@ -276,7 +276,7 @@ fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
         }
     }
     if let Some(r) = &s.reference {
-        let role = if r.verdict == "no-difference-found" {
+        let role = if r.agrees() {
             Role::VerdictOk
         } else {
             Role::VerdictBad
@@ -291,7 +291,7 @@ fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
                 Role::Muted,
             ));
         }
-        if r.witnesses.is_empty() && r.verdict != "no-difference-found" {
+        if r.witnesses.is_empty() && !r.agrees() {
             lines.push(line(format!("  {}", r.message), Role::Muted));
         }
     }
@@ -535,7 +535,7 @@ mod tests {
             })),
             reference: Some(Box::new(ReferenceCheck {
                 domain: "/ref.pddl".into(),
-                verdict: "differs".into(),
+                verdict: crate::behaviour::Verdict::Differs,
                 agreement: Some((0.5, 1.0)),
                 witnesses: vec![WitnessLine {
                     kind: "step".into(),

@@ -334,7 +334,11 @@ async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
         .reference
         .as_ref()
         .expect("compared with the reference");
-    assert_eq!(first.verdict, "differs", "{first:?}");
+    assert_eq!(
+        first.verdict,
+        pddl_forge::behaviour::Verdict::Differs,
+        "{first:?}"
+    );
     assert!(!first.witnesses.is_empty());
     // A witness the model accepts and the reference refuses: a drop of a ball nobody carries.
     assert!(
@@ -350,7 +354,11 @@ async fn a_difference_from_the_reference_is_fed_back_with_its_witnesses() {
     assert!(prompt.contains("your model accepts these steps and the reference does not"));
 
     let last = r.reference.as_ref().unwrap();
-    assert_eq!(last.verdict, "no-difference-found", "{last:?}");
+    assert_eq!(
+        last.verdict,
+        pddl_forge::behaviour::Verdict::NoDifferenceFound,
+        "{last:?}"
+    );
     assert_eq!(last.agreement, Some((1.0, 1.0)));
     assert!(
         r.reason.contains("reference: no-difference-found"),

@@ -525,7 +525,7 @@ fn every_event() -> Vec<Event> {
             pddl_forge::pipeline::behaviour_check::ReferenceCheck {
                 domain: "/tmp/ref.pddl".into(),
                 problem: None,
-                verdict: "differs".into(),
+                verdict: pddl_forge::behaviour::Verdict::Differs,
                 agreement: Some((0.5, 1.0)),
                 witnesses: vec![pddl_forge::pipeline::behaviour_check::WitnessLine {
                     kind: "step".into(),
