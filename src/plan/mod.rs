@@ -17,8 +17,8 @@
 //!
 //! Every front end classifies the model once (`model::Features`) and gets its task from the one
 //! `compile::compile` (for search, analysis or validation); the plan is checked by the one
-//! `validate::validate_on` (the STRIPS fast path over the task, or the simulation of the formulas)
-//! and analysed by the one `analysis::analyze_task`. This module only declares and re-exports.
+//! `validate::validate_on` (one simulation, reading the ground task for STRIPS, its fast path, or
+//! the formulas beyond) and analysed by the one `analysis::analyze_task`. This module only declares and re-exports.
 
 pub mod analysis;
 mod analysis_adl;
@@ -62,9 +62,6 @@ mod task;
 mod trace;
 mod universal;
 pub mod validate;
-mod validate_adl;
-mod validate_derive;
-mod validate_store;
 mod validation;
 
 pub use analysis::{

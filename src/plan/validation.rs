@@ -6,7 +6,7 @@ use super::cost_terms::{CostTerms, Undefined};
 use super::outcome::Status;
 use super::plan_text::{steps, PlanCost, PlanStep, StatedCost};
 use super::trace::Trace;
-use crate::model::{Model, Param};
+use crate::model::Model;
 use serde::Serialize;
 
 /// What kind of failure a plan step has, serialised as its word (`unknown-action`, ...).
@@ -113,9 +113,9 @@ pub(super) fn action_named(model: &Model, name: &str) -> Option<usize> {
 /// The action of plan step `i` (0-based) by name, its arguments counted, and the instance's cost
 /// term given a value: the action's index, or the step's failure (`unknown-action`, naming the
 /// domain's actions, `wrong-arity`, or `undefined-cost`: an instance whose cost has no value does
-/// not exist, as grounding never builds it; `cost_terms.rs`). What both simulations ask first of a
+/// not exist, as grounding never builds it; `cost_terms.rs`). What the simulation asks first of a
 /// step. Arguments that name no object are left to the simulation (`unknown-object`).
-fn step_action(
+pub(super) fn step_action(
     model: &Model,
     costs: &CostTerms,
     i: usize,
@@ -158,48 +158,6 @@ fn step_action(
                 undefined_cost_message(model, ai, &u),
             )));
         }
-    }
-    Ok(ai)
-}
-
-/// What both simulations ask first of plan step `i`: its action ([`step_action`]), then its
-/// arguments bound: `object` looks a name up, `type_error` gives the object's type when it does
-/// not fit the parameter's types, and `make` turns each parameter and object into an entry of
-/// `binding`. The action's index, or the step's failure (also `unknown-object`, `wrong-type`).
-#[allow(clippy::too_many_arguments)]
-pub(super) fn step_prologue<'m, O: Copy, B>(
-    model: &'m Model,
-    costs: &CostTerms,
-    i: usize,
-    step: &PlanStep,
-    object: impl Fn(&str) -> Option<O>,
-    type_error: impl Fn(O, &[String]) -> Option<String>,
-    make: impl Fn(&'m Param, O) -> B,
-    binding: &mut Vec<B>,
-) -> Result<usize, Box<StepFailure>> {
-    let ai = step_action(model, costs, i, step)?;
-    let fail = |kind: StepFailureKind, message: String| {
-        let path = Some(model.action_pointer(ai, "signature"));
-        Box::new(StepFailure::at(i, step, kind, None, path, message))
-    };
-    for (arg, p) in step.args.iter().zip(&model.actions[ai].params) {
-        let Some(o) = object(arg) else {
-            return Err(fail(
-                StepFailureKind::UnknownObject,
-                format!("'{arg}' is not an object of the problem nor a constant"),
-            ));
-        };
-        if let Some(ty) = type_error(o, &p.types) {
-            return Err(fail(
-                StepFailureKind::WrongType,
-                format!(
-                    "'{arg}' is of type {ty}, but parameter '{}' expects {}",
-                    p.name,
-                    p.types.join(" or ")
-                ),
-            ));
-        }
-        binding.push(make(p, o));
     }
     Ok(ai)
 }

@@ -1,26 +1,30 @@
-//! Plan validation for models beyond STRIPS: preconditions and goals with `or`,
-//! `not`, `imply`, `exists`, `forall`; effects with `forall` and `when` (conditions read in the
-//! state before the step, deletes before adds); derived predicates evaluated in every state by
-//! stratified fixpoint (PDDL 2.2; the rules are stratified here and evaluated by
-//! [`super::validate_derive`]). Action costs do not change validity. Same report as
-//! [`super::validate`].
+//! The evaluation of a model's formulas in a state, for the simulation beyond STRIPS: the
+//! objects with their types, preconditions and goals with `or`, `not`, `imply`, `exists`,
+//! `forall`; effects with `forall` and `when` (conditions read in the state before the step); the
+//! state closed under the derived predicates (PDDL 2.2, stratified here, evaluated by
+//! [`super::derive`]); quantifiers bounded by the run's deadline and cancel flag.
 
-use super::cost_terms::{object_names, CostTerms};
-use super::guard::Guard;
-use super::outcome::StopReason;
-use super::plan_text::Plan;
-use super::trace::Trace;
-use super::validate_derive::{Derivation, Fact};
-use super::validation::{step_prologue, StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};
+use super::derive::{Derivation, Fact};
 use crate::model::formula::{Effect, Formula};
 use crate::model::strata::{stratify, Rule};
 use crate::model::{Literal, Model, Param, TypeTable};
-use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
+use crate::plan::guard::Guard;
+use crate::plan::outcome::StopReason;
+use rustc_hash::FxHashSet as HashSet;
 
-struct World<'m> {
+/// Why a model's formulas cannot be evaluated.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("the derived predicate '{name}' depends on its own negation (not stratified)")]
+pub(super) struct NotStratified {
+    /// The derived predicate.
+    pub(super) name: String,
+}
+
+/// A model's objects, types and derived rules: what evaluating its formulas in a state reads.
+pub(super) struct World<'m> {
     types: TypeTable,
     /// Every object and constant with its type, in declaration order.
-    objects: Vec<(&'m str, &'m str)>,
+    pub(super) objects: Vec<(&'m str, &'m str)>,
     derivation: Derivation<'m>,
     /// The run's deadline and cancel flag ([`World::bound_by`]), read every [`HALT_EVERY`]
     /// bindings a quantifier tries; once either is reached `halted` is set, every quantifier
@@ -28,7 +32,7 @@ struct World<'m> {
     stop_at: Option<std::time::Instant>,
     cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
     ticks: std::cell::Cell<u32>,
-    halted: std::cell::Cell<bool>,
+    pub(super) halted: std::cell::Cell<bool>,
     /// The model and its rules by stratum (lowest first), for the old evaluation the tests compare
     /// with.
     #[cfg(test)]
@@ -41,21 +45,20 @@ struct World<'m> {
 const HALT_EVERY: u32 = 4096;
 
 /// A variable binding: innermost last, looked up from the end (shadowing works).
-type Binding<'m> = Vec<(&'m str, &'m str)>;
+pub(super) type Binding<'m> = Vec<(&'m str, &'m str)>;
 
 impl<'m> World<'m> {
-    fn new(model: &'m Model) -> Result<World<'m>, String> {
+    /// The model's objects and its derived rules compiled by stratum; an error when the rules
+    /// are not stratified.
+    pub(super) fn new(model: &'m Model) -> Result<World<'m>, NotStratified> {
         let mut objects: Vec<(&str, &str)> = Vec::new();
         for o in model.constants.iter().chain(&model.problem.objects) {
             if !objects.iter().any(|(n, _)| *n == o.name) {
                 objects.push((&o.name, o.ty_or_object()));
             }
         }
-        let strata = stratify(&model.derived, Rule::Pddl).map_err(|e| {
-            format!(
-                "the derived predicate '{}' depends on its own negation (not stratified)",
-                model.derived[e.rule].name
-            )
+        let strata = stratify(&model.derived, Rule::Pddl).map_err(|e| NotStratified {
+            name: model.derived[e.rule].name.clone(),
         })?;
         let types = TypeTable::new(&model.types);
         let derivation = Derivation::new(&model.derived, &strata, &objects, &types);
@@ -75,7 +78,7 @@ impl<'m> World<'m> {
     }
 
     /// Reads the guard's deadline and cancel flag while evaluating quantifiers.
-    fn bound_by(mut self, guard: &Guard) -> World<'m> {
+    pub(super) fn bound_by(mut self, guard: &Guard) -> World<'m> {
         self.stop_at = guard.deadline();
         self.cancel = guard.cancel_flag();
         self
@@ -100,7 +103,7 @@ impl<'m> World<'m> {
         late || cancelled
     }
 
-    fn fits(&self, ty: &str, types: &[String]) -> bool {
+    pub(super) fn fits(&self, ty: &str, types: &[String]) -> bool {
         types.is_empty() || types.iter().any(|t| self.types.is_subtype(ty, t))
     }
 
@@ -219,7 +222,7 @@ impl<'m> World<'m> {
         (l.predicate.as_str(), args)
     }
 
-    fn holds(&self, l: &'m Literal, b: &Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
+    pub(super) fn holds(&self, l: &'m Literal, b: &Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
         let fact = self.ground(l, b);
         let truth = if l.is_equality() {
             fact.1.len() == 2 && fact.1[0] == fact.1[1]
@@ -229,7 +232,7 @@ impl<'m> World<'m> {
         truth != l.negated
     }
 
-    fn eval(&self, f: &'m Formula, b: &mut Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
+    pub(super) fn eval(&self, f: &'m Formula, b: &mut Binding<'m>, s: &HashSet<Fact<'m>>) -> bool {
         match f {
             Formula::Lit(l) => self.holds(l, b, s),
             Formula::And(v) => v.iter().all(|g| self.eval(g, b, s)),
@@ -244,7 +247,7 @@ impl<'m> World<'m> {
     }
 
     /// The state with its derived facts added.
-    fn close(
+    pub(super) fn close(
         &self,
         basic: &HashSet<Fact<'m>>,
         guard: &Guard,
@@ -261,7 +264,7 @@ impl<'m> World<'m> {
     /// under the guard: each change collected is charged [`FACT_BYTES`] (twice for an add) on top
     /// of `held` (a
     /// `forall` effect over pairs of 1,300 objects collects 1.7 million).
-    fn effect(
+    pub(super) fn effect(
         &self,
         e: &'m Effect,
         b: &mut Binding<'m>,
@@ -308,186 +311,7 @@ impl<'m> World<'m> {
 
 /// Estimated bytes of one ground atom collected or kept in the state (a name, a vector of argument
 /// names, the hash set's share).
-const FACT_BYTES: usize = 112;
-
-fn atom_text((p, a): &Fact) -> String {
-    format!("{p}({})", a.join(", "))
-}
-
-/// Records in the trace the derived atoms of the state `basic` (closed: `full`), for a model with
-/// derived predicates; returns the bytes they take.
-fn trace_derived(
-    model: &Model,
-    trace: &mut Trace,
-    basic: &HashSet<Fact>,
-    full: &HashSet<Fact>,
-) -> usize {
-    if model.derived.is_empty() {
-        return 0;
-    }
-    trace.push_derived(full.difference(basic).map(atom_text))
-}
-
-/// Simulates `plan` on a model beyond STRIPS, under the guard's limits.
-pub(crate) fn validate_adl<'m>(
-    model: &'m Model,
-    plan: &Plan,
-    guard: &mut Guard,
-    keep_trace: bool,
-) -> Result<Validation, StopReason> {
-    let mut v = Validation::default();
-    let w = match World::new(model) {
-        Ok(w) => w.bound_by(guard),
-        Err(e) => {
-            v.model_error = Some(e);
-            return Ok(v);
-        }
-    };
-    let lower: HashMap<String, &str> = w
-        .objects
-        .iter()
-        .map(|(n, _)| (n.to_ascii_lowercase(), *n))
-        .collect();
-    let mut state: HashSet<Fact> = model
-        .problem
-        .init
-        .iter()
-        .filter(|l| !l.negated && !l.is_equality())
-        .map(|l| {
-            (
-                l.predicate.as_str(),
-                l.args.iter().map(String::as_str).collect(),
-            )
-        })
-        .collect();
-    if keep_trace {
-        v.trace = Trace::start(state.iter().map(atom_text));
-    }
-    let costs = CostTerms::new(model, &object_names(model));
-    let mut bytes = 0usize;
-    for (i, step) in plan.steps.iter().enumerate() {
-        if let Some(stop) = guard.check_now().or_else(|| guard.memory(bytes)) {
-            return Err(stop);
-        }
-        let mut b: Binding = Vec::new();
-        let object = |arg: &str| lower.get(&arg.to_ascii_lowercase()).copied();
-        let type_error = |o: &str, types: &[String]| {
-            let ty = w.objects.iter().find(|(n, _)| *n == o).map_or("", |x| x.1);
-            (!w.fits(ty, types)).then(|| ty.to_string())
-        };
-        let make = |p: &'m Param, o: &'m str| (p.name.as_str(), o);
-        let ai = match step_prologue(model, &costs, i, step, object, type_error, make, &mut b) {
-            Ok(ai) => ai,
-            Err(f) => return Ok(v.failed(*f)),
-        };
-        let a = &model.actions[ai];
-        let full = w.close(&state, guard)?;
-        if keep_trace {
-            bytes += trace_derived(model, &mut v.trace, &state, &full);
-        }
-        let list = model.action_pointer(ai, "preconditions");
-        let literal_fail = a
-            .preconditions
-            .iter()
-            .position(|l| !w.holds(l, &b, &full))
-            .map(|j| {
-                (
-                    a.preconditions[j].to_string(),
-                    model.literal_pointer(ai, "preconditions", j),
-                )
-            });
-        let formula_fail = || {
-            a.precondition_formulas
-                .iter()
-                .position(|f| !w.eval(f, &mut b.clone(), &full))
-                .map(|j| {
-                    let at = model.adl_pointer(&list, a.preconditions.len(), j);
-                    (a.precondition_formulas[j].to_string(), at)
-                })
-        };
-        let failed = literal_fail.or_else(formula_fail);
-        if w.halted.get() {
-            return Err(halted(guard));
-        }
-        if let Some((text, path)) = failed {
-            let msg = format!(
-                "precondition {text} does not hold in the state before this step (with {})",
-                step.args.join(", ")
-            );
-            v.failure = Some(StepFailure::at(
-                i,
-                step,
-                StepFailureKind::PreconditionFalse,
-                Some(text),
-                Some(path),
-                msg,
-            ));
-            return Ok(v);
-        }
-        let mut changes = (Vec::new(), Vec::new());
-        for l in &a.effects {
-            w.effect_literal(l, &b, &mut changes);
-        }
-        let held = bytes + state.len() * FACT_BYTES;
-        for e in &a.compound_effects {
-            w.effect(e, &mut b, &full, &mut changes, held, guard)?;
-        }
-        if w.halted.get() {
-            return Err(halted(guard));
-        }
-        let (mut added, mut removed) = (Vec::new(), Vec::new());
-        for d in &changes.0 {
-            if state.remove(d) && keep_trace {
-                removed.push(atom_text(d));
-            }
-        }
-        for a in changes.1 {
-            if keep_trace && !state.contains(&a) {
-                added.push(atom_text(&a));
-            }
-            state.insert(a);
-        }
-        v.steps_applied += 1;
-        if keep_trace {
-            bytes += v.trace.push(added, removed);
-        }
-    }
-    let full = w.close(&state, guard)?;
-    if keep_trace {
-        trace_derived(model, &mut v.trace, &state, &full);
-    }
-    let goal = &model.problem.goal;
-    for (j, l) in goal.iter().enumerate() {
-        if !w.holds(l, &Vec::new(), &full) {
-            v.unsatisfied_goals.push(UnsatisfiedGoal {
-                index: j,
-                path: model.pointer("/problem/goal", j),
-                literal: l.to_string(),
-            });
-        }
-    }
-    for (j, f) in model.problem.goal_formulas.iter().enumerate() {
-        if !w.eval(f, &mut Vec::new(), &full) {
-            v.unsatisfied_goals.push(UnsatisfiedGoal {
-                index: goal.len() + j,
-                path: model.adl_pointer("/problem/goal", goal.len(), j),
-                literal: f.to_string(),
-            });
-        }
-    }
-    if w.halted.get() {
-        return Err(halted(guard));
-    }
-    v.valid = v.unsatisfied_goals.is_empty();
-    Ok(v)
-}
-
-/// The limit that halted a quantifier's evaluation, as the guard reads it.
-fn halted(guard: &Guard) -> StopReason {
-    guard
-        .check_now()
-        .unwrap_or_else(|| StopReason::TimeLimit("the time limit was reached".to_string()))
-}
+pub(super) const FACT_BYTES: usize = 112;
 
 impl<'m> World<'m> {
     /// The straightforward evaluation `close` replaced, kept to cross-check it: every binding of
@@ -532,7 +356,7 @@ impl<'m> World<'m> {
         Ok(s)
     }
 
-    fn effect_literal(
+    pub(super) fn effect_literal(
         &self,
         l: &'m Literal,
         b: &Binding<'m>,

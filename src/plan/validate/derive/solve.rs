@@ -4,10 +4,10 @@
 //! `not`, `imply`, `forall` or a negated atom read unbound. A seed restricts one atom place to the
 //! atoms of the last round.
 
-use super::super::guard::Guard;
-use super::super::outcome::StopReason;
-use super::super::validate_store::Store;
+use super::super::atom_store::Store;
 use super::{Derivation, Node, Query, Term, FREE};
+use crate::plan::guard::Guard;
+use crate::plan::outcome::StopReason;
 use std::ops::{ControlFlow, Range};
 
 pub(super) type Flow = ControlFlow<()>;

@@ -5,11 +5,11 @@
 //! from the atoms the last round added (semi-naive). Independent of the planner's grounding
 //! (`axioms`, `ground`): the validator is the check on the planner.
 
-use super::guard::Guard;
-use super::outcome::StopReason;
-use super::validate_store::Store;
+use super::atom_store::Store;
 use crate::model::formula::Derived;
 use crate::model::TypeTable;
+use crate::plan::guard::Guard;
+use crate::plan::outcome::StopReason;
 use rustc_hash::FxHashMap as HashMap;
 use std::ops::Range;
 

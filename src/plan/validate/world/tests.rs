@@ -1,4 +1,4 @@
-//! The validator's derived-predicate evaluation (`validate_derive`) on small hand models, and
+//! The validator's derived-predicate evaluation (`derive`) on small hand models, and
 //! cross-checked against the straightforward enumeration it replaced (`World::close_naive`) on
 //! random rules and states.
 
@@ -375,7 +375,7 @@ fn the_new_evaluation_agrees_with_the_old_enumeration_on_random_rules_and_states
 }
 
 /// A step naming no object or an object of the wrong type fails the same way on both paths: the
-/// STRIPS fast path and the simulation beyond STRIPS share the step's prologue.
+/// STRIPS fast path and the formulas share the simulation's step prologue.
 #[test]
 fn both_simulations_fail_a_step_with_a_bad_argument_alike() {
     let domain = |pre: &str| {

@@ -1,7 +1,7 @@
 //! The validator's atom store for evaluating derived predicates: ground atoms as numbers (a
 //! predicate id and name ids), numbered in the order they were added, indexed by predicate and by
 //! (predicate, argument position, name). Because atoms are only ever added, "the atoms added in a
-//! round" is a range of numbers, which the semi-naive fixpoint (`validate_derive`) reads as its delta.
+//! round" is a range of numbers, which the semi-naive fixpoint (`derive`) reads as its delta.
 //! Knows nothing of formulas or of the planner's grounding.
 
 use rustc_hash::FxHashMap as HashMap;
