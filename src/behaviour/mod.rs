@@ -28,7 +28,7 @@ pub mod witness;
 pub use align::{Alignment, Side, Unaligned};
 pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
-pub use settle::{read_alignment, Unmatched};
+pub use settle::{read_alignment, AlignmentError, Unmatched};
 pub use suite::{
     check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
 };

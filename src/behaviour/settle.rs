@@ -6,10 +6,27 @@ use crate::model::{Model, OBJECT};
 use serde::Serialize;
 use std::collections::BTreeMap;
 
+/// Why an `--align` file cannot be used.
+#[derive(Debug, thiserror::Error)]
+pub enum AlignmentError {
+    /// The file is not the JSON of an [`Alignment`].
+    #[error("{0}")]
+    Json(#[from] serde_json::Error),
+    /// A name the file aligns does not exist on its side.
+    #[error("{kind}s: the {side} has no {kind} named {name}")]
+    NoSuchName {
+        /// `type`, `predicate`, `action` or `object`.
+        kind: &'static str,
+        /// `candidate` or `reference`.
+        side: &'static str,
+        name: String,
+    },
+}
+
 /// Reads `--align` JSON: the fields of [`Alignment`], each candidate name to a reference name or
 /// `null`; names are matched as [`norm`] reads them and must exist on their side.
-pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, String> {
-    let raw: Alignment = serde_json::from_str(text).map_err(|e| e.to_string())?;
+pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, AlignmentError> {
+    let raw: Alignment = serde_json::from_str(text)?;
     let types = |m: &Model| -> Vec<String> {
         let mut v: Vec<String> = m.types.iter().map(|t| t.name.clone()).collect();
         v.push(OBJECT.into());
@@ -19,17 +36,21 @@ pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, Str
         |m: &Model| -> Vec<String> { m.predicates.iter().map(|p| p.name.clone()).collect() };
     let acts = |m: &Model| -> Vec<String> { m.actions.iter().map(|a| a.name.clone()).collect() };
     let objs = |m: &Model| -> Vec<String> { objects_of(m).into_iter().map(|o| o.0).collect() };
-    let resolve = |kind: &str,
+    let resolve = |kind: &'static str,
                    map: &BTreeMap<String, Option<String>>,
                    cn: Vec<String>,
                    rn: Vec<String>|
-     -> Result<BTreeMap<String, Option<String>>, String> {
-        let find = |names: &[String], x: &str, side: &str| -> Result<String, String> {
+     -> Result<BTreeMap<String, Option<String>>, AlignmentError> {
+        let find = |names: &[String], x: &str, side: &'static str| {
             names
                 .iter()
                 .find(|n| norm(n) == norm(x))
                 .cloned()
-                .ok_or_else(|| format!("{kind}s: the {side} has no {kind} named {x}"))
+                .ok_or_else(|| AlignmentError::NoSuchName {
+                    kind,
+                    side,
+                    name: x.to_string(),
+                })
         };
         map.iter()
             .map(|(k, v)| {
@@ -211,4 +232,44 @@ pub fn settle(c: &Model, r: &Model, a: &mut Alignment) -> (Vec<Unaligned>, Vec<U
         }
     }
     (out, unmatched)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::pddl::{import, Source};
+
+    fn model(action: &str) -> Model {
+        let domain = format!(
+            "(define (domain d) (:predicates (p)) (:action {action} :parameters () :effect (p)))"
+        );
+        let problem = "(define (problem t) (:domain d) (:init) (:goal (p)))";
+        match import(
+            &Source::new("d.pddl", domain),
+            Some(&Source::new("p.pddl", problem)),
+        ) {
+            Ok(i) => i.model,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn an_align_file_that_names_nothing_on_its_side_or_is_no_json_is_said_so() {
+        let (c, r) = (model("go"), model("walk"));
+        let read = |text: &str| read_alignment(text, &c, &r).map_err(|e| e.to_string());
+        let a = read(r#"{"actions": {"GO": "walk"}}"#).expect("the names exist");
+        assert_eq!(a.actions.get("go"), Some(&Some("walk".to_string())));
+        assert_eq!(
+            read(r#"{"actions": {"go": "run"}}"#).unwrap_err(),
+            "actions: the reference has no action named run"
+        );
+        assert_eq!(
+            read(r#"{"predicates": {"q": null}}"#).unwrap_err(),
+            "predicates: the candidate has no predicate named q"
+        );
+        let json = serde_json::from_str::<Alignment>("{")
+            .unwrap_err()
+            .to_string();
+        assert_eq!(read("{").unwrap_err(), json);
+    }
 }

@@ -2,7 +2,7 @@
 //! ([`super::improve`]), each validated on the model before it replaces the last; what each
 //! iteration gave and how the improvement ended, for the report.
 
-use super::improve::{improve, Ended};
+use super::improve::{improve, Ended, Rejection};
 use super::limits::Limits;
 use super::outcome::{Outcome, PlanReport};
 use super::plan_text::{Plan, PlanCost};
@@ -92,9 +92,9 @@ pub fn solve_improving(
             let ended = improve(task, grounded, guard, unit, cost.value, |found, guard| {
                 let v =
                     validate::validate_on(model, features, Some(task), &found.plan, guard, false)
-                        .map_err(|stop| format!("its validation stopped: {}", stop.message()))?;
+                        .map_err(Rejection::ValidationStopped)?;
                 if !v.valid {
-                    return Err(format!("the model refuses it: {}", v.summary()));
+                    return Err(Rejection::Refused(v.summary()));
                 }
                 let cost = v.cost.unwrap_or(PlanCost::unit(found.plan.steps.len()));
                 let e = entry(plans.len(), Some(found.weight), &found.plan, cost);

@@ -40,7 +40,25 @@ pub(crate) enum Ended {
     NotTried(&'static str),
     /// A plan the search found is not a cheaper plan of the model (the caller's validation said
     /// why): the searches would find it again, so the improvement stops.
-    Rejected(String),
+    Rejected(Rejection),
+}
+
+/// Why a plan the search found is not taken as the new best plan.
+#[derive(Debug, thiserror::Error)]
+pub(crate) enum Rejection {
+    /// A limit stopped its validation.
+    #[error("its validation stopped: {}", .0.message())]
+    ValidationStopped(StopReason),
+    /// The model refuses it (the validation's summary).
+    #[error("the model refuses it: {0}")]
+    Refused(String),
+    /// The model counts it at least as costly as the best plan.
+    #[error("the search counted cost {searched}, the model {model}, not below {bound}")]
+    NotCheaper {
+        searched: u64,
+        model: u64,
+        bound: u64,
+    },
 }
 
 /// A plan the improvement found, before the caller validated it.
@@ -75,7 +93,7 @@ pub(crate) fn improve(
     guard: &mut Guard,
     unit: bool,
     mut bound: u64,
-    mut found: impl FnMut(Found, &mut Guard) -> Result<u64, String>,
+    mut found: impl FnMut(Found, &mut Guard) -> Result<u64, Rejection>,
 ) -> Ended {
     if !g.axioms.is_empty() {
         return Ended::NotTried("the model has derived predicates");
@@ -91,9 +109,11 @@ pub(crate) fn improve(
                 match found(Found { plan, weight }, guard) {
                     Ok(c) if c < bound => bound = c,
                     Ok(c) => {
-                        return Ended::Rejected(format!(
-                            "the search counted cost {cost}, the model {c}, not below {bound}"
-                        ))
+                        return Ended::Rejected(Rejection::NotCheaper {
+                            searched: cost,
+                            model: c,
+                            bound,
+                        })
                     }
                     Err(why) => return Ended::Rejected(why),
                 }
@@ -304,4 +324,32 @@ fn eliminate(
         }
     }
     plan.iter().map(|&o| costs[o as usize]).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_rejection_says_why_the_plan_is_not_taken() {
+        let not_cheaper = Rejection::NotCheaper {
+            searched: 7,
+            model: 9,
+            bound: 8,
+        };
+        assert_eq!(
+            not_cheaper.to_string(),
+            "the search counted cost 7, the model 9, not below 8"
+        );
+        let stopped = Rejection::ValidationStopped(StopReason::Cancelled);
+        let cancelled = StopReason::Cancelled.message();
+        assert_eq!(
+            stopped.to_string(),
+            format!("its validation stopped: {cancelled}")
+        );
+        assert_eq!(
+            Rejection::Refused("Step 1 (a) fails".into()).to_string(),
+            "the model refuses it: Step 1 (a) fails"
+        );
+    }
 }

@@ -125,9 +125,18 @@ pub struct PlanFile {
     pub stated_cost: Option<StatedCost>,
 }
 
+/// Why a cost line of a plan file cannot be read.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+enum CostLineError {
+    #[error("the cost must be a whole number at least 0, not {0:?}")]
+    NotANumber(String),
+    #[error("the cost kind must be (unit cost) or (general cost), not ({0})")]
+    UnknownKind(String),
+}
+
 /// Reads a `; cost = ...` comment (`comment` without the `;`): `None` when the comment is about
 /// something else, `Err` when it is a cost line that cannot be read.
-fn cost_comment(comment: &str) -> Option<Result<(u64, Option<CostKind>), String>> {
+fn cost_comment(comment: &str) -> Option<Result<(u64, Option<CostKind>), CostLineError>> {
     let rest = comment.trim().strip_prefix("cost")?.trim_start();
     let rest = rest.strip_prefix('=')?.trim();
     let (num, kind) = match rest.split_once('(') {
@@ -135,19 +144,13 @@ fn cost_comment(comment: &str) -> Option<Result<(u64, Option<CostKind>), String>
         None => (rest, None),
     };
     let Ok(value) = num.parse::<u64>() else {
-        return Some(Err(format!(
-            "the cost must be a whole number at least 0, not {num:?}"
-        )));
+        return Some(Err(CostLineError::NotANumber(num.to_string())));
     };
     let kind = match kind.map(|k| k.trim_end_matches(')').trim()) {
         None => None,
         Some("unit cost") => Some(CostKind::Unit),
         Some("general cost") => Some(CostKind::General),
-        Some(k) => {
-            return Some(Err(format!(
-                "the cost kind must be (unit cost) or (general cost), not ({k})"
-            )))
-        }
+        Some(k) => return Some(Err(CostLineError::UnknownKind(k.to_string()))),
     };
     Some(Ok((value, kind)))
 }
@@ -172,7 +175,7 @@ pub fn parse_plan_file(text: &str) -> Result<PlanFile, PlanParseError> {
                 line: i + 1,
                 message,
             };
-            let (value, kind) = read.map_err(err)?;
+            let (value, kind) = read.map_err(|e| err(e.to_string()))?;
             if let Some(first) = stated_cost {
                 return Err(err(format!(
                     "a second cost line (the first is line {})",
@@ -285,6 +288,19 @@ mod tests {
             let line = bad.lines().count();
             assert_eq!(parse_plan_file(bad).unwrap_err().line, line, "{bad}");
         }
+    }
+
+    #[test]
+    fn an_unreadable_cost_line_is_said_in_the_plan_files_terms() {
+        let message = |text: &str| parse_plan_file(text).unwrap_err().to_string();
+        assert_eq!(
+            message("(a)\n; cost = x"),
+            "plan line 2: the cost must be a whole number at least 0, not \"x\""
+        );
+        assert_eq!(
+            message("(a)\n; cost = 1 (free)"),
+            "plan line 2: the cost kind must be (unit cost) or (general cost), not (free)"
+        );
     }
 
     #[test]

@@ -412,3 +412,19 @@ fn both_simulations_fail_a_step_with_a_bad_argument_alike() {
         }
     }
 }
+
+#[test]
+fn rules_through_their_own_negation_are_refused_naming_the_predicate() {
+    let domain = "(define (domain n) (:requirements :derived-predicates)
+      (:predicates (p ?x) (q ?x))
+      (:derived (q ?x) (and (p ?x) (not (q ?x)))))";
+    let problem = "(define (problem n) (:domain n) (:objects a) (:init (p a)) (:goal (q a)))";
+    let m = model(domain, problem);
+    let Err(e) = World::new(&m) else {
+        panic!("the rules are not stratified")
+    };
+    assert_eq!(
+        e.to_string(),
+        "the derived predicate 'q' depends on its own negation (not stratified)"
+    );
+}
