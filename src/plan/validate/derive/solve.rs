@@ -4,7 +4,7 @@
 //! `not`, `imply`, `forall` or a negated atom read unbound. A seed restricts one atom place to the
 //! atoms of the last round.
 
-use super::super::atom_store::Store;
+use super::super::atom_store::{Ids, Store};
 use super::{Derivation, Node, Query, Term, FREE};
 use crate::plan::guard::Guard;
 use crate::plan::outcome::StopReason;
@@ -213,20 +213,13 @@ impl Derivation<'_> {
         }
         match &q.node {
             Node::Atom {
+                negated: false,
                 pred,
                 args,
-                negated: false,
                 occ,
             } => {
-                let range = e.range(*occ);
-                let mut n = e.store.candidates(*pred, None, &range).len();
-                for (pos, t) in (0u32..).zip(args) {
-                    let v = e.value(t);
-                    if v != FREE {
-                        n = n.min(e.store.candidates(*pred, Some((pos, v)), &range).len());
-                    }
-                }
-                2 + n as u64
+                let values = args.iter().map(|t| e.value(t));
+                2 + fewest(e.store, *pred, values, &e.range(*occ)).len() as u64
             }
             Node::Eq(a, b, false) => match (e.value(a), e.value(b)) {
                 (FREE, FREE) => 2 + self.domain_size(a, e),
@@ -295,16 +288,7 @@ impl Derivation<'_> {
                 _ => GO,
             };
         }
-        let mut list = store.candidates(pred, None, &range);
-        for (pos, &v) in (0u32..).zip(&vals) {
-            if v != FREE {
-                let l = store.candidates(pred, Some((pos, v)), &range);
-                if l.len() < list.len() {
-                    list = l;
-                }
-            }
-        }
-        for &id in list {
+        for &id in fewest(store, pred, vals.iter().copied(), &range) {
             let (_, atom) = store.atom(id);
             let mut ok = atom.len() == args.len();
             for ((t, &v), &a) in args.iter().zip(&vals).zip(atom) {
@@ -376,4 +360,25 @@ impl Derivation<'_> {
         }
         GO
     }
+}
+
+/// The shortest list of the predicate's atoms within `range` that every atom matching `values`
+/// (a name, or [`FREE`] at a position that takes any) is in: all of them, or those with one of
+/// the names at its position.
+fn fewest<'s>(
+    store: &'s Store,
+    pred: u32,
+    values: impl Iterator<Item = u32>,
+    range: &Range<u32>,
+) -> &'s Ids {
+    let mut list = store.candidates(pred, None, range);
+    for (pos, v) in (0u32..).zip(values) {
+        if v != FREE {
+            let l = store.candidates(pred, Some((pos, v)), range);
+            if l.len() < list.len() {
+                list = l;
+            }
+        }
+    }
+    list
 }
