@@ -194,3 +194,6 @@ fn bind_step<'m, S: Semantics<'m>>(
     }
     Ok(ai)
 }
+
+#[cfg(test)]
+mod tests;
