@@ -5,7 +5,7 @@
 
 pub use super::suite_error::SuiteError;
 use super::suite_error::{CaseError, ManifestError, ReadError};
-use crate::check::check_text;
+use crate::check::findings_of_text;
 use crate::diagnostic::{has_errors, Diagnostic, Severity};
 use crate::model::Model;
 use crate::pddl::{compile_domain, compile_problem, import, Source};
@@ -278,7 +278,7 @@ fn resolve_case(
 /// A JSON model read and checked: `None` and the error lines when it has errors.
 fn checked_model(path: &Path) -> Result<Model, CaseError> {
     let text = read_bounded(path, MAX_FILE_BYTES)?;
-    let (model, diags) = check_text(&text);
+    let (model, diags) = findings_of_text(&text);
     match model {
         Some(m) if !has_errors(&diags) => Ok(m),
         _ => Err(errors_of(&path.display().to_string(), &diags)),
@@ -364,7 +364,7 @@ fn case_task(
     let imported = import(&d, Some(&p))
         .map_err(|e| CaseError::Import(crate::text::sanitize(&e.to_string()).into_owned()))?;
     let model = imported.model;
-    let diags = crate::check::check(&model);
+    let diags = crate::check::findings(&model);
     if has_errors(&diags) {
         return Err(errors_of(
             &format!("the task of {domain_from} and {problem_from}"),

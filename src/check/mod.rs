@@ -164,6 +164,31 @@ pub fn check_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
     (read.model, read.diagnostics)
 }
 
+/// The checks' findings without fixes, for callers that need only the verdict and the messages
+/// (`plan`, `validate`, `compile`, a suite's case): proposing and trying fixes checks the model
+/// again per candidate, which costs more than the checks themselves.
+pub fn findings(model: &Model) -> Vec<Diagnostic> {
+    check_only(model, &Index::new(model))
+}
+
+/// [`check_text`] without fixes: the same reading and the same findings, for callers that need
+/// only the verdict and the messages.
+pub fn findings_of_text(text: &str) -> (Option<Model>, Vec<Diagnostic>) {
+    if text.len() <= crate::model::read::MAX_MODEL_BYTES {
+        let json = crate::model::extract::extract_json(text).1;
+        if let Ok(v) = serde_json::from_str::<serde_json::Value>(json) {
+            let read = crate::model::read_model_value(&v);
+            let mut diags = read.diagnostics;
+            if let Some(m) = &read.model {
+                diags.extend(findings(m));
+            }
+            return (read.model, diags);
+        }
+    }
+    let read = read_model(text);
+    (read.model, read.diagnostics)
+}
+
 /// Reads and checks the JSON of a model file as written, with its fixes tried on it.
 pub fn check_value(v: &serde_json::Value) -> (Option<Model>, Vec<Diagnostic>) {
     let read = crate::model::read_model_value(v);

@@ -1,14 +1,14 @@
 //! `pddl-forge compile`: a JSON model without errors to `domain.pddl` and `problem.pddl`.
 
 use super::{input, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::check::check_text;
+use pddl_forge::check::findings_of_text;
 use pddl_forge::diagnostic::has_errors;
 use pddl_forge::pddl::{compile_domain, compile_problem};
 use std::path::Path;
 
 pub fn run(path: &Path, out: &Path) -> anyhow::Result<u8> {
     let text = input::read_text(path)?;
-    let (model, diags) = check_text(&text);
+    let (model, diags) = findings_of_text(&text);
     let errors = input::error_lines(path, &diags);
     let unusable = input::unusable(model.is_some(), &diags);
     let model = match model {

@@ -2,7 +2,7 @@
 //! and problem, always ending as a checked `Model` (or a reported reason why it cannot be used).
 
 use super::input;
-use pddl_forge::check::check_text;
+use pddl_forge::check::findings_of_text;
 use pddl_forge::diagnostic::Diagnostic;
 use pddl_forge::model::Model;
 use pddl_forge::pddl::{import, Source};
@@ -63,7 +63,7 @@ fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
     match files {
         [model] if is_json(model) => {
             let text = input::read_text(model)?;
-            let (m, diags) = check_text(&text);
+            let (m, diags) = findings_of_text(&text);
             match m {
                 Some(m) if !pddl_forge::diagnostic::has_errors(&diags) => Ok(Ok(Task {
                     model: m,
@@ -80,7 +80,7 @@ fn load(files: &[PathBuf]) -> anyhow::Result<Result<Task, Unusable>> {
                 Ok(i) => {
                     // One verdict for one input: the pair is checked as `check` checks a model, and
                     // a task with errors is refused here rather than reported "unreachable".
-                    let diags = pddl_forge::check::check(&i.model);
+                    let diags = pddl_forge::check::findings(&i.model);
                     if pddl_forge::diagnostic::has_errors(&diags) {
                         let mut text: Vec<String> =
                             i.warnings.iter().map(ToString::to_string).collect();

@@ -73,7 +73,7 @@ fn open_text(files: &[PathBuf]) -> anyhow::Result<Option<Opened>> {
         ),
         [model] => {
             let text = input::read_text(model)?;
-            let (read, diags) = pddl_forge::check::check_text(&text);
+            let (read, diags) = pddl_forge::check::findings_of_text(&text);
             // The rule `check` uses (exit 2 there): JSON that is not a model (a report.json, `{}`)
             // is refused, not opened as an empty model.
             if input::unusable(read.is_some(), &diags) {
