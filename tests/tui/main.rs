@@ -9,6 +9,7 @@ mod tui_support;
 mod util;
 
 mod app;
+mod apply_fix;
 mod cancel_call;
 mod editor;
 mod feedback;

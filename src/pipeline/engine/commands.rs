@@ -29,6 +29,12 @@ impl Engine {
                 }
                 Ok(())
             }
+            Command::ApplyFix {
+                fingerprint,
+                code,
+                path,
+                fix,
+            } => self.apply_fix(&fingerprint, code, path, &fix),
             Command::Plan(planner) => self.start_step4(planner),
             Command::CancelStep4 => {
                 if !self.cancel_step4("cancelled by the user")? {
@@ -105,6 +111,60 @@ impl Engine {
         self.record(Event::RolledBack {
             to,
             by: Actor::Human,
+        })
+    }
+
+    /// A finding's fix applied to a draft of the current model: the draft is read and checked like
+    /// any edit and proposed for review (journaled with the fix's title as its edit), never
+    /// accepted here. Refused, with a notice, when a proposal waits, when the fix was computed for
+    /// another model, or when its patch does not apply.
+    fn apply_fix(
+        &mut self,
+        fingerprint: &crate::digest::Fingerprint,
+        code: crate::diagnostic::Code,
+        path: String,
+        fix: &crate::diagnostic::Fix,
+    ) -> Result<(), EngineError> {
+        if self.state.pending.is_some() {
+            self.notice("decide the pending proposal first");
+            return Ok(());
+        }
+        let Some(cur) = &self.state.current else {
+            self.notice("no model to apply a fix to");
+            return Ok(());
+        };
+        if cur.fingerprint != *fingerprint {
+            self.notice("the model changed since that fix was shown: nothing applied");
+            return Ok(());
+        }
+        let draft = serde_json::from_str::<serde_json::Value>(&cur.json)
+            .map_err(|e| e.to_string())
+            .and_then(|mut doc| {
+                crate::patch::apply(&mut doc, &fix.patch).map_err(|e| e.to_string())?;
+                serde_json::to_string_pretty(&doc).map_err(|e| e.to_string())
+            });
+        let text = match draft {
+            Ok(t) => t,
+            Err(why) => {
+                self.notice(format!("the fix \"{}\" does not apply: {why}", fix.title));
+                return Ok(());
+            }
+        };
+        let Some((json, diagnostics)) = self.read_edit(&text) else {
+            return Ok(());
+        };
+        let iteration = self.state.iterations;
+        self.record(Event::ModelProposed {
+            iteration,
+            origin: crate::pipeline::event::Origin::Edit,
+            model: Some(json),
+            raw: None,
+            diagnostics,
+            edits: vec![crate::check::Edit {
+                code,
+                path,
+                description: fix.title.clone(),
+            }],
         })
     }
 

@@ -100,6 +100,15 @@ pub enum Command {
     Edit(String),
     /// Propose the deterministic repairs of the current model, for review.
     Repair,
+    /// Propose a finding's fix applied to a draft of the current model (a human's edit, checked and
+    /// reviewed). `fingerprint` names the model the fix was computed for: a fix for another model
+    /// is refused.
+    ApplyFix {
+        fingerprint: crate::digest::Fingerprint,
+        code: crate::diagnostic::Code,
+        path: String,
+        fix: crate::diagnostic::Fix,
+    },
     /// Run step 4 on the current model (cancelling a step 4 that runs).
     Plan(Planner),
     /// Cancel the running step 4.
@@ -537,6 +546,10 @@ impl Engine {
                     } => (*iteration, format!("iteration {}", current.at)),
                 };
                 self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
+                // A proposal made after the run finished (repairs, a fix) stops nothing more.
+                if self.state.finished.is_some() {
+                    return Ok(());
+                }
                 let errors = self.state.current_errors();
                 self.record(Event::RunFinished {
                     completed: errors == Some(0),

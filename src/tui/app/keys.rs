@@ -125,10 +125,10 @@ impl App {
         .find(|(c, _)| lookup(&[*c], k).is_some());
         if self.screen == Screen::Start && pane.is_some() {
             self.warn(NO_SESSION_YET);
-        } else if let Some((_, name)) = pane {
-            self.warn(format!("that key works in {name}"));
         } else if self.run.pending.is_some() && lookup(&[Context::Review], k).is_some() {
             self.warn("a proposal waits for your review: v shows it, then decide");
+        } else if let Some((_, name)) = pane {
+            self.warn(format!("that key works in {name}"));
         }
     }
 
@@ -331,8 +331,16 @@ impl App {
             Action::JumpToLocation if self.focus == Pane::Step4 => self.jump_to_step4_finding(),
             Action::JumpToLocation => self.jump_to_location(),
             Action::ApplyRepairs => return self.apply_repairs(),
+            Action::ApplyFix => return self.apply_fix(),
+            Action::NextFix => self.next_fix(),
             Action::Export => self.open_export(),
-            Action::EditModel => self.open_editor(EditTarget::Model),
+            Action::EditModel => {
+                // From the diagnostics pane, at the selected finding's entry.
+                if self.focus == Pane::Diagnostics && self.viewing_other_iteration().is_none() {
+                    self.jump_to_location();
+                }
+                self.open_editor(EditTarget::Model)
+            }
             Action::EditPlan => self.open_editor(EditTarget::PlanText),
             _ => {}
         }

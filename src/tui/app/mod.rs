@@ -150,6 +150,8 @@ pub struct App {
     pub view_iter: Option<usize>,
     pub filter: Filter,
     pub diag_sel: usize,
+    /// The alternative fix chosen with `n` (the finding it was chosen for, and its index).
+    pub shown_fix: Option<(String, usize)>,
     pub scroll: [u16; 4],
     /// The states of the current model's plan (asked for when first stepped).
     pub trace: PlanTrace,
@@ -205,6 +207,7 @@ impl App {
             view_iter: None,
             filter: Filter::All,
             diag_sel: 0,
+            shown_fix: None,
             scroll: [0; 4],
             trace: PlanTrace::NotAsked,
             trace_requests: 0,

@@ -159,7 +159,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
             lines.push(head);
             lines.push(Line::styled(format!("    → {}", d.suggestion), t.muted()));
             if sel {
-                fix_lines(d, &mut lines, t);
+                fix_lines(d, app.shown_fix_index(d), &mut lines, t);
             }
         }
     }
@@ -176,7 +176,10 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let inner_h = area.height.saturating_sub(2) as usize;
     let (rows, first_row) = super::wrap_rows(lines, area.width.saturating_sub(2));
     // Keep the selected diagnostic (its head, suggestion and fixes) on screen.
-    let sel_lines = 2 + shown_fixes(app.filtered_diagnostics().get(app.diag_sel).copied());
+    let sel_lines = 2 + app
+        .filtered_diagnostics()
+        .get(app.diag_sel)
+        .map_or(0, |d| shown_fixes(d, app.shown_fix_index(d)));
     let sel_top = first_row.get(selected_line).copied().unwrap_or(0);
     let sel_end = first_row
         .get(selected_line + sel_lines)
@@ -195,30 +198,45 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     );
 }
 
-/// The most fixes shown under the selected finding.
+/// The most fixes listed under the selected finding, and the most edits shown of the shown one.
 const MAX_FIXES_SHOWN: usize = 3;
 
-/// Lines the selected finding's fixes take: a line per fix, and the first fix's edits.
-fn shown_fixes(d: Option<&crate::diagnostic::Diagnostic>) -> usize {
-    d.map_or(0, |d| {
-        let n = d.fixes.len().min(MAX_FIXES_SHOWN);
-        n + d
-            .fixes
-            .first()
-            .map_or(0, |f| f.patch.len().min(MAX_FIXES_SHOWN))
-    })
+/// The fixes listed: at most `MAX_FIXES_SHOWN` of the `n`, always with the shown one.
+fn fix_window(n: usize, shown: usize) -> std::ops::Range<usize> {
+    let start = shown
+        .saturating_sub(MAX_FIXES_SHOWN - 1)
+        .min(n.saturating_sub(MAX_FIXES_SHOWN));
+    start..(start + MAX_FIXES_SHOWN).min(n)
 }
 
-/// The selected finding's fixes, best first, with how sure each is; under the first, its edits as
-/// a small diff (`+` add, `-` remove, `~` replace, `→` move) on the model as written.
-fn fix_lines(d: &crate::diagnostic::Diagnostic, lines: &mut Vec<Line<'static>>, t: &super::Theme) {
+/// Lines the selected finding's fixes take: a line per fix listed, and the shown fix's edits.
+fn shown_fixes(d: &crate::diagnostic::Diagnostic, shown: usize) -> usize {
+    fix_window(d.fixes.len(), shown).len()
+        + d.fixes
+            .get(shown)
+            .map_or(0, |f| f.patch.len().min(MAX_FIXES_SHOWN))
+}
+
+/// The selected finding's fixes, best first, with how sure each is (several: numbered, the shown
+/// one marked `▸`); under the shown one (`n` picks it, `a` applies it), its edits as a small diff
+/// (`+` add, `-` remove, `~` replace, `→` move) on the model as written.
+fn fix_lines(
+    d: &crate::diagnostic::Diagnostic,
+    shown: usize,
+    lines: &mut Vec<Line<'static>>,
+    t: &super::Theme,
+) {
     use crate::patch::Op;
-    for (i, f) in d.fixes.iter().take(MAX_FIXES_SHOWN).enumerate() {
-        lines.push(Line::styled(
-            format!("    fix ({}): {}", f.applicability, f.title),
-            t.text(),
-        ));
-        if i > 0 {
+    let n = d.fixes.len();
+    for i in fix_window(n, shown) {
+        let f = &d.fixes[i];
+        let head = match (n, i == shown) {
+            (1, _) => format!("    fix ({}): {}", f.applicability, f.title),
+            (_, true) => format!("    ▸ fix {}/{n} ({}): {}", i + 1, f.applicability, f.title),
+            (_, false) => format!("      fix {}/{n} ({}): {}", i + 1, f.applicability, f.title),
+        };
+        lines.push(Line::styled(head, t.text()));
+        if i != shown {
             continue;
         }
         for op in f.patch.iter().take(MAX_FIXES_SHOWN) {
@@ -237,7 +255,17 @@ fn fix_lines(d: &crate::diagnostic::Diagnostic, lines: &mut Vec<Line<'static>>, 
 
 #[cfg(test)]
 mod tests {
-    use super::{legend, sparkline, Mark};
+    use super::{fix_window, legend, sparkline, Mark};
+
+    #[test]
+    fn the_fixes_listed_always_hold_the_shown_one() {
+        assert_eq!(fix_window(1, 0), 0..1);
+        assert_eq!(fix_window(5, 0), 0..3);
+        assert_eq!(fix_window(5, 2), 0..3);
+        assert_eq!(fix_window(5, 3), 1..4);
+        assert_eq!(fix_window(5, 4), 2..5);
+        assert_eq!(fix_window(0, 0), 0..0);
+    }
 
     #[test]
     fn sparkline_marks_the_viewed_iteration() {

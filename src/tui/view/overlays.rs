@@ -187,7 +187,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             let from = match origin {
                 Origin::Llm => "the LLM",
                 Origin::Repair => "deterministic repairs",
-                Origin::Edit => "an edit",
+                Origin::Edit => "your edit",
                 Origin::Opened => "a file",
             };
             // Numbered as the timeline numbers it (the panes, step 4 and the export do too).
