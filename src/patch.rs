@@ -103,6 +103,45 @@ pub enum PatchError {
     MoveIntoItself { from: String, path: String },
 }
 
+/// Whether `after` agrees with `ops` applied to `before`: the patch applies, and at each pointer it
+/// touches (each operation's `path`, and a move's `from`) the patched document holds the value
+/// `after` holds there (or both hold none). How a review tells that a proposal took a hint.
+pub fn reaches(before: &Value, after: &Value, ops: &[Op]) -> bool {
+    agreement(before, after, ops).is_some_and(|(agree, of)| agree == of)
+}
+
+/// At how many of the pointers `ops` touch `after` holds what `ops` applied to `before` holds, and
+/// of how many (`None`: the patch does not apply to `before`). See [`reaches`].
+pub fn agreement(before: &Value, after: &Value, ops: &[Op]) -> Option<(usize, usize)> {
+    let mut patched = before.clone();
+    apply(&mut patched, ops).ok()?;
+    // `-` (the end of a list) names the element added there: the patched list's last.
+    let resolved = |p: &str| match p.strip_suffix("/-") {
+        Some(list) => {
+            let n = patched
+                .pointer(list)
+                .and_then(Value::as_array)
+                .map_or(0, Vec::len);
+            format!("{list}/{}", n.saturating_sub(1))
+        }
+        None => p.to_string(),
+    };
+    let mut touched: Vec<String> = Vec::new();
+    for op in ops {
+        if let Op::Move { from, .. } = op {
+            touched.push(resolved(from));
+        }
+        touched.push(resolved(op.path()));
+    }
+    touched.sort();
+    touched.dedup();
+    let agree = touched
+        .iter()
+        .filter(|p| patched.pointer(p) == after.pointer(p))
+        .count();
+    Some((agree, touched.len()))
+}
+
 /// Applies `ops` in order to `doc`. All or nothing: on an error `doc` is left as it was.
 pub fn apply(doc: &mut Value, ops: &[Op]) -> Result<(), PatchError> {
     let mut work = doc.clone();
@@ -235,6 +274,34 @@ fn remove(doc: &mut Value, pointer: &str) -> Result<Value, PatchError> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn a_document_reaches_a_patch_where_it_holds_the_patched_values() {
+        use super::{reaches, Op};
+        let before = serde_json::json!({"a": ["x", "y"], "b": 1, "c": {"d": 2}});
+        let after = serde_json::json!({"a": ["x", "z", "w"], "b": 1, "e": 2, "other": true});
+        // Each pointer the patch touches holds what the patched document holds; the rest may differ.
+        assert!(reaches(&before, &after, &[Op::replace("/a/1", "z")]));
+        assert!(reaches(
+            &before,
+            &after,
+            &[Op::add("/a/-", "w"), Op::replace("/a/1", "z")]
+        ));
+        assert!(reaches(&before, &after, &[Op::move_to("/c/d", "/e")]));
+        assert!(reaches(&before, &after, &[Op::remove("/c")]));
+        // A value the proposal does not hold, a patch that does not apply: not reached.
+        assert!(!reaches(&before, &after, &[Op::replace("/a/1", "q")]));
+        assert!(!reaches(&before, &after, &[Op::remove("/b")]));
+        assert!(!reaches(&before, &after, &[Op::add("/a/-", "v")]));
+        assert!(!reaches(&before, &after, &[Op::remove("/nothing")]));
+        // Partly: one pointer of two holds the patched value.
+        let two = [Op::replace("/a/1", "z"), Op::replace("/b", 5)];
+        assert_eq!(super::agreement(&before, &after, &two), Some((1, 2)));
+        assert_eq!(
+            super::agreement(&before, &after, &[Op::remove("/nothing")]),
+            None
+        );
+    }
+
     use super::*;
     use serde_json::json;
 

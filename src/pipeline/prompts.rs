@@ -66,7 +66,7 @@ pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
             d.message,
             d.suggestion
         ));
-        for f in d.fixes.iter().take(MAX_FIX_HINTS) {
+        for f in hints(d) {
             out.push_str(&format!(
                 "   Possible fix ({}): {}\n",
                 f.applicability, f.title
@@ -74,6 +74,30 @@ pub fn render_diagnostics(diags: &[Diagnostic]) -> String {
         }
     }
     out
+}
+
+/// The fixes of `d` listed as hints ("Possible fix") in a prompt.
+pub fn hints(d: &Diagnostic) -> impl Iterator<Item = &crate::diagnostic::Fix> {
+    d.fixes.iter().take(MAX_FIX_HINTS)
+}
+
+/// The fixes the prompt of `step` lists as hints in `state` (what [`build`] renders), in order:
+/// the current model's findings for a correction, step 4's for a feedback round, the unreadable
+/// reply's for a new step 2 (the other steps list none).
+pub fn hinted_fixes(step: Step, state: &RunState) -> Vec<&crate::diagnostic::Fix> {
+    let unreadable = state.unreadable.iter().flat_map(|(_, d)| d);
+    let listed: Vec<&Diagnostic> = match step {
+        Step::Plan | Step::Behaviour => Vec::new(),
+        Step::Model => unreadable.collect(),
+        Step::Correct => unreadable
+            .chain(state.current.iter().flat_map(|c| &c.diagnostics))
+            .collect(),
+        Step::Feedback => state
+            .plan_for_current()
+            .map(|p| p.findings.iter().collect())
+            .unwrap_or_default(),
+    };
+    listed.into_iter().flat_map(hints).collect()
 }
 
 fn quoted(raw: &str) -> String {

@@ -1,6 +1,7 @@
 //! The review overlay's row model: where its two columns go, the diff's rows (changes with three
 //! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the
-//! diagnostics' rows (fixed, introduced and remaining), each at a column width. The diff is computed
+//! diagnostics' rows (fixed, introduced and remaining, then which of the prompt's hints an LLM
+//! correction took), each at a column width. The diff is computed
 //! once per proposal ([`ReviewDiff`], kept in the app's state); the view draws its rows and the app
 //! scrolls by them, so both columns scroll exactly as far as they have rows. No drawing here.
 
@@ -160,6 +161,85 @@ pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
     out
 }
 
+/// How far a proposal took one hint: at how many of the pointers its patch touches the proposal
+/// holds the patched value, of how many (`None`: the patch does not apply to the previous model).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Hint {
+    pub title: String,
+    pub agreement: Option<(usize, usize)>,
+}
+
+impl Hint {
+    /// Taken: applying its patch to the previous model gives, at each pointer it touches, the value
+    /// the proposal has ([`crate::patch::reaches`]).
+    pub fn taken(&self) -> bool {
+        self.agreement.is_some_and(|(a, n)| a == n)
+    }
+}
+
+/// The hints an LLM correction's prompt listed (its "Possible fix" lines; one listed for several
+/// findings counts once), each with how far the proposal took it. Empty for a proposal not from
+/// the LLM.
+pub fn hints_taken(run: &RunState) -> Vec<Hint> {
+    let Some(Pending::Model {
+        origin: crate::pipeline::Origin::Llm,
+        current,
+        ..
+    }) = &run.pending
+    else {
+        return Vec::new();
+    };
+    let Some(step) = run.calls.last().and_then(|c| c.step) else {
+        return Vec::new();
+    };
+    let mut hints = crate::pipeline::prompts::hinted_fixes(step, run);
+    if hints.is_empty() {
+        return Vec::new();
+    }
+    let mut seen = Vec::new();
+    hints.retain(|f| {
+        let new = !seen.contains(f);
+        seen.push(*f);
+        new
+    });
+    let value = |json: &str| serde_json::from_str::<serde_json::Value>(json).ok();
+    let (Some(before), Some(after)) = (
+        run.current.as_ref().and_then(|c| value(&c.json)),
+        value(&current.json),
+    ) else {
+        return Vec::new();
+    };
+    hints
+        .into_iter()
+        .map(|f| Hint {
+            title: f.title.clone(),
+            agreement: crate::patch::agreement(&before, &after, &f.patch),
+        })
+        .collect()
+}
+
+/// The hints' lines: how many the proposal took, then each: `✓` taken, `◐` partly (at some of
+/// the entries it changes), `·` not.
+fn hint_lines(hints: &[Hint]) -> Vec<Row> {
+    if hints.is_empty() {
+        return Vec::new();
+    }
+    let taken = hints.iter().filter(|h| h.taken()).count();
+    let mut out = vec![line(
+        format!("hints taken: {taken} of {}", hints.len()),
+        Role::Text,
+    )];
+    out.extend(hints.iter().map(|h| match h.agreement {
+        _ if h.taken() => line(format!("✓ {}", h.title), Role::Fixed),
+        Some((a, n)) if a > 0 => line(
+            format!("◐ {} (partly: {a} of {n} entries)", h.title),
+            Role::Text,
+        ),
+        _ => line(format!("· {}", h.title), Role::Same),
+    }));
+    out
+}
+
 /// Which proposal a [`ReviewDiff`] is of: the proposal's place and fingerprint, and the
 /// fingerprint of the current model it is compared with.
 type ReviewKey = (usize, Fingerprint, Option<Fingerprint>);
@@ -203,10 +283,12 @@ impl ReviewDiff {
         };
         let d = diff_lines(old_json, &current.json);
         let (added, removed) = diff_stats(&d);
+        let mut diags = diag_lines(old_diags, &current.diagnostics);
+        diags.extend(hint_lines(&hints_taken(run)));
         Some(ReviewDiff {
             key,
             diff: shown(&d),
-            diags: diag_lines(old_diags, &current.diagnostics),
+            diags,
             added,
             removed,
         })

@@ -14,6 +14,7 @@ mod cancel_call;
 mod editor;
 mod feedback;
 mod final_check;
+mod hints_taken;
 mod open;
 mod quit;
 mod resume_clock;
