@@ -182,6 +182,10 @@ pub struct RunState {
     pub initial_diagnostics: Vec<Diagnostic>,
     /// The last LLM reply that could not be used, with why: fed back in the next correction.
     pub unreadable: Option<(String, Vec<Diagnostic>)>,
+    /// The timeline index of an LLM reply that could not be read and has not been decided about:
+    /// a human reviewer sees it before it is fed back ([`RunState::next_reviewed`]); headless, it
+    /// is fed back at once.
+    pub unreadable_review: Option<usize>,
     /// A reviewer's note for the next prompt, and whether to ask again even without errors.
     pub note: Option<String>,
     pub ask_again: bool,
@@ -339,6 +343,7 @@ impl RunState {
                 if *origin == Origin::Llm {
                     self.unprocessed = None;
                 }
+                self.unreadable_review = None;
                 let errors = diagnostics
                     .iter()
                     .filter(|d| d.severity == Severity::Error)
@@ -378,11 +383,22 @@ impl RunState {
                         self.unreadable =
                             Some((raw.clone().unwrap_or_default(), diagnostics.clone()));
                         self.pending = None;
+                        if *origin == Origin::Llm {
+                            self.unreadable_review = Some(at);
+                        }
                     }
                 }
             }
             Event::NothingToRepair { .. } => self.repaired_current = true,
             Event::Decided { verdict, .. } => {
+                // A reply that could not be read, seen by a human: it is fed back (with the
+                // reviewer's note) or the run stops; nothing else changes.
+                if self.pending.is_none() && self.unreadable_review.take().is_some() {
+                    if let Verdict::Reject { note, .. } = verdict {
+                        self.note = note.clone();
+                    }
+                    return;
+                }
                 let current_and_origin = match self.pending.take() {
                     Some(Pending::Model {
                         current, origin, ..
@@ -436,6 +452,7 @@ impl RunState {
                 }
                 self.current = Some(cur);
                 self.unreadable = None;
+                self.unreadable_review = None;
                 self.repaired_current = false;
                 self.note = None;
                 self.ask_again = false;
@@ -575,7 +592,22 @@ impl RunState {
         })
     }
 
-    /// The pure decision: what the engine does next.
+    /// What the engine does next when a human reviews: as [`RunState::next`], but an LLM reply
+    /// that could not be read is reviewed first (rejected and asked again, or rejected and stopped).
+    pub fn next_reviewed(&self) -> Next {
+        if self.unreadable_review.is_some() && self.finished.is_none() {
+            return Next::Review;
+        }
+        self.next()
+    }
+
+    /// The unreadable LLM reply waiting for a human's decision: its timeline entry.
+    pub fn unreadable_waiting(&self) -> Option<&Iteration> {
+        self.unreadable_review.and_then(|i| self.timeline.get(i))
+    }
+
+    /// The pure decision: what the engine does next (headless: an unreadable reply is fed back
+    /// without a review).
     pub fn next(&self) -> Next {
         // A proposal made after the run finished (deterministic repairs a human asked for) is
         // reviewed like any other.

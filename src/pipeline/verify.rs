@@ -251,7 +251,9 @@ fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<Distrust> {
         } if !matches!(s.unprocessed, Some((st, _)) if st != Step::Plan) => {
             no("without an LLM reply to come from")
         }
-        Event::Decided { .. } if s.pending.is_none() => no("with nothing waiting for a decision"),
+        Event::Decided { .. } if s.pending.is_none() && s.unreadable_review.is_none() => {
+            no("with nothing waiting for a decision")
+        }
         Event::NothingToRepair { .. } if s.current.is_none() => no("without a model"),
         Event::RolledBack { to, .. } if s.timeline.get(*to).is_none_or(|it| it.json.is_none()) => {
             no("to an iteration without a readable model")

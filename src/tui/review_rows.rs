@@ -256,14 +256,64 @@ pub struct ReviewDiff {
     /// Lines the proposal adds and removes.
     pub added: usize,
     pub removed: usize,
+    /// The review is of an LLM reply that could not be read: the first column is the reply, the
+    /// second why it could not be read.
+    pub unreadable: bool,
 }
 
 fn key(run: &RunState) -> Option<ReviewKey> {
-    let Some(Pending::Model { current, .. }) = &run.pending else {
-        return None;
-    };
     let old = run.current.as_ref().map(|c| c.fingerprint.clone());
-    Some((current.at, current.fingerprint.clone(), old))
+    match &run.pending {
+        Some(Pending::Model { current, .. }) => {
+            Some((current.at, current.fingerprint.clone(), old))
+        }
+        Some(Pending::PlanText(_)) => None,
+        None => {
+            let at = run.unreadable_review?;
+            let it = run.timeline.get(at)?;
+            let raw = it.raw.as_deref().unwrap_or_default();
+            Some((at, Fingerprint::of(raw), old))
+        }
+    }
+}
+
+/// The most bytes of an unreadable reply its review shows.
+pub const MAX_RAW_SHOWN: usize = 16 * 1024;
+
+/// An unreadable reply as its review shows it: at most [`MAX_RAW_SHOWN`] bytes, control characters
+/// removed (a tab becomes two spaces), and a last line saying what was left out.
+fn raw_lines(raw: &str) -> Vec<Row> {
+    let mut end = raw.len().min(MAX_RAW_SHOWN);
+    while !raw.is_char_boundary(end) {
+        end -= 1;
+    }
+    let mut removed = 0;
+    let mut out: Vec<Row> = raw[..end]
+        .split('\n')
+        .map(|l| {
+            let kept: String = l
+                .replace('\t', "  ")
+                .chars()
+                .filter(|c| {
+                    let control = crate::text::is_control(*c);
+                    removed += usize::from(control && *c != '\r');
+                    !control
+                })
+                .collect();
+            line(kept, Role::Text)
+        })
+        .collect();
+    let mut notes = Vec::new();
+    if end < raw.len() {
+        notes.push(format!("{} more bytes not shown", raw.len() - end));
+    }
+    if removed > 0 {
+        notes.push(format!("{removed} control character(s) removed"));
+    }
+    if !notes.is_empty() {
+        out.push(line(format!("  ⋯ {}", notes.join("; ")), Role::Folded));
+    }
+    out
 }
 
 impl ReviewDiff {
@@ -275,7 +325,25 @@ impl ReviewDiff {
             return Some(k);
         }
         let Some(Pending::Model { current, .. }) = &run.pending else {
-            return None;
+            let it = run.unreadable_waiting()?;
+            let mut why = vec![line(
+                "could not be read:".to_string(),
+                Role::Severity(Severity::Error),
+            )];
+            why.extend(it.diagnostics.iter().map(|d| diag("✗ ", d)));
+            why.push(line(
+                "n rejects it and asks again (why goes with it, and your note); r rejects it and stops"
+                    .to_string(),
+                Role::Text,
+            ));
+            return Some(ReviewDiff {
+                key,
+                diff: raw_lines(it.raw.as_deref().unwrap_or_default()),
+                diags: why,
+                added: 0,
+                removed: 0,
+                unreadable: true,
+            });
         };
         let (old_json, old_diags): (&str, &[Diagnostic]) = match &run.current {
             Some(c) => (&c.json, &c.diagnostics),
@@ -291,6 +359,7 @@ impl ReviewDiff {
             diags,
             added,
             removed,
+            unreadable: false,
         })
     }
 
@@ -320,7 +389,15 @@ pub fn max_scroll(
     let fit =
         |rows: usize, shown: u16| rows.saturating_sub(shown as usize).min(u16::MAX as usize) as u16;
     match (review, pending) {
-        (Some(r), Some(Pending::Model { .. })) => {
+        (Some(r), Some(Pending::Model { .. }))
+        | (
+            Some(
+                r @ ReviewDiff {
+                    unreadable: true, ..
+                },
+            ),
+            None,
+        ) => {
             let [d, g] = r.rows([a.0, b.0]);
             [fit(d.len(), a.1), fit(g.len(), b.1)]
         }

@@ -17,3 +17,4 @@ mod resume;
 mod resume_verify;
 mod session;
 mod session_files;
+mod unreadable_review;

@@ -21,3 +21,4 @@ mod resume_clock;
 mod snapshots;
 mod step4_findings;
 mod suspend;
+mod unreadable_review;

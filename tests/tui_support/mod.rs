@@ -202,6 +202,39 @@ impl Live {
         live
     }
 
+    /// A demo scenario run from the start screen in review mode, up to its first review.
+    pub fn reviewing(scenario: &str) -> Live {
+        let mut app = app();
+        let s = pddl_forge::pipeline::scenario::scenario(scenario).unwrap();
+        app.update(Msg::StartRun {
+            goal: s.goal.into(),
+            scenario: Some(s.name.into()),
+        });
+        let dir = tempfile::tempdir().unwrap().keep();
+        let e = Engine::start(
+            &dir,
+            demo_backend(scenario),
+            EngineOptions::default(),
+            s.goal,
+            Some(s.name),
+        )
+        .unwrap();
+        let mut live = Live::spawn(app, e);
+        live.until(|p| *p == Progress::ReviewRequested);
+        live
+    }
+
+    /// The session journaled in `dir` resumed in a new app (as `--resume` does), up to its first
+    /// review or idleness.
+    pub fn resumed(dir: &std::path::Path, scenario: &str) -> Live {
+        let e = Engine::resume(dir, demo_backend(scenario), EngineOptions::default()).unwrap();
+        let mut app = app();
+        app.update(Msg::Resume(dir.to_path_buf()));
+        let mut live = Live::spawn(app, e);
+        live.settle();
+        live
+    }
+
     /// Sends a message to the app and performs its effects as the shell would.
     pub fn send(&mut self, m: Msg) -> Vec<Effect> {
         let fx = self.app.update(m);

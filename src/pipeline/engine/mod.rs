@@ -403,7 +403,11 @@ impl Engine {
             if self.cancel.is_cancelled() {
                 return Err(EngineError::Cancelled);
             }
-            match self.state.next() {
+            let next = match self.commands {
+                Some(_) => self.state.next_reviewed(),
+                None => self.state.next(),
+            };
+            match next {
                 Next::Done => {
                     if self.written_at != Some(self.events) {
                         self.write_outputs()?;
@@ -524,8 +528,7 @@ impl Engine {
     /// Applies a decision to the pending proposal.
     fn decide(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
         let Some(pending) = self.state.pending.clone() else {
-            self.notice("nothing is waiting for a decision");
-            return Ok(());
+            return self.decide_unreadable(decision, by);
         };
         match (pending, decision) {
             (Pending::PlanText(text), Decision::Accept) => self.record(Event::PlanTextAccepted {
@@ -570,6 +573,43 @@ impl Engine {
                 };
                 self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
                 self.accept_edit(iteration, json, diagnostics, by)
+            }
+        }
+    }
+
+    /// A decision about an LLM reply that could not be read (shown to a human first): rejected and
+    /// asked again (fed back with why, and the note), or rejected and the run stopped. There is
+    /// nothing to accept or edit.
+    fn decide_unreadable(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
+        let Some(it) = self.state.unreadable_waiting() else {
+            self.notice("nothing is waiting for a decision");
+            return Ok(());
+        };
+        let (iteration, at) = (it.iteration, self.state.unreadable_review.unwrap_or(0));
+        match decision {
+            Decision::Reject { note, .. } => self.decided(
+                iteration,
+                Verdict::Reject {
+                    note,
+                    ask_again: true,
+                },
+                by,
+            ),
+            Decision::RejectAndStop => {
+                self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
+                let errors = self.state.current_errors();
+                self.record(Event::RunFinished {
+                    completed: errors == Some(0),
+                    reason: format!(
+                        "stopped by you after the unreadable reply of iteration {at}; c continues the correction loop"
+                    ),
+                })
+            }
+            Decision::Accept | Decision::Replace(_) => {
+                self.notice(
+                    "the reply could not be read: nothing to accept — n asks again, r stops",
+                );
+                Ok(())
             }
         }
     }

@@ -3,7 +3,7 @@
 
 use super::{App, Filter, InputPurpose, Overlay, Pane, Screen};
 use crate::pipeline::scenario::SCENARIOS;
-use crate::pipeline::{Command, Decision};
+use crate::pipeline::Command;
 use crate::tui::editor::EditTarget;
 use crate::tui::keymap::{lookup, Action, Context};
 use crate::tui::list_rows;
@@ -294,7 +294,7 @@ impl App {
                 if self.auto && self.session.review_waiting() {
                     self.session.decided();
                     self.overlay = None;
-                    return vec![Effect::Command(Command::Decide(Decision::Accept))];
+                    return vec![Effect::Command(Command::Decide(self.auto_decision()))];
                 }
             }
             Action::ShowReview => {

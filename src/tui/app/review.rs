@@ -32,7 +32,12 @@ impl App {
             vec![Effect::Command(Command::Decide(d))]
         };
         let page = (self.size.1 / 3).max(3) as i32;
+        let unreadable = self.run.pending.is_none() && self.run.unreadable_review.is_some();
         match a {
+            Action::Accept | Action::EditProposal if unreadable => {
+                self.warn("the reply could not be read: nothing to accept or edit — n rejects it and asks again, r rejects it and stops");
+                Vec::new()
+            }
             Action::Accept => decide(self, Decision::Accept),
             Action::Reject => decide(self, Decision::RejectAndStop),
             Action::AskAgain => {
@@ -53,7 +58,7 @@ impl App {
                 Vec::new()
             }
             Action::FocusOther => {
-                let model = matches!(self.run.pending, Some(Pending::Model { .. }));
+                let model = matches!(self.run.pending, Some(Pending::Model { .. })) || unreadable;
                 self.overlay = Some(Overlay::Review {
                     scroll,
                     right: model && !right,
@@ -75,6 +80,19 @@ impl App {
                 self.overlay = None;
                 Vec::new()
             }
+        }
+    }
+
+    /// What automatic mode decides about the review that waits: accept a proposal; reject an
+    /// unreadable reply and ask again (it is fed back, as headless runs do).
+    pub(super) fn auto_decision(&self) -> Decision {
+        if self.run.pending.is_none() && self.run.unreadable_review.is_some() {
+            Decision::Reject {
+                note: None,
+                ask_again: true,
+            }
+        } else {
+            Decision::Accept
         }
     }
 

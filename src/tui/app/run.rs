@@ -3,7 +3,7 @@
 //! The app never holds a model of its own: what the screens show is the fold of the journal.
 
 use super::{Activity, App, Overlay, Pane, PlanTrace, Screen, Session};
-use crate::pipeline::{Command, Decision, Event, Progress, RunReport, RunState};
+use crate::pipeline::{Command, Event, Progress, RunReport, RunState};
 use crate::tui::msg::Effect;
 use crate::tui::EngineEnded;
 use std::path::PathBuf;
@@ -247,7 +247,7 @@ impl App {
         self.session.work_done();
         if self.auto {
             self.session.decided();
-            return vec![Effect::Command(Command::Decide(Decision::Accept))];
+            return vec![Effect::Command(Command::Decide(self.auto_decision()))];
         }
         if self.overlay.is_none() {
             self.overlay = Some(Overlay::Review {

@@ -224,6 +224,9 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
                 cols[1],
             );
         }
+        None if app.review_diff.as_ref().is_some_and(|r| r.unreadable) => {
+            unreadable_review(app, f, r, cols, scroll, right)
+        }
         None => {
             let p = Paragraph::new("Nothing waits for review.")
                 .style(t.muted())
@@ -231,6 +234,55 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             f.render_widget(p, r);
         }
     }
+}
+
+/// The review of an LLM reply that could not be read: the reply (capped, control characters
+/// removed) beside why it could not be read; it can only be rejected.
+fn unreadable_review(
+    app: &App,
+    f: &mut Frame,
+    r: Rect,
+    cols: [Rect; 2],
+    scroll: [u16; 2],
+    right: bool,
+) {
+    let t = &app.theme;
+    let (Some(review), Some(it)) = (&app.review_diff, app.run.unreadable_waiting()) else {
+        return;
+    };
+    let keys = " n reject+ask again · r reject+stop · Tab column · Esc later ";
+    let bytes = it.raw.as_deref().map_or(0, str::len);
+    let title = format!(
+        " Iteration {}, from the LLM: UNREADABLE reply ({bytes} bytes) ",
+        app.run.unreadable_review.unwrap_or(0)
+    );
+    let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
+    f.render_widget(outer, r);
+    let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
+    let [reply, why] = review.rows([a.0, b.0]);
+    let max = app.review_max_scroll();
+    let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
+    let (n0, n1) = (reply.len(), why.len());
+    f.render_widget(
+        Paragraph::new(review_lines(app, reply))
+            .scroll((s0, 0))
+            .block(block(
+                format!(" {}reply {}", mark(!right), position(s0, a.1, n0)),
+                !right,
+                t,
+            )),
+        cols[0],
+    );
+    f.render_widget(
+        Paragraph::new(review_lines(app, why))
+            .scroll((s1, 0))
+            .block(block(
+                format!(" {}why {}", mark(right), position(s1, b.1, n1)),
+                right,
+                t,
+            )),
+        cols[1],
+    );
 }
 
 fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str) {
