@@ -155,6 +155,8 @@ pub struct Chain {
     pub why: String,
     /// What to do at the root.
     pub suggestion: String,
+    /// The concrete edits of the finding the suggestion comes from (best first).
+    pub fixes: Vec<crate::diagnostic::Fix>,
 }
 
 impl Chain {
@@ -239,6 +241,7 @@ fn walk_from(
         chain.path = model.pointer("/actions", ai);
         chain.why = finding.map_or(String::new(), |d| reason_of(&d.message));
         chain.suggestion = finding.map_or(String::new(), |d| d.suggestion.clone());
+        chain.fixes = finding.map_or(Vec::new(), |d| d.fixes.clone());
         let blocks = |l: &crate::model::Literal| {
             !l.negated
                 && !l.is_equality()
@@ -312,6 +315,7 @@ pub fn goal_chain(model: &crate::model::Model, s: &PlanSummary, goal: &str) -> O
         path: model.pointer("/problem/goal", gi),
         why: finding.map_or(String::new(), |d| reason_of(&d.message)),
         suggestion: finding.map_or(String::new(), |d| d.suggestion.clone()),
+        fixes: finding.map_or(Vec::new(), |d| d.fixes.clone()),
     };
     if g.negated {
         return Some(chain);
@@ -350,7 +354,9 @@ pub fn goal_chain(model: &crate::model::Model, s: &PlanSummary, goal: &str) -> O
 
 /// Step 4's findings as diagnostics that say what to do, for a list of findings beside the
 /// checker's (the TUI's diagnostics pane): an unreachable goal or action with its chain to the root,
-/// placed at the root's entry (where to change the model) with the root action's suggestion; an
+/// placed at the root's entry (where to change the model) with the root action's suggestion and
+/// fixes; each root once — an unreachable action whose chain ends at the root of a finding listed
+/// before it (the goal's chain passes through it) is named under that finding, not listed again; an
 /// action the plan leaves unused only when it is reachable (an unreachable one is said as such);
 /// the rest as the analysis wrote them.
 pub fn explained(
@@ -367,15 +373,23 @@ pub fn explained(
             .find(|n| d.message.contains(&format!("'{n}'")))
             .cloned()
     };
-    let mut out = Vec::new();
+    // Each finding, with the root it was placed at (when chained) and the action it is about.
+    type Placed = (
+        crate::diagnostic::Diagnostic,
+        Option<String>,
+        Option<String>,
+    );
+    let mut out: Vec<Placed> = Vec::new();
     for d in &s.findings {
         let mut d = d.clone();
+        let mut action = None;
         let chain = match d.code {
             Code::UnreachableGoal => {
                 named(&d, &s.unreachable_goals).and_then(|g| goal_chain(model, s, &g))
             }
             Code::UnreachableAction => {
-                named(&d, &s.unreachable_actions).and_then(|a| action_chain(model, s, &a))
+                action = named(&d, &s.unreachable_actions);
+                action.as_ref().and_then(|a| action_chain(model, s, a))
             }
             Code::UnusedAction => {
                 if named(&d, &s.unused_actions).is_some_and(|a| unreachable(&a)) {
@@ -385,6 +399,7 @@ pub fn explained(
             }
             _ => None,
         };
+        let mut root = None;
         if let Some(c) = chain.filter(|c| c.links.len() > 1 || d.code == Code::UnreachableGoal) {
             let head = d
                 .message
@@ -399,17 +414,43 @@ pub fn explained(
             d.path = c.path;
             if !c.suggestion.is_empty() {
                 d.suggestion = c.suggestion;
+                d.fixes = c.fixes;
             }
+            root = Some(d.path.clone());
         }
-        out.push(d);
+        out.push((d, root, action));
     }
     // The goal first, then what can never be applied, then the rest (each in the analysis's order).
-    out.sort_by_key(|d| match d.code {
+    out.sort_by_key(|(d, ..)| match d.code {
         Code::UnreachableGoal => 0,
         Code::UnreachableAction => 1,
         _ => 2,
     });
-    out
+    // Each root once: an action placed at a root already listed is named under that finding.
+    let mut kept: Vec<(crate::diagnostic::Diagnostic, Option<String>, Vec<String>)> = Vec::new();
+    for (d, root, action) in out {
+        let earlier = match (&root, &action) {
+            (Some(r), Some(_)) if d.code == Code::UnreachableAction => {
+                kept.iter_mut().find(|k| k.1.as_ref() == Some(r))
+            }
+            _ => None,
+        };
+        match (earlier, action) {
+            (Some(k), Some(a)) => k.2.push(a),
+            _ => kept.push((d, root, Vec::new())),
+        }
+    }
+    kept.into_iter()
+        .map(|(mut d, _, also)| {
+            if !also.is_empty() {
+                d.message.push_str(&format!(
+                    " Because of this root these actions can never be applied either: {}.",
+                    also.join(", ")
+                ));
+            }
+            d
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -471,9 +512,24 @@ mod tests {
         assert_eq!(
             goal.message,
             "The goal 'at(ball1, roomb)' is unreachable: drop ← at_robby ← move ← unlocked ← unlock \
-             ← shiny — nothing makes 'shiny' true: no action's effect, not the initial state."
+             ← shiny — nothing makes 'shiny' true: no action's effect, not the initial state. \
+             Because of this root these actions can never be applied either: move, unlock, drop."
         );
         assert_eq!(goal.path, "/actions/1/preconditions/0");
+        // Each root once: the actions on the goal's chain end at the same root and are not listed
+        // again; the goal's finding carries the root's suggestion and its fixes.
+        let at_root = e
+            .iter()
+            .filter(|d| d.path == "/actions/1/preconditions/0")
+            .count();
+        assert_eq!(at_root, 1, "{e:#?}");
+        assert!(
+            !e.iter().any(|d| d.code == Code::UnreachableAction),
+            "{e:#?}"
+        );
+        let unlock = action_finding(&s, "unlock").unwrap();
+        assert_eq!(goal.suggestion, unlock.suggestion);
+        assert_eq!(goal.fixes, unlock.fixes);
         let m = action_chain(&model, &s, "move").unwrap();
         assert_eq!(m.text(), "move ← unlocked ← unlock ← shiny");
         assert_eq!(action_chain(&model, &s, "nope"), None);

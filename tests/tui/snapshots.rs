@@ -274,8 +274,11 @@ fn the_screens_show_what_they_claim() {
     assert!(!goal.contains("unreachable action:"), "{goal}");
     let diags = r(&diagnostics_step4());
     assert!(!diags.contains("no findings"), "{diags}");
+    // Each root once: the goal's finding names the actions its root blocks, which are not listed
+    // again at the same root.
     assert!(
-        diags.contains("Reachability: step 4, this problem (5)"),
+        diags.contains("Reachability: step 4, this problem (2)")
+            && diags.contains("Because of this root"),
         "{diags}"
     );
     assert!(r(&help()).contains("Keys"));

@@ -46,3 +46,41 @@ fn enter_in_the_step4_pane_without_findings_says_so() {
         .as_ref()
         .is_some_and(|n| n.text.contains("step 4 found nothing")));
 }
+
+/// The actions on the goal's causal chain end at the goal's root: the diagnostics pane lists that
+/// root once, naming them, with the root's suggestion and its fix (applied with `a` like any).
+#[test]
+fn the_diagnostics_pane_lists_each_root_once() {
+    let mut a = step4_goal();
+    a.update(key('3'));
+    let root = "/actions/1/preconditions/0";
+    let at_root: Vec<_> = a
+        .filtered_diagnostics()
+        .into_iter()
+        .filter(|d| d.path == root)
+        .cloned()
+        .collect();
+    assert_eq!(at_root.len(), 1, "{at_root:#?}");
+    let goal = &at_root[0];
+    assert!(
+        goal.message.ends_with(
+            "Because of this root these actions can never be applied either: move, unlock, drop."
+        ),
+        "{}",
+        goal.message
+    );
+    // Its fixes are the root's: what the suggestion names, not the goal's own.
+    let first = goal.fixes.first().expect("a fix for the root");
+    assert!(
+        goal.suggestion.contains(&first.title),
+        "{} / {}",
+        goal.suggestion,
+        first.title
+    );
+    let text = render(&a, 100, 30);
+    assert_eq!(
+        text.matches("can never be applied in this").count(),
+        0,
+        "{text}"
+    );
+}
