@@ -1,5 +1,6 @@
 //! Overlays drawn over the panes: help (from the keymap table), the review of a proposal (diff plus
-//! fixed and introduced diagnostics), text input, the editor, the export / final check, quit question.
+//! fixed, introduced and remaining diagnostics) or of an unreadable reply (the reply beside why),
+//! text input, the editor, the export / final check, quit question.
 
 use super::block;
 use super::layout::centered;
@@ -198,31 +199,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             );
             let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
             f.render_widget(outer, r);
-            let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
-            let [diff, diags] = review.rows([a.0, b.0]);
-            let max = app.review_max_scroll();
-            let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
-            let (n0, n1) = (diff.len(), diags.len());
-            f.render_widget(
-                Paragraph::new(review_lines(app, diff))
-                    .scroll((s0, 0))
-                    .block(block(
-                        format!(" {}diff {}", mark(!right), position(s0, a.1, n0)),
-                        !right,
-                        t,
-                    )),
-                cols[0],
-            );
-            f.render_widget(
-                Paragraph::new(review_lines(app, diags))
-                    .scroll((s1, 0))
-                    .block(block(
-                        format!(" {}diagnostics {}", mark(right), position(s1, b.1, n1)),
-                        right,
-                        t,
-                    )),
-                cols[1],
-            );
+            columns(app, f, review, cols, scroll, right, ["diff", "diagnostics"]);
         }
         None if app.review_diff.as_ref().is_some_and(|r| r.unreadable) => {
             unreadable_review(app, f, r, cols, scroll, right)
@@ -258,31 +235,44 @@ fn unreadable_review(
     );
     let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
     f.render_widget(outer, r);
-    let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
-    let [reply, why] = review.rows([a.0, b.0]);
+    columns(app, f, review, cols, scroll, right, ["reply", "why"]);
+}
+
+/// A review's two columns, each scrolled and titled with its name and position; `right`: the
+/// second has the focus.
+fn columns(
+    app: &App,
+    f: &mut Frame,
+    review: &review_rows::ReviewDiff,
+    cols: [Rect; 2],
+    scroll: [u16; 2],
+    right: bool,
+    names: [&str; 2],
+) {
+    let t = &app.theme;
+    let inner = [review_rows::inner(cols[0]), review_rows::inner(cols[1])];
+    let rows = review.rows([inner[0].0, inner[1].0]);
     let max = app.review_max_scroll();
-    let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
-    let (n0, n1) = (reply.len(), why.len());
-    f.render_widget(
-        Paragraph::new(review_lines(app, reply))
-            .scroll((s0, 0))
-            .block(block(
-                format!(" {}reply {}", mark(!right), position(s0, a.1, n0)),
-                !right,
-                t,
-            )),
-        cols[0],
-    );
-    f.render_widget(
-        Paragraph::new(review_lines(app, why))
-            .scroll((s1, 0))
-            .block(block(
-                format!(" {}why {}", mark(right), position(s1, b.1, n1)),
-                right,
-                t,
-            )),
-        cols[1],
-    );
+    for (i, rows) in rows.into_iter().enumerate() {
+        let focused = right == (i == 1);
+        let s = scroll[i].min(max[i]);
+        let n = rows.len();
+        f.render_widget(
+            Paragraph::new(review_lines(app, rows))
+                .scroll((s, 0))
+                .block(block(
+                    format!(
+                        " {}{} {}",
+                        mark(focused),
+                        names[i],
+                        position(s, inner[i].1, n)
+                    ),
+                    focused,
+                    t,
+                )),
+            cols[i],
+        );
+    }
 }
 
 fn input(app: &App, f: &mut Frame, area: Rect, purpose: InputPurpose, text: &str) {
