@@ -286,7 +286,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::EditModel,
         "e",
-        "edit the current model",
+        "edit the current model (from pane 3: at the selected finding)",
     ),
     b(
         C::Global,
