@@ -1,6 +1,7 @@
 //! The review overlay's row model: where its two columns go, the diff's rows (changes with three
 //! lines of context, long unchanged runs folded, long lines wrapped onto rows marked `↪`) and the
-//! diagnostics' rows (fixed, introduced and remaining), each at a column width. The diff is computed
+//! diagnostics' rows (fixed, introduced and remaining, then which of the prompt's hints an LLM
+//! correction took), each at a column width. The diff is computed
 //! once per proposal ([`ReviewDiff`], kept in the app's state); the view draws its rows and the app
 //! scrolls by them, so both columns scroll exactly as far as they have rows. No drawing here.
 
@@ -160,6 +161,85 @@ pub fn diag_lines(old: &[Diagnostic], new: &[Diagnostic]) -> Vec<Row> {
     out
 }
 
+/// How far a proposal took one hint: at how many of the pointers its patch touches the proposal
+/// holds the patched value, of how many (`None`: the patch does not apply to the previous model).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Hint {
+    pub title: String,
+    pub agreement: Option<(usize, usize)>,
+}
+
+impl Hint {
+    /// Taken: applying its patch to the previous model gives, at each pointer it touches, the value
+    /// the proposal has ([`crate::patch::reaches`]).
+    pub fn taken(&self) -> bool {
+        self.agreement.is_some_and(|(a, n)| a == n)
+    }
+}
+
+/// The hints an LLM correction's prompt listed (its "Possible fix" lines; one listed for several
+/// findings counts once), each with how far the proposal took it. Empty for a proposal not from
+/// the LLM.
+pub fn hints_taken(run: &RunState) -> Vec<Hint> {
+    let Some(Pending::Model {
+        origin: crate::pipeline::Origin::Llm,
+        current,
+        ..
+    }) = &run.pending
+    else {
+        return Vec::new();
+    };
+    let Some(step) = run.calls.last().and_then(|c| c.step) else {
+        return Vec::new();
+    };
+    let mut hints = crate::pipeline::prompts::hinted_fixes(step, run);
+    if hints.is_empty() {
+        return Vec::new();
+    }
+    let mut seen = Vec::new();
+    hints.retain(|f| {
+        let new = !seen.contains(f);
+        seen.push(*f);
+        new
+    });
+    let value = |json: &str| serde_json::from_str::<serde_json::Value>(json).ok();
+    let (Some(before), Some(after)) = (
+        run.current.as_ref().and_then(|c| value(&c.json)),
+        value(&current.json),
+    ) else {
+        return Vec::new();
+    };
+    hints
+        .into_iter()
+        .map(|f| Hint {
+            title: f.title.clone(),
+            agreement: crate::patch::agreement(&before, &after, &f.patch),
+        })
+        .collect()
+}
+
+/// The hints' lines: how many the proposal took, then each: `✓` taken, `◐` partly (at some of
+/// the entries it changes), `·` not.
+fn hint_lines(hints: &[Hint]) -> Vec<Row> {
+    if hints.is_empty() {
+        return Vec::new();
+    }
+    let taken = hints.iter().filter(|h| h.taken()).count();
+    let mut out = vec![line(
+        format!("hints taken: {taken} of {}", hints.len()),
+        Role::Text,
+    )];
+    out.extend(hints.iter().map(|h| match h.agreement {
+        _ if h.taken() => line(format!("✓ {}", h.title), Role::Fixed),
+        Some((a, n)) if a > 0 => line(
+            format!("◐ {} (partly: {a} of {n} entries)", h.title),
+            Role::Text,
+        ),
+        _ => line(format!("· {}", h.title), Role::Same),
+    }));
+    out
+}
+
 /// Which proposal a [`ReviewDiff`] is of: the proposal's place and fingerprint, and the
 /// fingerprint of the current model it is compared with.
 type ReviewKey = (usize, Fingerprint, Option<Fingerprint>);
@@ -176,14 +256,64 @@ pub struct ReviewDiff {
     /// Lines the proposal adds and removes.
     pub added: usize,
     pub removed: usize,
+    /// The review is of an LLM reply that could not be read: the first column is the reply, the
+    /// second why it could not be read.
+    pub unreadable: bool,
 }
 
 fn key(run: &RunState) -> Option<ReviewKey> {
-    let Some(Pending::Model { current, .. }) = &run.pending else {
-        return None;
-    };
     let old = run.current.as_ref().map(|c| c.fingerprint.clone());
-    Some((current.at, current.fingerprint.clone(), old))
+    match &run.pending {
+        Some(Pending::Model { current, .. }) => {
+            Some((current.at, current.fingerprint.clone(), old))
+        }
+        Some(Pending::PlanText(_)) => None,
+        None => {
+            let at = run.unreadable_review?;
+            let it = run.timeline.get(at)?;
+            let raw = it.raw.as_deref().unwrap_or_default();
+            Some((at, Fingerprint::of(raw), old))
+        }
+    }
+}
+
+/// The most bytes of an unreadable reply its review shows.
+pub const MAX_RAW_SHOWN: usize = 16 * 1024;
+
+/// An unreadable reply as its review shows it: at most [`MAX_RAW_SHOWN`] bytes, control characters
+/// removed (a tab becomes two spaces), and a last line saying what was left out.
+fn raw_lines(raw: &str) -> Vec<Row> {
+    let mut end = raw.len().min(MAX_RAW_SHOWN);
+    while !raw.is_char_boundary(end) {
+        end -= 1;
+    }
+    let mut removed = 0;
+    let mut out: Vec<Row> = raw[..end]
+        .split('\n')
+        .map(|l| {
+            let kept: String = l
+                .replace('\t', "  ")
+                .chars()
+                .filter(|c| {
+                    let control = crate::text::is_control(*c);
+                    removed += usize::from(control && *c != '\r');
+                    !control
+                })
+                .collect();
+            line(kept, Role::Text)
+        })
+        .collect();
+    let mut notes = Vec::new();
+    if end < raw.len() {
+        notes.push(format!("{} more bytes not shown", raw.len() - end));
+    }
+    if removed > 0 {
+        notes.push(format!("{removed} control character(s) removed"));
+    }
+    if !notes.is_empty() {
+        out.push(line(format!("  ⋯ {}", notes.join("; ")), Role::Folded));
+    }
+    out
 }
 
 impl ReviewDiff {
@@ -195,7 +325,25 @@ impl ReviewDiff {
             return Some(k);
         }
         let Some(Pending::Model { current, .. }) = &run.pending else {
-            return None;
+            let it = run.unreadable_waiting()?;
+            let mut why = vec![line(
+                "could not be read:".to_string(),
+                Role::Severity(Severity::Error),
+            )];
+            why.extend(it.diagnostics.iter().map(|d| diag("✗ ", d)));
+            why.push(line(
+                "n rejects it and asks again (why goes with it, and your note); r rejects it and stops"
+                    .to_string(),
+                Role::Text,
+            ));
+            return Some(ReviewDiff {
+                key,
+                diff: raw_lines(it.raw.as_deref().unwrap_or_default()),
+                diags: why,
+                added: 0,
+                removed: 0,
+                unreadable: true,
+            });
         };
         let (old_json, old_diags): (&str, &[Diagnostic]) = match &run.current {
             Some(c) => (&c.json, &c.diagnostics),
@@ -203,12 +351,15 @@ impl ReviewDiff {
         };
         let d = diff_lines(old_json, &current.json);
         let (added, removed) = diff_stats(&d);
+        let mut diags = diag_lines(old_diags, &current.diagnostics);
+        diags.extend(hint_lines(&hints_taken(run)));
         Some(ReviewDiff {
             key,
             diff: shown(&d),
-            diags: diag_lines(old_diags, &current.diagnostics),
+            diags,
             added,
             removed,
+            unreadable: false,
         })
     }
 
@@ -238,7 +389,15 @@ pub fn max_scroll(
     let fit =
         |rows: usize, shown: u16| rows.saturating_sub(shown as usize).min(u16::MAX as usize) as u16;
     match (review, pending) {
-        (Some(r), Some(Pending::Model { .. })) => {
+        (Some(r), Some(Pending::Model { .. }))
+        | (
+            Some(
+                r @ ReviewDiff {
+                    unreadable: true, ..
+                },
+            ),
+            None,
+        ) => {
             let [d, g] = r.rows([a.0, b.0]);
             [fit(d.len(), a.1), fit(g.len(), b.1)]
         }

@@ -9,13 +9,16 @@ mod tui_support;
 mod util;
 
 mod app;
+mod apply_fix;
 mod cancel_call;
 mod editor;
 mod feedback;
 mod final_check;
+mod hints_taken;
 mod open;
 mod quit;
 mod resume_clock;
 mod snapshots;
 mod step4_findings;
 mod suspend;
+mod unreadable_review;

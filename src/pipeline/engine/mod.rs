@@ -100,6 +100,15 @@ pub enum Command {
     Edit(String),
     /// Propose the deterministic repairs of the current model, for review.
     Repair,
+    /// Propose a finding's fix applied to a draft of the current model (a human's edit, checked and
+    /// reviewed). `fingerprint` names the model the fix was computed for: a fix for another model
+    /// is refused.
+    ApplyFix {
+        fingerprint: crate::digest::Fingerprint,
+        code: crate::diagnostic::Code,
+        path: String,
+        fix: crate::diagnostic::Fix,
+    },
     /// Run step 4 on the current model (cancelling a step 4 that runs).
     Plan(Planner),
     /// Cancel the running step 4.
@@ -394,7 +403,11 @@ impl Engine {
             if self.cancel.is_cancelled() {
                 return Err(EngineError::Cancelled);
             }
-            match self.state.next() {
+            let next = match self.commands {
+                Some(_) => self.state.next_reviewed(),
+                None => self.state.next(),
+            };
+            match next {
                 Next::Done => {
                     if self.written_at != Some(self.events) {
                         self.write_outputs()?;
@@ -515,8 +528,7 @@ impl Engine {
     /// Applies a decision to the pending proposal.
     fn decide(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
         let Some(pending) = self.state.pending.clone() else {
-            self.notice("nothing is waiting for a decision");
-            return Ok(());
+            return self.decide_unreadable(decision, by);
         };
         match (pending, decision) {
             (Pending::PlanText(text), Decision::Accept) => self.record(Event::PlanTextAccepted {
@@ -537,6 +549,10 @@ impl Engine {
                     } => (*iteration, format!("iteration {}", current.at)),
                 };
                 self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
+                // A proposal made after the run finished (repairs, a fix) stops nothing more.
+                if self.state.finished.is_some() {
+                    return Ok(());
+                }
                 let errors = self.state.current_errors();
                 self.record(Event::RunFinished {
                     completed: errors == Some(0),
@@ -557,6 +573,43 @@ impl Engine {
                 };
                 self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
                 self.accept_edit(iteration, json, diagnostics, by)
+            }
+        }
+    }
+
+    /// A decision about an LLM reply that could not be read (shown to a human first): rejected and
+    /// asked again (fed back with why, and the note), or rejected and the run stopped. There is
+    /// nothing to accept or edit.
+    fn decide_unreadable(&mut self, decision: Decision, by: Actor) -> Result<(), EngineError> {
+        let Some(it) = self.state.unreadable_waiting() else {
+            self.notice("nothing is waiting for a decision");
+            return Ok(());
+        };
+        let (iteration, at) = (it.iteration, self.state.unreadable_review.unwrap_or(0));
+        match decision {
+            Decision::Reject { note, .. } => self.decided(
+                iteration,
+                Verdict::Reject {
+                    note,
+                    ask_again: true,
+                },
+                by,
+            ),
+            Decision::RejectAndStop => {
+                self.decided(iteration, Verdict::KEEP_PREVIOUS, by)?;
+                let errors = self.state.current_errors();
+                self.record(Event::RunFinished {
+                    completed: errors == Some(0),
+                    reason: format!(
+                        "stopped by you after the unreadable reply of iteration {at}; c continues the correction loop"
+                    ),
+                })
+            }
+            Decision::Accept | Decision::Replace(_) => {
+                self.notice(
+                    "the reply could not be read: nothing to accept — n asks again, r stops",
+                );
+                Ok(())
             }
         }
     }

@@ -1,5 +1,6 @@
 //! Overlays drawn over the panes: help (from the keymap table), the review of a proposal (diff plus
-//! fixed and introduced diagnostics), text input, the editor, the export / final check, quit question.
+//! fixed, introduced and remaining diagnostics) or of an unreadable reply (the reply beside why),
+//! text input, the editor, the export / final check, quit question.
 
 use super::block;
 use super::layout::centered;
@@ -187,7 +188,7 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             let from = match origin {
                 Origin::Llm => "the LLM",
                 Origin::Repair => "deterministic repairs",
-                Origin::Edit => "an edit",
+                Origin::Edit => "your edit",
                 Origin::Opened => "a file",
             };
             // Numbered as the timeline numbers it (the panes, step 4 and the export do too).
@@ -198,31 +199,10 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
             );
             let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
             f.render_widget(outer, r);
-            let (a, b) = (review_rows::inner(cols[0]), review_rows::inner(cols[1]));
-            let [diff, diags] = review.rows([a.0, b.0]);
-            let max = app.review_max_scroll();
-            let (s0, s1) = (scroll[0].min(max[0]), scroll[1].min(max[1]));
-            let (n0, n1) = (diff.len(), diags.len());
-            f.render_widget(
-                Paragraph::new(review_lines(app, diff))
-                    .scroll((s0, 0))
-                    .block(block(
-                        format!(" {}diff {}", mark(!right), position(s0, a.1, n0)),
-                        !right,
-                        t,
-                    )),
-                cols[0],
-            );
-            f.render_widget(
-                Paragraph::new(review_lines(app, diags))
-                    .scroll((s1, 0))
-                    .block(block(
-                        format!(" {}diagnostics {}", mark(right), position(s1, b.1, n1)),
-                        right,
-                        t,
-                    )),
-                cols[1],
-            );
+            columns(app, f, review, cols, scroll, right, ["diff", "diagnostics"]);
+        }
+        None if app.review_diff.as_ref().is_some_and(|r| r.unreadable) => {
+            unreadable_review(app, f, r, cols, scroll, right)
         }
         None => {
             let p = Paragraph::new("Nothing waits for review.")
@@ -230,6 +210,68 @@ fn review(app: &App, f: &mut Frame, area: Rect, scroll: [u16; 2], right: bool) {
                 .block(block(" Review ".into(), true, t));
             f.render_widget(p, r);
         }
+    }
+}
+
+/// The review of an LLM reply that could not be read: the reply (capped, control characters
+/// removed) beside why it could not be read; it can only be rejected.
+fn unreadable_review(
+    app: &App,
+    f: &mut Frame,
+    r: Rect,
+    cols: [Rect; 2],
+    scroll: [u16; 2],
+    right: bool,
+) {
+    let t = &app.theme;
+    let (Some(review), Some(it)) = (&app.review_diff, app.run.unreadable_waiting()) else {
+        return;
+    };
+    let keys = " n reject+ask again · r reject+stop · Tab column · Esc later ";
+    let bytes = it.raw.as_deref().map_or(0, str::len);
+    let title = format!(
+        " Iteration {}, from the LLM: UNREADABLE reply ({bytes} bytes) ",
+        app.run.unreadable_review.unwrap_or(0)
+    );
+    let outer = block(title, true, t).title_bottom(Line::styled(keys, t.title(true)));
+    f.render_widget(outer, r);
+    columns(app, f, review, cols, scroll, right, ["reply", "why"]);
+}
+
+/// A review's two columns, each scrolled and titled with its name and position; `right`: the
+/// second has the focus.
+fn columns(
+    app: &App,
+    f: &mut Frame,
+    review: &review_rows::ReviewDiff,
+    cols: [Rect; 2],
+    scroll: [u16; 2],
+    right: bool,
+    names: [&str; 2],
+) {
+    let t = &app.theme;
+    let inner = [review_rows::inner(cols[0]), review_rows::inner(cols[1])];
+    let rows = review.rows([inner[0].0, inner[1].0]);
+    let max = app.review_max_scroll();
+    for (i, rows) in rows.into_iter().enumerate() {
+        let focused = right == (i == 1);
+        let s = scroll[i].min(max[i]);
+        let n = rows.len();
+        f.render_widget(
+            Paragraph::new(review_lines(app, rows))
+                .scroll((s, 0))
+                .block(block(
+                    format!(
+                        " {}{} {}",
+                        mark(focused),
+                        names[i],
+                        position(s, inner[i].1, n)
+                    ),
+                    focused,
+                    t,
+                )),
+            cols[i],
+        );
     }
 }
 
