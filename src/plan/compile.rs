@@ -257,33 +257,45 @@ impl Task {
         let mut scope: Scope = super::normalize::param_scope(&model.actions[i].params);
         let mut ctx = Ctx::new(self, fluent, init, guard);
         let pre = Formula::And(x.precondition_formulas.clone());
-        // Lifted first; when that explodes (a static atom over a parameter inside a disjunction),
+        // Lifted first; when the precondition or an effect's condition explodes (a static atom
+        // over a parameter inside a disjunction, as `forall p: imply(part-of(p, w), done(p))`),
         // per binding of the parameters, where static atoms evaluate (bounded as well).
-        let variants: Vec<(Option<Vec<u32>>, Conj)> = match ctx.dnf(&pre, true, &mut scope) {
-            Ok(v) => v.into_iter().map(|c| (None, c)).collect(),
-            Err(lifted) => per_binding(&mut ctx, &pre, &la.candidates, &mut scope)
-                .ok_or_else(|| why(lifted))?,
-        };
-        let unconditional: Vec<Conj> = vec![Vec::new()];
-        for e in &x.compound_effects {
-            ctx.effect(e, &unconditional, &mut scope, &mut la)
-                .map_err(why)?;
-        }
-        // The last variant takes the action itself: an action with a `forall` effect over many
-        // objects holds millions of atoms, and a copy would double them unchecked.
-        let n = variants.len();
-        let mut la = Some(la);
-        for (k, (fixed, v)) in variants.into_iter().enumerate() {
-            stopped(guard)?;
-            let mut a = match (k + 1 == n, &la) {
-                (false, Some(x)) => x.clone(),
-                _ => la
-                    .take()
-                    .ok_or_else(|| CompileError::Invalid("no action left to take".into()))?,
-            };
-            if let Some(objs) = fixed {
-                a.candidates = objs.into_iter().map(|o| vec![o]).collect();
+        // The action before its compound effects, for a normalisation per binding.
+        let base = (!x.compound_effects.is_empty()).then(|| la.clone());
+        let lifted = ctx.dnf(&pre, true, &mut scope).and_then(|v| {
+            let unconditional: Vec<Conj> = vec![Vec::new()];
+            for e in &x.compound_effects {
+                ctx.effect(e, &unconditional, &mut scope, &mut la)?;
             }
+            Ok(v)
+        });
+        let variants: Vec<(LAction, Conj)> = match lifted {
+            Ok(v) => {
+                // The last variant takes the action itself: an action with a `forall` effect over
+                // many objects holds millions of atoms, and a copy would double them unchecked.
+                let n = v.len();
+                let mut la = Some(la);
+                let mut out = Vec::with_capacity(n);
+                for (k, c) in v.into_iter().enumerate() {
+                    stopped(guard)?;
+                    let a = match (k + 1 == n, &la) {
+                        (false, Some(x)) => x.clone(),
+                        _ => la.take().ok_or_else(|| {
+                            CompileError::Invalid("no action left to take".into())
+                        })?,
+                    };
+                    out.push((a, c));
+                }
+                out
+            }
+            Err(lifted) => {
+                // The effects normalised so far are dropped: each binding normalises them again.
+                let la = base.unwrap_or(la);
+                per_binding(&mut ctx, x, &pre, &la, &mut scope)
+                    .map_err(|e| why(e.unwrap_or(lifted)))?
+            }
+        };
+        for (mut a, v) in variants {
             split(&v, &mut a.pre, &mut a.neg, &mut a.eq);
             self.actions.push(a);
         }
@@ -468,21 +480,25 @@ fn fluent_and_init(
 /// The most parameter bindings, and disjuncts over all of them, of a per-binding normalisation.
 const MAX_BINDINGS: usize = 20_000;
 
-/// The precondition's normal form for each binding of the action's parameters (each disjunct
-/// with its binding), or `None` when there are too many bindings or disjuncts.
-#[allow(clippy::type_complexity)]
+/// The action for each binding of its parameters (candidates fixed to it, its effects normalised
+/// with the parameters bound) with each disjunct of its precondition's normal form there; `None`
+/// when there are too many bindings or disjuncts, or the error a binding's effects met.
 fn per_binding(
     ctx: &mut Ctx,
+    x: &crate::model::Action,
     pre: &Formula,
-    candidates: &[Vec<u32>],
+    la: &LAction,
     scope: &mut Scope,
-) -> Option<Vec<(Option<Vec<u32>>, Conj)>> {
+) -> Result<Vec<(LAction, Conj)>, Option<NormalizeError>> {
+    let candidates = &la.candidates;
     let total = candidates
         .iter()
-        .try_fold(1usize, |n, c| n.checked_mul(c.len()))?;
+        .try_fold(1usize, |n, c| n.checked_mul(c.len()))
+        .ok_or(None)?;
     if total > MAX_BINDINGS {
-        return None;
+        return Err(None);
     }
+    let unconditional: Vec<Conj> = vec![Vec::new()];
     let mut out = Vec::new();
     let mut b = vec![0usize; candidates.len()];
     for _ in 0..total {
@@ -495,13 +511,29 @@ fn per_binding(
                 t => (n.clone(), t),
             })
             .collect();
-        let r = ctx.dnf(pre, true, scope);
+        let r = ctx.dnf(pre, true, scope).and_then(|v| {
+            if v.is_empty() {
+                return Ok((v, None));
+            }
+            let mut a = la.clone();
+            a.candidates = objs.iter().map(|&o| vec![o]).collect();
+            for e in &x.compound_effects {
+                ctx.effect(e, &unconditional, scope, &mut a)?;
+            }
+            Ok((v, Some(a)))
+        });
         *scope = saved;
-        for c in r.ok()? {
-            out.push((Some(objs.clone()), c));
+        let (v, a) = r.map_err(|e| match e {
+            NormalizeError::TooManyDisjuncts { .. } => None,
+            e => Some(e),
+        })?;
+        if let Some(a) = a {
+            for c in v {
+                out.push((a.clone(), c));
+            }
         }
         if out.len() > MAX_BINDINGS {
-            return None;
+            return Err(None);
         }
         for (i, c) in b.iter_mut().zip(candidates) {
             *i += 1;
@@ -511,5 +543,5 @@ fn per_binding(
             *i = 0;
         }
     }
-    Some(out)
+    Ok(out)
 }

@@ -11,6 +11,7 @@
 use super::compile_error::NormalizeError;
 use super::guard::Guard;
 use super::task::{Atom, Conj, LAction, LCond, NLit, Task, Term};
+use super::universal::has_quantifier;
 use crate::model::formula::Effect;
 use crate::model::{Formula, Literal, Param};
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -188,9 +189,31 @@ impl<'t> Ctx<'t> {
             Formula::Not(x) => self.dnf(x, !positive, scope),
             Formula::And(v) | Formula::Or(v) => {
                 let conj = matches!(f, Formula::And(_)) == positive;
+                // Decided by a part: a false one of a conjunction, a true one of a disjunction.
+                let decides = |p: &[Conj]| {
+                    if conj {
+                        p.is_empty()
+                    } else {
+                        p.iter().any(Vec::is_empty)
+                    }
+                };
+                let decided = || Ok(if conj { Vec::new() } else { vec![Vec::new()] });
+                // The parts without quantifiers first: per binding of an action's parameters,
+                // static atoms decide most of them before a `forall` is expanded.
+                if v.iter().any(has_quantifier) {
+                    for x in v.iter().filter(|x| !has_quantifier(x)) {
+                        if decides(&self.dnf(x, positive, scope)?) {
+                            return decided();
+                        }
+                    }
+                }
                 let mut parts = Vec::with_capacity(v.len());
                 for x in v {
-                    parts.push(self.dnf(x, positive, scope)?);
+                    let p = self.dnf(x, positive, scope)?;
+                    if decides(&p) {
+                        return decided();
+                    }
+                    parts.push(p);
                 }
                 combine(parts, conj)
             }

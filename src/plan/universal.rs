@@ -23,7 +23,8 @@ pub(crate) fn applies(model: &Model, i: usize) -> bool {
         .any(has_quantifier)
 }
 
-fn has_quantifier(f: &Formula) -> bool {
+/// Whether `f` holds a `forall` or an `exists`.
+pub(crate) fn has_quantifier(f: &Formula) -> bool {
     match f {
         Formula::Lit(_) => false,
         Formula::And(v) | Formula::Or(v) => v.iter().any(has_quantifier),

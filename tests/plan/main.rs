@@ -6,6 +6,7 @@ mod util;
 
 mod adl;
 mod analysis;
+mod assembly;
 mod benchmarks;
 mod builtin;
 mod costs;
