@@ -1,16 +1,21 @@
 //! Anytime plan improvement after the first plan, as LAMA does after its greedy search: lazy
-//! weighted A* with the FF heuristic (in cost units) at weights 5, 3, 2 and 1, each search pruned by
-//! the cost of the best plan so far (a step that reaches that cost or more is never queued). Each
-//! plan found goes to the caller, which validates it before it becomes the bound; the next search
-//! starts at the next weight (weight 1 repeats). A search that empties its open list has expanded
-//! every state cheaper than the bound (states reached more cheaply again are expanded again), so
-//! the best plan is then proved optimal for the model's costs. A model with derived predicates is
-//! not improved: its states need the axiom closure the greedy search does.
+//! weighted A* at weights 5, 3, 2 and 1 with FF and the landmark sum (both in cost units: a
+//! landmark costs its cheapest achiever) in four alternating queues, each with a queue of FF's
+//! helpful actions, each search pruned by the cost of the best plan so far (a step that reaches that
+//! cost or more is never queued). Each plan found goes to the caller, which validates it before it
+//! becomes the bound; the next search starts at the next weight (weight 1 repeats). A search that
+//! empties its open lists has expanded every state cheaper than the bound (states reached more
+//! cheaply again are expanded again; only states that still need a landmark no action achieves are
+//! cut), so the best plan is then proved optimal for the model's costs. A model with derived
+//! predicates is not improved: its states need the axiom closure the greedy search does.
 
 use super::complement::{relaxed_ops, Complements};
+use super::disjunctive;
 use super::grounded::Grounded;
 use super::guard::Guard;
 use super::heuristic::{Ff, INF};
+use super::landmarks::Landmarks;
+use super::op_tables::RelaxedTables;
 use super::outcome::StopReason;
 use super::plan_text::Plan;
 use super::search::{holds, plan_step, Ops, NONE};
@@ -81,10 +86,11 @@ pub(crate) fn improve(
         return Ended::NotTried("the model has derived predicates");
     }
     let costs = op_costs(task, g, unit);
+    let mut setup = Setup::new(task, g, guard, costs);
     let mut w = 0;
     loop {
         let weight = WEIGHTS[w.min(WEIGHTS.len() - 1)];
-        match wastar(task, g, guard, &costs, weight, bound) {
+        match wastar(task, g, guard, &mut setup, weight, bound) {
             Search::Exhausted => return Ended::Exhausted,
             Search::Stopped(s) => return Ended::Stopped(s),
             Search::Plan(plan, cost) => {
@@ -109,57 +115,119 @@ enum Search {
     Stopped(StopReason),
 }
 
+/// What every search of the improvement reads, built once: the state layout, the operators, FF,
+/// and the landmark graph (natural orderings only: no h² mutexes are computed again) with each
+/// landmark's cost, the least of its achievers'.
+struct Setup {
+    comp: Complements,
+    words: usize,
+    init: Vec<u64>,
+    ops: Ops,
+    ff: Ff,
+    /// The action of each relaxed operator from `n_ops` on (a conditional effect's).
+    owner: Vec<u32>,
+    n_ops: u32,
+    costs: Vec<u64>,
+    lms: Option<Landmarks>,
+    lm_costs: Vec<u64>,
+}
+
+impl Setup {
+    fn new(task: &Task, g: &Grounded, guard: &Guard, costs: Vec<u64>) -> Setup {
+        let comp = if task.beyond_strips {
+            Complements::new(g)
+        } else {
+            Complements::none(g)
+        };
+        let n = g.var_fact.len() + comp.len();
+        let words = n.div_ceil(64).max(1);
+        let mut init = vec![0u64; words];
+        for &v in &g.init {
+            init[(v / 64) as usize] |= 1 << (v % 64);
+        }
+        comp.fill(&mut init);
+        let goal = comp.extend_goal(&g.goal_pos, &g.goal_neg);
+        let ops = Ops::new(g);
+        let n_ops = g.ops.len() as u32;
+        let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
+        let ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
+        let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
+        let tables = relaxed_tables
+            .as_ref()
+            .map_or(ops.tables(), RelaxedTables::tables);
+        let group = disjunctive::groups(g, n, |v| comp.is_complement(v));
+        let lm_init = comp.extend_init(&g.init);
+        let lms = Landmarks::compute(n, &tables, None, &lm_init, &goal, &group, || {
+            guard.check_now().is_some()
+        });
+        let of = |o: u32| {
+            if o < n_ops {
+                o
+            } else {
+                owner[(o - n_ops) as usize]
+            }
+        };
+        let lm_costs = lms
+            .as_ref()
+            .map_or(Vec::new(), |l| l.costs(&tables, |o| costs[of(o) as usize]));
+        drop(relaxed_tables);
+        Setup {
+            comp,
+            words,
+            init,
+            ops,
+            ff,
+            owner,
+            n_ops,
+            costs,
+            lms,
+            lm_costs,
+        }
+    }
+
+    fn owner(&self, o: u32) -> u32 {
+        if o < self.n_ops {
+            o
+        } else {
+            self.owner[(o - self.n_ops) as usize]
+        }
+    }
+}
+
 /// One lazy weighted A* under `bound`: entries (parent, operator) keyed by the successor's cost
-/// plus `weight` times the parent's heuristic value.
+/// plus `weight` times the parent's heuristic value. Four queues as in LAMA, taken in turn: FF and
+/// the landmark sum, each with one of every successor and one of those by a preferred operator
+/// (FF's helpful actions), the preferred ones boosted whenever a heuristic improves.
 fn wastar(
     task: &Task,
     g: &Grounded,
     guard: &mut Guard,
-    costs: &[u64],
+    setup: &mut Setup,
     weight: u64,
     bound: u64,
 ) -> Search {
-    let comp = if task.beyond_strips {
-        Complements::new(g)
-    } else {
-        Complements::none(g)
-    };
-    let n = g.var_fact.len() + comp.len();
-    let words = n.div_ceil(64).max(1);
-    let mut init = vec![0u64; words];
-    for &v in &g.init {
-        init[(v / 64) as usize] |= 1 << (v % 64);
-    }
-    comp.fill(&mut init);
+    let words = setup.words;
     let is_goal = |s: &[u64]| {
         g.goal_pos.iter().all(|&v| holds(s, v)) && !g.goal_neg.iter().any(|&v| holds(s, v))
     };
-    let goal = comp.extend_goal(&g.goal_pos, &g.goal_neg);
-    let ops = Ops::new(g);
-    let n_ops = g.ops.len() as u32;
-    let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
-    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
-    let owner = |o: u32| {
-        if o < n_ops {
-            o
-        } else {
-            owner[(o - n_ops) as usize]
-        }
-    };
     let mut store = StateStore::new(words, None);
     let mut cost_to: Vec<u64> = Vec::new();
-    // Two queues as in LAMA: every successor, and those by a preferred operator (FF's helpful
-    // actions); taken in turn, the preferred one boosted whenever the heuristic improves.
-    let mut open: [BinaryHeap<Entry>; 2] = Default::default();
-    let mut priority = [0i64; 2];
+    let lw = setup.lms.as_ref().map_or(0, |l| 2 * l.words);
+    // Landmark status (reached, future) per stored state.
+    let mut status_arena: Vec<u64> = Vec::new();
+    let mut status = vec![0u64; lw];
+    let n_queues = if setup.lms.is_some() { 4 } else { 2 };
+    let mut open: [BinaryHeap<Entry>; 4] = Default::default();
+    let mut priority = [0i64; 4];
     let mut best_h = u64::MAX;
+    let mut best_lm = u64::MAX;
     let mut seq = 0u64;
     let mut state = vec![0u64; words];
     let mut parent_state = vec![0u64; words];
     let mut preferred = vec![false; g.ops.len()];
     open[0].push(Reverse((0, 0, false, 0, NONE, NONE)));
     loop {
-        let q = (0..2)
+        let q = (0..n_queues)
             .filter(|&q| !open[q].is_empty())
             .min_by_key(|&q| priority[q]);
         let Some(q) = q else {
@@ -170,35 +238,39 @@ fn wastar(
             break;
         };
         if let Some(stop) = guard.check().or_else(|| {
-            let entries = open[0].len() + open[1].len();
-            guard.memory(store.bytes() + cost_to.len() * 8 + entries * ENTRY_BYTES)
+            let entries: usize = open.iter().map(BinaryHeap::len).sum();
+            guard.memory(
+                store.bytes() + cost_to.len() * 8 + status_arena.len() * 8 + entries * ENTRY_BYTES,
+            )
         }) {
             return Search::Stopped(stop);
         }
+        let ops = &setup.ops;
+        let comp = &setup.comp;
         let reached = if parent == NONE {
-            state.copy_from_slice(&init);
+            state.copy_from_slice(&setup.init);
             0
         } else {
             store.state(parent, &mut parent_state);
             comp.fill(&mut parent_state);
             ops.apply(&parent_state, op, &mut state);
-            cost_to[parent as usize] + costs[op as usize]
+            cost_to[parent as usize] + setup.costs[op as usize]
         };
         if reached >= bound {
             continue;
         }
         comp.clear(&mut state);
-        let id = match store.insert_or_find(&state, parent, op) {
+        let (id, fresh) = match store.insert_or_find(&state, parent, op) {
             Ok(id) => {
                 cost_to.push(reached);
-                id
+                (id, true)
             }
             Err(id) if reached < cost_to[id as usize] => {
                 // Reached more cheaply: re-link and expand it again.
                 cost_to[id as usize] = reached;
                 store.parent[id as usize] = parent;
                 store.via[id as usize] = op;
-                id
+                (id, false)
             }
             Err(_) => continue,
         };
@@ -211,50 +283,91 @@ fn wastar(
                 at = store.parent[at as usize];
             }
             path.reverse();
-            let cost = eliminate(guard, &ops, &comp, &init, &mut path, costs, &is_goal);
+            let cost = eliminate(
+                guard,
+                ops,
+                comp,
+                &setup.init,
+                &mut path,
+                &setup.costs,
+                &is_goal,
+            );
             let steps = path.iter().filter_map(|&o| plan_step(task, g, o)).collect();
             return Search::Plan(Plan { steps }, cost);
         }
-        if ff.evaluate(&state) == INF {
-            continue;
-        }
-        let h: u64 = ff
-            .relaxed_plan
-            .iter()
-            .map(|&o| costs[owner(o) as usize])
-            .sum();
-        if h < best_h {
-            best_h = h;
-            priority[1] -= 1000;
-        }
-        for &o in &ff.relaxed_plan {
-            preferred[owner(o) as usize] = true;
-        }
-        for &o in &ff.applicable {
-            if o >= n_ops || !ops.neg_ok(&state, o) {
+        // The landmark status along the path it was reached by (the latest one when re-linked).
+        let mut hl = 0;
+        if let Some(l) = &setup.lms {
+            if parent == NONE {
+                l.initial(&state, &mut status);
+            } else {
+                l.progress(
+                    &status_arena[parent as usize * lw..][..lw],
+                    &state,
+                    &mut status,
+                );
+            }
+            if fresh {
+                status_arena.extend_from_slice(&status);
+            } else {
+                status_arena[id as usize * lw..][..lw].copy_from_slice(&status);
+            }
+            if l.dead_end(&status) {
                 continue;
             }
-            let to = reached + costs[o as usize];
+            hl = l.cost(&status, &setup.lm_costs);
+        }
+        if setup.ff.evaluate(&state) == INF {
+            continue;
+        }
+        let h: u64 = setup
+            .ff
+            .relaxed_plan
+            .iter()
+            .map(|&o| setup.costs[setup.owner(o) as usize])
+            .sum();
+        if h < best_h || (n_queues == 4 && hl < best_lm) {
+            best_h = best_h.min(h);
+            best_lm = best_lm.min(hl);
+            priority[1] -= 1000;
+            priority[3] -= 1000;
+        }
+        for &o in &setup.ff.relaxed_plan {
+            preferred[setup.owner(o) as usize] = true;
+        }
+        for &o in &setup.ff.applicable {
+            if o >= setup.n_ops || !ops.neg_ok(&state, o) {
+                continue;
+            }
+            let to = reached + setup.costs[o as usize];
             if to >= bound {
                 continue;
             }
             seq += 1;
-            let is_preferred = preferred[o as usize] && ff.pre_holds(o);
-            let entry = Reverse((
-                to.saturating_add(weight.saturating_mul(h)),
-                h,
-                !is_preferred,
-                seq,
-                id,
-                o,
-            ));
+            let is_preferred = preferred[o as usize] && setup.ff.pre_holds(o);
+            let key = |h: u64| {
+                Reverse((
+                    to.saturating_add(weight.saturating_mul(h)),
+                    h,
+                    !is_preferred,
+                    seq,
+                    id,
+                    o,
+                ))
+            };
             if is_preferred {
-                open[1].push(entry);
+                open[1].push(key(h));
             }
-            open[0].push(entry);
+            open[0].push(key(h));
+            if n_queues == 4 {
+                if is_preferred {
+                    open[3].push(key(hl));
+                }
+                open[2].push(key(hl));
+            }
         }
-        for &o in &ff.relaxed_plan {
-            preferred[owner(o) as usize] = false;
+        for &o in &setup.ff.relaxed_plan {
+            preferred[setup.owner(o) as usize] = false;
         }
     }
     Search::Exhausted

@@ -2,11 +2,13 @@
 //! are the fact plus the intersection, over its achievers, of the union of their preconditions'
 //! landmarks), their reasonable orderings, and the landmark-sum heuristic over them, progressed
 //! along the path as Fast Downward's `landmark_sum` does: a landmark is *future* until it holds, and
-//! again while it is a false goal or reasonably ordered after a landmark not yet reached.
+//! again while it is a false goal or reasonably ordered after a landmark not yet reached. The
+//! disjunctive landmarks of `disjunctive.rs` count as well: reached when one of their facts holds.
 //! Unlike Fast Downward, a reached landmark is not needed again for its greedy-necessary
 //! successors: measured on the benchmarks, that made blocks-typed p05/p06, freecell p06 and
 //! barman p04/p05 many times slower or unsolved within 30 s.
 
+use super::disjunctive;
 use super::mutex::Mutexes;
 use super::op_tables::Csr;
 use super::op_tables::{fixpoint, OpTables};
@@ -20,6 +22,8 @@ const MAX_WORDS: usize = 1 << 22;
 pub(crate) struct Landmarks {
     /// The landmark facts (state variables).
     facts: Vec<u32>,
+    /// The disjunctive landmarks (numbered after the facts), each a set of state variables.
+    disj: Csr,
     /// The goal landmarks.
     goals: Vec<u32>,
     /// Per landmark, the landmarks reasonably ordered after it.
@@ -111,12 +115,14 @@ impl Labels {
 impl Landmarks {
     /// Computes the landmarks of the goal and their orderings (reasonable ones only with
     /// `mutexes`); `None` when the task is too large for the fixpoint or `stop()` asks to give up.
+    /// `group[v]` is the predicate of variable `v` for the disjunctive landmarks (none when empty).
     pub(crate) fn compute(
         n: usize,
         ops: &OpTables,
         mutexes: Option<&Mutexes>,
         init: &[u32],
         goal: &[u32],
+        group: &[u32],
         mut stop: impl FnMut() -> bool,
     ) -> Option<Landmarks> {
         let labels = Labels::compute(n, ops.pre, ops.add, ops.n_ops, init, &mut stop)?;
@@ -176,6 +182,15 @@ impl Landmarks {
                 .all(|&p| !bit(labels.row(p), f as usize))
         };
         let commons = orderings::commons(&facts, &index, ops, &usable, &first);
+        let disj = if group.is_empty() {
+            Vec::new()
+        } else {
+            let mut init_var = vec![false; n];
+            for &f in init {
+                init_var[f as usize] = true;
+            }
+            disjunctive::find(&facts, &index, ops, &usable, &first, group, &init_var)
+        };
         drop(labels);
         let gn_parents = orderings::greedy_necessary(&index, &commons);
         let reasonable = match mutexes {
@@ -191,13 +206,22 @@ impl Landmarks {
             ),
             None => vec![Vec::new(); facts.len()],
         };
-        let words = facts.len().div_ceil(64).max(1);
+        let total = facts.len() + disj.len();
+        let words = total.div_ceil(64).max(1);
         let mut unachievable = vec![0u64; words];
-        let mut achieved = vec![false; facts.len()];
+        let mut achieved = vec![false; total];
+        let mut in_disj = vec![NONE; n];
+        for (k, set) in disj.iter().enumerate() {
+            for &v in set {
+                in_disj[v as usize] = (facts.len() + k) as u32;
+            }
+        }
         for o in (0..ops.n_ops).filter(|&o| usable[o]) {
             for &a in ops.add.row(o) {
-                if index[a as usize] != NONE {
-                    achieved[index[a as usize] as usize] = true;
+                for l in [index[a as usize], in_disj[a as usize]] {
+                    if l != NONE {
+                        achieved[l as usize] = true;
+                    }
                 }
             }
         }
@@ -212,6 +236,7 @@ impl Landmarks {
                 .filter(|&l| is_goal[l as usize])
                 .collect(),
             facts,
+            disj: Csr::from_rows(disj.into_iter()),
             reasonable: Csr::from_rows(reasonable.into_iter()),
             words,
         })
@@ -241,6 +266,14 @@ impl Landmarks {
                 set(future, l);
             }
         }
+        for k in 0..self.disj.rows() {
+            let l = self.facts.len() + k;
+            if self.disj.row(k).iter().any(|&f| bit(state, f as usize)) {
+                set(past, l);
+            } else {
+                set(future, l);
+            }
+        }
         self.progress_orderings(state, past, future);
     }
 
@@ -254,6 +287,17 @@ impl Landmarks {
             if bit(state, f as usize) {
                 set(past, l);
             } else if bit(pf, l) {
+                set(future, l);
+            }
+        }
+        for k in 0..self.disj.rows() {
+            let l = self.facts.len() + k;
+            if !bit(pf, l) {
+                continue;
+            }
+            if self.disj.row(k).iter().any(|&f| bit(state, f as usize)) {
+                set(past, l);
+            } else {
                 set(future, l);
             }
         }
@@ -287,6 +331,54 @@ impl Landmarks {
             .iter()
             .zip(&self.unachievable)
             .any(|(f, u)| f & u != 0)
+    }
+
+    /// Per landmark, the least cost of an operator of `ops` that achieves it (`cost(o)`); a
+    /// landmark no operator achieves costs 0 (it is a dead end when future).
+    pub(crate) fn costs(&self, ops: &OpTables, cost: impl Fn(u32) -> u64) -> Vec<u64> {
+        let total = self.facts.len() + self.disj.rows();
+        let mut of_var: Vec<Vec<u32>> = Vec::new();
+        let mut best = vec![u64::MAX; total];
+        for (l, &f) in self.facts.iter().enumerate() {
+            let f = f as usize;
+            if of_var.len() <= f {
+                of_var.resize_with(f + 1, Vec::new);
+            }
+            of_var[f].push(l as u32);
+        }
+        for k in 0..self.disj.rows() {
+            for &f in self.disj.row(k) {
+                let f = f as usize;
+                if of_var.len() <= f {
+                    of_var.resize_with(f + 1, Vec::new);
+                }
+                of_var[f].push((self.facts.len() + k) as u32);
+            }
+        }
+        for o in 0..ops.n_ops {
+            let c = cost(o as u32);
+            for &a in ops.add.row(o) {
+                for &l in of_var.get(a as usize).map_or(&[][..], Vec::as_slice) {
+                    best[l as usize] = best[l as usize].min(c);
+                }
+            }
+        }
+        best.iter()
+            .map(|&c| if c == u64::MAX { 0 } else { c })
+            .collect()
+    }
+
+    /// The landmark-sum value with landmark costs (from [`Landmarks::costs`]).
+    pub(crate) fn cost(&self, status: &[u64], costs: &[u64]) -> u64 {
+        let mut sum = 0;
+        for (w, &bits) in status[self.words..].iter().enumerate() {
+            let mut b = bits;
+            while b != 0 {
+                sum += costs[w * 64 + b.trailing_zeros() as usize];
+                b &= b - 1;
+            }
+        }
+        sum
     }
 
     /// The landmark-sum value (unit costs): the number of future landmarks.
@@ -329,7 +421,7 @@ mod tests {
         let add = csr(&[&[1], &[3], &[2], &[3], &[4]]);
         let del = csr(&[&[], &[], &[], &[], &[]]);
         let ops = OpTables::of(&pre, &add, &del);
-        let l = Landmarks::compute(5, &ops, None, &[0], &[4], || false).expect("landmarks");
+        let l = Landmarks::compute(5, &ops, None, &[0], &[4], &[], || false).expect("landmarks");
         let mut facts = l.facts.clone();
         facts.sort_unstable();
         assert_eq!(facts, vec![0, 3, 4]);
@@ -358,7 +450,8 @@ mod tests {
         let del = csr(&[&[], &[1]]);
         let ops = OpTables::of(&pre, &add, &del);
         let m = Mutexes::compute(3, &pre, &add, &del, 2, &[0], || false).expect("mutexes");
-        let l = Landmarks::compute(3, &ops, Some(&m), &[0], &[1, 2], || false).expect("landmarks");
+        let l =
+            Landmarks::compute(3, &ops, Some(&m), &[0], &[1, 2], &[], || false).expect("landmarks");
         assert_eq!(l.reasonable_pairs(), vec![(2, 1)]);
         let s0 = status(&l, None, &[0]);
         assert_eq!(l.count(&s0), 2);
@@ -395,13 +488,15 @@ mod tests {
             op(&[0, 2], &[3]),
         ];
         let t = RelaxedTables::new(&both);
-        let l = Landmarks::compute(4, &t.tables(), None, &[0], &[3], || false).expect("landmarks");
+        let l =
+            Landmarks::compute(4, &t.tables(), None, &[0], &[3], &[], || false).expect("landmarks");
         let mut facts = l.facts.clone();
         facts.sort_unstable();
         assert_eq!(facts, vec![0, 3]);
         let one = [op(&[0], &[]), op(&[0], &[1]), op(&[0, 1], &[3])];
         let t = RelaxedTables::new(&one);
-        let l = Landmarks::compute(4, &t.tables(), None, &[0], &[3], || false).expect("landmarks");
+        let l =
+            Landmarks::compute(4, &t.tables(), None, &[0], &[3], &[], || false).expect("landmarks");
         let mut facts = l.facts.clone();
         facts.sort_unstable();
         assert_eq!(facts, vec![0, 1, 3]);
@@ -416,6 +511,6 @@ mod tests {
         let add = csr(&[&[2]]);
         let del = csr(&[&[]]);
         let ops = OpTables::of(&pre, &add, &del);
-        assert!(Landmarks::compute(3, &ops, None, &[0], &[2], || false).is_none());
+        assert!(Landmarks::compute(3, &ops, None, &[0], &[2], &[], || false).is_none());
     }
 }

@@ -31,6 +31,7 @@ mod compile_error;
 mod complement;
 mod construct;
 mod cost_terms;
+mod disjunctive;
 mod estimate;
 mod expansion;
 pub mod fast_downward;

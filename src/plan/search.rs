@@ -11,6 +11,7 @@
 
 use super::axioms::AxiomEval;
 use super::complement::{relaxed_ops, Complements};
+use super::disjunctive;
 use super::grounded::{GroundCond, Grounded};
 use super::guard::Guard;
 use super::heuristic::{Ff, INF};
@@ -115,6 +116,10 @@ impl Ops {
             add: Csr::from_rows(g.ops.iter().map(|o| o.add.iter().copied())),
             del: Csr::from_rows(g.ops.iter().map(|o| o.del.iter().copied())),
         }
+    }
+    /// The tables the landmark graph reads, without a relaxation of their own.
+    pub(super) fn tables(&self) -> OpTables<'_> {
+        OpTables::of(&self.pre, &self.add, &self.del)
     }
     /// Whether every positive precondition of `o` holds in `s` (with derived predicates, FF's
     /// cost-0 facts include derived atoms its zero-cost rules reach, not only the state's).
@@ -245,10 +250,9 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     // delete of `p` achieves `¬p`; a fact is a landmark only if every achiever needs it, so the
     // graph stays sound.
     let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
-    let tables = relaxed_tables.as_ref().map_or(
-        OpTables::of(&ops.pre, &ops.add, &ops.del),
-        RelaxedTables::tables,
-    );
+    let tables = relaxed_tables
+        .as_ref()
+        .map_or(ops.tables(), RelaxedTables::tables);
     // h² mutexes only sharpen the landmark orderings and pack states: on a task so large that
     // they take more than MUTEX_BUDGET, search without them. They read conditional effects and
     // derived atoms soundly (`mutex.rs`).
@@ -274,9 +278,17 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         || guard.check_now().is_some() || mutex_start.elapsed() > MUTEX_BUDGET,
     );
     let lm_init = comp.extend_init(&g.init);
-    let lms = Landmarks::compute(n, &tables, mutexes.as_ref(), &lm_init, &goal, || {
-        guard.check_now().is_some()
-    });
+    // The predicate of each task variable, for the disjunctive landmarks (`disjunctive.rs`).
+    let group = disjunctive::groups(g, n, |v| unpaired[v]);
+    let lms = Landmarks::compute(
+        n,
+        &tables,
+        mutexes.as_ref(),
+        &lm_init,
+        &goal,
+        &group,
+        || guard.check_now().is_some(),
+    );
     drop(relaxed_tables);
     let packing = mutexes
         .as_ref()
