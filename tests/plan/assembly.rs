@@ -17,7 +17,9 @@ fn assembly(problem: &str) -> Model {
         let text = std::fs::read_to_string(dir.join(f)).unwrap();
         Source::new(format!("assembly/{f}"), text)
     };
-    import(&src("domain.pddl"), Some(&src(problem))).unwrap().model
+    import(&src("domain.pddl"), Some(&src(problem)))
+        .unwrap()
+        .model
 }
 
 #[test]
@@ -31,7 +33,10 @@ fn assembly_plans_through_a_conditional_effect_normalised_per_binding() {
     // plan has had it fire.
     let v = validate(&m, plan);
     assert!(v.valid, "{}", v.summary());
-    assert!(plan.steps.iter().any(|s| s.action == "assemble"), "{plan:?}");
+    assert!(
+        plan.steps.iter().any(|s| s.action == "assemble"),
+        "{plan:?}"
+    );
     // Fast Downward's lama-first plan has 28 steps.
     assert!(plan.steps.len() <= 40, "{} steps", plan.steps.len());
     let mut short = plan.clone();
