@@ -14,6 +14,7 @@ mod cross_validate;
 mod deadline;
 mod fast_downward;
 mod improve;
+mod landmarks;
 mod limits;
 mod step4;
 mod validate;
