@@ -102,7 +102,7 @@ mod tests {
     use crate::plan::op_tables::Csr;
 
     fn csr(rows: &[&[u32]]) -> Csr {
-        Csr::from_rows(rows.iter().map(|r| r.iter().copied()))
+        Csr::of(rows)
     }
 
     #[test]

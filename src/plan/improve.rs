@@ -298,15 +298,8 @@ fn wastar(
         // The landmark status along the path it was reached by (the latest one when re-linked).
         let mut hl = 0;
         if let Some(l) = &setup.lms {
-            if parent == NONE {
-                l.initial(&state, &mut status);
-            } else {
-                l.progress(
-                    &status_arena[parent as usize * lw..][..lw],
-                    &state,
-                    &mut status,
-                );
-            }
+            let from = (parent != NONE).then(|| &status_arena[parent as usize * lw..][..lw]);
+            l.status(from, &state, &mut status);
             if fresh {
                 status_arena.extend_from_slice(&status);
             } else {

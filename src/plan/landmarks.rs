@@ -254,6 +254,14 @@ impl Landmarks {
         v
     }
 
+    /// The status of `state`: reached from a state with status `parent`, or the initial one.
+    pub(crate) fn status(&self, parent: Option<&[u64]>, state: &[u64], out: &mut [u64]) {
+        match parent {
+            None => self.initial(state, out),
+            Some(p) => self.progress(p, state, out),
+        }
+    }
+
     /// The status (reached set, then future set) of the initial state.
     pub(crate) fn initial(&self, state: &[u64], out: &mut [u64]) {
         let (past, future) = out.split_at_mut(self.words);

@@ -19,6 +19,11 @@ impl Csr {
         }
         Csr { start, items }
     }
+    /// The table of these rows (for tests).
+    #[cfg(test)]
+    pub(crate) fn of(rows: &[&[u32]]) -> Csr {
+        Csr::from_rows(rows.iter().map(|r| r.iter().copied()))
+    }
     /// The number of rows.
     pub(crate) fn rows(&self) -> usize {
         self.start.len() - 1

@@ -375,15 +375,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         let mut hl = 0;
         if let Some(l) = &lms {
-            if parent == NONE {
-                l.initial(&state, &mut status);
-            } else {
-                l.progress(
-                    &status_arena[parent as usize * lw..][..lw],
-                    &state,
-                    &mut status,
-                );
-            }
+            let from = (parent != NONE).then(|| &status_arena[parent as usize * lw..][..lw]);
+            l.status(from, &state, &mut status);
             status_arena.extend_from_slice(&status);
             hl = l.count(&status);
             if l.dead_end(&status) {
