@@ -6,6 +6,7 @@ mod util;
 
 mod adl;
 mod analysis;
+mod assembly;
 mod benchmarks;
 mod builtin;
 mod costs;
@@ -13,6 +14,7 @@ mod cross_validate;
 mod deadline;
 mod fast_downward;
 mod improve;
+mod landmarks;
 mod limits;
 mod step4;
 mod validate;
