@@ -45,8 +45,10 @@ def main():
     ap.add_argument("--domains")
     ap.add_argument("--max-seconds", type=float, default=0.3)
     ap.add_argument("--json")
+    ap.add_argument("--current", default=str(ROOT / "target" / "release" / "pddl-forge"),
+                    help="this build's binary (default target/release/pddl-forge)")
     args = ap.parse_args()
-    current = ROOT / "target" / "release" / "pddl-forge"
+    current = Path(args.current)
     doms, base = domains_of(args.set)
     if args.domains:
         doms = args.domains.split(",")
