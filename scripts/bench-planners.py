@@ -67,12 +67,14 @@ def main():
     ap.add_argument("--also", action="append", default=[], metavar="NAME=BINARY")
     ap.add_argument("--no-fd", action="store_true")
     ap.add_argument("--json")
+    ap.add_argument("--current", default=str(ROOT / "target" / "release" / "pddl-forge"),
+                    help="this build's binary (default target/release/pddl-forge)")
     args = ap.parse_args()
     bench = BENCH_ADL if args.set == "adl" else BENCH
     domains = args.domains or ",".join(ADL_DOMAINS if args.set == "adl" else DEFAULT_DOMAINS)
     only = set(args.problems.split(",")) if args.problems else None
     also = [a.split("=", 1) for a in args.also]
-    exe = ROOT / "target" / "release" / "pddl-forge"
+    exe = Path(args.current)
     if not exe.exists():
         sys.exit("build first: cargo build --release")
     fd = None if args.no_fd else os.environ.get("FAST_DOWNWARD") or subprocess.check_output(
