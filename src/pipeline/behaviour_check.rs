@@ -146,6 +146,9 @@ pub fn render_failing(b: &BehaviourSummary) -> String {
 pub struct WitnessLine {
     pub kind: String,
     pub candidate_plan: Vec<String>,
+    /// The same steps in the reference's vocabulary (empty in journals older than it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reference_plan: Vec<String>,
     pub accepted_by: String,
     pub diverges_at: usize,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -172,6 +175,10 @@ pub struct ReferenceCheck {
     pub witnesses: Vec<WitnessLine>,
     /// Why it cannot compare or stopped, or what was explored.
     pub message: String,
+    /// The names of the model and their counterparts in the reference, as the comparison aligned
+    /// them (`None` in journals older than it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<crate::behaviour::Alignment>,
 }
 
 impl ReferenceCheck {
@@ -266,12 +273,14 @@ pub fn compare_reference(
                 .and_then(|v| v.as_str().map(str::to_string))
                 .unwrap_or_default(),
             candidate_plan: w.candidate_plan.clone(),
+            reference_plan: w.reference_plan.clone(),
             accepted_by: w.accepted_by.to_string(),
             diverges_at: w.diverges_at,
             literal: w.literal.clone(),
             detail: w.detail.clone(),
         })
         .collect();
+    r.alignment = Some(c.alignment.clone());
     r.message = c.reason.clone().unwrap_or_else(|| {
         c.explored
             .stopped

@@ -1,29 +1,40 @@
-//! The panes and where they go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed pane.
+//! The panes and where they go: a 2x2 grid (plan | model over diagnostics | step 4), or one zoomed
+//! pane; the behaviour stage after step 4 is always shown on its own (it is never in the grid).
 //! Shared by the view (to draw) and the app (mouse hits, scroll limits); no drawing here.
 
 use ratatui::layout::{Constraint, Direction, Layout, Rect};
 
-/// The four panes of the main screen.
+/// The panes of the main screen: the four of the grid, then the behaviour stage.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Pane {
     Plan,
     Model,
     Diagnostics,
     Step4,
+    Behaviour,
 }
 
+/// How many panes there are.
+pub const PANES: usize = 5;
+
 impl Pane {
-    pub const ALL: [Pane; 4] = [Pane::Plan, Pane::Model, Pane::Diagnostics, Pane::Step4];
+    pub const ALL: [Pane; PANES] = [
+        Pane::Plan,
+        Pane::Model,
+        Pane::Diagnostics,
+        Pane::Step4,
+        Pane::Behaviour,
+    ];
     pub fn index(self) -> usize {
         Pane::ALL.iter().position(|p| *p == self).unwrap_or(0)
     }
 }
 
-/// The four pane rectangles in `Pane::ALL` order; a zoomed pane takes the whole area, others get
-/// an empty rectangle.
-pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; 4] {
+/// The pane rectangles in `Pane::ALL` order; a zoomed pane takes the whole area, others get
+/// an empty rectangle (the behaviour stage gets one unless it is zoomed).
+pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; PANES] {
+    let mut r = [Rect::default(); PANES];
     if let Some(z) = zoom {
-        let mut r = [Rect::default(); 4];
         r[z.index()] = area;
         return r;
     }
@@ -39,7 +50,8 @@ pub fn panes(area: Rect, zoom: Option<Pane>) -> [Rect; 4] {
         .direction(Direction::Horizontal)
         .constraints([Constraint::Percentage(55), Constraint::Percentage(45)])
         .split(rows[1]);
-    [top[0], top[1], bottom[0], bottom[1]]
+    r[..4].copy_from_slice(&[top[0], top[1], bottom[0], bottom[1]]);
+    r
 }
 
 /// Rows under the panes: the message line, then the status line.

@@ -22,11 +22,12 @@ pub enum Role {
 pub type Row = StyledLine<Role>;
 
 /// The contexts in the order the help lists them.
-pub const HELP_CONTEXTS: [Context; 6] = [
+pub const HELP_CONTEXTS: [Context; 7] = [
     Context::Global,
     Context::Start,
     Context::Diagnostics,
     Context::Step4,
+    Context::Behaviour,
     Context::Review,
     Context::Editor,
 ];

@@ -7,6 +7,7 @@
 //! and quitting never waits for a planner.
 
 pub mod app;
+pub mod behaviour_rows;
 pub mod editor;
 pub mod geometry;
 pub mod json_lines;

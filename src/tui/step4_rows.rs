@@ -467,8 +467,12 @@ pub fn offset(pane: &Step4, scroll: u16, width: u16, height: u16) -> u16 {
 
 /// The first row shown: the pane's `scroll`, never past the end.
 pub fn first_shown(scroll: u16, rows: &Rows, height: u16) -> u16 {
-    let off = scroll as usize;
-    off.min(rows.rows.len().saturating_sub(height as usize)) as u16
+    first_shown_of(scroll, rows.rows.len(), height)
+}
+
+/// The first row shown of `n` rows in `height`: `scroll`, never past the end.
+pub fn first_shown_of(scroll: u16, n: usize, height: u16) -> u16 {
+    (scroll as usize).min(n.saturating_sub(height as usize)) as u16
 }
 
 #[cfg(test)]
@@ -540,6 +544,7 @@ mod tests {
                 witnesses: vec![WitnessLine {
                     kind: "step".into(),
                     candidate_plan: vec!["(drop b1 ra g1)".into()],
+                    reference_plan: vec!["(drop b1 ra g1)".into()],
                     accepted_by: "candidate".into(),
                     diverges_at: 1,
                     literal: None,

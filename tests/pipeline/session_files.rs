@@ -530,12 +530,14 @@ fn every_event() -> Vec<Event> {
                 witnesses: vec![pddl_forge::pipeline::behaviour_check::WitnessLine {
                     kind: "step".into(),
                     candidate_plan: vec!["(drop ball1 rooma left)".into()],
+                    reference_plan: vec!["(drop ball1 rooma left)".into()],
                     accepted_by: "candidate".into(),
                     diverges_at: 1,
                     literal: Some("carry(ball1, left)".into()),
                     detail: "the reference refuses step 1".into(),
                 }],
                 message: "explored".into(),
+                alignment: None,
             },
         )),
     };

@@ -1227,7 +1227,13 @@ fn a_click_focuses_the_pane_under_it() {
     open(&mut a, CLEAN);
     a.update(Msg::Resized(160, 48));
     let rects = a.pane_rects(pddl_forge::tui::geometry::main_area((160, 48)));
-    for (pane, r) in Pane::ALL.into_iter().zip(rects).rev() {
+    // The grid's panes (the behaviour stage is not in the grid: it takes the screen when shown).
+    let grid = Pane::ALL
+        .into_iter()
+        .zip(rects)
+        .filter(|(_, r)| r.width > 0);
+    assert_eq!(grid.clone().count(), 4);
+    for (pane, r) in grid.rev() {
         assert!(a
             .update(click(r.x + r.width / 2, r.y + r.height / 2))
             .is_empty());

@@ -9,6 +9,7 @@ mod tui_support;
 mod util;
 
 mod app;
+mod behaviour_stage;
 mod cancel_call;
 mod editor;
 mod feedback;

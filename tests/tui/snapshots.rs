@@ -188,6 +188,14 @@ fn diagnostics_step4() -> App {
     a
 }
 
+/// The behaviour stage, the failing case selected with its evidence.
+fn behaviour() -> App {
+    let mut a = crate::behaviour_stage::stage_app();
+    a.update(key('5'));
+    a.update(code(KeyCode::Down));
+    a
+}
+
 /// A named screen and how to get the app into it.
 type Screen = (&'static str, fn() -> App);
 
@@ -207,6 +215,7 @@ const SCREENS: &[Screen] = &[
     ("note", note),
     ("confirm_quit", confirm_quit),
     ("zoomed", zoomed),
+    ("behaviour", behaviour),
 ];
 
 #[test]

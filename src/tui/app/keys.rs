@@ -5,6 +5,7 @@ use super::{App, Filter, InputPurpose, Overlay, Pane, Screen};
 use crate::pipeline::scenario::SCENARIOS;
 use crate::pipeline::{Command, Decision};
 use crate::tui::editor::EditTarget;
+use crate::tui::geometry::PANES;
 use crate::tui::keymap::{lookup, Action, Context};
 use crate::tui::list_rows;
 use crate::tui::msg::Effect;
@@ -23,6 +24,7 @@ impl App {
                 match self.focus {
                     Pane::Diagnostics => c.push(Context::Diagnostics),
                     Pane::Step4 => c.push(Context::Step4),
+                    Pane::Behaviour => c.push(Context::Behaviour),
                     _ => {}
                 }
                 c.push(Context::Global);
@@ -120,6 +122,7 @@ impl App {
         let pane = [
             (Context::Diagnostics, "the diagnostics pane (3 focuses it)"),
             (Context::Step4, "the step-4 pane (4 focuses it)"),
+            (Context::Behaviour, "the behaviour stage (5 shows it)"),
         ]
         .into_iter()
         .find(|(c, _)| lookup(&[*c], k).is_some());
@@ -271,9 +274,9 @@ impl App {
     pub(super) fn on_main_action(&mut self, a: Action) -> Vec<Effect> {
         let page = (self.size.1 / 3).max(3) as i32;
         match a {
-            Action::FocusNext => self.focus = Pane::ALL[(self.focus.index() + 1) % 4],
-            Action::FocusPrev => self.focus = Pane::ALL[(self.focus.index() + 3) % 4],
-            Action::FocusPane(i) => self.focus = Pane::ALL[(i as usize).min(3)],
+            Action::FocusNext => self.focus = Pane::ALL[(self.focus.index() + 1) % PANES],
+            Action::FocusPrev => self.focus = Pane::ALL[(self.focus.index() + PANES - 1) % PANES],
+            Action::FocusPane(i) => self.focus = Pane::ALL[(i as usize).min(PANES - 1)],
             Action::Zoom => {
                 self.zoom = !self.zoom;
                 self.follow_plan_step();

@@ -3,6 +3,7 @@
 //! This file holds the state and the types it is made of, and dispatches each message to the file
 //! that owns it. Nothing under `app/` imports the view.
 
+mod behaviour;
 mod diagnostics;
 mod editor_keys;
 mod input;
@@ -19,6 +20,7 @@ mod timeline;
 
 pub use super::geometry::Pane;
 pub use crate::tui::plan_trace::PlanTrace;
+pub use behaviour::StageState;
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
@@ -150,7 +152,9 @@ pub struct App {
     pub view_iter: Option<usize>,
     pub filter: Filter,
     pub diag_sel: usize,
-    pub scroll: [u16; 4],
+    pub scroll: [u16; super::geometry::PANES],
+    /// The behaviour stage's selected case or witness, and its stepping (`app/behaviour.rs`).
+    pub stage: StageState,
     /// The states of the current model's plan (asked for when first stepped).
     pub trace: PlanTrace,
     /// Plan traces asked for so far (the id of the latest request).
@@ -205,7 +209,8 @@ impl App {
             view_iter: None,
             filter: Filter::All,
             diag_sel: 0,
-            scroll: [0; 4],
+            scroll: [0; super::geometry::PANES],
+            stage: StageState::default(),
             trace: PlanTrace::NotAsked,
             trace_requests: 0,
             plan_step: 0,

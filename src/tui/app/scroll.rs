@@ -6,9 +6,11 @@ use crate::tui::{geometry, step4_rows};
 use ratatui::layout::Rect;
 
 impl App {
-    /// The pane rectangles for this screen size (shared by the view and the mouse handler).
-    pub fn pane_rects(&self, area: Rect) -> [Rect; 4] {
-        geometry::panes(area, if self.zoom { Some(self.focus) } else { None })
+    /// The pane rectangles for this screen size (shared by the view and the mouse handler). The
+    /// behaviour stage, when focused, takes the whole area (it is a stage, not one of the grid's).
+    pub fn pane_rects(&self, area: Rect) -> [Rect; geometry::PANES] {
+        let zoom = self.zoom || self.focus == Pane::Behaviour;
+        geometry::panes(area, zoom.then_some(self.focus))
     }
 
     pub(super) fn scroll_focus(&mut self, delta: i32) {
@@ -18,6 +20,10 @@ impl App {
                 (self.diag_sel as i64 + delta as i64).clamp(0, n.saturating_sub(1) as i64) as usize;
             self.diag_sel = sel;
             self.highlight_line = None;
+            return;
+        }
+        if self.focus == Pane::Behaviour && delta.abs() == 1 {
+            self.select_stage_entry(delta);
             return;
         }
         let max = self.max_scroll(self.focus) as i32;
@@ -70,6 +76,9 @@ impl App {
             }
             Pane::Plan => rows(&self.plan_text()),
             Pane::Step4 => step4_rows::rows(&self.step4_pane(), w as u16).rows.len(),
+            Pane::Behaviour => crate::tui::behaviour_rows::rows(&self.stage(), w as u16)
+                .rows
+                .len(),
             Pane::Diagnostics => 0,
         };
         content.saturating_sub(h)

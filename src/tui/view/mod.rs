@@ -1,6 +1,7 @@
 //! Side-effect-free drawing: `render(app, frame)` draws the whole screen from the app state.
 //! One file per pane or overlay; none of them names a colour (they ask the theme for a role).
 
+pub mod behaviour;
 pub mod diagnostics;
 pub mod editor;
 pub mod json;
@@ -118,6 +119,7 @@ pub fn render(app: &App, f: &mut Frame) {
                     Pane::Model => model::render(app, f, r, focused),
                     Pane::Diagnostics => diagnostics::render(app, f, r, focused),
                     Pane::Step4 => step4::render(app, f, r, focused),
+                    Pane::Behaviour => behaviour::render(app, f, r, focused),
                 }
             }
         }

@@ -29,7 +29,7 @@ fn style(t: &Theme, role: Role) -> Style {
     }
 }
 
-fn to_line(t: &Theme, row: Row) -> Line<'static> {
+pub(super) fn to_line(t: &Theme, row: Row) -> Line<'static> {
     Line::from(
         row.spans
             .into_iter()

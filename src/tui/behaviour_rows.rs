@@ -1,0 +1,372 @@
+//! The behaviour stage's row model: the suite's cases with their verdicts and evidence, and the
+//! comparison with the reference (its verdict, agreement both ways, the alignment and each
+//! witness), all for the one model their step-4 result was computed for, which the stage names.
+//! What rows it has at a width (runs of text with a role, not a colour), which rows are the
+//! selected entry, and the first row shown so that it stays in view. No drawing here.
+
+use crate::behaviour::{Alignment, CaseStatus};
+use crate::pipeline::behaviour_check::{BehaviourSummary, CaseLine, ReferenceCheck, WitnessLine};
+use crate::pipeline::PlanSummary;
+pub use crate::tui::step4_rows::{Role, Row};
+use crate::tui::wrap::{wrap, StyledLine};
+use std::ops::Range;
+
+/// What the stage's rows are made of: the current model's step-4 result (`None`: none is shown)
+/// and the selected entry.
+#[derive(Clone, Copy, Debug)]
+pub struct Stage<'a> {
+    pub summary: Option<&'a PlanSummary>,
+    pub sel: usize,
+}
+
+/// An entry of the stage one can select: a case of the suite or a witness of the comparison.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Entry {
+    Case(usize),
+    Witness(usize),
+}
+
+/// The entries of `s` in the order the stage lists them: the cases, then the witnesses.
+pub fn entries(s: &PlanSummary) -> Vec<Entry> {
+    let cases = s.behaviour.as_ref().map_or(0, |b| b.cases.len());
+    let witnesses = s.reference.as_ref().map_or(0, |r| r.witnesses.len());
+    (0..cases)
+        .map(Entry::Case)
+        .chain((0..witnesses).map(Entry::Witness))
+        .collect()
+}
+
+/// "iteration 3 · 1a2b3c4d": the model a result was computed for.
+pub fn model_tag(s: &PlanSummary) -> String {
+    let fp = s
+        .fingerprint
+        .as_ref()
+        .map_or("unknown model", |f| f.short());
+    match s.model_at {
+        Some(i) => format!("iteration {i} · {fp}"),
+        None => format!("model {fp}"),
+    }
+}
+
+/// "it 3 · 1a2b3c4d": the same, short, for the lines of a result.
+fn short_tag(s: &PlanSummary) -> String {
+    let fp = s.fingerprint.as_ref().map_or("?", |f| f.short());
+    match s.model_at {
+        Some(i) => format!("it {i} · {fp}"),
+        None => fp.to_string(),
+    }
+}
+
+/// The rows of the stage and the rows of the selected entry (`None` when nothing is selected).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Rows {
+    pub rows: Vec<Row>,
+    pub selected: Option<Range<usize>>,
+}
+
+fn line(text: String, role: Role) -> Row {
+    StyledLine::styled(text, role, Role::Plain)
+}
+
+fn spans(spans: Vec<(Role, String)>) -> Row {
+    StyledLine {
+        style: Role::Plain,
+        spans,
+    }
+}
+
+fn verdict(ok: bool) -> Role {
+    if ok {
+        Role::VerdictOk
+    } else {
+        Role::VerdictBad
+    }
+}
+
+/// The stage's title: which model its results are for.
+pub fn title(s: Option<&PlanSummary>) -> String {
+    match s {
+        Some(s) => format!(" 5 Behaviour of {} ", model_tag(s)),
+        None => " 5 Behaviour: the suite and the reference ".into(),
+    }
+}
+
+/// What the stage says with no result to show: why (`step4` says it for step 4's pane), or that
+/// the run has no suite and no reference.
+pub fn placeholder(has_checks: bool, step4: &str) -> String {
+    if has_checks {
+        format!("{step4} (the suite and the reference run with step 4)")
+    } else {
+        format!(
+            "{step4}. No behaviour checks in this run: start it with --tests SUITE.ptest.json \
+             and/or --reference DOMAIN.pddl [PROBLEM.pddl]"
+        )
+    }
+}
+
+fn marker(selected: bool) -> String {
+    if selected { "▶ " } else { "  " }.into()
+}
+
+fn case_rows(c: &CaseLine, selected: bool, lines: &mut Vec<Row>) {
+    let status = match c.status {
+        CaseStatus::Pass => Role::VerdictOk,
+        CaseStatus::Fail => Role::VerdictBad,
+        CaseStatus::Unknown => Role::Unused,
+    };
+    let head = if selected { Role::Selected } else { Role::Text };
+    lines.push(spans(vec![
+        (Role::Plain, marker(selected)),
+        (status, format!("{:<8}", c.status.word())),
+        (head, format!("{} (expects {})", c.label, c.expect)),
+    ]));
+    let e = &c.evidence;
+    lines.push(line(format!("          {}", e.summary), Role::Muted));
+    if !selected {
+        return;
+    }
+    if let (Some(step), Some(action)) = (e.failing_step, &e.failing_action) {
+        let mut row = vec![(Role::Muted, format!("          step {step} {action} fails"))];
+        if let Some(l) = &e.failing_literal {
+            row.push((Role::Muted, ": ".into()));
+            row.push((Role::Selected, l.clone()));
+            row.push((Role::Muted, " is false there".into()));
+        }
+        lines.push(spans(row));
+    }
+    // (The summary names the goals left false when there are a few.)
+    if !e
+        .goals_left_false
+        .iter()
+        .all(|g| e.summary.contains(g.as_str()))
+    {
+        lines.push(line(
+            format!(
+                "          goals left false: {}",
+                e.goals_left_false.join(", ")
+            ),
+            Role::Muted,
+        ));
+    }
+    if let Some(f) = &e.plan_file {
+        lines.push(line(format!("          plan file: {f}"), Role::Muted));
+    }
+    if let Some(plan) = &e.plan {
+        lines.push(line(
+            format!("          plan found ({} steps):", plan.len()),
+            Role::Muted,
+        ));
+        for (k, step) in plan.iter().enumerate() {
+            lines.push(line(format!("          {:>3} {step}", k + 1), Role::Step));
+        }
+    }
+    if let Some(why) = &e.stopped {
+        lines.push(line(format!("          stopped: {why}"), Role::Muted));
+    }
+}
+
+fn suite_rows(tag: &str, b: &BehaviourSummary, lines: &mut Vec<Row>) {
+    lines.push(line(format!("suite {}", b.suite), Role::Heading));
+    lines.push(spans(vec![
+        (Role::Muted, format!("{tag}: ")),
+        (verdict(b.all_pass()), b.verdict_line()),
+    ]));
+}
+
+/// The alignment's names that differ between the sides, per kind (`every name is the same` when
+/// none does).
+fn alignment_text(a: &Alignment) -> String {
+    let kinds = [
+        ("types", &a.types),
+        ("predicates", &a.predicates),
+        ("actions", &a.actions),
+        ("objects", &a.objects),
+    ];
+    let mut parts = Vec::new();
+    for (kind, map) in kinds {
+        let renamed: Vec<String> = map
+            .iter()
+            .filter(|(c, r)| r.as_deref() != Some(c.as_str()))
+            .map(|(c, r)| format!("{c}→{}", r.as_deref().unwrap_or("(none)")))
+            .collect();
+        if !renamed.is_empty() {
+            parts.push(format!("{kind} {}", renamed.join(" ")));
+        }
+    }
+    if parts.is_empty() {
+        "every name is the same on both sides".into()
+    } else {
+        parts.join(" · ")
+    }
+}
+
+fn witness_rows(k: usize, w: &WitnessLine, selected: bool, lines: &mut Vec<Row>) {
+    let head = if selected { Role::Selected } else { Role::Text };
+    lines.push(spans(vec![
+        (Role::Plain, marker(selected)),
+        (Role::VerdictBad, format!("witness {:<2} ", k + 1)),
+        (
+            head,
+            format!(
+                "{}, accepted by {}, parts at step {}",
+                w.kind, w.accepted_by, w.diverges_at
+            ),
+        ),
+    ]));
+    lines.push(line(format!("          {}", w.detail), Role::Muted));
+    if !selected {
+        return;
+    }
+    if let Some(l) = &w.literal {
+        lines.push(spans(vec![
+            (Role::Muted, "          literal: ".into()),
+            (Role::Selected, l.clone()),
+        ]));
+    }
+    for (i, step) in w.candidate_plan.iter().enumerate() {
+        let theirs = w
+            .reference_plan
+            .get(i)
+            .filter(|r| *r != step)
+            .map(|r| format!("  (reference: {r})"))
+            .unwrap_or_default();
+        let role = if i + 1 == w.diverges_at {
+            Role::Unreachable
+        } else {
+            Role::Step
+        };
+        lines.push(line(format!("          {:>3} {step}{theirs}", i + 1), role));
+    }
+}
+
+fn reference_rows(tag: &str, r: &ReferenceCheck, lines: &mut Vec<Row>) {
+    let files = match &r.problem {
+        Some(p) => format!("{} {p}", r.domain),
+        None => r.domain.clone(),
+    };
+    lines.push(line(format!("reference {files}"), Role::Heading));
+    lines.push(spans(vec![
+        (Role::Muted, format!("{tag}: ")),
+        (verdict(r.agrees()), r.verdict_line()),
+    ]));
+    if let Some((a, b)) = r.agreement {
+        lines.push(line(
+            format!(
+                "  agreement: {a:.2} of the model's random walks run on the reference, \
+                 {b:.2} of the reference's on the model"
+            ),
+            Role::Text,
+        ));
+    }
+    if let Some(a) = &r.alignment {
+        lines.push(line(
+            format!("  alignment (model→reference): {}", alignment_text(a)),
+            Role::Muted,
+        ));
+    }
+    if !r.message.is_empty() {
+        lines.push(line(format!("  {}", r.message), Role::Muted));
+    }
+}
+
+/// The stage's text, one entry per logical line, and the lines of the selected entry.
+fn content(st: &Stage) -> Option<(Vec<Row>, Option<Range<usize>>)> {
+    let s = st.summary?;
+    let mut lines = vec![line(
+        format!(
+            "every result here is for {} (the current model)",
+            model_tag(s)
+        ),
+        Role::Muted,
+    )];
+    let tag = short_tag(s);
+    let list = entries(s);
+    let sel = list.get(st.sel.min(list.len().saturating_sub(1))).copied();
+    let mut selected = None;
+    let mut entry = |lines: &mut Vec<Row>, e: Entry, f: &dyn Fn(bool, &mut Vec<Row>)| {
+        let start = lines.len();
+        let is = sel == Some(e);
+        f(is, lines);
+        if is {
+            selected = Some(start..lines.len());
+        }
+    };
+    if let Some(b) = &s.behaviour {
+        suite_rows(&tag, b, &mut lines);
+        if let Some(e) = &b.error {
+            lines.push(line(format!("  {e}"), Role::Muted));
+        }
+        for (i, c) in b.cases.iter().enumerate() {
+            entry(&mut lines, Entry::Case(i), &|is, l| case_rows(c, is, l));
+        }
+    }
+    if let Some(r) = &s.reference {
+        reference_rows(&tag, r, &mut lines);
+        for (i, w) in r.witnesses.iter().enumerate() {
+            entry(&mut lines, Entry::Witness(i), &|is, l| {
+                witness_rows(i, w, is, l)
+            });
+        }
+    }
+    if s.behaviour.is_none() && s.reference.is_none() {
+        lines.push(line(
+            "no suite or reference ran with this step 4".into(),
+            Role::Muted,
+        ));
+    } else if !list.is_empty() {
+        lines.push(line(
+            "↑ ↓ choose · ← → step through its plan, both sides side by side".into(),
+            Role::Muted,
+        ));
+    }
+    Some((lines, selected))
+}
+
+/// One line as rows of at most `width` columns, its continuation rows indented as the line is
+/// (so a case's evidence stays under the case).
+fn hang(line: Row, width: u16) -> Vec<Row> {
+    let text = line.text();
+    let indent = text
+        .chars()
+        .take_while(|c| *c == ' ')
+        .count()
+        .min(width as usize / 3);
+    let (rows, _) = wrap(vec![line.clone()], width);
+    if rows.len() <= 1 || indent == 0 {
+        return rows;
+    }
+    let (mut rows, _) = wrap(vec![line], width - indent as u16);
+    for r in rows.iter_mut().skip(1) {
+        r.spans.insert(0, (Role::Plain, " ".repeat(indent)));
+    }
+    rows
+}
+
+/// The stage's rows wrapped to `width` columns, and the rows of the selected entry.
+pub fn rows(st: &Stage, width: u16) -> Rows {
+    let Some((lines, selected)) = content(st) else {
+        return Rows::default();
+    };
+    let mut rows = Vec::new();
+    let mut first_row = Vec::with_capacity(lines.len());
+    for l in lines {
+        first_row.push(rows.len());
+        rows.extend(hang(l, width.max(1)));
+    }
+    let row_of = |line: usize| first_row.get(line).copied().unwrap_or(rows.len());
+    let selected = selected.map(|r| row_of(r.start)..row_of(r.end));
+    Rows { rows, selected }
+}
+
+/// The scroll that keeps the selected entry (and as much of its evidence as fits) in a stage of
+/// `width` x `height` inner cells, moved as little as needed from `scroll`; never past the end.
+pub fn offset(st: &Stage, scroll: u16, width: u16, height: u16) -> u16 {
+    let rows = rows(st, width);
+    let h = height as usize;
+    let mut off = scroll as usize;
+    if let Some(sel) = &rows.selected {
+        let lo = sel.end.saturating_sub(h).min(sel.start);
+        off = off.clamp(lo, sel.start);
+    }
+    off.min(rows.rows.len().saturating_sub(h)) as u16
+}

@@ -1,0 +1,147 @@
+//! The behaviour stage (5): the suite's cases with their verdicts and evidence and the comparison
+//! with the reference (verdict, agreement both ways, alignment, witnesses), computed by the real
+//! suite runner and comparison on a model that drops a ball nobody carries; every result named
+//! with the model it is for, and never shown while another model is viewed.
+
+use crate::tui_support::*;
+use crossterm::event::KeyCode;
+use pddl_forge::pipeline::behaviour_check::{compare_reference, run_suite};
+use pddl_forge::pipeline::{Event, Progress};
+use pddl_forge::tui::app::{App, Pane};
+use pddl_forge::tui::msg::Msg;
+use std::time::Duration;
+
+const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
+
+/// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
+pub fn drops_anything() -> String {
+    let faulty = CLEAN.replace(
+        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
+        "\"preconditions\": [\"at_robby(room)\"]",
+    );
+    assert_ne!(faulty, CLEAN);
+    faulty
+}
+
+/// The model opened, its step 4 with the suite (a case that passes, one that fails) and the
+/// comparison with the clean gripper as the reference, as the engine's job computes them; the
+/// files' paths written as fixed names so the screens do not depend on the temporary directory.
+pub fn stage_app() -> App {
+    let t = tempfile::tempdir().unwrap();
+    let d = t.path();
+    std::fs::write(d.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
+    let suite = d.join("gripper.ptest.json");
+    std::fs::write(
+        &suite,
+        r#"{"cases": [
+            {"label": "the balls can be delivered", "expect": "solvable"},
+            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
+             "plan": "drop-first.plan", "failsAt": 1}
+        ]}"#,
+    )
+    .unwrap();
+    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
+    let (rd, rp) = (d.join("ref-domain.pddl"), d.join("ref-problem.pddl"));
+    std::fs::write(&rd, pddl_forge::pddl::compile_domain(&clean)).unwrap();
+    std::fs::write(&rp, pddl_forge::pddl::compile_problem(&clean)).unwrap();
+
+    let json = drops_anything();
+    let model = pddl_forge::model::read_model(&json).model.unwrap();
+    let limits = pddl_forge::plan::Limits::with_timeout(Duration::from_secs(30));
+    let mut summary = step4_of(&json);
+    let mut b = run_suite(&model, &suite, &limits);
+    b.suite = "/work/suite/gripper.ptest.json".into();
+    for c in &mut b.cases {
+        if let Some(f) = &mut c.evidence.plan_file {
+            *f = "/work/suite/drop-first.plan".into();
+        }
+    }
+    let mut r = compare_reference(&model, &rd, Some(&rp), &limits);
+    r.domain = "/work/ref/domain.pddl".into();
+    r.problem = Some("/work/ref/problem.pddl".into());
+    r.message = "explored (timing left out of the test)".into();
+    summary.behaviour = Some(Box::new(b));
+    summary.reference = Some(Box::new(r));
+
+    let mut a = app();
+    open(&mut a, &json);
+    a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+        job: None,
+        summary,
+    }))));
+    a
+}
+
+#[test]
+fn five_shows_the_stage_with_each_case_and_the_reference_for_the_model_named() {
+    let mut a = stage_app();
+    a.update(key('5'));
+    assert_eq!(a.focus, Pane::Behaviour);
+    let fp = a.current().unwrap().fingerprint.short().to_string();
+    let text = render(&a, 80, 24);
+    // The stage takes the main area: the grid's panes are not beside it.
+    assert!(!text.contains("Step 4 on"), "{text}");
+    assert!(
+        text.contains(&format!("5 Behaviour of iteration 0 · {fp}")),
+        "{text}"
+    );
+    assert!(
+        text.contains("behaviour: 1 of 2 cases pass, 1 fails"),
+        "{text}"
+    );
+    assert!(
+        text.contains("pass    the balls can be delivered"),
+        "{text}"
+    );
+    assert!(
+        text.contains("fail    a ball nobody carries is not dropped"),
+        "{text}"
+    );
+    // ↓ selects the failing case: its failing step and the plan file are shown under it.
+    a.update(code(KeyCode::Down));
+    let text = render(&a, 100, 30);
+    assert!(text.contains("▶ fail"), "{text}");
+    assert!(
+        text.contains("plan file: /work/suite/drop-first.plan"),
+        "{text}"
+    );
+    // Further down, the reference: its verdict, agreement both ways, the witnesses.
+    a.update(code(KeyCode::Down));
+    let text = render(&a, 100, 30);
+    assert!(text.contains("reference: differs"), "{text}");
+    assert!(text.contains("agreement: "), "{text}");
+    assert!(text.contains("1.00 of the reference's on"), "{text}");
+    assert!(text.contains("▶ witness 1"), "{text}");
+    assert!(
+        text.contains(&format!("iteration 0 · {fp}: reference")),
+        "{text}"
+    );
+    // Tab goes on to the plan pane: the grid again.
+    a.update(code(KeyCode::Tab));
+    assert_eq!(a.focus, Pane::Plan);
+    assert!(render(&a, 80, 24).contains("Step 4"));
+}
+
+#[test]
+fn the_stage_shows_nothing_while_another_model_is_viewed_or_step4_is_stale() {
+    // A run without a suite or a reference says how to give one.
+    let mut a = app_after_run();
+    a.update(key('5'));
+    a.update(key('['));
+    let text = render(&a, 80, 24);
+    assert!(text.contains("No behaviour checks in this run"), "{text}");
+    // The last step 4 was for another model (iteration 7): its behaviour is not shown as this
+    // model's, and the stage says why.
+    let mut s = stage_app();
+    s.update(key('5'));
+    let mut other = step4_of(CLEAN);
+    other.fingerprint = Some(pddl_forge::digest::Fingerprint::of(CLEAN));
+    other.model_at = Some(7);
+    s.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+        job: None,
+        summary: other,
+    }))));
+    let text = render(&s, 80, 24);
+    assert!(!text.contains("behaviour: 1 of 2"), "{text}");
+    assert!(text.contains("step 4 ran on iteration 7"), "{text}");
+}
