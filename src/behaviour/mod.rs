@@ -13,6 +13,7 @@
 //! - [`agreement`]: random walks on each side checked on the other (the Exploration Walk metric).
 //! - [`witness`]: a difference as steps in both vocabularies, confirmed by the plan validator.
 //! - [`compare`]: the whole comparison and its verdict.
+//! - [`stepping`]: a witness's (or a case's) states on each side, to step through side by side.
 
 pub mod agreement;
 pub mod align;
@@ -20,6 +21,7 @@ pub mod cases;
 pub mod compare;
 pub mod explore;
 pub mod settle;
+pub mod stepping;
 pub mod suite;
 mod suite_error;
 pub mod translate;

@@ -213,6 +213,30 @@ impl ReferenceCheck {
     }
 }
 
+/// The reference model: `domain` (and `problem`) read, bounded, and imported; `Err` says why it
+/// cannot be, naming the file.
+pub fn read_reference(domain: &Path, problem: Option<&Path>) -> Result<Model, String> {
+    let read = |p: &Path| -> Result<crate::pddl::Source, String> {
+        let fail = |e: String| format!("{}: {e}", p.display());
+        let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
+        if len > MAX_REFERENCE_BYTES {
+            return Err(fail(format!(
+                "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
+            )));
+        }
+        std::fs::read_to_string(p)
+            .map(|t| crate::pddl::Source::new(p.display().to_string(), t))
+            .map_err(|e| fail(e.to_string()))
+    };
+    read(domain)
+        .and_then(|d| {
+            let p = problem.map(read).transpose()?;
+            crate::pddl::import(&d, p.as_ref()).map_err(|e| e.to_string())
+        })
+        .map(|i| i.model)
+        .map_err(|e| crate::text::sanitize_line(&e).into_owned())
+}
+
 /// Compares `model` with the reference at `domain` (and `problem`, which both sides then run on)
 /// within the time limit of `limits`. Files that cannot be read make a `cannot-compare` with the
 /// reason, not a finding about the model.
@@ -227,27 +251,11 @@ pub fn compare_reference(
         problem: problem.map(|p| p.display().to_string()),
         ..ReferenceCheck::default()
     };
-    let read = |p: &Path| -> Result<crate::pddl::Source, String> {
-        let fail = |e: String| format!("{}: {e}", p.display());
-        let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
-        if len > MAX_REFERENCE_BYTES {
-            return Err(fail(format!(
-                "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
-            )));
-        }
-        std::fs::read_to_string(p)
-            .map(|t| crate::pddl::Source::new(p.display().to_string(), t))
-            .map_err(|e| fail(e.to_string()))
-    };
-    let imported = read(domain).and_then(|d| {
-        let p = problem.map(read).transpose()?;
-        crate::pddl::import(&d, p.as_ref()).map_err(|e| e.to_string())
-    });
-    let reference = match imported {
-        Ok(i) => i.model,
+    let reference = match read_reference(domain, problem) {
+        Ok(m) => m,
         Err(e) => {
             r.verdict = crate::behaviour::Verdict::CannotCompare;
-            r.message = crate::text::sanitize_line(&e).into_owned();
+            r.message = e;
             return r;
         }
     };

@@ -12,6 +12,7 @@
 
 pub mod backend;
 pub mod behaviour_check;
+pub mod behaviour_steps;
 pub mod engine;
 pub mod event;
 pub mod export_set;

@@ -7,23 +7,19 @@
 use crate::behaviour::{Alignment, CaseStatus};
 use crate::pipeline::behaviour_check::{BehaviourSummary, CaseLine, ReferenceCheck, WitnessLine};
 use crate::pipeline::PlanSummary;
+pub use crate::tui::stage_state::Entry;
+use crate::tui::stage_state::Stepping;
 pub use crate::tui::step4_rows::{Role, Row};
 use crate::tui::wrap::{wrap, StyledLine};
 use std::ops::Range;
 
-/// What the stage's rows are made of: the current model's step-4 result (`None`: none is shown)
-/// and the selected entry.
+/// What the stage's rows are made of: the current model's step-4 result (`None`: none is shown),
+/// the selected entry, and the stepping through it when one is open.
 #[derive(Clone, Copy, Debug)]
 pub struct Stage<'a> {
     pub summary: Option<&'a PlanSummary>,
     pub sel: usize,
-}
-
-/// An entry of the stage one can select: a case of the suite or a witness of the comparison.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Entry {
-    Case(usize),
-    Witness(usize),
+    pub stepping: Option<&'a Stepping>,
 }
 
 /// The entries of `s` in the order the stage lists them: the cases, then the witnesses.
@@ -108,7 +104,16 @@ fn marker(selected: bool) -> String {
     if selected { "▶ " } else { "  " }.into()
 }
 
-fn case_rows(c: &CaseLine, selected: bool, lines: &mut Vec<Row>) {
+/// A plan step's row under its entry: `▶` on the step the stepping shows.
+fn step_row(k: usize, text: String, at: Option<usize>, role: Role) -> Row {
+    if at == Some(k + 1) {
+        line(format!("        ▶ {:>3} {text}", k + 1), Role::Selected)
+    } else {
+        line(format!("          {:>3} {text}", k + 1), role)
+    }
+}
+
+fn case_rows(c: &CaseLine, selected: bool, at: Option<usize>, lines: &mut Vec<Row>) {
     let status = match c.status {
         CaseStatus::Pass => Role::VerdictOk,
         CaseStatus::Fail => Role::VerdictBad,
@@ -157,7 +162,7 @@ fn case_rows(c: &CaseLine, selected: bool, lines: &mut Vec<Row>) {
             Role::Muted,
         ));
         for (k, step) in plan.iter().enumerate() {
-            lines.push(line(format!("          {:>3} {step}", k + 1), Role::Step));
+            lines.push(step_row(k, step.clone(), at, Role::Step));
         }
     }
     if let Some(why) = &e.stopped {
@@ -200,7 +205,13 @@ fn alignment_text(a: &Alignment) -> String {
     }
 }
 
-fn witness_rows(k: usize, w: &WitnessLine, selected: bool, lines: &mut Vec<Row>) {
+fn witness_rows(
+    k: usize,
+    w: &WitnessLine,
+    selected: bool,
+    at: Option<usize>,
+    lines: &mut Vec<Row>,
+) {
     let head = if selected { Role::Selected } else { Role::Text };
     lines.push(spans(vec![
         (Role::Plain, marker(selected)),
@@ -235,7 +246,7 @@ fn witness_rows(k: usize, w: &WitnessLine, selected: bool, lines: &mut Vec<Row>)
         } else {
             Role::Step
         };
-        lines.push(line(format!("          {:>3} {step}{theirs}", i + 1), role));
+        lines.push(step_row(i, format!("{step}{theirs}"), at, role));
     }
 }
 
@@ -269,8 +280,26 @@ fn reference_rows(tag: &str, r: &ReferenceCheck, lines: &mut Vec<Row>) {
     }
 }
 
+/// Where entry `e` of `s` parts: the 1-based step and the literal (a case: its failing step).
+fn parting(s: &PlanSummary, e: Entry) -> (Option<usize>, Option<String>) {
+    match e {
+        Entry::Case(i) => s
+            .behaviour
+            .as_ref()
+            .and_then(|b| b.cases.get(i))
+            .map_or((None, None), |c| {
+                (c.evidence.failing_step, c.evidence.failing_literal.clone())
+            }),
+        Entry::Witness(i) => s
+            .reference
+            .as_ref()
+            .and_then(|r| r.witnesses.get(i))
+            .map_or((None, None), |w| (Some(w.diverges_at), w.literal.clone())),
+    }
+}
+
 /// The stage's text, one entry per logical line, and the lines of the selected entry.
-fn content(st: &Stage) -> Option<(Vec<Row>, Option<Range<usize>>)> {
+fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     let s = st.summary?;
     let mut lines = vec![line(
         format!(
@@ -283,11 +312,18 @@ fn content(st: &Stage) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     let list = entries(s);
     let sel = list.get(st.sel.min(list.len().saturating_sub(1))).copied();
     let mut selected = None;
+    let at = st.stepping.map(|x| x.step);
     let mut entry = |lines: &mut Vec<Row>, e: Entry, f: &dyn Fn(bool, &mut Vec<Row>)| {
         let start = lines.len();
         let is = sel == Some(e);
         f(is, lines);
         if is {
+            // While stepping, the state is what is kept in view.
+            let mut start = start;
+            if let Some(x) = st.stepping {
+                start = lines.len();
+                crate::tui::stage_steps::rows(x, parting(s, e), width, lines);
+            }
             selected = Some(start..lines.len());
         }
     };
@@ -297,14 +333,16 @@ fn content(st: &Stage) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             lines.push(line(format!("  {e}"), Role::Muted));
         }
         for (i, c) in b.cases.iter().enumerate() {
-            entry(&mut lines, Entry::Case(i), &|is, l| case_rows(c, is, l));
+            entry(&mut lines, Entry::Case(i), &|is, l| {
+                case_rows(c, is, at.filter(|_| is), l)
+            });
         }
     }
     if let Some(r) = &s.reference {
         reference_rows(&tag, r, &mut lines);
         for (i, w) in r.witnesses.iter().enumerate() {
             entry(&mut lines, Entry::Witness(i), &|is, l| {
-                witness_rows(i, w, is, l)
+                witness_rows(i, w, is, at.filter(|_| is), l)
             });
         }
     }
@@ -344,7 +382,7 @@ fn hang(line: Row, width: u16) -> Vec<Row> {
 
 /// The stage's rows wrapped to `width` columns, and the rows of the selected entry.
 pub fn rows(st: &Stage, width: u16) -> Rows {
-    let Some((lines, selected)) = content(st) else {
+    let Some((lines, selected)) = content(st, width) else {
         return Rows::default();
     };
     let mut rows = Vec::new();

@@ -17,6 +17,8 @@ pub mod msg;
 pub mod plan_trace;
 pub mod review_rows;
 pub mod safe_backend;
+pub mod stage_state;
+pub mod stage_steps;
 pub mod step4_rows;
 pub mod theme;
 pub mod view;
@@ -454,6 +456,14 @@ impl Shell {
                 tokio::task::spawn_blocking(move || {
                     let trace = plan_trace::plan_trace(&model, &plan).map(Box::new);
                     let _ = tx.send(Msg::PlanTraced { id, trace });
+                });
+            }
+            Effect::TraceStage { id, model, request } => {
+                let tx = self.tx.clone();
+                tokio::task::spawn_blocking(move || {
+                    let states = crate::pipeline::behaviour_steps::stage_states(&model, &request)
+                        .map(Box::new);
+                    let _ = tx.send(Msg::StageTraced { id, states });
                 });
             }
             Effect::RunStep4 { fast_downward } => {

@@ -2,7 +2,9 @@
 //! Results are past tense, intents imperative. Everything that changes the session is a `Command` to
 //! the engine, which journals it; the app's run state is the fold of what the engine reports.
 
+use crate::behaviour::stepping::SideBySide;
 use crate::model::Model;
+use crate::pipeline::behaviour_steps::StageRequest;
 use crate::pipeline::{Command, Progress, RunReport, RunState};
 use crate::plan::Trace;
 use crate::tui::{EngineEnded, StartError};
@@ -50,6 +52,11 @@ pub enum Msg {
         id: u64,
         trace: Option<Box<Trace>>,
     },
+    /// The answer to `Effect::TraceStage` request `id`: both sides' states, or why there are none.
+    StageTraced {
+        id: u64,
+        states: Result<Box<SideBySide>, String>,
+    },
 }
 
 pub use crate::pipeline::ExportError;
@@ -75,6 +82,13 @@ pub enum Effect {
         id: u64,
         model: Box<Model>,
         plan: Vec<String>,
+    },
+    /// The states of a behaviour-stage entry (a case's plan, a witness on both sides) on `model`,
+    /// off the UI thread; answered with `Msg::StageTraced` carrying the same `id`.
+    TraceStage {
+        id: u64,
+        model: Box<Model>,
+        request: Box<StageRequest>,
     },
     /// Step 4 on the current model: the shell picks the planner (Fast Downward's driver).
     RunStep4 {

@@ -7,6 +7,7 @@ mod llm_mock;
 mod util;
 
 mod behaviour_run;
+mod behaviour_steps;
 mod cancel;
 mod cancel_call;
 mod cli;

@@ -112,10 +112,7 @@ fn five_shows_the_stage_with_each_case_and_the_reference_for_the_model_named() {
     assert!(text.contains("agreement: "), "{text}");
     assert!(text.contains("1.00 of the reference's on"), "{text}");
     assert!(text.contains("▶ witness 1"), "{text}");
-    assert!(
-        text.contains(&format!("iteration 0 · {fp}: reference")),
-        "{text}"
-    );
+    assert!(text.contains(&format!("it 0 · {fp}: reference")), "{text}");
     // Tab goes on to the plan pane: the grid again.
     a.update(code(KeyCode::Tab));
     assert_eq!(a.focus, Pane::Plan);
@@ -144,4 +141,145 @@ fn the_stage_shows_nothing_while_another_model_is_viewed_or_step4_is_stale() {
     let text = render(&s, 80, 24);
     assert!(!text.contains("behaviour: 1 of 2"), "{text}");
     assert!(text.contains("step 4 ran on iteration 7"), "{text}");
+}
+
+/// Performs a `TraceStage` effect as the runtime does (here on the test's thread) and hands the
+/// answer to the app.
+fn staged(a: &mut App, fx: &[pddl_forge::tui::msg::Effect]) {
+    let Some(pddl_forge::tui::msg::Effect::TraceStage { id, model, request }) = fx.first() else {
+        panic!("the first → asks for the states: {fx:?}");
+    };
+    let states = pddl_forge::pipeline::behaviour_steps::stage_states(model, request).map(Box::new);
+    a.update(Msg::StageTraced { id: *id, states });
+}
+
+/// The failing case of `stage_app` with its plan file, and the witness, in a suite written again
+/// where `stage_app` left its paths (the stage reads the suite and the reference when stepping).
+fn stage_app_with_files() -> (tempfile::TempDir, App) {
+    let t = tempfile::tempdir().unwrap();
+    let mut a = stage_app();
+    let d = t.path();
+    std::fs::write(d.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
+    let suite = d.join("gripper.ptest.json");
+    std::fs::write(
+        &suite,
+        r#"{"cases": [
+            {"label": "the balls can be delivered", "expect": "solvable"},
+            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
+             "plan": "drop-first.plan", "failsAt": 1}
+        ]}"#,
+    )
+    .unwrap();
+    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
+    let (rd, rp) = (d.join("ref-domain.pddl"), d.join("ref-problem.pddl"));
+    std::fs::write(&rd, pddl_forge::pddl::compile_domain(&clean)).unwrap();
+    std::fs::write(&rp, pddl_forge::pddl::compile_problem(&clean)).unwrap();
+    let s = a.run.step4.as_mut().unwrap();
+    s.behaviour.as_mut().unwrap().suite = suite.display().to_string();
+    let r = s.reference.as_mut().unwrap();
+    r.domain = rd.display().to_string();
+    r.problem = Some(rp.display().to_string());
+    (t, a)
+}
+
+#[test]
+fn a_witness_is_stepped_through_with_both_states_side_by_side() {
+    let (_t, mut a) = stage_app_with_files();
+    a.update(key('5'));
+    a.update(code(KeyCode::Down));
+    a.update(code(KeyCode::Down));
+    // Witness 1: the model's plan, which the reference rejects at step 2 (drop ball1 roomb left).
+    let w = a
+        .run
+        .step4
+        .as_ref()
+        .unwrap()
+        .reference
+        .as_ref()
+        .unwrap()
+        .witnesses[0]
+        .clone();
+    assert_eq!((w.kind.as_str(), w.diverges_at), ("plan", 2), "{w:?}");
+    let fx = a.update(code(KeyCode::Right));
+    assert!(render(&a, 80, 24).contains("(replaying the steps…)"));
+    staged(&mut a, &fx);
+    let text = render(&a, 80, 24);
+    assert!(text.contains("step 1 of 4: (move rooma roomb)"), "{text}");
+    assert!(text.contains("model: applies"), "{text}");
+    assert!(text.contains("reference: applies"), "{text}");
+    assert!(text.contains("model                            "), "{text}");
+    assert!(text.contains("at_robby(roomb)"), "{text}");
+    // → to step 2: where the sides part, the reference's false precondition named.
+    assert!(
+        a.update(code(KeyCode::Right)).is_empty(),
+        "the states are kept"
+    );
+    let text = render(&a, 80, 24);
+    assert!(
+        text.contains("step 2 of 4: (drop ball1 roomb left)  ← the sides part here"),
+        "{text}"
+    );
+    assert!(
+        text.contains("reference: does not apply: carry(ball1, left) is false"),
+        "{text}"
+    );
+    assert!(
+        text.contains("where they part: carry(ball1, left)"),
+        "{text}"
+    );
+    // On the model the ball is in roomb now; the reference stopped before the drop.
+    let row = text
+        .lines()
+        .find(|l| l.contains("at(ball1, roomb)"))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert!(
+        row.split('│').nth(2).is_some_and(|r| r.trim().is_empty()),
+        "on the model only: {row}"
+    );
+    insta::assert_snapshot!("behaviour_witness_step_80x24", text);
+    // The atom on one side only is drawn in the theme's added style, the literal where the sides
+    // part in the selection style.
+    let style_at = |want: &str, skip: usize| {
+        let mut t = ratatui::Terminal::new(ratatui::backend::TestBackend::new(80, 24)).unwrap();
+        t.draw(|f| pddl_forge::tui::view::render(&a, f)).unwrap();
+        let buf = t.backend().buffer().clone();
+        let y = text.lines().position(|l| l.contains(want)).unwrap();
+        let row = text.lines().nth(y).unwrap();
+        let col = row.find(want).map(|b| row[..b].chars().count()).unwrap();
+        buf[((col + skip) as u16, y as u16)].style()
+    };
+    let style_of = |want: &str| style_at(want, 0);
+    let theme = &a.theme;
+    assert_eq!(style_of("at(ball1, roomb)").fg, theme.diff_added().fg);
+    let label = "where they part: ";
+    assert_eq!(style_of(label).fg, theme.muted().fg);
+    let lit = style_at("where they part: carry(ball1, left)", label.len());
+    assert_ne!(theme.selection().bg, theme.text().bg);
+    assert_eq!(lit.bg, theme.selection().bg);
+    assert_ne!(theme.diff_added().fg, theme.text().fg);
+    // Esc goes back to the list; ↑ selects another entry and stepping stops.
+    a.update(code(KeyCode::Esc));
+    assert!(!render(&a, 80, 24).contains("← → step · Esc back to the list"));
+}
+
+#[test]
+fn a_failing_cases_plan_is_stepped_through_on_the_model() {
+    let (_t, mut a) = stage_app_with_files();
+    a.update(key('5'));
+    a.update(code(KeyCode::Down));
+    let fx = a.update(code(KeyCode::Right));
+    staged(&mut a, &fx);
+    let text = render(&a, 100, 30);
+    assert!(
+        text.contains("step 1 of 1: (drop ball1 rooma left)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("model: applies; the goal does not hold"),
+        "{text}"
+    );
+    assert!(!text.contains("reference (in the model's names)"), "{text}");
+    // ← back to the initial state.
+    a.update(code(KeyCode::Left));
+    assert!(render(&a, 100, 30).contains("the initial state (step 0 of 1)"));
 }

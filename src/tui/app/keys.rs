@@ -318,6 +318,9 @@ impl App {
             }
             Action::CancelStep4 => return self.cancel_step4(),
             Action::CancelCall => return self.cancel_call(),
+            Action::StepPrev if self.focus == Pane::Behaviour => return self.step_stage(-1),
+            Action::StepNext if self.focus == Pane::Behaviour => return self.step_stage(1),
+            Action::Close if self.focus == Pane::Behaviour => return self.stop_stepping(),
             Action::StepPrev => {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();

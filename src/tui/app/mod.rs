@@ -20,7 +20,7 @@ mod timeline;
 
 pub use super::geometry::Pane;
 pub use crate::tui::plan_trace::PlanTrace;
-pub use behaviour::StageState;
+pub use behaviour::{StageState, StageTrace, Stepping};
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
@@ -266,6 +266,10 @@ impl App {
             Msg::RunEnded(r) => self.on_run_ended(*r),
             Msg::PlanTraced { id, trace } => {
                 self.on_plan_traced(id, trace);
+                Vec::new()
+            }
+            Msg::StageTraced { id, states } => {
+                self.on_stage_traced(id, states);
                 Vec::new()
             }
         }
