@@ -259,11 +259,25 @@ pub fn compare_reference(
             return r;
         }
     };
+    compare_into(&mut r, model, &reference, problem.is_some(), limits);
+    r
+}
+
+/// Compares `model` with `reference` (on the reference's problem when `reference_problem`)
+/// within the time limit of `limits`, into `r`'s verdict, agreement, witnesses, alignment and
+/// message.
+pub fn compare_into(
+    r: &mut ReferenceCheck,
+    model: &Model,
+    reference: &Model,
+    reference_problem: bool,
+    limits: &Limits,
+) {
     let timeout = limits.timeout.unwrap_or(std::time::Duration::from_secs(30));
     let c = crate::behaviour::compare(
         model,
-        &reference,
-        problem.is_some(),
+        reference,
+        reference_problem,
         &crate::behaviour::Alignment::default(),
         &crate::behaviour::Options::standard(timeout),
     );
@@ -295,7 +309,6 @@ pub fn compare_reference(
             .clone()
             .unwrap_or_else(|| format!("explored for {:.1} s", c.explored.seconds))
     });
-    r
 }
 
 /// The witnesses for the behaviour-feedback prompt: the steps, which side accepts them, and

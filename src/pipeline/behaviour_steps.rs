@@ -29,6 +29,11 @@ pub enum StageRequest {
         problem: Option<String>,
         plan: Vec<String>,
     },
+    /// A witness's steps against an earlier model of the run (both on the model's problem).
+    Against {
+        earlier: Box<Model>,
+        plan: Vec<String>,
+    },
 }
 
 fn texts(steps: &[PlanStep]) -> Vec<String> {
@@ -63,5 +68,6 @@ pub fn stage_states(model: &Model, req: &StageRequest) -> Result<SideBySide, Str
             let reference = read_reference(Path::new(domain), problem.as_deref().map(Path::new))?;
             both_sides(model, &reference, problem.is_some(), plan, &limits)
         }
+        StageRequest::Against { earlier, plan } => both_sides(model, earlier, false, plan, &limits),
     }
 }

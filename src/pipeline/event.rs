@@ -144,6 +144,11 @@ pub struct PlanSummary {
     /// run after the suite by the same job; `None` without a reference.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub reference: Option<Box<super::behaviour_check::ReferenceCheck>>,
+    /// What this model changes in behaviour: its comparison with the previous accepted consistent
+    /// model (bound to that model's fingerprint too), run after the reference by the same job in
+    /// a run with a suite or a reference; `None` for the first such model.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub previous: Option<Box<super::behaviour_change::PreviousCheck>>,
 }
 
 /// A verdict journaled as its word, none as `""` (what journals have always held).

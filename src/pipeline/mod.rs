@@ -11,6 +11,7 @@
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
+pub mod behaviour_change;
 pub mod behaviour_check;
 pub mod behaviour_steps;
 pub mod engine;

@@ -154,7 +154,11 @@ pub fn journal(events: &[Event], limits: &Limits) -> Result<(), Refusal> {
 /// cases say (the cases themselves are the suite's to run again: its files are outside the journal).
 fn behaviour(summary: &PlanSummary) -> Result<(), Distrust> {
     let unfinished = summary.interrupted || summary.status == Status::Cancelled;
-    if unfinished && (summary.behaviour.is_some() || summary.reference.is_some()) {
+    if unfinished
+        && (summary.behaviour.is_some()
+            || summary.reference.is_some()
+            || summary.previous.is_some())
+    {
         return Err(Distrust::BehaviourWithoutStep4);
     }
     let Some(b) = &summary.behaviour else {

@@ -5,6 +5,7 @@
 //! selected entry, and the first row shown so that it stays in view. No drawing here.
 
 use crate::behaviour::{Alignment, CaseStatus};
+use crate::pipeline::behaviour_change::PreviousCheck;
 use crate::pipeline::behaviour_check::{BehaviourSummary, CaseLine, ReferenceCheck, WitnessLine};
 use crate::pipeline::PlanSummary;
 pub use crate::tui::stage_state::Entry;
@@ -22,15 +23,21 @@ pub struct Stage<'a> {
     pub stepping: Option<&'a Stepping>,
 }
 
-/// The entries of `s` in the order the stage lists them: the cases, then the witnesses.
+/// The entries of `s` in the order the stage lists them: the cases, the witnesses of the
+/// reference, then those of the change from the previous model.
 pub fn entries(s: &PlanSummary) -> Vec<Entry> {
     let cases = s.behaviour.as_ref().map_or(0, |b| b.cases.len());
     let witnesses = s.reference.as_ref().map_or(0, |r| r.witnesses.len());
+    let changes = s.previous.as_ref().map_or(0, |p| p.check.witnesses.len());
     (0..cases)
         .map(Entry::Case)
         .chain((0..witnesses).map(Entry::Witness))
+        .chain((0..changes).map(Entry::Change))
         .collect()
 }
+
+/// The words for the two sides of a comparison: (this model, the other side).
+type Names<'a> = (&'a str, &'a str);
 
 /// "iteration 3 · 1a2b3c4d": the model a result was computed for.
 pub fn model_tag(s: &PlanSummary) -> String {
@@ -208,10 +215,15 @@ fn alignment_text(a: &Alignment) -> String {
 fn witness_rows(
     k: usize,
     w: &WitnessLine,
-    selected: bool,
-    at: Option<usize>,
+    (selected, at): (bool, Option<usize>),
+    names: Names,
     lines: &mut Vec<Row>,
 ) {
+    let accepted_by = match w.accepted_by.as_str() {
+        "candidate" => names.0,
+        "reference" => names.1,
+        other => other,
+    };
     let head = if selected { Role::Selected } else { Role::Text };
     lines.push(spans(vec![
         (Role::Plain, marker(selected)),
@@ -219,8 +231,8 @@ fn witness_rows(
         (
             head,
             format!(
-                "{}, accepted by {}, parts at step {}",
-                w.kind, w.accepted_by, w.diverges_at
+                "{}, accepted by {accepted_by}, parts at step {}",
+                w.kind, w.diverges_at
             ),
         ),
     ]));
@@ -239,7 +251,7 @@ fn witness_rows(
             .reference_plan
             .get(i)
             .filter(|r| *r != step)
-            .map(|r| format!("  (reference: {r})"))
+            .map(|r| format!("  ({}: {r})", names.1))
             .unwrap_or_default();
         let role = if i + 1 == w.diverges_at {
             Role::Unreachable
@@ -280,6 +292,36 @@ fn reference_rows(tag: &str, r: &ReferenceCheck, lines: &mut Vec<Row>) {
     }
 }
 
+/// What this model changes in behaviour from the previous accepted one: the comparison's verdict
+/// and agreement, the earlier model named by its iteration and fingerprint.
+fn change_rows(tag: &str, p: &PreviousCheck, lines: &mut Vec<Row>) {
+    let r = &p.check;
+    let then = format!("iteration {} · {}", p.at, p.fingerprint.short());
+    lines.push(line(
+        format!("what this correction changes: against {then}, the previous accepted model"),
+        Role::Heading,
+    ));
+    let words = r.verdict_line();
+    let words = words.strip_prefix("reference: ").unwrap_or(&words);
+    lines.push(spans(vec![
+        (Role::Muted, format!("{tag} against it {}: ", p.at)),
+        (verdict(r.agrees()), words.to_string()),
+    ]));
+    if let Some((a, b)) = r.agreement {
+        lines.push(line(
+            format!(
+                "  agreement: {a:.2} of this model's random walks run on iteration {at}, \
+                 {b:.2} of iteration {at}'s on this model",
+                at = p.at
+            ),
+            Role::Text,
+        ));
+    }
+    if r.witnesses.is_empty() && !r.message.is_empty() {
+        lines.push(line(format!("  {}", r.message), Role::Muted));
+    }
+}
+
 /// Where entry `e` of `s` parts: the 1-based step and the literal (a case: its failing step).
 fn parting(s: &PlanSummary, e: Entry) -> (Option<usize>, Option<String>) {
     match e {
@@ -295,6 +337,19 @@ fn parting(s: &PlanSummary, e: Entry) -> (Option<usize>, Option<String>) {
             .as_ref()
             .and_then(|r| r.witnesses.get(i))
             .map_or((None, None), |w| (Some(w.diverges_at), w.literal.clone())),
+        Entry::Change(i) => s
+            .previous
+            .as_ref()
+            .and_then(|p| p.check.witnesses.get(i))
+            .map_or((None, None), |w| (Some(w.diverges_at), w.literal.clone())),
+    }
+}
+
+/// What the other column of entry `e`'s stepping is.
+fn other_side(s: &PlanSummary, e: Entry) -> String {
+    match (e, &s.previous) {
+        (Entry::Change(_), Some(p)) => format!("iteration {}", p.at),
+        _ => "reference (in the model's names)".into(),
     }
 }
 
@@ -322,7 +377,8 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             let mut start = start;
             if let Some(x) = st.stepping {
                 start = lines.len();
-                crate::tui::stage_steps::rows(x, parting(s, e), width, lines);
+                let other = other_side(s, e);
+                crate::tui::stage_steps::rows(x, parting(s, e), &other, width, lines);
             }
             selected = Some(start..lines.len());
         }
@@ -342,7 +398,16 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         reference_rows(&tag, r, &mut lines);
         for (i, w) in r.witnesses.iter().enumerate() {
             entry(&mut lines, Entry::Witness(i), &|is, l| {
-                witness_rows(i, w, is, at.filter(|_| is), l)
+                witness_rows(i, w, (is, at.filter(|_| is)), ("candidate", "reference"), l)
+            });
+        }
+    }
+    if let Some(p) = &s.previous {
+        change_rows(&tag, p, &mut lines);
+        let then = format!("iteration {}", p.at);
+        for (i, w) in p.check.witnesses.iter().enumerate() {
+            entry(&mut lines, Entry::Change(i), &|is, l| {
+                witness_rows(i, w, (is, at.filter(|_| is)), ("this model", &then), l)
             });
         }
     }

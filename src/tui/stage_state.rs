@@ -5,11 +5,13 @@
 use crate::behaviour::stepping::SideBySide;
 use crate::digest::Fingerprint;
 
-/// An entry of the stage one can select: a case of the suite or a witness of the comparison.
+/// An entry of the stage one can select: a case of the suite, a witness of the comparison with
+/// the reference, or a witness of what the correction changed (against the previous model).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Entry {
     Case(usize),
     Witness(usize),
+    Change(usize),
 }
 
 /// The states of the entry being stepped through.

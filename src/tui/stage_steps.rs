@@ -46,10 +46,12 @@ fn status(c: &Column, i: usize) -> (String, bool) {
 }
 
 /// The rows of `st` under its entry, `width` columns wide; `parting` is the entry's step and
-/// literal where the sides part (a case: its failing step and literal).
+/// literal where the sides part (a case: its failing step and literal), `other` what the second
+/// column is.
 pub fn rows(
     st: &Stepping,
     parting: (Option<usize>, Option<String>),
+    other: &str,
     width: u16,
     lines: &mut Vec<Row>,
 ) {
@@ -98,7 +100,7 @@ pub fn rows(
     lines.push(said("model", cs, cok));
     if let Some(r) = &s.reference {
         let (rs, rok) = status(r, i);
-        lines.push(said("reference", rs, rok));
+        lines.push(said(other.split(" (").next().unwrap_or(other), rs, rok));
     }
     let (atoms, fixed) = s.rows(i);
     let w = (width as usize).saturating_sub(INDENT.len());
@@ -106,11 +108,7 @@ pub fn rows(
         Some(_) => {
             let cw = w.saturating_sub(3) / 2;
             lines.push(line(
-                format!(
-                    "{INDENT}{}   {}",
-                    cell("model", cw),
-                    cell("reference (in the model's names)", cw)
-                ),
+                format!("{INDENT}{}   {}", cell("model", cw), cell(other, cw)),
                 Role::Heading,
             ));
             for a in &atoms {

@@ -155,6 +155,46 @@ async fn a_failing_case_is_fed_back_and_the_corrected_model_passes() {
     );
 }
 
+/// The corrected model's step 4 says what the correction changed: the model compared with the
+/// previous accepted one (the faulty model, as the reference), bound to both fingerprints.
+#[tokio::test]
+async fn the_corrected_models_step4_compares_it_with_the_previous_accepted_model() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let dir = t.path().join("session");
+    let mut e = engine(&dir, drops_anything(), vec![CLEAN.into()], tests, 15);
+    e.run().await.unwrap();
+    let plans = planned(&dir);
+    assert_eq!(plans.len(), 2, "{plans:?}");
+    assert!(plans[0].previous.is_none(), "nothing accepted before it");
+    let p = plans[1]
+        .previous
+        .as_ref()
+        .expect("compared with the first model");
+    assert_eq!(Some(p.at), plans[0].model_at);
+    assert_eq!(Some(&p.fingerprint), plans[0].fingerprint.as_ref());
+    assert_ne!(plans[1].fingerprint.as_ref(), Some(&p.fingerprint));
+    assert_eq!(p.check.domain, format!("iteration {}", p.at));
+    assert_eq!(
+        p.check.verdict,
+        pddl_forge::behaviour::Verdict::Differs,
+        "{p:?}"
+    );
+    // The earlier model dropped balls nobody carried: every witness is one it accepts and the
+    // corrected model refuses; every walk of the corrected model runs on the earlier one.
+    assert!(!p.check.witnesses.is_empty());
+    assert!(
+        p.check
+            .witnesses
+            .iter()
+            .all(|w| w.accepted_by == "reference"),
+        "{p:?}"
+    );
+    let (mine, theirs) = p.check.agreement.unwrap();
+    assert_eq!(mine, 1.0);
+    assert!(theirs < 1.0, "{theirs}");
+}
+
 #[tokio::test]
 async fn failing_behaviour_at_the_iteration_limit_is_said_and_kept() {
     let t = tempfile::tempdir().unwrap();

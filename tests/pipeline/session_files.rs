@@ -540,6 +540,7 @@ fn every_event() -> Vec<Event> {
                 alignment: None,
             },
         )),
+        previous: None,
     };
     vec![
         Event::RunStarted {

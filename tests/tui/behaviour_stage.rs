@@ -283,3 +283,94 @@ fn a_failing_cases_plan_is_stepped_through_on_the_model() {
     a.update(code(KeyCode::Left));
     assert!(render(&a, 100, 30).contains("the initial state (step 0 of 1)"));
 }
+
+/// The faulty model opened, then the clean one accepted after it (as an edit), and the clean
+/// model's step 4 with its comparison with the faulty one, as the engine's job computes it.
+fn change_app() -> App {
+    use pddl_forge::pipeline::behaviour_change::compare_previous;
+    use pddl_forge::pipeline::{Actor, Origin, Verdict};
+    let mut a = app();
+    open(&mut a, &drops_anything());
+    let before = a.current().unwrap().clone();
+    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
+    let json = pddl_forge::model::to_json_string(&clean);
+    for e in [
+        Event::ModelProposed {
+            iteration: 1,
+            origin: Origin::Edit,
+            model: Some(json.clone()),
+            raw: None,
+            diagnostics: vec![],
+            edits: vec![],
+        },
+        Event::Decided {
+            iteration: 1,
+            verdict: Verdict::Accept,
+            by: Actor::Human,
+        },
+    ] {
+        a.update(Msg::Engine(Progress::Event(Box::new(e))));
+    }
+    assert_eq!(a.current().unwrap().at, 1);
+    let mut summary = step4_of(&json);
+    let limits = pddl_forge::plan::Limits::with_timeout(Duration::from_secs(30));
+    let mut p = compare_previous(&clean, (0, before.fingerprint, before.model), &limits);
+    p.check.message = "explored (timing left out of the test)".into();
+    summary.previous = Some(Box::new(p));
+    a.update(Msg::Engine(Progress::Event(Box::new(Event::Planned {
+        job: None,
+        summary,
+    }))));
+    a
+}
+
+#[test]
+fn the_stage_says_what_the_correction_changed_against_the_previous_model() {
+    let mut a = change_app();
+    let before = a.run.timeline[0].json.clone().unwrap();
+    let fp0 = pddl_forge::digest::Fingerprint::of(&before);
+    let fp1 = a.current().unwrap().fingerprint.short().to_string();
+    a.update(key('5'));
+    let text = render(&a, 80, 24);
+    assert!(
+        text.contains(&format!("5 Behaviour of iteration 1 · {fp1}")),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!(
+            "what this correction changes: against iteration 0 · {}",
+            fp0.short()
+        )),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("it 1 · {fp1} against it 0: differs")),
+        "{text}"
+    );
+    assert!(
+        text.contains("agreement: 1.00 of this model's random walks run on iteration 0"),
+        "{text}"
+    );
+    // The earlier model drops a ball nobody carries: its witnesses are accepted by it.
+    assert!(text.contains("▶ witness 1"), "{text}");
+    assert!(
+        text.contains("accepted by iteration 0, parts at step"),
+        "{text}"
+    );
+    // Stepped through against the earlier model, taken from the timeline.
+    let fx = a.update(code(KeyCode::Right));
+    let Some(pddl_forge::tui::msg::Effect::TraceStage { request, .. }) = fx.first() else {
+        panic!("{fx:?}")
+    };
+    assert!(matches!(
+        **request,
+        pddl_forge::pipeline::behaviour_steps::StageRequest::Against { .. }
+    ));
+    staged(&mut a, &fx);
+    let text = render(&a, 80, 24);
+    assert!(text.contains("iteration 0: applies"), "{text}");
+    a.update(code(KeyCode::Right));
+    let text = render(&a, 80, 24);
+    assert!(text.contains("model: does not apply: carry("), "{text}");
+    insta::assert_snapshot!("behaviour_change_step_80x24", text);
+}

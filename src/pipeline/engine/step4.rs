@@ -5,9 +5,10 @@
 
 use super::{Engine, EngineError, Planner, Progress};
 use crate::digest::Fingerprint;
+use crate::pipeline::behaviour_change::compare_previous;
 use crate::pipeline::behaviour_check::{compare_reference, run_suite};
 use crate::pipeline::event::{Event, PlanSummary};
-use crate::pipeline::state::Step4Run;
+use crate::pipeline::state::{RunState, Step4Run};
 use crate::plan::{self, Limits, Status};
 use crate::planner_kind::PlannerKind;
 use std::path::Path;
@@ -162,6 +163,10 @@ impl Engine {
         let p = planner.clone();
         let tests = self.opts.config.tests.clone();
         let reference = self.opts.config.reference.clone();
+        // What this model changes in behaviour, in a run that checks behaviour.
+        let previous = (tests.is_some() || !reference.is_empty())
+            .then(|| previous_accepted(&self.state, cur.at, &cur.fingerprint))
+            .flatten();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
             let mut s = summarize(&model, &p, &limits, &dir);
@@ -173,6 +178,9 @@ impl Engine {
                 s.reference = Some(Box::new(compare_reference(
                     &model, domain, problem, &limits,
                 )));
+            }
+            if let Some(earlier) = previous.filter(|_| !limits.cancelled()) {
+                s.previous = Some(Box::new(compare_previous(&model, earlier, &limits)));
             }
             s
         });
@@ -225,6 +233,29 @@ impl Engine {
             summary,
         })
     }
+}
+
+/// The previous accepted model before iteration `at` that has no errors and another fingerprint
+/// than `fingerprint`: (its iteration, fingerprint, model). A model with errors has no behaviour
+/// step 4 speaks for, so it is passed over.
+fn previous_accepted(
+    state: &RunState,
+    at: usize,
+    fingerprint: &Fingerprint,
+) -> Option<(usize, Fingerprint, crate::model::Model)> {
+    state.timeline[..at.min(state.timeline.len())]
+        .iter()
+        .enumerate()
+        .rev()
+        .filter(|(_, it)| it.accepted == Some(true) && it.errors == 0)
+        .find_map(|(i, it)| {
+            let cur = crate::pipeline::state::Current::from_json(
+                it.json.as_deref()?,
+                &it.diagnostics,
+                i,
+            )?;
+            (cur.fingerprint != *fingerprint).then_some((i, cur.fingerprint, cur.model))
+        })
 }
 
 /// Step 4 on a model — planning, validation and the reachability analysis over one grounding, all

@@ -140,6 +140,31 @@ impl App {
                     plan: w.candidate_plan.clone(),
                 }
             }
+            Entry::Change(i) => {
+                let Some(p) = s.previous.as_ref() else {
+                    return Vec::new();
+                };
+                let Some(w) = p.check.witnesses.get(i) else {
+                    return Vec::new();
+                };
+                // The earlier model as the timeline holds it (the fingerprint says it is the one).
+                let it = self.run.timeline.get(p.at);
+                let earlier = it
+                    .and_then(|it| it.json.as_deref())
+                    .filter(|j| crate::digest::Fingerprint::of(j) == p.fingerprint)
+                    .and_then(|j| crate::model::read_model(j).model);
+                let Some(earlier) = earlier else {
+                    self.warn(format!(
+                        "iteration {} is not in this session any more",
+                        p.at
+                    ));
+                    return Vec::new();
+                };
+                StageRequest::Against {
+                    earlier: Box::new(earlier),
+                    plan: w.candidate_plan.clone(),
+                }
+            }
         };
         let (model, fingerprint) = (Box::new(cur.model.clone()), s.fingerprint.clone());
         self.stage.requests += 1;
