@@ -295,6 +295,12 @@ fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
             lines.push(line(format!("  {}", r.message), Role::Muted));
         }
     }
+    if s.behaviour.is_some() || s.reference.is_some() {
+        lines.push(line(
+            "5 shows the behaviour stage: each case and witness, stepped through".into(),
+            Role::Muted,
+        ));
+    }
 }
 
 /// The rows under the selected state `i` (0: the initial state): what step `i` changed, the
