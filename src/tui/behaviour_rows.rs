@@ -11,7 +11,7 @@ use crate::pipeline::PlanSummary;
 pub use crate::tui::stage_state::Entry;
 use crate::tui::stage_state::Stepping;
 pub use crate::tui::step4_rows::{Role, Row};
-use crate::tui::wrap::{wrap, StyledLine};
+use crate::tui::wrap::wrap;
 use std::ops::Range;
 
 /// What the stage's rows are made of: the current model's step-4 result (`None`: none is shown),
@@ -61,22 +61,8 @@ fn short_tag(s: &PlanSummary) -> String {
 }
 
 /// The rows of the stage and the rows of the selected entry (`None` when nothing is selected).
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
-pub struct Rows {
-    pub rows: Vec<Row>,
-    pub selected: Option<Range<usize>>,
-}
-
-fn line(text: String, role: Role) -> Row {
-    StyledLine::styled(text, role, Role::Plain)
-}
-
-fn spans(spans: Vec<(Role, String)>) -> Row {
-    StyledLine {
-        style: Role::Plain,
-        spans,
-    }
-}
+pub use crate::tui::step4_rows::Rows;
+use crate::tui::step4_rows::{line, spans};
 
 fn verdict(ok: bool) -> Role {
     if ok {
@@ -464,12 +450,5 @@ pub fn rows(st: &Stage, width: u16) -> Rows {
 /// The scroll that keeps the selected entry (and as much of its evidence as fits) in a stage of
 /// `width` x `height` inner cells, moved as little as needed from `scroll`; never past the end.
 pub fn offset(st: &Stage, scroll: u16, width: u16, height: u16) -> u16 {
-    let rows = rows(st, width);
-    let h = height as usize;
-    let mut off = scroll as usize;
-    if let Some(sel) = &rows.selected {
-        let lo = sel.end.saturating_sub(h).min(sel.start);
-        off = off.clamp(lo, sel.start);
-    }
-    off.min(rows.rows.len().saturating_sub(h)) as u16
+    crate::tui::step4_rows::follow(&rows(st, width), scroll, height)
 }

@@ -5,14 +5,10 @@
 
 use crate::behaviour::stepping::{Column, SideBySide};
 use crate::tui::stage_state::{StageTrace, Stepping};
-use crate::tui::step4_rows::{Role, Row};
+use crate::tui::step4_rows::{line, Role, Row};
 use crate::tui::wrap::StyledLine;
 
 const INDENT: &str = "          ";
-
-fn line(text: String, role: Role) -> Row {
-    StyledLine::styled(text, role, Role::Plain)
-}
 
 /// `text` cut to `w` columns (with `…`) and padded to `w`.
 fn cell(text: &str, w: usize) -> String {

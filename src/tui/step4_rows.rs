@@ -59,11 +59,13 @@ pub struct Rows {
     pub selected: Option<Range<usize>>,
 }
 
-fn line(text: String, role: Role) -> Row {
+/// A row of one run of `text` in `role`.
+pub(crate) fn line(text: String, role: Role) -> Row {
     StyledLine::styled(text, role, Role::Plain)
 }
 
-fn spans(spans: Vec<(Role, String)>) -> Row {
+/// A row of these runs.
+pub(crate) fn spans(spans: Vec<(Role, String)>) -> Row {
     StyledLine {
         style: Role::Plain,
         spans,
@@ -461,7 +463,12 @@ pub fn rows(pane: &Step4, width: u16) -> Rows {
 /// the state after it as fits, on screen; never past the end. The app sets it when the selection or
 /// the size changes; ↑ ↓ PgUp PgDn Home End then scroll freely from there.
 pub fn offset(pane: &Step4, scroll: u16, width: u16, height: u16) -> u16 {
-    let rows = rows(pane, width);
+    follow(&rows(pane, width), scroll, height)
+}
+
+/// The scroll from `scroll` that keeps `rows`' selected range (as much of it as fits, its start
+/// first) in `height` rows, moved as little as needed; never past the end.
+pub(crate) fn follow(rows: &Rows, scroll: u16, height: u16) -> u16 {
     let h = height as usize;
     let mut off = scroll as usize;
     if let Some(sel) = &rows.selected {
