@@ -146,6 +146,9 @@ pub fn render_failing(b: &BehaviourSummary) -> String {
 pub struct WitnessLine {
     pub kind: String,
     pub candidate_plan: Vec<String>,
+    /// The same steps in the reference's vocabulary (empty in journals older than it).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub reference_plan: Vec<String>,
     pub accepted_by: String,
     pub diverges_at: usize,
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -172,6 +175,10 @@ pub struct ReferenceCheck {
     pub witnesses: Vec<WitnessLine>,
     /// Why it cannot compare or stopped, or what was explored.
     pub message: String,
+    /// The names of the model and their counterparts in the reference, as the comparison aligned
+    /// them (`None` in journals older than it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignment: Option<crate::behaviour::Alignment>,
 }
 
 impl ReferenceCheck {
@@ -206,6 +213,30 @@ impl ReferenceCheck {
     }
 }
 
+/// The reference model: `domain` (and `problem`) read, bounded, and imported; `Err` says why it
+/// cannot be, naming the file.
+pub fn read_reference(domain: &Path, problem: Option<&Path>) -> Result<Model, String> {
+    let read = |p: &Path| -> Result<crate::pddl::Source, String> {
+        let fail = |e: String| format!("{}: {e}", p.display());
+        let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
+        if len > MAX_REFERENCE_BYTES {
+            return Err(fail(format!(
+                "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
+            )));
+        }
+        std::fs::read_to_string(p)
+            .map(|t| crate::pddl::Source::new(p.display().to_string(), t))
+            .map_err(|e| fail(e.to_string()))
+    };
+    read(domain)
+        .and_then(|d| {
+            let p = problem.map(read).transpose()?;
+            crate::pddl::import(&d, p.as_ref()).map_err(|e| e.to_string())
+        })
+        .map(|i| i.model)
+        .map_err(|e| crate::text::sanitize_line(&e).into_owned())
+}
+
 /// Compares `model` with the reference at `domain` (and `problem`, which both sides then run on)
 /// within the time limit of `limits`. Files that cannot be read make a `cannot-compare` with the
 /// reason, not a finding about the model.
@@ -220,35 +251,33 @@ pub fn compare_reference(
         problem: problem.map(|p| p.display().to_string()),
         ..ReferenceCheck::default()
     };
-    let read = |p: &Path| -> Result<crate::pddl::Source, String> {
-        let fail = |e: String| format!("{}: {e}", p.display());
-        let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
-        if len > MAX_REFERENCE_BYTES {
-            return Err(fail(format!(
-                "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
-            )));
-        }
-        std::fs::read_to_string(p)
-            .map(|t| crate::pddl::Source::new(p.display().to_string(), t))
-            .map_err(|e| fail(e.to_string()))
-    };
-    let imported = read(domain).and_then(|d| {
-        let p = problem.map(read).transpose()?;
-        crate::pddl::import(&d, p.as_ref()).map_err(|e| e.to_string())
-    });
-    let reference = match imported {
-        Ok(i) => i.model,
+    let reference = match read_reference(domain, problem) {
+        Ok(m) => m,
         Err(e) => {
             r.verdict = crate::behaviour::Verdict::CannotCompare;
-            r.message = crate::text::sanitize_line(&e).into_owned();
+            r.message = e;
             return r;
         }
     };
+    compare_into(&mut r, model, &reference, problem.is_some(), limits);
+    r
+}
+
+/// Compares `model` with `reference` (on the reference's problem when `reference_problem`)
+/// within the time limit of `limits`, into `r`'s verdict, agreement, witnesses, alignment and
+/// message.
+pub fn compare_into(
+    r: &mut ReferenceCheck,
+    model: &Model,
+    reference: &Model,
+    reference_problem: bool,
+    limits: &Limits,
+) {
     let timeout = limits.timeout.unwrap_or(std::time::Duration::from_secs(30));
     let c = crate::behaviour::compare(
         model,
-        &reference,
-        problem.is_some(),
+        reference,
+        reference_problem,
         &crate::behaviour::Alignment::default(),
         &crate::behaviour::Options::standard(timeout),
     );
@@ -266,19 +295,20 @@ pub fn compare_reference(
                 .and_then(|v| v.as_str().map(str::to_string))
                 .unwrap_or_default(),
             candidate_plan: w.candidate_plan.clone(),
+            reference_plan: w.reference_plan.clone(),
             accepted_by: w.accepted_by.to_string(),
             diverges_at: w.diverges_at,
             literal: w.literal.clone(),
             detail: w.detail.clone(),
         })
         .collect();
+    r.alignment = Some(c.alignment.clone());
     r.message = c.reason.clone().unwrap_or_else(|| {
         c.explored
             .stopped
             .clone()
             .unwrap_or_else(|| format!("explored for {:.1} s", c.explored.seconds))
     });
-    r
 }
 
 /// The witnesses for the behaviour-feedback prompt: the steps, which side accepts them, and

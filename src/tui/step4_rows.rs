@@ -59,11 +59,13 @@ pub struct Rows {
     pub selected: Option<Range<usize>>,
 }
 
-fn line(text: String, role: Role) -> Row {
+/// A row of one run of `text` in `role`.
+pub(crate) fn line(text: String, role: Role) -> Row {
     StyledLine::styled(text, role, Role::Plain)
 }
 
-fn spans(spans: Vec<(Role, String)>) -> Row {
+/// A row of these runs.
+pub(crate) fn spans(spans: Vec<(Role, String)>) -> Row {
     StyledLine {
         style: Role::Plain,
         spans,
@@ -295,6 +297,12 @@ fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
             lines.push(line(format!("  {}", r.message), Role::Muted));
         }
     }
+    if s.behaviour.is_some() || s.reference.is_some() {
+        lines.push(line(
+            "5 shows the behaviour stage: each case and witness, stepped through".into(),
+            Role::Muted,
+        ));
+    }
 }
 
 /// The rows under the selected state `i` (0: the initial state): what step `i` changed, the
@@ -455,7 +463,12 @@ pub fn rows(pane: &Step4, width: u16) -> Rows {
 /// the state after it as fits, on screen; never past the end. The app sets it when the selection or
 /// the size changes; ↑ ↓ PgUp PgDn Home End then scroll freely from there.
 pub fn offset(pane: &Step4, scroll: u16, width: u16, height: u16) -> u16 {
-    let rows = rows(pane, width);
+    follow(&rows(pane, width), scroll, height)
+}
+
+/// The scroll from `scroll` that keeps `rows`' selected range (as much of it as fits, its start
+/// first) in `height` rows, moved as little as needed; never past the end.
+pub(crate) fn follow(rows: &Rows, scroll: u16, height: u16) -> u16 {
     let h = height as usize;
     let mut off = scroll as usize;
     if let Some(sel) = &rows.selected {
@@ -467,8 +480,12 @@ pub fn offset(pane: &Step4, scroll: u16, width: u16, height: u16) -> u16 {
 
 /// The first row shown: the pane's `scroll`, never past the end.
 pub fn first_shown(scroll: u16, rows: &Rows, height: u16) -> u16 {
-    let off = scroll as usize;
-    off.min(rows.rows.len().saturating_sub(height as usize)) as u16
+    first_shown_of(scroll, rows.rows.len(), height)
+}
+
+/// The first row shown of `n` rows in `height`: `scroll`, never past the end.
+pub fn first_shown_of(scroll: u16, n: usize, height: u16) -> u16 {
+    (scroll as usize).min(n.saturating_sub(height as usize)) as u16
 }
 
 #[cfg(test)]
@@ -540,6 +557,7 @@ mod tests {
                 witnesses: vec![WitnessLine {
                     kind: "step".into(),
                     candidate_plan: vec!["(drop b1 ra g1)".into()],
+                    reference_plan: vec!["(drop b1 ra g1)".into()],
                     accepted_by: "candidate".into(),
                     diverges_at: 1,
                     literal: None,

@@ -10,6 +10,7 @@ mod util;
 
 mod app;
 mod apply_fix;
+mod behaviour_stage;
 mod cancel_call;
 mod editor;
 mod feedback;

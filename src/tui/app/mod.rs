@@ -3,6 +3,7 @@
 //! This file holds the state and the types it is made of, and dispatches each message to the file
 //! that owns it. Nothing under `app/` imports the view.
 
+mod behaviour;
 mod diagnostics;
 mod editor_keys;
 mod input;
@@ -19,6 +20,7 @@ mod timeline;
 
 pub use super::geometry::Pane;
 pub use crate::tui::plan_trace::PlanTrace;
+pub use behaviour::{StageState, StageTrace, Stepping};
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
@@ -152,7 +154,9 @@ pub struct App {
     pub diag_sel: usize,
     /// The alternative fix chosen with `n` (the finding it was chosen for, and its index).
     pub shown_fix: Option<(String, usize)>,
-    pub scroll: [u16; 4],
+    pub scroll: [u16; super::geometry::PANES],
+    /// The behaviour stage's selected case or witness, and its stepping (`app/behaviour.rs`).
+    pub stage: StageState,
     /// The states of the current model's plan (asked for when first stepped).
     pub trace: PlanTrace,
     /// Plan traces asked for so far (the id of the latest request).
@@ -208,7 +212,8 @@ impl App {
             filter: Filter::All,
             diag_sel: 0,
             shown_fix: None,
-            scroll: [0; 4],
+            scroll: [0; super::geometry::PANES],
+            stage: StageState::default(),
             trace: PlanTrace::NotAsked,
             trace_requests: 0,
             plan_step: 0,
@@ -264,6 +269,10 @@ impl App {
             Msg::RunEnded(r) => self.on_run_ended(*r),
             Msg::PlanTraced { id, trace } => {
                 self.on_plan_traced(id, trace);
+                Vec::new()
+            }
+            Msg::StageTraced { id, states } => {
+                self.on_stage_traced(id, states);
                 Vec::new()
             }
         }
