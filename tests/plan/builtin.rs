@@ -190,10 +190,12 @@ fn invalid_model_is_reported_as_unsupported() {
     }
 }
 
-/// A gripper problem too large to solve quickly: many balls, one gripper.
+/// A gripper problem too large to solve within a second: 3,000 balls (a plan of about 7,500 steps,
+/// each evaluation of the heuristic over 3,000 goals). 400 balls were enough before the planner
+/// learned gripper's disjunctive landmarks; it now solves those within the time limit below.
 fn big_gripper() -> Model {
     let mut m = fixture("gripper");
-    let n = 400;
+    let n = 3000;
     for i in 5..=n {
         m.problem.objects.push(pddl_forge::model::ObjectDecl::new(
             format!("ball{i}"),
