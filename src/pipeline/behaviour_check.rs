@@ -303,7 +303,22 @@ pub fn compare_into(
         })
         .collect();
     r.alignment = Some(c.alignment.clone());
-    r.message = c.reason.clone().unwrap_or_else(|| {
+    let unaligned = (!c.unaligned.is_empty()).then(|| {
+        let names: Vec<String> = c
+            .unaligned
+            .iter()
+            .take(5)
+            .map(|u| format!("{} {} ({}): {}", u.kind, u.name, u.side.word(), u.why))
+            .collect();
+        let more = c.unaligned.len().saturating_sub(names.len());
+        let more = if more > 0 {
+            format!("; and {more} more")
+        } else {
+            String::new()
+        };
+        format!("unaligned {}{more}", names.join("; "))
+    });
+    r.message = c.reason.clone().or(unaligned).unwrap_or_else(|| {
         c.explored
             .stopped
             .clone()

@@ -205,6 +205,9 @@ pub struct RunState {
     pub feedback_rounds: usize,
     /// Behaviour-feedback calls made (each also counts as an iteration).
     pub behaviour_rounds: usize,
+    /// The model the last behaviour-feedback call was about: when the LLM answers with that same
+    /// model, asking again would only repeat the round, so the run finishes instead.
+    pub behaviour_asked_for: Option<Fingerprint>,
     pub llm_failure: Option<String>,
     /// The step whose LLM call a human cancelled (the run stops; a resume asks it again).
     pub cancelled_call: Option<Step>,
@@ -538,6 +541,7 @@ impl RunState {
             Step::Behaviour => {
                 self.iterations += 1;
                 self.behaviour_rounds += 1;
+                self.behaviour_asked_for = self.current.as_ref().map(|c| c.fingerprint.clone());
             }
         }
     }
@@ -703,7 +707,9 @@ impl RunState {
         let behaviour = plan.behaviour.as_ref();
         let reference = plan.reference.as_ref();
         let differs = reference.is_some_and(|r| r.differs());
-        if (behaviour.is_some_and(|b| b.failed > 0) || differs) && !limit_reached {
+        let failing = behaviour.is_some_and(|b| b.failed > 0) || differs;
+        let unchanged = self.behaviour_asked_for.as_ref() == Some(&cur.fingerprint);
+        if failing && !limit_reached && !unchanged {
             return Next::Call(Step::Behaviour);
         }
         let mut reason = match plan.goal_reachable {
@@ -723,7 +729,12 @@ impl RunState {
         if let Some(r) = reference {
             reason.push_str(&format!("; {}", r.verdict_line()));
         }
-        if behaviour.is_some_and(|b| b.failed > 0) || differs {
+        if failing && unchanged && !limit_reached {
+            reason.push_str(
+                " (the LLM's answer to the behaviour feedback left the model unchanged; \
+                 a human must decide)",
+            );
+        } else if failing {
             reason.push_str(&format!(
                 " (iteration limit of {} reached)",
                 self.max_iterations

@@ -399,7 +399,9 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     }
     if s.behaviour.is_none() && s.reference.is_none() {
         lines.push(line(
-            "no suite or reference ran with this step 4".into(),
+            "no suite or reference ran with this step 4: start the TUI with --tests \
+             SUITE.ptest.json or --reference DOMAIN.pddl [PROBLEM.pddl] (docs/tui.md)"
+                .into(),
             Role::Muted,
         ));
     } else if !list.is_empty() {

@@ -195,6 +195,28 @@ async fn the_corrected_models_step4_compares_it_with_the_previous_accepted_model
     assert!(theirs < 1.0, "{theirs}");
 }
 
+/// An answer to the behaviour feedback that gives back the same model ends the rounds: asking
+/// again would repeat the same prompt up to the iteration limit.
+#[tokio::test]
+async fn the_same_model_given_back_ends_the_behaviour_rounds() {
+    let t = tempfile::tempdir().unwrap();
+    let tests = suite(t.path());
+    let dir = t.path().join("session");
+    let mut e = engine(&dir, drops_anything(), vec![drops_anything()], tests, 15);
+    let r = e.run().await.unwrap();
+    assert_eq!(r.correction_iterations, 1, "{}", r.reason);
+    let b = r.behaviour.as_ref().unwrap();
+    assert_eq!((b.passed, b.failed), (1, 1));
+    assert!(
+        r.reason.contains(
+            "behaviour: 1 of 2 cases pass, 1 fails (the LLM's answer to the behaviour feedback \
+             left the model unchanged; a human must decide)"
+        ),
+        "{}",
+        r.reason
+    );
+}
+
 #[tokio::test]
 async fn failing_behaviour_at_the_iteration_limit_is_said_and_kept() {
     let t = tempfile::tempdir().unwrap();
