@@ -92,9 +92,14 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
     if out.iter().all(|d| d.fixes.is_empty()) {
         return out;
     }
-    let mut canon = model.clone();
-    canon.source_map = Default::default();
-    if fixes::pointers_match(model, &canon) {
+    // With nothing in the source map the pointers are the canonical ones by construction (a built
+    // model, or one read without skipping or reordering anything): no copy to compare with.
+    let canonical = model.source_map.is_empty() || {
+        let mut canon = model.clone();
+        canon.source_map = Default::default();
+        fixes::pointers_match(model, &canon)
+    };
+    if canonical {
         fixes::verify::verify(&crate::model::to_json_value(model), &mut out, &recheck);
     } else {
         fixes::verify::unverified(&mut out);

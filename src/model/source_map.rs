@@ -30,6 +30,10 @@ impl SourceMap {
     pub fn is_identity(&self) -> bool {
         self.kept.is_empty()
     }
+    /// Nothing recorded: every pointer into the model is the canonical one.
+    pub fn is_empty(&self) -> bool {
+        self.kept.is_empty() && self.formulas.is_empty()
+    }
     /// Records the source indices of the formula entries of the list at `list`.
     pub fn record_formulas(&mut self, list: &str, kept: Vec<usize>) {
         if !kept.is_empty() {
