@@ -115,7 +115,7 @@ pub fn run_case(case: &SuiteCase, limits: &Limits) -> CaseResult {
                 (Some(true), Expect::Valid) => CaseStatus::Pass,
                 (Some(false), Expect::Valid) => CaseStatus::Fail,
                 (Some(true), _) => {
-                    e.summary = format!("{} The case expects it to fail.", e.summary);
+                    e.summary = format!("{} The case expects it to fail.", sentence(&e.summary));
                     CaseStatus::Fail
                 }
                 (Some(false), _) => match case.fails_at {
@@ -124,7 +124,7 @@ pub fn run_case(case: &SuiteCase, limits: &Limits) -> CaseResult {
                     Some(n) => {
                         e.summary = format!(
                             "{} The case expects step {n} to fail{}.",
-                            e.summary,
+                            sentence(&e.summary),
                             if e.failing_step.is_none() {
                                 ", but every step applies"
                             } else {
@@ -236,4 +236,28 @@ fn expected_plans(
         return (status, e);
     }
     (status, evidence)
+}
+
+/// `s` ending as a sentence (a full stop added when it has none), so a sentence can follow it.
+fn sentence(s: &str) -> String {
+    let s = s.trim_end();
+    if s.is_empty() || s.ends_with(['.', '!', '?']) {
+        s.to_string()
+    } else {
+        format!("{s}.")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sentence;
+
+    #[test]
+    fn a_summary_without_a_full_stop_gets_one_before_the_next_sentence() {
+        assert_eq!(
+            sentence("goal literals are false at the end: at(b1, roomb)"),
+            "goal literals are false at the end: at(b1, roomb)."
+        );
+        assert_eq!(sentence("Step 1 fails. "), "Step 1 fails.");
+    }
 }
