@@ -18,7 +18,10 @@ pub(crate) fn check_actions(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>
     let decls = model.actions.iter().enumerate().map(|(ai, a)| Decl {
         name: &a.name,
         kind: "action",
-        path: model.action_pointer(ai, "signature"),
+        model,
+        list: "/actions",
+        index: ai,
+        field: Some("signature"),
     });
     clashes(decls, 0, out);
     for (ai, a) in model.actions.iter().enumerate() {

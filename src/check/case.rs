@@ -5,14 +5,28 @@
 
 use super::messages;
 use crate::diagnostic::Diagnostic;
+use crate::model::Model;
 use rustc_hash::FxHashMap as HashMap;
 
-/// One declaration: its name, what it is ("predicate"), and where it is (for messages: a JSON
-/// pointer, or a phrase such as "in the same signature").
+/// One declaration: its name, what it is ("predicate"), and where it is: entry `index` of the
+/// model's list `list`, or that entry's field `field` (its pointer is written only for a message).
 pub(crate) struct Decl<'a> {
     pub name: &'a str,
     pub kind: &'a str,
-    pub path: String,
+    pub model: &'a Model,
+    pub list: &'static str,
+    pub index: usize,
+    pub field: Option<&'static str>,
+}
+
+impl Decl<'_> {
+    fn path(&self) -> String {
+        let entry = self.model.pointer(self.list, self.index);
+        match self.field {
+            Some(f) => format!("{entry}/{f}"),
+            None => entry,
+        }
+    }
 }
 
 /// Reports every declaration whose name equals an earlier one's ignoring case but not exactly.
@@ -28,7 +42,12 @@ pub(crate) fn clashes<'a>(
             Some(f) if f.name != d.name => {
                 if i >= seeds {
                     out.push(messages::case_clash(
-                        d.path, d.kind, d.name, f.kind, f.name, &f.path,
+                        d.path(),
+                        d.kind,
+                        d.name,
+                        f.kind,
+                        f.name,
+                        &f.path(),
                     ));
                 }
             }

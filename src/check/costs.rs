@@ -79,7 +79,10 @@ pub(crate) fn check_functions(model: &Model, ix: &Index, out: &mut Vec<Diagnosti
     let decls = model.functions.iter().enumerate().map(|(i, f)| Decl {
         name: &f.name,
         kind: "function",
-        path: model.pointer("/functions", i),
+        model,
+        list: "/functions",
+        index: i,
+        field: None,
     });
     clashes(decls, 0, out);
 }
@@ -120,6 +123,9 @@ pub(crate) fn check_action_cost(
     a: &Action,
     out: &mut Vec<Diagnostic>,
 ) {
+    if model.actions[ai].cost.is_none() {
+        return;
+    }
     let path = model.action_pointer(ai, "cost");
     let (function, args) = match &model.actions[ai].cost {
         None => return,

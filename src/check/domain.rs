@@ -63,7 +63,10 @@ pub(crate) fn check_types(model: &Model, ix: &Index, out: &mut Vec<Diagnostic>) 
     let decls = model.types.iter().enumerate().map(|(i, t)| Decl {
         name: &t.name,
         kind: "type",
-        path: model.pointer("/types", i),
+        model,
+        list: "/types",
+        index: i,
+        field: None,
     });
     clashes(decls, 0, out);
 }
@@ -157,7 +160,10 @@ pub(crate) fn object_decls(model: &Model, objects: bool) -> impl Iterator<Item =
     let constants = model.constants.iter().enumerate().map(|(i, c)| Decl {
         name: &c.name,
         kind: "constant",
-        path: model.pointer("/constants", i),
+        model,
+        list: "/constants",
+        index: i,
+        field: None,
     });
     let objects = model
         .problem
@@ -168,7 +174,10 @@ pub(crate) fn object_decls(model: &Model, objects: bool) -> impl Iterator<Item =
         .map(|(i, o)| Decl {
             name: &o.name,
             kind: "object",
-            path: model.pointer("/problem/objects", i),
+            model,
+            list: "/problem/objects",
+            index: i,
+            field: None,
         });
     constants.chain(objects)
 }
@@ -233,7 +242,10 @@ pub(crate) fn check_predicates(model: &Model, ix: &Index, out: &mut Vec<Diagnost
     let decls = model.predicates.iter().enumerate().map(|(i, p)| Decl {
         name: &p.name,
         kind: "predicate",
-        path: model.pointer("/predicates", i),
+        model,
+        list: "/predicates",
+        index: i,
+        field: None,
     });
     clashes(decls, 0, out);
 }

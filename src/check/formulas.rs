@@ -167,6 +167,9 @@ pub(crate) fn check_action(
         ),
         ("effects", a.effects.len(), a.compound_effects.len()),
     ] {
+        if n == 0 {
+            continue;
+        }
         let list = model.action_pointer(ai, field);
         for j in 0..n {
             let mut w = Walk {

@@ -100,7 +100,7 @@ pub fn check(model: &Model) -> Vec<Diagnostic> {
         fixes::pointers_match(model, &canon)
     };
     if canonical {
-        fixes::verify::verify(&crate::model::to_json_value(model), &mut out, &recheck);
+        fixes::verify::verify(&fixes::Canonical::new(model), &mut out, &checked);
     } else {
         fixes::verify::unverified(&mut out);
     }
@@ -118,7 +118,11 @@ fn check_with_fixes(model: &Model) -> Vec<Diagnostic> {
 
 /// Reads and checks the JSON of a model file, without fixes (what a fix is tried by).
 pub fn recheck(doc: &serde_json::Value) -> Vec<Diagnostic> {
-    let read = crate::model::read_model_value(doc);
+    checked(crate::model::read_model_value(doc))
+}
+
+/// The reader's findings and the checks' on what it read.
+fn checked(read: crate::model::ReadOutcome) -> Vec<Diagnostic> {
     let mut diags = read.diagnostics;
     if let Some(m) = &read.model {
         diags.extend(check_only(m, &Index::new(m)));
@@ -202,7 +206,7 @@ pub fn check_value(v: &serde_json::Value) -> (Option<Model>, Vec<Diagnostic>) {
         diags.extend(check_with_fixes(m));
     }
     fixes::propose_for_reader(v, &mut diags);
-    fixes::verify::verify(v, &mut diags, &recheck);
+    fixes::verify::verify(&fixes::AsWritten(v), &mut diags, &checked);
     (read.model, diags)
 }
 

@@ -22,7 +22,7 @@ pub mod write;
 
 pub use features::Features;
 pub use formula::{Cost, Derived, Effect, Formula, FunctionDecl, NumericFact};
-pub use read::{read_model, read_model_value, ReadOutcome};
+pub use read::{read_model, read_model_value, read_model_value_reusing, ReadOutcome};
 pub use source_map::SourceMap;
 pub use write::{to_json_string, to_json_value};
 

@@ -108,6 +108,23 @@ fn failed(d: Diagnostic) -> ReadOutcome {
 
 /// Reads a model from an already parsed JSON value.
 pub fn read_model_value(v: &Value) -> ReadOutcome {
+    read_value(v, None)
+}
+
+/// [`read_model_value`] of an edit of a model's canonical JSON (what trying a fix reads), where
+/// `known(i, item)` gives the action that reading item `i` gives when it is already at hand (the
+/// edit left it alone), so that only the items the edit touched are parsed again.
+pub fn read_model_value_reusing<'a>(
+    v: &Value,
+    known: &dyn Fn(usize, &Value) -> Option<&'a Action>,
+) -> ReadOutcome {
+    read_value(v, Some(known))
+}
+
+/// The actions already read, by index and item.
+type Reuse<'r, 'a> = Option<&'r dyn Fn(usize, &Value) -> Option<&'a Action>>;
+
+fn read_value(v: &Value, reuse: Reuse) -> ReadOutcome {
     let Some(obj) = v.as_object() else {
         return failed(shape(
             "",
@@ -157,7 +174,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
         "a numeric function such as \"road_length(from: LOCATION, to: LOCATION)\"",
     );
     r.derived(obj);
-    r.actions(obj);
+    r.actions(obj, reuse);
     r.problem(obj);
     super::resolve::resolve_names(&mut r.model);
     ReadOutcome {
@@ -167,7 +184,7 @@ pub fn read_model_value(v: &Value) -> ReadOutcome {
 }
 
 impl Reader {
-    fn actions(&mut self, obj: &Map<String, Value>) {
+    fn actions(&mut self, obj: &Map<String, Value>, reuse: Reuse) {
         let items = match obj.get("actions") {
             Some(Value::Array(a)) => a,
             None => {
@@ -189,6 +206,11 @@ impl Reader {
         let each = "Each action must be an object";
         let expected = "an object with signature, description, preconditions and effects";
         for (i, item) in items.iter().enumerate() {
+            if let Some(a) = reuse.and_then(|known| known(i, item)) {
+                self.model.actions.push(a.clone());
+                kept.push(i);
+                continue;
+            }
             let path = format!("/actions/{i}");
             let Some(a) = self.object(&path, item, each, expected) else {
                 continue;

@@ -10,48 +10,71 @@ use serde_json::{json, Map, Value};
 
 /// The model as a JSON value in canonical form.
 pub fn to_json_value(m: &Model) -> Value {
-    let strings = |it: Vec<String>| Value::Array(it.into_iter().map(Value::String).collect());
+    to_json_value_sparse(m, |_| true)
+}
+
+/// [`to_json_value`] with `null` in place of each action `keep` refuses (for trying an edit that
+/// touches a few actions without writing out the others).
+pub fn to_json_value_sparse(m: &Model, keep: impl Fn(usize) -> bool) -> Value {
     let actions: Vec<Value> = m
         .actions
         .iter()
-        .map(|a| {
-            let mut o = Map::new();
-            o.insert("signature".into(), Value::String(a.signature()));
-            if let Some(d) = &a.description {
-                o.insert("description".into(), Value::String(d.clone()));
+        .enumerate()
+        .map(|(i, a)| {
+            if keep(i) {
+                action_value(a)
+            } else {
+                Value::Null
             }
-            o.insert(
-                "preconditions".into(),
-                strings(
-                    a.preconditions
-                        .iter()
-                        .map(ToString::to_string)
-                        .chain(a.precondition_formulas.iter().map(ToString::to_string))
-                        .collect(),
-                ),
-            );
-            o.insert(
-                "effects".into(),
-                strings(
-                    a.effects
-                        .iter()
-                        .map(ToString::to_string)
-                        .chain(a.compound_effects.iter().map(ToString::to_string))
-                        .collect(),
-                ),
-            );
-            match &a.cost {
-                Some(Cost::Number(n)) => {
-                    o.insert("cost".into(), Value::from(*n));
-                }
-                Some(c @ Cost::Term { .. }) => {
-                    o.insert("cost".into(), Value::String(c.to_string()));
-                }
-                None => {}
-            }
-            Value::Object(o)
         })
         .collect();
+    with_actions(m, actions)
+}
+
+fn strings(it: Vec<String>) -> Value {
+    Value::Array(it.into_iter().map(Value::String).collect())
+}
+
+/// One action in canonical form.
+pub fn action_value(a: &super::Action) -> Value {
+    let mut o = Map::new();
+    o.insert("signature".into(), Value::String(a.signature()));
+    if let Some(d) = &a.description {
+        o.insert("description".into(), Value::String(d.clone()));
+    }
+    o.insert(
+        "preconditions".into(),
+        strings(
+            a.preconditions
+                .iter()
+                .map(ToString::to_string)
+                .chain(a.precondition_formulas.iter().map(ToString::to_string))
+                .collect(),
+        ),
+    );
+    o.insert(
+        "effects".into(),
+        strings(
+            a.effects
+                .iter()
+                .map(ToString::to_string)
+                .chain(a.compound_effects.iter().map(ToString::to_string))
+                .collect(),
+        ),
+    );
+    match &a.cost {
+        Some(Cost::Number(n)) => {
+            o.insert("cost".into(), Value::from(*n));
+        }
+        Some(c @ Cost::Term { .. }) => {
+            o.insert("cost".into(), Value::String(c.to_string()));
+        }
+        None => {}
+    }
+    Value::Object(o)
+}
+
+fn with_actions(m: &Model, actions: Vec<Value>) -> Value {
     let mut top = Map::new();
     top.insert("domain".into(), json!(m.domain));
     top.insert(

@@ -267,3 +267,38 @@ fn first_fixes_restore_injected_faults_and_fix_never_loses_anything() {
         "first fixes good for {good}/{total}"
     );
 }
+
+/// Trying a fix on a model's canonical JSON writes out only the actions its patch touches and
+/// takes the others from the model: on every injected fault that gives the same findings, fixes,
+/// applicabilities and suggestions as trying each fix on the whole document.
+#[test]
+fn fixes_tried_on_the_model_match_fixes_tried_on_the_whole_document() {
+    let (mut compared, mut with_machine) = (0, 0);
+    for (name, model) in domains() {
+        for f in faults::inject(&model) {
+            let Some(m) = pddl_forge::model::read_model_value(&f.doc).model else {
+                continue;
+            };
+            let text = pddl_forge::model::to_json_string(&m);
+            let Some(canon) = pddl_forge::model::read_model(&text).model else {
+                continue;
+            };
+            let on_model = pddl_forge::check::check(&canon);
+            let doc = pddl_forge::model::to_json_value(&canon);
+            let (_, on_document) = check_value(&doc);
+            assert_eq!(
+                on_model, on_document,
+                "{name} {} ({}): check of the model and of its canonical JSON differ",
+                f.code, f.what
+            );
+            compared += 1;
+            with_machine += usize::from(on_model.iter().any(|d| {
+                d.fixes
+                    .iter()
+                    .any(|x| x.applicability == pddl_forge::diagnostic::Applicability::Machine)
+            }));
+        }
+    }
+    assert!(compared > 200, "only {compared} faulty models compared");
+    assert!(with_machine > 100, "only {with_machine} with a machine fix");
+}

@@ -1,7 +1,7 @@
 //! What every family of fixes reads: the model, its index, its entries by pointer, and helpers to
 //! type an argument and to turn an edited copy of the model into a patch.
 
-use super::entries::{entries, replacements, Entry, Place};
+use super::entries::{entries_in, replacements, section_of, Entry, Place, Section};
 use crate::check::index::Index;
 use crate::diagnostic::{Applicability, Fix};
 use crate::model::{Literal, Model, PredicateDecl, OBJECT};
@@ -16,8 +16,18 @@ pub(crate) struct Ctx<'m> {
 }
 
 impl<'m> Ctx<'m> {
-    pub fn new(m: &'m Model, ix: &'m Index<'m>) -> Ctx<'m> {
-        let entries = entries(m);
+    /// The context for fixing findings at `pointers`: only the sections they point into are
+    /// listed (an action, a declaration list, the problem).
+    pub fn new<'p>(
+        m: &'m Model,
+        ix: &'m Index<'m>,
+        pointers: impl IntoIterator<Item = &'p str>,
+    ) -> Ctx<'m> {
+        let sections: std::collections::BTreeSet<Section> = pointers
+            .into_iter()
+            .filter_map(|p| section_of(m, p))
+            .collect();
+        let entries = entries_in(m, &|s| sections.contains(&s));
         let by_pointer = entries
             .iter()
             .enumerate()
@@ -31,7 +41,7 @@ impl<'m> Ctx<'m> {
         }
     }
 
-    /// The entry at a finding's pointer.
+    /// The entry at a finding's pointer (one of those the context was made for).
     pub fn at(&self, pointer: &str) -> Option<&Entry> {
         self.by_pointer.get(pointer).map(|&i| &self.entries[i])
     }

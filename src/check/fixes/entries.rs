@@ -40,8 +40,49 @@ fn text(s: impl ToString) -> Value {
     Value::String(s.to_string())
 }
 
+/// The parts of a model its entries are listed by: each declaration list, each action, the problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub(crate) enum Section {
+    Types,
+    Constants,
+    Predicates,
+    Functions,
+    Derived,
+    Action(usize),
+    Problem,
+}
+
+/// The section a pointer into the model as written points into.
+pub(crate) fn section_of(m: &Model, pointer: &str) -> Option<Section> {
+    let mut tokens = pointer.strip_prefix('/')?.split('/');
+    Some(match tokens.next()? {
+        "types" => Section::Types,
+        "constants" => Section::Constants,
+        "predicates" => Section::Predicates,
+        "functions" => Section::Functions,
+        "derived" => Section::Derived,
+        "problem" => Section::Problem,
+        "actions" => {
+            let source: usize = tokens.next()?.parse().ok()?;
+            let ai =
+                (0..m.actions.len()).find(|&ai| m.source_map.original("/actions", ai) == source);
+            Section::Action(if m.source_map.is_identity() {
+                source
+            } else {
+                ai?
+            })
+        }
+        _ => return None,
+    })
+}
+
 /// Every entry of the model, in model order.
 pub(crate) fn entries(m: &Model) -> Vec<Entry> {
+    entries_in(m, &|_| true)
+}
+
+/// The entries of the sections `want` takes, in model order.
+pub(crate) fn entries_in(m: &Model, want: &dyn Fn(Section) -> bool) -> Vec<Entry> {
     let mut out = Vec::new();
     let mut push = |pointer: String, place: Place, value: Value| {
         out.push(Entry {
@@ -50,32 +91,45 @@ pub(crate) fn entries(m: &Model) -> Vec<Entry> {
             value,
         })
     };
-    for (i, t) in m.types.iter().enumerate() {
-        push(m.pointer("/types", i), Place::Type(i), text(t));
+    if want(Section::Types) {
+        for (i, t) in m.types.iter().enumerate() {
+            push(m.pointer("/types", i), Place::Type(i), text(t));
+        }
     }
-    for (i, c) in m.constants.iter().enumerate() {
-        push(m.pointer("/constants", i), Place::Constant(i), text(c));
+    if want(Section::Constants) {
+        for (i, c) in m.constants.iter().enumerate() {
+            push(m.pointer("/constants", i), Place::Constant(i), text(c));
+        }
     }
-    for (i, p) in m.predicates.iter().enumerate() {
-        push(m.pointer("/predicates", i), Place::Predicate(i), text(p));
+    if want(Section::Predicates) {
+        for (i, p) in m.predicates.iter().enumerate() {
+            push(m.pointer("/predicates", i), Place::Predicate(i), text(p));
+        }
     }
-    for (i, f) in m.functions.iter().enumerate() {
-        push(m.pointer("/functions", i), Place::Function(i), text(f));
+    if want(Section::Functions) {
+        for (i, f) in m.functions.iter().enumerate() {
+            push(m.pointer("/functions", i), Place::Function(i), text(f));
+        }
     }
-    for (i, d) in m.derived.iter().enumerate() {
-        let at = m.pointer("/derived", i);
-        push(
-            format!("{at}/signature"),
-            Place::DerivedSignature(i),
-            text(d.signature()),
-        );
-        push(
-            format!("{at}/formula"),
-            Place::DerivedFormula(i),
-            text(&d.formula),
-        );
+    if want(Section::Derived) {
+        for (i, d) in m.derived.iter().enumerate() {
+            let at = m.pointer("/derived", i);
+            push(
+                format!("{at}/signature"),
+                Place::DerivedSignature(i),
+                text(d.signature()),
+            );
+            push(
+                format!("{at}/formula"),
+                Place::DerivedFormula(i),
+                text(&d.formula),
+            );
+        }
     }
     for (ai, a) in m.actions.iter().enumerate() {
+        if !want(Section::Action(ai)) {
+            continue;
+        }
         push(
             m.action_pointer(ai, "signature"),
             Place::Signature(ai),
@@ -106,6 +160,9 @@ pub(crate) fn entries(m: &Model) -> Vec<Entry> {
         }
     }
     let p = &m.problem;
+    if !want(Section::Problem) {
+        return out;
+    }
     for (i, o) in p.objects.iter().enumerate() {
         push(m.pointer("/problem/objects", i), Place::Object(i), text(o));
     }

@@ -23,8 +23,9 @@ mod nearest;
 mod problem;
 mod reach;
 mod rename;
+mod trial;
 mod types;
-pub mod verify;
+pub(crate) mod verify;
 
 use super::index::Index;
 use crate::diagnostic::{Code, Diagnostic, Fix};
@@ -33,6 +34,7 @@ pub use apply::{apply_machine_fixes, Applied, FixRun};
 pub(crate) use ctx::Ctx;
 pub use fields::propose_for_reader;
 pub use reach::propose_for_step4;
+pub(crate) use trial::{AsWritten, Canonical};
 pub(crate) use types::implied_type;
 
 /// At most this many fixes per finding.
@@ -51,7 +53,7 @@ pub(crate) fn propose(model: &Model, ix: &Index, diags: &mut [Diagnostic]) {
     if diags.is_empty() {
         return;
     }
-    let ctx = Ctx::new(model, ix);
+    let ctx = Ctx::new(model, ix, diags.iter().map(|d| d.path.as_str()));
     for d in diags.iter_mut() {
         let mut fixes = for_finding(&ctx, d);
         fixes.truncate(MAX_FIXES);

@@ -18,7 +18,7 @@ pub fn propose_for_step4(model: &Model, diags: &mut [Diagnostic]) {
         return;
     }
     let ix = Index::new(model);
-    let ctx = Ctx::new(model, &ix);
+    let ctx = Ctx::new(model, &ix, diags.iter().map(|d| d.path.as_str()));
     for d in diags.iter_mut() {
         let (fixes, why) = match d.code {
             Code::UnreachableGoal => (goal(&ctx, &d.path), "the goal is not a plain literal"),

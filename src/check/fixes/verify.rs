@@ -3,9 +3,9 @@
 //! its code and no more errors of any code; then the fixes go best first and the suggestion names
 //! the first.
 
+use super::trial::Trier;
 use crate::diagnostic::{Applicability, Code, Diagnostic, Severity};
-use crate::patch;
-use serde_json::Value;
+use crate::model::ReadOutcome;
 use std::collections::HashMap;
 
 /// Errors by code, and findings of every severity by code.
@@ -34,23 +34,22 @@ impl Tally {
     }
 }
 
-/// Verifies the fixes of `diags`, the findings of the model written as `source`; `recheck` reads
-/// and checks a patched document (without proposing fixes).
-pub fn verify(
-    source: &Value,
+/// Verifies the fixes of `diags`, the findings of the model `trier` applies patches to; `recheck`
+/// checks what reading a patched document gives (without proposing fixes).
+pub(crate) fn verify<T: Trier>(
+    trier: &T,
     diags: &mut [Diagnostic],
-    recheck: &dyn Fn(&Value) -> Vec<Diagnostic>,
+    recheck: &dyn Fn(ReadOutcome) -> Vec<Diagnostic>,
 ) {
     let before = Tally::of(diags);
     for d in diags.iter_mut() {
         let code = d.code;
         d.fixes.retain_mut(|f| {
-            let mut doc = source.clone();
-            if patch::apply(&mut doc, &f.patch).is_err() {
+            let Some(doc) = trier.apply(&f.patch) else {
                 return false;
-            }
+            };
             if f.applicability == Applicability::Machine
-                && !Tally::of(&recheck(&doc)).improves_on(&before, code)
+                && !Tally::of(&recheck(trier.read(doc))).improves_on(&before, code)
             {
                 f.applicability = Applicability::Maybe;
             }
@@ -62,7 +61,7 @@ pub fn verify(
 }
 
 /// Without the document as written the fixes cannot be tried: none stays `machine`.
-pub fn unverified(diags: &mut [Diagnostic]) {
+pub(crate) fn unverified(diags: &mut [Diagnostic]) {
     for d in diags.iter_mut() {
         for f in &mut d.fixes {
             if f.applicability == Applicability::Machine {
