@@ -109,35 +109,38 @@ pub fn run_suite(model: &Model, suite: &Path, limits: &Limits) -> BehaviourSumma
 pub fn render_failing(b: &BehaviourSummary) -> String {
     let mut out = String::new();
     for (i, c) in b.failing().enumerate() {
-        out.push_str(&format!(
-            "{}. {} (expects {}): {}\n",
-            i + 1,
-            c.label,
-            c.expect,
-            c.evidence.summary
-        ));
-        let e = &c.evidence;
-        if let (Some(step), Some(action)) = (e.failing_step, &e.failing_action) {
-            out.push_str(&format!("   step {step} {action} fails"));
-            if let Some(l) = &e.failing_literal {
-                out.push_str(&format!(": {l} is false there"));
-            }
-            out.push('\n');
-        }
-        if !e.goals_left_false.is_empty() {
-            out.push_str(&format!(
-                "   goals left false: {}\n",
-                e.goals_left_false.join(", ")
-            ));
-        }
-        if let Some(plan) = &e.plan {
-            out.push_str("   plan found:\n");
-            for step in plan {
-                out.push_str(&format!("     {step}\n"));
-            }
-        }
+        render_case(i + 1, c, &mut out);
     }
     out
+}
+
+/// Case `c` as item `n` of a behaviour-feedback prompt: what it expects, what was found, the
+/// failing step and literal, the goals left false and the plan found.
+pub fn render_case(n: usize, c: &CaseLine, out: &mut String) {
+    out.push_str(&format!(
+        "{n}. {} (expects {}): {}\n",
+        c.label, c.expect, c.evidence.summary
+    ));
+    let e = &c.evidence;
+    if let (Some(step), Some(action)) = (e.failing_step, &e.failing_action) {
+        out.push_str(&format!("   step {step} {action} fails"));
+        if let Some(l) = &e.failing_literal {
+            out.push_str(&format!(": {l} is false there"));
+        }
+        out.push('\n');
+    }
+    if !e.goals_left_false.is_empty() {
+        out.push_str(&format!(
+            "   goals left false: {}\n",
+            e.goals_left_false.join(", ")
+        ));
+    }
+    if let Some(plan) = &e.plan {
+        out.push_str("   plan found:\n");
+        for step in plan {
+            out.push_str(&format!("     {step}\n"));
+        }
+    }
 }
 
 /// One witness of a difference, as journaled: the steps in the model's vocabulary, which side
@@ -334,24 +337,28 @@ pub fn render_witnesses(r: &ReferenceCheck) -> String {
         r.domain
     );
     for (i, w) in r.witnesses.iter().enumerate() {
-        let who = match w.accepted_by.as_str() {
-            "candidate" => "your model accepts these steps and the reference does not",
-            "reference" => "the reference accepts these steps and your model does not",
-            _ => "both accept these steps, with other effects",
-        };
-        out.push_str(&format!(
-            "{}. ({}) {who}; they part at step {}: {}\n",
-            i + 1,
-            w.kind,
-            w.diverges_at,
-            w.detail
-        ));
-        if let Some(l) = &w.literal {
-            out.push_str(&format!("   literal: {l}\n"));
-        }
-        for step in &w.candidate_plan {
-            out.push_str(&format!("     {step}\n"));
-        }
+        render_witness(i + 1, w, "the reference", &mut out);
     }
     out
+}
+
+/// Witness `w` as item `n` of a behaviour-feedback prompt: which side accepts its steps (the
+/// model's or `other`'s, "the reference"), where the sides part and what differs there, the
+/// literal and the steps.
+pub fn render_witness(n: usize, w: &WitnessLine, other: &str, out: &mut String) {
+    let who = match w.accepted_by.as_str() {
+        "candidate" => format!("your model accepts these steps and {other} does not"),
+        "reference" => format!("{other} accepts these steps and your model does not"),
+        _ => "both accept these steps, with other effects".to_string(),
+    };
+    out.push_str(&format!(
+        "{n}. ({}) {who}; they part at step {}: {}\n",
+        w.kind, w.diverges_at, w.detail
+    ));
+    if let Some(l) = &w.literal {
+        out.push_str(&format!("   literal: {l}\n"));
+    }
+    for step in &w.candidate_plan {
+        out.push_str(&format!("     {step}\n"));
+    }
 }

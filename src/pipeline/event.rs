@@ -361,6 +361,27 @@ pub enum Event {
         completed: bool,
         reason: String,
     },
+    /// A human chose failing behaviour of the current model (the TUI's `f`): the next LLM call is
+    /// one behaviour round about these items only, sent even at the iteration limit. A finished
+    /// run is reopened for it, and finishes again once the answer is decided and its model checked
+    /// (no behaviour round follows by itself).
+    FeedbackChosen {
+        fingerprint: Fingerprint,
+        items: Vec<super::chosen_item::ChosenItem>,
+        by: Actor,
+    },
+    /// A human chose the run's behaviour test suite (absolute; `None`: the run has none any more),
+    /// in place of `--tests`; a resume keeps it.
+    SuiteChosen {
+        tests: Option<String>,
+        by: Actor,
+    },
+    /// A human chose the run's reference domain (and problem; absolute, empty: none any more), in
+    /// place of `--reference`; a resume keeps it.
+    ReferenceChosen {
+        reference: Vec<String>,
+        by: Actor,
+    },
     /// The session was resumed by a new process with work left to do. A run that had stopped on an
     /// LLM failure is reopened: the failed call stays in the journal above, and the same step is asked
     /// again as a new attempt. A run that finished for any other reason is never resumed.

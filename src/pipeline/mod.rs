@@ -6,14 +6,17 @@
 //! - `metrics`: the paper's Table II per run (`report.json`); `outputs`: a run's files (run and TUI
 //!   export), written as one set by `export_set`; `journal`: the append-only session file.
 //! - `step4_findings`: step 4's findings grouped for the final check; `behaviour_check`: a test
-//!   suite's verdicts on an iteration's model, as journaled.
+//!   suite's verdicts on an iteration's model, as journaled; `behaviour_feedback` (and
+//!   `chosen_item`, as journaled): the failing behaviour a human chose to send to the LLM.
 //! - `verify`: what a resume checks before it trusts a journal.
 //! - `scenario`: the paper's five ready goals.
 
 pub mod backend;
 pub mod behaviour_change;
 pub mod behaviour_check;
+pub mod behaviour_feedback;
 pub mod behaviour_steps;
+pub mod chosen_item;
 pub mod engine;
 pub mod event;
 pub mod export_set;

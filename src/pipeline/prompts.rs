@@ -230,14 +230,25 @@ pub fn build(
             let mut against = Vec::new();
             let mut count = 0;
             let mut list = String::new();
-            if let Some(b) = plan.and_then(|p| p.behaviour.as_ref()) {
+            // What a human chose (the TUI's `f`), and only that; else every failure.
+            let chosen = state
+                .chosen
+                .as_ref()
+                .zip(plan)
+                .filter(|(c, p)| p.fingerprint.as_ref() == Some(&c.fingerprint));
+            if let Some((c, p)) = chosen {
+                let (what, n, text) = super::behaviour_feedback::render(p, &c.items);
+                against.push(what);
+                count = n;
+                list = text;
+            } else if let Some(b) = plan.and_then(|p| p.behaviour.as_ref()) {
                 against.push(format!("the test suite {}", b.suite));
                 count += b.failing().count();
                 list.push_str(&super::behaviour_check::render_failing(b));
             }
             if let Some(r) = plan
                 .and_then(|p| p.reference.as_ref())
-                .filter(|r| r.differs())
+                .filter(|r| r.differs() && chosen.is_none())
             {
                 against.push(format!("the reference domain {}", r.domain));
                 count += r.witnesses.len();

@@ -208,6 +208,11 @@ pub struct RunState {
     /// The model the last behaviour-feedback call was about: when the LLM answers with that same
     /// model, asking again would only repeat the round, so the run finishes instead.
     pub behaviour_asked_for: Option<Fingerprint>,
+    /// The failing behaviour a human chose to send (`feedback_chosen`): the behaviour round about
+    /// these items, until the run finishes again (or a continue hands the run back to the loop).
+    pub chosen: Option<super::chosen_item::ChosenFeedback>,
+    /// Whether the chosen round's prompt was answered (a failed or cancelled call is asked again).
+    pub chosen_sent: bool,
     pub llm_failure: Option<String>,
     /// The step whose LLM call a human cancelled (the run stops; a resume asks it again).
     pub cancelled_call: Option<Step>,
@@ -281,6 +286,9 @@ impl RunState {
                 ..
             } => {
                 self.in_flight = None;
+                if *step == Step::Behaviour && self.chosen.is_some() {
+                    self.chosen_sent = true;
+                }
                 self.unprocessed = Some((*step, text.clone()));
                 self.unprocessed_cut_off = *cut_off_at;
                 self.count_call(*step);
@@ -453,6 +461,10 @@ impl RunState {
                         last.accepted.get_or_insert(false);
                     }
                 }
+                // A chosen round not yet asked was about the model rolled away from.
+                if !self.chosen_sent {
+                    self.chosen = None;
+                }
                 self.current = Some(cur);
                 self.unreadable = None;
                 self.unreadable_review = None;
@@ -465,7 +477,23 @@ impl RunState {
                 self.finished = None;
                 self.llm_failure = None;
                 self.cancelled_call = None;
+                self.chosen = None;
+                self.chosen_sent = false;
             }
+            Event::FeedbackChosen {
+                fingerprint, items, ..
+            } => {
+                self.chosen = Some(super::chosen_item::ChosenFeedback {
+                    fingerprint: fingerprint.clone(),
+                    items: items.clone(),
+                });
+                self.chosen_sent = false;
+                self.finished = None;
+                self.llm_failure = None;
+                self.cancelled_call = None;
+            }
+            Event::SuiteChosen { tests, .. } => self.tests = tests.clone(),
+            Event::ReferenceChosen { reference, .. } => self.reference = reference.clone(),
             Event::Step4Started {
                 job,
                 planner,
@@ -510,7 +538,13 @@ impl RunState {
             // Only a resume reads it (to check a directory an export may have left torn).
             Event::ExportStarted { .. } => {}
             Event::RunFinished { completed, reason } => {
-                self.finished = Some((*completed, reason.clone()))
+                self.finished = Some((*completed, reason.clone()));
+                // The chosen round is over once answered; one a failure or a cancel stopped is
+                // asked again by a resume.
+                if self.chosen_sent {
+                    self.chosen = None;
+                    self.chosen_sent = false;
+                }
             }
             Event::Resumed { .. } => {
                 // An LLM failure is the only stop a resume undoes: the failed call decided nothing,
@@ -618,6 +652,11 @@ impl RunState {
         if self.finished.is_some() && self.pending.is_some() {
             return Next::Review;
         }
+        // A chosen round's reply not yet turned into a proposal (a process stopped between them)
+        // in a run that finished meanwhile.
+        if let (Some(_), Some((step, _))) = (&self.finished, &self.unprocessed) {
+            return Next::Process(*step);
+        }
         if self.finished.is_some() {
             return Next::Done;
         }
@@ -674,6 +713,14 @@ impl RunState {
             }
             return Next::Call(Step::Model);
         };
+        // The behaviour a human chose is sent first, whatever the limit (it bounds the loop).
+        let chosen = self
+            .chosen
+            .as_ref()
+            .filter(|c| c.fingerprint == cur.fingerprint);
+        if chosen.is_some() && !self.chosen_sent && self.plan_for_current().is_some() {
+            return Next::Call(Step::Behaviour);
+        }
         if has_errors(&cur.diagnostics) || self.unreadable.is_some() || self.ask_again {
             if self.repairs && !self.repaired_current && has_errors(&cur.diagnostics) {
                 return Next::Repair;
@@ -690,6 +737,10 @@ impl RunState {
             }
             if self.ask_again && !has_errors(&cur.diagnostics) && self.plan_for_current().is_some()
             {
+                // Asked again about the chosen behaviour, with the reviewer's note.
+                if chosen.is_some() {
+                    return Next::Call(Step::Behaviour);
+                }
                 return Next::Call(Step::Feedback);
             }
             return Next::Call(Step::Correct);
@@ -709,7 +760,8 @@ impl RunState {
         let differs = reference.is_some_and(|r| r.differs());
         let failing = behaviour.is_some_and(|b| b.failed > 0) || differs;
         let unchanged = self.behaviour_asked_for.as_ref() == Some(&cur.fingerprint);
-        if failing && !limit_reached && !unchanged {
+        let human_round = self.chosen.is_some();
+        if failing && !limit_reached && !unchanged && !human_round {
             return Next::Call(Step::Behaviour);
         }
         let mut reason = match plan.goal_reachable {
@@ -729,7 +781,11 @@ impl RunState {
         if let Some(r) = reference {
             reason.push_str(&format!("; {}", r.verdict_line()));
         }
-        if failing && unchanged && !limit_reached {
+        if human_round {
+            reason.push_str(
+                " (the behaviour round you sent is done: f sends more, c continues the loop)",
+            );
+        } else if failing && unchanged && !limit_reached {
             reason.push_str(
                 " (the LLM's answer to the behaviour feedback left the model unchanged; \
                  a human must decide)",

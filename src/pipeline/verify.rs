@@ -279,6 +279,14 @@ fn out_of_order(s: &RunState, e: &Event, resumed: bool) -> Option<Distrust> {
         {
             no("for a step 4 that is not running")
         }
+        Event::FeedbackChosen { .. } if s.pending.is_some() || s.in_flight.is_some() => {
+            no("while a proposal or an LLM call waits")
+        }
+        Event::FeedbackChosen { fingerprint, .. }
+            if s.plan_for_current().and_then(|p| p.fingerprint.as_ref()) != Some(fingerprint) =>
+        {
+            no("for another model than the current one's step-4 result")
+        }
         Event::RunFinished { .. } if s.finished.is_some() => no("after the run finished"),
         Event::Resumed { .. } if !s.resumable() => no("for a run that had nothing left to do"),
         _ => None,

@@ -87,8 +87,8 @@ pub fn placeholder(has_checks: bool, step4: &str) -> String {
         format!("{step4} (the suite and the reference run with step 4)")
     } else {
         format!(
-            "{step4}. No behaviour checks in this run: start it with --tests SUITE.ptest.json \
-             and/or --reference DOMAIN.pddl [PROBLEM.pddl]"
+            "{step4}. No behaviour checks in this run: t chooses a test suite (SUITE.ptest.json), \
+             d a reference domain (DOMAIN.pddl [PROBLEM.pddl]), as --tests and --reference do"
         )
     }
 }
@@ -399,14 +399,16 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     }
     if s.behaviour.is_none() && s.reference.is_none() {
         lines.push(line(
-            "no suite or reference ran with this step 4: start the TUI with --tests \
-             SUITE.ptest.json or --reference DOMAIN.pddl [PROBLEM.pddl] (docs/tui.md)"
+            "no suite or reference ran with this step 4: t chooses a test suite, d a reference \
+             domain (docs/tui.md)"
                 .into(),
             Role::Muted,
         ));
     } else if !list.is_empty() {
         lines.push(line(
-            "↑ ↓ choose · ← → step through its plan, both sides side by side".into(),
+            "↑ ↓ choose · ← → step through its plan, both sides side by side · f sends a failing \
+             one to the LLM as feedback · t suite · d reference"
+                .into(),
             Role::Muted,
         ));
     }

@@ -82,6 +82,9 @@ pub enum Action {
     Find,
     FindNext,
     CancelCall,
+    SendFeedback,
+    ChooseSuite,
+    ChooseReference,
 }
 
 pub struct Binding {
@@ -441,6 +444,30 @@ pub static BINDINGS: &[Binding] = &[
         A::Close,
         "Esc",
         "stop stepping (back to the list)",
+    ),
+    b(
+        C::Behaviour,
+        K::Char('f'),
+        N,
+        A::SendFeedback,
+        "f",
+        "send the chosen failing case or witness to the LLM as feedback (reviewed)",
+    ),
+    b(
+        C::Behaviour,
+        K::Char('t'),
+        N,
+        A::ChooseSuite,
+        "t",
+        "choose the test suite (a path; empty clears it)",
+    ),
+    b(
+        C::Behaviour,
+        K::Char('d'),
+        N,
+        A::ChooseReference,
+        "d",
+        "choose the reference domain [problem] (empty clears it)",
     ),
     b(
         C::Review,

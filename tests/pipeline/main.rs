@@ -6,6 +6,7 @@ mod llm_mock;
 #[path = "../util/mod.rs"]
 mod util;
 
+mod behaviour_commands;
 mod behaviour_run;
 mod behaviour_steps;
 mod cancel;

@@ -467,10 +467,13 @@ fn variant(e: &Event) -> &'static str {
         Event::ExportStarted { .. } => "export_started",
         Event::Exported { .. } => "exported",
         Event::RunFinished { .. } => "run_finished",
+        Event::FeedbackChosen { .. } => "feedback_chosen",
+        Event::SuiteChosen { .. } => "suite_chosen",
+        Event::ReferenceChosen { .. } => "reference_chosen",
         Event::Resumed { .. } => "resumed",
     }
 }
-const VARIANTS: usize = 18;
+const VARIANTS: usize = 21;
 
 /// One of every event, with the awkward values a run writes (line breaks, floats, absent options,
 /// real diagnostics and repair edits).
@@ -646,6 +649,25 @@ fn every_event() -> Vec<Event> {
         Event::RunFinished {
             completed: false,
             reason: "the iteration limit".into(),
+        },
+        Event::FeedbackChosen {
+            fingerprint: "ab12".into(),
+            items: vec![
+                pddl_forge::pipeline::behaviour_feedback::ChosenItem::Case {
+                    index: 0,
+                    label: "no \"drop\"\tfirst".into(),
+                },
+                pddl_forge::pipeline::behaviour_feedback::ChosenItem::Change { index: 3 },
+            ],
+            by: pddl_forge::pipeline::Actor::Human,
+        },
+        Event::SuiteChosen {
+            tests: None,
+            by: pddl_forge::pipeline::Actor::Human,
+        },
+        Event::ReferenceChosen {
+            reference: vec!["/tmp/ref ✓.pddl".into(), "/tmp/p.pddl".into()],
+            by: pddl_forge::pipeline::Actor::Human,
         },
         Event::Resumed {
             version: "0.1.0".into(),

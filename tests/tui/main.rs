@@ -20,6 +20,7 @@ mod open;
 mod quit;
 mod resume_clock;
 mod snapshots;
+mod stage_commands;
 mod step4_findings;
 mod suspend;
 mod unreadable_review;

@@ -57,6 +57,9 @@ impl Engine {
                 self.notice("no LLM call is running");
                 Ok(())
             }
+            Command::SendFeedback { fingerprint, items } => self.send_feedback(fingerprint, items),
+            Command::ChooseSuite(path) => self.choose_suite(path),
+            Command::ChooseReference(files) => self.choose_reference(files),
             Command::Export { dir, overwrite } => {
                 let files = outputs::files(&self.state);
                 let shown = dir.display().to_string();

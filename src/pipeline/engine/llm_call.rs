@@ -82,6 +82,10 @@ impl Engine {
                         }
                     } => match c {
                         Some(Command::CancelCall) => break None,
+                        // Refused at once rather than served after the call.
+                        Some(c @ (Command::SendFeedback { .. }
+                        | Command::ChooseSuite(_)
+                        | Command::ChooseReference(_))) => self.refuse_during_call(&c),
                         Some(other) => self.queued.push_back(other),
                         None => self.commands = None,
                     },

@@ -4,6 +4,7 @@
 //! the session's one writer: reviews, roll backs, edits, repairs, step 4 and exports are commands it
 //! journals, and after the run finishes it stays and serves them until the channel closes.
 
+mod behaviour_commands;
 mod commands;
 mod llm_call;
 mod step4;
@@ -71,6 +72,9 @@ pub enum Progress {
     Idle,
     /// The answer to `Command::Export`: the directory written, or why not.
     Exported(Result<String, ExportError>),
+    /// The answer to `Command::ChooseSuite` and `Command::ChooseReference`: what the run checks
+    /// now, or why the files cannot be used (naming the file and the problem).
+    BehaviourChosen(Result<String, String>),
 }
 
 /// A reviewer's answer.
@@ -119,6 +123,19 @@ pub enum Command {
     Export { dir: PathBuf, overwrite: bool },
     /// Cancel the running LLM call (its request is aborted; journaled; the run stops, resumable).
     CancelCall,
+    /// Send these failing items of the current model's behaviour to the LLM as one behaviour round
+    /// (its answer reviewed like any proposal). `fingerprint` names the model their verdicts were
+    /// computed for: items of another model are refused, as are passes and unknowns.
+    SendFeedback {
+        fingerprint: crate::digest::Fingerprint,
+        items: Vec<crate::pipeline::behaviour_feedback::ChosenItem>,
+    },
+    /// Make this manifest the run's behaviour test suite (`None`: none), once it reads; step 4's
+    /// behaviour part then runs again on the current model.
+    ChooseSuite(Option<PathBuf>),
+    /// Make this domain (and problem) the run's reference (empty: none), once it reads; step 4's
+    /// behaviour part then runs again on the current model.
+    ChooseReference(Vec<PathBuf>),
 }
 
 #[derive(Debug, thiserror::Error)]

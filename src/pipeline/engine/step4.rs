@@ -24,6 +24,8 @@ pub(super) struct Job {
     fingerprint: Fingerprint,
     at: usize,
     planner: PlannerKind,
+    /// The planner it runs (a restart runs the same).
+    pub(super) runs: Planner,
     started: std::time::Instant,
 }
 
@@ -124,6 +126,31 @@ impl Engine {
 
     /// Starts step 4 on the current model, cancelling (and journaling as cancelled) one that runs.
     pub(super) fn start_step4(&mut self, planner: Planner) -> Result<(), EngineError> {
+        self.start_job(planner, None)
+    }
+
+    /// Step 4's behaviour part again on the current model, which `base` (its finished step-4
+    /// result) planned: the suite, the reference and the previous model as the run now has them,
+    /// the plan and its analysis kept. Journaled as a step 4 like any other.
+    pub(super) fn rerun_behaviour(&mut self, base: PlanSummary) -> Result<(), EngineError> {
+        let planner = match base.planner {
+            PlannerKind::FastDownward => self.opts.planner.clone(),
+            PlannerKind::Builtin => Planner::Builtin,
+        };
+        let base = PlanSummary {
+            behaviour: None,
+            reference: None,
+            previous: None,
+            ..base
+        };
+        self.start_job(planner, Some(base))
+    }
+
+    fn start_job(
+        &mut self,
+        planner: Planner,
+        base: Option<PlanSummary>,
+    ) -> Result<(), EngineError> {
         let Some(cur) = self.state.current.clone() else {
             self.notice("no model to plan with");
             return Ok(());
@@ -169,7 +196,10 @@ impl Engine {
             .flatten();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
-            let mut s = summarize(&model, &p, &limits, &dir);
+            let mut s = match base {
+                Some(s) => s,
+                None => summarize(&model, &p, &limits, &dir),
+            };
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
                 s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
             }
@@ -191,6 +221,7 @@ impl Engine {
             fingerprint: cur.fingerprint,
             at: cur.at,
             planner: PlannerKind::from(&planner),
+            runs: planner,
             started: std::time::Instant::now(),
         });
         Ok(())

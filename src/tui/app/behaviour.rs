@@ -36,7 +36,7 @@ impl App {
         }
     }
 
-    fn selected_entry(&self, s: &crate::pipeline::PlanSummary) -> Option<Entry> {
+    pub(super) fn selected_entry(&self, s: &crate::pipeline::PlanSummary) -> Option<Entry> {
         let list = behaviour_rows::entries(s);
         list.get(self.stage.sel.min(list.len().saturating_sub(1)))
             .copied()

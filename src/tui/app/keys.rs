@@ -44,7 +44,12 @@ impl App {
         if ctrl_c
             && matches!(
                 self.overlay,
-                Some(Overlay::Review { .. } | Overlay::Export { .. } | Overlay::Input { .. })
+                Some(
+                    Overlay::Review { .. }
+                        | Overlay::Export { .. }
+                        | Overlay::Input { .. }
+                        | Overlay::Choose(_)
+                )
             )
         {
             self.overlay = None;
@@ -53,6 +58,7 @@ impl App {
         match self.overlay.take() {
             Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
             Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
+            Some(Overlay::Choose(d)) => return self.on_choose_key(d, k),
             Some(Overlay::Review { scroll, right }) => return self.on_review_key(scroll, right, k),
             Some(Overlay::Export {
                 dir,
@@ -321,6 +327,9 @@ impl App {
             Action::StepPrev if self.focus == Pane::Behaviour => return self.step_stage(-1),
             Action::StepNext if self.focus == Pane::Behaviour => return self.step_stage(1),
             Action::Close if self.focus == Pane::Behaviour => return self.stop_stepping(),
+            Action::SendFeedback => return self.send_stage_feedback(),
+            Action::ChooseSuite => self.open_choose(super::Choosing::Suite),
+            Action::ChooseReference => self.open_choose(super::Choosing::Reference),
             Action::StepPrev => {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();

@@ -15,6 +15,8 @@ mod run;
 mod scroll;
 mod session;
 mod shown;
+mod stage_dialog;
+mod stage_feedback;
 mod step4;
 mod timeline;
 
@@ -24,6 +26,7 @@ pub use behaviour::{StageState, StageTrace, Stepping};
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
 pub use session::{Activity, Session};
+pub use stage_dialog::{ChooseDialog, Choosing};
 
 use super::editor::Editor;
 use super::msg::{Effect, Msg};
@@ -77,6 +80,8 @@ pub enum Overlay {
         scroll: u16,
     },
     ConfirmQuit,
+    /// The behaviour stage's suite or reference being chosen (`app/stage_dialog.rs`).
+    Choose(ChooseDialog),
     /// A roll back that would remove files of the session directory (a `run --out` directory's
     /// `domain.pddl`, `plan.txt`): asked before, naming them.
     ConfirmRollBack {

@@ -177,6 +177,7 @@ impl App {
                 self.working = None;
             }
             Progress::Exported(r) => self.on_exported(r),
+            Progress::BehaviourChosen(r) => self.on_behaviour_chosen(r),
             Progress::Event(e) => self.on_event(&e),
         }
         Vec::new()
@@ -189,7 +190,9 @@ impl App {
                 self.stream_step = Some(*step);
                 self.session.work_started();
             }
-            Event::Continued { .. } | Event::Resumed { .. } => self.session.work_started(),
+            Event::Continued { .. } | Event::Resumed { .. } | Event::FeedbackChosen { .. } => {
+                self.session.work_started()
+            }
             Event::Decided { .. } | Event::PlanTextAccepted { .. } | Event::RolledBack { .. } => {
                 self.session.decided();
                 self.trace = PlanTrace::NotAsked;

@@ -9,6 +9,7 @@ pub mod layout;
 pub mod model;
 pub mod overlays;
 pub mod plan_text;
+pub mod stage_dialog;
 pub mod start;
 pub mod status;
 pub mod step4;

@@ -20,6 +20,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         Overlay::Messages { scroll } => messages(app, f, area, *scroll),
         Overlay::Review { scroll, right } => review(app, f, area, *scroll, *right),
         Overlay::Input { purpose, text } => input(app, f, area, *purpose, text),
+        Overlay::Choose(d) => super::stage_dialog::render(app, f, area, d),
         Overlay::Editor(ed) => super::editor::render(app, f, area, ed),
         Overlay::Export {
             dir,
