@@ -303,6 +303,30 @@ async fn a_chosen_failing_case_is_the_only_feedback_and_its_answer_is_reviewed()
     assert_eq!(journaled, vec![(fp, chosen, Actor::Human)]);
     assert_eq!(Engine::recorded(&dir).unwrap(), state);
     Engine::resume(&dir, backend(vec![]), EngineOptions::default()).expect("trusted");
+
+    // A journal whose chosen feedback names another model than the one its result is for is
+    // not trusted.
+    let journal = dir.join("journal.jsonl");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let forged = text.replacen(
+        &format!(
+            "\"event\":\"feedback_chosen\",\"fingerprint\":\"{}\"",
+            journaled[0].0.as_str()
+        ),
+        &format!(
+            "\"event\":\"feedback_chosen\",\"fingerprint\":\"{}\"",
+            other.as_str()
+        ),
+        1,
+    );
+    assert_ne!(forged, text);
+    std::fs::write(&journal, forged).unwrap();
+    let refused = Engine::resume(&dir, backend(vec![]), EngineOptions::default()).err();
+    let said = refused.map(|e| e.to_string()).unwrap_or_default();
+    assert!(
+        said.contains("for another model than the current one's step-4 result"),
+        "{said}"
+    );
 }
 
 #[tokio::test]

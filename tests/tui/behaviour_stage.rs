@@ -286,7 +286,7 @@ fn a_failing_cases_plan_is_stepped_through_on_the_model() {
 
 /// The faulty model opened, then the clean one accepted after it (as an edit), and the clean
 /// model's step 4 with its comparison with the faulty one, as the engine's job computes it.
-fn change_app() -> App {
+pub fn change_app() -> App {
     use pddl_forge::pipeline::behaviour_change::compare_previous;
     use pddl_forge::pipeline::{Actor, Origin, Verdict};
     let mut a = app();

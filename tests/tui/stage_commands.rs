@@ -3,7 +3,7 @@
 //! model), and `t` / `d` choose the run's suite and reference in a dialog that shows why files
 //! cannot be used; a resumed session keeps what was chosen and shows the same stage.
 
-use crate::behaviour_stage::{drops_anything, stage_app};
+use crate::behaviour_stage::{change_app, drops_anything, stage_app};
 use crate::tui_support::*;
 use crossterm::event::KeyCode;
 use pddl_forge::pipeline::behaviour_feedback::ChosenItem;
@@ -51,6 +51,32 @@ fn f_sends_the_selected_failing_case_or_witness_and_refuses_a_pass() {
     a.update(code(KeyCode::Down));
     let fx = a.update(key('f'));
     assert_eq!(sent(&fx).1, [ChosenItem::Witness { index: 0 }]);
+}
+
+#[test]
+fn f_sends_a_change_from_the_previous_model_as_unwanted() {
+    let mut a = change_app();
+    a.update(key('5'));
+    let fx = a.update(key('f'));
+    assert_eq!(sent(&fx).1, [ChosenItem::Change { index: 0 }]);
+    assert!(a
+        .notice_text()
+        .unwrap()
+        .contains("sending change 1 from iteration 0 to the LLM"));
+    // The prompt's words for it: the earlier model's behaviour is the intended one.
+    let plan = a.run.plan_for_current().unwrap();
+    let (against, n, text) =
+        pddl_forge::pipeline::behaviour_feedback::render(plan, &[ChosenItem::Change { index: 0 }]);
+    assert_eq!(n, 1);
+    assert!(
+        against.contains("the previous accepted model (iteration 0)"),
+        "{against}"
+    );
+    assert!(text.contains("behave as iteration 0 did here"), "{text}");
+    assert!(
+        text.contains("iteration 0 accepts these steps and your model does not"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -173,6 +199,13 @@ fn the_suite_chosen_in_the_dialog_runs_a_chosen_case_is_reviewed_and_a_resume_ke
         "{text}"
     );
     assert_eq!(live.app.run.tests, Some(suite.display().to_string()));
+    // The message line says what the checks found, not only step 4's verdict.
+    let said = live.app.notice_text().unwrap();
+    assert!(
+        said.starts_with("step 4: solved")
+            && said.contains("; behaviour: 1 of 2 cases pass, 1 fails"),
+        "{said}"
+    );
 
     // f on the failing case: one behaviour round about it, reviewed like any proposal.
     live.send(code(KeyCode::Down));

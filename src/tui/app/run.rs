@@ -237,10 +237,15 @@ impl App {
         self.refresh_review();
         if let Event::Planned { summary, .. } = e {
             if self.run.plan_for_current() == Some(summary) {
-                self.info(format!(
-                    "step 4: {} — {}",
-                    summary.status, summary.verdict_text
-                ));
+                // With the behaviour verdicts (what a new suite or reference is run again for).
+                let mut said = format!("step 4: {} — {}", summary.status, summary.verdict_text);
+                if let Some(b) = &summary.behaviour {
+                    said.push_str(&format!("; {}", b.verdict_line()));
+                }
+                if let Some(r) = &summary.reference {
+                    said.push_str(&format!("; {}", r.verdict_line()));
+                }
+                self.info(said);
             }
         }
     }
