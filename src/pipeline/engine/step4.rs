@@ -166,20 +166,22 @@ impl Engine {
         let id = self.next_job.max(self.state.last_step4_job + 1);
         self.next_job = id + 1;
         let limits_base = Limits::standard(self.opts.plan_timeout);
+        // A behaviour-only run is journaled with the planner that made its plan.
+        let kind = base
+            .as_ref()
+            .map_or(PlannerKind::from(&planner), |b| b.planner);
         self.record(Event::Step4Started {
             job: id,
-            planner: PlannerKind::from(&planner),
+            planner: kind,
             timeout_seconds: self.opts.plan_timeout.as_secs_f64(),
             memory_bytes: limits_base.max_memory_bytes.map(|m| m as u64),
             fingerprint: cur.fingerprint.clone(),
         })?;
-        self.send(Progress::Working {
-            what: format!(
-                "step 4 ({}) on iteration {}",
-                PlannerKind::from(&planner),
-                cur.at
-            ),
-        });
+        let what = match base {
+            Some(_) => format!("the behaviour checks on iteration {}", cur.at),
+            None => format!("step 4 ({kind}) on iteration {}", cur.at),
+        };
+        self.send(Progress::Working { what });
         let flag = Arc::new(AtomicBool::new(false));
         let limits = Limits {
             cancel: Some(flag.clone()),
@@ -220,7 +222,7 @@ impl Engine {
             handle,
             fingerprint: cur.fingerprint,
             at: cur.at,
-            planner: PlannerKind::from(&planner),
+            planner: kind,
             runs: planner,
             started: std::time::Instant::now(),
         });
