@@ -24,6 +24,8 @@ pub(super) struct Job {
     fingerprint: Fingerprint,
     at: usize,
     planner: PlannerKind,
+    /// The planner it runs (a restart runs the same).
+    pub(super) runs: Planner,
     started: std::time::Instant,
 }
 
@@ -124,6 +126,31 @@ impl Engine {
 
     /// Starts step 4 on the current model, cancelling (and journaling as cancelled) one that runs.
     pub(super) fn start_step4(&mut self, planner: Planner) -> Result<(), EngineError> {
+        self.start_job(planner, None)
+    }
+
+    /// Step 4's behaviour part again on the current model, which `base` (its finished step-4
+    /// result) planned: the suite, the reference and the previous model as the run now has them,
+    /// the plan and its analysis kept. Journaled as a step 4 like any other.
+    pub(super) fn rerun_behaviour(&mut self, base: PlanSummary) -> Result<(), EngineError> {
+        let planner = match base.planner {
+            PlannerKind::FastDownward => self.opts.planner.clone(),
+            PlannerKind::Builtin => Planner::Builtin,
+        };
+        let base = PlanSummary {
+            behaviour: None,
+            reference: None,
+            previous: None,
+            ..base
+        };
+        self.start_job(planner, Some(base))
+    }
+
+    fn start_job(
+        &mut self,
+        planner: Planner,
+        base: Option<PlanSummary>,
+    ) -> Result<(), EngineError> {
         let Some(cur) = self.state.current.clone() else {
             self.notice("no model to plan with");
             return Ok(());
@@ -139,20 +166,22 @@ impl Engine {
         let id = self.next_job.max(self.state.last_step4_job + 1);
         self.next_job = id + 1;
         let limits_base = Limits::standard(self.opts.plan_timeout);
+        // A behaviour-only run is journaled with the planner that made its plan.
+        let kind = base
+            .as_ref()
+            .map_or(PlannerKind::from(&planner), |b| b.planner);
         self.record(Event::Step4Started {
             job: id,
-            planner: PlannerKind::from(&planner),
+            planner: kind,
             timeout_seconds: self.opts.plan_timeout.as_secs_f64(),
             memory_bytes: limits_base.max_memory_bytes.map(|m| m as u64),
             fingerprint: cur.fingerprint.clone(),
         })?;
-        self.send(Progress::Working {
-            what: format!(
-                "step 4 ({}) on iteration {}",
-                PlannerKind::from(&planner),
-                cur.at
-            ),
-        });
+        let what = match base {
+            Some(_) => format!("the behaviour checks on iteration {}", cur.at),
+            None => format!("step 4 ({kind}) on iteration {}", cur.at),
+        };
+        self.send(Progress::Working { what });
         let flag = Arc::new(AtomicBool::new(false));
         let limits = Limits {
             cancel: Some(flag.clone()),
@@ -169,7 +198,10 @@ impl Engine {
             .flatten();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
-            let mut s = summarize(&model, &p, &limits, &dir);
+            let mut s = match base {
+                Some(s) => s,
+                None => summarize(&model, &p, &limits, &dir),
+            };
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
                 s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
             }
@@ -190,7 +222,8 @@ impl Engine {
             handle,
             fingerprint: cur.fingerprint,
             at: cur.at,
-            planner: PlannerKind::from(&planner),
+            planner: kind,
+            runs: planner,
             started: std::time::Instant::now(),
         });
         Ok(())

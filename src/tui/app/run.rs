@@ -177,6 +177,7 @@ impl App {
                 self.working = None;
             }
             Progress::Exported(r) => self.on_exported(r),
+            Progress::BehaviourChosen(r) => self.on_behaviour_chosen(r),
             Progress::Event(e) => self.on_event(&e),
         }
         Vec::new()
@@ -189,7 +190,9 @@ impl App {
                 self.stream_step = Some(*step);
                 self.session.work_started();
             }
-            Event::Continued { .. } | Event::Resumed { .. } => self.session.work_started(),
+            Event::Continued { .. } | Event::Resumed { .. } | Event::FeedbackChosen { .. } => {
+                self.session.work_started()
+            }
             Event::Decided { .. } | Event::PlanTextAccepted { .. } | Event::RolledBack { .. } => {
                 self.session.decided();
                 self.trace = PlanTrace::NotAsked;
@@ -234,10 +237,15 @@ impl App {
         self.refresh_review();
         if let Event::Planned { summary, .. } = e {
             if self.run.plan_for_current() == Some(summary) {
-                self.info(format!(
-                    "step 4: {} — {}",
-                    summary.status, summary.verdict_text
-                ));
+                // With the behaviour verdicts (what a new suite or reference is run again for).
+                let mut said = format!("step 4: {} — {}", summary.status, summary.verdict_text);
+                if let Some(b) = &summary.behaviour {
+                    said.push_str(&format!("; {}", b.verdict_line()));
+                }
+                if let Some(r) = &summary.reference {
+                    said.push_str(&format!("; {}", r.verdict_line()));
+                }
+                self.info(said);
             }
         }
     }
