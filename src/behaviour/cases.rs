@@ -1,51 +1,16 @@
-//! Running one case of a suite under a time limit: the planner for `solvable` and `unsolvable`,
-//! the validator for `valid`, `invalid` and every expected plan. Each case passes, fails or is
-//! unknown (a limit stopped it, or the planner could not decide), never a guess, with its evidence.
+//! Running the cases of a suite within one time budget: the planner for `solvable` and
+//! `unsolvable`, the validator for `valid`, `invalid` and every expected plan, the behavioural
+//! comparison for `reference`. Each case passes, fails or is unknown (a limit stopped it, the time
+//! budget was spent before it, or the planner or the comparison could not decide), never a guess,
+//! with its evidence.
 
+use super::budget::Budget;
+use super::evidence::{sentence, unknown};
+pub use super::evidence::{CaseStatus, Evidence};
 use super::suite::{Expect, SuiteCase};
 use crate::plan::{solve_validated, validate_limited, Limits, Outcome, PlanFile, Validation};
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 use std::path::Path;
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum CaseStatus {
-    Pass,
-    Fail,
-    Unknown,
-}
-
-impl CaseStatus {
-    pub fn word(self) -> &'static str {
-        match self {
-            CaseStatus::Pass => "pass",
-            CaseStatus::Fail => "fail",
-            CaseStatus::Unknown => "unknown",
-        }
-    }
-}
-
-/// What a case's verdict rests on. Every field is present in JSON; `null` (or `[]`) where the
-/// case has nothing to say.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(default)]
-pub struct Evidence {
-    /// One sentence: what was found.
-    pub summary: String,
-    /// The plan the planner found (`solvable`, or a failed `unsolvable`), one step per entry.
-    pub plan: Option<Vec<String>>,
-    /// The plan file the verdict is about (`valid`, `invalid`, an expected plan).
-    pub plan_file: Option<String>,
-    /// The 1-based step that fails, and the step as written.
-    pub failing_step: Option<usize>,
-    pub failing_action: Option<String>,
-    /// The precondition that is false at the failing step, ground.
-    pub failing_literal: Option<String>,
-    /// The goal literals still false after every step applied.
-    pub goals_left_false: Vec<String>,
-    /// The limit or planner message when the case is unknown.
-    pub stopped: Option<String>,
-}
 
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CaseResult {
@@ -100,10 +65,42 @@ fn check_plan(
     (verdict, validation_evidence(file, &v))
 }
 
-/// Runs `case` under `limits` (each case gets the whole limit).
+/// Runs `cases` in order within one budget of `limits`' timeout: each case gets what the cases
+/// before it left, a case that gets nothing is `unknown`. `each` sees every result as it comes.
+/// Cancelling stops at the next case (the cases after it are not in the result).
+pub fn run_cases(
+    cases: &[SuiteCase],
+    limits: &Limits,
+    mut each: impl FnMut(&SuiteCase, &CaseResult),
+) -> Vec<CaseResult> {
+    let budget = Budget::new(limits);
+    let mut out = Vec::with_capacity(cases.len());
+    for case in cases {
+        if limits.cancelled() {
+            break;
+        }
+        let r = if budget.spent() {
+            let (status, evidence) = unknown(budget.spent_message("this case"));
+            CaseResult {
+                label: case.label.clone(),
+                status,
+                expect: case.expect.word(),
+                evidence,
+            }
+        } else {
+            run_case(case, &budget.limits())
+        };
+        each(case, &r);
+        out.push(r);
+    }
+    out
+}
+
+/// Runs `case` under `limits` (all of them its own).
 pub fn run_case(case: &SuiteCase, limits: &Limits) -> CaseResult {
     let (status, evidence) = match case.expect {
         Expect::Solvable | Expect::Unsolvable => planned(case, limits),
+        Expect::Reference => super::reference_case::compared(case, limits),
         Expect::Valid | Expect::Invalid => {
             let (file, plan) = case
                 .plan
@@ -194,17 +191,6 @@ fn planned(case: &SuiteCase, limits: &Limits) -> (CaseStatus, Evidence) {
     }
 }
 
-fn unknown(message: String) -> (CaseStatus, Evidence) {
-    (
-        CaseStatus::Unknown,
-        Evidence {
-            summary: format!("Not decided: {message}"),
-            stopped: Some(message),
-            ..Evidence::default()
-        },
-    )
-}
-
 /// Every expected plan must validate: the first that does not fails the case (a limit makes a
 /// passing case unknown).
 fn expected_plans(
@@ -236,28 +222,4 @@ fn expected_plans(
         return (status, e);
     }
     (status, evidence)
-}
-
-/// `s` ending as a sentence (a full stop added when it has none), so a sentence can follow it.
-fn sentence(s: &str) -> String {
-    let s = s.trim_end();
-    if s.is_empty() || s.ends_with(['.', '!', '?']) {
-        s.to_string()
-    } else {
-        format!("{s}.")
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::sentence;
-
-    #[test]
-    fn a_summary_without_a_full_stop_gets_one_before_the_next_sentence() {
-        assert_eq!(
-            sentence("goal literals are false at the end: at(b1, roomb)"),
-            "goal literals are false at the end: at(b1, roomb)."
-        );
-        assert_eq!(sentence("Step 1 fails. "), "Step 1 fails.");
-    }
 }

@@ -298,6 +298,9 @@ pub fn compare(
         stopped.push("the time limit cut the breadth-first exploration short".into());
     }
     explored.breadth_first = breadth;
+    // Differences the exploration saw that the validator did not confirm in both vocabularies
+    // (never reported as witnesses, and never a `no-difference-found` either).
+    let mut unconfirmed = 0usize;
     for f in found {
         let w = match f {
             Found::Step { side, steps } => {
@@ -310,6 +313,7 @@ pub fn compare(
             } => parted(&steps, side, Some(literal), false, &sides, &left()),
             Found::Goal { side, steps } => parted(&steps, side, None, true, &sides, &left()),
         };
+        unconfirmed += usize::from(w.is_none());
         witnesses.extend(w);
     }
 
@@ -339,7 +343,7 @@ pub fn compare(
                     && last.as_deref() == action_of(x, side)
             });
             if !known && witnesses.len() < opts.keep {
-                witnesses.extend(rejected(
+                let w = rejected(
                     Kind::Step,
                     steps,
                     side,
@@ -347,11 +351,22 @@ pub fn compare(
                     &sides,
                     "found by a random walk",
                     &left(),
-                ));
+                );
+                unconfirmed += usize::from(w.is_none());
+                witnesses.extend(w);
             }
         }
     }
     explored.walks = Some(opts.walks);
+    if witnesses.is_empty() && (unconfirmed > 0 || shares != [1.0, 1.0]) {
+        complete = false;
+        stopped.push(format!(
+            "the exploration saw {} difference(s) that the validator does not confirm in both \
+             vocabularies (a step of an action without a counterpart whose name the other side \
+             uses?)",
+            unconfirmed.max(1)
+        ));
+    }
     explored.complete = complete;
     explored.stopped = (!stopped.is_empty()).then(|| stopped.join("; "));
     explored.seconds = started.elapsed().as_secs_f64();

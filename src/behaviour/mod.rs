@@ -4,7 +4,9 @@
 //!
 //! - [`suite`]: reads a manifest strictly (an unknown field is an error naming it) and resolves
 //!   each case to the task it runs on.
-//! - [`cases`]: runs a case under a time limit: pass, fail or unknown (a limit), with its evidence.
+//! - [`cases`]: runs the cases within one time budget ([`budget`]): pass, fail or unknown (a
+//!   limit), with their evidence; [`reference_case`] the cases that expect no difference from a
+//!   reference.
 //! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed.
 //! - [`settle`]: what the proposal leaves: the `--align` file, names without a counterpart.
 //! - [`translate`]: both sides on one problem, each in its own vocabulary.
@@ -17,9 +19,13 @@
 
 pub mod agreement;
 pub mod align;
+pub mod budget;
 pub mod cases;
 pub mod compare;
+mod evidence;
 pub mod explore;
+mod goal_formula;
+mod reference_case;
 pub mod settle;
 pub mod stepping;
 pub mod suite;
@@ -28,11 +34,13 @@ pub mod translate;
 pub mod witness;
 
 pub use align::{Alignment, Side, Unaligned};
-pub use cases::{run_case, CaseResult, CaseStatus, Evidence};
+pub use budget::Budget;
+pub use cases::{run_case, run_cases, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
 pub use settle::{read_alignment, AlignmentError, Unmatched};
 pub use suite::{
-    check_manifest, read_suite, CaseTask, Expect, Suite, SuiteCase, SuiteError, UnderTest,
+    check_manifest, read_suite, CaseReference, CaseTask, Expect, Suite, SuiteCase, SuiteError,
+    UnderTest,
 };
 pub use suite_error::{CaseError, ManifestError, ReadError};
-pub use witness::{Kind, Witness};
+pub use witness::{Kind, Witness, WitnessRecord};

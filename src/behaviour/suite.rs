@@ -1,8 +1,11 @@
 //! A test-suite manifest (`*.ptest.json`) as the VS Code PDDL extension writes it, with the
-//! `expect`, `plan` and `failsAt` fields added per case, read strictly, and each case resolved to
-//! the domain and problem it runs on (paths relative to the manifest; an omitted one is the model
-//! under test).
+//! `expect`, `plan`, `failsAt`, `reference`, `referenceProblem` and `align` fields added per case,
+//! read strictly, and each case resolved to the domain and problem it runs on (paths relative to
+//! the manifest; an omitted one is the model under test) and, for `expect: reference`, the
+//! reference it is compared with.
 
+use super::align::Alignment;
+use super::settle::read_alignment;
 pub use super::suite_error::SuiteError;
 use super::suite_error::{CaseError, ManifestError, ReadError};
 use crate::check::findings_of_text;
@@ -31,6 +34,8 @@ pub enum Expect {
     Valid,
     /// The case's `plan` does not (at step `failsAt` when given).
     Invalid,
+    /// The comparison with the case's `reference` finds no difference.
+    Reference,
     /// Only the case's `expectedPlans`, each of which must validate (a manifest without `expect`).
     ExpectedPlans,
 }
@@ -42,6 +47,7 @@ impl Expect {
             Expect::Unsolvable => "unsolvable",
             Expect::Valid => "valid",
             Expect::Invalid => "invalid",
+            Expect::Reference => "reference",
             Expect::ExpectedPlans => "expectedPlans",
         }
     }
@@ -75,6 +81,11 @@ struct CaseSpec {
     expect: Option<String>,
     plan: Option<String>,
     fails_at: Option<usize>,
+    /// `expect: reference`: the reference domain, its problem (both sides then run on it) and an
+    /// alignment file as `compare --align` reads it.
+    reference: Option<String>,
+    reference_problem: Option<String>,
+    align: Option<String>,
 }
 
 /// The model a suite tests: what a case without its own domain or problem runs on.
@@ -97,6 +108,19 @@ pub struct SuiteCase {
     pub plan: Option<(PathBuf, PlanFile)>,
     /// The `expectedPlans`: path and plan of each.
     pub expected_plans: Vec<(PathBuf, PlanFile)>,
+    /// The reference of an `expect: reference` case.
+    pub reference: Option<CaseReference>,
+}
+
+/// What an `expect: reference` case compares its model with.
+pub struct CaseReference {
+    pub model: Model,
+    /// Both sides run on the reference's problem (`referenceProblem` given); else on the case's.
+    pub own_problem: bool,
+    /// The reference's files, for messages.
+    pub from: String,
+    /// The case's `align` file, read against both models (empty without one).
+    pub alignment: Alignment,
 }
 
 /// The task a case runs on, and where its parts came from (for messages).
@@ -223,7 +247,7 @@ fn resolve_case(
         Some("unsolvable") => Expect::Unsolvable,
         Some("valid") => Expect::Valid,
         Some("invalid") => Expect::Invalid,
-        Some("reference") => return Err(CaseError::ExpectReference),
+        Some("reference") => Expect::Reference,
         Some(other) => {
             return Err(CaseError::UnknownExpect(
                 crate::text::sanitize(other).into_owned(),
@@ -242,9 +266,26 @@ fn resolve_case(
         Some(0) => return Err(CaseError::FailsAtZero),
         _ => {}
     }
+    let compares = spec.reference.is_some() || spec.reference_problem.is_some();
+    if expect == Expect::Reference && spec.reference.is_none() {
+        return Err(CaseError::ReferenceMissing);
+    }
+    if expect != Expect::Reference && (compares || spec.align.is_some()) {
+        return Err(CaseError::ReferenceNotRead);
+    }
     let domain = spec.domain.as_ref().or(default_domain.as_ref());
     let problem = spec.problem.as_ref().or(default_problem.as_ref());
-    let task = case_task(base, domain, problem, under_test)?;
+    let mut task = case_task(base, domain, problem, under_test)?;
+    let reference = match &spec.reference {
+        Some(rel) => Some(case_reference(
+            base,
+            rel,
+            spec.reference_problem.as_ref(),
+            spec.align.as_ref(),
+            &mut task,
+        )?),
+        None => None,
+    };
     let read_plan = |rel: &String| -> Result<(PathBuf, PlanFile), CaseError> {
         let p = base.join(rel);
         let text = read_bounded(&p, MAX_FILE_BYTES)?;
@@ -272,6 +313,52 @@ fn resolve_case(
         task,
         plan,
         expected_plans,
+        reference,
+    })
+}
+
+/// The reference of an `expect: reference` case: its domain (and problem), PDDL or a JSON model,
+/// imported (its warnings among the case's), and the case's `align` file read against it and the
+/// case's model.
+fn case_reference(
+    base: &Path,
+    domain: &String,
+    problem: Option<&String>,
+    align: Option<&String>,
+    task: &mut CaseTask,
+) -> Result<CaseReference, CaseError> {
+    let (d, from) = part(base, Some(domain), None, true)?;
+    let p = problem
+        .map(|rel| part(base, Some(rel), None, false))
+        .transpose()?;
+    let imported = import(&d, p.as_ref().map(|x| &x.0)).map_err(|e| {
+        CaseError::ReferenceImport(crate::text::sanitize(&e.to_string()).into_owned())
+    })?;
+    task.warnings.extend(
+        imported
+            .warnings
+            .iter()
+            .map(|w| format!("the reference: {}", crate::text::sanitize(&w.to_string()))),
+    );
+    let alignment = match align {
+        None => Alignment::default(),
+        Some(rel) => {
+            let path = base.join(rel);
+            let text = read_bounded(&path, MAX_FILE_BYTES)?;
+            read_alignment(&text, &task.model, &imported.model).map_err(|e| CaseError::Align {
+                message: crate::text::sanitize(&e.to_string()).into_owned(),
+                path,
+            })?
+        }
+    };
+    Ok(CaseReference {
+        model: imported.model,
+        own_problem: p.is_some(),
+        from: match &p {
+            Some((_, pf)) => format!("{from} with {pf}"),
+            None => from,
+        },
+        alignment,
     })
 }
 

@@ -53,13 +53,18 @@ pub enum CaseError {
                     file in `problem`"
     )]
     PreProcess,
-    #[error(
-        "`expect: reference` needs the behavioural comparison with a reference \
-                        domain, which this version does not have yet"
-    )]
-    ExpectReference,
+    #[error("`expect: reference` needs a `reference` domain to compare with")]
+    ReferenceMissing,
+    #[error("`reference`, `referenceProblem` and `align` are read only with `expect: reference`")]
+    ReferenceNotRead,
+    /// The reference's PDDL import failed (its message, sanitised).
+    #[error("the reference: {0}")]
+    ReferenceImport(String),
+    /// The case's `align` file cannot be used against the case's model and its reference.
+    #[error("{}: {message}", .path.display())]
+    Align { path: PathBuf, message: String },
     /// An `expect` word that is none of the known ones (sanitised).
-    #[error("`expect` is `{0}`; it is one of solvable, unsolvable, valid, invalid")]
+    #[error("`expect` is `{0}`; it is one of solvable, unsolvable, valid, invalid, reference")]
     UnknownExpect(String),
     /// An `expect` (its word) that checks a plan, without a `plan` file.
     #[error("`expect: {0}` needs a `plan` file")]

@@ -3,6 +3,7 @@
 //! vocabularies' steps and atoms.
 
 use super::align::{Alignment, Side, Unaligned};
+use super::goal_formula::{translate_goal, Missing};
 use crate::model::{Literal, Model, ObjectDecl, EQUALITY, OBJECT};
 use std::collections::{BTreeMap, HashMap};
 
@@ -58,12 +59,15 @@ fn literals(
 }
 
 /// Puts `from`'s problem into `into`'s vocabulary: `objs` maps every object of `from`'s problem
-/// (and its constants) to its name in `into`, `ty` gives each its type there.
+/// (and its constants) to its name in `into`, `ty` gives each its type there, `var_ty` the type
+/// there of a quantified variable's type in a goal formula.
+#[allow(clippy::too_many_arguments)]
 fn translate(
     from: &Model,
     into: &Model,
     objs: &BTreeMap<String, String>,
     ty: impl Fn(&str, &str) -> Result<String, Unaligned>,
+    var_ty: &dyn Fn(&str) -> Option<String>,
     preds: &HashMap<String, String>,
     into_side: Side,
     bad: &mut Vec<Unaligned>,
@@ -96,20 +100,36 @@ fn translate(
             ));
         }
     }
-    if !from.problem.goal_formulas.is_empty() {
-        bad.push(unaligned(
-            "goal",
-            into_side.other(),
-            &from.problem.name,
-            "a goal beyond literals is not put into the other vocabulary".into(),
-        ));
+    let mut goal_formulas = Vec::new();
+    for f in &from.problem.goal_formulas {
+        match translate_goal(f, preds, objs, var_ty) {
+            Ok(g) => goal_formulas.push(g),
+            Err(Missing::Predicate(p)) => bad.push(unaligned(
+                "goal",
+                into_side.other(),
+                &p,
+                format!(
+                    "a predicate the goal's formula uses, with no counterpart in the {}",
+                    into_side.word()
+                ),
+            )),
+            Err(Missing::Type(t)) => bad.push(unaligned(
+                "goal",
+                into_side.other(),
+                &t,
+                format!(
+                    "a type the goal's formula quantifies over, with no counterpart in the {}",
+                    into_side.word()
+                ),
+            )),
+        }
     }
     m.problem = crate::model::Problem {
         name: from.problem.name.clone(),
         objects,
         init: literals(&from.problem.init, preds, objs),
         goal: literals(&from.problem.goal, preds, objs),
-        goal_formulas: Vec::new(),
+        goal_formulas,
         numeric_init: from
             .problem
             .numeric_init
@@ -208,11 +228,28 @@ pub fn sides(
                         )),
                     }
                 };
+            // A reference type's candidate counterpart: the one candidate type aligned to it.
+            let var_ty = |rt: &str| -> Option<String> {
+                let mut from: Vec<&String> = a
+                    .types
+                    .iter()
+                    .filter(|(_, v)| v.as_deref() == Some(rt))
+                    .map(|(k, _)| k)
+                    .collect();
+                if from.len() > 1 {
+                    from.retain(|t| *t != OBJECT);
+                }
+                match from[..] {
+                    [t] => Some(t.clone()),
+                    _ => None,
+                }
+            };
             let cand = translate(
                 r,
                 c,
                 &from_r,
                 ty,
+                &var_ty,
                 &predicates_back,
                 Side::Candidate,
                 &mut bad,
@@ -246,7 +283,23 @@ pub fn sides(
                     )),
                 }
             };
-            let refm = translate(c, r, &from_c, ty, &predicates, Side::Reference, &mut bad);
+            let var_ty = |ct: &str| -> Option<String> {
+                match a.types.get(ct) {
+                    Some(Some(t)) => Some(t.clone()),
+                    _ if ct == OBJECT => Some(OBJECT.into()),
+                    _ => None,
+                }
+            };
+            let refm = translate(
+                c,
+                r,
+                &from_c,
+                ty,
+                &var_ty,
+                &predicates,
+                Side::Reference,
+                &mut bad,
+            );
             (c.clone(), refm, from_c, Side::Candidate)
         };
     let mut seen: HashMap<&String, &String> = HashMap::new();

@@ -40,6 +40,45 @@ pub struct Witness {
     pub detail: String,
 }
 
+/// A witness as a case's evidence keeps it (and a journal reads it back): every field of
+/// [`Witness`], owned.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct WitnessRecord {
+    /// `plan`, `step`, `effects` or `goal`.
+    pub kind: String,
+    pub candidate_plan: Vec<String>,
+    pub reference_plan: Vec<String>,
+    pub accepted_by: String,
+    pub diverges_at: usize,
+    pub literal: Option<String>,
+    pub detail: String,
+}
+
+impl Kind {
+    pub fn word(self) -> &'static str {
+        match self {
+            Kind::Plan => "plan",
+            Kind::Step => "step",
+            Kind::Effects => "effects",
+            Kind::Goal => "goal",
+        }
+    }
+}
+
+impl From<&Witness> for WitnessRecord {
+    fn from(w: &Witness) -> Self {
+        WitnessRecord {
+            kind: w.kind.word().to_string(),
+            candidate_plan: w.candidate_plan.clone(),
+            reference_plan: w.reference_plan.clone(),
+            accepted_by: w.accepted_by.to_string(),
+            diverges_at: w.diverges_at,
+            literal: w.literal.clone(),
+            detail: w.detail.clone(),
+        }
+    }
+}
+
 /// A step in one vocabulary put into the other: the aligned action, every object by its
 /// counterpart (a name with no counterpart stays as it is).
 pub fn translate_step(step: &PlanStep, to: Side, sides: &Sides) -> PlanStep {
@@ -162,7 +201,7 @@ pub fn rejected(
         other.word(),
         match step_text {
             Some(s) if at <= steps.len() => format!("rejects step {at} {s}: {why}"),
-            _ => why,
+            _ => format!("rejects it: {why}"),
         }
     );
     Some(Witness {

@@ -86,6 +86,10 @@ pub struct EngineArgs {
     /// back to the LLM within --max-iterations.
     #[arg(long, num_args = 1..=2, value_names = ["DOMAIN", "PROBLEM"])]
     pub reference: Vec<PathBuf>,
+    /// An alignment of the model's names with the reference's (`pddl-forge compare --align`'s
+    /// JSON) that fixes or completes the one proposed, read again each iteration.
+    #[arg(long, value_name = "ALIGN.json", requires = "reference")]
+    pub align: Option<PathBuf>,
 }
 
 impl EngineArgs {
@@ -113,6 +117,7 @@ impl EngineArgs {
                     .iter()
                     .map(|p| readable("--reference", p))
                     .collect::<anyhow::Result<_>>()?,
+                align: self.align.as_deref().map(alignment_file).transpose()?,
             },
             prompts_dir: self.prompts.clone(),
             planner,
@@ -130,6 +135,17 @@ fn suite(path: &std::path::Path) -> anyhow::Result<PathBuf> {
     let abs = std::path::absolute(path)
         .map_err(|e| anyhow::anyhow!("--tests {}: {e}", path.display()))?;
     pddl_forge::behaviour::check_manifest(&abs).map_err(|e| anyhow::anyhow!("--tests: {e}"))?;
+    Ok(abs)
+}
+
+/// The `--align` file as an absolute path, once it reads as an alignment (whether its names exist
+/// is checked against each model and the reference when they are compared): a file that cannot be
+/// used is refused before anything runs.
+fn alignment_file(path: &std::path::Path) -> anyhow::Result<PathBuf> {
+    let abs = readable("--align", path)?;
+    let text = super::input::read_text(&abs)?;
+    serde_json::from_str::<pddl_forge::behaviour::Alignment>(&text)
+        .map_err(|e| anyhow::anyhow!("--align {}: {e}", path.display()))?;
     Ok(abs)
 }
 

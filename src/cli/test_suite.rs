@@ -3,7 +3,7 @@
 
 use super::schema::TestJson;
 use super::{input, Format, EXIT_OK, EXIT_PROBLEMS, EXIT_UNUSABLE};
-use pddl_forge::behaviour::{read_suite, run_case, CaseStatus, UnderTest};
+use pddl_forge::behaviour::{read_suite, run_cases, CaseStatus, UnderTest};
 use pddl_forge::pddl::Source;
 use std::path::{Path, PathBuf};
 
@@ -51,7 +51,6 @@ pub fn run(suite: &Path, model: &[PathBuf], timeout: f64, format: Format) -> any
         Ok(s) => s,
         Err(e) => return unusable(&e.to_string()),
     };
-    let mut results = Vec::with_capacity(suite_read.cases.len());
     for case in &suite_read.cases {
         for w in &case.task.warnings {
             err!(
@@ -61,8 +60,10 @@ pub fn run(suite: &Path, model: &[PathBuf], timeout: f64, format: Format) -> any
                 case.label
             );
         }
-        let limits = super::plan::limits(timeout);
-        let r = run_case(case, &limits);
+    }
+    // One budget for the whole suite: each case gets what the cases before it left.
+    let limits = super::plan::limits(timeout);
+    let results = run_cases(&suite_read.cases, &limits, |_, r| {
         if format == Format::Human {
             out!(
                 "{} {} (expect {}): {}",
@@ -77,8 +78,7 @@ pub fn run(suite: &Path, model: &[PathBuf], timeout: f64, format: Format) -> any
                 }
             }
         }
-        results.push(r);
-    }
+    });
     let doc = TestJson::new(suite, results);
     match format {
         Format::Json => super::print_json(&doc)?,

@@ -30,7 +30,14 @@ pub fn compare_previous(
         domain: format!("iteration {at}"),
         ..ReferenceCheck::default()
     };
-    compare_into(&mut check, model, &earlier, false, limits);
+    compare_into(
+        &mut check,
+        model,
+        &earlier,
+        false,
+        &crate::behaviour::Alignment::default(),
+        limits,
+    );
     PreviousCheck {
         at,
         fingerprint,

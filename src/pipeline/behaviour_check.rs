@@ -2,7 +2,7 @@
 //! path, each case's verdict and evidence, the counts), and the words a prompt, a progress line or
 //! a report says about it.
 
-use crate::behaviour::{read_suite, run_case, CaseStatus, Evidence, UnderTest};
+use crate::behaviour::{read_suite, run_cases, CaseStatus, Evidence, UnderTest};
 use crate::model::Model;
 use crate::plan::Limits;
 use serde::{Deserialize, Serialize};
@@ -13,7 +13,8 @@ use std::path::Path;
 pub struct CaseLine {
     pub label: String,
     pub status: CaseStatus,
-    /// What the case expects: `solvable`, `unsolvable`, `valid`, `invalid` or `expected-plans`.
+    /// What the case expects: `solvable`, `unsolvable`, `valid`, `invalid`, `reference` or
+    /// `expectedPlans`.
     pub expect: String,
     pub evidence: Evidence,
 }
@@ -68,10 +69,10 @@ impl BehaviourSummary {
     }
 }
 
-/// Runs the suite at `suite` on `model`: each case under `limits` (each gets the whole limit),
-/// in the manifest's order. The manifest is read again each time, so an edited suite counts from
-/// the next iteration on; a suite that cannot be read is a summary with its `error`, not a failure
-/// of the model.
+/// Runs the suite at `suite` on `model`, in the manifest's order, within one budget of `limits`'
+/// timeout (a case that gets no time is unknown). The manifest is read again each time, so an
+/// edited suite counts from the next iteration on; a suite that cannot be read is a summary with
+/// its `error`, not a failure of the model.
 pub fn run_suite(model: &Model, suite: &Path, limits: &Limits) -> BehaviourSummary {
     let mut s = BehaviourSummary {
         suite: suite.display().to_string(),
@@ -85,11 +86,7 @@ pub fn run_suite(model: &Model, suite: &Path, limits: &Limits) -> BehaviourSumma
             return s;
         }
     };
-    for case in &read.cases {
-        if limits.cancelled() {
-            break;
-        }
-        let r = run_case(case, limits);
+    for r in run_cases(&read.cases, limits, |_, _| {}) {
         match r.status {
             CaseStatus::Pass => s.passed += 1,
             CaseStatus::Fail => s.failed += 1,
@@ -128,6 +125,31 @@ pub fn render_failing(b: &BehaviourSummary) -> String {
             out.push_str(&format!(
                 "   goals left false: {}\n",
                 e.goals_left_false.join(", ")
+            ));
+        }
+        if let Some(w) = &e.witness {
+            out.push_str(&format!(
+                "   witness ({}, accepted by the {}, parts at step {}):\n",
+                w.kind,
+                if w.accepted_by == "candidate" {
+                    "model"
+                } else {
+                    w.accepted_by.as_str()
+                },
+                w.diverges_at
+            ));
+            for step in &w.candidate_plan {
+                out.push_str(&format!("     {step}\n"));
+            }
+            if let Some(l) = &w.literal {
+                out.push_str(&format!("   literal: {l}\n"));
+            }
+            continue;
+        }
+        if !e.unaligned.is_empty() {
+            out.push_str(&format!(
+                "   names not aligned with the reference: {}\n",
+                e.unaligned.join("; ")
             ));
         }
         if let Some(plan) = &e.plan {
@@ -246,6 +268,19 @@ pub fn compare_reference(
     problem: Option<&Path>,
     limits: &Limits,
 ) -> ReferenceCheck {
+    compare_reference_aligned(model, domain, problem, None, limits)
+}
+
+/// [`compare_reference`] with the alignment file `align` (as `compare --align` reads it, read
+/// again each time): one that cannot be read or names what does not exist makes a
+/// `cannot-compare` naming it.
+pub fn compare_reference_aligned(
+    model: &Model,
+    domain: &Path,
+    problem: Option<&Path>,
+    align: Option<&Path>,
+    limits: &Limits,
+) -> ReferenceCheck {
     let mut r = ReferenceCheck {
         domain: domain.display().to_string(),
         problem: problem.map(|p| p.display().to_string()),
@@ -259,26 +294,59 @@ pub fn compare_reference(
             return r;
         }
     };
-    compare_into(&mut r, model, &reference, problem.is_some(), limits);
+    let fixed = match align.map(|p| read_align(p, model, &reference)).transpose() {
+        Ok(a) => a.unwrap_or_default(),
+        Err(e) => {
+            r.verdict = crate::behaviour::Verdict::CannotCompare;
+            r.message = e;
+            return r;
+        }
+    };
+    compare_into(&mut r, model, &reference, problem.is_some(), &fixed, limits);
     r
 }
 
-/// Compares `model` with `reference` (on the reference's problem when `reference_problem`)
-/// within the time limit of `limits`, into `r`'s verdict, agreement, witnesses, alignment and
-/// message.
+/// The alignment file at `p`, bounded, read against both models; `Err` names the file.
+fn read_align(
+    p: &Path,
+    model: &Model,
+    reference: &Model,
+) -> Result<crate::behaviour::Alignment, String> {
+    let fail =
+        |e: String| crate::text::sanitize_line(&format!("{}: {e}", p.display())).into_owned();
+    let len = std::fs::metadata(p).map_err(|e| fail(e.to_string()))?.len();
+    if len > MAX_REFERENCE_BYTES {
+        return Err(fail(format!(
+            "{len} bytes, more than the {MAX_REFERENCE_BYTES} this reads"
+        )));
+    }
+    let text = std::fs::read_to_string(p).map_err(|e| fail(e.to_string()))?;
+    crate::behaviour::read_alignment(&text, model, reference).map_err(|e| fail(e.to_string()))
+}
+
+/// Compares `model` with `reference` (on the reference's problem when `reference_problem`), the
+/// alignment proposed around `fixed`, within the time limit of `limits`, into `r`'s verdict,
+/// agreement, witnesses, alignment and message. No time left is `unknown`.
 pub fn compare_into(
     r: &mut ReferenceCheck,
     model: &Model,
     reference: &Model,
     reference_problem: bool,
+    fixed: &crate::behaviour::Alignment,
     limits: &Limits,
 ) {
     let timeout = limits.timeout.unwrap_or(std::time::Duration::from_secs(30));
+    if timeout.is_zero() {
+        r.verdict = crate::behaviour::Verdict::Unknown;
+        r.message =
+            "the time budget of the behaviour checks was spent before this comparison ran".into();
+        return;
+    }
     let c = crate::behaviour::compare(
         model,
         reference,
         reference_problem,
-        &crate::behaviour::Alignment::default(),
+        fixed,
         &crate::behaviour::Options::standard(timeout),
     );
     r.verdict = c.verdict;

@@ -242,6 +242,10 @@ pub enum Event {
         /// (`--reference`, absolute), absent without one and in older journals; a resume keeps it.
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         reference: Vec<String>,
+        /// The alignment file of that comparison (`--align`, absolute), absent without one and in
+        /// older journals; a resume keeps it.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        align: Option<String>,
     },
     /// A prompt went to the LLM (the text, so a run can be audited).
     PromptSent {

@@ -25,6 +25,8 @@ pub struct RunConfig {
     /// A reference domain (and problem) every consistent model is compared with after step 4;
     /// the witnesses of a difference are fed back to the LLM within the iteration limit.
     pub reference: Vec<std::path::PathBuf>,
+    /// An alignment file (as `compare --align` reads it) for the `reference` comparison.
+    pub align: Option<std::path::PathBuf>,
 }
 
 impl Default for RunConfig {
@@ -35,6 +37,7 @@ impl Default for RunConfig {
             reachability_feedback: false,
             tests: None,
             reference: Vec::new(),
+            align: None,
         }
     }
 }
@@ -168,6 +171,8 @@ pub struct RunState {
     pub tests: Option<String>,
     /// The reference domain (and problem) of the run (`--reference`), as journaled.
     pub reference: Vec<String>,
+    /// The alignment file of the reference comparison (`--align`), as journaled.
+    pub align: Option<String>,
     pub started: bool,
     pub plan_text: Option<String>,
     pub current: Option<Current>,
@@ -254,11 +259,13 @@ impl RunState {
                 base_url,
                 tests,
                 reference,
+                align,
                 ..
             } => {
                 self.base_url = base_url.clone();
                 self.tests = tests.clone();
                 self.reference = reference.clone();
+                self.align = align.clone();
                 self.goal = goal.clone();
                 self.scenario = scenario.clone();
                 self.provider = Some(*provider);

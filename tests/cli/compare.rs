@@ -47,7 +47,7 @@ fn edited(domain: &str, from: &str, to: &str) -> String {
     domain.replacen(from, to, 1)
 }
 
-fn model(domain: &str, problem: Option<&str>) -> Model {
+pub fn model(domain: &str, problem: Option<&str>) -> Model {
     import(
         &Source::new("domain.pddl", domain),
         problem.map(|p| Source::new("problem.pddl", p)).as_ref(),
@@ -146,17 +146,48 @@ fn across(l: &Literal, c: &Comparison, to_reference: bool) -> Literal {
     Literal::pos(find(&c.alignment.predicates, &l.predicate), &args)
 }
 
-/// The checks that make `w` true, on the two tasks `c` ran.
-fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
-    let sides = c.sides.as_ref().unwrap();
+/// A witness as the checks read it: from a [`Witness`] or from a suite case's JSON evidence.
+pub struct Parted<'a> {
+    pub kind: &'a str,
+    pub candidate_plan: &'a [String],
+    pub reference_plan: &'a [String],
+    pub accepted_by: &'a str,
+    pub diverges_at: usize,
+    pub literal: Option<&'a str>,
+    pub detail: &'a str,
+}
+
+impl<'a> From<&'a Witness> for Parted<'a> {
+    fn from(w: &'a Witness) -> Self {
+        Parted {
+            kind: w.kind.word(),
+            candidate_plan: &w.candidate_plan,
+            reference_plan: &w.reference_plan,
+            accepted_by: w.accepted_by,
+            diverges_at: w.diverges_at,
+            literal: w.literal.as_deref(),
+            detail: &w.detail,
+        }
+    }
+}
+
+/// The checks that make `w` true, on the two tasks (`candidate`, `reference`) it was found on;
+/// `across` puts a literal into the other vocabulary (`true`: into the reference's).
+fn checks(
+    dir: &Path,
+    n: usize,
+    (candidate, reference): (&Model, &Model),
+    across: &dyn Fn(&Literal, bool) -> Literal,
+    w: &Parted,
+) -> Vec<Check> {
     let mut out = Vec::new();
     let tag = |side: &str, what: &str| format!("w{n}-{side}-{what}");
     let mut add =
         |side: &str, goal: Option<Vec<Literal>>, steps: usize, valid: bool, what: &str| {
             let (m, plan) = if side == "candidate" {
-                (&sides.candidate, &w.candidate_plan)
+                (candidate, w.candidate_plan)
             } else {
-                (&sides.reference, &w.reference_plan)
+                (reference, w.reference_plan)
             };
             let (domain, problem) = task(dir, &tag(side, what), m, goal);
             out.push(Check {
@@ -165,7 +196,7 @@ fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
                 plan: plan[..steps].to_vec(),
                 valid,
                 what: format!(
-                    "witness {n} ({:?}) on the {side}: {what}, {steps} step(s)",
+                    "witness {n} ({}) on the {side}: {what}, {steps} step(s)",
                     w.kind
                 ),
             });
@@ -177,15 +208,15 @@ fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
     match w.accepted_by {
         "both" => {
             assert_eq!(k, len);
-            let lit = literal(w.literal.as_deref().unwrap());
+            let lit = literal(w.literal.unwrap());
             add("candidate", free(), len, true, "every step applies");
             add("reference", free(), len, true, "every step applies");
             // The literal is said of the side it holds on; the other side gets its counterpart.
             let holds_on_candidate = w.detail.contains("holds on the candidate");
             let (lc, lr) = if holds_on_candidate {
-                (lit.clone(), across(&lit, c, true))
+                (lit.clone(), across(&lit, true))
             } else {
-                (across(&lit, c, false), lit.clone())
+                (across(&lit, false), lit.clone())
             };
             add(
                 "candidate",
@@ -208,10 +239,7 @@ fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
             } else {
                 "candidate"
             };
-            let whole_plan = matches!(
-                w.kind,
-                pddl_forge::behaviour::Kind::Plan | pddl_forge::behaviour::Kind::Goal
-            );
+            let whole_plan = matches!(w.kind, "plan" | "goal");
             if whole_plan {
                 add(side, None, len, true, "the plan reaches the goal");
             } else {
@@ -239,11 +267,30 @@ fn checks(dir: &Path, n: usize, c: &Comparison, w: &Witness) -> Vec<Check> {
 
 /// Runs every check through the independent validator in one call, and asserts each verdict.
 fn independently_true(c: &Comparison) {
-    assert!(!c.witnesses.is_empty());
+    let sides = c.sides.as_ref().unwrap();
+    let across = |l: &Literal, to_reference: bool| across(l, c, to_reference);
+    let parted: Vec<Parted> = c.witnesses.iter().map(Parted::from).collect();
+    witnesses_true(
+        (&sides.candidate, &sides.reference),
+        &across,
+        &parted,
+        &format!("{:#?}", c.witnesses),
+    );
+}
+
+/// Every witness of `witnesses`, found on the tasks `candidate` and `reference`, checked by the
+/// independent validator in one call (`shown`: the witnesses, for a failure's message).
+pub fn witnesses_true(
+    sides: (&Model, &Model),
+    across: &dyn Fn(&Literal, bool) -> Literal,
+    witnesses: &[Parted],
+    shown: &str,
+) {
+    assert!(!witnesses.is_empty());
     let dir = tempfile::tempdir().unwrap();
     let mut all = Vec::new();
-    for (i, w) in c.witnesses.iter().enumerate() {
-        all.extend(checks(dir.path(), i + 1, c, w));
+    for (i, w) in witnesses.iter().enumerate() {
+        all.extend(checks(dir.path(), i + 1, sides, across, w));
     }
     let mut list = String::new();
     for (i, ch) in all.iter().enumerate() {
@@ -278,10 +325,9 @@ fn independently_true(c: &Comparison) {
         assert_eq!(
             line.starts_with("valid"),
             ch.valid,
-            "{}: the independent validator says {line}\nplan: {:?}\nwitnesses: {:#?}",
+            "{}: the independent validator says {line}\nplan: {:?}\nwitnesses: {shown}",
             ch.what,
             ch.plan,
-            c.witnesses
         );
     }
 }
@@ -720,4 +766,105 @@ fn a_limit_is_never_a_finding() {
     assert!(v["witnesses"].as_array().unwrap().is_empty());
     assert_eq!(v["explored"]["complete"], false);
     assert!(v["explored"]["stopped"].is_string(), "{v:#}");
+}
+
+#[test]
+fn a_difference_the_validator_cannot_confirm_is_never_no_difference_found() {
+    // drop aligned to nothing, though the reference has a drop of its own: the walks that drop a
+    // ball are rejected, yet such a step in the reference's names is the reference's drop, which
+    // applies. No witness can be confirmed, and the verdict must not say there is no difference.
+    let d = text(&util::bench("gripper/domain.pddl"));
+    let p = text(&util::bench("gripper/p01.pddl"));
+    let mut fixed = Alignment::default();
+    fixed.actions.insert("drop".into(), None);
+    let c = compare(
+        &model(&d, Some(&p)),
+        &model(&d, None),
+        false,
+        &fixed,
+        &opts(),
+    );
+    assert_ne!(c.verdict, Verdict::NoDifferenceFound, "{c:#?}");
+    let a = c.agreement.unwrap();
+    assert!(a.candidate_in_reference < 1.0, "{a:?}");
+    if c.witnesses.is_empty() {
+        assert_eq!(c.verdict, Verdict::Unknown);
+        assert!(c
+            .explored
+            .stopped
+            .as_deref()
+            .unwrap()
+            .contains("does not confirm"));
+    }
+}
+
+/// Miconic (benchmarks-adl, conditional effects) on `p`, its goal written as a formula: every
+/// passenger served, and a disjunction that always holds.
+fn miconic_with_formula_goal(p: &str) -> (String, String) {
+    let adl = util::benchmarks_adl_dir().join("miconic-simpleadl");
+    let d = text(&adl.join("domain.pddl"));
+    let p = text(&adl.join(p));
+    let goal = p.find("(:goal").unwrap();
+    let p = format!(
+        "{}(:goal (and (forall (?p - passenger) (served ?p)) (or (lift-at f0) (not (lift-at f0))))))\n",
+        &p[..goal]
+    );
+    (d, p)
+}
+
+#[test]
+fn a_goal_beyond_literals_is_put_into_the_other_vocabulary_and_checked_on_both_sides() {
+    let (d, p) = miconic_with_formula_goal("p03.pddl");
+    let rename = |s: &str| {
+        [
+            ("served", "done"),
+            ("lift-at", "elevator-at"),
+            ("passenger", "person"),
+            ("(:action stop", "(:action halt"),
+            ("domain miconic", "domain elevator"),
+        ]
+        .iter()
+        .fold(s.to_string(), |s, (a, b)| s.replace(a, b))
+    };
+    // A renamed copy, on its own problem: the goal's formula in the model's names, no difference.
+    let c = compare(
+        &model(&d, Some(&p)),
+        &model(&rename(&d), Some(&rename(&p))),
+        true,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(
+        c.verdict,
+        Verdict::NoDifferenceFound,
+        "{:#?} {:#?}",
+        c.unaligned,
+        c.reason
+    );
+    let a = c.agreement.unwrap();
+    assert_eq!(
+        (a.candidate_in_reference, a.reference_in_candidate),
+        (1.0, 1.0)
+    );
+    let goal = c.sides.as_ref().unwrap().candidate.problem.goal_formulas[0].to_string();
+    assert_eq!(goal, "forall(p: PASSENGER): served(p)");
+    assert_eq!(c.alignment.predicates["served"].as_deref(), Some("done"));
+    // A stop that serves every boarded passenger, wherever they go: the candidate reaches the
+    // goal where the reference does not, both sides' goal tested by the validator.
+    let faulty = edited(&d, "(destin ?p ?f))", "(or (destin ?p ?f) (boarded ?p)))");
+    let c = compare(
+        &model(&faulty, Some(&p)),
+        &model(&d, None),
+        false,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(c.verdict, Verdict::Differs, "{:#?}", c.unaligned);
+    let goal_witness = c.witnesses.iter().find(|w| {
+        w.accepted_by == "candidate"
+            && w.diverges_at == w.candidate_plan.len() + 1
+            && w.literal.as_deref() == Some("forall(p: PASSENGER): served(p)")
+    });
+    assert!(goal_witness.is_some(), "{:#?}", c.witnesses);
+    independently_true(&c);
 }

@@ -352,6 +352,8 @@ fn test_has_one_schema_and_its_evidence_one_shape() {
         "failing_literal",
         "goals_left_false",
         "stopped",
+        "witness",
+        "unaligned",
     ];
     for (what, file, code) in [("ran", &good, 1), ("unusable", &bad, 2)] {
         let v = json(&["test", &s(file)], &[], code);

@@ -10,4 +10,5 @@ mod fix;
 mod hardening;
 mod json_schema;
 mod plan;
+mod test_reference;
 mod test_suite;

@@ -522,3 +522,95 @@ fn step4_findings_carry_fixes_and_prompts_list_fixes_as_hints() {
         "{text}"
     );
 }
+
+#[tokio::test]
+async fn an_align_file_fixes_the_reference_alignment_and_the_journal_keeps_it() {
+    let t = tempfile::tempdir().unwrap();
+    let (d, p) = reference(t.path());
+    // The clean model is the reference, but the file says its `free` has no counterpart: the
+    // problem put into the model's names then frees no gripper, and the model picks nothing up.
+    let align = t.path().join("align.json");
+    std::fs::write(&align, r#"{"predicates": {"FREE": null}}"#).unwrap();
+    let dir = t.path().join("session");
+    let opts = EngineOptions {
+        config: RunConfig {
+            max_iterations: 2,
+            reference: vec![d.clone(), p.clone()],
+            align: Some(align.clone()),
+            ..RunConfig::default()
+        },
+        ..EngineOptions::default()
+    };
+    let backend = demo(CLEAN.into(), vec![CLEAN.into()]);
+    let mut e = Engine::start(&dir, backend, opts, "carry balls", None).unwrap();
+    e.run().await.unwrap();
+    let first = planned(&dir)[0].reference.clone().unwrap();
+    assert_eq!(
+        first.verdict,
+        pddl_forge::behaviour::Verdict::Differs,
+        "{first:?}"
+    );
+    assert_eq!(
+        first.alignment.as_ref().unwrap().predicates.get("free"),
+        Some(&None)
+    );
+    assert!(
+        first.witnesses.iter().any(|w| w.accepted_by == "reference"),
+        "{first:?}"
+    );
+    assert!(matches!(
+        &events(&dir)[0],
+        Event::RunStarted { align: Some(a), .. } if *a == align.display().to_string()
+    ));
+    // A file that names what the model does not have: cannot-compare, naming the file.
+    std::fs::write(&align, r#"{"actions": {"teleport": null}}"#).unwrap();
+    let model = pddl_forge::model::read_model(CLEAN).model.unwrap();
+    let r = pddl_forge::pipeline::behaviour_check::compare_reference_aligned(
+        &model,
+        &d,
+        Some(&p),
+        Some(&align),
+        &pddl_forge::plan::Limits::standard(Duration::from_secs(10)),
+    );
+    assert_eq!(r.verdict, pddl_forge::behaviour::Verdict::CannotCompare);
+    assert!(
+        r.message.contains("align.json") && r.message.contains("no action named teleport"),
+        "{}",
+        r.message
+    );
+}
+
+#[test]
+fn run_align_needs_a_reference_and_a_file_that_reads() {
+    let t = tempfile::tempdir().unwrap();
+    let (d, _) = reference(t.path());
+    let run = |extra: &[&str]| {
+        let out = t.path().join("run");
+        let mut args = vec![
+            "run",
+            "--scenario",
+            "gripper",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(extra);
+        let o = util::forge_demo(&args);
+        (
+            o.status.code(),
+            String::from_utf8_lossy(&o.stderr).into_owned(),
+        )
+    };
+    let junk = t.path().join("junk.json");
+    std::fs::write(&junk, "{\"fluents\": {}}").unwrap();
+    let (code, err) = run(&["--align", junk.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--reference"), "{err}");
+    let (code, err) = run(&[
+        "--reference",
+        d.to_str().unwrap(),
+        "--align",
+        junk.to_str().unwrap(),
+    ]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.contains("--align") && err.contains("fluents"), "{err}");
+}

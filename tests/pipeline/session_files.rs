@@ -555,6 +555,7 @@ fn every_event() -> Vec<Event> {
             base_url: Some("http://localhost:8080/v1".into()),
             tests: Some("/tmp/s.ptest.json".into()),
             reference: vec!["/tmp/ref.pddl".into()],
+            align: Some("/tmp/align.json".into()),
         },
         Event::PromptSent {
             step: Step::Feedback,

@@ -204,6 +204,7 @@ impl Engine {
                 .iter()
                 .map(|p| p.display().to_string())
                 .collect(),
+            align: c.align.as_ref().map(|p| p.display().to_string()),
         };
         e.record(started)?;
         Ok(e)
@@ -257,6 +258,7 @@ impl Engine {
         e.opts.config.reachability_feedback = e.state.reachability_feedback;
         e.opts.config.tests = e.state.tests.as_ref().map(PathBuf::from);
         e.opts.config.reference = e.state.reference.iter().map(PathBuf::from).collect();
+        e.opts.config.align = e.state.align.as_ref().map(PathBuf::from);
         if let Some(run) = e.state.step4_running.clone() {
             e.record(step4::interrupted(&run))?;
         }

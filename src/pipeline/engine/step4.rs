@@ -4,9 +4,10 @@
 //! nothing ever waits for a cancelled job — its thread stops at its next limit check.
 
 use super::{Engine, EngineError, Planner, Progress};
+use crate::behaviour::Budget;
 use crate::digest::Fingerprint;
 use crate::pipeline::behaviour_change::compare_previous;
-use crate::pipeline::behaviour_check::{compare_reference, run_suite};
+use crate::pipeline::behaviour_check::{compare_reference_aligned, run_suite};
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::{RunState, Step4Run};
 use crate::plan::{self, Limits, Status};
@@ -163,6 +164,7 @@ impl Engine {
         let p = planner.clone();
         let tests = self.opts.config.tests.clone();
         let reference = self.opts.config.reference.clone();
+        let align = self.opts.config.align.clone();
         // What this model changes in behaviour, in a run that checks behaviour.
         let previous = (tests.is_some() || !reference.is_empty())
             .then(|| previous_accepted(&self.state, cur.at, &cur.fingerprint))
@@ -170,17 +172,28 @@ impl Engine {
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
             let mut s = summarize(&model, &p, &limits, &dir);
+            // The behaviour checks share one budget of the step-4 time limit: each gets what
+            // those before it left (none left: `unknown`).
+            let budget = Budget::new(&limits);
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
-                s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
+                s.behaviour = Some(Box::new(run_suite(&model, &suite, &budget.limits())));
             }
             if let Some(domain) = reference.first().filter(|_| !limits.cancelled()) {
                 let problem = reference.get(1).map(std::path::PathBuf::as_path);
-                s.reference = Some(Box::new(compare_reference(
-                    &model, domain, problem, &limits,
+                s.reference = Some(Box::new(compare_reference_aligned(
+                    &model,
+                    domain,
+                    problem,
+                    align.as_deref(),
+                    &budget.limits(),
                 )));
             }
             if let Some(earlier) = previous.filter(|_| !limits.cancelled()) {
-                s.previous = Some(Box::new(compare_previous(&model, earlier, &limits)));
+                s.previous = Some(Box::new(compare_previous(
+                    &model,
+                    earlier,
+                    &budget.limits(),
+                )));
             }
             s
         });
