@@ -158,6 +158,24 @@ impl Side {
     }
 }
 
+/// A reference type's candidate counterpart: the one candidate type aligned to it (`OBJECT` only
+/// when no other is). `Err(true)`: none is, `Err(false)`: more than one.
+fn type_back(a: &Alignment, rt: &str) -> Result<String, bool> {
+    let mut from: Vec<&String> = a
+        .types
+        .iter()
+        .filter(|(_, v)| v.as_deref() == Some(rt))
+        .map(|(k, _)| k)
+        .collect();
+    if from.len() > 1 {
+        from.retain(|t| *t != OBJECT);
+    }
+    match from[..] {
+        [t] => Ok(t.clone()),
+        _ => Err(from.is_empty()),
+    }
+}
+
 fn pairs(map: &BTreeMap<String, Option<String>>) -> HashMap<String, String> {
     map.iter()
         .filter_map(|(k, v)| Some((k.clone(), v.clone()?)))
@@ -182,126 +200,99 @@ pub fn sides(
     let actions_back = back(&actions);
     let mut bad = Vec::new();
     let object_pairs = pairs(&a.objects);
-    let (candidate, reference, objects, problem_of) =
-        if r_has_problem {
-            // The reference's objects named as their candidate counterparts, else as they are.
-            let to_c = back(&object_pairs);
-            let from_r: BTreeMap<String, String> = r
-                .constants
-                .iter()
-                .chain(&r.problem.objects)
-                .map(|o| {
-                    let n = to_c.get(&o.name).cloned().unwrap_or_else(|| o.name.clone());
-                    (o.name.clone(), n)
-                })
-                .collect();
-            let c_types: HashMap<&str, &str> = c
-                .constants
-                .iter()
-                .chain(&c.problem.objects)
-                .map(|o| (o.name.as_str(), o.ty_or_object()))
-                .collect();
-            let ty =
-                |name: &str, rt: &str| -> Result<String, Unaligned> {
-                    if let Some(t) = to_c.get(name).and_then(|n| c_types.get(n.as_str())) {
-                        return Ok(t.to_string());
-                    }
-                    let mut from: Vec<&String> = a
-                        .types
-                        .iter()
-                        .filter(|(_, v)| v.as_deref() == Some(rt))
-                        .map(|(k, _)| k)
-                        .collect();
-                    if from.len() > 1 {
-                        from.retain(|t| *t != OBJECT);
-                    }
-                    match from[..] {
-                        [t] => Ok(t.clone()),
-                        _ => Err(unaligned(
-                            "type",
-                            Side::Reference,
-                            rt,
-                            format!(
+    let (candidate, reference, objects, problem_of) = if r_has_problem {
+        // The reference's objects named as their candidate counterparts, else as they are.
+        let to_c = back(&object_pairs);
+        let from_r: BTreeMap<String, String> = r
+            .constants
+            .iter()
+            .chain(&r.problem.objects)
+            .map(|o| {
+                let n = to_c.get(&o.name).cloned().unwrap_or_else(|| o.name.clone());
+                (o.name.clone(), n)
+            })
+            .collect();
+        let c_types: HashMap<&str, &str> = c
+            .constants
+            .iter()
+            .chain(&c.problem.objects)
+            .map(|o| (o.name.as_str(), o.ty_or_object()))
+            .collect();
+        let ty = |name: &str, rt: &str| -> Result<String, Unaligned> {
+            if let Some(t) = to_c.get(name).and_then(|n| c_types.get(n.as_str())) {
+                return Ok(t.to_string());
+            }
+            type_back(a, rt).map_err(|none| {
+                unaligned(
+                    "type",
+                    Side::Reference,
+                    rt,
+                    format!(
                         "object {name} is of this type, and {} candidate type is aligned to it",
-                        if from.is_empty() { "no" } else { "more than one" }
+                        if none { "no" } else { "more than one" }
                     ),
-                        )),
-                    }
-                };
-            // A reference type's candidate counterpart: the one candidate type aligned to it.
-            let var_ty = |rt: &str| -> Option<String> {
-                let mut from: Vec<&String> = a
-                    .types
-                    .iter()
-                    .filter(|(_, v)| v.as_deref() == Some(rt))
-                    .map(|(k, _)| k)
-                    .collect();
-                if from.len() > 1 {
-                    from.retain(|t| *t != OBJECT);
-                }
-                match from[..] {
-                    [t] => Some(t.clone()),
-                    _ => None,
-                }
-            };
-            let cand = translate(
-                r,
-                c,
-                &from_r,
-                ty,
-                &var_ty,
-                &predicates_back,
-                Side::Candidate,
-                &mut bad,
-            );
-            let objects = from_r.into_iter().map(|(rn, cn)| (cn, rn)).collect();
-            (cand, r.clone(), objects, Side::Reference)
-        } else {
-            let from_c: BTreeMap<String, String> = c
-                .constants
-                .iter()
-                .chain(&c.problem.objects)
-                .map(|o| {
-                    let n = object_pairs
-                        .get(&o.name)
-                        .cloned()
-                        .unwrap_or_else(|| o.name.clone());
-                    (o.name.clone(), n)
-                })
-                .collect();
-            let ty = |name: &str, ct: &str| -> Result<String, Unaligned> {
-                match a.types.get(ct) {
-                    Some(Some(t)) => Ok(t.clone()),
-                    _ if ct == OBJECT => Ok(OBJECT.into()),
-                    _ => Err(unaligned(
-                        "type",
-                        Side::Candidate,
-                        ct,
-                        format!(
-                            "object {name} is of this type, and it is aligned to no reference type"
-                        ),
-                    )),
-                }
-            };
-            let var_ty = |ct: &str| -> Option<String> {
-                match a.types.get(ct) {
-                    Some(Some(t)) => Some(t.clone()),
-                    _ if ct == OBJECT => Some(OBJECT.into()),
-                    _ => None,
-                }
-            };
-            let refm = translate(
-                c,
-                r,
-                &from_c,
-                ty,
-                &var_ty,
-                &predicates,
-                Side::Reference,
-                &mut bad,
-            );
-            (c.clone(), refm, from_c, Side::Candidate)
+                )
+            })
         };
+        let var_ty = |rt: &str| type_back(a, rt).ok();
+        let cand = translate(
+            r,
+            c,
+            &from_r,
+            ty,
+            &var_ty,
+            &predicates_back,
+            Side::Candidate,
+            &mut bad,
+        );
+        let objects = from_r.into_iter().map(|(rn, cn)| (cn, rn)).collect();
+        (cand, r.clone(), objects, Side::Reference)
+    } else {
+        let from_c: BTreeMap<String, String> = c
+            .constants
+            .iter()
+            .chain(&c.problem.objects)
+            .map(|o| {
+                let n = object_pairs
+                    .get(&o.name)
+                    .cloned()
+                    .unwrap_or_else(|| o.name.clone());
+                (o.name.clone(), n)
+            })
+            .collect();
+        let ty = |name: &str, ct: &str| -> Result<String, Unaligned> {
+            match a.types.get(ct) {
+                Some(Some(t)) => Ok(t.clone()),
+                _ if ct == OBJECT => Ok(OBJECT.into()),
+                _ => Err(unaligned(
+                    "type",
+                    Side::Candidate,
+                    ct,
+                    format!(
+                        "object {name} is of this type, and it is aligned to no reference type"
+                    ),
+                )),
+            }
+        };
+        let var_ty = |ct: &str| -> Option<String> {
+            match a.types.get(ct) {
+                Some(Some(t)) => Some(t.clone()),
+                _ if ct == OBJECT => Some(OBJECT.into()),
+                _ => None,
+            }
+        };
+        let refm = translate(
+            c,
+            r,
+            &from_c,
+            ty,
+            &var_ty,
+            &predicates,
+            Side::Reference,
+            &mut bad,
+        );
+        (c.clone(), refm, from_c, Side::Candidate)
+    };
     let mut seen: HashMap<&String, &String> = HashMap::new();
     for (cn, rn) in &objects {
         if let Some(other) = seen.insert(rn, cn) {

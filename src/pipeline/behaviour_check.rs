@@ -357,17 +357,17 @@ pub fn compare_into(
     r.witnesses = c
         .witnesses
         .iter()
-        .map(|w| WitnessLine {
-            kind: serde_json::to_value(w.kind)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_default(),
-            candidate_plan: w.candidate_plan.clone(),
-            reference_plan: w.reference_plan.clone(),
-            accepted_by: w.accepted_by.to_string(),
-            diverges_at: w.diverges_at,
-            literal: w.literal.clone(),
-            detail: w.detail.clone(),
+        .map(|w| {
+            let r = crate::behaviour::WitnessRecord::from(w);
+            WitnessLine {
+                kind: r.kind,
+                candidate_plan: r.candidate_plan,
+                reference_plan: r.reference_plan,
+                accepted_by: r.accepted_by,
+                diverges_at: r.diverges_at,
+                literal: r.literal,
+                detail: r.detail,
+            }
         })
         .collect();
     r.alignment = Some(c.alignment.clone());
