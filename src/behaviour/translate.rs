@@ -3,6 +3,7 @@
 //! vocabularies' steps and atoms.
 
 use super::align::{Alignment, Side, Unaligned};
+use super::goal_formula::{translate_goal, Missing};
 use crate::model::{Literal, Model, ObjectDecl, EQUALITY, OBJECT};
 use std::collections::{BTreeMap, HashMap};
 
@@ -58,12 +59,15 @@ fn literals(
 }
 
 /// Puts `from`'s problem into `into`'s vocabulary: `objs` maps every object of `from`'s problem
-/// (and its constants) to its name in `into`, `ty` gives each its type there.
+/// (and its constants) to its name in `into`, `ty` gives each its type there, `var_ty` the type
+/// there of a quantified variable's type in a goal formula.
+#[allow(clippy::too_many_arguments)]
 fn translate(
     from: &Model,
     into: &Model,
     objs: &BTreeMap<String, String>,
     ty: impl Fn(&str, &str) -> Result<String, Unaligned>,
+    var_ty: &dyn Fn(&str) -> Option<String>,
     preds: &HashMap<String, String>,
     into_side: Side,
     bad: &mut Vec<Unaligned>,
@@ -96,20 +100,36 @@ fn translate(
             ));
         }
     }
-    if !from.problem.goal_formulas.is_empty() {
-        bad.push(unaligned(
-            "goal",
-            into_side.other(),
-            &from.problem.name,
-            "a goal beyond literals is not put into the other vocabulary".into(),
-        ));
+    let mut goal_formulas = Vec::new();
+    for f in &from.problem.goal_formulas {
+        match translate_goal(f, preds, objs, var_ty) {
+            Ok(g) => goal_formulas.push(g),
+            Err(Missing::Predicate(p)) => bad.push(unaligned(
+                "goal",
+                into_side.other(),
+                &p,
+                format!(
+                    "a predicate the goal's formula uses, with no counterpart in the {}",
+                    into_side.word()
+                ),
+            )),
+            Err(Missing::Type(t)) => bad.push(unaligned(
+                "goal",
+                into_side.other(),
+                &t,
+                format!(
+                    "a type the goal's formula quantifies over, with no counterpart in the {}",
+                    into_side.word()
+                ),
+            )),
+        }
     }
     m.problem = crate::model::Problem {
         name: from.problem.name.clone(),
         objects,
         init: literals(&from.problem.init, preds, objs),
         goal: literals(&from.problem.goal, preds, objs),
-        goal_formulas: Vec::new(),
+        goal_formulas,
         numeric_init: from
             .problem
             .numeric_init
@@ -138,6 +158,24 @@ impl Side {
     }
 }
 
+/// A reference type's candidate counterpart: the one candidate type aligned to it (`OBJECT` only
+/// when no other is). `Err(true)`: none is, `Err(false)`: more than one.
+fn type_back(a: &Alignment, rt: &str) -> Result<String, bool> {
+    let mut from: Vec<&String> = a
+        .types
+        .iter()
+        .filter(|(_, v)| v.as_deref() == Some(rt))
+        .map(|(k, _)| k)
+        .collect();
+    if from.len() > 1 {
+        from.retain(|t| *t != OBJECT);
+    }
+    match from[..] {
+        [t] => Ok(t.clone()),
+        _ => Err(from.is_empty()),
+    }
+}
+
 fn pairs(map: &BTreeMap<String, Option<String>>) -> HashMap<String, String> {
     map.iter()
         .filter_map(|(k, v)| Some((k.clone(), v.clone()?)))
@@ -162,93 +200,99 @@ pub fn sides(
     let actions_back = back(&actions);
     let mut bad = Vec::new();
     let object_pairs = pairs(&a.objects);
-    let (candidate, reference, objects, problem_of) =
-        if r_has_problem {
-            // The reference's objects named as their candidate counterparts, else as they are.
-            let to_c = back(&object_pairs);
-            let from_r: BTreeMap<String, String> = r
-                .constants
-                .iter()
-                .chain(&r.problem.objects)
-                .map(|o| {
-                    let n = to_c.get(&o.name).cloned().unwrap_or_else(|| o.name.clone());
-                    (o.name.clone(), n)
-                })
-                .collect();
-            let c_types: HashMap<&str, &str> = c
-                .constants
-                .iter()
-                .chain(&c.problem.objects)
-                .map(|o| (o.name.as_str(), o.ty_or_object()))
-                .collect();
-            let ty =
-                |name: &str, rt: &str| -> Result<String, Unaligned> {
-                    if let Some(t) = to_c.get(name).and_then(|n| c_types.get(n.as_str())) {
-                        return Ok(t.to_string());
-                    }
-                    let mut from: Vec<&String> = a
-                        .types
-                        .iter()
-                        .filter(|(_, v)| v.as_deref() == Some(rt))
-                        .map(|(k, _)| k)
-                        .collect();
-                    if from.len() > 1 {
-                        from.retain(|t| *t != OBJECT);
-                    }
-                    match from[..] {
-                        [t] => Ok(t.clone()),
-                        _ => Err(unaligned(
-                            "type",
-                            Side::Reference,
-                            rt,
-                            format!(
+    let (candidate, reference, objects, problem_of) = if r_has_problem {
+        // The reference's objects named as their candidate counterparts, else as they are.
+        let to_c = back(&object_pairs);
+        let from_r: BTreeMap<String, String> = r
+            .constants
+            .iter()
+            .chain(&r.problem.objects)
+            .map(|o| {
+                let n = to_c.get(&o.name).cloned().unwrap_or_else(|| o.name.clone());
+                (o.name.clone(), n)
+            })
+            .collect();
+        let c_types: HashMap<&str, &str> = c
+            .constants
+            .iter()
+            .chain(&c.problem.objects)
+            .map(|o| (o.name.as_str(), o.ty_or_object()))
+            .collect();
+        let ty = |name: &str, rt: &str| -> Result<String, Unaligned> {
+            if let Some(t) = to_c.get(name).and_then(|n| c_types.get(n.as_str())) {
+                return Ok(t.to_string());
+            }
+            type_back(a, rt).map_err(|none| {
+                unaligned(
+                    "type",
+                    Side::Reference,
+                    rt,
+                    format!(
                         "object {name} is of this type, and {} candidate type is aligned to it",
-                        if from.is_empty() { "no" } else { "more than one" }
+                        if none { "no" } else { "more than one" }
                     ),
-                        )),
-                    }
-                };
-            let cand = translate(
-                r,
-                c,
-                &from_r,
-                ty,
-                &predicates_back,
-                Side::Candidate,
-                &mut bad,
-            );
-            let objects = from_r.into_iter().map(|(rn, cn)| (cn, rn)).collect();
-            (cand, r.clone(), objects, Side::Reference)
-        } else {
-            let from_c: BTreeMap<String, String> = c
-                .constants
-                .iter()
-                .chain(&c.problem.objects)
-                .map(|o| {
-                    let n = object_pairs
-                        .get(&o.name)
-                        .cloned()
-                        .unwrap_or_else(|| o.name.clone());
-                    (o.name.clone(), n)
-                })
-                .collect();
-            let ty = |name: &str, ct: &str| -> Result<String, Unaligned> {
-                match a.types.get(ct) {
-                    Some(Some(t)) => Ok(t.clone()),
-                    _ if ct == OBJECT => Ok(OBJECT.into()),
-                    _ => Err(unaligned(
-                        "type",
-                        Side::Candidate,
-                        ct,
-                        format!(
-                            "object {name} is of this type, and it is aligned to no reference type"
-                        ),
-                    )),
-                }
-            };
-            let refm = translate(c, r, &from_c, ty, &predicates, Side::Reference, &mut bad);
-            (c.clone(), refm, from_c, Side::Candidate)
+                )
+            })
         };
+        let var_ty = |rt: &str| type_back(a, rt).ok();
+        let cand = translate(
+            r,
+            c,
+            &from_r,
+            ty,
+            &var_ty,
+            &predicates_back,
+            Side::Candidate,
+            &mut bad,
+        );
+        let objects = from_r.into_iter().map(|(rn, cn)| (cn, rn)).collect();
+        (cand, r.clone(), objects, Side::Reference)
+    } else {
+        let from_c: BTreeMap<String, String> = c
+            .constants
+            .iter()
+            .chain(&c.problem.objects)
+            .map(|o| {
+                let n = object_pairs
+                    .get(&o.name)
+                    .cloned()
+                    .unwrap_or_else(|| o.name.clone());
+                (o.name.clone(), n)
+            })
+            .collect();
+        let ty = |name: &str, ct: &str| -> Result<String, Unaligned> {
+            match a.types.get(ct) {
+                Some(Some(t)) => Ok(t.clone()),
+                _ if ct == OBJECT => Ok(OBJECT.into()),
+                _ => Err(unaligned(
+                    "type",
+                    Side::Candidate,
+                    ct,
+                    format!(
+                        "object {name} is of this type, and it is aligned to no reference type"
+                    ),
+                )),
+            }
+        };
+        let var_ty = |ct: &str| -> Option<String> {
+            match a.types.get(ct) {
+                Some(Some(t)) => Some(t.clone()),
+                _ if ct == OBJECT => Some(OBJECT.into()),
+                _ => None,
+            }
+        };
+        let refm = translate(
+            c,
+            r,
+            &from_c,
+            ty,
+            &var_ty,
+            &predicates,
+            Side::Reference,
+            &mut bad,
+        );
+        (c.clone(), refm, from_c, Side::Candidate)
+    };
     let mut seen: HashMap<&String, &String> = HashMap::new();
     for (cn, rn) in &objects {
         if let Some(other) = seen.insert(rn, cn) {
