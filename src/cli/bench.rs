@@ -229,6 +229,7 @@ pub async fn run(
                 resume: None,
                 provider,
                 engine,
+                improve: false,
                 quiet: true,
             })
             .await?;

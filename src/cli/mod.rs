@@ -186,6 +186,10 @@ pub enum Command {
         /// Continue the run journaled in this directory from its last complete event.
         #[arg(long, conflicts_with_all = ["scenario", "goal", "out"], value_name = "DIR")]
         resume: Option<PathBuf>,
+        /// Step 4 with the built-in planner goes on to cheaper plans while time is left within
+        /// --plan-timeout (as `plan --improve`); the run keeps the cheapest (the TUI's default).
+        #[arg(long)]
+        improve: bool,
         #[command(flatten)]
         provider: provider_args::ProviderArgs,
         #[command(flatten)]
@@ -326,6 +330,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
             goal,
             out,
             resume,
+            improve,
             provider,
             engine,
         } => runtime()?.block_on(async {
@@ -336,6 +341,7 @@ pub fn run(cli: Cli) -> anyhow::Result<u8> {
                 resume: resume.as_deref(),
                 provider: &provider,
                 engine: &engine,
+                improve,
                 quiet: false,
             };
             Ok(run::execute(args).await?.0)

@@ -15,6 +15,8 @@ pub struct RunArgs<'a> {
     pub resume: Option<&'a Path>,
     pub provider: &'a ProviderArgs,
     pub engine: &'a EngineArgs,
+    /// `--improve`: step 4 improves its plan while time is left.
+    pub improve: bool,
     pub quiet: bool,
 }
 
@@ -141,7 +143,10 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
     if let Some(dir) = a.resume {
         super::input::session_dir(dir)?;
     }
-    let opts = a.engine.options()?;
+    let opts = pddl_forge::pipeline::EngineOptions {
+        improve: a.improve,
+        ..a.engine.options()?
+    };
     let (backend, note) = match a.resume {
         // A resume continues with what the session was made with (refused when unavailable).
         Some(dir) => resume_backend(a.provider, dir, &Engine::recorded(dir)?)?,
@@ -172,6 +177,16 @@ pub async fn execute(a: RunArgs<'_>) -> anyhow::Result<(u8, Option<RunReport>)> 
                     }
                 }
                 Progress::Notice(n) => err!("{n}"),
+                Progress::Step4Plan { plan: p, .. } if !quiet => err!(
+                    "step 4: plan {}: {}, cost {} at {:.3} s{}",
+                    p.iteration,
+                    pddl_forge::plan::steps(p.length),
+                    p.cost,
+                    p.seconds,
+                    p.weight
+                        .map(|w| format!(" (weight {w})"))
+                        .unwrap_or_default()
+                ),
                 _ => {}
             }
         }

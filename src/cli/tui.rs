@@ -31,6 +31,10 @@ pub struct TuiArgs {
     /// Start with the mouse off (the terminal can select text); `m` toggles it.
     #[arg(long)]
     pub no_mouse: bool,
+    /// Step 4 with the built-in planner stops at its first plan; by default it goes on to cheaper
+    /// plans while time is left within --plan-timeout, shown as they come (Esc keeps the best).
+    #[arg(long)]
+    pub no_improve: bool,
     /// Where each run's session directory is created.
     #[arg(long, default_value = "pddl-forge-sessions")]
     pub sessions: PathBuf,
@@ -196,7 +200,10 @@ pub fn run(args: TuiArgs) -> anyhow::Result<u8> {
     }
     pddl_forge::tui::run(TuiStart {
         backends: Backends { start, resume },
-        engine: args.engine.options()?,
+        engine: pddl_forge::pipeline::EngineOptions {
+            improve: !args.no_improve,
+            ..args.engine.options()?
+        },
         app,
         theme,
         run,

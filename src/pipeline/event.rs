@@ -105,6 +105,11 @@ pub struct PlanSummary {
     /// cannot be computed, and in journals older than costs (the writers then compute it again).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub cost: Option<crate::plan::PlanCost>,
+    /// With improvement (the TUI's default, `run --improve`): every plan step 4 found in order
+    /// (length, cost, weight, seconds; not the plans) and which one `plan` is. Absent without it
+    /// and in older journals.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub improvement: Option<crate::plan::Improvement>,
     pub seconds: f64,
     /// The analysis's verdict; `None` (journaled as `""`) when the analysis gave none.
     #[serde(with = "verdict_or_empty")]

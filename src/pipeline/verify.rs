@@ -68,6 +68,11 @@ pub enum Distrust {
     },
     #[error("the journaled plan has a cost, but: {0}")]
     NoCost(String),
+    #[error(
+        "the journaled improvement's chosen plan (plan {chosen}) is not the journaled plan: \
+         another length or cost"
+    )]
+    ImprovementNotThePlan { chosen: usize },
     #[error("unreachable goals journaled beside a plan that reaches them")]
     UnreachableGoalsBesidePlan,
     #[error("a plan's findings journaled without the analysis's verdict")]
@@ -376,7 +381,7 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), D
         Some(Verdict::Valid | Verdict::UnusedActions)
     );
     if summary.status != Status::Solved {
-        if !summary.plan.is_empty() || summary.cost.is_some() {
+        if !summary.plan.is_empty() || summary.cost.is_some() || summary.improvement.is_some() {
             return Err(Distrust::PlanWithoutSolved(summary.status));
         }
         if plan_verdict || summary.involved_actions_rate.is_some() {
@@ -399,6 +404,14 @@ fn planned(s: &RunState, summary: &PlanSummary, limits: &Limits) -> Result<(), D
             Ok(real) if real == c => {}
             Ok(real) => return Err(Distrust::WrongCost { journaled: c, real }),
             Err(e) => return Err(Distrust::NoCost(e.to_string())),
+        }
+    }
+    if let Some(i) = &summary.improvement {
+        // The plan the improvement says it kept is the journaled one.
+        let kept = i.plans.get(i.chosen).map(|k| (k.length, Some(k.cost)));
+        let real = crate::plan::plan_cost(&model, &plan).ok();
+        if kept != Some((plan.steps.len(), real)) {
+            return Err(Distrust::ImprovementNotThePlan { chosen: i.chosen });
         }
     }
     if !summary.unreachable_goals.is_empty() {

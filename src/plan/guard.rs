@@ -54,6 +54,8 @@ pub(crate) struct Guard<'a> {
     /// Estimated bytes of structures an earlier phase built and a later one keeps (the grounding
     /// during the search), added to every estimate given to [`Guard::memory`].
     held: usize,
+    /// The cancel flag of the run a [`Guard::narrowed`] guard is part of: it stops this one too.
+    outer_cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
 }
 
 impl<'a> Guard<'a> {
@@ -68,6 +70,25 @@ impl<'a> Guard<'a> {
             rss_base: limits.max_memory_bytes.and_then(|_| resident_bytes()),
             rss_read: Cell::new(None),
             held: 0,
+            outer_cancel: None,
+        }
+    }
+    /// A guard under other `limits` (a shorter time limit, another cancel flag) for a part of the
+    /// same run: its time counts from the run's start, its memory from what the process held when
+    /// the run started plus what this run's earlier phases hold, as this guard's does, and this
+    /// guard's cancel flag stops it too.
+    pub(crate) fn narrowed<'b>(&self, limits: &'b Limits) -> Guard<'b> {
+        Guard {
+            limits,
+            started: self.started,
+            ticks: 0,
+            stride: 1,
+            checked: Instant::now(),
+            stop: Cell::new(None),
+            rss_base: self.rss_base,
+            rss_read: Cell::new(None),
+            held: self.held,
+            outer_cancel: self.limits.cancel.clone().or(self.outer_cancel.clone()),
         }
     }
     /// When the time limit is reached (`None`: no limit).
@@ -116,7 +137,10 @@ impl<'a> Guard<'a> {
         s
     }
     fn check_limits(&self) -> Option<StopReason> {
-        if let Some(c) = &self.limits.cancel {
+        for c in [&self.limits.cancel, &self.outer_cancel]
+            .into_iter()
+            .flatten()
+        {
             if c.load(Ordering::Relaxed) {
                 return Some(StopReason::Cancelled);
             }
@@ -193,6 +217,10 @@ impl<'a> Guard<'a> {
     /// Records that `bytes` (an estimate) stay allocated for the rest of the run.
     pub(crate) fn hold(&mut self, bytes: usize) {
         self.held = self.held.saturating_add(bytes);
+    }
+    /// The wall-clock limit, counted from the run's start (`None`: no limit).
+    pub(crate) fn limit(&self) -> Option<Duration> {
+        self.limits.timeout
     }
     /// The time left of the wall-clock limit (`None`: no limit).
     pub(crate) fn remaining(&self) -> Option<Duration> {

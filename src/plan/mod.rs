@@ -72,7 +72,7 @@ pub use plan_text::{
     parse_plan, parse_plan_file, plan_text, CostKind, Plan, PlanCost, PlanFile, PlanParseError,
     PlanStep, StatedCost,
 };
-pub use step4::{step4, Planner, Step4Report};
+pub use step4::{improvement_limit, step4, step4_improving, Improving, Planner, Step4Report};
 pub use trace::{Change, Trace};
 pub use validate::{plan_cost, validate, validate_limited, validate_within, CostError};
 pub use validation::{Rejected, StepFailure, StepFailureKind, UnsatisfiedGoal, Validation};

@@ -1,8 +1,10 @@
-//! Step 4 as one bounded, cancellable run: plan (built-in or Fast Downward), validate the plan, then
-//! the reachability analysis over the same grounding, all under one set of [`Limits`].
+//! Step 4 as one bounded, cancellable run: plan (built-in or Fast Downward), validate the plan,
+//! optionally improve the built-in planner's plan while time is left, then the reachability
+//! analysis over the same grounding, all under one set of [`Limits`].
 
 use super::analysis::analyze_task;
 use super::analysis_report::Analysis;
+use super::anytime::{improve_validated, ImprovedPlan, Improvement, ImprovementEnd, Run};
 use super::compile::{compile, Purpose};
 use super::fast_downward;
 use super::findings::{invalid_model, plan_only_analysis};
@@ -20,7 +22,29 @@ use super::validation::Validation;
 use crate::model::{Features, Model};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+/// Asks [`step4_improving`] to go on from the built-in planner's first plan to cheaper ones while
+/// time is left ([`improvement_limit`]).
+pub struct Improving<'a> {
+    /// Set from another thread to stop improving: the best plan so far is kept, and step 4 goes on
+    /// to its analysis (the run's own cancel flag stops everything).
+    pub stop: Arc<AtomicBool>,
+    /// Hears of each plan as it is accepted (validated on the model), the first one included.
+    pub on_plan: &'a mut dyn FnMut(&ImprovedPlan),
+}
+
+/// The part of step 4's time limit the improvement may use, counted from the start: what is left
+/// once a share is kept for validating the last plan and the analysis — a fifth of the limit, or
+/// as long as the first plan took, whichever is more. `None` without a time limit.
+pub fn improvement_limit(
+    timeout: Option<Duration>,
+    first_plan_after: Duration,
+) -> Option<Duration> {
+    timeout.map(|t| t.saturating_sub((t / 5).max(first_plan_after)))
+}
 
 /// Which planner step 4 runs.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -67,6 +91,10 @@ pub struct Step4Report {
     pub stated_cost: Option<StatedCost>,
     /// The analysis; `None` when a limit or the cancel flag stopped it (then `analysis_stopped`).
     pub analysis: Option<Analysis>,
+    /// With [`step4_improving`] and a validated first plan: every plan found and how the improvement
+    /// ended; the outcome's plan is the chosen one.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub improvement: Option<Improvement>,
     /// Why there is no analysis: `TimeLimit`, `MemoryLimit` or `Cancelled`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub analysis_stopped: Option<Status>,
@@ -89,6 +117,7 @@ impl Step4Report {
             log: r.log,
             stated_cost: r.stated_cost,
             analysis: None,
+            improvement: None,
             analysis_stopped: None,
             analysis_stop_message: String::new(),
         }
@@ -144,6 +173,51 @@ impl Step4Report {
                 Err(stop)
             }
         }
+    }
+
+    /// Cheaper plans than the validated `first`, within [`improvement_limit`] of the run's limit
+    /// and until `improving.stop` is set: the plan kept (now the outcome's) and its validation.
+    fn improve(
+        &mut self,
+        run: &Run,
+        guard: &Guard,
+        first: Plan,
+        v: Validation,
+        improving: Improving,
+    ) -> (Plan, Validation) {
+        let limit = guard.limit();
+        let share = improvement_limit(limit, run.started.elapsed());
+        let limits = Limits {
+            timeout: share,
+            max_memory_bytes: guard.memory_limit(),
+            cancel: Some(improving.stop.clone()),
+        };
+        let mut narrowed = guard.narrowed(&limits);
+        let on_plan = improving.on_plan;
+        let (best, v, mut improvement) =
+            improve_validated(run, &mut narrowed, first, v, &mut |_, p| on_plan(p));
+        let by_you = improving.stop.load(Ordering::Relaxed) && guard.check_now().is_none();
+        match improvement.ended {
+            ImprovementEnd::Cancelled if by_you => {
+                improvement.ended_message =
+                    "stopped by you; the best plan found is kept, not proved optimal".into();
+            }
+            ImprovementEnd::Timeout => {
+                if let (Some(share), Some(limit)) = (share, limit) {
+                    improvement.ended_message = format!(
+                        "stopped at {:.1} s, the improvement's share of the {:.1} s limit (the \
+                         rest is the analysis's); the best plan found is not proved optimal",
+                        share.as_secs_f64(),
+                        limit.as_secs_f64()
+                    );
+                }
+            }
+            _ => {}
+        }
+        self.outcome = Outcome::Solved(best.clone());
+        self.planner_seconds = run.started.elapsed().as_secs_f64();
+        self.improvement = Some(improvement);
+        (best, v)
     }
 
     /// The analysis over `g`, the grounding of `task` (the analysis's task, or the search's when
@@ -209,11 +283,24 @@ impl Step4Report {
 /// - A cancel stops everything at once: `Outcome::Cancelled` (if the planner was still running) and
 ///   `analysis_stopped: Some(Status::Cancelled)`.
 pub fn step4(model: &Model, planner: &Planner, limits: &Limits, work_dir: &Path) -> Step4Report {
+    step4_improving(model, planner, limits, work_dir, None)
+}
+
+/// [`step4`]; with `improving` and the built-in planner, its first plan (once validated) is
+/// improved on while time is left within [`improvement_limit`] or until `improving.stop` is set,
+/// each cheaper plan validated before it replaces the last; the analysis is of the plan kept.
+pub fn step4_improving(
+    model: &Model,
+    planner: &Planner,
+    limits: &Limits,
+    work_dir: &Path,
+    improving: Option<Improving>,
+) -> Step4Report {
     let started = Instant::now();
     let mut guard = Guard::new(limits, started);
     let features = Features::of(model);
     let mut report = match planner {
-        Planner::Builtin => builtin(model, &features, &mut guard, started),
+        Planner::Builtin => builtin(model, &features, &mut guard, started, improving),
         Planner::FastDownward(driver) => with_fast_downward(
             model, &features, driver, limits, &mut guard, work_dir, started,
         ),
@@ -234,7 +321,13 @@ fn stopped_before_search(stop: StopReason, started: Instant) -> Step4Report {
     r
 }
 
-fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Instant) -> Step4Report {
+fn builtin(
+    model: &Model,
+    features: &Features,
+    guard: &mut Guard,
+    started: Instant,
+    improving: Option<Improving>,
+) -> Step4Report {
     // A model beyond STRIPS is normalised for the search, and analysed by `analysis_adl`: over the
     // search's own grounding when that is the analysis's task, else over a grounding of its own.
     let beyond = features.formulas;
@@ -272,7 +365,20 @@ fn builtin(model: &Model, features: &Features, guard: &mut Guard, started: Insta
     // The search's task has rules its model does not show when its compilation fell back to them
     // (`Purpose::Search`): the analysis then compiles its own.
     let shared = !beyond || (search_task_fits(model) && task.axioms.is_empty());
-    match r.validated(model, features, Some(&task), guard) {
+    let validated = match (r.validated(model, features, Some(&task), guard), improving) {
+        (Ok(Some((first, v))), Some(improving)) => {
+            let run = Run {
+                model,
+                features,
+                task: &task,
+                grounded: &g,
+                started,
+            };
+            Ok(Some(r.improve(&run, guard, first, v, improving)))
+        }
+        (validated, _) => validated,
+    };
+    match validated {
         Ok(v) if shared => r.analyse(model, features, &task, &g, v, guard),
         Ok(v) => r.analyse_alone(model, features, v, guard),
         Err(stop) => r.stop_analysis(stop),

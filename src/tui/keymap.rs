@@ -412,7 +412,7 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::CancelStep4,
         "Esc",
-        "cancel the running planner",
+        "cancel the running planner (improving: stop, keep the best plan)",
     ),
     b(
         C::Behaviour,

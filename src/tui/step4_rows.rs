@@ -113,6 +113,9 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     ));
     findings(pane, s, &mut lines);
     behaviour(s, &mut lines);
+    if let Some(i) = s.improvement.as_ref().filter(|_| !s.plan.is_empty()) {
+        lines.push(line(improvement_text(i), Role::Muted));
+    }
     if !s.plan.is_empty() {
         lines.push(line(
             match &s.cost {
@@ -155,6 +158,28 @@ fn content(pane: &Step4) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         }
     }
     Some((lines, selected))
+}
+
+/// Which iteration of the improvement gave the plan kept, against the first plan, and how the
+/// improvement ended.
+fn improvement_text(i: &crate::plan::Improvement) -> String {
+    let kept = i.plans.get(i.chosen);
+    let first = i.plans.first();
+    let which = match kept.and_then(|p| p.weight) {
+        Some(w) => format!("plan {} of {} (weight {w})", i.chosen, i.plans.len()),
+        None => "the first plan".to_string(),
+    };
+    let from = match (first, kept) {
+        (Some(f), Some(k)) if i.chosen > 0 => format!(
+            ", from {} and cost {} at first to cost {} at {:.2} s",
+            crate::plan::steps(f.length),
+            f.cost.value,
+            k.cost.value,
+            k.seconds
+        ),
+        _ => String::new(),
+    };
+    format!("improved: {which} is kept{from}; {}", i.ended_message)
 }
 
 /// What step 4 found, each said once with what to do: the goal's verdict (a plan proves it reachable
@@ -427,6 +452,64 @@ pub fn placeholder(run: &RunState, viewing: Option<usize>, elapsed: Duration) ->
         "not run yet — p: built-in planner, P: Fast Downward".into(),
         Role::Muted,
     )
+}
+
+/// What the pane says while step 4 improves its plan (`None` when it does not run, or has found no
+/// plan yet): how long it has run, the best plan so far and which iteration gave it, that the
+/// cancel key keeps it, and every plan found, the latest first.
+pub fn improving(
+    run: &RunState,
+    plans: &[crate::plan::ImprovedPlan],
+    elapsed: Duration,
+) -> Option<Vec<Row>> {
+    let r = run.step4_running.as_ref()?;
+    let best = plans.last()?;
+    let secs = elapsed.as_secs();
+    let which = |p: &crate::plan::ImprovedPlan| match p.weight {
+        Some(w) => format!("plan {} (weight {w})", p.iteration),
+        None => format!("plan {} (first)", p.iteration),
+    };
+    let mut rows = vec![
+        line(
+            format!(
+                "improving with {} for {:02}:{:02} (limit {:.0} s)",
+                r.planner,
+                secs / 60,
+                secs % 60,
+                r.timeout_seconds
+            ),
+            Role::Text,
+        ),
+        spans(vec![
+            (Role::Muted, "best so far: ".into()),
+            (
+                Role::VerdictOk,
+                format!(
+                    "{}, {}, cost {}",
+                    which(best),
+                    crate::plan::steps(best.length),
+                    best.cost
+                ),
+            ),
+        ]),
+        line(
+            "Esc stops improving and keeps this plan (its analysis follows)".into(),
+            Role::Muted,
+        ),
+    ];
+    for p in plans.iter().rev() {
+        rows.push(line(
+            format!(
+                "  {}: {}, cost {} at {:.2} s",
+                which(p),
+                crate::plan::steps(p.length),
+                p.cost.value,
+                p.seconds
+            ),
+            Role::Step,
+        ));
+    }
+    Some(rows)
 }
 
 /// The pane's title: which model the result is for, or that a planner runs.

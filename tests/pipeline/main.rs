@@ -18,4 +18,5 @@ mod resume;
 mod resume_verify;
 mod session;
 mod session_files;
+mod step4_improve;
 mod unreadable_review;

@@ -489,6 +489,7 @@ fn every_event() -> Vec<Event> {
             value: 7,
             kind: pddl_forge::plan::CostKind::General,
         }),
+        improvement: None,
         seconds: 1.192_389_142_000_000_1,
         verdict: Some(pddl_forge::plan::Verdict::GoalUnreachable),
         verdict_text: "no plan".into(),

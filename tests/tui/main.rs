@@ -21,5 +21,6 @@ mod quit;
 mod resume_clock;
 mod snapshots;
 mod step4_findings;
+mod step4_improve;
 mod suspend;
 mod unreadable_review;

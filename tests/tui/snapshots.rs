@@ -209,6 +209,8 @@ const SCREENS: &[Screen] = &[
     ("step4_adl", step4_adl),
     ("step4_goal", step4_goal),
     ("diagnostics_step4", diagnostics_step4),
+    ("step4_improving", crate::step4_improve::improving_app),
+    ("step4_improved", crate::step4_improve::improved_app),
     ("help", help),
     ("editor", editor),
     ("export", export),

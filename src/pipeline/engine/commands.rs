@@ -37,6 +37,9 @@ impl Engine {
             } => self.apply_fix(&fingerprint, code, path, &fix),
             Command::Plan(planner) => self.start_step4(planner),
             Command::CancelStep4 => {
+                if self.stop_improving() {
+                    return Ok(());
+                }
                 if !self.cancel_step4("cancelled by the user")? {
                     self.notice("no step 4 is running");
                 }

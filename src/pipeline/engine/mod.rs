@@ -23,7 +23,7 @@ use std::time::Duration;
 use tokio::sync::mpsc;
 
 pub use crate::plan::Planner;
-pub use step4::{step4_threads_running, summarize};
+pub use step4::{step4_threads_running, summarize, summarize_improving};
 
 /// Longest raw reply kept in the journal when it could not be read.
 const MAX_RAW: usize = 256 * 1024;
@@ -38,6 +38,9 @@ pub struct EngineOptions {
     pub structured_output: bool,
     pub max_tokens: Option<u32>,
     pub temperature: Option<f32>,
+    /// Step 4 with the built-in planner goes on from its first plan to cheaper ones while time is
+    /// left within the limit (`plan::step4_improving`).
+    pub improve: bool,
 }
 
 impl Default for EngineOptions {
@@ -50,6 +53,7 @@ impl Default for EngineOptions {
             structured_output: true,
             max_tokens: None,
             temperature: Some(0.2),
+            improve: false,
         }
     }
 }
@@ -71,6 +75,12 @@ pub enum Progress {
     Idle,
     /// The answer to `Command::Export`: the directory written, or why not.
     Exported(Result<String, ExportError>),
+    /// Step 4 `job` found a plan and validated it on the model (improving: each cheaper one too);
+    /// progress only, not journaled: its `planned` event holds the plan it ends with.
+    Step4Plan {
+        job: u64,
+        plan: crate::plan::ImprovedPlan,
+    },
 }
 
 /// A reviewer's answer.

@@ -1,7 +1,9 @@
 //! Step 4 as an engine job: one at a time, journaled when it starts and when it ends, bound to the
 //! fingerprint of the model it runs on, bounded by `Limits` (time, memory) and cancellable (a new
 //! step 4, a human's cancel, the engine going away). The CPU-bound work runs on a blocking thread;
-//! nothing ever waits for a cancelled job — its thread stops at its next limit check.
+//! nothing ever waits for a cancelled job — its thread stops at its next limit check. With
+//! improvement, each validated plan goes out as progress as it is found, and a human's cancel
+//! once a plan exists stops the improvement only: the job ends with the best plan and its analysis.
 
 use super::{Engine, EngineError, Planner, Progress};
 use crate::digest::Fingerprint;
@@ -20,6 +22,10 @@ use tokio::task::{JoinError, JoinHandle};
 pub(super) struct Job {
     id: u64,
     flag: Arc<AtomicBool>,
+    /// Stops the improvement (the job goes on to the analysis of the best plan).
+    stop_improving: Arc<AtomicBool>,
+    /// Set by the job's thread when it has a validated plan (improving).
+    has_plan: Arc<AtomicBool>,
     handle: JoinHandle<PlanSummary>,
     fingerprint: Fingerprint,
     at: usize,
@@ -154,6 +160,15 @@ impl Engine {
             ),
         });
         let flag = Arc::new(AtomicBool::new(false));
+        let stop_improving = Arc::new(AtomicBool::new(false));
+        let has_plan = Arc::new(AtomicBool::new(false));
+        let improving = (self.opts.improve && planner == Planner::Builtin).then(|| {
+            (
+                stop_improving.clone(),
+                has_plan.clone(),
+                self.progress.clone(),
+            )
+        });
         let limits = Limits {
             cancel: Some(flag.clone()),
             ..limits_base
@@ -169,7 +184,23 @@ impl Engine {
             .flatten();
         let handle = tokio::task::spawn_blocking(move || {
             let _running = Running::start();
-            let mut s = summarize(&model, &p, &limits, &dir);
+            let mut s = match improving {
+                Some((stop, has_plan, progress)) => {
+                    let mut on_plan = |plan: &plan::ImprovedPlan| {
+                        has_plan.store(true, Ordering::Relaxed);
+                        if let Some(tx) = &progress {
+                            let plan = plan.clone();
+                            let _ = tx.send(Progress::Step4Plan { job: id, plan });
+                        }
+                    };
+                    let improving = plan::Improving {
+                        stop,
+                        on_plan: &mut on_plan,
+                    };
+                    summarize_improving(&model, &p, &limits, &dir, Some(improving))
+                }
+                None => summarize(&model, &p, &limits, &dir),
+            };
             if let Some(suite) = tests.filter(|_| !limits.cancelled()) {
                 s.behaviour = Some(Box::new(run_suite(&model, &suite, &limits)));
             }
@@ -187,6 +218,8 @@ impl Engine {
         self.job = Some(Job {
             id,
             flag,
+            stop_improving,
+            has_plan,
             handle,
             fingerprint: cur.fingerprint,
             at: cur.at,
@@ -194,6 +227,21 @@ impl Engine {
             started: std::time::Instant::now(),
         });
         Ok(())
+    }
+
+    /// A human's cancel of an improving step 4 that has a plan: the improvement stops and the job
+    /// goes on to the analysis of its best plan (a second cancel then cancels it). `false`: there
+    /// is no such job, or its improvement was stopped already.
+    pub(super) fn stop_improving(&mut self) -> bool {
+        let Some(job) = &self.job else {
+            return false;
+        };
+        if !job.has_plan.load(Ordering::Relaxed) || job.stop_improving.swap(true, Ordering::Relaxed)
+        {
+            return false;
+        }
+        self.notice("step 4: improvement stopped; the best plan so far is kept and analysed");
+        true
     }
 
     /// Cancels the running step 4 and journals it as cancelled. `false`: none was running.
@@ -266,7 +314,20 @@ pub fn summarize(
     limits: &Limits,
     dir: &Path,
 ) -> PlanSummary {
-    let r = plan::step4(model, planner, limits, dir);
+    summarize_improving(model, planner, limits, dir, None)
+}
+
+/// [`summarize`], improving the built-in planner's plan while time is left when `improving` is
+/// given ([`plan::step4_improving`]): the summary holds the plan kept, its analysis, and what each
+/// iteration of the improvement gave.
+pub fn summarize_improving(
+    model: &crate::model::Model,
+    planner: &Planner,
+    limits: &Limits,
+    dir: &Path,
+    improving: Option<plan::Improving>,
+) -> PlanSummary {
+    let r = plan::step4_improving(model, planner, limits, dir, improving);
     let plan = r.outcome.plan();
     let mut s = PlanSummary {
         planner: PlannerKind::from(planner),
@@ -276,6 +337,7 @@ pub fn summarize(
             .map(|p| p.steps.iter().map(ToString::to_string).collect())
             .unwrap_or_default(),
         cost: plan.and_then(|p| plan::plan_cost(model, p).ok()),
+        improvement: r.improvement.clone().filter(|_| plan.is_some()),
         seconds: r.seconds,
         ..PlanSummary::default()
     };

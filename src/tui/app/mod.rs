@@ -144,6 +144,8 @@ pub struct App {
     pub elapsed: Duration,
     /// When the running step 4 was reported started, by the app's clock.
     pub step4_since: Option<Instant>,
+    /// The plans the running step 4 found so far, as it improves (progress, not journaled).
+    pub step4_plans: Vec<crate::plan::ImprovedPlan>,
     /// Text streaming in from the LLM, and for which step.
     pub stream: String,
     pub stream_step: Option<Step>,
@@ -206,6 +208,7 @@ impl App {
             worked_before: Duration::ZERO,
             elapsed: Duration::ZERO,
             step4_since: None,
+            step4_plans: Vec::new(),
             stream: String::new(),
             stream_step: None,
             view_iter: None,

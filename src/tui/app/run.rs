@@ -178,6 +178,7 @@ impl App {
             }
             Progress::Exported(r) => self.on_exported(r),
             Progress::Event(e) => self.on_event(&e),
+            Progress::Step4Plan { job, plan } => self.on_step4_plan(job, plan),
         }
         Vec::new()
     }
@@ -195,8 +196,12 @@ impl App {
                 self.trace = PlanTrace::NotAsked;
                 self.plan_step = 0;
             }
-            Event::Step4Started { .. } => self.step4_since = self.now,
+            Event::Step4Started { .. } => {
+                self.step4_since = self.now;
+                self.step4_plans.clear();
+            }
             Event::Planned { .. } => {
+                self.step4_plans.clear();
                 self.trace = PlanTrace::NotAsked;
                 self.plan_step = 0;
                 self.scroll[Pane::Step4.index()] = 0;

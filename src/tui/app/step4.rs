@@ -1,6 +1,7 @@
 //! Step 4 from the TUI: asking the engine for it (one job at a time: the engine cancels a running
-//! one), cancelling it, and stepping through the current model's plan (its states are asked of a
-//! worker off the UI thread and arrive as a message).
+//! one), following its plans as it improves them, cancelling it (once it has a plan, the cancel
+//! stops the improvement and keeps the best plan), and stepping through the current model's plan
+//! (its states are asked of a worker off the UI thread and arrive as a message).
 
 use super::{App, Pane};
 use crate::pipeline::Command;
@@ -44,8 +45,20 @@ impl App {
             self.warn("step 4 is not running");
             return Vec::new();
         }
-        self.info("step 4 cancelled");
+        if self.step4_plans.is_empty() {
+            self.info("step 4 cancelled");
+        } else {
+            self.info("improvement stopped: the best plan so far is kept and analysed");
+        }
         vec![Effect::Command(Command::CancelStep4)]
+    }
+
+    /// A plan the running step 4 found and validated (each cheaper one as it improves): kept for
+    /// the pane while that job runs; one from a job that is no longer running is dropped.
+    pub(super) fn on_step4_plan(&mut self, job: u64, plan: crate::plan::ImprovedPlan) {
+        if self.run.step4_running.as_ref().map(|r| r.job) == Some(job) {
+            self.step4_plans.push(plan);
+        }
     }
 
     /// `→`: the next plan step. The first step asks for the plan's states (the answer selects

@@ -43,14 +43,22 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, focused: bool) {
     let t = &app.theme;
     let pane = app.step4_pane();
     let title = crate::tui::step4_rows::title(&app.run, pane.summary);
-    if pane.summary.is_none() {
-        let (text, role) = crate::tui::step4_rows::placeholder(
-            &app.run,
-            app.viewing_other_iteration(),
-            app.step4_elapsed(),
-        );
-        let line = Line::styled(text, style(t, role));
-        let p = Paragraph::new(line)
+    // While step 4 improves its plan, what it found so far (over an earlier result it replaces).
+    let improving =
+        crate::tui::step4_rows::improving(&app.run, &app.step4_plans, app.step4_elapsed());
+    if pane.summary.is_none() || improving.is_some() {
+        let lines: Vec<Line<'static>> = match improving {
+            Some(rows) => rows.into_iter().map(|row| to_line(t, row)).collect(),
+            None => {
+                let (text, role) = crate::tui::step4_rows::placeholder(
+                    &app.run,
+                    app.viewing_other_iteration(),
+                    app.step4_elapsed(),
+                );
+                vec![Line::styled(text, style(t, role))]
+            }
+        };
+        let p = Paragraph::new(lines)
             .wrap(ratatui::widgets::Wrap { trim: false })
             .block(block(title, focused, t));
         f.render_widget(p, area);
