@@ -460,51 +460,6 @@ pub fn step4_of(json: &str) -> PlanSummary {
     s
 }
 
-/// Blocksworld p10 (from shared/benchmarks) as model JSON: its first plan has 42 steps, the
-/// optimum 18.
-pub fn blocksworld_p10() -> String {
-    use pddl_forge::pddl::{import, Source};
-    let read = |rel: &str| Source::new(rel, crate::util::read(&crate::util::bench(rel)));
-    let m = import(
-        &read("blocksworld/domain.pddl"),
-        Some(&read("blocksworld/p10.pddl")),
-    )
-    .unwrap()
-    .model;
-    pddl_forge::model::to_json_string(&m)
-}
-
-/// Step 4 on blocksworld p10 improving its plan (the built-in planner, 120 s), every time zeroed;
-/// computed once per test binary.
-pub fn improved_p10() -> &'static PlanSummary {
-    static S: std::sync::OnceLock<PlanSummary> = std::sync::OnceLock::new();
-    S.get_or_init(|| {
-        let model = pddl_forge::model::read_model(&blocksworld_p10())
-            .model
-            .expect("model");
-        let dir = tempfile::tempdir().unwrap();
-        let mut on_plan = |_: &pddl_forge::plan::ImprovedPlan| {};
-        let improving = pddl_forge::plan::Improving {
-            stop: Default::default(),
-            on_plan: &mut on_plan,
-        };
-        let mut s = pddl_forge::pipeline::engine::summarize_improving(
-            &model,
-            &pddl_forge::pipeline::Planner::Builtin,
-            &pddl_forge::plan::Limits::with_timeout(Duration::from_secs(120)),
-            dir.path(),
-            Some(improving),
-        );
-        s.seconds = 0.0;
-        if let Some(i) = &mut s.improvement {
-            for p in &mut i.plans {
-                p.seconds = 0.0;
-            }
-        }
-        s
-    })
-}
-
 /// A buffer as text: one line per row, each row the cells' symbols (wide symbols skip the cells
 /// they cover), trailing spaces trimmed.
 pub fn buffer_text(buf: &ratatui::buffer::Buffer) -> String {
