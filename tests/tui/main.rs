@@ -22,5 +22,6 @@ mod resume_clock;
 mod snapshots;
 mod stage_commands;
 mod step4_findings;
+mod step4_improve;
 mod suspend;
 mod unreadable_review;

@@ -158,6 +158,11 @@ impl Live {
 
     /// A session opened on `json` (`--open`), idle.
     pub fn open(json: &str) -> Live {
+        Live::open_with(json, EngineOptions::default())
+    }
+
+    /// The same, the engine with these options.
+    pub fn open_with(json: &str, opts: EngineOptions) -> Live {
         let mut app = app();
         app.update(Msg::OpenModel {
             text: json.into(),
@@ -167,7 +172,7 @@ impl Live {
         let mut e = Engine::start(
             &dir,
             demo_backend("gripper"),
-            EngineOptions::default(),
+            opts,
             "(opened test.json)",
             None,
         )
