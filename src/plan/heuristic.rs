@@ -1,9 +1,12 @@
 //! The FF heuristic (Hoffmann & Nebel 2001): a relaxed plan extracted from h_add best supporters,
 //! with preferred operators (relaxed-plan actions applicable in the evaluated state).
 //! Negative preconditions and delete effects are ignored in the relaxation. Operators from
-//! `zero_from` on are the rules of derived predicates (`axioms.rs`): they cost nothing and are not
-//! counted in the relaxed plan, though their conditions are traced back through it. All tables are
-//! flat (CSR) arrays built once; an evaluation allocates nothing.
+//! `cond_from` on are conditional effects, each with its owner action: the relaxed plan holds
+//! actions, each counted once however many of its effects it uses (as Fast Downward counts them;
+//! counting each effect made a day of maintenance that serves five planes cost five). Operators
+//! from `zero_from` on are the rules of derived predicates (`axioms.rs`): they cost nothing and
+//! are not counted in the relaxed plan, though their conditions are traced back through it. All
+//! tables are flat (CSR) arrays built once; an evaluation allocates nothing.
 
 use super::grounded::GroundOp;
 use super::op_tables::Csr;
@@ -25,13 +28,19 @@ pub(crate) struct Ff {
     counters: Vec<(u32, u32)>,
     /// The initial value of `counters`: (number of preconditions, the operator's own cost).
     fresh: Vec<(u32, u32)>,
+    /// Operators from this index on are conditional effects (owned by `owner`) or rules.
+    cond_from: usize,
+    /// Per conditional effect (from `cond_from`), the action it belongs to.
+    owner: Vec<u32>,
     /// Operators from this index on are zero-cost rules.
     zero_from: usize,
+    /// Per operator, whether extraction used it (for an action: whether it is in the plan).
     marked: Vec<bool>,
-    /// The rules marked during extraction (to unmark them).
+    /// The conditional effects and rules marked during extraction (to unmark them).
     marked_rules: Vec<u32>,
     buckets: Vec<Vec<u32>>,
     stack: Vec<u32>,
+    /// The actions of the last relaxed plan (never a conditional effect or rule), each once.
     pub(crate) relaxed_plan: Vec<u32>,
     /// The operators whose positive preconditions all have cost 0 (found while propagating cost 0,
     /// which is always done completely): those that hold in the evaluated state, and with
@@ -40,8 +49,15 @@ pub(crate) struct Ff {
 }
 
 impl Ff {
-    /// The heuristic over `ops`, of which those from `zero_from` on are zero-cost rules.
-    pub(crate) fn new(n_vars: usize, ops: &[GroundOp], zero_from: usize, goal: &[u32]) -> Ff {
+    /// The heuristic over `ops`: actions, then from `owner.len()` before `zero_from` the
+    /// conditional effects (`owner` gives each one's action), then zero-cost rules.
+    pub(crate) fn new(
+        n_vars: usize,
+        ops: &[GroundOp],
+        owner: &[u32],
+        zero_from: usize,
+        goal: &[u32],
+    ) -> Ff {
         let mut rows: Vec<Vec<u32>> = vec![Vec::new(); n_vars];
         let mut no_pre = Vec::new();
         for (i, op) in ops.iter().enumerate() {
@@ -71,6 +87,8 @@ impl Ff {
                 .enumerate()
                 .map(|(i, o)| (o.pre.len() as u32, u32::from(i < zero_from)))
                 .collect(),
+            cond_from: zero_from - owner.len(),
+            owner: owner.to_vec(),
             zero_from,
             marked: vec![false; ops.len()],
             marked_rules: Vec::new(),
@@ -158,10 +176,19 @@ impl Ff {
                 continue;
             }
             self.marked[o as usize] = true;
-            if (o as usize) < self.zero_from {
+            if (o as usize) < self.cond_from {
                 self.relaxed_plan.push(o);
             } else {
                 self.marked_rules.push(o);
+                // A conditional effect puts its action in the plan, once. Marking the action
+                // skips its own preconditions later: they are among the effect's, already traced.
+                if (o as usize) < self.zero_from {
+                    let a = self.owner[o as usize - self.cond_from];
+                    if !self.marked[a as usize] {
+                        self.marked[a as usize] = true;
+                        self.relaxed_plan.push(a);
+                    }
+                }
             }
             self.stack.extend_from_slice(self.pre.row(o as usize));
         }
@@ -196,5 +223,49 @@ impl Ff {
                 self.buckets[b].push(a as u32);
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn op(pre: &[u32], add: &[u32]) -> GroundOp {
+        GroundOp {
+            binding: 0,
+            pre: pre.to_vec(),
+            neg: Vec::new(),
+            add: add.to_vec(),
+            del: Vec::new(),
+            cond: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn an_action_is_counted_once_however_many_of_its_effects_the_plan_uses() {
+        // Action 0 (needs 0) has two conditional effects, adding 1 and 2; action 1 adds 3.
+        let ops = [
+            op(&[0], &[]),
+            op(&[0], &[3]),
+            op(&[0], &[1]),
+            op(&[0], &[2]),
+        ];
+        let mut ff = Ff::new(4, &ops, &[0, 0], 4, &[1, 2, 3]);
+        assert_eq!(ff.evaluate(&[0b1]), 2);
+        let mut plan = ff.relaxed_plan.clone();
+        plan.sort_unstable();
+        assert_eq!(plan, vec![0, 1], "actions, not effects");
+        // Evaluated again (nothing left marked), with goal 1 already true.
+        assert_eq!(ff.evaluate(&[0b11]), 2);
+        assert_eq!(ff.evaluate(&[0b1011]), 1);
+        assert_eq!(ff.relaxed_plan, vec![0]);
+    }
+
+    #[test]
+    fn without_conditional_effects_each_operator_counts() {
+        let ops = [op(&[0], &[1]), op(&[1], &[2])];
+        let mut ff = Ff::new(3, &ops, &[], 2, &[2]);
+        assert_eq!(ff.evaluate(&[0b1]), 2);
+        assert!(ff.pre_holds(0) && !ff.pre_holds(1));
     }
 }

@@ -144,8 +144,6 @@ struct Setup {
     init: Vec<u64>,
     ops: Ops,
     ff: Ff,
-    /// The action of each relaxed operator from `n_ops` on (a conditional effect's).
-    owner: Vec<u32>,
     n_ops: u32,
     costs: Vec<u64>,
     lms: Option<Landmarks>,
@@ -170,7 +168,13 @@ impl Setup {
         let ops = Ops::new(g);
         let n_ops = g.ops.len() as u32;
         let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
-        let ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
+        let ff = Ff::new(
+            n,
+            relaxed.as_deref().unwrap_or(&g.ops),
+            &owner,
+            zero_from,
+            &goal,
+        );
         let relaxed_tables = relaxed.as_deref().map(RelaxedTables::new);
         let tables = relaxed_tables
             .as_ref()
@@ -197,19 +201,10 @@ impl Setup {
             init,
             ops,
             ff,
-            owner,
             n_ops,
             costs,
             lms,
             lm_costs,
-        }
-    }
-
-    fn owner(&self, o: u32) -> u32 {
-        if o < self.n_ops {
-            o
-        } else {
-            self.owner[(o - self.n_ops) as usize]
         }
     }
 }
@@ -337,7 +332,7 @@ fn wastar(
             .ff
             .relaxed_plan
             .iter()
-            .map(|&o| setup.costs[setup.owner(o) as usize])
+            .map(|&o| setup.costs[o as usize])
             .sum();
         if h < best_h || (n_queues == 4 && hl < best_lm) {
             best_h = best_h.min(h);
@@ -346,7 +341,7 @@ fn wastar(
             priority[3] -= 1000;
         }
         for &o in &setup.ff.relaxed_plan {
-            preferred[setup.owner(o) as usize] = true;
+            preferred[o as usize] = true;
         }
         for &o in &setup.ff.applicable {
             if o >= setup.n_ops || !ops.neg_ok(&state, o) {
@@ -380,7 +375,7 @@ fn wastar(
             }
         }
         for &o in &setup.ff.relaxed_plan {
-            preferred[setup.owner(o) as usize] = false;
+            preferred[o as usize] = false;
         }
     }
     Search::Exhausted

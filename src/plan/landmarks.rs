@@ -242,6 +242,22 @@ impl Landmarks {
         })
     }
 
+    /// The landmark facts (state variables), by landmark index.
+    pub(crate) fn facts(&self) -> &[u32] {
+        &self.facts
+    }
+
+    /// Whether landmark `l` is a goal.
+    pub(crate) fn is_goal(&self, l: u32) -> bool {
+        self.goals.contains(&l)
+    }
+
+    /// Whether landmark `l` was reached on the path to a state of status `status`.
+    #[inline]
+    pub(crate) fn reached(&self, status: &[u64], l: u32) -> bool {
+        bit(&status[..self.words], l as usize)
+    }
+
     /// The reasonable orderings as (before, after) state variables.
     #[cfg(test)]
     fn reasonable_pairs(&self) -> Vec<(u32, u32)> {

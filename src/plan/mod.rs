@@ -46,6 +46,7 @@ mod landmarks;
 mod limits;
 mod mutex;
 mod normalize;
+mod one_shot;
 mod op_tables;
 mod orderings;
 mod outcome;

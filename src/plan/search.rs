@@ -17,6 +17,7 @@ use super::guard::Guard;
 use super::heuristic::{Ff, INF};
 use super::landmarks::Landmarks;
 use super::mutex::{CondTables, Mutexes};
+use super::one_shot::OneShot;
 use super::op_tables::{Csr, OpTables, RelaxedTables};
 use super::outcome::{Outcome, PlanReport};
 use super::packing::Packing;
@@ -234,17 +235,17 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
     }
     // FF and the landmark graph read the relaxed operators (`complement.rs`): negative literals
     // as complement facts, each conditional effect an operator of its own (`owner` maps it back
-    // to its action), each derived rule a zero-cost operator.
+    // to its action; FF's relaxed plan holds actions), each derived rule a zero-cost operator.
     let n_ops = g.ops.len() as u32;
     let (relaxed, owner, zero_from) = relaxed_ops(g, &comp);
-    let mut ff = Ff::new(n, relaxed.as_deref().unwrap_or(&g.ops), zero_from, &goal);
-    let owner = |o: u32| {
-        if o < n_ops {
-            o
-        } else {
-            owner[(o - n_ops) as usize]
-        }
-    };
+    let mut ff = Ff::new(
+        n,
+        relaxed.as_deref().unwrap_or(&g.ops),
+        &owner,
+        zero_from,
+        &goal,
+    );
+    drop(owner);
     // An effect conditional on `c` achieves its adds only where the action's and `c`'s
     // preconditions hold (as Fast Downward's `lm_rhw` reads it), a rule achieves its head, a
     // delete of `p` achieves `¬p`; a fact is a landmark only if every achiever needs it, so the
@@ -290,6 +291,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         || guard.check_now().is_some(),
     );
     drop(relaxed_tables);
+    // Dead ends on facts consumed once (`one_shot.rs`); `None` costs nothing per state.
+    let mut one_shot = lms.as_ref().and_then(|l| OneShot::new(g, n_basic, l));
     let packing = mutexes
         .as_ref()
         .and_then(|m| Packing::new(n_basic, m, words));
@@ -379,7 +382,11 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             l.status(from, &state, &mut status);
             status_arena.extend_from_slice(&status);
             hl = l.count(&status);
-            if l.dead_end(&status) {
+            if l.dead_end(&status)
+                || one_shot
+                    .as_mut()
+                    .is_some_and(|o| o.dead_end(l, &status, &state))
+            {
                 report.expanded += 1;
                 continue;
             }
@@ -400,7 +407,6 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         pref_list.clear();
         for &o in &ff.relaxed_plan {
-            let o = owner(o);
             if !preferred[o as usize]
                 && ff.pre_holds(o)
                 && ops.neg_ok(&state, o)
@@ -419,7 +425,17 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
             }
         }
         // Preferred successors first, so they get the earlier queue positions; else by rank.
-        applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]));
+        // With facts consumed once, an operator every plan from here applies (the only achiever
+        // left to a needed landmark, `one_shot.rs`) comes first among its kind: fail first.
+        // (Ordering by the fewest achievers left instead lost freecell p05.)
+        match &one_shot {
+            None => {
+                applicable.sort_unstable_by_key(|&o| (!preferred[o as usize], ops.rank[o as usize]))
+            }
+            Some(os) => applicable.sort_unstable_by_key(|&o| {
+                (!preferred[o as usize], !os.forced(o), ops.rank[o as usize])
+            }),
+        }
         for &o in &applicable {
             report.generated += 1;
             ops.apply(&state, o, &mut succ);

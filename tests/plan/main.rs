@@ -16,5 +16,6 @@ mod fast_downward;
 mod improve;
 mod landmarks;
 mod limits;
+mod one_shot;
 mod step4;
 mod validate;
