@@ -60,14 +60,21 @@ fn q_while_step_4_plans_exits_at_once() {
     let at = t.wait_for(ENTER_ALT, 0);
     let at = t.wait_for("plan and reachability", at);
 
+    // The planner must be busy when q comes: wait until it has used 500 ms of CPU (a shared,
+    // loaded machine gives it less than the wall time; the wait is bounded, never skipped).
     let before = t.cpu_time();
     t.send("p");
-    std::thread::sleep(Duration::from_millis(1500));
-    let planned = t.cpu_time().saturating_sub(before);
-    assert!(
-        planned >= Duration::from_millis(500),
-        "the planner does not seem to run: {planned:?} of CPU in 1.5 s"
-    );
+    let started = Instant::now();
+    let mut planned = Duration::ZERO;
+    while planned < Duration::from_millis(500) {
+        assert!(
+            started.elapsed() < Duration::from_secs(30),
+            "the planner does not seem to run: {planned:?} of CPU in {:?}",
+            started.elapsed()
+        );
+        std::thread::sleep(Duration::from_millis(100));
+        planned = t.cpu_time().saturating_sub(before);
+    }
 
     let quit = Instant::now();
     t.send("q");
