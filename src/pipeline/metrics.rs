@@ -45,6 +45,10 @@ pub struct RunReport {
     pub plan_length: Option<usize>,
     /// The plan's cost on the model (`{"value", "kind"}`, kind `unit` or `general`), with the plan.
     pub plan_cost: Option<crate::plan::PlanCost>,
+    /// With improvement (the TUI's default, `run --improve`): every validated plan step 4 found in
+    /// order, which one is the plan, and how the improvement ended (as `plan --improve`'s
+    /// `improvement`); `null` without improvement or without a plan.
+    pub plan_improvement: Option<crate::plan::Improvement>,
     pub involved_actions_rate: Option<f64>,
     pub unused_actions: Vec<String>,
     /// Of `unused_actions`, those that can be applied (the plan just does not need them); `null`
@@ -137,6 +141,9 @@ impl RunReport {
                 .filter(|p| p.status == crate::plan::Status::Solved)
                 .map(|p| p.plan.len()),
             plan_cost: s.plan_cost(),
+            plan_improvement: plan
+                .filter(|p| p.status == crate::plan::Status::Solved)
+                .and_then(|p| p.improvement.clone()),
             involved_actions_rate: plan.and_then(|p| p.involved_actions_rate),
             unused_actions: plan.map(|p| p.unused_actions.clone()).unwrap_or_default(),
             reachable_unused_actions: grouped.as_ref().map(|g| g.reachable_unused.clone()),

@@ -180,6 +180,9 @@ fn report_md_text(state: &RunState) -> String {
             ));
             if let Some(c) = state.plan_cost() {
                 md.push_str(&format!("- plan: {} steps, cost {c}\n", s.plan.len()));
+                if let Some(i) = &s.improvement {
+                    md.push_str(&format!("- improvement: {}\n", improvement_line(i)));
+                }
             }
             if let Some(r) = s.involved_actions_rate {
                 md.push_str(&format!(
@@ -236,6 +239,27 @@ fn report_md_text(state: &RunState) -> String {
         md.push_str("\n_Made with the demo provider: a scripted replay, not a live model._\n");
     }
     md
+}
+
+/// Which plan of the improvement step 4 kept, against the first, and how the improvement ended.
+fn improvement_line(i: &crate::plan::Improvement) -> String {
+    let (Some(first), Some(kept)) = (i.plans.first(), i.plans.get(i.chosen)) else {
+        return i.ended_message.clone();
+    };
+    let from = match kept.weight {
+        _ if i.chosen == 0 => "the first plan (no cheaper one was found)".to_string(),
+        Some(w) => format!(
+            "plan {} of {}, from iteration {} (weighted A*, weight {w}) at {:.2} s; the first plan had {} steps, cost {}",
+            i.chosen + 1,
+            i.plans.len(),
+            kept.iteration,
+            kept.seconds,
+            first.length,
+            first.cost.value
+        ),
+        None => format!("plan {} of {}", i.chosen + 1, i.plans.len()),
+    };
+    format!("{from}; {}", i.ended_message)
 }
 
 /// The files of the run as (name, contents), in the order they are written.

@@ -15,48 +15,25 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tokio::sync::mpsc;
 
-const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
-
-/// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
-fn drops_anything() -> String {
-    let faulty = CLEAN.replace(
-        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
-        "\"preconditions\": [\"at_robby(room)\"]",
-    );
-    assert_ne!(faulty, CLEAN);
-    faulty
-}
+use util::behaviour::{drops_anything, GRIPPER as CLEAN};
 
 /// A suite with a case that passes on the faulty model and two that fail on it.
 fn suite(dir: &Path) -> PathBuf {
-    std::fs::write(dir.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
-    std::fs::write(
-        dir.join("move-drop.plan"),
-        "(move rooma roomb)\n(drop ball1 roomb left)\n",
+    util::behaviour::write_gripper_suite(
+        dir,
+        r#",
+    {"label": "nothing is dropped in another room", "expect": "invalid",
+     "plan": "move-drop.plan", "failsAt": 2}"#,
+        &[(
+            "move-drop.plan",
+            "(move rooma roomb)\n(drop ball1 roomb left)\n",
+        )],
     )
-    .unwrap();
-    let path = dir.join("gripper.ptest.json");
-    std::fs::write(
-        &path,
-        r#"{"cases": [
-            {"label": "the balls can be delivered", "expect": "solvable"},
-            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
-             "plan": "drop-first.plan", "failsAt": 1},
-            {"label": "nothing is dropped in another room", "expect": "invalid",
-             "plan": "move-drop.plan", "failsAt": 2}
-        ]}"#,
-    )
-    .unwrap();
-    path
 }
 
 /// The clean gripper as a PDDL reference domain and problem.
 fn reference(dir: &Path) -> (PathBuf, PathBuf) {
-    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
-    let (d, p) = (dir.join("ref-domain.pddl"), dir.join("ref-problem.pddl"));
-    std::fs::write(&d, pddl_forge::pddl::compile_domain(&clean)).unwrap();
-    std::fs::write(&p, pddl_forge::pddl::compile_problem(&clean)).unwrap();
-    (d, p)
+    util::behaviour::write_pddl(dir, "ref-", CLEAN)
 }
 
 fn backend(feedback: Vec<String>) -> Backend {

@@ -11,33 +11,12 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 use util::journal_events as events;
 
-const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
-
-/// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
-fn drops_anything() -> String {
-    let faulty = CLEAN.replace(
-        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
-        "\"preconditions\": [\"at_robby(room)\"]",
-    );
-    assert_ne!(faulty, CLEAN);
-    faulty
-}
+use util::behaviour::{drops_anything, GRIPPER as CLEAN};
 
 /// A suite on the model under test: the balls can be delivered, and a ball nobody carries
 /// cannot be dropped.
 fn suite(dir: &Path) -> PathBuf {
-    std::fs::write(dir.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
-    let path = dir.join("gripper.ptest.json");
-    std::fs::write(
-        &path,
-        r#"{"cases": [
-            {"label": "the balls can be delivered", "expect": "solvable"},
-            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
-             "plan": "drop-first.plan", "failsAt": 1}
-        ]}"#,
-    )
-    .unwrap();
-    path
+    util::behaviour::write_gripper_suite(dir, "", &[])
 }
 
 fn engine(dir: &Path, model: String, feedback: Vec<String>, tests: PathBuf, max: usize) -> Engine {
@@ -367,11 +346,7 @@ async fn a_resume_runs_the_journaled_suite() {
 
 /// The clean gripper model written as PDDL: the reference the faulty model is compared with.
 fn reference(dir: &Path) -> (PathBuf, PathBuf) {
-    let m = pddl_forge::model::read_model(CLEAN).model.unwrap();
-    let (d, p) = (dir.join("ref-domain.pddl"), dir.join("ref-problem.pddl"));
-    std::fs::write(&d, pddl_forge::pddl::compile_domain(&m)).unwrap();
-    std::fs::write(&p, pddl_forge::pddl::compile_problem(&m)).unwrap();
-    (d, p)
+    util::behaviour::write_pddl(dir, "ref-", CLEAN)
 }
 
 #[tokio::test]

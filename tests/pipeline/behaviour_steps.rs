@@ -8,22 +8,7 @@ use pddl_forge::pipeline::behaviour_steps::{stage_states, StageRequest};
 use std::path::Path;
 use std::time::Duration;
 
-const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
-
-fn drops_anything() -> String {
-    CLEAN.replace(
-        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
-        "\"preconditions\": [\"at_robby(room)\"]",
-    )
-}
-
-fn write_pddl(dir: &Path, json: &str) -> (std::path::PathBuf, std::path::PathBuf) {
-    let m = pddl_forge::model::read_model(json).model.unwrap();
-    let (d, p) = (dir.join("domain.pddl"), dir.join("problem.pddl"));
-    std::fs::write(&d, pddl_forge::pddl::compile_domain(&m)).unwrap();
-    std::fs::write(&p, pddl_forge::pddl::compile_problem(&m)).unwrap();
-    (d, p)
-}
+use crate::util::behaviour::{drops_anything, GRIPPER as CLEAN};
 
 /// Compares `candidate` with `reference` (as PDDL files), then steps through every witness:
 /// the accepting side applies every step, the other stops at `diverges_at`. Returns how many
@@ -31,7 +16,7 @@ fn write_pddl(dir: &Path, json: &str) -> (std::path::PathBuf, std::path::PathBuf
 fn step_every_witness(candidate: &str, reference: &str) -> (usize, usize) {
     assert_ne!(candidate, reference);
     let t = tempfile::tempdir().unwrap();
-    let (d, p) = write_pddl(t.path(), reference);
+    let (d, p) = crate::util::behaviour::write_pddl(t.path(), "", reference);
     let model = pddl_forge::model::read_model(candidate).model.unwrap();
     let limits = pddl_forge::plan::Limits::with_timeout(Duration::from_secs(30));
     let r = compare_reference(&model, &d, Some(&p), &limits);

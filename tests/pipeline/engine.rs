@@ -136,6 +136,7 @@ fn report_has_one_schema(text: &str) {
         "step4_status",
         "plan_length",
         "plan_cost",
+        "plan_improvement",
         "involved_actions_rate",
         "unused_actions",
         "reachable_unused_actions",
@@ -188,7 +189,13 @@ async fn a_run_that_never_converges_stops_at_the_limit() {
     let text = std::fs::read_to_string(dir.path().join("report.json")).unwrap();
     report_has_one_schema(&text);
     let report: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for k in ["goal_reachable", "step4_status", "verdict", "plan_cost"] {
+    for k in [
+        "goal_reachable",
+        "step4_status",
+        "verdict",
+        "plan_cost",
+        "plan_improvement",
+    ] {
         assert_eq!(report[k], serde_json::Value::Null, "{k}");
     }
 }

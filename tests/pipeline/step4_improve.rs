@@ -142,6 +142,27 @@ async fn the_journaled_plan_is_the_improved_one_and_a_resume_shows_it() {
     assert_eq!(shown.fingerprint.as_ref(), Some(&fingerprint));
     assert_eq!(shown.improvement.as_ref(), Some(&i));
     assert_eq!(shown.plan, summary.plan);
+    // The run's files say it too: report.json's `plan_improvement` is the journaled record, and
+    // report.md names the plan kept against the first and how the improvement ended.
+    let files = pddl_forge::pipeline::outputs::files(e.state());
+    let file = |name: &str| &files.iter().find(|(n, _)| n == name).unwrap().1;
+    let report: serde_json::Value = serde_json::from_str(file("report.json")).unwrap();
+    assert_eq!(
+        report["plan_improvement"],
+        serde_json::to_value(&i).unwrap()
+    );
+    let line = format!(
+        "- improvement: plan {} of {}, from iteration {} (weighted A*, weight {}) at {:.2} s; \
+         the first plan had 42 steps, cost {}; {}\n",
+        i.chosen + 1,
+        i.plans.len(),
+        kept.iteration,
+        kept.weight.unwrap(),
+        kept.seconds,
+        first.cost.value,
+        i.ended_message
+    );
+    assert!(file("report.md").contains(&line), "{}", file("report.md"));
     drop(e);
 
     // A journal whose improvement record names another plan than the one journaled is refused.

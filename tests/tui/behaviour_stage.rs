@@ -11,17 +11,8 @@ use pddl_forge::tui::app::{App, Pane};
 use pddl_forge::tui::msg::Msg;
 use std::time::Duration;
 
-const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
-
-/// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
-pub fn drops_anything() -> String {
-    let faulty = CLEAN.replace(
-        "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
-        "\"preconditions\": [\"at_robby(room)\"]",
-    );
-    assert_ne!(faulty, CLEAN);
-    faulty
-}
+pub use crate::util::behaviour::drops_anything;
+use crate::util::behaviour::{write_gripper_suite, write_pddl, GRIPPER as CLEAN};
 
 /// The model opened, its step 4 with the suite (a case that passes, one that fails) and the
 /// comparison with the clean gripper as the reference, as the engine's job computes them; the
@@ -29,21 +20,8 @@ pub fn drops_anything() -> String {
 pub fn stage_app() -> App {
     let t = tempfile::tempdir().unwrap();
     let d = t.path();
-    std::fs::write(d.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
-    let suite = d.join("gripper.ptest.json");
-    std::fs::write(
-        &suite,
-        r#"{"cases": [
-            {"label": "the balls can be delivered", "expect": "solvable"},
-            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
-             "plan": "drop-first.plan", "failsAt": 1}
-        ]}"#,
-    )
-    .unwrap();
-    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
-    let (rd, rp) = (d.join("ref-domain.pddl"), d.join("ref-problem.pddl"));
-    std::fs::write(&rd, pddl_forge::pddl::compile_domain(&clean)).unwrap();
-    std::fs::write(&rp, pddl_forge::pddl::compile_problem(&clean)).unwrap();
+    let suite = write_gripper_suite(d, "", &[]);
+    let (rd, rp) = write_pddl(d, "ref-", CLEAN);
 
     let json = drops_anything();
     let model = pddl_forge::model::read_model(&json).model.unwrap();
@@ -159,21 +137,8 @@ fn stage_app_with_files() -> (tempfile::TempDir, App) {
     let t = tempfile::tempdir().unwrap();
     let mut a = stage_app();
     let d = t.path();
-    std::fs::write(d.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
-    let suite = d.join("gripper.ptest.json");
-    std::fs::write(
-        &suite,
-        r#"{"cases": [
-            {"label": "the balls can be delivered", "expect": "solvable"},
-            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
-             "plan": "drop-first.plan", "failsAt": 1}
-        ]}"#,
-    )
-    .unwrap();
-    let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
-    let (rd, rp) = (d.join("ref-domain.pddl"), d.join("ref-problem.pddl"));
-    std::fs::write(&rd, pddl_forge::pddl::compile_domain(&clean)).unwrap();
-    std::fs::write(&rp, pddl_forge::pddl::compile_problem(&clean)).unwrap();
+    let suite = write_gripper_suite(d, "", &[]);
+    let (rd, rp) = write_pddl(d, "ref-", CLEAN);
     let s = a.run.step4.as_mut().unwrap();
     s.behaviour.as_mut().unwrap().suite = suite.display().to_string();
     let r = s.reference.as_mut().unwrap();

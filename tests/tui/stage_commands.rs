@@ -145,18 +145,7 @@ fn stage_rows(app: &App) -> Vec<String> {
 }
 
 fn write_suite(d: &Path) -> std::path::PathBuf {
-    std::fs::write(d.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
-    let suite = d.join("gripper.ptest.json");
-    std::fs::write(
-        &suite,
-        r#"{"cases": [
-            {"label": "the balls can be delivered", "expect": "solvable"},
-            {"label": "a ball nobody carries is not dropped", "expect": "invalid",
-             "plan": "drop-first.plan", "failsAt": 1}
-        ]}"#,
-    )
-    .unwrap();
-    suite
+    crate::util::behaviour::write_gripper_suite(d, "", &[])
 }
 
 #[test]

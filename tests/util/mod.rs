@@ -2,6 +2,8 @@
 //! independent plan validator.
 #![allow(dead_code)]
 
+pub mod behaviour;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
