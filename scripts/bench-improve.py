@@ -2,7 +2,9 @@
 """Plan length and cost with the same time: `pddl-forge plan` and `plan --improve` against Fast
 Downward's lama-first and anytime LAMA, measured in one run.
 
-Per problem, one after the other, as whole processes with the same wall-clock limit T:
+Per problem, one after the other, as whole processes with the same wall-clock limit T (Fast
+Downward's own limit is CPU time, so it is also killed at T wall seconds: on a loaded machine both
+get the same time and the same share of the cores):
   - the built-in planner, first plan (`plan`) and improved (`plan --improve --timeout T`);
   - Fast Downward `--alias lama-first` (first plan) and `--alias lama` (anytime; its best plan is the
     last `sas_plan.N` it wrote), both with `--overall-time-limit T`.
@@ -24,7 +26,7 @@ the table and the summary as Markdown (what docs/performance.md holds).
 
 Needs `cargo build --release` and Fast Downward (FAST_DOWNWARD or scripts/install-fast-downward.sh).
 """
-import argparse, glob, json, os, statistics, subprocess, sys, tempfile
+import argparse, glob, json, os, signal, statistics, subprocess, sys, tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -50,20 +52,29 @@ def forge(exe, d, p, timeout, improve):
 
 
 def fd(driver, alias, d, p, timeout):
-    """(cost, steps) of the last plan Fast Downward wrote (`sas_plan`, or the last `sas_plan.N`)."""
+    """(cost, steps) of the last plan Fast Downward wrote (`sas_plan`, or the last `sas_plan.N`)
+    within `timeout` seconds of wall-clock time. Its own `--overall-time-limit` limits CPU time
+    (RLIMIT_CPU), which on a loaded machine is far more wall time than the built-in planner's
+    `--timeout` gives it; so its process group is killed at `timeout` wall seconds, and what it
+    wrote by then counts (anytime LAMA writes each plan as it finds it)."""
     with tempfile.TemporaryDirectory() as tmp:
+        proc = subprocess.Popen(["python3", driver, "--overall-time-limit", f"{int(timeout)}s", "--alias",
+                                 alias, str(d), str(p)], cwd=tmp, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL, start_new_session=True)
         try:
-            subprocess.run(["python3", driver, "--overall-time-limit", f"{int(timeout)}s", "--alias", alias,
-                            str(d), str(p)], cwd=tmp, capture_output=True, timeout=timeout + 30)
+            proc.wait(timeout=timeout)
         except subprocess.TimeoutExpired:
-            pass
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
         plans = sorted(glob.glob(os.path.join(tmp, "sas_plan*")),
                        key=lambda f: int(f.rsplit(".", 1)[1]) if f.rsplit(".", 1)[-1].isdigit() else 0)
-        if not plans:
-            return None
-        lines = [l for l in Path(plans[-1]).read_text().strip().splitlines() if l.strip()]
-        steps = sum(1 for l in lines if not l.startswith(";"))
-        return (int(lines[-1].split("=")[1].split()[0]), steps)
+        # The last complete plan file (one killed while being written has no cost line yet).
+        for f in reversed(plans):
+            lines = [l for l in Path(f).read_text().strip().splitlines() if l.strip()]
+            if lines and lines[-1].startswith("; cost ="):
+                steps = sum(1 for l in lines if not l.startswith(";"))
+                return (int(lines[-1].split("=")[1].split()[0]), steps)
+        return None
 
 
 def cell(x):
