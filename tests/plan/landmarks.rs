@@ -5,27 +5,8 @@
 #![allow(clippy::unwrap_used)]
 
 use crate::util;
-use pddl_forge::model::Model;
-use pddl_forge::pddl::{import, Source};
-use pddl_forge::plan::{solve, validate, Limits, Outcome};
 use std::path::Path;
-use std::time::Duration;
-
-fn model(domain: &Path, problem: &Path) -> Model {
-    let src = |p: &Path| Source::new(p.display().to_string(), util::read(p));
-    import(&src(domain), Some(&src(problem))).unwrap().model
-}
-
-/// Solves and validates; returns (steps, states expanded).
-fn planned(m: &Model) -> (usize, usize) {
-    let r = solve(m, &Limits::standard(Duration::from_secs(60)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("{:?}", r.outcome);
-    };
-    let v = validate(m, plan);
-    assert!(v.valid, "{}", v.summary());
-    (plan.steps.len(), r.expanded)
-}
+use util::{import_pddl as model, planned};
 
 #[test]
 fn gripper_first_plans_carry_two_balls_a_trip() {

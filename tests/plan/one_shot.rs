@@ -5,32 +5,13 @@
 //! achiever left to a needed landmark is tried first.
 #![allow(clippy::unwrap_used)]
 
+use crate::util::{import_pddl, planned};
 use pddl_forge::model::Model;
-use pddl_forge::pddl::{import, Source};
-use pddl_forge::plan::{solve, validate, Limits, Outcome};
 use std::path::Path;
-use std::time::Duration;
 
 fn maintenance(problem: &str) -> Model {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/maintenance");
-    let src = |f: &str| {
-        let text = std::fs::read_to_string(dir.join(f)).unwrap();
-        Source::new(format!("maintenance/{f}"), text)
-    };
-    import(&src("domain.pddl"), Some(&src(problem)))
-        .unwrap()
-        .model
-}
-
-/// Solves and validates; returns (steps, states expanded).
-fn planned(m: &Model) -> (usize, usize) {
-    let r = solve(m, &Limits::standard(Duration::from_secs(60)));
-    let Outcome::Solved(plan) = &r.outcome else {
-        panic!("{:?}", r.outcome);
-    };
-    let v = validate(m, plan);
-    assert!(v.valid, "{}", v.summary());
-    (plan.steps.len(), r.expanded)
+    import_pddl(&dir.join("domain.pddl"), &dir.join(problem))
 }
 
 #[test]

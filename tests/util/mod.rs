@@ -226,3 +226,23 @@ pub fn llm_output(rel: &str) -> PathBuf {
     assert!(p.exists(), "LLM output file {} is missing", p.display());
     p
 }
+
+/// The model of a PDDL domain and problem, imported (the paths name them in any message).
+pub fn import_pddl(domain: &Path, problem: &Path) -> pddl_forge::model::Model {
+    use pddl_forge::pddl::{import, Source};
+    let src = |p: &Path| Source::new(p.display().to_string(), read(p));
+    import(&src(domain), Some(&src(problem))).unwrap().model
+}
+
+/// Solves `m` with the built-in planner (60 s at most) and validates the plan; returns (steps,
+/// states expanded).
+pub fn planned(m: &pddl_forge::model::Model) -> (usize, usize) {
+    use pddl_forge::plan::{solve, validate, Limits, Outcome};
+    let r = solve(m, &Limits::standard(std::time::Duration::from_secs(60)));
+    let Outcome::Solved(plan) = &r.outcome else {
+        panic!("{:?}", r.outcome);
+    };
+    let v = validate(m, plan);
+    assert!(v.valid, "{}", v.summary());
+    (plan.steps.len(), r.expanded)
+}
