@@ -1,13 +1,17 @@
 //! Aligning a candidate model's vocabulary with a reference's: types, predicates, actions and
 //! objects, proposed from names (case, `-`/`_`, `b1` vs `block1`), arities, types and behaviour
-//! (which actions require, add and delete a predicate, and at which parameters), completed or
+//! (which actions require, add and delete a predicate, and at which parameters), with the order of
+//! the arguments where the reference writes them in another ([`Parameters`]), completed or
 //! overridden by a mapping the user gives. What stays unaligned is named.
 
+use super::order::{inverse, is_identity, permutations, placed, Parameters};
 use crate::model::{Action, Model, Param, OBJECT};
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
 
-/// Candidate name to reference name, per kind; `null` (`None`): no counterpart on purpose.
+/// Candidate name to reference name, per kind; `null` (`None`): no counterpart on purpose. The
+/// aligned predicates and actions whose arguments the reference takes in another order have it in
+/// `parameters`.
 #[derive(Clone, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Alignment {
@@ -15,7 +19,13 @@ pub struct Alignment {
     pub predicates: BTreeMap<String, Option<String>>,
     pub actions: BTreeMap<String, Option<String>>,
     pub objects: BTreeMap<String, Option<String>>,
+    #[serde(default)]
+    pub parameters: Parameters,
 }
+
+/// Predicates and actions of at most this many parameters are put into another order when their
+/// types and use say so; a longer one keeps its order unless `--align` gives one.
+const MAX_REORDERED: usize = 6;
 
 /// Which model a name belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -108,11 +118,66 @@ fn uses(a: &Action, pred: &str) -> BTreeSet<Use> {
     pre.chain(eff).collect()
 }
 
+/// A candidate use put where the reference's would be: each action parameter where the action's
+/// order puts it, the arguments where the predicate's does.
+fn use_there(u: &Use, action: Option<&Vec<usize>>, pred: Option<&Vec<usize>>) -> Use {
+    let params: Vec<usize> =
+        u.1.iter()
+            .map(|&x| match action {
+                Some(o) if x < o.len() => o[x],
+                _ => x,
+            })
+            .collect();
+    (u.0, placed(&params, pred))
+}
+
+/// What a candidate's uses `u` (put where the reference's would be) and a reference's uses `v`
+/// share, and what one of them has only.
+fn agreement(
+    u: &BTreeSet<Use>,
+    v: &BTreeSet<Use>,
+    action: Option<&Vec<usize>>,
+    pred: Option<&Vec<usize>>,
+) -> (i64, i64) {
+    let u: BTreeSet<Use> = u.iter().map(|x| use_there(x, action, pred)).collect();
+    (
+        u.intersection(v).count() as i64,
+        u.symmetric_difference(v).count() as i64,
+    )
+}
+
+/// The order to keep among `orders` (the written one first when it fits the types): `None` for
+/// the written order, when it agrees fully or as well as any other; else the first that agrees
+/// best.
+fn choose(orders: &[Vec<usize>], fit: impl Fn(&Vec<usize>) -> (i64, i64)) -> Option<Vec<usize>> {
+    let first = orders.first()?;
+    if is_identity(first) && fit(first).1 == 0 {
+        return None;
+    }
+    let scored: Vec<(i64, &Vec<usize>)> = orders
+        .iter()
+        .map(|o| {
+            let (both, one) = fit(o);
+            (2 * both - one, o)
+        })
+        .collect();
+    let best = scored.iter().map(|x| x.0).max()?;
+    if scored.iter().any(|(s, o)| *s == best && is_identity(o)) {
+        return None;
+    }
+    scored
+        .into_iter()
+        .find(|(s, _)| *s == best)
+        .map(|(_, o)| o.clone())
+}
+
 /// The aligning state: both models and the pairs found so far.
 struct Aligner<'a> {
     c: &'a Model,
     r: &'a Model,
     out: Alignment,
+    /// The argument orders the user gave (kept as given).
+    given: Parameters,
 }
 
 /// A one-to-one pairing of `left` with `right` by score: a pair is taken when each is the other's
@@ -160,14 +225,122 @@ impl Aligner<'_> {
         self.out.types.get(t).and_then(|x| x.as_deref())
     }
 
-    /// Whether a candidate and a reference signature can be the same: same arity, and each
-    /// candidate type aligned to the reference's type, or not aligned yet.
-    fn fits(&self, c: &[Param], r: &[Param]) -> bool {
-        c.len() == r.len()
-            && c.iter().zip(r).all(|(a, b)| match self.ty(param_type(a)) {
-                Some(t) => t == param_type(b),
-                None => !self.out.types.contains_key(param_type(a)),
-            })
+    /// Whether a candidate parameter's type can be a reference parameter's: aligned to it, or
+    /// not aligned yet.
+    fn type_fits(&self, a: &Param, b: &Param) -> bool {
+        match self.ty(param_type(a)) {
+            Some(t) => t == param_type(b),
+            None => !self.out.types.contains_key(param_type(a)),
+        }
+    }
+
+    /// The orders (at most `cap`) in which a candidate signature can be a reference one: the same
+    /// arity, each candidate parameter's type fitting the one of the reference parameter it goes
+    /// to; the written order first. Beyond [`MAX_REORDERED`] parameters only the written order.
+    fn orders_for(&self, c: &[Param], r: &[Param], cap: usize) -> Vec<Vec<usize>> {
+        if c.len() != r.len() {
+            return Vec::new();
+        }
+        if c.len() > MAX_REORDERED {
+            let fits = c.iter().zip(r).all(|(a, b)| self.type_fits(a, b));
+            return if fits {
+                vec![(0..c.len()).collect()]
+            } else {
+                Vec::new()
+            };
+        }
+        permutations(c.len(), &|i, j| self.type_fits(&c[i], &r[j]), cap)
+    }
+
+    /// Over the aligned actions: what the uses of `cp` and `rp` share and what one has only,
+    /// `cp`'s arguments placed by `order`.
+    fn predicate_fit(&self, cp: &str, rp: &str, order: Option<&Vec<usize>>) -> (i64, i64) {
+        let mut fit = (0, 0);
+        for a in &self.c.actions {
+            let Some(Some(ra)) = self.out.actions.get(&a.name) else {
+                continue;
+            };
+            let Some(b) = self.r.actions.iter().find(|x| &x.name == ra) else {
+                continue;
+            };
+            let action = self.out.parameters.actions.get(&a.name);
+            let (both, one) = agreement(&uses(a, cp), &uses(b, rp), action, order);
+            fit = (fit.0 + both, fit.1 + one);
+        }
+        fit
+    }
+
+    /// Over the aligned predicates: what `a`'s and `b`'s uses of them share and what one has
+    /// only, `a`'s parameters placed by `order`.
+    fn action_fit(&self, a: &Action, b: &Action, order: Option<&Vec<usize>>) -> (i64, i64) {
+        let mut fit = (0, 0);
+        for p in &self.c.predicates {
+            let Some(Some(rp)) = self.out.predicates.get(&p.name) else {
+                continue;
+            };
+            let pred = self.out.parameters.predicates.get(&p.name);
+            let (both, one) = agreement(&uses(a, &p.name), &uses(b, rp), order, pred);
+            fit = (fit.0 + both, fit.1 + one);
+        }
+        fit
+    }
+
+    /// The best of `orders` for a fit: twice what is shared less what one side has only (the
+    /// written order's when it agrees fully: none is better).
+    fn best_fit(orders: &[Vec<usize>], fit: impl Fn(&Vec<usize>) -> (i64, i64)) -> Option<i64> {
+        let score = |o: &Vec<usize>| {
+            let (both, one) = fit(o);
+            (2 * both - one, one)
+        };
+        let first = orders.first()?;
+        let (s, one) = score(first);
+        if is_identity(first) && one == 0 {
+            return Some(s);
+        }
+        orders.iter().map(|o| score(o).0).max()
+    }
+
+    /// The argument order of every aligned predicate and action that `--align` gives none: the
+    /// one that fits the types and agrees best with how the aligned actions use the aligned
+    /// predicates (see [`choose`]).
+    fn orders(&mut self) {
+        let (c, r) = (self.c, self.r);
+        for _ in 0..2 {
+            for p in &c.predicates {
+                let Some(Some(rn)) = self.out.predicates.get(&p.name) else {
+                    continue;
+                };
+                let Some(q) = r.predicates.iter().find(|q| &q.name == rn) else {
+                    continue;
+                };
+                if self.given.predicates.contains_key(&p.name) {
+                    continue;
+                }
+                let orders = self.orders_for(&p.params, &q.params, usize::MAX);
+                let choice = choose(&orders, |o| self.predicate_fit(&p.name, rn, Some(o)));
+                match choice {
+                    Some(o) => self.out.parameters.predicates.insert(p.name.clone(), o),
+                    None => self.out.parameters.predicates.remove(&p.name),
+                };
+            }
+            for a in &c.actions {
+                let Some(Some(rn)) = self.out.actions.get(&a.name) else {
+                    continue;
+                };
+                let Some(b) = r.actions.iter().find(|b| &b.name == rn) else {
+                    continue;
+                };
+                if self.given.actions.contains_key(&a.name) {
+                    continue;
+                }
+                let orders = self.orders_for(&a.params, &b.params, usize::MAX);
+                let choice = choose(&orders, |o| self.action_fit(a, b, Some(o)));
+                match choice {
+                    Some(o) => self.out.parameters.actions.insert(a.name.clone(), o),
+                    None => self.out.parameters.actions.remove(&a.name),
+                };
+            }
+        }
     }
 
     fn taken(map: &BTreeMap<String, Option<String>>) -> BTreeSet<&str> {
@@ -226,26 +399,34 @@ impl Aligner<'_> {
     /// aligned takes the reference type it stands for most often (`OBJECT` may take several).
     fn types_by_use(&mut self) {
         let mut votes: BTreeMap<String, BTreeMap<String, usize>> = BTreeMap::new();
-        let mut vote = |c: &[Param], r: &[Param]| {
-            for (a, b) in c.iter().zip(r) {
+        let mut vote = |c: &[Param], r: &[Param], order: Option<&Vec<usize>>| {
+            for (a, b) in c.iter().zip(placed(r, order.map(|o| inverse(o)).as_ref())) {
                 *votes
                     .entry(param_type(a).to_string())
                     .or_default()
-                    .entry(param_type(b).to_string())
+                    .entry(param_type(&b).to_string())
                     .or_default() += 1;
             }
         };
         for p in &self.c.predicates {
             if let Some(Some(rn)) = self.out.predicates.get(&p.name) {
                 if let Some(r) = self.r.predicates.iter().find(|r| &r.name == rn) {
-                    vote(&p.params, &r.params);
+                    vote(
+                        &p.params,
+                        &r.params,
+                        self.out.parameters.predicates.get(&p.name),
+                    );
                 }
             }
         }
         for a in &self.c.actions {
             if let Some(Some(rn)) = self.out.actions.get(&a.name) {
                 if let Some(r) = self.r.actions.iter().find(|r| &r.name == rn) {
-                    vote(&a.params, &r.params);
+                    vote(
+                        &a.params,
+                        &r.params,
+                        self.out.parameters.actions.get(&a.name),
+                    );
                 }
             }
         }
@@ -318,21 +499,11 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
-        if !self.fits(&c.params, &r.params) {
+        let orders = self.orders_for(&c.params, &r.params, usize::MAX);
+        let Some(best) = Self::best_fit(&orders, |o| self.predicate_fit(cp, rp, Some(o))) else {
             return 0;
-        }
-        let mut score = 1;
-        for a in &self.c.actions {
-            let Some(Some(ra)) = self.out.actions.get(&a.name) else {
-                continue;
-            };
-            let Some(b) = self.r.actions.iter().find(|x| &x.name == ra) else {
-                continue;
-            };
-            let (u, v) = (uses(a, cp), uses(b, rp));
-            score += 2 * u.intersection(&v).count() as i64;
-            score -= u.symmetric_difference(&v).count() as i64;
-        }
+        };
+        let mut score = 1 + best;
         let (nc, nr) = (norm(cp), norm(rp));
         if nc.contains(&nr) || nr.contains(&nc) {
             score += 1;
@@ -347,18 +518,11 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
-        if !self.fits(&a.params, &b.params) {
+        let orders = self.orders_for(&a.params, &b.params, usize::MAX);
+        let Some(best) = Self::best_fit(&orders, |o| self.action_fit(a, b, Some(o))) else {
             return 0;
-        }
-        let mut score = 1;
-        for p in &self.c.predicates {
-            let Some(Some(rp)) = self.out.predicates.get(&p.name) else {
-                continue;
-            };
-            let (u, v) = (uses(a, &p.name), uses(b, rp));
-            score += 2 * u.intersection(&v).count() as i64;
-            score -= u.symmetric_difference(&v).count() as i64;
-        }
+        };
+        let mut score = 1 + best;
         let (nc, nr) = (norm(ca), norm(ra));
         if nc.contains(&nr) || nr.contains(&nc) {
             score += 1;
@@ -400,15 +564,18 @@ pub fn propose(c: &Model, r: &Model, fixed: &Alignment) -> Alignment {
         c,
         r,
         out: fixed.clone(),
+        given: fixed.parameters.clone(),
     };
     a.out
         .types
         .entry(OBJECT.into())
         .or_insert(Some(OBJECT.into()));
     a.by_name();
+    a.orders();
     a.types_by_use();
     for _ in 0..3 {
         a.by_behaviour();
+        a.orders();
         a.types_by_use();
     }
     a.objects();

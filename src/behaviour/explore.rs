@@ -4,6 +4,7 @@
 //! takes, a literal one side only makes true, or a goal one side only reaches.
 
 use super::align::Side;
+use super::order::placed;
 use super::translate::Sides;
 use crate::plan::{PlanStep, Space, State};
 use rustc_hash::{FxHashMap as HashMap, FxHashSet as HashSet};
@@ -41,31 +42,24 @@ impl<'a> Pair<'a> {
             .iter()
             .map(|(c, r)| (r.as_str(), c.as_str()))
             .collect();
-        let map_op = |from: &Space,
-                      to: &Space,
-                      op: u32,
-                      acts: &std::collections::HashMap<String, String>,
-                      fwd: bool|
-         -> u32 {
+        let map_op = |from: &Space, to: &Space, op: u32, side: Side| -> u32 {
+            let (acts, orders) = sides.actions_from(side);
             let (a, args) = from.op_name(op);
             let Some(b) = acts.get(a) else { return NONE };
             let args: Vec<&str> = args
                 .iter()
-                .map(|x| {
-                    if fwd {
-                        sides.objects.get(*x).map_or(*x, String::as_str)
-                    } else {
-                        obj_back.get(x).copied().unwrap_or(x)
-                    }
+                .map(|x| match side {
+                    Side::Candidate => sides.objects.get(*x).map_or(*x, String::as_str),
+                    Side::Reference => obj_back.get(x).copied().unwrap_or(x),
                 })
                 .collect();
-            to.find_op(b, &args).unwrap_or(NONE)
+            to.find_op(b, &placed(&args, orders.get(a))).unwrap_or(NONE)
         };
         let c2r = (0..c.op_count() as u32)
-            .map(|op| map_op(c, r, op, &sides.actions, true))
+            .map(|op| map_op(c, r, op, Side::Candidate))
             .collect();
         let r2c = (0..r.op_count() as u32)
-            .map(|op| map_op(r, c, op, &sides.actions_back, false))
+            .map(|op| map_op(r, c, op, Side::Reference))
             .collect();
         let mut ids: HashMap<String, u32> = HashMap::default();
         let mut atom_text: Vec<(String, String)> = Vec::new();
@@ -82,6 +76,7 @@ impl<'a> Pair<'a> {
                     .iter()
                     .map(|x| obj_back.get(x).copied().unwrap_or(x))
                     .collect();
+                let cargs = placed(&cargs, sides.predicate_orders_back.get(p));
                 atom_text.push((text(cp, &cargs), key));
                 atom_text.len() as u32 - 1
             });
@@ -98,7 +93,7 @@ impl<'a> Pair<'a> {
                 .iter()
                 .map(|x| sides.objects.get(*x).map_or(*x, String::as_str))
                 .collect();
-            let key = text(rp, &rargs);
+            let key = text(rp, &placed(&rargs, sides.predicate_orders.get(p)));
             let id = *ids.entry(key.clone()).or_insert_with(|| {
                 atom_text.push((text(p, &args), key));
                 atom_text.len() as u32 - 1

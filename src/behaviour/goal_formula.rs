@@ -1,9 +1,14 @@
 //! A goal beyond literals (`and`, `or`, `not`, `imply`, `exists`, `forall`, derived predicates)
 //! put into the other side's vocabulary, so both sides test the same goal: predicates and objects
-//! by the alignment, quantified variables' types by the aligned types, bound variables as they are.
+//! by the alignment (each predicate's arguments in its order there), quantified variables' types by
+//! the aligned types, bound variables as they are.
 
+use super::order::{placed, Orders};
 use crate::model::{Formula, Literal, Param, EQUALITY};
 use std::collections::{BTreeMap, HashMap};
+
+/// A predicate's name in the other vocabulary, and where its arguments go there.
+pub(super) type Predicates<'a> = (&'a HashMap<String, String>, &'a Orders);
 
 /// What a goal formula needs and the alignment does not give: a predicate or a type.
 #[derive(Debug, PartialEq, Eq)]
@@ -12,12 +17,13 @@ pub(super) enum Missing {
     Type(String),
 }
 
-/// `f` in the other vocabulary: predicates by `preds`, free object names by `objs`, the types of
+/// `f` in the other vocabulary: predicates (and their arguments' order) by `preds`, free object
+/// names by `objs`, the types of
 /// quantified variables by `ty`. `Err` is the first name without a counterpart (dropping a
 /// literal inside `or` or `not` would change what the goal says, so nothing is dropped).
 pub(super) fn translate_goal(
     f: &Formula,
-    preds: &HashMap<String, String>,
+    preds: Predicates,
     objs: &BTreeMap<String, String>,
     ty: &dyn Fn(&str) -> Option<String>,
 ) -> Result<Formula, Missing> {
@@ -27,7 +33,7 @@ pub(super) fn translate_goal(
 
 fn walk(
     f: &Formula,
-    preds: &HashMap<String, String>,
+    preds: Predicates,
     objs: &BTreeMap<String, String>,
     ty: &dyn Fn(&str) -> Option<String>,
     bound: &mut Vec<String>,
@@ -74,10 +80,11 @@ fn walk(
 
 fn literal(
     l: &Literal,
-    preds: &HashMap<String, String>,
+    preds: Predicates,
     objs: &BTreeMap<String, String>,
     bound: &[String],
 ) -> Result<Literal, Missing> {
+    let (preds, orders) = preds;
     let predicate = if l.predicate == EQUALITY {
         l.predicate.clone()
     } else {
@@ -86,20 +93,21 @@ fn literal(
             .cloned()
             .ok_or_else(|| Missing::Predicate(l.predicate.clone()))?
     };
+    let args: Vec<String> = l
+        .args
+        .iter()
+        .map(|a| {
+            if bound.contains(a) {
+                a.clone()
+            } else {
+                objs.get(a).cloned().unwrap_or_else(|| a.clone())
+            }
+        })
+        .collect();
     Ok(Literal {
         negated: l.negated,
+        args: placed(&args, orders.get(&l.predicate)),
         predicate,
-        args: l
-            .args
-            .iter()
-            .map(|a| {
-                if bound.contains(a) {
-                    a.clone()
-                } else {
-                    objs.get(a).cloned().unwrap_or_else(|| a.clone())
-                }
-            })
-            .collect(),
     })
 }
 
@@ -123,19 +131,26 @@ mod tests {
             .map(|(a, b)| (a.to_string(), b.to_string()))
             .collect();
         let ty = |t: &str| (t == "block").then(|| "BLOCK".to_string());
-        let g = translate_goal(&f, &preds, &objs, &ty).unwrap();
+        let g = translate_goal(&f, (&preds, &Orders::new()), &objs, &ty).unwrap();
         assert_eq!(
             g.to_string(),
             "forall(b: BLOCK): or(ontable(b), on-top(b, block1), b != block1)"
         );
+        // `on` takes its arguments the other way round there.
+        let swapped: Orders = [("on".to_string(), vec![1, 0])].into_iter().collect();
+        let g = translate_goal(&f, (&preds, &swapped), &objs, &ty).unwrap();
+        assert_eq!(
+            g.to_string(),
+            "forall(b: BLOCK): or(ontable(b), on-top(block1, b), b != block1)"
+        );
         let none: HashMap<String, String> = HashMap::new();
         assert_eq!(
-            translate_goal(&f, &none, &objs, &ty),
+            translate_goal(&f, (&none, &Orders::new()), &objs, &ty),
             Err(Missing::Predicate("on_table".into()))
         );
         let no_type = |_: &str| None;
         assert_eq!(
-            translate_goal(&f, &preds, &objs, &no_type),
+            translate_goal(&f, (&preds, &Orders::new()), &objs, &no_type),
             Err(Missing::Type("block".into()))
         );
     }

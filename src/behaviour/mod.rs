@@ -7,7 +7,8 @@
 //! - [`cases`]: runs the cases within one time budget ([`budget`]): pass, fail or unknown (a
 //!   limit), with their evidence; [`reference_case`] the cases that expect no difference from a
 //!   reference.
-//! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed.
+//! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed;
+//!   [`order`] the order of the arguments where the reference writes them in another.
 //! - [`settle`]: what the proposal leaves: the `--align` file, names without a counterpart.
 //! - [`translate`]: both sides on one problem, each in its own vocabulary.
 //! - [`explore`]: both state spaces side by side, breadth-first over the states reached by the
@@ -25,6 +26,7 @@ pub mod compare;
 mod evidence;
 pub mod explore;
 mod goal_formula;
+pub mod order;
 mod reference_case;
 pub mod settle;
 pub mod stepping;
@@ -37,6 +39,7 @@ pub use align::{Alignment, Side, Unaligned};
 pub use budget::Budget;
 pub use cases::{run_case, run_cases, CaseResult, CaseStatus, Evidence};
 pub use compare::{compare, Agreement, Comparison, Explored, Options, Verdict};
+pub use order::Parameters;
 pub use settle::{read_alignment, AlignmentError, Unmatched};
 pub use suite::{
     check_manifest, read_suite, CaseReference, CaseTask, Expect, Suite, SuiteCase, SuiteError,

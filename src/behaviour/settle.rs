@@ -2,6 +2,7 @@
 //! without a counterpart told from names left unaligned (the comparison then cannot be made).
 
 use super::align::{norm, objects_of, Alignment, Side, Unaligned};
+use super::order::{is_permutation, Parameters};
 use crate::model::{Model, OBJECT};
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -21,10 +22,20 @@ pub enum AlignmentError {
         side: &'static str,
         name: String,
     },
+    /// An argument order the file gives (`parameters`) that cannot be used.
+    #[error("parameters.{kind}s.{name}: {why}")]
+    BadOrder {
+        /// `predicate` or `action`.
+        kind: &'static str,
+        name: String,
+        why: String,
+    },
 }
 
 /// Reads `--align` JSON: the fields of [`Alignment`], each candidate name to a reference name or
-/// `null`; names are matched as [`norm`] reads them and must exist on their side.
+/// `null`; names are matched as [`norm`] reads them and must exist on their side. An argument order
+/// (`parameters`) must be an order of its candidate's arguments (each of `0..arity` once), of a
+/// name the file does not align to `null`.
 pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, AlignmentError> {
     let raw: Alignment = serde_json::from_str(text)?;
     let types = |m: &Model| -> Vec<String> {
@@ -63,12 +74,76 @@ pub fn read_alignment(text: &str, c: &Model, r: &Model) -> Result<Alignment, Ali
             })
             .collect()
     };
-    Ok(Alignment {
+    let mut a = Alignment {
         types: resolve("type", &raw.types, types(c), types(r))?,
         predicates: resolve("predicate", &raw.predicates, preds(c), preds(r))?,
         actions: resolve("action", &raw.actions, acts(c), acts(r))?,
         objects: resolve("object", &raw.objects, objs(c), objs(r))?,
-    })
+        parameters: Parameters::default(),
+    };
+    let arities = |m: &Model, kind: &str| -> Vec<(String, usize)> {
+        if kind == "predicate" {
+            m.predicates
+                .iter()
+                .map(|p| (p.name.clone(), p.params.len()))
+                .collect()
+        } else {
+            m.actions
+                .iter()
+                .map(|x| (x.name.clone(), x.params.len()))
+                .collect()
+        }
+    };
+    for kind in ["predicate", "action"] {
+        let (given, names) = match kind {
+            "predicate" => (&raw.parameters.predicates, &a.predicates),
+            _ => (&raw.parameters.actions, &a.actions),
+        };
+        let mut out = std::collections::BTreeMap::new();
+        for (name, order) in given {
+            let bad = |why: String| AlignmentError::BadOrder {
+                kind,
+                name: name.clone(),
+                why,
+            };
+            let Some((cn, arity)) = arities(c, kind)
+                .into_iter()
+                .find(|(n, _)| norm(n) == norm(name))
+            else {
+                return Err(bad(format!("the candidate has no {kind} named {name}")));
+            };
+            let what = if kind == "predicate" {
+                "argument(s)"
+            } else {
+                "parameter(s)"
+            };
+            if order.len() != arity {
+                return Err(bad(format!(
+                    "{} position(s), but {cn} takes {arity} {what}",
+                    order.len()
+                )));
+            }
+            if !is_permutation(order) {
+                return Err(bad(format!(
+                    "{order:?} is not an order of {cn}'s {arity} {what}: each of 0 to {} must \
+                     appear once (the candidate's argument i is the reference's argument p[i])",
+                    arity.saturating_sub(1)
+                )));
+            }
+            if names.get(&cn) == Some(&None) {
+                return Err(bad(format!(
+                    "{cn} is aligned to null (no counterpart), so its arguments have no order \
+                     there"
+                )));
+            }
+            out.insert(cn, order.clone());
+        }
+        match kind {
+            "predicate" => a.parameters.predicates = out,
+            _ => a.parameters.actions = out,
+        }
+    }
+    Ok(a)
 }
 
 /// A name of one side that has no counterpart on the other: the other side has nothing left of
@@ -229,6 +304,27 @@ pub fn settle(c: &Model, r: &Model, a: &mut Alignment) -> (Vec<Unaligned>, Vec<U
                     x.params.len()
                 ),
             });
+        }
+    }
+    for (kind, orders, names) in [
+        ("predicate", &a.parameters.predicates, &a.predicates),
+        ("action", &a.parameters.actions, &a.actions),
+    ] {
+        for name in orders.keys() {
+            let named = out
+                .iter()
+                .any(|u| u.kind == kind && u.side == Side::Candidate && &u.name == name);
+            if !named && !matches!(names.get(name), Some(Some(_))) {
+                out.push(Unaligned {
+                    kind,
+                    side: Side::Candidate,
+                    name: name.clone(),
+                    why: format!(
+                        "--align gives its arguments an order (parameters.{kind}s), but it is \
+                         aligned to no reference {kind}: say which under {kind}s"
+                    ),
+                });
+            }
         }
     }
     (out, unmatched)

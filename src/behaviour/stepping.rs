@@ -3,6 +3,7 @@
 //! candidate's names so the two states can be set side by side and their difference shown.
 
 use super::align::{propose, Alignment, Side};
+use super::order::{placed, Orders};
 use super::settle::settle;
 use super::translate::{sides, Sides};
 use super::witness::both;
@@ -138,20 +139,24 @@ pub fn one_side(model: &Model, plan: &[String], limits: &Limits) -> Result<SideB
     })
 }
 
-/// An atom `pred(a, b)` of the reference put into the candidate's names.
-fn to_candidate(atom: &str, preds: &HashMap<String, String>, objs: &HashMap<&str, &str>) -> String {
+/// A predicate's candidate name, and where its arguments go among the candidate's.
+type Back<'a> = (&'a HashMap<String, String>, &'a Orders);
+
+/// An atom `pred(a, b)` of the reference put into the candidate's names and argument order.
+fn to_candidate(atom: &str, (preds, orders): Back, objs: &HashMap<&str, &str>) -> String {
     let (name, rest) = atom.split_once('(').unwrap_or((atom, ")"));
     let args = rest.trim_end_matches(')');
-    let name = preds.get(name).map_or(name, String::as_str);
     let args: Vec<&str> = args
         .split(", ")
         .filter(|a| !a.is_empty())
         .map(|a| objs.get(a).copied().unwrap_or(a))
         .collect();
+    let args = placed(&args, orders.get(name));
+    let name = preds.get(name).map_or(name, String::as_str);
     format!("{name}({})", args.join(", "))
 }
 
-fn renamed(t: &Trace, preds: &HashMap<String, String>, objs: &HashMap<&str, &str>) -> Trace {
+fn renamed(t: &Trace, preds: Back, objs: &HashMap<&str, &str>) -> Trace {
     let map = |v: &[String]| {
         v.iter()
             .map(|a| to_candidate(a, preds, objs))
@@ -165,16 +170,19 @@ fn renamed(t: &Trace, preds: &HashMap<String, String>, objs: &HashMap<&str, &str
 }
 
 /// A witness's steps (in the candidate's names) stepped through on both sides, as the comparison
-/// ran them: the alignment proposed again from the names (as `compare` does with no `--align`),
+/// ran them: with the alignment it used (`alignment`, proposed again around it, so the same), or
+/// proposed again from the names (as `compare` does with no `--align`) when that is not known;
 /// both on the reference's problem when `reference_problem`, else on the candidate's.
 pub fn both_sides(
     candidate: &Model,
     reference: &Model,
     reference_problem: bool,
+    alignment: Option<&Alignment>,
     candidate_plan: &[String],
     limits: &Limits,
 ) -> Result<SideBySide, String> {
-    let mut alignment = propose(candidate, reference, &Alignment::default());
+    let fixed = alignment.cloned().unwrap_or_default();
+    let mut alignment = propose(candidate, reference, &fixed);
     let (bad, _) = settle(candidate, reference, &mut alignment);
     if let Some(b) = bad.first() {
         return Err(format!(
@@ -195,9 +203,10 @@ pub fn both_sides(
         .iter()
         .map(|(c, r)| (r.as_str(), c.as_str()))
         .collect();
-    r.trace = renamed(&r.trace, &s.predicates_back, &objs);
+    let back = s.predicates_from(Side::Reference);
+    r.trace = renamed(&r.trace, back, &objs);
     if let Some((_, Some(l))) = &mut r.failure {
-        *l = to_candidate(l, &s.predicates_back, &objs);
+        *l = to_candidate(l, back, &objs);
     }
     Ok(SideBySide {
         fixed: fixed_predicates(&s.candidate),

@@ -4,6 +4,7 @@
 
 use super::align::{Alignment, Side, Unaligned};
 use super::goal_formula::{translate_goal, Missing};
+use super::order::{both_ways, placed, Orders};
 use crate::model::{Literal, Model, ObjectDecl, EQUALITY, OBJECT};
 use std::collections::{BTreeMap, HashMap};
 
@@ -21,6 +22,31 @@ pub struct Sides {
     pub actions_back: HashMap<String, String>,
     pub predicates: HashMap<String, String>,
     pub predicates_back: HashMap<String, String>,
+    /// The argument orders of the aligned actions and predicates whose arguments the reference
+    /// takes in another order: per candidate name, where each argument goes among the
+    /// reference's; `*_back` per reference name, the other way.
+    pub action_orders: Orders,
+    pub action_orders_back: Orders,
+    pub predicate_orders: Orders,
+    pub predicate_orders_back: Orders,
+}
+
+impl Sides {
+    /// The maps that put `from`'s predicates into the other vocabulary: names and orders.
+    pub fn predicates_from(&self, from: Side) -> (&HashMap<String, String>, &Orders) {
+        match from {
+            Side::Candidate => (&self.predicates, &self.predicate_orders),
+            Side::Reference => (&self.predicates_back, &self.predicate_orders_back),
+        }
+    }
+
+    /// The maps that put `from`'s actions into the other vocabulary: names and orders.
+    pub fn actions_from(&self, from: Side) -> (&HashMap<String, String>, &Orders) {
+        match from {
+            Side::Candidate => (&self.actions, &self.action_orders),
+            Side::Reference => (&self.actions_back, &self.action_orders_back),
+        }
+    }
 }
 
 fn unaligned(kind: &'static str, side: Side, name: &str, why: String) -> Unaligned {
@@ -32,10 +58,11 @@ fn unaligned(kind: &'static str, side: Side, name: &str, why: String) -> Unalign
     }
 }
 
-/// One problem's literals in the other vocabulary; a predicate aligned to nothing is left out.
+/// One problem's literals in the other vocabulary, each predicate's arguments in its order there;
+/// a predicate aligned to nothing is left out.
 fn literals(
     lits: &[Literal],
-    preds: &HashMap<String, String>,
+    (preds, orders): (&HashMap<String, String>, &Orders),
     objs: &BTreeMap<String, String>,
 ) -> Vec<Literal> {
     lits.iter()
@@ -45,14 +72,15 @@ fn literals(
             } else {
                 preds.get(&l.predicate)?.clone()
             };
+            let args: Vec<String> = l
+                .args
+                .iter()
+                .map(|a| objs.get(a).cloned().unwrap_or_else(|| a.clone()))
+                .collect();
             Some(Literal {
                 negated: l.negated,
+                args: placed(&args, orders.get(&l.predicate)),
                 predicate,
-                args: l
-                    .args
-                    .iter()
-                    .map(|a| objs.get(a).cloned().unwrap_or_else(|| a.clone()))
-                    .collect(),
             })
         })
         .collect()
@@ -60,7 +88,8 @@ fn literals(
 
 /// Puts `from`'s problem into `into`'s vocabulary: `objs` maps every object of `from`'s problem
 /// (and its constants) to its name in `into`, `ty` gives each its type there, `var_ty` the type
-/// there of a quantified variable's type in a goal formula.
+/// there of a quantified variable's type in a goal formula, `preds` the names and argument orders
+/// there of `from`'s predicates.
 #[allow(clippy::too_many_arguments)]
 fn translate(
     from: &Model,
@@ -68,7 +97,7 @@ fn translate(
     objs: &BTreeMap<String, String>,
     ty: impl Fn(&str, &str) -> Result<String, Unaligned>,
     var_ty: &dyn Fn(&str) -> Option<String>,
-    preds: &HashMap<String, String>,
+    preds: (&HashMap<String, String>, &Orders),
     into_side: Side,
     bad: &mut Vec<Unaligned>,
 ) -> Model {
@@ -198,6 +227,9 @@ pub fn sides(
     let predicates_back = back(&predicates);
     let actions = pairs(&a.actions);
     let actions_back = back(&actions);
+    let (predicate_orders, predicate_orders_back) =
+        both_ways(&a.parameters.predicates, &predicates);
+    let (action_orders, action_orders_back) = both_ways(&a.parameters.actions, &actions);
     let mut bad = Vec::new();
     let object_pairs = pairs(&a.objects);
     let (candidate, reference, objects, problem_of) = if r_has_problem {
@@ -241,7 +273,7 @@ pub fn sides(
             &from_r,
             ty,
             &var_ty,
-            &predicates_back,
+            (&predicates_back, &predicate_orders_back),
             Side::Candidate,
             &mut bad,
         );
@@ -287,7 +319,7 @@ pub fn sides(
             &from_c,
             ty,
             &var_ty,
-            &predicates,
+            (&predicates, &predicate_orders),
             Side::Reference,
             &mut bad,
         );
@@ -316,5 +348,9 @@ pub fn sides(
         actions_back,
         predicates,
         predicates_back,
+        action_orders,
+        action_orders_back,
+        predicate_orders,
+        predicate_orders_back,
     })
 }

@@ -3,6 +3,7 @@
 //! again by the plan validator on both models before it is reported.
 
 use super::align::Side;
+use super::order::placed;
 use super::translate::Sides;
 use crate::model::Model;
 use crate::plan::{validate_limited, Limits, Plan, PlanStep, Validation};
@@ -79,40 +80,36 @@ impl From<&Witness> for WitnessRecord {
     }
 }
 
-/// A step in one vocabulary put into the other: the aligned action, every object by its
-/// counterpart (a name with no counterpart stays as it is).
+/// A step in one vocabulary put into the other: the aligned action, its arguments in that
+/// action's order, every object by its counterpart (a name with no counterpart stays as it is).
 pub fn translate_step(step: &PlanStep, to: Side, sides: &Sides) -> PlanStep {
-    let (acts, objs): (&HashMap<String, String>, HashMap<&str, &str>) = match to {
-        Side::Reference => (
-            &sides.actions,
-            sides
-                .objects
-                .iter()
-                .map(|(c, r)| (c.as_str(), r.as_str()))
-                .collect(),
-        ),
-        Side::Candidate => (
-            &sides.actions_back,
-            sides
-                .objects
-                .iter()
-                .map(|(c, r)| (r.as_str(), c.as_str()))
-                .collect(),
-        ),
+    let objs: HashMap<&str, &str> = match to {
+        Side::Reference => sides
+            .objects
+            .iter()
+            .map(|(c, r)| (c.as_str(), r.as_str()))
+            .collect(),
+        Side::Candidate => sides
+            .objects
+            .iter()
+            .map(|(c, r)| (r.as_str(), c.as_str()))
+            .collect(),
     };
+    let (acts, orders) = sides.actions_from(to.other());
+    let args: Vec<String> = step
+        .args
+        .iter()
+        .map(|a| {
+            objs.get(a.as_str())
+                .map_or_else(|| a.clone(), |x| x.to_string())
+        })
+        .collect();
     PlanStep {
         action: acts
             .get(&step.action)
             .cloned()
             .unwrap_or_else(|| step.action.clone()),
-        args: step
-            .args
-            .iter()
-            .map(|a| {
-                objs.get(a.as_str())
-                    .map_or_else(|| a.clone(), |x| x.to_string())
-            })
-            .collect(),
+        args: placed(&args, orders.get(&step.action)),
     }
 }
 

@@ -178,6 +178,24 @@ fn human(c: &Comparison) {
     pairs("predicates", &c.alignment.predicates);
     pairs("actions", &c.alignment.actions);
     pairs("objects", &c.alignment.objects);
+    let orders = &c.alignment.parameters;
+    let shown: Vec<String> = [("predicate", &orders.predicates, &c.alignment.predicates)]
+        .into_iter()
+        .chain([("action", &orders.actions, &c.alignment.actions)])
+        .flat_map(|(kind, map, names)| {
+            map.iter().map(move |(n, p)| {
+                let to = names.get(n).cloned().flatten().unwrap_or_default();
+                let p: Vec<String> = p.iter().map(ToString::to_string).collect();
+                format!("{kind} {n} -> {to} [{}]", p.join(", "))
+            })
+        })
+        .collect();
+    if !shown.is_empty() {
+        out!(
+            "  parameters: {} (argument i of the candidate's is argument p[i] of the reference's)",
+            shown.join(", ")
+        );
+    }
     for u in &c.unaligned {
         out!(
             "unaligned {} {} ({}): {}",

@@ -4,7 +4,7 @@
 
 use super::behaviour_check::read_reference;
 use crate::behaviour::stepping::{both_sides, one_side, SideBySide};
-use crate::behaviour::{read_suite, UnderTest};
+use crate::behaviour::{read_suite, Alignment, UnderTest};
 use crate::model::Model;
 use crate::plan::{Limits, PlanStep};
 use std::path::Path;
@@ -23,15 +23,19 @@ pub enum StageRequest {
         index: usize,
         plan: Option<Vec<String>>,
     },
-    /// A witness's steps (in the model's names) against the reference at `domain` (`problem`).
+    /// A witness's steps (in the model's names) against the reference at `domain` (`problem`),
+    /// with the alignment the comparison used (`None`: proposed again from the names).
     Witness {
         domain: String,
         problem: Option<String>,
+        alignment: Option<Alignment>,
         plan: Vec<String>,
     },
-    /// A witness's steps against an earlier model of the run (both on the model's problem).
+    /// A witness's steps against an earlier model of the run (both on the model's problem), with
+    /// the alignment the comparison used.
     Against {
         earlier: Box<Model>,
+        alignment: Option<Alignment>,
         plan: Vec<String>,
     },
 }
@@ -63,11 +67,17 @@ pub fn stage_states(model: &Model, req: &StageRequest) -> Result<SideBySide, Str
         StageRequest::Witness {
             domain,
             problem,
+            alignment,
             plan,
         } => {
             let reference = read_reference(Path::new(domain), problem.as_deref().map(Path::new))?;
-            both_sides(model, &reference, problem.is_some(), plan, &limits)
+            let (aligned, has_problem) = (alignment.as_ref(), problem.is_some());
+            both_sides(model, &reference, has_problem, aligned, plan, &limits)
         }
-        StageRequest::Against { earlier, plan } => both_sides(model, earlier, false, plan, &limits),
+        StageRequest::Against {
+            earlier,
+            alignment,
+            plan,
+        } => both_sides(model, earlier, false, alignment.as_ref(), plan, &limits),
     }
 }

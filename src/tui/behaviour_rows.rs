@@ -171,8 +171,8 @@ fn suite_rows(tag: &str, b: &BehaviourSummary, lines: &mut Vec<Row>) {
     ]));
 }
 
-/// The alignment's names that differ between the sides, per kind (`every name is the same` when
-/// none does).
+/// The alignment's names that differ between the sides, per kind, and the argument orders that
+/// differ (`every name is the same` when nothing does).
 fn alignment_text(a: &Alignment) -> String {
     let kinds = [
         ("types", &a.types),
@@ -190,6 +190,19 @@ fn alignment_text(a: &Alignment) -> String {
         if !renamed.is_empty() {
             parts.push(format!("{kind} {}", renamed.join(" ")));
         }
+    }
+    let orders: Vec<String> = a
+        .parameters
+        .predicates
+        .iter()
+        .chain(&a.parameters.actions)
+        .map(|(n, p)| {
+            let p: Vec<String> = p.iter().map(ToString::to_string).collect();
+            format!("{n}[{}]", p.join(" "))
+        })
+        .collect();
+    if !orders.is_empty() {
+        parts.push(format!("argument order {}", orders.join(" ")));
     }
     if parts.is_empty() {
         "every name is the same on both sides".into()
@@ -455,4 +468,19 @@ pub fn rows(st: &Stage, width: u16) -> Rows {
 /// `width` x `height` inner cells, moved as little as needed from `scroll`; never past the end.
 pub fn offset(st: &Stage, scroll: u16, width: u16, height: u16) -> u16 {
     crate::tui::step4_rows::follow(&rows(st, width), scroll, height)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_alignment_line_says_an_argument_order_that_differs() {
+        let mut a = Alignment::default();
+        a.predicates.insert("carry".into(), Some("carry".into()));
+        assert_eq!(alignment_text(&a), "every name is the same on both sides");
+        a.parameters.predicates.insert("carry".into(), vec![1, 0]);
+        a.parameters.actions.insert("pick".into(), vec![0, 2, 1]);
+        assert_eq!(alignment_text(&a), "argument order carry[1 0] pick[0 2 1]");
+    }
 }

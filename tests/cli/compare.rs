@@ -7,6 +7,7 @@
 //! holds on one side only. Both directions: faults that let the candidate do more and less.
 
 use crate::util;
+use pddl_forge::behaviour::order::{inverse, placed};
 use pddl_forge::behaviour::{compare, Alignment, Comparison, Options, Verdict, Witness};
 use pddl_forge::model::{Literal, Model};
 use pddl_forge::pddl::{compile_domain, compile_problem, import, Source};
@@ -15,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-fn forge(args: &[&str]) -> (i32, Value, String) {
+pub fn forge(args: &[&str]) -> (i32, Value, String) {
     let o = Command::new(env!("CARGO_BIN_EXE_pddl-forge"))
         .args(args)
         .output()
@@ -37,12 +38,12 @@ fn s(p: &Path) -> &str {
     p.to_str().unwrap()
 }
 
-fn text(p: &Path) -> String {
+pub fn text(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap()
 }
 
 /// `domain` with `from` replaced by `to` (which must occur).
-fn edited(domain: &str, from: &str, to: &str) -> String {
+pub fn edited(domain: &str, from: &str, to: &str) -> String {
     assert!(domain.contains(from), "{from} is not in the domain");
     domain.replacen(from, to, 1)
 }
@@ -142,8 +143,21 @@ fn across(l: &Literal, c: &Comparison, to_reference: bool) -> Literal {
         .iter()
         .map(|a| find(&c.alignment.objects, a))
         .collect();
+    let predicate = find(&c.alignment.predicates, &l.predicate);
+    // The arguments in the other side's order: the candidate's argument i is the reference's
+    // argument p[i].
+    let candidate_name = if to_reference {
+        &l.predicate
+    } else {
+        &predicate
+    };
+    let args = match c.alignment.parameters.predicates.get(candidate_name) {
+        Some(p) if to_reference => placed(&args, Some(p)),
+        Some(p) => placed(&args, Some(&inverse(p))),
+        None => args,
+    };
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    Literal::pos(find(&c.alignment.predicates, &l.predicate), &args)
+    Literal::pos(predicate, &args)
 }
 
 /// A witness as the checks read it: from a [`Witness`] or from a suite case's JSON evidence.
@@ -266,7 +280,7 @@ fn checks(
 }
 
 /// Runs every check through the independent validator in one call, and asserts each verdict.
-fn independently_true(c: &Comparison) {
+pub fn independently_true(c: &Comparison) {
     let sides = c.sides.as_ref().unwrap();
     let across = |l: &Literal, to_reference: bool| across(l, c, to_reference);
     let parted: Vec<Parted> = c.witnesses.iter().map(Parted::from).collect();

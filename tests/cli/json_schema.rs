@@ -469,7 +469,15 @@ fn compare_has_one_schema_in_every_verdict() {
         assert_eq!(v["error"].is_null(), what != "unusable", "{what}: {v:#}");
         assert_eq!(
             keys(&v["alignment"]),
-            ["actions", "objects", "predicates", "types"]
+            ["actions", "objects", "parameters", "predicates", "types"]
+                .iter()
+                .map(|k| k.to_string())
+                .collect(),
+            "{what}"
+        );
+        assert_eq!(
+            keys(&v["alignment"]["parameters"]),
+            ["actions", "predicates"]
                 .iter()
                 .map(|k| k.to_string())
                 .collect(),

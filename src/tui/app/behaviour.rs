@@ -137,6 +137,7 @@ impl App {
                 StageRequest::Witness {
                     domain: r.domain.clone(),
                     problem: r.problem.clone(),
+                    alignment: r.alignment.clone(),
                     plan: w.candidate_plan.clone(),
                 }
             }
@@ -162,6 +163,7 @@ impl App {
                 };
                 StageRequest::Against {
                     earlier: Box::new(earlier),
+                    alignment: p.check.alignment.clone(),
                     plan: w.candidate_plan.clone(),
                 }
             }
