@@ -596,6 +596,40 @@ mod tests {
         assert_eq!(norm("hand-empty"), norm("HANDEMPTY"));
     }
 
+    fn typed(domain: &str) -> Model {
+        let d = crate::pddl::Source::new("d.pddl", domain.to_string());
+        match crate::pddl::import(&d, None) {
+            Ok(i) => i.model,
+            Err(e) => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn an_order_is_proposed_from_types_alone_and_kept_when_given() {
+        let c = typed(
+            "(define (domain g) (:requirements :typing) (:types ball gripper)
+             (:predicates (holding ?g - gripper ?b - ball) (free ?g - gripper))
+             (:action grab :parameters (?g - gripper ?b - ball)
+              :precondition (free ?g) :effect (and (holding ?g ?b) (not (free ?g)))))",
+        );
+        let r = typed(
+            "(define (domain h) (:requirements :typing) (:types ball gripper)
+             (:predicates (holding ?b - ball ?g - gripper) (free ?g - gripper))
+             (:action grab :parameters (?b - ball ?g - gripper)
+              :precondition (free ?g) :effect (and (holding ?b ?g) (not (free ?g)))))",
+        );
+        let a = propose(&c, &r, &Alignment::default());
+        assert_eq!(a.parameters.predicates.get("holding"), Some(&vec![1, 0]));
+        assert_eq!(a.parameters.actions.get("grab"), Some(&vec![1, 0]));
+        // Against itself nothing is reordered; a given order is kept as given.
+        assert!(propose(&c, &c, &Alignment::default()).parameters.is_empty());
+        let mut fixed = Alignment::default();
+        fixed.parameters.actions.insert("grab".into(), vec![0, 1]);
+        let a = propose(&c, &r, &fixed);
+        assert_eq!(a.parameters.actions.get("grab"), Some(&vec![0, 1]));
+        assert_eq!(a.parameters.predicates.get("holding"), Some(&vec![1, 0]));
+    }
+
     #[test]
     fn pairing_takes_only_mutual_unique_bests() {
         let l = vec!["a".to_string(), "b".to_string()];

@@ -363,9 +363,39 @@ mod tests {
             read(r#"{"predicates": {"q": null}}"#).unwrap_err(),
             "predicates: the candidate has no predicate named q"
         );
+        assert_eq!(
+            read(r#"{"parameters": {"actions": {"go": [0]}}}"#).unwrap_err(),
+            "parameters.actions.go: 1 position(s), but go takes 0 parameter(s)"
+        );
         let json = serde_json::from_str::<Alignment>("{")
             .unwrap_err()
             .to_string();
         assert_eq!(read("{").unwrap_err(), json);
+    }
+
+    #[test]
+    fn an_order_for_a_name_left_without_counterpart_is_unaligned() {
+        let domain = "(define (domain d) (:predicates (p))
+            (:action go :parameters () :effect (p))
+            (:action jump :parameters (?x) :effect (p)))";
+        let problem = "(define (problem t) (:domain d) (:objects a) (:init) (:goal (p)))";
+        let c = match import(
+            &Source::new("d.pddl", domain),
+            Some(&Source::new("p.pddl", problem)),
+        ) {
+            Ok(i) => i.model,
+            Err(e) => panic!("{e}"),
+        };
+        let r = model("walk");
+        let given = read_alignment(r#"{"parameters": {"actions": {"jump": [0]}}}"#, &c, &r)
+            .expect("jump takes one parameter");
+        let mut a = super::super::align::propose(&c, &r, &given);
+        let (bad, unmatched) = settle(&c, &r, &mut a);
+        assert!(unmatched.iter().any(|u| u.name == "jump"), "{unmatched:?}");
+        assert_eq!(bad.len(), 1, "{bad:?}");
+        assert_eq!(bad[0].name, "jump");
+        assert!(bad[0]
+            .why
+            .starts_with("--align gives its arguments an order"));
     }
 }
