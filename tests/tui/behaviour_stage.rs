@@ -374,3 +374,32 @@ fn the_stage_says_what_the_correction_changed_against_the_previous_model() {
     assert!(text.contains("model: does not apply: carry("), "{text}");
     insta::assert_snapshot!("behaviour_change_step_80x24", text);
 }
+
+#[test]
+fn a_witness_is_stepped_through_with_the_alignment_its_comparison_used() {
+    let (_t, mut a) = stage_app_with_files();
+    let mut used = pddl_forge::behaviour::Alignment::default();
+    used.predicates.insert("carry".into(), Some("carry".into()));
+    used.parameters
+        .predicates
+        .insert("carry".into(), vec![0, 1]);
+    let r = a.run.step4.as_mut().unwrap().reference.as_mut().unwrap();
+    r.alignment = Some(used.clone());
+    a.update(key('5'));
+    a.update(code(KeyCode::Down));
+    a.update(code(KeyCode::Down));
+    let fx = a.update(code(KeyCode::Right));
+    let Some(pddl_forge::tui::msg::Effect::TraceStage { request, .. }) = fx.first() else {
+        panic!("{fx:?}")
+    };
+    match &**request {
+        pddl_forge::pipeline::behaviour_steps::StageRequest::Witness { alignment, .. } => {
+            assert_eq!(alignment.as_ref(), Some(&used));
+        }
+        other => panic!("{other:?}"),
+    }
+    staged(&mut a, &fx);
+    let text = render(&a, 80, 24);
+    assert!(text.contains("step 1 of 4: (move rooma roomb)"), "{text}");
+    assert!(text.contains("reference: applies"), "{text}");
+}
