@@ -234,10 +234,10 @@ impl Aligner<'_> {
         }
     }
 
-    /// The orders (at most `cap`) in which a candidate signature can be a reference one: the same
-    /// arity, each candidate parameter's type fitting the one of the reference parameter it goes
-    /// to; the written order first. Beyond [`MAX_REORDERED`] parameters only the written order.
-    fn orders_for(&self, c: &[Param], r: &[Param], cap: usize) -> Vec<Vec<usize>> {
+    /// The orders in which a candidate signature can be a reference one: the same arity, each
+    /// candidate parameter's type fitting the one of the reference parameter it goes to; the
+    /// written order first. Beyond [`MAX_REORDERED`] parameters only the written order.
+    fn orders_for(&self, c: &[Param], r: &[Param]) -> Vec<Vec<usize>> {
         if c.len() != r.len() {
             return Vec::new();
         }
@@ -249,7 +249,7 @@ impl Aligner<'_> {
                 Vec::new()
             };
         }
-        permutations(c.len(), &|i, j| self.type_fits(&c[i], &r[j]), cap)
+        permutations(c.len(), &|i, j| self.type_fits(&c[i], &r[j]), usize::MAX)
     }
 
     /// Over the aligned actions: what the uses of `cp` and `rp` share and what one has only,
@@ -316,7 +316,7 @@ impl Aligner<'_> {
                 if self.given.predicates.contains_key(&p.name) {
                     continue;
                 }
-                let orders = self.orders_for(&p.params, &q.params, usize::MAX);
+                let orders = self.orders_for(&p.params, &q.params);
                 let choice = choose(&orders, |o| self.predicate_fit(&p.name, rn, Some(o)));
                 match choice {
                     Some(o) => self.out.parameters.predicates.insert(p.name.clone(), o),
@@ -333,7 +333,7 @@ impl Aligner<'_> {
                 if self.given.actions.contains_key(&a.name) {
                     continue;
                 }
-                let orders = self.orders_for(&a.params, &b.params, usize::MAX);
+                let orders = self.orders_for(&a.params, &b.params);
                 let choice = choose(&orders, |o| self.action_fit(a, b, Some(o)));
                 match choice {
                     Some(o) => self.out.parameters.actions.insert(a.name.clone(), o),
@@ -499,7 +499,7 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
-        let orders = self.orders_for(&c.params, &r.params, usize::MAX);
+        let orders = self.orders_for(&c.params, &r.params);
         let Some(best) = Self::best_fit(&orders, |o| self.predicate_fit(cp, rp, Some(o))) else {
             return 0;
         };
@@ -518,7 +518,7 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
-        let orders = self.orders_for(&a.params, &b.params, usize::MAX);
+        let orders = self.orders_for(&a.params, &b.params);
         let Some(best) = Self::best_fit(&orders, |o| self.action_fit(a, b, Some(o))) else {
             return 0;
         };
