@@ -92,7 +92,7 @@ fn a_witness_steps_through_the_alignment_the_comparison_used_with_its_argument_o
         r#"{"signature": "beam(room: ROOM, ball: BALL)", "preconditions": ["at(ball, room)"], "effects": ["not at(ball, room)"]}"#,
     );
     let t = tempfile::tempdir().unwrap();
-    let (d, p) = write_pddl(t.path(), &reference_json);
+    let (d, p) = crate::util::behaviour::write_pddl(t.path(), "", &reference_json);
     let align = t.path().join("align.json");
     std::fs::write(
         &align,
