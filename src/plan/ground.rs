@@ -391,6 +391,17 @@ fn mark(atom: &Atom, bound: &mut [bool]) {
 /// holds (see [`refuse_free`]); the grounding's estimated size is charged to the guard as it grows,
 /// and stays charged afterwards.
 pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopReason> {
+    ground_rules(task, guard, true)
+}
+
+/// [`ground`], keeping every ground rule of the derived predicates (also those whose head no
+/// action, goal or kept rule reads): what a state space that shows every derived atom needs.
+pub(crate) fn ground_every_rule(task: &Task, guard: &mut Guard) -> Result<Grounded, StopReason> {
+    ground_rules(task, guard, false)
+}
+
+/// [`ground`], the rules nothing reads pruned when `prune`.
+fn ground_rules(task: &Task, guard: &mut Guard, prune: bool) -> Result<Grounded, StopReason> {
     let n_obj = task.objects.len();
     let rules: Vec<&LAction> = task.actions.iter().chain(&task.axioms).collect();
     let n_rules = rules.len();
@@ -437,7 +448,7 @@ pub(crate) fn ground(task: &Task, guard: &mut Guard) -> Result<Grounded, StopRea
         return Err(stop);
     }
     let bytes = j.bytes;
-    let g = build_task(task, j, guard)?;
+    let g = build_task(task, j, guard, prune)?;
     // Each binding was charged for its ground action too; all of it is kept for the whole run.
     guard.hold(bytes);
     if let Some(stop) = guard.check_resident().or_else(|| guard.memory(0)) {
@@ -507,7 +518,12 @@ fn fixpoint(task: &Task, j: &mut Joiner, guard: &mut Guard) -> Result<(), StopRe
     Ok(())
 }
 
-fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, StopReason> {
+fn build_task(
+    task: &Task,
+    j: Joiner,
+    guard: &mut Guard,
+    prune: bool,
+) -> Result<Grounded, StopReason> {
     let mut g = Grounded {
         instances: vec![0; task.actions.len()],
         undefined_cost: j.undefined_cost[..task.actions.len()].to_vec(),
@@ -627,7 +643,7 @@ fn build_task(task: &Task, j: Joiner, guard: &mut Guard) -> Result<Grounded, Sto
     for &i in &task.false_goals {
         g.unsolvable.push(UnreachableGoal::FalseEquality(i));
     }
-    if !g.axioms.is_empty() {
+    if prune && !g.axioms.is_empty() {
         super::axioms::prune(&mut g);
     }
     g.facts = j.facts;

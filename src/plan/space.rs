@@ -2,7 +2,15 @@
 //! apply in a state, their successor states, the goal test, and every state's true atoms by name.
 //! What the behavioural comparison walks; built from the same compilation and grounding as the
 //! planner, so a state reachable by the model's actions is a state of this space.
+//!
+//! **Derived predicates.** A model with `:derived` rules has its derived atoms in every state this
+//! space builds (the initial state, each successor): they are recomputed from the basic atoms by
+//! the planner's own evaluator (`axioms.rs`: stratified, negation as failure, each stratum to its
+//! least fixpoint), so preconditions, the goal test and the true atoms by name read them like any
+//! atom. Every ground rule is kept, also those no action or goal reads, since a comparison reads
+//! every derived atom. Without derived predicates nothing of this is built or run.
 
+use super::axioms::AxiomEval;
 use super::compile::{compile, Purpose};
 use super::ground;
 use super::grounded::Grounded;
@@ -11,6 +19,7 @@ use super::limits::Limits;
 use super::task::{NotCompiled, Task, GOAL_ACTION};
 use crate::model::{Features, Model};
 use rustc_hash::FxHashMap as HashMap;
+use std::cell::RefCell;
 use std::time::Instant;
 
 /// A state: one bit per state variable (fluent fact) of the space.
@@ -41,10 +50,29 @@ pub struct Space {
     /// The hidden goal action's instances (a goal beyond literals), and its fact's state variable.
     goal_ops: Vec<u32>,
     goal_var: Option<u32>,
+    /// The ground action `(schema, args)` by name: the schema as the index of the first compiled
+    /// action of its name.
     by_name: HashMap<(u32, Box<[u32]>), u32>,
+    /// Per ground action, the next variant of the same action and arguments (`NONE`: the last):
+    /// an action whose precondition is a disjunction is compiled into one action per disjunct,
+    /// and is one action here, applying when a variant does. `None` when no action has variants.
+    variants: Option<Vec<u32>>,
     /// Facts true in every state: the static facts of the initial state.
     static_facts: Vec<u32>,
+    /// The evaluator of the derived predicates' rules (`None` without them); its scratch space
+    /// changes while a state is closed, the space itself does not.
+    axioms: Option<RefCell<AxiomEval>>,
 }
+
+/// The limits a state's derived atoms are computed under: none. One evaluation is bounded by the
+/// number of ground rules; the exploration that asks for states checks its own time limit.
+static NO_LIMITS: Limits = Limits {
+    timeout: None,
+    max_memory_bytes: None,
+    cancel: None,
+};
+
+const NONE: u32 = u32::MAX;
 
 #[inline]
 fn holds(s: &[u64], v: u32) -> bool {
@@ -62,8 +90,8 @@ fn set(s: &mut [u64], v: u32, on: bool) {
 }
 
 impl Space {
-    /// Compiles and grounds `model` exactly as written, under `limits`. Derived predicates are
-    /// refused (a state would need its derived atoms recomputed).
+    /// Compiles and grounds `model` exactly as written, under `limits`; with derived predicates,
+    /// every state it builds holds its derived atoms.
     pub fn new(model: &Model, limits: &Limits) -> Result<Space, SpaceError> {
         let mut guard = Guard::new(limits, Instant::now());
         let features = Features::of(model);
@@ -71,26 +99,38 @@ impl Space {
             NotCompiled::Refused(m) => SpaceError::Refused(m),
             NotCompiled::Stopped(s) => SpaceError::Stopped(s.into_outcome().message()),
         })?;
-        if !task.axioms.is_empty() {
-            return Err(SpaceError::Refused(
-                "derived predicates are not explored step by step".into(),
-            ));
-        }
-        let g = ground::ground(&task, &mut guard)
+        let g = ground::ground_every_rule(&task, &mut guard)
             .map_err(|s| SpaceError::Stopped(s.into_outcome().message()))?;
         let words = g.var_fact.len().div_ceil(64).max(1);
         let mut visible = Vec::new();
         let mut goal_ops = Vec::new();
         let mut by_name = HashMap::default();
+        let mut first: HashMap<&str, u32> = HashMap::default();
+        let schema: Vec<u32> = (0..task.actions.len() as u32)
+            .map(|a| *first.entry(&task.actions[a as usize].name).or_insert(a))
+            .collect();
+        let mut variants = vec![NONE; g.ops.len()];
+        let mut last: HashMap<u32, u32> = HashMap::default();
         for (i, op) in g.ops.iter().enumerate() {
             let (a, args) = &g.bindings[op.binding as usize];
+            let i = i as u32;
             if task.actions[*a as usize].aux {
-                goal_ops.push(i as u32);
-            } else {
-                visible.push(i as u32);
-                by_name.insert((*a, args.clone()), i as u32);
+                goal_ops.push(i);
+                continue;
+            }
+            match by_name.entry((schema[*a as usize], args.clone())) {
+                std::collections::hash_map::Entry::Occupied(head) => {
+                    let tail = last.entry(*head.get()).or_insert(*head.get());
+                    variants[*tail as usize] = i;
+                    *tail = i;
+                }
+                std::collections::hash_map::Entry::Vacant(e) => {
+                    e.insert(i);
+                    visible.push(i);
+                }
             }
         }
+        let variants = (!last.is_empty()).then_some(variants);
         let goal_var = task
             .pred_index
             .get(GOAL_ACTION)
@@ -100,6 +140,8 @@ impl Space {
         let static_facts = (0..g.facts.len() as u32)
             .filter(|&f| !task.fluent[g.facts[f as usize][0] as usize])
             .collect();
+        let axioms = (!g.axioms.is_empty())
+            .then(|| RefCell::new(AxiomEval::new(g.var_fact.len(), &g.axioms, &g.derived_var)));
         Ok(Space {
             task,
             g,
@@ -108,7 +150,9 @@ impl Space {
             goal_ops,
             goal_var,
             by_name,
+            variants,
             static_facts,
+            axioms,
         })
     }
 
@@ -117,13 +161,44 @@ impl Space {
         for &v in &self.g.init {
             set(&mut s, v, true);
         }
+        self.derive(&mut s);
         s
     }
 
-    /// Whether ground action `op` applies in `s`.
+    /// Recomputes the derived atoms of `s` from its basic ones (nothing without derived
+    /// predicates).
+    #[inline]
+    fn derive(&self, s: &mut [u64]) {
+        if let Some(ax) = &self.axioms {
+            let mut guard = Guard::new(&NO_LIMITS, Instant::now());
+            // Without limits the evaluation is never stopped.
+            let _ = ax.borrow_mut().close(s, &mut guard);
+        }
+    }
+
+    /// Whether ground action `op` applies in `s` (one of its variants does).
     pub fn applies(&self, s: &[u64], op: u32) -> bool {
+        self.variant_applies(s, op) || self.other_variant(s, op).is_some()
+    }
+
+    /// Whether the compiled ground action `op` itself applies in `s`.
+    #[inline]
+    fn variant_applies(&self, s: &[u64], op: u32) -> bool {
         let o = &self.g.ops[op as usize];
         o.pre.iter().all(|&v| holds(s, v)) && !o.neg.iter().any(|&v| holds(s, v))
+    }
+
+    /// The first variant after `op` of the same action and arguments that applies in `s`.
+    fn other_variant(&self, s: &[u64], op: u32) -> Option<u32> {
+        let next = self.variants.as_ref()?;
+        let mut v = next[op as usize];
+        while v != NONE {
+            if self.variant_applies(s, v) {
+                return Some(v);
+            }
+            v = next[v as usize];
+        }
+        None
     }
 
     /// The ground actions that apply in `s`, in a fixed order.
@@ -138,8 +213,13 @@ impl Space {
     }
 
     /// The state after `op` in `s` (conditional effects read in `s`; an atom both added and
-    /// deleted is added).
+    /// deleted is added), its derived atoms recomputed.
     pub fn apply(&self, s: &[u64], op: u32) -> State {
+        // A variant's effects are folded by its own precondition: the one that applies is taken.
+        let op = match &self.variants {
+            Some(_) if !self.variant_applies(s, op) => self.other_variant(s, op).unwrap_or(op),
+            _ => op,
+        };
         let o = &self.g.ops[op as usize];
         let mut n: State = s.into();
         let fires: Vec<_> = o
@@ -153,6 +233,7 @@ impl Space {
         for &v in o.add.iter().chain(fires.iter().flat_map(|c| c.add.iter())) {
             set(&mut n, v, true);
         }
+        self.derive(&mut n);
         n
     }
 
@@ -172,7 +253,8 @@ impl Space {
     }
 
     /// The ground action `action(args)` by name, if it is an action of this space (an instance
-    /// the grounding never reaches applies in no reachable state and is not one).
+    /// the grounding never reaches applies in no reachable state and is not one): its first
+    /// variant, which stands for all.
     pub fn find_op(&self, action: &str, args: &[&str]) -> Option<u32> {
         let a = self.task.actions.iter().position(|a| a.name == action)? as u32;
         let args: Option<Box<[u32]>> = args
@@ -241,3 +323,6 @@ impl Space {
         (!why.is_empty()).then(|| why.join("; "))
     }
 }
+
+#[cfg(test)]
+mod tests;
