@@ -1,7 +1,8 @@
 //! Aligning a candidate model's vocabulary with a reference's: types, predicates, actions and
 //! objects, proposed from names (case, `-`/`_`, `b1` vs `block1`), arities, types and behaviour
 //! (which actions require, add and delete a predicate, and at which parameters), completed or
-//! overridden by a mapping the user gives. What stays unaligned is named.
+//! overridden by a mapping the user gives. What stays unaligned is named. Derived predicates are
+//! aligned as the others are; by behaviour only with derived ones.
 
 use crate::model::{Action, Model, Param, OBJECT};
 use serde::{Deserialize, Serialize};
@@ -78,6 +79,11 @@ pub(super) fn objects_of(m: &Model) -> Vec<(String, String)> {
         .chain(&m.problem.objects)
         .map(|o| (o.name.clone(), o.ty_or_object().to_string()))
         .collect()
+}
+
+/// Whether `m` defines `pred` by `:derived` rules.
+fn derived(m: &Model, pred: &str) -> bool {
+    m.derived.iter().any(|d| d.name == pred)
 }
 
 /// One use of a predicate by an action: the role (precondition, negated, added, deleted) and the
@@ -318,7 +324,9 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
-        if !self.fits(&c.params, &r.params) {
+        // By behaviour, a derived predicate pairs with a derived one only (by name or `--align`
+        // it may stand for a plain one).
+        if !self.fits(&c.params, &r.params) || derived(self.c, cp) != derived(self.r, rp) {
             return 0;
         }
         let mut score = 1;

@@ -7,6 +7,7 @@
 
 use super::agreement::{walk, Walks};
 use super::align::{propose, Alignment, Side, Unaligned};
+use super::derived_sides::settle_initial_state;
 use super::explore::{breadth_first, Bounds, Breadth, Found, Pair};
 use super::settle::{settle, Unmatched};
 use super::translate::{sides, Sides};
@@ -153,7 +154,13 @@ fn space(
     timeout: Duration,
 ) -> Result<Space, (bool, String)> {
     let left = deadline.saturating_duration_since(Instant::now());
-    Space::new(m, &Limits::standard(left.max(Duration::from_millis(1)))).map_err(|e| match e {
+    Space::new(m, &Limits::standard(left.max(Duration::from_millis(1))))
+        .map_err(|e| said(e, side, deadline, timeout))
+}
+
+/// A space not built for `side`: whether it is refused (else a limit stopped it) and why.
+fn said(e: SpaceError, side: Side, deadline: Instant, timeout: Duration) -> (bool, String) {
+    match e {
         SpaceError::Refused(why) => (true, format!("the {}: {why}", side.word())),
         SpaceError::Stopped(_) if Instant::now() >= deadline => (
             false,
@@ -164,7 +171,7 @@ fn space(
             ),
         ),
         SpaceError::Stopped(why) => (false, format!("grounding the {}: {why}", side.word())),
-    })
+    }
 }
 
 /// Compares `candidate` with `reference` (its problem used when `reference_problem`), with the
@@ -183,7 +190,7 @@ pub fn compare(
     if !bad.is_empty() {
         return Comparison::cannot(alignment, bad, unmatched, None);
     }
-    let sides = match sides(candidate, reference, reference_problem, &alignment) {
+    let mut sides = match sides(candidate, reference, reference_problem, &alignment) {
         Ok(s) => s,
         Err(bad) => return Comparison::cannot(alignment, bad, unmatched, None),
     };
@@ -205,12 +212,15 @@ pub fn compare(
         max_states: opts.bounds.states,
         ..Explored::default()
     };
-    let built = space(&sides.candidate, Side::Candidate, deadline, opts.timeout).and_then(|c| {
-        Ok((
-            c,
-            space(&sides.reference, Side::Reference, deadline, opts.timeout)?,
-        ))
-    });
+    let built = settle_initial_state(&mut sides, &left())
+        .map_err(|e| said(e, sides.problem_of, deadline, opts.timeout))
+        .and_then(|()| space(&sides.candidate, Side::Candidate, deadline, opts.timeout))
+        .and_then(|c| {
+            Ok((
+                c,
+                space(&sides.reference, Side::Reference, deadline, opts.timeout)?,
+            ))
+        });
     let (cs, rs) = match built {
         Ok(x) => x,
         Err((true, why)) => {

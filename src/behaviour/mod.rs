@@ -9,7 +9,8 @@
 //!   reference.
 //! - [`align`]: the alignment of a candidate's names with a reference's, proposed and fixed.
 //! - [`settle`]: what the proposal leaves: the `--align` file, names without a counterpart.
-//! - [`translate`]: both sides on one problem, each in its own vocabulary.
+//! - [`translate`]: both sides on one problem, each in its own vocabulary; [`derived_sides`] its
+//!   initial state for a predicate derived on one side and plain on the other.
 //! - [`explore`]: both state spaces side by side, breadth-first over the states reached by the
 //!   same steps.
 //! - [`agreement`]: random walks on each side checked on the other (the Exploration Walk metric).
@@ -22,6 +23,7 @@ pub mod align;
 pub mod budget;
 pub mod cases;
 pub mod compare;
+mod derived_sides;
 mod evidence;
 pub mod explore;
 mod goal_formula;

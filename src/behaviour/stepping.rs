@@ -3,6 +3,7 @@
 //! candidate's names so the two states can be set side by side and their difference shown.
 
 use super::align::{propose, Alignment, Side};
+use super::derived_sides::settle_initial_state;
 use super::settle::settle;
 use super::translate::{sides, Sides};
 use super::witness::both;
@@ -182,10 +183,12 @@ pub fn both_sides(
             b.kind, b.name, b.why
         ));
     }
-    let s: Sides = sides(candidate, reference, reference_problem, &alignment).map_err(|bad| {
-        let names: Vec<&str> = bad.iter().map(|b| b.name.as_str()).collect();
-        format!("the names do not align: {}", names.join(", "))
-    })?;
+    let mut s: Sides =
+        sides(candidate, reference, reference_problem, &alignment).map_err(|bad| {
+            let names: Vec<&str> = bad.iter().map(|b| b.name.as_str()).collect();
+            format!("the names do not align: {}", names.join(", "))
+        })?;
+    settle_initial_state(&mut s, limits).map_err(|e| e.to_string())?;
     let steps = parse(candidate_plan)?;
     let (cp, rp) = both(&steps.steps, Side::Candidate, &s);
     let c = column(&s.candidate, &Plan { steps: cp }, limits)?;
