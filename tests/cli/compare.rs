@@ -88,12 +88,12 @@ fn renamed(domain: &str, problem: &str) -> (String, String) {
 }
 
 /// One check for the independent validator: a task and a plan, and whether it must be valid.
-struct Check {
-    domain: PathBuf,
-    problem: PathBuf,
-    plan: Vec<String>,
-    valid: bool,
-    what: String,
+pub struct Check {
+    pub domain: PathBuf,
+    pub problem: PathBuf,
+    pub plan: Vec<String>,
+    pub valid: bool,
+    pub what: String,
 }
 
 /// Writes `m`'s domain and its problem with `goal` as the goal (empty: every plan whose steps
@@ -124,7 +124,7 @@ fn literal(t: &str) -> Literal {
 }
 
 /// The literal put into the other vocabulary by the comparison's alignment.
-fn across(l: &Literal, c: &Comparison, to_reference: bool) -> Literal {
+pub fn across(l: &Literal, c: &Comparison, to_reference: bool) -> Literal {
     let find = |map: &std::collections::BTreeMap<String, Option<String>>, x: &str| -> String {
         if to_reference {
             map.get(x)
@@ -173,7 +173,7 @@ impl<'a> From<&'a Witness> for Parted<'a> {
 
 /// The checks that make `w` true, on the two tasks (`candidate`, `reference`) it was found on;
 /// `across` puts a literal into the other vocabulary (`true`: into the reference's).
-fn checks(
+pub fn checks(
     dir: &Path,
     n: usize,
     (candidate, reference): (&Model, &Model),

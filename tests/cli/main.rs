@@ -5,6 +5,7 @@
 mod util;
 
 mod compare;
+mod compare_derived;
 mod core;
 mod fix;
 mod hardening;
