@@ -1,6 +1,8 @@
 //! Stepping through a witness or a case's plan: the states each side passes through, computed once
 //! (off any UI thread) by the plan validator on each side, the reference's atoms put into the
-//! candidate's names so the two states can be set side by side and their difference shown.
+//! candidate's names so the two states can be set side by side and their difference shown. A
+//! state's derived atoms are among its atoms, so a derived literal that holds on one side only
+//! shows as any other.
 
 use super::align::{propose, Alignment, Side};
 use super::derived_sides::settle_initial_state;
@@ -23,9 +25,20 @@ pub struct Column {
 }
 
 impl Column {
-    /// The state after step `i` on this side (`None` past the step that does not apply).
+    /// The state after step `i` on this side, its derived atoms among the others (`None` past
+    /// the step that does not apply).
     pub fn state(&self, i: usize) -> Option<Vec<String>> {
-        self.trace.state(i)
+        let mut s = self.trace.state(i)?;
+        if let Some(d) = self.trace.derived(i).filter(|d| !d.is_empty()) {
+            s.extend(d.iter().cloned());
+            s.sort();
+        }
+        Some(s)
+    }
+
+    /// The last state this side reached.
+    fn last(&self) -> Option<Vec<String>> {
+        self.trace.len().checked_sub(1).and_then(|i| self.state(i))
     }
 }
 
@@ -64,7 +77,7 @@ impl SideBySide {
     /// many atoms of unchanging predicates hold on both (left out). A side whose steps stopped
     /// before `i` shows the last state it reached.
     pub fn rows(&self, i: usize) -> (Vec<AtomRow>, usize) {
-        let last = |c: &Column| c.state(i).or_else(|| c.trace.last()).unwrap_or_default();
+        let last = |c: &Column| c.state(i).or_else(|| c.last()).unwrap_or_default();
         let cand: BTreeSet<String> = last(&self.candidate).into_iter().collect();
         let refs: Option<BTreeSet<String>> = self
             .reference
@@ -162,6 +175,7 @@ fn renamed(t: &Trace, preds: &HashMap<String, String>, objs: &HashMap<&str, &str
     for c in &t.steps {
         out.push(map(&c.added), map(&c.removed));
     }
+    out.derived = t.derived.iter().map(|d| map(d)).collect();
     out
 }
 

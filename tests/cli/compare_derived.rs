@@ -10,6 +10,7 @@
 
 use super::compare::{checks, model, Check, Parted};
 use crate::util;
+use pddl_forge::behaviour::stepping::both_sides;
 use pddl_forge::behaviour::{compare, Alignment, Comparison, Options, Verdict};
 use pddl_forge::model::{Effect, Formula, Literal, Model, PredicateDecl, EQUALITY};
 use pddl_forge::pddl::{compile_domain, compile_problem, import, Source};
@@ -223,6 +224,27 @@ fn an_axiom_with_a_condition_dropped_differs_and_every_witness_is_true() {
         c.witnesses
     );
     fast_downward_confirms(&c);
+    // Stepped through side by side, the derived literal holds on the candidate only.
+    let w = c
+        .witnesses
+        .iter()
+        .find(|w| w.accepted_by == "both")
+        .expect("an effects witness");
+    let shown = both_sides(
+        &model(&fed, Some(&p)),
+        &model(&d, None),
+        false,
+        &w.candidate_plan,
+        &pddl_forge::plan::Limits::default(),
+    )
+    .unwrap();
+    let (rows, _) = shown.rows(w.diverges_at);
+    let lit = w.literal.as_deref().unwrap();
+    assert!(
+        rows.iter()
+            .any(|r| r.atom == lit && r.candidate != r.reference),
+        "{lit}: {rows:?}"
+    );
 }
 
 /// Blocksworld (IPC, 4 operators) with `clear` derived: nothing on it and not held.
@@ -297,6 +319,27 @@ fn a_predicate_derived_on_one_side_and_plain_on_the_other_is_compared_atom_for_a
         );
         agreement_is_one(&cmp);
         assert_eq!(cmp.alignment.predicates["clear"].as_deref(), Some("clear"));
+    }
+    // Stepping through steps side by side: the same `clear` atoms in every state on both sides.
+    let steps = ["(unstack b4 b1)", "(putdown b4)", "(unstack b1 b2)"].map(String::from);
+    let shown = both_sides(
+        &model(&dd, Some(&pd)),
+        &model(&d, None),
+        false,
+        &steps,
+        &pddl_forge::plan::Limits::default(),
+    )
+    .unwrap();
+    for i in 0..=steps.len() {
+        let (rows, _) = shown.rows(i);
+        assert!(
+            rows.iter().any(|r| r.atom.starts_with("clear(")),
+            "{rows:?}"
+        );
+        assert!(
+            rows.iter().all(|r| r.candidate == r.reference),
+            "state {i}: {rows:?}"
+        );
     }
     // A candidate that keeps `clear` of a block it stacks on: the derived side says otherwise.
     let sticky = edited(
