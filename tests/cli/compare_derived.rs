@@ -485,8 +485,8 @@ fn fast_downward_confirms(c: &Comparison) {
 fn read_task(ch: &Check) -> Model {
     let text = |p: &Path| std::fs::read_to_string(p).unwrap();
     import(
-        &Source::new("domain.pddl", &text(&ch.domain)),
-        Some(&Source::new("problem.pddl", &text(&ch.problem))),
+        &Source::new("domain.pddl", text(&ch.domain)),
+        Some(&Source::new("problem.pddl", text(&ch.problem))),
     )
     .unwrap()
     .model

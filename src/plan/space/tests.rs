@@ -3,18 +3,8 @@
 //! disjunction one action of the space.
 
 use super::Space;
-use crate::model::Model;
 use crate::pddl::{import, Source};
 use crate::plan::limits::Limits;
-
-fn model(domain: &str, problem: &str) -> Model {
-    let d = Source::new("domain.pddl", domain);
-    let p = Source::new("problem.pddl", problem);
-    match import(&d, Some(&p)) {
-        Ok(i) => i.model,
-        Err(e) => panic!("the test model does not parse: {e}"),
-    }
-}
 
 const DOMAIN: &str = "(define (domain d)
   (:requirements :strips :derived-predicates :negative-preconditions :disjunctive-preconditions)
@@ -28,6 +18,20 @@ const DOMAIN: &str = "(define (domain d)
 
 const PROBLEM: &str = "(define (problem p) (:domain d) (:objects a b)
   (:init) (:goal (and (done a) (not (ready b)))))";
+
+/// The space of [`DOMAIN`] on [`PROBLEM`].
+fn space() -> Space {
+    let d = Source::new("domain.pddl", DOMAIN);
+    let p = Source::new("problem.pddl", PROBLEM);
+    let m = match import(&d, Some(&p)) {
+        Ok(i) => i.model,
+        Err(e) => panic!("the test model does not parse: {e}"),
+    };
+    match Space::new(&m, &Limits::default()) {
+        Ok(s) => s,
+        Err(e) => panic!("{e}"),
+    }
+}
 
 fn true_atoms(sp: &Space, s: &[u64]) -> Vec<String> {
     let mut out = Vec::new();
@@ -47,10 +51,7 @@ fn step(sp: &Space, s: &[u64], action: &str, arg: &str) -> Box<[u64]> {
 
 #[test]
 fn every_state_holds_its_derived_atoms() {
-    let sp = match Space::new(&model(DOMAIN, PROBLEM), &Limits::default()) {
-        Ok(s) => s,
-        Err(e) => panic!("{e}"),
-    };
+    let sp = space();
     let s0 = sp.initial();
     assert!(true_atoms(&sp, &s0).is_empty());
     let use_a = sp.find_op("use", &["a"]).expect("use(a)");
@@ -72,10 +73,7 @@ fn every_state_holds_its_derived_atoms() {
 
 #[test]
 fn an_action_with_a_disjunctive_precondition_is_one_action() {
-    let sp = match Space::new(&model(DOMAIN, PROBLEM), &Limits::default()) {
-        Ok(s) => s,
-        Err(e) => panic!("{e}"),
-    };
+    let sp = space();
     let look_b = sp.find_op("look", &["b"]).expect("look(b)");
     let mut app = Vec::new();
     // Either case of the disjunction: the one action applies, listed once.
