@@ -524,3 +524,20 @@ fn fast_downward_tells_a_forced_sequence_that_runs_from_one_that_does_not() {
         "the plan without its last step"
     ));
 }
+
+#[test]
+fn a_limit_on_a_model_with_derived_predicates_is_unknown() {
+    // psr p06 (the largest here) against itself in 50 ms: never a finding, never no difference.
+    let (d, p) = (psr("domain.pddl"), psr("p06.pddl"));
+    let c = compare(
+        &model(&d, Some(&p)),
+        &model(&d, None),
+        false,
+        &Alignment::default(),
+        &Options::standard(Duration::from_millis(50)),
+    );
+    assert_eq!(c.verdict, Verdict::Unknown, "{:#?}", c.explored);
+    assert!(c.witnesses.is_empty());
+    assert!(!c.explored.complete);
+    assert!(c.explored.stopped.is_some());
+}
