@@ -270,6 +270,19 @@ pub fn breadth_first(
         via: (NONE, NONE),
         depth: 0,
     }];
+    // The problem is one, so the initial states part only on a predicate derived on one side
+    // and set by the problem on the other: an `effects` difference of no step.
+    if let Some((literal, side)) = pair.parting_atom(&nodes[0].c, &nodes[0].r) {
+        let steps = Vec::new();
+        note(
+            (2, side, String::new()),
+            Found::Effects {
+                side,
+                steps,
+                literal,
+            },
+        );
+    }
     let mut visited: HashSet<(State, State)> = HashSet::default();
     visited.insert((nodes[0].c.clone(), nodes[0].r.clone()));
     let mut out = Breadth::default();

@@ -260,6 +260,10 @@ pub fn parted(
         });
     }
     let lit = literal?;
+    let when = match n {
+        0 => "in the initial state".to_string(),
+        _ => format!("every step applies on both; after step {n}"),
+    };
     Some(Witness {
         kind: Kind::Effects,
         candidate_plan: texts(&cp),
@@ -267,7 +271,7 @@ pub fn parted(
         accepted_by: "both",
         diverges_at: n,
         detail: format!(
-            "every step applies on both; after step {n} {lit} holds on the {} and not on the {}.",
+            "{when} {lit} holds on the {} and not on the {}.",
             holds_on.word(),
             other.word()
         ),

@@ -341,6 +341,32 @@ fn a_predicate_derived_on_one_side_and_plain_on_the_other_is_compared_atom_for_a
             "state {i}: {rows:?}"
         );
     }
+    // A problem that says a block under another is clear: the derived side's initial state
+    // parts from it, a difference of no step.
+    let wrong = edited(&p, "(clear b4)", "(clear b4) (clear b1)");
+    let cmp = compare(
+        &model(&d, Some(&wrong)),
+        &model(&dd, None),
+        false,
+        &Alignment::default(),
+        &opts(),
+    );
+    assert_eq!(cmp.verdict, Verdict::Differs, "{:#?}", cmp.reason);
+    let w = cmp
+        .witnesses
+        .iter()
+        .find(|w| w.candidate_plan.is_empty())
+        .unwrap_or_else(|| panic!("{:#?}", cmp.witnesses));
+    assert_eq!(
+        (w.accepted_by, w.diverges_at, w.literal.as_deref()),
+        ("both", 0, Some("clear(b1)")),
+        "{:#?}",
+        cmp.witnesses
+    );
+    assert!(w
+        .detail
+        .starts_with("in the initial state clear(b1) holds on the candidate"));
+    fast_downward_confirms(&cmp);
     // A candidate that keeps `clear` of a block it stacks on: the derived side says otherwise.
     let sticky = edited(
         &d,
