@@ -2,7 +2,8 @@
 //! objects, proposed from names (case, `-`/`_`, `b1` vs `block1`), arities, types and behaviour
 //! (which actions require, add and delete a predicate, and at which parameters), with the order of
 //! the arguments where the reference writes them in another ([`Parameters`]), completed or
-//! overridden by a mapping the user gives. What stays unaligned is named.
+//! overridden by a mapping the user gives. What stays unaligned is named. Derived predicates are
+//! aligned as the others are; by behaviour only with derived ones.
 
 use super::order::{inverse, is_identity, permutations, placed, Parameters};
 use crate::model::{Action, Model, Param, OBJECT};
@@ -88,6 +89,11 @@ pub(super) fn objects_of(m: &Model) -> Vec<(String, String)> {
         .chain(&m.problem.objects)
         .map(|o| (o.name.clone(), o.ty_or_object().to_string()))
         .collect()
+}
+
+/// Whether `m` defines `pred` by `:derived` rules.
+fn derived(m: &Model, pred: &str) -> bool {
+    m.derived.iter().any(|d| d.name == pred)
 }
 
 /// One use of a predicate by an action: the role (precondition, negated, added, deleted) and the
@@ -499,6 +505,11 @@ impl Aligner<'_> {
         ) else {
             return 0;
         };
+        // By behaviour, a derived predicate pairs with a derived one only (by name or `--align`
+        // it may stand for a plain one).
+        if derived(self.c, cp) != derived(self.r, rp) {
+            return 0;
+        }
         let orders = self.orders_for(&c.params, &r.params);
         let Some(best) = Self::best_fit(&orders, |o| self.predicate_fit(cp, rp, Some(o))) else {
             return 0;

@@ -1,8 +1,11 @@
 //! Stepping through a witness or a case's plan: the states each side passes through, computed once
 //! (off any UI thread) by the plan validator on each side, the reference's atoms put into the
-//! candidate's names so the two states can be set side by side and their difference shown.
+//! candidate's names so the two states can be set side by side and their difference shown. A
+//! state's derived atoms are among its atoms, so a derived literal that holds on one side only
+//! shows as any other.
 
 use super::align::{propose, Alignment, Side};
+use super::derived_sides::settle_initial_state;
 use super::order::{placed, Orders};
 use super::settle::settle;
 use super::translate::{sides, Sides};
@@ -23,9 +26,20 @@ pub struct Column {
 }
 
 impl Column {
-    /// The state after step `i` on this side (`None` past the step that does not apply).
+    /// The state after step `i` on this side, its derived atoms among the others (`None` past
+    /// the step that does not apply).
     pub fn state(&self, i: usize) -> Option<Vec<String>> {
-        self.trace.state(i)
+        let mut s = self.trace.state(i)?;
+        if let Some(d) = self.trace.derived(i).filter(|d| !d.is_empty()) {
+            s.extend(d.iter().cloned());
+            s.sort();
+        }
+        Some(s)
+    }
+
+    /// The last state this side reached.
+    fn last(&self) -> Option<Vec<String>> {
+        self.trace.len().checked_sub(1).and_then(|i| self.state(i))
     }
 }
 
@@ -64,7 +78,7 @@ impl SideBySide {
     /// many atoms of unchanging predicates hold on both (left out). A side whose steps stopped
     /// before `i` shows the last state it reached.
     pub fn rows(&self, i: usize) -> (Vec<AtomRow>, usize) {
-        let last = |c: &Column| c.state(i).or_else(|| c.trace.last()).unwrap_or_default();
+        let last = |c: &Column| c.state(i).or_else(|| c.last()).unwrap_or_default();
         let cand: BTreeSet<String> = last(&self.candidate).into_iter().collect();
         let refs: Option<BTreeSet<String>> = self
             .reference
@@ -166,6 +180,7 @@ fn renamed(t: &Trace, preds: Back, objs: &HashMap<&str, &str>) -> Trace {
     for c in &t.steps {
         out.push(map(&c.added), map(&c.removed));
     }
+    out.derived = t.derived.iter().map(|d| map(d)).collect();
     out
 }
 
@@ -190,10 +205,12 @@ pub fn both_sides(
             b.kind, b.name, b.why
         ));
     }
-    let s: Sides = sides(candidate, reference, reference_problem, &alignment).map_err(|bad| {
-        let names: Vec<&str> = bad.iter().map(|b| b.name.as_str()).collect();
-        format!("the names do not align: {}", names.join(", "))
-    })?;
+    let mut s: Sides =
+        sides(candidate, reference, reference_problem, &alignment).map_err(|bad| {
+            let names: Vec<&str> = bad.iter().map(|b| b.name.as_str()).collect();
+            format!("the names do not align: {}", names.join(", "))
+        })?;
+    settle_initial_state(&mut s, limits).map_err(|e| e.to_string())?;
     let steps = parse(candidate_plan)?;
     let (cp, rp) = both(&steps.steps, Side::Candidate, &s);
     let c = column(&s.candidate, &Plan { steps: cp }, limits)?;
