@@ -284,6 +284,20 @@ pub fn compare_reference_aligned(
     align: Option<&Path>,
     limits: &Limits,
 ) -> ReferenceCheck {
+    compare_reference_given(model, domain, problem, align, None, limits)
+}
+
+/// [`compare_reference_aligned`] with the alignment a human gave in the TUI (`given`), which takes
+/// the place of the file: its entries whose names this model and the reference have, read as the
+/// file would be (what still cannot be read makes a `cannot-compare` saying so).
+pub fn compare_reference_given(
+    model: &Model,
+    domain: &Path,
+    problem: Option<&Path>,
+    align: Option<&Path>,
+    given: Option<&crate::behaviour::Alignment>,
+    limits: &Limits,
+) -> ReferenceCheck {
     let mut r = ReferenceCheck {
         domain: domain.display().to_string(),
         problem: problem.map(|p| p.display().to_string()),
@@ -297,7 +311,16 @@ pub fn compare_reference_aligned(
             return r;
         }
     };
-    let fixed = match align.map(|p| read_align(p, model, &reference)).transpose() {
+    let fixed = match given {
+        Some(g) => {
+            let fitted = super::given_alignment::fit(g, model, &reference);
+            super::given_alignment::check(&fitted, model, &reference)
+                .map(Some)
+                .map_err(|e| format!("the alignment given in the TUI: {e}"))
+        }
+        None => align.map(|p| read_align(p, model, &reference)).transpose(),
+    };
+    let fixed = match fixed {
         Ok(a) => a.unwrap_or_default(),
         Err(e) => {
             r.verdict = crate::behaviour::Verdict::CannotCompare;
@@ -310,7 +333,7 @@ pub fn compare_reference_aligned(
 }
 
 /// The alignment file at `p`, bounded, read against both models; `Err` names the file.
-fn read_align(
+pub fn read_align(
     p: &Path,
     model: &Model,
     reference: &Model,
@@ -325,6 +348,20 @@ fn read_align(
     }
     let text = std::fs::read_to_string(p).map_err(|e| fail(e.to_string()))?;
     crate::behaviour::read_alignment(&text, model, reference).map_err(|e| fail(e.to_string()))
+}
+
+/// Reads the reference at `domain` (and `problem`) and, when `file` is given, the alignment file
+/// there against `model` and the reference (as `--align` reads it). `Err` names the file and the
+/// problem.
+pub fn read_alignment_sources(
+    model: &Model,
+    domain: &std::path::Path,
+    problem: Option<&std::path::Path>,
+    file: Option<&std::path::Path>,
+) -> Result<super::given_alignment::Sources, String> {
+    let reference = read_reference(domain, problem)?;
+    let loaded = file.map(|f| read_align(f, model, &reference)).transpose()?;
+    Ok(super::given_alignment::Sources { reference, loaded })
 }
 
 /// Compares `model` with `reference` (on the reference's problem when `reference_problem`), the

@@ -20,12 +20,28 @@ pub fn describe(plan: &PlanSummary, item: &ChosenItem) -> String {
     }
 }
 
-/// Why `items` cannot be sent as feedback about `plan` (`None`: they can): none chosen, an item
-/// the result does not hold, or one that does not fail (a pass, or unknown: a limit is no
-/// finding).
+/// The most items one feedback round carries (its prompt says each in full).
+pub const MAX_ITEMS: usize = 8;
+
+/// Why `items` cannot be sent as feedback about `plan` (`None`: they can): none chosen, more than
+/// [`MAX_ITEMS`], one chosen twice, an item the result does not hold, or one that does not fail (a
+/// pass, or unknown: a limit is no finding).
 pub fn refusal(plan: &PlanSummary, items: &[ChosenItem]) -> Option<String> {
     if items.is_empty() {
         return Some("nothing chosen to send as feedback".into());
+    }
+    if items.len() > MAX_ITEMS {
+        return Some(format!(
+            "{} items chosen: one feedback round carries at most {MAX_ITEMS}",
+            items.len()
+        ));
+    }
+    let twice = items
+        .iter()
+        .enumerate()
+        .find(|(i, x)| items[..*i].contains(x));
+    if let Some((_, item)) = twice {
+        return Some(format!("{} is chosen twice", describe(plan, item)));
     }
     for item in items {
         let why = match item {

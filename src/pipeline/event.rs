@@ -391,6 +391,15 @@ pub enum Event {
         reference: Vec<String>,
         by: Actor,
     },
+    /// A human gave the alignment of the model's names with the reference's (the TUI's alignment
+    /// editor; `None`: none any more), for the model of `fingerprint`. It takes the place of
+    /// `--align` for the run's later comparisons with the reference, each using the entries whose
+    /// names its model has; a resume keeps it, a new reference drops it.
+    AlignmentChosen {
+        fingerprint: Fingerprint,
+        alignment: Option<crate::behaviour::Alignment>,
+        by: Actor,
+    },
     /// The session was resumed by a new process with work left to do. A run that had stopped on an
     /// LLM failure is reopened: the failed call stays in the journal above, and the same step is asked
     /// again as a new attempt. A run that finished for any other reason is never resumed.

@@ -20,6 +20,7 @@ pub mod chosen_item;
 pub mod engine;
 pub mod event;
 pub mod export_set;
+pub mod given_alignment;
 pub mod journal;
 pub mod metrics;
 pub mod outputs;

@@ -173,6 +173,8 @@ pub struct RunState {
     pub reference: Vec<String>,
     /// The alignment file of the reference comparison (`--align`), as journaled.
     pub align: Option<String>,
+    /// The alignment a human gave in the TUI, in place of `align` (dropped with its reference).
+    pub given_alignment: Option<super::given_alignment::GivenAlignment>,
     pub started: bool,
     pub plan_text: Option<String>,
     pub current: Option<Current>,
@@ -500,7 +502,25 @@ impl RunState {
                 self.cancelled_call = None;
             }
             Event::SuiteChosen { tests, .. } => self.tests = tests.clone(),
-            Event::ReferenceChosen { reference, .. } => self.reference = reference.clone(),
+            Event::ReferenceChosen { reference, .. } => {
+                if *reference != self.reference {
+                    self.given_alignment = None;
+                }
+                self.reference = reference.clone();
+            }
+            Event::AlignmentChosen {
+                fingerprint,
+                alignment,
+                ..
+            } => {
+                self.given_alignment =
+                    alignment
+                        .clone()
+                        .map(|alignment| super::given_alignment::GivenAlignment {
+                            fingerprint: fingerprint.clone(),
+                            alignment,
+                        })
+            }
             Event::Step4Started {
                 job,
                 planner,

@@ -15,12 +15,13 @@ use crate::tui::wrap::wrap;
 use std::ops::Range;
 
 /// What the stage's rows are made of: the current model's step-4 result (`None`: none is shown),
-/// the selected entry, and the stepping through it when one is open.
+/// the selected entry, the stepping through it when one is open, and the entries marked for `f`.
 #[derive(Clone, Copy, Debug)]
 pub struct Stage<'a> {
     pub summary: Option<&'a PlanSummary>,
     pub sel: usize,
     pub stepping: Option<&'a Stepping>,
+    pub marked: &'a [Entry],
 }
 
 /// The entries of `s` in the order the stage lists them: the cases, the witnesses of the
@@ -93,8 +94,11 @@ pub fn placeholder(has_checks: bool, step4: &str) -> String {
     }
 }
 
-fn marker(selected: bool) -> String {
-    if selected { "▶ " } else { "  " }.into()
+/// `▶` on the selected entry, `✓` on a marked one.
+fn marker((selected, marked): (bool, bool)) -> String {
+    let s = if selected { '▶' } else { ' ' };
+    let m = if marked { '✓' } else { ' ' };
+    format!("{s}{m}")
 }
 
 /// A plan step's row under its entry: `▶` on the step the stepping shows.
@@ -106,7 +110,12 @@ fn step_row(k: usize, text: String, at: Option<usize>, role: Role) -> Row {
     }
 }
 
-fn case_rows(c: &CaseLine, selected: bool, at: Option<usize>, lines: &mut Vec<Row>) {
+fn case_rows(
+    c: &CaseLine,
+    (selected, marked): (bool, bool),
+    at: Option<usize>,
+    lines: &mut Vec<Row>,
+) {
     let status = match c.status {
         CaseStatus::Pass => Role::VerdictOk,
         CaseStatus::Fail => Role::VerdictBad,
@@ -114,7 +123,7 @@ fn case_rows(c: &CaseLine, selected: bool, at: Option<usize>, lines: &mut Vec<Ro
     };
     let head = if selected { Role::Selected } else { Role::Text };
     lines.push(spans(vec![
-        (Role::Plain, marker(selected)),
+        (Role::Plain, marker((selected, marked))),
         (status, format!("{:<8}", c.status.word())),
         (head, format!("{} (expects {})", c.label, c.expect)),
     ]));
@@ -201,7 +210,7 @@ fn alignment_text(a: &Alignment) -> String {
 fn witness_rows(
     k: usize,
     w: &WitnessLine,
-    (selected, at): (bool, Option<usize>),
+    (selected, marked, at): (bool, bool, Option<usize>),
     names: Names,
     lines: &mut Vec<Row>,
 ) {
@@ -212,7 +221,7 @@ fn witness_rows(
     };
     let head = if selected { Role::Selected } else { Role::Text };
     lines.push(spans(vec![
-        (Role::Plain, marker(selected)),
+        (Role::Plain, marker((selected, marked))),
         (Role::VerdictBad, format!("witness {:<2} ", k + 1)),
         (
             head,
@@ -274,7 +283,15 @@ fn reference_rows(tag: &str, r: &ReferenceCheck, lines: &mut Vec<Row>) {
         ));
     }
     if !r.message.is_empty() {
-        lines.push(line(format!("  {}", r.message), Role::Muted));
+        let said = r.message.replace("with --align", "with g (or --align)");
+        lines.push(line(format!("  {said}"), Role::Muted));
+    }
+    if r.verdict == crate::behaviour::Verdict::CannotCompare && r.alignment.is_some() {
+        lines.push(line(
+            "  g opens the alignment editor: give the names left unaligned their counterparts"
+                .into(),
+            Role::Text,
+        ));
     }
 }
 
@@ -339,6 +356,9 @@ fn other_side(s: &PlanSummary, e: Entry) -> String {
     }
 }
 
+/// What writes an entry's rows, told whether it is (selected, marked).
+type EntryRows<'a> = dyn Fn((bool, bool), &mut Vec<Row>) + 'a;
+
 /// The stage's text, one entry per logical line, and the lines of the selected entry.
 fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     let s = st.summary?;
@@ -354,10 +374,10 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
     let sel = list.get(st.sel.min(list.len().saturating_sub(1))).copied();
     let mut selected = None;
     let at = st.stepping.map(|x| x.step);
-    let mut entry = |lines: &mut Vec<Row>, e: Entry, f: &dyn Fn(bool, &mut Vec<Row>)| {
+    let mut entry = |lines: &mut Vec<Row>, e: Entry, f: &EntryRows| {
         let start = lines.len();
         let is = sel == Some(e);
-        f(is, lines);
+        f((is, st.marked.contains(&e)), lines);
         if is {
             // While stepping, the state is what is kept in view.
             let mut start = start;
@@ -375,16 +395,22 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
             lines.push(line(format!("  {e}"), Role::Muted));
         }
         for (i, c) in b.cases.iter().enumerate() {
-            entry(&mut lines, Entry::Case(i), &|is, l| {
-                case_rows(c, is, at.filter(|_| is), l)
+            entry(&mut lines, Entry::Case(i), &|(is, m), l| {
+                case_rows(c, (is, m), at.filter(|_| is), l)
             });
         }
     }
     if let Some(r) = &s.reference {
         reference_rows(&tag, r, &mut lines);
         for (i, w) in r.witnesses.iter().enumerate() {
-            entry(&mut lines, Entry::Witness(i), &|is, l| {
-                witness_rows(i, w, (is, at.filter(|_| is)), ("candidate", "reference"), l)
+            entry(&mut lines, Entry::Witness(i), &|(is, m), l| {
+                witness_rows(
+                    i,
+                    w,
+                    (is, m, at.filter(|_| is)),
+                    ("candidate", "reference"),
+                    l,
+                )
             });
         }
     }
@@ -392,8 +418,8 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         change_rows(&tag, p, &mut lines);
         let then = format!("iteration {}", p.at);
         for (i, w) in p.check.witnesses.iter().enumerate() {
-            entry(&mut lines, Entry::Change(i), &|is, l| {
-                witness_rows(i, w, (is, at.filter(|_| is)), ("this model", &then), l)
+            entry(&mut lines, Entry::Change(i), &|(is, m), l| {
+                witness_rows(i, w, (is, m, at.filter(|_| is)), ("this model", &then), l)
             });
         }
     }
@@ -406,8 +432,9 @@ fn content(st: &Stage, width: u16) -> Option<(Vec<Row>, Option<Range<usize>>)> {
         ));
     } else if !list.is_empty() {
         lines.push(line(
-            "↑ ↓ choose · ← → step through its plan, both sides side by side · f sends a failing \
-             one to the LLM as feedback · t suite · d reference"
+            "↑ ↓ choose · ← → step through its plan, both sides side by side · Space marks a \
+             failing one · f sends the marked (or the chosen) to the LLM as feedback · t suite · \
+             d reference · g alignment"
                 .into(),
             Role::Muted,
         ));

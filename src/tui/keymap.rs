@@ -13,6 +13,7 @@ pub enum Context {
     Behaviour,
     Review,
     Editor,
+    Alignment,
 }
 
 impl Context {
@@ -25,6 +26,7 @@ impl Context {
             Context::Behaviour => "Behaviour stage",
             Context::Review => "Reviewing a proposal",
             Context::Editor => "Editor",
+            Context::Alignment => "Alignment editor (g in the behaviour stage)",
         }
     }
 }
@@ -85,6 +87,10 @@ pub enum Action {
     SendFeedback,
     ChooseSuite,
     ChooseReference,
+    AlignNames,
+    ToggleMark,
+    Forget,
+    LoadAlignment,
 }
 
 pub struct Binding {
@@ -451,7 +457,23 @@ pub static BINDINGS: &[Binding] = &[
         N,
         A::SendFeedback,
         "f",
-        "send the chosen failing case or witness to the LLM as feedback (reviewed)",
+        "send the marked failing items (none: the chosen one) to the LLM as feedback",
+    ),
+    b(
+        C::Behaviour,
+        K::Char(' '),
+        N,
+        A::ToggleMark,
+        "Space",
+        "mark or unmark the chosen failing case or witness for f (at most 8)",
+    ),
+    b(
+        C::Behaviour,
+        K::Char('g'),
+        N,
+        A::AlignNames,
+        "g",
+        "give or fix the alignment of the model's names with the reference's (an editor)",
     ),
     b(
         C::Behaviour,
@@ -599,6 +621,61 @@ pub static BINDINGS: &[Binding] = &[
         A::Close,
         "Esc",
         "leave the editor (asks first when there are unsubmitted edits)",
+    ),
+    b(
+        C::Alignment,
+        K::Up,
+        N,
+        A::Up,
+        "↑ ↓ j k",
+        "choose a name (those left unaligned come first, marked !)",
+    ),
+    b(C::Alignment, K::Down, N, A::Down, "", ""),
+    b(C::Alignment, K::Char('k'), N, A::Up, "", ""),
+    b(C::Alignment, K::Char('j'), N, A::Down, "", ""),
+    b(C::Alignment, K::PageUp, N, A::PageUp, "", ""),
+    b(C::Alignment, K::PageDown, N, A::PageDown, "", ""),
+    b(C::Alignment, K::Home, N, A::Top, "", ""),
+    b(C::Alignment, K::End, N, A::Bottom, "", ""),
+    b(
+        C::Alignment,
+        K::Enter,
+        N,
+        A::Select,
+        "Enter",
+        "pick its counterpart: type to filter, ↑ ↓, Enter (or no counterpart); Esc back",
+    ),
+    b(
+        C::Alignment,
+        K::Delete,
+        N,
+        A::Forget,
+        "Del",
+        "forget what you gave for it (back to the proposal)",
+    ),
+    b(
+        C::Alignment,
+        K::Char('o'),
+        N,
+        A::LoadAlignment,
+        "o",
+        "load an alignment JSON file (read as --align; its entries replace those named)",
+    ),
+    b(
+        C::Alignment,
+        K::Char('s'),
+        CTRL,
+        A::Submit,
+        "Ctrl-S",
+        "confirm: journaled, and the behaviour checks run again with it",
+    ),
+    b(
+        C::Alignment,
+        K::Esc,
+        N,
+        A::Close,
+        "Esc",
+        "leave without confirming (nothing changes)",
     ),
 ];
 

@@ -22,7 +22,7 @@ pub enum Role {
 pub type Row = StyledLine<Role>;
 
 /// The contexts in the order the help lists them.
-pub const HELP_CONTEXTS: [Context; 7] = [
+pub const HELP_CONTEXTS: [Context; 8] = [
     Context::Global,
     Context::Start,
     Context::Diagnostics,
@@ -30,6 +30,7 @@ pub const HELP_CONTEXTS: [Context; 7] = [
     Context::Behaviour,
     Context::Review,
     Context::Editor,
+    Context::Alignment,
 ];
 
 /// A list overlay's rectangle in the main area (at most 100 columns wide).

@@ -6,6 +6,7 @@
 //! as a `Msg` through `App::update`, and it performs the effects that come back. The UI never blocks,
 //! and quitting never waits for a planner.
 
+pub mod align_rows;
 pub mod app;
 pub mod behaviour_rows;
 pub mod editor;
@@ -464,6 +465,25 @@ impl Shell {
                     let states = crate::pipeline::behaviour_steps::stage_states(&model, &request)
                         .map(Box::new);
                     let _ = tx.send(Msg::StageTraced { id, states });
+                });
+            }
+            Effect::ReadAlignmentSources {
+                id,
+                model,
+                domain,
+                problem,
+                file,
+            } => {
+                let tx = self.tx.clone();
+                tokio::task::spawn_blocking(move || {
+                    let read = crate::pipeline::behaviour_check::read_alignment_sources(
+                        &model,
+                        &domain,
+                        problem.as_deref(),
+                        file.as_deref(),
+                    )
+                    .map(Box::new);
+                    let _ = tx.send(Msg::AlignmentSourcesRead { id, read });
                 });
             }
             Effect::RunStep4 { fast_downward } => {

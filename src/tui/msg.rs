@@ -57,6 +57,12 @@ pub enum Msg {
         id: u64,
         states: Result<Box<SideBySide>, String>,
     },
+    /// The answer to `Effect::ReadAlignmentSources` request `id`: the reference model (and the
+    /// alignment file read), or why they cannot be read (naming the file).
+    AlignmentSourcesRead {
+        id: u64,
+        read: Result<Box<crate::pipeline::given_alignment::Sources>, String>,
+    },
 }
 
 pub use crate::pipeline::ExportError;
@@ -89,6 +95,16 @@ pub enum Effect {
         id: u64,
         model: Box<Model>,
         request: Box<StageRequest>,
+    },
+    /// Read the reference (`domain`, `problem`) and, when `file` is given, an alignment file against
+    /// `model` and it, off the UI thread, for the alignment editor; answered with
+    /// `Msg::AlignmentSourcesRead` carrying the same `id`.
+    ReadAlignmentSources {
+        id: u64,
+        model: Box<Model>,
+        domain: PathBuf,
+        problem: Option<PathBuf>,
+        file: Option<PathBuf>,
     },
     /// Step 4 on the current model: the shell picks the planner (Fast Downward's driver).
     RunStep4 {

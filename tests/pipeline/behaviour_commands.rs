@@ -18,7 +18,7 @@ use tokio::sync::mpsc;
 const CLEAN: &str = include_str!("../fixtures/models/gripper.json");
 
 /// Consistent, solvable, and wrong: `drop` no longer needs the ball to be carried.
-fn drops_anything() -> String {
+pub(crate) fn drops_anything() -> String {
     let faulty = CLEAN.replace(
         "\"preconditions\": [\"carry(ball, gripper)\", \"at_robby(room)\"]",
         "\"preconditions\": [\"at_robby(room)\"]",
@@ -28,7 +28,7 @@ fn drops_anything() -> String {
 }
 
 /// A suite with a case that passes on the faulty model and two that fail on it.
-fn suite(dir: &Path) -> PathBuf {
+pub(crate) fn suite(dir: &Path) -> PathBuf {
     std::fs::write(dir.join("drop-first.plan"), "(drop ball1 rooma left)\n").unwrap();
     std::fs::write(
         dir.join("move-drop.plan"),
@@ -51,7 +51,7 @@ fn suite(dir: &Path) -> PathBuf {
 }
 
 /// The clean gripper as a PDDL reference domain and problem.
-fn reference(dir: &Path) -> (PathBuf, PathBuf) {
+pub(crate) fn reference(dir: &Path) -> (PathBuf, PathBuf) {
     let clean = pddl_forge::model::read_model(CLEAN).model.unwrap();
     let (d, p) = (dir.join("ref-domain.pddl"), dir.join("ref-problem.pddl"));
     std::fs::write(&d, pddl_forge::pddl::compile_domain(&clean)).unwrap();
@@ -59,7 +59,7 @@ fn reference(dir: &Path) -> (PathBuf, PathBuf) {
     (d, p)
 }
 
-fn backend(feedback: Vec<String>) -> Backend {
+pub(crate) fn backend(feedback: Vec<String>) -> Backend {
     Backend::Demo(Demo {
         script: Script {
             plan: "Initial state: ...".into(),
@@ -72,16 +72,16 @@ fn backend(feedback: Vec<String>) -> Backend {
 }
 
 /// An engine in human mode, served on this runtime, and what it reports folded as the TUI does.
-struct Session {
+pub(crate) struct Session {
     dir: PathBuf,
-    state: RunState,
+    pub(crate) state: RunState,
     commands: Option<mpsc::UnboundedSender<Command>>,
     progress: mpsc::UnboundedReceiver<Progress>,
     engine: tokio::task::JoinHandle<()>,
 }
 
 impl Session {
-    fn spawn(e: Engine) -> Session {
+    pub(crate) fn spawn(e: Engine) -> Session {
         let (ptx, prx) = mpsc::unbounded_channel();
         let (ctx, crx) = mpsc::unbounded_channel();
         let dir = e.dir().to_path_buf();
@@ -100,7 +100,12 @@ impl Session {
     }
 
     /// A session opened on `model` (no LLM has run), with `tests` as the run's suite.
-    fn open(dir: &Path, model: &str, tests: Option<PathBuf>, feedback: Vec<String>) -> Session {
+    pub(crate) fn open(
+        dir: &Path,
+        model: &str,
+        tests: Option<PathBuf>,
+        feedback: Vec<String>,
+    ) -> Session {
         let opts = EngineOptions {
             config: RunConfig {
                 tests,
@@ -113,12 +118,12 @@ impl Session {
         Session::spawn(e)
     }
 
-    fn send(&self, c: Command) {
+    pub(crate) fn send(&self, c: Command) {
         self.commands.as_ref().unwrap().send(c).unwrap();
     }
 
     /// Reports until one matches `want` (30 s at most); the events folded into `state`.
-    async fn until(&mut self, want: impl Fn(&Progress) -> bool) -> Progress {
+    pub(crate) async fn until(&mut self, want: impl Fn(&Progress) -> bool) -> Progress {
         loop {
             let p = tokio::time::timeout(Duration::from_secs(30), self.progress.recv())
                 .await
@@ -133,14 +138,14 @@ impl Session {
         }
     }
 
-    async fn notice(&mut self) -> String {
+    pub(crate) async fn notice(&mut self) -> String {
         match self.until(|p| matches!(p, Progress::Notice(_))).await {
             Progress::Notice(n) => n,
             _ => unreachable!(),
         }
     }
 
-    async fn chosen(&mut self) -> Result<String, String> {
+    pub(crate) async fn chosen(&mut self) -> Result<String, String> {
         match self
             .until(|p| matches!(p, Progress::BehaviourChosen(_)))
             .await
@@ -150,14 +155,14 @@ impl Session {
         }
     }
 
-    async fn planned(&mut self) -> PlanSummary {
+    pub(crate) async fn planned(&mut self) -> PlanSummary {
         self.until(|p| matches!(p, Progress::Event(e) if matches!(**e, Event::Planned { .. })))
             .await;
         self.state.step4.clone().unwrap()
     }
 
     /// Closes the commands and waits for the engine to end.
-    async fn close(mut self) -> (PathBuf, RunState) {
+    pub(crate) async fn close(mut self) -> (PathBuf, RunState) {
         self.commands = None;
         tokio::time::timeout(Duration::from_secs(30), self.engine)
             .await
@@ -172,7 +177,7 @@ impl Session {
     }
 }
 
-fn prompts(dir: &Path, step: Step) -> Vec<String> {
+pub(crate) fn prompts(dir: &Path, step: Step) -> Vec<String> {
     util::journal_events(dir)
         .into_iter()
         .filter_map(|e| match e {
@@ -184,7 +189,7 @@ fn prompts(dir: &Path, step: Step) -> Vec<String> {
         .collect()
 }
 
-fn case(index: usize, label: &str) -> ChosenItem {
+pub(crate) fn case(index: usize, label: &str) -> ChosenItem {
     ChosenItem::Case {
         index,
         label: label.into(),

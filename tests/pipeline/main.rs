@@ -6,6 +6,7 @@ mod llm_mock;
 #[path = "../util/mod.rs"]
 mod util;
 
+mod alignment_commands;
 mod behaviour_commands;
 mod behaviour_run;
 mod behaviour_steps;
@@ -15,6 +16,7 @@ mod cli;
 mod demo_scripts;
 mod engine;
 mod export;
+mod feedback_items;
 mod resume;
 mod resume_verify;
 mod session;

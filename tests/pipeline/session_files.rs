@@ -470,10 +470,11 @@ fn variant(e: &Event) -> &'static str {
         Event::FeedbackChosen { .. } => "feedback_chosen",
         Event::SuiteChosen { .. } => "suite_chosen",
         Event::ReferenceChosen { .. } => "reference_chosen",
+        Event::AlignmentChosen { .. } => "alignment_chosen",
         Event::Resumed { .. } => "resumed",
     }
 }
-const VARIANTS: usize = 21;
+const VARIANTS: usize = 22;
 
 /// One of every event, with the awkward values a run writes (line breaks, floats, absent options,
 /// real diagnostics and repair edits).
@@ -669,6 +670,17 @@ fn every_event() -> Vec<Event> {
         },
         Event::ReferenceChosen {
             reference: vec!["/tmp/ref ✓.pddl".into(), "/tmp/p.pddl".into()],
+            by: pddl_forge::pipeline::Actor::Human,
+        },
+        Event::AlignmentChosen {
+            fingerprint: "ab12".into(),
+            alignment: Some({
+                let mut a = pddl_forge::behaviour::Alignment::default();
+                a.predicates
+                    .insert("at-robby".into(), Some("at robby ✓".into()));
+                a.actions.insert("pick".into(), None);
+                a
+            }),
             by: pddl_forge::pipeline::Actor::Human,
         },
         Event::Resumed {

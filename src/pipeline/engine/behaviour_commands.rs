@@ -17,6 +17,9 @@ impl Engine {
             Command::SendFeedback { .. } => self.notice(format!(
                 "{busy}: send feedback once it has answered (Esc cancels it); nothing sent"
             )),
+            Command::ChooseAlignment { .. } => self.send(Progress::BehaviourChosen(Err(format!(
+                "{busy}: confirm the alignment once it has answered (Esc cancels it)"
+            )))),
             _ => self.send(Progress::BehaviourChosen(Err(format!(
                 "{busy}: choose the suite or the reference once it has answered (Esc cancels it)"
             )))),
@@ -124,6 +127,73 @@ impl Engine {
         } else {
             format!("the reference is {}", shown.join(" "))
         };
+        self.behaviour_changed(what)
+    }
+
+    /// The alignment a human gave (`None`: none any more), once it is for the current model and
+    /// its names read against the model and the run's reference.
+    pub(super) fn choose_alignment(
+        &mut self,
+        fingerprint: Fingerprint,
+        alignment: Option<crate::behaviour::Alignment>,
+    ) -> Result<(), EngineError> {
+        if self.state.in_flight.is_some() {
+            self.refuse_during_call(&Command::ChooseAlignment {
+                fingerprint,
+                alignment: alignment.map(Box::new),
+            });
+            return Ok(());
+        }
+        let refuse = |e: &Self, why: String| {
+            e.send(Progress::BehaviourChosen(Err(why)));
+            Ok(())
+        };
+        let Some(cur) = &self.state.current else {
+            return refuse(self, "no model to align with the reference".into());
+        };
+        if cur.fingerprint != fingerprint {
+            let why = format!(
+                "that alignment was made for model {}, and the current model is iteration {} · {}: \
+                 nothing changed (g opens the editor on it)",
+                fingerprint.short(),
+                cur.at,
+                cur.fingerprint.short()
+            );
+            return refuse(self, why);
+        }
+        let Some(domain) = self.opts.config.reference.first() else {
+            return refuse(
+                self,
+                "the run has no reference to align with: d chooses one".into(),
+            );
+        };
+        let alignment = match alignment {
+            Some(a) => {
+                let problem = self.opts.config.reference.get(1).map(PathBuf::as_path);
+                let reference =
+                    match crate::pipeline::behaviour_check::read_reference(domain, problem) {
+                        Ok(r) => r,
+                        Err(why) => return refuse(self, why),
+                    };
+                match crate::pipeline::given_alignment::check(&a, &cur.model, &reference) {
+                    Ok(a) => Some(a),
+                    Err(why) => return refuse(self, format!("the alignment: {why}")),
+                }
+            }
+            None => None,
+        };
+        let what = match &alignment {
+            Some(a) => {
+                let n = a.types.len() + a.predicates.len() + a.actions.len() + a.objects.len();
+                format!("the alignment you gave ({n} names) is used")
+            }
+            None => "no alignment of yours any more (--align and the proposal)".to_string(),
+        };
+        self.record(Event::AlignmentChosen {
+            fingerprint,
+            alignment,
+            by: Actor::Human,
+        })?;
         self.behaviour_changed(what)
     }
 

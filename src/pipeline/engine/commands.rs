@@ -63,6 +63,10 @@ impl Engine {
             Command::SendFeedback { fingerprint, items } => self.send_feedback(fingerprint, items),
             Command::ChooseSuite(path) => self.choose_suite(path),
             Command::ChooseReference(files) => self.choose_reference(files),
+            Command::ChooseAlignment {
+                fingerprint,
+                alignment,
+            } => self.choose_alignment(fingerprint, alignment.map(|a| *a)),
             Command::Export { dir, overwrite } => {
                 let files = outputs::files(&self.state);
                 let shown = dir.display().to_string();

@@ -85,7 +85,8 @@ impl Engine {
                         // Refused at once rather than served after the call.
                         Some(c @ (Command::SendFeedback { .. }
                         | Command::ChooseSuite(_)
-                        | Command::ChooseReference(_))) => self.refuse_during_call(&c),
+                        | Command::ChooseReference(_)
+                        | Command::ChooseAlignment { .. })) => self.refuse_during_call(&c),
                         Some(other) => self.queued.push_back(other),
                         None => self.commands = None,
                     },

@@ -76,8 +76,9 @@ pub enum Progress {
     Idle,
     /// The answer to `Command::Export`: the directory written, or why not.
     Exported(Result<String, ExportError>),
-    /// The answer to `Command::ChooseSuite` and `Command::ChooseReference`: what the run checks
-    /// now, or why the files cannot be used (naming the file and the problem).
+    /// The answer to `Command::ChooseSuite`, `Command::ChooseReference` and
+    /// `Command::ChooseAlignment`: what the run checks now, or why the files (or the alignment)
+    /// cannot be used (naming the file and the problem).
     BehaviourChosen(Result<String, String>),
     /// Step 4 `job` found a plan and validated it on the model (improving: each cheaper one too);
     /// progress only, not journaled: its `planned` event holds the plan it ends with.
@@ -146,6 +147,14 @@ pub enum Command {
     /// Make this domain (and problem) the run's reference (empty: none), once it reads; step 4's
     /// behaviour part then runs again on the current model.
     ChooseReference(Vec<PathBuf>),
+    /// Make this the alignment of the model's names with the reference's (`None`: none, back to
+    /// `--align` and the proposal), once its names read against both; `fingerprint` names the
+    /// model it was made for (another model's is refused). Step 4's behaviour part then runs
+    /// again on the current model.
+    ChooseAlignment {
+        fingerprint: crate::digest::Fingerprint,
+        alignment: Option<Box<crate::behaviour::Alignment>>,
+    },
 }
 
 #[derive(Debug, thiserror::Error)]

@@ -9,7 +9,7 @@ use super::{Engine, EngineError, Planner, Progress};
 use crate::behaviour::Budget;
 use crate::digest::Fingerprint;
 use crate::pipeline::behaviour_change::compare_previous;
-use crate::pipeline::behaviour_check::{compare_reference_aligned, run_suite};
+use crate::pipeline::behaviour_check::{compare_reference_given, run_suite};
 use crate::pipeline::event::{Event, PlanSummary};
 use crate::pipeline::state::{RunState, Step4Run};
 use crate::plan::{self, Limits, Status};
@@ -209,6 +209,11 @@ impl Engine {
         let tests = self.opts.config.tests.clone();
         let reference = self.opts.config.reference.clone();
         let align = self.opts.config.align.clone();
+        let given = self
+            .state
+            .given_alignment
+            .as_ref()
+            .map(|g| g.alignment.clone());
         // What this model changes in behaviour, in a run that checks behaviour.
         let previous = (tests.is_some() || !reference.is_empty())
             .then(|| previous_accepted(&self.state, cur.at, &cur.fingerprint))
@@ -241,11 +246,12 @@ impl Engine {
             }
             if let Some(domain) = reference.first().filter(|_| !limits.cancelled()) {
                 let problem = reference.get(1).map(std::path::PathBuf::as_path);
-                s.reference = Some(Box::new(compare_reference_aligned(
+                s.reference = Some(Box::new(compare_reference_given(
                     &model,
                     domain,
                     problem,
                     align.as_deref(),
+                    given.as_ref(),
                     &budget.limits(),
                 )));
             }

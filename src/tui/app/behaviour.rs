@@ -18,6 +18,12 @@ pub struct StageState {
     pub stepping: Option<Stepping>,
     /// State requests made so far (the id of the latest).
     requests: u64,
+    /// The entries marked for `f` (Space), in the order marked; cleared with each new result.
+    pub marked: Vec<Entry>,
+    /// Alignment-editor reads asked so far (the id of the latest), and the one the editor waits
+    /// to open with.
+    pub(super) align_requests: u64,
+    pub(super) align_asked: Option<u64>,
 }
 
 impl App {
@@ -33,6 +39,7 @@ impl App {
             summary,
             sel: self.stage.sel,
             stepping,
+            marked: &self.stage.marked,
         }
     }
 

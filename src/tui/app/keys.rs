@@ -49,6 +49,7 @@ impl App {
                         | Overlay::Export { .. }
                         | Overlay::Input { .. }
                         | Overlay::Choose(_)
+                        | Overlay::Align(_)
                 )
             )
         {
@@ -59,6 +60,7 @@ impl App {
             Some(Overlay::Editor(ed)) => return self.on_editor_key(ed, k),
             Some(Overlay::Input { purpose, text }) => return self.on_input_key(purpose, text, k),
             Some(Overlay::Choose(d)) => return self.on_choose_key(d, k),
+            Some(Overlay::Align(ed)) => return self.on_align_key(ed, k),
             Some(Overlay::Review { scroll, right }) => return self.on_review_key(scroll, right, k),
             Some(Overlay::Export {
                 dir,
@@ -330,6 +332,8 @@ impl App {
             Action::SendFeedback => return self.send_stage_feedback(),
             Action::ChooseSuite => self.open_choose(super::Choosing::Suite),
             Action::ChooseReference => self.open_choose(super::Choosing::Reference),
+            Action::AlignNames => return self.open_alignment(),
+            Action::ToggleMark => self.toggle_mark(),
             Action::StepPrev => {
                 self.plan_step = self.plan_step.saturating_sub(1);
                 self.follow_plan_step();

@@ -3,6 +3,7 @@
 //! This file holds the state and the types it is made of, and dispatches each message to the file
 //! that owns it. Nothing under `app/` imports the view.
 
+mod align_editor;
 mod behaviour;
 mod diagnostics;
 mod editor_keys;
@@ -22,6 +23,7 @@ mod timeline;
 
 pub use super::geometry::Pane;
 pub use crate::tui::plan_trace::PlanTrace;
+pub use align_editor::AlignEditor;
 pub use behaviour::{StageState, StageTrace, Stepping};
 pub use notices::{Notice, HISTORY};
 pub use run::DEMO_GOAL;
@@ -82,6 +84,9 @@ pub enum Overlay {
     ConfirmQuit,
     /// The behaviour stage's suite or reference being chosen (`app/stage_dialog.rs`).
     Choose(ChooseDialog),
+    /// The alignment of the model's names with the reference's being given
+    /// (`app/align_editor.rs`).
+    Align(Box<AlignEditor>),
     /// A roll back that would remove files of the session directory (a `run --out` directory's
     /// `domain.pddl`, `plan.txt`): asked before, naming them.
     ConfirmRollBack {
@@ -281,6 +286,10 @@ impl App {
             }
             Msg::StageTraced { id, states } => {
                 self.on_stage_traced(id, states);
+                Vec::new()
+            }
+            Msg::AlignmentSourcesRead { id, read } => {
+                self.on_alignment_sources(id, read);
                 Vec::new()
             }
         }

@@ -191,7 +191,9 @@ impl App {
                 self.stream_step = Some(*step);
                 self.session.work_started();
             }
-            Event::Continued { .. } | Event::Resumed { .. } | Event::FeedbackChosen { .. } => {
+            Event::Continued { .. } | Event::Resumed { .. } => self.session.work_started(),
+            Event::FeedbackChosen { .. } => {
+                self.stage.marked.clear();
                 self.session.work_started()
             }
             Event::Decided { .. } | Event::PlanTextAccepted { .. } | Event::RolledBack { .. } => {
@@ -204,6 +206,8 @@ impl App {
                 self.step4_plans.clear();
             }
             Event::Planned { .. } => {
+                // Marks name entries of the result this one replaces.
+                self.stage.marked.clear();
                 self.step4_plans.clear();
                 self.trace = PlanTrace::NotAsked;
                 self.plan_step = 0;

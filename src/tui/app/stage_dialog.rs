@@ -111,6 +111,20 @@ impl App {
     /// The engine's answer: the dialog closes on success (said on the message line), or shows why
     /// the files cannot be used.
     pub(super) fn on_behaviour_chosen(&mut self, r: Result<String, String>) {
+        if let Some(Overlay::Align(ed)) = &mut self.overlay {
+            match r {
+                Ok(said) => {
+                    self.overlay = None;
+                    self.info(said);
+                }
+                Err(why) => {
+                    ed.checking = false;
+                    ed.error = Some(why.clone());
+                    self.error(why);
+                }
+            }
+            return;
+        }
         let open = match &mut self.overlay {
             Some(Overlay::Choose(d)) => Some(d),
             _ => None,

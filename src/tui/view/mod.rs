@@ -1,6 +1,7 @@
 //! Side-effect-free drawing: `render(app, frame)` draws the whole screen from the app state.
 //! One file per pane or overlay; none of them names a colour (they ask the theme for a role).
 
+pub mod align_editor;
 pub mod behaviour;
 pub mod diagnostics;
 pub mod editor;

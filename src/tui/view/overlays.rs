@@ -21,6 +21,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect) {
         Overlay::Review { scroll, right } => review(app, f, area, *scroll, *right),
         Overlay::Input { purpose, text } => input(app, f, area, *purpose, text),
         Overlay::Choose(d) => super::stage_dialog::render(app, f, area, d),
+        Overlay::Align(ed) => super::align_editor::render(app, f, area, ed),
         Overlay::Editor(ed) => super::editor::render(app, f, area, ed),
         Overlay::Export {
             dir,
