@@ -103,7 +103,11 @@ pub fn sheet(c: &Model, r: &Model, on_reference_problem: bool, given: &Alignment
     let why = |kind: usize, side: Side, name: &str| {
         bad.iter()
             .find(|u| u.kind == KINDS[kind] && u.side == side && u.name == name)
-            .map(|u| u.why.replace("with --align", "here"))
+            .map(|u| {
+                u.why
+                    .replace("(or null) with --align", "(or no counterpart) here")
+                    .replace("with --align", "here")
+            })
     };
     let (mut first, mut rest) = (Vec::new(), Vec::new());
     for k in 0..KINDS.len() {

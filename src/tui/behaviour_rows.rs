@@ -277,8 +277,12 @@ fn reference_rows(tag: &str, r: &ReferenceCheck, lines: &mut Vec<Row>) {
         ));
     }
     if let Some(a) = &r.alignment {
+        let mut text = alignment_text(a);
+        if r.verdict == crate::behaviour::Verdict::CannotCompare && !text.contains('→') {
+            text = "the names aligned so far are the same on both sides".into();
+        }
         lines.push(line(
-            format!("  alignment (model→reference): {}", alignment_text(a)),
+            format!("  alignment (model→reference): {text}"),
             Role::Muted,
         ));
     }

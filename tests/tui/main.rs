@@ -8,12 +8,14 @@ mod tui_support;
 #[path = "../util/mod.rs"]
 mod util;
 
+mod alignment_editor;
 mod app;
 mod apply_fix;
 mod behaviour_stage;
 mod cancel_call;
 mod editor;
 mod feedback;
+mod feedback_marks;
 mod final_check;
 mod hints_taken;
 mod open;
