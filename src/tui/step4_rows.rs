@@ -319,7 +319,11 @@ fn behaviour(s: &PlanSummary, lines: &mut Vec<Row>) {
             ));
         }
         if r.witnesses.is_empty() && !r.agrees() {
-            lines.push(line(format!("  {}", r.message), Role::Muted));
+            // In the TUI the alignment is given with `g` in the behaviour stage.
+            let said = r
+                .message
+                .replace("with --align", "with g in 5 (or --align)");
+            lines.push(line(format!("  {said}"), Role::Muted));
         }
     }
     if s.behaviour.is_some() || s.reference.is_some() {

@@ -141,7 +141,7 @@ fn a_cannot_compare_names_g_and_the_editor_aligns_what_is_unaligned() {
     assert_eq!(given.predicates["red"].as_deref(), Some("crimson"));
     assert!(editor(&a).checking);
     a.update(Msg::Engine(Progress::BehaviourChosen(Ok(
-        "the alignment you gave (2 names) is used; the behaviour checks run again".into(),
+        "the alignment you gave (1 name) is used; the behaviour checks run again".into(),
     ))));
     assert!(a.overlay.is_none());
     assert!(a.notice_text().unwrap().contains("the alignment you gave"));
@@ -225,6 +225,12 @@ fn the_editor_loads_a_file_forgets_an_entry_and_esc_changes_nothing() {
         ed.sheet.rows[ed.sel].name, "red",
         "the selection stays on it"
     );
+    // ? shows the help over the editor; closing it comes back to the editor as it was.
+    a.update(key('?'));
+    assert!(matches!(a.overlay, Some(Overlay::Help { .. })));
+    assert!(render(&a, 100, 40).contains("Alignment editor (g in the behaviour stage)"));
+    a.update(code(KeyCode::Esc));
+    assert_eq!(editor(&a).sheet.rows[editor(&a).sel].name, "red");
     // Esc: nothing sent.
     assert!(a.update(code(KeyCode::Esc)).is_empty());
     assert!(a.overlay.is_none());

@@ -185,7 +185,8 @@ impl Engine {
         let what = match &alignment {
             Some(a) => {
                 let n = a.types.len() + a.predicates.len() + a.actions.len() + a.objects.len();
-                format!("the alignment you gave ({n} names) is used")
+                let s = if n == 1 { "" } else { "s" };
+                format!("the alignment you gave ({n} name{s}) is used")
             }
             None => "no alignment of yours any more (--align and the proposal)".to_string(),
         };

@@ -243,7 +243,7 @@ impl App {
         if let Some(mut text) = ed.file.take() {
             let mut fx = Vec::new();
             match k.code {
-                KeyCode::Esc => {}
+                KeyCode::Esc => ed.error = None,
                 KeyCode::Enter if ed.loading.is_none() => {
                     fx = self.load_alignment_file(&mut ed, &text);
                     ed.file = Some(text);
@@ -263,6 +263,13 @@ impl App {
             return fx;
         }
         let n = ed.sheet.rows.len();
+        if k.code == KeyCode::Char('?') {
+            // The help over the editor, which comes back when it closes.
+            self.overlay = Some(Overlay::Align(ed));
+            let scroll = crate::tui::list_rows::help_scroll_to(self.size, Context::Alignment);
+            self.open_list(Overlay::Help { scroll });
+            return Vec::new();
+        }
         match lookup(&[Context::Alignment], &k) {
             Some(Action::Close) => {
                 self.info("the alignment is as it was: nothing confirmed");

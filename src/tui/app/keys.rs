@@ -175,7 +175,7 @@ impl App {
     }
 
     /// Opens the help or the messages over what is shown, keeping it to come back to.
-    fn open_list(&mut self, list: Overlay) {
+    pub(super) fn open_list(&mut self, list: Overlay) {
         if let Some(o) = self.overlay.take() {
             if !matches!(o, Overlay::Help { .. } | Overlay::Messages { .. }) {
                 self.overlay_under = Some(Box::new(o));

@@ -72,7 +72,7 @@ pub fn render(app: &App, f: &mut Frame, area: Rect, ed: &AlignEditor) {
     } else if ed.file.is_some() {
         "Enter load it (its entries replace those named) · Ctrl-U empty · Esc back"
     } else {
-        "Enter pick a counterpart · Del forget · o load a file · Ctrl-S confirm · Esc"
+        "Enter pick · Del forget · o load file · Ctrl-S confirm · Esc leave · ? help"
     };
     footer.push(Line::styled(keys, t.muted()));
     let (footer, _) = super::wrap_rows(footer, width.saturating_sub(2).max(1));
