@@ -15,10 +15,11 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 use tokio::sync::mpsc;
 
-use util::behaviour::{drops_anything, GRIPPER as CLEAN};
+pub(crate) use util::behaviour::drops_anything;
+use util::behaviour::GRIPPER as CLEAN;
 
 /// A suite with a case that passes on the faulty model and two that fail on it.
-fn suite(dir: &Path) -> PathBuf {
+pub(crate) fn suite(dir: &Path) -> PathBuf {
     util::behaviour::write_gripper_suite(
         dir,
         r#",
@@ -32,11 +33,11 @@ fn suite(dir: &Path) -> PathBuf {
 }
 
 /// The clean gripper as a PDDL reference domain and problem.
-fn reference(dir: &Path) -> (PathBuf, PathBuf) {
+pub(crate) fn reference(dir: &Path) -> (PathBuf, PathBuf) {
     util::behaviour::write_pddl(dir, "ref-", CLEAN)
 }
 
-fn backend(feedback: Vec<String>) -> Backend {
+pub(crate) fn backend(feedback: Vec<String>) -> Backend {
     Backend::Demo(Demo {
         script: Script {
             plan: "Initial state: ...".into(),
@@ -49,16 +50,16 @@ fn backend(feedback: Vec<String>) -> Backend {
 }
 
 /// An engine in human mode, served on this runtime, and what it reports folded as the TUI does.
-struct Session {
+pub(crate) struct Session {
     dir: PathBuf,
-    state: RunState,
+    pub(crate) state: RunState,
     commands: Option<mpsc::UnboundedSender<Command>>,
     progress: mpsc::UnboundedReceiver<Progress>,
     engine: tokio::task::JoinHandle<()>,
 }
 
 impl Session {
-    fn spawn(e: Engine) -> Session {
+    pub(crate) fn spawn(e: Engine) -> Session {
         let (ptx, prx) = mpsc::unbounded_channel();
         let (ctx, crx) = mpsc::unbounded_channel();
         let dir = e.dir().to_path_buf();
@@ -77,7 +78,12 @@ impl Session {
     }
 
     /// A session opened on `model` (no LLM has run), with `tests` as the run's suite.
-    fn open(dir: &Path, model: &str, tests: Option<PathBuf>, feedback: Vec<String>) -> Session {
+    pub(crate) fn open(
+        dir: &Path,
+        model: &str,
+        tests: Option<PathBuf>,
+        feedback: Vec<String>,
+    ) -> Session {
         let opts = EngineOptions {
             config: RunConfig {
                 tests,
@@ -90,12 +96,12 @@ impl Session {
         Session::spawn(e)
     }
 
-    fn send(&self, c: Command) {
+    pub(crate) fn send(&self, c: Command) {
         self.commands.as_ref().unwrap().send(c).unwrap();
     }
 
     /// Reports until one matches `want` (30 s at most); the events folded into `state`.
-    async fn until(&mut self, want: impl Fn(&Progress) -> bool) -> Progress {
+    pub(crate) async fn until(&mut self, want: impl Fn(&Progress) -> bool) -> Progress {
         loop {
             let p = tokio::time::timeout(Duration::from_secs(30), self.progress.recv())
                 .await
@@ -110,14 +116,14 @@ impl Session {
         }
     }
 
-    async fn notice(&mut self) -> String {
+    pub(crate) async fn notice(&mut self) -> String {
         match self.until(|p| matches!(p, Progress::Notice(_))).await {
             Progress::Notice(n) => n,
             _ => unreachable!(),
         }
     }
 
-    async fn chosen(&mut self) -> Result<String, String> {
+    pub(crate) async fn chosen(&mut self) -> Result<String, String> {
         match self
             .until(|p| matches!(p, Progress::BehaviourChosen(_)))
             .await
@@ -127,14 +133,14 @@ impl Session {
         }
     }
 
-    async fn planned(&mut self) -> PlanSummary {
+    pub(crate) async fn planned(&mut self) -> PlanSummary {
         self.until(|p| matches!(p, Progress::Event(e) if matches!(**e, Event::Planned { .. })))
             .await;
         self.state.step4.clone().unwrap()
     }
 
     /// Closes the commands and waits for the engine to end.
-    async fn close(mut self) -> (PathBuf, RunState) {
+    pub(crate) async fn close(mut self) -> (PathBuf, RunState) {
         self.commands = None;
         tokio::time::timeout(Duration::from_secs(30), self.engine)
             .await
@@ -149,7 +155,7 @@ impl Session {
     }
 }
 
-fn prompts(dir: &Path, step: Step) -> Vec<String> {
+pub(crate) fn prompts(dir: &Path, step: Step) -> Vec<String> {
     util::journal_events(dir)
         .into_iter()
         .filter_map(|e| match e {
@@ -161,7 +167,7 @@ fn prompts(dir: &Path, step: Step) -> Vec<String> {
         .collect()
 }
 
-fn case(index: usize, label: &str) -> ChosenItem {
+pub(crate) fn case(index: usize, label: &str) -> ChosenItem {
     ChosenItem::Case {
         index,
         label: label.into(),
