@@ -210,6 +210,14 @@ fn the_editor_loads_a_file_forgets_an_entry_and_esc_changes_nothing() {
     assert_eq!(ed.error, None);
     assert_eq!(ed.sheet.unaligned(), 0, "{:?}", ed.sheet.rows);
     assert_eq!(ed.given.predicates["red"].as_deref(), Some("large"));
+    // A file of argument orders alone, loaded over what is given: its orders join it.
+    let orders = t.path().join("orders.json");
+    std::fs::write(&orders, r#"{"parameters": {"predicates": {"big": [0]}}}"#).unwrap();
+    load(&mut a, &orders);
+    let ed = editor(&a);
+    assert_eq!(ed.error, None);
+    assert_eq!(ed.given.parameters.predicates["big"], vec![0]);
+    assert_eq!(ed.given.predicates["red"].as_deref(), Some("large"));
     // Del on red: back to the proposal (which pairs it with what big leaves).
     let at = ed.sheet.rows.iter().position(|r| r.name == "red").unwrap();
     for _ in 0..at {

@@ -347,10 +347,7 @@ impl App {
             return Vec::new();
         }
         let given = &ed.given;
-        let empty = given.types.is_empty()
-            && given.predicates.is_empty()
-            && given.actions.is_empty()
-            && given.objects.is_empty();
+        let empty = *given == Alignment::default();
         let command = Command::ChooseAlignment {
             fingerprint: ed.fingerprint.clone(),
             alignment: (!empty).then(|| Box::new(ed.given.clone())),
@@ -371,7 +368,9 @@ fn merge(into: &mut Alignment, from: &Alignment) -> usize {
             .iter()
             .enumerate()
             .map(|(k, _)| align_rows::map_mut(into, k).len())
-            .sum();
+            .sum::<usize>()
+            + into.parameters.predicates.len()
+            + into.parameters.actions.len();
     }
     let mut n = 0;
     for k in 0..align_rows::KINDS.len() {
@@ -383,6 +382,16 @@ fn merge(into: &mut Alignment, from: &Alignment) -> usize {
         };
         for (key, v) in src {
             align_rows::map_mut(into, k).insert(key.clone(), v.clone());
+            n += 1;
+        }
+    }
+    // The argument orders the file gives, an order of the same name replaced.
+    for (into, from) in [
+        (&mut into.parameters.predicates, &from.parameters.predicates),
+        (&mut into.parameters.actions, &from.parameters.actions),
+    ] {
+        for (key, order) in from {
+            into.insert(key.clone(), order.clone());
             n += 1;
         }
     }
