@@ -118,15 +118,12 @@ mod tests {
         let group = [0, 0, 1, 2, 2, 1];
         let l = Landmarks::compute(6, &ops, None, &[0, 2], &[5], &group, || false).unwrap();
         let costs = l.costs(&ops, |_| 1);
-        let status = |parent: Option<&[u64]>, state: &[u32]| {
-            let mut s = vec![0u64];
-            for &v in state {
-                s[0] |= 1 << v;
-            }
+        let bits = |state: &[u32]| vec![state.iter().fold(0u64, |s, &v| s | 1 << v)];
+        let status = |parent: Option<(&[u64], &[u32])>, state: &[u32]| {
             let mut out = vec![0u64; 2 * l.words];
             match parent {
-                None => l.initial(&s, &mut out),
-                Some(p) => l.progress(p, &s, &mut out),
+                None => l.initial(&bits(state), &mut out),
+                Some((p, ps)) => l.progress(p, &bits(ps), &bits(state), &mut out),
             }
             out
         };
@@ -136,10 +133,10 @@ mod tests {
         assert_eq!(l.cost(&s0, &costs), 3);
         // Picking the ball up with either gripper is progress.
         for carry in [3, 4] {
-            let s1 = status(Some(&s0), &[0, carry]);
+            let s1 = status(Some((&s0, &[0, 2])), &[0, carry]);
             assert_eq!(l.count(&s1), 2, "carry {carry}");
             // Dropping it again keeps the disjunctive landmark reached.
-            assert_eq!(l.count(&status(Some(&s1), &[0, 2])), 2);
+            assert_eq!(l.count(&status(Some((&s1, &[0, carry])), &[0, 2])), 2);
         }
         // Without predicates there is no disjunction.
         let plain = Landmarks::compute(6, &ops, None, &[0, 2], &[5], &[], || false).unwrap();

@@ -313,7 +313,12 @@ fn wastar(
         // The landmark status along the path it was reached by (the latest one when re-linked).
         let mut hl = 0;
         if let Some(l) = &setup.lms {
-            let from = (parent != NONE).then(|| &status_arena[parent as usize * lw..][..lw]);
+            let from = (parent != NONE).then(|| {
+                (
+                    &status_arena[parent as usize * lw..][..lw],
+                    &parent_state[..],
+                )
+            });
             l.status(from, &state, &mut status);
             if fresh {
                 status_arena.extend_from_slice(&status);

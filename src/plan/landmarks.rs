@@ -270,11 +270,12 @@ impl Landmarks {
         v
     }
 
-    /// The status of `state`: reached from a state with status `parent`, or the initial one.
-    pub(crate) fn status(&self, parent: Option<&[u64]>, state: &[u64], out: &mut [u64]) {
+    /// The status of `state`: reached from `parent` (its status and its state), or the initial
+    /// one.
+    pub(crate) fn status(&self, parent: Option<(&[u64], &[u64])>, state: &[u64], out: &mut [u64]) {
         match parent {
             None => self.initial(state, out),
-            Some(p) => self.progress(p, state, out),
+            Some((p, ps)) => self.progress(p, ps, state, out),
         }
     }
 
@@ -301,16 +302,27 @@ impl Landmarks {
         self.progress_orderings(state, past, future);
     }
 
-    /// The status of `state` reached from a state with status `parent`.
-    pub(crate) fn progress(&self, parent: &[u64], state: &[u64], out: &mut [u64]) {
+    /// The status of `state` reached from `parent_state`, a state with status `parent`. A future
+    /// landmark is reached when the step makes it true: one that already held in the parent (a
+    /// landmark reasonably ordered after one reached later, or a goal) stays future until it is
+    /// achieved again, as Fast Downward's `landmark_sum` progresses it.
+    pub(crate) fn progress(
+        &self,
+        parent: &[u64],
+        parent_state: &[u64],
+        state: &[u64],
+        out: &mut [u64],
+    ) {
         let (pp, pf) = parent.split_at(self.words);
         let (past, future) = out.split_at_mut(self.words);
         past.copy_from_slice(pp);
         future.fill(0);
         for (l, &f) in self.facts.iter().enumerate() {
-            if bit(state, f as usize) {
+            let now = bit(state, f as usize);
+            if now {
                 set(past, l);
-            } else if bit(pf, l) {
+            }
+            if bit(pf, l) && (!now || bit(parent_state, f as usize)) {
                 set(future, l);
             }
         }
@@ -319,9 +331,12 @@ impl Landmarks {
             if !bit(pf, l) {
                 continue;
             }
-            if self.disj.row(k).iter().any(|&f| bit(state, f as usize)) {
+            let holds = |s: &[u64]| self.disj.row(k).iter().any(|&f| bit(s, f as usize));
+            let now = holds(state);
+            if now {
                 set(past, l);
-            } else {
+            }
+            if !now || holds(parent_state) {
                 set(future, l);
             }
         }
@@ -428,11 +443,12 @@ mod tests {
         s
     }
 
-    fn status(l: &Landmarks, parent: Option<&[u64]>, state: &[u32]) -> Vec<u64> {
+    /// The status of `state` reached from `parent` (its status and its facts), or the initial one.
+    fn status(l: &Landmarks, parent: Option<(&[u64], &[u32])>, state: &[u32]) -> Vec<u64> {
         let mut out = vec![0u64; 2 * l.words];
         match parent {
             None => l.initial(&bits(state), &mut out),
-            Some(p) => l.progress(p, &bits(state), &mut out),
+            Some((p, ps)) => l.progress(p, &bits(ps), &bits(state), &mut out),
         }
         out
     }
@@ -452,17 +468,17 @@ mod tests {
 
         let s0 = status(&l, None, &[0]);
         assert_eq!(l.count(&s0), 2, "3 and 4 are future");
-        let s3 = status(&l, Some(&s0), &[0, 3]);
+        let s3 = status(&l, Some((&s0, &[0])), &[0, 3]);
         assert_eq!(l.count(&s3), 1);
         // 3 reached, then lost before 4: counted as reached (greedy-necessary successors do not
         // make it needed again).
-        let lost = status(&l, Some(&s3), &[0]);
+        let lost = status(&l, Some((&s3, &[0, 3])), &[0]);
         assert_eq!(l.count(&lost), 1);
-        let s34 = status(&l, Some(&s3), &[0, 3, 4]);
+        let s34 = status(&l, Some((&s3, &[0, 3])), &[0, 3, 4]);
         assert_eq!(l.count(&s34), 0);
         // The goal 4, when false again, is needed again.
-        assert_eq!(l.count(&status(&l, Some(&s34), &[0, 4])), 0);
-        assert_eq!(l.count(&status(&l, Some(&s34), &[0])), 1);
+        assert_eq!(l.count(&status(&l, Some((&s34, &[0, 3, 4])), &[0, 4])), 0);
+        assert_eq!(l.count(&status(&l, Some((&s34, &[0, 3, 4])), &[0])), 1);
     }
 
     #[test]
@@ -480,13 +496,21 @@ mod tests {
         let s0 = status(&l, None, &[0]);
         assert_eq!(l.count(&s0), 2);
         assert_eq!(
-            l.count(&status(&l, Some(&s0), &[0, 1])),
+            l.count(&status(&l, Some((&s0, &[0])), &[0, 1])),
             2,
             "1 before 2 is no progress"
         );
-        let s2 = status(&l, Some(&s0), &[0, 2]);
+        let s2 = status(&l, Some((&s0, &[0])), &[0, 2]);
         assert_eq!(l.count(&s2), 1);
-        assert_eq!(l.count(&status(&l, Some(&s2), &[0, 1, 2])), 0);
+        assert_eq!(l.count(&status(&l, Some((&s2, &[0, 2])), &[0, 1, 2])), 0);
+        // 1 held too early stays future once 2 is reached: it counts when it is achieved again
+        // (as Fast Downward progresses it), not because it still holds.
+        let s1 = status(&l, Some((&s0, &[0])), &[0, 1]);
+        assert_eq!(l.count(&status(&l, Some((&s1, &[0, 1])), &[0, 1, 2])), 1);
+        let s12 = status(&l, Some((&s1, &[0, 1])), &[0, 1, 2]);
+        let s2 = status(&l, Some((&s12, &[0, 1, 2])), &[0, 2]);
+        assert_eq!(l.count(&s2), 1, "1 still to be achieved again");
+        assert_eq!(l.count(&status(&l, Some((&s2, &[0, 2])), &[0, 1, 2])), 0);
     }
 
     #[test]
@@ -526,7 +550,7 @@ mod tests {
         assert_eq!(facts, vec![0, 1, 3]);
         let s0 = status(&l, None, &[0]);
         assert_eq!(l.count(&s0), 2, "1 and 3 are future");
-        assert_eq!(l.count(&status(&l, Some(&s0), &[0, 1])), 1);
+        assert_eq!(l.count(&status(&l, Some((&s0, &[0])), &[0, 1])), 1);
     }
 
     #[test]

@@ -352,6 +352,8 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
                         return report;
                     }
                 }
+                // The landmark status reads the parent's complements (cleared in the successor).
+                comp.fill(&mut parent_state[q]);
             }
             ops.apply(&parent_state[q], op, &mut state);
         }
@@ -378,7 +380,12 @@ pub(crate) fn search(task: &Task, g: &Grounded, guard: &mut Guard) -> PlanReport
         }
         let mut hl = 0;
         if let Some(l) = &lms {
-            let from = (parent != NONE).then(|| &status_arena[parent as usize * lw..][..lw]);
+            let from = (parent != NONE).then(|| {
+                (
+                    &status_arena[parent as usize * lw..][..lw],
+                    &parent_state[q][..],
+                )
+            });
             l.status(from, &state, &mut status);
             status_arena.extend_from_slice(&status);
             hl = l.count(&status);
