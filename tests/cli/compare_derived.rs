@@ -234,6 +234,7 @@ fn an_axiom_with_a_condition_dropped_differs_and_every_witness_is_true() {
         &model(&fed, Some(&p)),
         &model(&d, None),
         false,
+        Some(&c.alignment),
         &w.candidate_plan,
         &pddl_forge::plan::Limits::default(),
     )
@@ -326,6 +327,7 @@ fn a_predicate_derived_on_one_side_and_plain_on_the_other_is_compared_atom_for_a
         &model(&dd, Some(&pd)),
         &model(&d, None),
         false,
+        None,
         &steps,
         &pddl_forge::plan::Limits::default(),
     )
