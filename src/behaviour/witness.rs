@@ -190,9 +190,9 @@ pub fn rejected(
     };
     let step_text = theirs.get(at.wrapping_sub(1)).map(ToString::to_string);
     let detail = format!(
-        "{}{}: the {} accepts {}, the {} {}.",
+        "{}{}the {} accepts {}, the {} {}.",
         note,
-        if note.is_empty() { "" } else { ";" },
+        if note.is_empty() { "" } else { "; " },
         accepted.word(),
         if whole_plan { "the plan" } else { "every step" },
         other.word(),

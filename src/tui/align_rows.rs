@@ -27,6 +27,9 @@ pub struct AlignRow {
     pub given: bool,
     /// Why the comparison cannot use it as it is (`None`: aligned).
     pub unaligned: Option<String>,
+    /// A predicate's or action's argument order against its counterpart's, when the reference
+    /// takes them in another (`[1, 0]`: the model's first argument is the reference's second).
+    pub order: Option<Vec<usize>>,
 }
 
 /// The editor's sheet: the rows (the names left unaligned first, then every kind's in order), and
@@ -123,6 +126,11 @@ pub fn sheet(c: &Model, r: &Model, on_reference_problem: bool, given: &Alignment
                 counterpart,
                 given: given_map.keys().any(|g| norm(g) == norm(n)),
                 unaligned,
+                order: match k {
+                    1 => a.parameters.predicates.get(n).cloned(),
+                    2 => a.parameters.actions.get(n).cloned(),
+                    _ => None,
+                },
             };
             if row.unaligned.is_some() {
                 first.push(row);
@@ -142,6 +150,7 @@ pub fn sheet(c: &Model, r: &Model, on_reference_problem: bool, given: &Alignment
                 counterpart: None,
                 given: false,
                 unaligned: Some(w),
+                order: None,
             });
         }
     }
@@ -218,7 +227,17 @@ pub fn row_text(r: &AlignRow) -> String {
                 None => "(none proposed; not needed)".into(),
             };
             let how = if r.given { " (given)" } else { "" };
-            format!("{kind:<9} {} → {to}{how}", r.name)
+            let order = match &r.order {
+                Some(o) => format!(
+                    " (argument order {})",
+                    o.iter()
+                        .map(ToString::to_string)
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                ),
+                None => String::new(),
+            };
+            format!("{kind:<9} {} → {to}{order}{how}", r.name)
         }
         Side::Reference => format!("{kind:<9} ? → {} (the reference's)", r.name),
     }
@@ -265,5 +284,32 @@ mod tests {
         assert_eq!(row_text(held), "predicate held → carry (given)");
         forget(&mut given, held);
         assert_eq!(sheet(&c, &r, false, &given).unaligned(), before);
+    }
+
+    #[test]
+    fn a_row_says_the_argument_order_its_counterpart_takes() {
+        let c = model(
+            r#"{"domain":"c","types":["ball","gripper"],"predicates":["holding(g: gripper, b: ball)"],
+            "actions":[{"signature":"pick(b: ball, g: gripper)","preconditions":[],"effects":["holding(g, b)"]}],
+            "problem":{"name":"p","objects":["b1: ball","l: gripper"],"init":[],"goal":["holding(l, b1)"]}}"#,
+        );
+        let r = model(
+            r#"{"domain":"r","types":["ball","gripper"],"predicates":["carry(b: ball, g: gripper)"],
+            "actions":[{"signature":"pick(b: ball, g: gripper)","preconditions":[],"effects":["carry(b, g)"]}],
+            "problem":{"name":"p","objects":["b1: ball","l: gripper"],"init":[],"goal":["carry(b1, l)"]}}"#,
+        );
+        let mut given = Alignment::default();
+        given
+            .predicates
+            .insert("holding".into(), Some("carry".into()));
+        let s = sheet(&c, &r, false, &given);
+        let row = s.rows.iter().find(|r| r.name == "holding").expect("a row");
+        assert_eq!(row.order, Some(vec![1, 0]));
+        assert_eq!(
+            row_text(row),
+            "predicate holding → carry (argument order 1 0) (given)"
+        );
+        let pick = s.rows.iter().find(|r| r.name == "pick").expect("a row");
+        assert_eq!(pick.order, None);
     }
 }

@@ -455,7 +455,9 @@ fn a_goal_one_side_proves_unreachable_has_the_other_sides_plan_as_witness() {
         .expect("the reference's plan is a witness");
     assert_eq!(w.accepted_by, "reference");
     assert!(
-        w.detail.contains("proves the goal unreachable"),
+        w.detail.contains("proves the goal unreachable")
+            && w.detail
+                .contains("); the reference accepts the plan, the candidate rejects"),
         "{}",
         w.detail
     );

@@ -5,7 +5,6 @@
 
 use pddl_forge::pipeline::behaviour_check::compare_reference;
 use pddl_forge::pipeline::behaviour_steps::{stage_states, StageRequest};
-use std::path::Path;
 use std::time::Duration;
 
 use crate::util::behaviour::{drops_anything, GRIPPER as CLEAN};
