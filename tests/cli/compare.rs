@@ -61,6 +61,23 @@ fn opts() -> Options {
     Options::standard(Duration::from_secs(60))
 }
 
+/// `candidate` (a domain's text) on `problem` compared with the reference domain `reference`, on
+/// the candidate's problem, as `compare` does without `--align`.
+pub fn on_candidate_problem(
+    candidate: &str,
+    problem: &str,
+    reference: &str,
+    opts: &Options,
+) -> Comparison {
+    compare(
+        &model(candidate, Some(problem)),
+        &model(reference, None),
+        false,
+        &Alignment::default(),
+        opts,
+    )
+}
+
 /// Every name of blocksworld renamed: predicates, actions, the domain, and the objects `bN` as
 /// `blockN`.
 fn renamed(domain: &str, problem: &str) -> (String, String) {
@@ -417,13 +434,7 @@ fn a_stricter_candidate_is_rejected_by_its_own_steps_on_gripper() {
         "(carry ?obj ?gripper) (at-robby ?room))",
         "(carry ?obj ?gripper) (at-robby ?room) (free ?gripper))",
     );
-    let c = compare(
-        &model(&strict, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let c = on_candidate_problem(&strict, &p, &d, &opts());
     assert_eq!(c.verdict, Verdict::Differs);
     assert!(accepted_by(&c, "reference"), "{:#?}", c.witnesses);
     let a = c.agreement.unwrap();
@@ -437,13 +448,7 @@ fn a_goal_one_side_proves_unreachable_has_the_other_sides_plan_as_witness() {
     let (d, p) = blocksworld();
     // stack never puts a block on another: the goal's on(b1, b3) is unreachable.
     let broken = edited(&d, "(on ?ob ?underob)\n", "\n");
-    let c = compare(
-        &model(&broken, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let c = on_candidate_problem(&broken, &p, &d, &opts());
     assert_eq!(c.verdict, Verdict::Differs);
     let plans = &c.explored.plans;
     assert_eq!(plans[0].outcome, "unsolvable", "{plans:?}");
@@ -467,13 +472,7 @@ fn a_goal_one_side_proves_unreachable_has_the_other_sides_plan_as_witness() {
 #[test]
 fn a_model_and_a_renamed_copy_of_it_show_no_difference() {
     let (d, p) = blocksworld();
-    let same = compare(
-        &model(&d, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let same = on_candidate_problem(&d, &p, &d, &opts());
     assert_eq!(
         same.verdict,
         Verdict::NoDifferenceFound,
@@ -868,13 +867,7 @@ fn a_goal_beyond_literals_is_put_into_the_other_vocabulary_and_checked_on_both_s
     // A stop that serves every boarded passenger, wherever they go: the candidate reaches the
     // goal where the reference does not, both sides' goal tested by the validator.
     let faulty = edited(&d, "(destin ?p ?f))", "(or (destin ?p ?f) (boarded ?p)))");
-    let c = compare(
-        &model(&faulty, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let c = on_candidate_problem(&faulty, &p, &d, &opts());
     assert_eq!(c.verdict, Verdict::Differs, "{:#?}", c.unaligned);
     let goal_witness = c.witnesses.iter().find(|w| {
         w.accepted_by == "candidate"

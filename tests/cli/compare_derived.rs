@@ -8,7 +8,7 @@
 //! (and the goal, or the literal) where the witness says the side gets, and prove unsolvable the
 //! step (goal, literal) where it says the side does not.
 
-use super::compare::{checks, model, Check, Parted};
+use super::compare::{checks, model, on_candidate_problem, Check, Parted};
 use crate::util;
 use pddl_forge::behaviour::stepping::both_sides;
 use pddl_forge::behaviour::{compare, Alignment, Comparison, Options, Verdict};
@@ -75,13 +75,7 @@ fn agreement_is_one(c: &Comparison) {
 #[test]
 fn psr_with_itself_and_a_renamed_copy_shows_no_difference() {
     let (d, p) = (psr("domain.pddl"), psr("p01.pddl"));
-    let same = compare(
-        &model(&d, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let same = on_candidate_problem(&d, &p, &d, &opts());
     assert_eq!(
         same.verdict,
         Verdict::NoDifferenceFound,
@@ -207,13 +201,7 @@ fn an_axiom_with_a_condition_dropped_differs_and_every_witness_is_true() {
     }
     // The goal reads derived atoms: a changed rule for `fed` makes it hold on one side only.
     let fed = edited(&d, "(or (breaker ?x)", "(or (closed ?x)");
-    let c = compare(
-        &model(&fed, Some(&p)),
-        &model(&d, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let c = on_candidate_problem(&fed, &p, &d, &opts());
     assert_eq!(c.verdict, Verdict::Differs, "{:#?}", c.reason);
     assert!(
         c.witnesses.iter().any(|w| w
@@ -346,13 +334,7 @@ fn a_predicate_derived_on_one_side_and_plain_on_the_other_is_compared_atom_for_a
     // A problem that says a block under another is clear: the derived side's initial state
     // parts from it, a difference of no step.
     let wrong = edited(&p, "(clear b4)", "(clear b4) (clear b1)");
-    let cmp = compare(
-        &model(&d, Some(&wrong)),
-        &model(&dd, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let cmp = on_candidate_problem(&d, &wrong, &dd, &opts());
     assert_eq!(cmp.verdict, Verdict::Differs, "{:#?}", cmp.reason);
     let w = cmp
         .witnesses
@@ -375,13 +357,7 @@ fn a_predicate_derived_on_one_side_and_plain_on_the_other_is_compared_atom_for_a
         "(not (clear ?underob)) (not (holding ?ob))",
         "(not (holding ?ob))",
     );
-    let cmp = compare(
-        &model(&sticky, Some(&p)),
-        &model(&dd, None),
-        false,
-        &Alignment::default(),
-        &opts(),
-    );
+    let cmp = on_candidate_problem(&sticky, &p, &dd, &opts());
     assert_eq!(cmp.verdict, Verdict::Differs, "{:#?}", cmp.reason);
     assert!(
         cmp.witnesses.iter().any(|w| w

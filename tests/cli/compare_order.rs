@@ -6,7 +6,7 @@
 //! a bad one is refused naming the file and field; an `expect: reference` case uses the order too;
 //! and the demo's gripper model is aligned with IPC gripper's `carry` despite its order.
 
-use crate::compare::{edited, forge, independently_true, model, text};
+use crate::compare::{edited, forge, independently_true, model, on_candidate_problem, text};
 use crate::util;
 use pddl_forge::behaviour::{compare, Alignment, Comparison, Options, Verdict};
 use std::collections::BTreeMap;
@@ -56,23 +56,11 @@ fn a_copy_with_reordered_parameters_shows_no_difference_either_way_round() {
     for (what, c) in [
         (
             "reordered reference",
-            compare(
-                &model(&d, Some(&p)),
-                &model(&r, None),
-                false,
-                &Alignment::default(),
-                &opts(),
-            ),
+            on_candidate_problem(&d, &p, &r, &opts()),
         ),
         (
             "reordered candidate",
-            compare(
-                &model(&r, Some(&p)),
-                &model(&d, None),
-                false,
-                &Alignment::default(),
-                &opts(),
-            ),
+            on_candidate_problem(&r, &p, &d, &opts()),
         ),
         (
             "on the reordered reference's problem",
