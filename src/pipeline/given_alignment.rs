@@ -64,6 +64,29 @@ pub fn fit(a: &Alignment, model: &Model, reference: &Model) -> Alignment {
     for (k, map) in maps.into_iter().enumerate() {
         map.retain(|key, v| has(&c[k], key) && v.as_deref().is_none_or(|x| has(&r[k], x)));
     }
+    // An argument order stays only for a name the model still has with as many parameters, and
+    // that is not aligned to nothing (the reader refuses both, which would stop every comparison).
+    let pred_arity = |n: &str| {
+        model
+            .predicates
+            .iter()
+            .find(|p| norm(&p.name) == norm(n))
+            .map(|p| p.params.len())
+    };
+    let act_arity = |n: &str| {
+        model
+            .actions
+            .iter()
+            .find(|a| norm(&a.name) == norm(n))
+            .map(|a| a.params.len())
+    };
+    let (preds, acts) = (&out.predicates, &out.actions);
+    out.parameters.predicates.retain(|key, order| {
+        !matches!(preds.get(key), Some(None)) && pred_arity(key) == Some(order.len())
+    });
+    out.parameters.actions.retain(|key, order| {
+        !matches!(acts.get(key), Some(None)) && act_arity(key) == Some(order.len())
+    });
     out
 }
 
@@ -103,6 +126,16 @@ mod tests {
         let fitted = fit(&a, &c, &r);
         assert!(!fitted.predicates.contains_key("gone"));
         assert_eq!(fitted.types.len(), 1);
+        // An argument order for a name the later model no longer has, or has with another arity,
+        // is left out; one that still fits is kept.
+        let mut o = Alignment::default();
+        o.parameters.predicates.insert("gone".into(), vec![0]);
+        o.parameters.predicates.insert("at".into(), vec![1, 0]);
+        assert!(fit(&o, &c, &r).parameters.predicates.is_empty());
+        o.parameters.predicates.insert("at".into(), vec![0]);
+        let kept = fit(&o, &c, &r);
+        assert_eq!(kept.parameters.predicates.len(), 1);
+        assert!(check(&kept, &c, &r).is_ok());
         a.actions
             .insert("x".into(), Some("y".repeat(MAX_ALIGNMENT_BYTES)));
         assert!(check(&a, &c, &r).unwrap_err().contains("bytes of JSON"));
